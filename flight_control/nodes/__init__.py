@@ -1,0 +1,1 @@
+"""ROS 2 node adapters of the controllers: translate messages and parameters to core calls."""

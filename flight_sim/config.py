@@ -1,0 +1,186 @@
+"""Loading and validating the project's YAML files (vehicles, gains, scenarios, models).
+
+Every loader goes through :class:`ConfigReader`, so every error has one form,
+``<file>: <key path>: <what is wrong> (allowed: <range>)``, raised as :class:`ConfigError`
+before anything is built (nothing half-loaded).
+
+Degrees may appear in YAML only under keys ending in ``_deg``; :meth:`ConfigReader.angle` converts
+them on load, so the core only ever sees radians.
+"""
+import math
+import os
+from pathlib import Path
+
+import yaml
+
+REPO_ROOT = Path(__file__).resolve().parents[1]
+
+
+class ConfigError(ValueError):
+    """A configuration file is unreadable or invalid.  ``file`` and ``key`` name the culprit."""
+
+    def __init__(self, file, key, message):
+        self.file = str(file)
+        self.key = key
+        self.reason = message
+        where = f"{self.file}: {key}" if key else self.file
+        super().__init__(f"{where}: {message}")
+
+
+def config_dir():
+    """The ``config/`` directory: $FLIGHT_STACK_CONFIG, the source tree, or ``<prefix>/share/flight_stack/config``."""
+    env = os.environ.get("FLIGHT_STACK_CONFIG")
+    candidates = [Path(env)] if env else []
+    candidates.append(REPO_ROOT / "config")
+    # colcon install: <prefix>/lib/pythonX.Y/site-packages/flight_sim/config.py
+    candidates.append(Path(__file__).resolve().parents[4] / "share" / "flight_stack" / "config")
+    for c in candidates:
+        if c.is_dir():
+            return c
+    raise ConfigError(candidates[0], None, "no config directory found (set FLIGHT_STACK_CONFIG)")
+
+
+def resolve(name_or_path, kind):
+    """A file named by stem (``b747_cruise``) under ``config/<kind>/`` or given as a path."""
+    p = Path(name_or_path)
+    if p.suffix in (".yaml", ".yml") and p.exists():
+        return p
+    if p.suffix in (".yaml", ".yml") or os.sep in str(name_or_path):
+        raise ConfigError(p, None, "file not found")
+    directory = config_dir() / kind
+    candidate = directory / f"{name_or_path}.yaml"
+    if candidate.exists():
+        return candidate
+    known = sorted(f.stem for f in directory.glob("*.yaml")) if directory.is_dir() else []
+    raise ConfigError(candidate, None, f"no {kind[:-1] if kind.endswith('s') else kind} named {name_or_path!r} (known: {', '.join(known) or 'none'})")
+
+
+def load_yaml(path):
+    """Parse a YAML mapping; errors name the file."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise ConfigError(path, None, f"cannot read: {exc.strerror}") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise ConfigError(path, None, f"invalid YAML: {exc}") from None
+    if not isinstance(data, dict):
+        raise ConfigError(path, None, "top level must be a mapping")
+    return data
+
+
+_MISSING = object()
+
+
+class ConfigReader:
+    """Typed, range-checked access to one mapping of a YAML file.
+
+    Track which keys were read; :meth:`finish` refuses keys nobody asked for (typos), so an unknown
+    key is an error rather than silently ignored.
+    """
+
+    def __init__(self, data, file, prefix=""):
+        if not isinstance(data, dict):
+            raise ConfigError(file, prefix or None, "must be a mapping")
+        self.data = data
+        self.file = str(file)
+        self.prefix = prefix
+        self._used = set()
+
+    @classmethod
+    def from_file(cls, path):
+        return cls(load_yaml(path), path)
+
+    def key(self, name):
+        return f"{self.prefix}.{name}" if self.prefix else name
+
+    def error(self, name, message):
+        return ConfigError(self.file, self.key(name) if name else (self.prefix or None), message)
+
+    def has(self, name):
+        return name in self.data
+
+    def raw(self, name, default=_MISSING):
+        self._used.add(name)
+        if name not in self.data:
+            if default is _MISSING:
+                raise self.error(name, "missing required key")
+            return default
+        return self.data[name]
+
+    def number(self, name, default=_MISSING, *, min=None, max=None, min_exclusive=False):
+        """A finite float within [min, max] (``min_exclusive`` for > min)."""
+        value = self.raw(name, default)
+        if value is None and default is None:
+            return None
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise self.error(name, f"must be a number, got {value!r}")
+        value = float(value)
+        if not math.isfinite(value):
+            raise self.error(name, f"must be finite, got {value!r}")
+        allowed = _range_text(min, max, min_exclusive)
+        if min is not None and (value < min or (min_exclusive and value == min)):
+            raise self.error(name, f"{value!r} out of range (allowed: {allowed})")
+        if max is not None and value > max:
+            raise self.error(name, f"{value!r} out of range (allowed: {allowed})")
+        return value
+
+    def angle(self, name, default=_MISSING, *, min_deg=None, max_deg=None):
+        """An angle given as ``<name>_deg`` (converted) or ``<name>_rad``; returns radians."""
+        deg_key, rad_key = f"{name}_deg", f"{name}_rad"
+        if deg_key in self.data:
+            return math.radians(self.number(deg_key, min=min_deg, max=max_deg))
+        if rad_key in self.data:
+            lo = None if min_deg is None else math.radians(min_deg)
+            hi = None if max_deg is None else math.radians(max_deg)
+            return self.number(rad_key, min=lo, max=hi)
+        if default is _MISSING:
+            raise self.error(deg_key, f"missing required key ({deg_key} or {rad_key})")
+        return default
+
+    def string(self, name, default=_MISSING, *, choices=None):
+        value = self.raw(name, default)
+        if not isinstance(value, str):
+            raise self.error(name, f"must be a string, got {value!r}")
+        if choices is not None and value not in choices:
+            raise self.error(name, f"{value!r} is not one of {', '.join(choices)}")
+        return value
+
+    def boolean(self, name, default=_MISSING):
+        value = self.raw(name, default)
+        if not isinstance(value, bool):
+            raise self.error(name, f"must be true or false, got {value!r}")
+        return value
+
+    def vector(self, name, length, default=_MISSING):
+        value = self.raw(name, default)
+        if not isinstance(value, (list, tuple)) or len(value) != length:
+            raise self.error(name, f"must be a list of {length} numbers, got {value!r}")
+        out = []
+        for i, v in enumerate(value):
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                raise self.error(f"{name}[{i}]", f"must be a finite number, got {v!r}")
+            out.append(float(v))
+        return out
+
+    def section(self, name, default=_MISSING):
+        """A nested mapping as its own reader (key paths become ``name.sub``)."""
+        value = self.raw(name, default)
+        if value is default and default is not _MISSING and value is None:
+            return None
+        return ConfigReader(value, self.file, self.key(name))
+
+    def finish(self):
+        """Refuse keys that were never read (unknown keys / typos)."""
+        unknown = sorted(set(self.data) - self._used)
+        if unknown:
+            raise self.error(unknown[0], f"unknown key (known here: {', '.join(sorted(self._used)) or 'none'})")
+
+
+def _range_text(lo, hi, lo_exclusive):
+    left = "(" if lo_exclusive else "["
+    lo_s = "-inf" if lo is None else f"{lo:g}"
+    hi_s = "inf" if hi is None else f"{hi:g}"
+    return f"{left}{lo_s}, {hi_s}]"

@@ -1,0 +1,55 @@
+"""Fixed-step integration (deterministic steps for the simulator and lockstep runs).
+
+The right-hand side has the signature ``f(t, x, u, out) -> out``: it writes ẋ into ``out``
+(shape of x) and returns it.  :class:`RK4` keeps its stage buffers, so a step allocates no arrays
+of its own (the right-hand side may still allocate inside).
+"""
+import numpy as np
+
+
+class RK4:
+    """Classical 4th-order Runge-Kutta with zero-order hold on the input ``u`` over the step.
+
+    Parameters
+    ----------
+    rhs : callable
+        ``rhs(t, x, u, out)``; writes ẋ into ``out``.
+    n_states : int
+    post_step : callable, optional
+        ``post_step(x)`` applied in place after each step (e.g. quaternion renormalization).
+    """
+
+    def __init__(self, rhs, n_states, post_step=None):
+        self.rhs = rhs
+        self.n = int(n_states)
+        self.post_step = post_step
+        self._k1 = np.empty(self.n)
+        self._k2 = np.empty(self.n)
+        self._k3 = np.empty(self.n)
+        self._k4 = np.empty(self.n)
+        self._xs = np.empty(self.n)
+
+    def step(self, t, x, u, dt):
+        """Advance ``x`` in place from t to t + dt [s]; returns ``x``."""
+        k1, k2, k3, k4, xs = self._k1, self._k2, self._k3, self._k4, self._xs
+        h2 = 0.5 * dt
+        self.rhs(t, x, u, k1)
+        np.multiply(k1, h2, out=xs)
+        xs += x
+        self.rhs(t + h2, xs, u, k2)
+        np.multiply(k2, h2, out=xs)
+        xs += x
+        self.rhs(t + h2, xs, u, k3)
+        np.multiply(k3, dt, out=xs)
+        xs += x
+        self.rhs(t + dt, xs, u, k4)
+        # x += dt/6 (k1 + 2 k2 + 2 k3 + k4)
+        k2 += k3
+        k2 *= 2.0
+        k2 += k1
+        k2 += k4
+        k2 *= dt / 6.0
+        x += k2
+        if self.post_step is not None:
+            self.post_step(x)
+        return x

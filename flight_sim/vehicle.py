@@ -1,0 +1,31 @@
+"""Load any vehicle file by name or path into its plant object.
+
+The YAML key ``type`` chooses the model family:
+
+* ``fixed_wing``: aircraft (``aero.model`` chooses the coefficient model of seed 000 or the
+  stability-derivative model of seed 001); built by :func:`flight_sim.fixed_wing.load`.
+* ``quadrotor``: built by :func:`flight_sim.quadrotor.load`.
+
+Each family's ``load(reader)`` takes a :class:`flight_sim.config.ConfigReader` of the whole file,
+validates everything (calling ``reader.finish()``) and returns the plant.
+"""
+from flight_sim.config import ConfigReader, resolve
+
+VEHICLE_TYPES = ("fixed_wing", "quadrotor")
+
+
+def vehicle_path(name_or_path):
+    """Path of a vehicle file given its stem (``b747_cruise``) or a path."""
+    return resolve(name_or_path, "vehicles")
+
+
+def load_vehicle(name_or_path):
+    """Load and validate a vehicle file; returns the plant (see :mod:`flight_sim.plant`)."""
+    path = vehicle_path(name_or_path)
+    reader = ConfigReader.from_file(path)
+    kind = reader.string("type", choices=VEHICLE_TYPES)
+    if kind == "fixed_wing":
+        from flight_sim import fixed_wing
+        return fixed_wing.load(reader)
+    from flight_sim import quadrotor
+    return quadrotor.load(reader)
