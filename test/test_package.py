@@ -22,7 +22,7 @@ VENV = Path(sys.prefix)
 CORE_DIRS = [REPO / "flight_sim", REPO / "flight_control"]
 ROS_MODULES = {"rclpy", "std_msgs", "geometry_msgs", "sensor_msgs", "nav_msgs", "rosgraph_msgs",
                "std_srvs", "diagnostic_msgs", "builtin_interfaces", "rcl_interfaces", "ament_index_python",
-               "mcap_ros2", "rosidl_runtime_py"}
+               "rosidl_runtime_py", "rosbag2_py"}
 
 
 def declared_executables():
