@@ -3,8 +3,14 @@
 The right-hand side has the signature ``f(t, x, u, out) -> out``: it writes ẋ into ``out``
 (shape of x) and returns it.  :class:`RK4` keeps its stage buffers, so a step allocates no arrays
 of its own (the right-hand side may still allocate inside).
+
+For plants whose right-hand side is itself a compiled kernel ``rhs(t, x, u, params, out)``,
+:func:`make_kernel_step` (from :mod:`flight_sim._kernels`) builds a compiled RK4 step with the same
+algorithm, used by :meth:`flight_sim.plant.ConstantForcePlant.step`.
 """
 import numpy as np
+
+from flight_sim._kernels import make_rk4_step as make_kernel_step, rk4_work  # noqa: F401  (re-export)
 
 
 class RK4:
@@ -20,6 +26,12 @@ class RK4:
     """
 
     def __init__(self, rhs, n_states, post_step=None):
+        if not callable(rhs):
+            raise TypeError(f"rhs must be callable rhs(t, x, u, out), got {rhs!r}")
+        if int(n_states) < 1:
+            raise ValueError(f"n_states must be >= 1, got {n_states!r}")
+        if post_step is not None and not callable(post_step):
+            raise TypeError(f"post_step must be callable post_step(x) or None, got {post_step!r}")
         self.rhs = rhs
         self.n = int(n_states)
         self.post_step = post_step
@@ -30,7 +42,12 @@ class RK4:
         self._xs = np.empty(self.n)
 
     def step(self, t, x, u, dt):
-        """Advance ``x`` in place from t to t + dt [s]; returns ``x``."""
+        """Advance ``x`` (float64 ndarray (n_states,)) in place from t to t + dt [s]; returns ``x``.
+
+        ``u`` is held constant over the step (zero-order hold).  ``dt`` must be > 0.
+        """
+        if not dt > 0.0:
+            raise ValueError(f"dt must be > 0 s, got {dt!r}")
         k1, k2, k3, k4, xs = self._k1, self._k2, self._k3, self._k4, self._xs
         h2 = 0.5 * dt
         self.rhs(t, x, u, k1)

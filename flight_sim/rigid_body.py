@@ -26,14 +26,24 @@ With J having only the I_xz product (symmetric aircraft), ``J⁻¹ (M − ω × 
 ṙ = Γ7 pq − Γ1 qr + Γ4 L + Γ8 N); :func:`gamma_coefficients` gives them and a test checks the
 equivalence.  The general matrix form also accepts I_xy and I_yz.
 
+Seed erratum (re-derived): seed 001 prints ṙ = Γ7 pq − Γ8 qr and the first entry of J⁻¹ as ``I_z``.
+Inverting J = [[I_x, 0, −I_xz], [0, I_y, 0], [−I_xz, 0, I_z]] gives J⁻¹ = [[I_z/Γ, 0, I_xz/Γ],
+[0, 1/I_y, 0], [I_xz/Γ, 0, I_x/Γ]], and expanding J⁻¹ (−ω × Jω) gives the r-row coefficient of qr as
+−Γ1 (the same Γ1 as in ṗ), not −Γ8 (Beard & McLain, "Small Unmanned Aircraft", eq. 3.17, agrees).
+The code implements the matrix form; the Γ form is the test's cross-check.
+
+Speed: :func:`derivatives` runs the compiled kernel of :mod:`flight_sim._kernels` when numba is
+installed (its pure-Python source, :func:`derivatives_reference`, is what the physics tests integrate).
+
 Inertia sign convention: products of inertia are I_xz = ∫ x z dm (Etkin's and Beard & McLain's); the
 tensor is J = [[I_x, −I_xy, −I_xz], [−I_xy, I_y, −I_yz], [−I_xz, −I_yz, I_z]].
 """
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from flight_sim import frames
+from flight_sim import _kernels, frames
 from flight_sim.constants import G0
 
 STATE_NAMES = ("x_n", "y_e", "z_d", "q0", "q1", "q2", "q3", "u", "v", "w", "p", "q", "r")
@@ -50,7 +60,7 @@ EULER_STATE_UNITS = ("m", "m", "m", "rad", "rad", "rad", "m/s", "m/s", "m/s", "r
 EULER = slice(3, 6)
 
 #: Gain of the quaternion-norm restoring term [1/s]; small against any body rate of interest.
-QUAT_NORM_GAIN = 1.0
+QUAT_NORM_GAIN = _kernels.QUAT_NORM_GAIN
 
 
 def inertia_tensor(ixx, iyy, izz, ixz=0.0, ixy=0.0, iyz=0.0):
@@ -88,8 +98,14 @@ class MassProperties:
             raise ValueError("inertia_frd_kgm2 must be a finite 3x3 matrix")
         if not np.allclose(j, j.T):
             raise ValueError("inertia_frd_kgm2 must be symmetric")
-        if np.min(np.linalg.eigvalsh(j)) <= 0.0:
-            raise ValueError("inertia_frd_kgm2 must be positive definite")
+        principal = np.linalg.eigvalsh(j)
+        if principal[0] <= 0.0:
+            raise ValueError(f"inertia_frd_kgm2 must be positive definite, principal moments {principal}")
+        # A real mass distribution has I1 + I2 >= I3 for its principal moments (sorted ascending).
+        if principal[0] + principal[1] < principal[2] * (1.0 - 1e-9):
+            raise ValueError(
+                f"inertia_frd_kgm2 violates the triangle inequality I1 + I2 >= I3 of a real body, "
+                f"principal moments {principal}")
         object.__setattr__(self, "inertia_frd_kgm2", j)
         object.__setattr__(self, "_inertia_inv", np.linalg.inv(j))
 
@@ -100,65 +116,75 @@ class MassProperties:
 
 
 def derivatives(x, force_frd, moment_frd, mass_props, g=G0, out=None):
-    """Time derivative of the 13-entry rigid-body state.
+    """Time derivative of the 13-entry rigid-body state (seed 001, general equations of motion).
 
     Parameters
     ----------
-    x : ndarray (13,)
-        State, layout in the module docstring.
+    x : ndarray (>= 13,)
+        State, layout in the module docstring.  Entries past 13 (a vehicle's own states) are ignored.
     force_frd : array (3,)
-        Non-gravity external force at the CG [N], FRD.
+        Non-gravity external force at the CG [N], FRD (x forward, y right, z down).
     moment_frd : array (3,)
-        External moment about the CG [N m], FRD.
+        External moment about the CG [N m], FRD (L roll right wing down, M pitch nose up, N yaw nose
+        right positive).
     mass_props : MassProperties
     g : float
-        Gravity [m/s²], along +z_ned.
-    out : ndarray (13,), optional
-        Written in place and returned when given.
+        Gravity [m/s²], along +z_ned (down).  ``constants.G0`` by default; the seeds use 9.81.
+    out : ndarray (>= 13,), optional
+        Written in place (entries 0..12 only) and returned when given.
+
+    Returns
+    -------
+    ndarray
+        ``out`` (or a new (13,) array) holding ṗ_ned [m/s], q̇ [1/s], v̇_frd [m/s²], ω̇_frd [rad/s²].
+
+    Notes
+    -----
+    Runs the compiled kernel :func:`flight_sim._kernels.rigid_body_derivatives` when numba is
+    available (the pure-Python source is ``rigid_body_derivatives_py``, the reference the tests use).
     """
     if out is None:
         out = np.empty(N_STATES)
-    q0, q1, q2, q3 = x[3], x[4], x[5], x[6]
-    u, v, w = x[7], x[8], x[9]
-    p, q, r = x[10], x[11], x[12]
-    # R_E^B (NED -> FRD) from the quaternion; R_B^E is its transpose.
-    r11 = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
-    r12 = 2.0 * (q1 * q2 + q0 * q3)
-    r13 = 2.0 * (q1 * q3 - q0 * q2)
-    r21 = 2.0 * (q1 * q2 - q0 * q3)
-    r22 = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3
-    r23 = 2.0 * (q2 * q3 + q0 * q1)
-    r31 = 2.0 * (q1 * q3 + q0 * q2)
-    r32 = 2.0 * (q2 * q3 - q0 * q1)
-    r33 = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
-    # Position: ṗ_ned = R_B^E v_frd.
-    out[0] = r11 * u + r21 * v + r31 * w
-    out[1] = r12 * u + r22 * v + r32 * w
-    out[2] = r13 * u + r23 * v + r33 * w
-    # Quaternion kinematics with norm restoring term.
-    k = QUAT_NORM_GAIN * (1.0 - (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3))
-    out[3] = 0.5 * (-p * q1 - q * q2 - r * q3) + k * q0
-    out[4] = 0.5 * (p * q0 + r * q2 - q * q3) + k * q1
-    out[5] = 0.5 * (q * q0 - r * q1 + p * q3) + k * q2
-    out[6] = 0.5 * (r * q0 + q * q1 - p * q2) + k * q3
-    # Translation: v̇ = F/m + g_frd − ω × v.
-    inv_m = 1.0 / mass_props.mass_kg
-    out[7] = force_frd[0] * inv_m + g * r13 - (q * w - r * v)
-    out[8] = force_frd[1] * inv_m + g * r23 - (r * u - p * w)
-    out[9] = force_frd[2] * inv_m + g * r33 - (p * v - q * u)
-    # Rotation: ω̇ = J⁻¹ (M − ω × J ω).
-    j = mass_props.inertia_frd_kgm2
-    hx = j[0, 0] * p + j[0, 1] * q + j[0, 2] * r
-    hy = j[1, 0] * p + j[1, 1] * q + j[1, 2] * r
-    hz = j[2, 0] * p + j[2, 1] * q + j[2, 2] * r
-    mx = moment_frd[0] - (q * hz - r * hy)
-    my = moment_frd[1] - (r * hx - p * hz)
-    mz = moment_frd[2] - (p * hy - q * hx)
-    ji = mass_props.inertia_inv
-    out[10] = ji[0, 0] * mx + ji[0, 1] * my + ji[0, 2] * mz
-    out[11] = ji[1, 0] * mx + ji[1, 1] * my + ji[1, 2] * mz
-    out[12] = ji[2, 0] * mx + ji[2, 1] * my + ji[2, 2] * mz
-    return out
+    return _kernels.rigid_body_derivatives(
+        _as_f64(x), _as_f64(force_frd), _as_f64(moment_frd), float(mass_props.mass_kg),
+        mass_props.inertia_frd_kgm2, mass_props.inertia_inv, float(g), out)
+
+
+def derivatives_reference(x, force_frd, moment_frd, mass_props, g=G0, out=None):
+    """Same as :func:`derivatives`, always through the pure-Python/numpy source (never compiled)."""
+    if out is None:
+        out = np.empty(N_STATES)
+    return _kernels.rigid_body_derivatives_py(
+        np.asarray(x, dtype=float), np.asarray(force_frd, dtype=float),
+        np.asarray(moment_frd, dtype=float), float(mass_props.mass_kg),
+        mass_props.inertia_frd_kgm2, mass_props.inertia_inv, float(g), out)
+
+
+def _as_f64(a):
+    """``a`` itself when already a float64 ndarray (hot path), else a float64 copy."""
+    if type(a) is np.ndarray and a.dtype == np.float64:
+        return a
+    return np.asarray(a, dtype=np.float64)
+
+
+def gravity_frd(quat_frd_from_ned, g=G0):
+    """Gravity acceleration [m/s²] in FRD: R_E^B [0, 0, g] (the third column of R_E^B times g)."""
+    q0, q1, q2, q3 = (float(c) for c in quat_frd_from_ned)
+    return g * np.array([2.0 * (q1 * q3 - q0 * q2), 2.0 * (q2 * q3 + q0 * q1),
+                         q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3])
+
+
+def kinetic_energy(x, mass_props):
+    """Kinetic energy [J]: ½ m |v|² + ½ ωᵀ J ω (translation relative to Earth plus rotation)."""
+    v = np.asarray(x[VEL_FRD], dtype=float)
+    w = np.asarray(x[OMEGA_FRD], dtype=float)
+    return 0.5 * mass_props.mass_kg * float(v @ v) + 0.5 * float(w @ mass_props.inertia_frd_kgm2 @ w)
+
+
+def angular_momentum_ned(x, mass_props):
+    """Angular momentum about the CG [kg m²/s] in NED components: R_B^E J ω (flat Earth = inertial)."""
+    h_frd = mass_props.inertia_frd_kgm2 @ np.asarray(x[OMEGA_FRD], dtype=float)
+    return frames.dcm_ned_from_frd(x[QUAT]) @ h_frd
 
 
 def euler_state_from_state(x):
@@ -180,8 +206,9 @@ def state_from_euler_state(xe):
 
 
 def normalize_quaternion(x):
-    """Renormalize the quaternion of state ``x`` in place (call after each integration step)."""
-    x[QUAT] /= np.sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6])
+    """Renormalize the quaternion ``x[3:7]`` of state ``x`` in place (after each integration step)."""
+    q = x[QUAT]
+    q /= math.sqrt(float(q @ q))
     return x
 
 
@@ -195,10 +222,22 @@ class RigidBodyState:
     omega_frd_radps: np.ndarray
 
     def to_array(self):
+        """The flat 13-entry state (layout in the module docstring)."""
         return np.concatenate([self.pos_ned_m, self.quat_frd_from_ned, self.vel_frd_mps, self.omega_frd_radps]).astype(float)
+
+    def __post_init__(self):
+        for name, n in (("pos_ned_m", 3), ("quat_frd_from_ned", 4), ("vel_frd_mps", 3), ("omega_frd_radps", 3)):
+            a = np.asarray(getattr(self, name), dtype=float)
+            if a.shape != (n,) or not np.all(np.isfinite(a)):
+                raise ValueError(f"{name} must be {n} finite numbers, got {getattr(self, name)!r}")
+            object.__setattr__(self, name, a)
+        norm = float(np.linalg.norm(self.quat_frd_from_ned))
+        if abs(norm - 1.0) > 1e-6:
+            raise ValueError(f"quat_frd_from_ned must be a unit quaternion [w, x, y, z], norm is {norm}")
 
     @classmethod
     def from_array(cls, x):
+        """Named view of the first 13 entries of a flat state."""
         x = np.asarray(x, dtype=float)
         if x.shape[0] < N_STATES:
             raise ValueError(f"state must have at least {N_STATES} entries, got {x.shape[0]}")
