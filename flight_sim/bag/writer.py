@@ -1,0 +1,434 @@
+"""rosbag2-compatible bag writer: ``metadata.yaml`` plus chunked, compressed MCAP files.
+
+What the files contain (so that ``ros2 bag info``/``play``, Foxglove, the ``mcap`` library and the
+``rosbags`` library accept them):
+
+* MCAP header profile ``ros2``; one Schema per message type, encoding ``ros2msg``, data from
+  :func:`flight_sim.bag.schema.message_definition`; one Channel per topic, message encoding
+  ``cdr``, channel metadata ``offered_qos_profiles`` (version-9 YAML) and ``topic_type_hash``
+  (RIHS01); Message records with ``log_time`` = receive time [ns] on the recorder's clock (the sim
+  clock when the recorder runs with ``use_sim_time``).
+* Chunks compressed with zstd (or lz4, or none), each followed by its message indexes; a summary
+  with schemas, channels, a Statistics record, chunk indexes, metadata indexes and summary offsets;
+  a Metadata record named ``rosbag2`` holding the serialized bag metadata and ``ROS_DISTRO``, as
+  ``rosbag2_storage_mcap`` writes at close.
+* ``metadata.yaml``, rosbag2 version 9, storage ``mcap``, compression fields empty (MCAP
+  compresses per chunk, inside the storage plugin, as rosbag2's ``zstd_fast`` preset does).
+
+Crash safety (see ``docs/bags.md``): the MCAP library writes into an in-memory stream owned by this
+module.  :meth:`BagWriter.flush` (called by the recorder on a timer) closes the open chunk and
+writes everything since the previous flush *plus a complete interim summary, footer and closing
+magic* with one ``pwrite`` at the offset where the previous interim summary began.  The file on
+disk is therefore a complete, valid MCAP after every flush, and ``metadata.yaml`` is rewritten
+(write-to-temporary then rename) right after.  A writer killed with SIGKILL loses only the messages
+received since its last flush; neither reader needs a repair step.  (Power loss is not covered: no
+fsync is made, by design, to keep the flush cheap.)
+
+A write that fails (disk full, file size limit, I/O error) truncates the file back to its last
+valid length, puts the previous summary back, and raises :class:`BagWriteError` naming the file and
+the OS reason; the writer refuses further writes.
+"""
+import errno
+import os
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import yaml
+from mcap.writer import CompressionType, Writer
+
+from flight_sim.bag import schema as schema_mod
+
+ROS_DISTRO = "jazzy"
+METADATA_VERSION = 9
+_COMPRESSION = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4, "none": CompressionType.NONE}
+
+
+class BagWriteError(OSError):
+    """Writing a bag failed; ``path`` names the file, ``reason`` the OS error text."""
+
+    def __init__(self, path, reason, errno_=None):
+        self.path = str(path)
+        self.reason = reason
+        super().__init__(errno_ or errno.EIO, f"{self.path}: {reason}")
+
+
+@dataclass(frozen=True)
+class WriterOptions:
+    """Options of :class:`BagWriter`.
+
+    Attributes
+    ----------
+    compression : str
+        ``zstd`` (default), ``lz4`` or ``none``: per-chunk compression.
+    chunk_size_bytes : int
+        Uncompressed size at which a chunk is closed [B] (also closed on every flush).
+    max_file_bytes : int
+        Split to a new ``<name>_<n>.mcap`` once a file reaches this size [B]; 0 = no size split.
+    max_file_duration_ns : int
+        Split once a file spans this much log time [ns]; 0 = no duration split.
+    commit_bytes : int
+        Pending bytes that trigger an automatic flush between timer flushes [B] (bounds memory).
+    """
+
+    compression: str = "zstd"
+    chunk_size_bytes: int = 1 << 20
+    max_file_bytes: int = 0
+    max_file_duration_ns: int = 0
+    commit_bytes: int = 8 << 20
+
+    def __post_init__(self):
+        if self.compression not in _COMPRESSION:
+            raise ValueError(f"compression={self.compression!r} (allowed: {', '.join(_COMPRESSION)})")
+        if self.chunk_size_bytes < 1024:
+            raise ValueError(f"chunk_size_bytes={self.chunk_size_bytes} (allowed: >= 1024)")
+        if self.max_file_bytes < 0 or (0 < self.max_file_bytes < 4096):
+            raise ValueError(f"max_file_bytes={self.max_file_bytes} (allowed: 0 = no split, or >= 4096)")
+        if self.max_file_duration_ns < 0:
+            raise ValueError(f"max_file_duration_ns={self.max_file_duration_ns} (allowed: >= 0)")
+        if self.commit_bytes < self.chunk_size_bytes:
+            raise ValueError(f"commit_bytes={self.commit_bytes} (allowed: >= chunk_size_bytes)")
+
+
+@dataclass
+class _TopicStats:
+    type_name: str
+    qos: tuple
+    type_hash: str
+    count: int = 0
+
+
+@dataclass
+class _FileStats:
+    path: str
+    start_ns: int = 0
+    end_ns: int = 0
+    count: int = 0
+    topic_counts: dict = field(default_factory=dict)
+
+
+class _CommitStream:
+    """The file-like object the MCAP writer writes into.
+
+    Bytes accumulate in memory; :meth:`commit` writes them and a tail (interim or final summary)
+    at the committed offset with ``pwrite``.  ``tell()`` is the logical offset in the file, so the
+    MCAP writer's chunk and summary offsets are right.
+    """
+
+    def __init__(self, path):
+        self.path = path
+        self.fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_TRUNC, 0o644)
+        self.committed = 0
+        self.pending = bytearray()
+        self.capture = None
+        self.tail = b""
+
+    def write(self, data):
+        if self.capture is not None:
+            self.capture += data
+        else:
+            self.pending += data
+        return len(data)
+
+    def tell(self):
+        n = self.committed + len(self.pending)
+        return n + len(self.capture) if self.capture is not None else n
+
+    def flush(self):
+        """Nothing to do: data reach the file only in :meth:`commit`."""
+
+    def _pwrite_all(self, data, offset):
+        view = memoryview(data)
+        while view:
+            n = os.pwrite(self.fd, view, offset)
+            if n <= 0:
+                raise OSError(errno.EIO, "short write")
+            view = view[n:]
+            offset += n
+
+    def commit(self, tail):
+        """Write pending data + ``tail`` at the committed offset; on error restore the previous tail."""
+        data = bytes(self.pending) + bytes(tail)
+        try:
+            self._pwrite_all(data, self.committed)
+            os.ftruncate(self.fd, self.committed + len(data))
+        except OSError as exc:
+            try:
+                os.ftruncate(self.fd, self.committed)
+                self._pwrite_all(self.tail, self.committed)
+            except OSError:
+                pass
+            raise BagWriteError(self.path, f"cannot write ({exc.strerror or exc}); the file stays "
+                                f"readable up to its last flush", exc.errno) from None
+        self.committed += len(self.pending)
+        self.pending.clear()
+        self.tail = bytes(tail)
+
+    def size(self):
+        return self.committed + len(self.tail)
+
+    def close(self):
+        os.close(self.fd)
+
+
+class _McapFile:
+    """One ``.mcap`` file of the bag."""
+
+    def __init__(self, path, options):
+        self.path = path
+        self.stream = _CommitStream(path)
+        self.writer = Writer(self.stream, chunk_size=options.chunk_size_bytes,
+                             compression=_COMPRESSION[options.compression])
+        self.writer.start(profile="ros2", library="flight_stack/flight_sim.bag")
+        self.schema_ids = {}
+        self.channel_ids = {}
+        self.sequence = {}
+        self.stats = _FileStats(path=Path(path).name)
+        self.closed = False
+
+    def channel(self, topic, info):
+        cid = self.channel_ids.get(topic)
+        if cid is None:
+            sid = self.schema_ids.get(info.type_name)
+            if sid is None:
+                sid = self.writer.register_schema(
+                    name=info.type_name, encoding="ros2msg",
+                    data=schema_mod.message_definition(info.type_name).encode())
+                self.schema_ids[info.type_name] = sid
+            cid = self.writer.register_channel(
+                topic=topic, message_encoding="cdr", schema_id=sid,
+                metadata={"offered_qos_profiles": schema_mod.qos_yaml(info.qos),
+                          "topic_type_hash": info.type_hash})
+            self.channel_ids[topic] = cid
+            self.sequence[topic] = 0
+        return cid
+
+    def add(self, topic, info, data, log_time_ns, publish_time_ns):
+        cid = self.channel(topic, info)
+        self.sequence[topic] += 1
+        self.writer.add_message(channel_id=cid, log_time=log_time_ns, data=data,
+                                publish_time=publish_time_ns, sequence=self.sequence[topic])
+        st = self.stats
+        if st.count == 0:
+            st.start_ns = st.end_ns = log_time_ns
+        st.start_ns = min(st.start_ns, log_time_ns)
+        st.end_ns = max(st.end_ns, log_time_ns)
+        st.count += 1
+        st.topic_counts[topic] = st.topic_counts.get(topic, 0) + 1
+
+    def interim_commit(self):
+        """Close the open chunk and write data + a complete interim summary (see module doc)."""
+        self.writer.flush()
+        self.stream.capture = bytearray()
+        # mcap 1.6.0 appends the summary offsets of every finish() to one list; start it empty so
+        # this interim summary lists only its own groups.  (The pinned version's private field.)
+        self.writer._Writer__summary_offsets = []
+        try:
+            self.writer.finish()
+            tail = bytes(self.stream.capture)
+        finally:
+            self.stream.capture = None
+        self.stream.commit(tail)
+
+    def final_close(self, metadata_yaml):
+        self.writer.add_metadata("rosbag2", {"serialized_metadata": metadata_yaml, "ROS_DISTRO": ROS_DISTRO})
+        self.writer._Writer__summary_offsets = []
+        self.writer.finish()
+        self.stream.commit(b"")
+        self.stream.close()
+        self.closed = True
+
+    def abandon(self):
+        if not self.closed:
+            self.stream.close()
+            self.closed = True
+
+
+class BagWriter:
+    """Write a rosbag2 bag directory (``metadata.yaml`` + ``<name>_<n>.mcap``).
+
+    Parameters
+    ----------
+    path : str or Path
+        Bag directory to create; it must not exist yet (or be empty).  Its name is the file stem.
+    options : WriterOptions, optional
+
+    Examples
+    --------
+    >>> w = BagWriter("/tmp/flight")                                    # doctest: +SKIP
+    >>> w.add_topic("/state", "nav_msgs/msg/Odometry", [QosProfile()])  # doctest: +SKIP
+    >>> w.write("/state", cdr_bytes, log_time_ns=1_000_000)             # doctest: +SKIP
+    >>> w.close()                                                       # doctest: +SKIP
+    """
+
+    def __init__(self, path, options=None):
+        self.options = options or WriterOptions()
+        self.path = Path(path)
+        self.name = self.path.name
+        try:
+            if self.path.exists() and (not self.path.is_dir() or any(self.path.iterdir())):
+                raise BagWriteError(self.path, "bag directory exists and is not empty (choose a new name)",
+                                    errno.EEXIST)
+            self.path.mkdir(parents=True, exist_ok=True)
+        except BagWriteError:
+            raise
+        except OSError as exc:
+            raise BagWriteError(self.path, f"cannot create bag directory ({exc.strerror or exc})",
+                                exc.errno) from None
+        self.topics = {}
+        self.files = []
+        self._failed = None
+        self._closed = False
+        self._open_next_file()
+        self._write_metadata()
+
+    # -- public API -----------------------------------------------------------------------------
+    def add_topic(self, topic, type_name, qos_profiles=()):
+        """Declare a topic (once) with its type ``pkg/msg/Type`` and offered QoS list.
+
+        Raises :class:`flight_sim.bag.schema.SchemaError` when the type's definition is not installed.
+        """
+        if topic in self.topics:
+            if self.topics[topic].type_name != type_name:
+                raise ValueError(f"topic {topic!r} already recorded as {self.topics[topic].type_name}, "
+                                 f"not {type_name}")
+            return
+        schema_mod.message_definition(type_name)   # fail now, not at the first message
+        self.topics[topic] = _TopicStats(type_name, tuple(qos_profiles), schema_mod.type_hash(type_name))
+
+    def write(self, topic, data, log_time_ns, publish_time_ns=None):
+        """Append one CDR-serialized message ``data`` received at ``log_time_ns`` [ns]."""
+        self._check_usable()
+        info = self.topics.get(topic)
+        if info is None:
+            raise KeyError(f"topic {topic!r} not declared with add_topic()")
+        log_time_ns = int(log_time_ns)
+        current = self.files[-1]
+        o = self.options
+        if current.stats.count and (
+                (o.max_file_bytes and current.stream.tell() >= o.max_file_bytes)
+                or (o.max_file_duration_ns and log_time_ns - current.stats.start_ns >= o.max_file_duration_ns)):
+            self._guard(self._split)
+            current = self.files[-1]
+        current.add(topic, info, bytes(data), log_time_ns,
+                    log_time_ns if publish_time_ns is None else int(publish_time_ns))
+        info.count += 1
+        if len(current.stream.pending) >= o.commit_bytes:
+            self.flush()
+
+    def flush(self):
+        """Make everything written so far durable against a killed process (see module doc)."""
+        self._check_usable()
+        self._guard(self.files[-1].interim_commit)
+        self._guard(self._write_metadata)
+
+    def close(self):
+        """Write the final summary and ``metadata.yaml``; idempotent.  After a write error only
+        ``metadata.yaml`` is refreshed (the MCAP file is left at its last valid flush)."""
+        if self._closed:
+            return
+        self._closed = True
+        current = self.files[-1]
+        if self._failed is None:
+            try:
+                current.final_close(self._metadata_text(inner=True))
+                self._write_metadata()
+            except OSError as exc:
+                current.abandon()
+                self._failed = exc if isinstance(exc, BagWriteError) else BagWriteError(current.path, str(exc))
+                raise self._failed from None
+        else:
+            current.abandon()
+
+    @property
+    def message_count(self):
+        return sum(t.count for t in self.topics.values())
+
+    @property
+    def failed(self):
+        """The :class:`BagWriteError` that stopped this writer, or None."""
+        return self._failed
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
+
+    # -- internals ------------------------------------------------------------------------------
+    def _check_usable(self):
+        if self._failed is not None:
+            raise self._failed
+        if self._closed:
+            raise BagWriteError(self.path, "bag already closed")
+
+    def _guard(self, fn):
+        try:
+            fn()
+        except BagWriteError as exc:
+            self._failed = exc
+            raise
+        except OSError as exc:
+            self._failed = BagWriteError(self.path, f"cannot write ({exc.strerror or exc})", exc.errno)
+            raise self._failed from None
+
+    def _open_next_file(self):
+        path = self.path / f"{self.name}_{len(self.files)}.mcap"
+        try:
+            self.files.append(_McapFile(str(path), self.options))
+            self.files[-1].interim_commit()   # a valid (empty) MCAP from the start
+        except BagWriteError:
+            raise
+        except OSError as exc:
+            raise BagWriteError(path, f"cannot create ({exc.strerror or exc})", exc.errno) from None
+
+    def _split(self):
+        self.files[-1].final_close(self._metadata_text(inner=True))
+        self._open_next_file()
+        self._write_metadata()
+
+    def _metadata(self):
+        files = [f.stats for f in self.files]
+        counted = [f for f in files if f.count]
+        start = min((f.start_ns for f in counted), default=0)
+        end = max((f.end_ns for f in counted), default=0)
+        return {
+            "version": METADATA_VERSION,
+            "storage_identifier": "mcap",
+            "duration": {"nanoseconds": end - start},
+            "starting_time": {"nanoseconds_since_epoch": start},
+            "message_count": sum(f.count for f in files),
+            "topics_with_message_count": [
+                {"topic_metadata": {"name": topic, "type": t.type_name, "serialization_format": "cdr",
+                                    "offered_qos_profiles": [q.to_dict() for q in t.qos],
+                                    "type_description_hash": t.type_hash},
+                 "message_count": t.count}
+                for topic, t in self.topics.items()],
+            "compression_format": "",
+            "compression_mode": "",
+            "relative_file_paths": [f.path for f in files],
+            "files": [{"path": f.path, "starting_time": {"nanoseconds_since_epoch": f.start_ns},
+                       "duration": {"nanoseconds": f.end_ns - f.start_ns}, "message_count": f.count}
+                      for f in files],
+            "custom_data": None,
+            "ros_distro": ROS_DISTRO,
+        }
+
+    def _metadata_text(self, inner=False):
+        data = self._metadata() if inner else {"rosbag2_bagfile_information": self._metadata()}
+        return yaml.safe_dump(data, sort_keys=False, default_flow_style=False)
+
+    def _write_metadata(self):
+        tmp = self.path / ".metadata.yaml.tmp"
+        try:
+            tmp.write_text(self._metadata_text())
+            os.replace(tmp, self.path / "metadata.yaml")
+        except OSError as exc:
+            raise BagWriteError(self.path / "metadata.yaml", f"cannot write ({exc.strerror or exc})",
+                                exc.errno) from None
+
+
+def now_ns():
+    """Wall-clock time [ns since the Unix epoch] (for callers without a ROS clock)."""
+    return time.time_ns()
