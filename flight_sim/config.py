@@ -33,7 +33,9 @@ def config_dir():
     candidates = [Path(env)] if env else []
     candidates.append(REPO_ROOT / "config")
     # colcon install: <prefix>/lib/pythonX.Y/site-packages/flight_sim/config.py
-    candidates.append(Path(__file__).resolve().parents[4] / "share" / "flight_stack" / "config")
+    parents = Path(__file__).resolve().parents
+    if len(parents) > 4:  # a source tree near / (e.g. /work/main) has fewer parents
+        candidates.append(parents[4] / "share" / "flight_stack" / "config")
     for c in candidates:
         if c.is_dir():
             return c
