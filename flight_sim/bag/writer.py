@@ -306,7 +306,7 @@ class BagWriter:
         current = self.files[-1]
         o = self.options
         if current.stats.count and (
-                (o.max_file_bytes and current.stream.tell() >= o.max_file_bytes)
+                (o.max_file_bytes and current.stream.tell() + len(current.stream.tail) >= o.max_file_bytes)
                 or (o.max_file_duration_ns and log_time_ns - current.stats.start_ns >= o.max_file_duration_ns)):
             self._guard(self._split)
             current = self.files[-1]

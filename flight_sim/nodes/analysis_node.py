@@ -1,0 +1,277 @@
+"""``analysis`` node: records topics into a rosbag2-compatible MCAP bag and serves linear models.
+
+Recording
+---------
+Every ``discovery_period_s`` the node lists the graph's topics and subscribes to each new one that
+``topics`` selects (empty = every topic that has a publisher, minus ``exclude_topics``), with
+``raw=True`` so the CDR bytes go straight into the file (no deserialization).  The subscription
+QoS adapts to the publishers as ``ros2 bag record`` does: reliable only if every publisher is
+reliable, transient-local only if every publisher is; depth ``queue_depth``.  The offered QoS of
+the publishers is stored with the topic.  Log time = receive time on this node's clock, i.e. the
+sim clock when ``use_sim_time`` is true (the scenarios set it).
+
+The bag is flushed every ``flush_period_s`` of wall time (a steady-clock timer, so it runs even
+when sim time is paused): a SIGKILL loses at most that much.  SIGINT/SIGTERM close the bag cleanly.
+A write error (disk full, unwritable directory) is logged with the file and reason, recording
+stops, the bag stays readable up to its last flush, and the process exits with status 1.
+
+Linear models
+-------------
+Service ``~/linearize`` (std_srvs/Trigger).  Parameters: ``vehicle`` (a vehicle name or YAML path),
+``trim`` (a trim spec name or path, or ``current`` = linearize about the last state received on
+``state_topic``).  The answer's ``message`` is the JSON document of
+:func:`flight_sim.bag.linear_report.linear_model_document` (trim, A/B/C/D with names and units,
+eigenvalues, named modes with damping and frequency).  The same document is published on
+``~/linear_model`` (std_msgs/String, transient-local) and written into the bag on that topic.
+A bad request (no vehicle, unknown trim spec, trim not converged) answers ``success=false`` and the
+reason.
+"""
+import importlib
+import math
+import re
+import sys
+import time
+from datetime import datetime
+from pathlib import Path
+
+import rclpy
+from rclpy.clock import Clock, ClockType
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.serialization import serialize_message
+from std_msgs.msg import String
+from std_srvs.srv import Trigger
+
+from flight_sim.bag import linear_report
+from flight_sim.bag.schema import DURATION_INFINITE_NS, QosProfile, SchemaError
+from flight_sim.bag.writer import BagWriteError, BagWriter, WriterOptions
+
+# Topics never recorded: the ROS graph's own bookkeeping.
+ALWAYS_EXCLUDED = ("/parameter_events", "/rosout")
+
+
+def message_class(type_name):
+    """``'geometry_msgs/msg/Pose'`` → the generated Python class (ImportError/AttributeError if absent)."""
+    pkg, ns, name = type_name.split("/")
+    return getattr(importlib.import_module(f"{pkg}.{ns}"), name)
+
+
+def _duration_ns(d):
+    ns = int(getattr(d, "nanoseconds", 0))
+    return DURATION_INFINITE_NS if ns >= DURATION_INFINITE_NS or ns < 0 else ns
+
+
+def qos_from_rclpy(q):
+    """rclpy QoSProfile (offered QoS from the graph) → :class:`flight_sim.bag.schema.QosProfile`."""
+    def name(policy):
+        return policy.name.lower() if policy is not None else "unknown"
+
+    return QosProfile(history=name(q.history), depth=int(q.depth), reliability=name(q.reliability),
+                      durability=name(q.durability), deadline_ns=_duration_ns(q.deadline),
+                      lifespan_ns=_duration_ns(q.lifespan), liveliness=name(q.liveliness),
+                      liveliness_lease_duration_ns=_duration_ns(q.liveliness_lease_duration),
+                      avoid_ros_namespace_conventions=bool(q.avoid_ros_namespace_conventions))
+
+
+def subscription_qos(offered, depth):
+    """Adaptive QoS, as ``ros2 bag record``: reliable/transient-local only when every publisher is."""
+    reliable = bool(offered) and all(q.reliability == ReliabilityPolicy.RELIABLE for q in offered)
+    latched = bool(offered) and all(q.durability == DurabilityPolicy.TRANSIENT_LOCAL for q in offered)
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
+                      reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
+                      durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
+
+
+LINEAR_MODEL_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+class AnalysisNode(Node):
+    """See the module docstring."""
+
+    def __init__(self, **kwargs):
+        super().__init__("analysis", **kwargs)
+        p = self.declare_parameter
+        self.record = p("record", True).value
+        bag = p("bag", "").value or f"flight_{datetime.now().strftime('%Y%m%d_%H%M%S')}"
+        self.topics_param = list(p("topics", [""]).value)
+        self.exclude_param = list(p("exclude_topics", [""]).value)
+        self.discovery_period_s = float(p("discovery_period_s", 0.5).value)
+        self.flush_period_s = float(p("flush_period_s", 0.5).value)
+        self.queue_depth = int(p("queue_depth", 1000).value)
+        compression = p("compression", "zstd").value
+        max_file_mb = float(p("max_file_mb", 0.0).value)
+        max_file_duration_s = float(p("max_file_duration_s", 0.0).value)
+        self.vehicle = p("vehicle", "").value
+        self.trim = p("trim", "").value
+        self.state_topic = p("state_topic", "/state").value
+        for name, v, lo in (("discovery_period_s", self.discovery_period_s, 0.01),
+                            ("flush_period_s", self.flush_period_s, 0.01), ("queue_depth", self.queue_depth, 1)):
+            if not v >= lo:
+                raise ValueError(f"parameter {name}={v} out of range (allowed: >= {lo})")
+        self.selected = {t for t in self.topics_param if t}
+        self.excluded = set(ALWAYS_EXCLUDED) | {t for t in self.exclude_param if t}
+        self.error = None
+        self.writer = None
+        self.subs = {}
+        self.received = 0
+        self._last_state = None
+        self.linear_model_topic = self.resolve_topic_name("~/linear_model")
+        self.excluded.add(self.linear_model_topic)   # written directly, see _publish_document
+        self.model_pub = self.create_publisher(String, "~/linear_model", LINEAR_MODEL_QOS)
+        self.srv = self.create_service(Trigger, "~/linearize", self._on_linearize)
+        if self.record:
+            options = WriterOptions(compression=compression,
+                                    max_file_bytes=int(max_file_mb * 1e6),
+                                    max_file_duration_ns=int(max_file_duration_s * 1e9))
+            try:
+                self.writer = BagWriter(bag, options)
+            except BagWriteError as exc:
+                self._fail(exc)
+                return
+            self.writer.add_topic(self.linear_model_topic, "std_msgs/msg/String", [qos_from_rclpy(LINEAR_MODEL_QOS)])
+            steady = Clock(clock_type=ClockType.STEADY_TIME)
+            self.create_timer(self.discovery_period_s, self._discover, clock=steady)
+            self.create_timer(self.flush_period_s, self._flush, clock=steady)
+            self.get_logger().info(f"recording into {Path(bag).resolve()}")
+            self._discover()
+        if self.trim == "current":
+            self._subscribe_state()
+
+    # -- recording ------------------------------------------------------------------------------
+    def _wanted(self, topic):
+        if topic in self.excluded:
+            return False
+        return not self.selected or topic in self.selected
+
+    def _discover(self):
+        if self.writer is None or self.error is not None:
+            return
+        for topic, types in self.get_topic_names_and_types():
+            if topic in self.subs or not self._wanted(topic):
+                continue
+            pubs = self.get_publishers_info_by_topic(topic)
+            if not pubs:
+                continue
+            type_name = types[0]
+            offered = [i.qos_profile for i in pubs if i.topic_type == type_name]
+            try:
+                cls = message_class(type_name)
+                self.writer.add_topic(topic, type_name, [qos_from_rclpy(q) for q in offered])
+            except (ImportError, AttributeError, ValueError, SchemaError) as exc:
+                self.get_logger().warning(f"not recording {topic} ({type_name}): {exc}")
+                self.subs[topic] = None
+                continue
+            self.subs[topic] = self.create_subscription(
+                cls, topic, lambda data, t=topic: self._on_message(t, data),
+                subscription_qos(offered, self.queue_depth), raw=True)
+            self.get_logger().info(f"recording {topic} [{type_name}]")
+
+    def _on_message(self, topic, data):
+        if self.error is not None:
+            return
+        self.received += 1
+        try:
+            self.writer.write(topic, data, self.get_clock().now().nanoseconds)
+        except BagWriteError as exc:
+            self._fail(exc)
+
+    def _flush(self):
+        if self.writer is None or self.error is not None:
+            return
+        try:
+            self.writer.flush()
+        except BagWriteError as exc:
+            self._fail(exc)
+
+    def _fail(self, exc):
+        self.error = exc
+        self.get_logger().error(f"recording stopped: {exc}")
+        for sub in self.subs.values():
+            if sub is not None:
+                self.destroy_subscription(sub)
+        self.subs = {t: None for t in self.subs}
+
+    def close(self):
+        """Close the bag (final summary + metadata.yaml); returns the process exit status."""
+        if self.writer is not None:
+            try:
+                self.writer.close()
+            except BagWriteError as exc:
+                if self.error is None:
+                    self.error = exc
+                self.get_logger().error(f"closing the bag failed: {exc}")
+            else:
+                self.get_logger().info(f"bag closed: {self.writer.message_count} messages in {self.writer.path}")
+        return 1 if self.error is not None else 0
+
+    # -- linear models ----------------------------------------------------------------------------
+    def _subscribe_state(self):
+        from nav_msgs.msg import Odometry
+        self.create_subscription(Odometry, self.state_topic, self._on_state, 10)
+
+    def _on_state(self, msg):
+        self._last_state = msg
+
+    def _on_linearize(self, request, response):
+        try:
+            doc = linear_report.linearize_request(self.vehicle, self.trim,
+                                                  current_state=self._current_state_array())
+        except linear_report.LinearizeRequestError as exc:
+            response.success = False
+            response.message = str(exc)
+            self.get_logger().warning(f"~/linearize refused: {exc}")
+            return response
+        text = linear_report.to_json(doc)
+        self._publish_document(text)
+        response.success = True
+        response.message = text
+        return response
+
+    def _current_state_array(self):
+        if self.trim != "current":
+            return None
+        if self._last_state is None:
+            return linear_report.NO_STATE
+        from flight_sim.nodes import ros_convert
+        return ros_convert.state_from_odometry(self._last_state)
+
+    def _publish_document(self, text):
+        msg = String(data=text)
+        self.model_pub.publish(msg)
+        if self.writer is not None and self.error is None:
+            try:
+                self.writer.write(self.linear_model_topic, serialize_message(msg), self.get_clock().now().nanoseconds)
+                self.writer.flush()
+            except BagWriteError as exc:
+                self._fail(exc)
+
+
+def main(args=None):
+    """Run the node until SIGINT/SIGTERM (status 0) or a write error (status 1); 2 = bad parameters."""
+    from flight_sim.nodes.ros_convert import make_executor
+    rclpy.init(args=args)
+    status = 0
+    node = None
+    try:
+        node = AnalysisNode()
+        executor = make_executor()
+        executor.add_node(node)
+        while rclpy.ok() and not (node.error is not None and node.record):
+            executor.spin_once(timeout_sec=0.2)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except ValueError as exc:
+        print(f"analysis: cannot start: {exc}", file=sys.stderr)
+        status = 2
+    finally:
+        if node is not None:
+            status = node.close() or status
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return status
+
+
+if __name__ == "__main__":
+    sys.exit(main())
