@@ -1,0 +1,492 @@
+"""Quadrotor plant: rigid body + four rotors with first-order motor lag (seed 001, "Quadrotors").
+
+State (flat ``np.ndarray``, 17 entries): the 13 rigid-body entries of :mod:`flight_sim.rigid_body`
+(NED position, quaternion [w, x, y, z] of FRD from NED, FRD velocity, FRD body rates) followed by the
+four rotor speeds ``omega_rotor_0..3`` [rad/s].
+
+Inputs ``rotor_0..rotor_3``: **commanded rotor speeds** [rad/s].  Each command is clipped to
+[``omega_min_radps``, ``omega_max_radps``] and the rotor follows it with the first-order lag
+``ω̇_i = (sat(ω_cmd,i) − ω_i) / τ_m``; the rotor state therefore never leaves the limits.
+
+Rotor numbering (index i = the seed's rotor i + 1), X configuration, arm ``d`` from the CG::
+
+            x_frd (forward)
+                 ^
+      rotor 3    |    rotor 0
+      (FL, CCW)  |   (FR, CW)
+           \\    |    /
+             \\  |  /
+               [CG] ------> y_frd (right)
+             /      \\
+           /          \\
+      rotor 2        rotor 1
+      (RL, CW)       (RR, CCW)
+
+(viewed from above; CW/CCW = spin direction seen from above).  Rotor i sits at
+``(x_i, y_i) = d/√2 · (±1, ±1)``: 0 = (+, +), 1 = (−, +), 2 = (−, −), 3 = (+, −).
+
+Forces and moments (seed 001, "Control forces and moments", "Drag forces", "Drag moments"):
+
+* rotor thrust ``f_i = k_f ω_i²`` [N] along −z_frd; reaction torque ``τ_i = k_m f_i`` [N m].
+* control wrench ``[Z_c, L_c, M_c, N_c] = M · [f_0, f_1, f_2, f_3]`` with the X mixer
+
+  ``M = [[−1, −1, −1, −1], [−a, −a, a, a], [a, −a, −a, a], [−k_m, k_m, −k_m, k_m]]``, ``a = d/√2``.
+
+  The seed prints the moment-arm entries as ``d/(N√2)``; the "N" is an extraction artefact: the moment
+  of a thrust −f along z at (x, y) is ``(−y f, x f)``, which gives ``a = d/√2`` exactly.  The yaw row
+  is the reaction torque on the airframe, ``−s_i τ_i`` with ``s_i = +1`` for a rotor spinning
+  clockwise seen from above (spin vector along +z_frd), so rotors 0 and 2 spin CW, 1 and 3 CCW.
+* drag force ``−ν V_a v_a`` [N] (``D = ½ρ V_a² C_D A = ν V_a²`` along −v_a), ``v_a`` the FRD
+  air-relative velocity ``v − R_E^B w_ned``.
+* drag moment ``−μ |ω| ω`` [N m].
+
+Rotor gyroscopic and inflow effects are neglected, as in the seed.  The inertia is diagonal
+(the seed: symmetric about the x-z and y-z planes, so I_xy = I_yz = I_xz = 0).
+"""
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from flight_sim import frames, rigid_body
+from flight_sim.config import ConfigError
+from flight_sim.constants import G0
+
+N_ROTORS = 4
+STATE_NAMES = rigid_body.STATE_NAMES + tuple(f"omega_rotor_{i}" for i in range(N_ROTORS))
+STATE_UNITS = rigid_body.STATE_UNITS + ("rad/s",) * N_ROTORS
+N_STATES = len(STATE_NAMES)
+ROTOR_SPEED = slice(13, 13 + N_ROTORS)
+INPUT_NAMES = tuple(f"rotor_{i}" for i in range(N_ROTORS))
+INPUT_UNITS = ("rad/s",) * N_ROTORS
+#: Wrench layout of the mixer, the seed's control vector.
+WRENCH_NAMES = ("Z_c", "L_c", "M_c", "N_c")
+WRENCH_UNITS = ("N", "N m", "N m", "N m")
+
+#: Spin direction of each rotor seen from above: +1 clockwise (spin vector +z_frd), −1 counter-clockwise.
+X_SPIN = (1, -1, 1, -1)
+#: Unit-arm X positions (x_frd, y_frd) of rotors 0..3, multiplied by d/√2.
+X_SIGNS = ((1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0))
+
+#: Largest acceptable condition number of the mixer; beyond it the allocation is treated as singular.
+MIXER_MAX_COND = 1e8
+
+
+def x_layout(arm_m):
+    """Rotor positions ((x, y) FRD [m], ...) of the seed's X configuration with arm ``arm_m`` [m]."""
+    a = arm_m / math.sqrt(2.0)
+    return tuple((sx * a, sy * a) for sx, sy in X_SIGNS)
+
+
+def mixer_matrix(rotor_xy_frd_m, spin, k_m_m):
+    """Control allocation M (4×4): ``[Z_c, L_c, M_c, N_c] = M · f`` (seed 001).
+
+    Parameters
+    ----------
+    rotor_xy_frd_m : sequence of 4 (x, y) [m]
+        Rotor hub positions in FRD relative to the CG (rotor plane through the CG).
+    spin : sequence of 4 of ±1
+        +1 clockwise seen from above (reaction yaw torque −k_m f), −1 counter-clockwise.
+    k_m_m : float
+        Torque-to-thrust ratio k_m = τ/f [m].
+
+    Returns
+    -------
+    ndarray (4, 4); rows Z_c [N], L_c, M_c, N_c [N m] per newton of rotor thrust.
+    """
+    m = np.empty((4, N_ROTORS))
+    for i, ((x, y), s) in enumerate(zip(rotor_xy_frd_m, spin)):
+        m[0, i] = -1.0
+        m[1, i] = -y
+        m[2, i] = x
+        m[3, i] = -s * k_m_m
+    return m
+
+
+def mixer_inverse_x(arm_m, k_m_m):
+    """Analytic inverse of the X mixer: ``f = M⁻¹ [Z_c, L_c, M_c, N_c]`` (the seed's "invert" step).
+
+    The rows of the sign pattern are orthogonal, so ``M⁻¹ = ¼ · Mᵀ`` with each row of M divided by its
+    squared scale: ``f_i = ¼ (−Z_c − y_i/a² L_c + x_i/a² M_c − s_i N_c / k_m)`` with a = d/√2.
+    """
+    a = arm_m / math.sqrt(2.0)
+    inv = np.empty((N_ROTORS, 4))
+    for i, ((sx, sy), s) in enumerate(zip(X_SIGNS, X_SPIN)):
+        inv[i] = 0.25 * np.array([-1.0, -sy / a, sx / a, -s / k_m_m])
+    return inv
+
+
+@dataclass(frozen=True)
+class QuadrotorParams:
+    """Physical parameters of a quadrotor; validated on construction.
+
+    Attributes
+    ----------
+    name : str
+    mass_kg : float
+        Mass [kg], > 0.
+    inertia_diag_kgm2 : tuple (I_x, I_y, I_z)
+        Principal moments of inertia about the CG in FRD [kg m²], each > 0 (products are zero).
+    arm_m : float
+        Distance CG → rotor hub d [m], > 0 (X layout: rotors at d/√2 (±1, ±1)).
+    k_f : float
+        Thrust coefficient [N/(rad/s)²], f = k_f ω², > 0.
+    k_m_m : float
+        Torque-to-thrust ratio [m], τ = k_m f, > 0.
+    motor_time_constant_s : float
+        First-order motor lag τ_m [s], > 0.
+    omega_min_radps, omega_max_radps : float
+        Rotor speed limits [rad/s], 0 ≤ min < max.
+    drag_nu_kgpm : float
+        Translational drag ν [kg/m] (force −ν V_a v_a), ≥ 0.
+    drag_mu_kgm2 : float
+        Rotational drag μ [N m/(rad/s)² = kg m²] (moment −μ|ω|ω), ≥ 0.
+    rotor_xy_frd_m : tuple of 4 (x, y), optional
+        Rotor positions [m]; default the X layout from ``arm_m``.
+    spin : tuple of 4 of ±1, optional
+        Spin directions (see :data:`X_SPIN`); default X_SPIN.
+    g_mps2 : float
+        Gravity [m/s²].
+    """
+
+    name: str
+    mass_kg: float
+    inertia_diag_kgm2: tuple
+    arm_m: float
+    k_f: float
+    k_m_m: float
+    motor_time_constant_s: float
+    omega_min_radps: float
+    omega_max_radps: float
+    drag_nu_kgpm: float = 0.0
+    drag_mu_kgm2: float = 0.0
+    rotor_xy_frd_m: tuple = None
+    spin: tuple = X_SPIN
+    g_mps2: float = G0
+    mixer: np.ndarray = field(init=False, repr=False, compare=False)
+    mixer_inv: np.ndarray = field(init=False, repr=False, compare=False)
+    mass_props: rigid_body.MassProperties = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        def positive(name, value, allow_zero=False):
+            ok = np.isfinite(value) and (value >= 0.0 if allow_zero else value > 0.0)
+            if not ok:
+                rng = "[0, inf)" if allow_zero else "(0, inf)"
+                raise ValueError(f"{name} must be finite and in {rng}, got {value!r}")
+
+        positive("mass_kg", self.mass_kg)
+        inertia = tuple(float(v) for v in self.inertia_diag_kgm2)
+        if len(inertia) != 3:
+            raise ValueError("inertia_diag_kgm2 must have 3 entries (I_x, I_y, I_z)")
+        for axis, value in zip("xyz", inertia):
+            positive(f"I_{axis}", value)
+        object.__setattr__(self, "inertia_diag_kgm2", inertia)
+        positive("arm_m", self.arm_m)
+        positive("k_f", self.k_f)
+        positive("k_m_m", self.k_m_m)
+        positive("motor_time_constant_s", self.motor_time_constant_s)
+        positive("omega_min_radps", self.omega_min_radps, allow_zero=True)
+        positive("omega_max_radps", self.omega_max_radps)
+        if not self.omega_max_radps > self.omega_min_radps:
+            raise ValueError(f"omega_max_radps ({self.omega_max_radps}) must exceed omega_min_radps ({self.omega_min_radps})")
+        positive("drag_nu_kgpm", self.drag_nu_kgpm, allow_zero=True)
+        positive("drag_mu_kgm2", self.drag_mu_kgm2, allow_zero=True)
+        positive("g_mps2", self.g_mps2)
+        xy = x_layout(self.arm_m) if self.rotor_xy_frd_m is None else self.rotor_xy_frd_m
+        xy = tuple((float(p[0]), float(p[1])) for p in xy)
+        if len(xy) != N_ROTORS or not np.all(np.isfinite(xy)):
+            raise ValueError("rotor_xy_frd_m must hold 4 finite (x, y) pairs")
+        spin = tuple(int(s) for s in self.spin)
+        if len(spin) != N_ROTORS or any(s not in (-1, 1) for s in spin):
+            raise ValueError(f"spin must be 4 entries of +1 (CW) or -1 (CCW), got {self.spin!r}")
+        object.__setattr__(self, "rotor_xy_frd_m", xy)
+        object.__setattr__(self, "spin", spin)
+        mixer = mixer_matrix(xy, spin, self.k_m_m)
+        cond = np.linalg.cond(mixer)
+        if not np.isfinite(cond) or cond > MIXER_MAX_COND:
+            raise ValueError(f"mixer is not invertible (condition number {cond:.3g} > {MIXER_MAX_COND:g}): "
+                             "rotor positions and spin directions must give independent Z, L, M, N")
+        object.__setattr__(self, "mixer", mixer)
+        object.__setattr__(self, "mixer_inv", np.linalg.inv(mixer))
+        object.__setattr__(self, "mass_props",
+                           rigid_body.MassProperties(self.mass_kg, rigid_body.inertia_tensor(*inertia)))
+        if self.hover_omega_radps >= self.omega_max_radps:
+            raise ValueError(f"cannot hover: hover rotor speed {self.hover_omega_radps:.1f} rad/s reaches "
+                             f"omega_max_radps {self.omega_max_radps}")
+
+    @property
+    def thrust_min_n(self):
+        """Smallest thrust of one rotor [N] (at omega_min)."""
+        return self.k_f * self.omega_min_radps ** 2
+
+    @property
+    def thrust_max_n(self):
+        """Largest thrust of one rotor [N] (at omega_max)."""
+        return self.k_f * self.omega_max_radps ** 2
+
+    @property
+    def hover_thrust_n(self):
+        """Thrust per rotor at hover [N], m g / 4."""
+        return self.mass_kg * self.g_mps2 / N_ROTORS
+
+    @property
+    def hover_omega_radps(self):
+        """Rotor speed at hover [rad/s], sqrt(m g / (4 k_f))."""
+        return math.sqrt(self.hover_thrust_n / self.k_f)
+
+
+class QuadrotorPlant:
+    """The quadrotor as a :mod:`flight_sim.plant` plant: 17 states, inputs = rotor speed commands [rad/s].
+
+    Parameters
+    ----------
+    params : QuadrotorParams
+    wind : None, array (3,) or callable ``wind(t) -> array (3,)``
+        Wind velocity in NED [m/s] (air mass velocity over ground); None = calm.
+    """
+
+    STATE_NAMES = STATE_NAMES
+    STATE_UNITS = STATE_UNITS
+    INPUT_NAMES = INPUT_NAMES
+    INPUT_UNITS = INPUT_UNITS
+
+    def __init__(self, params, wind=None):
+        self.params = params
+        p = params
+        self._m = p.mass_kg
+        self._ix, self._iy, self._iz = p.inertia_diag_kgm2
+        self._g = p.g_mps2
+        self._kf = p.k_f
+        self._inv_tau = 1.0 / p.motor_time_constant_s
+        self._wmin = p.omega_min_radps
+        self._wmax = p.omega_max_radps
+        self._nu = p.drag_nu_kgpm
+        self._mu = p.drag_mu_kgm2
+        # Mixer rows as plain floats for the scalar hot path.
+        self._mix = [tuple(float(v) for v in row) for row in p.mixer]
+        self.set_wind(wind)
+
+    def set_wind(self, wind):
+        """Set the wind: None (calm), a constant NED vector [m/s], or ``wind(t) -> (3,)`` [m/s]."""
+        if wind is None:
+            self._wind_fn = None
+            self._wind_const = None
+        elif callable(wind):
+            self._wind_fn = wind
+            self._wind_const = None
+        else:
+            w = np.asarray(wind, dtype=float)
+            if w.shape != (3,) or not np.all(np.isfinite(w)):
+                raise ValueError(f"wind must be a finite NED 3-vector [m/s] or a callable, got {wind!r}")
+            self._wind_fn = None
+            self._wind_const = tuple(float(v) for v in w)
+
+    def wind_ned(self, t):
+        """Wind velocity in NED [m/s] at time t [s]."""
+        if self._wind_fn is not None:
+            return np.asarray(self._wind_fn(t), dtype=float)
+        if self._wind_const is not None:
+            return np.array(self._wind_const)
+        return np.zeros(3)
+
+    # ------------------------------------------------------------------------------------------
+    def initial_state(self, pos_ned_m=(0.0, 0.0, 0.0), euler_rad=(0.0, 0.0, 0.0)):
+        """Hover-ready state: at rest, given attitude (φ, θ, ψ) [rad], rotors at the hover speed."""
+        x = np.zeros(N_STATES)
+        x[rigid_body.POS_NED] = pos_ned_m
+        x[rigid_body.QUAT] = frames.quat_from_euler(*euler_rad)
+        x[ROTOR_SPEED] = self.params.hover_omega_radps
+        return x
+
+    def hover_input(self):
+        """Rotor speed command that holds hover [rad/s] (4,)."""
+        return np.full(N_ROTORS, self.params.hover_omega_radps)
+
+    def rotor_thrusts(self, x):
+        """Rotor thrusts f_i = k_f ω_i |ω_i| [N] of state ``x`` (4,)."""
+        w = np.asarray(x[ROTOR_SPEED], dtype=float)
+        return self._kf * w * np.abs(w)
+
+    def control_wrench(self, x):
+        """[Z_c, L_c, M_c, N_c] [N, N m] produced by the rotors of state ``x`` (4,)."""
+        return self.params.mixer @ self.rotor_thrusts(x)
+
+    def forces_moments(self, t, x, wrench):
+        """FRD force [N] and moment [N m] (control + drag) for a given control wrench; for linearization.
+
+        Parameters
+        ----------
+        t : float [s]
+        x : array (≥13,)  rigid-body state
+        wrench : array (4,)  [Z_c, L_c, M_c, N_c]
+        """
+        va = self._air_velocity(t, x)
+        vmag = math.sqrt(va[0] * va[0] + va[1] * va[1] + va[2] * va[2])
+        p, q, r = float(x[10]), float(x[11]), float(x[12])
+        wmag = math.sqrt(p * p + q * q + r * r)
+        force = np.array([-self._nu * vmag * va[0], -self._nu * vmag * va[1], wrench[0] - self._nu * vmag * va[2]])
+        moment = np.array([wrench[1] - self._mu * wmag * p, wrench[2] - self._mu * wmag * q, wrench[3] - self._mu * wmag * r])
+        return force, moment
+
+    def _air_velocity(self, t, x):
+        u, v, w = float(x[7]), float(x[8]), float(x[9])
+        if self._wind_fn is None and self._wind_const is None:
+            return (u, v, w)
+        wn, we, wd = self._wind_const if self._wind_const is not None else (float(c) for c in self._wind_fn(t))
+        dcm = frames.dcm_frd_from_ned(x[3:7])
+        return (u - (dcm[0, 0] * wn + dcm[0, 1] * we + dcm[0, 2] * wd),
+                v - (dcm[1, 0] * wn + dcm[1, 1] * we + dcm[1, 2] * wd),
+                w - (dcm[2, 0] * wn + dcm[2, 1] * we + dcm[2, 2] * wd))
+
+    # ------------------------------------------------------------------------------------------
+    def rhs(self, t, x, u, out):
+        """ẋ of the 17-entry state for rotor speed commands ``u`` [rad/s] (4,); written into ``out``.
+
+        Scalar math throughout (no temporary arrays): the equations of :mod:`flight_sim.rigid_body`
+        specialised to a diagonal inertia, plus rotor forces, drag and the motor lag.
+        """
+        (xn, ye, zd, q0, q1, q2, q3, uu, vv, ww, p, q, r, w0, w1, w2, w3) = x.tolist()
+        kf = self._kf
+        f0 = kf * w0 * abs(w0)
+        f1 = kf * w1 * abs(w1)
+        f2 = kf * w2 * abs(w2)
+        f3 = kf * w3 * abs(w3)
+        mz, ml, mm, mn = self._mix
+        zc = mz[0] * f0 + mz[1] * f1 + mz[2] * f2 + mz[3] * f3
+        lc = ml[0] * f0 + ml[1] * f1 + ml[2] * f2 + ml[3] * f3
+        mc = mm[0] * f0 + mm[1] * f1 + mm[2] * f2 + mm[3] * f3
+        nc = mn[0] * f0 + mn[1] * f1 + mn[2] * f2 + mn[3] * f3
+        # R_E^B (NED -> FRD) entries.
+        r11 = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
+        r12 = 2.0 * (q1 * q2 + q0 * q3)
+        r13 = 2.0 * (q1 * q3 - q0 * q2)
+        r21 = 2.0 * (q1 * q2 - q0 * q3)
+        r22 = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3
+        r23 = 2.0 * (q2 * q3 + q0 * q1)
+        r31 = 2.0 * (q1 * q3 + q0 * q2)
+        r32 = 2.0 * (q2 * q3 - q0 * q1)
+        r33 = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
+        # Air-relative velocity and drag (seed: −ν V_a v_a, −μ |ω| ω).
+        if self._wind_fn is None and self._wind_const is None:
+            ua, va, wa = uu, vv, ww
+        else:
+            wn, we, wd = self._wind_const if self._wind_const is not None else (float(c) for c in self._wind_fn(t))
+            ua = uu - (r11 * wn + r12 * we + r13 * wd)
+            va = vv - (r21 * wn + r22 * we + r23 * wd)
+            wa = ww - (r31 * wn + r32 * we + r33 * wd)
+        nu_v = self._nu * math.sqrt(ua * ua + va * va + wa * wa)
+        mu_w = self._mu * math.sqrt(p * p + q * q + r * r)
+        inv_m = 1.0 / self._m
+        g = self._g
+        ix, iy, iz = self._ix, self._iy, self._iz
+        k = rigid_body.QUAT_NORM_GAIN * (1.0 - (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3))
+        inv_tau = self._inv_tau
+        wmin, wmax = self._wmin, self._wmax
+        c0, c1, c2, c3 = u[0], u[1], u[2], u[3]
+        c0 = wmin if c0 < wmin else (wmax if c0 > wmax else c0)
+        c1 = wmin if c1 < wmin else (wmax if c1 > wmax else c1)
+        c2 = wmin if c2 < wmin else (wmax if c2 > wmax else c2)
+        c3 = wmin if c3 < wmin else (wmax if c3 > wmax else c3)
+        out[:] = (
+            r11 * uu + r21 * vv + r31 * ww,
+            r12 * uu + r22 * vv + r32 * ww,
+            r13 * uu + r23 * vv + r33 * ww,
+            0.5 * (-p * q1 - q * q2 - r * q3) + k * q0,
+            0.5 * (p * q0 + r * q2 - q * q3) + k * q1,
+            0.5 * (q * q0 - r * q1 + p * q3) + k * q2,
+            0.5 * (r * q0 + q * q1 - p * q2) + k * q3,
+            -nu_v * ua * inv_m + g * r13 - (q * ww - r * vv),
+            -nu_v * va * inv_m + g * r23 - (r * uu - p * ww),
+            (zc - nu_v * wa) * inv_m + g * r33 - (p * vv - q * uu),
+            (lc - mu_w * p - (iz - iy) * q * r) / ix,
+            (mc - mu_w * q - (ix - iz) * r * p) / iy,
+            (nc - mu_w * r - (iy - ix) * p * q) / iz,
+            (c0 - w0) * inv_tau,
+            (c1 - w1) * inv_tau,
+            (c2 - w2) * inv_tau,
+            (c3 - w3) * inv_tau,
+        )
+        return out
+
+    def post_step(self, x):
+        """Renormalize the quaternion in place after an integration step."""
+        rigid_body.normalize_quaternion(x)
+
+
+# ----------------------------------------------------------------------------------------------
+# Vehicle file loader (YAML ``type: quadrotor``).
+
+
+def load(reader):
+    """Build a :class:`QuadrotorPlant` from a vehicle file (``type: quadrotor``); see docs/quadrotor.md.
+
+    Every key is range-checked and unknown keys are refused; a failure raises one
+    :class:`flight_sim.config.ConfigError` naming the file and the key.
+
+    Keys: ``name``, ``mass_kg``, ``inertia_kgm2: {ixx, iyy, izz}``, ``arm_m``, ``k_f``
+    [N/(rad/s)²], ``k_m_m`` [m], ``motor_time_constant_s``, ``omega_min_radps``,
+    ``omega_max_radps``, optional ``drag_nu_kgpm``, ``drag_mu_kgm2``, ``spin`` (list of 4 ±1) and
+    ``rotor_xy_frd_m`` (list of 4 [x, y] pairs, default the X layout), optional ``description``,
+    ``sources`` (free text, not interpreted).
+    """
+    name = reader.string("name")
+    reader.raw("description", None)
+    reader.raw("sources", None)
+    mass = reader.number("mass_kg", min=0.0, min_exclusive=True)
+    inertia_reader = reader.section("inertia_kgm2")
+    inertia = tuple(inertia_reader.number(k, min=0.0, min_exclusive=True) for k in ("ixx", "iyy", "izz"))
+    inertia_reader.finish()
+    arm = reader.number("arm_m", min=0.0, min_exclusive=True)
+    k_f = reader.number("k_f", min=0.0, min_exclusive=True)
+    k_m = reader.number("k_m_m", min=0.0, min_exclusive=True)
+    tau = reader.number("motor_time_constant_s", min=0.0, min_exclusive=True)
+    wmin = reader.number("omega_min_radps", min=0.0)
+    wmax = reader.number("omega_max_radps", min=0.0, min_exclusive=True)
+    if wmax <= wmin:
+        raise reader.error("omega_max_radps", f"{wmax!r} must exceed omega_min_radps {wmin!r}")
+    nu = reader.number("drag_nu_kgpm", 0.0, min=0.0)
+    mu = reader.number("drag_mu_kgm2", 0.0, min=0.0)
+    spin = X_SPIN
+    if reader.has("spin"):
+        raw = reader.vector("spin", N_ROTORS)
+        if any(s not in (-1.0, 1.0) for s in raw):
+            raise reader.error("spin", f"entries must be +1 (CW seen from above) or -1 (CCW), got {raw!r}")
+        spin = tuple(int(s) for s in raw)
+    xy = None
+    if reader.has("rotor_xy_frd_m"):
+        raw = reader.raw("rotor_xy_frd_m")
+        if not isinstance(raw, list) or len(raw) != N_ROTORS:
+            raise reader.error("rotor_xy_frd_m", f"must be a list of {N_ROTORS} [x, y] pairs [m], got {raw!r}")
+        sub = {f"rotor_{i}": v for i, v in enumerate(raw)}
+        rr = type(reader)(sub, reader.file, reader.key("rotor_xy_frd_m"))
+        xy = tuple(tuple(rr.vector(f"rotor_{i}", 2)) for i in range(N_ROTORS))
+    reader.finish()
+    # Physical consistency checks that span several keys, each reported on the key that fixes it.
+    mixer = mixer_matrix(xy if xy is not None else x_layout(arm), spin, k_m)
+    cond = np.linalg.cond(mixer)
+    if not np.isfinite(cond) or cond > MIXER_MAX_COND:
+        key = "spin" if reader.has("spin") else ("rotor_xy_frd_m" if xy is not None else "arm_m")
+        raise reader.error(key, f"mixer is not invertible (condition number {cond:.3g}): the rotors cannot "
+                                "produce independent Z_c, L_c, M_c, N_c")
+    hover_omega = math.sqrt(mass * G0 / (N_ROTORS * k_f))
+    if hover_omega >= wmax:
+        raise reader.error("omega_max_radps", f"{wmax!r} is below the hover rotor speed {hover_omega:.1f} rad/s "
+                                              "(m g / (4 k_f)): the vehicle cannot hover")
+    try:
+        params = QuadrotorParams(name=name, mass_kg=mass, inertia_diag_kgm2=inertia, arm_m=arm, k_f=k_f,
+                                 k_m_m=k_m, motor_time_constant_s=tau, omega_min_radps=wmin,
+                                 omega_max_radps=wmax, drag_nu_kgpm=nu, drag_mu_kgm2=mu,
+                                 rotor_xy_frd_m=xy, spin=spin)
+    except ValueError as exc:  # every case is caught above; keep the file name on anything left
+        raise ConfigError(reader.file, None, str(exc)) from None
+    return QuadrotorPlant(params)
+
+
+def load_params(name_or_path):
+    """:class:`QuadrotorParams` of a quadrotor vehicle file (stem under config/vehicles or a path)."""
+    from flight_sim.vehicle import load_vehicle
+
+    plant = load_vehicle(name_or_path)
+    if not isinstance(plant, QuadrotorPlant):
+        raise ConfigError(name_or_path, "type", "is not a quadrotor vehicle file")
+    return plant.params
