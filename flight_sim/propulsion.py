@@ -1,0 +1,195 @@
+"""Propulsion models: the seed-000 rocket/jet thrust law and a simple throttle-to-thrust model.
+
+Both implement :class:`flight_sim.aero.base.PropulsionModel`: ``forces_moments_frd(air, throttle)``
+returns the thrust force [N] and its moment about the CG [N m] in FRD.  The thrust line is the body
+x axis shifted by ``offset_z_m`` = z_T (positive down), so a thrust T gives M_y = T · z_T
+(seed 000: "the thrust is on x_E axis"; its M_f term is this moment).
+
+Throttle τ is a fraction clipped to [throttle_min, throttle_max]; :meth:`throttle_for_thrust` tells
+whether a wanted thrust is reachable instead of clipping silently.  Both models share the signature
+``thrust_n(throttle, env)`` with ``env = model.environment(air)`` (P_a for the rocket, ρ for the jet).
+"""
+from dataclasses import dataclass
+import math
+
+import numpy as np
+
+from flight_sim.constants import G0_SEED
+
+
+def _finite(name, value):
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ValueError(f"{name} must be a finite number, got {value!r}")
+
+
+@dataclass(frozen=True)
+class RocketThrust:
+    """Seed-000 thrust law with throttle-controlled propellant mass flow.
+
+    ``F = q_e(τ) g0 ISP + (P_e − P_a) A_e``  (seed 000, "Thrust force, expressed in aircraft frame"),
+    ``q_e(τ) = q_e,min + τ (q_e,max − q_e,min)``  ("the command τ makes the propellant mass flow vary";
+    the seed gives no law, a linear one is the simplest that spans the engine's range).
+
+    Attributes
+    ----------
+    isp_s : vacuum specific impulse ISP [s] (> 0)
+    mass_flow_min_kgps, mass_flow_max_kgps : propellant flow q_e at τ = 0 and τ = 1 [kg/s]
+    exit_pressure_pa : nozzle exit pressure P_e [Pa]
+    exit_area_m2 : nozzle exit area A_e [m²]
+    g0_mps2 : gravity in the ISP definition; the seed uses 9.81 m/s² [m/s²]
+    offset_z_m : thrust line below the CG [m] (> 0 gives a nose-up moment M_y = z_T T; 0 in the seed)
+    throttle_min, throttle_max : throttle limits [-] (τ is clipped to them)
+    """
+
+    isp_s: float
+    mass_flow_min_kgps: float
+    mass_flow_max_kgps: float
+    exit_pressure_pa: float
+    exit_area_m2: float
+    g0_mps2: float = G0_SEED
+    offset_z_m: float = 0.0
+    throttle_min: float = 0.0
+    throttle_max: float = 1.0
+
+    def __post_init__(self):
+        for name in ("isp_s", "mass_flow_min_kgps", "mass_flow_max_kgps", "exit_pressure_pa",
+                     "exit_area_m2", "g0_mps2", "offset_z_m", "throttle_min", "throttle_max"):
+            _finite(f"RocketThrust.{name}", getattr(self, name))
+        if self.isp_s <= 0.0 or self.g0_mps2 <= 0.0:
+            raise ValueError("RocketThrust: isp_s and g0_mps2 must be > 0")
+        if not 0.0 <= self.mass_flow_min_kgps < self.mass_flow_max_kgps:
+            raise ValueError("RocketThrust: need 0 <= mass_flow_min_kgps < mass_flow_max_kgps")
+        if self.exit_pressure_pa < 0.0 or self.exit_area_m2 < 0.0:
+            raise ValueError("RocketThrust: exit_pressure_pa and exit_area_m2 must be >= 0")
+        if not 0.0 <= self.throttle_min < self.throttle_max <= 1.0:
+            raise ValueError("RocketThrust: need 0 <= throttle_min < throttle_max <= 1")
+
+    def mass_flow_kgps(self, throttle):
+        """Propellant mass flow q_e(τ) [kg/s] (τ clipped to the throttle limits)."""
+        tau = min(max(throttle, self.throttle_min), self.throttle_max)
+        return self.mass_flow_min_kgps + tau * (self.mass_flow_max_kgps - self.mass_flow_min_kgps)
+
+    def thrust_n(self, throttle, pressure_pa):
+        """Thrust F [N] at throttle τ [-] and ambient pressure P_a [Pa] (seed 000 formula)."""
+        return (self.mass_flow_kgps(throttle) * self.g0_mps2 * self.isp_s
+                + (self.exit_pressure_pa - pressure_pa) * self.exit_area_m2)
+
+    def throttle_for_thrust(self, thrust_n, pressure_pa):
+        """Throttle τ giving ``thrust_n`` at ambient pressure P_a [Pa]; raises ValueError naming the
+        reachable thrust range when τ would leave [throttle_min, throttle_max]."""
+        pressure_term = (self.exit_pressure_pa - pressure_pa) * self.exit_area_m2
+        q_e = (thrust_n - pressure_term) / (self.g0_mps2 * self.isp_s)
+        tau = (q_e - self.mass_flow_min_kgps) / (self.mass_flow_max_kgps - self.mass_flow_min_kgps)
+        if not self.throttle_min - 1e-12 <= tau <= self.throttle_max + 1e-12:
+            lo = self.thrust_n(self.throttle_min, pressure_pa)
+            hi = self.thrust_n(self.throttle_max, pressure_pa)
+            raise ValueError(f"thrust {thrust_n:.1f} N not reachable at P_a = {pressure_pa:.0f} Pa "
+                             f"(range [{lo:.1f}, {hi:.1f}] N; throttle would be {tau:.3f})")
+        return tau
+
+    def environment(self, air):
+        """The atmospheric quantity this model's thrust depends on: P_a [Pa]."""
+        return air.pressure_pa
+
+    def forces_moments_frd(self, air, throttle):
+        """Thrust along +x_FRD and its pitching moment about the CG (PropulsionModel protocol)."""
+        t = self.thrust_n(throttle, air.pressure_pa)
+        return np.array([t, 0.0, 0.0]), np.array([0.0, t * self.offset_z_m, 0.0])
+
+
+@dataclass(frozen=True)
+class ThrottleThrust:
+    """Simple throttle-to-thrust model: ``T = τ T_max (ρ / ρ_ref)^n`` (τ clipped to its limits).
+
+    Thrust does not depend on airspeed (the "constant thrust (jet)" case of seed 001, C_Tu = −2 C_T0).
+
+    Attributes
+    ----------
+    max_thrust_n : T_max at ρ_ref [N] (> 0)
+    rho_ref_kgpm3 : density at which T_max is given [kg/m³] (> 0)
+    density_exponent : n (0 = thrust independent of altitude; ≈ 0.7 for jets) [-], in [0, 2]
+    offset_z_m : thrust line below the CG [m] (> 0 gives a nose-up moment M_y = z_T T)
+    throttle_min, throttle_max : throttle limits [-]
+    """
+
+    max_thrust_n: float
+    rho_ref_kgpm3: float = 1.225
+    density_exponent: float = 0.0
+    offset_z_m: float = 0.0
+    throttle_min: float = 0.0
+    throttle_max: float = 1.0
+
+    def __post_init__(self):
+        for name in ("max_thrust_n", "rho_ref_kgpm3", "density_exponent", "offset_z_m", "throttle_min", "throttle_max"):
+            _finite(f"ThrottleThrust.{name}", getattr(self, name))
+        if self.max_thrust_n <= 0.0 or self.rho_ref_kgpm3 <= 0.0:
+            raise ValueError("ThrottleThrust: max_thrust_n and rho_ref_kgpm3 must be > 0")
+        if not 0.0 <= self.density_exponent <= 2.0:
+            raise ValueError("ThrottleThrust: density_exponent must be in [0, 2]")
+        if not 0.0 <= self.throttle_min < self.throttle_max <= 1.0:
+            raise ValueError("ThrottleThrust: need 0 <= throttle_min < throttle_max <= 1")
+
+    def thrust_n(self, throttle, rho_kgpm3):
+        """Thrust [N] at throttle τ [-] and density ρ [kg/m³]."""
+        tau = min(max(throttle, self.throttle_min), self.throttle_max)
+        return tau * self.max_thrust_n * (rho_kgpm3 / self.rho_ref_kgpm3) ** self.density_exponent
+
+    def throttle_for_thrust(self, thrust_n, rho_kgpm3):
+        """Throttle τ giving ``thrust_n`` at ρ; ValueError naming the reachable range when impossible."""
+        available = self.max_thrust_n * (rho_kgpm3 / self.rho_ref_kgpm3) ** self.density_exponent
+        tau = thrust_n / available
+        if not self.throttle_min - 1e-12 <= tau <= self.throttle_max + 1e-12:
+            raise ValueError(f"thrust {thrust_n:.1f} N not reachable at rho = {rho_kgpm3:.4f} kg/m^3 "
+                             f"(range [{self.throttle_min * available:.1f}, {self.throttle_max * available:.1f}] N)")
+        return tau
+
+    def environment(self, air):
+        """The atmospheric quantity this model's thrust depends on: ρ [kg/m³]."""
+        return air.rho_kgpm3
+
+    def forces_moments_frd(self, air, throttle):
+        """Thrust along +x_FRD and its pitching moment about the CG."""
+        t = self.thrust_n(throttle, air.rho_kgpm3)
+        return np.array([t, 0.0, 0.0]), np.array([0.0, t * self.offset_z_m, 0.0])
+
+
+PROPULSION_MODELS = ("rocket", "throttle")
+
+
+def load(reader):
+    """Build a propulsion model from the ``propulsion`` section of a vehicle file.
+
+    ``model: rocket`` → :class:`RocketThrust` (keys isp_s, mass_flow_min_kgps, mass_flow_max_kgps,
+    exit_pressure_pa, exit_area_m2, optional g0_mps2, offset_z_m, throttle_min, throttle_max);
+    ``model: throttle`` → :class:`ThrottleThrust` (max_thrust_n, optional rho_ref_kgpm3,
+    density_exponent, offset_z_m, throttle_min, throttle_max).  Unknown keys are refused; errors
+    name file and key.
+    """
+    kind = reader.string("model", choices=PROPULSION_MODELS)
+    common = dict(
+        offset_z_m=reader.number("offset_z_m", 0.0),
+        throttle_min=reader.number("throttle_min", 0.0, min=0.0, max=1.0),
+        throttle_max=reader.number("throttle_max", 1.0, min=0.0, max=1.0),
+    )
+    if common["throttle_min"] >= common["throttle_max"]:
+        raise reader.error("throttle_max", "must be greater than throttle_min")
+    if kind == "rocket":
+        kw = dict(
+            isp_s=reader.number("isp_s", min=0.0, min_exclusive=True),
+            mass_flow_min_kgps=reader.number("mass_flow_min_kgps", min=0.0),
+            mass_flow_max_kgps=reader.number("mass_flow_max_kgps", min=0.0, min_exclusive=True),
+            exit_pressure_pa=reader.number("exit_pressure_pa", min=0.0),
+            exit_area_m2=reader.number("exit_area_m2", min=0.0),
+            g0_mps2=reader.number("g0_mps2", G0_SEED, min=0.0, min_exclusive=True),
+        )
+        if kw["mass_flow_min_kgps"] >= kw["mass_flow_max_kgps"]:
+            raise reader.error("mass_flow_max_kgps", "must be greater than mass_flow_min_kgps")
+        reader.finish()
+        return RocketThrust(**kw, **common)
+    kw = dict(
+        max_thrust_n=reader.number("max_thrust_n", min=0.0, min_exclusive=True),
+        rho_ref_kgpm3=reader.number("rho_ref_kgpm3", 1.225, min=0.0, min_exclusive=True),
+        density_exponent=reader.number("density_exponent", 0.0, min=0.0, max=2.0),
+    )
+    reader.finish()
+    return ThrottleThrust(**kw, **common)
