@@ -11,8 +11,22 @@ Conventions (seed 001, "Frames" and "3-2-1 rotation"):
   the order is stated.
 * Attitude is integrated as a unit quaternion, never as Euler angles: Euler kinematics (the matrix T) are
   singular at θ = ±90°, and users fly loops and vertical climbs.  Euler angles are outputs only.
+* Hamilton product, and ``R(q)`` (the active rotation matrix of q) equals ``R_B^E`` =
+  :func:`dcm_ned_from_frd`: it maps FRD components to NED components; :func:`dcm_frd_from_ned` is its
+  transpose.  ``R(a ⊗ b) = R(a) R(b)``.
 * ROS (REP-103): world ENU (x east, y north, z up), body FLU (x forward, y left, z up).
-  ``enu = P ned`` with P = [[0,1,0],[1,0,0],[0,0,-1]]; ``flu = S frd`` with S = diag(1,-1,-1).
+  ``enu = P ned`` with P = [[0,1,0],[1,0,0],[0,0,-1]]; ``flu = S frd`` with S = diag(1,-1,-1).  Both are
+  proper rotations (180° about (1,1,0)/√2, and 180° about x), so the ROS attitude of base_link (FLU) in
+  ENU is ``R_enu_flu = P R_ned_frd S``, i.e. ``q_enu_flu = q_P ⊗ q_ned_frd ⊗ q_S`` with
+  q_P = [0, 1/√2, 1/√2, 0] and q_S = [0, 1, 0, 0].  ROS messages store quaternions as (x, y, z, w):
+  :func:`quat_xyzw_from_wxyz` / :func:`quat_wxyz_from_xyzw` convert the order, nothing else.
+* Wind (seed 001, "Wind"): ``V^E = V + W``, ground velocity = air-relative velocity + wind, W the
+  velocity of the air mass relative to Earth (an "east wind of 8 m/s" in the seed's example blows
+  *toward* the east: W_ned = [0, 8, 0]).  Seed 000 writes V_a = |V + V_w| with V_w = (u_v, v_v, w_v):
+  its V_w is therefore −W expressed in body axes; :func:`air_velocity_frd` takes W.
+* Wind angles (seed 000 / seed 001; seed 001 prints "α = tan(w/u)", a lost "⁻¹"): α = arctan(w/u),
+  β = arcsin(v/V_a) with (u, v, w) the air-relative velocity in FRD.  Positive α: air from below the
+  nose; positive β: air from the right.  See :func:`wind_angles` for the u = 0 branch.
 """
 import math
 
@@ -109,3 +123,181 @@ def euler_rates_matrix(phi, theta):
     sp, cp = math.sin(phi), math.cos(phi)
     tt, ct = math.tan(theta), math.cos(theta)
     return np.array([[1.0, sp * tt, cp * tt], [0.0, cp, -sp], [0.0, sp / ct, cp / ct]])
+
+
+def quat_conjugate(q):
+    """Conjugate [w, −x, −y, −z] (the inverse rotation for a unit quaternion)."""
+    return np.array([q[0], -q[1], -q[2], -q[3]], dtype=float)
+
+
+def quat_normalize(q):
+    """Unit quaternion of ``q`` with w >= 0 (q and −q are the same attitude).  Raises on a zero norm."""
+    q = np.asarray(q, dtype=float)
+    n = math.sqrt(float(q @ q))
+    if not (n > 0.0 and math.isfinite(n)):
+        raise ValueError(f"quaternion must be finite and non-zero, got {q!r}")
+    return q / n if q[0] >= 0.0 else -q / n
+
+
+def quat_rotate(q, v):
+    """R(q) v: a vector's FRD components [any unit] to NED components, for q = q_frd_from_ned."""
+    return dcm_ned_from_frd(q) @ np.asarray(v, dtype=float)
+
+
+def quat_from_dcm(dcm_ned_from_frd_matrix):
+    """Unit quaternion [w, x, y, z] (w >= 0) whose R(q) is the given proper rotation matrix R_B^E.
+
+    Shepperd's method (numerically safe for every attitude, including 180° rotations).
+    """
+    m = np.asarray(dcm_ned_from_frd_matrix, dtype=float)
+    if m.shape != (3, 3) or not np.allclose(m @ m.T, np.eye(3), atol=1e-9) or np.linalg.det(m) < 0.0:
+        raise ValueError("quat_from_dcm needs a proper 3x3 rotation matrix")
+    tr = m[0, 0] + m[1, 1] + m[2, 2]
+    k = int(np.argmax([tr, m[0, 0], m[1, 1], m[2, 2]]))
+    if k == 0:
+        w = 0.5 * math.sqrt(1.0 + tr)
+        x, y, z = (m[2, 1] - m[1, 2]) / (4 * w), (m[0, 2] - m[2, 0]) / (4 * w), (m[1, 0] - m[0, 1]) / (4 * w)
+    elif k == 1:
+        x = 0.5 * math.sqrt(1.0 + 2 * m[0, 0] - tr)
+        w, y, z = (m[2, 1] - m[1, 2]) / (4 * x), (m[0, 1] + m[1, 0]) / (4 * x), (m[0, 2] + m[2, 0]) / (4 * x)
+    elif k == 2:
+        y = 0.5 * math.sqrt(1.0 + 2 * m[1, 1] - tr)
+        w, x, z = (m[0, 2] - m[2, 0]) / (4 * y), (m[0, 1] + m[1, 0]) / (4 * y), (m[1, 2] + m[2, 1]) / (4 * y)
+    else:
+        z = 0.5 * math.sqrt(1.0 + 2 * m[2, 2] - tr)
+        w, x, y = (m[1, 0] - m[0, 1]) / (4 * z), (m[0, 2] + m[2, 0]) / (4 * z), (m[1, 2] + m[2, 1]) / (4 * z)
+    return quat_normalize([w, x, y, z])
+
+
+# ----------------------------------------------------------------------------------------------
+# Wind, air-relative velocity and wind axes.
+
+
+def air_velocity_frd(vel_frd_mps, wind_ned_mps, quat_frd_from_ned):
+    """Air-relative velocity [m/s] in FRD: V = V^E − W (seed 001), all in FRD components.
+
+    Parameters
+    ----------
+    vel_frd_mps : array (3,)
+        Velocity of the CG relative to Earth, FRD (the state's u, v, w) [m/s].
+    wind_ned_mps : array (3,)
+        Velocity of the air mass relative to Earth, NED [m/s] (wind *toward* north/east/down).
+    quat_frd_from_ned : array (4,)
+        Attitude [w, x, y, z].
+    """
+    return np.asarray(vel_frd_mps, dtype=float) - dcm_frd_from_ned(quat_frd_from_ned) @ np.asarray(
+        wind_ned_mps, dtype=float)
+
+
+def ground_velocity_ned(v_air_frd_mps, wind_ned_mps, quat_frd_from_ned):
+    """Velocity relative to Earth [m/s] in NED: V^E = R_B^E V + W (seed 001's wind example)."""
+    return quat_rotate(quat_frd_from_ned, v_air_frd_mps) + np.asarray(wind_ned_mps, dtype=float)
+
+
+def wind_angles(v_air_frd_mps):
+    """Airspeed V_a [m/s], angle of attack α [rad] and sideslip β [rad] of an air-relative velocity.
+
+    Seed 000: ``V_a = sqrt(u² + v² + w²)``; ``α = arctan(w/u)`` if u ≠ 0 and ``α = sign(w) π/2``
+    otherwise; ``β = arcsin(v / V_a)``.  Implemented as ``α = atan2(w, u)``, which *is* that formula for
+    u > 0 and its u = 0 branch (sign(w) π/2; 0 when w = 0 too), and extends it to u < 0 (tail slides,
+    the top of a stall turn) so that ``u = V_a cos β cos α, v = V_a sin β, w = V_a cos β sin α``
+    (seed 001) always reconstruct the velocity; arctan(w/u) would flip the sign of u there.
+    α in (−π, π], β in [−π/2, π/2].  With no airflow (V_a = 0) α = β = 0.
+
+    Parameters
+    ----------
+    v_air_frd_mps : array (3,)
+        Air-relative velocity (u, v, w) in FRD [m/s] (:func:`air_velocity_frd`).
+
+    Returns
+    -------
+    (float, float, float)
+        ``(V_a [m/s], alpha [rad], beta [rad])``.  Positive α: air from below the nose (w > 0);
+        positive β: air from the right (v > 0).
+    """
+    u, v, w = float(v_air_frd_mps[0]), float(v_air_frd_mps[1]), float(v_air_frd_mps[2])
+    va = math.sqrt(u * u + v * v + w * w)
+    if va == 0.0:
+        return 0.0, 0.0, 0.0
+    alpha = math.atan2(w, u)
+    beta = math.asin(max(-1.0, min(1.0, v / va)))
+    return va, alpha, beta
+
+
+def air_velocity_from_wind_angles(airspeed_mps, alpha_rad, beta_rad):
+    """(u, v, w) [m/s] in FRD of airspeed V_a, α, β (seed 001): V cos β cos α, V sin β, V cos β sin α."""
+    cb = math.cos(beta_rad)
+    return np.array([airspeed_mps * cb * math.cos(alpha_rad), airspeed_mps * math.sin(beta_rad),
+                     airspeed_mps * cb * math.sin(alpha_rad)])
+
+
+def dcm_stab_from_frd(alpha_rad):
+    """Body FRD -> stability axes (rotation by −α about y): x_stab along the projection of V on x-z."""
+    return rot2(-alpha_rad)
+
+
+def dcm_wind_from_frd(alpha_rad, beta_rad):
+    """Body FRD -> wind axes: R3(β) R2(−α); x_wind along the air-relative velocity.
+
+    ``dcm_wind_from_frd(α, β) @ v_air_frd = [V_a, 0, 0]``; drag is −x_wind, lift −z_wind.
+    """
+    return rot3(beta_rad) @ rot2(-alpha_rad)
+
+
+# ----------------------------------------------------------------------------------------------
+# NED/FRD <-> ENU/FLU (REP-103) for the ROS adapters.  P and S are their own inverses.
+
+_P_ENU_NED = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
+_Q_P = np.array([0.0, math.sqrt(0.5), math.sqrt(0.5), 0.0])
+_Q_S = np.array([0.0, 1.0, 0.0, 0.0])
+
+
+def enu_from_ned(v_ned):
+    """World vector NED -> ENU: [e, n, u] = [y, x, −z].  Positions, velocities, world angular rates."""
+    return np.array([v_ned[1], v_ned[0], -v_ned[2]], dtype=float)
+
+
+def ned_from_enu(v_enu):
+    """World vector ENU -> NED: [n, e, d] = [y, x, −z] (P is its own inverse)."""
+    return np.array([v_enu[1], v_enu[0], -v_enu[2]], dtype=float)
+
+
+def flu_from_frd(v_frd):
+    """Body vector FRD -> FLU: [x, −y, −z].  Body velocities, body angular rates (p, −q, −r), forces."""
+    return np.array([v_frd[0], -v_frd[1], -v_frd[2]], dtype=float)
+
+
+def frd_from_flu(v_flu):
+    """Body vector FLU -> FRD: [x, −y, −z] (S is its own inverse)."""
+    return np.array([v_flu[0], -v_flu[1], -v_flu[2]], dtype=float)
+
+
+#: World angular rates transform as world vectors, body rates as body vectors.
+enu_rates_from_ned = enu_from_ned
+ned_rates_from_enu = ned_from_enu
+flu_rates_from_frd = flu_from_frd
+frd_rates_from_flu = frd_from_flu
+
+
+def quat_enu_flu_from_ned_frd(q_frd_from_ned):
+    """ROS orientation [w, x, y, z] of base_link (FLU) in ENU from our attitude q (FRD from NED).
+
+    ``q_enu_flu = q_P ⊗ q ⊗ q_S`` (module docstring), sign chosen with w >= 0.  Level, nose north
+    (q = [1, 0, 0, 0]) gives a +90° yaw about ENU z: [√½, 0, 0, √½].
+    """
+    return quat_normalize(quat_multiply(quat_multiply(_Q_P, q_frd_from_ned), _Q_S))
+
+
+def quat_ned_frd_from_enu_flu(q_enu_flu):
+    """Inverse of :func:`quat_enu_flu_from_ned_frd`: ``q = q_P* ⊗ q_enu_flu ⊗ q_S*`` (w >= 0)."""
+    return quat_normalize(quat_multiply(quat_multiply(quat_conjugate(_Q_P), q_enu_flu), quat_conjugate(_Q_S)))
+
+
+def quat_xyzw_from_wxyz(q_wxyz):
+    """Reorder [w, x, y, z] (ours) -> [x, y, z, w] (ROS geometry_msgs/Quaternion, tf)."""
+    return np.array([q_wxyz[1], q_wxyz[2], q_wxyz[3], q_wxyz[0]], dtype=float)
+
+
+def quat_wxyz_from_xyzw(q_xyzw):
+    """Reorder [x, y, z, w] (ROS) -> [w, x, y, z] (ours)."""
+    return np.array([q_xyzw[3], q_xyzw[0], q_xyzw[1], q_xyzw[2]], dtype=float)
