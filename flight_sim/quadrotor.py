@@ -436,6 +436,10 @@ def load(reader):
     inertia_reader = reader.section("inertia_kgm2")
     inertia = tuple(inertia_reader.number(k, min=0.0, min_exclusive=True) for k in ("ixx", "iyy", "izz"))
     inertia_reader.finish()
+    ixx, iyy, izz = inertia
+    if ixx + iyy < izz or iyy + izz < ixx or izz + ixx < iyy:
+        raise reader.error("inertia_kgm2", f"({ixx:g}, {iyy:g}, {izz:g}) violates the triangle inequality "
+                                           "I_x + I_y >= I_z (and cyclic) of a real body")
     arm = reader.number("arm_m", min=0.0, min_exclusive=True)
     k_f = reader.number("k_f", min=0.0, min_exclusive=True)
     k_m = reader.number("k_m_m", min=0.0, min_exclusive=True)

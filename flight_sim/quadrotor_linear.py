@@ -102,10 +102,15 @@ def hover_trim(params):
     return np.zeros(12), np.array([-params.mass_kg * params.g_mps2, 0.0, 0.0, 0.0])
 
 
-def linearize_hover(plant):
-    """Numerical Jacobians of :func:`euler_rhs` at hover: the full 12-state :class:`LinearModel`."""
+def linearize_hover(plant, abs_step=1e-6):
+    """Numerical Jacobians of :func:`euler_rhs` at hover: the full 12-state :class:`LinearModel`.
+
+    ``abs_step`` is the central-difference step (states are 0 at hover).  The quadratic drag terms
+    leave a residue ν h / m (and μ h / I) on the velocity/rate diagonal that vanishes with h, which
+    is the seed's result that drag drops out at hover.
+    """
     x0, u0 = hover_trim(plant.params)
-    a, b = jacobians(lambda x, u: euler_rhs(plant, x, u), x0, u0)
+    a, b = jacobians(lambda x, u: euler_rhs(plant, x, u), x0, u0, abs_step=abs_step)
     return LinearModel(a, b, EULER_STATE_NAMES, EULER_STATE_UNITS, WRENCH_NAMES, WRENCH_UNITS)
 
 
