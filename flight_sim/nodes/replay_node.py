@@ -1,0 +1,257 @@
+"""``replay BAG``: play a recorded bag with its recorded timing, publishing ``/clock`` from the bag.
+
+Usage::
+
+    replay BAG [--rate R] [--start-offset S] [--loop] [--topics T [T ...]] [--exclude T [T ...]]
+               [--remap OLD:=NEW ...] [--no-clock] [--wait-for-subscribers [TIMEOUT_S]]
+               [--compare-command TOPIC [--tolerance TOL] [--report FILE]]
+               [--ros-args ...]
+
+Timing: message k is published at wall time ``t_start + (log_time_k − log_time_0 − S) / R`` (log
+time = receive time when it was recorded).  Before each message ``/clock`` (rosgraph_msgs/Clock)
+is set to the message's log time, so nodes running with ``use_sim_time`` see the recorded clock
+(a recorded ``/clock`` topic is not replayed: the synthesized one replaces it).  Each topic is
+published with the first offered QoS recorded for it (reliability, durability, depth).
+
+Compare mode (``--compare-command TOPIC``): the recorded messages on TOPIC are *not* played; a live
+controller (started by the caller, with ``use_sim_time``) receives the recorded states and clock,
+and its commands on TOPIC are collected and compared with the recorded ones (see
+:mod:`flight_sim.bag.compare`).  A JSON report is printed on stdout (and written to ``--report``).
+
+A damaged or truncated bag: every readable message is played, then the damage is reported on
+stderr (file and reason).
+
+Exit status: 0 = played to the end (and, in compare mode, commands within ``--tolerance``);
+2 = bad arguments or unreadable bag; 3 = bag damaged (what was readable was played);
+4 = compare mode found differences above the tolerance or nothing to compare.
+"""
+import argparse
+import json
+import sys
+import time
+
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.serialization import deserialize_message
+from rclpy.utilities import remove_ros_args
+from rosgraph_msgs.msg import Clock
+
+from flight_sim.bag.compare import compare_commands, flatten
+from flight_sim.bag.reader import BagReadError, BagReader
+from flight_sim.nodes.analysis_node import message_class
+
+
+def parse_args(argv):
+    ap = argparse.ArgumentParser(prog="replay", description="Play a flight_stack/rosbag2 MCAP bag.")
+    ap.add_argument("bag", help="bag directory or .mcap file")
+    ap.add_argument("--rate", type=float, default=1.0, help="playback rate factor (> 0), default 1")
+    ap.add_argument("--start-offset", type=float, default=0.0, metavar="S",
+                    help="skip the first S seconds of the bag [s]")
+    ap.add_argument("--loop", action="store_true", help="play again from the start at the end (until SIGINT)")
+    ap.add_argument("--topics", nargs="+", default=None, metavar="T", help="play only these topics")
+    ap.add_argument("--exclude", nargs="+", default=[], metavar="T", help="do not play these topics")
+    ap.add_argument("--remap", nargs="+", default=[], metavar="OLD:=NEW", help="publish OLD under the name NEW")
+    ap.add_argument("--no-clock", action="store_true", help="do not publish /clock")
+    ap.add_argument("--wait-for-subscribers", type=float, nargs="?", const=10.0, default=None, metavar="TIMEOUT_S",
+                    help="wait (at most TIMEOUT_S, default 10) until every topic has a subscriber")
+    ap.add_argument("--compare-command", default=None, metavar="TOPIC",
+                    help="compare a live controller's commands on TOPIC with the recorded ones")
+    ap.add_argument("--tolerance", type=float, default=1e-9, help="compare mode: largest allowed difference")
+    ap.add_argument("--settle", type=float, default=1.0, metavar="S",
+                    help="compare mode: wait S seconds after the last message for the last commands")
+    ap.add_argument("--report", default=None, metavar="FILE", help="compare mode: also write the JSON report here")
+    args = ap.parse_args(argv)
+    if not args.rate > 0:
+        ap.error(f"--rate must be > 0, got {args.rate}")
+    if args.start_offset < 0:
+        ap.error(f"--start-offset must be >= 0, got {args.start_offset}")
+    remap = {}
+    for item in args.remap:
+        old, sep, new = item.partition(":=")
+        if not sep or not old.startswith("/") or not new.startswith("/"):
+            ap.error(f"--remap expects /OLD:=/NEW, got {item!r}")
+        remap[old] = new
+    args.remap = remap
+    return args
+
+
+def qos_for(topic_info):
+    """Publisher QoS from the first offered profile recorded for the topic."""
+    q = topic_info.qos[0] if topic_info.qos else None
+    depth = max(1, q.depth) if q is not None and q.history == "keep_last" else 100
+    return QoSProfile(
+        history=HistoryPolicy.KEEP_LAST, depth=depth,
+        reliability=ReliabilityPolicy.BEST_EFFORT if q is not None and q.reliability == "best_effort"
+        else ReliabilityPolicy.RELIABLE,
+        durability=DurabilityPolicy.TRANSIENT_LOCAL if q is not None and q.durability == "transient_local"
+        else DurabilityPolicy.VOLATILE)
+
+
+def message_to_dict(msg):
+    """A generated ROS message → nested dict of its fields (arrays as lists)."""
+    if hasattr(msg, "get_fields_and_field_types"):
+        return {name: message_to_dict(getattr(msg, name)) for name in msg.get_fields_and_field_types()}
+    if isinstance(msg, (str, bytes, bool, int, float)):
+        return msg
+    try:
+        return [message_to_dict(v) for v in msg]
+    except TypeError:
+        return msg
+
+
+def command_key(msg):
+    """``header.stamp`` [ns] of a command, or None."""
+    header = getattr(msg, "header", None)
+    if header is None:
+        return None
+    return header.stamp.sec * 1_000_000_000 + header.stamp.nanosec
+
+
+class ReplayNode(Node):
+    """Publishers for the played topics, ``/clock``, and (compare mode) the command subscription."""
+
+    def __init__(self, reader, args):
+        super().__init__("replay")
+        self.args = args
+        self.reader = reader
+        topics = reader.topics()
+        self.compare_topic = args.compare_command
+        excluded = set(args.exclude) | {"/clock"} | ({self.compare_topic} if self.compare_topic else set())
+        wanted = set(args.topics) if args.topics else None
+        unknown = (wanted or set()) - set(topics)
+        if unknown:
+            raise ValueError(f"topics not in the bag: {', '.join(sorted(unknown))} "
+                             f"(the bag has: {', '.join(sorted(topics))})")
+        self.pubs = {}
+        for name, info in topics.items():
+            if name in excluded or (wanted is not None and name not in wanted):
+                continue
+            try:
+                cls = message_class(info.type_name)
+            except (ImportError, AttributeError, ValueError):
+                self.get_logger().warning(f"skipping {name}: message type {info.type_name} not installed")
+                continue
+            self.pubs[name] = self.create_publisher(cls, args.remap.get(name, name), qos_for(info))
+        self.clock_pub = None if args.no_clock else self.create_publisher(Clock, "/clock", 10)
+        self.live = []
+        self.recorded = []
+        if self.compare_topic:
+            if self.compare_topic not in topics:
+                raise ValueError(f"--compare-command {self.compare_topic}: not in the bag")
+            self.command_cls = message_class(topics[self.compare_topic].type_name)
+            self.create_subscription(self.command_cls, args.remap.get(self.compare_topic, self.compare_topic),
+                                     self._on_command, qos_for(topics[self.compare_topic]))
+
+    def _on_command(self, msg):
+        self.live.append((command_key(msg), flatten(message_to_dict(msg))))
+
+    def wait_for_subscribers(self, executor, timeout_s):
+        deadline = time.monotonic() + timeout_s
+        pubs = list(self.pubs.values()) + ([self.clock_pub] if self.clock_pub else [])
+        while time.monotonic() < deadline:
+            if all(p.get_subscription_count() > 0 for p in pubs):
+                return True
+            executor.spin_once(timeout_sec=0.05)
+        missing = [p.topic_name for p in pubs if p.get_subscription_count() == 0]
+        self.get_logger().warning(f"no subscriber after {timeout_s} s on: {', '.join(missing)}; playing anyway")
+        return False
+
+    def play_once(self, executor):
+        """Play the bag once with recorded timing; returns the number of messages published."""
+        args = self.args
+        clock = Clock()
+        t0 = None
+        start = None
+        n = 0
+        wanted = set(self.pubs) | ({self.compare_topic} if self.compare_topic else set())
+        for m in self.reader.messages(topics=wanted):
+            if t0 is None:
+                t0 = m.log_time_ns + int(args.start_offset * 1e9)
+                start = time.monotonic()
+            if m.log_time_ns < t0:
+                continue
+            if m.topic == self.compare_topic:
+                msg = deserialize_message(m.data, self.command_cls)
+                self.recorded.append((command_key(msg), flatten(message_to_dict(msg))))
+                continue
+            target = start + (m.log_time_ns - t0) / 1e9 / args.rate
+            while True:
+                wait = target - time.monotonic()
+                if wait <= 0:
+                    break
+                if self.compare_topic:
+                    executor.spin_once(timeout_sec=min(wait, 0.05))
+                else:
+                    time.sleep(min(wait, 0.05))
+            if self.clock_pub is not None:
+                clock.clock.sec, clock.clock.nanosec = divmod(m.log_time_ns, 1_000_000_000)
+                self.clock_pub.publish(clock)
+            self.pubs[m.topic].publish(m.data)
+            n += 1
+        return n
+
+
+def main(args=None):
+    argv = remove_ros_args(sys.argv if args is None else args)[1:]
+    try:
+        opts = parse_args(argv)
+    except SystemExit as exc:
+        return int(exc.code or 0)
+    try:
+        reader = BagReader(opts.bag)
+        reader.topics()
+    except BagReadError as exc:
+        print(f"replay: {exc}", file=sys.stderr)
+        return 2
+    from flight_sim.nodes.ros_convert import make_executor
+    rclpy.init(args=args)
+    status = 0
+    node = None
+    try:
+        node = ReplayNode(reader, opts)
+        executor = make_executor()
+        executor.add_node(node)
+        if opts.wait_for_subscribers is not None:
+            node.wait_for_subscribers(executor, opts.wait_for_subscribers)
+        while True:
+            n = node.play_once(executor)
+            node.get_logger().info(f"played {n} messages from {opts.bag}")
+            if not opts.loop or n == 0:
+                break
+        if opts.compare_command:
+            deadline = time.monotonic() + opts.settle
+            while time.monotonic() < deadline:
+                executor.spin_once(timeout_sec=0.05)
+            result = compare_commands(node.recorded, node.live)
+            report = {"bag": str(opts.bag), "command_topic": opts.compare_command,
+                      "tolerance": opts.tolerance, "within_tolerance": result.within(opts.tolerance),
+                      **result.to_dict()}
+            text = json.dumps(report, indent=1)
+            print(text, flush=True)
+            if opts.report:
+                with open(opts.report, "w") as f:
+                    f.write(text + "\n")
+            if not report["within_tolerance"]:
+                status = 4
+        else:
+            time.sleep(0.2)   # let the middleware hand the last samples over before the publishers go
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except ValueError as exc:
+        print(f"replay: {exc}", file=sys.stderr)
+        status = 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    for problem in reader.problems:
+        print(f"replay: damaged bag: {problem}", file=sys.stderr)
+    if reader.problems and status == 0:
+        status = 3
+    return status
+
+
+if __name__ == "__main__":
+    sys.exit(main())
