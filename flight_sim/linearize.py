@@ -53,3 +53,337 @@ def jacobians_checked(f, x0, u0, rel_step=1e-6, abs_step=1e-6, factor=4.0):
     a2, b2 = jacobians(f, x0, u0, rel_step * factor, abs_step * factor)
     diff = max(np.max(np.abs(a1 - a2), initial=0.0), np.max(np.abs(b1 - b2), initial=0.0))
     return a1, b1, diff
+
+
+# ----------------------------------------------------------------------------------------------
+# Fixed-wing forms (issue 3, section 3).
+#
+# The full model is differentiated in the seeds' 12-entry Euler state (x, y, z, φ, θ, ψ, u, v, w, p, q, r)
+# with inputs (δe, δa, δr, δt); the Etkin and seed-000 forms are extracted from it.
+
+import math  # noqa: E402
+from dataclasses import dataclass  # noqa: E402
+
+from flight_sim import frames, rigid_body  # noqa: E402
+
+#: Per-variable scale of the Euler state and of the inputs; the step is ``scale * step`` (step ~ 1e-5).
+_EULER_SCALE = np.array([100.0, 100.0, 100.0, 1.0, 1.0, 1.0, 10.0, 10.0, 10.0, 1.0, 1.0, 1.0])
+_INPUT_SCALE = np.array([1.0, 1.0, 1.0, 1.0])
+DEFAULT_STEP = 1e-5
+#: Largest accepted relative disagreement between the Jacobians at h and 4h.
+JACOBIAN_TOL = 1e-5
+
+#: Outputs available for C/D: name -> unit.
+OUTPUT_UNITS = {
+    "airspeed": "m/s", "alpha": "rad", "beta": "rad", "gamma": "rad", "gamma_z": "m/s^2", "n_z": "-",
+    "altitude": "m", "phi": "rad", "theta": "rad", "psi": "rad", "p": "rad/s", "q": "rad/s", "r": "rad/s",
+}
+
+
+@dataclass(frozen=True)
+class LinearModel:
+    """``ẋ = A x + B u``, ``y = C x + D u`` about an operating point, with named, unit-carrying axes.
+
+    Attributes
+    ----------
+    a, b, c, d : ndarray        (n, n), (n, m), (p, n), (p, m)
+    x_names, x_units : tuple    states (perturbations of)
+    u_names, u_units : tuple    inputs
+    y_names, y_units : tuple    outputs
+    x0, u0, y0 : ndarray        operating point (n,), (m,), (p,)
+    description : str           what the model is (vehicle, trim, density used, accuracy)
+    step_error : float          max relative disagreement of the Jacobians at two step sizes (0 if n/a)
+    """
+
+    a: np.ndarray
+    b: np.ndarray
+    c: np.ndarray
+    d: np.ndarray
+    x_names: tuple
+    x_units: tuple
+    u_names: tuple
+    u_units: tuple
+    y_names: tuple = ()
+    y_units: tuple = ()
+    x0: np.ndarray = None
+    u0: np.ndarray = None
+    y0: np.ndarray = None
+    description: str = ""
+    step_error: float = 0.0
+
+    def __post_init__(self):
+        n, m = len(self.x_names), len(self.u_names)
+        p = len(self.y_names)
+        shapes = {"a": (n, n), "b": (n, m), "c": (p, n), "d": (p, m)}
+        for name, shape in shapes.items():
+            arr = np.array(getattr(self, name), dtype=float).reshape(shape)
+            arr.setflags(write=False)
+            object.__setattr__(self, name, arr)
+        if len(self.x_units) != n or len(self.u_units) != m or len(self.y_units) != p:
+            raise ValueError("x/u/y units must parallel their names")
+        for name, size in (("x0", n), ("u0", m), ("y0", p)):
+            v = getattr(self, name)
+            v = np.zeros(size) if v is None else np.array(v, dtype=float).reshape(size)
+            v.setflags(write=False)
+            object.__setattr__(self, name, v)
+
+    # Upper-case aliases (the usual state-space names).
+    A = property(lambda self: self.a)
+    B = property(lambda self: self.b)
+    C = property(lambda self: self.c)
+    D = property(lambda self: self.d)
+
+    def index(self, state_name):
+        return self.x_names.index(state_name)
+
+    def subsystem(self, states, inputs=None, outputs=None, description=None):
+        """Reduced model on the named states/inputs/outputs (rows and columns picked, no residualization)."""
+        inputs = self.u_names if inputs is None else tuple(inputs)
+        outputs = () if outputs is None else tuple(outputs)
+        ix = [self.x_names.index(s) for s in states]
+        iu = [self.u_names.index(s) for s in inputs]
+        iy = [self.y_names.index(s) for s in outputs]
+        return LinearModel(self.a[np.ix_(ix, ix)], self.b[np.ix_(ix, iu)], self.c[np.ix_(iy, ix)],
+                           self.d[np.ix_(iy, iu)], tuple(states), tuple(self.x_units[i] for i in ix),
+                           tuple(inputs), tuple(self.u_units[i] for i in iu), outputs,
+                           tuple(self.y_units[i] for i in iy), self.x0[ix], self.u0[iu], self.y0[iy],
+                           description if description is not None else self.description, self.step_error)
+
+    def eigenvalues(self):
+        """Eigenvalues of A [1/s], sorted by real part then imaginary part."""
+        ev = np.linalg.eigvals(self.a)
+        return ev[np.lexsort((ev.imag, ev.real))]
+
+
+def euler_rhs(plant, xe, u, t=0.0, extra=None):
+    """Derivative of the seeds' 12-entry Euler state (x, y, z, φ, θ, ψ, u, v, w, p, q, r) of a 13-state plant.
+
+    Position and velocity/rate rows are the plant's; the attitude rows are (φ̇, θ̇, ψ̇) = T(φ, θ) ω
+    (seed 001).  ``extra`` are the plant's states past the 13 rigid-body ones (held at their values).
+    """
+    x = rigid_body.state_from_euler_state(xe)
+    if extra is not None:
+        x = np.concatenate([x, extra])
+    xd = plant.rhs(t, x, np.asarray(u, dtype=float), np.empty(x.size))
+    out = np.empty(12)
+    out[0:3] = xd[0:3]
+    out[3:6] = frames.euler_rates_matrix(xe[3], xe[4]) @ xe[9:12]
+    out[6:12] = xd[7:13]
+    return out
+
+
+def fixed_wing_outputs(plant, xe, u, names):
+    """Output vector for ``names`` (keys of :data:`OUTPUT_UNITS`) at Euler state ``xe`` and inputs ``u``.
+
+    ``gamma`` = air-relative flight-path angle asin(−v_air,d / V_a); ``gamma_z`` = Γ_z of seed 000: the
+    non-gravity specific force along the wind-axis z (down) [m/s²] (its perturbation is −V Δγ̇ in
+    level flight); ``n_z`` = −F_z/(m g) with F_z the non-gravity body-z force.
+    """
+    x = rigid_body.state_from_euler_state(xe)
+    air = plant.air_data(x)
+    y = np.empty(len(names))
+    need_force = any(n in ("gamma_z", "n_z") for n in names)
+    if need_force:
+        force, _, _ = plant.forces_moments(x, np.asarray(u, dtype=float))
+    for i, n in enumerate(names):
+        if n == "airspeed":
+            y[i] = air.airspeed_mps
+        elif n == "alpha":
+            y[i] = air.alpha_rad
+        elif n == "beta":
+            y[i] = air.beta_rad
+        elif n == "gamma":
+            v_ned = frames.dcm_ned_from_frd(x[3:7]) @ air.v_air_frd_mps
+            y[i] = math.asin(max(-1.0, min(1.0, -v_ned[2] / air.airspeed_mps)))
+        elif n == "gamma_z":
+            # Wind-axis z in FRD is (−sin α, 0, cos α) (the β rotation is about that axis).
+            ca, sa = math.cos(air.alpha_rad), math.sin(air.alpha_rad)
+            y[i] = (-sa * force[0] + ca * force[2]) / plant.mass_props.mass_kg
+        elif n == "n_z":
+            y[i] = -force[2] / (plant.mass_props.mass_kg * plant.g)
+        elif n == "altitude":
+            y[i] = -xe[2]
+        elif n in ("phi", "theta", "psi"):
+            y[i] = xe[3 + ("phi", "theta", "psi").index(n)]
+        elif n in ("p", "q", "r"):
+            y[i] = xe[9 + ("p", "q", "r").index(n)]
+        else:
+            raise ValueError(f"unknown output {n!r} (known: {', '.join(OUTPUT_UNITS)})")
+    return y
+
+
+def _rel_diff(a1, a2):
+    scale = max(np.max(np.abs(a1), initial=0.0), 1e-12)
+    return float(np.max(np.abs(a1 - a2), initial=0.0) / scale)
+
+
+def _column_rel_diff(a1, a2):
+    """Largest entry-wise disagreement relative to each row's magnitude (robust to mixed units)."""
+    worst = 0.0
+    for i in range(a1.shape[0]):
+        scale = max(np.max(np.abs(a1[i]), initial=0.0), np.max(np.abs(a2[i]), initial=0.0))
+        if scale > 1e-12:
+            worst = max(worst, float(np.max(np.abs(a1[i] - a2[i])) / scale))
+    return worst
+
+
+def linearize(plant, point, outputs=("airspeed", "alpha", "beta", "gamma", "gamma_z", "n_z"), step=DEFAULT_STEP,
+              check=True):
+    """Numerical linearization of the full nonlinear fixed-wing model at a trim point.
+
+    Central differences in the seeds' 12-entry Euler state and the 4 inputs, step per variable
+    ``step * scale`` (positions 1 mm, angles and rates 1e−5, velocities 1e−4 m/s, inputs 1e−5); the
+    accuracy is checked by repeating with 4× the step: the largest row-relative disagreement is stored
+    in ``step_error`` and must stay below :data:`JACOBIAN_TOL` (else ``ValueError``) when ``check``.
+
+    Parameters
+    ----------
+    plant : FixedWingPlant
+    point : flight_sim.trim.TrimPoint
+    outputs : sequence of str   keys of :data:`OUTPUT_UNITS` for C/D
+
+    Returns
+    -------
+    LinearModel  states ``rigid_body.EULER_STATE_NAMES``, inputs ``plant.INPUT_NAMES``
+    """
+    xe0 = np.array(point.euler_state, dtype=float)
+    u0 = np.array(point.controls, dtype=float)
+    outputs = tuple(outputs)
+    for n in outputs:
+        if n not in OUTPUT_UNITS:
+            raise ValueError(f"unknown output {n!r} (known: {', '.join(OUTPUT_UNITS)})")
+    f = lambda xe, u: euler_rhs(plant, xe, u)  # noqa: E731
+    g = lambda xe, u: fixed_wing_outputs(plant, xe, u, outputs)  # noqa: E731
+    hx, hu = step * _EULER_SCALE, step * _INPUT_SCALE
+    a, b = _jac(f, xe0, u0, hx, hu, 12)
+    c, d = _jac(g, xe0, u0, hx, hu, len(outputs)) if outputs else (np.zeros((0, 12)), np.zeros((0, 4)))
+    err = 0.0
+    if check:
+        a4, b4 = _jac(f, xe0, u0, 4.0 * hx, 4.0 * hu, 12)
+        err = max(_column_rel_diff(a, a4), _column_rel_diff(b, b4))
+        if outputs:
+            c4, d4 = _jac(g, xe0, u0, 4.0 * hx, 4.0 * hu, len(outputs))
+            err = max(err, _column_rel_diff(c, c4), _column_rel_diff(d, d4))
+        if err > JACOBIAN_TOL:
+            raise ValueError(f"Jacobian not converged: steps h and 4h disagree by {err:.2e} (> {JACOBIAN_TOL:g}); "
+                             "the model is not smooth at this point (a saturation or a validity edge?)")
+    rho = getattr(plant, "density_override_kgpm3", None)
+    rho_txt = f"rho override {rho:g} kg/m^3" if rho is not None else "US76 density"
+    desc = f"{getattr(plant, 'name', 'plant')} linearized at {point.spec.describe()} ({rho_txt})"
+    y0 = fixed_wing_outputs(plant, xe0, u0, outputs) if outputs else np.zeros(0)
+    return LinearModel(a, b, c, d, rigid_body.EULER_STATE_NAMES, rigid_body.EULER_STATE_UNITS,
+                       tuple(plant.INPUT_NAMES), tuple(plant.INPUT_UNITS), outputs,
+                       tuple(OUTPUT_UNITS[n] for n in outputs), xe0, u0, y0, desc, err)
+
+
+def _jac(f, x0, u0, hx, hu, p):
+    n, m = x0.size, u0.size
+    a = np.empty((p, n))
+    b = np.empty((p, m))
+    for i in range(n):
+        xp, xm = x0.copy(), x0.copy()
+        xp[i] += hx[i]
+        xm[i] -= hx[i]
+        a[:, i] = (f(xp, u0) - f(xm, u0)) / (2.0 * hx[i])
+    for j in range(m):
+        up, um = u0.copy(), u0.copy()
+        up[j] += hu[j]
+        um[j] -= hu[j]
+        b[:, j] = (f(x0, up) - f(x0, um)) / (2.0 * hu[j])
+    return a, b
+
+
+#: Etkin's longitudinal (u, w, q, θ) and lateral (v, p, r, φ, ψ, y) forms and their inputs.
+ETKIN_LON_STATES = ("u", "w", "q", "theta")
+ETKIN_LON_INPUTS = ("elevator", "throttle")
+ETKIN_LAT_STATES = ("v", "p", "r", "phi", "psi", "y_e")
+ETKIN_LAT_INPUTS = ("aileron", "rudder")
+
+
+def etkin_longitudinal(model):
+    """Etkin's eq. (4.9,18) form: states (Δu, Δw, Δq, Δθ), inputs (Δδe, Δδt), from a 12-state model.
+
+    Rows/columns are picked from the full Jacobian (no approximation: the α̇ coupling is already in it,
+    i.e. the ẇ row equals Etkin's Z/(m − Z_ẇ) and the q̇ row carries M_ẇ).  Axes are the model's body
+    axes, which are Etkin's stability axes for ``b747_cruise`` at its reference condition.
+    """
+    return model.subsystem(ETKIN_LON_STATES, ETKIN_LON_INPUTS, description=model.description + "; Etkin longitudinal")
+
+
+def etkin_lateral(model, with_heading_position=True):
+    """Etkin's lateral form: states (Δv, Δp, Δr, Δφ[, Δψ, Δy_E]), inputs (Δδa, Δδr) (seed 001 "Augmented
+    state-space dynamics matrix": ψ̇ = r sec θ0, ẏ_E = u0 cos θ0 ψ + v).  ``with_heading_position=False``
+    gives the 4-state (v, p, r, φ) model."""
+    states = ETKIN_LAT_STATES if with_heading_position else ETKIN_LAT_STATES[:4]
+    return model.subsystem(states, ETKIN_LAT_INPUTS, description=model.description + "; Etkin lateral")
+
+
+SEED000_STATES = ("V", "gamma", "alpha", "q", "theta", "z")
+SEED000_UNITS = ("m/s", "rad", "rad", "rad/s", "rad", "m")
+
+
+def seed000_longitudinal(plant, point, step=DEFAULT_STEP):
+    """Seed-000 longitudinal form: states (V, γ, α, q, θ, z) with z the altitude, inputs (δm, δτ).
+
+    The seed writes the longitudinal equations in aerodynamic axes (V̇, γ̇, α̇ = q − γ̇, q̇, θ̇ = q,
+    ż = V sin γ) with forces depending on (V, α) and gravity on γ; θ enters no equation but θ̇ = q.  We
+    reproduce that structure exactly by differentiating the composite map
+    (V, γ, α, q, θ, z) → body state (u = V cos α, w = V sin α, pitch attitude γ + α, q, altitude z)
+    → full nonlinear ẋ → (V̇ = (u u̇ + w ẇ)/V, γ̇ = θ̇ − α̇, α̇ = (u ẇ − w u̇)/V², q̇, q, −ż_ned),
+    so the θ column is zero as in the seed.  Wings-level, zero-sideslip trims only.  The seed's
+    coefficients follow as X_V = −A[V,V], X_γ = −A[V,γ], X_α = −A[V,α], Z_V = A[γ,V], Z_α = A[γ,α],
+    m_α = A[q,α], m_q = A[q,q], Z_δm = B[γ,δm], m_δm = B[q,δm] (:func:`seed000_coefficients`).
+    """
+    if abs(point.phi_rad) > 1e-9 or abs(point.beta_rad) > 1e-9 or abs(point.turn_rate_radps) > 1e-12:
+        raise ValueError("seed-000 longitudinal form needs a wings-level, zero-sideslip, straight trim")
+    xe_ref = np.array(point.euler_state, dtype=float)
+    wind = getattr(plant, "wind_ned_mps", np.zeros(3))
+    if np.any(wind != 0.0):
+        raise ValueError("seed-000 longitudinal form assumes still air (the plant has a wind)")
+    u_full0 = np.array(point.controls, dtype=float)
+
+    def to_euler(s):
+        v, gam, alpha, q, _theta, z = s
+        xe = xe_ref.copy()
+        xe[2] = -z
+        xe[4] = gam + alpha
+        xe[6] = v * math.cos(alpha)
+        xe[7] = 0.0
+        xe[8] = v * math.sin(alpha)
+        xe[9:12] = (0.0, q, 0.0)
+        return xe
+
+    def f(s, ulon):
+        u = u_full0.copy()
+        u[0] = ulon[0]
+        u[3] = ulon[1]
+        xe = to_euler(s)
+        d = euler_rhs(plant, xe, u)
+        uu, ww = xe[6], xe[8]
+        v2 = uu * uu + ww * ww
+        vdot = (uu * d[6] + ww * d[8]) / math.sqrt(v2)
+        adot = (uu * d[8] - ww * d[6]) / v2
+        return np.array([vdot, d[4] - adot, adot, d[10], s[3], -d[2]])
+
+    s0 = np.array([point.airspeed_mps, point.gamma_rad, point.alpha_rad, 0.0, point.theta_rad, -xe_ref[2]])
+    ulon0 = np.array([u_full0[0], u_full0[3]])
+    hs = step * np.array([10.0, 1.0, 1.0, 1.0, 1.0, 100.0])
+    hu = step * np.ones(2)
+    a, b = _jac(f, s0, ulon0, hs, hu, 6)
+    a4, b4 = _jac(f, s0, ulon0, 4.0 * hs, 4.0 * hu, 6)
+    err = max(_column_rel_diff(a, a4), _column_rel_diff(b, b4))
+    rho = getattr(plant, "density_override_kgpm3", None)
+    rho_txt = f"rho override {rho:g} kg/m^3" if rho is not None else "US76 density"
+    desc = f"{getattr(plant, 'name', 'plant')} seed-000 longitudinal at {point.spec.describe()} ({rho_txt})"
+    return LinearModel(a, b, np.zeros((0, 6)), np.zeros((0, 2)), SEED000_STATES, SEED000_UNITS,
+                       ("elevator", "throttle"), ("rad", "-"), (), (), s0, ulon0, None, desc, err)
+
+
+def seed000_coefficients(model):
+    """The seed-000 coefficients (X_V, X_γ, X_α, Z_V, Z_α, Z_δm, m_α, m_q, m_δm) of a
+    :func:`seed000_longitudinal` model, as a dict (units: 1/s, m/s², m/s², 1/m, 1/s, 1/s, 1/s², 1/s, 1/s²)."""
+    a, b = model.a, model.b
+    iv, ig, ia, iq = (model.x_names.index(s) for s in ("V", "gamma", "alpha", "q"))
+    return {"X_V": -a[iv, iv], "X_gamma": -a[iv, ig], "X_alpha": -a[iv, ia], "Z_V": a[ig, iv],
+            "Z_alpha": a[ig, ia], "Z_deltam": b[ig, 0], "m_alpha": a[iq, ia], "m_q": a[iq, iq],
+            "m_deltam": b[iq, 0]}

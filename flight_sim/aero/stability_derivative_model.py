@@ -1,0 +1,242 @@
+"""Stability-derivative aerodynamic model of seed 001 ("Conventional A/C forces", "Stability derivatives").
+
+Coefficients (seed 001 nondimensionalization table: forces by ½ρV²S, pitching moment by ½ρV²S c̄,
+rolling/yawing moments by ½ρV²S b; rates q̂ = q c̄/(2V), α̇̂ = α̇ c̄/(2V), p̂ = p b/(2V), r̂ = r b/(2V)):
+
+* lift ``C_L = C_L0 + C_Lα α + C_LM (M − M_ref) + C_Lq q̂ + C_Lα̇ α̇̂ + C_Lδe δe``
+* drag polar ``C_D = C_Dmin + K (C_L,α − C_Lmin)² + C_DM (M − M_ref) + C_Dδe δe``, where
+  ``C_L,α = C_L0 + C_Lα α`` is the angle-of-attack lift (see "Drag polar" below)
+* pitch ``C_m = C_m0 + C_mα α + C_mM (M − M_ref) + C_mq q̂ + C_mα̇ α̇̂ + C_mδe δe``
+* side force, roll, yaw ``C_Y, C_l, C_n = C_*β β + C_*p p̂ + C_*r r̂ + C_*δa δa + C_*δr δr``
+  (C_Y0 = C_l0 = C_n0 = 0 for a symmetric aircraft, seed 001)
+
+Body forces from lift and drag (seed 001, "Lift + Drag -> body coordinates"):
+``[X; Z] = [[cos α, −sin α], [sin α, cos α]] [−D; −L]``, i.e. ``X = −D cos α + L sin α`` and
+``Z = −D sin α − L cos α``; the side force ``Y = ½ρV²S C_Y`` acts along body y.  This 2-D rotation
+ignores the β-rotation of drag (as the seed and Beard & McLain do); it is exact at β = 0.
+
+Frames and signs (:mod:`flight_sim.aero.base`): the "body" frame of this model is the FRD frame in which
+its derivatives were measured — for Etkin's 747 data the *stability axes* of the reference flight
+condition (x along the trim velocity, θ0 = α0 = 0).  α = atan2(w_a, u_a), β = asin(v_a/V_a) (positive:
+air from the right).  δe > 0 trailing edge down (C_mδe < 0), δa > 0 right aileron down (C_lδa < 0),
+δr > 0 trailing edge left (C_nδr < 0).  Moments are about the CG.
+
+Relation to Etkin's nondimensional derivatives (seed 001, Table 5.1, at α0 = 0, θ0 = 0, constant
+thrust): ``C_zα = −(C_Lα + C_D0)``, ``C_xα = C_L0 − C_Dα``, ``C_zq = −C_Lq``, ``C_zα̇ = −C_Lα̇``,
+``C_zu = −M0 ∂C_L/∂M``, ``C_mu = M0 ∂C_m/∂M``, and with constant thrust ``C_Tu = −2 C_T0 = −2 C_D0`` so
+``C_xu = −M0 ∂C_D/∂M − 2 C_D0``.  :func:`from_etkin_derivatives` performs this conversion; the vehicle
+file carries the converted numbers with the formula in a comment.
+
+Drag polar
+----------
+Seed 001 writes ``C_D = C_Dmin + K (C_L(α, q, δe) − C_Lmin)²``.  Taken literally the rate and control
+lift increments would then create drag: ∂C_D/∂q̂ = 2K(C_L0 − C_Lmin) C_Lq ≈ −0.53 for the 747, while
+Etkin's Table 6.1 gives C_xq = C_xα̇ = 0 and C_xδe = −3.8e−6.  Those increments are mostly tail lift,
+whose induced drag is negligible at the wing's scale, so the polar here uses the angle-of-attack
+lift ``C_L,α`` and the elevator drag is a separate (tiny) ``C_Dδe``; all Mach dependence of drag is in
+``C_DM`` (Table 5.1 lumps it into C_xu the same way).  This is the model that reproduces the seed's
+A_lon/B_lon.
+
+The α̇ term
+-----------
+α̇ makes the forces depend on the state derivative.  This model exposes the forces at α̇ = 0
+(:meth:`StabilityDerivativeModel.forces_moments_frd`) and their sensitivity to α̇
+(:meth:`StabilityDerivativeModel.alpha_dot_sensitivity`); the plant (:mod:`flight_sim.fixed_wing`)
+solves the resulting linear implicit equation exactly (derivation there), so the Jacobian carries
+Z_ẇ = ∂Z/∂ẇ and M_ẇ exactly as Etkin's eq. (4.9,18) needs.
+"""
+import math
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+from flight_sim.aero.base import AILERON, ELEVATOR, RUDDER
+
+# Index layout of the flat coefficient array used by the compiled right-hand side.
+(I_S, I_CBAR, I_B, I_MREF,
+ I_CL0, I_CLA, I_CLM, I_CLQ, I_CLAD, I_CLDE,
+ I_CDMIN, I_K, I_CLMIN, I_CDM, I_CDDE,
+ I_CM0, I_CMA, I_CMM, I_CMQ, I_CMAD, I_CMDE,
+ I_CYB, I_CYP, I_CYR, I_CYDA, I_CYDR,
+ I_CLB, I_CLP, I_CLR, I_CLDA, I_CLDR,
+ I_CNB, I_CNP, I_CNR, I_CNDA, I_CNDR) = range(36)
+N_COEFFS = 36
+
+
+@dataclass(frozen=True)
+class StabilityDerivativeModel:
+    """Geometry [m, m²], reference Mach and nondimensional derivatives (per rad, per unit Mach).
+
+    Attributes (all floats)
+    -----------------------
+    s_ref_m2, cbar_m, span_m : wing area S [m²], mean chord c̄ [m], span b [m] (all > 0)
+    mach_ref : reference Mach of the ``*_mach`` terms (> 0)
+    cl0, cl_alpha, cl_mach, cl_q, cl_alphadot, cl_de : lift derivatives
+    cd_min, k_polar, cl_min, cd_mach, cd_de : drag polar (k_polar >= 0, cd_min >= 0)
+    cm0, cm_alpha, cm_mach, cm_q, cm_alphadot, cm_de : pitching-moment derivatives
+    cy_beta, cy_p, cy_r, cy_da, cy_dr : side-force derivatives
+    cl_beta, cl_p, cl_r, cl_da, cl_dr : rolling-moment derivatives (lower-case l: moment)
+    cn_beta, cn_p, cn_r, cn_da, cn_dr : yawing-moment derivatives
+    """
+
+    s_ref_m2: float
+    cbar_m: float
+    span_m: float
+    mach_ref: float
+    cl0: float
+    cl_alpha: float
+    cl_mach: float
+    cl_q: float
+    cl_alphadot: float
+    cl_de: float
+    cd_min: float
+    k_polar: float
+    cl_min: float
+    cd_mach: float
+    cd_de: float
+    cm0: float
+    cm_alpha: float
+    cm_mach: float
+    cm_q: float
+    cm_alphadot: float
+    cm_de: float
+    cy_beta: float
+    cy_p: float
+    cy_r: float
+    cy_da: float
+    cy_dr: float
+    cl_beta: float
+    cl_p: float
+    cl_r: float
+    cl_da: float
+    cl_dr: float
+    cn_beta: float
+    cn_p: float
+    cn_r: float
+    cn_da: float
+    cn_dr: float
+
+    def __post_init__(self):
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+                raise ValueError(f"{f.name} must be a finite number, got {value!r}")
+            object.__setattr__(self, f.name, float(value))
+        for name in ("s_ref_m2", "cbar_m", "span_m", "mach_ref"):
+            if getattr(self, name) <= 0.0:
+                raise ValueError(f"{name} must be > 0, got {getattr(self, name)!r}")
+        for name in ("k_polar", "cd_min"):
+            if getattr(self, name) < 0.0:
+                raise ValueError(f"{name} must be >= 0, got {getattr(self, name)!r}")
+        object.__setattr__(self, "_array", np.array([getattr(self, f.name) for f in fields(self)]))
+
+    # -- flat array for the compiled right-hand side --------------------------------------------
+    def to_array(self):
+        """Coefficients as a float64 array in the ``I_*`` layout of this module (a copy)."""
+        return self._array.copy()
+
+    # -- AeroModel protocol ----------------------------------------------------------------------
+    def forces_moments_frd(self, air, omega_frd_radps, controls):
+        """Aerodynamic force [N] and moment about the CG [N m] in FRD at α̇ = ``air.alpha_dot_radps``.
+
+        Parameters
+        ----------
+        air : flight_sim.aero.base.AirData
+        omega_frd_radps : array (3,)  body rates (p, q, r) [rad/s] (air-relative = inertial, steady wind)
+        controls : array (4,)         (δe, δa, δr [rad], throttle [-]); throttle unused here
+        """
+        out = np.empty(12)
+        sd_forces_moments(air.alpha_rad, air.beta_rad, air.airspeed_mps, air.qbar_pa, air.mach,
+                          omega_frd_radps[0], omega_frd_radps[1], omega_frd_radps[2],
+                          controls[ELEVATOR], controls[AILERON], controls[RUDDER], self._array, out)
+        ad = air.alpha_dot_radps
+        return out[0:3] + out[6:9] * ad, out[3:6] + out[9:12] * ad
+
+    def alpha_dot_sensitivity(self, air):
+        """``(∂F/∂α̇ [N s] (3,), ∂M/∂α̇ [N m s] (3,))`` in FRD; the model is linear in α̇."""
+        out = np.empty(12)
+        sd_forces_moments(air.alpha_rad, air.beta_rad, air.airspeed_mps, air.qbar_pa, air.mach,
+                          0.0, 0.0, 0.0, 0.0, 0.0, 0.0, self._array, out)
+        return out[6:9].copy(), out[9:12].copy()
+
+    def coefficients(self, alpha_rad, beta_rad, mach, p_hat, q_hat, r_hat, alphadot_hat, de, da, dr):
+        """``(C_L, C_D, C_Y, C_l, C_m, C_n)`` at the given nondimensional state (reporting/tests)."""
+        c = self
+        dm = mach - c.mach_ref
+        cla = c.cl0 + c.cl_alpha * alpha_rad
+        cl = cla + c.cl_mach * dm + c.cl_q * q_hat + c.cl_alphadot * alphadot_hat + c.cl_de * de
+        cd = c.cd_min + c.k_polar * (cla - c.cl_min) ** 2 + c.cd_mach * dm + c.cd_de * de
+        cy = c.cy_beta * beta_rad + c.cy_p * p_hat + c.cy_r * r_hat + c.cy_da * da + c.cy_dr * dr
+        cll = c.cl_beta * beta_rad + c.cl_p * p_hat + c.cl_r * r_hat + c.cl_da * da + c.cl_dr * dr
+        cm = c.cm0 + c.cm_alpha * alpha_rad + c.cm_mach * dm + c.cm_q * q_hat + c.cm_alphadot * alphadot_hat + c.cm_de * de
+        cn = c.cn_beta * beta_rad + c.cn_p * p_hat + c.cn_r * r_hat + c.cn_da * da + c.cn_dr * dr
+        return cl, cd, cy, cll, cm, cn
+
+
+def sd_forces_moments(alpha, beta, v, qbar, mach, p, q, r, de, da, dr, c, out):
+    """Scalar kernel of the model: writes F (3), M (3), ∂F/∂α̇ (3), ∂M/∂α̇ (3) into ``out`` (12,).
+
+    Units: α, β, δ [rad]; V [m/s]; q̄ [Pa]; p, q, r [rad/s]; F [N], M [N m] in FRD about the CG;
+    ``c`` is :meth:`StabilityDerivativeModel.to_array`.  Plain float arithmetic (numba-compilable).
+    """
+    s = c[I_S]
+    cbar = c[I_CBAR]
+    b = c[I_B]
+    half_c_over_v = 0.5 * cbar / v
+    half_b_over_v = 0.5 * b / v
+    qh = q * half_c_over_v
+    ph = p * half_b_over_v
+    rh = r * half_b_over_v
+    dm = mach - c[I_MREF]
+    cla = c[I_CL0] + c[I_CLA] * alpha
+    cl = cla + c[I_CLM] * dm + c[I_CLQ] * qh + c[I_CLDE] * de
+    dcl = cla - c[I_CLMIN]
+    cd = c[I_CDMIN] + c[I_K] * dcl * dcl + c[I_CDM] * dm + c[I_CDDE] * de
+    cy = c[I_CYB] * beta + c[I_CYP] * ph + c[I_CYR] * rh + c[I_CYDA] * da + c[I_CYDR] * dr
+    cll = c[I_CLB] * beta + c[I_CLP] * ph + c[I_CLR] * rh + c[I_CLDA] * da + c[I_CLDR] * dr
+    cm = c[I_CM0] + c[I_CMA] * alpha + c[I_CMM] * dm + c[I_CMQ] * qh + c[I_CMDE] * de
+    cn = c[I_CNB] * beta + c[I_CNP] * ph + c[I_CNR] * rh + c[I_CNDA] * da + c[I_CNDR] * dr
+    qs = qbar * s
+    ca = math.cos(alpha)
+    sa = math.sin(alpha)
+    lift = qs * cl
+    drag = qs * cd
+    out[0] = -drag * ca + lift * sa
+    out[1] = qs * cy
+    out[2] = -drag * sa - lift * ca
+    out[3] = qs * b * cll
+    out[4] = qs * cbar * cm
+    out[5] = qs * b * cn
+    # Per unit α̇ [rad/s]: α̇̂ = α̇ c̄/(2V).
+    dlift = qs * c[I_CLAD] * half_c_over_v
+    out[6] = dlift * sa
+    out[7] = 0.0
+    out[8] = -dlift * ca
+    out[9] = 0.0
+    out[10] = qs * cbar * c[I_CMAD] * half_c_over_v
+    out[11] = 0.0
+    return out
+
+
+def from_etkin_derivatives(*, s_ref_m2, cbar_m, span_m, mach_ref, cl0, cd0, cx_u, cx_alpha, cz_u,
+                           cz_alpha, cz_q, cz_alphadot, cm_u, cm_alpha, cm_q, cm_alphadot, cx_de, cz_de,
+                           cm_de, cl_min=0.0, cm0=0.0, lateral):
+    """Convert Etkin's stability-axes nondimensional derivatives (α0 = θ0 = 0) to this model.
+
+    ``mach_ref`` must be the Mach of the reference condition in the atmosphere the plant uses, so the
+    Mach terms vanish there and ∂C/∂û = M0 ∂C/∂M.  Uses seed 001 Table 5.1 at α0 = 0 with constant thrust (C_Tu = −2 C_D0): C_Lα = −C_zα − C_D0,
+    C_Dα = C_L0 − C_xα and K = C_Dα / (2 C_Lα (C_L0 − C_Lmin)), C_Dmin = C_D0 − K (C_L0 − C_Lmin)²,
+    C_Lq = −C_zq, C_Lα̇ = −C_zα̇, C_Lδe = −C_zδe, C_Dδe = −C_xδe, ∂C_L/∂M = −C_zu/M0,
+    ∂C_D/∂M = −(C_xu + 2 C_D0)/M0, ∂C_m/∂M = C_mu/M0.  ``lateral`` is a dict of the ``cy_*``,
+    ``cl_*``, ``cn_*`` fields (taken unchanged).  Returns a :class:`StabilityDerivativeModel`.
+    """
+    cl_alpha = -cz_alpha - cd0
+    cd_alpha = cl0 - cx_alpha
+    k = cd_alpha / (2.0 * cl_alpha * (cl0 - cl_min))
+    return StabilityDerivativeModel(
+        s_ref_m2=s_ref_m2, cbar_m=cbar_m, span_m=span_m, mach_ref=mach_ref,
+        cl0=cl0, cl_alpha=cl_alpha, cl_mach=-cz_u / mach_ref, cl_q=-cz_q, cl_alphadot=-cz_alphadot,
+        cl_de=-cz_de, cd_min=cd0 - k * (cl0 - cl_min) ** 2, k_polar=k, cl_min=cl_min,
+        cd_mach=-(cx_u + 2.0 * cd0) / mach_ref, cd_de=-cx_de,
+        cm0=cm0, cm_alpha=cm_alpha, cm_mach=cm_u / mach_ref, cm_q=cm_q, cm_alphadot=cm_alphadot,
+        cm_de=cm_de, **lateral)

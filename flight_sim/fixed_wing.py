@@ -1,0 +1,678 @@
+"""Fixed-wing plant: rigid body + aerodynamic model + propulsion + steady wind + actuator limits + validity.
+
+:class:`FixedWingPlant` implements the plant protocol of :mod:`flight_sim.plant` with the 13 rigid-body
+states of :mod:`flight_sim.rigid_body` and the inputs :data:`flight_sim.aero.base.CONTROL_NAMES`
+(elevator, aileron, rudder [rad], throttle [-]).  The inputs of :meth:`FixedWingPlant.rhs` are the
+*surface deflections*; :class:`ActuatorLimits` turns commands into deflections (position and rate
+limits) and :meth:`FixedWingPlant.channel_limits` gives the simulator's position limits.
+
+Air data
+--------
+Air-relative velocity ``v_a = v_frd − R_E^B w_ned`` (steady wind ``w_ned`` [m/s]); α = atan2(w_a, u_a),
+β = asin(v_a/V_a); ρ, a and p from the US Standard Atmosphere 1976 (:func:`flight_sim.atmosphere.us76`)
+at h = −z_ned, tabulated once per plant every 10 m from −1 km to 32 km and interpolated linearly
+(relative error below 1e-6 in ρ: (Δh/H)²/8 with H ≈ 6.3 km).  ``density_override_kgpm3`` replaces ρ by
+a constant (Etkin's 747 data use ρ = 0.3045 kg/m³ at 40,000 ft where US76 gives 0.3027); a and p stay
+US76.  Results say which density they used (:attr:`FixedWingPlant.density_override_kgpm3`).
+
+The α̇ terms (implicit, solved exactly)
+-------------------------------------
+Models with C_Lα̇, C_mα̇ (seed 001; Etkin's Z_ẇ, M_ẇ) make the force depend on the state derivative.
+Such a model is affine in α̇: ``F = F0 + F_α̇ α̇``, ``M = M0 + M_α̇ α̇`` (``alpha_dot_sensitivity``).
+With ``v̇_a = v̇ + ω × (R w_ned)`` (steady wind) and α = atan2(w_a, u_a):
+
+    α̇ = (u_a ẇ_a − w_a u̇_a) / (u_a² + w_a²)
+
+and ``u̇ = u̇0 + F_α̇,x α̇ / m``, ``ẇ = ẇ0 + F_α̇,z α̇ / m`` where (u̇0, ẇ0) are the accelerations at
+α̇ = 0.  Substituting gives one linear equation in α̇:
+
+    α̇ (1 − (u_a F_α̇,z − w_a F_α̇,x) / (m (u_a² + w_a²))) = (u_a ẇ_a0 − w_a u̇_a0) / (u_a² + w_a²)
+
+solved in closed form each evaluation; then ẋ gets ``F_α̇ α̇ / m`` and ``J⁻¹ M_α̇ α̇``.  Linearized at
+w = 0 this is exactly Etkin's ``(m − Z_ẇ) ẇ = …`` and ``I_y q̇ = … + M_ẇ ẇ`` (eq. 4.9,18), so the
+numerical Jacobian reproduces Z_ẇ/M_ẇ with no filter lag.  The bracket is 1 − Z_ẇ/m; the plant refuses
+a model for which it could come near zero (|Z_ẇ|/m ≥ 0.5 at the highest density tabulated).
+
+Validity range
+--------------
+The vehicle file gives α, β and Mach limits of the aerodynamic data (and the table covers altitude);
+:meth:`FixedWingPlant.check_validity` reports every limit the current state leaves (call it each step
+or each frame; it allocates one small object).  The right-hand side itself does not clip: outside the
+range the model is extrapolated *and reported*, never silently.
+
+Speed
+-----
+For the stability-derivative model with the throttle thrust model the right-hand side is one scalar
+kernel (:func:`sd_plant_rhs_py`) over float64 arrays, compiled with numba through
+:mod:`flight_sim._kernels` when numba is installed; other aero models go through a Python path.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from flight_sim import _kernels, frames, rigid_body
+from flight_sim.aero import stability_derivative_model as sdm
+from flight_sim.aero.base import CONTROL_NAMES, CONTROL_UNITS, THROTTLE, AirData
+from flight_sim.config import ConfigError
+from flight_sim.constants import G0
+
+#: Atmosphere table: altitude start [m], step [m], number of points.
+ATM_H0_M = -1000.0
+ATM_DH_M = 10.0
+ATM_N = 3301  # -1 km .. 32 km
+
+
+def _us76():
+    from flight_sim.atmosphere import us76  # engineer A's module
+
+    return us76
+
+
+def atmosphere_table():
+    """(3, ATM_N) float64 array of US76 ρ [kg/m³], a [m/s], p [Pa] at h = ATM_H0_M + i ATM_DH_M."""
+    us76 = _us76()
+    table = np.empty((3, ATM_N))
+    for i in range(ATM_N):
+        s = us76(ATM_H0_M + i * ATM_DH_M)
+        table[0, i] = s.rho
+        table[1, i] = s.a
+        table[2, i] = s.p
+    return table
+
+
+_ATM_CACHE = []
+
+
+def _shared_atmosphere_table():
+    if not _ATM_CACHE:
+        _ATM_CACHE.append(atmosphere_table())
+    return _ATM_CACHE[0]
+
+
+# ----------------------------------------------------------------------------------------------
+# Parameters
+
+
+@dataclass(frozen=True)
+class ActuatorLimits:
+    """Position and rate limits of the four fixed-wing channels (order :data:`CONTROL_NAMES`).
+
+    Attributes
+    ----------
+    lower, upper : tuple of 4 floats   position limits [rad, rad, rad, -] (lower < upper)
+    rate : tuple of 4 floats           rate limits [rad/s, rad/s, rad/s, 1/s] (> 0; inf = none)
+    """
+
+    lower: tuple
+    upper: tuple
+    rate: tuple
+
+    def __post_init__(self):
+        for name in ("lower", "upper", "rate"):
+            value = tuple(float(v) for v in getattr(self, name))
+            if len(value) != 4 or any(math.isnan(v) for v in value):
+                raise ValueError(f"ActuatorLimits.{name} must be 4 numbers, got {getattr(self, name)!r}")
+            object.__setattr__(self, name, value)
+        for i, ch in enumerate(CONTROL_NAMES):
+            if not (math.isfinite(self.lower[i]) and math.isfinite(self.upper[i]) and self.lower[i] < self.upper[i]):
+                raise ValueError(f"ActuatorLimits {ch}: need finite lower < upper, got [{self.lower[i]}, {self.upper[i]}]")
+            if not self.rate[i] > 0.0:
+                raise ValueError(f"ActuatorLimits {ch}: rate must be > 0, got {self.rate[i]}")
+
+    def apply(self, u_cmd, u_prev, dt_s, out=None):
+        """Deflections after one step of ``dt_s`` [s]: rate-limited from ``u_prev``, then position-limited.
+
+        Returns ``out`` (4,) (allocated when not given); pure in its arguments.
+        """
+        if out is None:
+            out = np.empty(4)
+        for i in range(4):
+            d = u_cmd[i] - u_prev[i]
+            step = self.rate[i] * dt_s
+            if d > step:
+                d = step
+            elif d < -step:
+                d = -step
+            out[i] = min(max(u_prev[i] + d, self.lower[i]), self.upper[i])
+        return out
+
+    def violations(self, u):
+        """Text of every channel of ``u`` outside its position limit (empty when all inside)."""
+        out = []
+        for i, ch in enumerate(CONTROL_NAMES):
+            unit_deg = CONTROL_UNITS[i] == "rad"
+            if not self.lower[i] <= u[i] <= self.upper[i]:
+                if unit_deg:
+                    out.append(f"{ch} {math.degrees(u[i]):.2f} deg outside "
+                               f"[{math.degrees(self.lower[i]):.1f}, {math.degrees(self.upper[i]):.1f}] deg")
+                else:
+                    out.append(f"{ch} {u[i]:.3f} outside [{self.lower[i]:g}, {self.upper[i]:g}]")
+        return out
+
+
+@dataclass(frozen=True)
+class ValidityRange:
+    """Range of the aerodynamic data: α, β [rad], Mach [-]; the plant adds the atmosphere-table altitude."""
+
+    alpha_min_rad: float
+    alpha_max_rad: float
+    beta_min_rad: float
+    beta_max_rad: float
+    mach_min: float
+    mach_max: float
+
+    def __post_init__(self):
+        for name in ("alpha_min_rad", "alpha_max_rad", "beta_min_rad", "beta_max_rad", "mach_min", "mach_max"):
+            value = getattr(self, name)
+            if not math.isfinite(value):
+                raise ValueError(f"ValidityRange.{name} must be finite, got {value!r}")
+        if not (self.alpha_min_rad < self.alpha_max_rad and self.beta_min_rad < self.beta_max_rad
+                and 0.0 <= self.mach_min < self.mach_max):
+            raise ValueError("ValidityRange: need alpha_min < alpha_max, beta_min < beta_max, 0 <= mach_min < mach_max")
+
+    def violations(self, alpha_rad, beta_rad, mach):
+        """Text of every limit that (α [rad], β [rad], M) leaves; empty list inside."""
+        out = []
+        if not self.alpha_min_rad <= alpha_rad <= self.alpha_max_rad:
+            out.append(f"alpha {math.degrees(alpha_rad):.2f} deg outside "
+                       f"[{math.degrees(self.alpha_min_rad):.1f}, {math.degrees(self.alpha_max_rad):.1f}] deg")
+        if not self.beta_min_rad <= beta_rad <= self.beta_max_rad:
+            out.append(f"beta {math.degrees(beta_rad):.2f} deg outside "
+                       f"[{math.degrees(self.beta_min_rad):.1f}, {math.degrees(self.beta_max_rad):.1f}] deg")
+        if not self.mach_min <= mach <= self.mach_max:
+            out.append(f"Mach {mach:.3f} outside [{self.mach_min:g}, {self.mach_max:g}]")
+        return out
+
+
+@dataclass(frozen=True)
+class ValidityStatus:
+    """Result of :meth:`FixedWingPlant.check_validity`: ``ok`` and the reasons when not."""
+
+    ok: bool
+    reasons: tuple
+    alpha_rad: float
+    beta_rad: float
+    mach: float
+    altitude_m: float
+
+
+@dataclass(frozen=True)
+class NominalCondition:
+    """The vehicle file's nominal flight condition (default for trim and analysis tools)."""
+
+    altitude_m: float
+    airspeed_mps: float
+
+
+# ----------------------------------------------------------------------------------------------
+# Kernel (stability-derivative aero + throttle thrust).  Layout of ``cst``:
+C_MASS, C_G, C_RHO_OVR, C_WN, C_WE, C_WD, C_H0, C_DHINV, C_NTAB = range(9)
+# Layout of ``thr``: T_max, rho_ref, exponent, offset_z, throttle_min, throttle_max
+T_MAX, T_RHOREF, T_EXP, T_ZOFF, T_MIN, T_MAXTHR = range(6)
+
+
+def sd_plant_rhs_py(t, x, u, params, out):
+    """ẋ (13,) of the stability-derivative fixed wing; ``params`` from :meth:`FixedWingPlant.kernel_params`.
+
+    Steps: air data (steady wind, tabulated US76 or density override) → aerodynamic forces at α̇ = 0
+    (:func:`flight_sim.aero.stability_derivative_model.sd_forces_moments`) + thrust → rigid body
+    (:func:`flight_sim._kernels.rigid_body_derivatives`) → exact α̇ solve (module docstring).
+    """
+    coef, thr, cst, inertia, inertia_inv, atm, aero_out, force, moment = params
+    q0 = x[3]
+    q1 = x[4]
+    q2 = x[5]
+    q3 = x[6]
+    r13 = 2.0 * (q1 * q3 - q0 * q2)
+    r23 = 2.0 * (q2 * q3 + q0 * q1)
+    r33 = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
+    r11 = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
+    r12 = 2.0 * (q1 * q2 + q0 * q3)
+    r21 = 2.0 * (q1 * q2 - q0 * q3)
+    r22 = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3
+    r31 = 2.0 * (q1 * q3 + q0 * q2)
+    r32 = 2.0 * (q2 * q3 - q0 * q1)
+    wn = cst[C_WN]
+    we = cst[C_WE]
+    wd = cst[C_WD]
+    wfx = r11 * wn + r12 * we + r13 * wd
+    wfy = r21 * wn + r22 * we + r23 * wd
+    wfz = r31 * wn + r32 * we + r33 * wd
+    ua = x[7] - wfx
+    va = x[8] - wfy
+    wa = x[9] - wfz
+    p = x[10]
+    q = x[11]
+    r = x[12]
+    # Atmosphere (linear interpolation; outside the table: linear extrapolation, reported by check_validity).
+    s = (-x[2] - cst[C_H0]) * cst[C_DHINV]
+    n_tab = int(cst[C_NTAB])
+    i = int(math.floor(s))
+    if i < 0:
+        i = 0
+    elif i > n_tab - 2:
+        i = n_tab - 2
+    f = s - i
+    rho = atm[0, i] + f * (atm[0, i + 1] - atm[0, i])
+    a_snd = atm[1, i] + f * (atm[1, i + 1] - atm[1, i])
+    if cst[C_RHO_OVR] > 0.0:
+        rho = cst[C_RHO_OVR]
+    v2 = ua * ua + va * va + wa * wa
+    vel = math.sqrt(v2)
+    alpha = math.atan2(wa, ua)
+    beta = math.asin(va / vel)
+    qbar = 0.5 * rho * v2
+    sdm.sd_forces_moments(alpha, beta, vel, qbar, vel / a_snd, p, q, r, u[0], u[1], u[2], coef, aero_out)
+    tau = u[3]
+    if tau < thr[T_MIN]:
+        tau = thr[T_MIN]
+    elif tau > thr[T_MAXTHR]:
+        tau = thr[T_MAXTHR]
+    thrust = tau * thr[T_MAX] * (rho / thr[T_RHOREF]) ** thr[T_EXP]
+    force[0] = aero_out[0] + thrust
+    force[1] = aero_out[1]
+    force[2] = aero_out[2]
+    moment[0] = aero_out[3]
+    moment[1] = aero_out[4] + thr[T_ZOFF] * thrust
+    moment[2] = aero_out[5]
+    mass = cst[C_MASS]
+    _kernels.rigid_body_derivatives(x, force, moment, mass, inertia, inertia_inv, cst[C_G], out)
+    # Exact α̇ solve.
+    vuw2 = ua * ua + wa * wa
+    uda0 = out[7] + (q * wfz - r * wfy)
+    wda0 = out[9] + (p * wfy - q * wfx)
+    cx = aero_out[6] / mass
+    cz = aero_out[8] / mass
+    alpha_dot = ((ua * wda0 - wa * uda0) / vuw2) / (1.0 - (ua * cz - wa * cx) / vuw2)
+    out[7] += cx * alpha_dot
+    out[8] += aero_out[7] / mass * alpha_dot
+    out[9] += cz * alpha_dot
+    mx = aero_out[9] * alpha_dot
+    my = aero_out[10] * alpha_dot
+    mz = aero_out[11] * alpha_dot
+    out[10] += inertia_inv[0, 0] * mx + inertia_inv[0, 1] * my + inertia_inv[0, 2] * mz
+    out[11] += inertia_inv[1, 0] * mx + inertia_inv[1, 1] * my + inertia_inv[1, 2] * mz
+    out[12] += inertia_inv[2, 0] * mx + inertia_inv[2, 1] * my + inertia_inv[2, 2] * mz
+    return out
+
+
+sd_plant_rhs = sd_plant_rhs_py
+
+
+# ----------------------------------------------------------------------------------------------
+# Plant
+
+
+class FixedWingPlant:
+    """Rigid body + aero + propulsion + steady wind; plant protocol of :mod:`flight_sim.plant`.
+
+    Parameters
+    ----------
+    name : str
+    mass_props : flight_sim.rigid_body.MassProperties   mass [kg], inertia about the CG in FRD [kg m²]
+    aero : AeroModel      :class:`~flight_sim.aero.stability_derivative_model.StabilityDerivativeModel`
+                          or :class:`~flight_sim.aero.coefficient_model.CoefficientAeroModel` (any object
+                          with ``forces_moments_frd``; optional ``alpha_dot_sensitivity``)
+    propulsion : PropulsionModel  (:mod:`flight_sim.propulsion`)
+    actuators : ActuatorLimits
+    validity : ValidityRange or None   (None: the aero model's own ``validity`` if it has one)
+    g_mps2 : float        gravity [m/s²] (> 0)
+    density_override_kgpm3 : float or None   constant ρ instead of US76 (see module docstring)
+    wind_ned_mps : array (3,)   steady wind [m/s], NED (direction the air moves *to*)
+    nominal : NominalCondition or None
+    source : str          file the plant was loaded from (for messages)
+    """
+
+    STATE_NAMES = rigid_body.STATE_NAMES
+    STATE_UNITS = rigid_body.STATE_UNITS
+    INPUT_NAMES = CONTROL_NAMES
+    INPUT_UNITS = CONTROL_UNITS
+
+    def __init__(self, *, name, mass_props, aero, propulsion, actuators, validity=None, g_mps2=G0,
+                 density_override_kgpm3=None, wind_ned_mps=(0.0, 0.0, 0.0), nominal=None, source=""):
+        if not isinstance(mass_props, rigid_body.MassProperties):
+            raise TypeError("mass_props must be a flight_sim.rigid_body.MassProperties")
+        if not (math.isfinite(g_mps2) and g_mps2 > 0.0):
+            raise ValueError(f"g_mps2 must be > 0, got {g_mps2!r}")
+        if density_override_kgpm3 is not None and not (math.isfinite(density_override_kgpm3) and density_override_kgpm3 > 0.0):
+            raise ValueError(f"density_override_kgpm3 must be > 0 or None, got {density_override_kgpm3!r}")
+        wind = np.asarray(wind_ned_mps, dtype=float)
+        if wind.shape != (3,) or not np.all(np.isfinite(wind)):
+            raise ValueError(f"wind_ned_mps must be 3 finite numbers, got {wind_ned_mps!r}")
+        if validity is None:
+            validity = getattr(aero, "validity", None)
+        if validity is None:
+            raise ValueError("a validity range is required (none given and the aero model has none)")
+        self.name = str(name)
+        self.mass_props = mass_props
+        self.aero = aero
+        self.propulsion = propulsion
+        self.actuators = actuators
+        self.validity = validity
+        self.g = float(g_mps2)
+        self.density_override_kgpm3 = None if density_override_kgpm3 is None else float(density_override_kgpm3)
+        self.nominal = nominal
+        self.source = str(source)
+        self._atm = _shared_atmosphere_table()
+        self._wind = wind.copy()
+        self._fast = isinstance(aero, sdm.StabilityDerivativeModel) and _is_throttle_thrust(propulsion)
+        self._alpha_dot = hasattr(aero, "alpha_dot_sensitivity")
+        self._check_alpha_dot_bracket()
+        if self._fast:
+            self._params = self._build_params()
+        self._air = AirData(np.zeros(3), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+
+    # -------------------------------------------------------------- construction helpers
+    def _build_params(self):
+        p = self.propulsion
+        thr = np.array([p.max_thrust_n, p.rho_ref_kgpm3, p.density_exponent, p.offset_z_m,
+                        p.throttle_min, p.throttle_max])
+        cst = np.array([self.mass_props.mass_kg, self.g,
+                        -1.0 if self.density_override_kgpm3 is None else self.density_override_kgpm3,
+                        self._wind[0], self._wind[1], self._wind[2], ATM_H0_M, 1.0 / ATM_DH_M, float(ATM_N)])
+        return (self.aero.to_array(), thr, cst, self.mass_props.inertia_frd_kgm2.copy(),
+                self.mass_props.inertia_inv.copy(), self._atm, np.zeros(12), np.zeros(3), np.zeros(3))
+
+    def _check_alpha_dot_bracket(self):
+        """Refuse a model whose α̇ bracket 1 − Z_ẇ/m could approach 0 (module docstring)."""
+        if not self._alpha_dot:
+            return
+        rho_max = self.density_override_kgpm3 or float(np.max(self._atm[0]))
+        v = 100.0
+        air = AirData(np.array([v, 0.0, 0.0]), v, 0.0, 0.0, 0.3, 0.5 * rho_max * v * v, rho_max, 1e5, 340.0, 0.0)
+        df, _ = self.aero.alpha_dot_sensitivity(air)
+        ratio = abs(df[2] / v) / self.mass_props.mass_kg  # |Z_ẇ| / m, independent of V
+        if ratio >= 0.5:
+            raise ValueError(f"|Z_wdot|/m = {ratio:.3f} >= 0.5 at rho = {rho_max:.3f} kg/m^3: the alpha-dot "
+                             "term is too large for the implicit solve (check C_L_alphadot and the mass)")
+
+    def with_density_override(self, density_kgpm3):
+        """A copy of this plant with ρ fixed to ``density_kgpm3`` [kg/m³] (None: back to US76)."""
+        return FixedWingPlant(name=self.name, mass_props=self.mass_props, aero=self.aero,
+                              propulsion=self.propulsion, actuators=self.actuators, validity=self.validity,
+                              g_mps2=self.g, density_override_kgpm3=density_kgpm3, wind_ned_mps=self._wind,
+                              nominal=self.nominal, source=self.source)
+
+    @property
+    def wind_ned_mps(self):
+        """Steady wind [m/s] NED (a copy)."""
+        return self._wind.copy()
+
+    def set_wind_ned(self, wind_ned_mps):
+        """Change the steady wind [m/s] NED in place (cheap; for gust/wind scenarios)."""
+        wind = np.asarray(wind_ned_mps, dtype=float)
+        if wind.shape != (3,) or not np.all(np.isfinite(wind)):
+            raise ValueError(f"wind_ned_mps must be 3 finite numbers, got {wind_ned_mps!r}")
+        self._wind[:] = wind
+        if self._fast:
+            self._params[2][C_WN:C_WD + 1] = wind
+
+    def kernel_params(self):
+        """Parameter tuple of :func:`sd_plant_rhs_py` (None for non-kernel aero models)."""
+        return self._params if self._fast else None
+
+    # -------------------------------------------------------------- plant protocol
+    def rhs(self, t, x, u, out):
+        """Write ẋ (13,) into ``out`` for state ``x`` (13,) and deflections ``u`` (4,); returns ``out``."""
+        if self._fast:
+            return sd_plant_rhs(t, x, u, self._params, out)
+        return self._rhs_generic(x, u, out)
+
+    def post_step(self, x):
+        """Renormalize the attitude quaternion in place."""
+        rigid_body.normalize_quaternion(x)
+
+    def _rhs_generic(self, x, u, out):
+        air = self.air_data(x, self._air)
+        omega = x[10:13]
+        f_a, m_a = self.aero.forces_moments_frd(air, omega, u)
+        f_p, m_p = self.propulsion.forces_moments_frd(air, u[THROTTLE])
+        force = f_a + f_p
+        moment = m_a + m_p
+        rigid_body.derivatives(x, force, moment, self.mass_props, self.g, out)
+        if self._alpha_dot:
+            df, dm = self.aero.alpha_dot_sensitivity(air)
+            self._apply_alpha_dot(x, air, df, dm, out)
+        return out
+
+    def _apply_alpha_dot(self, x, air, df, dm, out):
+        ua, _, wa = air.v_air_frd_mps
+        w_frd = x[7:10] - air.v_air_frd_mps
+        p, q, r = x[10], x[11], x[12]
+        vuw2 = ua * ua + wa * wa
+        uda0 = out[7] + (q * w_frd[2] - r * w_frd[1])
+        wda0 = out[9] + (p * w_frd[1] - q * w_frd[0])
+        m = self.mass_props.mass_kg
+        alpha_dot = ((ua * wda0 - wa * uda0) / vuw2) / (1.0 - (ua * df[2] - wa * df[0]) / (m * vuw2))
+        out[7:10] += df * (alpha_dot / m)
+        out[10:13] += self.mass_props.inertia_inv @ (dm * alpha_dot)
+        return alpha_dot
+
+    # -------------------------------------------------------------- queries (not the hot path)
+    def atmosphere(self, altitude_m):
+        """(ρ [kg/m³], a [m/s], p [Pa]) the plant uses at ``altitude_m`` (override applied to ρ)."""
+        s = (altitude_m - ATM_H0_M) / ATM_DH_M
+        i = min(max(int(math.floor(s)), 0), ATM_N - 2)
+        f = s - i
+        rho, a, p = (self._atm[:, i] + f * (self._atm[:, i + 1] - self._atm[:, i]))
+        if self.density_override_kgpm3 is not None:
+            rho = self.density_override_kgpm3
+        return float(rho), float(a), float(p)
+
+    def air_data(self, x, out=None):
+        """:class:`~flight_sim.aero.base.AirData` of state ``x`` (α̇ left 0); fills ``out`` when given."""
+        dcm = frames.dcm_frd_from_ned(x[3:7])
+        v_air = x[7:10] - dcm @ self._wind
+        h = -float(x[2])
+        rho, a, p = self.atmosphere(h)
+        vel = float(math.sqrt(v_air @ v_air))
+        alpha = math.atan2(v_air[2], v_air[0])
+        beta = math.asin(v_air[1] / vel)
+        if out is None:
+            return AirData(v_air, vel, alpha, beta, vel / a, 0.5 * rho * vel * vel, rho, p, a, h)
+        out.v_air_frd_mps = v_air
+        out.airspeed_mps = vel
+        out.alpha_rad = alpha
+        out.beta_rad = beta
+        out.mach = vel / a
+        out.qbar_pa = 0.5 * rho * vel * vel
+        out.rho_kgpm3 = rho
+        out.pressure_pa = p
+        out.sound_speed_mps = a
+        out.altitude_m = h
+        out.alpha_dot_radps = 0.0
+        return out
+
+    def check_validity(self, x):
+        """:class:`ValidityStatus` of state ``x``: α, β, Mach against the data range, altitude against
+        the atmosphere table [−1 km, 32 km]."""
+        air = self.air_data(x)
+        reasons = list(self.validity.violations(air.alpha_rad, air.beta_rad, air.mach))
+        h_top = ATM_H0_M + (ATM_N - 1) * ATM_DH_M
+        if not ATM_H0_M <= air.altitude_m <= h_top:
+            reasons.append(f"altitude {air.altitude_m:.0f} m outside the atmosphere table [{ATM_H0_M:g}, {h_top:g}] m")
+        return ValidityStatus(not reasons, tuple(reasons), air.alpha_rad, air.beta_rad, air.mach, air.altitude_m)
+
+    def forces_moments(self, x, u):
+        """Total non-gravity force [N] and moment about the CG [N m] in FRD, α̇ included, plus α̇ [rad/s].
+
+        Returns ``(force_frd (3,), moment_frd (3,), alpha_dot_radps)``; used for outputs (load factor,
+        Γ_z), trim and tests (not the hot path).
+        """
+        air = self.air_data(x)
+        f_a, m_a = self.aero.forces_moments_frd(air, x[10:13], u)
+        f_p, m_p = self.propulsion.forces_moments_frd(air, u[THROTTLE])
+        force, moment = f_a + f_p, m_a + m_p
+        alpha_dot = 0.0
+        if self._alpha_dot:
+            out = rigid_body.derivatives(x, force, moment, self.mass_props, self.g, np.empty(13))
+            df, dm = self.aero.alpha_dot_sensitivity(air)
+            alpha_dot = self._apply_alpha_dot(x, air, df, dm, out)
+            force = force + df * alpha_dot
+            moment = moment + dm * alpha_dot
+        return force, moment, alpha_dot
+
+    def channel_limits(self, neutral):
+        """Position limits as :class:`flight_sim.simulation.ChannelLimits` (neutral = trim inputs (4,))."""
+        from flight_sim.simulation import ChannelLimits
+
+        a = self.actuators
+        return tuple(ChannelLimits(CONTROL_NAMES[i], a.lower[i], a.upper[i], float(neutral[i])) for i in range(4))
+
+    def __repr__(self):
+        rho = "US76" if self.density_override_kgpm3 is None else f"rho={self.density_override_kgpm3:g} kg/m^3"
+        return f"FixedWingPlant({self.name!r}, m={self.mass_props.mass_kg:g} kg, {type(self.aero).__name__}, {rho})"
+
+
+def _is_throttle_thrust(propulsion):
+    from flight_sim.propulsion import ThrottleThrust
+
+    return isinstance(propulsion, ThrottleThrust)
+
+
+# ----------------------------------------------------------------------------------------------
+# Loading
+
+
+AERO_MODELS = ("coefficient", "stability_derivative")
+
+#: YAML keys of ``aero`` (model: stability_derivative): key -> (field, min, max).
+_SD_KEYS = (
+    ("s_ref_m2", "s_ref_m2", 0.0, None), ("cbar_m", "cbar_m", 0.0, None), ("span_m", "span_m", 0.0, None),
+    ("mach_ref", "mach_ref", 0.0, None),
+    ("CL0", "cl0", None, None), ("CL_alpha", "cl_alpha", None, None), ("CL_mach", "cl_mach", None, None),
+    ("CL_q", "cl_q", None, None), ("CL_alphadot", "cl_alphadot", None, None), ("CL_de", "cl_de", None, None),
+    ("CD_min", "cd_min", -1.0, None), ("K_polar", "k_polar", -1.0, None), ("CL_min", "cl_min", None, None),
+    ("CD_mach", "cd_mach", None, None), ("CD_de", "cd_de", None, None),
+    ("Cm0", "cm0", None, None), ("Cm_alpha", "cm_alpha", None, None), ("Cm_mach", "cm_mach", None, None),
+    ("Cm_q", "cm_q", None, None), ("Cm_alphadot", "cm_alphadot", None, None), ("Cm_de", "cm_de", None, None),
+    ("CY_beta", "cy_beta", None, None), ("CY_p", "cy_p", None, None), ("CY_r", "cy_r", None, None),
+    ("CY_da", "cy_da", None, None), ("CY_dr", "cy_dr", None, None),
+    ("Cl_beta", "cl_beta", None, None), ("Cl_p", "cl_p", None, None), ("Cl_r", "cl_r", None, None),
+    ("Cl_da", "cl_da", None, None), ("Cl_dr", "cl_dr", None, None),
+    ("Cn_beta", "cn_beta", None, None), ("Cn_p", "cn_p", None, None), ("Cn_r", "cn_r", None, None),
+    ("Cn_da", "cn_da", None, None), ("Cn_dr", "cn_dr", None, None),
+)
+
+
+def _load_sd_aero(r):
+    r.string("model", choices=("stability_derivative",))
+    kw = {}
+    for key, field, lo, hi in _SD_KEYS:
+        if lo == 0.0:
+            kw[field] = r.number(key, min=0.0, min_exclusive=True)
+        elif lo == -1.0:
+            kw[field] = r.number(key, min=0.0)
+        else:
+            kw[field] = r.number(key)
+    r.finish()
+    return sdm.StabilityDerivativeModel(**kw)
+
+
+def _load_actuators(r):
+    lower, upper, rate = [], [], []
+    for ch, unit in zip(CONTROL_NAMES, CONTROL_UNITS):
+        c = r.section(ch)
+        if unit == "rad":
+            lo = c.angle("min", min_deg=-90.0, max_deg=90.0)
+            hi = c.angle("max", min_deg=-90.0, max_deg=90.0)
+            rt = math.radians(c.number("rate_deg_s", min=0.0, min_exclusive=True))
+        else:
+            lo = c.number("min", min=0.0, max=1.0)
+            hi = c.number("max", min=0.0, max=1.0)
+            rt = c.number("rate_per_s", min=0.0, min_exclusive=True)
+        c.finish()
+        if not lo < hi:
+            raise c.error("max" + ("_deg" if unit == "rad" else ""), "must be greater than min")
+        lower.append(lo)
+        upper.append(hi)
+        rate.append(rt)
+    r.finish()
+    return ActuatorLimits(tuple(lower), tuple(upper), tuple(rate))
+
+
+def _load_validity(r):
+    a_lo = r.angle("alpha_min", min_deg=-90.0, max_deg=90.0)
+    a_hi = r.angle("alpha_max", min_deg=-90.0, max_deg=90.0)
+    b_lo = r.angle("beta_min", min_deg=-90.0, max_deg=90.0)
+    b_hi = r.angle("beta_max", min_deg=-90.0, max_deg=90.0)
+    m_lo = r.number("mach_min", min=0.0)
+    m_hi = r.number("mach_max", min=0.0, min_exclusive=True)
+    r.finish()
+    if not a_lo < a_hi:
+        raise r.error("alpha_max_deg", "must be greater than alpha_min_deg")
+    if not b_lo < b_hi:
+        raise r.error("beta_max_deg", "must be greater than beta_min_deg")
+    if not m_lo < m_hi:
+        raise r.error("mach_max", "must be greater than mach_min")
+    return ValidityRange(a_lo, a_hi, b_lo, b_hi, m_lo, m_hi)
+
+
+def load(reader):
+    """Build a :class:`FixedWingPlant` from a whole vehicle file (``type: fixed_wing``).
+
+    Keys (see ``config/vehicles/b747_cruise.yaml``): ``type``, ``name``, ``mass_kg``, ``inertia``
+    {``ixx_kgm2``, ``iyy_kgm2``, ``izz_kgm2``, ``ixz_kgm2`` (∫xz dm, Etkin's sign), optional ``ixy_kgm2``,
+    ``iyz_kgm2``}, optional ``g_mps2``, optional ``atmosphere`` {``density_override_kgpm3``}, ``aero``
+    {``model``: coefficient | stability_derivative, ...}, ``propulsion`` (:func:`flight_sim.propulsion.load`),
+    ``actuators`` {elevator/aileron/rudder: ``min_deg``, ``max_deg``, ``rate_deg_s``; throttle: ``min``,
+    ``max``, ``rate_per_s``}, ``validity`` (optional when the aero model carries its own) {``alpha_min_deg``,
+    ``alpha_max_deg``, ``beta_min_deg``, ``beta_max_deg``, ``mach_min``, ``mach_max``}, optional
+    ``nominal`` {``altitude_m``, ``airspeed_mps``}.
+
+    Every problem raises one :class:`~flight_sim.config.ConfigError` naming file and key; the plant is
+    built only after the whole file validated (nothing half-loaded).
+    """
+    reader.string("type", choices=("fixed_wing",))
+    name = reader.string("name")
+    mass = reader.number("mass_kg", min=0.0, min_exclusive=True)
+    ir = reader.section("inertia")
+    ixx = ir.number("ixx_kgm2", min=0.0, min_exclusive=True)
+    iyy = ir.number("iyy_kgm2", min=0.0, min_exclusive=True)
+    izz = ir.number("izz_kgm2", min=0.0, min_exclusive=True)
+    ixz = ir.number("ixz_kgm2", 0.0)
+    ixy = ir.number("ixy_kgm2", 0.0)
+    iyz = ir.number("iyz_kgm2", 0.0)
+    ir.finish()
+    j = rigid_body.inertia_tensor(ixx, iyy, izz, ixz, ixy, iyz)
+    eig = np.linalg.eigvalsh(j)
+    if eig[0] <= 0.0:
+        raise ir.error(None, f"inertia tensor is not positive definite (eigenvalues {', '.join(f'{e:.4g}' for e in eig)} kg m^2)")
+    if not (ixx + iyy >= izz and iyy + izz >= ixx and izz + ixx >= iyy):
+        raise ir.error(None, "principal moments violate the triangle inequality (ixx + iyy >= izz etc.): not a physical body")
+    g = reader.number("g_mps2", G0, min=0.0, min_exclusive=True)
+    rho_override = None
+    if reader.has("atmosphere"):
+        ar = reader.section("atmosphere")
+        rho_override = ar.number("density_override_kgpm3", None, min=0.0, min_exclusive=True)
+        ar.finish()
+    aero_r = reader.section("aero")
+    kind = aero_r.string("model", choices=AERO_MODELS)
+    if kind == "stability_derivative":
+        aero = _load_sd_aero(aero_r)
+    else:
+        from flight_sim.aero import coefficient_model
+
+        aero = coefficient_model.load(aero_r)
+    from flight_sim import propulsion as propulsion_module
+
+    prop = propulsion_module.load(reader.section("propulsion"))
+    actuators = _load_actuators(reader.section("actuators"))
+    validity = None
+    if reader.has("validity") or getattr(aero, "validity", None) is None:
+        validity = _load_validity(reader.section("validity"))
+    nominal = None
+    if reader.has("nominal"):
+        nr = reader.section("nominal")
+        nominal = NominalCondition(nr.number("altitude_m", min=-1000.0, max=32000.0),
+                                   nr.number("airspeed_mps", min=0.0, min_exclusive=True))
+        nr.finish()
+    reader.finish()
+    try:
+        mass_props = rigid_body.MassProperties(mass, j)
+        return FixedWingPlant(name=name, mass_props=mass_props, aero=aero, propulsion=prop, actuators=actuators,
+                              validity=validity, g_mps2=g, density_override_kgpm3=rho_override, nominal=nominal,
+                              source=reader.file)
+    except ValueError as exc:
+        raise ConfigError(reader.file, "aero", str(exc)) from None
