@@ -21,7 +21,8 @@ LQR (the seed's method 4) uses python-control ``lqr`` on the same four models wi
 ``Q = diag(1/x_max²)``, ``R = 1/u_max²`` from the gains file.
 
 The nonlinear law (:class:`QuadrotorController`) applies the same K in the heading frame (position
-and velocity errors rotated by ψ), with the tilt and speed limits, a 1/(cos φ cos θ) thrust correction
+and velocity errors rotated by ψ), with the tilt, horizontal and vertical speed limits (each loop's
+position gain turns into a limited velocity command, identical to K below the limits), a 1/(cos φ cos θ) thrust correction
 and a prioritised allocation through the mixer inverse (roll/pitch first, then collective thrust, then
 yaw) so attitude control survives rotor saturation.
 """
@@ -130,16 +131,19 @@ class LqrSpec:
 
 @dataclass(frozen=True)
 class ControlLimits:
-    """Nonlinear-law limits: tilt command [rad] in (0, 80°], horizontal speed command [m/s] > 0."""
+    """Nonlinear-law limits: tilt command [rad] in (0, 80°], horizontal speed command [m/s] per
+    heading-frame axis > 0, vertical speed command [m/s] > 0."""
 
     max_tilt_rad: float = math.radians(30.0)
     max_speed_mps: float = 2.0
+    max_vertical_speed_mps: float = 1.5
 
     def __post_init__(self):
         _check_positive("max_tilt_rad", self.max_tilt_rad)
         if self.max_tilt_rad > math.radians(80.0):
             raise ValueError(f"max_tilt_rad must be at most 80 deg, got {math.degrees(self.max_tilt_rad):.1f} deg")
         _check_positive("max_speed_mps", self.max_speed_mps)
+        _check_positive("max_vertical_speed_mps", self.max_vertical_speed_mps)
 
 
 @dataclass(frozen=True)
@@ -465,7 +469,15 @@ class QuadrotorController:
         mc = -g.k_lon[2] * (theta - theta_c) - g.k_lon[3] * q
         nc = -g.k_spin[0] * _wrap(psi - psi_c) - g.k_spin[1] * r
         tilt = max(ct * cp, 0.5)  # thrust correction for the tilted rotor disk, limited at 60 deg
-        zc_force = (-par.mass_kg * par.g_mps2 - g.k_vert[0] * (zd - zc) - g.k_vert[1] * vd) / tilt
+        # ΔZ_c = −(K0 e_z + K1 ż) = −K1 (ż − ż_c), ż_c = −(K0/K1) e_z limited to the climb/sink rate.
+        c0, c1 = g.k_vert
+        if c1 != 0.0:
+            vz_max = self.limits.max_vertical_speed_mps
+            vz_c = min(max(-c0 / c1 * (zd - zc), -vz_max), vz_max)
+            dz = -c1 * (vd - vz_c)
+        else:
+            dz = -c0 * (zd - zc)
+        zc_force = (-par.mass_kg * par.g_mps2 + dz) / tilt
         desired = (zc_force, lc, mc, nc)
         f = allocate(par, desired)
         self.last_wrench_desired = np.array(desired)
@@ -552,7 +564,8 @@ def load_gains(name_or_path):
     lq.finish()
     lim = reader.section("limits")
     limits = ControlLimits(lim.angle("max_tilt", min_deg=0.0, max_deg=80.0),
-                           lim.number("max_speed_mps", min=0.0, min_exclusive=True))
+                           lim.number("max_speed_mps", min=0.0, min_exclusive=True),
+                           lim.number("max_vertical_speed_mps", min=0.0, min_exclusive=True))
     if limits.max_tilt_rad <= 0.0:
         raise lim.error("max_tilt_deg", "must be positive")
     lim.finish()

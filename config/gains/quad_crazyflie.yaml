@@ -15,5 +15,6 @@ lqr:
   vertical: {max_state: [0.2, 0.5], max_input: 0.1}
   spin: {max_state: [0.2, 1.0], max_input: 2.0e-4}
 limits:
-  max_tilt_deg: 30.0
-  max_speed_mps: 2.0
+  max_tilt_deg: 30.0             # [deg] roll/pitch command limit
+  max_speed_mps: 2.0             # [m/s] per heading-frame axis
+  max_vertical_speed_mps: 1.5    # [m/s] climb/sink

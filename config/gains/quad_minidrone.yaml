@@ -16,5 +16,6 @@ lqr:
   vertical: {max_state: [0.2, 0.5], max_input: 0.3}                      # (z m, w m/s), Z_c N
   spin: {max_state: [0.2, 1.0], max_input: 1.0e-3}                       # (psi rad, r rad/s), N_c N m
 limits:
-  max_tilt_deg: 30.0
-  max_speed_mps: 2.0
+  max_tilt_deg: 30.0             # [deg] roll/pitch command limit
+  max_speed_mps: 2.0             # [m/s] per heading-frame axis
+  max_vertical_speed_mps: 1.5    # [m/s] climb/sink

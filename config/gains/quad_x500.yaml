@@ -14,5 +14,6 @@ lqr:
   vertical: {max_state: [0.2, 0.5], max_input: 8.0}
   spin: {max_state: [0.2, 1.0], max_input: 0.3}
 limits:
-  max_tilt_deg: 30.0
-  max_speed_mps: 3.0
+  max_tilt_deg: 30.0             # [deg] roll/pitch command limit
+  max_speed_mps: 3.0             # [m/s] per heading-frame axis
+  max_vertical_speed_mps: 2.0    # [m/s] climb/sink
