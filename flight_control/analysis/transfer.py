@@ -1,0 +1,183 @@
+"""Transfer functions, the seed's normalized forms, static gains and step information.
+
+Transfer functions, step responses, step information and root loci come from python-control
+(``control`` 0.10.2); this module adds named selection from a
+:class:`~flight_control.analysis.linear_model.LinearModel`, the seed-000 "K (T s + 1) /
+(s²/ω² + 2ξ s/ω + 1)" form and step information on a fine time grid.
+
+Seed form (seed 000, "Calculus of the transfer function q/δm" and "α/δm", "Γz/δm")::
+
+    G(s) = K · (1 + n1 s + n2 s² + …) / (1 + d1 s + d2 s²)        (constant terms normalized to 1)
+    K = G(0),  ω = 1/√d2,  ξ = d1 ω / 2
+    first-order numerator:   T = n1                    (q/δm: K3 (T_α s + 1))
+    second-order numerator:  τ_z = n1, ω_z = 1/√(−n2)  (Γz/δm: K1 (−s²/ω_z² + τ_z s + 1))
+
+Step information: the 5 % and 2 % settling times need a fine time grid (python-control's default
+grid is too coarse for them); :func:`step_info` uses ``dt = 1 ms`` by default, as the seed's
+``step(TaDm_tf, [0:0.001:20])``.
+"""
+from dataclasses import dataclass
+import math
+
+import numpy as np
+
+
+def _control():
+    import control
+
+    return control
+
+
+def state_space(model, output, input_):
+    """SISO python-control ``StateSpace`` from ``input_`` to ``output`` (names or indices).
+
+    ``output`` may name an output of the model or, when it is not one, a state (C row = unit vector).
+    """
+    control = _control()
+    j = model.input_index(input_)
+    if isinstance(output, str) and output not in model.y_names:
+        i = model.state_index(output)
+        c = np.zeros((1, model.n_states))
+        c[0, i] = 1.0
+        d = np.zeros((1, 1))
+    else:
+        k = model.output_index(output)
+        c = model.C[k:k + 1, :]
+        d = model.D[k:k + 1, j:j + 1]
+    return control.ss(model.A, model.B[:, j:j + 1], c, d)
+
+
+def transfer_function(model, output, input_, minimal=False, tol=1e-9):
+    """SISO python-control ``TransferFunction`` output/input (``minreal`` when ``minimal``)."""
+    control = _control()
+    g = control.ss2tf(state_space(model, output, input_))
+    if minimal:
+        g = control.minreal(g, tol=tol, verbose=False)
+    return g
+
+
+def static_gain(model_or_tf, output=None, input_=None):
+    """Static (DC) gain G(0) (python-control ``dcgain``); inf/nan for a pole at the origin."""
+    control = _control()
+    g = model_or_tf if output is None else state_space(model_or_tf, output, input_)
+    return float(np.real(control.dcgain(g)))
+
+
+@dataclass(frozen=True)
+class SeedForm:
+    """G(s) = K · N(s) / D(s) with N(0) = D(0) = 1 (seed 000 form, see module docstring).
+
+    gain : K = G(0)
+    numerator, denominator : normalized coefficients, ascending powers (first entry 1)
+    wn_radps, zeta : ω and ξ of a second-order denominator (nan otherwise)
+    time_constant_s : T of a first-order numerator (nan otherwise)
+    tau_z_s, omega_z_radps : τ_z and ω_z of a second-order numerator (nan otherwise; ω_z is nan when
+        n2 > 0, i.e. complex zeros)
+    """
+
+    gain: float
+    numerator: tuple
+    denominator: tuple
+    wn_radps: float
+    zeta: float
+    time_constant_s: float
+    tau_z_s: float
+    omega_z_radps: float
+
+    def to_dict(self):
+        fin = lambda v: None if not math.isfinite(v) else float(v)  # noqa: E731
+        return {"gain": fin(self.gain), "numerator": [float(c) for c in self.numerator],
+                "denominator": [float(c) for c in self.denominator], "wn": fin(self.wn_radps),
+                "zeta": fin(self.zeta), "T": fin(self.time_constant_s), "tau_z": fin(self.tau_z_s),
+                "omega_z": fin(self.omega_z_radps)}
+
+
+def _coeffs(tf):
+    num = np.atleast_1d(np.squeeze(np.asarray(tf.num[0][0], dtype=float)))
+    den = np.atleast_1d(np.squeeze(np.asarray(tf.den[0][0], dtype=float)))
+    num = np.trim_zeros(np.where(np.abs(num) < 1e-12 * max(1.0, np.max(np.abs(num))), 0.0, num), "f")
+    return (num if num.size else np.zeros(1)), den
+
+
+def seed_form(tf):
+    """:class:`SeedForm` of a SISO transfer function (ValueError if G(0) is not finite/nonzero)."""
+    num, den = _coeffs(tf)
+    n0, d0 = num[-1], den[-1]
+    if d0 == 0.0 or n0 == 0.0:
+        raise ValueError("seed form needs nonzero constant terms in numerator and denominator "
+                         "(no pole or zero at the origin); reduce the model first")
+    n = tuple(float(c) for c in (num / n0)[::-1])
+    d = tuple(float(c) for c in (den / d0)[::-1])
+    wn = zeta = t = tau = wz = math.nan
+    if len(d) == 3 and d[2] > 0:
+        wn = 1.0 / math.sqrt(d[2])
+        zeta = d[1] * wn / 2.0
+    if len(n) == 2:
+        t = n[1]
+    if len(n) == 3:
+        tau = n[1]
+        wz = 1.0 / math.sqrt(-n[2]) if n[2] < 0 else math.nan
+    return SeedForm(float(n0 / d0), n, d, wn, zeta, t, tau, wz)
+
+
+@dataclass(frozen=True)
+class StepInfo:
+    """Step-response figures (python-control ``step_info`` on a fine grid).
+
+    overshoot_pct [%], rise_time_s (10–90 %), settling_5pct_s, settling_2pct_s, peak, peak_time_s,
+    steady_state (final value), dt_s (grid step used), t_final_s.
+    """
+
+    overshoot_pct: float
+    rise_time_s: float
+    settling_5pct_s: float
+    settling_2pct_s: float
+    peak: float
+    peak_time_s: float
+    steady_state: float
+    dt_s: float
+    t_final_s: float
+
+    def to_dict(self):
+        return {k: float(v) for k, v in self.__dict__.items()}
+
+
+def step_info(sys, t_final_s=None, dt_s=1e-3):
+    """:class:`StepInfo` of a SISO system on ``np.arange(0, t_final, dt)``.
+
+    ``t_final_s`` defaults to 10 time constants of the slowest stable pole (at least 1 s, at most
+    2000 s).  The final value is G(0) for a stable system.
+    """
+    control = _control()
+    if t_final_s is None:
+        poles = np.asarray(control.poles(sys))
+        stable = [-p.real for p in poles if p.real < -1e-12]
+        slow = min(stable) if stable else 0.1
+        t_final_s = float(min(max(10.0 / slow, 1.0), 2000.0))
+    t = np.arange(0.0, t_final_s + 0.5 * dt_s, dt_s)
+    i5 = control.step_info(sys, timepts=t, SettlingTimeThreshold=0.05)
+    i2 = control.step_info(sys, timepts=t, SettlingTimeThreshold=0.02)
+    return StepInfo(float(i5["Overshoot"]), float(i5["RiseTime"]), float(i5["SettlingTime"]),
+                    float(i2["SettlingTime"]), float(i5["Peak"]), float(i5["PeakTime"]),
+                    float(i5["SteadyStateValue"]), float(dt_s), float(t_final_s))
+
+
+def step_response(sys, t_final_s, dt_s=1e-3):
+    """(t [s], y) of the unit step response on a fine grid (python-control ``step_response``)."""
+    control = _control()
+    t = np.arange(0.0, t_final_s + 0.5 * dt_s, dt_s)
+    r = control.step_response(sys, timepts=t)
+    return np.asarray(r.time), np.asarray(r.outputs).reshape(-1)
+
+
+def poles_zeros(sys):
+    """(poles, zeros) as complex arrays (python-control)."""
+    control = _control()
+    return np.asarray(control.poles(sys)), np.asarray(control.zeros(sys))
+
+
+def root_locus(sys, gains=None):
+    """Root-locus branches: ``(gains (k,), roots (k, n))`` from python-control ``root_locus_map``."""
+    control = _control()
+    data = control.root_locus_map(sys, gains=gains)
+    return np.asarray(data.gains), np.asarray(data.loci)
