@@ -76,15 +76,29 @@ def quat_from_euler(phi, theta, psi):
     ])
 
 
-def euler_from_quat(q):
-    """3-2-1 Euler angles (φ, θ, ψ) [rad] of a quaternion [w, x, y, z].
+#: |sin θ| above which :func:`euler_from_quat` treats the attitude as gimbal-locked (θ within ~1.4e-6 rad of
+#: ±90°, where the general formulas lose all their digits).
+GIMBAL_LOCK_SIN = 1.0 - 1e-12
 
-    θ in [-π/2, π/2]; at the singularity (|θ| = 90°) φ and ψ are not separable and ψ absorbs the sum.
+
+def euler_from_quat(q):
+    """3-2-1 Euler angles (φ, θ, ψ) [rad] of a quaternion [w, x, y, z] (FRD relative to NED).
+
+    φ, ψ in (−π, π], θ in [−π/2, π/2].  At the singularity (|θ| = 90°, see :data:`GIMBAL_LOCK_SIN`) only
+    ψ − φ (θ = +90°) or ψ + φ (θ = −90°) is defined (seed 001's R_E^B with cos θ = 0); φ is then
+    returned as 0 and ψ carries that combination, so ``quat_from_euler(*euler_from_quat(q))`` is still
+    the attitude q.
     """
-    w, x, y, z = q
+    w, x, y, z = (float(c) for c in q)
     n = w * w + x * x + y * y + z * z
     sin_theta = 2.0 * (w * y - x * z) / n
-    sin_theta = min(1.0, max(-1.0, sin_theta))
+    if abs(sin_theta) >= GIMBAL_LOCK_SIN:
+        theta = math.copysign(0.5 * math.pi, sin_theta)
+        # cos θ = 0: R_E^B row 2 is [−sin(ψ ∓ φ), cos(ψ ∓ φ), 0] (∓ for θ = ±90°), so with φ := 0
+        # ψ = atan2(−R21, R22).
+        r21 = 2.0 * (x * y - w * z) / n
+        r22 = (w * w - x * x + y * y - z * z) / n
+        return 0.0, theta, math.atan2(-r21, r22)
     theta = math.asin(sin_theta)
     phi = math.atan2(2.0 * (w * x + y * z), w * w - x * x - y * y + z * z)
     psi = math.atan2(2.0 * (w * z + x * y), w * w + x * x - y * y - z * z)

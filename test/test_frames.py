@@ -228,3 +228,15 @@ def test_euler_rates_matrix_matches_quaternion_kinematics():
         e_minus = np.array(frames.euler_from_quat(rotated(-h)))
         rates = (e_plus - e_minus) / (2 * h)
         assert np.allclose(frames.euler_rates_matrix(phi, theta) @ omega, rates, atol=1e-6)
+
+
+@pytest.mark.parametrize("theta", [math.pi / 2, -math.pi / 2])
+def test_euler_at_the_singularity_keeps_the_attitude(theta):
+    """At θ = ±90° only ψ ∓ φ is defined: φ is reported as 0, ψ carries ψ − φ (θ = +90°) or ψ + φ
+    (θ = −90°), and the Euler angles still rebuild the same attitude."""
+    phi, psi = 0.3, 1.0
+    q = frames.quat_from_euler(phi, theta, psi)
+    e = frames.euler_from_quat(q)
+    expected_psi = psi - phi if theta > 0 else psi + phi
+    assert e == pytest.approx((0.0, theta, expected_psi), abs=1e-12)
+    assert np.allclose(frames.dcm_frd_from_ned(frames.quat_from_euler(*e)), frames.dcm_frd_from_ned(q), atol=1e-12)
