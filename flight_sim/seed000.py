@@ -369,6 +369,7 @@ class Seed000Vehicle:
     aero : CoefficientAeroModel;  propulsion : RocketThrust / ThrottleThrust or None
     mass_kg [kg], iyy_kgm2 [kg m²], g0_mps2 [m/s²]; rho_override_kgpm3 [kg/m³] or None;
     mach, altitude_m : the file's nominal flight condition (None if absent)
+    validity : the plant's validity range (α, β, Mach), checked by :meth:`trim`
     """
 
     aero: object
@@ -379,6 +380,7 @@ class Seed000Vehicle:
     rho_override_kgpm3: float | None = None
     mach: float | None = None
     altitude_m: float | None = None
+    validity: object = None
 
     def trim(self, mach=None, altitude_m=None, *, rho_override_kgpm3="file"):
         """:func:`trim_level` at (mach, altitude) (defaults: the file's condition and density option)."""
@@ -387,7 +389,8 @@ class Seed000Vehicle:
         if mach is None or altitude_m is None:
             raise ValueError("trim needs a Mach number and an altitude (the vehicle file gives none)")
         rho = self.rho_override_kgpm3 if rho_override_kgpm3 == "file" else rho_override_kgpm3
-        return trim_level(self.aero, self.mass_kg, mach, altitude_m, rho_override_kgpm3=rho, g0_mps2=self.g0_mps2)
+        return trim_level(self.aero, self.mass_kg, mach, altitude_m, rho_override_kgpm3=rho, g0_mps2=self.g0_mps2,
+                          validity=self.validity)
 
     def derivatives(self, trim, complete=False):
         """:func:`analytic_derivatives` of this vehicle at ``trim``."""
@@ -416,7 +419,8 @@ class Seed000Vehicle:
             mach = plant.nominal.airspeed_mps / atmosphere_at(alt)[2]
         return cls(aero=plant.aero, propulsion=plant.propulsion, mass_kg=plant.mass_props.mass_kg,
                    iyy_kgm2=float(plant.mass_props.inertia_frd_kgm2[1, 1]), g0_mps2=plant.g,
-                   rho_override_kgpm3=plant.density_override_kgpm3, mach=mach, altitude_m=alt)
+                   rho_override_kgpm3=plant.density_override_kgpm3, mach=mach, altitude_m=alt,
+                   validity=plant.validity)
 
 
 def load_seed000_vehicle(name_or_path, mach=None):

@@ -313,3 +313,31 @@ def load_model(name_or_path):
                            name=name, provenance=provenance, airspeed_mps=airspeed, g_mps2=g)
     except ValueError as exc:
         raise ConfigError(path, None, str(exc)) from None
+
+
+def as_linear_model(model, *, name=None, airspeed_mps=None, g_mps2=None):
+    """A :class:`LinearModel` from any object with ``A, B, C, D, x_names, x_units, u_names, y_names``
+    (e.g. :class:`flight_sim.linearize.LinearModel`); a :class:`LinearModel` is returned unchanged.
+
+    For a 12-state Euler model (``u, v, w`` among the states) with an operating point ``x0`` the
+    airspeed defaults to |(u0, v0, w0)|.
+    """
+    if isinstance(model, LinearModel):
+        return model
+    x_names = tuple(model.x_names)
+    y_names = tuple(getattr(model, "y_names", ()) or ())
+    c = np.asarray(model.C, dtype=float) if y_names else None
+    d = np.asarray(model.D, dtype=float) if y_names else None
+    if airspeed_mps is None:
+        x0 = getattr(model, "x0", None)
+        if x0 is not None and len(x0) == len(x_names) and "u" in x_names:
+            vel = np.array([x0[x_names.index(s)] for s in ("u", "v", "w") if s in x_names])
+            airspeed_mps = float(np.linalg.norm(vel)) or None
+        elif x0 is not None and len(x0) == len(x_names) and "V" in x_names and getattr(model, "x_units", ())[x_names.index("V")] == "m/s":
+            airspeed_mps = float(x0[x_names.index("V")]) or None
+    return LinearModel(np.asarray(model.A, dtype=float), np.asarray(model.B, dtype=float), c, d, x_names,
+                       tuple(model.x_units), tuple(model.u_names), y_names or None,
+                       u_units=tuple(getattr(model, "u_units", ("",) * len(model.u_names))),
+                       y_units=tuple(getattr(model, "y_units", ())) or None,
+                       name=name or getattr(model, "description", ""), provenance=getattr(model, "description", ""),
+                       airspeed_mps=airspeed_mps, g_mps2=g_mps2 or 9.80665)

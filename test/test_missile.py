@@ -1,0 +1,174 @@
+"""The seed-000 vehicle ``missile_m08`` in the full 6-DOF plant: its Jacobian against the seed's
+derivative formulas evaluated on the seed's table, its short period, a nonlinear elevator step against
+the linear model, the rocket thrust law, and vehicle-file validation.
+
+References: seed 000 numerical application (table: m = 1000 kg, C_zα = 37.34, C_zδm = 8.60,
+C_mq = −1011, k = 0.00024976, C_x0 = 0.35, ℓ_ref = 0.41 m, S = 0.132 m², I_yy = 4552 kg m²,
+X = −0.696 m, Y = −3.139 m) and its formulas ("Simplified longitudinal model"); issue 3 §3 asks the
+vehicle's numerical Jacobian to match those formulas within 0.5 % (m_α ≈ −32.3, short period near
+5.7 rad/s, ξ ≈ 0.14).
+"""
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from scipy.linalg import expm
+
+from flight_sim import seed000
+from flight_sim.config import ConfigError
+from flight_sim.integrate import RK4
+from flight_sim.vehicle import load_vehicle, vehicle_path
+
+SEED_RHO = 1.170
+
+
+@pytest.fixture(scope="module")
+def setup():
+    plant = load_vehicle("missile_m08").with_density_override(SEED_RHO)
+    sv = seed000.Seed000Vehicle.from_plant(plant, mach=0.8)
+    trim = sv.trim(0.8, 500.0, rho_override_kgpm3=SEED_RHO)
+    tau = plant.propulsion.throttle_for_thrust(trim.thrust_n, trim.pressure_pa)
+    a, b = seed000.plant_seed_form(plant, trim, tau)
+    return plant, sv, trim, tau, a, b
+
+
+def _table_formulas(trim):
+    """The seed's derivative formulas with the seed's table typed in here (not read from our files)."""
+    m, g0, s, l, iyy = 1000.0, 9.81, 0.132, 0.41, 4552.0
+    cza, czdm, cmq, k, cx0, x, y = 37.34, 8.60, -1011.0, 0.00024976, 0.35, -0.696, -3.139
+    v, q, a, f = trim.v_mps, trim.qbar_pa, trim.alpha_rad, trim.thrust_n
+    cz = (m * g0 - f * math.sin(a)) / (q * s)
+    cx = cx0 + k * cz * cz
+    cxa, cxdm = 2 * k * cz * cza, 2 * k * cz * czdm
+    cna = cxa * math.sin(a) + cza * math.cos(a)
+    cndm = cxdm * math.sin(a) + czdm * math.cos(a)
+    return {
+        "X_V": 2 * q * s * cx / (m * v), "X_gamma": g0 / v,
+        "X_alpha": f * math.sin(a) / (m * v) + q * s * cxa / (m * v),
+        "Z_V": 2 * q * s * cz / (m * v), "Z_alpha": f * math.cos(a) / (m * v) + q * s * cza / (m * v),
+        "Z_deltam": q * s * czdm / (m * v), "m_alpha": q * s * l * (x / l * cna) / iyy,
+        "m_q": q * s * l * l * cmq / (iyy * v), "m_deltam": q * s * l * (y / l * cndm) / iyy,
+    }
+
+
+def _from_matrix(a, b):
+    return {"X_V": -a[0, 0], "X_gamma": -a[0, 1], "X_alpha": -a[0, 2], "Z_V": a[1, 0], "Z_alpha": a[1, 2],
+            "Z_deltam": b[1, 0], "m_alpha": a[3, 2], "m_q": a[3, 3], "m_deltam": b[3, 0]}
+
+
+def test_plant_jacobian_matches_seed_formulas_on_the_table(setup):
+    _, _, trim, _, a, b = setup
+    ref = _table_formulas(trim)
+    got = _from_matrix(a, b)
+    for key, value in ref.items():
+        # 0.5 % (issue 3 §3); m_alpha 1.2 %: the seed's C_Nα holds the α rotation fixed, the model
+        # differentiates it completely (+0.9 %, derived in flight_sim/seed000.py and docs/seed000_findings.md)
+        tol = 1.2e-2 if key == "m_alpha" else 5e-3
+        assert got[key] == pytest.approx(value, rel=tol), key
+    assert got["m_alpha"] == pytest.approx(-32.3, rel=1.2e-2)
+    # structure of the seed's model: theta column zero; the z column only holds the rocket's
+    # (P_e - P_a) A_e pressure term, dF/dz = A_e * rho g = 0.01 * 11.5 N/m (density overridden)
+    assert np.max(np.abs(a[:, 4])) < 1e-12
+    assert a[0, 5] == pytest.approx(0.01 * 1.1673 * 9.81 / (1000.0 * trim.v_mps), rel=0.02)
+    assert np.max(np.abs(a[1:4, 5])) < 1e-7
+    assert a[5, 1] == pytest.approx(trim.v_mps, rel=1e-7) and a[4, 3] == pytest.approx(1.0, rel=1e-9)
+
+
+def test_plant_jacobian_matches_complete_analytic_derivative(setup):
+    plant, sv, trim, _, a, b = setup
+    d = sv.derivatives(trim, complete=True)
+    a_an, b_an = seed000.state_space(d, with_throttle=True)
+    mask = np.abs(a_an) > 1e-6
+    assert np.allclose(a[mask], a_an[mask], rtol=5e-5)
+    assert np.allclose(b[np.abs(b_an) > 1e-6], b_an[np.abs(b_an) > 1e-6], rtol=5e-5)
+
+
+def test_point_model_and_6dof_plant_give_the_same_jacobian(setup):
+    _, sv, trim, _, a, b = setup
+    a_p, b_p = sv.point_model(trim).linearize(trim)
+    assert np.allclose(a, a_p, rtol=1e-4, atol=1e-7)
+    assert np.allclose(b, b_p, rtol=1e-4, atol=1e-7)
+
+
+def test_vehicle_short_period_follows_the_table(setup):
+    _, _, trim, _, a, _ = setup
+    ref = _table_formulas(trim)
+    wn_ref = math.sqrt(-ref["Z_alpha"] * ref["m_q"] - ref["m_alpha"])
+    zeta_ref = (ref["Z_alpha"] - ref["m_q"]) / (2 * wn_ref)
+    lam = np.linalg.eigvals(a[2:4, 2:4])
+    wn = abs(lam[0])
+    zeta = -lam[0].real / wn
+    assert wn == pytest.approx(wn_ref, rel=6e-3)
+    assert zeta == pytest.approx(zeta_ref, rel=6e-3)
+    assert wn == pytest.approx(5.7, abs=0.1) and zeta == pytest.approx(0.14, abs=0.01)
+
+
+def test_rocket_thrust_law(setup):
+    plant, _, trim, tau, _, _ = setup
+    r = plant.propulsion
+    # F = q_e g0 ISP + (P_e - P_a) A_e (seed 000), by hand with the file's numbers
+    q_e = 0.0 + tau * (2.0 - 0.0)
+    assert r.thrust_n(tau, trim.pressure_pa) == pytest.approx(q_e * 9.81 * 250.0 + (95000.0 - trim.pressure_pa) * 0.01, rel=1e-12)
+    assert r.thrust_n(tau, trim.pressure_pa) == pytest.approx(trim.thrust_n, rel=1e-12)
+    with pytest.raises(ValueError, match="not reachable"):
+        r.throttle_for_thrust(1e5, trim.pressure_pa)
+
+
+def test_elevator_step_nonlinear_agrees_with_linear(setup):
+    """0.5° elevator step from trim: α and q of the 6-DOF RK4 simulation within 5 % of the linear
+    model's response over 5 s (issue 3 §8)."""
+    plant, _, trim, tau, a, b = setup
+    x, u = seed000.trim_state_13(trim, tau)
+    du = math.radians(0.5)
+    u = u.copy()
+    u[0] += du
+    dt, n = 0.005, 1000
+    rk = RK4(plant.rhs, 13, plant.post_step)
+    alpha_nl, q_nl = [], []
+    for i in range(n):
+        rk.step(i * dt, x, u, dt)
+        air = plant.air_data(x)
+        alpha_nl.append(air.alpha_rad - trim.alpha_rad)
+        q_nl.append(x[11])
+    # exact discretization of the linear model for a step input
+    m = np.zeros((7, 7))
+    m[:6, :6], m[:6, 6] = a, b[:, 0] * du
+    phi = expm(m * dt)
+    z = np.zeros(7)
+    z[6] = 1.0
+    alpha_l, q_l = [], []
+    for _ in range(n):
+        z = phi @ z
+        alpha_l.append(z[2])
+        q_l.append(z[3])
+    for nl, lin in ((alpha_nl, alpha_l), (q_nl, q_l)):
+        nl, lin = np.array(nl), np.array(lin)
+        assert np.max(np.abs(nl - lin)) <= 0.05 * np.max(np.abs(lin))
+
+
+def _write(tmp_path, mutate):
+    data = yaml.safe_load(Path(vehicle_path("missile_m08")).read_text())
+    mutate(data)
+    p = tmp_path / "bad_missile.yaml"
+    p.write_text(yaml.safe_dump(data))
+    return p
+
+
+@pytest.mark.parametrize("mutate, key", [
+    (lambda d: d["aero"].update(cz_alpah=37.34), "aero.cz_alpah"),
+    (lambda d: d["aero"].pop("cz_alpha"), "aero.cz_alpha"),
+    (lambda d: d.update(mass_kg=-1000.0), "mass_kg"),
+    (lambda d: d["aero"].update(l_ref_m=float("nan")), "aero.l_ref_m"),
+    (lambda d: d["aero"].update(k_polar=-1.0), "aero.k_polar"),
+    (lambda d: d["propulsion"].update(isp_s=0.0), "propulsion.isp_s"),
+    (lambda d: d["propulsion"].update(mass_flow_max_kgps=-2.0), "propulsion.mass_flow_max_kgps"),
+    (lambda d: d["aero"].update(y_m=-0.696), "aero.y_m"),
+])
+def test_bad_vehicle_file_names_file_and_key(tmp_path, mutate, key):
+    path = _write(tmp_path, mutate)
+    with pytest.raises(ConfigError) as exc:
+        load_vehicle(str(path))
+    assert exc.value.key == key
+    assert str(path) in str(exc.value)
