@@ -145,6 +145,23 @@ def constant_force_rhs_py(t, x, u, params, out):
     return rigid_body_derivatives(x, force_frd, moment_frd, mass_kg, inertia, inertia_inv, g, out)
 
 
+def rk4_stage_py(xs, x, h, k):
+    """RK4 stage state ``xs = x + h k`` in place (element-wise; same rounding as the numpy form)."""
+    for i in range(x.shape[0]):
+        xs[i] = x[i] + h * k[i]
+    return xs
+
+
+def rk4_combine_py(x, dt, k1, k2, k3, k4):
+    """RK4 update ``x += dt/6 (k1 + 2 (k2 + k3) + k4)`` in place."""
+    c = dt / 6.0
+    for i in range(x.shape[0]):
+        x[i] += c * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i])
+    return x
+
+
+rk4_stage = _jit(rk4_stage_py)
+rk4_combine = _jit(rk4_combine_py)
 rigid_body_derivatives = _jit(rigid_body_derivatives_py)
 normalize_quaternion = _jit(normalize_quaternion_py)
 # The fallback must call the fallback derivative, the compiled one the compiled derivative; the

@@ -10,6 +10,7 @@ algorithm, used by :meth:`flight_sim.plant.ConstantForcePlant.step`.
 """
 import numpy as np
 
+from flight_sim import _kernels
 from flight_sim._kernels import make_rk4_step as make_kernel_step, rk4_work  # noqa: F401  (re-export)
 
 
@@ -40,6 +41,8 @@ class RK4:
         self._k3 = np.empty(self.n)
         self._k4 = np.empty(self.n)
         self._xs = np.empty(self.n)
+        #: Use the compiled stage helpers (when numba is available and x is float64, as the buffers are).
+        self._compiled = _kernels.HAVE_NUMBA
 
     def step(self, t, x, u, dt):
         """Advance ``x`` (float64 ndarray (n_states,)) in place from t to t + dt [s]; returns ``x``.
@@ -50,23 +53,36 @@ class RK4:
             raise ValueError(f"dt must be > 0 s, got {dt!r}")
         k1, k2, k3, k4, xs = self._k1, self._k2, self._k3, self._k4, self._xs
         h2 = 0.5 * dt
-        self.rhs(t, x, u, k1)
-        np.multiply(k1, h2, out=xs)
-        xs += x
-        self.rhs(t + h2, xs, u, k2)
-        np.multiply(k2, h2, out=xs)
-        xs += x
-        self.rhs(t + h2, xs, u, k3)
-        np.multiply(k3, dt, out=xs)
-        xs += x
-        self.rhs(t + dt, xs, u, k4)
-        # x += dt/6 (k1 + 2 k2 + 2 k3 + k4)
-        k2 += k3
-        k2 *= 2.0
-        k2 += k1
-        k2 += k4
-        k2 *= dt / 6.0
-        x += k2
+        rhs = self.rhs
+        if self._compiled:
+            # Compiled element-wise helpers (one call instead of two ufunc calls per stage; same rounding).
+            stage, combine = _kernels.rk4_stage, _kernels.rk4_combine
+            rhs(t, x, u, k1)
+            stage(xs, x, h2, k1)
+            rhs(t + h2, xs, u, k2)
+            stage(xs, x, h2, k2)
+            rhs(t + h2, xs, u, k3)
+            stage(xs, x, dt, k3)
+            rhs(t + dt, xs, u, k4)
+            combine(x, dt, k1, k2, k3, k4)
+        else:
+            rhs(t, x, u, k1)
+            np.multiply(k1, h2, out=xs)
+            xs += x
+            rhs(t + h2, xs, u, k2)
+            np.multiply(k2, h2, out=xs)
+            xs += x
+            rhs(t + h2, xs, u, k3)
+            np.multiply(k3, dt, out=xs)
+            xs += x
+            rhs(t + dt, xs, u, k4)
+            # x += dt/6 (k1 + 2 (k2 + k3) + k4)
+            k2 += k3
+            k2 *= 2.0
+            k2 += k1
+            k2 += k4
+            k2 *= dt / 6.0
+            x += k2
         if self.post_step is not None:
             self.post_step(x)
         return x

@@ -207,6 +207,8 @@ def state_from_euler_state(xe):
 
 def normalize_quaternion(x):
     """Renormalize the quaternion ``x[3:7]`` of state ``x`` in place (after each integration step)."""
+    if type(x) is np.ndarray and x.dtype == np.float64:
+        return _kernels.normalize_quaternion(x)
     q = x[QUAT]
     q /= math.sqrt(float(q @ q))
     return x
