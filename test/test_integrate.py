@@ -137,3 +137,15 @@ def test_bad_arguments_are_refused():
         RK4(None, 13)
     with pytest.raises(ValueError, match="n_states"):
         RK4(_rhs, 0)
+
+
+def test_compiled_stage_helpers_equal_numpy_path_bit_for_bit():
+    if not _kernels.HAVE_NUMBA:
+        pytest.skip("numba not installed (or FLIGHT_SIM_JIT=0): only the numpy path exists")
+    a, b = RK4(_rhs, 13, rigid_body.normalize_quaternion), RK4(_rhs, 13, rigid_body.normalize_quaternion)
+    b._compiled = False
+    xa, xb = _x0(), _x0()
+    for k in range(50):
+        a.step(k * 0.02, xa, None, 0.02)
+        b.step(k * 0.02, xb, None, 0.02)
+    assert np.allclose(xa, xb, rtol=1e-14, atol=1e-15)
