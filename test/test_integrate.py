@@ -139,7 +139,7 @@ def test_bad_arguments_are_refused():
         RK4(_rhs, 0)
 
 
-def test_compiled_stage_helpers_equal_numpy_path_bit_for_bit():
+def test_compiled_stage_helpers_equal_numpy_path():
     if not _kernels.HAVE_NUMBA:
         pytest.skip("numba not installed (or FLIGHT_SIM_JIT=0): only the numpy path exists")
     a, b = RK4(_rhs, 13, rigid_body.normalize_quaternion), RK4(_rhs, 13, rigid_body.normalize_quaternion)
