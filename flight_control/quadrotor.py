@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from flight_sim.config import ConfigError, ConfigReader, resolve
-from flight_sim.quadrotor import N_ROTORS
+from flight_sim.quadrotor import N_ROTORS, jit, quad_rk4_step
 from flight_sim.quadrotor_linear import hover_models
 
 METHODS = ("pole_placement", "lqr")
@@ -312,7 +312,182 @@ def _sub(model, idx):
 
 
 # ----------------------------------------------------------------------------------------------
-# Allocation with saturation priority.
+# Kernels (plain Python on float64 arrays, compiled by numba when available; ``*_py`` = reference).
+
+#: Layout of the controller parameter vector (:meth:`QuadrotorController.kernel_params`).
+C_KLAT, C_KLON, C_KVERT, C_KSPIN = 0, 4, 8, 10
+C_TILT, C_VMAX, C_VZMAX, C_MASS, C_G, C_KF, C_FLO, C_FHI = range(12, 20)
+C_MINV = 20  # 16 entries: M⁻¹ row-major (rows rotors, columns Z_c, L_c, M_c, N_c)
+C_MIX = 36  # 16 entries: M row-major
+N_CPARAMS = 52
+#: Modes of :func:`control_law`: position hold (setpoint x, y, z [m], ψ [rad]) or attitude hold
+#: (setpoint φ, θ, ψ [rad], z [m]).
+MODE_POSITION, MODE_ATTITUDE = 0, 1
+
+
+def allocate_py(minv, lo, hi, z, l, m, n, f):
+    """Prioritised allocation (see :func:`allocate`) into ``f`` (4,); ``minv`` (16,) M⁻¹ row-major."""
+    fmin = 1e300
+    fmax = -1e300
+    for i in range(4):
+        f[i] = minv[4 * i + 1] * l + minv[4 * i + 2] * m
+        fmin = min(fmin, f[i])
+        fmax = max(fmax, f[i])
+    spread = fmax - fmin
+    if spread > hi - lo:
+        s = (hi - lo) / spread
+        for i in range(4):
+            f[i] *= s
+    z_lo = -1e300
+    z_hi = 1e300
+    for i in range(4):
+        c = minv[4 * i]
+        if c != 0.0:
+            a = (lo - f[i]) / c
+            b = (hi - f[i]) / c
+            if a > b:
+                a, b = b, a
+            z_lo = max(z_lo, a)
+            z_hi = min(z_hi, b)
+    if z_lo <= z_hi:
+        z = min(max(z, z_lo), z_hi)
+    for i in range(4):
+        f[i] += minv[4 * i] * z
+    beta = 1.0
+    for i in range(4):
+        d = minv[4 * i + 3] * n
+        if d > 0.0 and f[i] + d > hi:
+            beta = min(beta, max(0.0, (hi - f[i]) / d))
+        elif d < 0.0 and f[i] + d < lo:
+            beta = min(beta, max(0.0, (lo - f[i]) / d))
+    for i in range(4):
+        f[i] = min(max(f[i] + beta * minv[4 * i + 3] * n, lo), hi)
+    return f
+
+
+def attitude_and_ned_velocity_py(q0, q1, q2, q3, u, v, w):
+    """(φ, θ, ψ) [rad], NED velocity (ẋ, ẏ, ż) [m/s], cos θ, cos φ from a unit quaternion [w, x, y, z]
+    (FRD from NED) and the FRD velocity [m/s]."""
+    r11 = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
+    r12 = 2.0 * (q1 * q2 + q0 * q3)
+    r13 = 2.0 * (q1 * q3 - q0 * q2)
+    r21 = 2.0 * (q1 * q2 - q0 * q3)
+    r22 = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3
+    r23 = 2.0 * (q2 * q3 + q0 * q1)
+    r31 = 2.0 * (q1 * q3 + q0 * q2)
+    r32 = 2.0 * (q2 * q3 - q0 * q1)
+    r33 = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
+    theta = math.asin(min(1.0, max(-1.0, -r13)))
+    phi = math.atan2(r23, r33)
+    psi = math.atan2(r12, r11)
+    vn = r11 * u + r21 * v + r31 * w
+    ve = r12 * u + r22 * v + r32 * w
+    vd = r13 * u + r23 * v + r33 * w
+    return phi, theta, psi, vn, ve, vd, math.cos(theta), math.cos(phi)
+
+
+allocate_kernel = jit(allocate_py)
+attitude_and_ned_velocity = jit(attitude_and_ned_velocity_py)
+
+
+def _control_law_src(x, sp, mode, cp, out):
+    """Autopilot output for state ``x`` (≥13,) and setpoint ``sp`` (4,) in ``mode``.
+
+    Writes ``out`` (12,): rotor speed commands [rad/s] (0:4), desired wrench [Z_c, L_c, M_c, N_c]
+    (4:8) and the allocated wrench M f (8:12).  Module docstring: the laws and limits.
+    """
+    phi, theta, psi, vn, ve, vd, ct, cph = attitude_and_ned_velocity(x[3], x[4], x[5], x[6], x[7], x[8], x[9])
+    p = x[10]
+    q = x[11]
+    r = x[12]
+    a2 = cp[C_KLAT + 2]
+    b2 = cp[C_KLON + 2]
+    tilt = cp[C_TILT]
+    if mode == MODE_POSITION:
+        cpsi = math.cos(psi)
+        spsi = math.sin(psi)
+        ex = x[0] - sp[0]
+        ey = x[1] - sp[1]
+        exh = cpsi * ex + spsi * ey
+        eyh = -spsi * ex + cpsi * ey
+        uh = cpsi * vn + spsi * ve
+        vh = -spsi * vn + cpsi * ve
+        vmax = cp[C_VMAX]
+        # φ_c = −(K0 e + K1 v)/K2 = −(K1/K2)(v − v_c), v_c = −(K0/K1) e, both limited.
+        a0 = cp[C_KLAT]
+        a1 = cp[C_KLAT + 1]
+        if a1 != 0.0:
+            vc = min(max(-a0 / a1 * eyh, -vmax), vmax)
+            phi_c = -a1 / a2 * (vh - vc)
+        else:
+            phi_c = -a0 / a2 * eyh
+        b0 = cp[C_KLON]
+        b1 = cp[C_KLON + 1]
+        if b1 != 0.0:
+            uc = min(max(-b0 / b1 * exh, -vmax), vmax)
+            theta_c = -b1 / b2 * (uh - uc)
+        else:
+            theta_c = -b0 / b2 * exh
+        phi_c = min(max(phi_c, -tilt), tilt)
+        theta_c = min(max(theta_c, -tilt), tilt)
+        psi_c = sp[3]
+        z_c = sp[2]
+    else:
+        phi_c = sp[0]
+        theta_c = sp[1]
+        psi_c = sp[2]
+        z_c = sp[3]
+    lc = -a2 * (phi - phi_c) - cp[C_KLAT + 3] * p
+    mc = -b2 * (theta - theta_c) - cp[C_KLON + 3] * q
+    epsi = (psi - psi_c + math.pi) % (2.0 * math.pi) - math.pi
+    nc = -cp[C_KSPIN] * epsi - cp[C_KSPIN + 1] * r
+    # ΔZ_c = −(K0 e_z + K1 ż) = −K1 (ż − ż_c), ż_c = −(K0/K1) e_z limited; thrust / (cos φ cos θ).
+    c0 = cp[C_KVERT]
+    c1 = cp[C_KVERT + 1]
+    ez = x[2] - z_c
+    if c1 != 0.0:
+        vzm = cp[C_VZMAX]
+        vz_c = min(max(-c0 / c1 * ez, -vzm), vzm)
+        dz = -c1 * (vd - vz_c)
+    else:
+        dz = -c0 * ez
+    zc = (-cp[C_MASS] * cp[C_G] + dz) / max(ct * cph, 0.5)
+    out[4] = zc
+    out[5] = lc
+    out[6] = mc
+    out[7] = nc
+    f = out[0:4]
+    allocate_kernel(cp[C_MINV:C_MINV + 16], cp[C_FLO], cp[C_FHI], zc, lc, mc, nc, f)
+    for j in range(4):
+        acc = 0.0
+        for i in range(4):
+            acc += cp[C_MIX + 4 * j + i] * f[i]
+        out[8 + j] = acc
+    inv_kf = 1.0 / cp[C_KF]
+    for i in range(4):
+        f[i] = math.sqrt(f[i] * inv_kf)
+    return out
+
+
+#: The control law as interpreted Python (its two helpers are the compiled kernels when numba is present).
+control_law_py = _control_law_src
+#: The control law used by :class:`QuadrotorController` (compiled and cached when numba is available).
+control_law = jit(_control_law_src)
+
+
+def _closed_loop_run_src(t0, x, sp, mode, cp, prm, dt, n_steps, work, out):
+    """``n_steps`` closed-loop steps (control law, then one RK4 plant step) from t0 [s]; x in place."""
+    t = t0
+    for _ in range(n_steps):
+        control_law(x, sp, mode, cp, out)
+        quad_rk4_step(t, x, out[0:4], prm, dt, work)
+        t += dt
+    return x
+
+
+#: Fused closed loop (compiled when numba is available): the same calls as
+#: ``QuadrotorController.step`` followed by ``QuadrotorPlant.step``, without the interpreter between them.
+closed_loop_run = jit(_closed_loop_run_src)
 
 
 def allocate(params, wrench):
@@ -327,35 +502,10 @@ def allocate(params, wrench):
 
     Within the limits the result is exactly ``M⁻¹ wrench``.
     """
-    inv = params.mixer_inv
-    lo, hi = params.thrust_min_n, params.thrust_max_n
-    z, l, m, n = float(wrench[0]), float(wrench[1]), float(wrench[2]), float(wrench[3])
-    f_att = [inv[i, 1] * l + inv[i, 2] * m for i in range(N_ROTORS)]
-    spread = max(f_att) - min(f_att)
-    if spread > hi - lo:
-        s = (hi - lo) / spread
-        f_att = [v * s for v in f_att]
-    # Collective: f = f_att + z * c, c = inv[:, 0]; interval of z keeping every rotor in [lo, hi].
-    z_lo, z_hi = -math.inf, math.inf
-    for i in range(N_ROTORS):
-        c = inv[i, 0]
-        if c != 0.0:
-            a, b = (lo - f_att[i]) / c, (hi - f_att[i]) / c
-            if a > b:
-                a, b = b, a
-            z_lo, z_hi = max(z_lo, a), min(z_hi, b)
-    if z_lo <= z_hi:
-        z = min(max(z, z_lo), z_hi)
-    f = [f_att[i] + inv[i, 0] * z for i in range(N_ROTORS)]
-    # Yaw: largest β in [0, 1] with f + β n inv[:, 3] inside the limits.
-    beta = 1.0
-    for i in range(N_ROTORS):
-        d = inv[i, 3] * n
-        if d > 0.0 and f[i] + d > hi:
-            beta = min(beta, max(0.0, (hi - f[i]) / d))
-        elif d < 0.0 and f[i] + d < lo:
-            beta = min(beta, max(0.0, (lo - f[i]) / d))
-    return np.array([min(max(f[i] + beta * inv[i, 3] * n, lo), hi) for i in range(N_ROTORS)])
+    f = np.empty(N_ROTORS)
+    w = [float(v) for v in wrench]
+    return allocate_kernel(np.ascontiguousarray(params.mixer_inv.ravel()), params.thrust_min_n,
+                           params.thrust_max_n, w[0], w[1], w[2], w[3], f)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -374,9 +524,11 @@ class QuadSetpoint:
         if len(p) != 3 or not all(math.isfinite(v) for v in p) or not math.isfinite(self.yaw_rad):
             raise ValueError(f"pos_ned_m must be 3 finite numbers [m] and yaw_rad finite, got {self.pos_ned_m!r}, {self.yaw_rad!r}")
         object.__setattr__(self, "pos_ned_m", p)
+        object.__setattr__(self, "_array", np.array([*p, float(self.yaw_rad)]))
 
     def to_array(self):
-        return np.array([*self.pos_ned_m, self.yaw_rad])
+        """[x, y, z] NED [m], ψ [rad]."""
+        return self._array.copy()
 
     @classmethod
     def from_array(cls, a):
@@ -396,10 +548,11 @@ class AttitudeSetpoint:
         for name in ("roll_rad", "pitch_rad", "yaw_rad", "z_ned_m"):
             if not math.isfinite(getattr(self, name)):
                 raise ValueError(f"{name} must be finite")
+        object.__setattr__(self, "_array", np.array([self.roll_rad, self.pitch_rad, self.yaw_rad, self.z_ned_m], dtype=float))
 
-
-def _wrap(a):
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
+    def to_array(self):
+        """[φ, θ, ψ] [rad], z NED [m]."""
+        return self._array.copy()
 
 
 class QuadrotorController:
@@ -420,90 +573,73 @@ class QuadrotorController:
         self.params = params
         self.gains = gains
         self.limits = limits
-        self.last_wrench_desired = np.zeros(4)
-        self.last_wrench = np.zeros(4)
-        self.saturated = False
+        self._cp = self.kernel_params()
+        self._out = np.zeros(12)
 
-    # The state is the plant's flat vector (the first 13 entries are used).
+    def kernel_params(self):
+        """The controller parameter vector (N_CPARAMS,) read by :func:`control_law` (C_* layout)."""
+        g, lim, p = self.gains, self.limits, self.params
+        cp = np.zeros(N_CPARAMS)
+        cp[C_KLAT:C_KLAT + 4] = g.k_lat
+        cp[C_KLON:C_KLON + 4] = g.k_lon
+        cp[C_KVERT:C_KVERT + 2] = g.k_vert
+        cp[C_KSPIN:C_KSPIN + 2] = g.k_spin
+        cp[C_TILT], cp[C_VMAX], cp[C_VZMAX] = lim.max_tilt_rad, lim.max_speed_mps, lim.max_vertical_speed_mps
+        cp[C_MASS], cp[C_G], cp[C_KF] = p.mass_kg, p.g_mps2, p.k_f
+        cp[C_FLO], cp[C_FHI] = p.thrust_min_n, p.thrust_max_n
+        cp[C_MINV:C_MINV + 16] = p.mixer_inv.ravel()
+        cp[C_MIX:C_MIX + 16] = p.mixer.ravel()
+        return cp
+
+    @property
+    def last_wrench_desired(self):
+        """[Z_c, L_c, M_c, N_c] the loops asked for at the last call [N, N m]."""
+        return self._out[4:8].copy()
+
+    @property
+    def last_wrench(self):
+        """[Z_c, L_c, M_c, N_c] the allocated rotor thrusts produce [N, N m]."""
+        return self._out[8:12].copy()
+
+    @property
+    def saturated(self):
+        """True if the last allocation had to give up part of the desired wrench."""
+        return not np.allclose(self._out[8:12], self._out[4:8], rtol=1e-9, atol=1e-12)
+
     def step(self, t, state, setpoint):
         """Rotor speed commands [rad/s] (4,) holding ``setpoint`` (:class:`QuadSetpoint`)."""
-        s = state[:13].tolist() if isinstance(state, np.ndarray) else list(state[:13])
-        xn, ye, zd, q0, q1, q2, q3, u, v, w, p, q, r = s
-        phi, theta, psi, vn, ve, vd, ct, cp = _attitude_and_ned_velocity(q0, q1, q2, q3, u, v, w)
-        xc, yc, zc = setpoint.pos_ned_m
-        cpsi, spsi = math.cos(psi), math.sin(psi)
-        ex, ey = xn - xc, ye - yc
-        exh, eyh = cpsi * ex + spsi * ey, -spsi * ex + cpsi * ey
-        uh, vh = cpsi * vn + spsi * ve, -spsi * vn + cpsi * ve
-        lim = self.limits
-        a0, a1, a2, a3 = self.gains.k_lat
-        b0, b1, b2, b3 = self.gains.k_lon
-        vmax, tilt = lim.max_speed_mps, lim.max_tilt_rad
-        # Lateral: φ_c = −(K0 e + K1 v)/K2 = −(K1/K2)(v − v_c), v_c = −(K0/K1) e, both limited.
-        if a1 != 0.0:
-            vc = min(max(-a0 / a1 * eyh, -vmax), vmax)
-            phi_c = -a1 / a2 * (vh - vc)
-        else:
-            phi_c = -a0 / a2 * eyh
-        if b1 != 0.0:
-            uc = min(max(-b0 / b1 * exh, -vmax), vmax)
-            theta_c = -b1 / b2 * (uh - uc)
-        else:
-            theta_c = -b0 / b2 * exh
-        phi_c = min(max(phi_c, -tilt), tilt)
-        theta_c = min(max(theta_c, -tilt), tilt)
-        return self._inner(phi, theta, psi, p, q, r, zd, vd, ct, cp, phi_c, theta_c, setpoint.yaw_rad, zc)
+        control_law(_as_state(state), setpoint._array, MODE_POSITION, self._cp, self._out)
+        return self._out[0:4].copy()
 
     def step_attitude(self, t, state, setpoint):
         """Rotor speed commands [rad/s] (4,) holding an :class:`AttitudeSetpoint` (inner loops only)."""
-        s = state[:13].tolist() if isinstance(state, np.ndarray) else list(state[:13])
-        xn, ye, zd, q0, q1, q2, q3, u, v, w, p, q, r = s
-        phi, theta, psi, vn, ve, vd, ct, cp = _attitude_and_ned_velocity(q0, q1, q2, q3, u, v, w)
-        return self._inner(phi, theta, psi, p, q, r, zd, vd, ct, cp,
-                           setpoint.roll_rad, setpoint.pitch_rad, setpoint.yaw_rad, setpoint.z_ned_m)
+        control_law(_as_state(state), setpoint._array, MODE_ATTITUDE, self._cp, self._out)
+        return self._out[0:4].copy()
 
-    def _inner(self, phi, theta, psi, p, q, r, zd, vd, ct, cp, phi_c, theta_c, psi_c, zc):
-        g = self.gains
-        par = self.params
-        lc = -g.k_lat[2] * (phi - phi_c) - g.k_lat[3] * p
-        mc = -g.k_lon[2] * (theta - theta_c) - g.k_lon[3] * q
-        nc = -g.k_spin[0] * _wrap(psi - psi_c) - g.k_spin[1] * r
-        tilt = max(ct * cp, 0.5)  # thrust correction for the tilted rotor disk, limited at 60 deg
-        # ΔZ_c = −(K0 e_z + K1 ż) = −K1 (ż − ż_c), ż_c = −(K0/K1) e_z limited to the climb/sink rate.
-        c0, c1 = g.k_vert
-        if c1 != 0.0:
-            vz_max = self.limits.max_vertical_speed_mps
-            vz_c = min(max(-c0 / c1 * (zd - zc), -vz_max), vz_max)
-            dz = -c1 * (vd - vz_c)
-        else:
-            dz = -c0 * (zd - zc)
-        zc_force = (-par.mass_kg * par.g_mps2 + dz) / tilt
-        desired = (zc_force, lc, mc, nc)
-        f = allocate(par, desired)
-        self.last_wrench_desired = np.array(desired)
-        self.last_wrench = par.mixer @ f
-        self.saturated = not np.allclose(self.last_wrench, self.last_wrench_desired, rtol=1e-9, atol=1e-12)
-        return np.sqrt(f / par.k_f)
+    def run(self, plant, t0, x, setpoint, dt, n_steps):
+        """Fly ``n_steps`` closed-loop steps of dt [s] from t0 in one call (:func:`closed_loop_run`).
+
+        ``x`` (17,) is advanced in place and returned; the plant's wind must be calm or constant.
+        Identical to alternating :meth:`step` and ``plant.step``.
+        """
+        if plant._wind_fn is not None:
+            raise ValueError("run() needs a calm or constant wind; use step() with plant.step() for wind(t)")
+        if not (isinstance(x, np.ndarray) and x.dtype == np.float64 and x.shape == (17,)):
+            raise ValueError("x must be a float64 array of 17 entries (flight_sim.quadrotor.STATE_NAMES)")
+        mode = MODE_POSITION if isinstance(setpoint, QuadSetpoint) else MODE_ATTITUDE
+        return closed_loop_run(float(t0), x, setpoint._array, mode, self._cp, plant._prm, float(dt), int(n_steps),
+                               plant._work, self._out)
+
+
+def _as_state(state):
+    if isinstance(state, np.ndarray) and state.dtype == np.float64:
+        return state
+    return np.asarray(state, dtype=float)
 
 
 def _attitude_and_ned_velocity(q0, q1, q2, q3, u, v, w):
-    """(φ, θ, ψ) [rad], NED velocity [m/s], cos θ, cos φ from a unit quaternion and FRD velocity."""
-    r11 = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
-    r12 = 2.0 * (q1 * q2 + q0 * q3)
-    r13 = 2.0 * (q1 * q3 - q0 * q2)
-    r21 = 2.0 * (q1 * q2 - q0 * q3)
-    r22 = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3
-    r23 = 2.0 * (q2 * q3 + q0 * q1)
-    r31 = 2.0 * (q1 * q3 + q0 * q2)
-    r32 = 2.0 * (q2 * q3 - q0 * q1)
-    r33 = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
-    theta = math.asin(min(1.0, max(-1.0, -r13)))
-    phi = math.atan2(r23, r33)
-    psi = math.atan2(r12, r11)
-    vn = r11 * u + r21 * v + r31 * w
-    ve = r12 * u + r22 * v + r32 * w
-    vd = r13 * u + r23 * v + r33 * w
-    return phi, theta, psi, vn, ve, vd, math.cos(theta), math.cos(phi)
+    """Python access to :func:`attitude_and_ned_velocity` (for analysis and tests)."""
+    return attitude_and_ned_velocity_py(float(q0), float(q1), float(q2), float(q3), float(u), float(v), float(w))
 
 
 # ----------------------------------------------------------------------------------------------

@@ -44,6 +44,7 @@ Rotor gyroscopic and inflow effects are neglected, as in the seed.  The inertia 
 (the seed: symmetric about the x-z and y-z planes, so I_xy = I_yz = I_xz = 0).
 """
 import math
+import os
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -51,6 +52,22 @@ import numpy as np
 from flight_sim import frames, rigid_body
 from flight_sim.config import ConfigError
 from flight_sim.constants import G0
+from flight_sim.integrate import RK4
+
+try:  # numba is optional: without it the kernels below run as plain Python (same source).
+    import numba
+
+    HAVE_NUMBA = os.environ.get("FLIGHT_SIM_JIT", "1") != "0"
+except ImportError:  # pragma: no cover - depends on the install
+    numba = None
+    HAVE_NUMBA = False
+
+
+def jit(fn):
+    """Compile ``fn`` with numba (no fastmath: results equal the Python source to round-off), else return it."""
+    if HAVE_NUMBA:
+        return numba.njit(cache=True, fastmath=False, error_model="numpy")(fn)
+    return fn
 
 N_ROTORS = 4
 STATE_NAMES = rigid_body.STATE_NAMES + tuple(f"omega_rotor_{i}" for i in range(N_ROTORS))
@@ -235,6 +252,170 @@ class QuadrotorParams:
         return math.sqrt(self.hover_thrust_n / self.k_f)
 
 
+# ----------------------------------------------------------------------------------------------
+# Kernels: the right-hand side and an RK4 step as plain Python on float64 arrays, compiled by numba
+# when available (``*_py`` are the uncompiled reference versions).
+
+#: Layout of the parameter vector the kernels read (:meth:`QuadrotorPlant.kernel_params`).
+P_MASS, P_IX, P_IY, P_IZ, P_G, P_KF, P_INV_TAU, P_WMIN, P_WMAX, P_NU, P_MU = range(11)
+P_MIX = 11  # 16 entries: the mixer M row-major (rows Z_c, L_c, M_c, N_c)
+P_WIND = 27  # 3 entries: wind NED [m/s]
+N_PARAMS = 30
+
+
+def quad_rhs_py(t, x, u, prm, out):
+    """ẋ of the 17-entry quadrotor state (module docstring) for rotor commands ``u`` [rad/s].
+
+    Parameters
+    ----------
+    t : float [s];  x : float64 (17,);  u : float64 (4,) commanded rotor speeds [rad/s]
+    prm : float64 (N_PARAMS,) parameter vector (P_* layout; wind NED in prm[P_WIND:P_WIND+3])
+    out : float64 (17,) receives ẋ
+
+    The equations of :mod:`flight_sim.rigid_body` specialised to a diagonal inertia, with the rotor
+    forces f_i = k_f ω_i|ω_i| through the mixer, drag −ν V_a v_a and −μ|ω|ω, and the motor lag.
+    """
+    q0 = x[3]
+    q1 = x[4]
+    q2 = x[5]
+    q3 = x[6]
+    uu = x[7]
+    vv = x[8]
+    ww = x[9]
+    p = x[10]
+    q = x[11]
+    r = x[12]
+    kf = prm[P_KF]
+    zc = 0.0
+    lc = 0.0
+    mc = 0.0
+    nc = 0.0
+    inv_tau = prm[P_INV_TAU]
+    wmin = prm[P_WMIN]
+    wmax = prm[P_WMAX]
+    for i in range(4):
+        wi = x[13 + i]
+        fi = kf * wi * abs(wi)
+        zc += prm[P_MIX + i] * fi
+        lc += prm[P_MIX + 4 + i] * fi
+        mc += prm[P_MIX + 8 + i] * fi
+        nc += prm[P_MIX + 12 + i] * fi
+        ci = u[i]
+        if ci < wmin:
+            ci = wmin
+        elif ci > wmax:
+            ci = wmax
+        out[13 + i] = (ci - wi) * inv_tau
+    # R_E^B (NED -> FRD) entries.
+    r11 = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
+    r12 = 2.0 * (q1 * q2 + q0 * q3)
+    r13 = 2.0 * (q1 * q3 - q0 * q2)
+    r21 = 2.0 * (q1 * q2 - q0 * q3)
+    r22 = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3
+    r23 = 2.0 * (q2 * q3 + q0 * q1)
+    r31 = 2.0 * (q1 * q3 + q0 * q2)
+    r32 = 2.0 * (q2 * q3 - q0 * q1)
+    r33 = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
+    # Air-relative velocity v_a = v − R_E^B wind_ned, drag (seed: −ν V_a v_a, −μ |ω| ω).
+    wn = prm[P_WIND]
+    we = prm[P_WIND + 1]
+    wd = prm[P_WIND + 2]
+    ua = uu - (r11 * wn + r12 * we + r13 * wd)
+    va = vv - (r21 * wn + r22 * we + r23 * wd)
+    wa = ww - (r31 * wn + r32 * we + r33 * wd)
+    nu_v = prm[P_NU] * math.sqrt(ua * ua + va * va + wa * wa)
+    mu_w = prm[P_MU] * math.sqrt(p * p + q * q + r * r)
+    inv_m = 1.0 / prm[P_MASS]
+    g = prm[P_G]
+    ix = prm[P_IX]
+    iy = prm[P_IY]
+    iz = prm[P_IZ]
+    k = QUAT_NORM_GAIN * (1.0 - (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3))
+    out[0] = r11 * uu + r21 * vv + r31 * ww
+    out[1] = r12 * uu + r22 * vv + r32 * ww
+    out[2] = r13 * uu + r23 * vv + r33 * ww
+    out[3] = 0.5 * (-p * q1 - q * q2 - r * q3) + k * q0
+    out[4] = 0.5 * (p * q0 + r * q2 - q * q3) + k * q1
+    out[5] = 0.5 * (q * q0 - r * q1 + p * q3) + k * q2
+    out[6] = 0.5 * (r * q0 + q * q1 - p * q2) + k * q3
+    out[7] = -nu_v * ua * inv_m + g * r13 - (q * ww - r * vv)
+    out[8] = -nu_v * va * inv_m + g * r23 - (r * uu - p * ww)
+    out[9] = (zc - nu_v * wa) * inv_m + g * r33 - (p * vv - q * uu)
+    out[10] = (lc - mu_w * p - (iz - iy) * q * r) / ix
+    out[11] = (mc - mu_w * q - (ix - iz) * r * p) / iy
+    out[12] = (nc - mu_w * r - (iy - ix) * p * q) / iz
+    return out
+
+
+QUAT_NORM_GAIN = rigid_body.QUAT_NORM_GAIN
+quad_rhs = jit(quad_rhs_py)
+
+
+def _make_rk4_step(rhs):
+    def step(t, x, u, prm, dt, work):
+        """One RK4 step of ``x`` (17,) in place, u held; ``work`` float64 (5, 17); quaternion renormalized."""
+        k1 = work[0]
+        k2 = work[1]
+        k3 = work[2]
+        k4 = work[3]
+        xs = work[4]
+        h2 = 0.5 * dt
+        rhs(t, x, u, prm, k1)
+        for i in range(17):
+            xs[i] = x[i] + h2 * k1[i]
+        rhs(t + h2, xs, u, prm, k2)
+        for i in range(17):
+            xs[i] = x[i] + h2 * k2[i]
+        rhs(t + h2, xs, u, prm, k3)
+        for i in range(17):
+            xs[i] = x[i] + dt * k3[i]
+        rhs(t + dt, xs, u, prm, k4)
+        c = dt / 6.0
+        for i in range(17):
+            x[i] += c * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i])
+        n = math.sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6])
+        for i in range(3, 7):
+            x[i] /= n
+        return x
+
+    return step
+
+
+#: Reference (uncompiled) RK4 step over :func:`quad_rhs_py`.
+quad_rk4_step_py = _make_rk4_step(quad_rhs_py)
+
+
+def _quad_rk4_step_src(t, x, u, prm, dt, work):
+    k1 = work[0]
+    k2 = work[1]
+    k3 = work[2]
+    k4 = work[3]
+    xs = work[4]
+    h2 = 0.5 * dt
+    quad_rhs(t, x, u, prm, k1)
+    for i in range(17):
+        xs[i] = x[i] + h2 * k1[i]
+    quad_rhs(t + h2, xs, u, prm, k2)
+    for i in range(17):
+        xs[i] = x[i] + h2 * k2[i]
+    quad_rhs(t + h2, xs, u, prm, k3)
+    for i in range(17):
+        xs[i] = x[i] + dt * k3[i]
+    quad_rhs(t + dt, xs, u, prm, k4)
+    c = dt / 6.0
+    for i in range(17):
+        x[i] += c * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i])
+    n = math.sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6])
+    for i in range(3, 7):
+        x[i] /= n
+    return x
+
+
+#: RK4 step ``(t, x, u, prm, dt, work) -> x`` over :func:`quad_rhs` (compiled when numba is available);
+#: the same algorithm as :class:`flight_sim.integrate.RK4` followed by ``post_step``.
+quad_rk4_step = jit(_quad_rk4_step_src)
+
+
 class QuadrotorPlant:
     """The quadrotor as a :mod:`flight_sim.plant` plant: 17 states, inputs = rotor speed commands [rad/s].
 
@@ -252,42 +433,46 @@ class QuadrotorPlant:
 
     def __init__(self, params, wind=None):
         self.params = params
-        p = params
-        self._m = p.mass_kg
-        self._ix, self._iy, self._iz = p.inertia_diag_kgm2
-        self._g = p.g_mps2
-        self._kf = p.k_f
-        self._inv_tau = 1.0 / p.motor_time_constant_s
-        self._wmin = p.omega_min_radps
-        self._wmax = p.omega_max_radps
-        self._nu = p.drag_nu_kgpm
-        self._mu = p.drag_mu_kgm2
-        # Mixer rows as plain floats for the scalar hot path.
-        self._mix = [tuple(float(v) for v in row) for row in p.mixer]
+        self._prm = self.kernel_params()
+        self._work = np.zeros((5, N_STATES))
+        self._rk4 = RK4(self.rhs, N_STATES, self.post_step)
         self.set_wind(wind)
+
+    def kernel_params(self):
+        """The parameter vector (N_PARAMS,) of :func:`quad_rhs` / :func:`quad_rk4_step` (P_* layout), calm air."""
+        p = self.params
+        prm = np.zeros(N_PARAMS)
+        prm[P_MASS] = p.mass_kg
+        prm[P_IX], prm[P_IY], prm[P_IZ] = p.inertia_diag_kgm2
+        prm[P_G] = p.g_mps2
+        prm[P_KF] = p.k_f
+        prm[P_INV_TAU] = 1.0 / p.motor_time_constant_s
+        prm[P_WMIN] = p.omega_min_radps
+        prm[P_WMAX] = p.omega_max_radps
+        prm[P_NU] = p.drag_nu_kgpm
+        prm[P_MU] = p.drag_mu_kgm2
+        prm[P_MIX:P_MIX + 16] = p.mixer.ravel()
+        return prm
 
     def set_wind(self, wind):
         """Set the wind: None (calm), a constant NED vector [m/s], or ``wind(t) -> (3,)`` [m/s]."""
         if wind is None:
             self._wind_fn = None
-            self._wind_const = None
+            self._prm[P_WIND:P_WIND + 3] = 0.0
         elif callable(wind):
             self._wind_fn = wind
-            self._wind_const = None
         else:
             w = np.asarray(wind, dtype=float)
             if w.shape != (3,) or not np.all(np.isfinite(w)):
                 raise ValueError(f"wind must be a finite NED 3-vector [m/s] or a callable, got {wind!r}")
             self._wind_fn = None
-            self._wind_const = tuple(float(v) for v in w)
+            self._prm[P_WIND:P_WIND + 3] = w
 
     def wind_ned(self, t):
         """Wind velocity in NED [m/s] at time t [s]."""
         if self._wind_fn is not None:
             return np.asarray(self._wind_fn(t), dtype=float)
-        if self._wind_const is not None:
-            return np.array(self._wind_const)
-        return np.zeros(3)
+        return self._prm[P_WIND:P_WIND + 3].copy()
 
     # ------------------------------------------------------------------------------------------
     def initial_state(self, pos_ned_m=(0.0, 0.0, 0.0), euler_rad=(0.0, 0.0, 0.0)):
@@ -305,7 +490,7 @@ class QuadrotorPlant:
     def rotor_thrusts(self, x):
         """Rotor thrusts f_i = k_f ω_i |ω_i| [N] of state ``x`` (4,)."""
         w = np.asarray(x[ROTOR_SPEED], dtype=float)
-        return self._kf * w * np.abs(w)
+        return self.params.k_f * w * np.abs(w)
 
     def control_wrench(self, x):
         """[Z_c, L_c, M_c, N_c] [N, N m] produced by the rotors of state ``x`` (4,)."""
@@ -320,93 +505,33 @@ class QuadrotorPlant:
         x : array (≥13,)  rigid-body state
         wrench : array (4,)  [Z_c, L_c, M_c, N_c]
         """
-        va = self._air_velocity(t, x)
-        vmag = math.sqrt(va[0] * va[0] + va[1] * va[1] + va[2] * va[2])
-        p, q, r = float(x[10]), float(x[11]), float(x[12])
-        wmag = math.sqrt(p * p + q * q + r * r)
-        force = np.array([-self._nu * vmag * va[0], -self._nu * vmag * va[1], wrench[0] - self._nu * vmag * va[2]])
-        moment = np.array([wrench[1] - self._mu * wmag * p, wrench[2] - self._mu * wmag * q, wrench[3] - self._mu * wmag * r])
+        va = np.asarray(x[7:10], dtype=float) - frames.dcm_frd_from_ned(x[3:7]) @ self.wind_ned(t)
+        omega = np.asarray(x[10:13], dtype=float)
+        nu, mu = self.params.drag_nu_kgpm, self.params.drag_mu_kgm2
+        force = -nu * np.linalg.norm(va) * va
+        force[2] += wrench[0]
+        moment = np.asarray(wrench[1:4], dtype=float) - mu * np.linalg.norm(omega) * omega
         return force, moment
-
-    def _air_velocity(self, t, x):
-        u, v, w = float(x[7]), float(x[8]), float(x[9])
-        if self._wind_fn is None and self._wind_const is None:
-            return (u, v, w)
-        wn, we, wd = self._wind_const if self._wind_const is not None else (float(c) for c in self._wind_fn(t))
-        dcm = frames.dcm_frd_from_ned(x[3:7])
-        return (u - (dcm[0, 0] * wn + dcm[0, 1] * we + dcm[0, 2] * wd),
-                v - (dcm[1, 0] * wn + dcm[1, 1] * we + dcm[1, 2] * wd),
-                w - (dcm[2, 0] * wn + dcm[2, 1] * we + dcm[2, 2] * wd))
 
     # ------------------------------------------------------------------------------------------
     def rhs(self, t, x, u, out):
         """ẋ of the 17-entry state for rotor speed commands ``u`` [rad/s] (4,); written into ``out``.
 
-        Scalar math throughout (no temporary arrays): the equations of :mod:`flight_sim.rigid_body`
-        specialised to a diagonal inertia, plus rotor forces, drag and the motor lag.
+        Evaluates :func:`quad_rhs` (compiled when numba is available) with the current wind.
         """
-        (xn, ye, zd, q0, q1, q2, q3, uu, vv, ww, p, q, r, w0, w1, w2, w3) = x.tolist()
-        kf = self._kf
-        f0 = kf * w0 * abs(w0)
-        f1 = kf * w1 * abs(w1)
-        f2 = kf * w2 * abs(w2)
-        f3 = kf * w3 * abs(w3)
-        mz, ml, mm, mn = self._mix
-        zc = mz[0] * f0 + mz[1] * f1 + mz[2] * f2 + mz[3] * f3
-        lc = ml[0] * f0 + ml[1] * f1 + ml[2] * f2 + ml[3] * f3
-        mc = mm[0] * f0 + mm[1] * f1 + mm[2] * f2 + mm[3] * f3
-        nc = mn[0] * f0 + mn[1] * f1 + mn[2] * f2 + mn[3] * f3
-        # R_E^B (NED -> FRD) entries.
-        r11 = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
-        r12 = 2.0 * (q1 * q2 + q0 * q3)
-        r13 = 2.0 * (q1 * q3 - q0 * q2)
-        r21 = 2.0 * (q1 * q2 - q0 * q3)
-        r22 = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3
-        r23 = 2.0 * (q2 * q3 + q0 * q1)
-        r31 = 2.0 * (q1 * q3 + q0 * q2)
-        r32 = 2.0 * (q2 * q3 - q0 * q1)
-        r33 = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
-        # Air-relative velocity and drag (seed: −ν V_a v_a, −μ |ω| ω).
-        if self._wind_fn is None and self._wind_const is None:
-            ua, va, wa = uu, vv, ww
-        else:
-            wn, we, wd = self._wind_const if self._wind_const is not None else (float(c) for c in self._wind_fn(t))
-            ua = uu - (r11 * wn + r12 * we + r13 * wd)
-            va = vv - (r21 * wn + r22 * we + r23 * wd)
-            wa = ww - (r31 * wn + r32 * we + r33 * wd)
-        nu_v = self._nu * math.sqrt(ua * ua + va * va + wa * wa)
-        mu_w = self._mu * math.sqrt(p * p + q * q + r * r)
-        inv_m = 1.0 / self._m
-        g = self._g
-        ix, iy, iz = self._ix, self._iy, self._iz
-        k = rigid_body.QUAT_NORM_GAIN * (1.0 - (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3))
-        inv_tau = self._inv_tau
-        wmin, wmax = self._wmin, self._wmax
-        c0, c1, c2, c3 = u[0], u[1], u[2], u[3]
-        c0 = wmin if c0 < wmin else (wmax if c0 > wmax else c0)
-        c1 = wmin if c1 < wmin else (wmax if c1 > wmax else c1)
-        c2 = wmin if c2 < wmin else (wmax if c2 > wmax else c2)
-        c3 = wmin if c3 < wmin else (wmax if c3 > wmax else c3)
-        out[:] = (
-            r11 * uu + r21 * vv + r31 * ww,
-            r12 * uu + r22 * vv + r32 * ww,
-            r13 * uu + r23 * vv + r33 * ww,
-            0.5 * (-p * q1 - q * q2 - r * q3) + k * q0,
-            0.5 * (p * q0 + r * q2 - q * q3) + k * q1,
-            0.5 * (q * q0 - r * q1 + p * q3) + k * q2,
-            0.5 * (r * q0 + q * q1 - p * q2) + k * q3,
-            -nu_v * ua * inv_m + g * r13 - (q * ww - r * vv),
-            -nu_v * va * inv_m + g * r23 - (r * uu - p * ww),
-            (zc - nu_v * wa) * inv_m + g * r33 - (p * vv - q * uu),
-            (lc - mu_w * p - (iz - iy) * q * r) / ix,
-            (mc - mu_w * q - (ix - iz) * r * p) / iy,
-            (nc - mu_w * r - (iy - ix) * p * q) / iz,
-            (c0 - w0) * inv_tau,
-            (c1 - w1) * inv_tau,
-            (c2 - w2) * inv_tau,
-            (c3 - w3) * inv_tau,
-        )
-        return out
+        if self._wind_fn is not None:
+            self._prm[P_WIND:P_WIND + 3] = self._wind_fn(t)
+        return quad_rhs(float(t), x, np.asarray(u, dtype=float), self._prm, out)
+
+    def step(self, t, x, u, dt):
+        """Advance ``x`` (17,) in place by one RK4 step of dt [s] with ``u`` held; returns ``x``.
+
+        Equal to ``flight_sim.integrate.RK4(plant.rhs, 17, plant.post_step).step``; one compiled call
+        when the wind is calm or constant (a wind function is evaluated at every stage in Python).
+        """
+        if self._wind_fn is not None:
+            return self._rk4.step(t, x, u, dt)
+        return quad_rk4_step(float(t), x, np.asarray(u, dtype=float), self._prm, float(dt), self._work)
 
     def post_step(self, x):
         """Renormalize the quaternion in place after an integration step."""

@@ -299,3 +299,47 @@ def test_setpoint_and_spec_validation():
         fq.QuadGains("lqr", (1, 1, -1, 1), (1, 1, 1, 1), (1, 1), (1, 1))
     sp = fq.QuadSetpoint((1.0, 2.0, 3.0), 0.5)
     assert fq.QuadSetpoint.from_array(sp.to_array()) == sp
+
+
+# ---------------------------------------------------------------------------------------------- kernels
+def test_compiled_kernels_equal_their_python_source(minidrone):
+    """numba kernels (no fastmath) reproduce the interpreted source to round-off."""
+    from flight_sim import quadrotor as fsq
+
+    plant, ctl, _ = minidrone
+    rng = np.random.default_rng(7)
+    x = plant.initial_state(euler_rad=(0.4, -0.3, 2.0))
+    x[7:13] = rng.normal(0.0, 1.0, 6)
+    u = plant.params.hover_omega_radps * rng.uniform(0.5, 1.6, 4)
+    prm = plant.kernel_params()
+    prm[fsq.P_WIND:fsq.P_WIND + 3] = (1.0, -2.0, 0.5)
+    a, b = np.empty(17), np.empty(17)
+    np.testing.assert_allclose(fsq.quad_rhs(0.0, x, u, prm, a), fsq.quad_rhs_py(0.0, x, u, prm, b), rtol=1e-12, atol=1e-12)
+    xa, xb = x.copy(), x.copy()
+    fsq.quad_rk4_step(0.0, xa, u, prm, 0.01, np.zeros((5, 17)))
+    fsq.quad_rk4_step_py(0.0, xb, u, prm, 0.01, np.zeros((5, 17)))
+    np.testing.assert_allclose(xa, xb, rtol=1e-12, atol=1e-12)
+    sp = fq.QuadSetpoint((3.0, -4.0, -2.0), 1.0).to_array()
+    cp = ctl.kernel_params()
+    oa, ob = np.empty(12), np.empty(12)
+    for mode in (fq.MODE_POSITION, fq.MODE_ATTITUDE):
+        np.testing.assert_allclose(fq.control_law(x, sp, mode, cp, oa), fq.control_law_py(x, sp, mode, cp, ob), rtol=1e-12)
+    wrench = (-2.0, 0.01, -0.02, 0.003)
+    minv = plant.params.mixer_inv.ravel().copy()
+    lo, hi = plant.params.thrust_min_n, plant.params.thrust_max_n
+    np.testing.assert_allclose(fq.allocate_kernel(minv, lo, hi, *wrench, np.empty(4)),
+                               fq.allocate_py(minv, lo, hi, *wrench, np.empty(4)), rtol=1e-12)
+
+
+def test_fused_run_equals_step_by_step(minidrone):
+    plant, ctl, _ = minidrone
+    sp = fq.QuadSetpoint((0.5, 1.0, -0.5), 0.3)
+    xa = plant.initial_state(euler_rad=(0.2, 0.0, 0.0))
+    xb = xa.copy()
+    ctl.run(plant, 0.0, xa, sp, 0.005, 400)
+    rk = RK4(plant.rhs, 17, plant.post_step)
+    for k in range(400):
+        rk.step(k * 0.005, xb, ctl.step(k * 0.005, xb, sp), 0.005)
+    np.testing.assert_allclose(xa, xb, rtol=1e-10, atol=1e-12)
+    with pytest.raises(ValueError, match="float64 array of 17"):
+        ctl.run(plant, 0.0, [0.0] * 17, sp, 0.005, 1)
