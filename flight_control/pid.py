@@ -173,13 +173,15 @@ class PID:
     def engage(self, measurement, setpoint, output=None, measurement_rate=None):
         """Switch to automatic with bumpless transfer.
 
-        The bias is set so the first engaged output, for this (measurement, setpoint[, measured rate]),
-        equals ``output`` (default: the held output); integrator and derivative memories restart.
+        The first engaged output, for this (measurement, setpoint[, measured rate]), equals ``output``
+        (default: the held output).  With integral action the difference ``−(k_p e + D)`` is loaded into
+        the integrator, which then removes any lasting offset; without it, it is held in the bias, i.e. a
+        P loop engaged with a nonzero error keeps that offset (engage with ``setpoint = measurement``, as
+        :class:`flight_control.autopilot.FixedWingAutopilot` does, and step the setpoint afterwards).
         """
         u0 = self._u_prev if output is None else float(output)
         _finite("output", u0)
         e = float(setpoint) - float(measurement)
-        self.integral = 0.0
         self._d = 0.0
         self._d_raw_prev = None
         self._x_prev = self._diff_signal(measurement, setpoint)
@@ -187,7 +189,12 @@ class PID:
         if measurement_rate is not None:
             _finite("measurement_rate", measurement_rate)
             d0 = -self.gains.kd_s * float(measurement_rate)
-        self.bias = u0 - self.gains.kp * e - d0
+        if self.gains.ki_per_s != 0.0:
+            self.bias = u0
+            self.integral = -self.gains.kp * e - d0
+        else:
+            self.bias = u0 - self.gains.kp * e - d0
+            self.integral = 0.0
         self._u_prev = u0
         self._engaged = True
 
@@ -222,7 +229,7 @@ class PID:
             return float(setpoint) - float(measurement)
         return -float(measurement)
 
-    def update(self, measurement, setpoint, measurement_rate=None):
+    def update(self, measurement, setpoint, measurement_rate=None, hold_integral=False):
         """One sample: returns the command [output units].
 
         Parameters
@@ -231,6 +238,8 @@ class PID:
         measurement_rate : float, optional
             Time derivative of the measurement [input units/s] when it is measured (e.g. q for θ);
             the derivative term is then ``−k_d · measurement_rate`` (no numerical differentiation).
+        hold_integral : bool
+            Freeze the integrator this sample (anti-windup of an outer loop whose inner loop saturates).
         """
         g, dt = self.gains, self.dt_s
         measurement = float(measurement)
@@ -278,7 +287,7 @@ class PID:
         self.saturated = u_lim != u_raw
 
         # integrator (used from the next sample on)
-        if g.ki_per_s != 0.0:
+        if g.ki_per_s != 0.0 and not hold_integral:
             di = g.ki_per_s * e * dt
             if g.anti_windup == "clamp":
                 pushing_out = (u_raw > u_lim and di > 0.0) or (u_raw < u_lim and di < 0.0)
