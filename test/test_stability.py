@@ -49,7 +49,8 @@ def test_missile_static_margin_matches_seed_table():
     assert r.neutral_point == pytest.approx(-4.10 - 0.696, abs=1e-9)  # x_F = x_G + X
     assert r.verdict == "statically stable"
     assert all(c.ok for c in r.checks)
-    assert r.cm_alpha == pytest.approx(-0.696 / 0.41 * 37.34, rel=1e-9)  # C_mα = X/l C_Nα at α = 0
+    # C_mα = X/l ∂C_N/∂α at α = δm = 0, where ∂C_N/∂α = C_zα + C_x0 (C_N = C_x sin α + C_z cos α)
+    assert r.cm_alpha == pytest.approx(-0.696 / 0.41 * (37.34 + 0.35), rel=1e-6)
     assert "x_G > -4.796" in r.cg_range
 
 
