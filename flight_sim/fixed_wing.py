@@ -210,6 +210,10 @@ class NominalCondition:
 C_MASS, C_G, C_RHO_OVR, C_WN, C_WE, C_WD, C_H0, C_DHINV, C_NTAB = range(9)
 # Layout of ``thr``: T_max, rho_ref, exponent, offset_z, throttle_min, throttle_max
 T_MAX, T_RHOREF, T_EXP, T_ZOFF, T_MIN, T_MAXTHR = range(6)
+# The kernel's parameters are ``(flat, atm, work)`` (few arrays: the Python -> compiled call unboxes
+# each one).  ``flat`` concatenates coef (36), thr (6), cst (9), inertia (9), inertia_inv (9);
+# ``work`` holds aero_out (12), force (3), moment (3).
+O_COEF, O_THR, O_CST, O_J, O_JI, N_FLAT = 0, 36, 42, 51, 60, 69
 
 
 def sd_plant_rhs_py(t, x, u, params, out):
@@ -219,7 +223,15 @@ def sd_plant_rhs_py(t, x, u, params, out):
     (:func:`flight_sim.aero.stability_derivative_model.sd_forces_moments`) + thrust → rigid body
     (:func:`flight_sim._kernels.rigid_body_derivatives`) → exact α̇ solve (module docstring).
     """
-    coef, thr, cst, inertia, inertia_inv, atm, aero_out, force, moment = params
+    flat, atm, work = params
+    coef = flat[O_COEF:O_THR]
+    thr = flat[O_THR:O_CST]
+    cst = flat[O_CST:O_J]
+    inertia = flat[O_J:O_JI].reshape((3, 3))
+    inertia_inv = flat[O_JI:N_FLAT].reshape((3, 3))
+    aero_out = work[0:12]
+    force = work[12:15]
+    moment = work[15:18]
     q0 = x[3]
     q1 = x[4]
     q2 = x[5]
@@ -297,7 +309,48 @@ def sd_plant_rhs_py(t, x, u, params, out):
     return out
 
 
-sd_plant_rhs = sd_plant_rhs_py
+#: Compiled kernel (numba, cached) — the same function when numba is absent or FLIGHT_SIM_JIT=0.
+sd_plant_rhs = _kernels._jit(sd_plant_rhs_py)
+
+
+def _sd_rk4_step_src(t, x, u, params, dt, work):
+    """One RK4 step of the stability-derivative plant, x in place (same algorithm as
+    :class:`flight_sim.integrate.RK4` + quaternion renormalization); ``work`` is (5, 13)."""
+    n = x.shape[0]
+    k1 = work[0]
+    k2 = work[1]
+    k3 = work[2]
+    k4 = work[3]
+    xs = work[4]
+    h2 = 0.5 * dt
+    sd_plant_rhs(t, x, u, params, k1)
+    for i in range(n):
+        xs[i] = x[i] + h2 * k1[i]
+    sd_plant_rhs(t + h2, xs, u, params, k2)
+    for i in range(n):
+        xs[i] = x[i] + h2 * k2[i]
+    sd_plant_rhs(t + h2, xs, u, params, k3)
+    for i in range(n):
+        xs[i] = x[i] + dt * k3[i]
+    sd_plant_rhs(t + dt, xs, u, params, k4)
+    c = dt / 6.0
+    for i in range(n):
+        x[i] += c * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i])
+    _kernels.normalize_quaternion(x)
+    return x
+
+
+def _sd_rk4_run_src(t0, x, u, params, dt, n_steps, work):
+    """``n_steps`` RK4 steps with constant inputs; x in place."""
+    t = t0
+    for _ in range(n_steps):
+        sd_rk4_step(t, x, u, params, dt, work)
+        t += dt
+    return x
+
+
+sd_rk4_step = _kernels._jit(_sd_rk4_step_src)
+sd_rk4_run = _kernels._jit(_sd_rk4_run_src)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -361,6 +414,8 @@ class FixedWingPlant:
         self._check_alpha_dot_bracket()
         if self._fast:
             self._params = self._build_params()
+            self._work = _kernels.rk4_work(13)
+        self._stepper = None
         self._air = AirData(np.zeros(3), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
     # -------------------------------------------------------------- construction helpers
@@ -371,8 +426,10 @@ class FixedWingPlant:
         cst = np.array([self.mass_props.mass_kg, self.g,
                         -1.0 if self.density_override_kgpm3 is None else self.density_override_kgpm3,
                         self._wind[0], self._wind[1], self._wind[2], ATM_H0_M, 1.0 / ATM_DH_M, float(ATM_N)])
-        return (self.aero.to_array(), thr, cst, self.mass_props.inertia_frd_kgm2.copy(),
-                self.mass_props.inertia_inv.copy(), self._atm, np.zeros(12), np.zeros(3), np.zeros(3))
+        flat = np.concatenate([self.aero.to_array(), thr, cst, self.mass_props.inertia_frd_kgm2.ravel(),
+                               self.mass_props.inertia_inv.ravel()])
+        assert flat.size == N_FLAT
+        return (flat, np.ascontiguousarray(self._atm), np.zeros(18))
 
     def _check_alpha_dot_bracket(self):
         """Refuse a model whose α̇ bracket 1 − Z_ẇ/m could approach 0 (module docstring)."""
@@ -406,11 +463,40 @@ class FixedWingPlant:
             raise ValueError(f"wind_ned_mps must be 3 finite numbers, got {wind_ned_mps!r}")
         self._wind[:] = wind
         if self._fast:
-            self._params[2][C_WN:C_WD + 1] = wind
+            self._params[0][O_CST + C_WN:O_CST + C_WD + 1] = wind
 
     def kernel_params(self):
         """Parameter tuple of :func:`sd_plant_rhs_py` (None for non-kernel aero models)."""
         return self._params if self._fast else None
+
+    @property
+    def has_compiled_step(self):
+        """True when :meth:`step` / :meth:`run` use the whole-step kernel (stability-derivative model)."""
+        return self._fast
+
+    def step(self, t, x, u, dt):
+        """One RK4 step of ``x`` (13,) in place from t to t + dt [s] with deflections ``u`` held; returns x.
+
+        Same results as ``integrate.RK4(self.rhs, 13, self.post_step).step`` (to round-off); a single
+        compiled call for the stability-derivative model, the Python RK4 otherwise.
+        """
+        if self._fast:
+            return sd_rk4_step(t, x, u, self._params, dt, self._work)
+        if self._stepper is None:
+            from flight_sim.integrate import RK4
+
+            self._stepper = RK4(self.rhs, 13, self.post_step)
+        return self._stepper.step(t, x, u, dt)
+
+    def run(self, t0, x, u, dt, n_steps):
+        """``n_steps`` RK4 steps with constant ``u`` (compiled loop for the stability-derivative model)."""
+        if self._fast:
+            return sd_rk4_run(t0, x, u, self._params, dt, int(n_steps), self._work)
+        t = t0
+        for _ in range(int(n_steps)):
+            self.step(t, x, u, dt)
+            t += dt
+        return x
 
     # -------------------------------------------------------------- plant protocol
     def rhs(self, t, x, u, out):

@@ -230,3 +230,22 @@ def test_airdata_contract_fields(b747, level):
     assert air.rho_kgpm3 == 0.3045 and air.mach == pytest.approx(V0 / 295.07, rel=1e-4)
     assert air.qbar_pa == pytest.approx(0.5 * 0.3045 * V0 ** 2, rel=1e-9)
     assert air.altitude_m == pytest.approx(H0)
+
+
+def test_whole_step_kernel_equals_python_rk4(b747, level):
+    """plant.step (one compiled call) is the same RK4 as flight_sim.integrate.RK4 over plant.rhs."""
+    from flight_sim.integrate import RK4
+
+    x1 = np.array(level.state)
+    x1[11] = 0.02
+    x2 = x1.copy()
+    u = level.controls + np.array([0.01, 0.005, -0.005, 0.05])
+    stepper = RK4(b747.rhs, 13, b747.post_step)
+    for k in range(50):
+        b747.step(k * 0.01, x1, u, 0.01)
+        stepper.step(k * 0.01, x2, u, 0.01)
+    assert np.allclose(x1, x2, rtol=1e-12, atol=1e-9)
+    x3 = np.array(level.state)
+    x3[11] = 0.02
+    b747.run(0.0, x3, u, 0.01, 50)
+    assert np.allclose(x3, x1, rtol=1e-12, atol=1e-9)

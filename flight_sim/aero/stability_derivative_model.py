@@ -50,6 +50,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
+from flight_sim import _kernels
 from flight_sim.aero.base import AILERON, ELEVATOR, RUDDER
 
 # Index layout of the flat coefficient array used by the compiled right-hand side.
@@ -173,7 +174,7 @@ class StabilityDerivativeModel:
         return cl, cd, cy, cll, cm, cn
 
 
-def sd_forces_moments(alpha, beta, v, qbar, mach, p, q, r, de, da, dr, c, out):
+def sd_forces_moments_py(alpha, beta, v, qbar, mach, p, q, r, de, da, dr, c, out):
     """Scalar kernel of the model: writes F (3), M (3), ∂F/∂α̇ (3), ∂M/∂α̇ (3) into ``out`` (12,).
 
     Units: α, β, δ [rad]; V [m/s]; q̄ [Pa]; p, q, r [rad/s]; F [N], M [N m] in FRD about the CG;
@@ -216,6 +217,11 @@ def sd_forces_moments(alpha, beta, v, qbar, mach, p, q, r, de, da, dr, c, out):
     out[10] = qs * cbar * c[I_CMAD] * half_c_over_v
     out[11] = 0.0
     return out
+
+
+#: Compiled twin of :func:`sd_forces_moments_py` (numba via :mod:`flight_sim._kernels`; the same
+#: function when numba is absent or ``FLIGHT_SIM_JIT=0``).
+sd_forces_moments = _kernels._jit(sd_forces_moments_py)
 
 
 def from_etkin_derivatives(*, s_ref_m2, cbar_m, span_m, mach_ref, cl0, cd0, cx_u, cx_alpha, cz_u,
