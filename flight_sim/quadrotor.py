@@ -42,6 +42,11 @@ Forces and moments (seed 001, "Control forces and moments", "Drag forces", "Drag
 
 Rotor gyroscopic and inflow effects are neglected, as in the seed.  The inertia is diagonal
 (the seed: symmetric about the x-z and y-z planes, so I_xy = I_yz = I_xz = 0).
+
+Speed: the right-hand side :func:`quad_rhs` and the RK4 step :func:`quad_rk4_step` are written once as
+plain Python on float64 arrays and compiled by numba when it is installed (``FLIGHT_SIM_JIT=0``
+disables it); ``*_py`` are the interpreted twins the tests compare against.  Rotor numbering, the mixer
+and the seed corrections are also in docs/quadrotor.md.
 """
 import math
 import os

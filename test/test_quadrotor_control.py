@@ -6,7 +6,6 @@ A − BK; the seed's settling estimates 4.6/(ζω_n) (inner) and ≈ 5 T (outer)
 against scipy's Riccati solver; the static force balance of a hovering vehicle in a steady wind.
 Simulations: RK4 at 200-500 Hz on the full nonlinear 17-state plant with motor lag.
 """
-import dataclasses
 import math
 
 import control
