@@ -648,12 +648,14 @@ def _attitude_and_ned_velocity(q0, q1, q2, q3, u, v, w):
 
 @dataclass(frozen=True)
 class GainsFile:
-    """Everything a gains file defines: the selected method, both specs, the limits."""
+    """Everything a gains file defines: the selected method, both specs, the limits, the vehicle it is for."""
 
     method: str
     pole_placement: PolePlacementSpec
     lqr: LqrSpec
     limits: ControlLimits
+    vehicle: str = None
+    file: str = None
 
     def spec(self, method=None):
         return self.pole_placement if (method or self.method) == "pole_placement" else self.lqr
@@ -686,7 +688,7 @@ def load_gains(name_or_path):
     path = resolve(name_or_path, "gains")
     reader = ConfigReader.from_file(path)
     reader.raw("description", None)
-    reader.raw("vehicle", None)
+    vehicle = reader.string("vehicle", None) if reader.has("vehicle") else None
     method = reader.string("method", choices=METHODS)
     pp = reader.section("pole_placement")
     pp_spec = PolePlacementSpec(_loop(pp, "attitude"),
@@ -706,7 +708,7 @@ def load_gains(name_or_path):
         raise lim.error("max_tilt_deg", "must be positive")
     lim.finish()
     reader.finish()
-    return GainsFile(method, pp_spec, lqr_spec, limits)
+    return GainsFile(method, pp_spec, lqr_spec, limits, vehicle, str(path))
 
 
 def controller_from_files(vehicle, gains_file=None, method=None):
@@ -722,6 +724,8 @@ def controller_from_files(vehicle, gains_file=None, method=None):
     if not isinstance(plant, QuadrotorPlant):
         raise ConfigError(vehicle, "type", "is not a quadrotor vehicle file")
     gf = load_gains(gains_file or f"quad_{plant.params.name}")
+    if gf.vehicle is not None and gf.vehicle != plant.params.name:
+        raise ConfigError(gf.file, "vehicle", f"gains are for {gf.vehicle!r}, not for vehicle {plant.params.name!r}")
     chosen = method or gf.method
     if chosen not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {chosen!r}")

@@ -166,9 +166,10 @@ def test_hover_holds_position_within_1cm_for_30s(vehicle):
     assert err.max() < 0.01
 
 
-def test_lateral_step_settles_in_the_designed_time(minidrone):
+@pytest.mark.parametrize("vehicle", VEHICLES)
+def test_lateral_step_settles_in_the_designed_time(vehicle):
     """1 m step in y: outer loop ≈ 5 T (seed) within 20 %; inner loop ≈ 4.6/(ζω_n) within 20 %."""
-    plant, ctl, rep = minidrone
+    plant, ctl, rep = fq.controller_from_files(vehicle)
     sp = fq.QuadSetpoint((0.0, 1.0, 0.0), 0.0)
     t, xs, _ = simulate(plant, ctl, plant.initial_state(), sp, 40.0, 0.005)
     ts_outer = settling_time(t, xs[:, 1], 1.0, 0.01)
@@ -287,6 +288,9 @@ def test_bad_gains_file_is_refused_naming_file_and_key(tmp_path):
         with pytest.raises(ConfigError) as err:
             fq.load_gains(str(path))
         assert str(path) in str(err.value) and key in str(err.value), str(err.value)
+    # Gains of one vehicle refused for another.
+    with pytest.raises(ConfigError, match="quad_minidrone.yaml: vehicle: gains are for 'minidrone'"):
+        fq.controller_from_files("x500", gains_file="quad_minidrone")
 
 
 def test_setpoint_and_spec_validation():
