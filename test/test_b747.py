@@ -165,3 +165,24 @@ def test_phugoid_lanchester_period_order(b747):
     ph = min(ev, key=lambda e: abs(e))
     assert 2 * math.pi / abs(ph.imag) == pytest.approx(93.0, abs=1.0)
     assert math.pi * math.sqrt(2.0) * 235.9 / 9.81 == pytest.approx(107.0, abs=0.5)
+
+
+def test_named_modes_through_the_analysis_tools(b747):
+    """The chain the CLI uses: our Etkin forms -> flight_control.analysis (modes, names) -> the seed's
+    values (seed 001: short period ω_n 0.962, ζ 0.387; phugoid ω_n 0.0673, ζ 0.0489; roll −0.562;
+    spiral −0.0073 (τ = 137 s); dutch roll ω_n 0.947, ζ 0.0349).  Tolerance 0.5 % (printed to 3 figures)."""
+    from flight_control.analysis.linear_model import as_linear_model
+    from flight_control.analysis.modes import find_mode
+
+    _, _, model = b747
+    lon = as_linear_model(etkin_longitudinal(model))
+    lat = as_linear_model(etkin_lateral(model, with_heading_position=False))
+    sp, ph = find_mode(lon, "short period"), find_mode(lon, "phugoid")
+    assert (sp.wn_radps, sp.zeta) == pytest.approx((0.962, 0.387), rel=0.005)
+    assert ph.wn_radps == pytest.approx(0.0673, rel=0.005)
+    assert ph.zeta == pytest.approx(0.0489, rel=0.01)  # 3 printed figures of a small number: 1 %
+    assert find_mode(lat, "roll subsidence").eigenvalue.real == pytest.approx(-0.562, rel=0.005)
+    spiral = find_mode(lat, "spiral")
+    assert -1.0 / spiral.eigenvalue.real == pytest.approx(137.0, rel=0.01)
+    dr = find_mode(lat, "dutch roll")
+    assert (dr.wn_radps, dr.zeta) == pytest.approx((0.947, 0.0349), rel=0.005)
