@@ -7,8 +7,13 @@ Every ``discovery_period_s`` the node lists the graph's topics and subscribes to
 ``raw=True`` so the CDR bytes go straight into the file (no deserialization).  The subscription
 QoS adapts to the publishers as ``ros2 bag record`` does: reliable only if every publisher is
 reliable, transient-local only if every publisher is; depth ``queue_depth``.  The offered QoS of
-the publishers is stored with the topic.  Log time = receive time on this node's clock, i.e. the
-sim clock when ``use_sim_time`` is true (the scenarios set it).
+the publishers is stored with the topic.
+
+Log time = receive time: the middleware's reception timestamp of the sample (``MessageInfo``
+``received_timestamp``, system clock), so that the time a callback waited in the executor's queue
+does not count.  With ``use_sim_time`` it is mapped onto the sim clock: the node keeps the
+reception times of the ``/clock`` samples and stamps a message with the sim time in effect when it
+arrived (the last ``/clock`` value received before it).
 
 The bag is flushed every ``flush_period_s`` of wall time (a steady-clock timer, so it runs even
 when sim time is paused): a SIGKILL loses at most that much.  SIGINT/SIGTERM close the bag cleanly.
@@ -27,8 +32,6 @@ A bad request (no vehicle, unknown trim spec, trim not converged) answers ``succ
 reason.
 """
 import importlib
-import math
-import re
 import sys
 import time
 from datetime import datetime
@@ -40,6 +43,7 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import serialize_message
+from rosgraph_msgs.msg import Clock as ClockMsg
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
@@ -114,6 +118,12 @@ class AnalysisNode(Node):
         self.excluded = set(ALWAYS_EXCLUDED) | {t for t in self.exclude_param if t}
         self.error = None
         self.writer = None
+        self.use_sim_time = bool(self.get_parameter("use_sim_time").value)
+        self._clock_history = []
+        if self.use_sim_time:
+            # our own /clock subscription, created before any recording subscription so that the
+            # executor serves it first when both are ready
+            self.create_subscription(ClockMsg, "/clock", self._on_clock, 100)
         self.subs = {}
         self.received = 0
         self._last_state = None
@@ -164,16 +174,35 @@ class AnalysisNode(Node):
                 self.subs[topic] = None
                 continue
             self.subs[topic] = self.create_subscription(
-                cls, topic, lambda data, t=topic: self._on_message(t, data),
+                cls, topic, lambda data, info, t=topic: self._on_message(t, data, info),
                 subscription_qos(offered, self.queue_depth), raw=True)
             self.get_logger().info(f"recording {topic} [{type_name}]")
 
-    def _on_message(self, topic, data):
+    def _on_clock(self, msg, info):
+        recv = info.get("received_timestamp") or time.time_ns()
+        self._clock_history.append((recv, msg.clock.sec * 1_000_000_000 + msg.clock.nanosec))
+        if len(self._clock_history) > 4096:
+            del self._clock_history[:2048]
+
+    def log_time_ns(self, info):
+        """Receive time of a message on this node's clock [ns] (see module docstring)."""
+        recv = info.get("received_timestamp") if info else None
+        if not recv:
+            return self.get_clock().now().nanoseconds
+        if not self.use_sim_time:
+            return recv
+        hist = self._clock_history
+        for k in range(len(hist) - 1, -1, -1):
+            if hist[k][0] <= recv:
+                return hist[k][1]
+        return self.get_clock().now().nanoseconds
+
+    def _on_message(self, topic, data, info=None):
         if self.error is not None:
             return
         self.received += 1
         try:
-            self.writer.write(topic, data, self.get_clock().now().nanoseconds)
+            self.writer.write(topic, data, self.log_time_ns(info))
         except BagWriteError as exc:
             self._fail(exc)
 
@@ -250,13 +279,14 @@ class AnalysisNode(Node):
 
 def main(args=None):
     """Run the node until SIGINT/SIGTERM (status 0) or a write error (status 1); 2 = bad parameters."""
-    from flight_sim.nodes.ros_convert import make_executor
+    from rclpy.executors import SingleThreadedExecutor
     rclpy.init(args=args)
     status = 0
     node = None
     try:
         node = AnalysisNode()
-        executor = make_executor()
+        # SingleThreadedExecutor: rclpy's EventsExecutor cannot hand MessageInfo to raw callbacks
+        executor = SingleThreadedExecutor()
         executor.add_node(node)
         while rclpy.ok() and not (node.error is not None and node.record):
             executor.spin_once(timeout_sec=0.2)

@@ -3,15 +3,24 @@
 Usage::
 
     replay BAG [--rate R] [--start-offset S] [--loop] [--topics T [T ...]] [--exclude T [T ...]]
-               [--remap OLD:=NEW ...] [--no-clock] [--wait-for-subscribers [TIMEOUT_S]]
+               [--remap /OLD=/NEW ...] [--no-clock] [--wait-for-subscribers [TIMEOUT_S]]
                [--compare-command TOPIC [--tolerance TOL] [--report FILE]]
                [--ros-args ...]
 
 Timing: message k is published at wall time ``t_start + (log_time_k − log_time_0 − S) / R`` (log
-time = receive time when it was recorded).  Before each message ``/clock`` (rosgraph_msgs/Clock)
-is set to the message's log time, so nodes running with ``use_sim_time`` see the recorded clock
-(a recorded ``/clock`` topic is not replayed: the synthesized one replaces it).  Each topic is
-published with the first offered QoS recorded for it (reliability, durability, depth).
+time = receive time when it was recorded).  ``/clock`` (rosgraph_msgs/Clock) carries the log
+time of the message(s) it precedes, so nodes running with ``use_sim_time`` see the recorded clock
+(a recorded ``/clock`` topic is not replayed: the synthesized one replaces it).
+
+Clock/data ordering: ``/clock`` and the data are different topics and DDS does not order samples
+across topics, so a subscriber could get a message before the clock value meant for it (and stamp
+it with the previous time) or after the next one.  The replay therefore keeps ``--clock-lead-ms``
+(L, default 1 ms) of wall time between a message and the next ``/clock`` sample and between that
+sample and the messages it stamps; messages less than ``--clock-group-ms`` (G, default 0.5 ms) of
+log time after the last clock value share it.  A re-recording with ``use_sim_time`` then has the
+original log times, within G for grouped messages.  The cost: at most one clock value per 2 L of
+wall time, so a dense bag plays slower than real time (use ``--clock-lead-ms 0`` for fast playback
+without that guarantee).
 
 Compare mode (``--compare-command TOPIC``): the recorded messages on TOPIC are *not* played; a live
 controller (started by the caller, with ``use_sim_time``) receives the recorded states and clock,
@@ -52,8 +61,13 @@ def parse_args(argv):
     ap.add_argument("--loop", action="store_true", help="play again from the start at the end (until SIGINT)")
     ap.add_argument("--topics", nargs="+", default=None, metavar="T", help="play only these topics")
     ap.add_argument("--exclude", nargs="+", default=[], metavar="T", help="do not play these topics")
-    ap.add_argument("--remap", nargs="+", default=[], metavar="OLD:=NEW", help="publish OLD under the name NEW")
+    ap.add_argument("--remap", nargs="+", default=[], metavar="/OLD=/NEW",
+                    help="publish OLD under the name NEW (ROS's own '--ros-args -r OLD:=NEW' works too)")
     ap.add_argument("--no-clock", action="store_true", help="do not publish /clock")
+    ap.add_argument("--clock-lead-ms", type=float, default=1.0, metavar="MS",
+                    help="wall time between /clock and the messages around it (default 1 ms; see doc)")
+    ap.add_argument("--clock-group-ms", type=float, default=0.5, metavar="MS",
+                    help="messages this close in log time share one /clock value (default 0.5 ms)")
     ap.add_argument("--wait-for-subscribers", type=float, nargs="?", const=10.0, default=None, metavar="TIMEOUT_S",
                     help="wait (at most TIMEOUT_S, default 10) until every topic has a subscriber")
     ap.add_argument("--compare-command", default=None, metavar="TOPIC",
@@ -65,13 +79,17 @@ def parse_args(argv):
     args = ap.parse_args(argv)
     if not args.rate > 0:
         ap.error(f"--rate must be > 0, got {args.rate}")
+    if not 0 <= args.clock_lead_ms <= 100:
+        ap.error(f"--clock-lead-ms must be in [0, 100], got {args.clock_lead_ms}")
+    if not 0 <= args.clock_group_ms <= 100:
+        ap.error(f"--clock-group-ms must be in [0, 100], got {args.clock_group_ms}")
     if args.start_offset < 0:
         ap.error(f"--start-offset must be >= 0, got {args.start_offset}")
     remap = {}
     for item in args.remap:
-        old, sep, new = item.partition(":=")
+        old, sep, new = item.partition("=")
         if not sep or not old.startswith("/") or not new.startswith("/"):
-            ap.error(f"--remap expects /OLD:=/NEW, got {item!r}")
+            ap.error(f"--remap expects /OLD=/NEW, got {item!r}")
         remap[old] = new
     args.remap = remap
     return args
@@ -149,7 +167,7 @@ class ReplayNode(Node):
 
     def wait_for_subscribers(self, executor, timeout_s):
         deadline = time.monotonic() + timeout_s
-        pubs = list(self.pubs.values()) + ([self.clock_pub] if self.clock_pub else [])
+        pubs = list(self.pubs.values())      # not /clock: a controller without use_sim_time ignores it
         while time.monotonic() < deadline:
             if all(p.get_subscription_count() > 0 for p in pubs):
                 return True
@@ -158,6 +176,16 @@ class ReplayNode(Node):
         self.get_logger().warning(f"no subscriber after {timeout_s} s on: {', '.join(missing)}; playing anyway")
         return False
 
+    def _wait_until(self, executor, t):
+        while True:
+            wait = t - time.monotonic()
+            if wait <= 0:
+                return
+            if self.compare_topic:
+                executor.spin_once(timeout_sec=min(wait, 0.05))
+            else:
+                time.sleep(min(wait, 0.05))
+
     def play_once(self, executor):
         """Play the bag once with recorded timing; returns the number of messages published."""
         args = self.args
@@ -165,6 +193,10 @@ class ReplayNode(Node):
         t0 = None
         start = None
         n = 0
+        last_clock = None
+        lead_s = args.clock_lead_ms / 1e3
+        group_ns = int(args.clock_group_ms * 1e6)
+        last_data_wall = -1.0
         wanted = set(self.pubs) | ({self.compare_topic} if self.compare_topic else set())
         for m in self.reader.messages(topics=wanted):
             if t0 is None:
@@ -177,18 +209,15 @@ class ReplayNode(Node):
                 self.recorded.append((command_key(msg), flatten(message_to_dict(msg))))
                 continue
             target = start + (m.log_time_ns - t0) / 1e9 / args.rate
-            while True:
-                wait = target - time.monotonic()
-                if wait <= 0:
-                    break
-                if self.compare_topic:
-                    executor.spin_once(timeout_sec=min(wait, 0.05))
-                else:
-                    time.sleep(min(wait, 0.05))
-            if self.clock_pub is not None:
+            if self.clock_pub is not None and (last_clock is None or m.log_time_ns - last_clock >= group_ns):
+                self._wait_until(executor, max(target - lead_s, last_data_wall + lead_s))
                 clock.clock.sec, clock.clock.nanosec = divmod(m.log_time_ns, 1_000_000_000)
                 self.clock_pub.publish(clock)
+                last_clock = m.log_time_ns
+                target = max(target, time.monotonic() + lead_s)
+            self._wait_until(executor, target)
             self.pubs[m.topic].publish(m.data)
+            last_data_wall = time.monotonic()
             n += 1
         return n
 

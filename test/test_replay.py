@@ -1,0 +1,201 @@
+"""``replay``: record → replay → record, filters/offset/remap, damaged bags, compare mode, bad input.
+
+The second recording runs with ``use_sim_time``, so its log times come from the ``/clock`` the
+replay publishes from the bag: the issue's acceptance is identical payloads and log times within
+1 ms at the 99th percentile.  Bags for the damaged-bag and compare tests are written with the
+core writer and CDR-serialized by the independent ``rosbags`` library.
+"""
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+import numpy as np
+import pytest
+from rosbags.typesys import Stores, get_typestore
+
+from flight_sim.bag.compare import compare_commands, flatten
+from flight_sim.bag.reader import BagReader
+from flight_sim.bag.schema import QosProfile
+from flight_sim.bag.writer import BagWriter, WriterOptions
+from test_bag_logger import metadata_count, start_logger, start_publisher, stop, wait_line
+
+TS = get_typestore(Stores.ROS2_JAZZY)
+T = TS.types
+
+
+def odometry(i, t_ns):
+    sec, nsec = divmod(t_ns, 1_000_000_000)
+    return bytes(TS.serialize_cdr(T["nav_msgs/msg/Odometry"](
+        header=T["std_msgs/msg/Header"](stamp=T["builtin_interfaces/msg/Time"](sec=sec, nanosec=nsec), frame_id="odom"),
+        child_frame_id="base_link",
+        pose=T["geometry_msgs/msg/PoseWithCovariance"](
+            pose=T["geometry_msgs/msg/Pose"](position=T["geometry_msgs/msg/Point"](x=float(i), y=0.0, z=0.0),
+                                             orientation=T["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=0.0, w=1.0)),
+            covariance=np.zeros(36)),
+        twist=T["geometry_msgs/msg/TwistWithCovariance"](
+            twist=T["geometry_msgs/msg/Twist"](linear=T["geometry_msgs/msg/Vector3"](x=0.0, y=0.0, z=0.0),
+                                               angular=T["geometry_msgs/msg/Vector3"](x=0.0, y=0.0, z=0.0)),
+            covariance=np.zeros(36))), "nav_msgs/msg/Odometry"))
+
+
+def command(x, t_ns):
+    sec, nsec = divmod(t_ns, 1_000_000_000)
+    return bytes(TS.serialize_cdr(T["geometry_msgs/msg/Vector3Stamped"](
+        header=T["std_msgs/msg/Header"](stamp=T["builtin_interfaces/msg/Time"](sec=sec, nanosec=nsec), frame_id=""),
+        vector=T["geometry_msgs/msg/Vector3"](x=x, y=0.0, z=1.0)), "geometry_msgs/msg/Vector3Stamped"))
+
+
+def run_replay(env, *args, timeout=60):
+    p = subprocess.run(["replay", *map(str, args)], env=env, capture_output=True, text=True, timeout=timeout)
+    return p.returncode, p.stdout, p.stderr
+
+
+def test_compare_commands_pairs_by_stamp():
+    rec = [(1, {"x": 1.0}), (2, {"x": 2.0}), (3, {"x": 3.0})]
+    live = [(2, {"x": 2.5}), (3, {"x": 3.0}), (4, {"x": 9.0})]
+    r = compare_commands(rec, live)
+    assert (r.paired, r.only_recorded, r.only_live) == (2, 1, 1)
+    assert r.fields["x"].max_abs == pytest.approx(0.5) and r.fields["x"].rms == pytest.approx(0.5 / np.sqrt(2))
+    assert not r.within(0.1) and r.within(0.5)
+    assert flatten({"header": {"stamp": 1}, "vector": {"x": 1, "y": [2, 3]}, "name": "n"}) == \
+        {"vector.x": 1.0, "vector.y[0]": 2.0, "vector.y[1]": 3.0}
+    assert not compare_commands([], []).within(1.0)          # nothing compared is not a pass
+
+
+def test_record_replay_record_identical(ros_env, tmp_path):
+    first, second = tmp_path / "first", tmp_path / "second"
+    logger = start_logger(ros_env, first)
+    pub = start_publisher(ros_env, 300, 250.0)
+    try:
+        wait_line(pub, "READY", 30)
+        wait_line(pub, "DONE", 30)
+        assert pub.wait(timeout=20) == 0
+        deadline = time.monotonic() + 10
+        while metadata_count(first) < 600 and time.monotonic() < deadline:
+            time.sleep(0.1)
+    finally:
+        if pub.poll() is None:
+            pub.kill()
+        rc, out = stop(logger)
+    assert rc == 0, out
+    logger2 = start_logger(ros_env, second, "use_sim_time:=true")
+    try:
+        rc, out, err = run_replay(ros_env, first, "--wait-for-subscribers", "20")
+        assert rc == 0, err
+        deadline = time.monotonic() + 10
+        while metadata_count(second) < 600 and time.monotonic() < deadline:
+            time.sleep(0.1)
+    finally:
+        rc2, out2 = stop(logger2)
+    assert rc2 == 0, out2
+    a, b = BagReader(first), BagReader(second)
+    assert set(b.topics()) == {"/chatter", "/state", "/clock"}
+    for topic in ("/chatter", "/state"):
+        ma, mb = list(a.messages([topic])), list(b.messages([topic]))
+        assert len(ma) == len(mb) == 300
+        assert all(x.data == y.data for x, y in zip(ma, mb))
+        dt = np.abs([y.log_time_ns - x.log_time_ns for x, y in zip(ma, mb)])
+        assert np.percentile(dt, 99) < 1e6, f"{topic}: p99 timing error {np.percentile(dt, 99) / 1e6:.3f} ms"
+
+
+def write_state_bag(path, n=200, gain=2.0, with_commands=True, options=None):
+    w = BagWriter(path, options)
+    w.add_topic("/state", "nav_msgs/msg/Odometry", [QosProfile()])
+    if with_commands:
+        w.add_topic("/cmd", "geometry_msgs/msg/Vector3Stamped", [QosProfile()])
+    t0 = 5_000_000_000
+    for i in range(n):
+        t = t0 + i * 10_000_000                     # 100 Hz
+        w.write("/state", odometry(i, t), t)
+        if with_commands:
+            w.write("/cmd", command(gain * i, t), t + 2_000_000)
+    w.close()
+    return t0
+
+
+# A stand-in controller: cmd.x = GAIN * state.x, stamped with the state's stamp.
+CONTROLLER = textwrap.dedent("""
+    import sys, rclpy
+    from rclpy.executors import ExternalShutdownException
+    from nav_msgs.msg import Odometry
+    from geometry_msgs.msg import Vector3Stamped
+    gain = float(sys.argv[1])
+    rclpy.init()
+    n = rclpy.create_node('test_controller')
+    pub = n.create_publisher(Vector3Stamped, '/cmd', 10)
+    def on_state(m):
+        c = Vector3Stamped(); c.header.stamp = m.header.stamp
+        c.vector.x = gain * m.pose.pose.position.x; c.vector.z = 1.0
+        pub.publish(c)
+    n.create_subscription(Odometry, '/state', on_state, 10)
+    print('READY', flush=True)
+    try:
+        rclpy.spin(n)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    rclpy.try_shutdown()
+""")
+
+
+@pytest.mark.parametrize("gain,expect_rc", [(2.0, 0), (2.5, 4)])
+def test_compare_mode_reports_command_differences(ros_env, tmp_path, gain, expect_rc):
+    bag = tmp_path / "cmp"
+    write_state_bag(bag, n=100, gain=2.0)
+    ctrl = subprocess.Popen([sys.executable, "-c", CONTROLLER, str(gain)], env=ros_env, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    try:
+        wait_line(ctrl, "READY", 30)
+        report = tmp_path / "report.json"
+        rc, out, err = run_replay(ros_env, bag, "--compare-command", "/cmd", "--tolerance", "1e-9",
+                                  "--wait-for-subscribers", "20", "--report", report)
+    finally:
+        rcc, _ = stop(ctrl)
+    assert rcc == 0
+    assert rc == expect_rc, err
+    import json
+    doc = json.loads(report.read_text())
+    assert doc == json.loads(out)
+    assert doc["paired"] >= 95 and doc["only_live"] == 0      # reliable localhost: ~all states answered
+    # recorded x = 2 i; live x = gain i; i <= 99 -> largest difference (gain - 2) * 99 on a full pairing
+    assert doc["fields"]["vector.x"]["max_abs"] == pytest.approx(abs(gain - 2.0) * 99, abs=abs(gain - 2.0) * 5)
+    assert doc["fields"]["vector.z"]["max_abs"] == 0.0
+    assert doc["within_tolerance"] is (expect_rc == 0)
+
+
+def test_filter_offset_remap_and_damaged_bag(ros_env, tmp_path):
+    bag = tmp_path / "dmg"
+    t0 = write_state_bag(bag, n=300, options=WriterOptions(chunk_size_bytes=4096))
+    f = bag / "dmg_0.mcap"
+    os.truncate(f, int(f.stat().st_size * 0.6))
+    readable = [m for m in BagReader(bag).messages(["/state"])]
+    assert 0 < len(readable) < 300
+    out_bag = tmp_path / "out"
+    logger = start_logger(ros_env, out_bag, "use_sim_time:=true", "topics:=['/replayed']")
+    try:
+        rc, out, err = run_replay(ros_env, bag, "--topics", "/state", "--remap", "/state=/replayed",
+                                  "--start-offset", "0.5", "--rate", "4", "--wait-for-subscribers", "20")
+        expected = [m for m in readable if m.log_time_ns >= t0 + 500_000_000]
+        deadline = time.monotonic() + 10
+        while metadata_count(out_bag) < len(expected) and time.monotonic() < deadline:
+            time.sleep(0.1)
+    finally:
+        rc_log, log_out = stop(logger)
+    assert rc == 3, err
+    assert "damaged bag" in err and "dmg_0.mcap" in err and "truncated" in err
+    got = list(BagReader(out_bag).messages())
+    assert {m.topic for m in got} == {"/replayed"}
+    assert [m.data for m in got] == [m.data for m in expected]
+    assert [m.log_time_ns for m in got] == [m.log_time_ns for m in expected]   # /clock from the bag
+
+
+def test_bad_arguments(ros_env, tmp_path):
+    rc, _, err = run_replay(ros_env, tmp_path / "nope")
+    assert rc == 2 and "no such bag" in err
+    write_state_bag(tmp_path / "ok", n=5, with_commands=False)
+    rc, _, err = run_replay(ros_env, tmp_path / "ok", "--rate", "0")
+    assert rc == 2 and "--rate must be > 0" in err
+    rc, _, err = run_replay(ros_env, tmp_path / "ok", "--topics", "/missing")
+    assert rc == 2 and "/missing" in err and "/state" in err
