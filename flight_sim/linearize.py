@@ -1,9 +1,19 @@
 """Numerical linearization: central-difference Jacobians of any ``f(x, u) -> ẋ``.
 
 Vehicle-specific extraction (fixed-wing longitudinal / lateral forms, quadrotor hover subsystems)
-builds on :func:`jacobians`.
+builds on :func:`jacobians`.  Fixed wing (issue 3, section 3): :func:`linearize` (12-state Euler
+Jacobians of the full model at a :class:`flight_sim.trim.TrimPoint`, C/D for named outputs),
+:func:`etkin_longitudinal`, :func:`etkin_lateral`, :func:`seed000_longitudinal`,
+:func:`seed000_reduced`, :func:`seed000_short_period` and :meth:`LinearModel.subsystem` for the reduced models.  The returned
+:class:`LinearModel` converts to the analysis tools' class with
+``flight_control.analysis.linear_model.as_linear_model``.
 """
+import math
+from dataclasses import dataclass
+
 import numpy as np
+
+from flight_sim import frames, rigid_body
 
 
 def _steps(v, rel_step, abs_step):
@@ -61,10 +71,6 @@ def jacobians_checked(f, x0, u0, rel_step=1e-6, abs_step=1e-6, factor=4.0):
 # The full model is differentiated in the seeds' 12-entry Euler state (x, y, z, φ, θ, ψ, u, v, w, p, q, r)
 # with inputs (δe, δa, δr, δt); the Etkin and seed-000 forms are extracted from it.
 
-import math  # noqa: E402
-from dataclasses import dataclass  # noqa: E402
-
-from flight_sim import frames, rigid_body  # noqa: E402
 
 #: Per-variable scale of the Euler state and of the inputs; the step is ``scale * step`` (step ~ 1e-5).
 _EULER_SCALE = np.array([100.0, 100.0, 100.0, 1.0, 1.0, 1.0, 10.0, 10.0, 10.0, 1.0, 1.0, 1.0])
@@ -387,3 +393,14 @@ def seed000_coefficients(model):
     return {"X_V": -a[iv, iv], "X_gamma": -a[iv, ig], "X_alpha": -a[iv, ia], "Z_V": a[ig, iv],
             "Z_alpha": a[ig, ia], "Z_deltam": b[ig, 0], "m_alpha": a[iq, ia], "m_q": a[iq, iq],
             "m_deltam": b[iq, 0]}
+
+
+def seed000_reduced(model):
+    """The seed-000 reduced 4-state longitudinal model (V, γ, α, q): drops θ (enters no equation) and z."""
+    return model.subsystem(("V", "gamma", "alpha", "q"), description=model.description + "; reduced (V, gamma, alpha, q)")
+
+
+def seed000_short_period(model):
+    """The seed's short-period ("incidence oscillations") 2×2 model (α, q) with input δm: rows and
+    columns of α and q of the seed-000 form (seed 000: α̇ = −Z_α α + q − Z_δm δm, q̇ = m_α α + m_q q + m_δm δm)."""
+    return model.subsystem(("alpha", "q"), ("elevator",), description=model.description + "; short period (alpha, q)")

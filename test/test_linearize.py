@@ -131,3 +131,22 @@ def test_missile_seed000_numeric_matches_analytic():
     assert num["m_alpha"] == pytest.approx(-32.3, rel=0.02)
     sp = np.linalg.eigvals(np.array([[-num["Z_alpha"], 1.0], [num["m_alpha"], num["m_q"]]]))
     assert abs(sp[0]) == pytest.approx(5.7, abs=0.1)
+
+
+def test_reduced_seed000_models_keep_the_seed_structure():
+    """Seed 000 short-period block: A = [[−Z_α, 1], [m_α, m_q]], B = [−Z_δm, m_δm] (missile)."""
+    from flight_sim.linearize import seed000_reduced, seed000_short_period
+
+    plant = load_vehicle("missile_m08")
+    _, a, _ = plant.atmosphere(500.0)
+    point = trim(plant, airspeed_mps=0.8 * a, altitude_m=500.0)
+    full = seed000_longitudinal(plant, point)
+    coeff = seed000_coefficients(full)
+    red = seed000_reduced(full)
+    assert red.x_names == ("V", "gamma", "alpha", "q") and red.a.shape == (4, 4)
+    sp = seed000_short_period(full)
+    assert sp.x_names == ("alpha", "q") and sp.u_names == ("elevator",)
+    assert sp.a[0, 0] == pytest.approx(-coeff["Z_alpha"], rel=1e-12)
+    assert sp.a[0, 1] == pytest.approx(1.0, abs=1e-6)
+    assert sp.a[1, 0] == pytest.approx(coeff["m_alpha"], rel=1e-12)
+    assert sp.b[0, 0] == pytest.approx(-coeff["Z_deltam"], rel=1e-12)
