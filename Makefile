@@ -34,5 +34,9 @@ test: $(STAMP)
 bench: $(BENCH_STAMP)
 	@set -e; for b in bench/bench_*.py; do echo "== $$b"; $(PY) $$b; done
 
+# 30-minute real-time soak (not part of `make test`); SOAK_MINUTES=... to shorten.
+soak: $(STAMP)
+	$(PY) tools/soak.py --minutes $${SOAK_MINUTES:-30}
+
 clean:
 	rm -rf $(VENV) build *.egg-info
