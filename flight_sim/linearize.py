@@ -306,14 +306,30 @@ ETKIN_LAT_STATES = ("v", "p", "r", "phi", "psi", "y_e")
 ETKIN_LAT_INPUTS = ("aileron", "rudder")
 
 
-def etkin_longitudinal(model):
+def etkin_longitudinal(model, stability_axes=True):
     """Etkin's eq. (4.9,18) form: states (Δu, Δw, Δq, Δθ), inputs (Δδe, Δδt), from a 12-state model.
 
     Rows/columns are picked from the full Jacobian (no approximation: the α̇ coupling is already in it,
-    i.e. the ẇ row equals Etkin's Z/(m − Z_ẇ) and the q̇ row carries M_ẇ).  Axes are the model's body
-    axes, which are Etkin's stability axes for ``b747_cruise`` at its reference condition.
+    i.e. the ẇ row equals Etkin's Z/(m − Z_ẇ) and the q̇ row carries M_ẇ).  With ``stability_axes``
+    (Etkin's choice) (Δu, Δw) are re-expressed in the stability axes of the trim, rotated from the
+    body axes by the trim α0 about y: u_s = u cos α0 + w sin α0, w_s = −u sin α0 + w cos α0 (θ_s = θ − α0
+    differs by a constant, so Δθ and Δq are unchanged); A_s = T A T⁻¹, B_s = T B.  For ``b747_cruise``
+    at its reference condition α0 ≈ 0 and both choices coincide.
     """
-    return model.subsystem(ETKIN_LON_STATES, ETKIN_LON_INPUTS, description=model.description + "; Etkin longitudinal")
+    sub = model.subsystem(ETKIN_LON_STATES, ETKIN_LON_INPUTS)
+    if not stability_axes:
+        return model.subsystem(ETKIN_LON_STATES, ETKIN_LON_INPUTS, description=model.description + "; Etkin longitudinal (body axes)")
+    i_u, i_w = model.x_names.index("u"), model.x_names.index("w")
+    alpha0 = math.atan2(model.x0[i_w], model.x0[i_u])
+    ca, sa = math.cos(alpha0), math.sin(alpha0)
+    t = np.eye(4)
+    t[0:2, 0:2] = [[ca, sa], [-sa, ca]]
+    ti = t.T.copy()
+    x0 = t @ sub.x0
+    return LinearModel(t @ sub.a @ ti, t @ sub.b, np.zeros((0, 4)), np.zeros((0, 2)), sub.x_names, sub.x_units,
+                       sub.u_names, sub.u_units, (), (), x0, sub.u0, None,
+                       model.description + f"; Etkin longitudinal (stability axes, alpha0 = {math.degrees(alpha0):.4f} deg)",
+                       model.step_error)
 
 
 def etkin_lateral(model, with_heading_position=True):

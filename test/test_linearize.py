@@ -150,3 +150,21 @@ def test_reduced_seed000_models_keep_the_seed_structure():
     assert sp.a[0, 1] == pytest.approx(1.0, abs=1e-6)
     assert sp.a[1, 0] == pytest.approx(coeff["m_alpha"], rel=1e-12)
     assert sp.b[0, 0] == pytest.approx(-coeff["Z_deltam"], rel=1e-12)
+
+
+def test_stability_axes_rotation_off_reference(b747):
+    """Level flight at 200 m/s (α0 ≈ 1.9°): in stability axes Etkin's A_lon has θ0 = γ0 = 0, so the ẇ-row
+    θ entry −m g sin θ0/(m − Z_ẇ) vanishes and the u̇-row θ entry is −g (eq. 4.9,18); in body axes the
+    θ entries are −g cos α0 and −g sin α0 (no 1/(m − Z_ẇ) factor here: in level flight a pitch-attitude
+    change tilts gravity along the velocity, u ∂ẇ/∂θ − w ∂u̇/∂θ = g(−u sin θ0 + w cos θ0) = 0, so it
+    causes no α̇).  The eigenvalues do not depend on the axes."""
+    point = trim(b747, airspeed_mps=200.0, altitude_m=H0)
+    assert point.alpha_rad > math.radians(1.0)
+    model = linearize(b747, point)
+    body = etkin_longitudinal(model, stability_axes=False)
+    stab = etkin_longitudinal(model)
+    assert stab.a[1, 3] == pytest.approx(0.0, abs=1e-9)
+    assert stab.a[0, 3] == pytest.approx(-9.81, rel=1e-6)
+    assert body.a[0, 3] == pytest.approx(-9.81 * math.cos(point.alpha_rad), rel=1e-6)
+    assert body.a[1, 3] == pytest.approx(-9.81 * math.sin(point.alpha_rad), rel=1e-6)
+    assert np.allclose(np.sort_complex(np.linalg.eigvals(stab.a)), np.sort_complex(np.linalg.eigvals(body.a)), rtol=1e-9)
