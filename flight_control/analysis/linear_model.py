@@ -31,7 +31,8 @@ def state_kind(name, all_names=()):
     ``sideslip``, ``p``, ``r``, ``phi``, ``psi``, ``position``) or ``None`` when not recognized.
 
     ``V`` is the seed-000 speed in a longitudinal model and the side velocity ``v`` in a lateral
-    one: the other names of the model (``all_names``) decide (a model with ``p`` or ``r`` is lateral).
+    one: the other names of the model (``all_names``) decide (with ``u`` present, or in a model with
+    ``p``/``r`` and no ``alpha``/``w``/``gamma``, it is the side velocity).
     """
     n = name.strip().lower()
     for pre in _PREFIXES:
@@ -47,7 +48,10 @@ def state_kind(name, all_names=()):
     kind = STATE_KINDS.get(n)
     if kind == "speed_or_sideslip":
         others = {o.strip().lower() for o in all_names}
-        kind = "sideslip" if ({"p", "r"} & others) and not ({"alpha", "w", "gamma"} & others) else "speed"
+        if "u" in others:  # body velocities (u, v, w): v is the side velocity
+            kind = "sideslip"
+        else:
+            kind = "sideslip" if ({"p", "r"} & others) and not ({"alpha", "w", "gamma"} & others) else "speed"
     return kind
 
 

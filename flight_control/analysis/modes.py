@@ -85,7 +85,7 @@ def damping(eigenvalue):
     wn = abs(lam)
     if wn < _ZERO:
         return 0.0, 1.0
-    return wn, -lam.real / wn
+    return wn, -lam.real / wn + 0.0  # + 0.0: no negative zero for an undamped mode
 
 
 def _name(kinds, part, lam, oscillatory):
