@@ -72,13 +72,8 @@ def _us76():
 def atmosphere_table():
     """(3, ATM_N) float64 array of US76 ρ [kg/m³], a [m/s], p [Pa] at h = ATM_H0_M + i ATM_DH_M."""
     us76 = _us76()
-    table = np.empty((3, ATM_N))
-    for i in range(ATM_N):
-        s = us76(ATM_H0_M + i * ATM_DH_M)
-        table[0, i] = s.rho
-        table[1, i] = s.a
-        table[2, i] = s.p
-    return table
+    s = us76(ATM_H0_M + ATM_DH_M * np.arange(ATM_N))
+    return np.ascontiguousarray(np.vstack([s.rho, s.a, s.p]), dtype=float)
 
 
 _ATM_CACHE = []

@@ -249,3 +249,19 @@ def test_whole_step_kernel_equals_python_rk4(b747, level):
     x3[11] = 0.02
     b747.run(0.0, x3, u, 0.01, 50)
     assert np.allclose(x3, x1, rtol=1e-12, atol=1e-9)
+
+
+def test_tabulated_atmosphere_matches_us76(b747):
+    """The plant's 10 m table vs flight_sim.atmosphere.us76 between grid points (relative 2e-6), and the
+    US Standard Atmosphere 1976 tables (NOAA-S/T 76-1562) at 5 km and 10 km (5 significant figures)."""
+    from flight_sim.atmosphere import us76
+
+    us = b747.with_density_override(None)
+    for h in (3.0, 1234.5, 11003.7, 20017.0, 31555.5):
+        rho, a, p = us.atmosphere(h)
+        s = us76(h)
+        assert (rho, a, p) == pytest.approx((float(s.rho), float(s.a), float(s.p)), rel=2e-6)
+    assert us.atmosphere(5000.0)[0] == pytest.approx(0.73643, rel=1e-4)
+    assert us.atmosphere(10000.0)[0] == pytest.approx(0.41351, rel=1e-4)
+    assert us.atmosphere(10000.0)[1] == pytest.approx(299.53, rel=1e-4)
+    assert b747.atmosphere(5000.0)[0] == 0.3045  # the override replaces rho only
