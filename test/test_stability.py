@@ -77,3 +77,31 @@ def test_bad_tail_data_is_refused():
         _tail(deps_dalpha=1.2)
     with pytest.raises(ValueError, match="a_t must be > 0"):
         _tail(a_t=0.0)
+
+
+def test_tail_data_from_a_vehicle_file(tmp_path):
+    """A vehicle file's ``static_stability`` section feeds the neutral-point formula; bad keys name
+    file and key."""
+    from pathlib import Path
+
+    import yaml
+
+    from flight_sim.config import ConfigError
+    from flight_sim.vehicle import vehicle_path
+
+    data = yaml.safe_load(Path(vehicle_path("b747_cruise")).read_text())
+    data["static_stability"] = dict(h_cg=0.30, h_nwb=0.25, a_wb=4.5, a_t=3.5, s_ref_m2=16.0, s_t_m2=3.0,
+                                    cbar_m=1.6, l_t_m=4.8, deps_dalpha=0.4, dcmp_dalpha=0.02,
+                                    source="test values")
+    path = tmp_path / "with_tail.yaml"
+    path.write_text(yaml.safe_dump(data))
+    plant = load_vehicle(str(path))
+    tail = S.tail_data_from_file(path)
+    r = S.analyze_plant(plant, tail=tail)
+    assert r.neutral_point == pytest.approx(_tail().neutral_point, rel=1e-12)
+    assert r.static_margin == pytest.approx(_tail().neutral_point - 0.30, rel=1e-12)
+    data["static_stability"]["a_tail"] = 3.5
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(ConfigError) as exc:
+        S.tail_data_from_file(path)
+    assert exc.value.key == "static_stability.a_tail"
