@@ -322,6 +322,8 @@ def solve_trim(plant, spec, *, tol=RESIDUAL_TOL, initial=None):
     xdot = np.empty(len(plant.STATE_NAMES))
     fun = lambda z: _residuals(plant, spec, names, z, xdot)  # noqa: E731
     where = spec.describe()
+    if hasattr(plant, "atmosphere"):
+        where += f" (Mach {spec.airspeed_mps / plant.atmosphere(spec.altitude_m)[1]:.3f})"
     try:
         sol = least_squares(fun, z0, bounds=(lo, hi), method="trf", xtol=1e-15, ftol=1e-15, gtol=1e-15,
                             max_nfev=400 * len(names), x_scale=np.maximum(hi - lo, 1e-3) * 0.1)
@@ -354,6 +356,12 @@ def solve_trim(plant, spec, *, tol=RESIDUAL_TOL, initial=None):
                       rho_kgpm3=air.rho_kgpm3, density_override_kgpm3=getattr(plant, "density_override_kgpm3", None),
                       load_factor=float(load_factor), residual=worst)
     return TrimResult(True, "", point)
+
+
+def spec_from_mach(plant, mach, altitude_m, **kw):
+    """A :class:`TrimSpec` at Mach ``mach`` [-] and altitude [m]: V = M a(h) with the plant's US76 a."""
+    _finite("mach", mach, 0.0, None, lo_exclusive=True)
+    return TrimSpec(airspeed_mps=mach * plant.atmosphere(altitude_m)[1], altitude_m=altitude_m, **kw)
 
 
 def trim(plant, spec=None, **spec_kw):

@@ -164,3 +164,14 @@ def test_missile_trim_matches_seed_000():
     thrust = plant.propulsion.thrust_n(point.controls[3], plant.air_data(np.array(point.state)).pressure_pa)
     assert thrust == pytest.approx(1986.0, rel=0.005)
     assert np.max(np.abs(_rhs(plant, point)[7:13])) < 1e-8
+
+
+def test_spec_from_mach_and_reason_names_the_mach():
+    """Seed 000: Mach 0.8 at 500 m is V_eq = 271 m/s (US76 a = 338.37 m/s); a failed trim says its Mach."""
+    from flight_sim.trim import spec_from_mach
+
+    plant = load_vehicle("missile_m08")
+    spec = spec_from_mach(plant, 0.8, 500.0)
+    assert spec.airspeed_mps == pytest.approx(271.0, abs=0.5)
+    r = solve_trim(plant, spec_from_mach(plant, 0.3, 500.0))
+    assert not r.ok and "(Mach 0.300)" in r.reason
