@@ -230,7 +230,8 @@ def from_etkin_derivatives(*, s_ref_m2, cbar_m, span_m, mach_ref, cl0, cd0, cx_u
     """Convert Etkin's stability-axes nondimensional derivatives (α0 = θ0 = 0) to this model.
 
     ``mach_ref`` must be the Mach of the reference condition in the atmosphere the plant uses, so the
-    Mach terms vanish there and ∂C/∂û = M0 ∂C/∂M.  Uses seed 001 Table 5.1 at α0 = 0 with constant thrust (C_Tu = −2 C_D0): C_Lα = −C_zα − C_D0,
+    Mach terms vanish there and ∂C/∂û = M0 ∂C/∂M.  Uses seed 001 Table 5.1 at α0 = 0 with constant
+    thrust (C_Tu = −2 C_D0): C_Lα = −C_zα − C_D0,
     C_Dα = C_L0 − C_xα and K = C_Dα / (2 C_Lα (C_L0 − C_Lmin)), C_Dmin = C_D0 − K (C_L0 − C_Lmin)²,
     C_Lq = −C_zq, C_Lα̇ = −C_zα̇, C_Lδe = −C_zδe, C_Dδe = −C_xδe, ∂C_L/∂M = −C_zu/M0,
     ∂C_D/∂M = −(C_xu + 2 C_D0)/M0, ∂C_m/∂M = C_mu/M0.  ``lateral`` is a dict of the ``cy_*``,
