@@ -749,6 +749,8 @@ def load(reader):
         nominal = NominalCondition(nr.number("altitude_m", min=-1000.0, max=32000.0),
                                    nr.number("airspeed_mps", min=0.0, min_exclusive=True))
         nr.finish()
+    # Optional tail data for the neutral point; validated by flight_control.analysis.stability.load_tail_data.
+    reader.raw("static_stability", None)
     reader.finish()
     try:
         mass_props = rigid_body.MassProperties(mass, j)
