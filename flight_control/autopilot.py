@@ -656,6 +656,7 @@ _SPECS = {
                                     "rudder_limit_rad": ("angle", 0.1, 60.0),
                                     "rudder_rate_radps": ("angle_rate", 0.0, 1000.0)}),
     "roll": (RollGains, {"k_p": ("num", -100.0, 100.0), "k_phi": ("num", 0.0, 100.0),
+                         "ki_phi_per_s2": ("num", 0.0, 100.0),
                          "p_ref_limit_radps": ("angle_rate", 0.0, 360.0),
                          "phi_ref_limit_rad": ("angle", 1.0, 80.0), "aileron_limit_rad": ("angle", 0.1, 60.0),
                          "aileron_rate_radps": ("angle_rate", 0.0, 1000.0)}),
@@ -763,12 +764,16 @@ class FixedWingAutopilot:
         self.pitch = PitchHold(gains.pitch_hold, dt)
         self.pitch.set_trim(trim.elevator_rad)
         self.altitude = AltitudeHold(gains.altitude_hold, dt)
-        self.roll = RollAutopilot(gains.roll, dt)
-        self.roll.set_trim(trim.aileron_rad)
-        self.heading = HeadingHold(gains.heading_hold, dt)
-        self.yaw = YawDamper(gains.yaw_damper, dt) if yaw_damper else None
+        # Lateral loops only when the gain file designs them (missile_m08: longitudinal only).
+        self.roll = RollAutopilot(gains.roll, dt) if gains.roll is not None else None
+        if self.roll is not None:
+            self.roll.set_trim(trim.aileron_rad)
+        self.heading = HeadingHold(gains.heading_hold, dt) if gains.heading_hold is not None else None
+        self.yaw = YawDamper(gains.yaw_damper, dt) if yaw_damper and gains.yaw_damper is not None else None
         if self.yaw is not None:
             self.yaw.set_trim(trim.rudder_rad)
+        if airspeed_hold and gains.airspeed_hold is None:
+            raise ValueError(f"airspeed hold requested but the gains of {gains.vehicle} have no airspeed_hold section")
         self.speed = AirspeedHold(gains.airspeed_hold, dt) if airspeed_hold else None
         self._engaged = False
         self._alt_mode = self._hdg_mode = None
@@ -779,12 +784,16 @@ class FixedWingAutopilot:
         t = self.trim
         self.altitude.engage(m.altitude_m, m.altitude_m, m.hdot_mps, m.theta_rad)
         self.pitch.engage(m.theta_rad, m.theta_rad, t.elevator_rad, m.theta_rate_radps)
-        self.heading.engage(m.psi_rad, m.psi_rad, m.phi_rad)
-        self.roll.engage(m.phi_rad, m.p_radps, m.phi_rad, t.aileron_rad)
+        if self.heading is not None:
+            self.heading.engage(m.psi_rad, m.psi_rad, m.phi_rad)
+        if self.roll is not None:
+            self.roll.engage(m.phi_rad, m.p_radps, m.phi_rad, t.aileron_rad)
         if self.yaw is not None:
             self.yaw.engage(m.r_radps, t.rudder_rad, m.beta_rad)
         if self.speed is not None:
             self.speed.engage(m.airspeed_mps, m.airspeed_mps, t.throttle)
+        if ref.psi_rad is not None and self.heading is None:
+            raise ValueError(f"heading hold requested but the gains of {self.gains.vehicle} have none")
         self._alt_mode, self._hdg_mode = ref.altitude_m is not None, ref.psi_rad is not None
         self._engaged = True
 
@@ -798,13 +807,15 @@ class FixedWingAutopilot:
             self._alt_mode = ref.altitude_m is not None
         if (ref.psi_rad is not None) != self._hdg_mode:
             if ref.psi_rad is not None:
+                if self.heading is None:
+                    raise ValueError(f"heading hold requested but the gains of {self.gains.vehicle} have none")
                 self.heading.engage(m.psi_rad, m.psi_rad, m.phi_rad)
             self._hdg_mode = ref.psi_rad is not None
         theta_ref = (self.altitude.update(m.altitude_m, ref.altitude_m, m.hdot_mps)
                      if self._alt_mode else ref.theta_rad)
         de = self.pitch.update(m.theta_rad, theta_ref, m.theta_rate_radps)
         phi_ref = self.heading.update(m.psi_rad, ref.psi_rad) if self._hdg_mode else ref.phi_rad
-        da = self.roll.update(m.phi_rad, m.p_radps, phi_ref)
+        da = self.roll.update(m.phi_rad, m.p_radps, phi_ref) if self.roll is not None else self.trim.aileron_rad
         dr = self.yaw.update(m.r_radps, m.beta_rad) if self.yaw is not None else self.trim.rudder_rad
         if self.speed is not None and ref.airspeed_mps is not None:
             dt_ = self.speed.update(m.airspeed_mps, ref.airspeed_mps)

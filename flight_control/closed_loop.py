@@ -33,10 +33,19 @@ def as_statespace(model):
     us = next((getattr(model, k) for k in ("u_names", "input_names", "inputs") if hasattr(model, k)), None)
     if xs is None or us is None:
         raise TypeError("linear model needs state and input names (x_names/state_names, u_names/input_names)")
-    c = np.asarray(getattr(model, "C", np.eye(a.shape[0])), dtype=float)
-    d = np.asarray(getattr(model, "D", np.zeros((c.shape[0], b.shape[1]))), dtype=float)
-    ys = list(xs) if c.shape[0] == a.shape[0] and np.allclose(c, np.eye(a.shape[0])) else None
-    return control.ss(a, b, c, d, states=list(xs), inputs=list(us), outputs=ys)
+    # Analyses here read states, not outputs: the state-space form always has outputs = states.
+    return control.ss(a, b, np.eye(a.shape[0]), np.zeros((a.shape[0], b.shape[1])), states=list(xs),
+                      inputs=list(us), outputs=list(xs))
+
+
+def drop_states(sys, names):
+    """The model without the named states (rows and columns removed; for states nothing else depends on,
+    such as the altitude z of seed 000, whose pole at 0 would otherwise stay in every closed loop)."""
+    sys = as_statespace(sys)
+    keep = [i for i, s in enumerate(sys.state_labels) if s not in names]
+    xs = [sys.state_labels[i] for i in keep]
+    return control.ss(sys.A[np.ix_(keep, keep)], sys.B[keep, :], np.eye(len(keep)), 0.0, states=xs,
+                      inputs=list(sys.input_labels), outputs=xs)
 
 
 def _idx(labels, name, what):
@@ -100,6 +109,28 @@ def augment_lat_heading(lat, theta0_rad=0.0):
 
 
 # ------------------------------------------------------------------------------- metrics
+
+
+def named_modes(sys):
+    """Modes of a (closed-loop) state-space system named by participation factors with the analysis
+    tools (:func:`flight_control.analysis.modes.modes`): "short period", "phugoid", "dutch roll",
+    "roll subsidence", "spiral", ...; controller states (washout, integrators) count as unknown kinds."""
+    from flight_control.analysis.linear_model import LinearModel
+    from flight_control.analysis.modes import modes as analysis_modes
+
+    sys = as_statespace(sys)
+    n = sys.nstates
+    lm = LinearModel(sys.A, sys.B, None, None, tuple(sys.state_labels), ("",) * n, tuple(sys.input_labels))
+    return analysis_modes(lm)
+
+
+def find_named_mode(sys, name):
+    """The first mode of ``sys`` called ``name`` (KeyError listing the names found)."""
+    ms = named_modes(sys)
+    for m in ms:
+        if m.name == name:
+            return m
+    raise KeyError(f"no mode named {name!r} (found: {', '.join(m.name for m in ms)})")
 
 
 def modes(a):
@@ -218,12 +249,15 @@ def pitch_sas(lon, gains):
     """θ/q SAS δe = −k_θ (θ − θ_r) − k_q q: closed loop θ/θ_r; loop broken at the elevator."""
     lon = as_statespace(lon)
     k = np.zeros((1, lon.nstates))
-    k[0, state_index(lon, "theta")] = gains.k_theta
+    if gains.k_theta != 0.0 or "theta" in lon.state_labels:
+        k[0, state_index(lon, "theta")] = gains.k_theta
     k[0, state_index(lon, "q")] = gains.k_q
     b = lon.B[:, [input_index(lon, "elevator")]]
     c = np.zeros((1, lon.nstates))
-    c[0, state_index(lon, "theta")] = 1.0
-    cl = control.ss(lon.A - b @ k, b * gains.k_theta, c, 0.0)
+    # output θ (or q for a pure rate damper on a model without θ)
+    c[0, state_index(lon, "theta" if "theta" in lon.state_labels else "q")] = 1.0
+    cl = control.ss(lon.A - b @ k, b * gains.k_theta, c, 0.0, states=list(lon.state_labels),
+                    inputs=["theta_ref"], outputs=["theta" if "theta" in lon.state_labels else "q"])
     loop = clean_tf(control.ss2tf(control.ss(lon.A, b, k, 0.0)))
     return _analysis("pitch SAS", cl, loop)
 
@@ -271,7 +305,8 @@ class _Builder:
             if name != broken_at:
                 a_open += np.outer(bi, row)
         c = self.e(output)[None, :]
-        cl_sys = control.ss(a_cl, b_ref[:, None], c, 0.0)
+        cl_sys = control.ss(a_cl, b_ref[:, None], c, 0.0, states=list(self.names), inputs=["reference"],
+                            outputs=[output])
         k_row, _ = self.u_rows[broken_at]
         bb = self.b[:, [input_index(self.plant, broken_at)]]
         loop = clean_tf(control.ss2tf(control.ss(a_open, bb, -self.pad(k_row)[None, :], 0.0)))
@@ -385,24 +420,28 @@ def longitudinal_loops(lon, pitch_gains, alt_gains=None, speed_gains=None, u0_mp
     Auto-throttle: δt = k_v (0 − u) + k_iv ∫(0 − u) (speed perturbation held at zero).
     """
     lon = as_statespace(lon)
+    h_name = "h"
     if alt_gains is not None:
-        if u0_mps is None:
-            raise ValueError("altitude hold needs u0_mps (h-dot = u0 theta - w)")
-        lon = augment_lon_altitude(lon, u0_mps)
+        if "z" in lon.state_labels and "w" not in lon.state_labels:
+            h_name = "z"                 # seed-000 form: z is the altitude (positive up), ż = V γ
+        else:
+            if u0_mps is None:
+                raise ValueError("altitude hold needs u0_mps (h-dot = u0 theta - w)")
+            lon = augment_lon_altitude(lon, u0_mps)
     bld = _Builder(lon)
     n0 = bld.a.shape[0]
     zero = np.zeros(n0)
     if alt_gains is not None:
-        hdot_row = lon.A[state_index(lon, "h")]
-        th_row = -alt_gains.k_h_radpm * bld.e("h") - alt_gains.k_hdot_radpmps * hdot_row
+        hdot_row = lon.A[state_index(lon, h_name)]
+        th_row = -alt_gains.k_h_radpm * bld.e(h_name) - alt_gains.k_hdot_radpmps * hdot_row
         th_ref = alt_gains.k_h_radpm
         if alt_gains.ki_h_radpm_s > 0.0:
             j = bld.add_state("x_alt_integral")
-            bld.a[j, :] = -bld.e("h")
+            bld.a[j, :] = -bld.e(h_name)
             bld.ref_rows[j] = 1.0
             th_row = bld.pad(th_row)
             th_row[j] = alt_gains.ki_h_radpm_s
-        out = "h"
+        out = h_name
     else:
         th_row, th_ref, out = zero, 1.0, "theta"
     g = pitch_gains.pid_gains()
