@@ -1,43 +1,49 @@
-"""The linear-model JSON document of the ``~/linearize`` service (pure; no ROS import).
+"""The linear-model JSON document of the analysis node's ``~/linearize`` service (pure; no ROS).
 
-:func:`linear_model_document` turns ``ẋ = A x + B u, y = C x + D u`` (with names and units) and the
-trim point into a JSON-ready mapping::
+The numbers come from the same library calls as ``flight-analyze linearize`` (engineer B's CLI,
+:mod:`flight_control.analysis.cli`), so the service and the CLI answer the same matrices:
 
-    {"format": "flight_stack.linear_model/1",
-     "vehicle": ..., "trim_spec": ..., "trim": {"state": {name: value}, "input": {...}, ...},
-     "state_names": [...], "state_units": [...], "input_names": [...], "input_units": [...],
-     "output_names": [...], "output_units": [...],
-     "A": [[...]], "B": [[...]], "C": [[...]], "D": [[...]],
-     "eigenvalues": [{"re": ..., "im": ...}, ...],
-     "modes": [{"name": "short period", "eigenvalue": {"re", "im"}, "damping": ζ,
-                "natural_frequency_radps": ω_n, "period_s": T, "time_constant_s": τ,
-                "time_to_half_s" | "time_to_double_s": ..., "dominant_states": [...]}, ...]}
+* fixed wing: :func:`flight_sim.vehicle.load_vehicle` → :func:`flight_sim.trim.trim` at the
+  requested condition (default: the vehicle file's ``nominal``) → :func:`flight_sim.linearize.linearize`
+  (12-state Euler form, outputs airspeed, α, β, γ, γ_z, n_z) → optionally
+  :func:`~flight_sim.linearize.etkin_longitudinal` / :func:`~flight_sim.linearize.etkin_lateral` →
+  :func:`flight_control.analysis.linear_model.as_linear_model`;
+* quadrotor: hover trim and :func:`flight_sim.quadrotor_linear.linearize_hover`;
+* modes: :func:`flight_control.analysis.modes.modes` (participation-factor names: short period,
+  phugoid, dutch roll, roll subsidence, spiral, heading, ...).
 
-Mode quantities (seed 001, "modes" of the 747 models): for an eigenvalue λ = σ ± jω_d,
-ω_n = |λ|, ζ = −σ/ω_n, period T = 2π/ω_d, time constant τ = −1/σ, time to half (σ < 0) or to
-double (σ > 0) amplitude ln 2/|σ|.
+Document (:func:`linear_model_document`)::
 
-Mode names (a heuristic, documented here because eigenvectors carry no names): each eigenvector is
-split into its *longitudinal* part (states u, w, q, θ, α, V, γ, x, z, h) and *lateral* part
-(v, β, p, r, φ, ψ, y) by the squared magnitude of its components.  For a symmetric-flight fixed-wing
-model the two parts decouple exactly, so the split does not depend on units.  Longitudinal
-oscillatory pairs: the fastest is the *short period*, the slowest the *phugoid*; lateral
-oscillatory pair: *dutch roll*; lateral real modes: the fastest *roll subsidence*, the slowest
-non-zero *spiral*; |λ| below ``zero_tol`` is *neutral* (a kinematic integrator such as heading or
-position).  Anything else is named by kind and dominant state ("oscillatory (u, x_n)").
+    {"format": "flight_stack.linear_model/1", "vehicle": ..., "trim_spec": ..., "form": ...,
+     "description": ..., "trim": {"state": {name: value}, "input": {name: value}, ...},
+     "state_names", "state_units", "input_names", "input_units", "output_names", "output_units",
+     "A", "B", "C", "D": row lists,
+     "eigenvalues": [{"re", "im"}, ...]  (sorted by real, then imaginary part),
+     "modes": [{"name", "eigenvalue": {"re", "im"}, "damping", "natural_frequency_radps",
+                "period_s", "time_to_half_s", "time_to_double_s", "dominant_states"}, ...]}
+
+Mode quantities (seed 001, modes of the 747): λ = σ ± jω_d, ω_n = |λ|, ζ = −σ/ω_n,
+T = 2π/ω_d, t_½ = ln 2/(−σ) (σ < 0), t_2 = ln 2/σ (σ > 0); ``null`` where not defined.
+
+Trim request strings (the node's ``trim`` parameter): ``""`` or ``nominal`` = the vehicle file's
+nominal condition; ``key=value`` pairs separated by commas, keys ``speed`` [m/s] or ``mach``,
+``altitude`` [m], ``gamma_deg``, ``bank_deg``, ``turn_rate_dps``, ``sideslip_deg``, ``heading_deg``;
+``current`` = about the state last received on the node's state topic (``odom``), with the actuator
+positions last received on ``actuators`` (sensor_msgs/JointState, by name); inputs never received
+take the level-trim value at the current airspeed and altitude (the report says which).
 """
 import json
 import math
-from dataclasses import dataclass
+import types
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 FORMAT = "flight_stack.linear_model/1"
-LONGITUDINAL = frozenset({"u", "w", "q", "theta", "alpha", "V", "v_tas", "gamma", "x_n", "z_d", "h", "z",
-                          "airspeed", "V_mps", "alpha_rad", "theta_rad", "gamma_rad", "q_radps",
-                          "u_mps", "w_mps", "h_m", "z_m", "x_m", "altitude"})
-LATERAL = frozenset({"v", "beta", "p", "r", "phi", "psi", "y_e", "beta_rad", "p_radps", "r_radps",
-                     "phi_rad", "psi_rad", "v_mps", "y_m"})
+FORMS = ("full", "etkin-lon", "etkin-lat")
+_TRIM_KEYS = {"speed": "airspeed_mps", "mach": None, "altitude": "altitude_m", "gamma_deg": "gamma_rad",
+              "bank_deg": "bank_rad", "turn_rate_dps": "turn_rate_radps", "sideslip_deg": "sideslip_rad",
+              "heading_deg": "heading_rad"}
 
 
 class LinearizeRequestError(ValueError):
@@ -52,154 +58,211 @@ class _NoState:
 NO_STATE = _NoState()
 
 
-def _matrix(m, rows, cols, name):
-    a = np.atleast_2d(np.asarray(m, dtype=float))
-    if a.size == 0:
-        a = np.zeros((rows, cols))
-    if a.shape != (rows, cols):
-        raise ValueError(f"{name} has shape {a.shape}, expected ({rows}, {cols})")
-    if not np.all(np.isfinite(a)):
-        raise ValueError(f"{name} has non-finite entries")
-    return a
+def _finite_or_none(v):
+    return float(v) if v is not None and math.isfinite(v) else None
 
 
-def mode_properties(lam):
-    """Damping, natural frequency [rad/s], period [s], time constant [s] of eigenvalue ``lam``."""
-    sigma, wd = float(np.real(lam)), float(abs(np.imag(lam)))
-    wn = math.hypot(sigma, wd)
-    out = {"eigenvalue": {"re": sigma, "im": wd if np.imag(lam) >= 0 else -wd},
-           "natural_frequency_radps": wn,
-           "damping": (-sigma / wn) if wn > 0 else None,
-           "period_s": (2 * math.pi / wd) if wd > 0 else None,
-           "time_constant_s": (-1.0 / sigma) if sigma != 0 else None}
-    if sigma < 0:
-        out["time_to_half_s"] = math.log(2) / -sigma
-    elif sigma > 0:
-        out["time_to_double_s"] = math.log(2) / sigma
-    return out
+def mode_entry(mode, state_names):
+    """One :class:`flight_control.analysis.modes.Mode` as a document entry."""
+    part = np.asarray(mode.participation, dtype=float)
+    order = np.argsort(-part)
+    dominant = [state_names[k] for k in order[:3] if part[k] > 0.1]
+    lam = complex(mode.eigenvalue)
+    return {"name": mode.name, "eigenvalue": {"re": lam.real, "im": lam.imag},
+            "damping": float(mode.zeta), "natural_frequency_radps": float(mode.wn_radps),
+            "period_s": _finite_or_none(mode.period_s), "time_to_half_s": _finite_or_none(mode.time_to_half_s),
+            "time_to_double_s": _finite_or_none(mode.time_to_double_s), "dominant_states": dominant}
 
 
-def _base(name):
-    return name.split("_")[0] if name not in LONGITUDINAL | LATERAL else name
-
-
-def name_modes(a, state_names, zero_tol=1e-6):
-    """Eigen-analysis of ``a`` with named modes (see module docstring); one entry per conjugate pair."""
-    a = np.asarray(a, dtype=float)
-    lam, vec = np.linalg.eig(a)
-    long_mask = np.array([n in LONGITUDINAL or _base(n) in LONGITUDINAL for n in state_names])
-    lat_mask = np.array([n in LATERAL or _base(n) in LATERAL for n in state_names])
-    entries = []
-    for i, li in enumerate(lam):
-        if li.imag < -1e-12 * max(1.0, abs(li)):
-            continue                                   # the conjugate is reported
-        v = np.abs(vec[:, i]) ** 2
-        total = v.sum() or 1.0
-        e_long, e_lat = v[long_mask].sum() / total, v[lat_mask].sum() / total
-        order = np.argsort(-v)
-        dominant = [state_names[k] for k in order[:3] if v[k] > 0.05 * v[order[0]]]
-        kind = "oscillatory" if abs(li.imag) > 1e-12 * max(1.0, abs(li)) else "real"
-        group = "longitudinal" if e_long > 0.9 else "lateral" if e_lat > 0.9 else "coupled"
-        entries.append({"lam": li, "kind": kind, "group": group, "dominant": dominant})
-    for e in entries:
-        e["name"] = None
-        if abs(e["lam"]) < zero_tol:
-            e["name"] = f"neutral ({', '.join(e['dominant'])})"
-
-    def pick(group, kind):
-        return sorted((e for e in entries if e["name"] is None and e["group"] == group and e["kind"] == kind),
-                      key=lambda e: abs(e["lam"]))
-
-    lo = pick("longitudinal", "oscillatory")
-    if len(lo) >= 2:
-        lo[-1]["name"], lo[0]["name"] = "short period", "phugoid"
-    la = pick("lateral", "oscillatory")
-    if la:
-        la[-1]["name"] = "dutch roll"
-    lr = pick("lateral", "real")
-    if len(lr) >= 2:
-        lr[-1]["name"], lr[0]["name"] = "roll subsidence", "spiral"
-    out = []
-    for e in entries:
-        name = e["name"] or f"{e['kind']} ({', '.join(e['dominant'])})"
-        out.append({"name": name, **mode_properties(e["lam"]), "dominant_states": e["dominant"],
-                    "group": e["group"]})
-    out.sort(key=lambda m: -m["natural_frequency_radps"])
-    return lam, out
-
-
-def linear_model_document(a, b, state_names, input_names, *, c=None, d=None, output_names=None,
-                          state_units=None, input_units=None, output_units=None,
-                          trim_state=None, trim_input=None, trim_info=None,
-                          vehicle="", trim_spec="", zero_tol=1e-6):
-    """Build the JSON-ready document of a linear model (see module docstring).
+def linear_model_document(model, modes, *, vehicle="", trim_spec="", form="full", x0=None, u0=None,
+                          trim_info=None):
+    """Build the JSON-ready document (see module docstring).
 
     Parameters
     ----------
-    a : array (n, n), b : array (n, m)
-        ẋ = A x + B u about the trim point, SI units (rad, m, s).
-    state_names, input_names : sequence of str
-    c : array (p, n), d : array (p, m), optional
-        Output equation; default y = x (C = I, D = 0, outputs named as the states).
-    state_units, input_units, output_units : sequence of str, optional
-    trim_state : array (n,), trim_input : array (m,), optional
-        The operating point.
+    model : flight_control.analysis.linear_model.LinearModel
+        ẋ = A x + B u, y = C x + D u with names and units (SI, radians).
+    modes : list of flight_control.analysis.modes.Mode
+    vehicle, trim_spec, form : str
+        What was asked.
+    x0 : array (n,), u0 : array (m,), optional
+        Operating point in the model's states and inputs.
     trim_info : dict, optional
-        JSON-serializable extra trim facts (residual norm, iterations, flight condition).
-    vehicle, trim_spec : str
-        What was linearized (names as given in the request).
-
-    Returns
-    -------
-    dict
+        Extra JSON-serializable facts about the trim (α, θ, residual, ...).
     """
-    state_names, input_names = list(state_names), list(input_names)
-    n, m = len(state_names), len(input_names)
-    a = _matrix(a, n, n, "A")
-    b = _matrix(b, n, m, "B")
-    if c is None:
-        c = np.eye(n)
-        output_names = list(state_names) if output_names is None else list(output_names)
-        output_units = list(state_units) if output_units is None and state_units is not None else output_units
-    output_names = list(output_names) if output_names is not None else [f"y{i}" for i in range(np.shape(c)[0])]
-    p = len(output_names)
-    c = _matrix(c, p, n, "C")
-    d = _matrix(np.zeros((p, m)) if d is None else d, p, m, "D")
-    lam, modes = name_modes(a, state_names, zero_tol)
-    order = np.lexsort((np.imag(lam), np.real(lam)))
-    doc = {
-        "format": FORMAT,
-        "vehicle": str(vehicle),
-        "trim_spec": str(trim_spec),
-        "trim": {
-            "state": dict(zip(state_names, map(float, trim_state))) if trim_state is not None else None,
-            "input": dict(zip(input_names, map(float, trim_input))) if trim_input is not None else None,
-            **(trim_info or {}),
-        },
-        "state_names": state_names, "state_units": list(state_units or [""] * n),
-        "input_names": input_names, "input_units": list(input_units or [""] * m),
-        "output_names": output_names, "output_units": list(output_units or [""] * p),
+    xn, un, yn = list(model.x_names), list(model.u_names), list(model.y_names)
+    a, b, c, d = (np.asarray(m, dtype=float) for m in (model.A, model.B, model.C, model.D))
+    for name, m in (("A", a), ("B", b), ("C", c), ("D", d)):
+        if not np.all(np.isfinite(m)):
+            raise LinearizeRequestError(f"the linear model's {name} has non-finite entries")
+    lam = np.linalg.eigvals(a)
+    lam = lam[np.lexsort((lam.imag, lam.real))]
+    return {
+        "format": FORMAT, "vehicle": str(vehicle), "trim_spec": str(trim_spec), "form": form,
+        "description": getattr(model, "name", "") or getattr(model, "provenance", ""),
+        "trim": {"state": dict(zip(xn, map(float, x0))) if x0 is not None else None,
+                 "input": dict(zip(un, map(float, u0))) if u0 is not None else None,
+                 **(trim_info or {})},
+        "state_names": xn, "state_units": list(model.x_units),
+        "input_names": un, "input_units": list(model.u_units),
+        "output_names": yn, "output_units": list(model.y_units),
         "A": a.tolist(), "B": b.tolist(), "C": c.tolist(), "D": d.tolist(),
-        "eigenvalues": [{"re": float(l.real), "im": float(l.imag)} for l in lam[order]],
-        "modes": modes,
+        "eigenvalues": [{"re": float(v.real), "im": float(v.imag)} for v in lam],
+        "modes": [mode_entry(m, xn) for m in modes],
     }
-    return doc
 
 
 def to_json(doc):
-    """Compact, deterministic JSON text of a document (NaN refused)."""
-    return json.dumps(doc, sort_keys=False, separators=(",", ":"), allow_nan=False)
+    """Compact JSON text of a document (NaN refused)."""
+    return json.dumps(doc, separators=(",", ":"), allow_nan=False)
 
 
 def matrices(doc):
-    """``(A, B, C, D)`` as arrays from a document (e.g. parsed from the service answer)."""
-    return tuple(np.asarray(doc[k], dtype=float).reshape(len(doc[r]), len(doc[c]))
-                 for k, r, c in (("A", "state_names", "state_names"), ("B", "state_names", "input_names"),
-                                 ("C", "output_names", "state_names"), ("D", "output_names", "input_names")))
+    """``(A, B, C, D)`` arrays from a document (e.g. parsed from the service answer)."""
+    n, m, p = len(doc["state_names"]), len(doc["input_names"]), len(doc["output_names"])
+    return (np.asarray(doc["A"], dtype=float).reshape(n, n), np.asarray(doc["B"], dtype=float).reshape(n, m),
+            np.asarray(doc["C"], dtype=float).reshape(p, n), np.asarray(doc["D"], dtype=float).reshape(p, m))
 
 
-def linearize_request(vehicle, trim, current_state=None):
-    """Answer a ``~/linearize`` request: trim ``vehicle`` per ``trim`` and linearize (see analysis node)."""
+def parse_trim_request(text):
+    """``'speed=230,altitude=12192,bank_deg=30'`` → TrimSpec keyword arguments (SI, radians).
+
+    ``''``/``'nominal'`` → ``{}`` (the vehicle's nominal condition).  Raises LinearizeRequestError.
+    """
+    text = (text or "").strip()
+    if text in ("", "nominal"):
+        return {}
+    out = {}
+    for item in text.split(","):
+        key, sep, value = item.partition("=")
+        key = key.strip()
+        if not sep or key not in _TRIM_KEYS:
+            raise LinearizeRequestError(f"trim spec {text!r}: {item.strip()!r} is not key=value with key one of "
+                                        f"{', '.join(_TRIM_KEYS)} (or use 'nominal' / 'current')")
+        try:
+            v = float(value)
+        except ValueError:
+            raise LinearizeRequestError(f"trim spec {text!r}: {key} must be a number, got {value.strip()!r}") from None
+        if not math.isfinite(v):
+            raise LinearizeRequestError(f"trim spec {text!r}: {key} must be finite")
+        out[key] = math.radians(v) if key.endswith(("_deg", "_dps")) else v
+    return out
+
+
+def _fixed_wing(plant, vehicle, trim_text, current_state, form, current_controls=None):
+    from flight_control.analysis.linear_model import as_linear_model
+    from flight_sim import linearize, rigid_body, trim
+
+    nominal = getattr(plant, "nominal", None)
+    if current_state is not None:
+        x = np.asarray(current_state, dtype=float)
+        if x.shape != (rigid_body.N_STATES,) or not np.all(np.isfinite(x)):
+            raise LinearizeRequestError("the current state is not a finite 13-entry rigid-body state")
+        v = float(np.linalg.norm(x[rigid_body.VEL_FRD]))
+        h = float(-x[2])
+        kw = {"airspeed_mps": v, "altitude_m": h}
+    else:
+        req = parse_trim_request(trim_text)
+        alt = req.pop("altitude", nominal.altitude_m if nominal else None)
+        if alt is None:
+            raise LinearizeRequestError(f"{vehicle}: no altitude in the trim spec and no nominal condition in the file")
+        if "mach" in req:
+            speed = req.pop("mach") * plant.atmosphere(alt)[1]
+        else:
+            speed = req.pop("speed", nominal.airspeed_mps if nominal else None)
+        if speed is None:
+            raise LinearizeRequestError(f"{vehicle}: no speed/mach in the trim spec and no nominal condition in the file")
+        kw = {"airspeed_mps": speed, "altitude_m": alt, **{_TRIM_KEYS[k]: v for k, v in req.items()}}
+    try:
+        point = trim.trim(plant, **kw)
+    except trim.TrimError as exc:
+        raise LinearizeRequestError(f"trim failed: {exc}") from None
+    except ValueError as exc:
+        raise LinearizeRequestError(f"invalid trim condition: {exc}") from None
+    from_trim = []
+    if current_state is not None:
+        xe = rigid_body.euler_state_from_state(np.asarray(current_state, dtype=float))
+        controls = np.array(point.controls, dtype=float)
+        for i, name in enumerate(plant.INPUT_NAMES):
+            if current_controls and name in current_controls and math.isfinite(current_controls[name]):
+                controls[i] = float(current_controls[name])
+            else:
+                from_trim.append(name)
+        what = (f"the current state, {', '.join(from_trim)} from the level trim at {point.spec.describe()}"
+                if from_trim else "the current state and actuator positions")
+        point_for_lin = types.SimpleNamespace(euler_state=xe, controls=controls,
+                                              spec=types.SimpleNamespace(describe=lambda: what))
+    else:
+        point_for_lin = point
+    try:
+        full = linearize.linearize(plant, point_for_lin)
+    except ValueError as exc:
+        raise LinearizeRequestError(f"linearization failed: {exc}") from None
+    sub = {"full": full, "etkin-lon": linearize.etkin_longitudinal, "etkin-lat": linearize.etkin_lateral}[form]
+    sub = full if form == "full" else sub(full)
+    g = getattr(plant, "g", 9.80665)
+    model = as_linear_model(sub, airspeed_mps=point.airspeed_mps, g_mps2=g)
+    model = replace(model, g_mps2=g, airspeed_mps=model.airspeed_mps or point.airspeed_mps)
+    info = {"alpha_rad": point.alpha_rad, "beta_rad": point.beta_rad, "theta_rad": point.theta_rad,
+            "phi_rad": point.phi_rad, "gamma_rad": point.gamma_rad, "airspeed_mps": point.airspeed_mps,
+            "mach": point.mach, "altitude_m": kw["altitude_m"], "residual": point.residual,
+            "condition": point_for_lin.spec.describe(), "inputs_from_trim": from_trim}
+    return model, np.asarray(sub.x0), np.asarray(sub.u0), info
+
+
+def _quadrotor(plant, vehicle, trim_text, current_state, form, current_controls=None):
+    from flight_control.analysis.linear_model import as_linear_model
+    from flight_sim import quadrotor_linear
+
+    if current_state is not None or (trim_text or "").strip() not in ("", "nominal", "hover"):
+        raise LinearizeRequestError(f"{vehicle} is a quadrotor: only the hover trim ('nominal' or 'hover') is supported")
+    if form != "full":
+        raise LinearizeRequestError(f"form {form!r} applies to fixed-wing vehicles only")
+    lin = quadrotor_linear.linearize_hover(plant)
+    model = as_linear_model(lin, name=f"{vehicle} at hover")
+    x0, u0 = quadrotor_linear.hover_trim(plant.params)
+    return model, x0, u0, {"condition": "hover"}
+
+
+def linearize_request(vehicle, trim_text="", current_state=None, form="full", current_controls=None):
+    """Answer a ``~/linearize`` request: the linear-model document of ``vehicle`` at the trim asked.
+
+    Parameters
+    ----------
+    vehicle : str
+        Vehicle file stem or path (``config/vehicles``).
+    trim_text : str
+        See the module docstring; ``current`` requires ``current_state``.
+    current_state : array (13,) or NO_STATE or None
+        Rigid-body state (NED/FRD, :mod:`flight_sim.rigid_body`) for ``trim_text == 'current'``.
+    form : str
+        ``full`` (12-state Euler model), ``etkin-lon`` or ``etkin-lat`` (fixed wing).
+    current_controls : dict, optional
+        ``{input name: value}`` (rad, throttle 0..1) of the actuators, for ``current``.
+
+    Raises
+    ------
+    LinearizeRequestError
+        With the reason to send back (no vehicle, unknown vehicle, trim impossible, ...).
+    """
+    from flight_control.analysis import modes as modes_mod
+    from flight_sim.config import ConfigError
+    from flight_sim.vehicle import load_vehicle
+
     if not vehicle:
-        raise LinearizeRequestError("no vehicle: set the 'vehicle' parameter of the analysis node")
-    raise LinearizeRequestError("linearization backend not available yet")
+        raise LinearizeRequestError("no vehicle: set the analysis node's 'vehicle' parameter")
+    if form not in FORMS:
+        raise LinearizeRequestError(f"form {form!r} is not one of {', '.join(FORMS)}")
+    if (trim_text or "").strip() == "current":
+        if current_state is None or current_state is NO_STATE:
+            raise LinearizeRequestError("trim 'current': no state received yet on the state topic")
+    else:
+        current_state = None
+    try:
+        plant = load_vehicle(vehicle)
+    except ConfigError as exc:
+        raise LinearizeRequestError(f"cannot load vehicle: {exc}") from None
+    kind = _quadrotor if hasattr(plant, "params") and not hasattr(plant, "nominal") else _fixed_wing
+    model, x0, u0, info = kind(plant, vehicle, trim_text, current_state, form, current_controls)
+    return linear_model_document(model, modes_mod.modes(model), vehicle=vehicle, trim_spec=trim_text or "nominal",
+                                 form=form, x0=x0, u0=u0, trim_info=info)

@@ -22,9 +22,11 @@ stops, the bag stays readable up to its last flush, and the process exits with s
 
 Linear models
 -------------
-Service ``~/linearize`` (std_srvs/Trigger).  Parameters: ``vehicle`` (a vehicle name or YAML path),
-``trim`` (a trim spec name or path, or ``current`` = linearize about the last state received on
-``state_topic``).  The answer's ``message`` is the JSON document of
+Service ``~/linearize`` (std_srvs/Trigger).  Parameters (read at each request, so ``ros2 param
+set`` chooses): ``vehicle`` (a vehicle file stem or path), ``trim`` (``nominal``, a spec such as
+``speed=230,altitude=12000,bank_deg=20``, or ``current`` = about the last state received on
+``state_topic`` with the actuator positions of ``actuators_topic``), ``form`` (``full``,
+``etkin-lon``, ``etkin-lat``); see :mod:`flight_sim.bag.linear_report`.  The answer's ``message`` is the JSON document of
 :func:`flight_sim.bag.linear_report.linear_model_document` (trim, A/B/C/D with names and units,
 eigenvalues, named modes with damping and frequency).  The same document is published on
 ``~/linear_model`` (std_msgs/String, transient-local) and written into the bag on that topic.
@@ -107,9 +109,11 @@ class AnalysisNode(Node):
         compression = p("compression", "zstd").value
         max_file_mb = float(p("max_file_mb", 0.0).value)
         max_file_duration_s = float(p("max_file_duration_s", 0.0).value)
-        self.vehicle = p("vehicle", "").value
-        self.trim = p("trim", "").value
-        self.state_topic = p("state_topic", "/state").value
+        p("vehicle", "")
+        p("trim", "")
+        p("form", "full")
+        self.state_topic = p("state_topic", "odom").value
+        self.actuators_topic = p("actuators_topic", "actuators").value
         for name, v, lo in (("discovery_period_s", self.discovery_period_s, 0.01),
                             ("flush_period_s", self.flush_period_s, 0.01), ("queue_depth", self.queue_depth, 1)):
             if not v >= lo:
@@ -127,6 +131,7 @@ class AnalysisNode(Node):
         self.subs = {}
         self.received = 0
         self._last_state = None
+        self._last_controls = {}
         self.linear_model_topic = self.resolve_topic_name("~/linear_model")
         self.excluded.add(self.linear_model_topic)   # written directly, see _publish_document
         self.model_pub = self.create_publisher(String, "~/linear_model", LINEAR_MODEL_QOS)
@@ -146,8 +151,7 @@ class AnalysisNode(Node):
             self.create_timer(self.flush_period_s, self._flush, clock=steady)
             self.get_logger().info(f"recording into {Path(bag).resolve()}")
             self._discover()
-        if self.trim == "current":
-            self._subscribe_state()
+        self._subscribe_state()
 
     # -- recording ------------------------------------------------------------------------------
     def _wanted(self, topic):
@@ -238,15 +242,28 @@ class AnalysisNode(Node):
     # -- linear models ----------------------------------------------------------------------------
     def _subscribe_state(self):
         from nav_msgs.msg import Odometry
+        from sensor_msgs.msg import JointState
         self.create_subscription(Odometry, self.state_topic, self._on_state, 10)
+        self.create_subscription(JointState, self.actuators_topic, self._on_actuators, 10)
 
-    def _on_state(self, msg):
+    def _on_state(self, msg, info=None):
         self._last_state = msg
 
+    def _on_actuators(self, msg, info=None):
+        self._last_controls = dict(zip(msg.name, msg.position))
+
     def _on_linearize(self, request, response):
+        vehicle = self.get_parameter("vehicle").value
+        trim = self.get_parameter("trim").value
+        form = self.get_parameter("form").value
+        state = None
+        if trim.strip() == "current":
+            from flight_sim.nodes import ros_convert
+            state = linear_report.NO_STATE if self._last_state is None else \
+                ros_convert.odometry_to_state(self._last_state)
         try:
-            doc = linear_report.linearize_request(self.vehicle, self.trim,
-                                                  current_state=self._current_state_array())
+            doc = linear_report.linearize_request(vehicle, trim, current_state=state, form=form,
+                                                  current_controls=self._last_controls)
         except linear_report.LinearizeRequestError as exc:
             response.success = False
             response.message = str(exc)
@@ -257,14 +274,6 @@ class AnalysisNode(Node):
         response.success = True
         response.message = text
         return response
-
-    def _current_state_array(self):
-        if self.trim != "current":
-            return None
-        if self._last_state is None:
-            return linear_report.NO_STATE
-        from flight_sim.nodes import ros_convert
-        return ros_convert.state_from_odometry(self._last_state)
 
     def _publish_document(self, text):
         msg = String(data=text)
