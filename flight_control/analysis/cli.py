@@ -297,8 +297,10 @@ def cmd_tf(args, out):
         form = None
     poles, zeros = T.poles_zeros(g)  # of the minimal realization (pole-zero pairs at s = 0 cancelled)
     info = None
-    if np.all(poles.real < 0):
-        info = T.step_info(g, t_final_s=args.t_final)
+    if np.all(poles.real < 0) and gain != 0.0:
+        t_end = args.t_final or T.default_t_final(g)
+        # 1 ms grid (settling times need it), coarser only for very slow responses (>= 200 000 points)
+        info = T.step_info(g, t_final_s=t_end, dt_s=max(1e-3, t_end / 2e5))
     if args.plot:
         from flight_control.analysis import plots
 
@@ -334,6 +336,8 @@ def cmd_tf(args, out):
         out.write(f"  step: overshoot {info.overshoot_pct:.1f} %, rise (10-90 %) {info.rise_time_s:.3f} s, "
                   f"settling 5 % {info.settling_5pct_s:.3f} s, 2 % {info.settling_2pct_s:.3f} s "
                   f"(grid {1000 * info.dt_s:g} ms)\n")
+    elif gain == 0.0:
+        out.write("  step info: not defined (zero static gain: the response returns to 0)\n")
     else:
         out.write("  step info: not defined (unstable or marginally stable poles)\n")
     return 0

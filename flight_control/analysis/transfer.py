@@ -48,9 +48,18 @@ def state_space(model, output, input_):
 
 
 def transfer_function(model, output, input_, minimal=False, tol=1e-9):
-    """SISO python-control ``TransferFunction`` output/input (``minreal`` when ``minimal``)."""
+    """SISO python-control ``TransferFunction`` output/input (``minreal`` when ``minimal``).
+
+    Coefficients below 1e-10 of the largest one (ss2tf round-off) are set to zero, so a zero or a
+    pole at the origin is exact.
+    """
     control = _control()
     g = control.ss2tf(state_space(model, output, input_))
+    num, den = (np.atleast_1d(np.squeeze(np.asarray(c, dtype=float))) for c in (g.num[0][0], g.den[0][0]))
+    # round-off residue of ss2tf (e.g. 1e-18 for a true zero at s = 0) is set to zero, relative 1e-10
+    num = np.where(np.abs(num) < 1e-10 * np.max(np.abs(num), initial=0.0), 0.0, num)
+    den = np.where(np.abs(den) < 1e-10 * np.max(np.abs(den)), 0.0, den)
+    g = control.tf(num, den)
     if minimal:
         g = control.minreal(g, tol=tol, verbose=False)
     return g
@@ -142,6 +151,15 @@ class StepInfo:
         return {k: float(v) for k, v in self.__dict__.items()}
 
 
+def default_t_final(sys):
+    """10 time constants of the slowest stable pole [s], clipped to [1, 2000] s."""
+    control = _control()
+    poles = np.asarray(control.poles(sys))
+    stable = [-p.real for p in poles if p.real < -1e-12]
+    slow = min(stable) if stable else 0.1
+    return float(min(max(10.0 / slow, 1.0), 2000.0))
+
+
 def step_info(sys, t_final_s=None, dt_s=1e-3):
     """:class:`StepInfo` of a SISO system on ``np.arange(0, t_final, dt)``.
 
@@ -150,10 +168,7 @@ def step_info(sys, t_final_s=None, dt_s=1e-3):
     """
     control = _control()
     if t_final_s is None:
-        poles = np.asarray(control.poles(sys))
-        stable = [-p.real for p in poles if p.real < -1e-12]
-        slow = min(stable) if stable else 0.1
-        t_final_s = float(min(max(10.0 / slow, 1.0), 2000.0))
+        t_final_s = default_t_final(sys)
     t = np.arange(0.0, t_final_s + 0.5 * dt_s, dt_s)
     i5 = control.step_info(sys, timepts=t, SettlingTimeThreshold=0.05)
     i2 = control.step_info(sys, timepts=t, SettlingTimeThreshold=0.02)
