@@ -172,3 +172,73 @@ def test_bad_vehicle_file_names_file_and_key(tmp_path, mutate, key):
         load_vehicle(str(path))
     assert exc.value.key == key
     assert str(path) in str(exc.value)
+
+
+def test_cg_correction_is_the_moment_transfer_of_the_aerodynamic_force():
+    """Seed: C_m(t) = C_m,ref + (x_ref − x_G)/ℓ_ref C_N, C_n(t) = C_n,ref + (x_ref − x_G)/ℓ_ref C_Y.
+    Checked against rigid-body statics M_G = M_ref + d × F with d = (x_ref − x_G, 0, 0) (at zero
+    rates, where the C_mq/C_nr scaling does not enter)."""
+    from flight_sim.aero.base import AirData
+
+    aero = load_vehicle("missile_m08").aero
+    shifted = aero.with_cg(-4.30)  # CG 0.2 m aft of the reference
+    v, a, b = 270.0, math.radians(4.0), math.radians(2.0)
+    vel = np.array([v * math.cos(a) * math.cos(b), v * math.sin(b), v * math.sin(a) * math.cos(b)])
+    air = AirData(vel, v, a, b, 0.8, 0.5 * 1.17 * v * v, 1.17, 95461.0, 338.37, 500.0)
+    u = np.array([math.radians(-3.0), math.radians(1.0), math.radians(2.0), 0.4])
+    f_ref, m_ref = aero.forces_moments_frd(air, np.zeros(3), u)
+    f_cg, m_cg = shifted.forces_moments_frd(air, np.zeros(3), u)
+    d = np.array([-4.10 - (-4.30), 0.0, 0.0])
+    assert np.allclose(f_cg, f_ref, rtol=1e-12)
+    assert np.allclose(m_cg, m_ref + np.cross(d, f_ref), rtol=1e-10, atol=1e-6)
+    # damping scales as ((x_G - x_Fdm)/(x_ref - x_Fdm))^2 (seed), x_Fdm = x_ref + Y
+    x_fdm = -4.10 - 3.139
+    assert shifted._cm_q == pytest.approx(-1011.0 * ((-4.30 - x_fdm) / (-4.10 - x_fdm)) ** 2, rel=1e-12)
+
+
+def test_aero_sign_conventions():
+    """flight_sim.aero.base conventions: +elevator nose-down moment, +aileron negative roll, +rudder
+    positive side force and negative yaw; positive sideslip (air from the right) gives a restoring
+    positive yaw moment and a negative side force."""
+    from flight_sim.aero.base import AirData
+
+    aero = load_vehicle("missile_m08").aero
+    v = 270.0
+
+    def fm(alpha=0.0, beta=0.0, u=(0.0, 0.0, 0.0, 0.0)):
+        vel = np.array([v * math.cos(alpha) * math.cos(beta), v * math.sin(beta), v * math.sin(alpha) * math.cos(beta)])
+        air = AirData(vel, v, alpha, beta, 0.8, 0.5 * 1.17 * v * v, 1.17, 95461.0, 338.37, 500.0)
+        return aero.forces_moments_frd(air, np.zeros(3), np.array(u))
+
+    f0, m0 = fm()
+    d = math.radians(1.0)
+    assert fm(u=(d, 0, 0, 0))[1][1] < m0[1]
+    assert fm(u=(0, d, 0, 0))[1][0] < m0[0]
+    f, m = fm(u=(0, 0, d, 0))
+    assert f[1] > f0[1] and m[2] < m0[2]
+    f, m = fm(beta=d)
+    assert f[1] < 0 and m[2] > 0
+    f, m = fm(alpha=d)
+    assert f[2] < f0[2] and m[1] < m0[1]  # more lift (force up = -z) and a nose-down (stable) moment
+
+
+def test_propulsion_models_and_validation():
+    from flight_sim.propulsion import RocketThrust, ThrottleThrust
+
+    jet = ThrottleThrust(max_thrust_n=1000.0, rho_ref_kgpm3=1.225, density_exponent=0.7, offset_z_m=0.5)
+    assert jet.thrust_n(0.5, 1.225 / 2) == pytest.approx(500.0 * 0.5 ** 0.7, rel=1e-12)
+    assert jet.thrust_n(1.5, 1.225) == pytest.approx(1000.0)  # clipped to throttle_max
+    assert jet.throttle_for_thrust(250.0, 1.225) == pytest.approx(0.25)
+    with pytest.raises(ValueError, match="not reachable"):
+        jet.throttle_for_thrust(2000.0, 1.225)
+    for bad in (dict(max_thrust_n=-1.0), dict(max_thrust_n=1.0, density_exponent=3.0),
+                dict(max_thrust_n=float("nan")), dict(max_thrust_n=1.0, throttle_min=0.8, throttle_max=0.2)):
+        with pytest.raises(ValueError):
+            ThrottleThrust(**bad)
+    with pytest.raises(ValueError, match="mass_flow"):
+        RocketThrust(isp_s=250.0, mass_flow_min_kgps=2.0, mass_flow_max_kgps=1.0, exit_pressure_pa=1e5, exit_area_m2=0.01)
+    r = RocketThrust(isp_s=250.0, mass_flow_min_kgps=0.0, mass_flow_max_kgps=2.0, exit_pressure_pa=9.5e4,
+                     exit_area_m2=0.01, offset_z_m=0.1)
+    assert r.mass_flow_kgps(0.5) == pytest.approx(1.0)
+    # vacuum (P_a = 0): F = q_e g0 ISP + P_e A_e
+    assert r.thrust_n(1.0, 0.0) == pytest.approx(2.0 * 9.81 * 250.0 + 950.0)
