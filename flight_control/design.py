@@ -237,8 +237,10 @@ def design_b747(lon=None, lat=None, u0_mps=U0_B747_MPS):
     * pitch hold, pitch SAS, yaw-damper k_r and ω0: the seed's (see :func:`design_b747_seed`);
     * roll: the seed's k_p = −1, k_φ = 1.5 settle slowly on the full lateral model (a steady turn needs
       a steady aileron, so a P outer loop keeps a bank error, and the sideslip built up in the roll
-      slows it); :func:`roll_design_scan` shortlists (k_p, k_φ, k_iφ, k_β) and the 30° nonlinear step
-      picks k_p = −3, k_φ = 1.5, k_iφ = 0.1 1/s², k_β = 2 (docs/autopilot.md);
+      slows it); :func:`roll_design_scan` shortlists (k_p, k_φ, k_iφ, k_β) by linear 5 % settling with
+      overshoot ≤ 8 %; the first entry with k_iφ > 0 (no steady bank error) that also settles the
+      nonlinear 30° step and roll-out within 10 s is k_p = −3, k_φ = 1.5, k_iφ = 0.05 1/s², k_β = 2
+      (docs/autopilot.md lists the candidates tried);
     * auto-throttle k_v = 0.1 1/(m/s), k_iv = 0.01 1/m: at M 0.8 and constant thrust, holding altitude
       with the elevator alone is unstable on this model (pole at +0.0015 1/s: raising θ at constant
       thrust ends in a descent), so altitude hold is designed with the speed loop closed;
@@ -251,7 +253,7 @@ def design_b747(lon=None, lat=None, u0_mps=U0_B747_MPS):
     seed = design_b747_seed(lon, lat)
     pitch, sas = seed.pitch_hold, seed.pitch_sas
     yaw = YawDamperGains(k_r=-1.9, washout_omega0_radps=0.1, k_beta=2.0, rudder_limit_rad=math.radians(10.0))
-    roll = RollGains(k_p=-3.0, k_phi=1.5, ki_phi_per_s2=0.1, p_ref_limit_radps=math.radians(10.0),
+    roll = RollGains(k_p=-3.0, k_phi=1.5, ki_phi_per_s2=0.05, p_ref_limit_radps=math.radians(10.0),
                      phi_ref_limit_rad=math.radians(35.0), aileron_limit_rad=math.radians(20.0))
     speed = AirspeedHoldGains(k_v_per_mps=0.1, ki_v_per_m=0.01)
     an = dict(seed.analyses)

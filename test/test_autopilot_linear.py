@@ -143,13 +143,16 @@ def test_washout_blocks_the_steady_turn_rudder():
 
 
 def test_flown_roll_set_on_the_full_lateral_model():
-    """The flown roll gains (k_p = −3, k_φ = 1.5, k_iφ = 0.1, k_β = 2 with the washout yaw damper) on the
-    full 4-state model: stable, zero steady bank error (integral), ζ ≥ 0.3 everywhere.  The seed's P loop
-    (k_p = −1, k_φ = 1.5) keeps a bank error: DC gain below 0.99 (documented in docs/autopilot.md)."""
+    """The flown roll gains (k_p = −3, k_φ = 1.5, k_iφ = 0.05, k_β = 2 with the washout yaw damper) on the
+    full 4-state model: stable, zero steady bank error (integral), ζ ≥ 0.3 everywhere, and on the
+    design scan's shortlist (overshoot ≤ 8 %).  The seed's P loop (k_p = −1, k_φ = 1.5) keeps a bank
+    error: DC gain below 0.99 (documented in docs/autopilot.md)."""
     g = load_gains("b747_autopilot")
     res = cl.roll_outer(LAT, g.roll, g.yaw_damper, U0)
     assert np.max(res.poles.real) < 0.0 and res.min_damping >= 0.3
     assert res.dc_gain == pytest.approx(1.0, abs=1e-9)
+    rows = design.roll_design_scan(LAT, U0, k_p=(-3.0,), k_phi=(1.5,), ki_phi=(0.05,), k_beta=(2.0,))
+    assert len(rows) == 1 and rows[0][1] <= 8.0
     seed = cl.roll_outer(LAT, RollGains(k_p=-1.0, k_phi=1.5), YawDamperGains(), U0)
     assert seed.dc_gain < 0.99
 

@@ -27,7 +27,7 @@ yaw_damper:
 roll:
   k_p: -3.0                  # [D] seed -1 (tau 1.73 s, pure roll); -3 gives tau 1.16 s and a faster bank capture
   k_phi: 1.5                 # [S1] outer loop
-  ki_phi_per_s2: 0.1         # [D] outer integral: a steady turn needs steady aileron (seed P loop leaves ~2 % bank error)
+  ki_phi_per_s2: 0.05        # [D] outer integral: a steady turn needs steady aileron (seed P loop leaves ~2 % bank error)
   p_ref_limit_degps: 10.0    # [A] commanded roll-rate limit
   phi_ref_limit_deg: 35.0    # [A]
   aileron_limit_deg: 20.0    # [A] = the vehicle file's aileron limit
