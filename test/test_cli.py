@@ -6,7 +6,6 @@ python-control on a 1 ms grid; trim α_eq 3.4°, δm,eq −3.3°).
 """
 import io
 import json
-import math
 import subprocess
 import sys
 import types

@@ -5,7 +5,7 @@ linearization output style), so analysis tools find states by name (``alpha``, `
 instead of by position.  Reference models live in ``config/models/*.yaml`` (format in
 :func:`load_model`); ``config/models/seed000_printed.yaml`` is the seed-000 printed A and B.
 """
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 import math
 
 import numpy as np
@@ -100,7 +100,6 @@ class LinearModel:
     provenance: str = ""
     airspeed_mps: float | None = None
     g_mps2: float = 9.80665
-    extra: tuple = field(default=(), compare=False)
 
     def __post_init__(self):
         a = np.asarray(self.A, dtype=float)

@@ -33,6 +33,14 @@ import numpy as np
 
 _ZERO = 1e-9
 
+
+def _lm(model):
+    """Accept :class:`~flight_control.analysis.linear_model.LinearModel` or any model with the same
+    named attributes (e.g. :class:`flight_sim.linearize.LinearModel`)."""
+    from flight_control.analysis.linear_model import as_linear_model
+
+    return as_linear_model(model)
+
 _GROUPS = {
     "short period": ("alpha", "q"),
     "phugoid": ("speed", "gamma", "theta"),
@@ -124,6 +132,7 @@ def _name(kinds, part, lam, oscillatory):
 
 def modes(model):
     """All modes of ``model.A``, fastest first, each conjugate pair once (:class:`Mode` list)."""
+    model = _lm(model)
     a = model.A
     lam, v = np.linalg.eig(a)
     try:
@@ -157,7 +166,7 @@ def modes(model):
 
 def find_mode(model_or_modes, name):
     """The first mode called ``name`` (KeyError listing the names found)."""
-    ms = modes(model_or_modes) if hasattr(model_or_modes, "A") else model_or_modes
+    ms = modes(model_or_modes) if hasattr(model_or_modes, "x_names") else model_or_modes
     for m in ms:
         if m.name == name:
             return m
@@ -171,6 +180,7 @@ def phasor(model, mode, reference=None, airspeed_mps=None):
     is 1, and velocity components in m/s (u, w, v) by u0 (``airspeed_mps`` or the model's) to give
     û, ŵ, v̂.  Returns ``(names, complex ndarray)``.
     """
+    model = _lm(model)
     if reference is None:
         reference = "theta" if model.has_state("theta") else "phi"
     k = model.state_index(reference)
@@ -195,6 +205,7 @@ def state_kind_is_velocity(model, i):
 
 def controllability_rank(model, tol=None):
     """Rank of [B, AB, …, A^{n−1}B] (python-control ``ctrb``); equal to n for a controllable model."""
+    model = _lm(model)
     import control
 
     return int(np.linalg.matrix_rank(control.ctrb(model.A, model.B), tol=tol))
@@ -251,6 +262,7 @@ def _approx(name, eig, full):
 def short_period_2x2(model):
     """Short-period approximation: the (α or w, q) block (seed 000 ``Ai = Ar[2:4, 2:4]``; seed 001
     A_sp with Z_ẇ ≪ m, Z_q ≪ m u0 — the same block of Etkin's A_lon)."""
+    model = _lm(model)
     sub = model.submodel(["alpha", "q"])
     return _approx("short period 2x2", np.linalg.eigvals(sub.A), find_mode(model, "short period")), sub
 
@@ -259,6 +271,7 @@ def phugoid_2x2(model):
     """Phugoid approximation.  Seed-000 form (model with γ): the (V, γ) block, ω² = X_γ Z_V,
     2ζω = X_V.  Seed-001 form (u, w, q, θ): ``[[X_u/m, −g], [−Z_u/(m u0), 0]]`` built from A_lon
     (Z_u/m ≈ A[w, u] with Z_ẇ ≪ m; u0 from the model, else A[w, q])."""
+    model = _lm(model)
     full = find_mode(model, "phugoid")
     if model.has_state("gamma"):
         sub = model.submodel(["speed", "gamma"])
@@ -278,6 +291,7 @@ def lanchester_phugoid(model, airspeed_mps=None, g_mps2=None):
 
     Returns an :class:`Approximation` whose period error is against the full model's phugoid period.
     """
+    model = _lm(model)
     u0 = airspeed_mps if airspeed_mps is not None else model.airspeed_mps
     g = g_mps2 if g_mps2 is not None else model.g_mps2
     if u0 is None:
@@ -288,6 +302,7 @@ def lanchester_phugoid(model, airspeed_mps=None, g_mps2=None):
 
 def roll_1x1(model):
     """Roll-subsidence approximation λ ≈ L_p = A[p, p] (seed 001 "Roll approximation")."""
+    model = _lm(model)
     i = model.state_index("p")
     return _approx("roll L_p", (complex(model.A[i, i]),), find_mode(model, "roll subsidence"))
 
@@ -295,6 +310,7 @@ def roll_1x1(model):
 def spiral_2x2(model):
     """Spiral approximation with p = ṗ = 0 and no side force: λ = (N_r L_v − N_v L_r) / L_v
     (seed 001 "2x2 spiral approximation"; L, N the rows of p and r, v the sideslip state)."""
+    model = _lm(model)
     iv, ip, ir = (model.state_index(s) for s in ("sideslip", "p", "r"))
     a = model.A
     lv, lr, nv, nr = a[ip, iv], a[ip, ir], a[ir, iv], a[ir, ir]
@@ -304,6 +320,7 @@ def spiral_2x2(model):
 def spiral_char_eqn(model):
     """Spiral approximation λ ≈ −E/D from the lateral characteristic polynomial
     A λ⁴ + B λ³ + C λ² + D λ + E of the (v, p, r, φ) block (seed 001)."""
+    model = _lm(model)
     sub = model.submodel(["sideslip", "p", "r", "phi"])
     coeffs = np.poly(sub.A)  # [1, B, C, D, E]
     return _approx("spiral -E/D", (complex(-coeffs[4] / coeffs[3]),), find_mode(model, "spiral"))
@@ -311,12 +328,14 @@ def spiral_char_eqn(model):
 
 def dutch_roll_2x2(model):
     """Dutch-roll approximation with φ = p = 0: the (v or β, r) block (seed 001)."""
+    model = _lm(model)
     sub = model.submodel(["sideslip", "r"])
     return _approx("dutch roll 2x2", np.linalg.eigvals(sub.A), find_mode(model, "dutch roll")), sub
 
 
 def approximations(model):
     """Every approximation that applies to the model's states (list of :class:`Approximation`)."""
+    model = _lm(model)
     out = []
     trials = [lambda: short_period_2x2(model)[0], lambda: phugoid_2x2(model)[0], lambda: lanchester_phugoid(model),
               lambda: roll_1x1(model), lambda: spiral_2x2(model), lambda: spiral_char_eqn(model),
