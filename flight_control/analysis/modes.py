@@ -270,7 +270,9 @@ def short_period_2x2(model):
 def phugoid_2x2(model):
     """Phugoid approximation.  Seed-000 form (model with γ): the (V, γ) block, ω² = X_γ Z_V,
     2ζω = X_V.  Seed-001 form (u, w, q, θ): ``[[X_u/m, −g], [−Z_u/(m u0), 0]]`` built from A_lon
-    (Z_u/m ≈ A[w, u] with Z_ẇ ≪ m; u0 from the model, else A[w, q])."""
+    (Z_u/m ≈ A[w, u] with Z_ẇ ≪ m; u0 from the model, else A[w, q]).  The seed-001 form assumes
+    stability axes at trim (α0 = θ0 = 0); in body axes at a nonzero trim α it is poor (the missile's
+    12-state body-axes model: −48 % in ω_n) — use the seed-000 form there."""
     model = _lm(model)
     full = find_mode(model, "phugoid")
     if model.has_state("gamma"):
