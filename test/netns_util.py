@@ -1,0 +1,253 @@
+"""Network-namespace helpers for the tests that put DDS on a real interface (test_netns.py).
+
+:class:`VethPair` creates two namespaces joined by a veth pair, each end with an address in a private
+/24 (``10.203.<n>.1`` and ``.2``), loopback up and a multicast route on the veth (Fast DDS discovery uses
+multicast 239.255.0.1), and deletes both namespaces on exit, also when the test fails.  Deleting a
+namespace deletes its veth end, and the peer with it.  Processes still running inside a namespace at
+teardown were started by the test (nothing else runs in a namespace it just created) and are killed first.
+
+Names are unique per test run: ``fsn<pid>x<k>a`` / ``...b`` (namespaces), ``fv<pid>x<k>a`` (veth; Linux
+limits interface names to 15 characters).  :func:`cleanup_stale` removes namespaces of earlier runs whose
+pytest process is gone (a run killed with -9 cannot clean up after itself).
+
+Impairment: the kernel of the development machine has no queueing disciplines (``tc qdisc add ... netem``
+answers "Specified qdisc kind is unknown"), so netem delay cannot be applied; :func:`netem_status` probes
+for it and returns the exact reason.  Random packet loss is applied in the kernel with netfilter instead
+(``iptables -m statistic --mode random --probability p -j DROP`` on the veth), which drops real packets
+on the real interface: :meth:`VethPair.add_loss`.
+"""
+import itertools
+import os
+import shutil
+import signal
+import subprocess
+import time
+
+IP = shutil.which("ip") or "/usr/sbin/ip"
+_counter = itertools.count()
+PREFIX = "fsn"
+
+
+def _run(*argv, check=True, timeout=20):
+    out = subprocess.run(list(argv), capture_output=True, text=True, timeout=timeout)
+    if check and out.returncode != 0:
+        raise RuntimeError(f"{' '.join(argv)} failed ({out.returncode}): {out.stderr.strip()}")
+    return out
+
+
+def netns_status():
+    """(True, '') when this process may create network namespaces and veth pairs, else (False, reason)."""
+    if not hasattr(os, "geteuid") or os.geteuid() != 0:
+        return False, "network namespaces need root (CAP_SYS_ADMIN + CAP_NET_ADMIN); this test runs as a user"
+    if not os.path.exists(IP):
+        return False, "the iproute2 'ip' command is not installed"
+    name = f"{PREFIX}{os.getpid()}probe"
+    out = _run(IP, "netns", "add", name, check=False)
+    if out.returncode != 0:
+        return False, f"'ip netns add' refused: {out.stderr.strip()}"
+    try:
+        veth = f"fv{os.getpid() % 100000}p"
+        out = _run(IP, "-n", name, "link", "add", veth + "a", "type", "veth", "peer", "name", veth + "b", check=False)
+        if out.returncode != 0:
+            return False, f"veth pairs are not available: {out.stderr.strip()}"
+    finally:
+        _run(IP, "netns", "del", name, check=False)
+    return True, ""
+
+
+def cleanup_stale():
+    """Delete namespaces named ``fsn<pid>...`` whose creating process no longer exists."""
+    out = _run(IP, "netns", "list", check=False)
+    for line in out.stdout.splitlines():
+        name = line.split()[0] if line.split() else ""
+        if not name.startswith(PREFIX):
+            continue
+        digits = "".join(itertools.takewhile(str.isdigit, name[len(PREFIX):]))
+        if digits and not os.path.exists(f"/proc/{digits}"):
+            _kill_inside(name)
+            _run(IP, "netns", "del", name, check=False)
+
+
+def _kill_inside(ns):
+    out = _run(IP, "netns", "pids", ns, check=False)
+    for pid in out.stdout.split():
+        try:
+            os.kill(int(pid), signal.SIGKILL)
+        except (ProcessLookupError, ValueError):
+            pass
+
+
+def netem_status(ns, dev):
+    """Try ``tc qdisc add dev <dev> root netem delay 5ms loss 1%`` in ``ns``: (True, '') or (False, reason)."""
+    tc = shutil.which("tc")
+    if tc is None:
+        return False, "tc (iproute2) is not installed"
+    out = _run(IP, "netns", "exec", ns, tc, "qdisc", "add", "dev", dev, "root", "netem", "delay", "5ms",
+               "loss", "1%", check=False)
+    if out.returncode == 0:
+        _run(IP, "netns", "exec", ns, tc, "qdisc", "del", "dev", dev, "root", check=False)
+        return True, ""
+    return False, (f"'tc qdisc add dev {dev} root netem delay 5ms loss 1%' failed: {out.stderr.strip()} "
+                   "(this kernel has no queueing disciplines: no sch_netem, no modules to load)")
+
+
+def iptables_status():
+    """(True, '') when netfilter random-drop rules can be installed, else (False, reason)."""
+    if shutil.which("iptables") is None:
+        return False, "iptables is not installed (apt-get install iptables)"
+    return True, ""
+
+
+class VethPair:
+    """Two fresh namespaces ``a`` and ``b`` joined by a veth pair; a context manager.
+
+    Attributes
+    ----------
+    ns : dict  side ('a' | 'b') -> namespace name
+    dev : dict side -> interface name inside that namespace
+    addr : dict side -> IPv4 address (no prefix length)
+    """
+
+    def __init__(self):
+        k = next(_counter)
+        pid = os.getpid()
+        tag = f"{pid % 100000}x{k}"
+        self.ns = {"a": f"{PREFIX}{pid}x{k}a", "b": f"{PREFIX}{pid}x{k}b"}
+        self.dev = {"a": f"fv{tag}a", "b": f"fv{tag}b"}
+        subnet = 1 + (pid * 5 + k) % 250
+        self.addr = {"a": f"10.203.{subnet}.1", "b": f"10.203.{subnet}.2"}
+        self._procs = []
+        self._up = False
+
+    # -------------------------------------------------------------- lifecycle
+    def __enter__(self):
+        try:
+            for side in "ab":
+                _run(IP, "netns", "add", self.ns[side])
+            _run(IP, "link", "add", self.dev["a"], "netns", self.ns["a"], "type", "veth",
+                 "peer", "name", self.dev["b"], "netns", self.ns["b"])
+            for side in "ab":
+                n = self.ns[side]
+                _run(IP, "-n", n, "link", "set", "lo", "up")
+                _run(IP, "-n", n, "addr", "add", f"{self.addr[side]}/24", "dev", self.dev[side])
+                _run(IP, "-n", n, "link", "set", self.dev[side], "up")
+                _run(IP, "-n", n, "route", "add", "224.0.0.0/4", "dev", self.dev[side])
+            self._up = True
+            return self
+        except BaseException:
+            self.close()
+            raise
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
+
+    def close(self):
+        """Stop every process started here, kill whatever still runs inside, delete both namespaces."""
+        for p in self._procs:
+            if p.poll() is None:
+                p.kill()
+        for p in self._procs:
+            try:
+                p.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                pass
+        for side in "ab":
+            _kill_inside(self.ns[side])
+            _run(IP, "netns", "del", self.ns[side], check=False)
+        self._up = False
+
+    def exists(self):
+        names = _run(IP, "netns", "list", check=False).stdout
+        return any(self.ns[s] in names for s in "ab")
+
+    # -------------------------------------------------------------- processes and counters
+    def popen(self, side, argv, env, **kwargs):
+        """Start ``argv`` inside namespace ``side``; stdout/stderr default to pipes (text)."""
+        kwargs.setdefault("stdout", subprocess.PIPE)
+        kwargs.setdefault("stderr", subprocess.PIPE)
+        kwargs.setdefault("text", True)
+        p = subprocess.Popen([IP, "netns", "exec", self.ns[side], *argv], env=env, **kwargs)
+        self._procs.append(p)
+        return p
+
+    def counters(self, side):
+        """{'tx_bytes', 'rx_bytes', 'tx_packets', 'rx_packets'} of the veth end in ``side``."""
+        out = {}
+        for key in ("tx_bytes", "rx_bytes", "tx_packets", "rx_packets"):
+            r = _run(IP, "netns", "exec", self.ns[side], "cat", f"/sys/class/net/{self.dev[side]}/statistics/{key}")
+            out[key] = int(r.stdout.strip())
+        return out
+
+    def add_loss(self, side, probability):
+        """Drop outgoing packets on the veth of ``side`` at random with ``probability`` (netfilter, in-kernel)."""
+        if not 0.0 <= probability <= 1.0:
+            raise ValueError(f"probability must be in [0, 1], got {probability}")
+        _run(IP, "netns", "exec", self.ns[side], "iptables", "-A", "OUTPUT", "-o", self.dev[side], "-m", "statistic",
+             "--mode", "random", "--probability", f"{probability:g}", "-j", "DROP")
+
+    def dropped(self, side):
+        """Packets dropped so far by :meth:`add_loss` rules of ``side``."""
+        r = _run(IP, "netns", "exec", self.ns[side], "iptables", "-L", "OUTPUT", "-v", "-n", "-x")
+        total = 0
+        for line in r.stdout.splitlines():
+            parts = line.split()
+            if len(parts) > 2 and parts[2] == "DROP":
+                total += int(parts[0])
+        return total
+
+
+#: Fast DDS profile for lossy links (docs/NETWORK.md): a reliable writer announces its samples every 10 ms
+#: (heartbeat) instead of the default 3 s, and NACKs are answered at once, so a lost sample is repaired within
+#: about one heartbeat instead of stalling a lockstep loop for seconds.  ROS QoS (reliability, depth) still
+#: come from the node; only these timing attributes come from the file.
+FASTDDS_LOSSY_LINK_XML = """<?xml version="1.0" encoding="UTF-8" ?>
+<profiles xmlns="http://www.eprosima.com/XMLSchemaProfiles">
+  <data_writer profile_name="flight_stack_writer" is_default_profile="true">
+    <times>
+      <heartbeatPeriod><sec>0</sec><nanosec>10000000</nanosec></heartbeatPeriod>
+      <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+    </times>
+  </data_writer>
+  <data_reader profile_name="flight_stack_reader" is_default_profile="true">
+    <times>
+      <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+    </times>
+  </data_reader>
+</profiles>
+"""
+
+
+def dds_env(base_env, domain_id):
+    """Environment for a node inside a namespace: DDS over UDPv4 only, subnet discovery.
+
+    ``FASTDDS_BUILTIN_TRANSPORTS=UDPv4`` disables Fast DDS's shared-memory transport: both namespaces share
+    /dev/shm, and Fast DDS would otherwise move the samples through shared memory, not the veth.
+    """
+    env = dict(base_env)
+    env["ROS_DOMAIN_ID"] = str(domain_id)
+    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "SUBNET"
+    env["FASTDDS_BUILTIN_TRANSPORTS"] = "UDPv4"
+    env.pop("ROS_LOCALHOST_ONLY", None)
+    env.pop("ROS_STATIC_PEERS", None)
+    return env
+
+
+def wait_for_line(proc, needle, timeout_s):
+    """Read ``proc.stdout`` until a line contains ``needle``; return the line (None on timeout / exit)."""
+    import selectors
+    sel = selectors.DefaultSelector()
+    sel.register(proc.stdout, selectors.EVENT_READ)
+    end = time.monotonic() + timeout_s
+    try:
+        while time.monotonic() < end:
+            if not sel.select(timeout=max(0.0, end - time.monotonic())):
+                continue
+            line = proc.stdout.readline()
+            if not line:
+                return None
+            if needle in line:
+                return line
+    finally:
+        sel.close()
+    return None
