@@ -56,6 +56,9 @@ def _file_index(path):
 class BagReader:
     """Read a bag directory or ``.mcap`` file; see the module docstring.
 
+    :meth:`decoder` gives a CDR decoder built from the schema stored in the bag (``mcap_ros2``'s
+    dynamic decoder), so offline tools need no ROS installation.
+
     Parameters
     ----------
     path : str or Path
@@ -70,6 +73,8 @@ class BagReader:
         if not self.files:
             raise BagReadError(f"{self.path}: no .mcap file in the bag")
         self._topics = None
+        #: ``{type name: (schema encoding, schema text)}`` seen so far while reading messages
+        self.definitions = {}
 
     def _files(self):
         if self.path.is_file():
@@ -143,6 +148,7 @@ class BagReader:
                 for rec in StreamReader(fh, skip_magic=False).records:
                     if isinstance(rec, Schema):
                         schemas[rec.id] = rec
+                        self.definitions.setdefault(rec.name, (rec.encoding, rec.data.decode(errors="replace")))
                     elif isinstance(rec, Channel):
                         if rec.id not in channels:
                             type_name, qos, hsh = self._channel_info(rec, schemas)
@@ -158,6 +164,22 @@ class BagReader:
             if collect_problems:
                 self.problems.append(f"{f}: damaged or truncated after {count} messages "
                                      f"({type(exc).__name__}: {exc!s:.120}); the rest of this file is skipped")
+
+    def decoder(self, type_name):
+        """``bytes -> message object`` for ``type_name`` from its ``ros2msg`` schema in the bag.
+
+        Call after the first message of that type was read (schemas precede their messages).
+        """
+        cache = self.__dict__.setdefault("_decoders", {})
+        if type_name not in cache:
+            from mcap_ros2._dynamic import generate_dynamic
+            if type_name not in self.definitions:
+                raise KeyError(f"{self.path}: no schema for {type_name}")
+            encoding, text = self.definitions[type_name]
+            if encoding != "ros2msg":
+                raise KeyError(f"{self.path}: schema of {type_name} is {encoding!r}, not ros2msg")
+            cache[type_name] = generate_dynamic(type_name, text)[type_name]
+        return cache[type_name]
 
     def messages(self, topics=None, start_ns=None, stop_ns=None):
         """Iterate :class:`BagMessage` in recorded order, optionally filtered.

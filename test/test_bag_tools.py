@@ -1,0 +1,186 @@
+"""``flight-analyze bag``: info, CSV export, step metrics, plots and identification.
+
+References
+----------
+* Step metrics: the analytic second-order step response y = 1 − e^{−ζω t}(cos ω_d t + ζ/√(1−ζ²)
+  sin ω_d t), ζ = 0.5, ω_n = 2 rad/s: overshoot 100 e^{−πζ/√(1−ζ²)} = 16.303 %, peak time
+  π/ω_d = 1.8138 s, final value 1 (textbook results; python-control's ``step_info`` definitions).
+  Tolerances: times ± one sample (10 ms), overshoot ± 0.1 %.
+* Identification: data from the full nonlinear 747 model (flight_sim.fixed_wing, RK4 at 50 Hz) after
+  a ±0.1° elevator doublet from trim, fitted by least squares; compared with the numerical
+  Jacobian linearization at the same trim (an independent method).  The fit sees the nonlinear
+  terms (q·w in u̇ and the like), which scale with the doublet amplitude: at 0.1° they move the
+  small X-row entries by a few percent (18 % at 0.5°), so the tolerances are 0.5 % on A (Frobenius),
+  1 % on the significant B entries (Z_δe, M_δe), 0.5 % on the short-period eigenvalue and 2 % / 10 %
+  on the phugoid ω_n / ζ.
+"""
+import csv
+import io
+import json
+import math
+
+import numpy as np
+import pytest
+
+from flight_control.analysis import bag_tools
+from flight_sim.bag.schema import QosProfile
+from flight_sim.bag.writer import BagWriter
+
+DT = 0.02
+DOUBLET_RAD = math.radians(0.1)
+
+
+def _serialize():
+    from rclpy.serialization import serialize_message
+    return serialize_message
+
+
+@pytest.fixture(scope="module")
+def flight_bag(tmp_path_factory):
+    """120 s of the 747 after an elevator doublet: /odom (Odometry) and /actuators (JointState)."""
+    from nav_msgs.msg import Odometry
+    from sensor_msgs.msg import JointState
+
+    from flight_sim import trim
+    from flight_sim.nodes import ros_convert
+    from flight_sim.vehicle import load_vehicle
+
+    ser = _serialize()
+    plant = load_vehicle("b747_cruise")
+    point = trim.trim(plant, airspeed_mps=235.9, altitude_m=12192.0)
+    x, u0 = np.array(point.state), np.array(point.controls)
+    path = tmp_path_factory.mktemp("bags") / "doublet"
+    w = BagWriter(path)
+    w.add_topic("/odom", "nav_msgs/msg/Odometry", [QosProfile()])
+    w.add_topic("/actuators", "sensor_msgs/msg/JointState", [QosProfile()])
+    odo, js = Odometry(), JointState()
+    js.name = list(plant.INPUT_NAMES)
+    for k in range(6000):
+        t = k * DT
+        u = u0.copy()
+        if 2 <= t < 4:
+            u[0] += DOUBLET_RAD
+        elif 4 <= t < 6:
+            u[0] -= DOUBLET_RAD
+        t_ns = round(t * 1e9)
+        w.write("/odom", ser(ros_convert.state_to_odometry(x, t_ns, odo)), t_ns)
+        js.position = [float(v) for v in u]
+        w.write("/actuators", ser(js), t_ns + 1000)
+        x = plant.step(t, x, u, DT)
+    w.close()
+    return path, u0
+
+
+def run(argv):
+    out = io.StringIO()
+    rc = bag_tools.main(argv, out=out)
+    return rc, out.getvalue()
+
+
+def test_info_and_dispatch_from_flight_analyze(flight_bag, capsys):
+    path, _ = flight_bag
+    rc, out = run(["info", str(path), "--json"])
+    assert rc == 0
+    doc = json.loads(out)
+    assert {t["name"]: t["count"] for t in doc["topics"]} == {"/odom": 6000, "/actuators": 6000}
+    assert doc["duration_s"] == pytest.approx(5999 * DT, abs=1e-5)
+    from flight_control.analysis import cli
+    assert cli.main(["bag", str(path)]) == 0
+    assert "/odom" in capsys.readouterr().out
+
+
+def test_csv_export(flight_bag, tmp_path):
+    path, u0 = flight_bag
+    out = tmp_path / "x.csv"
+    rc, _ = run(["csv", str(path), "--topic", "actuators", "--fields", "position[elevator],position[3]",
+                 "--out", str(out)])
+    assert rc == 0
+    rows = list(csv.reader(out.open()))
+    assert rows[0] == ["t_s", "position[elevator]", "position[3]"]
+    assert len(rows) == 6001
+    t = np.array([float(r[0]) for r in rows[1:]])
+    de = np.array([float(r[1]) for r in rows[1:]])
+    np.testing.assert_allclose(de[(t > 2.1) & (t < 3.9)], u0[0] + DOUBLET_RAD, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(de[(t > 4.1) & (t < 5.9)], u0[0] - DOUBLET_RAD, rtol=0, atol=1e-15)
+    assert float(rows[1][2]) == u0[3]
+    rc, out = run(["csv", str(path), "--topic", "/odom", "--fields", "pose.pose.position.z"])
+    assert rc == 0 and float(out.splitlines()[1].split(",")[1]) == pytest.approx(12192.0)   # ENU up = altitude
+
+
+def test_identification_matches_analytic_linearization(flight_bag):
+    path, _ = flight_bag
+    rc, out = run(["identify", str(path), "--vehicle", "b747_cruise", "--json"])
+    assert rc == 0, out
+    doc = json.loads(out)
+    assert doc["states"] == ["u", "w", "q", "theta"] and doc["inputs"] == ["elevator"]
+    assert doc["A_rel_error"] < 0.005
+    b_id, b_an = np.array(doc["B_identified"]), np.array(doc["B_analytic"])
+    np.testing.assert_allclose(b_id[1:3], b_an[1:3], rtol=0.01)          # Z_de (w row), M_de (q row)
+    ei = [complex(e["re"], e["im"]) for e in doc["eigenvalues_identified"]]
+    ea = [complex(e["re"], e["im"]) for e in doc["eigenvalues_analytic"]]
+    sp_i, sp_a = min(ei, key=lambda z: z.real), min(ea, key=lambda z: z.real)
+    assert abs(sp_i - sp_a) / abs(sp_a) < 0.005
+    ph_i, ph_a = max(ei, key=lambda z: (z.real, z.imag)), max(ea, key=lambda z: (z.real, z.imag))
+    assert abs(ph_i) == pytest.approx(abs(ph_a), rel=0.02)
+    assert -ph_i.real / abs(ph_i) == pytest.approx(-ph_a.real / abs(ph_a), rel=0.10)
+    assert min(doc["fit_r2"].values()) > 0.95
+
+
+@pytest.fixture(scope="module")
+def step_bag(tmp_path_factory):
+    """Analytic 2nd-order step (zeta 0.5, wn 2) starting at t = 1 s on /y (Vector3Stamped vector.x),
+    command on /cmd (Float64)."""
+    from geometry_msgs.msg import Vector3Stamped
+    from std_msgs.msg import Float64
+
+    ser = _serialize()
+    zeta, wn = 0.5, 2.0
+    wd = wn * math.sqrt(1 - zeta**2)
+    path = tmp_path_factory.mktemp("bags") / "step"
+    w = BagWriter(path)
+    w.add_topic("/y", "geometry_msgs/msg/Vector3Stamped", [QosProfile()])
+    w.add_topic("/cmd", "std_msgs/msg/Float64", [QosProfile()])
+    msg = Vector3Stamped()
+    for k in range(1001):
+        t = k * 0.01
+        s = t - 1.0
+        y = 0.0 if s < 0 else 1 - math.exp(-zeta * wn * s) * (math.cos(wd * s) + zeta / math.sqrt(1 - zeta**2) * math.sin(wd * s))
+        msg.vector.x = 3.0 + 2.0 * y          # from 3 to 5: a step of 2 about a non-zero trim
+        w.write("/y", ser(msg), round(t * 1e9))
+        w.write("/cmd", ser(Float64(data=3.0 if s < 0 else 5.0)), round(t * 1e9) + 1)
+    w.close()
+    return path
+
+
+def test_step_metrics_match_second_order_theory(step_bag):
+    rc, out = run(["step", str(step_bag), "--topic", "/y", "--field", "vector.x", "--command-topic", "/cmd",
+                   "--command-field", "data", "--json"])
+    assert rc == 0, out
+    m = json.loads(out)
+    assert m["t_step_s"] == pytest.approx(1.0, abs=0.011)
+    assert m["step_size"] == pytest.approx(2.0)
+    assert m["overshoot_pct"] == pytest.approx(100 * math.exp(-math.pi * 0.5 / math.sqrt(0.75)), abs=0.1)
+    assert m["peak_time_s"] == pytest.approx(math.pi / (2 * math.sqrt(0.75)), abs=0.011)
+    assert m["peak"] == pytest.approx(3 + 2 * (1 + 0.16303), abs=1e-3)
+    assert m["steady_state_error"] == pytest.approx(0.0, abs=1e-3)
+    assert 0 < m["rise_time_s"] < m["peak_time_s"] < m["settling_time_s"] < 9
+
+
+def test_plots_are_png(step_bag, tmp_path):
+    rc, out = run(["plot", str(step_bag), "--topic", "/y", "--fields", "vector.x", "--command-topic", "/cmd",
+                   "--command-field", "data", "--out", str(tmp_path / "png")])
+    assert rc == 0
+    files = out.split()
+    assert len(files) == 2 and any("tracking_error" in f for f in files)
+    for f in files:
+        data = open(f, "rb").read()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000
+
+
+def test_errors_name_the_problem(step_bag, tmp_path, capsys):
+    assert run(["info", str(tmp_path / "nothing")])[0] == 2
+    assert "no such bag" in capsys.readouterr().err
+    assert run(["csv", str(step_bag), "--topic", "/nope", "--fields", "data"])[0] == 2
+    assert "/cmd, /y" in capsys.readouterr().err
+    assert run(["csv", str(step_bag), "--topic", "/y", "--fields", "vector.w"])[0] == 2
+    assert "no field 'w'" in capsys.readouterr().err
