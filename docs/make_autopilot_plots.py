@@ -28,7 +28,7 @@ IMG = Path(__file__).resolve().parent / "img"
 
 def locus_plot(ax, branches, gains, mark=None, label=""):
     br = np.asarray(branches)
-    ax.plot(br.real, br.imag, ".", ms=2, label=label)
+    ax.plot(br.real.ravel(), br.imag.ravel(), ".", ms=2, label=label)
     ax.plot(br[0].real, br[0].imag, "kx", ms=7)
     if mark is not None:
         ax.plot(np.real(mark), np.imag(mark), "r*", ms=10)
