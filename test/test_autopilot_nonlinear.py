@@ -186,3 +186,28 @@ def test_actuator_saturation_does_not_wind_up(plant, trim_point, gains):
     assert under > -1.0
     assert release_naive_s > 3.0
     assert under_naive < under - 1.5
+
+
+def test_missile_pitch_and_altitude_hold_6dof():
+    """missile_m08 (seed 000 vehicle, 6-DOF, US76) flown with the gains designed on seed 000's printed
+    linear model (config/gains/missile_m08.yaml): a 2° pitch step settles to < 0.05° error within 12 s
+    with overshoot < 10 % (linear design: ζ_min 0.36), a 100 m altitude step overshoots < 10 % and is
+    within 1.5 m for the last 5 s of 40 s (no throttle loop; the speed drifts)."""
+    plant = load_vehicle("missile_m08")
+    tp = trim(plant)
+    g = load_gains("missile_m08")
+    ref = lambda t: AutopilotReference(theta_rad=tp.theta_rad + (math.radians(2.0) if t >= 0.5 else 0.0))  # noqa: E731
+    res, _ = offline.fly_autopilot(plant, g, tp, ref, 16.0)
+    th = np.degrees(res.theta_rad - tp.theta_rad)
+    m = offline.step_metrics(res.t_s, th, 0.0, 2.0, 0.05, 0.5)
+    h0 = -tp.state[2]
+    res_h, _ = offline.fly_autopilot(plant, g, tp, AutopilotReference(altitude_m=h0 + 100.0), 40.0)
+    dh = res_h.altitude_m - h0
+    mh = offline.step_metrics(res_h.t_s, dh, 0.0, 100.0, 5.0)
+    _report("missile", pitch_overshoot_pct=m["overshoot_pct"], pitch_settling_005deg_s=m["settling_time_s"],
+            alt_overshoot_pct=mh["overshoot_pct"], alt_settling_5m_s=mh["settling_time_s"],
+            alt_final_error_m=mh["final_error"])
+    assert np.max(np.abs(th[res.t_s >= 12.5] - 2.0)) < 0.05
+    assert m["overshoot_pct"] < 10.0
+    assert mh["overshoot_pct"] < 10.0
+    assert np.max(np.abs(dh[res_h.t_s >= 35.0] - 100.0)) < 1.5
