@@ -381,6 +381,7 @@ class YawDamper(_Loop):
 
     def __init__(self, gains, dt_s):
         super().__init__(gains, dt_s)
+        self._r_last = 0.0
         self._make_washout()
 
     def _make_washout(self):
@@ -388,6 +389,7 @@ class YawDamper(_Loop):
         self.washout = Washout(w0, self.dt_s) if w0 > 0.0 else None
 
     def _filter(self, r_radps):
+        self._r_last = float(r_radps)
         return self.washout.update(r_radps) if self.washout is not None else float(r_radps)
 
     def _signal(self, r_radps, beta_rad):
@@ -416,12 +418,15 @@ class YawDamper(_Loop):
         old_w0 = self.gains.washout_omega0_radps
         res = super().set_gains(**changes)
         if res and self.gains.washout_omega0_radps != old_w0:
-            last = self.washout.output if self.washout is not None else 0.0
+            last = self.washout.output if self.washout is not None else self._r_last
             self._make_washout()
+            now = 0.0
             if self.washout is not None:
-                self.washout.reset(0.0)
-            # keep δr continuous: the filtered signal jumped from `last` to 0
-            self.pid.bias -= self.gains.k_r * last
+                self.washout.reset(self._r_last)   # steady state for the present r: output 0
+            else:
+                now = self._r_last
+            # keep δr continuous: the filtered signal jumped from `last` to `now`
+            self.pid.bias -= self.gains.k_r * (last - now)
         return res
 
 

@@ -281,3 +281,65 @@ def test_gains_dataclasses_refuse_bad_values():
         AltitudeHoldGains(k_h_radpm=-1.0)
     with pytest.raises(ValueError, match="ki_v_per_m"):
         AirspeedHoldGains(ki_v_per_m=-0.1)
+
+
+# ------------------------------------------------------------------------- loop behaviour (discrete)
+def test_yaw_damper_output_washes_out_exponentially():
+    """Analytic: a yaw-rate step r0 through δr = −k_r W(s) r gives δr(t) = −k_r r0 e^(−ω0 t)
+    (k_r = −1.9, ω0 = 0.1 rad/s); Tustin at 100 Hz within 1e-3 of 1.9 r0."""
+    from flight_control.autopilot import YawDamper
+
+    yd = YawDamper(YawDamperGains(), 0.01)
+    r0 = math.radians(1.0)
+    out = np.array([yd.update(r0) for _ in range(3000)])
+    t = np.arange(3000) * 0.01
+    np.testing.assert_allclose(out, 1.9 * r0 * np.exp(-0.1 * t), atol=1e-3 * 1.9 * r0)
+
+
+def test_yaw_damper_washout_change_is_bumpless():
+    from flight_control.autopilot import YawDamper
+
+    yd = YawDamper(YawDamperGains(), 0.01)
+    for _ in range(200):
+        u = yd.update(0.02)
+    assert yd.set_gains(washout_omega0_radps=0.3)
+    assert yd.update(0.02) == pytest.approx(u, abs=2e-4)   # only one sample of washout decay apart
+    assert not yd.set_gains(k_r=0.0)                          # refused: reason given, gains unchanged
+    assert yd.gains.k_r == -1.9
+
+
+def test_heading_hold_turns_the_short_way_and_limits_bank():
+    from flight_control.autopilot import HeadingHold
+
+    hh = HeadingHold(HeadingHoldGains(k_psi=2.0, phi_ref_limit_rad=math.radians(30.0)), 0.01)
+    phi_r = hh.update(math.radians(170.0), math.radians(-170.0))     # 20° to the right through 180°
+    assert phi_r == pytest.approx(math.radians(30.0))                 # 2 × 20° = 40°, limited to 30°
+    assert hh.update(math.radians(10.0), math.radians(5.0)) == pytest.approx(math.radians(-10.0))
+
+
+def test_roll_autopilot_limits_the_commanded_bank_and_rate():
+    from flight_control.autopilot import RollAutopilot
+
+    g = RollGains(k_p=-1.0, k_phi=1.5, p_ref_limit_radps=math.radians(10.0), phi_ref_limit_rad=math.radians(35.0),
+                  aileron_limit_rad=math.radians(20.0))
+    ra = RollAutopilot(g, 0.01)
+    da = ra.update(0.0, 0.0, math.radians(80.0))
+    assert ra.p_ref_radps == pytest.approx(math.radians(10.0))        # 1.5 × 35° → limited to 10°/s
+    assert da == pytest.approx(-math.radians(10.0))                   # δa = k_p (p_r − p), roll right = δa < 0
+
+
+def test_fixed_wing_autopilot_engages_at_trim():
+    """Bumpless engagement: the first command equals the trim controls whatever the reference."""
+    from flight_control.autopilot import AircraftMeasurement, AutopilotReference, ControlCommand, FixedWingAutopilot
+
+    g = load_gains("b747_autopilot")
+    trim_cmd = ControlCommand(-0.01, 0.0, 0.0, 0.22)
+    ap = FixedWingAutopilot(g, trim_cmd, airspeed_hold=True)
+    m = AircraftMeasurement(0.02, 0.0, 0.0, 0.0, 0.0, 0.0, 12000.0, 0.0, 236.0)
+    cmd = ap.update(m, AutopilotReference(theta_rad=0.02, phi_rad=0.0, airspeed_mps=236.0))
+    np.testing.assert_allclose(cmd.to_array(), trim_cmd.to_array(), atol=1e-12)
+    # then a step in the reference moves the elevator nose-up (δe < trim) at once: proportional action
+    cmd = ap.update(m, AutopilotReference(theta_rad=0.04, airspeed_mps=236.0))
+    assert cmd.elevator_rad == pytest.approx(-0.01 - 0.5 * 0.02, abs=1e-12)
+    with pytest.raises(ValueError, match="airspeed hold requested"):
+        FixedWingAutopilot(load_gains("missile_m08"), trim_cmd, airspeed_hold=True)
