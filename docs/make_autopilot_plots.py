@@ -17,7 +17,7 @@ import numpy as np  # noqa: E402
 
 from flight_control import closed_loop as cl  # noqa: E402
 from flight_control import design, offline  # noqa: E402
-from flight_control.autopilot import (AutopilotReference, PitchHoldGains, PitchSASGains, RollGains,  # noqa: E402
+from flight_control.autopilot import (AutopilotReference, RollGains,  # noqa: E402
                                       YawDamperGains, load_gains)
 from flight_sim.trim import trim  # noqa: E402
 from flight_sim.vehicle import load_vehicle  # noqa: E402

@@ -38,7 +38,7 @@ Loops and the seed's gains
   are chosen in :mod:`flight_control.design` and ``docs/autopilot.md``.
 """
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 import numpy as np
 

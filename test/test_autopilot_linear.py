@@ -343,3 +343,13 @@ def test_fixed_wing_autopilot_engages_at_trim():
     assert cmd.elevator_rad == pytest.approx(-0.01 - 0.5 * 0.02, abs=1e-12)
     with pytest.raises(ValueError, match="airspeed hold requested"):
         FixedWingAutopilot(load_gains("missile_m08"), trim_cmd, airspeed_hold=True)
+
+
+def test_root_locus_scan_reproduces_the_seeds_k_q():
+    """Seed 001 "from root locus choose k_q = −1" (k_θ = −0.5): scanning k_q for a short-period damping
+    of 0.7 on the seed's A_lon lands on −1.0 (grid step 0.1)."""
+    k, zeta = design.gain_for_damping(lambda kq: cl.pitch_sas(LON, PitchSASGains(k_theta=-0.5, k_q=kq)),
+                                      np.round(np.arange(-0.1, -3.01, -0.1), 2), 0.7,
+                                      mode_filter=lambda p: abs(p) > 0.5)
+    assert k == pytest.approx(-1.0, abs=1e-9)
+    assert zeta == pytest.approx(0.70, abs=0.01)
