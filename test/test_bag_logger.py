@@ -179,3 +179,47 @@ def test_unwritable_bag_directory_is_a_clear_error(ros_env, tmp_path):
     rc, out = stop(logger, signal.SIGINT, timeout=30) if logger.poll() is not None else (logger.wait(timeout=30), logger.stdout.read())
     assert rc == 1
     assert "afile/bag" in out and "cannot create bag directory" in out
+
+
+LATCHED_THEN_CLOCK = textwrap.dedent("""
+    import time, rclpy
+    from std_msgs.msg import String
+    from rosgraph_msgs.msg import Clock
+    from rclpy.qos import QoSProfile, DurabilityPolicy
+    rclpy.init()
+    n = rclpy.create_node('latched_publisher')
+    latched = n.create_publisher(String, '/config', QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL))
+    latched.publish(String(data='latched before any clock'))
+    clock = n.create_publisher(Clock, '/clock', 10)
+    t0 = time.monotonic()
+    while latched.get_subscription_count() == 0 and time.monotonic() - t0 < 30:
+        time.sleep(0.05)
+    time.sleep(1.0)
+    for k in range(20):
+        c = Clock(); c.clock.sec = 42; c.clock.nanosec = k * 1000
+        clock.publish(c)
+        time.sleep(0.05)
+    print('DONE', flush=True)
+    time.sleep(0.5)
+    rclpy.shutdown()
+""")
+
+
+def test_message_before_first_clock_gets_first_sim_time(ros_env, tmp_path):
+    """With use_sim_time a latched message delivered before any /clock is stamped with the first
+    clock value (42 s here), not 0, so replay timing of the bag stays sane."""
+    bag = tmp_path / "latched"
+    logger = start_logger(ros_env, bag, "use_sim_time:=true")
+    pub = subprocess.Popen([sys.executable, "-c", LATCHED_THEN_CLOCK], env=ros_env, stdout=subprocess.PIPE,
+                           stderr=subprocess.PIPE, text=True)
+    try:
+        wait_line(pub, "DONE", 40)
+        assert pub.wait(timeout=20) == 0
+    finally:
+        if pub.poll() is None:
+            pub.kill()
+        rc, out = stop(logger)
+    assert rc == 0, out
+    from flight_sim.bag.reader import BagReader
+    msgs = list(BagReader(bag).messages(["/config"]))
+    assert len(msgs) == 1 and msgs[0].log_time_ns == 42_000_000_000

@@ -13,7 +13,8 @@ Log time = receive time: the middleware's reception timestamp of the sample (``M
 ``received_timestamp``, system clock), so that the time a callback waited in the executor's queue
 does not count.  With ``use_sim_time`` it is mapped onto the sim clock: the node keeps the
 reception times of the ``/clock`` samples and stamps a message with the sim time in effect when it
-arrived (the last ``/clock`` value received before it).
+arrived (the last ``/clock`` value received before it).  Messages that arrive before the first
+``/clock`` sample are held and stamped with its value.
 
 The bag is flushed every ``flush_period_s`` of wall time (a steady-clock timer, so it runs even
 when sim time is paused): a SIGKILL loses at most that much.  SIGINT/SIGTERM close the bag cleanly.
@@ -89,6 +90,9 @@ def subscription_qos(offered, depth):
                       durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
 
 
+#: Messages held while waiting for the first /clock (sim time), beyond which they are written as they come.
+PRE_CLOCK_LIMIT = 10000
+
 LINEAR_MODEL_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
                               durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
@@ -124,6 +128,7 @@ class AnalysisNode(Node):
         self.writer = None
         self.use_sim_time = bool(self.get_parameter("use_sim_time").value)
         self._clock_history = []
+        self._pre_clock = []
         if self.use_sim_time:
             # our own /clock subscription, created before any recording subscription so that the
             # executor serves it first when both are ready
@@ -184,9 +189,14 @@ class AnalysisNode(Node):
 
     def _on_clock(self, msg, info):
         recv = info.get("received_timestamp") or time.time_ns()
-        self._clock_history.append((recv, msg.clock.sec * 1_000_000_000 + msg.clock.nanosec))
+        sim_ns = msg.clock.sec * 1_000_000_000 + msg.clock.nanosec
+        self._clock_history.append((recv, sim_ns))
         if len(self._clock_history) > 4096:
             del self._clock_history[:2048]
+        if self._pre_clock:
+            pending, self._pre_clock = self._pre_clock, []
+            for topic, data in pending:
+                self._write(topic, data, sim_ns)
 
     def log_time_ns(self, info):
         """Receive time of a message on this node's clock [ns] (see module docstring)."""
@@ -205,8 +215,17 @@ class AnalysisNode(Node):
         if self.error is not None:
             return
         self.received += 1
+        if self.use_sim_time and not self._clock_history:
+            # no sim time yet (e.g. a latched topic delivered before the first /clock): hold the
+            # message and stamp it with the first clock value, rather than with time 0
+            if len(self._pre_clock) < PRE_CLOCK_LIMIT:
+                self._pre_clock.append((topic, bytes(data)))
+                return
+        self._write(topic, data, self.log_time_ns(info))
+
+    def _write(self, topic, data, log_time_ns):
         try:
-            self.writer.write(topic, data, self.log_time_ns(info))
+            self.writer.write(topic, data, log_time_ns)
         except BagWriteError as exc:
             self._fail(exc)
 
@@ -228,6 +247,10 @@ class AnalysisNode(Node):
 
     def close(self):
         """Close the bag (final summary + metadata.yaml); returns the process exit status."""
+        if self.writer is not None and self._pre_clock and self.error is None:
+            pending, self._pre_clock = self._pre_clock, []
+            for topic, data in pending:     # never got a clock: their receive time is unknown, 0
+                self._write(topic, data, 0)
         if self.writer is not None:
             try:
                 self.writer.close()
