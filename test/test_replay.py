@@ -199,3 +199,26 @@ def test_bad_arguments(ros_env, tmp_path):
     assert rc == 2 and "--rate must be > 0" in err
     rc, _, err = run_replay(ros_env, tmp_path / "ok", "--topics", "/missing")
     assert rc == 2 and "/missing" in err and "/state" in err
+
+
+def test_loop_until_sigint_and_no_clock(ros_env, tmp_path):
+    bag = tmp_path / "short"
+    write_state_bag(bag, n=5, with_commands=False)          # 40 ms of bag time
+    out_bag = tmp_path / "looped"
+    logger = start_logger(ros_env, out_bag, "topics:=['/state', '/clock']")
+    rp = None
+    try:
+        rp = subprocess.Popen(["replay", str(bag), "--loop", "--no-clock", "--wait-for-subscribers", "20"],
+                              env=ros_env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        deadline = time.monotonic() + 30
+        while metadata_count(out_bag) < 20 and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert rp.poll() is None                               # still looping
+        rc_rp, _ = stop(rp)
+    finally:
+        if rp is not None and rp.poll() is None:
+            rp.kill()
+        rc_log, log_out = stop(logger)
+    assert rc_rp == 0 and rc_log == 0, log_out
+    got = BagReader(out_bag).topics()
+    assert got["/state"].count >= 20 and "/clock" not in got     # looped; --no-clock honoured
