@@ -1,0 +1,243 @@
+"""Message <-> core conversions for the simulator and controller nodes.
+
+Frames (REP-103, and :mod:`flight_sim.frames`): the core works in NED (world) / FRD (body); ROS messages
+use ENU ``odom`` (world) / FLU ``base_link`` (body).  ``v_enu = P v_ned`` with P = [[0,1,0],[1,0,0],[0,0,-1]],
+``v_flu = S v_frd`` with S = diag(1,-1,-1).  Both P and S are proper rotations (180° about (1,1,0)/√2 and
+about x), so the ROS attitude quaternion is ``q_enu_flu = q_P ⊗ q_ned_frd ⊗ q_S`` with
+q_P = [0, 1/√2, 1/√2, 0], q_S = [0, 1, 0, 0] (scalar first; ROS messages store x, y, z, w).
+
+Every function writes into a message object passed in (messages are reused, not re-allocated per step).
+"""
+import math
+
+import numpy as np
+
+from flight_sim import frames, rigid_body
+from flight_sim.simulation import NS_PER_S
+
+ODOM_FRAME = "odom"
+BASE_FRAME = "base_link"
+NED_FRAME = "ned"
+FRD_FRAME = "base_link_frd"
+
+#: Names of the ``aero/air_data`` JointState entries (values in ``position``), in order.
+AIR_DATA_NAMES = ("airspeed_mps", "alpha_rad", "beta_rad", "mach", "qbar_pa", "altitude_m", "gamma_rad", "chi_rad")
+
+
+_P = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
+_S = np.array([1.0, -1.0, -1.0])
+_Q_P = np.array([0.0, math.sqrt(0.5), math.sqrt(0.5), 0.0])
+_Q_S = np.array([0.0, 1.0, 0.0, 0.0])
+
+
+def _enu_from_ned(v):
+    return np.array([v[1], v[0], -v[2]], dtype=float)
+
+
+_ned_from_enu = _enu_from_ned  # P is its own inverse
+
+
+def _flu_from_frd(v):
+    return np.asarray(v, dtype=float) * _S
+
+
+_frd_from_flu = _flu_from_frd  # S is its own inverse
+
+
+def _quat_enu_flu_from_ned_frd(q):
+    """q_P ⊗ q ⊗ q_S (scalar first)."""
+    return frames.quat_multiply(frames.quat_multiply(_Q_P, q), _Q_S)
+
+
+def _quat_ned_frd_from_enu_flu(q):
+    """Inverse of :func:`_quat_enu_flu_from_ned_frd`: q_P* ⊗ q ⊗ q_S*; sign fixed to w >= 0."""
+    conj = np.array([1.0, -1.0, -1.0, -1.0])
+    out = frames.quat_multiply(frames.quat_multiply(_Q_P * conj, np.asarray(q, dtype=float)), _Q_S * conj)
+    return out if out[0] >= 0.0 else -out
+
+
+def stamp_to_ns(stamp):
+    """builtin_interfaces/Time -> integer ns."""
+    return stamp.sec * NS_PER_S + stamp.nanosec
+
+
+def set_stamp(stamp, t_ns):
+    """Write integer ns into a builtin_interfaces/Time in place."""
+    stamp.sec = int(t_ns // NS_PER_S)
+    stamp.nanosec = int(t_ns % NS_PER_S)
+
+
+def state_to_odometry(x, t_ns, msg):
+    """Fill nav_msgs/Odometry from a rigid-body state (NED/FRD) in REP-103 form.
+
+    pose: position of the CG in ENU ``odom`` [m] and attitude of FLU ``base_link`` w.r.t. ENU;
+    twist: velocity w.r.t. Earth [m/s] and body rates [rad/s], both in FLU ``base_link`` (the child frame,
+    as REP-105 / nav_msgs prescribe).
+    """
+    set_stamp(msg.header.stamp, t_ns)
+    pos_enu = _enu_from_ned(x[rigid_body.POS_NED])
+    p = msg.pose.pose.position
+    p.x, p.y, p.z = float(pos_enu[0]), float(pos_enu[1]), float(pos_enu[2])
+    q = _quat_enu_flu_from_ned_frd(x[rigid_body.QUAT])
+    o = msg.pose.pose.orientation
+    o.w, o.x, o.y, o.z = float(q[0]), float(q[1]), float(q[2]), float(q[3])
+    v = _flu_from_frd(x[rigid_body.VEL_FRD])
+    w = _flu_from_frd(x[rigid_body.OMEGA_FRD])
+    tw = msg.twist.twist
+    tw.linear.x, tw.linear.y, tw.linear.z = float(v[0]), float(v[1]), float(v[2])
+    tw.angular.x, tw.angular.y, tw.angular.z = float(w[0]), float(w[1]), float(w[2])
+    return msg
+
+
+def odometry_to_state(msg, out=None):
+    """nav_msgs/Odometry (REP-103) -> 13-entry rigid-body state (NED/FRD); inverse of :func:`state_to_odometry`."""
+    if out is None:
+        out = np.empty(rigid_body.N_STATES)
+    p = msg.pose.pose.position
+    out[rigid_body.POS_NED] = _ned_from_enu((p.x, p.y, p.z))
+    o = msg.pose.pose.orientation
+    out[rigid_body.QUAT] = _quat_ned_frd_from_enu_flu((o.w, o.x, o.y, o.z))
+    tw = msg.twist.twist
+    out[rigid_body.VEL_FRD] = _frd_from_flu((tw.linear.x, tw.linear.y, tw.linear.z))
+    out[rigid_body.OMEGA_FRD] = _frd_from_flu((tw.angular.x, tw.angular.y, tw.angular.z))
+    return out
+
+
+def imu_fill(msg, t_ns, x, specific_force_frd):
+    """Fill sensor_msgs/Imu: orientation (as odom), angular velocity [rad/s] and specific force [m/s²] in FLU.
+
+    Covariances are left at zero ("known"): the simulator's IMU is ideal.
+    """
+    set_stamp(msg.header.stamp, t_ns)
+    q = _quat_enu_flu_from_ned_frd(x[rigid_body.QUAT])
+    o = msg.orientation
+    o.w, o.x, o.y, o.z = float(q[0]), float(q[1]), float(q[2]), float(q[3])
+    w = _flu_from_frd(x[rigid_body.OMEGA_FRD])
+    msg.angular_velocity.x, msg.angular_velocity.y, msg.angular_velocity.z = float(w[0]), float(w[1]), float(w[2])
+    f = _flu_from_frd(specific_force_frd)
+    a = msg.linear_acceleration
+    a.x, a.y, a.z = float(f[0]), float(f[1]), float(f[2])
+    return msg
+
+
+def vector3_fill(msg, t_ns, xyz):
+    """Fill a geometry_msgs/Vector3Stamped (frame_id set by the caller once)."""
+    set_stamp(msg.header.stamp, t_ns)
+    msg.vector.x, msg.vector.y, msg.vector.z = float(xyz[0]), float(xyz[1]), float(xyz[2])
+    return msg
+
+
+def joint_state_fill(msg, t_ns, values, field="position"):
+    """Write values into a JointState whose ``name`` list is already set; ``field`` 'position' or 'velocity'."""
+    set_stamp(msg.header.stamp, t_ns)
+    setattr(msg, field, [float(v) for v in values])
+    return msg
+
+
+def joint_state_items(msg):
+    """(names, values) of a command JointState: ``position`` entries, one per name.
+
+    Raises
+    ------
+    ValueError
+        if ``position`` does not have one entry per name.
+    """
+    names = list(msg.name)
+    values = list(msg.position)
+    if len(values) != len(names):
+        raise ValueError(f"JointState has {len(names)} names but {len(values)} positions")
+    return names, values
+
+
+def air_data_values(outputs):
+    """The ``aero/air_data`` values (order :data:`AIR_DATA_NAMES`) of a :class:`flight_sim.simulation.FlightOutputs`."""
+    return (outputs.airspeed_mps, outputs.alpha_rad, outputs.beta_rad, outputs.mach, outputs.qbar_pa,
+            outputs.altitude_m, outputs.gamma_rad, outputs.chi_rad)
+
+
+def is_finite_all(values):
+    return all(math.isfinite(v) for v in values)
+
+
+# ------------------------------------------------------------------------------------------------
+# Node plumbing shared by the simulator and the controller nodes (kept here so every node adapter uses
+# one implementation of parameter descriptors and of the main()/shutdown pattern).
+
+
+def float_descriptor(description, lo=None, hi=None, read_only=False):
+    """ParameterDescriptor for a double, with an inclusive range [lo, hi] when both are given."""
+    from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, ParameterType
+    d = ParameterDescriptor(description=description, type=ParameterType.PARAMETER_DOUBLE, read_only=read_only)
+    if lo is not None and hi is not None:
+        d.floating_point_range = [FloatingPointRange(from_value=float(lo), to_value=float(hi), step=0.0)]
+    return d
+
+
+def int_descriptor(description, lo, hi, read_only=False):
+    from rcl_interfaces.msg import IntegerRange, ParameterDescriptor, ParameterType
+    return ParameterDescriptor(description=description, type=ParameterType.PARAMETER_INTEGER, read_only=read_only,
+                               integer_range=[IntegerRange(from_value=int(lo), to_value=int(hi), step=1)])
+
+
+def typed_descriptor(description, type_name, read_only=False, constraints=""):
+    """Descriptor for 'string', 'bool', 'double_array', 'string_array' parameters."""
+    from rcl_interfaces.msg import ParameterDescriptor, ParameterType
+    types = {"string": ParameterType.PARAMETER_STRING, "bool": ParameterType.PARAMETER_BOOL,
+             "double_array": ParameterType.PARAMETER_DOUBLE_ARRAY,
+             "string_array": ParameterType.PARAMETER_STRING_ARRAY}
+    return ParameterDescriptor(description=description, type=types[type_name], read_only=read_only,
+                               additional_constraints=constraints)
+
+
+def make_executor():
+    """The executor every node spins in: rclpy's SingleThreadedExecutor.
+
+    ``rclpy.experimental.EventsExecutor`` (rclpy 7.1.6) was tried: in this version it neither returns
+    from ``spin()`` on SIGINT/SIGTERM nor idles (a process with one 0.5 s timer used a full core), so
+    it would break the clean-shutdown contract.  ``FLIGHT_STACK_EXECUTOR=events`` opts in for experiments.
+    """
+    import os
+
+    import rclpy.executors
+    if os.environ.get("FLIGHT_STACK_EXECUTOR", "single") == "events":
+        from rclpy.experimental import EventsExecutor
+        return EventsExecutor()
+    return rclpy.executors.SingleThreadedExecutor()
+
+
+def run_node(factory, args=None, name="node"):
+    """The ``main(args=None)`` pattern: init, build the node, spin, clean shutdown.
+
+    SIGINT and SIGTERM (rclpy's signal handlers) end the spin; returns exit code 0 then.  A node that
+    cannot start (invalid parameter value, unknown vehicle) prints the reason and returns 2.
+    """
+    import sys
+
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+    rclpy.init(args=args)
+    node = None
+    code = 0
+    try:
+        try:
+            node = factory()
+        except (ValueError, KeyError, TypeError, FileNotFoundError) as exc:
+            print(f"{name}: cannot start: {exc}", file=sys.stderr)
+            return 2
+        except Exception as exc:  # rclpy parameter exceptions derive from Exception
+            print(f"{name}: cannot start: {type(exc).__name__}: {exc}", file=sys.stderr)
+            return 2
+        executor = make_executor()
+        executor.add_node(node)
+        try:
+            executor.spin()
+        except (KeyboardInterrupt, ExternalShutdownException):
+            pass
+    finally:
+        if node is not None:
+            try:
+                node.destroy_node()
+            except Exception:
+                pass
+        rclpy.try_shutdown()
+    return code

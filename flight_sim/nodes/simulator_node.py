@@ -1,0 +1,410 @@
+"""``simulator``: the vehicle simulation as a ROS 2 node (topics, QoS and protocol: docs/topics.md).
+
+The physics, command hold, failsafe and lockstep bookkeeping live in :class:`flight_sim.simulation.Simulation`;
+this node converts messages and drives the loop:
+
+* lockstep: publish ``/clock`` = t_k, the ``aero/*``, ``imu`` and ``actuators`` topics, then ``odom``
+  (the trigger, last), all stamped t_k; advance only when every due participant of
+  ``lockstep_controllers`` has answered on ``actuator_cmd`` with ``header.stamp`` = t_k and
+  ``header.frame_id`` = its name.  A participant silent for ``lockstep_timeout_s`` of wall time is
+  reported by name (log + ``/diagnostics``) and no longer waited for until it answers again.
+* realtime: a wall-clock timer at the frame rate; commands are held; overruns, missed ticks and the
+  state→command latency go to ``/diagnostics``.
+
+The node itself runs on wall time (it is the source of ``/clock``); ``use_sim_time`` is ignored.
+"""
+import math
+import time
+
+import numpy as np
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import Vector3Stamped
+from nav_msgs.msg import Odometry
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import Imu, JointState
+from std_srvs.srv import Trigger
+
+from flight_sim import simulation as simcore
+from flight_sim.nodes import ros_convert as rc
+
+#: QoS of the state topics and of actuator_cmd: reliable (lockstep must not lose a frame), volatile.
+STATE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=20, reliability=ReliabilityPolicy.RELIABLE,
+                       durability=DurabilityPolicy.VOLATILE)
+CLOCK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE)
+DIAG_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE)
+
+REPUBLISH_PERIOD_S = 0.25
+WATCHDOG_PERIOD_S = 0.02
+DIAG_PERIOD_S = 0.5
+FREE_RUN_BATCH_S = 0.01
+
+
+class SimulatorNode(Node):
+    """The simulator node; see the module docstring and docs/topics.md."""
+
+    def __init__(self, **kwargs):
+        super().__init__("simulator", **kwargs)
+        p = self._declare_parameters()
+        self.settings = simcore.SimulatorSettings(
+            vehicle=p["vehicle"], rate_hz=p["rate_hz"], publish_every=p["publish_every"], mode=p["mode"],
+            command_timeout_s=p["command_timeout_s"], lockstep_controllers=tuple(p["lockstep_controllers"]),
+            initial=simcore.InitialCondition.from_values(
+                kind=p["initial.kind"], airspeed_mps=p["initial.airspeed_mps"], mach=p["initial.mach"],
+                altitude_m=p["initial.altitude_m"], bank_deg=p["initial.bank_deg"],
+                flight_path_deg=p["initial.flight_path_deg"], heading_deg=p["initial.heading_deg"],
+                state=tuple(p["initial.state"])),
+            wind_ned_mps=tuple(p["wind_ned_mps"]), stop_at_s=p["stop_at_s"])
+        self.lockstep_timeout_s = p["lockstep_timeout_s"]
+        self.startup_timeout_s = p["startup_timeout_s"]
+        self.built = simcore.build_simulation(self.settings)
+        self.sim = self.built.sim
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+
+        self.pub_clock = self.create_publisher(Clock, "/clock", CLOCK_QOS)
+        self.pub_odom = self.create_publisher(Odometry, "odom", STATE_QOS)
+        self.pub_imu = self.create_publisher(Imu, "imu", STATE_QOS)
+        self.pub_euler = self.create_publisher(Vector3Stamped, "aero/euler_ned", STATE_QOS)
+        self.pub_rates = self.create_publisher(Vector3Stamped, "aero/rates_frd", STATE_QOS)
+        self.pub_air = self.create_publisher(JointState, "aero/air_data", STATE_QOS)
+        self.pub_act = self.create_publisher(JointState, "actuators", STATE_QOS)
+        self.pub_extra = None
+        if self.built.extra_state_names:
+            self.pub_extra = self.create_publisher(JointState, "rotors", STATE_QOS)
+        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", DIAG_QOS)
+        self.sub_cmd = self.create_subscription(JointState, "actuator_cmd", self._on_command, STATE_QOS)
+        self.create_service(Trigger, "~/reset", self._on_reset)
+        self.create_service(Trigger, "~/retrim", self._on_retrim)
+
+        # Reused messages.
+        self.m_clock = Clock()
+        self.m_odom = Odometry()
+        self.m_odom.header.frame_id = rc.ODOM_FRAME
+        self.m_odom.child_frame_id = rc.BASE_FRAME
+        self.m_imu = Imu()
+        self.m_imu.header.frame_id = rc.BASE_FRAME
+        self.m_euler = Vector3Stamped()
+        self.m_euler.header.frame_id = rc.NED_FRAME
+        self.m_rates = Vector3Stamped()
+        self.m_rates.header.frame_id = rc.FRD_FRAME
+        self.m_air = JointState()
+        self.m_air.name = list(rc.AIR_DATA_NAMES)
+        self.m_act = JointState()
+        self.m_act.name = list(self.sim.input_names)
+        self.m_extra = JointState()
+        self.m_extra.name = list(self.built.extra_state_names)
+
+        self._events = []          # (level, message) raised since the last diagnostics publication
+        self._last_failsafe = ()
+        self._finished = False
+        self._last_publish_wall = 0.0
+        self._rt_start = None
+        self._rt_frames = 0
+        self.publish_frame()
+        if self.sim.mode == "lockstep":
+            self.create_timer(WATCHDOG_PERIOD_S, self._on_watchdog)
+            self._free_run_timer = None
+            if not self.sim.barrier.participants:
+                self._free_run_timer = self.create_timer(0.001, self._on_free_run)
+        else:
+            self.create_timer(self.sim.frame_ns / simcore.NS_PER_S, self._on_realtime_tick)
+        self.create_timer(DIAG_PERIOD_S, self.publish_diagnostics)
+        self.get_logger().info(
+            f"vehicle {self.settings.vehicle}, {self.sim.mode}, dt {self.sim.dt_s:g} s, frame {self.sim.frame_ns * 1e-9:g} s, "
+            f"participants: {', '.join(s for s in self.settings.lockstep_controllers) or 'none'}")
+
+    # ------------------------------------------------------------------ parameters
+    def _declare_parameters(self):
+        d = rc.float_descriptor
+        decl = [
+            ("vehicle", "b747_cruise", rc.typed_descriptor("vehicle file stem under config/vehicles or a path", "string", True)),
+            ("rate_hz", 100.0, d("integration rate [Hz]", 1.0, 10000.0, True)),
+            ("publish_every", 1, rc.int_descriptor("integration steps per published frame", 1, 1000, True)),
+            ("mode", "lockstep", rc.typed_descriptor("lockstep | realtime", "string", True, "lockstep|realtime")),
+            ("lockstep_controllers", [""], rc.typed_descriptor(
+                "participants awaited each frame: 'name' or 'name@rate_hz' (name = JointState header.frame_id)",
+                "string_array", True)),
+            ("lockstep_timeout_s", 1.0, d("wall time a participant may take to answer before it is reported [s]", 0.001, 600.0)),
+            ("startup_timeout_s", 60.0, d("wall time allowed for the first answer of every participant [s]", 0.001, 3600.0)),
+            ("command_timeout_s", 0.5, d("sim-time age after which a channel goes to neutral (failsafe) [s]", 0.001, 3600.0)),
+            ("stop_at_s", 0.0, d("sim time at which to stop advancing; 0 = never [s]", 0.0, 1.0e7)),
+            ("initial.kind", "trim", rc.typed_descriptor("trim | state", "string", True, "trim|state")),
+            ("initial.airspeed_mps", 0.0, d("trim airspeed [m/s]; 0 = use initial.mach or the vehicle default", 0.0, 2000.0, True)),
+            ("initial.mach", 0.0, d("trim Mach [-]; 0 = use initial.airspeed_mps or the vehicle default", 0.0, 5.0, True)),
+            ("initial.altitude_m", -1.0, d("trim altitude [m]; -1 = vehicle default", -1.0, 30000.0, True)),
+            ("initial.bank_deg", 0.0, d("trim bank angle [deg] (steady coordinated turn)", -80.0, 80.0, True)),
+            ("initial.flight_path_deg", 0.0, d("trim flight-path angle [deg]", -30.0, 30.0, True)),
+            ("initial.heading_deg", 0.0, d("initial heading [deg]", -360.0, 360.0, True)),
+            ("initial.state", [0.0], rc.typed_descriptor(
+                "full plant state (plant STATE_NAMES order) when initial.kind = state", "double_array", True)),
+            ("wind_ned_mps", [0.0, 0.0, 0.0], rc.typed_descriptor("constant wind, NED [m/s]", "double_array", True)),
+        ]
+        values = {}
+        for name, default, desc in decl:
+            values[name] = self.declare_parameter(name, default, desc).value
+        values["lockstep_controllers"] = [s for s in values["lockstep_controllers"] if s.strip()]
+        if values["initial.state"] == [0.0]:
+            values["initial.state"] = []
+        if len(values["wind_ned_mps"]) != 3:
+            raise ValueError(f"parameter wind_ned_mps must have 3 entries, got {len(values['wind_ned_mps'])}")
+        return values
+
+    def _on_set_parameters(self, params):
+        """Validate live changes (ranges and read-only are checked by rclpy from the descriptors)."""
+        for prm in params:
+            if prm.name in ("lockstep_timeout_s", "startup_timeout_s", "command_timeout_s", "stop_at_s"):
+                v = prm.value
+                if not isinstance(v, float) or not math.isfinite(v):
+                    return SetParametersResult(successful=False, reason=f"{prm.name} must be a finite double")
+        for prm in params:
+            if prm.name == "lockstep_timeout_s":
+                self.lockstep_timeout_s = prm.value
+            elif prm.name == "startup_timeout_s":
+                self.startup_timeout_s = prm.value
+            elif prm.name == "command_timeout_s":
+                self.sim.command_timeout_ns = simcore.ns_from_s(prm.value)
+            elif prm.name == "stop_at_s":
+                self.built.stop_at_ns = simcore.ns_from_s(prm.value)
+                self._finished = False
+                self._restart_free_run()
+        return SetParametersResult(successful=True)
+
+    # ------------------------------------------------------------------ publishing
+    def publish_frame(self):
+        """Publish every state topic for the current frame, odom last (the lockstep trigger)."""
+        sim = self.sim
+        t_ns = sim.t_ns
+        x = sim.x
+        rc.set_stamp(self.m_clock.clock, t_ns)
+        self.pub_clock.publish(self.m_clock)
+        out = self.built.outputs()
+        rc.vector3_fill(self.m_euler, t_ns, (out.roll_rad, out.pitch_rad, out.yaw_rad))
+        self.pub_euler.publish(self.m_euler)
+        rc.vector3_fill(self.m_rates, t_ns, x[10:13])
+        self.pub_rates.publish(self.m_rates)
+        rc.joint_state_fill(self.m_air, t_ns, rc.air_data_values(out))
+        self.pub_air.publish(self.m_air)
+        rc.joint_state_fill(self.m_act, t_ns, sim.u_applied)
+        self.pub_act.publish(self.m_act)
+        if self.pub_extra is not None:
+            rc.joint_state_fill(self.m_extra, t_ns, x[13:13 + len(self.m_extra.name)], field="velocity")
+            self.pub_extra.publish(self.m_extra)
+        rc.imu_fill(self.m_imu, t_ns, x, sim.specific_force_frd())
+        self.pub_imu.publish(self.m_imu)
+        rc.state_to_odometry(x, t_ns, self.m_odom)
+        wall = time.monotonic()
+        sim.mark_published(wall)
+        self.pub_odom.publish(self.m_odom)
+        self._last_publish_wall = wall
+
+    def _event(self, level, message):
+        self._events.append((level, message))
+        log = self.get_logger().warning if level != DiagnosticStatus.OK else self.get_logger().info
+        log(message)
+
+    def publish_diagnostics(self):
+        try:
+            self.pub_diag.publish(self._diagnostics())
+        except Exception as exc:  # never die from a diagnostics formatting problem
+            self.get_logger().error(f"diagnostics: {exc}")
+
+    def _diagnostics(self):
+        sim = self.sim
+        now = self.get_clock().now().to_msg()
+        arr = DiagnosticArray()
+        arr.header.stamp = now
+
+        def status(name, level, message, values):
+            s = DiagnosticStatus(level=level, name=f"simulator: {name}", message=message, hardware_id=self.settings.vehicle)
+            s.values = [KeyValue(key=k, value=str(v)) for k, v in values]
+            return s
+
+        b = sim.barrier
+        late = sorted(b.timed_out)
+        lvl = DiagnosticStatus.WARN if late else DiagnosticStatus.OK
+        msg = f"timed out: {', '.join(late)}" if late else ("finished" if self._finished else "running")
+        lock_values = [("mode", sim.mode), ("t_s", f"{sim.t_s:.6f}"), ("frame", sim.frame_index),
+                       ("waiting", ",".join(b.waiting)), ("timed_out", ",".join(late))]
+        lock_values += [(f"timeouts.{n}", c) for n, c in sorted(b.timeout_counts.items())]
+        lock_values += [(f"protocol_errors.{n}", c) for n, c in sorted(b.protocol_errors.items())]
+        arr.status.append(status("lockstep", lvl, msg, lock_values))
+        fs = sim.failsafe_channels
+        arr.status.append(status("failsafe", DiagnosticStatus.WARN if fs else DiagnosticStatus.OK,
+                                 f"neutral: {', '.join(fs)}" if fs else "all channels commanded or never commanded",
+                                 [("channels", ",".join(fs))]))
+        lat, comp = sim.latency, sim.ticks.compute
+        arr.status.append(status("timing", DiagnosticStatus.OK, "state->command latency and tick statistics", [
+            ("latency_count", lat.count), ("latency_p50_ms", f"{lat.percentile(50) * 1e3:.4f}"),
+            ("latency_p99_ms", f"{lat.percentile(99) * 1e3:.4f}"), ("latency_max_ms", f"{lat.max * 1e3:.4f}"),
+            ("ticks", sim.ticks.ticks), ("missed_ticks", sim.ticks.missed), ("overruns", sim.ticks.overruns),
+            ("compute_p99_ms", f"{comp.percentile(99) * 1e3:.4f}")]))
+        rej = sorted(sim.rejections.items())
+        arr.status.append(status("commands", DiagnosticStatus.WARN if rej else DiagnosticStatus.OK,
+                                 "rejected commands" if rej else "no rejected commands",
+                                 [(f"{src or '?'}.{reason}", n) for (src, reason), n in rej]))
+        for level, message in self._events[-20:]:
+            arr.status.append(status("event", level, message, []))
+        self._events.clear()
+        return arr
+
+    # ------------------------------------------------------------------ commands and stepping
+    def _on_command(self, msg):
+        try:
+            try:
+                names, values = rc.joint_state_items(msg)
+            except ValueError as exc:
+                self.sim._reject(msg.header.frame_id, simcore.UNKNOWN_CHANNEL)
+                self.get_logger().warning(f"actuator_cmd from {msg.header.frame_id!r} refused: {exc}",
+                                          throttle_duration_sec=2.0)
+                return
+            source = msg.header.frame_id
+            result = self.sim.command(source, names, values, rc.stamp_to_ns(msg.header.stamp), time.monotonic())
+            if result == simcore.FUTURE:
+                self._event(DiagnosticStatus.ERROR, f"protocol error: {source!r} sent a command stamped in the future "
+                            f"({rc.stamp_to_ns(msg.header.stamp) * 1e-9:.6f} s > {self.sim.t_s:.6f} s)")
+            elif result in (simcore.UNKNOWN_CHANNEL, simcore.NOT_FINITE):
+                self.get_logger().warning(f"actuator_cmd from {source!r} refused ({result}): names {names}; "
+                                          f"known: {', '.join(self.sim.input_names)}", throttle_duration_sec=2.0)
+            if self.sim.mode == "lockstep":
+                self._advance_while_complete()
+        except Exception as exc:  # a node never dies from a message
+            self.get_logger().error(f"actuator_cmd handling failed: {type(exc).__name__}: {exc}")
+
+    def _stopped(self):
+        stop = self.built.stop_at_ns
+        if stop > 0 and self.sim.t_ns >= stop:
+            if not self._finished:
+                self._finished = True
+                self._event(DiagnosticStatus.OK, f"finished at t = {self.sim.t_s:.6f} s")
+                self.publish_diagnostics()
+            return True
+        return False
+
+    def _advance_while_complete(self, max_frames=100000):
+        n = 0
+        while self.sim.can_advance() and n < max_frames and not self._stopped():
+            self._advance_one()
+            n += 1
+
+    def _advance_one(self):
+        try:
+            self.sim.advance_frame(time.monotonic())
+        except FloatingPointError as exc:
+            self._event(DiagnosticStatus.ERROR, f"{exc}; resetting to the initial condition")
+            self.sim.reset()
+        self._check_failsafe()
+        self.publish_frame()
+
+    def _check_failsafe(self):
+        fs = self.sim.failsafe_channels
+        if fs != self._last_failsafe:
+            if fs:
+                self._event(DiagnosticStatus.WARN, f"failsafe: {', '.join(fs)} at neutral (no command for "
+                            f"{self.sim.command_timeout_ns * 1e-9:g} s)")
+            else:
+                self._event(DiagnosticStatus.OK, "failsafe cleared: commands returned")
+            self._last_failsafe = fs
+            self.publish_diagnostics()
+
+    def _on_watchdog(self):
+        try:
+            if self._stopped():
+                return
+            sim = self.sim
+            now = time.monotonic()
+            timeout = self.startup_timeout_s if sim.frame_index == 0 else self.lockstep_timeout_s
+            late = sim.barrier.expire(now, timeout)
+            if late:
+                self._event(DiagnosticStatus.ERROR, f"lockstep: no answer from {', '.join(late)} for frame "
+                            f"{sim.frame_index} (t = {sim.t_s:.6f} s) within {timeout:g} s; continuing without them")
+                self.publish_diagnostics()
+                self._advance_while_complete()
+            elif not sim.can_advance() and now - self._last_publish_wall > REPUBLISH_PERIOD_S:
+                self.publish_frame()  # late joiners and lost samples: offer the current frame again
+        except Exception as exc:
+            self.get_logger().error(f"watchdog failed: {type(exc).__name__}: {exc}")
+
+    def _on_free_run(self):
+        """Lockstep with no participants: advance as fast as possible in short batches."""
+        try:
+            end = time.monotonic() + FREE_RUN_BATCH_S
+            while time.monotonic() < end:
+                if self._stopped():
+                    self._free_run_timer.cancel()  # idle until reset or a new stop_at_s
+                    return
+                self._advance_one()
+        except Exception as exc:
+            self.get_logger().error(f"free run failed: {type(exc).__name__}: {exc}")
+
+    def _on_realtime_tick(self):
+        try:
+            now = time.monotonic()
+            period = self.sim.frame_ns / simcore.NS_PER_S
+            if self._rt_start is None:
+                self._rt_start = now
+                return
+            if self._stopped():
+                return
+            due = int((now - self._rt_start) / period)
+            todo = due - self._rt_frames
+            if todo <= 0:
+                return
+            t0 = time.perf_counter()
+            for _ in range(todo):
+                self.sim.advance_frame(now)
+            self._rt_frames = due
+            self._check_failsafe()
+            self.publish_frame()
+            self.sim.record_tick(time.perf_counter() - t0, period, late_ticks=todo - 1)
+        except FloatingPointError as exc:
+            self._event(DiagnosticStatus.ERROR, f"{exc}; resetting to the initial condition")
+            self.sim.reset()
+        except Exception as exc:
+            self.get_logger().error(f"realtime tick failed: {type(exc).__name__}: {exc}")
+
+    # ------------------------------------------------------------------ services
+    def _restart_free_run(self):
+        timer = getattr(self, "_free_run_timer", None)
+        if timer is not None:
+            timer.reset()
+
+    def _on_reset(self, request, response):
+        try:
+            self.sim.reset()
+            self._finished = False
+            self._restart_free_run()
+            self._rt_start, self._rt_frames = None, 0
+            self._last_failsafe = ()
+            self.publish_frame()
+            response.success, response.message = True, "reset to the initial condition at t = 0"
+        except Exception as exc:
+            response.success, response.message = False, f"reset failed: {exc}"
+        return response
+
+    def _on_retrim(self, request, response):
+        """Trim again at the configured condition and reset there (t = 0)."""
+        try:
+            x0, u0 = simcore.initial_state(self.built.plant, self.settings.initial)
+            self.sim.reset(x0, u0)
+            self._finished = False
+            self._restart_free_run()
+            self._rt_start, self._rt_frames = None, 0
+            self.publish_frame()
+            response.success = True
+            response.message = "re-trimmed: " + ", ".join(f"{n}={v:.6g}" for n, v in zip(self.sim.input_names, u0))
+        except Exception as exc:
+            response.success, response.message = False, f"re-trim failed: {exc}"
+        return response
+
+
+def main(args=None):
+    """Console script ``simulator``."""
+    return rc.run_node(SimulatorNode, args, "simulator")
+
+
+if __name__ == "__main__":
+    import sys
+    sys.exit(main())
