@@ -101,6 +101,11 @@ def iptables_status():
 class VethPair:
     """Two fresh namespaces ``a`` and ``b`` joined by a veth pair; a context manager.
 
+    ``multicast=False`` drops every multicast packet leaving the veth (netfilter, needs iptables): the
+    namespaces then behave like hosts on a network that does not carry multicast (some Wi-Fi, cloud VPCs),
+    where only static peers can discover each other.  (Removing the multicast route instead is not the same:
+    Fast DDS then fails to discover even its static peers.)
+
     Attributes
     ----------
     ns : dict  side ('a' | 'b') -> namespace name
@@ -108,7 +113,8 @@ class VethPair:
     addr : dict side -> IPv4 address (no prefix length)
     """
 
-    def __init__(self):
+    def __init__(self, multicast=True):
+        self.multicast = multicast
         k = next(_counter)
         pid = os.getpid()
         tag = f"{pid % 100000}x{k}"
@@ -132,6 +138,9 @@ class VethPair:
                 _run(IP, "-n", n, "addr", "add", f"{self.addr[side]}/24", "dev", self.dev[side])
                 _run(IP, "-n", n, "link", "set", self.dev[side], "up")
                 _run(IP, "-n", n, "route", "add", "224.0.0.0/4", "dev", self.dev[side])
+                if not self.multicast:
+                    _run(IP, "netns", "exec", n, "iptables", "-A", "OUTPUT", "-o", self.dev[side],
+                         "-d", "224.0.0.0/4", "-j", "DROP")
             self._up = True
             return self
         except BaseException:

@@ -185,6 +185,31 @@ def test_no_cross_talk_without_the_link():
         assert "RECEIVED 0" in out, (out, err)
 
 
+@pytest.mark.skipif(not nu.iptables_status()[0], reason=nu.iptables_status()[1])
+@pytest.mark.parametrize("with_peers", [True, False], ids=["static-peers", "no-peers"])
+def test_static_peers_without_multicast(with_peers):
+    """Multicast dropped on the link (as on networks that do not carry it): LOCALHOST discovery +
+    ROS_STATIC_PEERS = the other side's address connects the two sides; without the peers they never meet
+    (negative case)."""
+    pair = nu.VethPair(multicast=False)
+    with pair:
+        domain = next_domain_id()
+        env_a, env_b = _env(domain), _env(domain)
+        for env, other in ((env_a, "b"), (env_b, "a")):
+            env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+            if with_peers:
+                env["ROS_STATIC_PEERS"] = pair.addr[other]
+        talker = pair.popen("a", [PY, "-c", TALKER, "30" if with_peers else "8"], env_a)
+        listener = pair.popen("b", [PY, "-c", LISTENER, "30" if with_peers else "6"], env_b)
+        out, err = listener.communicate(timeout=60)
+        talker.kill()
+        talker.wait(timeout=10)
+        if with_peers:
+            assert "RECEIVED 20 hello" in out, (out, err)
+        else:
+            assert "RECEIVED 0" in out, (out, err)
+
+
 def _pingpong(veth, qos, rounds, budget_s=40.0, extra_env=None):
     env = _env(next_domain_id())
     env.update(extra_env or {})
