@@ -1,0 +1,548 @@
+"""``fly SCENARIO.yaml``: start every node of a scenario in its own process, drive its setpoints on the
+sim clock, record what its acceptance criteria need, stop everything, print the tracking-metrics table.
+
+Processes
+---------
+``simulator``, one process per controller of the scenario (``<venv>/bin/<executable> --ros-args …`` or
+the scenario's own command for a user's controller) and, with logging, the ``analysis`` node (an MCAP bag
+under ``--log-dir``).  Parameters go through a params file per process; every node but the simulator
+gets ``use_sim_time: true``.  Children are spawned before this process starts ROS (no DDS threads are
+running at ``fork``), each in its own session, with ``PR_SET_PDEATHSIG = SIGTERM`` so that they end even
+if the launcher is SIGKILLed.  Their output goes to ``<log dir>/<name>.log``.
+
+Lockstep (the simulator node's protocol, docs/topics.md)
+--------------------------------------------------------
+The launcher is itself a lockstep participant named ``fly``: for frame k it waits until every state
+topic stamped t_k has arrived (``aero/euler_ned``, ``aero/rates_frd``, ``aero/air_data``, ``odom``),
+records the sample, publishes the setpoints valid at t_{k+1} (only those whose value changes), and only
+then answers on ``actuator_cmd`` with an empty JointState stamped t_k (``frame_id = fly``).  The
+simulator therefore cannot publish the state t_{k+1} before the setpoints for t_{k+1} are out, so every
+controller sees the same setpoint sequence in every run: two runs give identical state sequences.
+Frame 0 is answered only once every controller node is in the graph, every setpoint topic has a
+subscriber and (with logging) the recorder subscribes to ``odom``.  Setpoints are published reliable and
+transient-local (depth 1), so a late subscriber still gets the present value.
+
+In real-time mode the launcher only listens and publishes the setpoint of the latest state.
+
+Stopping
+--------
+At the end of the duration (sim time), on SIGINT/SIGTERM to the launcher, when a node dies or when sim
+time stalls: SIGINT to every child, SIGTERM to those still running after ``--stop-timeout`` s, SIGKILL
+after another ``--stop-timeout`` s; every child is reaped.
+
+Exit status: 0 all criteria passed; 1 a criterion failed; 2 bad scenario or arguments; 3 a node died,
+did not stop cleanly, or the run stalled / timed out; 130 interrupted (SIGINT/SIGTERM).
+"""
+import argparse
+import ctypes
+import math
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from datetime import datetime
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from flight_sim import scenario as sc
+from flight_sim.config import ConfigError
+
+EXIT_OK, EXIT_CRITERIA, EXIT_USAGE, EXIT_NODE, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
+
+#: Parts of a complete lockstep sample (bit per state topic).
+_EULER, _RATES, _AIR, _ODOM = 1, 2, 4, 8
+_COMPLETE = _EULER | _RATES | _AIR | _ODOM
+
+_PR_SET_PDEATHSIG = 1
+
+
+def _child_setup():
+    """In the child before exec: end with the launcher (Linux PR_SET_PDEATHSIG); no-op elsewhere."""
+    try:
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
+    except (OSError, AttributeError):
+        pass
+
+
+def _nest(params):
+    """{'initial.kind': 'trim'} -> {'initial': {'kind': 'trim'}} (the ROS params-file layout)."""
+    out = {}
+    for key, value in params:
+        d = out
+        parts = key.split(".")
+        for p in parts[:-1]:
+            d = d.setdefault(p, {})
+        d[parts[-1]] = value
+    return out
+
+
+def write_params_file(directory, name, params):
+    """Write a ``--params-file`` for one node (wildcard node name); returns its path."""
+    path = Path(directory) / f"{name}.params.yaml"
+    path.write_text(yaml.safe_dump({"/**": {"ros__parameters": _nest(params)}}, sort_keys=True))
+    return path
+
+
+def frame_ns(scenario):
+    """Frame period [ns] of the scenario's simulator (rate_hz default 100, publish_every default 1)."""
+    rate = float(scenario.simulator_parameter("rate_hz", 100.0))
+    return int(round(1e9 / rate)) * int(scenario.simulator_parameter("publish_every", 1))
+
+
+class ProcessSpec:
+    """One child process: name, argv, log file."""
+
+    def __init__(self, name, argv, log_path):
+        self.name = name
+        self.argv = list(argv)
+        self.log_path = Path(log_path)
+        self.proc = None
+        self.log = None
+        self.exit_code = None
+        self.died_early = False
+        self.signal_needed = None   # "SIGINT" | "SIGTERM" | "SIGKILL": what stopped it
+
+    def start(self, env):
+        self.log = open(self.log_path, "wb")
+        self.proc = subprocess.Popen(self.argv, stdin=subprocess.DEVNULL, stdout=self.log, stderr=subprocess.STDOUT,
+                                     env=env, start_new_session=True, preexec_fn=_child_setup)
+
+    def running(self):
+        return self.proc is not None and self.proc.poll() is None
+
+    def tail(self, n=15):
+        try:
+            lines = self.log_path.read_text(errors="replace").splitlines()
+        except OSError:
+            return ""
+        return "\n".join("    " + ln for ln in lines[-n:])
+
+
+def build_processes(scenario, run_dir, bin_dir, log_dir=None, bag_path=None):
+    """The process list of a scenario: simulator, controllers, analysis (when ``bag_path``)."""
+    run_dir = Path(run_dir)
+    bin_dir = Path(bin_dir)
+    procs = []
+    sim_params = [("vehicle", scenario.vehicle), ("mode", scenario.mode),
+                  ("lockstep_timeout_s", float(scenario.lockstep_timeout_s)),
+                  ("stop_at_s", float(scenario.duration_s))]
+    sim_params += list(scenario.simulator_parameters)
+    if scenario.mode == "lockstep":
+        sim_params.append(("lockstep_controllers", [c.participant for c in scenario.controllers if c.lockstep] + ["fly"]))
+    pf = write_params_file(run_dir, "simulator", sim_params)
+    procs.append(ProcessSpec("simulator", [str(bin_dir / "simulator"), "--ros-args", "-r", "__node:=simulator",
+                                           "--params-file", str(pf)], run_dir / "simulator.log"))
+    for c in scenario.controllers:
+        params = [("use_sim_time", True)] + list(c.parameters)
+        pf = write_params_file(run_dir, c.name, params)
+        head = [str(bin_dir / c.executable)] if c.executable else list(c.command)
+        argv = head + ["--ros-args", "-r", f"__node:={c.name}"]
+        if c.params_file:
+            argv += ["--params-file", c.params_file]
+        argv += ["--params-file", str(pf)]
+        for src, dst in c.remap:
+            argv += ["-r", f"{src}:={dst}"]
+        procs.append(ProcessSpec(c.name, argv, run_dir / f"{c.name}.log"))
+    if bag_path is not None:
+        params = [("use_sim_time", True), ("record", True), ("bag", str(bag_path)), ("vehicle", scenario.vehicle)]
+        pf = write_params_file(run_dir, "analysis", params)
+        procs.append(ProcessSpec("analysis", [str(bin_dir / "analysis"), "--ros-args", "-r", "__node:=analysis",
+                                              "--params-file", str(pf)], run_dir / "analysis.log"))
+    return procs
+
+
+def stop_processes(procs, timeout_s=5.0, out=sys.stderr):
+    """SIGINT every running child's session, then SIGTERM, then SIGKILL; reap all; record exit codes."""
+    for sig, name in ((signal.SIGINT, "SIGINT"), (signal.SIGTERM, "SIGTERM"), (signal.SIGKILL, "SIGKILL")):
+        alive = [p for p in procs if p.running()]
+        if not alive:
+            break
+        for p in alive:
+            p.signal_needed = name
+            try:
+                os.killpg(p.proc.pid, sig)
+            except ProcessLookupError:
+                pass
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline and any(p.running() for p in alive):
+            time.sleep(0.02)
+        if name != "SIGINT":
+            for p in alive:
+                print(f"fly: {p.name} needed {name}", file=out)
+    for p in procs:
+        if p.proc is not None:
+            try:
+                p.exit_code = p.proc.wait(timeout=timeout_s)
+            except subprocess.TimeoutExpired:
+                p.exit_code = None
+            # the session may hold grandchildren: make sure none is left
+            try:
+                os.killpg(p.proc.pid, signal.SIGKILL)
+            except (ProcessLookupError, PermissionError):
+                pass
+        if p.log is not None:
+            p.log.close()
+            p.log = None
+
+
+def clean_exit(p):
+    """A child stopped cleanly: status 0 (or died of the SIGINT we sent) after SIGINT."""
+    return p.exit_code in (0, -signal.SIGINT, 128 + signal.SIGINT) and p.signal_needed in (None, "SIGINT")
+
+
+class _Interrupted:
+    def __init__(self):
+        self.signum = None
+
+    def __call__(self, signum, frame):
+        self.signum = signum
+
+
+def run(scenario, *, log_dir=None, record_path=None, bin_dir=None, stop_timeout_s=5.0, stall_timeout_s=30.0,
+        startup_timeout_s=60.0, out=sys.stdout, err=sys.stderr, interrupted=None):
+    """Fly ``scenario``; returns ``(exit status, Recording or None, metrics list)``.  See the module doc."""
+    bin_dir = Path(bin_dir or Path(sys.executable).parent)
+    interrupted = interrupted or _Interrupted()
+    keep_dir = log_dir is not None
+    if log_dir is not None:
+        stamp = datetime.now().strftime("%Y%m%d_%H%M%S")
+        run_dir = Path(log_dir) / f"{scenario.name}_{stamp}_{os.getpid()}"
+        run_dir.mkdir(parents=True, exist_ok=False)
+        bag_path = run_dir / "bag"
+    else:
+        run_dir = Path(tempfile.mkdtemp(prefix=f"fly_{scenario.name}_"))
+        bag_path = None
+        if scenario.logging:
+            print("fly: logging is on in the scenario; pass --log-dir DIR to write the bag", file=err)
+    procs = build_processes(scenario, run_dir, bin_dir, bag_path=bag_path)
+    missing = [p.argv[0] for p in procs if not (Path(p.argv[0]).exists() or shutil.which(p.argv[0]))]
+    if missing:
+        print(f"fly: executable not found: {', '.join(missing)}", file=err)
+        shutil.rmtree(run_dir, ignore_errors=True) if not keep_dir else None
+        return EXIT_USAGE, None, []
+    env = dict(os.environ)
+    env.setdefault("PYTHONUNBUFFERED", "1")
+    status = EXIT_OK
+    rec = None
+    metrics = []
+    try:
+        for p in procs:
+            p.start(env)
+        runner = _Runner(scenario, procs, out, err, interrupted, stall_timeout_s, startup_timeout_s,
+                         expect_recorder=bag_path is not None)
+        status = runner.spin()
+        rec = runner.recording()
+    finally:
+        stop_processes(procs, stop_timeout_s, out=err)
+    for p in procs:
+        if p.died_early:
+            continue
+        if not clean_exit(p):
+            print(f"fly: {p.name} did not stop cleanly (exit {p.exit_code}, needed {p.signal_needed}); log "
+                  f"{p.log_path}:\n{p.tail()}", file=err)
+            if status == EXIT_OK:
+                status = EXIT_NODE
+    if rec is not None and rec.t_s.size:
+        metrics = sc.evaluate(scenario, rec, runner.offsets_by_name())
+        print(sc.format_table(metrics, f"tracking metrics: {scenario.name} ({scenario.vehicle}, {scenario.mode}, "
+                                       f"{rec.end_s:.2f} s sim time, {rec.t_s.size} samples)"), file=out)
+        if status == EXIT_OK and not sc.all_passed(metrics):
+            status = EXIT_CRITERIA
+        if record_path is not None:
+            np.savez(record_path, t_s=rec.t_s, data=rec.data, x=rec.x, signal_names=np.array(sc.SIGNAL_NAMES))
+    if bag_path is not None:
+        print(f"fly: bag {bag_path}", file=out)
+    verdict = {EXIT_OK: "PASS", EXIT_CRITERIA: "FAIL (acceptance criteria)", EXIT_NODE: "FAIL (node/run error)",
+               EXIT_INTERRUPTED: "INTERRUPTED"}.get(status, f"status {status}")
+    print(f"fly: {scenario.name}: {verdict}", file=out)
+    if keep_dir:
+        print(f"fly: node logs in {run_dir}", file=out)
+    elif status == EXIT_OK:
+        shutil.rmtree(run_dir, ignore_errors=True)
+    else:
+        print(f"fly: node logs kept in {run_dir}", file=err)
+    return status, rec, metrics
+
+
+class _Runner:
+    """The launcher's ROS side: recording, setpoints, lockstep answers, supervision."""
+
+    def __init__(self, scenario, procs, out, err, interrupted, stall_timeout_s, startup_timeout_s, expect_recorder):
+        self.sc = scenario
+        self.procs = procs
+        self.out, self.err = out, err
+        self.interrupted = interrupted
+        self.stall_timeout_s = stall_timeout_s
+        self.startup_timeout_s = startup_timeout_s
+        self.expect_recorder = expect_recorder
+        self.lockstep = scenario.mode == "lockstep"
+        self.frame_ns = frame_ns(scenario)
+        self.end_ns = int(round(scenario.duration_s * 1e9))
+        self.rows = {}      # t_ns -> [mask, signals (len SIGNAL_NAMES), x (13)]
+        self.done_ns = set()
+        self.last_t_ns = -1
+        self.ready = False
+        self.offsets = None
+        self.last_sent = {}
+        self.finished = False
+        self.diag_errors = []
+
+    # -- ROS set-up ---------------------------------------------------------------------------------
+    def _init_ros(self):
+        import rclpy
+        from diagnostic_msgs.msg import DiagnosticArray
+        from geometry_msgs.msg import PointStamped, Vector3Stamped
+        from nav_msgs.msg import Odometry
+        from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+        from rclpy.signals import SignalHandlerOptions
+        from sensor_msgs.msg import JointState
+        from std_msgs.msg import Float64
+
+        from flight_sim.nodes import ros_convert as rc
+        self.rc = rc
+        rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
+        self.rclpy = rclpy
+        self.node = rclpy.create_node("fly")
+        state_qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.RELIABLE,
+                               durability=DurabilityPolicy.VOLATILE)
+        sp_qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                            durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        n = self.node
+        n.create_subscription(Vector3Stamped, "aero/euler_ned", lambda m: self._vec(m, _EULER, 0), state_qos)
+        n.create_subscription(Vector3Stamped, "aero/rates_frd", lambda m: self._vec(m, _RATES, 3), state_qos)
+        n.create_subscription(JointState, "aero/air_data", self._on_air, state_qos)
+        n.create_subscription(Odometry, "odom", self._on_odom, state_qos)
+        n.create_subscription(DiagnosticArray, "/diagnostics", self._on_diag, 50)
+        self.pub_cmd = n.create_publisher(JointState, "actuator_cmd", state_qos)
+        self.m_cmd = JointState()
+        self.m_cmd.header.frame_id = "fly"
+        types = {"float64": Float64, "point": PointStamped, "vector3": Vector3Stamped}
+        self.sp_pubs = []
+        for s in self.sc.setpoints:
+            self.sp_pubs.append((s, n.create_publisher(types[s.msg_type], s.topic, sp_qos), types[s.msg_type]))
+        self.executor = rc.make_executor()
+        self.executor.add_node(n)
+
+    # -- recording ------------------------------------------------------------------------------------
+    def _row(self, t_ns):
+        row = self.rows.get(t_ns)
+        if row is None:
+            if t_ns in self.done_ns:
+                return None
+            row = [0, np.full(len(sc.SIGNAL_NAMES), np.nan), np.full(13, np.nan)]
+            self.rows[t_ns] = row
+        return row
+
+    def _vec(self, msg, bit, col):
+        t_ns = self.rc.stamp_to_ns(msg.header.stamp)
+        row = self._row(t_ns)
+        if row is None:
+            return
+        v = msg.vector
+        row[1][col:col + 3] = (v.x, v.y, v.z)
+        row[0] |= bit
+        self._maybe_complete(t_ns, row)
+
+    def _on_air(self, msg):
+        t_ns = self.rc.stamp_to_ns(msg.header.stamp)
+        row = self._row(t_ns)
+        if row is None:
+            return
+        idx = sc.SIGNAL_INDEX
+        for name, value in zip(msg.name, msg.position):
+            if name in idx:
+                row[1][idx[name]] = value
+        row[0] |= _AIR
+        self._maybe_complete(t_ns, row)
+
+    def _on_odom(self, msg):
+        t_ns = self.rc.stamp_to_ns(msg.header.stamp)
+        row = self._row(t_ns)
+        if row is None:
+            return
+        x = self.rc.odometry_to_state(msg, row[2])
+        i = sc.SIGNAL_INDEX
+        row[1][i["north_m"]], row[1][i["east_m"]], row[1][i["down_m"]] = x[0], x[1], x[2]
+        row[0] |= _ODOM
+        self._maybe_complete(t_ns, row)
+
+    def _on_diag(self, msg):
+        for s in msg.status:
+            level = s.level[0] if isinstance(s.level, (bytes, bytearray)) else int(s.level)
+            if level >= 2 and s.name.startswith("simulator"):
+                text = f"{s.name}: {s.message}"
+                if text not in self.diag_errors:
+                    self.diag_errors.append(text)
+                    print(f"fly: diagnostics: {text}", file=self.err)
+
+    def _maybe_complete(self, t_ns, row):
+        if row[0] != _COMPLETE:
+            return
+        if self.offsets is None:
+            self.offsets = {s.name: s.offsets(row[1]) for s in self.sc.setpoints}
+        self.last_t_ns = max(self.last_t_ns, t_ns)
+        self.last_progress = time.monotonic()
+        if self.lockstep:
+            if self.ready:
+                self._answer(t_ns)
+        else:
+            self._publish_setpoints(t_ns)
+        if t_ns >= self.end_ns:
+            self.finished = True
+
+    def _answer(self, t_ns):
+        """Lockstep: setpoints valid at t_{k+1}, then the empty answer stamped t_k."""
+        if t_ns == 0 and not self.last_sent:
+            self._publish_setpoints(0)
+        self._publish_setpoints(t_ns + self.frame_ns)
+        self.rc.set_stamp(self.m_cmd.header.stamp, t_ns)
+        self.pub_cmd.publish(self.m_cmd)
+
+    def _publish_setpoints(self, t_ns):
+        if self.offsets is None:
+            return
+        from flight_sim.nodes import ros_convert as rc
+        t_s = t_ns * 1e-9
+        for s, pub, cls in self.sp_pubs:
+            v = s.value_at(t_s, self.offsets[s.name])
+            last = self.last_sent.get(s.name)
+            if last is not None and np.array_equal(last, v):
+                continue
+            self.last_sent[s.name] = v
+            m = cls()
+            if s.msg_type == "float64":
+                m.data = float(v[0])
+            else:
+                rc.set_stamp(m.header.stamp, t_ns)
+                m.header.frame_id = s.frame_id
+                tgt = m.point if s.msg_type == "point" else m.vector
+                tgt.x, tgt.y, tgt.z = (float(e) for e in v)
+            pub.publish(m)
+
+    def offsets_by_name(self):
+        return self.offsets
+
+    def recording(self):
+        ts = sorted(t for t, row in self.rows.items() if row[0] == _COMPLETE and t <= self.end_ns)
+        if not ts:
+            return sc.Recording(np.zeros(0), np.zeros((0, len(sc.SIGNAL_NAMES))), np.zeros((0, 13)))
+        return sc.Recording(np.array(ts) * 1e-9, np.array([self.rows[t][1] for t in ts]),
+                            np.array([self.rows[t][2] for t in ts]))
+
+    # -- readiness and supervision ---------------------------------------------------------------------
+    def _check_ready(self):
+        n = self.node
+        names = {name for name, _ns in n.get_node_names_and_namespaces()}
+        waiting = [p.name for p in self.procs if p.name not in names]
+        for s, _pub, _cls in self.sp_pubs:
+            if n.count_subscribers(s.topic) < 1:
+                waiting.append(f"a subscriber on {s.topic}")
+        if self.expect_recorder:
+            subs = {i.node_name for i in n.get_subscriptions_info_by_topic("/odom")}
+            if "analysis" not in subs:
+                waiting.append("analysis subscribed to /odom")
+        return waiting
+
+    def spin(self):
+        """Run to the end; returns the exit status so far (EXIT_OK, EXIT_NODE, EXIT_INTERRUPTED)."""
+        self._init_ros()
+        try:
+            return self._spin()
+        finally:
+            try:
+                self.executor.shutdown(timeout_sec=1.0)
+                self.node.destroy_node()
+            except Exception:
+                pass
+            self.rclpy.try_shutdown()
+
+    def _spin(self):
+        t_start = time.monotonic()
+        self.last_progress = t_start
+        waiting = ["?"]
+        last_check = 0.0
+        while True:
+            self.executor.spin_once(timeout_sec=0.02)
+            now = time.monotonic()
+            if self.interrupted.signum is not None:
+                print(f"fly: {signal.Signals(self.interrupted.signum).name} received: stopping every node", file=self.err)
+                return EXIT_INTERRUPTED
+            dead = [p for p in self.procs if not p.running()]
+            if dead:
+                for p in dead:
+                    p.died_early = True
+                    p.exit_code = p.proc.returncode
+                    print(f"fly: node {p.name} died (exit {p.exit_code}) at sim time {max(self.last_t_ns, 0) * 1e-9:.3f} s; "
+                          f"log {p.log_path}:\n{p.tail()}", file=self.err)
+                return EXIT_NODE
+            if self.finished:
+                return EXIT_OK
+            if self.lockstep and not self.ready and now - last_check > 0.1:
+                last_check = now
+                waiting = self._check_ready()
+                if not waiting:
+                    self.ready = True
+                    self.last_progress = now
+                    for t in sorted(t for t, row in self.rows.items() if row[0] == _COMPLETE):
+                        self._answer(t)
+                elif now - t_start > self.startup_timeout_s:
+                    print(f"fly: not ready after {self.startup_timeout_s:g} s, waiting for: {', '.join(waiting)}",
+                          file=self.err)
+                    return EXIT_NODE
+            if (self.ready or not self.lockstep) and now - self.last_progress > self.stall_timeout_s:
+                print(f"fly: sim time stalled at {max(self.last_t_ns, 0) * 1e-9:.3f} s for {self.stall_timeout_s:g} s "
+                      "of wall time", file=self.err)
+                return EXIT_NODE
+            if not self.lockstep and self.last_t_ns < 0 and now - t_start > self.startup_timeout_s:
+                print(f"fly: no state received within {self.startup_timeout_s:g} s", file=self.err)
+                return EXIT_NODE
+
+
+def main(argv=None):
+    """Console script ``fly``."""
+    parser = argparse.ArgumentParser(prog="fly", description="Fly a scenario: start its nodes, drive its setpoints, "
+                                     "check its acceptance criteria (exit 0 pass, 1 criteria failed, 2 bad input, "
+                                     "3 node/run error, 130 interrupted).")
+    parser.add_argument("scenario", help="scenario file (path) or name under config/scenarios/")
+    parser.add_argument("--duration", type=float, default=None, help="override the scenario duration [s of sim time]")
+    parser.add_argument("--log-dir", default=None, help="log the run (MCAP bag via the analysis node, node logs) "
+                        "under this directory")
+    parser.add_argument("--record", default=None, help="write the recorded samples to this .npz file")
+    parser.add_argument("--stop-timeout", type=float, default=5.0, help="wall seconds per stop signal (default 5)")
+    parser.add_argument("--stall-timeout", type=float, default=30.0, help="wall seconds without sim progress "
+                        "before the run is declared stalled (default 30)")
+    args = parser.parse_args(argv)
+    try:
+        scen = sc.load_scenario(args.scenario)
+        if args.duration is not None:
+            if not (math.isfinite(args.duration) and 0.0 < args.duration <= sc.MAX_DURATION_S):
+                raise ValueError(f"--duration {args.duration!r} out of range (allowed: (0, {sc.MAX_DURATION_S:g}])")
+            scen = scen.with_duration(args.duration)
+        for name, v in (("--stop-timeout", args.stop_timeout), ("--stall-timeout", args.stall_timeout)):
+            if not (math.isfinite(v) and v > 0.0):
+                raise ValueError(f"{name} must be > 0, got {v!r}")
+    except (ConfigError, ValueError) as exc:
+        print(f"fly: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    handler = _Interrupted()
+    old = {s: signal.signal(s, handler) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        status, _rec, _metrics = run(scen, log_dir=args.log_dir, record_path=args.record,
+                                     stop_timeout_s=args.stop_timeout, stall_timeout_s=args.stall_timeout,
+                                     interrupted=handler)
+    except OSError as exc:
+        print(f"fly: {exc}", file=sys.stderr)
+        status = EXIT_NODE
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+    return status
+
+
+if __name__ == "__main__":
+    sys.exit(main())
