@@ -256,3 +256,21 @@ def test_full_disk_gives_clear_error_and_readable_file(tmp_path):
     _, summary, mm, _ = read_mcap(bag / "full_0.mcap")
     assert summary.statistics.message_count == len(mm) == len(msgs)
     assert (bag / "full_0.mcap").stat().st_size <= 60000
+
+
+def test_sim_clock_stamper_is_independent_of_delivery_order():
+    """Messages are stamped with the last /clock *sent* before them, whatever the arrival order."""
+    from flight_sim.bag.simclock import SimClockStamper
+    s = SimClockStamper(max_hold_ns=500)
+    assert s.on_message(5, 0, "/latched", b"a") == []            # before any clock: held
+    assert s.on_clock(10, 1000) == [("/latched", b"a", 1000)]    # ... and given the first clock value
+    assert s.on_message(15, 1, "/x", b"b") == []                 # sent after clock@10: wait for a later clock
+    # the data sample sent at 25 arrives before the clock sent at 20 (cross-topic reordering)
+    assert s.on_message(25, 2, "/x", b"c") == []
+    assert s.on_clock(20, 2000) == [("/x", b"b", 1000)]
+    assert s.on_clock(30, 3000) == [("/x", b"c", 2000)]
+    assert s.on_message(12, 3, "/late", b"d") == [("/late", b"d", 1000)]   # old sample: stamped at once
+    assert s.on_message(35, 100, "/y", b"e") == []
+    assert s.expire(599) == [] and s.expire(600) == [("/y", b"e", 3000)]  # the clock stopped
+    s.on_message(40, 700, "/z", b"f")
+    assert s.drain() == [("/z", b"f", 3000)] and s.held == 0

@@ -9,12 +9,14 @@ QoS adapts to the publishers as ``ros2 bag record`` does: reliable only if every
 reliable, transient-local only if every publisher is; depth ``queue_depth``.  The offered QoS of
 the publishers is stored with the topic.
 
-Log time = receive time: the middleware's reception timestamp of the sample (``MessageInfo``
-``received_timestamp``, system clock), so that the time a callback waited in the executor's queue
-does not count.  With ``use_sim_time`` it is mapped onto the sim clock: the node keeps the
-reception times of the ``/clock`` samples and stamps a message with the sim time in effect when it
-arrived (the last ``/clock`` value received before it).  Messages that arrive before the first
-``/clock`` sample are held and stamped with its value.
+Log time = receive time.  Without sim time: the middleware's reception timestamp of the sample
+(``MessageInfo`` ``received_timestamp``), so time spent in the executor queue does not count.
+With ``use_sim_time``: the sim time in effect when the sample was sent, from its DDS source
+timestamp and those of the ``/clock`` samples (:class:`flight_sim.bag.simclock.SimClockStamper`):
+a message waits (at most one clock period, or 0.5 s of wall time if the clock stops) until a
+later clock sample has arrived, so the stamp does not depend on delivery order or machine load.
+When the recorder keeps up this is the receive time on the sim clock; a lockstep run therefore
+gives the same log times on every run.  Messages before the first ``/clock`` get its value.
 
 The bag is flushed every ``flush_period_s`` of wall time (a steady-clock timer, so it runs even
 when sim time is paused): a SIGKILL loses at most that much.  SIGINT/SIGTERM close the bag cleanly.
@@ -52,6 +54,7 @@ from std_srvs.srv import Trigger
 
 from flight_sim.bag import linear_report
 from flight_sim.bag.schema import DURATION_INFINITE_NS, QosProfile, SchemaError
+from flight_sim.bag.simclock import SimClockStamper
 from flight_sim.bag.writer import BagWriteError, BagWriter, WriterOptions
 
 # Topics never recorded: the ROS graph's own bookkeeping.
@@ -90,9 +93,6 @@ def subscription_qos(offered, depth):
                       durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
 
 
-#: Messages held while waiting for the first /clock (sim time), beyond which they are written as they come.
-PRE_CLOCK_LIMIT = 10000
-
 LINEAR_MODEL_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
                               durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
@@ -127,8 +127,7 @@ class AnalysisNode(Node):
         self.error = None
         self.writer = None
         self.use_sim_time = bool(self.get_parameter("use_sim_time").value)
-        self._clock_history = []
-        self._pre_clock = []
+        self.stamper = SimClockStamper(max_hold_ns=int(0.5e9))
         if self.use_sim_time:
             # our own /clock subscription, created before any recording subscription so that the
             # executor serves it first when both are ready
@@ -188,40 +187,21 @@ class AnalysisNode(Node):
             self.get_logger().info(f"recording {topic} [{type_name}]")
 
     def _on_clock(self, msg, info):
-        recv = info.get("received_timestamp") or time.time_ns()
-        sim_ns = msg.clock.sec * 1_000_000_000 + msg.clock.nanosec
-        self._clock_history.append((recv, sim_ns))
-        if len(self._clock_history) > 4096:
-            del self._clock_history[:2048]
-        if self._pre_clock:
-            pending, self._pre_clock = self._pre_clock, []
-            for topic, data in pending:
-                self._write(topic, data, sim_ns)
-
-    def log_time_ns(self, info):
-        """Receive time of a message on this node's clock [ns] (see module docstring)."""
-        recv = info.get("received_timestamp") if info else None
-        if not recv:
-            return self.get_clock().now().nanoseconds
-        if not self.use_sim_time:
-            return recv
-        hist = self._clock_history
-        for k in range(len(hist) - 1, -1, -1):
-            if hist[k][0] <= recv:
-                return hist[k][1]
-        return self.get_clock().now().nanoseconds
+        src = info.get("source_timestamp") or info.get("received_timestamp") or time.time_ns()
+        for item in self.stamper.on_clock(src, msg.clock.sec * 1_000_000_000 + msg.clock.nanosec):
+            self._write(*item)
 
     def _on_message(self, topic, data, info=None):
         if self.error is not None:
             return
         self.received += 1
-        if self.use_sim_time and not self._clock_history:
-            # no sim time yet (e.g. a latched topic delivered before the first /clock): hold the
-            # message and stamp it with the first clock value, rather than with time 0
-            if len(self._pre_clock) < PRE_CLOCK_LIMIT:
-                self._pre_clock.append((topic, bytes(data)))
-                return
-        self._write(topic, data, self.log_time_ns(info))
+        info = info or {}
+        if self.use_sim_time:
+            src = info.get("source_timestamp") or info.get("received_timestamp") or time.time_ns()
+            for item in self.stamper.on_message(src, time.time_ns(), topic, data):
+                self._write(*item)
+        else:
+            self._write(topic, data, info.get("received_timestamp") or self.get_clock().now().nanoseconds)
 
     def _write(self, topic, data, log_time_ns):
         try:
@@ -232,6 +212,8 @@ class AnalysisNode(Node):
     def _flush(self):
         if self.writer is None or self.error is not None:
             return
+        for item in self.stamper.expire(time.time_ns()):
+            self._write(*item)
         try:
             self.writer.flush()
         except BagWriteError as exc:
@@ -247,10 +229,9 @@ class AnalysisNode(Node):
 
     def close(self):
         """Close the bag (final summary + metadata.yaml); returns the process exit status."""
-        if self.writer is not None and self._pre_clock and self.error is None:
-            pending, self._pre_clock = self._pre_clock, []
-            for topic, data in pending:     # never got a clock: their receive time is unknown, 0
-                self._write(topic, data, 0)
+        if self.writer is not None and self.error is None:
+            for item in self.stamper.drain():
+                self._write(*item)
         if self.writer is not None:
             try:
                 self.writer.close()

@@ -12,15 +12,15 @@ time = receive time when it was recorded).  ``/clock`` (rosgraph_msgs/Clock) car
 time of the message(s) it precedes, so nodes running with ``use_sim_time`` see the recorded clock
 (a recorded ``/clock`` topic is not replayed: the synthesized one replaces it).
 
-Clock/data ordering: ``/clock`` and the data are different topics and DDS does not order samples
-across topics, so a subscriber could get a message before the clock value meant for it (and stamp
-it with the previous time) or after the next one.  The replay therefore keeps ``--clock-lead-ms``
-(L, default 1 ms) of wall time between a message and the next ``/clock`` sample and between that
-sample and the messages it stamps; messages less than ``--clock-group-ms`` (G, default 0.5 ms) of
-log time after the last clock value share it.  A re-recording with ``use_sim_time`` then has the
-original log times, within G for grouped messages.  The cost: at most one clock value per 2 L of
-wall time, so a dense bag plays slower than real time (use ``--clock-lead-ms 0`` for fast playback
-without that guarantee).
+Clock/data ordering: every message is preceded by a ``/clock`` sample with its log time (messages
+with equal log times share one).  The analysis node stamps by DDS source timestamps
+(:mod:`flight_sim.bag.simclock`), so a re-recording with ``use_sim_time`` reproduces the log times
+exactly whatever the delivery order.  A subscriber that instead reads its node clock inside a data
+callback may see the previous clock value, because DDS does not order samples across topics; for
+it, ``--clock-lead-ms L`` keeps L of wall time between a message, the next clock sample and the
+messages it stamps, and ``--clock-group-ms G`` lets messages within G of log time share a clock
+value (at most one clock value per 2 L of wall time, so a dense bag then plays slower than real
+time).
 
 Compare mode (``--compare-command TOPIC``): the recorded messages on TOPIC are *not* played; a live
 controller (started by the caller, with ``use_sim_time``) receives the recorded states and clock,
@@ -64,10 +64,10 @@ def parse_args(argv):
     ap.add_argument("--remap", nargs="+", default=[], metavar="/OLD=/NEW",
                     help="publish OLD under the name NEW (ROS's own '--ros-args -r OLD:=NEW' works too)")
     ap.add_argument("--no-clock", action="store_true", help="do not publish /clock")
-    ap.add_argument("--clock-lead-ms", type=float, default=1.0, metavar="MS",
-                    help="wall time between /clock and the messages around it (default 1 ms; see doc)")
-    ap.add_argument("--clock-group-ms", type=float, default=0.5, metavar="MS",
-                    help="messages this close in log time share one /clock value (default 0.5 ms)")
+    ap.add_argument("--clock-lead-ms", type=float, default=0.0, metavar="MS",
+                    help="wall time between /clock and the messages around it (default 0; see doc)")
+    ap.add_argument("--clock-group-ms", type=float, default=0.0, metavar="MS",
+                    help="messages this close in log time share one /clock value (default 0)")
     ap.add_argument("--wait-for-subscribers", type=float, nargs="?", const=10.0, default=None, metavar="TIMEOUT_S",
                     help="wait (at most TIMEOUT_S, default 10) until every topic has a subscriber")
     ap.add_argument("--compare-command", default=None, metavar="TOPIC",
@@ -166,15 +166,25 @@ class ReplayNode(Node):
         self.live.append((command_key(msg), flatten(message_to_dict(msg))))
 
     def wait_for_subscribers(self, executor, timeout_s):
+        """Wait until every played topic has a subscriber (then up to 2 s more for a ``/clock``
+        subscriber: a recorder with sim time has one, a plain controller may not)."""
         deadline = time.monotonic() + timeout_s
-        pubs = list(self.pubs.values())      # not /clock: a controller without use_sim_time ignores it
+        pubs = list(self.pubs.values())
+        ok = False
         while time.monotonic() < deadline:
             if all(p.get_subscription_count() > 0 for p in pubs):
-                return True
+                ok = True
+                break
             executor.spin_once(timeout_sec=0.05)
-        missing = [p.topic_name for p in pubs if p.get_subscription_count() == 0]
-        self.get_logger().warning(f"no subscriber after {timeout_s} s on: {', '.join(missing)}; playing anyway")
-        return False
+        if not ok:
+            missing = [p.topic_name for p in pubs if p.get_subscription_count() == 0]
+            self.get_logger().warning(f"no subscriber after {timeout_s} s on: {', '.join(missing)}; playing anyway")
+        if self.clock_pub is not None:
+            clock_deadline = min(deadline, time.monotonic() + 2.0)
+            while self.clock_pub.get_subscription_count() == 0 and time.monotonic() < clock_deadline:
+                executor.spin_once(timeout_sec=0.05)
+        time.sleep(0.2)     # matching is reported before the last discovery handshakes settle
+        return ok
 
     def _wait_until(self, executor, t):
         while True:
@@ -209,7 +219,7 @@ class ReplayNode(Node):
                 self.recorded.append((command_key(msg), flatten(message_to_dict(msg))))
                 continue
             target = start + (m.log_time_ns - t0) / 1e9 / args.rate
-            if self.clock_pub is not None and (last_clock is None or m.log_time_ns - last_clock >= group_ns):
+            if self.clock_pub is not None and (last_clock is None or m.log_time_ns - last_clock >= max(group_ns, 1)):
                 self._wait_until(executor, max(target - lead_s, last_data_wall + lead_s))
                 clock.clock.sec, clock.clock.nanosec = divmod(m.log_time_ns, 1_000_000_000)
                 self.clock_pub.publish(clock)

@@ -1,0 +1,100 @@
+"""Stamping recorded messages with sim time, independent of delivery order (pure; no ROS).
+
+With ``use_sim_time`` the recorder must say *which sim time* a message belongs to.  Reading the
+node's clock in the callback is not reproducible: ``/clock`` and the data are different topics, DDS
+does not order samples across topics, and the executor may serve a data callback before the
+``/clock`` sample that preceded it (or after the next one) depending on machine load.
+
+:class:`SimClockStamper` uses the DDS *source timestamps* (the sender's system clock at write
+time; one machine, one clock) instead: a message is stamped with the value of the last ``/clock``
+sample *sent* before it.  Since a publisher's samples arrive in order (per topic, reliable FIFO),
+once a clock sample sent after the message has arrived no earlier clock sample can still be on
+its way, so the message is held until then (at most one clock period) and then stamped.  This is
+the receive time on the sim clock whenever the recorder keeps up, and the same answer when it
+does not.  Messages that arrived before any ``/clock`` get the first clock value; messages held
+longer than ``max_hold_ns`` of wall time (the clock stopped) get the last value known.
+"""
+import bisect
+from collections import deque
+
+
+class SimClockStamper:
+    """Hold-and-stamp queue (see module docstring).
+
+    Each method returns the list of released ``(topic, data, log_time_ns)`` in arrival order.
+
+    Parameters
+    ----------
+    max_hold_ns : int
+        Longest wall time [ns] a message waits for a later clock sample.
+    history : int
+        Clock samples kept for the lookup.
+    max_held : int
+        Messages held at most; beyond, the oldest are released with the last clock value.
+    """
+
+    def __init__(self, max_hold_ns=500_000_000, history=4096, max_held=100_000):
+        self.max_hold_ns = int(max_hold_ns)
+        self.history = int(history)
+        self.max_held = int(max_held)
+        self._src = []      # source timestamps of clock samples [ns], ascending
+        self._sim = []      # their sim times [ns]
+        self._held = deque()   # (src_ns, wall_ns, topic, data)
+
+    @property
+    def held(self):
+        return len(self._held)
+
+    def _stamp(self, src_ns):
+        k = bisect.bisect_right(self._src, src_ns) - 1
+        return self._sim[max(k, 0)]
+
+    def on_clock(self, src_ns, sim_ns):
+        """A ``/clock`` sample sent at ``src_ns`` [ns, sender's system clock] carrying ``sim_ns``."""
+        src_ns, sim_ns = int(src_ns), int(sim_ns)
+        if self._src and src_ns < self._src[-1]:
+            src_ns = self._src[-1]          # keep the lookup monotonic (a second clock publisher)
+        self._src.append(src_ns)
+        self._sim.append(sim_ns)
+        if len(self._src) > self.history:
+            del self._src[: self.history // 2]
+            del self._sim[: self.history // 2]
+        out, keep = [], deque()
+        for item in self._held:
+            if item[0] < src_ns:
+                out.append((item[2], item[3], self._stamp(item[0])))
+            else:
+                keep.append(item)
+        self._held = keep
+        return out
+
+    def on_message(self, src_ns, wall_ns, topic, data):
+        """A data sample sent at ``src_ns``, arrived at wall time ``wall_ns``."""
+        src_ns = int(src_ns)
+        if self._src and src_ns < self._src[-1]:
+            return [(topic, data, self._stamp(src_ns))]
+        self._held.append((src_ns, int(wall_ns), topic, bytes(data)))
+        out = []
+        while len(self._held) > self.max_held:
+            item = self._held.popleft()
+            out.append((item[2], item[3], self._sim[-1] if self._sim else 0))
+        return out
+
+    def expire(self, wall_ns):
+        """Release messages held longer than ``max_hold_ns`` (stamped with the last clock value)."""
+        if not self._sim:
+            return []
+        out, keep = [], deque()
+        for item in self._held:
+            if wall_ns - item[1] >= self.max_hold_ns:
+                out.append((item[2], item[3], self._stamp(item[0])))
+            else:
+                keep.append(item)
+        self._held = keep
+        return out
+
+    def drain(self):
+        """Release everything (at close); without any clock sample the stamp is 0."""
+        out = [(i[2], i[3], self._stamp(i[0]) if self._sim else 0) for i in self._held]
+        self._held.clear()
+        return out
