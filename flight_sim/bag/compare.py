@@ -2,9 +2,9 @@
 
 A command message is reduced to a flat mapping ``{field path: float}`` (numbers, bools and numeric
 arrays; strings and the header are skipped: they carry no command).  Live and recorded commands
-are paired by their key: the message's ``header.stamp`` [ns] when it has one (a controller stamps
-its command with the state it answers, so the same state gives the same stamp), otherwise the
-order of arrival.  :func:`compare_commands` reports, per field, the largest absolute difference and
+are paired by their key: the message's ``(header.stamp [ns], header.frame_id)`` when it has a
+header (a controller stamps its command with the state it answers and names itself in the frame
+id, so the same state gives the same key), otherwise the order of arrival.  :func:`compare_commands` reports, per field, the largest absolute difference and
 the RMS difference over the paired commands, and the commands left unpaired on either side.
 """
 import math

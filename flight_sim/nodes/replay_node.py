@@ -120,11 +120,14 @@ def message_to_dict(msg):
 
 
 def command_key(msg):
-    """``header.stamp`` [ns] of a command, or None."""
+    """``(header.stamp [ns], header.frame_id)`` of a command, or None without a header.
+
+    The frame id is part of the key because several controllers answer the same state on one
+    command topic (the lockstep protocol: ``frame_id`` = the controller's name)."""
     header = getattr(msg, "header", None)
     if header is None:
         return None
-    return header.stamp.sec * 1_000_000_000 + header.stamp.nanosec
+    return (header.stamp.sec * 1_000_000_000 + header.stamp.nanosec, header.frame_id)
 
 
 class ReplayNode(Node):
