@@ -15,8 +15,8 @@ A scenario file (``config/scenarios/<name>.yaml``, loaded by :func:`load_scenari
 Signals
 -------
 The launcher records, per published frame (stamp t_k), the signals of :data:`SIGNAL_NAMES`: Euler angles
-φ, θ, ψ of FRD w.r.t. NED [rad] (``aero/euler_ned``), body rates p, q, r in FRD [rad/s]
-(``aero/rates_frd``), air data (``aero/air_data``: V_a [m/s], α, β [rad], Mach [-], q̄ [Pa], altitude [m],
+φ, θ, ψ of FRD w.r.t. NED [rad] and body rates p, q, r in FRD [rad/s] (from ``odom``: the values
+``aero/euler_ned`` / ``aero/rates_frd`` carry), air data (``aero/air_data``: V_a [m/s], α, β [rad], Mach [-], q̄ [Pa], altitude [m],
 γ, χ [rad]) and the NED position of the CG [m] (from ``odom``, ENU converted back to NED).  Names end in
 their unit; thresholds of signals in radians are written in degrees in YAML (keys ending ``_deg``).
 
@@ -38,7 +38,7 @@ from the trim attitude or an altitude step of +100 m from the initial altitude.
 Criteria
 --------
 * ``step``: a step of a setpoint component seen in a signal.  y0 = the signal at ``at_s``; the target =
-  the setpoint at ``until_s``.  Overshoot [%] = 100·max(0, max((y − y0)/(target − y0)) − 1) over
+  the setpoint in force just before ``until_s``.  Overshoot [%] = 100·max(0, max((y − y0)/(target − y0)) − 1) over
   [at_s, until_s]; settling time [s after at_s] = the end of the last excursion outside the band
   (``band`` absolute, or ``band_pct`` of |target − y0|, default 5 %); steady-state error = max |y − target|
   over the last ``final_window_s`` before ``until_s``.  The same definitions as MATLAB ``stepinfo``
@@ -337,27 +337,26 @@ def evaluate(scenario, rec, offsets=None):
     eps = 1e-9
     out = []
     for c in scenario.criteria:
-        until = min(c.until_s, scenario.duration_s)
+        until = scenario.duration_s if math.isinf(c.until_s) else c.until_s
         y_all = rec.signal(c.signal)
 
-        def metric(label, value, limit, unit_signal=c.signal, passed=None, note=""):
+        def metric(label, value, limit, unit_signal=c.signal, skipped=False, note=""):
             if unit_signal in ("pct", "s"):
                 dv, dl, unit = value, limit, {"pct": "%", "s": "s"}[unit_signal]
             else:
                 dv, unit = _display(unit_signal, value)
                 dl, _ = _display(unit_signal, limit)
-            if passed is None and limit is not None and value is not None:
-                passed = bool(value <= limit)
+            passed = None if skipped else bool(value <= limit)
             out.append(Metric(c.name, label, dv, dl, unit, passed, note))
 
         limits_of = {"step": (("overshoot", c.overshoot_pct_max, "pct"), ("settling_time", c.settling_time_s_max, "s"),
                               ("steady_state_error", c.steady_state_error_max, c.signal)),
                      "max_abs": (("max_abs", c.max_abs, c.signal),),
                      "track": (("rms_error", c.rms_error_max, c.signal), ("max_error", c.max_error_max, c.signal))}[c.kind]
-        if rec.t_s.size == 0 or rec.end_s + eps < until or (math.isinf(c.until_s) and rec.end_s + eps < scenario.duration_s):
+        if rec.t_s.size == 0 or rec.end_s + eps < until:
             for label, limit, unit_signal in limits_of:
                 if limit is not None:
-                    metric(label, math.nan, limit, unit_signal, passed=None, note="not evaluated: run ended at "
+                    metric(label, math.nan, limit, unit_signal, skipped=True, note="not evaluated: run ended at "
                            f"{rec.end_s:.2f} s before the window end {until:.2f} s")
             continue
         win = (rec.t_s >= c.at_s - eps) & (rec.t_s <= until + eps)
@@ -376,7 +375,8 @@ def evaluate(scenario, rec, offsets=None):
                 metric("max_error", float(np.max(e)), c.max_error_max)
             continue
         y0 = float(y[0])
-        target = float(r[-1])
+        # the value in force just before the window end (a next step may start exactly at until_s)
+        target = float(sp.schedule.value_at(until - 1e-6)[c.component] + offsets[sp.name][c.component])
         amp = abs(target - y0)
         band = c.band if c.band is not None else 0.01 * c.band_pct * amp
         over, settle = step_metrics(t, y, y0, target, band)
@@ -501,7 +501,8 @@ class Scenario:
 
 
 #: simulator-section keys -> simulator node parameters (the node's names).
-_SIM_NUMBER_KEYS = {"rate_hz": (1.0, 10000.0), "command_timeout_s": (0.001, 3600.0)}
+_SIM_NUMBER_KEYS = {"rate_hz": (1.0, 10000.0), "command_timeout_s": (0.001, 3600.0),
+                    "startup_timeout_s": (0.001, 3600.0)}
 _IC_KEYS = ("airspeed_mps", "mach", "altitude_m")
 _IC_ANGLES = {"bank": (-80.0, 80.0), "flight_path": (-30.0, 30.0), "heading": (-360.0, 360.0)}
 

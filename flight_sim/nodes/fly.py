@@ -12,12 +12,15 @@ if the launcher is SIGKILLed.  Their output goes to ``<log dir>/<name>.log``.
 
 Lockstep (the simulator node's protocol, docs/topics.md)
 --------------------------------------------------------
-The launcher is itself a lockstep participant named ``fly``: for frame k it waits until every state
-topic stamped t_k has arrived (``aero/euler_ned``, ``aero/rates_frd``, ``aero/air_data``, ``odom``),
-records the sample, publishes the setpoints valid at t_{k+1} (only those whose value changes), and only
-then answers on ``actuator_cmd`` with an empty JointState stamped t_k (``frame_id = fly``).  The
+The launcher is itself a lockstep participant named ``fly``: for frame k it waits until both state
+topics stamped t_k have arrived (``aero/air_data`` and ``odom``; the Euler angles and body rates are
+computed from ``odom``'s quaternion and twist, the same numbers ``aero/euler_ned`` / ``aero/rates_frd``
+carry), records the sample, publishes the setpoints valid at t_{k+1} (only those whose value changes), waits
+until every subscriber has acknowledged them (reliable QoS, ``wait_for_all_acked``), and only then answers on ``actuator_cmd`` with an empty JointState stamped t_k (``frame_id = fly``).  The
 simulator therefore cannot publish the state t_{k+1} before the setpoints for t_{k+1} are out, so every
-controller sees the same setpoint sequence in every run: two runs give identical state sequences.
+controller has the new setpoint in its queue before the state t_{k+1} arrives (a controller must create
+its setpoint subscriptions before its state subscriptions, so that its executor serves them first): two
+runs give identical state sequences.
 Frame 0 is answered only once every controller node is in the graph, every setpoint topic has a
 subscriber and (with logging) the recorder subscribes to ``odom``.  Setpoints are published reliable and
 transient-local (depth 1), so a late subscriber still gets the present value.
@@ -49,16 +52,19 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from flight_sim import frames
 from flight_sim import scenario as sc
 from flight_sim.config import ConfigError
 
 EXIT_OK, EXIT_CRITERIA, EXIT_USAGE, EXIT_NODE, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
 
 #: Parts of a complete lockstep sample (bit per state topic).
-_EULER, _RATES, _AIR, _ODOM = 1, 2, 4, 8
-_COMPLETE = _EULER | _RATES | _AIR | _ODOM
+_AIR, _ODOM = 1, 2
+_COMPLETE = _AIR | _ODOM
 
 _PR_SET_PDEATHSIG = 1
+#: Wall time a setpoint publication may take to be acknowledged by every subscriber [s].
+ACK_TIMEOUT_S = 5.0
 
 
 def _child_setup():
@@ -313,8 +319,6 @@ class _Runner:
         sp_qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
         n = self.node
-        n.create_subscription(Vector3Stamped, "aero/euler_ned", lambda m: self._vec(m, _EULER, 0), state_qos)
-        n.create_subscription(Vector3Stamped, "aero/rates_frd", lambda m: self._vec(m, _RATES, 3), state_qos)
         n.create_subscription(JointState, "aero/air_data", self._on_air, state_qos)
         n.create_subscription(Odometry, "odom", self._on_odom, state_qos)
         n.create_subscription(DiagnosticArray, "/diagnostics", self._on_diag, 50)
@@ -325,6 +329,8 @@ class _Runner:
         self.sp_pubs = []
         for s in self.sc.setpoints:
             self.sp_pubs.append((s, n.create_publisher(types[s.msg_type], s.topic, sp_qos), types[s.msg_type]))
+        from rclpy.duration import Duration
+        self.ack_timeout = Duration(seconds=ACK_TIMEOUT_S)
         self.executor = rc.make_executor()
         self.executor.add_node(n)
 
@@ -337,16 +343,6 @@ class _Runner:
             row = [0, np.full(len(sc.SIGNAL_NAMES), np.nan), np.full(13, np.nan)]
             self.rows[t_ns] = row
         return row
-
-    def _vec(self, msg, bit, col):
-        t_ns = self.rc.stamp_to_ns(msg.header.stamp)
-        row = self._row(t_ns)
-        if row is None:
-            return
-        v = msg.vector
-        row[1][col:col + 3] = (v.x, v.y, v.z)
-        row[0] |= bit
-        self._maybe_complete(t_ns, row)
 
     def _on_air(self, msg):
         t_ns = self.rc.stamp_to_ns(msg.header.stamp)
@@ -367,7 +363,10 @@ class _Runner:
             return
         x = self.rc.odometry_to_state(msg, row[2])
         i = sc.SIGNAL_INDEX
-        row[1][i["north_m"]], row[1][i["east_m"]], row[1][i["down_m"]] = x[0], x[1], x[2]
+        sig = row[1]
+        sig[i["phi_rad"]:i["phi_rad"] + 3] = frames.euler_from_quat(x[3:7])
+        sig[i["p_radps"]:i["p_radps"] + 3] = x[10:13]
+        sig[i["north_m"]], sig[i["east_m"]], sig[i["down_m"]] = x[0], x[1], x[2]
         row[0] |= _ODOM
         self._maybe_complete(t_ns, row)
 
@@ -404,10 +403,14 @@ class _Runner:
         self.pub_cmd.publish(self.m_cmd)
 
     def _publish_setpoints(self, t_ns):
+        """Publish the setpoints whose value at ``t_ns`` differs from the last one sent; in lockstep wait
+        until every subscriber acknowledged them (reliable QoS), so that they sit in the controllers'
+        queues before the simulator can publish the state they apply to."""
         if self.offsets is None:
             return
         from flight_sim.nodes import ros_convert as rc
         t_s = t_ns * 1e-9
+        sent = []
         for s, pub, cls in self.sp_pubs:
             v = s.value_at(t_s, self.offsets[s.name])
             last = self.last_sent.get(s.name)
@@ -423,6 +426,11 @@ class _Runner:
                 tgt = m.point if s.msg_type == "point" else m.vector
                 tgt.x, tgt.y, tgt.z = (float(e) for e in v)
             pub.publish(m)
+            sent.append((s, pub))
+        if self.lockstep:
+            for s, pub in sent:
+                if not pub.wait_for_all_acked(self.ack_timeout):
+                    print(f"fly: setpoint {s.topic} not acknowledged within {ACK_TIMEOUT_S:g} s", file=self.err)
 
     def offsets_by_name(self):
         return self.offsets
