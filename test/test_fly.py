@@ -4,16 +4,15 @@ Every test runs ``fly`` as a subprocess on its own ROS_DOMAIN_ID with localhost 
 with an explicit wall-clock timeout, and checks its exit status; the nodes ``fly`` starts are separate
 processes that only talk through topics.
 
-Run as a script (``python test/test_fly.py fixed_wing``), this file is also the *user's controller* of
-the tests: a node outside the package that subscribes to ``odom`` and the setpoint topics and publishes
-``actuator_cmd`` — the same :class:`flight_control.autopilot.FixedWingAutopilot` loops the package's
-controller nodes wrap, so the acceptance criteria of issues 5/6 apply to it unchanged.
+Run as a script (``python test/test_fly.py roll``), this file is also the *user's controller* of
+the tests: a node outside the package that subscribes to ``odom`` and ``setpoint/roll`` and publishes
+``aileron`` on ``actuator_cmd`` — the same :class:`flight_control.autopilot.RollAutopilot` loop the
+package's ``roll_autopilot`` wraps, so the acceptance criteria of issues 5/6 apply to it unchanged.
 
 Acceptance values (issue 5 / issue 6 text; the nonlinear offline tests in test_autopilot_nonlinear.py
 meet the same ones): 30° bank step settles within 10 s (band ±5 % of the step), overshoot < 10 %,
 |β| < 2° with the yaw damper.
 """
-import math
 import os
 import signal
 import subprocess
@@ -43,29 +42,21 @@ def _write(tmp_path, name, doc):
     return path
 
 
-def _user_bank_scenario(duration_s=16.0, overshoot_pct_max=10.0):
-    """b747_cruise, one user's controller process flying all four channels, 30° bank step at 1 s."""
-    return {
-        "name": "user_bank", "vehicle": "b747_cruise", "mode": "lockstep", "duration_s": duration_s,
-        "lockstep_timeout_s": 20.0,
-        "controllers": [{"name": "user_autopilot", "command": [sys.executable, THIS, "fixed_wing"]}],
-        "setpoints": [
-            {"name": "bank", "topic": "/setpoint/roll", "type": "float64", "offset_from": "phi_rad",
-             "schedule": [{"kind": "hold", "duration_s": 1.0}, {"kind": "step", "value_deg": 30.0}]},
-            {"name": "pitch", "topic": "/setpoint/pitch", "type": "float64", "offset_from": "theta_rad",
-             "schedule": [{"kind": "hold"}]},
-        ],
-        "criteria": [
-            {"name": "bank_30", "kind": "step", "signal": "phi_rad", "setpoint": "bank", "at_s": 1.0,
-             "until_s": 15.0, "band_pct": 5.0, "overshoot_pct_max": overshoot_pct_max, "settling_time_s_max": 10.0},
-            {"name": "sideslip", "kind": "max_abs", "signal": "beta_rad", "max_abs_deg": 2.0},
-        ],
-    }
+def _user_bank_scenario(duration_s):
+    """config/scenarios/b747_bank_turn.yaml with ``roll_autopilot`` replaced by the user's controller (this
+    file run as a node) and nothing else changed; the run is cut at ``duration_s``."""
+    doc = yaml.safe_load((REPO / "config" / "scenarios" / "b747_bank_turn.yaml").read_text())
+    ctl = doc["controllers"]
+    i = [c.get("executable") for c in ctl].index("roll_autopilot")
+    ctl[i] = {"name": "user_roll", "command": [sys.executable, THIS, "roll"]}
+    doc["name"] = "user_bank"
+    doc["duration_s"] = duration_s
+    return doc
 
 
 # ------------------------------------------------------------------------------------------ tests
 def test_bad_scenario_exits_2_naming_file_and_key(ros_env, tmp_path):
-    doc = _user_bank_scenario()
+    doc = _user_bank_scenario(5.0)
     doc["criteria"][0]["overshoot_pct_max"] = -1.0
     path = _write(tmp_path, "bad", doc)
     r = _fly([str(path)], ros_env, 30.0)
@@ -93,18 +84,23 @@ def test_node_that_dies_gives_exit_3(ros_env, tmp_path):
     assert "crasher died (exit 4)" in r.stderr
 
 
-def test_user_controller_flies_the_bank_turn_and_lockstep_is_deterministic(ros_env, tmp_path):
-    """The user's controller (this file run as a node) replaces the package's controllers with no other
-    change; two lockstep runs give bit-identical state sequences."""
-    path = _write(tmp_path, "user_bank", _user_bank_scenario())
+def test_user_controller_replaces_roll_autopilot_and_lockstep_is_deterministic(ros_env, tmp_path):
+    """Issue 6: replacing ``roll_autopilot`` by a user's node (this file) works with no other change: the
+    30° bank entry meets the issue-5 values (settles within 10 s in the ±5 % band, overshoot < 10 %,
+    |β| < 2°; the roll-out is cut off by the shortened run and reported SKIP); two lockstep runs give
+    bit-identical state sequences."""
+    path = _write(tmp_path, "user_bank", _user_bank_scenario(21.0))
     recs = []
     for k in range(2):
         npz = tmp_path / f"run{k}.npz"
         r = _fly([str(path), "--record", str(npz)], ros_env, 240.0)
         assert r.returncode == 0, r.stdout + r.stderr
         recs.append(np.load(npz))
+    rows = {tuple(ln.split()[:2]): ln.split()[-1] for ln in r.stdout.splitlines() if ln.startswith(("bank_in", "side"))}
+    assert rows == {("bank_in", "overshoot"): "PASS", ("bank_in", "settling_time"): "PASS",
+                    ("sideslip", "max_abs"): "PASS"}
     a, b = recs
-    assert a["t_s"].size == b["t_s"].size == 1601           # 0..16 s at 100 Hz, no frame lost
+    assert a["t_s"].size == b["t_s"].size == 2101           # 0..21 s at 100 Hz, no frame lost
     assert a["t_s"][0] == 0.0
     np.testing.assert_array_equal(a["x"], b["x"])
     phi = np.degrees(a["data"][:, 0])
@@ -112,7 +108,7 @@ def test_user_controller_flies_the_bank_turn_and_lockstep_is_deterministic(ros_e
 
 
 def test_sigint_to_fly_stops_every_node_and_leaves_no_orphan(ros_env, tmp_path):
-    doc = _user_bank_scenario(duration_s=600.0)
+    doc = _user_bank_scenario(600.0)
     path = _write(tmp_path, "long", doc)
     proc = subprocess.Popen([FLY, str(path)], env=ros_env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
@@ -133,9 +129,8 @@ def test_sigint_to_fly_stops_every_node_and_leaves_no_orphan(ros_env, tmp_path):
 @pytest.mark.parametrize("path", SCENARIOS, ids=[p.stem for p in SCENARIOS])
 def test_every_scenario_meets_its_acceptance_criteria(ros_env, path):
     doc = yaml.safe_load(path.read_text())
-    missing = [c.get("executable") for c in doc.get("controllers", [])
-               if c.get("executable") and not (VENV_BIN / c["executable"]).exists()]
-    module_missing = [m for m in missing if not _module_exists(m)]
+    module_missing = [c["executable"] for c in doc.get("controllers", [])
+                      if c.get("executable") and not _module_exists(c["executable"])]
     if module_missing:
         pytest.skip(f"controller node(s) {', '.join(module_missing)} not implemented yet (issue 6, engineer F)")
     duration = SHORT_DURATION.get(path.stem)
@@ -146,8 +141,9 @@ def test_every_scenario_meets_its_acceptance_criteria(ros_env, path):
     assert "PASS" in r.stdout and "FAIL" not in r.stdout.replace("FAIL (", "")
 
 
-#: Scenarios flown shorter in the suite (criteria whose window ends later are reported SKIP by fly).
-SHORT_DURATION = {}
+#: Scenarios flown shorter in the suite to keep it within its time budget (criteria whose window ends
+#: later are reported SKIP by fly; those windows are checked by the full-length runs, docs/scenarios.md).
+SHORT_DURATION = {"b747_bank_turn": 21.0, "b747_altitude_heading": 20.0, "quad_square": 31.0}
 
 
 # ------------------------------------------------------------------------------------------ helpers
@@ -211,66 +207,60 @@ def _wait_for_progress(children, timeout_s):
 
 # ------------------------------------------------------------------------------------------ user controller
 def _user_controller(kind):
-    """A controller outside the package (see the module docstring): subscribes to ``odom``,
-    ``/setpoint/roll`` and ``/setpoint/pitch`` (std_msgs/Float64 [rad]) and ``actuators`` (for the trim),
-    answers every state on ``actuator_cmd`` with the four fixed-wing channels, stamped with the state's
-    stamp and ``frame_id`` = its node name."""
+    """A roll controller outside the package (see the module docstring): the seed-001 roll autopilot
+    (:class:`flight_control.autopilot.RollAutopilot`, gains of config/gains/b747_autopilot.yaml) on
+    ``setpoint/roll`` (std_msgs/Float64 [rad]) and ``odom``; answers every state on ``actuator_cmd`` with
+    ``aileron`` only, stamped with the state's stamp, ``frame_id`` = its node name.  The aileron trim is
+    the first ``actuators`` value (the simulator's neutral)."""
     import rclpy
     from nav_msgs.msg import Odometry
     from rclpy.executors import ExternalShutdownException
-    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
     from sensor_msgs.msg import JointState
     from std_msgs.msg import Float64
 
-    from flight_control.autopilot import (AircraftMeasurement, AutopilotReference, ControlCommand,
-                                          FixedWingAutopilot, load_gains)
+    from flight_control.autopilot import RollAutopilot, load_gains
     from flight_sim import frames
     from flight_sim.nodes import ros_convert as rc
 
-    if kind != "fixed_wing":
+    if kind != "roll":
         raise SystemExit(f"unknown controller kind {kind!r}")
     rclpy.init()
-    node = rclpy.create_node("user_autopilot")
+    node = rclpy.create_node("user_roll")
     gains = load_gains("b747_autopilot")
+    loop = RollAutopilot(gains.roll, gains.dt_s)
     qos = QoSProfile(depth=20, reliability=ReliabilityPolicy.RELIABLE)
-    latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                         durability=rclpy.qos.DurabilityPolicy.TRANSIENT_LOCAL)
-    st = {"trim": None, "ap": None, "phi": None, "theta": None, "last": -1}
+    latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    st = {"trim": None, "phi_ref": None, "last": -1, "answer": None}
     pub = node.create_publisher(JointState, "actuator_cmd", qos)
     cmd = JointState()
     cmd.header.frame_id = node.get_name()
-    cmd.name = ["elevator", "aileron", "rudder", "throttle"]
+    cmd.name = ["aileron"]
 
     def on_act(msg):
         if st["trim"] is None:
-            d = dict(zip(msg.name, msg.position))
-            st["trim"] = ControlCommand(d["elevator"], d["aileron"], d["rudder"], d["throttle"])
+            st["trim"] = dict(zip(msg.name, msg.position))["aileron"]
 
     def on_odom(msg):
         t_ns = rc.stamp_to_ns(msg.header.stamp)
-        if st["trim"] is None or t_ns <= st["last"]:
-            return          # frame already answered (the simulator re-offers frame 0 while waiting)
-        st["last"] = t_ns
-        x = rc.odometry_to_state(msg)
-        phi, theta, psi = frames.euler_from_quat(x[3:7])
-        v_ned = frames.dcm_ned_from_frd(x[3:7]) @ x[7:10]
-        va = float(np.linalg.norm(x[7:10]))
-        m = AircraftMeasurement(theta_rad=theta, phi_rad=phi, psi_rad=psi, p_radps=x[10], q_radps=x[11],
-                                r_radps=x[12], altitude_m=-x[2], hdot_mps=-v_ned[2], airspeed_mps=va,
-                                beta_rad=math.asin(x[8] / va))
-        if st["ap"] is None:
-            st["ap"] = FixedWingAutopilot(gains, st["trim"], yaw_damper=True)
-        ref = AutopilotReference(theta_rad=theta if st["theta"] is None else st["theta"],
-                                 phi_rad=phi if st["phi"] is None else st["phi"])
-        u = st["ap"].update(m, ref).to_array()
+        if st["trim"] is None:
+            return
+        if t_ns > st["last"]:           # a new frame (the simulator re-offers frame 0 while it waits)
+            x = rc.odometry_to_state(msg)
+            phi = float(frames.euler_from_quat(x[3:7])[0])
+            ref = phi if st["phi_ref"] is None else st["phi_ref"]
+            if st["last"] < 0:
+                loop.set_trim(st["trim"])
+                loop.engage(phi, float(x[10]), ref, st["trim"])
+            st["answer"] = float(loop.update(phi, float(x[10]), ref))
+            st["last"] = t_ns
         rc.set_stamp(cmd.header.stamp, t_ns)
-        cmd.position = [float(v) for v in u]
+        cmd.position = [st["answer"]]
         pub.publish(cmd)
 
-    # setpoints first: when a setpoint and a state are ready in one wake-up, the executor serves the
+    # setpoint first: when a setpoint and a state are ready in one wake-up, the executor serves the
     # entities in creation order, so the setpoint for t_k is applied before the state t_k is answered
-    node.create_subscription(Float64, "/setpoint/roll", lambda m: st.__setitem__("phi", m.data), latched)
-    node.create_subscription(Float64, "/setpoint/pitch", lambda m: st.__setitem__("theta", m.data), latched)
+    node.create_subscription(Float64, "setpoint/roll", lambda m: st.__setitem__("phi_ref", m.data), latched)
     node.create_subscription(JointState, "actuators", on_act, qos)
     node.create_subscription(Odometry, "odom", on_odom, qos)
     try:
@@ -284,4 +274,4 @@ def _user_controller(kind):
 
 
 if __name__ == "__main__":
-    sys.exit(_user_controller(sys.argv[1] if len(sys.argv) > 1 else "fixed_wing"))
+    sys.exit(_user_controller(sys.argv[1] if len(sys.argv) > 1 else "roll"))

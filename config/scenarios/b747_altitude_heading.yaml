@@ -1,4 +1,5 @@
-# 747 altitude hold (+100 m) and heading hold (+30 deg) at once, auto-throttle holding the trim airspeed,
+# 747 altitude hold (+100 m) and heading hold (+30 deg) at once, auto-throttle holding the airspeed at
+# engagement (setpoint/airspeed is not published),
 # yaw damper on.  Offline (flight_control.offline, same gains) the pair settles in 41 s (altitude, +-5 m)
 # and 41 s (heading, +-1.5 deg) with no overshoot, |beta| 0.6 deg, airspeed within 1.3 m/s.
 # Limits: issue 5's climb criteria (overshoot < 5 %), |beta| < 2 deg, airspeed within 5 m/s; settling
@@ -13,15 +14,11 @@ simulator:
   rate_hz: 100.0
   initial: {kind: trim}
 controllers:
-  - executable: altitude_hold
+  - executable: altitude_hold      # altitude -> theta_r on its inner pitch hold (elevator) + auto-throttle
     parameters: {gains_file: b747_autopilot}
-  - executable: pitch_hold
+  - executable: heading_hold       # heading -> phi_r on its inner roll autopilot (aileron)
     parameters: {gains_file: b747_autopilot}
-  - executable: heading_hold
-    parameters: {gains_file: b747_autopilot}
-  - executable: roll_autopilot
-    parameters: {gains_file: b747_autopilot}
-  - executable: yaw_damper
+  - executable: yaw_damper         # rudder
     parameters: {gains_file: b747_autopilot}
 setpoints:
   - name: altitude

@@ -13,7 +13,7 @@ simulator:
   initial: {kind: trim, altitude_m: 10.0}
 controllers:
   - executable: quad_controller
-    parameters: {gains_file: quad_x500}
+    parameters: {vehicle: x500, gains_file: quad_x500}
 setpoints:
   - name: position
     topic: /setpoint/position       # geometry_msgs/PointStamped, NED [m]
