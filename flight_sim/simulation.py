@@ -432,8 +432,16 @@ class Simulation:
                 self.latency.add(wall_s - published)
         return ACCEPTED
 
+    #: Distinct command sources counted by name; later new names are counted as "<other>" (a hostile sender
+    #: inventing a new frame_id per message must not grow memory and the diagnostics without bound).
+    MAX_COUNTED_SOURCES = 32
+
     def _reject(self, source, reason):
         key = (source, reason)
+        if key not in self.rejections:
+            sources = {s for s, _ in self.rejections}
+            if source not in sources and len(sources) >= self.MAX_COUNTED_SOURCES:
+                key = ("<other>", reason)
         self.rejections[key] = self.rejections.get(key, 0) + 1
         return reason
 
