@@ -98,6 +98,8 @@ class SimulatorNode(Node):
         self.m_extra.name = list(self.built.extra_state_names)
 
         self._events = []          # (level, message) raised since the last diagnostics publication
+        self._future_reported = {}  # source -> wall time of its last "stamped in the future" event
+        self._rejection_log = {}    # cause -> (wall time of its last log line, refusals since)
         self._last_failsafe = ()
         self._finished = False
         self._last_publish_wall = 0.0
@@ -257,21 +259,43 @@ class SimulatorNode(Node):
                 names, values = rc.joint_state_items(msg)
             except ValueError as exc:
                 self.sim._reject(msg.header.frame_id, simcore.UNKNOWN_CHANNEL)
-                self.get_logger().warning(f"actuator_cmd from {msg.header.frame_id!r} refused: {exc}",
-                                          throttle_duration_sec=2.0)
+                self._log_rejection("malformed", f"actuator_cmd from {msg.header.frame_id[:64]!r} refused: {exc}")
                 return
             source = msg.header.frame_id
             result = self.sim.command(source, names, values, rc.stamp_to_ns(msg.header.stamp), time.monotonic())
             if result == simcore.FUTURE:
-                self._event(DiagnosticStatus.ERROR, f"protocol error: {source!r} sent a command stamped in the future "
-                            f"({rc.stamp_to_ns(msg.header.stamp) * 1e-9:.6f} s > {self.sim.t_s:.6f} s)")
+                # Rate-limited (one event per source per 2 s, with the running count): a sender stuck on
+                # future stamps must not flood the log and the diagnostics.
+                now = time.monotonic()
+                reported = self._future_reported
+                if now - reported.get(source, -math.inf) >= 2.0 and len(reported) < 64:
+                    reported[source] = now
+                    count = self.sim.rejections.get((source, simcore.FUTURE), 0)
+                    self._event(DiagnosticStatus.ERROR, f"protocol error: {source[:64]!r} sent a command stamped in the future "
+                                f"({rc.stamp_to_ns(msg.header.stamp) * 1e-9:.6f} s > {self.sim.t_s:.6f} s); "
+                                f"{count} so far")
             elif result in (simcore.UNKNOWN_CHANNEL, simcore.NOT_FINITE):
-                self.get_logger().warning(f"actuator_cmd from {source!r} refused ({result}): names {names}; "
-                                          f"known: {', '.join(self.sim.input_names)}", throttle_duration_sec=2.0)
+                self._log_rejection(result, f"actuator_cmd from {source[:64]!r} refused ({result}): names {names[:8]}; "
+                                            f"known: {', '.join(self.sim.input_names)}")
             if self.sim.mode == "lockstep":
                 self._advance_while_complete()
         except Exception as exc:  # a node never dies from a message
             self.get_logger().error(f"actuator_cmd handling failed: {type(exc).__name__}: {exc}")
+
+    def _log_rejection(self, cause, text, period_s=2.0):
+        """Log a refused command at most once per ``period_s`` per cause, with the count since the last line.
+
+        The rate limit is checked here, before the logger: rclpy's ``throttle_duration_sec`` inspects the
+        caller's stack on every call (~1 ms), which let a flood of bad commands starve the node.
+        """
+        now = time.monotonic()
+        last, count = self._rejection_log.get(cause, (-math.inf, 0))
+        count += 1
+        if now - last < period_s:
+            self._rejection_log[cause] = (last, count)
+            return
+        self._rejection_log[cause] = (now, 0)
+        self.get_logger().warning(f"{text} [{count} refused for this cause since the last report]")
 
     def _stopped(self):
         stop = self.built.stop_at_ns
