@@ -12,7 +12,6 @@ import sys
 import textwrap
 import time
 
-import pytest
 import yaml
 from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory

@@ -13,8 +13,6 @@ References
   RIHS01_df668c740482bbd48fb39d76a70dfd4bd59db1288021743503259e948f6b1a18.
 """
 import os
-import resource
-import signal
 import struct
 import subprocess
 import sys

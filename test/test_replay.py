@@ -6,7 +6,6 @@ replay publishes from the bag: the issue's acceptance is identical payloads and 
 core writer and CDR-serialized by the independent ``rosbags`` library.
 """
 import os
-import signal
 import subprocess
 import sys
 import textwrap

@@ -30,7 +30,6 @@ the OS reason; the writer refuses further writes.
 """
 import errno
 import os
-import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -428,7 +427,3 @@ class BagWriter:
             raise BagWriteError(self.path / "metadata.yaml", f"cannot write ({exc.strerror or exc})",
                                 exc.errno) from None
 
-
-def now_ns():
-    """Wall-clock time [ns since the Unix epoch] (for callers without a ROS clock)."""
-    return time.time_ns()
