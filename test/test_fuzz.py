@@ -1,0 +1,483 @@
+"""Hostile input to every node (issue 8, "Bad input").
+
+Nodes run as subprocesses (the ``ros_env`` fixture: own ROS domain, localhost discovery).  This process
+is the attacker: it publishes at least 10,000 malformed or hostile messages to every topic a node
+subscribes to, calls every service, and sets every parameter to bad values.  Messages go out in bursts
+smaller than the subscriber's queue depth, paced so the node really receives them; the node's own counters
+(``/diagnostics``) show how many it handled.
+
+Pass criteria (issue 8):
+
+* no node dies (process still running at the end, clean exit code after SIGINT);
+* each rejection is logged once per cause with a counter, rate-limited: the node's log holds a bounded
+  number of rejection lines while it rejected thousands of messages, and its diagnostics carry a counter
+  per (source, cause);
+* the last valid command is held (or the failsafe engages): the applied actuator positions published on
+  ``actuators`` are only ever the valid command, the trim (neutral) value, or a limit;
+* the simulated state never becomes NaN: every ``odom`` received during the attack is finite.
+
+Hostile message classes: NaN, +Inf, -Inf, huge finite values (1e300: accepted and clipped to the actuator
+limit by design, flight_sim.simulation), unknown joint names, mismatched name/position lengths, empty and
+duplicated names, stale and future stamps, non-normalized nanoseconds, wrong/empty/long/non-ASCII frame ids.
+"""
+import math
+import os
+import re
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+import pytest
+
+from conftest import VENV_BIN
+
+N_HOSTILE = 10_000
+BURST = 15            # < the simulator's actuator_cmd depth (20): a burst is never dropped by the queue
+BURST_PERIOD_S = 0.01 # <= 1500 msg/s offered; the closed-loop pacing below adapts to the node
+ATTACK_BUDGET_S = 60.0
+LOG_PERIOD_S = 2.0    # rate limit of the rejection log: one line per cause per period (+ one at start)
+
+
+# ----------------------------------------------------------------------------- process helpers
+class NodeProcess:
+    """A node started from the venv as a subprocess; stdout+stderr collected by a reader thread."""
+
+    def __init__(self, exe, ros_args, env, name=None):
+        self.name = name or exe
+        self.argv = [str(VENV_BIN / exe), "--ros-args", *ros_args]
+        self.proc = subprocess.Popen(self.argv, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                     text=True, start_new_session=True)
+        self.lines = []
+        self._lock = threading.Lock()
+        self._reader = threading.Thread(target=self._read, daemon=True)
+        self._reader.start()
+
+    def _read(self):
+        for line in self.proc.stdout:
+            with self._lock:
+                self.lines.append(line.rstrip("\n"))
+
+    @property
+    def pid(self):
+        return self.proc.pid
+
+    def alive(self):
+        return self.proc.poll() is None
+
+    def output(self):
+        with self._lock:
+            return list(self.lines)
+
+    def wait_for(self, pattern, timeout_s):
+        rx = re.compile(pattern)
+        end = time.monotonic() + timeout_s
+        seen = 0
+        while time.monotonic() < end:
+            lines = self.output()
+            for line in lines[seen:]:
+                if rx.search(line):
+                    return line
+            seen = len(lines)
+            if not self.alive():
+                return None
+            time.sleep(0.05)
+        return None
+
+    def kill9(self):
+        if self.alive():
+            os.kill(self.proc.pid, signal.SIGKILL)
+        self.proc.wait(timeout=10)
+        self._reader.join(timeout=5)
+
+    def stop(self, timeout_s=15.0):
+        """SIGINT and wait; returns the exit code (kills after ``timeout_s``)."""
+        if self.alive():
+            self.proc.send_signal(signal.SIGINT)
+            try:
+                self.proc.wait(timeout=timeout_s)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait(timeout=10)
+        self._reader.join(timeout=5)
+        return self.proc.returncode
+
+
+class RosProbe:
+    """rclpy in this test process, in its own context, spun by a background thread."""
+
+    def __init__(self, env, name="fuzzer"):
+        import rclpy
+        from rclpy.executors import SingleThreadedExecutor
+
+        for key in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE"):
+            os.environ[key] = env[key]
+        os.environ.pop("ROS_LOCALHOST_ONLY", None)
+        self.rclpy = rclpy
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context)
+        self.node = rclpy.create_node(name, context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self._stop = False
+        self._thread = threading.Thread(target=self._spin, daemon=True)
+        self._thread.start()
+
+    def _spin(self):
+        while not self._stop and self.context.ok():
+            try:
+                self.executor.spin_once(timeout_sec=0.05)
+            except Exception:
+                if self._stop:
+                    return
+                raise
+
+    def wait(self, predicate, timeout_s, step_s=0.02):
+        end = time.monotonic() + timeout_s
+        while time.monotonic() < end:
+            if predicate():
+                return True
+            time.sleep(step_s)
+        return predicate()
+
+    def call(self, srv_type, name, request, timeout_s=10.0):
+        client = self.node.create_client(srv_type, name)
+        try:
+            if not client.wait_for_service(timeout_sec=timeout_s):
+                return None
+            fut = client.call_async(request)
+            end = time.monotonic() + timeout_s
+            while not fut.done() and time.monotonic() < end:
+                time.sleep(0.01)
+            return fut.result() if fut.done() else None
+        finally:
+            self.node.destroy_client(client)
+
+    def close(self):
+        self._stop = True
+        self._thread.join(timeout=5)
+        self.node.destroy_node()
+        self.rclpy.try_shutdown(context=self.context)
+
+
+def stamp_ns(stamp):
+    return stamp.sec * 1_000_000_000 + stamp.nanosec
+
+
+def set_stamp(stamp, t_ns):
+    stamp.sec, stamp.nanosec = int(t_ns // 1_000_000_000), int(t_ns % 1_000_000_000)
+
+
+def diag_values(arrays, status_name):
+    """Latest key/value dict of the DiagnosticStatus named ``status_name`` among received arrays."""
+    for arr in reversed(arrays):
+        for s in arr.status:
+            if s.name == status_name:
+                return {kv.key: kv.value for kv in s.values}, s
+    return {}, None
+
+
+# ----------------------------------------------------------------------------- hostile messages
+def hostile_commands(rng, names, valid_stamp_ns, n):
+    """``n`` hostile JointState field sets (names, positions, stamp_ns, frame_id, cause) for actuator_cmd.
+
+    ``cause`` is the rejection the simulator must report (flight_sim.simulation): unknown_channel,
+    not_finite, future, stale; or 'huge' (accepted, clipped to the limit).
+    """
+    out = []
+    for k in range(n):
+        kind = k % 13
+        ch = names[int(rng.integers(len(names)))]
+        stamp = valid_stamp_ns
+        frame = "fuzz"
+        if kind == 0:
+            item = ([ch], [math.nan], stamp, frame, "not_finite")
+        elif kind == 1:
+            item = ([ch], [math.inf], stamp, frame, "not_finite")
+        elif kind == 2:
+            item = ([ch], [-math.inf], stamp, frame, "not_finite")
+        elif kind == 3:
+            item = (["flap_left", ch], [0.1, 0.1], stamp, frame, "unknown_channel")
+        elif kind == 4:
+            item = ([ch, names[0]], [0.1], stamp, frame, "unknown_channel")          # 2 names, 1 position
+        elif kind == 5:
+            item = ([], [0.3, 0.2], stamp, frame, "unknown_channel")                 # positions, no names
+        elif kind == 6:
+            item = ([ch], [0.0], stamp + 10**15, frame, "future")                    # 11.6 days ahead
+        elif kind == 7:
+            item = ([ch], [0.0], (2**31 - 1) * 10**9, frame, "future")               # sec = INT32_MAX
+        elif kind == 8:
+            item = ([ch], [float(rng.normal())], 0, "pilot", "stale")                # older than the held one
+        elif kind == 9:
+            item = (["", "\u00e9l\u00e9vateur"], [0.0, 0.0], stamp, "\u2603" * 50, "unknown_channel")
+        elif kind == 10:
+            item = ([ch], [math.nan], stamp, "x" * 4096, "not_finite")               # huge frame id
+        elif kind == 11:
+            item = ([ch, ch], [math.nan, 0.0], stamp, "", "not_finite")              # duplicated name
+        else:
+            item = ([ch], [math.nan], stamp, f"intruder{int(rng.integers(10**9))}", "not_finite")  # new sender
+        out.append(item)
+    return out
+
+
+def _joint_state(names, positions, t_ns, frame_id):
+    from sensor_msgs.msg import JointState
+    m = JointState()
+    m.name = list(names)
+    m.position = [float(v) for v in positions]
+    set_stamp(m.header.stamp, t_ns)
+    m.header.frame_id = frame_id
+    return m
+
+
+# ----------------------------------------------------------------------------- the simulator
+#: The attacked vehicle: a quadrotor (x500, rotor_0..3 [rad/s]) and the 747 (control surfaces, throttle).
+VEHICLES = ["x500", "b747_cruise"]
+
+
+def _limits(vehicle):
+    """(lo, hi) per channel from the vehicle file, as the simulator applies them (flight_sim.simulation)."""
+    from flight_sim import simulation
+    from flight_sim.vehicle import load_vehicle
+    plant = load_vehicle(vehicle)
+    u0 = np.zeros(len(plant.INPUT_NAMES))
+    return {c.name: (c.min_value, c.max_value) for c in simulation.plant_limits(plant, u0)}
+
+
+@pytest.fixture(params=VEHICLES)
+def simulator(request, ros_env):
+    node = NodeProcess("simulator", ["-p", f"vehicle:={request.param}", "-p", "mode:=realtime",
+                                     "-p", "rate_hz:=100.0", "-p", "command_timeout_s:=0.5"], ros_env)
+    probe = None
+    try:
+        probe = RosProbe(ros_env)
+        node.vehicle = request.param
+        yield node, probe
+    finally:
+        if probe is not None:
+            probe.close()
+        if node.alive():
+            node.stop()
+
+
+def _attach(probe):
+    from diagnostic_msgs.msg import DiagnosticArray
+    from nav_msgs.msg import Odometry
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from sensor_msgs.msg import JointState
+
+    qos = QoSProfile(depth=20, reliability=ReliabilityPolicy.RELIABLE)
+    rec = {"odom": [], "nonfinite_odom": 0, "act": [], "diag": []}
+
+    def on_odom(m):
+        p, o, tw = m.pose.pose.position, m.pose.pose.orientation, m.twist.twist
+        vals = (p.x, p.y, p.z, o.w, o.x, o.y, o.z, tw.linear.x, tw.linear.y, tw.linear.z,
+                tw.angular.x, tw.angular.y, tw.angular.z)
+        if not all(math.isfinite(v) for v in vals):
+            rec["nonfinite_odom"] += 1
+        rec["odom"].append(stamp_ns(m.header.stamp))
+
+    rec["subs"] = [
+        probe.node.create_subscription(Odometry, "odom", on_odom, qos),
+        probe.node.create_subscription(JointState, "actuators", lambda m: rec["act"].append(
+            (stamp_ns(m.header.stamp), dict(zip(m.name, m.position)))), qos),
+        probe.node.create_subscription(DiagnosticArray, "/diagnostics", lambda m: rec["diag"].append(m), 50),
+    ]
+    rec["pub"] = probe.node.create_publisher(JointState, "actuator_cmd", qos)
+    return rec
+
+
+def _rejected(rec):
+    values, _ = diag_values(rec["diag"][-3:], "simulator: commands")
+    return sum(int(v) for v in values.values()) if values else 0
+
+
+def test_simulator_survives_hostile_commands(simulator):
+    node, probe = simulator
+    rec = _attach(probe)
+    assert probe.wait(lambda: len(rec["odom"]) > 20 and rec["pub"].get_subscription_count() > 0, 90), \
+        "simulator never published odom:\n" + "\n".join(node.output()[-30:])
+    act0 = rec["act"][-1][1]
+    names = list(act0)
+    neutral = dict(act0)
+    limits = _limits(node.vehicle)
+    assert set(names) == set(limits), (names, limits)
+
+    # A valid command from 'pilot' (a small step from trim inside the limits), re-sent every 20 bursts
+    # (well inside command_timeout_s = 0.5 s).
+    valid = {}
+    for ch, v in neutral.items():
+        lo, hi = limits[ch]
+        step = 0.01 * (hi - lo) if math.isfinite(hi - lo) else 0.01
+        valid[ch] = v + step if v + step <= hi else v - step
+
+    def send_valid():
+        t = rec["odom"][-1]
+        rec["pub"].publish(_joint_state(list(valid), list(valid.values()), t, "pilot"))
+
+    send_valid()
+    first = names[0]
+    assert probe.wait(lambda: rec["act"] and abs(rec["act"][-1][1][first] - valid[first]) < 1e-9, 10), \
+        "valid command never applied"
+    rng = np.random.default_rng(8)
+    hostile = hostile_commands(rng, names, 0, 1200)   # stamp 0 here = "the current frame" (set when sent)
+    act_start = len(rec["act"])
+    log_start = len(node.output())
+    t0 = time.monotonic()
+    sent = 0
+    # Closed-loop pacing on the node's own counter (published every 0.5 s): keep at most ~600 messages
+    # unaccounted for, so the attack is not just dropped by the subscription queue, and stop once the node
+    # has handled N_HOSTILE (or after ATTACK_BUDGET_S on a very loaded machine; then the check below fails).
+    while _rejected(rec) < N_HOSTILE and time.monotonic() - t0 < ATTACK_BUDGET_S:
+        if (sent // BURST) % 20 == 0:
+            send_valid()
+        t_now = rec["odom"][-1]
+        for k in range(BURST):
+            names_k, pos_k, stamp_k, frame_k, cause = hostile[(sent + k) % len(hostile)]
+            stamp_k = t_now if stamp_k == 0 and cause != "stale" else stamp_k
+            rec["pub"].publish(_joint_state(names_k, pos_k, stamp_k, frame_k))
+        sent += BURST
+        time.sleep(BURST_PERIOD_S)
+        if sent - _rejected(rec) > 600:
+            probe.wait(lambda: _rejected(rec) >= sent - 300, 2.0, step_s=0.05)
+            send_valid()
+    send_valid()
+    attack_s = time.monotonic() - t0
+    # Let the last diagnostics (0.5 s period) come in.
+    time.sleep(1.5)
+    assert node.alive(), "simulator died:\n" + "\n".join(node.output()[-40:])
+
+    # Simulated state never NaN, and it kept running through the attack.
+    assert rec["nonfinite_odom"] == 0
+    assert len(rec["act"]) - act_start > 10, "simulator stopped publishing during the attack"
+
+    # Held command: applied positions are only ever the valid command or neutral (failsafe).
+    for _, pos in rec["act"][act_start:]:
+        for ch, v in pos.items():
+            assert math.isfinite(v), (ch, v)
+            assert abs(v - valid[ch]) < 1e-9 or abs(v - neutral[ch]) < 1e-9, (ch, v, valid[ch], neutral[ch])
+
+    # A counter per cause in the simulator's diagnostics ("<source>.<cause>": count).
+    values, status = diag_values(rec["diag"], "simulator: commands")
+    assert status is not None, "no 'simulator: commands' diagnostics"
+    by_cause = {}
+    for key, count in values.items():
+        by_cause[key.rsplit(".", 1)[-1]] = by_cause.get(key.rsplit(".", 1)[-1], 0) + int(count)
+    for cause in ("not_finite", "unknown_channel", "future", "stale"):
+        assert by_cause.get(cause, 0) > 0, (cause, values)
+    handled = sum(by_cause.values())
+    # Bounded bookkeeping: ~90 distinct hostile sender names must not become ~90 counters (memory and
+    # diagnostics size would grow with every new name an attacker invents).
+    assert len(values) <= 64, f"{len(values)} rejection counters: one per hostile sender name"
+    print(f"\nFUZZ simulator actuator_cmd: {sent} hostile sent in {attack_s:.2f} s, {handled} rejections "
+          f"counted by the node: {by_cause}")
+    # Logged once per cause, rate-limited: a bounded number of rejection lines for ~10,000 rejections.
+    log = node.output()[log_start:]
+    rejection_lines = [ln for ln in log if re.search(r"refused|protocol error|rejected|future", ln)]
+    print(f"FUZZ simulator log: {len(rejection_lines)} rejection lines for {handled} rejections")
+    assert rejection_lines, "rejections were not logged at all"
+    budget = 5 * (math.ceil(attack_s / LOG_PERIOD_S) + 2)   # <= 5 causes (malformed, unknown, NaN, future, other)
+    assert len(rejection_lines) <= budget, f"log flood ({budget} allowed):\n" + "\n".join(rejection_lines[:20])
+    assert handled >= N_HOSTILE, f"the node handled only {handled} hostile messages ({sent} sent)"
+    assert handled >= 0.8 * sent, f"most of the attack was dropped before the node: {handled} of {sent}"
+
+    assert not any("Traceback" in ln for ln in node.output())
+
+    # Still answers services and exits cleanly.
+    from std_srvs.srv import Trigger
+    res = probe.call(Trigger, "/simulator/reset", Trigger.Request())
+    assert res is not None and res.success, res
+    assert node.stop() == 0
+
+
+def test_simulator_huge_values_are_clipped_to_the_limits(simulator):
+    node, probe = simulator
+    rec = _attach(probe)
+    assert probe.wait(lambda: len(rec["odom"]) > 20 and rec["pub"].get_subscription_count() > 0, 90), \
+        "\n".join(node.output()[-30:])
+    names = list(rec["act"][-1][1]) if rec["act"] else []
+    assert names, "no actuators message"
+    for k in range(200):
+        sign = 1.0 if k % 2 else -1.0
+        rec["pub"].publish(_joint_state(names, [sign * 1e300] * len(names), rec["odom"][-1], "fuzz"))
+        time.sleep(0.002)
+    n0 = len(rec["act"])
+    assert probe.wait(lambda: len(rec["act"]) > n0 + 20, 10)
+    limits = _limits(node.vehicle)   # the vehicle file's actuator limits
+    for _, pos in rec["act"][n0:]:
+        for ch, v in pos.items():
+            lo, hi = limits[ch]
+            assert lo - 1e-9 <= v <= hi + 1e-9, (ch, v, lo, hi)
+    assert rec["nonfinite_odom"] == 0
+    assert node.alive()
+    assert node.stop() == 0
+
+
+BAD_PARAMETER_VALUES = [
+    ("command_timeout_s", math.nan), ("command_timeout_s", -1.0), ("command_timeout_s", math.inf),
+    ("command_timeout_s", "half a second"), ("command_timeout_s", True), ("command_timeout_s", 1e308),
+    ("lockstep_timeout_s", -math.inf), ("lockstep_timeout_s", 0.0), ("startup_timeout_s", math.nan),
+    ("stop_at_s", -5.0), ("stop_at_s", [1.0, 2.0]),
+    ("rate_hz", 1e9), ("rate_hz", 50.0), ("vehicle", "no_such_vehicle"), ("mode", "warp"),
+    ("publish_every", 0), ("wind_ned_mps", [math.nan, 0.0, 0.0]), ("initial.kind", "sideways"),
+    ("no_such_parameter", 1.0),
+]
+
+
+def _param_msg(name, value):
+    from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
+    v = ParameterValue()
+    if isinstance(value, bool):
+        v.type, v.bool_value = ParameterType.PARAMETER_BOOL, value
+    elif isinstance(value, int):
+        v.type, v.integer_value = ParameterType.PARAMETER_INTEGER, value
+    elif isinstance(value, float):
+        v.type, v.double_value = ParameterType.PARAMETER_DOUBLE, value
+    elif isinstance(value, str):
+        v.type, v.string_value = ParameterType.PARAMETER_STRING, value
+    else:
+        v.type, v.double_array_value = ParameterType.PARAMETER_DOUBLE_ARRAY, list(value)
+    return Parameter(name=name, value=v)
+
+
+def _get_params(probe, node_name, names):
+    from rcl_interfaces.srv import GetParameters
+    res = probe.call(GetParameters, f"/{node_name}/get_parameters", GetParameters.Request(names=names))
+    assert res is not None, f"{node_name} does not answer get_parameters"
+    return [str(v) for v in res.values]
+
+
+def test_simulator_refuses_bad_parameters_and_stays_up(simulator):
+    from rcl_interfaces.srv import SetParameters
+    from std_srvs.srv import Trigger
+
+    node, probe = simulator
+    rec = _attach(probe)
+    assert probe.wait(lambda: len(rec["odom"]) > 5, 90), "\n".join(node.output()[-30:])
+    names = sorted({n for n, _ in BAD_PARAMETER_VALUES if n != "no_such_parameter"})
+    before = _get_params(probe, "simulator", names)
+    for name, value in BAD_PARAMETER_VALUES:
+        res = probe.call(SetParameters, "/simulator/set_parameters",
+                         SetParameters.Request(parameters=[_param_msg(name, value)]))
+        assert res is not None, f"no answer to set {name}={value!r}"
+        assert not res.results[0].successful, f"{name}={value!r} was accepted"
+        assert res.results[0].reason, f"{name}={value!r}: refused without a reason"
+    # One good change is still accepted (the check is not "refuse everything").
+    res = probe.call(SetParameters, "/simulator/set_parameters",
+                     SetParameters.Request(parameters=[_param_msg("command_timeout_s", 0.4)]))
+    assert res.results[0].successful, res.results[0].reason
+    after = _get_params(probe, "simulator", names)
+    changed = [n for n, a, b in zip(names, before, after) if a != b and n != "command_timeout_s"]
+    assert not changed, changed
+    # Services hammered: 50 resets and re-trims in a row.
+    for k in range(50):
+        srv = "/simulator/reset" if k % 2 else "/simulator/retrim"
+        res = probe.call(Trigger, srv, Trigger.Request())
+        assert res is not None and res.success, (srv, res)
+    n0 = len(rec["odom"])
+    assert probe.wait(lambda: len(rec["odom"]) > n0 + 10, 10), "simulator stopped after the service calls"
+    assert rec["nonfinite_odom"] == 0
+    assert node.alive()
+    assert node.stop() == 0
