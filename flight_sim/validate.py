@@ -152,6 +152,31 @@ def _check_gains(path):
                                            f"({'quadrotor' if quad else 'autopilot'} gains file)")
 
 
+def _check_scenario_references(path, scenario):
+    """The files a scenario names must themselves be valid: its vehicle and each controller's gains file."""
+    from flight_sim.vehicle import load_vehicle, vehicle_path
+    from flight_sim.config import resolve
+
+    vehicle = getattr(scenario, "vehicle", None)
+    if vehicle:
+        try:
+            load_vehicle(vehicle_path(vehicle))
+        except ConfigError as exc:
+            raise ConfigError(path, "vehicle", f"{vehicle!r} is not a valid vehicle file: {exc}") from None
+    for k, ctl in enumerate(getattr(scenario, "controllers", ())):
+        params = dict(getattr(ctl, "parameters", ()))
+        gains = params.get("gains_file")
+        if not gains:
+            continue
+        try:
+            gpath = resolve(gains, "gains")
+        except ConfigError as exc:
+            raise ConfigError(path, f"controllers[{k}].parameters.gains_file", f"{gains!r}: {exc.reason}") from None
+        result = validate_file(gpath, "gains")
+        if not result.ok:
+            raise ConfigError(path, f"controllers[{k}].parameters.gains_file", f"{gains!r} is invalid: {result.error}")
+
+
 def validate_file(path, kind=None):
     """Validate one file with the project's loader; never raises for a bad file.
 
@@ -179,7 +204,7 @@ def validate_file(path, kind=None):
             loader = _scenario_loader()
             if loader is None:
                 raise ConfigError(path, None, "flight_sim.scenario has no loader: cannot validate scenarios")
-            loader(path)
+            _check_scenario_references(path, loader(path))
         else:
             from flight_control.analysis.linear_model import load_model
             load_model(path)

@@ -191,42 +191,74 @@ def _scenario_files():
     return sorted(d.glob("*.yaml")) if d.is_dir() else []
 
 
-def _scenario_numbers(data, prefix=()):
-    """Key paths of every number in a scenario mapping (the defects are made on these)."""
-    for k, v in data.items():
-        if isinstance(v, bool):
-            continue
-        if isinstance(v, (int, float)):
-            yield prefix + (k,)
-        elif isinstance(v, dict):
-            yield from _scenario_numbers(v, prefix + (k,))
-
-
 needs_scenarios = pytest.mark.skipif(not _scenario_files(),
-                                     reason="no config/scenarios/*.yaml yet (scenario files are issue 6's)")
+                                     reason="no config/scenarios/*.yaml (scenario files come with issue 6)")
+SCEN = "scenarios/b747_pitch_step"
 
 
 @needs_scenarios
-def test_scenarios_validate_and_refuse_defects(tmp_path):
+def test_shipped_scenarios_are_valid():
     for src in _scenario_files():
-        stem = f"scenarios/{src.stem}"
-        data = yaml.safe_load(src.read_text())
-        assert validate_file(src).ok, validate_file(src).error
-        bad = dict(data, mass_kgg=1.0)
-        msg = _error(tmp_path, stem, bad)
-        assert "mass_kgg" in msg, msg
-        key = data.get("vehicle")
-        assert key is not None, f"{src}: scenario without a vehicle"
-        msg = _error(tmp_path, stem, dict(data, vehicle="no_such_vehicle"))
-        assert "no_such_vehicle" in msg, msg
-        for keys in list(_scenario_numbers(data))[:6]:
-            for value in (math.nan, "twelve"):
-                msg = _error(tmp_path, stem, _set(data, keys, value))
-                assert keys[-1] in msg, msg
-        first = next(iter(data))
-        if first not in ("description", "name", "source"):
-            msg = _error(tmp_path, stem, _set(data, (first,), delete=True))
-            assert first in msg, msg
+        r = validate_file(src)
+        assert r.ok and r.kind == "scenario", r.error
+
+
+@needs_scenarios
+def test_scenario_missing_vehicle(tmp_path):
+    msg = _error(tmp_path, SCEN, _set(_load(SCEN), ("vehicle",), delete=True))
+    assert "vehicle" in msg and "missing" in msg, msg
+
+
+@needs_scenarios
+def test_scenario_unknown_key_top_and_in_a_criterion(tmp_path):
+    msg = _error(tmp_path, SCEN, dict(_load(SCEN), duration_ss=30.0))
+    assert "duration_ss" in msg and "unknown key" in msg, msg
+    data = _load(SCEN)
+    data["criteria"][0]["overshoot_pct_maxx"] = 10.0
+    msg = _error(tmp_path, SCEN, data)
+    assert "criteria[0].overshoot_pct_maxx" in msg and "unknown key" in msg, msg
+
+
+@needs_scenarios
+def test_scenario_wrong_type(tmp_path):
+    msg = _error(tmp_path, SCEN, _set(_load(SCEN), ("duration_s",), "long"))
+    assert "duration_s" in msg and "must be a number" in msg, msg
+
+
+@needs_scenarios
+def test_scenario_out_of_range_gives_allowed_range(tmp_path):
+    msg = _error(tmp_path, SCEN, _set(_load(SCEN), ("duration_s",), -1.0))
+    assert "duration_s" in msg and "(allowed: (0, 86400])" in msg, msg   # flight_sim.scenario.MAX_DURATION_S
+
+
+@needs_scenarios
+@pytest.mark.parametrize("value", [math.nan, math.inf])
+def test_scenario_non_finite(tmp_path, value):
+    msg = _error(tmp_path, SCEN, _set(_load(SCEN), ("duration_s",), value))
+    assert "duration_s" in msg and "finite" in msg, msg
+    data = _load(SCEN)
+    data["criteria"][0]["overshoot_pct_max"] = value
+    msg = _error(tmp_path, SCEN, data)
+    assert "criteria[0].overshoot_pct_max" in msg and "finite" in msg, msg
+
+
+@needs_scenarios
+def test_scenario_names_a_missing_vehicle(tmp_path):
+    msg = _error(tmp_path, SCEN, _set(_load(SCEN), ("vehicle",), "b474_cruise"))
+    assert "vehicle" in msg and "b474_cruise" in msg, msg
+
+
+@needs_scenarios
+def test_scenario_names_an_invalid_gains_file(tmp_path):
+    """Cross-file: the gains file a controller names is validated too (before any process starts)."""
+    bad_gains = _write(tmp_path, "gains/broken_gains", _set(_load("gains/b747_autopilot"), ("rate_hz",), math.nan))
+    data = _load(SCEN)
+    data["controllers"][0]["parameters"]["gains_file"] = str(bad_gains)
+    msg = _error(tmp_path, SCEN, data)
+    assert "controllers[0].parameters.gains_file" in msg and "rate_hz" in msg and "finite" in msg, msg
+    data["controllers"][0]["parameters"]["gains_file"] = "no_such_gains"
+    msg = _error(tmp_path, SCEN, data)
+    assert "controllers[0].parameters.gains_file" in msg and "no_such_gains" in msg, msg
 
 
 # ------------------------------------------------------------------ command line
