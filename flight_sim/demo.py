@@ -1,52 +1,52 @@
-"""``make demo``: the main job on built-in defaults.
+"""``make demo`` (console script ``flight-demo``): the 747 flies ``b747_bank_turn`` through separate
+processes in lockstep and prints the table of tracking metrics.
 
-For now a headless nonlinear run of a reference rigid body (torque-free asymmetric body spinning
-near its major axis plus a gravity drop) that prints a short summary of its conserved quantities.
-Later issues grow it into the 747 closed-loop lockstep flight through ROS nodes.
+What runs: the launcher :mod:`flight_sim.nodes.fly` with ``config/scenarios/b747_bank_turn.yaml`` — the
+``simulator`` node (b747_cruise trimmed at 40,000 ft, M 0.8), the ``roll_autopilot``, ``yaw_damper`` and
+``pitch_hold`` controller nodes, each in its own process, talking only through topics — and the
+``analysis`` node recording every topic into an MCAP bag under ``out/demo/`` (``--no-log`` turns the
+recording off).  The scenario's acceptance criteria (issue 5: 30° bank settles within 10 s, overshoot
+< 10 %, |β| < 2°) decide the exit status: 0 when all pass, non-zero otherwise (fly's codes).
+
+Unless the environment chooses, the demo runs on its own ROS domain (derived from its process id) with
+localhost-only discovery, so it does not meet other ROS graphs on the machine.
 """
 import argparse
+import os
 import sys
+from pathlib import Path
 
-import numpy as np
+from flight_sim.config import REPO_ROOT
 
-from flight_sim import rigid_body
-from flight_sim.integrate import RK4
-from flight_sim.plant import ConstantForcePlant
+SCENARIO = "b747_bank_turn"
 
 
-def torque_free_run(duration_s=20.0, dt_s=0.001):
-    """Integrate a torque-free asymmetric body; returns (energy drift, momentum drift) relative."""
-    j = rigid_body.inertia_tensor(1.0, 2.0, 3.0)
-    mp = rigid_body.MassProperties(1.0, j)
-    plant = ConstantForcePlant(mp, g=0.0)
-    x = np.zeros(rigid_body.N_STATES)
-    x[3] = 1.0
-    x[10:13] = (0.1, 0.05, 2.0)
-    stepper = RK4(plant.rhs, rigid_body.N_STATES, plant.post_step)
-
-    def invariants(state):
-        w = state[10:13]
-        h_frd = j @ w
-        h_ned = rigid_body.frames.dcm_ned_from_frd(state[3:7]) @ h_frd
-        return 0.5 * w @ h_frd, h_ned
-
-    e0, h0 = invariants(x)
-    n = int(round(duration_s / dt_s))
-    for k in range(n):
-        stepper.step(k * dt_s, x, None, dt_s)
-    e1, h1 = invariants(x)
-    return abs(e1 - e0) / e0, np.linalg.norm(h1 - h0) / np.linalg.norm(h0), n
+def output_dir():
+    """``<repo>/out`` in a source tree (gitignored), else ``./out``."""
+    if (REPO_ROOT / ".git").exists() and os.access(REPO_ROOT, os.W_OK):
+        return REPO_ROOT / "out"
+    return Path.cwd() / "out"
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.parse_args(argv)
-    de, dh, n = torque_free_run()
-    print("flight_stack demo: torque-free rigid body, RK4, dt = 1 ms")
-    print(f"  steps: {n}")
-    print(f"  relative kinetic-energy drift:     {de:.2e}")
-    print(f"  relative angular-momentum drift:   {dh:.2e}")
-    return 0
+    parser = argparse.ArgumentParser(prog="flight-demo", description=__doc__.splitlines()[0])
+    parser.add_argument("--no-log", action="store_true", help="do not record an MCAP bag")
+    parser.add_argument("--duration", type=float, default=None, help="shorten the flight [s of sim time]")
+    args = parser.parse_args(argv)
+    print(f"flight_stack demo: b747_cruise flies {SCENARIO} (30 deg bank turn, yaw damper) through separate "
+          "processes in lockstep", flush=True)
+    os.environ.setdefault("ROS_DOMAIN_ID", str(1 + os.getpid() % 100))
+    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    from flight_sim.nodes import fly
+    fly_args = [SCENARIO]
+    if not args.no_log:
+        log_dir = output_dir() / "demo"
+        fly_args += ["--log-dir", str(log_dir)]
+    if args.duration is not None:
+        fly_args += ["--duration", str(args.duration)]
+    status = fly.main(fly_args)
+    print(f"flight_stack demo: {'PASS' if status == 0 else 'FAIL'} (exit {status})", flush=True)
+    return status
 
 
 if __name__ == "__main__":

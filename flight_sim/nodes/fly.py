@@ -22,14 +22,16 @@ controller has the new setpoint in its queue before the state t_{k+1} arrives (a
 its setpoint subscriptions before its state subscriptions, so that its executor serves them first): two
 runs give identical state sequences.
 Frame 0 is answered only once every controller node is in the graph, every setpoint topic has a
-subscriber and (with logging) the recorder subscribes to ``odom``.  Setpoints are published reliable and
+subscriber and (with logging) the recorder subscribes to the state topics, plus ``RECORDER_SETTLE_S``
+for the publishers to match it (the simulator re-offers frame 0 meanwhile, so the bag starts at t = 0).  Setpoints are published reliable and
 transient-local (depth 1), so a late subscriber still gets the present value.
 
 In real-time mode the launcher only listens and publishes the setpoint of the latest state.
 
 Stopping
 --------
-At the end of the duration (sim time), on SIGINT/SIGTERM to the launcher, when a node dies or when sim
+At the end of the duration (sim time) — with logging, once the recorder has drained its queues (its CPU
+use has dropped to idle) — on SIGINT/SIGTERM to the launcher, when a node dies or when sim
 time stalls: SIGINT to every child, SIGTERM to those still running after ``--stop-timeout`` s, SIGKILL
 after another ``--stop-timeout`` s; every child is reaped.
 
@@ -63,8 +65,14 @@ _AIR, _ODOM = 1, 2
 _COMPLETE = _AIR | _ODOM
 
 _PR_SET_PDEATHSIG = 1
+#: The simulator's ``startup_timeout_s`` unless the scenario sets it [s] (its maximum).
+SIM_STARTUP_TIMEOUT_S = 3600.0
 #: Wall time a setpoint publication may take to be acknowledged by every subscriber [s].
 ACK_TIMEOUT_S = 5.0
+#: Wall time between "the recorder subscribes to every state topic" and the first lockstep answer [s].
+RECORDER_SETTLE_S = 2.0
+#: Longest wait for the recorder to drain its queues after the end of the run [s].
+RECORDER_DRAIN_TIMEOUT_S = 60.0
 
 
 def _child_setup():
@@ -134,9 +142,13 @@ def build_processes(scenario, run_dir, bin_dir, log_dir=None, bag_path=None):
     run_dir = Path(run_dir)
     bin_dir = Path(bin_dir)
     procs = []
+    # The launcher supervises start-up itself (its own start-up timeout, then the stall timeout), so the
+    # simulator may wait long for the first answers unless the scenario says otherwise.
     sim_params = [("vehicle", scenario.vehicle), ("mode", scenario.mode),
                   ("lockstep_timeout_s", float(scenario.lockstep_timeout_s)),
                   ("stop_at_s", float(scenario.duration_s))]
+    if scenario.simulator_parameter("startup_timeout_s") is None:
+        sim_params.append(("startup_timeout_s", SIM_STARTUP_TIMEOUT_S))
     sim_params += list(scenario.simulator_parameters)
     if scenario.mode == "lockstep":
         sim_params.append(("lockstep_controllers", [c.participant for c in scenario.controllers if c.lockstep] + ["fly"]))
@@ -160,6 +172,29 @@ def build_processes(scenario, run_dir, bin_dir, log_dir=None, bag_path=None):
         procs.append(ProcessSpec("analysis", [str(bin_dir / "analysis"), "--ros-args", "-r", "__node:=analysis",
                                               "--params-file", str(pf)], run_dir / "analysis.log"))
     return procs
+
+
+def _cpu_ticks(pid):
+    """utime + stime of a process [clock ticks], or None when it is gone."""
+    try:
+        fields = (Path("/proc") / str(pid) / "stat").read_text().rsplit(")", 1)[1].split()
+        return int(fields[11]) + int(fields[12])
+    except (OSError, IndexError, ValueError):
+        return None
+
+
+def wait_until_idle(p, timeout_s, window_s=0.5, max_ticks=2):
+    """Wait until process ``p`` has used at most ``max_ticks`` CPU ticks in ``window_s`` of wall time
+    (the recorder has drained its queues); returns False on timeout."""
+    deadline = time.monotonic() + timeout_s
+    last = _cpu_ticks(p.proc.pid)
+    while last is not None and time.monotonic() < deadline:
+        time.sleep(window_s)
+        now = _cpu_ticks(p.proc.pid)
+        if now is None or now - last <= max_ticks:
+            return True
+        last = now
+    return last is None or time.monotonic() < deadline
 
 
 def stop_processes(procs, timeout_s=5.0, out=sys.stderr):
@@ -243,6 +278,11 @@ def run(scenario, *, log_dir=None, record_path=None, bin_dir=None, stop_timeout_
                          expect_recorder=bag_path is not None)
         status = runner.spin()
         rec = runner.recording()
+        if bag_path is not None and status == EXIT_OK:
+            recorder = next(p for p in procs if p.name == "analysis")
+            if not wait_until_idle(recorder, RECORDER_DRAIN_TIMEOUT_S):
+                print(f"fly: the recorder was still busy after {RECORDER_DRAIN_TIMEOUT_S:g} s; the bag may miss the "
+                      "end of the run", file=err)
     finally:
         stop_processes(procs, stop_timeout_s, out=err)
     for p in procs:
@@ -297,6 +337,7 @@ class _Runner:
         self.last_sent = {}
         self.finished = False
         self.diag_errors = []
+        self.ready_since = None
 
     # -- ROS set-up ---------------------------------------------------------------------------------
     def _init_ros(self):
@@ -451,9 +492,9 @@ class _Runner:
             if n.count_subscribers(s.topic) < 1:
                 waiting.append(f"a subscriber on {s.topic}")
         if self.expect_recorder:
-            subs = {i.node_name for i in n.get_subscriptions_info_by_topic("/odom")}
-            if "analysis" not in subs:
-                waiting.append("analysis subscribed to /odom")
+            for topic in ("/odom", "/aero/air_data", "/aero/euler_ned", "/actuators", "/actuator_cmd", "/clock"):
+                if "analysis" not in {i.node_name for i in n.get_subscriptions_info_by_topic(topic)}:
+                    waiting.append(f"analysis subscribed to {topic}")
         return waiting
 
     def spin(self):
@@ -493,7 +534,11 @@ class _Runner:
             if self.lockstep and not self.ready and now - last_check > 0.1:
                 last_check = now
                 waiting = self._check_ready()
-                if not waiting:
+                if not waiting and self.expect_recorder and self.ready_since is None:
+                    # the graph shows the recorder's subscriptions before every publisher has matched
+                    # them: give discovery time (frame 0 is re-offered meanwhile, so nothing is lost)
+                    self.ready_since = now
+                if not waiting and (not self.expect_recorder or now - self.ready_since >= RECORDER_SETTLE_S):
                     self.ready = True
                     self.last_progress = now
                     for t in sorted(t for t, row in self.rows.items() if row[0] == _COMPLETE):
