@@ -272,6 +272,8 @@ def _attach(probe):
     rec = {"odom": [], "nonfinite_odom": 0, "act": [], "diag": []}
 
     def on_odom(m):
+        if m.child_frame_id == "fuzz":
+            return                                     # this test's own hostile odom
         p, o, tw = m.pose.pose.position, m.pose.pose.orientation, m.twist.twist
         vals = (p.x, p.y, p.z, o.w, o.x, o.y, o.z, tw.linear.x, tw.linear.y, tw.linear.z,
                 tw.angular.x, tw.angular.y, tw.angular.z)
@@ -481,3 +483,188 @@ def test_simulator_refuses_bad_parameters_and_stays_up(simulator):
     assert rec["nonfinite_odom"] == 0
     assert node.alive()
     assert node.stop() == 0
+
+
+# ----------------------------------------------------------------------------- controllers and logger
+N_CONTROLLER_HOSTILE = 10_000   # spread over the controller's five subscribed topics
+
+
+def hostile_state_messages(rng, t_now_ns, n):
+    """``n`` hostile messages for a controller's and the logger's subscriptions: (topic, message, cause)."""
+    from geometry_msgs.msg import PointStamped
+    from nav_msgs.msg import Odometry
+    from std_msgs.msg import Float64
+
+    out = []
+    bad_numbers = (math.nan, math.inf, -math.inf, 1e300, -1e300)
+    for k in range(n):
+        kind = k % 10
+        v = bad_numbers[int(rng.integers(len(bad_numbers)))]
+        if kind in (0, 1):
+            m = Odometry()
+            m.child_frame_id = "fuzz"                  # lets this test tell its own odom from the simulator's
+            m.header.frame_id = ("odom", "map", "", "\u2603" * 30)[k % 4]
+            set_stamp(m.header.stamp, (t_now_ns, t_now_ns + 10**15, 0)[k % 3])
+            m.pose.pose.orientation.w = 1.0
+            field = k % 5
+            if field == 0:
+                m.pose.pose.position.z = v
+            elif field == 1:
+                m.pose.pose.orientation.w = 0.0        # zero quaternion
+            elif field == 2:
+                m.twist.twist.linear.x = v
+            elif field == 3:
+                m.pose.pose.orientation.x = v
+            else:
+                m.twist.twist.angular.z = v
+            out.append(("odom", m, "state"))
+        elif kind in (2, 3):
+            names = ["airspeed_mps", "alpha_rad", "beta_rad", "mach", "qbar_pa", "altitude_m", "gamma_rad", "chi_rad"]
+            if kind == 3:
+                names = names[:3] + ["bogus"]
+            m = _joint_state(names, [v] * (len(names) - (k % 2)), (t_now_ns, 0)[k % 2], "x" * (k % 300))
+            out.append(("aero/air_data", m, "air"))
+        elif kind in (4, 5):
+            names = [f"rotor_{i}" for i in range(4)] if k % 3 else ["elevator", "wing_flap"]
+            m = _joint_state(names, [v] * len(names), (t_now_ns, t_now_ns + 10**15)[k % 2], "")
+            if k % 4 == 0:
+                m.position = [v]                       # mismatched lengths
+            out.append(("actuators", m, "actuators"))
+        elif kind in (6, 7):
+            m = PointStamped()
+            m.header.frame_id = ("ned", "odom", "base_link", "moon", "")[k % 5]
+            m.point.x, m.point.y, m.point.z = v, 0.0, (v if k % 2 else -10.0)
+            out.append(("setpoint/position", m, "setpoint"))
+        else:
+            out.append(("setpoint/yaw", Float64(data=v), "setpoint"))
+    return out
+
+
+@pytest.fixture
+def quad_stack(ros_env, tmp_path):
+    sim = NodeProcess("simulator", ["-p", "vehicle:=x500", "-p", "mode:=realtime", "-p", "rate_hz:=100.0"], ros_env)
+    ctl = NodeProcess("quad_controller", ["-p", "vehicle:=x500"], ros_env)
+    logger = NodeProcess("analysis", ["-p", f"bag:={tmp_path / 'fuzz_bag'}", "-p", "vehicle:=x500"], ros_env)
+    probe = None
+    try:
+        probe = RosProbe(ros_env)
+        yield sim, ctl, logger, probe
+    finally:
+        if probe is not None:
+            probe.close()
+        for n in (ctl, logger, sim):
+            if n.alive():
+                n.stop()
+
+
+def test_controller_and_logger_survive_hostile_state_and_setpoints(quad_stack):
+    from geometry_msgs.msg import PointStamped
+    from nav_msgs.msg import Odometry
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    from sensor_msgs.msg import JointState
+    from std_msgs.msg import Float64
+    from std_srvs.srv import Trigger
+
+    sim, ctl, logger, probe = quad_stack
+    rec = _attach(probe)
+    cmds = []
+    probe.node.create_subscription(JointState, "actuator_cmd", lambda m: cmds.append(
+        (m.header.frame_id, list(m.name), list(m.position))), QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE))
+    state_qos = QoSProfile(depth=20, reliability=ReliabilityPolicy.RELIABLE)
+    sp_qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    pubs = {"odom": probe.node.create_publisher(Odometry, "odom", state_qos),
+            "aero/air_data": probe.node.create_publisher(JointState, "aero/air_data", state_qos),
+            "actuators": probe.node.create_publisher(JointState, "actuators", state_qos),
+            "setpoint/position": probe.node.create_publisher(PointStamped, "setpoint/position", sp_qos),
+            "setpoint/yaw": probe.node.create_publisher(Float64, "setpoint/yaw", sp_qos)}
+    assert probe.wait(lambda: len(rec["odom"]) > 20 and any(c[0] == "quad_controller" for c in cmds)
+                      and all(p.get_subscription_count() > 0 for p in pubs.values()), 120), \
+        "stack did not start:\n" + "\n".join(sim.output()[-10:] + ctl.output()[-20:] + logger.output()[-10:])
+    # a valid setpoint first: hover 10 m up (ENU z = +10 is 10 m above the start: NED down = -10)
+    good = PointStamped()
+    good.header.frame_id = "ned"
+    good.point.x, good.point.y, good.point.z = 0.0, 0.0, -0.5
+    pubs["setpoint/position"].publish(good)
+    rng = np.random.default_rng(88)
+    hostile = hostile_state_messages(rng, rec["odom"][-1], 500)
+    n_cmd0, n_log_ctl = len(cmds), len(ctl.output())
+    t0 = time.monotonic()
+    sent = 0
+    while sent < N_CONTROLLER_HOSTILE:
+        t_now = rec["odom"][-1]
+        for k in range(BURST):
+            topic, msg, _ = hostile[(sent + k) % len(hostile)]
+            if hasattr(msg, "header") and stamp_ns(msg.header.stamp) not in (0,) and \
+                    stamp_ns(msg.header.stamp) < 10**14:
+                set_stamp(msg.header.stamp, t_now)
+            pubs[topic].publish(msg)
+        sent += BURST
+        time.sleep(0.02)
+    attack_s = time.monotonic() - t0
+    pubs["setpoint/position"].publish(good)
+    time.sleep(1.5)
+    for n in (sim, ctl, logger):
+        assert n.alive(), f"{n.name} died:\n" + "\n".join(n.output()[-40:])
+
+    # The controller kept answering and never sent a non-finite command.
+    mine = [c for c in cmds[n_cmd0:] if c[0] == "quad_controller"]
+    assert len(mine) > 50, f"controller stopped answering ({len(mine)} commands during {attack_s:.1f} s)"
+    bad = [c for c in mine if not all(math.isfinite(v) for v in c[2])]
+    print(f"\nFUZZ quad_controller: {sent} hostile messages on 5 topics in {attack_s:.1f} s; "
+          f"{len(mine)} commands sent meanwhile, {len(bad)} non-finite")
+    assert not bad, f"{len(bad)} non-finite commands, e.g. {bad[0]}"
+    assert rec["nonfinite_odom"] == 0
+    log = ctl.output()[n_log_ctl:]
+    noisy = [ln for ln in log if "WARN" in ln or "ERROR" in ln]
+    budget = 6 * (math.ceil(attack_s / LOG_PERIOD_S) + 2)
+    print(f"FUZZ quad_controller log: {len(noisy)} warning/error lines")
+    assert len(noisy) <= budget, f"log flood ({len(noisy)} > {budget}):\n" + "\n".join(noisy[:15])
+    assert not any("Traceback" in ln for ln in ctl.output() + logger.output())
+    # The logger answers a linearization about the (hostile) last state with a reason, not a crash.
+    res = probe.call(Trigger, "/analysis/linearize", Trigger.Request(), timeout_s=60)
+    assert res is not None, "analysis does not answer ~/linearize after the attack"
+    assert res.success or res.message, res
+    for n in (ctl, logger, sim):
+        assert n.stop() == 0, f"{n.name} exit code:\n" + "\n".join(n.output()[-20:])
+
+
+CONTROLLER_BAD_PARAMETERS = {
+    "pitch_hold": [("pitch_hold.k", math.nan), ("pitch_hold.k", math.inf), ("pitch_hold.k", 1e6),
+                   ("pitch_hold.k", "minus half"), ("pitch_hold.integral_per_s", -1.0),
+                   ("pitch_hold.elevator_limit_rad", -0.1), ("pitch_hold.variant", "PIDF"),
+                   ("rate_hz", 5.0), ("gains_file", "other"), ("no_such_parameter", 1.0)],
+    "quad_controller": [("tuning.attitude_zeta", math.nan), ("tuning.attitude_zeta", -0.7),
+                        ("tuning.attitude_omega_n_radps", math.inf), ("tuning.max_tilt_rad", 3.0),
+                        ("tuning.max_speed_mps", "fast"), ("vehicle", "b747_cruise"), ("method", "magic")],
+}
+CONTROLLER_GOOD_PARAMETER = {"pitch_hold": ("pitch_hold.k", -0.6), "quad_controller": ("tuning.attitude_zeta", 0.8)}
+
+
+@pytest.mark.parametrize("exe", sorted(CONTROLLER_BAD_PARAMETERS))
+def test_controller_refuses_bad_parameters(ros_env, exe):
+    from rcl_interfaces.srv import SetParameters
+    from std_srvs.srv import SetBool
+
+    node = NodeProcess(exe, ["-p", "vehicle:=x500"] if exe == "quad_controller" else [], ros_env)
+    probe = RosProbe(ros_env)
+    try:
+        assert node.wait_for(r"\bat [0-9.]+ Hz\b", 90), "node did not start:\n" + "\n".join(node.output()[-20:])
+        for name, value in CONTROLLER_BAD_PARAMETERS[exe]:
+            res = probe.call(SetParameters, f"/{exe}/set_parameters",
+                             SetParameters.Request(parameters=[_param_msg(name, value)]), timeout_s=30)
+            assert res is not None, f"no answer to {name}={value!r}"
+            assert not res.results[0].successful, f"{exe}: {name}={value!r} accepted"
+            assert res.results[0].reason, f"{exe}: {name}={value!r} refused without a reason"
+        name, value = CONTROLLER_GOOD_PARAMETER[exe]
+        res = probe.call(SetParameters, f"/{exe}/set_parameters",
+                         SetParameters.Request(parameters=[_param_msg(name, value)]), timeout_s=30)
+        assert res.results[0].successful, res.results[0].reason
+        for data in (False, False, True, True, False, True):
+            res = probe.call(SetBool, f"/{exe}/engage", SetBool.Request(data=data), timeout_s=30)
+            assert res is not None and res.success, res
+        assert node.alive(), "\n".join(node.output()[-30:])
+        assert not any("Traceback" in ln for ln in node.output())
+    finally:
+        probe.close()
+        rc = node.stop()
+    assert rc == 0, "\n".join(node.output()[-20:])
