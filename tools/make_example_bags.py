@@ -1,66 +1,54 @@
 """Make the example bags under ``bags/`` by flying the project's own scenarios.
 
-For each scenario (default: ``b747_bank_turn`` — the 747 turn with the yaw damper — and
-``quad_hover_step``) this runs, on a private ROS domain with localhost discovery:
-
-* ``analysis`` (use_sim_time, recording every topic except ``/rosout``/``/parameter_events``,
-  optionally only ``--topics``) into ``bags/<scenario>/``, and
-* ``fly config/scenarios/<scenario>.yaml`` (engineer F's launcher: simulator, controllers and the
-  setpoint schedule, in lockstep),
-
-then stops the recorder with SIGINT once ``fly`` has exited and prints each bag's size.  The bags
-together must stay under 5 MB (``--max-total-mb``); the script fails otherwise.
+For each scenario (default: ``b747_bank_turn`` — the 747's 30° bank turn with the yaw damper — and
+``quad_hover_step``) this runs ``fly <scenario> --log-dir <tmp>`` (engineer F's launcher: simulator,
+controller nodes and the setpoint schedule in lockstep, with the ``analysis`` node recording every
+topic), then moves the recorded bag to ``bags/<scenario>/`` (files renamed after it) and prints
+its size.  The bags together must stay under 5 MB (``--max-total-mb``).
 
 Usage: ``.venv/bin/python tools/make_example_bags.py [--scenarios a b] [--out bags] [--force]``.
 """
 import argparse
 import os
 import shutil
-import signal
 import subprocess
 import sys
-import time
+import tempfile
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 VENV_BIN = Path(sys.executable).parent
 
 
-def run_scenario(name, out_dir, env, topics, timeout_s):
-    scenario = REPO / "config" / "scenarios" / f"{name}.yaml"
-    if not scenario.is_file():
-        raise SystemExit(f"make_example_bags: no scenario {scenario}")
-    bag = out_dir / name
-    cmd = [str(VENV_BIN / "analysis"), "--ros-args", "-p", f"bag:={bag}", "-p", "use_sim_time:=true",
-           "-p", "discovery_period_s:=0.1"]
-    if topics:
-        cmd += ["-p", "topics:=[" + ",".join(f"'{t}'" for t in topics) + "]"]
-    logger = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    time.sleep(2.0)   # let the recorder join the graph before the first frame
-    try:
-        fly = subprocess.run([str(VENV_BIN / "fly"), str(scenario)], env=env, timeout=timeout_s,
+def run_scenario(name, out_dir, env, timeout_s):
+    """Fly ``name`` with logging; returns the bag directory under ``out_dir``."""
+    with tempfile.TemporaryDirectory(prefix="example_bag_") as tmp:
+        fly = subprocess.run([str(VENV_BIN / "fly"), name, "--log-dir", tmp], env=env, timeout=timeout_s,
                              capture_output=True, text=True)
-    finally:
-        logger.send_signal(signal.SIGINT)
-        try:
-            out, _ = logger.communicate(timeout=60)
-        except subprocess.TimeoutExpired:
-            logger.kill()
-            out, _ = logger.communicate()
-    if fly.returncode != 0:
-        sys.stderr.write(fly.stdout[-2000:] + fly.stderr[-2000:])
-        raise SystemExit(f"make_example_bags: fly {name} exited with {fly.returncode}")
-    if logger.returncode != 0:
-        sys.stderr.write(out[-2000:])
-        raise SystemExit(f"make_example_bags: the recorder exited with {logger.returncode}")
-    return bag
+        sys.stdout.write(fly.stdout)
+        if fly.returncode != 0:
+            sys.stderr.write(fly.stderr[-3000:])
+            raise SystemExit(f"make_example_bags: fly {name} exited with {fly.returncode}")
+        bags = sorted(Path(tmp).glob("*/bag"))
+        if len(bags) != 1:
+            raise SystemExit(f"make_example_bags: expected one bag under {tmp}, found {bags}")
+        target = out_dir / name
+        target.mkdir()
+        src = bags[0]
+        # rosbag2 names the files after the directory: bag_0.mcap -> <name>_0.mcap
+        meta = (src / "metadata.yaml").read_text()
+        for f in sorted(src.glob("*.mcap")):
+            new = f.name.replace("bag_", f"{name}_", 1)
+            shutil.copy2(f, target / new)
+            meta = meta.replace(f.name, new)
+        (target / "metadata.yaml").write_text(meta)
+    return target
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scenarios", nargs="+", default=["b747_bank_turn", "quad_hover_step"])
     ap.add_argument("--out", default=str(REPO / "bags"))
-    ap.add_argument("--topics", nargs="*", default=None, help="record only these topics")
     ap.add_argument("--force", action="store_true", help="replace existing bags")
     ap.add_argument("--max-total-mb", type=float, default=5.0)
     ap.add_argument("--timeout", type=float, default=600.0, help="per scenario [s]")
@@ -76,7 +64,7 @@ def main(argv=None):
             if not args.force:
                 raise SystemExit(f"make_example_bags: {out_dir / name} exists (use --force)")
             shutil.rmtree(out_dir / name)
-        bag = run_scenario(name, out_dir, env, args.topics, args.timeout)
+        bag = run_scenario(name, out_dir, env, args.timeout)
         size = sum(f.stat().st_size for f in bag.iterdir())
         total += size
         print(f"{bag}: {size / 1e6:.2f} MB")
