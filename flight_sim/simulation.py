@@ -663,8 +663,21 @@ class BuiltSimulation:
     stop_at_ns: int
 
     def outputs(self):
-        """:class:`FlightOutputs` of the current state."""
-        return flight_outputs(self.sim.x, self.wind_ned_mps, self.atmosphere)
+        """:class:`FlightOutputs` of the current state.
+
+        When the plant has ``air_data(x)`` (fixed wing), V_a, α, β, Mach and q̄ are the plant's own (its
+        atmosphere, density override and wind); otherwise they come from :func:`flight_outputs` (US76).
+        """
+        out = flight_outputs(self.sim.x, self.wind_ned_mps, None if self._air_data else self.atmosphere)
+        if self._air_data is None:
+            return out
+        air = self._air_data(self.sim.x)
+        return FlightOutputs(out.roll_rad, out.pitch_rad, out.yaw_rad, float(air.airspeed_mps), float(air.alpha_rad),
+                             float(air.beta_rad), float(air.mach), float(air.qbar_pa), out.altitude_m,
+                             out.gamma_rad, out.chi_rad)
+
+    def __post_init__(self):
+        self._air_data = getattr(self.plant, "air_data", None)
 
 
 def plant_gravity(plant):
@@ -707,12 +720,24 @@ def initial_state(plant, ic):
     from flight_sim import trim
     if ic.kind == "state":
         x0 = _checked_state(plant, ic.state)
-        return x0, np.asarray(trim.default_inputs(plant), dtype=float)
-    result = trim.trim_from_condition(plant, ic)
-    x0 = np.asarray(result.x, dtype=float)
-    if x0.shape != (n,):
-        raise ValueError(f"trim returned a state of shape {x0.shape}, expected ({n},)")
-    return x0, np.asarray(result.u, dtype=float)
+        return x0, trim.trim(plant).controls  # neutral = the vehicle's nominal trim
+    nominal = getattr(plant, "nominal", None)
+    h = ic.altitude_m if not math.isnan(ic.altitude_m) else getattr(nominal, "altitude_m", math.nan)
+    if math.isnan(h):
+        raise ValueError("initial.altitude_m is needed: the vehicle file has no nominal condition")
+    kw = dict(gamma_rad=ic.flight_path_rad, heading_rad=ic.heading_rad,
+              bank_rad=ic.bank_rad if ic.bank_rad != 0.0 else None)
+    if not math.isnan(ic.mach):
+        spec = trim.spec_from_mach(plant, ic.mach, h, **kw)
+    else:
+        v = ic.airspeed_mps if not math.isnan(ic.airspeed_mps) else getattr(nominal, "airspeed_mps", math.nan)
+        if math.isnan(v):
+            raise ValueError("initial.airspeed_mps or initial.mach is needed: the vehicle file has no nominal condition")
+        spec = trim.TrimSpec(airspeed_mps=v, altitude_m=h, **kw)
+    point = trim.trim(plant, spec)  # raises TrimError with the reason when not trimmable
+    x0 = np.array(point.state, dtype=float)
+    x0[rigid_body.POS_NED] = (0.0, 0.0, -h)
+    return x0, np.asarray(point.controls, dtype=float)
 
 
 def _checked_state(plant, state):
@@ -729,14 +754,20 @@ def _checked_state(plant, state):
 
 
 def plant_limits(plant, u0):
-    """ChannelLimits of every plant input: the plant's ``input_limits()`` when present, neutral = u0."""
-    lim = getattr(plant, "input_limits", None)
-    bounds = lim() if callable(lim) else None
+    """ChannelLimits of every plant input, neutral = u0.
+
+    Fixed wing: the vehicle file's actuator position limits (``plant.actuators.lower/upper``; the rate
+    limits are the plant's own business).  Quadrotor: [omega_min, omega_max] of the rotors.
+    """
     out = []
+    act = getattr(plant, "actuators", None)
+    params = getattr(plant, "params", None)
     for i, name in enumerate(plant.INPUT_NAMES):
-        lo, hi = (-math.inf, math.inf) if bounds is None else bounds[i]
-        if hasattr(plant, "params") and hasattr(plant.params, "omega_max_radps") and bounds is None:
-            lo, hi = plant.params.omega_min_radps, plant.params.omega_max_radps
+        lo, hi = -math.inf, math.inf
+        if act is not None and hasattr(act, "lower"):
+            lo, hi = act.lower[i], act.upper[i]
+        elif params is not None and hasattr(params, "omega_max_radps"):
+            lo, hi = params.omega_min_radps, params.omega_max_radps
         out.append(ChannelLimits(name, float(lo), float(hi), float(u0[i])))
     return out
 
@@ -751,9 +782,10 @@ def build_simulation(settings, plant=None):
         plant = load_vehicle(settings.vehicle)
     wind = np.asarray(settings.wind_ned_mps, dtype=float)
     if np.any(wind != 0.0):
-        if not hasattr(plant, "set_wind"):
+        setter = getattr(plant, "set_wind_ned", None) or getattr(plant, "set_wind", None)
+        if setter is None:
             raise ValueError(f"vehicle {settings.vehicle!r} does not model wind; set wind_ned_mps to [0, 0, 0]")
-        plant.set_wind(wind)
+        setter(wind)
     x0, u0 = initial_state(plant, settings.initial)
     frame_ns = int(round(NS_PER_S / settings.rate_hz)) * settings.publish_every
     participants = parse_participants(settings.lockstep_controllers, frame_ns)

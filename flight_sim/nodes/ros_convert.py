@@ -221,11 +221,14 @@ def run_node(factory, args=None, name="node"):
     try:
         try:
             node = factory()
-        except (ValueError, KeyError, TypeError, FileNotFoundError) as exc:
-            print(f"{name}: cannot start: {exc}", file=sys.stderr)
-            return 2
+        except (KeyboardInterrupt, ExternalShutdownException):
+            return 0
         except Exception as exc:  # rclpy parameter exceptions derive from Exception
-            print(f"{name}: cannot start: {type(exc).__name__}: {exc}", file=sys.stderr)
+            if not rclpy.ok():  # SIGINT/SIGTERM arrived while starting: a clean stop, not a failure
+                return 0
+            text = str(exc) if isinstance(exc, (ValueError, KeyError, TypeError, FileNotFoundError)) \
+                else f"{type(exc).__name__}: {exc}"
+            print(f"{name}: cannot start: {text}", file=sys.stderr)
             return 2
         executor = make_executor()
         executor.add_node(node)
@@ -233,6 +236,10 @@ def run_node(factory, args=None, name="node"):
             executor.spin()
         except (KeyboardInterrupt, ExternalShutdownException):
             pass
+        except Exception:
+            if rclpy.ok():
+                raise
+            # the signal handler shut the context down while the executor was building its wait set
     finally:
         if node is not None:
             try:

@@ -106,6 +106,7 @@ class SimulatorNode(Node):
         self._rt_start = None
         self._rt_frames = 0
         self.publish_frame()
+        self.sim.barrier.frame_open_wall_s = time.monotonic()
         if self.sim.mode == "lockstep":
             self.create_timer(WATCHDOG_PERIOD_S, self._on_watchdog)
             self._free_run_timer = None
@@ -204,8 +205,10 @@ class SimulatorNode(Node):
 
     def _event(self, level, message):
         self._events.append((level, message))
-        log = self.get_logger().warning if level != DiagnosticStatus.OK else self.get_logger().info
-        log(message)
+        if level == DiagnosticStatus.OK:
+            self.get_logger().info(message)
+        else:
+            self.get_logger().warning(message)
 
     def publish_diagnostics(self):
         try:
@@ -403,6 +406,7 @@ class SimulatorNode(Node):
             self._rt_start, self._rt_frames = None, 0
             self._last_failsafe = ()
             self.publish_frame()
+            self.sim.barrier.frame_open_wall_s = time.monotonic()
             response.success, response.message = True, "reset to the initial condition at t = 0"
         except Exception as exc:
             response.success, response.message = False, f"reset failed: {exc}"
@@ -417,6 +421,7 @@ class SimulatorNode(Node):
             self._restart_free_run()
             self._rt_start, self._rt_frames = None, 0
             self.publish_frame()
+            self.sim.barrier.frame_open_wall_s = time.monotonic()
             response.success = True
             response.message = "re-trimmed: " + ", ".join(f"{n}={v:.6g}" for n, v in zip(self.sim.input_names, u0))
         except Exception as exc:

@@ -1,0 +1,479 @@
+"""Common machinery of the controller nodes (one autopilot loop per process), docs/topics.md.
+
+A controller node
+
+* subscribes to the simulator's ``odom``, ``aero/air_data`` and ``actuators`` (reliable, depth 20) and
+  steps only when all three of one stamp t_k have arrived (so it sees one consistent sample, whatever
+  the arrival order);
+* subscribes to its setpoint topics (std_msgs/Float64, or geometry_msgs/PointStamped for the quadrotor;
+  reliable, transient-local depth 1 so a late joiner gets the present value), created before the state
+  subscriptions;
+* publishes only its own channel(s) on ``actuator_cmd`` (sensor_msgs/JointState, ``name`` = channels,
+  ``position`` = values [rad, fraction or rad/s], ``header.stamp`` = t_k of the state answered,
+  ``header.frame_id`` = the participant name, default the node name) - the lockstep answer;
+* runs at ``rate_hz`` on the sim clock: it steps on the first sample of each period
+  (``t_k // T > t_prev // T``, T = 1/rate_hz) and answers only those samples, which is the simulator's
+  ``name@rate_hz`` decimation rule; a repeated sample (the simulator re-offering a frame) is answered
+  again with the same command, without stepping; a stamp going back in time (simulator reset) resets
+  the loop;
+* exposes its gains as ROS parameters ``<section>.<field>`` (the gains-file sections of
+  :func:`flight_control.autopilot.load_gains`, SI/radian values), changeable live: each change is
+  validated by the loop's own ``set_gains`` (refused with its reason, nothing changed) and applied
+  bumplessly by it;
+* ``~/engage`` (std_srvs/SetBool): disengaged, it commands the trim value of its channel(s) (the
+  simulator's neutral, read from ``actuators`` at the first sample) and keeps answering; engaging again
+  starts from the actuator position it had (bumpless transfer).
+
+With ``wait_for_setpoint`` true the node does not answer until every setpoint topic has delivered a value
+(deterministic lockstep starts when a launcher publishes the setpoints); otherwise a setpoint not yet
+received means "hold the value at engagement".
+"""
+import math
+import time
+from dataclasses import dataclass, fields
+
+import numpy as np
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from nav_msgs.msg import Odometry
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64
+from std_srvs.srv import SetBool
+
+from flight_sim import frames, rigid_body
+from flight_sim.nodes import ros_convert as rc
+from flight_sim.simulation import NS_PER_S
+
+STATE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=20, reliability=ReliabilityPolicy.RELIABLE,
+                       durability=DurabilityPolicy.VOLATILE)
+#: Setpoints: the latest value matters, also for a node that starts later.
+SETPOINT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+_ODOM, _AIR, _ACT = 1, 2, 4
+_COMPLETE = _ODOM | _AIR | _ACT
+
+
+@dataclass(frozen=True)
+class Sample:
+    """One consistent state sample of stamp ``t_ns`` (SI, NED/FRD; Euler 3-2-1 of FRD from NED).
+
+    ``x`` is the 13-entry rigid-body state; ``actuators`` maps channel → applied value.
+    """
+
+    t_ns: int
+    x: np.ndarray
+    phi_rad: float
+    theta_rad: float
+    psi_rad: float
+    p_radps: float
+    q_radps: float
+    r_radps: float
+    altitude_m: float
+    hdot_mps: float
+    airspeed_mps: float
+    alpha_rad: float
+    beta_rad: float
+    actuators: dict
+
+
+@dataclass(frozen=True)
+class SetpointDef:
+    """A setpoint input: ``name`` (parameter/ key), ``topic``, ``unit`` (documentation), Float64 unless ``kind``."""
+
+    name: str
+    topic: str
+    unit: str
+    kind: str = "float"   # "float" (std_msgs/Float64) or "point" (geometry_msgs/PointStamped)
+
+
+def gain_parameter_specs(section, gains, ranges):
+    """(param name, default, descriptor) of every field of a gains dataclass.
+
+    ``ranges`` maps field → (lo, hi) in SI/rad (inclusive) or None (checked by the dataclass only,
+    e.g. fields that may be ``inf``).
+    """
+    out = []
+    for f in fields(gains):
+        value = getattr(gains, f.name)
+        name = f"{section}.{f.name}"
+        if isinstance(value, str):
+            out.append((name, value, rc.typed_descriptor(f"{section} gain {f.name}", "string")))
+            continue
+        value = float(value)
+        rng = ranges.get(f.name)
+        if rng is not None and math.isfinite(value) and rng[0] <= value <= rng[1]:
+            desc = rc.float_descriptor(f"{section} gain {f.name} (SI units, rad)", rng[0], rng[1])
+        else:
+            desc = rc.float_descriptor(f"{section} gain {f.name} (SI units, rad; validated by the loop)")
+        out.append((name, value, desc))
+    return out
+
+
+def ranges_from_spec(spec):
+    """Parameter ranges (SI/rad) from the gains-file spec of :mod:`flight_control.autopilot` (``_SPECS``)."""
+    out = {}
+    for name, (kind, lo, hi) in spec.items():
+        if kind == "num":
+            out[name] = (lo, hi)
+        elif kind == "angle":
+            out[name] = (math.radians(lo), math.radians(hi))
+        else:
+            out[name] = None  # rates may be inf (= no limit)
+    return out
+
+
+class ControllerNode(Node):
+    """Base class: subclasses set ``CHANNELS``, ``SETPOINTS`` and define the loop hooks below (the
+    node calls them; there is no default implementation).
+
+    Hooks
+    -----
+    ``build_loops(dt_s)``: create the pure loops (gains from ``self.gains_file``).
+    ``gain_sections()``: ``{section: (loop_object_with_set_gains, gains_instance, ranges)}``.
+    ``engage_loops(sample, setpoints, outputs)``: bumpless engagement, ``outputs`` = applied actuators.
+    ``compute(sample, setpoints) -> tuple``: one step, one value per channel.
+    ``set_trim(trims)``: centre the loops' limits on the trim values (tuple per channel).
+    """
+
+    CHANNELS = ()
+    SETPOINTS = ()
+    DEFAULT_GAINS_FILE = "b747_autopilot"
+
+    def __init__(self, default_name, **kwargs):
+        super().__init__(default_name, **kwargs)
+        self.gains_file = self.declare_parameter(
+            "gains_file", self.DEFAULT_GAINS_FILE,
+            rc.typed_descriptor("gains file stem under config/gains or a path (initial gain values)", "string", True)).value
+        self.load_gains_file(self.gains_file)
+        self.rate_hz = self.declare_parameter(
+            "rate_hz", float(self.default_rate_hz()), rc.float_descriptor("loop rate on the sim clock [Hz]", 0.1, 10000.0, True)).value
+        self.period_ns = int(round(NS_PER_S / self.rate_hz))
+        self.participant = self.declare_parameter(
+            "participant_name", self.get_name(),
+            rc.typed_descriptor("JointState header.frame_id of the answers (lockstep participant name)", "string", True)).value
+        self.engaged = self.declare_parameter(
+            "engaged", True, rc.typed_descriptor("engaged at start", "bool", True)).value
+        self.wait_for_setpoint = self.declare_parameter(
+            "wait_for_setpoint", False,
+            rc.typed_descriptor("answer only after every setpoint topic delivered a value", "bool", True)).value
+        self.build_loops(1.0 / self.rate_hz)
+        self._sections = self.gain_sections()
+        self._declare_gains()
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+
+        self.setpoints = {s.name: None for s in self.SETPOINTS}
+        for s in self.SETPOINTS:  # created before the state subscriptions (executor order)
+            if s.kind == "point":
+                from geometry_msgs.msg import PointStamped
+                self.create_subscription(PointStamped, s.topic, self._setpoint_cb(s), SETPOINT_QOS)
+            else:
+                self.create_subscription(Float64, s.topic, self._setpoint_cb(s), SETPOINT_QOS)
+        self.pub_cmd = self.create_publisher(JointState, "actuator_cmd", STATE_QOS)
+        self.create_subscription(JointState, "actuators", self._on_actuators, STATE_QOS)
+        self.create_subscription(JointState, "aero/air_data", self._on_air, STATE_QOS)
+        self.create_subscription(Odometry, "odom", self._on_odom, STATE_QOS)
+        self.create_service(SetBool, "~/engage", self._on_engage)
+        # Stale-state watchdog on the steady clock (runs even when sim time stops, i.e. the simulator died).
+        self.state_timeout_s = self.declare_parameter(
+            "state_timeout_s", 1.0, rc.float_descriptor(
+                "wall time without a complete state sample after which the state is reported stale [s]",
+                0.01, 3600.0, True)).value
+        from diagnostic_msgs.msg import DiagnosticArray
+        from rclpy.clock import Clock, ClockType
+        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+        self._last_sample_wall = None
+        self.state_stale = False
+        self.create_timer(0.1, self._on_state_watchdog, clock=Clock(clock_type=ClockType.STEADY_TIME))
+
+        self.m_cmd = JointState()
+        self.m_cmd.header.frame_id = self.participant
+        self._x = np.empty(rigid_body.N_STATES)
+        self._stamp = -1
+        self._have = 0
+        self._air = None
+        self._act = None
+        self._last_step_ns = None
+        self._last_answer = None
+        self._loops_engaged = False
+        self._trim = None
+        self.steps = 0
+        self.refused = {}           # cause -> count of refused inputs (hostile or corrupted messages)
+        self._refusal_log = {}      # cause -> (wall time of its last log line, refusals since)
+        self.get_logger().info(f"{self.participant}: {', '.join(self.CHANNELS)} at {self.rate_hz:g} Hz, gains "
+                               f"{self.gains_file}, setpoints: {', '.join(s.topic for s in self.SETPOINTS) or 'none'}")
+
+    # ------------------------------------------------------------------ hooks
+    def load_gains_file(self, name):
+        from flight_control.autopilot import load_gains
+        self.gains = load_gains(name)
+
+    def default_rate_hz(self):
+        return self.gains.rate_hz
+
+    # ------------------------------------------------------------------ parameters
+    def _declare_gains(self):
+        for section, (_, gains, ranges) in self._sections.items():
+            for name, default, desc in gain_parameter_specs(section, gains, ranges):
+                value = self.declare_parameter(name, default, desc).value
+                if value != default:
+                    field = name.split(".", 1)[1]
+                    res = self._sections[section][0].set_gains(**{field: value})
+                    if not res:
+                        raise ValueError(f"parameter {name} = {value!r} refused: {res.reason}")
+
+    def _on_set_parameters(self, params):
+        """Validate every gain change with the loop itself (refused: reason, nothing changed), then apply."""
+        try:
+            changes = {}
+            for prm in params:
+                section, _, field = prm.name.partition(".")
+                if section in self._sections and field:
+                    changes.setdefault(section, {})[field] = prm.value
+            from flight_control.pid import apply_gain_changes
+            for section, ch in changes.items():
+                loop, _, _ = self._sections[section]
+                current = loop.gains
+                new, reason = apply_gain_changes(current, ch)
+                if new is None:
+                    return SetParametersResult(successful=False, reason=f"{section}: {reason}")
+            for section, ch in changes.items():
+                loop = self._sections[section][0]
+                res = loop.set_gains(**ch)
+                if not res:
+                    return SetParametersResult(successful=False, reason=f"{section}: {res.reason}")
+                self.get_logger().info(f"{section} gains changed: {ch}")
+            return SetParametersResult(successful=True)
+        except Exception as exc:  # never die from a parameter request
+            return SetParametersResult(successful=False, reason=f"{type(exc).__name__}: {exc}")
+
+    # ------------------------------------------------------------------ inputs
+    def _setpoint_cb(self, spec):
+        def cb(msg):
+            try:
+                if spec.kind == "point":
+                    value = self.point_setpoint(msg)
+                else:
+                    value = float(msg.data)
+                    if not math.isfinite(value):
+                        raise ValueError(f"{spec.topic}: {value!r} is not finite")
+                self.setpoints[spec.name] = value
+            except Exception as exc:
+                self.refuse("setpoint", f"setpoint refused: {exc}")
+        return cb
+
+    def refuse(self, cause, text, period_s=2.0):
+        """Count a refused input under ``cause``; log it at most once per ``period_s`` per cause, with the
+        count since the last line.  The rate limit is checked before the logger (rclpy's
+        ``throttle_duration_sec`` inspects the call stack each call, ~1 ms, enough for a flood to starve
+        the node)."""
+        self.refused[cause] = self.refused.get(cause, 0) + 1
+        now = time.monotonic()
+        last, since = self._refusal_log.get(cause, (-math.inf, 0))
+        since += 1
+        if now - last < period_s:
+            self._refusal_log[cause] = (last, since)
+            return
+        self._refusal_log[cause] = (now, 0)
+        self.get_logger().warning(f"{text[:300]} [{since} refused ({self.refused[cause]} in all) for cause '{cause}' "
+                                  "since the last report]")
+
+    def point_setpoint(self, msg):
+        """PointStamped → NED (3,) [m]; ``header.frame_id`` 'ned' or ENU ('odom', 'map', '' = odom)."""
+        p = (msg.point.x, msg.point.y, msg.point.z)
+        if not all(math.isfinite(v) for v in p):
+            raise ValueError(f"position setpoint {p} is not finite")
+        frame = msg.header.frame_id
+        if frame == "ned":
+            return np.array(p, dtype=float)
+        if frame in ("", "odom", "map"):
+            return np.array([p[1], p[0], -p[2]])
+        raise ValueError(f"position setpoint frame_id {frame!r} unknown (allowed: ned, odom, map)")
+
+    def _on_engage(self, request, response):
+        try:
+            if request.data and not self.engaged:
+                self.engaged = True
+                self._loops_engaged = False  # engage at the next sample from the present actuator value
+                response.message = f"{self.participant} engaged"
+            elif not request.data and self.engaged:
+                self.engaged = False
+                self.disengage_loops()
+                response.message = f"{self.participant} disengaged: commanding trim"
+            else:
+                response.message = f"{self.participant} already {'engaged' if self.engaged else 'disengaged'}"
+            response.success = True
+        except Exception as exc:
+            response.success, response.message = False, f"{type(exc).__name__}: {exc}"
+        return response
+
+    def disengage_loops(self):
+        """Hook: leave the loops disengaged (default: nothing to do; the node sends trim)."""
+
+    def _on_state_watchdog(self):
+        """Report (log + /diagnostics) when complete state samples stop arriving, and when they resume.
+
+        While stale the node sends nothing (it has nothing to answer): the simulator holds the last command
+        it received, or engages its failsafe; the loops keep their state, and a simulator restart (sim time
+        going back) resets them at the next sample."""
+        try:
+            last = self._last_sample_wall
+            if last is None or self.state_stale:
+                return
+            age = time.monotonic() - last
+            if age > self.state_timeout_s:
+                self.state_stale = True
+                text = (f"state stale: no complete sample for {age:.2f} s (last t = {self._stamp * 1e-9:.6f} s); "
+                        f"holding, last command {self._last_answer}")
+                self.get_logger().warning(text)
+                self._report(1, text)
+        except Exception as exc:  # never die from the watchdog
+            self.get_logger().error(f"state watchdog failed: {type(exc).__name__}: {exc}")
+
+    def _report(self, level, text):
+        from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+        arr = DiagnosticArray()
+        arr.header.stamp = self.get_clock().now().to_msg()
+        st = DiagnosticStatus(level=level, name=f"{self.participant}: state", message=text, hardware_id=self.participant)
+        st.values = [KeyValue(key="stale", value=str(self.state_stale))] + [
+            KeyValue(key=f"refused.{k}", value=str(v)) for k, v in sorted(self.refused.items())]
+        arr.status.append(st)
+        self.pub_diag.publish(arr)
+
+    def _mark(self, stamp_ns, bit):
+        if stamp_ns != self._stamp:
+            self._stamp = stamp_ns
+            self._have = 0
+        self._have |= bit
+        if self._have == _COMPLETE:
+            self._have = 0
+            self._last_sample_wall = time.monotonic()
+            if self.state_stale:
+                self.state_stale = False
+                text = f"state resumed at t = {stamp_ns * 1e-9:.6f} s"
+                self.get_logger().info(text)
+                self._report(0, text)
+            self._on_sample(stamp_ns)
+
+    def _on_air(self, msg):
+        try:
+            self._air = dict(zip(msg.name, msg.position))
+            self._mark(rc.stamp_to_ns(msg.header.stamp), _AIR)
+        except Exception as exc:
+            self.get_logger().error(f"air data handling failed: {type(exc).__name__}: {exc}")
+
+    def _on_actuators(self, msg):
+        try:
+            self._act = dict(zip(msg.name, msg.position))
+            self._mark(rc.stamp_to_ns(msg.header.stamp), _ACT)
+        except Exception as exc:
+            self.get_logger().error(f"actuators handling failed: {type(exc).__name__}: {exc}")
+
+    def _on_odom(self, msg):
+        try:
+            rc.odometry_to_state(msg, self._x)
+            self._mark(rc.stamp_to_ns(msg.header.stamp), _ODOM)
+        except Exception as exc:
+            self.get_logger().error(f"odom handling failed: {type(exc).__name__}: {exc}")
+
+    # ------------------------------------------------------------------ stepping
+    def _sample(self, t_ns):
+        x = self._x.copy()
+        phi, theta, psi = frames.euler_from_quat(x[rigid_body.QUAT])
+        v_ned = frames.dcm_ned_from_frd(x[rigid_body.QUAT]) @ x[rigid_body.VEL_FRD]
+        air = self._air
+        return Sample(t_ns, x, phi, theta, psi, float(x[10]), float(x[11]), float(x[12]), -float(x[2]),
+                      -float(v_ned[2]), float(air.get("airspeed_mps", math.nan)), float(air.get("alpha_rad", 0.0)),
+                      float(air.get("beta_rad", 0.0)), dict(self._act))
+
+    def _on_sample(self, t_ns):
+        try:
+            self._step(t_ns)
+        except Exception as exc:  # a node never dies from a message
+            self.get_logger().error(f"control step at t = {t_ns * 1e-9:.6f} s failed: {type(exc).__name__}: {exc}")
+
+    def _step(self, t_ns):
+        last = self._last_step_ns
+        if last is not None and t_ns < last:
+            self.get_logger().info(f"sim time went back ({last * 1e-9:.3f} -> {t_ns * 1e-9:.3f} s): resetting")
+            last = self._last_step_ns = None
+            self._last_answer = None
+            self._loops_engaged = False
+            self._trim = None
+        if last is not None and t_ns == last:
+            if self._last_answer is not None:  # the same frame offered again: same answer, no step
+                self._publish(t_ns, self._last_answer)
+            return
+        if last is not None and t_ns // self.period_ns <= last // self.period_ns:
+            return  # not our sample (decimation)
+        if self.wait_for_setpoint and any(v is None for v in self.setpoints.values()):
+            return
+        sample = self._sample(t_ns)
+        bad = _sample_problem(sample)
+        if bad:
+            # Corrupted or hostile state: do not feed it to the loops (a NaN would stay in an integrator);
+            # answer this frame with the last command (hold), so lockstep goes on.
+            self.refuse("state", f"state at t = {t_ns * 1e-9:.6f} s refused: {bad}")
+            if self._last_answer is not None:
+                self._publish(t_ns, self._last_answer)
+            return
+        if self._trim is None:
+            self._trim = tuple(sample.actuators.get(ch, 0.0) for ch in self.CHANNELS)
+            self.set_trim(self._trim)
+        if self.engaged:
+            if not self._loops_engaged:
+                outputs = tuple(sample.actuators.get(ch, t) for ch, t in zip(self.CHANNELS, self._trim))
+                self.engage_loops(sample, self.setpoints, outputs)
+                self._loops_engaged = True
+            values = tuple(float(v) for v in self.compute(sample, self.setpoints))
+            if not all(math.isfinite(v) for v in values):
+                self.refuse("output", f"non-finite command {values} at t = {t_ns * 1e-9:.6f} s not sent; holding")
+                values = self._last_answer if self._last_answer is not None else self._trim
+        else:
+            values = self._trim
+        self._last_step_ns = t_ns
+        self._last_answer = values
+        self.steps += 1
+        self._publish(t_ns, values)
+
+    def _publish(self, t_ns, values):
+        m = self.m_cmd
+        rc.set_stamp(m.header.stamp, t_ns)
+        m.name = list(self.CHANNELS)
+        m.position = list(values)
+        self.pub_cmd.publish(m)
+
+
+def _sample_problem(sample):
+    """Why a sample cannot be used (non-finite state, air data or actuator value, degenerate quaternion), or ''."""
+    x = sample.x
+    if not np.all(np.isfinite(x)):
+        return "non-finite odom"
+    nq = float(np.linalg.norm(x[rigid_body.QUAT]))
+    if not 0.5 < nq < 2.0:
+        return f"attitude quaternion norm {nq:g} (expected 1)"
+    for name, v in (("alpha_rad", sample.alpha_rad), ("beta_rad", sample.beta_rad)):
+        if not math.isfinite(v):
+            return f"non-finite air data {name}"
+    if not math.isfinite(sample.airspeed_mps) and not math.isnan(sample.airspeed_mps):
+        return "infinite airspeed"
+    for ch, v in sample.actuators.items():
+        if not isinstance(v, float) or not math.isfinite(v):
+            return f"non-finite actuator {str(ch)[:32]!r}"
+    return ""
+
+
+def measurement(sample):
+    """:class:`flight_control.autopilot.AircraftMeasurement` of a sample (air data from the simulator)."""
+    from flight_control.autopilot import AircraftMeasurement
+    va = sample.airspeed_mps if math.isfinite(sample.airspeed_mps) else float(np.linalg.norm(sample.x[7:10]))
+    return AircraftMeasurement(theta_rad=sample.theta_rad, phi_rad=sample.phi_rad, psi_rad=sample.psi_rad,
+                               p_radps=sample.p_radps, q_radps=sample.q_radps, r_radps=sample.r_radps,
+                               altitude_m=sample.altitude_m, hdot_mps=sample.hdot_mps, airspeed_mps=va,
+                               beta_rad=sample.beta_rad)
+
+
+def main_for(cls, args=None):
+    """Console-script body shared by the controller nodes."""
+    return rc.run_node(cls, args, cls.__name__)

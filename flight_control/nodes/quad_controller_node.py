@@ -1,0 +1,156 @@
+"""``quad_controller``: the cascaded quadrotor position/attitude autopilot of seed 001 as one process.
+
+Wraps :class:`flight_control.quadrotor.QuadrotorController` (memoryless PD state feedback designed by
+pole placement or LQR from ``config/gains/quad_<vehicle>.yaml``).
+
+* Subscribes ``setpoint/position`` (geometry_msgs/PointStamped [m]; ``header.frame_id`` ``odom``/``map``/
+  empty = ENU per REP-103, or ``ned``) and ``setpoint/yaw`` (std_msgs/Float64, ψ_r [rad] from north,
+  positive east, NED).  Before a setpoint arrives it holds the position/heading at engagement.
+* Publishes ``rotor_0..rotor_3`` commanded rotor speeds [rad/s] on ``actuator_cmd``.
+* Parameters: ``vehicle`` (x500), ``gains_file`` (default ``quad_<vehicle>``), ``method``; live-changeable
+  design parameters ``tuning.*`` (pole-placement ζ, ω_n, time constants) and limits: a change re-runs the
+  design (:func:`flight_control.quadrotor.design`) and is refused with the design's reason if it fails.
+  The law is memoryless, so a gain change is bumpless in the sense that no internal state jumps.
+"""
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from flight_control import quadrotor as qc
+from flight_control.nodes import controller_base as cb
+from flight_control.pid import GainChange, apply_gain_changes
+
+
+@dataclass(frozen=True)
+class QuadTuning:
+    """Flat, live-changeable view of a pole-placement spec and the control limits (SI, rad)."""
+
+    attitude_zeta: float
+    attitude_omega_n_radps: float
+    velocity_time_constant_s: float
+    position_time_constant_s: float
+    altitude_zeta: float
+    altitude_omega_n_radps: float
+    yaw_zeta: float
+    yaw_omega_n_radps: float
+    max_tilt_rad: float
+    max_speed_mps: float
+    max_vertical_speed_mps: float
+
+    def __post_init__(self):
+        self.spec()
+        self.limits()
+
+    def spec(self):
+        return qc.PolePlacementSpec(qc.LoopSpec(self.attitude_zeta, self.attitude_omega_n_radps),
+                                    self.velocity_time_constant_s, self.position_time_constant_s,
+                                    qc.LoopSpec(self.altitude_zeta, self.altitude_omega_n_radps),
+                                    qc.LoopSpec(self.yaw_zeta, self.yaw_omega_n_radps))
+
+    def limits(self):
+        return qc.ControlLimits(self.max_tilt_rad, self.max_speed_mps, self.max_vertical_speed_mps)
+
+    @classmethod
+    def from_file(cls, gf):
+        s, lim = gf.pole_placement, gf.limits
+        return cls(s.attitude.zeta, s.attitude.omega_n_radps, s.velocity_time_constant_s, s.position_time_constant_s,
+                   s.altitude.zeta, s.altitude.omega_n_radps, s.yaw.zeta, s.yaw.omega_n_radps,
+                   lim.max_tilt_rad, lim.max_speed_mps, lim.max_vertical_speed_mps)
+
+
+TUNING_RANGES = {"attitude_zeta": (0.05, 2.0), "attitude_omega_n_radps": (0.1, 100.0),
+                 "velocity_time_constant_s": (0.01, 100.0), "position_time_constant_s": (0.01, 1000.0),
+                 "altitude_zeta": (0.05, 2.0), "altitude_omega_n_radps": (0.05, 100.0),
+                 "yaw_zeta": (0.05, 2.0), "yaw_omega_n_radps": (0.05, 100.0),
+                 "max_tilt_rad": (math.radians(1.0), math.radians(80.0)), "max_speed_mps": (0.01, 100.0),
+                 "max_vertical_speed_mps": (0.01, 100.0)}
+
+
+class _Designer:
+    """``gains`` / ``set_gains`` face of the quadrotor design, for the base class' parameter handling."""
+
+    def __init__(self, plant, method, gains_file):
+        self.plant = plant
+        self.method = method
+        self.file = gains_file
+        self.gains = QuadTuning.from_file(gains_file)
+        self.controller = self._design(self.gains)
+
+    def _design(self, tuning):
+        spec = tuning.spec() if self.method == "pole_placement" else self.file.lqr
+        report = qc.design(self.plant, self.method, spec)
+        return qc.QuadrotorController(self.plant.params, report.gains, tuning.limits())
+
+    def set_gains(self, **changes):
+        if self.method != "pole_placement" and any(not k.startswith("max_") for k in changes):
+            return GainChange(False, "design parameters are pole-placement parameters; method is lqr")
+        new, reason = apply_gain_changes(self.gains, changes)
+        if new is None:
+            return GainChange(False, reason)
+        try:
+            controller = self._design(new)
+        except (ValueError, np.linalg.LinAlgError) as exc:
+            return GainChange(False, f"design failed: {exc}")
+        self.gains, self.controller = new, controller
+        return GainChange(True, "")
+
+
+class QuadControllerNode(cb.ControllerNode):
+    CHANNELS = tuple(f"rotor_{i}" for i in range(4))
+    SETPOINTS = (cb.SetpointDef("position", "setpoint/position", "m", kind="point"),
+                 cb.SetpointDef("yaw", "setpoint/yaw", "rad"))
+    DEFAULT_GAINS_FILE = ""
+
+    def __init__(self, **kwargs):
+        super().__init__("quad_controller", **kwargs)
+
+    def load_gains_file(self, name):
+        from flight_sim.nodes import ros_convert as rc
+        from flight_sim.vehicle import load_vehicle
+        from flight_sim.quadrotor import QuadrotorPlant
+        vehicle = self.declare_parameter("vehicle", "x500", rc.typed_descriptor("quadrotor vehicle file", "string", True)).value
+        method = self.declare_parameter("method", "", rc.typed_descriptor(
+            "pole_placement | lqr (empty: the gains file's choice)", "string", True)).value
+        plant = load_vehicle(vehicle)
+        if not isinstance(plant, QuadrotorPlant):
+            raise ValueError(f"vehicle {vehicle!r} is not a quadrotor")
+        gf = qc.load_gains(name or f"quad_{plant.params.name}")
+        method = method or gf.method
+        if method not in qc.METHODS:
+            raise ValueError(f"method {method!r} is not one of {', '.join(qc.METHODS)}")
+        self.designer = _Designer(plant, method, gf)
+        self.gains = gf
+
+    def default_rate_hz(self):
+        return 100.0
+
+    def build_loops(self, dt_s):
+        pass  # memoryless law: nothing depends on dt
+
+    def gain_sections(self):
+        return {"tuning": (self.designer, self.designer.gains, TUNING_RANGES)}
+
+    def set_trim(self, trims):
+        pass  # the allocation knows the hover speed; rotor limits are the plant's
+
+    def engage_loops(self, sample, setpoints, outputs):
+        self._hold_pos = sample.x[0:3].copy()
+        self._hold_yaw = sample.psi_rad
+
+    def compute(self, sample, setpoints):
+        pos = setpoints["position"]
+        yaw = setpoints["yaw"]
+        sp = qc.QuadSetpoint(tuple(self._hold_pos if pos is None else pos), self._hold_yaw if yaw is None else yaw)
+        x = np.zeros(17)
+        x[:13] = sample.x
+        return self.designer.controller.step(sample.t_ns * 1e-9, x, sp)
+
+
+def main(args=None):
+    return cb.main_for(QuadControllerNode, args)
+
+
+if __name__ == "__main__":
+    import sys
+    sys.exit(main())
