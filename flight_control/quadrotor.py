@@ -304,11 +304,8 @@ def design(plant, method, spec):
 
 
 def _sub(model, idx):
-    from flight_sim.quadrotor_linear import LinearModel
-
-    ix = np.array(idx)
-    return LinearModel(model.A[np.ix_(ix, ix)], model.B[ix, :], tuple(model.x_names[i] for i in idx),
-                       tuple(model.x_units[i] for i in idx), model.u_names, model.u_units)
+    """The model on the states at positions ``idx`` (all inputs kept)."""
+    return model.submodel([model.x_names[i] for i in idx])
 
 
 # ----------------------------------------------------------------------------------------------

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from flight_sim import frames, rigid_body
-from flight_sim.linearize import jacobians
+from flight_sim.linearize import LinearModel, jacobians
 
 EULER_STATE_NAMES = rigid_body.EULER_STATE_NAMES
 EULER_STATE_UNITS = rigid_body.EULER_STATE_UNITS
@@ -42,26 +42,6 @@ SUBSYSTEM_LAYOUT = (
     ("vertical", (2, 8), 0),
     ("spin", (5, 11), 3),
 )
-
-
-@dataclass(frozen=True)
-class LinearModel:
-    """ẋ = A x + B u with parallel names and units (JSBSim style)."""
-
-    A: np.ndarray
-    B: np.ndarray
-    x_names: tuple
-    x_units: tuple
-    u_names: tuple
-    u_units: tuple
-
-    def __post_init__(self):
-        a, b = np.asarray(self.A, dtype=float), np.asarray(self.B, dtype=float)
-        n = len(self.x_names)
-        if a.shape != (n, n) or b.shape[0] != n or b.shape[1] != len(self.u_names):
-            raise ValueError(f"inconsistent shapes: A {a.shape}, B {b.shape}, {n} states, {len(self.u_names)} inputs")
-        object.__setattr__(self, "A", a)
-        object.__setattr__(self, "B", b)
 
 
 @dataclass(frozen=True)
@@ -111,7 +91,8 @@ def linearize_hover(plant, abs_step=1e-6):
     """
     x0, u0 = hover_trim(plant.params)
     a, b = jacobians(lambda x, u: euler_rhs(plant, x, u), x0, u0, abs_step=abs_step)
-    return LinearModel(a, b, EULER_STATE_NAMES, EULER_STATE_UNITS, WRENCH_NAMES, WRENCH_UNITS)
+    return LinearModel(a, b, None, None, EULER_STATE_NAMES, EULER_STATE_UNITS, WRENCH_NAMES, u_units=WRENCH_UNITS,
+                       x0=x0, u0=u0, name="quadrotor hover", g_mps2=plant.params.g_mps2)
 
 
 def seed_hover_matrices(mass_kg, inertia_diag_kgm2, g_mps2):
@@ -146,9 +127,7 @@ def decouple(model):
         ix = np.array(idx)
         mask_a[np.ix_(ix, ix)] = True
         mask_b[ix, j] = True
-        parts[name] = LinearModel(a[np.ix_(ix, ix)], b[ix, j:j + 1],
-                                  tuple(model.x_names[i] for i in idx), tuple(model.x_units[i] for i in idx),
-                                  (model.u_names[j],), (model.u_units[j],))
+        parts[name] = model.submodel([model.x_names[i] for i in idx], [j], name=name)
     coupling = max(np.max(np.abs(np.where(mask_a, 0.0, a))), np.max(np.abs(np.where(mask_b, 0.0, b))))
     if coupling > 1e-6 * scale:
         raise ValueError(f"model is not decoupled (largest off-block entry {coupling:.3g}); linearize at hover")

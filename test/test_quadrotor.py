@@ -256,7 +256,8 @@ def test_decouple_refuses_a_non_hover_point():
     x0[3] = 0.5  # banked 0.5 rad: lateral/vertical couple
     _, u0 = ql.hover_trim(plant.params)
     a, b = jacobians(lambda x, u: ql.euler_rhs(plant, x, u), x0, u0)
-    model = ql.LinearModel(a, b, ql.EULER_STATE_NAMES, ql.EULER_STATE_UNITS, ql.WRENCH_NAMES, ql.WRENCH_UNITS)
+    model = ql.LinearModel(a, b, None, None, ql.EULER_STATE_NAMES, ql.EULER_STATE_UNITS, ql.WRENCH_NAMES,
+                           u_units=ql.WRENCH_UNITS)
     with pytest.raises(ValueError, match="not decoupled"):
         ql.decouple(model)
 
