@@ -310,11 +310,18 @@ class SimulatorNode(Node):
             return True
         return False
 
-    def _advance_while_complete(self, max_frames=100000):
+    def _advance_while_complete(self, max_frames=100000, budget_s=FREE_RUN_BATCH_S):
+        """Advance while no participant is awaited, for at most ``budget_s`` of wall time: when every
+        participant has timed out, frames stay complete, and an unbounded loop here blocked the executor
+        (no command, rejoining answer, service or diagnostics served) for up to ``max_frames`` frames.
+        The watchdog carries on with the next batch."""
         n = 0
+        end = time.monotonic() + budget_s
         while self.sim.can_advance() and n < max_frames and not self._stopped():
             self._advance_one()
             n += 1
+            if time.monotonic() > end:
+                break
 
     def _advance_one(self):
         try:
@@ -349,6 +356,8 @@ class SimulatorNode(Node):
                             f"{sim.frame_index} (t = {sim.t_s:.6f} s) within {timeout:g} s; continuing without them")
                 self.publish_diagnostics()
                 self._advance_while_complete()
+            elif sim.can_advance() and sim.barrier.participants:
+                self._advance_while_complete()  # every participant timed out: run on, one batch per tick
             elif not sim.can_advance() and now - self._last_publish_wall > REPUBLISH_PERIOD_S:
                 self.publish_frame()  # late joiners and lost samples: offer the current frame again
         except Exception as exc:
