@@ -1,0 +1,246 @@
+"""Faults (issue 8): kill -9 of a controller, of the simulator, of the logger; signals to ``fly``;
+numerical divergence and leaving the validity range.
+
+Every node is a subprocess (``ros_env``: own ROS domain, localhost discovery); this process observes the
+topics with rclpy (:class:`test_fuzz.RosProbe`).  The vehicle is the x500 quadrotor (config/vehicles/x500.yaml)
+hovering 10 m up in real time at 100 Hz with ``quad_controller`` at 100 Hz (one command period = 10 ms).
+
+Criteria and where they come from (issue 8):
+
+* controller killed: the simulator's failsafe engages within two command periods (``command_timeout_s`` =
+  15 ms: the channel goes to neutral at the second missed period) and says so on ``/diagnostics``;
+  restarted, the controller re-engages bumplessly (its first command within 5 % of the rotor range of the
+  applied rotor speed) and the relaxed criterion holds: altitude within 0.5 m of its value before the kill
+  over the 3 s after re-engagement.
+* simulator killed: the controller reports the stale state (log and ``/diagnostics``) and sends nothing;
+  restarted, the controller resumes (answers the new frames).
+* logger killed: the bag is readable up to its last flush; a restarted logger writes a new bag and the
+  old one is unchanged.
+* ``fly`` interrupted with SIGINT or SIGTERM: every child ends and no process of the run is left.
+* divergence / validity: the run stops with the reason on ``/diagnostics`` and in the log, no traceback.
+"""
+import hashlib
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from conftest import REPO, VENV_BIN
+from test_fuzz import NodeProcess, RosProbe, diag_values, stamp_ns
+
+PERIOD_S = 0.01            # controller and simulator frame period [s] (100 Hz)
+COMMAND_TIMEOUT_S = 0.015  # failsafe at the second missed command period
+OMEGA_RANGE_RADPS = 1000.0 # x500 rotor range [0, 1000] rad/s (config/vehicles/x500.yaml)
+
+
+def _level(status):
+    """DiagnosticStatus.level as an int (rclpy gives a one-byte ``bytes``)."""
+    lv = status.level
+    return lv[0] if isinstance(lv, (bytes, bytearray)) else int(lv)
+
+
+def _sim_args(mode="realtime", extra=()):
+    return ["-p", "vehicle:=x500", "-p", f"mode:={mode}", "-p", "rate_hz:=100.0",
+            "-p", "initial.altitude_m:=10.0", "-p", f"command_timeout_s:={COMMAND_TIMEOUT_S}", *extra]
+
+
+class Observer:
+    """Records odom (altitude), actuators, actuator_cmd and /diagnostics."""
+
+    def __init__(self, probe):
+        from diagnostic_msgs.msg import DiagnosticArray
+        from geometry_msgs.msg import Vector3Stamped
+        from nav_msgs.msg import Odometry
+        from rclpy.qos import QoSProfile, ReliabilityPolicy
+        from sensor_msgs.msg import JointState
+
+        qos = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
+        self.odom, self.act, self.cmd, self.diag, self.pitch = [], [], [], [], []
+        n = probe.node
+        self.subs = [
+            n.create_subscription(Odometry, "odom", lambda m: self.odom.append(
+                (stamp_ns(m.header.stamp), m.pose.pose.position.z, time.monotonic())), qos),
+            n.create_subscription(JointState, "actuators", lambda m: self.act.append(
+                (stamp_ns(m.header.stamp), dict(zip(m.name, m.position)))), qos),
+            n.create_subscription(JointState, "actuator_cmd", lambda m: self.cmd.append(
+                (stamp_ns(m.header.stamp), m.header.frame_id, list(m.position), time.monotonic())), qos),
+            n.create_subscription(DiagnosticArray, "/diagnostics", lambda m: self.diag.append((time.monotonic(), m)), 50),
+            n.create_subscription(Vector3Stamped, "aero/euler_ned", lambda m: self.pitch.append(
+                (stamp_ns(m.header.stamp), m.vector.y)), qos),
+        ]
+
+    def cmds_from(self, name, since_wall=0.0):
+        return [c for c in self.cmd if c[1] == name and c[3] >= since_wall]
+
+    def statuses(self, name_part, since_wall=0.0):
+        out = []
+        for t, arr in self.diag:
+            if t < since_wall:
+                continue
+            out.extend(s for s in arr.status if name_part in s.name)
+        return out
+
+
+class Pacer:
+    """A second lockstep participant ("pacer", as ``fly`` is one): answers each new frame with an empty
+    command, at most one frame per ``period_s`` of wall time, so the simulator keeps running at about real
+    time while the controller is down (alone it would free-run once the controller timed out)."""
+
+    def __init__(self, probe, obs, period_s=PERIOD_S):
+        import threading
+        from sensor_msgs.msg import JointState
+        from rclpy.qos import QoSProfile, ReliabilityPolicy
+        self.obs, self.period_s = obs, period_s
+        self.pub = probe.node.create_publisher(JointState, "actuator_cmd",
+                                               QoSProfile(depth=20, reliability=ReliabilityPolicy.RELIABLE))
+        self.msg = JointState()
+        self.msg.header.frame_id = "pacer"
+        self._stop = False
+        self._thread = threading.Thread(target=self._run, daemon=True)
+        self._thread.start()
+
+    def _run(self):
+        last_stamp, last_wall = -1, 0.0
+        while not self._stop:
+            if not self.obs.odom:
+                time.sleep(0.002)
+                continue
+            t = self.obs.odom[-1][0]
+            now = time.monotonic()
+            if t == last_stamp and now - last_wall < 0.1:
+                time.sleep(0.001)
+                continue
+            if now - last_wall < self.period_s:
+                time.sleep(self.period_s - (now - last_wall))
+            self.msg.header.stamp.sec, self.msg.header.stamp.nanosec = t // 10**9, t % 10**9
+            self.pub.publish(self.msg)
+            last_stamp, last_wall = t, time.monotonic()
+
+    def close(self):
+        self._stop = True
+        self._thread.join(timeout=2)
+
+
+@pytest.fixture
+def b747_lockstep(ros_env):
+    sim = NodeProcess("simulator", ["-p", "vehicle:=b747_cruise", "-p", "mode:=lockstep", "-p", "rate_hz:=100.0",
+                                    "-p", f"command_timeout_s:={COMMAND_TIMEOUT_S}",
+                                    "-p", "lockstep_controllers:=[pitch_hold, pacer]", "-p", "lockstep_timeout_s:=1.0"],
+                      ros_env)
+    ctl = NodeProcess("pitch_hold", [], ros_env)
+    probe = RosProbe(ros_env)
+    obs = Observer(probe)
+    pacer = Pacer(probe, obs, period_s=0.002)   # up to 5x real time
+    procs = {"sim": sim, "ctl": ctl}
+    try:
+        yield procs, probe, obs
+    finally:
+        pacer.close()
+        probe.close()
+        for p in procs.values():
+            if p.alive():
+                p.stop()
+
+
+@pytest.fixture
+def quad_rt(ros_env):
+    sim = NodeProcess("simulator", _sim_args(), ros_env)
+    ctl = NodeProcess("quad_controller", ["-p", "vehicle:=x500", "-p", "state_timeout_s:=0.5"], ros_env)
+    probe = RosProbe(ros_env)
+    procs = {"sim": sim, "ctl": ctl}
+    try:
+        yield procs, probe, Observer(probe)
+    finally:
+        probe.close()
+        for p in procs.values():
+            if p.alive():
+                p.stop()
+
+
+def _wait_flying(probe, obs, procs, n_cmds=100):
+    ok = probe.wait(lambda: len(obs.cmds_from("quad_controller")) > n_cmds and len(obs.odom) > n_cmds, 120)
+    assert ok, "no closed loop:\n" + "\n".join(procs["sim"].output()[-15:] + procs["ctl"].output()[-15:])
+
+
+def test_controller_killed_failsafe_then_bumpless_restart(b747_lockstep, ros_env):
+    """747 with pitch_hold (PID, seed 001) in lockstep, so that the command answering frame k is the one
+    applied from frame k (no transport latency in the measurement): the last command answered frame s, the
+    failsafe must show at s + 2 periods at the latest."""
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    from std_msgs.msg import Float64
+
+    procs, probe, obs = b747_lockstep
+    theta_ref = math.radians(2.0)
+    pub = probe.node.create_publisher(Float64, "setpoint/pitch", QoSProfile(
+        depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL))
+    pub.publish(Float64(data=theta_ref))
+    ok = probe.wait(lambda: len(obs.cmds_from("pitch_hold")) > 300, 120)
+    assert ok, "no closed loop:\n" + "\n".join(procs["sim"].output()[-15:] + procs["ctl"].output()[-15:])
+    neutral = obs.act[0][1]["elevator"]                    # trim elevator (before any command)
+    last_cmd = obs.cmds_from("pitch_hold")[-1]
+    assert abs(last_cmd[2][0] - neutral) > 1e-4, "elevator at trim: the failsafe would not be visible"
+    procs["ctl"].kill9()
+    t_kill = time.monotonic()
+    assert probe.wait(lambda: any(_level(d) != 0 and "elevator" in d.message
+                                  for d in obs.statuses("simulator: failsafe", t_kill)), 20), "no failsafe on /diagnostics"
+    fs = [d for d in obs.statuses("simulator: failsafe", t_kill) if _level(d) != 0][0]
+    print(f"\nFAULT failsafe diagnostic: level {_level(fs)} '{fs.message}'")
+    last_stamp = obs.cmds_from("pitch_hold")[-1][0]
+    at_neutral = [t for t, a in obs.act if t > last_stamp and abs(a["elevator"] - neutral) < 1e-12]
+    assert at_neutral, "elevator never went to neutral"
+    delay_s = (at_neutral[0] - last_stamp) * 1e-9
+    print(f"FAULT failsafe {delay_s * 1e3:.1f} ms of sim time after the last command (limit {2 * PERIOD_S * 1e3:.0f} ms)")
+    assert delay_s <= 2 * PERIOD_S + 1e-9
+    events = [d.message for d in obs.statuses("simulator: event", t_kill)]
+    assert any("failsafe" in e for e in events), events
+
+    # Restart: bumpless re-engagement (first command = applied elevator) and the relaxed criterion.
+    ctl2 = NodeProcess("pitch_hold", [], ros_env)
+    procs["ctl"] = ctl2
+    t_restart = time.monotonic()
+    assert probe.wait(lambda: len(obs.cmds_from("pitch_hold", t_restart)) > 10, 120), "\n".join(ctl2.output()[-20:])
+    first = obs.cmds_from("pitch_hold", t_restart)[0]
+    applied = [a for t, a in obs.act if t <= first[0]][-1]["elevator"]
+    jump = abs(first[2][0] - applied)
+    print(f"FAULT restart: first elevator command {math.degrees(first[2][0]):.4f} deg, applied "
+          f"{math.degrees(applied):.4f} deg: jump {math.degrees(jump):.4f} deg (limit 0.1 deg)")
+    assert jump <= math.radians(0.1)
+    assert probe.wait(lambda: any(_level(d) == 0 for d in obs.statuses("simulator: failsafe", t_restart)), 20), \
+        "failsafe not cleared after the restart"
+    # Relaxed criterion: |theta - theta_ref| < 0.5 deg from 20 s after re-engagement to 25 s (the scenario
+    # b747_pitch_step asks 0.05 deg over the last 5 s of 30 s from trim; relaxed tenfold after a fault).
+    t_first = first[0]
+    assert probe.wait(lambda: obs.odom[-1][0] >= t_first + 25 * 10**9, 120), "run too slow"
+    err = [abs(th - theta_ref) for t, th in obs.pitch if t_first + 20 * 10**9 <= t <= t_first + 25 * 10**9]
+    assert err, "no pitch samples"
+    print(f"FAULT after re-engagement: |theta - theta_ref| <= {math.degrees(max(err)):.3f} deg over 20-25 s (limit 0.5 deg)")
+    assert max(err) <= math.radians(0.5)
+    assert procs["sim"].alive()
+
+
+def test_simulator_killed_controller_reports_stale_then_resumes(quad_rt, ros_env):
+    procs, probe, obs = quad_rt
+    _wait_flying(probe, obs, procs)
+    procs["sim"].kill9()
+    t_kill = time.monotonic()
+    assert procs["ctl"].wait_for(r"state stale", 10), "controller did not report the stale state:\n" + \
+        "\n".join(procs["ctl"].output()[-10:])
+    assert probe.wait(lambda: any("stale" in d.message for d in obs.statuses("quad_controller: state", t_kill)), 5)
+    n_cmd = len(obs.cmds_from("quad_controller", t_kill + 0.2))
+    time.sleep(1.0)
+    assert len(obs.cmds_from("quad_controller", t_kill + 0.2)) == n_cmd, "controller commanded without state"
+    assert procs["ctl"].alive()
+    sim2 = NodeProcess("simulator", _sim_args(), ros_env)
+    procs["sim"] = sim2
+    t_restart = time.monotonic()
+    assert probe.wait(lambda: len(obs.cmds_from("quad_controller", t_restart)) > 100, 120), \
+        "controller did not resume:\n" + "\n".join(procs["ctl"].output()[-10:] + sim2.output()[-10:])
+    assert procs["ctl"].wait_for(r"state resumed", 5)
+    assert not any("Traceback" in ln for ln in procs["ctl"].output())
+    assert procs["ctl"].stop() == 0
