@@ -15,16 +15,22 @@ Lockstep (the simulator node's protocol, docs/topics.md)
 The launcher is itself a lockstep participant named ``fly``: for frame k it waits until both state
 topics stamped t_k have arrived (``aero/air_data`` and ``odom``; the Euler angles and body rates are
 computed from ``odom``'s quaternion and twist, the same numbers ``aero/euler_ned`` / ``aero/rates_frd``
-carry), records the sample, publishes the setpoints valid at t_{k+1} (only those whose value changes), waits
-until every subscriber has acknowledged them (reliable QoS, ``wait_for_all_acked``), and only then answers on ``actuator_cmd`` with an empty JointState stamped t_k (``frame_id = fly``).  The
-simulator therefore cannot publish the state t_{k+1} before the setpoints for t_{k+1} are out, so every
-controller has the new setpoint in its queue before the state t_{k+1} arrives (a controller must create
-its setpoint subscriptions before its state subscriptions, so that its executor serves them first): two
-runs give identical state sequences.
+carry), records the sample and answers on ``actuator_cmd`` with an empty JointState stamped t_k
+(``frame_id = fly``).  When a setpoint changes at t_{k+1}, the answer waits: first until every due
+controller has answered frame k (the launcher listens to ``actuator_cmd``), so that no controller
+computes frame k with the new value; then the new setpoints are published and the launcher waits until
+every subscriber has acknowledged them (reliable QoS, ``wait_for_all_acked``); then it answers.  The
+simulator therefore cannot publish the state t_{k+1} before the setpoints for t_{k+1} sit in every
+controller's queue, and no controller sees them before its answer to t_k (a controller must create its
+setpoint subscriptions before its state subscriptions, so that its executor serves them first): two
+runs give identical state sequences.  The first setpoints go out after frame 0 is answered (a
+controller with ``wait_for_setpoint`` would therefore never answer).
+
 Frame 0 is answered only once every controller node is in the graph, every setpoint topic has a
 subscriber and (with logging) the recorder subscribes to the state topics, plus ``RECORDER_SETTLE_S``
-for the publishers to match it (the simulator re-offers frame 0 meanwhile, so the bag starts at t = 0).  Setpoints are published reliable and
-transient-local (depth 1), so a late subscriber still gets the present value.
+for the publishers to match it (the simulator re-offers frame 0 meanwhile, so the bag starts at t = 0).
+Setpoints are published reliable and transient-local (depth 1), so a late subscriber still gets the
+present value.
 
 In real-time mode the launcher only listens and publishes the setpoint of the latest state.
 
@@ -338,6 +344,17 @@ class _Runner:
         self.finished = False
         self.diag_errors = []
         self.ready_since = None
+        self.answers = {}           # t_ns -> participants that answered that frame
+        self.answered_ns = -1       # last frame the launcher answered
+        self.pending_ns = None      # frame whose answer waits for the controllers' answers
+        self.pending_since = 0.0
+        self.pending_missing = set()
+        fns = frame_ns(scenario)
+        self.participants = []
+        for c in scenario.controllers:
+            if c.lockstep:
+                every = 1 if c.lockstep_rate_hz <= 0 else max(1, int(round(1e9 / c.lockstep_rate_hz / fns)))
+                self.participants.append((c.name, every))
 
     # -- ROS set-up ---------------------------------------------------------------------------------
     def _init_ros(self):
@@ -363,6 +380,8 @@ class _Runner:
         n.create_subscription(JointState, "aero/air_data", self._on_air, state_qos)
         n.create_subscription(Odometry, "odom", self._on_odom, state_qos)
         n.create_subscription(DiagnosticArray, "/diagnostics", self._on_diag, 50)
+        if self.lockstep:
+            n.create_subscription(JointState, "actuator_cmd", self._on_cmd, state_qos)
         self.pub_cmd = n.create_publisher(JointState, "actuator_cmd", state_qos)
         self.m_cmd = JointState()
         self.m_cmd.header.frame_id = "fly"
@@ -435,28 +454,68 @@ class _Runner:
         if t_ns >= self.end_ns:
             self.finished = True
 
-    def _answer(self, t_ns):
-        """Lockstep: setpoints valid at t_{k+1}, then the empty answer stamped t_k."""
-        if t_ns == 0 and not self.last_sent:
-            self._publish_setpoints(0)
-        self._publish_setpoints(t_ns + self.frame_ns)
+    def _on_cmd(self, msg):
+        """Answers of the controllers (``actuator_cmd``): which participant answered which frame."""
+        src = msg.header.frame_id
+        if src == "fly":
+            return
+        t_ns = self.rc.stamp_to_ns(msg.header.stamp)
+        self.answers.setdefault(t_ns, set()).add(src)
+        if self.pending_ns == t_ns:
+            self._answer(t_ns)
+
+    def _due(self, t_ns):
+        """Lockstep participants (controllers) due to answer the frame stamped ``t_ns``."""
+        k = t_ns // self.frame_ns
+        return {name for name, every in self.participants if k % every == 0}
+
+    def _answer(self, t_ns, force=False):
+        """Lockstep answer of frame k (see the module docstring): when a setpoint changes at t_{k+1},
+        first wait until every due controller has answered frame k, publish the setpoints and wait for
+        their acknowledgements; then the empty answer stamped t_k."""
+        if t_ns <= self.answered_ns:
+            self._send_answer(t_ns)          # frame re-offered by the simulator: answer again
+            return
+        changes = self._setpoint_changes(t_ns + self.frame_ns)
+        if changes and not force:
+            missing = self._due(t_ns) - self.answers.get(t_ns, set())
+            if missing:
+                if self.pending_ns != t_ns:
+                    self.pending_ns, self.pending_since, self.pending_missing = t_ns, time.monotonic(), missing
+                return
+        self.pending_ns = None
+        self._publish_setpoints(t_ns + self.frame_ns, changes)
+        self.answered_ns = t_ns
+        for old in [t for t in self.answers if t < t_ns]:
+            del self.answers[old]
+        self._send_answer(t_ns)
+
+    def _send_answer(self, t_ns):
         self.rc.set_stamp(self.m_cmd.header.stamp, t_ns)
         self.pub_cmd.publish(self.m_cmd)
 
-    def _publish_setpoints(self, t_ns):
-        """Publish the setpoints whose value at ``t_ns`` differs from the last one sent; in lockstep wait
-        until every subscriber acknowledged them (reliable QoS), so that they sit in the controllers'
-        queues before the simulator can publish the state they apply to."""
+    def _setpoint_changes(self, t_ns):
+        """[(spec, publisher, class, value)] of the setpoints whose value at ``t_ns`` differs from the last sent."""
         if self.offsets is None:
-            return
-        from flight_sim.nodes import ros_convert as rc
+            return []
         t_s = t_ns * 1e-9
-        sent = []
+        out = []
         for s, pub, cls in self.sp_pubs:
             v = s.value_at(t_s, self.offsets[s.name])
             last = self.last_sent.get(s.name)
-            if last is not None and np.array_equal(last, v):
-                continue
+            if last is None or not np.array_equal(last, v):
+                out.append((s, pub, cls, v))
+        return out
+
+    def _publish_setpoints(self, t_ns, changes=None):
+        """Publish ``changes`` (default: every setpoint whose value at ``t_ns`` changed); in lockstep wait
+        until every subscriber acknowledged them (reliable QoS), so that they sit in the controllers'
+        queues before the simulator can publish the state they apply to."""
+        from flight_sim.nodes import ros_convert as rc
+        if changes is None:
+            changes = self._setpoint_changes(t_ns)
+        sent = []
+        for s, pub, cls, v in changes:
             self.last_sent[s.name] = v
             m = cls()
             if s.msg_type == "float64":
@@ -531,6 +590,11 @@ class _Runner:
                 return EXIT_NODE
             if self.finished:
                 return EXIT_OK
+            if self.pending_ns is not None and now - self.pending_since > self.sc.lockstep_timeout_s:
+                missing = sorted(self.pending_missing - self.answers.get(self.pending_ns, set()))
+                print(f"fly: no answer from {', '.join(missing)} for t = {self.pending_ns * 1e-9:.3f} s within "
+                      f"{self.sc.lockstep_timeout_s:g} s; publishing the setpoints anyway", file=self.err)
+                self._answer(self.pending_ns, force=True)
             if self.lockstep and not self.ready and now - last_check > 0.1:
                 last_check = now
                 waiting = self._check_ready()
