@@ -244,3 +244,147 @@ def test_simulator_killed_controller_reports_stale_then_resumes(quad_rt, ros_env
     assert procs["ctl"].wait_for(r"state resumed", 5)
     assert not any("Traceback" in ln for ln in procs["ctl"].output())
     assert procs["ctl"].stop() == 0
+
+
+# ----------------------------------------------------------------------------- the logger
+def _bag_messages(path):
+    from flight_sim.bag.reader import BagReader
+    r = BagReader(path)
+    counts = {}
+    for m in r.messages():
+        counts[m.topic] = counts.get(m.topic, 0) + 1
+    return counts, list(r.problems)
+
+
+def _tree_digest(path):
+    h = hashlib.sha256()
+    for f in sorted(Path(path).rglob("*")):
+        if f.is_file():
+            h.update(str(f.relative_to(path)).encode())
+            h.update(f.read_bytes())
+    return h.hexdigest()
+
+
+def test_logger_killed_bag_readable_restart_writes_a_new_bag(ros_env, tmp_path):
+    sim = NodeProcess("simulator", _sim_args(), ros_env)
+    env = dict(ros_env)
+    # default bag name (flight_<date>_<time>) in the working directory, as a user starts it
+    logger = subprocess.Popen([str(VENV_BIN / "analysis")], cwd=tmp_path, env=env, stdout=subprocess.PIPE,
+                              stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    try:
+        end = time.monotonic() + 90
+        while time.monotonic() < end and not list(tmp_path.glob("flight_*/*.mcap")):
+            time.sleep(0.1)
+        bags = sorted(tmp_path.glob("flight_*"))
+        assert bags, "logger created no bag"
+        first = bags[0]
+        # let it record a few flush periods (0.5 s each) of 100 Hz odom
+        time.sleep(3.0)
+        os.kill(logger.pid, signal.SIGKILL)
+        logger.wait(timeout=10)
+        counts, problems = _bag_messages(first)
+        odom = sum(n for t, n in counts.items() if t.endswith("odom"))
+        print(f"\nFAULT logger killed: {first.name} readable, {odom} odom messages, problems: {problems}")
+        assert odom >= 100, counts          # >= 1 s of the 100 Hz state survived the kill
+        digest = _tree_digest(first)
+        # restart at once, same command line and directory
+        logger = subprocess.Popen([str(VENV_BIN / "analysis")], cwd=tmp_path, env=env, stdout=subprocess.PIPE,
+                                  stderr=subprocess.STDOUT, text=True, start_new_session=True)
+        end = time.monotonic() + 90
+        while time.monotonic() < end and len(list(tmp_path.glob("flight_*/*.mcap"))) < 2 and logger.poll() is None:
+            time.sleep(0.1)
+        time.sleep(2.0)
+        alive = logger.poll() is None
+        logger.send_signal(signal.SIGINT)
+        out, _ = logger.communicate(timeout=30)
+        bags = sorted(tmp_path.glob("flight_*"))
+        assert alive and len(bags) == 2, f"restart did not write a new bag ({[b.name for b in bags]}):\n{out}"
+        assert _tree_digest(first) == digest, "the first bag was modified by the restarted logger"
+        second = [b for b in bags if b != first][0]
+        counts2, problems2 = _bag_messages(second)
+        assert sum(n for t, n in counts2.items() if t.endswith("odom")) > 50, counts2
+        assert not problems2, problems2          # closed cleanly by SIGINT
+        assert logger.returncode == 0, out
+    finally:
+        if logger.poll() is None:
+            logger.kill()
+            logger.wait(timeout=10)
+        sim.stop()
+
+
+def test_logger_restart_with_an_existing_explicit_bag_name_overwrites_nothing(ros_env, tmp_path):
+    bag = tmp_path / "my_flight"
+    sim = NodeProcess("simulator", _sim_args(), ros_env)
+    try:
+        a = NodeProcess("analysis", ["-p", f"bag:={bag}"], ros_env)
+        assert a.wait_for(r"recording .*odom", 90), "\n".join(a.output()[-10:])
+        time.sleep(1.5)
+        a.kill9()
+        digest = _tree_digest(bag)
+        b = NodeProcess("analysis", ["-p", f"bag:={bag}"], ros_env)
+        recording = b.wait_for(r"recording .*odom", 30)
+        if not recording:
+            b.proc.wait(timeout=60)
+        if b.alive():
+            # accepted: it must have chosen another directory
+            b.stop()
+            others = [p for p in tmp_path.iterdir() if p != bag]
+            assert others, "restarted logger recorded into the existing bag"
+        else:
+            text = "\n".join(b.output())
+            assert b.proc.returncode != 0 and str(bag) in text and "exists" in text, text
+            assert "Traceback" not in text, text
+        assert _tree_digest(bag) == digest, "existing bag modified"
+    finally:
+        sim.stop()
+
+
+# ----------------------------------------------------------------------------- fly and signals
+def _processes_with_env(key, value):
+    """PIDs (not this process) whose environment has ``key=value`` (the test's unique ROS_DOMAIN_ID)."""
+    needle = f"{key}={value}".encode()
+    out = []
+    for d in Path("/proc").iterdir():
+        if not d.name.isdigit() or int(d.name) == os.getpid():
+            continue
+        try:
+            env = (d / "environ").read_bytes().split(b"\0")
+            state = (d / "stat").read_text().split(")")[-1].split()[0]
+        except (OSError, IndexError):
+            continue
+        if needle in env and state != "Z":
+            out.append(int(d.name))
+    return out
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_fly_stops_every_child_on_signal(ros_env, tmp_path, sig):
+    env = dict(ros_env)
+    env["FLIGHT_STACK_TEST_TAG"] = f"fly-{os.getpid()}-{int(sig)}"
+    fly = subprocess.Popen([str(VENV_BIN / "fly"), str(REPO / "config/scenarios/quad_hover_step.yaml"),
+                            "--duration", "600", "--log-dir", str(tmp_path / "logs")],
+                           env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    try:
+        end = time.monotonic() + 120
+        children = []
+        while time.monotonic() < end:
+            children = [p for p in _processes_with_env("FLIGHT_STACK_TEST_TAG", env["FLIGHT_STACK_TEST_TAG"])
+                        if p != fly.pid]
+            if len(children) >= 3 and any((tmp_path / "logs").rglob("*.mcap")):   # simulator, controller, analysis
+                break
+            time.sleep(0.2)
+        assert len(children) >= 3, f"fly did not start its nodes: {children}"
+        time.sleep(2.0)                                   # mid-flight
+        fly.send_signal(sig)
+        out, _ = fly.communicate(timeout=60)
+        left = _processes_with_env("FLIGHT_STACK_TEST_TAG", env["FLIGHT_STACK_TEST_TAG"])
+        print(f"\nFAULT fly {sig.name}: exit {fly.returncode}, {len(children)} children, left after exit: {left}")
+        assert not left, f"orphans left: {left}"
+        assert fly.returncode == 130, out[-2000:]         # fly's documented status for an interrupted run
+        assert "Traceback" not in out, out[-3000:]
+    finally:
+        if fly.poll() is None:
+            fly.kill()
+            fly.wait(timeout=10)
+        for p in _processes_with_env("FLIGHT_STACK_TEST_TAG", env["FLIGHT_STACK_TEST_TAG"]):
+            os.kill(p, signal.SIGKILL)
