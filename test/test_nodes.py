@@ -1,0 +1,333 @@
+"""Topic-level tests of the simulator and controller nodes (HIL style): the nodes run as subprocesses
+from the venv on a unique ROS_DOMAIN_ID with localhost discovery (``ros_env``); this test process is
+a *probe* node (in-process rclpy on its own context) that plays the lockstep participant, so every
+frame advances only when the test says so.  Waits are on events (a message with a given stamp, a
+service), each with an explicit wall-clock timeout; exit codes are checked after SIGINT/SIGTERM.
+
+References: REP-103 (ENU world, FLU body; yaw measured from east, counter-clockwise), the Etkin 747
+flight condition (40,000 ft = 12,192 m, level flight so the accelerometer reads +g up in FLU with the
+vehicle file's g = 9.81 m/s²), and the protocol of docs/topics.md.
+"""
+import math
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+rclpy = pytest.importorskip("rclpy")
+from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
+from nav_msgs.msg import Odometry  # noqa: E402
+from rcl_interfaces.msg import Parameter as ParameterMsg, ParameterType, ParameterValue  # noqa: E402
+from rcl_interfaces.srv import SetParameters  # noqa: E402
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
+from rosgraph_msgs.msg import Clock  # noqa: E402
+from sensor_msgs.msg import Imu, JointState  # noqa: E402
+from std_msgs.msg import Float64  # noqa: E402
+from std_srvs.srv import SetBool, Trigger  # noqa: E402
+
+VENV_BIN = Path(sys.executable).parent
+FRAME_NS = 10_000_000          # 100 Hz frames in every test here
+START_TIMEOUT_S = 90.0         # node start-up on a loaded 2-core machine (imports, trim, discovery)
+EVENT_TIMEOUT_S = 30.0
+
+
+def stamp_ns(stamp):
+    return stamp.sec * 1_000_000_000 + stamp.nanosec
+
+
+class Probe:
+    """In-process test node: records every state topic by stamp, answers lockstep frames on demand."""
+
+    def __init__(self, env, name="probe"):
+        self.ctx = rclpy.Context()
+        rclpy.init(context=self.ctx, domain_id=int(env["ROS_DOMAIN_ID"]))
+        self.node = rclpy.create_node(name, context=self.ctx)
+        self.executor = rclpy.executors.SingleThreadedExecutor(context=self.ctx)
+        self.executor.add_node(self.node)
+        rel = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
+        self.odom, self.imu, self.act, self.cmds, self.clock, self.diag = {}, {}, {}, [], [], []
+        n = self.node
+        n.create_subscription(Odometry, "odom", lambda m: self.odom.__setitem__(stamp_ns(m.header.stamp), m), rel)
+        n.create_subscription(Imu, "imu", lambda m: self.imu.__setitem__(stamp_ns(m.header.stamp), m), rel)
+        n.create_subscription(JointState, "actuators",
+                              lambda m: self.act.__setitem__(stamp_ns(m.header.stamp), dict(zip(m.name, m.position))), rel)
+        n.create_subscription(JointState, "actuator_cmd", self.cmds.append, rel)
+        n.create_subscription(Clock, "/clock", lambda m: self.clock.append(stamp_ns(m.clock)), 10)
+        n.create_subscription(DiagnosticArray, "/diagnostics", self.diag.append, 50)
+        self.pub_cmd = n.create_publisher(JointState, "actuator_cmd", rel)
+        self._sp = {}
+
+    def spin_until(self, predicate, timeout_s, what):
+        end = time.monotonic() + timeout_s
+        while time.monotonic() < end:
+            if predicate():
+                return
+            self.executor.spin_once(timeout_sec=0.05)
+        if predicate():
+            return
+        raise AssertionError(f"timed out after {timeout_s:g} s waiting for {what}")
+
+    def spin_for(self, seconds):
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            self.executor.spin_once(timeout_sec=0.02)
+
+    def wait_frame(self, t_ns, timeout_s=EVENT_TIMEOUT_S):
+        self.spin_until(lambda: t_ns in self.odom and t_ns in self.act, timeout_s, f"state frame t = {t_ns * 1e-9:.3f} s")
+        return self.odom[t_ns]
+
+    def answer(self, t_ns, names=(), values=(), frame_id="probe"):
+        m = JointState()
+        m.header.stamp.sec, m.header.stamp.nanosec = divmod(int(t_ns), 1_000_000_000)
+        m.header.frame_id = frame_id
+        m.name = list(names)
+        m.position = [float(v) for v in values]
+        self.pub_cmd.publish(m)
+
+    def setpoint(self, topic, value):
+        if topic not in self._sp:
+            qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+            self._sp[topic] = self.node.create_publisher(Float64, topic, qos)
+        self._sp[topic].publish(Float64(data=float(value)))
+
+    def call(self, srv_type, name, request, timeout_s=EVENT_TIMEOUT_S):
+        client = self.node.create_client(srv_type, name)
+        self.spin_until(client.service_is_ready, timeout_s, f"service {name}")
+        future = client.call_async(request)
+        self.spin_until(future.done, timeout_s, f"reply of {name}")
+        return future.result()
+
+    def set_param(self, node_name, name, value):
+        """SetParameters on ``node_name``; returns the SetParametersResult."""
+        pv = ParameterValue()
+        if isinstance(value, bool):
+            pv.type, pv.bool_value = ParameterType.PARAMETER_BOOL, value
+        elif isinstance(value, float):
+            pv.type, pv.double_value = ParameterType.PARAMETER_DOUBLE, value
+        elif isinstance(value, int):
+            pv.type, pv.integer_value = ParameterType.PARAMETER_INTEGER, value
+        else:
+            pv.type, pv.string_value = ParameterType.PARAMETER_STRING, value
+        req = SetParameters.Request(parameters=[ParameterMsg(name=name, value=pv)])
+        return self.call(SetParameters, f"/{node_name}/set_parameters", req).results[0]
+
+    def diag_values(self, status_name):
+        """key → value of the newest /diagnostics status named ``status_name``."""
+        for arr in reversed(self.diag):
+            for st in arr.status:
+                if st.name == status_name:
+                    return {kv.key: kv.value for kv in st.values}, st
+        return None, None
+
+    def events(self):
+        return [st.message for arr in self.diag for st in arr.status if st.name == "simulator: event"]
+
+    def close(self):
+        self.node.destroy_node()
+        self.executor.shutdown()
+        rclpy.shutdown(context=self.ctx)
+
+
+def start(exe, ros_args, env, log_dir):
+    log = open(Path(log_dir) / f"{exe}_{len(list(Path(log_dir).iterdir()))}.log", "w")
+    proc = subprocess.Popen([str(VENV_BIN / exe), "--ros-args", *ros_args], env=env, stdout=log,
+                            stderr=subprocess.STDOUT, text=True)
+    proc.log_path = log.name
+    return proc
+
+
+def stop(procs, sig=signal.SIGINT, timeout_s=30.0):
+    """Signal every process, wait, and return their exit codes (killing any that hang)."""
+    for p in procs:
+        if p.poll() is None:
+            p.send_signal(sig)
+    codes = []
+    for p in procs:
+        try:
+            codes.append(p.wait(timeout=timeout_s))
+        except subprocess.TimeoutExpired:
+            p.kill()
+            p.wait()
+            codes.append("hung")
+    return codes
+
+
+def log_text(proc):
+    return Path(proc.log_path).read_text()
+
+
+@pytest.fixture
+def probe_env(ros_env, monkeypatch):
+    monkeypatch.setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    return ros_env
+
+
+def enu_yaw_pitch_roll(o):
+    """(yaw, pitch, roll) [rad] of a ROS (x, y, z, w) quaternion, ZYX about the parent's axes (tf convention)."""
+    x, y, z, w = o.x, o.y, o.z, o.w
+    yaw = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+    pitch = math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
+    roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
+    return yaw, pitch, roll
+
+
+# ---------------------------------------------------------------------------------------------------
+def test_simulator_rep103_lockstep_failsafe_services_and_parameters(probe_env, tmp_path):
+    """One simulator (747 trimmed in a 20° right bank, heading 30°) with participants probe and ghost."""
+    sim = start("simulator", ["-p", "vehicle:=b747_cruise", "-p", "initial.bank_deg:=20.0",
+                              "-p", "initial.heading_deg:=30.0", "-p", "lockstep_controllers:=[probe, ghost]",
+                              "-p", "startup_timeout_s:=3.0", "-p", "lockstep_timeout_s:=2.0",
+                              "-p", "command_timeout_s:=0.05"], probe_env, tmp_path)
+    probe = Probe(probe_env)
+    try:
+        odom = probe.wait_frame(0, START_TIMEOUT_S)
+        # REP-103: world ENU 'odom', body FLU 'base_link'; altitude up; heading 30° from north = yaw 60°
+        # from east; right bank (φ > 0 about x_frd) is positive roll about x_flu; level-ish pitch.
+        assert odom.header.frame_id == "odom" and odom.child_frame_id == "base_link"
+        assert odom.pose.pose.position.z == pytest.approx(12192.0, abs=1e-6)
+        yaw, pitch, roll = enu_yaw_pitch_roll(odom.pose.pose.orientation)
+        assert math.degrees(yaw) == pytest.approx(60.0, abs=0.5)   # ψ = 30° at t = 0, ±β/turn geometry
+        assert math.degrees(roll) == pytest.approx(20.0, abs=0.5)
+        assert abs(math.degrees(pitch)) < 3.0
+        # body-frame twist in FLU: forward speed ≈ 235.9 m/s (Etkin u0), x_flu = x_frd
+        assert odom.twist.twist.linear.x == pytest.approx(235.9, abs=1.0)
+        # the accelerometer in a coordinated 20° turn reads n = 1/cos φ times g along the lift (body up)
+        probe.spin_until(lambda: 0 in probe.imu and probe.clock, EVENT_TIMEOUT_S, "imu and /clock of frame 0")
+        imu = probe.imu[0]
+        f = np.array([imu.linear_acceleration.x, imu.linear_acceleration.y, imu.linear_acceleration.z])
+        assert np.linalg.norm(f) == pytest.approx(9.81 / math.cos(math.radians(20.0)), rel=2e-3)
+        assert f[2] > 9.0
+        assert probe.clock and probe.clock[0] == 0
+
+        # frame 0: the ghost never answers -> reported by name after startup_timeout_s, then no longer awaited
+        probe.answer(0)
+        probe.spin_until(lambda: any("ghost" in e for e in probe.events()), 20.0, "a diagnostic naming ghost")
+        probe.wait_frame(FRAME_NS)
+        # without the probe's answer the simulator does not advance (negative case)
+        probe.spin_for(0.5)
+        assert 2 * FRAME_NS not in probe.odom
+
+        # a future stamp is a protocol error (counted for the sender), and does not advance the frame
+        probe.answer(5 * FRAME_NS)
+        probe.spin_until(lambda: (probe.diag_values("simulator: lockstep")[0] or {}).get("protocol_errors.probe") == "1",
+                         10.0, "protocol error counted for probe")
+        assert 2 * FRAME_NS not in probe.odom
+
+        # failsafe: elevator commanded once, then only empty answers -> after 50 ms back to neutral + WARN
+        neutral = probe.act[0]["elevator"]
+        probe.answer(FRAME_NS, ["elevator"], [neutral + 0.05])
+        t = FRAME_NS
+        for _ in range(3):
+            t += FRAME_NS
+            probe.wait_frame(t)
+            probe.answer(t)
+        assert probe.act[t]["elevator"] == pytest.approx(neutral + 0.05, abs=1e-12)   # held
+        for _ in range(4):
+            t += FRAME_NS
+            probe.wait_frame(t)
+            probe.answer(t)
+        t += FRAME_NS
+        probe.wait_frame(t)
+        assert probe.act[t]["elevator"] == pytest.approx(neutral, abs=1e-12)         # 70 ms > 50 ms
+        probe.spin_until(lambda: (probe.diag_values("simulator: failsafe")[0] or {}).get("channels") == "elevator",
+                         10.0, "failsafe diagnostic naming elevator")
+        probe.answer(t, ["elevator"], [neutral + 0.02])                                 # recovery
+        probe.wait_frame(t + FRAME_NS)
+        assert probe.act[t + FRAME_NS]["elevator"] == pytest.approx(neutral + 0.02, abs=1e-12)
+
+        # parameters: read-only and out-of-range values refused with a reason; a valid change accepted
+        res = probe.set_param("simulator", "rate_hz", 50.0)
+        assert not res.successful and res.reason
+        res = probe.set_param("simulator", "command_timeout_s", -1.0)
+        assert not res.successful and res.reason
+        assert probe.set_param("simulator", "command_timeout_s", 0.5).successful
+
+        # reset service: back to t = 0 and the initial state
+        reply = probe.call(Trigger, "/simulator/reset", Trigger.Request())
+        assert reply.success
+        probe.odom.clear()
+        probe.spin_until(lambda: 0 in probe.odom, EVENT_TIMEOUT_S, "state t = 0 after reset")
+        assert probe.odom[0].pose.pose.position.z == pytest.approx(12192.0, abs=1e-6)
+        assert sim.poll() is None, log_text(sim)
+    finally:
+        probe.close()
+        codes = stop([sim], signal.SIGTERM)
+    assert codes == [0], log_text(sim)
+
+
+def test_invalid_start_parameters_exit_2_with_a_reason(probe_env, tmp_path):
+    bad_vehicle = start("simulator", ["-p", "vehicle:=no_such_plane"], probe_env, tmp_path)
+    bad_gain = start("pitch_hold", ["-p", "pitch_hold.k:=1000.0"], probe_env, tmp_path)
+    bad_mode = start("simulator", ["-p", "mode:=warp"], probe_env, tmp_path)
+    try:
+        codes = [p.wait(timeout=START_TIMEOUT_S) for p in (bad_vehicle, bad_gain, bad_mode)]
+    finally:
+        stop([bad_vehicle, bad_gain, bad_mode])
+    assert codes == [2, 2, 2], [log_text(p) for p in (bad_vehicle, bad_gain, bad_mode)]
+    assert "no_such_plane" in log_text(bad_vehicle) and "b747_cruise" in log_text(bad_vehicle)  # known list
+    assert "pitch_hold.k" in log_text(bad_gain)
+    assert "warp" in log_text(bad_mode) and "lockstep" in log_text(bad_mode)
+
+
+def _run_bank(probe, frames, t_change=None, change=None):
+    """Drive frames 0..frames-1 (probe answers each after the controller did); returns aileron commands."""
+    ail = []
+    for k in range(frames):
+        t = k * FRAME_NS
+        probe.wait_frame(t)
+        probe.spin_until(lambda: any(stamp_ns(c.header.stamp) == t and c.header.frame_id == "roll_autopilot"
+                                     for c in probe.cmds[-5:]), EVENT_TIMEOUT_S, f"roll_autopilot answer t = {t}")
+        cmd = [c for c in probe.cmds if stamp_ns(c.header.stamp) == t and c.header.frame_id == "roll_autopilot"][-1]
+        ail.append(cmd.position[0])
+        if t_change is not None and t == t_change:
+            res = probe.set_param("roll_autopilot", *change)
+            assert res.successful, res.reason
+        probe.answer(t)
+    return np.array(ail)
+
+
+def test_live_gain_change_takes_effect_and_engage_service(probe_env, tmp_path):
+    sim = start("simulator", ["-p", "vehicle:=b747_cruise", "-p", "lockstep_controllers:=[probe, roll_autopilot]"],
+                probe_env, tmp_path)
+    ctl = start("roll_autopilot", ["-p", "wait_for_setpoint:=true"], probe_env, tmp_path)
+    probe = Probe(probe_env)
+    try:
+        probe.setpoint("/setpoint/roll", math.radians(2.0))
+        probe.wait_frame(0, START_TIMEOUT_S)
+        # out-of-range and invalid gains are refused with a reason, nothing changes
+        res = probe.set_param("roll_autopilot", "roll.k_phi", -1.0)
+        assert not res.successful and res.reason
+        res = probe.set_param("roll_autopilot", "roll.phi_ref_limit_rad", 3.0)
+        assert not res.successful and res.reason
+        n, k_change = 120, 40
+        run1 = _run_bank(probe, n)
+        assert probe.call(Trigger, "/simulator/reset", Trigger.Request()).success
+        probe.odom.clear()
+        probe.act.clear()
+        probe.cmds.clear()
+        run2 = _run_bank(probe, n, t_change=k_change * FRAME_NS, change=("roll.k_p", -6.0))
+        # identical before the change (deterministic lockstep, reset to the same state) ...
+        np.testing.assert_array_equal(run1[:k_change + 1], run2[:k_change + 1])
+        # ... bumpless at the change (the next command moves by no more than the run's own step-to-step) ...
+        step = np.max(np.abs(np.diff(run1[k_change - 5:k_change + 5])))
+        assert abs(run2[k_change + 1] - run2[k_change]) <= 3.0 * step + 1e-9
+        # ... and the larger inner gain changes the commands that follow
+        assert np.max(np.abs(run2[k_change + 10:] - run1[k_change + 10:])) > 1e-4, (run1, run2)
+        # disengaged: the node commands the trim aileron (neutral at t = 0) and keeps answering
+        trim = probe.act[0]["aileron"]
+        assert probe.call(SetBool, "/roll_autopilot/engage", SetBool.Request(data=False)).success
+        probe.answer(n * FRAME_NS)       # frame n was answered (engaged) before the request; n + 1 is not
+        t = (n + 1) * FRAME_NS
+        probe.wait_frame(t)
+        probe.spin_until(lambda: any(stamp_ns(c.header.stamp) == t and c.header.frame_id == "roll_autopilot"
+                                     for c in probe.cmds), EVENT_TIMEOUT_S, "answer while disengaged")
+        cmd = [c for c in probe.cmds if stamp_ns(c.header.stamp) == t and c.header.frame_id == "roll_autopilot"][-1]
+        assert cmd.position[0] == pytest.approx(trim, abs=1e-12)
+    finally:
+        probe.close()
+        codes = stop([ctl, sim])
+    assert codes == [0, 0], (log_text(ctl), log_text(sim))
