@@ -41,6 +41,9 @@ REPUBLISH_PERIOD_S = 0.25
 WATCHDOG_PERIOD_S = 0.02
 DIAG_PERIOD_S = 0.5
 FREE_RUN_BATCH_S = 0.01
+#: Depth below the ground plane (altitude 0 of NED) that counts as ground contact [m] (the plants have no
+#: ground model: below it the run is meaningless).
+GROUND_TOLERANCE_M = 0.01
 
 
 class SimulatorNode(Node):
@@ -100,6 +103,8 @@ class SimulatorNode(Node):
         self._events = []          # (level, message) raised since the last diagnostics publication
         self._future_reported = {}  # source -> wall time of its last "stamped in the future" event
         self._rejection_log = {}    # cause -> (wall time of its last log line, refusals since)
+        self._halted = None         # why the run was stopped (divergence, validity range, ground); None = running
+        self._x_last = self.sim.x.copy()
         self._last_failsafe = ()
         self._finished = False
         self._last_publish_wall = 0.0
@@ -231,6 +236,8 @@ class SimulatorNode(Node):
         late = sorted(b.timed_out)
         lvl = DiagnosticStatus.WARN if late else DiagnosticStatus.OK
         msg = f"timed out: {', '.join(late)}" if late else ("finished" if self._finished else "running")
+        if self._halted:
+            lvl, msg = DiagnosticStatus.ERROR, f"stopped: {self._halted}"
         lock_values = [("mode", sim.mode), ("t_s", f"{sim.t_s:.6f}"), ("frame", sim.frame_index),
                        ("waiting", ",".join(b.waiting)), ("timed_out", ",".join(late))]
         lock_values += [(f"timeouts.{n}", c) for n, c in sorted(b.timeout_counts.items())]
@@ -300,7 +307,45 @@ class SimulatorNode(Node):
         self._rejection_log[cause] = (now, 0)
         self.get_logger().warning(f"{text} [{count} refused for this cause since the last report]")
 
+    def _halt_reason(self):
+        """Why the run cannot go on from the current state, or None: the plant's validity range (fixed wing:
+        alpha, beta, Mach of the aerodynamic data, altitude of the atmosphere table) or ground contact."""
+        x = self.sim.x
+        check = getattr(self.built.plant, "check_validity", None)
+        if check is not None:
+            st = check(x)
+            if not st.ok:
+                return "left the model's validity range: " + "; ".join(st.reasons)
+        if x[2] > GROUND_TOLERANCE_M:
+            return f"ground contact: altitude {-x[2]:.3f} m"
+        return None
+
+    def _halt(self, reason):
+        """Stop advancing, keep the last finite state; the reason goes to the log and to /diagnostics (every
+        publication, until ~/reset or ~/retrim)."""
+        self._halted = f"{reason} at t = {self.sim.t_s:.6f} s; run stopped"
+        self.get_logger().error(self._halted)
+        self._event(DiagnosticStatus.ERROR, self._halted)
+        self.publish_diagnostics()
+
+    def _step_frame_checked(self, wall_s):
+        """advance_frame, then the halt checks; True if the run may go on."""
+        self._x_last[:] = self.sim.x
+        try:
+            self.sim.advance_frame(wall_s)
+        except FloatingPointError as exc:
+            self.sim.x[:] = self._x_last   # never publish a non-finite state
+            self._halt(f"numerical divergence: {str(exc).split(' at t = ')[0]}")
+            return False
+        reason = self._halt_reason()
+        if reason:
+            self._halt(reason)
+            return False
+        return True
+
     def _stopped(self):
+        if self._halted:
+            return True
         stop = self.built.stop_at_ns
         if stop > 0 and self.sim.t_ns >= stop:
             if not self._finished:
@@ -324,11 +369,7 @@ class SimulatorNode(Node):
                 break
 
     def _advance_one(self):
-        try:
-            self.sim.advance_frame(time.monotonic())
-        except FloatingPointError as exc:
-            self._event(DiagnosticStatus.ERROR, f"{exc}; resetting to the initial condition")
-            self.sim.reset()
+        self._step_frame_checked(time.monotonic())
         self._check_failsafe()
         self.publish_frame()
 
@@ -390,14 +431,12 @@ class SimulatorNode(Node):
                 return
             t0 = time.perf_counter()
             for _ in range(todo):
-                self.sim.advance_frame(now)
+                if not self._step_frame_checked(now):
+                    break
             self._rt_frames = due
             self._check_failsafe()
             self.publish_frame()
             self.sim.record_tick(time.perf_counter() - t0, period, late_ticks=todo - 1)
-        except FloatingPointError as exc:
-            self._event(DiagnosticStatus.ERROR, f"{exc}; resetting to the initial condition")
-            self.sim.reset()
         except Exception as exc:
             self.get_logger().error(f"realtime tick failed: {type(exc).__name__}: {exc}")
 
@@ -411,6 +450,7 @@ class SimulatorNode(Node):
         try:
             self.sim.reset()
             self._finished = False
+            self._halted = None
             self._restart_free_run()
             self._rt_start, self._rt_frames = None, 0
             self._last_failsafe = ()
@@ -427,6 +467,7 @@ class SimulatorNode(Node):
             x0, u0 = simcore.initial_state(self.built.plant, self.settings.initial)
             self.sim.reset(x0, u0)
             self._finished = False
+            self._halted = None
             self._restart_free_run()
             self._rt_start, self._rt_frames = None, 0
             self.publish_frame()
