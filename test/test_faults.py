@@ -388,3 +388,88 @@ def test_fly_stops_every_child_on_signal(ros_env, tmp_path, sig):
             fly.wait(timeout=10)
         for p in _processes_with_env("FLIGHT_STACK_TEST_TAG", env["FLIGHT_STACK_TEST_TAG"]):
             os.kill(p, signal.SIGKILL)
+
+
+# ----------------------------------------------------------------------------- divergence and validity range
+def _halt_case(ros_env, sim_args, command):
+    """Start the simulator, send ``command`` = (names, values) every 50 ms stamped with the latest state,
+    and return (node, observer, probe, halted diagnostic message) once the run reports it stopped."""
+    from sensor_msgs.msg import JointState
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+    node = NodeProcess("simulator", sim_args, ros_env)
+    probe = RosProbe(ros_env)
+    obs = Observer(probe)
+    pub = probe.node.create_publisher(JointState, "actuator_cmd", QoSProfile(depth=20, reliability=ReliabilityPolicy.RELIABLE))
+
+    def stopped():
+        return [d for d in obs.statuses("simulator: lockstep") if _level(d) == 2 and d.message.startswith("stopped:")]
+
+    end = time.monotonic() + 120
+    while time.monotonic() < end and not stopped() and node.alive():
+        if command is not None and obs.odom:
+            m = JointState()
+            m.header.frame_id = "test"
+            t = obs.odom[-1][0]
+            m.header.stamp.sec, m.header.stamp.nanosec = t // 10**9, t % 10**9
+            m.name, m.position = list(command[0]), [float(v) for v in command[1]]
+            pub.publish(m)
+        time.sleep(0.05)
+    halted = stopped()
+    return node, obs, probe, (halted[0].message if halted else None)
+
+
+def _check_halted(node, obs, message, expect):
+    assert message is not None, "the run never reported a stop:\n" + "\n".join(node.output()[-20:])
+    print(f"\nFAULT halt: {message}")
+    assert expect in message, message
+    assert node.alive(), "simulator died instead of stopping the run"
+    errors = [ln for ln in node.output() if "ERROR" in ln and expect in ln]
+    assert errors, "reason not in the log"
+    assert not any("Traceback" in ln for ln in node.output())
+    assert all(math.isfinite(z) for _, z, _ in obs.odom)
+    n, last = len(obs.odom), obs.odom[-1][0] if obs.odom else None
+    time.sleep(0.6)
+    assert all(t == last for t, _, _ in obs.odom[n:]), "sim time still advancing after the stop"
+
+
+def test_alpha_beyond_the_table_stops_the_run(ros_env):
+    # full nose-up elevator (b747_cruise.yaml: elevator min -22 deg; negative = trailing edge up) pitches the
+    # 747 beyond the data's alpha_max = 12 deg (validity section of the vehicle file)
+    node, obs, probe, msg = _halt_case(ros_env, ["-p", "vehicle:=b747_cruise", "-p", "mode:=realtime"],
+                                       (["elevator"], [math.radians(-22.0)]))
+    try:
+        _check_halted(node, obs, msg, "validity range")
+        assert "alpha" in msg and "12.0] deg" in msg, msg
+    finally:
+        probe.close()
+        assert node.stop() == 0
+
+
+def test_ground_contact_stops_the_run_and_reset_resumes(ros_env):
+    from std_srvs.srv import Trigger
+    # x500 0.5 m up with the rotors stopped falls to the ground in sqrt(2 h / g) = 0.32 s
+    node, obs, probe, msg = _halt_case(ros_env, _sim_args(extra=["-p", "initial.altitude_m:=0.5"]),
+                                       ([f"rotor_{i}" for i in range(4)], [0.0] * 4))
+    try:
+        _check_halted(node, obs, msg, "ground contact")
+        res = probe.call(Trigger, "/simulator/reset", Trigger.Request())
+        assert res is not None and res.success, res
+        n = len(obs.odom)
+        assert probe.wait(lambda: len(obs.odom) > n + 20 and obs.odom[-1][0] > obs.odom[n][0], 20), \
+            "reset did not resume the run"
+    finally:
+        probe.close()
+        assert node.stop() == 0
+
+
+def test_numerical_divergence_stops_the_run(ros_env):
+    # a finite but absurd initial body speed (1e160 m/s): drag ~ V^2 overflows to inf at the first step
+    state = [0.0, 0.0, -10.0, 1.0, 0.0, 0.0, 0.0, 1e160, 0.0, 0.0, 0.0, 0.0, 0.0, 600.0, 600.0, 600.0, 600.0]
+    args = _sim_args(extra=["-p", "initial.kind:=state", "-p", f"initial.state:={state}"])
+    node, obs, probe, msg = _halt_case(ros_env, args, None)
+    try:
+        _check_halted(node, obs, msg, "numerical divergence")
+    finally:
+        probe.close()
+        assert node.stop() == 0
