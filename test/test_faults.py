@@ -428,6 +428,7 @@ def _check_halted(node, obs, message, expect):
     assert errors, "reason not in the log"
     assert not any("Traceback" in ln for ln in node.output())
     assert all(math.isfinite(z) for _, z, _ in obs.odom)
+    time.sleep(0.3)                                    # the frame published with the stop arrives
     n, last = len(obs.odom), obs.odom[-1][0] if obs.odom else None
     time.sleep(0.6)
     assert all(t == last for t, _, _ in obs.odom[n:]), "sim time still advancing after the stop"
