@@ -16,6 +16,7 @@ What is measured and printed (``-s`` shows it; docs/NETWORK.md records the figur
 """
 import json
 import os
+import subprocess
 import sys
 import time
 
@@ -271,3 +272,112 @@ def test_lockstep_pingpong_under_one_percent_loss(veth, qos, tmp_path):
     if qos == "reliable+heartbeat10ms":
         assert res["stalls"] == 0, res          # no round needed the 0.25 s re-offer
         assert res["rtt_max_ms"] < 250.0, res
+
+
+# ----------------------------------------------------------------------------- the closed loop across the veth
+OBSERVER = r"""
+import json, sys, time, rclpy
+from nav_msgs.msg import Odometry
+from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+stop_s, budget_s = float(sys.argv[1]), float(sys.argv[2])
+rclpy.init()
+n = rclpy.create_node('netns_observer')
+od, timing, state = [], {}, {'finished': False, 'stopped': ''}
+def on_odom(m):
+    od.append((m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec, time.monotonic(), m.pose.pose.position.z))
+def on_diag(a):
+    for s in a.status:
+        if s.name == 'simulator: timing':
+            timing.update({k.key: k.value for k in s.values})
+        if s.name == 'simulator: lockstep':
+            state['finished'] = state['finished'] or s.message == 'finished'
+            if s.message.startswith('stopped'):
+                state['stopped'] = s.message
+n.create_subscription(Odometry, 'odom', on_odom, QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE))
+n.create_subscription(DiagnosticArray, '/diagnostics', on_diag, 50)
+end = time.monotonic() + budget_s
+while time.monotonic() < end and not od:          # frame 0 (the simulator waits for the controller)
+    rclpy.spin_once(n, timeout_sec=0.05)
+print('READY', flush=True)
+while time.monotonic() < end and not state['finished'] and not state['stopped']:
+    rclpy.spin_once(n, timeout_sec=0.05)
+t0 = next((w for t, w, _ in od if t >= 0.5), None)
+t1 = next((w for t, w, _ in od if t >= stop_s - 1e-9), None)
+z = [z for t, _, z in od if t >= 0.5]
+print('RESULT ' + json.dumps({'finished': state['finished'], 'stopped': state['stopped'],
+      'last_t_s': od[-1][0] if od else 0.0, 'frames_per_s': (stop_s - 0.5) / 0.01 / (t1 - t0) if t0 and t1 else 0.0,
+      'z_min': min(z) if z else None, 'z_max': max(z) if z else None, 'latency_p50_ms': timing.get('latency_p50_ms'),
+      'latency_p99_ms': timing.get('latency_p99_ms'), 'latency_max_ms': timing.get('latency_max_ms')}), flush=True)
+"""
+
+
+def _closed_loop(veth, stop_s, extra_env=None, loss=0.0, budget_s=90.0):
+    """Simulator (+ observer) in namespace a, quad_controller in b; lockstep until ``stop_s`` of sim time."""
+    env = _env(next_domain_id())
+    env.update(extra_env or {})
+    bin_dir = os.path.dirname(PY)
+    if loss:
+        veth.add_loss("a", loss)
+        veth.add_loss("b", loss)
+    before = veth.counters("a")
+    sim = veth.popen("a", [os.path.join(bin_dir, "simulator"), "--ros-args", "-p", "vehicle:=x500",
+                           "-p", "mode:=lockstep", "-p", "lockstep_controllers:=[quad_controller]",
+                           "-p", "initial.altitude_m:=10.0", "-p", f"stop_at_s:={stop_s}",
+                           "-p", "lockstep_timeout_s:=10.0"], env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    obs = veth.popen("a", [PY, "-c", OBSERVER, str(stop_s), str(budget_s)], env)
+    assert nu.wait_for_line(obs, "READY", 60), "observer saw no frame 0"
+    ctl = veth.popen("b", [os.path.join(bin_dir, "quad_controller"), "--ros-args", "-p", "vehicle:=x500"], env,
+                     stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    out, err = obs.communicate(timeout=budget_s + 60)
+    line = next((ln for ln in out.splitlines() if ln.startswith("RESULT ")), None)
+    assert line, (out, err)
+    res = json.loads(line[len("RESULT "):])
+    res["bytes_a_to_b"] = veth.counters("a")["tx_bytes"] - before["tx_bytes"]
+    res["bytes_b_to_a"] = veth.counters("a")["rx_bytes"] - before["rx_bytes"]
+    res["dropped"] = veth.dropped("a") + veth.dropped("b") if loss else 0
+    for p in (ctl, sim):
+        p.send_signal(2)
+        try:
+            p.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            p.kill()
+    return res
+
+
+def test_lockstep_closed_loop_across_veth(veth):
+    """The simulator waits every frame for quad_controller, which runs in the other namespace: the loop
+    closes only through DDS over the veth.  The x500 must hold its 10 m hover (within 5 cm: the trimmed
+    hover is an equilibrium of the controlled plant) and every frame's answer must cross the link."""
+    stop_s = 4.0
+    res = _closed_loop(veth, stop_s)
+    print(f"\nNETNS closed loop lockstep (x500 + quad_controller across the veth): {res['frames_per_s']:.0f} frames/s "
+          f"({res['frames_per_s'] * 0.01:.2f}x real time), state->command latency p50 {res['latency_p50_ms']} ms "
+          f"p99 {res['latency_p99_ms']} ms, {res['bytes_a_to_b'] / (stop_s * 100):.0f} B/frame sim->ctl, "
+          f"{res['bytes_b_to_a'] / (stop_s * 100):.0f} B/frame ctl->sim")
+    assert res["finished"], res
+    assert abs(res["last_t_s"] - stop_s) < 1e-9, res
+    assert 9.95 <= res["z_min"] and res["z_max"] <= 10.05, res
+    # odom + imu + air data + actuators + euler + rates + rotors >= 7 samples/frame of >= 60 B each
+    assert res["bytes_a_to_b"] > stop_s * 100 * 400, res
+    assert res["bytes_b_to_a"] > stop_s * 100 * 60, res     # one JointState answer per frame
+
+
+@pytest.mark.skipif(not nu.iptables_status()[0], reason=nu.iptables_status()[1])
+@pytest.mark.parametrize("profile", ["default", "heartbeat10ms"])
+def test_lockstep_closed_loop_under_loss(veth, tmp_path, profile):
+    """1 % random loss each way.  The loop must still finish (reliable QoS + the simulator's re-offer);
+    the figure of merit is the throughput, printed for docs/NETWORK.md."""
+    extra = {}
+    if profile == "heartbeat10ms":
+        xml = tmp_path / "fastdds_lossy_link.xml"
+        xml.write_text(nu.FASTDDS_LOSSY_LINK_XML)
+        extra["FASTRTPS_DEFAULT_PROFILES_FILE"] = str(xml)
+    stop_s = 2.0
+    res = _closed_loop(veth, stop_s, extra_env=extra, loss=0.01, budget_s=150.0)
+    print(f"\nNETNS closed loop lockstep, 1% loss, {profile}: {res['frames_per_s']:.0f} frames/s, latency p50 "
+          f"{res['latency_p50_ms']} ms p99 {res['latency_p99_ms']} ms max {res['latency_max_ms']} ms, "
+          f"{res['dropped']} packets dropped")
+    assert res["finished"], res
+    assert res["dropped"] > 0
+    assert 9.95 <= res["z_min"] and res["z_max"] <= 10.05, res
