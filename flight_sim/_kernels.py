@@ -18,9 +18,15 @@ Reuse by the vehicle models
 A vehicle writes its right-hand side as a kernel ``rhs(t, x, u, params, out)`` (``params`` any
 numba-typeable value: a tuple of floats and float64 arrays) that computes its forces and moments and
 calls :func:`rigid_body_derivatives` for the first 13 states; :func:`make_rk4_step` then builds a
-compiled RK4 step for it.  A vehicle whose force model stays in Python uses
+compiled RK4 step for it (not cacheable, see there; the vehicle modules therefore write their cached
+RK4 step out at module level).  A vehicle whose force model stays in Python uses
 :class:`flight_sim.integrate.RK4` with a Python ``rhs`` that calls :func:`rigid_body_derivatives`
 (itself compiled), which is the simpler and still fast path.
+
+Cache caveat: numba's on-disk cache checks only the source file of the cached function itself, not of
+the kernels it calls.  After editing a kernel here, delete the ``*.nbi``/``*.nbc`` files of the
+calling modules (``flight_sim/__pycache__``, ``flight_control/__pycache__``) or they keep running the
+old compiled code.
 """
 import math
 import os
@@ -125,6 +131,27 @@ def rigid_body_derivatives_py(x, force_frd, moment_frd, mass_kg, inertia, inerti
     return out
 
 
+def ned_to_frd_py(x, v_n, v_e, v_d):
+    """FRD components (x, y, z) of the NED vector (v_n, v_e, v_d), rotated by R_E^B of the attitude
+    quaternion ``x[3:7]`` ([w, x, y, z], FRD from NED; ``frames.dcm_frd_from_ned``).  Used by the
+    vehicle kernels for the wind in body axes (v_air = v_frd − R_E^B w_ned)."""
+    q0 = x[3]
+    q1 = x[4]
+    q2 = x[5]
+    q3 = x[6]
+    r11 = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
+    r12 = 2.0 * (q1 * q2 + q0 * q3)
+    r13 = 2.0 * (q1 * q3 - q0 * q2)
+    r21 = 2.0 * (q1 * q2 - q0 * q3)
+    r22 = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3
+    r23 = 2.0 * (q2 * q3 + q0 * q1)
+    r31 = 2.0 * (q1 * q3 + q0 * q2)
+    r32 = 2.0 * (q2 * q3 - q0 * q1)
+    r33 = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
+    return (r11 * v_n + r12 * v_e + r13 * v_d, r21 * v_n + r22 * v_e + r23 * v_d,
+            r31 * v_n + r32 * v_e + r33 * v_d)
+
+
 def normalize_quaternion_py(x):
     """Divide ``x[3:7]`` (the attitude quaternion) by its norm, in place; returns ``x``."""
     n = math.sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6])
@@ -164,6 +191,7 @@ rk4_stage = _jit(rk4_stage_py)
 rk4_combine = _jit(rk4_combine_py)
 rigid_body_derivatives = _jit(rigid_body_derivatives_py)
 normalize_quaternion = _jit(normalize_quaternion_py)
+ned_to_frd = _jit(ned_to_frd_py)
 # The fallback must call the fallback derivative, the compiled one the compiled derivative; the
 # global name ``rigid_body_derivatives`` inside ``constant_force_rhs_py`` resolves to the compiled one
 # when numba is on, which is what the compiled rhs wants.  The pure-Python reference is built below.

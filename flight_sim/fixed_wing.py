@@ -227,25 +227,7 @@ def sd_plant_rhs_py(t, x, u, params, out):
     aero_out = work[0:12]
     force = work[12:15]
     moment = work[15:18]
-    q0 = x[3]
-    q1 = x[4]
-    q2 = x[5]
-    q3 = x[6]
-    r13 = 2.0 * (q1 * q3 - q0 * q2)
-    r23 = 2.0 * (q2 * q3 + q0 * q1)
-    r33 = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
-    r11 = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
-    r12 = 2.0 * (q1 * q2 + q0 * q3)
-    r21 = 2.0 * (q1 * q2 - q0 * q3)
-    r22 = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3
-    r31 = 2.0 * (q1 * q3 + q0 * q2)
-    r32 = 2.0 * (q2 * q3 - q0 * q1)
-    wn = cst[C_WN]
-    we = cst[C_WE]
-    wd = cst[C_WD]
-    wfx = r11 * wn + r12 * we + r13 * wd
-    wfy = r21 * wn + r22 * we + r23 * wd
-    wfz = r31 * wn + r32 * we + r33 * wd
+    wfx, wfy, wfz = _kernels.ned_to_frd(x, cst[C_WN], cst[C_WE], cst[C_WD])  # steady wind in FRD
     ua = x[7] - wfx
     va = x[8] - wfy
     wa = x[9] - wfz
@@ -310,7 +292,12 @@ sd_plant_rhs = _kernels._jit(sd_plant_rhs_py)
 
 def _sd_rk4_step_src(t, x, u, params, dt, work):
     """One RK4 step of the stability-derivative plant, x in place (same algorithm as
-    :class:`flight_sim.integrate.RK4` + quaternion renormalization); ``work`` is (5, 13)."""
+    :class:`flight_sim.integrate.RK4` + quaternion renormalization); ``work`` is (5, 13).
+
+    Written out over :func:`sd_plant_rhs` rather than built by :func:`flight_sim._kernels.make_rk4_step`
+    because numba caches only module-level functions calling fixed kernels; the factory's closure would
+    recompile (seconds) at every simulator start.
+    """
     n = x.shape[0]
     k1 = work[0]
     k2 = work[1]

@@ -49,30 +49,19 @@ disables it); ``*_py`` are the interpreted twins the tests compare against.  Rot
 and the seed corrections are also in docs/quadrotor.md.
 """
 import math
-import os
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from flight_sim import frames, rigid_body
+from flight_sim import _kernels, frames, rigid_body
 from flight_sim.config import ConfigError
 from flight_sim.constants import G0
 from flight_sim.integrate import RK4
 
-try:  # numba is optional: without it the kernels below run as plain Python (same source).
-    import numba
-
-    HAVE_NUMBA = os.environ.get("FLIGHT_SIM_JIT", "1") != "0"
-except ImportError:  # pragma: no cover - depends on the install
-    numba = None
-    HAVE_NUMBA = False
-
-
-def jit(fn):
-    """Compile ``fn`` with numba (no fastmath: results equal the Python source to round-off), else return it."""
-    if HAVE_NUMBA:
-        return numba.njit(cache=True, fastmath=False, error_model="numpy")(fn)
-    return fn
+#: True when the kernels below are numba-compiled (one switch for the project: :mod:`flight_sim._kernels`).
+HAVE_NUMBA = _kernels.HAVE_NUMBA
+#: Compile a kernel with the project's deterministic numba options (:func:`flight_sim._kernels._jit`).
+jit = _kernels._jit
 
 N_ROTORS = 4
 STATE_NAMES = rigid_body.STATE_NAMES + tuple(f"omega_rotor_{i}" for i in range(N_ROTORS))
@@ -279,6 +268,13 @@ def quad_rhs_py(t, x, u, prm, out):
 
     The equations of :mod:`flight_sim.rigid_body` specialised to a diagonal inertia, with the rotor
     forces f_i = k_f ω_i|ω_i| through the mixer, drag −ν V_a v_a and −μ|ω|ω, and the motor lag.
+
+    Why not :func:`flight_sim._kernels.rigid_body_derivatives`: calling it (with the inertia as views
+    of ``prm`` and a force/moment scratch) was measured 2.5× slower for the whole fused closed-loop
+    step (1.0 µs against 0.41 µs on the bench machine; the kernel itself 200 ns against 30 ns): each
+    array view and argument costs reference counting in the compiled call, which the specialised
+    scalar form avoids.  ``test_quadrotor.py`` checks this kernel against
+    :func:`flight_sim.rigid_body.derivatives` (the general form), so the two cannot drift apart.
     """
     q0 = x[3]
     q1 = x[4]
@@ -355,42 +351,19 @@ def quad_rhs_py(t, x, u, prm, out):
 QUAT_NORM_GAIN = rigid_body.QUAT_NORM_GAIN
 quad_rhs = jit(quad_rhs_py)
 
-
-def _make_rk4_step(rhs):
-    def step(t, x, u, prm, dt, work):
-        """One RK4 step of ``x`` (17,) in place, u held; ``work`` float64 (5, 17); quaternion renormalized."""
-        k1 = work[0]
-        k2 = work[1]
-        k3 = work[2]
-        k4 = work[3]
-        xs = work[4]
-        h2 = 0.5 * dt
-        rhs(t, x, u, prm, k1)
-        for i in range(17):
-            xs[i] = x[i] + h2 * k1[i]
-        rhs(t + h2, xs, u, prm, k2)
-        for i in range(17):
-            xs[i] = x[i] + h2 * k2[i]
-        rhs(t + h2, xs, u, prm, k3)
-        for i in range(17):
-            xs[i] = x[i] + dt * k3[i]
-        rhs(t + dt, xs, u, prm, k4)
-        c = dt / 6.0
-        for i in range(17):
-            x[i] += c * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i])
-        n = math.sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6])
-        for i in range(3, 7):
-            x[i] /= n
-        return x
-
-    return step
-
-
-#: Reference (uncompiled) RK4 step over :func:`quad_rhs_py`.
-quad_rk4_step_py = _make_rk4_step(quad_rhs_py)
+#: Reference (uncompiled) RK4 step over :func:`quad_rhs_py` (the factory's algorithm).
+quad_rk4_step_py = _kernels.make_rk4_step(quad_rhs_py, compiled=False)
 
 
 def _quad_rk4_step_src(t, x, u, prm, dt, work):
+    """One RK4 step of ``x`` (17,) in place, u held; ``work`` float64 (5, 17); quaternion renormalized.
+
+    The algorithm of :func:`flight_sim._kernels.make_rk4_step`, written out at module level over
+    :func:`quad_rhs` because numba caches (``cache=True``) only module-level functions that call fixed
+    kernels: a step built by the factory (a closure over its rhs) recompiles in every process, a few
+    seconds at each simulator start.
+    """
+    n = x.shape[0]
     k1 = work[0]
     k2 = work[1]
     k3 = work[2]
@@ -398,21 +371,19 @@ def _quad_rk4_step_src(t, x, u, prm, dt, work):
     xs = work[4]
     h2 = 0.5 * dt
     quad_rhs(t, x, u, prm, k1)
-    for i in range(17):
+    for i in range(n):
         xs[i] = x[i] + h2 * k1[i]
     quad_rhs(t + h2, xs, u, prm, k2)
-    for i in range(17):
+    for i in range(n):
         xs[i] = x[i] + h2 * k2[i]
     quad_rhs(t + h2, xs, u, prm, k3)
-    for i in range(17):
+    for i in range(n):
         xs[i] = x[i] + dt * k3[i]
     quad_rhs(t + dt, xs, u, prm, k4)
     c = dt / 6.0
-    for i in range(17):
+    for i in range(n):
         x[i] += c * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i])
-    n = math.sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6])
-    for i in range(3, 7):
-        x[i] /= n
+    _kernels.normalize_quaternion(x)
     return x
 
 
