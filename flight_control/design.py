@@ -33,8 +33,10 @@ import numpy as np
 from flight_control import closed_loop as cl
 from flight_control.autopilot import (AirspeedHoldGains, AltitudeHoldGains, HeadingHoldGains, PitchHoldGains,
                                       PitchSASGains, RollGains, YawDamperGains)
+from flight_sim.constants import FT
 
-FT_M = 0.3048  # international foot [m] (exact)
+#: International foot [m] (exact; flight_sim.constants.FT).
+FT_M = FT
 
 # Seed 001 "B747 longitudinal" (English units: u, w [ft/s], q [rad/s], θ [rad]; δe [rad], δt [-]).
 A_LON_SEED = np.array([[-0.006868, 0.01395, 0.0, -32.2],

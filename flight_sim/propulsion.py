@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from flight_sim.constants import G0_SEED
+from flight_sim.constants import G0_SEED, RHO0_SL
 
 
 def _finite(name, value):
@@ -113,7 +113,7 @@ class ThrottleThrust:
     """
 
     max_thrust_n: float
-    rho_ref_kgpm3: float = 1.225
+    rho_ref_kgpm3: float = RHO0_SL
     density_exponent: float = 0.0
     offset_z_m: float = 0.0
     throttle_min: float = 0.0
@@ -188,7 +188,7 @@ def load(reader):
         return RocketThrust(**kw, **common)
     kw = dict(
         max_thrust_n=reader.number("max_thrust_n", min=0.0, min_exclusive=True),
-        rho_ref_kgpm3=reader.number("rho_ref_kgpm3", 1.225, min=0.0, min_exclusive=True),
+        rho_ref_kgpm3=reader.number("rho_ref_kgpm3", RHO0_SL, min=0.0, min_exclusive=True),
         density_exponent=reader.number("density_exponent", 0.0, min=0.0, max=2.0),
     )
     reader.finish()

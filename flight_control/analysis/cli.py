@@ -25,6 +25,8 @@ import sys
 
 import numpy as np
 
+from flight_sim.constants import G0
+
 FORMS = ("full", "etkin-lon", "etkin-lat", "seed000")
 
 
@@ -138,7 +140,7 @@ def _linear(args, plant=None):
         plant = plant or _plant(args)
         point = _trim_point(plant, args)
         form = getattr(args, "form", "full")
-        g = getattr(plant, "g", 9.80665)
+        g = getattr(plant, "g", G0)
         if form == "seed000":
             model = _normalized_seed000(linearize.seed000_longitudinal(plant, point))
         else:
