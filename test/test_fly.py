@@ -54,6 +54,15 @@ def _user_bank_scenario(duration_s):
     return doc
 
 
+def _bank_entry_only(doc):
+    """Keep the bank-entry and sideslip criteria, the entry window cut to 1..11 s (settling < 10 s
+    needs no more), so the run can stop at 11 s."""
+    crit = {c["name"]: c for c in doc["criteria"]}
+    crit["bank_in"]["until_s"] = 11.0
+    doc["criteria"] = [crit["bank_in"], crit["sideslip"]]
+    return doc
+
+
 # ------------------------------------------------------------------------------------------ tests
 def test_bad_scenario_exits_2_naming_file_and_key(ros_env, tmp_path):
     doc = _user_bank_scenario(5.0)
@@ -87,9 +96,8 @@ def test_node_that_dies_gives_exit_3(ros_env, tmp_path):
 def test_user_controller_replaces_roll_autopilot_and_lockstep_is_deterministic(ros_env, tmp_path):
     """Issue 6: replacing ``roll_autopilot`` by a user's node (this file) works with no other change: the
     30° bank entry meets the issue-5 values (settles within 10 s in the ±5 % band, overshoot < 10 %,
-    |β| < 2°; the roll-out is cut off by the shortened run and reported SKIP); two lockstep runs give
-    bit-identical state sequences."""
-    path = _write(tmp_path, "user_bank", _user_bank_scenario(21.0))
+    |β| < 2°); two lockstep runs give bit-identical state sequences."""
+    path = _write(tmp_path, "user_bank", _bank_entry_only(_user_bank_scenario(11.0)))
     recs = []
     for k in range(2):
         npz = tmp_path / f"run{k}.npz"
@@ -100,7 +108,7 @@ def test_user_controller_replaces_roll_autopilot_and_lockstep_is_deterministic(r
     assert rows == {("bank_in", "overshoot"): "PASS", ("bank_in", "settling_time"): "PASS",
                     ("sideslip", "max_abs"): "PASS"}
     a, b = recs
-    assert a["t_s"].size == b["t_s"].size == 2101           # 0..21 s at 100 Hz, no frame lost
+    assert a["t_s"].size == b["t_s"].size == 1101           # 0..11 s at 100 Hz, no frame lost
     assert a["t_s"][0] == 0.0
     np.testing.assert_array_equal(a["x"], b["x"])
     phi = np.degrees(a["data"][:, 0])
@@ -133,7 +141,7 @@ def test_every_scenario_meets_its_acceptance_criteria(ros_env, path):
                       if c.get("executable") and not _module_exists(c["executable"])]
     if module_missing:
         pytest.skip(f"controller node(s) {', '.join(module_missing)} not implemented yet (issue 6, engineer F)")
-    duration = SHORT_DURATION.get(path.stem)
+    duration = None if os.environ.get("FLY_FULL") == "1" else SHORT_DURATION.get(path.stem)
     args = [str(path)] + (["--duration", str(duration)] if duration else [])
     r = _fly(args, ros_env, 300.0)
     print(r.stdout)
@@ -142,8 +150,8 @@ def test_every_scenario_meets_its_acceptance_criteria(ros_env, path):
 
 
 #: Scenarios flown shorter in the suite to keep it within its time budget (criteria whose window ends
-#: later are reported SKIP by fly; those windows are checked by the full-length runs, docs/scenarios.md).
-SHORT_DURATION = {"b747_bank_turn": 21.0, "b747_altitude_heading": 20.0, "quad_square": 31.0}
+#: later are reported SKIP by fly); ``FLY_FULL=1`` flies them in full (results in docs/scenarios.md).
+SHORT_DURATION = {"b747_bank_turn": 21.0, "b747_altitude_heading": 15.0, "quad_square": 31.0}
 
 
 # ------------------------------------------------------------------------------------------ helpers

@@ -71,8 +71,6 @@ _AIR, _ODOM = 1, 2
 _COMPLETE = _AIR | _ODOM
 
 _PR_SET_PDEATHSIG = 1
-#: The simulator's ``startup_timeout_s`` unless the scenario sets it [s] (its maximum).
-SIM_STARTUP_TIMEOUT_S = 3600.0
 #: Wall time a setpoint publication may take to be acknowledged by every subscriber [s].
 ACK_TIMEOUT_S = 5.0
 #: Wall time between "the recorder subscribes to every state topic" and the first lockstep answer [s].
@@ -148,13 +146,9 @@ def build_processes(scenario, run_dir, bin_dir, log_dir=None, bag_path=None):
     run_dir = Path(run_dir)
     bin_dir = Path(bin_dir)
     procs = []
-    # The launcher supervises start-up itself (its own start-up timeout, then the stall timeout), so the
-    # simulator may wait long for the first answers unless the scenario says otherwise.
     sim_params = [("vehicle", scenario.vehicle), ("mode", scenario.mode),
                   ("lockstep_timeout_s", float(scenario.lockstep_timeout_s)),
                   ("stop_at_s", float(scenario.duration_s))]
-    if scenario.simulator_parameter("startup_timeout_s") is None:
-        sim_params.append(("startup_timeout_s", SIM_STARTUP_TIMEOUT_S))
     sim_params += list(scenario.simulator_parameters)
     if scenario.mode == "lockstep":
         sim_params.append(("lockstep_controllers", [c.participant for c in scenario.controllers if c.lockstep] + ["fly"]))
@@ -444,8 +438,9 @@ class _Runner:
             return
         if self.offsets is None:
             self.offsets = {s.name: s.offsets(row[1]) for s in self.sc.setpoints}
-        self.last_t_ns = max(self.last_t_ns, t_ns)
-        self.last_progress = time.monotonic()
+        if t_ns > self.last_t_ns:          # progress = a new frame (not frame 0 offered again)
+            self.last_t_ns = t_ns
+            self.last_progress = time.monotonic()
         if self.lockstep:
             if self.ready:
                 self._answer(t_ns)
