@@ -37,22 +37,9 @@ def jacobians(f, x0, u0, rel_step=1e-6, abs_step=1e-6):
     """
     x0 = np.asarray(x0, dtype=float)
     u0 = np.asarray(u0, dtype=float)
-    n, m = x0.size, u0.size
-    hx = _steps(x0, rel_step, abs_step) * np.ones(n)
-    hu = _steps(u0, rel_step, abs_step) * np.ones(m)
-    a = np.empty((n, n))
-    b = np.empty((n, m))
-    for i in range(n):
-        xp, xm = x0.copy(), x0.copy()
-        xp[i] += hx[i]
-        xm[i] -= hx[i]
-        a[:, i] = (np.asarray(f(xp, u0)) - np.asarray(f(xm, u0))) / (2.0 * hx[i])
-    for j in range(m):
-        up, um = u0.copy(), u0.copy()
-        up[j] += hu[j]
-        um[j] -= hu[j]
-        b[:, j] = (np.asarray(f(x0, up)) - np.asarray(f(x0, um))) / (2.0 * hu[j])
-    return a, b
+    hx = _steps(x0, rel_step, abs_step) * np.ones(x0.size)
+    hu = _steps(u0, rel_step, abs_step) * np.ones(u0.size)
+    return _jac(lambda x, u: np.asarray(f(x, u)), x0, u0, hx, hu, x0.size)
 
 
 def jacobians_checked(f, x0, u0, rel_step=1e-6, abs_step=1e-6, factor=4.0):
@@ -513,6 +500,8 @@ def linearize(plant, point, outputs=("airspeed", "alpha", "beta", "gamma", "gamm
 
 
 def _jac(f, x0, u0, hx, hu, p):
+    """Central differences of ``f(x, u) -> (p,)`` at (x0, u0) with per-variable steps ``hx`` (n,), ``hu`` (m,);
+    returns (∂f/∂x (p, n), ∂f/∂u (p, m))."""
     n, m = x0.size, u0.size
     a = np.empty((p, n))
     b = np.empty((p, m))
