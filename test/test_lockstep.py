@@ -11,7 +11,7 @@ answers each frame as soon as it has recorded it.
   ``roll_autopilot`` with the seed-001 law δa = k_p (k_φ (φ_r − φ) − p), k_p = −3, k_φ = 1.5 of
   config/gains/b747_autopilot.yaml) works with no other change: the simulator's configuration and the
   other controllers are untouched, and the aircraft holds the commanded 10° bank (seed 001: the outer
-  loop's steady-state gain is 1; tolerance 1° after 10 s, the roll settles in < 10 s, issue 5).
+  loop's steady-state gain is 1; tolerance 1° after 8 s, the roll settles in < 10 s, issue 5).
 """
 import math
 import signal
@@ -114,10 +114,10 @@ def test_fresh_runs_are_identical_decimation_holds_and_a_user_roll_controller_pl
         roll = ctls[-1]
         assert stop([roll]) == [0], log_text(roll)
         probe.user_roll = True
-        probe.stop_ns = 1000 * FRAME_NS
+        probe.stop_ns = 800 * FRAME_NS
         probe.rows.clear()
         assert probe.call(Trigger, "/simulator/reset", Trigger.Request()).success
-        states = _fly(probe, 1001, "user-controlled 10 s bank")
+        states = _fly(probe, 801, "user-controlled 8 s bank")
         qw, qx, qy, qz = states[:, 3], states[:, 4], states[:, 5], states[:, 6]
         phi = np.arctan2(2 * (qw * qx + qy * qz), 1 - 2 * (qx * qx + qy * qy))
         assert abs(phi[-1] - BANK_RAD) < math.radians(1.0), math.degrees(phi[-1])

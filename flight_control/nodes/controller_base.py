@@ -2,9 +2,11 @@
 
 A controller node
 
-* subscribes to the simulator's ``odom``, ``aero/air_data`` and ``actuators`` (reliable, depth 20) and
-  steps only when all three of one stamp t_k have arrived (so it sees one consistent sample, whatever
-  the arrival order);
+* subscribes to the simulator's ``aero/state`` (sensor_msgs/JointState, reliable, depth 20): one message
+  per frame with the NED/FRD rigid-body state, the air data and the applied actuators of stamp t_k, so
+  each frame costs one delivery and one wake-up, and the sample is consistent by construction (an
+  earlier version assembled it from ``odom`` + ``aero/air_data`` + ``actuators``: three deliveries per
+  frame and controller, which made lockstep 2-3 times slower);
 * subscribes to its setpoint topics (std_msgs/Float64, or geometry_msgs/PointStamped for the quadrotor;
   reliable, transient-local depth 1 so a late joiner gets the present value), created before the state
   subscriptions;
@@ -36,7 +38,6 @@ import numpy as np
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-from nav_msgs.msg import Odometry
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 from std_srvs.srv import SetBool
@@ -51,8 +52,7 @@ STATE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=20, reliability=Re
 SETPOINT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
                           durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
-_ODOM, _AIR, _ACT = 1, 2, 4
-_COMPLETE = _ODOM | _AIR | _ACT
+_COMPLETE = 1  # one aero/state message is a complete sample
 
 
 @dataclass(frozen=True)
@@ -171,9 +171,11 @@ class ControllerNode(Node):
             else:
                 self.create_subscription(Float64, s.topic, self._setpoint_cb(s), SETPOINT_QOS)
         self.pub_cmd = self.create_publisher(JointState, "actuator_cmd", STATE_QOS)
-        self.create_subscription(JointState, "actuators", self._on_actuators, STATE_QOS)
-        self.create_subscription(JointState, "aero/air_data", self._on_air, STATE_QOS)
-        self.create_subscription(Odometry, "odom", self._on_odom, STATE_QOS)
+        # One message per frame carries the whole sample (state, air data, applied actuators): one wake-up
+        # and one delivery per frame instead of three (docs/topics.md, "Controller nodes").
+        self.create_subscription(JointState, "aero/state", self._on_state, STATE_QOS)
+        self._state_index = None
+        self._state_names = None
         self.create_service(SetBool, "~/engage", self._on_engage)
         # Stale-state watchdog on the steady clock (runs even when sim time stops, i.e. the simulator died).
         self.state_timeout_s = self.declare_parameter(
@@ -356,26 +358,40 @@ class ControllerNode(Node):
                 self._report(0, text)
             self._on_sample(stamp_ns)
 
-    def _on_air(self, msg):
+    def _on_state(self, msg):
+        """``aero/state`` (JointState, names :func:`flight_sim.nodes.ros_convert.aero_state_names`)."""
         try:
-            self._air = dict(zip(msg.name, msg.position))
-            self._mark(rc.stamp_to_ns(msg.header.stamp), _AIR)
+            names = msg.name
+            if names != self._state_names:
+                self._state_index = self._index_state(names)
+                self._state_names = list(names)
+            if self._state_index is None:
+                return
+            pos = msg.position
+            if len(pos) != len(names):
+                self.refuse("state", f"aero/state has {len(names)} names but {len(pos)} positions")
+                return
+            ix, ia, ic = self._state_index
+            for i, j in enumerate(ix):
+                self._x[i] = pos[j]
+            self._air = {k: pos[j] for k, j in ia.items()}
+            self._act = {k: pos[j] for k, j in ic.items()}
+            self._mark(rc.stamp_to_ns(msg.header.stamp), _COMPLETE)
         except Exception as exc:
-            self.get_logger().error(f"air data handling failed: {type(exc).__name__}: {exc}")
+            self.get_logger().error(f"aero/state handling failed: {type(exc).__name__}: {exc}")
 
-    def _on_actuators(self, msg):
-        try:
-            self._act = dict(zip(msg.name, msg.position))
-            self._mark(rc.stamp_to_ns(msg.header.stamp), _ACT)
-        except Exception as exc:
-            self.get_logger().error(f"actuators handling failed: {type(exc).__name__}: {exc}")
-
-    def _on_odom(self, msg):
-        try:
-            rc.odometry_to_state(msg, self._x)
-            self._mark(rc.stamp_to_ns(msg.header.stamp), _ODOM)
-        except Exception as exc:
-            self.get_logger().error(f"odom handling failed: {type(exc).__name__}: {exc}")
+    def _index_state(self, names):
+        """Positions of the needed entries in an ``aero/state`` name list; None (refused) if any is missing."""
+        where = {n: i for i, n in enumerate(names)}
+        needed = rc.AERO_STATE_NAMES[:13]
+        missing = [n for n in needed if n not in where]
+        chans = {ch: where.get(rc.APPLIED_PREFIX + ch) for ch in self.CHANNELS}
+        missing += [rc.APPLIED_PREFIX + ch for ch, j in chans.items() if j is None]
+        if missing:
+            self.refuse("state", f"aero/state without {', '.join(missing[:4])}: not a state of this vehicle")
+            return None
+        air = {k: where[k] for k in ("airspeed_mps", "alpha_rad", "beta_rad") if k in where}
+        return [where[n] for n in needed], air, chans
 
     # ------------------------------------------------------------------ stepping
     def _sample(self, t_ns):

@@ -56,6 +56,28 @@ def _quat_ned_frd_from_enu_flu(q):
     return out if out[0] >= 0.0 else -out
 
 
+#: Names of the ``aero/state`` JointState entries before the applied actuators (values in ``position``):
+#: the 13-entry rigid-body state in NED/FRD (flight_sim.rigid_body layout, quaternion [w, x, y, z] of FRD
+#: w.r.t. NED), the air data, and the 3-2-1 Euler angles.  Then one ``applied_<channel>`` per plant input.
+AERO_STATE_NAMES = ("x_n_m", "y_e_m", "z_d_m", "q0", "q1", "q2", "q3", "u_mps", "v_mps", "w_mps",
+                    "p_radps", "q_radps", "r_radps") + AIR_DATA_NAMES + ("roll_rad", "pitch_rad", "yaw_rad")
+APPLIED_PREFIX = "applied_"
+
+
+def aero_state_names(input_names):
+    """Full name list of the ``aero/state`` message for a plant with ``input_names``."""
+    return list(AERO_STATE_NAMES) + [APPLIED_PREFIX + n for n in input_names]
+
+
+def aero_state_values(x, outputs, u_applied):
+    """Values of ``aero/state`` (order :func:`aero_state_names`)."""
+    vals = [float(v) for v in x[:13]]
+    vals += [float(v) for v in air_data_values(outputs)]
+    vals += [float(outputs.roll_rad), float(outputs.pitch_rad), float(outputs.yaw_rad)]
+    vals += [float(v) for v in u_applied]
+    return vals
+
+
 def stamp_to_ns(stamp):
     """builtin_interfaces/Time -> integer ns."""
     return stamp.sec * NS_PER_S + stamp.nanosec

@@ -3,7 +3,8 @@
 The physics, command hold, failsafe and lockstep bookkeeping live in :class:`flight_sim.simulation.Simulation`;
 this node converts messages and drives the loop:
 
-* lockstep: publish ``/clock`` = t_k, the ``aero/*``, ``imu`` and ``actuators`` topics, then ``odom``
+* lockstep: publish ``/clock`` = t_k, the ``aero/*`` (``aero/state`` = everything a controller needs in one
+  message), ``imu`` and ``actuators`` topics, then ``odom``
   (the trigger, last), all stamped t_k; advance only when every due participant of
   ``lockstep_controllers`` has answered on ``actuator_cmd`` with ``header.stamp`` = t_k and
   ``header.frame_id`` = its name.  A participant silent for ``lockstep_timeout_s`` of wall time is
@@ -74,6 +75,7 @@ class SimulatorNode(Node):
         self.pub_rates = self.create_publisher(Vector3Stamped, "aero/rates_frd", STATE_QOS)
         self.pub_air = self.create_publisher(JointState, "aero/air_data", STATE_QOS)
         self.pub_act = self.create_publisher(JointState, "actuators", STATE_QOS)
+        self.pub_state = self.create_publisher(JointState, "aero/state", STATE_QOS)
         self.pub_extra = None
         if self.built.extra_state_names:
             self.pub_extra = self.create_publisher(JointState, "rotors", STATE_QOS)
@@ -97,6 +99,8 @@ class SimulatorNode(Node):
         self.m_air.name = list(rc.AIR_DATA_NAMES)
         self.m_act = JointState()
         self.m_act.name = list(self.sim.input_names)
+        self.m_state = JointState()
+        self.m_state.name = rc.aero_state_names(self.sim.input_names)
         self.m_extra = JointState()
         self.m_extra.name = list(self.built.extra_state_names)
 
@@ -202,6 +206,9 @@ class SimulatorNode(Node):
             self.pub_extra.publish(self.m_extra)
         rc.imu_fill(self.m_imu, t_ns, x, sim.specific_force_frd())
         self.pub_imu.publish(self.m_imu)
+        rc.set_stamp(self.m_state.header.stamp, t_ns)
+        self.m_state.position = rc.aero_state_values(x, out, sim.u_applied)
+        self.pub_state.publish(self.m_state)
         rc.state_to_odometry(x, t_ns, self.m_odom)
         wall = time.monotonic()
         sim.mark_published(wall)
