@@ -331,3 +331,26 @@ def test_live_gain_change_takes_effect_and_engage_service(probe_env, tmp_path):
         probe.close()
         codes = stop([ctl, sim])
     assert codes == [0, 0], (log_text(ctl), log_text(sim))
+
+
+def test_odometry_conversion_is_rep103_and_round_trips():
+    """Pure conversion (no processes): REP-103 says a level body facing north has ENU yaw +90° and a
+    nose-up pitch is a negative rotation about the FLU y (left) axis; the conversion must invert exactly."""
+    from flight_sim import frames
+    from flight_sim.nodes import ros_convert as rc
+    x = np.zeros(13)
+    x[3:7] = frames.quat_from_euler(0.0, math.radians(10.0), 0.0)     # nose 10° up, facing north
+    x[0:3] = (100.0, 20.0, -300.0)                                      # 100 m north, 20 m east, 300 m up
+    x[7:10] = (50.0, 2.0, -1.0)
+    x[10:13] = (0.1, 0.2, 0.3)
+    m = rc.state_to_odometry(x, 1_500_000_000, Odometry())
+    assert (m.pose.pose.position.x, m.pose.pose.position.y, m.pose.pose.position.z) == (20.0, 100.0, 300.0)
+    yaw, pitch, roll = enu_yaw_pitch_roll(m.pose.pose.orientation)
+    assert math.degrees(yaw) == pytest.approx(90.0, abs=1e-9)
+    assert math.degrees(pitch) == pytest.approx(-10.0, abs=1e-9)
+    assert roll == pytest.approx(0.0, abs=1e-12)
+    assert (m.twist.twist.angular.x, m.twist.twist.angular.y, m.twist.twist.angular.z) == (0.1, -0.2, -0.3)
+    assert stamp_ns(m.header.stamp) == 1_500_000_000
+    np.testing.assert_allclose(rc.odometry_to_state(m), x, atol=1e-12)
+    names = rc.aero_state_names(("elevator", "throttle"))
+    assert names[:3] == ["x_n_m", "y_e_m", "z_d_m"] and names[-2:] == ["applied_elevator", "applied_throttle"]

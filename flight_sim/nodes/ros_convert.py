@@ -6,7 +6,8 @@ use ENU ``odom`` (world) / FLU ``base_link`` (body).  ``v_enu = P v_ned`` with P
 about x), so the ROS attitude quaternion is ``q_enu_flu = q_P ⊗ q_ned_frd ⊗ q_S`` with
 q_P = [0, 1/√2, 1/√2, 0], q_S = [0, 1, 0, 0] (scalar first; ROS messages store x, y, z, w).
 
-Every function writes into a message object passed in (messages are reused, not re-allocated per step).
+The frame conversions themselves are :func:`flight_sim.frames.enu_from_ned` and friends (one module
+converts, house style 5).  Every function writes into a message object passed in (messages are reused, not re-allocated per step).
 """
 import math
 
@@ -22,38 +23,6 @@ FRD_FRAME = "base_link_frd"
 
 #: Names of the ``aero/air_data`` JointState entries (values in ``position``), in order.
 AIR_DATA_NAMES = ("airspeed_mps", "alpha_rad", "beta_rad", "mach", "qbar_pa", "altitude_m", "gamma_rad", "chi_rad")
-
-
-_P = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
-_S = np.array([1.0, -1.0, -1.0])
-_Q_P = np.array([0.0, math.sqrt(0.5), math.sqrt(0.5), 0.0])
-_Q_S = np.array([0.0, 1.0, 0.0, 0.0])
-
-
-def _enu_from_ned(v):
-    return np.array([v[1], v[0], -v[2]], dtype=float)
-
-
-_ned_from_enu = _enu_from_ned  # P is its own inverse
-
-
-def _flu_from_frd(v):
-    return np.asarray(v, dtype=float) * _S
-
-
-_frd_from_flu = _flu_from_frd  # S is its own inverse
-
-
-def _quat_enu_flu_from_ned_frd(q):
-    """q_P ⊗ q ⊗ q_S (scalar first)."""
-    return frames.quat_multiply(frames.quat_multiply(_Q_P, q), _Q_S)
-
-
-def _quat_ned_frd_from_enu_flu(q):
-    """Inverse of :func:`_quat_enu_flu_from_ned_frd`: q_P* ⊗ q ⊗ q_S*; sign fixed to w >= 0."""
-    conj = np.array([1.0, -1.0, -1.0, -1.0])
-    out = frames.quat_multiply(frames.quat_multiply(_Q_P * conj, np.asarray(q, dtype=float)), _Q_S * conj)
-    return out if out[0] >= 0.0 else -out
 
 
 #: Names of the ``aero/state`` JointState entries before the applied actuators (values in ``position``):
@@ -97,14 +66,14 @@ def state_to_odometry(x, t_ns, msg):
     as REP-105 / nav_msgs prescribe).
     """
     set_stamp(msg.header.stamp, t_ns)
-    pos_enu = _enu_from_ned(x[rigid_body.POS_NED])
+    pos_enu = frames.enu_from_ned(x[rigid_body.POS_NED])
     p = msg.pose.pose.position
     p.x, p.y, p.z = float(pos_enu[0]), float(pos_enu[1]), float(pos_enu[2])
-    q = _quat_enu_flu_from_ned_frd(x[rigid_body.QUAT])
+    q = frames.quat_enu_flu_from_ned_frd(x[rigid_body.QUAT])
     o = msg.pose.pose.orientation
     o.w, o.x, o.y, o.z = float(q[0]), float(q[1]), float(q[2]), float(q[3])
-    v = _flu_from_frd(x[rigid_body.VEL_FRD])
-    w = _flu_from_frd(x[rigid_body.OMEGA_FRD])
+    v = frames.flu_from_frd(x[rigid_body.VEL_FRD])
+    w = frames.flu_from_frd(x[rigid_body.OMEGA_FRD])
     tw = msg.twist.twist
     tw.linear.x, tw.linear.y, tw.linear.z = float(v[0]), float(v[1]), float(v[2])
     tw.angular.x, tw.angular.y, tw.angular.z = float(w[0]), float(w[1]), float(w[2])
@@ -116,12 +85,12 @@ def odometry_to_state(msg, out=None):
     if out is None:
         out = np.empty(rigid_body.N_STATES)
     p = msg.pose.pose.position
-    out[rigid_body.POS_NED] = _ned_from_enu((p.x, p.y, p.z))
+    out[rigid_body.POS_NED] = frames.ned_from_enu((p.x, p.y, p.z))
     o = msg.pose.pose.orientation
-    out[rigid_body.QUAT] = _quat_ned_frd_from_enu_flu((o.w, o.x, o.y, o.z))
+    out[rigid_body.QUAT] = frames.quat_ned_frd_from_enu_flu((o.w, o.x, o.y, o.z))
     tw = msg.twist.twist
-    out[rigid_body.VEL_FRD] = _frd_from_flu((tw.linear.x, tw.linear.y, tw.linear.z))
-    out[rigid_body.OMEGA_FRD] = _frd_from_flu((tw.angular.x, tw.angular.y, tw.angular.z))
+    out[rigid_body.VEL_FRD] = frames.frd_from_flu((tw.linear.x, tw.linear.y, tw.linear.z))
+    out[rigid_body.OMEGA_FRD] = frames.frd_from_flu((tw.angular.x, tw.angular.y, tw.angular.z))
     return out
 
 
@@ -131,12 +100,12 @@ def imu_fill(msg, t_ns, x, specific_force_frd):
     Covariances are left at zero ("known"): the simulator's IMU is ideal.
     """
     set_stamp(msg.header.stamp, t_ns)
-    q = _quat_enu_flu_from_ned_frd(x[rigid_body.QUAT])
+    q = frames.quat_enu_flu_from_ned_frd(x[rigid_body.QUAT])
     o = msg.orientation
     o.w, o.x, o.y, o.z = float(q[0]), float(q[1]), float(q[2]), float(q[3])
-    w = _flu_from_frd(x[rigid_body.OMEGA_FRD])
+    w = frames.flu_from_frd(x[rigid_body.OMEGA_FRD])
     msg.angular_velocity.x, msg.angular_velocity.y, msg.angular_velocity.z = float(w[0]), float(w[1]), float(w[2])
-    f = _flu_from_frd(specific_force_frd)
+    f = frames.flu_from_frd(specific_force_frd)
     a = msg.linear_acceleration
     a.x, a.y, a.z = float(f[0]), float(f[1]), float(f[2])
     return msg
