@@ -51,10 +51,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from flight_sim import _kernels, frames, rigid_body
-from flight_sim.aero import stability_derivative_model as sdm
+from flight_sim import _kernels, frames, propulsion as propulsion_module, rigid_body
+from flight_sim.aero import coefficient_model, stability_derivative_model as sdm
 from flight_sim.aero.base import CONTROL_NAMES, CONTROL_UNITS, THROTTLE, AirData
+from flight_sim.atmosphere import us76
 from flight_sim.config import ConfigError
+from flight_sim.integrate import RK4
 from flight_sim.constants import G0
 
 #: Atmosphere table: altitude start [m], step [m], number of points.
@@ -63,15 +65,8 @@ ATM_DH_M = 10.0
 ATM_N = 3301  # -1 km .. 32 km
 
 
-def _us76():
-    from flight_sim.atmosphere import us76  # engineer A's module
-
-    return us76
-
-
 def atmosphere_table():
     """(3, ATM_N) float64 array of US76 ρ [kg/m³], a [m/s], p [Pa] at h = ATM_H0_M + i ATM_DH_M."""
-    us76 = _us76()
     s = us76(ATM_H0_M + ATM_DH_M * np.arange(ATM_N))
     return np.ascontiguousarray(np.vstack([s.rho, s.a, s.p]), dtype=float)
 
@@ -391,7 +386,8 @@ class FixedWingPlant:
         self.source = str(source)
         self._atm = _shared_atmosphere_table()
         self._wind = wind.copy()
-        self._fast = isinstance(aero, sdm.StabilityDerivativeModel) and _is_throttle_thrust(propulsion)
+        self._fast = (isinstance(aero, sdm.StabilityDerivativeModel)
+                      and isinstance(propulsion, propulsion_module.ThrottleThrust))
         self._alpha_dot = hasattr(aero, "alpha_dot_sensitivity")
         self._check_alpha_dot_bracket()
         if self._fast:
@@ -465,8 +461,6 @@ class FixedWingPlant:
         if self._fast:
             return sd_rk4_step(t, x, u, self._params, dt, self._work)
         if self._stepper is None:
-            from flight_sim.integrate import RK4
-
             self._stepper = RK4(self.rhs, 13, self.post_step)
         return self._stepper.step(t, x, u, dt)
 
@@ -593,12 +587,6 @@ class FixedWingPlant:
         return f"FixedWingPlant({self.name!r}, m={self.mass_props.mass_kg:g} kg, {type(self.aero).__name__}, {rho})"
 
 
-def _is_throttle_thrust(propulsion):
-    from flight_sim.propulsion import ThrottleThrust
-
-    return isinstance(propulsion, ThrottleThrust)
-
-
 # ----------------------------------------------------------------------------------------------
 # Loading
 
@@ -720,11 +708,7 @@ def load(reader):
     if kind == "stability_derivative":
         aero = _load_sd_aero(aero_r)
     else:
-        from flight_sim.aero import coefficient_model
-
         aero = coefficient_model.load(aero_r)
-    from flight_sim import propulsion as propulsion_module
-
     prop = propulsion_module.load(reader.section("propulsion"))
     actuators = _load_actuators(reader.section("actuators"))
     validity = None

@@ -46,7 +46,10 @@ import math
 
 import numpy as np
 
+from flight_sim import rigid_body
 from flight_sim.aero.base import AirData
+from flight_sim.aero.coefficient_model import CoefficientAeroModel
+from flight_sim.atmosphere import us76_scalar
 from flight_sim.constants import G0_SEED
 from flight_sim.linearize import jacobians
 
@@ -65,8 +68,6 @@ def atmosphere_at(altitude_m, rho_override_kgpm3=None):
     The override exists because the seed's numerical application used ρ = 1.170 kg/m³ at 500 m
     where US76 gives 1.1673 kg/m³; speed of sound and pressure stay US76.
     """
-    from flight_sim.atmosphere import us76_scalar
-
     _, p, rho, a = us76_scalar(altitude_m)
     if rho_override_kgpm3 is None:
         return rho, p, a, "US76"
@@ -409,8 +410,6 @@ class Seed000Vehicle:
 
         The nominal Mach is the plant's nominal airspeed over US76 a(h) unless ``mach`` is given.
         """
-        from flight_sim.aero.coefficient_model import CoefficientAeroModel
-
         if not isinstance(plant.aero, CoefficientAeroModel):
             raise ValueError(f"{plant.name}: the seed-000 algorithms need the coefficient aero model "
                              f"(this vehicle has {type(plant.aero).__name__})")
@@ -433,8 +432,6 @@ def load_seed000_vehicle(name_or_path, mach=None):
 def trim_state_13(trim, throttle):
     """13-state rigid-body vector and the input (elevator, aileron, rudder, throttle) at a seed trim
     (wings level, heading north, z_ned = −altitude)."""
-    from flight_sim import rigid_body
-
     e = np.zeros(12)
     e[2] = -trim.altitude_m
     e[4] = trim.alpha_rad
@@ -451,8 +448,6 @@ def plant_seed_form(plant, trim, throttle):
     the seed.  Rows: V̇ = (u u̇ + w ẇ)/V, α̇ = (u ẇ − w u̇)/V², γ̇ = q − α̇, q̇, θ̇ = q, ż = −ż_ned.
     Inputs: (elevator, throttle).  Returns ``(A (6, 6), B (6, 2))``.
     """
-    from flight_sim import rigid_body
-
     _, u0 = trim_state_13(trim, throttle)
     out = np.empty(13)
 
