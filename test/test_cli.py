@@ -98,6 +98,9 @@ def test_plots_are_written(tmp_path):
     (("tf", "--model", "seed000_printed", "--output", "beta"), "no state 'beta'"),
     (("trim", "--vehicle", "missile_m08", "--speed", "-5"), "--speed must be > 0"),
     (("trim", "--vehicle", "missile_m08", "--mach", "0.3", "--method", "seed"), "validity range"),
+    # A quadrotor file used to fail with a misleading "no altitude" (it has no nominal fixed-wing condition).
+    (("modes", "--vehicle", "minidrone"), "minidrone is a QuadrotorPlant: flight-analyze modes works on fixed-wing"),
+    (("trim", "--vehicle", "crazyflie", "--density", "1.0"), "works on fixed-wing vehicles"),
 ])
 def test_errors_exit_2_with_a_reason(capsys, argv, message):
     rc, out = run(*argv)

@@ -77,6 +77,10 @@ def _plant(args):
     from flight_sim.vehicle import load_vehicle
 
     plant = load_vehicle(args.vehicle)
+    if not hasattr(plant, "air_data"):  # the commands trim/linearize/modes/tf/stability are fixed-wing tools
+        raise CliError(f"{args.vehicle} is a {type(plant).__name__}: flight-analyze {args.command} works on "
+                       "fixed-wing vehicles (quadrotor hover models: flight_sim.quadrotor_linear.hover_models, "
+                       "or the analysis node's ~/linearize service)")
     if args.density is not None:
         if not (math.isfinite(args.density) and args.density > 0):
             raise CliError(f"--density must be > 0 kg/m^3, got {args.density}")
