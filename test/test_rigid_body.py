@@ -40,7 +40,12 @@ ASYMMETRIC = rigid_body.MassProperties(
 
 
 def test_torque_free_body_conserves_energy_and_inertial_angular_momentum():
-    """100 s at dt = 1 ms (100 000 RK4 steps, pure-Python reference): |ΔT|/T and |ΔH|/|H| < 1e-9."""
+    """100 s at dt = 1 ms (100 000 RK4 steps): |ΔT|/T and |ΔH|/|H| < 1e-9.
+
+    Integrated with the simulator's kernel (compiled when numba is installed; it equals the pure-Python
+    reference to 1e-12 per step, test_compiled_kernels_agree_with_reference): the same check, ~14 s
+    faster than stepping the interpreted reference 100 000 times.
+    """
     mp = ASYMMETRIC
     x = _state(quat=frames.quat_from_euler(0.2, -0.4, 1.0), vel=(3.0, -1.0, 0.5), omega=(0.9, -0.6, 1.3))
     e0 = rigid_body.kinetic_energy(x, mp)
@@ -52,7 +57,7 @@ def test_torque_free_body_conserves_energy_and_inertial_angular_momentum():
     t = 0.0
     worst_e = worst_h = 0.0
     for _ in range(100):  # check every second of the 100 s
-        _kernels.rk4_constant_force_run_py(t, x, u, params, dt, 1000, work)
+        _kernels.rk4_constant_force_run(t, x, u, params, dt, 1000, work)
         t += 1.0
         worst_e = max(worst_e, abs(rigid_body.kinetic_energy(x, mp) - e0) / e0)
         worst_h = max(worst_h, float(np.linalg.norm(rigid_body.angular_momentum_ned(x, mp) - h0)
@@ -85,7 +90,7 @@ def test_intermediate_axis_is_unstable_and_extreme_axes_are_stable():
         out, t = [], 0.0
         for t_target in seconds_list:
             n = int(round((t_target - t) / dt))
-            _kernels.rk4_constant_force_run_py(t, x, u, params, dt, n, work)
+            _kernels.rk4_constant_force_run(t, x, u, params, dt, n, work)  # compiled kernel (see above)
             t = t_target
             out.append(x[rigid_body.OMEGA_FRD].copy())
         return out
