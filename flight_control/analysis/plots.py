@@ -21,6 +21,17 @@ def _safe(name):
     return "".join(c if c.isalnum() or c in "-_." else "_" for c in name)
 
 
+def _save(plt, fig, ax, path, title):
+    """Title, grid, tight layout; write ``path`` (PNG, 100 dpi), close the figure; returns the Path."""
+    ax.set_title(title)
+    ax.grid(True, which="both")
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
 def step_plot(t_s, y, path, *, title, ylabel, info=None):
     """Step response y(t) with the ±5 % band around the final value and the 5 % settling time."""
     plt = _plt()
@@ -36,13 +47,7 @@ def step_plot(t_s, y, path, *, title, ylabel, info=None):
                         textcoords="offset points", xytext=(5, 10), color="r")
     ax.set_xlabel("time [s]")
     ax.set_ylabel(ylabel)
-    ax.set_title(title)
-    ax.grid(True, which="both")
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-    return path
+    return _save(plt, fig, ax, path, title)
 
 
 def pole_zero_plot(poles, zeros, path, *, title):
@@ -63,14 +68,8 @@ def pole_zero_plot(poles, zeros, path, *, title):
     ax.axvline(0, color="k", lw=0.5)
     ax.set_xlabel("Re [1/s]")
     ax.set_ylabel("Im [rad/s]")
-    ax.set_title(title)
     ax.legend()
-    ax.grid(True)
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-    return path
+    return _save(plt, fig, ax, path, title)
 
 
 def phasor_plot(names, vector, path, *, title):
@@ -87,13 +86,7 @@ def phasor_plot(names, vector, path, *, title):
     ax.set_aspect("equal")
     ax.axhline(0, color="k", lw=0.5)
     ax.axvline(0, color="k", lw=0.5)
-    ax.set_title(title)
-    ax.grid(True)
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-    return path
+    return _save(plt, fig, ax, path, title)
 
 
 def file_name(directory, *parts):
