@@ -252,6 +252,9 @@ def test_simulator_rep103_lockstep_failsafe_services_and_parameters(probe_env, t
         probe.odom.clear()
         probe.spin_until(lambda: 0 in probe.odom, EVENT_TIMEOUT_S, "state t = 0 after reset")
         assert probe.odom[0].pose.pose.position.z == pytest.approx(12192.0, abs=1e-6)
+        # re-trim service: trims again at the configured condition and answers with the trim inputs
+        reply = probe.call(Trigger, "/simulator/retrim", Trigger.Request())
+        assert reply.success and "elevator=" in reply.message, reply.message
         assert sim.poll() is None, log_text(sim)
     finally:
         probe.close()
