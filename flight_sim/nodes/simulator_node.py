@@ -157,9 +157,11 @@ class SimulatorNode(Node):
         values = {}
         for name, default, desc in decl:
             values[name] = self.declare_parameter(name, default, desc).value
-        values["lockstep_controllers"] = [s for s in values["lockstep_controllers"] if s.strip()]
-        if values["initial.state"] == [0.0]:
+        # an empty list on the command line (`lockstep_controllers:=[]`) arrives as an unset value (None)
+        values["lockstep_controllers"] = [s for s in (values["lockstep_controllers"] or []) if s.strip()]
+        if not values["initial.state"] or list(values["initial.state"]) == [0.0]:
             values["initial.state"] = []
+        values["wind_ned_mps"] = list(values["wind_ned_mps"] or [])
         if len(values["wind_ned_mps"]) != 3:
             raise ValueError(f"parameter wind_ned_mps must have 3 entries, got {len(values['wind_ned_mps'])}")
         return values
