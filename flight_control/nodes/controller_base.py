@@ -407,7 +407,7 @@ class ControllerNode(Node):
         try:
             self._step(t_ns)
         except Exception as exc:  # a node never dies from a message
-            self.get_logger().error(f"control step at t = {t_ns * 1e-9:.6f} s failed: {type(exc).__name__}: {exc}")
+            self.refuse("step", f"control step at t = {t_ns * 1e-9:.6f} s failed: {type(exc).__name__}: {exc}")
 
     def _step(self, t_ns):
         last = self._last_step_ns
@@ -425,8 +425,9 @@ class ControllerNode(Node):
             return  # not our sample (decimation)
         if self.wait_for_setpoint and any(v is None for v in self.setpoints.values()):
             return
-        sample = self._sample(t_ns)
-        bad = _sample_problem(sample)
+        bad = _state_problem(self._x)
+        sample = None if bad else self._sample(t_ns)
+        bad = bad or _sample_problem(sample)
         if bad:
             # Corrupted or hostile state: do not feed it to the loops (a NaN would stay in an integrator);
             # answer this frame with the last command (hold), so lockstep goes on.
@@ -463,20 +464,37 @@ class ControllerNode(Node):
 
 def _sample_problem(sample):
     """Why a sample cannot be used (non-finite state, air data or actuator value, degenerate quaternion), or ''."""
-    x = sample.x
-    if not np.all(np.isfinite(x)):
-        return "non-finite odom"
-    nq = float(np.linalg.norm(x[rigid_body.QUAT]))
-    if not 0.5 < nq < 2.0:
-        return f"attitude quaternion norm {nq:g} (expected 1)"
+    bad = _state_problem(sample.x)
+    if bad:
+        return bad
     for name, v in (("alpha_rad", sample.alpha_rad), ("beta_rad", sample.beta_rad)):
         if not math.isfinite(v):
             return f"non-finite air data {name}"
-    if not math.isfinite(sample.airspeed_mps) and not math.isnan(sample.airspeed_mps):
-        return "infinite airspeed"
+    if not math.isnan(sample.airspeed_mps) and not abs(sample.airspeed_mps) <= 1.0e4:
+        return "airspeed beyond 1e4 m/s"
+    for name, v in (("alpha_rad", sample.alpha_rad), ("beta_rad", sample.beta_rad)):
+        if abs(v) > 2.0 * math.pi:
+            return f"air data {name} beyond 2 pi"
     for ch, v in sample.actuators.items():
-        if not isinstance(v, float) or not math.isfinite(v):
-            return f"non-finite actuator {str(ch)[:32]!r}"
+        if not isinstance(v, float) or not abs(v) <= 1.0e6:
+            return f"actuator {str(ch)[:32]!r} not finite or beyond 1e6"
+    return ""
+
+
+def _state_problem(x):
+    """Why a 13-entry rigid-body state cannot be used, or '' (checked before Euler angles are computed from
+    it: a zero quaternion raised ZeroDivisionError there)."""
+    if not np.all(np.isfinite(x)):
+        return "non-finite state"
+    # Finite but absurd values (1e300) overflow inside the loops and stay there (held position, integrators):
+    # bounds far beyond any vehicle of this project.
+    for what, part, bound in (("position", x[rigid_body.POS_NED], 1.0e7), ("velocity", x[rigid_body.VEL_FRD], 1.0e4),
+                              ("body rate", x[rigid_body.OMEGA_FRD], 1.0e3)):
+        if float(np.max(np.abs(part))) > bound:
+            return f"{what} beyond {bound:g} (SI)"
+    nq = float(np.linalg.norm(x[rigid_body.QUAT]))
+    if not 0.5 < nq < 2.0:
+        return f"attitude quaternion norm {nq:g} (expected 1)"
     return ""
 
 
