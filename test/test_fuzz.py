@@ -269,7 +269,7 @@ def _attach(probe):
     from sensor_msgs.msg import JointState
 
     qos = QoSProfile(depth=20, reliability=ReliabilityPolicy.RELIABLE)
-    rec = {"odom": [], "nonfinite_odom": 0, "act": [], "diag": []}
+    rec = {"odom": [], "nonfinite_odom": 0, "act": [], "diag": [], "state": None}
 
     def on_odom(m):
         if m.child_frame_id == "fuzz":
@@ -286,6 +286,8 @@ def _attach(probe):
         probe.node.create_subscription(JointState, "actuators", lambda m: rec["act"].append(
             (stamp_ns(m.header.stamp), dict(zip(m.name, m.position)))), qos),
         probe.node.create_subscription(DiagnosticArray, "/diagnostics", lambda m: rec["diag"].append(m), 50),
+        probe.node.create_subscription(JointState, "aero/state", lambda m: rec.__setitem__("state", m)
+                                       if m.header.frame_id != "fuzz" else None, qos),
     ]
     rec["pub"] = probe.node.create_publisher(JointState, "actuator_cmd", qos)
     return rec
@@ -486,18 +488,67 @@ def test_simulator_refuses_bad_parameters_and_stays_up(simulator):
 
 
 # ----------------------------------------------------------------------------- controllers and logger
-N_CONTROLLER_HOSTILE = 10_000   # spread over the controller's five subscribed topics
+N_CONTROLLER_HOSTILE = 10_000   # spread over the subscribed topics (a third on aero/state)
 
 
-def hostile_state_messages(rng, t_now_ns, n):
-    """``n`` hostile messages for a controller's and the logger's subscriptions: (topic, message, cause)."""
+def hostile_aero_state(rng, real, t_now_ns, n):
+    """``n`` corrupted copies of a real ``aero/state`` message (the controllers' state input): one entry
+    NaN/±Inf/±1e300, a zero quaternion, mismatched name/position lengths, a missing or unknown name,
+    stale and future stamps.  ``frame_id`` 'fuzz' marks them."""
+    from sensor_msgs.msg import JointState
+    bad_numbers = (math.nan, math.inf, -math.inf, 1e300, -1e300)
+    names, values = list(real.name), list(real.position)
+    out = []
+    for k in range(n):
+        m = JointState()
+        m.header.frame_id = "fuzz"
+        nm, vals = list(names), list(values)
+        kind = k % 7
+        if kind == 0:
+            vals[int(rng.integers(len(vals)))] = bad_numbers[k % 5]
+        elif kind == 1:
+            for i in range(3, 7):
+                vals[i] = 0.0                            # zero quaternion
+        elif kind == 2:
+            vals = vals[:-1]                             # one position short
+        elif kind == 3:
+            i = int(rng.integers(len(nm)))
+            del nm[i], vals[i]                           # a needed name missing
+        elif kind == 4:
+            nm[int(rng.integers(len(nm)))] = "warp_factor"
+        elif kind == 5:
+            vals[int(rng.integers(len(vals)))] = bad_numbers[k % 5]
+            set_stamp(m.header.stamp, t_now_ns + 10**15)  # future
+        else:
+            vals[2] = 1e300                              # stale stamp (0) with an absurd altitude
+            set_stamp(m.header.stamp, 0)
+            m.name, m.position = nm, vals
+            out.append(("aero/state", m, "state"))
+            continue
+        if kind not in (5,):
+            set_stamp(m.header.stamp, t_now_ns)
+        m.name, m.position = nm, [float(v) for v in vals]
+        out.append(("aero/state", m, "state"))
+    return out
+
+
+def hostile_state_messages(rng, t_now_ns, n, float_topics=("setpoint/yaw",), point_topic="setpoint/position",
+                           real_state=None):
+    """``n`` hostile messages for the controllers' and the logger's subscriptions: (topic, message, cause).
+
+    State topics (odom, aero/air_data, actuators, and ``aero/state`` built from ``real_state`` when given),
+    the Float64 setpoint topics ``float_topics`` and the PointStamped setpoint ``point_topic`` (None: none)."""
     from geometry_msgs.msg import PointStamped
     from nav_msgs.msg import Odometry
     from std_msgs.msg import Float64
 
     out = []
     bad_numbers = (math.nan, math.inf, -math.inf, 1e300, -1e300)
+    states = hostile_aero_state(rng, real_state, t_now_ns, n) if real_state is not None else []
     for k in range(n):
+        if states and k % 3 == 0:                        # a third of the attack on the controllers' state input
+            out.append(states[k])
+            continue
         kind = k % 10
         v = bad_numbers[int(rng.integers(len(bad_numbers)))]
         if kind in (0, 1):
@@ -530,13 +581,13 @@ def hostile_state_messages(rng, t_now_ns, n):
             if k % 4 == 0:
                 m.position = [v]                       # mismatched lengths
             out.append(("actuators", m, "actuators"))
-        elif kind in (6, 7):
+        elif kind in (6, 7) and point_topic:
             m = PointStamped()
             m.header.frame_id = ("ned", "odom", "base_link", "moon", "")[k % 5]
             m.point.x, m.point.y, m.point.z = v, 0.0, (v if k % 2 else -10.0)
-            out.append(("setpoint/position", m, "setpoint"))
+            out.append((point_topic, m, "setpoint"))
         else:
-            out.append(("setpoint/yaw", Float64(data=v), "setpoint"))
+            out.append((float_topics[k % len(float_topics)], Float64(data=v), "setpoint"))
     return out
 
 
@@ -575,6 +626,7 @@ def test_controller_and_logger_survive_hostile_state_and_setpoints(quad_stack):
     pubs = {"odom": probe.node.create_publisher(Odometry, "odom", state_qos),
             "aero/air_data": probe.node.create_publisher(JointState, "aero/air_data", state_qos),
             "actuators": probe.node.create_publisher(JointState, "actuators", state_qos),
+            "aero/state": probe.node.create_publisher(JointState, "aero/state", state_qos),
             "setpoint/position": probe.node.create_publisher(PointStamped, "setpoint/position", sp_qos),
             "setpoint/yaw": probe.node.create_publisher(Float64, "setpoint/yaw", sp_qos)}
     assert probe.wait(lambda: len(rec["odom"]) > 20 and any(c[0] == "quad_controller" for c in cmds)
@@ -586,7 +638,8 @@ def test_controller_and_logger_survive_hostile_state_and_setpoints(quad_stack):
     good.point.x, good.point.y, good.point.z = 0.0, 0.0, -0.5
     pubs["setpoint/position"].publish(good)
     rng = np.random.default_rng(88)
-    hostile = hostile_state_messages(rng, rec["odom"][-1], 500)
+    assert probe.wait(lambda: rec["state"] is not None, 10), "no aero/state from the simulator"
+    hostile = hostile_state_messages(rng, rec["odom"][-1], 500, real_state=rec["state"])
     n_cmd0, n_log_ctl = len(cmds), len(ctl.output())
     t0 = time.monotonic()
     sent = 0
@@ -610,7 +663,7 @@ def test_controller_and_logger_survive_hostile_state_and_setpoints(quad_stack):
     mine = [c for c in cmds[n_cmd0:] if c[0] == "quad_controller"]
     assert len(mine) > 50, f"controller stopped answering ({len(mine)} commands during {attack_s:.1f} s)"
     bad = [c for c in mine if not all(math.isfinite(v) for v in c[2])]
-    print(f"\nFUZZ quad_controller: {sent} hostile messages on 5 topics in {attack_s:.1f} s; "
+    print(f"\nFUZZ quad_controller: {sent} hostile messages on 6 topics in {attack_s:.1f} s; "
           f"{len(mine)} commands sent meanwhile, {len(bad)} non-finite")
     assert not bad, f"{len(bad)} non-finite commands, e.g. {bad[0]}"
     assert rec["nonfinite_odom"] == 0
@@ -619,6 +672,8 @@ def test_controller_and_logger_survive_hostile_state_and_setpoints(quad_stack):
     budget = 6 * (math.ceil(attack_s / LOG_PERIOD_S) + 2)
     print(f"FUZZ quad_controller log: {len(noisy)} warning/error lines")
     assert len(noisy) <= budget, f"log flood ({len(noisy)} > {budget}):\n" + "\n".join(noisy[:15])
+    crashed = [ln for ln in log if "control step" in ln and "failed" in ln]
+    assert not crashed, "a hostile message made a control step raise:\n" + "\n".join(crashed[:5])
     assert not any("Traceback" in ln for ln in ctl.output() + logger.output())
     # The logger answers a linearization about the (hostile) last state with a reason, not a crash.
     res = probe.call(Trigger, "/analysis/linearize", Trigger.Request(), timeout_s=60)
@@ -668,3 +723,78 @@ def test_controller_refuses_bad_parameters(ros_env, exe):
         probe.close()
         rc = node.stop()
     assert rc == 0, "\n".join(node.output()[-20:])
+
+
+FIXED_WING_CONTROLLERS = ("pitch_hold", "roll_autopilot", "yaw_damper", "altitude_hold", "heading_hold")
+FIXED_WING_SETPOINTS = ("setpoint/pitch", "setpoint/roll", "setpoint/altitude", "setpoint/airspeed", "setpoint/heading")
+
+
+def test_fixed_wing_controllers_survive_hostile_state_and_setpoints(ros_env):
+    """The five 747 autopilot nodes together (conflicting channels do not matter here) under 10,000 hostile
+    messages spread over aero/state (their state input), odom, aero/air_data, actuators and their five
+    setpoint topics."""
+    from nav_msgs.msg import Odometry
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    from sensor_msgs.msg import JointState
+    from std_msgs.msg import Float64
+
+    sim = NodeProcess("simulator", ["-p", "vehicle:=b747_cruise", "-p", "mode:=realtime"], ros_env)
+    ctls = {name: NodeProcess(name, [], ros_env) for name in FIXED_WING_CONTROLLERS}
+    probe = RosProbe(ros_env)
+    try:
+        rec = _attach(probe)
+        cmds = []
+        probe.node.create_subscription(JointState, "actuator_cmd", lambda m: cmds.append(
+            (m.header.frame_id, list(m.position))), QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
+        state_qos = QoSProfile(depth=20, reliability=ReliabilityPolicy.RELIABLE)
+        sp_qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        pubs = {"odom": probe.node.create_publisher(Odometry, "odom", state_qos),
+                "aero/air_data": probe.node.create_publisher(JointState, "aero/air_data", state_qos),
+                "actuators": probe.node.create_publisher(JointState, "actuators", state_qos),
+                "aero/state": probe.node.create_publisher(JointState, "aero/state", state_qos)}
+        for t in FIXED_WING_SETPOINTS:
+            pubs[t] = probe.node.create_publisher(Float64, t, sp_qos)
+        assert probe.wait(lambda: len(rec["odom"]) > 20 and {c[0] for c in cmds} >= set(FIXED_WING_CONTROLLERS), 180), \
+            "stack did not start: " + repr({c[0] for c in cmds}) + "\n" + "\n".join(sim.output()[-10:])
+        assert probe.wait(lambda: rec["state"] is not None, 10), "no aero/state from the simulator"
+        hostile = hostile_state_messages(np.random.default_rng(747), rec["odom"][-1], 500,
+                                         float_topics=FIXED_WING_SETPOINTS, point_topic=None, real_state=rec["state"])
+        n0 = len(cmds)
+        logs0 = {n: len(c.output()) for n, c in ctls.items()}
+        t0 = time.monotonic()
+        sent = 0
+        while sent < N_CONTROLLER_HOSTILE:
+            t_now = rec["odom"][-1]
+            for k in range(BURST):
+                topic, msg, _ = hostile[(sent + k) % len(hostile)]
+                if hasattr(msg, "header") and 0 < stamp_ns(msg.header.stamp) < 10**14:
+                    set_stamp(msg.header.stamp, t_now)
+                pubs[topic].publish(msg)
+            sent += BURST
+            time.sleep(0.02)
+        attack_s = time.monotonic() - t0
+        time.sleep(1.5)
+        for n in (sim, *ctls.values()):
+            assert n.alive(), f"{n.name} died:\n" + "\n".join(n.output()[-40:])
+        after = cmds[n0:]
+        per = {name: [c for c in after if c[0] == name] for name in FIXED_WING_CONTROLLERS}
+        bad = [c for c in after if c[0] in per and not all(math.isfinite(v) for v in c[1])]
+        print(f"\nFUZZ fixed-wing controllers: {sent} hostile messages on 9 topics in {attack_s:.1f} s; commands "
+              f"meanwhile: {({k: len(v) for k, v in per.items()})}, non-finite: {len(bad)}")
+        assert not bad, bad[:3]
+        for name, lst in per.items():
+            assert len(lst) > 20, f"{name} stopped answering"
+        assert rec["nonfinite_odom"] == 0
+        budget = 6 * (math.ceil(attack_s / LOG_PERIOD_S) + 2)
+        for name, c in ctls.items():
+            noisy = [ln for ln in c.output()[logs0[name]:] if "WARN" in ln or "ERROR" in ln]
+            assert len(noisy) <= budget, f"{name}: log flood ({len(noisy)} > {budget}):\n" + "\n".join(noisy[:10])
+            crashed = [ln for ln in c.output() if "control step" in ln and "failed" in ln]
+            assert not crashed, f"{name}: a hostile message made a control step raise:\n" + "\n".join(crashed[:5])
+            assert not any("Traceback" in ln for ln in c.output()), \
+                f"{name}: " + "\n".join(ln for ln in c.output() if "Traceback" in ln)[:3000]
+    finally:
+        probe.close()
+        codes = {n: c.stop() for n, c in ctls.items()}
+        codes["simulator"] = sim.stop()
+    assert all(v == 0 for v in codes.values()), codes
