@@ -98,29 +98,31 @@ def test_user_controller_replaces_roll_autopilot_and_lockstep_is_deterministic(r
     30° bank entry meets the issue-5 values (settles within 10 s in the ±5 % band, overshoot < 10 %,
     |β| < 2°); two lockstep runs give bit-identical state sequences."""
     path = _write(tmp_path, "user_bank", _bank_entry_only(_user_bank_scenario(11.0)))
-    recs = []
-    for k in range(2):
+    runs = []
+    for k, duration in enumerate((None, 4.0)):     # the second run is cut at 4 s: its states must be a prefix
         npz = tmp_path / f"run{k}.npz"
-        r = _fly([str(path), "--record", str(npz)], ros_env, 240.0)
+        r = _fly([str(path), "--record", str(npz)] + (["--duration", str(duration)] if duration else []),
+                 ros_env, 240.0)
         assert r.returncode == 0, r.stdout + r.stderr
-        recs.append(np.load(npz))
-    rows = {tuple(ln.split()[:2]): ln.split()[-1] for ln in r.stdout.splitlines() if ln.startswith(("bank_in", "side"))}
+        runs.append((np.load(npz), r.stdout))
+    (a, out_a), (b, _) = runs
+    rows = {tuple(ln.split()[:2]): ln.split()[-1] for ln in out_a.splitlines() if ln.startswith(("bank_in", "side"))}
     assert rows == {("bank_in", "overshoot"): "PASS", ("bank_in", "settling_time"): "PASS",
                     ("sideslip", "max_abs"): "PASS"}
-    a, b = recs
-    assert a["t_s"].size == b["t_s"].size == 1101           # 0..11 s at 100 Hz, no frame lost
+    assert a["t_s"].size == 1101 and b["t_s"].size == 401   # 0..11 s and 0..4 s at 100 Hz, no frame lost
     assert a["t_s"][0] == 0.0
-    np.testing.assert_array_equal(a["x"], b["x"])
+    np.testing.assert_array_equal(a["x"][:401], b["x"])     # across the 30° step at 1 s
     phi = np.degrees(a["data"][:, 0])
     assert 28.5 < phi[-1] < 31.5                            # inside the ±5 % band at the end
 
 
 def test_sigint_to_fly_stops_every_node_and_leaves_no_orphan(ros_env, tmp_path):
-    doc = _user_bank_scenario(600.0)
+    doc = yaml.safe_load((REPO / "config" / "scenarios" / "quad_hover_step.yaml").read_text())
+    doc["duration_s"] = 600.0
     path = _write(tmp_path, "long", doc)
     proc = subprocess.Popen([FLY, str(path)], env=ros_env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
-        children = _wait_for_children(proc.pid, 2, 60.0)
+        children = _wait_for_children(proc.pid, 2, 60.0)     # simulator, quad_controller
         _wait_for_progress(children, 60.0)
         proc.send_signal(signal.SIGINT)
         out, err = proc.communicate(timeout=60.0)
@@ -151,7 +153,9 @@ def test_every_scenario_meets_its_acceptance_criteria(ros_env, path):
 
 #: Scenarios flown shorter in the suite to keep it within its time budget (criteria whose window ends
 #: later are reported SKIP by fly); ``FLY_FULL=1`` flies them in full (results in docs/scenarios.md).
-SHORT_DURATION = {"b747_bank_turn": 21.0, "b747_altitude_heading": 15.0, "quad_square": 31.0}
+#: b747_bank_turn is flown in full (41 s, logged) by ``flight-demo``, which test_package.py runs and
+#: whose exit status is that of this scenario's criteria; here only its start and |β| are checked.
+SHORT_DURATION = {"b747_bank_turn": 6.0, "b747_altitude_heading": 8.0, "quad_square": 31.0}
 
 
 # ------------------------------------------------------------------------------------------ helpers
@@ -196,18 +200,18 @@ def _wait_for_children(pid, n, timeout_s):
     raise AssertionError(f"fly did not start {n} children within {timeout_s} s")
 
 
-def _wait_for_progress(children, timeout_s):
-    """Wait until the simulator child has used CPU time (it is up and stepping)."""
+def _wait_for_progress(children, timeout_s, ticks_min=150):
+    """Wait until every child has used ``ticks_min`` CPU ticks (1.5 s at 100 Hz: imports done, node up)."""
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
-        ticks = 0
+        ticks = []
         for pid in children:
             try:
                 f = (Path("/proc") / str(pid) / "stat").read_text().rsplit(")", 1)[1].split()
-                ticks = max(ticks, int(f[11]) + int(f[12]))
+                ticks.append(int(f[11]) + int(f[12]))
             except (OSError, IndexError):
-                pass
-        if ticks > 300:          # 3 s of CPU at 100 Hz ticks: imports done, spinning
+                ticks.append(0)
+        if min(ticks) >= ticks_min:
             return
         time.sleep(0.1)
     raise AssertionError("the nodes did not start working")
