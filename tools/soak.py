@@ -44,6 +44,9 @@ import time
 from pathlib import Path
 
 VENV_BIN = Path(sys.executable).parent
+#: Default ROS domain of the soak: outside 1..100, the range test/conftest.py gives to test runs, so a soak
+#: in the background never shares a domain with a test (a shared domain mixes two simulators' topics).
+SOAK_DOMAIN_ID = 101
 
 #: Node suites: (executable, ROS arguments).  The simulator runs in real time at 100 Hz.
 SUITES = {
@@ -156,7 +159,7 @@ def _median3(values):
 def run(args):
     duration_s = args.minutes * 60.0
     warmup_s = min(args.warmup_s, 0.25 * duration_s)
-    domain = args.domain if args.domain is not None else 1 + (os.getpid() % 100)
+    domain = args.domain if args.domain is not None else SOAK_DOMAIN_ID
     env = _env(domain)
     work = Path(tempfile.mkdtemp(prefix="flight_soak_"))
     suite = list(SUITES[args.suite])
@@ -250,7 +253,7 @@ def main(argv=None):
     parser.add_argument("--max-missed-fraction", type=float, default=1e-3)
     parser.add_argument("--no-logger", action="store_true", help="do not run the analysis (bag) node")
     parser.add_argument("--keep-bag", action="store_true")
-    parser.add_argument("--domain", type=int, help="ROS_DOMAIN_ID (default: derived from the pid)")
+    parser.add_argument("--domain", type=int, help=f"ROS_DOMAIN_ID (default {SOAK_DOMAIN_ID})")
     args = parser.parse_args(argv)
     if not (args.minutes > 0 and args.sample_s > 0):
         parser.error("--minutes and --sample-s must be > 0")
