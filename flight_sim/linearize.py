@@ -561,25 +561,31 @@ SEED000_STATES = ("V", "gamma", "alpha", "q", "theta", "z")
 SEED000_UNITS = ("m/s", "rad", "rad", "rad/s", "rad", "m")
 
 
-def seed000_longitudinal(plant, point, step=DEFAULT_STEP):
-    """Seed-000 longitudinal form: states (V, γ, α, q, θ, z) with z the altitude, inputs (δm, δτ).
+def seed000_jacobians(plant, s0, controls, step=DEFAULT_STEP, xe_ref=None):
+    """Central-difference Jacobians of a fixed-wing plant in the seed-000 state (V, γ, α, q, θ, z).
 
-    The seed writes the longitudinal equations in aerodynamic axes (V̇, γ̇, α̇ = q − γ̇, q̇, θ̇ = q,
-    ż = V sin γ) with forces depending on (V, α) and gravity on γ; θ enters no equation but θ̇ = q.  We
-    reproduce that structure exactly by differentiating the composite map
-    (V, γ, α, q, θ, z) → body state (u = V cos α, w = V sin α, pitch attitude γ + α, q, altitude z)
-    → full nonlinear ẋ → (V̇ = (u u̇ + w ẇ)/V, γ̇ = θ̇ − α̇, α̇ = (u ẇ − w u̇)/V², q̇, q, −ż_ned),
-    so the θ column is zero as in the seed.  Wings-level, zero-sideslip trims only.  The seed's
-    coefficients follow as X_V = −A[V,V], X_γ = −A[V,γ], X_α = −A[V,α], Z_V = A[γ,V], Z_α = A[γ,α],
-    m_α = A[q,α], m_q = A[q,q], Z_δm = B[γ,δm], m_δm = B[q,δm] (:func:`seed000_coefficients`).
+    Parameters
+    ----------
+    plant : FixedWingPlant (still air)
+    s0 : array (6,)   operating point V [m/s], γ [rad], α [rad], q [rad/s], θ [rad], z = altitude [m]
+    controls : array (4,)   plant inputs (elevator, aileron, rudder [rad], throttle [-]) at the point;
+        the seed's inputs (δm, δτ) are entries 0 and 3
+    step : float      relative step (per-state scale V 10, angles 1, z 100; inputs 1)
+    xe_ref : array (12,), optional   Euler state supplying x, y, ψ (default zeros: at the origin, heading north)
+
+    Returns
+    -------
+    A (6, 6), B (6, 2), step_error (h vs 4h row-relative disagreement), (δm, δτ) at the point.
+
+    The composite map (module docstring of :func:`seed000_longitudinal`): (V, γ, α, q, θ, z) → body
+    state (u = V cos α, w = V sin α, pitch attitude γ + α, q, altitude z) → full nonlinear ẋ →
+    (V̇ = (u u̇ + w ẇ)/V, γ̇ = θ̇ − α̇, α̇ = (u ẇ − w u̇)/V², q̇, q, −ż_ned); the θ column is zero.
     """
-    if abs(point.phi_rad) > 1e-9 or abs(point.beta_rad) > 1e-9 or abs(point.turn_rate_radps) > 1e-12:
-        raise ValueError("seed-000 longitudinal form needs a wings-level, zero-sideslip, straight trim")
-    xe_ref = np.array(point.euler_state, dtype=float)
     wind = getattr(plant, "wind_ned_mps", np.zeros(3))
     if np.any(wind != 0.0):
         raise ValueError("seed-000 longitudinal form assumes still air (the plant has a wind)")
-    u_full0 = np.array(point.controls, dtype=float)
+    xe_ref = np.zeros(12) if xe_ref is None else np.array(xe_ref, dtype=float)
+    u_full0 = np.array(controls, dtype=float)
 
     def to_euler(s):
         v, gam, alpha, q, _theta, z = s
@@ -604,13 +610,33 @@ def seed000_longitudinal(plant, point, step=DEFAULT_STEP):
         adot = (uu * d[8] - ww * d[6]) / v2
         return np.array([vdot, d[4] - adot, adot, d[10], s[3], -d[2]])
 
-    s0 = np.array([point.airspeed_mps, point.gamma_rad, point.alpha_rad, 0.0, point.theta_rad, -xe_ref[2]])
+    s0 = np.array(s0, dtype=float)
     ulon0 = np.array([u_full0[0], u_full0[3]])
     hs = step * np.array([10.0, 1.0, 1.0, 1.0, 1.0, 100.0])
     hu = step * np.ones(2)
     a, b = _jac(f, s0, ulon0, hs, hu, 6)
     a4, b4 = _jac(f, s0, ulon0, 4.0 * hs, 4.0 * hu, 6)
     err = max(_column_rel_diff(a, a4), _column_rel_diff(b, b4))
+    return a, b, err, ulon0
+
+
+def seed000_longitudinal(plant, point, step=DEFAULT_STEP):
+    """Seed-000 longitudinal form: states (V, γ, α, q, θ, z) with z the altitude, inputs (δm, δτ).
+
+    The seed writes the longitudinal equations in aerodynamic axes (V̇, γ̇, α̇ = q − γ̇, q̇, θ̇ = q,
+    ż = V sin γ) with forces depending on (V, α) and gravity on γ; θ enters no equation but θ̇ = q.  We
+    reproduce that structure exactly by differentiating the composite map
+    (V, γ, α, q, θ, z) → body state (u = V cos α, w = V sin α, pitch attitude γ + α, q, altitude z)
+    → full nonlinear ẋ → (V̇ = (u u̇ + w ẇ)/V, γ̇ = θ̇ − α̇, α̇ = (u ẇ − w u̇)/V², q̇, q, −ż_ned),
+    so the θ column is zero as in the seed.  Wings-level, zero-sideslip trims only.  The seed's
+    coefficients follow as X_V = −A[V,V], X_γ = −A[V,γ], X_α = −A[V,α], Z_V = A[γ,V], Z_α = A[γ,α],
+    m_α = A[q,α], m_q = A[q,q], Z_δm = B[γ,δm], m_δm = B[q,δm] (:func:`seed000_coefficients`).
+    """
+    if abs(point.phi_rad) > 1e-9 or abs(point.beta_rad) > 1e-9 or abs(point.turn_rate_radps) > 1e-12:
+        raise ValueError("seed-000 longitudinal form needs a wings-level, zero-sideslip, straight trim")
+    xe_ref = np.array(point.euler_state, dtype=float)
+    s0 = np.array([point.airspeed_mps, point.gamma_rad, point.alpha_rad, 0.0, point.theta_rad, -xe_ref[2]])
+    a, b, err, ulon0 = seed000_jacobians(plant, s0, np.array(point.controls, dtype=float), step, xe_ref)
     rho = getattr(plant, "density_override_kgpm3", None)
     rho_txt = f"rho override {rho:g} kg/m^3" if rho is not None else "US76 density"
     desc = f"{getattr(plant, 'name', 'plant')} seed-000 longitudinal at {point.spec.describe()} ({rho_txt})"

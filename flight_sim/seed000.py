@@ -51,7 +51,7 @@ from flight_sim.aero.base import AirData
 from flight_sim.aero.coefficient_model import CoefficientAeroModel
 from flight_sim.atmosphere import us76_scalar
 from flight_sim.constants import G0_SEED
-from flight_sim.linearize import jacobians
+from flight_sim.linearize import jacobians, seed000_jacobians
 
 #: State names, units and meaning of the seed's longitudinal model.
 STATE_NAMES = ("V", "gamma", "alpha", "q", "theta", "z")
@@ -445,31 +445,13 @@ def plant_seed_form(plant, trim, throttle):
 
     The seed state maps onto the rigid body as u = V cos α, w = V sin α, θ_body = γ + α (wings level,
     β = p = r = 0), z_ned = −z; the seed's θ state is the integral of q, so its column is zero, as in
-    the seed.  Rows: V̇ = (u u̇ + w ẇ)/V, α̇ = (u ẇ − w u̇)/V², γ̇ = q − α̇, q̇, θ̇ = q, ż = −ż_ned.
-    Inputs: (elevator, throttle).  Returns ``(A (6, 6), B (6, 2))``.
+    the seed.  Rows: V̇ = (u u̇ + w ẇ)/V, α̇ = (u ẇ − w u̇)/V², γ̇ = q − α̇, q̇, θ̇ = q, ż = −ż_ned
+    (the Jacobians of :func:`flight_sim.linearize.seed000_jacobians`), with V scaled to ΔV/V_eq as
+    the seed writes it.  Inputs: (elevator, throttle).  Returns ``(A (6, 6), B (6, 2))``.
     """
     _, u0 = trim_state_13(trim, throttle)
-    out = np.empty(13)
-
-    def f(xs, us):
-        v, gam, alpha, q, _, z = xs
-        e = np.zeros(12)
-        e[2] = -z
-        e[4] = gam + alpha
-        e[6], e[8] = v * math.cos(alpha), v * math.sin(alpha)
-        e[10] = q
-        x = rigid_body.state_from_euler_state(e)
-        u = u0.copy()
-        u[0], u[3] = us
-        d = plant.rhs(0.0, x, u, out)
-        ub, wb = x[7], x[9]
-        udot, wdot = d[7], d[9]
-        v_dot = (ub * udot + wb * wdot) / v
-        alpha_dot = (ub * wdot - wb * udot) / (v * v)
-        return np.array([v_dot, q - alpha_dot, alpha_dot, d[11], q, -d[2]])
-
     xs0 = np.array([trim.v_mps, 0.0, trim.alpha_rad, 0.0, trim.alpha_rad, trim.altitude_m])
-    a, b = jacobians(f, xs0, np.array([trim.deltam_rad, throttle]))
+    a, b, _, _ = seed000_jacobians(plant, xs0, u0)
     t = np.diag([1.0 / trim.v_mps, 1, 1, 1, 1, 1])
     ti = np.diag([trim.v_mps, 1, 1, 1, 1, 1])
     return t @ a @ ti, t @ b
