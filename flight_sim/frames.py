@@ -261,7 +261,6 @@ def dcm_wind_from_frd(alpha_rad, beta_rad):
 # ----------------------------------------------------------------------------------------------
 # NED/FRD <-> ENU/FLU (REP-103) for the ROS adapters.  P and S are their own inverses.
 
-_P_ENU_NED = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
 _Q_P = np.array([0.0, math.sqrt(0.5), math.sqrt(0.5), 0.0])
 _Q_S = np.array([0.0, 1.0, 0.0, 0.0])
 

@@ -434,11 +434,6 @@ def fixed_wing_outputs(plant, xe, u, names):
     return y
 
 
-def _rel_diff(a1, a2):
-    scale = max(np.max(np.abs(a1), initial=0.0), 1e-12)
-    return float(np.max(np.abs(a1 - a2), initial=0.0) / scale)
-
-
 def _column_rel_diff(a1, a2):
     """Largest entry-wise disagreement relative to each row's magnitude (robust to mixed units)."""
     worst = 0.0
