@@ -42,16 +42,24 @@ def config_dir():
     raise ConfigError(candidates[0], None, "no config directory found (set FLIGHT_STACK_CONFIG)")
 
 
+def _exists(path):
+    """Path.exists() that answers False instead of raising for names the OS refuses (too long, NUL byte)."""
+    try:
+        return path.exists()
+    except (OSError, ValueError):
+        return False
+
+
 def resolve(name_or_path, kind):
     """A file named by stem (``b747_cruise``) under ``config/<kind>/`` or given as a path."""
     p = Path(name_or_path)
-    if p.suffix in (".yaml", ".yml") and p.exists():
+    if p.suffix in (".yaml", ".yml") and _exists(p):
         return p
     if p.suffix in (".yaml", ".yml") or os.sep in str(name_or_path):
         raise ConfigError(p, None, "file not found")
     directory = config_dir() / kind
     candidate = directory / f"{name_or_path}.yaml"
-    if candidate.exists():
+    if _exists(candidate):
         return candidate
     known = sorted(f.stem for f in directory.glob("*.yaml")) if directory.is_dir() else []
     raise ConfigError(candidate, None, f"no {kind[:-1] if kind.endswith('s') else kind} named {name_or_path!r} (known: {', '.join(known) or 'none'})")
