@@ -273,6 +273,11 @@ class AnalysisNode(Node):
             response.message = str(exc)
             self.get_logger().warning(f"~/linearize refused: {exc}")
             return response
+        except Exception as exc:  # an exception escaping a service callback would end the node (and the recording)
+            response.success = False
+            response.message = f"linearize failed: {type(exc).__name__}: {exc}"[:2000]
+            self.get_logger().error(response.message[:500])
+            return response
         text = linear_report.to_json(doc)
         self._publish_document(text)
         response.success = True
