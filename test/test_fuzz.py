@@ -798,3 +798,49 @@ def test_fixed_wing_controllers_survive_hostile_state_and_setpoints(ros_env):
         codes = {n: c.stop() for n, c in ctls.items()}
         codes["simulator"] = sim.stop()
     assert all(v == 0 for v in codes.values()), codes
+
+
+ANALYSIS_BAD_REQUESTS = [
+    {"vehicle": ""}, {"vehicle": "no_such_vehicle"}, {"vehicle": "/etc/passwd"}, {"vehicle": "x" * 5000},
+    {"vehicle": "b747_cruise", "trim": "speed=abc"}, {"vehicle": "b747_cruise", "trim": "speed=nan"},
+    {"vehicle": "b747_cruise", "trim": "speed=1e9,altitude=-1e9"}, {"vehicle": "b747_cruise", "trim": "bank_deg=89"},
+    {"vehicle": "b747_cruise", "trim": "warp=9"}, {"vehicle": "b747_cruise", "form": "bogus"},
+    {"vehicle": "b747_cruise", "trim": "current"},      # after hostile odom: NaN / zero-quaternion state
+]
+
+
+def test_analysis_linearize_refuses_bad_requests(ros_env, tmp_path):
+    """~/linearize with bad parameter values (and about a hostile 'current' state) answers success=false with
+    a reason every time and the node stays up; a good request still succeeds afterwards."""
+    from nav_msgs.msg import Odometry
+    from rcl_interfaces.srv import SetParameters
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from std_srvs.srv import Trigger
+
+    node = NodeProcess("analysis", ["-p", f"bag:={tmp_path / 'bag'}"], ros_env)
+    probe = RosProbe(ros_env)
+    try:
+        pub = probe.node.create_publisher(Odometry, "odom", QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+        assert probe.wait(lambda: pub.get_subscription_count() > 0, 90), "\n".join(node.output()[-10:])
+        bad = Odometry()
+        bad.pose.pose.position.z = math.nan                   # orientation left at the zero quaternion
+        for _ in range(20):
+            pub.publish(bad)
+        time.sleep(0.5)
+        for req in ANALYSIS_BAD_REQUESTS:
+            params = [_param_msg(k, v) for k, v in dict({"trim": "", "form": "full"}, **req).items()]
+            res = probe.call(SetParameters, "/analysis/set_parameters", SetParameters.Request(parameters=params))
+            assert res is not None and all(r.successful for r in res.results), (req, res)
+            ans = probe.call(Trigger, "/analysis/linearize", Trigger.Request(), timeout_s=60)
+            assert node.alive(), f"analysis died on {req}:\n" + "\n".join(node.output()[-30:])
+            assert ans is not None, f"no answer to {req}"
+            assert not ans.success and ans.message, (req, ans.message[:200])
+        params = [_param_msg("vehicle", "b747_cruise"), _param_msg("trim", ""), _param_msg("form", "full")]
+        probe.call(SetParameters, "/analysis/set_parameters", SetParameters.Request(parameters=params))
+        ans = probe.call(Trigger, "/analysis/linearize", Trigger.Request(), timeout_s=120)
+        assert ans is not None and ans.success, ans
+        assert not any("Traceback" in ln for ln in node.output())
+    finally:
+        probe.close()
+        rc = node.stop()
+    assert rc == 0, "\n".join(node.output()[-20:])
