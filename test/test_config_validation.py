@@ -158,6 +158,11 @@ def test_gains_for_a_missing_vehicle_are_refused(tmp_path):
     assert "vehicle" in msg and "b474_cruise" in msg, msg
 
 
+def test_vehicle_name_the_os_refuses_is_a_config_error(tmp_path):
+    msg = _error(tmp_path, "gains/b747_autopilot", _set(_load("gains/b747_autopilot"), ("vehicle",), "x" * 5000))
+    assert "vehicle" in msg and "names no vehicle file" in msg, msg[:300]
+
+
 def test_gains_for_a_vehicle_of_the_other_type_are_refused(tmp_path):
     msg = _error(tmp_path, "gains/quad_x500", _set(_load("gains/quad_x500"), ("vehicle",), "b747_cruise"))
     assert "vehicle" in msg and "quadrotor" in msg, msg

@@ -692,7 +692,13 @@ CONTROLLER_BAD_PARAMETERS = {
                         ("tuning.attitude_omega_n_radps", math.inf), ("tuning.max_tilt_rad", 3.0),
                         ("tuning.max_speed_mps", "fast"), ("vehicle", "b747_cruise"), ("method", "magic")],
 }
-CONTROLLER_GOOD_PARAMETER = {"pitch_hold": ("pitch_hold.k", -0.6), "quad_controller": ("tuning.attitude_zeta", 0.8)}
+for _exe, _gain in (("roll_autopilot", "roll.k_phi"), ("yaw_damper", "yaw_damper.k_r"),
+                    ("altitude_hold", "altitude_hold.k_h_radpm"), ("heading_hold", "heading_hold.k_psi")):
+    CONTROLLER_BAD_PARAMETERS[_exe] = [(_gain, math.nan), (_gain, math.inf), (_gain, -1e9), (_gain, "gain"),
+                                       (_gain, [1.0, 2.0]), ("state_timeout_s", 0.5), ("participant_name", "sim")]
+CONTROLLER_GOOD_PARAMETER = {"pitch_hold": ("pitch_hold.k", -0.6), "quad_controller": ("tuning.attitude_zeta", 0.8),
+                             "roll_autopilot": ("roll.k_phi", 1.4), "yaw_damper": ("yaw_damper.k_r", -1.8),
+                             "altitude_hold": ("altitude_hold.k_h_radpm", 0.0006), "heading_hold": ("heading_hold.k_psi", 1.9)}
 
 
 @pytest.mark.parametrize("exe", sorted(CONTROLLER_BAD_PARAMETERS))
