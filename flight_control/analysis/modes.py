@@ -35,8 +35,8 @@ _ZERO = 1e-9
 
 
 def _lm(model):
-    """Accept :class:`~flight_control.analysis.linear_model.LinearModel` or any model with the same
-    named attributes (e.g. :class:`flight_sim.linearize.LinearModel`)."""
+    """The model as the analysis tools read it (:func:`~flight_control.analysis.linear_model.as_linear_model`:
+    a :class:`~flight_sim.linearize.LinearModel` without outputs gets C = I; duck-typed models are converted)."""
     from flight_control.analysis.linear_model import as_linear_model
 
     return as_linear_model(model)
