@@ -116,7 +116,8 @@ def test_user_controller_replaces_roll_autopilot_and_lockstep_is_deterministic(r
     assert 28.5 < phi[-1] < 31.5                            # inside the ±5 % band at the end
 
 
-def test_sigint_to_fly_stops_every_node_and_leaves_no_orphan(ros_env, tmp_path):
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_signal_to_fly_stops_every_node_and_leaves_no_orphan(ros_env, tmp_path, sig):
     doc = yaml.safe_load((REPO / "config" / "scenarios" / "quad_hover_step.yaml").read_text())
     doc["duration_s"] = 600.0
     path = _write(tmp_path, "long", doc)
@@ -124,16 +125,51 @@ def test_sigint_to_fly_stops_every_node_and_leaves_no_orphan(ros_env, tmp_path):
     try:
         children = _wait_for_children(proc.pid, 2, 60.0)     # simulator, quad_controller
         _wait_for_progress(children, 60.0)
-        proc.send_signal(signal.SIGINT)
+        proc.send_signal(sig)
         out, err = proc.communicate(timeout=60.0)
     finally:
         if proc.poll() is None:
             proc.kill()
             proc.wait()
     assert proc.returncode == 130, out + err
-    assert "SIGINT received" in err
+    assert f"{signal.Signals(sig).name} received" in err
     alive = [pid for pid in children if _alive(pid)]
     assert alive == [], f"orphans left: {alive}"
+
+
+def test_realtime_mode_runs_to_the_duration(ros_env, tmp_path):
+    """Real-time mode: the simulator runs on the wall clock, fly only listens; the x500 left at its hover
+    rotor speed (the simulator's neutral) holds its altitude: the hover input balances the weight, so
+    the drift over 2 s stays below 1 cm."""
+    doc = {"name": "rt", "vehicle": "x500", "mode": "realtime", "duration_s": 2.0,
+           "simulator": {"initial": {"altitude_m": 10.0}},
+           "criteria": [{"name": "hover", "kind": "max_abs", "signal": "down_m", "relative": True, "max_abs": 0.01}]}
+    npz = tmp_path / "rt.npz"
+    r = _fly([str(_write(tmp_path, "rt", doc)), "--record", str(npz)], ros_env, 120.0)
+    assert r.returncode == 0, r.stdout + r.stderr
+    rec = np.load(npz)
+    assert rec["t_s"][-1] == pytest.approx(2.0) and np.all(np.diff(rec["t_s"]) > 0)
+
+
+def test_node_ignoring_sigint_and_sigterm_is_killed_and_reported(ros_env, tmp_path):
+    """The stop sequence SIGINT -> SIGTERM -> SIGKILL reaches a process that ignores the first two;
+    fly reports it and exits 3, and nothing is left running."""
+    stubborn = ("import signal, time\nsignal.signal(signal.SIGINT, signal.SIG_IGN)\n"
+                "signal.signal(signal.SIGTERM, signal.SIG_IGN)\ntime.sleep(600)\n")
+    doc = {"name": "stubborn", "vehicle": "x500", "duration_s": 0.5,
+           "controllers": [{"name": "stubborn", "command": [sys.executable, "-c", stubborn], "lockstep": False}]}
+    proc = subprocess.Popen([FLY, str(_write(tmp_path, "stubborn", doc)), "--stop-timeout", "1"], env=ros_env,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        children = _wait_for_children(proc.pid, 2, 60.0)
+        out, err = proc.communicate(timeout=120.0)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode == 3, out + err
+    assert "stubborn needed SIGKILL" in err and "stubborn did not stop cleanly" in err
+    assert [pid for pid in children if _alive(pid)] == []
 
 
 @pytest.mark.parametrize("path", SCENARIOS, ids=[p.stem for p in SCENARIOS])

@@ -26,7 +26,7 @@ setpoint subscriptions before its state subscriptions, so that its executor serv
 runs give identical state sequences.  The first setpoints go out after frame 0 is answered (a
 controller with ``wait_for_setpoint`` would therefore never answer).
 
-Frame 0 is answered only once every controller node is in the graph, every setpoint topic has a
+Frame 0 is answered only once every participating controller node is in the graph, every setpoint topic has a
 subscriber and (with logging) the recorder subscribes to the state topics, plus ``RECORDER_SETTLE_S``
 for the publishers to match it (the simulator re-offers frame 0 meanwhile, so the bag starts at t = 0).
 Setpoints are published reliable and transient-local (depth 1), so a late subscriber still gets the
@@ -541,7 +541,10 @@ class _Runner:
     def _check_ready(self):
         n = self.node
         names = {name for name, _ns in n.get_node_names_and_namespaces()}
-        waiting = [p.name for p in self.procs if p.name not in names]
+        # nodes awaited in the graph: the simulator, the recorder and the lockstep participants (a
+        # non-participant controller may be any process and is not waited for)
+        awaited = {"simulator", "analysis"} | {name for name, _every in self.participants}
+        waiting = [p.name for p in self.procs if p.name in awaited and p.name not in names]
         for s, _pub, _cls in self.sp_pubs:
             if n.count_subscribers(s.topic) < 1:
                 waiting.append(f"a subscriber on {s.topic}")
