@@ -191,7 +191,8 @@ def test_every_scenario_meets_its_acceptance_criteria(ros_env, path):
 #: later are reported SKIP by fly); ``FLY_FULL=1`` flies them in full (results in docs/scenarios.md).
 #: b747_bank_turn is flown in full (41 s, logged) by ``flight-demo``, which test_package.py runs and
 #: whose exit status is that of this scenario's criteria; here only its start and |β| are checked.
-SHORT_DURATION = {"b747_bank_turn": 6.0, "b747_altitude_heading": 8.0, "quad_square": 31.0}
+SHORT_DURATION = {"b747_bank_turn": 6.0, "b747_altitude_heading": 8.0, "quad_square": 31.0,
+                  "missile_pitch_doublet": 9.0}
 
 
 # ------------------------------------------------------------------------------------------ helpers
