@@ -43,6 +43,7 @@ class AutoProbe(Probe):
         self.stop_ns = stop_ns
         self.user_roll = user_roll
         self.rows = {}
+        self.required0 = set()
         self.node.create_subscription(Odometry, "odom", self._on_odom, 50)
 
     def _on_odom(self, m):
@@ -50,6 +51,8 @@ class AutoProbe(Probe):
         self.rows[t] = _state_row(m)
         if self.user_roll:
             self._fly_roll(m, t)
+        if t == 0 and not self.required0 <= {c.header.frame_id for c in self.cmds if stamp_ns(c.header.stamp) == 0}:
+            return  # hold frame 0 until this probe hears every controller (the simulator re-offers it)
         if t < self.stop_ns:
             self.answer(t)
 
@@ -90,6 +93,7 @@ def test_fresh_runs_are_identical_decimation_holds_and_a_user_roll_controller_pl
     for run in range(2):
         sim, ctls = _start_all(probe_env, tmp_path)
         probe = AutoProbe(probe_env, stop_ns=(frames - 1) * FRAME_NS)
+        probe.required0 = {"pitch_hold", "yaw_damper", "roll_autopilot"}
         try:
             runs.append(_fly(probe, frames, f"run {run}: {frames} frames"))
             yaw_stamps = sorted({stamp_ns(c.header.stamp) for c in probe.cmds if c.header.frame_id == "yaw_damper"})
@@ -114,6 +118,7 @@ def test_fresh_runs_are_identical_decimation_holds_and_a_user_roll_controller_pl
         roll = ctls[-1]
         assert stop([roll]) == [0], log_text(roll)
         probe.user_roll = True
+        probe.required0 = {"pitch_hold", "yaw_damper"}
         probe.stop_ns = 800 * FRAME_NS
         probe.rows.clear()
         assert probe.call(Trigger, "/simulator/reset", Trigger.Request()).success
