@@ -157,6 +157,8 @@ def build_processes(scenario, run_dir, bin_dir, log_dir=None, bag_path=None):
                                            "--params-file", str(pf)], run_dir / "simulator.log"))
     for c in scenario.controllers:
         params = [("use_sim_time", True)] + list(c.parameters)
+        if c.executable and c.lockstep_rate_hz > 0 and "rate_hz" not in dict(c.parameters):
+            params.append(("rate_hz", float(c.lockstep_rate_hz)))   # the node answers at the rate awaited
         pf = write_params_file(run_dir, c.name, params)
         head = [str(bin_dir / c.executable)] if c.executable else list(c.command)
         argv = head + ["--ros-args", "-r", f"__node:={c.name}"]
