@@ -179,7 +179,11 @@ def test_every_scenario_meets_its_acceptance_criteria(ros_env, path):
                       if c.get("executable") and not _module_exists(c["executable"])]
     if module_missing:
         pytest.skip(f"controller node(s) {', '.join(module_missing)} not implemented yet (issue 6, engineer F)")
-    duration = None if os.environ.get("FLY_FULL") == "1" else SHORT_DURATION.get(path.stem)
+    full = os.environ.get("FLY_FULL") == "1"
+    if path.stem == DEMO_SCENARIO and not full:
+        pytest.skip(f"{DEMO_SCENARIO} is flown in full, logged, by flight-demo: "
+                    "test_package.py::test_demo_executable_runs_through_the_ros2_run_path (FLY_FULL=1 flies it here)")
+    duration = None if full else SHORT_DURATION.get(path.stem)
     args = [str(path)] + (["--duration", str(duration)] if duration else [])
     r = _fly(args, ros_env, 300.0)
     print(r.stdout)
@@ -189,10 +193,9 @@ def test_every_scenario_meets_its_acceptance_criteria(ros_env, path):
 
 #: Scenarios flown shorter in the suite to keep it within its time budget (criteria whose window ends
 #: later are reported SKIP by fly); ``FLY_FULL=1`` flies them in full (results in docs/scenarios.md).
-#: b747_bank_turn is flown in full (41 s, logged) by ``flight-demo``, which test_package.py runs and
-#: whose exit status is that of this scenario's criteria; here only its start and |β| are checked.
-SHORT_DURATION = {"b747_bank_turn": 6.0, "b747_altitude_heading": 8.0, "quad_square": 31.0,
-                  "missile_pitch_doublet": 9.0}
+SHORT_DURATION = {"b747_altitude_heading": 8.0, "quad_square": 31.0, "missile_pitch_doublet": 9.0}
+#: Flown in full (41 s, logged) by ``flight-demo``, whose exit status is that of this scenario's criteria.
+DEMO_SCENARIO = "b747_bank_turn"
 
 
 # ------------------------------------------------------------------------------------------ helpers
