@@ -5,6 +5,7 @@ G(s) = (s² + 5 s + 5)/(s⁴ + 1.65 s³ + 5 s² + 6.5 s + 2), settling time 27.9
 value 2.5), overshoot 7.4915 %; the closed-form second-order step overshoot exp(−πζ/√(1−ζ²)).
 """
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -238,3 +239,14 @@ def test_with_duration_replaces_only_the_duration():
     s = sc.load_scenario("b747_bank_turn")
     short = s.with_duration(5.0)
     assert short.duration_s == 5.0 and short.criteria == s.criteria and s.duration_s == 41.0
+
+
+def test_demo_flies_the_bank_turn_into_the_gitignored_out_dir():
+    """make demo = flight-demo: b747_bank_turn (issue 6), bag under <repo>/out (gitignored, not bags/)."""
+    from flight_sim import demo
+    from flight_sim.config import REPO_ROOT
+    assert demo.SCENARIO == "b747_bank_turn" and sc.load_scenario(demo.SCENARIO).mode == "lockstep"
+    out = demo.output_dir()
+    assert out.name == "out" and out.parent in (REPO_ROOT, Path.cwd())
+    if out.parent == REPO_ROOT:
+        assert "/out/" in (REPO_ROOT / ".gitignore").read_text().split()
