@@ -164,16 +164,17 @@ class ControllerNode(Node):
         self.add_on_set_parameters_callback(self._on_set_parameters)
 
         self.setpoints = {s.name: None for s in self.SETPOINTS}
+        self._fast = []
         for s in self.SETPOINTS:  # created before the state subscriptions (executor order)
             if s.kind == "point":
                 from geometry_msgs.msg import PointStamped
-                self.create_subscription(PointStamped, s.topic, self._setpoint_cb(s), SETPOINT_QOS)
+                self._fast.append(self.create_subscription(PointStamped, s.topic, self._setpoint_cb(s), SETPOINT_QOS))
             else:
-                self.create_subscription(Float64, s.topic, self._setpoint_cb(s), SETPOINT_QOS)
+                self._fast.append(self.create_subscription(Float64, s.topic, self._setpoint_cb(s), SETPOINT_QOS))
         self.pub_cmd = self.create_publisher(JointState, "actuator_cmd", STATE_QOS)
         # One message per frame carries the whole sample (state, air data, applied actuators): one wake-up
         # and one delivery per frame instead of three (docs/topics.md, "Controller nodes").
-        self.create_subscription(JointState, "aero/state", self._on_state, STATE_QOS)
+        self._fast.append(self.create_subscription(JointState, "aero/state", self._on_state, STATE_QOS))
         self._state_index = None
         self._state_names = None
         self.create_service(SetBool, "~/engage", self._on_engage)
@@ -205,6 +206,10 @@ class ControllerNode(Node):
         self._refusal_log = {}      # cause -> (wall time of its last log line, refusals since)
         self.get_logger().info(f"{self.participant}: {', '.join(self.CHANNELS)} at {self.rate_hz:g} Hz, gains "
                                f"{self.gains_file}, setpoints: {', '.join(s.topic for s in self.SETPOINTS) or 'none'}")
+
+    def fast_subscriptions(self):
+        """The per-frame subscriptions, setpoints first (see :func:`flight_sim.nodes.ros_convert.spin_fast`)."""
+        return tuple(self._fast)
 
     # ------------------------------------------------------------------ hooks
     def load_gains_file(self, name):

@@ -202,6 +202,7 @@ def run_node(factory, args=None, name="node"):
     SIGINT and SIGTERM (rclpy's signal handlers) end the spin; returns exit code 0 then.  A node that
     cannot start (invalid parameter value, unknown vehicle) prints the reason and returns 2.
     """
+    import os
     import sys
 
     import rclpy
@@ -224,7 +225,11 @@ def run_node(factory, args=None, name="node"):
         executor = make_executor()
         executor.add_node(node)
         try:
-            executor.spin()
+            fast = getattr(node, "fast_subscriptions", None)
+            if fast and os.environ.get("FLIGHT_STACK_FAST_SPIN", "1") != "0":
+                spin_fast(node, executor, fast())
+            else:
+                executor.spin()
         except (KeyboardInterrupt, ExternalShutdownException):
             pass
         except Exception:
@@ -239,3 +244,55 @@ def run_node(factory, args=None, name="node"):
                 pass
         rclpy.try_shutdown()
     return code
+
+
+#: How often :func:`spin_fast` serves everything else of the node (services, timers) [s].
+SLOW_PATH_PERIOD_S = 0.01
+
+
+def spin_fast(node, executor, subscriptions, slow_period_s=SLOW_PATH_PERIOD_S):
+    """Spin ``node`` with a short wait set for its per-frame ``subscriptions`` (in this order of service).
+
+    rclpy's executor rebuilds its wait set with *every* entity of the node (parameter services, QoS event
+    handlers, timers) on each wake-up: ~0.9 ms per frame in a controller (profile in docs/topics.md).
+    Here the hot path waits on the given subscriptions plus the SIGINT guard condition only, takes and
+    handles every ready message in list order (setpoints before state, so a controller sees a setpoint
+    published before the state that follows it), and every ``slow_period_s`` runs one non-blocking pass
+    of the normal executor for services, parameter requests and timers (they are served within that
+    period).  Ends when the context shuts down (SIGINT/SIGTERM).  Uses rclpy's WaitSet binding exactly as
+    ``rclpy.wait_for_message`` does.
+    """
+    import time
+
+    from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+    from rclpy.signals import SignalHandlerGuardCondition
+
+    ctx = node.context
+    subs = list(subscriptions)
+    wait_set = _rclpy.WaitSet(len(subs), 1, 0, 0, 0, 0, ctx.handle)
+    sigint = SignalHandlerGuardCondition(context=ctx)
+    timeout_ns = int(slow_period_s * 1e9)
+    next_slow = time.monotonic()
+    try:
+        while ctx.ok():
+            wait_set.clear_entities()
+            for sub in subs:
+                wait_set.add_subscription(sub.handle)
+            wait_set.add_guard_condition(sigint.handle)
+            wait_set.wait(timeout_ns)
+            if sigint.handle.pointer in wait_set.get_ready_entities("guard_condition"):
+                break
+            ready = wait_set.get_ready_entities("subscription")
+            if ready:
+                for sub in subs:
+                    if sub.handle.pointer in ready:
+                        with sub.handle:
+                            info = sub.handle.take_message(sub.msg_type, sub.raw)
+                        if info is not None:
+                            sub.callback(info[0])
+            now = time.monotonic()
+            if now >= next_slow:
+                next_slow = now + slow_period_s
+                executor.spin_once(timeout_sec=0.0)
+    finally:
+        sigint.destroy()

@@ -128,6 +128,14 @@ class SimulatorNode(Node):
             f"vehicle {self.settings.vehicle}, {self.sim.mode}, dt {self.sim.dt_s:g} s, frame {self.sim.frame_ns * 1e-9:g} s, "
             f"participants: {', '.join(s for s in self.settings.lockstep_controllers) or 'none'}")
 
+    def fast_subscriptions(self):
+        """Lockstep with participants: serve ``actuator_cmd`` on the short wait set of
+        :func:`flight_sim.nodes.ros_convert.spin_fast` (timers and services every 10 ms).  Real time and
+        free run keep the normal executor (their timers are the clock)."""
+        if self.sim.mode == "lockstep" and self.sim.barrier.participants:
+            return (self.sub_cmd,)
+        return ()
+
     # ------------------------------------------------------------------ parameters
     def _declare_parameters(self):
         d = rc.float_descriptor
