@@ -185,12 +185,12 @@ def _cpu_ticks(pid):
         return None
 
 
-def wait_until_idle(p, timeout_s, window_s=0.5, max_ticks=2):
+def wait_until_idle(p, timeout_s, window_s=0.5, max_ticks=2, stop=lambda: False):
     """Wait until process ``p`` has used at most ``max_ticks`` CPU ticks in ``window_s`` of wall time
-    (the recorder has drained its queues); returns False on timeout."""
+    (the recorder has drained its queues); returns False on timeout.  ``stop()`` true ends the wait."""
     deadline = time.monotonic() + timeout_s
     last = _cpu_ticks(p.proc.pid)
-    while last is not None and time.monotonic() < deadline:
+    while last is not None and time.monotonic() < deadline and not stop():
         time.sleep(window_s)
         now = _cpu_ticks(p.proc.pid)
         if now is None or now - last <= max_ticks:
@@ -282,7 +282,7 @@ def run(scenario, *, log_dir=None, record_path=None, bin_dir=None, stop_timeout_
         rec = runner.recording()
         if bag_path is not None and status == EXIT_OK:
             recorder = next(p for p in procs if p.name == "analysis")
-            if not wait_until_idle(recorder, RECORDER_DRAIN_TIMEOUT_S):
+            if not wait_until_idle(recorder, RECORDER_DRAIN_TIMEOUT_S, stop=lambda: interrupted.signum is not None):
                 print(f"fly: the recorder was still busy after {RECORDER_DRAIN_TIMEOUT_S:g} s; the bag may miss the "
                       "end of the run", file=err)
     finally:
