@@ -22,7 +22,7 @@ SCENARIO = "b747_bank_turn"
 
 
 def output_dir():
-    """``<repo>/out`` in a source tree (gitignored), else ``./out``."""
+    """``<repo>/out`` in a source tree (gitignored), else ``./out`` (:func:`flight_sim.nodes.fly.default_log_dir`)."""
     if (REPO_ROOT / ".git").exists() and os.access(REPO_ROOT, os.W_OK):
         return REPO_ROOT / "out"
     return Path.cwd() / "out"

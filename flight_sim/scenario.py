@@ -8,7 +8,7 @@ A scenario file (``config/scenarios/<name>.yaml``, loaded by :func:`load_scenari
 * the controller nodes to start (``controllers``): an executable of this package (``roll_autopilot`` …)
   or a full command (a user's own controller), its node name, ROS parameters, an optional params file,
   and whether the simulator waits for it in lockstep (``lockstep_rate_hz``);
-* logging on/off (the ``analysis`` node records an MCAP bag);
+* logging on/off (the ``analysis`` node records an MCAP bag; ``fly --log-dir`` also turns it on);
 * the setpoint schedules (``setpoints``), one per setpoint topic;
 * the acceptance criteria (``criteria``), evaluated on the samples the launcher records.
 

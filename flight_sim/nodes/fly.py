@@ -46,6 +46,7 @@ did not stop cleanly, or the run stalled / timed out; 130 interrupted (SIGINT/SI
 """
 import argparse
 import ctypes
+import dataclasses
 import math
 import os
 import shutil
@@ -104,6 +105,15 @@ def write_params_file(directory, name, params):
     path = Path(directory) / f"{name}.params.yaml"
     path.write_text(yaml.safe_dump({"/**": {"ros__parameters": _nest(params)}}, sort_keys=True))
     return path
+
+
+def default_log_dir():
+    """Where a scenario with ``logging: true`` logs without ``--log-dir``: ``<repo>/out`` in a source tree
+    (gitignored; not the repository's ``bags/``), else ``./out``."""
+    from flight_sim.config import REPO_ROOT
+    if (REPO_ROOT / ".git").exists() and os.access(REPO_ROOT, os.W_OK):
+        return REPO_ROOT / "out"
+    return Path.cwd() / "out"
 
 
 def frame_ns(scenario):
@@ -251,6 +261,8 @@ def run(scenario, *, log_dir=None, record_path=None, bin_dir=None, stop_timeout_
     """Fly ``scenario``; returns ``(exit status, Recording or None, metrics list)``.  See the module doc."""
     bin_dir = Path(bin_dir or Path(sys.executable).parent)
     interrupted = interrupted or _Interrupted()
+    if log_dir is None and scenario.logging:
+        log_dir = default_log_dir()
     keep_dir = log_dir is not None
     if log_dir is not None:
         stamp = datetime.now().strftime("%Y%m%d_%H%M%S")
@@ -260,8 +272,6 @@ def run(scenario, *, log_dir=None, record_path=None, bin_dir=None, stop_timeout_
     else:
         run_dir = Path(tempfile.mkdtemp(prefix=f"fly_{scenario.name}_"))
         bag_path = None
-        if scenario.logging:
-            print("fly: logging is on in the scenario; pass --log-dir DIR to write the bag", file=err)
     procs = build_processes(scenario, run_dir, bin_dir, bag_path=bag_path)
     missing = [p.argv[0] for p in procs if not (Path(p.argv[0]).exists() or shutil.which(p.argv[0]))]
     if missing:
@@ -629,6 +639,7 @@ def main(argv=None):
     parser.add_argument("--duration", type=float, default=None, help="override the scenario duration [s of sim time]")
     parser.add_argument("--log-dir", default=None, help="log the run (MCAP bag via the analysis node, node logs) "
                         "under this directory")
+    parser.add_argument("--no-log", action="store_true", help="no bag even if the scenario has logging: true")
     parser.add_argument("--record", default=None, help="write the recorded samples to this .npz file")
     parser.add_argument("--stop-timeout", type=float, default=5.0, help="wall seconds per stop signal (default 5)")
     parser.add_argument("--stall-timeout", type=float, default=30.0, help="wall seconds without sim progress "
@@ -640,6 +651,10 @@ def main(argv=None):
             if not (math.isfinite(args.duration) and 0.0 < args.duration <= sc.MAX_DURATION_S):
                 raise ValueError(f"--duration {args.duration!r} out of range (allowed: (0, {sc.MAX_DURATION_S:g}])")
             scen = scen.with_duration(args.duration)
+        if args.no_log:
+            if args.log_dir is not None:
+                raise ValueError("--no-log and --log-dir exclude each other")
+            scen = dataclasses.replace(scen, logging=False)
         for name, v in (("--stop-timeout", args.stop_timeout), ("--stall-timeout", args.stall_timeout)):
             if not (math.isfinite(v) and v > 0.0):
                 raise ValueError(f"{name} must be > 0, got {v!r}")
