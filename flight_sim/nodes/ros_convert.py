@@ -247,7 +247,9 @@ def run_node(factory, args=None, name="node"):
 
 
 #: How often :func:`spin_fast` serves everything else of the node (services, timers) [s].
-SLOW_PATH_PERIOD_S = 0.01
+SLOW_PATH_PERIOD_S = 0.02
+#: Callbacks of the slow path run per pass at most.
+SLOW_PATH_CALLBACKS = 2
 
 
 def spin_fast(node, executor, subscriptions, slow_period_s=SLOW_PATH_PERIOD_S):
@@ -293,6 +295,9 @@ def spin_fast(node, executor, subscriptions, slow_period_s=SLOW_PATH_PERIOD_S):
             now = time.monotonic()
             if now >= next_slow:
                 next_slow = now + slow_period_s
-                executor.spin_once(timeout_sec=0.0)
+                # several passes: spin_once runs one ready callback, and e.g. /clock (use_sim_time) may
+                # always be ready; the executor yields every entity of one wait before waiting again
+                for _ in range(SLOW_PATH_CALLBACKS):
+                    executor.spin_once(timeout_sec=0.0)
     finally:
         sigint.destroy()

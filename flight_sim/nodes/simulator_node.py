@@ -130,7 +130,7 @@ class SimulatorNode(Node):
 
     def fast_subscriptions(self):
         """Lockstep with participants: serve ``actuator_cmd`` on the short wait set of
-        :func:`flight_sim.nodes.ros_convert.spin_fast` (timers and services every 10 ms).  Real time and
+        :func:`flight_sim.nodes.ros_convert.spin_fast` (timers and services every 20 ms).  Real time and
         free run keep the normal executor (their timers are the clock)."""
         if self.sim.mode == "lockstep" and self.sim.barrier.participants:
             return (self.sub_cmd,)
