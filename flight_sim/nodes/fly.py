@@ -38,8 +38,8 @@ Stopping
 --------
 At the end of the duration (sim time) — with logging, once the recorder has drained its queues (its CPU
 use has dropped to idle) — on SIGINT/SIGTERM to the launcher, when a node dies or when sim
-time stalls: SIGINT to every child, SIGTERM to those still running after ``--stop-timeout`` s, SIGKILL
-after another ``--stop-timeout`` s; every child is reaped.
+time stalls: first the simulator, then every other child: SIGINT, SIGTERM to those still running after
+``--stop-timeout`` s, SIGKILL after another ``--stop-timeout`` s; every child is reaped.
 
 Exit status: 0 all criteria passed; 1 a criterion failed; 2 bad scenario or arguments; 3 a node died,
 did not stop cleanly, or the run stalled / timed out; 130 interrupted (SIGINT/SIGTERM).
@@ -210,7 +210,29 @@ def wait_until_idle(p, timeout_s, window_s=0.5, max_ticks=2, stop=lambda: False)
 
 
 def stop_processes(procs, timeout_s=5.0, out=sys.stderr):
-    """SIGINT every running child's session, then SIGTERM, then SIGKILL; reap all; record exit codes."""
+    """Stop the simulator first (no more state flows, so the others are idle when they get their
+    signal), then every other child; each group: SIGINT to its sessions, then SIGTERM, then SIGKILL
+    after ``timeout_s`` each.  Reap all; record exit codes."""
+    first = [p for p in procs if p.name == "simulator"]
+    _escalate(first, timeout_s, out)
+    _escalate([p for p in procs if p not in first], timeout_s, out)
+    for p in procs:
+        if p.proc is not None:
+            try:
+                p.exit_code = p.proc.wait(timeout=timeout_s)
+            except subprocess.TimeoutExpired:
+                p.exit_code = None
+            # the session may hold grandchildren: make sure none is left
+            try:
+                os.killpg(p.proc.pid, signal.SIGKILL)
+            except (ProcessLookupError, PermissionError):
+                pass
+        if p.log is not None:
+            p.log.close()
+            p.log = None
+
+
+def _escalate(procs, timeout_s, out):
     for sig, name in ((signal.SIGINT, "SIGINT"), (signal.SIGTERM, "SIGTERM"), (signal.SIGKILL, "SIGKILL")):
         alive = [p for p in procs if p.running()]
         if not alive:
@@ -227,20 +249,6 @@ def stop_processes(procs, timeout_s=5.0, out=sys.stderr):
         if name != "SIGINT":
             for p in alive:
                 print(f"fly: {p.name} needed {name}", file=out)
-    for p in procs:
-        if p.proc is not None:
-            try:
-                p.exit_code = p.proc.wait(timeout=timeout_s)
-            except subprocess.TimeoutExpired:
-                p.exit_code = None
-            # the session may hold grandchildren: make sure none is left
-            try:
-                os.killpg(p.proc.pid, signal.SIGKILL)
-            except (ProcessLookupError, PermissionError):
-                pass
-        if p.log is not None:
-            p.log.close()
-            p.log = None
 
 
 def clean_exit(p):
