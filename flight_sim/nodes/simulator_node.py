@@ -42,6 +42,8 @@ REPUBLISH_PERIOD_S = 0.25
 WATCHDOG_PERIOD_S = 0.02
 DIAG_PERIOD_S = 0.5
 FREE_RUN_BATCH_S = 0.01
+#: Real time: frames run in one tick at most after a stall; beyond that sim time slips (missed ticks).
+MAX_CATCH_UP_FRAMES = 10
 #: Depth below the ground plane (altitude 0 of NED) that counts as ground contact [m] (the plants have no
 #: ground model: below it the run is meaningless).
 GROUND_TOLERANCE_M = 0.01
@@ -446,8 +448,17 @@ class SimulatorNode(Node):
             todo = due - self._rt_frames
             if todo <= 0:
                 return
+            if todo > MAX_CATCH_UP_FRAMES:
+                # a long stall (the process was descheduled): do not burst through seconds of sim time in
+                # one tick; run MAX_CATCH_UP_FRAMES and let sim time slip behind the wall clock (counted
+                # as missed ticks), as a real-time simulator with a real-time factor < 1 does
+                self._rt_start += (todo - MAX_CATCH_UP_FRAMES) * period
+                due = self._rt_frames + MAX_CATCH_UP_FRAMES
             t0 = time.perf_counter()
+            stop = self.built.stop_at_ns
             for _ in range(todo):
+                if stop > 0 and self.sim.t_ns >= stop:
+                    break  # catching up must not run past stop_at_s (its frame is published below)
                 if not self._step_frame_checked(now):
                     break
             self._rt_frames = due
