@@ -31,8 +31,11 @@ SCENARIOS = sorted((REPO / "config" / "scenarios").glob("*.yaml"))
 THIS = str(Path(__file__).resolve())
 
 
-def _fly(args, env, timeout_s=180.0):
-    """Run fly to completion; returns CompletedProcess (text)."""
+def _fly(args, env, timeout_s=180.0, tmp_path=None):
+    """Run fly to completion; returns CompletedProcess (text).  With ``tmp_path``, the node logs fly keeps
+    after a failure go there (TMPDIR) instead of the system temp directory."""
+    if tmp_path is not None:
+        env = dict(env, TMPDIR=str(tmp_path))
     return subprocess.run([FLY, *args], env=env, capture_output=True, text=True, timeout=timeout_s)
 
 
@@ -68,7 +71,7 @@ def test_bad_scenario_exits_2_naming_file_and_key(ros_env, tmp_path):
     doc = _user_bank_scenario(5.0)
     doc["criteria"][0]["overshoot_pct_max"] = -1.0
     path = _write(tmp_path, "bad", doc)
-    r = _fly([str(path)], ros_env, 30.0)
+    r = _fly([str(path)], ros_env, 30.0, tmp_path)
     assert r.returncode == 2
     assert str(path) in r.stderr and "criteria[0].overshoot_pct_max" in r.stderr and "allowed" in r.stderr
 
@@ -79,7 +82,7 @@ def test_failing_criterion_exits_1(ros_env, tmp_path):
     doc = {"name": "must_fail", "vehicle": "b747_cruise", "duration_s": 0.5,
            "criteria": [{"name": "impossible_altitude", "kind": "max_abs", "signal": "altitude_m", "max_abs": 1.0},
                         {"name": "level", "kind": "max_abs", "signal": "phi_rad", "max_abs_deg": 1.0}]}
-    r = _fly([str(_write(tmp_path, "must_fail", doc))], ros_env, 90.0)
+    r = _fly([str(_write(tmp_path, "must_fail", doc))], ros_env, 90.0, tmp_path)
     assert r.returncode == 1, r.stdout + r.stderr
     rows = {ln.split()[0]: ln.split()[-1] for ln in r.stdout.splitlines() if ln.startswith(("impossible", "level"))}
     assert rows == {"impossible_altitude": "FAIL", "level": "PASS"}
@@ -88,7 +91,7 @@ def test_failing_criterion_exits_1(ros_env, tmp_path):
 def test_node_that_dies_gives_exit_3(ros_env, tmp_path):
     doc = {"name": "dies", "vehicle": "b747_cruise", "duration_s": 5.0,
            "controllers": [{"name": "crasher", "command": [sys.executable, "-c", "import sys; sys.exit(4)"]}]}
-    r = _fly([str(_write(tmp_path, "dies", doc))], ros_env, 90.0)
+    r = _fly([str(_write(tmp_path, "dies", doc))], ros_env, 90.0, tmp_path)
     assert r.returncode == 3, r.stdout + r.stderr
     assert "crasher died (exit 4)" in r.stderr
 
@@ -121,7 +124,8 @@ def test_signal_to_fly_stops_every_node_and_leaves_no_orphan(ros_env, tmp_path, 
     doc = yaml.safe_load((REPO / "config" / "scenarios" / "quad_hover_step.yaml").read_text())
     doc["duration_s"] = 600.0
     path = _write(tmp_path, "long", doc)
-    proc = subprocess.Popen([FLY, str(path)], env=ros_env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen([FLY, str(path)], env=dict(ros_env, TMPDIR=str(tmp_path)), stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
     try:
         children = _wait_for_children(proc.pid, 2, 60.0)     # simulator, quad_controller
         _wait_for_progress(children, 60.0)
@@ -158,7 +162,8 @@ def test_node_ignoring_sigint_and_sigterm_is_killed_and_reported(ros_env, tmp_pa
                 "signal.signal(signal.SIGTERM, signal.SIG_IGN)\ntime.sleep(600)\n")
     doc = {"name": "stubborn", "vehicle": "x500", "duration_s": 0.5,
            "controllers": [{"name": "stubborn", "command": [sys.executable, "-c", stubborn], "lockstep": False}]}
-    proc = subprocess.Popen([FLY, str(_write(tmp_path, "stubborn", doc)), "--stop-timeout", "1"], env=ros_env,
+    proc = subprocess.Popen([FLY, str(_write(tmp_path, "stubborn", doc)), "--stop-timeout", "1"],
+                            env=dict(ros_env, TMPDIR=str(tmp_path)),
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         children = _wait_for_children(proc.pid, 2, 60.0)
