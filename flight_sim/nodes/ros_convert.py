@@ -264,6 +264,7 @@ def spin_fast(node, executor, subscriptions, slow_period_s=SLOW_PATH_PERIOD_S):
     period).  Ends when the context shuts down (SIGINT/SIGTERM).  Uses rclpy's WaitSet binding exactly as
     ``rclpy.wait_for_message`` does.
     """
+    import contextlib
     import time
 
     from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
@@ -271,33 +272,40 @@ def spin_fast(node, executor, subscriptions, slow_period_s=SLOW_PATH_PERIOD_S):
 
     ctx = node.context
     subs = list(subscriptions)
-    wait_set = _rclpy.WaitSet(len(subs), 1, 0, 0, 0, 0, ctx.handle)
     sigint = SignalHandlerGuardCondition(context=ctx)
     timeout_ns = int(slow_period_s * 1e9)
     next_slow = time.monotonic()
     try:
-        while ctx.ok():
-            wait_set.clear_entities()
+        # Hold the context and every entity "in use" for the whole loop, as rclpy's executor does around
+        # each wait: a SIGINT shuts the context down but cannot destroy what a pending wait refers to.
+        with contextlib.ExitStack() as hold:
+            hold.enter_context(ctx.handle)
+            hold.enter_context(sigint.handle)
             for sub in subs:
-                wait_set.add_subscription(sub.handle)
-            wait_set.add_guard_condition(sigint.handle)
-            wait_set.wait(timeout_ns)
-            if sigint.handle.pointer in wait_set.get_ready_entities("guard_condition"):
-                break
-            ready = wait_set.get_ready_entities("subscription")
-            if ready:
+                hold.enter_context(sub.handle)
+            wait_set = _rclpy.WaitSet(len(subs), 1, 0, 0, 0, 0, ctx.handle)
+            hold.callback(wait_set.destroy_when_not_in_use)
+            while ctx.ok():
+                wait_set.clear_entities()
                 for sub in subs:
-                    if sub.handle.pointer in ready:
-                        with sub.handle:
+                    wait_set.add_subscription(sub.handle)
+                wait_set.add_guard_condition(sigint.handle)
+                wait_set.wait(timeout_ns)
+                if sigint.handle.pointer in wait_set.get_ready_entities("guard_condition"):
+                    break
+                ready = wait_set.get_ready_entities("subscription")
+                if ready:
+                    for sub in subs:
+                        if sub.handle.pointer in ready:
                             info = sub.handle.take_message(sub.msg_type, sub.raw)
-                        if info is not None:
-                            sub.callback(info[0])
-            now = time.monotonic()
-            if now >= next_slow:
-                next_slow = now + slow_period_s
-                # several passes: spin_once runs one ready callback, and e.g. /clock (use_sim_time) may
-                # always be ready; the executor yields every entity of one wait before waiting again
-                for _ in range(SLOW_PATH_CALLBACKS):
-                    executor.spin_once(timeout_sec=0.0)
+                            if info is not None:
+                                sub.callback(info[0])
+                now = time.monotonic()
+                if now >= next_slow and ctx.ok():
+                    next_slow = now + slow_period_s
+                    # several passes: spin_once runs one ready callback, and e.g. /clock (use_sim_time)
+                    # may always be ready; the executor yields every entity of one wait before waiting again
+                    for _ in range(SLOW_PATH_CALLBACKS):
+                        executor.spin_once(timeout_sec=0.0)
     finally:
         sigint.destroy()
