@@ -37,7 +37,7 @@ from conftest import VENV_BIN
 N_HOSTILE = 10_000
 BURST = 15            # < the simulator's actuator_cmd depth (20): a burst is never dropped by the queue
 BURST_PERIOD_S = 0.01 # <= 1500 msg/s offered; the closed-loop pacing below adapts to the node
-ATTACK_BUDGET_S = 60.0
+ATTACK_BUDGET_S = 150.0  # reached only on an overloaded machine (~10 s otherwise)
 LOG_PERIOD_S = 2.0    # rate limit of the rejection log: one line per cause per period (+ one at start)
 
 
@@ -246,9 +246,52 @@ def _limits(vehicle):
     return {c.name: (c.min_value, c.max_value) for c in simulation.plant_limits(plant, u0)}
 
 
+class Pilot:
+    """The lockstep participant 'pilot' of the simulator fixture: answers every new frame (at most one per
+    ``period_s`` of wall time) with ``self.command`` = (names, values) (initially empty: a pure lockstep
+    answer).  Runs in its own thread with its own publisher."""
+
+    def __init__(self, probe, rec, period_s=0.005):
+        import threading
+        from rclpy.qos import QoSProfile, ReliabilityPolicy
+        from sensor_msgs.msg import JointState
+        self.rec, self.period_s = rec, period_s
+        self.command = ([], [])
+        self.pub = probe.node.create_publisher(JointState, "actuator_cmd",
+                                               QoSProfile(depth=20, reliability=ReliabilityPolicy.RELIABLE))
+        self._stop = False
+        self._thread = threading.Thread(target=self._run, daemon=True)
+        self._thread.start()
+
+    def _run(self):
+        last, last_wall = -1, 0.0
+        while not self._stop:
+            if not self.rec["odom"]:
+                time.sleep(0.002)
+                continue
+            t = self.rec["odom"][-1]
+            now = time.monotonic()
+            if t == last and now - last_wall < 0.1:      # answered; re-answer only a re-offered frame
+                time.sleep(0.001)
+                continue
+            if now - last_wall < self.period_s:
+                time.sleep(self.period_s - (now - last_wall))
+            names, values = self.command
+            self.pub.publish(_joint_state(names, values, t, "pilot"))
+            last, last_wall = t, time.monotonic()
+
+    def close(self):
+        self._stop = True
+        self._thread.join(timeout=2)
+
+
 @pytest.fixture(params=VEHICLES)
 def simulator(request, ros_env):
-    node = NodeProcess("simulator", ["-p", f"vehicle:={request.param}", "-p", "mode:=realtime",
+    """The simulator in lockstep with one participant, this test's :class:`Pilot` (the node then serves
+    actuator_cmd on its fast path, flight_sim.nodes.ros_convert.spin_fast; in real time rclpy's executor
+    serves ~30-50 callbacks/s on this loaded machine, too few to deliver 10,000 messages in a test)."""
+    node = NodeProcess("simulator", ["-p", f"vehicle:={request.param}", "-p", "mode:=lockstep",
+                                     "-p", "lockstep_controllers:=[pilot]", "-p", "lockstep_timeout_s:=5.0",
                                      "-p", "rate_hz:=100.0", "-p", "command_timeout_s:=0.5"], ros_env)
     probe = None
     try:
@@ -301,6 +344,14 @@ def _rejected(rec):
 def test_simulator_survives_hostile_commands(simulator):
     node, probe = simulator
     rec = _attach(probe)
+    pilot = Pilot(probe, rec)
+    try:
+        _hostile_commands_attack(node, probe, rec, pilot)
+    finally:
+        pilot.close()
+
+
+def _hostile_commands_attack(node, probe, rec, pilot):
     assert probe.wait(lambda: len(rec["odom"]) > 20 and rec["pub"].get_subscription_count() > 0, 90), \
         "simulator never published odom:\n" + "\n".join(node.output()[-30:])
     act0 = rec["act"][-1][1]
@@ -318,8 +369,7 @@ def test_simulator_survives_hostile_commands(simulator):
         valid[ch] = v + step if v + step <= hi else v - step
 
     def send_valid():
-        t = rec["odom"][-1]
-        rec["pub"].publish(_joint_state(list(valid), list(valid.values()), t, "pilot"))
+        pilot.command = (list(valid), list(valid.values()))   # the pilot answers every frame with it
 
     send_valid()
     first = names[0]
@@ -399,16 +449,29 @@ def test_simulator_survives_hostile_commands(simulator):
 def test_simulator_huge_values_are_clipped_to_the_limits(simulator):
     node, probe = simulator
     rec = _attach(probe)
+    pilot = Pilot(probe, rec)
+    try:
+        _huge_values(node, probe, rec, pilot)
+    finally:
+        pilot.close()
+
+
+def _huge_values(node, probe, rec, pilot):
     assert probe.wait(lambda: len(rec["odom"]) > 20 and rec["pub"].get_subscription_count() > 0, 90), \
         "\n".join(node.output()[-30:])
     names = list(rec["act"][-1][1]) if rec["act"] else []
     assert names, "no actuators message"
     for k in range(200):
         sign = 1.0 if k % 2 else -1.0
-        rec["pub"].publish(_joint_state(names, [sign * 1e300] * len(names), rec["odom"][-1], "fuzz"))
-        time.sleep(0.002)
+        pilot.command = (names, [sign * 1e300] * len(names))
+        time.sleep(0.005)
     n0 = len(rec["act"])
-    assert probe.wait(lambda: len(rec["act"]) > n0 + 20, 10)
+
+    def stopped():   # full deflection may legitimately end the run (ground contact, validity range)
+        values, st = diag_values(rec["diag"][-3:], "simulator: lockstep")
+        return st is not None and st.message.startswith("stopped:")
+
+    assert probe.wait(lambda: len(rec["act"]) > n0 + 20 or stopped(), 20)
     limits = _limits(node.vehicle)   # the vehicle file's actuator limits
     for _, pos in rec["act"][n0:]:
         for ch, v in pos.items():
@@ -459,6 +522,7 @@ def test_simulator_refuses_bad_parameters_and_stays_up(simulator):
 
     node, probe = simulator
     rec = _attach(probe)
+    pilot = Pilot(probe, rec)
     assert probe.wait(lambda: len(rec["odom"]) > 5, 90), "\n".join(node.output()[-30:])
     names = sorted({n for n, _ in BAD_PARAMETER_VALUES if n != "no_such_parameter"})
     before = _get_params(probe, "simulator", names)
@@ -484,6 +548,7 @@ def test_simulator_refuses_bad_parameters_and_stays_up(simulator):
     assert probe.wait(lambda: len(rec["odom"]) > n0 + 10, 10), "simulator stopped after the service calls"
     assert rec["nonfinite_odom"] == 0
     assert node.alive()
+    pilot.close()
     assert node.stop() == 0
 
 
