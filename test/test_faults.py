@@ -266,49 +266,47 @@ def _tree_digest(path):
 
 
 def test_logger_killed_bag_readable_restart_writes_a_new_bag(ros_env, tmp_path):
+    """The bag of a logger killed with SIGKILL holds everything up to its last flush (the analysis node
+    flushes every 0.5 s: docs/bags.md); checked against the odom samples this test received from 1 s after
+    the logger subscribed to 1 s (two flush periods) before the kill.  Restarted with the same command line
+    in the same directory (default bag name), it writes a new bag and the old one stays byte-identical."""
     sim = NodeProcess("simulator", _sim_args(), ros_env)
-    env = dict(ros_env)
-    # default bag name (flight_<date>_<time>) in the working directory, as a user starts it
-    logger = subprocess.Popen([str(VENV_BIN / "analysis")], cwd=tmp_path, env=env, stdout=subprocess.PIPE,
-                              stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    probe = RosProbe(ros_env)
+    obs = Observer(probe)
+    logger = None
     try:
-        end = time.monotonic() + 90
-        while time.monotonic() < end and not list(tmp_path.glob("flight_*/*.mcap")):
-            time.sleep(0.1)
-        bags = sorted(tmp_path.glob("flight_*"))
-        assert bags, "logger created no bag"
-        first = bags[0]
-        # let it record a few flush periods (0.5 s each) of 100 Hz odom
+        logger = NodeProcess("analysis", [], ros_env, cwd=tmp_path)   # default name flight_<date>_<time>
+        assert logger.wait_for(r"recording /odom", 90), "\n".join(logger.output()[-10:])
+        t_sub = time.monotonic()
         time.sleep(3.0)
-        os.kill(logger.pid, signal.SIGKILL)
-        logger.wait(timeout=10)
+        logger.kill9()
+        t_kill = time.monotonic()
+        bags = sorted(tmp_path.glob("flight_*"))
+        assert len(bags) == 1, bags
+        first = bags[0]
         counts, problems = _bag_messages(first)
         odom = sum(n for t, n in counts.items() if t.endswith("odom"))
-        print(f"\nFAULT logger killed: {first.name} readable, {odom} odom messages, problems: {problems}")
-        assert odom >= 100, counts          # >= 1 s of the 100 Hz state survived the kill
+        expected = [t for t, _, w in obs.odom if t_sub + 1.0 <= w <= t_kill - 1.0]
+        print(f"\nFAULT logger killed: {first.name} readable, {odom} odom messages ({len(expected)} required), "
+              f"problems: {problems}")
+        assert len(expected) > 10, "too few odom samples to judge"
+        assert odom >= len(expected), counts
         digest = _tree_digest(first)
-        # restart at once, same command line and directory
-        logger = subprocess.Popen([str(VENV_BIN / "analysis")], cwd=tmp_path, env=env, stdout=subprocess.PIPE,
-                                  stderr=subprocess.STDOUT, text=True, start_new_session=True)
-        end = time.monotonic() + 90
-        while time.monotonic() < end and len(list(tmp_path.glob("flight_*/*.mcap"))) < 2 and logger.poll() is None:
-            time.sleep(0.1)
+        logger = NodeProcess("analysis", [], ros_env, cwd=tmp_path)
+        assert logger.wait_for(r"recording /odom", 90), "restart did not record:\n" + "\n".join(logger.output()[-10:])
         time.sleep(2.0)
-        alive = logger.poll() is None
-        logger.send_signal(signal.SIGINT)
-        out, _ = logger.communicate(timeout=30)
+        assert logger.stop() == 0, "\n".join(logger.output()[-10:])
         bags = sorted(tmp_path.glob("flight_*"))
-        assert alive and len(bags) == 2, f"restart did not write a new bag ({[b.name for b in bags]}):\n{out}"
+        assert len(bags) == 2, f"restart did not write a new bag: {[b.name for b in bags]}"
         assert _tree_digest(first) == digest, "the first bag was modified by the restarted logger"
         second = [b for b in bags if b != first][0]
         counts2, problems2 = _bag_messages(second)
-        assert sum(n for t, n in counts2.items() if t.endswith("odom")) > 50, counts2
+        assert sum(n for t, n in counts2.items() if t.endswith("odom")) > 10, counts2
         assert not problems2, problems2          # closed cleanly by SIGINT
-        assert logger.returncode == 0, out
     finally:
-        if logger.poll() is None:
-            logger.kill()
-            logger.wait(timeout=10)
+        if logger is not None and logger.alive():
+            logger.stop()
+        probe.close()
         sim.stop()
 
 

@@ -45,11 +45,11 @@ LOG_PERIOD_S = 2.0    # rate limit of the rejection log: one line per cause per 
 class NodeProcess:
     """A node started from the venv as a subprocess; stdout+stderr collected by a reader thread."""
 
-    def __init__(self, exe, ros_args, env, name=None):
+    def __init__(self, exe, ros_args, env, name=None, cwd=None):
         self.name = name or exe
-        self.argv = [str(VENV_BIN / exe), "--ros-args", *ros_args]
+        self.argv = [str(VENV_BIN / exe), *(["--ros-args", *ros_args] if ros_args else [])]
         self.proc = subprocess.Popen(self.argv, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                     text=True, start_new_session=True)
+                                     text=True, start_new_session=True, cwd=cwd)
         self.lines = []
         self._lock = threading.Lock()
         self._reader = threading.Thread(target=self._read, daemon=True)
