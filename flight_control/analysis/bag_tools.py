@@ -107,9 +107,10 @@ def _open(path):
 
 
 def _t0(reader):
-    for m in reader.messages():
-        return m.log_time_ns
-    raise BagToolError(f"{reader.path}: the bag has no messages")
+    t0 = min((m.log_time_ns for m in reader.messages()), default=None)
+    if t0 is None:
+        raise BagToolError(f"{reader.path}: the bag has no messages")
+    return t0
 
 
 def series(reader, topic, fields, t0_ns=None):
@@ -118,7 +119,7 @@ def series(reader, topic, fields, t0_ns=None):
         raise BagToolError(f"topic {topic} not in the bag (has: {', '.join(sorted(reader.topics()))})")
     t0_ns = _t0(reader) if t0_ns is None else t0_ns
     ts, rows = [], []
-    for m in reader.messages([topic]):
+    for m in reader.messages([topic], log_time_order=True):
         msg = reader.decoder(m.type_name)(m.data)
         ts.append((m.log_time_ns - t0_ns) / 1e9)
         rows.append([field_value(msg, f) for f in fields])
@@ -133,8 +134,8 @@ def info(reader):
     topics = reader.topics()
     first = last = None
     for m in reader.messages():
-        first = m.log_time_ns if first is None else first
-        last = m.log_time_ns
+        first = m.log_time_ns if first is None else min(first, m.log_time_ns)
+        last = m.log_time_ns if last is None else max(last, m.log_time_ns)
     return {"bag": str(reader.path), "files": [f.name for f in reader.files],
             "duration_s": (last - first) / 1e9 if first is not None else 0.0,
             "start_ns": first, "message_count": sum(t.count for t in topics.values()),
@@ -282,11 +283,11 @@ def identify(reader, vehicle, *, trim="nominal", state_topic="odom", actuators_t
             raise BagToolError(f"state {s!r} is not one of {', '.join(names)}")
     t0 = _t0(reader)
     tx, xs = [], []
-    for m in reader.messages([state_topic]):
+    for m in reader.messages([state_topic], log_time_order=True):
         tx.append((m.log_time_ns - t0) / 1e9)
         xs.append(odometry_to_euler_state(reader.decoder(m.type_name)(m.data)))
     tu, us = [], []
-    for m in reader.messages([actuators_topic]):
+    for m in reader.messages([actuators_topic], log_time_order=True):
         js = reader.decoder(m.type_name)(m.data)
         row = []
         for name in inputs:

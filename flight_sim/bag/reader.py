@@ -9,6 +9,7 @@ raised, so that replay can play what is readable and say what it skipped.
 Messages are raw CDR bytes; decoding is the caller's business (rclpy in the nodes, ``rosbags`` or
 ``mcap_ros2`` offline, :mod:`flight_sim.bag.cdr` for the few simple types the core needs).
 """
+import heapq
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -181,8 +182,9 @@ class BagReader:
             cache[type_name] = generate_dynamic(type_name, text)[type_name]
         return cache[type_name]
 
-    def messages(self, topics=None, start_ns=None, stop_ns=None):
-        """Iterate :class:`BagMessage` in recorded order, optionally filtered.
+    def messages(self, topics=None, start_ns=None, stop_ns=None, log_time_order=False,
+                 reorder_window_ns=10_000_000_000):
+        """Iterate :class:`BagMessage`, optionally filtered, in file order or in log-time order.
 
         Parameters
         ----------
@@ -190,7 +192,33 @@ class BagReader:
             Only these topics.
         start_ns, stop_ns : int, optional
             Only messages with ``start_ns <= log_time_ns < stop_ns`` [ns].
+        log_time_order : bool
+            Sort by log time (stable: equal times keep file order).  A recorder writes in the order
+            it releases messages, which can differ from log-time order (with sim time, a message is
+            stamped with the sim time it was sent at, see :mod:`flight_sim.bag.simclock`); the
+            sort uses a heap over ``reorder_window_ns`` of log time, so memory stays bounded and a
+            disorder longer than the window is passed through as it is.
         """
+        if not log_time_order:
+            yield from self._messages(topics, start_ns, stop_ns)
+            return
+        heap = []
+        newest = None
+        for k, m in enumerate(self._messages(topics, start_ns, None)):
+            heapq.heappush(heap, (m.log_time_ns, k, m))
+            newest = m.log_time_ns if newest is None else max(newest, m.log_time_ns)
+            while heap and heap[0][0] <= newest - reorder_window_ns:
+                out = heapq.heappop(heap)[2]
+                if stop_ns is not None and out.log_time_ns >= stop_ns:
+                    return
+                yield out
+        while heap:
+            out = heapq.heappop(heap)[2]
+            if stop_ns is not None and out.log_time_ns >= stop_ns:
+                return
+            yield out
+
+    def _messages(self, topics, start_ns, stop_ns):
         wanted = set(topics) if topics is not None else None
         for f in self.files:
             for kind, item in self._records(f):

@@ -2,9 +2,9 @@
 
 Usage::
 
-    replay BAG [--rate R] [--start-offset S] [--loop] [--topics T [T ...]] [--exclude T [T ...]]
-               [--remap /OLD=/NEW ...] [--no-clock] [--wait-for-subscribers [TIMEOUT_S]]
-               [--compare-command TOPIC [--tolerance TOL] [--report FILE]]
+    replay BAG [--rate R] [--start-offset S] [--duration S] [--loop] [--topics T [T ...]] [--exclude T [T ...]]
+               [--remap /OLD=/NEW ...] [--no-clock] [--wait-for-subscribers [TIMEOUT_S] [--wait-for T ...]]
+               [--compare-command TOPIC [--tolerance TOL] [--report FILE] [--lockstep TRIGGER]]
                [--ros-args ...]
 
 Timing: message k is published at wall time ``t_start + (log_time_k − log_time_0 − S) / R`` (log
@@ -26,6 +26,11 @@ Compare mode (``--compare-command TOPIC``): the recorded messages on TOPIC are *
 controller (started by the caller, with ``use_sim_time``) receives the recorded states and clock,
 and its commands on TOPIC are collected and compared with the recorded ones (see
 :mod:`flight_sim.bag.compare`).  A JSON report is printed on stdout (and written to ``--report``).
+
+``--lockstep TRIGGER`` makes the comparison independent of machine load: after each message on the
+trigger topic (the simulator's last state topic of a frame, ``/odom``) the replay waits for the live
+command stamped with that frame (up to ``--lockstep-timeout``) before it goes on, as the simulator
+does in lockstep; a controller that does not answer every frame costs one timeout per frame it skips.
 
 A damaged or truncated bag: every readable message is played, then the damage is reported on
 stderr (file and reason).
@@ -58,6 +63,8 @@ def parse_args(argv):
     ap.add_argument("--rate", type=float, default=1.0, help="playback rate factor (> 0), default 1")
     ap.add_argument("--start-offset", type=float, default=0.0, metavar="S",
                     help="skip the first S seconds of the bag [s]")
+    ap.add_argument("--duration", type=float, default=None, metavar="S",
+                    help="play only S seconds of bag time (after the start offset)")
     ap.add_argument("--loop", action="store_true", help="play again from the start at the end (until SIGINT)")
     ap.add_argument("--topics", nargs="+", default=None, metavar="T", help="play only these topics")
     ap.add_argument("--exclude", nargs="+", default=[], metavar="T", help="do not play these topics")
@@ -70,19 +77,32 @@ def parse_args(argv):
                     help="messages this close in log time share one /clock value (default 0)")
     ap.add_argument("--wait-for-subscribers", type=float, nargs="?", const=10.0, default=None, metavar="TIMEOUT_S",
                     help="wait (at most TIMEOUT_S, default 10) until every topic has a subscriber")
+    ap.add_argument("--wait-for", nargs="+", default=None, metavar="T",
+                    help="with --wait-for-subscribers: wait only for subscribers of these topics")
     ap.add_argument("--compare-command", default=None, metavar="TOPIC",
                     help="compare a live controller's commands on TOPIC with the recorded ones")
     ap.add_argument("--tolerance", type=float, default=1e-9, help="compare mode: largest allowed difference")
+    ap.add_argument("--lockstep", default=None, metavar="TRIGGER_TOPIC",
+                    help="compare mode: after each message on TRIGGER_TOPIC (e.g. /odom) wait for the live "
+                         "command with its header stamp before going on")
+    ap.add_argument("--lockstep-timeout", type=float, default=1.0, metavar="S",
+                    help="compare mode: longest wait for that command [s wall] (default 1)")
     ap.add_argument("--settle", type=float, default=1.0, metavar="S",
                     help="compare mode: wait S seconds after the last message for the last commands")
     ap.add_argument("--report", default=None, metavar="FILE", help="compare mode: also write the JSON report here")
     args = ap.parse_args(argv)
     if not args.rate > 0:
         ap.error(f"--rate must be > 0, got {args.rate}")
+    if args.lockstep and not args.compare_command:
+        ap.error("--lockstep needs --compare-command")
+    if not args.lockstep_timeout > 0:
+        ap.error(f"--lockstep-timeout must be > 0, got {args.lockstep_timeout}")
     if not 0 <= args.clock_lead_ms <= 100:
         ap.error(f"--clock-lead-ms must be in [0, 100], got {args.clock_lead_ms}")
     if not 0 <= args.clock_group_ms <= 100:
         ap.error(f"--clock-group-ms must be in [0, 100], got {args.clock_group_ms}")
+    if args.duration is not None and not args.duration > 0:
+        ap.error(f"--duration must be > 0, got {args.duration}")
     if args.start_offset < 0:
         ap.error(f"--start-offset must be >= 0, got {args.start_offset}")
     remap = {}
@@ -157,7 +177,13 @@ class ReplayNode(Node):
             self.pubs[name] = self.create_publisher(cls, args.remap.get(name, name), qos_for(info))
         self.clock_pub = None if args.no_clock else self.create_publisher(Clock, "/clock", 10)
         self.live = []
+        self.live_stamps = set()
+        self.lockstep_timeouts = 0
         self.recorded = []
+        if args.lockstep:
+            if args.lockstep not in self.pubs:
+                raise ValueError(f"--lockstep {args.lockstep}: not a played topic (played: {', '.join(sorted(self.pubs))})")
+            self.trigger_cls = message_class(topics[args.lockstep].type_name)
         if self.compare_topic:
             if self.compare_topic not in topics:
                 raise ValueError(f"--compare-command {self.compare_topic}: not in the bag")
@@ -166,13 +192,33 @@ class ReplayNode(Node):
                                      self._on_command, qos_for(topics[self.compare_topic]))
 
     def _on_command(self, msg):
-        self.live.append((command_key(msg), flatten(message_to_dict(msg))))
+        key = command_key(msg)
+        self.live.append((key, flatten(message_to_dict(msg))))
+        if key is not None:
+            self.live_stamps.add(key[0])
+
+    def _wait_for_answer(self, executor, data):
+        """Lockstep compare: spin until a live command stamped like trigger message ``data`` arrives."""
+        stamp = command_key(deserialize_message(data, self.trigger_cls))
+        if stamp is None:
+            raise ValueError(f"--lockstep {self.args.lockstep}: the trigger messages have no header")
+        deadline = time.monotonic() + self.args.lockstep_timeout
+        while stamp[0] not in self.live_stamps and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.01)
+        if stamp[0] not in self.live_stamps:
+            self.lockstep_timeouts += 1
 
     def wait_for_subscribers(self, executor, timeout_s):
         """Wait until every played topic has a subscriber (then up to 2 s more for a ``/clock``
         subscriber: a recorder with sim time has one, a plain controller may not)."""
         deadline = time.monotonic() + timeout_s
-        pubs = list(self.pubs.values())
+        if self.args.wait_for:
+            unknown = [t for t in self.args.wait_for if t not in self.pubs]
+            if unknown:
+                raise ValueError(f"--wait-for: not played: {', '.join(unknown)} (played: {', '.join(sorted(self.pubs))})")
+            pubs = [self.pubs[t] for t in self.args.wait_for]
+        else:
+            pubs = list(self.pubs.values())
         ok = False
         while time.monotonic() < deadline:
             if all(p.get_subscription_count() > 0 for p in pubs):
@@ -207,20 +253,28 @@ class ReplayNode(Node):
         start = None
         n = 0
         last_clock = None
+        pending = None      # lockstep: (log time, data) of the trigger message awaiting its answer
         lead_s = args.clock_lead_ms / 1e3
         group_ns = int(args.clock_group_ms * 1e6)
         last_data_wall = -1.0
         wanted = set(self.pubs) | ({self.compare_topic} if self.compare_topic else set())
-        for m in self.reader.messages(topics=wanted):
+        for m in self.reader.messages(topics=wanted, log_time_order=True):
             if t0 is None:
                 t0 = m.log_time_ns + int(args.start_offset * 1e9)
                 start = time.monotonic()
             if m.log_time_ns < t0:
                 continue
+            if args.duration is not None and m.log_time_ns >= t0 + args.duration * 1e9:
+                break
             if m.topic == self.compare_topic:
                 msg = deserialize_message(m.data, self.command_cls)
                 self.recorded.append((command_key(msg), flatten(message_to_dict(msg))))
                 continue
+            if pending is not None and m.log_time_ns != pending[0]:
+                t_wait = time.monotonic()
+                self._wait_for_answer(executor, pending[1])
+                start += time.monotonic() - t_wait      # the wait does not count as lateness
+                pending = None
             target = start + (m.log_time_ns - t0) / 1e9 / args.rate
             if self.clock_pub is not None and (last_clock is None or m.log_time_ns - last_clock >= max(group_ns, 1)):
                 self._wait_until(executor, max(target - lead_s, last_data_wall + lead_s))
@@ -232,6 +286,10 @@ class ReplayNode(Node):
             self.pubs[m.topic].publish(m.data)
             last_data_wall = time.monotonic()
             n += 1
+            if args.lockstep and m.topic == args.lockstep and pending is None:
+                pending = (m.log_time_ns, m.data)   # wait once the rest of this frame is out
+        if pending is not None:
+            self._wait_for_answer(executor, pending[1])
         return n
 
 
@@ -269,7 +327,7 @@ def main(args=None):
             result = compare_commands(node.recorded, node.live)
             report = {"bag": str(opts.bag), "command_topic": opts.compare_command,
                       "tolerance": opts.tolerance, "within_tolerance": result.within(opts.tolerance),
-                      **result.to_dict()}
+                      "lockstep_timeouts": node.lockstep_timeouts, **result.to_dict()}
             text = json.dumps(report, indent=1)
             print(text, flush=True)
             if opts.report:
