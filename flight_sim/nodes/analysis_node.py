@@ -261,24 +261,24 @@ class AnalysisNode(Node):
         trim = self.get_parameter("trim").value
         form = self.get_parameter("form").value
         state = None
-        if trim.strip() == "current":
-            from flight_sim.nodes import ros_convert
-            state = linear_report.NO_STATE if self._last_state is None else \
-                ros_convert.odometry_to_state(self._last_state)
         try:
+            if trim.strip() == "current":
+                from flight_sim.nodes import ros_convert
+                state = linear_report.NO_STATE if self._last_state is None else \
+                    ros_convert.odometry_to_state(self._last_state)
             doc = linear_report.linearize_request(vehicle, trim, current_state=state, form=form,
                                                   current_controls=self._last_controls)
+            text = linear_report.to_json(doc)
         except linear_report.LinearizeRequestError as exc:
             response.success = False
             response.message = str(exc)
             self.get_logger().warning(f"~/linearize refused: {exc}")
             return response
-        except Exception as exc:  # an exception escaping a service callback would end the node (and the recording)
+        except Exception as exc:  # noqa: BLE001 - a hostile state must not take the recorder down
             response.success = False
-            response.message = f"linearize failed: {type(exc).__name__}: {exc}"[:2000]
-            self.get_logger().error(response.message[:500])
+            response.message = f"linearization failed: {type(exc).__name__}: {exc}"
+            self.get_logger().error(f"~/linearize: {response.message}")
             return response
-        text = linear_report.to_json(doc)
         self._publish_document(text)
         response.success = True
         response.message = text
