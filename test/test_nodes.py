@@ -160,10 +160,19 @@ def log_text(proc):
     return Path(proc.log_path).read_text()
 
 
+_domains = iter(range(10**9))
+
+
 @pytest.fixture
 def probe_env(ros_env, monkeypatch):
+    """``ros_env`` on a domain in 101..231: the shared machine runs several pytest sessions at once and
+    conftest's 1..100 ids (pid-derived) can collide between them; a collision puts a foreign simulator on
+    this test's topics.  Lockstep participants make such a collision visible rather than silent."""
     monkeypatch.setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-    return ros_env
+    import os
+    env = dict(ros_env)
+    env["ROS_DOMAIN_ID"] = str(101 + (os.getpid() * 17 + next(_domains) * 7) % 131)
+    return env
 
 
 def enu_yaw_pitch_roll(o):
