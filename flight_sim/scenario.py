@@ -468,7 +468,7 @@ class Scenario:
     criteria: tuple
     logging: bool = False
     description: str = ""
-    lockstep_timeout_s: float = 5.0
+    lockstep_timeout_s: float = 30.0   # generous: a dead node is seen by fly at once (process poll)
     source: str = ""
 
     def __post_init__(self):
@@ -725,7 +725,7 @@ def load_scenario(name_or_path):
     mode = r.string("mode", "lockstep", choices=MODES)
     duration = r.number("duration_s", min=0.0, max=MAX_DURATION_S, min_exclusive=True)
     logging = r.boolean("logging", False)
-    timeout = r.number("lockstep_timeout_s", 5.0, min=0.001, max=600.0)
+    timeout = r.number("lockstep_timeout_s", Scenario.lockstep_timeout_s, min=0.001, max=600.0)
     sec = r.section("simulator", {})
     sim = _read_simulator(sec)
     sec.finish()

@@ -107,14 +107,14 @@ def test_user_controller_replaces_roll_autopilot_and_lockstep_is_deterministic(r
         r = _fly([str(path), "--record", str(npz)] + (["--duration", str(duration)] if duration else []),
                  ros_env, 240.0)
         assert r.returncode == 0, r.stdout + r.stderr
-        runs.append((np.load(npz), r.stdout))
-    (a, out_a), (b, _) = runs
+        runs.append((np.load(npz), r.stdout + r.stderr))
+    (a, out_a), (b, out_b) = runs
     rows = {tuple(ln.split()[:2]): ln.split()[-1] for ln in out_a.splitlines() if ln.startswith(("bank_in", "side"))}
     assert rows == {("bank_in", "overshoot"): "PASS", ("bank_in", "settling_time"): "PASS",
                     ("sideslip", "max_abs"): "PASS"}
     assert a["t_s"].size == 1101 and b["t_s"].size == 401   # 0..11 s and 0..4 s at 100 Hz, no frame lost
     assert a["t_s"][0] == 0.0
-    np.testing.assert_array_equal(a["x"][:401], b["x"])     # across the 30° step at 1 s
+    np.testing.assert_array_equal(a["x"][:401], b["x"], err_msg=f"run 1:\n{out_a}\nrun 2:\n{out_b}")  # across the step
     phi = np.degrees(a["data"][:, 0])
     assert 28.5 < phi[-1] < 31.5                            # inside the ±5 % band at the end
 
