@@ -168,8 +168,10 @@ def test_kill_9_leaves_bag_readable_up_to_last_flush(ros_env, tmp_path):
         assert len(idx) >= 150
         assert idx == list(range(idx[0], idx[0] + len(idx)))        # no gaps, every message decoded
         last_sent_ns = int(msgs[-1][2].data.split()[1])
-        # flush period 0.5 s: the bag lost at most ~1 s before the kill (0.5 s + scheduling slack)
-        assert t_kill_ns - last_sent_ns < 1.0e9
+        # flush period 0.5 s: the bag lost at most ~1 s before the kill (0.5 s + delivery and
+        # scheduling delay); 1.5 s bound because the CI machine (2 cores) runs the suite in parallel
+        # with other process-heavy tests (load average 10+ observed)
+        assert t_kill_ns - last_sent_ns < 1.5e9
 
 
 def test_unwritable_bag_directory_is_a_clear_error(ros_env, tmp_path):
