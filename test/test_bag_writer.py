@@ -272,3 +272,16 @@ def test_sim_clock_stamper_is_independent_of_delivery_order():
     assert s.expire(599) == [] and s.expire(600) == [("/y", b"e", 3000)]  # the clock stopped
     s.on_message(40, 700, "/z", b"f")
     assert s.drain() == [("/z", b"f", 3000)] and s.held == 0
+
+
+@pytest.mark.parametrize("compression", ["lz4", "none"])
+def test_other_chunk_compressions_read_back(tmp_path, compression):
+    bag = tmp_path / compression
+    write_example(bag, n=50, options=WriterOptions(compression=compression)).close()
+    msgs, _ = read_rosbags(bag)
+    assert len(msgs) == 150
+    _, summary, mm, _ = read_mcap(bag / f"{compression}_0.mcap")
+    assert len(mm) == 150
+    assert {ci.compression for ci in summary.chunk_indexes} == {"" if compression == "none" else "lz4"}
+    with pytest.raises(ValueError, match="compression"):
+        WriterOptions(compression="gzip")
