@@ -96,6 +96,12 @@ def test_fresh_runs_are_identical_decimation_holds_and_a_user_roll_controller_pl
         probe.required0 = {"pitch_hold", "yaw_damper", "roll_autopilot"}
         try:
             runs.append(_fly(probe, frames, f"run {run}: {frames} frames"))
+            # the simulator had every answer to frame frames-2 before publishing frames-1; this probe may
+            # receive the last of them a little later
+            last_answered = (frames - 2) * FRAME_NS
+            probe.spin_until(lambda: {"roll_autopilot", "yaw_damper"} <= {
+                c.header.frame_id for c in probe.cmds if stamp_ns(c.header.stamp) == last_answered}, 10.0,
+                "the answers to the last stepped frame")
             yaw_stamps = sorted({stamp_ns(c.header.stamp) for c in probe.cmds if c.header.frame_id == "yaw_damper"})
             roll_stamps = sorted({stamp_ns(c.header.stamp) for c in probe.cmds if c.header.frame_id == "roll_autopilot"})
             if run == 1:
