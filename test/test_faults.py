@@ -448,8 +448,9 @@ def test_alpha_beyond_the_table_stops_the_run(ros_env):
 def test_ground_contact_stops_the_run_and_reset_resumes(ros_env):
     from std_srvs.srv import Trigger
     # x500 0.5 m up with the rotors stopped falls to the ground in sqrt(2 h / g) = 0.32 s
-    node, obs, probe, msg = _halt_case(ros_env, _sim_args(extra=["-p", "initial.altitude_m:=0.5"]),
-                                       ([f"rotor_{i}" for i in range(4)], [0.0] * 4))
+    args = ["-p", "vehicle:=x500", "-p", "mode:=realtime", "-p", "rate_hz:=100.0", "-p", "initial.altitude_m:=0.5",
+            "-p", "command_timeout_s:=1.0"]      # the test re-sends every 50 ms: no failsafe in between
+    node, obs, probe, msg = _halt_case(ros_env, args, ([f"rotor_{i}" for i in range(4)], [0.0] * 4))
     try:
         _check_halted(node, obs, msg, "ground contact")
         res = probe.call(Trigger, "/simulator/reset", Trigger.Request())

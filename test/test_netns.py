@@ -303,10 +303,11 @@ print('READY', flush=True)
 while time.monotonic() < end and not state['finished'] and not state['stopped']:
     rclpy.spin_once(n, timeout_sec=0.05)
 t0 = next((w for t, w, _ in od if t >= 0.5), None)
-t1 = next((w for t, w, _ in od if t >= stop_s - 1e-9), None)
+t1 = od[-1][1] if od else None
+t_last = od[-1][0] if od else 0.0
 z = [z for t, _, z in od if t >= 0.5]
 print('RESULT ' + json.dumps({'finished': state['finished'], 'stopped': state['stopped'],
-      'last_t_s': od[-1][0] if od else 0.0, 'frames_per_s': (stop_s - 0.5) / 0.01 / (t1 - t0) if t0 and t1 else 0.0,
+      'last_t_s': od[-1][0] if od else 0.0, 'frames_per_s': (t_last - 0.5) / 0.01 / (t1 - t0) if t0 and t1 and t1 > t0 else 0.0,
       'z_min': min(z) if z else None, 'z_max': max(z) if z else None, 'latency_p50_ms': timing.get('latency_p50_ms'),
       'latency_p99_ms': timing.get('latency_p99_ms'), 'latency_max_ms': timing.get('latency_max_ms')}), flush=True)
 """
