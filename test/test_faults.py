@@ -22,6 +22,7 @@ Criteria and where they come from (issue 8):
 import hashlib
 import math
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -422,8 +423,7 @@ def _check_halted(node, obs, message, expect):
     print(f"\nFAULT halt: {message}")
     assert expect in message, message
     assert node.alive(), "simulator died instead of stopping the run"
-    errors = [ln for ln in node.output() if "ERROR" in ln and expect in ln]
-    assert errors, "reason not in the log"
+    assert node.wait_for(r"ERROR.*" + re.escape(expect), 10), "reason not in the log"
     assert not any("Traceback" in ln for ln in node.output())
     assert all(math.isfinite(z) for _, z, _ in obs.odom)
     time.sleep(0.3)                                    # the frame published with the stop arrives
