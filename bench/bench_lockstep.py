@@ -101,7 +101,12 @@ def lockstep(env, seconds):
         for p in procs:
             p.send_signal(2)
         for p in procs:
-            p.wait(timeout=30)
+            try:
+                p.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                print(f"# {p.args[0]} did not stop within 30 s of SIGINT; killed", file=sys.stderr)
+                p.kill()
+                p.wait()
 
 
 def main(argv=None):

@@ -79,7 +79,12 @@ def main(argv=None):
         for p in procs:
             p.send_signal(2)
         for p in procs:
-            p.wait(timeout=30)
+            try:
+                p.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                print(f"# {p.args[0]} did not stop within 30 s of SIGINT; killed", file=sys.stderr)
+                p.kill()
+                p.wait()
     return 0
 
 

@@ -226,8 +226,9 @@ def run_node(factory, args=None, name="node"):
         executor.add_node(node)
         try:
             fast = getattr(node, "fast_subscriptions", None)
+            fast = tuple(fast()) if fast is not None else ()
             if fast and os.environ.get("FLIGHT_STACK_FAST_SPIN", "1") != "0":
-                spin_fast(node, executor, fast())
+                spin_fast(node, executor, fast)
             else:
                 executor.spin()
         except (KeyboardInterrupt, ExternalShutdownException):
