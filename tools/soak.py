@@ -25,8 +25,8 @@ Thresholds (defaults; each a command-line option)
 * memory flat: ``rss_end - rss_start <= --max-growth-mib`` (default 10 MiB) for every node.  CPython's
   allocator keeps freed arenas and Fast DDS grows its history pools up to the QoS depth, so a few MiB of
   movement is normal; a leak of one message per tick (~1 kB) would grow ~170 MiB in 30 min at 100 Hz.
-* ticks: ``missed / ticks <= --max-missed-fraction`` (default 0.001 = 0.1 %, i.e. at most 1.8 s worth of
-  late frames in 30 min) on this 2-core machine shared with other work.
+* ticks: ``missed / (ticks + missed) <= --max-missed-fraction``, the fraction of frames that were not
+  integrated on their own tick (default 0.001 = 0.1 %, i.e. at most 1.8 s worth of late frames in 30 min).
 
 Output: one ``SOAK`` line per node and one for the ticks, then ``SOAK result=pass|fail``.  Exit status 0 on
 pass, 1 when a threshold is exceeded, 2 when a node died or never reported.
@@ -212,7 +212,8 @@ def run(args):
         else:
             ticks = int(timing.get("ticks", 0))
             missed = int(timing.get("missed_ticks", 0))
-            frac = missed / ticks if ticks else float("inf")
+            frames = ticks + missed      # every frame is integrated either on its own tick or late in a batch
+            frac = missed / frames if frames else float("inf")
             ok = frac <= args.max_missed_fraction
             code = code or (0 if ok else 1)
             print(f"SOAK ticks={ticks} missed={missed} missed_fraction={frac:.2e} "
