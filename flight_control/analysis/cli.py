@@ -19,6 +19,7 @@ except keys ending in ``_deg``.  Trim and linearization of a vehicle use :mod:`f
 (with a one-line reason on stderr).
 """
 import argparse
+import importlib
 import json
 import math
 import sys
@@ -382,7 +383,7 @@ def cmd_stability(args, out):
 
 def _bag(argv):
     try:
-        from flight_control.analysis import bag_tools
+        bag_tools = importlib.import_module("flight_control.analysis.bag_tools")
     except ImportError as exc:
         sys.stderr.write(f"flight-analyze bag: bag tools are not available ({exc})\n")
         return 2
