@@ -19,7 +19,7 @@ import textwrap
 import numpy as np
 import pytest
 
-from flight_sim.bag import linear_report as L
+from flight_control.analysis import linear_report as L
 from flight_sim.bag.reader import BagReader
 from test_bag_logger import start_logger, stop
 

@@ -41,7 +41,7 @@ intercept ``c`` (absorbs the trim offset).  Midpoint scheme: over each sample in
 the interval's midpoint (the inputs are held between frames), which keeps input steps from
 smearing into the derivative.  The result is
 compared with the analytic linearization of the same vehicle (the ``~/linearize`` document,
-:func:`flight_sim.bag.linear_report.linearize_request`) restricted to S and I: relative error
+:func:`flight_control.analysis.linear_report.linearize_request`) restricted to S and I: relative error
 ‖ΔA‖_F / ‖A‖_F, ‖ΔB‖_F / ‖B‖_F and both eigenvalue sets.  The fit needs excitation (a doublet)
 and small perturbations (the analytic model is linear about trim).
 """
@@ -271,7 +271,7 @@ def identify(reader, vehicle, *, trim="nominal", state_topic="odom", actuators_t
              states=("u", "w", "q", "theta"), inputs=("elevator",), t_start=None, t_end=None):
     """Least-squares linear model from the logged flight vs the analytic linearization (mapping)."""
     from flight_sim import rigid_body
-    from flight_sim.bag import linear_report
+    from flight_control.analysis import linear_report
 
     topics = reader.topics()
     for t in (state_topic, actuators_topic):

@@ -29,8 +29,8 @@ Service ``~/linearize`` (std_srvs/Trigger).  Parameters (read at each request, s
 set`` chooses): ``vehicle`` (a vehicle file stem or path), ``trim`` (``nominal``, a spec such as
 ``speed=230,altitude=12000,bank_deg=20``, or ``current`` = about the last state received on
 ``state_topic`` with the actuator positions of ``actuators_topic``), ``form`` (``full``,
-``etkin-lon``, ``etkin-lat``); see :mod:`flight_sim.bag.linear_report`.  The answer's ``message`` is the JSON document of
-:func:`flight_sim.bag.linear_report.linear_model_document` (trim, A/B/C/D with names and units,
+``etkin-lon``, ``etkin-lat``); see :mod:`flight_control.analysis.linear_report`.  The answer's ``message`` is the JSON document of
+:func:`flight_control.analysis.linear_report.linear_model_document` (trim, A/B/C/D with names and units,
 eigenvalues, named modes with damping and frequency).  The same document is published on
 ``~/linear_model`` (std_msgs/String, transient-local) and written into the bag on that topic.
 A bad request (no vehicle, unknown trim spec, trim not converged) answers ``success=false`` and the
@@ -52,7 +52,7 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
-from flight_sim.bag import linear_report
+from flight_control.analysis import linear_report
 from flight_sim.bag.schema import DURATION_INFINITE_NS, QosProfile, SchemaError
 from flight_sim.bag.simclock import SimClockStamper
 from flight_sim.bag.writer import BagWriteError, BagWriter, WriterOptions
