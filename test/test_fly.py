@@ -179,11 +179,6 @@ def test_node_ignoring_sigint_and_sigterm_is_killed_and_reported(ros_env, tmp_pa
 
 @pytest.mark.parametrize("path", SCENARIOS, ids=[p.stem for p in SCENARIOS])
 def test_every_scenario_meets_its_acceptance_criteria(ros_env, path):
-    doc = yaml.safe_load(path.read_text())
-    module_missing = [c["executable"] for c in doc.get("controllers", [])
-                      if c.get("executable") and not _module_exists(c["executable"])]
-    if module_missing:
-        pytest.skip(f"controller node(s) {', '.join(module_missing)} not implemented yet (issue 6, engineer F)")
     full = os.environ.get("FLY_FULL") == "1"
     if path.stem == DEMO_SCENARIO and not full:
         pytest.skip(f"{DEMO_SCENARIO} is flown in full, logged, by flight-demo: "
@@ -204,16 +199,6 @@ DEMO_SCENARIO = "b747_bank_turn"
 
 
 # ------------------------------------------------------------------------------------------ helpers
-def _module_exists(executable):
-    import importlib.util
-    mods = {"pitch_hold": "flight_control.nodes.pitch_hold_node", "roll_autopilot": "flight_control.nodes.roll_autopilot_node",
-            "yaw_damper": "flight_control.nodes.yaw_damper_node", "altitude_hold": "flight_control.nodes.altitude_hold_node",
-            "heading_hold": "flight_control.nodes.heading_hold_node",
-            "quad_controller": "flight_control.nodes.quad_controller_node"}
-    name = mods.get(executable)
-    return name is not None and importlib.util.find_spec(name) is not None
-
-
 def _children_of(pid):
     out = []
     for d in Path("/proc").iterdir():
