@@ -250,6 +250,23 @@ class TickStats:
     compute: RollingStats = field(default_factory=RollingStats)
 
 
+def _plant_stepper(plant, n):
+    """The one-step integrator ``step(t, x, u, dt)`` of ``plant``: its own ``step`` when it has the
+    whole-step compiled kernel (``has_compiled_step``: FixedWingPlant with the stability-derivative model;
+    QuadrotorPlant, whose ``step`` is compiled when the wind is calm or constant and falls back to the Python
+    RK4 itself), else ``integrate.RK4(plant.rhs, n, plant.post_step)``.  Both are the same classic RK4 with
+    the post-step quaternion renormalisation; they agree to round-off (tested in test_fixed_wing and
+    test_quadrotor), the compiled one without the per-stage Python calls (~10x less work per step).
+    """
+    step = getattr(plant, "step", None)
+    compiled = getattr(plant, "has_compiled_step", None)
+    if compiled is None:
+        compiled = type(plant).__name__ == "QuadrotorPlant"
+    if compiled and callable(step):
+        return step
+    return RK4(plant.rhs, n, getattr(plant, "post_step", None)).step
+
+
 class Simulation:
     """Plant + RK4 + command hold/limits/failsafe + lockstep barrier, on integer-ns sim time.
 
@@ -312,7 +329,7 @@ class Simulation:
         self.frame_ns = self.dt_ns * self.publish_every
         self.command_timeout_ns = ns_from_s(command_timeout_s)
         self.barrier = LockstepBarrier(participants)
-        self._stepper = RK4(plant.rhs, n, getattr(plant, "post_step", None))
+        self._stepper = _plant_stepper(plant, n)
         self._xdot = np.empty(n)
         self.x0 = x0.copy()
         self.x = x0.copy()
@@ -474,7 +491,7 @@ class Simulation:
     def step(self):
         """One integration step of dt with the held commands (ZOH); returns the new state."""
         u = self._update_inputs()
-        self._stepper.step(self.t_s, self.x, u, self.dt_s)
+        self._stepper(self.t_s, self.x, u, self.dt_s)
         self.step_index += 1
         self.t_ns = self.step_index * self.dt_ns
         if not np.all(np.isfinite(self.x)):
