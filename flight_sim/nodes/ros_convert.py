@@ -228,7 +228,8 @@ def run_node(factory, args=None, name="node"):
             fast = getattr(node, "fast_subscriptions", None)
             fast = tuple(fast()) if fast is not None else ()
             if fast and os.environ.get("FLIGHT_STACK_FAST_SPIN", "1") != "0":
-                spin_fast(node, executor, fast)
+                take_pacing = getattr(node, "fast_pacer", None)
+                spin_fast(node, executor, fast, pacer=take_pacing() if take_pacing is not None else None)
             else:
                 executor.spin()
         except (KeyboardInterrupt, ExternalShutdownException):
@@ -251,9 +252,11 @@ def run_node(factory, args=None, name="node"):
 SLOW_PATH_PERIOD_S = 0.02
 #: Callbacks of the slow path run per pass at most.
 SLOW_PATH_CALLBACKS = 2
+#: With a pacer, the slow path is not started when the next deadline is closer than this [s].
+SLOW_PATH_GUARD_S = 0.0015
 
 
-def spin_fast(node, executor, subscriptions, slow_period_s=SLOW_PATH_PERIOD_S):
+def spin_fast(node, executor, subscriptions, slow_period_s=SLOW_PATH_PERIOD_S, pacer=None):
     """Spin ``node`` with a short wait set for its per-frame ``subscriptions`` (in this order of service).
 
     rclpy's executor rebuilds its wait set with *every* entity of the node (parameter services, QoS event
@@ -264,6 +267,13 @@ def spin_fast(node, executor, subscriptions, slow_period_s=SLOW_PATH_PERIOD_S):
     of the normal executor for services, parameter requests and timers (they are served within that
     period).  Ends when the context shuts down (SIGINT/SIGTERM).  Uses rclpy's WaitSet binding exactly as
     ``rclpy.wait_for_message`` does.
+
+    ``pacer`` (optional) drives a fixed-rate loop from absolute deadlines instead of an rclpy timer:
+    ``pacer.next_deadline_s()`` is the monotonic time [s] of the next tick and ``pacer.tick()`` runs it.
+    The wait ends at the deadline at the latest (subscriptions are served while waiting), so a tick is
+    late only by the wake-up latency of the OS, never by a wait-set rebuild.  The slow path then runs only
+    in the second half of a period (after the commands answering the last tick have been served, so it
+    never delays them) and is skipped while a deadline is less than :data:`SLOW_PATH_GUARD_S` away.
     """
     import contextlib
     import time
@@ -286,12 +296,22 @@ def spin_fast(node, executor, subscriptions, slow_period_s=SLOW_PATH_PERIOD_S):
                 hold.enter_context(sub.handle)
             wait_set = _rclpy.WaitSet(len(subs), 1, 0, 0, 0, 0, ctx.handle)
             hold.callback(wait_set.destroy_when_not_in_use)
+            deadline = pacer.next_deadline_s() if pacer is not None else None
+            last_tick = time.monotonic()
             while ctx.ok():
                 wait_set.clear_entities()
                 for sub in subs:
                     wait_set.add_subscription(sub.handle)
                 wait_set.add_guard_condition(sigint.handle)
-                wait_set.wait(timeout_ns)
+                if pacer is None:
+                    wait_set.wait(timeout_ns)
+                else:
+                    # the slow path may start from mid-period on, and not within the guard before the deadline
+                    span = deadline - last_tick
+                    slow_at = max(next_slow, last_tick + 0.5 * span)
+                    if slow_at > deadline - min(SLOW_PATH_GUARD_S, 0.25 * span):
+                        slow_at = deadline  # not in this period
+                    wait_set.wait(max(0, int((min(deadline, slow_at) - time.monotonic()) * 1e9)))
                 if sigint.handle.pointer in wait_set.get_ready_entities("guard_condition"):
                     break
                 ready = wait_set.get_ready_entities("subscription")
@@ -302,11 +322,21 @@ def spin_fast(node, executor, subscriptions, slow_period_s=SLOW_PATH_PERIOD_S):
                             if info is not None:
                                 sub.callback(info[0])
                 now = time.monotonic()
+                if pacer is not None:
+                    if now >= deadline:
+                        pacer.tick()
+                        last_tick = now
+                        deadline = pacer.next_deadline_s()
+                        continue
+                    if now < slow_at:
+                        continue
                 if now >= next_slow and ctx.ok():
                     next_slow = now + slow_period_s
                     # several passes: spin_once runs one ready callback, and e.g. /clock (use_sim_time)
                     # may always be ready; the executor yields every entity of one wait before waiting again
                     for _ in range(SLOW_PATH_CALLBACKS):
                         executor.spin_once(timeout_sec=0.0)
+                    if pacer is not None:
+                        deadline = pacer.next_deadline_s()  # a service (reset) may have restarted the clock
     finally:
         sigint.destroy()

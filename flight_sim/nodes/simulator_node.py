@@ -9,8 +9,9 @@ this node converts messages and drives the loop:
   ``lockstep_controllers`` has answered on ``actuator_cmd`` with ``header.stamp`` = t_k and
   ``header.frame_id`` = its name.  A participant silent for ``lockstep_timeout_s`` of wall time is
   reported by name (log + ``/diagnostics``) and no longer waited for until it answers again.
-* realtime: a wall-clock timer at the frame rate; commands are held; overruns, missed ticks and the
-  state→command latency go to ``/diagnostics``.
+* realtime: frames on absolute wall-clock deadlines (:meth:`SimulatorNode.fast_pacer`, paced by
+  ``spin_fast``; an rclpy timer at the frame rate with ``FLIGHT_STACK_FAST_SPIN=0``); commands are held;
+  overruns, missed ticks and the state→command latency go to ``/diagnostics``.
 
 The node itself runs on wall time (it is the source of ``/clock``); ``use_sim_time`` is ignored.
 """
@@ -124,19 +125,28 @@ class SimulatorNode(Node):
             if not self.sim.barrier.participants:
                 self._free_run_timer = self.create_timer(0.001, self._on_free_run)
         else:
-            self.create_timer(self.sim.frame_ns / simcore.NS_PER_S, self._on_realtime_tick)
+            self._rt_timer = self.create_timer(self.sim.frame_ns / simcore.NS_PER_S, self._on_realtime_tick)
         self.create_timer(DIAG_PERIOD_S, self.publish_diagnostics)
         self.get_logger().info(
             f"vehicle {self.settings.vehicle}, {self.sim.mode}, dt {self.sim.dt_s:g} s, frame {self.sim.frame_ns * 1e-9:g} s, "
             f"participants: {', '.join(s for s in self.settings.lockstep_controllers) or 'none'}")
 
     def fast_subscriptions(self):
-        """Lockstep with participants: serve ``actuator_cmd`` on the short wait set of
-        :func:`flight_sim.nodes.ros_convert.spin_fast` (timers and services every 20 ms).  Real time and
-        free run keep the normal executor (their timers are the clock)."""
-        if self.sim.mode == "lockstep" and self.sim.barrier.participants:
+        """Lockstep with participants and real time: serve ``actuator_cmd`` on the short wait set of
+        :func:`flight_sim.nodes.ros_convert.spin_fast` (timers and services every 20 ms; real time paced by
+        :meth:`fast_pacer`).  Free run keeps the normal executor (its timer is the clock)."""
+        if self.sim.mode == "realtime" or self.sim.barrier.participants:
             return (self.sub_cmd,)
         return ()
+
+    def fast_pacer(self):
+        """Real time on the fast path: the frame loop is paced by :func:`~flight_sim.nodes.ros_convert.spin_fast`
+        from absolute deadlines (``t_start + k * frame``, monotonic clock) instead of the rclpy timer, which
+        is cancelled here; None in lockstep (no pacing: the answers drive it)."""
+        if self.sim.mode != "realtime":
+            return None
+        self._rt_timer.cancel()
+        return _RealtimePacer(self)
 
     # ------------------------------------------------------------------ parameters
     def _declare_parameters(self):
@@ -444,7 +454,7 @@ class SimulatorNode(Node):
                 return
             if self._stopped():
                 return
-            due = int((now - self._rt_start) / period)
+            due = int((now - self._rt_start) / period + 1e-9)  # woken at a deadline: count that frame
             todo = due - self._rt_frames
             if todo <= 0:
                 return
@@ -505,6 +515,25 @@ class SimulatorNode(Node):
         except Exception as exc:
             response.success, response.message = False, f"re-trim failed: {exc}"
         return response
+
+
+class _RealtimePacer:
+    """Deadlines of the real-time frame loop for :func:`flight_sim.nodes.ros_convert.spin_fast`."""
+
+    def __init__(self, node):
+        self.node = node
+        self.tick = node._on_realtime_tick
+
+    def next_deadline_s(self):
+        """Monotonic time [s] of the next frame: now when the loop (re)starts, one period on while the run is
+        stopped (nothing to do, but reset/stop_at_s changes are picked up), else the next due frame."""
+        node = self.node
+        period = node.sim.frame_ns / simcore.NS_PER_S
+        if node._rt_start is None:
+            return time.monotonic()
+        if node._halted or node._finished:
+            return time.monotonic() + period
+        return node._rt_start + (node._rt_frames + 1) * period
 
 
 def main(args=None):
