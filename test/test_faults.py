@@ -276,6 +276,8 @@ def test_logger_killed_bag_readable_restart_writes_a_new_bag(ros_env, tmp_path):
     obs = Observer(probe)
     logger = None
     try:
+        # the reference is what this test receives: wait until its own odom subscription is matched
+        assert probe.wait(lambda: len(obs.odom) > 20, 60), "the test's probe received no odom"
         logger = NodeProcess("analysis", [], ros_env, cwd=tmp_path)   # default name flight_<date>_<time>
         assert logger.wait_for(r"recording /odom", 90), "\n".join(logger.output()[-10:])
         t_sub = time.monotonic()
