@@ -274,3 +274,27 @@ def test_attitude_kinematics_use_the_quaternion_beyond_90_deg_pitch():
         rk.step(k * dt, x, np.zeros(4), dt)
     # Rotation by 2 rad about y: R_E^B of the pitch angle 2 rad (θ beyond 90°).
     np.testing.assert_allclose(frames.dcm_frd_from_ned(x[3:7]), frames.rot2(2.0), atol=1e-9)
+
+
+def test_compiled_whole_step_equals_generic_rk4_over_the_plant_rhs():
+    """The simulator integrates with ``QuadrotorPlant.step`` (compiled RK4) when it exists; it must be the
+    same RK4 as ``integrate.RK4`` over ``plant.rhs`` (round-off only: 1e-9 relative over 200 steps)."""
+    import numpy as np
+
+    from flight_sim.integrate import RK4
+    from flight_sim.vehicle import load_vehicle
+
+    plant = load_vehicle("x500")
+    x_fast = plant.initial_state(pos_ned_m=(0.0, 0.0, -10.0), euler_rad=(0.2, -0.1, 0.5))
+    x_fast[10:13] = (0.3, -0.2, 0.1)
+    x_ref = x_fast.copy()
+    x_start = x_fast.copy()
+    u = plant.hover_input() * np.array([1.05, 0.97, 1.02, 0.99])
+    ref = RK4(plant.rhs, x_ref.size, plant.post_step)
+    dt = 0.005
+    for k in range(200):
+        plant.step(k * dt, x_fast, u, dt)
+        ref.step(k * dt, x_ref, u, dt)
+    assert np.all(np.isfinite(x_fast))
+    assert np.max(np.abs(x_fast - x_start)) > 0.1          # the vehicle really moved (1 s of flight)
+    assert np.allclose(x_fast, x_ref, rtol=1e-9, atol=1e-9), np.max(np.abs(x_fast - x_ref))
