@@ -14,13 +14,18 @@ Impairment: the kernel of the development machine has no queueing disciplines (`
 answers "Specified qdisc kind is unknown"), so netem delay cannot be applied; :func:`netem_status` probes
 for it and returns the exact reason.  Random packet loss is applied in the kernel with netfilter instead
 (``iptables -m statistic --mode random --probability p -j DROP`` on the veth), which drops real packets
-on the real interface: :meth:`VethPair.add_loss`.
+on the real interface: :meth:`VethPair.add_loss`.  Delay: :class:`DelayLink` joins the two namespaces by
+two TUN devices and the user-space forwarder ``tools/delay_link.py`` (fixed delay, seeded random loss,
+both directions) instead of a veth pair.  On a kernel with netem, ``tc qdisc add dev <veth> root netem delay
+5ms loss 1%`` on a :class:`VethPair` does the same.
 """
 import itertools
+import json
 import os
 import shutil
 import signal
 import subprocess
+import sys
 import time
 
 IP = shutil.which("ip") or "/usr/sbin/ip"
@@ -260,3 +265,128 @@ def wait_for_line(proc, needle, timeout_s):
     finally:
         sel.close()
     return None
+
+
+# ----------------------------------------------------------------------------- delay: user-space delay line
+#: The forwarder (tools/delay_link.py) that replaces netem delay on this kernel.
+DELAY_LINK_TOOL = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "tools", "delay_link.py")
+
+
+def tun_status():
+    """(True, '') when this process may create TUN devices (root, /dev/net/tun, TUNSETIFF), else (False, reason)."""
+    ok, reason = netns_status()
+    if not ok:
+        return ok, reason
+    import fcntl
+    import struct
+    try:
+        fd = os.open("/dev/net/tun", os.O_RDWR)
+    except OSError as e:
+        return False, f"/dev/net/tun cannot be opened ({e}): no TUN devices for the delay link"
+    try:
+        name = f"fdl{os.getpid() % 100000}p"
+        fcntl.ioctl(fd, 0x400454CA, struct.pack("16sH", name.encode(), 0x0001 | 0x1000))  # TUNSETIFF, TUN|NO_PI
+    except OSError as e:
+        return False, f"TUNSETIFF on /dev/net/tun refused ({e}): no TUN devices for the delay link"
+    finally:
+        os.close(fd)            # a non-persistent tun disappears with its fd
+    return True, ""
+
+
+def _die_with_parent():
+    """preexec_fn: the child gets SIGTERM when the test process dies (prctl PR_SET_PDEATHSIG), even by -9."""
+    import ctypes
+    ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGTERM, 0, 0, 0)   # PR_SET_PDEATHSIG = 1
+
+
+class DelayLink(VethPair):
+    """Two fresh namespaces joined by the user-space delay line of tools/delay_link.py; a context manager.
+
+    The same interface as :class:`VethPair` (``ns``, ``dev``, ``addr``, ``popen``, ``counters``, ``exists``),
+    but the link is a pair of TUN devices (``fdl<pid>x<k>a`` / ``...b``, ``10.204.<n>.1`` / ``.2``) whose
+    packets a forwarder process in the root namespace holds for ``delay_ms`` each way and drops with
+    probability ``loss`` (seeded), because this kernel has no netem (:func:`netem_status`).  On exit (also when
+    the body fails) the processes started with :meth:`popen` are stopped, the forwarder gets SIGTERM (its
+    ``SUMMARY`` is kept in :attr:`summary`; the tun devices vanish with it) and both namespaces are deleted.
+    The forwarder also receives SIGTERM if the test process dies (PR_SET_PDEATHSIG); :func:`cleanup_stale`
+    removes the namespaces of such a run.
+
+    Parameters
+    ----------
+    delay_ms : float  one-way delay [ms], both directions
+    loss : float      drop probability per packet, each direction, in [0, 1]
+    jitter_ms : float uniform jitter half-width [ms] (0: fixed delay)
+    seed : int        seed of the forwarder's loss/jitter RNG
+    """
+
+    def __init__(self, delay_ms=5.0, loss=0.0, jitter_ms=0.0, seed=1):
+        super().__init__()
+        if delay_ms < 0 or jitter_ms < 0 or not 0.0 <= loss <= 1.0:
+            raise ValueError(f"DelayLink: delay_ms={delay_ms} and jitter_ms={jitter_ms} must be >= 0, "
+                             f"loss={loss} in [0, 1]")
+        self.delay_ms, self.loss, self.jitter_ms, self.seed = delay_ms, loss, jitter_ms, seed
+        tag = self.dev["a"][2:-1]                       # '<pid%100000>x<k>' as VethPair chose it
+        self.dev = {"a": f"fdl{tag}a", "b": f"fdl{tag}b"}
+        self.subnet = int(self.addr["a"].split(".")[2])
+        self.addr = {"a": f"10.204.{self.subnet}.1", "b": f"10.204.{self.subnet}.2"}
+        self.forwarder = None
+        self.summary = None
+
+    def __enter__(self):
+        try:
+            for side in "ab":
+                _run(IP, "netns", "add", self.ns[side])
+            self.forwarder = subprocess.Popen(
+                [sys.executable, DELAY_LINK_TOOL, "--ns-a", self.ns["a"], "--ns-b", self.ns["b"],
+                 "--dev-a", self.dev["a"], "--dev-b", self.dev["b"], "--subnet", str(self.subnet),
+                 "--delay-ms", f"{self.delay_ms:g}", "--jitter-ms", f"{self.jitter_ms:g}",
+                 "--loss", f"{self.loss:g}", "--seed", str(self.seed)],
+                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, preexec_fn=_die_with_parent)
+            if wait_for_line(self.forwarder, "READY", 20) is None:
+                self.forwarder.kill()
+                out, _ = self.forwarder.communicate(timeout=10)
+                raise RuntimeError(f"{DELAY_LINK_TOOL} did not report READY within 20 s "
+                                   f"(exit {self.forwarder.returncode}): {out.strip()}")
+            self._up = True
+            return self
+        except BaseException:
+            self.close()
+            raise
+
+    def close(self):
+        """Stop the test's processes, then the forwarder (keeping its summary), then delete both namespaces."""
+        for p in self._procs:
+            if p.poll() is None:
+                p.kill()
+        for p in self._procs:
+            try:
+                p.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                pass
+        f, self.forwarder = self.forwarder, None
+        if f is not None:
+            if f.poll() is None:
+                f.terminate()
+            try:
+                out, _ = f.communicate(timeout=10)
+            except subprocess.TimeoutExpired:
+                f.kill()
+                out, _ = f.communicate(timeout=10)
+            line = next((ln for ln in (out or "").splitlines() if ln.startswith("SUMMARY ")), None)
+            if line:
+                self.summary = json.loads(line[len("SUMMARY "):])
+        super().close()
+
+    def stats(self):
+        """The forwarder's counters now (SIGUSR1 -> its ``STATS`` line), as a dict; see tools/delay_link.py."""
+        if self.forwarder is None or self.forwarder.poll() is not None:
+            raise RuntimeError("DelayLink.stats: the forwarder is not running")
+        self.forwarder.send_signal(signal.SIGUSR1)
+        line = wait_for_line(self.forwarder, "STATS ", 10)
+        if line is None:
+            raise RuntimeError("DelayLink.stats: the forwarder did not answer SIGUSR1 within 10 s")
+        return json.loads(line.split("STATS ", 1)[1])
+
+    def dropped(self, side):
+        """Packets leaving ``side`` that the forwarder dropped at random so far."""
+        return self.stats()["a_to_b" if side == "a" else "b_to_a"]["dropped"]

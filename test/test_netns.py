@@ -12,7 +12,9 @@ What is measured and printed (``-s`` shows it; docs/NETWORK.md records the figur
   round waits for the answer to the previous one): rounds per second = the lockstep throughput bound of
   one participant over this path, with RELIABLE and BEST_EFFORT QoS, without and with 1 % random loss
   (netfilter drop on the veth: the kernel has no netem, see :func:`netns_util.netem_status`);
-* the simulator and a controller node in the two namespaces closing the loop in lockstep.
+* the simulator and a controller node in the two namespaces closing the loop in lockstep;
+* the same across a 5 ms (each way) delay link, clean and with 1 % loss (:class:`netns_util.DelayLink`, the
+  user-space delay line of tools/delay_link.py that stands in for netem delay), and the ICMP RTT across it.
 """
 import json
 import os
@@ -313,8 +315,11 @@ print('RESULT ' + json.dumps({'finished': state['finished'], 'stopped': state['s
 """
 
 
-def _closed_loop(veth, stop_s, extra_env=None, loss=0.0, budget_s=90.0):
-    """Simulator (+ observer) in namespace a, quad_controller in b; lockstep until ``stop_s`` of sim time."""
+def _closed_loop(veth, stop_s, extra_env=None, loss=0.0, budget_s=90.0, log_dir=None):
+    """Simulator (+ observer) in namespace a, quad_controller in b; lockstep until ``stop_s`` of sim time.
+
+    ``log_dir``: write the simulator's and the controller's output to ``simulator.log`` / ``controller.log``
+    there (default: discarded)."""
     env = _env(next_domain_id())
     env.update(extra_env or {})
     bin_dir = os.path.dirname(PY)
@@ -325,11 +330,13 @@ def _closed_loop(veth, stop_s, extra_env=None, loss=0.0, budget_s=90.0):
     sim = veth.popen("a", [os.path.join(bin_dir, "simulator"), "--ros-args", "-p", "vehicle:=x500",
                            "-p", "mode:=lockstep", "-p", "lockstep_controllers:=[quad_controller]",
                            "-p", "initial.altitude_m:=10.0", "-p", f"stop_at_s:={stop_s}",
-                           "-p", "lockstep_timeout_s:=10.0"], env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                           "-p", "lockstep_timeout_s:=10.0"], env, stderr=subprocess.STDOUT,
+                     stdout=open(os.path.join(log_dir, "simulator.log"), "w") if log_dir else subprocess.DEVNULL)
     obs = veth.popen("a", [PY, "-c", OBSERVER, str(stop_s), str(budget_s)], env)
     assert nu.wait_for_line(obs, "READY", 60), "observer saw no frame 0"
     ctl = veth.popen("b", [os.path.join(bin_dir, "quad_controller"), "--ros-args", "-p", "vehicle:=x500"], env,
-                     stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                     stderr=subprocess.STDOUT,
+                     stdout=open(os.path.join(log_dir, "controller.log"), "w") if log_dir else subprocess.DEVNULL)
     out, err = obs.communicate(timeout=budget_s + 60)
     line = next((ln for ln in out.splitlines() if ln.startswith("RESULT ")), None)
     assert line, (out, err)
@@ -382,3 +389,170 @@ def test_lockstep_closed_loop_under_loss(veth, tmp_path, profile):
     assert res["finished"], res
     assert res["dropped"] > 0
     assert 9.95 <= res["z_min"] and res["z_max"] <= 10.05, res
+
+
+# ----------------------------------------------------------------------------- delay: the user-space delay link
+# The kernel has no netem (netns_util.netem_status); tools/delay_link.py holds every packet between two TUN
+# devices for a fixed delay and drops a seeded random fraction (netns_util.DelayLink).
+TUN_OK, TUN_REASON = nu.tun_status()
+needs_tun = pytest.mark.skipif(not TUN_OK, reason=TUN_REASON or "TUN devices unavailable")
+
+# ICMP echo over a raw socket (we are root; iputils ping need not be installed).  Sends ``count`` echo
+# requests ``interval`` s apart, each waiting up to ``wait`` s for its reply; prints the RTTs [ms].
+ICMP_PING = r"""
+import json, os, socket, struct, sys, time
+dst, count, interval, wait = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
+def csum(b):
+    s = sum(struct.unpack('!%dH' % (len(b) // 2), b))
+    s = (s >> 16) + (s & 0xFFFF)
+    return ~(s + (s >> 16)) & 0xFFFF
+sock = socket.socket(socket.AF_INET, socket.SOCK_RAW, socket.IPPROTO_ICMP)
+ident, rtts, lost = os.getpid() & 0xFFFF, [], 0
+for seq in range(count):
+    body = bytes(56)
+    pkt = struct.pack('!BBHHH', 8, 0, csum(struct.pack('!BBHHH', 8, 0, 0, ident, seq) + body), ident, seq) + body
+    t0 = time.monotonic()
+    sock.sendto(pkt, (dst, 0))
+    got = False
+    while not got and time.monotonic() < t0 + wait:
+        sock.settimeout(max(1e-3, t0 + wait - time.monotonic()))
+        try:
+            data = sock.recv(2048)
+        except socket.timeout:
+            break
+        ihl = (data[0] & 15) * 4
+        typ, _, _, rid, rseq = struct.unpack('!BBHHH', data[ihl:ihl + 8])
+        if typ == 0 and rid == ident and rseq == seq:
+            rtts.append(1e3 * (time.monotonic() - t0))
+            got = True
+    lost += not got
+    time.sleep(interval)
+print('RESULT ' + json.dumps({'rtt_ms': rtts, 'lost': lost}), flush=True)
+"""
+
+
+def _icmp_ping(link, count, interval_s=0.05, wait_s=1.0):
+    p = link.popen("a", [PY, "-c", ICMP_PING, link.addr["b"], str(count), str(interval_s), str(wait_s)],
+                   dict(os.environ))
+    out, err = p.communicate(timeout=count * (interval_s + wait_s) + 30)
+    line = next((ln for ln in out.splitlines() if ln.startswith("RESULT ")), None)
+    assert p.returncode == 0 and line, (out, err)
+    return json.loads(line[len("RESULT "):])
+
+
+def _median(xs):
+    xs = sorted(xs)
+    return 0.5 * (xs[(len(xs) - 1) // 2] + xs[len(xs) // 2])
+
+
+@needs_tun
+def test_delay_link_removed_when_the_body_fails():
+    link = nu.DelayLink(delay_ms=5.0)
+    with pytest.raises(RuntimeError, match="boom"):
+        with link:
+            assert link.exists()
+            forwarder = link.forwarder
+            raise RuntimeError("boom")
+    assert not link.exists(), "namespaces left behind"
+    assert forwarder.returncode == 0, "the forwarder did not stop cleanly on SIGTERM"
+    assert link.summary and link.summary["stopped"] == "signal", link.summary
+    links = subprocess.run([nu.IP, "link"], capture_output=True, text=True).stdout
+    assert link.dev["a"] not in links and link.dev["b"] not in links, "tun devices left behind"
+
+
+@needs_tun
+@pytest.mark.parametrize("delay_ms", [0.0, 5.0, 20.0])
+def test_delay_link_ping_rtt(delay_ms):
+    """ICMP echo across the delay link: median RTT in [2d, 2d + 3 ms] (two one-way delays, plus the
+    forwarder's wake-up and the kernel's echo path, measured well under 1 ms each way on this machine); d = 0
+    is the contrast: the 10 ms at d = 5 ms come from the forwarder, not from the set-up.  The forwarder's own
+    hold time (read -> written) has its median in [d, d + 1 ms]."""
+    nu.cleanup_stale()
+    link = nu.DelayLink(delay_ms=delay_ms)
+    with link:
+        res = _icmp_ping(link, 20)
+        st = link.stats()
+    assert not link.exists(), "namespaces left behind"
+    med = _median(res["rtt_ms"])
+    print(f"\nNETNS delay link d = {delay_ms:g} ms: ping RTT median {med:.2f} ms, min {min(res['rtt_ms']):.2f} ms, "
+          f"max {max(res['rtt_ms']):.2f} ms; forwarder hold p50 {st['a_to_b']['hold_p50_ms']} / "
+          f"{st['b_to_a']['hold_p50_ms']} ms, p99 {st['a_to_b']['hold_p99_ms']} / {st['b_to_a']['hold_p99_ms']} ms")
+    assert res["lost"] == 0 and len(res["rtt_ms"]) == 20, res
+    assert 2 * delay_ms <= med <= 2 * delay_ms + 3.0, res
+    for key in ("a_to_b", "b_to_a"):
+        assert st[key]["forwarded"] >= 20 and st[key]["dropped"] == 0, st
+        assert delay_ms <= st[key]["hold_p50_ms"] <= delay_ms + 1.0, st
+
+
+def _binomial_ok(k, n, p, z=4.5):
+    """k successes in n Bernoulli(p) trials lie within z standard deviations of n p (z = 4.5: ~7e-6 two-sided)."""
+    return abs(k - n * p) <= z * (n * p * (1 - p)) ** 0.5 + 1
+
+
+@needs_tun
+def test_delay_link_loss_fraction():
+    """Loss 10 % each way: the forwarder drops a binomial fraction of what it reads, and an echo survives
+    both ways with probability 0.9² = 0.81 (binomial bounds, 4.5 σ)."""
+    link = nu.DelayLink(delay_ms=1.0, loss=0.10, seed=7)
+    with link:
+        res = _icmp_ping(link, 200, interval_s=0.005, wait_s=0.1)
+        st = link.stats()
+    answered = len(res["rtt_ms"])
+    print(f"\nNETNS delay link loss 10 %: {answered}/200 echoes answered, dropped "
+          f"{st['a_to_b']['dropped']}/{st['a_to_b']['read']} a->b, {st['b_to_a']['dropped']}/{st['b_to_a']['read']} b->a")
+    assert _binomial_ok(answered, 200, 0.81), res
+    for key in ("a_to_b", "b_to_a"):
+        assert _binomial_ok(st[key]["dropped"], st[key]["read"], 0.10), st
+
+
+@needs_tun
+@pytest.mark.parametrize("loss", [0.0, 0.01], ids=["clean", "loss1pct"])
+@pytest.mark.parametrize("profile", ["default", "heartbeat10ms"])
+def test_lockstep_closed_loop_across_delay_link(tmp_path, profile, loss):
+    """The closed loop of :func:`test_lockstep_closed_loop_across_veth` across a 5 ms (each way) delay link,
+    clean and with 1 % random loss each way, with the default Fast DDS timings and with the 10 ms heartbeat
+    profile (:data:`netns_util.FASTDDS_LOSSY_LINK_XML`).  Stable = the run finishes at ``stop_at_s`` with the
+    hover held within 5 cm.  Physics bound: every lockstep frame waits for one round trip (state out,
+    command back), so frames/s <= 1 / (2 d) = 100 (1 % allowance: the rate is timed from the observer's
+    receive times of two frames, each late by up to a few ms of scheduling).  The simulator's own round-trip
+    latency (state published -> answer received) cannot be below 2 d either.
+
+    Floors (measured 83-87 frames/s clean and with the heartbeat profile under loss, 13 with the default
+    timings under loss, on the shared 2-core machine at load ~1; docs/NETWORK.md): 50 frames/s clean, 40 with
+    the heartbeat profile under loss (it must keep near the clean rate: the profile's purpose), 2 with the
+    default timings under loss (each lost sample waits up to the 0.25 s re-offer or the 3 s heartbeat; the
+    loop must only keep moving)."""
+    floor = {("default", 0.0): 50.0, ("heartbeat10ms", 0.0): 50.0,
+             ("default", 0.01): 2.0, ("heartbeat10ms", 0.01): 40.0}[(profile, loss)]
+    d_ms = 5.0
+    extra = {}
+    if profile == "heartbeat10ms":
+        xml = tmp_path / "fastdds_lossy_link.xml"
+        xml.write_text(nu.FASTDDS_LOSSY_LINK_XML)
+        extra["FASTRTPS_DEFAULT_PROFILES_FILE"] = str(xml)
+    stop_s = 2.0
+    nu.cleanup_stale()
+    link = nu.DelayLink(delay_ms=d_ms, loss=loss, seed=3)
+    with link:
+        res = _closed_loop(link, stop_s, extra_env=extra, budget_s=60.0, log_dir=str(tmp_path))
+        st = link.stats()
+    assert not link.exists(), "namespaces left behind"
+    if not res["finished"]:   # say why: the processes' last words and the forwarder's counters
+        tails = {n: (tmp_path / n).read_text()[-1500:] for n in ("simulator.log", "controller.log")}
+        pytest.fail(f"the loop did not finish: {res}; forwarder {st}; logs {tails}")
+    dropped = st["a_to_b"]["dropped"] + st["b_to_a"]["dropped"]
+    read = st["a_to_b"]["read"] + st["b_to_a"]["read"]
+    print(f"\nNETNS closed loop lockstep across the delay link (5 ms each way, loss {100 * loss:g} %, {profile}): "
+          f"{res['frames_per_s']:.1f} frames/s, latency p50 {res['latency_p50_ms']} ms p99 {res['latency_p99_ms']} ms "
+          f"max {res['latency_max_ms']} ms, {dropped}/{read} packets dropped, hold p50 "
+          f"{st['a_to_b']['hold_p50_ms']} ms p99 {st['a_to_b']['hold_p99_ms']} ms")
+    assert res["finished"], res
+    assert abs(res["last_t_s"] - stop_s) < 1e-9, res
+    assert 9.95 <= res["z_min"] and res["z_max"] <= 10.05, res
+    assert floor < res["frames_per_s"] <= 1.01 / (2 * d_ms * 1e-3), res
+    if res["latency_p50_ms"] is not None:
+        assert float(res["latency_p50_ms"]) >= 2 * d_ms, res
+    if loss:
+        assert dropped > 0 and _binomial_ok(dropped, read, loss), st
+    else:
+        assert dropped == 0, st
