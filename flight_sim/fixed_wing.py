@@ -524,13 +524,21 @@ class FixedWingPlant:
 
     def air_data(self, x, out=None):
         """:class:`~flight_sim.aero.base.AirData` of state ``x`` (α̇ left 0); fills ``out`` when given."""
-        dcm = frames.dcm_frd_from_ned(x[3:7])
-        v_air = x[7:10] - dcm @ self._wind
+        w, qx, qy, qz = (float(c) for c in x[3:7])
+        wn, we, wd = self._wind.tolist()
+        # v_air_frd = v_frd - R_E^B wind_ned (frames.dcm_frd_from_ned written out: plain floats are faster here)
+        ua = float(x[7]) - ((w * w + qx * qx - qy * qy - qz * qz) * wn + 2.0 * (qx * qy + w * qz) * we
+                            + 2.0 * (qx * qz - w * qy) * wd)
+        va_ = float(x[8]) - (2.0 * (qx * qy - w * qz) * wn + (w * w - qx * qx + qy * qy - qz * qz) * we
+                             + 2.0 * (qy * qz + w * qx) * wd)
+        wa = float(x[9]) - (2.0 * (qx * qz + w * qy) * wn + 2.0 * (qy * qz - w * qx) * we
+                            + (w * w - qx * qx - qy * qy + qz * qz) * wd)
+        v_air = np.array((ua, va_, wa))
         h = -float(x[2])
         rho, a, p = self.atmosphere(h)
-        vel = float(math.sqrt(v_air @ v_air))
-        alpha = math.atan2(v_air[2], v_air[0])
-        beta = math.asin(v_air[1] / vel)
+        vel = math.sqrt(ua * ua + va_ * va_ + wa * wa)
+        alpha = math.atan2(wa, ua)
+        beta = math.asin(va_ / vel)
         if out is None:
             return AirData(v_air, vel, alpha, beta, vel / a, 0.5 * rho * vel * vel, rho, p, a, h)
         out.v_air_frd_mps = v_air

@@ -567,18 +567,27 @@ def flight_outputs(x, wind_ned_mps=(0.0, 0.0, 0.0), atmosphere=None):
     atmosphere : callable, optional
         ``atmosphere(altitude_m) -> (rho_kgpm3, sound_speed_mps)``; without it Mach and qbar are NaN.
     """
-    q = x[rigid_body.QUAT]
-    phi, theta, psi = frames.euler_from_quat(q)
-    dcm = frames.dcm_frd_from_ned(q)
-    v_frd = x[rigid_body.VEL_FRD]
-    v_ned = dcm.T @ v_frd
-    v_air_frd = v_frd - dcm @ np.asarray(wind_ned_mps, dtype=float)
-    va = float(np.linalg.norm(v_air_frd))
-    alpha = math.atan2(v_air_frd[2], v_air_frd[0]) if va > 0 else 0.0
-    beta = math.asin(max(-1.0, min(1.0, v_air_frd[1] / va))) if va > 0 else 0.0
-    speed = float(np.linalg.norm(v_ned))
-    gamma = math.asin(max(-1.0, min(1.0, -v_ned[2] / speed))) if speed > 0 else 0.0
-    chi = math.atan2(v_ned[1], v_ned[0]) if math.hypot(v_ned[0], v_ned[1]) > 0 else psi
+    # plain floats: this runs once per published frame, and numpy's per-call cost on 3-vectors exceeds the
+    # arithmetic (R = R_E^B of frames.dcm_frd_from_ned, written out)
+    w, qx, qy, qz = (float(c) for c in x[3:7])
+    phi, theta, psi = frames.euler_from_quat((w, qx, qy, qz))
+    r00, r01, r02 = w * w + qx * qx - qy * qy - qz * qz, 2.0 * (qx * qy + w * qz), 2.0 * (qx * qz - w * qy)
+    r10, r11, r12 = 2.0 * (qx * qy - w * qz), w * w - qx * qx + qy * qy - qz * qz, 2.0 * (qy * qz + w * qx)
+    r20, r21, r22 = 2.0 * (qx * qz + w * qy), 2.0 * (qy * qz - w * qx), w * w - qx * qx - qy * qy + qz * qz
+    u, v, wb = (float(c) for c in x[7:10])
+    vn = r00 * u + r10 * v + r20 * wb          # v_ned = R^T v_frd
+    ve = r01 * u + r11 * v + r21 * wb
+    vd = r02 * u + r12 * v + r22 * wb
+    wn, we, wd = (float(c) for c in wind_ned_mps)
+    ua = u - (r00 * wn + r01 * we + r02 * wd)  # v_air_frd = v_frd - R wind_ned
+    va_ = v - (r10 * wn + r11 * we + r12 * wd)
+    wa = wb - (r20 * wn + r21 * we + r22 * wd)
+    va = math.sqrt(ua * ua + va_ * va_ + wa * wa)
+    alpha = math.atan2(wa, ua) if va > 0 else 0.0
+    beta = math.asin(max(-1.0, min(1.0, va_ / va))) if va > 0 else 0.0
+    speed = math.sqrt(vn * vn + ve * ve + vd * vd)
+    gamma = math.asin(max(-1.0, min(1.0, -vd / speed))) if speed > 0 else 0.0
+    chi = math.atan2(ve, vn) if math.hypot(vn, ve) > 0 else psi
     altitude = -float(x[2])
     mach = qbar = math.nan
     if atmosphere is not None:

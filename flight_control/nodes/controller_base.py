@@ -38,11 +38,13 @@ import numpy as np
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 from std_srvs.srv import SetBool
 
 from flight_sim import frames, rigid_body
+from flight_sim.nodes import cdr_joint_state as cdr
 from flight_sim.nodes import ros_convert as rc
 from flight_sim.simulation import NS_PER_S
 
@@ -174,7 +176,9 @@ class ControllerNode(Node):
         self.pub_cmd = self.create_publisher(JointState, "actuator_cmd", STATE_QOS)
         # One message per frame carries the whole sample (state, air data, applied actuators): one wake-up
         # and one delivery per frame instead of three (docs/topics.md, "Controller nodes").
-        self._fast.append(self.create_subscription(JointState, "aero/state", self._on_state, STATE_QOS))
+        # raw: read from the CDR bytes (flight_sim.nodes.cdr_joint_state), rclpy's deserializer as fallback
+        self._fast.append(self.create_subscription(JointState, "aero/state", self._on_state_raw, STATE_QOS, raw=True))
+        self._state_reader = cdr.CachedNamesReader()
         self._state_index = None
         self._state_names = None
         self.create_service(SetBool, "~/engage", self._on_engage)
@@ -192,7 +196,8 @@ class ControllerNode(Node):
 
         self.m_cmd = JointState()
         self.m_cmd.header.frame_id = self.participant
-        self._x = np.empty(rigid_body.N_STATES)
+        self._cmd_template = None
+        self._xs = [0.0] * rigid_body.N_STATES  # the 13-entry state of the last aero/state (floats)
         self._stamp = -1
         self._have = 0
         self._air = None
@@ -363,25 +368,37 @@ class ControllerNode(Node):
                 self._report(0, text)
             self._on_sample(stamp_ns)
 
-    def _on_state(self, msg):
-        """``aero/state`` (JointState, names :func:`flight_sim.nodes.ros_convert.aero_state_names`)."""
+    def _on_state_raw(self, data):
+        """``aero/state`` as CDR bytes (names :func:`flight_sim.nodes.ros_convert.aero_state_names`)."""
         try:
-            names = msg.name
-            if names != self._state_names:
+            fields = self._state_reader.parse(data)
+            if fields is None:
+                try:
+                    msg = deserialize_message(data, JointState)
+                except Exception as exc:
+                    self.refuse("state", f"aero/state: a sample that is not a JointState refused: {exc}")
+                    return
+                fields = (rc.stamp_to_ns(msg.header.stamp), msg.header.frame_id, msg.name, msg.position)
+            self._on_state(fields[0], fields[2], fields[3])
+        except Exception as exc:
+            self.get_logger().error(f"aero/state handling failed: {type(exc).__name__}: {exc}")
+
+    def _on_state(self, t_ns, names, pos):
+        """One ``aero/state`` sample: stamp [ns], the name list and the ``position`` values."""
+        try:
+            if names is not self._state_names and names != self._state_names:
                 self._state_index = self._index_state(names)
-                self._state_names = list(names)
+                self._state_names = names
             if self._state_index is None:
                 return
-            pos = msg.position
             if len(pos) != len(names):
                 self.refuse("state", f"aero/state has {len(names)} names but {len(pos)} positions")
                 return
             ix, ia, ic = self._state_index
-            for i, j in enumerate(ix):
-                self._x[i] = pos[j]
+            self._xs = [pos[j] for j in ix]
             self._air = {k: pos[j] for k, j in ia.items()}
             self._act = {k: pos[j] for k, j in ic.items()}
-            self._mark(rc.stamp_to_ns(msg.header.stamp), _COMPLETE)
+            self._mark(t_ns, _COMPLETE)
         except Exception as exc:
             self.get_logger().error(f"aero/state handling failed: {type(exc).__name__}: {exc}")
 
@@ -400,12 +417,18 @@ class ControllerNode(Node):
 
     # ------------------------------------------------------------------ stepping
     def _sample(self, t_ns):
-        x = self._x.copy()
-        phi, theta, psi = frames.euler_from_quat(x[rigid_body.QUAT])
-        v_ned = frames.dcm_ned_from_frd(x[rigid_body.QUAT]) @ x[rigid_body.VEL_FRD]
+        """The :class:`Sample` of the last state received (plain floats: numpy calls on 3-vectors cost more
+        than the arithmetic)."""
+        xs = self._xs
+        x = np.array(xs)
+        phi, theta, psi = frames.euler_from_quat(xs[3:7])
+        w, qx, qy, qz = xs[3:7]
+        u, v, wv = xs[7:10]
+        # vertical NED velocity = third column of R_E^B (frames.dcm_frd_from_ned) dotted with v_frd
+        vz_ned = 2.0 * (qx * qz - w * qy) * u + 2.0 * (qy * qz + w * qx) * v + (w * w - qx * qx - qy * qy + qz * qz) * wv
         air = self._air
-        return Sample(t_ns, x, phi, theta, psi, float(x[10]), float(x[11]), float(x[12]), -float(x[2]),
-                      -float(v_ned[2]), float(air.get("airspeed_mps", math.nan)), float(air.get("alpha_rad", 0.0)),
+        return Sample(t_ns, x, phi, theta, psi, xs[10], xs[11], xs[12], -xs[2],
+                      -vz_ned, float(air.get("airspeed_mps", math.nan)), float(air.get("alpha_rad", 0.0)),
                       float(air.get("beta_rad", 0.0)), dict(self._act))
 
     def _on_sample(self, t_ns):
@@ -430,9 +453,9 @@ class ControllerNode(Node):
             return  # not our sample (decimation)
         if self.wait_for_setpoint and any(v is None for v in self.setpoints.values()):
             return
-        bad = _state_problem(self._x)
+        bad = _state_problem(self._xs)
         sample = None if bad else self._sample(t_ns)
-        bad = bad or _sample_problem(sample)
+        bad = bad or _sample_problem(sample, state_checked=True)
         if bad:
             # Corrupted or hostile state: do not feed it to the loops (a NaN would stay in an integrator);
             # answer this frame with the last command (hold), so lockstep goes on.
@@ -460,16 +483,21 @@ class ControllerNode(Node):
         self._publish(t_ns, values)
 
     def _publish(self, t_ns, values):
-        m = self.m_cmd
-        rc.set_stamp(m.header.stamp, t_ns)
-        m.name = list(self.CHANNELS)
-        m.position = list(values)
-        self.pub_cmd.publish(m)
+        """Answer on ``actuator_cmd``: this node's channels, stamped ``t_ns``, frame_id = participant name
+        (serialized from a template made by rclpy once: :class:`flight_sim.nodes.cdr_joint_state.Template`)."""
+        if self._cmd_template is None:
+            m = self.m_cmd
+            m.name = list(self.CHANNELS)
+            m.position = [0.0] * len(self.CHANNELS)
+            self._cmd_template = cdr.Template(m)
+        self.pub_cmd.publish(self._cmd_template.serialize(t_ns, values))
 
 
-def _sample_problem(sample):
-    """Why a sample cannot be used (non-finite state, air data or actuator value, degenerate quaternion), or ''."""
-    bad = _state_problem(sample.x)
+def _sample_problem(sample, state_checked=False):
+    """Why a sample cannot be used (non-finite state, air data or actuator value, degenerate quaternion), or ''.
+
+    ``state_checked``: the 13-entry state was already checked by :func:`_state_problem`."""
+    bad = "" if state_checked else _state_problem(sample.x.tolist())
     if bad:
         return bad
     for name, v in (("alpha_rad", sample.alpha_rad), ("beta_rad", sample.beta_rad)):
@@ -486,18 +514,21 @@ def _sample_problem(sample):
     return ""
 
 
+#: Bounds of a usable state (SI), far beyond any vehicle of this project: finite but absurd values (1e300)
+#: overflow inside the loops and stay there (held position, integrators).
+_STATE_BOUNDS = (("position", slice(0, 3), 1.0e7), ("velocity", slice(7, 10), 1.0e4), ("body rate", slice(10, 13), 1.0e3))
+
+
 def _state_problem(x):
-    """Why a 13-entry rigid-body state cannot be used, or '' (checked before Euler angles are computed from
-    it: a zero quaternion raised ZeroDivisionError there)."""
-    if not np.all(np.isfinite(x)):
+    """Why a 13-entry rigid-body state (sequence of floats, :mod:`flight_sim.rigid_body` layout) cannot be
+    used, or '' (checked before Euler angles are computed from it: a zero quaternion raised
+    ZeroDivisionError there)."""
+    if not all(math.isfinite(v) for v in x):
         return "non-finite state"
-    # Finite but absurd values (1e300) overflow inside the loops and stay there (held position, integrators):
-    # bounds far beyond any vehicle of this project.
-    for what, part, bound in (("position", x[rigid_body.POS_NED], 1.0e7), ("velocity", x[rigid_body.VEL_FRD], 1.0e4),
-                              ("body rate", x[rigid_body.OMEGA_FRD], 1.0e3)):
-        if float(np.max(np.abs(part))) > bound:
+    for what, part, bound in _STATE_BOUNDS:
+        if max(abs(v) for v in x[part]) > bound:
             return f"{what} beyond {bound:g} (SI)"
-    nq = float(np.linalg.norm(x[rigid_body.QUAT]))
+    nq = math.sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6])
     if not 0.5 < nq < 2.0:
         return f"attitude quaternion norm {nq:g} (expected 1)"
     return ""

@@ -3,9 +3,9 @@
 The physics, command hold, failsafe and lockstep bookkeeping live in :class:`flight_sim.simulation.Simulation`;
 this node converts messages and drives the loop:
 
-* lockstep: publish ``/clock`` = t_k, the ``aero/*`` (``aero/state`` = everything a controller needs in one
-  message), ``imu`` and ``actuators`` topics, then ``odom``
-  (the trigger, last), all stamped t_k; advance only when every due participant of
+* lockstep: publish ``/clock`` = t_k, ``aero/state`` (everything a controller needs in one message), then
+  the other ``aero/*`` topics, ``actuators``, ``imu`` and ``odom`` (last: the trigger for controllers that
+  read ``odom``), all stamped t_k (topics without a subscriber are skipped); advance only when every due participant of
   ``lockstep_controllers`` has answered on ``actuator_cmd`` with ``header.stamp`` = t_k and
   ``header.frame_id`` = its name.  A participant silent for ``lockstep_timeout_s`` of wall time is
   reported by name (log + ``/diagnostics``) and no longer waited for until it answers again.
@@ -26,11 +26,13 @@ from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.serialization import deserialize_message
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
 from std_srvs.srv import Trigger
 
 from flight_sim import simulation as simcore
+from flight_sim.nodes import cdr_joint_state as cdr
 from flight_sim.nodes import ros_convert as rc
 
 #: QoS of the state topics and of actuator_cmd: reliable (lockstep must not lose a frame), volatile.
@@ -83,7 +85,9 @@ class SimulatorNode(Node):
         if self.built.extra_state_names:
             self.pub_extra = self.create_publisher(JointState, "rotors", STATE_QOS)
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", DIAG_QOS)
-        self.sub_cmd = self.create_subscription(JointState, "actuator_cmd", self._on_command, STATE_QOS)
+        # raw: the commands are read from their CDR bytes (flight_sim.nodes.cdr_joint_state), rclpy's
+        # deserializer is the fallback for anything unusual
+        self.sub_cmd = self.create_subscription(JointState, "actuator_cmd", self._on_command_raw, STATE_QOS, raw=True)
         self.create_service(Trigger, "~/reset", self._on_reset)
         self.create_service(Trigger, "~/retrim", self._on_retrim)
 
@@ -104,6 +108,8 @@ class SimulatorNode(Node):
         self.m_act.name = list(self.sim.input_names)
         self.m_state = JointState()
         self.m_state.name = rc.aero_state_names(self.sim.input_names)
+        self.m_state.position = [0.0] * len(self.m_state.name)
+        self._state_template = cdr.Template(self.m_state)
         self.m_extra = JointState()
         self.m_extra.name = list(self.built.extra_state_names)
 
@@ -208,34 +214,45 @@ class SimulatorNode(Node):
 
     # ------------------------------------------------------------------ publishing
     def publish_frame(self):
-        """Publish every state topic for the current frame, odom last (the lockstep trigger)."""
+        """Publish the current frame: ``/clock``, then ``aero/state`` (the sample our controllers answer,
+        so they start computing while the rest goes out), then the other state topics with ``odom`` last
+        (the trigger for a controller that reads ``odom`` + ``imu``/``aero/*``), all stamped t_k.
+
+        A state topic nobody subscribes to is neither filled nor published (its samples would be dropped
+        anyway: the topics are volatile); a new subscriber receives from the next frame on.
+        """
         sim = self.sim
         t_ns = sim.t_ns
         x = sim.x
         rc.set_stamp(self.m_clock.clock, t_ns)
         self.pub_clock.publish(self.m_clock)
         out = self.built.outputs()
-        rc.vector3_fill(self.m_euler, t_ns, (out.roll_rad, out.pitch_rad, out.yaw_rad))
-        self.pub_euler.publish(self.m_euler)
-        rc.vector3_fill(self.m_rates, t_ns, x[10:13])
-        self.pub_rates.publish(self.m_rates)
-        rc.joint_state_fill(self.m_air, t_ns, rc.air_data_values(out))
-        self.pub_air.publish(self.m_air)
-        rc.joint_state_fill(self.m_act, t_ns, sim.u_applied)
-        self.pub_act.publish(self.m_act)
-        if self.pub_extra is not None:
-            rc.joint_state_fill(self.m_extra, t_ns, x[13:13 + len(self.m_extra.name)], field="velocity")
-            self.pub_extra.publish(self.m_extra)
-        rc.imu_fill(self.m_imu, t_ns, x, sim.specific_force_frd())
-        self.pub_imu.publish(self.m_imu)
-        rc.set_stamp(self.m_state.header.stamp, t_ns)
-        self.m_state.position = rc.aero_state_values(x, out, sim.u_applied)
-        self.pub_state.publish(self.m_state)
-        rc.state_to_odometry(x, t_ns, self.m_odom)
+        state = self._state_template.serialize(t_ns, rc.aero_state_values(x, out, sim.u_applied))
         wall = time.monotonic()
         sim.mark_published(wall)
-        self.pub_odom.publish(self.m_odom)
         self._last_publish_wall = wall
+        self.pub_state.publish(state)
+        if self.pub_euler.get_subscription_count():
+            rc.vector3_fill(self.m_euler, t_ns, (out.roll_rad, out.pitch_rad, out.yaw_rad))
+            self.pub_euler.publish(self.m_euler)
+        if self.pub_rates.get_subscription_count():
+            rc.vector3_fill(self.m_rates, t_ns, x[10:13])
+            self.pub_rates.publish(self.m_rates)
+        if self.pub_air.get_subscription_count():
+            rc.joint_state_fill(self.m_air, t_ns, rc.air_data_values(out))
+            self.pub_air.publish(self.m_air)
+        if self.pub_act.get_subscription_count():
+            rc.joint_state_fill(self.m_act, t_ns, sim.u_applied)
+            self.pub_act.publish(self.m_act)
+        if self.pub_extra is not None and self.pub_extra.get_subscription_count():
+            rc.joint_state_fill(self.m_extra, t_ns, x[13:13 + len(self.m_extra.name)], field="velocity")
+            self.pub_extra.publish(self.m_extra)
+        if self.pub_imu.get_subscription_count():
+            rc.imu_fill(self.m_imu, t_ns, x, sim.specific_force_frd())
+            self.pub_imu.publish(self.m_imu)
+        if self.pub_odom.get_subscription_count():
+            rc.state_to_odometry(x, t_ns, self.m_odom)
+            self.pub_odom.publish(self.m_odom)
 
     def _event(self, level, message):
         self._events.append((level, message))
@@ -292,16 +309,33 @@ class SimulatorNode(Node):
         return arr
 
     # ------------------------------------------------------------------ commands and stepping
-    def _on_command(self, msg):
+    def _on_command_raw(self, data):
+        """``actuator_cmd`` as CDR bytes: the fields straight from the bytes, else rclpy's deserializer."""
         try:
-            try:
-                names, values = rc.joint_state_items(msg)
-            except ValueError as exc:
-                self.sim._reject(msg.header.frame_id, simcore.UNKNOWN_CHANNEL)
-                self._log_rejection("malformed", f"actuator_cmd from {msg.header.frame_id[:64]!r} refused: {exc}")
+            fields = cdr.parse(data)
+            if fields is not None:
+                t_ns, source, names, values = fields[:4]
+            else:
+                try:
+                    msg = deserialize_message(data, JointState)
+                except Exception as exc:
+                    self.sim._reject("?", simcore.UNKNOWN_CHANNEL)
+                    self._log_rejection("undecodable", f"actuator_cmd: a sample that is not a JointState refused: {exc}")
+                    return
+                t_ns, source, names, values = rc.stamp_to_ns(msg.header.stamp), msg.header.frame_id, list(msg.name), list(msg.position)
+            self._on_command(source, names, values, t_ns)
+        except Exception as exc:  # a node never dies from a message
+            self.get_logger().error(f"actuator_cmd handling failed: {type(exc).__name__}: {exc}")
+
+    def _on_command(self, source, names, values, stamp_ns):
+        """One command: ``source`` = header.frame_id, channel ``names`` with ``values`` (position), stamp [ns]."""
+        try:
+            if len(values) != len(names):
+                self.sim._reject(source, simcore.UNKNOWN_CHANNEL)
+                self._log_rejection("malformed", f"actuator_cmd from {source[:64]!r} refused: JointState has "
+                                                 f"{len(names)} names but {len(values)} positions")
                 return
-            source = msg.header.frame_id
-            result = self.sim.command(source, names, values, rc.stamp_to_ns(msg.header.stamp), time.monotonic())
+            result = self.sim.command(source, names, values, stamp_ns, time.monotonic())
             if result == simcore.FUTURE:
                 # Rate-limited (one event per source per 2 s, with the running count): a sender stuck on
                 # future stamps must not flood the log and the diagnostics.
@@ -311,7 +345,7 @@ class SimulatorNode(Node):
                     reported[source] = now
                     count = self.sim.rejections.get((source, simcore.FUTURE), 0)
                     self._event(DiagnosticStatus.ERROR, f"protocol error: {source[:64]!r} sent a command stamped in the future "
-                                f"({rc.stamp_to_ns(msg.header.stamp) * 1e-9:.6f} s > {self.sim.t_s:.6f} s); "
+                                f"({stamp_ns * 1e-9:.6f} s > {self.sim.t_s:.6f} s); "
                                 f"{count} so far")
             elif result in (simcore.UNKNOWN_CHANNEL, simcore.NOT_FINITE):
                 self._log_rejection(result, f"actuator_cmd from {source[:64]!r} refused ({result}): names {names[:8]}; "
