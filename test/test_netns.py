@@ -497,6 +497,7 @@ def test_delay_link_loss_fraction():
     with link:
         res = _icmp_ping(link, 200, interval_s=0.005, wait_s=0.1)
         st = link.stats()
+    assert not link.exists(), "namespaces left behind"
     answered = len(res["rtt_ms"])
     print(f"\nNETNS delay link loss 10 %: {answered}/200 echoes answered, dropped "
           f"{st['a_to_b']['dropped']}/{st['a_to_b']['read']} a->b, {st['b_to_a']['dropped']}/{st['b_to_a']['read']} b->a")
