@@ -224,6 +224,13 @@ def run_node(factory, args=None, name="node"):
             return 2
         executor = make_executor()
         executor.add_node(node)
+        if os.environ.get("FLIGHT_STACK_GC_FREEZE", "1") != "0":
+            # Everything allocated so far (modules, the node, the vehicle model) lives until the end:
+            # moved out of the collector's generations, so a full collection no longer walks it and
+            # cannot stall a frame for milliseconds (the per-frame objects are freed by refcount).
+            import gc
+            gc.collect()
+            gc.freeze()
         try:
             fast = getattr(node, "fast_subscriptions", None)
             fast = tuple(fast()) if fast is not None else ()
