@@ -86,12 +86,44 @@ def parse(data):
         return None
 
 
+def _encode(t_ns, frame_id, names, positions):
+    """CDR bytes (layout of the module docstring) of a JointState with empty velocity and effort,
+    every padding byte zero."""
+    out = bytearray(_ENCAPSULATION_LE + b"\x00\x00")
+    out += _STAMP.pack(t_ns // 1_000_000_000, t_ns % 1_000_000_000)
+
+    def pad(k):
+        out.extend(bytes(-(len(out) - _BASE) % k))
+
+    def string(text):
+        b = text.encode("utf-8") + b"\0"
+        out.extend(_U32.pack(len(b)) + b)
+
+    string(frame_id)
+    pad(4)
+    out += _U32.pack(len(names))
+    for name in names:
+        pad(4)
+        string(name)
+    pad(4)
+    out += _U32.pack(len(positions))
+    if positions:
+        pad(8)
+        out += struct.pack(f"<{len(positions)}d", *positions)
+    for _ in range(2):  # velocity, effort: empty
+        pad(4)
+        out += _U32.pack(0)
+    return bytes(out)
+
+
 class Template:
     """Serialized JointState with fixed ``name`` and ``frame_id``, ``position`` written per message.
 
     Built from rclpy's own serialization of ``msg`` (its ``name``, ``header.frame_id`` and
-    ``len(position)`` fix the layout; velocity and effort must be empty), so the bytes are exactly
-    what rclpy would send; :meth:`serialize` copies them and writes the stamp and the values.
+    ``len(position)`` fix the layout; velocity and effort must be empty), so the layout is exactly
+    what rclpy would send; :meth:`serialize` copies them and writes the stamp and the values.  The
+    padding bytes are zeroed and the bytes past the message cut: ``serialize_message`` leaves them
+    uninitialized (they differed from run to run and made deterministic bags differ, issue 8).
     """
 
     def __init__(self, msg):
@@ -101,8 +133,12 @@ class Template:
         fields = parse(raw)
         if fields is None:
             raise ValueError("rclpy serialized a JointState this module cannot read")
+        clean = _encode(*fields[:4])
+        check = parse(clean)
+        if check is None or check[:3] + check[4:] != fields[:3] + fields[4:] or len(check[3]) != len(fields[3]):
+            raise ValueError("rclpy serialized a JointState in a layout this module does not write")
         self.n = len(msg.position)
-        self._raw = bytearray(raw)
+        self._raw = bytearray(clean)
         self._pos_off = fields[4]
         self._values = struct.Struct(f"<{self.n}d")
         self.names = tuple(fields[2])
