@@ -27,13 +27,36 @@ fsync is made, by design, to keep the flush cheap.)
 A write that fails (disk full, file size limit, I/O error) truncates the file back to its last
 valid length, puts the previous summary back, and raises :class:`BagWriteError` naming the file and
 the OS reason; the writer refuses further writes.
+
+Deterministic bags (``WriterOptions(deterministic=True)``, the recorder's ``deterministic`` mode):
+while recording, the files are written exactly as above (a *journal*: arrival order, chunks cut by
+the flush timer, readable after every flush, so the kill -9 guarantee is unchanged).  A clean
+:meth:`BagWriter.close` then rewrites the bag in canonical form, so that the same messages give the
+same bytes whatever their arrival order and flush times:
+
+* messages sorted by ``(log_time, topic, CDR bytes)``; a message identical in all three to one
+  already written is dropped (the simulator re-offers its current frame while it waits for
+  lockstep answers, and how often depends on wall time);
+* topics in metadata.yaml sorted by name, each one's offered QoS list sorted; schemas and channels
+  registered up-front in that order (start of the first chunk, and in the summary);
+* chunk boundaries and file splits decided by content only (``chunk_size_bytes`` of uncompressed
+  records, ``commit_bytes``, ``max_file_bytes``/``max_file_duration_ns`` of log time);
+* nothing taken from the wall clock (log time and publish time are the given log times).
+
+The canonical files are written into ``<bag>/.canonical/`` and renamed over the journal files one by
+one (``os.replace``), ``metadata.yaml`` last.  A killed recorder leaves the journal (readable, not
+canonical); after a write error the journal is left as it was at its last flush.
 """
 import errno
+import heapq
+import itertools
 import os
-from dataclasses import dataclass, field
+import shutil
+from dataclasses import astuple, dataclass, field, replace
 from pathlib import Path
 
 import yaml
+from mcap.reader import make_reader
 from mcap.writer import CompressionType, Writer
 
 from flight_sim.bag import schema as schema_mod
@@ -68,6 +91,8 @@ class WriterOptions:
         Split once a file spans this much log time [ns]; 0 = no duration split.
     commit_bytes : int
         Pending bytes that trigger an automatic flush between timer flushes [B] (bounds memory).
+    deterministic : bool
+        Rewrite the bag in canonical form at a clean close (module docstring): same messages, same bytes.
     """
 
     compression: str = "zstd"
@@ -75,6 +100,7 @@ class WriterOptions:
     max_file_bytes: int = 0
     max_file_duration_ns: int = 0
     commit_bytes: int = 8 << 20
+    deterministic: bool = False
 
     def __post_init__(self):
         if self.compression not in _COMPRESSION:
@@ -202,6 +228,11 @@ class _McapFile:
             self.sequence[topic] = 0
         return cid
 
+    def register_all(self, topics):
+        """Register the schemas and channels of ``topics`` ({topic: _TopicStats}) in sorted topic order."""
+        for topic in sorted(topics):
+            self.channel(topic, topics[topic])
+
     def add(self, topic, info, data, log_time_ns, publish_time_ns):
         cid = self.channel(topic, info)
         self.sequence[topic] += 1
@@ -278,6 +309,7 @@ class BagWriter:
         self.files = []
         self._failed = None
         self._closed = False
+        self._upfront = False       # register every declared channel when a file opens (canonical pass)
         self._open_next_file()
         self._write_metadata()
 
@@ -293,7 +325,21 @@ class BagWriter:
                                  f"not {type_name}")
             return
         schema_mod.message_definition(type_name)   # fail now, not at the first message
-        self.topics[topic] = _TopicStats(type_name, tuple(qos_profiles), schema_mod.type_hash(type_name))
+        self.topics[topic] = _TopicStats(type_name, self._qos_list(qos_profiles), schema_mod.type_hash(type_name))
+
+    def update_topic_qos(self, topic, qos_profiles):
+        """Replace a declared topic's offered QoS list (publishers seen since ``add_topic``) as long as no
+        message of it has been written; returns True when it was replaced."""
+        info = self.topics[topic]
+        if info.count:
+            return False
+        info.qos = self._qos_list(qos_profiles)
+        return True
+
+    def _qos_list(self, qos_profiles):
+        """The offered QoS list as stored; sorted in deterministic mode (graph order is discovery order)."""
+        q = tuple(qos_profiles)
+        return tuple(sorted(q, key=astuple)) if self.options.deterministic else q
 
     def write(self, topic, data, log_time_ns, publish_time_ns=None):
         """Append one CDR-serialized message ``data`` received at ``log_time_ns`` [ns]."""
@@ -336,6 +382,8 @@ class BagWriter:
                 current.abandon()
                 self._failed = exc if isinstance(exc, BagWriteError) else BagWriteError(current.path, str(exc))
                 raise self._failed from None
+            if self.options.deterministic:
+                self._canonicalize()
         else:
             current.abandon()
 
@@ -372,10 +420,42 @@ class BagWriter:
             self._failed = BagWriteError(self.path, f"cannot write ({exc.strerror or exc})", exc.errno)
             raise self._failed from None
 
+    def _canonicalize(self):
+        """Rewrite the closed journal files in canonical form (module docstring) and put them in place."""
+        tmp_root = self.path / ".canonical"
+        journal = [Path(f.path) for f in self.files]
+        try:
+            shutil.rmtree(tmp_root, ignore_errors=True)
+            out = BagWriter(tmp_root / self.name, replace(self.options, deterministic=False))
+            for topic in sorted(self.topics):
+                t = self.topics[topic]
+                out.add_topic(topic, t.type_name, t.qos)
+            out._upfront = True
+            out.files[-1].register_all(out.topics)
+            for log_time_ns, topic, data in canonical_messages(journal):
+                out.write(topic, data, log_time_ns)
+            out.close()
+            names = [Path(f.path).name for f in out.files]
+            for name in names:
+                os.replace(tmp_root / self.name / name, self.path / name)
+            for path in journal:
+                if path.name not in names:
+                    path.unlink()
+            os.replace(tmp_root / self.name / "metadata.yaml", self.path / "metadata.yaml")
+            shutil.rmtree(tmp_root)
+        except OSError as exc:
+            self._failed = exc if isinstance(exc, BagWriteError) else BagWriteError(
+                tmp_root, f"canonical rewrite failed ({exc.strerror or exc}); the recorded (journal) files are "
+                "kept", exc.errno)
+            raise self._failed from None
+        self.files, self.topics = out.files, out.topics
+
     def _open_next_file(self):
         path = self.path / f"{self.name}_{len(self.files)}.mcap"
         try:
             self.files.append(_McapFile(str(path), self.options))
+            if self._upfront:
+                self.files[-1].register_all(self.topics)
             self.files[-1].interim_commit()   # a valid (empty) MCAP from the start
         except BagWriteError:
             raise
@@ -427,3 +507,21 @@ class BagWriter:
             raise BagWriteError(self.path / "metadata.yaml", f"cannot write ({exc.strerror or exc})",
                                 exc.errno) from None
 
+
+
+def canonical_messages(paths):
+    """Messages of the MCAP files ``paths`` as ``(log_time_ns, topic, data)`` in canonical order.
+
+    Sorted by log time [ns] (the files' chunk indexes give it exactly, ``iter_messages(log_time_order=True)``),
+    then by topic, then by the CDR bytes; a message equal in all three to the one before it is dropped.
+    Memory: the chunks overlapping in log time plus one log time's messages.
+    """
+    def one(path):
+        with open(path, "rb") as fh:
+            for _schema, channel, m in make_reader(fh).iter_messages(log_time_order=True):
+                yield m.log_time, channel.topic, bytes(m.data)
+
+    merged = heapq.merge(*(one(p) for p in paths), key=lambda item: item[0])
+    for log_time_ns, group in itertools.groupby(merged, key=lambda item: item[0]):
+        for topic, data in sorted({(topic, data) for _t, topic, data in group}):
+            yield log_time_ns, topic, data

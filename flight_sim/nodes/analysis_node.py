@@ -18,6 +18,25 @@ later clock sample has arrived, so the stamp does not depend on delivery order o
 When the recorder keeps up this is the receive time on the sim clock; a lockstep run therefore
 gives the same log times on every run.  Messages before the first ``/clock`` get its value.
 
+Deterministic recording (``deterministic``, bool, default false; requires ``use_sim_time``, else the
+node refuses to start with exit status 2): two lockstep runs give byte-identical bags (``.mcap``
+files and ``metadata.yaml``).  While recording, the bag is written as below (arrival order, flushed
+on the timer, so a killed recorder still leaves a readable bag up to its last flush); at a clean
+close it is rewritten in canonical form (:mod:`flight_sim.bag.writer`): messages sorted by
+(log time, topic, CDR bytes) with exact duplicates (the simulator's re-offered frames) dropped, topics
+and channels registered in sorted order, chunks cut by content only, no wall-clock byte.  The
+offered QoS stored with a topic is re-read at every discovery until its first message and stored
+sorted.  The wall-clock topics ``/diagnostics``, ``/rosout`` and ``/parameter_events`` (their content
+is wall-clock measurement: latencies, log stamps) are not recorded in this mode unless ``topics``
+lists them.  Messages must carry no wall-clock data of their own for the bags to be identical.
+
+Every discovery pass the recorder publishes on ``/diagnostics`` the status ``analysis: recording``: one
+value per recorded topic, ``"<matched>/<in graph>"`` publishers (matched = publishers whose samples
+reach the recorder's subscription, ``Subscription.get_publisher_count``), level OK when every
+publisher in the graph has matched, else WARN.  ``fly`` waits for it before the first lockstep answer:
+the graph shows a publisher before DDS has matched it with the recorder (seconds on a loaded
+machine), and its messages until then are lost.
+
 The bag is flushed every ``flush_period_s`` of wall time (a steady-clock timer, so it runs even
 when sim time is paused): a SIGKILL loses at most that much.  SIGINT/SIGTERM close the bag cleanly.
 A write error (disk full, unwritable directory) is logged with the file and reason, recording
@@ -48,6 +67,7 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import serialize_message
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rosgraph_msgs.msg import Clock as ClockMsg
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
@@ -59,6 +79,8 @@ from flight_sim.bag.writer import BagWriteError, BagWriter, WriterOptions
 
 # Topics never recorded: the ROS graph's own bookkeeping.
 ALWAYS_EXCLUDED = ("/parameter_events", "/rosout")
+# Topics whose content is wall-clock measurement: not recorded in deterministic mode unless listed in ``topics``.
+WALL_CLOCK_TOPICS = ("/diagnostics", "/parameter_events", "/rosout")
 
 
 def message_class(type_name):
@@ -113,6 +135,7 @@ class AnalysisNode(Node):
         compression = p("compression", "zstd").value
         max_file_mb = float(p("max_file_mb", 0.0).value)
         max_file_duration_s = float(p("max_file_duration_s", 0.0).value)
+        self.deterministic = bool(p("deterministic", False).value)
         p("vehicle", "")
         p("trim", "")
         p("form", "full")
@@ -127,6 +150,11 @@ class AnalysisNode(Node):
         self.error = None
         self.writer = None
         self.use_sim_time = bool(self.get_parameter("use_sim_time").value)
+        if self.deterministic:
+            if not self.use_sim_time:
+                raise ValueError("parameter deterministic=true requires use_sim_time:=true (log times must be "
+                                 "sim time to be the same on every run)")
+            self.excluded = (self.excluded | set(WALL_CLOCK_TOPICS)) - self.selected
         self.stamper = SimClockStamper(max_hold_ns=int(0.5e9))
         if self.use_sim_time:
             # our own /clock subscription, created before any recording subscription so that the
@@ -143,13 +171,15 @@ class AnalysisNode(Node):
         if self.record:
             options = WriterOptions(compression=compression,
                                     max_file_bytes=int(max_file_mb * 1e6),
-                                    max_file_duration_ns=int(max_file_duration_s * 1e9))
+                                    max_file_duration_ns=int(max_file_duration_s * 1e9),
+                                    deterministic=self.deterministic)
             try:
                 self.writer = BagWriter(bag, options)
             except BagWriteError as exc:
                 self._fail(exc)
                 return
             self.writer.add_topic(self.linear_model_topic, "std_msgs/msg/String", [qos_from_rclpy(LINEAR_MODEL_QOS)])
+            self.diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
             steady = Clock(clock_type=ClockType.STEADY_TIME)
             self.create_timer(self.discovery_period_s, self._discover, clock=steady)
             self.create_timer(self.flush_period_s, self._flush, clock=steady)
@@ -167,6 +197,16 @@ class AnalysisNode(Node):
         if self.writer is None or self.error is not None:
             return
         for topic, types in self.get_topic_names_and_types():
+            if (self.deterministic and self.subs.get(topic) is not None
+                    and self.writer.topics[topic].count == 0):
+                # publishers found after the subscription (a node that started later) join the stored
+                # QoS list until the topic's first message, so the list does not depend on discovery timing
+                type_name = self.writer.topics[topic].type_name
+                offered = [i.qos_profile for i in self.get_publishers_info_by_topic(topic)
+                           if i.topic_type == type_name]
+                if offered:
+                    self.writer.update_topic_qos(topic, [qos_from_rclpy(q) for q in offered])
+                continue
             if topic in self.subs or not self._wanted(topic):
                 continue
             pubs = self.get_publishers_info_by_topic(topic)
@@ -185,6 +225,23 @@ class AnalysisNode(Node):
                 cls, topic, lambda data, info, t=topic: self._on_message(t, data, info),
                 subscription_qos(offered, self.queue_depth), raw=True)
             self.get_logger().info(f"recording {topic} [{type_name}]")
+        self._publish_match_status()
+
+    def _publish_match_status(self):
+        """``/diagnostics`` status ``analysis: recording``: matched/graph publishers per recorded topic."""
+        st = DiagnosticStatus(name="analysis: recording", hardware_id="analysis")
+        unmatched = []
+        for topic in sorted(t for t, sub in self.subs.items() if sub is not None):
+            matched, in_graph = self.subs[topic].get_publisher_count(), self.count_publishers(topic)
+            st.values.append(KeyValue(key=topic, value=f"{matched}/{in_graph}"))
+            if matched < in_graph:
+                unmatched.append(f"{topic} ({matched} of {in_graph})")
+        st.level = DiagnosticStatus.WARN if unmatched else DiagnosticStatus.OK
+        st.message = ("publishers not matched yet: " + ", ".join(unmatched)) if unmatched else \
+            f"{len(st.values)} topics, every publisher matched"
+        msg = DiagnosticArray(status=[st])
+        msg.header.stamp = self.get_clock().now().to_msg()
+        self.diag_pub.publish(msg)
 
     def _on_clock(self, msg, info):
         src = info.get("source_timestamp") or info.get("received_timestamp") or time.time_ns()

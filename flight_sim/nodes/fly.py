@@ -5,8 +5,9 @@ Processes
 ---------
 ``simulator``, one process per controller of the scenario (``<venv>/bin/<executable> --ros-args …`` or
 the scenario's own command for a user's controller) and, with logging, the ``analysis`` node (an MCAP bag
-under ``--log-dir``).  Parameters go through a params file per process; every node but the simulator
-gets ``use_sim_time: true``.  Children are spawned before this process starts ROS (no DDS threads are
+under ``--log-dir``; in lockstep with ``deterministic: true`` and the topics of :func:`recorded_topics`,
+so that two runs give byte-identical bags, docs/bags.md).  Parameters go through a params file per
+process; every node but the simulator gets ``use_sim_time: true``.  Children are spawned before this process starts ROS (no DDS threads are
 running at ``fork``), each in its own session, with ``PR_SET_PDEATHSIG = SIGTERM`` so that they end even
 if the launcher is SIGKILLed.  Their output goes to ``<log dir>/<name>.log``.
 
@@ -180,10 +181,27 @@ def build_processes(scenario, run_dir, bin_dir, log_dir=None, bag_path=None):
         procs.append(ProcessSpec(c.name, argv, run_dir / f"{c.name}.log"))
     if bag_path is not None:
         params = [("use_sim_time", True), ("record", True), ("bag", str(bag_path)), ("vehicle", scenario.vehicle)]
+        if scenario.mode == "lockstep":
+            # byte-identical bags on every run (issue 8): canonical recording of the scenario's topics only
+            params += [("deterministic", True), ("topics", recorded_topics(scenario))]
         pf = write_params_file(run_dir, "analysis", params)
         procs.append(ProcessSpec("analysis", [str(bin_dir / "analysis"), "--ros-args", "-r", "__node:=analysis",
                                               "--params-file", str(pf)], run_dir / "analysis.log"))
     return procs
+
+
+#: What the simulator publishes every frame (docs/topics.md; ``/rotors`` only for a quadrotor).
+SIMULATOR_TOPICS = ("/clock", "/aero/state", "/aero/euler_ned", "/aero/rates_frd", "/aero/air_data", "/actuators",
+                    "/rotors", "/imu", "/odom")
+
+
+def recorded_topics(scenario):
+    """Topics the recorder records in a lockstep run (sorted, absolute): the simulator's state topics,
+    ``/actuator_cmd`` (every controller's and the launcher's answers) and the scenario's setpoint topics.
+    ``/diagnostics`` is left out: its content (latencies) is wall-clock measurement, and the bag's users
+    (``flight-analyze bag``, replay) do not read it."""
+    setpoints = {s.topic if s.topic.startswith("/") else "/" + s.topic for s in scenario.setpoints}
+    return sorted(set(SIMULATOR_TOPICS) | {"/actuator_cmd"} | setpoints)
 
 
 def _cpu_ticks(pid):
@@ -357,6 +375,8 @@ class _Runner:
         self.last_sent = {}
         self.finished = False
         self.diag_errors = []
+        self.recorder_match = None      # (arrival [monotonic s], {topic: (matched, in graph)}) from the recorder
+        self.publishers_seen_at = None  # when every lockstep publisher of actuator_cmd was first in the graph
         self.ready_since = None
         self.answers = {}           # t_ns -> participants that answered that frame
         self.answered_ns = -1       # last frame the launcher answered
@@ -446,6 +466,12 @@ class _Runner:
 
     def _on_diag(self, msg):
         for s in msg.status:
+            if s.name == "analysis: recording":
+                try:
+                    counts = {kv.key: tuple(int(v) for v in kv.value.split("/")) for kv in s.values}
+                except ValueError:
+                    continue
+                self.recorder_match = (time.monotonic(), counts)
             level = s.level[0] if isinstance(s.level, (bytes, bytearray)) else int(s.level)
             if level >= 2 and s.name.startswith("simulator"):
                 text = f"{s.name}: {s.message}"
@@ -572,7 +598,30 @@ class _Runner:
             for topic in ("/odom", "/aero/air_data", "/aero/euler_ned", "/actuators", "/actuator_cmd", "/clock"):
                 if "analysis" not in {i.node_name for i in n.get_subscriptions_info_by_topic(topic)}:
                     waiting.append(f"analysis subscribed to {topic}")
+            if not waiting:
+                waiting += self._recorder_unmatched()
         return waiting
+
+    def _recorder_unmatched(self):
+        """What keeps the recorder from receiving every publisher's messages from frame 0 on: the graph
+        shows a publisher before DDS has matched it with the recorder's subscription (seconds under load),
+        so wait for the recorder's own count (``analysis: recording`` on /diagnostics), sent after every
+        lockstep participant's actuator_cmd publisher is in the graph."""
+        now = time.monotonic()
+        want = {name for name, _every in self.participants} | {"fly"}
+        have = {i.node_name for i in self.node.get_publishers_info_by_topic("/actuator_cmd")}
+        if not want <= have:
+            self.publishers_seen_at = None
+            return [f"a publisher on /actuator_cmd from {', '.join(sorted(want - have))}"]
+        if self.publishers_seen_at is None:
+            self.publishers_seen_at = now
+        if self.recorder_match is None or self.recorder_match[0] <= self.publishers_seen_at:
+            return ["the recorder's match status (analysis: recording on /diagnostics)"]
+        counts = self.recorder_match[1]
+        short = [f"{t} ({m} of {g})" for t, (m, g) in sorted(counts.items()) if m < g]
+        if counts.get("/actuator_cmd", (0, 0))[0] < len(want):
+            short.append(f"/actuator_cmd ({counts.get('/actuator_cmd', (0, 0))[0]} of {len(want)} lockstep publishers)")
+        return [f"the recorder to match {', '.join(short)}"] if short else []
 
     def spin(self):
         """Run to the end; returns the exit status so far (EXIT_OK, EXIT_NODE, EXIT_INTERRUPTED)."""
@@ -607,6 +656,8 @@ class _Runner:
                           f"log {p.log_path}:\n{p.tail()}", file=self.err)
                 return EXIT_NODE
             if self.finished:
+                # the answer to the last frame must reach the recorder before this node goes away
+                self.pub_cmd.wait_for_all_acked(self.ack_timeout)
                 return EXIT_OK
             if self.pending_ns is not None and now - self.pending_since > self.sc.lockstep_timeout_s:
                 missing = sorted(self.pending_missing - self.answers.get(self.pending_ns, set()))

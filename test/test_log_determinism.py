@@ -1,0 +1,237 @@
+"""Issue 8: two lockstep runs give bit-identical logs (``analysis`` parameter ``deterministic``).
+
+* Writer core (no ROS): the same messages, declared and delivered in different orders, with duplicates
+  and flushes at different points, give byte-identical ``.mcap`` files and ``metadata.yaml`` after
+  ``close()``; between flushes the journal is a readable bag (the kill -9 guarantee).
+* Node: ``deterministic:=true`` without ``use_sim_time`` is refused with a reason (exit 2).
+* Launcher: ``fly`` runs a shortened ``missile_pitch_step`` (lockstep, logging) twice into two log
+  directories (same bag name ``bag``): sha256 of every file equal, both bags decode in ``mcap`` (with
+  ``mcap_ros2``) and ``rosbags`` (Jazzy type store), and the message count is frames × topics.  Negative
+  control: a different setpoint step gives different bytes.
+
+Readers as in test/test_bag_logger.py and test/test_replay_example_bags.py: ``mcap`` 1.6.0 with
+``mcap_ros2``'s decoder, ``rosbags`` 0.11.9.
+"""
+import hashlib
+import struct
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from mcap.reader import make_reader
+from mcap_ros2.decoder import DecoderFactory
+from rosbags.rosbag2 import Reader as RosbagsReader
+from rosbags.typesys import Stores, get_typestore
+
+from flight_sim.bag import schema
+from flight_sim.bag.writer import BagWriter, WriterOptions
+
+REPO = Path(__file__).resolve().parents[1]
+VENV_BIN = Path(sys.executable).parent
+TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
+
+
+# ------------------------------------------------------------------------------------------ helpers
+def sha256(path):
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def bag_hashes(bag):
+    """{file name: sha256} of a bag directory (every file, metadata.yaml included)."""
+    return {p.name: sha256(p) for p in sorted(Path(bag).iterdir()) if p.is_file()}
+
+
+def mcap_records(path):
+    """(schemas, channels, messages) of one file in file order; messages as (log_time, topic, seq, data)."""
+    with open(path, "rb") as fh:
+        rd = make_reader(fh)
+        msgs = [(m.log_time, ch.topic, m.sequence, bytes(m.data))
+                for _s, ch, m in rd.iter_messages(log_time_order=False)]
+        summary = rd.get_summary()
+    schemas = [(s.id, s.name) for s in summary.schemas.values()]
+    channels = [(c.id, c.topic, c.schema_id, dict(c.metadata)) for c in summary.channels.values()]
+    return schemas, channels, msgs
+
+
+def first_difference(bag_a, bag_b):
+    """Text naming the first differing record of two bags (message by message with the ``mcap`` reader)."""
+    lines = []
+    for fa in sorted(Path(bag_a).glob("*.mcap")):
+        fb = Path(bag_b) / fa.name
+        if not fb.exists():
+            lines.append(f"{fa.name}: missing in {bag_b}")
+            continue
+        sa, ca, ma = mcap_records(fa)
+        sb, cb, mb = mcap_records(fb)
+        if sa != sb:
+            lines.append(f"{fa.name}: schemas differ: {sa} vs {sb}")
+        if ca != cb:
+            lines.append(f"{fa.name}: channels differ: {[c for c in ca if c not in cb]} vs "
+                         f"{[c for c in cb if c not in ca]}")
+        for i, (x, y) in enumerate(zip(ma, mb)):
+            if x != y:
+                lines.append(f"{fa.name}: message #{i} differs: (log_time {x[0]}, {x[1]}, seq {x[2]}, "
+                             f"{len(x[3])} B) vs (log_time {y[0]}, {y[1]}, seq {y[2]}, {len(y[3])} B)")
+                break
+        else:
+            if len(ma) != len(mb):
+                lines.append(f"{fa.name}: {len(ma)} vs {len(mb)} messages")
+            elif sa == sb and ca == cb:
+                lines.append(f"{fa.name}: same records; the bytes differ in chunking or summary")
+    meta_a, meta_b = (Path(b, "metadata.yaml").read_text().splitlines() for b in (bag_a, bag_b))
+    for k, (x, y) in enumerate(zip(meta_a, meta_b)):
+        if x != y:
+            lines.append(f"metadata.yaml line {k + 1}: {x!r} vs {y!r}")
+            break
+    return "\n".join(lines) or "no difference found in records"
+
+
+def read_both(bag):
+    """Messages of a bag decoded by rosbags and by mcap + mcap_ros2: (rosbags list, mcap list) of (topic, t)."""
+    with RosbagsReader(bag) as r:
+        rb = [(c.topic, t) for c, t, raw in r.messages() if TYPESTORE.deserialize_cdr(raw, c.msgtype) is not None]
+    mc = []
+    for f in sorted(Path(bag).glob("*.mcap")):
+        with open(f, "rb") as fh:
+            rd = make_reader(fh, decoder_factories=[DecoderFactory()])
+            mc += [(ch.topic, m.log_time) for _s, ch, m, dec in rd.iter_decoded_messages(log_time_order=False)
+                   if dec is not None]
+    return rb, mc
+
+
+def cdr_float64(x):
+    return b"\x00\x01\x00\x00" + struct.pack("<d", x)
+
+
+def cdr_string(text):
+    b = text.encode() + b"\0"
+    return b"\x00\x01\x00\x00" + struct.pack("<I", len(b)) + b
+
+
+# ------------------------------------------------------------------------------------------ writer core
+TOPICS = {"/x": "std_msgs/msg/Float64", "/chatter": "std_msgs/msg/String", "/y": "std_msgs/msg/Float64"}
+QOS = {"/x": [schema.QosProfile(depth=5), schema.QosProfile(reliability="best_effort")],
+       "/chatter": [schema.QosProfile()], "/y": [schema.QosProfile(durability="transient_local", depth=1)]}
+
+
+def frame_messages(n_frames, frame_ns=10_000_000, changed=None):
+    """One message per topic per frame, and two publishers on /x (different payloads, same log time)."""
+    out = []
+    for k in range(n_frames):
+        t = k * frame_ns
+        out += [("/x", cdr_float64(k), t), ("/x", cdr_float64(-k - 1.0), t), ("/y", cdr_float64(0.5 * k), t),
+                ("/chatter", cdr_string(f"frame {k}"), t)]
+    if changed is not None:
+        out[changed] = (out[changed][0], cdr_float64(1e-300), out[changed][2])
+    return out
+
+
+def write_bag(path, messages, topic_order, flush_every, options, reverse_qos=False):
+    w = BagWriter(path, options)
+    for topic in topic_order:
+        w.add_topic(topic, TOPICS[topic], QOS[topic][::-1] if reverse_qos else QOS[topic])
+    for i, (topic, data, t) in enumerate(messages):
+        w.write(topic, data, t)
+        if i % flush_every == flush_every - 1:
+            w.flush()
+    return w
+
+
+@pytest.mark.parametrize("max_file_bytes", [0, 16_384], ids=["one_file", "split"])
+def test_canonical_bag_bytes_do_not_depend_on_arrival_order_duplicates_or_flushes(tmp_path, max_file_bytes):
+    opts = WriterOptions(deterministic=True, chunk_size_bytes=4096, max_file_bytes=max_file_bytes)
+    msgs = frame_messages(600)
+    rng = np.random.default_rng(8)
+    # run B: messages displaced by up to 30 frames (a lagging executor queue), the first 12 frames
+    # re-offered 1..5 times (the simulator's frame re-offers), other flush points, topics declared reversed
+    keys = np.arange(len(msgs)) + rng.uniform(0, 120, len(msgs))
+    shuffled = [msgs[i] for i in np.argsort(keys, kind="stable")]
+    shuffled += [m for m in msgs[:48] for _ in range(int(rng.integers(1, 6)))]
+    a = write_bag(tmp_path / "a" / "bag", msgs, ["/x", "/chatter", "/y"], 97, opts)
+    b = write_bag(tmp_path / "b" / "bag", shuffled, ["/y", "/chatter", "/x"], 41, opts, reverse_qos=True)
+    # before close: each journal is a readable bag holding everything up to its last flush (kill -9 case)
+    rb, mc = read_both(tmp_path / "b" / "bag")
+    assert len(rb) == len(mc) == (len(shuffled) // 41) * 41
+    a.close()
+    b.close()
+    ha, hb = bag_hashes(tmp_path / "a" / "bag"), bag_hashes(tmp_path / "b" / "bag")
+    assert ha == hb, first_difference(tmp_path / "a" / "bag", tmp_path / "b" / "bag")
+    assert (len(ha) > 2) == bool(max_file_bytes)              # the split case really splits
+    assert not (tmp_path / "a" / "bag" / ".canonical").exists()
+    # canonical order in the file: (log time, topic, bytes), no duplicate; sequence counts per channel from 1
+    file_msgs = [m for f in sorted((tmp_path / "a" / "bag").glob("*.mcap")) for m in mcap_records(f)[2]]
+    assert [(t, tp, d) for t, tp, _s, d in file_msgs] == sorted({(t, tp, d) for tp, d, t in msgs})
+    rb, mc = read_both(tmp_path / "a" / "bag")
+    assert len(rb) == len(mc) == len(msgs) == 2400
+    meta = yaml.safe_load((tmp_path / "a" / "bag" / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert [t["topic_metadata"]["name"] for t in meta["topics_with_message_count"]] == ["/chatter", "/x", "/y"]
+    assert meta["message_count"] == 2400
+    # negative control: one payload changed gives other bytes
+    c = write_bag(tmp_path / "c" / "bag", frame_messages(600, changed=1001), ["/x", "/chatter", "/y"], 97, opts)
+    c.close()
+    assert bag_hashes(tmp_path / "c" / "bag") != ha
+
+
+# ------------------------------------------------------------------------------------------ node
+def test_deterministic_without_sim_time_is_refused(ros_env, tmp_path):
+    p = subprocess.run([str(VENV_BIN / "analysis"), "--ros-args", "-p", f"bag:={tmp_path / 'bag'}",
+                        "-p", "deterministic:=true"], env=ros_env, capture_output=True, text=True, timeout=60)
+    assert p.returncode == 2, p.stdout + p.stderr
+    assert "deterministic=true requires use_sim_time:=true" in p.stderr, p.stderr
+    assert not (tmp_path / "bag").exists()
+
+
+# ------------------------------------------------------------------------------------------ launcher
+DURATION_S = 2.0
+
+
+def _scenario(tmp_path, name, step_deg):
+    """config/scenarios/missile_pitch_step.yaml cut to DURATION_S (criterion window too), step ``step_deg``."""
+    doc = yaml.safe_load((REPO / "config" / "scenarios" / "missile_pitch_step.yaml").read_text())
+    doc["duration_s"] = DURATION_S
+    doc["setpoints"][0]["schedule"][1]["value_deg"] = step_deg
+    doc["criteria"] = []
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(yaml.safe_dump(doc, sort_keys=False))
+    return path, doc
+
+
+def _fly_bag(scenario_path, log_dir, env):
+    r = subprocess.run([str(VENV_BIN / "fly"), str(scenario_path), "--log-dir", str(log_dir)], env=env,
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stdout + r.stderr
+    bags = sorted(Path(log_dir).glob("*/bag"))
+    assert len(bags) == 1, bags
+    return bags[0]
+
+
+def test_two_lockstep_runs_give_identical_bags(ros_env, tmp_path):
+    from flight_sim.nodes.fly import SIMULATOR_TOPICS
+    path, doc = _scenario(tmp_path, "missile_short", 2.0)
+    bag1 = _fly_bag(path, tmp_path / "run1", ros_env)
+    bag2 = _fly_bag(path, tmp_path / "run2", ros_env)
+    h1, h2 = bag_hashes(bag1), bag_hashes(bag2)
+    assert set(h1) == {"bag_0.mcap", "metadata.yaml"}
+    assert h1 == h2, first_difference(bag1, bag2)
+
+    # both readers decode every message; count = frames x topics
+    rb, mc = read_both(bag1)
+    frames = int(round(DURATION_S * doc["simulator"]["rate_hz"])) + 1              # t = 0 .. 2 s inclusive
+    counts = {}
+    for topic, _t in mc:
+        counts[topic] = counts.get(topic, 0) + 1
+    sim_topics = [t for t in SIMULATOR_TOPICS if t != "/rotors"]                # the missile has no rotors
+    expected = {t: frames for t in sim_topics}
+    expected["/actuator_cmd"] = 2 * frames           # pitch_hold and the launcher answer every frame
+    expected["/setpoint/pitch"] = 2                  # hold value at t = 0, the step (sent in frame 0.49 s)
+    assert counts == expected
+    assert sorted(rb) == sorted(mc) and len(mc) == frames * (len(sim_topics) + 2) + 2
+    assert min(t for _, t in mc) == 0 and max(t for _, t in mc) == int(DURATION_S * 1e9)
+
+    # negative control: another setpoint gives other bytes
+    path3, _ = _scenario(tmp_path, "missile_short_3deg", 3.0)
+    bag3 = _fly_bag(path3, tmp_path / "run3", ros_env)
+    assert bag_hashes(bag3)["bag_0.mcap"] != h1["bag_0.mcap"]
