@@ -30,10 +30,11 @@ sorted.  The wall-clock topics ``/diagnostics``, ``/rosout`` and ``/parameter_ev
 is wall-clock measurement: latencies, log stamps) are not recorded in this mode unless ``topics``
 lists them.  Messages must carry no wall-clock data of their own for the bags to be identical.
 
-Every discovery pass the recorder publishes on ``/diagnostics`` the status ``analysis: recording``: one
-value per recorded topic, ``"<matched>/<in graph>"`` publishers (matched = publishers whose samples
-reach the recorder's subscription, ``Subscription.get_publisher_count``), level OK when every
-publisher in the graph has matched, else WARN.  ``fly`` waits for it before the first lockstep answer:
+In deterministic mode, every discovery pass the recorder publishes on ``/diagnostics`` (which it then
+does not record, unless listed) the status ``analysis: recording``: one value per recorded topic,
+``"<matched>/<in graph>"`` publishers (matched = publishers whose samples reach the recorder's
+subscription, ``Subscription.get_publisher_count``), level OK when every publisher in the graph
+has matched, else WARN.  ``fly`` waits for it before the first lockstep answer:
 the graph shows a publisher before DDS has matched it with the recorder (seconds on a loaded
 machine), and its messages until then are lost.
 
@@ -149,6 +150,7 @@ class AnalysisNode(Node):
         self.excluded = set(ALWAYS_EXCLUDED) | {t for t in self.exclude_param if t}
         self.error = None
         self.writer = None
+        self.diag_pub = None
         self.use_sim_time = bool(self.get_parameter("use_sim_time").value)
         if self.deterministic:
             if not self.use_sim_time:
@@ -179,7 +181,7 @@ class AnalysisNode(Node):
                 self._fail(exc)
                 return
             self.writer.add_topic(self.linear_model_topic, "std_msgs/msg/String", [qos_from_rclpy(LINEAR_MODEL_QOS)])
-            self.diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+            self.diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", 10) if self.deterministic else None
             steady = Clock(clock_type=ClockType.STEADY_TIME)
             self.create_timer(self.discovery_period_s, self._discover, clock=steady)
             self.create_timer(self.flush_period_s, self._flush, clock=steady)
@@ -229,6 +231,8 @@ class AnalysisNode(Node):
 
     def _publish_match_status(self):
         """``/diagnostics`` status ``analysis: recording``: matched/graph publishers per recorded topic."""
+        if self.diag_pub is None:
+            return
         st = DiagnosticStatus(name="analysis: recording", hardware_id="analysis")
         unmatched = []
         for topic in sorted(t for t, sub in self.subs.items() if sub is not None):
