@@ -317,10 +317,15 @@ class DelayLink(VethPair):
     loss : float      drop probability per packet, each direction, in [0, 1]
     jitter_ms : float uniform jitter half-width [ms] (0: fixed delay)
     seed : int        seed of the forwarder's loss/jitter RNG
+    rt_priority : int the forwarder runs SCHED_FIFO at this priority (0: normal scheduling).  netem runs in
+                      the kernel; a normal-priority forwarder on the shared 2-core machine was once woken
+                      hundreds of ms late (hold p99 347 ms) while other suites kept both cores busy.  The loop
+                      sleeps in select between packets, so it takes little CPU.
     """
 
-    def __init__(self, delay_ms=5.0, loss=0.0, jitter_ms=0.0, seed=1):
+    def __init__(self, delay_ms=5.0, loss=0.0, jitter_ms=0.0, seed=1, rt_priority=10):
         super().__init__()
+        self.rt_priority = rt_priority
         if delay_ms < 0 or jitter_ms < 0 or not 0.0 <= loss <= 1.0:
             raise ValueError(f"DelayLink: delay_ms={delay_ms} and jitter_ms={jitter_ms} must be >= 0, "
                              f"loss={loss} in [0, 1]")
@@ -340,7 +345,7 @@ class DelayLink(VethPair):
                 [sys.executable, DELAY_LINK_TOOL, "--ns-a", self.ns["a"], "--ns-b", self.ns["b"],
                  "--dev-a", self.dev["a"], "--dev-b", self.dev["b"], "--subnet", str(self.subnet),
                  "--delay-ms", f"{self.delay_ms:g}", "--jitter-ms", f"{self.jitter_ms:g}",
-                 "--loss", f"{self.loss:g}", "--seed", str(self.seed)],
+                 "--loss", f"{self.loss:g}", "--seed", str(self.seed), "--rt-priority", str(self.rt_priority)],
                 stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, preexec_fn=_die_with_parent)
             if wait_for_line(self.forwarder, "READY", 20) is None:
                 self.forwarder.kill()

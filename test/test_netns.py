@@ -518,13 +518,14 @@ def test_lockstep_closed_loop_across_delay_link(tmp_path, profile, loss):
     receive times of two frames, each late by up to a few ms of scheduling).  The simulator's own round-trip
     latency (state published -> answer received) cannot be below 2 d either.
 
-    Floors (measured 83-87 frames/s clean and with the heartbeat profile under loss, 13 with the default
-    timings under loss, on the shared 2-core machine at load ~1; docs/NETWORK.md): 50 frames/s clean, 40 with
-    the heartbeat profile under loss (it must keep near the clean rate: the profile's purpose), 2 with the
-    default timings under loss (each lost sample waits up to the 0.25 s re-offer or the 3 s heartbeat; the
+    Floors (measured 73-89 frames/s clean, 82-86 with the heartbeat profile under loss, 13-24 with the default
+    timings under loss, on the shared 2-core machine at load 1-4; docs/NETWORK.md; the floors leave room for
+    heavier load, which slows the simulator and controller too; 46 seen at load 4): 40 frames/s clean, 30 with the heartbeat
+    profile under loss (above anything the default timings reached: the profile's purpose), 2 with the
+    default timings under loss (each lost sample waits for the 0.25 s re-offer or the 3 s heartbeat; the
     loop must only keep moving)."""
-    floor = {("default", 0.0): 50.0, ("heartbeat10ms", 0.0): 50.0,
-             ("default", 0.01): 2.0, ("heartbeat10ms", 0.01): 40.0}[(profile, loss)]
+    floor = {("default", 0.0): 40.0, ("heartbeat10ms", 0.0): 40.0,
+             ("default", 0.01): 2.0, ("heartbeat10ms", 0.01): 30.0}[(profile, loss)]
     d_ms = 5.0
     extra = {}
     if profile == "heartbeat10ms":
@@ -550,7 +551,7 @@ def test_lockstep_closed_loop_across_delay_link(tmp_path, profile, loss):
     assert res["finished"], res
     assert abs(res["last_t_s"] - stop_s) < 1e-9, res
     assert 9.95 <= res["z_min"] and res["z_max"] <= 10.05, res
-    assert floor < res["frames_per_s"] <= 1.01 / (2 * d_ms * 1e-3), res
+    assert floor < res["frames_per_s"] <= 1.01 / (2 * d_ms * 1e-3), (res, st)
     if res["latency_p50_ms"] is not None:
         assert float(res["latency_p50_ms"]) >= 2 * d_ms, res
     if loss:

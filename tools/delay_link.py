@@ -17,7 +17,9 @@ the timeout of the earliest packet due (a heap of due times): no busy loop.  The
 persistent: they disappear when this process exits, whatever the reason.
 
 Output (stdout, one line each): ``READY {json}`` once the link is up; ``STATS {json}`` on SIGUSR1;
-``SUMMARY {json}`` on SIGTERM/SIGINT, then exit 0.  The counters are per direction (``a_to_b``, ``b_to_a``):
+``SUMMARY {json}`` on SIGTERM/SIGINT, then exit 0.  ``--rt-priority N`` runs the forwarder SCHED_FIFO (as root)
+so that a loaded machine does not wake it late (netem runs in the kernel; measured without it: a hold-time
+p99 of 347 ms while other test suites kept both cores busy).  The counters are per direction (``a_to_b``, ``b_to_a``):
 packets read, forwarded, dropped (random loss), overflowed (queue limit) and the hold time actually applied
 (read → written, monotonic clock) as p50/p99/max in ms.
 
@@ -203,9 +205,13 @@ def main(argv=None):
     ap.add_argument("--dev-a", default=f"fdl{os.getpid() % 100000}a", help="tun name in namespace a (<= 15 chars)")
     ap.add_argument("--dev-b", default=f"fdl{os.getpid() % 100000}b", help="tun name in namespace b (<= 15 chars)")
     ap.add_argument("--limit", type=int, default=10000, help="packets held at once (default 10000)")
+    ap.add_argument("--rt-priority", type=int, default=0,
+                    help="run the forwarder SCHED_FIFO at this priority, 1..99 (default 0: normal scheduling); "
+                         "netem runs in the kernel, and on a loaded machine a normal process is woken late")
     args = ap.parse_args(argv)
     for opt, val, lo, hi in (("--delay-ms", args.delay_ms, 0, 10000), ("--jitter-ms", args.jitter_ms, 0, 10000),
-                             ("--loss", args.loss, 0, 1), ("--subnet", args.subnet, 1, 254), ("--limit", args.limit, 1, 10**7)):
+                             ("--loss", args.loss, 0, 1), ("--subnet", args.subnet, 1, 254), ("--limit", args.limit, 1, 10**7),
+                             ("--rt-priority", args.rt_priority, 0, 99)):
         if not lo <= val <= hi:
             ap.error(f"{opt} must be in [{lo}, {hi}], got {val}")
     namespaces = _ip("netns", "list").stdout.split()
@@ -213,6 +219,15 @@ def main(argv=None):
         if ns not in namespaces:
             ap.error(f"{opt}: network namespace {ns!r} does not exist (create it with 'ip netns add {ns}')")
 
+    rt = "off"
+    if args.rt_priority:
+        try:
+            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(args.rt_priority))
+            rt = f"SCHED_FIFO {args.rt_priority}"
+        except OSError as e:     # not fatal: the link works, only its wake-ups may come late under load
+            rt = f"refused ({e})"
+            print(f"delay_link: --rt-priority {args.rt_priority}: sched_setscheduler refused ({e}); "
+                  "running with normal scheduling", file=sys.stderr, flush=True)
     fds = {}
     try:
         for side, dev in (("a", args.dev_a), ("b", args.dev_b)):
@@ -253,7 +268,7 @@ def main(argv=None):
 
     print("READY " + json.dumps({"ns": {"a": args.ns_a, "b": args.ns_b}, "dev": {"a": args.dev_a, "b": args.dev_b},
                                  "addr": addr, "delay_ms": args.delay_ms, "jitter_ms": args.jitter_ms,
-                                 "loss": args.loss, "seed": args.seed}), flush=True)
+                                 "loss": args.loss, "seed": args.seed, "scheduling": rt}), flush=True)
     reason = line.run(wake_r, on_wake)
     summary = line.stats()
     summary["stopped"] = reason
