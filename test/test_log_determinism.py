@@ -3,7 +3,8 @@
 * Writer core (no ROS): the same messages, declared and delivered in different orders, with duplicates
   and flushes at different points, give byte-identical ``.mcap`` files and ``metadata.yaml`` after
   ``close()``; between flushes the journal is a readable bag (the kill -9 guarantee).
-* Node: ``deterministic:=true`` without ``use_sim_time`` is refused with a reason (exit 2).
+* Node: ``deterministic:=true`` without ``use_sim_time`` is refused with a reason (exit 2); a recorder
+  killed with SIGKILL in this mode leaves a bag both readers open (its journal, up to the last flush).
 * Launcher: ``fly`` runs a shortened ``missile_pitch_step`` (lockstep, logging) twice into two log
   directories (same bag name ``bag``): sha256 of every file equal, both bags decode in ``mcap`` (with
   ``mcap_ros2``) and ``rosbags`` (Jazzy type store), and the message count is frames × topics.  Negative
@@ -13,9 +14,12 @@ Readers as in test/test_bag_logger.py and test/test_replay_example_bags.py: ``mc
 ``mcap_ros2``'s decoder, ``rosbags`` 0.11.9.
 """
 import hashlib
+import os
+import signal
 import struct
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -235,3 +239,53 @@ def test_two_lockstep_runs_give_identical_bags(ros_env, tmp_path):
     path3, _ = _scenario(tmp_path, "missile_short_3deg", 3.0)
     bag3 = _fly_bag(path3, tmp_path / "run3", ros_env)
     assert bag_hashes(bag3)["bag_0.mcap"] != h1["bag_0.mcap"]
+
+
+# Publishes /clock (sim time = 10 ms x i) and /chatter (String "i") at 100 Hz until killed.
+CLOCK_AND_CHATTER = """
+import time, rclpy
+from rosgraph_msgs.msg import Clock
+from std_msgs.msg import String
+rclpy.init()
+n = rclpy.create_node('clock_and_chatter')
+pc, ps = n.create_publisher(Clock, '/clock', 10), n.create_publisher(String, '/chatter', 10)
+i = 0
+while True:
+    c = Clock(); c.clock.sec, c.clock.nanosec = divmod(i * 10_000_000, 1_000_000_000)
+    pc.publish(c)
+    ps.publish(String(data=str(i)))
+    i += 1
+    time.sleep(0.01)
+"""
+
+
+def test_killed_deterministic_recorder_leaves_a_readable_bag(ros_env, tmp_path):
+    """kill -9 in deterministic mode: the journal is a bag both readers open, up to its last flush."""
+    bag = tmp_path / "killed"
+    logger = subprocess.Popen([str(VENV_BIN / "analysis"), "--ros-args", "-p", f"bag:={bag}", "-p", "use_sim_time:=true",
+                               "-p", "deterministic:=true", "-p", "discovery_period_s:=0.2", "-p", "flush_period_s:=0.5",
+                               "-p", "topics:=['/chatter']"], env=ros_env, stdout=subprocess.DEVNULL,
+                              stderr=subprocess.DEVNULL)
+    pub = subprocess.Popen([sys.executable, "-c", CLOCK_AND_CHATTER], env=ros_env, stdout=subprocess.DEVNULL,
+                           stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 30
+        count = 0
+        while count < 100 and time.monotonic() < deadline:
+            time.sleep(0.1)
+            try:
+                count = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"][
+                    "message_count"]
+            except (OSError, TypeError, KeyError, yaml.YAMLError):
+                count = 0
+        assert count >= 100, f"only {count} messages flushed within 30 s"
+        os.kill(logger.pid, signal.SIGKILL)
+        assert logger.wait(timeout=10) == -signal.SIGKILL
+    finally:
+        for p in (logger, pub):
+            if p.poll() is None:
+                p.kill()
+            p.wait(timeout=10)
+    rb, mc = read_both(bag)
+    assert len(rb) == len(mc) >= 100
+    assert {t for t, _ in mc} == {"/chatter"}
