@@ -262,10 +262,10 @@ while True:
 def test_killed_deterministic_recorder_leaves_a_readable_bag(ros_env, tmp_path):
     """kill -9 in deterministic mode: the journal is a bag both readers open, up to its last flush."""
     bag = tmp_path / "killed"
-    logger = subprocess.Popen([str(VENV_BIN / "analysis"), "--ros-args", "-p", f"bag:={bag}", "-p", "use_sim_time:=true",
-                               "-p", "deterministic:=true", "-p", "discovery_period_s:=0.2", "-p", "flush_period_s:=0.5",
-                               "-p", "topics:=['/chatter']"], env=ros_env, stdout=subprocess.DEVNULL,
-                              stderr=subprocess.DEVNULL)
+    args = ["-p", f"bag:={bag}", "-p", "use_sim_time:=true", "-p", "deterministic:=true",
+            "-p", "discovery_period_s:=0.2", "-p", "flush_period_s:=0.5", "-p", "topics:=['/chatter']"]
+    logger = subprocess.Popen([str(VENV_BIN / "analysis"), "--ros-args", *args], env=ros_env,
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     pub = subprocess.Popen([sys.executable, "-c", CLOCK_AND_CHATTER], env=ros_env, stdout=subprocess.DEVNULL,
                            stderr=subprocess.DEVNULL)
     try:

@@ -7,9 +7,9 @@ Processes
 the scenario's own command for a user's controller) and, with logging, the ``analysis`` node (an MCAP bag
 under ``--log-dir``; in lockstep with ``deterministic: true`` and the topics of :func:`recorded_topics`,
 so that two runs give byte-identical bags, docs/bags.md).  Parameters go through a params file per
-process; every node but the simulator gets ``use_sim_time: true``.  Children are spawned before this process starts ROS (no DDS threads are
-running at ``fork``), each in its own session, with ``PR_SET_PDEATHSIG = SIGTERM`` so that they end even
-if the launcher is SIGKILLed.  Their output goes to ``<log dir>/<name>.log``.
+process; every node but the simulator gets ``use_sim_time: true``.  Children are spawned before this
+process starts ROS (no DDS threads are running at ``fork``), each in its own session, with
+``PR_SET_PDEATHSIG = SIGTERM`` so that they end even if the launcher is SIGKILLed.  Their output goes to ``<log dir>/<name>.log``.
 
 Lockstep (the simulator node's protocol, docs/topics.md)
 --------------------------------------------------------
@@ -620,7 +620,8 @@ class _Runner:
         counts = self.recorder_match[1]
         short = [f"{t} ({m} of {g})" for t, (m, g) in sorted(counts.items()) if m < g]
         if counts.get("/actuator_cmd", (0, 0))[0] < len(want):
-            short.append(f"/actuator_cmd ({counts.get('/actuator_cmd', (0, 0))[0]} of {len(want)} lockstep publishers)")
+            matched = counts.get("/actuator_cmd", (0, 0))[0]
+            short.append(f"/actuator_cmd ({matched} of {len(want)} lockstep publishers)")
         return [f"the recorder to match {', '.join(short)}"] if short else []
 
     def spin(self):
