@@ -36,7 +36,7 @@ bench: $(BENCH_STAMP)
 
 # 30-minute real-time soak (not part of `make test`); SOAK_MINUTES=... to shorten.
 soak: $(STAMP)
-	$(PY) tools/soak.py --minutes $${SOAK_MINUTES:-30}
+	$(PY) tools/soak.py --minutes $${SOAK_MINUTES:-30} --realtime-priority $${SOAK_PRIORITY:-0}
 
 clean:
 	rm -rf $(VENV) build *.egg-info

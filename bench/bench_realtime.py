@@ -8,8 +8,10 @@ that started after the next one was due (missed ticks); both are read from its `
 window starts, so start-up is not counted).
 
 Prints ``BENCH realtime_latency_p50 …``, ``BENCH realtime_latency_p99 …`` (unit ms; goal p99 ≤ 2 ms) and
-``BENCH realtime_missed_ticks …`` (unit %, goal ≤ 0.1 %).  ``--seconds`` sets the window (default 20 s
-to keep ``make bench`` short; ``--full`` = the issue's 60 s).
+``BENCH realtime_missed_ticks …`` (unit %, goal ≤ 0.1 %) with normal scheduling, then the same three with
+``_fifo`` appended for a second run with every node under SCHED_FIFO 10 (``realtime_priority:=10``; skipped
+with a note where the OS refuses it).  ``--seconds`` sets each window (default 20 s to keep ``make bench``
+short; ``--full`` = the issue's 60 s).
 """
 import argparse
 import os
@@ -21,21 +23,44 @@ from pathlib import Path
 BIN = Path(sys.executable).parent
 
 
+def fifo_allowed():
+    """True when this process may use SCHED_FIFO (tried on itself, then undone)."""
+    try:
+        old = os.sched_getscheduler(0), os.sched_getparam(0)
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(10))
+        os.sched_setscheduler(0, old[0], old[1])
+        return True
+    except (PermissionError, OSError, AttributeError):
+        return False
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seconds", type=float, default=20.0)
     ap.add_argument("--full", action="store_true", help="60 s window (the issue's figure)")
     args = ap.parse_args(argv)
     seconds = 60.0 if args.full else args.seconds
-    domain = 200 + os.getpid() % 30
+    measure(seconds, 0, "")
+    if fifo_allowed():
+        measure(seconds, 10, "_fifo")
+    else:
+        print("# SCHED_FIFO refused by the OS (needs root or CAP_SYS_NICE): no _fifo figures")
+    return 0
+
+
+def measure(seconds, priority, suffix):
+    """One window; prints the three BENCH lines with ``suffix`` appended to their names."""
+    domain = 200 + (os.getpid() + priority) % 30
     env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
     os.environ.update(ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
     import rclpy
     from diagnostic_msgs.msg import DiagnosticArray
     procs = [subprocess.Popen([str(BIN / "simulator"), "--ros-args", "-p", "vehicle:=b747_cruise", "-p", "mode:=realtime",
-                               "-p", "rate_hz:=250.0"], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
+                               "-p", "rate_hz:=250.0", "-p", f"realtime_priority:={priority}"], env=env,
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
     for exe in ("pitch_hold", "roll_autopilot", "yaw_damper"):
-        procs.append(subprocess.Popen([str(BIN / exe), "--ros-args", "-p", "rate_hz:=250.0"], env=env,
+        procs.append(subprocess.Popen([str(BIN / exe), "--ros-args", "-p", "rate_hz:=250.0",
+                                       "-p", f"realtime_priority:={priority}"], env=env,
                                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
     ctx = rclpy.Context()
     rclpy.init(context=ctx, domain_id=domain)
@@ -68,10 +93,10 @@ def main(argv=None):
         if not timing:
             raise RuntimeError("no simulator: timing diagnostics received")
         ticks, missed = int(timing["ticks"]), int(timing["missed_ticks"])
-        print(f"BENCH realtime_latency_p50 ours={float(timing['latency_p50_ms']):.3f} unit=ms")
-        print(f"BENCH realtime_latency_p99 ours={float(timing['latency_p99_ms']):.3f} unit=ms")
-        print(f"BENCH realtime_missed_ticks ours={100.0 * missed / max(1, ticks + missed):.3f} unit=%")
-        print(f"# window {seconds:g} s, ticks {ticks}, missed {missed}, commands {timing['latency_count']}, "
+        print(f"BENCH realtime_latency_p50{suffix} ours={float(timing['latency_p50_ms']):.3f} unit=ms")
+        print(f"BENCH realtime_latency_p99{suffix} ours={float(timing['latency_p99_ms']):.3f} unit=ms")
+        print(f"BENCH realtime_missed_ticks{suffix} ours={100.0 * missed / max(1, ticks + missed):.3f} unit=%")
+        print(f"# SCHED_FIFO {priority or 'off'}, window {seconds:g} s, ticks {ticks}, missed {missed}, commands {timing['latency_count']}, "
               f"max latency {timing['latency_max_ms']} ms, compute p99 {timing['compute_p99_ms']} ms")
     finally:
         node.destroy_node()
@@ -85,7 +110,6 @@ def main(argv=None):
                 print(f"# {p.args[0]} did not stop within 30 s of SIGINT; killed", file=sys.stderr)
                 p.kill()
                 p.wait()
-    return 0
 
 
 if __name__ == "__main__":

@@ -20,6 +20,9 @@ What is measured
   ticks (a timer callback that came more than one period late, so two or more frames were integrated in
   one callback), overruns (a tick whose computation took longer than the period), state→command latency.
 
+Scheduling: normal by default; ``--realtime-priority N`` (``SOAK_PRIORITY=N make soak``) runs the simulator and
+the controllers under SCHED_FIFO N, as a real-time bench on a shared machine would.
+
 Thresholds (defaults; each a command-line option)
 -------------------------------------------------
 * memory flat: ``rss_end - rss_start <= --max-growth-mib`` (default 10 MiB) for every node.  CPython's
@@ -170,6 +173,8 @@ def run(args):
     code = 0
     try:
         for exe, ros_args in suite:
+            if args.realtime_priority and exe != "analysis":
+                ros_args = [*ros_args, "-p", f"realtime_priority:={args.realtime_priority}"]
             procs.append((exe, *_start(exe, ros_args, env, work)))
         monitor = TickMonitor(env)
         samples = {exe: [] for exe, _, _ in procs}
@@ -255,6 +260,9 @@ def main(argv=None):
     parser.add_argument("--no-logger", action="store_true", help="do not run the analysis (bag) node")
     parser.add_argument("--keep-bag", action="store_true")
     parser.add_argument("--domain", type=int, help=f"ROS_DOMAIN_ID (default {SOAK_DOMAIN_ID})")
+    parser.add_argument("--realtime-priority", type=int, default=0, metavar="N",
+                        help="run the simulator and the controllers under SCHED_FIFO N (their realtime_priority "
+                             "parameter; needs root or CAP_SYS_NICE); default 0 = normal scheduling")
     args = parser.parse_args(argv)
     if not (args.minutes > 0 and args.sample_s > 0):
         parser.error("--minutes and --sample-s must be > 0")

@@ -160,6 +160,7 @@ class ControllerNode(Node):
         self.wait_for_setpoint = self.declare_parameter(
             "wait_for_setpoint", False,
             rc.typed_descriptor("answer only after every setpoint topic delivered a value", "bool", True)).value
+        self.realtime_priority = rc.declare_realtime_priority(self)
         self.build_loops(1.0 / self.rate_hz)
         self._sections = self.gain_sections()
         self._declare_gains()

@@ -196,6 +196,42 @@ def make_executor():
     return rclpy.executors.SingleThreadedExecutor()
 
 
+REALTIME_PRIORITY_DESCRIPTION = ("SCHED_FIFO priority 1..99 of every thread of the process (its DDS threads "
+                                  "included); 0 = normal scheduling. Needs root or CAP_SYS_NICE")
+
+
+def declare_realtime_priority(node):
+    """Declare the read-only ``realtime_priority`` parameter (see :func:`apply_realtime_priority`)."""
+    return int(node.declare_parameter("realtime_priority", 0, int_descriptor(REALTIME_PRIORITY_DESCRIPTION, 0, 99, True)).value)
+
+
+def apply_realtime_priority(priority, logger):
+    """Put every thread of this process (the Python thread and the DDS threads rclpy started) under
+    SCHED_FIFO ``priority`` (Linux; 0 = leave the scheduling alone).
+
+    On a loaded machine a real-time frame loop at normal priority waits for the CPU behind every other
+    process; with SCHED_FIFO the frame's threads run as soon as they are woken.  Refused by the OS without
+    root/CAP_SYS_NICE (or above ``ulimit -r``): then a warning says so and the node runs normally.
+    Returns True when the policy was applied to every thread.
+    """
+    import os
+    if not priority:
+        return False
+    try:
+        tids = [int(t) for t in os.listdir("/proc/self/task")]
+    except OSError:
+        tids = [0]
+    try:
+        for tid in tids:
+            os.sched_setscheduler(tid, os.SCHED_FIFO, os.sched_param(int(priority)))
+    except (PermissionError, OSError, AttributeError) as exc:
+        logger.warning(f"realtime_priority {priority}: the OS refused SCHED_FIFO ({exc}); running with normal "
+                       "scheduling (needs root or CAP_SYS_NICE and ulimit -r >= the priority)")
+        return False
+    logger.info(f"SCHED_FIFO priority {priority} for the {len(tids)} threads of this process")
+    return True
+
+
 def run_node(factory, args=None, name="node"):
     """The ``main(args=None)`` pattern: init, build the node, spin, clean shutdown.
 
@@ -222,16 +258,18 @@ def run_node(factory, args=None, name="node"):
                 else f"{type(exc).__name__}: {exc}"
             print(f"{name}: cannot start: {text}", file=sys.stderr)
             return 2
-        executor = make_executor()
-        executor.add_node(node)
-        if os.environ.get("FLIGHT_STACK_GC_FREEZE", "1") != "0":
-            # Everything allocated so far (modules, the node, the vehicle model) lives until the end:
-            # moved out of the collector's generations, so a full collection no longer walks it and
-            # cannot stall a frame for milliseconds (the per-frame objects are freed by refcount).
-            import gc
-            gc.collect()
-            gc.freeze()
         try:
+            # inside the try: a SIGINT during these steps is a clean stop too
+            apply_realtime_priority(getattr(node, "realtime_priority", 0), node.get_logger())
+            executor = make_executor()
+            executor.add_node(node)
+            if os.environ.get("FLIGHT_STACK_GC_FREEZE", "1") != "0":
+                # Everything allocated so far (modules, the node, the vehicle model) lives until the end:
+                # moved out of the collector's generations, so a full collection no longer walks it and
+                # cannot stall a frame for milliseconds (the per-frame objects are freed by refcount).
+                import gc
+                gc.collect()
+                gc.freeze()
             fast = getattr(node, "fast_subscriptions", None)
             fast = tuple(fast()) if fast is not None else ()
             if fast and os.environ.get("FLIGHT_STACK_FAST_SPIN", "1") != "0":

@@ -67,6 +67,7 @@ class SimulatorNode(Node):
                 flight_path_deg=p["initial.flight_path_deg"], heading_deg=p["initial.heading_deg"],
                 state=tuple(p["initial.state"])),
             wind_ned_mps=tuple(p["wind_ned_mps"]), stop_at_s=p["stop_at_s"])
+        self.realtime_priority = rc.declare_realtime_priority(self)
         self.lockstep_timeout_s = p["lockstep_timeout_s"]
         self.startup_timeout_s = p["startup_timeout_s"]
         self.built = simcore.build_simulation(self.settings)
