@@ -133,11 +133,17 @@ def frame_messages(n_frames, frame_ns=10_000_000, changed=None):
     return out
 
 
-def write_bag(path, messages, topic_order, flush_every, options, reverse_qos=False):
+def write_bag(path, messages, topic_order, flush_every, options, other_discovery=False):
+    """``other_discovery``: QoS lists in reverse order, and /x declared with one publisher, the second one
+    discovered mid-run (as the recorder sees a publisher that starts later)."""
     w = BagWriter(path, options)
     for topic in topic_order:
-        w.add_topic(topic, TOPICS[topic], QOS[topic][::-1] if reverse_qos else QOS[topic])
+        qos = QOS[topic][::-1] if other_discovery else QOS[topic]
+        w.add_topic(topic, TOPICS[topic], qos[:1] if other_discovery and topic == "/x" else qos)
     for i, (topic, data, t) in enumerate(messages):
+        if other_discovery and i == len(messages) // 2:
+            assert w.update_topic_qos("/x", QOS["/x"][::-1])
+            assert not w.update_topic_qos("/x", QOS["/x"][:1])     # a publisher gone: the longest list stays
         w.write(topic, data, t)
         if i % flush_every == flush_every - 1:
             w.flush()
@@ -150,12 +156,13 @@ def test_canonical_bag_bytes_do_not_depend_on_arrival_order_duplicates_or_flushe
     msgs = frame_messages(600)
     rng = np.random.default_rng(8)
     # run B: messages displaced by up to 30 frames (a lagging executor queue), the first 12 frames
-    # re-offered 1..5 times (the simulator's frame re-offers), other flush points, topics declared reversed
+    # re-offered 1..5 times (the simulator's frame re-offers), other flush points, topics declared reversed,
+    # a publisher discovered late
     keys = np.arange(len(msgs)) + rng.uniform(0, 120, len(msgs))
     shuffled = [msgs[i] for i in np.argsort(keys, kind="stable")]
     shuffled += [m for m in msgs[:48] for _ in range(int(rng.integers(1, 6)))]
     a = write_bag(tmp_path / "a" / "bag", msgs, ["/x", "/chatter", "/y"], 97, opts)
-    b = write_bag(tmp_path / "b" / "bag", shuffled, ["/y", "/chatter", "/x"], 41, opts, reverse_qos=True)
+    b = write_bag(tmp_path / "b" / "bag", shuffled, ["/y", "/chatter", "/x"], 41, opts, other_discovery=True)
     # before close: each journal is a readable bag holding everything up to its last flush (kill -9 case)
     rb, mc = read_both(tmp_path / "b" / "bag")
     assert len(rb) == len(mc) == (len(shuffled) // 41) * 41
@@ -177,6 +184,22 @@ def test_canonical_bag_bytes_do_not_depend_on_arrival_order_duplicates_or_flushe
     c = write_bag(tmp_path / "c" / "bag", frame_messages(600, changed=1001), ["/x", "/chatter", "/y"], 97, opts)
     c.close()
     assert bag_hashes(tmp_path / "c" / "bag") != ha
+
+
+def test_stamper_takes_each_clock_sample_from_either_reader_once():
+    """The recorder feeds the stamper from two /clock readers (its own and the recorded topic): a copy is
+    ignored, and a sample one reader missed and the other delivers late still stamps correctly."""
+    from flight_sim.bag.simclock import SimClockStamper
+    s = SimClockStamper(max_hold_ns=2**62)
+    assert s.on_clock(10, 1000) == []
+    assert s.on_message(15, 0, "/x", b"a") == []
+    assert s.on_clock(10, 1000) == []                           # the same sample from the other reader
+    assert s.on_clock(30, 3000) == [("/x", b"a", 1000)]
+    assert s.on_clock(20, 2000) == []                           # missed by the first reader, late from the other
+    assert s.on_message(25, 1, "/late", b"b") == [("/late", b"b", 2000)]
+    assert s.on_message(35, 2, "/y", b"c") == []
+    assert s.expire(10**12) == []                               # no wall-time expiry in deterministic mode
+    assert s.on_clock(40, 4000) == [("/y", b"c", 3000)]
 
 
 # ------------------------------------------------------------------------------------------ node

@@ -50,18 +50,27 @@ class SimClockStamper:
         return self._sim[max(k, 0)]
 
     def on_clock(self, src_ns, sim_ns):
-        """A ``/clock`` sample sent at ``src_ns`` [ns, sender's system clock] carrying ``sim_ns``."""
+        """A ``/clock`` sample sent at ``src_ns`` [ns, sender's system clock] carrying ``sim_ns``.
+
+        The same sample may be given twice (the recorder feeds both its own ``/clock`` subscription
+        and the recorded ``/clock`` messages: with the simulator's depth-1 clock writer either reader
+        can miss a sample under load); the copy is ignored.  A sample older than the newest known is
+        put in its place in the lookup (it is still the clock in effect at its source time)."""
         src_ns, sim_ns = int(src_ns), int(sim_ns)
-        if self._src and src_ns < self._src[-1]:
-            src_ns = self._src[-1]          # keep the lookup monotonic (a second clock publisher)
-        self._src.append(src_ns)
-        self._sim.append(sim_ns)
+        k = bisect.bisect_left(self._src, src_ns)
+        while k < len(self._src) and self._src[k] == src_ns:
+            if self._sim[k] == sim_ns:
+                return []
+            k += 1
+        self._src.insert(k, src_ns)
+        self._sim.insert(k, sim_ns)
         if len(self._src) > self.history:
             del self._src[: self.history // 2]
             del self._sim[: self.history // 2]
+        newest = self._src[-1]
         out, keep = [], deque()
         for item in self._held:
-            if item[0] < src_ns:
+            if item[0] < newest:
                 out.append((item[2], item[3], self._stamp(item[0])))
             else:
                 keep.append(item)

@@ -310,6 +310,7 @@ class BagWriter:
         self._failed = None
         self._closed = False
         self._upfront = False       # register every declared channel when a file opens (canonical pass)
+        self._longest_qos = {}      # topic -> longest offered QoS list seen (update_topic_qos)
         self._open_next_file()
         self._write_metadata()
 
@@ -328,12 +329,14 @@ class BagWriter:
         self.topics[topic] = _TopicStats(type_name, self._qos_list(qos_profiles), schema_mod.type_hash(type_name))
 
     def update_topic_qos(self, topic, qos_profiles):
-        """Replace a declared topic's offered QoS list (publishers seen since ``add_topic``) as long as no
-        message of it has been written; returns True when it was replaced."""
+        """Keep the longest offered QoS list seen for a declared topic (one entry per publisher): the list
+        the recorder saw at subscription time depends on discovery timing.  Returns True when replaced.
+        It goes into the canonical bag (deterministic mode); the journal keeps the list of ``add_topic``
+        (its channels and ``metadata.yaml`` must agree for a reader of a killed recorder's bag)."""
         info = self.topics[topic]
-        if info.count:
+        if len(qos_profiles) <= len(self._longest_qos.get(topic, info.qos)):
             return False
-        info.qos = self._qos_list(qos_profiles)
+        self._longest_qos[topic] = self._qos_list(qos_profiles)
         return True
 
     def _qos_list(self, qos_profiles):
@@ -429,7 +432,7 @@ class BagWriter:
             out = BagWriter(tmp_root / self.name, replace(self.options, deterministic=False))
             for topic in sorted(self.topics):
                 t = self.topics[topic]
-                out.add_topic(topic, t.type_name, t.qos)
+                out.add_topic(topic, t.type_name, self._longest_qos.get(topic, t.qos))
             out._upfront = True
             out.files[-1].register_all(out.topics)
             for log_time_ns, topic, data in canonical_messages(journal):

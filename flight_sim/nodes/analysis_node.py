@@ -13,8 +13,11 @@ Log time = receive time.  Without sim time: the middleware's reception timestamp
 (``MessageInfo`` ``received_timestamp``), so time spent in the executor queue does not count.
 With ``use_sim_time``: the sim time in effect when the sample was sent, from its DDS source
 timestamp and those of the ``/clock`` samples (:class:`flight_sim.bag.simclock.SimClockStamper`):
-a message waits (at most one clock period, or 0.5 s of wall time if the clock stops) until a
-later clock sample has arrived, so the stamp does not depend on delivery order or machine load.
+a message waits (at most one clock period, or 0.5 s of wall time if the clock stops; no wall-time
+limit in deterministic mode) until a later clock sample has arrived, so the stamp does not depend on
+delivery order or machine load.  The recorded ``/clock`` samples feed the stamper as well as the
+node's own ``/clock`` subscription (the simulator's clock writer keeps one sample: under load either
+reader can miss one, and a missed sample stamps a whole frame with the previous time).
 When the recorder keeps up this is the receive time on the sim clock; a lockstep run therefore
 gives the same log times on every run.  Messages before the first ``/clock`` get its value.
 
@@ -25,8 +28,8 @@ on the timer, so a killed recorder still leaves a readable bag up to its last fl
 close it is rewritten in canonical form (:mod:`flight_sim.bag.writer`): messages sorted by
 (log time, topic, CDR bytes) with exact duplicates (the simulator's re-offered frames) dropped, topics
 and channels registered in sorted order, chunks cut by content only, no wall-clock byte.  The
-offered QoS stored with a topic is re-read at every discovery until its first message and stored
-sorted.  The wall-clock topics ``/diagnostics``, ``/rosout`` and ``/parameter_events`` (their content
+offered QoS stored with a topic is re-read at every discovery, the longest list seen (one entry per
+publisher) stored sorted.  The wall-clock topics ``/diagnostics``, ``/rosout`` and ``/parameter_events`` (their content
 is wall-clock measurement: latencies, log stamps) are not recorded in this mode unless ``topics``
 lists them.  Messages must carry no wall-clock data of their own for the bags to be identical.
 
@@ -57,6 +60,7 @@ A bad request (no vehicle, unknown trim spec, trim not converged) answers ``succ
 reason.
 """
 import importlib
+import struct
 import sys
 import time
 from datetime import datetime
@@ -77,6 +81,9 @@ from flight_control.analysis import linear_report
 from flight_sim.bag.schema import DURATION_INFINITE_NS, QosProfile, SchemaError
 from flight_sim.bag.simclock import SimClockStamper
 from flight_sim.bag.writer import BagWriteError, BagWriter, WriterOptions
+
+# rosgraph_msgs/Clock in CDR, little endian, after the 4-byte encapsulation header: int32 sec, uint32 nanosec.
+_CLOCK_CDR = struct.Struct("<iI")
 
 # Topics never recorded: the ROS graph's own bookkeeping.
 ALWAYS_EXCLUDED = ("/parameter_events", "/rosout")
@@ -157,7 +164,9 @@ class AnalysisNode(Node):
                 raise ValueError("parameter deterministic=true requires use_sim_time:=true (log times must be "
                                  "sim time to be the same on every run)")
             self.excluded = (self.excluded | set(WALL_CLOCK_TOPICS)) - self.selected
-        self.stamper = SimClockStamper(max_hold_ns=int(0.5e9))
+        # deterministic: a message waits for a later clock sample however long that takes (a wall-time
+        # expiry stamps with a stale clock when the recorder's /clock queue lags under load)
+        self.stamper = SimClockStamper(max_hold_ns=2**62 if self.deterministic else int(0.5e9))
         if self.use_sim_time:
             # our own /clock subscription, created before any recording subscription so that the
             # executor serves it first when both are ready
@@ -199,10 +208,9 @@ class AnalysisNode(Node):
         if self.writer is None or self.error is not None:
             return
         for topic, types in self.get_topic_names_and_types():
-            if (self.deterministic and self.subs.get(topic) is not None
-                    and self.writer.topics[topic].count == 0):
-                # publishers found after the subscription (a node that started later) join the stored
-                # QoS list until the topic's first message, so the list does not depend on discovery timing
+            if self.deterministic and self.subs.get(topic) is not None:
+                # publishers found after the subscription (a node that started later): the longest list
+                # seen is stored, so that it does not depend on discovery timing
                 type_name = self.writer.topics[topic].type_name
                 offered = [i.qos_profile for i in self.get_publishers_info_by_topic(topic)
                            if i.topic_type == type_name]
@@ -259,6 +267,11 @@ class AnalysisNode(Node):
         info = info or {}
         if self.use_sim_time:
             src = info.get("source_timestamp") or info.get("received_timestamp") or time.time_ns()
+            if topic == "/clock" and len(data) >= 12 and data[:2] == b"\x00\x01":
+                # the recorded clock sample feeds the stamper too (our own /clock reader may have missed it)
+                sec, nanosec = _CLOCK_CDR.unpack_from(data, 4)
+                for item in self.stamper.on_clock(src, sec * 1_000_000_000 + nanosec):
+                    self._write(*item)
             for item in self.stamper.on_message(src, time.time_ns(), topic, data):
                 self._write(*item)
         else:
