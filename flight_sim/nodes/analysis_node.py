@@ -267,7 +267,8 @@ class AnalysisNode(Node):
         info = info or {}
         if self.use_sim_time:
             src = info.get("source_timestamp") or info.get("received_timestamp") or time.time_ns()
-            if topic == "/clock" and len(data) >= 12 and data[:2] == b"\x00\x01":
+            if (topic == "/clock" and len(data) >= 12 and data[:2] == b"\x00\x01"
+                    and self.writer.topics[topic].type_name == "rosgraph_msgs/msg/Clock"):
                 # the recorded clock sample feeds the stamper too (our own /clock reader may have missed it)
                 sec, nanosec = _CLOCK_CDR.unpack_from(data, 4)
                 for item in self.stamper.on_clock(src, sec * 1_000_000_000 + nanosec):
