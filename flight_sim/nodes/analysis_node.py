@@ -31,7 +31,8 @@ and channels registered in sorted order, chunks cut by content only, no wall-clo
 offered QoS stored with a topic is re-read at every discovery, the longest list seen (one entry per
 publisher) stored sorted.  The wall-clock topics ``/diagnostics``, ``/rosout`` and
 ``/parameter_events`` (their content is wall-clock measurement: latencies, log stamps) are not
-recorded in this mode unless ``topics`` lists them.  Messages must carry no wall-clock data of their own for the bags to be identical.
+recorded in this mode unless ``topics`` lists them.  Messages must carry no wall-clock data of their
+own for the bags to be identical.
 
 In deterministic mode, every discovery pass the recorder publishes on ``/diagnostics`` (which it then
 does not record, unless listed) the status ``analysis: recording``: one value per recorded topic,
