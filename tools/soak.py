@@ -32,7 +32,8 @@ Thresholds (defaults; each a command-line option)
   integrated on their own tick (default 0.001 = 0.1 %, i.e. at most 1.8 s worth of late frames in 30 min).
 
 Output: one ``SOAK`` line per node and one for the ticks, then ``SOAK result=pass|fail``.  Exit status 0 on
-pass, 1 when a threshold is exceeded, 2 when a node died or never reported.
+pass, 1 when a threshold is exceeded, 2 when a node died or never reported, or the soak was interrupted
+(SIGINT/SIGTERM: every node is stopped and the figures so far are printed).
 """
 import argparse
 import os
@@ -90,8 +91,10 @@ class TickMonitor:
         from rclpy.qos import QoSProfile, ReliabilityPolicy
 
         self._rclpy = rclpy
+        from rclpy.signals import SignalHandlerOptions
         self.context = rclpy.Context()
-        rclpy.init(context=self.context)
+        # the soak's own SIGINT/SIGTERM handlers stop the run (rclpy's would only end this monitor)
+        rclpy.init(context=self.context, signal_handler_options=SignalHandlerOptions.NO)
         self.node = rclpy.create_node("soak_monitor", context=self.context)
         self.values = {}
         self.messages = 0
@@ -171,6 +174,13 @@ def run(args):
     procs = []
     monitor = None
     code = 0
+    stop = threading.Event()
+    interrupted = []
+
+    def on_signal(signum, _frame):
+        interrupted.append(signal.Signals(signum).name)
+        stop.set()
+    previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
         for exe, ros_args in suite:
             if args.realtime_priority and exe != "analysis":
@@ -181,8 +191,8 @@ def run(args):
         t0 = time.monotonic()
         next_report = t0 + 60.0
         died = []
-        while time.monotonic() - t0 < duration_s:
-            time.sleep(min(args.sample_s, max(0.0, duration_s - (time.monotonic() - t0))))
+        while time.monotonic() - t0 < duration_s and not stop.is_set():
+            stop.wait(min(args.sample_s, max(0.0, duration_s - (time.monotonic() - t0))))
             elapsed = time.monotonic() - t0
             for exe, proc, _ in procs:
                 if proc.poll() is not None:
@@ -199,6 +209,9 @@ def run(args):
                       flush=True)
                 next_report += 60.0
         timing = dict(monitor.values)
+        if interrupted:
+            print(f"SOAK interrupted by {interrupted[0]} after {(time.monotonic() - t0) / 60:.1f} min: figures so far")
+            code = 2
         for exe, proc, _ in procs:
             s = samples[exe]
             start, end = _median3(s[:3]) / 1024.0, _median3(s[-3:]) / 1024.0
@@ -228,6 +241,8 @@ def run(args):
             expected = int(duration_s * 100)
             print(f"SOAK expected_ticks~{expected} (100 Hz x {duration_s:.0f} s)")
     finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
         if monitor is not None:
             monitor.close()
         for exe, proc, log in procs:
