@@ -235,3 +235,18 @@ def test_bad_initial_conditions_are_refused():
         S.build_simulation(S.SimulatorSettings(vehicle="x500", initial=S.InitialCondition(kind="state", state=(0.0,) * 13)))
     with pytest.raises(ValueError, match="wind_ned_mps"):
         S.SimulatorSettings(wind_ned_mps=(1.0, 2.0))
+
+
+def test_rolling_stats_percentiles_past_the_exact_buffer_within_the_stated_resolution():
+    """Beyond EXACT_SAMPLES the percentiles come from the log histogram: within ±0.25 % (half a bin) of
+    numpy's exact percentile of the same samples (lognormal latencies, 0.1 .. 10 ms)."""
+    rng = np.random.default_rng(7)
+    samples = np.exp(rng.normal(math.log(1e-3), 0.8, 50_000))
+    stats = S.RollingStats()
+    for v in samples:
+        stats.add(v)
+    assert stats.count == samples.size and stats.max == samples.max()
+    for pct in (50, 90, 99, 99.9):
+        assert stats.percentile(pct) == pytest.approx(np.percentile(samples, pct), rel=0.0026)
+    stats.reset()
+    assert stats.count == 0 and math.isnan(stats.percentile(50))
