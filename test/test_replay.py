@@ -218,6 +218,6 @@ def test_loop_until_sigint_and_no_clock(ros_env, tmp_path):
         if rp is not None and rp.poll() is None:
             rp.kill()
         rc_log, log_out = stop(logger)
-    assert rc_rp == 0 and rc_log == 0, log_out
+    assert rc_rp == 0 and rc_log == 0, f"replay exit {rc_rp}: {rp.stderr.read()[-2000:]}\nlogger exit {rc_log}: {log_out}"
     got = BagReader(out_bag).topics()
     assert got["/state"].count >= 20 and "/clock" not in got     # looped; --no-clock honoured

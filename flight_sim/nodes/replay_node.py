@@ -342,6 +342,10 @@ def main(args=None):
     except ValueError as exc:
         print(f"replay: {exc}", file=sys.stderr)
         status = 2
+    except Exception:
+        if rclpy.ok():
+            raise
+        # SIGINT/SIGTERM shut the context down while a publish or a wait was under way: a clean stop
     finally:
         if node is not None:
             node.destroy_node()
