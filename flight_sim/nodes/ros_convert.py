@@ -263,10 +263,12 @@ def run_node(factory, args=None, name="node"):
             apply_realtime_priority(getattr(node, "realtime_priority", 0), node.get_logger())
             executor = make_executor()
             executor.add_node(node)
-            if os.environ.get("FLIGHT_STACK_GC_FREEZE", "1") != "0":
-                # Everything allocated so far (modules, the node, the vehicle model) lives until the end:
-                # moved out of the collector's generations, so a full collection no longer walks it and
-                # cannot stall a frame for milliseconds (the per-frame objects are freed by refcount).
+            if os.environ.get("FLIGHT_STACK_GC_FREEZE", "0") == "1":
+                # Opt-in experiment: move everything allocated so far out of the collector's generations
+                # (a full collection then cannot stall a frame; real-time p99 2.00 -> 1.57 ms in an A/B run
+                # under load).  Off by default: with it, the simulator and pitch_hold died with SIGSEGV
+                # inside rclpy's destroy_publisher at SIGINT in 4 of ~13 runs of test_log_determinism's
+                # two-run test (0 of 8 without it); the cause inside rclpy/Fast DDS is not known.
                 import gc
                 gc.collect()
                 gc.freeze()
@@ -284,6 +286,8 @@ def run_node(factory, args=None, name="node"):
                 raise
             # the signal handler shut the context down while the executor was building its wait set
     finally:
+        import gc
+        gc.unfreeze()   # normal collection again before tearing down (see FLIGHT_STACK_GC_FREEZE above)
         if node is not None:
             try:
                 node.destroy_node()
