@@ -6,9 +6,10 @@ in this project's profile of the simulator, most of a take) and converts every p
 the simulator and one take + one publish in each controller, so these conversions are a large share of
 a frame.  This module
 
-* reads the fields the nodes need straight from the bytes (:func:`parse`), and
-* publishes from a serialized template made once by rclpy itself (:class:`Template`): per frame only
-  the stamp and the ``position`` values are written into a copy of it.
+* reads the fields the nodes need straight from the bytes (:func:`parse`, :class:`CachedNamesReader`), and
+* can write from a serialized template made once by rclpy itself (:class:`Template`: per frame only the
+  stamp and the ``position`` values are written into a copy of it); the nodes do not publish that way
+  (see :class:`Template`).
 
 Layout (OMG CDR, little endian, as rmw_fastrtps_cpp writes it; XTypes 1.3 §7.4.3.5 "XCDR version 1"):
 a 4-byte encapsulation header ``00 01 00 00`` (CDR_LE), then relative to its end: ``header.stamp.sec``
@@ -118,6 +119,11 @@ def _encode(t_ns, frame_id, names, positions):
 
 class Template:
     """Serialized JointState with fixed ``name`` and ``frame_id``, ``position`` written per message.
+
+    Not used by the nodes: publishing these bytes with ``Publisher.publish(bytes)`` (rmw_fastrtps_cpp,
+    Jazzy wheels) made the simulator and the controllers die with SIGSEGV in rclpy's ``destroy_publisher``
+    at shutdown, in ~30 % of runs, and in every run when the bytes kept rclpy's full buffer length;
+    publishing message objects does not.  Kept, with its tests, for the record and for experiments.
 
     Built from rclpy's own serialization of ``msg`` (its ``name``, ``header.frame_id`` and
     ``len(position)`` fix the layout; velocity and effort must be empty), so the layout is exactly
