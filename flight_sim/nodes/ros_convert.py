@@ -266,9 +266,9 @@ def run_node(factory, args=None, name="node"):
             if os.environ.get("FLIGHT_STACK_GC_FREEZE", "0") == "1":
                 # Opt-in experiment: move everything allocated so far out of the collector's generations
                 # (a full collection then cannot stall a frame; real-time p99 2.00 -> 1.57 ms in an A/B run
-                # under load).  Off by default: with it, the simulator and pitch_hold died with SIGSEGV
-                # inside rclpy's destroy_publisher at SIGINT in 4 of ~13 runs of test_log_determinism's
-                # two-run test (0 of 8 without it); the cause inside rclpy/Fast DDS is not known.
+                # under load).  Off by default: suspected of a SIGSEGV in rclpy's destroy_publisher at
+                # SIGINT (fewer crashes without it) until publishing CDR bytes was found to be the cause;
+                # not re-tested alone since (docs/topics.md, "Executor").
                 import gc
                 gc.collect()
                 gc.freeze()
