@@ -443,7 +443,7 @@ def _hostile_commands_attack(node, probe, rec, pilot):
     from std_srvs.srv import Trigger
     res = probe.call(Trigger, "/simulator/reset", Trigger.Request())
     assert res is not None and res.success, res
-    assert node.stop() == 0
+    assert node.stop() == 0, "\n".join(node.output()[-40:])
 
 
 def test_simulator_huge_values_are_clipped_to_the_limits(simulator):
@@ -479,7 +479,7 @@ def _huge_values(node, probe, rec, pilot):
             assert lo - 1e-9 <= v <= hi + 1e-9, (ch, v, lo, hi)
     assert rec["nonfinite_odom"] == 0
     assert node.alive()
-    assert node.stop() == 0
+    assert node.stop() == 0, "\n".join(node.output()[-40:])
 
 
 BAD_PARAMETER_VALUES = [
@@ -549,7 +549,7 @@ def test_simulator_refuses_bad_parameters_and_stays_up(simulator):
     assert rec["nonfinite_odom"] == 0
     assert node.alive()
     pilot.close()
-    assert node.stop() == 0
+    assert node.stop() == 0, "\n".join(node.output()[-40:])
 
 
 # ----------------------------------------------------------------------------- controllers and logger

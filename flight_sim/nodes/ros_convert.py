@@ -232,6 +232,38 @@ def apply_realtime_priority(priority, logger):
     return True
 
 
+
+def stop_signal_handling():
+    """End rclpy's signal handling before any guard condition or node of this process is destroyed.
+
+    rclpy (7.1, ``src/rclpy/signal_handler.cpp``) hands SIGINT/SIGTERM to a helper thread that walks the
+    list of registered SIGINT guard conditions and triggers each one, without a lock.  The first trigger
+    wakes this process's spin loop, which then tears down; if the teardown destroys a guard condition (ours
+    in :func:`spin_fast`, the executor's) while the helper thread is still walking the list, the thread
+    touches freed memory: the SIGSEGV seen at SIGINT (native stack: ``rcl_trigger_guard_condition`` in the
+    signal thread while the main thread was in ``destroy_publisher``).  ``uninstall_signal_handlers`` joins
+    that thread, so after this call nothing triggers a guard condition any more.
+
+    Further SIGINT/SIGTERM during the teardown are ignored (SIGKILL still ends the process), so a second
+    Ctrl-C cannot cut short a logger that is closing its bag.  Safe to call more than once.
+    """
+    import signal
+
+    from rclpy.signals import uninstall_signal_handlers
+    for _ in range(3):   # a KeyboardInterrupt can still arrive before the handlers are replaced
+        try:
+            uninstall_signal_handlers()
+            for sig in (signal.SIGINT, signal.SIGTERM):
+                signal.signal(sig, _ignore_while_stopping)
+            return
+        except KeyboardInterrupt:
+            continue
+
+
+def _ignore_while_stopping(signum, frame):
+    """Python-level handler for SIGINT/SIGTERM once the node is stopping (see :func:`stop_signal_handling`)."""
+
+
 def run_node(factory, args=None, name="node"):
     """The ``main(args=None)`` pattern: init, build the node, spin, clean shutdown.
 
@@ -286,6 +318,7 @@ def run_node(factory, args=None, name="node"):
                 raise
             # the signal handler shut the context down while the executor was building its wait set
     finally:
+        stop_signal_handling()
         import gc
         gc.unfreeze()   # normal collection again before tearing down (see FLIGHT_STACK_GC_FREEZE above)
         if node is not None:
@@ -388,4 +421,5 @@ def spin_fast(node, executor, subscriptions, slow_period_s=SLOW_PATH_PERIOD_S, p
                     if pacer is not None:
                         deadline = pacer.next_deadline_s()  # a service (reset) may have restarted the clock
     finally:
+        stop_signal_handling()   # joins rclpy's signal thread: it may still be triggering ``sigint``
         sigint.destroy()
