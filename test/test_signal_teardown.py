@@ -66,7 +66,7 @@ def test_without_the_fix_a_signal_during_teardown_interrupts_it(ros_env):
 
 @pytest.mark.parametrize("exe", ["pitch_hold", "roll_autopilot"])
 def test_controller_stops_cleanly_on_repeated_sigint(ros_env, exe):
-    """SIGINT twice in quick succession (an impatient Ctrl-C): exit status 0, no traceback."""
+    """SIGINT, then SIGINT again every 10 ms (an impatient Ctrl-C): exit status 0, no traceback."""
     import signal
     import time
     proc = subprocess.Popen([str(VENV_BIN / exe)], env=ros_env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
@@ -84,7 +84,12 @@ def test_controller_stops_cleanly_on_repeated_sigint(ros_env, exe):
         time.sleep(0.5)
         proc.send_signal(signal.SIGINT)
         time.sleep(0.002)
-        proc.send_signal(signal.SIGINT)
+        # keep interrupting every 10 ms until it has exited: some signal then lands in every phase of the
+        # teardown, the interpreter's finalization included (where Python resets its own handlers)
+        end = time.monotonic() + 20
+        while proc.poll() is None and time.monotonic() < end:
+            proc.send_signal(signal.SIGINT)
+            time.sleep(0.01)
         out, _ = proc.communicate(timeout=30)
     finally:
         if proc.poll() is None:

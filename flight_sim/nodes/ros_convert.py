@@ -253,15 +253,13 @@ def stop_signal_handling():
     for _ in range(3):   # a KeyboardInterrupt can still arrive before the handlers are replaced
         try:
             uninstall_signal_handlers()
+            # SIG_IGN, not a Python function: the interpreter's finalization resets Python-level handlers to
+            # SIG_DFL, and a signal arriving then would still kill the exiting process (status -2)
             for sig in (signal.SIGINT, signal.SIGTERM):
-                signal.signal(sig, _ignore_while_stopping)
+                signal.signal(sig, signal.SIG_IGN)
             return
         except KeyboardInterrupt:
             continue
-
-
-def _ignore_while_stopping(signum, frame):
-    """Python-level handler for SIGINT/SIGTERM once the node is stopping (see :func:`stop_signal_handling`)."""
 
 
 def run_node(factory, args=None, name="node"):
