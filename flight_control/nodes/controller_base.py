@@ -197,7 +197,7 @@ class ControllerNode(Node):
 
         self.m_cmd = JointState()
         self.m_cmd.header.frame_id = self.participant
-        self.m_cmd.name = list(self.CHANNELS)
+        self._cmd_template = None
         self._xs = [0.0] * rigid_body.N_STATES  # the 13-entry state of the last aero/state (floats)
         self._stamp = -1
         self._have = 0
@@ -484,14 +484,15 @@ class ControllerNode(Node):
         self._publish(t_ns, values)
 
     def _publish(self, t_ns, values):
-        """Answer on ``actuator_cmd``: this node's channels, stamped ``t_ns``, frame_id = participant name.
-
-        Published as a message object, not as CDR bytes (:class:`flight_sim.nodes.cdr_joint_state.Template`):
-        raw publishing made the process crash in rclpy's ``destroy_publisher`` at shutdown."""
-        m = self.m_cmd
-        rc.set_stamp(m.header.stamp, t_ns)
-        m.position = list(values)
-        self.pub_cmd.publish(m)
+        """Answer on ``actuator_cmd``: this node's channels, stamped ``t_ns``, frame_id = participant name
+        (serialized from a template made by rclpy once: :class:`flight_sim.nodes.cdr_joint_state.Template`;
+        an ordinary JointState on the wire)."""
+        if self._cmd_template is None:
+            m = self.m_cmd
+            m.name = list(self.CHANNELS)
+            m.position = [0.0] * len(self.CHANNELS)
+            self._cmd_template = cdr.Template(m)
+        self.pub_cmd.publish(self._cmd_template.serialize(t_ns, values))
 
 
 def _sample_problem(sample, state_checked=False):

@@ -120,10 +120,11 @@ def _encode(t_ns, frame_id, names, positions):
 class Template:
     """Serialized JointState with fixed ``name`` and ``frame_id``, ``position`` written per message.
 
-    Not used by the nodes: publishing these bytes with ``Publisher.publish(bytes)`` (rmw_fastrtps_cpp,
-    Jazzy wheels) made the simulator and the controllers die with SIGSEGV in rclpy's ``destroy_publisher``
-    at shutdown, in ~30 % of runs, and in every run when the bytes kept rclpy's full buffer length;
-    publishing message objects does not.  Kept, with its tests, for the record and for experiments.
+    Used for ``aero/state`` (simulator) and ``actuator_cmd`` (controllers): ``Publisher.publish(bytes)``
+    skips rclpy's per-message conversion (lockstep 1030-1080 -> 1140-1180 steps/s in an A/B run).  It was
+    backed out once because nodes died with SIGSEGV at SIGINT while it was on; the native stack later showed
+    the cause, a race in rclpy's signal thread that any node could hit (fixed by
+    :func:`flight_sim.nodes.ros_convert.stop_signal_handling`), not the raw publishing.
 
     Built from rclpy's own serialization of ``msg`` (its ``name``, ``header.frame_id`` and
     ``len(position)`` fix the layout; velocity and effort must be empty), so the layout is exactly

@@ -296,9 +296,8 @@ def run_node(factory, args=None, name="node"):
             if os.environ.get("FLIGHT_STACK_GC_FREEZE", "0") == "1":
                 # Opt-in experiment: move everything allocated so far out of the collector's generations
                 # (a full collection then cannot stall a frame; real-time p99 2.00 -> 1.57 ms in an A/B run
-                # under load).  Off by default: suspected of a SIGSEGV in rclpy's destroy_publisher at
-                # SIGINT (fewer crashes without it) until publishing CDR bytes was found to be the cause;
-                # not re-tested alone since (docs/topics.md, "Executor").
+                # under load).  Off by default: it was suspected of the SIGSEGV at SIGINT whose cause turned
+                # out to be rclpy's signal thread (stop_signal_handling); not re-measured since (docs/topics.md).
                 import gc
                 gc.collect()
                 gc.freeze()

@@ -109,6 +109,8 @@ class SimulatorNode(Node):
         self.m_act.name = list(self.sim.input_names)
         self.m_state = JointState()
         self.m_state.name = rc.aero_state_names(self.sim.input_names)
+        self.m_state.position = [0.0] * len(self.m_state.name)
+        self._state_template = cdr.Template(self.m_state)
         self.m_extra = JointState()
         self.m_extra.name = list(self.built.extra_state_names)
 
@@ -226,12 +228,11 @@ class SimulatorNode(Node):
         rc.set_stamp(self.m_clock.clock, t_ns)
         self.pub_clock.publish(self.m_clock)
         out = self.built.outputs()
-        rc.set_stamp(self.m_state.header.stamp, t_ns)
-        self.m_state.position = rc.aero_state_values(x, out, sim.u_applied)
+        state = self._state_template.serialize(t_ns, rc.aero_state_values(x, out, sim.u_applied))
         wall = time.monotonic()
         sim.mark_published(wall)
         self._last_publish_wall = wall
-        self.pub_state.publish(self.m_state)
+        self.pub_state.publish(state)
         if self.pub_euler.get_subscription_count():
             rc.vector3_fill(self.m_euler, t_ns, (out.roll_rad, out.pitch_rad, out.yaw_rad))
             self.pub_euler.publish(self.m_euler)
