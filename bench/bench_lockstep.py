@@ -12,9 +12,13 @@
   JointState, each waiting on a bare rclpy WaitSet as ``spin_fast`` does; the driver advances when all three
   answered.  This is the ceiling of any simulator + 3 controllers over rclpy on this machine.
 
+* context: the ping-pong again with both of its processes on one CPU (``lockstep_ping_pong_one_core``): two
+  processes per core, the density the lockstep run has with four processes on a two-core machine.
+
 Prints ``BENCH lockstep_steps ours=<steps/s> peer=<round trips/s> ratio=<ours/peer> unit=steps/s`` (the issue's
-figure), ``BENCH lockstep_empty_protocol ours=<steps/s> peer=<round trips/s> ratio=… unit=steps/s`` and
-``BENCH lockstep_steps_vs_empty_protocol ours=<steps/s> peer=<empty protocol steps/s> ratio=… unit=steps/s``.
+figure), ``BENCH lockstep_empty_protocol ours=<steps/s> peer=<round trips/s> ratio=… unit=steps/s``,
+``BENCH lockstep_steps_vs_empty_protocol ours=<steps/s> peer=<empty protocol steps/s> ratio=… unit=steps/s``
+and ``BENCH lockstep_ping_pong_one_core ours=<round trips/s, one CPU> peer=<round trips/s> ratio=…``.
 Options: ``--seconds`` (measurement window of each part, default 8).
 """
 import argparse
@@ -215,18 +219,38 @@ def lockstep(env, seconds):
                 p.wait()
 
 
+def ping_pong_one_core(seconds):
+    """:func:`ping_pong` with both processes on one CPU: two processes per core, the density of the lockstep
+    run (four processes on this machine's two cores), where the peer above has a core per process."""
+    cpu = min(os.sched_getaffinity(0))
+    out = subprocess.run([sys.executable, __file__, "--ping-pong-only", "--seconds", str(seconds)],
+                         preexec_fn=lambda: os.sched_setaffinity(0, {cpu}), capture_output=True, text=True,
+                         timeout=seconds + 120)
+    if out.returncode != 0:
+        raise RuntimeError(f"one-core ping-pong failed: {out.stderr[-2000:]}")
+    return float(out.stdout.split()[-1])
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seconds", type=float, default=8.0)
+    ap.add_argument("--ping-pong-only", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     env = dict(os.environ, ROS_DOMAIN_ID=str(150 + os.getpid() % 50), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
     os.environ.update(ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+    if args.ping_pong_only:
+        print(f"{ping_pong(env, args.seconds):.3f}")
+        return 0
     peer = ping_pong(env, args.seconds)
     ours = lockstep(env, args.seconds)
     floor = empty_protocol(env, args.seconds)
     print(f"BENCH lockstep_steps ours={ours:.1f} peer={peer:.1f} ratio={ours / peer:.3f} unit=steps/s")
     print(f"BENCH lockstep_empty_protocol ours={floor:.1f} peer={peer:.1f} ratio={floor / peer:.3f} unit=steps/s")
     print(f"BENCH lockstep_steps_vs_empty_protocol ours={ours:.1f} peer={floor:.1f} ratio={ours / floor:.3f} unit=steps/s")
+    if len(os.sched_getaffinity(0)) >= 2:
+        dense = ping_pong_one_core(args.seconds)
+        print(f"BENCH lockstep_ping_pong_one_core ours={dense:.1f} peer={peer:.1f} ratio={dense / peer:.3f} "
+              "unit=round_trips/s")
     return 0
 
 
