@@ -293,11 +293,12 @@ def run_node(factory, args=None, name="node"):
             apply_realtime_priority(getattr(node, "realtime_priority", 0), node.get_logger())
             executor = make_executor()
             executor.add_node(node)
-            if os.environ.get("FLIGHT_STACK_GC_FREEZE", "0") == "1":
-                # Opt-in experiment: move everything allocated so far out of the collector's generations
-                # (a full collection then cannot stall a frame; real-time p99 2.00 -> 1.57 ms in an A/B run
-                # under load).  Off by default: it was suspected of the SIGSEGV at SIGINT whose cause turned
-                # out to be rclpy's signal thread (stop_signal_handling); not re-measured since (docs/topics.md).
+            if os.environ.get("FLIGHT_STACK_GC_FREEZE", "1") != "0":
+                # Move everything allocated while starting (rclpy, numpy, scipy, the vehicle) out of the
+                # collector's generations: a full collection then walks only what the run allocates and
+                # cannot stall a frame for milliseconds.  Real-time 250 Hz, alternating 30 s runs: missed
+                # ticks 0.013 % / 0.013 % with it, 0.134 % / 0.267 % without (docs/topics.md, "Executor").
+                # FLIGHT_STACK_GC_FREEZE=0 turns it off.
                 import gc
                 gc.collect()
                 gc.freeze()
