@@ -20,18 +20,9 @@ import sys
 import time
 from pathlib import Path
 
+from flight_sim.nodes.ros_convert import realtime_priority_allowed
+
 BIN = Path(sys.executable).parent
-
-
-def fifo_allowed():
-    """True when this process may use SCHED_FIFO (tried on itself, then undone)."""
-    try:
-        old = os.sched_getscheduler(0), os.sched_getparam(0)
-        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(10))
-        os.sched_setscheduler(0, old[0], old[1])
-        return True
-    except (PermissionError, OSError, AttributeError):
-        return False
 
 
 def main(argv=None):
@@ -41,7 +32,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     seconds = 60.0 if args.full else args.seconds
     measure(seconds, 0, "")
-    if fifo_allowed():
+    if realtime_priority_allowed(10):
         measure(seconds, 10, "_fifo")
     else:
         print("# SCHED_FIFO refused by the OS (needs root or CAP_SYS_NICE): no _fifo figures")

@@ -12,17 +12,9 @@ from pathlib import Path
 
 import pytest
 
+from flight_sim.nodes.ros_convert import realtime_priority_allowed
+
 BIN = Path(sys.executable).parent
-
-
-def fifo_allowed():
-    try:
-        old = os.sched_getscheduler(0), os.sched_getparam(0)
-        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(5))
-        os.sched_setscheduler(0, old[0], old[1])
-        return True
-    except (PermissionError, OSError, AttributeError):
-        return False
 
 
 def wait_for_line(proc, text, timeout_s=60.0):
@@ -49,7 +41,7 @@ def threads_policy(pid):
 
 @pytest.mark.parametrize("exe", ["simulator", "pitch_hold"])
 def test_every_thread_runs_under_sched_fifo(ros_env, exe):
-    if not fifo_allowed():
+    if not realtime_priority_allowed(5):
         pytest.skip("SCHED_FIFO is refused to this test process (needs root or CAP_SYS_NICE)")
     args = ["-p", "mode:=realtime"] if exe == "simulator" else []
     proc = subprocess.Popen([str(BIN / exe), "--ros-args", *args, "-p", "realtime_priority:=5"], env=ros_env,

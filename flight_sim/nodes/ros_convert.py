@@ -205,6 +205,18 @@ def declare_realtime_priority(node):
     return int(node.declare_parameter("realtime_priority", 0, int_descriptor(REALTIME_PRIORITY_DESCRIPTION, 0, 99, True)).value)
 
 
+def realtime_priority_allowed(priority=10):
+    """True when this process may use SCHED_FIFO at ``priority`` (tried on the calling thread, then undone)."""
+    import os
+    try:
+        old = os.sched_getscheduler(0), os.sched_getparam(0)
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(int(priority)))
+        os.sched_setscheduler(0, old[0], old[1])
+        return True
+    except (PermissionError, OSError, AttributeError):
+        return False
+
+
 def apply_realtime_priority(priority, logger):
     """Put every thread of this process (the Python thread and the DDS threads rclpy started) under
     SCHED_FIFO ``priority`` (Linux; 0 = leave the scheduling alone).
