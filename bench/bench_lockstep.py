@@ -28,6 +28,8 @@ import sys
 import time
 from pathlib import Path
 
+from _procs import stop_processes
+
 BIN = Path(sys.executable).parent
 
 ECHO = r"""
@@ -130,10 +132,7 @@ def empty_protocol(env, seconds, participants=3):
     finally:
         node.destroy_node()
         rclpy.shutdown(context=ctx)
-        for e in echos:
-            e.send_signal(2)
-        for e in echos:
-            e.wait(timeout=30)
+        stop_processes(echos)
 
 
 def ping_pong(env, seconds):
@@ -166,8 +165,7 @@ def ping_pong(env, seconds):
     finally:
         node.destroy_node()
         rclpy.shutdown(context=ctx)
-        echo.send_signal(2)
-        echo.wait(timeout=30)
+        stop_processes([echo])
 
 
 def lockstep(env, seconds):
@@ -208,15 +206,7 @@ def lockstep(env, seconds):
     finally:
         node.destroy_node()
         rclpy.shutdown(context=ctx)
-        for p in procs:
-            p.send_signal(2)
-        for p in procs:
-            try:
-                p.wait(timeout=30)
-            except subprocess.TimeoutExpired:
-                print(f"# {p.args[0]} did not stop within 30 s of SIGINT; killed", file=sys.stderr)
-                p.kill()
-                p.wait()
+        stop_processes(procs)
 
 
 def ping_pong_one_core(seconds):

@@ -22,6 +22,8 @@ from pathlib import Path
 
 from flight_sim.nodes.ros_convert import realtime_priority_allowed
 
+from _procs import stop_processes
+
 BIN = Path(sys.executable).parent
 
 
@@ -92,15 +94,7 @@ def measure(seconds, priority, suffix):
     finally:
         node.destroy_node()
         rclpy.shutdown(context=ctx)
-        for p in procs:
-            p.send_signal(2)
-        for p in procs:
-            try:
-                p.wait(timeout=30)
-            except subprocess.TimeoutExpired:
-                print(f"# {p.args[0]} did not stop within 30 s of SIGINT; killed", file=sys.stderr)
-                p.kill()
-                p.wait()
+        stop_processes(procs)
 
 
 if __name__ == "__main__":
