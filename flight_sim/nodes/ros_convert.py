@@ -244,7 +244,6 @@ def apply_realtime_priority(priority, logger):
     return True
 
 
-
 def stop_signal_handling():
     """End rclpy's signal handling before any guard condition or node of this process is destroyed.
 
@@ -366,6 +365,9 @@ def spin_fast(node, executor, subscriptions, slow_period_s=SLOW_PATH_PERIOD_S, p
     late only by the wake-up latency of the OS, never by a wait-set rebuild.  The slow path then runs only
     in the second half of a period (after the commands answering the last tick have been served, so it
     never delays them) and is skipped while a deadline is less than :data:`SLOW_PATH_GUARD_S` away.
+
+    Meant to run once, for the rest of a node's life: on return rclpy's signal handling of the process has
+    been stopped (:func:`stop_signal_handling`, before the SIGINT guard condition is destroyed).
     """
     import contextlib
     import time
