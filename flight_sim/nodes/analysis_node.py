@@ -82,7 +82,7 @@ from flight_control.analysis import linear_report
 from flight_sim.bag.schema import DURATION_INFINITE_NS, QosProfile, SchemaError
 from flight_sim.bag.simclock import SimClockStamper
 from flight_sim.bag.writer import BagWriteError, BagWriter, WriterOptions
-from flight_sim.nodes.ros_convert import stop_signal_handling
+from flight_sim.nodes.node_shutdown import stop_signal_handling
 
 # rosgraph_msgs/Clock in CDR, little endian, after the 4-byte encapsulation header: int32 sec, uint32 nanosec.
 _CLOCK_CDR = struct.Struct("<iI")
@@ -391,7 +391,7 @@ def main(args=None):
         print(f"analysis: cannot start: {exc}", file=sys.stderr)
         status = 2
     finally:
-        stop_signal_handling()   # before anything is destroyed (rclpy's signal thread; see ros_convert)
+        stop_signal_handling()   # before anything is destroyed (rclpy's signal thread; see node_shutdown)
         if node is not None:
             status = node.close() or status
             node.destroy_node()

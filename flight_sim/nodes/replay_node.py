@@ -55,7 +55,7 @@ from rosgraph_msgs.msg import Clock
 from flight_sim.bag.compare import compare_commands, flatten
 from flight_sim.bag.reader import BagReadError, BagReader
 from flight_sim.nodes.analysis_node import message_class
-from flight_sim.nodes.ros_convert import stop_signal_handling
+from flight_sim.nodes.node_shutdown import stop_signal_handling
 
 
 def parse_args(argv):
@@ -348,7 +348,7 @@ def main(args=None):
             raise
         # SIGINT/SIGTERM shut the context down while a publish or a wait was under way: a clean stop
     finally:
-        stop_signal_handling()   # before anything is destroyed (rclpy's signal thread; see ros_convert)
+        stop_signal_handling()   # before anything is destroyed (rclpy's signal thread; see node_shutdown)
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
