@@ -7,9 +7,9 @@ the simulator and one take + one publish in each controller, so these conversion
 a frame.  This module
 
 * reads the fields the nodes need straight from the bytes (:func:`parse`, :class:`CachedNamesReader`), and
-* can write from a serialized template made once by rclpy itself (:class:`Template`: per frame only the
-  stamp and the ``position`` values are written into a copy of it); the nodes do not publish that way
-  (see :class:`Template`).
+* writes from a serialized template made once by rclpy itself (:class:`Template`: per frame only the
+  stamp and the ``position`` values are written into a copy of it), which is how ``aero/state`` and
+  ``actuator_cmd`` are published.
 
 Layout (OMG CDR, little endian, as rmw_fastrtps_cpp writes it; XTypes 1.3 §7.4.3.5 "XCDR version 1"):
 a 4-byte encapsulation header ``00 01 00 00`` (CDR_LE), then relative to its end: ``header.stamp.sec``
