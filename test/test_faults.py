@@ -34,6 +34,7 @@ import pytest
 
 from conftest import REPO, VENV_BIN
 from test_fuzz import NodeProcess, RosProbe, diag_values, stamp_ns
+from flight_sim.bag.reader import BagReadError
 
 PERIOD_S = 0.01            # controller and simulator frame period [s] (100 Hz)
 COMMAND_TIMEOUT_S = 0.015  # failsafe at the second missed command period
@@ -266,6 +267,27 @@ def _tree_digest(path):
     return h.hexdigest()
 
 
+LEASE_S = 20.0   # Fast DDS default participant lease duration [s] (the rmw does not change it)
+
+
+def _wait_for_flushed_odom(directory, old_bag, count, timeout_s):
+    """Seconds until a bag in ``directory`` other than ``old_bag`` holds more than ``count`` flushed odom
+    messages (every flush leaves a complete MCAP: docs/bags.md), or None after ``timeout_s``."""
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < timeout_s:
+        for bag in directory.glob("flight_*"):
+            if bag == old_bag:
+                continue
+            try:
+                counts, _ = _bag_messages(bag)
+            except BagReadError:     # between the directory and its first flush: nothing to read yet
+                continue
+            if sum(n for t, n in counts.items() if t.endswith("odom")) > count:
+                return round(time.monotonic() - t0, 2)
+        time.sleep(0.1)
+    return None
+
+
 def test_logger_killed_bag_readable_restart_writes_a_new_bag(ros_env, tmp_path):
     """The bag of a logger killed with SIGKILL holds everything up to its last flush (the analysis node
     flushes every 0.5 s: docs/bags.md); checked against the odom samples this test received from 1 s after
@@ -297,7 +319,12 @@ def test_logger_killed_bag_readable_restart_writes_a_new_bag(ros_env, tmp_path):
         digest = _tree_digest(first)
         logger = NodeProcess("analysis", [], ros_env, cwd=tmp_path)
         assert logger.wait_for(r"recording /odom", 90), "restart did not record:\n" + "\n".join(logger.output()[-10:])
-        time.sleep(2.0)
+        # after a SIGKILL the simulator still holds the dead recorder's participant until its lease ends
+        # (Fast DDS default 20 s), and matching the new one takes longer than after a clean stop (measured
+        # 0.3-3.1 s to the first flushed odom against ~0.5 s; docs/bags.md), so wait for data, within the lease
+        delay = _wait_for_flushed_odom(tmp_path, first, 10, LEASE_S + 5.0)
+        print(f"FAULT restarted logger: first > 10 odom messages flushed {delay} s after it subscribed")
+        assert delay is not None, f"the restarted logger recorded no odom within {LEASE_S + 5.0} s"
         assert logger.stop() == 0, "\n".join(logger.output()[-10:])
         bags = sorted(tmp_path.glob("flight_*"))
         assert len(bags) == 2, f"restart did not write a new bag: {[b.name for b in bags]}"
