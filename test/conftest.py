@@ -7,6 +7,8 @@ runs on one machine never see each other) and ``ROS_AUTOMATIC_DISCOVERY_RANGE=LO
 import fcntl
 import itertools
 import os
+import signal
+import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -49,6 +51,19 @@ def next_domain_id():
     return 1 + _BLOCK * DOMAIN_BLOCK + next(_domains) % DOMAIN_BLOCK
 
 
+def kill_hung(proc, grace_s=5.0):
+    """End a subprocess that did not exit in time: SIGABRT first, so that Python's faulthandler
+    (``PYTHONFAULTHANDLER=1`` in :func:`ros_env`) writes where every thread of it hangs into its output,
+    then SIGKILL if it is still there after ``grace_s``."""
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGABRT)
+        try:
+            proc.wait(timeout=grace_s)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+
+
 @pytest.fixture
 def ros_env():
     """Environment for subprocess nodes: unique domain, localhost discovery, this venv first on PATH."""
@@ -57,5 +72,7 @@ def ros_env():
     env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     env["PATH"] = f"{VENV_BIN}{os.pathsep}{env.get('PATH', '')}"
     env["PYTHONUNBUFFERED"] = "1"
+    # a node that crashes or is aborted by kill_hung() prints every thread's Python stack in its output
+    env["PYTHONFAULTHANDLER"] = "1"
     env.pop("ROS_LOCALHOST_ONLY", None)
     return env

@@ -32,7 +32,7 @@ import time
 import numpy as np
 import pytest
 
-from conftest import VENV_BIN
+from conftest import VENV_BIN, kill_hung
 
 N_HOSTILE = 10_000
 BURST = 15            # < the simulator's actuator_cmd depth (20): a burst is never dropped by the queue
@@ -99,8 +99,7 @@ class NodeProcess:
             try:
                 self.proc.wait(timeout=timeout_s)
             except subprocess.TimeoutExpired:
-                self.proc.kill()
-                self.proc.wait(timeout=10)
+                kill_hung(self.proc)
         self._reader.join(timeout=5)
         return self.proc.returncode
 

@@ -29,6 +29,8 @@ from sensor_msgs.msg import Imu, JointState  # noqa: E402
 from std_msgs.msg import Float64  # noqa: E402
 from std_srvs.srv import SetBool, Trigger  # noqa: E402
 
+from conftest import kill_hung  # noqa: E402
+
 VENV_BIN = Path(sys.executable).parent
 FRAME_NS = 10_000_000          # 100 Hz frames in every test here
 START_TIMEOUT_S = 90.0         # node start-up on a loaded 2-core machine (imports, trim, discovery)
@@ -150,8 +152,7 @@ def stop(procs, sig=signal.SIGINT, timeout_s=30.0):
         try:
             codes.append(p.wait(timeout=timeout_s))
         except subprocess.TimeoutExpired:
-            p.kill()
-            p.wait()
+            kill_hung(p)
             codes.append("hung")
     return codes
 
@@ -275,11 +276,12 @@ def test_invalid_start_parameters_exit_2_with_a_reason(probe_env, tmp_path):
     bad_vehicle = start("simulator", ["-p", "vehicle:=no_such_plane"], probe_env, tmp_path)
     bad_gain = start("pitch_hold", ["-p", "pitch_hold.k:=1000.0"], probe_env, tmp_path)
     bad_mode = start("simulator", ["-p", "mode:=warp"], probe_env, tmp_path)
-    try:
-        codes = [p.wait(timeout=START_TIMEOUT_S) for p in (bad_vehicle, bad_gain, bad_mode)]
-    finally:
-        stop([bad_vehicle, bad_gain, bad_mode])
-    assert codes == [2, 2, 2], [log_text(p) for p in (bad_vehicle, bad_gain, bad_mode)]
+    procs = (bad_vehicle, bad_gain, bad_mode)
+    deadline = time.monotonic() + START_TIMEOUT_S
+    while time.monotonic() < deadline and any(p.poll() is None for p in procs):
+        time.sleep(0.05)
+    codes = stop(procs)        # "hung" for any still running; its log then holds its threads' stacks
+    assert codes == [2, 2, 2], [log_text(p) for p in procs]
     assert "no_such_plane" in log_text(bad_vehicle) and "b747_cruise" in log_text(bad_vehicle)  # known list
     assert "pitch_hold.k" in log_text(bad_gain)
     assert "warp" in log_text(bad_mode) and "lockstep" in log_text(bad_mode)

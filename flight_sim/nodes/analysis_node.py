@@ -304,6 +304,13 @@ class AnalysisNode(Node):
                 self.destroy_subscription(sub)
         self.subs = {t: None for t in self.subs}
 
+    def _closing_logger(self):
+        """The node's logger, or after SIGINT (rclpy has shut the context down by then) a console-only
+        child logger: the node's own would try to publish on /rosout and print an rcl error instead."""
+        if self.context.ok():
+            return self.get_logger()
+        return rclpy.logging.get_logger(f"{self.get_name()}.bag")
+
     def close(self):
         """Close the bag (final summary + metadata.yaml); returns the process exit status."""
         if self.writer is not None and self.error is None:
@@ -315,9 +322,9 @@ class AnalysisNode(Node):
             except BagWriteError as exc:
                 if self.error is None:
                     self.error = exc
-                self.get_logger().error(f"closing the bag failed: {exc}")
+                self._closing_logger().error(f"closing the bag failed: {exc}")
             else:
-                self.get_logger().info(f"bag closed: {self.writer.message_count} messages in {self.writer.path}")
+                self._closing_logger().info(f"bag closed: {self.writer.message_count} messages in {self.writer.path}")
         return 1 if self.error is not None else 0
 
     # -- linear models ----------------------------------------------------------------------------
