@@ -53,8 +53,8 @@ class SimClockStamper:
         """A ``/clock`` sample sent at ``src_ns`` [ns, sender's system clock] carrying ``sim_ns``.
 
         The same sample may be given twice (the recorder feeds both its own ``/clock`` subscription
-        and the recorded ``/clock`` messages: with the simulator's depth-1 clock writer either reader
-        can miss a sample under load); the copy is ignored.  A sample older than the newest known is
+        and the recorded ``/clock`` messages: with a depth-1 clock writer either reader can miss a
+        sample under load); the copy is ignored.  A sample older than the newest known is
         put in its place in the lookup (it is still the clock in effect at its source time)."""
         src_ns, sim_ns = int(src_ns), int(sim_ns)
         k = bisect.bisect_left(self._src, src_ns)

@@ -16,8 +16,8 @@ timestamp and those of the ``/clock`` samples (:class:`flight_sim.bag.simclock.S
 a message waits (at most one clock period, or 0.5 s of wall time if the clock stops; no wall-time
 limit in deterministic mode) until a later clock sample has arrived, so the stamp does not depend on
 delivery order or machine load.  The recorded ``/clock`` samples feed the stamper as well as the
-node's own ``/clock`` subscription (the simulator's clock writer keeps one sample: under load either
-reader can miss one, and a missed sample stamps a whole frame with the previous time).
+node's own ``/clock`` subscription (a clock writer that keeps one sample, as many do, cannot resend one a
+lagging reader lost, and a missed sample stamps a whole frame with the previous time; ours keeps 100).
 When the recorder keeps up this is the receive time on the sim clock; a lockstep run therefore
 gives the same log times on every run.  Messages before the first ``/clock`` get its value.
 

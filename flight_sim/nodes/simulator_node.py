@@ -38,7 +38,11 @@ from flight_sim.nodes import ros_convert as rc
 #: QoS of the state topics and of actuator_cmd: reliable (lockstep must not lose a frame), volatile.
 STATE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=20, reliability=ReliabilityPolicy.RELIABLE,
                        durability=DurabilityPolicy.VOLATILE)
-CLOCK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE)
+#: Depth 100, not 1: a reliable writer resends only what it still holds, so with one sample a reader that
+#: lost one under load (the recorder) was sent a gap instead, and a recorder that misses a clock sample
+#: stamps that whole frame with the previous time (seen once as two lockstep bags differing).  100 frames
+#: leave 0.1 s for the resend at ~1000 lockstep frames/s; a clock sample is 8 bytes of payload.
+CLOCK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.RELIABLE)
 DIAG_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE)
 
 REPUBLISH_PERIOD_S = 0.25
