@@ -62,7 +62,9 @@ class Observer:
         from rclpy.qos import QoSProfile, ReliabilityPolicy
         from sensor_msgs.msg import JointState
 
-        qos = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
+        # deep enough that this process never loses a sample while it lags (up to 5x real time in lockstep,
+        # five topics): a lost /actuators sample would put the measured failsafe at a later frame
+        qos = QoSProfile(depth=10000, reliability=ReliabilityPolicy.RELIABLE)
         self.odom, self.act, self.cmd, self.diag, self.pitch = [], [], [], [], []
         n = probe.node
         self.subs = [
@@ -170,6 +172,18 @@ def _wait_flying(probe, obs, procs, n_cmds=100):
     assert ok, "no closed loop:\n" + "\n".join(procs["sim"].output()[-15:] + procs["ctl"].output()[-15:])
 
 
+def _settled(count, quiet_s):
+    """A condition for ``probe.wait``: true once ``count()`` has not changed for ``quiet_s`` seconds."""
+    state = {"n": None, "since": time.monotonic()}
+
+    def check():
+        n, now = count(), time.monotonic()
+        if n != state["n"]:
+            state["n"], state["since"] = n, now
+        return now - state["since"] >= quiet_s
+    return check
+
+
 def test_controller_killed_failsafe_then_bumpless_restart(b747_lockstep, ros_env):
     """747 with pitch_hold (PID, seed 001) in lockstep, so that the command answering frame k is the one
     applied from frame k (no transport latency in the measurement): the last command answered frame s, the
@@ -193,10 +207,18 @@ def test_controller_killed_failsafe_then_bumpless_restart(b747_lockstep, ros_env
                                   for d in obs.statuses("simulator: failsafe", t_kill)), 20), "no failsafe on /diagnostics"
     fs = [d for d in obs.statuses("simulator: failsafe", t_kill) if _level(d) != 0][0]
     print(f"\nFAULT failsafe diagnostic: level {_level(fs)} '{fs.message}'")
+    # this process may still be working through queued samples when the diagnostic arrives: wait until the
+    # dead controller's commands stop coming in, then for the neutral frame
+    assert probe.wait(_settled(lambda: len(obs.cmds_from("pitch_hold")), quiet_s=0.5), 20)
     last_stamp = obs.cmds_from("pitch_hold")[-1][0]
-    at_neutral = [t for t, a in obs.act if t > last_stamp and abs(a["elevator"] - neutral) < 1e-12]
-    assert at_neutral, "elevator never went to neutral"
-    delay_s = (at_neutral[0] - last_stamp) * 1e-9
+
+    def at_neutral():
+        return [t for t, a in list(obs.act) if t > last_stamp and abs(a["elevator"] - neutral) < 1e-12]
+    assert probe.wait(lambda: at_neutral(), 20), "elevator never went to neutral"
+    seen = sorted({t for t, _ in list(obs.act) if last_stamp <= t <= at_neutral()[0]})
+    expected = list(range(last_stamp, at_neutral()[0] + 1, int(PERIOD_S * 1e9)))
+    assert seen == expected, f"this probe lost /actuators frames between the last command and neutral: {seen}"
+    delay_s = (at_neutral()[0] - last_stamp) * 1e-9
     print(f"FAULT failsafe {delay_s * 1e3:.1f} ms of sim time after the last command (limit {2 * PERIOD_S * 1e3:.0f} ms)")
     assert delay_s <= 2 * PERIOD_S + 1e-9
     events = [d.message for d in obs.statuses("simulator: event", t_kill)]

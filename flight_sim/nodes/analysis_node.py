@@ -82,7 +82,7 @@ from flight_control.analysis import linear_report
 from flight_sim.bag.schema import DURATION_INFINITE_NS, QosProfile, SchemaError
 from flight_sim.bag.simclock import SimClockStamper
 from flight_sim.bag.writer import BagWriteError, BagWriter, WriterOptions
-from flight_sim.nodes.node_shutdown import stop_signal_handling
+from flight_sim.nodes.node_shutdown import construct_node, stop_signal_handling
 
 # rosgraph_msgs/Clock in CDR, little endian, after the 4-byte encapsulation header: int32 sec, uint32 nanosec.
 _CLOCK_CDR = struct.Struct("<iI")
@@ -386,7 +386,7 @@ def main(args=None):
     status = 0
     node = None
     try:
-        node = AnalysisNode()
+        node = construct_node(AnalysisNode)
         # SingleThreadedExecutor: rclpy's EventsExecutor cannot hand MessageInfo to raw callbacks
         executor = SingleThreadedExecutor()
         executor.add_node(node)
@@ -397,6 +397,11 @@ def main(args=None):
     except ValueError as exc:
         print(f"analysis: cannot start: {exc}", file=sys.stderr)
         status = 2
+    except Exception:
+        if rclpy.ok():
+            raise
+        # SIGINT/SIGTERM shut the context down while the executor was building its wait set (RCLError
+        # "the given context is not valid"): a clean stop, the bag is closed below as for any other
     finally:
         stop_signal_handling()   # before anything is destroyed (rclpy's signal thread; see node_shutdown)
         if node is not None:

@@ -1,5 +1,22 @@
-"""Shutdown order of every node process, kept free of heavy imports (numpy, numba) so that the analysis
-and replay nodes can use it without loading the physics."""
+"""Start-up failure and shutdown order of every node process, kept free of heavy imports (numpy, numba) so
+that the analysis and replay nodes can use it without loading the physics."""
+
+
+def construct_node(cls, *args, **kwargs):
+    """``cls(*args, **kwargs)`` for a node class; if the constructor fails after rclpy's ``Node.__init__``
+    has made the DDS participant, publishers and services (a parameter out of range, an unknown vehicle),
+    that half-built node is destroyed here, while the context is still valid, and the exception goes on.
+    Without this it was left to the garbage collector at interpreter exit, after ``rclpy.shutdown``."""
+    node = cls.__new__(cls)
+    try:
+        node.__init__(*args, **kwargs)
+    except BaseException:
+        try:
+            node.destroy_node()
+        except Exception:   # Node.__init__ itself failed: nothing of it to destroy
+            pass
+        raise
+    return node
 
 
 def stop_signal_handling():

@@ -55,7 +55,7 @@ from rosgraph_msgs.msg import Clock
 from flight_sim.bag.compare import compare_commands, flatten
 from flight_sim.bag.reader import BagReadError, BagReader
 from flight_sim.nodes.analysis_node import message_class
-from flight_sim.nodes.node_shutdown import stop_signal_handling
+from flight_sim.nodes.node_shutdown import construct_node, stop_signal_handling
 
 
 def parse_args(argv):
@@ -311,7 +311,7 @@ def main(args=None):
     status = 0
     node = None
     try:
-        node = ReplayNode(reader, opts)
+        node = construct_node(ReplayNode, reader, opts)
         executor = make_executor()
         executor.add_node(node)
         if opts.wait_for_subscribers is not None:

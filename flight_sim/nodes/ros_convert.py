@@ -14,7 +14,7 @@ import math
 import numpy as np
 
 from flight_sim import frames, rigid_body
-from flight_sim.nodes.node_shutdown import stop_signal_handling
+from flight_sim.nodes.node_shutdown import construct_node, stop_signal_handling
 from flight_sim.simulation import NS_PER_S
 
 ODOM_FRAME = "odom"
@@ -245,25 +245,6 @@ def apply_realtime_priority(priority, logger):
     return True
 
 
-def _construct(factory):
-    """``factory()``; when ``factory`` is a node class whose constructor fails after rclpy's ``Node.__init__``
-    has made the DDS participant, publishers and services (a parameter out of range, an unknown vehicle),
-    that half-built node is destroyed here, while the context is still valid, and the exception goes on.
-    Without this it was left to the garbage collector at interpreter exit, after ``rclpy.shutdown``."""
-    if not isinstance(factory, type):
-        return factory()
-    node = factory.__new__(factory)
-    try:
-        node.__init__()
-    except BaseException:
-        try:
-            node.destroy_node()
-        except Exception:   # Node.__init__ itself failed: nothing of it to destroy
-            pass
-        raise
-    return node
-
-
 def run_node(factory, args=None, name="node"):
     """The ``main(args=None)`` pattern: init, build the node, spin, clean shutdown.
 
@@ -280,7 +261,7 @@ def run_node(factory, args=None, name="node"):
     code = 0
     try:
         try:
-            node = _construct(factory)
+            node = construct_node(factory) if isinstance(factory, type) else factory()
         except (KeyboardInterrupt, ExternalShutdownException):
             return 0
         except Exception as exc:  # rclpy parameter exceptions derive from Exception
