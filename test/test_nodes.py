@@ -161,19 +161,12 @@ def log_text(proc):
     return Path(proc.log_path).read_text()
 
 
-_domains = iter(range(10**9))
-
-
 @pytest.fixture
 def probe_env(ros_env, monkeypatch):
-    """``ros_env`` on a domain in 101..231: the shared machine runs several pytest sessions at once and
-    conftest's 1..100 ids (pid-derived) can collide between them; a collision puts a foreign simulator on
-    this test's topics.  Lockstep participants make such a collision visible rather than silent."""
+    """``ros_env`` (a domain of this run's locked block in conftest) with localhost discovery in this
+    process too, for the in-process probe node."""
     monkeypatch.setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-    import os
-    env = dict(ros_env)
-    env["ROS_DOMAIN_ID"] = str(101 + (os.getpid() * 17 + next(_domains) * 7) % 131)
-    return env
+    return dict(ros_env)
 
 
 def enu_yaw_pitch_roll(o):
@@ -276,15 +269,35 @@ def test_invalid_start_parameters_exit_2_with_a_reason(probe_env, tmp_path):
     bad_vehicle = start("simulator", ["-p", "vehicle:=no_such_plane"], probe_env, tmp_path)
     bad_gain = start("pitch_hold", ["-p", "pitch_hold.k:=1000.0"], probe_env, tmp_path)
     bad_mode = start("simulator", ["-p", "mode:=warp"], probe_env, tmp_path)
-    procs = (bad_vehicle, bad_gain, bad_mode)
+    bad_remap = start("yaw_damper", ["-r", "__node:=1bad"], probe_env, tmp_path)   # rcl: invalid node name
+    procs = (bad_vehicle, bad_gain, bad_mode, bad_remap)
     deadline = time.monotonic() + START_TIMEOUT_S
     while time.monotonic() < deadline and any(p.poll() is None for p in procs):
         time.sleep(0.05)
     codes = stop(procs)        # "hung" for any still running; its log then holds its threads' stacks
-    assert codes == [2, 2, 2], [log_text(p) for p in procs]
+    assert codes == [2, 2, 2, 2], [log_text(p) for p in procs]
     assert "no_such_plane" in log_text(bad_vehicle) and "b747_cruise" in log_text(bad_vehicle)  # known list
-    assert "pitch_hold.k" in log_text(bad_gain)
+    assert "pitch_hold: cannot start" in log_text(bad_gain) and "pitch_hold.k" in log_text(bad_gain)
     assert "warp" in log_text(bad_mode) and "lockstep" in log_text(bad_mode)
+    assert "yaw_damper: cannot start" in log_text(bad_remap) and "__node" in log_text(bad_remap)
+    assert not any("Traceback" in log_text(p) for p in procs), [log_text(p) for p in procs]
+
+
+ROS_NODE_EXECUTABLES = {"simulator": [], "pitch_hold": [], "roll_autopilot": [], "yaw_damper": [],
+                        "altitude_hold": [], "heading_hold": [], "quad_controller": [], "analysis": [],
+                        "replay": [str(Path(__file__).resolve().parents[1] / "bags" / "quad_hover_step")]}
+
+
+@pytest.mark.parametrize("exe", sorted(ROS_NODE_EXECUTABLES))
+def test_unknown_ros_arguments_exit_2_with_a_reason(probe_env, tmp_path, exe):
+    """rcl refuses ``--ros-args --no-such-flag`` in ``rcl_parse_arguments`` (rclpy: UnknownROSArgsError):
+    every node says ``<executable>: cannot start`` and names the argument, with status 2 and no traceback."""
+    p = subprocess.run([str(VENV_BIN / exe), *ROS_NODE_EXECUTABLES[exe], "--ros-args", "--no-such-flag"],
+                       env=probe_env, cwd=tmp_path, capture_output=True, text=True, timeout=START_TIMEOUT_S)
+    out = p.stdout + p.stderr
+    assert p.returncode == 2, out
+    assert f"{exe}: cannot start: unknown ROS arguments" in out and "--no-such-flag" in out, out
+    assert "Traceback" not in out, out
 
 
 def _run_bank(probe, frames, t_change=None, change=None):

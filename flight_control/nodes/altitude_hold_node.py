@@ -67,7 +67,7 @@ class AltitudeHoldNode(cb.ControllerNode):
 
 
 def main(args=None):
-    return cb.main_for(AltitudeHoldNode, args)
+    return cb.main_for(AltitudeHoldNode, args, "altitude_hold")
 
 
 if __name__ == "__main__":

@@ -546,6 +546,7 @@ def measurement(sample):
                                beta_rad=sample.beta_rad)
 
 
-def main_for(cls, args=None):
-    """Console-script body shared by the controller nodes."""
-    return rc.run_node(cls, args, cls.__name__)
+def main_for(cls, args=None, name=None):
+    """Console-script body shared by the controller nodes; ``name`` (the executable, e.g. ``pitch_hold``)
+    prefixes a start-up error, as the simulator's does."""
+    return rc.run_node(cls, args, name or cls.__name__)

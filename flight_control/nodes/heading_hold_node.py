@@ -43,7 +43,7 @@ class HeadingHoldNode(cb.ControllerNode):
 
 
 def main(args=None):
-    return cb.main_for(HeadingHoldNode, args)
+    return cb.main_for(HeadingHoldNode, args, "heading_hold")
 
 
 if __name__ == "__main__":

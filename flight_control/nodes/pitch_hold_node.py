@@ -39,7 +39,7 @@ class PitchHoldNode(ControllerNode):
 
 
 def main(args=None):
-    return main_for(PitchHoldNode, args)
+    return main_for(PitchHoldNode, args, "pitch_hold")
 
 
 if __name__ == "__main__":

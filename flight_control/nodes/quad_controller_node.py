@@ -148,7 +148,7 @@ class QuadControllerNode(cb.ControllerNode):
 
 
 def main(args=None):
-    return cb.main_for(QuadControllerNode, args)
+    return cb.main_for(QuadControllerNode, args, "quad_controller")
 
 
 if __name__ == "__main__":

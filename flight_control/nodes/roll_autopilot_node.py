@@ -39,7 +39,7 @@ class RollAutopilotNode(ControllerNode):
 
 
 def main(args=None):
-    return main_for(RollAutopilotNode, args)
+    return main_for(RollAutopilotNode, args, "roll_autopilot")
 
 
 if __name__ == "__main__":

@@ -34,7 +34,7 @@ class YawDamperNode(ControllerNode):
 
 
 def main(args=None):
-    return main_for(YawDamperNode, args)
+    return main_for(YawDamperNode, args, "yaw_damper")
 
 
 if __name__ == "__main__":

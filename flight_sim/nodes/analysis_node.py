@@ -82,7 +82,7 @@ from flight_control.analysis import linear_report
 from flight_sim.bag.schema import DURATION_INFINITE_NS, QosProfile, SchemaError
 from flight_sim.bag.simclock import SimClockStamper
 from flight_sim.bag.writer import BagWriteError, BagWriter, WriterOptions
-from flight_sim.nodes.node_shutdown import construct_node, stop_signal_handling
+from flight_sim.nodes.node_shutdown import construct_node, init_ros, stop_signal_handling
 
 # rosgraph_msgs/Clock in CDR, little endian, after the 4-byte encapsulation header: int32 sec, uint32 nanosec.
 _CLOCK_CDR = struct.Struct("<iI")
@@ -382,7 +382,8 @@ class AnalysisNode(Node):
 def main(args=None):
     """Run the node until SIGINT/SIGTERM (status 0) or a write error (status 1); 2 = bad parameters."""
     from rclpy.executors import SingleThreadedExecutor
-    rclpy.init(args=args)
+    if not init_ros(args, "analysis"):
+        return 2
     status = 0
     node = None
     try:

@@ -1,5 +1,34 @@
 """Start-up failure and shutdown order of every node process, kept free of heavy imports (numpy, numba) so
 that the analysis and replay nodes can use it without loading the physics."""
+import contextlib
+
+
+def init_ros(args, name):
+    """``rclpy.init(args=args)``; False after printing ``<name>: cannot start: ...`` to stderr when the
+    ROS arguments are invalid (a remap such as ``-r __node:=1bad``, a malformed ``-p``): rcl refuses them in
+    ``rcl_parse_arguments`` and rclpy raises its RCLError, which would otherwise end the process with a
+    traceback and status 1.  The caller then returns 2, as for any other node that cannot start."""
+    import sys
+
+    import rclpy
+    try:
+        rclpy.init(args=args)
+    except (KeyboardInterrupt, SystemExit):
+        raise
+    except Exception as exc:  # rclpy's RCLError and UnknownROSArgsError derive from RuntimeError
+        print(f"{name}: cannot start: {ros_args_error_text(exc)}", file=sys.stderr)
+        return False
+    return True
+
+
+def ros_args_error_text(exc):
+    """rclpy's error for invalid ROS arguments (``rclpy.init``, ``remove_ros_args``) without rcl's source
+    locations (``, at /project/src/rcl/arguments.c:380``)."""
+    text = " ".join(str(exc).split())
+    if type(exc).__name__ == "UnknownROSArgsError":   # its text is only the list of arguments
+        return f"unknown ROS arguments {text}"
+    text = text.split(", at /")[0].removeprefix("failed to initialize rcl: ")
+    return f"invalid ROS arguments: {text}"
 
 
 def construct_node(cls, *args, **kwargs):
@@ -11,10 +40,9 @@ def construct_node(cls, *args, **kwargs):
     try:
         node.__init__(*args, **kwargs)
     except BaseException:
-        try:
+        # if Node.__init__ itself failed there is nothing to destroy, and destroy_node raises: ignored
+        with contextlib.suppress(Exception):
             node.destroy_node()
-        except Exception:   # Node.__init__ itself failed: nothing of it to destroy
-            pass
         raise
     return node
 

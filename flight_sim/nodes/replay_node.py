@@ -55,7 +55,7 @@ from rosgraph_msgs.msg import Clock
 from flight_sim.bag.compare import compare_commands, flatten
 from flight_sim.bag.reader import BagReadError, BagReader
 from flight_sim.nodes.analysis_node import message_class
-from flight_sim.nodes.node_shutdown import construct_node, stop_signal_handling
+from flight_sim.nodes.node_shutdown import construct_node, init_ros, ros_args_error_text, stop_signal_handling
 
 
 def parse_args(argv):
@@ -295,7 +295,11 @@ class ReplayNode(Node):
 
 
 def main(args=None):
-    argv = remove_ros_args(sys.argv if args is None else args)[1:]
+    try:
+        argv = remove_ros_args(sys.argv if args is None else args)[1:]
+    except Exception as exc:   # rclpy's UnknownROSArgsError / RCLError: invalid --ros-args
+        print(f"replay: cannot start: {ros_args_error_text(exc)}", file=sys.stderr)
+        return 2
     try:
         opts = parse_args(argv)
     except SystemExit as exc:
@@ -307,7 +311,8 @@ def main(args=None):
         print(f"replay: {exc}", file=sys.stderr)
         return 2
     from flight_sim.nodes.ros_convert import make_executor
-    rclpy.init(args=args)
+    if not init_ros(args, "replay"):
+        return 2
     status = 0
     node = None
     try:

@@ -14,7 +14,7 @@ import math
 import numpy as np
 
 from flight_sim import frames, rigid_body
-from flight_sim.nodes.node_shutdown import construct_node, stop_signal_handling
+from flight_sim.nodes.node_shutdown import construct_node, init_ros, stop_signal_handling
 from flight_sim.simulation import NS_PER_S
 
 ODOM_FRAME = "odom"
@@ -249,14 +249,16 @@ def run_node(factory, args=None, name="node"):
     """The ``main(args=None)`` pattern: init, build the node, spin, clean shutdown.
 
     SIGINT and SIGTERM (rclpy's signal handlers) end the spin; returns exit code 0 then.  A node that
-    cannot start (invalid parameter value, unknown vehicle) prints the reason and returns 2.
+    cannot start (invalid ROS arguments, invalid parameter value, unknown vehicle) prints
+    ``<name>: cannot start: <reason>`` and returns 2.
     """
     import os
     import sys
 
     import rclpy
     from rclpy.executors import ExternalShutdownException
-    rclpy.init(args=args)
+    if not init_ros(args, name):
+        return 2
     node = None
     code = 0
     try:
