@@ -19,6 +19,9 @@ What is measured
 * The simulator's tick statistics from its ``/diagnostics`` ``simulator: timing`` status: ticks, missed
   ticks (a timer callback that came more than one period late, so two or more frames were integrated in
   one callback), overruns (a tick whose computation took longer than the period), state→command latency.
+* The same tick count for a *reference sleeper*: a process that does nothing but wake at the same 100 Hz
+  deadlines, beside the nodes for the whole run (``SOAK reference_sleeper``).  What it misses is the
+  machine's (a VM whose host stalls it, the other processes on its cores), not the simulator's.
 
 Scheduling: normal by default; ``--realtime-priority N`` (``SOAK_PRIORITY=N make soak``) runs the simulator and
 the controllers under SCHED_FIFO N, as a real-time bench on a shared machine would.
@@ -158,6 +161,58 @@ def _stop(proc, timeout_s=10.0):
     return proc.returncode
 
 
+#: The machine's own share of missed ticks: a process that does nothing but wake at the simulator's
+#: deadlines (100 Hz, absolute, as the real-time pacer) and counts them the simulator's way (a wake-up
+#: that comes a whole period or more late misses every frame it skipped).  It runs beside the nodes for
+#: the whole soak, under the same scheduling, so a VM that stalls all its processes at once shows here too.
+REFERENCE_SLEEPER = r"""
+import json, os, signal, sys, time
+period = 1.0 / float(sys.argv[1])
+if int(sys.argv[2]) > 0:   # SCHED_FIFO as the nodes (--realtime-priority)
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(int(sys.argv[2])))
+    except OSError:
+        pass
+stop = []
+signal.signal(signal.SIGINT, lambda *a: stop.append(1))
+signal.signal(signal.SIGTERM, lambda *a: stop.append(1))
+start = time.monotonic()
+done = ticks = missed = 0
+late = []
+while not stop:
+    deadline = start + (done + 1) * period
+    time.sleep(max(0.0, deadline - time.monotonic()))
+    now = time.monotonic()
+    due = int((now - start) / period + 1e-9)
+    if due <= done:
+        continue
+    ticks += 1
+    missed += due - done - 1
+    late.append(now - deadline)
+    done = due
+late.sort()
+p99 = late[int(0.99 * (len(late) - 1))] if late else 0.0
+print(json.dumps({"ticks": ticks, "missed": missed, "late_p99_ms": p99 * 1e3,
+                  "late_max_ms": (late[-1] if late else 0.0) * 1e3}), flush=True)
+"""
+
+
+def _stop_reference(proc):
+    """Stop the reference sleeper; its figures (dict), or None when it printed none."""
+    import json
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGINT)
+    try:
+        out, _ = proc.communicate(timeout=10.0)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        out, _ = proc.communicate()
+    try:
+        return json.loads(out.strip().splitlines()[-1])
+    except (ValueError, IndexError):
+        return None
+
+
 def _median3(values):
     return statistics.median(values) if values else float("nan")
 
@@ -172,7 +227,7 @@ def run(args):
     if not args.no_logger:
         suite.append(("analysis", ["-p", f"bag:={work / 'soak_bag'}"]))
     procs = []
-    monitor = None
+    monitor = reference = None
     code = 0
     stop = threading.Event()
     interrupted = []
@@ -186,6 +241,9 @@ def run(args):
             if args.realtime_priority and exe != "analysis":
                 ros_args = [*ros_args, "-p", f"realtime_priority:={args.realtime_priority}"]
             procs.append((exe, *_start(exe, ros_args, env, work)))
+        reference = subprocess.Popen([sys.executable, "-c", REFERENCE_SLEEPER, "100",
+                                      str(args.realtime_priority)], stdout=subprocess.PIPE,
+                                     text=True, start_new_session=True)
         monitor = TickMonitor(env)
         samples = {exe: [] for exe, _, _ in procs}
         t0 = time.monotonic()
@@ -209,6 +267,8 @@ def run(args):
                       flush=True)
                 next_report += 60.0
         timing = dict(monitor.values)
+        reference_figures = _stop_reference(reference)
+        reference = None
         if interrupted:
             print(f"SOAK interrupted by {interrupted[0]} after {(time.monotonic() - t0) / 60:.1f} min: figures so far")
             code = 2
@@ -238,11 +298,20 @@ def run(args):
                   f"limit={args.max_missed_fraction:g} overruns={timing.get('overruns', '?')} "
                   f"latency_p99_ms={timing.get('latency_p99_ms', '?')} latency_max_ms={timing.get('latency_max_ms', '?')} "
                   f"compute_p99_ms={timing.get('compute_p99_ms', '?')} {'ok' if ok else 'FAIL'}")
+            if reference_figures:
+                r = reference_figures
+                rframes = r["ticks"] + r["missed"]
+                print(f"SOAK reference_sleeper ticks={r['ticks']} missed={r['missed']} "
+                      f"missed_fraction={(r['missed'] / rframes if rframes else 0.0):.2e} "
+                      f"late_p99_ms={r['late_p99_ms']:.3f} late_max_ms={r['late_max_ms']:.3f} "
+                      f"(a process that only wakes at the same 100 Hz deadlines: the machine's share)")
             expected = int(duration_s * 100)
             print(f"SOAK expected_ticks~{expected} (100 Hz x {duration_s:.0f} s)")
     finally:
         for sig, handler in previous.items():
             signal.signal(sig, handler)
+        if reference is not None:
+            _stop_reference(reference)
         if monitor is not None:
             monitor.close()
         for exe, proc, log in procs:

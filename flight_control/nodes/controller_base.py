@@ -214,7 +214,7 @@ class ControllerNode(Node):
                                f"{self.gains_file}, setpoints: {', '.join(s.topic for s in self.SETPOINTS) or 'none'}")
 
     def fast_subscriptions(self):
-        """The per-frame subscriptions, setpoints first (see :func:`flight_sim.nodes.ros_convert.spin_fast`)."""
+        """The per-frame subscriptions, setpoints first (see :func:`flight_sim.nodes.spin.spin_fast`)."""
         return tuple(self._fast)
 
     # ------------------------------------------------------------------ hooks

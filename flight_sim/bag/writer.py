@@ -64,6 +64,7 @@ from flight_sim.bag import schema as schema_mod
 ROS_DISTRO = "jazzy"
 METADATA_VERSION = 9
 _COMPRESSION = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4, "none": CompressionType.NONE}
+_YAML_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)   # libyaml when PyYAML was built with it
 
 
 class BagWriteError(OSError):
@@ -499,7 +500,8 @@ class BagWriter:
 
     def _metadata_text(self, inner=False):
         data = self._metadata() if inner else {"rosbag2_bagfile_information": self._metadata()}
-        return yaml.safe_dump(data, sort_keys=False, default_flow_style=False)
+        # libyaml's emitter (same text as the pure-Python SafeDumper, ~5x faster: this runs at every flush)
+        return yaml.dump(data, Dumper=_YAML_DUMPER, sort_keys=False, default_flow_style=False)
 
     def _write_metadata(self):
         tmp = self.path / ".metadata.yaml.tmp"

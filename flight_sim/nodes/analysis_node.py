@@ -61,6 +61,7 @@ A bad request (no vehicle, unknown trim spec, trim not converged) answers ``succ
 reason.
 """
 import importlib
+import os
 import struct
 import sys
 import time
@@ -83,6 +84,7 @@ from flight_sim.bag.schema import DURATION_INFINITE_NS, QosProfile, SchemaError
 from flight_sim.bag.simclock import SimClockStamper
 from flight_sim.bag.writer import BagWriteError, BagWriter, WriterOptions
 from flight_sim.nodes.node_shutdown import construct_node, init_ros, stop_signal_handling
+from flight_sim.nodes.spin import spin_fast
 
 # rosgraph_msgs/Clock in CDR, little endian, after the 4-byte encapsulation header: int32 sec, uint32 nanosec.
 _CLOCK_CDR = struct.Struct("<iI")
@@ -134,6 +136,7 @@ class AnalysisNode(Node):
 
     def __init__(self, **kwargs):
         super().__init__("analysis", **kwargs)
+        self._fast_subs = ()
         p = self.declare_parameter
         self.record = p("record", True).value
         bag = p("bag", "").value or f"flight_{datetime.now().strftime('%Y%m%d_%H%M%S')}"
@@ -172,7 +175,7 @@ class AnalysisNode(Node):
         if self.use_sim_time:
             # our own /clock subscription, created before any recording subscription so that the
             # executor serves it first when both are ready
-            self.create_subscription(ClockMsg, "/clock", self._on_clock, 100)
+            self._clock_sub = self.create_subscription(ClockMsg, "/clock", self._on_clock, 100)
         self.subs = {}
         self.received = 0
         self._last_state = None
@@ -201,6 +204,14 @@ class AnalysisNode(Node):
         self._subscribe_state()
 
     # -- recording ------------------------------------------------------------------------------
+    def fast_subscriptions(self):
+        """Every subscription of the node in creation order (our own ``/clock`` first), for
+        :func:`flight_sim.nodes.spin.spin_fast`: the same tuple until discovery adds one."""
+        subs = tuple(self.subscriptions)
+        if subs != self._fast_subs:
+            self._fast_subs = subs
+        return self._fast_subs
+
     def _wanted(self, topic):
         if topic in self.excluded:
             return False
@@ -391,8 +402,15 @@ def main(args=None):
         # SingleThreadedExecutor: rclpy's EventsExecutor cannot hand MessageInfo to raw callbacks
         executor = SingleThreadedExecutor()
         executor.add_node(node)
-        while rclpy.ok() and not (node.error is not None and node.record):
-            executor.spin_once(timeout_sec=0.2)
+        def write_failed():
+            return node.error is not None and node.record
+        if os.environ.get("FLIGHT_STACK_FAST_SPIN", "1") == "0":   # rclpy's executor alone, as the other nodes
+            while rclpy.ok() and not write_failed():
+                executor.spin_once(timeout_sec=0.2)
+        elif not write_failed():
+            # the subscriptions on a short wait set, each ready one drained; timers and services every 20 ms
+            # (rclpy's executor alone: ~0.7 ms of CPU per sample, 0.8 of a core for the 747 soak's 1,100/s)
+            spin_fast(node, executor, node.fast_subscriptions, drain=True, stop=write_failed)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except ValueError as exc:

@@ -15,6 +15,7 @@ import numpy as np
 
 from flight_sim import frames, rigid_body
 from flight_sim.nodes.node_shutdown import construct_node, init_ros, stop_signal_handling
+from flight_sim.nodes.spin import spin_fast
 from flight_sim.simulation import NS_PER_S
 
 ODOM_FRAME = "odom"
@@ -311,101 +312,3 @@ def run_node(factory, args=None, name="node"):
                 pass
         rclpy.try_shutdown()
     return code
-
-
-#: How often :func:`spin_fast` serves everything else of the node (services, timers) [s].
-SLOW_PATH_PERIOD_S = 0.02
-#: Callbacks of the slow path run per pass at most.
-SLOW_PATH_CALLBACKS = 2
-#: With a pacer, the slow path is not started when the next deadline is closer than this [s].
-SLOW_PATH_GUARD_S = 0.0015
-
-
-def spin_fast(node, executor, subscriptions, slow_period_s=SLOW_PATH_PERIOD_S, pacer=None):
-    """Spin ``node`` with a short wait set for its per-frame ``subscriptions`` (in this order of service).
-
-    rclpy's executor rebuilds its wait set with *every* entity of the node (parameter services, QoS event
-    handlers, timers) on each wake-up: ~0.9 ms per frame in a controller (profile in docs/topics.md).
-    Here the hot path waits on the given subscriptions plus the SIGINT guard condition only, takes and
-    handles every ready message in list order (setpoints before state, so a controller sees a setpoint
-    published before the state that follows it), and every ``slow_period_s`` runs one non-blocking pass
-    of the normal executor for services, parameter requests and timers (they are served within that
-    period).  Ends when the context shuts down (SIGINT/SIGTERM).  Uses rclpy's WaitSet binding exactly as
-    ``rclpy.wait_for_message`` does.
-
-    ``pacer`` (optional) drives a fixed-rate loop from absolute deadlines instead of an rclpy timer:
-    ``pacer.next_deadline_s()`` is the monotonic time [s] of the next tick and ``pacer.tick()`` runs it.
-    The wait ends at the deadline at the latest (subscriptions are served while waiting), so a tick is
-    late only by the wake-up latency of the OS, never by a wait-set rebuild.  The slow path then runs only
-    in the second half of a period (after the commands answering the last tick have been served, so it
-    never delays them) and is skipped while a deadline is less than :data:`SLOW_PATH_GUARD_S` away.
-
-    Meant to run once, for the rest of a node's life: on return rclpy's signal handling of the process has
-    been stopped (:func:`stop_signal_handling`, before the SIGINT guard condition is destroyed).
-    """
-    import contextlib
-    import time
-
-    from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
-    from rclpy.signals import SignalHandlerGuardCondition
-
-    ctx = node.context
-    subs = list(subscriptions)
-    sigint = SignalHandlerGuardCondition(context=ctx)
-    timeout_ns = int(slow_period_s * 1e9)
-    next_slow = time.monotonic()
-    try:
-        # Hold the context and every entity "in use" for the whole loop, as rclpy's executor does around
-        # each wait: a SIGINT shuts the context down but cannot destroy what a pending wait refers to.
-        with contextlib.ExitStack() as hold:
-            hold.enter_context(ctx.handle)
-            hold.enter_context(sigint.handle)
-            for sub in subs:
-                hold.enter_context(sub.handle)
-            wait_set = _rclpy.WaitSet(len(subs), 1, 0, 0, 0, 0, ctx.handle)
-            hold.callback(wait_set.destroy_when_not_in_use)
-            deadline = pacer.next_deadline_s() if pacer is not None else None
-            last_tick = time.monotonic()
-            while ctx.ok():
-                wait_set.clear_entities()
-                for sub in subs:
-                    wait_set.add_subscription(sub.handle)
-                wait_set.add_guard_condition(sigint.handle)
-                if pacer is None:
-                    wait_set.wait(timeout_ns)
-                else:
-                    # the slow path may start from mid-period on, and not within the guard before the deadline
-                    span = deadline - last_tick
-                    slow_at = max(next_slow, last_tick + 0.5 * span)
-                    if slow_at > deadline - min(SLOW_PATH_GUARD_S, 0.25 * span):
-                        slow_at = deadline  # not in this period
-                    wait_set.wait(max(0, int((min(deadline, slow_at) - time.monotonic()) * 1e9)))
-                if sigint.handle.pointer in wait_set.get_ready_entities("guard_condition"):
-                    break
-                ready = wait_set.get_ready_entities("subscription")
-                if ready:
-                    for sub in subs:
-                        if sub.handle.pointer in ready:
-                            info = sub.handle.take_message(sub.msg_type, sub.raw)
-                            if info is not None:
-                                sub.callback(info[0])
-                now = time.monotonic()
-                if pacer is not None:
-                    if now >= deadline:
-                        pacer.tick()
-                        last_tick = now
-                        deadline = pacer.next_deadline_s()
-                        continue
-                    if now < slow_at:
-                        continue
-                if now >= next_slow and ctx.ok():
-                    next_slow = now + slow_period_s
-                    # several passes: spin_once runs one ready callback, and e.g. /clock (use_sim_time)
-                    # may always be ready; the executor yields every entity of one wait before waiting again
-                    for _ in range(SLOW_PATH_CALLBACKS):
-                        executor.spin_once(timeout_sec=0.0)
-                    if pacer is not None:
-                        deadline = pacer.next_deadline_s()  # a service (reset) may have restarted the clock
-    finally:
-        stop_signal_handling()   # joins rclpy's signal thread: it may still be triggering ``sigint``
-        sigint.destroy()

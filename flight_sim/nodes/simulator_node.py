@@ -144,14 +144,14 @@ class SimulatorNode(Node):
 
     def fast_subscriptions(self):
         """Lockstep with participants and real time: serve ``actuator_cmd`` on the short wait set of
-        :func:`flight_sim.nodes.ros_convert.spin_fast` (timers and services every 20 ms; real time paced by
+        :func:`flight_sim.nodes.spin.spin_fast` (timers and services every 20 ms; real time paced by
         :meth:`fast_pacer`).  Free run keeps the normal executor (its timer is the clock)."""
         if self.sim.mode == "realtime" or self.sim.barrier.participants:
             return (self.sub_cmd,)
         return ()
 
     def fast_pacer(self):
-        """Real time on the fast path: the frame loop is paced by :func:`~flight_sim.nodes.ros_convert.spin_fast`
+        """Real time on the fast path: the frame loop is paced by :func:`~flight_sim.nodes.spin.spin_fast`
         from absolute deadlines (``t_start + k * frame``, monotonic clock) instead of the rclpy timer, which
         is cancelled here; None in lockstep (no pacing: the answers drive it)."""
         if self.sim.mode != "realtime":
@@ -557,7 +557,7 @@ class SimulatorNode(Node):
 
 
 class _RealtimePacer:
-    """Deadlines of the real-time frame loop for :func:`flight_sim.nodes.ros_convert.spin_fast`."""
+    """Deadlines of the real-time frame loop for :func:`flight_sim.nodes.spin.spin_fast`."""
 
     def __init__(self, node):
         self.node = node
