@@ -171,8 +171,8 @@ period = 1.0 / float(sys.argv[1])
 if int(sys.argv[2]) > 0:   # SCHED_FIFO as the nodes (--realtime-priority)
     try:
         os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(int(sys.argv[2])))
-    except OSError:
-        pass
+    except OSError as exc:   # the nodes warn and run normally too
+        print(f"reference sleeper: SCHED_FIFO refused ({exc}), normal scheduling", file=sys.stderr)
 stop = []
 signal.signal(signal.SIGINT, lambda *a: stop.append(1))
 signal.signal(signal.SIGTERM, lambda *a: stop.append(1))
