@@ -173,9 +173,9 @@ class AnalysisNode(Node):
         # expiry stamps with a stale clock when the recorder's /clock queue lags under load)
         self.stamper = SimClockStamper(max_hold_ns=2**62 if self.deterministic else int(0.5e9))
         if self.use_sim_time:
-            # our own /clock subscription, created before any recording subscription so that the
-            # executor serves it first when both are ready
-            self._clock_sub = self.create_subscription(ClockMsg, "/clock", self._on_clock, 100)
+            # our own /clock subscription, created before any recording subscription so that it is
+            # served first when both are ready (spin_fast and rclpy's executor go in creation order)
+            self.create_subscription(ClockMsg, "/clock", self._on_clock, 100)
         self.subs = {}
         self.received = 0
         self._last_state = None
