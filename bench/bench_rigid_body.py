@@ -3,7 +3,7 @@
 Ours: :class:`flight_sim.plant.ConstantForcePlant` (constant FRD force and moment plus gravity), one
 Python call per step, as the simulator node does:
 
-* ``rigid_body_steps``: ``plant.step(t, x, dt)``, the compiled whole-step RK4 kernel;
+* ``rigid_body_steps``: ``plant.step(t, x, u, dt)``, the compiled whole-step RK4 kernel;
 * ``rigid_body_steps_generic``: ``integrate.RK4(plant.rhs, 13, plant.post_step).step`` (Python RK4
   driving the compiled derivative), the path a plant with a Python force model takes.
 
@@ -45,12 +45,13 @@ def ours_kernel_steps_per_second():
     plant, x = _plant_and_state()
     n = int(round(DURATION_S / DT_S))
     step = plant.step
-    step(0.0, x, DT_S)  # compile / load from cache outside the timing
+    u = np.zeros(0)
+    step(0.0, x, u, DT_S)  # compile / load from cache outside the timing
     best = 0.0
     for _ in range(REPEATS):
         t, t0 = 0.0, time.perf_counter()
         for _ in range(n):
-            step(t, x, DT_S)
+            step(t, x, u, DT_S)
             t += DT_S
         best = max(best, n / (time.perf_counter() - t0))
     return best

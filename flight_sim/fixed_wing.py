@@ -51,13 +51,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from flight_sim import _kernels, frames, propulsion as propulsion_module, rigid_body
+from flight_sim import _kernels, frames, propulsion as propulsion_module, rigid_body, trim as trim_module
 from flight_sim.aero import coefficient_model, stability_derivative_model as sdm
 from flight_sim.aero.base import CONTROL_NAMES, CONTROL_UNITS, THROTTLE, AirData
 from flight_sim.atmosphere import us76
 from flight_sim.config import ConfigError
 from flight_sim.integrate import RK4
 from flight_sim.constants import G0
+from flight_sim.initial_condition import checked_state
+from flight_sim.limits import box_limits
+from flight_sim.outputs import FlightOutputs, flight_outputs
+from flight_sim.plant import specific_force_from_rhs
 
 #: Atmosphere table: altitude start [m], step [m], number of points.
 ATM_H0_M = -1000.0
@@ -358,6 +362,7 @@ class FixedWingPlant:
     STATE_UNITS = rigid_body.STATE_UNITS
     INPUT_NAMES = CONTROL_NAMES
     INPUT_UNITS = CONTROL_UNITS
+    N_STATES = rigid_body.N_STATES
 
     def __init__(self, *, name, mass_props, aero, propulsion, actuators, validity=None, g_mps2=G0,
                  density_override_kgpm3=None, wind_ned_mps=(0.0, 0.0, 0.0), nominal=None, source=""):
@@ -395,6 +400,7 @@ class FixedWingPlant:
             self._work = _kernels.rk4_work(13)
         self._stepper = None
         self._air = AirData(np.zeros(3), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        self._xdot = np.empty(13)
 
     # -------------------------------------------------------------- construction helpers
     def _build_params(self):
@@ -429,12 +435,11 @@ class FixedWingPlant:
                               g_mps2=self.g, density_override_kgpm3=density_kgpm3, wind_ned_mps=self._wind,
                               nominal=self.nominal, source=self.source)
 
-    @property
-    def wind_ned_mps(self):
-        """Steady wind [m/s] NED (a copy)."""
+    def wind_ned_mps(self, t=0.0):
+        """Steady wind [m/s] NED (a copy; the same at every sim time ``t`` [s])."""
         return self._wind.copy()
 
-    def set_wind_ned(self, wind_ned_mps):
+    def set_wind_ned_mps(self, wind_ned_mps):
         """Change the steady wind [m/s] NED in place (cheap; for gust/wind scenarios)."""
         wind = np.asarray(wind_ned_mps, dtype=float)
         if wind.shape != (3,) or not np.all(np.isfinite(wind)):
@@ -583,12 +588,61 @@ class FixedWingPlant:
             moment = moment + dm * alpha_dot
         return force, moment, alpha_dot
 
-    def channel_limits(self, neutral):
-        """Position limits as :class:`flight_sim.simulation.ChannelLimits` (neutral = trim inputs (4,))."""
-        from flight_sim.simulation import ChannelLimits
+    # -------------------------------------------------------------- plant protocol: environment, outputs
+    @property
+    def g_mps2(self):
+        """Gravity [m/s²] along +z_ned (the vehicle file's ``g_mps2``)."""
+        return self.g
 
+    def flight_outputs(self, t, x):
+        """:class:`flight_sim.outputs.FlightOutputs` of ``x``: attitude, γ, χ from the state; V_a, α, β,
+        Mach and q̄ the plant's own (:meth:`air_data`: its atmosphere table, density override and wind)."""
+        out = flight_outputs(x, self._wind)
+        air = self.air_data(x)
+        return FlightOutputs(out.roll_rad, out.pitch_rad, out.yaw_rad, float(air.airspeed_mps), float(air.alpha_rad),
+                             float(air.beta_rad), float(air.mach), float(air.qbar_pa), out.altitude_m,
+                             out.gamma_rad, out.chi_rad)
+
+    def specific_force_frd_mps2(self, t, x, u):
+        """Specific force in FRD [m/s²] at (t, x, u) (from :meth:`rhs`, α̇ terms included)."""
+        return specific_force_from_rhs(self, t, x, u, self._xdot)
+
+    # -------------------------------------------------------------- plant protocol: limits, initial condition
+    def channel_limits(self, neutral):
+        """Position limits of the vehicle file's actuators as :class:`flight_sim.limits.ChannelLimits`
+        (neutral = trim inputs (4,)); the rate limits are :meth:`ActuatorLimits.apply`'s business."""
         a = self.actuators
-        return tuple(ChannelLimits(CONTROL_NAMES[i], a.lower[i], a.upper[i], float(neutral[i])) for i in range(4))
+        return box_limits(CONTROL_NAMES, a.lower, a.upper, neutral)
+
+    def initial_state_and_inputs(self, ic):
+        """``(x0 (13,), u0 (4,))`` for an :class:`~flight_sim.initial_condition.InitialCondition`.
+
+        ``kind == "state"``: the given state, u0 = the nominal trim's controls.  ``kind == "trim"``:
+        :func:`flight_sim.trim.trim` at the requested Mach or airspeed (default: the vehicle file's nominal
+        condition), altitude, bank (steady coordinated turn), γ and heading; x0 at north = east = 0.
+        Raises ValueError naming what is missing, TrimError with the reason when not trimmable.
+        """
+        if ic.kind == "state":
+            return checked_state(self.STATE_NAMES, ic.state), trim_module.trim(self).controls
+        nominal = self.nominal
+        h = ic.altitude_m if not math.isnan(ic.altitude_m) else (math.nan if nominal is None else nominal.altitude_m)
+        if math.isnan(h):
+            raise ValueError("initial.altitude_m is needed: the vehicle file has no nominal condition")
+        kw = dict(gamma_rad=ic.flight_path_rad, heading_rad=ic.heading_rad,
+                  bank_rad=ic.bank_rad if ic.bank_rad != 0.0 else None)
+        if not math.isnan(ic.mach):
+            spec = trim_module.spec_from_mach(self, ic.mach, h, **kw)
+        else:
+            v = ic.airspeed_mps
+            if math.isnan(v) and nominal is not None:
+                v = nominal.airspeed_mps
+            if math.isnan(v):
+                raise ValueError("initial.airspeed_mps or initial.mach is needed: the vehicle file has no nominal condition")
+            spec = trim_module.TrimSpec(airspeed_mps=v, altitude_m=h, **kw)
+        point = trim_module.trim(self, spec)  # raises TrimError with the reason when not trimmable
+        x0 = np.array(point.state, dtype=float)
+        x0[rigid_body.POS_NED] = (0.0, 0.0, -h)
+        return x0, np.asarray(point.controls, dtype=float)
 
     def __repr__(self):
         rho = "US76" if self.density_override_kgpm3 is None else f"rho={self.density_override_kgpm3:g} kg/m^3"

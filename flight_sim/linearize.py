@@ -576,7 +576,7 @@ def seed000_jacobians(plant, s0, controls, step=DEFAULT_STEP, xe_ref=None):
     state (u = V cos α, w = V sin α, pitch attitude γ + α, q, altitude z) → full nonlinear ẋ →
     (V̇ = (u u̇ + w ẇ)/V, γ̇ = θ̇ − α̇, α̇ = (u ẇ − w u̇)/V², q̇, q, −ż_ned); the θ column is zero.
     """
-    wind = getattr(plant, "wind_ned_mps", np.zeros(3))
+    wind = plant.wind_ned_mps(0.0)
     if np.any(wind != 0.0):
         raise ValueError("seed-000 longitudinal form assumes still air (the plant has a wind)")
     xe_ref = np.zeros(12) if xe_ref is None else np.array(xe_ref, dtype=float)

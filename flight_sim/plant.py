@@ -1,32 +1,131 @@
-"""The plant interface every vehicle model implements, consumed by the integrator, trim,
-linearization, the simulator node and the benchmarks.
+"""The plant contract every vehicle model implements (:class:`Plant`), and the simplest plant,
+:class:`ConstantForcePlant`.
 
-A plant is an object with:
+Consumers: the simulator (:mod:`flight_sim.simulation`, :mod:`flight_sim.sim_builder`,
+:mod:`flight_sim.run_control`), trim, linearization and the benchmarks.  They call the protocol and
+nothing else: no attribute probing, no type names.  ``test/test_plant_contract.py`` discovers every
+class of the plant core that has ``rhs`` and ``STATE_NAMES`` and checks it against this protocol and
+the same physical invariants.
 
-* ``STATE_NAMES``, ``STATE_UNITS``: tuples naming the flat state vector.  The first 13 entries are
-  always the rigid-body state of :mod:`flight_sim.rigid_body`; a vehicle may append its own states
-  (e.g. rotor speeds).
-* ``INPUT_NAMES``, ``INPUT_UNITS``: tuples naming the input vector ``u`` (e.g. ``elevator`` [rad],
-  ``throttle`` [-] or ``rotor_0`` [rad/s]).
-* ``rhs(t, x, u, out) -> out``: writes ẋ into ``out``; pure in (t, x, u) given the plant's parameters.
-* ``post_step(x)``: in-place fix-up after an integration step (quaternion renormalization).
-* ``initial_state()`` or trim functions in :mod:`flight_sim.trim` produce starting states.
+State layout: a flat float64 ``np.ndarray``; the first 13 entries are always the rigid-body state of
+:mod:`flight_sim.rigid_body` (NED position [m], quaternion [w, x, y, z] of FRD from NED, FRD velocity
+[m/s], FRD body rates [rad/s]); a vehicle may append its own states (e.g. rotor speeds [rad/s]).
 
-Integration: ``flight_sim.integrate.RK4(plant.rhs, len(plant.STATE_NAMES), plant.post_step)``.  A plant
-may also offer a compiled whole-step kernel (see :mod:`flight_sim._kernels`); :class:`ConstantForcePlant`
-does, as :meth:`ConstantForcePlant.step`.
+Frames and units of the hooks: wind is the velocity of the air mass over ground in NED [m/s] (the
+direction the air moves *to*); gravity is a magnitude [m/s²] along +z_ned; time is sim time [s].
 
-:class:`ConstantForcePlant` is the simplest plant: a rigid body under a constant body-axes force and
-moment.  It is used by the benchmark and by tests of the rigid-body core.
+Integration: :meth:`Plant.step` is one classic RK4 step with zero-order hold on ``u`` followed by
+:meth:`Plant.post_step`, the same algorithm as ``flight_sim.integrate.RK4(plant.rhs, plant.N_STATES,
+plant.post_step).step`` and equal to it to round-off (the contract test checks it); a plant with a
+compiled kernel makes it a single compiled call.
 """
+from dataclasses import dataclass
+from typing import ClassVar, Protocol, runtime_checkable
+
 import numpy as np
 
-from flight_sim import _kernels, rigid_body
+from flight_sim import _kernels, frames, rigid_body
 from flight_sim.constants import G0
+from flight_sim.initial_condition import checked_state
+from flight_sim.limits import unbounded_limits
+from flight_sim.outputs import flight_outputs, specific_force_frd_mps2
+
+
+@dataclass(frozen=True)
+class ValidityReport:
+    """Result of :meth:`Plant.check_validity`: ``ok`` and, when not, one text per limit left."""
+
+    ok: bool = True
+    reasons: tuple = ()
+
+
+#: The report of a plant whose model has no validity range (always valid).
+ALWAYS_VALID = ValidityReport()
+
+
+@runtime_checkable
+class Plant(Protocol):
+    """What every plant provides (see the module docstring for frames and units).
+
+    Attributes
+    ----------
+    STATE_NAMES, STATE_UNITS : tuple of str   names and units of the state vector, in order
+    INPUT_NAMES, INPUT_UNITS : tuple of str   names and units of the input vector ``u``, in order
+    N_STATES : int                            ``len(STATE_NAMES)``
+    """
+
+    STATE_NAMES: ClassVar[tuple]
+    STATE_UNITS: ClassVar[tuple]
+    INPUT_NAMES: ClassVar[tuple]
+    INPUT_UNITS: ClassVar[tuple]
+    N_STATES: ClassVar[int]
+
+    # ---------------------------------------------------------------- dynamics
+    def rhs(self, t: float, x: np.ndarray, u: np.ndarray, out: np.ndarray) -> np.ndarray:
+        """Write ẋ (N_STATES,) into ``out`` for time ``t`` [s], state ``x`` and inputs ``u``; return ``out``.
+
+        Pure in (t, x, u) given the plant's parameters, wind and environment."""
+
+    def step(self, t: float, x: np.ndarray, u: np.ndarray, dt: float) -> np.ndarray:
+        """One RK4 step of ``x`` in place from ``t`` to ``t + dt`` [s] with ``u`` held, then
+        :meth:`post_step`; returns ``x``."""
+
+    def post_step(self, x: np.ndarray) -> None:
+        """In-place fix-up after an integration step (quaternion renormalization)."""
+
+    # ---------------------------------------------------------------- environment
+    @property
+    def g_mps2(self) -> float:
+        """Gravity [m/s²] along +z_ned that :meth:`rhs` uses."""
+
+    def wind_ned_mps(self, t: float) -> np.ndarray:
+        """Wind (air mass velocity over ground) in NED [m/s] at sim time ``t`` [s], shape (3,) (a copy)."""
+
+    def set_wind_ned_mps(self, wind_ned_mps) -> None:
+        """Set a steady wind, NED [m/s] (3,).  A plant without a wind model raises ValueError for a
+        non-zero wind."""
+
+    def atmosphere(self, altitude_m: float) -> tuple:
+        """(ρ [kg/m³], a [m/s], p [Pa]) the plant uses at ``altitude_m`` [m]; NaN where it has no model."""
+
+    # ---------------------------------------------------------------- outputs
+    def flight_outputs(self, t: float, x: np.ndarray):
+        """:class:`flight_sim.outputs.FlightOutputs` of state ``x`` at ``t`` [s] (what the simulator
+        publishes on ``aero/*``), with the plant's own wind and air data."""
+
+    def specific_force_frd_mps2(self, t: float, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """Specific force (non-gravity force / mass) in FRD [m/s²] (3,): what an IMU accelerometer at the
+        CG measures."""
+
+    def check_validity(self, x: np.ndarray):
+        """An object with ``ok`` (bool) and ``reasons`` (tuple of str): every limit of the model's data
+        range that ``x`` leaves (:class:`ValidityReport`)."""
+
+    # ---------------------------------------------------------------- limits and initial condition
+    def channel_limits(self, neutral) -> tuple:
+        """One :class:`flight_sim.limits.ChannelLimits` per input (INPUT_NAMES order): the position limits
+        the simulator clips commands to, neutral value ``neutral[i]``."""
+
+    def initial_state_and_inputs(self, ic) -> tuple:
+        """``(x0 (N_STATES,), u0 (len(INPUT_NAMES),))`` for a
+        :class:`flight_sim.initial_condition.InitialCondition`: the trim (fixed wing), hover (quadrotor) or
+        given state, and the neutral inputs that hold it."""
+
+
+def specific_force_from_rhs(plant, t, x, u, scratch=None):
+    """Specific force in FRD [m/s²] from ``plant.rhs`` at (t, x, u) and ``plant.g_mps2``
+    (:func:`flight_sim.outputs.specific_force_frd_mps2`); ``scratch`` (N_STATES,) receives ẋ."""
+    if scratch is None:
+        scratch = np.empty(plant.N_STATES)
+    plant.rhs(t, x, u, scratch)
+    return specific_force_frd_mps2(x, scratch, plant.g_mps2)
 
 
 class ConstantForcePlant:
-    """Rigid body with a constant FRD force [N] and moment [N m] plus gravity; no inputs.
+    """Rigid body with a constant FRD force [N] and moment [N m] plus gravity, in vacuum; no inputs.
+
+    Used by the benchmark and by tests of the rigid-body core.  No atmosphere and no wind model: the
+    airspeed it reports is the speed over ground; Mach and q̄ are NaN.
 
     Parameters
     ----------
@@ -43,6 +142,7 @@ class ConstantForcePlant:
     STATE_UNITS = rigid_body.STATE_UNITS
     INPUT_NAMES = ()
     INPUT_UNITS = ()
+    N_STATES = rigid_body.N_STATES
 
     def __init__(self, mass_props, force_frd=(0.0, 0.0, 0.0), moment_frd=(0.0, 0.0, 0.0), g=G0):
         force = np.array(force_frd, dtype=float)
@@ -62,7 +162,16 @@ class ConstantForcePlant:
                               mass_props.inertia_inv, self.g)
         self._work = _kernels.rk4_work(rigid_body.N_STATES)
         self._no_input = np.zeros(0)
+        self._xdot = np.empty(rigid_body.N_STATES)
 
+    @classmethod
+    def examples(cls):
+        """Instances for the plant contract test (this plant has no vehicle file): a body with the
+        benchmark's asymmetric inertia under a force and moment, and one force-free."""
+        mp = rigid_body.MassProperties(1000.0, rigid_body.inertia_tensor(1000.0, 3000.0, 3500.0, ixz=150.0))
+        return (cls(mp, force_frd=(2000.0, 0.0, -9806.65), moment_frd=(1.0, -2.0, 0.5)), cls(mp))
+
+    # ---------------------------------------------------------------- dynamics
     def rhs(self, t, x, u, out):
         """ẋ of the 13-entry state into ``out`` (``t`` [s] and ``u`` unused)."""
         return _kernels.constant_force_rhs(t, x, self._no_input, self.kernel_params, out)
@@ -71,15 +180,65 @@ class ConstantForcePlant:
         """Renormalize the attitude quaternion in place."""
         rigid_body.normalize_quaternion(x)
 
-    def step(self, t, x, dt):
+    def step(self, t, x, u, dt):
         """One RK4 step of ``x`` (float64, (13,)) in place from t to t + dt [s], compiled; returns x.
 
-        Same algorithm and results as ``integrate.RK4(self.rhs, 13, self.post_step).step`` (to
-        round-off), without per-stage Python overhead.
+        ``u`` is unused (no inputs).  Same algorithm and results as ``integrate.RK4(self.rhs, 13,
+        self.post_step).step`` (to round-off), without per-stage Python overhead.
         """
         return _kernels.rk4_constant_force_step(t, x, self._no_input, self.kernel_params, dt, self._work)
 
-    def run(self, t0, x, dt, n_steps):
-        """``n_steps`` RK4 steps of ``x`` in place from t0 [s] (compiled loop); returns x."""
+    def run(self, t0, x, u, dt, n_steps):
+        """``n_steps`` RK4 steps of ``x`` in place from t0 [s] (compiled loop; ``u`` unused); returns x."""
         return _kernels.rk4_constant_force_run(t0, x, self._no_input, self.kernel_params, dt,
                                                int(n_steps), self._work)
+
+    # ---------------------------------------------------------------- environment
+    @property
+    def g_mps2(self):
+        """Gravity [m/s²] along +z_ned."""
+        return self.g
+
+    def wind_ned_mps(self, t):
+        """Always calm: (0, 0, 0) [m/s] NED (no air)."""
+        return np.zeros(3)
+
+    def set_wind_ned_mps(self, wind_ned_mps):
+        """Accepts only a calm wind: the body is in vacuum (ValueError otherwise)."""
+        wind = np.asarray(wind_ned_mps, dtype=float)
+        if wind.shape != (3,) or np.any(wind != 0.0):
+            raise ValueError(f"{type(self).__name__} does not model wind; set wind_ned_mps to [0, 0, 0] "
+                             f"(got {wind_ned_mps!r})")
+
+    def atmosphere(self, altitude_m):
+        """Vacuum: ρ = 0, a = NaN, p = 0."""
+        return 0.0, float("nan"), 0.0
+
+    # ---------------------------------------------------------------- outputs
+    def flight_outputs(self, t, x):
+        """:class:`flight_sim.outputs.FlightOutputs` in vacuum (airspeed = ground speed, Mach, q̄ NaN)."""
+        return flight_outputs(x)
+
+    def specific_force_frd_mps2(self, t, x, u):
+        """Specific force in FRD [m/s²] (from :meth:`rhs`)."""
+        return specific_force_from_rhs(self, t, x, u, self._xdot)
+
+    def check_validity(self, x):
+        """No data range: always valid."""
+        return ALWAYS_VALID
+
+    # ---------------------------------------------------------------- limits and initial condition
+    def channel_limits(self, neutral):
+        """Unbounded limits of every input (none here; a subclass with inputs inherits this)."""
+        return unbounded_limits(self.INPUT_NAMES, neutral)
+
+    def initial_state_and_inputs(self, ic):
+        """``ic.state`` (kind "state"), or at rest at ``ic.altitude_m`` (default 0) and heading; u0 = zeros."""
+        u0 = np.zeros(len(self.INPUT_NAMES))
+        if ic.kind == "state":
+            return checked_state(self.STATE_NAMES, ic.state), u0
+        x0 = np.zeros(self.N_STATES)
+        h = 0.0 if np.isnan(ic.altitude_m) else ic.altitude_m
+        x0[rigid_body.POS_NED] = (0.0, 0.0, -h)
+        x0[rigid_body.QUAT] = frames.quat_from_euler(0.0, 0.0, ic.heading_rad)
+        return x0, u0

@@ -54,9 +54,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from flight_sim import _kernels, frames, rigid_body
-from flight_sim.config import ConfigError
+from flight_sim.config import ConfigError, ConfigReader, resolve
 from flight_sim.constants import G0
+from flight_sim.initial_condition import checked_state
 from flight_sim.integrate import RK4
+from flight_sim.limits import box_limits
+from flight_sim.outputs import flight_outputs, us76_rho_a, us76_rho_a_p
+from flight_sim.plant import ALWAYS_VALID, specific_force_from_rhs
 
 #: True when the kernels below are numba-compiled (one switch for the project: :mod:`flight_sim._kernels`).
 HAVE_NUMBA = _kernels.HAVE_NUMBA
@@ -398,21 +402,26 @@ class QuadrotorPlant:
     Parameters
     ----------
     params : QuadrotorParams
-    wind : None, array (3,) or callable ``wind(t) -> array (3,)``
+    wind_ned_mps : None, array (3,) or callable ``wind(t) -> array (3,)``
         Wind velocity in NED [m/s] (air mass velocity over ground); None = calm.
+
+    Air data for the published outputs (Mach, q̄) come from US76 at h = −z_ned (NaN outside −5 km .. 86 km);
+    the drag model itself needs no density (ν, μ are dimensional).
     """
 
     STATE_NAMES = STATE_NAMES
     STATE_UNITS = STATE_UNITS
     INPUT_NAMES = INPUT_NAMES
     INPUT_UNITS = INPUT_UNITS
+    N_STATES = N_STATES
 
-    def __init__(self, params, wind=None):
+    def __init__(self, params, wind_ned_mps=None):
         self.params = params
         self._prm = self.kernel_params()
         self._work = np.zeros((5, N_STATES))
         self._rk4 = RK4(self.rhs, N_STATES, self.post_step)
-        self.set_wind(wind)
+        self._xdot = np.empty(N_STATES)
+        self.set_wind_ned_mps(wind_ned_mps)
 
     def kernel_params(self):
         """The parameter vector (N_PARAMS,) of :func:`quad_rhs` / :func:`quad_rk4_step` (P_* layout), calm air."""
@@ -430,7 +439,7 @@ class QuadrotorPlant:
         prm[P_MIX:P_MIX + 16] = p.mixer.ravel()
         return prm
 
-    def set_wind(self, wind):
+    def set_wind_ned_mps(self, wind):
         """Set the wind: None (calm), a constant NED vector [m/s], or ``wind(t) -> (3,)`` [m/s]."""
         if wind is None:
             self._wind_fn = None
@@ -444,8 +453,8 @@ class QuadrotorPlant:
             self._wind_fn = None
             self._prm[P_WIND:P_WIND + 3] = w
 
-    def wind_ned(self, t):
-        """Wind velocity in NED [m/s] at time t [s]."""
+    def wind_ned_mps(self, t):
+        """Wind velocity in NED [m/s] at time t [s] (a copy)."""
         if self._wind_fn is not None:
             return np.asarray(self._wind_fn(t), dtype=float)
         return self._prm[P_WIND:P_WIND + 3].copy()
@@ -481,7 +490,7 @@ class QuadrotorPlant:
         x : array (≥13,)  rigid-body state
         wrench : array (4,)  [Z_c, L_c, M_c, N_c]
         """
-        va = np.asarray(x[7:10], dtype=float) - frames.dcm_frd_from_ned(x[3:7]) @ self.wind_ned(t)
+        va = np.asarray(x[7:10], dtype=float) - frames.dcm_frd_from_ned(x[3:7]) @ self.wind_ned_mps(t)
         omega = np.asarray(x[10:13], dtype=float)
         nu, mu = self.params.drag_nu_kgpm, self.params.drag_mu_kgm2
         force = -nu * np.linalg.norm(va) * va
@@ -512,6 +521,43 @@ class QuadrotorPlant:
     def post_step(self, x):
         """Renormalize the quaternion in place after an integration step."""
         rigid_body.normalize_quaternion(x)
+
+    # ------------------------------------------------------------------------------------------
+    # Plant protocol: environment, outputs, limits, initial condition.
+    @property
+    def g_mps2(self):
+        """Gravity [m/s²] along +z_ned."""
+        return self.params.g_mps2
+
+    def atmosphere(self, altitude_m):
+        """(ρ [kg/m³], a [m/s], p [Pa]) of US76 at ``altitude_m`` [m] (NaN outside −5 km .. 86 km)."""
+        return us76_rho_a_p(altitude_m)
+
+    def flight_outputs(self, t, x):
+        """:class:`flight_sim.outputs.FlightOutputs` of ``x`` with the wind at ``t`` [s] and US76 air data."""
+        return flight_outputs(x, self.wind_ned_mps(t), us76_rho_a)
+
+    def specific_force_frd_mps2(self, t, x, u):
+        """Specific force in FRD [m/s²] at (t, x, u) (from :meth:`rhs`): rotor thrust and drag over m."""
+        return specific_force_from_rhs(self, t, x, u, self._xdot)
+
+    def check_validity(self, x):
+        """The quadrotor model has no data range: always valid (ground contact is the simulator's rule)."""
+        return ALWAYS_VALID
+
+    def channel_limits(self, neutral):
+        """Rotor speed commands limited to [omega_min_radps, omega_max_radps] [rad/s], neutral ``neutral``."""
+        p = self.params
+        return box_limits(INPUT_NAMES, (p.omega_min_radps,) * N_ROTORS, (p.omega_max_radps,) * N_ROTORS, neutral)
+
+    def initial_state_and_inputs(self, ic):
+        """``(x0 (17,), u0 (4,))``: hover at ``ic.altitude_m`` (default 0) and heading, rotors at the hover
+        speed (``kind == "trim"``), or ``ic.state`` as given; u0 = :meth:`hover_input` in both."""
+        u0 = self.hover_input()
+        if ic.kind == "state":
+            return checked_state(self.STATE_NAMES, ic.state), u0
+        h = 0.0 if math.isnan(ic.altitude_m) else ic.altitude_m
+        return self.initial_state(pos_ned_m=(0.0, 0.0, -h), euler_rad=(0.0, 0.0, ic.heading_rad)), u0
 
 
 # ----------------------------------------------------------------------------------------------
@@ -589,9 +635,7 @@ def load(reader):
 
 def load_params(name_or_path):
     """:class:`QuadrotorParams` of a quadrotor vehicle file (stem under config/vehicles or a path)."""
-    from flight_sim.vehicle import load_vehicle
-
-    plant = load_vehicle(name_or_path)
-    if not isinstance(plant, QuadrotorPlant):
+    reader = ConfigReader.from_file(resolve(name_or_path, "vehicles"))
+    if reader.string("type") != "quadrotor":
         raise ConfigError(name_or_path, "type", "is not a quadrotor vehicle file")
-    return plant.params
+    return load(reader).params

@@ -193,7 +193,7 @@ def _build_state(plant, spec, alpha, beta, phi, theta, omega):
     xe[5] = spec.heading_rad
     ca, sa, cb, sb = math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta)
     v_air = np.array([v * ca * cb, v * sb, v * sa * cb])
-    wind = getattr(plant, "wind_ned_mps", np.zeros(3))
+    wind = plant.wind_ned_mps(0.0)
     dcm = frames.dcm_frd_from_ned_euler(phi, theta, spec.heading_rad)
     xe[6:9] = v_air + dcm @ wind
     xe[9] = -omega * math.sin(theta)
@@ -321,9 +321,7 @@ def solve_trim(plant, spec, *, tol=RESIDUAL_TOL, initial=None):
             z0[names.index(k)] = min(max(float(v), lo[names.index(k)]), hi[names.index(k)])
     xdot = np.empty(len(plant.STATE_NAMES))
     fun = lambda z: _residuals(plant, spec, names, z, xdot)  # noqa: E731
-    where = spec.describe()
-    if hasattr(plant, "atmosphere"):
-        where += f" (Mach {spec.airspeed_mps / plant.atmosphere(spec.altitude_m)[1]:.3f})"
+    where = f"{spec.describe()} (Mach {spec.airspeed_mps / plant.atmosphere(spec.altitude_m)[1]:.3f})"
     try:
         sol = least_squares(fun, z0, bounds=(lo, hi), method="trf", xtol=1e-15, ftol=1e-15, gtol=1e-15,
                             max_nfev=400 * len(names), x_scale=np.maximum(hi - lo, 1e-3) * 0.1)

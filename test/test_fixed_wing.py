@@ -55,7 +55,7 @@ def test_fast_kernel_equals_generic_path(b747):
     """The scalar kernel and the protocol path (AirData + forces_moments_frd + rigid_body.derivatives)
     are two implementations of one model: they must agree to round-off."""
     rng = np.random.default_rng(7)
-    b747.set_wind_ned([3.0, -4.0, 0.5])
+    b747.set_wind_ned_mps([3.0, -4.0, 0.5])
     try:
         for _ in range(20):
             x = _state(V0 * np.array([1.0, 0.0, 0.0]) + rng.normal(0, 10, 3), h=H0 + rng.normal(0, 300),
@@ -65,7 +65,7 @@ def test_fast_kernel_equals_generic_path(b747):
             slow = b747._rhs_generic(x, u, np.empty(13))
             assert np.allclose(fast, slow, rtol=1e-11, atol=1e-11)
     finally:
-        b747.set_wind_ned([0.0, 0.0, 0.0])
+        b747.set_wind_ned_mps([0.0, 0.0, 0.0])
 
 
 def test_alpha_dot_is_solved_exactly(b747):
@@ -103,14 +103,14 @@ def test_air_data_with_steady_wind_is_galilean(b747, level):
     x = np.array(level.state)
     still = b747.rhs(0.0, x, level.controls, np.empty(13))
     wind = np.array([20.0, -15.0, 2.0])
-    b747.set_wind_ned(wind)
+    b747.set_wind_ned_mps(wind)
     try:
         xw = x.copy()
         xw[7:10] += rigid_body.frames.dcm_frd_from_ned(x[3:7]) @ wind
         windy = b747.rhs(0.0, xw, level.controls, np.empty(13))
         air = b747.air_data(xw)
     finally:
-        b747.set_wind_ned([0.0, 0.0, 0.0])
+        b747.set_wind_ned_mps([0.0, 0.0, 0.0])
     assert np.allclose(windy[7:13], still[7:13], atol=1e-9)
     assert air.airspeed_mps == pytest.approx(V0, rel=1e-12)
     assert windy[0:3] == pytest.approx(still[0:3] + wind)

@@ -237,12 +237,11 @@ VEHICLES = ["x500", "b747_cruise"]
 
 
 def _limits(vehicle):
-    """(lo, hi) per channel from the vehicle file, as the simulator applies them (flight_sim.simulation)."""
-    from flight_sim import simulation
+    """(lo, hi) per channel from the vehicle file, as the simulator applies them (plant.channel_limits)."""
     from flight_sim.vehicle import load_vehicle
     plant = load_vehicle(vehicle)
     u0 = np.zeros(len(plant.INPUT_NAMES))
-    return {c.name: (c.min_value, c.max_value) for c in simulation.plant_limits(plant, u0)}
+    return {c.name: (c.min_value, c.max_value) for c in plant.channel_limits(u0)}
 
 
 class Pilot:

@@ -98,7 +98,7 @@ def test_drag_force_and_moment_formulas():
     np.testing.assert_allclose(force, -p.drag_nu_kgpm * 5.0 * np.array([3.0, -4.0, 0.0]), rtol=1e-14)
     np.testing.assert_allclose(moment, -p.drag_mu_kgm2 * 2.0 * np.array([0.0, 2.0, 0.0]), rtol=1e-14)
     # Moving with the air mass: no drag.
-    plant_w = quadrotor.QuadrotorPlant(p, wind=(3.0, -4.0, 0.0))
+    plant_w = quadrotor.QuadrotorPlant(p, wind_ned_mps=(3.0, -4.0, 0.0))
     force_w, _ = plant_w.forces_moments(0.0, x, np.zeros(4))
     np.testing.assert_allclose(force_w, 0.0, atol=1e-15)
     xdot = plant_w.rhs(0.0, x, plant_w.hover_input(), np.empty(17))

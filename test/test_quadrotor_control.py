@@ -227,7 +227,7 @@ def test_steady_wind_offset_matches_static_balance(minidrone):
     plant0, _, rep = minidrone
     p = plant0.params
     wind = 2.0
-    plant = type(plant0)(p, wind=(0.0, wind, 0.0))
+    plant = type(plant0)(p, wind_ned_mps=(0.0, wind, 0.0))
     ctl = fq.QuadrotorController(p, rep.gains)
     t, xs, _ = simulate(plant, ctl, plant.initial_state(), fq.QuadSetpoint((0.0, 0.0, 0.0)), 60.0, 0.01)
     force = p.drag_nu_kgpm * wind ** 2  # seed: D = ν V_a²
@@ -248,7 +248,7 @@ def test_wind_gust_rejection_is_bounded(minidrone):
         v = 0.5 * peak * (1.0 - math.cos(2.0 * math.pi * s / length)) if 0.0 <= s <= length else 0.0
         return (0.0, v, 0.0)
 
-    plant = type(plant0)(p, wind=gust)
+    plant = type(plant0)(p, wind_ned_mps=gust)
     ctl = fq.QuadrotorController(p, rep.gains)
     t, xs, _ = simulate(plant, ctl, plant.initial_state(), fq.QuadSetpoint((0.0, 0.0, 0.0)), 40.0, 0.005)
     k0, _, k2, _ = rep.gains.k_lat

@@ -199,10 +199,10 @@ def test_constant_force_plant_step_matches_generic_rk4():
     stepper = RK4(plant.rhs, 13, plant.post_step)
     for k in range(200):
         stepper.step(k * 0.01, xa, np.zeros(0), 0.01)
-        plant.step(k * 0.01, xb, 0.01)
+        plant.step(k * 0.01, xb, np.zeros(0), 0.01)
     assert np.allclose(xa, xb, rtol=1e-12, atol=1e-12)
     xc = x0.copy()
-    plant.run(0.0, xc, 0.01, 200)
+    plant.run(0.0, xc, np.zeros(0), 0.01, 200)
     assert np.allclose(xc, xb, rtol=1e-12, atol=1e-12)
     with pytest.raises(ValueError, match="force_frd"):
         ConstantForcePlant(ASYMMETRIC, force_frd=(1.0, 2.0))

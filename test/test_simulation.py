@@ -4,7 +4,7 @@ References: analytic kinematics (free fall z = ½ g t², exact for RK4 on a quad
 α, β (seed 001, "Aerodynamic angles": α = atan2(w, u), β = asin(v / V)), hover equilibrium (specific
 force = −g along z_frd), the Etkin 747 flight condition (u0 = 774 ft/s = 235.9 m/s at 40,000 ft =
 12,192 m, ../shared/reference/b747_etkin.yaml), and the lockstep / failsafe rules stated in the module
-docstring of flight_sim.simulation and in docs/topics.md.
+docstring of flight_sim.simulation and in docs/topics.md (run rules: flight_sim.run_control).
 """
 import math
 
@@ -12,9 +12,18 @@ import numpy as np
 import pytest
 
 from flight_sim import rigid_body
-from flight_sim import simulation as S
+from flight_sim.commands import ACCEPTED, FUTURE, NOT_FINITE, STALE, UNKNOWN_CHANNEL
 from flight_sim.constants import G0
+from flight_sim.initial_condition import InitialCondition
+from flight_sim.integrate import RK4
+from flight_sim.limits import ChannelLimits
+from flight_sim.lockstep import parse_participants
+from flight_sim.outputs import flight_outputs
 from flight_sim.plant import ConstantForcePlant
+from flight_sim.sim_builder import build_simulation
+from flight_sim.simulation import Simulation
+from flight_sim.simulator_settings import SimulatorSettings
+from flight_sim.timing import RollingStats
 
 
 class TwoInputPlant(ConstantForcePlant):
@@ -25,6 +34,10 @@ class TwoInputPlant(ConstantForcePlant):
 
     def rhs(self, t, x, u, out):
         return rigid_body.derivatives(x, (u[0], 0.0, 0.0), (0.0, 0.0, u[1]), self.mass_props, self.g, out)
+
+    def step(self, t, x, u, dt):
+        # the parent's compiled step integrates its constant force; this plant's force is the input
+        return RK4(self.rhs, 13, self.post_step).step(t, x, u, dt)
 
 
 def _plant(g=G0):
@@ -38,12 +51,12 @@ def _x0():
 
 
 def _sim(**kw):
-    limits = [S.ChannelLimits("thrust", -10.0, 10.0, 1.0), S.ChannelLimits("yaw", -1.0, 1.0, 0.0)]
-    return S.Simulation(_plant(), _x0(), limits=limits, **kw)
+    limits = [ChannelLimits("thrust", -10.0, 10.0, 1.0), ChannelLimits("yaw", -1.0, 1.0, 0.0)]
+    return Simulation(_plant(), _x0(), limits=limits, **kw)
 
 
 def test_free_fall_matches_half_g_t_squared():
-    sim = S.Simulation(ConstantForcePlant(rigid_body.MassProperties(1.0, np.eye(3))), _x0(), rate_hz=100.0)
+    sim = Simulation(ConstantForcePlant(rigid_body.MassProperties(1.0, np.eye(3))), _x0(), rate_hz=100.0)
     for _ in range(100):
         sim.step()
     assert sim.t_ns == 1_000_000_000  # integer ns: exact after 100 steps of 10 ms
@@ -56,7 +69,7 @@ def test_free_fall_matches_half_g_t_squared():
 def test_commands_are_held_and_clipped_to_limits():
     sim = _sim(mode="lockstep")
     assert sim.u_applied.tolist() == [1.0, 0.0]          # neutral before any command
-    assert sim.command("ctl", ["thrust"], [50.0], 0) == S.ACCEPTED
+    assert sim.command("ctl", ["thrust"], [50.0], 0) == ACCEPTED
     sim.advance_frame()
     assert sim.u_applied.tolist() == [10.0, 0.0]         # clipped to max, other channel untouched
     # ẋ = F/m = 10 N / 2 kg over 10 ms (force constant along x_frd, no rotation): u = 0.05 m/s
@@ -65,31 +78,31 @@ def test_commands_are_held_and_clipped_to_limits():
 
 def test_bad_commands_change_nothing():
     sim = _sim()
-    assert sim.command("ctl", ["nozzle"], [1.0], 0) == S.UNKNOWN_CHANNEL
-    assert sim.command("ctl", ["thrust", "yaw"], [1.0], 0) == S.UNKNOWN_CHANNEL   # length mismatch
-    assert sim.command("ctl", ["thrust"], [math.nan], 0) == S.NOT_FINITE
-    assert sim.command("ctl", ["thrust", "yaw"], [2.0, math.inf], 0) == S.NOT_FINITE
+    assert sim.command("ctl", ["nozzle"], [1.0], 0) == UNKNOWN_CHANNEL
+    assert sim.command("ctl", ["thrust", "yaw"], [1.0], 0) == UNKNOWN_CHANNEL   # length mismatch
+    assert sim.command("ctl", ["thrust"], [math.nan], 0) == NOT_FINITE
+    assert sim.command("ctl", ["thrust", "yaw"], [2.0, math.inf], 0) == NOT_FINITE
     assert [c.stamp_ns for c in sim.channels] == [-1, -1]
-    assert sim.rejections[("ctl", S.UNKNOWN_CHANNEL)] == 2
-    assert sim.rejections[("ctl", S.NOT_FINITE)] == 2
+    assert sim.rejections[("ctl", UNKNOWN_CHANNEL)] == 2
+    assert sim.rejections[("ctl", NOT_FINITE)] == 2
 
 
 def test_lockstep_stale_and_future_stamps():
-    sim = _sim(participants=S.parse_participants(["a"], 10_000_000))
+    sim = _sim(participants=parse_participants(["a"], 10_000_000))
     sim.command("a", [], [], 0)
     sim.advance_frame()                                    # now t = 10 ms
-    assert sim.command("a", ["thrust"], [3.0], 0) == S.STALE        # answer to the previous frame
-    assert sim.command("a", ["thrust"], [3.0], 20_000_000) == S.FUTURE  # protocol error
+    assert sim.command("a", ["thrust"], [3.0], 0) == STALE        # answer to the previous frame
+    assert sim.command("a", ["thrust"], [3.0], 20_000_000) == FUTURE  # protocol error
     assert sim.barrier.protocol_errors == {"a": 1}
     assert not sim.can_advance()
     assert sim.channels[0].stamp_ns == -1                  # neither was applied
-    assert sim.command("a", ["thrust"], [3.0], 10_000_000) == S.ACCEPTED
+    assert sim.command("a", ["thrust"], [3.0], 10_000_000) == ACCEPTED
     assert sim.can_advance()
 
 
 def test_barrier_waits_for_every_due_participant_with_decimation():
     frame = 10_000_000
-    parts = S.parse_participants(["fast", "slow@50"], frame)   # slow: every 2nd frame (20 ms)
+    parts = parse_participants(["fast", "slow@50"], frame)   # slow: every 2nd frame (20 ms)
     assert parts[1].every_frames == 2
     sim = _sim(participants=parts)
     assert sim.barrier.waiting == ("fast", "slow")
@@ -106,16 +119,16 @@ def test_barrier_waits_for_every_due_participant_with_decimation():
 
 def test_participant_period_must_be_whole_frames():
     with pytest.raises(ValueError, match="whole multiple"):
-        S.parse_participants(["x@30"], 10_000_000)          # 33.3 ms is not a multiple of 10 ms
+        parse_participants(["x@30"], 10_000_000)          # 33.3 ms is not a multiple of 10 ms
     with pytest.raises(ValueError, match="listed twice"):
-        S.parse_participants(["x", "x@50"], 10_000_000)
+        parse_participants(["x", "x@50"], 10_000_000)
     with pytest.raises(ValueError, match="not a number"):
-        S.parse_participants(["x@fast"], 10_000_000)
+        parse_participants(["x@fast"], 10_000_000)
 
 
 def test_silent_participant_is_reported_by_name_then_rejoins():
     frame = 10_000_000
-    sim = _sim(participants=S.parse_participants(["pitch", "roll"], frame))
+    sim = _sim(participants=parse_participants(["pitch", "roll"], frame))
     sim.barrier.open(0, 0, wall_s=100.0)
     sim.command("pitch", [], [], 0)
     assert sim.barrier.expire(100.5, 1.0) == ()            # not yet
@@ -150,9 +163,9 @@ def test_realtime_accepts_older_stamps_but_not_out_of_order():
     sim = _sim(mode="realtime")
     for _ in range(3):
         sim.advance_frame()
-    assert sim.command("ctl", ["thrust"], [2.0], 20_000_000) == S.ACCEPTED   # answers an older frame
-    assert sim.command("ctl", ["thrust"], [3.0], 10_000_000) == S.STALE      # older than the last one
-    assert sim.command("ctl", ["thrust"], [3.0], 40_000_000) == S.FUTURE
+    assert sim.command("ctl", ["thrust"], [2.0], 20_000_000) == ACCEPTED   # answers an older frame
+    assert sim.command("ctl", ["thrust"], [3.0], 10_000_000) == STALE      # older than the last one
+    assert sim.command("ctl", ["thrust"], [3.0], 40_000_000) == FUTURE
     assert sim.channels[0].value == 2.0
 
 
@@ -189,7 +202,7 @@ def test_bad_settings_are_refused(kw, text):
 def test_flight_outputs_aerodynamic_angles_and_wind():
     x = _x0()
     x[7:10] = (100.0, 10.0, 5.0)                           # body velocity, level attitude
-    out = S.flight_outputs(x)
+    out = flight_outputs(x)
     v = math.sqrt(100.0 ** 2 + 10.0 ** 2 + 5.0 ** 2)
     assert out.airspeed_mps == pytest.approx(v, rel=1e-15)
     assert out.alpha_rad == pytest.approx(math.atan2(5.0, 100.0), rel=1e-15)
@@ -197,12 +210,12 @@ def test_flight_outputs_aerodynamic_angles_and_wind():
     assert out.chi_rad == pytest.approx(math.atan2(10.0, 100.0), rel=1e-15)   # course over ground
     assert out.gamma_rad == pytest.approx(-math.asin(5.0 / v), rel=1e-14)     # w > 0 descends (NED)
     # a 10 m/s head wind (air moving south) adds 10 m/s of airspeed, no angle change in u alone
-    out_w = S.flight_outputs(x, wind_ned_mps=(-10.0, 0.0, 0.0))
+    out_w = flight_outputs(x, wind_ned_mps=(-10.0, 0.0, 0.0))
     assert out_w.airspeed_mps == pytest.approx(math.sqrt(110.0 ** 2 + 10.0 ** 2 + 5.0 ** 2), rel=1e-15)
 
 
 def test_quadrotor_hover_build_and_specific_force():
-    built = S.build_simulation(S.SimulatorSettings(vehicle="x500", initial=S.InitialCondition(altitude_m=10.0)))
+    built = build_simulation(SimulatorSettings(vehicle="x500", initial=InitialCondition(altitude_m=10.0)))
     sim = built.sim
     assert sim.input_names == ("rotor_0", "rotor_1", "rotor_2", "rotor_3")
     assert built.extra_state_names == ("omega_rotor_0", "omega_rotor_1", "omega_rotor_2", "omega_rotor_3")
@@ -214,7 +227,7 @@ def test_quadrotor_hover_build_and_specific_force():
 
 
 def test_b747_trim_initial_condition_is_the_etkin_flight_condition():
-    built = S.build_simulation(S.SimulatorSettings(vehicle="b747_cruise"))
+    built = build_simulation(SimulatorSettings(vehicle="b747_cruise"))
     out = built.outputs()
     # Etkin & Reid 747 case: u0 = 774 ft/s = 235.9 m/s at 40,000 ft = 12,192 m (b747_etkin.yaml)
     assert out.airspeed_mps == pytest.approx(235.9, abs=0.01)
@@ -228,13 +241,13 @@ def test_b747_trim_initial_condition_is_the_etkin_flight_condition():
 
 def test_bad_initial_conditions_are_refused():
     with pytest.raises(ValueError, match="initial.state"):
-        S.InitialCondition(kind="state")
+        InitialCondition(kind="state")
     with pytest.raises(ValueError, match="not both"):
-        S.InitialCondition(airspeed_mps=200.0, mach=0.8)
+        InitialCondition(airspeed_mps=200.0, mach=0.8)
     with pytest.raises(ValueError, match="17 finite numbers"):
-        S.build_simulation(S.SimulatorSettings(vehicle="x500", initial=S.InitialCondition(kind="state", state=(0.0,) * 13)))
+        build_simulation(SimulatorSettings(vehicle="x500", initial=InitialCondition(kind="state", state=(0.0,) * 13)))
     with pytest.raises(ValueError, match="wind_ned_mps"):
-        S.SimulatorSettings(wind_ned_mps=(1.0, 2.0))
+        SimulatorSettings(wind_ned_mps=(1.0, 2.0))
 
 
 def test_rolling_stats_percentiles_past_the_exact_buffer_within_the_stated_resolution():
@@ -242,7 +255,7 @@ def test_rolling_stats_percentiles_past_the_exact_buffer_within_the_stated_resol
     numpy's exact percentile of the same samples (lognormal latencies, 0.1 .. 10 ms)."""
     rng = np.random.default_rng(7)
     samples = np.exp(rng.normal(math.log(1e-3), 0.8, 50_000))
-    stats = S.RollingStats()
+    stats = RollingStats()
     for v in samples:
         stats.add(v)
     assert stats.count == samples.size and stats.max == samples.max()

@@ -46,7 +46,7 @@ from std_srvs.srv import SetBool
 from flight_sim import frames, rigid_body
 from flight_sim.nodes import cdr_joint_state as cdr
 from flight_sim.nodes import ros_convert as rc
-from flight_sim.simulation import NS_PER_S
+from flight_sim.simtime import NS_PER_S
 
 STATE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=20, reliability=ReliabilityPolicy.RELIABLE,
                        durability=DurabilityPolicy.VOLATILE)

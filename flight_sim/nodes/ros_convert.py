@@ -16,7 +16,7 @@ import numpy as np
 from flight_sim import frames, rigid_body
 from flight_sim.nodes.node_shutdown import construct_node, init_ros, stop_signal_handling
 from flight_sim.nodes.spin import spin_fast
-from flight_sim.simulation import NS_PER_S
+from flight_sim.simtime import NS_PER_S
 
 ODOM_FRAME = "odom"
 BASE_FRAME = "base_link"
@@ -143,7 +143,7 @@ def joint_state_items(msg):
 
 
 def air_data_values(outputs):
-    """The ``aero/air_data`` values (order :data:`AIR_DATA_NAMES`) of a :class:`flight_sim.simulation.FlightOutputs`."""
+    """The ``aero/air_data`` values (order :data:`AIR_DATA_NAMES`) of a :class:`flight_sim.outputs.FlightOutputs`."""
     return (outputs.airspeed_mps, outputs.alpha_rad, outputs.beta_rad, outputs.mach, outputs.qbar_pa,
             outputs.altitude_m, outputs.gamma_rad, outputs.chi_rad)
 

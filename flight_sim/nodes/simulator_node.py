@@ -1,7 +1,8 @@
 """``simulator``: the vehicle simulation as a ROS 2 node (topics, QoS and protocol: docs/topics.md).
 
-The physics, command hold, failsafe and lockstep bookkeeping live in :class:`flight_sim.simulation.Simulation`;
-this node converts messages and drives the loop:
+The physics, command hold, failsafe and lockstep bookkeeping live in :class:`flight_sim.simulation.Simulation`,
+the halt / stop / real-time catch-up rules in :class:`flight_sim.run_control.RunControl`; this node converts
+messages, drives the loop and reports:
 
 * lockstep: publish ``/clock`` = t_k, ``aero/state`` (everything a controller needs in one message), then
   the other ``aero/*`` topics, ``actuators``, ``imu`` and ``odom`` (last: the trigger for controllers that
@@ -31,7 +32,11 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
 from std_srvs.srv import Trigger
 
-from flight_sim import simulation as simcore
+from flight_sim import commands
+from flight_sim.initial_condition import InitialCondition
+from flight_sim.sim_builder import build_simulation
+from flight_sim.simtime import NS_PER_S, ns_from_s
+from flight_sim.simulator_settings import SimulatorSettings
 from flight_sim.nodes import cdr_joint_state as cdr
 from flight_sim.nodes import ros_convert as rc
 
@@ -49,11 +54,6 @@ REPUBLISH_PERIOD_S = 0.25
 WATCHDOG_PERIOD_S = 0.02
 DIAG_PERIOD_S = 0.5
 FREE_RUN_BATCH_S = 0.01
-#: Real time: frames run in one tick at most after a stall; beyond that sim time slips (missed ticks).
-MAX_CATCH_UP_FRAMES = 10
-#: Depth below the ground plane (altitude 0 of NED) that counts as ground contact [m] (the plants have no
-#: ground model: below it the run is meaningless).
-GROUND_TOLERANCE_M = 0.01
 
 
 class SimulatorNode(Node):
@@ -62,10 +62,10 @@ class SimulatorNode(Node):
     def __init__(self, **kwargs):
         super().__init__("simulator", **kwargs)
         p = self._declare_parameters()
-        self.settings = simcore.SimulatorSettings(
+        self.settings = SimulatorSettings(
             vehicle=p["vehicle"], rate_hz=p["rate_hz"], publish_every=p["publish_every"], mode=p["mode"],
             command_timeout_s=p["command_timeout_s"], lockstep_controllers=tuple(p["lockstep_controllers"]),
-            initial=simcore.InitialCondition.from_values(
+            initial=InitialCondition.from_values(
                 kind=p["initial.kind"], airspeed_mps=p["initial.airspeed_mps"], mach=p["initial.mach"],
                 altitude_m=p["initial.altitude_m"], bank_deg=p["initial.bank_deg"],
                 flight_path_deg=p["initial.flight_path_deg"], heading_deg=p["initial.heading_deg"],
@@ -74,8 +74,9 @@ class SimulatorNode(Node):
         self.realtime_priority = rc.declare_realtime_priority(self)
         self.lockstep_timeout_s = p["lockstep_timeout_s"]
         self.startup_timeout_s = p["startup_timeout_s"]
-        self.built = simcore.build_simulation(self.settings)
+        self.built = build_simulation(self.settings)
         self.sim = self.built.sim
+        self.run_control = self.built.run_control
         self.add_on_set_parameters_callback(self._on_set_parameters)
 
         self.pub_clock = self.create_publisher(Clock, "/clock", CLOCK_QOS)
@@ -121,13 +122,8 @@ class SimulatorNode(Node):
         self._events = []          # (level, message) raised since the last diagnostics publication
         self._future_reported = {}  # source -> wall time of its last "stamped in the future" event
         self._rejection_log = {}    # cause -> (wall time of its last log line, refusals since)
-        self._halted = None         # why the run was stopped (divergence, validity range, ground); None = running
-        self._x_last = self.sim.x.copy()
         self._last_failsafe = ()
-        self._finished = False
         self._last_publish_wall = 0.0
-        self._rt_start = None
-        self._rt_frames = 0
         self.publish_frame()
         self.sim.barrier.frame_open_wall_s = time.monotonic()
         if self.sim.mode == "lockstep":
@@ -136,7 +132,7 @@ class SimulatorNode(Node):
             if not self.sim.barrier.participants:
                 self._free_run_timer = self.create_timer(0.001, self._on_free_run)
         else:
-            self._rt_timer = self.create_timer(self.sim.frame_ns / simcore.NS_PER_S, self._on_realtime_tick)
+            self._rt_timer = self.create_timer(self.sim.frame_ns / NS_PER_S, self._on_realtime_tick)
         self.create_timer(DIAG_PERIOD_S, self.publish_diagnostics)
         self.get_logger().info(
             f"vehicle {self.settings.vehicle}, {self.sim.mode}, dt {self.sim.dt_s:g} s, frame {self.sim.frame_ns * 1e-9:g} s, "
@@ -210,10 +206,9 @@ class SimulatorNode(Node):
             elif prm.name == "startup_timeout_s":
                 self.startup_timeout_s = prm.value
             elif prm.name == "command_timeout_s":
-                self.sim.command_timeout_ns = simcore.ns_from_s(prm.value)
+                self.sim.command_timeout_ns = ns_from_s(prm.value)
             elif prm.name == "stop_at_s":
-                self.built.stop_at_ns = simcore.ns_from_s(prm.value)
-                self._finished = False
+                self.run_control.stop_at_ns = ns_from_s(prm.value)
                 self._restart_free_run()
         return SetParametersResult(successful=True)
 
@@ -286,9 +281,9 @@ class SimulatorNode(Node):
         b = sim.barrier
         late = sorted(b.timed_out)
         lvl = DiagnosticStatus.WARN if late else DiagnosticStatus.OK
-        msg = f"timed out: {', '.join(late)}" if late else ("finished" if self._finished else "running")
-        if self._halted:
-            lvl, msg = DiagnosticStatus.ERROR, f"stopped: {self._halted}"
+        msg = f"timed out: {', '.join(late)}" if late else ("finished" if self.run_control.finished else "running")
+        if self.run_control.halted:
+            lvl, msg = DiagnosticStatus.ERROR, f"stopped: {self.run_control.halted}"
         lock_values = [("mode", sim.mode), ("t_s", f"{sim.t_s:.6f}"), ("frame", sim.frame_index),
                        ("waiting", ",".join(b.waiting)), ("timed_out", ",".join(late))]
         lock_values += [(f"timeouts.{n}", c) for n, c in sorted(b.timeout_counts.items())]
@@ -324,7 +319,7 @@ class SimulatorNode(Node):
                 try:
                     msg = deserialize_message(data, JointState)
                 except Exception as exc:
-                    self.sim._reject("?", simcore.UNKNOWN_CHANNEL)
+                    self.sim.reject("?", commands.UNKNOWN_CHANNEL)
                     self._log_rejection("undecodable", f"actuator_cmd: a sample that is not a JointState refused: {exc}")
                     return
                 t_ns, source, names, values = rc.stamp_to_ns(msg.header.stamp), msg.header.frame_id, list(msg.name), list(msg.position)
@@ -336,23 +331,23 @@ class SimulatorNode(Node):
         """One command: ``source`` = header.frame_id, channel ``names`` with ``values`` (position), stamp [ns]."""
         try:
             if len(values) != len(names):
-                self.sim._reject(source, simcore.UNKNOWN_CHANNEL)
+                self.sim.reject(source, commands.UNKNOWN_CHANNEL)
                 self._log_rejection("malformed", f"actuator_cmd from {source[:64]!r} refused: JointState has "
                                                  f"{len(names)} names but {len(values)} positions")
                 return
             result = self.sim.command(source, names, values, stamp_ns, time.monotonic())
-            if result == simcore.FUTURE:
+            if result == commands.FUTURE:
                 # Rate-limited (one event per source per 2 s, with the running count): a sender stuck on
                 # future stamps must not flood the log and the diagnostics.
                 now = time.monotonic()
                 reported = self._future_reported
                 if now - reported.get(source, -math.inf) >= 2.0 and len(reported) < 64:
                     reported[source] = now
-                    count = self.sim.rejections.get((source, simcore.FUTURE), 0)
+                    count = self.sim.rejections.get((source, commands.FUTURE), 0)
                     self._event(DiagnosticStatus.ERROR, f"protocol error: {source[:64]!r} sent a command stamped in the future "
                                 f"({stamp_ns * 1e-9:.6f} s > {self.sim.t_s:.6f} s); "
                                 f"{count} so far")
-            elif result in (simcore.UNKNOWN_CHANNEL, simcore.NOT_FINITE):
+            elif result in (commands.UNKNOWN_CHANNEL, commands.NOT_FINITE):
                 self._log_rejection(result, f"actuator_cmd from {source[:64]!r} refused ({result}): names {names[:8]}; "
                                             f"known: {', '.join(self.sim.input_names)}")
             if self.sim.mode == "lockstep":
@@ -375,53 +370,23 @@ class SimulatorNode(Node):
         self._rejection_log[cause] = (now, 0)
         self.get_logger().warning(f"{text} [{count} refused for this cause since the last report]")
 
-    def _halt_reason(self):
-        """Why the run cannot go on from the current state, or None: the plant's validity range (fixed wing:
-        alpha, beta, Mach of the aerodynamic data, altitude of the atmosphere table) or ground contact."""
-        x = self.sim.x
-        check = getattr(self.built.plant, "check_validity", None)
-        if check is not None:
-            st = check(x)
-            if not st.ok:
-                return "left the model's validity range: " + "; ".join(st.reasons)
-        if x[2] > GROUND_TOLERANCE_M:
-            return f"ground contact: altitude {-x[2]:.3f} m"
-        return None
+    def _report_halt(self, message):
+        """The run halted (:class:`~flight_sim.run_control.RunControl`): log, /diagnostics (every publication,
+        until ~/reset or ~/retrim)."""
+        if message:
+            self.get_logger().error(message)
+            self._event(DiagnosticStatus.ERROR, message)
+            self.publish_diagnostics()
 
-    def _halt(self, reason):
-        """Stop advancing, keep the last finite state; the reason goes to the log and to /diagnostics (every
-        publication, until ~/reset or ~/retrim)."""
-        self._halted = f"{reason} at t = {self.sim.t_s:.6f} s; run stopped"
-        self.get_logger().error(self._halted)
-        self._event(DiagnosticStatus.ERROR, self._halted)
-        self.publish_diagnostics()
-
-    def _step_frame_checked(self, wall_s):
-        """advance_frame, then the halt checks; True if the run may go on."""
-        self._x_last[:] = self.sim.x
-        try:
-            self.sim.advance_frame(wall_s)
-        except FloatingPointError as exc:
-            self.sim.x[:] = self._x_last   # never publish a non-finite state
-            self._halt(f"numerical divergence: {str(exc).split(' at t = ')[0]}")
-            return False
-        reason = self._halt_reason()
-        if reason:
-            self._halt(reason)
-            return False
-        return True
+    def _report_finished(self, message):
+        if message:
+            self._event(DiagnosticStatus.OK, message)
+            self.publish_diagnostics()
 
     def _stopped(self):
-        if self._halted:
-            return True
-        stop = self.built.stop_at_ns
-        if stop > 0 and self.sim.t_ns >= stop:
-            if not self._finished:
-                self._finished = True
-                self._event(DiagnosticStatus.OK, f"finished at t = {self.sim.t_s:.6f} s")
-                self.publish_diagnostics()
-            return True
-        return False
+        stopped, finished = self.run_control.poll_stop()
+        self._report_finished(finished)
+        return stopped
 
     def _advance_while_complete(self, max_frames=100000, budget_s=FREE_RUN_BATCH_S):
         """Advance while no participant is awaited, for at most ``budget_s`` of wall time: when every
@@ -437,7 +402,7 @@ class SimulatorNode(Node):
                 break
 
     def _advance_one(self):
-        self._step_frame_checked(time.monotonic())
+        self._report_halt(self.run_control.advance_frame(time.monotonic()))
         self._check_failsafe()
         self.publish_frame()
 
@@ -486,34 +451,15 @@ class SimulatorNode(Node):
 
     def _on_realtime_tick(self):
         try:
-            now = time.monotonic()
-            period = self.sim.frame_ns / simcore.NS_PER_S
-            if self._rt_start is None:
-                self._rt_start = now
-                return
-            if self._stopped():
-                return
-            due = int((now - self._rt_start) / period + 1e-9)  # woken at a deadline: count that frame
-            todo = due - self._rt_frames
-            if todo <= 0:
-                return
-            if todo > MAX_CATCH_UP_FRAMES:
-                # a long stall (the process was descheduled): do not burst through seconds of sim time in
-                # one tick; run MAX_CATCH_UP_FRAMES and let sim time slip behind the wall clock (counted
-                # as missed ticks), as a real-time simulator with a real-time factor < 1 does
-                self._rt_start += (todo - MAX_CATCH_UP_FRAMES) * period
-                due = self._rt_frames + MAX_CATCH_UP_FRAMES
             t0 = time.perf_counter()
-            stop = self.built.stop_at_ns
-            for _ in range(todo):
-                if stop > 0 and self.sim.t_ns >= stop:
-                    break  # catching up must not run past stop_at_s (its frame is published below)
-                if not self._step_frame_checked(now):
-                    break
-            self._rt_frames = due
+            tick = self.run_control.realtime_tick(time.monotonic())
+            self._report_finished(tick.finished_message)
+            if not tick.ran:
+                return
+            self._report_halt(tick.halt_message)
             self._check_failsafe()
             self.publish_frame()
-            self.sim.record_tick(time.perf_counter() - t0, period, late_ticks=todo - 1)
+            self.sim.record_tick(time.perf_counter() - t0, self.run_control.frame_period_s, late_ticks=tick.frames_due - 1)
         except Exception as exc:
             self.get_logger().error(f"realtime tick failed: {type(exc).__name__}: {exc}")
 
@@ -526,10 +472,8 @@ class SimulatorNode(Node):
     def _on_reset(self, request, response):
         try:
             self.sim.reset()
-            self._finished = False
-            self._halted = None
+            self.run_control.reset()
             self._restart_free_run()
-            self._rt_start, self._rt_frames = None, 0
             self._last_failsafe = ()
             self.publish_frame()
             self.sim.barrier.frame_open_wall_s = time.monotonic()
@@ -541,12 +485,10 @@ class SimulatorNode(Node):
     def _on_retrim(self, request, response):
         """Trim again at the configured condition and reset there (t = 0)."""
         try:
-            x0, u0 = simcore.initial_state(self.built.plant, self.settings.initial)
+            x0, u0 = self.built.plant.initial_state_and_inputs(self.settings.initial)
             self.sim.reset(x0, u0)
-            self._finished = False
-            self._halted = None
+            self.run_control.reset()
             self._restart_free_run()
-            self._rt_start, self._rt_frames = None, 0
             self.publish_frame()
             self.sim.barrier.frame_open_wall_s = time.monotonic()
             response.success = True
@@ -564,15 +506,8 @@ class _RealtimePacer:
         self.tick = node._on_realtime_tick
 
     def next_deadline_s(self):
-        """Monotonic time [s] of the next frame: now when the loop (re)starts, one period on while the run is
-        stopped (nothing to do, but reset/stop_at_s changes are picked up), else the next due frame."""
-        node = self.node
-        period = node.sim.frame_ns / simcore.NS_PER_S
-        if node._rt_start is None:
-            return time.monotonic()
-        if node._halted or node._finished:
-            return time.monotonic() + period
-        return node._rt_start + (node._rt_frames + 1) * period
+        """Monotonic time [s] of the next frame (:meth:`flight_sim.run_control.RunControl.next_deadline_s`)."""
+        return self.node.run_control.next_deadline_s(time.monotonic())
 
 
 def main(args=None):

@@ -1,0 +1,74 @@
+"""Initial condition of a simulation run: a trim request or a full state (plants turn it into x0, u0)."""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from flight_sim import rigid_body
+
+IC_KINDS = ("trim", "state")
+
+
+@dataclass(frozen=True)
+class InitialCondition:
+    """Initial condition of a run: a trim request or a full state.
+
+    Attributes
+    ----------
+    kind : "trim" | "state"
+    airspeed_mps : float   trim airspeed [m/s]; NaN = use ``mach`` or the vehicle's default
+    mach : float           trim Mach [-]; NaN = use ``airspeed_mps`` or the vehicle's default
+    altitude_m : float     trim altitude [m] (−z_ned); NaN = vehicle default (quadrotor: 0)
+    bank_rad : float       bank of a steady coordinated turn [rad] (0: wings level)
+    flight_path_rad : float  flight-path angle γ [rad]
+    heading_rad : float    initial heading ψ [rad] from north, positive east
+    state : tuple          the full plant state (``kind == "state"``), plant ``STATE_NAMES`` order
+    """
+
+    kind: str = "trim"
+    airspeed_mps: float = math.nan
+    mach: float = math.nan
+    altitude_m: float = math.nan
+    bank_rad: float = 0.0
+    flight_path_rad: float = 0.0
+    heading_rad: float = 0.0
+    state: tuple = ()
+
+    def __post_init__(self):
+        if self.kind not in IC_KINDS:
+            raise ValueError(f"initial.kind {self.kind!r} is not one of {', '.join(IC_KINDS)}")
+        if self.kind == "state" and not self.state:
+            raise ValueError("initial.kind = state needs initial.state (the full plant state)")
+        if not math.isnan(self.airspeed_mps) and not math.isnan(self.mach):
+            raise ValueError("give initial.airspeed_mps or initial.mach, not both")
+        for name in ("airspeed_mps", "mach"):
+            v = getattr(self, name)
+            if not math.isnan(v) and not v > 0.0:
+                raise ValueError(f"initial.{name} must be > 0, got {v!r}")
+        if abs(self.bank_rad) >= math.radians(85.0):
+            raise ValueError(f"initial bank {math.degrees(self.bank_rad):g} deg out of range (allowed: (-85, 85))")
+
+    @classmethod
+    def from_values(cls, *, kind="trim", airspeed_mps=0.0, mach=0.0, altitude_m=-1.0, bank_deg=0.0,
+                    flight_path_deg=0.0, heading_deg=0.0, state=()):
+        """From node-parameter values, where 0 (speeds) and −1 (altitude) mean "vehicle default"."""
+        return cls(kind=kind, airspeed_mps=airspeed_mps if airspeed_mps > 0 else math.nan,
+                   mach=mach if mach > 0 else math.nan, altitude_m=altitude_m if altitude_m >= 0 else math.nan,
+                   bank_rad=math.radians(bank_deg), flight_path_rad=math.radians(flight_path_deg),
+                   heading_rad=math.radians(heading_deg), state=tuple(float(v) for v in state))
+
+
+
+def checked_state(state_names, state):
+    """``state`` as a float64 array (n,) after checks: n finite numbers, entries 3..6 a quaternion of norm
+    in (0.5, 2) (renormalized on return).  Raises ValueError naming what is wrong."""
+    x = np.array(state, dtype=float)
+    names = tuple(state_names)
+    if x.shape != (len(names),) or not np.all(np.isfinite(x)):
+        raise ValueError(f"initial.state must be {len(names)} finite numbers ({', '.join(names)}), got {len(state)}")
+    q = x[rigid_body.QUAT]
+    nq = float(np.linalg.norm(q))
+    if not 0.5 < nq < 2.0:
+        raise ValueError(f"initial.state quaternion (entries 3..6) has norm {nq:g}; expected a unit quaternion")
+    x[rigid_body.QUAT] = q / nq
+    return x

@@ -1,0 +1,138 @@
+"""Lockstep bookkeeping: the two pacing modes, participants and the per-frame barrier.
+
+Each configured participant answers every frame whose stamp is a multiple of its own period (its
+decimation; default every frame).  The frame is complete when every due, live participant has answered
+with the frame's stamp.  A participant that has not answered within a wall-clock timeout is reported by
+name and marked *timed out*: later frames no longer wait for it (the run continues with its held
+commands and the failsafe) until it answers again, when it rejoins.
+"""
+import math
+from dataclasses import dataclass
+
+from flight_sim.commands import ACCEPTED, FUTURE, STALE
+from flight_sim.simtime import NS_PER_S
+
+#: Pacing modes: ``lockstep`` advances when every due participant answered; ``realtime`` on wall-clock
+#: deadlines.
+MODES = ("lockstep", "realtime")
+
+
+@dataclass(frozen=True)
+class Participant:
+    """One lockstep participant: a controller name and its period in frames (1 = every frame)."""
+
+    name: str
+    every_frames: int = 1
+
+    def __post_init__(self):
+        if not self.name or any(c.isspace() for c in self.name):
+            raise ValueError(f"participant name must be a non-empty word, got {self.name!r}")
+        if self.every_frames < 1:
+            raise ValueError(f"participant {self.name}: every_frames must be >= 1, got {self.every_frames}")
+
+
+def parse_participants(specs, frame_ns):
+    """Parse lockstep participant specs ``"name"`` or ``"name@RATE_HZ"``.
+
+    Parameters
+    ----------
+    specs : sequence of str
+    frame_ns : int
+        Frame period [ns]; a participant's period ``1/RATE_HZ`` must be a whole number of frames.
+
+    Returns
+    -------
+    tuple of Participant
+
+    Raises
+    ------
+    ValueError
+        naming the bad spec and what is allowed.
+    """
+    out = []
+    seen = set()
+    for spec in specs:
+        if not isinstance(spec, str) or not spec.strip():
+            raise ValueError(f"lockstep participant {spec!r}: must be 'name' or 'name@rate_hz'")
+        name, _, rate = spec.strip().partition("@")
+        every = 1
+        if rate:
+            try:
+                rate_hz = float(rate)
+            except ValueError:
+                raise ValueError(f"lockstep participant {spec!r}: rate {rate!r} is not a number") from None
+            if not (rate_hz > 0.0 and math.isfinite(rate_hz)):
+                raise ValueError(f"lockstep participant {spec!r}: rate must be > 0 Hz")
+            period_ns = NS_PER_S / rate_hz
+            every = int(round(period_ns / frame_ns))
+            if every < 1 or abs(every * frame_ns - period_ns) > 1.0:
+                raise ValueError(f"lockstep participant {spec!r}: period {period_ns * 1e-9:g} s must be a whole "
+                                 f"multiple of the frame period {frame_ns * 1e-9:g} s")
+        if name in seen:
+            raise ValueError(f"lockstep participant {name!r} listed twice")
+        seen.add(name)
+        out.append(Participant(name, every))
+    return tuple(out)
+
+
+class LockstepBarrier:
+    """Which participants answered the current frame; who is late; who timed out (see module doc)."""
+
+    def __init__(self, participants=()):
+        self.participants = tuple(participants)
+        self._by_name = {p.name: p for p in self.participants}
+        self.frame_index = 0
+        self.stamp_ns = 0
+        self._waiting = set()
+        self.timed_out = set()
+        self.timeout_counts = {p.name: 0 for p in self.participants}
+        self.protocol_errors = {}
+        self.frame_open_wall_s = 0.0
+
+    def is_participant(self, name):
+        return name in self._by_name
+
+    def open(self, frame_index, stamp_ns, wall_s=0.0):
+        """Start waiting for frame ``frame_index`` with stamp ``stamp_ns``."""
+        self.frame_index = int(frame_index)
+        self.stamp_ns = int(stamp_ns)
+        self.frame_open_wall_s = wall_s
+        self._waiting = {p.name for p in self.participants
+                         if self.frame_index % p.every_frames == 0 and p.name not in self.timed_out}
+
+    def due(self, name):
+        """True if ``name`` is expected to answer the current frame (live or timed out)."""
+        p = self._by_name.get(name)
+        return p is not None and self.frame_index % p.every_frames == 0
+
+    def answer(self, name, stamp_ns):
+        """Record an answer; returns ACCEPTED, STALE or FUTURE (non-participants: always ACCEPTED)."""
+        if stamp_ns > self.stamp_ns:
+            self.protocol_errors[name] = self.protocol_errors.get(name, 0) + 1
+            return FUTURE
+        if stamp_ns < self.stamp_ns:
+            return STALE
+        self._waiting.discard(name)
+        self.timed_out.discard(name)  # a timed-out participant rejoins by answering
+        return ACCEPTED
+
+    @property
+    def complete(self):
+        return not self._waiting
+
+    @property
+    def waiting(self):
+        """Names still awaited for this frame, sorted."""
+        return tuple(sorted(self._waiting))
+
+    def expire(self, wall_s, timeout_s):
+        """Give up on late participants if ``timeout_s`` of wall time passed; returns their names."""
+        if self._waiting and wall_s - self.frame_open_wall_s >= timeout_s:
+            late = self.waiting
+            for name in late:
+                self.timed_out.add(name)
+                self.timeout_counts[name] += 1
+            self._waiting.clear()
+            return late
+        return ()
+

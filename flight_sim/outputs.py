@@ -1,0 +1,108 @@
+"""What a simulator publishes besides the state: aerospace flight outputs and the IMU's specific force.
+
+:class:`FlightOutputs` is the record every plant's ``flight_outputs`` returns (:mod:`flight_sim.plant`);
+:func:`flight_outputs` computes it from a rigid-body state, a wind and an atmosphere, and
+:func:`specific_force_frd_mps2` turns a plant's ẋ into what an accelerometer at the CG measures.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from flight_sim import atmosphere as atmosphere_module, frames, rigid_body
+
+
+@dataclass(frozen=True)
+class FlightOutputs:
+    """Aerospace outputs of a rigid-body state (published on the ``aero/*`` topics).
+
+    Angles [rad], speeds [m/s], altitude [m] (−z_ned), pressure [Pa].  γ = asin(−ż/|v|) flight-path
+    angle, χ = atan2(ė, ṅ) course over ground (both w.r.t. Earth); α = atan2(w_a, u_a),
+    β = asin(v_a / V_a) of the air-relative FRD velocity (positive β: wind from the right).
+    """
+
+    roll_rad: float
+    pitch_rad: float
+    yaw_rad: float
+    airspeed_mps: float
+    alpha_rad: float
+    beta_rad: float
+    mach: float
+    qbar_pa: float
+    altitude_m: float
+    gamma_rad: float
+    chi_rad: float
+
+
+def flight_outputs(x, wind_ned_mps=(0.0, 0.0, 0.0), atmosphere=None):
+    """Compute :class:`FlightOutputs` of a 13+ state.
+
+    Parameters
+    ----------
+    x : array (>=13,)   rigid-body state (layout of :mod:`flight_sim.rigid_body`)
+    wind_ned_mps : array (3,)   wind velocity (air w.r.t. Earth) in NED [m/s]
+    atmosphere : callable, optional
+        ``atmosphere(altitude_m) -> (rho_kgpm3, sound_speed_mps)``; without it Mach and qbar are NaN.
+    """
+    # plain floats: this runs once per published frame, and numpy's per-call cost on 3-vectors exceeds the
+    # arithmetic (R = R_E^B of frames.dcm_frd_from_ned, written out)
+    w, qx, qy, qz = (float(c) for c in x[3:7])
+    phi, theta, psi = frames.euler_from_quat((w, qx, qy, qz))
+    r00, r01, r02 = w * w + qx * qx - qy * qy - qz * qz, 2.0 * (qx * qy + w * qz), 2.0 * (qx * qz - w * qy)
+    r10, r11, r12 = 2.0 * (qx * qy - w * qz), w * w - qx * qx + qy * qy - qz * qz, 2.0 * (qy * qz + w * qx)
+    r20, r21, r22 = 2.0 * (qx * qz + w * qy), 2.0 * (qy * qz - w * qx), w * w - qx * qx - qy * qy + qz * qz
+    u, v, wb = (float(c) for c in x[7:10])
+    vn = r00 * u + r10 * v + r20 * wb          # v_ned = R^T v_frd
+    ve = r01 * u + r11 * v + r21 * wb
+    vd = r02 * u + r12 * v + r22 * wb
+    wn, we, wd = (float(c) for c in wind_ned_mps)
+    ua = u - (r00 * wn + r01 * we + r02 * wd)  # v_air_frd = v_frd - R wind_ned
+    va_ = v - (r10 * wn + r11 * we + r12 * wd)
+    wa = wb - (r20 * wn + r21 * we + r22 * wd)
+    va = math.sqrt(ua * ua + va_ * va_ + wa * wa)
+    alpha = math.atan2(wa, ua) if va > 0 else 0.0
+    beta = math.asin(max(-1.0, min(1.0, va_ / va))) if va > 0 else 0.0
+    speed = math.sqrt(vn * vn + ve * ve + vd * vd)
+    gamma = math.asin(max(-1.0, min(1.0, -vd / speed))) if speed > 0 else 0.0
+    chi = math.atan2(ve, vn) if math.hypot(vn, ve) > 0 else psi
+    altitude = -float(x[2])
+    mach = qbar = math.nan
+    if atmosphere is not None:
+        rho, a = atmosphere(altitude)
+        mach = va / a
+        qbar = 0.5 * rho * va * va
+    return FlightOutputs(phi, theta, psi, va, alpha, beta, mach, qbar, altitude, gamma, chi)
+
+
+def us76_rho_a_p(altitude_m):
+    """(ρ [kg/m³], a [m/s], p [Pa]) of the US76 model of :mod:`flight_sim.atmosphere` at ``altitude_m`` [m];
+    NaN outside its altitude range (−5 km .. 86 km), so a quadrotor below −5 km or a glitch never stops a run."""
+    try:
+        _, p, rho, a = atmosphere_module.us76_scalar(altitude_m)
+    except ValueError:
+        return math.nan, math.nan, math.nan
+    return rho, a, p
+
+
+def us76_rho_a(altitude_m):
+    """(ρ [kg/m³], a [m/s]) of :func:`us76_rho_a_p`: the ``atmosphere`` argument of :func:`flight_outputs`."""
+    rho, a, _ = us76_rho_a_p(altitude_m)
+    return rho, a
+
+
+def specific_force_frd_mps2(x, xdot, g_mps2):
+    """Specific force f = (F_non-gravity)/m in FRD [m/s²] from a rigid-body state and its derivative.
+
+    From the rigid-body equation v̇ = f + R_E^B [0, 0, g] − ω × v (see :mod:`flight_sim.rigid_body`):
+    f = v̇ + ω × v − R_E^B [0, 0, g].  What an IMU accelerometer at the CG measures.
+
+    Parameters
+    ----------
+    x : array (>=13,)      state (layout of :mod:`flight_sim.rigid_body`)
+    xdot : array (>=13,)   its derivative, as the plant's ``rhs`` writes it
+    g_mps2 : float         gravity [m/s²] along +z_ned
+    """
+    v = x[rigid_body.VEL_FRD]
+    w = x[rigid_body.OMEGA_FRD]
+    g_frd = frames.dcm_frd_from_ned(x[rigid_body.QUAT])[:, 2] * g_mps2
+    return xdot[rigid_body.VEL_FRD] + np.cross(w, v) - g_frd
