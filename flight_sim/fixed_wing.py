@@ -607,6 +607,24 @@ class FixedWingPlant:
         """Specific force in FRD [m/s²] at (t, x, u) (from :meth:`rhs`, α̇ terms included)."""
         return specific_force_from_rhs(self, t, x, u, self._xdot)
 
+    def free_body(self):
+        """Contract-test hook (:class:`flight_sim.plant.Plant`): a copy of this plant whose only force is
+        gravity, with a moving, spinning state and neutral inputs; ``(plant, x, u)``.
+
+        Vacuum is a density override of 1e-30 kg/m³ (aerodynamic forces ~1e-24 N, far below round-off of
+        the weight) and the engines are off (:class:`flight_sim.propulsion.NoThrust`).
+        """
+        plant = FixedWingPlant(name=self.name, mass_props=self.mass_props, aero=self.aero,
+                               propulsion=propulsion_module.NoThrust(), actuators=self.actuators,
+                               validity=self.validity, g_mps2=self.g, density_override_kgpm3=1e-30,
+                               nominal=self.nominal, source=self.source)
+        x = np.zeros(13)
+        x[rigid_body.POS_NED] = (10.0, -20.0, -5000.0)
+        x[rigid_body.QUAT] = frames.quat_from_euler(0.2, 0.05, 0.5)
+        x[rigid_body.VEL_FRD] = (150.0, 3.0, 8.0)
+        x[rigid_body.OMEGA_FRD] = (0.2, -0.1, 0.3)
+        return plant, x, np.zeros(4)
+
     # -------------------------------------------------------------- plant protocol: limits, initial condition
     def channel_limits(self, neutral):
         """Position limits of the vehicle file's actuators as :class:`flight_sim.limits.ChannelLimits`

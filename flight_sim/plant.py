@@ -52,6 +52,11 @@ class Plant(Protocol):
     STATE_NAMES, STATE_UNITS : tuple of str   names and units of the state vector, in order
     INPUT_NAMES, INPUT_UNITS : tuple of str   names and units of the input vector ``u``, in order
     N_STATES : int                            ``len(STATE_NAMES)``
+    mass_props : flight_sim.rigid_body.MassProperties   mass [kg] and inertia about the CG, FRD [kg m²]
+
+    Contract-test hook (not called by the simulator): ``free_body() -> (plant, x, u)``, a copy of the
+    plant in which gravity is the only force (vacuum, engines or rotors off), a moving and spinning state
+    and inputs that keep it so; the contract test checks free fall and torque-free rotation on it.
     """
 
     STATE_NAMES: ClassVar[tuple]
@@ -59,6 +64,7 @@ class Plant(Protocol):
     INPUT_NAMES: ClassVar[tuple]
     INPUT_UNITS: ClassVar[tuple]
     N_STATES: ClassVar[int]
+    mass_props: rigid_body.MassProperties
 
     # ---------------------------------------------------------------- dynamics
     def rhs(self, t: float, x: np.ndarray, u: np.ndarray, out: np.ndarray) -> np.ndarray:
@@ -170,6 +176,15 @@ class ConstantForcePlant:
         benchmark's asymmetric inertia under a force and moment, and one force-free."""
         mp = rigid_body.MassProperties(1000.0, rigid_body.inertia_tensor(1000.0, 3000.0, 3500.0, ixz=150.0))
         return (cls(mp, force_frd=(2000.0, 0.0, -9806.65), moment_frd=(1.0, -2.0, 0.5)), cls(mp))
+
+    def free_body(self):
+        """Contract-test hook: this body without its force and moment, moving and spinning; ``(plant, x, u)``."""
+        x = np.zeros(self.N_STATES)
+        x[rigid_body.POS_NED] = (10.0, -20.0, -500.0)
+        x[rigid_body.QUAT] = frames.quat_from_euler(0.2, -0.1, 0.5)
+        x[rigid_body.VEL_FRD] = (60.0, 2.0, -3.0)
+        x[rigid_body.OMEGA_FRD] = (0.3, -0.2, 0.5)
+        return ConstantForcePlant(self.mass_props, g=self.g), x, np.zeros(len(self.INPUT_NAMES))
 
     # ---------------------------------------------------------------- dynamics
     def rhs(self, t, x, u, out):

@@ -156,6 +156,18 @@ class ThrottleThrust:
 PROPULSION_MODELS = ("rocket", "throttle")
 
 
+class NoThrust:
+    """Engines off: no thrust and no moment at any throttle (a glider; the plant contract test's free body)."""
+
+    def environment(self, air):
+        """No atmospheric dependence: 0."""
+        return 0.0
+
+    def forces_moments_frd(self, air, throttle):
+        """Zero force [N] and moment [N m] (PropulsionModel protocol)."""
+        return np.zeros(3), np.zeros(3)
+
+
 def load(reader):
     """Build a propulsion model from the ``propulsion`` section of a vehicle file.
 

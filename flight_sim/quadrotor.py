@@ -48,6 +48,7 @@ plain Python on float64 arrays and compiled by numba when it is installed (``FLI
 disables it); ``*_py`` are the interpreted twins the tests compare against.  Rotor numbering, the mixer
 and the seed corrections are also in docs/quadrotor.md.
 """
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -528,6 +529,21 @@ class QuadrotorPlant:
     def g_mps2(self):
         """Gravity [m/s²] along +z_ned."""
         return self.params.g_mps2
+
+    @property
+    def mass_props(self):
+        """:class:`flight_sim.rigid_body.MassProperties` (mass [kg], diagonal inertia FRD [kg m²])."""
+        return self.params.mass_props
+
+    def free_body(self):
+        """Contract-test hook (:class:`flight_sim.plant.Plant`): a copy without drag and with the rotors
+        stopped (ω_min = 0, commands 0), moving and spinning in calm air; ``(plant, x, u)``."""
+        params = dataclasses.replace(self.params, omega_min_radps=0.0, drag_nu_kgpm=0.0, drag_mu_kgm2=0.0)
+        x = self.initial_state(pos_ned_m=(1.0, -2.0, -50.0), euler_rad=(0.2, -0.1, 0.5))
+        x[rigid_body.VEL_FRD] = (3.0, -2.0, 1.0)
+        x[rigid_body.OMEGA_FRD] = (0.5, -0.3, 0.8)
+        x[ROTOR_SPEED] = 0.0
+        return QuadrotorPlant(params), x, np.zeros(N_ROTORS)
 
     def atmosphere(self, altitude_m):
         """(ρ [kg/m³], a [m/s], p [Pa]) of US76 at ``altitude_m`` [m] (NaN outside −5 km .. 86 km)."""
