@@ -484,9 +484,9 @@ def linearize(plant, point, outputs=("airspeed", "alpha", "beta", "gamma", "gamm
         if err > JACOBIAN_TOL:
             raise ValueError(f"Jacobian not converged: steps h and 4h disagree by {err:.2e} (> {JACOBIAN_TOL:g}); "
                              "the model is not smooth at this point (a saturation or a validity edge?)")
-    rho = getattr(plant, "density_override_kgpm3", None)
+    rho = plant.density_override_kgpm3
     rho_txt = f"rho override {rho:g} kg/m^3" if rho is not None else "US76 density"
-    desc = f"{getattr(plant, 'name', 'plant')} linearized at {point.spec.describe()} ({rho_txt})"
+    desc = f"{plant.name} linearized at {point.spec.describe()} ({rho_txt})"
     y0 = fixed_wing_outputs(plant, xe0, u0, outputs) if outputs else np.zeros(0)
     return LinearModel(a, b, c, d, rigid_body.EULER_STATE_NAMES, rigid_body.EULER_STATE_UNITS,
                        tuple(plant.INPUT_NAMES), outputs, u_units=tuple(plant.INPUT_UNITS),
@@ -632,9 +632,9 @@ def seed000_longitudinal(plant, point, step=DEFAULT_STEP):
     xe_ref = np.array(point.euler_state, dtype=float)
     s0 = np.array([point.airspeed_mps, point.gamma_rad, point.alpha_rad, 0.0, point.theta_rad, -xe_ref[2]])
     a, b, err, ulon0 = seed000_jacobians(plant, s0, np.array(point.controls, dtype=float), step, xe_ref)
-    rho = getattr(plant, "density_override_kgpm3", None)
+    rho = plant.density_override_kgpm3
     rho_txt = f"rho override {rho:g} kg/m^3" if rho is not None else "US76 density"
-    desc = f"{getattr(plant, 'name', 'plant')} seed-000 longitudinal at {point.spec.describe()} ({rho_txt})"
+    desc = f"{plant.name} seed-000 longitudinal at {point.spec.describe()} ({rho_txt})"
     return LinearModel(a, b, np.zeros((0, 6)), np.zeros((0, 2)), SEED000_STATES, SEED000_UNITS,
                        ("elevator", "throttle"), (), u_units=("rad", "-"), y_units=(), x0=s0, u0=ulon0,
                        description=desc, step_error=err)

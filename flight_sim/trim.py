@@ -351,7 +351,7 @@ def solve_trim(plant, spec, *, tol=RESIDUAL_TOL, initial=None):
     point = TrimPoint(spec=spec, state=x, euler_state=xe, controls=u, alpha_rad=alpha, beta_rad=air.beta_rad,
                       phi_rad=phi, theta_rad=theta, psi_rad=spec.heading_rad, gamma_rad=gamma,
                       turn_rate_radps=omega, airspeed_mps=air.airspeed_mps, mach=air.mach, qbar_pa=air.qbar_pa,
-                      rho_kgpm3=air.rho_kgpm3, density_override_kgpm3=getattr(plant, "density_override_kgpm3", None),
+                      rho_kgpm3=air.rho_kgpm3, density_override_kgpm3=plant.density_override_kgpm3,
                       load_factor=float(load_factor), residual=worst)
     return TrimResult(True, "", point)
 
@@ -370,7 +370,7 @@ def trim(plant, spec=None, **spec_kw):
     """
     if spec is None:
         if not spec_kw:
-            nominal = getattr(plant, "nominal", None)
+            nominal = plant.nominal
             if nominal is None:
                 raise ValueError("no trim condition given and the vehicle file has no 'nominal' section")
             spec_kw = {"airspeed_mps": nominal.airspeed_mps, "altitude_m": nominal.altitude_m}
