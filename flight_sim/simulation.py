@@ -1,6 +1,7 @@
-"""The simulator's pure core: plant + fixed-step RK4 + actuator limits + command hold and failsafe +
-lockstep bookkeeping + step-timing statistics.  No ROS import: everything the simulator node does is
-runnable and testable here; the node (:mod:`flight_sim.nodes.simulator_node`) only converts messages.
+"""The simulator's pure core loop: the plant stepped through its protocol, actuator limits, command hold
+and failsafe, the lockstep barrier and timing statistics, on integer-ns time.  No ROS import: everything
+the simulator node does is runnable and testable here and in the modules beside it (list below); the
+node (:mod:`flight_sim.nodes.simulator_node`) only converts messages and reports.
 
 Time
 ----
@@ -53,7 +54,7 @@ from flight_sim.lockstep import MODES, LockstepBarrier
 from flight_sim.simtime import NS_PER_S, ns_from_s
 from flight_sim.timing import RollingStats, TickStats
 
-__all__ = ["Simulation", "ACCEPTED", "FUTURE", "NOT_FINITE", "STALE", "UNKNOWN_CHANNEL"]
+__all__ = ["Simulation"]
 
 
 class Simulation:
