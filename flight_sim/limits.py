@@ -3,6 +3,7 @@
 
 A small module of its own so that plants can build limits without importing the simulator.
 """
+
 import math
 from dataclasses import dataclass
 
@@ -29,8 +30,15 @@ class ChannelLimits:
     def __post_init__(self):
         if not self.name:
             raise ValueError("ChannelLimits.name must be a non-empty string")
-        if math.isnan(self.min_value) or math.isnan(self.max_value) or self.min_value > self.max_value:
-            raise ValueError(f"channel {self.name}: min_value {self.min_value} must be <= max_value {self.max_value}")
+        if (
+            math.isnan(self.min_value)
+            or math.isnan(self.max_value)
+            or self.min_value > self.max_value
+        ):
+            raise ValueError(
+                f"channel {self.name}: min_value {self.min_value} must be <= max_value "
+                f"{self.max_value}"
+            )
         if not math.isfinite(self.neutral):
             raise ValueError(f"channel {self.name}: neutral must be finite, got {self.neutral}")
 
@@ -39,13 +47,21 @@ def unbounded_limits(names, neutral):
     """One unbounded :class:`ChannelLimits` per name, neutral from ``neutral`` (same order)."""
     names = tuple(names)
     if len(neutral) != len(names):
-        raise ValueError(f"neutral must have {len(names)} entries ({', '.join(names)}), got {len(neutral)}")
+        raise ValueError(
+            f"neutral must have {len(names)} entries ({', '.join(names)}), got {len(neutral)}"
+        )
     return tuple(ChannelLimits(name, neutral=float(v)) for name, v in zip(names, neutral))
 
 
 def box_limits(names, lower, upper, neutral):
-    """:class:`ChannelLimits` of each name with position limits ``lower[i]..upper[i]`` and ``neutral[i]``."""
+    """:class:`ChannelLimits` of each name with position limits ``lower[i]..upper[i]`` and
+    ``neutral[i]``."""
     names = tuple(names)
     if not len(lower) == len(upper) == len(neutral) == len(names):
-        raise ValueError(f"lower, upper and neutral must have {len(names)} entries ({', '.join(names)})")
-    return tuple(ChannelLimits(n, float(lo), float(hi), float(v)) for n, lo, hi, v in zip(names, lower, upper, neutral))
+        raise ValueError(
+            f"lower, upper and neutral must have {len(names)} entries ({', '.join(names)})"
+        )
+    return tuple(
+        ChannelLimits(n, float(lo), float(hi), float(v))
+        for n, lo, hi, v in zip(names, lower, upper, neutral)
+    )

@@ -4,21 +4,23 @@
 Consumers: the simulator (:mod:`flight_sim.simulation`, :mod:`flight_sim.sim_builder`,
 :mod:`flight_sim.run_control`), trim, linearization and the benchmarks.  They call the protocol and
 nothing else: no attribute probing, no type names.  ``test/test_plant_contract.py`` discovers every
-class of the plant core that has ``rhs`` and ``STATE_NAMES`` and checks it against this protocol and
-the same physical invariants.
+class of the plant core that has ``rhs`` and ``STATE_NAMES`` and checks it against this protocol
+and the same physical invariants.
 
-State layout: a flat float64 ``np.ndarray``; the first 13 entries are always the rigid-body state of
-:mod:`flight_sim.rigid_body` (NED position [m], quaternion [w, x, y, z] of FRD from NED, FRD velocity
-[m/s], FRD body rates [rad/s]); a vehicle may append its own states (e.g. rotor speeds [rad/s]).
+State layout: a flat float64 ``np.ndarray``; the first 13 entries are always the rigid-body state
+of :mod:`flight_sim.rigid_body` (NED position [m], quaternion [w, x, y, z] of FRD from NED, FRD
+velocity [m/s], FRD body rates [rad/s]); a vehicle may append its own states (e.g. rotor speeds
+[rad/s]).
 
 Frames and units of the hooks: wind is the velocity of the air mass over ground in NED [m/s] (the
 direction the air moves *to*); gravity is a magnitude [m/s²] along +z_ned; time is sim time [s].
 
 Integration: :meth:`Plant.step` is one classic RK4 step with zero-order hold on ``u`` followed by
-:meth:`Plant.post_step`, the same algorithm as ``flight_sim.integrate.RK4(plant.rhs, plant.N_STATES,
-plant.post_step).step`` and equal to it to round-off (the contract test checks it); a plant with a
-compiled kernel makes it a single compiled call.
+:meth:`Plant.post_step`, the same algorithm as ``flight_sim.integrate.RK4(plant.rhs,
+plant.N_STATES, plant.post_step).step`` and equal to it to round-off (the contract test checks it);
+a plant with a compiled kernel makes it a single compiled call.
 """
+
 from dataclasses import dataclass
 from typing import ClassVar, Protocol, runtime_checkable
 
@@ -52,11 +54,13 @@ class Plant(Protocol):
     STATE_NAMES, STATE_UNITS : tuple of str   names and units of the state vector, in order
     INPUT_NAMES, INPUT_UNITS : tuple of str   names and units of the input vector ``u``, in order
     N_STATES : int                            ``len(STATE_NAMES)``
-    mass_props : flight_sim.rigid_body.MassProperties   mass [kg] and inertia about the CG, FRD [kg m²]
+    mass_props : flight_sim.rigid_body.MassProperties
+        Mass [kg] and inertia about the CG, FRD [kg m²].
 
-    Contract-test hook (not called by the simulator): ``free_body() -> (plant, x, u)``, a copy of the
-    plant in which gravity is the only force (vacuum, engines or rotors off), a moving and spinning state
-    and inputs that keep it so; the contract test checks free fall and torque-free rotation on it.
+    Contract-test hook (not called by the simulator): ``free_body() -> (plant, x, u)``, a copy of
+    the plant in which gravity is the only force (vacuum, engines or rotors off), a moving and
+    spinning state and inputs that keep it so; the contract test checks free fall and torque-free
+    rotation on it.
     """
 
     STATE_NAMES: ClassVar[tuple]
@@ -68,7 +72,8 @@ class Plant(Protocol):
 
     # ---------------------------------------------------------------- dynamics
     def rhs(self, t: float, x: np.ndarray, u: np.ndarray, out: np.ndarray) -> np.ndarray:
-        """Write ẋ (N_STATES,) into ``out`` for time ``t`` [s], state ``x`` and inputs ``u``; return ``out``.
+        """Write ẋ (N_STATES,) into ``out`` for time ``t`` [s], state ``x`` and inputs ``u``;
+        return ``out``.
 
         Pure in (t, x, u) given the plant's parameters, wind and environment."""
 
@@ -85,37 +90,39 @@ class Plant(Protocol):
         """Gravity [m/s²] along +z_ned that :meth:`rhs` uses."""
 
     def wind_ned_mps(self, t: float) -> np.ndarray:
-        """Wind (air mass velocity over ground) in NED [m/s] at sim time ``t`` [s], shape (3,) (a copy)."""
+        """Wind (air mass velocity over ground) in NED [m/s] at sim time ``t`` [s], shape (3,) (a
+        copy)."""
 
     def set_wind_ned_mps(self, wind_ned_mps) -> None:
         """Set a steady wind, NED [m/s] (3,).  A plant without a wind model raises ValueError for a
         non-zero wind."""
 
     def atmosphere(self, altitude_m: float) -> tuple:
-        """(ρ [kg/m³], a [m/s], p [Pa]) the plant uses at ``altitude_m`` [m]; NaN where it has no model."""
+        """(ρ [kg/m³], a [m/s], p [Pa]) the plant uses at ``altitude_m`` [m]; NaN where it has no
+        model."""
 
     # ---------------------------------------------------------------- outputs
     def flight_outputs(self, t: float, x: np.ndarray):
-        """:class:`flight_sim.outputs.FlightOutputs` of state ``x`` at ``t`` [s] (what the simulator
-        publishes on ``aero/*``), with the plant's own wind and air data."""
+        """:class:`flight_sim.outputs.FlightOutputs` of state ``x`` at ``t`` [s] (what the
+        simulator publishes on ``aero/*``), with the plant's own wind and air data."""
 
     def specific_force_frd_mps2(self, t: float, x: np.ndarray, u: np.ndarray) -> np.ndarray:
-        """Specific force (non-gravity force / mass) in FRD [m/s²] (3,): what an IMU accelerometer at the
-        CG measures."""
+        """Specific force (non-gravity force / mass) in FRD [m/s²] (3,): what an IMU accelerometer
+        at the CG measures."""
 
     def check_validity(self, x: np.ndarray):
-        """An object with ``ok`` (bool) and ``reasons`` (tuple of str): every limit of the model's data
-        range that ``x`` leaves (:class:`ValidityReport`)."""
+        """An object with ``ok`` (bool) and ``reasons`` (tuple of str): every limit of the model's
+        data range that ``x`` leaves (:class:`ValidityReport`)."""
 
     # ---------------------------------------------------------------- limits and initial condition
     def channel_limits(self, neutral) -> tuple:
-        """One :class:`flight_sim.limits.ChannelLimits` per input (INPUT_NAMES order): the position limits
-        the simulator clips commands to, neutral value ``neutral[i]``."""
+        """One :class:`flight_sim.limits.ChannelLimits` per input (INPUT_NAMES order): the position
+        limits the simulator clips commands to, neutral value ``neutral[i]``."""
 
     def initial_state_and_inputs(self, ic) -> tuple:
         """``(x0 (N_STATES,), u0 (len(INPUT_NAMES),))`` for a
-        :class:`flight_sim.initial_condition.InitialCondition`: the trim (fixed wing), hover (quadrotor) or
-        given state, and the neutral inputs that hold it."""
+        :class:`flight_sim.initial_condition.InitialCondition`: the trim (fixed wing), hover
+        (quadrotor) or given state, and the neutral inputs that hold it."""
 
 
 def specific_force_from_rhs(plant, t, x, u, scratch=None):
@@ -128,10 +135,11 @@ def specific_force_from_rhs(plant, t, x, u, scratch=None):
 
 
 class ConstantForcePlant:
-    """Rigid body with a constant FRD force [N] and moment [N m] plus gravity, in vacuum; no inputs.
+    """Rigid body with a constant FRD force [N] and moment [N m] plus gravity, in vacuum; no
+    inputs.
 
-    Used by the benchmark and by tests of the rigid-body core.  No atmosphere and no wind model: the
-    airspeed it reports is the speed over ground; Mach and q̄ are NaN.
+    Used by the benchmark and by tests of the rigid-body core.  No atmosphere and no wind model:
+    the airspeed it reports is the speed over ground; Mach and q̄ are NaN.
 
     Parameters
     ----------
@@ -163,9 +171,16 @@ class ConstantForcePlant:
         self.force_frd = force
         self.moment_frd = moment
         self.g = float(g)
-        #: Parameter tuple of the kernels ``_kernels.constant_force_rhs`` / ``rk4_constant_force_step``.
-        self.kernel_params = (force, moment, float(mass_props.mass_kg), mass_props.inertia_frd_kgm2,
-                              mass_props.inertia_inv, self.g)
+        #: Parameter tuple of the kernels ``_kernels.constant_force_rhs`` /
+        #: ``rk4_constant_force_step``.
+        self.kernel_params = (
+            force,
+            moment,
+            float(mass_props.mass_kg),
+            mass_props.inertia_frd_kgm2,
+            mass_props.inertia_inv,
+            self.g,
+        )
         self._work = _kernels.rk4_work(rigid_body.N_STATES)
         self._no_input = np.zeros(0)
         self._xdot = np.empty(rigid_body.N_STATES)
@@ -174,11 +189,14 @@ class ConstantForcePlant:
     def examples(cls):
         """Instances for the plant contract test (this plant has no vehicle file): a body with the
         benchmark's asymmetric inertia under a force and moment, and one force-free."""
-        mp = rigid_body.MassProperties(1000.0, rigid_body.inertia_tensor(1000.0, 3000.0, 3500.0, ixz=150.0))
+        mp = rigid_body.MassProperties(
+            1000.0, rigid_body.inertia_tensor(1000.0, 3000.0, 3500.0, ixz=150.0)
+        )
         return (cls(mp, force_frd=(2000.0, 0.0, -9806.65), moment_frd=(1.0, -2.0, 0.5)), cls(mp))
 
     def free_body(self):
-        """Contract-test hook: this body without its force and moment, moving and spinning; ``(plant, x, u)``."""
+        """Contract-test hook: this body without its force and moment, moving and spinning;
+        ``(plant, x, u)``."""
         x = np.zeros(self.N_STATES)
         x[rigid_body.POS_NED] = (10.0, -20.0, -500.0)
         x[rigid_body.QUAT] = frames.quat_from_euler(0.2, -0.1, 0.5)
@@ -196,17 +214,22 @@ class ConstantForcePlant:
         rigid_body.normalize_quaternion(x)
 
     def step(self, t, x, u, dt):
-        """One RK4 step of ``x`` (float64, (13,)) in place from t to t + dt [s], compiled; returns x.
+        """One RK4 step of ``x`` (float64, (13,)) in place from t to t + dt [s], compiled; returns
+        x.
 
         ``u`` is unused (no inputs).  Same algorithm and results as ``integrate.RK4(self.rhs, 13,
         self.post_step).step`` (to round-off), without per-stage Python overhead.
         """
-        return _kernels.rk4_constant_force_step(t, x, self._no_input, self.kernel_params, dt, self._work)
+        return _kernels.rk4_constant_force_step(
+            t, x, self._no_input, self.kernel_params, dt, self._work
+        )
 
     def run(self, t0, x, u, dt, n_steps):
-        """``n_steps`` RK4 steps of ``x`` in place from t0 [s] (compiled loop; ``u`` unused); returns x."""
-        return _kernels.rk4_constant_force_run(t0, x, self._no_input, self.kernel_params, dt,
-                                               int(n_steps), self._work)
+        """``n_steps`` RK4 steps of ``x`` in place from t0 [s] (compiled loop; ``u`` unused);
+        returns x."""
+        return _kernels.rk4_constant_force_run(
+            t0, x, self._no_input, self.kernel_params, dt, int(n_steps), self._work
+        )
 
     # ---------------------------------------------------------------- environment
     @property
@@ -222,8 +245,10 @@ class ConstantForcePlant:
         """Accepts only a calm wind: the body is in vacuum (ValueError otherwise)."""
         wind = np.asarray(wind_ned_mps, dtype=float)
         if wind.shape != (3,) or np.any(wind != 0.0):
-            raise ValueError(f"{type(self).__name__} does not model wind; set wind_ned_mps to [0, 0, 0] "
-                             f"(got {wind_ned_mps!r})")
+            raise ValueError(
+                f"{type(self).__name__} does not model wind; set wind_ned_mps to [0, 0, 0] "
+                f"(got {wind_ned_mps!r})"
+            )
 
     def atmosphere(self, altitude_m):
         """Vacuum: ρ = 0, a = NaN, p = 0."""
@@ -231,7 +256,8 @@ class ConstantForcePlant:
 
     # ---------------------------------------------------------------- outputs
     def flight_outputs(self, t, x):
-        """:class:`flight_sim.outputs.FlightOutputs` in vacuum (airspeed = ground speed, Mach, q̄ NaN)."""
+        """:class:`flight_sim.outputs.FlightOutputs` in vacuum (airspeed = ground speed, Mach, q̄
+        NaN)."""
         return flight_outputs(x)
 
     def specific_force_frd_mps2(self, t, x, u):
@@ -248,7 +274,8 @@ class ConstantForcePlant:
         return unbounded_limits(self.INPUT_NAMES, neutral)
 
     def initial_state_and_inputs(self, ic):
-        """``ic.state`` (kind "state"), or at rest at ``ic.altitude_m`` (default 0) and heading; u0 = zeros."""
+        """``ic.state`` (kind "state"), or at rest at ``ic.altitude_m`` (default 0) and heading; u0
+        = zeros."""
         u0 = np.zeros(len(self.INPUT_NAMES))
         if ic.kind == "state":
             return checked_state(self.STATE_NAMES, ic.state), u0

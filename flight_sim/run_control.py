@@ -1,28 +1,32 @@
-"""Halt, stop and real-time catch-up rules of a simulation run (no ROS; the simulator node only reports).
+"""Halt, stop and real-time catch-up rules of a simulation run (no ROS; the simulator node only
+reports).
 
 Rules
 -----
-* **halt**: a frame whose integration diverges (a non-finite state) is undone, so the last finite state
-  stays the published one; a state outside the plant's validity range (``plant.check_validity``: the fixed
-  wing's α, β, Mach and atmosphere-table altitude) or below the ground plane by more than
-  :data:`GROUND_TOLERANCE_M` stops the run too.  A halted run stays halted until :meth:`RunControl.reset`
-  (the node's ``~/reset`` and ``~/retrim``).
-* **stop**: with ``stop_at_ns > 0`` the run does not advance past that sim time; reaching it is reported
-  once (``finished``); changing ``stop_at_ns`` lets it go on.
-* **real-time catch-up**: frames run on absolute deadlines ``t_start + k * frame`` of a monotonic clock.
-  A tick runs every frame that came due since the last one, but at most :data:`MAX_CATCH_UP_FRAMES`: after
-  a longer stall (the process was descheduled) the deadline base moves forward and sim time slips behind
-  the wall clock (counted as missed ticks), as a real-time simulator with a real-time factor < 1 does,
-  rather than bursting through seconds of sim time in one tick.  Catching up never runs past the stop time.
+* **halt**: a frame whose integration diverges (a non-finite state) is undone, so the last finite
+  state stays the published one; a state outside the plant's validity range
+  (``plant.check_validity``: the fixed wing's α, β, Mach and atmosphere-table altitude) or below
+  the ground plane by more than :data:`GROUND_TOLERANCE_M` stops the run too.  A halted run stays
+  halted until :meth:`RunControl.reset` (the node's ``~/reset`` and ``~/retrim``).
+* **stop**: with ``stop_at_ns > 0`` the run does not advance past that sim time; reaching it is
+  reported once (``finished``); changing ``stop_at_ns`` lets it go on.
+* **real-time catch-up**: frames run on absolute deadlines ``t_start + k * frame`` of a monotonic
+  clock. A tick runs every frame that came due since the last one, but at most
+  :data:`MAX_CATCH_UP_FRAMES`: after a longer stall (the process was descheduled) the deadline base
+  moves forward and sim time slips behind the wall clock (counted as missed ticks), as a real-time
+  simulator with a real-time factor < 1 does, rather than bursting through seconds of sim time in
+  one tick.  Catching up never runs past the stop time.
 """
+
 from dataclasses import dataclass
 
 from flight_sim.simtime import NS_PER_S
 
-#: Real time: frames run in one tick at most after a stall; beyond that sim time slips (missed ticks).
+#: Real time: frames run in one tick at most after a stall; beyond that sim time slips (missed
+#: ticks).
 MAX_CATCH_UP_FRAMES = 10
-#: Depth below the ground plane (altitude 0 of NED) that counts as ground contact [m] (the plants have no
-#: ground model: below it the run is meaningless).
+#: Depth below the ground plane (altitude 0 of NED) that counts as ground contact [m] (the plants
+#: have no ground model: below it the run is meaningless).
 GROUND_TOLERANCE_M = 0.01
 
 
@@ -56,8 +60,15 @@ class RunControl:
     ground_tolerance_m : float           depth below z_ned = 0 taken as ground contact [m]
     """
 
-    def __init__(self, sim, plant, stop_at_ns=0, *, max_catch_up_frames=MAX_CATCH_UP_FRAMES,
-                 ground_tolerance_m=GROUND_TOLERANCE_M):
+    def __init__(
+        self,
+        sim,
+        plant,
+        stop_at_ns=0,
+        *,
+        max_catch_up_frames=MAX_CATCH_UP_FRAMES,
+        ground_tolerance_m=GROUND_TOLERANCE_M,
+    ):
         if int(max_catch_up_frames) < 1:
             raise ValueError(f"max_catch_up_frames must be >= 1, got {max_catch_up_frames!r}")
         self.sim = sim
@@ -70,16 +81,18 @@ class RunControl:
 
     # ------------------------------------------------------------------ state of the run
     def reset(self):
-        """Running again from the simulation's current state (after ``sim.reset``): no halt, not finished,
-        the real-time clock restarts at the next tick."""
-        self.halted = None          # why the run was stopped (divergence, validity range, ground); None = running
-        self.finished = False       # stop_at_ns reached and reported
-        self.rt_start_s = None      # monotonic time of real-time frame 0 [s]; None = not started
-        self.rt_frames = 0          # real-time frames accounted since rt_start_s
+        """Running again from the simulation's current state (after ``sim.reset``): no halt, not
+        finished, the real-time clock restarts at the next tick."""
+        # why the run was stopped (divergence, validity range, ground); None = running
+        self.halted = None
+        self.finished = False  # stop_at_ns reached and reported
+        self.rt_start_s = None  # monotonic time of real-time frame 0 [s]; None = not started
+        self.rt_frames = 0  # real-time frames accounted since rt_start_s
 
     @property
     def stop_at_ns(self):
-        """Sim time at which the run stops advancing [ns]; 0 = never.  Setting it lets a finished run go on."""
+        """Sim time at which the run stops advancing [ns]; 0 = never.  Setting it lets a finished
+        run go on."""
         return self._stop_at_ns
 
     @stop_at_ns.setter
@@ -94,8 +107,8 @@ class RunControl:
 
     # ------------------------------------------------------------------ halt
     def halt_reason(self):
-        """Why the run cannot go on from the current state, or None: the plant's validity range or ground
-        contact."""
+        """Why the run cannot go on from the current state, or None: the plant's validity range or
+        ground contact."""
         x = self.sim.x
         status = self.plant.check_validity(x)
         if not status.ok:
@@ -105,18 +118,19 @@ class RunControl:
         return None
 
     def halt(self, reason):
-        """Stop the run for ``reason``; returns the message to report (also kept in :attr:`halted`)."""
+        """Stop the run for ``reason``; returns the message to report (also kept in
+        :attr:`halted`)."""
         self.halted = f"{reason} at t = {self.sim.t_s:.6f} s; run stopped"
         return self.halted
 
     def advance_frame(self, wall_s):
-        """``sim.advance_frame(wall_s)``, then the halt checks; returns the halt message when this frame
-        stopped the run (the state is then the last finite one), else None."""
+        """``sim.advance_frame(wall_s)``, then the halt checks; returns the halt message when this
+        frame stopped the run (the state is then the last finite one), else None."""
         self._x_last[:] = self.sim.x
         try:
             self.sim.advance_frame(wall_s)
         except FloatingPointError as exc:
-            self.sim.x[:] = self._x_last   # never publish a non-finite state
+            self.sim.x[:] = self._x_last  # never publish a non-finite state
             return self.halt(f"numerical divergence: {str(exc).split(' at t = ')[0]}")
         reason = self.halt_reason()
         if reason:
@@ -125,8 +139,8 @@ class RunControl:
 
     # ------------------------------------------------------------------ stop
     def poll_stop(self):
-        """``(stopped, finished_message)``: stopped when halted or at the stop time; the message only on the
-        call that first sees the stop time reached (report it once)."""
+        """``(stopped, finished_message)``: stopped when halted or at the stop time; the message
+        only on the call that first sees the stop time reached (report it once)."""
         if self.halted:
             return True, None
         stop = self._stop_at_ns
@@ -140,8 +154,8 @@ class RunControl:
     # ------------------------------------------------------------------ real time
     def realtime_tick(self, now_s):
         """One real-time tick woken at monotonic time ``now_s`` [s]: runs the frames due (at most
-        :attr:`max_catch_up_frames`, never past the stop time, stopping at a halt).  The first tick only
-        starts the clock.  Returns a :class:`RealtimeTick`."""
+        :attr:`max_catch_up_frames`, never past the stop time, stopping at a halt).  The first tick
+        only starts the clock.  Returns a :class:`RealtimeTick`."""
         period = self.frame_period_s
         if self.rt_start_s is None:
             self.rt_start_s = now_s
@@ -149,7 +163,8 @@ class RunControl:
         stopped, finished = self.poll_stop()
         if stopped:
             return RealtimeTick(finished_message=finished)
-        due = int((now_s - self.rt_start_s) / period + 1e-9)  # woken at a deadline: count that frame
+        # woken at a deadline: count that frame (1e-9 against the rounding of the division)
+        due = int((now_s - self.rt_start_s) / period + 1e-9)
         todo = due - self.rt_frames
         if todo <= 0:
             return RealtimeTick()
@@ -162,7 +177,8 @@ class RunControl:
         stop = self._stop_at_ns
         for _ in range(run):
             if stop > 0 and self.sim.t_ns >= stop:
-                break  # catching up must not run past stop_at_s (its frame is published by the caller)
+                # catching up must not run past stop_at_s (its frame is published by the caller)
+                break
             halt = self.advance_frame(now_s)
             if halt:
                 break
@@ -170,9 +186,9 @@ class RunControl:
         return RealtimeTick(ran=True, frames_due=todo, halt_message=halt)
 
     def next_deadline_s(self, now_s):
-        """Monotonic time [s] of the next real-time frame: ``now_s`` when the loop (re)starts, one period on
-        while the run is stopped (nothing to do, but reset or a new stop time are picked up), else the next
-        due frame."""
+        """Monotonic time [s] of the next real-time frame: ``now_s`` when the loop (re)starts, one
+        period on while the run is stopped (nothing to do, but reset or a new stop time are picked
+        up), else the next due frame."""
         period = self.frame_period_s
         if self.rt_start_s is None:
             return now_s

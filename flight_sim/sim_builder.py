@@ -1,7 +1,9 @@
-"""Building a :class:`~flight_sim.simulation.Simulation` from the simulator's settings: load the vehicle
-file, set the wind, find the initial condition (the plant's trim or hover hook), take the channel limits
-from the plant, parse the lockstep participants.  Used by the simulator node and the tests.
+"""Building a :class:`~flight_sim.simulation.Simulation` from the simulator's settings: load the
+vehicle file, set the wind, find the initial condition (the plant's trim or hover hook), take the
+channel limits from the plant, parse the lockstep participants.  Used by the simulator node and the
+tests.
 """
+
 from dataclasses import dataclass
 
 import numpy as np
@@ -22,8 +24,10 @@ class BuiltSimulation:
     ----------
     sim : Simulation
     plant : flight_sim.plant.Plant
-    run_control : flight_sim.run_control.RunControl   halt / stop / real-time catch-up rules of the run
-    extra_state_names : tuple of str           plant states after the 13 rigid-body ones (e.g. rotor speeds)
+    run_control : flight_sim.run_control.RunControl
+        Halt / stop / real-time catch-up rules of the run.
+    extra_state_names : tuple of str
+        Plant states after the 13 rigid-body ones (e.g. rotor speeds).
     """
 
     sim: Simulation
@@ -32,12 +36,14 @@ class BuiltSimulation:
     extra_state_names: tuple
 
     def outputs(self):
-        """:class:`flight_sim.outputs.FlightOutputs` of the current state (the plant's own air data)."""
+        """:class:`flight_sim.outputs.FlightOutputs` of the current state (the plant's own air
+        data)."""
         return self.plant.flight_outputs(self.sim.t_s, self.sim.x)
 
 
 def build_simulation(settings, plant=None):
-    """Load the vehicle (unless ``plant`` is given), find the initial condition, build the Simulation.
+    """Load the vehicle (unless ``plant`` is given), find the initial condition, build the
+    Simulation.
 
     Parameters
     ----------
@@ -55,13 +61,21 @@ def build_simulation(settings, plant=None):
         plant = load_vehicle(settings.vehicle)
     wind = np.asarray(settings.wind_ned_mps, dtype=float)
     if np.any(wind != 0.0):
-        plant.set_wind_ned_mps(wind)  # a plant without a wind model refuses a non-zero wind by name
+        # a plant without a wind model refuses a non-zero wind by name
+        plant.set_wind_ned_mps(wind)
     x0, u0 = plant.initial_state_and_inputs(settings.initial)
     frame_ns = int(round(NS_PER_S / settings.rate_hz)) * settings.publish_every
     participants = parse_participants(settings.lockstep_controllers, frame_ns)
-    sim = Simulation(plant, x0, limits=plant.channel_limits(u0), rate_hz=settings.rate_hz,
-                     publish_every=settings.publish_every, mode=settings.mode,
-                     command_timeout_s=settings.command_timeout_s, participants=participants)
+    sim = Simulation(
+        plant,
+        x0,
+        limits=plant.channel_limits(u0),
+        rate_hz=settings.rate_hz,
+        publish_every=settings.publish_every,
+        mode=settings.mode,
+        command_timeout_s=settings.command_timeout_s,
+        participants=participants,
+    )
     run_control = RunControl(sim, plant, stop_at_ns=ns_from_s(settings.stop_at_s))
-    extra = tuple(plant.STATE_NAMES[rigid_body.N_STATES:])
+    extra = tuple(plant.STATE_NAMES[rigid_body.N_STATES :])
     return BuiltSimulation(sim, plant, run_control, extra)
