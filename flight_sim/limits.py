@@ -5,6 +5,7 @@ A small module of its own so that plants can build limits without importing the 
 """
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 
@@ -43,7 +44,7 @@ class ChannelLimits:
             raise ValueError(f"channel {self.name}: neutral must be finite, got {self.neutral}")
 
 
-def unbounded_limits(names, neutral):
+def unbounded_limits(names: Sequence[str], neutral: Sequence[float]) -> tuple[ChannelLimits, ...]:
     """One unbounded :class:`ChannelLimits` per name, neutral from ``neutral`` (same order)."""
     names = tuple(names)
     if len(neutral) != len(names):
@@ -53,7 +54,12 @@ def unbounded_limits(names, neutral):
     return tuple(ChannelLimits(name, neutral=float(v)) for name, v in zip(names, neutral))
 
 
-def box_limits(names, lower, upper, neutral):
+def box_limits(
+    names: Sequence[str],
+    lower: Sequence[float],
+    upper: Sequence[float],
+    neutral: Sequence[float],
+) -> tuple[ChannelLimits, ...]:
     """:class:`ChannelLimits` of each name with position limits ``lower[i]..upper[i]`` and
     ``neutral[i]``."""
     names = tuple(names)

@@ -20,7 +20,9 @@ Rules
 
 from dataclasses import dataclass
 
+from flight_sim.plant import Plant
 from flight_sim.simtime import NS_PER_S
+from flight_sim.simulation import Simulation
 
 #: Real time: frames run in one tick at most after a stall; beyond that sim time slips (missed
 #: ticks).
@@ -44,8 +46,8 @@ class RealtimeTick:
 
     ran: bool = False
     frames_due: int = 0
-    halt_message: str = None
-    finished_message: str = None
+    halt_message: str | None = None
+    finished_message: str | None = None
 
 
 class RunControl:
@@ -62,13 +64,13 @@ class RunControl:
 
     def __init__(
         self,
-        sim,
-        plant,
-        stop_at_ns=0,
+        sim: Simulation,
+        plant: Plant,
+        stop_at_ns: int = 0,
         *,
-        max_catch_up_frames=MAX_CATCH_UP_FRAMES,
-        ground_tolerance_m=GROUND_TOLERANCE_M,
-    ):
+        max_catch_up_frames: int = MAX_CATCH_UP_FRAMES,
+        ground_tolerance_m: float = GROUND_TOLERANCE_M,
+    ) -> None:
         if int(max_catch_up_frames) < 1:
             raise ValueError(f"max_catch_up_frames must be >= 1, got {max_catch_up_frames!r}")
         self.sim = sim
@@ -80,7 +82,7 @@ class RunControl:
         self.reset()
 
     # ------------------------------------------------------------------ state of the run
-    def reset(self):
+    def reset(self) -> None:
         """Running again from the simulation's current state (after ``sim.reset``): no halt, not
         finished, the real-time clock restarts at the next tick."""
         # why the run was stopped (divergence, validity range, ground); None = running
@@ -90,23 +92,23 @@ class RunControl:
         self.rt_frames = 0  # real-time frames accounted since rt_start_s
 
     @property
-    def stop_at_ns(self):
+    def stop_at_ns(self) -> int:
         """Sim time at which the run stops advancing [ns]; 0 = never.  Setting it lets a finished
         run go on."""
         return self._stop_at_ns
 
     @stop_at_ns.setter
-    def stop_at_ns(self, value):
+    def stop_at_ns(self, value: int) -> None:
         self._stop_at_ns = int(value)
         self.finished = False
 
     @property
-    def frame_period_s(self):
+    def frame_period_s(self) -> float:
         """Wall-clock period of one frame in real time [s]."""
         return self.sim.frame_ns / NS_PER_S
 
     # ------------------------------------------------------------------ halt
-    def halt_reason(self):
+    def halt_reason(self) -> str | None:
         """Why the run cannot go on from the current state, or None: the plant's validity range or
         ground contact."""
         x = self.sim.x
@@ -117,13 +119,13 @@ class RunControl:
             return f"ground contact: altitude {-x[2]:.3f} m"
         return None
 
-    def halt(self, reason):
+    def halt(self, reason: str) -> str:
         """Stop the run for ``reason``; returns the message to report (also kept in
         :attr:`halted`)."""
         self.halted = f"{reason} at t = {self.sim.t_s:.6f} s; run stopped"
         return self.halted
 
-    def advance_frame(self, wall_s):
+    def advance_frame(self, wall_s: float) -> str | None:
         """``sim.advance_frame(wall_s)``, then the halt checks; returns the halt message when this
         frame stopped the run (the state is then the last finite one), else None."""
         self._x_last[:] = self.sim.x
@@ -138,7 +140,7 @@ class RunControl:
         return None
 
     # ------------------------------------------------------------------ stop
-    def poll_stop(self):
+    def poll_stop(self) -> tuple[bool, str | None]:
         """``(stopped, finished_message)``: stopped when halted or at the stop time; the message
         only on the call that first sees the stop time reached (report it once)."""
         if self.halted:
@@ -152,7 +154,7 @@ class RunControl:
         return False, None
 
     # ------------------------------------------------------------------ real time
-    def realtime_tick(self, now_s):
+    def realtime_tick(self, now_s: float) -> RealtimeTick:
         """One real-time tick woken at monotonic time ``now_s`` [s]: runs the frames due (at most
         :attr:`max_catch_up_frames`, never past the stop time, stopping at a halt).  The first tick
         only starts the clock.  Returns a :class:`RealtimeTick`."""
@@ -185,7 +187,7 @@ class RunControl:
         self.rt_frames = due
         return RealtimeTick(ran=True, frames_due=todo, halt_message=halt)
 
-    def next_deadline_s(self, now_s):
+    def next_deadline_s(self, now_s: float) -> float:
         """Monotonic time [s] of the next real-time frame: ``now_s`` when the loop (re)starts, one
         period on while the run is stopped (nothing to do, but reset or a new stop time are picked
         up), else the next due frame."""

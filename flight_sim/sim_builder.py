@@ -10,9 +10,12 @@ import numpy as np
 
 from flight_sim import rigid_body
 from flight_sim.lockstep import parse_participants
+from flight_sim.outputs import FlightOutputs
+from flight_sim.plant import Plant
 from flight_sim.run_control import RunControl
 from flight_sim.simtime import NS_PER_S, ns_from_s
 from flight_sim.simulation import Simulation
+from flight_sim.simulator_settings import SimulatorSettings
 from flight_sim.vehicle import load_vehicle
 
 
@@ -31,17 +34,17 @@ class BuiltSimulation:
     """
 
     sim: Simulation
-    plant: object
+    plant: Plant
     run_control: RunControl
-    extra_state_names: tuple
+    extra_state_names: tuple[str, ...]
 
-    def outputs(self):
+    def outputs(self) -> FlightOutputs:
         """:class:`flight_sim.outputs.FlightOutputs` of the current state (the plant's own air
         data)."""
         return self.plant.flight_outputs(self.sim.t_s, self.sim.x)
 
 
-def build_simulation(settings, plant=None):
+def build_simulation(settings: SimulatorSettings, plant: Plant | None = None) -> BuiltSimulation:
     """Load the vehicle (unless ``plant`` is given), find the initial condition, build the
     Simulation.
 

@@ -8,6 +8,6 @@ bit-identical stamps; the float view in seconds is only handed to the plant.
 NS_PER_S = 1_000_000_000
 
 
-def ns_from_s(t_s):
+def ns_from_s(t_s: float) -> int:
     """Seconds -> integer nanoseconds (rounded to the nearest)."""
     return int(round(t_s * NS_PER_S))
