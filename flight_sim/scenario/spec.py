@@ -1,0 +1,90 @@
+"""What a scenario file describes once validated: :class:`Scenario` and its :class:`ControllerSpec` entries
+(see :mod:`flight_sim.scenario`; loaded by :func:`flight_sim.scenario.loading.load_scenario`)."""
+from dataclasses import dataclass, replace
+
+MODES = ("lockstep", "realtime")
+
+#: Upper bound of a scenario's duration [s] (a day of sim time).
+MAX_DURATION_S = 86400.0
+
+
+@dataclass(frozen=True)
+class ControllerSpec:
+    """A controller process of a scenario.
+
+    Attributes
+    ----------
+    name : str             ROS node name (``__node:=``) and lockstep participant name
+    executable : str       console script of this package (``roll_autopilot``); empty if ``command``
+    command : tuple        full argv of a user's controller (``--ros-args`` … is appended)
+    parameters : tuple     ((name, value), …) ROS parameters (written to a params file)
+    params_file : str      an extra ``--params-file`` (path; relative paths resolve under config/)
+    lockstep : bool        the simulator waits for its answer each due frame (lockstep mode)
+    lockstep_rate_hz : float  its answer rate (0 = every frame)
+    remap : tuple          ((from, to), …) topic remappings
+    """
+
+    name: str
+    executable: str = ""
+    command: tuple = ()
+    parameters: tuple = ()
+    params_file: str = ""
+    lockstep: bool = True
+    lockstep_rate_hz: float = 0.0
+    remap: tuple = ()
+
+    def __post_init__(self):
+        if not self.name or not all(ch.isalnum() or ch == "_" for ch in self.name):
+            raise ValueError(f"controller name {self.name!r} must be letters, digits and '_'")
+        if bool(self.executable) == bool(self.command):
+            raise ValueError(f"controller {self.name}: give exactly one of executable or command")
+
+    @property
+    def participant(self):
+        """The simulator's ``lockstep_controllers`` entry."""
+        return f"{self.name}@{self.lockstep_rate_hz:g}" if self.lockstep_rate_hz > 0 else self.name
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A validated scenario file (see the module docstring and :func:`load_scenario`)."""
+
+    name: str
+    vehicle: str
+    mode: str
+    duration_s: float
+    simulator_parameters: tuple
+    controllers: tuple
+    setpoints: tuple
+    criteria: tuple
+    logging: bool = False
+    description: str = ""
+    lockstep_timeout_s: float = 30.0   # generous: a dead node is seen by fly at once (process poll)
+    source: str = ""
+
+    def __post_init__(self):
+        if self.mode not in MODES:
+            raise ValueError(f"mode {self.mode!r} is not one of {', '.join(MODES)}")
+        if not 0.0 < self.duration_s <= MAX_DURATION_S:
+            raise ValueError(f"duration_s {self.duration_s!r} out of range (allowed: (0, {MAX_DURATION_S:g}])")
+        names = [c.name for c in self.controllers]
+        if len(set(names)) != len(names) or "simulator" in names or "fly" in names:
+            raise ValueError(f"controller names must be unique and not 'simulator'/'fly': {names}")
+        sp = {s.name for s in self.setpoints}
+        if len(sp) != len(self.setpoints):
+            raise ValueError("setpoint names must be unique")
+        for c in self.criteria:
+            if c.setpoint and c.setpoint not in sp:
+                raise ValueError(f"criterion {c.name}: unknown setpoint {c.setpoint!r} (known: {', '.join(sorted(sp))})")
+            if c.setpoint:
+                s = next(s for s in self.setpoints if s.name == c.setpoint)
+                if not 0 <= c.component < s.schedule.size:
+                    raise ValueError(f"criterion {c.name}: component {c.component} out of range "
+                                     f"(allowed: [0, {s.schedule.size - 1}])")
+
+    def with_duration(self, duration_s):
+        """A copy with another duration (``fly --duration``)."""
+        return replace(self, duration_s=float(duration_s))
+
+    def simulator_parameter(self, name, default=None):
+        return dict(self.simulator_parameters).get(name, default)
