@@ -40,7 +40,7 @@ def simulate(plant, ctl, x0, setpoint, t_end_s, dt_s, attitude=False):
 
 
 def euler(xs):
-    return np.array([fq._attitude_and_ned_velocity(*row[3:10])[:3] for row in xs])
+    return np.array([fq.attitude_and_ned_velocity_scalar(*row[3:10])[:3] for row in xs])
 
 
 def settling_time(t, y, final, band):
@@ -83,7 +83,7 @@ def test_closed_loop_eigenvalues_equal_designed_poles(minidrone):
     ix, g = plant.params.inertia_diag_kgm2[0], plant.params.g_mps2
     a_cl = np.array([[0, 1, 0, 0], [0, 0, g, 0], [0, 0, 0, 1], [-k3k4 / ix, -k3 / ix, -k2 / ix, -k1 / ix]])
     np.testing.assert_allclose(rep.loop("lateral").A_cl, a_cl, rtol=1e-8, atol=1e-6)
-    roots = fq._sort(np.roots([1, k1 / ix, k2 / ix, g * k3 / ix, g * k3k4 / ix]))
+    roots = fq.sort_poles(np.roots([1, k1 / ix, k2 / ix, g * k3 / ix, g * k3k4 / ix]))
     np.testing.assert_allclose(rep.loop("lateral").closed_loop_poles, roots, rtol=1e-7)
     # The separated design is approximate: the slow pole lies near −1/T (within 20 %), all stable.
     slow = rep.loop("lateral").closed_loop_poles.real.max()

@@ -1,0 +1,154 @@
+"""The discrete quadrotor controller (:mod:`flight_control.quadrotor`): setpoints, the nonlinear law's limits and
+:class:`QuadrotorController`, which drives the compiled kernels of :mod:`flight_control.quadrotor.kernels`."""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from flight_control.quadrotor.design import check_positive
+from flight_control.quadrotor.kernels import (C_FHI, C_FLO, C_G, C_KF, C_KLAT, C_KLON, C_KSPIN, C_KVERT, C_MASS, C_MINV,
+                                              C_MIX, C_TILT, C_VMAX, C_VZMAX, MODE_ATTITUDE, MODE_POSITION, N_CPARAMS,
+                                              closed_loop_run, control_law)
+
+@dataclass(frozen=True)
+class ControlLimits:
+    """Nonlinear-law limits: tilt command [rad] in (0, 80°], horizontal speed command [m/s] per
+    heading-frame axis > 0, vertical speed command [m/s] > 0."""
+
+    max_tilt_rad: float = math.radians(30.0)
+    max_speed_mps: float = 2.0
+    max_vertical_speed_mps: float = 1.5
+
+    def __post_init__(self):
+        check_positive("max_tilt_rad", self.max_tilt_rad)
+        if self.max_tilt_rad > math.radians(80.0):
+            raise ValueError(f"max_tilt_rad must be at most 80 deg, got {math.degrees(self.max_tilt_rad):.1f} deg")
+        check_positive("max_speed_mps", self.max_speed_mps)
+        check_positive("max_vertical_speed_mps", self.max_vertical_speed_mps)
+
+
+
+
+@dataclass(frozen=True)
+class QuadSetpoint:
+    """Position-hold setpoint: NED position [m] (3,) and heading ψ [rad]."""
+
+    pos_ned_m: tuple
+    yaw_rad: float = 0.0
+
+    def __post_init__(self):
+        p = tuple(float(v) for v in self.pos_ned_m)
+        if len(p) != 3 or not all(math.isfinite(v) for v in p) or not math.isfinite(self.yaw_rad):
+            raise ValueError(f"pos_ned_m must be 3 finite numbers [m] and yaw_rad finite, got {self.pos_ned_m!r}, {self.yaw_rad!r}")
+        object.__setattr__(self, "pos_ned_m", p)
+        object.__setattr__(self, "_array", np.array([*p, float(self.yaw_rad)]))
+
+    def to_array(self):
+        """[x, y, z] NED [m], ψ [rad]."""
+        return self._array.copy()
+
+    @classmethod
+    def from_array(cls, a):
+        return cls(tuple(a[0:3]), float(a[3]))
+
+
+@dataclass(frozen=True)
+class AttitudeSetpoint:
+    """Attitude-hold setpoint: roll φ, pitch θ, yaw ψ [rad] and NED down position z [m] (altitude hold)."""
+
+    roll_rad: float
+    pitch_rad: float
+    yaw_rad: float
+    z_ned_m: float
+
+    def __post_init__(self):
+        for name in ("roll_rad", "pitch_rad", "yaw_rad", "z_ned_m"):
+            if not math.isfinite(getattr(self, name)):
+                raise ValueError(f"{name} must be finite")
+        object.__setattr__(self, "_array", np.array([self.roll_rad, self.pitch_rad, self.yaw_rad, self.z_ned_m], dtype=float))
+
+    def to_array(self):
+        """[φ, θ, ψ] [rad], z NED [m]."""
+        return self._array.copy()
+
+
+class QuadrotorController:
+    """Discrete cascaded autopilot: ``step(t, state, setpoint) -> rotor speed commands [rad/s] (4,)``.
+
+    Memoryless (PD state feedback), so a call at any rate is valid; ``t`` [s] is accepted for the
+    common controller interface.  After each call ``last_wrench_desired`` and ``last_wrench`` (the
+    allocated, achievable one) hold [Z_c, L_c, M_c, N_c] and ``saturated`` tells whether they differ.
+
+    Parameters
+    ----------
+    params : flight_sim.quadrotor.QuadrotorParams
+    gains : QuadGains
+    limits : ControlLimits
+    """
+
+    def __init__(self, params, gains, limits=ControlLimits()):
+        self.params = params
+        self.gains = gains
+        self.limits = limits
+        self._cp = self.kernel_params()
+        self._out = np.zeros(12)
+
+    def kernel_params(self):
+        """The controller parameter vector (N_CPARAMS,) read by :func:`control_law` (C_* layout)."""
+        g, lim, p = self.gains, self.limits, self.params
+        cp = np.zeros(N_CPARAMS)
+        cp[C_KLAT:C_KLAT + 4] = g.k_lat
+        cp[C_KLON:C_KLON + 4] = g.k_lon
+        cp[C_KVERT:C_KVERT + 2] = g.k_vert
+        cp[C_KSPIN:C_KSPIN + 2] = g.k_spin
+        cp[C_TILT], cp[C_VMAX], cp[C_VZMAX] = lim.max_tilt_rad, lim.max_speed_mps, lim.max_vertical_speed_mps
+        cp[C_MASS], cp[C_G], cp[C_KF] = p.mass_kg, p.g_mps2, p.k_f
+        cp[C_FLO], cp[C_FHI] = p.thrust_min_n, p.thrust_max_n
+        cp[C_MINV:C_MINV + 16] = p.mixer_inv.ravel()
+        cp[C_MIX:C_MIX + 16] = p.mixer.ravel()
+        return cp
+
+    @property
+    def last_wrench_desired(self):
+        """[Z_c, L_c, M_c, N_c] the loops asked for at the last call [N, N m]."""
+        return self._out[4:8].copy()
+
+    @property
+    def last_wrench(self):
+        """[Z_c, L_c, M_c, N_c] the allocated rotor thrusts produce [N, N m]."""
+        return self._out[8:12].copy()
+
+    @property
+    def saturated(self):
+        """True if the last allocation had to give up part of the desired wrench."""
+        return not np.allclose(self._out[8:12], self._out[4:8], rtol=1e-9, atol=1e-12)
+
+    def step(self, t, state, setpoint):
+        """Rotor speed commands [rad/s] (4,) holding ``setpoint`` (:class:`QuadSetpoint`)."""
+        control_law(_as_state(state), setpoint._array, MODE_POSITION, self._cp, self._out)
+        return self._out[0:4].copy()
+
+    def step_attitude(self, t, state, setpoint):
+        """Rotor speed commands [rad/s] (4,) holding an :class:`AttitudeSetpoint` (inner loops only)."""
+        control_law(_as_state(state), setpoint._array, MODE_ATTITUDE, self._cp, self._out)
+        return self._out[0:4].copy()
+
+    def run(self, plant, t0, x, setpoint, dt, n_steps):
+        """Fly ``n_steps`` closed-loop steps of dt [s] from t0 in one call (:func:`closed_loop_run`).
+
+        ``x`` (17,) is advanced in place and returned; the plant's wind must be calm or constant.
+        Identical to alternating :meth:`step` and ``plant.step``.
+        """
+        if plant._wind_fn is not None:
+            raise ValueError("run() needs a calm or constant wind; use step() with plant.step() for wind(t)")
+        if not (isinstance(x, np.ndarray) and x.dtype == np.float64 and x.shape == (17,)):
+            raise ValueError("x must be a float64 array of 17 entries (flight_sim.quadrotor.STATE_NAMES)")
+        mode = MODE_POSITION if isinstance(setpoint, QuadSetpoint) else MODE_ATTITUDE
+        return closed_loop_run(float(t0), x, setpoint._array, mode, self._cp, plant._prm, float(dt), int(n_steps),
+                               plant._work, self._out)
+
+
+def _as_state(state):
+    if isinstance(state, np.ndarray) and state.dtype == np.float64:
+        return state
+    return np.asarray(state, dtype=float)

@@ -1,0 +1,97 @@
+"""Quadrotor gains files (``config/gains/quad_*.yaml``): :func:`load_gains` and :func:`controller_from_files`.
+
+Errors are :class:`flight_sim.config.ConfigError` naming the file and key.
+"""
+from dataclasses import dataclass
+
+from flight_control.quadrotor.controller import ControlLimits, QuadrotorController
+from flight_control.quadrotor.design import (METHODS, BrysonWeights, LoopSpec, LqrSpec, PolePlacementSpec,
+                                             design)
+from flight_sim.config import ConfigError, ConfigReader, resolve
+
+
+@dataclass(frozen=True)
+class GainsFile:
+    """Everything a gains file defines: the selected method, both specs, the limits, the vehicle it is for."""
+
+    method: str
+    pole_placement: PolePlacementSpec
+    lqr: LqrSpec
+    limits: ControlLimits
+    vehicle: str = None
+    file: str = None
+
+    def spec(self, method=None):
+        return self.pole_placement if (method or self.method) == "pole_placement" else self.lqr
+
+
+def _loop(reader, name):
+    sec = reader.section(name)
+    spec = LoopSpec(sec.number("zeta", min=0.0, max=2.0, min_exclusive=True),
+                    sec.number("omega_n_radps", min=0.0, min_exclusive=True))
+    sec.finish()
+    return spec
+
+
+def _bryson(reader, name, n):
+    sec = reader.section(name)
+    xs = sec.vector("max_state", n)
+    for i, v in enumerate(xs):
+        if v <= 0.0:
+            raise sec.error(f"max_state[{i}]", f"{v!r} out of range (allowed: (0, inf))")
+    umax = sec.number("max_input", min=0.0, min_exclusive=True)
+    sec.finish()
+    return BrysonWeights(tuple(xs), umax)
+
+
+def load_gains(name_or_path):
+    """Read and validate a quadrotor gains file (stem under config/gains or a path): :class:`GainsFile`.
+
+    Errors are :class:`flight_sim.config.ConfigError` naming the file and key.
+    """
+    path = resolve(name_or_path, "gains")
+    reader = ConfigReader.from_file(path)
+    reader.raw("description", None)
+    vehicle = reader.string("vehicle", None) if reader.has("vehicle") else None
+    method = reader.string("method", choices=METHODS)
+    pp = reader.section("pole_placement")
+    pp_spec = PolePlacementSpec(_loop(pp, "attitude"),
+                                pp.number("velocity_time_constant_s", min=0.0, min_exclusive=True),
+                                pp.number("position_time_constant_s", min=0.0, min_exclusive=True),
+                                _loop(pp, "altitude"), _loop(pp, "yaw"))
+    pp.finish()
+    lq = reader.section("lqr")
+    lqr_spec = LqrSpec(_bryson(lq, "longitudinal", 4), _bryson(lq, "lateral", 4),
+                       _bryson(lq, "vertical", 2), _bryson(lq, "spin", 2))
+    lq.finish()
+    lim = reader.section("limits")
+    limits = ControlLimits(lim.angle("max_tilt", min_deg=0.0, max_deg=80.0),
+                           lim.number("max_speed_mps", min=0.0, min_exclusive=True),
+                           lim.number("max_vertical_speed_mps", min=0.0, min_exclusive=True))
+    if limits.max_tilt_rad <= 0.0:
+        raise lim.error("max_tilt_deg", "must be positive")
+    lim.finish()
+    reader.finish()
+    return GainsFile(method, pp_spec, lqr_spec, limits, vehicle, str(path))
+
+
+def controller_from_files(vehicle, gains_file=None, method=None):
+    """Convenience: plant, controller and design report from a vehicle and gains file.
+
+    ``gains_file`` defaults to ``quad_<vehicle name>``; ``method`` overrides the file's choice.
+    Returns ``(plant, controller, report)``.
+    """
+    from flight_sim.quadrotor import QuadrotorPlant
+    from flight_sim.vehicle import load_vehicle
+
+    plant = load_vehicle(vehicle)
+    if not isinstance(plant, QuadrotorPlant):
+        raise ConfigError(vehicle, "type", "is not a quadrotor vehicle file")
+    gf = load_gains(gains_file or f"quad_{plant.params.name}")
+    if gf.vehicle is not None and gf.vehicle != plant.params.name:
+        raise ConfigError(gf.file, "vehicle", f"gains are for {gf.vehicle!r}, not for vehicle {plant.params.name!r}")
+    chosen = method or gf.method
+    if chosen not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}, got {chosen!r}")
+    report = design(plant, chosen, gf.spec(chosen))
+    return plant, QuadrotorController(plant.params, report.gains, gf.limits), report
