@@ -43,10 +43,9 @@ import numpy as np
 from flight_sim import frames, rigid_body
 from flight_sim.constants import G0
 from flight_sim.integrate import RK4
+from flight_sim.settings import IC_KINDS, INITIAL, SIMULATOR
 
 NS_PER_S = 1_000_000_000
-
-MODES = ("lockstep", "realtime")
 
 #: Results of :meth:`Simulation.command`.
 ACCEPTED, STALE, FUTURE, UNKNOWN_CHANNEL, NOT_FINITE = "accepted", "stale", "future", "unknown_channel", "not_finite"
@@ -317,14 +316,9 @@ class Simulation:
 
     def __init__(self, plant, x0, *, limits=None, u0=None, rate_hz=100.0, publish_every=1, mode="lockstep",
                  command_timeout_s=0.5, participants=()):
-        if mode not in MODES:
-            raise ValueError(f"mode {mode!r} is not one of {', '.join(MODES)}")
-        if not (math.isfinite(rate_hz) and 1.0 <= rate_hz <= 100_000.0):
-            raise ValueError(f"rate_hz {rate_hz!r} out of range (allowed: [1, 100000])")
-        if int(publish_every) != publish_every or publish_every < 1:
-            raise ValueError(f"publish_every must be an integer >= 1, got {publish_every!r}")
-        if not (command_timeout_s > 0.0 and math.isfinite(command_timeout_s)):
-            raise ValueError(f"command_timeout_s must be > 0, got {command_timeout_s!r}")
+        for name, value in (("mode", mode), ("rate_hz", rate_hz), ("publish_every", publish_every),
+                            ("command_timeout_s", command_timeout_s)):
+            SIMULATOR[name].check(value)   # the declared limits (flight_sim.settings)
         self.plant = plant
         self.input_names = tuple(plant.INPUT_NAMES)
         m = len(self.input_names)
@@ -623,7 +617,6 @@ def flight_outputs(x, wind_ned_mps=(0.0, 0.0, 0.0), atmosphere=None):
 # ---------------------------------------------------------------------------------------------------
 # Building a simulation from a vehicle file and an initial condition (used by the simulator node).
 
-IC_KINDS = ("trim", "state")
 
 
 @dataclass(frozen=True)
@@ -658,12 +651,9 @@ class InitialCondition:
             raise ValueError("initial.kind = state needs initial.state (the full plant state)")
         if not math.isnan(self.airspeed_mps) and not math.isnan(self.mach):
             raise ValueError("give initial.airspeed_mps or initial.mach, not both")
-        for name in ("airspeed_mps", "mach"):
-            v = getattr(self, name)
-            if not math.isnan(v) and not v > 0.0:
-                raise ValueError(f"initial.{name} must be > 0, got {v!r}")
-        if abs(self.bank_rad) >= math.radians(85.0):
-            raise ValueError(f"initial bank {math.degrees(self.bank_rad):g} deg out of range (allowed: (-85, 85))")
+        for s in INITIAL:   # the declared limits (flight_sim.settings); NaN = not given
+            if s.kind == "float" and not math.isnan(getattr(self, s.name)):
+                s.check(getattr(self, s.name), "initial")
 
     @classmethod
     def from_values(cls, *, kind="trim", airspeed_mps=0.0, mach=0.0, altitude_m=-1.0, bank_deg=0.0,
@@ -692,12 +682,7 @@ class SimulatorSettings:
     def __post_init__(self):
         if not self.vehicle:
             raise ValueError("vehicle must name a vehicle file")
-        if self.mode not in MODES:
-            raise ValueError(f"mode {self.mode!r} is not one of {', '.join(MODES)}")
-        if len(self.wind_ned_mps) != 3 or not all(math.isfinite(w) for w in self.wind_ned_mps):
-            raise ValueError(f"wind_ned_mps must be 3 finite numbers [m/s], got {self.wind_ned_mps!r}")
-        if not (self.stop_at_s >= 0.0 and math.isfinite(self.stop_at_s)):
-            raise ValueError(f"stop_at_s must be >= 0, got {self.stop_at_s!r}")
+        SIMULATOR.check(self)   # the declared limits (flight_sim.settings)
 
 
 @dataclass

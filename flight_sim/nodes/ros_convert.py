@@ -182,6 +182,21 @@ def typed_descriptor(description, type_name, read_only=False, constraints=""):
                                additional_constraints=constraints)
 
 
+def descriptor_from_setting(setting, read_only=None):
+    """ParameterDescriptor of a :class:`flight_sim.settings.Setting`: its type, one-line doc with unit and
+    range, the range in the parameter's units (:meth:`~flight_sim.settings.Setting.param_range`; none when
+    open-ended or admitting inf: the core's check refuses those values), ``additional_constraints`` = the
+    choices of a string setting, and read-only as declared unless ``read_only`` says otherwise."""
+    ro = setting.read_only if read_only is None else read_only
+    rng = setting.param_range()
+    if setting.kind == "float":
+        return float_descriptor(setting.param_doc(), *(rng or (None, None)), read_only=ro)
+    if setting.kind == "int":
+        return int_descriptor(setting.param_doc(), *rng, read_only=ro)
+    names = {"str": "string", "bool": "bool", "float_array": "double_array", "str_array": "string_array"}
+    return typed_descriptor(setting.param_doc(), names[setting.kind], ro, "|".join(setting.choices))
+
+
 def make_executor():
     """The executor every node spins in: rclpy's SingleThreadedExecutor.
 

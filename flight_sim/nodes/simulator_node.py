@@ -31,6 +31,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
 from std_srvs.srv import Trigger
 
+from flight_sim import settings
 from flight_sim import simulation as simcore
 from flight_sim.nodes import cdr_joint_state as cdr
 from flight_sim.nodes import ros_convert as rc
@@ -161,33 +162,10 @@ class SimulatorNode(Node):
 
     # ------------------------------------------------------------------ parameters
     def _declare_parameters(self):
-        d = rc.float_descriptor
-        decl = [
-            ("vehicle", "b747_cruise", rc.typed_descriptor("vehicle file stem under config/vehicles or a path", "string", True)),
-            ("rate_hz", 100.0, d("integration rate [Hz]", 1.0, 10000.0, True)),
-            ("publish_every", 1, rc.int_descriptor("integration steps per published frame", 1, 1000, True)),
-            ("mode", "lockstep", rc.typed_descriptor("lockstep | realtime", "string", True, "lockstep|realtime")),
-            ("lockstep_controllers", [""], rc.typed_descriptor(
-                "participants awaited each frame: 'name' or 'name@rate_hz' (name = JointState header.frame_id)",
-                "string_array", True)),
-            ("lockstep_timeout_s", 1.0, d("wall time a participant may take to answer before it is reported [s]", 0.001, 600.0)),
-            ("startup_timeout_s", 60.0, d("wall time allowed for the first answer of every participant [s]", 0.001, 3600.0)),
-            ("command_timeout_s", 0.5, d("sim-time age after which a channel goes to neutral (failsafe) [s]", 0.001, 3600.0)),
-            ("stop_at_s", 0.0, d("sim time at which to stop advancing; 0 = never [s]", 0.0, 1.0e7)),
-            ("initial.kind", "trim", rc.typed_descriptor("trim | state", "string", True, "trim|state")),
-            ("initial.airspeed_mps", 0.0, d("trim airspeed [m/s]; 0 = use initial.mach or the vehicle default", 0.0, 2000.0, True)),
-            ("initial.mach", 0.0, d("trim Mach [-]; 0 = use initial.airspeed_mps or the vehicle default", 0.0, 5.0, True)),
-            ("initial.altitude_m", -1.0, d("trim altitude [m]; -1 = vehicle default", -1.0, 30000.0, True)),
-            ("initial.bank_deg", 0.0, d("trim bank angle [deg] (steady coordinated turn)", -80.0, 80.0, True)),
-            ("initial.flight_path_deg", 0.0, d("trim flight-path angle [deg]", -30.0, 30.0, True)),
-            ("initial.heading_deg", 0.0, d("initial heading [deg]", -360.0, 360.0, True)),
-            ("initial.state", [0.0], rc.typed_descriptor(
-                "full plant state (plant STATE_NAMES order) when initial.kind = state", "double_array", True)),
-            ("wind_ned_mps", [0.0, 0.0, 0.0], rc.typed_descriptor("constant wind, NED [m/s]", "double_array", True)),
-        ]
+        """Every parameter from its declaration (:data:`flight_sim.settings.SIMULATOR`, ``INITIAL``)."""
         values = {}
-        for name, default, desc in decl:
-            values[name] = self.declare_parameter(name, default, desc).value
+        for s in (*settings.SIMULATOR, *settings.INITIAL):
+            values[s.param] = self.declare_parameter(s.param, s.param_default(), rc.descriptor_from_setting(s)).value
         # an empty list on the command line (`lockstep_controllers:=[]`) arrives as an unset value (None)
         values["lockstep_controllers"] = [s for s in (values["lockstep_controllers"] or []) if s.strip()]
         if not values["initial.state"] or list(values["initial.state"]) == [0.0]:
@@ -198,12 +176,14 @@ class SimulatorNode(Node):
         return values
 
     def _on_set_parameters(self, params):
-        """Validate live changes (ranges and read-only are checked by rclpy from the descriptors)."""
+        """Validate live changes: rclpy checks read-only and the descriptor ranges, the declarations the rest
+        (finite values, exclusive bounds)."""
         for prm in params:
-            if prm.name in ("lockstep_timeout_s", "startup_timeout_s", "command_timeout_s", "stop_at_s"):
-                v = prm.value
-                if not isinstance(v, float) or not math.isfinite(v):
-                    return SetParametersResult(successful=False, reason=f"{prm.name} must be a finite double")
+            if prm.name in settings.SIMULATOR:
+                try:
+                    settings.SIMULATOR[prm.name].check(prm.value)
+                except ValueError as exc:
+                    return SetParametersResult(successful=False, reason=str(exc))
         for prm in params:
             if prm.name == "lockstep_timeout_s":
                 self.lockstep_timeout_s = prm.value

@@ -32,7 +32,7 @@ from flight_sim.scenario.criteria import (CRITERION_KINDS, Criterion, Metric, Re
 from flight_sim.scenario.loading import load_scenario
 from flight_sim.scenario.schedules import (SEGMENT_KINDS, SETPOINT_TYPES, SIGNAL_INDEX, SIGNAL_NAMES, SIGNAL_UNITS,
                                            Schedule, Segment, SetpointSpec, is_angular)
-from flight_sim.scenario.spec import MAX_DURATION_S, MODES, ControllerSpec, Scenario
+from flight_sim.scenario.spec import MAX_DURATION_S, MODES, SCENARIO, ControllerSpec, Scenario
 
 load = load_scenario
 

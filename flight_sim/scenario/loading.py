@@ -9,40 +9,33 @@ from flight_sim.config import ConfigError, ConfigReader, config_dir, resolve
 from flight_sim.scenario.criteria import CRITERION_KINDS, Criterion
 from flight_sim.scenario.schedules import (SEGMENT_KINDS, SETPOINT_TYPES, SIGNAL_INDEX, SIGNAL_NAMES, Schedule,
                                            Segment, SetpointSpec, is_angular)
-from flight_sim.scenario.spec import MAX_DURATION_S, MODES, ControllerSpec, Scenario
+from flight_sim.scenario.spec import MODES, SCENARIO, ControllerSpec, Scenario
+from flight_sim.settings import INITIAL, RATE_HZ, SIMULATOR
 
 
-#: simulator-section keys -> simulator node parameters (the node's names).
-_SIM_NUMBER_KEYS = {"rate_hz": (1.0, 10000.0), "command_timeout_s": (0.001, 3600.0),
-                    "startup_timeout_s": (0.001, 3600.0)}
-_IC_KEYS = ("airspeed_mps", "mach", "altitude_m")
-_IC_ANGLES = {"bank": (-80.0, 80.0), "flight_path": (-30.0, 30.0), "heading": (-360.0, 360.0)}
+#: simulator-section keys (node parameter names; declared in :mod:`flight_sim.settings`).
+_SIM_KEYS = ("rate_hz", "command_timeout_s", "startup_timeout_s", "publish_every", "wind_ned_mps")
+_IC_KEYS = ("airspeed_mps", "mach", "altitude_m", "bank_rad", "flight_path_rad", "heading_rad")
 
 
 def _read_simulator(r):
-    """The ``simulator`` section -> ((parameter, value), …) for the simulator node."""
+    """The ``simulator`` section -> ((parameter, value), …) for the simulator node (values in the node
+    parameters' units: degrees for the ``initial.*_deg`` angles)."""
     out = []
-    for key, (lo, hi) in _SIM_NUMBER_KEYS.items():
-        if r.has(key):
-            out.append((key, r.number(key, min=lo, max=hi)))
-    if r.has("publish_every"):
-        v = r.raw("publish_every")
-        if isinstance(v, bool) or not isinstance(v, int) or not 1 <= v <= 1000:
-            raise r.error("publish_every", f"must be an integer, got {v!r} (allowed: [1, 1000])")
-        out.append(("publish_every", v))
-    if r.has("wind_ned_mps"):
-        out.append(("wind_ned_mps", r.vector("wind_ned_mps", 3)))
+    for key in _SIM_KEYS:
+        s = SIMULATOR[key]
+        if s.present(r):
+            v = s.read(r)
+            out.append((s.param, list(v) if isinstance(v, tuple) else v))   # lists: the params file is YAML
     if r.has("initial"):
         ic = r.section("initial")
-        kind = ic.string("kind", "trim", choices=("trim", "state"))
-        out.append(("initial.kind", kind))
+        kind = INITIAL["kind"]
+        out.append((kind.param, kind.read(ic, kind.default)))
         for key in _IC_KEYS:
-            if ic.has(key):
-                out.append((f"initial.{key}", ic.number(key, min=0.0, min_exclusive=key != "altitude_m",
-                                                        max=30000.0 if key == "altitude_m" else 5000.0)))
-        for key, (lo, hi) in _IC_ANGLES.items():
-            if ic.has(f"{key}_deg"):
-                out.append((f"initial.{key}_deg", ic.number(f"{key}_deg", min=lo, max=hi)))
+            s = INITIAL[key]
+            if s.present(ic):
+                v = s.read(ic)
+                out.append((s.param, v * s.param_scale()))
         if ic.has("state"):
             v = ic.raw("state")
             if not isinstance(v, list) or not all(isinstance(e, (int, float)) and not isinstance(e, bool) for e in v):
@@ -85,7 +78,7 @@ def _read_controller(r):
             raise r.error("params_file", f"file not found: {p}")
         pfile = str(p)
     lockstep = r.boolean("lockstep", True)
-    rate = r.number("lockstep_rate_hz", 0.0, min=0.0, max=10000.0)
+    rate = r.number("lockstep_rate_hz", 0.0, min=0.0, max=RATE_HZ.max)   # at most the simulator's rate
     remap = r.section("remap", {})
     remaps = tuple((k, remap.string(k)) for k in sorted(remap.data))
     remap.finish()
@@ -235,9 +228,9 @@ def load_scenario(name_or_path):
     except ConfigError as exc:
         raise r.error("vehicle", f"{vehicle!r}: {exc.reason}") from None
     mode = r.string("mode", "lockstep", choices=MODES)
-    duration = r.number("duration_s", min=0.0, max=MAX_DURATION_S, min_exclusive=True)
+    duration = SCENARIO["duration_s"].read(r)
     logging = r.boolean("logging", False)
-    timeout = r.number("lockstep_timeout_s", Scenario.lockstep_timeout_s, min=0.001, max=600.0)
+    timeout = SCENARIO["lockstep_timeout_s"].read(r, Scenario.lockstep_timeout_s)
     sec = r.section("simulator", {})
     sim = _read_simulator(sec)
     sec.finish()

@@ -2,10 +2,17 @@
 (see :mod:`flight_sim.scenario`; loaded by :func:`flight_sim.scenario.loading.load_scenario`)."""
 from dataclasses import dataclass, replace
 
-MODES = ("lockstep", "realtime")
+from flight_sim.settings import MODES, SIMULATOR, Setting, SettingGroup
 
 #: Upper bound of a scenario's duration [s] (a day of sim time).
 MAX_DURATION_S = 86400.0
+
+#: The scenario file's own top-level numbers (``fly --duration`` is made from ``duration_s``).
+SCENARIO = SettingGroup("scenario", "Top level of a scenario file (`config/scenarios/*.yaml`).", (
+    Setting("duration_s", "s", "sim time the run lasts", None, min=0.0, min_exclusive=True, max=MAX_DURATION_S),
+    # the simulator's setting with a generous default: a dead node is seen by fly at once (process poll)
+    replace(SIMULATOR["lockstep_timeout_s"], default=30.0),
+))
 
 
 @dataclass(frozen=True)
@@ -59,14 +66,13 @@ class Scenario:
     criteria: tuple
     logging: bool = False
     description: str = ""
-    lockstep_timeout_s: float = 30.0   # generous: a dead node is seen by fly at once (process poll)
+    lockstep_timeout_s: float = SCENARIO["lockstep_timeout_s"].default
     source: str = ""
 
     def __post_init__(self):
         if self.mode not in MODES:
             raise ValueError(f"mode {self.mode!r} is not one of {', '.join(MODES)}")
-        if not 0.0 < self.duration_s <= MAX_DURATION_S:
-            raise ValueError(f"duration_s {self.duration_s!r} out of range (allowed: (0, {MAX_DURATION_S:g}])")
+        SCENARIO.check(self)
         names = [c.name for c in self.controllers]
         if len(set(names)) != len(names) or "simulator" in names or "fly" in names:
             raise ValueError(f"controller names must be unique and not 'simulator'/'fly': {names}")

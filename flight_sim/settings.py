@@ -1,0 +1,424 @@
+"""Settings declared once: name, unit, range, default and a one-line doc per setting.
+
+A :class:`Setting` is the one source of a setting's limits; everything that checks or shows one is
+produced from it, so the limits cannot disagree:
+
+* the core's dataclasses check their fields with :meth:`SettingGroup.check` (or :meth:`Setting.check`);
+* the YAML loaders read a section with :meth:`SettingGroup.read` through
+  :class:`flight_sim.config.ConfigReader` (errors name the file, the key and the allowed range);
+* the ROS nodes declare their parameters from :attr:`Setting.param`, :meth:`Setting.param_default` and
+  :meth:`Setting.param_range` (the descriptor itself is made in the adapter layer,
+  ``ros_convert.descriptor_from_setting``: the core imports no ROS module);
+* the command-line tools add their options with :meth:`Setting.add_argument`;
+* ``docs/settings.md`` is generated from the groups (``tools/settings_doc.py``).
+
+Units: values are SI (radians) inside.  A setting whose file key ends in ``_deg`` (``_degps``) while its
+name ends in ``_rad`` (``_radps``) is written in degrees in YAML and on the command line, converted on
+load; such a key may also be written in radians (``<base>_rad``), checked against the same range.
+
+This module also holds the plant core's own declarations: the simulator's settings (:data:`SIMULATOR`,
+:data:`INITIAL`), used by the simulator node, the scenario loader and :mod:`flight_sim.simulation`.
+"""
+import math
+from dataclasses import dataclass, replace
+
+KINDS = ("float", "int", "bool", "str", "float_array", "str_array")
+_MISSING = object()
+
+
+class SettingError(ValueError):
+    """A value refused by a :class:`Setting`; the message names the setting, the value and the range."""
+
+
+def _g(v):
+    return f"{v:g}" if isinstance(v, float) else str(v)
+
+
+@dataclass(frozen=True)
+class Setting:
+    """One setting.
+
+    Attributes
+    ----------
+    name : str             the core's name, with its unit suffix (``bank_rad``, ``rate_hz``, ``k_phi``)
+    unit : str             SI unit of the value (``rad``, ``Hz``, ``m/s``, ``-``)
+    doc : str              one line
+    default : object       the core's default (None: no default, see ``doc``)
+    kind : str             one of :data:`KINDS`
+    min, max : float       range in SI (None: unbounded)
+    min_exclusive, max_exclusive : bool
+    choices : tuple        allowed values of a ``str`` setting
+    read_only : bool       the ROS parameter cannot change after start-up
+    file_key : str         YAML key ("" = ``name``); ``*_deg`` / ``*_degps`` keys hold degrees
+    allow_inf : bool       +inf is accepted beyond the range and means "no limit"
+    unset : object         the ROS parameter value meaning "not given" (the core's default applies)
+    length : int           arrays: the required number of entries (None: any)
+    param : str            ROS parameter name (set by the group: prefix + name or file key)
+    param_in_file_units : bool  the ROS parameter is in the file's units (degrees), not SI
+    """
+
+    name: str
+    unit: str
+    doc: str
+    default: object = None
+    kind: str = "float"
+    min: float = None
+    max: float = None
+    min_exclusive: bool = False
+    max_exclusive: bool = False
+    choices: tuple = ()
+    read_only: bool = False
+    file_key: str = ""
+    allow_inf: bool = False
+    unset: object = None
+    length: int = None
+    param: str = ""
+    param_in_file_units: bool = False
+
+    def __post_init__(self):
+        if self.kind not in KINDS:
+            raise ValueError(f"setting {self.name}: kind {self.kind!r} is not one of {', '.join(KINDS)}")
+        if not self.param:
+            object.__setattr__(self, "param", self.name)
+
+    # ------------------------------------------------------------------ units
+    @property
+    def key(self):
+        """The YAML key."""
+        return self.file_key or self.name
+
+    @property
+    def scale(self):
+        """File (and command-line) units per SI unit: 180/π for a degree key of a radian setting, else 1."""
+        if self.key != self.name and (self.key.endswith("_deg") or self.key.endswith("_degps")):
+            return 180.0 / math.pi
+        return 1.0
+
+    @property
+    def file_unit(self):
+        return {"rad": "deg", "rad/s": "deg/s"}.get(self.unit, self.unit) if self.scale != 1.0 else self.unit
+
+    def range_text(self, scale=1.0):
+        """The allowed range as the error messages print it, e.g. ``(0, 1000]``; ``scale`` per SI unit."""
+        if self.kind not in ("float", "int"):
+            return ", ".join(self.choices) if self.choices else ""
+        lo, hi = self.bounds(scale)
+        lo = "-inf" if lo is None else _g(lo)
+        hi = "inf" if hi is None else _g(hi)
+        text = f"{'(' if self.min_exclusive else '['}{lo}, {hi}{')' if self.max_exclusive else ']'}"
+        return text + (" or inf (none)" if self.allow_inf else "")
+
+    # ------------------------------------------------------------------ checking
+    def bounds(self, scale=1.0):
+        """``(lo, hi)`` in units of ``scale`` per SI unit (None = unbounded), rounded to 12 digits so that a
+        bound written in degrees compares equal to itself after the conversion."""
+        def conv(v):
+            return None if v is None else (v if scale == 1.0 else float(f"{v * scale:.12g}"))
+        return conv(self.min), conv(self.max)
+
+    def in_range(self, value, scale=1.0):
+        """True when a number (in units of ``scale``) lies in the range (``inf`` counts when ``allow_inf``)."""
+        if self.allow_inf and value == math.inf:
+            return True
+        if not math.isfinite(value):
+            return False
+        lo, hi = self.bounds(scale)
+        if lo is not None and (value < lo or (self.min_exclusive and value == lo)):
+            return False
+        return not (hi is not None and (value > hi or (self.max_exclusive and value == hi)))
+
+    def check(self, value, owner=""):
+        """``value`` (SI) converted to the setting's type; :class:`SettingError` naming the setting, the value
+        and the allowed range if it is refused.  ``owner`` prefixes the name (``RollGains``)."""
+        who = f"{owner}.{self.name}" if owner else self.name
+        if self.kind in ("float", "int"):
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or math.isnan(value) \
+                    or (math.isinf(value) and not (self.allow_inf and value > 0)):
+                raise SettingError(f"{who} must be a finite number, got {value!r} (allowed: {self.range_text()})")
+            if self.kind == "int" and int(value) != value:
+                raise SettingError(f"{who} must be an integer, got {value!r} (allowed: {self.range_text()})")
+            if not self.in_range(value):
+                raise SettingError(f"{who} = {value!r} out of range (allowed: {self.range_text()})")
+            return int(value) if self.kind == "int" else float(value)
+        if self.kind == "bool":
+            if not isinstance(value, bool):
+                raise SettingError(f"{who} must be true or false, got {value!r}")
+            return value
+        if self.kind == "str":
+            if not isinstance(value, str):
+                raise SettingError(f"{who} must be a string, got {value!r}")
+            if self.choices and value not in self.choices:
+                raise SettingError(f"{who} {value!r} is not one of {', '.join(self.choices)}")
+            return value
+        items = tuple(value) if isinstance(value, (list, tuple)) else None
+        if items is None or (self.length is not None and len(items) != self.length):
+            n = f"{self.length} " if self.length is not None else ""
+            raise SettingError(f"{who} must be a list of {n}{'numbers' if self.kind == 'float_array' else 'strings'}, "
+                               f"got {value!r}")
+        if self.kind == "float_array":
+            if not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in items):
+                raise SettingError(f"{who} must hold finite numbers, got {value!r}")
+            return tuple(float(v) for v in items)
+        if not all(isinstance(v, str) for v in items):
+            raise SettingError(f"{who} must hold strings, got {value!r}")
+        return items
+
+    # ------------------------------------------------------------------ files
+    def present(self, reader):
+        """True when a section (:class:`flight_sim.config.ConfigReader`) gives this setting."""
+        return reader.has(self.key) or (self.scale != 1.0 and reader.has(self.name))
+
+    def read(self, reader, default=_MISSING):
+        """The value (SI) from a YAML section; ``default`` when absent (else "missing required key").
+
+        Errors are :class:`flight_sim.config.ConfigError` naming the file, the key and the allowed range in
+        the key's units."""
+        key = self.key
+        if not self.present(reader):
+            if default is _MISSING:
+                raise reader.error(key, "missing required key")
+            return default
+        if self.scale != 1.0 and not reader.has(key):
+            key, scale = self.name, 1.0     # the radian form of a degree key
+        else:
+            scale = self.scale
+        if self.kind in ("float", "int"):
+            raw = reader.raw(key)
+            if isinstance(raw, bool) or not isinstance(raw, (int, float)) or not math.isfinite(raw):
+                kind = "a number" if self.kind == "float" else "an integer"
+                raise reader.error(key, f"must be {kind}, got {raw!r} (allowed: {self.range_text(scale)})")
+            if self.kind == "int" and not isinstance(raw, int):
+                raise reader.error(key, f"must be an integer, got {raw!r} (allowed: {self.range_text()})")
+            if not self.in_range(raw, scale):
+                raise reader.error(key, f"{float(raw)!r} out of range (allowed: {self.range_text(scale)})")
+            value = raw / scale if scale != 1.0 else raw
+            return int(value) if self.kind == "int" else float(value)
+        try:
+            return self.check(reader.raw(key))
+        except SettingError as exc:
+            raise reader.error(key, str(exc).split(" ", 1)[1]) from None
+
+    # ------------------------------------------------------------------ ROS parameters (no ROS import)
+    def param_scale(self):
+        return self.scale if self.param_in_file_units else 1.0
+
+    def param_default(self):
+        """The ROS parameter's default: ``unset`` when the core has none, in the parameter's units."""
+        if self.default is None or (isinstance(self.default, float) and math.isnan(self.default)):
+            return self.unset
+        if self.kind == "float":
+            return float(self.default) * self.param_scale()
+        if self.kind in ("float_array", "str_array"):
+            return list(self.default)
+        return self.default
+
+    def param_range(self):
+        """``(lo, hi)`` for the ROS descriptor in the parameter's units (including ``unset``), or None when
+        the range is open-ended or admits inf (ROS ranges cannot say so: the node checks those values
+        through the core's :meth:`check`).  ROS ranges are inclusive: an exclusive bound is enforced by
+        the core's check."""
+        if self.kind not in ("float", "int") or self.min is None or self.max is None or self.allow_inf:
+            return None
+        lo, hi = self.bounds(self.param_scale())
+        if isinstance(self.unset, (int, float)) and not isinstance(self.unset, bool):
+            lo, hi = min(lo, self.unset), max(hi, self.unset)
+        return (int(lo), int(hi)) if self.kind == "int" else (float(lo), float(hi))
+
+    def param_doc(self):
+        """The descriptor's one-line description: doc, unit and range (in the parameter's units)."""
+        unit = self.file_unit if self.param_in_file_units else self.unit
+        rng = self.range_text(self.param_scale())
+        extra = f"; {self.unset!r} = not given" if self.unset is not None else ""
+        return f"{self.doc} [{unit}]" + (f" (allowed: {rng}{extra})" if rng else "")
+
+    def from_param(self, value):
+        """A ROS parameter value → the core's SI value (None for ``unset``)."""
+        if self.unset is not None and value == self.unset:
+            return None
+        if self.kind == "float" and self.param_in_file_units:
+            return float(value) / self.scale
+        return value
+
+    # ------------------------------------------------------------------ command line
+    def add_argument(self, parser, flag=None, *, dest=None, help=None, default=None):
+        """Add ``--<flag>`` (default: the file key with ``-``) to an argparse parser; the value is range
+        checked (in the file's units, converted to SI).  ``default`` is in SI (None: not given)."""
+        flag = flag or "--" + self.key.replace("_", "-")
+        setting = self
+
+        def parse(text):
+            import argparse
+            try:
+                raw = float(text) if setting.kind == "float" else int(text)
+                return setting.check(raw / setting.scale if setting.scale != 1.0 else raw)
+            except (ValueError, SettingError) as exc:
+                raise argparse.ArgumentTypeError(
+                    f"{text!r}: {exc if isinstance(exc, SettingError) else 'not a number'} "
+                    f"(allowed: {setting.range_text(setting.scale)} {setting.file_unit})") from None
+
+        kw = dict(help=help or f"{self.doc} [{self.file_unit}] (allowed: {self.range_text(self.scale)})",
+                  default=default)
+        if dest:
+            kw["dest"] = dest
+        if self.kind in ("float", "int"):
+            kw["type"] = parse
+        elif self.choices:
+            kw["choices"] = self.choices
+        return parser.add_argument(flag, **kw)
+
+    # ------------------------------------------------------------------ docs
+    def markdown_row(self):
+        if self.default is None:
+            default = "—" if self.unset is None else f"not given ({self.unset!r})"
+        elif isinstance(self.default, float):
+            default = f"{self.default * self.scale:.6g}"
+        else:
+            default = repr(self.default) if not isinstance(self.default, str) else f"`{self.default}`"
+        ro = " (read-only)" if self.read_only else ""
+        name = f"`{self.param}`" + (f" / `{self.key}`" if self.key != self.param.rsplit(".", 1)[-1] else "")
+        cells = (name, self.file_unit, self.range_text(self.scale), default, self.doc + ro)
+        return "| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |"
+
+
+@dataclass(frozen=True)
+class SettingGroup:
+    """The settings of one section (a gains-file section, a node's parameters, the simulator's).
+
+    Parameters
+    ----------
+    name : str           title of the docs table (``gains: roll``)
+    doc : str            one line
+    settings : tuple of Setting
+    param_prefix : str   prefix of the ROS parameter names (``roll.``, ``initial.``)
+    params_in_file_units : bool  the ROS parameters use the file keys and units (degrees), not SI names
+    """
+
+    name: str
+    doc: str
+    settings: tuple
+    param_prefix: str = ""
+    params_in_file_units: bool = False
+
+    def __post_init__(self):
+        out = []
+        for s in self.settings:
+            base = s.key if self.params_in_file_units else s.name
+            out.append(replace(s, param=self.param_prefix + base, param_in_file_units=self.params_in_file_units))
+        object.__setattr__(self, "settings", tuple(out))
+        names = [s.name for s in out]
+        if len(set(names)) != len(names):
+            raise ValueError(f"group {self.name}: a setting is declared twice")
+
+    def __iter__(self):
+        return iter(self.settings)
+
+    def __len__(self):
+        return len(self.settings)
+
+    def __getitem__(self, name):
+        """The setting of core name, file key or parameter name ``name``."""
+        for s in self.settings:
+            if name in (s.name, s.key, s.param):
+                return s
+        raise KeyError(f"{self.name}: no setting {name!r}")
+
+    def __contains__(self, name):
+        return any(name in (s.name, s.key, s.param) for s in self.settings)
+
+    def check(self, obj, owner=None):
+        """Check every declared field of a dataclass instance ``obj`` (:class:`SettingError` on refusal)."""
+        owner = owner or type(obj).__name__
+        for s in self.settings:
+            if hasattr(obj, s.name):
+                s.check(getattr(obj, s.name), owner)
+
+    def read(self, reader, names=None):
+        """``{name: SI value}`` of the settings a YAML section gives (absent ones left out; no finish)."""
+        out = {}
+        for s in self.settings:
+            if (names is None or s.name in names) and s.present(reader):
+                out[s.name] = s.read(reader)
+        return out
+
+    def markdown(self):
+        lines = [f"### {self.name}", "", self.doc, "",
+                 "| name | unit | range | default | doc |", "|---|---|---|---|---|"]
+        return "\n".join(lines + [s.markdown_row() for s in self.settings]) + "\n"
+
+
+def markdown(groups, title="Settings"):
+    """The Markdown document of ``groups`` (one table per group)."""
+    head = (f"# {title}\n\nGenerated by `python tools/settings_doc.py` from the declarations "
+            "(`flight_sim.settings`, `flight_control.settings`); do not edit by hand.  Ranges are in the file's "
+            "units (degrees where the key ends in `_deg`); the name column gives the ROS parameter and, where it "
+            "differs, the YAML key.\n")
+    return head + "".join("\n" + g.markdown() for g in groups)
+
+
+# ---------------------------------------------------------------------------------------------------
+# The simulator's settings (simulator node parameters, scenario ``simulator`` section, SimulatorSettings).
+
+MODES = ("lockstep", "realtime")
+IC_KINDS = ("trim", "state")
+
+#: Integration rate: 10 kHz is 100x the 100 Hz every shipped scenario uses and about 8x slower than real
+#: time at the measured lockstep rate (1,200-1,300 steps/s); the core's former 100 kHz admitted rates no
+#: node or file could set.
+RATE_HZ = Setting("rate_hz", "Hz", "integration rate", 100.0, min=1.0, max=1.0e4, read_only=True)
+
+SIMULATOR = SettingGroup("simulator", "Simulator node parameters and the scenario file's `simulator` section.", (
+    Setting("vehicle", "-", "vehicle file stem under config/vehicles or a path", "b747_cruise", kind="str",
+            read_only=True),
+    RATE_HZ,
+    Setting("publish_every", "-", "integration steps per published frame", 1, kind="int", min=1, max=1000,
+            read_only=True),
+    Setting("mode", "-", "lockstep | realtime", "lockstep", kind="str", choices=MODES, read_only=True),
+    Setting("lockstep_controllers", "-",
+            "participants awaited each frame: 'name' or 'name@rate_hz' (name = JointState header.frame_id)",
+            (), kind="str_array", read_only=True, unset=[""]),
+    Setting("lockstep_timeout_s", "s", "wall time a participant may take to answer before it is reported", 1.0,
+            min=0.001, max=600.0),
+    Setting("startup_timeout_s", "s", "wall time allowed for the first answer of every participant", 60.0,
+            min=0.001, max=3600.0),
+    Setting("command_timeout_s", "s", "sim-time age after which a channel goes to neutral (failsafe)", 0.5,
+            min=0.001, max=3600.0),
+    Setting("stop_at_s", "s", "sim time at which to stop advancing; 0 = never", 0.0, min=0.0, max=1.0e7),
+    Setting("wind_ned_mps", "m/s", "constant wind, NED", (0.0, 0.0, 0.0), kind="float_array", length=3,
+            read_only=True),
+))
+
+#: Bank of the initial coordinated turn: 80 deg is a load factor 1/cos(80 deg) = 5.8, beyond every vehicle
+#: here (the node and the scenario files allowed 80 deg, the core 85 deg: the tightest one is kept).
+#: Airspeed: 2,000 m/s covers the Mach 5 the `mach` setting allows at any altitude up to 30 km
+#: (a <= 340 m/s, V <= 1,701 m/s); the scenario files allowed 5,000 and the core had no bound.
+INITIAL = SettingGroup("simulator.initial", "Initial condition: simulator parameters `initial.*` and the scenario "
+                       "file's `simulator.initial` section (angles in degrees).", (
+    Setting("kind", "-", "trim | state", "trim", kind="str", choices=IC_KINDS, read_only=True),
+    Setting("airspeed_mps", "m/s", "trim airspeed; not given = initial.mach or the vehicle default", None,
+            min=0.0, min_exclusive=True, max=2000.0, read_only=True, unset=0.0),
+    Setting("mach", "-", "trim Mach; not given = initial.airspeed_mps or the vehicle default", None,
+            min=0.0, min_exclusive=True, max=5.0, read_only=True, unset=0.0),
+    Setting("altitude_m", "m", "trim altitude (-z_ned); not given = the vehicle default (quadrotor: 0)", None,
+            min=0.0, max=30000.0, read_only=True, unset=-1.0),
+    Setting("bank_rad", "rad", "bank of a steady coordinated turn (0: wings level)", 0.0,
+            min=-math.radians(80.0), max=math.radians(80.0), file_key="bank_deg", read_only=True),
+    Setting("flight_path_rad", "rad", "trim flight-path angle", 0.0, min=-math.radians(30.0),
+            max=math.radians(30.0), file_key="flight_path_deg", read_only=True),
+    Setting("heading_rad", "rad", "initial heading from north, positive east", 0.0, min=-2.0 * math.pi,
+            max=2.0 * math.pi, file_key="heading_deg", read_only=True),
+    Setting("state", "-", "full plant state (plant STATE_NAMES order) when kind = state", (),
+            kind="float_array", read_only=True, unset=[0.0]),
+), param_prefix="initial.", params_in_file_units=True)
+
+#: The plant core's groups, in docs order.
+GROUPS = (SIMULATOR, INITIAL)
+
+
+def main(argv=None):
+    """``python -m flight_sim.settings``: the Markdown tables of the plant core's groups."""
+    print(markdown(GROUPS, "Simulator settings"), end="")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
