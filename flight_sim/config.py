@@ -120,8 +120,8 @@ class ConfigReader:
             return default
         return self.data[name]
 
-    def number(self, name, default=_MISSING, *, min=None, max=None, min_exclusive=False):
-        """A finite float within [min, max] (``min_exclusive`` for > min)."""
+    def number(self, name, default=_MISSING, *, min=None, max=None, min_exclusive=False, max_exclusive=False):
+        """A finite float within [min, max] (``min_exclusive`` for > min, ``max_exclusive`` for < max)."""
         value = self.raw(name, default)
         if value is None and default is None:
             return None
@@ -130,10 +130,10 @@ class ConfigReader:
         value = float(value)
         if not math.isfinite(value):
             raise self.error(name, f"must be finite, got {value!r}")
-        allowed = _range_text(min, max, min_exclusive)
+        allowed = _range_text(min, max, min_exclusive, max_exclusive)
         if min is not None and (value < min or (min_exclusive and value == min)):
             raise self.error(name, f"{value!r} out of range (allowed: {allowed})")
-        if max is not None and value > max:
+        if max is not None and (value > max or (max_exclusive and value == max)):
             raise self.error(name, f"{value!r} out of range (allowed: {allowed})")
         return value
 
@@ -189,8 +189,8 @@ class ConfigReader:
             raise self.error(unknown[0], f"unknown key (known here: {', '.join(sorted(self._used)) or 'none'})")
 
 
-def _range_text(lo, hi, lo_exclusive):
+def _range_text(lo, hi, lo_exclusive, hi_exclusive=False):
     left = "(" if lo_exclusive else "["
     lo_s = "-inf" if lo is None else f"{lo:g}"
     hi_s = "inf" if hi is None else f"{hi:g}"
-    return f"{left}{lo_s}, {hi_s}]"
+    return f"{left}{lo_s}, {hi_s}{')' if hi_exclusive else ']'}"

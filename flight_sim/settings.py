@@ -168,8 +168,17 @@ class Setting:
         """True when a section (:class:`flight_sim.config.ConfigReader`) gives this setting."""
         return reader.has(self.key) or (self.scale != 1.0 and reader.has(self.name))
 
-    def read(self, reader, default=_MISSING):
-        """The value (SI) from a YAML section; ``default`` when absent (else "missing required key").
+    def to_si(self, value):
+        """A value in the file's units → SI (``math.radians`` for a degree key, as the loaders always did)."""
+        return math.radians(value) if self.scale != 1.0 else value
+
+    def from_si(self, value):
+        """An SI value → the file's units."""
+        return math.degrees(value) if self.scale != 1.0 else value
+
+    def read(self, reader, default=_MISSING, si=True):
+        """The value (SI; in the file's units with ``si=False``) from a YAML section; ``default`` when
+        absent (else "missing required key").
 
         Errors are :class:`flight_sim.config.ConfigError` naming the file, the key and the allowed range in
         the key's units."""
@@ -182,17 +191,18 @@ class Setting:
             key, scale = self.name, 1.0     # the radian form of a degree key
         else:
             scale = self.scale
-        if self.kind in ("float", "int"):
+        if self.kind == "float":
+            lo, hi = self.bounds(scale)
+            value = reader.number(key, min=lo, max=hi, min_exclusive=self.min_exclusive,
+                                  max_exclusive=self.max_exclusive)
+            if si:
+                return self.to_si(value) if scale != 1.0 else value
+            return value if scale != 1.0 else self.from_si(value)
+        if self.kind == "int":
             raw = reader.raw(key)
-            if isinstance(raw, bool) or not isinstance(raw, (int, float)) or not math.isfinite(raw):
-                kind = "a number" if self.kind == "float" else "an integer"
-                raise reader.error(key, f"must be {kind}, got {raw!r} (allowed: {self.range_text(scale)})")
-            if self.kind == "int" and not isinstance(raw, int):
+            if isinstance(raw, bool) or not isinstance(raw, int) or not self.in_range(raw):
                 raise reader.error(key, f"must be an integer, got {raw!r} (allowed: {self.range_text()})")
-            if not self.in_range(raw, scale):
-                raise reader.error(key, f"{float(raw)!r} out of range (allowed: {self.range_text(scale)})")
-            value = raw / scale if scale != 1.0 else raw
-            return int(value) if self.kind == "int" else float(value)
+            return raw
         try:
             return self.check(reader.raw(key))
         except SettingError as exc:
@@ -207,7 +217,7 @@ class Setting:
         if self.default is None or (isinstance(self.default, float) and math.isnan(self.default)):
             return self.unset
         if self.kind == "float":
-            return float(self.default) * self.param_scale()
+            return self.from_si(float(self.default)) if self.param_in_file_units else float(self.default)
         if self.kind in ("float_array", "str_array"):
             return list(self.default)
         return self.default
@@ -236,7 +246,7 @@ class Setting:
         if self.unset is not None and value == self.unset:
             return None
         if self.kind == "float" and self.param_in_file_units:
-            return float(value) / self.scale
+            return self.to_si(float(value))
         return value
 
     # ------------------------------------------------------------------ command line
@@ -250,7 +260,7 @@ class Setting:
             import argparse
             try:
                 raw = float(text) if setting.kind == "float" else int(text)
-                return setting.check(raw / setting.scale if setting.scale != 1.0 else raw)
+                return setting.check(setting.to_si(raw))
             except (ValueError, SettingError) as exc:
                 raise argparse.ArgumentTypeError(
                     f"{text!r}: {exc if isinstance(exc, SettingError) else 'not a number'} "
@@ -271,7 +281,7 @@ class Setting:
         if self.default is None:
             default = "—" if self.unset is None else f"not given ({self.unset!r})"
         elif isinstance(self.default, float):
-            default = f"{self.default * self.scale:.6g}"
+            default = f"{self.from_si(self.default):.6g}"
         else:
             default = repr(self.default) if not isinstance(self.default, str) else f"`{self.default}`"
         ro = " (read-only)" if self.read_only else ""

@@ -43,14 +43,17 @@ files) and :mod:`~flight_control.autopilot.composite` (the full autopilot of one
 """
 from flight_control.autopilot.composite import (AircraftMeasurement, AutopilotReference, ControlCommand,
                                                 FixedWingAutopilot)
-from flight_control.autopilot.gains import (PITCH_VARIANTS, AirspeedHoldGains, AltitudeHoldGains, HeadingHoldGains,
-                                            PitchHoldGains, PitchSASGains, RollGains, YawDamperGains)
+from flight_control.autopilot.gains import (AIRSPEED_HOLD, ALTITUDE_HOLD, GAIN_GROUPS, HEADING_HOLD, PITCH_HOLD,
+                                            PITCH_SAS, PITCH_VARIANTS, ROLL, YAW_DAMPER, AirspeedHoldGains,
+                                            AltitudeHoldGains, HeadingHoldGains, PitchHoldGains, PitchSASGains,
+                                            RollGains, YawDamperGains)
 from flight_control.autopilot.gains_file import AutopilotGains, load_gains
 from flight_control.autopilot.loops import (AILERON, ELEVATOR, LOOP_CLASSES, RUDDER, THROTTLE, AirspeedHold,
                                             AltitudeHold, HeadingHold, PitchHold, PitchSAS, RollAttitudeLoop,
                                             RollAutopilot, RollRateLoop, YawDamper)
 
-__all__ = ["AILERON", "ELEVATOR", "LOOP_CLASSES", "PITCH_VARIANTS", "RUDDER", "THROTTLE", "AircraftMeasurement",
+__all__ = ["AIRSPEED_HOLD", "ALTITUDE_HOLD", "GAIN_GROUPS", "HEADING_HOLD", "PITCH_HOLD", "PITCH_SAS", "ROLL",
+           "YAW_DAMPER", "AILERON", "ELEVATOR", "LOOP_CLASSES", "PITCH_VARIANTS", "RUDDER", "THROTTLE", "AircraftMeasurement",
            "AirspeedHold", "AirspeedHoldGains", "AltitudeHold", "AltitudeHoldGains", "AutopilotGains",
            "AutopilotReference", "ControlCommand", "FixedWingAutopilot", "HeadingHold", "HeadingHoldGains",
            "PitchHold", "PitchHoldGains", "PitchSAS", "PitchSASGains", "RollAttitudeLoop", "RollAutopilot",

@@ -3,23 +3,93 @@
 Units: SI and radians; the seed's values are the defaults (see the package docstring for their sources).
 """
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from flight_control.pid import PIDGains
+from flight_sim.settings import Setting, SettingGroup
 
 PITCH_VARIANTS = ("P", "PI", "PID")
 
 
-def check_number(owner, name, value, lo=None, hi=None, lo_open=False, allow_inf=False):
-    """Raise ValueError naming ``owner.name`` unless ``value`` is a finite number in the range (``inf`` if allowed)."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or math.isnan(value) \
-            or (math.isinf(value) and not allow_inf):
-        raise ValueError(f"{owner}.{name} must be a finite number, got {value!r}")
-    if lo is not None and (value < lo or (lo_open and value == lo)):
-        raise ValueError(f"{owner}.{name} = {value!r} out of range ({'(' if lo_open else '['}{lo:g}, {hi if hi is not None else 'inf'}])")
-    if hi is not None and value > hi:
-        raise ValueError(f"{owner}.{name} = {value!r} out of range ([{lo if lo is not None else '-inf'}, {hi:g}])")
 
+#: Surface deflection limit |δ − δ_trim|: 60 deg, the gains files' bound (the dataclasses allowed 90 deg,
+#: a hinge at right angles; no surface of the project's vehicles moves beyond 30 deg).
+_SURFACE_LIMIT = dict(min=math.radians(0.1), max=math.radians(60.0))
+#: Surface rate limit: (0, 1000] deg/s, or inf = none.
+_SURFACE_RATE = dict(min=0.0, min_exclusive=True, max=math.radians(1000.0), allow_inf=True)
+#: Gain of either sign / non-negative gain bound (the files' [-100, 100]).
+_GAIN = dict(min=-100.0, max=100.0)
+_GAIN_POS = dict(min=0.0, max=100.0)
+#: Commanded bank limit |φ_r|: [1, 80] deg (80 deg: the simulator's bank limit, flight_sim.settings).
+_PHI_REF = dict(min=math.radians(1.0), max=math.radians(80.0))
+#: Commanded pitch limits: ±45 deg (the files' bound; the dataclass allowed ±90 deg).
+_THETA_REF = dict(min=-math.radians(45.0), max=math.radians(45.0))
+
+PITCH_HOLD = SettingGroup("gains: pitch_hold", "Pitch-attitude hold δe = K (1 + k_i/s + k_d s)(θ_r − θ).", (
+    Setting("k", "rad/rad", "K; < 0 for this sign convention (seed: -0.5)", -0.5, **_GAIN),
+    Setting("variant", "-", "P, PI or PID", "PID", kind="str", choices=PITCH_VARIANTS),
+    Setting("integral_per_s", "1/s", "k_i (seed: 1), used by PI and PID", 1.0, **_GAIN_POS),
+    Setting("derivative_s", "s", "k_d (seed: 1), used by PID", 1.0, **_GAIN_POS),
+    Setting("derivative_filter_s", "s", "τ of the derivative low-pass (0: none / measured θ̇ used)", 0.0,
+            min=0.0, max=10.0),
+    Setting("elevator_limit_rad", "rad", "|δe − δe_trim| limit", math.radians(20.0), file_key="elevator_limit_deg",
+            **_SURFACE_LIMIT),
+    Setting("elevator_rate_radps", "rad/s", "δe rate limit", math.inf, file_key="elevator_rate_degps", **_SURFACE_RATE),
+), param_prefix="pitch_hold.")
+
+PITCH_SAS = SettingGroup("gains: pitch_sas", "θ and q feedback δe = δe_trim − k_θ (θ − θ_r) − k_q q.", (
+    Setting("k_theta", "rad/rad", "k_θ (seed: -0.5)", -0.5, **_GAIN),
+    Setting("k_q", "s", "k_q [rad/(rad/s)] (seed root locus: -1)", -1.0, **_GAIN),
+    replace(PITCH_HOLD["elevator_limit_rad"], param=""),
+), param_prefix="pitch_sas.")
+
+YAW_DAMPER = SettingGroup("gains: yaw_damper", "Yaw damper δr = δr_trim − k_r W(s) r − k_β β.", (
+    Setting("k_r", "s", "k_r [rad δr/(rad/s)], nonzero (seed: -1.9)", -1.9, **_GAIN),
+    Setting("washout_omega0_radps", "rad/s", "washout corner ω0 (seed 0.1); 0 = no washout", 0.1, min=0.0, max=10.0),
+    Setting("k_beta", "rad/rad", "sideslip feedback k_β (seed 0): turn coordination", 0.0, **_GAIN_POS),
+    Setting("rudder_limit_rad", "rad", "|δr − δr_trim| limit", math.radians(25.0), file_key="rudder_limit_deg",
+            **_SURFACE_LIMIT),
+    Setting("rudder_rate_radps", "rad/s", "δr rate limit", math.inf, file_key="rudder_rate_degps", **_SURFACE_RATE),
+), param_prefix="yaw_damper.")
+
+ROLL = SettingGroup("gains: roll", "Roll autopilot: inner δa = k_p (p_r − p), outer p_r = k_φ (φ_r − φ) + k_iφ ∫.", (
+    Setting("k_p", "s", "inner gain [rad δa/(rad/s)] (seed -1)", -1.0, **_GAIN),
+    Setting("k_phi", "1/s", "outer gain (seed 1.5)", 1.5, **_GAIN_POS),
+    Setting("ki_phi_per_s2", "1/s²", "outer-loop integral gain (seed 0)", 0.0, **_GAIN_POS),
+    Setting("p_ref_limit_radps", "rad/s", "|p_r| limit", math.radians(10.0), min=0.0, min_exclusive=True,
+            max=math.radians(360.0), file_key="p_ref_limit_degps"),
+    Setting("phi_ref_limit_rad", "rad", "|φ_r| limit", math.radians(35.0), file_key="phi_ref_limit_deg", **_PHI_REF),
+    Setting("aileron_limit_rad", "rad", "|δa − δa_trim| limit", math.radians(20.0), file_key="aileron_limit_deg",
+            **_SURFACE_LIMIT),
+    Setting("aileron_rate_radps", "rad/s", "δa rate limit", math.inf, file_key="aileron_rate_degps",
+            **_SURFACE_RATE),
+), param_prefix="roll.")
+
+ALTITUDE_HOLD = SettingGroup("gains: altitude_hold",
+                             "θ_r = θ_trim + k_h (h_r − h) + k_ih ∫(h_r − h) − k_hdot ḣ, limited to [θ_min, θ_max].", (
+    Setting("k_h_radpm", "rad/m", "altitude gain (> 0: climb when below the target)", 5.0e-4, min=0.0, max=1.0),
+    Setting("ki_h_radpm_s", "rad/(m s)", "altitude integral gain", 0.0, min=0.0, max=1.0),
+    Setting("k_hdot_radpmps", "rad/(m/s)", "climb-rate damping", 5.0e-3, min=0.0, max=1.0),
+    Setting("theta_ref_min_rad", "rad", "lower limit of the commanded θ (< the upper)", math.radians(-5.0),
+            file_key="theta_ref_min_deg", **_THETA_REF),
+    Setting("theta_ref_max_rad", "rad", "upper limit of the commanded θ", math.radians(8.0),
+            file_key="theta_ref_max_deg", **_THETA_REF),
+), param_prefix="altitude_hold.")
+
+HEADING_HOLD = SettingGroup("gains: heading_hold", "φ_r = k_ψ wrap(ψ_r − ψ) + k_iψ ∫ wrap(ψ_r − ψ), limited to ±φ_max.", (
+    Setting("k_psi", "rad/rad", "heading gain (> 0)", 1.0, **_GAIN_POS),
+    Setting("ki_psi_per_s", "1/s", "heading integral gain", 0.0, min=0.0, max=10.0),
+    replace(ROLL["phi_ref_limit_rad"], default=math.radians(30.0), param=""),
+), param_prefix="heading_hold.")
+
+AIRSPEED_HOLD = SettingGroup("gains: airspeed_hold", "Throttle δt = δt_trim + k_v (V_r − V) + k_iv ∫(V_r − V) in [0, 1].", (
+    Setting("k_v_per_mps", "1/(m/s)", "airspeed gain", 0.05, min=0.0, max=10.0),
+    Setting("ki_v_per_m", "1/m", "airspeed integral gain", 0.005, min=0.0, max=10.0),
+), param_prefix="airspeed_hold.")
+
+#: Gains-file section -> its declarations, in the order of the files.
+GAIN_GROUPS = {"pitch_hold": PITCH_HOLD, "pitch_sas": PITCH_SAS, "yaw_damper": YAW_DAMPER, "roll": ROLL,
+               "altitude_hold": ALTITUDE_HOLD, "heading_hold": HEADING_HOLD, "airspeed_hold": AIRSPEED_HOLD}
 
 
 # --------------------------------------------------------------------------------------- gains
@@ -38,24 +108,16 @@ class PitchHoldGains:
     elevator_rate_radps : float  δe rate limit [rad/s] (> 0; inf = none)
     """
 
-    k: float = -0.5
-    variant: str = "PID"
-    integral_per_s: float = 1.0
-    derivative_s: float = 1.0
-    derivative_filter_s: float = 0.0
-    elevator_limit_rad: float = math.radians(20.0)
-    elevator_rate_radps: float = math.inf
+    k: float = PITCH_HOLD["k"].default
+    variant: str = PITCH_HOLD["variant"].default
+    integral_per_s: float = PITCH_HOLD["integral_per_s"].default
+    derivative_s: float = PITCH_HOLD["derivative_s"].default
+    derivative_filter_s: float = PITCH_HOLD["derivative_filter_s"].default
+    elevator_limit_rad: float = PITCH_HOLD["elevator_limit_rad"].default
+    elevator_rate_radps: float = PITCH_HOLD["elevator_rate_radps"].default
 
     def __post_init__(self):
-        o = "PitchHoldGains"
-        check_number(o, "k", self.k)
-        if self.variant not in PITCH_VARIANTS:
-            raise ValueError(f"{o}.variant must be one of {', '.join(PITCH_VARIANTS)}, got {self.variant!r}")
-        check_number(o, "integral_per_s", self.integral_per_s, 0.0)
-        check_number(o, "derivative_s", self.derivative_s, 0.0)
-        check_number(o, "derivative_filter_s", self.derivative_filter_s, 0.0)
-        check_number(o, "elevator_limit_rad", self.elevator_limit_rad, 0.0, math.pi / 2, lo_open=True)
-        check_number(o, "elevator_rate_radps", self.elevator_rate_radps, 0.0, lo_open=True, allow_inf=True)
+        PITCH_HOLD.check(self)   # the declared ranges (one declaration: files, nodes, docs)
 
     def pid_gains(self, trim=0.0):
         """The equivalent :class:`PIDGains` (limits centred on the trim deflection ``trim`` [rad])."""
@@ -77,14 +139,12 @@ class PitchSASGains:
     elevator_limit_rad : float  |δe − δe_trim| limit [rad]
     """
 
-    k_theta: float = -0.5
-    k_q: float = -1.0
-    elevator_limit_rad: float = math.radians(20.0)
+    k_theta: float = PITCH_SAS["k_theta"].default
+    k_q: float = PITCH_SAS["k_q"].default
+    elevator_limit_rad: float = PITCH_SAS["elevator_limit_rad"].default
 
     def __post_init__(self):
-        check_number("PitchSASGains", "k_theta", self.k_theta)
-        check_number("PitchSASGains", "k_q", self.k_q)
-        check_number("PitchSASGains", "elevator_limit_rad", self.elevator_limit_rad, 0.0, math.pi / 2, lo_open=True)
+        PITCH_SAS.check(self)   # the declared ranges (one declaration: files, nodes, docs)
 
     def pid_gains(self, trim=0.0):
         return PIDGains(kp=self.k_theta, kd_s=self.k_q, output_min=trim - self.elevator_limit_rad,
@@ -105,21 +165,16 @@ class YawDamperGains:
     rudder_rate_radps : float   δr rate limit [rad/s] (inf = none)
     """
 
-    k_r: float = -1.9
-    washout_omega0_radps: float = 0.1
-    k_beta: float = 0.0
-    rudder_limit_rad: float = math.radians(25.0)
-    rudder_rate_radps: float = math.inf
+    k_r: float = YAW_DAMPER["k_r"].default
+    washout_omega0_radps: float = YAW_DAMPER["washout_omega0_radps"].default
+    k_beta: float = YAW_DAMPER["k_beta"].default
+    rudder_limit_rad: float = YAW_DAMPER["rudder_limit_rad"].default
+    rudder_rate_radps: float = YAW_DAMPER["rudder_rate_radps"].default
 
     def __post_init__(self):
-        o = "YawDamperGains"
-        check_number(o, "k_r", self.k_r)
+        YAW_DAMPER.check(self)   # the declared ranges (one declaration: files, nodes, docs)
         if self.k_r == 0.0:
-            raise ValueError(f"{o}.k_r must be nonzero (disable the yaw damper instead)")
-        check_number(o, "washout_omega0_radps", self.washout_omega0_radps, 0.0)
-        check_number(o, "k_beta", self.k_beta, 0.0)
-        check_number(o, "rudder_limit_rad", self.rudder_limit_rad, 0.0, math.pi / 2, lo_open=True)
-        check_number(o, "rudder_rate_radps", self.rudder_rate_radps, 0.0, lo_open=True, allow_inf=True)
+            raise ValueError("YawDamperGains.k_r must be nonzero (disable the yaw damper instead)")
 
     def pid_gains(self, trim=0.0):
         return PIDGains(kp=self.k_r, output_min=trim - self.rudder_limit_rad, output_max=trim + self.rudder_limit_rad,
@@ -142,23 +197,16 @@ class RollGains:
     aileron_rate_radps : float  δa rate limit [rad/s]
     """
 
-    k_p: float = -1.0
-    k_phi: float = 1.5
-    ki_phi_per_s2: float = 0.0
-    p_ref_limit_radps: float = math.radians(10.0)
-    phi_ref_limit_rad: float = math.radians(35.0)
-    aileron_limit_rad: float = math.radians(20.0)
-    aileron_rate_radps: float = math.inf
+    k_p: float = ROLL["k_p"].default
+    k_phi: float = ROLL["k_phi"].default
+    ki_phi_per_s2: float = ROLL["ki_phi_per_s2"].default
+    p_ref_limit_radps: float = ROLL["p_ref_limit_radps"].default
+    phi_ref_limit_rad: float = ROLL["phi_ref_limit_rad"].default
+    aileron_limit_rad: float = ROLL["aileron_limit_rad"].default
+    aileron_rate_radps: float = ROLL["aileron_rate_radps"].default
 
     def __post_init__(self):
-        o = "RollGains"
-        check_number(o, "k_p", self.k_p)
-        check_number(o, "k_phi", self.k_phi, 0.0)
-        check_number(o, "ki_phi_per_s2", self.ki_phi_per_s2, 0.0)
-        check_number(o, "p_ref_limit_radps", self.p_ref_limit_radps, 0.0, lo_open=True)
-        check_number(o, "phi_ref_limit_rad", self.phi_ref_limit_rad, 0.0, math.radians(80.0), lo_open=True)
-        check_number(o, "aileron_limit_rad", self.aileron_limit_rad, 0.0, math.pi / 2, lo_open=True)
-        check_number(o, "aileron_rate_radps", self.aileron_rate_radps, 0.0, lo_open=True, allow_inf=True)
+        ROLL.check(self)   # the declared ranges (one declaration: files, nodes, docs)
 
 
 @dataclass(frozen=True)
@@ -173,19 +221,14 @@ class AltitudeHoldGains:
     theta_ref_min_rad, theta_ref_max_rad : float  limits on the commanded θ [rad] (min < max)
     """
 
-    k_h_radpm: float = 5.0e-4
-    ki_h_radpm_s: float = 0.0
-    k_hdot_radpmps: float = 5.0e-3
-    theta_ref_min_rad: float = math.radians(-5.0)
-    theta_ref_max_rad: float = math.radians(8.0)
+    k_h_radpm: float = ALTITUDE_HOLD["k_h_radpm"].default
+    ki_h_radpm_s: float = ALTITUDE_HOLD["ki_h_radpm_s"].default
+    k_hdot_radpmps: float = ALTITUDE_HOLD["k_hdot_radpmps"].default
+    theta_ref_min_rad: float = ALTITUDE_HOLD["theta_ref_min_rad"].default
+    theta_ref_max_rad: float = ALTITUDE_HOLD["theta_ref_max_rad"].default
 
     def __post_init__(self):
-        o = "AltitudeHoldGains"
-        check_number(o, "k_h_radpm", self.k_h_radpm, 0.0)
-        check_number(o, "ki_h_radpm_s", self.ki_h_radpm_s, 0.0)
-        check_number(o, "k_hdot_radpmps", self.k_hdot_radpmps, 0.0)
-        check_number(o, "theta_ref_min_rad", self.theta_ref_min_rad, -math.pi / 2, math.pi / 2)
-        check_number(o, "theta_ref_max_rad", self.theta_ref_max_rad, -math.pi / 2, math.pi / 2)
+        ALTITUDE_HOLD.check(self)   # the declared ranges (one declaration: files, nodes, docs)
         if not self.theta_ref_min_rad < self.theta_ref_max_rad:
             raise ValueError("AltitudeHoldGains.theta_ref_min_rad must be < theta_ref_max_rad")
 
@@ -201,14 +244,12 @@ class HeadingHoldGains:
     phi_ref_limit_rad : float   |φ_r| limit [rad]
     """
 
-    k_psi: float = 1.0
-    ki_psi_per_s: float = 0.0
-    phi_ref_limit_rad: float = math.radians(30.0)
+    k_psi: float = HEADING_HOLD["k_psi"].default
+    ki_psi_per_s: float = HEADING_HOLD["ki_psi_per_s"].default
+    phi_ref_limit_rad: float = HEADING_HOLD["phi_ref_limit_rad"].default
 
     def __post_init__(self):
-        check_number("HeadingHoldGains", "k_psi", self.k_psi, 0.0)
-        check_number("HeadingHoldGains", "ki_psi_per_s", self.ki_psi_per_s, 0.0)
-        check_number("HeadingHoldGains", "phi_ref_limit_rad", self.phi_ref_limit_rad, 0.0, math.radians(80.0), lo_open=True)
+        HEADING_HOLD.check(self)   # the declared ranges (one declaration: files, nodes, docs)
 
 
 @dataclass(frozen=True)
@@ -221,9 +262,8 @@ class AirspeedHoldGains:
     ki_v_per_m : float          [1/m] (≥ 0)
     """
 
-    k_v_per_mps: float = 0.05
-    ki_v_per_m: float = 0.005
+    k_v_per_mps: float = AIRSPEED_HOLD["k_v_per_mps"].default
+    ki_v_per_m: float = AIRSPEED_HOLD["ki_v_per_m"].default
 
     def __post_init__(self):
-        check_number("AirspeedHoldGains", "k_v_per_mps", self.k_v_per_mps, 0.0)
-        check_number("AirspeedHoldGains", "ki_v_per_m", self.ki_v_per_m, 0.0)
+        AIRSPEED_HOLD.check(self)   # the declared ranges (one declaration: files, nodes, docs)

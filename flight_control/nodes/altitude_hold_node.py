@@ -32,10 +32,10 @@ class AltitudeHoldNode(cb.ControllerNode):
         self.speed = ap.AirspeedHold(self.gains.airspeed_hold, dt_s) if self.speed_hold else None
 
     def gain_sections(self):
-        out = {"altitude_hold": (self.altitude, self.gains.altitude_hold, cb.ranges_from_spec(ap._SPECS["altitude_hold"][1])),
-               "pitch_hold": (self.pitch, self.gains.pitch_hold, cb.ranges_from_spec(ap._SPECS["pitch_hold"][1]))}
+        out = {"altitude_hold": (self.altitude, self.gains.altitude_hold, ap.GAIN_GROUPS["altitude_hold"]),
+               "pitch_hold": (self.pitch, self.gains.pitch_hold, ap.GAIN_GROUPS["pitch_hold"])}
         if self.speed is not None:
-            out["airspeed_hold"] = (self.speed, self.gains.airspeed_hold, cb.ranges_from_spec(ap._SPECS["airspeed_hold"][1]))
+            out["airspeed_hold"] = (self.speed, self.gains.airspeed_hold, ap.GAIN_GROUPS["airspeed_hold"])
         return out
 
     def set_trim(self, trims):

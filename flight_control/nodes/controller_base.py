@@ -32,7 +32,7 @@ received means "hold the value at engagement".
 """
 import math
 import time
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 import numpy as np
 from rcl_interfaces.msg import SetParametersResult
@@ -43,6 +43,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 from std_srvs.srv import SetBool
 
+from flight_control.settings import CONTROLLER
 from flight_sim import frames, rigid_body
 from flight_sim.nodes import cdr_joint_state as cdr
 from flight_sim.nodes import ros_convert as rc
@@ -90,39 +91,14 @@ class SetpointDef:
     kind: str = "float"   # "float" (std_msgs/Float64) or "point" (geometry_msgs/PointStamped)
 
 
-def gain_parameter_specs(section, gains, ranges):
-    """(param name, default, descriptor) of every field of a gains dataclass.
-
-    ``ranges`` maps field → (lo, hi) in SI/rad (inclusive) or None (checked by the dataclass only,
-    e.g. fields that may be ``inf``).
-    """
+def gain_parameter_specs(group, gains):
+    """(param name, value, descriptor) of every declared field of a gains dataclass (``group``: its
+    :class:`flight_sim.settings.SettingGroup`; parameters ``<section>.<field>`` in SI units, live-changeable:
+    each change is checked by the loop's ``set_gains``, i.e. by the same declaration)."""
     out = []
-    for f in fields(gains):
-        value = getattr(gains, f.name)
-        name = f"{section}.{f.name}"
-        if isinstance(value, str):
-            out.append((name, value, rc.typed_descriptor(f"{section} gain {f.name}", "string")))
-            continue
-        value = float(value)
-        rng = ranges.get(f.name)
-        if rng is not None and math.isfinite(value) and rng[0] <= value <= rng[1]:
-            desc = rc.float_descriptor(f"{section} gain {f.name} (SI units, rad)", rng[0], rng[1])
-        else:
-            desc = rc.float_descriptor(f"{section} gain {f.name} (SI units, rad; validated by the loop)")
-        out.append((name, value, desc))
-    return out
-
-
-def ranges_from_spec(spec):
-    """Parameter ranges (SI/rad) from the gains-file spec of :mod:`flight_control.autopilot` (``_SPECS``)."""
-    out = {}
-    for name, (kind, lo, hi) in spec.items():
-        if kind == "num":
-            out[name] = (lo, hi)
-        elif kind == "angle":
-            out[name] = (math.radians(lo), math.radians(hi))
-        else:
-            out[name] = None  # rates may be inf (= no limit)
+    for s in group:
+        value = getattr(gains, s.name)
+        out.append((s.param, float(value) if s.kind == "float" else value, rc.descriptor_from_setting(s, read_only=False)))
     return out
 
 
@@ -133,7 +109,8 @@ class ControllerNode(Node):
     Hooks
     -----
     ``build_loops(dt_s)``: create the pure loops (gains from ``self.gains_file``).
-    ``gain_sections()``: ``{section: (loop_object_with_set_gains, gains_instance, ranges)}``.
+    ``gain_sections()``: ``{section: (loop_object_with_set_gains, gains_instance, declarations)}`` (the
+    gains' :class:`flight_sim.settings.SettingGroup`, whose parameter prefix is ``<section>.``).
     ``engage_loops(sample, setpoints, outputs)``: bumpless engagement, ``outputs`` = applied actuators.
     ``compute(sample, setpoints) -> tuple``: one step, one value per channel.
     ``set_trim(trims)``: centre the loops' limits on the trim values (tuple per channel).
@@ -145,21 +122,13 @@ class ControllerNode(Node):
 
     def __init__(self, default_name, **kwargs):
         super().__init__(default_name, **kwargs)
-        self.gains_file = self.declare_parameter(
-            "gains_file", self.DEFAULT_GAINS_FILE,
-            rc.typed_descriptor("gains file stem under config/gains or a path (initial gain values)", "string", True)).value
+        self.gains_file = self._declare("gains_file", self.DEFAULT_GAINS_FILE)
         self.load_gains_file(self.gains_file)
-        self.rate_hz = self.declare_parameter(
-            "rate_hz", float(self.default_rate_hz()), rc.float_descriptor("loop rate on the sim clock [Hz]", 0.1, 10000.0, True)).value
+        self.rate_hz = self._declare("rate_hz", float(self.default_rate_hz()))
         self.period_ns = int(round(NS_PER_S / self.rate_hz))
-        self.participant = self.declare_parameter(
-            "participant_name", self.get_name(),
-            rc.typed_descriptor("JointState header.frame_id of the answers (lockstep participant name)", "string", True)).value
-        self.engaged = self.declare_parameter(
-            "engaged", True, rc.typed_descriptor("engaged at start", "bool", True)).value
-        self.wait_for_setpoint = self.declare_parameter(
-            "wait_for_setpoint", False,
-            rc.typed_descriptor("answer only after every setpoint topic delivered a value", "bool", True)).value
+        self.participant = self._declare("participant_name", self.get_name())
+        self.engaged = self._declare("engaged")
+        self.wait_for_setpoint = self._declare("wait_for_setpoint")
         self.realtime_priority = rc.declare_realtime_priority(self)
         self.build_loops(1.0 / self.rate_hz)
         self._sections = self.gain_sections()
@@ -184,10 +153,7 @@ class ControllerNode(Node):
         self._state_names = None
         self.create_service(SetBool, "~/engage", self._on_engage)
         # Stale-state watchdog on the steady clock (runs even when sim time stops, i.e. the simulator died).
-        self.state_timeout_s = self.declare_parameter(
-            "state_timeout_s", 1.0, rc.float_descriptor(
-                "wall time without a complete state sample after which the state is reported stale [s]",
-                0.01, 3600.0, True)).value
+        self.state_timeout_s = self._declare("state_timeout_s")
         from diagnostic_msgs.msg import DiagnosticArray
         from rclpy.clock import Clock, ClockType
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
@@ -226,9 +192,18 @@ class ControllerNode(Node):
         return self.gains.rate_hz
 
     # ------------------------------------------------------------------ parameters
+    def _declare(self, name, default=None):
+        """Declare one of the node's own parameters from :data:`flight_sim.settings` ``CONTROLLER``
+        (``default`` overrides the declared one: the gains file's rate, the node name); the value is checked
+        by the declaration."""
+        s = CONTROLLER[name]
+        value = self.declare_parameter(name, s.default if default is None else default,
+                                       rc.descriptor_from_setting(s)).value
+        return s.check(value)
+
     def _declare_gains(self):
-        for section, (_, gains, ranges) in self._sections.items():
-            for name, default, desc in gain_parameter_specs(section, gains, ranges):
+        for section, (_, gains, group) in self._sections.items():
+            for name, default, desc in gain_parameter_specs(group, gains):
                 value = self.declare_parameter(name, default, desc).value
                 if value != default:
                     field = name.split(".", 1)[1]

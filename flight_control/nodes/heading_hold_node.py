@@ -22,8 +22,8 @@ class HeadingHoldNode(cb.ControllerNode):
         self.roll = ap.RollAutopilot(self.gains.roll, dt_s)
 
     def gain_sections(self):
-        return {"heading_hold": (self.heading, self.gains.heading_hold, cb.ranges_from_spec(ap._SPECS["heading_hold"][1])),
-                "roll": (self.roll, self.gains.roll, cb.ranges_from_spec(ap._SPECS["roll"][1]))}
+        return {"heading_hold": (self.heading, self.gains.heading_hold, ap.GAIN_GROUPS["heading_hold"]),
+                "roll": (self.roll, self.gains.roll, ap.GAIN_GROUPS["roll"])}
 
     def set_trim(self, trims):
         self.roll.set_trim(trims[0])

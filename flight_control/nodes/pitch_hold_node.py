@@ -5,7 +5,7 @@ publishes ``elevator`` [rad] (positive trailing edge down) on ``actuator_cmd``. 
 ``pitch_hold.*`` (:class:`flight_control.autopilot.PitchHoldGains`).  Protocol: :mod:`flight_control.nodes.controller_base`.
 """
 from flight_control import autopilot as ap
-from flight_control.nodes.controller_base import ControllerNode, SetpointDef, main_for, measurement, ranges_from_spec
+from flight_control.nodes.controller_base import ControllerNode, SetpointDef, main_for, measurement
 
 
 class PitchHoldNode(ControllerNode):
@@ -19,7 +19,7 @@ class PitchHoldNode(ControllerNode):
         self.loop = ap.PitchHold(self.gains.pitch_hold, dt_s)
 
     def gain_sections(self):
-        return {"pitch_hold": (self.loop, self.gains.pitch_hold, ranges_from_spec(ap._SPECS["pitch_hold"][1]))}
+        return {"pitch_hold": (self.loop, self.gains.pitch_hold, ap.GAIN_GROUPS["pitch_hold"])}
 
     def set_trim(self, trims):
         self.loop.set_trim(trims[0])

@@ -5,7 +5,7 @@ Subscribes ``setpoint/roll`` (std_msgs/Float64, φ_r [rad], positive right wing 
 (:class:`flight_control.autopilot.RollGains`).  Protocol: :mod:`flight_control.nodes.controller_base`.
 """
 from flight_control import autopilot as ap
-from flight_control.nodes.controller_base import ControllerNode, SetpointDef, main_for, measurement, ranges_from_spec
+from flight_control.nodes.controller_base import ControllerNode, SetpointDef, main_for, measurement
 
 
 class RollAutopilotNode(ControllerNode):
@@ -21,7 +21,7 @@ class RollAutopilotNode(ControllerNode):
         self.loop = ap.RollAutopilot(self.gains.roll, dt_s)
 
     def gain_sections(self):
-        return {"roll": (self.loop, self.gains.roll, ranges_from_spec(ap._SPECS["roll"][1]))}
+        return {"roll": (self.loop, self.gains.roll, ap.GAIN_GROUPS["roll"])}
 
     def set_trim(self, trims):
         self.loop.set_trim(trims[0])

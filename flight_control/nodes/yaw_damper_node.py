@@ -5,7 +5,7 @@ trailing edge left) on ``actuator_cmd``.  Gains: parameters ``yaw_damper.*``
 (:class:`flight_control.autopilot.YawDamperGains`).  Protocol: :mod:`flight_control.nodes.controller_base`.
 """
 from flight_control import autopilot as ap
-from flight_control.nodes.controller_base import ControllerNode, main_for, ranges_from_spec
+from flight_control.nodes.controller_base import ControllerNode, main_for
 
 
 class YawDamperNode(ControllerNode):
@@ -21,7 +21,7 @@ class YawDamperNode(ControllerNode):
         self.loop = ap.YawDamper(self.gains.yaw_damper, dt_s)
 
     def gain_sections(self):
-        return {"yaw_damper": (self.loop, self.gains.yaw_damper, ranges_from_spec(ap._SPECS["yaw_damper"][1]))}
+        return {"yaw_damper": (self.loop, self.gains.yaw_damper, ap.GAIN_GROUPS["yaw_damper"])}
 
     def set_trim(self, trims):
         self.loop.set_trim(trims[0])

@@ -34,8 +34,7 @@ def _read_simulator(r):
         for key in _IC_KEYS:
             s = INITIAL[key]
             if s.present(ic):
-                v = s.read(ic)
-                out.append((s.param, v * s.param_scale()))
+                out.append((s.param, s.read(ic, si=not s.param_in_file_units)))
         if ic.has("state"):
             v = ic.raw("state")
             if not isinstance(v, list) or not all(isinstance(e, (int, float)) and not isinstance(e, bool) for e in v):
