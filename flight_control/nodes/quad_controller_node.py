@@ -59,14 +59,6 @@ class QuadTuning:
                    lim.max_tilt_rad, lim.max_speed_mps, lim.max_vertical_speed_mps)
 
 
-TUNING_RANGES = {"attitude_zeta": (0.05, 2.0), "attitude_omega_n_radps": (0.1, 100.0),
-                 "velocity_time_constant_s": (0.01, 100.0), "position_time_constant_s": (0.01, 1000.0),
-                 "altitude_zeta": (0.05, 2.0), "altitude_omega_n_radps": (0.05, 100.0),
-                 "yaw_zeta": (0.05, 2.0), "yaw_omega_n_radps": (0.05, 100.0),
-                 "max_tilt_rad": (math.radians(1.0), math.radians(80.0)), "max_speed_mps": (0.01, 100.0),
-                 "max_vertical_speed_mps": (0.01, 100.0)}
-
-
 class _Designer:
     """``gains`` / ``set_gains`` face of the quadrotor design, for the base class' parameter handling."""
 
@@ -129,7 +121,7 @@ class QuadControllerNode(cb.ControllerNode):
         pass  # memoryless law: nothing depends on dt
 
     def gain_sections(self):
-        return {"tuning": (self.designer, self.designer.gains, TUNING_RANGES)}
+        return {"tuning": (self.designer, self.designer.gains, qc.TUNING)}
 
     def set_trim(self, trims):
         pass  # the allocation knows the hover speed; rotor limits are the plant's

@@ -5,28 +5,34 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from flight_control.quadrotor.design import check_positive
 from flight_control.quadrotor.kernels import (C_FHI, C_FLO, C_G, C_KF, C_KLAT, C_KLON, C_KSPIN, C_KVERT, C_MASS, C_MINV,
                                               C_MIX, C_TILT, C_VMAX, C_VZMAX, MODE_ATTITUDE, MODE_POSITION, N_CPARAMS,
                                               closed_loop_run, control_law)
+from flight_sim.settings import Setting, SettingGroup
+
+#: Limits of the nonlinear law (the gains files' ``limits`` section).  Tilt (0, 80] deg: 80 deg is where the
+#: 1/(cos φ cos θ) thrust correction reaches 5.8 (33 at 80 deg on both axes); speeds unbounded above.
+LIMITS = SettingGroup("quadrotor gains: limits", "Limits of the nonlinear law.", (
+    Setting("max_tilt_rad", "rad", "roll/pitch command limit", math.radians(30.0), min=0.0, min_exclusive=True,
+            max=math.radians(80.0), file_key="max_tilt_deg"),
+    Setting("max_speed_mps", "m/s", "horizontal speed command limit per heading-frame axis", 2.0, min=0.0,
+            min_exclusive=True),
+    Setting("max_vertical_speed_mps", "m/s", "vertical speed command limit (climb/sink)", 1.5, min=0.0,
+            min_exclusive=True),
+))
+
 
 @dataclass(frozen=True)
 class ControlLimits:
-    """Nonlinear-law limits: tilt command [rad] in (0, 80°], horizontal speed command [m/s] per
-    heading-frame axis > 0, vertical speed command [m/s] > 0."""
+    """Nonlinear-law limits (:data:`LIMITS`): tilt command [rad], horizontal speed command [m/s] per
+    heading-frame axis, vertical speed command [m/s]."""
 
-    max_tilt_rad: float = math.radians(30.0)
-    max_speed_mps: float = 2.0
-    max_vertical_speed_mps: float = 1.5
+    max_tilt_rad: float = LIMITS["max_tilt_rad"].default
+    max_speed_mps: float = LIMITS["max_speed_mps"].default
+    max_vertical_speed_mps: float = LIMITS["max_vertical_speed_mps"].default
 
     def __post_init__(self):
-        check_positive("max_tilt_rad", self.max_tilt_rad)
-        if self.max_tilt_rad > math.radians(80.0):
-            raise ValueError(f"max_tilt_rad must be at most 80 deg, got {math.degrees(self.max_tilt_rad):.1f} deg")
-        check_positive("max_speed_mps", self.max_speed_mps)
-        check_positive("max_vertical_speed_mps", self.max_vertical_speed_mps)
-
-
+        LIMITS.check(self)
 
 
 @dataclass(frozen=True)

@@ -9,14 +9,31 @@ from dataclasses import dataclass
 import numpy as np
 
 from flight_sim.quadrotor_linear import hover_models
+from flight_sim.settings import Setting, SettingGroup
 
 METHODS = ("pole_placement", "lqr")
 
 
-def check_positive(name, value):
+def _check_positive(name, value):
     """Raise ValueError naming ``name`` unless ``value`` is a finite number > 0."""
     if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0.0):
         raise ValueError(f"{name} must be a finite positive number, got {value!r}")
+
+
+#: A second-order loop's specification (the gains files' ``attitude``/``altitude``/``yaw`` mappings).  ω_n up
+#: to 100 rad/s: the quad_controller node's bound (the files had none); the fastest shipped loop is 10 rad/s.
+LOOP = SettingGroup("quadrotor gains: pole_placement.<loop>", "One second-order loop (attitude, altitude, yaw).", (
+    Setting("zeta", "-", "damping ratio ζ", None, min=0.0, min_exclusive=True, max=2.0),
+    Setting("omega_n_radps", "rad/s", "natural frequency ω_n", None, min=0.0, min_exclusive=True, max=100.0),
+))
+
+#: The horizontal loops' time constants (the node's upper bounds, the files had none: shipped 0.3-5 s).
+POLE_PLACEMENT = SettingGroup("quadrotor gains: pole_placement", "Time constants of the horizontal loops.", (
+    Setting("velocity_time_constant_s", "s", "T_v of the horizontal velocity loops (sets k3)", None,
+            min=0.0, min_exclusive=True, max=100.0),
+    Setting("position_time_constant_s", "s", "T of the horizontal position loops, k4 = 1/T (seed: 5 s)", None,
+            min=0.0, min_exclusive=True, max=1000.0),
+))
 
 
 @dataclass(frozen=True)
@@ -27,10 +44,7 @@ class LoopSpec:
     omega_n_radps: float
 
     def __post_init__(self):
-        check_positive("zeta", self.zeta)
-        if self.zeta > 2.0:
-            raise ValueError(f"zeta must be in (0, 2], got {self.zeta!r}")
-        check_positive("omega_n_radps", self.omega_n_radps)
+        LOOP.check(self)
 
     def poles(self):
         """The two closed-loop poles [1/s] of λ² + 2ζω_n λ + ω_n² = 0."""
@@ -64,8 +78,7 @@ class PolePlacementSpec:
     yaw: LoopSpec
 
     def __post_init__(self):
-        check_positive("velocity_time_constant_s", self.velocity_time_constant_s)
-        check_positive("position_time_constant_s", self.position_time_constant_s)
+        POLE_PLACEMENT.check(self)
 
 
 @dataclass(frozen=True)
@@ -77,8 +90,8 @@ class BrysonWeights:
 
     def __post_init__(self):
         for i, v in enumerate(self.max_state):
-            check_positive(f"max_state[{i}]", v)
-        check_positive("max_input", self.max_input)
+            _check_positive(f"max_state[{i}]", v)
+        _check_positive("max_input", self.max_input)
         object.__setattr__(self, "max_state", tuple(float(v) for v in self.max_state))
 
     @property

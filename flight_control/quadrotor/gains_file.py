@@ -2,12 +2,25 @@
 
 Errors are :class:`flight_sim.config.ConfigError` naming the file and key.
 """
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
-from flight_control.quadrotor.controller import ControlLimits, QuadrotorController
-from flight_control.quadrotor.design import (METHODS, BrysonWeights, LoopSpec, LqrSpec, PolePlacementSpec,
-                                             design)
+from flight_control.quadrotor.controller import LIMITS, ControlLimits, QuadrotorController
+from flight_control.quadrotor.design import (LOOP, METHODS, POLE_PLACEMENT, BrysonWeights, LoopSpec, LqrSpec,
+                                             PolePlacementSpec, design)
 from flight_sim.config import ConfigError, ConfigReader, resolve
+from flight_sim.settings import SettingGroup
+
+
+def _flat(loop, doc):
+    return tuple(replace(s, name=f"{loop}_{s.name}", doc=f"{s.doc} of the {doc}") for s in LOOP)
+
+
+#: The pole-placement spec and limits as one flat group: the quad_controller node's ``tuning.*`` parameters
+#: (:class:`flight_control.nodes.quad_controller_node.QuadTuning`), made from the same declarations.
+TUNING = SettingGroup("quadrotor tuning", "The quad_controller node's live `tuning.*` parameters (pole placement "
+                      "and limits, SI units).", (
+    *_flat("attitude", "roll and pitch loops"), *POLE_PLACEMENT, *_flat("altitude", "altitude loop"),
+    *_flat("yaw", "yaw loop"), *LIMITS), param_prefix="tuning.")
 
 
 @dataclass(frozen=True)
@@ -27,8 +40,7 @@ class GainsFile:
 
 def _loop(reader, name):
     sec = reader.section(name)
-    spec = LoopSpec(sec.number("zeta", min=0.0, max=2.0, min_exclusive=True),
-                    sec.number("omega_n_radps", min=0.0, min_exclusive=True))
+    spec = LoopSpec(**{s.name: s.read(sec) for s in LOOP})
     sec.finish()
     return spec
 
@@ -55,21 +67,15 @@ def load_gains(name_or_path):
     vehicle = reader.string("vehicle", None) if reader.has("vehicle") else None
     method = reader.string("method", choices=METHODS)
     pp = reader.section("pole_placement")
-    pp_spec = PolePlacementSpec(_loop(pp, "attitude"),
-                                pp.number("velocity_time_constant_s", min=0.0, min_exclusive=True),
-                                pp.number("position_time_constant_s", min=0.0, min_exclusive=True),
-                                _loop(pp, "altitude"), _loop(pp, "yaw"))
+    pp_spec = PolePlacementSpec(attitude=_loop(pp, "attitude"), altitude=_loop(pp, "altitude"), yaw=_loop(pp, "yaw"),
+                                **{s.name: s.read(pp) for s in POLE_PLACEMENT})
     pp.finish()
     lq = reader.section("lqr")
     lqr_spec = LqrSpec(_bryson(lq, "longitudinal", 4), _bryson(lq, "lateral", 4),
                        _bryson(lq, "vertical", 2), _bryson(lq, "spin", 2))
     lq.finish()
     lim = reader.section("limits")
-    limits = ControlLimits(lim.angle("max_tilt", min_deg=0.0, max_deg=80.0),
-                           lim.number("max_speed_mps", min=0.0, min_exclusive=True),
-                           lim.number("max_vertical_speed_mps", min=0.0, min_exclusive=True))
-    if limits.max_tilt_rad <= 0.0:
-        raise lim.error("max_tilt_deg", "must be positive")
+    limits = ControlLimits(**{s.name: s.read(lim) for s in LIMITS})
     lim.finish()
     reader.finish()
     return GainsFile(method, pp_spec, lqr_spec, limits, vehicle, str(path))
