@@ -250,31 +250,40 @@ class Setting:
         return value
 
     # ------------------------------------------------------------------ command line
-    def add_argument(self, parser, flag=None, *, dest=None, help=None, default=None):
-        """Add ``--<flag>`` (default: the file key with ``-``) to an argparse parser; the value is range
-        checked (in the file's units, converted to SI).  ``default`` is in SI (None: not given)."""
+    def requirement(self):
+        """The range as words for a message (``> 0 and <= 2000``), in the file's units."""
+        lo, hi = self.bounds(self.scale)
+        parts = []
+        if lo is not None:
+            parts.append(f"{'>' if self.min_exclusive else '>='} {_g(lo)}")
+        if hi is not None:
+            parts.append(f"{'<' if self.max_exclusive else '<='} {_g(hi)}")
+        return " and ".join(parts) or "finite"
+
+    def add_argument(self, parser, flag=None, *, help=None, **kwargs):
+        """Add ``--<flag>`` (default: the file key with ``-``) to an argparse parser, in the file's units
+        (degrees for a degree key), its help made from the declaration; the value is checked (and
+        converted to SI) by :meth:`option_value`, so the tool reports a refusal its own way."""
         flag = flag or "--" + self.key.replace("_", "-")
-        setting = self
-
-        def parse(text):
-            import argparse
-            try:
-                raw = float(text) if setting.kind == "float" else int(text)
-                return setting.check(setting.to_si(raw))
-            except (ValueError, SettingError) as exc:
-                raise argparse.ArgumentTypeError(
-                    f"{text!r}: {exc if isinstance(exc, SettingError) else 'not a number'} "
-                    f"(allowed: {setting.range_text(setting.scale)} {setting.file_unit})") from None
-
-        kw = dict(help=help or f"{self.doc} [{self.file_unit}] (allowed: {self.range_text(self.scale)})",
-                  default=default)
-        if dest:
-            kw["dest"] = dest
+        unit = f" [{self.file_unit}]" if self.file_unit != "-" else ""
+        text = help or self.doc
+        kwargs.setdefault("help", f"{text}{unit} (allowed: {self.range_text(self.scale)})")
         if self.kind in ("float", "int"):
-            kw["type"] = parse
+            kwargs.setdefault("type", float if self.kind == "float" else int)
         elif self.choices:
-            kw["choices"] = self.choices
-        return parser.add_argument(flag, **kw)
+            kwargs.setdefault("choices", self.choices)
+        return parser.add_argument(flag, **kwargs)
+
+    def option_value(self, value, flag=None):
+        """A command-line value (file units) checked against the declaration and converted to SI; None stays
+        None.  :class:`SettingError` ``<flag> must be > 0 and <= 2000 m/s, got -5.0`` on refusal."""
+        if value is None:
+            return None
+        flag = flag or "--" + self.key.replace("_", "-")
+        if self.kind in ("float", "int") and not (isinstance(value, (int, float)) and self.in_range(value, self.scale)):
+            unit = f" {self.file_unit}" if self.file_unit != "-" else ""
+            raise SettingError(f"{flag} must be {self.requirement()}{unit}, got {value!r}")
+        return self.to_si(value) if self.kind == "float" else value
 
     # ------------------------------------------------------------------ docs
     def markdown_row(self):

@@ -27,6 +27,7 @@ import sys
 import numpy as np
 
 from flight_sim.constants import G0
+from flight_sim.settings import INITIAL
 
 FORMS = ("full", "etkin-lon", "etkin-lat", "seed000")
 
@@ -41,9 +42,9 @@ def _parser():
         if model:
             src.add_argument("--model", help="reference linear model stem or path (config/models)")
         cond = sp.add_mutually_exclusive_group()
-        cond.add_argument("--mach", type=float, help="Mach number (with --altitude)")
-        cond.add_argument("--speed", type=float, help="airspeed [m/s]")
-        sp.add_argument("--altitude", type=float, help="altitude [m] (default: the vehicle's nominal)")
+        INITIAL["mach"].add_argument(cond, "--mach", help="Mach number (with --altitude)")
+        INITIAL["airspeed_mps"].add_argument(cond, "--speed", help="airspeed")
+        INITIAL["altitude_m"].add_argument(sp, "--altitude", help="altitude (default: the vehicle's nominal)")
         sp.add_argument("--density", type=float, help="density override [kg/m^3] (default: the file's, else US76)")
         sp.add_argument("--json", action="store_true", help="print a JSON document instead of tables")
         if form:
@@ -92,17 +93,16 @@ def _plant(args):
 def _condition(plant, args):
     """(airspeed [m/s], altitude [m], mach or None) from the arguments or the vehicle's nominal."""
     nominal = getattr(plant, "nominal", None)
-    alt = args.altitude if args.altitude is not None else (nominal.altitude_m if nominal else None)
+    alt = INITIAL["altitude_m"].option_value(args.altitude, "--altitude")   # the declared limits
+    mach = INITIAL["mach"].option_value(args.mach, "--mach")
+    speed = INITIAL["airspeed_mps"].option_value(args.speed, "--speed")
+    alt = alt if alt is not None else (nominal.altitude_m if nominal else None)
     if alt is None:
         raise CliError("no altitude: give --altitude (the vehicle file has no nominal condition)")
-    if args.mach is not None:
-        if not (math.isfinite(args.mach) and args.mach > 0):
-            raise CliError(f"--mach must be > 0, got {args.mach}")
-        return args.mach * plant.atmosphere(alt)[1], alt, args.mach
-    if args.speed is not None:
-        if not (math.isfinite(args.speed) and args.speed > 0):
-            raise CliError(f"--speed must be > 0 m/s, got {args.speed}")
-        return args.speed, alt, None
+    if mach is not None:
+        return mach * plant.atmosphere(alt)[1], alt, mach
+    if speed is not None:
+        return speed, alt, None
     if nominal is None:
         raise CliError("no flight condition: give --mach/--speed (the vehicle file has no nominal condition)")
     return nominal.airspeed_mps, alt, None

@@ -696,7 +696,7 @@ def main(argv=None):
                                      "check its acceptance criteria (exit 0 pass, 1 criteria failed, 2 bad input, "
                                      "3 node/run error, 130 interrupted).")
     parser.add_argument("scenario", help="scenario file (path) or name under config/scenarios/")
-    parser.add_argument("--duration", type=float, default=None, help="override the scenario duration [s of sim time]")
+    sc.SCENARIO["duration_s"].add_argument(parser, "--duration", help="override the scenario duration (sim time)")
     parser.add_argument("--log-dir", default=None, help="log the run (MCAP bag via the analysis node, node logs) "
                         "under this directory")
     parser.add_argument("--no-log", action="store_true", help="no bag even if the scenario has logging: true")
@@ -708,9 +708,7 @@ def main(argv=None):
     try:
         scen = sc.load_scenario(args.scenario)
         if args.duration is not None:
-            if not (math.isfinite(args.duration) and 0.0 < args.duration <= sc.MAX_DURATION_S):
-                raise ValueError(f"--duration {args.duration!r} out of range (allowed: (0, {sc.MAX_DURATION_S:g}])")
-            scen = scen.with_duration(args.duration)
+            scen = scen.with_duration(sc.SCENARIO["duration_s"].option_value(args.duration, "--duration"))
         if args.no_log:
             if args.log_dir is not None:
                 raise ValueError("--no-log and --log-dir exclude each other")
