@@ -58,6 +58,7 @@ from flight_sim.atmosphere import us76
 from flight_sim.config import ConfigError
 from flight_sim.integrate import RK4
 from flight_sim.constants import G0
+from flight_sim.settings import TRIM_ALTITUDE_M
 
 #: Atmosphere table: altitude start [m], step [m], number of points.
 ATM_H0_M = -1000.0
@@ -725,7 +726,7 @@ def load(reader):
     nominal = None
     if reader.has("nominal"):
         nr = reader.section("nominal")
-        nominal = NominalCondition(nr.number("altitude_m", min=-1000.0, max=32000.0),
+        nominal = NominalCondition(TRIM_ALTITUDE_M.read(nr),
                                    nr.number("airspeed_mps", min=0.0, min_exclusive=True))
         nr.finish()
     # Optional tail data for the neutral point; validated by flight_control.analysis.stability.load_tail_data.

@@ -431,8 +431,16 @@ INITIAL = SettingGroup("simulator.initial", "Initial condition: simulator parame
             kind="float_array", read_only=True, unset=[0.0]),
 ), param_prefix="initial.", params_in_file_units=True)
 
+#: Altitude of a trim or of a vehicle file's nominal condition (:class:`flight_sim.trim.TrimSpec`,
+#: ``nominal.altitude_m``): the US76 range the fixed-wing models read, -1 km to 32 km (ATM_H0_M).
+TRIM_ALTITUDE_M = Setting("altitude_m", "m", "altitude of a trim / a vehicle's nominal condition", None,
+                          min=-1000.0, max=32000.0)
+
+TRIM = SettingGroup("trim and nominal condition", "Limits of a trim request (`flight_sim.trim.TrimSpec`) and "
+                    "of a vehicle file's `nominal` section.", (TRIM_ALTITUDE_M,))
+
 #: The plant core's groups, in docs order.
-GROUPS = (SIMULATOR, INITIAL)
+GROUPS = (SIMULATOR, INITIAL, TRIM)
 
 
 def main(argv=None):

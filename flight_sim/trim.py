@@ -32,6 +32,7 @@ from scipy.optimize import least_squares
 
 from flight_sim import frames, rigid_body
 from flight_sim.aero.base import CONTROL_NAMES, CONTROL_UNITS
+from flight_sim.settings import INITIAL, TRIM_ALTITUDE_M
 
 #: Largest scaled residual accepted as a trim (accelerations / g, angular accelerations [rad/s²], γ [rad]).
 RESIDUAL_TOL = 1e-8
@@ -81,7 +82,7 @@ class TrimSpec:
 
     def __post_init__(self):
         _finite("airspeed_mps", self.airspeed_mps, 0.0, None, lo_exclusive=True)
-        _finite("altitude_m", self.altitude_m, -1000.0, 32000.0)
+        _finite("altitude_m", self.altitude_m, TRIM_ALTITUDE_M.min, TRIM_ALTITUDE_M.max)
         _finite("gamma_rad", self.gamma_rad, -math.radians(60.0), math.radians(60.0))
         _finite("heading_rad", self.heading_rad)
         _finite("sideslip_rad", self.sideslip_rad, -math.radians(30.0), math.radians(30.0))
@@ -90,7 +91,7 @@ class TrimSpec:
         if self.turn_rate_radps is not None:
             _finite("turn_rate_radps", self.turn_rate_radps, -1.0, 1.0)
         if self.bank_rad is not None:
-            _finite("bank_rad", self.bank_rad, -math.radians(80.0), math.radians(80.0))
+            _finite("bank_rad", self.bank_rad, INITIAL["bank_rad"].min, INITIAL["bank_rad"].max)   # the simulator's
         if self.is_turn and self.sideslip_rad != 0.0:
             raise ValueError("a coordinated turn has no prescribed sideslip (sideslip_rad must be 0)")
 

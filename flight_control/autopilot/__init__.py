@@ -52,9 +52,9 @@ from flight_control.autopilot.loops import (AILERON, ELEVATOR, LOOP_CLASSES, RUD
                                             AltitudeHold, HeadingHold, PitchHold, PitchSAS, RollAttitudeLoop,
                                             RollAutopilot, RollRateLoop, YawDamper)
 
-__all__ = ["AIRSPEED_HOLD", "ALTITUDE_HOLD", "GAIN_GROUPS", "HEADING_HOLD", "PITCH_HOLD", "PITCH_SAS", "ROLL",
-           "YAW_DAMPER", "AILERON", "ELEVATOR", "LOOP_CLASSES", "PITCH_VARIANTS", "RUDDER", "THROTTLE", "AircraftMeasurement",
-           "AirspeedHold", "AirspeedHoldGains", "AltitudeHold", "AltitudeHoldGains", "AutopilotGains",
-           "AutopilotReference", "ControlCommand", "FixedWingAutopilot", "HeadingHold", "HeadingHoldGains",
-           "PitchHold", "PitchHoldGains", "PitchSAS", "PitchSASGains", "RollAttitudeLoop", "RollAutopilot",
-           "RollGains", "RollRateLoop", "YawDamper", "YawDamperGains", "load_gains"]
+__all__ = ["AILERON", "AIRSPEED_HOLD", "ALTITUDE_HOLD", "ELEVATOR", "GAIN_GROUPS", "HEADING_HOLD", "LOOP_CLASSES",
+           "PITCH_HOLD", "PITCH_SAS", "PITCH_VARIANTS", "ROLL", "RUDDER", "THROTTLE", "YAW_DAMPER",
+           "AircraftMeasurement", "AirspeedHold", "AirspeedHoldGains", "AltitudeHold", "AltitudeHoldGains",
+           "AutopilotGains", "AutopilotReference", "ControlCommand", "FixedWingAutopilot", "HeadingHold",
+           "HeadingHoldGains", "PitchHold", "PitchHoldGains", "PitchSAS", "PitchSASGains", "RollAttitudeLoop",
+           "RollAutopilot", "RollGains", "RollRateLoop", "YawDamper", "YawDamperGains", "load_gains"]

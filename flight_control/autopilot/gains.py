@@ -11,7 +11,6 @@ from flight_sim.settings import Setting, SettingGroup
 PITCH_VARIANTS = ("P", "PI", "PID")
 
 
-
 #: Surface deflection limit |δ − δ_trim|: 60 deg, the gains files' bound (the dataclasses allowed 90 deg,
 #: a hinge at right angles; no surface of the project's vehicles moves beyond 30 deg).
 _SURFACE_LIMIT = dict(min=math.radians(0.1), max=math.radians(60.0))

@@ -42,9 +42,9 @@ from flight_control.quadrotor.kernels import (MODE_ATTITUDE, MODE_POSITION, N_CP
                                               attitude_and_ned_velocity_scalar, closed_loop_run, control_law,
                                               control_law_py)
 
-__all__ = ["LIMITS", "LOOP", "POLE_PLACEMENT", "TUNING", "METHODS", "MODE_ATTITUDE", "MODE_POSITION", "N_CPARAMS", "AttitudeSetpoint", "BrysonWeights",
-           "ControlLimits", "DesignReport", "GainsFile", "LoopReport", "LoopSpec", "LqrSpec", "PolePlacementSpec",
-           "QuadGains", "QuadSetpoint", "QuadrotorController", "allocate", "allocate_kernel", "allocate_py",
-           "attitude_and_ned_velocity", "attitude_and_ned_velocity_py", "attitude_and_ned_velocity_scalar",
-           "closed_loop", "closed_loop_run", "control_law", "control_law_py", "controller_from_files", "design",
-           "load_gains", "lqr_gains", "pole_placement_gains", "sort_poles"]
+__all__ = ["LIMITS", "LOOP", "METHODS", "MODE_ATTITUDE", "MODE_POSITION", "N_CPARAMS", "POLE_PLACEMENT", "TUNING",
+           "AttitudeSetpoint", "BrysonWeights", "ControlLimits", "DesignReport", "GainsFile", "LoopReport", "LoopSpec",
+           "LqrSpec", "PolePlacementSpec", "QuadGains", "QuadSetpoint", "QuadrotorController", "allocate",
+           "allocate_kernel", "allocate_py", "attitude_and_ned_velocity", "attitude_and_ned_velocity_py",
+           "attitude_and_ned_velocity_scalar", "closed_loop", "closed_loop_run", "control_law", "control_law_py",
+           "controller_from_files", "design", "load_gains", "lqr_gains", "pole_placement_gains", "sort_poles"]

@@ -118,8 +118,6 @@ class LqrSpec:
                 raise ValueError(f"{name}.max_state must have {n} entries")
 
 
-
-
 @dataclass(frozen=True)
 class QuadGains:
     """State-feedback gains of the four loops (``Δu = −K Δx`` on the hover models).

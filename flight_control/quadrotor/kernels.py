@@ -202,7 +202,6 @@ def allocate(params, wrench):
                            params.thrust_max_n, w[0], w[1], w[2], w[3], f)
 
 
-
 def attitude_and_ned_velocity_scalar(q0, q1, q2, q3, u, v, w):
     """Python access to :func:`attitude_and_ned_velocity` (for analysis and tests)."""
     return attitude_and_ned_velocity_py(float(q0), float(q1), float(q2), float(q3), float(u), float(v), float(w))

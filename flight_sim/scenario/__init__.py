@@ -36,7 +36,7 @@ from flight_sim.scenario.spec import MAX_DURATION_S, MODES, SCENARIO, Controller
 
 load = load_scenario
 
-__all__ = ["load_scenario", "Scenario", "ControllerSpec", "SetpointSpec", "Schedule", "Segment", "Criterion",
-           "Metric", "Recording", "evaluate", "all_passed", "format_table", "step_metrics", "SIGNAL_NAMES",
-           "SIGNAL_UNITS", "SIGNAL_INDEX", "SETPOINT_TYPES", "SEGMENT_KINDS", "CRITERION_KINDS", "MODES",
-           "MAX_DURATION_S", "is_angular"]
+__all__ = ["CRITERION_KINDS", "MAX_DURATION_S", "MODES", "SEGMENT_KINDS", "SETPOINT_TYPES", "SIGNAL_INDEX",
+           "SIGNAL_NAMES", "SIGNAL_UNITS", "ControllerSpec", "Criterion", "Metric", "Recording", "Scenario",
+           "Schedule", "Segment", "SetpointSpec", "all_passed", "evaluate", "format_table", "is_angular",
+           "load_scenario", "step_metrics"]
