@@ -58,7 +58,7 @@ from flight_sim.atmosphere import us76
 from flight_sim.config import ConfigError
 from flight_sim.integrate import RK4
 from flight_sim.constants import G0
-from flight_sim.settings import TRIM_ALTITUDE_M
+from flight_sim.simulator_settings import TRIM_ALTITUDE_M
 
 #: Atmosphere table: altitude start [m], step [m], number of points.
 ATM_H0_M = -1000.0

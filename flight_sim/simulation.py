@@ -43,7 +43,7 @@ import numpy as np
 from flight_sim import frames, rigid_body
 from flight_sim.constants import G0
 from flight_sim.integrate import RK4
-from flight_sim.settings import IC_KINDS, INITIAL, SIMULATOR
+from flight_sim.simulator_settings import IC_KINDS, INITIAL, SIMULATOR
 
 NS_PER_S = 1_000_000_000
 
@@ -318,7 +318,7 @@ class Simulation:
                  command_timeout_s=0.5, participants=()):
         for name, value in (("mode", mode), ("rate_hz", rate_hz), ("publish_every", publish_every),
                             ("command_timeout_s", command_timeout_s)):
-            SIMULATOR[name].check(value)   # the declared limits (flight_sim.settings)
+            SIMULATOR[name].check(value)   # the declared limits (flight_sim.simulator_settings)
         self.plant = plant
         self.input_names = tuple(plant.INPUT_NAMES)
         m = len(self.input_names)
@@ -651,7 +651,7 @@ class InitialCondition:
             raise ValueError("initial.kind = state needs initial.state (the full plant state)")
         if not math.isnan(self.airspeed_mps) and not math.isnan(self.mach):
             raise ValueError("give initial.airspeed_mps or initial.mach, not both")
-        for s in INITIAL:   # the declared limits (flight_sim.settings); NaN = not given
+        for s in INITIAL:   # the declared limits (flight_sim.simulator_settings); NaN = not given
             if s.kind == "float" and not math.isnan(getattr(self, s.name)):
                 s.check(getattr(self, s.name), "initial")
 
@@ -682,7 +682,7 @@ class SimulatorSettings:
     def __post_init__(self):
         if not self.vehicle:
             raise ValueError("vehicle must name a vehicle file")
-        SIMULATOR.check(self)   # the declared limits (flight_sim.settings)
+        SIMULATOR.check(self)   # the declared limits (flight_sim.simulator_settings)
 
 
 @dataclass

@@ -32,7 +32,7 @@ from scipy.optimize import least_squares
 
 from flight_sim import frames, rigid_body
 from flight_sim.aero.base import CONTROL_NAMES, CONTROL_UNITS
-from flight_sim.settings import INITIAL, TRIM_ALTITUDE_M
+from flight_sim.simulator_settings import INITIAL, TRIM_ALTITUDE_M
 
 #: Largest scaled residual accepted as a trim (accelerations / g, angular accelerations [rad/s²], γ [rad]).
 RESIDUAL_TOL = 1e-8

@@ -16,7 +16,7 @@ import yaml
 
 from flight_control import autopilot, quadrotor
 from flight_control.settings import CONTROLLER
-from flight_sim import settings
+from flight_sim import settings, simulator_settings
 from flight_sim.config import ConfigError, ConfigReader, config_dir
 from flight_sim.scenario import SCENARIO, load_scenario
 
@@ -67,10 +67,10 @@ def test_every_group_is_documented_once_and_names_are_unique():
 
 def test_the_limits_that_disagreed_are_one_number_each():
     """Issue 12: bank 80/80/85 deg, rate_hz 1e4/1e4/1e5, airspeed 2000/5000/none, elevator 60/90 deg."""
-    bank = settings.INITIAL["bank_rad"]
+    bank = simulator_settings.INITIAL["bank_rad"]
     assert (bank.min, bank.max) == (-math.radians(80.0), math.radians(80.0))
-    assert settings.SIMULATOR["rate_hz"].max == 1.0e4
-    assert settings.INITIAL["airspeed_mps"].max == 2000.0
+    assert simulator_settings.SIMULATOR["rate_hz"].max == 1.0e4
+    assert simulator_settings.INITIAL["airspeed_mps"].max == 2000.0
     assert autopilot.PITCH_HOLD["elevator_limit_rad"].max == math.radians(60.0)
     assert autopilot.PITCH_SAS["elevator_limit_rad"].max == math.radians(60.0)
     from flight_sim import simulation
@@ -114,8 +114,8 @@ def _file_cases():
     cases += [(s, "gains/quad_x500.yaml", ("limits",), quadrotor.load_gains) for s in quadrotor.LIMITS]
     scen = "scenarios/b747_bank_turn.yaml"
     for name in ("rate_hz", "command_timeout_s", "startup_timeout_s", "publish_every"):
-        cases.append((settings.SIMULATOR[name], scen, ("simulator",), load_scenario))
-    cases += [(s, scen, ("simulator", "initial"), load_scenario) for s in _numeric(settings.INITIAL)]
+        cases.append((simulator_settings.SIMULATOR[name], scen, ("simulator",), load_scenario))
+    cases += [(s, scen, ("simulator", "initial"), load_scenario) for s in _numeric(simulator_settings.INITIAL)]
     cases += [(s, scen, (), load_scenario) for s in SCENARIO]
     return cases
 

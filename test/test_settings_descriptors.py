@@ -11,7 +11,7 @@ import pytest
 
 from flight_control import autopilot, quadrotor
 from flight_control.settings import CONTROLLER
-from flight_sim import settings
+from flight_sim import simulator_settings
 
 
 @pytest.fixture(scope="module")
@@ -26,7 +26,7 @@ def ros_context():
 
 
 def _node_cases():
-    sim = [("simulator", s) for s in (*settings.SIMULATOR, *settings.INITIAL)]
+    sim = [("simulator", s) for s in (*simulator_settings.SIMULATOR, *simulator_settings.INITIAL)]
     ctl = []
     for node, sections in (("pitch_hold", ("pitch_hold",)), ("roll_autopilot", ("roll",)),
                            ("yaw_damper", ("yaw_damper",)), ("heading_hold", ("heading_hold", "roll")),

@@ -4,7 +4,7 @@ Usage::
 
     python tools/settings_doc.py > docs/settings.md      # or: python tools/settings_doc.py --check
 
-The declarations live in the cores (:mod:`flight_sim.settings`, :mod:`flight_sim.scenario.spec`,
+The declarations live in the cores (:mod:`flight_sim.simulator_settings`, :mod:`flight_sim.scenario.spec`,
 :mod:`flight_control.settings`, :mod:`flight_control.autopilot.gains`, :mod:`flight_control.quadrotor`);
 this tool is the application layer that gathers them.  ``--check`` exits 1 when the committed file differs.
 """
@@ -18,7 +18,7 @@ if str(REPO) not in sys.path:   # run as a script from a source tree
 
 from flight_control import autopilot, quadrotor  # noqa: E402
 from flight_control.settings import CONTROLLER  # noqa: E402
-from flight_sim import settings  # noqa: E402
+from flight_sim import settings, simulator_settings  # noqa: E402
 from flight_sim.scenario import SCENARIO  # noqa: E402
 
 DOC = REPO / "docs" / "settings.md"
@@ -26,7 +26,7 @@ DOC = REPO / "docs" / "settings.md"
 
 def groups():
     """Every declared group, in the order of the document."""
-    return (*settings.GROUPS, SCENARIO, CONTROLLER, *autopilot.GAIN_GROUPS.values(), quadrotor.LOOP,
+    return (*simulator_settings.GROUPS, SCENARIO, CONTROLLER, *autopilot.GAIN_GROUPS.values(), quadrotor.LOOP,
             quadrotor.POLE_PLACEMENT, quadrotor.LIMITS, quadrotor.TUNING)
 
 

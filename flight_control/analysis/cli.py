@@ -27,7 +27,7 @@ import sys
 import numpy as np
 
 from flight_sim.constants import G0
-from flight_sim.settings import INITIAL
+from flight_sim.simulator_settings import INITIAL
 
 FORMS = ("full", "etkin-lon", "etkin-lat", "seed000")
 

@@ -193,7 +193,7 @@ class ControllerNode(Node):
 
     # ------------------------------------------------------------------ parameters
     def _declare(self, name, default=None):
-        """Declare one of the node's own parameters from :data:`flight_sim.settings` ``CONTROLLER``
+        """Declare one of the node's own parameters from :data:`flight_control.settings.CONTROLLER`
         (``default`` overrides the declared one: the gains file's rate, the node name); the value is checked
         by the declaration."""
         s = CONTROLLER[name]

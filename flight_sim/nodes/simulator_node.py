@@ -31,7 +31,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
 from std_srvs.srv import Trigger
 
-from flight_sim import settings
+from flight_sim import simulator_settings
 from flight_sim import simulation as simcore
 from flight_sim.nodes import cdr_joint_state as cdr
 from flight_sim.nodes import ros_convert as rc
@@ -162,9 +162,9 @@ class SimulatorNode(Node):
 
     # ------------------------------------------------------------------ parameters
     def _declare_parameters(self):
-        """Every parameter from its declaration (:data:`flight_sim.settings.SIMULATOR`, ``INITIAL``)."""
+        """Every parameter from its declaration (:data:`flight_sim.simulator_settings.SIMULATOR`, ``INITIAL``)."""
         values = {}
-        for s in (*settings.SIMULATOR, *settings.INITIAL):
+        for s in (*simulator_settings.SIMULATOR, *simulator_settings.INITIAL):
             values[s.param] = self.declare_parameter(s.param, s.param_default(), rc.descriptor_from_setting(s)).value
         # an empty list on the command line (`lockstep_controllers:=[]`) arrives as an unset value (None)
         values["lockstep_controllers"] = [s for s in (values["lockstep_controllers"] or []) if s.strip()]
@@ -179,9 +179,9 @@ class SimulatorNode(Node):
         """Validate live changes: rclpy checks read-only and the descriptor ranges, the declarations the rest
         (finite values, exclusive bounds)."""
         for prm in params:
-            if prm.name in settings.SIMULATOR:
+            if prm.name in simulator_settings.SIMULATOR:
                 try:
-                    settings.SIMULATOR[prm.name].check(prm.value)
+                    simulator_settings.SIMULATOR[prm.name].check(prm.value)
                 except ValueError as exc:
                     return SetParametersResult(successful=False, reason=str(exc))
         for prm in params:

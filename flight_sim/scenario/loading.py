@@ -10,10 +10,10 @@ from flight_sim.scenario.criteria import CRITERION_KINDS, Criterion
 from flight_sim.scenario.schedules import (SEGMENT_KINDS, SETPOINT_TYPES, SIGNAL_INDEX, SIGNAL_NAMES, Schedule,
                                            Segment, SetpointSpec, is_angular)
 from flight_sim.scenario.spec import MODES, SCENARIO, ControllerSpec, Scenario
-from flight_sim.settings import INITIAL, RATE_HZ, SIMULATOR
+from flight_sim.simulator_settings import INITIAL, RATE_HZ, SIMULATOR
 
 
-#: simulator-section keys (node parameter names; declared in :mod:`flight_sim.settings`).
+#: simulator-section keys (node parameter names; declared in :mod:`flight_sim.simulator_settings`).
 _SIM_KEYS = ("rate_hz", "command_timeout_s", "startup_timeout_s", "publish_every", "wind_ned_mps")
 _IC_KEYS = ("airspeed_mps", "mach", "altitude_m", "bank_rad", "flight_path_rad", "heading_rad")
 

@@ -2,7 +2,8 @@
 (see :mod:`flight_sim.scenario`; loaded by :func:`flight_sim.scenario.loading.load_scenario`)."""
 from dataclasses import dataclass, replace
 
-from flight_sim.settings import MODES, SIMULATOR, Setting, SettingGroup
+from flight_sim.settings import Setting, SettingGroup
+from flight_sim.simulator_settings import MODES, SIMULATOR
 
 #: Upper bound of a scenario's duration [s] (a day of sim time).
 MAX_DURATION_S = 86400.0
