@@ -62,6 +62,7 @@ from flight_sim.initial_condition import checked_state
 from flight_sim.limits import box_limits
 from flight_sim.outputs import FlightOutputs, flight_outputs
 from flight_sim.plant import specific_force_from_rhs
+from flight_sim.simulator_declarations import TRIM_ALTITUDE_M
 
 #: Atmosphere table: altitude start [m], step [m], number of points.
 ATM_H0_M = -1000.0
@@ -797,7 +798,7 @@ def load(reader):
     nominal = None
     if reader.has("nominal"):
         nr = reader.section("nominal")
-        nominal = NominalCondition(nr.number("altitude_m", min=-1000.0, max=32000.0),
+        nominal = NominalCondition(TRIM_ALTITUDE_M.read(nr),
                                    nr.number("airspeed_mps", min=0.0, min_exclusive=True))
         nr.finish()
     # Optional tail data for the neutral point; validated by flight_control.analysis.stability.load_tail_data.

@@ -5,8 +5,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from flight_sim import rigid_body
-
-IC_KINDS = ("trim", "state")
+from flight_sim.simulator_declarations import IC_KINDS, INITIAL
 
 
 @dataclass(frozen=True)
@@ -41,12 +40,9 @@ class InitialCondition:
             raise ValueError("initial.kind = state needs initial.state (the full plant state)")
         if not math.isnan(self.airspeed_mps) and not math.isnan(self.mach):
             raise ValueError("give initial.airspeed_mps or initial.mach, not both")
-        for name in ("airspeed_mps", "mach"):
-            v = getattr(self, name)
-            if not math.isnan(v) and not v > 0.0:
-                raise ValueError(f"initial.{name} must be > 0, got {v!r}")
-        if abs(self.bank_rad) >= math.radians(85.0):
-            raise ValueError(f"initial bank {math.degrees(self.bank_rad):g} deg out of range (allowed: (-85, 85))")
+        for s in INITIAL:  # the declared limits (flight_sim.simulator_declarations); NaN = not given
+            if s.kind == "float" and not math.isnan(getattr(self, s.name)):
+                s.check(getattr(self, s.name), "initial")
 
     @classmethod
     def from_values(cls, *, kind="trim", airspeed_mps=0.0, mach=0.0, altitude_m=-1.0, bank_deg=0.0,

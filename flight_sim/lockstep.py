@@ -14,7 +14,6 @@ from flight_sim.simtime import NS_PER_S
 
 #: Pacing modes: ``lockstep`` advances when every due participant answered; ``realtime`` on wall-clock
 #: deadlines.
-MODES = ("lockstep", "realtime")
 
 
 @dataclass(frozen=True)

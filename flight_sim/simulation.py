@@ -50,8 +50,9 @@ import numpy as np
 from flight_sim.commands import (ACCEPTED, FUTURE, NOT_FINITE, STALE, UNKNOWN_CHANNEL, ChannelState,
                                  RejectionCounts)
 from flight_sim.limits import unbounded_limits
-from flight_sim.lockstep import MODES, LockstepBarrier
+from flight_sim.lockstep import LockstepBarrier
 from flight_sim.simtime import NS_PER_S, ns_from_s
+from flight_sim.simulator_declarations import SIMULATOR
 from flight_sim.timing import RollingStats, TickStats
 
 __all__ = ["Simulation"]
@@ -84,14 +85,9 @@ class Simulation:
 
     def __init__(self, plant, x0, *, limits=None, u0=None, rate_hz=100.0, publish_every=1, mode="lockstep",
                  command_timeout_s=0.5, participants=()):
-        if mode not in MODES:
-            raise ValueError(f"mode {mode!r} is not one of {', '.join(MODES)}")
-        if not (math.isfinite(rate_hz) and 1.0 <= rate_hz <= 100_000.0):
-            raise ValueError(f"rate_hz {rate_hz!r} out of range (allowed: [1, 100000])")
-        if int(publish_every) != publish_every or publish_every < 1:
-            raise ValueError(f"publish_every must be an integer >= 1, got {publish_every!r}")
-        if not (command_timeout_s > 0.0 and math.isfinite(command_timeout_s)):
-            raise ValueError(f"command_timeout_s must be > 0, got {command_timeout_s!r}")
+        for name, value in (("mode", mode), ("rate_hz", rate_hz), ("publish_every", publish_every),
+                            ("command_timeout_s", command_timeout_s)):
+            SIMULATOR[name].check(value)  # the declared limits (flight_sim.simulator_declarations)
         self.plant = plant
         self.input_names = tuple(plant.INPUT_NAMES)
         m = len(self.input_names)

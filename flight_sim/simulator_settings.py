@@ -1,9 +1,8 @@
 """The simulator's settings record (what the simulator node configures), validated on construction."""
-import math
 from dataclasses import dataclass, field
 
 from flight_sim.initial_condition import InitialCondition
-from flight_sim.lockstep import MODES
+from flight_sim.simulator_declarations import SIMULATOR
 
 
 @dataclass(frozen=True)
@@ -23,9 +22,4 @@ class SimulatorSettings:
     def __post_init__(self):
         if not self.vehicle:
             raise ValueError("vehicle must name a vehicle file")
-        if self.mode not in MODES:
-            raise ValueError(f"mode {self.mode!r} is not one of {', '.join(MODES)}")
-        if len(self.wind_ned_mps) != 3 or not all(math.isfinite(w) for w in self.wind_ned_mps):
-            raise ValueError(f"wind_ned_mps must be 3 finite numbers [m/s], got {self.wind_ned_mps!r}")
-        if not (self.stop_at_s >= 0.0 and math.isfinite(self.stop_at_s)):
-            raise ValueError(f"stop_at_s must be >= 0, got {self.stop_at_s!r}")
+        SIMULATOR.check(self)  # the declared limits (flight_sim.simulator_declarations)
