@@ -32,17 +32,18 @@ CONSOLE_SCRIPTS = [
     "altitude_hold = flight_control.nodes.altitude_hold_node:main",
     "heading_hold = flight_control.nodes.heading_hold_node:main",
     "quad_controller = flight_control.nodes.quad_controller_node:main",
-    "fly = flight_sim.nodes.fly:main",
+    "fly = flight_apps.fly.cli:main",
     "analysis = flight_sim.nodes.analysis_node:main",
     "replay = flight_sim.nodes.replay_node:main",
-    "flight-analyze = flight_control.analysis.cli:main",
-    "flight-demo = flight_sim.demo:main",
+    "flight-analyze = flight_apps.analyze:main",
+    "flight-demo = flight_apps.demo:main",
 ]
 
 setup(
     name=PACKAGE,
     version="0.1.0",
-    packages=find_packages(include=["flight_sim", "flight_sim.*", "flight_control", "flight_control.*"]),
+    packages=find_packages(include=["flight_sim", "flight_sim.*", "flight_control", "flight_control.*",
+                                   "flight_ros", "flight_ros.*", "flight_apps", "flight_apps.*"]),
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),

@@ -85,7 +85,7 @@ def empty_protocol(env, seconds, participants=3):
     from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
     from rclpy.qos import QoSProfile, ReliabilityPolicy
     from sensor_msgs.msg import JointState
-    from flight_sim.nodes.ros_convert import aero_state_names
+    from flight_ros.ros_convert import aero_state_names
     echos = [subprocess.Popen([sys.executable, "-c", ECHO_WAITSET, str(i)], env=env) for i in range(participants)]
     ctx = rclpy.Context()
     rclpy.init(context=ctx, domain_id=int(env["ROS_DOMAIN_ID"]))

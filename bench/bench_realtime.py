@@ -20,7 +20,7 @@ import sys
 import time
 from pathlib import Path
 
-from flight_sim.nodes.ros_convert import realtime_priority_allowed
+from flight_ros.ros_convert import realtime_priority_allowed
 
 from _procs import stop_processes
 

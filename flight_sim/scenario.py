@@ -1,5 +1,5 @@
 """Scenarios: what ``fly SCENARIO.yaml`` runs, the setpoint schedules it drives and the acceptance
-criteria it checks.  Pure (no ROS import); the launcher is :mod:`flight_sim.nodes.fly`.
+criteria it checks.  Pure (no ROS import); the launcher is :mod:`flight_apps.fly`.
 
 A scenario file (``config/scenarios/<name>.yaml``, loaded by :func:`load_scenario`) names
 

@@ -57,7 +57,7 @@ def test_747_document_modes_match_etkin(doc_747):
 
 
 def test_same_matrices_as_flight_analyze_linearize(doc_747):
-    from flight_control.analysis import cli
+    from flight_apps import analyze as cli
     out = io.StringIO()
     assert cli.main(["linearize", "--vehicle", "b747_cruise", "--json"], out=out) == 0
     ref = json.loads(out.getvalue())

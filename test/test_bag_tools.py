@@ -42,7 +42,7 @@ def flight_bag(tmp_path_factory):
     from sensor_msgs.msg import JointState
 
     from flight_sim import trim
-    from flight_sim.nodes import ros_convert
+    from flight_ros import ros_convert
     from flight_sim.vehicle import load_vehicle
 
     ser = _serialize()
@@ -84,7 +84,7 @@ def test_info_and_dispatch_from_flight_analyze(flight_bag, capsys):
     doc = json.loads(out)
     assert {t["name"]: t["count"] for t in doc["topics"]} == {"/odom": 6000, "/actuators": 6000}
     assert doc["duration_s"] == pytest.approx(5999 * DT, abs=1e-5)
-    from flight_control.analysis import cli
+    from flight_apps import analyze as cli
     assert cli.main(["bag", str(path)]) == 0
     assert "/odom" in capsys.readouterr().out
 

@@ -1,11 +1,11 @@
-"""flight_sim.nodes.cdr_joint_state against rclpy's own (de)serializer (rmw_fastrtps_cpp CDR)."""
+"""flight_ros.cdr_joint_state against rclpy's own (de)serializer (rmw_fastrtps_cpp CDR)."""
 import random
 
 from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
 
-from flight_sim.nodes import cdr_joint_state as cj
-from flight_sim.nodes import ros_convert as rc
+from flight_ros import cdr_joint_state as cj
+from flight_ros import ros_convert as rc
 
 
 def random_joint_state(rng, with_extra=True):

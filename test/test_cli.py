@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from flight_control.analysis import cli
+from flight_apps import analyze as cli
 
 
 def run(*argv):

@@ -16,7 +16,7 @@ import pytest
 import yaml
 
 from flight_sim.config import config_dir
-from flight_sim.validate import FileResult, kind_of, validate_all, validate_file
+from flight_apps.validate import FileResult, kind_of, validate_all, validate_file
 
 CONFIG = config_dir()
 
@@ -270,7 +270,7 @@ def test_scenario_names_an_invalid_gains_file(tmp_path):
 def test_cli_exit_codes_and_lines(tmp_path):
     good = CONFIG / "vehicles" / "x500.yaml"
     bad = _write(tmp_path, "vehicles/x500", _set(_load("vehicles/x500"), ("mass_kg",), -2.0))
-    run = [sys.executable, "-m", "flight_sim.validate"]
+    run = [sys.executable, "-m", "flight_apps.validate"]
     ok = subprocess.run(run + [str(good)], capture_output=True, text=True, timeout=120)
     assert ok.returncode == 0, ok.stderr
     assert f"ok vehicle {good}" in ok.stdout

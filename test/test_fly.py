@@ -263,7 +263,7 @@ def _user_controller(kind):
 
     from flight_control.autopilot import RollAutopilot, load_gains
     from flight_sim import frames
-    from flight_sim.nodes import ros_convert as rc
+    from flight_ros import ros_convert as rc
 
     if kind != "roll":
         raise SystemExit(f"unknown controller kind {kind!r}")

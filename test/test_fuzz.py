@@ -287,7 +287,7 @@ class Pilot:
 @pytest.fixture(params=VEHICLES)
 def simulator(request, ros_env):
     """The simulator in lockstep with one participant, this test's :class:`Pilot` (the node then serves
-    actuator_cmd on its fast path, flight_sim.nodes.spin.spin_fast; in real time rclpy's executor
+    actuator_cmd on its fast path, flight_ros.spin.spin_fast; in real time rclpy's executor
     serves ~30-50 callbacks/s on this loaded machine, too few to deliver 10,000 messages in a test)."""
     node = NodeProcess("simulator", ["-p", f"vehicle:={request.param}", "-p", "mode:=lockstep",
                                      "-p", "lockstep_controllers:=[pilot]", "-p", "lockstep_timeout_s:=5.0",

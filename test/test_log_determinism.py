@@ -236,7 +236,7 @@ def _fly_bag(scenario_path, log_dir, env):
 
 
 def test_two_lockstep_runs_give_identical_bags(ros_env, tmp_path):
-    from flight_sim.nodes.fly import SIMULATOR_TOPICS
+    from flight_apps.fly.processes import SIMULATOR_TOPICS
     path, doc = _scenario(tmp_path, "missile_short", 2.0)
     bag1 = _fly_bag(path, tmp_path / "run1", ros_env)
     bag2 = _fly_bag(path, tmp_path / "run2", ros_env)

@@ -364,7 +364,7 @@ def test_odometry_conversion_is_rep103_and_round_trips():
     """Pure conversion (no processes): REP-103 says a level body facing north has ENU yaw +90° and a
     nose-up pitch is a negative rotation about the FLU y (left) axis; the conversion must invert exactly."""
     from flight_sim import frames
-    from flight_sim.nodes import ros_convert as rc
+    from flight_ros import ros_convert as rc
     x = np.zeros(13)
     x[3:7] = frames.quat_from_euler(0.0, math.radians(10.0), 0.0)     # nose 10° up, facing north
     x[0:3] = (100.0, 20.0, -300.0)                                      # 100 m north, 20 m east, 300 m up

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from flight_sim.nodes.ros_convert import realtime_priority_allowed
+from flight_ros.ros_convert import realtime_priority_allowed
 
 BIN = Path(sys.executable).parent
 

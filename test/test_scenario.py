@@ -243,10 +243,11 @@ def test_with_duration_replaces_only_the_duration():
 
 def test_demo_flies_the_bank_turn_into_the_gitignored_out_dir():
     """make demo = flight-demo: b747_bank_turn (issue 6), bag under <repo>/out (gitignored, not bags/)."""
-    from flight_sim import demo
+    from flight_apps import demo
+    from flight_apps.fly.run import default_log_dir
     from flight_sim.config import REPO_ROOT
     assert demo.SCENARIO == "b747_bank_turn" and sc.load_scenario(demo.SCENARIO).mode == "lockstep"
-    out = demo.output_dir()
+    out = default_log_dir()
     assert out.name == "out" and out.parent in (REPO_ROOT, Path.cwd())
     if out.parent == REPO_ROOT:
         assert "/out/" in (REPO_ROOT / ".gitignore").read_text().split()

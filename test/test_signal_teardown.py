@@ -1,4 +1,4 @@
-"""Teardown after SIGINT/SIGTERM without the signal-thread race (flight_sim.nodes.node_shutdown.stop_signal_handling).
+"""Teardown after SIGINT/SIGTERM without the signal-thread race (flight_ros.node_shutdown.stop_signal_handling).
 
 rclpy runs a helper thread that triggers every registered SIGINT guard condition when a signal arrives,
 walking the list without a lock; destroying a guard condition while it walks the list crashed our nodes
@@ -20,7 +20,7 @@ PROBE = textwrap.dedent("""
     import os, signal, sys, time
     import rclpy
     from rclpy.signals import SignalHandlerGuardCondition
-    from flight_sim.nodes.node_shutdown import stop_signal_handling
+    from flight_ros.node_shutdown import stop_signal_handling
 
     def threads():
         return len(os.listdir("/proc/self/task"))

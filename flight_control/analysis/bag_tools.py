@@ -254,7 +254,7 @@ def odometry_to_euler_state(msg):
     """nav_msgs/Odometry (REP-103 ENU ``odom`` / FLU ``base_link``) → seeds' NED/FRD Euler 12-state.
 
     Position ENU → NED (x_n = y_e... swap, z down), attitude q_ned_frd = q_P* ⊗ q_enu_flu ⊗ q_S*
-    (q_P, q_S the 180° rotations of :mod:`flight_sim.nodes.ros_convert`), body velocity and rates
+    (q_P, q_S the 180° rotations of :mod:`flight_ros.ros_convert`), body velocity and rates
     FLU → FRD (y, z negated).
     """
     from flight_sim import frames

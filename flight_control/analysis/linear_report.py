@@ -1,7 +1,7 @@
 """The linear-model JSON document of the analysis node's ``~/linearize`` service (pure; no ROS).
 
 The numbers come from the same library calls as ``flight-analyze linearize`` (engineer B's CLI,
-:mod:`flight_control.analysis.cli`), so the service and the CLI answer the same matrices:
+:mod:`flight_apps.analyze`), so the service and the CLI answer the same matrices:
 
 * fixed wing: :func:`flight_sim.vehicle.load_vehicle` → :func:`flight_sim.trim.trim` at the
   requested condition (default: the vehicle file's ``nominal``) → :func:`flight_sim.linearize.linearize`

@@ -20,7 +20,7 @@ class AltitudeHoldNode(cb.ControllerNode):
         super().__init__("altitude_hold", **kwargs)
 
     def build_loops(self, dt_s):
-        from flight_sim.nodes import ros_convert as rc
+        from flight_ros import ros_convert as rc
         self.speed_hold = self.declare_parameter(
             "airspeed_hold", True, rc.typed_descriptor("also drive throttle from the airspeed error", "bool", True)).value
         if self.speed_hold and self.gains.airspeed_hold is None:

@@ -44,8 +44,8 @@ from std_msgs.msg import Float64
 from std_srvs.srv import SetBool
 
 from flight_sim import frames, rigid_body
-from flight_sim.nodes import cdr_joint_state as cdr
-from flight_sim.nodes import ros_convert as rc
+from flight_ros import cdr_joint_state as cdr
+from flight_ros import ros_convert as rc
 from flight_sim.simulation import NS_PER_S
 
 STATE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=20, reliability=ReliabilityPolicy.RELIABLE,
@@ -177,7 +177,7 @@ class ControllerNode(Node):
         self.pub_cmd = self.create_publisher(JointState, "actuator_cmd", STATE_QOS)
         # One message per frame carries the whole sample (state, air data, applied actuators): one wake-up
         # and one delivery per frame instead of three (docs/topics.md, "Controller nodes").
-        # raw: read from the CDR bytes (flight_sim.nodes.cdr_joint_state), rclpy's deserializer as fallback
+        # raw: read from the CDR bytes (flight_ros.cdr_joint_state), rclpy's deserializer as fallback
         self._fast.append(self.create_subscription(JointState, "aero/state", self._on_state_raw, STATE_QOS, raw=True))
         self._state_reader = cdr.CachedNamesReader()
         self._state_index = None
@@ -214,7 +214,7 @@ class ControllerNode(Node):
                                f"{self.gains_file}, setpoints: {', '.join(s.topic for s in self.SETPOINTS) or 'none'}")
 
     def fast_subscriptions(self):
-        """The per-frame subscriptions, setpoints first (see :func:`flight_sim.nodes.spin.spin_fast`)."""
+        """The per-frame subscriptions, setpoints first (see :func:`flight_ros.spin.spin_fast`)."""
         return tuple(self._fast)
 
     # ------------------------------------------------------------------ hooks
@@ -370,7 +370,7 @@ class ControllerNode(Node):
             self._on_sample(stamp_ns)
 
     def _on_state_raw(self, data):
-        """``aero/state`` as CDR bytes (names :func:`flight_sim.nodes.ros_convert.aero_state_names`)."""
+        """``aero/state`` as CDR bytes (names :func:`flight_ros.ros_convert.aero_state_names`)."""
         try:
             fields = self._state_reader.parse(data)
             if fields is None:
@@ -485,7 +485,7 @@ class ControllerNode(Node):
 
     def _publish(self, t_ns, values):
         """Answer on ``actuator_cmd``: this node's channels, stamped ``t_ns``, frame_id = participant name
-        (serialized from a template made by rclpy once: :class:`flight_sim.nodes.cdr_joint_state.Template`;
+        (serialized from a template made by rclpy once: :class:`flight_ros.cdr_joint_state.Template`;
         an ordinary JointState on the wire)."""
         if self._cmd_template is None:
             m = self.m_cmd

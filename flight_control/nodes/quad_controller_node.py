@@ -106,7 +106,7 @@ class QuadControllerNode(cb.ControllerNode):
         super().__init__("quad_controller", **kwargs)
 
     def load_gains_file(self, name):
-        from flight_sim.nodes import ros_convert as rc
+        from flight_ros import ros_convert as rc
         from flight_sim.vehicle import load_vehicle
         from flight_sim.quadrotor import QuadrotorPlant
         vehicle = self.declare_parameter("vehicle", "x500", rc.typed_descriptor("quadrotor vehicle file", "string", True)).value

@@ -83,8 +83,8 @@ from flight_control.analysis import linear_report
 from flight_sim.bag.schema import DURATION_INFINITE_NS, QosProfile, SchemaError
 from flight_sim.bag.simclock import SimClockStamper
 from flight_sim.bag.writer import BagWriteError, BagWriter, WriterOptions
-from flight_sim.nodes.node_shutdown import construct_node, init_ros, stop_signal_handling
-from flight_sim.nodes.spin import spin_fast
+from flight_ros.node_shutdown import construct_node, init_ros, stop_signal_handling
+from flight_ros.spin import spin_fast
 
 # rosgraph_msgs/Clock in CDR, little endian, after the 4-byte encapsulation header: int32 sec, uint32 nanosec.
 _CLOCK_CDR = struct.Struct("<iI")
@@ -206,7 +206,7 @@ class AnalysisNode(Node):
     # -- recording ------------------------------------------------------------------------------
     def fast_subscriptions(self):
         """Every subscription of the node in creation order (our own ``/clock`` first), for
-        :func:`flight_sim.nodes.spin.spin_fast`: the same tuple until discovery adds one."""
+        :func:`flight_ros.spin.spin_fast`: the same tuple until discovery adds one."""
         subs = tuple(self.subscriptions)
         if subs != self._fast_subs:
             self._fast_subs = subs
@@ -358,7 +358,7 @@ class AnalysisNode(Node):
         state = None
         try:
             if trim.strip() == "current":
-                from flight_sim.nodes import ros_convert
+                from flight_ros import ros_convert
                 state = linear_report.NO_STATE if self._last_state is None else \
                     ros_convert.odometry_to_state(self._last_state)
             doc = linear_report.linearize_request(vehicle, trim, current_state=state, form=form,

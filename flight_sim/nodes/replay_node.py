@@ -55,7 +55,7 @@ from rosgraph_msgs.msg import Clock
 from flight_sim.bag.compare import compare_commands, flatten
 from flight_sim.bag.reader import BagReadError, BagReader
 from flight_sim.nodes.analysis_node import message_class
-from flight_sim.nodes.node_shutdown import construct_node, init_ros, ros_args_error_text, stop_signal_handling
+from flight_ros.node_shutdown import construct_node, init_ros, ros_args_error_text, stop_signal_handling
 
 
 def parse_args(argv):
@@ -310,7 +310,7 @@ def main(args=None):
     except BagReadError as exc:
         print(f"replay: {exc}", file=sys.stderr)
         return 2
-    from flight_sim.nodes.ros_convert import make_executor
+    from flight_ros.ros_convert import make_executor
     if not init_ros(args, "replay"):
         return 2
     status = 0

@@ -32,8 +32,8 @@ from sensor_msgs.msg import Imu, JointState
 from std_srvs.srv import Trigger
 
 from flight_sim import simulation as simcore
-from flight_sim.nodes import cdr_joint_state as cdr
-from flight_sim.nodes import ros_convert as rc
+from flight_ros import cdr_joint_state as cdr
+from flight_ros import ros_convert as rc
 
 #: QoS of the state topics and of actuator_cmd: reliable (lockstep must not lose a frame), volatile.
 STATE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=20, reliability=ReliabilityPolicy.RELIABLE,
@@ -90,7 +90,7 @@ class SimulatorNode(Node):
         if self.built.extra_state_names:
             self.pub_extra = self.create_publisher(JointState, "rotors", STATE_QOS)
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", DIAG_QOS)
-        # raw: the commands are read from their CDR bytes (flight_sim.nodes.cdr_joint_state), rclpy's
+        # raw: the commands are read from their CDR bytes (flight_ros.cdr_joint_state), rclpy's
         # deserializer is the fallback for anything unusual
         self.sub_cmd = self.create_subscription(JointState, "actuator_cmd", self._on_command_raw, STATE_QOS, raw=True)
         self.create_service(Trigger, "~/reset", self._on_reset)
@@ -144,14 +144,14 @@ class SimulatorNode(Node):
 
     def fast_subscriptions(self):
         """Lockstep with participants and real time: serve ``actuator_cmd`` on the short wait set of
-        :func:`flight_sim.nodes.spin.spin_fast` (timers and services every 20 ms; real time paced by
+        :func:`flight_ros.spin.spin_fast` (timers and services every 20 ms; real time paced by
         :meth:`fast_pacer`).  Free run keeps the normal executor (its timer is the clock)."""
         if self.sim.mode == "realtime" or self.sim.barrier.participants:
             return (self.sub_cmd,)
         return ()
 
     def fast_pacer(self):
-        """Real time on the fast path: the frame loop is paced by :func:`~flight_sim.nodes.spin.spin_fast`
+        """Real time on the fast path: the frame loop is paced by :func:`~flight_ros.spin.spin_fast`
         from absolute deadlines (``t_start + k * frame``, monotonic clock) instead of the rclpy timer, which
         is cancelled here; None in lockstep (no pacing: the answers drive it)."""
         if self.sim.mode != "realtime":
@@ -557,7 +557,7 @@ class SimulatorNode(Node):
 
 
 class _RealtimePacer:
-    """Deadlines of the real-time frame loop for :func:`flight_sim.nodes.spin.spin_fast`."""
+    """Deadlines of the real-time frame loop for :func:`flight_ros.spin.spin_fast`."""
 
     def __init__(self, node):
         self.node = node

@@ -1,10 +1,10 @@
 """The spin loop of every node process with a hot path: a short wait set for the per-frame subscriptions
 instead of rclpy's executor on each wake-up.  Free of heavy imports (numpy, numba), like
-:mod:`flight_sim.nodes.node_shutdown`, so the analysis node can use it without loading the physics."""
+:mod:`flight_ros.node_shutdown`, so the analysis node can use it without loading the physics."""
 import contextlib
 import time
 
-from flight_sim.nodes.node_shutdown import stop_signal_handling
+from flight_ros.node_shutdown import stop_signal_handling
 
 #: How often :func:`spin_fast` serves everything else of the node (services, timers) [s].
 SLOW_PATH_PERIOD_S = 0.02

@@ -14,8 +14,8 @@ import math
 import numpy as np
 
 from flight_sim import frames, rigid_body
-from flight_sim.nodes.node_shutdown import construct_node, init_ros, stop_signal_handling
-from flight_sim.nodes.spin import spin_fast
+from flight_ros.node_shutdown import construct_node, init_ros, stop_signal_handling
+from flight_ros.spin import spin_fast
 from flight_sim.simulation import NS_PER_S
 
 ODOM_FRAME = "odom"

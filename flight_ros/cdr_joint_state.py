@@ -124,7 +124,7 @@ class Template:
     skips rclpy's per-message conversion (lockstep 1030-1080 -> 1140-1180 steps/s in an A/B run).  It was
     backed out once because nodes died with SIGSEGV at SIGINT while it was on; the native stack later showed
     the cause, a race in rclpy's signal thread that any node could hit (fixed by
-    :func:`flight_sim.nodes.node_shutdown.stop_signal_handling`), not the raw publishing.
+    :func:`flight_ros.node_shutdown.stop_signal_handling`), not the raw publishing.
 
     Built from rclpy's own serialization of ``msg`` (its ``name``, ``header.frame_id`` and
     ``len(position)`` fix the layout; velocity and effort must be empty), so the layout is exactly

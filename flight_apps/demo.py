@@ -1,7 +1,7 @@
 """``make demo`` (console script ``flight-demo``): the 747 flies ``b747_bank_turn`` through separate
 processes in lockstep and prints the table of tracking metrics.
 
-What runs: the launcher :mod:`flight_sim.nodes.fly` with ``config/scenarios/b747_bank_turn.yaml`` — the
+What runs: the launcher :mod:`flight_apps.fly` with ``config/scenarios/b747_bank_turn.yaml`` — the
 ``simulator`` node (b747_cruise trimmed at 40,000 ft, M 0.8), the ``roll_autopilot``, ``yaw_damper`` and
 ``pitch_hold`` controller nodes, each in its own process, talking only through topics — and the
 ``analysis`` node recording every topic into an MCAP bag under ``out/demo/`` (``--no-log`` turns the
@@ -14,18 +14,11 @@ localhost-only discovery, so it does not meet other ROS graphs on the machine.
 import argparse
 import os
 import sys
-from pathlib import Path
 
-from flight_sim.config import REPO_ROOT
+from flight_apps.fly import cli as fly_cli
+from flight_apps.fly.run import default_log_dir
 
 SCENARIO = "b747_bank_turn"
-
-
-def output_dir():
-    """``<repo>/out`` in a source tree (gitignored), else ``./out`` (:func:`flight_sim.nodes.fly.default_log_dir`)."""
-    if (REPO_ROOT / ".git").exists() and os.access(REPO_ROOT, os.W_OK):
-        return REPO_ROOT / "out"
-    return Path.cwd() / "out"
 
 
 def main(argv=None):
@@ -37,14 +30,13 @@ def main(argv=None):
           "processes in lockstep", flush=True)
     os.environ.setdefault("ROS_DOMAIN_ID", str(1 + os.getpid() % 100))
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-    from flight_sim.nodes import fly
     fly_args = [SCENARIO]
     if not args.no_log:
-        log_dir = output_dir() / "demo"
+        log_dir = default_log_dir() / "demo"
         fly_args += ["--log-dir", str(log_dir)]
     if args.duration is not None:
         fly_args += ["--duration", str(args.duration)]
-    status = fly.main(fly_args)
+    status = fly_cli.main(fly_args)
     print(f"flight_stack demo: {'PASS' if status == 0 else 'FAIL'} (exit {status})", flush=True)
     return status
 

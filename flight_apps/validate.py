@@ -23,8 +23,8 @@ Cross-file checks: a gains file's ``vehicle`` must name an existing vehicle file
 
 Command line::
 
-    python -m flight_sim.validate                 # every file under config/
-    python -m flight_sim.validate FILE [FILE...]  # just these (kind from directory or content)
+    python -m flight_apps.validate                 # every file under config/
+    python -m flight_apps.validate FILE [FILE...]  # just these (kind from directory or content)
 
 prints one line per file (``ok <kind> <file>`` or ``error <kind> <message>``) and exits 0 when every file is
 valid, 1 otherwise.
@@ -250,8 +250,8 @@ def require_valid(files=None, root=None):
 
 
 def main(argv=None):
-    """``python -m flight_sim.validate [FILES]``: print one line per file, exit 1 when any is invalid."""
-    parser = argparse.ArgumentParser(prog="python -m flight_sim.validate",
+    """``python -m flight_apps.validate [FILES]``: print one line per file, exit 1 when any is invalid."""
+    parser = argparse.ArgumentParser(prog="python -m flight_apps.validate",
                                      description="Validate vehicle, gains, scenario and model files.")
     parser.add_argument("files", nargs="*", help="files to check (default: every file under config/)")
     parser.add_argument("--root", help="config directory to scan (default: the package's config/)")

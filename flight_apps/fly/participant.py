@@ -1,0 +1,272 @@
+"""The launcher's ROS side: a lockstep participant named ``fly`` that records, drives the setpoints and
+supervises the run (the protocol in the module docstring of :mod:`flight_apps.fly`).
+
+For frame k it waits until both state topics stamped t_k have arrived (:class:`SampleRecorder`), then
+answers on ``actuator_cmd`` with an empty JointState stamped t_k (``frame_id = fly``); when a setpoint
+changes at t_{k+1} the answer first waits for every due controller's answer to frame k and for the
+acknowledgement of the new setpoints (:class:`SetpointPublisher`).  Frame 0 is answered only once every
+awaited node, setpoint subscriber and (with logging) the recorder's subscriptions are matched.  In real-time
+mode it only listens and publishes the setpoints of the latest state.
+"""
+import signal
+import time
+
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from nav_msgs.msg import Odometry
+from rclpy.duration import Duration
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
+from sensor_msgs.msg import JointState
+
+from flight_apps.fly.recorder import SampleRecorder
+from flight_apps.fly.setpoints import ACK_TIMEOUT_S, SetpointPublisher
+from flight_apps.fly.status import EXIT_INTERRUPTED, EXIT_NODE, EXIT_OK
+from flight_ros import ros_convert as rc
+
+#: Wall time between "the recorder subscribes to every state topic" and the first lockstep answer [s].
+RECORDER_SETTLE_S = 2.0
+
+
+def frame_ns(scenario):
+    """Frame period [ns] of the scenario's simulator (rate_hz default 100, publish_every default 1)."""
+    rate = float(scenario.simulator_parameter("rate_hz", 100.0))
+    return int(round(1e9 / rate)) * int(scenario.simulator_parameter("publish_every", 1))
+
+
+class LockstepParticipant:
+    """Recording, setpoints, lockstep answers and supervision of the child processes ``procs``."""
+
+    def __init__(self, scenario, procs, out, err, interrupted, stall_timeout_s, startup_timeout_s, expect_recorder):
+        self.sc = scenario
+        self.procs = procs
+        self.out, self.err = out, err
+        self.interrupted = interrupted
+        self.stall_timeout_s = stall_timeout_s
+        self.startup_timeout_s = startup_timeout_s
+        self.expect_recorder = expect_recorder
+        self.lockstep = scenario.mode == "lockstep"
+        self.frame_ns = frame_ns(scenario)
+        self.end_ns = int(round(scenario.duration_s * 1e9))
+        self.recorder = SampleRecorder(self._frame_complete)
+        self.setpoints = None       # SetpointPublisher, made with the node
+        self.last_t_ns = -1
+        self.ready = False
+        self.finished = False
+        self.diag_errors = []
+        self.recorder_match = None      # (arrival [monotonic s], {topic: (matched, in graph)}) from the recorder
+        self.publishers_seen_at = None  # when every lockstep publisher of actuator_cmd was first in the graph
+        self.ready_since = None
+        self.answers = {}           # t_ns -> participants that answered that frame
+        self.answered_ns = -1       # last frame the launcher answered
+        self.pending_ns = None      # frame whose answer waits for the controllers' answers
+        self.pending_since = 0.0
+        self.pending_missing = set()
+        self.participants = []
+        for c in scenario.controllers:
+            if c.lockstep:
+                every = 1 if c.lockstep_rate_hz <= 0 else max(1, int(round(1e9 / c.lockstep_rate_hz / self.frame_ns)))
+                self.participants.append((c.name, every))
+
+    # -- ROS set-up ---------------------------------------------------------------------------------
+    def _init_ros(self):
+        rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
+        self.node = rclpy.create_node("fly")
+        state_qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.RELIABLE,
+                               durability=DurabilityPolicy.VOLATILE)
+        n = self.node
+        n.create_subscription(JointState, "aero/air_data", self.recorder.on_air, state_qos)
+        n.create_subscription(Odometry, "odom", self.recorder.on_odom, state_qos)
+        n.create_subscription(DiagnosticArray, "/diagnostics", self._on_diag, 50)
+        if self.lockstep:
+            n.create_subscription(JointState, "actuator_cmd", self._on_cmd, state_qos)
+        self.pub_cmd = n.create_publisher(JointState, "actuator_cmd", state_qos)
+        self.m_cmd = JointState()
+        self.m_cmd.header.frame_id = "fly"
+        self.setpoints = SetpointPublisher(n, self.sc.setpoints, self.lockstep, self.err)
+        self.ack_timeout = Duration(seconds=ACK_TIMEOUT_S)
+        self.executor = rc.make_executor()
+        self.executor.add_node(n)
+
+    # -- callbacks ------------------------------------------------------------------------------------
+    def _on_diag(self, msg):
+        for s in msg.status:
+            if s.name == "analysis: recording":
+                try:
+                    counts = {kv.key: tuple(int(v) for v in kv.value.split("/")) for kv in s.values}
+                except ValueError:
+                    continue
+                self.recorder_match = (time.monotonic(), counts)
+            level = s.level[0] if isinstance(s.level, (bytes, bytearray)) else int(s.level)
+            if level >= 2 and s.name.startswith("simulator"):
+                text = f"{s.name}: {s.message}"
+                if text not in self.diag_errors:
+                    self.diag_errors.append(text)
+                    print(f"fly: diagnostics: {text}", file=self.err)
+
+    def _frame_complete(self, t_ns, signals):
+        """Both state topics of frame ``t_ns`` are in (called by the recorder)."""
+        self.setpoints.set_offsets(signals)
+        if t_ns > self.last_t_ns:          # progress = a new frame (not frame 0 offered again)
+            self.last_t_ns = t_ns
+            self.last_progress = time.monotonic()
+        if self.lockstep:
+            if self.ready:
+                self._answer(t_ns)
+        else:
+            self.setpoints.publish(t_ns)
+        if t_ns >= self.end_ns:
+            self.finished = True
+
+    def _on_cmd(self, msg):
+        """Answers of the controllers (``actuator_cmd``): which participant answered which frame."""
+        src = msg.header.frame_id
+        if src == "fly":
+            return
+        t_ns = rc.stamp_to_ns(msg.header.stamp)
+        self.answers.setdefault(t_ns, set()).add(src)
+        if self.pending_ns == t_ns:
+            self._answer(t_ns)
+
+    # -- lockstep answers -----------------------------------------------------------------------------
+    def _due(self, t_ns):
+        """Lockstep participants (controllers) due to answer the frame stamped ``t_ns``."""
+        k = t_ns // self.frame_ns
+        return {name for name, every in self.participants if k % every == 0}
+
+    def _answer(self, t_ns, force=False):
+        """Lockstep answer of frame k (see the module docstring): when a setpoint changes at t_{k+1},
+        first wait until every due controller has answered frame k, publish the setpoints and wait for
+        their acknowledgements; then the empty answer stamped t_k."""
+        if t_ns <= self.answered_ns:
+            self._send_answer(t_ns)          # frame re-offered by the simulator: answer again
+            return
+        changes = self.setpoints.changes(t_ns + self.frame_ns)
+        if changes and not force:
+            missing = self._due(t_ns) - self.answers.get(t_ns, set())
+            if missing:
+                if self.pending_ns != t_ns:
+                    self.pending_ns, self.pending_since, self.pending_missing = t_ns, time.monotonic(), missing
+                return
+        self.pending_ns = None
+        self.setpoints.publish(t_ns + self.frame_ns, changes)
+        self.answered_ns = t_ns
+        for old in [t for t in self.answers if t < t_ns]:
+            del self.answers[old]
+        self._send_answer(t_ns)
+
+    def _send_answer(self, t_ns):
+        rc.set_stamp(self.m_cmd.header.stamp, t_ns)
+        self.pub_cmd.publish(self.m_cmd)
+
+    def offsets_by_name(self):
+        return self.setpoints.offsets if self.setpoints is not None else None
+
+    def recording(self):
+        return self.recorder.recording(self.end_ns)
+
+    # -- readiness and supervision ---------------------------------------------------------------------
+    def _check_ready(self):
+        n = self.node
+        names = {name for name, _ns in n.get_node_names_and_namespaces()}
+        # nodes awaited in the graph: the simulator, the recorder and the lockstep participants (a
+        # non-participant controller may be any process and is not waited for)
+        awaited = {"simulator", "analysis"} | {name for name, _every in self.participants}
+        waiting = [p.name for p in self.procs if p.name in awaited and p.name not in names]
+        for topic in self.setpoints.topics():
+            if n.count_subscribers(topic) < 1:
+                waiting.append(f"a subscriber on {topic}")
+        if self.expect_recorder:
+            for topic in ("/odom", "/aero/air_data", "/aero/euler_ned", "/actuators", "/actuator_cmd", "/clock"):
+                if "analysis" not in {i.node_name for i in n.get_subscriptions_info_by_topic(topic)}:
+                    waiting.append(f"analysis subscribed to {topic}")
+            if not waiting:
+                waiting += self._recorder_unmatched()
+        return waiting
+
+    def _recorder_unmatched(self):
+        """What keeps the recorder from receiving every publisher's messages from frame 0 on: the graph
+        shows a publisher before DDS has matched it with the recorder's subscription (seconds under load),
+        so wait for the recorder's own count (``analysis: recording`` on /diagnostics), sent after every
+        lockstep participant's actuator_cmd publisher is in the graph."""
+        now = time.monotonic()
+        want = {name for name, _every in self.participants} | {"fly"}
+        have = {i.node_name for i in self.node.get_publishers_info_by_topic("/actuator_cmd")}
+        if not want <= have:
+            self.publishers_seen_at = None
+            return [f"a publisher on /actuator_cmd from {', '.join(sorted(want - have))}"]
+        if self.publishers_seen_at is None:
+            self.publishers_seen_at = now
+        if self.recorder_match is None or self.recorder_match[0] <= self.publishers_seen_at:
+            return ["the recorder's match status (analysis: recording on /diagnostics)"]
+        counts = self.recorder_match[1]
+        short = [f"{t} ({m} of {g})" for t, (m, g) in sorted(counts.items()) if m < g]
+        if counts.get("/actuator_cmd", (0, 0))[0] < len(want):
+            matched = counts.get("/actuator_cmd", (0, 0))[0]
+            short.append(f"/actuator_cmd ({matched} of {len(want)} lockstep publishers)")
+        return [f"the recorder to match {', '.join(short)}"] if short else []
+
+    def spin(self):
+        """Run to the end; returns the exit status so far (EXIT_OK, EXIT_NODE, EXIT_INTERRUPTED)."""
+        self._init_ros()
+        try:
+            return self._spin()
+        finally:
+            try:
+                self.executor.shutdown(timeout_sec=1.0)
+                self.node.destroy_node()
+            except Exception:
+                pass
+            rclpy.try_shutdown()
+
+    def _spin(self):
+        t_start = time.monotonic()
+        self.last_progress = t_start
+        waiting = ["?"]
+        last_check = 0.0
+        while True:
+            self.executor.spin_once(timeout_sec=0.02)
+            now = time.monotonic()
+            if self.interrupted.signum is not None:
+                print(f"fly: {signal.Signals(self.interrupted.signum).name} received: stopping every node", file=self.err)
+                return EXIT_INTERRUPTED
+            dead = [p for p in self.procs if not p.running()]
+            if dead:
+                for p in dead:
+                    p.died_early = True
+                    p.exit_code = p.proc.returncode
+                    print(f"fly: node {p.name} died (exit {p.exit_code}) at sim time {max(self.last_t_ns, 0) * 1e-9:.3f} s; "
+                          f"log {p.log_path}:\n{p.tail()}", file=self.err)
+                return EXIT_NODE
+            if self.finished:
+                # the answer to the last frame must reach the recorder before this node goes away
+                self.pub_cmd.wait_for_all_acked(self.ack_timeout)
+                return EXIT_OK
+            if self.pending_ns is not None and now - self.pending_since > self.sc.lockstep_timeout_s:
+                missing = sorted(self.pending_missing - self.answers.get(self.pending_ns, set()))
+                print(f"fly: no answer from {', '.join(missing)} for t = {self.pending_ns * 1e-9:.3f} s within "
+                      f"{self.sc.lockstep_timeout_s:g} s; publishing the setpoints anyway", file=self.err)
+                self._answer(self.pending_ns, force=True)
+            if self.lockstep and not self.ready and now - last_check > 0.1:
+                last_check = now
+                waiting = self._check_ready()
+                if not waiting and self.expect_recorder and self.ready_since is None:
+                    # the graph shows the recorder's subscriptions before every publisher has matched
+                    # them: give discovery time (frame 0 is re-offered meanwhile, so nothing is lost)
+                    self.ready_since = now
+                if not waiting and (not self.expect_recorder or now - self.ready_since >= RECORDER_SETTLE_S):
+                    self.ready = True
+                    self.last_progress = now
+                    for t in self.recorder.complete_stamps():
+                        self._answer(t)
+                elif now - t_start > self.startup_timeout_s:
+                    print(f"fly: not ready after {self.startup_timeout_s:g} s, waiting for: {', '.join(waiting)}",
+                          file=self.err)
+                    return EXIT_NODE
+            if (self.ready or not self.lockstep) and now - self.last_progress > self.stall_timeout_s:
+                print(f"fly: sim time stalled at {max(self.last_t_ns, 0) * 1e-9:.3f} s for {self.stall_timeout_s:g} s "
+                      "of wall time", file=self.err)
+                return EXIT_NODE
+            if not self.lockstep and self.last_t_ns < 0 and now - t_start > self.startup_timeout_s:
+                print(f"fly: no state received within {self.startup_timeout_s:g} s", file=self.err)
+                return EXIT_NODE
