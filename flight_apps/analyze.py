@@ -23,10 +23,19 @@ import importlib
 import json
 import math
 import sys
+from dataclasses import replace
 
 import numpy as np
 
+from flight_control.analysis import modes as modes_lib
+from flight_control.analysis import plots, stability, transfer
+from flight_sim.aero.base import CONTROL_NAMES, CONTROL_UNITS
+from flight_sim.config import ConfigError
 from flight_sim.constants import G0
+
+# The physics (flight_sim.vehicle, trim, linearize, seed000, flight_control.analysis.linear_model) is
+# imported in the subcommand that needs it, not here: it loads the numba kernels (0.5 s, ~120 MB RSS),
+# which `flight-analyze bag ...` (bag_tools, loaded on dispatch) and `--help` do not need.
 
 FORMS = ("full", "etkin-lon", "etkin-lat", "seed000")
 
@@ -153,7 +162,6 @@ def _linear(args, plant=None):
             sub = {"full": full, "etkin-lon": linearize.etkin_longitudinal(full),
                    "etkin-lat": linearize.etkin_lateral(full)}[form]
             model = as_linear_model(sub, airspeed_mps=point.airspeed_mps, g_mps2=g)
-        from dataclasses import replace
 
         model = replace(model, g_mps2=g, airspeed_mps=model.airspeed_mps or point.airspeed_mps)
     states = getattr(args, "states", None)
@@ -196,7 +204,6 @@ def cmd_trim(args, out):
             out.write(f"  {name:12s} {value:12.5g} {unit}\n")
         return 0
     point = _trim_point(plant, args)
-    from flight_sim.aero.base import CONTROL_NAMES, CONTROL_UNITS
 
     doc = {"vehicle": plant.name, "method": "numerical (flight_sim.trim)", "airspeed_mps": point.airspeed_mps,
            "mach": point.mach, "altitude_m": -float(point.euler_state[2]), "qbar_pa": point.qbar_pa,
@@ -234,12 +241,10 @@ def cmd_linearize(args, out):
 
 
 def cmd_modes(args, out):
-    from flight_control.analysis import modes as M
-
     model = _linear(args)
-    ms = M.modes(model)
-    approx = M.approximations(model)
-    rank = M.controllability_rank(model)
+    ms = modes_lib.modes(model)
+    approx = modes_lib.approximations(model)
+    rank = modes_lib.controllability_rank(model)
     if args.plot:
         _plot_modes(model, ms, args.plot)
     if args.json:
@@ -271,8 +276,6 @@ def cmd_modes(args, out):
 
 
 def _plot_modes(model, ms, directory):
-    from flight_control.analysis import modes as M
-    from flight_control.analysis import plots
 
     poles = np.linalg.eigvals(model.A)
     plots.pole_zero_plot(poles, [], plots.file_name(directory, "poles"), title=f"Poles: {model.name}")
@@ -280,7 +283,7 @@ def _plot_modes(model, ms, directory):
         if not m.oscillatory and m.name in ("heading", "altitude", "position", "pitch attitude", "integrator"):
             continue
         try:
-            names, vec = M.phasor(model, m)
+            names, vec = modes_lib.phasor(model, m)
         except ValueError:
             names, vec = model.x_names, m.eigenvector
         plots.phasor_plot(names, vec, plots.file_name(directory, "phasor", m.name),
@@ -288,34 +291,32 @@ def _plot_modes(model, ms, directory):
 
 
 def cmd_tf(args, out):
-    from flight_control.analysis import transfer as T
 
     model = _linear(args)
     try:
-        sys_ss = T.state_space(model, args.output, args.input)
+        sys_ss = transfer.state_space(model, args.output, args.input)
     except KeyError as exc:
         raise CliError(exc.args[0]) from None
-    g = T.transfer_function(model, args.output, args.input, minimal=True)
+    g = transfer.transfer_function(model, args.output, args.input, minimal=True)
     num, den = (np.atleast_1d(np.squeeze(c)).tolist() for c in (g.num[0][0], g.den[0][0]))
-    gain = T.static_gain(g)
+    gain = transfer.static_gain(g)
     try:
-        form = T.seed_form(g)
+        form = transfer.seed_form(g)
     except ValueError:
         form = None
-    poles, zeros = T.poles_zeros(g)  # of the minimal realization (pole-zero pairs at s = 0 cancelled)
+    poles, zeros = transfer.poles_zeros(g)  # of the minimal realization (pole-zero pairs at s = 0 cancelled)
     info = None
     if np.all(poles.real < 0) and gain != 0.0:
-        t_end = args.t_final or T.default_t_final(g)
+        t_end = args.t_final or transfer.default_t_final(g)
         # 1 ms grid (settling times need it), coarser only for very slow responses (>= 200 000 points)
-        info = T.step_info(g, t_final_s=t_end, dt_s=max(1e-3, t_end / 2e5))
+        info = transfer.step_info(g, t_final_s=t_end, dt_s=max(1e-3, t_end / 2e5))
     if args.plot:
-        from flight_control.analysis import plots
 
         tag = (args.output, args.input)
         plots.pole_zero_plot(poles, zeros, plots.file_name(args.plot, "pzmap", *tag),
                              title=f"{args.output}/{args.input}: poles and zeros")
         t_end = info.t_final_s if info else (args.t_final or 10.0)
-        t, y = T.step_response(g, t_end, dt_s=max(1e-3, t_end / 20000))
+        t, y = transfer.step_response(g, t_end, dt_s=max(1e-3, t_end / 20000))
         plots.step_plot(t, y, plots.file_name(args.plot, "step", *tag), title=f"Step response {args.output}/{args.input}",
                         ylabel=args.output, info=info)
     doc = {"model": model.name, "output": args.output, "input": args.input, "num": num, "den": den,
@@ -351,18 +352,17 @@ def cmd_tf(args, out):
 
 
 def cmd_stability(args, out):
-    from flight_control.analysis import stability as S
     from flight_sim.vehicle import vehicle_path
 
     plant = _plant(args)
-    tail = S.tail_data_from_file(vehicle_path(args.vehicle))
+    tail = stability.tail_data_from_file(vehicle_path(args.vehicle))
     alpha = deltam = None
     try:
         point = _trim_point(plant, args)
         alpha, deltam = point.alpha_rad, float(point.controls[0])
     except CliError:
         point = None
-    r = S.analyze_plant(plant, alpha_rad=alpha, deltam_rad=deltam, tail=tail)
+    r = stability.analyze_plant(plant, alpha_rad=alpha, deltam_rad=deltam, tail=tail)
     if args.json:
         json.dump(r.to_dict(), out, indent=2)
         out.write("\n")
@@ -382,6 +382,7 @@ def cmd_stability(args, out):
 
 
 def _bag(argv):
+    # through importlib on dispatch: only `bag` loads bag_tools, and a test substitutes it in sys.modules
     try:
         bag_tools = importlib.import_module("flight_control.analysis.bag_tools")
     except ImportError as exc:
@@ -401,7 +402,6 @@ def main(argv=None, out=None):
     if argv and argv[0] == "bag":
         return _bag(argv[1:])
     args = _parser().parse_args(argv)
-    from flight_sim.config import ConfigError
 
     try:
         return COMMANDS[args.command](args, out)

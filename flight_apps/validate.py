@@ -34,7 +34,13 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from flight_sim.config import ConfigError, config_dir, load_yaml
+from flight_control.analysis.linear_model import load_model
+from flight_control.autopilot import load_gains as load_autopilot_gains
+from flight_control.quadrotor import load_gains as load_quad_gains
+from flight_sim.config import ConfigError, config_dir, load_yaml, resolve
+from flight_sim.quadrotor import QuadrotorPlant
+from flight_sim.scenario import load_scenario
+from flight_sim.vehicle import load_vehicle, vehicle_path
 
 KINDS = ("vehicle", "gains", "scenario", "model")
 _DIR_KIND = {"vehicles": "vehicle", "gains": "gains", "scenarios": "scenario", "models": "model"}
@@ -88,19 +94,6 @@ def kind_of(path):
                                   "config/gains, config/scenarios or config/models")
 
 
-def _scenario_loader():
-    """The scenario loader of :mod:`flight_sim.scenario`, or None when that module is not present."""
-    try:
-        from flight_sim import scenario
-    except ImportError:
-        return None
-    for name in ("load_scenario", "load"):
-        fn = getattr(scenario, name, None)
-        if callable(fn):
-            return fn
-    return None
-
-
 _QUAD_GAIN_KEYS = ("method", "pole_placement", "lqr", "limits")
 _AUTOPILOT_GAIN_KEYS = ("rate_hz", "pitch_hold", "pitch_sas", "altitude_hold", "roll", "yaw_damper")
 
@@ -111,8 +104,6 @@ def _is_quadrotor_gains(data):
     Decided by the sections present (so a file missing one key is still checked by the right loader and the
     error names that key); when the sections do not tell, by the type of the vehicle the file names.
     """
-    from flight_sim.vehicle import vehicle_path
-
     quad = any(k in data for k in _QUAD_GAIN_KEYS)
     autopilot = any(k in data for k in _AUTOPILOT_GAIN_KEYS)
     if quad != autopilot:
@@ -127,15 +118,9 @@ def _is_quadrotor_gains(data):
 
 
 def _check_gains(path):
-    from flight_sim.vehicle import load_vehicle, vehicle_path
-
     data = load_yaml(path)
     quad = _is_quadrotor_gains(data)
-    if quad:
-        from flight_control.quadrotor import load_gains
-    else:
-        from flight_control.autopilot import load_gains
-    gains = load_gains(path)
+    gains = (load_quad_gains if quad else load_autopilot_gains)(path)
     vehicle = getattr(gains, "vehicle", None)
     if vehicle is None:
         return
@@ -144,7 +129,6 @@ def _check_gains(path):
     except ConfigError as exc:
         raise ConfigError(path, "vehicle", f"names no vehicle file: {exc.reason}") from None
     plant = load_vehicle(vfile)
-    from flight_sim.quadrotor import QuadrotorPlant
     is_quad = isinstance(plant, QuadrotorPlant)
     if quad != is_quad:
         want = "quadrotor" if quad else "fixed_wing"
@@ -154,9 +138,6 @@ def _check_gains(path):
 
 def _check_scenario_references(path, scenario):
     """The files a scenario names must themselves be valid: its vehicle and each controller's gains file."""
-    from flight_sim.vehicle import load_vehicle, vehicle_path
-    from flight_sim.config import resolve
-
     vehicle = getattr(scenario, "vehicle", None)
     if vehicle:
         try:
@@ -196,17 +177,12 @@ def validate_file(path, kind=None):
         if kind not in KINDS:
             raise ValueError(f"kind must be one of {', '.join(KINDS)}, got {kind!r}")
         if kind == "vehicle":
-            from flight_sim.vehicle import load_vehicle
             load_vehicle(path)
         elif kind == "gains":
             _check_gains(path)
         elif kind == "scenario":
-            loader = _scenario_loader()
-            if loader is None:
-                raise ConfigError(path, None, "flight_sim.scenario has no loader: cannot validate scenarios")
-            _check_scenario_references(path, loader(path))
+            _check_scenario_references(path, load_scenario(path))
         else:
-            from flight_control.analysis.linear_model import load_model
             load_model(path)
     except ConfigError as exc:
         return FileResult(str(path), kind or "unknown", str(exc))

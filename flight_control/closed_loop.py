@@ -19,6 +19,9 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
+from flight_control.analysis.linear_model import LinearModel
+from flight_control.analysis.modes import modes as analysis_modes
+
 # ------------------------------------------------------------------------------- model access
 
 
@@ -115,9 +118,6 @@ def named_modes(sys):
     """Modes of a (closed-loop) state-space system named by participation factors with the analysis
     tools (:func:`flight_control.analysis.modes.modes`): "short period", "phugoid", "dutch roll",
     "roll subsidence", "spiral", ...; controller states (washout, integrators) count as unknown kinds."""
-    from flight_control.analysis.linear_model import LinearModel
-    from flight_control.analysis.modes import modes as analysis_modes
-
     sys = as_statespace(sys)
     n = sys.nstates
     lm = LinearModel(sys.A, sys.B, None, None, tuple(sys.state_labels), ("",) * n, tuple(sys.input_labels))

@@ -31,9 +31,13 @@ import control
 import numpy as np
 
 from flight_control import closed_loop as cl
+from flight_control.analysis.linear_model import load_model
 from flight_control.autopilot import (AirspeedHoldGains, AltitudeHoldGains, HeadingHoldGains, PitchHoldGains,
                                       PitchSASGains, RollGains, YawDamperGains)
+from flight_sim import linearize as lin
 from flight_sim.constants import FT
+from flight_sim.trim import trim
+from flight_sim.vehicle import load_vehicle
 
 #: International foot [m] (exact; flight_sim.constants.FT).
 FT_M = FT
@@ -290,7 +294,6 @@ def design_missile(model=None):
     would reuse the pitch design by symmetry).
     """
     if model is None:
-        from flight_control.analysis.linear_model import load_model
         model = load_model("seed000_printed")
     full = missile_theta_form(model)
     pitch_sys = cl.drop_states(full, ["z"])
@@ -328,10 +331,6 @@ def design_missile(model=None):
 def linear_models_from_plant(plant=None, point=None):
     """(lon, lat, trim point) of the nonlinear plant: trim (default: the vehicle's nominal condition) and
     Jacobians, in the same named SI forms as :func:`seed001_b747_lon` / :func:`seed001_b747_lat`."""
-    from flight_sim import linearize as lin
-    from flight_sim.trim import trim
-    from flight_sim.vehicle import load_vehicle
-
     plant = load_vehicle("b747_cruise") if plant is None else plant
     point = trim(plant) if point is None else point
     full = lin.linearize(plant, point, outputs=())

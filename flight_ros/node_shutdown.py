@@ -1,6 +1,11 @@
 """Start-up failure and shutdown order of every node process, kept free of heavy imports (numpy, numba) so
 that the analysis and replay nodes can use it without loading the physics."""
 import contextlib
+import signal
+import sys
+
+import rclpy
+from rclpy.signals import uninstall_signal_handlers
 
 
 def init_ros(args, name):
@@ -8,9 +13,6 @@ def init_ros(args, name):
     ROS arguments are invalid (a remap such as ``-r __node:=1bad``, a malformed ``-p``): rcl refuses them in
     ``rcl_parse_arguments`` and rclpy raises its RCLError, which would otherwise end the process with a
     traceback and status 1.  The caller then returns 2, as for any other node that cannot start."""
-    import sys
-
-    import rclpy
     try:
         rclpy.init(args=args)
     except (KeyboardInterrupt, SystemExit):
@@ -61,9 +63,6 @@ def stop_signal_handling():
     Further SIGINT/SIGTERM during the teardown are ignored (SIGKILL still ends the process), so a second
     Ctrl-C cannot cut short a logger that is closing its bag.  Safe to call more than once.
     """
-    import signal
-
-    from rclpy.signals import uninstall_signal_handlers
     for _ in range(3):   # a KeyboardInterrupt can still arrive before the handlers are replaced
         try:
             uninstall_signal_handlers()

@@ -9,13 +9,20 @@ q_P = [0, 1/√2, 1/√2, 0], q_S = [0, 1, 0, 0] (scalar first; ROS messages sto
 The frame conversions themselves are :func:`flight_sim.frames.enu_from_ned` and friends (one module
 converts, house style 5).  Every function writes into a message object passed in (messages are reused, not re-allocated per step).
 """
+import gc
 import math
+import os
+import sys
 
 import numpy as np
+import rclpy
+import rclpy.executors
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, ParameterType
+from rclpy.executors import ExternalShutdownException
 
-from flight_sim import frames, rigid_body
 from flight_ros.node_shutdown import construct_node, init_ros, stop_signal_handling
 from flight_ros.spin import spin_fast
+from flight_sim import frames, rigid_body
 from flight_sim.simulation import NS_PER_S
 
 ODOM_FRAME = "odom"
@@ -159,7 +166,6 @@ def is_finite_all(values):
 
 def float_descriptor(description, lo=None, hi=None, read_only=False):
     """ParameterDescriptor for a double, with an inclusive range [lo, hi] when both are given."""
-    from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, ParameterType
     d = ParameterDescriptor(description=description, type=ParameterType.PARAMETER_DOUBLE, read_only=read_only)
     if lo is not None and hi is not None:
         d.floating_point_range = [FloatingPointRange(from_value=float(lo), to_value=float(hi), step=0.0)]
@@ -167,14 +173,12 @@ def float_descriptor(description, lo=None, hi=None, read_only=False):
 
 
 def int_descriptor(description, lo, hi, read_only=False):
-    from rcl_interfaces.msg import IntegerRange, ParameterDescriptor, ParameterType
     return ParameterDescriptor(description=description, type=ParameterType.PARAMETER_INTEGER, read_only=read_only,
                                integer_range=[IntegerRange(from_value=int(lo), to_value=int(hi), step=1)])
 
 
 def typed_descriptor(description, type_name, read_only=False, constraints=""):
     """Descriptor for 'string', 'bool', 'double_array', 'string_array' parameters."""
-    from rcl_interfaces.msg import ParameterDescriptor, ParameterType
     types = {"string": ParameterType.PARAMETER_STRING, "bool": ParameterType.PARAMETER_BOOL,
              "double_array": ParameterType.PARAMETER_DOUBLE_ARRAY,
              "string_array": ParameterType.PARAMETER_STRING_ARRAY}
@@ -189,11 +193,8 @@ def make_executor():
     from ``spin()`` on SIGINT/SIGTERM nor idles (a process with one 0.5 s timer used a full core), so
     it would break the clean-shutdown contract.  ``FLIGHT_STACK_EXECUTOR=events`` opts in for experiments.
     """
-    import os
-
-    import rclpy.executors
     if os.environ.get("FLIGHT_STACK_EXECUTOR", "single") == "events":
-        from rclpy.experimental import EventsExecutor
+        from rclpy.experimental import EventsExecutor   # opt-in only: not loaded by a normal node
         return EventsExecutor()
     return rclpy.executors.SingleThreadedExecutor()
 
@@ -209,7 +210,6 @@ def declare_realtime_priority(node):
 
 def realtime_priority_allowed(priority=10):
     """True when this process may use SCHED_FIFO at ``priority`` (tried on the calling thread, then undone)."""
-    import os
     try:
         old = os.sched_getscheduler(0), os.sched_getparam(0)
         os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(int(priority)))
@@ -228,7 +228,6 @@ def apply_realtime_priority(priority, logger):
     root/CAP_SYS_NICE (or above ``ulimit -r``): then a warning says so and the node runs normally.
     Returns True when the policy was applied to every thread.
     """
-    import os
     if not priority:
         return False
     try:
@@ -253,11 +252,6 @@ def run_node(factory, args=None, name="node"):
     cannot start (invalid ROS arguments, invalid parameter value, unknown vehicle) prints
     ``<name>: cannot start: <reason>`` and returns 2.
     """
-    import os
-    import sys
-
-    import rclpy
-    from rclpy.executors import ExternalShutdownException
     if not init_ros(args, name):
         return 2
     node = None
@@ -285,7 +279,6 @@ def run_node(factory, args=None, name="node"):
                 # cannot stall a frame for milliseconds.  Real-time 250 Hz, alternating 30 s runs: missed
                 # ticks 0.013 % / 0.013 % with it, 0.134 % / 0.267 % without (docs/topics.md, "Executor").
                 # FLIGHT_STACK_GC_FREEZE=0 turns it off.
-                import gc
                 gc.collect()
                 gc.freeze()
             fast = getattr(node, "fast_subscriptions", None)
@@ -303,7 +296,6 @@ def run_node(factory, args=None, name="node"):
             # the signal handler shut the context down while the executor was building its wait set
     finally:
         stop_signal_handling()
-        import gc
         gc.unfreeze()   # normal collection again before tearing down (see FLIGHT_STACK_GC_FREEZE above)
         if node is not None:
             try:

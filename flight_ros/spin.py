@@ -4,6 +4,10 @@ instead of rclpy's executor on each wake-up.  Free of heavy imports (numpy, numb
 import contextlib
 import time
 
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+from rclpy.signals import SignalHandlerGuardCondition
+from rclpy.subscription import Subscription
+
 from flight_ros.node_shutdown import stop_signal_handling
 
 #: How often :func:`spin_fast` serves everything else of the node (services, timers) [s].
@@ -46,10 +50,6 @@ def spin_fast(node, executor, subscriptions, slow_period_s=SLOW_PATH_PERIOD_S, p
     Meant to run once, for the rest of a node's life: on return rclpy's signal handling of the process has
     been stopped (:func:`stop_signal_handling`, before the SIGINT guard condition is destroyed).
     """
-    from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
-    from rclpy.signals import SignalHandlerGuardCondition
-    from rclpy.subscription import Subscription
-
     ctx = node.context
     if callable(subscriptions):
         current = subscriptions

@@ -54,7 +54,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from flight_sim import _kernels, frames, rigid_body
-from flight_sim.config import ConfigError
+from flight_sim.config import ConfigError, ConfigReader, resolve
 from flight_sim.constants import G0
 from flight_sim.integrate import RK4
 
@@ -589,9 +589,7 @@ def load(reader):
 
 def load_params(name_or_path):
     """:class:`QuadrotorParams` of a quadrotor vehicle file (stem under config/vehicles or a path)."""
-    from flight_sim.vehicle import load_vehicle
-
-    plant = load_vehicle(name_or_path)
-    if not isinstance(plant, QuadrotorPlant):
+    reader = ConfigReader.from_file(resolve(name_or_path, "vehicles"))
+    if reader.string("type", choices=("fixed_wing", "quadrotor")) != "quadrotor":
         raise ConfigError(name_or_path, "type", "is not a quadrotor vehicle file")
-    return plant.params
+    return load(reader).params

@@ -52,6 +52,7 @@ from flight_sim.aero.coefficient_model import CoefficientAeroModel
 from flight_sim.atmosphere import us76_scalar
 from flight_sim.constants import G0_SEED
 from flight_sim.linearize import jacobians, seed000_jacobians
+from flight_sim.vehicle import load_vehicle
 
 #: State names, units and meaning of the seed's longitudinal model.
 STATE_NAMES = ("V", "gamma", "alpha", "q", "theta", "z")
@@ -254,7 +255,7 @@ def analytic_derivatives(trim, aero, mass_kg, iyy_kgm2, *, propulsion=None, comp
         tau0 = propulsion.throttle_for_thrust(f, env)
         f_tau = (propulsion.thrust_n(tau0 + h, env) - propulsion.thrust_n(tau0 - h, env)) / (2 * h)
         z_t = propulsion.offset_z_m
-    cm_q = aero._cm_q
+    cm_q = aero.cm_q_cg
     return LongitudinalDerivatives(
         x_v=2.0 * qs * cx / (m * v),
         x_alpha=f * sa / (m * v) + qs * cx_alpha / (m * v),
@@ -424,8 +425,6 @@ class Seed000Vehicle:
 
 def load_seed000_vehicle(name_or_path, mach=None):
     """Load a vehicle file (coefficient aero model) and return its :class:`Seed000Vehicle`."""
-    from flight_sim.vehicle import load_vehicle
-
     return Seed000Vehicle.from_plant(load_vehicle(name_or_path), mach=mach)
 
 

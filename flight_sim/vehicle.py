@@ -9,6 +9,7 @@ The YAML key ``type`` chooses the model family:
 Each family's ``load(reader)`` takes a :class:`flight_sim.config.ConfigReader` of the whole file,
 validates everything (calling ``reader.finish()``) and returns the plant.
 """
+from flight_sim import fixed_wing, quadrotor
 from flight_sim.config import ConfigReader, resolve
 
 VEHICLE_TYPES = ("fixed_wing", "quadrotor")
@@ -25,7 +26,5 @@ def load_vehicle(name_or_path):
     reader = ConfigReader.from_file(path)
     kind = reader.string("type", choices=VEHICLE_TYPES)
     if kind == "fixed_wing":
-        from flight_sim import fixed_wing
         return fixed_wing.load(reader)
-    from flight_sim import quadrotor
     return quadrotor.load(reader)

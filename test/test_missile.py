@@ -193,7 +193,7 @@ def test_cg_correction_is_the_moment_transfer_of_the_aerodynamic_force():
     assert np.allclose(m_cg, m_ref + np.cross(d, f_ref), rtol=1e-10, atol=1e-6)
     # damping scales as ((x_G - x_Fdm)/(x_ref - x_Fdm))^2 (seed), x_Fdm = x_ref + Y
     x_fdm = -4.10 - 3.139
-    assert shifted._cm_q == pytest.approx(-1011.0 * ((-4.30 - x_fdm) / (-4.10 - x_fdm)) ** 2, rel=1e-12)
+    assert shifted.cm_q_cg == pytest.approx(-1011.0 * ((-4.30 - x_fdm) / (-4.10 - x_fdm)) ** 2, rel=1e-12)
 
 
 def test_aero_sign_conventions():

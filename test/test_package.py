@@ -4,9 +4,8 @@
   through the ament index marker and runs ``<prefix>/lib/flight_stack/<exe>``: test exactly that
   lookup with ``AMENT_PREFIX_PATH`` pointing at the venv (the ``ros2`` CLI is not on this machine).
 * A real rclpy node started as a subprocess from the venv publishes; this process receives it over DDS.
-* The pure core imports no ROS module (house style, convention 1).
+* That the two cores import no ROS module is checked with the whole layer table in test/test_layers.py.
 """
-import ast
 import os
 import subprocess
 import sys
@@ -19,10 +18,6 @@ import pytest
 from conftest import REPO
 
 VENV = Path(sys.prefix)
-CORE_DIRS = [REPO / "flight_sim", REPO / "flight_control"]
-ROS_MODULES = {"rclpy", "std_msgs", "geometry_msgs", "sensor_msgs", "nav_msgs", "rosgraph_msgs",
-               "std_srvs", "diagnostic_msgs", "builtin_interfaces", "rcl_interfaces", "ament_index_python",
-               "rosidl_runtime_py", "rosbag2_py"}
 
 
 def declared_executables():
@@ -150,25 +145,3 @@ def test_listener_on_another_domain_hears_nothing(ros_env, tmp_path):
         talker.send_signal(2)
         talker.wait(timeout=10)
     assert out.stdout.strip() == "0", out.stderr
-
-
-def _imported_modules(path):
-    tree = ast.parse(path.read_text(), filename=str(path))
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Import):
-            for alias in node.names:
-                yield alias.name.split(".")[0], node.lineno
-        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
-            yield node.module.split(".")[0], node.lineno
-
-
-def test_pure_core_imports_no_ros_module():
-    offenders = []
-    for core in CORE_DIRS:
-        for path in core.rglob("*.py"):
-            if "nodes" in path.relative_to(core).parts:
-                continue
-            for module, line in _imported_modules(path):
-                if module in ROS_MODULES:
-                    offenders.append(f"{path.relative_to(REPO)}:{line} imports {module}")
-    assert not offenders, "\n".join(offenders)

@@ -55,6 +55,8 @@ from pathlib import Path
 
 import numpy as np
 
+from flight_control.analysis import linear_report
+from flight_sim import frames
 from flight_sim.bag.reader import BagReadError, BagReader
 
 _INDEX = re.compile(r"^([A-Za-z_][A-Za-z0-9_]*)(?:\[([^\]]+)\])?$")
@@ -257,8 +259,6 @@ def odometry_to_euler_state(msg):
     (q_P, q_S the 180° rotations of :mod:`flight_ros.ros_convert`), body velocity and rates
     FLU → FRD (y, z negated).
     """
-    from flight_sim import frames
-
     p = msg.pose.pose.position
     o = msg.pose.pose.orientation
     q = frames.quat_multiply(frames.quat_multiply(_Q_P_CONJ, np.array([o.w, o.x, o.y, o.z])), _Q_S_CONJ)
@@ -270,8 +270,9 @@ def odometry_to_euler_state(msg):
 def identify(reader, vehicle, *, trim="nominal", state_topic="odom", actuators_topic="actuators",
              states=("u", "w", "q", "theta"), inputs=("elevator",), t_start=None, t_end=None):
     """Least-squares linear model from the logged flight vs the analytic linearization (mapping)."""
+    # here, not at the top: rigid_body loads the numba kernels (0.5 s, ~120 MB RSS), which `flight-analyze
+    # bag summary|plot|metrics` do not need
     from flight_sim import rigid_body
-    from flight_control.analysis import linear_report
 
     topics = reader.topics()
     for t in (state_topic, actuators_topic):

@@ -39,6 +39,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from flight_control.analysis import modes as modes_mod
+from flight_sim.config import ConfigError
+
 FORMAT = "flight_stack.linear_model/1"
 FORMS = ("full", "etkin-lon", "etkin-lat")
 _TRIM_KEYS = {"speed": "airspeed_mps", "mach": None, "altitude": "altitude_m", "gamma_deg": "gamma_rad",
@@ -150,6 +153,9 @@ def parse_trim_request(text):
 
 
 def _fixed_wing(plant, vehicle, trim_text, current_state, form, current_controls=None):
+    # the physics modules are imported per request, not at the top: the analysis node (the recorder)
+    # imports this module, and they load the numba kernels (0.5 s, ~120 MB RSS) that a recorder never
+    # asked for a linear model does not need
     from flight_control.analysis.linear_model import as_linear_model
     from flight_sim import linearize, rigid_body, trim
 
@@ -211,7 +217,7 @@ def _fixed_wing(plant, vehicle, trim_text, current_state, form, current_controls
 
 
 def _quadrotor(plant, vehicle, trim_text, current_state, form, current_controls=None):
-    from flight_control.analysis.linear_model import as_linear_model
+    from flight_control.analysis.linear_model import as_linear_model   # heavy: see _fixed_wing
     from flight_sim import quadrotor_linear
 
     if current_state is not None or (trim_text or "").strip() not in ("", "nominal", "hover"):
@@ -245,9 +251,7 @@ def linearize_request(vehicle, trim_text="", current_state=None, form="full", cu
     LinearizeRequestError
         With the reason to send back (no vehicle, unknown vehicle, trim impossible, ...).
     """
-    from flight_control.analysis import modes as modes_mod
-    from flight_sim.config import ConfigError
-    from flight_sim.vehicle import load_vehicle
+    from flight_sim.vehicle import load_vehicle   # heavy (the plants' numba kernels): see _fixed_wing
 
     if not vehicle:
         raise LinearizeRequestError("no vehicle: set the analysis node's 'vehicle' parameter")

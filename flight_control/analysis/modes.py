@@ -37,6 +37,9 @@ _ZERO = 1e-9
 def _lm(model):
     """The model as the analysis tools read it (:func:`~flight_control.analysis.linear_model.as_linear_model`:
     a :class:`~flight_sim.linearize.LinearModel` without outputs gets C = I; duck-typed models are converted)."""
+    # imported here, not at the top: linear_model loads flight_sim.linearize and the numba kernels (0.5 s,
+    # ~120 MB RSS), which the recorder's ~/linearize report and `flight-analyze modes FILE` do not need
+    # until a model arrives
     from flight_control.analysis.linear_model import as_linear_model
 
     return as_linear_model(model)
@@ -281,7 +284,7 @@ def phugoid_2x2(model):
     iu, iw, iq, ith = (model.state_index(s) for s in ("speed", "alpha", "q", "theta"))
     u0 = model.airspeed_mps or model.A[iw, iq]
     a = np.array([[model.A[iu, iu], model.A[iu, ith]], [-model.A[iw, iu] / u0, 0.0]])
-    from flight_control.analysis.linear_model import LinearModel
+    from flight_control.analysis.linear_model import LinearModel   # heavy: see _lm
 
     sub = LinearModel(a, np.zeros((2, 1)), None, None, (model.x_names[iu], model.x_names[ith]),
                       (model.x_units[iu], model.x_units[ith]), ("none",), name=f"{model.name} phugoid 2x2")

@@ -23,6 +23,7 @@ stability in pitch and yaw); the others are listed as checks.
 from dataclasses import dataclass
 import math
 
+from flight_sim.aero.coefficient_model import CoefficientAeroModel
 from flight_sim.config import ConfigReader
 
 
@@ -205,7 +206,7 @@ def analyze_coefficient_model(aero, alpha_rad=0.0, deltam_rad=0.0, vehicle=""):
     cn_beta = p.cn_beta + shift * p.cy_beta
     x_eff = p.x_m + p.x_ref_m - p.x_cg
     x_f = p.x_cg + x_eff
-    checks = _common_checks(cm_alpha, cn_beta, p.cl_beta, aero._cm_q, aero._cn_r)
+    checks = _common_checks(cm_alpha, cn_beta, p.cl_beta, aero.cm_q_cg, aero.cn_r_cg)
     margin = -x_eff / p.l_ref_m
     return StaticStability(vehicle, margin, "cal", x_f, p.x_cg, "m from nose tip (positive forward)",
                            f"x_G > {x_f:.3f} m (CG ahead of the aerodynamic centre)", cm_alpha, checks,
@@ -219,8 +220,6 @@ def analyze_plant(plant, *, alpha_rad=None, deltam_rad=None, tail=None):
     Coefficient model → :func:`analyze_coefficient_model`; stability-derivative model → with ``tail``
     (:class:`TailData`) :func:`analyze_tail`, else :func:`analyze_derivatives`.
     """
-    from flight_sim.aero.coefficient_model import CoefficientAeroModel
-
     aero = plant.aero
     name = getattr(plant, "name", "")
     if isinstance(aero, CoefficientAeroModel):

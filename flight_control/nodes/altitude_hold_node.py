@@ -9,6 +9,7 @@ received yet holds the value at engagement.  Publishes ``elevator`` [rad] and ``
 """
 from flight_control import autopilot as ap
 from flight_control.nodes import controller_base as cb
+from flight_ros import ros_convert as rc
 
 
 class AltitudeHoldNode(cb.ControllerNode):
@@ -20,7 +21,6 @@ class AltitudeHoldNode(cb.ControllerNode):
         super().__init__("altitude_hold", **kwargs)
 
     def build_loops(self, dt_s):
-        from flight_ros import ros_convert as rc
         self.speed_hold = self.declare_parameter(
             "airspeed_hold", True, rc.typed_descriptor("also drive throttle from the airspeed error", "bool", True)).value
         if self.speed_hold and self.gains.airspeed_hold is None:

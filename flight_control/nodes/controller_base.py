@@ -35,7 +35,10 @@ import time
 from dataclasses import dataclass, fields
 
 import numpy as np
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import PointStamped
 from rcl_interfaces.msg import SetParametersResult
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
@@ -43,9 +46,11 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 from std_srvs.srv import SetBool
 
-from flight_sim import frames, rigid_body
+from flight_control.autopilot import AircraftMeasurement, load_gains
+from flight_control.pid import apply_gain_changes
 from flight_ros import cdr_joint_state as cdr
 from flight_ros import ros_convert as rc
+from flight_sim import frames, rigid_body
 from flight_sim.simulation import NS_PER_S
 
 STATE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=20, reliability=ReliabilityPolicy.RELIABLE,
@@ -170,7 +175,6 @@ class ControllerNode(Node):
         self._fast = []
         for s in self.SETPOINTS:  # created before the state subscriptions (executor order)
             if s.kind == "point":
-                from geometry_msgs.msg import PointStamped
                 self._fast.append(self.create_subscription(PointStamped, s.topic, self._setpoint_cb(s), SETPOINT_QOS))
             else:
                 self._fast.append(self.create_subscription(Float64, s.topic, self._setpoint_cb(s), SETPOINT_QOS))
@@ -188,8 +192,6 @@ class ControllerNode(Node):
             "state_timeout_s", 1.0, rc.float_descriptor(
                 "wall time without a complete state sample after which the state is reported stale [s]",
                 0.01, 3600.0, True)).value
-        from diagnostic_msgs.msg import DiagnosticArray
-        from rclpy.clock import Clock, ClockType
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self._last_sample_wall = None
         self.state_stale = False
@@ -219,7 +221,6 @@ class ControllerNode(Node):
 
     # ------------------------------------------------------------------ hooks
     def load_gains_file(self, name):
-        from flight_control.autopilot import load_gains
         self.gains = load_gains(name)
 
     def default_rate_hz(self):
@@ -244,7 +245,6 @@ class ControllerNode(Node):
                 section, _, field = prm.name.partition(".")
                 if section in self._sections and field:
                     changes.setdefault(section, {})[field] = prm.value
-            from flight_control.pid import apply_gain_changes
             for section, ch in changes.items():
                 loop, _, _ = self._sections[section]
                 current = loop.gains
@@ -345,7 +345,6 @@ class ControllerNode(Node):
             self.get_logger().error(f"state watchdog failed: {type(exc).__name__}: {exc}")
 
     def _report(self, level, text):
-        from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
         arr = DiagnosticArray()
         arr.header.stamp = self.get_clock().now().to_msg()
         st = DiagnosticStatus(level=level, name=f"{self.participant}: state", message=text, hardware_id=self.participant)
@@ -538,7 +537,6 @@ def _state_problem(x):
 
 def measurement(sample):
     """:class:`flight_control.autopilot.AircraftMeasurement` of a sample (air data from the simulator)."""
-    from flight_control.autopilot import AircraftMeasurement
     va = sample.airspeed_mps if math.isfinite(sample.airspeed_mps) else float(np.linalg.norm(sample.x[7:10]))
     return AircraftMeasurement(theta_rad=sample.theta_rad, phi_rad=sample.phi_rad, psi_rad=sample.psi_rad,
                                p_radps=sample.p_radps, q_radps=sample.q_radps, r_radps=sample.r_radps,

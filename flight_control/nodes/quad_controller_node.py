@@ -20,6 +20,9 @@ import numpy as np
 from flight_control import quadrotor as qc
 from flight_control.nodes import controller_base as cb
 from flight_control.pid import GainChange, apply_gain_changes
+from flight_ros import ros_convert as rc
+from flight_sim.quadrotor import QuadrotorPlant
+from flight_sim.vehicle import load_vehicle
 
 
 @dataclass(frozen=True)
@@ -106,9 +109,6 @@ class QuadControllerNode(cb.ControllerNode):
         super().__init__("quad_controller", **kwargs)
 
     def load_gains_file(self, name):
-        from flight_ros import ros_convert as rc
-        from flight_sim.vehicle import load_vehicle
-        from flight_sim.quadrotor import QuadrotorPlant
         vehicle = self.declare_parameter("vehicle", "x500", rc.typed_descriptor("quadrotor vehicle file", "string", True)).value
         method = self.declare_parameter("method", "", rc.typed_descriptor(
             "pole_placement | lqr (empty: the gains file's choice)", "string", True)).value

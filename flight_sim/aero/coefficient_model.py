@@ -151,8 +151,10 @@ class CoefficientAeroModel:
         self._cg_shift = d / p.l_ref_m
         x_fdm = p.x_ref_m + p.y_m  # control centre of pressure from the nose tip
         ratio = ((p.x_cg - x_fdm) / (p.x_ref_m - x_fdm)) ** 2
-        self._cm_q = p.cm_q * ratio
-        self._cn_r = p.cn_r * ratio
+        #: C_mq and C_nr at the current CG [1/rad] (module docstring, CG correction); read by the
+        #: linearization and the static-stability checks
+        self.cm_q_cg = p.cm_q * ratio
+        self.cn_r_cg = p.cn_r * ratio
 
     def with_cg(self, x_cg_m):
         """A copy of the model with the current CG at ``x_cg_m`` [m from the nose tip, positive forward]."""
@@ -171,7 +173,7 @@ class CoefficientAeroModel:
         cn_dm = cx_dm * sa + p.cz_deltam * ca
         l = p.l_ref_m
         cm = (p.cm0 + p.x_m / l * cn + (p.y_m - p.x_m) / l * cn_dm * deltam_rad
-              + self._cm_q * q_hat + self._cg_shift * cn)
+              + self.cm_q_cg * q_hat + self._cg_shift * cn)
         return cz, cx, cn, ca_axial, cn_dm, cm
 
     def forces_moments_frd(self, air, omega_frd_radps, controls):
@@ -194,7 +196,7 @@ class CoefficientAeroModel:
         _, _, cn, ca_axial, _, cm = self.longitudinal_coefficients(air.alpha_rad, dm, k * qr)
         cy = p.cy0 + p.cy_beta * beta + p.cy_deltan * dn + p.cy_r * k * rr
         cl = p.cl0 + p.cl_beta * beta + p.cl_deltal * dl + p.cl_p * k * pr
-        cnn = p.cn0 + p.cn_beta * beta + p.cn_deltan * dn + self._cn_r * k * rr + self._cg_shift * cy
+        cnn = p.cn0 + p.cn_beta * beta + p.cn_deltan * dn + self.cn_r_cg * k * rr + self._cg_shift * cy
         force = np.array([-qbar_s * ca_axial, qbar_s * cy, -qbar_s * cn])
         moment = np.array([qbar_s * l * cl, qbar_s * l * cm, qbar_s * l * cnn])
         return force, moment

@@ -60,7 +60,6 @@ eigenvalues, named modes with damping and frequency).  The same document is publ
 A bad request (no vehicle, unknown trim spec, trim not converged) answers ``success=false`` and the
 reason.
 """
-import importlib
 import os
 import struct
 import sys
@@ -70,11 +69,13 @@ from pathlib import Path
 
 import rclpy
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import serialize_message
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from nav_msgs.msg import Odometry
+from sensor_msgs.msg import JointState
 from rosgraph_msgs.msg import Clock as ClockMsg
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
@@ -83,6 +84,7 @@ from flight_control.analysis import linear_report
 from flight_sim.bag.schema import DURATION_INFINITE_NS, QosProfile, SchemaError
 from flight_sim.bag.simclock import SimClockStamper
 from flight_sim.bag.writer import BagWriteError, BagWriter, WriterOptions
+from flight_ros.messages import message_class
 from flight_ros.node_shutdown import construct_node, init_ros, stop_signal_handling
 from flight_ros.spin import spin_fast
 
@@ -93,12 +95,6 @@ _CLOCK_CDR = struct.Struct("<iI")
 ALWAYS_EXCLUDED = ("/parameter_events", "/rosout")
 # Topics whose content is wall-clock measurement: not recorded in deterministic mode unless listed in ``topics``.
 WALL_CLOCK_TOPICS = ("/diagnostics", "/parameter_events", "/rosout")
-
-
-def message_class(type_name):
-    """``'geometry_msgs/msg/Pose'`` → the generated Python class (ImportError/AttributeError if absent)."""
-    pkg, ns, name = type_name.split("/")
-    return getattr(importlib.import_module(f"{pkg}.{ns}"), name)
 
 
 def _duration_ns(d):
@@ -340,8 +336,6 @@ class AnalysisNode(Node):
 
     # -- linear models ----------------------------------------------------------------------------
     def _subscribe_state(self):
-        from nav_msgs.msg import Odometry
-        from sensor_msgs.msg import JointState
         self.create_subscription(Odometry, self.state_topic, self._on_state, 10)
         self.create_subscription(JointState, self.actuators_topic, self._on_actuators, 10)
 
@@ -358,6 +352,8 @@ class AnalysisNode(Node):
         state = None
         try:
             if trim.strip() == "current":
+                # here, not at the top: ros_convert loads numpy and the numba kernels (0.5 s, ~120 MB
+                # RSS), which a recorder that is never asked for the current state does not need
                 from flight_ros import ros_convert
                 state = linear_report.NO_STATE if self._last_state is None else \
                     ros_convert.odometry_to_state(self._last_state)
@@ -392,7 +388,6 @@ class AnalysisNode(Node):
 
 def main(args=None):
     """Run the node until SIGINT/SIGTERM (status 0) or a write error (status 1); 2 = bad parameters."""
-    from rclpy.executors import SingleThreadedExecutor
     if not init_ros(args, "analysis"):
         return 2
     status = 0

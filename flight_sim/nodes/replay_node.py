@@ -52,10 +52,10 @@ from rclpy.serialization import deserialize_message
 from rclpy.utilities import remove_ros_args
 from rosgraph_msgs.msg import Clock
 
+from flight_ros.messages import message_class
+from flight_ros.node_shutdown import construct_node, init_ros, ros_args_error_text, stop_signal_handling
 from flight_sim.bag.compare import compare_commands, flatten
 from flight_sim.bag.reader import BagReadError, BagReader
-from flight_sim.nodes.analysis_node import message_class
-from flight_ros.node_shutdown import construct_node, init_ros, ros_args_error_text, stop_signal_handling
 
 
 def parse_args(argv):
@@ -310,6 +310,8 @@ def main(args=None):
     except BagReadError as exc:
         print(f"replay: {exc}", file=sys.stderr)
         return 2
+    # here, not at the top: ros_convert loads the numba kernels (0.5 s, ~120 MB RSS); only a replay that
+    # got this far (valid bag) pays for them
     from flight_ros.ros_convert import make_executor
     if not init_ros(args, "replay"):
         return 2
