@@ -102,9 +102,10 @@ def layer_table_markdown():
 # -- the graph ------------------------------------------------------------------------------------------
 
 class Module:
-    def __init__(self, name, path):
+    def __init__(self, name, path, root=REPO):
         self.name = name
         self.path = path
+        self.rel = path.relative_to(root)     # for messages
         self.is_package = path.name == "__init__.py"
         self.tree = ast.parse(path.read_text(), filename=str(path))
         self.imports = []          # (target module or top-level external name, line, imported names)
@@ -193,10 +194,10 @@ def layer_violations(modules, edges):
             n_dst, name_dst = layer_of(dst)
             if n_dst > n_src:
                 out.append(f"upward: {src} ({n_src} {name_src}) imports {dst} ({n_dst} {name_dst}) "
-                           f"at {modules[src].path.relative_to(REPO)}:{line}")
+                           f"at {modules[src].rel}:{line}")
             if in_package(src, "flight_ros") and any(in_package(dst, p) for p in NODE_PACKAGES):
                 out.append(f"adapter: {src} imports the node module {dst} "
-                           f"at {modules[src].path.relative_to(REPO)}:{line}")
+                           f"at {modules[src].rel}:{line}")
     return out
 
 
@@ -207,7 +208,7 @@ def ros_violations(modules):
             continue
         for target, line, _names in mod.imports:
             if is_ros(target.split(".")[0]):
-                out.append(f"ros: {mod.name} imports {target} at {mod.path.relative_to(REPO)}:{line}")
+                out.append(f"ros: {mod.name} imports {target} at {mod.rel}:{line}")
     return out
 
 
@@ -410,8 +411,9 @@ def test_architecture_doc_shows_the_layer_table():
 
 
 def test_the_checks_catch_what_they_are_for(tmp_path):
-    """Negative cases on a synthetic tree: an upward import, a ROS import in a core, flight_ros importing a
-    node module, a cycle and a private name are each reported."""
+    """Negative cases on a synthetic tree: an upward import (also through importlib), a ROS import in a core,
+    flight_ros importing a node module, a cycle and a private name (imported, or read on the module) are
+    each reported."""
     files = {
         "flight_sim/__init__.py": "",
         "flight_sim/a.py": "from flight_sim import b\nimport rclpy\n",
@@ -420,6 +422,8 @@ def test_the_checks_catch_what_they_are_for(tmp_path):
         "flight_sim/nodes/n.py": "",
         "flight_control/__init__.py": "",
         "flight_control/x.py": "_hidden = 1\n",
+        "flight_control/y.py": "import importlib\nfrom flight_control import x\n"
+                               "importlib.import_module('flight_ros.r')\nprint(x._hidden)\n",
         "flight_ros/__init__.py": "",
         "flight_ros/r.py": "from flight_sim.nodes import n\n",
         "flight_apps/__init__.py": "",
@@ -432,17 +436,13 @@ def test_the_checks_catch_what_they_are_for(tmp_path):
         parts = list(Path(rel).with_suffix("").parts)
         if parts[-1] == "__init__":
             parts = parts[:-1]
-        modules[".".join(parts)] = Module(".".join(parts), tmp_path / rel)
-    edges = collect(modules)
-    global REPO
-    saved, REPO = REPO, tmp_path
-    try:
-        found, cycles = all_violations(modules, edges)
-    finally:
-        REPO = saved
+        modules[".".join(parts)] = Module(".".join(parts), tmp_path / rel, tmp_path)
+    found, cycles = all_violations(modules, collect(modules))
     text = "\n".join(found)
     assert "upward: flight_sim.b (1 plant core) imports flight_control.x (2 control core)" in text
     assert "ros: flight_sim.a imports rclpy" in text
     assert "adapter: flight_ros.r imports the node module flight_sim.nodes.n" in text
     assert "private: flight_sim.b uses flight_control.x._hidden" in text
+    assert "upward: flight_control.y (2 control core) imports flight_ros.r (3 ROS adapters)" in text
+    assert "private: flight_control.y uses flight_control.x._hidden" in text
     assert cycles == [("cycle: flight_sim.a flight_sim.b", "flight_sim.a -> flight_sim.b -> flight_sim.a")]
