@@ -33,7 +33,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-import flight_control  # noqa: F401  scratch: an upward import test_layers must refuse
 from flight_sim.constants import (
     EARTH_RADIUS_US76,
     G0,
