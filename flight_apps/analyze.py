@@ -84,7 +84,7 @@ class CliError(Exception):
 
 # ------------------------------------------------------------------------------------------ helpers
 def _plant(args):
-    from flight_sim.vehicle import load_vehicle
+    from flight_sim.vehicle import load_vehicle  # numba: see the note at the top
 
     plant = load_vehicle(args.vehicle)
     if not hasattr(plant, "air_data"):  # the commands trim/linearize/modes/tf/stability are fixed-wing tools
@@ -118,7 +118,7 @@ def _condition(plant, args):
 
 
 def _trim_point(plant, args):
-    from flight_sim import trim
+    from flight_sim import trim  # numba: see the note at the top
 
     v, h, _ = _condition(plant, args)
     try:
@@ -129,7 +129,7 @@ def _trim_point(plant, args):
 
 def _normalized_seed000(model):
     """C's seed-000 form has V in m/s; the seed's state is ΔV/V_eq (A and B rows/columns scaled)."""
-    from flight_control.analysis.linear_model import LinearModel
+    from flight_control.analysis.linear_model import LinearModel  # numba: see the note at the top
 
     v = float(model.x0[0])
     t = np.diag([1.0 / v, 1, 1, 1, 1, 1])
@@ -142,14 +142,14 @@ def _normalized_seed000(model):
 
 def _linear(args, plant=None):
     """The LinearModel the command works on (vehicle + form, or --model), reduced to --states."""
-    from flight_control.analysis.linear_model import as_linear_model, load_model
+    from flight_control.analysis.linear_model import as_linear_model, load_model  # numba: see the note at the top
 
     if getattr(args, "model", None):
         if args.mach is not None or args.speed is not None or args.density is not None:
             raise CliError("--mach/--speed/--density apply to --vehicle, not to a reference --model")
         model = load_model(args.model)
     else:
-        from flight_sim import linearize
+        from flight_sim import linearize  # numba: see the note at the top
 
         plant = plant or _plant(args)
         point = _trim_point(plant, args)
@@ -178,7 +178,7 @@ def _fmt(v, spec="10.5g"):
 def cmd_trim(args, out):
     plant = _plant(args)
     if args.method == "seed":
-        from flight_sim import seed000
+        from flight_sim import seed000  # numba: see the note at the top
 
         sv = seed000.Seed000Vehicle.from_plant(plant)
         v, h, mach = _condition(plant, args)
@@ -352,7 +352,7 @@ def cmd_tf(args, out):
 
 
 def cmd_stability(args, out):
-    from flight_sim.vehicle import vehicle_path
+    from flight_sim.vehicle import vehicle_path  # numba: see the note at the top
 
     plant = _plant(args)
     tail = stability.tail_data_from_file(vehicle_path(args.vehicle))

@@ -52,13 +52,13 @@ KNOWN_VIOLATIONS = {
     "private: flight_control.nodes.yaw_damper_node uses flight_control.autopilot._SPECS",
     # fixed on branch sim (H3: the command rules of simulator_node move into the core); remove at merge
     "private: flight_sim.nodes.simulator_node uses ._reject",
-    # in H2's kernel files (branch physics), which this branch may touch for import paths only: make
-    # _kernels._jit public there; remove at merge
+    # in H2's kernel files: fixed on branch physics (one set of kernels) or at merge by making
+    # _kernels._jit public (this branch touches those files for import paths only); remove at merge
     "private: flight_sim.aero.stability_derivative_model uses flight_sim._kernels._jit",
     "private: flight_sim.fixed_wing uses flight_sim._kernels._jit",
     "private: flight_sim.quadrotor uses flight_sim._kernels._jit",
-    # in H4's flight_control/quadrotor.py (branch settings), which reaches into QuadrotorPlant's
-    # arrays; the plant contract (deliverable 2) gives them public names; remove at merge
+    # flight_control/quadrotor.py (H4, branch settings) reaches into QuadrotorPlant's arrays: fixed on
+    # branch settings / sim (the plant contract gives them public names) or at merge; remove at merge
     "private: flight_control.quadrotor uses ._prm",
     "private: flight_control.quadrotor uses ._wind_fn",
     "private: flight_control.quadrotor uses ._work",
