@@ -1,6 +1,7 @@
 """Message classes by their ROS type name, for the nodes that meet types at run time (the recorder, which
 subscribes to whatever topics it discovers, and replay, which publishes what a bag holds).  Free of heavy
 imports (numpy, numba), like :mod:`flight_ros.node_shutdown`."""
+
 import importlib
 
 

@@ -2,30 +2,44 @@
 (module level or inside a function, relative imports resolved, ``importlib.import_module("literal")``),
 strongly connected components (cycles), ROS imports, private names used across modules.  The layer table
 itself is data in test/test_layers.py; the functions here take it as an argument (``layer_of``)."""
+
 import ast
 import re
 from collections import defaultdict
 
 #: Top-level modules that are ROS (the cores must not import them); besides these, every
 #: ``*_msgs``/``*_srvs``/``*_interfaces`` package.  ``mcap_ros2`` (the MCAP file library) is not ROS.
-ROS_MODULES = {"rclpy", "rcl_interfaces", "builtin_interfaces", "rosidl_runtime_py", "rosidl_parser",
-               "rosbag2_py", "ament_index_python", "launch", "launch_ros", "rosgraph_msgs", "rpyutils"}
+ROS_MODULES = {
+    "rclpy",
+    "rcl_interfaces",
+    "builtin_interfaces",
+    "rosidl_runtime_py",
+    "rosidl_parser",
+    "rosbag2_py",
+    "ament_index_python",
+    "launch",
+    "launch_ros",
+    "rosgraph_msgs",
+    "rpyutils",
+}
 ROS_PATTERN = re.compile(r".+_(msgs|srvs|interfaces)$")
 
 
 # -- the graph ------------------------------------------------------------------------------------------
 
+
 class Module:
-    """One parsed source file: its dotted name, path, syntax tree; ``imports`` and ``defined`` by :func:`collect`."""
+    """One parsed source file: dotted name, path, syntax tree; :func:`collect` fills ``imports`` and
+    ``defined``."""
 
     def __init__(self, name, path, root):
         self.name = name
         self.path = path
-        self.rel = path.relative_to(root)     # for messages
+        self.rel = path.relative_to(root)  # for messages
         self.is_package = path.name == "__init__.py"
         self.tree = ast.parse(path.read_text(), filename=str(path))
-        self.imports = []          # (target module or top-level external name, line, imported names)
-        self.defined = set()       # names defined here: top level, class bodies, self.<attr> targets
+        self.imports = []  # (target module or top-level external name, line, imported names)
+        self.defined = set()  # names defined here: top level, class bodies, self.<attr> targets
 
 
 def discover(root, packages):
@@ -46,7 +60,7 @@ def resolve_from(mod, node):
     if not node.level:
         return node.module
     base = mod.name.split(".") if mod.is_package else mod.name.split(".")[:-1]
-    base = base[:len(base) - (node.level - 1)]
+    base = base[: len(base) - (node.level - 1)]
     return ".".join(base + ([node.module] if node.module else []))
 
 
@@ -68,9 +82,14 @@ def collect(modules, packages):
             elif isinstance(node, ast.ImportFrom):
                 base = resolve_from(mod, node)
                 mod.imports.append((base, node.lineno, [a.name for a in node.names]))
-            elif (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute)
-                  and node.func.attr == "import_module" and node.args
-                  and isinstance(node.args[0], ast.Constant) and isinstance(node.args[0].value, str)):
+            elif (
+                isinstance(node, ast.Call)
+                and isinstance(node.func, ast.Attribute)
+                and node.func.attr == "import_module"
+                and node.args
+                and isinstance(node.args[0], ast.Constant)
+                and isinstance(node.args[0].value, str)
+            ):
                 # importlib.import_module("a.b"): an import all the same (flight-analyze's bag dispatch)
                 mod.imports.append((node.args[0].value, node.lineno, None))
         for target, line, names in mod.imports:
@@ -99,6 +118,7 @@ def in_package(module, pkg):
 
 # -- the checks -----------------------------------------------------------------------------------------
 
+
 def layer_violations(modules, edges, layer_of, node_packages, adapter_package):
     """Arrows up a layer (``layer_of(name) -> (number, name)``), and ``adapter_package`` importing a module
     of ``node_packages``."""
@@ -108,11 +128,14 @@ def layer_violations(modules, edges, layer_of, node_packages, adapter_package):
         for dst, line in sorted(dests.items()):
             n_dst, name_dst = layer_of(dst)
             if n_dst > n_src:
-                out.append(f"upward: {src} ({n_src} {name_src}) imports {dst} ({n_dst} {name_dst}) "
-                           f"at {modules[src].rel}:{line}")
+                out.append(
+                    f"upward: {src} ({n_src} {name_src}) imports {dst} ({n_dst} {name_dst}) "
+                    f"at {modules[src].rel}:{line}"
+                )
             if in_package(src, adapter_package) and any(in_package(dst, p) for p in node_packages):
-                out.append(f"adapter: {src} imports the node module {dst} "
-                           f"at {modules[src].rel}:{line}")
+                out.append(
+                    f"adapter: {src} imports the node module {dst} at {modules[src].rel}:{line}"
+                )
     return out
 
 
@@ -191,7 +214,10 @@ def cycle_path(edges, comp):
 
 def cycle_violations(modules, edges):
     """[(key 'cycle: <sorted members>', one cycle 'a -> b -> a')] for every strongly connected component."""
-    return [(f"cycle: {' '.join(comp)}", cycle_path(edges, comp)) for comp in strongly_connected(edges, modules)]
+    return [
+        (f"cycle: {' '.join(comp)}", cycle_path(edges, comp))
+        for comp in strongly_connected(edges, modules)
+    ]
 
 
 def private_violations(modules, packages):
@@ -212,24 +238,30 @@ def private_violations(modules, packages):
         parts = module.split(".")
         for i, part in enumerate(parts):
             if private(part) and not in_package(mod.name, ".".join(parts[:i])):
-                return ".".join(parts[:i + 1])
+                return ".".join(parts[: i + 1])
         return None
 
     for mod in modules.values():
-        aliases = {}               # local name -> project module it is bound to
+        aliases = {}  # local name -> project module it is bound to
         for node in ast.walk(mod.tree):
             if isinstance(node, ast.Import):
                 for a in node.names:
                     if a.name.split(".")[0] in packages:
-                        aliases[a.asname or a.name.split(".")[0]] = a.name if a.asname else a.name.split(".")[0]
+                        aliases[a.asname or a.name.split(".")[0]] = (
+                            a.name if a.asname else a.name.split(".")[0]
+                        )
                         if private_module_outside(a.name):
-                            out.add(f"private: {mod.name} imports the private module {private_module_outside(a.name)}")
+                            out.add(
+                                f"private: {mod.name} imports the private module {private_module_outside(a.name)}"
+                            )
             elif isinstance(node, ast.ImportFrom):
                 base = resolve_from(mod, node)
                 if base.split(".")[0] not in packages:
                     continue
                 if private_module_outside(base):
-                    out.add(f"private: {mod.name} imports the private module {private_module_outside(base)}")
+                    out.add(
+                        f"private: {mod.name} imports the private module {private_module_outside(base)}"
+                    )
                 for a in node.names:
                     sub = f"{base}.{a.name}"
                     if sub in modules:
@@ -254,7 +286,9 @@ def private_violations(modules, packages):
                 continue
             owners = defined_in.get(node.attr, set())
             if owners and mod.name not in owners:
-                out.add(f"private: {mod.name} uses .{node.attr} (defined in {', '.join(sorted(owners))})")
+                out.add(
+                    f"private: {mod.name} uses .{node.attr} (defined in {', '.join(sorted(owners))})"
+                )
     return sorted(out)
 
 

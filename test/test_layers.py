@@ -16,24 +16,49 @@ From them the module import graph is built and checked:
 :data:`LAYER_TABLE` is the one statement of the layers: docs/ARCHITECTURE.md shows the same table, and
 :func:`test_architecture_doc_shows_the_layer_table` checks that it does.
 """
+
 import pytest
 
 from conftest import REPO
-from import_graph import collect, cycle_violations, discover, key, layer_violations, private_violations, ros_violations
+from import_graph import (
+    collect,
+    cycle_violations,
+    discover,
+    key,
+    layer_violations,
+    private_violations,
+    ros_violations,
+)
 
 #: The layers, lowest first: (number, name, packages, what it holds).  A module belongs to the row whose
 #: package is the longest prefix of its name (``flight_sim.nodes.x`` is an adapter, ``flight_sim.x`` plant
 #: core).  A module may import its own layer and lower ones.
 LAYER_TABLE = (
-    (1, "plant core", ("flight_sim",),
-     "physics, vehicles, trim, linearization, simulation core, scenarios, bags; no ROS, no flight_control"),
-    (2, "control core", ("flight_control",),
-     "controllers, filters, gain design, linear analysis; no ROS"),
-    (3, "ROS adapters", ("flight_ros", "flight_sim.nodes", "flight_control.nodes"),
-     "flight_ros: message conversion, parameter descriptors, start-up/shutdown, spinning; the node modules "
-     "(flight_ros imports no node module)"),
-    (4, "applications", ("flight_apps",),
-     "fly, the demo, config validation, the flight-analyze CLI"),
+    (
+        1,
+        "plant core",
+        ("flight_sim",),
+        "physics, vehicles, trim, linearization, simulation core, scenarios, bags; no ROS, no flight_control",
+    ),
+    (
+        2,
+        "control core",
+        ("flight_control",),
+        "controllers, filters, gain design, linear analysis; no ROS",
+    ),
+    (
+        3,
+        "ROS adapters",
+        ("flight_ros", "flight_sim.nodes", "flight_control.nodes"),
+        "flight_ros: message conversion, parameter descriptors, start-up/shutdown, spinning; the node modules "
+        "(flight_ros imports no node module)",
+    ),
+    (
+        4,
+        "applications",
+        ("flight_apps",),
+        "fly, the demo, config validation, the flight-analyze CLI",
+    ),
 )
 PACKAGES = ("flight_sim", "flight_control", "flight_ros", "flight_apps")
 NODE_PACKAGES = ("flight_sim.nodes", "flight_control.nodes")
@@ -67,12 +92,15 @@ KNOWN_VIOLATIONS = {
 
 # -- the table ------------------------------------------------------------------------------------------
 
+
 def layer_of(module):
     """(number, name) of the layer ``module`` belongs to (longest package prefix of the table)."""
     best = None
     for number, name, packages, _what in LAYER_TABLE:
         for pkg in packages:
-            if (module == pkg or module.startswith(pkg + ".")) and (best is None or len(pkg) > len(best[0])):
+            if (module == pkg or module.startswith(pkg + ".")) and (
+                best is None or len(pkg) > len(best[0])
+            ):
                 best = (pkg, number, name)
     if best is None:
         raise KeyError(f"{module} is in no layer of LAYER_TABLE")
@@ -83,8 +111,10 @@ def layer_table_markdown():
     """The table as docs/ARCHITECTURE.md shows it."""
     lines = ["| layer | packages | holds | may import |", "| --- | --- | --- | --- |"]
     for number, name, packages, what in LAYER_TABLE:
-        pkgs = ", ".join(f"`{p}`" + (" (not `.nodes`)" if p in ("flight_sim", "flight_control") else "")
-                         for p in packages)
+        pkgs = ", ".join(
+            f"`{p}`" + (" (not `.nodes`)" if p in ("flight_sim", "flight_control") else "")
+            for p in packages
+        )
         below = "layer 1" if number == 1 else f"layers 1–{number}"
         lines.append(f"| {number} {name} | {pkgs} | {what} | {below} |")
     return "\n".join(lines)
@@ -92,8 +122,11 @@ def layer_table_markdown():
 
 def all_violations(modules, edges):
     """(violations, cycles) of the tree by the rules of this file."""
-    found = (layer_violations(modules, edges, layer_of, NODE_PACKAGES, ADAPTER_PACKAGE)
-             + ros_violations(modules, layer_of, CORE_LAYERS) + private_violations(modules, PACKAGES))
+    found = (
+        layer_violations(modules, edges, layer_of, NODE_PACKAGES, ADAPTER_PACKAGE)
+        + ros_violations(modules, layer_of, CORE_LAYERS)
+        + private_violations(modules, PACKAGES)
+    )
     return found, cycle_violations(modules, edges)
 
 
@@ -105,6 +138,7 @@ def graph():
 
 # -- tests ------------------------------------------------------------------------------------------------
 
+
 def test_every_project_module_has_a_layer(graph):
     modules, _edges = graph
     assert len(modules) > 50
@@ -114,8 +148,11 @@ def test_every_project_module_has_a_layer(graph):
 
 def test_no_import_goes_up_a_layer(graph):
     modules, edges = graph
-    bad = [v for v in layer_violations(modules, edges, layer_of, NODE_PACKAGES, ADAPTER_PACKAGE)
-           if key(v) not in KNOWN_VIOLATIONS]
+    bad = [
+        v
+        for v in layer_violations(modules, edges, layer_of, NODE_PACKAGES, ADAPTER_PACKAGE)
+        if key(v) not in KNOWN_VIOLATIONS
+    ]
     assert not bad, "imports against the layer table (docs/ARCHITECTURE.md):\n" + "\n".join(bad)
 
 
@@ -127,7 +164,9 @@ def test_cores_import_no_ros_module(graph):
 
 def test_no_import_cycle(graph):
     modules, edges = graph
-    bad = [f"{k}: {path}" for k, path in cycle_violations(modules, edges) if k not in KNOWN_VIOLATIONS]
+    bad = [
+        f"{k}: {path}" for k, path in cycle_violations(modules, edges) if k not in KNOWN_VIOLATIONS
+    ]
     assert not bad, "import cycles among project modules:\n" + "\n".join(bad)
 
 
@@ -149,7 +188,9 @@ def test_known_violations_are_still_there(graph):
 def test_architecture_doc_shows_the_layer_table():
     doc = (REPO / "docs" / "ARCHITECTURE.md").read_text()
     table = layer_table_markdown()
-    assert table in doc, f"docs/ARCHITECTURE.md must show the layer table of test/test_layers.py:\n{table}"
+    assert table in doc, (
+        f"docs/ARCHITECTURE.md must show the layer table of test/test_layers.py:\n{table}"
+    )
 
 
 def test_the_checks_catch_what_they_are_for(tmp_path):
@@ -165,7 +206,7 @@ def test_the_checks_catch_what_they_are_for(tmp_path):
         "flight_control/__init__.py": "",
         "flight_control/x.py": "_hidden = 1\n",
         "flight_control/y.py": "import importlib\nfrom flight_control import x\n"
-                               "importlib.import_module('flight_ros.r')\nprint(x._hidden)\n",
+        "importlib.import_module('flight_ros.r')\nprint(x._hidden)\n",
         "flight_ros/__init__.py": "",
         "flight_ros/r.py": "from flight_sim.nodes import n\n",
         "flight_apps/__init__.py": "",
@@ -180,6 +221,10 @@ def test_the_checks_catch_what_they_are_for(tmp_path):
     assert "ros: flight_sim.a imports rclpy" in text
     assert "adapter: flight_ros.r imports the node module flight_sim.nodes.n" in text
     assert "private: flight_sim.b uses flight_control.x._hidden" in text
-    assert "upward: flight_control.y (2 control core) imports flight_ros.r (3 ROS adapters)" in text
+    assert (
+        "upward: flight_control.y (2 control core) imports flight_ros.r (3 ROS adapters)" in text
+    )
     assert "private: flight_control.y uses flight_control.x._hidden" in text
-    assert cycles == [("cycle: flight_sim.a flight_sim.b", "flight_sim.a -> flight_sim.b -> flight_sim.a")]
+    assert cycles == [
+        ("cycle: flight_sim.a flight_sim.b", "flight_sim.a -> flight_sim.b -> flight_sim.a")
+    ]

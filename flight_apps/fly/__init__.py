@@ -5,11 +5,13 @@ Processes
 ---------
 ``simulator``, one process per controller of the scenario (``<venv>/bin/<executable> --ros-args …`` or
 the scenario's own command for a user's controller) and, with logging, the ``analysis`` node (an MCAP bag
-under ``--log-dir``; in lockstep with ``deterministic: true`` and the topics of :func:`recorded_topics`,
-so that two runs give byte-identical bags, docs/bags.md).  Parameters go through a params file per
+under ``--log-dir``; in lockstep with ``deterministic: true`` and the topics of
+:func:`~flight_apps.fly.processes.recorded_topics`, so that two runs give byte-identical bags,
+docs/bags.md).  Parameters go through a params file per
 process; every node but the simulator gets ``use_sim_time: true``.  Children are spawned before this
 process starts ROS (no DDS threads are running at ``fork``), each in its own session, with
-``PR_SET_PDEATHSIG = SIGTERM`` so that they end even if the launcher is SIGKILLed.  Their output goes to ``<log dir>/<name>.log``.
+``PR_SET_PDEATHSIG = SIGTERM`` so that they end even if the launcher is SIGKILLed.  Their output goes
+to ``<log dir>/<name>.log``.
 
 Lockstep (the simulator node's protocol, docs/topics.md)
 --------------------------------------------------------

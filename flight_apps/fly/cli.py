@@ -1,4 +1,5 @@
 """``fly`` command line: parse and check the arguments, load the scenario, run it under a signal handler."""
+
 import argparse
 import dataclasses
 import math
@@ -13,30 +14,56 @@ from flight_sim.config import ConfigError
 
 def main(argv=None):
     """Console script ``fly``."""
-    parser = argparse.ArgumentParser(prog="fly", description="Fly a scenario: start its nodes, drive its setpoints, "
-                                     "check its acceptance criteria (exit 0 pass, 1 criteria failed, 2 bad input, "
-                                     "3 node/run error, 130 interrupted).")
+    parser = argparse.ArgumentParser(
+        prog="fly",
+        description="Fly a scenario: start its nodes, drive its setpoints, "
+        "check its acceptance criteria (exit 0 pass, 1 criteria failed, 2 bad input, "
+        "3 node/run error, 130 interrupted).",
+    )
     parser.add_argument("scenario", help="scenario file (path) or name under config/scenarios/")
-    parser.add_argument("--duration", type=float, default=None, help="override the scenario duration [s of sim time]")
-    parser.add_argument("--log-dir", default=None, help="log the run (MCAP bag via the analysis node, node logs) "
-                        "under this directory")
-    parser.add_argument("--no-log", action="store_true", help="no bag even if the scenario has logging: true")
-    parser.add_argument("--record", default=None, help="write the recorded samples to this .npz file")
-    parser.add_argument("--stop-timeout", type=float, default=5.0, help="wall seconds per stop signal (default 5)")
-    parser.add_argument("--stall-timeout", type=float, default=30.0, help="wall seconds without sim progress "
-                        "before the run is declared stalled (default 30)")
+    parser.add_argument(
+        "--duration",
+        type=float,
+        default=None,
+        help="override the scenario duration [s of sim time]",
+    )
+    parser.add_argument(
+        "--log-dir",
+        default=None,
+        help="log the run (MCAP bag via the analysis node, node logs) under this directory",
+    )
+    parser.add_argument(
+        "--no-log", action="store_true", help="no bag even if the scenario has logging: true"
+    )
+    parser.add_argument(
+        "--record", default=None, help="write the recorded samples to this .npz file"
+    )
+    parser.add_argument(
+        "--stop-timeout", type=float, default=5.0, help="wall seconds per stop signal (default 5)"
+    )
+    parser.add_argument(
+        "--stall-timeout",
+        type=float,
+        default=30.0,
+        help="wall seconds without sim progress before the run is declared stalled (default 30)",
+    )
     args = parser.parse_args(argv)
     try:
         scen = sc.load_scenario(args.scenario)
         if args.duration is not None:
             if not (math.isfinite(args.duration) and 0.0 < args.duration <= sc.MAX_DURATION_S):
-                raise ValueError(f"--duration {args.duration!r} out of range (allowed: (0, {sc.MAX_DURATION_S:g}])")
+                raise ValueError(
+                    f"--duration {args.duration!r} out of range (allowed: (0, {sc.MAX_DURATION_S:g}])"
+                )
             scen = scen.with_duration(args.duration)
         if args.no_log:
             if args.log_dir is not None:
                 raise ValueError("--no-log and --log-dir exclude each other")
             scen = dataclasses.replace(scen, logging=False)
-        for name, v in (("--stop-timeout", args.stop_timeout), ("--stall-timeout", args.stall_timeout)):
+        for name, v in (
+            ("--stop-timeout", args.stop_timeout),
+            ("--stall-timeout", args.stall_timeout),
+        ):
             if not (math.isfinite(v) and v > 0.0):
                 raise ValueError(f"{name} must be > 0, got {v!r}")
     except (ConfigError, ValueError) as exc:
@@ -45,9 +72,14 @@ def main(argv=None):
     handler = Interrupted()
     old = {s: signal.signal(s, handler) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
-        status, _rec, _metrics = run(scen, log_dir=args.log_dir, record_path=args.record,
-                                     stop_timeout_s=args.stop_timeout, stall_timeout_s=args.stall_timeout,
-                                     interrupted=handler)
+        status, _rec, _metrics = run(
+            scen,
+            log_dir=args.log_dir,
+            record_path=args.record,
+            stop_timeout_s=args.stop_timeout,
+            stall_timeout_s=args.stall_timeout,
+            interrupted=handler,
+        )
     except OSError as exc:
         print(f"fly: {exc}", file=sys.stderr)
         status = EXIT_NODE

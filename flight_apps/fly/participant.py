@@ -8,6 +8,7 @@ acknowledgement of the new setpoints (:class:`SetpointPublisher`).  Frame 0 is a
 awaited node, setpoint subscriber and (with logging) the recorder's subscriptions are matched.  In real-time
 mode it only listens and publishes the setpoints of the latest state.
 """
+
 import signal
 import time
 
@@ -37,7 +38,17 @@ def frame_ns(scenario):
 class LockstepParticipant:
     """Recording, setpoints, lockstep answers and supervision of the child processes ``procs``."""
 
-    def __init__(self, scenario, procs, out, err, interrupted, stall_timeout_s, startup_timeout_s, expect_recorder):
+    def __init__(
+        self,
+        scenario,
+        procs,
+        out,
+        err,
+        interrupted,
+        stall_timeout_s,
+        startup_timeout_s,
+        expect_recorder,
+    ):
         self.sc = scenario
         self.procs = procs
         self.out, self.err = out, err
@@ -49,31 +60,43 @@ class LockstepParticipant:
         self.frame_ns = frame_ns(scenario)
         self.end_ns = int(round(scenario.duration_s * 1e9))
         self.recorder = SampleRecorder(self._frame_complete)
-        self.setpoints = None       # SetpointPublisher, made with the node
+        self.setpoints = None  # SetpointPublisher, made with the node
         self.last_t_ns = -1
         self.ready = False
         self.finished = False
         self.diag_errors = []
-        self.recorder_match = None      # (arrival [monotonic s], {topic: (matched, in graph)}) from the recorder
-        self.publishers_seen_at = None  # when every lockstep publisher of actuator_cmd was first in the graph
+        self.recorder_match = (
+            None  # (arrival [monotonic s], {topic: (matched, in graph)}) from the recorder
+        )
+        self.publishers_seen_at = (
+            None  # when every lockstep publisher of actuator_cmd was first in the graph
+        )
         self.ready_since = None
-        self.answers = {}           # t_ns -> participants that answered that frame
-        self.answered_ns = -1       # last frame the launcher answered
-        self.pending_ns = None      # frame whose answer waits for the controllers' answers
+        self.answers = {}  # t_ns -> participants that answered that frame
+        self.answered_ns = -1  # last frame the launcher answered
+        self.pending_ns = None  # frame whose answer waits for the controllers' answers
         self.pending_since = 0.0
         self.pending_missing = set()
         self.participants = []
         for c in scenario.controllers:
             if c.lockstep:
-                every = 1 if c.lockstep_rate_hz <= 0 else max(1, int(round(1e9 / c.lockstep_rate_hz / self.frame_ns)))
+                every = (
+                    1
+                    if c.lockstep_rate_hz <= 0
+                    else max(1, int(round(1e9 / c.lockstep_rate_hz / self.frame_ns)))
+                )
                 self.participants.append((c.name, every))
 
     # -- ROS set-up ---------------------------------------------------------------------------------
     def _init_ros(self):
         rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
         self.node = rclpy.create_node("fly")
-        state_qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.RELIABLE,
-                               durability=DurabilityPolicy.VOLATILE)
+        state_qos = QoSProfile(
+            history=HistoryPolicy.KEEP_LAST,
+            depth=100,
+            reliability=ReliabilityPolicy.RELIABLE,
+            durability=DurabilityPolicy.VOLATILE,
+        )
         n = self.node
         n.create_subscription(JointState, "aero/air_data", self.recorder.on_air, state_qos)
         n.create_subscription(Odometry, "odom", self.recorder.on_odom, state_qos)
@@ -93,7 +116,9 @@ class LockstepParticipant:
         for s in msg.status:
             if s.name == "analysis: recording":
                 try:
-                    counts = {kv.key: tuple(int(v) for v in kv.value.split("/")) for kv in s.values}
+                    counts = {
+                        kv.key: tuple(int(v) for v in kv.value.split("/")) for kv in s.values
+                    }
                 except ValueError:
                     continue
                 self.recorder_match = (time.monotonic(), counts)
@@ -107,7 +132,7 @@ class LockstepParticipant:
     def _frame_complete(self, t_ns, signals):
         """Both state topics of frame ``t_ns`` are in (called by the recorder)."""
         self.setpoints.set_offsets(signals)
-        if t_ns > self.last_t_ns:          # progress = a new frame (not frame 0 offered again)
+        if t_ns > self.last_t_ns:  # progress = a new frame (not frame 0 offered again)
             self.last_t_ns = t_ns
             self.last_progress = time.monotonic()
         if self.lockstep:
@@ -135,18 +160,22 @@ class LockstepParticipant:
         return {name for name, every in self.participants if k % every == 0}
 
     def _answer(self, t_ns, force=False):
-        """Lockstep answer of frame k (see the module docstring): when a setpoint changes at t_{k+1},
+        """Lockstep answer of frame k (docstring of :mod:`flight_apps.fly`): when a setpoint changes at t_{k+1},
         first wait until every due controller has answered frame k, publish the setpoints and wait for
         their acknowledgements; then the empty answer stamped t_k."""
         if t_ns <= self.answered_ns:
-            self._send_answer(t_ns)          # frame re-offered by the simulator: answer again
+            self._send_answer(t_ns)  # frame re-offered by the simulator: answer again
             return
         changes = self.setpoints.changes(t_ns + self.frame_ns)
         if changes and not force:
             missing = self._due(t_ns) - self.answers.get(t_ns, set())
             if missing:
                 if self.pending_ns != t_ns:
-                    self.pending_ns, self.pending_since, self.pending_missing = t_ns, time.monotonic(), missing
+                    self.pending_ns, self.pending_since, self.pending_missing = (
+                        t_ns,
+                        time.monotonic(),
+                        missing,
+                    )
                 return
         self.pending_ns = None
         self.setpoints.publish(t_ns + self.frame_ns, changes)
@@ -177,8 +206,17 @@ class LockstepParticipant:
             if n.count_subscribers(topic) < 1:
                 waiting.append(f"a subscriber on {topic}")
         if self.expect_recorder:
-            for topic in ("/odom", "/aero/air_data", "/aero/euler_ned", "/actuators", "/actuator_cmd", "/clock"):
-                if "analysis" not in {i.node_name for i in n.get_subscriptions_info_by_topic(topic)}:
+            for topic in (
+                "/odom",
+                "/aero/air_data",
+                "/aero/euler_ned",
+                "/actuators",
+                "/actuator_cmd",
+                "/clock",
+            ):
+                if "analysis" not in {
+                    i.node_name for i in n.get_subscriptions_info_by_topic(topic)
+                }:
                     waiting.append(f"analysis subscribed to {topic}")
             if not waiting:
                 waiting += self._recorder_unmatched()
@@ -228,24 +266,37 @@ class LockstepParticipant:
             self.executor.spin_once(timeout_sec=0.02)
             now = time.monotonic()
             if self.interrupted.signum is not None:
-                print(f"fly: {signal.Signals(self.interrupted.signum).name} received: stopping every node", file=self.err)
+                print(
+                    f"fly: {signal.Signals(self.interrupted.signum).name} received: stopping every node",
+                    file=self.err,
+                )
                 return EXIT_INTERRUPTED
             dead = [p for p in self.procs if not p.running()]
             if dead:
                 for p in dead:
                     p.died_early = True
                     p.exit_code = p.proc.returncode
-                    print(f"fly: node {p.name} died (exit {p.exit_code}) at sim time {max(self.last_t_ns, 0) * 1e-9:.3f} s; "
-                          f"log {p.log_path}:\n{p.tail()}", file=self.err)
+                    t_s = max(self.last_t_ns, 0) * 1e-9
+                    print(
+                        f"fly: node {p.name} died (exit {p.exit_code}) at sim time {t_s:.3f} s; "
+                        f"log {p.log_path}:\n{p.tail()}",
+                        file=self.err,
+                    )
                 return EXIT_NODE
             if self.finished:
                 # the answer to the last frame must reach the recorder before this node goes away
                 self.pub_cmd.wait_for_all_acked(self.ack_timeout)
                 return EXIT_OK
-            if self.pending_ns is not None and now - self.pending_since > self.sc.lockstep_timeout_s:
+            if (
+                self.pending_ns is not None
+                and now - self.pending_since > self.sc.lockstep_timeout_s
+            ):
                 missing = sorted(self.pending_missing - self.answers.get(self.pending_ns, set()))
-                print(f"fly: no answer from {', '.join(missing)} for t = {self.pending_ns * 1e-9:.3f} s within "
-                      f"{self.sc.lockstep_timeout_s:g} s; publishing the setpoints anyway", file=self.err)
+                print(
+                    f"fly: no answer from {', '.join(missing)} for t = {self.pending_ns * 1e-9:.3f} s within "
+                    f"{self.sc.lockstep_timeout_s:g} s; publishing the setpoints anyway",
+                    file=self.err,
+                )
                 self._answer(self.pending_ns, force=True)
             if self.lockstep and not self.ready and now - last_check > 0.1:
                 last_check = now
@@ -254,18 +305,27 @@ class LockstepParticipant:
                     # the graph shows the recorder's subscriptions before every publisher has matched
                     # them: give discovery time (frame 0 is re-offered meanwhile, so nothing is lost)
                     self.ready_since = now
-                if not waiting and (not self.expect_recorder or now - self.ready_since >= RECORDER_SETTLE_S):
+                if not waiting and (
+                    not self.expect_recorder or now - self.ready_since >= RECORDER_SETTLE_S
+                ):
                     self.ready = True
                     self.last_progress = now
                     for t in self.recorder.complete_stamps():
                         self._answer(t)
                 elif now - t_start > self.startup_timeout_s:
-                    print(f"fly: not ready after {self.startup_timeout_s:g} s, waiting for: {', '.join(waiting)}",
-                          file=self.err)
+                    print(
+                        f"fly: not ready after {self.startup_timeout_s:g} s, waiting for: {', '.join(waiting)}",
+                        file=self.err,
+                    )
                     return EXIT_NODE
-            if (self.ready or not self.lockstep) and now - self.last_progress > self.stall_timeout_s:
-                print(f"fly: sim time stalled at {max(self.last_t_ns, 0) * 1e-9:.3f} s for {self.stall_timeout_s:g} s "
-                      "of wall time", file=self.err)
+            if (
+                self.ready or not self.lockstep
+            ) and now - self.last_progress > self.stall_timeout_s:
+                print(
+                    f"fly: sim time stalled at {max(self.last_t_ns, 0) * 1e-9:.3f} s for {self.stall_timeout_s:g} s "
+                    "of wall time",
+                    file=self.err,
+                )
                 return EXIT_NODE
             if not self.lockstep and self.last_t_ns < 0 and now - t_start > self.startup_timeout_s:
                 print(f"fly: no state received within {self.startup_timeout_s:g} s", file=self.err)

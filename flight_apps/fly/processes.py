@@ -5,6 +5,7 @@ own session, with ``PR_SET_PDEATHSIG = SIGTERM`` so that they end even if the la
 output goes to ``<run dir>/<name>.log``.  Stopping: first the simulator, then every other child: SIGINT,
 SIGTERM to those still running after the stop timeout, SIGKILL after another; every child is reaped.
 """
+
 import ctypes
 import os
 import signal
@@ -45,7 +46,6 @@ def write_params_file(directory, name, params):
     return path
 
 
-
 class ProcessSpec:
     """One child process: name, argv, log file."""
 
@@ -57,12 +57,19 @@ class ProcessSpec:
         self.log = None
         self.exit_code = None
         self.died_early = False
-        self.signal_needed = None   # "SIGINT" | "SIGTERM" | "SIGKILL": what stopped it
+        self.signal_needed = None  # "SIGINT" | "SIGTERM" | "SIGKILL": what stopped it
 
     def start(self, env):
         self.log = open(self.log_path, "wb")
-        self.proc = subprocess.Popen(self.argv, stdin=subprocess.DEVNULL, stdout=self.log, stderr=subprocess.STDOUT,
-                                     env=env, start_new_session=True, preexec_fn=_child_setup)
+        self.proc = subprocess.Popen(
+            self.argv,
+            stdin=subprocess.DEVNULL,
+            stdout=self.log,
+            stderr=subprocess.STDOUT,
+            env=env,
+            start_new_session=True,
+            preexec_fn=_child_setup,
+        )
 
     def running(self):
         return self.proc is not None and self.proc.poll() is None
@@ -80,19 +87,41 @@ def build_processes(scenario, run_dir, bin_dir, log_dir=None, bag_path=None):
     run_dir = Path(run_dir)
     bin_dir = Path(bin_dir)
     procs = []
-    sim_params = [("vehicle", scenario.vehicle), ("mode", scenario.mode),
-                  ("lockstep_timeout_s", float(scenario.lockstep_timeout_s)),
-                  ("stop_at_s", float(scenario.duration_s))]
+    sim_params = [
+        ("vehicle", scenario.vehicle),
+        ("mode", scenario.mode),
+        ("lockstep_timeout_s", float(scenario.lockstep_timeout_s)),
+        ("stop_at_s", float(scenario.duration_s)),
+    ]
     sim_params += list(scenario.simulator_parameters)
     if scenario.mode == "lockstep":
-        sim_params.append(("lockstep_controllers", [c.participant for c in scenario.controllers if c.lockstep] + ["fly"]))
+        sim_params.append(
+            (
+                "lockstep_controllers",
+                [c.participant for c in scenario.controllers if c.lockstep] + ["fly"],
+            )
+        )
     pf = write_params_file(run_dir, "simulator", sim_params)
-    procs.append(ProcessSpec("simulator", [str(bin_dir / "simulator"), "--ros-args", "-r", "__node:=simulator",
-                                           "--params-file", str(pf)], run_dir / "simulator.log"))
+    procs.append(
+        ProcessSpec(
+            "simulator",
+            [
+                str(bin_dir / "simulator"),
+                "--ros-args",
+                "-r",
+                "__node:=simulator",
+                "--params-file",
+                str(pf),
+            ],
+            run_dir / "simulator.log",
+        )
+    )
     for c in scenario.controllers:
         params = [("use_sim_time", True)] + list(c.parameters)
         if c.executable and c.lockstep_rate_hz > 0 and "rate_hz" not in dict(c.parameters):
-            params.append(("rate_hz", float(c.lockstep_rate_hz)))   # the node answers at the rate awaited
+            params.append(
+                ("rate_hz", float(c.lockstep_rate_hz))
+            )  # the node answers at the rate awaited
         pf = write_params_file(run_dir, c.name, params)
         head = [str(bin_dir / c.executable)] if c.executable else list(c.command)
         argv = head + ["--ros-args", "-r", f"__node:={c.name}"]
@@ -103,19 +132,45 @@ def build_processes(scenario, run_dir, bin_dir, log_dir=None, bag_path=None):
             argv += ["-r", f"{src}:={dst}"]
         procs.append(ProcessSpec(c.name, argv, run_dir / f"{c.name}.log"))
     if bag_path is not None:
-        params = [("use_sim_time", True), ("record", True), ("bag", str(bag_path)), ("vehicle", scenario.vehicle)]
+        params = [
+            ("use_sim_time", True),
+            ("record", True),
+            ("bag", str(bag_path)),
+            ("vehicle", scenario.vehicle),
+        ]
         if scenario.mode == "lockstep":
             # byte-identical bags on every run (issue 8): canonical recording of the scenario's topics only
             params += [("deterministic", True), ("topics", recorded_topics(scenario))]
         pf = write_params_file(run_dir, "analysis", params)
-        procs.append(ProcessSpec("analysis", [str(bin_dir / "analysis"), "--ros-args", "-r", "__node:=analysis",
-                                              "--params-file", str(pf)], run_dir / "analysis.log"))
+        procs.append(
+            ProcessSpec(
+                "analysis",
+                [
+                    str(bin_dir / "analysis"),
+                    "--ros-args",
+                    "-r",
+                    "__node:=analysis",
+                    "--params-file",
+                    str(pf),
+                ],
+                run_dir / "analysis.log",
+            )
+        )
     return procs
 
 
 #: What the simulator publishes every frame (docs/topics.md; ``/rotors`` only for a quadrotor).
-SIMULATOR_TOPICS = ("/clock", "/aero/state", "/aero/euler_ned", "/aero/rates_frd", "/aero/air_data", "/actuators",
-                    "/rotors", "/imu", "/odom")
+SIMULATOR_TOPICS = (
+    "/clock",
+    "/aero/state",
+    "/aero/euler_ned",
+    "/aero/rates_frd",
+    "/aero/air_data",
+    "/actuators",
+    "/rotors",
+    "/imu",
+    "/odom",
+)
 
 
 def recorded_topics(scenario):
@@ -150,7 +205,6 @@ def wait_until_idle(p, timeout_s, window_s=0.5, max_ticks=2, stop=lambda: False)
     return last is None or time.monotonic() < deadline
 
 
-
 def stop_processes(procs, timeout_s=5.0, out=sys.stderr):
     """Stop the simulator first (no more state flows, so the others are idle when they get their
     signal), then every other child; each group: SIGINT to its sessions, then SIGTERM, then SIGKILL
@@ -175,7 +229,11 @@ def stop_processes(procs, timeout_s=5.0, out=sys.stderr):
 
 
 def _escalate(procs, timeout_s, out):
-    for sig, name in ((signal.SIGINT, "SIGINT"), (signal.SIGTERM, "SIGTERM"), (signal.SIGKILL, "SIGKILL")):
+    for sig, name in (
+        (signal.SIGINT, "SIGINT"),
+        (signal.SIGTERM, "SIGTERM"),
+        (signal.SIGKILL, "SIGKILL"),
+    ):
         alive = [p for p in procs if p.running()]
         if not alive:
             break
@@ -195,4 +253,7 @@ def _escalate(procs, timeout_s, out):
 
 def clean_exit(p):
     """A child stopped cleanly: status 0 (or died of the SIGINT we sent) after SIGINT."""
-    return p.exit_code in (0, -signal.SIGINT, 128 + signal.SIGINT) and p.signal_needed in (None, "SIGINT")
+    return p.exit_code in (0, -signal.SIGINT, 128 + signal.SIGINT) and p.signal_needed in (
+        None,
+        "SIGINT",
+    )

@@ -3,6 +3,7 @@
 The Euler angles and body rates of a row are computed from ``odom``'s quaternion and twist (the same numbers
 ``aero/euler_ned`` / ``aero/rates_frd`` carry), so two state topics make a complete sample.
 """
+
 import numpy as np
 
 from flight_ros import ros_convert as rc
@@ -57,8 +58,8 @@ class SampleRecorder:
         x = rc.odometry_to_state(msg, row[2])
         i = sc.SIGNAL_INDEX
         sig = row[1]
-        sig[i["phi_rad"]:i["phi_rad"] + 3] = frames.euler_from_quat(x[3:7])
-        sig[i["p_radps"]:i["p_radps"] + 3] = x[10:13]
+        sig[i["phi_rad"] : i["phi_rad"] + 3] = frames.euler_from_quat(x[3:7])
+        sig[i["p_radps"] : i["p_radps"] + 3] = x[10:13]
         sig[i["north_m"]], sig[i["east_m"]], sig[i["down_m"]] = x[0], x[1], x[2]
         row[0] |= ODOM
         self._maybe_complete(t_ns, row)
@@ -75,6 +76,11 @@ class SampleRecorder:
         """The complete rows up to ``end_ns`` as a :class:`flight_sim.scenario.Recording`."""
         ts = [t for t in self.complete_stamps() if t <= end_ns]
         if not ts:
-            return sc.Recording(np.zeros(0), np.zeros((0, len(sc.SIGNAL_NAMES))), np.zeros((0, 13)))
-        return sc.Recording(np.array(ts) * 1e-9, np.array([self.rows[t][1] for t in ts]),
-                            np.array([self.rows[t][2] for t in ts]))
+            return sc.Recording(
+                np.zeros(0), np.zeros((0, len(sc.SIGNAL_NAMES))), np.zeros((0, 13))
+            )
+        return sc.Recording(
+            np.array(ts) * 1e-9,
+            np.array([self.rows[t][1] for t in ts]),
+            np.array([self.rows[t][2] for t in ts]),
+        )

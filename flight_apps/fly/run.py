@@ -1,5 +1,6 @@
 """One run of ``fly``: run directory, children started before ROS, the participant spun to the end, the
 children stopped, the acceptance criteria evaluated and the verdict printed (:mod:`flight_apps.fly`)."""
+
 import os
 import shutil
 import sys
@@ -36,9 +37,23 @@ class Interrupted:
         self.signum = signum
 
 
-def run(scenario, *, log_dir=None, record_path=None, bin_dir=None, stop_timeout_s=5.0, stall_timeout_s=30.0,
-        startup_timeout_s=60.0, out=sys.stdout, err=sys.stderr, interrupted=None):
-    """Fly ``scenario``; returns ``(exit status, Recording or None, metrics list)``.  See the module doc."""
+def run(
+    scenario,
+    *,
+    log_dir=None,
+    record_path=None,
+    bin_dir=None,
+    stop_timeout_s=5.0,
+    stall_timeout_s=30.0,
+    startup_timeout_s=60.0,
+    out=sys.stdout,
+    err=sys.stderr,
+    interrupted=None,
+):
+    """Fly ``scenario``; returns ``(exit status, Recording or None, metrics list)``.
+
+    The steps are in the docstring of :mod:`flight_apps.fly`.
+    """
     bin_dir = Path(bin_dir or Path(sys.executable).parent)
     interrupted = interrupted or Interrupted()
     if log_dir is None and scenario.logging:
@@ -53,7 +68,9 @@ def run(scenario, *, log_dir=None, record_path=None, bin_dir=None, stop_timeout_
         run_dir = Path(tempfile.mkdtemp(prefix=f"fly_{scenario.name}_"))
         bag_path = None
     procs = build_processes(scenario, run_dir, bin_dir, bag_path=bag_path)
-    missing = [p.argv[0] for p in procs if not (Path(p.argv[0]).exists() or shutil.which(p.argv[0]))]
+    missing = [
+        p.argv[0] for p in procs if not (Path(p.argv[0]).exists() or shutil.which(p.argv[0]))
+    ]
     if missing:
         print(f"fly: executable not found: {', '.join(missing)}", file=err)
         shutil.rmtree(run_dir, ignore_errors=True) if not keep_dir else None
@@ -70,33 +87,62 @@ def run(scenario, *, log_dir=None, record_path=None, bin_dir=None, stop_timeout_
         # forked from a process without them, and a run refused before this point (bad scenario, missing
         # executable) never pays their start-up
         from flight_apps.fly.participant import LockstepParticipant
-        runner = LockstepParticipant(scenario, procs, out, err, interrupted, stall_timeout_s, startup_timeout_s,
-                                     expect_recorder=bag_path is not None)
+
+        runner = LockstepParticipant(
+            scenario,
+            procs,
+            out,
+            err,
+            interrupted,
+            stall_timeout_s,
+            startup_timeout_s,
+            expect_recorder=bag_path is not None,
+        )
         status = runner.spin()
         rec = runner.recording()
         if bag_path is not None and status == EXIT_OK:
             recorder = next(p for p in procs if p.name == "analysis")
-            if not wait_until_idle(recorder, RECORDER_DRAIN_TIMEOUT_S, stop=lambda: interrupted.signum is not None):
-                print(f"fly: the recorder was still busy after {RECORDER_DRAIN_TIMEOUT_S:g} s; the bag may miss the "
-                      "end of the run", file=err)
+            if not wait_until_idle(
+                recorder, RECORDER_DRAIN_TIMEOUT_S, stop=lambda: interrupted.signum is not None
+            ):
+                print(
+                    f"fly: the recorder was still busy after {RECORDER_DRAIN_TIMEOUT_S:g} s; the bag may miss the "
+                    "end of the run",
+                    file=err,
+                )
     finally:
         stop_processes(procs, stop_timeout_s, out=err)
     for p in procs:
         if p.died_early:
             continue
         if not clean_exit(p):
-            print(f"fly: {p.name} did not stop cleanly (exit {p.exit_code}, needed {p.signal_needed}); log "
-                  f"{p.log_path}:\n{p.tail()}", file=err)
+            print(
+                f"fly: {p.name} did not stop cleanly (exit {p.exit_code}, needed {p.signal_needed}); log "
+                f"{p.log_path}:\n{p.tail()}",
+                file=err,
+            )
             if status == EXIT_OK:
                 status = EXIT_NODE
     if rec is not None and rec.t_s.size:
         metrics = sc.evaluate(scenario, rec, runner.offsets_by_name())
-        print(sc.format_table(metrics, f"tracking metrics: {scenario.name} ({scenario.vehicle}, {scenario.mode}, "
-                                       f"{rec.end_s:.2f} s sim time, {rec.t_s.size} samples)"), file=out)
+        print(
+            sc.format_table(
+                metrics,
+                f"tracking metrics: {scenario.name} ({scenario.vehicle}, {scenario.mode}, "
+                f"{rec.end_s:.2f} s sim time, {rec.t_s.size} samples)",
+            ),
+            file=out,
+        )
         if status == EXIT_OK and not sc.all_passed(metrics):
             status = EXIT_CRITERIA
         if record_path is not None:
-            np.savez(record_path, t_s=rec.t_s, data=rec.data, x=rec.x, signal_names=np.array(sc.SIGNAL_NAMES))
+            np.savez(
+                record_path,
+                t_s=rec.t_s,
+                data=rec.data,
+                x=rec.x,
+                signal_names=np.array(sc.SIGNAL_NAMES),
+            )
     if bag_path is not None:
         print(f"fly: bag {bag_path}", file=out)
     verdict = VERDICTS.get(status, f"status {status}")

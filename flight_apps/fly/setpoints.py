@@ -5,6 +5,7 @@ value.  In lockstep each publication waits until every subscriber has acknowledg
 (``wait_for_all_acked``): the setpoints then sit in the controllers' queues before the simulator can
 publish the state they apply to (module docstring of :mod:`flight_apps.fly`).
 """
+
 import numpy as np
 from geometry_msgs.msg import PointStamped, Vector3Stamped
 from rclpy.duration import Duration
@@ -24,15 +25,25 @@ class SetpointPublisher:
     """One publisher per setpoint of the scenario on ``node``; remembers the last value sent of each."""
 
     def __init__(self, node, setpoints, lockstep, err):
-        qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        qos = QoSProfile(
+            history=HistoryPolicy.KEEP_LAST,
+            depth=1,
+            reliability=ReliabilityPolicy.RELIABLE,
+            durability=DurabilityPolicy.TRANSIENT_LOCAL,
+        )
         self.lockstep = lockstep
         self.err = err
         self.ack_timeout = Duration(seconds=ACK_TIMEOUT_S)
-        self.pubs = [(s, node.create_publisher(MESSAGE_TYPES[s.msg_type], s.topic, qos), MESSAGE_TYPES[s.msg_type])
-                     for s in setpoints]
+        self.pubs = [
+            (
+                s,
+                node.create_publisher(MESSAGE_TYPES[s.msg_type], s.topic, qos),
+                MESSAGE_TYPES[s.msg_type],
+            )
+            for s in setpoints
+        ]
         self.setpoints = list(setpoints)
-        self.offsets = None      # {setpoint name: offsets}, from the first complete sample
+        self.offsets = None  # {setpoint name: offsets}, from the first complete sample
         self.last_sent = {}
 
     def set_offsets(self, signals):
@@ -44,7 +55,8 @@ class SetpointPublisher:
         return [s.topic for s in self.setpoints]
 
     def changes(self, t_ns):
-        """[(spec, publisher, class, value)] of the setpoints whose value at ``t_ns`` differs from the last sent."""
+        """[(spec, publisher, class, value)] of the setpoints whose value at ``t_ns`` differs from the
+        last sent."""
         if self.offsets is None:
             return []
         t_s = t_ns * 1e-9
@@ -78,4 +90,7 @@ class SetpointPublisher:
         if self.lockstep:
             for s, pub in sent:
                 if not pub.wait_for_all_acked(self.ack_timeout):
-                    print(f"fly: setpoint {s.topic} not acknowledged within {ACK_TIMEOUT_S:g} s", file=self.err)
+                    print(
+                        f"fly: setpoint {s.topic} not acknowledged within {ACK_TIMEOUT_S:g} s",
+                        file=self.err,
+                    )
