@@ -460,6 +460,19 @@ class QuadrotorPlant:
             return np.asarray(self._wind_fn(t), dtype=float)
         return self._prm[P_WIND:P_WIND + 3].copy()
 
+    @property
+    def wind_is_steady(self):
+        """True when the wind is calm or constant (held in the kernel parameters), False for wind(t)."""
+        return self._wind_fn is None
+
+    def compiled_arrays(self):
+        """``(params, work)``: the kernel parameter vector (N_PARAMS,), with the steady wind in it, and
+        the RK4 scratch (5, N_STATES) that :meth:`step` uses, for a caller that fuses its own compiled
+        loop around :func:`quad_rk4_step` (the quadrotor controller's ``closed_loop_run``). Shared, not
+        copies: the caller must not change ``params``.
+        """
+        return self._prm, self._work
+
     # ------------------------------------------------------------------------------------------
     def initial_state(self, pos_ned_m=(0.0, 0.0, 0.0), euler_rad=(0.0, 0.0, 0.0)):
         """Hover-ready state: at rest, given attitude (φ, θ, ψ) [rad], rotors at the hover speed."""
@@ -652,6 +665,6 @@ def load(reader):
 def load_params(name_or_path):
     """:class:`QuadrotorParams` of a quadrotor vehicle file (stem under config/vehicles or a path)."""
     reader = ConfigReader.from_file(resolve(name_or_path, "vehicles"))
-    if reader.string("type") != "quadrotor":
+    if reader.string("type", choices=("fixed_wing", "quadrotor")) != "quadrotor":
         raise ConfigError(name_or_path, "type", "is not a quadrotor vehicle file")
     return load(reader).params

@@ -35,7 +35,10 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import PointStamped
 from rcl_interfaces.msg import SetParametersResult
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
@@ -43,10 +46,12 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 from std_srvs.srv import SetBool
 
+from flight_control.autopilot import AircraftMeasurement, load_gains
+from flight_control.pid import apply_gain_changes
 from flight_control.settings import CONTROLLER
+from flight_ros import cdr_joint_state as cdr
+from flight_ros import ros_convert as rc
 from flight_sim import frames, rigid_body
-from flight_sim.nodes import cdr_joint_state as cdr
-from flight_sim.nodes import ros_convert as rc
 from flight_sim.simtime import NS_PER_S
 
 STATE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=20, reliability=ReliabilityPolicy.RELIABLE,
@@ -139,14 +144,13 @@ class ControllerNode(Node):
         self._fast = []
         for s in self.SETPOINTS:  # created before the state subscriptions (executor order)
             if s.kind == "point":
-                from geometry_msgs.msg import PointStamped
                 self._fast.append(self.create_subscription(PointStamped, s.topic, self._setpoint_cb(s), SETPOINT_QOS))
             else:
                 self._fast.append(self.create_subscription(Float64, s.topic, self._setpoint_cb(s), SETPOINT_QOS))
         self.pub_cmd = self.create_publisher(JointState, "actuator_cmd", STATE_QOS)
         # One message per frame carries the whole sample (state, air data, applied actuators): one wake-up
         # and one delivery per frame instead of three (docs/topics.md, "Controller nodes").
-        # raw: read from the CDR bytes (flight_sim.nodes.cdr_joint_state), rclpy's deserializer as fallback
+        # raw: read from the CDR bytes (flight_ros.cdr_joint_state), rclpy's deserializer as fallback
         self._fast.append(self.create_subscription(JointState, "aero/state", self._on_state_raw, STATE_QOS, raw=True))
         self._state_reader = cdr.CachedNamesReader()
         self._state_index = None
@@ -154,8 +158,6 @@ class ControllerNode(Node):
         self.create_service(SetBool, "~/engage", self._on_engage)
         # Stale-state watchdog on the steady clock (runs even when sim time stops, i.e. the simulator died).
         self.state_timeout_s = self._declare("state_timeout_s")
-        from diagnostic_msgs.msg import DiagnosticArray
-        from rclpy.clock import Clock, ClockType
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self._last_sample_wall = None
         self.state_stale = False
@@ -180,12 +182,11 @@ class ControllerNode(Node):
                                f"{self.gains_file}, setpoints: {', '.join(s.topic for s in self.SETPOINTS) or 'none'}")
 
     def fast_subscriptions(self):
-        """The per-frame subscriptions, setpoints first (see :func:`flight_sim.nodes.spin.spin_fast`)."""
+        """The per-frame subscriptions, setpoints first (see :func:`flight_ros.spin.spin_fast`)."""
         return tuple(self._fast)
 
     # ------------------------------------------------------------------ hooks
     def load_gains_file(self, name):
-        from flight_control.autopilot import load_gains
         self.gains = load_gains(name)
 
     def default_rate_hz(self):
@@ -219,7 +220,6 @@ class ControllerNode(Node):
                 section, _, field = prm.name.partition(".")
                 if section in self._sections and field:
                     changes.setdefault(section, {})[field] = prm.value
-            from flight_control.pid import apply_gain_changes
             for section, ch in changes.items():
                 loop, _, _ = self._sections[section]
                 current = loop.gains
@@ -320,7 +320,6 @@ class ControllerNode(Node):
             self.get_logger().error(f"state watchdog failed: {type(exc).__name__}: {exc}")
 
     def _report(self, level, text):
-        from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
         arr = DiagnosticArray()
         arr.header.stamp = self.get_clock().now().to_msg()
         st = DiagnosticStatus(level=level, name=f"{self.participant}: state", message=text, hardware_id=self.participant)
@@ -345,7 +344,7 @@ class ControllerNode(Node):
             self._on_sample(stamp_ns)
 
     def _on_state_raw(self, data):
-        """``aero/state`` as CDR bytes (names :func:`flight_sim.nodes.ros_convert.aero_state_names`)."""
+        """``aero/state`` as CDR bytes (names :func:`flight_ros.ros_convert.aero_state_names`)."""
         try:
             fields = self._state_reader.parse(data)
             if fields is None:
@@ -460,7 +459,7 @@ class ControllerNode(Node):
 
     def _publish(self, t_ns, values):
         """Answer on ``actuator_cmd``: this node's channels, stamped ``t_ns``, frame_id = participant name
-        (serialized from a template made by rclpy once: :class:`flight_sim.nodes.cdr_joint_state.Template`;
+        (serialized from a template made by rclpy once: :class:`flight_ros.cdr_joint_state.Template`;
         an ordinary JointState on the wire)."""
         if self._cmd_template is None:
             m = self.m_cmd
@@ -513,7 +512,6 @@ def _state_problem(x):
 
 def measurement(sample):
     """:class:`flight_control.autopilot.AircraftMeasurement` of a sample (air data from the simulator)."""
-    from flight_control.autopilot import AircraftMeasurement
     va = sample.airspeed_mps if math.isfinite(sample.airspeed_mps) else float(np.linalg.norm(sample.x[7:10]))
     return AircraftMeasurement(theta_rad=sample.theta_rad, phi_rad=sample.phi_rad, psi_rad=sample.psi_rad,
                                p_radps=sample.p_radps, q_radps=sample.q_radps, r_radps=sample.r_radps,

@@ -145,13 +145,14 @@ class QuadrotorController:
         ``x`` (17,) is advanced in place and returned; the plant's wind must be calm or constant.
         Identical to alternating :meth:`step` and ``plant.step``.
         """
-        if plant._wind_fn is not None:
+        if not plant.wind_is_steady:
             raise ValueError("run() needs a calm or constant wind; use step() with plant.step() for wind(t)")
         if not (isinstance(x, np.ndarray) and x.dtype == np.float64 and x.shape == (17,)):
             raise ValueError("x must be a float64 array of 17 entries (flight_sim.quadrotor.STATE_NAMES)")
         mode = MODE_POSITION if isinstance(setpoint, QuadSetpoint) else MODE_ATTITUDE
-        return closed_loop_run(float(t0), x, setpoint._array, mode, self._cp, plant._prm, float(dt), int(n_steps),
-                               plant._work, self._out)
+        prm, work = plant.compiled_arrays()
+        return closed_loop_run(float(t0), x, setpoint._array, mode, self._cp, prm, float(dt), int(n_steps),
+                               work, self._out)
 
 
 def _as_state(state):

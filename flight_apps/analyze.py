@@ -23,11 +23,20 @@ import importlib
 import json
 import math
 import sys
+from dataclasses import replace
 
 import numpy as np
 
+from flight_control.analysis import modes as modes_lib
+from flight_control.analysis import plots, stability, transfer
+from flight_sim.aero.base import CONTROL_NAMES, CONTROL_UNITS
+from flight_sim.config import ConfigError
 from flight_sim.constants import G0
 from flight_sim.simulator_declarations import INITIAL
+
+# The physics (flight_sim.vehicle, trim, linearize, seed000, flight_control.analysis.linear_model) is
+# imported in the subcommand that needs it, not here: it loads the numba kernels (0.5 s, ~120 MB RSS),
+# which `flight-analyze bag ...` (bag_tools, loaded on dispatch) and `--help` do not need.
 
 FORMS = ("full", "etkin-lon", "etkin-lat", "seed000")
 
@@ -76,7 +85,7 @@ class CliError(Exception):
 
 # ------------------------------------------------------------------------------------------ helpers
 def _plant(args):
-    from flight_sim.vehicle import load_vehicle
+    from flight_sim.vehicle import load_vehicle  # numba: see the note at the top
 
     plant = load_vehicle(args.vehicle)
     if not hasattr(plant, "air_data"):  # the commands trim/linearize/modes/tf/stability are fixed-wing tools
@@ -109,7 +118,7 @@ def _condition(plant, args):
 
 
 def _trim_point(plant, args):
-    from flight_sim import trim
+    from flight_sim import trim  # numba: see the note at the top
 
     v, h, _ = _condition(plant, args)
     try:
@@ -120,7 +129,7 @@ def _trim_point(plant, args):
 
 def _normalized_seed000(model):
     """C's seed-000 form has V in m/s; the seed's state is ΔV/V_eq (A and B rows/columns scaled)."""
-    from flight_control.analysis.linear_model import LinearModel
+    from flight_control.analysis.linear_model import LinearModel  # numba: see the note at the top
 
     v = float(model.x0[0])
     t = np.diag([1.0 / v, 1, 1, 1, 1, 1])
@@ -133,14 +142,14 @@ def _normalized_seed000(model):
 
 def _linear(args, plant=None):
     """The LinearModel the command works on (vehicle + form, or --model), reduced to --states."""
-    from flight_control.analysis.linear_model import as_linear_model, load_model
+    from flight_control.analysis.linear_model import as_linear_model, load_model  # numba: see the note at the top
 
     if getattr(args, "model", None):
         if args.mach is not None or args.speed is not None or args.density is not None:
             raise CliError("--mach/--speed/--density apply to --vehicle, not to a reference --model")
         model = load_model(args.model)
     else:
-        from flight_sim import linearize
+        from flight_sim import linearize  # numba: see the note at the top
 
         plant = plant or _plant(args)
         point = _trim_point(plant, args)
@@ -153,7 +162,6 @@ def _linear(args, plant=None):
             sub = {"full": full, "etkin-lon": linearize.etkin_longitudinal(full),
                    "etkin-lat": linearize.etkin_lateral(full)}[form]
             model = as_linear_model(sub, airspeed_mps=point.airspeed_mps, g_mps2=g)
-        from dataclasses import replace
 
         model = replace(model, g_mps2=g, airspeed_mps=model.airspeed_mps or point.airspeed_mps)
     states = getattr(args, "states", None)
@@ -170,7 +178,7 @@ def _fmt(v, spec="10.5g"):
 def cmd_trim(args, out):
     plant = _plant(args)
     if args.method == "seed":
-        from flight_sim import seed000
+        from flight_sim import seed000  # numba: see the note at the top
 
         sv = seed000.Seed000Vehicle.from_plant(plant)
         v, h, mach = _condition(plant, args)
@@ -196,7 +204,6 @@ def cmd_trim(args, out):
             out.write(f"  {name:12s} {value:12.5g} {unit}\n")
         return 0
     point = _trim_point(plant, args)
-    from flight_sim.aero.base import CONTROL_NAMES, CONTROL_UNITS
 
     doc = {"vehicle": plant.name, "method": "numerical (flight_sim.trim)", "airspeed_mps": point.airspeed_mps,
            "mach": point.mach, "altitude_m": -float(point.euler_state[2]), "qbar_pa": point.qbar_pa,
@@ -234,12 +241,10 @@ def cmd_linearize(args, out):
 
 
 def cmd_modes(args, out):
-    from flight_control.analysis import modes as M
-
     model = _linear(args)
-    ms = M.modes(model)
-    approx = M.approximations(model)
-    rank = M.controllability_rank(model)
+    ms = modes_lib.modes(model)
+    approx = modes_lib.approximations(model)
+    rank = modes_lib.controllability_rank(model)
     if args.plot:
         _plot_modes(model, ms, args.plot)
     if args.json:
@@ -271,8 +276,6 @@ def cmd_modes(args, out):
 
 
 def _plot_modes(model, ms, directory):
-    from flight_control.analysis import modes as M
-    from flight_control.analysis import plots
 
     poles = np.linalg.eigvals(model.A)
     plots.pole_zero_plot(poles, [], plots.file_name(directory, "poles"), title=f"Poles: {model.name}")
@@ -280,7 +283,7 @@ def _plot_modes(model, ms, directory):
         if not m.oscillatory and m.name in ("heading", "altitude", "position", "pitch attitude", "integrator"):
             continue
         try:
-            names, vec = M.phasor(model, m)
+            names, vec = modes_lib.phasor(model, m)
         except ValueError:
             names, vec = model.x_names, m.eigenvector
         plots.phasor_plot(names, vec, plots.file_name(directory, "phasor", m.name),
@@ -288,34 +291,32 @@ def _plot_modes(model, ms, directory):
 
 
 def cmd_tf(args, out):
-    from flight_control.analysis import transfer as T
 
     model = _linear(args)
     try:
-        sys_ss = T.state_space(model, args.output, args.input)
+        sys_ss = transfer.state_space(model, args.output, args.input)
     except KeyError as exc:
         raise CliError(exc.args[0]) from None
-    g = T.transfer_function(model, args.output, args.input, minimal=True)
+    g = transfer.transfer_function(model, args.output, args.input, minimal=True)
     num, den = (np.atleast_1d(np.squeeze(c)).tolist() for c in (g.num[0][0], g.den[0][0]))
-    gain = T.static_gain(g)
+    gain = transfer.static_gain(g)
     try:
-        form = T.seed_form(g)
+        form = transfer.seed_form(g)
     except ValueError:
         form = None
-    poles, zeros = T.poles_zeros(g)  # of the minimal realization (pole-zero pairs at s = 0 cancelled)
+    poles, zeros = transfer.poles_zeros(g)  # of the minimal realization (pole-zero pairs at s = 0 cancelled)
     info = None
     if np.all(poles.real < 0) and gain != 0.0:
-        t_end = args.t_final or T.default_t_final(g)
+        t_end = args.t_final or transfer.default_t_final(g)
         # 1 ms grid (settling times need it), coarser only for very slow responses (>= 200 000 points)
-        info = T.step_info(g, t_final_s=t_end, dt_s=max(1e-3, t_end / 2e5))
+        info = transfer.step_info(g, t_final_s=t_end, dt_s=max(1e-3, t_end / 2e5))
     if args.plot:
-        from flight_control.analysis import plots
 
         tag = (args.output, args.input)
         plots.pole_zero_plot(poles, zeros, plots.file_name(args.plot, "pzmap", *tag),
                              title=f"{args.output}/{args.input}: poles and zeros")
         t_end = info.t_final_s if info else (args.t_final or 10.0)
-        t, y = T.step_response(g, t_end, dt_s=max(1e-3, t_end / 20000))
+        t, y = transfer.step_response(g, t_end, dt_s=max(1e-3, t_end / 20000))
         plots.step_plot(t, y, plots.file_name(args.plot, "step", *tag), title=f"Step response {args.output}/{args.input}",
                         ylabel=args.output, info=info)
     doc = {"model": model.name, "output": args.output, "input": args.input, "num": num, "den": den,
@@ -351,18 +352,17 @@ def cmd_tf(args, out):
 
 
 def cmd_stability(args, out):
-    from flight_control.analysis import stability as S
-    from flight_sim.vehicle import vehicle_path
+    from flight_sim.vehicle import vehicle_path  # numba: see the note at the top
 
     plant = _plant(args)
-    tail = S.tail_data_from_file(vehicle_path(args.vehicle))
+    tail = stability.tail_data_from_file(vehicle_path(args.vehicle))
     alpha = deltam = None
     try:
         point = _trim_point(plant, args)
         alpha, deltam = point.alpha_rad, float(point.controls[0])
     except CliError:
         point = None
-    r = S.analyze_plant(plant, alpha_rad=alpha, deltam_rad=deltam, tail=tail)
+    r = stability.analyze_plant(plant, alpha_rad=alpha, deltam_rad=deltam, tail=tail)
     if args.json:
         json.dump(r.to_dict(), out, indent=2)
         out.write("\n")
@@ -382,6 +382,7 @@ def cmd_stability(args, out):
 
 
 def _bag(argv):
+    # through importlib on dispatch: only `bag` loads bag_tools, and a test substitutes it in sys.modules
     try:
         bag_tools = importlib.import_module("flight_control.analysis.bag_tools")
     except ImportError as exc:
@@ -401,7 +402,6 @@ def main(argv=None, out=None):
     if argv and argv[0] == "bag":
         return _bag(argv[1:])
     args = _parser().parse_args(argv)
-    from flight_sim.config import ConfigError
 
     try:
         return COMMANDS[args.command](args, out)
