@@ -1,55 +1,358 @@
-"""Compiled (numba) kernels of the rigid-body core, with a pure-Python/numpy fallback.
+"""The one copy of each piece of rigid-body physics, compiled with numba, with pure-Python twins.
 
-Why: the simulator takes one fixed step per call, and the project's goal is at least JSBSim's steps per
-second for one vehicle.  Interpreted scalar Python spends ~10 µs per derivative; the same source
-compiled by numba spends well under 1 µs.  Every kernel here is written once, as plain Python on float64
-arrays, and exists twice:
+Why compiled: the simulator takes one fixed step per call, and the project's goal is at least
+JSBSim's steps per second for one vehicle.  Interpreted scalar Python spends ~10 µs per derivative;
+the same source compiled by numba spends well under 1 µs.
 
-* ``<name>_py``: the plain Python function (the reference, used by the physics tests);
-* ``<name>``: the same function compiled with ``numba.njit(cache=True)`` when numba is installed and the
-  environment variable ``FLIGHT_SIM_JIT`` is not ``"0"``; otherwise it *is* ``<name>_py``.
+What lives here (each written once, as plain Python on floats and float64 arrays):
 
-No ``fastmath``, no parallelism: the compiled kernels give the same results run after run (a test checks
-them against the Python versions to 1e-12 relative).  The first call compiles (a few seconds); the
-result is cached in ``__pycache__`` (``cache=True``), so later processes start fast.
+* :func:`quat_dcm_frd_from_ned`: quaternion -> R_E^B (the only place the nine entries are written),
+  with :func:`rotate_frd_from_ned` / :func:`rotate_ned_from_frd`, the quaternion kinematics
+  :func:`quat_kinematics` and the state renormalization :func:`normalize_quaternion`;
+* :func:`airspeed_alpha_beta`: V_a, α, β of an air-relative FRD velocity (the V_a = 0 convention);
+* :func:`alpha_dot_solve`: the exact α̇ of a model affine in α̇ (derivation in :mod:`flight_sim.fixed_wing`);
+* :func:`rigid_body_derivatives`: the 6-DOF equations of motion (seed 001);
+* :func:`rk4_step` / :func:`rk4_run`: the classical RK4 step of a kernel right-hand side, used by
+  every compiled plant step and (run as Python) by :class:`flight_sim.integrate.RK4`.
 
-Reuse by the vehicle models
----------------------------
-A vehicle writes its right-hand side as a kernel ``rhs(t, x, u, params, out)`` (``params`` any
-numba-typeable value: a tuple of floats and float64 arrays) that computes its forces and moments and
-calls :func:`rigid_body_derivatives` for the first 13 states; :func:`make_rk4_step` then builds a
-compiled RK4 step for it (not cacheable, see there; the vehicle modules therefore write their cached
-RK4 step out at module level).  A vehicle whose force model stays in Python uses
-:class:`flight_sim.integrate.RK4` with a Python ``rhs`` that calls :func:`rigid_body_derivatives`
-(itself compiled), which is the simpler and still fast path.
+Each exists twice: ``<name>_py`` is the plain Python function and ``<name>`` the same function
+compiled with ``numba.njit(cache=True)`` when numba is installed and the environment variable
+``FLIGHT_SIM_JIT`` is not ``"0"``; otherwise ``<name>`` *is* ``<name>_py``.  No ``fastmath``, no
+parallelism: the compiled kernels give the same results run after run (tests check them against the
+Python versions to 1e-12 relative).  :func:`python_twin` turns any kernel into its all-Python twin
+(every compiled kernel it calls replaced by its Python source), which is what the physics tests run.
 
-Cache caveat: numba's on-disk cache checks only the source file of the cached function itself, not of
-the kernels it calls.  After editing a kernel here, delete the ``*.nbi``/``*.nbc`` files of the
-calling modules (``flight_sim/__pycache__``, ``flight_control/__pycache__``) or they keep running the
-old compiled code.
+One RK4 step for every plant (measured, 2026-12-18)
+---------------------------------------------------
+:func:`rk4_step` takes the right-hand side as its first argument, ``rk4_step(rhs, t, x, u, params,
+dt, work)``.  A vehicle module writes a two-line cached step ``_step(t, x, u, params, dt, work)`` that
+calls ``rk4_step(<its rhs kernel>, ...)`` and renormalizes the quaternion.  numba types a jitted
+function passed as an argument by its identity, so the call compiles to the same code as a copy of
+the loop written out over that rhs.  ``rk4_step`` is compiled with ``inline="always"``: numba inlines
+it into the caller's IR, so the jitted rhs never has to be passed as a run-time value.  Without the
+inlining numba refuses to cache the caller ("uses dynamic globals": the dispatcher object would be
+embedded as a pointer) and every process would recompile it.  Measured against the specialised
+copies of commit 2827cd4 (docs/ARCHITECTURE.md, "Performance"): the same steps/s and the same
+cold start from a warm cache, so no specialised copies are generated.
+
+Cache caveat
+------------
+numba's on-disk cache checks only the source file of the cached function itself, not of the kernels
+it calls or inlines.  The vehicle steps inline :func:`rk4_step` and call the kernels here, so an edit
+of this file alone would leave them running the old code; :func:`_jit` therefore stamps every cached
+kernel with a hash of the contents of *all* kernel source files of the project (see
+:class:`_ProjectCacheLocator`): an edit of any of them recompiles every kernel on the next start.
 """
+import glob
+import hashlib
 import math
 import os
+import types
 
 import numpy as np
 
 try:  # numba is optional: without it every kernel runs as plain Python.
     import numba
+    from numba.core import caching as _numba_caching
+    from numba.core.dispatcher import Dispatcher as _Dispatcher
 
     HAVE_NUMBA = os.environ.get("FLIGHT_SIM_JIT", "1") != "0"
 except ImportError:  # pragma: no cover - depends on the install
     numba = None
+    _numba_caching = None
+    _Dispatcher = ()
     HAVE_NUMBA = False
 
 #: Quaternion norm restoring gain [1/s] (see :mod:`flight_sim.rigid_body`).
 QUAT_NORM_GAIN = 1.0
 
+# ----------------------------------------------------------------------------------------------
+# Compilation, the cache stamp and the Python twins.
 
-def _jit(fn):
-    """Compile ``fn`` with numba (deterministic options) when available, else return it unchanged."""
+#: Package directories whose kernel sources stamp every cached kernel (see the module docstring).
+_PROJECT_ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+_KERNEL_PACKAGES = ("flight_sim", "flight_control")
+_KERNEL_MARK = "jit("
+
+
+def kernel_source_files():
+    """Sorted paths of the project's source files that define compiled kernels (contain ``jit(``).
+
+    Every ``.py`` file under ``flight_sim/`` and ``flight_control/`` (``nodes/`` included, though none
+    defines a kernel today) whose text contains ``jit(``; the set is the same in every process, so
+    every process computes the same cache stamp.
+    """
+    out = []
+    for pkg in _KERNEL_PACKAGES:
+        for path in glob.glob(os.path.join(_PROJECT_ROOT, pkg, "**", "*.py"), recursive=True):
+            try:
+                with open(path, encoding="utf-8") as fh:
+                    if _KERNEL_MARK in fh.read():
+                        out.append(path)
+            except OSError:  # pragma: no cover - a file removed while scanning
+                continue
+    return sorted(out)
+
+
+_STAMP = []
+
+
+def kernel_source_stamp():
+    """SHA-256 over the paths and contents of :func:`kernel_source_files`, computed once per process."""
+    if not _STAMP:
+        digest = hashlib.sha256()
+        for path in kernel_source_files():
+            digest.update(os.path.relpath(path, _PROJECT_ROOT).encode())
+            with open(path, "rb") as fh:
+                digest.update(fh.read())
+        _STAMP.append(digest.digest())
+    return _STAMP[0]
+
+
+if _numba_caching is not None:
+
+    class _ProjectCacheLocator(_numba_caching.InTreeCacheLocator):
+        """numba's in-tree cache locator (``__pycache__`` beside the source), stamped with the
+        contents of every project kernel file instead of the function's own file only.
+
+        numba keeps a cache index per function holding a hash of its source file and discards the
+        index when the hash changes; a kernel that calls (or inlines) kernels of other files would
+        otherwise keep old code after those files change.  Only this project's files use it; with
+        ``NUMBA_CACHE_DIR`` set, numba's own locator (and its per-file stamp) applies.
+        """
+
+        def get_source_stamp(self):
+            return kernel_source_stamp()
+
+        @classmethod
+        def from_function(cls, py_func, py_file):
+            if numba.config.CACHE_DIR:
+                return None
+            path = os.path.abspath(py_file)
+            if not any(path.startswith(os.path.join(_PROJECT_ROOT, pkg) + os.sep)
+                       for pkg in _KERNEL_PACKAGES):
+                return None
+            return super().from_function(py_func, py_file)
+
+    if _ProjectCacheLocator not in _numba_caching.CacheImpl._locator_classes:
+        _numba_caching.CacheImpl._locator_classes.insert(0, _ProjectCacheLocator)
+
+
+def _jit(fn, inline=False):
+    """Compile ``fn`` with numba (deterministic options, cached) when available, else return it.
+
+    ``inline=True`` asks numba to inline ``fn`` into jitted callers at the IR level (needed where a
+    jitted function is passed as an argument, see the module docstring).
+    """
     if HAVE_NUMBA:
-        return numba.njit(cache=True, fastmath=False, error_model="numpy")(fn)
+        return numba.njit(cache=True, fastmath=False, error_model="numpy",
+                          inline="always" if inline else "never")(fn)
     return fn
+
+
+_TWINS = {}
+
+
+def python_twin(fn):
+    """All-Python twin of the kernel ``fn``: its source, with every compiled kernel it refers to by a
+    global name replaced (recursively) by that kernel's own twin.  ``fn`` itself without numba.
+
+    The physics tests run these twins as the reference the compiled kernels are checked against.
+    Kernels reached through a module attribute (``module.kernel``) are not replaced: kernel sources
+    name the kernels they call directly.
+    """
+    fn = getattr(fn, "py_func", fn)
+    if not HAVE_NUMBA:
+        return fn
+    key = id(fn)
+    if key in _TWINS:
+        return _TWINS[key][1]
+    glb = dict(fn.__globals__)
+    twin = types.FunctionType(fn.__code__, glb, fn.__name__, fn.__defaults__, fn.__closure__)
+    twin.__doc__ = fn.__doc__
+    twin.__qualname__ = fn.__qualname__
+    _TWINS[key] = (fn, twin)  # before recursing: holds fn (stable id) and ends self-reference
+    for name in fn.__code__.co_names:
+        value = glb.get(name)
+        if isinstance(value, _Dispatcher):
+            glb[name] = python_twin(value)
+    return twin
+
+
+# ----------------------------------------------------------------------------------------------
+# Attitude: quaternion -> DCM (the one copy), rotations, renormalization.
+
+
+def quat_dcm_frd_from_ned_py(q0, q1, q2, q3):
+    """R_E^B (NED components -> FRD components) of the attitude quaternion [w, x, y, z].
+
+    Parameters
+    ----------
+    q0, q1, q2, q3 : float
+        Quaternion [w, x, y, z] of FRD relative to NED (scalar first, :mod:`flight_sim.frames`).
+        Written for a unit quaternion; a non-unit one scales every entry by its squared norm.
+
+    Returns
+    -------
+    tuple of 9 floats
+        ``(r11, r12, r13, r21, r22, r23, r31, r32, r33)``, R_E^B row by row; R_B^E is its transpose.
+        The standard quaternion rotation matrix (e.g. Stevens, Lewis & Johnson, "Aircraft Control
+        and Simulation", 3rd ed., eq. 1.8-16), transposed to map NED to FRD.
+    """
+    r11 = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
+    r12 = 2.0 * (q1 * q2 + q0 * q3)
+    r13 = 2.0 * (q1 * q3 - q0 * q2)
+    r21 = 2.0 * (q1 * q2 - q0 * q3)
+    r22 = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3
+    r23 = 2.0 * (q2 * q3 + q0 * q1)
+    r31 = 2.0 * (q1 * q3 + q0 * q2)
+    r32 = 2.0 * (q2 * q3 - q0 * q1)
+    r33 = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
+    return r11, r12, r13, r21, r22, r23, r31, r32, r33
+
+
+def rotate_frd_from_ned_py(r, v_n, v_e, v_d):
+    """FRD components of the NED vector (v_n, v_e, v_d): R_E^B v, with ``r`` the 9-tuple of
+    :func:`quat_dcm_frd_from_ned`.  Returns ``(x, y, z)``, same unit as the input."""
+    return (r[0] * v_n + r[1] * v_e + r[2] * v_d, r[3] * v_n + r[4] * v_e + r[5] * v_d,
+            r[6] * v_n + r[7] * v_e + r[8] * v_d)
+
+
+def rotate_ned_from_frd_py(r, v_x, v_y, v_z):
+    """NED components of the FRD vector (v_x, v_y, v_z): R_B^E v = (R_E^B)ᵀ v, ``r`` as in
+    :func:`rotate_frd_from_ned`.  Returns ``(n, e, d)``, same unit as the input."""
+    return (r[0] * v_x + r[3] * v_y + r[6] * v_z, r[1] * v_x + r[4] * v_y + r[7] * v_z,
+            r[2] * v_x + r[5] * v_y + r[8] * v_z)
+
+
+def ned_to_frd_py(x, v_n, v_e, v_d):
+    """FRD components (x, y, z) of the NED vector (v_n, v_e, v_d), rotated by R_E^B of the attitude
+    quaternion ``x[3:7]`` of state ``x``.  Used for the wind in body axes (v_air = v_frd − R_E^B w_ned)."""
+    return rotate_frd_from_ned(quat_dcm_frd_from_ned(x[3], x[4], x[5], x[6]), v_n, v_e, v_d)
+
+
+def quat_kinematics_py(q0, q1, q2, q3, p, q, r):
+    """q̇ = ½ q ⊗ [0, ω] + k (1 − |q|²) q of the attitude quaternion [w, x, y, z] (FRD from NED).
+
+    ``p, q, r``: body rates [rad/s] (FRD); k = :data:`QUAT_NORM_GAIN` [1/s], the norm restoring term
+    that keeps |q| = 1 against round-off (:mod:`flight_sim.rigid_body`).  Returns the 4 rates [1/s].
+    """
+    k = QUAT_NORM_GAIN * (1.0 - (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3))
+    return (0.5 * (-p * q1 - q * q2 - r * q3) + k * q0, 0.5 * (p * q0 + r * q2 - q * q3) + k * q1,
+            0.5 * (q * q0 - r * q1 + p * q3) + k * q2, 0.5 * (r * q0 + q * q1 - p * q2) + k * q3)
+
+
+def normalize_quaternion_py(x):
+    """Divide ``x[3:7]`` (the attitude quaternion of state ``x``) by its norm, in place; returns ``x``."""
+    n = math.sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6])
+    x[3] /= n
+    x[4] /= n
+    x[5] /= n
+    x[6] /= n
+    return x
+
+
+# ----------------------------------------------------------------------------------------------
+# Air data (the one copy of V_a, α, β).
+
+
+def airspeed_alpha_beta_py(u_a, v_a, w_a):
+    """Airspeed V_a [m/s], angle of attack α [rad] and sideslip β [rad] of an air-relative velocity.
+
+    Parameters
+    ----------
+    u_a, v_a, w_a : float
+        Air-relative velocity of the CG in FRD [m/s] (v_frd − R_E^B w_ned, seed 001 "Wind").
+
+    Returns
+    -------
+    (float, float, float)
+        ``V_a = sqrt(u² + v² + w²)``, ``α = atan2(w, u)`` in (−π, π], ``β = asin(v / V_a)`` in
+        [−π/2, π/2] (seed 000; atan2 is seed 000's arctan(w/u) with its u = 0 branch and extends it
+        to tail slides, see :func:`flight_sim.frames.wind_angles`).  Positive α: air from below the
+        nose; positive β: air from the right.
+
+    Notes
+    -----
+    V_a = 0 convention: with no airflow α = β = 0 (and V_a = 0), never NaN, so outputs and
+    validity checks stay finite on the ground or in a hover.  The asin argument is clipped to
+    [−1, 1] against round-off; for V_a > 0 it is already inside, so the clip changes nothing.
+    """
+    vel = math.sqrt(u_a * u_a + v_a * v_a + w_a * w_a)
+    if vel == 0.0:
+        return 0.0, 0.0, 0.0
+    s = v_a / vel
+    if s > 1.0:
+        s = 1.0
+    elif s < -1.0:
+        s = -1.0
+    return vel, math.atan2(w_a, u_a), math.asin(s)
+
+
+# ----------------------------------------------------------------------------------------------
+# The α̇ solve (the one formulation; derivation in the flight_sim.fixed_wing docstring).
+
+
+def alpha_dot_solve_py(u_a, w_a, wind_x, wind_y, wind_z, p, q, r, udot0, wdot0, fad_x, fad_z,
+                       mass_kg):
+    """Exact α̇ [rad/s] of a model whose force is affine in α̇ (F = F0 + F_α̇ α̇), steady wind.
+
+    Parameters
+    ----------
+    u_a, w_a : float
+        Air-relative FRD velocity components [m/s] (α = atan2(w_a, u_a)).
+    wind_x, wind_y, wind_z : float
+        Steady wind in FRD components, R_E^B w_ned [m/s].
+    p, q, r : float
+        Body rates [rad/s].
+    udot0, wdot0 : float
+        u̇, ẇ of the Earth-relative FRD velocity at α̇ = 0 [m/s²] (rigid-body equations with F0).
+    fad_x, fad_z : float
+        ∂F_x/∂α̇, ∂F_z/∂α̇ [N s] (FRD).
+    mass_kg : float
+
+    Returns
+    -------
+    float
+        α̇ solving ``α̇ (1 − (u_a F_α̇,z − w_a F_α̇,x) / (m (u_a² + w_a²))) = (u_a ẇ_a0 − w_a u̇_a0)
+        / (u_a² + w_a²)`` with ``v̇_a = v̇ + ω × (R w_ned)``.  Linearized at w = 0 this is Etkin's
+        ``(m − Z_ẇ) ẇ = …`` (eq. 4.9,18).
+    """
+    vuw2 = u_a * u_a + w_a * w_a
+    uda0 = udot0 + (q * wind_z - r * wind_y)
+    wda0 = wdot0 + (p * wind_y - q * wind_x)
+    cx = fad_x / mass_kg
+    cz = fad_z / mass_kg
+    return ((u_a * wda0 - w_a * uda0) / vuw2) / (1.0 - (u_a * cz - w_a * cx) / vuw2)
+
+
+def add_alpha_dot_py(alpha_dot, fad, mad, mass_kg, inertia_inv, out):
+    """Add the α̇ terms to ẋ in place: ``out[7:10] += F_α̇ α̇ / m``, ``out[10:13] += J⁻¹ M_α̇ α̇``.
+
+    ``fad`` [N s], ``mad`` [N m s]: FRD arrays (3,) of ∂F/∂α̇, ∂M/∂α̇; ``inertia_inv`` (3, 3)
+    [1/(kg m²)]; returns ``out``.
+    """
+    out[7] += fad[0] / mass_kg * alpha_dot
+    out[8] += fad[1] / mass_kg * alpha_dot
+    out[9] += fad[2] / mass_kg * alpha_dot
+    mx = mad[0] * alpha_dot
+    my = mad[1] * alpha_dot
+    mz = mad[2] * alpha_dot
+    out[10] += inertia_inv[0, 0] * mx + inertia_inv[0, 1] * my + inertia_inv[0, 2] * mz
+    out[11] += inertia_inv[1, 0] * mx + inertia_inv[1, 1] * my + inertia_inv[1, 2] * mz
+    out[12] += inertia_inv[2, 0] * mx + inertia_inv[2, 1] * my + inertia_inv[2, 2] * mz
+    return out
+
+
+quat_dcm_frd_from_ned = _jit(quat_dcm_frd_from_ned_py, inline=True)
+rotate_frd_from_ned = _jit(rotate_frd_from_ned_py, inline=True)
+rotate_ned_from_frd = _jit(rotate_ned_from_frd_py, inline=True)
+quat_kinematics = _jit(quat_kinematics_py, inline=True)
+ned_to_frd = _jit(ned_to_frd_py)
+normalize_quaternion = _jit(normalize_quaternion_py)
+airspeed_alpha_beta = _jit(airspeed_alpha_beta_py, inline=True)
+alpha_dot_solve = _jit(alpha_dot_solve_py, inline=True)
+add_alpha_dot = _jit(add_alpha_dot_py)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -78,7 +381,7 @@ def rigid_body_derivatives_py(x, force_frd, moment_frd, mass_kg, inertia, inerti
 
     Notes
     -----
-    * ṗ_ned = R_B^E v_frd, with R_E^B the quaternion's DCM (``frames.dcm_frd_from_ned``);
+    * ṗ_ned = R_B^E v_frd, with R_E^B the quaternion's DCM (:func:`quat_dcm_frd_from_ned`);
     * q̇ = ½ q ⊗ [0, ω] + k (1 − |q|²) q, k = ``QUAT_NORM_GAIN``;
     * v̇_frd = F/m + R_E^B [0, 0, g] − ω × v;
     * ω̇ = J⁻¹ (M − ω × J ω).
@@ -93,31 +396,15 @@ def rigid_body_derivatives_py(x, force_frd, moment_frd, mass_kg, inertia, inerti
     p = x[10]
     q = x[11]
     r = x[12]
-    # R_E^B (NED -> FRD) from the quaternion; R_B^E is its transpose.
-    r11 = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
-    r12 = 2.0 * (q1 * q2 + q0 * q3)
-    r13 = 2.0 * (q1 * q3 - q0 * q2)
-    r21 = 2.0 * (q1 * q2 - q0 * q3)
-    r22 = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3
-    r23 = 2.0 * (q2 * q3 + q0 * q1)
-    r31 = 2.0 * (q1 * q3 + q0 * q2)
-    r32 = 2.0 * (q2 * q3 - q0 * q1)
-    r33 = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
+    dcm = quat_dcm_frd_from_ned(q0, q1, q2, q3)
     # Position: ṗ_ned = R_B^E v_frd.
-    out[0] = r11 * u + r21 * v + r31 * w
-    out[1] = r12 * u + r22 * v + r32 * w
-    out[2] = r13 * u + r23 * v + r33 * w
-    # Quaternion kinematics with the norm restoring term.
-    k = QUAT_NORM_GAIN * (1.0 - (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3))
-    out[3] = 0.5 * (-p * q1 - q * q2 - r * q3) + k * q0
-    out[4] = 0.5 * (p * q0 + r * q2 - q * q3) + k * q1
-    out[5] = 0.5 * (q * q0 - r * q1 + p * q3) + k * q2
-    out[6] = 0.5 * (r * q0 + q * q1 - p * q2) + k * q3
-    # Translation: v̇ = F/m + g_frd − ω × v.
+    out[0], out[1], out[2] = rotate_ned_from_frd(dcm, u, v, w)
+    out[3], out[4], out[5], out[6] = quat_kinematics(q0, q1, q2, q3, p, q, r)
+    # Translation: v̇ = F/m + g_frd − ω × v, g_frd = g (r13, r23, r33).
     inv_m = 1.0 / mass_kg
-    out[7] = force_frd[0] * inv_m + g * r13 - (q * w - r * v)
-    out[8] = force_frd[1] * inv_m + g * r23 - (r * u - p * w)
-    out[9] = force_frd[2] * inv_m + g * r33 - (p * v - q * u)
+    out[7] = force_frd[0] * inv_m + g * dcm[2] - (q * w - r * v)
+    out[8] = force_frd[1] * inv_m + g * dcm[5] - (r * u - p * w)
+    out[9] = force_frd[2] * inv_m + g * dcm[8] - (p * v - q * u)
     # Rotation: ω̇ = J⁻¹ (M − ω × J ω).
     hx = inertia[0, 0] * p + inertia[0, 1] * q + inertia[0, 2] * r
     hy = inertia[1, 0] * p + inertia[1, 1] * q + inertia[1, 2] * r
@@ -131,45 +418,11 @@ def rigid_body_derivatives_py(x, force_frd, moment_frd, mass_kg, inertia, inerti
     return out
 
 
-def ned_to_frd_py(x, v_n, v_e, v_d):
-    """FRD components (x, y, z) of the NED vector (v_n, v_e, v_d), rotated by R_E^B of the attitude
-    quaternion ``x[3:7]`` ([w, x, y, z], FRD from NED; ``frames.dcm_frd_from_ned``).  Used by the
-    vehicle kernels for the wind in body axes (v_air = v_frd − R_E^B w_ned)."""
-    q0 = x[3]
-    q1 = x[4]
-    q2 = x[5]
-    q3 = x[6]
-    r11 = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
-    r12 = 2.0 * (q1 * q2 + q0 * q3)
-    r13 = 2.0 * (q1 * q3 - q0 * q2)
-    r21 = 2.0 * (q1 * q2 - q0 * q3)
-    r22 = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3
-    r23 = 2.0 * (q2 * q3 + q0 * q1)
-    r31 = 2.0 * (q1 * q3 + q0 * q2)
-    r32 = 2.0 * (q2 * q3 - q0 * q1)
-    r33 = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
-    return (r11 * v_n + r12 * v_e + r13 * v_d, r21 * v_n + r22 * v_e + r23 * v_d,
-            r31 * v_n + r32 * v_e + r33 * v_d)
+rigid_body_derivatives = _jit(rigid_body_derivatives_py)
 
 
-def normalize_quaternion_py(x):
-    """Divide ``x[3:7]`` (the attitude quaternion) by its norm, in place; returns ``x``."""
-    n = math.sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6])
-    x[3] /= n
-    x[4] /= n
-    x[5] /= n
-    x[6] /= n
-    return x
-
-
-def constant_force_rhs_py(t, x, u, params, out):
-    """Kernel right-hand side of a rigid body under a constant FRD force and moment.
-
-    ``params = (force_frd [N] (3,), moment_frd [N m] (3,), mass_kg, inertia (3, 3), inertia_inv
-    (3, 3), g [m/s²])``; ``t`` and ``u`` are unused (time invariant, no inputs).
-    """
-    force_frd, moment_frd, mass_kg, inertia, inertia_inv, g = params
-    return rigid_body_derivatives(x, force_frd, moment_frd, mass_kg, inertia, inertia_inv, g, out)
+# ----------------------------------------------------------------------------------------------
+# RK4 (the one copy of the step).
 
 
 def rk4_stage_py(xs, x, h, k):
@@ -187,64 +440,74 @@ def rk4_combine_py(x, dt, k1, k2, k3, k4):
     return x
 
 
-rk4_stage = _jit(rk4_stage_py)
-rk4_combine = _jit(rk4_combine_py)
-rigid_body_derivatives = _jit(rigid_body_derivatives_py)
-normalize_quaternion = _jit(normalize_quaternion_py)
-ned_to_frd = _jit(ned_to_frd_py)
-# The fallback must call the fallback derivative, the compiled one the compiled derivative; the
-# global name ``rigid_body_derivatives`` inside ``constant_force_rhs_py`` resolves to the compiled one
-# when numba is on, which is what the compiled rhs wants.  The pure-Python reference is built below.
-constant_force_rhs = _jit(constant_force_rhs_py)
+rk4_stage = _jit(rk4_stage_py, inline=True)
+rk4_combine = _jit(rk4_combine_py, inline=True)
 
 
-def _constant_force_rhs_reference(t, x, u, params, out):
-    """Pure-Python twin of :func:`constant_force_rhs` (calls ``rigid_body_derivatives_py``)."""
-    force_frd, moment_frd, mass_kg, inertia, inertia_inv, g = params
-    return rigid_body_derivatives_py(x, force_frd, moment_frd, mass_kg, inertia, inertia_inv, g, out)
+def rk4_step_py(rhs, t, x, u, params, dt, work):
+    """One classical RK4 step of ``x`` in place from t to t + dt [s], ``u`` held; returns ``x``.
+
+    Parameters
+    ----------
+    rhs : callable
+        ``rhs(t, x, u, params, out)`` writing ẋ into ``out``: a jitted kernel when this step runs
+        compiled (numba specialises the step to it), any callable when it runs as Python.
+    t : float [s];  x : float64 (n,);  u : inputs (any type ``rhs`` takes);  params : ``rhs``'s
+    dt : float [s], > 0 (not checked here: the callers check it once)
+    work : float64 (5, n) array (:func:`rk4_work`) or a tuple of five float64 (n,) arrays
+        Scratch (k1, k2, k3, k4, stage state); nothing is allocated.
+
+    Notes
+    -----
+    ``x(t + dt) = x + dt/6 (k1 + 2 k2 + 2 k3 + k4)``, k1 = f(t, x), k2 = f(t + dt/2, x + dt/2 k1),
+    k3 = f(t + dt/2, x + dt/2 k2), k4 = f(t + dt, x + dt k3) (Hairer, Nørsett & Wanner, "Solving
+    ODEs I", §II.1).  No post-step: the caller renormalizes the quaternion.
+    """
+    k1 = work[0]
+    k2 = work[1]
+    k3 = work[2]
+    k4 = work[3]
+    xs = work[4]
+    h2 = 0.5 * dt
+    rhs(t, x, u, params, k1)
+    rk4_stage(xs, x, h2, k1)
+    rhs(t + h2, xs, u, params, k2)
+    rk4_stage(xs, x, h2, k2)
+    rhs(t + h2, xs, u, params, k3)
+    rk4_stage(xs, x, dt, k3)
+    rhs(t + dt, xs, u, params, k4)
+    rk4_combine(x, dt, k1, k2, k3, k4)
+    return x
 
 
-# ----------------------------------------------------------------------------------------------
-# RK4 factory.
+def rk4_run_py(step, t0, x, u, params, dt, n_steps, work):
+    """``n_steps`` calls ``step(t, x, u, params, dt, work)`` from t0 [s] (t advanced by dt); returns x.
+
+    ``step`` is a vehicle's whole step (RK4 + renormalization), compiled or not.
+    """
+    t = t0
+    for _ in range(n_steps):
+        step(t, x, u, params, dt, work)
+        t += dt
+    return x
 
 
-def _rk4_source(rhs, normalize):
-    """Build (uncompiled) RK4 ``step`` and ``run`` functions over the kernel ``rhs``."""
+#: Compiled RK4 step, inlined into each vehicle's cached step (see the module docstring).
+rk4_step = _jit(rk4_step_py, inline=True)
+rk4_run = _jit(rk4_run_py, inline=True)
 
-    def step(t, x, u, params, dt, work):
-        """One RK4 step of ``x`` in place from t to t + dt [s] (u held over the step); returns x.
 
-        ``work`` is a float64 scratch array of shape (5, len(x)); nothing is allocated.
-        The attitude quaternion ``x[3:7]`` is renormalized after the step.
-        """
-        n = x.shape[0]
-        k1 = work[0]
-        k2 = work[1]
-        k3 = work[2]
-        k4 = work[3]
-        xs = work[4]
-        h2 = 0.5 * dt
-        rhs(t, x, u, params, k1)
-        for i in range(n):
-            xs[i] = x[i] + h2 * k1[i]
-        rhs(t + h2, xs, u, params, k2)
-        for i in range(n):
-            xs[i] = x[i] + h2 * k2[i]
-        rhs(t + h2, xs, u, params, k3)
-        for i in range(n):
-            xs[i] = x[i] + dt * k3[i]
-        rhs(t + dt, xs, u, params, k4)
-        c = dt / 6.0
-        for i in range(n):
-            x[i] += c * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i])
-        normalize(x)
-        return x
-
-    return step
+def rk4_work(n_states):
+    """Scratch array (5, n_states) for :func:`rk4_step`."""
+    return np.zeros((5, int(n_states)))
 
 
 def make_rk4_step(rhs, compiled=None):
-    """RK4 step function ``step(t, x, u, params, dt, work) -> x`` over a kernel right-hand side.
+    """RK4 step ``step(t, x, u, params, dt, work) -> x`` (+ quaternion renormalization) over ``rhs``.
+
+    For a kernel right-hand side built at run time (tests, experiments).  The plants' steps are
+    module-level functions instead, because this closure cannot be cached: compiled, it recompiles
+    in every process.
 
     Parameters
     ----------
@@ -262,66 +525,58 @@ def make_rk4_step(rhs, compiled=None):
         compiled = HAVE_NUMBA
     if compiled and not HAVE_NUMBA:
         raise ValueError("compiled=True needs numba (not installed or FLIGHT_SIM_JIT=0)")
-    normalize = normalize_quaternion if compiled else normalize_quaternion_py
-    step = _rk4_source(rhs, normalize)
     if compiled:
-        # No cache=True here: closures over a caller's rhs are not cacheable; compiles once per process.
+        def step(t, x, u, params, dt, work):
+            rk4_step(rhs, t, x, u, params, dt, work)
+            normalize_quaternion(x)
+            return x
+
         return numba.njit(fastmath=False, error_model="numpy")(step)
-    return step
+    rk4 = python_twin(rk4_step)
+    norm = python_twin(normalize_quaternion)
+
+    def step_py(t, x, u, params, dt, work):
+        rk4(rhs, t, x, u, params, dt, work)
+        norm(x)
+        return x
+
+    return step_py
 
 
-def rk4_work(n_states):
-    """Scratch array (5, n_states) for a step made by :func:`make_rk4_step`."""
-    return np.zeros((5, int(n_states)))
+# ----------------------------------------------------------------------------------------------
+# The constant-force rigid body (benchmark and core tests; flight_sim.plant.ConstantForcePlant).
+
+
+def constant_force_rhs_py(t, x, u, params, out):
+    """Kernel right-hand side of a rigid body under a constant FRD force and moment.
+
+    ``params = (force_frd [N] (3,), moment_frd [N m] (3,), mass_kg, inertia (3, 3), inertia_inv
+    (3, 3), g [m/s²])``; ``t`` and ``u`` are unused (time invariant, no inputs).
+    """
+    force_frd, moment_frd, mass_kg, inertia, inertia_inv, g = params
+    return rigid_body_derivatives(x, force_frd, moment_frd, mass_kg, inertia, inertia_inv, g, out)
+
+
+constant_force_rhs = _jit(constant_force_rhs_py)
 
 
 def _rk4_constant_force_step_src(t, x, u, params, dt, work):
-    """RK4 step of the constant-force rigid body (same algorithm as :func:`make_rk4_step`)."""
-    n = x.shape[0]
-    k1 = work[0]
-    k2 = work[1]
-    k3 = work[2]
-    k4 = work[3]
-    xs = work[4]
-    h2 = 0.5 * dt
-    constant_force_rhs(t, x, u, params, k1)
-    for i in range(n):
-        xs[i] = x[i] + h2 * k1[i]
-    constant_force_rhs(t + h2, xs, u, params, k2)
-    for i in range(n):
-        xs[i] = x[i] + h2 * k2[i]
-    constant_force_rhs(t + h2, xs, u, params, k3)
-    for i in range(n):
-        xs[i] = x[i] + dt * k3[i]
-    constant_force_rhs(t + dt, xs, u, params, k4)
-    c = dt / 6.0
-    for i in range(n):
-        x[i] += c * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i])
+    """RK4 step (:func:`rk4_step`) of the constant-force rigid body, then renormalization; x in place."""
+    rk4_step(constant_force_rhs, t, x, u, params, dt, work)
     normalize_quaternion(x)
     return x
 
 
 def _rk4_constant_force_run_src(t0, x, u, params, dt, n_steps, work):
     """``n_steps`` RK4 steps of the constant-force rigid body from t0 [s]; x in place; returns x."""
-    t = t0
-    for _ in range(n_steps):
-        rk4_constant_force_step(t, x, u, params, dt, work)
-        t += dt
-    return x
+    return rk4_run(rk4_constant_force_step, t0, x, u, params, dt, n_steps, work)
 
 
 #: Compiled (cached) RK4 step and multi-step run of the constant-force rigid body.
 rk4_constant_force_step = _jit(_rk4_constant_force_step_src)
 rk4_constant_force_run = _jit(_rk4_constant_force_run_src)
 
-#: Pure-Python reference RK4 step of the constant-force rigid body.
-rk4_constant_force_step_py = make_rk4_step(_constant_force_rhs_reference, compiled=False)
-
-
-def rk4_constant_force_run_py(t0, x, u, params, dt, n_steps, work):
-    """Pure-Python twin of :func:`rk4_constant_force_run`."""
-    t = t0
-    for _ in range(n_steps):
-        rk4_constant_force_step_py(t, x, u, params, dt, work)
-        t += dt
-    return x
+#: Pure-Python twins (the reference of the physics tests).
+_constant_force_rhs_reference = python_twin(constant_force_rhs)
+rk4_constant_force_step_py = python_twin(rk4_constant_force_step)
+rk4_constant_force_run_py = python_twin(rk4_constant_force_run)

@@ -51,8 +51,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from flight_sim import _kernels, frames, propulsion as propulsion_module, rigid_body
+from flight_sim import _kernels, propulsion as propulsion_module, rigid_body
+from flight_sim._kernels import (add_alpha_dot, airspeed_alpha_beta, airspeed_alpha_beta_py,
+                                 alpha_dot_solve, ned_to_frd, normalize_quaternion,
+                                 quat_dcm_frd_from_ned_py, rigid_body_derivatives, rk4_run, rk4_step,
+                                 rotate_frd_from_ned_py)
 from flight_sim.aero import coefficient_model, stability_derivative_model as sdm
+from flight_sim.aero.stability_derivative_model import sd_forces_moments
 from flight_sim.aero.base import CONTROL_NAMES, CONTROL_UNITS, THROTTLE, AirData
 from flight_sim.atmosphere import us76
 from flight_sim.config import ConfigError
@@ -209,9 +214,11 @@ O_COEF, O_THR, O_CST, O_J, O_JI, N_FLAT = 0, 36, 42, 51, 60, 69
 def sd_plant_rhs_py(t, x, u, params, out):
     """ẋ (13,) of the stability-derivative fixed wing; ``params`` from :meth:`FixedWingPlant.kernel_params`.
 
-    Steps: air data (steady wind, tabulated US76 or density override) → aerodynamic forces at α̇ = 0
+    Steps: air data (steady wind, tabulated US76 or density override;
+    :func:`~flight_sim._kernels.airspeed_alpha_beta`) → aerodynamic forces at α̇ = 0
     (:func:`flight_sim.aero.stability_derivative_model.sd_forces_moments`) + thrust → rigid body
-    (:func:`flight_sim._kernels.rigid_body_derivatives`) → exact α̇ solve (module docstring).
+    (:func:`flight_sim._kernels.rigid_body_derivatives`) → exact α̇ solve
+    (:func:`flight_sim._kernels.alpha_dot_solve`, module docstring).
     """
     flat, atm, work = params
     coef = flat[O_COEF:O_THR]
@@ -222,7 +229,7 @@ def sd_plant_rhs_py(t, x, u, params, out):
     aero_out = work[0:12]
     force = work[12:15]
     moment = work[15:18]
-    wfx, wfy, wfz = _kernels.ned_to_frd(x, cst[C_WN], cst[C_WE], cst[C_WD])  # steady wind in FRD
+    wfx, wfy, wfz = ned_to_frd(x, cst[C_WN], cst[C_WE], cst[C_WD])  # steady wind in FRD
     ua = x[7] - wfx
     va = x[8] - wfy
     wa = x[9] - wfz
@@ -242,12 +249,9 @@ def sd_plant_rhs_py(t, x, u, params, out):
     a_snd = atm[1, i] + f * (atm[1, i + 1] - atm[1, i])
     if cst[C_RHO_OVR] > 0.0:
         rho = cst[C_RHO_OVR]
-    v2 = ua * ua + va * va + wa * wa
-    vel = math.sqrt(v2)
-    alpha = math.atan2(wa, ua)
-    beta = math.asin(va / vel)
-    qbar = 0.5 * rho * v2
-    sdm.sd_forces_moments(alpha, beta, vel, qbar, vel / a_snd, p, q, r, u[0], u[1], u[2], coef, aero_out)
+    vel, alpha, beta = airspeed_alpha_beta(ua, va, wa)
+    qbar = 0.5 * rho * (ua * ua + va * va + wa * wa)
+    sd_forces_moments(alpha, beta, vel, qbar, vel / a_snd, p, q, r, u[0], u[1], u[2], coef, aero_out)
     tau = u[3]
     if tau < thr[T_MIN]:
         tau = thr[T_MIN]
@@ -261,23 +265,10 @@ def sd_plant_rhs_py(t, x, u, params, out):
     moment[1] = aero_out[4] + thr[T_ZOFF] * thrust
     moment[2] = aero_out[5]
     mass = cst[C_MASS]
-    _kernels.rigid_body_derivatives(x, force, moment, mass, inertia, inertia_inv, cst[C_G], out)
-    # Exact α̇ solve.
-    vuw2 = ua * ua + wa * wa
-    uda0 = out[7] + (q * wfz - r * wfy)
-    wda0 = out[9] + (p * wfy - q * wfx)
-    cx = aero_out[6] / mass
-    cz = aero_out[8] / mass
-    alpha_dot = ((ua * wda0 - wa * uda0) / vuw2) / (1.0 - (ua * cz - wa * cx) / vuw2)
-    out[7] += cx * alpha_dot
-    out[8] += aero_out[7] / mass * alpha_dot
-    out[9] += cz * alpha_dot
-    mx = aero_out[9] * alpha_dot
-    my = aero_out[10] * alpha_dot
-    mz = aero_out[11] * alpha_dot
-    out[10] += inertia_inv[0, 0] * mx + inertia_inv[0, 1] * my + inertia_inv[0, 2] * mz
-    out[11] += inertia_inv[1, 0] * mx + inertia_inv[1, 1] * my + inertia_inv[1, 2] * mz
-    out[12] += inertia_inv[2, 0] * mx + inertia_inv[2, 1] * my + inertia_inv[2, 2] * mz
+    rigid_body_derivatives(x, force, moment, mass, inertia, inertia_inv, cst[C_G], out)
+    alpha_dot = alpha_dot_solve(ua, wa, wfx, wfy, wfz, p, q, r, out[7], out[9], aero_out[6],
+                                aero_out[8], mass)
+    add_alpha_dot(alpha_dot, aero_out[6:9], aero_out[9:12], mass, inertia_inv, out)
     return out
 
 
@@ -286,48 +277,23 @@ sd_plant_rhs = _kernels._jit(sd_plant_rhs_py)
 
 
 def _sd_rk4_step_src(t, x, u, params, dt, work):
-    """One RK4 step of the stability-derivative plant, x in place (same algorithm as
-    :class:`flight_sim.integrate.RK4` + quaternion renormalization); ``work`` is (5, 13).
-
-    Written out over :func:`sd_plant_rhs` rather than built by :func:`flight_sim._kernels.make_rk4_step`
-    because numba caches only module-level functions calling fixed kernels; the factory's closure would
-    recompile (seconds) at every simulator start.
-    """
-    n = x.shape[0]
-    k1 = work[0]
-    k2 = work[1]
-    k3 = work[2]
-    k4 = work[3]
-    xs = work[4]
-    h2 = 0.5 * dt
-    sd_plant_rhs(t, x, u, params, k1)
-    for i in range(n):
-        xs[i] = x[i] + h2 * k1[i]
-    sd_plant_rhs(t + h2, xs, u, params, k2)
-    for i in range(n):
-        xs[i] = x[i] + h2 * k2[i]
-    sd_plant_rhs(t + h2, xs, u, params, k3)
-    for i in range(n):
-        xs[i] = x[i] + dt * k3[i]
-    sd_plant_rhs(t + dt, xs, u, params, k4)
-    c = dt / 6.0
-    for i in range(n):
-        x[i] += c * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i])
-    _kernels.normalize_quaternion(x)
+    """One RK4 step (:func:`flight_sim._kernels.rk4_step`) of the stability-derivative plant, then
+    quaternion renormalization; x in place, ``work`` is (5, 13).  numba specialises the shared step
+    to :func:`sd_plant_rhs` and caches it here (``_kernels`` docstring)."""
+    rk4_step(sd_plant_rhs, t, x, u, params, dt, work)
+    normalize_quaternion(x)
     return x
 
 
 def _sd_rk4_run_src(t0, x, u, params, dt, n_steps, work):
     """``n_steps`` RK4 steps with constant inputs; x in place."""
-    t = t0
-    for _ in range(n_steps):
-        sd_rk4_step(t, x, u, params, dt, work)
-        t += dt
-    return x
+    return rk4_run(sd_rk4_step, t0, x, u, params, dt, n_steps, work)
 
 
 sd_rk4_step = _kernels._jit(_sd_rk4_step_src)
 sd_rk4_run = _kernels._jit(_sd_rk4_run_src)
+#: Pure-Python twin of :func:`sd_rk4_step` (``_kernels.python_twin``; the reference of the tests).
+sd_rk4_step_py = _kernels.python_twin(sd_rk4_step)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -499,16 +465,13 @@ class FixedWingPlant:
         return out
 
     def _apply_alpha_dot(self, x, air, df, dm, out):
+        """Solve α̇ (:func:`flight_sim._kernels.alpha_dot_solve`) and add its terms to ``out``."""
         ua, _, wa = air.v_air_frd_mps
-        w_frd = x[7:10] - air.v_air_frd_mps
-        p, q, r = x[10], x[11], x[12]
-        vuw2 = ua * ua + wa * wa
-        uda0 = out[7] + (q * w_frd[2] - r * w_frd[1])
-        wda0 = out[9] + (p * w_frd[1] - q * w_frd[0])
+        wind_x, wind_y, wind_z = x[7:10] - air.v_air_frd_mps
         m = self.mass_props.mass_kg
-        alpha_dot = ((ua * wda0 - wa * uda0) / vuw2) / (1.0 - (ua * df[2] - wa * df[0]) / (m * vuw2))
-        out[7:10] += df * (alpha_dot / m)
-        out[10:13] += self.mass_props.inertia_inv @ (dm * alpha_dot)
+        alpha_dot = alpha_dot_solve(ua, wa, wind_x, wind_y, wind_z, x[10], x[11], x[12], out[7], out[9],
+                                    df[0], df[2], m)
+        add_alpha_dot(alpha_dot, df, dm, m, self.mass_props.inertia_inv, out)
         return alpha_dot
 
     # -------------------------------------------------------------- queries (not the hot path)
@@ -524,21 +487,13 @@ class FixedWingPlant:
 
     def air_data(self, x, out=None):
         """:class:`~flight_sim.aero.base.AirData` of state ``x`` (α̇ left 0); fills ``out`` when given."""
-        w, qx, qy, qz = (float(c) for c in x[3:7])
-        wn, we, wd = self._wind.tolist()
-        # v_air_frd = v_frd - R_E^B wind_ned (frames.dcm_frd_from_ned written out: plain floats are faster here)
-        ua = float(x[7]) - ((w * w + qx * qx - qy * qy - qz * qz) * wn + 2.0 * (qx * qy + w * qz) * we
-                            + 2.0 * (qx * qz - w * qy) * wd)
-        va_ = float(x[8]) - (2.0 * (qx * qy - w * qz) * wn + (w * w - qx * qx + qy * qy - qz * qz) * we
-                             + 2.0 * (qy * qz + w * qx) * wd)
-        wa = float(x[9]) - (2.0 * (qx * qz + w * qy) * wn + 2.0 * (qy * qz - w * qx) * we
-                            + (w * w - qx * qx - qy * qy + qz * qz) * wd)
+        dcm = quat_dcm_frd_from_ned_py(float(x[3]), float(x[4]), float(x[5]), float(x[6]))
+        wind_x, wind_y, wind_z = rotate_frd_from_ned_py(dcm, *self._wind.tolist())
+        ua, va_, wa = float(x[7]) - wind_x, float(x[8]) - wind_y, float(x[9]) - wind_z
         v_air = np.array((ua, va_, wa))
         h = -float(x[2])
         rho, a, p = self.atmosphere(h)
-        vel = math.sqrt(ua * ua + va_ * va_ + wa * wa)
-        alpha = math.atan2(wa, ua)
-        beta = math.asin(va_ / vel)
+        vel, alpha, beta = airspeed_alpha_beta_py(ua, va_, wa)
         if out is None:
             return AirData(v_air, vel, alpha, beta, vel / a, 0.5 * rho * vel * vel, rho, p, a, h)
         out.v_air_frd_mps = v_air

@@ -32,6 +32,8 @@ import math
 
 import numpy as np
 
+from flight_sim._kernels import airspeed_alpha_beta_py, quat_dcm_frd_from_ned_py
+
 # ----------------------------------------------------------------------------------------------
 # Elementary rotations (seed 001: R1, R2, R3 are frame rotations, passive).
 
@@ -91,28 +93,27 @@ def euler_from_quat(q):
     """
     w, x, y, z = (float(c) for c in q)
     n = w * w + x * x + y * y + z * z
-    sin_theta = 2.0 * (w * y - x * z) / n
+    # The entries of R_E^B (times n for a non-unit q): sin θ = −r13, tan φ = r23/r33, tan ψ = r12/r11.
+    r11, r12, r13, r21, r22, r23, _, _, r33 = quat_dcm_frd_from_ned_py(w, x, y, z)
+    sin_theta = -r13 / n
     if abs(sin_theta) >= GIMBAL_LOCK_SIN:
         theta = math.copysign(0.5 * math.pi, sin_theta)
         # cos θ = 0: R_E^B row 2 is [−sin(ψ ∓ φ), cos(ψ ∓ φ), 0] (∓ for θ = ±90°), so with φ := 0
         # ψ = atan2(−R21, R22).
-        r21 = 2.0 * (x * y - w * z) / n
-        r22 = (w * w - x * x + y * y - z * z) / n
-        return 0.0, theta, math.atan2(-r21, r22)
+        return 0.0, theta, math.atan2(-(r21 / n), r22 / n)
     theta = math.asin(sin_theta)
-    phi = math.atan2(2.0 * (w * x + y * z), w * w - x * x - y * y + z * z)
-    psi = math.atan2(2.0 * (w * z + x * y), w * w + x * x - y * y - z * z)
+    phi = math.atan2(r23, r33)
+    psi = math.atan2(r12, r11)
     return phi, theta, psi
 
 
 def dcm_frd_from_ned(q):
-    """R_E^B of a unit quaternion [w, x, y, z]: NED components -> FRD components (3x3)."""
+    """R_E^B of a unit quaternion [w, x, y, z]: NED components -> FRD components (3x3).
+
+    The entries are :func:`flight_sim._kernels.quat_dcm_frd_from_ned` (the one copy of the formula).
+    """
     w, x, y, z = q
-    return np.array([
-        [w * w + x * x - y * y - z * z, 2.0 * (x * y + w * z), 2.0 * (x * z - w * y)],
-        [2.0 * (x * y - w * z), w * w - x * x + y * y - z * z, 2.0 * (y * z + w * x)],
-        [2.0 * (x * z + w * y), 2.0 * (y * z - w * x), w * w - x * x - y * y + z * z],
-    ])
+    return np.array(quat_dcm_frd_from_ned_py(float(w), float(x), float(y), float(z))).reshape(3, 3)
 
 
 def dcm_ned_from_frd(q):
@@ -216,7 +217,8 @@ def wind_angles(v_air_frd_mps):
     u > 0 and its u = 0 branch (sign(w) π/2; 0 when w = 0 too), and extends it to u < 0 (tail slides,
     the top of a stall turn) so that ``u = V_a cos β cos α, v = V_a sin β, w = V_a cos β sin α``
     (seed 001) always reconstruct the velocity; arctan(w/u) would flip the sign of u there.
-    α in (−π, π], β in [−π/2, π/2].  With no airflow (V_a = 0) α = β = 0.
+    α in (−π, π], β in [−π/2, π/2].  With no airflow (V_a = 0) α = β = 0.  The one implementation
+    is :func:`flight_sim._kernels.airspeed_alpha_beta` (also in the compiled plant kernels).
 
     Parameters
     ----------
@@ -229,13 +231,8 @@ def wind_angles(v_air_frd_mps):
         ``(V_a [m/s], alpha [rad], beta [rad])``.  Positive α: air from below the nose (w > 0);
         positive β: air from the right (v > 0).
     """
-    u, v, w = float(v_air_frd_mps[0]), float(v_air_frd_mps[1]), float(v_air_frd_mps[2])
-    va = math.sqrt(u * u + v * v + w * w)
-    if va == 0.0:
-        return 0.0, 0.0, 0.0
-    alpha = math.atan2(w, u)
-    beta = math.asin(max(-1.0, min(1.0, v / va)))
-    return va, alpha, beta
+    return airspeed_alpha_beta_py(float(v_air_frd_mps[0]), float(v_air_frd_mps[1]),
+                                  float(v_air_frd_mps[2]))
 
 
 def air_velocity_from_wind_angles(airspeed_mps, alpha_rad, beta_rad):

@@ -4,9 +4,10 @@ The right-hand side has the signature ``f(t, x, u, out) -> out``: it writes ẋ 
 (shape of x) and returns it.  :class:`RK4` keeps its stage buffers, so a step allocates no arrays
 of its own (the right-hand side may still allocate inside).
 
-For plants whose right-hand side is itself a compiled kernel ``rhs(t, x, u, params, out)``,
-:func:`make_kernel_step` (from :mod:`flight_sim._kernels`) builds a compiled RK4 step with the same
-algorithm, used by :meth:`flight_sim.plant.ConstantForcePlant.step`.
+:class:`RK4` runs the project's one RK4 step, :func:`flight_sim._kernels.rk4_step`, as Python (its
+stage updates compiled when numba is available); the plants' compiled whole steps run the same
+function compiled over their kernel right-hand sides.  :func:`make_kernel_step` builds such a step
+for a kernel ``rhs(t, x, u, params, out)`` given at run time.
 """
 import numpy as np
 
@@ -36,13 +37,15 @@ class RK4:
         self.rhs = rhs
         self.n = int(n_states)
         self.post_step = post_step
-        self._k1 = np.empty(self.n)
-        self._k2 = np.empty(self.n)
-        self._k3 = np.empty(self.n)
-        self._k4 = np.empty(self.n)
-        self._xs = np.empty(self.n)
-        #: Use the compiled stage helpers (when numba is available and x is float64, as the buffers are).
-        self._compiled = _kernels.HAVE_NUMBA
+        #: Stage buffers (k1, k2, k3, k4, stage state): the same arrays at every step.
+        self._work = tuple(np.empty(self.n) for _ in range(5))
+        #: The RK4 step (Python source of the shared kernel; its stage updates are compiled).
+        self._step = _kernels.rk4_step_py
+
+        def rhs_kernel(t, x, u, params, out):
+            return rhs(t, x, u, out)
+
+        self._rhs_kernel = rhs_kernel
 
     def step(self, t, x, u, dt):
         """Advance ``x`` (float64 ndarray (n_states,)) in place from t to t + dt [s]; returns ``x``.
@@ -51,38 +54,7 @@ class RK4:
         """
         if not dt > 0.0:
             raise ValueError(f"dt must be > 0 s, got {dt!r}")
-        k1, k2, k3, k4, xs = self._k1, self._k2, self._k3, self._k4, self._xs
-        h2 = 0.5 * dt
-        rhs = self.rhs
-        if self._compiled:
-            # Compiled element-wise helpers (one call instead of two ufunc calls per stage; same rounding).
-            stage, combine = _kernels.rk4_stage, _kernels.rk4_combine
-            rhs(t, x, u, k1)
-            stage(xs, x, h2, k1)
-            rhs(t + h2, xs, u, k2)
-            stage(xs, x, h2, k2)
-            rhs(t + h2, xs, u, k3)
-            stage(xs, x, dt, k3)
-            rhs(t + dt, xs, u, k4)
-            combine(x, dt, k1, k2, k3, k4)
-        else:
-            rhs(t, x, u, k1)
-            np.multiply(k1, h2, out=xs)
-            xs += x
-            rhs(t + h2, xs, u, k2)
-            np.multiply(k2, h2, out=xs)
-            xs += x
-            rhs(t + h2, xs, u, k3)
-            np.multiply(k3, dt, out=xs)
-            xs += x
-            rhs(t + dt, xs, u, k4)
-            # x += dt/6 (k1 + 2 (k2 + k3) + k4)
-            k2 += k3
-            k2 *= 2.0
-            k2 += k1
-            k2 += k4
-            k2 *= dt / 6.0
-            x += k2
+        self._step(self._rhs_kernel, t, x, u, None, dt, self._work)
         if self.post_step is not None:
             self.post_step(x)
         return x

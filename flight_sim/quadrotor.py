@@ -54,6 +54,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from flight_sim import _kernels, frames, rigid_body
+from flight_sim._kernels import (normalize_quaternion, quat_dcm_frd_from_ned, quat_kinematics,
+                                 rk4_step, rotate_frd_from_ned, rotate_ned_from_frd)
 from flight_sim.config import ConfigError
 from flight_sim.constants import G0
 from flight_sim.integrate import RK4
@@ -307,23 +309,13 @@ def quad_rhs_py(t, x, u, prm, out):
         elif ci > wmax:
             ci = wmax
         out[13 + i] = (ci - wi) * inv_tau
-    # R_E^B (NED -> FRD) entries.
-    r11 = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
-    r12 = 2.0 * (q1 * q2 + q0 * q3)
-    r13 = 2.0 * (q1 * q3 - q0 * q2)
-    r21 = 2.0 * (q1 * q2 - q0 * q3)
-    r22 = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3
-    r23 = 2.0 * (q2 * q3 + q0 * q1)
-    r31 = 2.0 * (q1 * q3 + q0 * q2)
-    r32 = 2.0 * (q2 * q3 - q0 * q1)
-    r33 = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
-    # Air-relative velocity v_a = v − R_E^B wind_ned, drag (seed: −ν V_a v_a, −μ |ω| ω).
-    wn = prm[P_WIND]
-    we = prm[P_WIND + 1]
-    wd = prm[P_WIND + 2]
-    ua = uu - (r11 * wn + r12 * we + r13 * wd)
-    va = vv - (r21 * wn + r22 * we + r23 * wd)
-    wa = ww - (r31 * wn + r32 * we + r33 * wd)
+    # R_E^B (NED -> FRD) entries; air-relative velocity v_a = v − R_E^B wind_ned.
+    dcm = quat_dcm_frd_from_ned(q0, q1, q2, q3)
+    wind_x, wind_y, wind_z = rotate_frd_from_ned(dcm, prm[P_WIND], prm[P_WIND + 1], prm[P_WIND + 2])
+    ua = uu - wind_x
+    va = vv - wind_y
+    wa = ww - wind_z
+    # Drag (seed: −ν V_a v_a, −μ |ω| ω).
     nu_v = prm[P_NU] * math.sqrt(ua * ua + va * va + wa * wa)
     mu_w = prm[P_MU] * math.sqrt(p * p + q * q + r * r)
     inv_m = 1.0 / prm[P_MASS]
@@ -331,65 +323,34 @@ def quad_rhs_py(t, x, u, prm, out):
     ix = prm[P_IX]
     iy = prm[P_IY]
     iz = prm[P_IZ]
-    k = QUAT_NORM_GAIN * (1.0 - (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3))
-    out[0] = r11 * uu + r21 * vv + r31 * ww
-    out[1] = r12 * uu + r22 * vv + r32 * ww
-    out[2] = r13 * uu + r23 * vv + r33 * ww
-    out[3] = 0.5 * (-p * q1 - q * q2 - r * q3) + k * q0
-    out[4] = 0.5 * (p * q0 + r * q2 - q * q3) + k * q1
-    out[5] = 0.5 * (q * q0 - r * q1 + p * q3) + k * q2
-    out[6] = 0.5 * (r * q0 + q * q1 - p * q2) + k * q3
-    out[7] = -nu_v * ua * inv_m + g * r13 - (q * ww - r * vv)
-    out[8] = -nu_v * va * inv_m + g * r23 - (r * uu - p * ww)
-    out[9] = (zc - nu_v * wa) * inv_m + g * r33 - (p * vv - q * uu)
+    out[0], out[1], out[2] = rotate_ned_from_frd(dcm, uu, vv, ww)
+    out[3], out[4], out[5], out[6] = quat_kinematics(q0, q1, q2, q3, p, q, r)
+    out[7] = -nu_v * ua * inv_m + g * dcm[2] - (q * ww - r * vv)
+    out[8] = -nu_v * va * inv_m + g * dcm[5] - (r * uu - p * ww)
+    out[9] = (zc - nu_v * wa) * inv_m + g * dcm[8] - (p * vv - q * uu)
     out[10] = (lc - mu_w * p - (iz - iy) * q * r) / ix
     out[11] = (mc - mu_w * q - (ix - iz) * r * p) / iy
     out[12] = (nc - mu_w * r - (iy - ix) * p * q) / iz
     return out
 
 
-QUAT_NORM_GAIN = rigid_body.QUAT_NORM_GAIN
 quad_rhs = jit(quad_rhs_py)
-
-#: Reference (uncompiled) RK4 step over :func:`quad_rhs_py` (the factory's algorithm).
-quad_rk4_step_py = _kernels.make_rk4_step(quad_rhs_py, compiled=False)
 
 
 def _quad_rk4_step_src(t, x, u, prm, dt, work):
-    """One RK4 step of ``x`` (17,) in place, u held; ``work`` float64 (5, 17); quaternion renormalized.
-
-    The algorithm of :func:`flight_sim._kernels.make_rk4_step`, written out at module level over
-    :func:`quad_rhs` because numba caches (``cache=True``) only module-level functions that call fixed
-    kernels: a step built by the factory (a closure over its rhs) recompiles in every process, a few
-    seconds at each simulator start.
-    """
-    n = x.shape[0]
-    k1 = work[0]
-    k2 = work[1]
-    k3 = work[2]
-    k4 = work[3]
-    xs = work[4]
-    h2 = 0.5 * dt
-    quad_rhs(t, x, u, prm, k1)
-    for i in range(n):
-        xs[i] = x[i] + h2 * k1[i]
-    quad_rhs(t + h2, xs, u, prm, k2)
-    for i in range(n):
-        xs[i] = x[i] + h2 * k2[i]
-    quad_rhs(t + h2, xs, u, prm, k3)
-    for i in range(n):
-        xs[i] = x[i] + dt * k3[i]
-    quad_rhs(t + dt, xs, u, prm, k4)
-    c = dt / 6.0
-    for i in range(n):
-        x[i] += c * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i])
-    _kernels.normalize_quaternion(x)
+    """One RK4 step (:func:`flight_sim._kernels.rk4_step`) of ``x`` (17,) in place, u held, then
+    quaternion renormalization; ``work`` float64 (5, 17).  numba specialises the shared step to
+    :func:`quad_rhs` and caches it here (``_kernels`` docstring)."""
+    rk4_step(quad_rhs, t, x, u, prm, dt, work)
+    normalize_quaternion(x)
     return x
 
 
 #: RK4 step ``(t, x, u, prm, dt, work) -> x`` over :func:`quad_rhs` (compiled when numba is available);
 #: the same algorithm as :class:`flight_sim.integrate.RK4` followed by ``post_step``.
 quad_rk4_step = jit(_quad_rk4_step_src)
+#: Pure-Python twin of :func:`quad_rk4_step` (``_kernels.python_twin``; the reference of the tests).
+quad_rk4_step_py = _kernels.python_twin(quad_rk4_step)
 
 
 class QuadrotorPlant:

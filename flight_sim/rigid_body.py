@@ -170,8 +170,8 @@ def _as_f64(a):
 def gravity_frd(quat_frd_from_ned, g=G0):
     """Gravity acceleration [m/s²] in FRD: R_E^B [0, 0, g] (the third column of R_E^B times g)."""
     q0, q1, q2, q3 = (float(c) for c in quat_frd_from_ned)
-    return g * np.array([2.0 * (q1 * q3 - q0 * q2), 2.0 * (q2 * q3 + q0 * q1),
-                         q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3])
+    dcm = _kernels.quat_dcm_frd_from_ned_py(q0, q1, q2, q3)
+    return g * np.array([dcm[2], dcm[5], dcm[8]])
 
 
 def kinetic_energy(x, mass_props):

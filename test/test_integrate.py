@@ -139,11 +139,13 @@ def test_bad_arguments_are_refused():
         RK4(_rhs, 0)
 
 
-def test_compiled_stage_helpers_equal_numpy_path():
+def test_compiled_stage_helpers_equal_python_path():
+    """RK4 with its compiled stage updates against the all-Python twin of the same step."""
     if not _kernels.HAVE_NUMBA:
-        pytest.skip("numba not installed (or FLIGHT_SIM_JIT=0): only the numpy path exists")
+        pytest.skip("numba not installed (or FLIGHT_SIM_JIT=0): only the Python path exists")
     a, b = RK4(_rhs, 13, rigid_body.normalize_quaternion), RK4(_rhs, 13, rigid_body.normalize_quaternion)
-    b._compiled = False
+    b._step = _kernels.python_twin(_kernels.rk4_step)
+    assert b._step.__globals__["rk4_stage"].__code__ is _kernels.rk4_stage_py.__code__
     xa, xb = _x0(), _x0()
     for k in range(50):
         a.step(k * 0.02, xa, None, 0.02)
