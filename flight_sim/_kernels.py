@@ -10,173 +10,50 @@ What lives here (each written once, as plain Python on floats and float64 arrays
   with :func:`rotate_frd_from_ned` / :func:`rotate_ned_from_frd`, the quaternion kinematics
   :func:`quat_kinematics` and the state renormalization :func:`normalize_quaternion`;
 * :func:`airspeed_alpha_beta`: V_a, α, β of an air-relative FRD velocity (the V_a = 0 convention);
-* :func:`alpha_dot_solve`: the exact α̇ of a model affine in α̇ (derivation in :mod:`flight_sim.fixed_wing`);
+* :func:`alpha_dot_solve` / :func:`add_alpha_dot`: the exact α̇ of a model affine in α̇
+  (derivation in :mod:`flight_sim.fixed_wing`);
 * :func:`rigid_body_derivatives`: the 6-DOF equations of motion (seed 001);
 * :func:`rk4_step` / :func:`rk4_run`: the classical RK4 step of a kernel right-hand side, used by
-  every compiled plant step and (run as Python) by :class:`flight_sim.integrate.RK4`.
+  every compiled plant step, and its interpreted form :func:`rk4_step_interpreted` that
+  :class:`flight_sim.integrate.RK4` runs; both are generated from one source, :data:`RK4_STEP_SOURCE`.
 
-Each exists twice: ``<name>_py`` is the plain Python function and ``<name>`` the same function
-compiled with ``numba.njit(cache=True)`` when numba is installed and the environment variable
-``FLIGHT_SIM_JIT`` is not ``"0"``; otherwise ``<name>`` *is* ``<name>_py``.  No ``fastmath``, no
-parallelism: the compiled kernels give the same results run after run (tests check them against the
-Python versions to 1e-12 relative).  :func:`python_twin` turns any kernel into its all-Python twin
-(every compiled kernel it calls replaced by its Python source), which is what the physics tests run.
+Each kernel exists twice: ``<name>_py`` is the plain Python function and ``<name>`` the same function
+compiled by :func:`flight_sim.jit.jit` (numba, cached; the function itself when numba is absent or
+``FLIGHT_SIM_JIT=0``).  A ``<name>_py`` that calls other kernels calls their compiled form when numba is
+on; :func:`flight_sim.jit.python_twin` gives the all-Python twin the physics tests use as reference.
 
-One RK4 step for every plant (measured, 2026-12-18)
----------------------------------------------------
+One RK4 step for every plant (measured 2026-12-18, docs/ARCHITECTURE.md "Performance")
+----------------------------------------------------------------------------------
 :func:`rk4_step` takes the right-hand side as its first argument, ``rk4_step(rhs, t, x, u, params,
-dt, work)``.  A vehicle module writes a two-line cached step ``_step(t, x, u, params, dt, work)`` that
+dt, work)``.  Each vehicle module writes a two-line cached step ``(t, x, u, params, dt, work)`` that
 calls ``rk4_step(<its rhs kernel>, ...)`` and renormalizes the quaternion.  numba types a jitted
 function passed as an argument by its identity, so the call compiles to the same code as a copy of
-the loop written out over that rhs.  ``rk4_step`` is compiled with ``inline="always"``: numba inlines
-it into the caller's IR, so the jitted rhs never has to be passed as a run-time value.  Without the
-inlining numba refuses to cache the caller ("uses dynamic globals": the dispatcher object would be
-embedded as a pointer) and every process would recompile it.  Measured against the specialised
-copies of commit 2827cd4 (docs/ARCHITECTURE.md, "Performance"): the same steps/s and the same
-cold start from a warm cache, so no specialised copies are generated.
+the loop written out over that rhs (same steps/s as the specialised copies of commit 2827cd4, same
+cold start).  ``rk4_step`` is compiled with ``inline="always"``: without IR inlining numba refuses to
+cache the caller ("uses dynamic globals": the jitted rhs would be passed as a run-time object) and
+every process would recompile it.
 
-Cache caveat
-------------
-numba's on-disk cache checks only the source file of the cached function itself, not of the kernels
-it calls or inlines.  The vehicle steps inline :func:`rk4_step` and call the kernels here, so an edit
-of this file alone would leave them running the old code; :func:`_jit` therefore stamps every cached
-kernel with a hash of the contents of *all* kernel source files of the project (see
-:class:`_ProjectCacheLocator`): an edit of any of them recompiles every kernel on the next start.
+The stage updates (``x_s = x + h k`` and the final combination) are macros of
+:data:`RK4_STEP_SOURCE`, expanded twice: as loops written out in :func:`rk4_step` (calling even an
+inlined helper per stage cost 80–150 ns per step, from reference counting of the array arguments, on
+a 600 ns rigid-body step), and as calls of the compiled helpers :func:`rk4_stage` /
+:func:`rk4_combine` in :func:`rk4_step_interpreted` (Python loops over the state would cost ~4 µs per
+step there).  ``test_integrate.py`` checks that both functions are exactly the expansions of that
+one source and give identical numbers.
 """
-import glob
-import hashlib
+import ast
+import inspect
+import linecache
 import math
-import os
-import types
+import re
+import textwrap
 
 import numpy as np
 
-try:  # numba is optional: without it every kernel runs as plain Python.
-    import numba
-    from numba.core import caching as _numba_caching
-    from numba.core.dispatcher import Dispatcher as _Dispatcher
-
-    HAVE_NUMBA = os.environ.get("FLIGHT_SIM_JIT", "1") != "0"
-except ImportError:  # pragma: no cover - depends on the install
-    numba = None
-    _numba_caching = None
-    _Dispatcher = ()
-    HAVE_NUMBA = False
+from flight_sim.jit import HAVE_NUMBA, jit, numba, python_twin  # noqa: F401  (HAVE_NUMBA: the switch)
 
 #: Quaternion norm restoring gain [1/s] (see :mod:`flight_sim.rigid_body`).
 QUAT_NORM_GAIN = 1.0
-
-# ----------------------------------------------------------------------------------------------
-# Compilation, the cache stamp and the Python twins.
-
-#: Package directories whose kernel sources stamp every cached kernel (see the module docstring).
-_PROJECT_ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-_KERNEL_PACKAGES = ("flight_sim", "flight_control")
-_KERNEL_MARK = "jit("
-
-
-def kernel_source_files():
-    """Sorted paths of the project's source files that define compiled kernels (contain ``jit(``).
-
-    Every ``.py`` file under ``flight_sim/`` and ``flight_control/`` (``nodes/`` included, though none
-    defines a kernel today) whose text contains ``jit(``; the set is the same in every process, so
-    every process computes the same cache stamp.
-    """
-    out = []
-    for pkg in _KERNEL_PACKAGES:
-        for path in glob.glob(os.path.join(_PROJECT_ROOT, pkg, "**", "*.py"), recursive=True):
-            try:
-                with open(path, encoding="utf-8") as fh:
-                    if _KERNEL_MARK in fh.read():
-                        out.append(path)
-            except OSError:  # pragma: no cover - a file removed while scanning
-                continue
-    return sorted(out)
-
-
-_STAMP = []
-
-
-def kernel_source_stamp():
-    """SHA-256 over the paths and contents of :func:`kernel_source_files`, computed once per process."""
-    if not _STAMP:
-        digest = hashlib.sha256()
-        for path in kernel_source_files():
-            digest.update(os.path.relpath(path, _PROJECT_ROOT).encode())
-            with open(path, "rb") as fh:
-                digest.update(fh.read())
-        _STAMP.append(digest.digest())
-    return _STAMP[0]
-
-
-if _numba_caching is not None:
-
-    class _ProjectCacheLocator(_numba_caching.InTreeCacheLocator):
-        """numba's in-tree cache locator (``__pycache__`` beside the source), stamped with the
-        contents of every project kernel file instead of the function's own file only.
-
-        numba keeps a cache index per function holding a hash of its source file and discards the
-        index when the hash changes; a kernel that calls (or inlines) kernels of other files would
-        otherwise keep old code after those files change.  Only this project's files use it; with
-        ``NUMBA_CACHE_DIR`` set, numba's own locator (and its per-file stamp) applies.
-        """
-
-        def get_source_stamp(self):
-            return kernel_source_stamp()
-
-        @classmethod
-        def from_function(cls, py_func, py_file):
-            if numba.config.CACHE_DIR:
-                return None
-            path = os.path.abspath(py_file)
-            if not any(path.startswith(os.path.join(_PROJECT_ROOT, pkg) + os.sep)
-                       for pkg in _KERNEL_PACKAGES):
-                return None
-            return super().from_function(py_func, py_file)
-
-    if _ProjectCacheLocator not in _numba_caching.CacheImpl._locator_classes:
-        _numba_caching.CacheImpl._locator_classes.insert(0, _ProjectCacheLocator)
-
-
-def _jit(fn, inline=False):
-    """Compile ``fn`` with numba (deterministic options, cached) when available, else return it.
-
-    ``inline=True`` asks numba to inline ``fn`` into jitted callers at the IR level (needed where a
-    jitted function is passed as an argument, see the module docstring).
-    """
-    if HAVE_NUMBA:
-        return numba.njit(cache=True, fastmath=False, error_model="numpy",
-                          inline="always" if inline else "never")(fn)
-    return fn
-
-
-_TWINS = {}
-
-
-def python_twin(fn):
-    """All-Python twin of the kernel ``fn``: its source, with every compiled kernel it refers to by a
-    global name replaced (recursively) by that kernel's own twin.  ``fn`` itself without numba.
-
-    The physics tests run these twins as the reference the compiled kernels are checked against.
-    Kernels reached through a module attribute (``module.kernel``) are not replaced: kernel sources
-    name the kernels they call directly.
-    """
-    fn = getattr(fn, "py_func", fn)
-    if not HAVE_NUMBA:
-        return fn
-    key = id(fn)
-    if key in _TWINS:
-        return _TWINS[key][1]
-    glb = dict(fn.__globals__)
-    twin = types.FunctionType(fn.__code__, glb, fn.__name__, fn.__defaults__, fn.__closure__)
-    twin.__doc__ = fn.__doc__
-    twin.__qualname__ = fn.__qualname__
-    _TWINS[key] = (fn, twin)  # before recursing: holds fn (stable id) and ends self-reference
-    for name in fn.__code__.co_names:
-        value = glb.get(name)
-        if isinstance(value, _Dispatcher):
-            glb[name] = python_twin(value)
-    return twin
 
 
 # ----------------------------------------------------------------------------------------------
@@ -344,15 +221,15 @@ def add_alpha_dot_py(alpha_dot, fad, mad, mass_kg, inertia_inv, out):
     return out
 
 
-quat_dcm_frd_from_ned = _jit(quat_dcm_frd_from_ned_py, inline=True)
-rotate_frd_from_ned = _jit(rotate_frd_from_ned_py, inline=True)
-rotate_ned_from_frd = _jit(rotate_ned_from_frd_py, inline=True)
-quat_kinematics = _jit(quat_kinematics_py, inline=True)
-ned_to_frd = _jit(ned_to_frd_py)
-normalize_quaternion = _jit(normalize_quaternion_py)
-airspeed_alpha_beta = _jit(airspeed_alpha_beta_py, inline=True)
-alpha_dot_solve = _jit(alpha_dot_solve_py, inline=True)
-add_alpha_dot = _jit(add_alpha_dot_py)
+quat_dcm_frd_from_ned = jit(quat_dcm_frd_from_ned_py, inline=True)
+rotate_frd_from_ned = jit(rotate_frd_from_ned_py, inline=True)
+rotate_ned_from_frd = jit(rotate_ned_from_frd_py, inline=True)
+quat_kinematics = jit(quat_kinematics_py, inline=True)
+ned_to_frd = jit(ned_to_frd_py)
+normalize_quaternion = jit(normalize_quaternion_py)
+airspeed_alpha_beta = jit(airspeed_alpha_beta_py, inline=True)
+alpha_dot_solve = jit(alpha_dot_solve_py, inline=True)
+add_alpha_dot = jit(add_alpha_dot_py)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -418,12 +295,52 @@ def rigid_body_derivatives_py(x, force_frd, moment_frd, mass_kg, inertia, inerti
     return out
 
 
-rigid_body_derivatives = _jit(rigid_body_derivatives_py)
+rigid_body_derivatives = jit(rigid_body_derivatives_py)
 
 
 # ----------------------------------------------------------------------------------------------
 # RK4 (the one copy of the step).
 
+
+#: The one RK4 step.  ``STAGE(xs, x, h, k)`` and ``COMBINE(x, dt, k1, k2, k3, k4)`` are macros,
+#: expanded by :func:`expand_rk4_source` (module docstring: why two expansions).
+RK4_STEP_SOURCE = """\
+def {name}(rhs, t, x, u, params, dt, work):
+    \"\"\"One classical RK4 step of ``x`` in place from t to t + dt [s], ``u`` held; returns ``x``.
+
+    Parameters
+    ----------
+    rhs : callable
+        ``rhs(t, x, u, params, out)`` writing the state derivative into ``out``: a jitted kernel when
+        the step runs compiled (numba specialises the step to it), any callable when it runs as Python.
+    t : float [s];  x : float64 (n,);  u : inputs (any type ``rhs`` takes);  params : ``rhs``'s
+    dt : float [s], > 0 (not checked here: the callers check it once)
+    work : float64 (5, n) array (``rk4_work``) or a tuple of five float64 (n,) arrays
+        Scratch (k1, k2, k3, k4, stage state); nothing is allocated.
+
+    Notes
+    -----
+    x(t + dt) = x + dt/6 (k1 + 2 k2 + 2 k3 + k4), k1 = f(t, x), k2 = f(t + dt/2, x + dt/2 k1),
+    k3 = f(t + dt/2, x + dt/2 k2), k4 = f(t + dt, x + dt k3) (Hairer, Norsett & Wanner, "Solving
+    ODEs I", section II.1).  No post-step: the caller renormalizes the quaternion.
+    Generated from ``flight_sim._kernels.RK4_STEP_SOURCE`` ({flavour}).
+    \"\"\"
+    k1 = work[0]
+    k2 = work[1]
+    k3 = work[2]
+    k4 = work[3]
+    xs = work[4]
+    h2 = 0.5 * dt
+    rhs(t, x, u, params, k1)
+    STAGE(xs, x, h2, k1)
+    rhs(t + h2, xs, u, params, k2)
+    STAGE(xs, x, h2, k2)
+    rhs(t + h2, xs, u, params, k3)
+    STAGE(xs, x, dt, k3)
+    rhs(t + dt, xs, u, params, k4)
+    COMBINE(x, dt, k1, k2, k3, k4)
+    return x
+"""
 
 def rk4_stage_py(xs, x, h, k):
     """RK4 stage state ``xs = x + h k`` in place (element-wise; same rounding as the numpy form)."""
@@ -440,44 +357,66 @@ def rk4_combine_py(x, dt, k1, k2, k3, k4):
     return x
 
 
-rk4_stage = _jit(rk4_stage_py, inline=True)
-rk4_combine = _jit(rk4_combine_py, inline=True)
+rk4_stage = jit(rk4_stage_py)
+rk4_combine = jit(rk4_combine_py)
+
+#: The macros of :data:`RK4_STEP_SOURCE` and the helper whose body (or call) each expands to.
+_RK4_MACROS = {"STAGE": rk4_stage_py, "COMBINE": rk4_combine_py}
+_MACRO_LINE = re.compile(r"^(?P<indent>\s*)(?P<name>STAGE|COMBINE)\((?P<args>[^)]*)\)\s*$")
 
 
-def rk4_step_py(rhs, t, x, u, params, dt, work):
-    """One classical RK4 step of ``x`` in place from t to t + dt [s], ``u`` held; returns ``x``.
+def _helper_body(fn):
+    """(parameter names, body lines) of a helper: its statements without docstring and ``return``."""
+    src = textwrap.dedent(inspect.getsource(fn))
+    node = ast.parse(src).body[0]
+    lines = src.splitlines()
+    stmts = [st for st in node.body
+             if not isinstance(st, ast.Return)
+             and not (isinstance(st, ast.Expr) and isinstance(st.value, ast.Constant))]
+    body = textwrap.dedent("\n".join(lines[stmts[0].lineno - 1:stmts[-1].end_lineno]))
+    return [a.arg for a in node.args.args], body.splitlines()
 
-    Parameters
-    ----------
-    rhs : callable
-        ``rhs(t, x, u, params, out)`` writing ẋ into ``out``: a jitted kernel when this step runs
-        compiled (numba specialises the step to it), any callable when it runs as Python.
-    t : float [s];  x : float64 (n,);  u : inputs (any type ``rhs`` takes);  params : ``rhs``'s
-    dt : float [s], > 0 (not checked here: the callers check it once)
-    work : float64 (5, n) array (:func:`rk4_work`) or a tuple of five float64 (n,) arrays
-        Scratch (k1, k2, k3, k4, stage state); nothing is allocated.
 
-    Notes
-    -----
-    ``x(t + dt) = x + dt/6 (k1 + 2 k2 + 2 k3 + k4)``, k1 = f(t, x), k2 = f(t + dt/2, x + dt/2 k1),
-    k3 = f(t + dt/2, x + dt/2 k2), k4 = f(t + dt, x + dt k3) (Hairer, Nørsett & Wanner, "Solving
-    ODEs I", §II.1).  No post-step: the caller renormalizes the quaternion.
-    """
-    k1 = work[0]
-    k2 = work[1]
-    k3 = work[2]
-    k4 = work[3]
-    xs = work[4]
-    h2 = 0.5 * dt
-    rhs(t, x, u, params, k1)
-    rk4_stage(xs, x, h2, k1)
-    rhs(t + h2, xs, u, params, k2)
-    rk4_stage(xs, x, h2, k2)
-    rhs(t + h2, xs, u, params, k3)
-    rk4_stage(xs, x, dt, k3)
-    rhs(t + dt, xs, u, params, k4)
-    rk4_combine(x, dt, k1, k2, k3, k4)
-    return x
+def expand_rk4_source(flavour, name):
+    """Source text of :data:`RK4_STEP_SOURCE` as the function ``name``, with each macro expanded as
+    the body of its helper written out (``flavour="loops"``) or as a call of the compiled helper
+    (``flavour="calls"``).  Macro arguments replace the helper's parameter names word by word."""
+    lines = []
+    for line in RK4_STEP_SOURCE.format(name=name, flavour=flavour).splitlines():
+        m = _MACRO_LINE.match(line)
+        if m is None:
+            lines.append(line)
+            continue
+        helper = _RK4_MACROS[m.group("name")]
+        indent, args = m.group("indent"), m.group("args")
+        if flavour == "calls":
+            lines.append(f"{indent}{helper.__name__[:-3]}({args})")
+            continue
+        params, body = _helper_body(helper)
+        subst = dict(zip(params, (a.strip() for a in args.split(","))))
+        for ln in body:
+            lines.append(indent + re.sub(r"(?<![.\w])\w+\b", lambda w: subst.get(w.group(0), w.group(0)), ln))
+    return "\n".join(lines) + "\n"
+
+
+def _define(source, filename):
+    """Execute one generated function definition in this module's namespace; returns the function.
+
+    The source is registered with :mod:`linecache` under ``filename`` so tracebacks show it."""
+    linecache.cache[filename] = (len(source), None, source.splitlines(True), filename)
+    namespace = {}
+    exec(compile(source, filename, "exec"), globals(), namespace)  # noqa: S102 - our own template
+    (fn,) = namespace.values()
+    return fn
+
+
+#: The step with its stage loops written out: the Python source of the compiled :func:`rk4_step`.
+rk4_step_py = _define(expand_rk4_source("loops", "rk4_step_py"),
+                      "<flight_sim._kernels rk4_step_py (generated)>")
+#: The step with its stage updates as calls of the compiled helpers, for a Python rhs
+#: (:class:`flight_sim.integrate.RK4`).
+rk4_step_interpreted = _define(expand_rk4_source("calls", "rk4_step_interpreted"),
+                               "<flight_sim._kernels rk4_step_interpreted (generated)>")
 
 
 def rk4_run_py(step, t0, x, u, params, dt, n_steps, work):
@@ -492,9 +431,11 @@ def rk4_run_py(step, t0, x, u, params, dt, n_steps, work):
     return x
 
 
-#: Compiled RK4 step, inlined into each vehicle's cached step (see the module docstring).
-rk4_step = _jit(rk4_step_py, inline=True)
-rk4_run = _jit(rk4_run_py, inline=True)
+#: Compiled RK4 step, inlined into each vehicle's cached step (module docstring); not cached itself
+#: (its source is generated, and only its inlined copies in the callers are ever compiled).
+rk4_step = numba.njit(fastmath=False, error_model="numpy", inline="always")(rk4_step_py) \
+    if HAVE_NUMBA else rk4_step_py
+rk4_run = jit(rk4_run_py, inline=True)
 
 
 def rk4_work(n_states):
@@ -557,7 +498,7 @@ def constant_force_rhs_py(t, x, u, params, out):
     return rigid_body_derivatives(x, force_frd, moment_frd, mass_kg, inertia, inertia_inv, g, out)
 
 
-constant_force_rhs = _jit(constant_force_rhs_py)
+constant_force_rhs = jit(constant_force_rhs_py)
 
 
 def _rk4_constant_force_step_src(t, x, u, params, dt, work):
@@ -573,8 +514,8 @@ def _rk4_constant_force_run_src(t0, x, u, params, dt, n_steps, work):
 
 
 #: Compiled (cached) RK4 step and multi-step run of the constant-force rigid body.
-rk4_constant_force_step = _jit(_rk4_constant_force_step_src)
-rk4_constant_force_run = _jit(_rk4_constant_force_run_src)
+rk4_constant_force_step = jit(_rk4_constant_force_step_src)
+rk4_constant_force_run = jit(_rk4_constant_force_run_src)
 
 #: Pure-Python twins (the reference of the physics tests).
 _constant_force_rhs_reference = python_twin(constant_force_rhs)

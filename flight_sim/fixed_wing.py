@@ -62,6 +62,7 @@ from flight_sim.aero.base import CONTROL_NAMES, CONTROL_UNITS, THROTTLE, AirData
 from flight_sim.atmosphere import us76
 from flight_sim.config import ConfigError
 from flight_sim.integrate import RK4
+from flight_sim.jit import jit
 from flight_sim.constants import G0
 
 #: Atmosphere table: altitude start [m], step [m], number of points.
@@ -273,7 +274,7 @@ def sd_plant_rhs_py(t, x, u, params, out):
 
 
 #: Compiled kernel (numba, cached) — the same function when numba is absent or FLIGHT_SIM_JIT=0.
-sd_plant_rhs = _kernels._jit(sd_plant_rhs_py)
+sd_plant_rhs = jit(sd_plant_rhs_py)
 
 
 def _sd_rk4_step_src(t, x, u, params, dt, work):
@@ -290,8 +291,8 @@ def _sd_rk4_run_src(t0, x, u, params, dt, n_steps, work):
     return rk4_run(sd_rk4_step, t0, x, u, params, dt, n_steps, work)
 
 
-sd_rk4_step = _kernels._jit(_sd_rk4_step_src)
-sd_rk4_run = _kernels._jit(_sd_rk4_run_src)
+sd_rk4_step = jit(_sd_rk4_step_src)
+sd_rk4_run = jit(_sd_rk4_run_src)
 #: Pure-Python twin of :func:`sd_rk4_step` (``_kernels.python_twin``; the reference of the tests).
 sd_rk4_step_py = _kernels.python_twin(sd_rk4_step)
 

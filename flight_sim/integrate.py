@@ -4,7 +4,7 @@ The right-hand side has the signature ``f(t, x, u, out) -> out``: it writes ẋ 
 (shape of x) and returns it.  :class:`RK4` keeps its stage buffers, so a step allocates no arrays
 of its own (the right-hand side may still allocate inside).
 
-:class:`RK4` runs the project's one RK4 step, :func:`flight_sim._kernels.rk4_step`, as Python (its
+:class:`RK4` runs the project's one RK4 step, :func:`flight_sim._kernels.rk4_step` in its interpreted form (its
 stage updates compiled when numba is available); the plants' compiled whole steps run the same
 function compiled over their kernel right-hand sides.  :func:`make_kernel_step` builds such a step
 for a kernel ``rhs(t, x, u, params, out)`` given at run time.
@@ -39,8 +39,8 @@ class RK4:
         self.post_step = post_step
         #: Stage buffers (k1, k2, k3, k4, stage state): the same arrays at every step.
         self._work = tuple(np.empty(self.n) for _ in range(5))
-        #: The RK4 step (Python source of the shared kernel; its stage updates are compiled).
-        self._step = _kernels.rk4_step_py
+        #: The RK4 step (the shared step in its interpreted form: stage updates compiled).
+        self._step = _kernels.rk4_step_interpreted
 
         def rhs_kernel(t, x, u, params, out):
             return rhs(t, x, u, out)

@@ -59,11 +59,10 @@ from flight_sim._kernels import (normalize_quaternion, quat_dcm_frd_from_ned, qu
 from flight_sim.config import ConfigError
 from flight_sim.constants import G0
 from flight_sim.integrate import RK4
+from flight_sim.jit import jit  # also the compiler flight_control.quadrotor imports from here
 
-#: True when the kernels below are numba-compiled (one switch for the project: :mod:`flight_sim._kernels`).
+#: True when the kernels below are numba-compiled (one switch for the project: :mod:`flight_sim.jit`).
 HAVE_NUMBA = _kernels.HAVE_NUMBA
-#: Compile a kernel with the project's deterministic numba options (:func:`flight_sim._kernels._jit`).
-jit = _kernels._jit
 
 N_ROTORS = 4
 STATE_NAMES = rigid_body.STATE_NAMES + tuple(f"omega_rotor_{i}" for i in range(N_ROTORS))

@@ -50,7 +50,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-from flight_sim import _kernels
+from flight_sim.jit import jit
 from flight_sim.aero.base import AILERON, ELEVATOR, RUDDER
 
 # Index layout of the flat coefficient array used by the compiled right-hand side.
@@ -219,9 +219,9 @@ def sd_forces_moments_py(alpha, beta, v, qbar, mach, p, q, r, de, da, dr, c, out
     return out
 
 
-#: Compiled twin of :func:`sd_forces_moments_py` (numba via :mod:`flight_sim._kernels`; the same
+#: Compiled twin of :func:`sd_forces_moments_py` (numba via :func:`flight_sim.jit.jit`; the same
 #: function when numba is absent or ``FLIGHT_SIM_JIT=0``).
-sd_forces_moments = _kernels._jit(sd_forces_moments_py)
+sd_forces_moments = jit(sd_forces_moments_py)
 
 
 def from_etkin_derivatives(*, s_ref_m2, cbar_m, span_m, mach_ref, cl0, cd0, cx_u, cx_alpha, cz_u,
