@@ -42,7 +42,7 @@ step there).  ``test_integrate.py`` checks that both functions are exactly the e
 one source and give identical numbers.
 """
 import ast
-import inspect
+import functools
 import linecache
 import math
 import re
@@ -365,18 +365,28 @@ _RK4_MACROS = {"STAGE": rk4_stage_py, "COMBINE": rk4_combine_py}
 _MACRO_LINE = re.compile(r"^(?P<indent>\s*)(?P<name>STAGE|COMBINE)\((?P<args>[^)]*)\)\s*$")
 
 
+@functools.lru_cache(maxsize=None)
+def _module_syntax():
+    """(source text, syntax tree) of this file, parsed once."""
+    with open(__file__, encoding="utf-8") as fh:
+        src = fh.read()
+    return src, ast.parse(src)
+
+
+@functools.lru_cache(maxsize=None)
 def _helper_body(fn):
-    """(parameter names, body lines) of a helper: its statements without docstring and ``return``."""
-    src = textwrap.dedent(inspect.getsource(fn))
-    node = ast.parse(src).body[0]
-    lines = src.splitlines()
+    """(parameter names, body lines) of a helper of this module: its statements without docstring
+    and ``return``, read from this file's syntax tree (no tokenizer: this runs at every import)."""
+    src, tree = _module_syntax()
+    node = next(n for n in tree.body if isinstance(n, ast.FunctionDef) and n.name == fn.__name__)
     stmts = [st for st in node.body
              if not isinstance(st, ast.Return)
              and not (isinstance(st, ast.Expr) and isinstance(st.value, ast.Constant))]
-    body = textwrap.dedent("\n".join(lines[stmts[0].lineno - 1:stmts[-1].end_lineno]))
-    return [a.arg for a in node.args.args], body.splitlines()
+    lines = src.splitlines()[stmts[0].lineno - 1:stmts[-1].end_lineno]
+    return [a.arg for a in node.args.args], textwrap.dedent("\n".join(lines)).splitlines()
 
 
+@functools.lru_cache(maxsize=None)
 def expand_rk4_source(flavour, name):
     """Source text of :data:`RK4_STEP_SOURCE` as the function ``name``, with each macro expanded as
     the body of its helper written out (``flavour="loops"``) or as a call of the compiled helper
