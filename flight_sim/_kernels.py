@@ -15,31 +15,33 @@ What lives here (each written once, as plain Python on floats and float64 arrays
 * :func:`rigid_body_derivatives`: the 6-DOF equations of motion (seed 001);
 * :func:`rk4_step` / :func:`rk4_run`: the classical RK4 step of a kernel right-hand side, used by
   every compiled plant step, and its interpreted form :func:`rk4_step_interpreted` that
-  :class:`flight_sim.integrate.RK4` runs; both are generated from one source, :data:`RK4_STEP_SOURCE`.
+  :class:`flight_sim.integrate.RK4` runs; both are generated from one source,
+  :data:`RK4_STEP_SOURCE`.
 
-Each kernel exists twice: ``<name>_py`` is the plain Python function and ``<name>`` the same function
-compiled by :func:`flight_sim.jit.jit` (numba, cached; the function itself when numba is absent or
-``FLIGHT_SIM_JIT=0``).  A ``<name>_py`` that calls other kernels calls their compiled form when numba is
-on; :func:`flight_sim.jit.python_twin` gives the all-Python twin the physics tests use as reference.
+Each kernel exists twice: ``<name>_py`` is the plain Python function and ``<name>`` the same
+function compiled by :func:`flight_sim.jit.jit` (numba, cached; the function itself when numba is
+absent or ``FLIGHT_SIM_JIT=0``).  A ``<name>_py`` that calls other kernels calls their compiled
+form when numba is on; :func:`flight_sim.jit.python_twin` gives the all-Python twin the physics
+tests use as reference.
 
 One RK4 step for every plant (measured 2026-12-18, docs/ARCHITECTURE.md "Performance")
 ----------------------------------------------------------------------------------
 :func:`rk4_step` takes the right-hand side as its first argument, ``rk4_step(rhs, t, x, u, params,
-dt, work)``.  Each vehicle module writes a two-line cached step ``(t, x, u, params, dt, work)`` that
-calls ``rk4_step(<its rhs kernel>, ...)`` and renormalizes the quaternion.  numba types a jitted
-function passed as an argument by its identity, so the call compiles to the same code as a copy of
-the loop written out over that rhs (same steps/s as the specialised copies of commit 2827cd4, same
-cold start).  ``rk4_step`` is compiled with ``inline="always"``: without IR inlining numba refuses to
-cache the caller ("uses dynamic globals": the jitted rhs would be passed as a run-time object) and
-every process would recompile it.
+dt, work)``.  Each vehicle module writes a two-line cached step ``(t, x, u, params, dt, work)``
+that calls ``rk4_step(<its rhs kernel>, ...)`` and renormalizes the quaternion.  numba types a
+jitted function passed as an argument by its identity, so the call compiles to the same code as a
+copy of the loop written out over that rhs (same steps/s as the specialised copies of commit
+2827cd4, same cold start).  ``rk4_step`` is compiled with ``inline="always"``: without IR inlining
+numba refuses to cache the caller ("uses dynamic globals": the jitted rhs would be passed as a
+run-time object) and every process would recompile it.
 
 The stage updates (``x_s = x + h k`` and the final combination) are macros of
 :data:`RK4_STEP_SOURCE`, expanded twice: as loops written out in :func:`rk4_step` (calling even an
-inlined helper per stage cost 80–150 ns per step, from reference counting of the array arguments, on
-a 600 ns rigid-body step), and as calls of the compiled helpers :func:`rk4_stage` /
-:func:`rk4_combine` in :func:`rk4_step_interpreted` (Python loops over the state would cost ~4 µs per
-step there).  ``test_integrate.py`` checks that both functions are exactly the expansions of that
-one source and give identical numbers.
+inlined helper per stage cost 80–150 ns per step, from reference counting of the array arguments,
+on a 600 ns rigid-body step), and as calls of the compiled helpers :func:`rk4_stage` /
+:func:`rk4_combine` in :func:`rk4_step_interpreted` (Python loops over the state would cost ~4 µs
+per step there).  ``test_kernels.py`` checks that both functions are exactly the expansions of
+that one source and give identical numbers.
 """
 import ast
 import functools
@@ -50,7 +52,8 @@ import textwrap
 
 import numpy as np
 
-from flight_sim.jit import HAVE_NUMBA, jit, numba, python_twin  # noqa: F401  (HAVE_NUMBA: the switch)
+# HAVE_NUMBA: the switch, read by the tests and vehicle modules from here too.
+from flight_sim.jit import HAVE_NUMBA, jit, numba, python_twin  # noqa: F401
 
 #: Quaternion norm restoring gain [1/s] (see :mod:`flight_sim.rigid_body`).
 QUAT_NORM_GAIN = 1.0
@@ -72,9 +75,9 @@ def quat_dcm_frd_from_ned_py(q0, q1, q2, q3):
     Returns
     -------
     tuple of 9 floats
-        ``(r11, r12, r13, r21, r22, r23, r31, r32, r33)``, R_E^B row by row; R_B^E is its transpose.
-        The standard quaternion rotation matrix (e.g. Stevens, Lewis & Johnson, "Aircraft Control
-        and Simulation", 3rd ed., eq. 1.8-16), transposed to map NED to FRD.
+        ``(r11, r12, r13, r21, r22, r23, r31, r32, r33)``, R_E^B row by row; R_B^E is its
+        transpose.  Seed 001's R_E^B = R1(φ) R2(θ) R3(ψ) written with the quaternion of those
+        angles (``test_frames.py`` checks the two against each other to 1e-14).
     """
     r11 = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
     r12 = 2.0 * (q1 * q2 + q0 * q3)
@@ -104,15 +107,17 @@ def rotate_ned_from_frd_py(r, v_x, v_y, v_z):
 
 def ned_to_frd_py(x, v_n, v_e, v_d):
     """FRD components (x, y, z) of the NED vector (v_n, v_e, v_d), rotated by R_E^B of the attitude
-    quaternion ``x[3:7]`` of state ``x``.  Used for the wind in body axes (v_air = v_frd − R_E^B w_ned)."""
+    quaternion ``x[3:7]`` of state ``x``.  Used for the wind in body axes (v_air = v_frd − R_E^B
+    w_ned)."""
     return rotate_frd_from_ned(quat_dcm_frd_from_ned(x[3], x[4], x[5], x[6]), v_n, v_e, v_d)
 
 
 def quat_kinematics_py(q0, q1, q2, q3, p, q, r):
     """q̇ = ½ q ⊗ [0, ω] + k (1 − |q|²) q of the attitude quaternion [w, x, y, z] (FRD from NED).
 
-    ``p, q, r``: body rates [rad/s] (FRD); k = :data:`QUAT_NORM_GAIN` [1/s], the norm restoring term
-    that keeps |q| = 1 against round-off (:mod:`flight_sim.rigid_body`).  Returns the 4 rates [1/s].
+    ``p, q, r``: body rates [rad/s] (FRD); k = :data:`QUAT_NORM_GAIN` [1/s], the norm restoring
+    term that keeps |q| = 1 against round-off (:mod:`flight_sim.rigid_body`).  Returns the 4 rates
+    [1/s].
     """
     k = QUAT_NORM_GAIN * (1.0 - (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3))
     return (0.5 * (-p * q1 - q * q2 - r * q3) + k * q0, 0.5 * (p * q0 + r * q2 - q * q3) + k * q1,
@@ -120,7 +125,8 @@ def quat_kinematics_py(q0, q1, q2, q3, p, q, r):
 
 
 def normalize_quaternion_py(x):
-    """Divide ``x[3:7]`` (the attitude quaternion of state ``x``) by its norm, in place; returns ``x``."""
+    """Divide ``x[3:7]`` (the attitude quaternion of state ``x``) by its norm, in place; returns
+    ``x``."""
     n = math.sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6])
     x[3] /= n
     x[4] /= n
@@ -134,7 +140,8 @@ def normalize_quaternion_py(x):
 
 
 def airspeed_alpha_beta_py(u_a, v_a, w_a):
-    """Airspeed V_a [m/s], angle of attack α [rad] and sideslip β [rad] of an air-relative velocity.
+    """Airspeed V_a [m/s], angle of attack α [rad] and sideslip β [rad] of an air-relative
+    velocity.
 
     Parameters
     ----------
@@ -191,9 +198,9 @@ def alpha_dot_solve_py(u_a, w_a, wind_x, wind_y, wind_z, p, q, r, udot0, wdot0, 
     Returns
     -------
     float
-        α̇ solving ``α̇ (1 − (u_a F_α̇,z − w_a F_α̇,x) / (m (u_a² + w_a²))) = (u_a ẇ_a0 − w_a u̇_a0)
-        / (u_a² + w_a²)`` with ``v̇_a = v̇ + ω × (R w_ned)``.  Linearized at w = 0 this is Etkin's
-        ``(m − Z_ẇ) ẇ = …`` (eq. 4.9,18).
+        α̇ solving ``α̇ (1 − (u_a F_α̇,z − w_a F_α̇,x) / (m (u_a² + w_a²))) = (u_a ẇ_a0 − w_a
+        u̇_a0) / (u_a² + w_a²)`` with ``v̇_a = v̇ + ω × (R w_ned)``.  Linearized at w = 0 this is
+        Etkin's ``(m − Z_ẇ) ẇ = …`` (eq. 4.9,18).
     """
     vuw2 = u_a * u_a + w_a * w_a
     uda0 = udot0 + (q * wind_z - r * wind_y)
@@ -311,8 +318,9 @@ def {name}(rhs, t, x, u, params, dt, work):
     Parameters
     ----------
     rhs : callable
-        ``rhs(t, x, u, params, out)`` writing the state derivative into ``out``: a jitted kernel when
-        the step runs compiled (numba specialises the step to it), any callable when it runs as Python.
+        ``rhs(t, x, u, params, out)`` writing the state derivative into ``out``: a jitted kernel
+        when the step runs compiled (numba specialises the step to it), any callable when it runs
+        as Python.
     t : float [s];  x : float64 (n,);  u : inputs (any type ``rhs`` takes);  params : ``rhs``'s
     dt : float [s], > 0 (not checked here: the callers check it once)
     work : float64 (5, n) array (``rk4_work``) or a tuple of five float64 (n,) arrays
@@ -343,7 +351,8 @@ def {name}(rhs, t, x, u, params, dt, work):
 """
 
 def rk4_stage_py(xs, x, h, k):
-    """RK4 stage state ``xs = x + h k`` in place (element-wise; same rounding as the numpy form)."""
+    """RK4 stage state ``xs = x + h k`` in place (element-wise; same rounding as the numpy
+    form)."""
     for i in range(x.shape[0]):
         xs[i] = x[i] + h * k[i]
     return xs
@@ -362,6 +371,7 @@ rk4_combine = jit(rk4_combine_py)
 
 #: The macros of :data:`RK4_STEP_SOURCE` and the helper whose body (or call) each expands to.
 _RK4_MACROS = {"STAGE": rk4_stage_py, "COMBINE": rk4_combine_py}
+_WORD = re.compile(r"(?<![.\w])\w+\b")  # a name, not an attribute
 _MACRO_LINE = re.compile(r"^(?P<indent>\s*)(?P<name>STAGE|COMBINE)\((?P<args>[^)]*)\)\s*$")
 
 
@@ -405,7 +415,7 @@ def expand_rk4_source(flavour, name):
         params, body = _helper_body(helper)
         subst = dict(zip(params, (a.strip() for a in args.split(","))))
         for ln in body:
-            lines.append(indent + re.sub(r"(?<![.\w])\w+\b", lambda w: subst.get(w.group(0), w.group(0)), ln))
+            lines.append(indent + _WORD.sub(lambda w: subst.get(w.group(0), w.group(0)), ln))
     return "\n".join(lines) + "\n"
 
 
@@ -430,7 +440,8 @@ rk4_step_interpreted = _define(expand_rk4_source("calls", "rk4_step_interpreted"
 
 
 def rk4_run_py(step, t0, x, u, params, dt, n_steps, work):
-    """``n_steps`` calls ``step(t, x, u, params, dt, work)`` from t0 [s] (t advanced by dt); returns x.
+    """``n_steps`` calls ``step(t, x, u, params, dt, work)`` from t0 [s] (t advanced by dt);
+    returns x.
 
     ``step`` is a vehicle's whole step (RK4 + renormalization), compiled or not.
     """
@@ -454,7 +465,8 @@ def rk4_work(n_states):
 
 
 def make_rk4_step(rhs, compiled=None):
-    """RK4 step ``step(t, x, u, params, dt, work) -> x`` (+ quaternion renormalization) over ``rhs``.
+    """RK4 step ``step(t, x, u, params, dt, work) -> x`` (+ quaternion renormalization) over
+    ``rhs``.
 
     For a kernel right-hand side built at run time (tests, experiments).  The plants' steps are
     module-level functions instead, because this closure cannot be cached: compiled, it recompiles
@@ -463,9 +475,11 @@ def make_rk4_step(rhs, compiled=None):
     Parameters
     ----------
     rhs : callable
-        ``rhs(t, x, u, params, out)`` writing ẋ into ``out``; a numba dispatcher for a compiled step.
+        ``rhs(t, x, u, params, out)`` writing ẋ into ``out``; a numba dispatcher for a compiled
+        step.
     compiled : bool, optional
-        Compile the step (default: when numba is available).  A pure-Python ``rhs`` needs ``False``.
+        Compile the step (default: when numba is available).  A pure-Python ``rhs`` needs
+        ``False``.
 
     Returns
     -------
@@ -512,14 +526,16 @@ constant_force_rhs = jit(constant_force_rhs_py)
 
 
 def _rk4_constant_force_step_src(t, x, u, params, dt, work):
-    """RK4 step (:func:`rk4_step`) of the constant-force rigid body, then renormalization; x in place."""
+    """RK4 step (:func:`rk4_step`) of the constant-force rigid body, then renormalization; x in
+    place."""
     rk4_step(constant_force_rhs, t, x, u, params, dt, work)
     normalize_quaternion(x)
     return x
 
 
 def _rk4_constant_force_run_src(t0, x, u, params, dt, n_steps, work):
-    """``n_steps`` RK4 steps of the constant-force rigid body from t0 [s]; x in place; returns x."""
+    """``n_steps`` RK4 steps of the constant-force rigid body from t0 [s]; x in place; returns
+    x."""
     return rk4_run(rk4_constant_force_step, t0, x, u, params, dt, n_steps, work)
 
 

@@ -43,8 +43,12 @@ range the model is extrapolated *and reported*, never silently.
 Speed
 -----
 For the stability-derivative model with the throttle thrust model the right-hand side is one scalar
-kernel (:func:`sd_plant_rhs_py`) over float64 arrays, compiled with numba through
-:mod:`flight_sim._kernels` when numba is installed; other aero models go through a Python path.
+kernel (:func:`sd_plant_rhs_py`) over float64 arrays, compiled with numba (:func:`flight_sim.jit.jit`)
+when numba is installed, and a step is one compiled call of the shared RK4 step
+(:func:`flight_sim._kernels.rk4_step`) over it; other aero models go through a Python path
+(:class:`flight_sim.integrate.RK4`).  Both paths take air data, the wind rotation and the α̇ solve
+from the same routines of :mod:`flight_sim._kernels` (``airspeed_alpha_beta``,
+``quat_dcm_frd_from_ned``, ``alpha_dot_solve``, ``add_alpha_dot``).
 """
 import math
 from dataclasses import dataclass

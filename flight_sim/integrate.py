@@ -4,15 +4,16 @@ The right-hand side has the signature ``f(t, x, u, out) -> out``: it writes ẋ 
 (shape of x) and returns it.  :class:`RK4` keeps its stage buffers, so a step allocates no arrays
 of its own (the right-hand side may still allocate inside).
 
-:class:`RK4` runs the project's one RK4 step, :func:`flight_sim._kernels.rk4_step` in its interpreted form (its
-stage updates compiled when numba is available); the plants' compiled whole steps run the same
-function compiled over their kernel right-hand sides.  :func:`make_kernel_step` builds such a step
-for a kernel ``rhs(t, x, u, params, out)`` given at run time.
+:class:`RK4` runs the project's one RK4 step, :func:`flight_sim._kernels.rk4_step` in its
+interpreted form (its stage updates compiled when numba is available); the plants' compiled whole
+steps run the same function compiled over their kernel right-hand sides.  :func:`make_kernel_step`
+builds such a step for a kernel ``rhs(t, x, u, params, out)`` given at run time.
 """
 import numpy as np
 
 from flight_sim import _kernels
-from flight_sim._kernels import make_rk4_step as make_kernel_step, rk4_work  # noqa: F401  (re-export)
+# make_kernel_step, rk4_work: part of this module's API (the kernel-step factory and its scratch).
+from flight_sim._kernels import make_rk4_step as make_kernel_step, rk4_work  # noqa: F401
 
 
 class RK4:
@@ -48,7 +49,8 @@ class RK4:
         self._rhs_kernel = rhs_kernel
 
     def step(self, t, x, u, dt):
-        """Advance ``x`` (float64 ndarray (n_states,)) in place from t to t + dt [s]; returns ``x``.
+        """Advance ``x`` (float64 ndarray (n_states,)) in place from t to t + dt [s]; returns
+        ``x``.
 
         ``u`` is held constant over the step (zero-order hold).  ``dt`` must be > 0.
         """

@@ -3,18 +3,20 @@ the cache stamp that covers every kernel source file.
 
 * :func:`jit` compiles a plain-Python kernel with ``numba.njit(cache=True)`` (no ``fastmath``, no
   parallelism: the same results run after run) when numba is installed and the environment variable
-  ``FLIGHT_SIM_JIT`` is not ``"0"``; otherwise it returns the function unchanged (:data:`HAVE_NUMBA`).
-* :func:`python_twin` gives the all-Python twin of a kernel (every compiled kernel it calls replaced by
-  its Python source), the reference the physics tests check the compiled kernels against.
+  ``FLIGHT_SIM_JIT`` is not ``"0"``; otherwise it returns the function unchanged
+  (:data:`HAVE_NUMBA`).
+* :func:`python_twin` gives the all-Python twin of a kernel (every compiled kernel it calls
+  replaced by its Python source), the reference the physics tests check the compiled kernels
+  against.
 
 Cache stamp
 -----------
-numba's on-disk cache checks only the source file of the cached function itself, not of the kernels it
-calls or inlines (the vehicle steps inline :func:`flight_sim._kernels.rk4_step` and call the kernels of
-``_kernels``), so an edit of a called kernel alone would leave its callers running the old code.  This
-module therefore stamps every cached kernel of the project with one hash of the contents of *all*
-kernel source files (:class:`_ProjectCacheLocator`): an edit of any of them recompiles every kernel on
-the next start (a few seconds, once).
+numba's on-disk cache checks only the source file of the cached function itself, not of the kernels
+it calls or inlines (the vehicle steps inline :func:`flight_sim._kernels.rk4_step` and call the
+kernels of ``_kernels``), so an edit of a called kernel alone would leave its callers running the
+old code.  This module therefore stamps every cached kernel of the project with one hash of the
+contents of *all* kernel source files (:class:`_ProjectCacheLocator`): an edit of any of them
+recompiles every kernel on the next start (a few seconds, once).
 """
 import glob
 import hashlib
@@ -42,9 +44,9 @@ _KERNEL_MARK = "jit("
 def kernel_source_files():
     """Sorted paths of the project's source files that define compiled kernels (contain ``jit(``).
 
-    Every ``.py`` file under ``flight_sim/`` and ``flight_control/`` (``nodes/`` included, though none
-    defines a kernel today) whose text contains ``jit(``; the set is the same in every process, so
-    every process computes the same cache stamp.
+    Every ``.py`` file under ``flight_sim/`` and ``flight_control/`` (``nodes/`` included, though
+    none defines a kernel today) whose text contains ``jit(``; the set is the same in every
+    process, so every process computes the same cache stamp.
     """
     out = []
     for pkg in _KERNEL_PACKAGES:
@@ -62,7 +64,8 @@ _STAMP = []
 
 
 def kernel_source_stamp():
-    """SHA-256 over the paths and contents of :func:`kernel_source_files`, computed once per process."""
+    """SHA-256 over the paths and contents of :func:`kernel_source_files`, computed once per
+    process."""
     if not _STAMP:
         digest = hashlib.sha256()
         for path in kernel_source_files():
@@ -118,8 +121,8 @@ _TWINS = {}
 
 
 def python_twin(fn):
-    """All-Python twin of the kernel ``fn``: its source, with every compiled kernel it refers to by a
-    global name replaced (recursively) by that kernel's own twin.  ``fn`` itself without numba.
+    """All-Python twin of the kernel ``fn``: its source, with every compiled kernel it refers to by
+    a global name replaced (recursively) by that kernel's own twin.  ``fn`` itself without numba.
 
     The physics tests run these twins as the reference the compiled kernels are checked against.
     Kernels reached through a module attribute (``module.kernel``) are not replaced: kernel sources

@@ -38,7 +38,6 @@ installed (its pure-Python source, :func:`derivatives_reference`, is what the ph
 Inertia sign convention: products of inertia are I_xz = ∫ x z dm (Etkin's and Beard & McLain's); the
 tensor is J = [[I_x, −I_xy, −I_xz], [−I_xy, I_y, −I_yz], [−I_xz, −I_yz, I_z]].
 """
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -209,9 +208,7 @@ def normalize_quaternion(x):
     """Renormalize the quaternion ``x[3:7]`` of state ``x`` in place (after each integration step)."""
     if type(x) is np.ndarray and x.dtype == np.float64:
         return _kernels.normalize_quaternion(x)
-    q = x[QUAT]
-    q /= math.sqrt(float(q @ q))
-    return x
+    return _kernels.normalize_quaternion_py(x)
 
 
 @dataclass(frozen=True)

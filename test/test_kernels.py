@@ -1,7 +1,7 @@
-"""One copy of each piece of physics (issue 12): the RK4 step and its generated forms, the quaternion
-DCM, air data and the α̇ solve live once in ``flight_sim._kernels``; the compiled plant steps are that
-one RK4 step specialised by numba; the Python twins are all-Python; the numba cache is stamped with
-every kernel source file.
+"""One copy of each piece of physics (issue 12): the RK4 step and its generated forms, the
+quaternion DCM, air data and the α̇ solve live once in ``flight_sim._kernels``; the compiled plant
+steps are that one RK4 step specialised by numba; the Python twins are all-Python; the numba cache
+is stamped with every kernel source file.
 """
 import ast
 import math
@@ -27,11 +27,12 @@ def _x0():
     return x
 
 
-# ---------------------------------------------------------------------------------------------- RK4
+# -------------------------------------------------------------------------------------------- RK4
 @pytest.mark.parametrize("fn, flavour", [(_kernels.rk4_step_py, "loops"),
                                          (_kernels.rk4_step_interpreted, "calls")])
 def test_rk4_step_forms_are_the_expansions_of_the_one_source(fn, flavour):
-    """Both forms of the step are exactly RK4_STEP_SOURCE with its macros expanded (same bytecode)."""
+    """Both forms of the step are exactly RK4_STEP_SOURCE with its macros expanded (same
+    bytecode)."""
     namespace = {}
     exec(compile(_kernels.expand_rk4_source(flavour, fn.__name__), "<test>", "exec"),
          vars(_kernels), namespace)
@@ -42,7 +43,8 @@ def test_rk4_step_forms_are_the_expansions_of_the_one_source(fn, flavour):
 
 
 def test_rk4_macros_expand_to_the_helpers():
-    """The loops written out in the compiled step are the bodies of rk4_stage_py / rk4_combine_py."""
+    """The loops written out in the compiled step are the bodies of rk4_stage_py /
+    rk4_combine_py."""
     src = _kernels.expand_rk4_source("loops", "s")
     assert "xs[i] = x[i] + h2 * k1[i]" in src and "xs[i] = x[i] + dt * k3[i]" in src
     assert "x[i] += c * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i])" in src
@@ -93,7 +95,7 @@ def test_python_twins_call_no_compiled_kernel():
         walk(twin, set())
 
 
-# ------------------------------------------------------------------------------- attitude, air data
+# ----------------------------------------------------------------------------- attitude, air data
 def test_dcm_is_the_one_routine_everywhere():
     rng = np.random.default_rng(11)
     for _ in range(20):
@@ -103,7 +105,8 @@ def test_dcm_is_the_one_routine_everywhere():
         assert np.array_equal(r, np.array(_kernels.quat_dcm_frd_from_ned_py(*q)).reshape(3, 3))
         np.testing.assert_allclose(r @ r.T, np.eye(3), atol=1e-15)
         v = rng.normal(size=3)
-        np.testing.assert_allclose(_kernels.rotate_frd_from_ned(tuple(r.ravel()), *v), r @ v, rtol=1e-14, atol=1e-15)
+        np.testing.assert_allclose(_kernels.rotate_frd_from_ned(tuple(r.ravel()), *v), r @ v,
+                                   rtol=1e-14, atol=1e-15)
         np.testing.assert_allclose(_kernels.rotate_ned_from_frd(tuple(r.ravel()), *v), r.T @ v,
                                    rtol=1e-14, atol=1e-15)
         assert np.allclose(rigid_body.gravity_frd(q, 9.8), r[:, 2] * 9.8, rtol=1e-15)
@@ -137,15 +140,17 @@ def test_alpha_dot_of_python_path_equals_kernel():
     assert abs(alpha_dot) > 1e-3  # the α̇ terms are exercised
 
 
-# ------------------------------------------------------------------------------------ one copy only
+# ---------------------------------------------------------------------------------- one copy only
 #: Sites outside this branch's files that still write a copy out; each names the routine to call.
 #: (Removed once the owner's change is merged: see the issue-12 integration notes.)
 KNOWN_COPIES = {
-    "flight_sim/simulation.py": "flight_outputs: _kernels.quat_dcm_frd_from_ned_py, airspeed_alpha_beta_py",
+    "flight_sim/simulation.py":
+        "flight_outputs: _kernels.quat_dcm_frd_from_ned_py, airspeed_alpha_beta_py",
     "flight_control/quadrotor.py": "attitude_and_ned_velocity_py: _kernels.quat_dcm_frd_from_ned",
 }
 COPY_PATTERNS = {
-    "quaternion DCM diagonal": re.compile(r"(\w+) \* \1 \+ (\w+) \* \2 - (\w+) \* \3 - (\w+) \* \4"),
+    "quaternion DCM diagonal":
+        re.compile(r"(\w+) \* \1 \+ (\w+) \* \2 - (\w+) \* \3 - (\w+) \* \4"),
     "RK4 combination": re.compile(r"2\.0 \* \(k2|k2 \+= k3"),
     "angle of attack": re.compile(r"atan2\(\s*w_?a\w*,\s*u_?a"),
 }
@@ -168,7 +173,8 @@ def _code_lines(rel):
 def test_physics_is_written_once():
     sources = sorted(os.path.relpath(os.path.join(d, f), ROOT)
                      for pkg in ("flight_sim", "flight_control")
-                     for d, _, files in os.walk(os.path.join(ROOT, pkg)) for f in files if f.endswith(".py"))
+                     for d, _, files in os.walk(os.path.join(ROOT, pkg))
+                     for f in files if f.endswith(".py"))
     found = [f"{rel}:{lineno}: {what}: {code.strip()}"
              for rel in sources if rel != "flight_sim/_kernels.py" and rel not in KNOWN_COPIES
              for lineno, code in _code_lines(rel)
@@ -176,11 +182,12 @@ def test_physics_is_written_once():
     assert not found, "physics written out again (call flight_sim._kernels):\n" + "\n".join(found)
 
 
-# ------------------------------------------------------------------------------------- cache stamp
+# ------------------------------------------------------------------------------------ cache stamp
 def test_cache_stamp_covers_every_kernel_source():
     files = {os.path.relpath(p, ROOT) for p in jit.kernel_source_files()}
     assert {"flight_sim/_kernels.py", "flight_sim/fixed_wing.py", "flight_sim/quadrotor.py",
-            "flight_sim/aero/stability_derivative_model.py", "flight_control/quadrotor.py"} <= files
+            "flight_sim/aero/stability_derivative_model.py",
+            "flight_control/quadrotor.py"} <= files
     assert len(jit.kernel_source_stamp()) == 32  # SHA-256
     if not jit.HAVE_NUMBA or os.environ.get("NUMBA_CACHE_DIR"):
         pytest.skip("numba off or NUMBA_CACHE_DIR set: numba's own locator applies")
