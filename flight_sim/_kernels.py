@@ -309,8 +309,9 @@ rigid_body_derivatives = jit(rigid_body_derivatives_py)
 # RK4 (the one copy of the step).
 
 
-#: The one RK4 step.  ``STAGE(xs, x, h, k)`` and ``COMBINE(x, dt, k1, k2, k3, k4)`` are macros,
-#: expanded by :func:`expand_rk4_source` (module docstring: why two expansions).
+#: The one RK4 step.  ``STAGE(xs, x, h, k)``, ``COMBINE(x, dt, k1, k2, k3, k4)`` and
+#: ``RHS(t, x, u, params, out)`` are macros, expanded by :func:`expand_rk4_source` (module
+#: docstring: why two expansions).
 RK4_STEP_SOURCE = """\
 def {name}(rhs, t, x, u, params, dt, work):
     \"\"\"One classical RK4 step of ``x`` in place from t to t + dt [s], ``u`` held; returns ``x``.
@@ -318,9 +319,7 @@ def {name}(rhs, t, x, u, params, dt, work):
     Parameters
     ----------
     rhs : callable
-        ``rhs(t, x, u, params, out)`` writing the state derivative into ``out``: a jitted kernel
-        when the step runs compiled (numba specialises the step to it), any callable when it runs
-        as Python.
+        {rhs_doc}
     t : float [s];  x : float64 (n,);  u : inputs (any type ``rhs`` takes);  params : ``rhs``'s
     dt : float [s], > 0 (not checked here: the callers check it once)
     work : float64 (5, n) array (``rk4_work``) or a tuple of five float64 (n,) arrays
@@ -339,13 +338,13 @@ def {name}(rhs, t, x, u, params, dt, work):
     k4 = work[3]
     xs = work[4]
     h2 = 0.5 * dt
-    rhs(t, x, u, params, k1)
+    RHS(t, x, u, params, k1)
     STAGE(xs, x, h2, k1)
-    rhs(t + h2, xs, u, params, k2)
+    RHS(t + h2, xs, u, params, k2)
     STAGE(xs, x, h2, k2)
-    rhs(t + h2, xs, u, params, k3)
+    RHS(t + h2, xs, u, params, k3)
     STAGE(xs, x, dt, k3)
-    rhs(t + dt, xs, u, params, k4)
+    RHS(t + dt, xs, u, params, k4)
     COMBINE(x, dt, k1, k2, k3, k4)
     return x
 """
@@ -372,7 +371,15 @@ rk4_combine = jit(rk4_combine_py)
 #: The macros of :data:`RK4_STEP_SOURCE` and the helper whose body (or call) each expands to.
 _RK4_MACROS = {"STAGE": rk4_stage_py, "COMBINE": rk4_combine_py}
 _WORD = re.compile(r"(?<![.\w])\w+\b")  # a name, not an attribute
-_MACRO_LINE = re.compile(r"^(?P<indent>\s*)(?P<name>STAGE|COMBINE)\((?P<args>[^)]*)\)\s*$")
+_MACRO_LINE = re.compile(r"^(?P<indent>\s*)(?P<name>STAGE|COMBINE|RHS)\((?P<args>[^)]*)\)\s*$")
+#: The right-hand side each form calls: a kernel ``rhs(t, x, u, params, out)`` (compiled step) or
+#: the plant protocol's ``rhs(t, x, u, out)`` (interpreted step; ``params`` unused, no adapter).
+_RHS_DOC = {
+    "loops": "``rhs(t, x, u, params, out)`` writing the state derivative into ``out``; a jitted\n"
+             "        kernel when the step runs compiled (numba specialises the step to it).",
+    "calls": "``rhs(t, x, u, out)`` (the plant protocol) writing the state derivative into\n"
+             "        ``out``; ``params`` is not used.",
+}
 
 
 @functools.lru_cache(maxsize=None)
@@ -398,17 +405,25 @@ def _helper_body(fn):
 
 @functools.lru_cache(maxsize=None)
 def expand_rk4_source(flavour, name):
-    """Source text of :data:`RK4_STEP_SOURCE` as the function ``name``, with each macro expanded as
-    the body of its helper written out (``flavour="loops"``) or as a call of the compiled helper
-    (``flavour="calls"``).  Macro arguments replace the helper's parameter names word by word."""
+    """Source text of :data:`RK4_STEP_SOURCE` as the function ``name``, with each stage macro
+    expanded as the body of its helper written out (``flavour="loops"``) or as a call of the
+    compiled helper (``flavour="calls"``), and ``RHS`` as a kernel call with ``params`` ("loops")
+    or a plant-protocol call without ("calls").  Macro arguments replace the helper's parameter
+    names word by word."""
     lines = []
-    for line in RK4_STEP_SOURCE.format(name=name, flavour=flavour).splitlines():
+    text = RK4_STEP_SOURCE.format(name=name, flavour=flavour, rhs_doc=_RHS_DOC[flavour])
+    for line in text.splitlines():
         m = _MACRO_LINE.match(line)
         if m is None:
             lines.append(line)
             continue
-        helper = _RK4_MACROS[m.group("name")]
         indent, args = m.group("indent"), m.group("args")
+        if m.group("name") == "RHS":
+            t, x, u, params, out = (a.strip() for a in args.split(","))
+            kernel_args = (t, x, u, params, out) if flavour == "loops" else (t, x, u, out)
+            lines.append(f"{indent}rhs({', '.join(kernel_args)})")
+            continue
+        helper = _RK4_MACROS[m.group("name")]
         if flavour == "calls":
             lines.append(f"{indent}{helper.__name__[:-3]}({args})")
             continue
@@ -433,8 +448,8 @@ def _define(source, filename):
 #: The step with its stage loops written out: the Python source of the compiled :func:`rk4_step`.
 rk4_step_py = _define(expand_rk4_source("loops", "rk4_step_py"),
                       "<flight_sim._kernels rk4_step_py (generated)>")
-#: The step with its stage updates as calls of the compiled helpers, for a Python rhs
-#: (:class:`flight_sim.integrate.RK4`).
+#: The step with its stage updates as calls of the compiled helpers, for a Python plant-protocol
+#: rhs ``rhs(t, x, u, out)`` (:class:`flight_sim.integrate.RK4`).
 rk4_step_interpreted = _define(expand_rk4_source("calls", "rk4_step_interpreted"),
                                "<flight_sim._kernels rk4_step_interpreted (generated)>")
 

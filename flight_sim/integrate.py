@@ -43,11 +43,6 @@ class RK4:
         #: The RK4 step (the shared step in its interpreted form: stage updates compiled).
         self._step = _kernels.rk4_step_interpreted
 
-        def rhs_kernel(t, x, u, params, out):
-            return rhs(t, x, u, out)
-
-        self._rhs_kernel = rhs_kernel
-
     def step(self, t, x, u, dt):
         """Advance ``x`` (float64 ndarray (n_states,)) in place from t to t + dt [s]; returns
         ``x``.
@@ -56,7 +51,7 @@ class RK4:
         """
         if not dt > 0.0:
             raise ValueError(f"dt must be > 0 s, got {dt!r}")
-        self._step(self._rhs_kernel, t, x, u, None, dt, self._work)
+        self._step(self.rhs, t, x, u, None, dt, self._work)
         if self.post_step is not None:
             self.post_step(x)
         return x

@@ -85,7 +85,8 @@ if _numba_caching is not None:
         numba keeps a cache index per function holding a hash of its source file and discards the
         index when the hash changes; a kernel that calls (or inlines) kernels of other files would
         otherwise keep old code after those files change.  Only this project's files use it; with
-        ``NUMBA_CACHE_DIR`` set, numba's own locator (and its per-file stamp) applies.
+        ``NUMBA_CACHE_DIR`` set or a read-only ``__pycache__`` (an installed copy), numba's own
+        locators (and their per-file stamp) apply.
         """
 
         def get_source_stamp(self):

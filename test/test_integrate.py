@@ -144,7 +144,7 @@ def test_compiled_stage_helpers_equal_python_path():
     if not _kernels.HAVE_NUMBA:
         pytest.skip("numba not installed (or FLIGHT_SIM_JIT=0): only the Python path exists")
     a, b = RK4(_rhs, 13, rigid_body.normalize_quaternion), RK4(_rhs, 13, rigid_body.normalize_quaternion)
-    b._step = _kernels.python_twin(_kernels.rk4_step)
+    b._step = _kernels.python_twin(_kernels.rk4_step_interpreted)
     assert b._step.__globals__["rk4_stage"].__code__ is _kernels.rk4_stage_py.__code__
     xa, xb = _x0(), _x0()
     for k in range(50):

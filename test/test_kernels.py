@@ -51,6 +51,7 @@ def test_rk4_macros_expand_to_the_helpers():
     assert "STAGE" not in src.split('"""')[-1] and "COMBINE" not in src.split('"""')[-1]
     calls = _kernels.expand_rk4_source("calls", "s")
     assert "rk4_stage(xs, x, h2, k1)" in calls and "rk4_combine(x, dt, k1, k2, k3, k4)" in calls
+    assert "rhs(t + h2, xs, u, params, k2)" in src and "rhs(t + h2, xs, u, k2)" in calls
 
 
 def test_every_plant_step_is_the_shared_rk4_step():
