@@ -562,6 +562,5 @@ rk4_constant_force_step = jit(_rk4_constant_force_step_src)
 rk4_constant_force_run = jit(_rk4_constant_force_run_src)
 
 #: Pure-Python twins (the reference of the physics tests).
-_constant_force_rhs_reference = python_twin(constant_force_rhs)
 rk4_constant_force_step_py = python_twin(rk4_constant_force_step)
 rk4_constant_force_run_py = python_twin(rk4_constant_force_run)
