@@ -4,14 +4,16 @@ The right-hand side has the signature ``f(t, x, u, out) -> out``: it writes ẋ 
 (shape of x) and returns it.  :class:`RK4` keeps its stage buffers, so a step allocates no arrays
 of its own (the right-hand side may still allocate inside).
 
-For plants whose right-hand side is itself a compiled kernel ``rhs(t, x, u, params, out)``,
-:func:`make_kernel_step` (from :mod:`flight_sim._kernels`) builds a compiled RK4 step with the same
-algorithm, used by :meth:`flight_sim.plant.ConstantForcePlant.step`.
+:class:`RK4` runs the project's one RK4 step, :func:`flight_sim.kernels.rk4_step` in its
+interpreted form (its stage updates compiled when numba is available); the plants' compiled whole
+steps run the same function compiled over their kernel right-hand sides.  :func:`make_kernel_step`
+builds such a step for a kernel ``rhs(t, x, u, params, out)`` given at run time.
 """
 import numpy as np
 
-from flight_sim import _kernels
-from flight_sim._kernels import make_rk4_step as make_kernel_step, rk4_work  # noqa: F401  (re-export)
+from flight_sim import kernels
+# make_kernel_step, rk4_work: part of this module's API (the kernel-step factory and its scratch).
+from flight_sim.kernels import make_rk4_step as make_kernel_step, rk4_work  # noqa: F401
 
 
 class RK4:
@@ -36,53 +38,20 @@ class RK4:
         self.rhs = rhs
         self.n = int(n_states)
         self.post_step = post_step
-        self._k1 = np.empty(self.n)
-        self._k2 = np.empty(self.n)
-        self._k3 = np.empty(self.n)
-        self._k4 = np.empty(self.n)
-        self._xs = np.empty(self.n)
-        #: Use the compiled stage helpers (when numba is available and x is float64, as the buffers are).
-        self._compiled = _kernels.HAVE_NUMBA
+        #: Stage buffers (k1, k2, k3, k4, stage state): the same arrays at every step.
+        self._work = tuple(np.empty(self.n) for _ in range(5))
+        #: The RK4 step (the shared step in its interpreted form: stage updates compiled).
+        self._step = kernels.rk4_step_interpreted
 
     def step(self, t, x, u, dt):
-        """Advance ``x`` (float64 ndarray (n_states,)) in place from t to t + dt [s]; returns ``x``.
+        """Advance ``x`` (float64 ndarray (n_states,)) in place from t to t + dt [s]; returns
+        ``x``.
 
         ``u`` is held constant over the step (zero-order hold).  ``dt`` must be > 0.
         """
         if not dt > 0.0:
             raise ValueError(f"dt must be > 0 s, got {dt!r}")
-        k1, k2, k3, k4, xs = self._k1, self._k2, self._k3, self._k4, self._xs
-        h2 = 0.5 * dt
-        rhs = self.rhs
-        if self._compiled:
-            # Compiled element-wise helpers (one call instead of two ufunc calls per stage; same rounding).
-            stage, combine = _kernels.rk4_stage, _kernels.rk4_combine
-            rhs(t, x, u, k1)
-            stage(xs, x, h2, k1)
-            rhs(t + h2, xs, u, k2)
-            stage(xs, x, h2, k2)
-            rhs(t + h2, xs, u, k3)
-            stage(xs, x, dt, k3)
-            rhs(t + dt, xs, u, k4)
-            combine(x, dt, k1, k2, k3, k4)
-        else:
-            rhs(t, x, u, k1)
-            np.multiply(k1, h2, out=xs)
-            xs += x
-            rhs(t + h2, xs, u, k2)
-            np.multiply(k2, h2, out=xs)
-            xs += x
-            rhs(t + h2, xs, u, k3)
-            np.multiply(k3, dt, out=xs)
-            xs += x
-            rhs(t + dt, xs, u, k4)
-            # x += dt/6 (k1 + 2 (k2 + k3) + k4)
-            k2 += k3
-            k2 *= 2.0
-            k2 += k1
-            k2 += k4
-            k2 *= dt / 6.0
-            x += k2
+        self._step(self.rhs, t, x, u, None, dt, self._work)
         if self.post_step is not None:
             self.post_step(x)
         return x

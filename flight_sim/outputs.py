@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from flight_sim import atmosphere as atmosphere_module, frames, rigid_body
+from flight_sim import kernels, atmosphere as atmosphere_module, frames, rigid_body
 
 
 @dataclass(frozen=True)
@@ -45,23 +45,14 @@ def flight_outputs(x, wind_ned_mps=(0.0, 0.0, 0.0), atmosphere=None):
         ``atmosphere(altitude_m) -> (rho_kgpm3, sound_speed_mps)``; without it Mach and qbar are NaN.
     """
     # plain floats: this runs once per published frame, and numpy's per-call cost on 3-vectors exceeds the
-    # arithmetic (R = R_E^B of frames.dcm_frd_from_ned, written out)
+    # arithmetic; the _py twins of the shared kernels are plain-float code
     w, qx, qy, qz = (float(c) for c in x[3:7])
     phi, theta, psi = frames.euler_from_quat((w, qx, qy, qz))
-    r00, r01, r02 = w * w + qx * qx - qy * qy - qz * qz, 2.0 * (qx * qy + w * qz), 2.0 * (qx * qz - w * qy)
-    r10, r11, r12 = 2.0 * (qx * qy - w * qz), w * w - qx * qx + qy * qy - qz * qz, 2.0 * (qy * qz + w * qx)
-    r20, r21, r22 = 2.0 * (qx * qz + w * qy), 2.0 * (qy * qz - w * qx), w * w - qx * qx - qy * qy + qz * qz
+    dcm = kernels.quat_dcm_frd_from_ned_py(w, qx, qy, qz)
     u, v, wb = (float(c) for c in x[7:10])
-    vn = r00 * u + r10 * v + r20 * wb          # v_ned = R^T v_frd
-    ve = r01 * u + r11 * v + r21 * wb
-    vd = r02 * u + r12 * v + r22 * wb
-    wn, we, wd = (float(c) for c in wind_ned_mps)
-    ua = u - (r00 * wn + r01 * we + r02 * wd)  # v_air_frd = v_frd - R wind_ned
-    va_ = v - (r10 * wn + r11 * we + r12 * wd)
-    wa = wb - (r20 * wn + r21 * we + r22 * wd)
-    va = math.sqrt(ua * ua + va_ * va_ + wa * wa)
-    alpha = math.atan2(wa, ua) if va > 0 else 0.0
-    beta = math.asin(max(-1.0, min(1.0, va_ / va))) if va > 0 else 0.0
+    vn, ve, vd = kernels.rotate_ned_from_frd_py(dcm, u, v, wb)  # v_ned = R^T v_frd
+    wind_x, wind_y, wind_z = kernels.rotate_frd_from_ned_py(dcm, *(float(c) for c in wind_ned_mps))
+    va, alpha, beta = kernels.airspeed_alpha_beta_py(u - wind_x, v - wind_y, wb - wind_z)
     speed = math.sqrt(vn * vn + ve * ve + vd * vd)
     gamma = math.asin(max(-1.0, min(1.0, -vd / speed))) if speed > 0 else 0.0
     chi = math.atan2(ve, vn) if math.hypot(vn, ve) > 0 else psi

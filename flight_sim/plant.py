@@ -26,7 +26,7 @@ from typing import ClassVar, Protocol, runtime_checkable
 
 import numpy as np
 
-from flight_sim import _kernels, frames, rigid_body
+from flight_sim import kernels, frames, rigid_body
 from flight_sim.constants import G0
 from flight_sim.initial_condition import checked_state
 from flight_sim.limits import unbounded_limits
@@ -171,7 +171,7 @@ class ConstantForcePlant:
         self.force_frd = force
         self.moment_frd = moment
         self.g = float(g)
-        #: Parameter tuple of the kernels ``_kernels.constant_force_rhs`` /
+        #: Parameter tuple of the kernels ``kernels.constant_force_rhs`` /
         #: ``rk4_constant_force_step``.
         self.kernel_params = (
             force,
@@ -181,7 +181,7 @@ class ConstantForcePlant:
             mass_props.inertia_inv,
             self.g,
         )
-        self._work = _kernels.rk4_work(rigid_body.N_STATES)
+        self._work = kernels.rk4_work(rigid_body.N_STATES)
         self._no_input = np.zeros(0)
         self._xdot = np.empty(rigid_body.N_STATES)
 
@@ -207,7 +207,7 @@ class ConstantForcePlant:
     # ---------------------------------------------------------------- dynamics
     def rhs(self, t, x, u, out):
         """ẋ of the 13-entry state into ``out`` (``t`` [s] and ``u`` unused)."""
-        return _kernels.constant_force_rhs(t, x, self._no_input, self.kernel_params, out)
+        return kernels.constant_force_rhs(t, x, self._no_input, self.kernel_params, out)
 
     def post_step(self, x):
         """Renormalize the attitude quaternion in place."""
@@ -220,14 +220,14 @@ class ConstantForcePlant:
         ``u`` is unused (no inputs).  Same algorithm and results as ``integrate.RK4(self.rhs, 13,
         self.post_step).step`` (to round-off), without per-stage Python overhead.
         """
-        return _kernels.rk4_constant_force_step(
+        return kernels.rk4_constant_force_step(
             t, x, self._no_input, self.kernel_params, dt, self._work
         )
 
     def run(self, t0, x, u, dt, n_steps):
         """``n_steps`` RK4 steps of ``x`` in place from t0 [s] (compiled loop; ``u`` unused);
         returns x."""
-        return _kernels.rk4_constant_force_run(
+        return kernels.rk4_constant_force_run(
             t0, x, self._no_input, self.kernel_params, dt, int(n_steps), self._work
         )
 

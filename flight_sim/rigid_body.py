@@ -32,18 +32,17 @@ Inverting J = [[I_x, 0, −I_xz], [0, I_y, 0], [−I_xz, 0, I_z]] gives J⁻¹ =
 −Γ1 (the same Γ1 as in ṗ), not −Γ8 (Beard & McLain, "Small Unmanned Aircraft", eq. 3.17, agrees).
 The code implements the matrix form; the Γ form is the test's cross-check.
 
-Speed: :func:`derivatives` runs the compiled kernel of :mod:`flight_sim._kernels` when numba is
+Speed: :func:`derivatives` runs the compiled kernel of :mod:`flight_sim.kernels` when numba is
 installed (its pure-Python source, :func:`derivatives_reference`, is what the physics tests integrate).
 
 Inertia sign convention: products of inertia are I_xz = ∫ x z dm (Etkin's and Beard & McLain's); the
 tensor is J = [[I_x, −I_xy, −I_xz], [−I_xy, I_y, −I_yz], [−I_xz, −I_yz, I_z]].
 """
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from flight_sim import _kernels, frames
+from flight_sim import kernels, frames
 from flight_sim.constants import G0
 
 STATE_NAMES = ("x_n", "y_e", "z_d", "q0", "q1", "q2", "q3", "u", "v", "w", "p", "q", "r")
@@ -60,7 +59,7 @@ EULER_STATE_UNITS = ("m", "m", "m", "rad", "rad", "rad", "m/s", "m/s", "m/s", "r
 EULER = slice(3, 6)
 
 #: Gain of the quaternion-norm restoring term [1/s]; small against any body rate of interest.
-QUAT_NORM_GAIN = _kernels.QUAT_NORM_GAIN
+QUAT_NORM_GAIN = kernels.QUAT_NORM_GAIN
 
 
 def inertia_tensor(ixx, iyy, izz, ixz=0.0, ixy=0.0, iyz=0.0):
@@ -140,12 +139,12 @@ def derivatives(x, force_frd, moment_frd, mass_props, g=G0, out=None):
 
     Notes
     -----
-    Runs the compiled kernel :func:`flight_sim._kernels.rigid_body_derivatives` when numba is
+    Runs the compiled kernel :func:`flight_sim.kernels.rigid_body_derivatives` when numba is
     available (the pure-Python source is ``rigid_body_derivatives_py``, the reference the tests use).
     """
     if out is None:
         out = np.empty(N_STATES)
-    return _kernels.rigid_body_derivatives(
+    return kernels.rigid_body_derivatives(
         _as_f64(x), _as_f64(force_frd), _as_f64(moment_frd), float(mass_props.mass_kg),
         mass_props.inertia_frd_kgm2, mass_props.inertia_inv, float(g), out)
 
@@ -154,7 +153,7 @@ def derivatives_reference(x, force_frd, moment_frd, mass_props, g=G0, out=None):
     """Same as :func:`derivatives`, always through the pure-Python/numpy source (never compiled)."""
     if out is None:
         out = np.empty(N_STATES)
-    return _kernels.rigid_body_derivatives_py(
+    return kernels.rigid_body_derivatives_py(
         np.asarray(x, dtype=float), np.asarray(force_frd, dtype=float),
         np.asarray(moment_frd, dtype=float), float(mass_props.mass_kg),
         mass_props.inertia_frd_kgm2, mass_props.inertia_inv, float(g), out)
@@ -170,8 +169,8 @@ def _as_f64(a):
 def gravity_frd(quat_frd_from_ned, g=G0):
     """Gravity acceleration [m/s²] in FRD: R_E^B [0, 0, g] (the third column of R_E^B times g)."""
     q0, q1, q2, q3 = (float(c) for c in quat_frd_from_ned)
-    return g * np.array([2.0 * (q1 * q3 - q0 * q2), 2.0 * (q2 * q3 + q0 * q1),
-                         q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3])
+    dcm = kernels.quat_dcm_frd_from_ned_py(q0, q1, q2, q3)
+    return g * np.array([dcm[2], dcm[5], dcm[8]])
 
 
 def kinetic_energy(x, mass_props):
@@ -208,10 +207,8 @@ def state_from_euler_state(xe):
 def normalize_quaternion(x):
     """Renormalize the quaternion ``x[3:7]`` of state ``x`` in place (after each integration step)."""
     if type(x) is np.ndarray and x.dtype == np.float64:
-        return _kernels.normalize_quaternion(x)
-    q = x[QUAT]
-    q /= math.sqrt(float(q @ q))
-    return x
+        return kernels.normalize_quaternion(x)
+    return kernels.normalize_quaternion_py(x)
 
 
 @dataclass(frozen=True)

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from flight_sim import frames, rigid_body
-from flight_sim._kernels import rigid_body_derivatives_py
+from flight_sim.kernels import rigid_body_derivatives_py
 
 RNG_SEED = 20260612
 

@@ -11,7 +11,7 @@ import pytest
 from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
-from flight_sim import _kernels, frames, rigid_body
+from flight_sim import kernels, frames, rigid_body
 from flight_sim.integrate import RK4, make_kernel_step, rk4_work
 
 MP = rigid_body.MassProperties(8.0, rigid_body.inertia_tensor(1.2, 2.1, 2.9, ixz=0.25, ixy=-0.05))
@@ -21,7 +21,7 @@ G = 9.80665
 
 
 def _rhs(t, x, u, out):
-    return _kernels.rigid_body_derivatives_py(x, FORCE, MOMENT, MP.mass_kg, MP.inertia_frd_kgm2, MP.inertia_inv,
+    return kernels.rigid_body_derivatives_py(x, FORCE, MOMENT, MP.mass_kg, MP.inertia_frd_kgm2, MP.inertia_inv,
                                               G, out)
 
 
@@ -99,7 +99,7 @@ def test_kernel_step_factory_matches_rk4_class():
     params = (FORCE, MOMENT, MP.mass_kg, MP.inertia_frd_kgm2, MP.inertia_inv, G)
 
     def kernel_rhs(t, x, u, p, out):
-        return _kernels.rigid_body_derivatives_py(x, p[0], p[1], p[2], p[3], p[4], p[5], out)
+        return kernels.rigid_body_derivatives_py(x, p[0], p[1], p[2], p[3], p[4], p[5], out)
 
     step = make_kernel_step(kernel_rhs, compiled=False)
     xa = _x0()
@@ -112,9 +112,9 @@ def test_kernel_step_factory_matches_rk4_class():
 
 
 def test_compiled_kernel_step_factory_matches_reference():
-    if not _kernels.HAVE_NUMBA:
+    if not kernels.HAVE_NUMBA:
         pytest.skip("numba not installed (or FLIGHT_SIM_JIT=0): no compiled step to compare")
-    step = make_kernel_step(_kernels.constant_force_rhs)
+    step = make_kernel_step(kernels.constant_force_rhs)
     params = (FORCE, MOMENT, MP.mass_kg, MP.inertia_frd_kgm2, MP.inertia_inv, G)
     xa = _x0()
     work = rk4_work(13)
@@ -139,11 +139,13 @@ def test_bad_arguments_are_refused():
         RK4(_rhs, 0)
 
 
-def test_compiled_stage_helpers_equal_numpy_path():
-    if not _kernels.HAVE_NUMBA:
-        pytest.skip("numba not installed (or FLIGHT_SIM_JIT=0): only the numpy path exists")
+def test_compiled_stage_helpers_equal_python_path():
+    """RK4 with its compiled stage updates against the all-Python twin of the same step."""
+    if not kernels.HAVE_NUMBA:
+        pytest.skip("numba not installed (or FLIGHT_SIM_JIT=0): only the Python path exists")
     a, b = RK4(_rhs, 13, rigid_body.normalize_quaternion), RK4(_rhs, 13, rigid_body.normalize_quaternion)
-    b._compiled = False
+    b._step = kernels.python_twin(kernels.rk4_step_interpreted)
+    assert b._step.__globals__["rk4_stage"].__code__ is kernels.rk4_stage_py.__code__
     xa, xb = _x0(), _x0()
     for k in range(50):
         a.step(k * 0.02, xa, None, 0.02)

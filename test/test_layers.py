@@ -10,7 +10,7 @@ From them the module import graph is built and checked:
 * ``flight_ros`` imports no node module;
 * no import cycle among project modules;
 * no private name (``_name``) of one project module is used by another (``from x import _y``, ``x._y``;
-  a private *module* such as ``flight_sim._kernels`` may be imported inside its own package), nor a private
+  a private *module* such as ``flight_sim.kernels`` may be imported inside its own package), nor a private
   attribute that only another project module defines (``obj._y``).
 
 :data:`LAYER_TABLE` is the one statement of the layers: docs/ARCHITECTURE.md shows the same table, and
@@ -66,12 +66,7 @@ ADAPTER_PACKAGE = "flight_ros"
 CORE_LAYERS = (1, 2)
 
 #: Violations other branches of the issue-12 redesign remove; the integrator empties this set after merging.
-KNOWN_VIOLATIONS = {
-    # in H2's kernel files: fixed on branch physics (one set of kernels); remove at merge
-    "private: flight_sim.aero.stability_derivative_model uses flight_sim._kernels._jit",
-    "private: flight_sim.fixed_wing uses flight_sim._kernels._jit",
-    "private: flight_sim.quadrotor uses flight_sim._kernels._jit",
-}
+KNOWN_VIOLATIONS: set[str] = set()
 
 
 # -- the table ------------------------------------------------------------------------------------------

@@ -1,6 +1,6 @@
 """Rigid-body equations of motion (seed 001, "General equations of motion") against analytic results.
 
-The physics tests integrate the pure-Python reference kernels (``_kernels.*_py``); one test checks that
+The physics tests integrate the pure-Python reference kernels (``kernels.*_py``); one test checks that
 the compiled kernels give the same numbers (1e-12 relative).
 
 References: conservation of kinetic energy and of inertial angular momentum for a torque-free rigid
@@ -14,7 +14,7 @@ import math
 import numpy as np
 import pytest
 
-from flight_sim import _kernels, frames, rigid_body
+from flight_sim import kernels, frames, rigid_body
 from flight_sim.constants import G0
 from flight_sim.integrate import RK4
 
@@ -50,14 +50,14 @@ def test_torque_free_body_conserves_energy_and_inertial_angular_momentum():
     x = _state(quat=frames.quat_from_euler(0.2, -0.4, 1.0), vel=(3.0, -1.0, 0.5), omega=(0.9, -0.6, 1.3))
     e0 = rigid_body.kinetic_energy(x, mp)
     h0 = rigid_body.angular_momentum_ned(x, mp)
-    work = _kernels.rk4_work(13)
+    work = kernels.rk4_work(13)
     params = _params(mp)
     dt = 1e-3
     u = np.zeros(0)
     t = 0.0
     worst_e = worst_h = 0.0
     for _ in range(100):  # check every second of the 100 s
-        _kernels.rk4_constant_force_run(t, x, u, params, dt, 1000, work)
+        kernels.rk4_constant_force_run(t, x, u, params, dt, 1000, work)
         t += 1.0
         worst_e = max(worst_e, abs(rigid_body.kinetic_energy(x, mp) - e0) / e0)
         worst_h = max(worst_h, float(np.linalg.norm(rigid_body.angular_momentum_ned(x, mp) - h0)
@@ -86,11 +86,11 @@ def test_intermediate_axis_is_unstable_and_extreme_axes_are_stable():
         omega = np.full(3, eps)
         omega[axis] = spin
         x = _state(omega=omega)
-        work = _kernels.rk4_work(13)
+        work = kernels.rk4_work(13)
         out, t = [], 0.0
         for t_target in seconds_list:
             n = int(round((t_target - t) / dt))
-            _kernels.rk4_constant_force_run(t, x, u, params, dt, n, work)  # compiled kernel (see above)
+            kernels.rk4_constant_force_run(t, x, u, params, dt, n, work)  # compiled kernel (see above)
             t = t_target
             out.append(x[rigid_body.OMEGA_FRD].copy())
         return out
@@ -115,8 +115,8 @@ def test_vacuum_drop_matches_closed_form():
     q = frames.quat_from_euler(0.5, 0.3, -1.2)
     v0_ned = np.array([20.0, -3.0, 0.0])
     x = _state(quat=q, vel=frames.dcm_frd_from_ned(q) @ v0_ned, pos=(0.0, 0.0, -1000.0))
-    work = _kernels.rk4_work(13)
-    _kernels.rk4_constant_force_run_py(0.0, x, np.zeros(0), _params(mp, g=G0), 0.01, 1000, work)
+    work = kernels.rk4_work(13)
+    kernels.rk4_constant_force_run_py(0.0, x, np.zeros(0), _params(mp, g=G0), 0.01, 1000, work)
     t = 10.0
     assert np.allclose(x[rigid_body.POS_NED], [20.0 * t, -3.0 * t, -1000.0 + 0.5 * G0 * t * t], atol=1e-9)
     v_ned = frames.dcm_ned_from_frd(x[rigid_body.QUAT]) @ x[rigid_body.VEL_FRD]
@@ -128,8 +128,8 @@ def test_constant_thrust_along_body_x_closed_form():
     """F = m a along x_frd, no gravity, no rotation: u = a t, x = a t²/2 (exact for RK4)."""
     mp = rigid_body.MassProperties(2.0, rigid_body.inertia_tensor(1.0, 2.0, 3.0))
     x = _state()
-    _kernels.rk4_constant_force_run_py(0.0, x, np.zeros(0), _params(mp, force=(6.0, 0.0, 0.0)), 0.05, 100,
-                                       _kernels.rk4_work(13))
+    kernels.rk4_constant_force_run_py(0.0, x, np.zeros(0), _params(mp, force=(6.0, 0.0, 0.0)), 0.05, 100,
+                                       kernels.rk4_work(13))
     assert x[7] == pytest.approx(3.0 * 5.0, rel=1e-14)
     assert x[0] == pytest.approx(0.5 * 3.0 * 25.0, rel=1e-13)
 
@@ -169,7 +169,7 @@ def test_translational_and_kinematic_equations():
 
 
 def test_compiled_kernels_agree_with_reference():
-    if not _kernels.HAVE_NUMBA:
+    if not kernels.HAVE_NUMBA:
         pytest.skip("numba not installed (or FLIGHT_SIM_JIT=0): only the reference kernels exist")
     rng = np.random.default_rng(RNG_SEED + 2)
     mp = ASYMMETRIC
@@ -178,13 +178,13 @@ def test_compiled_kernels_agree_with_reference():
     out_ref, out_jit = np.empty(13), np.empty(13)
     for _ in range(10):
         x = x0 + np.concatenate([rng.normal(0, 1, 3), np.zeros(4), rng.normal(0, 1, 6)])
-        _kernels.rigid_body_derivatives_py(x, *params[:2], *params[2:], out_ref)
-        _kernels.rigid_body_derivatives(x, *params[:2], *params[2:], out_jit)
+        kernels.rigid_body_derivatives_py(x, *params[:2], *params[2:], out_ref)
+        kernels.rigid_body_derivatives(x, *params[:2], *params[2:], out_jit)
         assert np.allclose(out_jit, out_ref, rtol=1e-12, atol=1e-12)
     xa, xb = x0.copy(), x0.copy()
     u = np.zeros(0)
-    _kernels.rk4_constant_force_run_py(0.0, xa, u, params, 0.01, 500, _kernels.rk4_work(13))
-    _kernels.rk4_constant_force_run(0.0, xb, u, params, 0.01, 500, _kernels.rk4_work(13))
+    kernels.rk4_constant_force_run_py(0.0, xa, u, params, 0.01, 500, kernels.rk4_work(13))
+    kernels.rk4_constant_force_run(0.0, xb, u, params, 0.01, 500, kernels.rk4_work(13))
     assert np.allclose(xb, xa, rtol=1e-12, atol=1e-12)
     assert np.allclose(rigid_body.derivatives(x0, params[0], params[1], mp, G0),
                        rigid_body.derivatives_reference(x0, params[0], params[1], mp, G0), rtol=1e-12)

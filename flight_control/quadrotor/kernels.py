@@ -6,7 +6,9 @@ import math
 
 import numpy as np
 
-from flight_sim.quadrotor import N_ROTORS, jit, quad_rk4_step
+from flight_sim.kernels import quat_dcm_frd_from_ned, rotate_ned_from_frd
+from flight_sim.jit import jit, python_twin
+from flight_sim.quadrotor import N_ROTORS, quad_rk4_step
 
 #: Layout of the controller parameter vector (:meth:`QuadrotorController.kernel_params`).
 C_KLAT, C_KLON, C_KVERT, C_KSPIN = 0, 4, 8, 10
@@ -62,21 +64,11 @@ def allocate_py(minv, lo, hi, z, l, m, n, f):
 def attitude_and_ned_velocity_py(q0, q1, q2, q3, u, v, w):
     """(φ, θ, ψ) [rad], NED velocity (ẋ, ẏ, ż) [m/s], cos θ, cos φ from a unit quaternion [w, x, y, z]
     (FRD from NED) and the FRD velocity [m/s]."""
-    r11 = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
-    r12 = 2.0 * (q1 * q2 + q0 * q3)
-    r13 = 2.0 * (q1 * q3 - q0 * q2)
-    r21 = 2.0 * (q1 * q2 - q0 * q3)
-    r22 = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3
-    r23 = 2.0 * (q2 * q3 + q0 * q1)
-    r31 = 2.0 * (q1 * q3 + q0 * q2)
-    r32 = 2.0 * (q2 * q3 - q0 * q1)
-    r33 = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
-    theta = math.asin(min(1.0, max(-1.0, -r13)))
-    phi = math.atan2(r23, r33)
-    psi = math.atan2(r12, r11)
-    vn = r11 * u + r21 * v + r31 * w
-    ve = r12 * u + r22 * v + r32 * w
-    vd = r13 * u + r23 * v + r33 * w
+    r = quat_dcm_frd_from_ned(q0, q1, q2, q3)  # R_E^B row-major: r[0] = R11, r[1] = R12, ...
+    theta = math.asin(min(1.0, max(-1.0, -r[2])))
+    phi = math.atan2(r[5], r[8])
+    psi = math.atan2(r[1], r[0])
+    vn, ve, vd = rotate_ned_from_frd(r, u, v, w)
     return phi, theta, psi, vn, ve, vd, math.cos(theta), math.cos(phi)
 
 
@@ -202,6 +194,10 @@ def allocate(params, wrench):
                            params.thrust_max_n, w[0], w[1], w[2], w[3], f)
 
 
+#: plain-float twin (every compiled kernel it calls replaced by its Python source): no dispatch per call
+_attitude_and_ned_velocity_twin = python_twin(attitude_and_ned_velocity_py)
+
+
 def attitude_and_ned_velocity_scalar(q0, q1, q2, q3, u, v, w):
     """Python access to :func:`attitude_and_ned_velocity` (for analysis and tests)."""
-    return attitude_and_ned_velocity_py(float(q0), float(q1), float(q2), float(q3), float(u), float(v), float(w))
+    return _attitude_and_ned_velocity_twin(float(q0), float(q1), float(q2), float(q3), float(u), float(v), float(w))
