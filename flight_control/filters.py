@@ -22,6 +22,8 @@ rate of a turn (W(0) = 0).
 Inputs and outputs are floats in the units of the signal being filtered (a washout of r [rad/s] returns
 [rad/s]); corner frequencies are [rad/s], sample times [s].
 """
+from __future__ import annotations
+
 import math
 from dataclasses import dataclass
 
@@ -41,7 +43,7 @@ class FirstOrderTF:
     a1: float
     a0: float
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for name in ("b1", "b0", "a1", "a0"):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
@@ -50,21 +52,21 @@ class FirstOrderTF:
             raise ValueError("FirstOrderTF denominator a1 s + a0 must not be identically zero")
 
     @property
-    def dc_gain(self):
+    def dc_gain(self) -> float:
         """H(0) = b0/a0 (``inf`` for a pure integrator a0 = 0)."""
         return self.b0 / self.a0 if self.a0 != 0.0 else math.copysign(math.inf, self.b0 or 1.0)
 
-    def num_den(self):
+    def num_den(self) -> tuple[list[float], list[float]]:
         """``([b1, b0], [a1, a0])``, highest power first (for ``control.tf`` / ``scipy.signal``)."""
         return [float(self.b1), float(self.b0)], [float(self.a1), float(self.a0)]
 
-    def frequency_response(self, omega_radps):
+    def frequency_response(self, omega_radps: float) -> complex:
         """H(jω) as a complex number."""
         s = 1j * omega_radps
         return (self.b1 * s + self.b0) / (self.a1 * s + self.a0)
 
 
-def _check_positive(name, value, allow_inf=False):
+def _check_positive(name: str, value: float, allow_inf: bool = False) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or math.isnan(value) or value <= 0.0 \
             or (math.isinf(value) and not allow_inf):
         raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
@@ -84,7 +86,7 @@ class FirstOrderFilter:
         (Tustin with pre-warping: 2/T is replaced by ω_p / tan(ω_p T/2)); must satisfy ω_p T < π.
     """
 
-    def __init__(self, tf, dt_s, prewarp_radps=None):
+    def __init__(self, tf: FirstOrderTF, dt_s: float, prewarp_radps: float | None = None) -> None:
         if not isinstance(tf, FirstOrderTF):
             raise TypeError(f"tf must be a FirstOrderTF, got {type(tf).__name__}")
         self.tf = tf
@@ -106,16 +108,16 @@ class FirstOrderFilter:
         self._y_prev = 0.0
 
     @property
-    def coefficients(self):
+    def coefficients(self) -> tuple[list[float], list[float]]:
         """Discrete transfer function ``([n0, n1], [1, d1])`` in powers of z⁻¹."""
         return [self.n0, self.n1], [1.0, self.d1]
 
     @property
-    def output(self):
+    def output(self) -> float:
         """The last output y_k."""
         return self._y_prev
 
-    def reset(self, u0=0.0):
+    def reset(self, u0: float = 0.0) -> None:
         """Put the filter in the steady state for a constant input ``u0`` (y = H(0) u0).
 
         For a filter with an integrator (a0 = 0) the steady state is undefined; the state is set to zero.
@@ -126,7 +128,7 @@ class FirstOrderFilter:
         self._u_prev = u0
         self._y_prev = self.tf.b0 / self.tf.a0 * u0 if self.tf.a0 != 0.0 else 0.0
 
-    def update(self, u):
+    def update(self, u: float) -> float:
         """Advance one sample with input ``u`` (float, units of the signal); returns y_k."""
         u = float(u)
         if not math.isfinite(u):
@@ -146,7 +148,7 @@ class Washout(FirstOrderFilter):
     dt_s : float           sample time [s]
     """
 
-    def __init__(self, omega0_radps, dt_s):
+    def __init__(self, omega0_radps: float, dt_s: float) -> None:
         self.omega0_radps = _check_positive("omega0_radps", omega0_radps)
         super().__init__(FirstOrderTF(1.0, 0.0, 1.0, self.omega0_radps), dt_s)
 
@@ -160,7 +162,7 @@ class LowPass(FirstOrderFilter):
     dt_s : float            sample time [s]
     """
 
-    def __init__(self, omega_c_radps, dt_s):
+    def __init__(self, omega_c_radps: float, dt_s: float) -> None:
         self.omega_c_radps = _check_positive("omega_c_radps", omega_c_radps)
         super().__init__(FirstOrderTF(0.0, self.omega_c_radps, 1.0, self.omega_c_radps), dt_s)
 
@@ -178,7 +180,7 @@ class LeadLag(FirstOrderFilter):
     dt_s : float                     sample time [s]
     """
 
-    def __init__(self, zero_radps, pole_radps, dt_s, gain=1.0):
+    def __init__(self, zero_radps: float, pole_radps: float, dt_s: float, gain: float = 1.0) -> None:
         self.zero_radps = _check_positive("zero_radps", zero_radps)
         self.pole_radps = _check_positive("pole_radps", pole_radps)
         if isinstance(gain, bool) or not isinstance(gain, (int, float)) or not math.isfinite(gain):
@@ -187,7 +189,7 @@ class LeadLag(FirstOrderFilter):
         super().__init__(FirstOrderTF(self.gain / self.zero_radps, self.gain, 1.0 / self.pole_radps, 1.0), dt_s)
 
     @property
-    def max_phase_rad(self):
+    def max_phase_rad(self) -> float:
         """Phase extremum [rad] at ω = √(ω_z ω_p): positive for a lead, negative for a lag."""
         r = self.pole_radps / self.zero_radps
         return math.asin((r - 1.0) / (r + 1.0))

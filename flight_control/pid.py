@@ -28,14 +28,22 @@ follows the measurement; :meth:`PID.engage` initializes the bias so that the fir
 the manual output (bumpless transfer).  :meth:`PID.set_gains` validates, refuses with a reason, and when
 it accepts, re-balances the integrator so that the output does not jump.
 """
+from __future__ import annotations
+
 import math
 from dataclasses import dataclass, fields, replace
+from typing import TYPE_CHECKING, Any, TypeVar
 
-ANTI_WINDUP_MODES = ("clamp", "back_calculation")
-DERIVATIVE_ON = ("measurement", "error")
+if TYPE_CHECKING:
+    from _typeshed import DataclassInstance
+
+_G = TypeVar("_G", bound="DataclassInstance")
+
+ANTI_WINDUP_MODES: tuple[str, ...] = ("clamp", "back_calculation")
+DERIVATIVE_ON: tuple[str, ...] = ("measurement", "error")
 
 
-def _finite(name, v):
+def _finite(name: str, v: object) -> None:
     if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
         raise ValueError(f"{name} must be a finite number, got {v!r}")
 
@@ -68,7 +76,7 @@ class PIDGains:
     tracking_time_s: float = 1.0
     derivative_on: str = "measurement"
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for name in ("kp", "ki_per_s", "kd_s", "derivative_filter_s", "tracking_time_s"):
             _finite(f"PIDGains.{name}", getattr(self, name))
         for name in ("output_min", "output_max", "rate_limit_per_s"):
@@ -89,7 +97,7 @@ class PIDGains:
             raise ValueError(f"PIDGains.derivative_on must be one of {', '.join(DERIVATIVE_ON)}, got {self.derivative_on!r}")
 
     @classmethod
-    def field_names(cls):
+    def field_names(cls) -> tuple[str, ...]:
         return tuple(f.name for f in fields(cls))
 
 
@@ -100,11 +108,11 @@ class GainChange:
     accepted: bool
     reason: str = ""
 
-    def __bool__(self):
+    def __bool__(self) -> bool:
         return self.accepted
 
 
-def apply_gain_changes(gains, changes):
+def apply_gain_changes(gains: _G, changes: dict[str, Any]) -> tuple[_G | None, str | None]:
     """``dataclasses.replace(gains, **changes)`` returning ``(new_gains, None)`` or ``(None, reason)``.
 
     Unknown names and invalid values are refused with a reason naming the field; nothing changes.
@@ -131,7 +139,7 @@ class PID:
         Initial mode (default engaged, bias 0).
     """
 
-    def __init__(self, gains, dt_s, engaged=True):
+    def __init__(self, gains: PIDGains, dt_s: float, engaged: bool = True) -> None:
         if not isinstance(gains, PIDGains):
             raise TypeError(f"gains must be a PIDGains, got {type(gains).__name__}")
         _finite("dt_s", dt_s)
@@ -143,34 +151,35 @@ class PID:
         self.reset()
 
     # ----------------------------------------------------------------- state
-    def reset(self, output=0.0):
+    def reset(self, output: float = 0.0) -> None:
         """Clear integrator, derivative and limiter memories; hold ``output`` as bias and last output."""
         _finite("output", output)
-        self.integral = 0.0
-        self.bias = float(output)
-        self._d = 0.0
-        self._x_prev = None      # previous value of the differentiated signal
-        self._d_raw_prev = None  # previous −k_d·rate when the rate is measured
-        self._u_prev = float(output)
-        self._e_prev = 0.0
-        self.saturated = False
-        self.last_error = 0.0
+        self.integral: float = 0.0
+        self.bias: float = float(output)
+        self._d: float = 0.0
+        self._x_prev: float | None = None      # previous value of the differentiated signal
+        self._d_raw_prev: float | None = None  # previous −k_d·rate when the rate is measured
+        self._u_prev: float = float(output)
+        self._e_prev: float = 0.0
+        self.saturated: bool = False
+        self.last_error: float = 0.0
 
     @property
-    def engaged(self):
+    def engaged(self) -> bool:
         return self._engaged
 
     @property
-    def output(self):
+    def output(self) -> float:
         """The last output [output units]."""
         return self._u_prev
 
-    def hold(self, output):
+    def hold(self, output: float) -> None:
         """While disengaged: set the manual output that :meth:`update` returns and engage starts from."""
         _finite("output", output)
         self._u_prev = float(output)
 
-    def engage(self, measurement, setpoint, output=None, measurement_rate=None):
+    def engage(self, measurement: float, setpoint: float, output: float | None = None,
+               measurement_rate: float | None = None) -> None:
         """Switch to automatic with bumpless transfer.
 
         The first engaged output, for this (measurement, setpoint[, measured rate]), equals ``output``
@@ -198,16 +207,17 @@ class PID:
         self._u_prev = u0
         self._engaged = True
 
-    def disengage(self):
+    def disengage(self) -> None:
         """Switch to manual: the output is held at its last value (change it with :meth:`hold`)."""
         self._engaged = False
 
-    def set_gains(self, gains=None, **changes):
+    def set_gains(self, gains: PIDGains | None = None, **changes: Any) -> GainChange:
         """Replace the gains (a :class:`PIDGains`) or change some fields by name.
 
         Returns a :class:`GainChange`; refused changes leave the controller untouched.  An accepted
         change keeps the output continuous by moving the proportional difference into the bias.
         """
+        new: PIDGains | None
         if gains is not None and changes:
             return GainChange(False, "pass either a PIDGains or field changes, not both")
         if gains is not None:
@@ -217,19 +227,20 @@ class PID:
         else:
             new, reason = apply_gain_changes(self.gains, changes)
             if new is None:
-                return GainChange(False, reason)
+                return GainChange(False, reason or "")
         self.bias += (self.gains.kp - new.kp) * self.last_error
         # The integral is stored in output units (k_i already applied), so it is continuous as it is.
         self.gains = new
         return GainChange(True, "")
 
     # ---------------------------------------------------------------- update
-    def _diff_signal(self, measurement, setpoint):
+    def _diff_signal(self, measurement: float, setpoint: float) -> float:
         if self.gains.derivative_on == "error":
             return float(setpoint) - float(measurement)
         return -float(measurement)
 
-    def update(self, measurement, setpoint, measurement_rate=None, hold_integral=False):
+    def update(self, measurement: float, setpoint: float, measurement_rate: float | None = None,
+               hold_integral: bool = False) -> float:
         """One sample: returns the command [output units].
 
         Parameters

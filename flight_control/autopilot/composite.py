@@ -1,11 +1,16 @@
 """The composite fixed-wing autopilot (:mod:`flight_control.autopilot`): every loop of one aircraft,
 with bumpless mode switches, :class:`FixedWingAutopilot`."""
+from __future__ import annotations
+
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from flight_control.autopilot.loops import AirspeedHold, AltitudeHold, HeadingHold, PitchHold, RollAutopilot, YawDamper
+from flight_control.autopilot.gains_file import AutopilotGains
 
 
 @dataclass(frozen=True)
@@ -28,7 +33,7 @@ class AircraftMeasurement:
     beta_rad: float = 0.0
 
     @property
-    def theta_rate_radps(self):
+    def theta_rate_radps(self) -> float:
         """θ̇ = q cos φ − r sin φ [rad/s] (3-2-1 Euler kinematics)."""
         return self.q_radps * math.cos(self.phi_rad) - self.r_radps * math.sin(self.phi_rad)
 
@@ -39,9 +44,9 @@ class AutopilotReference:
 
     theta_rad: float = 0.0
     phi_rad: float = 0.0
-    altitude_m: float = None
-    psi_rad: float = None
-    airspeed_mps: float = None
+    altitude_m: float | None = None
+    psi_rad: float | None = None
+    airspeed_mps: float | None = None
 
 
 @dataclass(frozen=True)
@@ -53,11 +58,13 @@ class ControlCommand:
     rudder_rad: float
     throttle: float
 
-    def to_array(self):
+    def to_array(self) -> npt.NDArray[np.float64]:
+        """``[δe, δa, δr, throttle]`` (rad, rad, rad, -), shape (4,)."""
         return np.array([self.elevator_rad, self.aileron_rad, self.rudder_rad, self.throttle])
 
     @classmethod
-    def from_array(cls, u):
+    def from_array(cls, u: Sequence[float] | npt.NDArray[np.float64]) -> ControlCommand:
+        """Inverse of :meth:`to_array`."""
         return cls(float(u[0]), float(u[1]), float(u[2]), float(u[3]))
 
 
@@ -74,7 +81,8 @@ class FixedWingAutopilot:
     airspeed_hold : bool       engage the auto-throttle (else throttle stays at trim)
     """
 
-    def __init__(self, gains, trim, yaw_damper=True, airspeed_hold=False):
+    def __init__(self, gains: AutopilotGains, trim: ControlCommand, yaw_damper: bool = True,
+                 airspeed_hold: bool = False) -> None:
         dt = gains.dt_s
         self.gains = gains
         self.trim = trim
@@ -93,9 +101,10 @@ class FixedWingAutopilot:
             raise ValueError(f"airspeed hold requested but the gains of {gains.vehicle} have no airspeed_hold section")
         self.speed = AirspeedHold(gains.airspeed_hold, dt) if airspeed_hold else None
         self._engaged = False
-        self._alt_mode = self._hdg_mode = None
+        self._alt_mode: bool | None = None
+        self._hdg_mode: bool | None = None
 
-    def _engage(self, m, ref):
+    def _engage(self, m: AircraftMeasurement, ref: AutopilotReference) -> None:
         """Engage every loop holding the present state (setpoints = measurements, outputs = trim), so no
         loop carries an offset; the reference is then followed from the next sample on."""
         t = self.trim
@@ -114,7 +123,7 @@ class FixedWingAutopilot:
         self._alt_mode, self._hdg_mode = ref.altitude_m is not None, ref.psi_rad is not None
         self._engaged = True
 
-    def update(self, m, ref):
+    def update(self, m: AircraftMeasurement, ref: AutopilotReference) -> ControlCommand:
         """One sample at ``gains.rate_hz``: measurement → actuator command (mode switches are bumpless)."""
         if not self._engaged:
             self._engage(m, ref)
@@ -129,9 +138,10 @@ class FixedWingAutopilot:
                 self.heading.engage(m.psi_rad, m.psi_rad, m.phi_rad)
             self._hdg_mode = ref.psi_rad is not None
         theta_ref = (self.altitude.update(m.altitude_m, ref.altitude_m, m.hdot_mps)
-                     if self._alt_mode else ref.theta_rad)
+                     if self._alt_mode and ref.altitude_m is not None else ref.theta_rad)
         de = self.pitch.update(m.theta_rad, theta_ref, m.theta_rate_radps)
-        phi_ref = self.heading.update(m.psi_rad, ref.psi_rad) if self._hdg_mode else ref.phi_rad
+        phi_ref = (self.heading.update(m.psi_rad, ref.psi_rad)
+                   if self._hdg_mode and self.heading is not None and ref.psi_rad is not None else ref.phi_rad)
         da = self.roll.update(m.phi_rad, m.p_radps, phi_ref) if self.roll is not None else self.trim.aileron_rad
         dr = self.yaw.update(m.r_radps, m.beta_rad) if self.yaw is not None else self.trim.rudder_rad
         if self.speed is not None and ref.airspeed_mps is not None:

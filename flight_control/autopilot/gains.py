@@ -2,27 +2,30 @@
 
 Units: SI and radians; the seed's values are the defaults (see the package docstring for their sources).
 """
+from __future__ import annotations
+
 import math
 from dataclasses import dataclass, replace
+from typing import Any
 
 from flight_control.pid import PIDGains
 from flight_sim.settings import Setting, SettingGroup
 
-PITCH_VARIANTS = ("P", "PI", "PID")
+PITCH_VARIANTS: tuple[str, ...] = ("P", "PI", "PID")
 
 
 #: Surface deflection limit |δ − δ_trim|: 60 deg, the gains files' bound (the dataclasses allowed 90 deg,
 #: a hinge at right angles; no surface of the project's vehicles moves beyond 30 deg).
-_SURFACE_LIMIT = dict(min=math.radians(0.1), max=math.radians(60.0))
+_SURFACE_LIMIT: dict[str, Any] = dict(min=math.radians(0.1), max=math.radians(60.0))
 #: Surface rate limit: (0, 1000] deg/s, or inf = none.
-_SURFACE_RATE = dict(min=0.0, min_exclusive=True, max=math.radians(1000.0), allow_inf=True)
+_SURFACE_RATE: dict[str, Any] = dict(min=0.0, min_exclusive=True, max=math.radians(1000.0), allow_inf=True)
 #: Gain of either sign / non-negative gain bound (the files' [-100, 100]).
-_GAIN = dict(min=-100.0, max=100.0)
-_GAIN_POS = dict(min=0.0, max=100.0)
+_GAIN: dict[str, Any] = dict(min=-100.0, max=100.0)
+_GAIN_POS: dict[str, Any] = dict(min=0.0, max=100.0)
 #: Commanded bank limit |φ_r|: [1, 80] deg (80 deg: the simulator's bank limit, flight_sim.settings).
-_PHI_REF = dict(min=math.radians(1.0), max=math.radians(80.0))
+_PHI_REF: dict[str, Any] = dict(min=math.radians(1.0), max=math.radians(80.0))
 #: Commanded pitch limits: ±45 deg (the files' bound; the dataclass allowed ±90 deg).
-_THETA_REF = dict(min=-math.radians(45.0), max=math.radians(45.0))
+_THETA_REF: dict[str, Any] = dict(min=-math.radians(45.0), max=math.radians(45.0))
 
 PITCH_HOLD = SettingGroup("gains: pitch_hold", "Pitch-attitude hold δe = K (1 + k_i/s + k_d s)(θ_r − θ).", (
     Setting("k", "rad/rad", "K; < 0 for this sign convention (seed: -0.5)", -0.5, **_GAIN),
@@ -87,7 +90,7 @@ AIRSPEED_HOLD = SettingGroup("gains: airspeed_hold", "Throttle δt = δt_trim + 
 ), param_prefix="airspeed_hold.")
 
 #: Gains-file section -> its declarations, in the order of the files.
-GAIN_GROUPS = {"pitch_hold": PITCH_HOLD, "pitch_sas": PITCH_SAS, "yaw_damper": YAW_DAMPER, "roll": ROLL,
+GAIN_GROUPS: dict[str, SettingGroup] = {"pitch_hold": PITCH_HOLD, "pitch_sas": PITCH_SAS, "yaw_damper": YAW_DAMPER, "roll": ROLL,
                "altitude_hold": ALTITUDE_HOLD, "heading_hold": HEADING_HOLD, "airspeed_hold": AIRSPEED_HOLD}
 
 
@@ -115,10 +118,10 @@ class PitchHoldGains:
     elevator_limit_rad: float = PITCH_HOLD["elevator_limit_rad"].default
     elevator_rate_radps: float = PITCH_HOLD["elevator_rate_radps"].default
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         PITCH_HOLD.check(self)   # the declared ranges (one declaration: files, nodes, docs)
 
-    def pid_gains(self, trim=0.0):
+    def pid_gains(self, trim: float = 0.0) -> PIDGains:
         """The equivalent :class:`PIDGains` (limits centred on the trim deflection ``trim`` [rad])."""
         ki = self.k * self.integral_per_s if self.variant in ("PI", "PID") else 0.0
         kd = self.k * self.derivative_s if self.variant == "PID" else 0.0
@@ -142,10 +145,10 @@ class PitchSASGains:
     k_q: float = PITCH_SAS["k_q"].default
     elevator_limit_rad: float = PITCH_SAS["elevator_limit_rad"].default
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         PITCH_SAS.check(self)   # the declared ranges (one declaration: files, nodes, docs)
 
-    def pid_gains(self, trim=0.0):
+    def pid_gains(self, trim: float = 0.0) -> PIDGains:
         return PIDGains(kp=self.k_theta, kd_s=self.k_q, output_min=trim - self.elevator_limit_rad,
                         output_max=trim + self.elevator_limit_rad)
 
@@ -170,12 +173,12 @@ class YawDamperGains:
     rudder_limit_rad: float = YAW_DAMPER["rudder_limit_rad"].default
     rudder_rate_radps: float = YAW_DAMPER["rudder_rate_radps"].default
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         YAW_DAMPER.check(self)   # the declared ranges (one declaration: files, nodes, docs)
         if self.k_r == 0.0:
             raise ValueError("YawDamperGains.k_r must be nonzero (disable the yaw damper instead)")
 
-    def pid_gains(self, trim=0.0):
+    def pid_gains(self, trim: float = 0.0) -> PIDGains:
         return PIDGains(kp=self.k_r, output_min=trim - self.rudder_limit_rad, output_max=trim + self.rudder_limit_rad,
                         rate_limit_per_s=self.rudder_rate_radps)
 
@@ -204,7 +207,7 @@ class RollGains:
     aileron_limit_rad: float = ROLL["aileron_limit_rad"].default
     aileron_rate_radps: float = ROLL["aileron_rate_radps"].default
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         ROLL.check(self)   # the declared ranges (one declaration: files, nodes, docs)
 
 
@@ -226,7 +229,7 @@ class AltitudeHoldGains:
     theta_ref_min_rad: float = ALTITUDE_HOLD["theta_ref_min_rad"].default
     theta_ref_max_rad: float = ALTITUDE_HOLD["theta_ref_max_rad"].default
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         ALTITUDE_HOLD.check(self)   # the declared ranges (one declaration: files, nodes, docs)
         if not self.theta_ref_min_rad < self.theta_ref_max_rad:
             raise ValueError("AltitudeHoldGains.theta_ref_min_rad must be < theta_ref_max_rad")
@@ -247,7 +250,7 @@ class HeadingHoldGains:
     ki_psi_per_s: float = HEADING_HOLD["ki_psi_per_s"].default
     phi_ref_limit_rad: float = HEADING_HOLD["phi_ref_limit_rad"].default
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         HEADING_HOLD.check(self)   # the declared ranges (one declaration: files, nodes, docs)
 
 
@@ -264,5 +267,5 @@ class AirspeedHoldGains:
     k_v_per_mps: float = AIRSPEED_HOLD["k_v_per_mps"].default
     ki_v_per_m: float = AIRSPEED_HOLD["ki_v_per_m"].default
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         AIRSPEED_HOLD.check(self)   # the declared ranges (one declaration: files, nodes, docs)

@@ -2,7 +2,11 @@
 
 Errors are :class:`flight_sim.config.ConfigError` naming the file, the key and the allowed range.
 """
+from __future__ import annotations
+
+import os
 from dataclasses import dataclass
+from typing import Any
 
 from flight_control.autopilot.gains import (GAIN_GROUPS, AirspeedHoldGains, AltitudeHoldGains, HeadingHoldGains,
                                             PitchHoldGains, PitchSASGains, RollGains, YawDamperGains)
@@ -19,25 +23,26 @@ class AutopilotGains:
     pitch_hold: PitchHoldGains
     pitch_sas: PitchSASGains
     altitude_hold: AltitudeHoldGains
-    yaw_damper: YawDamperGains = None
-    roll: RollGains = None
-    heading_hold: HeadingHoldGains = None
-    airspeed_hold: AirspeedHoldGains = None
+    yaw_damper: YawDamperGains | None = None
+    roll: RollGains | None = None
+    heading_hold: HeadingHoldGains | None = None
+    airspeed_hold: AirspeedHoldGains | None = None
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         RATE_HZ.check(self.rate_hz, "AutopilotGains")
 
     @property
-    def dt_s(self):
+    def dt_s(self) -> float:
+        """Sample time 1/rate_hz [s]."""
         return 1.0 / self.rate_hz
 
 
 #: Gains-file section -> its gains dataclass.
-SECTION_CLASSES = {"pitch_hold": PitchHoldGains, "pitch_sas": PitchSASGains, "yaw_damper": YawDamperGains,
+SECTION_CLASSES: dict[str, type[Any]] = {"pitch_hold": PitchHoldGains, "pitch_sas": PitchSASGains, "yaw_damper": YawDamperGains,
                    "roll": RollGains, "altitude_hold": AltitudeHoldGains, "heading_hold": HeadingHoldGains,
                    "airspeed_hold": AirspeedHoldGains}
 #: Sections every autopilot gains file has.
-REQUIRED_SECTIONS = ("pitch_hold", "pitch_sas", "altitude_hold")
+REQUIRED_SECTIONS: tuple[str, ...] = ("pitch_hold", "pitch_sas", "altitude_hold")
 
 
 def _read(reader, section):
@@ -50,7 +55,7 @@ def _read(reader, section):
         raise reader.error(None, str(exc)) from None
 
 
-def load_gains(name_or_path):
+def load_gains(name_or_path: str | os.PathLike[str]) -> AutopilotGains:
     """Load ``config/gains/<name>.yaml`` (or a path) into :class:`AutopilotGains`.
 
     Errors are :class:`flight_sim.config.ConfigError` naming the file, the key and the allowed range.
