@@ -1,14 +1,23 @@
 """The discrete quadrotor controller (:mod:`flight_control.quadrotor`): setpoints, the nonlinear law's limits and
 :class:`QuadrotorController`, which drives the compiled kernels of :mod:`flight_control.quadrotor.kernels`."""
+from __future__ import annotations
+
 import math
-from dataclasses import dataclass
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
+import numpy.typing as npt
 
 from flight_control.quadrotor.kernels import (C_FHI, C_FLO, C_G, C_KF, C_KLAT, C_KLON, C_KSPIN, C_KVERT, C_MASS, C_MINV,
                                               C_MIX, C_TILT, C_VMAX, C_VZMAX, MODE_ATTITUDE, MODE_POSITION, N_CPARAMS,
                                               closed_loop_run, control_law)
 from flight_sim.settings import Setting, SettingGroup
+
+if TYPE_CHECKING:
+    from flight_control.quadrotor.design import QuadGains
+    from flight_sim.quadrotor import QuadrotorParams, QuadrotorPlant
 
 #: Limits of the nonlinear law (the gains files' ``limits`` section).  Tilt (0, 80] deg: 80 deg is where the
 #: 1/(cos φ cos θ) thrust correction reaches 5.8 (33 at 80 deg on both axes); speeds unbounded above.
@@ -31,7 +40,7 @@ class ControlLimits:
     max_speed_mps: float = LIMITS["max_speed_mps"].default
     max_vertical_speed_mps: float = LIMITS["max_vertical_speed_mps"].default
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         LIMITS.check(self)
 
 
@@ -39,22 +48,25 @@ class ControlLimits:
 class QuadSetpoint:
     """Position-hold setpoint: NED position [m] (3,) and heading ψ [rad]."""
 
-    pos_ned_m: tuple
+    pos_ned_m: tuple[float, ...]
     yaw_rad: float = 0.0
+    #: [x, y, z, ψ] as the kernels read it (made on construction).
+    _array: npt.NDArray[np.float64] = field(init=False, repr=False, compare=False)
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         p = tuple(float(v) for v in self.pos_ned_m)
         if len(p) != 3 or not all(math.isfinite(v) for v in p) or not math.isfinite(self.yaw_rad):
             raise ValueError(f"pos_ned_m must be 3 finite numbers [m] and yaw_rad finite, got {self.pos_ned_m!r}, {self.yaw_rad!r}")
         object.__setattr__(self, "pos_ned_m", p)
         object.__setattr__(self, "_array", np.array([*p, float(self.yaw_rad)]))
 
-    def to_array(self):
+    def to_array(self) -> npt.NDArray[np.float64]:
         """[x, y, z] NED [m], ψ [rad]."""
         return self._array.copy()
 
     @classmethod
-    def from_array(cls, a):
+    def from_array(cls, a: Sequence[float] | npt.NDArray[np.float64]) -> QuadSetpoint:
+        """Inverse of :meth:`to_array`."""
         return cls(tuple(a[0:3]), float(a[3]))
 
 
@@ -66,14 +78,16 @@ class AttitudeSetpoint:
     pitch_rad: float
     yaw_rad: float
     z_ned_m: float
+    #: [φ, θ, ψ, z] as the kernels read it (made on construction).
+    _array: npt.NDArray[np.float64] = field(init=False, repr=False, compare=False)
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for name in ("roll_rad", "pitch_rad", "yaw_rad", "z_ned_m"):
             if not math.isfinite(getattr(self, name)):
                 raise ValueError(f"{name} must be finite")
         object.__setattr__(self, "_array", np.array([self.roll_rad, self.pitch_rad, self.yaw_rad, self.z_ned_m], dtype=float))
 
-    def to_array(self):
+    def to_array(self) -> npt.NDArray[np.float64]:
         """[φ, θ, ψ] [rad], z NED [m]."""
         return self._array.copy()
 
@@ -92,14 +106,14 @@ class QuadrotorController:
     limits : ControlLimits
     """
 
-    def __init__(self, params, gains, limits=ControlLimits()):
+    def __init__(self, params: QuadrotorParams, gains: QuadGains, limits: ControlLimits = ControlLimits()) -> None:
         self.params = params
         self.gains = gains
         self.limits = limits
         self._cp = self.kernel_params()
         self._out = np.zeros(12)
 
-    def kernel_params(self):
+    def kernel_params(self) -> npt.NDArray[np.float64]:
         """The controller parameter vector (N_CPARAMS,) read by :func:`control_law` (C_* layout)."""
         g, lim, p = self.gains, self.limits, self.params
         cp = np.zeros(N_CPARAMS)
@@ -115,31 +129,32 @@ class QuadrotorController:
         return cp
 
     @property
-    def last_wrench_desired(self):
+    def last_wrench_desired(self) -> npt.NDArray[np.float64]:
         """[Z_c, L_c, M_c, N_c] the loops asked for at the last call [N, N m]."""
         return self._out[4:8].copy()
 
     @property
-    def last_wrench(self):
+    def last_wrench(self) -> npt.NDArray[np.float64]:
         """[Z_c, L_c, M_c, N_c] the allocated rotor thrusts produce [N, N m]."""
         return self._out[8:12].copy()
 
     @property
-    def saturated(self):
+    def saturated(self) -> bool:
         """True if the last allocation had to give up part of the desired wrench."""
         return not np.allclose(self._out[8:12], self._out[4:8], rtol=1e-9, atol=1e-12)
 
-    def step(self, t, state, setpoint):
+    def step(self, t: float, state: npt.ArrayLike, setpoint: QuadSetpoint) -> npt.NDArray[np.float64]:
         """Rotor speed commands [rad/s] (4,) holding ``setpoint`` (:class:`QuadSetpoint`)."""
         control_law(_as_state(state), setpoint._array, MODE_POSITION, self._cp, self._out)
         return self._out[0:4].copy()
 
-    def step_attitude(self, t, state, setpoint):
+    def step_attitude(self, t: float, state: npt.ArrayLike, setpoint: AttitudeSetpoint) -> npt.NDArray[np.float64]:
         """Rotor speed commands [rad/s] (4,) holding an :class:`AttitudeSetpoint` (inner loops only)."""
         control_law(_as_state(state), setpoint._array, MODE_ATTITUDE, self._cp, self._out)
         return self._out[0:4].copy()
 
-    def run(self, plant, t0, x, setpoint, dt, n_steps):
+    def run(self, plant: QuadrotorPlant, t0: float, x: npt.NDArray[np.float64], setpoint: QuadSetpoint | AttitudeSetpoint,
+            dt: float, n_steps: int) -> npt.NDArray[np.float64]:
         """Fly ``n_steps`` closed-loop steps of dt [s] from t0 in one call (:func:`closed_loop_run`).
 
         ``x`` (17,) is advanced in place and returned; the plant's wind must be calm or constant.
@@ -155,7 +170,7 @@ class QuadrotorController:
                                work, self._out)
 
 
-def _as_state(state):
+def _as_state(state: npt.ArrayLike) -> npt.NDArray[np.float64]:
     if isinstance(state, np.ndarray) and state.dtype == np.float64:
         return state
     return np.asarray(state, dtype=float)

@@ -3,18 +3,28 @@ hover models of :mod:`flight_sim.quadrotor_linear`, with the closed-loop eigenva
 
 The laws and the design rules are written out in the package docstring.
 """
+from __future__ import annotations
+
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+import numpy.typing as npt
 
 from flight_sim.quadrotor_linear import hover_models
 from flight_sim.settings import Setting, SettingGroup
 
-METHODS = ("pole_placement", "lqr")
+if TYPE_CHECKING:
+    from flight_sim.linearize import LinearModel
+    from flight_sim.quadrotor import QuadrotorParams, QuadrotorPlant
+    from flight_sim.quadrotor_linear import HoverModels
+
+METHODS: tuple[str, ...] = ("pole_placement", "lqr")
 
 
-def _check_positive(name, value):
+def _check_positive(name: str, value: float) -> None:
     """Raise ValueError naming ``name`` unless ``value`` is a finite number > 0."""
     if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0.0):
         raise ValueError(f"{name} must be a finite positive number, got {value!r}")
@@ -43,15 +53,15 @@ class LoopSpec:
     zeta: float
     omega_n_radps: float
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         LOOP.check(self)
 
-    def poles(self):
+    def poles(self) -> npt.NDArray[np.inexact[Any]]:
         """The two closed-loop poles [1/s] of λ² + 2ζω_n λ + ω_n² = 0."""
         return np.roots([1.0, 2.0 * self.zeta * self.omega_n_radps, self.omega_n_radps ** 2])
 
     @property
-    def settling_time_s(self):
+    def settling_time_s(self) -> float:
         """Seed's 1 % settling estimate 4.6 / (ζ ω_n) [s]."""
         return 4.6 / (self.zeta * self.omega_n_radps)
 
@@ -77,7 +87,7 @@ class PolePlacementSpec:
     altitude: LoopSpec
     yaw: LoopSpec
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         POLE_PLACEMENT.check(self)
 
 
@@ -85,21 +95,23 @@ class PolePlacementSpec:
 class BrysonWeights:
     """LQR weights by Bryson's rule for one subsystem: largest acceptable state deviations and input."""
 
-    max_state: tuple
+    max_state: tuple[float, ...]
     max_input: float
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for i, v in enumerate(self.max_state):
             _check_positive(f"max_state[{i}]", v)
         _check_positive("max_input", self.max_input)
         object.__setattr__(self, "max_state", tuple(float(v) for v in self.max_state))
 
     @property
-    def Q(self):
+    def Q(self) -> npt.NDArray[np.float64]:
+        """State weight diag(1/x_max²)."""
         return np.diag([1.0 / v ** 2 for v in self.max_state])
 
     @property
-    def R(self):
+    def R(self) -> npt.NDArray[np.float64]:
+        """Input weight [[1/u_max²]]."""
         return np.array([[1.0 / self.max_input ** 2]])
 
 
@@ -112,7 +124,7 @@ class LqrSpec:
     vertical: BrysonWeights
     spin: BrysonWeights
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for name, n in (("longitudinal", 4), ("lateral", 4), ("vertical", 2), ("spin", 2)):
             if len(getattr(self, name).max_state) != n:
                 raise ValueError(f"{name}.max_state must have {n} entries")
@@ -129,12 +141,12 @@ class QuadGains:
     """
 
     method: str
-    k_lon: tuple
-    k_lat: tuple
-    k_vert: tuple
-    k_spin: tuple
+    k_lon: tuple[float, ...]
+    k_lat: tuple[float, ...]
+    k_vert: tuple[float, ...]
+    k_spin: tuple[float, ...]
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if self.method not in METHODS:
             raise ValueError(f"method must be one of {METHODS}, got {self.method!r}")
         for name, n in (("k_lon", 4), ("k_lat", 4), ("k_vert", 2), ("k_spin", 2)):
@@ -152,9 +164,9 @@ class LoopReport:
     """One subsystem: designed poles and the eigenvalues of A − BK on its hover model [1/s]."""
 
     name: str
-    designed_poles: np.ndarray
-    closed_loop_poles: np.ndarray
-    A_cl: np.ndarray
+    designed_poles: npt.NDArray[np.complex128]
+    closed_loop_poles: npt.NDArray[np.complex128]
+    A_cl: npt.NDArray[np.float64]
 
 
 @dataclass(frozen=True)
@@ -162,26 +174,27 @@ class DesignReport:
     """Result of :func:`design`: gains, per-loop pole report, the settling-time predictions of the seed."""
 
     gains: QuadGains
-    loops: tuple
-    attitude_poles_roll: np.ndarray
-    attitude_poles_pitch: np.ndarray
+    loops: tuple[LoopReport, ...]
+    attitude_poles_roll: npt.NDArray[np.complex128]
+    attitude_poles_pitch: npt.NDArray[np.complex128]
     inner_settling_time_s: float
     outer_settling_time_s: float
 
-    def loop(self, name):
+    def loop(self, name: str) -> LoopReport:
+        """The report of subsystem ``name`` (``longitudinal``, ``lateral``, ``vertical``, ``spin``)."""
         for r in self.loops:
             if r.name == name:
                 return r
         raise KeyError(name)
 
 
-def sort_poles(poles):
+def sort_poles(poles: npt.ArrayLike) -> npt.NDArray[np.complex128]:
     """Poles sorted by real part, then imaginary part (a stable order for comparisons)."""
     poles = np.asarray(poles, dtype=complex)
     return poles[np.lexsort((poles.imag, poles.real))]
 
 
-def pole_placement_gains(params, spec):
+def pole_placement_gains(params: QuadrotorParams, spec: PolePlacementSpec) -> QuadGains:
     """Seed 001 pole-placement gains of all loops (module docstring) as :class:`QuadGains`."""
     ix, iy, iz = params.inertia_diag_kgm2
     g, m = params.g_mps2, params.mass_kg
@@ -189,7 +202,7 @@ def pole_placement_gains(params, spec):
     k4 = 1.0 / spec.position_time_constant_s
     tv = spec.velocity_time_constant_s
 
-    def axis(inertia):
+    def axis(inertia: float) -> tuple[float, float, float]:
         k1 = 2.0 * zeta * wn * inertia
         k2 = wn * wn * inertia
         k3 = k2 / (g * tv)
@@ -208,24 +221,24 @@ def pole_placement_gains(params, spec):
     )
 
 
-def lqr_gains(models, spec):
+def lqr_gains(models: HoverModels, spec: LqrSpec) -> QuadGains:
     """LQR gains (python-control ``lqr``) on the decoupled hover models; returns :class:`QuadGains`."""
     import control
 
-    ks = {}
+    ks: dict[str, tuple[float, ...]] = {}
     for name in ("longitudinal", "lateral", "vertical", "spin"):
         model, w = getattr(models, name), getattr(spec, name)
         k, _, _ = control.lqr(model.A, model.B, w.Q, w.R)
-        ks[name] = np.asarray(k).ravel()
+        ks[name] = tuple(float(v) for v in np.asarray(k).ravel())
     return QuadGains("lqr", ks["longitudinal"], ks["lateral"], ks["vertical"], ks["spin"])
 
 
-def closed_loop(model, k):
+def closed_loop(model: LinearModel, k: Sequence[float] | npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     """A − B K of a one-input hover subsystem; ``k`` (n,)."""
     return model.A - model.B @ np.asarray(k, dtype=float).reshape(1, -1)
 
 
-def design(plant, method, spec):
+def design(plant: QuadrotorPlant, method: str, spec: PolePlacementSpec | LqrSpec) -> DesignReport:
     """Design the gains and report the closed-loop eigenvalues of A − BK on the hover models.
 
     Parameters
@@ -242,6 +255,7 @@ def design(plant, method, spec):
         (φ, p) / (θ, q) inner loops alone (exactly the attitude spec's poles under pole placement).
     """
     models = hover_models(plant)
+    designed: dict[str, npt.NDArray[np.inexact[Any]]] | None
     if method == "pole_placement":
         if not isinstance(spec, PolePlacementSpec):
             raise TypeError("pole_placement needs a PolePlacementSpec")
@@ -276,6 +290,6 @@ def design(plant, method, spec):
     return DesignReport(gains, tuple(loops), roll, pitch, inner_ts, outer_ts)
 
 
-def _sub(model, idx):
+def _sub(model: LinearModel, idx: Sequence[int]) -> LinearModel:
     """The model on the states at positions ``idx`` (all inputs kept)."""
     return model.submodel([model.x_names[i] for i in idx])

@@ -2,16 +2,24 @@
 
 Errors are :class:`flight_sim.config.ConfigError` naming the file and key.
 """
+from __future__ import annotations
+
+import os
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 from flight_control.quadrotor.controller import LIMITS, ControlLimits, QuadrotorController
 from flight_control.quadrotor.design import (LOOP, METHODS, POLE_PLACEMENT, BrysonWeights, LoopSpec, LqrSpec,
                                              PolePlacementSpec, design)
 from flight_sim.config import ConfigError, ConfigReader, resolve
-from flight_sim.settings import SettingGroup
+from flight_sim.settings import Setting, SettingGroup
+
+if TYPE_CHECKING:
+    from flight_control.quadrotor.design import DesignReport
+    from flight_sim.quadrotor import QuadrotorPlant
 
 
-def _flat(loop, doc):
+def _flat(loop: str, doc: str) -> tuple[Setting, ...]:
     return tuple(replace(s, name=f"{loop}_{s.name}", doc=f"{s.doc} of the {doc}") for s in LOOP)
 
 
@@ -31,21 +39,22 @@ class GainsFile:
     pole_placement: PolePlacementSpec
     lqr: LqrSpec
     limits: ControlLimits
-    vehicle: str = None
-    file: str = None
+    vehicle: str | None = None
+    file: str | None = None
 
-    def spec(self, method=None):
+    def spec(self, method: str | None = None) -> PolePlacementSpec | LqrSpec:
+        """The spec of ``method`` (default: the file's)."""
         return self.pole_placement if (method or self.method) == "pole_placement" else self.lqr
 
 
-def _loop(reader, name):
+def _loop(reader: ConfigReader, name: str) -> LoopSpec:
     sec = reader.section(name)
     spec = LoopSpec(**{s.name: s.read(sec) for s in LOOP})
     sec.finish()
     return spec
 
 
-def _bryson(reader, name, n):
+def _bryson(reader: ConfigReader, name: str, n: int) -> BrysonWeights:
     sec = reader.section(name)
     xs = sec.vector("max_state", n)
     for i, v in enumerate(xs):
@@ -56,7 +65,7 @@ def _bryson(reader, name, n):
     return BrysonWeights(tuple(xs), umax)
 
 
-def load_gains(name_or_path):
+def load_gains(name_or_path: str | os.PathLike[str]) -> GainsFile:
     """Read and validate a quadrotor gains file (stem under config/gains or a path): :class:`GainsFile`.
 
     Errors are :class:`flight_sim.config.ConfigError` naming the file and key.
@@ -81,7 +90,8 @@ def load_gains(name_or_path):
     return GainsFile(method, pp_spec, lqr_spec, limits, vehicle, str(path))
 
 
-def controller_from_files(vehicle, gains_file=None, method=None):
+def controller_from_files(vehicle: str | os.PathLike[str], gains_file: str | os.PathLike[str] | None = None,
+                          method: str | None = None) -> tuple[QuadrotorPlant, QuadrotorController, DesignReport]:
     """Convenience: plant, controller and design report from a vehicle and gains file.
 
     ``gains_file`` defaults to ``quad_<vehicle name>``; ``method`` overrides the file's choice.

@@ -2,11 +2,19 @@
 prioritised allocation and the fused closed loop, written once in plain Python on float64 arrays and
 compiled by numba when it is available (``*_py`` = the interpreted reference).
 """
+from __future__ import annotations
+
 import math
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
+import numpy.typing as npt
 
 from flight_sim.quadrotor import N_ROTORS, jit, quad_rk4_step
+
+if TYPE_CHECKING:
+    from flight_sim.quadrotor import QuadrotorParams
 
 #: Layout of the controller parameter vector (:meth:`QuadrotorController.kernel_params`).
 C_KLAT, C_KLON, C_KVERT, C_KSPIN = 0, 4, 8, 10
@@ -19,7 +27,8 @@ N_CPARAMS = 52
 MODE_POSITION, MODE_ATTITUDE = 0, 1
 
 
-def allocate_py(minv, lo, hi, z, l, m, n, f):
+def allocate_py(minv: npt.NDArray[np.float64], lo: float, hi: float, z: float, l: float, m: float, n: float,  # noqa: E741
+                f: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     """Prioritised allocation (see :func:`allocate`) into ``f`` (4,); ``minv`` (16,) M⁻¹ row-major."""
     fmin = 1e300
     fmax = -1e300
@@ -59,7 +68,8 @@ def allocate_py(minv, lo, hi, z, l, m, n, f):
     return f
 
 
-def attitude_and_ned_velocity_py(q0, q1, q2, q3, u, v, w):
+def attitude_and_ned_velocity_py(q0: float, q1: float, q2: float, q3: float, u: float, v: float, w: float
+                                 ) -> tuple[float, float, float, float, float, float, float, float]:
     """(φ, θ, ψ) [rad], NED velocity (ẋ, ẏ, ż) [m/s], cos θ, cos φ from a unit quaternion [w, x, y, z]
     (FRD from NED) and the FRD velocity [m/s]."""
     r11 = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
@@ -84,7 +94,7 @@ allocate_kernel = jit(allocate_py)
 attitude_and_ned_velocity = jit(attitude_and_ned_velocity_py)
 
 
-def _control_law_src(x, sp, mode, cp, out):
+def _control_law_src(x: npt.NDArray[np.float64], sp: npt.NDArray[np.float64], mode: int, cp: npt.NDArray[np.float64], out: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     """Autopilot output for state ``x`` (≥13,) and setpoint ``sp`` (4,) in ``mode``.
 
     Writes ``out`` (12,): rotor speed commands [rad/s] (0:4), desired wrench [Z_c, L_c, M_c, N_c]
@@ -169,7 +179,8 @@ control_law_py = _control_law_src
 control_law = jit(_control_law_src)
 
 
-def _closed_loop_run_src(t0, x, sp, mode, cp, prm, dt, n_steps, work, out):
+def _closed_loop_run_src(t0: float, x: npt.NDArray[np.float64], sp: npt.NDArray[np.float64], mode: int, cp: npt.NDArray[np.float64], prm: npt.NDArray[np.float64], dt: float,
+                         n_steps: int, work: npt.NDArray[np.float64], out: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     """``n_steps`` closed-loop steps (control law, then one RK4 plant step) from t0 [s]; x in place."""
     t = t0
     for _ in range(n_steps):
@@ -184,7 +195,7 @@ def _closed_loop_run_src(t0, x, sp, mode, cp, prm, dt, n_steps, work, out):
 closed_loop_run = jit(_closed_loop_run_src)
 
 
-def allocate(params, wrench):
+def allocate(params: QuadrotorParams, wrench: Sequence[float] | npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     """Rotor thrusts [N] (4,) for a desired wrench [Z_c, L_c, M_c, N_c], respecting the thrust limits.
 
     Priority when the rotors saturate (attitude first):
@@ -202,6 +213,7 @@ def allocate(params, wrench):
                            params.thrust_max_n, w[0], w[1], w[2], w[3], f)
 
 
-def attitude_and_ned_velocity_scalar(q0, q1, q2, q3, u, v, w):
+def attitude_and_ned_velocity_scalar(q0: float, q1: float, q2: float, q3: float, u: float, v: float, w: float
+                                     ) -> tuple[float, float, float, float, float, float, float, float]:
     """Python access to :func:`attitude_and_ned_velocity` (for analysis and tests)."""
     return attitude_and_ned_velocity_py(float(q0), float(q1), float(q2), float(q3), float(u), float(v), float(w))
