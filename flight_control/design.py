@@ -24,11 +24,16 @@ Design procedures (the numbers they give are in ``docs/autopilot.md``)
 * :func:`roll_design_scan`: grid over the roll/yaw gains on the full lateral model.
 * :func:`design_b747_seed`, :func:`design_b747`, :func:`design_missile`: the complete loop sets.
 """
+from __future__ import annotations
+
 import math
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import control
 import numpy as np
+import numpy.typing as npt
 
 from flight_control import closed_loop as cl
 from flight_control.analysis.linear_model import load_model
@@ -36,7 +41,7 @@ from flight_control.autopilot import (AirspeedHoldGains, AltitudeHoldGains, Head
                                       PitchSASGains, RollGains, YawDamperGains)
 from flight_sim import linearize as lin
 from flight_sim.constants import FT
-from flight_sim.trim import trim
+from flight_sim.trim import TrimPoint, trim
 from flight_sim.vehicle import load_vehicle
 
 #: International foot [m] (exact; flight_sim.constants.FT).
@@ -68,13 +73,13 @@ B_MISSILE_SEED = np.array([[0.0], [0.1798], [-0.1798], [-13.735], [0.0], [0.0]])
 V_MISSILE_MPS = 270.6795             # seed 000 V_eq (A[5,1] = V_eq: ż = V γ)
 
 
-def _to_si(a, b, velocity_idx):
+def _to_si(a: npt.NDArray[np.float64], b: npt.NDArray[np.float64], velocity_idx: Sequence[int]) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     t = np.ones(a.shape[0])
     t[list(velocity_idx)] = FT_M
     return np.diag(t) @ a @ np.diag(1.0 / t), np.diag(t) @ b
 
 
-def seed001_b747_lon():
+def seed001_b747_lon() -> Any:
     """747 longitudinal model of seed 001 in SI: states u, w [m/s], q [rad/s], theta [rad]; inputs
     elevator [rad], throttle [-]."""
     a, b = _to_si(A_LON_SEED, B_LON_SEED, (0, 1))
@@ -82,7 +87,7 @@ def seed001_b747_lon():
     return control.ss(a, b, np.eye(4), 0.0, states=names, inputs=["elevator", "throttle"], outputs=names)
 
 
-def seed001_b747_lat():
+def seed001_b747_lat() -> Any:
     """747 lateral model of seed 001 in SI: states v [m/s], p, r [rad/s], phi [rad]; inputs aileron,
     rudder [rad]."""
     a, b = _to_si(A_LAT_SEED, B_LAT_SEED, (0,))
@@ -90,14 +95,14 @@ def seed001_b747_lat():
     return control.ss(a, b, np.eye(4), 0.0, states=names, inputs=["aileron", "rudder"], outputs=names)
 
 
-def seed000_missile_lon():
+def seed000_missile_lon() -> Any:
     """Missile longitudinal model of seed 000 (states V, gamma, alpha, q, theta, z; input elevator = δm)."""
     names = ["V", "gamma", "alpha", "q", "theta", "z"]
     return control.ss(A_MISSILE_SEED, B_MISSILE_SEED, np.eye(6), 0.0, states=names, inputs=["elevator"],
                       outputs=names)
 
 
-def missile_theta_form(missile):
+def missile_theta_form(missile: Any) -> Any:
     """Seed-000 model in the minimal states (V, gamma, theta, q, z), eliminating α = θ − γ.
 
     In the printed form θ is a sixth state integrating q while α̇ = q − γ̇ already holds,
@@ -127,7 +132,8 @@ def missile_theta_form(missile):
 # ----------------------------------------------------------------------------- procedures
 
 
-def gain_for_damping(analyse, gains, zeta_target, mode_filter=None):
+def gain_for_damping(analyse: Callable[[float], Any], gains: Iterable[float], zeta_target: float,
+                     mode_filter: Callable[[complex], bool] | None = None) -> tuple[float, float]:
     """Root-locus scan: the gain whose closed loop has the smallest |ζ_min − ζ_target| (stable only).
 
     Parameters
@@ -141,7 +147,7 @@ def gain_for_damping(analyse, gains, zeta_target, mode_filter=None):
     -------
     (k, zeta) : the chosen gain and its damping
     """
-    best = None
+    best: tuple[float, float] | None = None
     for k in gains:
         res = analyse(k)
         poles = res.poles if hasattr(res, "poles") else np.asarray(res)
@@ -156,17 +162,18 @@ def gain_for_damping(analyse, gains, zeta_target, mode_filter=None):
     return best
 
 
-def roll_rate_gain_for_time_constant(l_p, l_da, tau_s):
+def roll_rate_gain_for_time_constant(l_p: float, l_da: float, tau_s: float) -> float:
     """k_p with τ = 1/|L_p − k_p L_δa| for the pure-roll closed loop (seed 001): k_p = (L_p + 1/τ)/L_δa."""
     if tau_s <= 0.0:
         raise ValueError(f"tau_s must be > 0, got {tau_s!r}")
     return (l_p + 1.0 / tau_s) / l_da
 
 
-def largest_gain_meeting(analyse, gains, zeta_min, phase_margin_min_deg=0.0):
+def largest_gain_meeting(analyse: Callable[[float], Any], gains: Iterable[float], zeta_min: float,
+                         phase_margin_min_deg: float = 0.0) -> tuple[float, Any]:
     """Largest |k| in ``gains`` whose closed loop is stable with every oscillatory pole ζ ≥ ``zeta_min``
     and phase margin ≥ ``phase_margin_min_deg``; returns (k, LoopAnalysis)."""
-    best = None
+    best: tuple[float, Any] | None = None
     for k in sorted(gains, key=abs):
         res = analyse(k)
         if np.max(res.poles.real) < 0.0 and res.min_damping >= zeta_min \
@@ -177,13 +184,15 @@ def largest_gain_meeting(analyse, gains, zeta_min, phase_margin_min_deg=0.0):
     return best
 
 
-def roll_design_scan(lat, airspeed_mps, k_p=(-1.0, -2.0, -3.0, -4.0), k_phi=(1.0, 1.5, 2.0),
-                     ki_phi=(0.0, 0.05, 0.1), k_beta=(0.0, 1.0, 2.0), overshoot_max_pct=8.0, yaw=None):
+def roll_design_scan(lat: Any, airspeed_mps: float | None, k_p: Sequence[float] = (-1.0, -2.0, -3.0, -4.0),
+                     k_phi: Sequence[float] = (1.0, 1.5, 2.0), ki_phi: Sequence[float] = (0.0, 0.05, 0.1),
+                     k_beta: Sequence[float] = (0.0, 1.0, 2.0), overshoot_max_pct: float = 8.0,
+                     yaw: YawDamperGains | None = None) -> list[tuple[float, ...]]:
     """Grid over (k_p, k_φ, k_iφ, k_β) of the full lateral model with the washout yaw damper closed:
     rows ``(settling_5pct_s, overshoot_pct, k_p, k_phi, ki_phi, k_beta, zeta_min)`` of the stable sets with
     overshoot ≤ ``overshoot_max_pct``, fastest first (φ/φ_r unit step, 40 s)."""
     yaw = YawDamperGains() if yaw is None else yaw
-    rows = []
+    rows: list[tuple[float, ...]] = []
     for kp in k_p:
         for kphi in k_phi:
             for ki in ki_phi:
@@ -209,14 +218,14 @@ class Design:
     pitch_hold: PitchHoldGains
     pitch_sas: PitchSASGains
     altitude_hold: AltitudeHoldGains
-    yaw_damper: YawDamperGains = None
-    roll: RollGains = None
-    heading_hold: HeadingHoldGains = None
-    airspeed_hold: AirspeedHoldGains = None
-    analyses: dict = None
+    yaw_damper: YawDamperGains | None = None
+    roll: RollGains | None = None
+    heading_hold: HeadingHoldGains | None = None
+    airspeed_hold: AirspeedHoldGains | None = None
+    analyses: dict[str, Any] | None = None
 
 
-def design_b747_seed(lon=None, lat=None):
+def design_b747_seed(lon: Any = None, lat: Any = None) -> Design:
     """Seed 001's loop set on the 747 linear models (default: the seed's printed matrices): pitch hold
     P/PI/PID with K = −0.5, SAS k_θ = −0.5, k_q = −1, yaw damper k_r = −1.9 with ω0 = 0.1 rad/s, roll
     k_p = −1, k_φ = 1.5.  Returns a :class:`Design` whose analyses hold every loop."""
@@ -237,7 +246,7 @@ def design_b747_seed(lon=None, lat=None):
     return Design(pitch, sas, AltitudeHoldGains(), yaw, roll, None, None, an)
 
 
-def design_b747(lon=None, lat=None, u0_mps=U0_B747_MPS):
+def design_b747(lon: Any = None, lat: Any = None, u0_mps: float = U0_B747_MPS) -> Design:
     """The flown loop set (``config/gains/b747_autopilot.yaml``), designed on the 747 linear models.
 
     * pitch hold, pitch SAS, yaw-damper k_r and ω0: the seed's (see :func:`design_b747_seed`);
@@ -262,7 +271,7 @@ def design_b747(lon=None, lat=None, u0_mps=U0_B747_MPS):
     roll = RollGains(k_p=-3.0, k_phi=1.5, ki_phi_per_s2=0.05, p_ref_limit_radps=math.radians(10.0),
                      phi_ref_limit_rad=math.radians(35.0), aileron_limit_rad=math.radians(20.0))
     speed = AirspeedHoldGains(k_v_per_mps=0.1, ki_v_per_m=0.01)
-    an = dict(seed.analyses)
+    an = dict(seed.analyses or {})
     an["roll_outer_flown"] = cl.roll_outer(lat, roll, yaw, u0_mps)
     an["roll_inner_flown"] = cl.roll_inner(lat, roll, yaw, u0_mps)
     an["altitude_hold_no_throttle"] = cl.altitude_hold(lon, pitch, AltitudeHoldGains(k_h_radpm=5e-4,
@@ -277,7 +286,7 @@ def design_b747(lon=None, lat=None, u0_mps=U0_B747_MPS):
     return Design(pitch, sas, alt, yaw, roll, hdg, speed, an)
 
 
-def design_missile(model=None):
+def design_missile(model: Any = None) -> Design:
     """Longitudinal loop set for ``missile_m08`` on seed 000's printed model, with the analysis tools.
 
     ``model``: default ``flight_control.analysis.linear_model.load_model("seed000_printed")``; used in
@@ -300,17 +309,18 @@ def design_missile(model=None):
     # step 1 on the printed (V, γ, α, q) states, so the modes can be named from α and q participation
     printed_vgaq = cl.drop_states(model, ["theta", "z"])
 
-    def sp_zeta(sys):   # an overdamped short period splits into two real modes: ζ = 1
+    def sp_zeta(sys: Any) -> float:   # an overdamped short period splits into two real modes: ζ = 1
         try:
             return cl.find_named_mode(sys, "short period").zeta
         except KeyError:
             return 1.0
 
-    best = None
+    best: tuple[float, float] | None = None
     for kq in np.linspace(-0.02, -0.6, 59):
         z = sp_zeta(cl.pitch_sas(printed_vgaq, PitchSASGains(k_theta=0.0, k_q=kq)).closed_loop)
         if best is None or abs(z - 0.7) < abs(best[1] - 0.7):
             best = (float(kq), z)
+    assert best is not None   # the scan has 59 gains
     k_q = round(best[0], 2)
     ki = 0.2
     mk = lambda k: PitchHoldGains(k=k, variant="PID", integral_per_s=ki, derivative_s=k_q / k)  # noqa: E731
@@ -328,7 +338,7 @@ def design_missile(model=None):
     return Design(pitch, sas, alt, analyses=an)
 
 
-def linear_models_from_plant(plant=None, point=None):
+def linear_models_from_plant(plant: Any = None, point: TrimPoint | None = None) -> tuple[Any, Any, TrimPoint]:
     """(lon, lat, trim point) of the nonlinear plant: trim (default: the vehicle's nominal condition) and
     Jacobians, in the same named SI forms as :func:`seed001_b747_lon` / :func:`seed001_b747_lat`."""
     plant = load_vehicle("b747_cruise") if plant is None else plant
