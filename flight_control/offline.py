@@ -12,17 +12,30 @@ checks.  One frame of ``dt_s`` (default 0.01 s = 100 Hz):
 So the measurement used at frame k is the state at t_k and the command acts on [t_k, t_k+1): a one-frame
 computational delay is not modelled (the ROS nodes add their own).
 """
+from __future__ import annotations
+
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+import numpy.typing as npt
 
 from flight_control.autopilot import AircraftMeasurement, AutopilotReference, ControlCommand, FixedWingAutopilot
 from flight_sim import frames
 from flight_sim.integrate import RK4
 
+if TYPE_CHECKING:
+    from flight_control.autopilot import AutopilotGains
+    from flight_sim.fixed_wing import FixedWingPlant
+    from flight_sim.trim import TrimPoint
 
-def measure(plant, x):
+#: A controller of :func:`run`: ``(t_s, measurement, x) -> ControlCommand or array (4,)``.
+Controller = Callable[[float, AircraftMeasurement, npt.NDArray[np.float64]], ControlCommand | npt.ArrayLike]
+
+
+def measure(plant: FixedWingPlant, x: npt.NDArray[np.float64]) -> AircraftMeasurement:
     """:class:`AircraftMeasurement` of the rigid-body state ``x`` (13,) (perfect sensors).
 
     Altitude h = −z_ned [m]; climb rate ḣ = −(R_B^E v_frd)_z [m/s]; airspeed from the plant's air data.
@@ -51,34 +64,39 @@ class OfflineResult:
     alpha_rad, beta_rad, airspeed_mps, altitude_m : (N,)
     """
 
-    t_s: np.ndarray
-    x: np.ndarray
-    euler_rad: np.ndarray
-    controls: np.ndarray
-    commands: np.ndarray
-    alpha_rad: np.ndarray
-    beta_rad: np.ndarray
-    airspeed_mps: np.ndarray
-    altitude_m: np.ndarray
+    t_s: npt.NDArray[np.float64]
+    x: npt.NDArray[np.float64]
+    euler_rad: npt.NDArray[np.float64]
+    controls: npt.NDArray[np.float64]
+    commands: npt.NDArray[np.float64]
+    alpha_rad: npt.NDArray[np.float64]
+    beta_rad: npt.NDArray[np.float64]
+    airspeed_mps: npt.NDArray[np.float64]
+    altitude_m: npt.NDArray[np.float64]
 
     @property
-    def phi_rad(self):
+    def phi_rad(self) -> npt.NDArray[np.float64]:
+        """φ [rad] (N,)."""
         return self.euler_rad[:, 0]
 
     @property
-    def theta_rad(self):
+    def theta_rad(self) -> npt.NDArray[np.float64]:
+        """θ [rad] (N,)."""
         return self.euler_rad[:, 1]
 
     @property
-    def psi_rad(self):
+    def psi_rad(self) -> npt.NDArray[np.float64]:
+        """ψ [rad] (N,)."""
         return self.euler_rad[:, 2]
 
-    def at(self, t_s):
+    def at(self, t_s: float) -> int:
         """Row index of the sample nearest ``t_s``."""
         return int(np.argmin(np.abs(self.t_s - t_s)))
 
 
-def run(plant, controller, x0, u0, duration_s, dt_s=0.01, on_step=None):
+def run(plant: FixedWingPlant, controller: Controller, x0: npt.ArrayLike, u0: npt.ArrayLike, duration_s: float,
+        dt_s: float = 0.01, on_step: Callable[[float, npt.NDArray[np.float64]], object] | None = None
+        ) -> OfflineResult:
     """Fly ``plant`` under ``controller`` for ``duration_s`` [s] at ``dt_s`` [s].
 
     Parameters
@@ -105,7 +123,7 @@ def run(plant, controller, x0, u0, duration_s, dt_s=0.01, on_step=None):
     cs = np.empty((n, 4))
     eul = np.empty((n, 3))
     aux = np.empty((n, 4))
-    ts = np.arange(n) * dt_s
+    ts = np.arange(n, dtype=np.float64) * dt_s
     for k in range(n):
         t = ts[k]
         m = measure(plant, x)
@@ -127,18 +145,21 @@ def run(plant, controller, x0, u0, duration_s, dt_s=0.01, on_step=None):
     return OfflineResult(ts, xs, eul, us, cs, aux[:, 0], aux[:, 1], aux[:, 2], aux[:, 3])
 
 
-def autopilot_controller(autopilot, reference):
+def autopilot_controller(autopilot: FixedWingAutopilot,
+                         reference: AutopilotReference | Callable[[float], AutopilotReference]) -> Controller:
     """Adapter: ``reference`` an :class:`AutopilotReference` or a callable ``t_s -> AutopilotReference``."""
-    ref_fn = reference if callable(reference) else (lambda t: reference)
+    ref_fn: Callable[[float], AutopilotReference] = reference if callable(reference) else (lambda t: reference)
 
-    def controller(t, m, x):
+    def controller(t: float, m: AircraftMeasurement, x: npt.NDArray[np.float64]) -> ControlCommand:
         return autopilot.update(m, ref_fn(t))
 
     return controller
 
 
-def fly_autopilot(plant, gains, trim_point, reference, duration_s, yaw_damper=True, airspeed_hold=False,
-                  dt_s=None):
+def fly_autopilot(plant: FixedWingPlant, gains: AutopilotGains, trim_point: TrimPoint,
+                  reference: AutopilotReference | Callable[[float], AutopilotReference], duration_s: float,
+                  yaw_damper: bool = True, airspeed_hold: bool = False, dt_s: float | None = None
+                  ) -> tuple[OfflineResult, FixedWingAutopilot]:
     """Trimmed start + :class:`FixedWingAutopilot` with ``gains`` flying ``reference``.
 
     ``trim_point``: a :class:`flight_sim.trim.TrimPoint` (state and controls).  ``dt_s`` defaults to the
@@ -151,7 +172,8 @@ def fly_autopilot(plant, gains, trim_point, reference, duration_s, yaw_damper=Tr
     return res, ap
 
 
-def step_metrics(t_s, y, y0, y_ref, settle_band, t_step_s=0.0):
+def step_metrics(t_s: npt.ArrayLike, y: npt.ArrayLike, y0: float, y_ref: float, settle_band: float,
+                 t_step_s: float = 0.0) -> dict[str, float]:
     """Overshoot [%], settling time [s after the step] and final error of a step from ``y0`` to ``y_ref``.
 
     Settling time: last time |y − y_ref| > ``settle_band`` (absolute, units of y), measured from the step;
