@@ -5,6 +5,11 @@ linearization output style), so analysis tools find states by name (``alpha``, `
 instead of by position.  Reference models live in ``config/models/*.yaml`` (format in
 :func:`load_model`); ``config/models/seed000_printed.yaml`` is the seed-000 printed A and B.
 """
+from __future__ import annotations
+
+import os
+from typing import Any
+
 from dataclasses import replace
 import math
 
@@ -19,9 +24,7 @@ from flight_sim.linearize import STATE_KINDS, LinearModel, state_kind
 __all__ = ["STATE_KINDS", "LinearModel", "as_linear_model", "load_model", "state_kind"]
 
 
-def _names_units(reader, key, required=True):
-    if not reader.has(key) and not required:
-        return None, None
+def _names_units(reader: ConfigReader, key: str) -> tuple[tuple[str, ...], tuple[str, ...]]:
     items = reader.raw(key)
     if not isinstance(items, list) or not items:
         raise reader.error(key, "must be a non-empty list of {name, unit} mappings")
@@ -35,7 +38,7 @@ def _names_units(reader, key, required=True):
     return tuple(names), tuple(units)
 
 
-def _read_matrix(reader, key, rows, cols):
+def _read_matrix(reader: ConfigReader, key: str, rows: int, cols: int) -> np.ndarray:
     value = reader.raw(key)
     if not isinstance(value, list) or len(value) != rows:
         raise reader.error(key, f"must be a list of {rows} rows")
@@ -50,7 +53,7 @@ def _read_matrix(reader, key, rows, cols):
     return out
 
 
-def load_model(name_or_path):
+def load_model(name_or_path: str | os.PathLike[str]) -> LinearModel:
     """Load ``config/models/<name>.yaml`` (or a path) into a :class:`LinearModel`.
 
     File format::
@@ -78,11 +81,12 @@ def load_model(name_or_path):
     g = r.number("g_mps2", G0, min=0.0, min_exclusive=True)
     x_names, x_units = _names_units(r, "states")
     u_names, u_units = _names_units(r, "inputs")
-    y_names, y_units = _names_units(r, "outputs", required=False)
+    y_names, y_units = _names_units(r, "outputs") if r.has("outputs") else (None, None)
     n, m = len(x_names), len(u_names)
     a = _read_matrix(r, "A", n, n)
     b = _read_matrix(r, "B", n, m)
-    c = d = None
+    c: np.ndarray | None = None
+    d: np.ndarray | None = None
     if y_names is not None:
         c = _read_matrix(r, "C", len(y_names), n)
         d = _read_matrix(r, "D", len(y_names), m) if r.has("D") else np.zeros((len(y_names), m))
@@ -94,7 +98,8 @@ def load_model(name_or_path):
         raise ConfigError(path, None, str(exc)) from None
 
 
-def as_linear_model(model, *, name=None, airspeed_mps=None, g_mps2=None):
+def as_linear_model(model: Any, *, name: str | None = None, airspeed_mps: float | None = None,
+                    g_mps2: float | None = None) -> LinearModel:
     """A :class:`LinearModel` ready for the analysis tools, from a :class:`LinearModel` or any object with
     ``A, B, x_names, x_units, u_names`` (optional ``C, D, y_names, y_units, u_units, x0, description``).
 
@@ -116,7 +121,7 @@ def as_linear_model(model, *, name=None, airspeed_mps=None, g_mps2=None):
                             u_units=tuple(getattr(model, "u_units", ("",) * len(model.u_names))),
                             y_units=tuple(getattr(model, "y_units", ())) or None,
                             x0=getattr(model, "x0", None), description=getattr(model, "description", ""))
-    changes = {}
+    changes: dict[str, Any] = {}
     if model.n_outputs == 0:
         changes.update(C=None, D=None, y_names=None, y_units=None, y0=None)
     if name:

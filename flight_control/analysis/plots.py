@@ -2,13 +2,22 @@
 
 Each function writes one file and returns its path.
 """
+from __future__ import annotations
+
 import math
+import os
+from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+import numpy.typing as npt
+
+if TYPE_CHECKING:
+    from flight_control.analysis.transfer import StepInfo
 
 
-def _plt():
+def _plt() -> Any:
     import matplotlib
 
     matplotlib.use("Agg", force=True)
@@ -17,25 +26,27 @@ def _plt():
     return plt
 
 
-def _safe(name):
+def _safe(name: str) -> str:
     return "".join(c if c.isalnum() or c in "-_." else "_" for c in name)
 
 
-def _save(plt, fig, ax, path, title):
+def _save(plt: Any, fig: Any, ax: Any, path: str | os.PathLike[str], title: str) -> Path:
     """Title, grid, tight layout; write ``path`` (PNG, 100 dpi), close the figure; returns the Path."""
     ax.set_title(title)
     ax.grid(True, which="both")
     fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=100)
+    out = Path(path)
+    fig.savefig(out, dpi=100)
     plt.close(fig)
-    return path
+    return out
 
 
-def step_plot(t_s, y, path, *, title, ylabel, info=None):
+def step_plot(t_s: npt.ArrayLike, y: npt.ArrayLike, path: str | os.PathLike[str], *, title: str, ylabel: str,
+              info: StepInfo | None = None) -> Path:
     """Step response y(t) with the ±5 % band around the final value and the 5 % settling time."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(7, 4))
+    t_s = np.asarray(t_s)
     ax.plot(t_s, y, lw=1.5, label="step response")
     if info is not None and math.isfinite(info.steady_state):
         yf = info.steady_state
@@ -50,7 +61,7 @@ def step_plot(t_s, y, path, *, title, ylabel, info=None):
     return _save(plt, fig, ax, path, title)
 
 
-def pole_zero_plot(poles, zeros, path, *, title):
+def pole_zero_plot(poles: npt.ArrayLike, zeros: npt.ArrayLike, path: str | os.PathLike[str], *, title: str) -> Path:
     """Pole-zero map (x poles, o zeros) with constant-damping guide lines ζ = 0.2, 0.5, 0.7."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(6, 5))
@@ -72,7 +83,7 @@ def pole_zero_plot(poles, zeros, path, *, title):
     return _save(plt, fig, ax, path, title)
 
 
-def phasor_plot(names, vector, path, *, title):
+def phasor_plot(names: Sequence[str], vector: npt.ArrayLike, path: str | os.PathLike[str], *, title: str) -> Path:
     """Eigenvector components as arrows in the complex plane (seed 001 phasor plot)."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(5, 5))
@@ -89,7 +100,7 @@ def phasor_plot(names, vector, path, *, title):
     return _save(plt, fig, ax, path, title)
 
 
-def file_name(directory, *parts):
+def file_name(directory: str | os.PathLike[str], *parts: str) -> Path:
     """``directory/<parts joined by _>.png`` with unsafe characters replaced; creates the directory."""
     d = Path(directory)
     d.mkdir(parents=True, exist_ok=True)

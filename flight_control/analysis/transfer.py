@@ -16,38 +16,48 @@ Step information: the 5 % and 2 % settling times need a fine time grid (python-c
 grid is too coarse for them); :func:`step_info` uses ``dt = 1 ms`` by default, as the seed's
 ``step(TaDm_tf, [0:0.001:20])``.
 """
+from __future__ import annotations
+
 from dataclasses import dataclass
 import math
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+import numpy.typing as npt
+
+if TYPE_CHECKING:   # not at run time: it loads flight_sim.linearize and its compiled kernels
+    from flight_control.analysis.linear_model import LinearModel
+
+# python-control ships no type information: its StateSpace and TransferFunction objects are Any here.
 
 
-def _control():
+def _control() -> Any:
     import control
 
     return control
 
 
-def state_space(model, output, input_):
+def state_space(model: LinearModel, output: str | int, input_: str | int) -> Any:
     """SISO python-control ``StateSpace`` from ``input_`` to ``output`` (names or indices).
 
     ``output`` may name an output of the model or, when it is not one, a state (C row = unit vector).
     """
     control = _control()
     j = model.input_index(input_)
-    if isinstance(output, str) and output not in model.y_names:
+    if isinstance(output, str) and output not in (model.y_names or ()):
         i = model.state_index(output)
         c = np.zeros((1, model.n_states))
         c[0, i] = 1.0
         d = np.zeros((1, 1))
     else:
         k = model.output_index(output)
-        c = model.C[k:k + 1, :]
-        d = model.D[k:k + 1, j:j + 1]
+        c = np.asarray(model.C)[k:k + 1, :]
+        d = np.asarray(model.D)[k:k + 1, j:j + 1]
     return control.ss(model.A, model.B[:, j:j + 1], c, d)
 
 
-def transfer_function(model, output, input_, minimal=False, tol=1e-9):
+def transfer_function(model: LinearModel, output: str | int, input_: str | int, minimal: bool = False,
+                      tol: float = 1e-9) -> Any:
     """SISO python-control ``TransferFunction`` output/input (``minreal`` when ``minimal``).
 
     Coefficients below 1e-10 of the largest one (ss2tf round-off) are set to zero, so a zero or a
@@ -65,10 +75,15 @@ def transfer_function(model, output, input_, minimal=False, tol=1e-9):
     return g
 
 
-def static_gain(model_or_tf, output=None, input_=None):
+def static_gain(model_or_tf: Any, output: str | int | None = None, input_: str | int | None = None) -> float:
     """Static (DC) gain G(0) (python-control ``dcgain``); inf/nan for a pole at the origin."""
     control = _control()
-    g = model_or_tf if output is None else state_space(model_or_tf, output, input_)
+    if output is None:
+        g = model_or_tf
+    elif input_ is None:
+        raise ValueError("static_gain: name the input as well as the output")
+    else:
+        g = state_space(model_or_tf, output, input_)
     return float(np.real(control.dcgain(g)))
 
 
@@ -85,15 +100,16 @@ class SeedForm:
     """
 
     gain: float
-    numerator: tuple
-    denominator: tuple
+    numerator: tuple[float, ...]
+    denominator: tuple[float, ...]
     wn_radps: float
     zeta: float
     time_constant_s: float
     tau_z_s: float
     omega_z_radps: float
 
-    def to_dict(self):
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict (non-finite values as None); keys gain, numerator, denominator, wn, zeta, T, tau_z, omega_z."""
         fin = lambda v: None if not math.isfinite(v) else float(v)  # noqa: E731
         return {"gain": fin(self.gain), "numerator": [float(c) for c in self.numerator],
                 "denominator": [float(c) for c in self.denominator], "wn": fin(self.wn_radps),
@@ -101,14 +117,14 @@ class SeedForm:
                 "omega_z": fin(self.omega_z_radps)}
 
 
-def _coeffs(tf):
+def _coeffs(tf: Any) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     num = np.atleast_1d(np.squeeze(np.asarray(tf.num[0][0], dtype=float)))
     den = np.atleast_1d(np.squeeze(np.asarray(tf.den[0][0], dtype=float)))
     num = np.trim_zeros(np.where(np.abs(num) < 1e-12 * max(1.0, np.max(np.abs(num))), 0.0, num), "f")
     return (num if num.size else np.zeros(1)), den
 
 
-def seed_form(tf):
+def seed_form(tf: Any) -> SeedForm:
     """:class:`SeedForm` of a SISO transfer function (ValueError if G(0) is not finite/nonzero)."""
     num, den = _coeffs(tf)
     n0, d0 = num[-1], den[-1]
@@ -147,11 +163,12 @@ class StepInfo:
     dt_s: float
     t_final_s: float
 
-    def to_dict(self):
+    def to_dict(self) -> dict[str, float]:
+        """Every field as a float."""
         return {k: float(v) for k, v in self.__dict__.items()}
 
 
-def default_t_final(sys):
+def default_t_final(sys: Any) -> float:
     """10 time constants of the slowest stable pole [s], clipped to [1, 2000] s."""
     control = _control()
     poles = np.asarray(control.poles(sys))
@@ -160,7 +177,7 @@ def default_t_final(sys):
     return float(min(max(10.0 / slow, 1.0), 2000.0))
 
 
-def step_info(sys, t_final_s=None, dt_s=1e-3):
+def step_info(sys: Any, t_final_s: float | None = None, dt_s: float = 1e-3) -> StepInfo:
     """:class:`StepInfo` of a SISO system on ``np.arange(0, t_final, dt)``.
 
     ``t_final_s`` defaults to 10 time constants of the slowest stable pole (at least 1 s, at most
@@ -177,7 +194,7 @@ def step_info(sys, t_final_s=None, dt_s=1e-3):
                     float(i5["SteadyStateValue"]), float(dt_s), float(t_final_s))
 
 
-def step_response(sys, t_final_s, dt_s=1e-3):
+def step_response(sys: Any, t_final_s: float, dt_s: float = 1e-3) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """(t [s], y) of the unit step response on a fine grid (python-control ``step_response``)."""
     control = _control()
     t = np.arange(0.0, t_final_s + 0.5 * dt_s, dt_s)
@@ -185,13 +202,13 @@ def step_response(sys, t_final_s, dt_s=1e-3):
     return np.asarray(r.time), np.asarray(r.outputs).reshape(-1)
 
 
-def poles_zeros(sys):
+def poles_zeros(sys: Any) -> tuple[npt.NDArray[np.complex128], npt.NDArray[np.complex128]]:
     """(poles, zeros) as complex arrays (python-control)."""
     control = _control()
     return np.asarray(control.poles(sys)), np.asarray(control.zeros(sys))
 
 
-def root_locus(sys, gains=None):
+def root_locus(sys: Any, gains: npt.ArrayLike | None = None) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.complex128]]:
     """Root-locus branches: ``(gains (k,), roots (k, n))`` from python-control ``root_locus_map``."""
     control = _control()
     data = control.root_locus_map(sys, gains=gains)
