@@ -20,11 +20,20 @@ Sign checks (both seeds): C_mα < 0 (pitch), C_nβ > 0 (weathercock), C_lβ < 0 
 C_mq < 0 (pitch damping), C_nr < 0 (yaw damping).  The verdict is about the first two (static
 stability in pitch and yaw); the others are listed as checks.
 """
+from __future__ import annotations
+
+import os
+from collections.abc import Iterable
+from typing import TYPE_CHECKING, Any
+
 from dataclasses import dataclass
 import math
 
 from flight_sim.aero.coefficient_model import CoefficientAeroModel
 from flight_sim.config import ConfigReader
+
+if TYPE_CHECKING:
+    from flight_sim.fixed_wing import FixedWingPlant
 
 
 @dataclass(frozen=True)
@@ -48,7 +57,7 @@ class TailData:
     deps_dalpha: float = 0.0
     dcmp_dalpha: float = 0.0
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for name, value in self.__dict__.items():
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
                 raise ValueError(f"TailData.{name} must be a finite number, got {value!r}")
@@ -59,28 +68,28 @@ class TailData:
             raise ValueError(f"TailData.deps_dalpha must be in [0, 1), got {self.deps_dalpha!r}")
 
     @property
-    def tail_volume(self):
+    def tail_volume(self) -> float:
         """V̄_H = l_t S_t / (c̄ S) [-]."""
         return self.l_t_m * self.s_t_m2 / (self.cbar_m * self.s_ref_m2)
 
     @property
-    def cl_alpha(self):
+    def cl_alpha(self) -> float:
         """Total lift-curve slope a = a_wb [1 + a_t S_t/(a_wb S)(1 − ∂ε/∂α)] [1/rad]."""
         return self.a_wb * (1.0 + self.a_t * self.s_t_m2 / (self.a_wb * self.s_ref_m2) * (1.0 - self.deps_dalpha))
 
     @property
-    def neutral_point(self):
+    def neutral_point(self) -> float:
         """h_n = h_nwb + (a_t/a) V̄_H (1 − ∂ε/∂α) − (1/a) ∂C_mp/∂α [fraction of c̄]."""
         a = self.cl_alpha
         return self.h_nwb + self.a_t / a * self.tail_volume * (1.0 - self.deps_dalpha) - self.dcmp_dalpha / a
 
     @property
-    def cm_alpha(self):
+    def cm_alpha(self) -> float:
         """C_mα = C_Lα (h − h_n) [1/rad]."""
         return self.cl_alpha * (self.h_cg - self.neutral_point)
 
 
-def load_tail_data(reader):
+def load_tail_data(reader: ConfigReader) -> TailData:
     """:class:`TailData` from a ``static_stability`` section (ConfigReader; errors name file and key).
 
     Keys: ``h_cg``, ``h_nwb``, ``a_wb``, ``a_t`` [1/rad], ``s_t_m2``, ``l_t_m``, optional ``s_ref_m2``,
@@ -113,12 +122,13 @@ class SignCheck:
     ok: bool
     meaning: str
 
-    def to_dict(self):
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict of the fields."""
         return {"name": self.name, "value": float(self.value), "wanted": self.wanted, "ok": self.ok,
                 "meaning": self.meaning}
 
 
-def _check(name, value, wanted, meaning):
+def _check(name: str, value: float, wanted: str, meaning: str) -> SignCheck:
     ok = value < 0.0 if wanted == "< 0" else value > 0.0
     return SignCheck(name, float(value), wanted, bool(ok), meaning)
 
@@ -142,29 +152,32 @@ class StaticStability:
     position_unit: str
     cg_range: str
     cm_alpha: float
-    checks: tuple
+    checks: tuple[SignCheck, ...]
     verdict: str
-    notes: tuple
+    notes: tuple[str, ...]
 
     @property
-    def pitch_stable(self):
+    def pitch_stable(self) -> bool:
+        """C_mα < 0."""
         return self.cm_alpha < 0.0
 
-    def to_dict(self):
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict of the report."""
         return {"vehicle": self.vehicle, "static_margin": self.static_margin, "margin_unit": self.margin_unit,
                 "neutral_point": self.neutral_point, "cg": self.cg, "position_unit": self.position_unit,
                 "cg_range": self.cg_range, "cm_alpha": self.cm_alpha,
                 "checks": [c.to_dict() for c in self.checks], "verdict": self.verdict, "notes": list(self.notes)}
 
 
-def verdict(checks):
+def verdict(checks: Iterable[SignCheck]) -> str:
     """"statically stable" or "statically unstable in pitch/yaw/pitch and yaw" from the C_mα, C_nβ checks."""
     by = {c.name: c for c in checks}
     bad = [axis for name, axis in (("Cm_alpha", "pitch"), ("Cn_beta", "yaw")) if name in by and not by[name].ok]
     return "statically stable" if not bad else "statically unstable in " + " and ".join(bad)
 
 
-def _common_checks(cm_alpha, cn_beta, cl_beta, cm_q, cn_r):
+def _common_checks(cm_alpha: float, cn_beta: float, cl_beta: float, cm_q: float, cn_r: float
+                   ) -> tuple[SignCheck, ...]:
     return (
         _check("Cm_alpha", cm_alpha, "< 0", "pitch stiffness (restoring)"),
         _check("Cn_beta", cn_beta, "> 0", "weathercock stability"),
@@ -174,7 +187,8 @@ def _common_checks(cm_alpha, cn_beta, cl_beta, cm_q, cn_r):
     )
 
 
-def analyze_tail(tail, *, cn_beta, cl_beta, cm_q, cn_r, vehicle=""):
+def analyze_tail(tail: TailData, *, cn_beta: float, cl_beta: float, cm_q: float, cn_r: float,
+                 vehicle: str = "") -> StaticStability:
     """Report for a conventional aircraft from its :class:`TailData` and lateral derivatives."""
     checks = _common_checks(tail.cm_alpha, cn_beta, cl_beta, cm_q, cn_r)
     h_n = tail.neutral_point
@@ -183,7 +197,8 @@ def analyze_tail(tail, *, cn_beta, cl_beta, cm_q, cn_r, vehicle=""):
                            ("neutral point from tail data: h_n = h_nwb + (a_t/a) V_H (1 - de/da) - (1/a) dCmp/da",))
 
 
-def analyze_derivatives(cl_alpha, cm_alpha, *, cn_beta, cl_beta, cm_q, cn_r, h_cg=None, vehicle=""):
+def analyze_derivatives(cl_alpha: float, cm_alpha: float, *, cn_beta: float, cl_beta: float, cm_q: float,
+                        cn_r: float, h_cg: float | None = None, vehicle: str = "") -> StaticStability:
     """Report from the derivatives only: K_n = −C_mα/C_Lα (from C_mα = C_Lα (h − h_n))."""
     if not cl_alpha > 0.0:
         raise ValueError(f"C_L_alpha must be > 0 for a static margin, got {cl_alpha!r}")
@@ -195,7 +210,8 @@ def analyze_derivatives(cl_alpha, cm_alpha, *, cn_beta, cl_beta, cm_q, cn_r, h_c
                            verdict(checks), ("K_n = -Cm_alpha / CL_alpha (no tail data in the vehicle file)",))
 
 
-def analyze_coefficient_model(aero, alpha_rad=0.0, deltam_rad=0.0, vehicle=""):
+def analyze_coefficient_model(aero: CoefficientAeroModel, alpha_rad: float = 0.0, deltam_rad: float = 0.0,
+                              vehicle: str = "") -> StaticStability:
     """Report for the seed-000 coefficient model about its current CG (positions from the nose tip,
     positive forward).  C_mα is ∂C_m/∂α of the model at (α, δm) (central difference)."""
     p = aero.params
@@ -214,7 +230,8 @@ def analyze_coefficient_model(aero, alpha_rad=0.0, deltam_rad=0.0, vehicle=""):
                            (f"seed static margin X/l_ref = {x_eff / p.l_ref_m:.3f} cal (stable if negative)",))
 
 
-def analyze_plant(plant, *, alpha_rad=None, deltam_rad=None, tail=None):
+def analyze_plant(plant: FixedWingPlant, *, alpha_rad: float | None = None, deltam_rad: float | None = None,
+                  tail: TailData | None = None) -> StaticStability:
     """Static-stability report of a :class:`flight_sim.fixed_wing.FixedWingPlant`.
 
     Coefficient model → :func:`analyze_coefficient_model`; stability-derivative model → with ``tail``
@@ -230,7 +247,7 @@ def analyze_plant(plant, *, alpha_rad=None, deltam_rad=None, tail=None):
     return analyze_derivatives(aero.cl_alpha, aero.cm_alpha, vehicle=name, **lat)
 
 
-def tail_data_from_file(path):
+def tail_data_from_file(path: str | os.PathLike[str]) -> TailData | None:
     """:class:`TailData` from the ``static_stability`` section of a vehicle file, or None if absent."""
     r = ConfigReader.from_file(path)
     if not r.has("static_stability"):
