@@ -26,10 +26,18 @@ Approximations with their error against the full model: short period 2×2, phugo
 phugoid T = π√2 u0/g, roll λ ≈ L_p, spiral (2×2 and −E/D), dutch roll 2×2 (seed 001 "Longitudinal /
 Lateral mode approximations"; seed 000 "Study of incidence oscillations mode", "Phugoid oscillation").
 """
+from __future__ import annotations
+
+from collections.abc import Sequence
 from dataclasses import dataclass
 import math
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
+import numpy.typing as npt
+
+if TYPE_CHECKING:   # not at run time: see _lm
+    from flight_control.analysis.linear_model import LinearModel
 
 _ZERO = 1e-9
 
@@ -78,11 +86,11 @@ class Mode:
     period_s: float
     time_to_half_s: float
     time_to_double_s: float
-    eigenvector: np.ndarray
-    participation: np.ndarray
+    eigenvector: npt.NDArray[np.complex128]
+    participation: npt.NDArray[np.float64]
     oscillatory: bool
 
-    def to_dict(self):
+    def to_dict(self) -> dict[str, Any]:
         """JSON document ``{"name", "eigenvalue": [re, im], "wn", "zeta", "period", ...}``."""
         fin = lambda v: None if not math.isfinite(v) else float(v)  # noqa: E731
         return {"name": self.name, "eigenvalue": [float(self.eigenvalue.real), float(self.eigenvalue.imag)],
@@ -90,7 +98,7 @@ class Mode:
                 "time_to_half": fin(self.time_to_half_s), "time_to_double": fin(self.time_to_double_s)}
 
 
-def damping(eigenvalue):
+def damping(eigenvalue: complex) -> tuple[float, float]:
     """(ω_n [rad/s], ζ [-]) of one eigenvalue (``damp``); ζ = ±1 for real ones, ζ = 1 at λ = 0."""
     lam = complex(eigenvalue)
     wn = abs(lam)
@@ -133,7 +141,7 @@ def _name(kinds, part, lam, oscillatory):
     return "short period (real)" if score["short period"] >= score["phugoid"] else "phugoid (real)"
 
 
-def modes(model):
+def modes(model: LinearModel) -> list[Mode]:
     """All modes of ``model.A``, fastest first, each conjugate pair once (:class:`Mode` list)."""
     model = _lm(model)
     a = model.A
@@ -143,7 +151,7 @@ def modes(model):
     except np.linalg.LinAlgError:
         w = np.linalg.pinv(v)
     kinds = model.kinds()
-    out = []
+    out: list[Mode] = []
     for i in range(lam.size):
         li = complex(lam[i])
         scale = max(1.0, float(np.max(np.abs(a))))
@@ -167,16 +175,19 @@ def modes(model):
     return out
 
 
-def find_mode(model_or_modes, name):
+def find_mode(model_or_modes: LinearModel | Sequence[Mode], name: str) -> Mode:
     """The first mode called ``name`` (KeyError listing the names found)."""
-    ms = modes(model_or_modes) if hasattr(model_or_modes, "x_names") else model_or_modes
+    # a model (or a duck-typed one) has state names; a list of modes has not
+    ms = (modes(cast("LinearModel", model_or_modes)) if hasattr(model_or_modes, "x_names")
+          else model_or_modes)
     for m in ms:
         if m.name == name:
             return m
     raise KeyError(f"no {name!r} mode (found: {', '.join(m.name for m in ms)})")
 
 
-def phasor(model, mode, reference=None, airspeed_mps=None):
+def phasor(model: LinearModel, mode: Mode, reference: str | None = None, airspeed_mps: float | None = None
+           ) -> tuple[tuple[str, ...], npt.NDArray[np.complex128]]:
     """Eigenvector of ``mode`` normalized for a phasor plot (seed 001).
 
     Divides by the component of ``reference`` (default: θ if the model has it, else φ) so that it
@@ -202,11 +213,12 @@ def phasor(model, mode, reference=None, airspeed_mps=None):
     return tuple(names), vec
 
 
-def state_kind_is_velocity(model, i):
+def state_kind_is_velocity(model: LinearModel, i: int) -> bool:
+    """True if state ``i`` is a velocity component (speed, α-like w or β-like v)."""
     return model.kinds()[i] in ("speed", "alpha", "sideslip")
 
 
-def controllability_rank(model, tol=None):
+def controllability_rank(model: LinearModel, tol: float | None = None) -> int:
     """Rank of [B, AB, …, A^{n−1}B] (python-control ``ctrb``); equal to n for a controllable model."""
     model = _lm(model)
     import control
@@ -229,7 +241,7 @@ class Approximation:
     """
 
     name: str
-    eigenvalues: tuple
+    eigenvalues: tuple[complex, ...]
     full: Mode
     wn_radps: float
     zeta: float
@@ -239,7 +251,8 @@ class Approximation:
     period_s: float
     period_error: float
 
-    def to_dict(self):
+    def to_dict(self) -> dict[str, Any]:
+        """JSON document of the approximation and its errors (non-finite values as None)."""
         fin = lambda v: None if not math.isfinite(v) else float(v)  # noqa: E731
         lam = self.eigenvalues[0]
         return {"name": self.name, "eigenvalue": [float(lam.real), float(abs(lam.imag))],
@@ -262,7 +275,7 @@ def _approx(name, eig, full):
                          _rel(per, full.period_s) if math.isfinite(per) and math.isfinite(full.period_s) else math.nan)
 
 
-def short_period_2x2(model):
+def short_period_2x2(model: LinearModel) -> tuple[Approximation, LinearModel]:
     """Short-period approximation: the (α or w, q) block (seed 000 ``Ai = Ar[2:4, 2:4]``; seed 001
     A_sp with Z_ẇ ≪ m, Z_q ≪ m u0 — the same block of Etkin's A_lon)."""
     model = _lm(model)
@@ -270,7 +283,7 @@ def short_period_2x2(model):
     return _approx("short period 2x2", np.linalg.eigvals(sub.A), find_mode(model, "short period")), sub
 
 
-def phugoid_2x2(model):
+def phugoid_2x2(model: LinearModel) -> tuple[Approximation, LinearModel]:
     """Phugoid approximation.  Seed-000 form (model with γ): the (V, γ) block, ω² = X_γ Z_V,
     2ζω = X_V.  Seed-001 form (u, w, q, θ): ``[[X_u/m, −g], [−Z_u/(m u0), 0]]`` built from A_lon
     (Z_u/m ≈ A[w, u] with Z_ẇ ≪ m; u0 from the model, else A[w, q]).  The seed-001 form assumes
@@ -284,14 +297,15 @@ def phugoid_2x2(model):
     iu, iw, iq, ith = (model.state_index(s) for s in ("speed", "alpha", "q", "theta"))
     u0 = model.airspeed_mps or model.A[iw, iq]
     a = np.array([[model.A[iu, iu], model.A[iu, ith]], [-model.A[iw, iu] / u0, 0.0]])
-    from flight_control.analysis.linear_model import LinearModel   # heavy: see _lm
+    from flight_control.analysis.linear_model import LinearModel as _LinearModel   # heavy: see _lm
 
-    sub = LinearModel(a, np.zeros((2, 1)), None, None, (model.x_names[iu], model.x_names[ith]),
+    sub = _LinearModel(a, np.zeros((2, 1)), None, None, (model.x_names[iu], model.x_names[ith]),
                       (model.x_units[iu], model.x_units[ith]), ("none",), name=f"{model.name} phugoid 2x2")
     return _approx("phugoid 2x2", np.linalg.eigvals(a), full), sub
 
 
-def lanchester_phugoid(model, airspeed_mps=None, g_mps2=None):
+def lanchester_phugoid(model: LinearModel, airspeed_mps: float | None = None, g_mps2: float | None = None
+                       ) -> Approximation:
     """Lanchester's phugoid (seed 001): period T = π √2 u0 / g, ω_n = √2 g / u0, no damping.
 
     Returns an :class:`Approximation` whose period error is against the full model's phugoid period.
@@ -305,14 +319,14 @@ def lanchester_phugoid(model, airspeed_mps=None, g_mps2=None):
     return _approx("Lanchester phugoid", (complex(0.0, wn), complex(0.0, -wn)), find_mode(model, "phugoid"))
 
 
-def roll_1x1(model):
+def roll_1x1(model: LinearModel) -> Approximation:
     """Roll-subsidence approximation λ ≈ L_p = A[p, p] (seed 001 "Roll approximation")."""
     model = _lm(model)
     i = model.state_index("p")
     return _approx("roll L_p", (complex(model.A[i, i]),), find_mode(model, "roll subsidence"))
 
 
-def spiral_2x2(model):
+def spiral_2x2(model: LinearModel) -> Approximation:
     """Spiral approximation with p = ṗ = 0 and no side force: λ = (N_r L_v − N_v L_r) / L_v
     (seed 001 "2x2 spiral approximation"; L, N the rows of p and r, v the sideslip state)."""
     model = _lm(model)
@@ -322,7 +336,7 @@ def spiral_2x2(model):
     return _approx("spiral 2x2", (complex((nr * lv - nv * lr) / lv),), find_mode(model, "spiral"))
 
 
-def spiral_char_eqn(model):
+def spiral_char_eqn(model: LinearModel) -> Approximation:
     """Spiral approximation λ ≈ −E/D from the lateral characteristic polynomial
     A λ⁴ + B λ³ + C λ² + D λ + E of the (v, p, r, φ) block (seed 001)."""
     model = _lm(model)
@@ -331,17 +345,17 @@ def spiral_char_eqn(model):
     return _approx("spiral -E/D", (complex(-coeffs[4] / coeffs[3]),), find_mode(model, "spiral"))
 
 
-def dutch_roll_2x2(model):
+def dutch_roll_2x2(model: LinearModel) -> tuple[Approximation, LinearModel]:
     """Dutch-roll approximation with φ = p = 0: the (v or β, r) block (seed 001)."""
     model = _lm(model)
     sub = model.submodel(["sideslip", "r"])
     return _approx("dutch roll 2x2", np.linalg.eigvals(sub.A), find_mode(model, "dutch roll")), sub
 
 
-def approximations(model):
+def approximations(model: LinearModel) -> list[Approximation]:
     """Every approximation that applies to the model's states (list of :class:`Approximation`)."""
     model = _lm(model)
-    out = []
+    out: list[Approximation] = []
     trials = [lambda: short_period_2x2(model)[0], lambda: phugoid_2x2(model)[0], lambda: lanchester_phugoid(model),
               lambda: roll_1x1(model), lambda: spiral_2x2(model), lambda: spiral_char_eqn(model),
               lambda: dutch_roll_2x2(model)[0]]
