@@ -32,18 +32,27 @@ nominal condition; ``key=value`` pairs separated by commas, keys ``speed`` [m/s]
 positions last received on ``actuators`` (sensor_msgs/JointState, by name); inputs never received
 take the level-trim value at the current airspeed and altitude (the report says which).
 """
+from __future__ import annotations
+
 import json
 import math
 import types
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+import numpy.typing as npt
 
 from flight_control.analysis import modes as modes_mod
 from flight_sim.config import ConfigError
 
+if TYPE_CHECKING:   # not at run time: see _fixed_wing
+    from flight_control.analysis.linear_model import LinearModel
+    from flight_control.analysis.modes import Mode
+
 FORMAT = "flight_stack.linear_model/1"
-FORMS = ("full", "etkin-lon", "etkin-lat")
+FORMS: tuple[str, ...] = ("full", "etkin-lon", "etkin-lat")
 _TRIM_KEYS = {"speed": "airspeed_mps", "mach": None, "altitude": "altitude_m", "gamma_deg": "gamma_rad",
               "bank_deg": "bank_rad", "turn_rate_dps": "turn_rate_radps", "sideslip_deg": "sideslip_rad",
               "heading_deg": "heading_rad"}
@@ -61,11 +70,11 @@ class _NoState:
 NO_STATE = _NoState()
 
 
-def _finite_or_none(v):
+def _finite_or_none(v: float | None) -> float | None:
     return float(v) if v is not None and math.isfinite(v) else None
 
 
-def mode_entry(mode, state_names):
+def mode_entry(mode: Mode, state_names: Sequence[str]) -> dict[str, Any]:
     """One :class:`flight_control.analysis.modes.Mode` as a document entry."""
     part = np.asarray(mode.participation, dtype=float)
     order = np.argsort(-part)
@@ -77,8 +86,10 @@ def mode_entry(mode, state_names):
             "time_to_double_s": _finite_or_none(mode.time_to_double_s), "dominant_states": dominant}
 
 
-def linear_model_document(model, modes, *, vehicle="", trim_spec="", form="full", x0=None, u0=None,
-                          trim_info=None):
+def linear_model_document(model: LinearModel, modes: Sequence[Mode], *, vehicle: str = "", trim_spec: str = "",
+                          form: str = "full", x0: Sequence[float] | npt.NDArray[np.float64] | None = None,
+                          u0: Sequence[float] | npt.NDArray[np.float64] | None = None,
+                          trim_info: Mapping[str, Any] | None = None) -> dict[str, Any]:
     """Build the JSON-ready document (see module docstring).
 
     Parameters
@@ -93,7 +104,7 @@ def linear_model_document(model, modes, *, vehicle="", trim_spec="", form="full"
     trim_info : dict, optional
         Extra JSON-serializable facts about the trim (α, θ, residual, ...).
     """
-    xn, un, yn = list(model.x_names), list(model.u_names), list(model.y_names)
+    xn, un, yn = list(model.x_names), list(model.u_names), list(model.y_names or ())
     a, b, c, d = (np.asarray(m, dtype=float) for m in (model.A, model.B, model.C, model.D))
     for name, m in (("A", a), ("B", b), ("C", c), ("D", d)):
         if not np.all(np.isfinite(m)):
@@ -107,27 +118,27 @@ def linear_model_document(model, modes, *, vehicle="", trim_spec="", form="full"
                  "input": dict(zip(un, map(float, u0))) if u0 is not None else None,
                  **(trim_info or {})},
         "state_names": xn, "state_units": list(model.x_units),
-        "input_names": un, "input_units": list(model.u_units),
-        "output_names": yn, "output_units": list(model.y_units),
+        "input_names": un, "input_units": list(model.u_units or ()),
+        "output_names": yn, "output_units": list(model.y_units or ()),
         "A": a.tolist(), "B": b.tolist(), "C": c.tolist(), "D": d.tolist(),
         "eigenvalues": [{"re": float(v.real), "im": float(v.imag)} for v in lam],
         "modes": [mode_entry(m, xn) for m in modes],
     }
 
 
-def to_json(doc):
+def to_json(doc: Mapping[str, Any]) -> str:
     """Compact JSON text of a document (NaN refused)."""
     return json.dumps(doc, separators=(",", ":"), allow_nan=False)
 
 
-def matrices(doc):
+def matrices(doc: Mapping[str, Any]) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """``(A, B, C, D)`` arrays from a document (e.g. parsed from the service answer)."""
     n, m, p = len(doc["state_names"]), len(doc["input_names"]), len(doc["output_names"])
     return (np.asarray(doc["A"], dtype=float).reshape(n, n), np.asarray(doc["B"], dtype=float).reshape(n, m),
             np.asarray(doc["C"], dtype=float).reshape(p, n), np.asarray(doc["D"], dtype=float).reshape(p, m))
 
 
-def parse_trim_request(text):
+def parse_trim_request(text: str | None) -> dict[str, float]:
     """``'speed=230,altitude=12192,bank_deg=30'`` → TrimSpec keyword arguments (SI, radians).
 
     ``''``/``'nominal'`` → ``{}`` (the vehicle's nominal condition).  Raises LinearizeRequestError.
@@ -135,7 +146,7 @@ def parse_trim_request(text):
     text = (text or "").strip()
     if text in ("", "nominal"):
         return {}
-    out = {}
+    out: dict[str, float] = {}
     for item in text.split(","):
         key, sep, value = item.partition("=")
         key = key.strip()
@@ -230,7 +241,8 @@ def _quadrotor(plant, vehicle, trim_text, current_state, form, current_controls=
     return model, x0, u0, {"condition": "hover"}
 
 
-def linearize_request(vehicle, trim_text="", current_state=None, form="full", current_controls=None):
+def linearize_request(vehicle: str, trim_text: str = "", current_state: npt.ArrayLike | _NoState | None = None,
+                      form: str = "full", current_controls: Mapping[str, float] | None = None) -> dict[str, Any]:
     """Answer a ``~/linearize`` request: the linear-model document of ``vehicle`` at the trim asked.
 
     Parameters
