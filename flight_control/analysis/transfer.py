@@ -28,7 +28,7 @@ import numpy.typing as npt
 if TYPE_CHECKING:   # not at run time: it loads flight_sim.linearize and its compiled kernels
     from flight_control.analysis.linear_model import LinearModel
 
-# python-control ships no type information: its StateSpace and TransferFunction objects are Any here.
+# python-control ships no type information: its StateSpace and TransferFunction objects are Any.
 
 
 def _control() -> Any:
@@ -109,7 +109,8 @@ class SeedForm:
     omega_z_radps: float
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dict (non-finite values as None); keys gain, numerator, denominator, wn, zeta, T, tau_z, omega_z."""
+        """JSON-ready dict (non-finite values as None): gain, numerator, denominator, wn, zeta, T, tau_z,
+        omega_z."""
         fin = lambda v: None if not math.isfinite(v) else float(v)  # noqa: E731
         return {"gain": fin(self.gain), "numerator": [float(c) for c in self.numerator],
                 "denominator": [float(c) for c in self.denominator], "wn": fin(self.wn_radps),
