@@ -221,9 +221,16 @@ def root_locus(open_loop_tf, gains):
 
 
 # ------------------------------------------------------------------------------- loops
+# (typing names here, not with the imports at the top: the model-access and metrics code above moves to
+# its own modules; python-control ships no type information, so its systems are Any)
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from flight_control.autopilot import (AirspeedHoldGains, AltitudeHoldGains, HeadingHoldGains, PitchHoldGains,
+                                          PitchSASGains, RollGains, YawDamperGains)
 
 
-def pid_tf(kp, ki=0.0, kd=0.0, tau_d=0.0):
+def pid_tf(kp: float, ki: float = 0.0, kd: float = 0.0, tau_d: float = 0.0) -> Any:
     """C(s) = k_p + k_i/s + k_d s/(τ_d s + 1) (improper when k_d ≠ 0 and τ_d = 0; fine inside L(s))."""
     s = control.tf("s")
     c = control.tf([kp], [1.0])
@@ -234,7 +241,7 @@ def pid_tf(kp, ki=0.0, kd=0.0, tau_d=0.0):
     return c
 
 
-def pitch_hold(lon, gains):
+def pitch_hold(lon: Any, gains: "PitchHoldGains") -> "LoopAnalysis":
     """Pitch hold J(s)(θ_r − θ) on the longitudinal model (seed 001): θ/θ_r.
 
     ``gains`` a :class:`flight_control.autopilot.PitchHoldGains`; J acts on the error as in the seed.
@@ -245,7 +252,7 @@ def pitch_hold(lon, gains):
     return _analysis(f"pitch hold {gains.variant}", control.feedback(loop, 1), loop)
 
 
-def pitch_sas(lon, gains):
+def pitch_sas(lon: Any, gains: "PitchSASGains") -> "LoopAnalysis":
     """θ/q SAS δe = −k_θ (θ − θ_r) − k_q q: closed loop θ/θ_r; loop broken at the elevator."""
     lon = as_statespace(lon)
     k = np.zeros((1, lon.nstates))
@@ -329,7 +336,9 @@ def _add_yaw_damper(bld, gains, airspeed_mps):
     bld.u_rows["rudder"] = (row, 0.0)
 
 
-def lateral_loops(lat, loop, roll_gains=None, yaw_gains=None, heading_gains=None, airspeed_mps=None):
+def lateral_loops(lat: Any, loop: str, roll_gains: "RollGains | None" = None,
+                  yaw_gains: "YawDamperGains | None" = None, heading_gains: "HeadingHoldGains | None" = None,
+                  airspeed_mps: float | None = None) -> "LoopAnalysis":
     """Lateral model with the selected loops closed.
 
     ``loop``: ``"yaw"`` (yaw damper only; reference = aileron, output φ), ``"inner"`` (p/p_r),
@@ -350,11 +359,15 @@ def lateral_loops(lat, loop, roll_gains=None, yaw_gains=None, heading_gains=None
         _, loop_tf = bld.system("phi", "rudder")
         return _analysis("yaw damper", cl_sys, loop_tf)
     g = roll_gains
+    if g is None:
+        raise ValueError(f"loop {loop!r} needs roll_gains")
     if loop == "inner":
         p_r = (np.zeros(bld.a.shape[0]), 1.0)
         out = "p"
     else:
         if loop == "heading":
+            if heading_gains is None:
+                raise ValueError("loop 'heading' needs heading_gains")
             phi_r = (-bld.e("psi", heading_gains.k_psi), heading_gains.k_psi)
             out = "psi"
         elif loop == "outer":
@@ -378,13 +391,13 @@ def lateral_loops(lat, loop, roll_gains=None, yaw_gains=None, heading_gains=None
     return _analysis({"inner": "roll rate", "outer": "roll attitude", "heading": "heading hold"}[loop], cl_sys, loop_tf)
 
 
-def yaw_damper(lat, gains, airspeed_mps=None):
+def yaw_damper(lat: Any, gains: "YawDamperGains", airspeed_mps: float | None = None) -> "LoopAnalysis":
     """Yaw damper δr = −k_r W(s) r (− k_β β) on the lateral model: closed loop aileron → φ, its poles,
     and the loop broken at the rudder."""
     return lateral_loops(lat, "yaw", yaw_gains=gains, airspeed_mps=airspeed_mps)
 
 
-def roll_inner_pure_roll(l_p, l_da, k_p):
+def roll_inner_pure_roll(l_p: float, l_da: float, k_p: float) -> "tuple[LoopAnalysis, float, float]":
     """Seed 001 pure-roll approximation: G_pδa = L_δa/(s − L_p), closed loop k_p L_δa/(s − L_p + k_p L_δa).
 
     Returns (LoopAnalysis, steady_state_gain, time_constant_s) with
@@ -397,22 +410,26 @@ def roll_inner_pure_roll(l_p, l_da, k_p):
     return res, -k_p * l_da / lam, abs(1.0 / lam)
 
 
-def roll_inner(lat, roll_gains, yaw_gains=None, airspeed_mps=None):
+def roll_inner(lat: Any, roll_gains: "RollGains", yaw_gains: "YawDamperGains | None" = None,
+               airspeed_mps: float | None = None) -> "LoopAnalysis":
     """Inner roll loop on the full lateral model (optionally with the yaw damper closed): p/p_r."""
     return lateral_loops(lat, "inner", roll_gains, yaw_gains, airspeed_mps=airspeed_mps)
 
 
-def roll_outer(lat, roll_gains, yaw_gains=None, airspeed_mps=None):
+def roll_outer(lat: Any, roll_gains: "RollGains", yaw_gains: "YawDamperGains | None" = None,
+               airspeed_mps: float | None = None) -> "LoopAnalysis":
     """Outer φ loop on the inner p loop on the full lateral model: φ/φ_r (loop broken at the aileron)."""
     return lateral_loops(lat, "outer", roll_gains, yaw_gains, airspeed_mps=airspeed_mps)
 
 
-def heading_hold(lat, roll_gains, heading_gains, yaw_gains=None, airspeed_mps=None):
+def heading_hold(lat: Any, roll_gains: "RollGains", heading_gains: "HeadingHoldGains",
+                 yaw_gains: "YawDamperGains | None" = None, airspeed_mps: float | None = None) -> "LoopAnalysis":
     """ψ/ψ_r with φ_r = k_ψ (ψ_r − ψ) on the roll loops (+ yaw damper); lateral model augmented with ψ."""
     return lateral_loops(lat, "heading", roll_gains, yaw_gains, heading_gains, airspeed_mps)
 
 
-def longitudinal_loops(lon, pitch_gains, alt_gains=None, speed_gains=None, u0_mps=None):
+def longitudinal_loops(lon: Any, pitch_gains: "PitchHoldGains", alt_gains: "AltitudeHoldGains | None" = None,
+                       speed_gains: "AirspeedHoldGains | None" = None, u0_mps: float | None = None) -> "LoopAnalysis":
     """Pitch hold (derivative on θ̇ = q, as flown) [+ altitude hold] [+ auto-throttle] closed on the
     longitudinal model.  Reference θ_r (output θ), or h_r (output h) when ``alt_gains`` is given.
     Loop broken at the elevator.
@@ -469,6 +486,7 @@ def longitudinal_loops(lon, pitch_gains, alt_gains=None, speed_gains=None, u0_mp
     return _analysis("altitude hold" if alt_gains is not None else "pitch hold (flown form)", cl_sys, loop_tf)
 
 
-def altitude_hold(lon, pitch_gains, alt_gains, u0_mps, speed_gains=None):
+def altitude_hold(lon: Any, pitch_gains: "PitchHoldGains", alt_gains: "AltitudeHoldGains", u0_mps: float | None,
+                  speed_gains: "AirspeedHoldGains | None" = None) -> "LoopAnalysis":
     """h/h_r: θ_r = k_h (h_r − h) − k_ḣ ḣ (+ k_ih ∫) on the pitch hold (+ auto-throttle)."""
     return longitudinal_loops(lon, pitch_gains, alt_gains, speed_gains, u0_mps)
