@@ -272,14 +272,14 @@ def pitch_sas(lon: Any, gains: "PitchSASGains") -> "LoopAnalysis":
 class _Builder:
     """Plant + controller states, with every signal written as (row over the states, gain on the reference)."""
 
-    def __init__(self, plant):
+    def __init__(self, plant: Any) -> None:
         self.plant = plant
         self.names = list(plant.state_labels)
         n = plant.nstates
         self.a = plant.A.copy()
         self.b = plant.B.copy()
         self.ref_rows = np.zeros(n)      # direct effect of the reference on controller-state derivatives
-        self.u_rows = {}                 # input name -> (row, ref gain)
+        self.u_rows: dict[str, tuple[Any, float]] = {}   # input name -> (row, ref gain)
 
     def add_state(self, name):
         n = self.a.shape[0]

@@ -131,7 +131,18 @@ def series(reader, topic, fields, t0_ns=None):
 
 
 # --------------------------------------------------------------------------------------- info / csv
-def info(reader):
+# (typing names here, not with the imports at the top: the series and identification code above moves to
+# its own modules)
+from collections.abc import Sequence  # noqa: E402
+from typing import IO, TYPE_CHECKING, Any  # noqa: E402
+
+import numpy.typing as npt  # noqa: E402
+
+if TYPE_CHECKING:
+    import os
+
+
+def info(reader: "BagReader") -> dict[str, Any]:
     """Topics, types, counts, time span and problems of a bag (mapping)."""
     topics = reader.topics()
     first = last = None
@@ -145,7 +156,8 @@ def info(reader):
             "problems": list(reader.problems)}
 
 
-def write_csv(reader, topic, fields, out):
+def write_csv(reader: "BagReader", topic: str, fields: Sequence[str], out: IO[str]) -> int:
+    """Write ``t_s`` and ``fields`` of ``topic`` as CSV rows to ``out``; returns the number of rows."""
     t, v = series(reader, topic, fields)
     w = csv.writer(out)
     w.writerow(["t_s", *fields])
@@ -155,7 +167,9 @@ def write_csv(reader, topic, fields, out):
 
 
 # --------------------------------------------------------------------------------------- step
-def step_metrics(t, y, t_step=None, command=None, t_end=None):
+def step_metrics(t: npt.ArrayLike, y: npt.ArrayLike, t_step: float | None = None,
+                 command: tuple[npt.ArrayLike, npt.ArrayLike] | None = None,
+                 t_end: float | None = None) -> dict[str, Any]:
     """Step-response figures of recorded data (see module docstring).
 
     Parameters
@@ -203,7 +217,8 @@ def step_metrics(t, y, t_step=None, command=None, t_end=None):
 
 
 # --------------------------------------------------------------------------------------- plots
-def plot(reader, topic, fields, out_dir, command=None):
+def plot(reader: "BagReader", topic: str, fields: Sequence[str], out_dir: "str | os.PathLike[str]",
+         command: tuple[str, str, str] | None = None) -> list[Path]:
     """Time-history PNG of ``fields`` (and the tracking error against ``command`` = (topic, field, response field))."""
     import matplotlib
     matplotlib.use("Agg")
@@ -394,7 +409,7 @@ def _resolve_topic(reader, topic):
     return matches[0] if len(matches) == 1 else topic
 
 
-def main(argv=None, out=None):
+def main(argv: Sequence[str] | None = None, out: IO[str] | None = None) -> int:
     """``flight-analyze bag ...``; returns the exit status (0 ok, 2 error with a reason on stderr)."""
     out = out or sys.stdout
     argv = list(sys.argv[1:] if argv is None else argv)
@@ -424,7 +439,7 @@ def main(argv=None, out=None):
                 write_csv(reader, topic, _split(args.fields), out)
         elif args.cmd == "step":
             t, y = series(reader, _resolve_topic(reader, args.topic), [args.field])
-            command = None
+            command: tuple[Any, ...] | None = None   # (t, y) here, (topic, field, response field) for plot
             if args.command_topic:
                 if not args.command_field:
                     raise BagToolError("--command-topic needs --command-field")
