@@ -16,6 +16,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from flight_control import closed_loop as cl  # noqa: E402
+from flight_control import loop_metrics as lm  # noqa: E402
+from flight_control import statespace as lss  # noqa: E402
 from flight_control import design, offline  # noqa: E402
 from flight_control.autopilot import (AutopilotReference, RollGains,  # noqa: E402
                                       YawDamperGains, load_gains)
@@ -39,8 +41,8 @@ def locus_plot(ax, branches, gains, mark=None, label=""):
 
 
 def state_feedback_locus(sys, input_name, row_fn, gains):
-    sys = cl.as_statespace(sys)
-    b = sys.B[:, [cl.input_index(sys, input_name)]]
+    sys = lss.as_statespace(sys)
+    b = sys.B[:, [lss.input_index(sys, input_name)]]
     return [np.linalg.eigvals(sys.A - b @ row_fn(k)[None, :]) for k in gains]
 
 
@@ -51,13 +53,13 @@ def main():
     flown = design.design_b747()
 
     # 1. pitch hold: root loci of K for P and PI, chosen K = -0.5
-    g_th = cl.siso_tf(lon, "elevator", "theta")
+    g_th = lss.siso_tf(lon, "elevator", "theta")
     ks = -np.logspace(-3, 1.5, 400)
     s = __import__("control").tf("s")
     fig, axs = plt.subplots(1, 2, figsize=(11, 4.5))
-    locus_plot(axs[0], cl.root_locus(g_th, ks), ks, seed.analyses["pitch_hold_P"].poles, "P: J = K")
+    locus_plot(axs[0], lm.root_locus(g_th, ks), ks, seed.analyses["pitch_hold_P"].poles, "P: J = K")
     axs[0].set_title("Pitch hold, P: 1 + K G_θδe = 0 (K < 0); ★ K = −0.5")
-    locus_plot(axs[1], cl.root_locus(cl.clean_tf((1 + 1 / s) * g_th), ks), ks,
+    locus_plot(axs[1], lm.root_locus(lss.clean_tf((1 + 1 / s) * g_th), ks), ks,
                seed.analyses["pitch_hold_PI"].poles, "PI")
     axs[1].set_title("PI: J = K(1 + 1/s); ★ K = −0.5")
     for ax in axs:
@@ -102,7 +104,7 @@ def main():
 
     # 3. SAS: k_q locus with k_theta = -0.5
     kq = -np.linspace(0.0, 3.0, 300)
-    jth, jq = cl.state_index(lon, "theta"), cl.state_index(lon, "q")
+    jth, jq = lss.state_index(lon, "theta"), lss.state_index(lon, "q")
 
     def sas_row(k):
         r = np.zeros(4)
@@ -115,7 +117,7 @@ def main():
     fig.tight_layout()
     fig.savefig(IMG / "autopilot_pitch_sas_locus.png", dpi=110)
     plt.close(fig)
-    for m in cl.named_modes(seed.analyses["pitch_sas"].closed_loop):
+    for m in lm.named_modes(seed.analyses["pitch_sas"].closed_loop):
         print(f"SAS closed loop: {m.name} {m.eigenvalue:.4f} zeta {m.zeta:.3f}")
 
     # 4. yaw damper: k_r locus with and without washout
@@ -133,7 +135,7 @@ def main():
     fig.savefig(IMG / "autopilot_yaw_damper_locus.png", dpi=110)
     plt.close(fig)
     for key in ("yaw_damper", "yaw_damper_no_washout"):
-        for m in cl.named_modes(seed.analyses[key].closed_loop):
+        for m in lm.named_modes(seed.analyses[key].closed_loop):
             print(f"{key}: {m.name} {m.eigenvalue:.4f} zeta {m.zeta:.3f}")
 
     # 5. roll: linear seed vs flown, nonlinear 30 deg with / without washout
@@ -211,8 +213,8 @@ def main():
 
     model = load_model("seed000_printed")
     md = design.design_missile(model)
-    vgaq = cl.drop_states(model, ["theta", "z"])
-    jq = cl.state_index(vgaq, "q")
+    vgaq = lss.drop_states(model, ["theta", "z"])
+    jq = lss.state_index(vgaq, "q")
     kqs = -np.linspace(0.0, 1.0, 300)
     fig, axs = plt.subplots(1, 2, figsize=(11, 4.5))
 

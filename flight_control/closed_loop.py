@@ -2,8 +2,8 @@
 
 Each function combines a plant linear model (a ``control.StateSpace`` whose states and inputs carry the
 names used below, see :func:`flight_control.design.seed001_b747_lon` / ``..._lat``, or any object with
-``A``, ``B`` and state/input names, see :func:`as_statespace`) with one loop of
-:mod:`flight_control.autopilot`, and returns a :class:`LoopAnalysis`: the closed-loop system from the
+``A``, ``B`` and state/input names, see :func:`flight_control.statespace.as_statespace`) with one loop of
+:mod:`flight_control.autopilot`, and returns a :class:`flight_control.loop_metrics.LoopAnalysis`: the closed-loop system from the
 reference to the controlled output, its poles, the loop transfer function broken at the actuator and
 its gain/phase margins, and step metrics (``control.step_info``).
 
@@ -14,211 +14,19 @@ Named states (SI): longitudinal ``u`` [m/s], ``w`` [m/s], ``q`` [rad/s], ``theta
 augmented); lateral ``v`` [m/s], ``p`` [rad/s], ``r`` [rad/s], ``phi`` [rad] (+ ``psi`` [rad]); inputs
 ``elevator``, ``throttle``, ``aileron``, ``rudder`` (rad, fraction).  Signs: :mod:`flight_sim.aero.base`.
 """
-from dataclasses import dataclass
-
 import control
 import numpy as np
 
-from flight_control.analysis.linear_model import LinearModel
-from flight_control.analysis.modes import modes as analysis_modes
-
-# ------------------------------------------------------------------------------- model access
-
-
-def as_statespace(model):
-    """A ``control.StateSpace`` from a StateSpace, or from an object with ``A``, ``B`` (optional ``C``,
-    ``D``) and state/input names in ``x_names``/``state_names`` and ``u_names``/``input_names``."""
-    if isinstance(model, control.StateSpace):
-        return model
-    a = np.asarray(model.A, dtype=float)
-    b = np.asarray(model.B, dtype=float)
-    xs = next((getattr(model, k) for k in ("x_names", "state_names", "states") if hasattr(model, k)), None)
-    us = next((getattr(model, k) for k in ("u_names", "input_names", "inputs") if hasattr(model, k)), None)
-    if xs is None or us is None:
-        raise TypeError("linear model needs state and input names (x_names/state_names, u_names/input_names)")
-    # Analyses here read states, not outputs: the state-space form always has outputs = states.
-    return control.ss(a, b, np.eye(a.shape[0]), np.zeros((a.shape[0], b.shape[1])), states=list(xs),
-                      inputs=list(us), outputs=list(xs))
-
-
-def drop_states(sys, names):
-    """The model without the named states (rows and columns removed; for states nothing else depends on,
-    such as the altitude z of seed 000, whose pole at 0 would otherwise stay in every closed loop)."""
-    sys = as_statespace(sys)
-    keep = [i for i, s in enumerate(sys.state_labels) if s not in names]
-    xs = [sys.state_labels[i] for i in keep]
-    return control.ss(sys.A[np.ix_(keep, keep)], sys.B[keep, :], np.eye(len(keep)), 0.0, states=xs,
-                      inputs=list(sys.input_labels), outputs=xs)
-
-
-def _idx(labels, name, what):
-    try:
-        return list(labels).index(name)
-    except ValueError:
-        raise KeyError(f"{what} {name!r} not in model (has: {', '.join(labels)})") from None
-
-
-def state_index(sys, name):
-    return _idx(sys.state_labels, name, "state")
-
-
-def input_index(sys, name):
-    return _idx(sys.input_labels, name, "input")
-
-
-def clean_tf(tf, rel_tol=1e-9):
-    """Drop numerically-zero leading numerator coefficients (a 1e-16 s³ term from ss2tf would add a
-    spurious zero at ~1e15 rad/s)."""
-    num = np.atleast_1d(np.squeeze(tf.num[0][0])).astype(float)
-    den = np.atleast_1d(np.squeeze(tf.den[0][0])).astype(float)
-    scale = max(np.max(np.abs(num)), 1e-300)
-    while num.size > 1 and abs(num[0]) < rel_tol * scale:
-        num = num[1:]
-    return control.tf(num, den)
-
-
-def siso_tf(sys, input_name, state_name):
-    """Transfer function from a named input to a named state (output = that state)."""
-    sys = as_statespace(sys)
-    i, j = input_index(sys, input_name), state_index(sys, state_name)
-    c = np.zeros((1, sys.nstates))
-    c[0, j] = 1.0
-    return clean_tf(control.ss2tf(control.ss(sys.A, sys.B[:, [i]], c, 0.0)))
-
-
-def augment_lon_altitude(lon, u0_mps):
-    """Add ``h`` [m]: ḣ = u0 sin θ − w cos θ ≈ u0 θ − w at θ0 = 0 (level trim, stability axes)."""
-    lon = as_statespace(lon)
-    n = lon.nstates
-    a = np.zeros((n + 1, n + 1))
-    a[:n, :n] = lon.A
-    a[n, state_index(lon, "theta")] = u0_mps
-    a[n, state_index(lon, "w")] = -1.0
-    b = np.vstack([lon.B, np.zeros((1, lon.ninputs))])
-    names = list(lon.state_labels) + ["h"]
-    return control.ss(a, b, np.eye(n + 1), 0.0, states=names, inputs=list(lon.input_labels), outputs=names)
-
-
-def augment_lat_heading(lat, theta0_rad=0.0):
-    """Add ``psi`` [rad]: ψ̇ = r sec θ0 (seed 001 "Augmented State Space Dynamics Matrix")."""
-    lat = as_statespace(lat)
-    n = lat.nstates
-    a = np.zeros((n + 1, n + 1))
-    a[:n, :n] = lat.A
-    a[n, state_index(lat, "r")] = 1.0 / np.cos(theta0_rad)
-    b = np.vstack([lat.B, np.zeros((1, lat.ninputs))])
-    names = list(lat.state_labels) + ["psi"]
-    return control.ss(a, b, np.eye(n + 1), 0.0, states=names, inputs=list(lat.input_labels), outputs=names)
-
-
-# ------------------------------------------------------------------------------- metrics
-
-
-def named_modes(sys):
-    """Modes of a (closed-loop) state-space system named by participation factors with the analysis
-    tools (:func:`flight_control.analysis.modes.modes`): "short period", "phugoid", "dutch roll",
-    "roll subsidence", "spiral", ...; controller states (washout, integrators) count as unknown kinds."""
-    sys = as_statespace(sys)
-    n = sys.nstates
-    lm = LinearModel(sys.A, sys.B, None, None, tuple(sys.state_labels), ("",) * n, tuple(sys.input_labels))
-    return analysis_modes(lm)
-
-
-def find_named_mode(sys, name):
-    """The first mode of ``sys`` called ``name`` (KeyError listing the names found)."""
-    ms = named_modes(sys)
-    for m in ms:
-        if m.name == name:
-            return m
-    raise KeyError(f"no mode named {name!r} (found: {', '.join(m.name for m in ms)})")
-
-
-def modes(a):
-    """Eigenvalues of ``a`` with damping ζ and natural frequency ω_n [rad/s], sorted by ω_n.
-
-    Returns a list of ``(eigenvalue, zeta, omega_n)``; one entry per complex pair (positive imaginary
-    part) and per real eigenvalue.
-    """
-    ev = np.linalg.eigvals(np.asarray(a, dtype=float))
-    out = []
-    for e in ev:
-        if e.imag < -1e-12:
-            continue
-        wn = abs(e)
-        out.append((complex(e), -e.real / wn if wn > 0 else 1.0, wn))
-    return sorted(out, key=lambda m: m[2])
-
-
-def oscillatory_modes(a):
-    """Only the complex pairs of :func:`modes`."""
-    return [m for m in modes(a) if abs(m[0].imag) > 1e-9]
-
-
-@dataclass(frozen=True)
-class LoopAnalysis:
-    """Result of one closed-loop analysis.
-
-    Attributes
-    ----------
-    name : str
-    closed_loop : control.StateSpace or TransferFunction   reference → controlled output
-    loop_tf : control.TransferFunction   L(s) broken at the actuator (negative feedback convention)
-    poles : ndarray                      closed-loop poles [rad/s]
-    gain_margin : float                  [-] (inf when the phase never crosses −180°)
-    phase_margin_deg : float             [deg]
-    gain_crossover_radps, phase_crossover_radps : float
-    dc_gain : float                      closed-loop steady-state gain output/reference
-    """
-
-    name: str
-    closed_loop: object
-    loop_tf: object
-    poles: np.ndarray
-    gain_margin: float
-    phase_margin_deg: float
-    phase_crossover_radps: float
-    gain_crossover_radps: float
-    dc_gain: float
-
-    def step_info(self, t_final_s, settling_threshold=0.02, n=4001):
-        """``control.step_info`` of the closed loop over [0, t_final_s] (2 % settling by default)."""
-        t = np.linspace(0.0, t_final_s, n)
-        return control.step_info(self.closed_loop, T=t, SettlingTimeThreshold=settling_threshold)
-
-    def step_response(self, t_final_s, n=4001):
-        t = np.linspace(0.0, t_final_s, n)
-        resp = control.step_response(self.closed_loop, T=t)
-        return np.asarray(resp.time), np.asarray(np.squeeze(resp.outputs))
-
-    @property
-    def min_damping(self):
-        """Smallest damping ratio among the closed-loop oscillatory poles (1 if none)."""
-        z = [-p.real / abs(p) for p in self.poles if abs(p.imag) > 1e-9]
-        return min(z) if z else 1.0
-
-
-def _margins(loop_tf):
-    gm, pm, wpc, wgc = control.margin(loop_tf)
-    return float(gm), float(pm), float(wpc), float(wgc)
-
-
-def _analysis(name, cl, loop_tf):
-    poles = np.sort_complex(control.poles(cl))
-    gm, pm, wpc, wgc = _margins(loop_tf)
-    return LoopAnalysis(name, cl, loop_tf, poles, gm, pm, wpc, wgc, float(np.squeeze(control.dcgain(cl))))
-
-
-def root_locus(open_loop_tf, gains):
-    """Closed-loop poles of 1 + k G(s) = 0 for each k in ``gains`` (seed 001 "TFs and Root Loci").
-
-    Returns an array (len(gains), n) of roots of den(s) + k num(s), each row sorted.
-    """
-    g = clean_tf(open_loop_tf)
-    num = np.atleast_1d(np.squeeze(g.num[0][0])).astype(float)
-    den = np.atleast_1d(np.squeeze(g.den[0][0])).astype(float)
-    num = np.concatenate([np.zeros(den.size - num.size), num])
-    return np.array([np.sort_complex(np.roots(den + k * num)) for k in np.atleast_1d(gains)])
-
+from flight_control.loop_metrics import analyse_loop
+from flight_control.statespace import (
+    as_statespace,
+    augment_lat_heading,
+    augment_lon_altitude,
+    clean_tf,
+    input_index,
+    siso_tf,
+    state_index,
+)
 
 # ------------------------------------------------------------------------------- loops
 
@@ -242,7 +50,7 @@ def pitch_hold(lon, gains):
     g = gains.pid_gains()
     j = pid_tf(g.kp, g.ki_per_s, g.kd_s, g.derivative_filter_s)
     loop = clean_tf(j * siso_tf(lon, "elevator", "theta"))
-    return _analysis(f"pitch hold {gains.variant}", control.feedback(loop, 1), loop)
+    return analyse_loop(f"pitch hold {gains.variant}", control.feedback(loop, 1), loop)
 
 
 def pitch_sas(lon, gains):
@@ -259,7 +67,7 @@ def pitch_sas(lon, gains):
     cl = control.ss(lon.A - b @ k, b * gains.k_theta, c, 0.0, states=list(lon.state_labels),
                     inputs=["theta_ref"], outputs=["theta" if "theta" in lon.state_labels else "q"])
     loop = clean_tf(control.ss2tf(control.ss(lon.A, b, k, 0.0)))
-    return _analysis("pitch SAS", cl, loop)
+    return analyse_loop("pitch SAS", cl, loop)
 
 
 class _Builder:
@@ -348,7 +156,7 @@ def lateral_loops(lat, loop, roll_gains=None, yaw_gains=None, heading_gains=None
         bld.u_rows["aileron"] = (np.zeros(bld.a.shape[0]), 1.0)
         cl_sys, _ = bld.system("phi", "aileron")
         _, loop_tf = bld.system("phi", "rudder")
-        return _analysis("yaw damper", cl_sys, loop_tf)
+        return analyse_loop("yaw damper", cl_sys, loop_tf)
     g = roll_gains
     if loop == "inner":
         p_r = (np.zeros(bld.a.shape[0]), 1.0)
@@ -375,7 +183,7 @@ def lateral_loops(lat, loop, roll_gains=None, yaw_gains=None, heading_gains=None
     bld.u_rows["aileron"] = (da_row, g.k_p * p_r[1])
     bld.u_rows = {k: (bld.pad(r), gg) for k, (r, gg) in bld.u_rows.items()}
     cl_sys, loop_tf = bld.system(out, "aileron")
-    return _analysis({"inner": "roll rate", "outer": "roll attitude", "heading": "heading hold"}[loop], cl_sys, loop_tf)
+    return analyse_loop({"inner": "roll rate", "outer": "roll attitude", "heading": "heading hold"}[loop], cl_sys, loop_tf)
 
 
 def yaw_damper(lat, gains, airspeed_mps=None):
@@ -392,7 +200,7 @@ def roll_inner_pure_roll(l_p, l_da, k_p):
     """
     g = control.tf([l_da], [1.0, -l_p])
     loop = k_p * g
-    res = _analysis("roll rate (pure roll)", control.feedback(loop, 1), loop)
+    res = analyse_loop("roll rate (pure roll)", control.feedback(loop, 1), loop)
     lam = l_p - k_p * l_da
     return res, -k_p * l_da / lam, abs(1.0 / lam)
 
@@ -466,7 +274,7 @@ def longitudinal_loops(lon, pitch_gains, alt_gains=None, speed_gains=None, u0_mp
     bld.u_rows["elevator"] = (de_row, de_ref)
     bld.u_rows = {k: (bld.pad(r), gg) for k, (r, gg) in bld.u_rows.items()}
     cl_sys, loop_tf = bld.system(out, "elevator")
-    return _analysis("altitude hold" if alt_gains is not None else "pitch hold (flown form)", cl_sys, loop_tf)
+    return analyse_loop("altitude hold" if alt_gains is not None else "pitch hold (flown form)", cl_sys, loop_tf)
 
 
 def altitude_hold(lon, pitch_gains, alt_gains, u0_mps, speed_gains=None):

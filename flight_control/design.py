@@ -31,6 +31,8 @@ import control
 import numpy as np
 
 from flight_control import closed_loop as cl
+from flight_control import loop_metrics as lm
+from flight_control import statespace as lss
 from flight_control.analysis.linear_model import load_model
 from flight_control.autopilot import (AirspeedHoldGains, AltitudeHoldGains, HeadingHoldGains, PitchHoldGains,
                                       PitchSASGains, RollGains, YawDamperGains)
@@ -105,7 +107,7 @@ def missile_theta_form(missile):
     loop.  With x_r = (V, γ, α, q) and x' = T x_r, T mapping α → θ = α + γ: A' = T A_r T⁻¹, B' = T B_r;
     z (altitude, ż = V_eq γ) is kept.  Accepts a ``control.StateSpace`` or an analysis ``LinearModel``.
     """
-    sys = cl.as_statespace(missile)
+    sys = lss.as_statespace(missile)
     names = list(sys.state_labels)
     idx = [names.index(s) for s in ("V", "gamma", "alpha", "q")]
     ar = sys.A[np.ix_(idx, idx)]
@@ -220,8 +222,8 @@ def design_b747_seed(lon=None, lat=None):
     """Seed 001's loop set on the 747 linear models (default: the seed's printed matrices): pitch hold
     P/PI/PID with K = −0.5, SAS k_θ = −0.5, k_q = −1, yaw damper k_r = −1.9 with ω0 = 0.1 rad/s, roll
     k_p = −1, k_φ = 1.5.  Returns a :class:`Design` whose analyses hold every loop."""
-    lon = seed001_b747_lon() if lon is None else cl.as_statespace(lon)
-    lat = seed001_b747_lat() if lat is None else cl.as_statespace(lat)
+    lon = seed001_b747_lon() if lon is None else lss.as_statespace(lon)
+    lat = seed001_b747_lat() if lat is None else lss.as_statespace(lat)
     pitch = PitchHoldGains(k=-0.5, variant="PID")
     sas = PitchSASGains(k_theta=-0.5, k_q=-1.0)
     yaw = YawDamperGains(k_r=-1.9, washout_omega0_radps=0.1)
@@ -254,8 +256,8 @@ def design_b747(lon=None, lat=None, u0_mps=U0_B747_MPS):
     * heading hold: k_ψ = φ_max/15° = 2 (a 15° heading error asks for the 30° bank limit), checked on
       the lateral model with ψ.
     """
-    lon = seed001_b747_lon() if lon is None else cl.as_statespace(lon)
-    lat = seed001_b747_lat() if lat is None else cl.as_statespace(lat)
+    lon = seed001_b747_lon() if lon is None else lss.as_statespace(lon)
+    lat = seed001_b747_lat() if lat is None else lss.as_statespace(lat)
     seed = design_b747_seed(lon, lat)
     pitch, sas = seed.pitch_hold, seed.pitch_sas
     yaw = YawDamperGains(k_r=-1.9, washout_omega0_radps=0.1, k_beta=2.0, rudder_limit_rad=math.radians(10.0))
@@ -284,7 +286,7 @@ def design_missile(model=None):
     the minimal (V, γ, θ, q, z) form of :func:`missile_theta_form`.
 
     1. Pitch-rate damper δm = −k_q q: root locus of k_q; the short period (named by participation
-       factors, :func:`flight_control.closed_loop.named_modes`) reaches ζ = 0.7 (open loop 0.211).
+       factors, :func:`flight_control.loop_metrics.named_modes`) reaches ζ = 0.7 (open loop 0.211).
     2. Pitch hold δm = K(1 + k_i/s)(θ_r − θ) − k_q q (the PID with its derivative on the measured θ̇ = q,
        k_d = k_q/K): k_i = 0.2 1/s; largest |K| with every pair ζ ≥ 0.35 and phase margin ≥ 45°.
     3. Altitude hold θ_r = k_h (h_r − h) − k_ḣ ḣ, k_ḣ = 1 s · k_h: largest k_h with ζ ≥ 0.33 and
@@ -296,13 +298,13 @@ def design_missile(model=None):
     if model is None:
         model = load_model("seed000_printed")
     full = missile_theta_form(model)
-    pitch_sys = cl.drop_states(full, ["z"])
+    pitch_sys = lss.drop_states(full, ["z"])
     # step 1 on the printed (V, γ, α, q) states, so the modes can be named from α and q participation
-    printed_vgaq = cl.drop_states(model, ["theta", "z"])
+    printed_vgaq = lss.drop_states(model, ["theta", "z"])
 
     def sp_zeta(sys):   # an overdamped short period splits into two real modes: ζ = 1
         try:
-            return cl.find_named_mode(sys, "short period").zeta
+            return lm.find_named_mode(sys, "short period").zeta
         except KeyError:
             return 1.0
 
@@ -334,6 +336,6 @@ def linear_models_from_plant(plant=None, point=None):
     plant = load_vehicle("b747_cruise") if plant is None else plant
     point = trim(plant) if point is None else point
     full = lin.linearize(plant, point, outputs=())
-    lon = cl.as_statespace(lin.etkin_longitudinal(full))
-    lat = cl.as_statespace(lin.etkin_lateral(full, with_heading_position=False))
+    lon = lss.as_statespace(lin.etkin_longitudinal(full))
+    lat = lss.as_statespace(lin.etkin_lateral(full, with_heading_position=False))
     return lon, lat, point

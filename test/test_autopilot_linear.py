@@ -13,6 +13,8 @@ import numpy as np
 import pytest
 
 from flight_control import closed_loop as cl
+from flight_control import loop_metrics as lm
+from flight_control import statespace as lss
 from flight_control import design
 from flight_control.autopilot import (AirspeedHoldGains, AltitudeHoldGains, HeadingHoldGains, LOOP_CLASSES,
                                       PitchHoldGains, PitchSASGains, RollGains, YawDamperGains, load_gains)
@@ -37,7 +39,7 @@ def test_seed_747_matrices_reproduce_the_seeds_printed_modes():
     ev = np.linalg.eigvals(LAT.A)
     real = sorted(e.real for e in ev if abs(e.imag) < 1e-9)
     np.testing.assert_allclose(real, [-0.562, -0.0073], atol=6e-4)
-    dr = cl.find_named_mode(LAT, "dutch roll")
+    dr = lm.find_named_mode(LAT, "dutch roll")
     assert dr.eigenvalue.real == pytest.approx(-0.033, abs=6e-4)
     assert dr.eigenvalue.imag == pytest.approx(0.947, abs=6e-4)
     assert dr.zeta == pytest.approx(0.0349, abs=5e-4)
@@ -47,10 +49,10 @@ def test_pitch_root_locus_starts_at_open_loop_poles_and_ends_at_zeros():
     """Seed 001 "B747 long dynamics with Δδe = −KΔθ": O.L. poles −0.37 ± 0.89i, −0.0033 ± 0.067i;
     O.L. zeros −0.0113, −0.2948.  The locus of 1 + K G = 0 starts (K → 0) at the poles and two branches
     end (|K| → ∞) at the zeros."""
-    g = cl.siso_tf(LON, "elevator", "theta")
+    g = lss.siso_tf(LON, "elevator", "theta")
     z = np.sort(np.real(control.zeros(g)))
     np.testing.assert_allclose(z, [-0.2948, -0.0113], rtol=0.01)
-    locus = cl.root_locus(g, [0.0, -1e6])
+    locus = lm.root_locus(g, [0.0, -1e6])
     np.testing.assert_allclose(np.sort_complex(locus[0]), np.sort_complex(np.linalg.eigvals(LON.A)), atol=1e-9)
     finite = sorted(r.real for r in locus[1] if abs(r) < 1.0)
     np.testing.assert_allclose(finite, [-0.2948, -0.0113], rtol=0.01)
@@ -62,7 +64,7 @@ def test_pitch_hold_pi_removes_the_steady_state_error():
     K G(0)/(1 + K G(0)) with G(0) = −0.003873/0.004196, i.e. 0.316: 68 % error); PI and PID (integral
     action) have DC gain exactly 1."""
     p = cl.pitch_hold(LON, PitchHoldGains(k=-0.5, variant="P"))
-    g0 = float(np.squeeze(control.dcgain(cl.siso_tf(LON, "elevator", "theta"))))
+    g0 = float(np.squeeze(control.dcgain(lss.siso_tf(LON, "elevator", "theta"))))
     assert p.dc_gain == pytest.approx(-0.5 * g0 / (1 - 0.5 * g0), rel=1e-9)
     assert 1.0 - p.dc_gain > 0.6
     for variant in ("PI", "PID"):
@@ -90,18 +92,18 @@ def test_pitch_hold_margins_match_an_independent_frequency_sweep():
 def test_pitch_sas_damps_the_phugoid():
     """Seed 001 θ/q SAS (k_θ = −0.5, k_q = −1 "from root locus"): the open-loop phugoid has ζ = 0.049
     (eigenvalue −0.0033 ± 0.067i); the SAS brings it above 0.7 and the short period to ≈ 0.7."""
-    assert cl.find_named_mode(LON, "phugoid").zeta == pytest.approx(0.049, abs=0.002)
+    assert lm.find_named_mode(LON, "phugoid").zeta == pytest.approx(0.049, abs=0.002)
     res = cl.pitch_sas(LON, PitchSASGains(k_theta=-0.5, k_q=-1.0))
-    assert cl.find_named_mode(res.closed_loop, "phugoid").zeta > 0.7
-    assert cl.find_named_mode(res.closed_loop, "short period").zeta == pytest.approx(0.7, abs=0.02)
+    assert lm.find_named_mode(res.closed_loop, "phugoid").zeta > 0.7
+    assert lm.find_named_mode(res.closed_loop, "short period").zeta == pytest.approx(0.7, abs=0.02)
 
 
 # ------------------------------------------------------------------------- lateral
 def test_roll_inner_loop_seed_figures():
     """Seed 001: with k_p = −1 the pure-roll closed loop has steady-state gain ≈ 0.25 and τ ≈ 1.75 s
     (L_p = −0.4342, L_δa = −0.1431 read from the transcribed A_lat, B_lat)."""
-    l_p = LAT.A[cl.state_index(LAT, "p"), cl.state_index(LAT, "p")]
-    l_da = LAT.B[cl.state_index(LAT, "p"), cl.input_index(LAT, "aileron")]
+    l_p = LAT.A[lss.state_index(LAT, "p"), lss.state_index(LAT, "p")]
+    l_da = LAT.B[lss.state_index(LAT, "p"), lss.input_index(LAT, "aileron")]
     res, gain, tau = cl.roll_inner_pure_roll(l_p, l_da, -1.0)
     assert gain == pytest.approx(0.25, abs=0.02)
     assert tau == pytest.approx(1.75, abs=0.1)
@@ -117,18 +119,18 @@ def test_yaw_damper_raises_dutch_roll_damping():
     """Seed 001 yaw damper δr = −k_r W(s) r, k_r = −1.9, ω0 = 0.1 rad/s: the dutch roll (ζ ≈ 0.035 open
     loop) becomes ≥ 0.3 damped.  Modes named by participation factors; with the washout the dutch roll
     couples with roll/spiral into two oscillatory lateral pairs: both must be ≥ 0.3."""
-    assert cl.find_named_mode(LAT, "dutch roll").zeta == pytest.approx(0.035, abs=0.001)
+    assert lm.find_named_mode(LAT, "dutch roll").zeta == pytest.approx(0.035, abs=0.001)
     for w0 in (0.1, 0.0):
         res = cl.yaw_damper(LAT, YawDamperGains(k_r=-1.9, washout_omega0_radps=w0))
         assert np.max(res.poles.real) < 0.0
-        dutch = [m for m in cl.named_modes(res.closed_loop) if m.name == "dutch roll"]
+        dutch = [m for m in lm.named_modes(res.closed_loop) if m.name == "dutch roll"]
         assert dutch and min(m.zeta for m in dutch) >= 0.3
 
 
 def test_yaw_damper_sign_matches_the_model_convention():
     """The seed's k_r = −1.9 is a damper in this model's convention (+δr = nose-left moment, N_δr < 0):
     the opposite sign lowers the dutch-roll damping to an unstable oscillation."""
-    assert LAT.B[cl.state_index(LAT, "r"), cl.input_index(LAT, "rudder")] < 0.0
+    assert LAT.B[lss.state_index(LAT, "r"), lss.input_index(LAT, "rudder")] < 0.0
     wrong = cl.yaw_damper(LAT, YawDamperGains(k_r=+1.9, washout_omega0_radps=0.1))
     assert np.max(wrong.poles.real) > 0.0
 
@@ -189,13 +191,13 @@ def test_designs_hold_on_the_plant_linearization():
     flight_sim.linearize) instead of the printed matrices: roll gain 0.25 ± 0.02, τ 1.75 ± 0.1 s, dutch
     roll ζ ≈ 0.035 → ≥ 0.3, PI pitch hold DC gain 1."""
     lon, lat, _ = design.linear_models_from_plant()
-    l_p = lat.A[cl.state_index(lat, "p"), cl.state_index(lat, "p")]
-    l_da = lat.B[cl.state_index(lat, "p"), cl.input_index(lat, "aileron")]
+    l_p = lat.A[lss.state_index(lat, "p"), lss.state_index(lat, "p")]
+    l_da = lat.B[lss.state_index(lat, "p"), lss.input_index(lat, "aileron")]
     _, gain, tau = cl.roll_inner_pure_roll(l_p, l_da, -1.0)
     assert gain == pytest.approx(0.25, abs=0.02) and tau == pytest.approx(1.75, abs=0.1)
-    assert cl.find_named_mode(lat, "dutch roll").zeta == pytest.approx(0.035, abs=0.002)
+    assert lm.find_named_mode(lat, "dutch roll").zeta == pytest.approx(0.035, abs=0.002)
     res = cl.yaw_damper(lat, YawDamperGains())
-    assert min(m.zeta for m in cl.named_modes(res.closed_loop) if m.name == "dutch roll") >= 0.3
+    assert min(m.zeta for m in lm.named_modes(res.closed_loop) if m.name == "dutch roll") >= 0.3
     assert cl.pitch_hold(lon, PitchHoldGains(variant="PI")).dc_gain == pytest.approx(1.0, abs=1e-9)
 
 
@@ -207,10 +209,10 @@ def test_missile_design_with_the_analysis_tools():
     from flight_control.analysis.linear_model import load_model
 
     model = load_model("seed000_printed")
-    sp = cl.find_named_mode(cl.drop_states(model, ["theta", "z"]), "short period")
+    sp = lm.find_named_mode(lss.drop_states(model, ["theta", "z"]), "short period")
     assert sp.wn_radps == pytest.approx(3.72, abs=0.005) and sp.zeta == pytest.approx(0.211, abs=0.001)
     d = design.design_missile(model)
-    assert cl.find_named_mode(d.analyses["q_damper"].closed_loop, "short period").zeta == pytest.approx(0.70, abs=0.02)
+    assert lm.find_named_mode(d.analyses["q_damper"].closed_loop, "short period").zeta == pytest.approx(0.70, abs=0.02)
     for key in ("pitch_hold", "altitude_hold"):
         res = d.analyses[key]
         assert np.max(res.poles.real) < 0.0 and res.min_damping >= 0.33 and res.phase_margin_deg >= 45.0
