@@ -1,0 +1,89 @@
+"""Reading recorded flights: numeric series of message fields from a bag (no ROS needed), for
+``flight-analyze bag`` (:mod:`flight_control.analysis.bag_tools`).
+
+Messages are decoded from the schemas stored in the bag (``mcap_ros2``).  Times are log times (receive
+time on the recorder's clock, the sim clock in a scenario) in seconds from the first message of the bag.
+
+Field paths
+-----------
+Dotted attribute paths with indices: ``pose.pose.position.x``, ``vector.z``, ``position[2]``; an
+index that is not a number looks the name up in the message's ``name`` list, so
+``position[elevator]`` is the elevator entry of a sensor_msgs/JointState.
+"""
+import re
+
+import numpy as np
+
+from flight_sim.bag.reader import BagReadError, BagReader
+
+_INDEX = re.compile(r"^([A-Za-z_][A-Za-z0-9_]*)(?:\[([^\]]+)\])?$")
+
+
+class BagToolError(ValueError):
+    """A user error with its reason (exit status 2)."""
+
+
+# --------------------------------------------------------------------------------------- fields
+def field_value(msg, path):
+    """Value of dotted ``path`` in a decoded message (see module docstring); float."""
+    obj = msg
+    for part in path.split("."):
+        m = _INDEX.match(part)
+        if not m:
+            raise BagToolError(f"field path {path!r}: {part!r} is not name or name[index]")
+        name, index = m.groups()
+        if not hasattr(obj, name):
+            fields = [f for f in dir(obj) if not f.startswith("_")]
+            raise BagToolError(f"field path {path!r}: no field {name!r} (has: {', '.join(fields)})")
+        parent, obj = obj, getattr(obj, name)
+        if index is not None:
+            if re.fullmatch(r"-?\d+", index):
+                i = int(index)
+            else:
+                names = list(getattr(parent, "name", []) or [])
+                if index not in names:
+                    raise BagToolError(f"field path {path!r}: {index!r} not in name list {names}")
+                i = names.index(index)
+            try:
+                obj = obj[i]
+            except (IndexError, TypeError):
+                raise BagToolError(f"field path {path!r}: index {i} out of range") from None
+    if isinstance(obj, bool):
+        return float(obj)
+    try:
+        return float(obj)
+    except (TypeError, ValueError):
+        raise BagToolError(f"field path {path!r} is not a number (got {type(obj).__name__})") from None
+
+
+def open_bag(path):
+    """A :class:`BagReader` of ``path`` (BagToolError with the reason when it cannot be read)."""
+    try:
+        r = BagReader(path)
+        r.topics()
+        return r
+    except BagReadError as exc:
+        raise BagToolError(str(exc)) from None
+
+
+def first_log_time_ns(reader):
+    """Log time [ns] of the bag's first message (BagToolError when it has none)."""
+    t0 = min((m.log_time_ns for m in reader.messages()), default=None)
+    if t0 is None:
+        raise BagToolError(f"{reader.path}: the bag has no messages")
+    return t0
+
+
+def series(reader, topic, fields, t0_ns=None):
+    """``(t [s], values (N, len(fields)))`` of ``fields`` on ``topic``."""
+    if topic not in reader.topics():
+        raise BagToolError(f"topic {topic} not in the bag (has: {', '.join(sorted(reader.topics()))})")
+    t0_ns = first_log_time_ns(reader) if t0_ns is None else t0_ns
+    ts, rows = [], []
+    for m in reader.messages([topic], log_time_order=True):
+        msg = reader.decoder(m.type_name)(m.data)
+        ts.append((m.log_time_ns - t0_ns) / 1e9)
+        rows.append([field_value(msg, f) for f in fields])
+    if not ts:
+        raise BagToolError(f"topic {topic} has no readable message")
+    return np.asarray(ts), np.asarray(rows, dtype=float).reshape(len(ts), len(fields))
