@@ -28,7 +28,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from flight_sim import frames, rigid_body
-from flight_sim.linearize import LinearModel, jacobians
+from flight_sim.linear_model import LinearModel
+from flight_sim.linearize import jacobians
 
 EULER_STATE_NAMES = rigid_body.EULER_STATE_NAMES
 EULER_STATE_UNITS = rigid_body.EULER_STATE_UNITS

@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 
 from flight_sim import seed000
-from flight_sim.linearize import (LinearModel, etkin_longitudinal, linearize, seed000_coefficients,
+from flight_sim.linear_model import LinearModel
+from flight_sim.linearize import (etkin_longitudinal, linearize, seed000_coefficients,
                                   seed000_longitudinal)
 from flight_sim.trim import trim
 from flight_sim.vehicle import load_vehicle

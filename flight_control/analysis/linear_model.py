@@ -14,7 +14,7 @@ from flight_sim.config import ConfigError, ConfigReader, resolve
 from flight_sim.constants import G0
 # The one definition of the linear model lives in the plant layer (flight_sim must not import
 # flight_control); re-exported here for the analysis tools and their users.
-from flight_sim.linearize import STATE_KINDS, LinearModel, state_kind
+from flight_sim.linear_model import STATE_KINDS, LinearModel, state_kind
 
 __all__ = ["STATE_KINDS", "LinearModel", "as_linear_model", "load_model", "state_kind"]
 

@@ -36,7 +36,7 @@ _ZERO = 1e-9
 
 def _lm(model):
     """The model as the analysis tools read it (:func:`~flight_control.analysis.linear_model.as_linear_model`:
-    a :class:`~flight_sim.linearize.LinearModel` without outputs gets C = I; duck-typed models are converted)."""
+    a :class:`~flight_sim.linear_model.LinearModel` without outputs gets C = I; duck-typed models are converted)."""
     # imported here, not at the top: linear_model loads flight_sim.linearize and the numba kernels (0.5 s,
     # ~120 MB RSS), which the recorder's ~/linearize report and `flight-analyze modes FILE` do not need
     # until a model arrives
