@@ -1,0 +1,185 @@
+"""One ``.mcap`` file of a bag as :class:`flight_sim.bag.writer.BagWriter` writes it: the MCAP writer
+over an in-memory stream that is committed to disk with ``pwrite`` together with a complete interim
+summary, so that the file is a valid MCAP after every flush (crash safety: module docstring of
+:mod:`flight_sim.bag.writer` and ``docs/bags.md``).
+"""
+import errno
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from mcap.writer import CompressionType, Writer
+
+from flight_sim.bag import schema as schema_mod
+
+ROS_DISTRO = "jazzy"
+#: Per-chunk compression by option name (``WriterOptions.compression``).
+COMPRESSION = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4, "none": CompressionType.NONE}
+
+
+class BagWriteError(OSError):
+    """Writing a bag failed; ``path`` names the file, ``reason`` the OS error text."""
+
+    def __init__(self, path, reason, errno_=None):
+        self.path = str(path)
+        self.reason = reason
+        super().__init__(errno_ or errno.EIO, f"{self.path}: {reason}")
+
+
+@dataclass
+class TopicStats:
+    type_name: str
+    qos: tuple
+    type_hash: str
+    count: int = 0
+
+
+@dataclass
+class FileStats:
+    path: str
+    start_ns: int = 0
+    end_ns: int = 0
+    count: int = 0
+    topic_counts: dict = field(default_factory=dict)
+
+
+class CommitStream:
+    """The file-like object the MCAP writer writes into.
+
+    Bytes accumulate in memory; :meth:`commit` writes them and a tail (interim or final summary)
+    at the committed offset with ``pwrite``.  ``tell()`` is the logical offset in the file, so the
+    MCAP writer's chunk and summary offsets are right.
+    """
+
+    def __init__(self, path):
+        self.path = path
+        self.fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_TRUNC, 0o644)
+        self.committed = 0
+        self.pending = bytearray()
+        self.capture = None
+        self.tail = b""
+
+    def write(self, data):
+        if self.capture is not None:
+            self.capture += data
+        else:
+            self.pending += data
+        return len(data)
+
+    def tell(self):
+        n = self.committed + len(self.pending)
+        return n + len(self.capture) if self.capture is not None else n
+
+    def flush(self):
+        """Nothing to do: data reach the file only in :meth:`commit`."""
+
+    def _pwrite_all(self, data, offset):
+        view = memoryview(data)
+        while view:
+            n = os.pwrite(self.fd, view, offset)
+            if n <= 0:
+                raise OSError(errno.EIO, "short write")
+            view = view[n:]
+            offset += n
+
+    def commit(self, tail):
+        """Write pending data + ``tail`` at the committed offset; on error restore the previous tail."""
+        data = bytes(self.pending) + bytes(tail)
+        try:
+            self._pwrite_all(data, self.committed)
+            os.ftruncate(self.fd, self.committed + len(data))
+        except OSError as exc:
+            try:
+                os.ftruncate(self.fd, self.committed)
+                self._pwrite_all(self.tail, self.committed)
+            except OSError:
+                pass
+            raise BagWriteError(self.path, f"cannot write ({exc.strerror or exc}); the file stays "
+                                f"readable up to its last flush", exc.errno) from None
+        self.committed += len(self.pending)
+        self.pending.clear()
+        self.tail = bytes(tail)
+
+    def size(self):
+        return self.committed + len(self.tail)
+
+    def close(self):
+        os.close(self.fd)
+
+
+class McapFile:
+    """One ``.mcap`` file of the bag."""
+
+    def __init__(self, path, options):
+        self.path = path
+        self.stream = CommitStream(path)
+        self.writer = Writer(self.stream, chunk_size=options.chunk_size_bytes,
+                             compression=COMPRESSION[options.compression])
+        self.writer.start(profile="ros2", library="flight_stack/flight_sim.bag")
+        self.schema_ids = {}
+        self.channel_ids = {}
+        self.sequence = {}
+        self.stats = FileStats(path=Path(path).name)
+        self.closed = False
+
+    def channel(self, topic, info):
+        cid = self.channel_ids.get(topic)
+        if cid is None:
+            sid = self.schema_ids.get(info.type_name)
+            if sid is None:
+                sid = self.writer.register_schema(
+                    name=info.type_name, encoding="ros2msg",
+                    data=schema_mod.message_definition(info.type_name).encode())
+                self.schema_ids[info.type_name] = sid
+            cid = self.writer.register_channel(
+                topic=topic, message_encoding="cdr", schema_id=sid,
+                metadata={"offered_qos_profiles": schema_mod.qos_yaml(info.qos),
+                          "topic_type_hash": info.type_hash})
+            self.channel_ids[topic] = cid
+            self.sequence[topic] = 0
+        return cid
+
+    def register_all(self, topics):
+        """Register the schemas and channels of ``topics`` ({topic: TopicStats}) in sorted topic order."""
+        for topic in sorted(topics):
+            self.channel(topic, topics[topic])
+
+    def add(self, topic, info, data, log_time_ns, publish_time_ns):
+        cid = self.channel(topic, info)
+        self.sequence[topic] += 1
+        self.writer.add_message(channel_id=cid, log_time=log_time_ns, data=data,
+                                publish_time=publish_time_ns, sequence=self.sequence[topic])
+        st = self.stats
+        if st.count == 0:
+            st.start_ns = st.end_ns = log_time_ns
+        st.start_ns = min(st.start_ns, log_time_ns)
+        st.end_ns = max(st.end_ns, log_time_ns)
+        st.count += 1
+        st.topic_counts[topic] = st.topic_counts.get(topic, 0) + 1
+
+    def interim_commit(self):
+        """Close the open chunk and write data + a complete interim summary (see module doc)."""
+        self.writer.flush()
+        self.stream.capture = bytearray()
+        # mcap 1.6.0 appends the summary offsets of every finish() to one list; start it empty so
+        # this interim summary lists only its own groups.  (The pinned version's private field.)
+        self.writer._Writer__summary_offsets = []
+        try:
+            self.writer.finish()
+            tail = bytes(self.stream.capture)
+        finally:
+            self.stream.capture = None
+        self.stream.commit(tail)
+
+    def final_close(self, metadata_yaml):
+        self.writer.add_metadata("rosbag2", {"serialized_metadata": metadata_yaml, "ROS_DISTRO": ROS_DISTRO})
+        self.writer._Writer__summary_offsets = []
+        self.writer.finish()
+        self.stream.commit(b"")
+        self.stream.close()
+        self.closed = True
+
+    def abandon(self):
+        if not self.closed:
+            self.stream.close()
+            self.closed = True
