@@ -178,14 +178,13 @@ def _fmt(v, spec="10.5g"):
 def cmd_trim(args, out):
     plant = _plant(args)
     if args.method == "seed":
-        from flight_sim import seed000  # numba: see the note at the top
+        from flight_sim import seed000, seed000_trim  # numba: see the note at the top
 
         sv = seed000.Seed000Vehicle.from_plant(plant)
         v, h, mach = _condition(plant, args)
-        mach = mach if mach is not None else v / seed000.atmosphere_at(h)[2]
+        mach = mach if mach is not None else v / seed000_trim.atmosphere_at(h)[2]
         t = sv.trim(mach, h)
-        env = t.pressure_pa if hasattr(plant.propulsion, "isp_s") else t.rho_kgpm3
-        tau = plant.propulsion.throttle_for_thrust(t.thrust_n, env)
+        tau = seed000_trim.trim_throttle(t, plant.propulsion)
         doc = {"vehicle": plant.name, "method": "seed000 successive approximation", "mach": t.mach,
                "altitude_m": t.altitude_m, "airspeed_mps": t.v_mps, "qbar_pa": t.qbar_pa,
                "rho_kgpm3": t.rho_kgpm3, "density_source": t.density_source, "cz": t.cz, "cx": t.cx,

@@ -7,14 +7,33 @@ x axis shifted by ``offset_z_m`` = z_T (positive down), so a thrust T gives M_y 
 
 Throttle τ is a fraction clipped to [throttle_min, throttle_max]; :meth:`throttle_for_thrust` tells
 whether a wanted thrust is reachable instead of clipping silently.  Both models share the signature
-``thrust_n(throttle, env)`` with ``env = model.environment(air)`` (P_a for the rocket, ρ for the jet).
+``thrust_n(throttle, env)`` with ``env = model.environment(air)`` (P_a for the rocket, ρ for the jet): the
+:class:`ThrustLaw` protocol.
 """
 from dataclasses import dataclass
 import math
+from typing import Protocol
 
 import numpy as np
 
 from flight_sim.constants import G0_SEED, RHO0_SL
+
+
+class ThrustLaw(Protocol):
+    """A propulsion model with a throttle-to-thrust law (:class:`RocketThrust`, :class:`ThrottleThrust`),
+    what the seed-000 trim and derivatives need: ``env = model.environment(air)`` is the atmospheric
+    quantity the thrust depends on, passed back to :meth:`thrust_n` and :meth:`throttle_for_thrust`."""
+
+    offset_z_m: float
+
+    def environment(self, air) -> float:
+        """The atmospheric quantity of ``air`` (an AirData) the thrust depends on."""
+
+    def thrust_n(self, throttle: float, env: float) -> float:
+        """Thrust [N] at throttle τ [-] in environment ``env``."""
+
+    def throttle_for_thrust(self, thrust_n: float, env: float) -> float:
+        """Throttle τ [-] giving ``thrust_n`` [N] in ``env``; ValueError when out of reach."""
 
 
 def _finite(name, value):

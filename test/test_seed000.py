@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from flight_sim import seed000
+from flight_sim import seed000, seed000_trim
 from flight_sim.atmosphere import us76_scalar
 from flight_sim.vehicle import load_vehicle
 
@@ -123,7 +123,7 @@ def test_state_space_layout_matches_seed(vehicle, trim_seed_rho):
 ])
 def test_bad_trim_inputs_raise_clear_errors(vehicle, kwargs, message):
     with pytest.raises(ValueError, match=message):
-        seed000.trim_level(vehicle.aero, vehicle.mass_kg, **kwargs)
+        seed000_trim.trim_level(vehicle.aero, vehicle.mass_kg, **kwargs)
 
 
 def test_trim_outside_validity_range_is_reported():
@@ -131,4 +131,4 @@ def test_trim_outside_validity_range_is_reported():
     sv = seed000.Seed000Vehicle.from_plant(plant)
     # Mach 0.3 needs alpha ~ 38 deg: beyond the file's +-15 deg validity range
     with pytest.raises(ValueError, match="validity range"):
-        seed000.trim_level(sv.aero, sv.mass_kg, 0.3, 500.0, validity=plant.validity)
+        seed000_trim.trim_level(sv.aero, sv.mass_kg, 0.3, 500.0, validity=plant.validity)
