@@ -31,7 +31,6 @@ from flight_control.analysis import modes as modes_lib
 from flight_control.analysis import plots, stability, transfer
 from flight_sim.aero.base import CONTROL_NAMES, CONTROL_UNITS
 from flight_sim.config import ConfigError
-from flight_sim.constants import G0
 from flight_sim.simulator_declarations import INITIAL
 
 # The physics (flight_sim.vehicle, trim, linearize, seed000, flight_control.analysis.linear_model) is
@@ -85,10 +84,11 @@ class CliError(Exception):
 
 # ------------------------------------------------------------------------------------------ helpers
 def _plant(args):
-    from flight_sim.vehicle import load_vehicle  # numba: see the note at the top
+    from flight_sim.vehicle import load_vehicle_file  # numba: see the note at the top
 
-    plant = load_vehicle(args.vehicle)
-    if not hasattr(plant, "air_data"):  # the commands trim/linearize/modes/tf/stability are fixed-wing tools
+    vehicle = load_vehicle_file(args.vehicle)
+    plant = vehicle.plant
+    if vehicle.vehicle_type != "fixed_wing":  # the commands trim/linearize/modes/tf/stability are fixed-wing tools
         raise CliError(f"{args.vehicle} is a {type(plant).__name__}: flight-analyze {args.command} works on "
                        "fixed-wing vehicles (quadrotor hover models: flight_sim.quadrotor_linear.hover_models, "
                        "or the analysis node's ~/linearize service)")
@@ -101,7 +101,7 @@ def _plant(args):
 
 def _condition(plant, args):
     """(airspeed [m/s], altitude [m], mach or None) from the arguments or the vehicle's nominal."""
-    nominal = getattr(plant, "nominal", None)
+    nominal = plant.nominal
     alt = INITIAL["altitude_m"].option_value(args.altitude, "--altitude")   # the declared limits
     mach = INITIAL["mach"].option_value(args.mach, "--mach")
     speed = INITIAL["airspeed_mps"].option_value(args.speed, "--speed")
@@ -154,7 +154,7 @@ def _linear(args, plant=None):
         plant = plant or _plant(args)
         point = _trim_point(plant, args)
         form = getattr(args, "form", "full")
-        g = getattr(plant, "g", G0)
+        g = plant.g_mps2
         if form == "seed000":
             model = _normalized_seed000(linearize.seed000_longitudinal(plant, point))
         else:

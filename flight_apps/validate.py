@@ -38,9 +38,8 @@ from flight_control.analysis.linear_model import load_model
 from flight_control.autopilot import load_gains as load_autopilot_gains
 from flight_control.quadrotor import load_gains as load_quad_gains
 from flight_sim.config import ConfigError, config_dir, load_yaml, resolve
-from flight_sim.quadrotor import QuadrotorPlant
 from flight_sim.scenario import load_scenario
-from flight_sim.vehicle import load_vehicle, vehicle_path
+from flight_sim.vehicle import load_vehicle, load_vehicle_file, vehicle_path
 
 KINDS = ("vehicle", "gains", "scenario", "model")
 _DIR_KIND = {"vehicles": "vehicle", "gains": "gains", "scenarios": "scenario", "models": "model"}
@@ -128,8 +127,7 @@ def _check_gains(path):
         vfile = vehicle_path(vehicle)
     except ConfigError as exc:
         raise ConfigError(path, "vehicle", f"names no vehicle file: {exc.reason}") from None
-    plant = load_vehicle(vfile)
-    is_quad = isinstance(plant, QuadrotorPlant)
+    is_quad = load_vehicle_file(vfile).vehicle_type == "quadrotor"
     if quad != is_quad:
         want = "quadrotor" if quad else "fixed_wing"
         raise ConfigError(path, "vehicle", f"{vehicle!r} is not a {want} vehicle "

@@ -9,10 +9,22 @@ The YAML key ``type`` chooses the model family:
 Each family's ``load(reader)`` takes a :class:`flight_sim.config.ConfigReader` of the whole file,
 validates everything (calling ``reader.finish()``) and returns the plant.
 """
+from dataclasses import dataclass
+
 from flight_sim import fixed_wing, quadrotor
 from flight_sim.config import ConfigReader, resolve
 
 VEHICLE_TYPES = ("fixed_wing", "quadrotor")
+
+
+@dataclass(frozen=True)
+class VehicleFile:
+    """A loaded vehicle file: its family (``vehicle_type``, the file's ``type`` key, one of
+    :data:`VEHICLE_TYPES`) and its plant.  Tools that only apply to one family (fixed-wing trim and
+    linearization, quadrotor hover models) decide by ``vehicle_type``, not by probing the plant."""
+
+    vehicle_type: str
+    plant: object
 
 
 def vehicle_path(name_or_path):
@@ -22,9 +34,14 @@ def vehicle_path(name_or_path):
 
 def load_vehicle(name_or_path):
     """Load and validate a vehicle file; returns the plant (see :mod:`flight_sim.plant`)."""
+    return load_vehicle_file(name_or_path).plant
+
+
+def load_vehicle_file(name_or_path):
+    """Load and validate a vehicle file; returns its :class:`VehicleFile` (family and plant)."""
     path = vehicle_path(name_or_path)
     reader = ConfigReader.from_file(path)
     kind = reader.string("type", choices=VEHICLE_TYPES)
     if kind == "fixed_wing":
-        return fixed_wing.load(reader)
-    return quadrotor.load(reader)
+        return VehicleFile(kind, fixed_wing.load(reader))
+    return VehicleFile(kind, quadrotor.load(reader))

@@ -159,7 +159,7 @@ def _fixed_wing(plant, vehicle, trim_text, current_state, form, current_controls
     from flight_control.analysis.linear_model import as_linear_model
     from flight_sim import linearize, rigid_body, trim
 
-    nominal = getattr(plant, "nominal", None)
+    nominal = plant.nominal
     if current_state is not None:
         x = np.asarray(current_state, dtype=float)
         if x.shape != (rigid_body.N_STATES,) or not np.all(np.isfinite(x)):
@@ -206,7 +206,7 @@ def _fixed_wing(plant, vehicle, trim_text, current_state, form, current_controls
         raise LinearizeRequestError(f"linearization failed: {exc}") from None
     sub = {"full": full, "etkin-lon": linearize.etkin_longitudinal, "etkin-lat": linearize.etkin_lateral}[form]
     sub = full if form == "full" else sub(full)
-    g = getattr(plant, "g", 9.80665)
+    g = plant.g_mps2
     model = as_linear_model(sub, airspeed_mps=point.airspeed_mps, g_mps2=g)
     model = replace(model, g_mps2=g, airspeed_mps=model.airspeed_mps or point.airspeed_mps)
     info = {"alpha_rad": point.alpha_rad, "beta_rad": point.beta_rad, "theta_rad": point.theta_rad,
@@ -251,7 +251,7 @@ def linearize_request(vehicle, trim_text="", current_state=None, form="full", cu
     LinearizeRequestError
         With the reason to send back (no vehicle, unknown vehicle, trim impossible, ...).
     """
-    from flight_sim.vehicle import load_vehicle   # heavy (the plants' numba kernels): see _fixed_wing
+    from flight_sim.vehicle import load_vehicle_file   # heavy (the plants' numba kernels): see _fixed_wing
 
     if not vehicle:
         raise LinearizeRequestError("no vehicle: set the analysis node's 'vehicle' parameter")
@@ -263,10 +263,10 @@ def linearize_request(vehicle, trim_text="", current_state=None, form="full", cu
     else:
         current_state = None
     try:
-        plant = load_vehicle(vehicle)
+        loaded = load_vehicle_file(vehicle)
     except ConfigError as exc:
         raise LinearizeRequestError(f"cannot load vehicle: {exc}") from None
-    kind = _quadrotor if hasattr(plant, "params") and not hasattr(plant, "nominal") else _fixed_wing
-    model, x0, u0, info = kind(plant, vehicle, trim_text, current_state, form, current_controls)
+    kind = _quadrotor if loaded.vehicle_type == "quadrotor" else _fixed_wing
+    model, x0, u0, info = kind(loaded.plant, vehicle, trim_text, current_state, form, current_controls)
     return linear_model_document(model, modes_mod.modes(model), vehicle=vehicle, trim_spec=trim_text or "nominal",
                                  form=form, x0=x0, u0=u0, trim_info=info)

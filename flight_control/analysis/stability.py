@@ -221,7 +221,7 @@ def analyze_plant(plant, *, alpha_rad=None, deltam_rad=None, tail=None):
     (:class:`TailData`) :func:`analyze_tail`, else :func:`analyze_derivatives`.
     """
     aero = plant.aero
-    name = getattr(plant, "name", "")
+    name = plant.name
     if isinstance(aero, CoefficientAeroModel):
         return analyze_coefficient_model(aero, alpha_rad or 0.0, deltam_rad or 0.0, vehicle=name)
     lat = dict(cn_beta=aero.cn_beta, cl_beta=aero.cl_beta, cm_q=aero.cm_q, cn_r=aero.cn_r)
