@@ -9,6 +9,7 @@ received yet holds the value at engagement.  Publishes ``elevator`` [rad] and ``
 """
 from flight_control import autopilot as ap
 from flight_control.nodes import controller_base as cb
+from flight_control.nodes.controller_sample import measurement
 from flight_ros import ros_convert as rc
 
 
@@ -47,7 +48,7 @@ class AltitudeHoldNode(cb.ControllerNode):
         return (self._hold_h if h is None else h), (self._hold_v if v is None else v)
 
     def engage_loops(self, sample, setpoints, outputs):
-        m = cb.measurement(sample)
+        m = measurement(sample)
         self._hold_h, self._hold_v = m.altitude_m, m.airspeed_mps
         h_ref, v_ref = self._refs(setpoints)
         # Bumpless: θ_r starts at the present θ, δe and throttle at their present positions.
@@ -57,7 +58,7 @@ class AltitudeHoldNode(cb.ControllerNode):
             self.speed.engage(m.airspeed_mps, v_ref, outputs[1])
 
     def compute(self, sample, setpoints):
-        m = cb.measurement(sample)
+        m = measurement(sample)
         h_ref, v_ref = self._refs(setpoints)
         theta_ref = self.altitude.update(m.altitude_m, h_ref, m.hdot_mps)
         de = self.pitch.update(m.theta_rad, theta_ref, m.theta_rate_radps)

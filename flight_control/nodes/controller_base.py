@@ -37,7 +37,6 @@ from dataclasses import dataclass
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PointStamped
-from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -46,12 +45,14 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 from std_srvs.srv import SetBool
 
-from flight_control.autopilot import AircraftMeasurement, load_gains
-from flight_control.pid import apply_gain_changes
+from flight_control.autopilot import load_gains
+from flight_control.nodes.controller_gains import declare_gain_parameters, on_set_gain_parameters
+from flight_control.nodes.controller_sample import sample_from_state, sample_problem, state_problem
 from flight_control.settings import CONTROLLER
 from flight_ros import cdr_joint_state as cdr
 from flight_ros import ros_convert as rc
-from flight_sim import frames, rigid_body
+from flight_ros.log_limit import LogRateLimiter
+from flight_sim import rigid_body
 from flight_sim.simtime import NS_PER_S
 
 STATE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=20, reliability=ReliabilityPolicy.RELIABLE,
@@ -64,29 +65,6 @@ _COMPLETE = 1  # one aero/state message is a complete sample
 
 
 @dataclass(frozen=True)
-class Sample:
-    """One consistent state sample of stamp ``t_ns`` (SI, NED/FRD; Euler 3-2-1 of FRD from NED).
-
-    ``x`` is the 13-entry rigid-body state; ``actuators`` maps channel → applied value.
-    """
-
-    t_ns: int
-    x: np.ndarray
-    phi_rad: float
-    theta_rad: float
-    psi_rad: float
-    p_radps: float
-    q_radps: float
-    r_radps: float
-    altitude_m: float
-    hdot_mps: float
-    airspeed_mps: float
-    alpha_rad: float
-    beta_rad: float
-    actuators: dict
-
-
-@dataclass(frozen=True)
 class SetpointDef:
     """A setpoint input: ``name`` (parameter/ key), ``topic``, ``unit`` (documentation), Float64 unless ``kind``."""
 
@@ -94,17 +72,6 @@ class SetpointDef:
     topic: str
     unit: str
     kind: str = "float"   # "float" (std_msgs/Float64) or "point" (geometry_msgs/PointStamped)
-
-
-def gain_parameter_specs(group, gains):
-    """(param name, value, descriptor) of every declared field of a gains dataclass (``group``: its
-    :class:`flight_sim.settings.SettingGroup`; parameters ``<section>.<field>`` in SI units, live-changeable:
-    each change is checked by the loop's ``set_gains``, i.e. by the same declaration)."""
-    out = []
-    for s in group:
-        value = getattr(gains, s.name)
-        out.append((s.param, float(value) if s.kind == "float" else value, rc.descriptor_from_setting(s, read_only=False)))
-    return out
 
 
 class ControllerNode(Node):
@@ -177,7 +144,7 @@ class ControllerNode(Node):
         self._trim = None
         self.steps = 0
         self.refused = {}           # cause -> count of refused inputs (hostile or corrupted messages)
-        self._refusal_log = {}      # cause -> (wall time of its last log line, refusals since)
+        self._refusal_log = LogRateLimiter()
         self.get_logger().info(f"{self.participant}: {', '.join(self.CHANNELS)} at {self.rate_hz:g} Hz, gains "
                                f"{self.gains_file}, setpoints: {', '.join(s.topic for s in self.SETPOINTS) or 'none'}")
 
@@ -203,38 +170,10 @@ class ControllerNode(Node):
         return s.check(value)
 
     def _declare_gains(self):
-        for section, (_, gains, group) in self._sections.items():
-            for name, default, desc in gain_parameter_specs(group, gains):
-                value = self.declare_parameter(name, default, desc).value
-                if value != default:
-                    field = name.split(".", 1)[1]
-                    res = self._sections[section][0].set_gains(**{field: value})
-                    if not res:
-                        raise ValueError(f"parameter {name} = {value!r} refused: {res.reason}")
+        declare_gain_parameters(self, self._sections)
 
     def _on_set_parameters(self, params):
-        """Validate every gain change with the loop itself (refused: reason, nothing changed), then apply."""
-        try:
-            changes = {}
-            for prm in params:
-                section, _, field = prm.name.partition(".")
-                if section in self._sections and field:
-                    changes.setdefault(section, {})[field] = prm.value
-            for section, ch in changes.items():
-                loop, _, _ = self._sections[section]
-                current = loop.gains
-                new, reason = apply_gain_changes(current, ch)
-                if new is None:
-                    return SetParametersResult(successful=False, reason=f"{section}: {reason}")
-            for section, ch in changes.items():
-                loop = self._sections[section][0]
-                res = loop.set_gains(**ch)
-                if not res:
-                    return SetParametersResult(successful=False, reason=f"{section}: {res.reason}")
-                self.get_logger().info(f"{section} gains changed: {ch}")
-            return SetParametersResult(successful=True)
-        except Exception as exc:  # never die from a parameter request
-            return SetParametersResult(successful=False, reason=f"{type(exc).__name__}: {exc}")
+        return on_set_gain_parameters(self._sections, params, self.get_logger())
 
     # ------------------------------------------------------------------ inputs
     def _setpoint_cb(self, spec):
@@ -253,17 +192,11 @@ class ControllerNode(Node):
 
     def refuse(self, cause, text, period_s=2.0):
         """Count a refused input under ``cause``; log it at most once per ``period_s`` per cause, with the
-        count since the last line.  The rate limit is checked before the logger (rclpy's
-        ``throttle_duration_sec`` inspects the call stack each call, ~1 ms, enough for a flood to starve
-        the node)."""
+        count since the last line (:class:`flight_ros.log_limit.LogRateLimiter`)."""
         self.refused[cause] = self.refused.get(cause, 0) + 1
-        now = time.monotonic()
-        last, since = self._refusal_log.get(cause, (-math.inf, 0))
-        since += 1
-        if now - last < period_s:
-            self._refusal_log[cause] = (last, since)
+        since = self._refusal_log.admit(cause, period_s)
+        if since is None:
             return
-        self._refusal_log[cause] = (now, 0)
         self.get_logger().warning(f"{text[:300]} [{since} refused ({self.refused[cause]} in all) for cause '{cause}' "
                                   "since the last report]")
 
@@ -392,19 +325,8 @@ class ControllerNode(Node):
 
     # ------------------------------------------------------------------ stepping
     def _sample(self, t_ns):
-        """The :class:`Sample` of the last state received (plain floats: numpy calls on 3-vectors cost more
-        than the arithmetic)."""
-        xs = self._xs
-        x = np.array(xs)
-        phi, theta, psi = frames.euler_from_quat(xs[3:7])
-        w, qx, qy, qz = xs[3:7]
-        u, v, wv = xs[7:10]
-        # vertical NED velocity = third column of R_E^B (frames.dcm_frd_from_ned) dotted with v_frd
-        vz_ned = 2.0 * (qx * qz - w * qy) * u + 2.0 * (qy * qz + w * qx) * v + (w * w - qx * qx - qy * qy + qz * qz) * wv
-        air = self._air
-        return Sample(t_ns, x, phi, theta, psi, xs[10], xs[11], xs[12], -xs[2],
-                      -vz_ned, float(air.get("airspeed_mps", math.nan)), float(air.get("alpha_rad", 0.0)),
-                      float(air.get("beta_rad", 0.0)), dict(self._act))
+        """The :class:`Sample` of the last state received."""
+        return sample_from_state(t_ns, self._xs, self._air, self._act)
 
     def _on_sample(self, t_ns):
         try:
@@ -428,9 +350,9 @@ class ControllerNode(Node):
             return  # not our sample (decimation)
         if self.wait_for_setpoint and any(v is None for v in self.setpoints.values()):
             return
-        bad = _state_problem(self._xs)
+        bad = state_problem(self._xs)
         sample = None if bad else self._sample(t_ns)
-        bad = bad or _sample_problem(sample, state_checked=True)
+        bad = bad or sample_problem(sample, state_checked=True)
         if bad:
             # Corrupted or hostile state: do not feed it to the loops (a NaN would stay in an integrator);
             # answer this frame with the last command (hold), so lockstep goes on.
@@ -467,56 +389,6 @@ class ControllerNode(Node):
             m.position = [0.0] * len(self.CHANNELS)
             self._cmd_template = cdr.Template(m)
         self.pub_cmd.publish(self._cmd_template.serialize(t_ns, values))
-
-
-def _sample_problem(sample, state_checked=False):
-    """Why a sample cannot be used (non-finite state, air data or actuator value, degenerate quaternion), or ''.
-
-    ``state_checked``: the 13-entry state was already checked by :func:`_state_problem`."""
-    bad = "" if state_checked else _state_problem(sample.x.tolist())
-    if bad:
-        return bad
-    for name, v in (("alpha_rad", sample.alpha_rad), ("beta_rad", sample.beta_rad)):
-        if not math.isfinite(v):
-            return f"non-finite air data {name}"
-    if not math.isnan(sample.airspeed_mps) and not abs(sample.airspeed_mps) <= 1.0e4:
-        return "airspeed beyond 1e4 m/s"
-    for name, v in (("alpha_rad", sample.alpha_rad), ("beta_rad", sample.beta_rad)):
-        if abs(v) > 2.0 * math.pi:
-            return f"air data {name} beyond 2 pi"
-    for ch, v in sample.actuators.items():
-        if not isinstance(v, float) or not abs(v) <= 1.0e6:
-            return f"actuator {str(ch)[:32]!r} not finite or beyond 1e6"
-    return ""
-
-
-#: Bounds of a usable state (SI), far beyond any vehicle of this project: finite but absurd values (1e300)
-#: overflow inside the loops and stay there (held position, integrators).
-_STATE_BOUNDS = (("position", slice(0, 3), 1.0e7), ("velocity", slice(7, 10), 1.0e4), ("body rate", slice(10, 13), 1.0e3))
-
-
-def _state_problem(x):
-    """Why a 13-entry rigid-body state (sequence of floats, :mod:`flight_sim.rigid_body` layout) cannot be
-    used, or '' (checked before Euler angles are computed from it: a zero quaternion raised
-    ZeroDivisionError there)."""
-    if not all(math.isfinite(v) for v in x):
-        return "non-finite state"
-    for what, part, bound in _STATE_BOUNDS:
-        if max(abs(v) for v in x[part]) > bound:
-            return f"{what} beyond {bound:g} (SI)"
-    nq = math.sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6])
-    if not 0.5 < nq < 2.0:
-        return f"attitude quaternion norm {nq:g} (expected 1)"
-    return ""
-
-
-def measurement(sample):
-    """:class:`flight_control.autopilot.AircraftMeasurement` of a sample (air data from the simulator)."""
-    va = sample.airspeed_mps if math.isfinite(sample.airspeed_mps) else float(np.linalg.norm(sample.x[7:10]))
-    return AircraftMeasurement(theta_rad=sample.theta_rad, phi_rad=sample.phi_rad, psi_rad=sample.psi_rad,
-                               p_radps=sample.p_radps, q_radps=sample.q_radps, r_radps=sample.r_radps,
-                               altitude_m=sample.altitude_m, hdot_mps=sample.hdot_mps, airspeed_mps=va,
-                               beta_rad=sample.beta_rad)
 
 
 def main_for(cls, args=None, name=None):

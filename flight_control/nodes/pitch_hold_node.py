@@ -5,7 +5,8 @@ publishes ``elevator`` [rad] (positive trailing edge down) on ``actuator_cmd``. 
 ``pitch_hold.*`` (:class:`flight_control.autopilot.PitchHoldGains`).  Protocol: :mod:`flight_control.nodes.controller_base`.
 """
 from flight_control import autopilot as ap
-from flight_control.nodes.controller_base import ControllerNode, SetpointDef, main_for, measurement
+from flight_control.nodes.controller_base import ControllerNode, SetpointDef, main_for
+from flight_control.nodes.controller_sample import measurement
 
 
 class PitchHoldNode(ControllerNode):

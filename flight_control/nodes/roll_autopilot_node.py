@@ -5,7 +5,7 @@ Subscribes ``setpoint/roll`` (std_msgs/Float64, φ_r [rad], positive right wing 
 (:class:`flight_control.autopilot.RollGains`).  Protocol: :mod:`flight_control.nodes.controller_base`.
 """
 from flight_control import autopilot as ap
-from flight_control.nodes.controller_base import ControllerNode, SetpointDef, main_for, measurement
+from flight_control.nodes.controller_base import ControllerNode, SetpointDef, main_for
 
 
 class RollAutopilotNode(ControllerNode):

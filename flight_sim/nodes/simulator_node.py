@@ -15,13 +15,14 @@ messages, drives the loop and reports:
   overruns, missed ticks and the state→command latency go to ``/diagnostics``.
 
 The node itself runs on wall time (it is the source of ``/clock``); ``use_sim_time`` is ignored.
+
+Size (~430 lines): one event loop whose callbacks share the node's state (publishers, barrier, run control);
+its parameters (``simulator_parameters.py``) and diagnostics (``simulator_diagnostics.py``) are apart.
 """
 import math
 import time
 
-import numpy as np
-import rclpy
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import Vector3Stamped
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import SetParametersResult
@@ -34,11 +35,12 @@ from std_srvs.srv import Trigger
 
 from flight_ros import cdr_joint_state as cdr
 from flight_ros import ros_convert as rc
+from flight_ros.log_limit import LogRateLimiter
+from flight_sim.nodes.simulator_diagnostics import diagnostics_array
+from flight_sim.nodes.simulator_parameters import declare_simulator_parameters, settings_from_parameters
 from flight_sim import commands, simulator_declarations
-from flight_sim.initial_condition import InitialCondition
 from flight_sim.sim_builder import build_simulation
 from flight_sim.simtime import NS_PER_S, ns_from_s
-from flight_sim.simulator_settings import SimulatorSettings
 
 #: QoS of the state topics and of actuator_cmd: reliable (lockstep must not lose a frame), volatile.
 STATE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=20, reliability=ReliabilityPolicy.RELIABLE,
@@ -61,22 +63,15 @@ class SimulatorNode(Node):
 
     def __init__(self, **kwargs):
         super().__init__("simulator", **kwargs)
-        p = self._declare_parameters()
-        self.settings = SimulatorSettings(
-            vehicle=p["vehicle"], rate_hz=p["rate_hz"], publish_every=p["publish_every"], mode=p["mode"],
-            command_timeout_s=p["command_timeout_s"], lockstep_controllers=tuple(p["lockstep_controllers"]),
-            initial=InitialCondition.from_values(
-                kind=p["initial.kind"], airspeed_mps=p["initial.airspeed_mps"], mach=p["initial.mach"],
-                altitude_m=p["initial.altitude_m"], bank_deg=p["initial.bank_deg"],
-                flight_path_deg=p["initial.flight_path_deg"], heading_deg=p["initial.heading_deg"],
-                state=tuple(p["initial.state"])),
-            wind_ned_mps=tuple(p["wind_ned_mps"]), stop_at_s=p["stop_at_s"])
+        p = declare_simulator_parameters(self)
+        self.settings = settings_from_parameters(p)
         self.realtime_priority = rc.declare_realtime_priority(self)
         self.lockstep_timeout_s = p["lockstep_timeout_s"]
         self.startup_timeout_s = p["startup_timeout_s"]
         self.built = build_simulation(self.settings)
         self.sim = self.built.sim
         self.run_control = self.built.run_control
+        self._free_run_timer = None   # lockstep without participants only (created below)
         self.add_on_set_parameters_callback(self._on_set_parameters)
 
         self.pub_clock = self.create_publisher(Clock, "/clock", CLOCK_QOS)
@@ -121,14 +116,13 @@ class SimulatorNode(Node):
 
         self._events = []          # (level, message) raised since the last diagnostics publication
         self._future_reported = {}  # source -> wall time of its last "stamped in the future" event
-        self._rejection_log = {}    # cause -> (wall time of its last log line, refusals since)
+        self._rejection_log = LogRateLimiter()
         self._last_failsafe = ()
         self._last_publish_wall = 0.0
         self.publish_frame()
         self.sim.barrier.frame_open_wall_s = time.monotonic()
         if self.sim.mode == "lockstep":
             self.create_timer(WATCHDOG_PERIOD_S, self._on_watchdog)
-            self._free_run_timer = None
             if not self.sim.barrier.participants:
                 self._free_run_timer = self.create_timer(0.001, self._on_free_run)
         else:
@@ -156,20 +150,6 @@ class SimulatorNode(Node):
         return _RealtimePacer(self)
 
     # ------------------------------------------------------------------ parameters
-    def _declare_parameters(self):
-        """Every parameter from its declaration (:data:`flight_sim.simulator_declarations.SIMULATOR`, ``INITIAL``)."""
-        values = {}
-        for s in (*simulator_declarations.SIMULATOR, *simulator_declarations.INITIAL):
-            values[s.param] = self.declare_parameter(s.param, s.param_default(), rc.descriptor_from_setting(s)).value
-        # an empty list on the command line (`lockstep_controllers:=[]`) arrives as an unset value (None)
-        values["lockstep_controllers"] = [s for s in (values["lockstep_controllers"] or []) if s.strip()]
-        if not values["initial.state"] or list(values["initial.state"]) == [0.0]:
-            values["initial.state"] = []
-        values["wind_ned_mps"] = list(values["wind_ned_mps"] or [])
-        if len(values["wind_ned_mps"]) != 3:
-            raise ValueError(f"parameter wind_ned_mps must have 3 entries, got {len(values['wind_ned_mps'])}")
-        return values
-
     def _on_set_parameters(self, params):
         """Validate live changes: rclpy checks read-only and the descriptor ranges, the declarations the rest
         (finite values, exclusive bounds)."""
@@ -247,43 +227,8 @@ class SimulatorNode(Node):
             self.get_logger().error(f"diagnostics: {exc}")
 
     def _diagnostics(self):
-        sim = self.sim
-        now = self.get_clock().now().to_msg()
-        arr = DiagnosticArray()
-        arr.header.stamp = now
-
-        def status(name, level, message, values):
-            s = DiagnosticStatus(level=level, name=f"simulator: {name}", message=message, hardware_id=self.settings.vehicle)
-            s.values = [KeyValue(key=k, value=str(v)) for k, v in values]
-            return s
-
-        b = sim.barrier
-        late = sorted(b.timed_out)
-        lvl = DiagnosticStatus.WARN if late else DiagnosticStatus.OK
-        msg = f"timed out: {', '.join(late)}" if late else ("finished" if self.run_control.finished else "running")
-        if self.run_control.halted:
-            lvl, msg = DiagnosticStatus.ERROR, f"stopped: {self.run_control.halted}"
-        lock_values = [("mode", sim.mode), ("t_s", f"{sim.t_s:.6f}"), ("frame", sim.frame_index),
-                       ("waiting", ",".join(b.waiting)), ("timed_out", ",".join(late))]
-        lock_values += [(f"timeouts.{n}", c) for n, c in sorted(b.timeout_counts.items())]
-        lock_values += [(f"protocol_errors.{n}", c) for n, c in sorted(b.protocol_errors.items())]
-        arr.status.append(status("lockstep", lvl, msg, lock_values))
-        fs = sim.failsafe_channels
-        arr.status.append(status("failsafe", DiagnosticStatus.WARN if fs else DiagnosticStatus.OK,
-                                 f"neutral: {', '.join(fs)}" if fs else "all channels commanded or never commanded",
-                                 [("channels", ",".join(fs))]))
-        lat, comp = sim.latency, sim.ticks.compute
-        arr.status.append(status("timing", DiagnosticStatus.OK, "state->command latency and tick statistics", [
-            ("latency_count", lat.count), ("latency_p50_ms", f"{lat.percentile(50) * 1e3:.4f}"),
-            ("latency_p99_ms", f"{lat.percentile(99) * 1e3:.4f}"), ("latency_max_ms", f"{lat.max * 1e3:.4f}"),
-            ("ticks", sim.ticks.ticks), ("missed_ticks", sim.ticks.missed), ("overruns", sim.ticks.overruns),
-            ("compute_p99_ms", f"{comp.percentile(99) * 1e3:.4f}")]))
-        rej = sorted(sim.rejections.items())
-        arr.status.append(status("commands", DiagnosticStatus.WARN if rej else DiagnosticStatus.OK,
-                                 "rejected commands" if rej else "no rejected commands",
-                                 [(f"{src or '?'}.{reason}", n) for (src, reason), n in rej]))
-        for level, message in self._events[-20:]:
-            arr.status.append(status("event", level, message, []))
+        arr = diagnostics_array(self.sim, self.run_control, self.settings.vehicle, self._events,
+                                self.get_clock().now().to_msg())
         self._events.clear()
         return arr
 
@@ -335,18 +280,11 @@ class SimulatorNode(Node):
             self.get_logger().error(f"actuator_cmd handling failed: {type(exc).__name__}: {exc}")
 
     def _log_rejection(self, cause, text, period_s=2.0):
-        """Log a refused command at most once per ``period_s`` per cause, with the count since the last line.
-
-        The rate limit is checked here, before the logger: rclpy's ``throttle_duration_sec`` inspects the
-        caller's stack on every call (~1 ms), which let a flood of bad commands starve the node.
-        """
-        now = time.monotonic()
-        last, count = self._rejection_log.get(cause, (-math.inf, 0))
-        count += 1
-        if now - last < period_s:
-            self._rejection_log[cause] = (last, count)
+        """Log a refused command at most once per ``period_s`` per cause, with the count since the last line
+        (:class:`flight_ros.log_limit.LogRateLimiter`)."""
+        count = self._rejection_log.admit(cause, period_s)
+        if count is None:
             return
-        self._rejection_log[cause] = (now, 0)
         self.get_logger().warning(f"{text} [{count} refused for this cause since the last report]")
 
     def _report_halt(self, message):
@@ -444,9 +382,8 @@ class SimulatorNode(Node):
 
     # ------------------------------------------------------------------ services
     def _restart_free_run(self):
-        timer = getattr(self, "_free_run_timer", None)
-        if timer is not None:
-            timer.reset()
+        if self._free_run_timer is not None:
+            self._free_run_timer.reset()
 
     def _on_reset(self, request, response):
         try:
