@@ -80,13 +80,14 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
-from flight_control.analysis import linear_report
-from flight_sim.bag.schema import DURATION_INFINITE_NS, QosProfile, SchemaError
+from flight_sim.bag.schema import SchemaError
 from flight_sim.bag.simclock import SimClockStamper
 from flight_sim.bag.writer import BagWriteError, BagWriter, WriterOptions
 from flight_ros.messages import message_class
 from flight_ros.node_shutdown import construct_node, init_ros, stop_signal_handling
 from flight_ros.spin import spin_fast
+from flight_sim.nodes.linearize_service import linearize_answer
+from flight_sim.nodes.recorder_qos import qos_from_rclpy, subscription_qos
 
 # rosgraph_msgs/Clock in CDR, little endian, after the 4-byte encapsulation header: int32 sec, uint32 nanosec.
 _CLOCK_CDR = struct.Struct("<iI")
@@ -95,32 +96,6 @@ _CLOCK_CDR = struct.Struct("<iI")
 ALWAYS_EXCLUDED = ("/parameter_events", "/rosout")
 # Topics whose content is wall-clock measurement: not recorded in deterministic mode unless listed in ``topics``.
 WALL_CLOCK_TOPICS = ("/diagnostics", "/parameter_events", "/rosout")
-
-
-def _duration_ns(d):
-    ns = int(getattr(d, "nanoseconds", 0))
-    return DURATION_INFINITE_NS if ns >= DURATION_INFINITE_NS or ns < 0 else ns
-
-
-def qos_from_rclpy(q):
-    """rclpy QoSProfile (offered QoS from the graph) → :class:`flight_sim.bag.schema.QosProfile`."""
-    def name(policy):
-        return policy.name.lower() if policy is not None else "unknown"
-
-    return QosProfile(history=name(q.history), depth=int(q.depth), reliability=name(q.reliability),
-                      durability=name(q.durability), deadline_ns=_duration_ns(q.deadline),
-                      lifespan_ns=_duration_ns(q.lifespan), liveliness=name(q.liveliness),
-                      liveliness_lease_duration_ns=_duration_ns(q.liveliness_lease_duration),
-                      avoid_ros_namespace_conventions=bool(q.avoid_ros_namespace_conventions))
-
-
-def subscription_qos(offered, depth):
-    """Adaptive QoS, as ``ros2 bag record``: reliable/transient-local only when every publisher is."""
-    reliable = bool(offered) and all(q.reliability == ReliabilityPolicy.RELIABLE for q in offered)
-    latched = bool(offered) and all(q.durability == DurabilityPolicy.TRANSIENT_LOCAL for q in offered)
-    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
-                      reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
-                      durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
 
 
 LINEAR_MODEL_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
@@ -346,33 +321,15 @@ class AnalysisNode(Node):
         self._last_controls = dict(zip(msg.name, msg.position))
 
     def _on_linearize(self, request, response):
-        vehicle = self.get_parameter("vehicle").value
-        trim = self.get_parameter("trim").value
-        form = self.get_parameter("form").value
-        state = None
-        try:
-            if trim.strip() == "current":
-                # here, not at the top: ros_convert loads numpy and the numba kernels (0.5 s, ~120 MB
-                # RSS), which a recorder that is never asked for the current state does not need
-                from flight_ros import ros_convert
-                state = linear_report.NO_STATE if self._last_state is None else \
-                    ros_convert.odometry_to_state(self._last_state)
-            doc = linear_report.linearize_request(vehicle, trim, current_state=state, form=form,
-                                                  current_controls=self._last_controls)
-            text = linear_report.to_json(doc)
-        except linear_report.LinearizeRequestError as exc:
-            response.success = False
-            response.message = str(exc)
-            self.get_logger().warning(f"~/linearize refused: {exc}")
-            return response
-        except Exception as exc:  # noqa: BLE001 - a hostile state must not take the recorder down
-            response.success = False
-            response.message = f"linearization failed: {type(exc).__name__}: {exc}"
-            self.get_logger().error(f"~/linearize: {response.message}")
-            return response
-        self._publish_document(text)
-        response.success = True
-        response.message = text
+        answer = linearize_answer(self.get_parameter("vehicle").value, self.get_parameter("trim").value,
+                                  self.get_parameter("form").value, self._last_state, self._last_controls)
+        response.success, response.message = answer.ok, answer.text
+        if answer.ok:
+            self._publish_document(answer.text)
+        elif answer.failed:
+            self.get_logger().error(f"~/linearize: {answer.text}")
+        else:
+            self.get_logger().warning(f"~/linearize refused: {answer.text}")
         return response
 
     def _publish_document(self, text):
