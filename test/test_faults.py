@@ -1,3 +1,4 @@
+# Size (~530 lines): one fault per test on a shared process harness; split, each would copy it.
 """Faults (issue 8): kill -9 of a controller, of the simulator, of the logger; signals to ``fly``;
 numerical divergence and leaving the validity range.
 

@@ -1,3 +1,4 @@
+# Size (~900 lines): one attacker harness shared by every node's hostile-input cases.
 """Hostile input to every node (issue 8, "Bad input").
 
 Nodes run as subprocesses (the ``ros_env`` fixture: own ROS domain, localhost discovery).  This process

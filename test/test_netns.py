@@ -1,3 +1,4 @@
+# Size (~560 lines): netns/veth set-up and DDS runs share one harness; split, each would copy it.
 """DDS over a real interface: two network namespaces joined by a veth pair (issue 8, "A real network path").
 
 Each test builds its own pair of namespaces (:class:`netns_util.VethPair`, unique names, deleted on exit),
