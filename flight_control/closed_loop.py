@@ -1,8 +1,8 @@
 """Closed-loop linear analysis of the autopilot loops with python-control.
 
 Each function combines a plant linear model (a ``control.StateSpace`` whose states and inputs carry the
-names used below, see :func:`flight_control.design.seed001_b747_lon` / ``..._lat``, or any object with
-``A``, ``B`` and state/input names, see :func:`flight_control.statespace.as_statespace`) with one loop of
+names used below, see :func:`flight_control.design.seed001_b747_lon` / ``..._lat``, or a
+:class:`flight_sim.linear_model.LinearModel`, see :func:`flight_control.statespace.as_statespace`) with one loop of
 :mod:`flight_control.autopilot`, and returns a :class:`flight_control.loop_metrics.LoopAnalysis`: the closed-loop system from the
 reference to the controlled output, its poles, the loop transfer function broken at the actuator and
 its gain/phase margins, and step metrics (``control.step_info``).

@@ -9,16 +9,13 @@ import numpy as np
 
 
 def as_statespace(model):
-    """A ``control.StateSpace`` from a StateSpace, or from an object with ``A``, ``B`` (optional ``C``,
-    ``D``) and state/input names in ``x_names``/``state_names`` and ``u_names``/``input_names``."""
+    """A ``control.StateSpace`` from a StateSpace, or from a :class:`flight_sim.linear_model.LinearModel`
+    (``A``, ``B``, state names ``x_names``, input names ``u_names``)."""
     if isinstance(model, control.StateSpace):
         return model
     a = np.asarray(model.A, dtype=float)
     b = np.asarray(model.B, dtype=float)
-    xs = next((getattr(model, k) for k in ("x_names", "state_names", "states") if hasattr(model, k)), None)
-    us = next((getattr(model, k) for k in ("u_names", "input_names", "inputs") if hasattr(model, k)), None)
-    if xs is None or us is None:
-        raise TypeError("linear model needs state and input names (x_names/state_names, u_names/input_names)")
+    xs, us = model.x_names, model.u_names
     # Analyses here read states, not outputs: the state-space form always has outputs = states.
     return control.ss(a, b, np.eye(a.shape[0]), np.zeros((a.shape[0], b.shape[1])), states=list(xs),
                       inputs=list(us), outputs=list(xs))
