@@ -16,40 +16,30 @@ messages, drives the loop and reports:
 
 The node itself runs on wall time (it is the source of ``/clock``); ``use_sim_time`` is ignored.
 
-Size (~430 lines): one event loop whose callbacks share the node's state (publishers, barrier, run control);
-its parameters (``simulator_parameters.py``) and diagnostics (``simulator_diagnostics.py``) are apart.
+Apart from the node: its parameters (``simulator_parameters.py``), the state topics of a frame
+(``simulator_frames.py``) and the diagnostics (``simulator_diagnostics.py``).
 """
 import math
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
-from geometry_msgs.msg import Vector3Stamped
-from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
-from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import Imu, JointState
+from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
 from flight_ros import cdr_joint_state as cdr
 from flight_ros import ros_convert as rc
 from flight_ros.log_limit import LogRateLimiter
 from flight_sim.nodes.simulator_diagnostics import diagnostics_array
+from flight_sim.nodes.simulator_frames import STATE_QOS, FramePublisher
 from flight_sim.nodes.simulator_parameters import declare_simulator_parameters, settings_from_parameters
 from flight_sim import commands, simulator_declarations
 from flight_sim.sim_builder import build_simulation
 from flight_sim.simtime import NS_PER_S, ns_from_s
 
-#: QoS of the state topics and of actuator_cmd: reliable (lockstep must not lose a frame), volatile.
-STATE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=20, reliability=ReliabilityPolicy.RELIABLE,
-                       durability=DurabilityPolicy.VOLATILE)
-#: Depth 100, not 1: a reliable writer resends only what it still holds, so with one sample a reader that
-#: lost one under load (the recorder) was sent a gap instead, and a recorder that misses a clock sample
-#: stamps that whole frame with the previous time (seen once as two lockstep bags differing).  100 frames
-#: leave 0.1 s for the resend at ~1000 lockstep frames/s; a clock sample is 8 bytes of payload.
-CLOCK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.RELIABLE)
 DIAG_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE)
 
 REPUBLISH_PERIOD_S = 0.25
@@ -74,45 +64,13 @@ class SimulatorNode(Node):
         self._free_run_timer = None   # lockstep without participants only (created below)
         self.add_on_set_parameters_callback(self._on_set_parameters)
 
-        self.pub_clock = self.create_publisher(Clock, "/clock", CLOCK_QOS)
-        self.pub_odom = self.create_publisher(Odometry, "odom", STATE_QOS)
-        self.pub_imu = self.create_publisher(Imu, "imu", STATE_QOS)
-        self.pub_euler = self.create_publisher(Vector3Stamped, "aero/euler_ned", STATE_QOS)
-        self.pub_rates = self.create_publisher(Vector3Stamped, "aero/rates_frd", STATE_QOS)
-        self.pub_air = self.create_publisher(JointState, "aero/air_data", STATE_QOS)
-        self.pub_act = self.create_publisher(JointState, "actuators", STATE_QOS)
-        self.pub_state = self.create_publisher(JointState, "aero/state", STATE_QOS)
-        self.pub_extra = None
-        if self.built.extra_state_names:
-            self.pub_extra = self.create_publisher(JointState, "rotors", STATE_QOS)
+        self.frames = FramePublisher(self, self.sim.input_names, self.built.extra_state_names)
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", DIAG_QOS)
         # raw: the commands are read from their CDR bytes (flight_ros.cdr_joint_state), rclpy's
         # deserializer is the fallback for anything unusual
         self.sub_cmd = self.create_subscription(JointState, "actuator_cmd", self._on_command_raw, STATE_QOS, raw=True)
         self.create_service(Trigger, "~/reset", self._on_reset)
         self.create_service(Trigger, "~/retrim", self._on_retrim)
-
-        # Reused messages.
-        self.m_clock = Clock()
-        self.m_odom = Odometry()
-        self.m_odom.header.frame_id = rc.ODOM_FRAME
-        self.m_odom.child_frame_id = rc.BASE_FRAME
-        self.m_imu = Imu()
-        self.m_imu.header.frame_id = rc.BASE_FRAME
-        self.m_euler = Vector3Stamped()
-        self.m_euler.header.frame_id = rc.NED_FRAME
-        self.m_rates = Vector3Stamped()
-        self.m_rates.header.frame_id = rc.FRD_FRAME
-        self.m_air = JointState()
-        self.m_air.name = list(rc.AIR_DATA_NAMES)
-        self.m_act = JointState()
-        self.m_act.name = list(self.sim.input_names)
-        self.m_state = JointState()
-        self.m_state.name = rc.aero_state_names(self.sim.input_names)
-        self.m_state.position = [0.0] * len(self.m_state.name)
-        self._state_template = cdr.Template(self.m_state)
-        self.m_extra = JointState()
-        self.m_extra.name = list(self.built.extra_state_names)
 
         self._events = []          # (level, message) raised since the last diagnostics publication
         self._future_reported = {}  # source -> wall time of its last "stamped in the future" event
@@ -173,45 +131,8 @@ class SimulatorNode(Node):
 
     # ------------------------------------------------------------------ publishing
     def publish_frame(self):
-        """Publish the current frame: ``/clock``, then ``aero/state`` (the sample our controllers answer,
-        so they start computing while the rest goes out), then the other state topics with ``odom`` last
-        (the trigger for a controller that reads ``odom`` + ``imu``/``aero/*``), all stamped t_k.
-
-        A state topic nobody subscribes to is neither filled nor published (its samples would be dropped
-        anyway: the topics are volatile); a new subscriber receives from the next frame on.
-        """
-        sim = self.sim
-        t_ns = sim.t_ns
-        x = sim.x
-        rc.set_stamp(self.m_clock.clock, t_ns)
-        self.pub_clock.publish(self.m_clock)
-        out = self.built.outputs()
-        state = self._state_template.serialize(t_ns, rc.aero_state_values(x, out, sim.u_applied))
-        wall = time.monotonic()
-        sim.mark_published(wall)
-        self._last_publish_wall = wall
-        self.pub_state.publish(state)
-        if self.pub_euler.get_subscription_count():
-            rc.vector3_fill(self.m_euler, t_ns, (out.roll_rad, out.pitch_rad, out.yaw_rad))
-            self.pub_euler.publish(self.m_euler)
-        if self.pub_rates.get_subscription_count():
-            rc.vector3_fill(self.m_rates, t_ns, x[10:13])
-            self.pub_rates.publish(self.m_rates)
-        if self.pub_air.get_subscription_count():
-            rc.joint_state_fill(self.m_air, t_ns, rc.air_data_values(out))
-            self.pub_air.publish(self.m_air)
-        if self.pub_act.get_subscription_count():
-            rc.joint_state_fill(self.m_act, t_ns, sim.u_applied)
-            self.pub_act.publish(self.m_act)
-        if self.pub_extra is not None and self.pub_extra.get_subscription_count():
-            rc.joint_state_fill(self.m_extra, t_ns, x[13:13 + len(self.m_extra.name)], field="velocity")
-            self.pub_extra.publish(self.m_extra)
-        if self.pub_imu.get_subscription_count():
-            rc.imu_fill(self.m_imu, t_ns, x, sim.specific_force_frd())
-            self.pub_imu.publish(self.m_imu)
-        if self.pub_odom.get_subscription_count():
-            rc.state_to_odometry(x, t_ns, self.m_odom)
-            self.pub_odom.publish(self.m_odom)
+        """Publish the current frame (order and rules: :meth:`FramePublisher.publish`)."""
+        self._last_publish_wall = self.frames.publish(self.sim, self.built.outputs)
 
     def _event(self, level, message):
         self._events.append((level, message))
