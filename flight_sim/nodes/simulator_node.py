@@ -15,39 +15,31 @@ messages, drives the loop and reports:
   overruns, missed ticks and the state→command latency go to ``/diagnostics``.
 
 The node itself runs on wall time (it is the source of ``/clock``); ``use_sim_time`` is ignored.
+
+Apart from the node: its parameters (``simulator_parameters.py``), the state topics of a frame
+(``simulator_frames.py``) and the diagnostics (``simulator_diagnostics.py``).
 """
 import math
 import time
 
-import numpy as np
-import rclpy
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import Vector3Stamped
-from nav_msgs.msg import Odometry
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
-from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import Imu, JointState
+from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
 from flight_ros import cdr_joint_state as cdr
 from flight_ros import ros_convert as rc
+from flight_ros.log_limit import LogRateLimiter
+from flight_sim.nodes.simulator_diagnostics import diagnostics_array
+from flight_sim.nodes.simulator_frames import STATE_QOS, FramePublisher
+from flight_sim.nodes.simulator_parameters import declare_simulator_parameters, settings_from_parameters
 from flight_sim import commands, simulator_declarations
-from flight_sim.initial_condition import InitialCondition
 from flight_sim.sim_builder import build_simulation
 from flight_sim.simtime import NS_PER_S, ns_from_s
-from flight_sim.simulator_settings import SimulatorSettings
 
-#: QoS of the state topics and of actuator_cmd: reliable (lockstep must not lose a frame), volatile.
-STATE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=20, reliability=ReliabilityPolicy.RELIABLE,
-                       durability=DurabilityPolicy.VOLATILE)
-#: Depth 100, not 1: a reliable writer resends only what it still holds, so with one sample a reader that
-#: lost one under load (the recorder) was sent a gap instead, and a recorder that misses a clock sample
-#: stamps that whole frame with the previous time (seen once as two lockstep bags differing).  100 frames
-#: leave 0.1 s for the resend at ~1000 lockstep frames/s; a clock sample is 8 bytes of payload.
-CLOCK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.RELIABLE)
 DIAG_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE)
 
 REPUBLISH_PERIOD_S = 0.25
@@ -61,35 +53,18 @@ class SimulatorNode(Node):
 
     def __init__(self, **kwargs):
         super().__init__("simulator", **kwargs)
-        p = self._declare_parameters()
-        self.settings = SimulatorSettings(
-            vehicle=p["vehicle"], rate_hz=p["rate_hz"], publish_every=p["publish_every"], mode=p["mode"],
-            command_timeout_s=p["command_timeout_s"], lockstep_controllers=tuple(p["lockstep_controllers"]),
-            initial=InitialCondition.from_values(
-                kind=p["initial.kind"], airspeed_mps=p["initial.airspeed_mps"], mach=p["initial.mach"],
-                altitude_m=p["initial.altitude_m"], bank_deg=p["initial.bank_deg"],
-                flight_path_deg=p["initial.flight_path_deg"], heading_deg=p["initial.heading_deg"],
-                state=tuple(p["initial.state"])),
-            wind_ned_mps=tuple(p["wind_ned_mps"]), stop_at_s=p["stop_at_s"])
+        p = declare_simulator_parameters(self)
+        self.settings = settings_from_parameters(p)
         self.realtime_priority = rc.declare_realtime_priority(self)
         self.lockstep_timeout_s = p["lockstep_timeout_s"]
         self.startup_timeout_s = p["startup_timeout_s"]
         self.built = build_simulation(self.settings)
         self.sim = self.built.sim
         self.run_control = self.built.run_control
+        self._free_run_timer = None   # lockstep without participants only (created below)
         self.add_on_set_parameters_callback(self._on_set_parameters)
 
-        self.pub_clock = self.create_publisher(Clock, "/clock", CLOCK_QOS)
-        self.pub_odom = self.create_publisher(Odometry, "odom", STATE_QOS)
-        self.pub_imu = self.create_publisher(Imu, "imu", STATE_QOS)
-        self.pub_euler = self.create_publisher(Vector3Stamped, "aero/euler_ned", STATE_QOS)
-        self.pub_rates = self.create_publisher(Vector3Stamped, "aero/rates_frd", STATE_QOS)
-        self.pub_air = self.create_publisher(JointState, "aero/air_data", STATE_QOS)
-        self.pub_act = self.create_publisher(JointState, "actuators", STATE_QOS)
-        self.pub_state = self.create_publisher(JointState, "aero/state", STATE_QOS)
-        self.pub_extra = None
-        if self.built.extra_state_names:
-            self.pub_extra = self.create_publisher(JointState, "rotors", STATE_QOS)
+        self.frames = FramePublisher(self, self.sim.input_names, self.built.extra_state_names)
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", DIAG_QOS)
         # raw: the commands are read from their CDR bytes (flight_ros.cdr_joint_state), rclpy's
         # deserializer is the fallback for anything unusual
@@ -97,38 +72,15 @@ class SimulatorNode(Node):
         self.create_service(Trigger, "~/reset", self._on_reset)
         self.create_service(Trigger, "~/retrim", self._on_retrim)
 
-        # Reused messages.
-        self.m_clock = Clock()
-        self.m_odom = Odometry()
-        self.m_odom.header.frame_id = rc.ODOM_FRAME
-        self.m_odom.child_frame_id = rc.BASE_FRAME
-        self.m_imu = Imu()
-        self.m_imu.header.frame_id = rc.BASE_FRAME
-        self.m_euler = Vector3Stamped()
-        self.m_euler.header.frame_id = rc.NED_FRAME
-        self.m_rates = Vector3Stamped()
-        self.m_rates.header.frame_id = rc.FRD_FRAME
-        self.m_air = JointState()
-        self.m_air.name = list(rc.AIR_DATA_NAMES)
-        self.m_act = JointState()
-        self.m_act.name = list(self.sim.input_names)
-        self.m_state = JointState()
-        self.m_state.name = rc.aero_state_names(self.sim.input_names)
-        self.m_state.position = [0.0] * len(self.m_state.name)
-        self._state_template = cdr.Template(self.m_state)
-        self.m_extra = JointState()
-        self.m_extra.name = list(self.built.extra_state_names)
-
         self._events = []          # (level, message) raised since the last diagnostics publication
         self._future_reported = {}  # source -> wall time of its last "stamped in the future" event
-        self._rejection_log = {}    # cause -> (wall time of its last log line, refusals since)
+        self._rejection_log = LogRateLimiter()
         self._last_failsafe = ()
         self._last_publish_wall = 0.0
         self.publish_frame()
         self.sim.barrier.frame_open_wall_s = time.monotonic()
         if self.sim.mode == "lockstep":
             self.create_timer(WATCHDOG_PERIOD_S, self._on_watchdog)
-            self._free_run_timer = None
             if not self.sim.barrier.participants:
                 self._free_run_timer = self.create_timer(0.001, self._on_free_run)
         else:
@@ -156,20 +108,6 @@ class SimulatorNode(Node):
         return _RealtimePacer(self)
 
     # ------------------------------------------------------------------ parameters
-    def _declare_parameters(self):
-        """Every parameter from its declaration (:data:`flight_sim.simulator_declarations.SIMULATOR`, ``INITIAL``)."""
-        values = {}
-        for s in (*simulator_declarations.SIMULATOR, *simulator_declarations.INITIAL):
-            values[s.param] = self.declare_parameter(s.param, s.param_default(), rc.descriptor_from_setting(s)).value
-        # an empty list on the command line (`lockstep_controllers:=[]`) arrives as an unset value (None)
-        values["lockstep_controllers"] = [s for s in (values["lockstep_controllers"] or []) if s.strip()]
-        if not values["initial.state"] or list(values["initial.state"]) == [0.0]:
-            values["initial.state"] = []
-        values["wind_ned_mps"] = list(values["wind_ned_mps"] or [])
-        if len(values["wind_ned_mps"]) != 3:
-            raise ValueError(f"parameter wind_ned_mps must have 3 entries, got {len(values['wind_ned_mps'])}")
-        return values
-
     def _on_set_parameters(self, params):
         """Validate live changes: rclpy checks read-only and the descriptor ranges, the declarations the rest
         (finite values, exclusive bounds)."""
@@ -193,45 +131,8 @@ class SimulatorNode(Node):
 
     # ------------------------------------------------------------------ publishing
     def publish_frame(self):
-        """Publish the current frame: ``/clock``, then ``aero/state`` (the sample our controllers answer,
-        so they start computing while the rest goes out), then the other state topics with ``odom`` last
-        (the trigger for a controller that reads ``odom`` + ``imu``/``aero/*``), all stamped t_k.
-
-        A state topic nobody subscribes to is neither filled nor published (its samples would be dropped
-        anyway: the topics are volatile); a new subscriber receives from the next frame on.
-        """
-        sim = self.sim
-        t_ns = sim.t_ns
-        x = sim.x
-        rc.set_stamp(self.m_clock.clock, t_ns)
-        self.pub_clock.publish(self.m_clock)
-        out = self.built.outputs()
-        state = self._state_template.serialize(t_ns, rc.aero_state_values(x, out, sim.u_applied))
-        wall = time.monotonic()
-        sim.mark_published(wall)
-        self._last_publish_wall = wall
-        self.pub_state.publish(state)
-        if self.pub_euler.get_subscription_count():
-            rc.vector3_fill(self.m_euler, t_ns, (out.roll_rad, out.pitch_rad, out.yaw_rad))
-            self.pub_euler.publish(self.m_euler)
-        if self.pub_rates.get_subscription_count():
-            rc.vector3_fill(self.m_rates, t_ns, x[10:13])
-            self.pub_rates.publish(self.m_rates)
-        if self.pub_air.get_subscription_count():
-            rc.joint_state_fill(self.m_air, t_ns, rc.air_data_values(out))
-            self.pub_air.publish(self.m_air)
-        if self.pub_act.get_subscription_count():
-            rc.joint_state_fill(self.m_act, t_ns, sim.u_applied)
-            self.pub_act.publish(self.m_act)
-        if self.pub_extra is not None and self.pub_extra.get_subscription_count():
-            rc.joint_state_fill(self.m_extra, t_ns, x[13:13 + len(self.m_extra.name)], field="velocity")
-            self.pub_extra.publish(self.m_extra)
-        if self.pub_imu.get_subscription_count():
-            rc.imu_fill(self.m_imu, t_ns, x, sim.specific_force_frd())
-            self.pub_imu.publish(self.m_imu)
-        if self.pub_odom.get_subscription_count():
-            rc.state_to_odometry(x, t_ns, self.m_odom)
-            self.pub_odom.publish(self.m_odom)
+        """Publish the current frame (order and rules: :meth:`FramePublisher.publish`)."""
+        self._last_publish_wall = self.frames.publish(self.sim, self.built.outputs)
 
     def _event(self, level, message):
         self._events.append((level, message))
@@ -247,43 +148,8 @@ class SimulatorNode(Node):
             self.get_logger().error(f"diagnostics: {exc}")
 
     def _diagnostics(self):
-        sim = self.sim
-        now = self.get_clock().now().to_msg()
-        arr = DiagnosticArray()
-        arr.header.stamp = now
-
-        def status(name, level, message, values):
-            s = DiagnosticStatus(level=level, name=f"simulator: {name}", message=message, hardware_id=self.settings.vehicle)
-            s.values = [KeyValue(key=k, value=str(v)) for k, v in values]
-            return s
-
-        b = sim.barrier
-        late = sorted(b.timed_out)
-        lvl = DiagnosticStatus.WARN if late else DiagnosticStatus.OK
-        msg = f"timed out: {', '.join(late)}" if late else ("finished" if self.run_control.finished else "running")
-        if self.run_control.halted:
-            lvl, msg = DiagnosticStatus.ERROR, f"stopped: {self.run_control.halted}"
-        lock_values = [("mode", sim.mode), ("t_s", f"{sim.t_s:.6f}"), ("frame", sim.frame_index),
-                       ("waiting", ",".join(b.waiting)), ("timed_out", ",".join(late))]
-        lock_values += [(f"timeouts.{n}", c) for n, c in sorted(b.timeout_counts.items())]
-        lock_values += [(f"protocol_errors.{n}", c) for n, c in sorted(b.protocol_errors.items())]
-        arr.status.append(status("lockstep", lvl, msg, lock_values))
-        fs = sim.failsafe_channels
-        arr.status.append(status("failsafe", DiagnosticStatus.WARN if fs else DiagnosticStatus.OK,
-                                 f"neutral: {', '.join(fs)}" if fs else "all channels commanded or never commanded",
-                                 [("channels", ",".join(fs))]))
-        lat, comp = sim.latency, sim.ticks.compute
-        arr.status.append(status("timing", DiagnosticStatus.OK, "state->command latency and tick statistics", [
-            ("latency_count", lat.count), ("latency_p50_ms", f"{lat.percentile(50) * 1e3:.4f}"),
-            ("latency_p99_ms", f"{lat.percentile(99) * 1e3:.4f}"), ("latency_max_ms", f"{lat.max * 1e3:.4f}"),
-            ("ticks", sim.ticks.ticks), ("missed_ticks", sim.ticks.missed), ("overruns", sim.ticks.overruns),
-            ("compute_p99_ms", f"{comp.percentile(99) * 1e3:.4f}")]))
-        rej = sorted(sim.rejections.items())
-        arr.status.append(status("commands", DiagnosticStatus.WARN if rej else DiagnosticStatus.OK,
-                                 "rejected commands" if rej else "no rejected commands",
-                                 [(f"{src or '?'}.{reason}", n) for (src, reason), n in rej]))
-        for level, message in self._events[-20:]:
-            arr.status.append(status("event", level, message, []))
+        arr = diagnostics_array(self.sim, self.run_control, self.settings.vehicle, self._events,
+                                self.get_clock().now().to_msg())
         self._events.clear()
         return arr
 
@@ -335,18 +201,11 @@ class SimulatorNode(Node):
             self.get_logger().error(f"actuator_cmd handling failed: {type(exc).__name__}: {exc}")
 
     def _log_rejection(self, cause, text, period_s=2.0):
-        """Log a refused command at most once per ``period_s`` per cause, with the count since the last line.
-
-        The rate limit is checked here, before the logger: rclpy's ``throttle_duration_sec`` inspects the
-        caller's stack on every call (~1 ms), which let a flood of bad commands starve the node.
-        """
-        now = time.monotonic()
-        last, count = self._rejection_log.get(cause, (-math.inf, 0))
-        count += 1
-        if now - last < period_s:
-            self._rejection_log[cause] = (last, count)
+        """Log a refused command at most once per ``period_s`` per cause, with the count since the last line
+        (:class:`flight_ros.log_limit.LogRateLimiter`)."""
+        count = self._rejection_log.admit(cause, period_s)
+        if count is None:
             return
-        self._rejection_log[cause] = (now, 0)
         self.get_logger().warning(f"{text} [{count} refused for this cause since the last report]")
 
     def _report_halt(self, message):
@@ -444,9 +303,8 @@ class SimulatorNode(Node):
 
     # ------------------------------------------------------------------ services
     def _restart_free_run(self):
-        timer = getattr(self, "_free_run_timer", None)
-        if timer is not None:
-            timer.reset()
+        if self._free_run_timer is not None:
+            self._free_run_timer.reset()
 
     def _on_reset(self, request, response):
         try:
