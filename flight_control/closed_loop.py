@@ -34,6 +34,7 @@ from flight_control.statespace import (
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
+    from flight_control.loop_metrics import LoopAnalysis
     from flight_control.autopilot import (AirspeedHoldGains, AltitudeHoldGains, HeadingHoldGains, PitchHoldGains,
                                           PitchSASGains, RollGains, YawDamperGains)
 

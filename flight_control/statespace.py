@@ -4,11 +4,16 @@ A ``control.StateSpace`` whose states and inputs carry names (see :func:`as_stat
 name, reduced to one input/output transfer function, or augmented with the altitude ``h`` [m] or the
 heading ``psi`` [rad].  Named states and signs as in :mod:`flight_control.closed_loop`.
 """
+from collections.abc import Collection
+from typing import Any
+
 import control
 import numpy as np
 
+# python-control ships no type information: its StateSpace and TransferFunction objects are Any here.
 
-def as_statespace(model):
+
+def as_statespace(model: Any) -> Any:
     """A ``control.StateSpace`` from a StateSpace, or from a :class:`flight_sim.linear_model.LinearModel`
     (``A``, ``B``, state names ``x_names``, input names ``u_names``)."""
     if isinstance(model, control.StateSpace):
@@ -21,7 +26,7 @@ def as_statespace(model):
                       inputs=list(us), outputs=list(xs))
 
 
-def drop_states(sys, names):
+def drop_states(sys: Any, names: Collection[str]) -> Any:
     """The model without the named states (rows and columns removed; for states nothing else depends on,
     such as the altitude z of seed 000, whose pole at 0 would otherwise stay in every closed loop)."""
     sys = as_statespace(sys)
@@ -38,15 +43,17 @@ def _idx(labels, name, what):
         raise KeyError(f"{what} {name!r} not in model (has: {', '.join(labels)})") from None
 
 
-def state_index(sys, name):
+def state_index(sys: Any, name: str) -> int:
+    """Index of the named state (KeyError listing the states)."""
     return _idx(sys.state_labels, name, "state")
 
 
-def input_index(sys, name):
+def input_index(sys: Any, name: str) -> int:
+    """Index of the named input (KeyError listing the inputs)."""
     return _idx(sys.input_labels, name, "input")
 
 
-def clean_tf(tf, rel_tol=1e-9):
+def clean_tf(tf: Any, rel_tol: float = 1e-9) -> Any:
     """Drop numerically-zero leading numerator coefficients (a 1e-16 s³ term from ss2tf would add a
     spurious zero at ~1e15 rad/s)."""
     num = np.atleast_1d(np.squeeze(tf.num[0][0])).astype(float)
@@ -57,7 +64,7 @@ def clean_tf(tf, rel_tol=1e-9):
     return control.tf(num, den)
 
 
-def siso_tf(sys, input_name, state_name):
+def siso_tf(sys: Any, input_name: str, state_name: str) -> Any:
     """Transfer function from a named input to a named state (output = that state)."""
     sys = as_statespace(sys)
     i, j = input_index(sys, input_name), state_index(sys, state_name)
@@ -66,7 +73,7 @@ def siso_tf(sys, input_name, state_name):
     return clean_tf(control.ss2tf(control.ss(sys.A, sys.B[:, [i]], c, 0.0)))
 
 
-def augment_lon_altitude(lon, u0_mps):
+def augment_lon_altitude(lon: Any, u0_mps: float) -> Any:
     """Add ``h`` [m]: ḣ = u0 sin θ − w cos θ ≈ u0 θ − w at θ0 = 0 (level trim, stability axes)."""
     lon = as_statespace(lon)
     n = lon.nstates
@@ -79,7 +86,7 @@ def augment_lon_altitude(lon, u0_mps):
     return control.ss(a, b, np.eye(n + 1), 0.0, states=names, inputs=list(lon.input_labels), outputs=names)
 
 
-def augment_lat_heading(lat, theta0_rad=0.0):
+def augment_lat_heading(lat: Any, theta0_rad: float = 0.0) -> Any:
     """Add ``psi`` [rad]: ψ̇ = r sec θ0 (seed 001 "Augmented State Space Dynamics Matrix")."""
     lat = as_statespace(lat)
     n = lat.nstates

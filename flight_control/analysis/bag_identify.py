@@ -15,9 +15,13 @@ compared with the analytic linearization of the same vehicle (the ``~/linearize`
 ‖ΔA‖_F / ‖A‖_F, ‖ΔB‖_F / ‖B‖_F and both eigenvalue sets.  The fit needs excitation (a doublet)
 and small perturbations (the analytic model is linear about trim).
 """
+from __future__ import annotations
+
 import math
+from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from flight_control.analysis import linear_report
 from flight_control.analysis.bag_series import BagToolError, first_log_time_ns
@@ -28,7 +32,7 @@ _Q_P_CONJ = np.array([0.0, -math.sqrt(0.5), -math.sqrt(0.5), 0.0])
 _Q_S_CONJ = np.array([0.0, -1.0, 0.0, 0.0])
 
 
-def odometry_to_euler_state(msg):
+def odometry_to_euler_state(msg: Any) -> npt.NDArray[np.float64]:
     """nav_msgs/Odometry (REP-103 ENU ``odom`` / FLU ``base_link``) → seeds' NED/FRD Euler 12-state.
 
     Position ENU → NED (x_n = y_e... swap, z down), attitude q_ned_frd = q_P* ⊗ q_enu_flu ⊗ q_S*

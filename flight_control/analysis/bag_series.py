@@ -10,9 +10,13 @@ Dotted attribute paths with indices: ``pose.pose.position.x``, ``vector.z``, ``p
 index that is not a number looks the name up in the message's ``name`` list, so
 ``position[elevator]`` is the elevator entry of a sensor_msgs/JointState.
 """
+import os
 import re
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from flight_sim.bag.reader import BagReadError, BagReader
 
@@ -24,7 +28,7 @@ class BagToolError(ValueError):
 
 
 # --------------------------------------------------------------------------------------- fields
-def field_value(msg, path):
+def field_value(msg: Any, path: str) -> float:
     """Value of dotted ``path`` in a decoded message (see module docstring); float."""
     obj = msg
     for part in path.split("."):
@@ -56,7 +60,7 @@ def field_value(msg, path):
         raise BagToolError(f"field path {path!r} is not a number (got {type(obj).__name__})") from None
 
 
-def open_bag(path):
+def open_bag(path: str | os.PathLike[str]) -> BagReader:
     """A :class:`BagReader` of ``path`` (BagToolError with the reason when it cannot be read)."""
     try:
         r = BagReader(path)
@@ -66,7 +70,7 @@ def open_bag(path):
         raise BagToolError(str(exc)) from None
 
 
-def first_log_time_ns(reader):
+def first_log_time_ns(reader: BagReader) -> int:
     """Log time [ns] of the bag's first message (BagToolError when it has none)."""
     t0 = min((m.log_time_ns for m in reader.messages()), default=None)
     if t0 is None:
@@ -74,12 +78,14 @@ def first_log_time_ns(reader):
     return t0
 
 
-def series(reader, topic, fields, t0_ns=None):
+def series(reader: BagReader, topic: str, fields: Sequence[str], t0_ns: int | None = None
+           ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """``(t [s], values (N, len(fields)))`` of ``fields`` on ``topic``."""
     if topic not in reader.topics():
         raise BagToolError(f"topic {topic} not in the bag (has: {', '.join(sorted(reader.topics()))})")
     t0_ns = first_log_time_ns(reader) if t0_ns is None else t0_ns
-    ts, rows = [], []
+    ts: list[float] = []
+    rows: list[list[float]] = []
     for m in reader.messages([topic], log_time_order=True):
         msg = reader.decoder(m.type_name)(m.data)
         ts.append((m.log_time_ns - t0_ns) / 1e9)

@@ -52,6 +52,8 @@ import numpy.typing as npt  # noqa: E402
 if TYPE_CHECKING:
     import os
 
+    from flight_sim.bag.reader import BagReader
+
 
 def info(reader: "BagReader") -> dict[str, Any]:
     """Topics, types, counts, time span and problems of a bag (mapping)."""
