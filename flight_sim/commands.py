@@ -30,7 +30,7 @@ class ChannelState:
     failsafe: bool = False
 
 
-class RejectionCounts(dict):
+class RejectionCounts(dict[tuple[str, str], int]):
     """Refused commands counted by ``(source, reason)`` -> count, with a bounded number of sources.
 
     Distinct sources are counted by name up to :attr:`MAX_COUNTED_SOURCES`; later new names are
@@ -40,7 +40,7 @@ class RejectionCounts(dict):
 
     MAX_COUNTED_SOURCES = 32
 
-    def count(self, source, reason):
+    def count(self, source: str, reason: str) -> str:
         """Count one refused command of ``source`` for ``reason``; returns ``reason``."""
         key = (source, reason)
         if key not in self:

@@ -7,9 +7,13 @@ before anything is built (nothing half-loaded).
 Degrees may appear in YAML only under keys ending in ``_deg``; :meth:`ConfigReader.angle` converts
 them on load, so the core only ever sees radians.
 """
+from __future__ import annotations
+
 import math
 import os
+from collections.abc import Collection, Mapping
 from pathlib import Path
+from typing import Any, overload
 
 import yaml
 
@@ -19,7 +23,7 @@ REPO_ROOT = Path(__file__).resolve().parents[1]
 class ConfigError(ValueError):
     """A configuration file is unreadable or invalid.  ``file`` and ``key`` name the culprit."""
 
-    def __init__(self, file, key, message):
+    def __init__(self, file: str | os.PathLike[str], key: str | None, message: str) -> None:
         self.file = str(file)
         self.key = key
         self.reason = message
@@ -27,7 +31,7 @@ class ConfigError(ValueError):
         super().__init__(f"{where}: {message}")
 
 
-def config_dir():
+def config_dir() -> Path:
     """The ``config/`` directory: $FLIGHT_STACK_CONFIG, the source tree, or ``<prefix>/share/flight_stack/config``."""
     env = os.environ.get("FLIGHT_STACK_CONFIG")
     candidates = [Path(env)] if env else []
@@ -42,7 +46,7 @@ def config_dir():
     raise ConfigError(candidates[0], None, "no config directory found (set FLIGHT_STACK_CONFIG)")
 
 
-def _exists(path):
+def _exists(path: Path) -> bool:
     """Path.exists() that answers False instead of raising for names the OS refuses (too long, NUL byte)."""
     try:
         return path.exists()
@@ -50,7 +54,7 @@ def _exists(path):
         return False
 
 
-def resolve(name_or_path, kind):
+def resolve(name_or_path: str | os.PathLike[str], kind: str) -> Path:
     """A file named by stem (``b747_cruise``) under ``config/<kind>/`` or given as a path."""
     p = Path(name_or_path)
     if p.suffix in (".yaml", ".yml") and _exists(p):
@@ -65,7 +69,7 @@ def resolve(name_or_path, kind):
     raise ConfigError(candidate, None, f"no {kind[:-1] if kind.endswith('s') else kind} named {name_or_path!r} (known: {', '.join(known) or 'none'})")
 
 
-def load_yaml(path):
+def load_yaml(path: str | os.PathLike[str]) -> dict[Any, Any]:
     """Parse a YAML mapping; errors name the file."""
     path = Path(path)
     try:
@@ -91,28 +95,28 @@ class ConfigReader:
     key is an error rather than silently ignored.
     """
 
-    def __init__(self, data, file, prefix=""):
+    def __init__(self, data: Any, file: str | os.PathLike[str], prefix: str = "") -> None:
         if not isinstance(data, dict):
             raise ConfigError(file, prefix or None, "must be a mapping")
         self.data = data
         self.file = str(file)
         self.prefix = prefix
-        self._used = set()
+        self._used: set[str] = set()
 
     @classmethod
-    def from_file(cls, path):
+    def from_file(cls, path: str | os.PathLike[str]) -> ConfigReader:
         return cls(load_yaml(path), path)
 
-    def key(self, name):
+    def key(self, name: str) -> str:
         return f"{self.prefix}.{name}" if self.prefix else name
 
-    def error(self, name, message):
+    def error(self, name: str | None, message: str) -> ConfigError:
         return ConfigError(self.file, self.key(name) if name else (self.prefix or None), message)
 
-    def has(self, name):
+    def has(self, name: str) -> bool:
         return name in self.data
 
-    def raw(self, name, default=_MISSING):
+    def raw(self, name: str, default: Any = _MISSING) -> Any:
         self._used.add(name)
         if name not in self.data:
             if default is _MISSING:
@@ -120,8 +124,11 @@ class ConfigReader:
             return default
         return self.data[name]
 
-    def number(self, name, default=_MISSING, *, min=None, max=None, min_exclusive=False, max_exclusive=False):
-        """A finite float within [min, max] (``min_exclusive`` for > min, ``max_exclusive`` for < max)."""
+    def number(self, name: str, default: Any = _MISSING, *, min: float | None = None,
+               max: float | None = None, min_exclusive: bool = False,
+               max_exclusive: bool = False) -> Any:
+        """A finite float within [min, max] (``min_exclusive`` for > min, ``max_exclusive`` for < max);
+        ``default`` (any type) when absent."""
         value = self.raw(name, default)
         if value is None and default is None:
             return None
@@ -137,7 +144,8 @@ class ConfigReader:
             raise self.error(name, f"{value!r} out of range (allowed: {allowed})")
         return value
 
-    def angle(self, name, default=_MISSING, *, min_deg=None, max_deg=None):
+    def angle(self, name: str, default: Any = _MISSING, *, min_deg: float | None = None,
+              max_deg: float | None = None) -> Any:
         """An angle given as ``<name>_deg`` (converted) or ``<name>_rad``; returns radians."""
         deg_key, rad_key = f"{name}_deg", f"{name}_rad"
         if deg_key in self.data:
@@ -150,7 +158,8 @@ class ConfigReader:
             raise self.error(deg_key, f"missing required key ({deg_key} or {rad_key})")
         return default
 
-    def string(self, name, default=_MISSING, *, choices=None):
+    def string(self, name: str, default: Any = _MISSING, *,
+               choices: Collection[str] | None = None) -> str:
         value = self.raw(name, default)
         if not isinstance(value, str):
             raise self.error(name, f"must be a string, got {value!r}")
@@ -158,13 +167,13 @@ class ConfigReader:
             raise self.error(name, f"{value!r} is not one of {', '.join(choices)}")
         return value
 
-    def boolean(self, name, default=_MISSING):
+    def boolean(self, name: str, default: Any = _MISSING) -> bool:
         value = self.raw(name, default)
         if not isinstance(value, bool):
             raise self.error(name, f"must be true or false, got {value!r}")
         return value
 
-    def vector(self, name, length, default=_MISSING):
+    def vector(self, name: str, length: int, default: Any = _MISSING) -> list[float]:
         value = self.raw(name, default)
         if not isinstance(value, (list, tuple)) or len(value) != length:
             raise self.error(name, f"must be a list of {length} numbers, got {value!r}")
@@ -175,21 +184,28 @@ class ConfigReader:
             out.append(float(v))
         return out
 
-    def section(self, name, default=_MISSING):
+    @overload
+    def section(self, name: str) -> ConfigReader: ...
+    @overload
+    def section(self, name: str, default: None) -> ConfigReader | None: ...
+    @overload
+    def section(self, name: str, default: Mapping[str, Any]) -> ConfigReader: ...
+
+    def section(self, name: str, default: Any = _MISSING) -> ConfigReader | None:
         """A nested mapping as its own reader (key paths become ``name.sub``)."""
         value = self.raw(name, default)
         if value is default and default is not _MISSING and value is None:
             return None
         return ConfigReader(value, self.file, self.key(name))
 
-    def finish(self):
+    def finish(self) -> None:
         """Refuse keys that were never read (unknown keys / typos)."""
         unknown = sorted(set(self.data) - self._used)
         if unknown:
             raise self.error(unknown[0], f"unknown key (known here: {', '.join(sorted(self._used)) or 'none'})")
 
 
-def _range_text(lo, hi, lo_exclusive, hi_exclusive=False):
+def _range_text(lo: float | None, hi: float | None, lo_exclusive: bool, hi_exclusive: bool = False) -> str:
     left = "(" if lo_exclusive else "["
     lo_s = "-inf" if lo is None else f"{lo:g}"
     hi_s = "inf" if hi is None else f"{hi:g}"

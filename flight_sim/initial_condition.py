@@ -1,8 +1,12 @@
 """Initial condition of a simulation run: a trim request or a full state (plants turn it into x0, u0)."""
+from __future__ import annotations
+
 import math
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from flight_sim import rigid_body
 from flight_sim.simulator_declarations import IC_KINDS, INITIAL
@@ -31,9 +35,9 @@ class InitialCondition:
     bank_rad: float = 0.0
     flight_path_rad: float = 0.0
     heading_rad: float = 0.0
-    state: tuple = ()
+    state: tuple[float, ...] = ()
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if self.kind not in IC_KINDS:
             raise ValueError(f"initial.kind {self.kind!r} is not one of {', '.join(IC_KINDS)}")
         if self.kind == "state" and not self.state:
@@ -45,8 +49,9 @@ class InitialCondition:
                 s.check(getattr(self, s.name), "initial")
 
     @classmethod
-    def from_values(cls, *, kind="trim", airspeed_mps=0.0, mach=0.0, altitude_m=-1.0, bank_deg=0.0,
-                    flight_path_deg=0.0, heading_deg=0.0, state=()):
+    def from_values(cls, *, kind: str = "trim", airspeed_mps: float = 0.0, mach: float = 0.0,
+                    altitude_m: float = -1.0, bank_deg: float = 0.0, flight_path_deg: float = 0.0,
+                    heading_deg: float = 0.0, state: Iterable[float] = ()) -> InitialCondition:
         """From node-parameter values, where 0 (speeds) and −1 (altitude) mean "vehicle default"."""
         return cls(kind=kind, airspeed_mps=airspeed_mps if airspeed_mps > 0 else math.nan,
                    mach=mach if mach > 0 else math.nan, altitude_m=altitude_m if altitude_m >= 0 else math.nan,
@@ -55,7 +60,8 @@ class InitialCondition:
 
 
 
-def checked_state(state_names, state):
+def checked_state(state_names: Iterable[str], state: Sequence[float] | npt.NDArray[np.float64]
+                  ) -> npt.NDArray[np.float64]:
     """``state`` as a float64 array (n,) after checks: n finite numbers, entries 3..6 a quaternion of norm
     in (0.5, 2) (renormalized on return).  Raises ValueError naming what is wrong."""
     x = np.array(state, dtype=float)

@@ -28,7 +28,7 @@ class ChannelLimits:
     max_value: float = math.inf
     neutral: float = 0.0
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if not self.name:
             raise ValueError("ChannelLimits.name must be a non-empty string")
         if (

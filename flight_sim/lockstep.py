@@ -6,7 +6,10 @@ with the frame's stamp.  A participant that has not answered within a wall-clock
 name and marked *timed out*: later frames no longer wait for it (the run continues with its held
 commands and the failsafe) until it answers again, when it rejoins.
 """
+from __future__ import annotations
+
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 from flight_sim.commands import ACCEPTED, FUTURE, STALE
@@ -23,14 +26,14 @@ class Participant:
     name: str
     every_frames: int = 1
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if not self.name or any(c.isspace() for c in self.name):
             raise ValueError(f"participant name must be a non-empty word, got {self.name!r}")
         if self.every_frames < 1:
             raise ValueError(f"participant {self.name}: every_frames must be >= 1, got {self.every_frames}")
 
 
-def parse_participants(specs, frame_ns):
+def parse_participants(specs: Iterable[str], frame_ns: int) -> tuple[Participant, ...]:
     """Parse lockstep participant specs ``"name"`` or ``"name@RATE_HZ"``.
 
     Parameters
@@ -77,21 +80,21 @@ def parse_participants(specs, frame_ns):
 class LockstepBarrier:
     """Which participants answered the current frame; who is late; who timed out (see module doc)."""
 
-    def __init__(self, participants=()):
+    def __init__(self, participants: Iterable[Participant] = ()) -> None:
         self.participants = tuple(participants)
         self._by_name = {p.name: p for p in self.participants}
         self.frame_index = 0
         self.stamp_ns = 0
-        self._waiting = set()
-        self.timed_out = set()
+        self._waiting: set[str] = set()
+        self.timed_out: set[str] = set()
         self.timeout_counts = {p.name: 0 for p in self.participants}
-        self.protocol_errors = {}
+        self.protocol_errors: dict[str, int] = {}
         self.frame_open_wall_s = 0.0
 
-    def is_participant(self, name):
+    def is_participant(self, name: str) -> bool:
         return name in self._by_name
 
-    def open(self, frame_index, stamp_ns, wall_s=0.0):
+    def open(self, frame_index: int, stamp_ns: int, wall_s: float = 0.0) -> None:
         """Start waiting for frame ``frame_index`` with stamp ``stamp_ns``."""
         self.frame_index = int(frame_index)
         self.stamp_ns = int(stamp_ns)
@@ -99,12 +102,12 @@ class LockstepBarrier:
         self._waiting = {p.name for p in self.participants
                          if self.frame_index % p.every_frames == 0 and p.name not in self.timed_out}
 
-    def due(self, name):
+    def due(self, name: str) -> bool:
         """True if ``name`` is expected to answer the current frame (live or timed out)."""
         p = self._by_name.get(name)
         return p is not None and self.frame_index % p.every_frames == 0
 
-    def answer(self, name, stamp_ns):
+    def answer(self, name: str, stamp_ns: int) -> str:
         """Record an answer; returns ACCEPTED, STALE or FUTURE (non-participants: always ACCEPTED)."""
         if stamp_ns > self.stamp_ns:
             self.protocol_errors[name] = self.protocol_errors.get(name, 0) + 1
@@ -116,15 +119,15 @@ class LockstepBarrier:
         return ACCEPTED
 
     @property
-    def complete(self):
+    def complete(self) -> bool:
         return not self._waiting
 
     @property
-    def waiting(self):
+    def waiting(self) -> tuple[str, ...]:
         """Names still awaited for this frame, sorted."""
         return tuple(sorted(self._waiting))
 
-    def expire(self, wall_s, timeout_s):
+    def expire(self, wall_s: float, timeout_s: float) -> tuple[str, ...]:
         """Give up on late participants if ``timeout_s`` of wall time passed; returns their names."""
         if self._waiting and wall_s - self.frame_open_wall_s >= timeout_s:
             late = self.waiting

@@ -4,10 +4,14 @@
 :func:`flight_outputs` computes it from a rigid-body state, a wind and an atmosphere, and
 :func:`specific_force_frd_mps2` turns a plant's ẋ into what an accelerometer at the CG measures.
 """
+from __future__ import annotations
+
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from flight_sim import kernels, atmosphere as atmosphere_module, frames, rigid_body
 
@@ -34,7 +38,9 @@ class FlightOutputs:
     chi_rad: float
 
 
-def flight_outputs(x, wind_ned_mps=(0.0, 0.0, 0.0), atmosphere=None):
+def flight_outputs(x: Sequence[float] | npt.NDArray[np.float64],
+                   wind_ned_mps: Sequence[float] | npt.NDArray[np.float64] = (0.0, 0.0, 0.0),
+                   atmosphere: Callable[[float], tuple[float, float]] | None = None) -> FlightOutputs:
     """Compute :class:`FlightOutputs` of a 13+ state.
 
     Parameters
@@ -65,7 +71,7 @@ def flight_outputs(x, wind_ned_mps=(0.0, 0.0, 0.0), atmosphere=None):
     return FlightOutputs(phi, theta, psi, va, alpha, beta, mach, qbar, altitude, gamma, chi)
 
 
-def us76_rho_a_p(altitude_m):
+def us76_rho_a_p(altitude_m: float) -> tuple[float, float, float]:
     """(ρ [kg/m³], a [m/s], p [Pa]) of the US76 model of :mod:`flight_sim.atmosphere` at ``altitude_m`` [m];
     NaN outside its altitude range (−5 km .. 86 km), so a quadrotor below −5 km or a glitch never stops a run."""
     try:
@@ -75,13 +81,14 @@ def us76_rho_a_p(altitude_m):
     return rho, a, p
 
 
-def us76_rho_a(altitude_m):
+def us76_rho_a(altitude_m: float) -> tuple[float, float]:
     """(ρ [kg/m³], a [m/s]) of :func:`us76_rho_a_p`: the ``atmosphere`` argument of :func:`flight_outputs`."""
     rho, a, _ = us76_rho_a_p(altitude_m)
     return rho, a
 
 
-def specific_force_frd_mps2(x, xdot, g_mps2):
+def specific_force_frd_mps2(x: npt.NDArray[np.float64], xdot: npt.NDArray[np.float64],
+                            g_mps2: float) -> npt.NDArray[np.float64]:
     """Specific force f = (F_non-gravity)/m in FRD [m/s²] from a rigid-body state and its derivative.
 
     From the rigid-body equation v̇ = f + R_E^B [0, 0, g] − ω × v (see :mod:`flight_sim.rigid_body`):

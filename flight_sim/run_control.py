@@ -86,9 +86,10 @@ class RunControl:
         """Running again from the simulation's current state (after ``sim.reset``): no halt, not
         finished, the real-time clock restarts at the next tick."""
         # why the run was stopped (divergence, validity range, ground); None = running
-        self.halted = None
+        self.halted: str | None = None
         self.finished = False  # stop_at_ns reached and reported
-        self.rt_start_s = None  # monotonic time of real-time frame 0 [s]; None = not started
+        # monotonic time of real-time frame 0 [s]; None = not started
+        self.rt_start_s: float | None = None
         self.rt_frames = 0  # real-time frames accounted since rt_start_s
 
     @property

@@ -18,8 +18,16 @@ load; such a key may also be written in radians (``<base>_rad``), checked agains
 
 The plant core's own declarations (the simulator's settings) are in :mod:`flight_sim.simulator_declarations`.
 """
+from __future__ import annotations
+
+import argparse
 import math
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from flight_sim.config import ConfigReader
 
 KINDS = ("float", "int", "bool", "str", "float_array", "str_array")
 _MISSING = object()
@@ -29,7 +37,7 @@ class SettingError(ValueError):
     """A value refused by a :class:`Setting`; the message names the setting, the value and the range."""
 
 
-def _g(v):
+def _g(v: object) -> str:
     return f"{v:g}" if isinstance(v, float) else str(v)
 
 
@@ -59,22 +67,22 @@ class Setting:
     name: str
     unit: str
     doc: str
-    default: object = None
+    default: Any = None
     kind: str = "float"
-    min: float = None
-    max: float = None
+    min: float | None = None
+    max: float | None = None
     min_exclusive: bool = False
     max_exclusive: bool = False
-    choices: tuple = ()
+    choices: tuple[str, ...] = ()
     read_only: bool = False
     file_key: str = ""
     allow_inf: bool = False
-    unset: object = None
-    length: int = None
+    unset: Any = None
+    length: int | None = None
     param: str = ""
     param_in_file_units: bool = False
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if self.kind not in KINDS:
             raise ValueError(f"setting {self.name}: kind {self.kind!r} is not one of {', '.join(KINDS)}")
         if not self.param:
@@ -82,40 +90,40 @@ class Setting:
 
     # ------------------------------------------------------------------ units
     @property
-    def key(self):
+    def key(self) -> str:
         """The YAML key."""
         return self.file_key or self.name
 
     @property
-    def scale(self):
+    def scale(self) -> float:
         """File (and command-line) units per SI unit: 180/π for a degree key of a radian setting, else 1."""
         if self.key != self.name and (self.key.endswith("_deg") or self.key.endswith("_degps")):
             return 180.0 / math.pi
         return 1.0
 
     @property
-    def file_unit(self):
+    def file_unit(self) -> str:
         return {"rad": "deg", "rad/s": "deg/s"}.get(self.unit, self.unit) if self.scale != 1.0 else self.unit
 
-    def range_text(self, scale=1.0):
+    def range_text(self, scale: float = 1.0) -> str:
         """The allowed range as the error messages print it, e.g. ``(0, 1000]``; ``scale`` per SI unit."""
         if self.kind not in ("float", "int"):
             return ", ".join(self.choices) if self.choices else ""
-        lo, hi = self.bounds(scale)
-        lo = "-inf" if lo is None else _g(lo)
-        hi = "inf" if hi is None else _g(hi)
+        lo_num, hi_num = self.bounds(scale)
+        lo = "-inf" if lo_num is None else _g(lo_num)
+        hi = "inf" if hi_num is None else _g(hi_num)
         text = f"{'(' if self.min_exclusive else '['}{lo}, {hi}{')' if self.max_exclusive else ']'}"
         return text + (" or inf (none)" if self.allow_inf else "")
 
     # ------------------------------------------------------------------ checking
-    def bounds(self, scale=1.0):
+    def bounds(self, scale: float = 1.0) -> tuple[float | None, float | None]:
         """``(lo, hi)`` in units of ``scale`` per SI unit (None = unbounded), rounded to 12 digits so that a
         bound written in degrees compares equal to itself after the conversion."""
-        def conv(v):
+        def conv(v: float | None) -> float | None:
             return None if v is None else (v if scale == 1.0 else float(f"{v * scale:.12g}"))
         return conv(self.min), conv(self.max)
 
-    def in_range(self, value, scale=1.0):
+    def in_range(self, value: float, scale: float = 1.0) -> bool:
         """True when a number (in units of ``scale``) lies in the range (``inf`` counts when ``allow_inf``)."""
         if self.allow_inf and value == math.inf:
             return True
@@ -126,7 +134,7 @@ class Setting:
             return False
         return not (hi is not None and (value > hi or (self.max_exclusive and value == hi)))
 
-    def check(self, value, owner=""):
+    def check(self, value: Any, owner: str = "") -> Any:
         """``value`` (SI) converted to the setting's type; :class:`SettingError` naming the setting, the value
         and the allowed range if it is refused.  ``owner`` prefixes the name (``RollGains``)."""
         who = f"{owner}.{self.name}" if owner else self.name
@@ -163,19 +171,19 @@ class Setting:
         return items
 
     # ------------------------------------------------------------------ files
-    def present(self, reader):
+    def present(self, reader: ConfigReader) -> bool:
         """True when a section (:class:`flight_sim.config.ConfigReader`) gives this setting."""
         return reader.has(self.key) or (self.scale != 1.0 and reader.has(self.name))
 
-    def to_si(self, value):
+    def to_si(self, value: Any) -> Any:
         """A value in the file's units → SI (``math.radians`` for a degree key, as the loaders always did)."""
         return math.radians(value) if self.scale != 1.0 else value
 
-    def from_si(self, value):
+    def from_si(self, value: Any) -> Any:
         """An SI value → the file's units."""
         return math.degrees(value) if self.scale != 1.0 else value
 
-    def read(self, reader, default=_MISSING, si=True):
+    def read(self, reader: ConfigReader, default: Any = _MISSING, si: bool = True) -> Any:
         """The value (SI; in the file's units with ``si=False``) from a YAML section; ``default`` when
         absent (else "missing required key").
 
@@ -208,10 +216,10 @@ class Setting:
             raise reader.error(key, str(exc).split(" ", 1)[1]) from None
 
     # ------------------------------------------------------------------ ROS parameters (no ROS import)
-    def param_scale(self):
+    def param_scale(self) -> float:
         return self.scale if self.param_in_file_units else 1.0
 
-    def param_default(self):
+    def param_default(self) -> Any:
         """The ROS parameter's default: ``unset`` when the core has none, in the parameter's units."""
         if self.default is None or (isinstance(self.default, float) and math.isnan(self.default)):
             return self.unset
@@ -222,26 +230,28 @@ class Setting:
             return list(self.default) if len(self.default) or self.unset is None else list(self.unset)
         return self.default
 
-    def param_range(self):
+    def param_range(self) -> tuple[float, float] | tuple[int, int] | None:
         """``(lo, hi)`` for the ROS descriptor in the parameter's units (including ``unset``), or None when
         the range is open-ended or admits inf (ROS ranges cannot say so: the node checks those values
         through the core's :meth:`check`).  ROS ranges are inclusive: an exclusive bound is enforced by
         the core's check."""
         if self.kind not in ("float", "int") or self.min is None or self.max is None or self.allow_inf:
             return None
-        lo, hi = self.bounds(self.param_scale())
+        lo_b, hi_b = self.bounds(self.param_scale())
+        assert lo_b is not None and hi_b is not None  # both bounds were checked above
+        lo, hi = lo_b, hi_b
         if isinstance(self.unset, (int, float)) and not isinstance(self.unset, bool):
             lo, hi = min(lo, self.unset), max(hi, self.unset)
         return (int(lo), int(hi)) if self.kind == "int" else (float(lo), float(hi))
 
-    def param_doc(self):
+    def param_doc(self) -> str:
         """The descriptor's one-line description: doc, unit and range (in the parameter's units)."""
         unit = self.file_unit if self.param_in_file_units else self.unit
         rng = self.range_text(self.param_scale())
         extra = f"; {self.unset!r} = not given" if self.unset is not None else ""
         return f"{self.doc} [{unit}]" + (f" (allowed: {rng}{extra})" if rng else "")
 
-    def from_param(self, value):
+    def from_param(self, value: Any) -> Any:
         """A ROS parameter value → the core's SI value (None for ``unset``)."""
         if self.unset is not None and value == self.unset:
             return None
@@ -250,7 +260,7 @@ class Setting:
         return value
 
     # ------------------------------------------------------------------ command line
-    def requirement(self):
+    def requirement(self) -> str:
         """The range as words for a message (``> 0 and <= 2000``), in the file's units."""
         lo, hi = self.bounds(self.scale)
         parts = []
@@ -260,7 +270,9 @@ class Setting:
             parts.append(f"{'<' if self.max_exclusive else '<='} {_g(hi)}")
         return " and ".join(parts) or "finite"
 
-    def add_argument(self, parser, flag=None, *, help=None, **kwargs):
+    def add_argument(self, parser: argparse.ArgumentParser | argparse._ArgumentGroup,
+                     flag: str | None = None, *, help: str | None = None,
+                     **kwargs: Any) -> argparse.Action:
         """Add ``--<flag>`` (default: the file key with ``-``) to an argparse parser, in the file's units
         (degrees for a degree key), its help made from the declaration; the value is checked (and
         converted to SI) by :meth:`option_value`, so the tool reports a refusal its own way."""
@@ -274,7 +286,7 @@ class Setting:
             kwargs.setdefault("choices", self.choices)
         return parser.add_argument(flag, **kwargs)
 
-    def option_value(self, value, flag=None):
+    def option_value(self, value: Any, flag: str | None = None) -> Any:
         """A command-line value (file units) checked against the declaration and converted to SI; None stays
         None.  :class:`SettingError` ``<flag> must be > 0 and <= 2000 m/s, got -5.0`` on refusal."""
         if value is None:
@@ -286,7 +298,7 @@ class Setting:
         return self.to_si(value) if self.kind == "float" else value
 
     # ------------------------------------------------------------------ docs
-    def markdown_row(self):
+    def markdown_row(self) -> str:
         if self.default is None:
             default = "—" if self.unset is None else f"not given ({self.unset!r})"
         elif isinstance(self.default, float):
@@ -314,11 +326,11 @@ class SettingGroup:
 
     name: str
     doc: str
-    settings: tuple
+    settings: tuple[Setting, ...]
     param_prefix: str = ""
     params_in_file_units: bool = False
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         out = []
         for s in self.settings:
             base = s.key if self.params_in_file_units else s.name
@@ -328,30 +340,30 @@ class SettingGroup:
         if len(set(names)) != len(names):
             raise ValueError(f"group {self.name}: a setting is declared twice")
 
-    def __iter__(self):
+    def __iter__(self) -> Iterator[Setting]:
         return iter(self.settings)
 
-    def __len__(self):
+    def __len__(self) -> int:
         return len(self.settings)
 
-    def __getitem__(self, name):
+    def __getitem__(self, name: str) -> Setting:
         """The setting of core name, file key or parameter name ``name``."""
         for s in self.settings:
             if name in (s.name, s.key, s.param):
                 return s
         raise KeyError(f"{self.name}: no setting {name!r}")
 
-    def __contains__(self, name):
+    def __contains__(self, name: object) -> bool:
         return any(name in (s.name, s.key, s.param) for s in self.settings)
 
-    def check(self, obj, owner=None):
+    def check(self, obj: object, owner: str | None = None) -> None:
         """Check every declared field of a dataclass instance ``obj`` (:class:`SettingError` on refusal)."""
         owner = owner or type(obj).__name__
         for s in self.settings:
             if hasattr(obj, s.name):
                 s.check(getattr(obj, s.name), owner)
 
-    def read(self, reader, names=None):
+    def read(self, reader: ConfigReader, names: Iterable[str] | None = None) -> dict[str, Any]:
         """``{name: SI value}`` of the settings a YAML section gives (absent ones left out; no finish)."""
         out = {}
         for s in self.settings:
@@ -359,13 +371,13 @@ class SettingGroup:
                 out[s.name] = s.read(reader)
         return out
 
-    def markdown(self):
+    def markdown(self) -> str:
         lines = [f"### {self.name}", "", self.doc, "",
                  "| name | unit | range | default | doc |", "|---|---|---|---|---|"]
         return "\n".join(lines + [s.markdown_row() for s in self.settings]) + "\n"
 
 
-def markdown(groups, title="Settings"):
+def markdown(groups: Iterable[SettingGroup], title: str = "Settings") -> str:
     """The Markdown document of ``groups`` (one table per group)."""
     head = (f"# {title}\n\nGenerated by `python tools/settings_doc.py > docs/settings.md` from the declarations "
             "(each group's module is named in the tool); do not edit by hand: a test compares the two.  The name "

@@ -43,14 +43,19 @@ This module holds the :class:`Simulation` loop only; its parts live beside it: l
 and the halt / stop / catch-up rules (:mod:`flight_sim.run_control`).  The plant is used only through
 the :class:`flight_sim.plant.Plant` protocol.
 """
+from __future__ import annotations
+
 import math
+from collections.abc import Iterable, Sequence
 
 import numpy as np
+import numpy.typing as npt
 
 from flight_sim.commands import (ACCEPTED, FUTURE, NOT_FINITE, STALE, UNKNOWN_CHANNEL, ChannelState,
                                  RejectionCounts)
-from flight_sim.limits import unbounded_limits
-from flight_sim.lockstep import LockstepBarrier
+from flight_sim.limits import ChannelLimits, unbounded_limits
+from flight_sim.lockstep import LockstepBarrier, Participant
+from flight_sim.plant import Plant
 from flight_sim.simtime import NS_PER_S, ns_from_s
 from flight_sim.simulator_declarations import SIMULATOR
 from flight_sim.timing import RollingStats, TickStats
@@ -83,8 +88,10 @@ class Simulation:
         Lockstep participants (ignored in realtime for waiting, still used to name sources).
     """
 
-    def __init__(self, plant, x0, *, limits=None, u0=None, rate_hz=100.0, publish_every=1, mode="lockstep",
-                 command_timeout_s=0.5, participants=()):
+    def __init__(self, plant: Plant, x0: npt.ArrayLike, *, limits: Iterable[ChannelLimits] | None = None,
+                 u0: npt.ArrayLike | None = None, rate_hz: float = 100.0, publish_every: int = 1,
+                 mode: str = "lockstep", command_timeout_s: float = 0.5,
+                 participants: Iterable[Participant] = ()) -> None:
         for name, value in (("mode", mode), ("rate_hz", rate_hz), ("publish_every", publish_every),
                             ("command_timeout_s", command_timeout_s)):
             SIMULATOR[name].check(value)  # the declared limits (flight_sim.simulator_declarations)
@@ -96,10 +103,10 @@ class Simulation:
         if x0.shape != (n,) or not np.all(np.isfinite(x0)):
             raise ValueError(f"x0 must be {n} finite numbers ({', '.join(plant.STATE_NAMES)}), got shape {x0.shape}")
         if limits is None:
-            u0 = np.zeros(m) if u0 is None else np.asarray(u0, dtype=float)
-            if u0.shape != (m,):
+            u0_arr = np.zeros(m) if u0 is None else np.asarray(u0, dtype=float)
+            if u0_arr.shape != (m,):
                 raise ValueError(f"u0 must have {m} entries ({', '.join(self.input_names)})")
-            limits = unbounded_limits(self.input_names, u0)
+            limits = unbounded_limits(self.input_names, list(u0_arr))
         limits = tuple(limits)
         if tuple(lim.name for lim in limits) != self.input_names:
             raise ValueError(f"limits must name the plant inputs in order: {', '.join(self.input_names)}")
@@ -124,36 +131,37 @@ class Simulation:
         self.rejections = RejectionCounts()
         self.latency = RollingStats()
         self.ticks = TickStats()
-        self._publish_wall = {}
+        self._publish_wall: dict[int, float] = {}
         self.reset()
 
     # ------------------------------------------------------------------ time and state
     @property
-    def t_s(self):
+    def t_s(self) -> float:
         """Sim time [s]."""
         return self.t_ns / NS_PER_S
 
     @property
-    def frame_index(self):
+    def frame_index(self) -> int:
         return self.step_index // self.publish_every
 
-    def reset(self, x0=None, neutral=None):
+    def reset(self, x0: npt.ArrayLike | None = None, neutral: npt.ArrayLike | None = None) -> None:
         """Back to t = 0 at ``x0`` (default: the stored initial state); clears commands and statistics.
 
         ``neutral`` (array (m,)) replaces the neutral/trim inputs (re-trim).  Validates before changing.
         """
+        x0_arr = neutral_arr = None
         if x0 is not None:
-            x0 = np.array(x0, dtype=float)
-            if x0.shape != self.x0.shape or not np.all(np.isfinite(x0)):
+            x0_arr = np.array(x0, dtype=float)
+            if x0_arr.shape != self.x0.shape or not np.all(np.isfinite(x0_arr)):
                 raise ValueError(f"x0 must be {self.x0.size} finite numbers")
         if neutral is not None:
-            neutral = np.array(neutral, dtype=float)
-            if neutral.shape != self._neutral.shape or not np.all(np.isfinite(neutral)):
+            neutral_arr = np.array(neutral, dtype=float)
+            if neutral_arr.shape != self._neutral.shape or not np.all(np.isfinite(neutral_arr)):
                 raise ValueError(f"neutral must be {self._neutral.size} finite numbers")
-        if x0 is not None:
-            self.x0 = x0
-        if neutral is not None:
-            self._neutral = np.clip(neutral, self._lo, self._hi)
+        if x0_arr is not None:
+            self.x0 = x0_arr
+        if neutral_arr is not None:
+            self._neutral = np.clip(neutral_arr, self._lo, self._hi)
         self.x[:] = self.x0
         self.t_ns = 0
         self.step_index = 0
@@ -168,12 +176,13 @@ class Simulation:
         self.barrier.open(0, 0)
 
     @property
-    def neutral(self):
+    def neutral(self) -> npt.NDArray[np.float64]:
         """Neutral/trim inputs (m,), after clipping to the limits."""
         return self._neutral.copy()
 
     # ------------------------------------------------------------------ commands
-    def command(self, source, names, values, stamp_ns, wall_s=None):
+    def command(self, source: str, names: Iterable[str], values: Iterable[float], stamp_ns: int,
+                wall_s: float | None = None) -> str:
         """Accept a command message.
 
         Parameters
@@ -233,21 +242,21 @@ class Simulation:
                 self.latency.add(wall_s - published)
         return ACCEPTED
 
-    def reject(self, source, reason):
+    def reject(self, source: str, reason: str) -> str:
         """Count one refused command of ``source`` for ``reason`` (one of the results of :meth:`command`)
         in :attr:`rejections`; returns ``reason``.  For refusals decided before :meth:`command` (a sample
         that does not decode); the number of sources counted by name is bounded
         (:class:`flight_sim.commands.RejectionCounts`)."""
         return self.rejections.count(source, reason)
 
-    def mark_published(self, wall_s):
+    def mark_published(self, wall_s: float) -> None:
         """Record the wall time the current frame's state was published (for latency)."""
         self._publish_wall[self.t_ns] = wall_s
         if len(self._publish_wall) > 256:
             for key in sorted(self._publish_wall)[:-128]:
                 del self._publish_wall[key]
 
-    def _update_inputs(self):
+    def _update_inputs(self) -> npt.NDArray[np.float64]:
         """Held commands -> applied inputs: failsafe on stale channels, then limits."""
         u = self.u_applied
         for i, ch in enumerate(self.channels):
@@ -261,12 +270,12 @@ class Simulation:
         return u
 
     @property
-    def failsafe_channels(self):
+    def failsafe_channels(self) -> tuple[str, ...]:
         """Names of channels currently held at neutral because their commands stopped."""
         return tuple(name for name, ch in zip(self.input_names, self.channels) if ch.failsafe)
 
     # ------------------------------------------------------------------ stepping
-    def step(self):
+    def step(self) -> npt.NDArray[np.float64]:
         """One integration step of dt with the held commands (ZOH); returns the new state."""
         u = self._update_inputs()
         self.plant.step(self.t_s, self.x, u, self.dt_s)
@@ -276,7 +285,7 @@ class Simulation:
             raise FloatingPointError(f"state became non-finite at t = {self.t_s:.6f} s")
         return self.x
 
-    def advance_frame(self, wall_s=0.0):
+    def advance_frame(self, wall_s: float = 0.0) -> int:
         """Integrate ``publish_every`` steps, update applied inputs at the new time, open the next
         frame's barrier; returns the new frame index."""
         for _ in range(self.publish_every):
@@ -285,11 +294,11 @@ class Simulation:
         self.barrier.open(self.frame_index, self.t_ns, wall_s)
         return self.frame_index
 
-    def can_advance(self):
+    def can_advance(self) -> bool:
         """Lockstep: True once every due, live participant answered the current frame."""
         return self.barrier.complete
 
-    def record_tick(self, compute_s, period_s, late_ticks=0):
+    def record_tick(self, compute_s: float, period_s: float, late_ticks: int = 0) -> None:
         """Real-time accounting of one tick: its compute time, whether it overran, ticks skipped."""
         t = self.ticks
         t.ticks += 1
@@ -299,7 +308,7 @@ class Simulation:
         t.missed += int(late_ticks)
 
     # ------------------------------------------------------------------ outputs
-    def specific_force_frd(self):
+    def specific_force_frd(self) -> npt.NDArray[np.float64]:
         """Specific force (F_non-gravity)/m in FRD [m/s²] at the current state and applied inputs: what an
         IMU accelerometer at the CG measures (the plant's ``specific_force_frd_mps2``)."""
         return self.plant.specific_force_frd_mps2(self.t_s, self.x, self.u_applied)

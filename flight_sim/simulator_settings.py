@@ -14,12 +14,12 @@ class SimulatorSettings:
     publish_every: int = 1
     mode: str = "lockstep"
     command_timeout_s: float = 0.5
-    lockstep_controllers: tuple = ()
+    lockstep_controllers: tuple[str, ...] = ()
     initial: InitialCondition = field(default_factory=InitialCondition)
-    wind_ned_mps: tuple = (0.0, 0.0, 0.0)
+    wind_ned_mps: tuple[float, float, float] = (0.0, 0.0, 0.0)
     stop_at_s: float = 0.0
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if not self.vehicle:
             raise ValueError("vehicle must name a vehicle file")
         SIMULATOR.check(self)  # the declared limits (flight_sim.simulator_declarations)

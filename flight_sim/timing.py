@@ -21,15 +21,15 @@ class RollingStats:
     LOW_S = 1e-7
     HIGH_S = 1e3
 
-    def __init__(self):
+    def __init__(self) -> None:
         self._inv_log_step = 1.0 / math.log1p(self.RESOLUTION)
         self._bins = int(math.ceil(math.log(self.HIGH_S / self.LOW_S) * self._inv_log_step)) + 1
         self._counts = np.zeros(self._bins, dtype=np.int64)
-        self._exact = []
+        self._exact: list[float] = []
         self.count = 0
         self.max = 0.0
 
-    def add(self, value):
+    def add(self, value: float) -> None:
         value = float(value)
         if len(self._exact) < self.EXACT_SAMPLES:
             self._exact.append(value)
@@ -39,7 +39,7 @@ class RollingStats:
         if value > self.max:
             self.max = value
 
-    def percentile(self, pct):
+    def percentile(self, pct: float) -> float:
         """The ``pct`` percentile (0..100) [s]; NaN without samples."""
         if self.count == 0:
             return math.nan
@@ -49,7 +49,7 @@ class RollingStats:
         k = int(np.searchsorted(np.cumsum(self._counts), rank))
         return min(self.LOW_S * (1.0 + self.RESOLUTION) ** (k + 0.5), self.max)
 
-    def reset(self):
+    def reset(self) -> None:
         self._counts[:] = 0
         self._exact.clear()
         self.count = 0

@@ -9,18 +9,21 @@ The YAML key ``type`` chooses the model family:
 Each family's ``load(reader)`` takes a :class:`flight_sim.config.ConfigReader` of the whole file,
 validates everything (calling ``reader.finish()``) and returns the plant.
 """
+from pathlib import Path
+
 from flight_sim import fixed_wing, quadrotor
 from flight_sim.config import ConfigReader, resolve
+from flight_sim.plant import Plant
 
 VEHICLE_TYPES = ("fixed_wing", "quadrotor")
 
 
-def vehicle_path(name_or_path):
+def vehicle_path(name_or_path: str | Path) -> Path:
     """Path of a vehicle file given its stem (``b747_cruise``) or a path."""
     return resolve(name_or_path, "vehicles")
 
 
-def load_vehicle(name_or_path):
+def load_vehicle(name_or_path: str | Path) -> Plant:
     """Load and validate a vehicle file; returns the plant (see :mod:`flight_sim.plant`)."""
     path = vehicle_path(name_or_path)
     reader = ConfigReader.from_file(path)
