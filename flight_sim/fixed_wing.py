@@ -50,10 +50,15 @@ when numba is installed, and a step is one compiled call of the shared RK4 step
 from the same routines of :mod:`flight_sim.kernels` (``airspeed_alpha_beta``,
 ``quat_dcm_frd_from_ned``, ``alpha_dot_solve``, ``add_alpha_dot``).
 """
+from __future__ import annotations
+
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any, ClassVar, cast
 
 import numpy as np
+import numpy.typing as npt
 
 from flight_sim import kernels, frames, propulsion as propulsion_module, rigid_body, trim as trim_module
 from flight_sim.kernels import (add_alpha_dot, airspeed_alpha_beta, airspeed_alpha_beta_py,
@@ -62,14 +67,15 @@ from flight_sim.kernels import (add_alpha_dot, airspeed_alpha_beta, airspeed_alp
                                  rotate_frd_from_ned_py)
 from flight_sim.aero import coefficient_model, stability_derivative_model as sdm
 from flight_sim.aero.stability_derivative_model import sd_forces_moments
-from flight_sim.aero.base import CONTROL_NAMES, CONTROL_UNITS, THROTTLE, AirData
+from flight_sim.aero.base import (CONTROL_NAMES, CONTROL_UNITS, THROTTLE, AeroModel, AirData, AlphaDotAeroModel,
+                                  PropulsionModel)
 from flight_sim.atmosphere import us76
-from flight_sim.config import ConfigError
+from flight_sim.config import ConfigError, ConfigReader
 from flight_sim.integrate import RK4
 from flight_sim.jit import jit
 from flight_sim.constants import G0
-from flight_sim.initial_condition import checked_state
-from flight_sim.limits import box_limits
+from flight_sim.initial_condition import InitialCondition, checked_state
+from flight_sim.limits import ChannelLimits, box_limits
 from flight_sim.outputs import FlightOutputs, flight_outputs
 from flight_sim.plant import specific_force_from_rhs
 from flight_sim.simulator_declarations import TRIM_ALTITUDE_M
@@ -80,16 +86,20 @@ ATM_DH_M = 10.0
 ATM_N = 3301  # -1 km .. 32 km
 
 
-def atmosphere_table():
+#: A float64 array (state, inputs, 3-vectors); the shapes are in each docstring.
+_F64 = npt.NDArray[np.float64]
+
+
+def atmosphere_table() -> _F64:
     """(3, ATM_N) float64 array of US76 ρ [kg/m³], a [m/s], p [Pa] at h = ATM_H0_M + i ATM_DH_M."""
     s = us76(ATM_H0_M + ATM_DH_M * np.arange(ATM_N))
     return np.ascontiguousarray(np.vstack([s.rho, s.a, s.p]), dtype=float)
 
 
-_ATM_CACHE = []
+_ATM_CACHE: list[_F64] = []
 
 
-def _shared_atmosphere_table():
+def _shared_atmosphere_table() -> _F64:
     if not _ATM_CACHE:
         _ATM_CACHE.append(atmosphere_table())
     return _ATM_CACHE[0]
@@ -109,11 +119,11 @@ class ActuatorLimits:
     rate : tuple of 4 floats           rate limits [rad/s, rad/s, rad/s, 1/s] (> 0; inf = none)
     """
 
-    lower: tuple
-    upper: tuple
-    rate: tuple
+    lower: tuple[float, ...]
+    upper: tuple[float, ...]
+    rate: tuple[float, ...]
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for name in ("lower", "upper", "rate"):
             value = tuple(float(v) for v in getattr(self, name))
             if len(value) != 4 or any(math.isnan(v) for v in value):
@@ -125,7 +135,8 @@ class ActuatorLimits:
             if not self.rate[i] > 0.0:
                 raise ValueError(f"ActuatorLimits {ch}: rate must be > 0, got {self.rate[i]}")
 
-    def apply(self, u_cmd, u_prev, dt_s, out=None):
+    def apply(self, u_cmd: Sequence[float] | _F64, u_prev: Sequence[float] | _F64, dt_s: float,
+              out: _F64 | None = None) -> _F64:
         """Deflections after one step of ``dt_s`` [s]: rate-limited from ``u_prev``, then position-limited.
 
         Returns ``out`` (4,) (allocated when not given); pure in its arguments.
@@ -142,7 +153,7 @@ class ActuatorLimits:
             out[i] = min(max(u_prev[i] + d, self.lower[i]), self.upper[i])
         return out
 
-    def violations(self, u):
+    def violations(self, u: Sequence[float] | _F64) -> list[str]:
         """Text of every channel of ``u`` outside its position limit (empty when all inside)."""
         out = []
         for i, ch in enumerate(CONTROL_NAMES):
@@ -167,7 +178,7 @@ class ValidityRange:
     mach_min: float
     mach_max: float
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for name in ("alpha_min_rad", "alpha_max_rad", "beta_min_rad", "beta_max_rad", "mach_min", "mach_max"):
             value = getattr(self, name)
             if not math.isfinite(value):
@@ -176,7 +187,7 @@ class ValidityRange:
                 and 0.0 <= self.mach_min < self.mach_max):
             raise ValueError("ValidityRange: need alpha_min < alpha_max, beta_min < beta_max, 0 <= mach_min < mach_max")
 
-    def violations(self, alpha_rad, beta_rad, mach):
+    def violations(self, alpha_rad: float, beta_rad: float, mach: float) -> list[str]:
         """Text of every limit that (α [rad], β [rad], M) leaves; empty list inside."""
         out = []
         if not self.alpha_min_rad <= alpha_rad <= self.alpha_max_rad:
@@ -195,7 +206,7 @@ class ValidityStatus:
     """Result of :meth:`FixedWingPlant.check_validity`: ``ok`` and the reasons when not."""
 
     ok: bool
-    reasons: tuple
+    reasons: tuple[str, ...]
     alpha_rad: float
     beta_rad: float
     mach: float
@@ -221,7 +232,7 @@ T_MAX, T_RHOREF, T_EXP, T_ZOFF, T_MIN, T_MAXTHR = range(6)
 O_COEF, O_THR, O_CST, O_J, O_JI, N_FLAT = 0, 36, 42, 51, 60, 69
 
 
-def sd_plant_rhs_py(t, x, u, params, out):
+def sd_plant_rhs_py(t: float, x: _F64, u: _F64, params: tuple[_F64, _F64, _F64], out: _F64) -> _F64:
     """ẋ (13,) of the stability-derivative fixed wing; ``params`` from :meth:`FixedWingPlant.kernel_params`.
 
     Steps: air data (steady wind, tabulated US76 or density override;
@@ -286,7 +297,8 @@ def sd_plant_rhs_py(t, x, u, params, out):
 sd_plant_rhs = jit(sd_plant_rhs_py)
 
 
-def _sd_rk4_step_src(t, x, u, params, dt, work):
+def _sd_rk4_step_src(t: float, x: _F64, u: _F64, params: tuple[_F64, _F64, _F64], dt: float,
+                     work: _F64) -> _F64:
     """One RK4 step (:func:`flight_sim.kernels.rk4_step`) of the stability-derivative plant, then
     quaternion renormalization; x in place, ``work`` is (5, 13).  numba specialises the shared step
     to :func:`sd_plant_rhs` and caches it here (``kernels`` docstring)."""
@@ -295,7 +307,8 @@ def _sd_rk4_step_src(t, x, u, params, dt, work):
     return x
 
 
-def _sd_rk4_run_src(t0, x, u, params, dt, n_steps, work):
+def _sd_rk4_run_src(t0: float, x: _F64, u: _F64, params: tuple[_F64, _F64, _F64], dt: float,
+                    n_steps: int, work: _F64) -> _F64:
     """``n_steps`` RK4 steps with constant inputs; x in place."""
     return rk4_run(sd_rk4_step, t0, x, u, params, dt, n_steps, work)
 
@@ -330,14 +343,17 @@ class FixedWingPlant:
     source : str          file the plant was loaded from (for messages)
     """
 
-    STATE_NAMES = rigid_body.STATE_NAMES
-    STATE_UNITS = rigid_body.STATE_UNITS
-    INPUT_NAMES = CONTROL_NAMES
-    INPUT_UNITS = CONTROL_UNITS
-    N_STATES = rigid_body.N_STATES
+    STATE_NAMES: ClassVar[tuple[str, ...]] = rigid_body.STATE_NAMES
+    STATE_UNITS: ClassVar[tuple[str, ...]] = rigid_body.STATE_UNITS
+    INPUT_NAMES: ClassVar[tuple[str, ...]] = CONTROL_NAMES
+    INPUT_UNITS: ClassVar[tuple[str, ...]] = CONTROL_UNITS
+    N_STATES: ClassVar[int] = rigid_body.N_STATES
 
-    def __init__(self, *, name, mass_props, aero, propulsion, actuators, validity=None, g_mps2=G0,
-                 density_override_kgpm3=None, wind_ned_mps=(0.0, 0.0, 0.0), nominal=None, source=""):
+    def __init__(self, *, name: str, mass_props: rigid_body.MassProperties, aero: AeroModel,
+                 propulsion: PropulsionModel, actuators: ActuatorLimits, validity: ValidityRange | None = None,
+                 g_mps2: float = G0, density_override_kgpm3: float | None = None,
+                 wind_ned_mps: npt.ArrayLike = (0.0, 0.0, 0.0), nominal: NominalCondition | None = None,
+                 source: str = "") -> None:
         if not isinstance(mass_props, rigid_body.MassProperties):
             raise TypeError("mass_props must be a flight_sim.rigid_body.MassProperties")
         if not (math.isfinite(g_mps2) and g_mps2 > 0.0):
@@ -370,7 +386,7 @@ class FixedWingPlant:
         if self._fast:
             self._params = self._build_params()
             self._work = kernels.rk4_work(13)
-        self._stepper = None
+        self._stepper: RK4 | None = None
         self._air = AirData(np.zeros(3), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
         self._xdot = np.empty(13)
 
@@ -400,18 +416,18 @@ class FixedWingPlant:
             raise ValueError(f"|Z_wdot|/m = {ratio:.3f} >= 0.5 at rho = {rho_max:.3f} kg/m^3: the alpha-dot "
                              "term is too large for the implicit solve (check C_L_alphadot and the mass)")
 
-    def with_density_override(self, density_kgpm3):
+    def with_density_override(self, density_kgpm3: float | None) -> FixedWingPlant:
         """A copy of this plant with ρ fixed to ``density_kgpm3`` [kg/m³] (None: back to US76)."""
         return FixedWingPlant(name=self.name, mass_props=self.mass_props, aero=self.aero,
                               propulsion=self.propulsion, actuators=self.actuators, validity=self.validity,
                               g_mps2=self.g, density_override_kgpm3=density_kgpm3, wind_ned_mps=self._wind,
                               nominal=self.nominal, source=self.source)
 
-    def wind_ned_mps(self, t=0.0):
+    def wind_ned_mps(self, t: float = 0.0) -> _F64:
         """Steady wind [m/s] NED (a copy; the same at every sim time ``t`` [s])."""
         return self._wind.copy()
 
-    def set_wind_ned_mps(self, wind_ned_mps):
+    def set_wind_ned_mps(self, wind_ned_mps: npt.ArrayLike) -> None:
         """Change the steady wind [m/s] NED in place (cheap; for gust/wind scenarios)."""
         wind = np.asarray(wind_ned_mps, dtype=float)
         if wind.shape != (3,) or not np.all(np.isfinite(wind)):
@@ -420,16 +436,16 @@ class FixedWingPlant:
         if self._fast:
             self._params[0][O_CST + C_WN:O_CST + C_WD + 1] = wind
 
-    def kernel_params(self):
+    def kernel_params(self) -> tuple[_F64, _F64, _F64] | None:
         """Parameter tuple of :func:`sd_plant_rhs_py` (None for non-kernel aero models)."""
         return self._params if self._fast else None
 
     @property
-    def has_compiled_step(self):
+    def has_compiled_step(self) -> bool:
         """True when :meth:`step` / :meth:`run` use the whole-step kernel (stability-derivative model)."""
         return self._fast
 
-    def step(self, t, x, u, dt):
+    def step(self, t: float, x: _F64, u: _F64, dt: float) -> _F64:
         """One RK4 step of ``x`` (13,) in place from t to t + dt [s] with deflections ``u`` held; returns x.
 
         Same results as ``integrate.RK4(self.rhs, 13, self.post_step).step`` (to round-off); a single
@@ -441,7 +457,7 @@ class FixedWingPlant:
             self._stepper = RK4(self.rhs, 13, self.post_step)
         return self._stepper.step(t, x, u, dt)
 
-    def run(self, t0, x, u, dt, n_steps):
+    def run(self, t0: float, x: _F64, u: _F64, dt: float, n_steps: int) -> _F64:
         """``n_steps`` RK4 steps with constant ``u`` (compiled loop for the stability-derivative model)."""
         if self._fast:
             return sd_rk4_run(t0, x, u, self._params, dt, int(n_steps), self._work)
@@ -452,13 +468,13 @@ class FixedWingPlant:
         return x
 
     # -------------------------------------------------------------- plant protocol
-    def rhs(self, t, x, u, out):
+    def rhs(self, t: float, x: _F64, u: _F64, out: _F64) -> _F64:
         """Write ẋ (13,) into ``out`` for state ``x`` (13,) and deflections ``u`` (4,); returns ``out``."""
         if self._fast:
             return sd_plant_rhs(t, x, u, self._params, out)
         return self._rhs_generic(x, u, out)
 
-    def post_step(self, x):
+    def post_step(self, x: _F64) -> None:
         """Renormalize the attitude quaternion in place."""
         rigid_body.normalize_quaternion(x)
 
@@ -486,7 +502,7 @@ class FixedWingPlant:
         return alpha_dot
 
     # -------------------------------------------------------------- queries (not the hot path)
-    def atmosphere(self, altitude_m):
+    def atmosphere(self, altitude_m: float) -> tuple[float, float, float]:
         """(ρ [kg/m³], a [m/s], p [Pa]) the plant uses at ``altitude_m`` (override applied to ρ)."""
         s = (altitude_m - ATM_H0_M) / ATM_DH_M
         i = min(max(int(math.floor(s)), 0), ATM_N - 2)
@@ -496,7 +512,7 @@ class FixedWingPlant:
             rho = self.density_override_kgpm3
         return float(rho), float(a), float(p)
 
-    def air_data(self, x, out=None):
+    def air_data(self, x: _F64, out: AirData | None = None) -> AirData:
         """:class:`~flight_sim.aero.base.AirData` of state ``x`` (α̇ left 0); fills ``out`` when given."""
         dcm = quat_dcm_frd_from_ned_py(float(x[3]), float(x[4]), float(x[5]), float(x[6]))
         wind_x, wind_y, wind_z = rotate_frd_from_ned_py(dcm, *self._wind.tolist())
@@ -520,7 +536,7 @@ class FixedWingPlant:
         out.alpha_dot_radps = 0.0
         return out
 
-    def check_validity(self, x):
+    def check_validity(self, x: _F64) -> ValidityStatus:
         """:class:`ValidityStatus` of state ``x``: α, β, Mach against the data range, altitude against
         the atmosphere table [−1 km, 32 km]."""
         air = self.air_data(x)
@@ -530,7 +546,7 @@ class FixedWingPlant:
             reasons.append(f"altitude {air.altitude_m:.0f} m outside the atmosphere table [{ATM_H0_M:g}, {h_top:g}] m")
         return ValidityStatus(not reasons, tuple(reasons), air.alpha_rad, air.beta_rad, air.mach, air.altitude_m)
 
-    def forces_moments(self, x, u):
+    def forces_moments(self, x: _F64, u: _F64) -> tuple[_F64, _F64, float]:
         """Total non-gravity force [N] and moment about the CG [N m] in FRD, α̇ included, plus α̇ [rad/s].
 
         Returns ``(force_frd (3,), moment_frd (3,), alpha_dot_radps)``; used for outputs (load factor,
@@ -543,7 +559,7 @@ class FixedWingPlant:
         alpha_dot = 0.0
         if self._alpha_dot:
             out = rigid_body.derivatives(x, force, moment, self.mass_props, self.g, np.empty(13))
-            df, dm = self.aero.alpha_dot_sensitivity(air)
+            df, dm = cast(AlphaDotAeroModel, self.aero).alpha_dot_sensitivity(air)  # _alpha_dot: it has one
             alpha_dot = self._apply_alpha_dot(x, air, df, dm, out)
             force = force + df * alpha_dot
             moment = moment + dm * alpha_dot
@@ -551,11 +567,11 @@ class FixedWingPlant:
 
     # -------------------------------------------------------------- plant protocol: environment, outputs
     @property
-    def g_mps2(self):
+    def g_mps2(self) -> float:
         """Gravity [m/s²] along +z_ned (the vehicle file's ``g_mps2``)."""
         return self.g
 
-    def flight_outputs(self, t, x):
+    def flight_outputs(self, t: float, x: _F64) -> FlightOutputs:
         """:class:`flight_sim.outputs.FlightOutputs` of ``x``: attitude, γ, χ from the state; V_a, α, β,
         Mach and q̄ the plant's own (:meth:`air_data`: its atmosphere table, density override and wind)."""
         out = flight_outputs(x, self._wind)
@@ -564,11 +580,11 @@ class FixedWingPlant:
                              float(air.beta_rad), float(air.mach), float(air.qbar_pa), out.altitude_m,
                              out.gamma_rad, out.chi_rad)
 
-    def specific_force_frd_mps2(self, t, x, u):
+    def specific_force_frd_mps2(self, t: float, x: _F64, u: _F64) -> _F64:
         """Specific force in FRD [m/s²] at (t, x, u) (from :meth:`rhs`, α̇ terms included)."""
         return specific_force_from_rhs(self, t, x, u, self._xdot)
 
-    def free_body(self):
+    def free_body(self) -> tuple[FixedWingPlant, _F64, _F64]:
         """Contract-test hook (:class:`flight_sim.plant.Plant`): a copy of this plant whose only force is
         gravity, with a moving, spinning state and neutral inputs; ``(plant, x, u)``.
 
@@ -587,13 +603,13 @@ class FixedWingPlant:
         return plant, x, np.zeros(4)
 
     # -------------------------------------------------------------- plant protocol: limits, initial condition
-    def channel_limits(self, neutral):
+    def channel_limits(self, neutral: Sequence[float] | _F64) -> tuple[ChannelLimits, ...]:
         """Position limits of the vehicle file's actuators as :class:`flight_sim.limits.ChannelLimits`
         (neutral = trim inputs (4,)); the rate limits are :meth:`ActuatorLimits.apply`'s business."""
         a = self.actuators
         return box_limits(CONTROL_NAMES, a.lower, a.upper, neutral)
 
-    def initial_state_and_inputs(self, ic):
+    def initial_state_and_inputs(self, ic: InitialCondition) -> tuple[_F64, _F64]:
         """``(x0 (13,), u0 (4,))`` for an :class:`~flight_sim.initial_condition.InitialCondition`.
 
         ``kind == "state"``: the given state, u0 = the nominal trim's controls.  ``kind == "trim"``:
@@ -607,8 +623,8 @@ class FixedWingPlant:
         h = ic.altitude_m if not math.isnan(ic.altitude_m) else (math.nan if nominal is None else nominal.altitude_m)
         if math.isnan(h):
             raise ValueError("initial.altitude_m is needed: the vehicle file has no nominal condition")
-        kw = dict(gamma_rad=ic.flight_path_rad, heading_rad=ic.heading_rad,
-                  bank_rad=ic.bank_rad if ic.bank_rad != 0.0 else None)
+        kw: dict[str, Any] = dict(gamma_rad=ic.flight_path_rad, heading_rad=ic.heading_rad,
+                                  bank_rad=ic.bank_rad if ic.bank_rad != 0.0 else None)
         if not math.isnan(ic.mach):
             spec = trim_module.spec_from_mach(self, ic.mach, h, **kw)
         else:
@@ -623,7 +639,7 @@ class FixedWingPlant:
         x0[rigid_body.POS_NED] = (0.0, 0.0, -h)
         return x0, np.asarray(point.controls, dtype=float)
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         rho = "US76" if self.density_override_kgpm3 is None else f"rho={self.density_override_kgpm3:g} kg/m^3"
         return f"FixedWingPlant({self.name!r}, m={self.mass_props.mass_kg:g} kg, {type(self.aero).__name__}, {rho})"
 
@@ -653,7 +669,7 @@ _SD_KEYS = (
 )
 
 
-def _load_sd_aero(r):
+def _load_sd_aero(r: ConfigReader) -> sdm.StabilityDerivativeModel:
     r.string("model", choices=("stability_derivative",))
     kw = {}
     for key, field, lo, hi in _SD_KEYS:
@@ -667,7 +683,7 @@ def _load_sd_aero(r):
     return sdm.StabilityDerivativeModel(**kw)
 
 
-def _load_actuators(r):
+def _load_actuators(r: ConfigReader) -> ActuatorLimits:
     lower, upper, rate = [], [], []
     for ch, unit in zip(CONTROL_NAMES, CONTROL_UNITS):
         c = r.section(ch)
@@ -689,7 +705,7 @@ def _load_actuators(r):
     return ActuatorLimits(tuple(lower), tuple(upper), tuple(rate))
 
 
-def _load_validity(r):
+def _load_validity(r: ConfigReader) -> ValidityRange:
     a_lo = r.angle("alpha_min", min_deg=-90.0, max_deg=90.0)
     a_hi = r.angle("alpha_max", min_deg=-90.0, max_deg=90.0)
     b_lo = r.angle("beta_min", min_deg=-90.0, max_deg=90.0)
@@ -706,7 +722,7 @@ def _load_validity(r):
     return ValidityRange(a_lo, a_hi, b_lo, b_hi, m_lo, m_hi)
 
 
-def load(reader):
+def load(reader: ConfigReader) -> FixedWingPlant:
     """Build a :class:`FixedWingPlant` from a whole vehicle file (``type: fixed_wing``).
 
     Keys (see ``config/vehicles/b747_cruise.yaml``): ``type``, ``name``, ``mass_kg``, ``inertia``

@@ -18,11 +18,21 @@ old code.  This module therefore stamps every cached kernel of the project with 
 contents of *all* kernel source files (:class:`_ProjectCacheLocator`): an edit of any of them
 recompiles every kernel on the next start (a few seconds, once).
 """
+from __future__ import annotations
+
 import glob
 import hashlib
 import os
 import types
+from collections.abc import Callable
+from typing import Any, TypeVar, cast
 
+#: Any function (a kernel keeps its signature through :func:`jit` and :func:`python_twin`).
+F = TypeVar("F", bound=Callable[..., Any])
+
+numba: Any
+_numba_caching: Any
+_Dispatcher: Any
 try:  # numba is optional: without it every kernel runs as plain Python.
     import numba
     from numba.core import caching as _numba_caching
@@ -41,7 +51,7 @@ _KERNEL_PACKAGES = ("flight_sim", "flight_control")
 _KERNEL_MARK = "jit("
 
 
-def kernel_source_files():
+def kernel_source_files() -> list[str]:
     """Sorted paths of the project's source files that define compiled kernels (contain ``jit(``).
 
     Every ``.py`` file under ``flight_sim/`` and ``flight_control/`` (``nodes/`` included, though
@@ -60,10 +70,10 @@ def kernel_source_files():
     return sorted(out)
 
 
-_STAMP = []
+_STAMP: list[bytes] = []
 
 
-def kernel_source_stamp():
+def kernel_source_stamp() -> bytes:
     """SHA-256 over the paths and contents of :func:`kernel_source_files`, computed once per
     process."""
     if not _STAMP:
@@ -89,11 +99,11 @@ if _numba_caching is not None:
         locators (and their per-file stamp) apply.
         """
 
-        def get_source_stamp(self):
+        def get_source_stamp(self) -> bytes:
             return kernel_source_stamp()
 
         @classmethod
-        def from_function(cls, py_func, py_file):
+        def from_function(cls, py_func: Callable[..., Any], py_file: str) -> Any:
             if numba.config.CACHE_DIR:
                 return None
             path = os.path.abspath(py_file)
@@ -106,7 +116,7 @@ if _numba_caching is not None:
         _numba_caching.CacheImpl._locator_classes.insert(0, _ProjectCacheLocator)
 
 
-def jit(fn, inline=False):
+def jit(fn: F, inline: bool = False) -> F:
     """Compile ``fn`` with numba (deterministic options, cached) when available, else return it.
 
     ``inline=True`` asks numba to inline ``fn`` into jitted callers at the IR level (needed where a
@@ -118,10 +128,10 @@ def jit(fn, inline=False):
     return fn
 
 
-_TWINS = {}
+_TWINS: dict[int, tuple[Callable[..., Any], types.FunctionType]] = {}
 
 
-def python_twin(fn):
+def python_twin(fn: F) -> F:
     """All-Python twin of the kernel ``fn``: its source, with every compiled kernel it refers to by
     a global name replaced (recursively) by that kernel's own twin.  ``fn`` itself without numba.
 
@@ -134,7 +144,7 @@ def python_twin(fn):
         return fn
     key = id(fn)
     if key in _TWINS:
-        return _TWINS[key][1]
+        return cast(F, _TWINS[key][1])
     glb = dict(fn.__globals__)
     twin = types.FunctionType(fn.__code__, glb, fn.__name__, fn.__defaults__, fn.__closure__)
     twin.__doc__ = fn.__doc__
@@ -144,4 +154,4 @@ def python_twin(fn):
         value = glb.get(name)
         if isinstance(value, _Dispatcher):
             glb[name] = python_twin(value)
-    return twin
+    return cast(F, twin)

@@ -4,9 +4,14 @@
 A small module of its own so that plants can build limits without importing the simulator.
 """
 
+from __future__ import annotations
+
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
 
 
 @dataclass(frozen=True)
@@ -44,7 +49,8 @@ class ChannelLimits:
             raise ValueError(f"channel {self.name}: neutral must be finite, got {self.neutral}")
 
 
-def unbounded_limits(names: Sequence[str], neutral: Sequence[float]) -> tuple[ChannelLimits, ...]:
+def unbounded_limits(names: Sequence[str], neutral: Sequence[float] | npt.NDArray[np.float64]
+                     ) -> tuple[ChannelLimits, ...]:
     """One unbounded :class:`ChannelLimits` per name, neutral from ``neutral`` (same order)."""
     names = tuple(names)
     if len(neutral) != len(names):
@@ -56,9 +62,9 @@ def unbounded_limits(names: Sequence[str], neutral: Sequence[float]) -> tuple[Ch
 
 def box_limits(
     names: Sequence[str],
-    lower: Sequence[float],
-    upper: Sequence[float],
-    neutral: Sequence[float],
+    lower: Sequence[float] | npt.NDArray[np.float64],
+    upper: Sequence[float] | npt.NDArray[np.float64],
+    neutral: Sequence[float] | npt.NDArray[np.float64],
 ) -> tuple[ChannelLimits, ...]:
     """:class:`ChannelLimits` of each name with position limits ``lower[i]..upper[i]`` and
     ``neutral[i]``."""

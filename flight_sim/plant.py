@@ -21,16 +21,23 @@ plant.N_STATES, plant.post_step).step`` and equal to it to round-off (the contra
 a plant with a compiled kernel makes it a single compiled call.
 """
 
+from __future__ import annotations
+
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import ClassVar, Protocol, runtime_checkable
 
 import numpy as np
+import numpy.typing as npt
 
 from flight_sim import kernels, frames, rigid_body
 from flight_sim.constants import G0
-from flight_sim.initial_condition import checked_state
-from flight_sim.limits import unbounded_limits
-from flight_sim.outputs import flight_outputs, specific_force_frd_mps2
+from flight_sim.initial_condition import InitialCondition, checked_state
+from flight_sim.limits import ChannelLimits, unbounded_limits
+from flight_sim.outputs import FlightOutputs, flight_outputs, specific_force_frd_mps2
+
+#: A float64 array (state, inputs, derivatives, 3-vectors); the shapes are in each docstring.
+_F64 = npt.NDArray[np.float64]
 
 
 @dataclass(frozen=True)
@@ -38,7 +45,17 @@ class ValidityReport:
     """Result of :meth:`Plant.check_validity`: ``ok`` and, when not, one text per limit left."""
 
     ok: bool = True
-    reasons: tuple = ()
+    reasons: tuple[str, ...] = ()
+
+
+class Validity(Protocol):
+    """What :meth:`Plant.check_validity` returns (a :class:`ValidityReport` or a richer record)."""
+
+    @property
+    def ok(self) -> bool: ...
+
+    @property
+    def reasons(self) -> tuple[str, ...]: ...
 
 
 #: The report of a plant whose model has no validity range (always valid).
@@ -63,25 +80,28 @@ class Plant(Protocol):
     rotation on it.
     """
 
-    STATE_NAMES: ClassVar[tuple]
-    STATE_UNITS: ClassVar[tuple]
-    INPUT_NAMES: ClassVar[tuple]
-    INPUT_UNITS: ClassVar[tuple]
+    STATE_NAMES: ClassVar[tuple[str, ...]]
+    STATE_UNITS: ClassVar[tuple[str, ...]]
+    INPUT_NAMES: ClassVar[tuple[str, ...]]
+    INPUT_UNITS: ClassVar[tuple[str, ...]]
     N_STATES: ClassVar[int]
-    mass_props: rigid_body.MassProperties
+
+    @property
+    def mass_props(self) -> rigid_body.MassProperties:
+        """Mass [kg] and inertia about the CG, FRD [kg m²] (an attribute or a property)."""
 
     # ---------------------------------------------------------------- dynamics
-    def rhs(self, t: float, x: np.ndarray, u: np.ndarray, out: np.ndarray) -> np.ndarray:
+    def rhs(self, t: float, x: _F64, u: _F64, out: _F64) -> _F64:
         """Write ẋ (N_STATES,) into ``out`` for time ``t`` [s], state ``x`` and inputs ``u``;
         return ``out``.
 
         Pure in (t, x, u) given the plant's parameters, wind and environment."""
 
-    def step(self, t: float, x: np.ndarray, u: np.ndarray, dt: float) -> np.ndarray:
+    def step(self, t: float, x: _F64, u: _F64, dt: float) -> _F64:
         """One RK4 step of ``x`` in place from ``t`` to ``t + dt`` [s] with ``u`` held, then
         :meth:`post_step`; returns ``x``."""
 
-    def post_step(self, x: np.ndarray) -> None:
+    def post_step(self, x: _F64) -> None:
         """In-place fix-up after an integration step (quaternion renormalization)."""
 
     # ---------------------------------------------------------------- environment
@@ -89,43 +109,43 @@ class Plant(Protocol):
     def g_mps2(self) -> float:
         """Gravity [m/s²] along +z_ned that :meth:`rhs` uses."""
 
-    def wind_ned_mps(self, t: float) -> np.ndarray:
+    def wind_ned_mps(self, t: float) -> _F64:
         """Wind (air mass velocity over ground) in NED [m/s] at sim time ``t`` [s], shape (3,) (a
         copy)."""
 
-    def set_wind_ned_mps(self, wind_ned_mps) -> None:
+    def set_wind_ned_mps(self, wind_ned_mps: npt.ArrayLike) -> None:
         """Set a steady wind, NED [m/s] (3,).  A plant without a wind model raises ValueError for a
         non-zero wind."""
 
-    def atmosphere(self, altitude_m: float) -> tuple:
+    def atmosphere(self, altitude_m: float) -> tuple[float, float, float]:
         """(ρ [kg/m³], a [m/s], p [Pa]) the plant uses at ``altitude_m`` [m]; NaN where it has no
         model."""
 
     # ---------------------------------------------------------------- outputs
-    def flight_outputs(self, t: float, x: np.ndarray):
+    def flight_outputs(self, t: float, x: _F64) -> FlightOutputs:
         """:class:`flight_sim.outputs.FlightOutputs` of state ``x`` at ``t`` [s] (what the
         simulator publishes on ``aero/*``), with the plant's own wind and air data."""
 
-    def specific_force_frd_mps2(self, t: float, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+    def specific_force_frd_mps2(self, t: float, x: _F64, u: _F64) -> _F64:
         """Specific force (non-gravity force / mass) in FRD [m/s²] (3,): what an IMU accelerometer
         at the CG measures."""
 
-    def check_validity(self, x: np.ndarray):
+    def check_validity(self, x: _F64) -> Validity:
         """An object with ``ok`` (bool) and ``reasons`` (tuple of str): every limit of the model's
         data range that ``x`` leaves (:class:`ValidityReport`)."""
 
     # ---------------------------------------------------------------- limits and initial condition
-    def channel_limits(self, neutral) -> tuple:
+    def channel_limits(self, neutral: Sequence[float] | _F64) -> tuple[ChannelLimits, ...]:
         """One :class:`flight_sim.limits.ChannelLimits` per input (INPUT_NAMES order): the position
         limits the simulator clips commands to, neutral value ``neutral[i]``."""
 
-    def initial_state_and_inputs(self, ic) -> tuple:
+    def initial_state_and_inputs(self, ic: InitialCondition) -> tuple[_F64, _F64]:
         """``(x0 (N_STATES,), u0 (len(INPUT_NAMES),))`` for a
         :class:`flight_sim.initial_condition.InitialCondition`: the trim (fixed wing), hover
         (quadrotor) or given state, and the neutral inputs that hold it."""
 
 
-def specific_force_from_rhs(plant, t, x, u, scratch=None):
+def specific_force_from_rhs(plant: Plant, t: float, x: _F64, u: _F64, scratch: _F64 | None = None) -> _F64:
     """Specific force in FRD [m/s²] from ``plant.rhs`` at (t, x, u) and ``plant.g_mps2``
     (:func:`flight_sim.outputs.specific_force_frd_mps2`); ``scratch`` (N_STATES,) receives ẋ."""
     if scratch is None:
@@ -152,13 +172,14 @@ class ConstantForcePlant:
         Gravity [m/s²] along +z_ned (>= 0).
     """
 
-    STATE_NAMES = rigid_body.STATE_NAMES
-    STATE_UNITS = rigid_body.STATE_UNITS
-    INPUT_NAMES = ()
-    INPUT_UNITS = ()
-    N_STATES = rigid_body.N_STATES
+    STATE_NAMES: ClassVar[tuple[str, ...]] = rigid_body.STATE_NAMES
+    STATE_UNITS: ClassVar[tuple[str, ...]] = rigid_body.STATE_UNITS
+    INPUT_NAMES: ClassVar[tuple[str, ...]] = ()
+    INPUT_UNITS: ClassVar[tuple[str, ...]] = ()
+    N_STATES: ClassVar[int] = rigid_body.N_STATES
 
-    def __init__(self, mass_props, force_frd=(0.0, 0.0, 0.0), moment_frd=(0.0, 0.0, 0.0), g=G0):
+    def __init__(self, mass_props: rigid_body.MassProperties, force_frd: npt.ArrayLike = (0.0, 0.0, 0.0),
+                 moment_frd: npt.ArrayLike = (0.0, 0.0, 0.0), g: float = G0) -> None:
         force = np.array(force_frd, dtype=float)
         moment = np.array(moment_frd, dtype=float)
         if force.shape != (3,) or not np.all(np.isfinite(force)):
@@ -186,7 +207,7 @@ class ConstantForcePlant:
         self._xdot = np.empty(rigid_body.N_STATES)
 
     @classmethod
-    def examples(cls):
+    def examples(cls) -> tuple[ConstantForcePlant, ...]:
         """Instances for the plant contract test (this plant has no vehicle file): a body with the
         benchmark's asymmetric inertia under a force and moment, and one force-free."""
         mp = rigid_body.MassProperties(
@@ -194,7 +215,7 @@ class ConstantForcePlant:
         )
         return (cls(mp, force_frd=(2000.0, 0.0, -9806.65), moment_frd=(1.0, -2.0, 0.5)), cls(mp))
 
-    def free_body(self):
+    def free_body(self) -> tuple[ConstantForcePlant, _F64, _F64]:
         """Contract-test hook: this body without its force and moment, moving and spinning;
         ``(plant, x, u)``."""
         x = np.zeros(self.N_STATES)
@@ -205,15 +226,15 @@ class ConstantForcePlant:
         return ConstantForcePlant(self.mass_props, g=self.g), x, np.zeros(len(self.INPUT_NAMES))
 
     # ---------------------------------------------------------------- dynamics
-    def rhs(self, t, x, u, out):
+    def rhs(self, t: float, x: _F64, u: _F64, out: _F64) -> _F64:
         """ẋ of the 13-entry state into ``out`` (``t`` [s] and ``u`` unused)."""
         return kernels.constant_force_rhs(t, x, self._no_input, self.kernel_params, out)
 
-    def post_step(self, x):
+    def post_step(self, x: _F64) -> None:
         """Renormalize the attitude quaternion in place."""
         rigid_body.normalize_quaternion(x)
 
-    def step(self, t, x, u, dt):
+    def step(self, t: float, x: _F64, u: _F64, dt: float) -> _F64:
         """One RK4 step of ``x`` (float64, (13,)) in place from t to t + dt [s], compiled; returns
         x.
 
@@ -224,7 +245,7 @@ class ConstantForcePlant:
             t, x, self._no_input, self.kernel_params, dt, self._work
         )
 
-    def run(self, t0, x, u, dt, n_steps):
+    def run(self, t0: float, x: _F64, u: _F64, dt: float, n_steps: int) -> _F64:
         """``n_steps`` RK4 steps of ``x`` in place from t0 [s] (compiled loop; ``u`` unused);
         returns x."""
         return kernels.rk4_constant_force_run(
@@ -233,15 +254,15 @@ class ConstantForcePlant:
 
     # ---------------------------------------------------------------- environment
     @property
-    def g_mps2(self):
+    def g_mps2(self) -> float:
         """Gravity [m/s²] along +z_ned."""
         return self.g
 
-    def wind_ned_mps(self, t):
+    def wind_ned_mps(self, t: float) -> _F64:
         """Always calm: (0, 0, 0) [m/s] NED (no air)."""
         return np.zeros(3)
 
-    def set_wind_ned_mps(self, wind_ned_mps):
+    def set_wind_ned_mps(self, wind_ned_mps: npt.ArrayLike) -> None:
         """Accepts only a calm wind: the body is in vacuum (ValueError otherwise)."""
         wind = np.asarray(wind_ned_mps, dtype=float)
         if wind.shape != (3,) or np.any(wind != 0.0):
@@ -250,30 +271,30 @@ class ConstantForcePlant:
                 f"(got {wind_ned_mps!r})"
             )
 
-    def atmosphere(self, altitude_m):
+    def atmosphere(self, altitude_m: float) -> tuple[float, float, float]:
         """Vacuum: ρ = 0, a = NaN, p = 0."""
         return 0.0, float("nan"), 0.0
 
     # ---------------------------------------------------------------- outputs
-    def flight_outputs(self, t, x):
+    def flight_outputs(self, t: float, x: _F64) -> FlightOutputs:
         """:class:`flight_sim.outputs.FlightOutputs` in vacuum (airspeed = ground speed, Mach, q̄
         NaN)."""
         return flight_outputs(x)
 
-    def specific_force_frd_mps2(self, t, x, u):
+    def specific_force_frd_mps2(self, t: float, x: _F64, u: _F64) -> _F64:
         """Specific force in FRD [m/s²] (from :meth:`rhs`)."""
         return specific_force_from_rhs(self, t, x, u, self._xdot)
 
-    def check_validity(self, x):
+    def check_validity(self, x: _F64) -> ValidityReport:
         """No data range: always valid."""
         return ALWAYS_VALID
 
     # ---------------------------------------------------------------- limits and initial condition
-    def channel_limits(self, neutral):
+    def channel_limits(self, neutral: Sequence[float] | _F64) -> tuple[ChannelLimits, ...]:
         """Unbounded limits of every input (none here; a subclass with inputs inherits this)."""
         return unbounded_limits(self.INPUT_NAMES, neutral)
 
-    def initial_state_and_inputs(self, ic):
+    def initial_state_and_inputs(self, ic: InitialCondition) -> tuple[_F64, _F64]:
         """``ic.state`` (kind "state"), or at rest at ``ic.altitude_m`` (default 0) and heading; u0
         = zeros."""
         u0 = np.zeros(len(self.INPUT_NAMES))

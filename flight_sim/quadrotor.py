@@ -48,22 +48,28 @@ plain Python on float64 arrays and compiled by numba when it is installed (``FLI
 disables it); ``*_py`` are the interpreted twins the tests compare against.  Rotor numbering, the mixer
 and the seed corrections are also in docs/quadrotor.md.
 """
+from __future__ import annotations
+
 import dataclasses
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
+from typing import ClassVar
 
 import numpy as np
+import numpy.typing as npt
 
 from flight_sim import kernels, frames, rigid_body
 from flight_sim.kernels import (normalize_quaternion, quat_dcm_frd_from_ned, quat_kinematics,
                                  rk4_step, rotate_frd_from_ned, rotate_ned_from_frd)
 from flight_sim.config import ConfigError, ConfigReader, resolve
 from flight_sim.constants import G0
-from flight_sim.initial_condition import checked_state
+from flight_sim.initial_condition import InitialCondition, checked_state
 from flight_sim.integrate import RK4
-from flight_sim.limits import box_limits
-from flight_sim.outputs import flight_outputs, us76_rho_a, us76_rho_a_p
-from flight_sim.plant import ALWAYS_VALID, specific_force_from_rhs
+from flight_sim.limits import ChannelLimits, box_limits
+from flight_sim.outputs import FlightOutputs, flight_outputs, us76_rho_a, us76_rho_a_p
+from flight_sim.plant import ALWAYS_VALID, ValidityReport, specific_force_from_rhs
 from flight_sim.jit import jit  # also the compiler flight_control.quadrotor imports from here
 
 #: True when the kernels below are numba-compiled (one switch for the project: :mod:`flight_sim.jit`).
@@ -89,13 +95,19 @@ X_SIGNS = ((1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0))
 MIXER_MAX_COND = 1e8
 
 
-def x_layout(arm_m):
+#: A float64 array (state, inputs, parameters); the shapes are in each docstring.
+_F64 = npt.NDArray[np.float64]
+#: What :meth:`QuadrotorPlant.set_wind_ned_mps` takes: None (calm), a NED vector [m/s] or wind(t).
+WindInput = npt.ArrayLike | Callable[[float], npt.ArrayLike] | None
+
+
+def x_layout(arm_m: float) -> tuple[tuple[float, float], ...]:
     """Rotor positions ((x, y) FRD [m], ...) of the seed's X configuration with arm ``arm_m`` [m]."""
     a = arm_m / math.sqrt(2.0)
     return tuple((sx * a, sy * a) for sx, sy in X_SIGNS)
 
 
-def mixer_matrix(rotor_xy_frd_m, spin, k_m_m):
+def mixer_matrix(rotor_xy_frd_m: Sequence[Sequence[float]], spin: Sequence[float], k_m_m: float) -> _F64:
     """Control allocation M (4×4): ``[Z_c, L_c, M_c, N_c] = M · f`` (seed 001).
 
     Parameters
@@ -120,7 +132,7 @@ def mixer_matrix(rotor_xy_frd_m, spin, k_m_m):
     return m
 
 
-def mixer_inverse_x(arm_m, k_m_m):
+def mixer_inverse_x(arm_m: float, k_m_m: float) -> _F64:
     """Analytic inverse of the X mixer: ``f = M⁻¹ [Z_c, L_c, M_c, N_c]`` (the seed's "invert" step).
 
     The rows of the sign pattern are orthogonal, so ``M⁻¹ = ¼ · Mᵀ`` with each row of M divided by its
@@ -168,7 +180,7 @@ class QuadrotorParams:
 
     name: str
     mass_kg: float
-    inertia_diag_kgm2: tuple
+    inertia_diag_kgm2: tuple[float, float, float]
     arm_m: float
     k_f: float
     k_m_m: float
@@ -177,15 +189,16 @@ class QuadrotorParams:
     omega_max_radps: float
     drag_nu_kgpm: float = 0.0
     drag_mu_kgm2: float = 0.0
-    rotor_xy_frd_m: tuple = None
-    spin: tuple = X_SPIN
+    #: None: the X layout of ``arm_m`` (:func:`x_layout`), filled in by ``__post_init__``.
+    rotor_xy_frd_m: tuple[tuple[float, float], ...] | None = None
+    spin: tuple[float, ...] = X_SPIN
     g_mps2: float = G0
-    mixer: np.ndarray = field(init=False, repr=False, compare=False)
-    mixer_inv: np.ndarray = field(init=False, repr=False, compare=False)
+    mixer: _F64 = field(init=False, repr=False, compare=False)
+    mixer_inv: _F64 = field(init=False, repr=False, compare=False)
     mass_props: rigid_body.MassProperties = field(init=False, repr=False, compare=False)
 
-    def __post_init__(self):
-        def positive(name, value, allow_zero=False):
+    def __post_init__(self) -> None:
+        def positive(name: str, value: float, allow_zero: bool = False) -> None:
             ok = np.isfinite(value) and (value >= 0.0 if allow_zero else value > 0.0)
             if not ok:
                 rng = "[0, inf)" if allow_zero else "(0, inf)"
@@ -232,22 +245,22 @@ class QuadrotorParams:
                              f"omega_max_radps {self.omega_max_radps}")
 
     @property
-    def thrust_min_n(self):
+    def thrust_min_n(self) -> float:
         """Smallest thrust of one rotor [N] (at omega_min)."""
         return self.k_f * self.omega_min_radps ** 2
 
     @property
-    def thrust_max_n(self):
+    def thrust_max_n(self) -> float:
         """Largest thrust of one rotor [N] (at omega_max)."""
         return self.k_f * self.omega_max_radps ** 2
 
     @property
-    def hover_thrust_n(self):
+    def hover_thrust_n(self) -> float:
         """Thrust per rotor at hover [N], m g / 4."""
         return self.mass_kg * self.g_mps2 / N_ROTORS
 
     @property
-    def hover_omega_radps(self):
+    def hover_omega_radps(self) -> float:
         """Rotor speed at hover [rad/s], sqrt(m g / (4 k_f))."""
         return math.sqrt(self.hover_thrust_n / self.k_f)
 
@@ -263,7 +276,7 @@ P_WIND = 27  # 3 entries: wind NED [m/s]
 N_PARAMS = 30
 
 
-def quad_rhs_py(t, x, u, prm, out):
+def quad_rhs_py(t: float, x: _F64, u: _F64, prm: _F64, out: _F64) -> _F64:
     """ẋ of the 17-entry quadrotor state (module docstring) for rotor commands ``u`` [rad/s].
 
     Parameters
@@ -341,7 +354,7 @@ def quad_rhs_py(t, x, u, prm, out):
 quad_rhs = jit(quad_rhs_py)
 
 
-def _quad_rk4_step_src(t, x, u, prm, dt, work):
+def _quad_rk4_step_src(t: float, x: _F64, u: _F64, prm: _F64, dt: float, work: _F64) -> _F64:
     """One RK4 step (:func:`flight_sim.kernels.rk4_step`) of ``x`` (17,) in place, u held, then
     quaternion renormalization; ``work`` float64 (5, 17).  numba specialises the shared step to
     :func:`quad_rhs` and caches it here (``kernels`` docstring)."""
@@ -370,13 +383,13 @@ class QuadrotorPlant:
     the drag model itself needs no density (ν, μ are dimensional).
     """
 
-    STATE_NAMES = STATE_NAMES
-    STATE_UNITS = STATE_UNITS
-    INPUT_NAMES = INPUT_NAMES
-    INPUT_UNITS = INPUT_UNITS
-    N_STATES = N_STATES
+    STATE_NAMES: ClassVar[tuple[str, ...]] = STATE_NAMES
+    STATE_UNITS: ClassVar[tuple[str, ...]] = STATE_UNITS
+    INPUT_NAMES: ClassVar[tuple[str, ...]] = INPUT_NAMES
+    INPUT_UNITS: ClassVar[tuple[str, ...]] = INPUT_UNITS
+    N_STATES: ClassVar[int] = N_STATES
 
-    def __init__(self, params, wind_ned_mps=None):
+    def __init__(self, params: QuadrotorParams, wind_ned_mps: WindInput = None) -> None:
         self.params = params
         self._prm = self.kernel_params()
         self._work = np.zeros((5, N_STATES))
@@ -384,7 +397,7 @@ class QuadrotorPlant:
         self._xdot = np.empty(N_STATES)
         self.set_wind_ned_mps(wind_ned_mps)
 
-    def kernel_params(self):
+    def kernel_params(self) -> _F64:
         """The parameter vector (N_PARAMS,) of :func:`quad_rhs` / :func:`quad_rk4_step` (P_* layout), calm air."""
         p = self.params
         prm = np.zeros(N_PARAMS)
@@ -400,8 +413,9 @@ class QuadrotorPlant:
         prm[P_MIX:P_MIX + 16] = p.mixer.ravel()
         return prm
 
-    def set_wind_ned_mps(self, wind):
+    def set_wind_ned_mps(self, wind: WindInput) -> None:
         """Set the wind: None (calm), a constant NED vector [m/s], or ``wind(t) -> (3,)`` [m/s]."""
+        self._wind_fn: Callable[[float], npt.ArrayLike] | None
         if wind is None:
             self._wind_fn = None
             self._prm[P_WIND:P_WIND + 3] = 0.0
@@ -414,18 +428,18 @@ class QuadrotorPlant:
             self._wind_fn = None
             self._prm[P_WIND:P_WIND + 3] = w
 
-    def wind_ned_mps(self, t):
+    def wind_ned_mps(self, t: float) -> _F64:
         """Wind velocity in NED [m/s] at time t [s] (a copy)."""
         if self._wind_fn is not None:
             return np.asarray(self._wind_fn(t), dtype=float)
         return self._prm[P_WIND:P_WIND + 3].copy()
 
     @property
-    def wind_is_steady(self):
+    def wind_is_steady(self) -> bool:
         """True when the wind is calm or constant (held in the kernel parameters), False for wind(t)."""
         return self._wind_fn is None
 
-    def compiled_arrays(self):
+    def compiled_arrays(self) -> tuple[_F64, _F64]:
         """``(params, work)``: the kernel parameter vector (N_PARAMS,), with the steady wind in it, and
         the RK4 scratch (5, N_STATES) that :meth:`step` uses, for a caller that fuses its own compiled
         loop around :func:`quad_rk4_step` (the quadrotor controller's ``closed_loop_run``). Shared, not
@@ -434,7 +448,8 @@ class QuadrotorPlant:
         return self._prm, self._work
 
     # ------------------------------------------------------------------------------------------
-    def initial_state(self, pos_ned_m=(0.0, 0.0, 0.0), euler_rad=(0.0, 0.0, 0.0)):
+    def initial_state(self, pos_ned_m: Sequence[float] = (0.0, 0.0, 0.0),
+                      euler_rad: Sequence[float] = (0.0, 0.0, 0.0)) -> _F64:
         """Hover-ready state: at rest, given attitude (φ, θ, ψ) [rad], rotors at the hover speed."""
         x = np.zeros(N_STATES)
         x[rigid_body.POS_NED] = pos_ned_m
@@ -442,20 +457,20 @@ class QuadrotorPlant:
         x[ROTOR_SPEED] = self.params.hover_omega_radps
         return x
 
-    def hover_input(self):
+    def hover_input(self) -> _F64:
         """Rotor speed command that holds hover [rad/s] (4,)."""
         return np.full(N_ROTORS, self.params.hover_omega_radps)
 
-    def rotor_thrusts(self, x):
+    def rotor_thrusts(self, x: _F64) -> _F64:
         """Rotor thrusts f_i = k_f ω_i |ω_i| [N] of state ``x`` (4,)."""
         w = np.asarray(x[ROTOR_SPEED], dtype=float)
         return self.params.k_f * w * np.abs(w)
 
-    def control_wrench(self, x):
+    def control_wrench(self, x: _F64) -> _F64:
         """[Z_c, L_c, M_c, N_c] [N, N m] produced by the rotors of state ``x`` (4,)."""
         return self.params.mixer @ self.rotor_thrusts(x)
 
-    def forces_moments(self, t, x, wrench):
+    def forces_moments(self, t: float, x: _F64, wrench: _F64) -> tuple[_F64, _F64]:
         """FRD force [N] and moment [N m] (control + drag) for a given control wrench; for linearization.
 
         Parameters
@@ -473,7 +488,7 @@ class QuadrotorPlant:
         return force, moment
 
     # ------------------------------------------------------------------------------------------
-    def rhs(self, t, x, u, out):
+    def rhs(self, t: float, x: _F64, u: _F64, out: _F64) -> _F64:
         """ẋ of the 17-entry state for rotor speed commands ``u`` [rad/s] (4,); written into ``out``.
 
         Evaluates :func:`quad_rhs` (compiled when numba is available) with the current wind.
@@ -482,7 +497,7 @@ class QuadrotorPlant:
             self._prm[P_WIND:P_WIND + 3] = self._wind_fn(t)
         return quad_rhs(float(t), x, np.asarray(u, dtype=float), self._prm, out)
 
-    def step(self, t, x, u, dt):
+    def step(self, t: float, x: _F64, u: _F64, dt: float) -> _F64:
         """Advance ``x`` (17,) in place by one RK4 step of dt [s] with ``u`` held; returns ``x``.
 
         Equal to ``flight_sim.integrate.RK4(plant.rhs, 17, plant.post_step).step``; one compiled call
@@ -492,23 +507,23 @@ class QuadrotorPlant:
             return self._rk4.step(t, x, u, dt)
         return quad_rk4_step(float(t), x, np.asarray(u, dtype=float), self._prm, float(dt), self._work)
 
-    def post_step(self, x):
+    def post_step(self, x: _F64) -> None:
         """Renormalize the quaternion in place after an integration step."""
         rigid_body.normalize_quaternion(x)
 
     # ------------------------------------------------------------------------------------------
     # Plant protocol: environment, outputs, limits, initial condition.
     @property
-    def g_mps2(self):
+    def g_mps2(self) -> float:
         """Gravity [m/s²] along +z_ned."""
         return self.params.g_mps2
 
     @property
-    def mass_props(self):
+    def mass_props(self) -> rigid_body.MassProperties:
         """:class:`flight_sim.rigid_body.MassProperties` (mass [kg], diagonal inertia FRD [kg m²])."""
         return self.params.mass_props
 
-    def free_body(self):
+    def free_body(self) -> tuple[QuadrotorPlant, _F64, _F64]:
         """Contract-test hook (:class:`flight_sim.plant.Plant`): a copy without drag and with the rotors
         stopped (ω_min = 0, commands 0), moving and spinning in calm air; ``(plant, x, u)``."""
         params = dataclasses.replace(self.params, omega_min_radps=0.0, drag_nu_kgpm=0.0, drag_mu_kgm2=0.0)
@@ -518,28 +533,28 @@ class QuadrotorPlant:
         x[ROTOR_SPEED] = 0.0
         return QuadrotorPlant(params), x, np.zeros(N_ROTORS)
 
-    def atmosphere(self, altitude_m):
+    def atmosphere(self, altitude_m: float) -> tuple[float, float, float]:
         """(ρ [kg/m³], a [m/s], p [Pa]) of US76 at ``altitude_m`` [m] (NaN outside −5 km .. 86 km)."""
         return us76_rho_a_p(altitude_m)
 
-    def flight_outputs(self, t, x):
+    def flight_outputs(self, t: float, x: _F64) -> FlightOutputs:
         """:class:`flight_sim.outputs.FlightOutputs` of ``x`` with the wind at ``t`` [s] and US76 air data."""
         return flight_outputs(x, self.wind_ned_mps(t), us76_rho_a)
 
-    def specific_force_frd_mps2(self, t, x, u):
+    def specific_force_frd_mps2(self, t: float, x: _F64, u: _F64) -> _F64:
         """Specific force in FRD [m/s²] at (t, x, u) (from :meth:`rhs`): rotor thrust and drag over m."""
         return specific_force_from_rhs(self, t, x, u, self._xdot)
 
-    def check_validity(self, x):
+    def check_validity(self, x: _F64) -> ValidityReport:
         """The quadrotor model has no data range: always valid (ground contact is the simulator's rule)."""
         return ALWAYS_VALID
 
-    def channel_limits(self, neutral):
+    def channel_limits(self, neutral: Sequence[float] | _F64) -> tuple[ChannelLimits, ...]:
         """Rotor speed commands limited to [omega_min_radps, omega_max_radps] [rad/s], neutral ``neutral``."""
         p = self.params
         return box_limits(INPUT_NAMES, (p.omega_min_radps,) * N_ROTORS, (p.omega_max_radps,) * N_ROTORS, neutral)
 
-    def initial_state_and_inputs(self, ic):
+    def initial_state_and_inputs(self, ic: InitialCondition) -> tuple[_F64, _F64]:
         """``(x0 (17,), u0 (4,))``: hover at ``ic.altitude_m`` (default 0) and heading, rotors at the hover
         speed (``kind == "trim"``), or ``ic.state`` as given; u0 = :meth:`hover_input` in both."""
         u0 = self.hover_input()
@@ -553,7 +568,7 @@ class QuadrotorPlant:
 # Vehicle file loader (YAML ``type: quadrotor``).
 
 
-def load(reader):
+def load(reader: ConfigReader) -> QuadrotorPlant:
     """Build a :class:`QuadrotorPlant` from a vehicle file (``type: quadrotor``); see docs/quadrotor.md.
 
     Every key is range-checked and unknown keys are refused; a failure raises one
@@ -586,20 +601,21 @@ def load(reader):
         raise reader.error("omega_max_radps", f"{wmax!r} must exceed omega_min_radps {wmin!r}")
     nu = reader.number("drag_nu_kgpm", 0.0, min=0.0)
     mu = reader.number("drag_mu_kgm2", 0.0, min=0.0)
-    spin = X_SPIN
+    spin: tuple[float, ...] = X_SPIN
     if reader.has("spin"):
         raw = reader.vector("spin", N_ROTORS)
         if any(s not in (-1.0, 1.0) for s in raw):
             raise reader.error("spin", f"entries must be +1 (CW seen from above) or -1 (CCW), got {raw!r}")
         spin = tuple(int(s) for s in raw)
-    xy = None
+    xy: tuple[tuple[float, float], ...] | None = None
     if reader.has("rotor_xy_frd_m"):
         raw = reader.raw("rotor_xy_frd_m")
         if not isinstance(raw, list) or len(raw) != N_ROTORS:
             raise reader.error("rotor_xy_frd_m", f"must be a list of {N_ROTORS} [x, y] pairs [m], got {raw!r}")
         sub = {f"rotor_{i}": v for i, v in enumerate(raw)}
         rr = type(reader)(sub, reader.file, reader.key("rotor_xy_frd_m"))
-        xy = tuple(tuple(rr.vector(f"rotor_{i}", 2)) for i in range(N_ROTORS))
+        pairs = [rr.vector(f"rotor_{i}", 2) for i in range(N_ROTORS)]
+        xy = tuple((p[0], p[1]) for p in pairs)
     reader.finish()
     # Physical consistency checks that span several keys, each reported on the key that fixes it.
     mixer = mixer_matrix(xy if xy is not None else x_layout(arm), spin, k_m)
@@ -622,7 +638,7 @@ def load(reader):
     return QuadrotorPlant(params)
 
 
-def load_params(name_or_path):
+def load_params(name_or_path: str | Path) -> QuadrotorParams:
     """:class:`QuadrotorParams` of a quadrotor vehicle file (stem under config/vehicles or a path)."""
     reader = ConfigReader.from_file(resolve(name_or_path, "vehicles"))
     if reader.string("type", choices=("fixed_wing", "quadrotor")) != "quadrotor":

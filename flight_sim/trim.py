@@ -24,10 +24,14 @@ A trim that cannot be reached is never returned as a point: :func:`solve_trim` g
 (e.g. "elevator saturates at -22.0 deg (lower limit)"), the data-range limit left (α, β, Mach), or
 the residual left; :func:`trim` raises :class:`TrimError` with that reason.
 """
+from __future__ import annotations
+
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 from scipy.optimize import least_squares
 
 from flight_sim import frames, rigid_body
@@ -37,16 +41,21 @@ from flight_sim.simulator_declarations import INITIAL, TRIM_ALTITUDE_M
 #: Largest scaled residual accepted as a trim (accelerations / g, angular accelerations [rad/s²], γ [rad]).
 RESIDUAL_TOL = 1e-8
 
+#: The plant trim works on: a :class:`flight_sim.fixed_wing.FixedWingPlant` (not imported here:
+#: ``fixed_wing`` imports this module, and the layer test forbids the cycle even for type checking).
+FixedWingLike = Any
+
 
 class TrimError(RuntimeError):
     """No trim at the requested condition; ``reason`` says why."""
 
-    def __init__(self, reason):
+    def __init__(self, reason: str) -> None:
         self.reason = reason
         super().__init__(reason)
 
 
-def _finite(name, value, lo=None, hi=None, lo_exclusive=False):
+def _finite(name: str, value: object, lo: float | None = None, hi: float | None = None,
+            lo_exclusive: bool = False) -> None:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
         raise ValueError(f"{name} must be a finite number, got {value!r}")
     if lo is not None and (value < lo or (lo_exclusive and value == lo)):
@@ -77,10 +86,10 @@ class TrimSpec:
     gamma_rad: float = 0.0
     heading_rad: float = 0.0
     sideslip_rad: float = 0.0
-    turn_rate_radps: float = None
-    bank_rad: float = None
+    turn_rate_radps: float | None = None
+    bank_rad: float | None = None
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         _finite("airspeed_mps", self.airspeed_mps, 0.0, None, lo_exclusive=True)
         _finite("altitude_m", self.altitude_m, TRIM_ALTITUDE_M.min, TRIM_ALTITUDE_M.max)
         _finite("gamma_rad", self.gamma_rad, -math.radians(60.0), math.radians(60.0))
@@ -96,17 +105,17 @@ class TrimSpec:
             raise ValueError("a coordinated turn has no prescribed sideslip (sideslip_rad must be 0)")
 
     @property
-    def is_turn(self):
+    def is_turn(self) -> bool:
         return self.turn_rate_radps is not None or self.bank_rad is not None
 
     @property
-    def kind(self):
+    def kind(self) -> str:
         """'turn', 'sideslip' or 'straight'."""
         if self.is_turn:
             return "turn"
         return "sideslip" if self.sideslip_rad != 0.0 else "straight"
 
-    def describe(self):
+    def describe(self) -> str:
         s = f"V = {self.airspeed_mps:.2f} m/s, h = {self.altitude_m:.0f} m, gamma = {math.degrees(self.gamma_rad):.2f} deg"
         if self.turn_rate_radps is not None:
             s += f", turn rate {math.degrees(self.turn_rate_radps):.3f} deg/s"
@@ -138,9 +147,9 @@ class TrimPoint:
     """
 
     spec: TrimSpec
-    state: np.ndarray
-    euler_state: np.ndarray
-    controls: np.ndarray
+    state: npt.NDArray[np.float64]
+    euler_state: npt.NDArray[np.float64]
+    controls: npt.NDArray[np.float64]
     alpha_rad: float
     beta_rad: float
     phi_rad: float
@@ -152,17 +161,17 @@ class TrimPoint:
     mach: float
     qbar_pa: float
     rho_kgpm3: float
-    density_override_kgpm3: float
+    density_override_kgpm3: float | None
     load_factor: float
     residual: float
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for name in ("state", "euler_state", "controls"):
             a = np.array(getattr(self, name), dtype=float)
             a.setflags(write=False)
             object.__setattr__(self, name, a)
 
-    def summary(self):
+    def summary(self) -> str:
         """Readable multi-line description (degrees for humans)."""
         lines = [f"trim: {self.spec.describe()}"]
         lines.append(f"  alpha {math.degrees(self.alpha_rad):8.4f} deg   beta {math.degrees(self.beta_rad):8.4f} deg   "
@@ -182,7 +191,7 @@ class TrimResult:
 
     ok: bool
     reason: str
-    point: TrimPoint = None
+    point: TrimPoint | None = None
 
 
 def _build_state(plant, spec, alpha, beta, phi, theta, omega):
@@ -298,7 +307,8 @@ def _saturation_reason(plant, names, z, lo, hi):
     return msgs
 
 
-def solve_trim(plant, spec, *, tol=RESIDUAL_TOL, initial=None):
+def solve_trim(plant: FixedWingLike, spec: TrimSpec, *, tol: float = RESIDUAL_TOL,
+               initial: dict[str, float] | None = None) -> TrimResult:
     """Trim ``plant`` (a :class:`flight_sim.fixed_wing.FixedWingPlant`) for ``spec``.
 
     Parameters
@@ -357,13 +367,13 @@ def solve_trim(plant, spec, *, tol=RESIDUAL_TOL, initial=None):
     return TrimResult(True, "", point)
 
 
-def spec_from_mach(plant, mach, altitude_m, **kw):
+def spec_from_mach(plant: FixedWingLike, mach: float, altitude_m: float, **kw: Any) -> TrimSpec:
     """A :class:`TrimSpec` at Mach ``mach`` [-] and altitude [m]: V = M a(h) with the plant's US76 a."""
     _finite("mach", mach, 0.0, None, lo_exclusive=True)
     return TrimSpec(airspeed_mps=mach * plant.atmosphere(altitude_m)[1], altitude_m=altitude_m, **kw)
 
 
-def trim(plant, spec=None, **spec_kw):
+def trim(plant: FixedWingLike, spec: TrimSpec | None = None, **spec_kw: Any) -> TrimPoint:
     """:func:`solve_trim` returning the :class:`TrimPoint` or raising :class:`TrimError` (reason inside).
 
     ``trim(plant, TrimSpec(...))`` or ``trim(plant, airspeed_mps=..., altitude_m=..., ...)``; with
@@ -381,10 +391,13 @@ def trim(plant, spec=None, **spec_kw):
     result = solve_trim(plant, spec)
     if not result.ok:
         raise TrimError(result.reason)
+    assert result.point is not None  # ok results carry their point
     return result.point
 
 
-def steady_sideslip_ratios(*, y_v, l_v, n_v, y_dr, l_dr, n_dr, l_da, n_da, mg, u0, y_da=0.0):
+def steady_sideslip_ratios(*, y_v: float, l_v: float, n_v: float, y_dr: float, l_dr: float, n_dr: float,
+                           l_da: float, n_da: float, mg: float, u0: float,
+                           y_da: float = 0.0) -> tuple[float, ...]:
     """The seed's linear steady-sideslip solve (seed 001 "Steady Sideslip", Etkin eq. 7.8,4).
 
     Solves ``[[Y_δr, Y_δa, m g], [L_δr, L_δa, 0], [N_δr, N_δa, 0]] [δr, δa, φ]ᵀ = −[Y_v, L_v, N_v]ᵀ v``

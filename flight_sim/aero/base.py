@@ -10,10 +10,13 @@ Sign conventions (seed 001, conventional aircraft):
   Throttle: fraction in [0, 1].
 * Forces and moments are returned in FRD, moments about the **current CG**.
 """
+from __future__ import annotations
+
 from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
+import numpy.typing as npt
 
 #: Input vector layout of every fixed-wing plant (also the JointState names on the ROS side).
 CONTROL_NAMES = ("elevator", "aileron", "rudder", "throttle")
@@ -39,7 +42,7 @@ class AirData:
     alpha_dot_radps : float        α̇ [rad/s] (for C_Lα̇ / C_mα̇ terms; 0 where the plant does not supply it)
     """
 
-    v_air_frd_mps: np.ndarray
+    v_air_frd_mps: npt.NDArray[np.float64]
     airspeed_mps: float
     alpha_rad: float
     beta_rad: float
@@ -55,15 +58,27 @@ class AirData:
 class AeroModel(Protocol):
     """Aerodynamic forces and moments of one vehicle."""
 
-    def forces_moments_frd(self, air: AirData, omega_frd_radps: np.ndarray, controls: np.ndarray):
+    def forces_moments_frd(self, air: AirData, omega_frd_radps: npt.NDArray[np.float64],
+                           controls: npt.NDArray[np.float64]
+                           ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """Return ``(force_frd_N (3,), moment_frd_Nm (3,))`` about the current CG.
 
         ``controls`` follows :data:`CONTROL_NAMES` (rad, rad, rad, fraction).
         """
 
 
+class AlphaDotAeroModel(AeroModel, Protocol):
+    """An aero model with α̇ terms (C_Lα̇, C_mα̇): also their force and moment per unit α̇."""
+
+    def alpha_dot_sensitivity(self, air: AirData
+                              ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+        """``(dforce_frd (3,) [N s/rad], dmoment_frd (3,) [N m s/rad])`` per unit α̇."""
+        ...
+
+
 class PropulsionModel(Protocol):
     """Thrust (and its moment) of one vehicle."""
 
-    def forces_moments_frd(self, air: AirData, throttle: float):
+    def forces_moments_frd(self, air: AirData, throttle: float
+                           ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """Return ``(force_frd_N (3,), moment_frd_Nm (3,))`` about the current CG."""
