@@ -14,12 +14,17 @@ Criteria
 A criterion whose window ends after the run (``--duration`` shortened it) is reported as *not evaluated*
 and neither passes nor fails.
 """
+from __future__ import annotations
+
 import math
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import Protocol
 
 import numpy as np
+import numpy.typing as npt
 
-from flight_sim.scenario.schedules import SIGNAL_INDEX, SIGNAL_NAMES, SIGNAL_UNITS
+from flight_sim.scenario.schedules import SIGNAL_INDEX, SIGNAL_NAMES, SIGNAL_UNITS, SetpointSpec
 
 CRITERION_KINDS = ("step", "max_abs", "track")
 
@@ -36,18 +41,18 @@ class Criterion:
     component: int = 0
     at_s: float = 0.0            # step time (step); window start (max_abs, track)
     until_s: float = math.inf    # window end; inf = end of the run
-    band: float = None           # absolute settling band (step)
+    band: float | None = None    # absolute settling band (step)
     band_pct: float = 5.0        # settling band in % of the step (step; used when band is None)
     final_window_s: float = 5.0  # steady-state window before until_s (step)
     relative: bool = False       # max_abs: relative to the value at t = 0
-    overshoot_pct_max: float = None
-    settling_time_s_max: float = None
-    steady_state_error_max: float = None
-    max_abs: float = None
-    rms_error_max: float = None
-    max_error_max: float = None
+    overshoot_pct_max: float | None = None
+    settling_time_s_max: float | None = None
+    steady_state_error_max: float | None = None
+    max_abs: float | None = None
+    rms_error_max: float | None = None
+    max_error_max: float | None = None
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if self.kind not in CRITERION_KINDS:
             raise ValueError(f"criterion {self.name}: kind {self.kind!r} is not one of {', '.join(CRITERION_KINDS)}")
         if self.signal not in SIGNAL_INDEX:
@@ -69,10 +74,10 @@ class Metric:
 
     criterion: str
     metric: str
-    value: float
-    limit: float
+    value: float | None
+    limit: float | None
     unit: str
-    passed: object
+    passed: bool | None
     note: str = ""
 
 
@@ -81,21 +86,21 @@ class Recording:
     """Samples recorded by the launcher: ``t_s`` (N,) and ``data`` (N, len(SIGNAL_NAMES)), plus the raw
     13-entry rigid-body states ``x`` (N, 13) (NED/FRD, :mod:`flight_sim.rigid_body` layout)."""
 
-    t_s: np.ndarray
-    data: np.ndarray
-    x: np.ndarray = field(default=None)
+    t_s: npt.NDArray[np.float64]
+    data: npt.NDArray[np.float64]
+    x: npt.NDArray[np.float64] | None = field(default=None)
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         self.t_s = np.asarray(self.t_s, dtype=float)
         self.data = np.asarray(self.data, dtype=float).reshape(-1, len(SIGNAL_NAMES))
         if self.data.shape[0] != self.t_s.size:
             raise ValueError(f"Recording: {self.t_s.size} times but {self.data.shape[0]} rows")
 
-    def signal(self, name):
+    def signal(self, name: str) -> npt.NDArray[np.float64]:
         return self.data[:, SIGNAL_INDEX[name]]
 
     @property
-    def end_s(self):
+    def end_s(self) -> float:
         return float(self.t_s[-1]) if self.t_s.size else 0.0
 
 
@@ -110,7 +115,8 @@ def _display(signal, value):
     return value, SIGNAL_UNITS[SIGNAL_INDEX[signal]]
 
 
-def step_metrics(t_s, y, y0, target, band):
+def step_metrics(t_s: npt.ArrayLike, y: npt.ArrayLike, y0: float, target: float,
+                 band: float) -> tuple[float, float]:
     """Overshoot [%], settling time [s from t_s[0]] of a step from ``y0`` to ``target``.
 
     Settling time: end of the last sample outside ``|y − target| <= band`` (0 if always inside, inf if
@@ -130,7 +136,22 @@ def step_metrics(t_s, y, y0, target, band):
     return overshoot, settle
 
 
-def evaluate(scenario, rec, offsets=None):
+class ScenarioLike(Protocol):
+    """What :func:`evaluate` reads of a :class:`flight_sim.scenario.spec.Scenario` (not imported:
+    ``spec`` holds criteria, so importing it here would make a cycle)."""
+
+    @property
+    def duration_s(self) -> float: ...
+
+    @property
+    def setpoints(self) -> Sequence[SetpointSpec]: ...
+
+    @property
+    def criteria(self) -> Sequence[Criterion]: ...
+
+
+def evaluate(scenario: ScenarioLike, rec: Recording,
+             offsets: Mapping[str, npt.NDArray[np.float64]] | None = None) -> list[Metric]:
     """Evaluate every criterion of ``scenario`` on ``rec``; returns a list of :class:`Metric`.
 
     ``offsets``: setpoint name -> offsets array (default: computed from the first recorded sample).
@@ -197,12 +218,12 @@ def evaluate(scenario, rec, offsets=None):
     return out
 
 
-def all_passed(metrics):
+def all_passed(metrics: Iterable[Metric]) -> bool:
     """True when no evaluated metric failed (not-evaluated metrics do not count)."""
     return all(m.passed is not False for m in metrics)
 
 
-def format_table(metrics, title=""):
+def format_table(metrics: Iterable[Metric], title: str = "") -> str:
     """The tracking-metrics table (text), one row per metric."""
     head = ("criterion", "metric", "value", "limit", "unit", "result")
     rows = []

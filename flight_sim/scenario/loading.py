@@ -204,7 +204,7 @@ def _list(r, key):
     return raw
 
 
-def load_scenario(name_or_path):
+def load_scenario(name_or_path: str | Path) -> Scenario:
     """Load and validate a scenario file (stem under ``config/scenarios/`` or a path).
 
     Returns

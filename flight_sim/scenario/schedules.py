@@ -15,10 +15,14 @@ A schedule is a sequence of segments flown one after the other from t = 0, start
 every value relative to that signal's value in the first recorded frame (t = 0), e.g. a pitch step of +2°
 from the trim attitude or an altitude step of +100 m from the initial altitude.
 """
+from __future__ import annotations
+
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 #: Recorded signals (columns of :class:`Recording`), with units.
 SIGNAL_NAMES = ("phi_rad", "theta_rad", "psi_rad", "p_radps", "q_radps", "r_radps", "airspeed_mps",
@@ -33,7 +37,7 @@ SETPOINT_TYPES = {"float64": 1, "point": 3, "vector3": 3}
 SEGMENT_KINDS = ("hold", "step", "ramp", "doublet")
 
 
-def is_angular(signal):
+def is_angular(signal: str) -> bool:
     """True for a signal in radians or radians per second (thresholds written in degrees in YAML)."""
     return signal.endswith("_rad") or signal.endswith("_radps")
 
@@ -52,10 +56,10 @@ class Segment:
 
     kind: str
     duration_s: float
-    value: tuple = ()
-    amplitude: tuple = ()
+    value: tuple[float, ...] = ()
+    amplitude: tuple[float, ...] = ()
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if self.kind not in SEGMENT_KINDS:
             raise ValueError(f"segment kind {self.kind!r} is not one of {', '.join(SEGMENT_KINDS)}")
         if not self.duration_s > 0.0:
@@ -75,10 +79,10 @@ class Schedule:
     ``value_at(t_s)`` returns an array (n,) in SI/radians (without the run's offsets).
     """
 
-    initial: tuple
-    segments: tuple
+    initial: tuple[float, ...]
+    segments: tuple[Segment, ...]
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         n = len(self.initial)
         if n < 1:
             raise ValueError("schedule initial value must have at least one component")
@@ -91,15 +95,15 @@ class Schedule:
                 raise ValueError(f"segment {k}: only the last segment may omit duration_s")
 
     @property
-    def size(self):
+    def size(self) -> int:
         return len(self.initial)
 
     @property
-    def end_s(self):
+    def end_s(self) -> float:
         """End of the last finite segment [s] (``inf`` if the last is open)."""
         return float(sum(s.duration_s for s in self.segments))
 
-    def value_at(self, t_s):
+    def value_at(self, t_s: float) -> npt.NDArray[np.float64]:
         """Setpoint at sim time ``t_s`` [s] (before t = 0: the initial value)."""
         v = np.array(self.initial, dtype=float)
         start = 0.0
@@ -123,7 +127,7 @@ class Schedule:
             start = end
         return v
 
-    def values(self, t_s):
+    def values(self, t_s: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """``value_at`` over an array of times: array (N, n)."""
         return np.array([self.value_at(t) for t in np.asarray(t_s, dtype=float)]).reshape(-1, self.size)
 
@@ -148,9 +152,9 @@ class SetpointSpec:
     msg_type: str
     schedule: Schedule
     frame_id: str = ""
-    offset_from: tuple = ()
+    offset_from: tuple[str, ...] = ()
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if self.msg_type not in SETPOINT_TYPES:
             raise ValueError(f"setpoint {self.name}: type {self.msg_type!r} is not one of {', '.join(SETPOINT_TYPES)}")
         n = SETPOINT_TYPES[self.msg_type]
@@ -163,7 +167,7 @@ class SetpointSpec:
             if s and s not in SIGNAL_INDEX:
                 raise ValueError(f"setpoint {self.name}: offset_from {s!r} is not a signal ({', '.join(SIGNAL_NAMES)})")
 
-    def offsets(self, first_sample):
+    def offsets(self, first_sample: Sequence[float] | npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
         """Offsets (n,) from the first recorded frame ``first_sample`` (array (len(SIGNAL_NAMES),))."""
         out = np.zeros(self.schedule.size)
         for i, s in enumerate(self.offset_from):
@@ -171,5 +175,5 @@ class SetpointSpec:
                 out[i] = first_sample[SIGNAL_INDEX[s]]
         return out
 
-    def value_at(self, t_s, offsets):
+    def value_at(self, t_s: float, offsets: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
         return self.schedule.value_at(t_s) + offsets

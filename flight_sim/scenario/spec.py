@@ -1,7 +1,12 @@
 """What a scenario file describes once validated: :class:`Scenario` and its :class:`ControllerSpec` entries
 (see :mod:`flight_sim.scenario`; loaded by :func:`flight_sim.scenario.loading.load_scenario`)."""
-from dataclasses import dataclass, replace
+from __future__ import annotations
 
+from dataclasses import dataclass, replace
+from typing import Any
+
+from flight_sim.scenario.criteria import Criterion
+from flight_sim.scenario.schedules import SetpointSpec
 from flight_sim.settings import Setting, SettingGroup
 from flight_sim.simulator_declarations import MODES, SIMULATOR
 
@@ -34,21 +39,21 @@ class ControllerSpec:
 
     name: str
     executable: str = ""
-    command: tuple = ()
-    parameters: tuple = ()
+    command: tuple[str, ...] = ()
+    parameters: tuple[tuple[str, Any], ...] = ()
     params_file: str = ""
     lockstep: bool = True
     lockstep_rate_hz: float = 0.0
-    remap: tuple = ()
+    remap: tuple[tuple[str, str], ...] = ()
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if not self.name or not all(ch.isalnum() or ch == "_" for ch in self.name):
             raise ValueError(f"controller name {self.name!r} must be letters, digits and '_'")
         if bool(self.executable) == bool(self.command):
             raise ValueError(f"controller {self.name}: give exactly one of executable or command")
 
     @property
-    def participant(self):
+    def participant(self) -> str:
         """The simulator's ``lockstep_controllers`` entry."""
         return f"{self.name}@{self.lockstep_rate_hz:g}" if self.lockstep_rate_hz > 0 else self.name
 
@@ -61,16 +66,16 @@ class Scenario:
     vehicle: str
     mode: str
     duration_s: float
-    simulator_parameters: tuple
-    controllers: tuple
-    setpoints: tuple
-    criteria: tuple
+    simulator_parameters: tuple[tuple[str, Any], ...]
+    controllers: tuple[ControllerSpec, ...]
+    setpoints: tuple[SetpointSpec, ...]
+    criteria: tuple[Criterion, ...]
     logging: bool = False
     description: str = ""
     lockstep_timeout_s: float = SCENARIO["lockstep_timeout_s"].default
     source: str = ""
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if self.mode not in MODES:
             raise ValueError(f"mode {self.mode!r} is not one of {', '.join(MODES)}")
         SCENARIO.check(self)
@@ -89,9 +94,9 @@ class Scenario:
                     raise ValueError(f"criterion {c.name}: component {c.component} out of range "
                                      f"(allowed: [0, {s.schedule.size - 1}])")
 
-    def with_duration(self, duration_s):
+    def with_duration(self, duration_s: float) -> Scenario:
         """A copy with another duration (``fly --duration``)."""
         return replace(self, duration_s=float(duration_s))
 
-    def simulator_parameter(self, name, default=None):
+    def simulator_parameter(self, name: str, default: Any = None) -> Any:
         return dict(self.simulator_parameters).get(name, default)
