@@ -762,6 +762,7 @@ def load(reader: ConfigReader) -> FixedWingPlant:
         ar.finish()
     aero_r = reader.section("aero")
     kind = aero_r.string("model", choices=AERO_MODELS)
+    aero: AeroModel
     if kind == "stability_derivative":
         aero = _load_sd_aero(aero_r)
     else:

@@ -9,15 +9,20 @@ Throttle τ is a fraction clipped to [throttle_min, throttle_max]; :meth:`thrott
 whether a wanted thrust is reachable instead of clipping silently.  Both models share the signature
 ``thrust_n(throttle, env)`` with ``env = model.environment(air)`` (P_a for the rocket, ρ for the jet).
 """
+from __future__ import annotations
+
 from dataclasses import dataclass
 import math
 
 import numpy as np
+import numpy.typing as npt
 
+from flight_sim.aero.base import AirData
+from flight_sim.config import ConfigReader
 from flight_sim.constants import G0_SEED, RHO0_SL
 
 
-def _finite(name, value):
+def _finite(name: str, value: object) -> None:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
         raise ValueError(f"{name} must be a finite number, got {value!r}")
 
@@ -51,7 +56,7 @@ class RocketThrust:
     throttle_min: float = 0.0
     throttle_max: float = 1.0
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for name in ("isp_s", "mass_flow_min_kgps", "mass_flow_max_kgps", "exit_pressure_pa",
                      "exit_area_m2", "g0_mps2", "offset_z_m", "throttle_min", "throttle_max"):
             _finite(f"RocketThrust.{name}", getattr(self, name))
@@ -64,17 +69,17 @@ class RocketThrust:
         if not 0.0 <= self.throttle_min < self.throttle_max <= 1.0:
             raise ValueError("RocketThrust: need 0 <= throttle_min < throttle_max <= 1")
 
-    def mass_flow_kgps(self, throttle):
+    def mass_flow_kgps(self, throttle: float) -> float:
         """Propellant mass flow q_e(τ) [kg/s] (τ clipped to the throttle limits)."""
         tau = min(max(throttle, self.throttle_min), self.throttle_max)
         return self.mass_flow_min_kgps + tau * (self.mass_flow_max_kgps - self.mass_flow_min_kgps)
 
-    def thrust_n(self, throttle, pressure_pa):
+    def thrust_n(self, throttle: float, pressure_pa: float) -> float:
         """Thrust F [N] at throttle τ [-] and ambient pressure P_a [Pa] (seed 000 formula)."""
         return (self.mass_flow_kgps(throttle) * self.g0_mps2 * self.isp_s
                 + (self.exit_pressure_pa - pressure_pa) * self.exit_area_m2)
 
-    def throttle_for_thrust(self, thrust_n, pressure_pa):
+    def throttle_for_thrust(self, thrust_n: float, pressure_pa: float) -> float:
         """Throttle τ giving ``thrust_n`` at ambient pressure P_a [Pa]; raises ValueError naming the
         reachable thrust range when τ would leave [throttle_min, throttle_max]."""
         pressure_term = (self.exit_pressure_pa - pressure_pa) * self.exit_area_m2
@@ -87,11 +92,12 @@ class RocketThrust:
                              f"(range [{lo:.1f}, {hi:.1f}] N; throttle would be {tau:.3f})")
         return tau
 
-    def environment(self, air):
+    def environment(self, air: AirData) -> float:
         """The atmospheric quantity this model's thrust depends on: P_a [Pa]."""
         return air.pressure_pa
 
-    def forces_moments_frd(self, air, throttle):
+    def forces_moments_frd(self, air: AirData, throttle: float
+                           ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """Thrust along +x_FRD and its pitching moment about the CG (PropulsionModel protocol)."""
         t = self.thrust_n(throttle, air.pressure_pa)
         return np.array([t, 0.0, 0.0]), np.array([0.0, t * self.offset_z_m, 0.0])
@@ -119,7 +125,7 @@ class ThrottleThrust:
     throttle_min: float = 0.0
     throttle_max: float = 1.0
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for name in ("max_thrust_n", "rho_ref_kgpm3", "density_exponent", "offset_z_m", "throttle_min", "throttle_max"):
             _finite(f"ThrottleThrust.{name}", getattr(self, name))
         if self.max_thrust_n <= 0.0 or self.rho_ref_kgpm3 <= 0.0:
@@ -129,12 +135,12 @@ class ThrottleThrust:
         if not 0.0 <= self.throttle_min < self.throttle_max <= 1.0:
             raise ValueError("ThrottleThrust: need 0 <= throttle_min < throttle_max <= 1")
 
-    def thrust_n(self, throttle, rho_kgpm3):
+    def thrust_n(self, throttle: float, rho_kgpm3: float) -> float:
         """Thrust [N] at throttle τ [-] and density ρ [kg/m³]."""
         tau = min(max(throttle, self.throttle_min), self.throttle_max)
         return tau * self.max_thrust_n * (rho_kgpm3 / self.rho_ref_kgpm3) ** self.density_exponent
 
-    def throttle_for_thrust(self, thrust_n, rho_kgpm3):
+    def throttle_for_thrust(self, thrust_n: float, rho_kgpm3: float) -> float:
         """Throttle τ giving ``thrust_n`` at ρ; ValueError naming the reachable range when impossible."""
         available = self.max_thrust_n * (rho_kgpm3 / self.rho_ref_kgpm3) ** self.density_exponent
         tau = thrust_n / available
@@ -143,11 +149,12 @@ class ThrottleThrust:
                              f"(range [{self.throttle_min * available:.1f}, {self.throttle_max * available:.1f}] N)")
         return tau
 
-    def environment(self, air):
+    def environment(self, air: AirData) -> float:
         """The atmospheric quantity this model's thrust depends on: ρ [kg/m³]."""
         return air.rho_kgpm3
 
-    def forces_moments_frd(self, air, throttle):
+    def forces_moments_frd(self, air: AirData, throttle: float
+                           ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """Thrust along +x_FRD and its pitching moment about the CG."""
         t = self.thrust_n(throttle, air.rho_kgpm3)
         return np.array([t, 0.0, 0.0]), np.array([0.0, t * self.offset_z_m, 0.0])
@@ -159,16 +166,17 @@ PROPULSION_MODELS = ("rocket", "throttle")
 class NoThrust:
     """Engines off: no thrust and no moment at any throttle (a glider; the plant contract test's free body)."""
 
-    def environment(self, air):
+    def environment(self, air: AirData) -> float:
         """No atmospheric dependence: 0."""
         return 0.0
 
-    def forces_moments_frd(self, air, throttle):
+    def forces_moments_frd(self, air: AirData, throttle: float
+                           ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """Zero force [N] and moment [N m] (PropulsionModel protocol)."""
         return np.zeros(3), np.zeros(3)
 
 
-def load(reader):
+def load(reader: ConfigReader) -> RocketThrust | ThrottleThrust:
     """Build a propulsion model from the ``propulsion`` section of a vehicle file.
 
     ``model: rocket`` → :class:`RocketThrust` (keys isp_s, mass_flow_min_kgps, mass_flow_max_kgps,

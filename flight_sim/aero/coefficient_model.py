@@ -50,12 +50,16 @@ C_Yδn > 0, C_nδn < 0).  Positive β: air from the right, stable weathercock C_
 Simplification (stated): the longitudinal coefficients are rotated by α only (stability axes); at
 the small sideslip angles of interest the cos β factors are dropped.
 """
+from __future__ import annotations
+
 from dataclasses import dataclass, fields, replace
 import math
 
 import numpy as np
+import numpy.typing as npt
 
-from flight_sim.aero.base import AILERON, ELEVATOR, RUDDER
+from flight_sim.aero.base import AILERON, ELEVATOR, RUDDER, AirData
+from flight_sim.config import ConfigReader
 
 
 @dataclass(frozen=True)
@@ -106,7 +110,7 @@ class CoefficientAeroParams:
     cn_deltan: float = 0.0
     cn_r: float = 0.0
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for f in fields(self):
             v = getattr(self, f.name)
             if v is None and f.name == "x_cg_m":
@@ -121,12 +125,12 @@ class CoefficientAeroParams:
             raise ValueError("CoefficientAeroParams: y_m must differ from x_m (control arm Y − X = 0 gives no trim)")
 
     @property
-    def x_cg(self):
+    def x_cg(self) -> float:
         """Current CG position from the nose tip [m] (x_ref when not set)."""
         return self.x_ref_m if self.x_cg_m is None else self.x_cg_m
 
     @property
-    def static_margin_cal(self):
+    def static_margin_cal(self) -> float:
         """X / ℓ_ref about the *current* CG [calibres]; negative = statically stable (seed table)."""
         return (self.x_m + self.x_ref_m - self.x_cg) / self.l_ref_m
 
@@ -144,7 +148,7 @@ class CoefficientAeroModel:
 
     validity = None
 
-    def __init__(self, params):
+    def __init__(self, params: CoefficientAeroParams) -> None:
         self.params = params
         p = params
         d = p.x_ref_m - p.x_cg  # ref point ahead of the current CG [m]
@@ -156,12 +160,13 @@ class CoefficientAeroModel:
         self.cm_q_cg = p.cm_q * ratio
         self.cn_r_cg = p.cn_r * ratio
 
-    def with_cg(self, x_cg_m):
+    def with_cg(self, x_cg_m: float) -> CoefficientAeroModel:
         """A copy of the model with the current CG at ``x_cg_m`` [m from the nose tip, positive forward]."""
         return CoefficientAeroModel(replace(self.params, x_cg_m=float(x_cg_m)))
 
     # --- coefficients -------------------------------------------------------------------------
-    def longitudinal_coefficients(self, alpha_rad, deltam_rad, q_hat=0.0):
+    def longitudinal_coefficients(self, alpha_rad: float, deltam_rad: float, q_hat: float = 0.0
+                                  ) -> tuple[float, float, float, float, float, float]:
         """(C_z, C_x, C_N, C_A, C_Nδm, C_m) at α, δm [rad] and q̂ = ℓ_ref q / V_a [-], about the current CG."""
         p = self.params
         cz = p.cz_alpha * (alpha_rad - p.alpha0_rad) + p.cz_deltam * deltam_rad + p.cz_q * q_hat
@@ -176,7 +181,8 @@ class CoefficientAeroModel:
               + self.cm_q_cg * q_hat + self._cg_shift * cn)
         return cz, cx, cn, ca_axial, cn_dm, cm
 
-    def forces_moments_frd(self, air, omega_frd_radps, controls):
+    def forces_moments_frd(self, air: AirData, omega_frd_radps: npt.NDArray[np.float64], controls: npt.NDArray[np.float64]
+                           ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """Aerodynamic force [N] and moment about the current CG [N m], both FRD.
 
         Parameters
@@ -212,7 +218,7 @@ _OPTIONAL_KEYS = (
 )
 
 
-def load(reader):
+def load(reader: ConfigReader) -> CoefficientAeroModel:
     """Build a :class:`CoefficientAeroModel` from the ``aero`` section of a vehicle file.
 
     ``reader`` is a :class:`flight_sim.config.ConfigReader` of that section (``model: coefficient``

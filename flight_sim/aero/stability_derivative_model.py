@@ -45,13 +45,18 @@ The α̇ term
 solves the resulting linear implicit equation exactly (derivation there), so the Jacobian carries
 Z_ẇ = ∂Z/∂ẇ and M_ẇ exactly as Etkin's eq. (4.9,18) needs.
 """
+from __future__ import annotations
+
 import math
-from dataclasses import dataclass, fields
+from collections.abc import Mapping
+from dataclasses import dataclass, field, fields
+from typing import TYPE_CHECKING
 
 import numpy as np
+import numpy.typing as npt
 
 from flight_sim.jit import jit
-from flight_sim.aero.base import AILERON, ELEVATOR, RUDDER
+from flight_sim.aero.base import AILERON, ELEVATOR, RUDDER, AirData
 
 # Index layout of the flat coefficient array used by the compiled right-hand side.
 (I_S, I_CBAR, I_B, I_MREF,
@@ -116,8 +121,10 @@ class StabilityDerivativeModel:
     cn_r: float
     cn_da: float
     cn_dr: float
+    if TYPE_CHECKING:  # set in __post_init__; not a dataclass field (to_array lists the fields)
+        _array: npt.NDArray[np.float64] = field(init=False, repr=False, compare=False)
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for f in fields(self):
             value = getattr(self, f.name)
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
@@ -132,12 +139,13 @@ class StabilityDerivativeModel:
         object.__setattr__(self, "_array", np.array([getattr(self, f.name) for f in fields(self)]))
 
     # -- flat array for the compiled right-hand side --------------------------------------------
-    def to_array(self):
+    def to_array(self) -> npt.NDArray[np.float64]:
         """Coefficients as a float64 array in the ``I_*`` layout of this module (a copy)."""
         return self._array.copy()
 
     # -- AeroModel protocol ----------------------------------------------------------------------
-    def forces_moments_frd(self, air, omega_frd_radps, controls):
+    def forces_moments_frd(self, air: AirData, omega_frd_radps: npt.NDArray[np.float64], controls: npt.NDArray[np.float64]
+                           ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """Aerodynamic force [N] and moment about the CG [N m] in FRD at α̇ = ``air.alpha_dot_radps``.
 
         Parameters
@@ -153,14 +161,16 @@ class StabilityDerivativeModel:
         ad = air.alpha_dot_radps
         return out[0:3] + out[6:9] * ad, out[3:6] + out[9:12] * ad
 
-    def alpha_dot_sensitivity(self, air):
+    def alpha_dot_sensitivity(self, air: AirData) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """``(∂F/∂α̇ [N s] (3,), ∂M/∂α̇ [N m s] (3,))`` in FRD; the model is linear in α̇."""
         out = np.empty(12)
         sd_forces_moments(air.alpha_rad, air.beta_rad, air.airspeed_mps, air.qbar_pa, air.mach,
                           0.0, 0.0, 0.0, 0.0, 0.0, 0.0, self._array, out)
         return out[6:9].copy(), out[9:12].copy()
 
-    def coefficients(self, alpha_rad, beta_rad, mach, p_hat, q_hat, r_hat, alphadot_hat, de, da, dr):
+    def coefficients(self, alpha_rad: float, beta_rad: float, mach: float, p_hat: float, q_hat: float,
+                     r_hat: float, alphadot_hat: float, de: float, da: float, dr: float
+                     ) -> tuple[float, float, float, float, float, float]:
         """``(C_L, C_D, C_Y, C_l, C_m, C_n)`` at the given nondimensional state (reporting/tests)."""
         c = self
         dm = mach - c.mach_ref
@@ -174,7 +184,8 @@ class StabilityDerivativeModel:
         return cl, cd, cy, cll, cm, cn
 
 
-def sd_forces_moments_py(alpha, beta, v, qbar, mach, p, q, r, de, da, dr, c, out):
+def sd_forces_moments_py(alpha: float, beta: float, v: float, qbar: float, mach: float, p: float, q: float,
+                         r: float, de: float, da: float, dr: float, c: npt.NDArray[np.float64], out: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     """Scalar kernel of the model: writes F (3), M (3), ∂F/∂α̇ (3), ∂M/∂α̇ (3) into ``out`` (12,).
 
     Units: α, β, δ [rad]; V [m/s]; q̄ [Pa]; p, q, r [rad/s]; F [N], M [N m] in FRD about the CG;
@@ -224,9 +235,11 @@ def sd_forces_moments_py(alpha, beta, v, qbar, mach, p, q, r, de, da, dr, c, out
 sd_forces_moments = jit(sd_forces_moments_py)
 
 
-def from_etkin_derivatives(*, s_ref_m2, cbar_m, span_m, mach_ref, cl0, cd0, cx_u, cx_alpha, cz_u,
-                           cz_alpha, cz_q, cz_alphadot, cm_u, cm_alpha, cm_q, cm_alphadot, cx_de, cz_de,
-                           cm_de, cl_min=0.0, cm0=0.0, lateral):
+def from_etkin_derivatives(*, s_ref_m2: float, cbar_m: float, span_m: float, mach_ref: float, cl0: float,
+                           cd0: float, cx_u: float, cx_alpha: float, cz_u: float, cz_alpha: float, cz_q: float,
+                           cz_alphadot: float, cm_u: float, cm_alpha: float, cm_q: float, cm_alphadot: float,
+                           cx_de: float, cz_de: float, cm_de: float, cl_min: float = 0.0, cm0: float = 0.0,
+                           lateral: Mapping[str, float]) -> StabilityDerivativeModel:
     """Convert Etkin's stability-axes nondimensional derivatives (α0 = θ0 = 0) to this model.
 
     ``mach_ref`` must be the Mach of the reference condition in the atmosphere the plant uses, so the
