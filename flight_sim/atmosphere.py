@@ -28,10 +28,13 @@ Two entry points: :func:`us76` (scalar or array in, :class:`AtmosphereState` out
 :func:`us76_scalar` (float in, a tuple of floats out, pure ``math``: no array allocation, for the
 simulator's per-step call).
 """
+from __future__ import annotations
+
 import math
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from flight_sim.constants import (
     EARTH_RADIUS_US76,
@@ -60,6 +63,9 @@ US76_TABLE8_H_M = (80_000.0, 80_500.0, 81_000.0, 81_500.0, 82_000.0, 82_500.0, 8
 US76_TABLE8_M_RATIO = (1.000000, 0.999996, 0.999989, 0.999971, 0.999941, 0.999909, 0.999870,
                        0.999829, 0.999786, 0.999741, 0.999694, 0.999641, 0.999579)
 
+
+#: A scalar [unit] or an array of them (what :func:`us76` gives for a scalar or an array altitude).
+FloatOrArray = float | npt.NDArray[np.float64]
 
 def _layer_bases():
     """Molecular-scale temperature [K] and pressure [Pa] at each layer base (from T0, p0 and Table 4)."""
@@ -112,48 +118,48 @@ class AtmosphereState:
     g : acceleration of gravity g0 (r0/(r0+h))² [m/s²]
     """
 
-    h_m: object
-    H_m: object
-    T: object
-    T_M: object
-    p: object
-    rho: object
-    a: object
-    mu: object
-    g: object
+    h_m: FloatOrArray
+    H_m: FloatOrArray
+    T: FloatOrArray
+    T_M: FloatOrArray
+    p: FloatOrArray
+    rho: FloatOrArray
+    a: FloatOrArray
+    mu: FloatOrArray
+    g: FloatOrArray
 
     @property
-    def nu(self):
+    def nu(self) -> FloatOrArray:
         """Kinematic viscosity μ/ρ [m²/s]."""
         return self.mu / self.rho
 
     @property
-    def theta(self):
+    def theta(self) -> FloatOrArray:
         """Temperature ratio T/T0 [-]."""
         return self.T / T0_SL
 
     @property
-    def delta(self):
+    def delta(self) -> FloatOrArray:
         """Pressure ratio p/p0 [-]."""
         return self.p / P0_SL
 
     @property
-    def sigma(self):
+    def sigma(self) -> FloatOrArray:
         """Density ratio ρ/ρ0 [-], ρ0 = p0 M0 / (R* T0) = 1.2250 kg/m³."""
         return self.rho / (P0_SL / (_R_AIR * T0_SL))
 
 
-def geopotential_altitude(h_m):
+def geopotential_altitude(h_m: FloatOrArray) -> FloatOrArray:
     """Geopotential altitude H [m'] of geometric altitude h [m] (US76 eq. 18), scalar or array."""
     return EARTH_RADIUS_US76 * h_m / (EARTH_RADIUS_US76 + h_m)
 
 
-def geometric_altitude(geopotential_m):
+def geometric_altitude(geopotential_m: FloatOrArray) -> FloatOrArray:
     """Geometric altitude h [m] of geopotential altitude H [m'] (inverse of eq. 18)."""
     return EARTH_RADIUS_US76 * geopotential_m / (EARTH_RADIUS_US76 - geopotential_m)
 
 
-def gravity(h_m, model="inverse_square", g0=G0):
+def gravity(h_m: npt.ArrayLike, model: str = "inverse_square", g0: float = G0) -> FloatOrArray:
     """Acceleration of gravity [m/s²] at geometric altitude h [m].
 
     Parameters
@@ -192,7 +198,7 @@ def _check_range(h):
             f"[{US76_MIN_ALTITUDE_M:.0f}, {US76_MAX_ALTITUDE_M:.0f}] m")
 
 
-def us76(h_m):
+def us76(h_m: npt.ArrayLike) -> AtmosphereState:
     """US Standard Atmosphere 1976 at geometric altitude(s) h [m], vectorized.
 
     Parameters
@@ -235,7 +241,7 @@ def us76(h_m):
     return AtmosphereState(h, H, t, t_m, p, rho, a, mu, g)
 
 
-def us76_scalar(h_m):
+def us76_scalar(h_m: float) -> tuple[float, float, float, float]:
     """Fast scalar US76: ``(T [K], p [Pa], rho [kg/m³], a [m/s])`` at geometric altitude h [m].
 
     Same model and results as :func:`us76` (to round-off) using only ``math`` on Python floats: no
