@@ -7,11 +7,15 @@ header (a controller stamps its command with the state it answers and names itse
 id, so the same state gives the same key), otherwise the order of arrival.  :func:`compare_commands` reports, per field, the largest absolute difference and
 the RMS difference over the paired commands, and the commands left unpaired on either side.
 """
+from __future__ import annotations
+
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 
-def flatten(values, prefix=""):
+def flatten(values: Any, prefix: str = "") -> dict[str, float]:
     """Flatten nested ``{name: value}`` (values: numbers, sequences, mappings) into ``{path: float}``."""
     out = {}
     if isinstance(values, dict):
@@ -38,7 +42,7 @@ class FieldDifference:
     n: int = 0
 
     @property
-    def rms(self):
+    def rms(self) -> float:
         return math.sqrt(self.sum_sq / self.n) if self.n else 0.0
 
 
@@ -49,25 +53,26 @@ class CommandComparison:
     paired: int = 0
     only_recorded: int = 0
     only_live: int = 0
-    fields: dict = field(default_factory=dict)
-    missing_fields: set = field(default_factory=set)
+    fields: dict[str, FieldDifference] = field(default_factory=dict)
+    missing_fields: set[str] = field(default_factory=set)
 
     @property
-    def max_abs(self):
+    def max_abs(self) -> float:
         return max((f.max_abs for f in self.fields.values()), default=0.0)
 
-    def within(self, tolerance):
+    def within(self, tolerance: float) -> bool:
         """True when every paired field differs by at most ``tolerance`` and the field sets agree."""
         return self.paired > 0 and self.max_abs <= tolerance and not self.missing_fields
 
-    def to_dict(self):
+    def to_dict(self) -> dict[str, Any]:
         return {"paired": self.paired, "only_recorded": self.only_recorded, "only_live": self.only_live,
                 "max_abs_difference": self.max_abs,
                 "fields": {k: {"max_abs": v.max_abs, "rms": v.rms} for k, v in sorted(self.fields.items())},
                 "missing_fields": sorted(self.missing_fields)}
 
 
-def compare_commands(recorded, live):
+def compare_commands(recorded: Sequence[tuple[Any, Mapping[str, Any]]],
+                     live: Sequence[tuple[Any, Mapping[str, Any]]]) -> CommandComparison:
     """Pair and compare commands.
 
     Parameters
@@ -83,10 +88,10 @@ def compare_commands(recorded, live):
     res = CommandComparison()
     use_keys = all(k is not None for k, _ in recorded) and all(k is not None for k, _ in live)
     if use_keys:
-        rec = {}
+        rec: dict[Any, Mapping[str, Any]] = {}
         for k, v in recorded:
             rec.setdefault(k, v)
-        liv = {}
+        liv: dict[Any, Mapping[str, Any]] = {}
         for k, v in live:
             liv.setdefault(k, v)
         keys = sorted(set(rec) & set(liv))

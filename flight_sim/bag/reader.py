@@ -9,10 +9,15 @@ raised, so that replay can play what is readable and say what it skipped.
 Messages are raw CDR bytes; decoding is the caller's business (rclpy in the nodes, ``rosbags`` or
 ``mcap_ros2`` offline, :mod:`flight_sim.bag.cdr` for the few simple types the core needs).
 """
+from __future__ import annotations
+
 import heapq
+import os
 import re
+from collections.abc import Callable, Collection, Iterator
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import yaml
 from mcap.exceptions import McapError
@@ -34,7 +39,7 @@ class TopicInfo:
     name: str
     type_name: str
     count: int
-    qos: tuple
+    qos: tuple[Any, ...]
     type_hash: str
 
 
@@ -49,7 +54,7 @@ class BagMessage:
     data: bytes
 
 
-def _file_index(path):
+def _file_index(path: Path) -> int:
     m = re.search(r"_(\d+)\.mcap$", path.name)
     return int(m.group(1)) if m else 0
 
@@ -65,17 +70,17 @@ class BagReader:
     path : str or Path
     """
 
-    def __init__(self, path):
+    def __init__(self, path: str | os.PathLike[str]) -> None:
         self.path = Path(path)
-        self.problems = []
+        self.problems: list[str] = []
         if not self.path.exists():
             raise BagReadError(f"{self.path}: no such bag")
         self.files = self._files()
         if not self.files:
             raise BagReadError(f"{self.path}: no .mcap file in the bag")
-        self._topics = None
+        self._topics: dict[str, TopicInfo] | None = None
         #: ``{type name: (schema encoding, schema text)}`` seen so far while reading messages
-        self.definitions = {}
+        self.definitions: dict[str, tuple[str, str]] = {}
 
     def _files(self):
         if self.path.is_file():
@@ -96,10 +101,10 @@ class BagReader:
         return sorted(self.path.glob("*.mcap"), key=_file_index)
 
     # -- topics ---------------------------------------------------------------------------------
-    def topics(self):
+    def topics(self) -> dict[str, TopicInfo]:
         """``{topic: TopicInfo}`` over all files (from the summary where valid, else by scanning)."""
         if self._topics is None:
-            acc = {}
+            acc: dict[str, tuple[str, int, tuple[Any, ...], str]] = {}
             for f in self.files:
                 for name, (type_name, count, qos, hsh) in self._file_topics(f).items():
                     if name in acc:
@@ -166,7 +171,7 @@ class BagReader:
                 self.problems.append(f"{f}: damaged or truncated after {count} messages "
                                      f"({type(exc).__name__}: {exc!s:.120}); the rest of this file is skipped")
 
-    def decoder(self, type_name):
+    def decoder(self, type_name: str) -> Callable[[bytes], Any]:
         """``bytes -> message object`` for ``type_name`` from its ``ros2msg`` schema in the bag.
 
         Call after the first message of that type was read (schemas precede their messages).
@@ -182,8 +187,9 @@ class BagReader:
             cache[type_name] = generate_dynamic(type_name, text)[type_name]
         return cache[type_name]
 
-    def messages(self, topics=None, start_ns=None, stop_ns=None, log_time_order=False,
-                 reorder_window_ns=10_000_000_000):
+    def messages(self, topics: Collection[str] | None = None, start_ns: int | None = None,
+                 stop_ns: int | None = None, log_time_order: bool = False,
+                 reorder_window_ns: int = 10_000_000_000) -> Iterator[BagMessage]:
         """Iterate :class:`BagMessage`, optionally filtered, in file order or in log-time order.
 
         Parameters
@@ -202,8 +208,8 @@ class BagReader:
         if not log_time_order:
             yield from self._messages(topics, start_ns, stop_ns)
             return
-        heap = []
-        newest = None
+        heap: list[tuple[int, int, BagMessage]] = []
+        newest: int | None = None
         for k, m in enumerate(self._messages(topics, start_ns, None)):
             heapq.heappush(heap, (m.log_time_ns, k, m))
             newest = m.log_time_ns if newest is None else max(newest, m.log_time_ns)

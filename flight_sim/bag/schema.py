@@ -14,13 +14,17 @@ The ``.msg`` and ``.json`` files are found under the ``share/`` directory of the
 packages: the ament prefixes in ``$AMENT_PREFIX_PATH`` and the prefix of the running interpreter
 (the project's venv installs the ROS wheels there).
 """
+from __future__ import annotations
+
 import json
 import os
 import re
 import sys
 from dataclasses import dataclass
+from collections.abc import Mapping, Sequence
 from functools import lru_cache
 from pathlib import Path
+from typing import Any
 
 import yaml
 
@@ -40,7 +44,7 @@ class SchemaError(LookupError):
     """A message type is malformed or its definition files are not installed."""
 
 
-def share_dirs():
+def share_dirs() -> list[Path]:
     """Candidate ``share/`` directories, ament prefixes first, then the interpreter's prefix."""
     dirs = []
     for prefix in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep):
@@ -50,7 +54,7 @@ def share_dirs():
     return dirs
 
 
-def split_type(type_name):
+def split_type(type_name: str) -> tuple[str, str, str]:
     """``'geometry_msgs/msg/Pose'`` or ``'geometry_msgs/Pose'`` → ``('geometry_msgs', 'msg', 'Pose')``."""
     m = _TYPE_NAME.match(type_name)
     if not m:
@@ -58,7 +62,7 @@ def split_type(type_name):
     return m.group(1), m.group(2) or "msg", m.group(3)
 
 
-def _find(type_name, ext):
+def _find(type_name: str, ext: str) -> Path:
     pkg, ns, name = split_type(type_name)
     for d in share_dirs():
         p = d / pkg / ns / f"{name}.{ext}"
@@ -68,7 +72,7 @@ def _find(type_name, ext):
                       f"(searched {', '.join(str(d) for d in share_dirs())})")
 
 
-def _dependencies(text, package):
+def _dependencies(text: str, package: str) -> list[str]:
     deps = set()
     for m in _FIELD_TYPE.finditer(text):
         t = m.group(1)
@@ -79,12 +83,12 @@ def _dependencies(text, package):
 
 
 @lru_cache(maxsize=None)
-def _msg_text(type_name):
+def _msg_text(type_name: str) -> str:
     return _find(type_name, "msg").read_text()
 
 
 @lru_cache(maxsize=None)
-def message_definition(type_name):
+def message_definition(type_name: str) -> str:
     """The ``ros2msg`` schema text (type plus dependent definitions) for ``type_name``.
 
     Parameters
@@ -114,7 +118,7 @@ def message_definition(type_name):
 
 
 @lru_cache(maxsize=None)
-def type_hash(type_name):
+def type_hash(type_name: str) -> str:
     """The RIHS01 type-description hash of ``type_name`` (``'RIHS01_<64 hex>'``), or ``''`` if unknown."""
     try:
         path = _find(type_name, "json")
@@ -128,7 +132,7 @@ def type_hash(type_name):
     return ""
 
 
-def _duration(ns):
+def _duration(ns: int) -> dict[str, int]:
     ns = int(ns)
     return {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000}
 
@@ -157,7 +161,7 @@ class QosProfile:
         "liveliness": ("system_default", "automatic", "manual_by_topic", "unknown", "best_available"),
     }
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for name, allowed in self._CHOICES.items():
             if getattr(self, name) not in allowed:
                 raise ValueError(f"QosProfile.{name}={getattr(self, name)!r} (allowed: {', '.join(allowed)})")
@@ -167,7 +171,7 @@ class QosProfile:
             if not 0 <= getattr(self, name) <= DURATION_INFINITE_NS:
                 raise ValueError(f"QosProfile.{name}={getattr(self, name)} (allowed: 0 .. 2^63-1)")
 
-    def to_dict(self):
+    def to_dict(self) -> dict[str, Any]:
         """The version-9 mapping rosbag2 writes under ``offered_qos_profiles``."""
         return {
             "history": self.history,
@@ -182,7 +186,7 @@ class QosProfile:
         }
 
     @classmethod
-    def from_dict(cls, d):
+    def from_dict(cls, d: Mapping[str, Any]) -> QosProfile:
         """Inverse of :meth:`to_dict`; accepts the version-8 integer enums too."""
         v8 = {
             "history": {0: "system_default", 1: "keep_last", 2: "keep_all", 3: "unknown"},
@@ -207,14 +211,14 @@ class QosProfile:
                    avoid_ros_namespace_conventions=bool(d.get("avoid_ros_namespace_conventions", False)))
 
 
-def qos_yaml(profiles):
+def qos_yaml(profiles: Sequence[QosProfile]) -> str:
     """The ``offered_qos_profiles`` string of MCAP channel metadata (a YAML list of mappings)."""
     if not profiles:
         return ""
     return yaml.safe_dump([p.to_dict() for p in profiles], sort_keys=False, default_flow_style=False).strip()
 
 
-def parse_qos_yaml(text):
+def parse_qos_yaml(text: str) -> list[QosProfile]:
     """Inverse of :func:`qos_yaml`; ``''`` gives ``[]``."""
     if not text:
         return []

@@ -14,6 +14,8 @@ the receive time on the sim clock whenever the recorder keeps up, and the same a
 does not.  Messages that arrived before any ``/clock`` get the first clock value; messages held
 longer than ``max_hold_ns`` of wall time (the clock stopped) get the last value known.
 """
+from __future__ import annotations
+
 import bisect
 from collections import deque
 
@@ -33,23 +35,23 @@ class SimClockStamper:
         Messages held at most; beyond, the oldest are released with the last clock value.
     """
 
-    def __init__(self, max_hold_ns=500_000_000, history=4096, max_held=100_000):
+    def __init__(self, max_hold_ns: int = 500_000_000, history: int = 4096, max_held: int = 100_000) -> None:
         self.max_hold_ns = int(max_hold_ns)
         self.history = int(history)
         self.max_held = int(max_held)
-        self._src = []      # source timestamps of clock samples [ns], ascending
-        self._sim = []      # their sim times [ns]
-        self._held = deque()   # (src_ns, wall_ns, topic, data)
+        self._src: list[int] = []      # source timestamps of clock samples [ns], ascending
+        self._sim: list[int] = []      # their sim times [ns]
+        self._held: deque[tuple[int, int, str, bytes]] = deque()   # (src_ns, wall_ns, topic, data)
 
     @property
-    def held(self):
+    def held(self) -> int:
         return len(self._held)
 
-    def _stamp(self, src_ns):
+    def _stamp(self, src_ns: int) -> int:
         k = bisect.bisect_right(self._src, src_ns) - 1
         return self._sim[max(k, 0)]
 
-    def on_clock(self, src_ns, sim_ns):
+    def on_clock(self, src_ns: int, sim_ns: int) -> list[tuple[str, bytes, int]]:
         """A ``/clock`` sample sent at ``src_ns`` [ns, sender's system clock] carrying ``sim_ns``.
 
         The same sample may be given twice (the recorder feeds both its own ``/clock`` subscription
@@ -68,7 +70,8 @@ class SimClockStamper:
             del self._src[: self.history // 2]
             del self._sim[: self.history // 2]
         newest = self._src[-1]
-        out, keep = [], deque()
+        out: list[tuple[str, bytes, int]] = []
+        keep: deque[tuple[int, int, str, bytes]] = deque()
         for item in self._held:
             if item[0] < newest:
                 out.append((item[2], item[3], self._stamp(item[0])))
@@ -77,7 +80,7 @@ class SimClockStamper:
         self._held = keep
         return out
 
-    def on_message(self, src_ns, wall_ns, topic, data):
+    def on_message(self, src_ns: int, wall_ns: int, topic: str, data: bytes) -> list[tuple[str, bytes, int]]:
         """A data sample sent at ``src_ns``, arrived at wall time ``wall_ns``."""
         src_ns = int(src_ns)
         if self._src and src_ns < self._src[-1]:
@@ -89,11 +92,12 @@ class SimClockStamper:
             out.append((item[2], item[3], self._sim[-1] if self._sim else 0))
         return out
 
-    def expire(self, wall_ns):
+    def expire(self, wall_ns: int) -> list[tuple[str, bytes, int]]:
         """Release messages held longer than ``max_hold_ns`` (stamped with the last clock value)."""
         if not self._sim:
             return []
-        out, keep = [], deque()
+        out: list[tuple[str, bytes, int]] = []
+        keep: deque[tuple[int, int, str, bytes]] = deque()
         for item in self._held:
             if wall_ns - item[1] >= self.max_hold_ns:
                 out.append((item[2], item[3], self._stamp(item[0])))
@@ -102,7 +106,7 @@ class SimClockStamper:
         self._held = keep
         return out
 
-    def drain(self):
+    def drain(self) -> list[tuple[str, bytes, int]]:
         """Release everything (at close); without any clock sample the stamp is 0."""
         out = [(i[2], i[3], self._stamp(i[0]) if self._sim else 0) for i in self._held]
         self._held.clear()
