@@ -23,12 +23,17 @@ The model decouples into four subsystems, each a :class:`LinearSubsystem`:
 * vertical (z, w) with input Z_c,
 * spin (ψ, r) with input N_c.
 """
+from __future__ import annotations
+
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from flight_sim import frames, rigid_body
 from flight_sim.linearize import LinearModel, jacobians
+from flight_sim.quadrotor import QuadrotorParams, QuadrotorPlant
 
 EULER_STATE_NAMES = rigid_body.EULER_STATE_NAMES
 EULER_STATE_UNITS = rigid_body.EULER_STATE_UNITS
@@ -54,7 +59,7 @@ class HoverModels:
     spin: LinearModel
 
 
-def euler_rhs(plant, xe, wrench, t=0.0):
+def euler_rhs(plant: QuadrotorPlant, xe: npt.NDArray[np.float64], wrench: npt.NDArray[np.float64], t: float = 0.0) -> npt.NDArray[np.float64]:
     """Seed 001's 12-state quadrotor EOM with the control wrench as input (drag and wind included).
 
     Parameters
@@ -77,12 +82,12 @@ def euler_rhs(plant, xe, wrench, t=0.0):
     return out
 
 
-def hover_trim(params):
+def hover_trim(params: QuadrotorParams) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """Hover trim (x0, u0): x0 = 0 (12,), u0 = (−m g, 0, 0, 0) (seed 001)."""
     return np.zeros(12), np.array([-params.mass_kg * params.g_mps2, 0.0, 0.0, 0.0])
 
 
-def linearize_hover(plant, abs_step=1e-6):
+def linearize_hover(plant: QuadrotorPlant, abs_step: float = 1e-6) -> LinearModel:
     """Numerical Jacobians of :func:`euler_rhs` at hover: the full 12-state :class:`LinearModel`.
 
     ``abs_step`` is the central-difference step (states are 0 at hover).  The quadratic drag terms
@@ -95,7 +100,8 @@ def linearize_hover(plant, abs_step=1e-6):
                        x0=x0, u0=u0, name="quadrotor hover", g_mps2=plant.params.g_mps2)
 
 
-def seed_hover_matrices(mass_kg, inertia_diag_kgm2, g_mps2):
+def seed_hover_matrices(mass_kg: float, inertia_diag_kgm2: Sequence[float], g_mps2: float
+                        ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """The seed's analytic hover A (12×12) and B (12×4) (module docstring), for comparison."""
     ix, iy, iz = inertia_diag_kgm2
     a = np.zeros((12, 12))
@@ -112,7 +118,7 @@ def seed_hover_matrices(mass_kg, inertia_diag_kgm2, g_mps2):
     return a, b
 
 
-def decouple(model):
+def decouple(model: LinearModel) -> HoverModels:
     """Split a 12-state hover :class:`LinearModel` into :class:`HoverModels` (seed's four subsystems).
 
     Raises ValueError if the model couples the subsystems (entries outside the blocks larger than
@@ -134,6 +140,6 @@ def decouple(model):
     return HoverModels(**parts)
 
 
-def hover_models(plant):
+def hover_models(plant: QuadrotorPlant) -> HoverModels:
     """:class:`HoverModels` of a plant, from the numerical hover Jacobian."""
     return decouple(linearize_hover(plant))

@@ -75,7 +75,7 @@ GROUPS = (SIMULATOR, INITIAL, TRIM)
 
 
 
-def main(argv=None):
+def main(argv: list[str] | None = None) -> int:
     """``python -m flight_sim.simulator_declarations``: the Markdown tables of the plant core's groups."""
     print(markdown(GROUPS, "Simulator settings"), end="")
     return 0
