@@ -28,35 +28,42 @@ Conventions (seed 001, "Frames" and "3-2-1 rotation"):
   β = arcsin(v/V_a) with (u, v, w) the air-relative velocity in FRD.  Positive α: air from below the
   nose; positive β: air from the right.  See :func:`wind_angles` for the u = 0 branch.
 """
+from __future__ import annotations
+
 import math
+from collections.abc import Sequence
 
 import numpy as np
+import numpy.typing as npt
 
 from flight_sim.kernels import airspeed_alpha_beta_py, quat_dcm_frd_from_ned_py
+
+#: A vector input (3-vector, quaternion [w, x, y, z]): a sequence of floats or a float64 array.
+VectorLike = Sequence[float] | npt.NDArray[np.float64]
 
 # ----------------------------------------------------------------------------------------------
 # Elementary rotations (seed 001: R1, R2, R3 are frame rotations, passive).
 
 
-def rot1(phi):
+def rot1(phi: float) -> npt.NDArray[np.float64]:
     """Frame rotation about x by ``phi`` [rad]: components in the old frame -> new frame."""
     c, s = math.cos(phi), math.sin(phi)
     return np.array([[1.0, 0.0, 0.0], [0.0, c, s], [0.0, -s, c]])
 
 
-def rot2(theta):
+def rot2(theta: float) -> npt.NDArray[np.float64]:
     """Frame rotation about y by ``theta`` [rad]."""
     c, s = math.cos(theta), math.sin(theta)
     return np.array([[c, 0.0, -s], [0.0, 1.0, 0.0], [s, 0.0, c]])
 
 
-def rot3(psi):
+def rot3(psi: float) -> npt.NDArray[np.float64]:
     """Frame rotation about z by ``psi`` [rad]."""
     c, s = math.cos(psi), math.sin(psi)
     return np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
-def dcm_frd_from_ned_euler(phi, theta, psi):
+def dcm_frd_from_ned_euler(phi: float, theta: float, psi: float) -> npt.NDArray[np.float64]:
     """R_E^B = R1(φ) R2(θ) R3(ψ) (seed 001): NED components -> FRD components.  Angles [rad]."""
     return rot1(phi) @ rot2(theta) @ rot3(psi)
 
@@ -65,7 +72,7 @@ def dcm_frd_from_ned_euler(phi, theta, psi):
 # Quaternions (scalar first, FRD relative to NED).
 
 
-def quat_from_euler(phi, theta, psi):
+def quat_from_euler(phi: float, theta: float, psi: float) -> npt.NDArray[np.float64]:
     """Unit quaternion [w, x, y, z] of the 3-2-1 Euler angles (φ, θ, ψ) [rad]."""
     cr, sr = math.cos(0.5 * phi), math.sin(0.5 * phi)
     cp, sp = math.cos(0.5 * theta), math.sin(0.5 * theta)
@@ -83,7 +90,7 @@ def quat_from_euler(phi, theta, psi):
 GIMBAL_LOCK_SIN = 1.0 - 1e-12
 
 
-def euler_from_quat(q):
+def euler_from_quat(q: VectorLike) -> tuple[float, float, float]:
     """3-2-1 Euler angles (φ, θ, ψ) [rad] of a quaternion [w, x, y, z] (FRD relative to NED).
 
     φ, ψ in (−π, π], θ in [−π/2, π/2].  At the singularity (|θ| = 90°, see :data:`GIMBAL_LOCK_SIN`) only
@@ -107,7 +114,7 @@ def euler_from_quat(q):
     return phi, theta, psi
 
 
-def dcm_frd_from_ned(q):
+def dcm_frd_from_ned(q: VectorLike) -> npt.NDArray[np.float64]:
     """R_E^B of a unit quaternion [w, x, y, z]: NED components -> FRD components (3x3).
 
     The entries are :func:`flight_sim.kernels.quat_dcm_frd_from_ned` (the one copy of the formula).
@@ -116,12 +123,12 @@ def dcm_frd_from_ned(q):
     return np.array(quat_dcm_frd_from_ned_py(float(w), float(x), float(y), float(z))).reshape(3, 3)
 
 
-def dcm_ned_from_frd(q):
+def dcm_ned_from_frd(q: VectorLike) -> npt.NDArray[np.float64]:
     """R_B^E = (R_E^B)^T: FRD components -> NED components (3x3)."""
     return dcm_frd_from_ned(q).T
 
 
-def quat_multiply(a, b):
+def quat_multiply(a: VectorLike, b: VectorLike) -> npt.NDArray[np.float64]:
     """Hamilton product a ⊗ b of two quaternions [w, x, y, z]."""
     aw, ax, ay, az = a
     bw, bx, by, bz = b
@@ -133,19 +140,19 @@ def quat_multiply(a, b):
     ])
 
 
-def euler_rates_matrix(phi, theta):
+def euler_rates_matrix(phi: float, theta: float) -> npt.NDArray[np.float64]:
     """Attitude influence matrix T (seed 001): [φ̇, θ̇, ψ̇] = T(φ, θ) [p, q, r].  Singular at θ = ±90°."""
     sp, cp = math.sin(phi), math.cos(phi)
     tt, ct = math.tan(theta), math.cos(theta)
     return np.array([[1.0, sp * tt, cp * tt], [0.0, cp, -sp], [0.0, sp / ct, cp / ct]])
 
 
-def quat_conjugate(q):
+def quat_conjugate(q: VectorLike) -> npt.NDArray[np.float64]:
     """Conjugate [w, −x, −y, −z] (the inverse rotation for a unit quaternion)."""
     return np.array([q[0], -q[1], -q[2], -q[3]], dtype=float)
 
 
-def quat_normalize(q):
+def quat_normalize(q: VectorLike) -> npt.NDArray[np.float64]:
     """Unit quaternion of ``q`` with w >= 0 (q and −q are the same attitude).  Raises on a zero norm."""
     q = np.asarray(q, dtype=float)
     n = math.sqrt(float(q @ q))
@@ -154,12 +161,12 @@ def quat_normalize(q):
     return q / n if q[0] >= 0.0 else -q / n
 
 
-def quat_rotate(q, v):
+def quat_rotate(q: VectorLike, v: VectorLike) -> npt.NDArray[np.float64]:
     """R(q) v: a vector's FRD components [any unit] to NED components, for q = q_frd_from_ned."""
     return dcm_ned_from_frd(q) @ np.asarray(v, dtype=float)
 
 
-def quat_from_dcm(dcm_ned_from_frd_matrix):
+def quat_from_dcm(dcm_ned_from_frd_matrix: npt.ArrayLike) -> npt.NDArray[np.float64]:
     """Unit quaternion [w, x, y, z] (w >= 0) whose R(q) is the given proper rotation matrix R_B^E.
 
     Shepperd's method (numerically safe for every attitude, including 180° rotations).
@@ -188,7 +195,7 @@ def quat_from_dcm(dcm_ned_from_frd_matrix):
 # Wind, air-relative velocity and wind axes.
 
 
-def air_velocity_frd(vel_frd_mps, wind_ned_mps, quat_frd_from_ned):
+def air_velocity_frd(vel_frd_mps: VectorLike, wind_ned_mps: VectorLike, quat_frd_from_ned: VectorLike) -> npt.NDArray[np.float64]:
     """Air-relative velocity [m/s] in FRD: V = V^E − W (seed 001), all in FRD components.
 
     Parameters
@@ -204,12 +211,12 @@ def air_velocity_frd(vel_frd_mps, wind_ned_mps, quat_frd_from_ned):
         wind_ned_mps, dtype=float)
 
 
-def ground_velocity_ned(v_air_frd_mps, wind_ned_mps, quat_frd_from_ned):
+def ground_velocity_ned(v_air_frd_mps: VectorLike, wind_ned_mps: VectorLike, quat_frd_from_ned: VectorLike) -> npt.NDArray[np.float64]:
     """Velocity relative to Earth [m/s] in NED: V^E = R_B^E V + W (seed 001's wind example)."""
     return quat_rotate(quat_frd_from_ned, v_air_frd_mps) + np.asarray(wind_ned_mps, dtype=float)
 
 
-def wind_angles(v_air_frd_mps):
+def wind_angles(v_air_frd_mps: VectorLike) -> tuple[float, float, float]:
     """Airspeed V_a [m/s], angle of attack α [rad] and sideslip β [rad] of an air-relative velocity.
 
     Seed 000: ``V_a = sqrt(u² + v² + w²)``; ``α = arctan(w/u)`` if u ≠ 0 and ``α = sign(w) π/2``
@@ -235,19 +242,19 @@ def wind_angles(v_air_frd_mps):
                                   float(v_air_frd_mps[2]))
 
 
-def air_velocity_from_wind_angles(airspeed_mps, alpha_rad, beta_rad):
+def air_velocity_from_wind_angles(airspeed_mps: float, alpha_rad: float, beta_rad: float) -> npt.NDArray[np.float64]:
     """(u, v, w) [m/s] in FRD of airspeed V_a, α, β (seed 001): V cos β cos α, V sin β, V cos β sin α."""
     cb = math.cos(beta_rad)
     return np.array([airspeed_mps * cb * math.cos(alpha_rad), airspeed_mps * math.sin(beta_rad),
                      airspeed_mps * cb * math.sin(alpha_rad)])
 
 
-def dcm_stab_from_frd(alpha_rad):
+def dcm_stab_from_frd(alpha_rad: float) -> npt.NDArray[np.float64]:
     """Body FRD -> stability axes (rotation by −α about y): x_stab along the projection of V on x-z."""
     return rot2(-alpha_rad)
 
 
-def dcm_wind_from_frd(alpha_rad, beta_rad):
+def dcm_wind_from_frd(alpha_rad: float, beta_rad: float) -> npt.NDArray[np.float64]:
     """Body FRD -> wind axes: R3(β) R2(−α); x_wind along the air-relative velocity.
 
     ``dcm_wind_from_frd(α, β) @ v_air_frd = [V_a, 0, 0]``; drag is −x_wind, lift −z_wind.
@@ -262,22 +269,22 @@ _Q_P = np.array([0.0, math.sqrt(0.5), math.sqrt(0.5), 0.0])
 _Q_S = np.array([0.0, 1.0, 0.0, 0.0])
 
 
-def enu_from_ned(v_ned):
+def enu_from_ned(v_ned: VectorLike) -> npt.NDArray[np.float64]:
     """World vector NED -> ENU: [e, n, u] = [y, x, −z].  Positions, velocities, world angular rates."""
     return np.array([v_ned[1], v_ned[0], -v_ned[2]], dtype=float)
 
 
-def ned_from_enu(v_enu):
+def ned_from_enu(v_enu: VectorLike) -> npt.NDArray[np.float64]:
     """World vector ENU -> NED: [n, e, d] = [y, x, −z] (P is its own inverse)."""
     return np.array([v_enu[1], v_enu[0], -v_enu[2]], dtype=float)
 
 
-def flu_from_frd(v_frd):
+def flu_from_frd(v_frd: VectorLike) -> npt.NDArray[np.float64]:
     """Body vector FRD -> FLU: [x, −y, −z].  Body velocities, body angular rates (p, −q, −r), forces."""
     return np.array([v_frd[0], -v_frd[1], -v_frd[2]], dtype=float)
 
 
-def frd_from_flu(v_flu):
+def frd_from_flu(v_flu: VectorLike) -> npt.NDArray[np.float64]:
     """Body vector FLU -> FRD: [x, −y, −z] (S is its own inverse)."""
     return np.array([v_flu[0], -v_flu[1], -v_flu[2]], dtype=float)
 
@@ -289,7 +296,7 @@ flu_rates_from_frd = flu_from_frd
 frd_rates_from_flu = frd_from_flu
 
 
-def quat_enu_flu_from_ned_frd(q_frd_from_ned):
+def quat_enu_flu_from_ned_frd(q_frd_from_ned: VectorLike) -> npt.NDArray[np.float64]:
     """ROS orientation [w, x, y, z] of base_link (FLU) in ENU from our attitude q (FRD from NED).
 
     ``q_enu_flu = q_P ⊗ q ⊗ q_S`` (module docstring), sign chosen with w >= 0.  Level, nose north
@@ -298,16 +305,16 @@ def quat_enu_flu_from_ned_frd(q_frd_from_ned):
     return quat_normalize(quat_multiply(quat_multiply(_Q_P, q_frd_from_ned), _Q_S))
 
 
-def quat_ned_frd_from_enu_flu(q_enu_flu):
+def quat_ned_frd_from_enu_flu(q_enu_flu: VectorLike) -> npt.NDArray[np.float64]:
     """Inverse of :func:`quat_enu_flu_from_ned_frd`: ``q = q_P* ⊗ q_enu_flu ⊗ q_S*`` (w >= 0)."""
     return quat_normalize(quat_multiply(quat_multiply(quat_conjugate(_Q_P), q_enu_flu), quat_conjugate(_Q_S)))
 
 
-def quat_xyzw_from_wxyz(q_wxyz):
+def quat_xyzw_from_wxyz(q_wxyz: VectorLike) -> npt.NDArray[np.float64]:
     """Reorder [w, x, y, z] (ours) -> [x, y, z, w] (ROS geometry_msgs/Quaternion, tf)."""
     return np.array([q_wxyz[1], q_wxyz[2], q_wxyz[3], q_wxyz[0]], dtype=float)
 
 
-def quat_wxyz_from_xyzw(q_xyzw):
+def quat_wxyz_from_xyzw(q_xyzw: VectorLike) -> npt.NDArray[np.float64]:
     """Reorder [x, y, z, w] (ROS) -> [w, x, y, z] (ours)."""
     return np.array([q_xyzw[3], q_xyzw[0], q_xyzw[1], q_xyzw[2]], dtype=float)

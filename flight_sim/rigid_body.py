@@ -38,9 +38,14 @@ installed (its pure-Python source, :func:`derivatives_reference`, is what the ph
 Inertia sign convention: products of inertia are I_xz = ∫ x z dm (Etkin's and Beard & McLain's); the
 tensor is J = [[I_x, −I_xy, −I_xz], [−I_xy, I_y, −I_yz], [−I_xz, −I_yz, I_z]].
 """
-from dataclasses import dataclass
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
+import numpy.typing as npt
 
 from flight_sim import kernels, frames
 from flight_sim.constants import G0
@@ -62,12 +67,13 @@ EULER = slice(3, 6)
 QUAT_NORM_GAIN = kernels.QUAT_NORM_GAIN
 
 
-def inertia_tensor(ixx, iyy, izz, ixz=0.0, ixy=0.0, iyz=0.0):
+def inertia_tensor(ixx: float, iyy: float, izz: float, ixz: float = 0.0, ixy: float = 0.0,
+                   iyz: float = 0.0) -> npt.NDArray[np.float64]:
     """Inertia tensor J [kg m²] in FRD from moments and products (products = ∫ x z dm etc.)."""
     return np.array([[ixx, -ixy, -ixz], [-ixy, iyy, -iyz], [-ixz, -iyz, izz]], dtype=float)
 
 
-def gamma_coefficients(ixx, iyy, izz, ixz):
+def gamma_coefficients(ixx: float, iyy: float, izz: float, ixz: float) -> tuple[float, ...]:
     """The seed's Γ1..Γ8 (seed 001, Γ = J_x J_z − J_xz²), returned as a tuple (Γ1, ..., Γ8)."""
     g = ixx * izz - ixz * ixz
     return (
@@ -87,9 +93,11 @@ class MassProperties:
     """Mass [kg] and inertia tensor about the CG in FRD [kg m²]; validated on construction."""
 
     mass_kg: float
-    inertia_frd_kgm2: np.ndarray
+    inertia_frd_kgm2: npt.NDArray[np.float64]
+    if TYPE_CHECKING:  # set in __post_init__, not a constructor argument
+        _inertia_inv: npt.NDArray[np.float64] = field(init=False, repr=False, compare=False)
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if not (np.isfinite(self.mass_kg) and self.mass_kg > 0.0):
             raise ValueError(f"mass_kg must be a finite positive number, got {self.mass_kg!r}")
         j = np.asarray(self.inertia_frd_kgm2, dtype=float)
@@ -109,12 +117,13 @@ class MassProperties:
         object.__setattr__(self, "_inertia_inv", np.linalg.inv(j))
 
     @property
-    def inertia_inv(self):
+    def inertia_inv(self) -> npt.NDArray[np.float64]:
         """J⁻¹ [1/(kg m²)], computed once."""
         return self._inertia_inv
 
 
-def derivatives(x, force_frd, moment_frd, mass_props, g=G0, out=None):
+def derivatives(x: npt.NDArray[np.float64], force_frd: frames.VectorLike, moment_frd: frames.VectorLike, mass_props: MassProperties, g: float = G0,
+                out: npt.NDArray[np.float64] | None = None) -> npt.NDArray[np.float64]:
     """Time derivative of the 13-entry rigid-body state (seed 001, general equations of motion).
 
     Parameters
@@ -149,7 +158,8 @@ def derivatives(x, force_frd, moment_frd, mass_props, g=G0, out=None):
         mass_props.inertia_frd_kgm2, mass_props.inertia_inv, float(g), out)
 
 
-def derivatives_reference(x, force_frd, moment_frd, mass_props, g=G0, out=None):
+def derivatives_reference(x: npt.ArrayLike, force_frd: frames.VectorLike, moment_frd: frames.VectorLike, mass_props: MassProperties,
+                          g: float = G0, out: npt.NDArray[np.float64] | None = None) -> npt.NDArray[np.float64]:
     """Same as :func:`derivatives`, always through the pure-Python/numpy source (never compiled)."""
     if out is None:
         out = np.empty(N_STATES)
@@ -159,34 +169,34 @@ def derivatives_reference(x, force_frd, moment_frd, mass_props, g=G0, out=None):
         mass_props.inertia_frd_kgm2, mass_props.inertia_inv, float(g), out)
 
 
-def _as_f64(a):
+def _as_f64(a: npt.ArrayLike) -> npt.NDArray[np.float64]:
     """``a`` itself when already a float64 ndarray (hot path), else a float64 copy."""
     if type(a) is np.ndarray and a.dtype == np.float64:
         return a
     return np.asarray(a, dtype=np.float64)
 
 
-def gravity_frd(quat_frd_from_ned, g=G0):
+def gravity_frd(quat_frd_from_ned: frames.VectorLike, g: float = G0) -> npt.NDArray[np.float64]:
     """Gravity acceleration [m/s²] in FRD: R_E^B [0, 0, g] (the third column of R_E^B times g)."""
     q0, q1, q2, q3 = (float(c) for c in quat_frd_from_ned)
     dcm = kernels.quat_dcm_frd_from_ned_py(q0, q1, q2, q3)
     return g * np.array([dcm[2], dcm[5], dcm[8]])
 
 
-def kinetic_energy(x, mass_props):
+def kinetic_energy(x: npt.NDArray[np.float64], mass_props: MassProperties) -> float:
     """Kinetic energy [J]: ½ m |v|² + ½ ωᵀ J ω (translation relative to Earth plus rotation)."""
     v = np.asarray(x[VEL_FRD], dtype=float)
     w = np.asarray(x[OMEGA_FRD], dtype=float)
     return 0.5 * mass_props.mass_kg * float(v @ v) + 0.5 * float(w @ mass_props.inertia_frd_kgm2 @ w)
 
 
-def angular_momentum_ned(x, mass_props):
+def angular_momentum_ned(x: npt.NDArray[np.float64], mass_props: MassProperties) -> npt.NDArray[np.float64]:
     """Angular momentum about the CG [kg m²/s] in NED components: R_B^E J ω (flat Earth = inertial)."""
     h_frd = mass_props.inertia_frd_kgm2 @ np.asarray(x[OMEGA_FRD], dtype=float)
     return frames.dcm_ned_from_frd(x[QUAT]) @ h_frd
 
 
-def euler_state_from_state(x):
+def euler_state_from_state(x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     """13-entry quaternion state -> the seeds' 12-entry Euler state (x, y, z, φ, θ, ψ, u, v, w, p, q, r)."""
     xe = np.empty(12)
     xe[0:3] = x[POS_NED]
@@ -195,7 +205,7 @@ def euler_state_from_state(x):
     return xe
 
 
-def state_from_euler_state(xe):
+def state_from_euler_state(xe: Sequence[float] | npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     """The seeds' 12-entry Euler state -> 13-entry quaternion state."""
     x = np.empty(N_STATES)
     x[POS_NED] = xe[0:3]
@@ -204,7 +214,7 @@ def state_from_euler_state(xe):
     return x
 
 
-def normalize_quaternion(x):
+def normalize_quaternion(x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     """Renormalize the quaternion ``x[3:7]`` of state ``x`` in place (after each integration step)."""
     if type(x) is np.ndarray and x.dtype == np.float64:
         return kernels.normalize_quaternion(x)
@@ -215,16 +225,16 @@ def normalize_quaternion(x):
 class RigidBodyState:
     """Named view of a 13-entry state, for the API (not for the hot path)."""
 
-    pos_ned_m: np.ndarray
-    quat_frd_from_ned: np.ndarray
-    vel_frd_mps: np.ndarray
-    omega_frd_radps: np.ndarray
+    pos_ned_m: npt.NDArray[np.float64]
+    quat_frd_from_ned: npt.NDArray[np.float64]
+    vel_frd_mps: npt.NDArray[np.float64]
+    omega_frd_radps: npt.NDArray[np.float64]
 
-    def to_array(self):
+    def to_array(self) -> npt.NDArray[np.float64]:
         """The flat 13-entry state (layout in the module docstring)."""
         return np.concatenate([self.pos_ned_m, self.quat_frd_from_ned, self.vel_frd_mps, self.omega_frd_radps]).astype(float)
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for name, n in (("pos_ned_m", 3), ("quat_frd_from_ned", 4), ("vel_frd_mps", 3), ("omega_frd_radps", 3)):
             a = np.asarray(getattr(self, name), dtype=float)
             if a.shape != (n,) or not np.all(np.isfinite(a)):
@@ -235,7 +245,7 @@ class RigidBodyState:
             raise ValueError(f"quat_frd_from_ned must be a unit quaternion [w, x, y, z], norm is {norm}")
 
     @classmethod
-    def from_array(cls, x):
+    def from_array(cls, x: npt.ArrayLike) -> RigidBodyState:
         """Named view of the first 13 entries of a flat state."""
         x = np.asarray(x, dtype=float)
         if x.shape[0] < N_STATES:
@@ -243,6 +253,6 @@ class RigidBodyState:
         return cls(x[POS_NED].copy(), x[QUAT].copy(), x[VEL_FRD].copy(), x[OMEGA_FRD].copy())
 
     @property
-    def euler_rad(self):
+    def euler_rad(self) -> tuple[float, float, float]:
         """(φ, θ, ψ) [rad], 3-2-1."""
         return frames.euler_from_quat(self.quat_frd_from_ned)

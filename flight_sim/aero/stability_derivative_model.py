@@ -122,7 +122,7 @@ class StabilityDerivativeModel:
     cn_da: float
     cn_dr: float
     if TYPE_CHECKING:  # set in __post_init__; not a dataclass field (to_array lists the fields)
-        _array: npt.NDArray[np.float64] = field(init=False, repr=False, compare=False)
+        _coef_array: npt.NDArray[np.float64] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -136,12 +136,12 @@ class StabilityDerivativeModel:
         for name in ("k_polar", "cd_min"):
             if getattr(self, name) < 0.0:
                 raise ValueError(f"{name} must be >= 0, got {getattr(self, name)!r}")
-        object.__setattr__(self, "_array", np.array([getattr(self, f.name) for f in fields(self)]))
+        object.__setattr__(self, "_coef_array", np.array([getattr(self, f.name) for f in fields(self)]))
 
     # -- flat array for the compiled right-hand side --------------------------------------------
     def to_array(self) -> npt.NDArray[np.float64]:
         """Coefficients as a float64 array in the ``I_*`` layout of this module (a copy)."""
-        return self._array.copy()
+        return self._coef_array.copy()
 
     # -- AeroModel protocol ----------------------------------------------------------------------
     def forces_moments_frd(self, air: AirData, omega_frd_radps: npt.NDArray[np.float64], controls: npt.NDArray[np.float64]
@@ -157,7 +157,7 @@ class StabilityDerivativeModel:
         out = np.empty(12)
         sd_forces_moments(air.alpha_rad, air.beta_rad, air.airspeed_mps, air.qbar_pa, air.mach,
                           omega_frd_radps[0], omega_frd_radps[1], omega_frd_radps[2],
-                          controls[ELEVATOR], controls[AILERON], controls[RUDDER], self._array, out)
+                          controls[ELEVATOR], controls[AILERON], controls[RUDDER], self._coef_array, out)
         ad = air.alpha_dot_radps
         return out[0:3] + out[6:9] * ad, out[3:6] + out[9:12] * ad
 
@@ -165,7 +165,7 @@ class StabilityDerivativeModel:
         """``(∂F/∂α̇ [N s] (3,), ∂M/∂α̇ [N m s] (3,))`` in FRD; the model is linear in α̇."""
         out = np.empty(12)
         sd_forces_moments(air.alpha_rad, air.beta_rad, air.airspeed_mps, air.qbar_pa, air.mach,
-                          0.0, 0.0, 0.0, 0.0, 0.0, 0.0, self._array, out)
+                          0.0, 0.0, 0.0, 0.0, 0.0, 0.0, self._coef_array, out)
         return out[6:9].copy(), out[9:12].copy()
 
     def coefficients(self, alpha_rad: float, beta_rad: float, mach: float, p_hat: float, q_hat: float,

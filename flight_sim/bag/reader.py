@@ -14,7 +14,7 @@ from __future__ import annotations
 import heapq
 import os
 import re
-from collections.abc import Callable, Collection, Iterator
+from collections.abc import Callable, Collection, Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -116,8 +116,9 @@ class BagReader:
         return self._topics
 
     @staticmethod
-    def _channel_info(channel, schemas):
+    def _channel_info(channel: Channel, schemas: Mapping[int, Schema]) -> tuple[str, tuple[Any, ...], str]:
         s = schemas.get(channel.schema_id)
+        qos: tuple[Any, ...]
         try:
             qos = tuple(schema_mod.parse_qos_yaml(channel.metadata.get("offered_qos_profiles", "")))
         except (ValueError, yaml.YAMLError):
