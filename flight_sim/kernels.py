@@ -46,17 +46,27 @@ that one source and give identical numbers.
 Size: over 400 lines on purpose.  Every shared formula lives in this one file, so "written once"
 stays checkable: ``test_kernels.test_physics_is_written_once`` exempts only this file.
 """
+from __future__ import annotations
+
 import ast
 import functools
 import linecache
 import math
 import re
 import textwrap
+from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 # HAVE_NUMBA: the switch, read by the tests and vehicle modules from here too.
 from flight_sim.jit import HAVE_NUMBA, jit, numba, python_twin  # noqa: F401
+
+#: A float64 array (state, derivative, scratch, 3-vectors); shapes are in each docstring.
+_F64 = npt.NDArray[np.float64]
+#: The constant-force body's kernel parameters (force, moment, mass, inertia, inverse inertia, g).
+ConstantForceParams = tuple[_F64, _F64, float, _F64, _F64, float]
 
 #: Quaternion norm restoring gain [1/s] (see :mod:`flight_sim.rigid_body`).
 QUAT_NORM_GAIN = 1.0
@@ -66,7 +76,7 @@ QUAT_NORM_GAIN = 1.0
 # Attitude: quaternion -> DCM (the one copy), rotations, renormalization.
 
 
-def quat_dcm_frd_from_ned_py(q0, q1, q2, q3):
+def quat_dcm_frd_from_ned_py(q0: float, q1: float, q2: float, q3: float) -> tuple[float, float, float, float, float, float, float, float, float]:
     """R_E^B (NED components -> FRD components) of the attitude quaternion [w, x, y, z].
 
     Parameters
@@ -94,28 +104,29 @@ def quat_dcm_frd_from_ned_py(q0, q1, q2, q3):
     return r11, r12, r13, r21, r22, r23, r31, r32, r33
 
 
-def rotate_frd_from_ned_py(r, v_n, v_e, v_d):
+def rotate_frd_from_ned_py(r: Sequence[float], v_n: float, v_e: float, v_d: float) -> tuple[float, float, float]:
     """FRD components of the NED vector (v_n, v_e, v_d): R_E^B v, with ``r`` the 9-tuple of
     :func:`quat_dcm_frd_from_ned`.  Returns ``(x, y, z)``, same unit as the input."""
     return (r[0] * v_n + r[1] * v_e + r[2] * v_d, r[3] * v_n + r[4] * v_e + r[5] * v_d,
             r[6] * v_n + r[7] * v_e + r[8] * v_d)
 
 
-def rotate_ned_from_frd_py(r, v_x, v_y, v_z):
+def rotate_ned_from_frd_py(r: Sequence[float], v_x: float, v_y: float, v_z: float) -> tuple[float, float, float]:
     """NED components of the FRD vector (v_x, v_y, v_z): R_B^E v = (R_E^B)ᵀ v, ``r`` as in
     :func:`rotate_frd_from_ned`.  Returns ``(n, e, d)``, same unit as the input."""
     return (r[0] * v_x + r[3] * v_y + r[6] * v_z, r[1] * v_x + r[4] * v_y + r[7] * v_z,
             r[2] * v_x + r[5] * v_y + r[8] * v_z)
 
 
-def ned_to_frd_py(x, v_n, v_e, v_d):
+def ned_to_frd_py(x: _F64, v_n: float, v_e: float, v_d: float) -> tuple[float, float, float]:
     """FRD components (x, y, z) of the NED vector (v_n, v_e, v_d), rotated by R_E^B of the attitude
     quaternion ``x[3:7]`` of state ``x``.  Used for the wind in body axes (v_air = v_frd − R_E^B
     w_ned)."""
     return rotate_frd_from_ned(quat_dcm_frd_from_ned(x[3], x[4], x[5], x[6]), v_n, v_e, v_d)
 
 
-def quat_kinematics_py(q0, q1, q2, q3, p, q, r):
+def quat_kinematics_py(q0: float, q1: float, q2: float, q3: float, p: float, q: float, r: float
+                       ) -> tuple[float, float, float, float]:
     """q̇ = ½ q ⊗ [0, ω] + k (1 − |q|²) q of the attitude quaternion [w, x, y, z] (FRD from NED).
 
     ``p, q, r``: body rates [rad/s] (FRD); k = :data:`QUAT_NORM_GAIN` [1/s], the norm restoring
@@ -127,7 +138,7 @@ def quat_kinematics_py(q0, q1, q2, q3, p, q, r):
             0.5 * (q * q0 - r * q1 + p * q3) + k * q2, 0.5 * (r * q0 + q * q1 - p * q2) + k * q3)
 
 
-def normalize_quaternion_py(x):
+def normalize_quaternion_py(x: _F64) -> _F64:
     """Divide ``x[3:7]`` (the attitude quaternion of state ``x``) by its norm, in place; returns
     ``x``."""
     n = math.sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6])
@@ -142,7 +153,7 @@ def normalize_quaternion_py(x):
 # Air data (the one copy of V_a, α, β).
 
 
-def airspeed_alpha_beta_py(u_a, v_a, w_a):
+def airspeed_alpha_beta_py(u_a: float, v_a: float, w_a: float) -> tuple[float, float, float]:
     """Airspeed V_a [m/s], angle of attack α [rad] and sideslip β [rad] of an air-relative
     velocity.
 
@@ -180,8 +191,9 @@ def airspeed_alpha_beta_py(u_a, v_a, w_a):
 # The α̇ solve (the one formulation; derivation in the flight_sim.fixed_wing docstring).
 
 
-def alpha_dot_solve_py(u_a, w_a, wind_x, wind_y, wind_z, p, q, r, udot0, wdot0, fad_x, fad_z,
-                       mass_kg):
+def alpha_dot_solve_py(u_a: float, w_a: float, wind_x: float, wind_y: float, wind_z: float, p: float,
+                       q: float, r: float, udot0: float, wdot0: float, fad_x: float, fad_z: float,
+                       mass_kg: float) -> float:
     """Exact α̇ [rad/s] of a model whose force is affine in α̇ (F = F0 + F_α̇ α̇), steady wind.
 
     Parameters
@@ -213,7 +225,8 @@ def alpha_dot_solve_py(u_a, w_a, wind_x, wind_y, wind_z, p, q, r, udot0, wdot0, 
     return ((u_a * wda0 - w_a * uda0) / vuw2) / (1.0 - (u_a * cz - w_a * cx) / vuw2)
 
 
-def add_alpha_dot_py(alpha_dot, fad, mad, mass_kg, inertia_inv, out):
+def add_alpha_dot_py(alpha_dot: float, fad: _F64, mad: _F64, mass_kg: float, inertia_inv: _F64,
+                     out: _F64) -> _F64:
     """Add the α̇ terms to ẋ in place: ``out[7:10] += F_α̇ α̇ / m``, ``out[10:13] += J⁻¹ M_α̇ α̇``.
 
     ``fad`` [N s], ``mad`` [N m s]: FRD arrays (3,) of ∂F/∂α̇, ∂M/∂α̇; ``inertia_inv`` (3, 3)
@@ -246,7 +259,8 @@ add_alpha_dot = jit(add_alpha_dot_py)
 # Rigid-body derivative (seed 001, general equations of motion; layout in flight_sim.rigid_body).
 
 
-def rigid_body_derivatives_py(x, force_frd, moment_frd, mass_kg, inertia, inertia_inv, g, out):
+def rigid_body_derivatives_py(x: _F64, force_frd: _F64, moment_frd: _F64, mass_kg: float, inertia: _F64,
+                              inertia_inv: _F64, g: float, out: _F64) -> _F64:
     """ẋ of the 13 rigid-body states written into ``out[0:13]``; returns ``out``.
 
     Parameters
@@ -352,7 +366,7 @@ def {name}(rhs, t, x, u, params, dt, work):
     return x
 """
 
-def rk4_stage_py(xs, x, h, k):
+def rk4_stage_py(xs: _F64, x: _F64, h: float, k: _F64) -> _F64:
     """RK4 stage state ``xs = x + h k`` in place (element-wise; same rounding as the numpy
     form)."""
     for i in range(x.shape[0]):
@@ -360,7 +374,7 @@ def rk4_stage_py(xs, x, h, k):
     return xs
 
 
-def rk4_combine_py(x, dt, k1, k2, k3, k4):
+def rk4_combine_py(x: _F64, dt: float, k1: _F64, k2: _F64, k3: _F64, k4: _F64) -> _F64:
     """RK4 update ``x += dt/6 (k1 + 2 (k2 + k3) + k4)`` in place."""
     c = dt / 6.0
     for i in range(x.shape[0]):
@@ -386,7 +400,7 @@ _RHS_DOC = {
 
 
 @functools.lru_cache(maxsize=None)
-def _module_syntax():
+def _module_syntax() -> tuple[str, ast.Module]:
     """(source text, syntax tree) of this file, parsed once."""
     with open(__file__, encoding="utf-8") as fh:
         src = fh.read()
@@ -394,7 +408,7 @@ def _module_syntax():
 
 
 @functools.lru_cache(maxsize=None)
-def _helper_body(fn):
+def _helper_body(fn: Callable[..., Any]) -> tuple[list[str], list[str]]:
     """(parameter names, body lines) of a helper of this module: its statements without docstring
     and ``return``, read from this file's syntax tree (no tokenizer: this runs at every import)."""
     src, tree = _module_syntax()
@@ -407,7 +421,7 @@ def _helper_body(fn):
 
 
 @functools.lru_cache(maxsize=None)
-def expand_rk4_source(flavour, name):
+def expand_rk4_source(flavour: str, name: str) -> str:
     """Source text of :data:`RK4_STEP_SOURCE` as the function ``name``, with each stage macro
     expanded as the body of its helper written out (``flavour="loops"``) or as a call of the
     compiled helper (``flavour="calls"``), and ``RHS`` as a kernel call with ``params`` ("loops")
@@ -437,12 +451,12 @@ def expand_rk4_source(flavour, name):
     return "\n".join(lines) + "\n"
 
 
-def _define(source, filename):
+def _define(source: str, filename: str) -> Callable[..., Any]:
     """Execute one generated function definition in this module's namespace; returns the function.
 
     The source is registered with :mod:`linecache` under ``filename`` so tracebacks show it."""
     linecache.cache[filename] = (len(source), None, source.splitlines(True), filename)
-    namespace = {}
+    namespace: dict[str, Any] = {}
     exec(compile(source, filename, "exec"), globals(), namespace)  # noqa: S102 - our own template
     (fn,) = namespace.values()
     return fn
@@ -457,7 +471,8 @@ rk4_step_interpreted = _define(expand_rk4_source("calls", "rk4_step_interpreted"
                                "<flight_sim.kernels rk4_step_interpreted (generated)>")
 
 
-def rk4_run_py(step, t0, x, u, params, dt, n_steps, work):
+def rk4_run_py(step: Callable[..., Any], t0: float, x: _F64, u: Any, params: Any, dt: float, n_steps: int,
+               work: _F64) -> _F64:
     """``n_steps`` calls ``step(t, x, u, params, dt, work)`` from t0 [s] (t advanced by dt);
     returns x.
 
@@ -477,12 +492,12 @@ rk4_step = numba.njit(fastmath=False, error_model="numpy", inline="always")(rk4_
 rk4_run = jit(rk4_run_py, inline=True)
 
 
-def rk4_work(n_states):
+def rk4_work(n_states: int) -> _F64:
     """Scratch array (5, n_states) for :func:`rk4_step`."""
     return np.zeros((5, int(n_states)))
 
 
-def make_rk4_step(rhs, compiled=None):
+def make_rk4_step(rhs: Callable[..., Any], compiled: bool | None = None) -> Callable[..., Any]:
     """RK4 step ``step(t, x, u, params, dt, work) -> x`` (+ quaternion renormalization) over
     ``rhs``.
 
@@ -530,7 +545,7 @@ def make_rk4_step(rhs, compiled=None):
 # The constant-force rigid body (benchmark and core tests; flight_sim.plant.ConstantForcePlant).
 
 
-def constant_force_rhs_py(t, x, u, params, out):
+def constant_force_rhs_py(t: float, x: _F64, u: _F64, params: ConstantForceParams, out: _F64) -> _F64:
     """Kernel right-hand side of a rigid body under a constant FRD force and moment.
 
     ``params = (force_frd [N] (3,), moment_frd [N m] (3,), mass_kg, inertia (3, 3), inertia_inv
@@ -543,7 +558,8 @@ def constant_force_rhs_py(t, x, u, params, out):
 constant_force_rhs = jit(constant_force_rhs_py)
 
 
-def _rk4_constant_force_step_src(t, x, u, params, dt, work):
+def _rk4_constant_force_step_src(t: float, x: _F64, u: _F64, params: ConstantForceParams, dt: float,
+                                  work: _F64) -> _F64:
     """RK4 step (:func:`rk4_step`) of the constant-force rigid body, then renormalization; x in
     place."""
     rk4_step(constant_force_rhs, t, x, u, params, dt, work)
@@ -551,7 +567,8 @@ def _rk4_constant_force_step_src(t, x, u, params, dt, work):
     return x
 
 
-def _rk4_constant_force_run_src(t0, x, u, params, dt, n_steps, work):
+def _rk4_constant_force_run_src(t0: float, x: _F64, u: _F64, params: ConstantForceParams, dt: float,
+                                 n_steps: int, work: _F64) -> _F64:
     """``n_steps`` RK4 steps of the constant-force rigid body from t0 [s]; x in place; returns
     x."""
     return rk4_run(rk4_constant_force_step, t0, x, u, params, dt, n_steps, work)
