@@ -8,20 +8,29 @@ Jacobians of the full model at a :class:`flight_sim.trim.TrimPoint`, C/D for nam
 :class:`LinearModel` is the project's one named linear model (the analysis tools re-export it from
 ``flight_control.analysis.linear_model``; ``as_linear_model`` there gives a model without outputs C = I).
 """
+from __future__ import annotations
+
 import math
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+import numpy.typing as npt
 
 from flight_sim import frames, rigid_body
 from flight_sim.constants import G0
+from flight_sim.fixed_wing import FixedWingPlant
+from flight_sim.plant import Plant
+from flight_sim.trim import TrimPoint
 
 
-def _steps(v, rel_step, abs_step):
+def _steps(v: npt.NDArray[np.float64], rel_step: float | npt.NDArray[np.float64], abs_step: float | npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     return np.maximum(abs_step, rel_step * np.abs(v))
 
 
-def jacobians(f, x0, u0, rel_step=1e-6, abs_step=1e-6):
+def jacobians(f: Callable[[npt.NDArray[np.float64], npt.NDArray[np.float64]], npt.ArrayLike], x0: npt.ArrayLike, u0: npt.ArrayLike, rel_step: float | npt.NDArray[np.float64] = 1e-6,
+              abs_step: float | npt.NDArray[np.float64] = 1e-6) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """Central-difference Jacobians ``A = ∂f/∂x``, ``B = ∂f/∂u`` at (x0, u0).
 
     Parameters
@@ -42,7 +51,8 @@ def jacobians(f, x0, u0, rel_step=1e-6, abs_step=1e-6):
     return _jac(lambda x, u: np.asarray(f(x, u)), x0, u0, hx, hu, x0.size)
 
 
-def jacobians_checked(f, x0, u0, rel_step=1e-6, abs_step=1e-6, factor=4.0):
+def jacobians_checked(f: Callable[[npt.NDArray[np.float64], npt.NDArray[np.float64]], npt.ArrayLike], x0: npt.ArrayLike, u0: npt.ArrayLike, rel_step: float | npt.NDArray[np.float64] = 1e-6,
+                      abs_step: float | npt.NDArray[np.float64] = 1e-6, factor: float = 4.0) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], float]:
     """:func:`jacobians` at two step sizes (h and h·factor); returns ``(A, B, max_abs_difference)``.
 
     The difference estimates the truncation/round-off error of the result.
@@ -91,7 +101,7 @@ _PREFIXES = ("delta_", "d_")
 _SUFFIXES = ("_radps", "_rad", "_mps", "_m", "_deg")
 
 
-def state_kind(name, all_names=()):
+def state_kind(name: str, all_names: Iterable[str] = ()) -> str | None:
     """Physical kind of a state name (``speed``, ``alpha``, ``q``, ``theta``, ``gamma``, ``altitude``,
     ``sideslip``, ``p``, ``r``, ``phi``, ``psi``, ``position``) or ``None`` when not recognized.
 
@@ -120,7 +130,7 @@ def state_kind(name, all_names=()):
     return kind
 
 
-def _matrix(value, rows, cols, what):
+def _matrix(value: npt.ArrayLike, rows: int, cols: int, what: str) -> npt.NDArray[np.float64]:
     a = np.array(value, dtype=float)
     if a.ndim == 1 and rows == 1:
         a = a.reshape(1, -1)
@@ -136,7 +146,7 @@ def _matrix(value, rows, cols, what):
     return a
 
 
-def _vector(value, size, what):
+def _vector(value: npt.ArrayLike | None, size: int, what: str) -> npt.NDArray[np.float64]:
     v = np.zeros(size) if value is None else np.array(value, dtype=float).reshape(size)
     if v.shape != (size,):
         raise ValueError(f"LinearModel: {what} must have {size} entries, got shape {v.shape}")
@@ -176,27 +186,37 @@ class LinearModel:
     ``a``, ``b``, ``c``, ``d`` are lower-case aliases of ``A`` .. ``D``.
     """
 
-    A: np.ndarray
-    B: np.ndarray
-    C: np.ndarray | None
-    D: np.ndarray | None
-    x_names: tuple
-    x_units: tuple
-    u_names: tuple
-    y_names: tuple | None = None
-    u_units: tuple | None = None
-    y_units: tuple | None = None
+    # The attributes as __post_init__ leaves them (read-only float arrays, tuples of str); the
+    # constructor takes the looser types of ``__init__`` below (None: the defaults described above).
+    A: npt.NDArray[np.float64]
+    B: npt.NDArray[np.float64]
+    C: npt.NDArray[np.float64]
+    D: npt.NDArray[np.float64]
+    x_names: tuple[str, ...]
+    x_units: tuple[str, ...]
+    u_names: tuple[str, ...]
+    y_names: tuple[str, ...] = None  # type: ignore[assignment]  # None: the state names (C = I)
+    u_units: tuple[str, ...] = None  # type: ignore[assignment]  # None: "" each
+    y_units: tuple[str, ...] = None  # type: ignore[assignment]  # None: see the class docstring
     name: str = ""
     provenance: str = ""
     airspeed_mps: float | None = None
     g_mps2: float = G0
-    x0: np.ndarray | None = None
-    u0: np.ndarray | None = None
-    y0: np.ndarray | None = None
+    x0: npt.NDArray[np.float64] = None  # type: ignore[assignment]  # None: zeros
+    u0: npt.NDArray[np.float64] = None  # type: ignore[assignment]  # None: zeros
+    y0: npt.NDArray[np.float64] = None  # type: ignore[assignment]  # None: zeros
     description: str = ""
     step_error: float = 0.0
 
-    def __post_init__(self):
+    if TYPE_CHECKING:  # the constructor the dataclass generates, with the types it accepts
+        def __init__(self, A: npt.ArrayLike, B: npt.ArrayLike, C: npt.ArrayLike | None, D: npt.ArrayLike | None, x_names: Sequence[str],
+                     x_units: Sequence[str], u_names: Sequence[str], y_names: Sequence[str] | None = None,
+                     u_units: Sequence[str] | None = None, y_units: Sequence[str] | None = None,
+                     name: str = "", provenance: str = "", airspeed_mps: float | None = None,
+                     g_mps2: float = G0, x0: npt.ArrayLike | None = None, u0: npt.ArrayLike | None = None,
+                     y0: npt.ArrayLike | None = None, description: str = "", step_error: float = 0.0) -> None: ...
+
+    def __post_init__(self) -> None:
         a = np.asarray(self.A, dtype=float)
         if a.ndim != 2 or a.shape[0] != a.shape[1]:
             raise ValueError(f"LinearModel: A must be square, got shape {a.shape}")
@@ -258,26 +278,26 @@ class LinearModel:
     d = property(lambda self: self.D)
 
     @property
-    def n_states(self):
+    def n_states(self) -> int:
         return self.A.shape[0]
 
     @property
-    def n_inputs(self):
+    def n_inputs(self) -> int:
         return self.B.shape[1]
 
     @property
-    def n_outputs(self):
+    def n_outputs(self) -> int:
         return self.C.shape[0]
 
-    def kinds(self):
+    def kinds(self) -> tuple[str | None, ...]:
         """:func:`state_kind` of every state (tuple, ``None`` for unrecognized names)."""
         return tuple(state_kind(n, self.x_names) for n in self.x_names)
 
-    def index(self, state_name):
+    def index(self, state_name: str) -> int:
         """Index of a state by its exact name (ValueError when absent)."""
         return self.x_names.index(state_name)
 
-    def state_index(self, name):
+    def state_index(self, name: str) -> int:
         """Index of a state by exact name, else by kind (``"alpha"`` finds ``w``); KeyError names the choices."""
         if name in self.x_names:
             return self.x_names.index(name)
@@ -287,14 +307,14 @@ class LinearModel:
                 return i
         raise KeyError(f"{self.name or 'model'}: no state {name!r} (states: {', '.join(self.x_names)})")
 
-    def has_state(self, name):
+    def has_state(self, name: str) -> bool:
         try:
             self.state_index(name)
             return True
         except KeyError:
             return False
 
-    def input_index(self, name):
+    def input_index(self, name: str | int) -> int:
         """Index of an input by name (or an integer index); KeyError names the choices."""
         if isinstance(name, int):
             if not 0 <= name < self.n_inputs:
@@ -304,7 +324,7 @@ class LinearModel:
             return self.u_names.index(name)
         raise KeyError(f"{self.name or 'model'}: no input {name!r} (inputs: {', '.join(self.u_names)})")
 
-    def output_index(self, name):
+    def output_index(self, name: str | int) -> int:
         """Index of an output by name (or an integer index); KeyError names the choices."""
         if isinstance(name, int):
             return name
@@ -312,17 +332,18 @@ class LinearModel:
             return self.y_names.index(name)
         raise KeyError(f"{self.name or 'model'}: no output {name!r} (outputs: {', '.join(self.y_names)})")
 
-    def eigenvalues(self):
+    def eigenvalues(self) -> npt.NDArray[np.inexact[Any]]:
         """Eigenvalues of A [1/s], sorted by real part then imaginary part."""
         ev = np.linalg.eigvals(self.A)
         return ev[np.lexsort((ev.imag, ev.real))]
 
     # ------------------------------------------------------------------ derived models
-    def _same_context(self):
+    def _same_context(self) -> dict[str, Any]:
         return {"name": self.name, "provenance": self.provenance, "airspeed_mps": self.airspeed_mps,
                 "g_mps2": self.g_mps2, "step_error": self.step_error}
 
-    def subsystem(self, states, inputs=None, outputs=None, description=None):
+    def subsystem(self, states: Sequence[str], inputs: Sequence[str] | None = None,
+                  outputs: Sequence[str] | None = None, description: str | None = None) -> LinearModel:
         """Reduced model on the exactly named states/inputs/outputs (rows and columns picked, no
         residualization); ``outputs=None`` keeps no outputs (a (0, k) C)."""
         inputs = self.u_names if inputs is None else tuple(inputs)
@@ -337,7 +358,8 @@ class LinearModel:
                            y0=self.y0[iy], description=description if description is not None else self.description,
                            **self._same_context())
 
-    def submodel(self, states, inputs=None, name=None):
+    def submodel(self, states: Sequence[str], inputs: Sequence[str | int] | None = None,
+                 name: str | None = None) -> LinearModel:
         """The model restricted to the states named or by kind (and inputs); outputs become those states.
 
         This is the seeds' "neglect the coupling" reduction: rows and columns of the other states
@@ -352,20 +374,21 @@ class LinearModel:
                            tuple(self.u_names[j] for j in jdx), u_units=tuple(self.u_units[j] for j in jdx),
                            x0=self.x0[idx], u0=self.u0[jdx], y0=self.x0[idx], description=self.description, **ctx)
 
-    def with_outputs(self, C, D, y_names, y_units=None):
+    def with_outputs(self, C: npt.ArrayLike, D: npt.ArrayLike, y_names: Sequence[str],
+                     y_units: Sequence[str] | None = None) -> LinearModel:
         """The same dynamics with other outputs (operating-point outputs y0 unknown: zeros)."""
         return LinearModel(self.A, self.B, C, D, self.x_names, self.x_units, self.u_names, y_names,
                            u_units=self.u_units, y_units=y_units, x0=self.x0, u0=self.u0,
                            description=self.description, **self._same_context())
 
-    def to_ss(self):
+    def to_ss(self) -> Any:
         """python-control ``StateSpace`` with the names attached."""
         import control
 
         return control.ss(self.A, self.B, self.C, self.D, states=list(self.x_names),
                           inputs=list(self.u_names), outputs=list(self.y_names))
 
-    def to_dict(self):
+    def to_dict(self) -> dict[str, Any]:
         """Plain-Python document (for ``--json``)."""
         return {
             "name": self.name, "provenance": self.provenance,
@@ -377,7 +400,7 @@ class LinearModel:
         }
 
 
-def euler_rhs(plant, xe, u, t=0.0, extra=None):
+def euler_rhs(plant: Plant, xe: npt.NDArray[np.float64], u: npt.ArrayLike, t: float = 0.0, extra: npt.NDArray[np.float64] | None = None) -> npt.NDArray[np.float64]:
     """Derivative of the seeds' 12-entry Euler state (x, y, z, φ, θ, ψ, u, v, w, p, q, r) of a 13-state plant.
 
     Position and velocity/rate rows are the plant's; the attitude rows are (φ̇, θ̇, ψ̇) = T(φ, θ) ω
@@ -394,7 +417,7 @@ def euler_rhs(plant, xe, u, t=0.0, extra=None):
     return out
 
 
-def fixed_wing_outputs(plant, xe, u, names):
+def fixed_wing_outputs(plant: FixedWingPlant, xe: npt.NDArray[np.float64], u: npt.ArrayLike, names: Sequence[str]) -> npt.NDArray[np.float64]:
     """Output vector for ``names`` (keys of :data:`OUTPUT_UNITS`) at Euler state ``xe`` and inputs ``u``.
 
     ``gamma`` = air-relative flight-path angle asin(−v_air,d / V_a); ``gamma_z`` = Γ_z of seed 000: the
@@ -434,7 +457,7 @@ def fixed_wing_outputs(plant, xe, u, names):
     return y
 
 
-def _column_rel_diff(a1, a2):
+def _column_rel_diff(a1: npt.NDArray[np.float64], a2: npt.NDArray[np.float64]) -> float:
     """Largest entry-wise disagreement relative to each row's magnitude (robust to mixed units)."""
     worst = 0.0
     for i in range(a1.shape[0]):
@@ -444,8 +467,9 @@ def _column_rel_diff(a1, a2):
     return worst
 
 
-def linearize(plant, point, outputs=("airspeed", "alpha", "beta", "gamma", "gamma_z", "n_z"), step=DEFAULT_STEP,
-              check=True):
+def linearize(plant: FixedWingPlant, point: TrimPoint,
+              outputs: Sequence[str] = ("airspeed", "alpha", "beta", "gamma", "gamma_z", "n_z"),
+              step: float = DEFAULT_STEP, check: bool = True) -> LinearModel:
     """Numerical linearization of the full nonlinear fixed-wing model at a trim point.
 
     Central differences in the seeds' 12-entry Euler state and the 4 inputs, step per variable
@@ -520,7 +544,7 @@ ETKIN_LAT_STATES = ("v", "p", "r", "phi", "psi", "y_e")
 ETKIN_LAT_INPUTS = ("aileron", "rudder")
 
 
-def etkin_longitudinal(model, stability_axes=True):
+def etkin_longitudinal(model: LinearModel, stability_axes: bool = True) -> LinearModel:
     """Etkin's eq. (4.9,18) form: states (Δu, Δw, Δq, Δθ), inputs (Δδe, Δδt), from a 12-state model.
 
     Rows/columns are picked from the full Jacobian (no approximation: the α̇ coupling is already in it,
@@ -544,7 +568,7 @@ def etkin_longitudinal(model, stability_axes=True):
     return replace(sub, A=t @ sub.a @ ti, B=t @ sub.b, x0=x0, description=desc)
 
 
-def etkin_lateral(model, with_heading_position=True):
+def etkin_lateral(model: LinearModel, with_heading_position: bool = True) -> LinearModel:
     """Etkin's lateral form: states (Δv, Δp, Δr, Δφ[, Δψ, Δy_E]), inputs (Δδa, Δδr) (seed 001 "Augmented
     state-space dynamics matrix": ψ̇ = r sec θ0, ẏ_E = u0 cos θ0 ψ + v).  ``with_heading_position=False``
     gives the 4-state (v, p, r, φ) model."""
@@ -556,7 +580,8 @@ SEED000_STATES = ("V", "gamma", "alpha", "q", "theta", "z")
 SEED000_UNITS = ("m/s", "rad", "rad", "rad/s", "rad", "m")
 
 
-def seed000_jacobians(plant, s0, controls, step=DEFAULT_STEP, xe_ref=None):
+def seed000_jacobians(plant: FixedWingPlant, s0: npt.ArrayLike, controls: npt.ArrayLike, step: float = DEFAULT_STEP,
+                      xe_ref: npt.NDArray[np.float64] | None = None) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], float, npt.NDArray[np.float64]]:
     """Central-difference Jacobians of a fixed-wing plant in the seed-000 state (V, γ, α, q, θ, z).
 
     Parameters
@@ -615,7 +640,7 @@ def seed000_jacobians(plant, s0, controls, step=DEFAULT_STEP, xe_ref=None):
     return a, b, err, ulon0
 
 
-def seed000_longitudinal(plant, point, step=DEFAULT_STEP):
+def seed000_longitudinal(plant: FixedWingPlant, point: TrimPoint, step: float = DEFAULT_STEP) -> LinearModel:
     """Seed-000 longitudinal form: states (V, γ, α, q, θ, z) with z the altitude, inputs (δm, δτ).
 
     The seed writes the longitudinal equations in aerodynamic axes (V̇, γ̇, α̇ = q − γ̇, q̇, θ̇ = q,
@@ -640,7 +665,7 @@ def seed000_longitudinal(plant, point, step=DEFAULT_STEP):
                        description=desc, step_error=err)
 
 
-def seed000_coefficients(model):
+def seed000_coefficients(model: LinearModel) -> dict[str, float]:
     """The seed-000 coefficients (X_V, X_γ, X_α, Z_V, Z_α, Z_δm, m_α, m_q, m_δm) of a
     :func:`seed000_longitudinal` model, as a dict (units: 1/s, m/s², m/s², 1/m, 1/s, 1/s, 1/s², 1/s, 1/s²)."""
     a, b = model.a, model.b
@@ -650,12 +675,12 @@ def seed000_coefficients(model):
             "m_deltam": b[iq, 0]}
 
 
-def seed000_reduced(model):
+def seed000_reduced(model: LinearModel) -> LinearModel:
     """The seed-000 reduced 4-state longitudinal model (V, γ, α, q): drops θ (enters no equation) and z."""
     return model.subsystem(("V", "gamma", "alpha", "q"), description=model.description + "; reduced (V, gamma, alpha, q)")
 
 
-def seed000_short_period(model):
+def seed000_short_period(model: LinearModel) -> LinearModel:
     """The seed's short-period ("incidence oscillations") 2×2 model (α, q) with input δm: rows and
     columns of α and q of the seed-000 form (seed 000: α̇ = −Z_α α + q − Z_δm δm, q̇ = m_α α + m_q q + m_δm δm)."""
     return model.subsystem(("alpha", "q"), ("elevator",), description=model.description + "; short period (alpha, q)")
