@@ -41,16 +41,22 @@ m_δm = −13.736 are the table-based values (−32.26, −33.51) times ℓ_ref 
 entry follows from the table.  This module follows the table; the printed matrices are kept as a
 separate reference model, ``config/models/seed000_printed.yaml``.
 """
+from __future__ import annotations
+
 from dataclasses import dataclass
 import math
+from pathlib import Path
+from typing import Any, Literal
 
 import numpy as np
+import numpy.typing as npt
 
 from flight_sim import rigid_body
 from flight_sim.aero.base import AirData
 from flight_sim.aero.coefficient_model import CoefficientAeroModel
 from flight_sim.atmosphere import us76_scalar
 from flight_sim.constants import G0_SEED
+from flight_sim.fixed_wing import FixedWingPlant, ValidityRange
 from flight_sim.linearize import jacobians, seed000_jacobians
 from flight_sim.vehicle import load_vehicle
 
@@ -63,7 +69,7 @@ INPUT_NAMES = ("elevator", "throttle")
 INPUT_UNITS = ("rad", "-")
 
 
-def atmosphere_at(altitude_m, rho_override_kgpm3=None):
+def atmosphere_at(altitude_m: float, rho_override_kgpm3: float | None = None) -> tuple[float, float, float, str]:
     """(ρ [kg/m³], p [Pa], a [m/s], source) at geometric altitude [m] from US76, ρ optionally overridden.
 
     The override exists because the seed's numerical application used ρ = 1.170 kg/m³ at 500 m
@@ -114,8 +120,9 @@ class Seed000Trim:
     iterations: int
 
 
-def trim_level(aero, mass_kg, mach, altitude_m, *, rho_override_kgpm3=None, g0_mps2=G0_SEED,
-               validity=None, tol=1e-12, max_iter=200):
+def trim_level(aero: CoefficientAeroModel, mass_kg: float, mach: float, altitude_m: float, *,
+               rho_override_kgpm3: float | None = None, g0_mps2: float = G0_SEED,
+               validity: ValidityRange | None = None, tol: float = 1e-12, max_iter: int = 200) -> Seed000Trim:
     """The seed's successive-approximation equilibrium for level flight at (Mach, altitude).
 
     Parameters
@@ -215,7 +222,8 @@ class LongitudinalDerivatives:
     complete: bool
 
 
-def analytic_derivatives(trim, aero, mass_kg, iyy_kgm2, *, propulsion=None, complete=False):
+def analytic_derivatives(trim: Seed000Trim, aero: CoefficientAeroModel, mass_kg: float, iyy_kgm2: float, *,
+                         propulsion: Any = None, complete: bool = False) -> LongitudinalDerivatives:
     """The seed's analytic derivatives at a :class:`Seed000Trim` (formulas in the module docstring).
 
     Parameters
@@ -276,7 +284,7 @@ def analytic_derivatives(trim, aero, mass_kg, iyy_kgm2, *, propulsion=None, comp
     )
 
 
-def state_space(d, *, with_throttle=False):
+def state_space(d: LongitudinalDerivatives, *, with_throttle: bool = False) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """The seed's 6-state model ``ẋ = A x + B u`` from :class:`LongitudinalDerivatives`.
 
     States :data:`STATE_NAMES` (V relative ΔV/V_eq, γ, α, q, θ, z altitude), inputs (δm[, τ]).
@@ -308,8 +316,9 @@ class LongitudinalPointModel:
     ``thrust_n`` (the seed's "compensated thrust"), and the throttle input has no effect.
     """
 
-    def __init__(self, aero, mass_kg, iyy_kgm2, *, propulsion=None, thrust_n=0.0,
-                 rho_override_kgpm3=None, g0_mps2=G0_SEED):
+    def __init__(self, aero: CoefficientAeroModel, mass_kg: float, iyy_kgm2: float, *, propulsion: Any = None,
+                 thrust_n: float = 0.0, rho_override_kgpm3: float | None = None,
+                 g0_mps2: float = G0_SEED) -> None:
         self.aero = aero
         self.mass_kg = float(mass_kg)
         self.iyy_kgm2 = float(iyy_kgm2)
@@ -318,7 +327,7 @@ class LongitudinalPointModel:
         self.rho_override = rho_override_kgpm3
         self.g0 = float(g0_mps2)
 
-    def f(self, x, u):
+    def f(self, x: npt.NDArray[np.float64], u: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
         """ẋ for x = (V [m/s], γ, α [rad], q [rad/s], θ [rad], z [m]), u = (δm [rad], τ [-])."""
         v, gam, alpha, q, _, z = (float(c) for c in x)
         rho, pressure, a, _ = atmosphere_at(z, self.rho_override)
@@ -341,7 +350,7 @@ class LongitudinalPointModel:
         gam_dot = (fx * sa - fz * ca) / (m * v) - g * math.cos(gam) / v
         return np.array([v_dot, gam_dot, q - gam_dot, moment[1] / self.iyy_kgm2, q, v * math.sin(gam)])
 
-    def trim_state(self, trim):
+    def trim_state(self, trim: Seed000Trim) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """State and input vectors (x, u) at a :class:`Seed000Trim` (throttle from the propulsion model)."""
         x = np.array([trim.v_mps, 0.0, trim.alpha_rad, 0.0, trim.alpha_rad, trim.altitude_m])
         tau = 0.0
@@ -350,7 +359,7 @@ class LongitudinalPointModel:
             tau = self.propulsion.throttle_for_thrust(trim.thrust_n, env)
         return x, np.array([trim.deltam_rad, tau])
 
-    def linearize(self, trim):
+    def linearize(self, trim: Seed000Trim) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """Central-difference (A, B) at the trim in the seed's states, V made relative (ΔV/V_eq).
 
         Returns ``(A (6, 6), B (6, 2))``; compare with :func:`state_space` of
@@ -374,17 +383,18 @@ class Seed000Vehicle:
     validity : the plant's validity range (α, β, Mach), checked by :meth:`trim`
     """
 
-    aero: object
-    propulsion: object
+    aero: CoefficientAeroModel
+    propulsion: Any
     mass_kg: float
     iyy_kgm2: float
     g0_mps2: float = G0_SEED
     rho_override_kgpm3: float | None = None
     mach: float | None = None
     altitude_m: float | None = None
-    validity: object = None
+    validity: ValidityRange | None = None
 
-    def trim(self, mach=None, altitude_m=None, *, rho_override_kgpm3="file"):
+    def trim(self, mach: float | None = None, altitude_m: float | None = None, *,
+             rho_override_kgpm3: float | Literal["file"] | None = "file") -> Seed000Trim:
         """:func:`trim_level` at (mach, altitude) (defaults: the file's condition and density option)."""
         mach = self.mach if mach is None else mach
         altitude_m = self.altitude_m if altitude_m is None else altitude_m
@@ -394,19 +404,19 @@ class Seed000Vehicle:
         return trim_level(self.aero, self.mass_kg, mach, altitude_m, rho_override_kgpm3=rho, g0_mps2=self.g0_mps2,
                           validity=self.validity)
 
-    def derivatives(self, trim, complete=False):
+    def derivatives(self, trim: Seed000Trim, complete: bool = False) -> LongitudinalDerivatives:
         """:func:`analytic_derivatives` of this vehicle at ``trim``."""
         return analytic_derivatives(trim, self.aero, self.mass_kg, self.iyy_kgm2,
                                     propulsion=self.propulsion, complete=complete)
 
-    def point_model(self, trim):
+    def point_model(self, trim: Seed000Trim) -> LongitudinalPointModel:
         """:class:`LongitudinalPointModel` of this vehicle with the trim's density option."""
         rho = trim.rho_kgpm3 if trim.density_source == "override" else None
         return LongitudinalPointModel(self.aero, self.mass_kg, self.iyy_kgm2, propulsion=self.propulsion,
                                       thrust_n=trim.thrust_n, rho_override_kgpm3=rho, g0_mps2=self.g0_mps2)
 
     @classmethod
-    def from_plant(cls, plant, mach=None):
+    def from_plant(cls, plant: FixedWingPlant, mach: float | None = None) -> Seed000Vehicle:
         """The seed view of a :class:`flight_sim.fixed_wing.FixedWingPlant` with a coefficient model.
 
         The nominal Mach is the plant's nominal airspeed over US76 a(h) unless ``mach`` is given.
@@ -416,19 +426,23 @@ class Seed000Vehicle:
                              f"(this vehicle has {type(plant.aero).__name__})")
         alt = plant.nominal.altitude_m if plant.nominal is not None else None
         if mach is None and plant.nominal is not None:
-            mach = plant.nominal.airspeed_mps / atmosphere_at(alt)[2]
+            mach = plant.nominal.airspeed_mps / atmosphere_at(plant.nominal.altitude_m)[2]
         return cls(aero=plant.aero, propulsion=plant.propulsion, mass_kg=plant.mass_props.mass_kg,
                    iyy_kgm2=float(plant.mass_props.inertia_frd_kgm2[1, 1]), g0_mps2=plant.g,
                    rho_override_kgpm3=plant.density_override_kgpm3, mach=mach, altitude_m=alt,
                    validity=plant.validity)
 
 
-def load_seed000_vehicle(name_or_path, mach=None):
+def load_seed000_vehicle(name_or_path: str | Path, mach: float | None = None) -> Seed000Vehicle:
     """Load a vehicle file (coefficient aero model) and return its :class:`Seed000Vehicle`."""
-    return Seed000Vehicle.from_plant(load_vehicle(name_or_path), mach=mach)
+    plant = load_vehicle(name_or_path)
+    if not isinstance(plant, FixedWingPlant):
+        raise ValueError(f"{name_or_path}: the seed-000 algorithms need a fixed-wing vehicle "
+                         f"(this file makes a {type(plant).__name__})")
+    return Seed000Vehicle.from_plant(plant, mach=mach)
 
 
-def trim_state_13(trim, throttle):
+def trim_state_13(trim: Seed000Trim, throttle: float) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """13-state rigid-body vector and the input (elevator, aileron, rudder, throttle) at a seed trim
     (wings level, heading north, z_ned = −altitude)."""
     e = np.zeros(12)
@@ -439,7 +453,7 @@ def trim_state_13(trim, throttle):
     return rigid_body.state_from_euler_state(e), np.array([trim.deltam_rad, 0.0, 0.0, throttle])
 
 
-def plant_seed_form(plant, trim, throttle):
+def plant_seed_form(plant: FixedWingPlant, trim: Seed000Trim, throttle: float) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """Numerical (A, B) of a full 6-DOF plant in the seed's (V rel., γ, α, q, θ, z) form at a trim.
 
     The seed state maps onto the rigid body as u = V cos α, w = V sin α, θ_body = γ + α (wings level,
