@@ -47,13 +47,17 @@ The canonical files are written into ``<bag>/.canonical/`` and renamed over the 
 one (``os.replace``), ``metadata.yaml`` last.  A killed recorder leaves the journal (readable, not
 canonical); after a write error the journal is left as it was at its last flush.
 """
+from __future__ import annotations
+
 import errno
 import heapq
 import itertools
 import os
 import shutil
+from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import astuple, dataclass, field, replace
 from pathlib import Path
+from typing import IO, Any, Literal, cast
 
 import yaml
 from mcap.reader import make_reader
@@ -70,7 +74,7 @@ _YAML_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)   # libyaml when Py
 class BagWriteError(OSError):
     """Writing a bag failed; ``path`` names the file, ``reason`` the OS error text."""
 
-    def __init__(self, path, reason, errno_=None):
+    def __init__(self, path: str | os.PathLike[str], reason: str, errno_: int | None = None) -> None:
         self.path = str(path)
         self.reason = reason
         super().__init__(errno_ or errno.EIO, f"{self.path}: {reason}")
@@ -103,7 +107,7 @@ class WriterOptions:
     commit_bytes: int = 8 << 20
     deterministic: bool = False
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if self.compression not in _COMPRESSION:
             raise ValueError(f"compression={self.compression!r} (allowed: {', '.join(_COMPRESSION)})")
         if self.chunk_size_bytes < 1024:
@@ -141,12 +145,12 @@ class _CommitStream:
     MCAP writer's chunk and summary offsets are right.
     """
 
-    def __init__(self, path):
+    def __init__(self, path: str | os.PathLike[str]) -> None:
         self.path = path
         self.fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_TRUNC, 0o644)
         self.committed = 0
         self.pending = bytearray()
-        self.capture = None
+        self.capture: bytearray | None = None
         self.tail = b""
 
     def write(self, data):
@@ -200,15 +204,16 @@ class _CommitStream:
 class _McapFile:
     """One ``.mcap`` file of the bag."""
 
-    def __init__(self, path, options):
+    def __init__(self, path: str | os.PathLike[str], options: WriterOptions) -> None:
         self.path = path
         self.stream = _CommitStream(path)
-        self.writer = Writer(self.stream, chunk_size=options.chunk_size_bytes,
+        # _CommitStream has the part of a binary file the MCAP writer uses (write, tell, flush)
+        self.writer = Writer(cast(IO[bytes], self.stream), chunk_size=options.chunk_size_bytes,
                              compression=_COMPRESSION[options.compression])
         self.writer.start(profile="ros2", library="flight_stack/flight_sim.bag")
-        self.schema_ids = {}
-        self.channel_ids = {}
-        self.sequence = {}
+        self.schema_ids: dict[str, int] = {}
+        self.channel_ids: dict[str, int] = {}
+        self.sequence: dict[str, int] = {}
         self.stats = _FileStats(path=Path(path).name)
         self.closed = False
 
@@ -292,7 +297,7 @@ class BagWriter:
     >>> w.close()                                                       # doctest: +SKIP
     """
 
-    def __init__(self, path, options=None):
+    def __init__(self, path: str | os.PathLike[str], options: WriterOptions | None = None) -> None:
         self.options = options or WriterOptions()
         self.path = Path(path)
         self.name = self.path.name
@@ -306,17 +311,17 @@ class BagWriter:
         except OSError as exc:
             raise BagWriteError(self.path, f"cannot create bag directory ({exc.strerror or exc})",
                                 exc.errno) from None
-        self.topics = {}
-        self.files = []
-        self._failed = None
+        self.topics: dict[str, _TopicStats] = {}
+        self.files: list[_McapFile] = []
+        self._failed: BagWriteError | None = None
         self._closed = False
         self._upfront = False       # register every declared channel when a file opens (canonical pass)
-        self._longest_qos = {}      # topic -> longest offered QoS list seen (update_topic_qos)
+        self._longest_qos: dict[str, tuple[Any, ...]] = {}  # topic -> longest offered QoS list seen (update_topic_qos)
         self._open_next_file()
         self._write_metadata()
 
     # -- public API -----------------------------------------------------------------------------
-    def add_topic(self, topic, type_name, qos_profiles=()):
+    def add_topic(self, topic: str, type_name: str, qos_profiles: Iterable[schema_mod.QosProfile] = ()) -> None:
         """Declare a topic (once) with its type ``pkg/msg/Type`` and offered QoS list.
 
         Raises :class:`flight_sim.bag.schema.SchemaError` when the type's definition is not installed.
@@ -329,7 +334,7 @@ class BagWriter:
         schema_mod.message_definition(type_name)   # fail now, not at the first message
         self.topics[topic] = _TopicStats(type_name, self._qos_list(qos_profiles), schema_mod.type_hash(type_name))
 
-    def update_topic_qos(self, topic, qos_profiles):
+    def update_topic_qos(self, topic: str, qos_profiles: Sequence[schema_mod.QosProfile]) -> bool:
         """Keep the longest offered QoS list seen for a declared topic (one entry per publisher): the list
         the recorder saw at subscription time depends on discovery timing.  Returns True when replaced.
         It goes into the canonical bag (deterministic mode); the journal keeps the list of ``add_topic``
@@ -345,7 +350,8 @@ class BagWriter:
         q = tuple(qos_profiles)
         return tuple(sorted(q, key=astuple)) if self.options.deterministic else q
 
-    def write(self, topic, data, log_time_ns, publish_time_ns=None):
+    def write(self, topic: str, data: bytes | bytearray | memoryview, log_time_ns: int,
+              publish_time_ns: int | None = None) -> None:
         """Append one CDR-serialized message ``data`` received at ``log_time_ns`` [ns]."""
         self._check_usable()
         info = self.topics.get(topic)
@@ -365,13 +371,13 @@ class BagWriter:
         if len(current.stream.pending) >= o.commit_bytes:
             self.flush()
 
-    def flush(self):
+    def flush(self) -> None:
         """Make everything written so far durable against a killed process (see module doc)."""
         self._check_usable()
         self._guard(self.files[-1].interim_commit)
         self._guard(self._write_metadata)
 
-    def close(self):
+    def close(self) -> None:
         """Write the final summary and ``metadata.yaml``; idempotent.  After a write error only
         ``metadata.yaml`` is refreshed (the MCAP file is left at its last valid flush)."""
         if self._closed:
@@ -392,18 +398,18 @@ class BagWriter:
             current.abandon()
 
     @property
-    def message_count(self):
+    def message_count(self) -> int:
         return sum(t.count for t in self.topics.values())
 
     @property
-    def failed(self):
+    def failed(self) -> BagWriteError | None:
         """The :class:`BagWriteError` that stopped this writer, or None."""
         return self._failed
 
-    def __enter__(self):
+    def __enter__(self) -> BagWriter:
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, *exc: object) -> Literal[False]:
         self.close()
         return False
 
@@ -514,7 +520,7 @@ class BagWriter:
 
 
 
-def canonical_messages(paths):
+def canonical_messages(paths: Iterable[str | os.PathLike[str]]) -> Iterator[tuple[int, str, bytes]]:
     """Messages of the MCAP files ``paths`` as ``(log_time_ns, topic, data)`` in canonical order.
 
     Sorted by log time [ns] (the files' chunk indexes give it exactly, ``iter_messages(log_time_order=True)``),
