@@ -127,8 +127,8 @@ class ConfigReader:
     def number(self, name: str, default: Any = _MISSING, *, min: float | None = None,
                max: float | None = None, min_exclusive: bool = False,
                max_exclusive: bool = False) -> Any:
-        """A finite float within [min, max] (``min_exclusive`` for > min, ``max_exclusive`` for < max);
-        ``default`` (any type) when absent."""
+        """A finite float within [min, max] (``min_exclusive`` for > min, ``max_exclusive`` for
+        < max); ``default`` (any type) when absent."""
         value = self.raw(name, default)
         if value is None and default is None:
             return None

@@ -559,7 +559,8 @@ class FixedWingPlant:
         alpha_dot = 0.0
         if self._alpha_dot:
             out = rigid_body.derivatives(x, force, moment, self.mass_props, self.g, np.empty(13))
-            df, dm = cast(AlphaDotAeroModel, self.aero).alpha_dot_sensitivity(air)  # _alpha_dot: it has one
+            # self._alpha_dot: the model has alpha_dot_sensitivity (probed in __init__)
+            df, dm = cast(AlphaDotAeroModel, self.aero).alpha_dot_sensitivity(air)
             alpha_dot = self._apply_alpha_dot(x, air, df, dm, out)
             force = force + df * alpha_dot
             moment = moment + dm * alpha_dot

@@ -187,7 +187,7 @@ class LinearModel:
     """
 
     # The attributes as __post_init__ leaves them (read-only float arrays, tuples of str); the
-    # constructor takes the looser types of ``__init__`` below (None: the defaults described above).
+    # constructor takes the looser types of ``__init__`` below (None: the defaults above).
     A: npt.NDArray[np.float64]
     B: npt.NDArray[np.float64]
     C: npt.NDArray[np.float64]

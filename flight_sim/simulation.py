@@ -46,7 +46,7 @@ the :class:`flight_sim.plant.Plant` protocol.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable
 
 import numpy as np
 import numpy.typing as npt

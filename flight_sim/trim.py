@@ -42,7 +42,8 @@ from flight_sim.simulator_declarations import INITIAL, TRIM_ALTITUDE_M
 RESIDUAL_TOL = 1e-8
 
 #: The plant trim works on: a :class:`flight_sim.fixed_wing.FixedWingPlant` (not imported here:
-#: ``fixed_wing`` imports this module, and the layer test forbids the cycle even for type checking).
+#: ``fixed_wing`` imports this module, and the layer test forbids the cycle even for type
+#: checking).
 FixedWingLike = Any
 
 

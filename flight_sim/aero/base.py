@@ -68,7 +68,8 @@ class AeroModel(Protocol):
 
 
 class AlphaDotAeroModel(AeroModel, Protocol):
-    """An aero model with α̇ terms (C_Lα̇, C_mα̇): also their force and moment per unit α̇."""
+    """An aero model with α̇ terms (C_Lα̇, C_mα̇): also their force and moment per unit α̇
+    (``FixedWingPlant`` probes for it once, on construction)."""
 
     def alpha_dot_sensitivity(self, air: AirData
                               ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:

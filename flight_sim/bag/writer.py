@@ -316,7 +316,8 @@ class BagWriter:
         self._failed: BagWriteError | None = None
         self._closed = False
         self._upfront = False       # register every declared channel when a file opens (canonical pass)
-        self._longest_qos: dict[str, tuple[Any, ...]] = {}  # topic -> longest offered QoS list seen (update_topic_qos)
+        # topic -> longest offered QoS list seen (update_topic_qos)
+        self._longest_qos: dict[str, tuple[Any, ...]] = {}
         self._open_next_file()
         self._write_metadata()
 
