@@ -123,7 +123,7 @@ class WriterOptions:
 @dataclass
 class _TopicStats:
     type_name: str
-    qos: tuple
+    qos: tuple[Any, ...]
     type_hash: str
     count: int = 0
 
@@ -134,7 +134,7 @@ class _FileStats:
     start_ns: int = 0
     end_ns: int = 0
     count: int = 0
-    topic_counts: dict = field(default_factory=dict)
+    topic_counts: dict[str, int] = field(default_factory=dict)
 
 
 class _CommitStream:
