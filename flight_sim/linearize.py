@@ -9,20 +9,27 @@ Jacobians of the full model at a :class:`flight_sim.trim.TrimPoint`, C/D for nam
 re-export it from ``flight_control.analysis.linear_model``; ``as_linear_model`` there gives a model without
 outputs C = I).
 """
+from __future__ import annotations
+
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import replace
 
 import numpy as np
+import numpy.typing as npt
 
 from flight_sim import frames, rigid_body
+from flight_sim.fixed_wing import FixedWingPlant
 from flight_sim.linear_model import LinearModel
+from flight_sim.trim import TrimPoint
 
 
-def _steps(v, rel_step, abs_step):
+def _steps(v: npt.NDArray[np.float64], rel_step: float | npt.NDArray[np.float64], abs_step: float | npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     return np.maximum(abs_step, rel_step * np.abs(v))
 
 
-def jacobians(f, x0, u0, rel_step=1e-6, abs_step=1e-6):
+def jacobians(f: Callable[[npt.NDArray[np.float64], npt.NDArray[np.float64]], npt.ArrayLike], x0: npt.ArrayLike, u0: npt.ArrayLike, rel_step: float | npt.NDArray[np.float64] = 1e-6,
+              abs_step: float | npt.NDArray[np.float64] = 1e-6) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """Central-difference Jacobians ``A = ∂f/∂x``, ``B = ∂f/∂u`` at (x0, u0).
 
     Parameters
@@ -43,7 +50,8 @@ def jacobians(f, x0, u0, rel_step=1e-6, abs_step=1e-6):
     return _jac(lambda x, u: np.asarray(f(x, u)), x0, u0, hx, hu, x0.size)
 
 
-def jacobians_checked(f, x0, u0, rel_step=1e-6, abs_step=1e-6, factor=4.0):
+def jacobians_checked(f: Callable[[npt.NDArray[np.float64], npt.NDArray[np.float64]], npt.ArrayLike], x0: npt.ArrayLike, u0: npt.ArrayLike, rel_step: float | npt.NDArray[np.float64] = 1e-6,
+                      abs_step: float | npt.NDArray[np.float64] = 1e-6, factor: float = 4.0) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], float]:
     """:func:`jacobians` at two step sizes (h and h·factor); returns ``(A, B, max_abs_difference)``.
 
     The difference estimates the truncation/round-off error of the result.
@@ -92,7 +100,7 @@ def euler_rhs(plant, xe, u, t=0.0, extra=None):
     return out
 
 
-def fixed_wing_outputs(plant, xe, u, names):
+def fixed_wing_outputs(plant: FixedWingPlant, xe: npt.NDArray[np.float64], u: npt.ArrayLike, names: Sequence[str]) -> npt.NDArray[np.float64]:
     """Output vector for ``names`` (keys of :data:`OUTPUT_UNITS`) at Euler state ``xe`` and inputs ``u``.
 
     ``gamma`` = air-relative flight-path angle asin(−v_air,d / V_a); ``gamma_z`` = Γ_z of seed 000: the
@@ -132,7 +140,7 @@ def fixed_wing_outputs(plant, xe, u, names):
     return y
 
 
-def _column_rel_diff(a1, a2):
+def _column_rel_diff(a1: npt.NDArray[np.float64], a2: npt.NDArray[np.float64]) -> float:
     """Largest entry-wise disagreement relative to each row's magnitude (robust to mixed units)."""
     worst = 0.0
     for i in range(a1.shape[0]):
@@ -142,8 +150,9 @@ def _column_rel_diff(a1, a2):
     return worst
 
 
-def linearize(plant, point, outputs=("airspeed", "alpha", "beta", "gamma", "gamma_z", "n_z"), step=DEFAULT_STEP,
-              check=True):
+def linearize(plant: FixedWingPlant, point: TrimPoint,
+              outputs: Sequence[str] = ("airspeed", "alpha", "beta", "gamma", "gamma_z", "n_z"),
+              step: float = DEFAULT_STEP, check: bool = True) -> LinearModel:
     """Numerical linearization of the full nonlinear fixed-wing model at a trim point.
 
     Central differences in the seeds' 12-entry Euler state and the 4 inputs, step per variable
@@ -218,7 +227,7 @@ ETKIN_LAT_STATES = ("v", "p", "r", "phi", "psi", "y_e")
 ETKIN_LAT_INPUTS = ("aileron", "rudder")
 
 
-def etkin_longitudinal(model, stability_axes=True):
+def etkin_longitudinal(model: LinearModel, stability_axes: bool = True) -> LinearModel:
     """Etkin's eq. (4.9,18) form: states (Δu, Δw, Δq, Δθ), inputs (Δδe, Δδt), from a 12-state model.
 
     Rows/columns are picked from the full Jacobian (no approximation: the α̇ coupling is already in it,
@@ -242,7 +251,7 @@ def etkin_longitudinal(model, stability_axes=True):
     return replace(sub, A=t @ sub.a @ ti, B=t @ sub.b, x0=x0, description=desc)
 
 
-def etkin_lateral(model, with_heading_position=True):
+def etkin_lateral(model: LinearModel, with_heading_position: bool = True) -> LinearModel:
     """Etkin's lateral form: states (Δv, Δp, Δr, Δφ[, Δψ, Δy_E]), inputs (Δδa, Δδr) (seed 001 "Augmented
     state-space dynamics matrix": ψ̇ = r sec θ0, ẏ_E = u0 cos θ0 ψ + v).  ``with_heading_position=False``
     gives the 4-state (v, p, r, φ) model."""
@@ -254,7 +263,8 @@ SEED000_STATES = ("V", "gamma", "alpha", "q", "theta", "z")
 SEED000_UNITS = ("m/s", "rad", "rad", "rad/s", "rad", "m")
 
 
-def seed000_jacobians(plant, s0, controls, step=DEFAULT_STEP, xe_ref=None):
+def seed000_jacobians(plant: FixedWingPlant, s0: npt.ArrayLike, controls: npt.ArrayLike, step: float = DEFAULT_STEP,
+                      xe_ref: npt.NDArray[np.float64] | None = None) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], float, npt.NDArray[np.float64]]:
     """Central-difference Jacobians of a fixed-wing plant in the seed-000 state (V, γ, α, q, θ, z).
 
     Parameters
@@ -313,7 +323,7 @@ def seed000_jacobians(plant, s0, controls, step=DEFAULT_STEP, xe_ref=None):
     return a, b, err, ulon0
 
 
-def seed000_longitudinal(plant, point, step=DEFAULT_STEP):
+def seed000_longitudinal(plant: FixedWingPlant, point: TrimPoint, step: float = DEFAULT_STEP) -> LinearModel:
     """Seed-000 longitudinal form: states (V, γ, α, q, θ, z) with z the altitude, inputs (δm, δτ).
 
     The seed writes the longitudinal equations in aerodynamic axes (V̇, γ̇, α̇ = q − γ̇, q̇, θ̇ = q,
@@ -338,7 +348,7 @@ def seed000_longitudinal(plant, point, step=DEFAULT_STEP):
                        description=desc, step_error=err)
 
 
-def seed000_coefficients(model):
+def seed000_coefficients(model: LinearModel) -> dict[str, float]:
     """The seed-000 coefficients (X_V, X_γ, X_α, Z_V, Z_α, Z_δm, m_α, m_q, m_δm) of a
     :func:`seed000_longitudinal` model, as a dict (units: 1/s, m/s², m/s², 1/m, 1/s, 1/s, 1/s², 1/s, 1/s²)."""
     a, b = model.a, model.b
@@ -348,12 +358,12 @@ def seed000_coefficients(model):
             "m_deltam": b[iq, 0]}
 
 
-def seed000_reduced(model):
+def seed000_reduced(model: LinearModel) -> LinearModel:
     """The seed-000 reduced 4-state longitudinal model (V, γ, α, q): drops θ (enters no equation) and z."""
     return model.subsystem(("V", "gamma", "alpha", "q"), description=model.description + "; reduced (V, gamma, alpha, q)")
 
 
-def seed000_short_period(model):
+def seed000_short_period(model: LinearModel) -> LinearModel:
     """The seed's short-period ("incidence oscillations") 2×2 model (α, q) with input δm: rows and
     columns of α and q of the seed-000 form (seed 000: α̇ = −Z_α α + q − Z_δm δm, q̇ = m_α α + m_q q + m_δm δm)."""
     return model.subsystem(("alpha", "q"), ("elevator",), description=model.description + "; short period (alpha, q)")

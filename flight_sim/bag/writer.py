@@ -47,19 +47,29 @@ The canonical files are written into ``<bag>/.canonical/`` and renamed over the 
 one (``os.replace``), ``metadata.yaml`` last.  A killed recorder leaves the journal (readable, not
 canonical); after a write error the journal is left as it was at its last flush.
 """
+from __future__ import annotations
+
 import errno
 import heapq
 import itertools
 import os
 import shutil
+from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import astuple, dataclass, replace
 from pathlib import Path
+from typing import Any, Literal
 
 import yaml
 from mcap.reader import make_reader
 
 from flight_sim.bag import schema as schema_mod
-from flight_sim.bag.mcap_file import COMPRESSION, ROS_DISTRO, BagWriteError, McapFile, TopicStats
+from flight_sim.bag.mcap_file import (
+    COMPRESSION,
+    ROS_DISTRO,
+    BagWriteError,
+    McapFile,
+    TopicStats,
+)
 
 METADATA_VERSION = 9
 _YAML_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)   # libyaml when PyYAML was built with it
@@ -122,7 +132,7 @@ class BagWriter:
     >>> w.close()                                                       # doctest: +SKIP
     """
 
-    def __init__(self, path, options=None):
+    def __init__(self, path: str | os.PathLike[str], options: WriterOptions | None = None) -> None:
         self.options = options or WriterOptions()
         self.path = Path(path)
         self.name = self.path.name
@@ -136,17 +146,18 @@ class BagWriter:
         except OSError as exc:
             raise BagWriteError(self.path, f"cannot create bag directory ({exc.strerror or exc})",
                                 exc.errno) from None
-        self.topics = {}
-        self.files = []
-        self._failed = None
+        self.topics: dict[str, TopicStats] = {}
+        self.files: list[McapFile] = []
+        self._failed: BagWriteError | None = None
         self._closed = False
         self._upfront = False       # register every declared channel when a file opens (canonical pass)
-        self._longest_qos = {}      # topic -> longest offered QoS list seen (update_topic_qos)
+        # topic -> longest offered QoS list seen (update_topic_qos)
+        self._longest_qos: dict[str, tuple[Any, ...]] = {}
         self._open_next_file()
         self._write_metadata()
 
     # -- public API -----------------------------------------------------------------------------
-    def add_topic(self, topic, type_name, qos_profiles=()):
+    def add_topic(self, topic: str, type_name: str, qos_profiles: Iterable[schema_mod.QosProfile] = ()) -> None:
         """Declare a topic (once) with its type ``pkg/msg/Type`` and offered QoS list.
 
         Raises :class:`flight_sim.bag.schema.SchemaError` when the type's definition is not installed.
@@ -159,7 +170,7 @@ class BagWriter:
         schema_mod.message_definition(type_name)   # fail now, not at the first message
         self.topics[topic] = TopicStats(type_name, self._qos_list(qos_profiles), schema_mod.type_hash(type_name))
 
-    def update_topic_qos(self, topic, qos_profiles):
+    def update_topic_qos(self, topic: str, qos_profiles: Sequence[schema_mod.QosProfile]) -> bool:
         """Keep the longest offered QoS list seen for a declared topic (one entry per publisher): the list
         the recorder saw at subscription time depends on discovery timing.  Returns True when replaced.
         It goes into the canonical bag (deterministic mode); the journal keeps the list of ``add_topic``
@@ -175,7 +186,8 @@ class BagWriter:
         q = tuple(qos_profiles)
         return tuple(sorted(q, key=astuple)) if self.options.deterministic else q
 
-    def write(self, topic, data, log_time_ns, publish_time_ns=None):
+    def write(self, topic: str, data: bytes | bytearray | memoryview, log_time_ns: int,
+              publish_time_ns: int | None = None) -> None:
         """Append one CDR-serialized message ``data`` received at ``log_time_ns`` [ns]."""
         self._check_usable()
         info = self.topics.get(topic)
@@ -195,13 +207,13 @@ class BagWriter:
         if len(current.stream.pending) >= o.commit_bytes:
             self.flush()
 
-    def flush(self):
+    def flush(self) -> None:
         """Make everything written so far durable against a killed process (see module doc)."""
         self._check_usable()
         self._guard(self.files[-1].interim_commit)
         self._guard(self._write_metadata)
 
-    def close(self):
+    def close(self) -> None:
         """Write the final summary and ``metadata.yaml``; idempotent.  After a write error only
         ``metadata.yaml`` is refreshed (the MCAP file is left at its last valid flush)."""
         if self._closed:
@@ -222,18 +234,18 @@ class BagWriter:
             current.abandon()
 
     @property
-    def message_count(self):
+    def message_count(self) -> int:
         return sum(t.count for t in self.topics.values())
 
     @property
-    def failed(self):
+    def failed(self) -> BagWriteError | None:
         """The :class:`BagWriteError` that stopped this writer, or None."""
         return self._failed
 
-    def __enter__(self):
+    def __enter__(self) -> BagWriter:
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, *exc: object) -> Literal[False]:
         self.close()
         return False
 
@@ -344,7 +356,7 @@ class BagWriter:
 
 
 
-def canonical_messages(paths):
+def canonical_messages(paths: Iterable[str | os.PathLike[str]]) -> Iterator[tuple[int, str, bytes]]:
     """Messages of the MCAP files ``paths`` as ``(log_time_ns, topic, data)`` in canonical order.
 
     Sorted by log time [ns] (the files' chunk indexes give it exactly, ``iter_messages(log_time_order=True)``),
