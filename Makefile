@@ -5,15 +5,18 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.flight_stack-installed
 BENCH_STAMP := $(VENV)/.flight_stack-bench-installed
+DEV_STAMP := $(VENV)/.flight_stack-dev-installed
+# pytest-xdist workers of `make test` (two: the machine's cores); TEST_WORKERS=0 runs in one process.
+TEST_WORKERS ?= 2
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 
-.PHONY: all venv demo test bench soak clean
+.PHONY: all venv demo test test-unit lint bench soak clean
 
 all: venv
 
 venv: $(STAMP)
 
-$(STAMP): requirements.txt constraints.txt setup.py setup.cfg package.xml tools/venv_ament.py
+$(STAMP): requirements.txt constraints.txt setup.py setup.cfg pyproject.toml package.xml tools/venv_ament.py
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip==26.0.1 setuptools==80.9.0 wheel==0.45.1
 	$(PY) -m pip install --quiet -r requirements.txt -c constraints.txt
@@ -25,11 +28,30 @@ $(BENCH_STAMP): $(STAMP) requirements-bench.txt
 	$(PY) -m pip install --quiet -r requirements-bench.txt -c constraints.txt
 	@touch $@
 
+$(DEV_STAMP): $(STAMP) requirements-dev.txt
+	$(PY) -m pip install --quiet -r requirements-dev.txt -c constraints.txt
+	@touch $@
+
 demo: $(STAMP)
 	$(VENV)/bin/flight-demo
 
+# The whole suite: unit, ros and slow (test/conftest.py says which is which).  Tests marked
+# `exclusive` run alone even with several workers.
 test: $(STAMP)
-	$(PY) -m pytest -q test
+	$(PY) -m pytest -q -n $(TEST_WORKERS) --dist worksteal test
+
+# In-process tests only (no node, no DDS): well under a minute.
+test-unit: $(STAMP)
+	$(PY) -m pytest -q test/unit
+
+# ruff (lint and format check) over the tree, mypy over the two cores; configuration in pyproject.toml.
+# All three run, so one report shows every finding; the target fails if any of them does.
+lint: $(DEV_STAMP)
+	@status=0; \
+	$(VENV)/bin/ruff check . || status=1; \
+	$(VENV)/bin/ruff format --check . || status=1; \
+	$(VENV)/bin/mypy || status=1; \
+	exit $$status
 
 bench: $(BENCH_STAMP)
 	@set -e; for b in bench/bench_*.py; do echo "== $$b"; $(PY) $$b; done

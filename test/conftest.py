@@ -1,9 +1,22 @@
-"""Shared test fixtures.
+"""Shared test fixtures, and the kinds of test.
+
+Kinds, one folder each (the marker of the same name is applied here from the folder, so that
+``pytest -m unit`` or ``make test-unit`` select a kind):
+
+* ``test/unit/``: in one process, without ROS middleware: no node, no DDS traffic (rclpy's serializer and
+  message classes may be used in-process; a console script may be run once to check its exit status);
+* ``test/ros/``: multi-process tests that start nodes or ``fly`` as subprocesses and talk over DDS;
+* ``test/slow/``: long runs (fuzz campaigns, network-namespace links); still part of ``make test``.
 
 Multi-process tests start nodes as subprocesses from the venv.  Each test gets its own
-``ROS_DOMAIN_ID`` from a block of domain ids that this test run holds with a file lock (so two test
-runs on one machine never see each other) and ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``.
+``ROS_DOMAIN_ID`` from a block of domain ids that this test process holds with a file lock (so two test
+runs on one machine, or two pytest-xdist workers of one run, never see each other) and
+``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``.
+
+Under pytest-xdist (``make test`` runs two workers), tests marked ``exclusive`` run with no other test of
+the run beside them (see :func:`_run_exclusive_or_shared`): they measure wall-clock timing.
 """
+import contextlib
 import fcntl
 import itertools
 import os
@@ -43,11 +56,17 @@ def _claim_domain_block():
     return os.getpid() % (100 // DOMAIN_BLOCK)
 
 
-_BLOCK = _claim_domain_block()
+_BLOCK = None
 
 
 def next_domain_id():
-    """A ROS domain id in this run's block (1..100), a new one per request, cycling within the block."""
+    """A ROS domain id in this process's block (1..100), a new one per request, cycling within the block.
+
+    The block is claimed at the first request, so that pytest-xdist's controller process, which runs no
+    test, holds none."""
+    global _BLOCK
+    if _BLOCK is None:
+        _BLOCK = _claim_domain_block()
     return 1 + _BLOCK * DOMAIN_BLOCK + next(_domains) % DOMAIN_BLOCK
 
 
@@ -76,3 +95,65 @@ def ros_env():
     env["PYTHONFAULTHANDLER"] = "1"
     env.pop("ROS_LOCALHOST_ONLY", None)
     return env
+
+
+# ----------------------------------------------------------------------------------- kinds and order
+TEST_DIR = Path(__file__).resolve().parent
+KINDS = ("unit", "ros", "slow")
+#: Run order of the kinds: unit first (fast failures; the in-process unit tests also fill numba's
+#: on-disk cache that the node processes of the later kinds then load instead of compiling).
+_KIND_RANK = {kind: rank for rank, kind in enumerate(KINDS)}
+
+
+def _kind_of(path):
+    rel = Path(path).resolve().relative_to(TEST_DIR)
+    return rel.parts[0] if len(rel.parts) > 1 and rel.parts[0] in KINDS else None
+
+
+def pytest_collection_modifyitems(config, items):
+    """Mark every test with its folder's kind; order the items unit, ros, slow (stable within a kind)."""
+    unplaced = set()
+    for item in items:
+        kind = _kind_of(item.path)
+        if kind is not None:
+            item.add_marker(kind)
+        elif item.path not in unplaced:
+            unplaced.add(item.path)
+            item.warn(pytest.PytestWarning(f"{item.path.name} is in no kind folder: move it to test/unit, "
+                                           "test/ros or test/slow (see test/conftest.py)"))
+    items.sort(key=lambda item: _KIND_RANK.get(_kind_of(item.path), -1))
+
+
+# ------------------------------------------------------------------------- exclusive tests under xdist
+_RUN_LOCK_DIR = Path(tempfile.gettempdir()) / "flight_stack_test_runs"
+
+
+@contextlib.contextmanager
+def _flock(path, mode):
+    with open(path, "a") as handle:
+        fcntl.flock(handle, mode)
+        try:
+            yield
+        finally:
+            fcntl.flock(handle, fcntl.LOCK_UN)
+
+
+@pytest.fixture(autouse=True)
+def _run_exclusive_or_shared(request):
+    """Between the pytest-xdist workers of one run: a test marked ``exclusive`` runs alone, every other
+    test shares.  A readers-writer lock on two files of this run (``PYTEST_XDIST_TESTRUNUID``): every test
+    passes the turnstile ``gate`` (exclusively, briefly) and then holds ``run`` shared, or, if exclusive,
+    holds the gate while it waits for ``run`` exclusively, so that no new shared test starts meanwhile
+    and the exclusive one cannot starve.  Without xdist there is nothing to share and nothing is locked."""
+    run_uid = os.environ.get("PYTEST_XDIST_TESTRUNUID")
+    if run_uid is None:
+        yield
+        return
+    _RUN_LOCK_DIR.mkdir(exist_ok=True)
+    gate = _RUN_LOCK_DIR / f"{run_uid}.gate"
+    run = _RUN_LOCK_DIR / f"{run_uid}.run"
+    exclusive = request.node.get_closest_marker("exclusive") is not None
+    with contextlib.ExitStack() as held:
+        with _flock(gate, fcntl.LOCK_EX):
+            held.enter_context(_flock(run, fcntl.LOCK_EX if exclusive else fcntl.LOCK_SH))
+        yield

@@ -4,7 +4,7 @@ Every test runs ``fly`` as a subprocess on its own ROS_DOMAIN_ID with localhost 
 with an explicit wall-clock timeout, and checks its exit status; the nodes ``fly`` starts are separate
 processes that only talk through topics.
 
-Run as a script (``python test/test_fly.py roll``), this file is also the *user's controller* of
+Run as a script (``python test/ros/test_fly.py roll``), this file is also the *user's controller* of
 the tests: a node outside the package that subscribes to ``odom`` and ``setpoint/roll`` and publishes
 ``aileron`` on ``actuator_cmd`` — the same :class:`flight_control.autopilot.RollAutopilot` loop the
 package's ``roll_autopilot`` wraps, so the acceptance criteria of issues 5/6 apply to it unchanged.
@@ -24,7 +24,7 @@ import numpy as np
 import pytest
 import yaml
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 VENV_BIN = Path(sys.executable).parent
 FLY = str(VENV_BIN / "fly")
 SCENARIOS = sorted((REPO / "config" / "scenarios").glob("*.yaml"))

@@ -10,7 +10,7 @@
   ``mcap_ros2``) and ``rosbags`` (Jazzy type store), and the message count is frames × topics.  Negative
   control: a different setpoint step gives different bytes.
 
-Readers as in test/test_bag_logger.py and test/test_replay_example_bags.py: ``mcap`` 1.6.0 with
+Readers as in test/ros/test_bag_logger.py and test/ros/test_replay_example_bags.py: ``mcap`` 1.6.0 with
 ``mcap_ros2``'s decoder, ``rosbags`` 0.11.9.
 """
 import hashlib
@@ -33,7 +33,7 @@ from rosbags.typesys import Stores, get_typestore
 from flight_sim.bag import schema
 from flight_sim.bag.writer import BagWriter, WriterOptions
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 VENV_BIN = Path(sys.executable).parent
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 

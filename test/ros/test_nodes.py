@@ -285,7 +285,7 @@ def test_invalid_start_parameters_exit_2_with_a_reason(probe_env, tmp_path):
 
 ROS_NODE_EXECUTABLES = {"simulator": [], "pitch_hold": [], "roll_autopilot": [], "yaw_damper": [],
                         "altitude_hold": [], "heading_hold": [], "quad_controller": [], "analysis": [],
-                        "replay": [str(Path(__file__).resolve().parents[1] / "bags" / "quad_hover_step")]}
+                        "replay": [str(Path(__file__).resolve().parents[2] / "bags" / "quad_hover_step")]}
 
 
 @pytest.mark.parametrize("exe", sorted(ROS_NODE_EXECUTABLES))

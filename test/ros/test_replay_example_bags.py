@@ -20,7 +20,7 @@ from rosbags.typesys import Stores, get_typestore
 from flight_sim.bag.reader import BagReader
 from test_bag_logger import stop
 
-BAGS = Path(__file__).resolve().parents[1] / "bags"
+BAGS = Path(__file__).resolve().parents[2] / "bags"
 EXAMPLES = sorted(p for p in BAGS.glob("*") if (p / "metadata.yaml").is_file()) if BAGS.is_dir() else []
 NO_BAGS = "no example bags in bags/ yet: run tools/make_example_bags.py (needs the fly scenarios)"
 

@@ -28,7 +28,9 @@ import netns_util as nu
 from conftest import next_domain_id
 
 OK, REASON = nu.netns_status()
-pytestmark = pytest.mark.skipif(not OK, reason=REASON or "network namespaces unavailable")
+# exclusive: the delay-link tests measure round trips to the millisecond and frames per second, so under
+# pytest-xdist no other test of the run shares the two cores with them (test/conftest.py)
+pytestmark = [pytest.mark.skipif(not OK, reason=REASON or "network namespaces unavailable"), pytest.mark.exclusive]
 
 PY = sys.executable
 

@@ -19,7 +19,7 @@ from flight_sim.integrate import RK4
 from flight_sim.vehicle import load_vehicle
 
 VEHICLES = ("minidrone", "crazyflie", "x500")
-VEHICLE_DIR = Path(__file__).resolve().parents[1] / "config" / "vehicles"
+VEHICLE_DIR = Path(__file__).resolve().parents[2] / "config" / "vehicles"
 
 
 @pytest.fixture(scope="module", params=VEHICLES)

@@ -274,7 +274,7 @@ def test_lqr_nonlinear_step_settles_as_its_linear_model_predicts():
 def test_bad_gains_file_is_refused_naming_file_and_key(tmp_path):
     from pathlib import Path
 
-    good = (Path(__file__).resolve().parents[1] / "config" / "gains" / "quad_minidrone.yaml").read_text()
+    good = (Path(__file__).resolve().parents[2] / "config" / "gains" / "quad_minidrone.yaml").read_text()
     cases = (
         ("method: pole_placement ", "method: pid ", "method"),
         ("attitude: {zeta: 0.7,", "attitude: {zeta: -0.7,", "pole_placement.attitude.zeta"),
