@@ -14,9 +14,8 @@ runs on one machine, or two pytest-xdist workers of one run, never see each othe
 ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``.
 
 Under pytest-xdist (``make test`` runs two workers), tests marked ``exclusive`` run with no other test of
-the run beside them (see :func:`_run_exclusive_or_shared`): they measure wall-clock timing.
+the run beside them (see :func:`pytest_runtest_protocol`): they measure wall-clock timing.
 """
-import contextlib
 import fcntl
 import itertools
 import os
@@ -100,9 +99,14 @@ def ros_env():
 # ----------------------------------------------------------------------------------- kinds and order
 TEST_DIR = Path(__file__).resolve().parent
 KINDS = ("unit", "ros", "slow")
-#: Run order of the kinds: unit first (fast failures; the in-process unit tests also fill numba's
-#: on-disk cache that the node processes of the later kinds then load instead of compiling).
-_KIND_RANK = {kind: rank for rank, kind in enumerate(KINDS)}
+#: Run order of the kinds.  In one process: unit first, for fast failures (the in-process unit tests
+#: also fill numba's on-disk cache that the node processes of the later kinds then load instead of
+#: compiling).  Under pytest-xdist: the tests marked ``exclusive`` first, in a row (``--dist worksteal``
+#: hands each worker a contiguous part of the list, so one worker runs them as one block and the other
+#: waits once, not once per test), then the long kinds, so that the short unit tests fill both workers
+#: at the end (longest first: no worker is left with one long test while the other idles).
+_UNDER_XDIST = "PYTEST_XDIST_WORKER" in os.environ
+_KIND_RANK = {kind: rank for rank, kind in enumerate(reversed(KINDS) if _UNDER_XDIST else KINDS)}
 
 
 def _kind_of(path):
@@ -110,8 +114,13 @@ def _kind_of(path):
     return rel.parts[0] if len(rel.parts) > 1 and rel.parts[0] in KINDS else None
 
 
+def _run_order(item):
+    kind_rank = _KIND_RANK.get(_kind_of(item.path), -1)
+    return (not _is_exclusive(item), kind_rank) if _UNDER_XDIST else (kind_rank,)
+
+
 def pytest_collection_modifyitems(config, items):
-    """Mark every test with its folder's kind; order the items unit, ros, slow (stable within a kind)."""
+    """Mark every test with its folder's kind and put the items in run order (stable otherwise)."""
     unplaced = set()
     for item in items:
         kind = _kind_of(item.path)
@@ -121,39 +130,51 @@ def pytest_collection_modifyitems(config, items):
             unplaced.add(item.path)
             item.warn(pytest.PytestWarning(f"{item.path.name} is in no kind folder: move it to test/unit, "
                                            "test/ros or test/slow (see test/conftest.py)"))
-    items.sort(key=lambda item: _KIND_RANK.get(_kind_of(item.path), -1))
+    items.sort(key=_run_order)
 
 
 # ------------------------------------------------------------------------- exclusive tests under xdist
 _RUN_LOCK_DIR = Path(tempfile.gettempdir()) / "flight_stack_test_runs"
+_held_exclusive = None   # this worker's handle on the run lock while it holds it exclusively
 
 
-@contextlib.contextmanager
-def _flock(path, mode):
-    with open(path, "a") as handle:
-        fcntl.flock(handle, mode)
-        try:
-            yield
-        finally:
-            fcntl.flock(handle, fcntl.LOCK_UN)
+def _is_exclusive(item):
+    return item is not None and item.get_closest_marker("exclusive") is not None
 
 
-@pytest.fixture(autouse=True)
-def _run_exclusive_or_shared(request):
-    """Between the pytest-xdist workers of one run: a test marked ``exclusive`` runs alone, every other
-    test shares.  A readers-writer lock on two files of this run (``PYTEST_XDIST_TESTRUNUID``): every test
-    passes the turnstile ``gate`` (exclusively, briefly) and then holds ``run`` shared, or, if exclusive,
-    holds the gate while it waits for ``run`` exclusively, so that no new shared test starts meanwhile
-    and the exclusive one cannot starve.  Without xdist there is nothing to share and nothing is locked."""
+def _locked(path, mode):
+    handle = open(path, "a")
+    fcntl.flock(handle, mode)
+    return handle
+
+
+@pytest.hookimpl(wrapper=True)
+def pytest_runtest_protocol(item, nextitem):
+    """Between the pytest-xdist workers of one run: a test marked ``exclusive`` runs alone (setup, call
+    and teardown), every other test shares.  A readers-writer lock on two files of this run
+    (``PYTEST_XDIST_TESTRUNUID``): every test passes the turnstile ``gate`` (exclusively, briefly) and
+    then holds ``run`` shared; an exclusive test holds the gate while it waits for ``run`` exclusively, so
+    no new shared test starts meanwhile and it cannot starve, and keeps ``run`` through the exclusive
+    tests that follow it on this worker.  Without xdist nothing is shared and nothing is locked."""
+    global _held_exclusive
     run_uid = os.environ.get("PYTEST_XDIST_TESTRUNUID")
     if run_uid is None:
-        yield
-        return
+        return (yield)
     _RUN_LOCK_DIR.mkdir(exist_ok=True)
-    gate = _RUN_LOCK_DIR / f"{run_uid}.gate"
-    run = _RUN_LOCK_DIR / f"{run_uid}.run"
-    exclusive = request.node.get_closest_marker("exclusive") is not None
-    with contextlib.ExitStack() as held:
-        with _flock(gate, fcntl.LOCK_EX):
-            held.enter_context(_flock(run, fcntl.LOCK_EX if exclusive else fcntl.LOCK_SH))
-        yield
+    gate, run = _RUN_LOCK_DIR / f"{run_uid}.gate", _RUN_LOCK_DIR / f"{run_uid}.run"
+    exclusive = _is_exclusive(item)
+    shared = None
+    if exclusive and _held_exclusive is None:
+        with _locked(gate, fcntl.LOCK_EX):
+            _held_exclusive = _locked(run, fcntl.LOCK_EX)
+    elif not exclusive:
+        with _locked(gate, fcntl.LOCK_EX):
+            shared = _locked(run, fcntl.LOCK_SH)
+    try:
+        return (yield)
+    finally:
+        if shared is not None:
+            shared.close()                      # closing the file releases its lock
+        if exclusive and not _is_exclusive(nextitem):
+            _held_exclusive.close()
+            _held_exclusive = None
