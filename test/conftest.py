@@ -3,19 +3,21 @@
 Kinds, one folder each (the marker of the same name is applied here from the folder, so that
 ``pytest -m unit`` or ``make test-unit`` select a kind):
 
-* ``test/unit/``: in one process, without ROS middleware: no node, no DDS traffic (rclpy's serializer and
-  message classes may be used in-process; a console script may be run once to check its exit status);
+* ``test/unit/``: in one process, without ROS middleware: no node, no DDS traffic (rclpy's
+  serializer and message classes may be used in-process; a console script may be run once to check
+  its exit status);
 * ``test/ros/``: multi-process tests that start nodes or ``fly`` as subprocesses and talk over DDS;
 * ``test/slow/``: long runs (fuzz campaigns, network-namespace links); still part of ``make test``.
 
-Multi-process tests start nodes as subprocesses from the venv.  Each test gets its own
-``ROS_DOMAIN_ID`` from a block of domain ids that this test process holds with a file lock (so two test
-runs on one machine, or two pytest-xdist workers of one run, never see each other) and
+Multi-process tests start nodes as subprocesses from the venv. Each test gets its own
+``ROS_DOMAIN_ID`` from a block of domain ids that this test process holds with a file lock (so two
+test runs on one machine, or two pytest-xdist workers of one run, never see each other) and
 ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``.
 
-Under pytest-xdist (``make test`` runs two workers), tests marked ``exclusive`` run with no other test of
-the run beside them (see :func:`pytest_runtest_protocol`): they measure wall-clock timing.
+Under pytest-xdist (``make test`` runs two workers), tests marked ``exclusive`` run with no other
+test of the run beside them (see :func:`pytest_runtest_protocol`): they measure wall-clock timing.
 """
+
 import fcntl
 import itertools
 import os
@@ -36,7 +38,7 @@ _block_lock = None
 
 
 def _claim_domain_block():
-    """Claim one of the blocks 1-20, 21-40, ..., 81-100 for this test run with an exclusive file lock.
+    """Claim one of the blocks 1-20, 21-40, ..., 81-100 for this process with a file lock.
 
     The lock lives as long as the pytest process, so concurrent runs on one machine never share a
     domain.  When every block is taken, fall back to a block chosen from the process id.
@@ -59,10 +61,11 @@ _BLOCK = None
 
 
 def next_domain_id():
-    """A ROS domain id in this process's block (1..100), a new one per request, cycling within the block.
+    """A ROS domain id in this process's block (1..100), a new one per request, cycling within the
+    block.
 
-    The block is claimed at the first request, so that pytest-xdist's controller process, which runs no
-    test, holds none."""
+    The block is claimed at the first request, so that the pytest-xdist controller process, which
+    runs no test, holds none."""
     global _BLOCK
     if _BLOCK is None:
         _BLOCK = _claim_domain_block()
@@ -71,8 +74,8 @@ def next_domain_id():
 
 def kill_hung(proc, grace_s=5.0):
     """End a subprocess that did not exit in time: SIGABRT first, so that Python's faulthandler
-    (``PYTHONFAULTHANDLER=1`` in :func:`ros_env`) writes where every thread of it hangs into its output,
-    then SIGKILL if it is still there after ``grace_s``."""
+    (``PYTHONFAULTHANDLER=1`` in :func:`ros_env`) writes where every thread of it hangs into its
+    output, then SIGKILL if it is still there after ``grace_s``."""
     if proc.poll() is None:
         proc.send_signal(signal.SIGABRT)
         try:
@@ -84,27 +87,28 @@ def kill_hung(proc, grace_s=5.0):
 
 @pytest.fixture
 def ros_env():
-    """Environment for subprocess nodes: unique domain, localhost discovery, this venv first on PATH."""
+    """Environment for subprocess nodes: unique domain, localhost discovery, this venv on PATH."""
     env = dict(os.environ)
     env["ROS_DOMAIN_ID"] = str(next_domain_id())
     env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     env["PATH"] = f"{VENV_BIN}{os.pathsep}{env.get('PATH', '')}"
     env["PYTHONUNBUFFERED"] = "1"
-    # a node that crashes or is aborted by kill_hung() prints every thread's Python stack in its output
+    # a node that crashes or is aborted by kill_hung() prints every thread's Python stack
     env["PYTHONFAULTHANDLER"] = "1"
     env.pop("ROS_LOCALHOST_ONLY", None)
     return env
 
 
-# ----------------------------------------------------------------------------------- kinds and order
+# ------------------------------------------------------------------------------- kinds and order
 TEST_DIR = Path(__file__).resolve().parent
 KINDS = ("unit", "ros", "slow")
-#: Run order of the kinds.  In one process: unit first, for fast failures (the in-process unit tests
+#: Run order of the kinds. In one process: unit first, for fast failures (the in-process unit tests
 #: also fill numba's on-disk cache that the node processes of the later kinds then load instead of
-#: compiling).  Under pytest-xdist: the tests marked ``exclusive`` first, in a row (``--dist worksteal``
-#: hands each worker a contiguous part of the list, so one worker runs them as one block and the other
-#: waits once, not once per test), then the long kinds, so that the short unit tests fill both workers
-#: at the end (longest first: no worker is left with one long test while the other idles).
+#: compiling). Under pytest-xdist: the tests marked ``exclusive`` first, in a row (``--dist
+#: worksteal`` hands each worker a contiguous part of the list, so one worker runs them as one
+#: block and the other waits once, not once per test), then the long kinds, so that the short unit
+#: tests fill both workers at the end (longest first: no worker is left with one long test while
+#: the other idles).
 _UNDER_XDIST = "PYTEST_XDIST_WORKER" in os.environ
 _KIND_RANK = {kind: rank for rank, kind in enumerate(reversed(KINDS) if _UNDER_XDIST else KINDS)}
 
@@ -128,14 +132,18 @@ def pytest_collection_modifyitems(config, items):
             item.add_marker(kind)
         elif item.path not in unplaced:
             unplaced.add(item.path)
-            item.warn(pytest.PytestWarning(f"{item.path.name} is in no kind folder: move it to test/unit, "
-                                           "test/ros or test/slow (see test/conftest.py)"))
+            item.warn(
+                pytest.PytestWarning(
+                    f"{item.path.name} is in no kind folder: move it to test/unit, "
+                    "test/ros or test/slow (see test/conftest.py)"
+                )
+            )
     items.sort(key=_run_order)
 
 
-# ------------------------------------------------------------------------- exclusive tests under xdist
+# --------------------------------------------------------------------- exclusive tests under xdist
 _RUN_LOCK_DIR = Path(tempfile.gettempdir()) / "flight_stack_test_runs"
-_held_exclusive = None   # this worker's handle on the run lock while it holds it exclusively
+_held_exclusive = None  # this worker's handle on the run lock while it holds it exclusively
 
 
 def _is_exclusive(item):
@@ -150,12 +158,14 @@ def _locked(path, mode):
 
 @pytest.hookimpl(wrapper=True)
 def pytest_runtest_protocol(item, nextitem):
-    """Between the pytest-xdist workers of one run: a test marked ``exclusive`` runs alone (setup, call
-    and teardown), every other test shares.  A readers-writer lock on two files of this run
-    (``PYTEST_XDIST_TESTRUNUID``): every test passes the turnstile ``gate`` (exclusively, briefly) and
-    then holds ``run`` shared; an exclusive test holds the gate while it waits for ``run`` exclusively, so
-    no new shared test starts meanwhile and it cannot starve, and keeps ``run`` through the exclusive
-    tests that follow it on this worker.  Without xdist nothing is shared and nothing is locked."""
+    """Between the pytest-xdist workers of one run: a test marked ``exclusive`` runs alone (setup,
+    call and teardown), every other test shares.
+
+    A readers-writer lock on two files of this run (``PYTEST_XDIST_TESTRUNUID``): every test passes
+    the turnstile ``gate`` (exclusively, briefly) and then holds ``run`` shared; an exclusive test
+    holds the gate while it waits for ``run`` exclusively, so no new shared test starts meanwhile
+    and it cannot starve, and keeps ``run`` through the exclusive tests that follow it on this
+    worker. Without xdist nothing is shared and nothing is locked."""
     global _held_exclusive
     run_uid = os.environ.get("PYTEST_XDIST_TESTRUNUID")
     if run_uid is None:
@@ -174,7 +184,7 @@ def pytest_runtest_protocol(item, nextitem):
         return (yield)
     finally:
         if shared is not None:
-            shared.close()                      # closing the file releases its lock
+            shared.close()  # closing the file releases its lock
         if exclusive and not _is_exclusive(nextitem):
             _held_exclusive.close()
             _held_exclusive = None
