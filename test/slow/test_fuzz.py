@@ -340,6 +340,9 @@ def _rejected(rec):
     return sum(int(v) for v in values.values()) if values else 0
 
 
+# exclusive: the attack floods DDS until the node has handled N_HOSTILE messages within a wall-clock
+# budget; under pytest-xdist no other test of the run shares the cores with it (test/conftest.py)
+@pytest.mark.exclusive
 def test_simulator_survives_hostile_commands(simulator):
     node, probe = simulator
     rec = _attach(probe)
@@ -672,6 +675,9 @@ def quad_stack(ros_env, tmp_path):
                 n.stop()
 
 
+# exclusive: the attack floods DDS until the node has handled N_HOSTILE messages within a wall-clock
+# budget; under pytest-xdist no other test of the run shares the cores with it (test/conftest.py)
+@pytest.mark.exclusive
 def test_controller_and_logger_survive_hostile_state_and_setpoints(quad_stack):
     from geometry_msgs.msg import PointStamped
     from nav_msgs.msg import Odometry
@@ -799,6 +805,9 @@ FIXED_WING_CONTROLLERS = ("pitch_hold", "roll_autopilot", "yaw_damper", "altitud
 FIXED_WING_SETPOINTS = ("setpoint/pitch", "setpoint/roll", "setpoint/altitude", "setpoint/airspeed", "setpoint/heading")
 
 
+# exclusive: the attack floods DDS until the node has handled N_HOSTILE messages within a wall-clock
+# budget; under pytest-xdist no other test of the run shares the cores with it (test/conftest.py)
+@pytest.mark.exclusive
 def test_fixed_wing_controllers_survive_hostile_state_and_setpoints(ros_env):
     """The five 747 autopilot nodes together (conflicting channels do not matter here) under 10,000 hostile
     messages spread over aero/state (their state input), odom, aero/air_data, actuators and their five
