@@ -35,10 +35,15 @@ $(DEV_STAMP): $(STAMP) requirements-dev.txt
 demo: $(STAMP)
 	$(VENV)/bin/flight-demo
 
-# The whole suite: unit, ros and slow (test/conftest.py says which is which).  Tests marked
-# `exclusive` run alone even with several workers.
+# The whole suite: unit, ros and slow (test/conftest.py says which is which), in two passes: every
+# test not marked `exclusive` on $(TEST_WORKERS) pytest-xdist workers, then the `exclusive` ones (wall-
+# clock timing: the network-namespace links, the DDS flood budgets) in one plain process, as they
+# were measured; both passes run, and the target fails if either does.
 test: $(STAMP)
-	$(PY) -m pytest -q -n $(TEST_WORKERS) --dist worksteal test
+	@status=0; \
+	$(PY) -m pytest -q -n $(TEST_WORKERS) --dist worksteal -m "not exclusive" test || status=1; \
+	$(PY) -m pytest -q -p no:xdist -m exclusive test || status=1; \
+	exit $$status
 
 # In-process tests only (no node, no DDS): well under a minute.
 test-unit: $(STAMP)

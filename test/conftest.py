@@ -14,8 +14,9 @@ Multi-process tests start nodes as subprocesses from the venv. Each test gets it
 test runs on one machine, or two pytest-xdist workers of one run, never see each other) and
 ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``.
 
-Under pytest-xdist (``make test`` runs two workers), tests marked ``exclusive`` run with no other
-test of the run beside them (see :func:`pytest_runtest_protocol`): they measure wall-clock timing.
+Tests marked ``exclusive`` measure wall-clock timing: ``make test`` runs them after the others, in
+one process; under a direct ``pytest -n`` they run with no other test of the run beside them (see
+:func:`pytest_runtest_protocol`).
 """
 
 import fcntl
