@@ -1,9 +1,24 @@
-"""Shared test fixtures.
+"""Shared test fixtures, and the kinds of test.
 
-Multi-process tests start nodes as subprocesses from the venv.  Each test gets its own
-``ROS_DOMAIN_ID`` from a block of domain ids that this test run holds with a file lock (so two test
-runs on one machine never see each other) and ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``.
+Kinds, one folder each (the marker of the same name is applied here from the folder, so that
+``pytest -m unit`` or ``make test-unit`` select a kind):
+
+* ``test/unit/``: in one process, without ROS middleware: no node, no DDS traffic (rclpy's
+  serializer and message classes may be used in-process; a console script may be run once to check
+  its exit status);
+* ``test/ros/``: multi-process tests that start nodes or ``fly`` as subprocesses and talk over DDS;
+* ``test/slow/``: long runs (fuzz campaigns, network-namespace links); still part of ``make test``.
+
+Multi-process tests start nodes as subprocesses from the venv. Each test gets its own
+``ROS_DOMAIN_ID`` from a block of domain ids that this test process holds with a file lock (so two
+test runs on one machine, or two pytest-xdist workers of one run, never see each other) and
+``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``.
+
+Tests marked ``exclusive`` measure wall-clock timing: ``make test`` runs them after the others, in
+one process; under a direct ``pytest -n`` they run with no other test of the run beside them (see
+:func:`pytest_runtest_protocol`).
 """
+
 import fcntl
 import itertools
 import os
@@ -24,7 +39,7 @@ _block_lock = None
 
 
 def _claim_domain_block():
-    """Claim one of the blocks 1-20, 21-40, ..., 81-100 for this test run with an exclusive file lock.
+    """Claim one of the blocks 1-20, 21-40, ..., 81-100 for this process with a file lock.
 
     The lock lives as long as the pytest process, so concurrent runs on one machine never share a
     domain.  When every block is taken, fall back to a block chosen from the process id.
@@ -43,18 +58,25 @@ def _claim_domain_block():
     return os.getpid() % (100 // DOMAIN_BLOCK)
 
 
-_BLOCK = _claim_domain_block()
+_BLOCK = None
 
 
 def next_domain_id():
-    """A ROS domain id in this run's block (1..100), a new one per request, cycling within the block."""
+    """A ROS domain id in this process's block (1..100), a new one per request, cycling within the
+    block.
+
+    The block is claimed at the first request, so that the pytest-xdist controller process, which
+    runs no test, holds none."""
+    global _BLOCK
+    if _BLOCK is None:
+        _BLOCK = _claim_domain_block()
     return 1 + _BLOCK * DOMAIN_BLOCK + next(_domains) % DOMAIN_BLOCK
 
 
 def kill_hung(proc, grace_s=5.0):
     """End a subprocess that did not exit in time: SIGABRT first, so that Python's faulthandler
-    (``PYTHONFAULTHANDLER=1`` in :func:`ros_env`) writes where every thread of it hangs into its output,
-    then SIGKILL if it is still there after ``grace_s``."""
+    (``PYTHONFAULTHANDLER=1`` in :func:`ros_env`) writes where every thread of it hangs into its
+    output, then SIGKILL if it is still there after ``grace_s``."""
     if proc.poll() is None:
         proc.send_signal(signal.SIGABRT)
         try:
@@ -66,13 +88,104 @@ def kill_hung(proc, grace_s=5.0):
 
 @pytest.fixture
 def ros_env():
-    """Environment for subprocess nodes: unique domain, localhost discovery, this venv first on PATH."""
+    """Environment for subprocess nodes: unique domain, localhost discovery, this venv on PATH."""
     env = dict(os.environ)
     env["ROS_DOMAIN_ID"] = str(next_domain_id())
     env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     env["PATH"] = f"{VENV_BIN}{os.pathsep}{env.get('PATH', '')}"
     env["PYTHONUNBUFFERED"] = "1"
-    # a node that crashes or is aborted by kill_hung() prints every thread's Python stack in its output
+    # a node that crashes or is aborted by kill_hung() prints every thread's Python stack
     env["PYTHONFAULTHANDLER"] = "1"
     env.pop("ROS_LOCALHOST_ONLY", None)
     return env
+
+
+# ------------------------------------------------------------------------------- kinds and order
+TEST_DIR = Path(__file__).resolve().parent
+KINDS = ("unit", "ros", "slow")
+#: Run order of the kinds. In one process: unit first, for fast failures (the in-process unit tests
+#: also fill numba's on-disk cache that the node processes of the later kinds then load instead of
+#: compiling). Under pytest-xdist: the tests marked ``exclusive`` first, in a row (``--dist
+#: worksteal`` hands each worker a contiguous part of the list, so one worker runs them as one
+#: block and the other waits once, not once per test), then the long kinds, so that the short unit
+#: tests fill both workers at the end (longest first: no worker is left with one long test while
+#: the other idles).
+_UNDER_XDIST = "PYTEST_XDIST_WORKER" in os.environ
+_KIND_RANK = {kind: rank for rank, kind in enumerate(reversed(KINDS) if _UNDER_XDIST else KINDS)}
+
+
+def _kind_of(path):
+    rel = Path(path).resolve().relative_to(TEST_DIR)
+    return rel.parts[0] if len(rel.parts) > 1 and rel.parts[0] in KINDS else None
+
+
+def _run_order(item):
+    kind_rank = _KIND_RANK.get(_kind_of(item.path), -1)
+    return (not _is_exclusive(item), kind_rank) if _UNDER_XDIST else (kind_rank,)
+
+
+def pytest_collection_modifyitems(config, items):
+    """Mark every test with its folder's kind and put the items in run order (stable otherwise)."""
+    unplaced = set()
+    for item in items:
+        kind = _kind_of(item.path)
+        if kind is not None:
+            item.add_marker(kind)
+        elif item.path not in unplaced:
+            unplaced.add(item.path)
+            item.warn(
+                pytest.PytestWarning(
+                    f"{item.path.name} is in no kind folder: move it to test/unit, "
+                    "test/ros or test/slow (see test/conftest.py)"
+                )
+            )
+    items.sort(key=_run_order)
+
+
+# --------------------------------------------------------------------- exclusive tests under xdist
+_RUN_LOCK_DIR = Path(tempfile.gettempdir()) / "flight_stack_test_runs"
+_held_exclusive = None  # this worker's handle on the run lock while it holds it exclusively
+
+
+def _is_exclusive(item):
+    return item is not None and item.get_closest_marker("exclusive") is not None
+
+
+def _locked(path, mode):
+    handle = open(path, "a")
+    fcntl.flock(handle, mode)
+    return handle
+
+
+@pytest.hookimpl(wrapper=True)
+def pytest_runtest_protocol(item, nextitem):
+    """Between the pytest-xdist workers of one run: a test marked ``exclusive`` runs alone (setup,
+    call and teardown), every other test shares.
+
+    A readers-writer lock on two files of this run (``PYTEST_XDIST_TESTRUNUID``): every test passes
+    the turnstile ``gate`` (exclusively, briefly) and then holds ``run`` shared; an exclusive test
+    holds the gate while it waits for ``run`` exclusively, so no new shared test starts meanwhile
+    and it cannot starve, and keeps ``run`` through the exclusive tests that follow it on this
+    worker. Without xdist nothing is shared and nothing is locked."""
+    global _held_exclusive
+    run_uid = os.environ.get("PYTEST_XDIST_TESTRUNUID")
+    if run_uid is None:
+        return (yield)
+    _RUN_LOCK_DIR.mkdir(exist_ok=True)
+    gate, run = _RUN_LOCK_DIR / f"{run_uid}.gate", _RUN_LOCK_DIR / f"{run_uid}.run"
+    exclusive = _is_exclusive(item)
+    shared = None
+    if exclusive and _held_exclusive is None:
+        with _locked(gate, fcntl.LOCK_EX):
+            _held_exclusive = _locked(run, fcntl.LOCK_EX)
+    elif not exclusive:
+        with _locked(gate, fcntl.LOCK_EX):
+            shared = _locked(run, fcntl.LOCK_SH)
+    try:
+        return (yield)
+    finally:
+        if shared is not None:
+            shared.close()  # closing the file releases its lock
+        if exclusive and not _is_exclusive(nextitem):
+            _held_exclusive.close()
+            _held_exclusive = None

@@ -20,7 +20,7 @@ from flight_sim import settings, simulator_declarations
 from flight_sim.config import ConfigError, ConfigReader, config_dir
 from flight_sim.scenario import SCENARIO, load_scenario
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 _spec = importlib.util.spec_from_file_location("settings_doc", REPO / "tools" / "settings_doc.py")
 settings_doc = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(settings_doc)

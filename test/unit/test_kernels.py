@@ -15,7 +15,7 @@ from flight_sim import kernels, fixed_wing, frames, jit, quadrotor, rigid_body
 from flight_sim.integrate import RK4
 from flight_sim.plant import ConstantForcePlant
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 MP = rigid_body.MassProperties(8.0, rigid_body.inertia_tensor(1.2, 2.1, 2.9, ixz=0.25, ixy=-0.05))
 
 
