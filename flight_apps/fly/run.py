@@ -13,11 +13,23 @@ import numpy as np
 from flight_apps.fly.processes import build_processes, clean_exit, stop_processes, wait_until_idle
 from flight_apps.fly.status import EXIT_CRITERIA, EXIT_NODE, EXIT_OK, EXIT_USAGE, VERDICTS
 from flight_sim import scenario as sc
-from flight_sim.config import REPO_ROOT
+from flight_sim.config import REPO_ROOT, config_dir
 
 #: Longest wait for the recorder to drain its queues after the end of the run [s].
 RECORDER_DRAIN_TIMEOUT_S = 60.0
 
+
+
+#: Fast DDS profile of fly's own participant (short writer heartbeat; the file says why).
+FLY_DDS_PROFILE = "dds/fly_participant.xml"
+
+
+def use_fly_dds_profile() -> None:
+    """Select :data:`FLY_DDS_PROFILE` for this process (not the children, already started) unless the
+    user set their own ``FASTRTPS_DEFAULT_PROFILES_FILE``; call before rclpy is loaded."""
+    profile = config_dir() / FLY_DDS_PROFILE
+    if "FASTRTPS_DEFAULT_PROFILES_FILE" not in os.environ and profile.is_file():
+        os.environ["FASTRTPS_DEFAULT_PROFILES_FILE"] = str(profile)
 
 def default_log_dir():
     """Where a scenario with ``logging: true`` logs without ``--log-dir``: ``<repo>/out`` in a source tree
@@ -86,6 +98,7 @@ def run(
         # rclpy, its DDS libraries and the message packages are loaded only now: the children above were
         # forked from a process without them, and a run refused before this point (bad scenario, missing
         # executable) never pays their start-up
+        use_fly_dds_profile()
         from flight_apps.fly.participant import LockstepParticipant
 
         runner = LockstepParticipant(
