@@ -31,7 +31,7 @@ from flight_control.analysis import modes as modes_lib
 from flight_control.analysis import plots, stability, transfer
 from flight_sim.aero.base import CONTROL_NAMES, CONTROL_UNITS
 from flight_sim.config import ConfigError
-from flight_sim.constants import G0
+from flight_sim.constants import G0_MPS2
 from flight_sim.simulator_declarations import INITIAL
 
 # The physics (flight_sim.vehicle, trim, linearize, seed000, flight_control.analysis.linear_model) is
@@ -154,7 +154,7 @@ def _linear(args, plant=None):
         plant = plant or _plant(args)
         point = _trim_point(plant, args)
         form = getattr(args, "form", "full")
-        g = getattr(plant, "g", G0)
+        g = getattr(plant, "g", G0_MPS2)
         if form == "seed000":
             model = _normalized_seed000(linearize.seed000_longitudinal(plant, point))
         else:

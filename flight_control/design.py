@@ -35,12 +35,10 @@ from flight_control.analysis.linear_model import load_model
 from flight_control.autopilot import (AirspeedHoldGains, AltitudeHoldGains, HeadingHoldGains, PitchHoldGains,
                                       PitchSASGains, RollGains, YawDamperGains)
 from flight_sim import linearize as lin
-from flight_sim.constants import FT
+from flight_sim.constants import FT_M
 from flight_sim.trim import trim
 from flight_sim.vehicle import load_vehicle
 
-#: International foot [m] (exact; flight_sim.constants.FT).
-FT_M = FT
 
 # Seed 001 "B747 longitudinal" (English units: u, w [ft/s], q [rad/s], θ [rad]; δe [rad], δt [-]).
 A_LON_SEED = np.array([[-0.006868, 0.01395, 0.0, -32.2],

@@ -19,7 +19,7 @@ Model (all SI; h geometric altitude [m], H geopotential altitude [m']):
 * dynamic viscosity, Sutherland's law (eq. 51): ``μ = β T^1.5 / (T + S)``, β = 1.458e-6 kg/(s m K^½),
   S = 110.4 K;
 * gravity (eq. 17): ``g = g0 (r0 / (r0 + h))²``.  The seeds use a constant g0 = 9.81 m/s²
-  (``constants.G0_SEED``); :func:`gravity` offers both.
+  (``constants.G0_SEED_MPS2``); :func:`gravity` offers both.
 
 Range: −5 km ≤ h ≤ 86 km (the standard's lower atmosphere; the issue asks for 0..86 km, the standard
 defines layer 0 down to −5 km).  Outside it, or on NaN, a :class:`ValueError` names the bad value.
@@ -34,15 +34,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from flight_sim.constants import (
-    EARTH_RADIUS_US76,
-    G0,
-    GAMMA_AIR,
-    M0_US76,
-    P0_SL,
-    R_STAR_US76,
-    SUTHERLAND_BETA,
-    SUTHERLAND_S,
-    T0_SL,
+    EARTH_RADIUS_US76_M,
+    G0_MPS2,
+    GAMMA_AIR_ND,
+    M0_US76_KGPKMOL,
+    P0_SL_PA,
+    R_STAR_US76_JPKMOLK,
+    SUTHERLAND_BETA_KGPMSK05,
+    SUTHERLAND_S_K,
+    T0_SL_K,
     US76_H_BASE_M,
     US76_LAPSE_K_PER_M,
     US76_MAX_ALTITUDE_M,
@@ -50,9 +50,9 @@ from flight_sim.constants import (
 )
 
 #: g0' M0 / R* [K/m'], the hydrostatic constant of eqs. 33a/33b.
-_GMR = G0 * M0_US76 / R_STAR_US76
+_GMR = G0_MPS2 * M0_US76_KGPKMOL / R_STAR_US76_JPKMOLK
 #: R* / M0 [J/(kg K)].
-_R_AIR = R_STAR_US76 / M0_US76
+_R_AIR = R_STAR_US76_JPKMOLK / M0_US76_KGPKMOL
 
 #: Table 8: geometric altitude [m] and molecular-weight ratio M/M0 from 80 to 86 km.
 US76_TABLE8_H_M = (80_000.0, 80_500.0, 81_000.0, 81_500.0, 82_000.0, 82_500.0, 83_000.0, 83_500.0,
@@ -63,8 +63,8 @@ US76_TABLE8_M_RATIO = (1.000000, 0.999996, 0.999989, 0.999971, 0.999941, 0.99990
 
 def _layer_bases():
     """Molecular-scale temperature [K] and pressure [Pa] at each layer base (from T0, p0 and Table 4)."""
-    t_base = [T0_SL]
-    p_base = [P0_SL]
+    t_base = [T0_SL_K]
+    p_base = [P0_SL_PA]
     for b in range(6):
         lapse = US76_LAPSE_K_PER_M[b]
         dh = US76_H_BASE_M[b + 1] - US76_H_BASE_M[b]
@@ -130,30 +130,30 @@ class AtmosphereState:
     @property
     def theta(self):
         """Temperature ratio T/T0 [-]."""
-        return self.T / T0_SL
+        return self.T / T0_SL_K
 
     @property
     def delta(self):
         """Pressure ratio p/p0 [-]."""
-        return self.p / P0_SL
+        return self.p / P0_SL_PA
 
     @property
     def sigma(self):
         """Density ratio ρ/ρ0 [-], ρ0 = p0 M0 / (R* T0) = 1.2250 kg/m³."""
-        return self.rho / (P0_SL / (_R_AIR * T0_SL))
+        return self.rho / (P0_SL_PA / (_R_AIR * T0_SL_K))
 
 
 def geopotential_altitude(h_m):
     """Geopotential altitude H [m'] of geometric altitude h [m] (US76 eq. 18), scalar or array."""
-    return EARTH_RADIUS_US76 * h_m / (EARTH_RADIUS_US76 + h_m)
+    return EARTH_RADIUS_US76_M * h_m / (EARTH_RADIUS_US76_M + h_m)
 
 
 def geometric_altitude(geopotential_m):
     """Geometric altitude h [m] of geopotential altitude H [m'] (inverse of eq. 18)."""
-    return EARTH_RADIUS_US76 * geopotential_m / (EARTH_RADIUS_US76 - geopotential_m)
+    return EARTH_RADIUS_US76_M * geopotential_m / (EARTH_RADIUS_US76_M - geopotential_m)
 
 
-def gravity(h_m, model="inverse_square", g0=G0):
+def gravity(h_m, model="inverse_square", g0=G0_MPS2):
     """Acceleration of gravity [m/s²] at geometric altitude h [m].
 
     Parameters
@@ -162,17 +162,17 @@ def gravity(h_m, model="inverse_square", g0=G0):
         Geometric altitude [m] (> −r0).
     model : {"inverse_square", "constant"}
         ``"inverse_square"``: g0 (r0/(r0+h))² (US76 eq. 17); ``"constant"``: g0 at every altitude (the
-        seeds' flat-Earth assumption; pass ``g0=constants.G0_SEED`` for their 9.81 m/s²).
+        seeds' flat-Earth assumption; pass ``g0=constants.G0_SEED_MPS2`` for their 9.81 m/s²).
     g0 : float
         Sea-level gravity [m/s²] (> 0), default 9.80665.
     """
     if not (np.isfinite(g0) and g0 > 0.0):
         raise ValueError(f"g0 must be a finite positive number [m/s^2], got {g0!r}")
     h = np.asarray(h_m, dtype=float)
-    if np.any(np.isnan(h)) or np.any(h <= -EARTH_RADIUS_US76):
-        raise ValueError(f"gravity: altitude must be a number > -{EARTH_RADIUS_US76} m, got {h_m!r}")
+    if np.any(np.isnan(h)) or np.any(h <= -EARTH_RADIUS_US76_M):
+        raise ValueError(f"gravity: altitude must be a number > -{EARTH_RADIUS_US76_M} m, got {h_m!r}")
     if model == "inverse_square":
-        out = g0 * (EARTH_RADIUS_US76 / (EARTH_RADIUS_US76 + h)) ** 2
+        out = g0 * (EARTH_RADIUS_US76_M / (EARTH_RADIUS_US76_M + h)) ** 2
     elif model == "constant":
         out = np.full_like(h, g0)
     else:
@@ -226,9 +226,9 @@ def us76(h_m):
     m_ratio = np.interp(h, _T8_H, _T8_M, left=1.0, right=_T8_M[-1])
     t = t_m * m_ratio
     rho = p / (_R_AIR * t_m)
-    a = np.sqrt(GAMMA_AIR * _R_AIR * t_m)
-    mu = SUTHERLAND_BETA * t ** 1.5 / (t + SUTHERLAND_S)
-    g = G0 * (EARTH_RADIUS_US76 / (EARTH_RADIUS_US76 + h)) ** 2
+    a = np.sqrt(GAMMA_AIR_ND * _R_AIR * t_m)
+    mu = SUTHERLAND_BETA_KGPMSK05 * t ** 1.5 / (t + SUTHERLAND_S_K)
+    g = G0_MPS2 * (EARTH_RADIUS_US76_M / (EARTH_RADIUS_US76_M + h)) ** 2
     if h.ndim == 0:
         return AtmosphereState(float(h), float(H), float(t), float(t_m), float(p), float(rho), float(a),
                                float(mu), float(g))
@@ -251,7 +251,7 @@ def us76_scalar(h_m):
         raise ValueError(
             f"us76: geometric altitude {h_m!r} m is NaN or outside the US76 lower atmosphere "
             f"[{US76_MIN_ALTITUDE_M:.0f}, {US76_MAX_ALTITUDE_M:.0f}] m")
-    H = EARTH_RADIUS_US76 * h / (EARTH_RADIUS_US76 + h)
+    H = EARTH_RADIUS_US76_M * h / (EARTH_RADIUS_US76_M + h)
     b = 6
     for i in range(1, 7):
         if H < US76_H_BASE_M[i]:
@@ -271,4 +271,4 @@ def us76_scalar(h_m):
         k = min(int((h - US76_TABLE8_H_M[0]) / 500.0), 11)
         f = (h - US76_TABLE8_H_M[k]) / 500.0
         t = t_m * (US76_TABLE8_M_RATIO[k] + f * (US76_TABLE8_M_RATIO[k + 1] - US76_TABLE8_M_RATIO[k]))
-    return t, p, p / (_R_AIR * t_m), math.sqrt(GAMMA_AIR * _R_AIR * t_m)
+    return t, p, p / (_R_AIR * t_m), math.sqrt(GAMMA_AIR_ND * _R_AIR * t_m)

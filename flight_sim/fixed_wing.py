@@ -67,7 +67,7 @@ from flight_sim.atmosphere import us76
 from flight_sim.config import ConfigError
 from flight_sim.integrate import RK4
 from flight_sim.jit import jit
-from flight_sim.constants import G0
+from flight_sim.constants import G0_MPS2
 from flight_sim.initial_condition import checked_state
 from flight_sim.limits import box_limits
 from flight_sim.outputs import FlightOutputs, flight_outputs
@@ -336,7 +336,7 @@ class FixedWingPlant:
     INPUT_UNITS = CONTROL_UNITS
     N_STATES = rigid_body.N_STATES
 
-    def __init__(self, *, name, mass_props, aero, propulsion, actuators, validity=None, g_mps2=G0,
+    def __init__(self, *, name, mass_props, aero, propulsion, actuators, validity=None, g_mps2=G0_MPS2,
                  density_override_kgpm3=None, wind_ned_mps=(0.0, 0.0, 0.0), nominal=None, source=""):
         if not isinstance(mass_props, rigid_body.MassProperties):
             raise TypeError("mass_props must be a flight_sim.rigid_body.MassProperties")
@@ -738,7 +738,7 @@ def load(reader):
         raise ir.error(None, f"inertia tensor is not positive definite (eigenvalues {', '.join(f'{e:.4g}' for e in eig)} kg m^2)")
     if not (ixx + iyy >= izz and iyy + izz >= ixx and izz + ixx >= iyy):
         raise ir.error(None, "principal moments violate the triangle inequality (ixx + iyy >= izz etc.): not a physical body")
-    g = reader.number("g_mps2", G0, min=0.0, min_exclusive=True)
+    g = reader.number("g_mps2", G0_MPS2, min=0.0, min_exclusive=True)
     rho_override = None
     if reader.has("atmosphere"):
         ar = reader.section("atmosphere")

@@ -59,7 +59,7 @@ import numpy as np
 from flight_sim.jit import HAVE_NUMBA, jit, numba, python_twin  # noqa: F401
 
 #: Quaternion norm restoring gain [1/s] (see :mod:`flight_sim.rigid_body`).
-QUAT_NORM_GAIN = 1.0
+QUAT_NORM_GAIN_PER_S = 1.0
 
 
 # ----------------------------------------------------------------------------------------------
@@ -118,11 +118,11 @@ def ned_to_frd_py(x, v_n, v_e, v_d):
 def quat_kinematics_py(q0, q1, q2, q3, p, q, r):
     """q̇ = ½ q ⊗ [0, ω] + k (1 − |q|²) q of the attitude quaternion [w, x, y, z] (FRD from NED).
 
-    ``p, q, r``: body rates [rad/s] (FRD); k = :data:`QUAT_NORM_GAIN` [1/s], the norm restoring
+    ``p, q, r``: body rates [rad/s] (FRD); k = :data:`QUAT_NORM_GAIN_PER_S` [1/s], the norm restoring
     term that keeps |q| = 1 against round-off (:mod:`flight_sim.rigid_body`).  Returns the 4 rates
     [1/s].
     """
-    k = QUAT_NORM_GAIN * (1.0 - (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3))
+    k = QUAT_NORM_GAIN_PER_S * (1.0 - (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3))
     return (0.5 * (-p * q1 - q * q2 - r * q3) + k * q0, 0.5 * (p * q0 + r * q2 - q * q3) + k * q1,
             0.5 * (q * q0 - r * q1 + p * q3) + k * q2, 0.5 * (r * q0 + q * q1 - p * q2) + k * q3)
 
@@ -269,7 +269,7 @@ def rigid_body_derivatives_py(x, force_frd, moment_frd, mass_kg, inertia, inerti
     Notes
     -----
     * ṗ_ned = R_B^E v_frd, with R_E^B the quaternion's DCM (:func:`quat_dcm_frd_from_ned`);
-    * q̇ = ½ q ⊗ [0, ω] + k (1 − |q|²) q, k = ``QUAT_NORM_GAIN``;
+    * q̇ = ½ q ⊗ [0, ω] + k (1 − |q|²) q, k = ``QUAT_NORM_GAIN_PER_S``;
     * v̇_frd = F/m + R_E^B [0, 0, g] − ω × v;
     * ω̇ = J⁻¹ (M − ω × J ω).
     """

@@ -14,7 +14,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from flight_sim import frames, rigid_body
-from flight_sim.constants import G0
+from flight_sim.constants import G0_MPS2
 
 
 def _steps(v, rel_step, abs_step):
@@ -189,7 +189,7 @@ class LinearModel:
     name: str = ""
     provenance: str = ""
     airspeed_mps: float | None = None
-    g_mps2: float = G0
+    g_mps2: float = G0_MPS2
     x0: np.ndarray | None = None
     u0: np.ndarray | None = None
     y0: np.ndarray | None = None

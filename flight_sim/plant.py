@@ -27,7 +27,7 @@ from typing import ClassVar, Protocol, runtime_checkable
 import numpy as np
 
 from flight_sim import kernels, frames, rigid_body
-from flight_sim.constants import G0
+from flight_sim.constants import G0_MPS2
 from flight_sim.initial_condition import checked_state
 from flight_sim.limits import unbounded_limits
 from flight_sim.outputs import flight_outputs, specific_force_frd_mps2
@@ -158,7 +158,7 @@ class ConstantForcePlant:
     INPUT_UNITS = ()
     N_STATES = rigid_body.N_STATES
 
-    def __init__(self, mass_props, force_frd=(0.0, 0.0, 0.0), moment_frd=(0.0, 0.0, 0.0), g=G0):
+    def __init__(self, mass_props, force_frd=(0.0, 0.0, 0.0), moment_frd=(0.0, 0.0, 0.0), g=G0_MPS2):
         force = np.array(force_frd, dtype=float)
         moment = np.array(moment_frd, dtype=float)
         if force.shape != (3,) or not np.all(np.isfinite(force)):

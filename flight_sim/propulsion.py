@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from flight_sim.constants import G0_SEED, RHO0_SL
+from flight_sim.constants import G0_SEED_MPS2, RHO0_SL_KGPM3
 
 
 def _finite(name, value):
@@ -46,7 +46,7 @@ class RocketThrust:
     mass_flow_max_kgps: float
     exit_pressure_pa: float
     exit_area_m2: float
-    g0_mps2: float = G0_SEED
+    g0_mps2: float = G0_SEED_MPS2
     offset_z_m: float = 0.0
     throttle_min: float = 0.0
     throttle_max: float = 1.0
@@ -113,7 +113,7 @@ class ThrottleThrust:
     """
 
     max_thrust_n: float
-    rho_ref_kgpm3: float = RHO0_SL
+    rho_ref_kgpm3: float = RHO0_SL_KGPM3
     density_exponent: float = 0.0
     offset_z_m: float = 0.0
     throttle_min: float = 0.0
@@ -192,7 +192,7 @@ def load(reader):
             mass_flow_max_kgps=reader.number("mass_flow_max_kgps", min=0.0, min_exclusive=True),
             exit_pressure_pa=reader.number("exit_pressure_pa", min=0.0),
             exit_area_m2=reader.number("exit_area_m2", min=0.0),
-            g0_mps2=reader.number("g0_mps2", G0_SEED, min=0.0, min_exclusive=True),
+            g0_mps2=reader.number("g0_mps2", G0_SEED_MPS2, min=0.0, min_exclusive=True),
         )
         if kw["mass_flow_min_kgps"] >= kw["mass_flow_max_kgps"]:
             raise reader.error("mass_flow_max_kgps", "must be greater than mass_flow_min_kgps")
@@ -200,7 +200,7 @@ def load(reader):
         return RocketThrust(**kw, **common)
     kw = dict(
         max_thrust_n=reader.number("max_thrust_n", min=0.0, min_exclusive=True),
-        rho_ref_kgpm3=reader.number("rho_ref_kgpm3", RHO0_SL, min=0.0, min_exclusive=True),
+        rho_ref_kgpm3=reader.number("rho_ref_kgpm3", RHO0_SL_KGPM3, min=0.0, min_exclusive=True),
         density_exponent=reader.number("density_exponent", 0.0, min=0.0, max=2.0),
     )
     reader.finish()

@@ -58,7 +58,7 @@ from flight_sim import kernels, frames, rigid_body
 from flight_sim.kernels import (normalize_quaternion, quat_dcm_frd_from_ned, quat_kinematics,
                                  rk4_step, rotate_frd_from_ned, rotate_ned_from_frd)
 from flight_sim.config import ConfigError, ConfigReader, resolve
-from flight_sim.constants import G0
+from flight_sim.constants import G0_MPS2
 from flight_sim.initial_condition import checked_state
 from flight_sim.integrate import RK4
 from flight_sim.limits import box_limits
@@ -179,7 +179,7 @@ class QuadrotorParams:
     drag_mu_kgm2: float = 0.0
     rotor_xy_frd_m: tuple = None
     spin: tuple = X_SPIN
-    g_mps2: float = G0
+    g_mps2: float = G0_MPS2
     mixer: np.ndarray = field(init=False, repr=False, compare=False)
     mixer_inv: np.ndarray = field(init=False, repr=False, compare=False)
     mass_props: rigid_body.MassProperties = field(init=False, repr=False, compare=False)
@@ -608,7 +608,7 @@ def load(reader):
         key = "spin" if reader.has("spin") else ("rotor_xy_frd_m" if xy is not None else "arm_m")
         raise reader.error(key, f"mixer is not invertible (condition number {cond:.3g}): the rotors cannot "
                                 "produce independent Z_c, L_c, M_c, N_c")
-    hover_omega = math.sqrt(mass * G0 / (N_ROTORS * k_f))
+    hover_omega = math.sqrt(mass * G0_MPS2 / (N_ROTORS * k_f))
     if hover_omega >= wmax:
         raise reader.error("omega_max_radps", f"{wmax!r} is below the hover rotor speed {hover_omega:.1f} rad/s "
                                               "(m g / (4 k_f)): the vehicle cannot hover")

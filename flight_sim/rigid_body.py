@@ -43,7 +43,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from flight_sim import kernels, frames
-from flight_sim.constants import G0
+from flight_sim.constants import G0_MPS2
 
 STATE_NAMES = ("x_n", "y_e", "z_d", "q0", "q1", "q2", "q3", "u", "v", "w", "p", "q", "r")
 STATE_UNITS = ("m", "m", "m", "-", "-", "-", "-", "m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s")
@@ -59,7 +59,7 @@ EULER_STATE_UNITS = ("m", "m", "m", "rad", "rad", "rad", "m/s", "m/s", "m/s", "r
 EULER = slice(3, 6)
 
 #: Gain of the quaternion-norm restoring term [1/s]; small against any body rate of interest.
-QUAT_NORM_GAIN = kernels.QUAT_NORM_GAIN
+QUAT_NORM_GAIN_PER_S = kernels.QUAT_NORM_GAIN_PER_S
 
 
 def inertia_tensor(ixx, iyy, izz, ixz=0.0, ixy=0.0, iyz=0.0):
@@ -114,7 +114,7 @@ class MassProperties:
         return self._inertia_inv
 
 
-def derivatives(x, force_frd, moment_frd, mass_props, g=G0, out=None):
+def derivatives(x, force_frd, moment_frd, mass_props, g=G0_MPS2, out=None):
     """Time derivative of the 13-entry rigid-body state (seed 001, general equations of motion).
 
     Parameters
@@ -128,7 +128,7 @@ def derivatives(x, force_frd, moment_frd, mass_props, g=G0, out=None):
         right positive).
     mass_props : MassProperties
     g : float
-        Gravity [m/s²], along +z_ned (down).  ``constants.G0`` by default; the seeds use 9.81.
+        Gravity [m/s²], along +z_ned (down).  ``constants.G0_MPS2`` by default; the seeds use 9.81.
     out : ndarray (>= 13,), optional
         Written in place (entries 0..12 only) and returned when given.
 
@@ -149,7 +149,7 @@ def derivatives(x, force_frd, moment_frd, mass_props, g=G0, out=None):
         mass_props.inertia_frd_kgm2, mass_props.inertia_inv, float(g), out)
 
 
-def derivatives_reference(x, force_frd, moment_frd, mass_props, g=G0, out=None):
+def derivatives_reference(x, force_frd, moment_frd, mass_props, g=G0_MPS2, out=None):
     """Same as :func:`derivatives`, always through the pure-Python/numpy source (never compiled)."""
     if out is None:
         out = np.empty(N_STATES)
@@ -166,7 +166,7 @@ def _as_f64(a):
     return np.asarray(a, dtype=np.float64)
 
 
-def gravity_frd(quat_frd_from_ned, g=G0):
+def gravity_frd(quat_frd_from_ned, g=G0_MPS2):
     """Gravity acceleration [m/s²] in FRD: R_E^B [0, 0, g] (the third column of R_E^B times g)."""
     q0, q1, q2, q3 = (float(c) for c in quat_frd_from_ned)
     dcm = kernels.quat_dcm_frd_from_ned_py(q0, q1, q2, q3)

@@ -50,7 +50,7 @@ from flight_sim import rigid_body
 from flight_sim.aero.base import AirData
 from flight_sim.aero.coefficient_model import CoefficientAeroModel
 from flight_sim.atmosphere import us76_scalar
-from flight_sim.constants import G0_SEED
+from flight_sim.constants import G0_SEED_MPS2
 from flight_sim.linearize import jacobians, seed000_jacobians
 from flight_sim.vehicle import load_vehicle
 
@@ -114,7 +114,7 @@ class Seed000Trim:
     iterations: int
 
 
-def trim_level(aero, mass_kg, mach, altitude_m, *, rho_override_kgpm3=None, g0_mps2=G0_SEED,
+def trim_level(aero, mass_kg, mach, altitude_m, *, rho_override_kgpm3=None, g0_mps2=G0_SEED_MPS2,
                validity=None, tol=1e-12, max_iter=200):
     """The seed's successive-approximation equilibrium for level flight at (Mach, altitude).
 
@@ -309,7 +309,7 @@ class LongitudinalPointModel:
     """
 
     def __init__(self, aero, mass_kg, iyy_kgm2, *, propulsion=None, thrust_n=0.0,
-                 rho_override_kgpm3=None, g0_mps2=G0_SEED):
+                 rho_override_kgpm3=None, g0_mps2=G0_SEED_MPS2):
         self.aero = aero
         self.mass_kg = float(mass_kg)
         self.iyy_kgm2 = float(iyy_kgm2)
@@ -378,7 +378,7 @@ class Seed000Vehicle:
     propulsion: object
     mass_kg: float
     iyy_kgm2: float
-    g0_mps2: float = G0_SEED
+    g0_mps2: float = G0_SEED_MPS2
     rho_override_kgpm3: float | None = None
     mach: float | None = None
     altitude_m: float | None = None

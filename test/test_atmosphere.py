@@ -24,11 +24,11 @@ import pytest
 
 from flight_sim import atmosphere
 from flight_sim.atmosphere import us76, us76_scalar
-from flight_sim.constants import FT, G0, G0_SEED
+from flight_sim.constants import FT_M, G0_MPS2, G0_SEED_MPS2
 
 MB = 100.0  # Pa per millibar
-SLUG_FT3 = 14.593902937206 / FT ** 3  # kg/m^3 per slug/ft^3
-PSF = 4.4482216152605 / FT ** 2  # Pa per lbf/ft^2
+SLUG_FT3 = 14.593902937206 / FT_M ** 3  # kg/m^3 per slug/ft^3
+PSF = 4.4482216152605 / FT_M ** 2  # Pa per lbf/ft^2
 
 # [T1] geometric altitude [m]: (T [K], p [Pa], rho [kg/m^3]); page of Table I.
 TABLE_I = {
@@ -43,7 +43,7 @@ TABLE_I = {
     80_000.0: (198.639, 1.0524e-2 * MB, 1.8458e-5),  # p. 67
     85_000.0: (188.893, 4.4568e-3 * MB, 8.2196e-6),  # p. 67 (T printed as T_M, see test below)
     86_000.0: (186.87, 3.7338e-3 * MB, 6.958e-6),  # p. 68
-    40_000.0 * FT: ((389.97 - 0.0) / 1.8, 393.12 * PSF, 5.8727e-4 * SLUG_FT3),  # English pages
+    40_000.0 * FT_M: ((389.97 - 0.0) / 1.8, 393.12 * PSF, 5.8727e-4 * SLUG_FT3),  # English pages
 }
 
 # [T4] geopotential layer base H_b [m']: (T_M,b [K], P_b [Pa], rho_b [kg/m^3] (4 figures)).
@@ -81,7 +81,7 @@ def test_layer_boundaries_47_51_71_km_geopotential(big_h_m):
 
 
 @pytest.mark.parametrize("h_m, a_ref", [
-    (0.0, 340.294), (11_000.0 * 1.003, 295.069), (20_000.0, 295.069), (40_000.0 * FT, 295.069),
+    (0.0, 340.294), (11_000.0 * 1.003, 295.069), (20_000.0, 295.069), (40_000.0 * FT_M, 295.069),
     (atmosphere.geometric_altitude(47_000.0), 329.799), (atmosphere.geometric_altitude(51_000.0), 329.799),
     (86_000.0, 274.1),
 ])
@@ -136,9 +136,9 @@ def test_continuity_at_layer_boundaries():
 def test_gravity_inverse_square_and_constant():
     # g0 (r0/(r0+h))^2: exactly g0/4 at h = r0 (US76 eq. 17); constant option returns g0 anywhere.
     r0 = 6_356_766.0
-    assert atmosphere.gravity(r0) == pytest.approx(G0 / 4.0, rel=1e-15)
-    assert atmosphere.gravity(0.0) == G0
-    assert atmosphere.gravity(10_000.0, model="constant", g0=G0_SEED) == G0_SEED
+    assert atmosphere.gravity(r0) == pytest.approx(G0_MPS2 / 4.0, rel=1e-15)
+    assert atmosphere.gravity(0.0) == G0_MPS2
+    assert atmosphere.gravity(10_000.0, model="constant", g0=G0_SEED_MPS2) == G0_SEED_MPS2
     g = atmosphere.gravity(np.array([0.0, 86_000.0]))
     assert g[1] == pytest.approx(9.80665 * (r0 / (r0 + 86_000.0)) ** 2, rel=1e-15)
     assert us76(86_000.0).g == pytest.approx(g[1], rel=1e-15)

@@ -14,7 +14,7 @@ import math
 import numpy as np
 import pytest
 
-from flight_sim.constants import FT
+from flight_sim.constants import FT_M
 from flight_sim.linearize import etkin_lateral, etkin_longitudinal, linearize
 from flight_sim.trim import trim
 from flight_sim.vehicle import load_vehicle
@@ -68,7 +68,7 @@ def b747():
 
 def _english(model, length_rows):
     """Similarity transform of a model whose listed rows are lengths [m] into feet."""
-    s = np.diag([1.0 / FT if k in length_rows else 1.0 for k in range(len(model.x_names))])
+    s = np.diag([1.0 / FT_M if k in length_rows else 1.0 for k in range(len(model.x_names))])
     return s @ model.a @ np.linalg.inv(s), s @ model.b
 
 

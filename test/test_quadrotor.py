@@ -14,7 +14,7 @@ import pytest
 from flight_sim import frames, quadrotor, rigid_body
 from flight_sim import quadrotor_linear as ql
 from flight_sim.config import ConfigError
-from flight_sim.constants import G0
+from flight_sim.constants import G0_MPS2
 from flight_sim.integrate import RK4
 from flight_sim.vehicle import load_vehicle
 
@@ -64,7 +64,7 @@ def test_rotor_forces_and_torques_from_rotor_speeds(plant):
 # ---------------------------------------------------------------------------------------------- plant
 def test_hover_is_an_equilibrium(plant):
     p = plant.params
-    assert p.hover_omega_radps == pytest.approx(math.sqrt(p.mass_kg * G0 / (4 * p.k_f)), rel=1e-14)
+    assert p.hover_omega_radps == pytest.approx(math.sqrt(p.mass_kg * G0_MPS2 / (4 * p.k_f)), rel=1e-14)
     x = plant.initial_state(pos_ned_m=(3.0, -2.0, -10.0), euler_rad=(0.0, 0.0, 0.7))
     xdot = plant.rhs(0.0, x, plant.hover_input(), np.empty(x.size))
     np.testing.assert_allclose(xdot, 0.0, atol=1e-12)
@@ -110,7 +110,7 @@ def test_free_fall_with_stopped_rotors():
     x = plant.initial_state()
     x[quadrotor.ROTOR_SPEED] = 0.0
     xdot = plant.rhs(0.0, x, np.zeros(4), np.empty(17))
-    assert xdot[9] == pytest.approx(G0, rel=1e-14)  # ẇ = g at rest, nothing else moves
+    assert xdot[9] == pytest.approx(G0_MPS2, rel=1e-14)  # ẇ = g at rest, nothing else moves
 
 
 def test_motor_lag_and_speed_limits():
@@ -151,7 +151,7 @@ def test_vehicle_files_hold_the_published_values():
     assert md.inertia_diag_kgm2[0] == 7e-5
     # Each vehicle hovers with thrust margin (T/W in 1.5..2.5).
     for p in (cf, x5, md):
-        assert 1.5 < 4 * p.thrust_max_n / (p.mass_kg * G0) < 2.5
+        assert 1.5 < 4 * p.thrust_max_n / (p.mass_kg * G0_MPS2) < 2.5
 
 
 # ---------------------------------------------------------------------------------------------- bad files

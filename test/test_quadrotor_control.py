@@ -16,7 +16,7 @@ import scipy.linalg
 from flight_control import quadrotor as fq
 from flight_sim import quadrotor_linear as ql
 from flight_sim.config import ConfigError
-from flight_sim.constants import G0
+from flight_sim.constants import G0_MPS2
 from flight_sim.integrate import RK4
 from flight_sim.vehicle import load_vehicle
 
@@ -61,7 +61,7 @@ def test_pole_placement_gains_are_the_seeds_formulas(minidrone):
     ix = 7e-5  # seed 001
     zeta, wn = spec.attitude.zeta, spec.attitude.omega_n_radps
     k1, k2, k4 = 2 * zeta * wn * ix, wn ** 2 * ix, 0.2  # seed: k1 = 2ζω_n I_x, k2 = ω_n² I_x, k4 = 1/5 s
-    k3 = k2 / (G0 * spec.velocity_time_constant_s)
+    k3 = k2 / (G0_MPS2 * spec.velocity_time_constant_s)
     np.testing.assert_allclose(rep.gains.k_lat, [k3 * k4, k3, k2, k1], rtol=1e-12)
     np.testing.assert_allclose(rep.gains.k_lon, [-k3 * k4, -k3, k2, k1], rtol=1e-12)  # I_y = I_x here
 
@@ -134,7 +134,7 @@ def test_lqr_matches_riccati_and_beats_pole_placement_cost(minidrone):
 # ---------------------------------------------------------------------------------------------- allocation
 def test_allocation_is_the_mixer_inverse_inside_the_limits():
     p = load_vehicle("x500").params
-    w = np.array([-p.mass_kg * G0, 0.3, -0.2, 0.05])
+    w = np.array([-p.mass_kg * G0_MPS2, 0.3, -0.2, 0.05])
     np.testing.assert_allclose(fq.allocate(p, w), p.mixer_inv @ w, rtol=1e-12)
 
 
@@ -149,7 +149,7 @@ def test_allocation_keeps_attitude_first_when_rotors_saturate():
     assert achieved[1] == pytest.approx(1.0, rel=1e-12)
     assert achieved[0] > w[0]
     # A large yaw demand on top of hover: yaw is scaled, roll/pitch/thrust kept.
-    w = np.array([-p.mass_kg * G0, 0.5, -0.5, 50.0])
+    w = np.array([-p.mass_kg * G0_MPS2, 0.5, -0.5, 50.0])
     achieved = p.mixer @ fq.allocate(p, w)
     np.testing.assert_allclose(achieved[:3], w[:3], rtol=1e-12)
     assert 0.0 <= achieved[3] < w[3]

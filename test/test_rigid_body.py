@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from flight_sim import kernels, frames, rigid_body
-from flight_sim.constants import G0
+from flight_sim.constants import G0_MPS2
 from flight_sim.integrate import RK4
 
 RNG_SEED = 7
@@ -116,11 +116,11 @@ def test_vacuum_drop_matches_closed_form():
     v0_ned = np.array([20.0, -3.0, 0.0])
     x = _state(quat=q, vel=frames.dcm_frd_from_ned(q) @ v0_ned, pos=(0.0, 0.0, -1000.0))
     work = kernels.rk4_work(13)
-    kernels.rk4_constant_force_run_py(0.0, x, np.zeros(0), _params(mp, g=G0), 0.01, 1000, work)
+    kernels.rk4_constant_force_run_py(0.0, x, np.zeros(0), _params(mp, g=G0_MPS2), 0.01, 1000, work)
     t = 10.0
-    assert np.allclose(x[rigid_body.POS_NED], [20.0 * t, -3.0 * t, -1000.0 + 0.5 * G0 * t * t], atol=1e-9)
+    assert np.allclose(x[rigid_body.POS_NED], [20.0 * t, -3.0 * t, -1000.0 + 0.5 * G0_MPS2 * t * t], atol=1e-9)
     v_ned = frames.dcm_ned_from_frd(x[rigid_body.QUAT]) @ x[rigid_body.VEL_FRD]
-    assert np.allclose(v_ned, [20.0, -3.0, G0 * t], atol=1e-10)
+    assert np.allclose(v_ned, [20.0, -3.0, G0_MPS2 * t], atol=1e-10)
     assert np.allclose(x[rigid_body.QUAT], q, atol=1e-14)
 
 
@@ -159,11 +159,11 @@ def test_translational_and_kinematic_equations():
     v = rng.normal(0.0, 20.0, 3)
     w = rng.normal(0.0, 1.0, 3)
     f = rng.normal(0.0, 50.0, 3)
-    xd = rigid_body.derivatives_reference(_state(quat=q, vel=v, omega=w), f, (0.0, 0.0, 0.0), mp, G0)
+    xd = rigid_body.derivatives_reference(_state(quat=q, vel=v, omega=w), f, (0.0, 0.0, 0.0), mp, G0_MPS2)
     assert np.allclose(xd[rigid_body.POS_NED], frames.dcm_ned_from_frd(q) @ v, rtol=1e-13)
-    g_frd = frames.dcm_frd_from_ned(q) @ [0.0, 0.0, G0]
+    g_frd = frames.dcm_frd_from_ned(q) @ [0.0, 0.0, G0_MPS2]
     assert np.allclose(xd[rigid_body.VEL_FRD], f / mp.mass_kg + g_frd - np.cross(w, v), rtol=1e-13)
-    assert np.allclose(rigid_body.gravity_frd(q, G0), g_frd, rtol=1e-14)
+    assert np.allclose(rigid_body.gravity_frd(q, G0_MPS2), g_frd, rtol=1e-14)
     assert np.allclose(xd[rigid_body.QUAT], 0.5 * frames.quat_multiply(q, np.concatenate([[0.0], w])),
                        atol=1e-15)
 
@@ -173,7 +173,7 @@ def test_compiled_kernels_agree_with_reference():
         pytest.skip("numba not installed (or FLIGHT_SIM_JIT=0): only the reference kernels exist")
     rng = np.random.default_rng(RNG_SEED + 2)
     mp = ASYMMETRIC
-    params = _params(mp, force=(10.0, -2.0, 30.0), moment=(0.5, -0.2, 0.1), g=G0)
+    params = _params(mp, force=(10.0, -2.0, 30.0), moment=(0.5, -0.2, 0.1), g=G0_MPS2)
     x0 = _state(quat=frames.quat_from_euler(0.3, 0.2, -0.7), vel=(40.0, 2.0, -1.0), omega=(0.3, -0.2, 0.5))
     out_ref, out_jit = np.empty(13), np.empty(13)
     for _ in range(10):
@@ -186,8 +186,8 @@ def test_compiled_kernels_agree_with_reference():
     kernels.rk4_constant_force_run_py(0.0, xa, u, params, 0.01, 500, kernels.rk4_work(13))
     kernels.rk4_constant_force_run(0.0, xb, u, params, 0.01, 500, kernels.rk4_work(13))
     assert np.allclose(xb, xa, rtol=1e-12, atol=1e-12)
-    assert np.allclose(rigid_body.derivatives(x0, params[0], params[1], mp, G0),
-                       rigid_body.derivatives_reference(x0, params[0], params[1], mp, G0), rtol=1e-12)
+    assert np.allclose(rigid_body.derivatives(x0, params[0], params[1], mp, G0_MPS2),
+                       rigid_body.derivatives_reference(x0, params[0], params[1], mp, G0_MPS2), rtol=1e-12)
 
 
 def test_constant_force_plant_step_matches_generic_rk4():

@@ -13,7 +13,7 @@ import pytest
 
 from flight_sim import rigid_body
 from flight_sim.commands import ACCEPTED, FUTURE, NOT_FINITE, STALE, UNKNOWN_CHANNEL
-from flight_sim.constants import G0
+from flight_sim.constants import G0_MPS2
 from flight_sim.initial_condition import InitialCondition
 from flight_sim.integrate import RK4
 from flight_sim.limits import ChannelLimits
@@ -40,7 +40,7 @@ class TwoInputPlant(ConstantForcePlant):
         return RK4(self.rhs, 13, self.post_step).step(t, x, u, dt)
 
 
-def _plant(g=G0):
+def _plant(g=G0_MPS2):
     return TwoInputPlant(rigid_body.MassProperties(2.0, rigid_body.inertia_tensor(1.0, 1.0, 1.0)), g=g)
 
 
@@ -61,7 +61,7 @@ def test_free_fall_matches_half_g_t_squared():
         sim.step()
     assert sim.t_ns == 1_000_000_000  # integer ns: exact after 100 steps of 10 ms
     # RK4 integrates the quadratic z(t) exactly; tolerance = round-off of 100 steps
-    assert sim.x[2] == pytest.approx(0.5 * G0 * 1.0 ** 2, rel=1e-12)
+    assert sim.x[2] == pytest.approx(0.5 * G0_MPS2 * 1.0 ** 2, rel=1e-12)
     # in free fall an accelerometer reads zero specific force
     np.testing.assert_allclose(sim.specific_force_frd(), 0.0, atol=1e-12)
 
@@ -223,7 +223,7 @@ def test_quadrotor_hover_build_and_specific_force():
         sim.advance_frame()
     # hover: position held to round-off over 1 s, accelerometer reads −g along z_frd (thrust balances weight)
     assert abs(sim.x[2] + 10.0) < 1e-9
-    np.testing.assert_allclose(sim.specific_force_frd(), [0.0, 0.0, -G0], atol=1e-9)
+    np.testing.assert_allclose(sim.specific_force_frd(), [0.0, 0.0, -G0_MPS2], atol=1e-9)
 
 
 def test_b747_trim_initial_condition_is_the_etkin_flight_condition():

@@ -11,7 +11,7 @@ import math
 import numpy as np
 
 from flight_sim.config import ConfigError, ConfigReader, resolve
-from flight_sim.constants import G0
+from flight_sim.constants import G0_MPS2
 # The one definition of the linear model lives in the plant layer (flight_sim must not import
 # flight_control); re-exported here for the analysis tools and their users.
 from flight_sim.linearize import STATE_KINDS, LinearModel, state_kind
@@ -75,7 +75,7 @@ def load_model(name_or_path):
     provenance = r.string("provenance", "")
     r.string("description", "")
     airspeed = r.number("airspeed_mps", None, min=0.0, min_exclusive=True)
-    g = r.number("g_mps2", G0, min=0.0, min_exclusive=True)
+    g = r.number("g_mps2", G0_MPS2, min=0.0, min_exclusive=True)
     x_names, x_units = _names_units(r, "states")
     u_names, u_units = _names_units(r, "inputs")
     y_names, y_units = _names_units(r, "outputs", required=False)
