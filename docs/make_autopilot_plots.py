@@ -51,7 +51,7 @@ def main():
     flown = design.design_b747()
 
     # 1. pitch hold: root loci of K for P and PI, chosen K = -0.5
-    g_th = cl.siso_tf(lon, "elevator", "theta")
+    g_th = cl.siso_tf(lon, "elevator", "theta_rad")
     ks = -np.logspace(-3, 1.5, 400)
     s = __import__("control").tf("s")
     fig, axs = plt.subplots(1, 2, figsize=(11, 4.5))
@@ -102,7 +102,7 @@ def main():
 
     # 3. SAS: k_q locus with k_theta = -0.5
     kq = -np.linspace(0.0, 3.0, 300)
-    jth, jq = cl.state_index(lon, "theta"), cl.state_index(lon, "q")
+    jth, jq = cl.state_index(lon, "theta_rad"), cl.state_index(lon, "q_radps")
 
     def sas_row(k):
         r = np.zeros(4)
@@ -211,8 +211,8 @@ def main():
 
     model = load_model("seed000_printed")
     md = design.design_missile(model)
-    vgaq = cl.drop_states(model, ["theta", "z"])
-    jq = cl.state_index(vgaq, "q")
+    vgaq = cl.drop_states(model, ["theta_rad", "z_m"])
+    jq = cl.state_index(vgaq, "q_radps")
     kqs = -np.linspace(0.0, 1.0, 300)
     fig, axs = plt.subplots(1, 2, figsize=(11, 4.5))
 

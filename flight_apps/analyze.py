@@ -135,14 +135,15 @@ def _normalized_seed000(model):
     t = np.diag([1.0 / v, 1, 1, 1, 1, 1])
     ti = np.diag([v, 1, 1, 1, 1, 1])
     units = ("-",) + tuple(model.x_units[1:])
-    return LinearModel(t @ model.A @ ti, t @ model.B, None, None, model.x_names, units, model.u_names,
+    names = ("V_rel",) + tuple(model.x_names[1:])
+    return LinearModel(t @ model.A @ ti, t @ model.B, None, None, names, units, model.u_names,
                        u_units=model.u_units, name=model.description, provenance=model.description,
                        airspeed_mps=v)
 
 
 def _linear(args, plant=None):
     """The LinearModel the command works on (vehicle + form, or --model), reduced to --states."""
-    from flight_control.analysis.linear_model import as_linear_model, load_model  # numba: see the note at the top
+    from flight_control.analysis.linear_model import as_linear_model, load_model, resolve_name  # numba: see the note at the top
 
     if getattr(args, "model", None):
         if args.mach is not None or args.speed is not None or args.density is not None:
@@ -166,7 +167,11 @@ def _linear(args, plant=None):
         model = replace(model, g_mps2=g, airspeed_mps=model.airspeed_mps or point.airspeed_mps)
     states = getattr(args, "states", None)
     if states:
-        model = model.submodel([s.strip() for s in states.split(",") if s.strip()])
+        try:
+            names = [resolve_name(s, model.x_names) for s in states.split(",") if s.strip()]
+        except KeyError as exc:
+            raise CliError(exc.args[0]) from None
+        model = model.submodel(names)
     return model
 
 
@@ -292,12 +297,16 @@ def _plot_modes(model, ms, directory):
 
 def cmd_tf(args, out):
 
+    from flight_control.analysis.linear_model import resolve_name  # numba: see the note at the top
+
     model = _linear(args)
     try:
-        sys_ss = transfer.state_space(model, args.output, args.input)
+        output = resolve_name(args.output, model.y_names + tuple(n for n in model.x_names if n not in model.y_names))
+        input_ = resolve_name(args.input, model.u_names, "input")
+        sys_ss = transfer.state_space(model, output, input_)
     except KeyError as exc:
         raise CliError(exc.args[0]) from None
-    g = transfer.transfer_function(model, args.output, args.input, minimal=True)
+    g = transfer.transfer_function(model, output, input_, minimal=True)
     num, den = (np.atleast_1d(np.squeeze(c)).tolist() for c in (g.num[0][0], g.den[0][0]))
     gain = transfer.static_gain(g)
     try:
@@ -319,7 +328,7 @@ def cmd_tf(args, out):
         t, y = transfer.step_response(g, t_end, dt_s=max(1e-3, t_end / 20000))
         plots.step_plot(t, y, plots.file_name(args.plot, "step", *tag), title=f"Step response {args.output}/{args.input}",
                         ylabel=args.output, info=info)
-    doc = {"model": model.name, "output": args.output, "input": args.input, "num": num, "den": den,
+    doc = {"model": model.name, "output": output, "input": input_, "num": num, "den": den,
            "static_gain": gain if math.isfinite(gain) else None,
            "poles": [[float(p.real), float(p.imag)] for p in poles],
            "zeros": [[float(z.real), float(z.imag)] for z in zeros],
@@ -330,7 +339,7 @@ def cmd_tf(args, out):
         return 0
     body = [ln for ln in str(g).splitlines()
             if ln.strip() and not ln.startswith(("<TransferFunction>", "Inputs", "Outputs"))]
-    out.write(f"{model.name}: {args.output}/{args.input}\n" + "".join(f"  {ln}\n" for ln in body))
+    out.write(f"{model.name}: {output}/{input_}\n" + "".join(f"  {ln}\n" for ln in body))
     out.write(f"  static gain {_fmt(gain)}\n")
     if form:
         out.write(f"  seed form: K = {form.gain:.5g}, wn = {_fmt(form.wn_radps, '.5g')} rad/s, "

@@ -92,10 +92,10 @@ def augment_lon_altitude(lon, u0_mps):
     n = lon.nstates
     a = np.zeros((n + 1, n + 1))
     a[:n, :n] = lon.A
-    a[n, state_index(lon, "theta")] = u0_mps
-    a[n, state_index(lon, "w")] = -1.0
+    a[n, state_index(lon, "theta_rad")] = u0_mps
+    a[n, state_index(lon, "w_mps")] = -1.0
     b = np.vstack([lon.B, np.zeros((1, lon.ninputs))])
-    names = list(lon.state_labels) + ["h"]
+    names = list(lon.state_labels) + ["h_m"]
     return control.ss(a, b, np.eye(n + 1), 0.0, states=names, inputs=list(lon.input_labels), outputs=names)
 
 
@@ -105,9 +105,9 @@ def augment_lat_heading(lat, theta0_rad=0.0):
     n = lat.nstates
     a = np.zeros((n + 1, n + 1))
     a[:n, :n] = lat.A
-    a[n, state_index(lat, "r")] = 1.0 / np.cos(theta0_rad)
+    a[n, state_index(lat, "r_radps")] = 1.0 / np.cos(theta0_rad)
     b = np.vstack([lat.B, np.zeros((1, lat.ninputs))])
-    names = list(lat.state_labels) + ["psi"]
+    names = list(lat.state_labels) + ["psi_rad"]
     return control.ss(a, b, np.eye(n + 1), 0.0, states=names, inputs=list(lat.input_labels), outputs=names)
 
 
@@ -241,7 +241,7 @@ def pitch_hold(lon, gains):
     """
     g = gains.pid_gains()
     j = pid_tf(g.kp, g.ki_per_s, g.kd_s, g.derivative_filter_s)
-    loop = clean_tf(j * siso_tf(lon, "elevator", "theta"))
+    loop = clean_tf(j * siso_tf(lon, "elevator", "theta_rad"))
     return _analysis(f"pitch hold {gains.variant}", control.feedback(loop, 1), loop)
 
 
@@ -249,15 +249,15 @@ def pitch_sas(lon, gains):
     """θ/q SAS δe = −k_θ (θ − θ_r) − k_q q: closed loop θ/θ_r; loop broken at the elevator."""
     lon = as_statespace(lon)
     k = np.zeros((1, lon.nstates))
-    if gains.k_theta != 0.0 or "theta" in lon.state_labels:
-        k[0, state_index(lon, "theta")] = gains.k_theta
-    k[0, state_index(lon, "q")] = gains.k_q
+    if gains.k_theta != 0.0 or "theta_rad" in lon.state_labels:
+        k[0, state_index(lon, "theta_rad")] = gains.k_theta
+    k[0, state_index(lon, "q_radps")] = gains.k_q
     b = lon.B[:, [input_index(lon, "elevator")]]
     c = np.zeros((1, lon.nstates))
     # output θ (or q for a pure rate damper on a model without θ)
-    c[0, state_index(lon, "theta" if "theta" in lon.state_labels else "q")] = 1.0
+    c[0, state_index(lon, "theta_rad" if "theta_rad" in lon.state_labels else "q_radps")] = 1.0
     cl = control.ss(lon.A - b @ k, b * gains.k_theta, c, 0.0, states=list(lon.state_labels),
-                    inputs=["theta_ref"], outputs=["theta" if "theta" in lon.state_labels else "q"])
+                    inputs=["theta_ref"], outputs=["theta_rad" if "theta_rad" in lon.state_labels else "q_radps"])
     loop = clean_tf(control.ss2tf(control.ss(lon.A, b, k, 0.0)))
     return _analysis("pitch SAS", cl, loop)
 
@@ -315,17 +315,17 @@ class _Builder:
 
 def _add_yaw_damper(bld, gains, airspeed_mps):
     """δr = −k_r (r − ω0 x_w) − k_β v/V with ẋ_w = −ω0 x_w + r (W(s) r = r − ω0 x_w)."""
-    row = -bld.e("r", gains.k_r)
+    row = -bld.e("r_radps", gains.k_r)
     if gains.washout_omega0_radps > 0.0:
         j = bld.add_state("x_washout")
         row = bld.pad(row)
-        bld.a[j, bld.names.index("r")] = 1.0
+        bld.a[j, bld.names.index("r_radps")] = 1.0
         bld.a[j, j] = -gains.washout_omega0_radps
         row[j] = gains.k_r * gains.washout_omega0_radps
     if gains.k_beta:
         if airspeed_mps is None:
             raise ValueError("yaw damper with k_beta needs airspeed_mps (beta = v / V)")
-        row = bld.pad(row) - bld.e("v", gains.k_beta / airspeed_mps)
+        row = bld.pad(row) - bld.e("v_mps", gains.k_beta / airspeed_mps)
     bld.u_rows["rudder"] = (row, 0.0)
 
 
@@ -346,23 +346,23 @@ def lateral_loops(lat, loop, roll_gains=None, yaw_gains=None, heading_gains=None
         if yaw_gains is None:
             raise ValueError("loop 'yaw' needs yaw_gains")
         bld.u_rows["aileron"] = (np.zeros(bld.a.shape[0]), 1.0)
-        cl_sys, _ = bld.system("phi", "aileron")
-        _, loop_tf = bld.system("phi", "rudder")
+        cl_sys, _ = bld.system("phi_rad", "aileron")
+        _, loop_tf = bld.system("phi_rad", "rudder")
         return _analysis("yaw damper", cl_sys, loop_tf)
     g = roll_gains
     if loop == "inner":
         p_r = (np.zeros(bld.a.shape[0]), 1.0)
-        out = "p"
+        out = "p_radps"
     else:
         if loop == "heading":
-            phi_r = (-bld.e("psi", heading_gains.k_psi), heading_gains.k_psi)
-            out = "psi"
+            phi_r = (-bld.e("psi_rad", heading_gains.k_psi), heading_gains.k_psi)
+            out = "psi_rad"
         elif loop == "outer":
             phi_r = (np.zeros(bld.a.shape[0]), 1.0)
-            out = "phi"
+            out = "phi_rad"
         else:
             raise ValueError(f"loop must be yaw, inner, outer or heading, got {loop!r}")
-        err = (phi_r[0] - bld.e("phi"), phi_r[1])                     # φ_r − φ
+        err = (phi_r[0] - bld.e("phi_rad"), phi_r[1])                     # φ_r − φ
         p_row, p_ref = g.k_phi * err[0], g.k_phi * err[1]
         if g.ki_phi_per_s2 > 0.0:
             j = bld.add_state("x_roll_integral")
@@ -371,7 +371,7 @@ def lateral_loops(lat, loop, roll_gains=None, yaw_gains=None, heading_gains=None
             p_row = bld.pad(p_row)
             p_row[j] = g.ki_phi_per_s2
         p_r = (p_row, p_ref)
-    da_row = g.k_p * (bld.pad(p_r[0]) - bld.e("p"))
+    da_row = g.k_p * (bld.pad(p_r[0]) - bld.e("p_radps"))
     bld.u_rows["aileron"] = (da_row, g.k_p * p_r[1])
     bld.u_rows = {k: (bld.pad(r), gg) for k, (r, gg) in bld.u_rows.items()}
     cl_sys, loop_tf = bld.system(out, "aileron")
@@ -420,10 +420,10 @@ def longitudinal_loops(lon, pitch_gains, alt_gains=None, speed_gains=None, u0_mp
     Auto-throttle: δt = k_v (0 − u) + k_iv ∫(0 − u) (speed perturbation held at zero).
     """
     lon = as_statespace(lon)
-    h_name = "h"
+    h_name = "h_m"
     if alt_gains is not None:
-        if "z" in lon.state_labels and "w" not in lon.state_labels:
-            h_name = "z"                 # seed-000 form: z is the altitude (positive up), ż = V γ
+        if "z_m" in lon.state_labels and "w_mps" not in lon.state_labels:
+            h_name = "z_m"                 # seed-000 form: z is the altitude (positive up), ż = V γ
         else:
             if u0_mps is None:
                 raise ValueError("altitude hold needs u0_mps (h-dot = u0 theta - w)")
@@ -443,10 +443,10 @@ def longitudinal_loops(lon, pitch_gains, alt_gains=None, speed_gains=None, u0_mp
             th_row[j] = alt_gains.ki_h_radpm_s
         out = h_name
     else:
-        th_row, th_ref, out = zero, 1.0, "theta"
+        th_row, th_ref, out = zero, 1.0, "theta_rad"
     g = pitch_gains.pid_gains()
-    err_row = bld.pad(th_row) - bld.e("theta")
-    de_row = g.kp * err_row - g.kd_s * bld.e("q")
+    err_row = bld.pad(th_row) - bld.e("theta_rad")
+    de_row = g.kp * err_row - g.kd_s * bld.e("q_radps")
     de_ref = g.kp * th_ref
     if g.ki_per_s != 0.0:
         j = bld.add_state("x_pitch_integral")
@@ -456,10 +456,10 @@ def longitudinal_loops(lon, pitch_gains, alt_gains=None, speed_gains=None, u0_mp
         de_row = bld.pad(de_row)
         de_row[j] = g.ki_per_s
     if speed_gains is not None:
-        dt_row = -speed_gains.k_v_per_mps * bld.e("u")
+        dt_row = -speed_gains.k_v_per_mps * bld.e("u_mps")
         if speed_gains.ki_v_per_m > 0.0:
             j = bld.add_state("x_speed_integral")
-            bld.a[j, :] = -bld.e("u")
+            bld.a[j, :] = -bld.e("u_mps")
             dt_row = bld.pad(dt_row)
             dt_row[j] = speed_gains.ki_v_per_m
         bld.u_rows["throttle"] = (dt_row, 0.0)

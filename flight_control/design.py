@@ -76,7 +76,7 @@ def seed001_b747_lon():
     """747 longitudinal model of seed 001 in SI: states u, w [m/s], q [rad/s], theta [rad]; inputs
     elevator [rad], throttle [-]."""
     a, b = _to_si(A_LON_SEED, B_LON_SEED, (0, 1))
-    names = ["u", "w", "q", "theta"]
+    names = ["u_mps", "w_mps", "q_radps", "theta_rad"]
     return control.ss(a, b, np.eye(4), 0.0, states=names, inputs=["elevator", "throttle"], outputs=names)
 
 
@@ -84,13 +84,13 @@ def seed001_b747_lat():
     """747 lateral model of seed 001 in SI: states v [m/s], p, r [rad/s], phi [rad]; inputs aileron,
     rudder [rad]."""
     a, b = _to_si(A_LAT_SEED, B_LAT_SEED, (0,))
-    names = ["v", "p", "r", "phi"]
+    names = ["v_mps", "p_radps", "r_radps", "phi_rad"]
     return control.ss(a, b, np.eye(4), 0.0, states=names, inputs=["aileron", "rudder"], outputs=names)
 
 
 def seed000_missile_lon():
     """Missile longitudinal model of seed 000 (states V, gamma, alpha, q, theta, z; input elevator = δm)."""
-    names = ["V", "gamma", "alpha", "q", "theta", "z"]
+    names = ["V_rel", "gamma_rad", "alpha_rad", "q_radps", "theta_rad", "z_m"]
     return control.ss(A_MISSILE_SEED, B_MISSILE_SEED, np.eye(6), 0.0, states=names, inputs=["elevator"],
                       outputs=names)
 
@@ -105,20 +105,20 @@ def missile_theta_form(missile):
     """
     sys = cl.as_statespace(missile)
     names = list(sys.state_labels)
-    idx = [names.index(s) for s in ("V", "gamma", "alpha", "q")]
+    idx = [names.index(s) for s in ("V_rel", "gamma_rad", "alpha_rad", "q_radps")]
     ar = sys.A[np.ix_(idx, idx)]
     br = sys.B[idx, :]
     t = np.eye(4)
     t[2, 1] = 1.0                      # θ = γ + α
     a4 = t @ ar @ np.linalg.inv(t)
     b4 = t @ br
-    iz = names.index("z")
+    iz = names.index("z_m")
     zrow = sys.A[iz, idx] @ np.linalg.inv(t)
     a = np.zeros((5, 5))
     a[:4, :4] = a4
     a[4, :4] = zrow
     b = np.vstack([b4, sys.B[[iz], :]])
-    xs = ["V", "gamma", "theta", "q", "z"]
+    xs = ["V_rel", "gamma_rad", "theta_rad", "q_radps", "z_m"]
     return control.ss(a, b, np.eye(5), 0.0, states=xs, inputs=list(sys.input_labels), outputs=xs)
 
 
@@ -294,9 +294,9 @@ def design_missile(model=None):
     if model is None:
         model = load_model("seed000_printed")
     full = missile_theta_form(model)
-    pitch_sys = cl.drop_states(full, ["z"])
+    pitch_sys = cl.drop_states(full, ["z_m"])
     # step 1 on the printed (V, γ, α, q) states, so the modes can be named from α and q participation
-    printed_vgaq = cl.drop_states(model, ["theta", "z"])
+    printed_vgaq = cl.drop_states(model, ["theta_rad", "z_m"])
 
     def sp_zeta(sys):   # an overdamped short period splits into two real modes: ζ = 1
         try:

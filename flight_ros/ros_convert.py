@@ -37,8 +37,8 @@ AIR_DATA_NAMES = ("airspeed_mps", "alpha_rad", "beta_rad", "mach", "qbar_pa", "a
 #: Names of the ``aero/state`` JointState entries before the applied actuators (values in ``position``):
 #: the 13-entry rigid-body state in NED/FRD (flight_sim.rigid_body layout, quaternion [w, x, y, z] of FRD
 #: w.r.t. NED), the air data, and the 3-2-1 Euler angles.  Then one ``applied_<channel>`` per plant input.
-AERO_STATE_NAMES = ("x_n_m", "y_e_m", "z_d_m", "q0", "q1", "q2", "q3", "u_mps", "v_mps", "w_mps",
-                    "p_radps", "q_radps", "r_radps") + AIR_DATA_NAMES + ("roll_rad", "pitch_rad", "yaw_rad")
+AERO_STATE_NAMES = ("x_n_m", "y_e_m", "z_d_m", "quat_w", "quat_x", "quat_y", "quat_z", "u_mps", "v_mps", "w_mps",
+                    "p_radps", "q_radps", "r_radps") + AIR_DATA_NAMES + ("phi_rad", "theta_rad", "psi_rad")
 APPLIED_PREFIX = "applied_"
 
 
@@ -51,7 +51,7 @@ def aero_state_values(x, outputs, u_applied):
     """Values of ``aero/state`` (order :func:`aero_state_names`)."""
     vals = [float(v) for v in x[:13]]
     vals += [float(v) for v in air_data_values(outputs)]
-    vals += [float(outputs.roll_rad), float(outputs.pitch_rad), float(outputs.yaw_rad)]
+    vals += [float(outputs.phi_rad), float(outputs.theta_rad), float(outputs.psi_rad)]
     vals += [float(v) for v in u_applied]
     return vals
 

@@ -560,7 +560,7 @@ class FixedWingPlant:
         Mach and q̄ the plant's own (:meth:`air_data`: its atmosphere table, density override and wind)."""
         out = flight_outputs(x, self._wind)
         air = self.air_data(x)
-        return FlightOutputs(out.roll_rad, out.pitch_rad, out.yaw_rad, float(air.airspeed_mps), float(air.alpha_rad),
+        return FlightOutputs(out.phi_rad, out.theta_rad, out.psi_rad, float(air.airspeed_mps), float(air.alpha_rad),
                              float(air.beta_rad), float(air.mach), float(air.qbar_pa), out.altitude_m,
                              out.gamma_rad, out.chi_rad)
 

@@ -69,8 +69,9 @@ JACOBIAN_TOL = 1e-5
 
 #: Outputs available for C/D: name -> unit.
 OUTPUT_UNITS = {
-    "airspeed": "m/s", "alpha": "rad", "beta": "rad", "gamma": "rad", "gamma_z": "m/s^2", "n_z": "-",
-    "altitude": "m", "phi": "rad", "theta": "rad", "psi": "rad", "p": "rad/s", "q": "rad/s", "r": "rad/s",
+    "airspeed_mps": "m/s", "alpha_rad": "rad", "beta_rad": "rad", "gamma_rad": "rad", "gamma_z_mps2": "m/s^2",
+    "n_z": "-", "altitude_m": "m", "phi_rad": "rad", "theta_rad": "rad", "psi_rad": "rad", "p_radps": "rad/s",
+    "q_radps": "rad/s", "r_radps": "rad/s",
 }
 
 
@@ -88,7 +89,16 @@ STATE_KINDS = {
     "x": "position", "y": "position", "x_n": "position", "y_e": "position", "y_e_m": "position",
 }
 _PREFIXES = ("delta_", "d_")
-_SUFFIXES = ("_radps", "_rad", "_mps", "_m", "_deg")
+_SUFFIXES = ("_radps", "_rad", "_mps2", "_mps", "_m", "_deg", "_rel")
+
+
+def _base_name(name):
+    """``name`` in lower case without its unit suffix (``"alpha_rad"`` -> ``"alpha"``, ``"V_mps"`` -> ``"v"``)."""
+    n = name.strip().lower()
+    for suf in _SUFFIXES:
+        if n.endswith(suf) and len(n) > len(suf):
+            return n[: -len(suf)]
+    return n
 
 
 def state_kind(name, all_names=()):
@@ -99,7 +109,7 @@ def state_kind(name, all_names=()):
     one: the other names of the model (``all_names``) decide (with ``u`` present, or in a model with
     ``p``/``r`` and no ``alpha``/``w``/``gamma``, it is the side velocity).
     """
-    n = name.strip().lower()
+    n = _base_name(name)
     for pre in _PREFIXES:
         if n.startswith(pre):
             n = n[len(pre):]
@@ -112,7 +122,7 @@ def state_kind(name, all_names=()):
         n = n[1:]
     kind = STATE_KINDS.get(n)
     if kind == "speed_or_sideslip":
-        others = {o.strip().lower() for o in all_names}
+        others = {_base_name(o) for o in all_names}
         if "u" in others:  # body velocities (u, v, w): v is the side velocity
             kind = "sideslip"
         else:
@@ -397,38 +407,38 @@ def euler_rhs(plant, xe, u, t=0.0, extra=None):
 def fixed_wing_outputs(plant, xe, u, names):
     """Output vector for ``names`` (keys of :data:`OUTPUT_UNITS`) at Euler state ``xe`` and inputs ``u``.
 
-    ``gamma`` = air-relative flight-path angle asin(−v_air,d / V_a); ``gamma_z`` = Γ_z of seed 000: the
+    ``gamma_rad`` = air-relative flight-path angle asin(−v_air,d / V_a); ``gamma_z_mps2`` = Γ_z of seed 000: the
     non-gravity specific force along the wind-axis z (down) [m/s²] (its perturbation is −V Δγ̇ in
     level flight); ``n_z`` = −F_z/(m g) with F_z the non-gravity body-z force.
     """
     x = rigid_body.state_from_euler_state(xe)
     air = plant.air_data(x)
     y = np.empty(len(names))
-    need_force = any(n in ("gamma_z", "n_z") for n in names)
+    need_force = any(n in ("gamma_z_mps2", "n_z") for n in names)
     if need_force:
         force, _, _ = plant.forces_moments(x, np.asarray(u, dtype=float))
     for i, n in enumerate(names):
-        if n == "airspeed":
+        if n == "airspeed_mps":
             y[i] = air.airspeed_mps
-        elif n == "alpha":
+        elif n == "alpha_rad":
             y[i] = air.alpha_rad
-        elif n == "beta":
+        elif n == "beta_rad":
             y[i] = air.beta_rad
-        elif n == "gamma":
+        elif n == "gamma_rad":
             v_ned = frames.dcm_ned_from_frd(x[3:7]) @ air.v_air_frd_mps
             y[i] = math.asin(max(-1.0, min(1.0, -v_ned[2] / air.airspeed_mps)))
-        elif n == "gamma_z":
+        elif n == "gamma_z_mps2":
             # Wind-axis z in FRD is (−sin α, 0, cos α) (the β rotation is about that axis).
             ca, sa = math.cos(air.alpha_rad), math.sin(air.alpha_rad)
             y[i] = (-sa * force[0] + ca * force[2]) / plant.mass_props.mass_kg
         elif n == "n_z":
             y[i] = -force[2] / (plant.mass_props.mass_kg * plant.g)
-        elif n == "altitude":
+        elif n == "altitude_m":
             y[i] = -xe[2]
-        elif n in ("phi", "theta", "psi"):
-            y[i] = xe[3 + ("phi", "theta", "psi").index(n)]
-        elif n in ("p", "q", "r"):
-            y[i] = xe[9 + ("p", "q", "r").index(n)]
+        elif n in ("phi_rad", "theta_rad", "psi_rad"):
+            y[i] = xe[3 + ("phi_rad", "theta_rad", "psi_rad").index(n)]
+        elif n in ("p_radps", "q_radps", "r_radps"):
+            y[i] = xe[9 + ("p_radps", "q_radps", "r_radps").index(n)]
         else:
             raise ValueError(f"unknown output {n!r} (known: {', '.join(OUTPUT_UNITS)})")
     return y
@@ -444,7 +454,7 @@ def _column_rel_diff(a1, a2):
     return worst
 
 
-def linearize(plant, point, outputs=("airspeed", "alpha", "beta", "gamma", "gamma_z", "n_z"), step=DEFAULT_STEP,
+def linearize(plant, point, outputs=("airspeed_mps", "alpha_rad", "beta_rad", "gamma_rad", "gamma_z_mps2", "n_z"), step=DEFAULT_STEP,
               check=True):
     """Numerical linearization of the full nonlinear fixed-wing model at a trim point.
 
@@ -514,9 +524,9 @@ def _jac(f, x0, u0, hx, hu, p):
 
 
 #: Etkin's longitudinal (u, w, q, θ) and lateral (v, p, r, φ, ψ, y) forms and their inputs.
-ETKIN_LON_STATES = ("u", "w", "q", "theta")
+ETKIN_LON_STATES = ("u_mps", "w_mps", "q_radps", "theta_rad")
 ETKIN_LON_INPUTS = ("elevator", "throttle")
-ETKIN_LAT_STATES = ("v", "p", "r", "phi", "psi", "y_e")
+ETKIN_LAT_STATES = ("v_mps", "p_radps", "r_radps", "phi_rad", "psi_rad", "y_e_m")
 ETKIN_LAT_INPUTS = ("aileron", "rudder")
 
 
@@ -533,7 +543,7 @@ def etkin_longitudinal(model, stability_axes=True):
     sub = model.subsystem(ETKIN_LON_STATES, ETKIN_LON_INPUTS)
     if not stability_axes:
         return model.subsystem(ETKIN_LON_STATES, ETKIN_LON_INPUTS, description=model.description + "; Etkin longitudinal (body axes)")
-    i_u, i_w = model.x_names.index("u"), model.x_names.index("w")
+    i_u, i_w = model.x_names.index("u_mps"), model.x_names.index("w_mps")
     alpha0 = math.atan2(model.x0[i_w], model.x0[i_u])
     ca, sa = math.cos(alpha0), math.sin(alpha0)
     t = np.eye(4)
@@ -552,7 +562,7 @@ def etkin_lateral(model, with_heading_position=True):
     return model.subsystem(states, ETKIN_LAT_INPUTS, description=model.description + "; Etkin lateral")
 
 
-SEED000_STATES = ("V", "gamma", "alpha", "q", "theta", "z")
+SEED000_STATES = ("V_mps", "gamma_rad", "alpha_rad", "q_radps", "theta_rad", "z_m")
 SEED000_UNITS = ("m/s", "rad", "rad", "rad/s", "rad", "m")
 
 
@@ -644,7 +654,7 @@ def seed000_coefficients(model):
     """The seed-000 coefficients (X_V, X_γ, X_α, Z_V, Z_α, Z_δm, m_α, m_q, m_δm) of a
     :func:`seed000_longitudinal` model, as a dict (units: 1/s, m/s², m/s², 1/m, 1/s, 1/s, 1/s², 1/s, 1/s²)."""
     a, b = model.a, model.b
-    iv, ig, ia, iq = (model.x_names.index(s) for s in ("V", "gamma", "alpha", "q"))
+    iv, ig, ia, iq = (model.x_names.index(s) for s in ("V_mps", "gamma_rad", "alpha_rad", "q_radps"))
     return {"X_V": -a[iv, iv], "X_gamma": -a[iv, ig], "X_alpha": -a[iv, ia], "Z_V": a[ig, iv],
             "Z_alpha": a[ig, ia], "Z_deltam": b[ig, 0], "m_alpha": a[iq, ia], "m_q": a[iq, iq],
             "m_deltam": b[iq, 0]}
@@ -652,10 +662,10 @@ def seed000_coefficients(model):
 
 def seed000_reduced(model):
     """The seed-000 reduced 4-state longitudinal model (V, γ, α, q): drops θ (enters no equation) and z."""
-    return model.subsystem(("V", "gamma", "alpha", "q"), description=model.description + "; reduced (V, gamma, alpha, q)")
+    return model.subsystem(("V_mps", "gamma_rad", "alpha_rad", "q_radps"), description=model.description + "; reduced (V, gamma, alpha, q)")
 
 
 def seed000_short_period(model):
     """The seed's short-period ("incidence oscillations") 2×2 model (α, q) with input δm: rows and
     columns of α and q of the seed-000 form (seed 000: α̇ = −Z_α α + q − Z_δm δm, q̇ = m_α α + m_q q + m_δm δm)."""
-    return model.subsystem(("alpha", "q"), ("elevator",), description=model.description + "; short period (alpha, q)")
+    return model.subsystem(("alpha_rad", "q_radps"), ("elevator",), description=model.description + "; short period (alpha, q)")

@@ -21,9 +21,9 @@ class FlightOutputs:
     β = asin(v_a / V_a) of the air-relative FRD velocity (positive β: wind from the right).
     """
 
-    roll_rad: float
-    pitch_rad: float
-    yaw_rad: float
+    phi_rad: float
+    theta_rad: float
+    psi_rad: float
     airspeed_mps: float
     alpha_rad: float
     beta_rad: float

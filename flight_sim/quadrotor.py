@@ -2,7 +2,7 @@
 
 State (flat ``np.ndarray``, 17 entries): the 13 rigid-body entries of :mod:`flight_sim.rigid_body`
 (NED position, quaternion [w, x, y, z] of FRD from NED, FRD velocity, FRD body rates) followed by the
-four rotor speeds ``omega_rotor_0..3`` [rad/s].
+four rotor speeds ``omega_rotor_<i>_radps`` (i = 0..3) [rad/s].
 
 Inputs ``rotor_0..rotor_3``: **commanded rotor speeds** [rad/s].  Each command is clipped to
 [``omega_min_radps``, ``omega_max_radps``] and the rotor follows it with the first-order lag
@@ -70,7 +70,7 @@ from flight_sim.jit import jit  # also the compiler flight_control.quadrotor imp
 HAVE_NUMBA = kernels.HAVE_NUMBA
 
 N_ROTORS = 4
-STATE_NAMES = rigid_body.STATE_NAMES + tuple(f"omega_rotor_{i}" for i in range(N_ROTORS))
+STATE_NAMES = rigid_body.STATE_NAMES + tuple(f"omega_rotor_{i}_radps" for i in range(N_ROTORS))
 STATE_UNITS = rigid_body.STATE_UNITS + ("rad/s",) * N_ROTORS
 N_STATES = len(STATE_NAMES)
 ROTOR_SPEED = slice(13, 13 + N_ROTORS)

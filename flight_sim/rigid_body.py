@@ -45,7 +45,8 @@ import numpy as np
 from flight_sim import kernels, frames
 from flight_sim.constants import G0_MPS2
 
-STATE_NAMES = ("x_n", "y_e", "z_d", "q0", "q1", "q2", "q3", "u", "v", "w", "p", "q", "r")
+STATE_NAMES = ("x_n_m", "y_e_m", "z_d_m", "quat_w", "quat_x", "quat_y", "quat_z", "u_mps", "v_mps", "w_mps",
+               "p_radps", "q_radps", "r_radps")
 STATE_UNITS = ("m", "m", "m", "-", "-", "-", "-", "m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s")
 N_STATES = 13
 POS_NED = slice(0, 3)
@@ -54,7 +55,8 @@ VEL_FRD = slice(7, 10)
 OMEGA_FRD = slice(10, 13)
 
 #: The seeds' 12-state Euler-angle layout, used by trim and linearization.
-EULER_STATE_NAMES = ("x_n", "y_e", "z_d", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r")
+EULER_STATE_NAMES = ("x_n_m", "y_e_m", "z_d_m", "phi_rad", "theta_rad", "psi_rad", "u_mps", "v_mps", "w_mps",
+                     "p_radps", "q_radps", "r_radps")
 EULER_STATE_UNITS = ("m", "m", "m", "rad", "rad", "rad", "m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s")
 EULER = slice(3, 6)
 

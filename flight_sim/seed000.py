@@ -55,7 +55,7 @@ from flight_sim.linearize import jacobians, seed000_jacobians
 from flight_sim.vehicle import load_vehicle
 
 #: State names, units and meaning of the seed's longitudinal model.
-STATE_NAMES = ("V", "gamma", "alpha", "q", "theta", "z")
+STATE_NAMES = ("V_rel", "gamma_rad", "alpha_rad", "q_radps", "theta_rad", "z_m")
 STATE_UNITS = ("-", "rad", "rad", "rad/s", "rad", "m")
 STATE_DOC = ("ΔV/V_eq (relative speed deviation)", "flight-path angle", "incidence", "pitch rate",
              "pitch angle", "altitude (positive up)")

@@ -236,7 +236,7 @@ def test_b747_trim_initial_condition_is_the_etkin_flight_condition():
     for _ in range(500):                                   # 5 s at trim inputs: still in trim
         sim.advance_frame()
     out = built.outputs()
-    assert abs(out.altitude_m - 12192.0) < 0.05 and abs(out.pitch_rad) < 1e-5
+    assert abs(out.altitude_m - 12192.0) < 0.05 and abs(out.theta_rad) < 1e-5
 
 
 def test_bad_initial_conditions_are_refused():

@@ -10,7 +10,7 @@ Usage::
     flight-analyze bag plot DIR --topic T --fields F1,... [--command-topic TC --command-field FC]
                                 --out DIRECTORY
     flight-analyze bag identify DIR --vehicle V [--trim SPEC] [--state-topic odom]
-                                [--actuators-topic actuators] [--states u,w,q,theta]
+                                [--actuators-topic actuators] [--states u,w,q,theta]  (unit suffixes optional)
                                 [--inputs elevator] [--t-start S] [--t-end S] [--json]
 
 Messages are decoded from the schemas stored in the bag (``mcap_ros2``), so a bag from any ROS 2
@@ -268,20 +268,22 @@ def odometry_to_euler_state(msg):
 
 
 def identify(reader, vehicle, *, trim="nominal", state_topic="odom", actuators_topic="actuators",
-             states=("u", "w", "q", "theta"), inputs=("elevator",), t_start=None, t_end=None):
+             states=("u_mps", "w_mps", "q_radps", "theta_rad"), inputs=("elevator",), t_start=None, t_end=None):
     """Least-squares linear model from the logged flight vs the analytic linearization (mapping)."""
     # here, not at the top: rigid_body loads the numba kernels (0.5 s, ~120 MB RSS), which `flight-analyze
     # bag summary|plot|metrics` do not need
     from flight_sim import rigid_body
+    from flight_control.analysis.linear_model import resolve_name
 
     topics = reader.topics()
     for t in (state_topic, actuators_topic):
         if t not in topics:
             raise BagToolError(f"topic {t} not in the bag (has: {', '.join(sorted(topics))})")
     names = list(rigid_body.EULER_STATE_NAMES)
-    for s in states:
-        if s not in names:
-            raise BagToolError(f"state {s!r} is not one of {', '.join(names)}")
+    try:
+        states = tuple(resolve_name(s, names) for s in states)
+    except KeyError as exc:
+        raise BagToolError(exc.args[0]) from None
     t0 = _t0(reader)
     tx, xs = [], []
     for m in reader.messages([state_topic], log_time_order=True):

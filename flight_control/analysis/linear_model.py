@@ -1,8 +1,9 @@
 """Named linear state-space models ``ẋ = A x + B u, y = C x + D u`` and their YAML files.
 
 A :class:`LinearModel` carries parallel name/unit tuples for states, inputs and outputs (JSBSim's
-linearization output style), so analysis tools find states by name (``alpha``, ``q``, ``beta`` ...)
-instead of by position.  Reference models live in ``config/models/*.yaml`` (format in
+linearization output style), so analysis tools find states by name
+instead of by position (``alpha_rad``, ``q_radps``, ``beta_rad`` ...; on the command line
+without the unit suffix, :func:`resolve_name`).  Reference models live in ``config/models/*.yaml`` (format in
 :func:`load_model`); ``config/models/seed000_printed.yaml`` is the seed-000 printed A and B.
 """
 from dataclasses import replace
@@ -16,7 +17,38 @@ from flight_sim.constants import G0_MPS2
 # flight_control); re-exported here for the analysis tools and their users.
 from flight_sim.linearize import STATE_KINDS, LinearModel, state_kind
 
-__all__ = ["STATE_KINDS", "LinearModel", "as_linear_model", "load_model", "state_kind"]
+__all__ = ["STATE_KINDS", "UNIT_SUFFIXES", "LinearModel", "as_linear_model", "load_model", "resolve_name",
+           "state_kind"]
+
+#: Unit suffixes a user may leave off a state, output or input name on the command line
+#: (``alpha`` for ``alpha_rad``, ``q`` for ``q_radps``, ``V`` for ``V_mps`` or ``V_rel``).
+UNIT_SUFFIXES = ("_radps", "_rad", "_mps2", "_mps", "_m", "_rel")
+
+
+def resolve_name(name, names, what="state"):
+    """The entry of ``names`` that the user's ``name`` means: ``name`` itself, else the one entry that
+    is ``name`` plus a unit suffix of :data:`UNIT_SUFFIXES`.
+
+    Every command-line path that takes state, output or input names resolves them here, so that
+    ``--states alpha,q --output q`` names ``alpha_rad``, ``q_radps`` in every model.
+
+    Raises
+    ------
+    KeyError
+        ``name`` is unknown, or ambiguous (two entries differ from it by a unit suffix); the message
+        lists the valid names.
+    """
+    name = str(name).strip()
+    names = tuple(names)
+    if name in names:
+        return name
+    hits = [n for n in names if any(n == name + suffix for suffix in UNIT_SUFFIXES)]
+    if len(hits) == 1:
+        return hits[0]
+    valid = ", ".join(names)
+    if hits:
+        raise KeyError(f"{what} {name!r} is ambiguous: it may mean {', '.join(hits)} (valid {what}s: {valid})")
+    raise KeyError(f"no {what} {name!r} (valid {what}s: {valid})")
 
 
 def _names_units(reader, key, required=True):
@@ -101,8 +133,8 @@ def as_linear_model(model, *, name=None, airspeed_mps=None, g_mps2=None):
     * A model without outputs (``y_names`` empty, e.g. :func:`flight_sim.linearize.etkin_longitudinal`)
       gets C = I: its outputs are its states.
     * ``name`` defaults to the model's ``name``, else its ``description``; ``provenance`` likewise.
-    * ``airspeed_mps`` [m/s] defaults to the model's, else, for a 12-state Euler model (``u, v, w``
-      among the states) with an operating point ``x0``, to |(u0, v0, w0)| (or ``V`` in m/s); ``g_mps2``
+    * ``airspeed_mps`` [m/s] defaults to the model's, else, for a 12-state Euler model (``u_mps, v_mps, w_mps``
+      among the states) with an operating point ``x0``, to |(u0, v0, w0)| (or ``V_mps``); ``g_mps2``
       [m/s²] defaults to the model's (standard gravity when not set).
 
     A :class:`LinearModel` that already has outputs, a name and nothing to change is returned as is.
@@ -127,11 +159,11 @@ def as_linear_model(model, *, name=None, airspeed_mps=None, g_mps2=None):
         changes["provenance"] = model.description
     if airspeed_mps is None and model.airspeed_mps is None:
         x_names, x0 = model.x_names, model.x0
-        if "u" in x_names:
-            vel = np.array([x0[x_names.index(s)] for s in ("u", "v", "w") if s in x_names])
+        if "u_mps" in x_names:
+            vel = np.array([x0[x_names.index(s)] for s in ("u_mps", "v_mps", "w_mps") if s in x_names])
             airspeed_mps = float(np.linalg.norm(vel)) or None
-        elif "V" in x_names and model.x_units[x_names.index("V")] == "m/s":
-            airspeed_mps = float(x0[x_names.index("V")]) or None
+        elif "V_mps" in x_names:
+            airspeed_mps = float(x0[x_names.index("V_mps")]) or None
     if airspeed_mps is not None:
         changes["airspeed_mps"] = airspeed_mps
     if g_mps2:

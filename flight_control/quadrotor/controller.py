@@ -40,14 +40,14 @@ class QuadSetpoint:
     """Position-hold setpoint: NED position [m] (3,) and heading ψ [rad]."""
 
     pos_ned_m: tuple
-    yaw_rad: float = 0.0
+    psi_rad: float = 0.0
 
     def __post_init__(self):
         p = tuple(float(v) for v in self.pos_ned_m)
-        if len(p) != 3 or not all(math.isfinite(v) for v in p) or not math.isfinite(self.yaw_rad):
-            raise ValueError(f"pos_ned_m must be 3 finite numbers [m] and yaw_rad finite, got {self.pos_ned_m!r}, {self.yaw_rad!r}")
+        if len(p) != 3 or not all(math.isfinite(v) for v in p) or not math.isfinite(self.psi_rad):
+            raise ValueError(f"pos_ned_m must be 3 finite numbers [m] and psi_rad finite, got {self.pos_ned_m!r}, {self.psi_rad!r}")
         object.__setattr__(self, "pos_ned_m", p)
-        object.__setattr__(self, "_array", np.array([*p, float(self.yaw_rad)]))
+        object.__setattr__(self, "_array", np.array([*p, float(self.psi_rad)]))
 
     def to_array(self):
         """[x, y, z] NED [m], ψ [rad]."""
@@ -62,16 +62,16 @@ class QuadSetpoint:
 class AttitudeSetpoint:
     """Attitude-hold setpoint: roll φ, pitch θ, yaw ψ [rad] and NED down position z [m] (altitude hold)."""
 
-    roll_rad: float
-    pitch_rad: float
-    yaw_rad: float
-    z_ned_m: float
+    phi_rad: float
+    theta_rad: float
+    psi_rad: float
+    z_d_m: float
 
     def __post_init__(self):
-        for name in ("roll_rad", "pitch_rad", "yaw_rad", "z_ned_m"):
+        for name in ("phi_rad", "theta_rad", "psi_rad", "z_d_m"):
             if not math.isfinite(getattr(self, name)):
                 raise ValueError(f"{name} must be finite")
-        object.__setattr__(self, "_array", np.array([self.roll_rad, self.pitch_rad, self.yaw_rad, self.z_ned_m], dtype=float))
+        object.__setattr__(self, "_array", np.array([self.phi_rad, self.theta_rad, self.psi_rad, self.z_d_m], dtype=float))
 
     def to_array(self):
         """[φ, θ, ψ] [rad], z NED [m]."""

@@ -212,7 +212,7 @@ class SimulatorNode(Node):
         self._last_publish_wall = wall
         self.pub_state.publish(state)
         if self.pub_euler.get_subscription_count():
-            rc.vector3_fill(self.m_euler, t_ns, (out.roll_rad, out.pitch_rad, out.yaw_rad))
+            rc.vector3_fill(self.m_euler, t_ns, (out.phi_rad, out.theta_rad, out.psi_rad))
             self.pub_euler.publish(self.m_euler)
         if self.pub_rates.get_subscription_count():
             rc.vector3_fill(self.m_rates, t_ns, x[10:13])
