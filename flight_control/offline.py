@@ -27,9 +27,9 @@ def measure(plant, x):
 
     Altitude h = −z_ned [m]; climb rate ḣ = −(R_B^E v_frd)_z [m/s]; airspeed from the plant's air data.
     """
-    q = x[3:7]
-    phi, theta, psi = frames.euler_from_quat(q)
-    v_ned = frames.dcm_ned_from_frd(q) @ x[7:10]
+    quat = x[3:7]
+    phi, theta, psi = frames.euler_from_quat(quat)
+    v_ned = frames.dcm_ned_from_frd(quat) @ x[7:10]
     air = plant.air_data(x)
     return AircraftMeasurement(theta_rad=float(theta), phi_rad=float(phi), psi_rad=float(psi),
                                p_radps=float(x[10]), q_radps=float(x[11]), r_radps=float(x[12]),

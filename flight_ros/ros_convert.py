@@ -78,9 +78,9 @@ def state_to_odometry(x, t_ns, msg):
     pos_enu = frames.enu_from_ned(x[rigid_body.POS_NED])
     p = msg.pose.pose.position
     p.x, p.y, p.z = float(pos_enu[0]), float(pos_enu[1]), float(pos_enu[2])
-    q = frames.quat_enu_flu_from_ned_frd(x[rigid_body.QUAT])
+    quat_enu_flu = frames.quat_enu_flu_from_ned_frd(x[rigid_body.QUAT])
     o = msg.pose.pose.orientation
-    o.w, o.x, o.y, o.z = float(q[0]), float(q[1]), float(q[2]), float(q[3])
+    o.w, o.x, o.y, o.z = (float(c) for c in quat_enu_flu)
     v = frames.flu_from_frd(x[rigid_body.VEL_FRD])
     w = frames.flu_from_frd(x[rigid_body.OMEGA_FRD])
     tw = msg.twist.twist
@@ -109,9 +109,9 @@ def imu_fill(msg, t_ns, x, specific_force_frd):
     Covariances are left at zero ("known"): the simulator's IMU is ideal.
     """
     set_stamp(msg.header.stamp, t_ns)
-    q = frames.quat_enu_flu_from_ned_frd(x[rigid_body.QUAT])
+    quat_enu_flu = frames.quat_enu_flu_from_ned_frd(x[rigid_body.QUAT])
     o = msg.orientation
-    o.w, o.x, o.y, o.z = float(q[0]), float(q[1]), float(q[2]), float(q[3])
+    o.w, o.x, o.y, o.z = (float(c) for c in quat_enu_flu)
     w = frames.flu_from_frd(x[rigid_body.OMEGA_FRD])
     msg.angular_velocity.x, msg.angular_velocity.y, msg.angular_velocity.z = float(w[0]), float(w[1]), float(w[2])
     f = frames.flu_from_frd(specific_force_frd)

@@ -6,7 +6,8 @@ Conventions (seed 001, "Frames" and "3-2-1 rotation"):
 * Euler angles 3-2-1: yaw ψ about z, then pitch θ about the new y, then roll φ about the new x.
   ``R_E^B = R1(φ) R2(θ) R3(ψ)`` maps a vector's NED components to its FRD components
   (``dcm_frd_from_ned``); ``R_B^E = (R_E^B)^T``.
-* Quaternion component order is **scalar first**: ``q = [q0, q1, q2, q3] = [w, x, y, z]``, the attitude of
+* Quaternion component order is **scalar first**: ``quat = [w, x, y, z]`` (state names ``quat_w`` ..
+  ``quat_z``; ``q`` is the pitch rate, never the quaternion), the attitude of
   FRD relative to NED (the rotation that carries the NED axes onto the FRD axes).  This is the one place
   the order is stated.
 * Attitude is integrated as a unit quaternion, never as Euler angles: Euler kinematics (the matrix T) are
@@ -17,7 +18,7 @@ Conventions (seed 001, "Frames" and "3-2-1 rotation"):
 * ROS (REP-103): world ENU (x east, y north, z up), body FLU (x forward, y left, z up).
   ``enu = P ned`` with P = [[0,1,0],[1,0,0],[0,0,-1]]; ``flu = S frd`` with S = diag(1,-1,-1).  Both are
   proper rotations (180° about (1,1,0)/√2, and 180° about x), so the ROS attitude of base_link (FLU) in
-  ENU is ``R_enu_flu = P R_ned_frd S``, i.e. ``q_enu_flu = q_P ⊗ q_ned_frd ⊗ q_S`` with
+  ENU is ``R_enu_flu = P R_ned_frd S``, i.e. ``quat_enu_flu = q_P ⊗ q_ned_frd ⊗ q_S`` with
   q_P = [0, 1/√2, 1/√2, 0] and q_S = [0, 1, 0, 0].  ROS messages store quaternions as (x, y, z, w):
   :func:`quat_xyzw_from_wxyz` / :func:`quat_wxyz_from_xyzw` convert the order, nothing else.
 * Wind (seed 001, "Wind"): ``V^E = V + W``, ground velocity = air-relative velocity + wind, W the
@@ -83,17 +84,17 @@ def quat_from_euler(phi, theta, psi):
 GIMBAL_LOCK_SIN = 1.0 - 1e-12
 
 
-def euler_from_quat(q):
+def euler_from_quat(quat):
     """3-2-1 Euler angles (φ, θ, ψ) [rad] of a quaternion [w, x, y, z] (FRD relative to NED).
 
     φ, ψ in (−π, π], θ in [−π/2, π/2].  At the singularity (|θ| = 90°, see :data:`GIMBAL_LOCK_SIN`) only
     ψ − φ (θ = +90°) or ψ + φ (θ = −90°) is defined (seed 001's R_E^B with cos θ = 0); φ is then
-    returned as 0 and ψ carries that combination, so ``quat_from_euler(*euler_from_quat(q))`` is still
-    the attitude q.
+    returned as 0 and ψ carries that combination, so ``quat_from_euler(*euler_from_quat(quat))`` is still
+    the attitude quat.
     """
-    w, x, y, z = (float(c) for c in q)
+    w, x, y, z = (float(c) for c in quat)
     n = w * w + x * x + y * y + z * z
-    # The entries of R_E^B (times n for a non-unit q): sin θ = −r13, tan φ = r23/r33, tan ψ = r12/r11.
+    # The entries of R_E^B (times n for a non-unit quat): sin θ = −r13, tan φ = r23/r33, tan ψ = r12/r11.
     r11, r12, r13, r21, r22, r23, _, _, r33 = quat_dcm_frd_from_ned_py(w, x, y, z)
     sin_theta = -r13 / n
     if abs(sin_theta) >= GIMBAL_LOCK_SIN:
@@ -107,18 +108,18 @@ def euler_from_quat(q):
     return phi, theta, psi
 
 
-def dcm_frd_from_ned(q):
+def dcm_frd_from_ned(quat_frd_from_ned):
     """R_E^B of a unit quaternion [w, x, y, z]: NED components -> FRD components (3x3).
 
     The entries are :func:`flight_sim.kernels.quat_dcm_frd_from_ned` (the one copy of the formula).
     """
-    w, x, y, z = q
+    w, x, y, z = quat_frd_from_ned
     return np.array(quat_dcm_frd_from_ned_py(float(w), float(x), float(y), float(z))).reshape(3, 3)
 
 
-def dcm_ned_from_frd(q):
+def dcm_ned_from_frd(quat_frd_from_ned):
     """R_B^E = (R_E^B)^T: FRD components -> NED components (3x3)."""
-    return dcm_frd_from_ned(q).T
+    return dcm_frd_from_ned(quat_frd_from_ned).T
 
 
 def quat_multiply(a, b):
@@ -140,23 +141,23 @@ def euler_rates_matrix(phi, theta):
     return np.array([[1.0, sp * tt, cp * tt], [0.0, cp, -sp], [0.0, sp / ct, cp / ct]])
 
 
-def quat_conjugate(q):
+def quat_conjugate(quat):
     """Conjugate [w, −x, −y, −z] (the inverse rotation for a unit quaternion)."""
-    return np.array([q[0], -q[1], -q[2], -q[3]], dtype=float)
+    return np.array([quat[0], -quat[1], -quat[2], -quat[3]], dtype=float)
 
 
-def quat_normalize(q):
-    """Unit quaternion of ``q`` with w >= 0 (q and −q are the same attitude).  Raises on a zero norm."""
-    q = np.asarray(q, dtype=float)
-    n = math.sqrt(float(q @ q))
+def quat_normalize(quat):
+    """Unit quaternion of ``quat`` with w >= 0 (quat and −quat are the same attitude).  Raises on a zero norm."""
+    quat = np.asarray(quat, dtype=float)
+    n = math.sqrt(float(quat @ quat))
     if not (n > 0.0 and math.isfinite(n)):
-        raise ValueError(f"quaternion must be finite and non-zero, got {q!r}")
-    return q / n if q[0] >= 0.0 else -q / n
+        raise ValueError(f"quaternion must be finite and non-zero, got {quat!r}")
+    return quat / n if quat[0] >= 0.0 else -quat / n
 
 
-def quat_rotate(q, v):
-    """R(q) v: a vector's FRD components [any unit] to NED components, for q = q_frd_from_ned."""
-    return dcm_ned_from_frd(q) @ np.asarray(v, dtype=float)
+def quat_rotate(quat_frd_from_ned, v):
+    """R(quat) v: a vector's FRD components [any unit] to NED components (quat: FRD from NED)."""
+    return dcm_ned_from_frd(quat_frd_from_ned) @ np.asarray(v, dtype=float)
 
 
 def quat_from_dcm(dcm_ned_from_frd_matrix):
@@ -289,25 +290,25 @@ flu_rates_from_frd = flu_from_frd
 frd_rates_from_flu = frd_from_flu
 
 
-def quat_enu_flu_from_ned_frd(q_frd_from_ned):
-    """ROS orientation [w, x, y, z] of base_link (FLU) in ENU from our attitude q (FRD from NED).
+def quat_enu_flu_from_ned_frd(quat_frd_from_ned):
+    """ROS orientation [w, x, y, z] of base_link (FLU) in ENU from our attitude quat (FRD from NED).
 
-    ``q_enu_flu = q_P ⊗ q ⊗ q_S`` (module docstring), sign chosen with w >= 0.  Level, nose north
+    ``quat_enu_flu = q_P ⊗ q ⊗ q_S`` (module docstring), sign chosen with w >= 0.  Level, nose north
     (q = [1, 0, 0, 0]) gives a +90° yaw about ENU z: [√½, 0, 0, √½].
     """
-    return quat_normalize(quat_multiply(quat_multiply(_Q_P, q_frd_from_ned), _Q_S))
+    return quat_normalize(quat_multiply(quat_multiply(_Q_P, quat_frd_from_ned), _Q_S))
 
 
-def quat_ned_frd_from_enu_flu(q_enu_flu):
-    """Inverse of :func:`quat_enu_flu_from_ned_frd`: ``q = q_P* ⊗ q_enu_flu ⊗ q_S*`` (w >= 0)."""
-    return quat_normalize(quat_multiply(quat_multiply(quat_conjugate(_Q_P), q_enu_flu), quat_conjugate(_Q_S)))
+def quat_ned_frd_from_enu_flu(quat_enu_flu):
+    """Inverse of :func:`quat_enu_flu_from_ned_frd`: ``q = q_P* ⊗ quat_enu_flu ⊗ q_S*`` (w >= 0)."""
+    return quat_normalize(quat_multiply(quat_multiply(quat_conjugate(_Q_P), quat_enu_flu), quat_conjugate(_Q_S)))
 
 
-def quat_xyzw_from_wxyz(q_wxyz):
+def quat_xyzw_from_wxyz(quat_wxyz):
     """Reorder [w, x, y, z] (ours) -> [x, y, z, w] (ROS geometry_msgs/Quaternion, tf)."""
-    return np.array([q_wxyz[1], q_wxyz[2], q_wxyz[3], q_wxyz[0]], dtype=float)
+    return np.array([quat_wxyz[1], quat_wxyz[2], quat_wxyz[3], quat_wxyz[0]], dtype=float)
 
 
-def quat_wxyz_from_xyzw(q_xyzw):
+def quat_wxyz_from_xyzw(quat_xyzw):
     """Reorder [x, y, z, w] (ROS) -> [w, x, y, z] (ours)."""
-    return np.array([q_xyzw[3], q_xyzw[0], q_xyzw[1], q_xyzw[2]], dtype=float)
+    return np.array([quat_xyzw[3], quat_xyzw[0], quat_xyzw[1], quat_xyzw[2]], dtype=float)

@@ -62,9 +62,9 @@ def checked_state(state_names, state):
     names = tuple(state_names)
     if x.shape != (len(names),) or not np.all(np.isfinite(x)):
         raise ValueError(f"initial.state must be {len(names)} finite numbers ({', '.join(names)}), got {len(state)}")
-    q = x[rigid_body.QUAT]
-    nq = float(np.linalg.norm(q))
+    quat = x[rigid_body.QUAT]
+    nq = float(np.linalg.norm(quat))
     if not 0.5 < nq < 2.0:
         raise ValueError(f"initial.state quaternion (entries 3..6) has norm {nq:g}; expected a unit quaternion")
-    x[rigid_body.QUAT] = q / nq
+    x[rigid_body.QUAT] = quat / nq
     return x

@@ -170,8 +170,8 @@ def _as_f64(a):
 
 def gravity_frd(quat_frd_from_ned, g=G0_MPS2):
     """Gravity acceleration [m/s²] in FRD: R_E^B [0, 0, g] (the third column of R_E^B times g)."""
-    q0, q1, q2, q3 = (float(c) for c in quat_frd_from_ned)
-    dcm = kernels.quat_dcm_frd_from_ned_py(q0, q1, q2, q3)
+    qw, qx, qy, qz = (float(c) for c in quat_frd_from_ned)
+    dcm = kernels.quat_dcm_frd_from_ned_py(qw, qx, qy, qz)
     return g * np.array([dcm[2], dcm[5], dcm[8]])
 
 

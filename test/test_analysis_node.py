@@ -45,14 +45,14 @@ def test_747_document_modes_match_etkin(doc_747):
     sp = modes["short period"]
     assert sp["period_s"] == pytest.approx(2 * np.pi / 0.8875, rel=0.02)
     assert sp["time_to_half_s"] == pytest.approx(np.log(2) / 0.3719, rel=0.03)
-    assert set(sp["dominant_states"]) & {"w", "q", "theta"}
+    assert set(sp["dominant_states"]) & {"w_mps", "q_radps", "theta_rad"}
     a, b, c, d = L.matrices(doc_747)
     assert a.shape == (12, 12) and b.shape == (12, 4) and c.shape == (len(doc_747["output_names"]), 12)
-    assert doc_747["state_names"][:6] == ["x_n", "y_e", "z_d", "phi", "theta", "psi"]
+    assert doc_747["state_names"][:6] == ["x_n_m", "y_e_m", "z_d_m", "phi_rad", "theta_rad", "psi_rad"]
     assert doc_747["input_names"] == ["elevator", "aileron", "rudder", "throttle"]
     lam = sorted(np.linalg.eigvals(a), key=lambda z: (z.real, z.imag))
     assert np.allclose([complex(e["re"], e["im"]) for e in doc_747["eigenvalues"]], lam)
-    assert doc_747["trim"]["state"]["u"] == pytest.approx(235.9, rel=1e-6)   # 774 ft/s, the file's nominal
+    assert doc_747["trim"]["state"]["u_mps"] == pytest.approx(235.9, rel=1e-6)   # 774 ft/s, the file's nominal
     json.loads(L.to_json(doc_747))
 
 

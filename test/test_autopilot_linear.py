@@ -47,7 +47,7 @@ def test_pitch_root_locus_starts_at_open_loop_poles_and_ends_at_zeros():
     """Seed 001 "B747 long dynamics with Δδe = −KΔθ": O.L. poles −0.37 ± 0.89i, −0.0033 ± 0.067i;
     O.L. zeros −0.0113, −0.2948.  The locus of 1 + K G = 0 starts (K → 0) at the poles and two branches
     end (|K| → ∞) at the zeros."""
-    g = cl.siso_tf(LON, "elevator", "theta")
+    g = cl.siso_tf(LON, "elevator", "theta_rad")
     z = np.sort(np.real(control.zeros(g)))
     np.testing.assert_allclose(z, [-0.2948, -0.0113], rtol=0.01)
     locus = cl.root_locus(g, [0.0, -1e6])
@@ -62,7 +62,7 @@ def test_pitch_hold_pi_removes_the_steady_state_error():
     K G(0)/(1 + K G(0)) with G(0) = −0.003873/0.004196, i.e. 0.316: 68 % error); PI and PID (integral
     action) have DC gain exactly 1."""
     p = cl.pitch_hold(LON, PitchHoldGains(k=-0.5, variant="P"))
-    g0 = float(np.squeeze(control.dcgain(cl.siso_tf(LON, "elevator", "theta"))))
+    g0 = float(np.squeeze(control.dcgain(cl.siso_tf(LON, "elevator", "theta_rad"))))
     assert p.dc_gain == pytest.approx(-0.5 * g0 / (1 - 0.5 * g0), rel=1e-9)
     assert 1.0 - p.dc_gain > 0.6
     for variant in ("PI", "PID"):
@@ -100,8 +100,8 @@ def test_pitch_sas_damps_the_phugoid():
 def test_roll_inner_loop_seed_figures():
     """Seed 001: with k_p = −1 the pure-roll closed loop has steady-state gain ≈ 0.25 and τ ≈ 1.75 s
     (L_p = −0.4342, L_δa = −0.1431 read from the transcribed A_lat, B_lat)."""
-    l_p = LAT.A[cl.state_index(LAT, "p"), cl.state_index(LAT, "p")]
-    l_da = LAT.B[cl.state_index(LAT, "p"), cl.input_index(LAT, "aileron")]
+    l_p = LAT.A[cl.state_index(LAT, "p_radps"), cl.state_index(LAT, "p_radps")]
+    l_da = LAT.B[cl.state_index(LAT, "p_radps"), cl.input_index(LAT, "aileron")]
     res, gain, tau = cl.roll_inner_pure_roll(l_p, l_da, -1.0)
     assert gain == pytest.approx(0.25, abs=0.02)
     assert tau == pytest.approx(1.75, abs=0.1)
@@ -128,7 +128,7 @@ def test_yaw_damper_raises_dutch_roll_damping():
 def test_yaw_damper_sign_matches_the_model_convention():
     """The seed's k_r = −1.9 is a damper in this model's convention (+δr = nose-left moment, N_δr < 0):
     the opposite sign lowers the dutch-roll damping to an unstable oscillation."""
-    assert LAT.B[cl.state_index(LAT, "r"), cl.input_index(LAT, "rudder")] < 0.0
+    assert LAT.B[cl.state_index(LAT, "r_radps"), cl.input_index(LAT, "rudder")] < 0.0
     wrong = cl.yaw_damper(LAT, YawDamperGains(k_r=+1.9, washout_omega0_radps=0.1))
     assert np.max(wrong.poles.real) > 0.0
 
@@ -189,8 +189,8 @@ def test_designs_hold_on_the_plant_linearization():
     flight_sim.linearize) instead of the printed matrices: roll gain 0.25 ± 0.02, τ 1.75 ± 0.1 s, dutch
     roll ζ ≈ 0.035 → ≥ 0.3, PI pitch hold DC gain 1."""
     lon, lat, _ = design.linear_models_from_plant()
-    l_p = lat.A[cl.state_index(lat, "p"), cl.state_index(lat, "p")]
-    l_da = lat.B[cl.state_index(lat, "p"), cl.input_index(lat, "aileron")]
+    l_p = lat.A[cl.state_index(lat, "p_radps"), cl.state_index(lat, "p_radps")]
+    l_da = lat.B[cl.state_index(lat, "p_radps"), cl.input_index(lat, "aileron")]
     _, gain, tau = cl.roll_inner_pure_roll(l_p, l_da, -1.0)
     assert gain == pytest.approx(0.25, abs=0.02) and tau == pytest.approx(1.75, abs=0.1)
     assert cl.find_named_mode(lat, "dutch roll").zeta == pytest.approx(0.035, abs=0.002)
@@ -207,7 +207,7 @@ def test_missile_design_with_the_analysis_tools():
     from flight_control.analysis.linear_model import load_model
 
     model = load_model("seed000_printed")
-    sp = cl.find_named_mode(cl.drop_states(model, ["theta", "z"]), "short period")
+    sp = cl.find_named_mode(cl.drop_states(model, ["theta_rad", "z_m"]), "short period")
     assert sp.wn_radps == pytest.approx(3.72, abs=0.005) and sp.zeta == pytest.approx(0.211, abs=0.001)
     d = design.design_missile(model)
     assert cl.find_named_mode(d.analyses["q_damper"].closed_loop, "short period").zeta == pytest.approx(0.70, abs=0.02)

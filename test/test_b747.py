@@ -84,7 +84,7 @@ def test_vehicle_uses_etkin_density_and_reference_condition(b747):
 def test_a_lon_and_b_lon_match_seed(b747):
     _, _, model = b747
     lon = etkin_longitudinal(model)
-    assert lon.x_names == ("u", "w", "q", "theta") and lon.u_names == ("elevator", "throttle")
+    assert lon.x_names == ("u_mps", "w_mps", "q_radps", "theta_rad") and lon.u_names == ("elevator", "throttle")
     a, b = _english(lon, (0, 1))
     _check_matrix(a, A_LON, 0.005, "A_lon")
     _check_matrix(b, B_LON, 0.005, "B_lon", special={(1, 0): 0.015})
@@ -95,7 +95,7 @@ def test_a_lon_and_b_lon_match_seed(b747):
 def test_a_lat_matches_seed(b747):
     _, _, model = b747
     lat = etkin_lateral(model, with_heading_position=False)
-    assert lat.x_names == ("v", "p", "r", "phi") and lat.u_names == ("aileron", "rudder")
+    assert lat.x_names == ("v_mps", "p_radps", "r_radps", "phi_rad") and lat.u_names == ("aileron", "rudder")
     a, b = _english(lat, (0,))
     _check_matrix(a, A_LAT, 0.005, "A_lat", special={(2, 1): 0.015})
     assert b[1, 0] == pytest.approx(-0.1431, rel=0.005)  # L'_da, seed 001
@@ -107,9 +107,9 @@ def test_lateral_augmented_rows(b747):
     _, point, model = b747
     lat = etkin_lateral(model)
     i = {n: k for k, n in enumerate(lat.x_names)}
-    assert lat.a[i["psi"], i["r"]] == pytest.approx(1.0, rel=1e-9)
-    assert lat.a[i["y_e"], i["psi"]] == pytest.approx(235.9, rel=1e-6)
-    assert lat.a[i["y_e"], i["v"]] == pytest.approx(1.0, rel=1e-9)
+    assert lat.a[i["psi_rad"], i["r_radps"]] == pytest.approx(1.0, rel=1e-9)
+    assert lat.a[i["y_e_m"], i["psi_rad"]] == pytest.approx(235.9, rel=1e-6)
+    assert lat.a[i["y_e_m"], i["v_mps"]] == pytest.approx(1.0, rel=1e-9)
 
 
 def _assert_modes(ev, targets, label):

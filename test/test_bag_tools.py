@@ -112,7 +112,7 @@ def test_identification_matches_analytic_linearization(flight_bag):
     rc, out = run(["identify", str(path), "--vehicle", "b747_cruise", "--json"])
     assert rc == 0, out
     doc = json.loads(out)
-    assert doc["states"] == ["u", "w", "q", "theta"] and doc["inputs"] == ["elevator"]
+    assert doc["states"] == ["u_mps", "w_mps", "q_radps", "theta_rad"] and doc["inputs"] == ["elevator"]
     assert doc["A_rel_error"] < 0.005
     b_id, b_an = np.array(doc["B_identified"]), np.array(doc["B_analytic"])
     np.testing.assert_allclose(b_id[1:3], b_an[1:3], rtol=0.01)          # Z_de (w row), M_de (q row)

@@ -29,13 +29,13 @@ def b747():
 @pytest.fixture(scope="module")
 def climb(b747):
     point = trim(b747, airspeed_mps=V0, altitude_m=H0, gamma_rad=math.radians(4.0))
-    return point, linearize(b747, point, outputs=("gamma", "alpha", "gamma_z", "n_z", "airspeed"))
+    return point, linearize(b747, point, outputs=("gamma_rad", "alpha_rad", "gamma_z_mps2", "n_z", "airspeed_mps"))
 
 
 def test_model_is_named_and_accurate(climb):
     point, model = climb
     assert isinstance(model, LinearModel)
-    assert model.x_names == ("x_n", "y_e", "z_d", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r")
+    assert model.x_names == ("x_n_m", "y_e_m", "z_d_m", "phi_rad", "theta_rad", "psi_rad", "u_mps", "v_mps", "w_mps", "p_radps", "q_radps", "r_radps")
     assert model.x_units[6] == "m/s" and model.u_names == ("elevator", "aileron", "rudder", "throttle")
     assert model.a.shape == (12, 12) and model.b.shape == (12, 4) and model.c.shape == (5, 12)
     assert model.step_error < 1e-6  # h vs 4h
@@ -51,36 +51,36 @@ def test_kinematic_rows_match_seed_linearization(b747, climb):
     u0 = point.euler_state[6]
     g = 9.81
     m = b747.mass_props.mass_kg
-    assert a[i["theta"], i["q"]] == pytest.approx(1.0, abs=1e-9)
-    assert a[i["phi"], i["p"]] == pytest.approx(1.0, abs=1e-9)
-    assert a[i["phi"], i["r"]] == pytest.approx(math.tan(th0), rel=1e-6)
-    assert a[i["psi"], i["r"]] == pytest.approx(1.0 / math.cos(th0), rel=1e-6)
-    assert a[i["u"], i["theta"]] == pytest.approx(-g * math.cos(th0), rel=1e-6)
-    assert a[i["v"], i["phi"]] == pytest.approx(g * math.cos(th0), rel=1e-6)
-    assert a[i["v"], i["r"]] == pytest.approx(-u0, rel=1e-6)
+    assert a[i["theta_rad"], i["q_radps"]] == pytest.approx(1.0, abs=1e-9)
+    assert a[i["phi_rad"], i["p_radps"]] == pytest.approx(1.0, abs=1e-9)
+    assert a[i["phi_rad"], i["r_radps"]] == pytest.approx(math.tan(th0), rel=1e-6)
+    assert a[i["psi_rad"], i["r_radps"]] == pytest.approx(1.0 / math.cos(th0), rel=1e-6)
+    assert a[i["u_mps"], i["theta_rad"]] == pytest.approx(-g * math.cos(th0), rel=1e-6)
+    assert a[i["v_mps"], i["phi_rad"]] == pytest.approx(g * math.cos(th0), rel=1e-6)
+    assert a[i["v_mps"], i["r_radps"]] == pytest.approx(-u0, rel=1e-6)
     # Etkin eq. (4.9,18): ẇ row divided by (m − Z_ẇ): −m g sin θ0/(m − Z_ẇ) and (Z_q + m u0)/(m − Z_ẇ)
     # with Z_q = −4.524e5 N s (Table 6.2, evaluated at u0 = 235.9 m/s, the same here).
-    assert a[i["w"], i["theta"]] == pytest.approx(-m * g * math.sin(th0) / (m - Z_WDOT), rel=2e-3)
-    assert a[i["w"], i["q"]] == pytest.approx((-4.524e5 + m * u0) / (m - Z_WDOT), rel=2e-3)
+    assert a[i["w_mps"], i["theta_rad"]] == pytest.approx(-m * g * math.sin(th0) / (m - Z_WDOT), rel=2e-3)
+    assert a[i["w_mps"], i["q_radps"]] == pytest.approx((-4.524e5 + m * u0) / (m - Z_WDOT), rel=2e-3)
     # Altitude rate: ż_ned = −u sin θ + w cos θ (level wings).
-    assert a[i["z_d"], i["u"]] == pytest.approx(-math.sin(th0), rel=1e-6)
+    assert a[i["z_d_m"], i["u_mps"]] == pytest.approx(-math.sin(th0), rel=1e-6)
 
 
 def test_output_matrices(climb):
     """Seed 001: Δγ = Δθ − Δw/u0 → C_γ = [0, −1/u0, 0, 1] on (u, w, q, θ); α row = 1/u0 on w."""
     point, model = climb
     i = {n: k for k, n in enumerate(model.x_names)}
-    cg = model.c[model.y_names.index("gamma")]
-    ca = model.c[model.y_names.index("alpha")]
+    cg = model.c[model.y_names.index("gamma_rad")]
+    ca = model.c[model.y_names.index("alpha_rad")]
     # Body axes at γ = 4°: V ≈ u0 (α ≈ 0): C_γ,w = −1/V, C_γ,θ = 1.
-    assert cg[i["theta"]] == pytest.approx(1.0, rel=1e-6)
-    assert cg[i["w"]] == pytest.approx(-1.0 / V0, rel=1e-4)
-    assert ca[i["w"]] == pytest.approx(1.0 / V0, rel=1e-4)
-    assert np.allclose(model.d[model.y_names.index("gamma")], 0.0)
+    assert cg[i["theta_rad"]] == pytest.approx(1.0, rel=1e-6)
+    assert cg[i["w_mps"]] == pytest.approx(-1.0 / V0, rel=1e-4)
+    assert ca[i["w_mps"]] == pytest.approx(1.0 / V0, rel=1e-4)
+    assert np.allclose(model.d[model.y_names.index("gamma_rad")], 0.0)
     # Γ_z: non-gravity specific force along wind z; its elevator feedthrough is the instantaneous ẇ
     # response (same physics as B[w, δe]), Z_δe/(m − Z_ẇ) from Etkin's Cz_de = −0.3648.
-    dz = model.d[model.y_names.index("gamma_z"), 0]
-    assert dz == pytest.approx(model.b[i["w"], 0], rel=1e-4)
+    dz = model.d[model.y_names.index("gamma_z_mps2"), 0]
+    assert dz == pytest.approx(model.b[i["w_mps"], 0], rel=1e-4)
     qs = point.qbar_pa * 511.0
     m = 288660.55
     assert dz == pytest.approx(-0.3648 * qs / (m - Z_WDOT), rel=1e-3)
@@ -102,9 +102,9 @@ def test_etkin_and_seed000_forms_have_the_same_dynamics(b747):
     point = trim(plant)
     etkin = np.linalg.eigvals(etkin_longitudinal(linearize(plant, point)).a)
     s = seed000_longitudinal(plant, point)
-    assert s.x_names == ("V", "gamma", "alpha", "q", "theta", "z")
-    assert np.allclose(s.a[:, s.x_names.index("theta")], 0.0)
-    ev = np.linalg.eigvals(s.subsystem(("V", "gamma", "alpha", "q")).a)
+    assert s.x_names == ("V_mps", "gamma_rad", "alpha_rad", "q_radps", "theta_rad", "z_m")
+    assert np.allclose(s.a[:, s.x_names.index("theta_rad")], 0.0)
+    ev = np.linalg.eigvals(s.subsystem(("V_mps", "gamma_rad", "alpha_rad", "q_radps")).a)
     for e in etkin:
         assert min(abs(ev - e)) < 1e-6 * max(1.0, abs(e)) + 1e-7
 
@@ -143,9 +143,9 @@ def test_reduced_seed000_models_keep_the_seed_structure():
     full = seed000_longitudinal(plant, point)
     coeff = seed000_coefficients(full)
     red = seed000_reduced(full)
-    assert red.x_names == ("V", "gamma", "alpha", "q") and red.a.shape == (4, 4)
+    assert red.x_names == ("V_mps", "gamma_rad", "alpha_rad", "q_radps") and red.a.shape == (4, 4)
     sp = seed000_short_period(full)
-    assert sp.x_names == ("alpha", "q") and sp.u_names == ("elevator",)
+    assert sp.x_names == ("alpha_rad", "q_radps") and sp.u_names == ("elevator",)
     assert sp.a[0, 0] == pytest.approx(-coeff["Z_alpha"], rel=1e-12)
     assert sp.a[0, 1] == pytest.approx(1.0, abs=1e-6)
     assert sp.a[1, 0] == pytest.approx(coeff["m_alpha"], rel=1e-12)

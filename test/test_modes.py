@@ -30,12 +30,12 @@ FT = 0.3048
 
 @pytest.fixture(scope="module")
 def seed4():
-    return load_model("seed000_printed").submodel(["V", "gamma", "alpha", "q"])
+    return load_model("seed000_printed").submodel(["V_rel", "gamma_rad", "alpha_rad", "q_radps"])
 
 
 @pytest.fixture(scope="module")
 def lon747():
-    return LinearModel(np.array(A_LON_747), np.zeros((4, 1)), None, None, ("u", "w", "q", "theta"),
+    return LinearModel(np.array(A_LON_747), np.zeros((4, 1)), None, None, ("u_mps", "w_mps", "q_radps", "theta_rad"),
                        ("ft/s", "ft/s", "rad/s", "rad"), ("elevator",), airspeed_mps=774.0, g_mps2=32.2,
                        name="747 lon (seed 001, English units)")
 
@@ -46,7 +46,7 @@ def lat747():
     a = np.zeros((5, 5))
     a[:4, :4] = A_LAT_747
     a[4, 2] = 1.0
-    return LinearModel(a, np.zeros((5, 1)), None, None, ("v", "p", "r", "phi", "psi"),
+    return LinearModel(a, np.zeros((5, 1)), None, None, ("v_mps", "p_radps", "r_radps", "phi_rad", "psi_rad"),
                        ("ft/s", "rad/s", "rad/s", "rad", "rad"), ("aileron",), airspeed_mps=774.0, g_mps2=32.2)
 
 
@@ -71,10 +71,10 @@ def test_seed000_6state_model_adds_two_integrators():
 
 def test_seed000_approximations(seed4):
     sp, sub = M.short_period_2x2(seed4)
-    assert sub.x_names == ("alpha", "q")
+    assert sub.x_names == ("alpha_rad", "q_radps")
     assert sp.wn_radps == pytest.approx(3.7204, abs=1e-4) and sp.zeta == pytest.approx(0.2109, abs=1e-4)
     ph, sub = M.phugoid_2x2(seed4)
-    assert sub.x_names == ("V", "gamma")
+    assert sub.x_names == ("V_rel", "gamma_rad")
     assert ph.wn_radps == pytest.approx(0.0509, abs=5e-5)
     # printed 0.1438 used X_V = 0.01465 (seed's python TF listing); the printed matrix has 0.0146: 0.3 %
     assert ph.zeta == pytest.approx(0.1438, rel=5e-3)
@@ -101,7 +101,7 @@ def test_747_longitudinal_modes_and_approximations(lon747):
 
 def test_747_phasors(lon747):
     names, v = M.phasor(lon747, M.find_mode(lon747, "short period"))
-    assert names == ("u_hat", "w_hat", "q", "theta")
+    assert names == ("u_hat", "w_hat", "q_radps", "theta_rad")
     assert v[3] == pytest.approx(1.0)
     assert v[0] == pytest.approx(complex(0.016, 0.024), abs=1e-3)
     assert v[1] == pytest.approx(complex(1.02, 0.36), abs=6e-3)

@@ -27,7 +27,7 @@ def _compare(plant, point, dt, duration=5.0, step_rad=math.radians(0.5)):
     e = expm(m_aug)
     phi, gam = e[:n, :n], e[:n, n:]
     du = np.array([step_rad, 0.0, 0.0, 0.0])
-    i_w, i_u, i_q = model.x_names.index("w"), model.x_names.index("u"), model.x_names.index("q")
+    i_w, i_u, i_q = model.x_names.index("w_mps"), model.x_names.index("u_mps"), model.x_names.index("q_radps")
 
     x = np.array(point.state, dtype=float)
     u = np.array(point.controls) + du

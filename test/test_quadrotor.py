@@ -244,8 +244,8 @@ def test_decoupled_subsystems_are_the_seeds():
     np.testing.assert_allclose(hm.vertical.B.ravel(), [0, 1 / p.mass_kg], rtol=1e-8, atol=1e-9)
     np.testing.assert_allclose(hm.spin.A, [[0, 1], [0, 0]], atol=1e-6)
     np.testing.assert_allclose(hm.spin.B.ravel(), [0, 1 / iz], rtol=1e-8, atol=1e-9)
-    assert hm.lateral.x_names == ("y_e", "v", "phi", "p")
-    assert hm.longitudinal.x_names == ("x_n", "u", "theta", "q")
+    assert hm.lateral.x_names == ("y_e_m", "v_mps", "phi_rad", "p_radps")
+    assert hm.longitudinal.x_names == ("x_n_m", "u_mps", "theta_rad", "q_radps")
 
 
 def test_decouple_refuses_a_non_hover_point():

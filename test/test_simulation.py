@@ -218,7 +218,7 @@ def test_quadrotor_hover_build_and_specific_force():
     built = build_simulation(SimulatorSettings(vehicle="x500", initial=InitialCondition(altitude_m=10.0)))
     sim = built.sim
     assert sim.input_names == ("rotor_0", "rotor_1", "rotor_2", "rotor_3")
-    assert built.extra_state_names == ("omega_rotor_0", "omega_rotor_1", "omega_rotor_2", "omega_rotor_3")
+    assert built.extra_state_names == ("omega_rotor_0_radps", "omega_rotor_1_radps", "omega_rotor_2_radps", "omega_rotor_3_radps")
     for _ in range(100):
         sim.advance_frame()
     # hover: position held to round-off over 1 s, accelerometer reads −g along z_frd (thrust balances weight)

@@ -23,34 +23,34 @@ def printed():
 
 @pytest.fixture(scope="module")
 def short_period(printed):
-    sp = printed.submodel(["alpha", "q"])
+    sp = printed.submodel(["alpha_rad", "q_radps"])
     v_eq, z_alpha, z_dm = printed.airspeed_mps, printed.A[1, 2], printed.B[1, 0]
     # Gamma_z = -V_eq (Z_alpha alpha + Z_dm dm) (seed 000), outputs alpha, q, Gamma_z
     c = np.array([[1.0, 0.0], [0.0, 1.0], [-v_eq * z_alpha, 0.0]])
     d = np.array([[0.0], [0.0], [-v_eq * z_dm]])
-    return sp.with_outputs(c, d, ("alpha", "q", "gamma_z"), ("rad", "rad/s", "m/s^2"))
+    return sp.with_outputs(c, d, ("alpha_rad", "q_radps", "gamma_z_mps2"), ("rad", "rad/s", "m/s^2"))
 
 
 def test_alpha_and_q_transfer_functions(short_period):
-    ga = T.transfer_function(short_period, "alpha", "elevator")
+    ga = T.transfer_function(short_period, "alpha_rad", "elevator")
     num, den = np.squeeze(ga.num[0][0]), np.squeeze(ga.den[0][0])
     assert np.allclose(den, [1.0, 1.569, 13.84], atol=[0, 5e-4, 5e-3])
     assert np.allclose(num, [-0.1798, -13.88], atol=[5e-5, 5e-3])
-    gq = T.transfer_function(short_period, "q", "elevator")
+    gq = T.transfer_function(short_period, "q_radps", "elevator")
     assert np.allclose(np.squeeze(gq.num[0][0]), [-13.74, -8.451], atol=[5e-3, 5e-4])
 
 
 def test_static_gains(short_period, printed):
     # the seed's -1.002661 / -0.610736 used B = -13.7381 / -13.7335 variants; with the printed -13.735: 0.1 %
-    assert T.static_gain(short_period, "alpha", "elevator") == pytest.approx(-1.003, rel=1e-3)
-    assert T.static_gain(short_period, "q", "elevator") == pytest.approx(-0.611, rel=1e-3)
-    ph = printed.submodel(["V", "gamma"])
-    assert T.static_gain(ph, "V", "elevator") == pytest.approx(-2.510536, rel=5e-3)
-    assert T.static_gain(ph, "gamma", "elevator") == pytest.approx(1.014866, rel=5e-3)
+    assert T.static_gain(short_period, "alpha_rad", "elevator") == pytest.approx(-1.003, rel=1e-3)
+    assert T.static_gain(short_period, "q_radps", "elevator") == pytest.approx(-0.611, rel=1e-3)
+    ph = printed.submodel(["V_rel", "gamma_rad"])
+    assert T.static_gain(ph, "V_rel", "elevator") == pytest.approx(-2.510536, rel=5e-3)
+    assert T.static_gain(ph, "gamma_rad", "elevator") == pytest.approx(1.014866, rel=5e-3)
 
 
 def test_seed_form_q(short_period):
-    f = T.seed_form(T.transfer_function(short_period, "q", "elevator"))
+    f = T.seed_form(T.transfer_function(short_period, "q_radps", "elevator"))
     assert f.time_constant_s == pytest.approx(1.625, abs=5e-4)  # T_alpha
     assert f.gain == pytest.approx(-0.611, abs=5e-4)  # K3
     assert f.wn_radps == pytest.approx(3.720, abs=5e-4)
@@ -61,7 +61,7 @@ def test_seed_form_gamma_z(short_period):
     """|K1| = 165.275 and |τ_z| = 0.017 as printed; the signs follow the seed's own formulas
     (K1 = −V(−m_α Z_δm + m_δm Z_α)/(−m_q Z_α − m_α) > 0, τ_z = −Z_δm m_q/(−m_α Z_δm + m_δm Z_α) < 0 with
     the printed numbers), opposite to the printed values: docs/seed000_findings.md."""
-    f = T.seed_form(T.transfer_function(short_period, "gamma_z", "elevator"))
+    f = T.seed_form(T.transfer_function(short_period, "gamma_z_mps2", "elevator"))
     assert abs(f.gain) == pytest.approx(165.275, rel=1e-3)
     assert f.omega_z_radps == pytest.approx(6.856, abs=5e-4)
     assert abs(f.tau_z_s) == pytest.approx(0.017, abs=5e-4)
@@ -74,8 +74,8 @@ def test_seed_form_gamma_z(short_period):
 
 
 def test_settling_times_on_fine_grid(short_period):
-    sa = T.step_info(T.state_space(short_period, "alpha", "elevator"), t_final_s=20.0, dt_s=1e-3)
-    sq = T.step_info(T.state_space(short_period, "q", "elevator"), t_final_s=20.0, dt_s=1e-3)
+    sa = T.step_info(T.state_space(short_period, "alpha_rad", "elevator"), t_final_s=20.0, dt_s=1e-3)
+    sq = T.step_info(T.state_space(short_period, "q_radps", "elevator"), t_final_s=20.0, dt_s=1e-3)
     assert sa.settling_5pct_s == pytest.approx(3.63, rel=0.02)
     assert sq.settling_5pct_s == pytest.approx(5.83, rel=0.02)
     assert sa.settling_5pct_s == pytest.approx(3.647, abs=2e-3)  # python-control, 1 ms grid (issue 3)
@@ -98,7 +98,7 @@ def test_step_info_default_grid_is_the_slowest_pole():
 
 
 def test_poles_zeros_and_root_locus(short_period):
-    sys = T.state_space(short_period, "q", "elevator")
+    sys = T.state_space(short_period, "q_radps", "elevator")
     poles, zeros = T.poles_zeros(sys)
     assert sorted(np.abs(poles)) == pytest.approx([3.7204, 3.7204], abs=1e-4)
     assert zeros[0].real == pytest.approx(-1.0 / 1.6253, rel=1e-3)  # zero at -1/T_alpha
@@ -109,6 +109,6 @@ def test_poles_zeros_and_root_locus(short_period):
 
 def test_unknown_names_are_refused(short_period):
     with pytest.raises(KeyError, match="no input 'rudder'"):
-        T.transfer_function(short_period, "q", "rudder")
+        T.transfer_function(short_period, "q_radps", "rudder")
     with pytest.raises(KeyError, match="no state 'beta'"):
         T.transfer_function(short_period, "beta", "elevator")

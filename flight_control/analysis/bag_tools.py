@@ -10,7 +10,7 @@ Usage::
     flight-analyze bag plot DIR --topic T --fields F1,... [--command-topic TC --command-field FC]
                                 --out DIRECTORY
     flight-analyze bag identify DIR --vehicle V [--trim SPEC] [--state-topic odom]
-                                [--actuators-topic actuators] [--states u,w,q,theta]  (unit suffixes optional)
+                                [--actuators-topic actuators] [--states u,w,q,theta]
                                 [--inputs elevator] [--t-start S] [--t-end S] [--json]
 
 Messages are decoded from the schemas stored in the bag (``mcap_ros2``), so a bag from any ROS 2
@@ -261,8 +261,8 @@ def odometry_to_euler_state(msg):
     """
     p = msg.pose.pose.position
     o = msg.pose.pose.orientation
-    q = frames.quat_multiply(frames.quat_multiply(_Q_P_CONJ, np.array([o.w, o.x, o.y, o.z])), _Q_S_CONJ)
-    phi, theta, psi = frames.euler_from_quat(q if q[0] >= 0 else -q)
+    quat = frames.quat_multiply(frames.quat_multiply(_Q_P_CONJ, np.array([o.w, o.x, o.y, o.z])), _Q_S_CONJ)
+    phi, theta, psi = frames.euler_from_quat(quat if quat[0] >= 0 else -quat)
     lin, ang = msg.twist.twist.linear, msg.twist.twist.angular
     return np.array([p.y, p.x, -p.z, phi, theta, psi, lin.x, -lin.y, -lin.z, ang.x, -ang.y, -ang.z])
 

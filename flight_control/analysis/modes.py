@@ -198,7 +198,7 @@ def phasor(model, mode, reference=None, airspeed_mps=None):
             if u0 is None:
                 raise ValueError("nondimensional phasors need the trim airspeed (airspeed_mps)")
             vec[i] = vec[i] / u0
-            names[i] = f"{n}_hat"
+            names[i] = f"{n[:-4] if n.endswith('_mps') else n}_hat"  # u/u0 is non-dimensional: no unit suffix
     return tuple(names), vec
 
 
