@@ -155,7 +155,7 @@ def _linear(args, plant=None):
         plant = plant or _plant(args)
         point = _trim_point(plant, args)
         form = getattr(args, "form", "full")
-        g = getattr(plant, "g", G0_MPS2)
+        g = getattr(plant, "g_mps2", G0_MPS2)
         if form == "seed000":
             model = _normalized_seed000(linearize.seed000_longitudinal(plant, point))
         else:
@@ -192,7 +192,7 @@ def cmd_trim(args, out):
         env = t.pressure_pa if hasattr(plant.propulsion, "isp_s") else t.rho_kgpm3
         tau = plant.propulsion.throttle_for_thrust(t.thrust_n, env)
         doc = {"vehicle": plant.name, "method": "seed000 successive approximation", "mach": t.mach,
-               "altitude_m": t.altitude_m, "airspeed_mps": t.v_mps, "qbar_pa": t.qbar_pa,
+               "altitude_m": t.altitude_m, "airspeed_mps": t.airspeed_mps, "qbar_pa": t.qbar_pa,
                "rho_kgpm3": t.rho_kgpm3, "density_source": t.density_source, "cz": t.cz, "cx": t.cx,
                "alpha_deg": math.degrees(t.alpha_rad), "elevator_deg": math.degrees(t.deltam_rad),
                "thrust_n": t.thrust_n, "throttle": tau, "iterations": t.iterations}
@@ -201,7 +201,7 @@ def cmd_trim(args, out):
             out.write("\n")
             return 0
         out.write(f"{plant.name}: seed-000 equilibrium (successive approximation, {t.iterations} passes)\n")
-        rows = [("Mach", t.mach, "-"), ("altitude", t.altitude_m, "m"), ("V_eq", t.v_mps, "m/s"),
+        rows = [("Mach", t.mach, "-"), ("altitude", t.altitude_m, "m"), ("V_eq", t.airspeed_mps, "m/s"),
                 ("Q", t.qbar_pa, "Pa"), ("rho", t.rho_kgpm3, f"kg/m^3 ({t.density_source})"),
                 ("C_z,eq", t.cz, "-"), ("C_x,eq", t.cx, "-"), ("alpha_eq", math.degrees(t.alpha_rad), "deg"),
                 ("delta_m,eq", math.degrees(t.deltam_rad), "deg"), ("F_eq", t.thrust_n, "N"), ("throttle", tau, "-")]

@@ -357,7 +357,7 @@ class FixedWingPlant:
         self.propulsion = propulsion
         self.actuators = actuators
         self.validity = validity
-        self.g = float(g_mps2)
+        self._g_mps2 = float(g_mps2)
         self.density_override_kgpm3 = None if density_override_kgpm3 is None else float(density_override_kgpm3)
         self.nominal = nominal
         self.source = str(source)
@@ -379,7 +379,7 @@ class FixedWingPlant:
         p = self.propulsion
         thr = np.array([p.max_thrust_n, p.rho_ref_kgpm3, p.density_exponent, p.offset_z_m,
                         p.throttle_min, p.throttle_max])
-        cst = np.array([self.mass_props.mass_kg, self.g,
+        cst = np.array([self.mass_props.mass_kg, self._g_mps2,
                         -1.0 if self.density_override_kgpm3 is None else self.density_override_kgpm3,
                         self._wind[0], self._wind[1], self._wind[2], ATM_H0_M, 1.0 / ATM_DH_M, float(ATM_N)])
         flat = np.concatenate([self.aero.to_array(), thr, cst, self.mass_props.inertia_frd_kgm2.ravel(),
@@ -404,7 +404,7 @@ class FixedWingPlant:
         """A copy of this plant with ρ fixed to ``density_kgpm3`` [kg/m³] (None: back to US76)."""
         return FixedWingPlant(name=self.name, mass_props=self.mass_props, aero=self.aero,
                               propulsion=self.propulsion, actuators=self.actuators, validity=self.validity,
-                              g_mps2=self.g, density_override_kgpm3=density_kgpm3, wind_ned_mps=self._wind,
+                              g_mps2=self._g_mps2, density_override_kgpm3=density_kgpm3, wind_ned_mps=self._wind,
                               nominal=self.nominal, source=self.source)
 
     def wind_ned_mps(self, t=0.0):
@@ -469,7 +469,7 @@ class FixedWingPlant:
         f_p, m_p = self.propulsion.forces_moments_frd(air, u[THROTTLE])
         force = f_a + f_p
         moment = m_a + m_p
-        rigid_body.derivatives(x, force, moment, self.mass_props, self.g, out)
+        rigid_body.derivatives(x, force, moment, self.mass_props, self._g_mps2, out)
         if self._alpha_dot:
             df, dm = self.aero.alpha_dot_sensitivity(air)
             self._apply_alpha_dot(x, air, df, dm, out)
@@ -542,7 +542,7 @@ class FixedWingPlant:
         force, moment = f_a + f_p, m_a + m_p
         alpha_dot = 0.0
         if self._alpha_dot:
-            out = rigid_body.derivatives(x, force, moment, self.mass_props, self.g, np.empty(13))
+            out = rigid_body.derivatives(x, force, moment, self.mass_props, self._g_mps2, np.empty(13))
             df, dm = self.aero.alpha_dot_sensitivity(air)
             alpha_dot = self._apply_alpha_dot(x, air, df, dm, out)
             force = force + df * alpha_dot
@@ -553,7 +553,7 @@ class FixedWingPlant:
     @property
     def g_mps2(self):
         """Gravity [m/s²] along +z_ned (the vehicle file's ``g_mps2``)."""
-        return self.g
+        return self._g_mps2
 
     def flight_outputs(self, t, x):
         """:class:`flight_sim.outputs.FlightOutputs` of ``x``: attitude, γ, χ from the state; V_a, α, β,
@@ -577,7 +577,7 @@ class FixedWingPlant:
         """
         plant = FixedWingPlant(name=self.name, mass_props=self.mass_props, aero=self.aero,
                                propulsion=propulsion_module.NoThrust(), actuators=self.actuators,
-                               validity=self.validity, g_mps2=self.g, density_override_kgpm3=1e-30,
+                               validity=self.validity, g_mps2=self._g_mps2, density_override_kgpm3=1e-30,
                                nominal=self.nominal, source=self.source)
         x = np.zeros(13)
         x[rigid_body.POS_NED] = (10.0, -20.0, -5000.0)

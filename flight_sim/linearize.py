@@ -432,7 +432,7 @@ def fixed_wing_outputs(plant, xe, u, names):
             ca, sa = math.cos(air.alpha_rad), math.sin(air.alpha_rad)
             y[i] = (-sa * force[0] + ca * force[2]) / plant.mass_props.mass_kg
         elif n == "n_z":
-            y[i] = -force[2] / (plant.mass_props.mass_kg * plant.g)
+            y[i] = -force[2] / (plant.mass_props.mass_kg * plant.g_mps2)
         elif n == "altitude_m":
             y[i] = -xe[2]
         elif n in ("phi_rad", "theta_rad", "psi_rad"):

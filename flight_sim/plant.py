@@ -170,7 +170,7 @@ class ConstantForcePlant:
         self.mass_props = mass_props
         self.force_frd = force
         self.moment_frd = moment
-        self.g = float(g)
+        self._g_mps2 = float(g)
         #: Parameter tuple of the kernels ``kernels.constant_force_rhs`` /
         #: ``rk4_constant_force_step``.
         self.kernel_params = (
@@ -179,7 +179,7 @@ class ConstantForcePlant:
             float(mass_props.mass_kg),
             mass_props.inertia_frd_kgm2,
             mass_props.inertia_inv,
-            self.g,
+            self._g_mps2,
         )
         self._work = kernels.rk4_work(rigid_body.N_STATES)
         self._no_input = np.zeros(0)
@@ -202,7 +202,7 @@ class ConstantForcePlant:
         x[rigid_body.QUAT] = frames.quat_from_euler(0.2, -0.1, 0.5)
         x[rigid_body.VEL_FRD] = (60.0, 2.0, -3.0)
         x[rigid_body.OMEGA_FRD] = (0.3, -0.2, 0.5)
-        return ConstantForcePlant(self.mass_props, g=self.g), x, np.zeros(len(self.INPUT_NAMES))
+        return ConstantForcePlant(self.mass_props, g=self._g_mps2), x, np.zeros(len(self.INPUT_NAMES))
 
     # ---------------------------------------------------------------- dynamics
     def rhs(self, t, x, u, out):
@@ -235,7 +235,7 @@ class ConstantForcePlant:
     @property
     def g_mps2(self):
         """Gravity [m/s²] along +z_ned."""
-        return self.g
+        return self._g_mps2
 
     def wind_ned_mps(self, t):
         """Always calm: (0, 0, 0) [m/s] NED (no air)."""

@@ -86,7 +86,7 @@ class Seed000Trim:
     mach, altitude_m : flight condition [-, m]
     rho_kgpm3, pressure_pa, sound_speed_mps : atmosphere used [kg/m³, Pa, m/s]; ``density_source``
         says "US76" or "override"
-    v_mps, qbar_pa : V_eq [m/s] and Q [Pa]
+    airspeed_mps, qbar_pa : V_eq [m/s] and Q [Pa]
     cz, cx, cn, cn_deltam, cx_deltam : coefficients at equilibrium [-] (C_Nδm, C_xδm per rad)
     alpha_rad, deltam_rad : α_eq, δm_eq [rad]
     thrust_n : F_eq [N]
@@ -100,7 +100,7 @@ class Seed000Trim:
     pressure_pa: float
     sound_speed_mps: float
     density_source: str
-    v_mps: float
+    airspeed_mps: float
     qbar_pa: float
     cz: float
     cx: float
@@ -181,7 +181,7 @@ def trim_level(aero, mass_kg, mach, altitude_m, *, rho_override_kgpm3=None, g0_m
                          + "; ".join(bad))
     return Seed000Trim(
         mach=float(mach), altitude_m=float(altitude_m), rho_kgpm3=rho, pressure_pa=pressure,
-        sound_speed_mps=a, density_source=source, v_mps=v, qbar_pa=qbar, cz=cz, cx=cx,
+        sound_speed_mps=a, density_source=source, airspeed_mps=v, qbar_pa=qbar, cz=cz, cx=cx,
         cn=cx * sa + cz * ca, cn_deltam=cx_dm * sa + p.cz_deltam * ca, cx_deltam=cx_dm,
         alpha_rad=alpha, deltam_rad=deltam, thrust_n=thrust, g0_mps2=g0_mps2, iterations=it)
 
@@ -228,7 +228,7 @@ def analytic_derivatives(trim, aero, mass_kg, iyy_kgm2, *, propulsion=None, comp
         and ∂C_m/∂δm of the model (see module docstring)
     """
     p = aero.params
-    m, v, qs = mass_kg, trim.v_mps, trim.qbar_pa * p.s_ref_m2
+    m, v, qs = mass_kg, trim.airspeed_mps, trim.qbar_pa * p.s_ref_m2
     a, f, cz, cx = trim.alpha_rad, trim.thrust_n, trim.cz, trim.cx
     sa, ca = math.sin(a), math.cos(a)
     l = p.l_ref_m
@@ -343,7 +343,7 @@ class LongitudinalPointModel:
 
     def trim_state(self, trim):
         """State and input vectors (x, u) at a :class:`Seed000Trim` (throttle from the propulsion model)."""
-        x = np.array([trim.v_mps, 0.0, trim.alpha_rad, 0.0, trim.alpha_rad, trim.altitude_m])
+        x = np.array([trim.airspeed_mps, 0.0, trim.alpha_rad, 0.0, trim.alpha_rad, trim.altitude_m])
         tau = 0.0
         if self.propulsion is not None:
             env = trim.pressure_pa if hasattr(self.propulsion, "isp_s") else trim.rho_kgpm3
@@ -359,8 +359,8 @@ class LongitudinalPointModel:
         """
         x0, u0 = self.trim_state(trim)
         a, b = jacobians(self.f, x0, u0, rel_step=1e-6, abs_step=1e-6)
-        t = np.diag([1.0 / trim.v_mps, 1, 1, 1, 1, 1])
-        ti = np.diag([trim.v_mps, 1, 1, 1, 1, 1])
+        t = np.diag([1.0 / trim.airspeed_mps, 1, 1, 1, 1, 1])
+        ti = np.diag([trim.airspeed_mps, 1, 1, 1, 1, 1])
         return t @ a @ ti, t @ b
 
 
@@ -418,7 +418,7 @@ class Seed000Vehicle:
         if mach is None and plant.nominal is not None:
             mach = plant.nominal.airspeed_mps / atmosphere_at(alt)[2]
         return cls(aero=plant.aero, propulsion=plant.propulsion, mass_kg=plant.mass_props.mass_kg,
-                   iyy_kgm2=float(plant.mass_props.inertia_frd_kgm2[1, 1]), g0_mps2=plant.g,
+                   iyy_kgm2=float(plant.mass_props.inertia_frd_kgm2[1, 1]), g0_mps2=plant.g_mps2,
                    rho_override_kgpm3=plant.density_override_kgpm3, mach=mach, altitude_m=alt,
                    validity=plant.validity)
 
@@ -434,8 +434,8 @@ def trim_state_13(trim, throttle):
     e = np.zeros(12)
     e[2] = -trim.altitude_m
     e[4] = trim.alpha_rad
-    e[6] = trim.v_mps * math.cos(trim.alpha_rad)
-    e[8] = trim.v_mps * math.sin(trim.alpha_rad)
+    e[6] = trim.airspeed_mps * math.cos(trim.alpha_rad)
+    e[8] = trim.airspeed_mps * math.sin(trim.alpha_rad)
     return rigid_body.state_from_euler_state(e), np.array([trim.deltam_rad, 0.0, 0.0, throttle])
 
 
@@ -449,8 +449,8 @@ def plant_seed_form(plant, trim, throttle):
     the seed writes it.  Inputs: (elevator, throttle).  Returns ``(A (6, 6), B (6, 2))``.
     """
     _, u0 = trim_state_13(trim, throttle)
-    xs0 = np.array([trim.v_mps, 0.0, trim.alpha_rad, 0.0, trim.alpha_rad, trim.altitude_m])
+    xs0 = np.array([trim.airspeed_mps, 0.0, trim.alpha_rad, 0.0, trim.alpha_rad, trim.altitude_m])
     a, b, _, _ = seed000_jacobians(plant, xs0, u0)
-    t = np.diag([1.0 / trim.v_mps, 1, 1, 1, 1, 1])
-    ti = np.diag([trim.v_mps, 1, 1, 1, 1, 1])
+    t = np.diag([1.0 / trim.airspeed_mps, 1, 1, 1, 1, 1])
+    ti = np.diag([trim.airspeed_mps, 1, 1, 1, 1, 1])
     return t @ a @ ti, t @ b

@@ -232,7 +232,7 @@ def _residuals(plant, spec, names, z, xdot):
     xe, dcm, v_air = _build_state(plant, spec, alpha, beta, phi, theta, omega)
     x = rigid_body.state_from_euler_state(xe)
     plant.rhs(0.0, x, u, xdot)
-    g = plant.g
+    g = plant.g_mps2
     res = [xdot[7] / g, xdot[8] / g, xdot[9] / g, xdot[10], xdot[11], xdot[12]]
     v_air_ned = dcm.T @ v_air
     res.append(math.asin(max(-1.0, min(1.0, -v_air_ned[2] / spec.airspeed_mps))) - spec.gamma_rad)
@@ -261,7 +261,7 @@ def _bounds(plant, names):
 
 
 def _initial_guess(plant, spec, names, lo, hi):
-    g = plant.g
+    g = plant.g_mps2
     v = spec.airspeed_mps
     if spec.turn_rate_radps is not None:
         phi = math.atan(spec.turn_rate_radps * v / g)
@@ -346,7 +346,7 @@ def solve_trim(plant, spec, *, tol=RESIDUAL_TOL, initial=None):
         return TrimResult(False, f"trim at {where} leaves the model's data range: " + "; ".join(status.reasons))
     air = plant.air_data(x)
     force, _, _ = plant.forces_moments(x, u)
-    load_factor = -force[2] / (plant.mass_props.mass_kg * plant.g)
+    load_factor = -force[2] / (plant.mass_props.mass_kg * plant.g_mps2)
     v_air_ned = dcm.T @ v_air
     gamma = math.asin(-v_air_ned[2] / spec.airspeed_mps)
     point = TrimPoint(spec=spec, state=x, euler_state=xe, controls=u, alpha_rad=alpha, beta_rad=air.beta_rad,

@@ -80,7 +80,7 @@ def test_alpha_dot_is_solved_exactly(b747):
     air.alpha_dot_radps = alpha_dot
     f_a, m_a = b747.aero.forces_moments_frd(air, x[10:13], u)
     f_p, m_p = b747.propulsion.forces_moments_frd(air, u[3])
-    again = rigid_body.derivatives(x, f_a + f_p, m_a + m_p, b747.mass_props, b747.g, np.empty(13))
+    again = rigid_body.derivatives(x, f_a + f_p, m_a + m_p, b747.mass_props, b747.g_mps2, np.empty(13))
     assert np.allclose(again, xdot, rtol=1e-10, atol=1e-12)
     assert abs(alpha_dot) > 1e-3  # the test point really exercises the term
 

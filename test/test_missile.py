@@ -38,7 +38,7 @@ def _table_formulas(trim):
     """The seed's derivative formulas with the seed's table typed in here (not read from our files)."""
     m, g0, s, l, iyy = 1000.0, 9.81, 0.132, 0.41, 4552.0
     cza, czdm, cmq, k, cx0, x, y = 37.34, 8.60, -1011.0, 0.00024976, 0.35, -0.696, -3.139
-    v, q, a, f = trim.v_mps, trim.qbar_pa, trim.alpha_rad, trim.thrust_n
+    v, q, a, f = trim.airspeed_mps, trim.qbar_pa, trim.alpha_rad, trim.thrust_n
     cz = (m * g0 - f * math.sin(a)) / (q * s)
     cx = cx0 + k * cz * cz
     cxa, cxdm = 2 * k * cz * cza, 2 * k * cz * czdm
@@ -71,9 +71,9 @@ def test_plant_jacobian_matches_seed_formulas_on_the_table(setup):
     # structure of the seed's model: theta column zero; the z column only holds the rocket's
     # (P_e - P_a) A_e pressure term, dF/dz = A_e * rho g = 0.01 * 11.5 N/m (density overridden)
     assert np.max(np.abs(a[:, 4])) < 1e-12
-    assert a[0, 5] == pytest.approx(0.01 * 1.1673 * 9.81 / (1000.0 * trim.v_mps), rel=0.02)
+    assert a[0, 5] == pytest.approx(0.01 * 1.1673 * 9.81 / (1000.0 * trim.airspeed_mps), rel=0.02)
     assert np.max(np.abs(a[1:4, 5])) < 1e-7
-    assert a[5, 1] == pytest.approx(trim.v_mps, rel=1e-7) and a[4, 3] == pytest.approx(1.0, rel=1e-9)
+    assert a[5, 1] == pytest.approx(trim.airspeed_mps, rel=1e-7) and a[4, 3] == pytest.approx(1.0, rel=1e-9)
 
 
 def test_plant_jacobian_matches_complete_analytic_derivative(setup):

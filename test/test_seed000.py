@@ -36,7 +36,7 @@ def test_trim_with_seed_density_matches_printed_values(trim_seed_rho):
     t = trim_seed_rho
     assert t.density_source == "override" and t.rho_kgpm3 == SEED_RHO
     # Printed precision: 271 m/s, C_z 1.71, delta_m -3.3 deg, alpha 3.4 deg, C_x 0.35 (rounding half-units).
-    assert abs(t.v_mps - 271.0) <= 0.5
+    assert abs(t.airspeed_mps - 271.0) <= 0.5
     assert abs(t.cz - 1.71) <= 0.005
     assert abs(math.degrees(t.deltam_rad) - (-3.3)) <= 0.05
     assert abs(math.degrees(t.alpha_rad) - 3.4) <= 0.05
@@ -57,7 +57,7 @@ def test_trim_with_us76_is_about_0p3_percent_lower(trim_us76):
     assert t.qbar_pa < 42879.0  # lower density, lower Q (seed used 1.170 > 1.1673)
     assert abs(math.degrees(t.deltam_rad) - (-3.3)) <= 0.05
     assert abs(math.degrees(t.alpha_rad) - 3.4) <= 0.05
-    assert t.v_mps == pytest.approx(0.8 * us76_scalar(500.0)[3], rel=1e-12)
+    assert t.airspeed_mps == pytest.approx(0.8 * us76_scalar(500.0)[3], rel=1e-12)
 
 
 def test_trim_is_an_exact_equilibrium_of_the_6dof_plant(vehicle, trim_seed_rho):

@@ -33,7 +33,7 @@ class TwoInputPlant(ConstantForcePlant):
     INPUT_UNITS = ("N", "N m")
 
     def rhs(self, t, x, u, out):
-        return rigid_body.derivatives(x, (u[0], 0.0, 0.0), (0.0, 0.0, u[1]), self.mass_props, self.g, out)
+        return rigid_body.derivatives(x, (u[0], 0.0, 0.0), (0.0, 0.0, u[1]), self.mass_props, self.g_mps2, out)
 
     def step(self, t, x, u, dt):
         # the parent's compiled step integrates its constant force; this plant's force is the input

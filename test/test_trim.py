@@ -132,7 +132,7 @@ def test_unreachable_trims_give_reasons_not_points(b747):
     act = b747.actuators
     tight = dataclasses.replace(act, lower=(math.radians(-0.5),) + act.lower[1:], upper=(math.radians(0.5),) + act.upper[1:])
     plant = FixedWingPlant(name="tight", mass_props=b747.mass_props, aero=b747.aero, propulsion=b747.propulsion,
-                           actuators=tight, validity=b747.validity, g_mps2=b747.g,
+                           actuators=tight, validity=b747.validity, g_mps2=b747.g_mps2,
                            density_override_kgpm3=b747.density_override_kgpm3)
     r = solve_trim(plant, TrimSpec(airspeed_mps=V0, altitude_m=H0, bank_rad=math.radians(30.0)))
     assert not r.ok and "elevator saturates at -0.5 deg (lower limit)" in r.reason

@@ -41,6 +41,7 @@ import numpy as np
 
 from flight_control.analysis import modes as modes_mod
 from flight_sim.config import ConfigError
+from flight_sim.constants import G0_MPS2
 
 FORMAT = "flight_stack.linear_model/1"
 FORMS = ("full", "etkin-lon", "etkin-lat")
@@ -206,7 +207,7 @@ def _fixed_wing(plant, vehicle, trim_text, current_state, form, current_controls
         raise LinearizeRequestError(f"linearization failed: {exc}") from None
     sub = {"full": full, "etkin-lon": linearize.etkin_longitudinal, "etkin-lat": linearize.etkin_lateral}[form]
     sub = full if form == "full" else sub(full)
-    g = getattr(plant, "g", 9.80665)
+    g = getattr(plant, "g_mps2", G0_MPS2)
     model = as_linear_model(sub, airspeed_mps=point.airspeed_mps, g_mps2=g)
     model = replace(model, g_mps2=g, airspeed_mps=model.airspeed_mps or point.airspeed_mps)
     info = {"alpha_rad": point.alpha_rad, "beta_rad": point.beta_rad, "theta_rad": point.theta_rad,
