@@ -48,14 +48,14 @@ def test_dcm_orthonormal_det_one_transpose_and_seed_closed_form():
         assert np.allclose(r_eb, _seed_r_e_b(phi, theta, psi), atol=1e-15)
         assert np.allclose(r_eb @ r_eb.T, np.eye(3), atol=1e-14)
         assert np.linalg.det(r_eb) == pytest.approx(1.0, abs=1e-14)
-        q = frames.quat_from_euler(phi, theta, psi)
-        assert np.allclose(frames.dcm_frd_from_ned(q), r_eb, atol=1e-14)
+        quat = frames.quat_from_euler(phi, theta, psi)
+        assert np.allclose(frames.dcm_frd_from_ned(quat), r_eb, atol=1e-14)
         # R_B^E = (R_E^B)^T = (R_E^B)^-1
-        r_be = frames.dcm_ned_from_frd(q)
-        assert np.array_equal(r_be, frames.dcm_frd_from_ned(q).T)
+        r_be = frames.dcm_ned_from_frd(quat)
+        assert np.array_equal(r_be, frames.dcm_frd_from_ned(quat).T)
         assert np.allclose(r_be, r_eb.T, atol=1e-14)
         assert np.allclose(r_be @ r_eb, np.eye(3), atol=1e-14)
-        assert np.allclose(frames.quat_rotate(q, [1.0, 2.0, 3.0]), r_be @ [1.0, 2.0, 3.0], atol=1e-14)
+        assert np.allclose(frames.quat_rotate(quat, [1.0, 2.0, 3.0]), r_be @ [1.0, 2.0, 3.0], atol=1e-14)
 
 
 def test_seed_wind_example_ground_velocity():
@@ -75,12 +75,12 @@ def test_seed_wind_example_ground_velocity():
 def test_wind_with_attitude_round_trip():
     rng = np.random.default_rng(RNG_SEED + 1)
     for phi, theta, psi in _random_euler(rng, 20):
-        q = frames.quat_from_euler(phi, theta, psi)
+        quat = frames.quat_from_euler(phi, theta, psi)
         v_air = rng.normal(0.0, 30.0, 3)
         wind = rng.normal(0.0, 10.0, 3)
-        v_e_ned = frames.ground_velocity_ned(v_air, wind, q)
-        v_e_frd = frames.dcm_frd_from_ned(q) @ v_e_ned
-        assert np.allclose(frames.air_velocity_frd(v_e_frd, wind, q), v_air, atol=1e-12)
+        v_e_ned = frames.ground_velocity_ned(v_air, wind, quat)
+        v_e_frd = frames.dcm_frd_from_ned(quat) @ v_e_ned
+        assert np.allclose(frames.air_velocity_frd(v_e_frd, wind, quat), v_air, atol=1e-12)
 
 
 def test_wind_angles_definitions_and_u_zero_branch():
@@ -133,12 +133,12 @@ def test_ros_quaternion_meaning_and_round_trip():
     assert np.allclose(frames.quat_enu_flu_from_ned_frd(q_east), [1.0, 0.0, 0.0, 0.0], atol=1e-15)
     rng = np.random.default_rng(RNG_SEED + 4)
     for phi, theta, psi in _random_euler(rng, 30, max_theta=math.pi / 2):
-        q = frames.quat_from_euler(phi, theta, psi)
-        q_ros = frames.quat_enu_flu_from_ned_frd(q)
+        quat = frames.quat_from_euler(phi, theta, psi)
+        q_ros = frames.quat_enu_flu_from_ned_frd(quat)
         # R(q_enu_flu) = P R_ned_frd S: the body axes land on the same physical directions.
-        assert np.allclose(frames.dcm_ned_from_frd(q_ros), p @ frames.dcm_ned_from_frd(q) @ s, atol=1e-14)
+        assert np.allclose(frames.dcm_ned_from_frd(q_ros), p @ frames.dcm_ned_from_frd(quat) @ s, atol=1e-14)
         back = frames.quat_ned_frd_from_enu_flu(q_ros)
-        assert np.allclose(back, q if q[0] >= 0 else -q, atol=1e-14)
+        assert np.allclose(back, quat if quat[0] >= 0 else -quat, atol=1e-14)
         xyzw = frames.quat_xyzw_from_wxyz(q_ros)
         assert np.array_equal(xyzw, [q_ros[1], q_ros[2], q_ros[3], q_ros[0]])
         assert np.array_equal(frames.quat_wxyz_from_xyzw(xyzw), q_ros)
@@ -151,17 +151,17 @@ def test_ros_quaternion_meaning_and_round_trip():
 def test_quaternion_euler_round_trip_away_from_singularity():
     rng = np.random.default_rng(RNG_SEED + 5)
     for phi, theta, psi in _random_euler(rng, 200):
-        q = frames.quat_from_euler(phi, theta, psi)
-        assert float(q @ q) == pytest.approx(1.0, abs=1e-15)
-        assert np.allclose(frames.euler_from_quat(q), (phi, theta, psi), atol=1e-12)
-        assert np.allclose(frames.quat_from_dcm(frames.dcm_ned_from_frd(q)), q if q[0] >= 0 else -q, atol=1e-14)
+        quat = frames.quat_from_euler(phi, theta, psi)
+        assert float(quat @ quat) == pytest.approx(1.0, abs=1e-15)
+        assert np.allclose(frames.euler_from_quat(quat), (phi, theta, psi), atol=1e-12)
+        assert np.allclose(frames.quat_from_dcm(frames.dcm_ned_from_frd(quat)), quat if quat[0] >= 0 else -quat, atol=1e-14)
 
 
 def test_quat_from_dcm_half_turns():
-    for q in ([0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0], [0.0, math.sqrt(0.5), math.sqrt(0.5), 0.0]):
-        q = np.array(q)
-        got = frames.quat_from_dcm(frames.dcm_ned_from_frd(q))
-        assert np.allclose(got, q, atol=1e-15) or np.allclose(got, -q, atol=1e-15)
+    for quat in ([0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0], [0.0, math.sqrt(0.5), math.sqrt(0.5), 0.0]):
+        quat = np.array(quat)
+        got = frames.quat_from_dcm(frames.dcm_ned_from_frd(quat))
+        assert np.allclose(got, quat, atol=1e-15) or np.allclose(got, -quat, atol=1e-15)
     with pytest.raises(ValueError):
         frames.quat_from_dcm(np.diag([1.0, 1.0, -1.0]))
 
@@ -211,18 +211,18 @@ def test_full_loop_quaternion_integration_and_euler_outputs():
 
 def test_euler_rates_matrix_matches_quaternion_kinematics():
     """T(φ, θ) (seed 001): [φ̇, θ̇, ψ̇] = T [p, q, r], checked by central differences of the Euler angles
-    of the exactly rotated quaternion q ⊗ exp(ω h / 2).  Tolerance 1e-6 rad/s (h = 1e-5 s)."""
+    of the exactly rotated quaternion quat ⊗ exp(ω h / 2).  Tolerance 1e-6 rad/s (h = 1e-5 s)."""
     rng = np.random.default_rng(RNG_SEED + 6)
     h = 1e-5
     for phi, theta, psi in _random_euler(rng, 20, max_theta=math.radians(80.0)):
-        q = frames.quat_from_euler(phi, theta, psi)
+        quat = frames.quat_from_euler(phi, theta, psi)
         omega = rng.normal(0.0, 0.5, 3)
         wn = float(np.linalg.norm(omega))
 
         def rotated(dt):
             half = 0.5 * wn * dt
             dq = np.concatenate([[math.cos(half)], math.sin(half) * omega / wn])
-            return frames.quat_multiply(q, dq)
+            return frames.quat_multiply(quat, dq)
 
         e_plus = np.array(frames.euler_from_quat(rotated(h)))
         e_minus = np.array(frames.euler_from_quat(rotated(-h)))
@@ -235,8 +235,8 @@ def test_euler_at_the_singularity_keeps_the_attitude(theta):
     """At θ = ±90° only ψ ∓ φ is defined: φ is reported as 0, ψ carries ψ − φ (θ = +90°) or ψ + φ
     (θ = −90°), and the Euler angles still rebuild the same attitude."""
     phi, psi = 0.3, 1.0
-    q = frames.quat_from_euler(phi, theta, psi)
-    e = frames.euler_from_quat(q)
+    quat = frames.quat_from_euler(phi, theta, psi)
+    e = frames.euler_from_quat(quat)
     expected_psi = psi - phi if theta > 0 else psi + phi
     assert e == pytest.approx((0.0, theta, expected_psi), abs=1e-12)
-    assert np.allclose(frames.dcm_frd_from_ned(frames.quat_from_euler(*e)), frames.dcm_frd_from_ned(q), atol=1e-12)
+    assert np.allclose(frames.dcm_frd_from_ned(frames.quat_from_euler(*e)), frames.dcm_frd_from_ned(quat), atol=1e-12)

@@ -112,16 +112,16 @@ def test_vacuum_drop_matches_closed_form():
     """No force but gravity: z = z0 + g t²/2, x = v0 t, whatever the (fixed) attitude; RK4 integrates
     the quadratic exactly (tolerance 1e-9 m after 10 s)."""
     mp = rigid_body.MassProperties(5.0, rigid_body.inertia_tensor(1.0, 1.0, 1.0))
-    q = frames.quat_from_euler(0.5, 0.3, -1.2)
+    quat = frames.quat_from_euler(0.5, 0.3, -1.2)
     v0_ned = np.array([20.0, -3.0, 0.0])
-    x = _state(quat=q, vel=frames.dcm_frd_from_ned(q) @ v0_ned, pos=(0.0, 0.0, -1000.0))
+    x = _state(quat=quat, vel=frames.dcm_frd_from_ned(quat) @ v0_ned, pos=(0.0, 0.0, -1000.0))
     work = kernels.rk4_work(13)
     kernels.rk4_constant_force_run_py(0.0, x, np.zeros(0), _params(mp, g=G0_MPS2), 0.01, 1000, work)
     t = 10.0
     assert np.allclose(x[rigid_body.POS_NED], [20.0 * t, -3.0 * t, -1000.0 + 0.5 * G0_MPS2 * t * t], atol=1e-9)
     v_ned = frames.dcm_ned_from_frd(x[rigid_body.QUAT]) @ x[rigid_body.VEL_FRD]
     assert np.allclose(v_ned, [20.0, -3.0, G0_MPS2 * t], atol=1e-10)
-    assert np.allclose(x[rigid_body.QUAT], q, atol=1e-14)
+    assert np.allclose(x[rigid_body.QUAT], quat, atol=1e-14)
 
 
 def test_constant_thrust_along_body_x_closed_form():
@@ -152,19 +152,19 @@ def test_gamma_form_equals_matrix_form():
 
 
 def test_translational_and_kinematic_equations():
-    """ṗ = R_B^E v, v̇ = F/m + R_E^B g − ω × v, q̇ = ½ q ⊗ [0, ω] at a random state (matrix forms)."""
+    """ṗ = R_B^E v, v̇ = F/m + R_E^B g − ω × v, d(quat)/dt = ½ quat ⊗ [0, ω] at a random state (matrix forms)."""
     rng = np.random.default_rng(RNG_SEED + 1)
     mp = ASYMMETRIC
-    q = frames.quat_from_euler(*rng.uniform(-1.0, 1.0, 3))
+    quat = frames.quat_from_euler(*rng.uniform(-1.0, 1.0, 3))
     v = rng.normal(0.0, 20.0, 3)
     w = rng.normal(0.0, 1.0, 3)
     f = rng.normal(0.0, 50.0, 3)
-    xd = rigid_body.derivatives_reference(_state(quat=q, vel=v, omega=w), f, (0.0, 0.0, 0.0), mp, G0_MPS2)
-    assert np.allclose(xd[rigid_body.POS_NED], frames.dcm_ned_from_frd(q) @ v, rtol=1e-13)
-    g_frd = frames.dcm_frd_from_ned(q) @ [0.0, 0.0, G0_MPS2]
+    xd = rigid_body.derivatives_reference(_state(quat=quat, vel=v, omega=w), f, (0.0, 0.0, 0.0), mp, G0_MPS2)
+    assert np.allclose(xd[rigid_body.POS_NED], frames.dcm_ned_from_frd(quat) @ v, rtol=1e-13)
+    g_frd = frames.dcm_frd_from_ned(quat) @ [0.0, 0.0, G0_MPS2]
     assert np.allclose(xd[rigid_body.VEL_FRD], f / mp.mass_kg + g_frd - np.cross(w, v), rtol=1e-13)
-    assert np.allclose(rigid_body.gravity_frd(q, G0_MPS2), g_frd, rtol=1e-14)
-    assert np.allclose(xd[rigid_body.QUAT], 0.5 * frames.quat_multiply(q, np.concatenate([[0.0], w])),
+    assert np.allclose(rigid_body.gravity_frd(quat, G0_MPS2), g_frd, rtol=1e-14)
+    assert np.allclose(xd[rigid_body.QUAT], 0.5 * frames.quat_multiply(quat, np.concatenate([[0.0], w])),
                        atol=1e-15)
 
 
