@@ -273,20 +273,20 @@ def rigid_body_derivatives_py(x, force_frd, moment_frd, mass_kg, inertia, inerti
     * v̇_frd = F/m + R_E^B [0, 0, g] − ω × v;
     * ω̇ = J⁻¹ (M − ω × J ω).
     """
-    q0 = x[3]
-    q1 = x[4]
-    q2 = x[5]
-    q3 = x[6]
+    qw = x[3]
+    qx = x[4]
+    qy = x[5]
+    qz = x[6]
     u = x[7]
     v = x[8]
     w = x[9]
     p = x[10]
     q = x[11]
     r = x[12]
-    dcm = quat_dcm_frd_from_ned(q0, q1, q2, q3)
+    dcm = quat_dcm_frd_from_ned(qw, qx, qy, qz)
     # Position: ṗ_ned = R_B^E v_frd.
     out[0], out[1], out[2] = rotate_ned_from_frd(dcm, u, v, w)
-    out[3], out[4], out[5], out[6] = quat_kinematics(q0, q1, q2, q3, p, q, r)
+    out[3], out[4], out[5], out[6] = quat_kinematics(qw, qx, qy, qz, p, q, r)
     # Translation: v̇ = F/m + g_frd − ω × v, g_frd = g (r13, r23, r33).
     inv_m = 1.0 / mass_kg
     out[7] = force_frd[0] * inv_m + g * dcm[2] - (q * w - r * v)

@@ -282,10 +282,10 @@ def quad_rhs_py(t, x, u, prm, out):
     scalar form avoids.  ``test_quadrotor.py`` checks this kernel against
     :func:`flight_sim.rigid_body.derivatives` (the general form), so the two cannot drift apart.
     """
-    q0 = x[3]
-    q1 = x[4]
-    q2 = x[5]
-    q3 = x[6]
+    qw = x[3]
+    qx = x[4]
+    qy = x[5]
+    qz = x[6]
     uu = x[7]
     vv = x[8]
     ww = x[9]
@@ -314,7 +314,7 @@ def quad_rhs_py(t, x, u, prm, out):
             ci = wmax
         out[13 + i] = (ci - wi) * inv_tau
     # R_E^B (NED -> FRD) entries; air-relative velocity v_a = v − R_E^B wind_ned.
-    dcm = quat_dcm_frd_from_ned(q0, q1, q2, q3)
+    dcm = quat_dcm_frd_from_ned(qw, qx, qy, qz)
     wind_x, wind_y, wind_z = rotate_frd_from_ned(dcm, prm[P_WIND], prm[P_WIND + 1], prm[P_WIND + 2])
     ua = uu - wind_x
     va = vv - wind_y
@@ -328,7 +328,7 @@ def quad_rhs_py(t, x, u, prm, out):
     iy = prm[P_IY]
     iz = prm[P_IZ]
     out[0], out[1], out[2] = rotate_ned_from_frd(dcm, uu, vv, ww)
-    out[3], out[4], out[5], out[6] = quat_kinematics(q0, q1, q2, q3, p, q, r)
+    out[3], out[4], out[5], out[6] = quat_kinematics(qw, qx, qy, qz, p, q, r)
     out[7] = -nu_v * ua * inv_m + g * dcm[2] - (q * ww - r * vv)
     out[8] = -nu_v * va * inv_m + g * dcm[5] - (r * uu - p * ww)
     out[9] = (zc - nu_v * wa) * inv_m + g * dcm[8] - (p * vv - q * uu)
