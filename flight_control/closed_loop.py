@@ -87,7 +87,7 @@ def siso_tf(sys, input_name, state_name):
 
 
 def augment_lon_altitude(lon, u0_mps):
-    """Add ``h`` [m]: ḣ = u0 sin θ − w cos θ ≈ u0 θ − w at θ0 = 0 (level trim, stability axes)."""
+    """Add ``altitude_m`` h [m]: ḣ = u0 sin θ − w cos θ ≈ u0 θ − w at θ0 = 0 (level trim, stability axes)."""
     lon = as_statespace(lon)
     n = lon.nstates
     a = np.zeros((n + 1, n + 1))
@@ -95,7 +95,7 @@ def augment_lon_altitude(lon, u0_mps):
     a[n, state_index(lon, "theta_rad")] = u0_mps
     a[n, state_index(lon, "w_mps")] = -1.0
     b = np.vstack([lon.B, np.zeros((1, lon.ninputs))])
-    names = list(lon.state_labels) + ["h_m"]
+    names = list(lon.state_labels) + ["altitude_m"]
     return control.ss(a, b, np.eye(n + 1), 0.0, states=names, inputs=list(lon.input_labels), outputs=names)
 
 
@@ -420,7 +420,7 @@ def longitudinal_loops(lon, pitch_gains, alt_gains=None, speed_gains=None, u0_mp
     Auto-throttle: δt = k_v (0 − u) + k_iv ∫(0 − u) (speed perturbation held at zero).
     """
     lon = as_statespace(lon)
-    h_name = "h_m"
+    h_name = "altitude_m"
     if alt_gains is not None:
         if "z_m" in lon.state_labels and "w_mps" not in lon.state_labels:
             h_name = "z_m"                 # seed-000 form: z is the altitude (positive up), ż = V γ
