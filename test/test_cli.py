@@ -47,6 +47,24 @@ def test_tf_json_short_period_alpha():
     assert doc["step_info"]["dt_s"] == pytest.approx(1e-3)
 
 
+def test_names_without_their_unit_suffix_resolve_to_one_state():
+    from flight_control.analysis.linear_model import resolve_name
+
+    names = ("V_mps", "gamma_rad", "alpha_rad", "q_radps", "theta_rad", "z_m")
+    assert resolve_name("alpha", names) == "alpha_rad" and resolve_name("q", names) == "q_radps"
+    assert resolve_name("q_radps", names) == "q_radps" and resolve_name("z", names) == "z_m"
+    with pytest.raises(KeyError, match="ambiguous: it may mean V_mps, V_rel"):
+        resolve_name("V", ("V_mps", "V_rel"))
+    with pytest.raises(KeyError, match=r"no state 'w' \(valid states: V_mps, gamma_rad"):
+        resolve_name("w", names)
+    # the full name and the short one give the same document, which names the state in full
+    rc, short = run("tf", "--model", "seed000_printed", "--states", "alpha,q", "--output", "q", "--json")
+    rc_full, full = run("tf", "--model", "seed000_printed", "--states", "alpha_rad,q_radps", "--output", "q_radps",
+                        "--json")
+    assert rc == rc_full == 0 and json.loads(short) == json.loads(full)
+    assert json.loads(short)["output"] == "q_radps"
+
+
 def test_trim_seed_method_and_numerical_trim_agree():
     rc, text = run("trim", "--vehicle", "missile_m08", "--method", "seed", "--density", "1.170", "--json")
     assert rc == 0
