@@ -59,7 +59,7 @@ import numpy as np
 from flight_sim.jit import HAVE_NUMBA, jit, numba, python_twin  # noqa: F401
 
 #: Quaternion norm restoring gain [1/s] (see :mod:`flight_sim.rigid_body`).
-QUAT_NORM_GAIN = 1.0
+QUAT_NORM_GAIN_PER_S = 1.0
 
 
 # ----------------------------------------------------------------------------------------------
@@ -118,11 +118,11 @@ def ned_to_frd_py(x, v_n, v_e, v_d):
 def quat_kinematics_py(q0, q1, q2, q3, p, q, r):
     """q̇ = ½ q ⊗ [0, ω] + k (1 − |q|²) q of the attitude quaternion [w, x, y, z] (FRD from NED).
 
-    ``p, q, r``: body rates [rad/s] (FRD); k = :data:`QUAT_NORM_GAIN` [1/s], the norm restoring
+    ``p, q, r``: body rates [rad/s] (FRD); k = :data:`QUAT_NORM_GAIN_PER_S` [1/s], the norm restoring
     term that keeps |q| = 1 against round-off (:mod:`flight_sim.rigid_body`).  Returns the 4 rates
     [1/s].
     """
-    k = QUAT_NORM_GAIN * (1.0 - (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3))
+    k = QUAT_NORM_GAIN_PER_S * (1.0 - (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3))
     return (0.5 * (-p * q1 - q * q2 - r * q3) + k * q0, 0.5 * (p * q0 + r * q2 - q * q3) + k * q1,
             0.5 * (q * q0 - r * q1 + p * q3) + k * q2, 0.5 * (r * q0 + q * q1 - p * q2) + k * q3)
 
@@ -269,24 +269,24 @@ def rigid_body_derivatives_py(x, force_frd, moment_frd, mass_kg, inertia, inerti
     Notes
     -----
     * ṗ_ned = R_B^E v_frd, with R_E^B the quaternion's DCM (:func:`quat_dcm_frd_from_ned`);
-    * q̇ = ½ q ⊗ [0, ω] + k (1 − |q|²) q, k = ``QUAT_NORM_GAIN``;
+    * q̇ = ½ q ⊗ [0, ω] + k (1 − |q|²) q, k = ``QUAT_NORM_GAIN_PER_S``;
     * v̇_frd = F/m + R_E^B [0, 0, g] − ω × v;
     * ω̇ = J⁻¹ (M − ω × J ω).
     """
-    q0 = x[3]
-    q1 = x[4]
-    q2 = x[5]
-    q3 = x[6]
+    qw = x[3]
+    qx = x[4]
+    qy = x[5]
+    qz = x[6]
     u = x[7]
     v = x[8]
     w = x[9]
     p = x[10]
     q = x[11]
     r = x[12]
-    dcm = quat_dcm_frd_from_ned(q0, q1, q2, q3)
+    dcm = quat_dcm_frd_from_ned(qw, qx, qy, qz)
     # Position: ṗ_ned = R_B^E v_frd.
     out[0], out[1], out[2] = rotate_ned_from_frd(dcm, u, v, w)
-    out[3], out[4], out[5], out[6] = quat_kinematics(q0, q1, q2, q3, p, q, r)
+    out[3], out[4], out[5], out[6] = quat_kinematics(qw, qx, qy, qz, p, q, r)
     # Translation: v̇ = F/m + g_frd − ω × v, g_frd = g (r13, r23, r33).
     inv_m = 1.0 / mass_kg
     out[7] = force_frd[0] * inv_m + g * dcm[2] - (q * w - r * v)

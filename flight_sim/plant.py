@@ -27,7 +27,7 @@ from typing import ClassVar, Protocol, runtime_checkable
 import numpy as np
 
 from flight_sim import kernels, frames, rigid_body
-from flight_sim.constants import G0
+from flight_sim.constants import G0_MPS2
 from flight_sim.initial_condition import checked_state
 from flight_sim.limits import unbounded_limits
 from flight_sim.outputs import flight_outputs, specific_force_frd_mps2
@@ -158,7 +158,7 @@ class ConstantForcePlant:
     INPUT_UNITS = ()
     N_STATES = rigid_body.N_STATES
 
-    def __init__(self, mass_props, force_frd=(0.0, 0.0, 0.0), moment_frd=(0.0, 0.0, 0.0), g=G0):
+    def __init__(self, mass_props, force_frd=(0.0, 0.0, 0.0), moment_frd=(0.0, 0.0, 0.0), g=G0_MPS2):
         force = np.array(force_frd, dtype=float)
         moment = np.array(moment_frd, dtype=float)
         if force.shape != (3,) or not np.all(np.isfinite(force)):
@@ -170,7 +170,7 @@ class ConstantForcePlant:
         self.mass_props = mass_props
         self.force_frd = force
         self.moment_frd = moment
-        self.g = float(g)
+        self._g_mps2 = float(g)
         #: Parameter tuple of the kernels ``kernels.constant_force_rhs`` /
         #: ``rk4_constant_force_step``.
         self.kernel_params = (
@@ -179,7 +179,7 @@ class ConstantForcePlant:
             float(mass_props.mass_kg),
             mass_props.inertia_frd_kgm2,
             mass_props.inertia_inv,
-            self.g,
+            self._g_mps2,
         )
         self._work = kernels.rk4_work(rigid_body.N_STATES)
         self._no_input = np.zeros(0)
@@ -202,7 +202,7 @@ class ConstantForcePlant:
         x[rigid_body.QUAT] = frames.quat_from_euler(0.2, -0.1, 0.5)
         x[rigid_body.VEL_FRD] = (60.0, 2.0, -3.0)
         x[rigid_body.OMEGA_FRD] = (0.3, -0.2, 0.5)
-        return ConstantForcePlant(self.mass_props, g=self.g), x, np.zeros(len(self.INPUT_NAMES))
+        return ConstantForcePlant(self.mass_props, g=self._g_mps2), x, np.zeros(len(self.INPUT_NAMES))
 
     # ---------------------------------------------------------------- dynamics
     def rhs(self, t, x, u, out):
@@ -235,7 +235,7 @@ class ConstantForcePlant:
     @property
     def g_mps2(self):
         """Gravity [m/s²] along +z_ned."""
-        return self.g
+        return self._g_mps2
 
     def wind_ned_mps(self, t):
         """Always calm: (0, 0, 0) [m/s] NED (no air)."""

@@ -2,7 +2,7 @@
 
 State (flat ``np.ndarray``, 17 entries): the 13 rigid-body entries of :mod:`flight_sim.rigid_body`
 (NED position, quaternion [w, x, y, z] of FRD from NED, FRD velocity, FRD body rates) followed by the
-four rotor speeds ``omega_rotor_0..3`` [rad/s].
+four rotor speeds ``omega_rotor_<i>_radps`` (i = 0..3) [rad/s].
 
 Inputs ``rotor_0..rotor_3``: **commanded rotor speeds** [rad/s].  Each command is clipped to
 [``omega_min_radps``, ``omega_max_radps``] and the rotor follows it with the first-order lag
@@ -58,7 +58,7 @@ from flight_sim import kernels, frames, rigid_body
 from flight_sim.kernels import (normalize_quaternion, quat_dcm_frd_from_ned, quat_kinematics,
                                  rk4_step, rotate_frd_from_ned, rotate_ned_from_frd)
 from flight_sim.config import ConfigError, ConfigReader, resolve
-from flight_sim.constants import G0
+from flight_sim.constants import G0_MPS2
 from flight_sim.initial_condition import checked_state
 from flight_sim.integrate import RK4
 from flight_sim.limits import box_limits
@@ -70,7 +70,7 @@ from flight_sim.jit import jit  # also the compiler flight_control.quadrotor imp
 HAVE_NUMBA = kernels.HAVE_NUMBA
 
 N_ROTORS = 4
-STATE_NAMES = rigid_body.STATE_NAMES + tuple(f"omega_rotor_{i}" for i in range(N_ROTORS))
+STATE_NAMES = rigid_body.STATE_NAMES + tuple(f"omega_rotor_{i}_radps" for i in range(N_ROTORS))
 STATE_UNITS = rigid_body.STATE_UNITS + ("rad/s",) * N_ROTORS
 N_STATES = len(STATE_NAMES)
 ROTOR_SPEED = slice(13, 13 + N_ROTORS)
@@ -179,7 +179,7 @@ class QuadrotorParams:
     drag_mu_kgm2: float = 0.0
     rotor_xy_frd_m: tuple = None
     spin: tuple = X_SPIN
-    g_mps2: float = G0
+    g_mps2: float = G0_MPS2
     mixer: np.ndarray = field(init=False, repr=False, compare=False)
     mixer_inv: np.ndarray = field(init=False, repr=False, compare=False)
     mass_props: rigid_body.MassProperties = field(init=False, repr=False, compare=False)
@@ -282,10 +282,10 @@ def quad_rhs_py(t, x, u, prm, out):
     scalar form avoids.  ``test_quadrotor.py`` checks this kernel against
     :func:`flight_sim.rigid_body.derivatives` (the general form), so the two cannot drift apart.
     """
-    q0 = x[3]
-    q1 = x[4]
-    q2 = x[5]
-    q3 = x[6]
+    qw = x[3]
+    qx = x[4]
+    qy = x[5]
+    qz = x[6]
     uu = x[7]
     vv = x[8]
     ww = x[9]
@@ -314,7 +314,7 @@ def quad_rhs_py(t, x, u, prm, out):
             ci = wmax
         out[13 + i] = (ci - wi) * inv_tau
     # R_E^B (NED -> FRD) entries; air-relative velocity v_a = v − R_E^B wind_ned.
-    dcm = quat_dcm_frd_from_ned(q0, q1, q2, q3)
+    dcm = quat_dcm_frd_from_ned(qw, qx, qy, qz)
     wind_x, wind_y, wind_z = rotate_frd_from_ned(dcm, prm[P_WIND], prm[P_WIND + 1], prm[P_WIND + 2])
     ua = uu - wind_x
     va = vv - wind_y
@@ -328,7 +328,7 @@ def quad_rhs_py(t, x, u, prm, out):
     iy = prm[P_IY]
     iz = prm[P_IZ]
     out[0], out[1], out[2] = rotate_ned_from_frd(dcm, uu, vv, ww)
-    out[3], out[4], out[5], out[6] = quat_kinematics(q0, q1, q2, q3, p, q, r)
+    out[3], out[4], out[5], out[6] = quat_kinematics(qw, qx, qy, qz, p, q, r)
     out[7] = -nu_v * ua * inv_m + g * dcm[2] - (q * ww - r * vv)
     out[8] = -nu_v * va * inv_m + g * dcm[5] - (r * uu - p * ww)
     out[9] = (zc - nu_v * wa) * inv_m + g * dcm[8] - (p * vv - q * uu)
@@ -608,7 +608,7 @@ def load(reader):
         key = "spin" if reader.has("spin") else ("rotor_xy_frd_m" if xy is not None else "arm_m")
         raise reader.error(key, f"mixer is not invertible (condition number {cond:.3g}): the rotors cannot "
                                 "produce independent Z_c, L_c, M_c, N_c")
-    hover_omega = math.sqrt(mass * G0 / (N_ROTORS * k_f))
+    hover_omega = math.sqrt(mass * G0_MPS2 / (N_ROTORS * k_f))
     if hover_omega >= wmax:
         raise reader.error("omega_max_radps", f"{wmax!r} is below the hover rotor speed {hover_omega:.1f} rad/s "
                                               "(m g / (4 k_f)): the vehicle cannot hover")

@@ -33,13 +33,13 @@ import numpy as np
 from flight_sim import rigid_body
 from flight_sim.aero.base import AirData
 from flight_sim.aero.coefficient_model import CoefficientAeroModel
-from flight_sim.constants import G0_SEED
+from flight_sim.constants import G0_SEED_MPS2
 from flight_sim.linearize import jacobians, seed000_jacobians
 from flight_sim.seed000_trim import atmosphere_at, trim_level, trim_throttle
 from flight_sim.vehicle import load_vehicle
 
 #: State names, units and meaning of the seed's longitudinal model.
-STATE_NAMES = ("V", "gamma", "alpha", "q", "theta", "z")
+STATE_NAMES = ("V_rel", "gamma_rad", "alpha_rad", "q_radps", "theta_rad", "z_m")
 STATE_UNITS = ("-", "rad", "rad", "rad/s", "rad", "m")
 STATE_DOC = ("ΔV/V_eq (relative speed deviation)", "flight-path angle", "incidence", "pitch rate",
              "pitch angle", "altitude (positive up)")
@@ -89,7 +89,7 @@ def analytic_derivatives(trim, aero, mass_kg, iyy_kgm2, *, propulsion=None, comp
         and ∂C_m/∂δm of the model (see module docstring)
     """
     p = aero.params
-    m, v, qs = mass_kg, trim.v_mps, trim.qbar_pa * p.s_ref_m2
+    m, v, qs = mass_kg, trim.airspeed_mps, trim.qbar_pa * p.s_ref_m2
     a, f, cz, cx = trim.alpha_rad, trim.thrust_n, trim.cz, trim.cx
     sa, ca = math.sin(a), math.cos(a)
     l = p.l_ref_m
@@ -170,7 +170,7 @@ class LongitudinalPointModel:
     """
 
     def __init__(self, aero, mass_kg, iyy_kgm2, *, propulsion=None, thrust_n=0.0,
-                 rho_override_kgpm3=None, g0_mps2=G0_SEED):
+                 rho_override_kgpm3=None, g0_mps2=G0_SEED_MPS2):
         self.aero = aero
         self.mass_kg = float(mass_kg)
         self.iyy_kgm2 = float(iyy_kgm2)
@@ -204,7 +204,7 @@ class LongitudinalPointModel:
 
     def trim_state(self, trim):
         """State and input vectors (x, u) at a :class:`Seed000Trim` (throttle from the propulsion model)."""
-        x = np.array([trim.v_mps, 0.0, trim.alpha_rad, 0.0, trim.alpha_rad, trim.altitude_m])
+        x = np.array([trim.airspeed_mps, 0.0, trim.alpha_rad, 0.0, trim.alpha_rad, trim.altitude_m])
         tau = 0.0
         if self.propulsion is not None:
             tau = trim_throttle(trim, self.propulsion)
@@ -219,8 +219,8 @@ class LongitudinalPointModel:
         """
         x0, u0 = self.trim_state(trim)
         a, b = jacobians(self.f, x0, u0, rel_step=1e-6, abs_step=1e-6)
-        t = np.diag([1.0 / trim.v_mps, 1, 1, 1, 1, 1])
-        ti = np.diag([trim.v_mps, 1, 1, 1, 1, 1])
+        t = np.diag([1.0 / trim.airspeed_mps, 1, 1, 1, 1, 1])
+        ti = np.diag([trim.airspeed_mps, 1, 1, 1, 1, 1])
         return t @ a @ ti, t @ b
 
 
@@ -238,7 +238,7 @@ class Seed000Vehicle:
     propulsion: object
     mass_kg: float
     iyy_kgm2: float
-    g0_mps2: float = G0_SEED
+    g0_mps2: float = G0_SEED_MPS2
     rho_override_kgpm3: float | None = None
     mach: float | None = None
     altitude_m: float | None = None
@@ -278,7 +278,7 @@ class Seed000Vehicle:
         if mach is None and plant.nominal is not None:
             mach = plant.nominal.airspeed_mps / atmosphere_at(alt)[2]
         return cls(aero=plant.aero, propulsion=plant.propulsion, mass_kg=plant.mass_props.mass_kg,
-                   iyy_kgm2=float(plant.mass_props.inertia_frd_kgm2[1, 1]), g0_mps2=plant.g,
+                   iyy_kgm2=float(plant.mass_props.inertia_frd_kgm2[1, 1]), g0_mps2=plant.g_mps2,
                    rho_override_kgpm3=plant.density_override_kgpm3, mach=mach, altitude_m=alt,
                    validity=plant.validity)
 
@@ -294,8 +294,8 @@ def trim_state_13(trim, throttle):
     e = np.zeros(12)
     e[2] = -trim.altitude_m
     e[4] = trim.alpha_rad
-    e[6] = trim.v_mps * math.cos(trim.alpha_rad)
-    e[8] = trim.v_mps * math.sin(trim.alpha_rad)
+    e[6] = trim.airspeed_mps * math.cos(trim.alpha_rad)
+    e[8] = trim.airspeed_mps * math.sin(trim.alpha_rad)
     return rigid_body.state_from_euler_state(e), np.array([trim.deltam_rad, 0.0, 0.0, throttle])
 
 
@@ -309,8 +309,8 @@ def plant_seed_form(plant, trim, throttle):
     the seed writes it.  Inputs: (elevator, throttle).  Returns ``(A (6, 6), B (6, 2))``.
     """
     _, u0 = trim_state_13(trim, throttle)
-    xs0 = np.array([trim.v_mps, 0.0, trim.alpha_rad, 0.0, trim.alpha_rad, trim.altitude_m])
+    xs0 = np.array([trim.airspeed_mps, 0.0, trim.alpha_rad, 0.0, trim.alpha_rad, trim.altitude_m])
     a, b, _, _ = seed000_jacobians(plant, xs0, u0)
-    t = np.diag([1.0 / trim.v_mps, 1, 1, 1, 1, 1])
-    ti = np.diag([trim.v_mps, 1, 1, 1, 1, 1])
+    t = np.diag([1.0 / trim.airspeed_mps, 1, 1, 1, 1, 1])
+    ti = np.diag([trim.airspeed_mps, 1, 1, 1, 1, 1])
     return t @ a @ ti, t @ b

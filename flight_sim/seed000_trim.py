@@ -26,7 +26,7 @@ import numpy as np
 
 from flight_sim.aero.base import AirData
 from flight_sim.atmosphere import us76_scalar
-from flight_sim.constants import G0_SEED
+from flight_sim.constants import G0_SEED_MPS2
 
 
 def atmosphere_at(altitude_m, rho_override_kgpm3=None):
@@ -52,7 +52,7 @@ class Seed000Trim:
     mach, altitude_m : flight condition [-, m]
     rho_kgpm3, pressure_pa, sound_speed_mps : atmosphere used [kg/m³, Pa, m/s]; ``density_source``
         says "US76" or "override"
-    v_mps, qbar_pa : V_eq [m/s] and Q [Pa]
+    airspeed_mps, qbar_pa : V_eq [m/s] and Q [Pa]
     cz, cx, cn, cn_deltam, cx_deltam : coefficients at equilibrium [-] (C_Nδm, C_xδm per rad)
     alpha_rad, deltam_rad : α_eq, δm_eq [rad]
     thrust_n : F_eq [N]
@@ -66,7 +66,7 @@ class Seed000Trim:
     pressure_pa: float
     sound_speed_mps: float
     density_source: str
-    v_mps: float
+    airspeed_mps: float
     qbar_pa: float
     cz: float
     cx: float
@@ -81,12 +81,12 @@ class Seed000Trim:
 
     def air_data(self):
         """:class:`flight_sim.aero.base.AirData` at the equilibrium (wings level, β = 0, still air)."""
-        v, a = self.v_mps, self.alpha_rad
+        v, a = self.airspeed_mps, self.alpha_rad
         return AirData(np.array([v * math.cos(a), 0.0, v * math.sin(a)]), v, a, 0.0, self.mach, self.qbar_pa,
                        self.rho_kgpm3, self.pressure_pa, self.sound_speed_mps, self.altitude_m)
 
 
-def trim_level(aero, mass_kg, mach, altitude_m, *, rho_override_kgpm3=None, g0_mps2=G0_SEED,
+def trim_level(aero, mass_kg, mach, altitude_m, *, rho_override_kgpm3=None, g0_mps2=G0_SEED_MPS2,
                validity=None, tol=1e-12, max_iter=200):
     """The seed's successive-approximation equilibrium for level flight at (Mach, altitude).
 
@@ -153,7 +153,7 @@ def trim_level(aero, mass_kg, mach, altitude_m, *, rho_override_kgpm3=None, g0_m
                          + "; ".join(bad))
     return Seed000Trim(
         mach=float(mach), altitude_m=float(altitude_m), rho_kgpm3=rho, pressure_pa=pressure,
-        sound_speed_mps=a, density_source=source, v_mps=v, qbar_pa=qbar, cz=cz, cx=cx,
+        sound_speed_mps=a, density_source=source, airspeed_mps=v, qbar_pa=qbar, cz=cz, cx=cx,
         cn=cx * sa + cz * ca, cn_deltam=cx_dm * sa + p.cz_deltam * ca, cx_deltam=cx_dm,
         alpha_rad=alpha, deltam_rad=deltam, thrust_n=thrust, g0_mps2=g0_mps2, iterations=it)
 

@@ -13,7 +13,7 @@ import pytest
 
 from flight_sim import rigid_body
 from flight_sim.commands import ACCEPTED, FUTURE, NOT_FINITE, STALE, UNKNOWN_CHANNEL
-from flight_sim.constants import G0
+from flight_sim.constants import G0_MPS2
 from flight_sim.initial_condition import InitialCondition
 from flight_sim.integrate import RK4
 from flight_sim.limits import ChannelLimits
@@ -33,14 +33,14 @@ class TwoInputPlant(ConstantForcePlant):
     INPUT_UNITS = ("N", "N m")
 
     def rhs(self, t, x, u, out):
-        return rigid_body.derivatives(x, (u[0], 0.0, 0.0), (0.0, 0.0, u[1]), self.mass_props, self.g, out)
+        return rigid_body.derivatives(x, (u[0], 0.0, 0.0), (0.0, 0.0, u[1]), self.mass_props, self.g_mps2, out)
 
     def step(self, t, x, u, dt):
         # the parent's compiled step integrates its constant force; this plant's force is the input
         return RK4(self.rhs, 13, self.post_step).step(t, x, u, dt)
 
 
-def _plant(g=G0):
+def _plant(g=G0_MPS2):
     return TwoInputPlant(rigid_body.MassProperties(2.0, rigid_body.inertia_tensor(1.0, 1.0, 1.0)), g=g)
 
 
@@ -61,7 +61,7 @@ def test_free_fall_matches_half_g_t_squared():
         sim.step()
     assert sim.t_ns == 1_000_000_000  # integer ns: exact after 100 steps of 10 ms
     # RK4 integrates the quadratic z(t) exactly; tolerance = round-off of 100 steps
-    assert sim.x[2] == pytest.approx(0.5 * G0 * 1.0 ** 2, rel=1e-12)
+    assert sim.x[2] == pytest.approx(0.5 * G0_MPS2 * 1.0 ** 2, rel=1e-12)
     # in free fall an accelerometer reads zero specific force
     np.testing.assert_allclose(sim.specific_force_frd(), 0.0, atol=1e-12)
 
@@ -218,12 +218,12 @@ def test_quadrotor_hover_build_and_specific_force():
     built = build_simulation(SimulatorSettings(vehicle="x500", initial=InitialCondition(altitude_m=10.0)))
     sim = built.sim
     assert sim.input_names == ("rotor_0", "rotor_1", "rotor_2", "rotor_3")
-    assert built.extra_state_names == ("omega_rotor_0", "omega_rotor_1", "omega_rotor_2", "omega_rotor_3")
+    assert built.extra_state_names == ("omega_rotor_0_radps", "omega_rotor_1_radps", "omega_rotor_2_radps", "omega_rotor_3_radps")
     for _ in range(100):
         sim.advance_frame()
     # hover: position held to round-off over 1 s, accelerometer reads −g along z_frd (thrust balances weight)
     assert abs(sim.x[2] + 10.0) < 1e-9
-    np.testing.assert_allclose(sim.specific_force_frd(), [0.0, 0.0, -G0], atol=1e-9)
+    np.testing.assert_allclose(sim.specific_force_frd(), [0.0, 0.0, -G0_MPS2], atol=1e-9)
 
 
 def test_b747_trim_initial_condition_is_the_etkin_flight_condition():
@@ -236,7 +236,7 @@ def test_b747_trim_initial_condition_is_the_etkin_flight_condition():
     for _ in range(500):                                   # 5 s at trim inputs: still in trim
         sim.advance_frame()
     out = built.outputs()
-    assert abs(out.altitude_m - 12192.0) < 0.05 and abs(out.pitch_rad) < 1e-5
+    assert abs(out.altitude_m - 12192.0) < 0.05 and abs(out.theta_rad) < 1e-5
 
 
 def test_bad_initial_conditions_are_refused():
