@@ -53,7 +53,7 @@ def main():
     flown = design.design_b747()
 
     # 1. pitch hold: root loci of K for P and PI, chosen K = -0.5
-    g_th = lss.siso_tf(lon, "elevator", "theta")
+    g_th = lss.siso_tf(lon, "elevator", "theta_rad")
     ks = -np.logspace(-3, 1.5, 400)
     s = __import__("control").tf("s")
     fig, axs = plt.subplots(1, 2, figsize=(11, 4.5))
@@ -104,7 +104,7 @@ def main():
 
     # 3. SAS: k_q locus with k_theta = -0.5
     kq = -np.linspace(0.0, 3.0, 300)
-    jth, jq = lss.state_index(lon, "theta"), lss.state_index(lon, "q")
+    jth, jq = lss.state_index(lon, "theta_rad"), lss.state_index(lon, "q_radps")
 
     def sas_row(k):
         r = np.zeros(4)
@@ -213,8 +213,8 @@ def main():
 
     model = load_model("seed000_printed")
     md = design.design_missile(model)
-    vgaq = lss.drop_states(model, ["theta", "z"])
-    jq = lss.state_index(vgaq, "q")
+    vgaq = lss.drop_states(model, ["theta_rad", "z_m"])
+    jq = lss.state_index(vgaq, "q_radps")
     kqs = -np.linspace(0.0, 1.0, 300)
     fig, axs = plt.subplots(1, 2, figsize=(11, 4.5))
 

@@ -57,7 +57,7 @@ def pitch_hold(lon: Any, gains: "PitchHoldGains") -> "LoopAnalysis":
     """
     g = gains.pid_gains()
     j = pid_tf(g.kp, g.ki_per_s, g.kd_s, g.derivative_filter_s)
-    loop = clean_tf(j * siso_tf(lon, "elevator", "theta"))
+    loop = clean_tf(j * siso_tf(lon, "elevator", "theta_rad"))
     return analyse_loop(f"pitch hold {gains.variant}", control.feedback(loop, 1), loop)
 
 
@@ -65,15 +65,15 @@ def pitch_sas(lon: Any, gains: "PitchSASGains") -> "LoopAnalysis":
     """θ/q SAS δe = −k_θ (θ − θ_r) − k_q q: closed loop θ/θ_r; loop broken at the elevator."""
     lon = as_statespace(lon)
     k = np.zeros((1, lon.nstates))
-    if gains.k_theta != 0.0 or "theta" in lon.state_labels:
-        k[0, state_index(lon, "theta")] = gains.k_theta
-    k[0, state_index(lon, "q")] = gains.k_q
+    if gains.k_theta != 0.0 or "theta_rad" in lon.state_labels:
+        k[0, state_index(lon, "theta_rad")] = gains.k_theta
+    k[0, state_index(lon, "q_radps")] = gains.k_q
     b = lon.B[:, [input_index(lon, "elevator")]]
     c = np.zeros((1, lon.nstates))
     # output θ (or q for a pure rate damper on a model without θ)
-    c[0, state_index(lon, "theta" if "theta" in lon.state_labels else "q")] = 1.0
+    c[0, state_index(lon, "theta_rad" if "theta_rad" in lon.state_labels else "q_radps")] = 1.0
     cl = control.ss(lon.A - b @ k, b * gains.k_theta, c, 0.0, states=list(lon.state_labels),
-                    inputs=["theta_ref"], outputs=["theta" if "theta" in lon.state_labels else "q"])
+                    inputs=["theta_ref"], outputs=["theta_rad" if "theta_rad" in lon.state_labels else "q_radps"])
     loop = clean_tf(control.ss2tf(control.ss(lon.A, b, k, 0.0)))
     return analyse_loop("pitch SAS", cl, loop)
 
@@ -131,17 +131,17 @@ class _Builder:
 
 def _add_yaw_damper(bld, gains, airspeed_mps):
     """δr = −k_r (r − ω0 x_w) − k_β v/V with ẋ_w = −ω0 x_w + r (W(s) r = r − ω0 x_w)."""
-    row = -bld.e("r", gains.k_r)
+    row = -bld.e("r_radps", gains.k_r)
     if gains.washout_omega0_radps > 0.0:
         j = bld.add_state("x_washout")
         row = bld.pad(row)
-        bld.a[j, bld.names.index("r")] = 1.0
+        bld.a[j, bld.names.index("r_radps")] = 1.0
         bld.a[j, j] = -gains.washout_omega0_radps
         row[j] = gains.k_r * gains.washout_omega0_radps
     if gains.k_beta:
         if airspeed_mps is None:
             raise ValueError("yaw damper with k_beta needs airspeed_mps (beta = v / V)")
-        row = bld.pad(row) - bld.e("v", gains.k_beta / airspeed_mps)
+        row = bld.pad(row) - bld.e("v_mps", gains.k_beta / airspeed_mps)
     bld.u_rows["rudder"] = (row, 0.0)
 
 
@@ -164,27 +164,27 @@ def lateral_loops(lat: Any, loop: str, roll_gains: "RollGains | None" = None,
         if yaw_gains is None:
             raise ValueError("loop 'yaw' needs yaw_gains")
         bld.u_rows["aileron"] = (np.zeros(bld.a.shape[0]), 1.0)
-        cl_sys, _ = bld.system("phi", "aileron")
-        _, loop_tf = bld.system("phi", "rudder")
+        cl_sys, _ = bld.system("phi_rad", "aileron")
+        _, loop_tf = bld.system("phi_rad", "rudder")
         return analyse_loop("yaw damper", cl_sys, loop_tf)
     g = roll_gains
     if g is None:
         raise ValueError(f"loop {loop!r} needs roll_gains")
     if loop == "inner":
         p_r = (np.zeros(bld.a.shape[0]), 1.0)
-        out = "p"
+        out = "p_radps"
     else:
         if loop == "heading":
             if heading_gains is None:
                 raise ValueError("loop 'heading' needs heading_gains")
-            phi_r = (-bld.e("psi", heading_gains.k_psi), heading_gains.k_psi)
-            out = "psi"
+            phi_r = (-bld.e("psi_rad", heading_gains.k_psi), heading_gains.k_psi)
+            out = "psi_rad"
         elif loop == "outer":
             phi_r = (np.zeros(bld.a.shape[0]), 1.0)
-            out = "phi"
+            out = "phi_rad"
         else:
             raise ValueError(f"loop must be yaw, inner, outer or heading, got {loop!r}")
-        err = (phi_r[0] - bld.e("phi"), phi_r[1])                     # φ_r − φ
+        err = (phi_r[0] - bld.e("phi_rad"), phi_r[1])                     # φ_r − φ
         p_row, p_ref = g.k_phi * err[0], g.k_phi * err[1]
         if g.ki_phi_per_s2 > 0.0:
             j = bld.add_state("x_roll_integral")
@@ -193,7 +193,7 @@ def lateral_loops(lat: Any, loop: str, roll_gains: "RollGains | None" = None,
             p_row = bld.pad(p_row)
             p_row[j] = g.ki_phi_per_s2
         p_r = (p_row, p_ref)
-    da_row = g.k_p * (bld.pad(p_r[0]) - bld.e("p"))
+    da_row = g.k_p * (bld.pad(p_r[0]) - bld.e("p_radps"))
     bld.u_rows["aileron"] = (da_row, g.k_p * p_r[1])
     bld.u_rows = {k: (bld.pad(r), gg) for k, (r, gg) in bld.u_rows.items()}
     cl_sys, loop_tf = bld.system(out, "aileron")
@@ -246,10 +246,10 @@ def longitudinal_loops(lon: Any, pitch_gains: "PitchHoldGains", alt_gains: "Alti
     Auto-throttle: δt = k_v (0 − u) + k_iv ∫(0 − u) (speed perturbation held at zero).
     """
     lon = as_statespace(lon)
-    h_name = "h"
+    h_name = "altitude_m"
     if alt_gains is not None:
-        if "z" in lon.state_labels and "w" not in lon.state_labels:
-            h_name = "z"                 # seed-000 form: z is the altitude (positive up), ż = V γ
+        if "z_m" in lon.state_labels and "w_mps" not in lon.state_labels:
+            h_name = "z_m"                 # seed-000 form: z is the altitude (positive up), ż = V γ
         else:
             if u0_mps is None:
                 raise ValueError("altitude hold needs u0_mps (h-dot = u0 theta - w)")
@@ -269,10 +269,10 @@ def longitudinal_loops(lon: Any, pitch_gains: "PitchHoldGains", alt_gains: "Alti
             th_row[j] = alt_gains.ki_h_radpm_s
         out = h_name
     else:
-        th_row, th_ref, out = zero, 1.0, "theta"
+        th_row, th_ref, out = zero, 1.0, "theta_rad"
     g = pitch_gains.pid_gains()
-    err_row = bld.pad(th_row) - bld.e("theta")
-    de_row = g.kp * err_row - g.kd_s * bld.e("q")
+    err_row = bld.pad(th_row) - bld.e("theta_rad")
+    de_row = g.kp * err_row - g.kd_s * bld.e("q_radps")
     de_ref = g.kp * th_ref
     if g.ki_per_s != 0.0:
         j = bld.add_state("x_pitch_integral")
@@ -282,10 +282,10 @@ def longitudinal_loops(lon: Any, pitch_gains: "PitchHoldGains", alt_gains: "Alti
         de_row = bld.pad(de_row)
         de_row[j] = g.ki_per_s
     if speed_gains is not None:
-        dt_row = -speed_gains.k_v_per_mps * bld.e("u")
+        dt_row = -speed_gains.k_v_per_mps * bld.e("u_mps")
         if speed_gains.ki_v_per_m > 0.0:
             j = bld.add_state("x_speed_integral")
-            bld.a[j, :] = -bld.e("u")
+            bld.a[j, :] = -bld.e("u_mps")
             dt_row = bld.pad(dt_row)
             dt_row[j] = speed_gains.ki_v_per_m
         bld.u_rows["throttle"] = (dt_row, 0.0)

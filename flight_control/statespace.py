@@ -1,8 +1,8 @@
 """Named-state access to linear models for the closed-loop analyses (:mod:`flight_control.closed_loop`).
 
 A ``control.StateSpace`` whose states and inputs carry names (see :func:`as_statespace`), looked up by
-name, reduced to one input/output transfer function, or augmented with the altitude ``h`` [m] or the
-heading ``psi`` [rad].  Named states and signs as in :mod:`flight_control.closed_loop`.
+name, reduced to one input/output transfer function, or augmented with the altitude ``altitude_m`` [m] or the
+heading ``psi_rad`` [rad].  Named states and signs as in :mod:`flight_control.closed_loop`.
 """
 from collections.abc import Collection
 from typing import Any
@@ -74,25 +74,25 @@ def siso_tf(sys: Any, input_name: str, state_name: str) -> Any:
 
 
 def augment_lon_altitude(lon: Any, u0_mps: float) -> Any:
-    """Add ``h`` [m]: ḣ = u0 sin θ − w cos θ ≈ u0 θ − w at θ0 = 0 (level trim, stability axes)."""
+    """Add ``altitude_m`` h [m]: ḣ = u0 sin θ − w cos θ ≈ u0 θ − w at θ0 = 0 (level trim, stability axes)."""
     lon = as_statespace(lon)
     n = lon.nstates
     a = np.zeros((n + 1, n + 1))
     a[:n, :n] = lon.A
-    a[n, state_index(lon, "theta")] = u0_mps
-    a[n, state_index(lon, "w")] = -1.0
+    a[n, state_index(lon, "theta_rad")] = u0_mps
+    a[n, state_index(lon, "w_mps")] = -1.0
     b = np.vstack([lon.B, np.zeros((1, lon.ninputs))])
-    names = list(lon.state_labels) + ["h"]
+    names = list(lon.state_labels) + ["altitude_m"]
     return control.ss(a, b, np.eye(n + 1), 0.0, states=names, inputs=list(lon.input_labels), outputs=names)
 
 
 def augment_lat_heading(lat: Any, theta0_rad: float = 0.0) -> Any:
-    """Add ``psi`` [rad]: ψ̇ = r sec θ0 (seed 001 "Augmented State Space Dynamics Matrix")."""
+    """Add ``psi_rad`` ψ [rad]: ψ̇ = r sec θ0 (seed 001 "Augmented State Space Dynamics Matrix")."""
     lat = as_statespace(lat)
     n = lat.nstates
     a = np.zeros((n + 1, n + 1))
     a[:n, :n] = lat.A
-    a[n, state_index(lat, "r")] = 1.0 / np.cos(theta0_rad)
+    a[n, state_index(lat, "r_radps")] = 1.0 / np.cos(theta0_rad)
     b = np.vstack([lat.B, np.zeros((1, lat.ninputs))])
-    names = list(lat.state_labels) + ["psi"]
+    names = list(lat.state_labels) + ["psi_rad"]
     return control.ss(a, b, np.eye(n + 1), 0.0, states=names, inputs=list(lat.input_labels), outputs=names)

@@ -37,8 +37,8 @@ AIR_DATA_NAMES = ("airspeed_mps", "alpha_rad", "beta_rad", "mach", "qbar_pa", "a
 #: Names of the ``aero/state`` JointState entries before the applied actuators (values in ``position``):
 #: the 13-entry rigid-body state in NED/FRD (flight_sim.rigid_body layout, quaternion [w, x, y, z] of FRD
 #: w.r.t. NED), the air data, and the 3-2-1 Euler angles.  Then one ``applied_<channel>`` per plant input.
-AERO_STATE_NAMES = ("x_n_m", "y_e_m", "z_d_m", "q0", "q1", "q2", "q3", "u_mps", "v_mps", "w_mps",
-                    "p_radps", "q_radps", "r_radps") + AIR_DATA_NAMES + ("roll_rad", "pitch_rad", "yaw_rad")
+AERO_STATE_NAMES = ("x_n_m", "y_e_m", "z_d_m", "quat_w", "quat_x", "quat_y", "quat_z", "u_mps", "v_mps", "w_mps",
+                    "p_radps", "q_radps", "r_radps") + AIR_DATA_NAMES + ("phi_rad", "theta_rad", "psi_rad")
 APPLIED_PREFIX = "applied_"
 
 
@@ -51,7 +51,7 @@ def aero_state_values(x, outputs, u_applied):
     """Values of ``aero/state`` (order :func:`aero_state_names`)."""
     vals = [float(v) for v in x[:13]]
     vals += [float(v) for v in air_data_values(outputs)]
-    vals += [float(outputs.roll_rad), float(outputs.pitch_rad), float(outputs.yaw_rad)]
+    vals += [float(outputs.phi_rad), float(outputs.theta_rad), float(outputs.psi_rad)]
     vals += [float(v) for v in u_applied]
     return vals
 
@@ -78,9 +78,9 @@ def state_to_odometry(x, t_ns, msg):
     pos_enu = frames.enu_from_ned(x[rigid_body.POS_NED])
     p = msg.pose.pose.position
     p.x, p.y, p.z = float(pos_enu[0]), float(pos_enu[1]), float(pos_enu[2])
-    q = frames.quat_enu_flu_from_ned_frd(x[rigid_body.QUAT])
+    quat_enu_flu = frames.quat_enu_flu_from_ned_frd(x[rigid_body.QUAT])
     o = msg.pose.pose.orientation
-    o.w, o.x, o.y, o.z = float(q[0]), float(q[1]), float(q[2]), float(q[3])
+    o.w, o.x, o.y, o.z = (float(c) for c in quat_enu_flu)
     v = frames.flu_from_frd(x[rigid_body.VEL_FRD])
     w = frames.flu_from_frd(x[rigid_body.OMEGA_FRD])
     tw = msg.twist.twist
@@ -109,9 +109,9 @@ def imu_fill(msg, t_ns, x, specific_force_frd):
     Covariances are left at zero ("known"): the simulator's IMU is ideal.
     """
     set_stamp(msg.header.stamp, t_ns)
-    q = frames.quat_enu_flu_from_ned_frd(x[rigid_body.QUAT])
+    quat_enu_flu = frames.quat_enu_flu_from_ned_frd(x[rigid_body.QUAT])
     o = msg.orientation
-    o.w, o.x, o.y, o.z = float(q[0]), float(q[1]), float(q[2]), float(q[3])
+    o.w, o.x, o.y, o.z = (float(c) for c in quat_enu_flu)
     w = frames.flu_from_frd(x[rigid_body.OMEGA_FRD])
     msg.angular_velocity.x, msg.angular_velocity.y, msg.angular_velocity.z = float(w[0]), float(w[1]), float(w[2])
     f = frames.flu_from_frd(specific_force_frd)

@@ -73,7 +73,7 @@ from flight_sim.atmosphere import us76
 from flight_sim.config import ConfigError, ConfigReader
 from flight_sim.integrate import RK4
 from flight_sim.jit import jit
-from flight_sim.constants import G0
+from flight_sim.constants import G0_MPS2
 from flight_sim.initial_condition import InitialCondition, checked_state
 from flight_sim.limits import ChannelLimits, box_limits
 from flight_sim.outputs import FlightOutputs, flight_outputs
@@ -351,7 +351,7 @@ class FixedWingPlant:
 
     def __init__(self, *, name: str, mass_props: rigid_body.MassProperties, aero: AeroModel,
                  propulsion: PropulsionModel, actuators: ActuatorLimits, validity: ValidityRange | None = None,
-                 g_mps2: float = G0, density_override_kgpm3: float | None = None,
+                 g_mps2: float = G0_MPS2, density_override_kgpm3: float | None = None,
                  wind_ned_mps: npt.ArrayLike = (0.0, 0.0, 0.0), nominal: NominalCondition | None = None,
                  source: str = "") -> None:
         if not isinstance(mass_props, rigid_body.MassProperties):
@@ -373,7 +373,7 @@ class FixedWingPlant:
         self.propulsion = propulsion
         self.actuators = actuators
         self.validity = validity
-        self.g = float(g_mps2)
+        self._g_mps2 = float(g_mps2)
         self.density_override_kgpm3 = None if density_override_kgpm3 is None else float(density_override_kgpm3)
         self.nominal = nominal
         self.source = str(source)
@@ -395,7 +395,7 @@ class FixedWingPlant:
         p = self.propulsion
         thr = np.array([p.max_thrust_n, p.rho_ref_kgpm3, p.density_exponent, p.offset_z_m,
                         p.throttle_min, p.throttle_max])
-        cst = np.array([self.mass_props.mass_kg, self.g,
+        cst = np.array([self.mass_props.mass_kg, self._g_mps2,
                         -1.0 if self.density_override_kgpm3 is None else self.density_override_kgpm3,
                         self._wind[0], self._wind[1], self._wind[2], ATM_H0_M, 1.0 / ATM_DH_M, float(ATM_N)])
         flat = np.concatenate([self.aero.to_array(), thr, cst, self.mass_props.inertia_frd_kgm2.ravel(),
@@ -420,7 +420,7 @@ class FixedWingPlant:
         """A copy of this plant with ρ fixed to ``density_kgpm3`` [kg/m³] (None: back to US76)."""
         return FixedWingPlant(name=self.name, mass_props=self.mass_props, aero=self.aero,
                               propulsion=self.propulsion, actuators=self.actuators, validity=self.validity,
-                              g_mps2=self.g, density_override_kgpm3=density_kgpm3, wind_ned_mps=self._wind,
+                              g_mps2=self._g_mps2, density_override_kgpm3=density_kgpm3, wind_ned_mps=self._wind,
                               nominal=self.nominal, source=self.source)
 
     def wind_ned_mps(self, t: float = 0.0) -> _F64:
@@ -485,7 +485,7 @@ class FixedWingPlant:
         f_p, m_p = self.propulsion.forces_moments_frd(air, u[THROTTLE])
         force = f_a + f_p
         moment = m_a + m_p
-        rigid_body.derivatives(x, force, moment, self.mass_props, self.g, out)
+        rigid_body.derivatives(x, force, moment, self.mass_props, self._g_mps2, out)
         if self._alpha_dot:
             df, dm = self.aero.alpha_dot_sensitivity(air)
             self._apply_alpha_dot(x, air, df, dm, out)
@@ -558,7 +558,7 @@ class FixedWingPlant:
         force, moment = f_a + f_p, m_a + m_p
         alpha_dot = 0.0
         if self._alpha_dot:
-            out = rigid_body.derivatives(x, force, moment, self.mass_props, self.g, np.empty(13))
+            out = rigid_body.derivatives(x, force, moment, self.mass_props, self._g_mps2, np.empty(13))
             # self._alpha_dot: the model has alpha_dot_sensitivity (probed in __init__)
             df, dm = cast(AlphaDotAeroModel, self.aero).alpha_dot_sensitivity(air)
             alpha_dot = self._apply_alpha_dot(x, air, df, dm, out)
@@ -570,14 +570,14 @@ class FixedWingPlant:
     @property
     def g_mps2(self) -> float:
         """Gravity [m/s²] along +z_ned (the vehicle file's ``g_mps2``)."""
-        return self.g
+        return self._g_mps2
 
     def flight_outputs(self, t: float, x: _F64) -> FlightOutputs:
         """:class:`flight_sim.outputs.FlightOutputs` of ``x``: attitude, γ, χ from the state; V_a, α, β,
         Mach and q̄ the plant's own (:meth:`air_data`: its atmosphere table, density override and wind)."""
         out = flight_outputs(x, self._wind)
         air = self.air_data(x)
-        return FlightOutputs(out.roll_rad, out.pitch_rad, out.yaw_rad, float(air.airspeed_mps), float(air.alpha_rad),
+        return FlightOutputs(out.phi_rad, out.theta_rad, out.psi_rad, float(air.airspeed_mps), float(air.alpha_rad),
                              float(air.beta_rad), float(air.mach), float(air.qbar_pa), out.altitude_m,
                              out.gamma_rad, out.chi_rad)
 
@@ -594,7 +594,7 @@ class FixedWingPlant:
         """
         plant = FixedWingPlant(name=self.name, mass_props=self.mass_props, aero=self.aero,
                                propulsion=propulsion_module.NoThrust(), actuators=self.actuators,
-                               validity=self.validity, g_mps2=self.g, density_override_kgpm3=1e-30,
+                               validity=self.validity, g_mps2=self._g_mps2, density_override_kgpm3=1e-30,
                                nominal=self.nominal, source=self.source)
         x = np.zeros(13)
         x[rigid_body.POS_NED] = (10.0, -20.0, -5000.0)
@@ -755,7 +755,7 @@ def load(reader: ConfigReader) -> FixedWingPlant:
         raise ir.error(None, f"inertia tensor is not positive definite (eigenvalues {', '.join(f'{e:.4g}' for e in eig)} kg m^2)")
     if not (ixx + iyy >= izz and iyy + izz >= ixx and izz + ixx >= iyy):
         raise ir.error(None, "principal moments violate the triangle inequality (ixx + iyy >= izz etc.): not a physical body")
-    g = reader.number("g_mps2", G0, min=0.0, min_exclusive=True)
+    g = reader.number("g_mps2", G0_MPS2, min=0.0, min_exclusive=True)
     rho_override = None
     if reader.has("atmosphere"):
         ar = reader.section("atmosphere")

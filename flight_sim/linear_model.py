@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from flight_sim.constants import G0
+from flight_sim.constants import G0_MPS2
 
 #: Recognized state names (lower case, after stripping prefixes/suffixes) → physical kind.
 STATE_KINDS = {
@@ -21,7 +21,16 @@ STATE_KINDS = {
     "x": "position", "y": "position", "x_n": "position", "y_e": "position", "y_e_m": "position",
 }
 _PREFIXES = ("delta_", "d_")
-_SUFFIXES = ("_radps", "_rad", "_mps", "_m", "_deg")
+_SUFFIXES = ("_radps", "_rad", "_mps2", "_mps", "_m", "_deg", "_rel")
+
+
+def _base_name(name):
+    """``name`` in lower case without its unit suffix (``"alpha_rad"`` -> ``"alpha"``, ``"V_mps"`` -> ``"v"``)."""
+    n = name.strip().lower()
+    for suf in _SUFFIXES:
+        if n.endswith(suf) and len(n) > len(suf):
+            return n[: -len(suf)]
+    return n
 
 
 def state_kind(name, all_names=()):
@@ -32,7 +41,7 @@ def state_kind(name, all_names=()):
     one: the other names of the model (``all_names``) decide (with ``u`` present, or in a model with
     ``p``/``r`` and no ``alpha``/``w``/``gamma``, it is the side velocity).
     """
-    n = name.strip().lower()
+    n = _base_name(name)
     for pre in _PREFIXES:
         if n.startswith(pre):
             n = n[len(pre):]
@@ -45,7 +54,7 @@ def state_kind(name, all_names=()):
         n = n[1:]
     kind = STATE_KINDS.get(n)
     if kind == "speed_or_sideslip":
-        others = {o.strip().lower() for o in all_names}
+        others = {_base_name(o) for o in all_names}
         if "u" in others:  # body velocities (u, v, w): v is the side velocity
             kind = "sideslip"
         else:
@@ -122,7 +131,7 @@ class LinearModel:
     name: str = ""
     provenance: str = ""
     airspeed_mps: float | None = None
-    g_mps2: float = G0
+    g_mps2: float = G0_MPS2
     x0: np.ndarray | None = None
     u0: np.ndarray | None = None
     y0: np.ndarray | None = None

@@ -31,7 +31,7 @@ import numpy as np
 import numpy.typing as npt
 
 from flight_sim import kernels, frames, rigid_body
-from flight_sim.constants import G0
+from flight_sim.constants import G0_MPS2
 from flight_sim.initial_condition import InitialCondition, checked_state
 from flight_sim.limits import ChannelLimits, unbounded_limits
 from flight_sim.outputs import FlightOutputs, flight_outputs, specific_force_frd_mps2
@@ -179,7 +179,7 @@ class ConstantForcePlant:
     N_STATES: ClassVar[int] = rigid_body.N_STATES
 
     def __init__(self, mass_props: rigid_body.MassProperties, force_frd: npt.ArrayLike = (0.0, 0.0, 0.0),
-                 moment_frd: npt.ArrayLike = (0.0, 0.0, 0.0), g: float = G0) -> None:
+                 moment_frd: npt.ArrayLike = (0.0, 0.0, 0.0), g: float = G0_MPS2) -> None:
         force = np.array(force_frd, dtype=float)
         moment = np.array(moment_frd, dtype=float)
         if force.shape != (3,) or not np.all(np.isfinite(force)):
@@ -191,7 +191,7 @@ class ConstantForcePlant:
         self.mass_props = mass_props
         self.force_frd = force
         self.moment_frd = moment
-        self.g = float(g)
+        self._g_mps2 = float(g)
         #: Parameter tuple of the kernels ``kernels.constant_force_rhs`` /
         #: ``rk4_constant_force_step``.
         self.kernel_params = (
@@ -200,7 +200,7 @@ class ConstantForcePlant:
             float(mass_props.mass_kg),
             mass_props.inertia_frd_kgm2,
             mass_props.inertia_inv,
-            self.g,
+            self._g_mps2,
         )
         self._work = kernels.rk4_work(rigid_body.N_STATES)
         self._no_input = np.zeros(0)
@@ -223,7 +223,7 @@ class ConstantForcePlant:
         x[rigid_body.QUAT] = frames.quat_from_euler(0.2, -0.1, 0.5)
         x[rigid_body.VEL_FRD] = (60.0, 2.0, -3.0)
         x[rigid_body.OMEGA_FRD] = (0.3, -0.2, 0.5)
-        return ConstantForcePlant(self.mass_props, g=self.g), x, np.zeros(len(self.INPUT_NAMES))
+        return ConstantForcePlant(self.mass_props, g=self._g_mps2), x, np.zeros(len(self.INPUT_NAMES))
 
     # ---------------------------------------------------------------- dynamics
     def rhs(self, t: float, x: _F64, u: _F64, out: _F64) -> _F64:
@@ -256,7 +256,7 @@ class ConstantForcePlant:
     @property
     def g_mps2(self) -> float:
         """Gravity [m/s²] along +z_ned."""
-        return self.g
+        return self._g_mps2
 
     def wind_ned_mps(self, t: float) -> _F64:
         """Always calm: (0, 0, 0) [m/s] NED (no air)."""

@@ -48,9 +48,10 @@ import numpy as np
 import numpy.typing as npt
 
 from flight_sim import kernels, frames
-from flight_sim.constants import G0
+from flight_sim.constants import G0_MPS2
 
-STATE_NAMES = ("x_n", "y_e", "z_d", "q0", "q1", "q2", "q3", "u", "v", "w", "p", "q", "r")
+STATE_NAMES = ("x_n_m", "y_e_m", "z_d_m", "quat_w", "quat_x", "quat_y", "quat_z", "u_mps", "v_mps", "w_mps",
+               "p_radps", "q_radps", "r_radps")
 STATE_UNITS = ("m", "m", "m", "-", "-", "-", "-", "m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s")
 N_STATES = 13
 POS_NED = slice(0, 3)
@@ -59,12 +60,13 @@ VEL_FRD = slice(7, 10)
 OMEGA_FRD = slice(10, 13)
 
 #: The seeds' 12-state Euler-angle layout, used by trim and linearization.
-EULER_STATE_NAMES = ("x_n", "y_e", "z_d", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r")
+EULER_STATE_NAMES = ("x_n_m", "y_e_m", "z_d_m", "phi_rad", "theta_rad", "psi_rad", "u_mps", "v_mps", "w_mps",
+                     "p_radps", "q_radps", "r_radps")
 EULER_STATE_UNITS = ("m", "m", "m", "rad", "rad", "rad", "m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s")
 EULER = slice(3, 6)
 
 #: Gain of the quaternion-norm restoring term [1/s]; small against any body rate of interest.
-QUAT_NORM_GAIN = kernels.QUAT_NORM_GAIN
+QUAT_NORM_GAIN_PER_S = kernels.QUAT_NORM_GAIN_PER_S
 
 
 def inertia_tensor(ixx: float, iyy: float, izz: float, ixz: float = 0.0, ixy: float = 0.0,
@@ -122,7 +124,7 @@ class MassProperties:
         return self._inertia_inv
 
 
-def derivatives(x: npt.NDArray[np.float64], force_frd: frames.VectorLike, moment_frd: frames.VectorLike, mass_props: MassProperties, g: float = G0,
+def derivatives(x: npt.NDArray[np.float64], force_frd: frames.VectorLike, moment_frd: frames.VectorLike, mass_props: MassProperties, g: float = G0_MPS2,
                 out: npt.NDArray[np.float64] | None = None) -> npt.NDArray[np.float64]:
     """Time derivative of the 13-entry rigid-body state (seed 001, general equations of motion).
 
@@ -137,7 +139,7 @@ def derivatives(x: npt.NDArray[np.float64], force_frd: frames.VectorLike, moment
         right positive).
     mass_props : MassProperties
     g : float
-        Gravity [m/s²], along +z_ned (down).  ``constants.G0`` by default; the seeds use 9.81.
+        Gravity [m/s²], along +z_ned (down).  ``constants.G0_MPS2`` by default; the seeds use 9.81.
     out : ndarray (>= 13,), optional
         Written in place (entries 0..12 only) and returned when given.
 
@@ -159,7 +161,7 @@ def derivatives(x: npt.NDArray[np.float64], force_frd: frames.VectorLike, moment
 
 
 def derivatives_reference(x: npt.ArrayLike, force_frd: frames.VectorLike, moment_frd: frames.VectorLike, mass_props: MassProperties,
-                          g: float = G0, out: npt.NDArray[np.float64] | None = None) -> npt.NDArray[np.float64]:
+                          g: float = G0_MPS2, out: npt.NDArray[np.float64] | None = None) -> npt.NDArray[np.float64]:
     """Same as :func:`derivatives`, always through the pure-Python/numpy source (never compiled)."""
     if out is None:
         out = np.empty(N_STATES)
@@ -176,10 +178,10 @@ def _as_f64(a: npt.ArrayLike) -> npt.NDArray[np.float64]:
     return np.asarray(a, dtype=np.float64)
 
 
-def gravity_frd(quat_frd_from_ned: frames.VectorLike, g: float = G0) -> npt.NDArray[np.float64]:
+def gravity_frd(quat_frd_from_ned: frames.VectorLike, g: float = G0_MPS2) -> npt.NDArray[np.float64]:
     """Gravity acceleration [m/s²] in FRD: R_E^B [0, 0, g] (the third column of R_E^B times g)."""
-    q0, q1, q2, q3 = (float(c) for c in quat_frd_from_ned)
-    dcm = kernels.quat_dcm_frd_from_ned_py(q0, q1, q2, q3)
+    qw, qx, qy, qz = (float(c) for c in quat_frd_from_ned)
+    dcm = kernels.quat_dcm_frd_from_ned_py(qw, qx, qy, qz)
     return g * np.array([dcm[2], dcm[5], dcm[8]])
 
 

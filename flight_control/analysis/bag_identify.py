@@ -41,27 +41,29 @@ def odometry_to_euler_state(msg: Any) -> npt.NDArray[np.float64]:
     """
     p = msg.pose.pose.position
     o = msg.pose.pose.orientation
-    q = frames.quat_multiply(frames.quat_multiply(_Q_P_CONJ, np.array([o.w, o.x, o.y, o.z])), _Q_S_CONJ)
-    phi, theta, psi = frames.euler_from_quat(q if q[0] >= 0 else -q)
+    quat = frames.quat_multiply(frames.quat_multiply(_Q_P_CONJ, np.array([o.w, o.x, o.y, o.z])), _Q_S_CONJ)
+    phi, theta, psi = frames.euler_from_quat(quat if quat[0] >= 0 else -quat)
     lin, ang = msg.twist.twist.linear, msg.twist.twist.angular
     return np.array([p.y, p.x, -p.z, phi, theta, psi, lin.x, -lin.y, -lin.z, ang.x, -ang.y, -ang.z])
 
 
 def identify(reader, vehicle, *, trim="nominal", state_topic="odom", actuators_topic="actuators",
-             states=("u", "w", "q", "theta"), inputs=("elevator",), t_start=None, t_end=None):
+             states=("u_mps", "w_mps", "q_radps", "theta_rad"), inputs=("elevator",), t_start=None, t_end=None):
     """Least-squares linear model from the logged flight vs the analytic linearization (mapping)."""
     # here, not at the top: rigid_body loads the numba kernels (0.5 s, ~120 MB RSS), which `flight-analyze
     # bag summary|plot|metrics` do not need
     from flight_sim import rigid_body
+    from flight_control.analysis.linear_model import resolve_name
 
     topics = reader.topics()
     for t in (state_topic, actuators_topic):
         if t not in topics:
             raise BagToolError(f"topic {t} not in the bag (has: {', '.join(sorted(topics))})")
     names = list(rigid_body.EULER_STATE_NAMES)
-    for s in states:
-        if s not in names:
-            raise BagToolError(f"state {s!r} is not one of {', '.join(names)}")
+    try:
+        states = tuple(resolve_name(s, names) for s in states)
+    except KeyError as exc:
+        raise BagToolError(exc.args[0]) from None
     t0 = first_log_time_ns(reader)
     tx, xs = [], []
     for m in reader.messages([state_topic], log_time_order=True):
