@@ -5,7 +5,7 @@ executables in ``lib/flight_stack`` so ``ros2 run`` finds them), and ``pip insta
 into the project's venv (``make``), where ``tools/venv_ament.py`` adds the same
 ament index layout under the venv prefix.
 """
-from glob import glob
+
 from pathlib import Path
 
 from setuptools import find_packages, setup
@@ -42,8 +42,18 @@ CONSOLE_SCRIPTS = [
 setup(
     name=PACKAGE,
     version="0.1.0",
-    packages=find_packages(include=["flight_sim", "flight_sim.*", "flight_control", "flight_control.*",
-                                   "flight_ros", "flight_ros.*", "flight_apps", "flight_apps.*"]),
+    packages=find_packages(
+        include=[
+            "flight_sim",
+            "flight_sim.*",
+            "flight_control",
+            "flight_control.*",
+            "flight_ros",
+            "flight_ros.*",
+            "flight_apps",
+            "flight_apps.*",
+        ]
+    ),
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),

@@ -1,4 +1,5 @@
 """Process handling shared by the benchmarks (the leading underscore keeps it out of ``make bench``)."""
+
 import subprocess
 import sys
 
@@ -13,6 +14,9 @@ def stop_processes(procs, timeout_s=30.0):
         try:
             p.wait(timeout=timeout_s)
         except subprocess.TimeoutExpired:
-            print(f"# {p.args[0]} did not stop within {timeout_s:g} s of SIGINT; killed", file=sys.stderr)
+            print(
+                f"# {p.args[0]} did not stop within {timeout_s:g} s of SIGINT; killed",
+                file=sys.stderr,
+            )
             p.kill()
             p.wait()

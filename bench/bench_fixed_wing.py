@@ -11,6 +11,7 @@ does, complete model per step (US76/override air data, stability-derivative aero
 Peer: JSBSim 1.3.3's bundled 737, trimmed cruise, ``fdm.run()`` at the same dt (bench/jsbsim_peer.py).
 Prints ``BENCH <name> ours=... peer=... ratio=... unit=steps/s``.
 """
+
 import os
 import sys
 import time
@@ -78,9 +79,13 @@ def main():
     peer = max(jsbsim_steps_per_second(DT_S, DURATION_S) for _ in range(REPEATS))
     ours = ours_steps_per_second()
     generic = ours_generic_steps_per_second()
-    print(f"BENCH fixed_wing_b747_steps ours={ours:.0f} peer={peer:.0f} ratio={ours / peer:.2f} unit=steps/s")
-    print(f"BENCH fixed_wing_b747_steps_generic ours={generic:.0f} peer={peer:.0f} ratio={generic / peer:.2f} "
-          f"unit=steps/s")
+    print(
+        f"BENCH fixed_wing_b747_steps ours={ours:.0f} peer={peer:.0f} ratio={ours / peer:.2f} unit=steps/s"
+    )
+    print(
+        f"BENCH fixed_wing_b747_steps_generic ours={generic:.0f} peer={peer:.0f} ratio={generic / peer:.2f} "
+        f"unit=steps/s"
+    )
 
 
 if __name__ == "__main__":

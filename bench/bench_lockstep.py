@@ -21,6 +21,7 @@ figure), ``BENCH lockstep_empty_protocol ours=<steps/s> peer=<round trips/s> rat
 and ``BENCH lockstep_ping_pong_one_core ours=<round trips/s, one CPU> peer=<round trips/s> ratio=…``.
 Options: ``--seconds`` (measurement window of each part, default 8).
 """
+
 import argparse
 import os
 import subprocess
@@ -85,8 +86,13 @@ def empty_protocol(env, seconds, participants=3):
     from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
     from rclpy.qos import QoSProfile, ReliabilityPolicy
     from sensor_msgs.msg import JointState
+
     from flight_ros.ros_convert import aero_state_names
-    echos = [subprocess.Popen([sys.executable, "-c", ECHO_WAITSET, str(i)], env=env) for i in range(participants)]
+
+    echos = [
+        subprocess.Popen([sys.executable, "-c", ECHO_WAITSET, str(i)], env=env)
+        for i in range(participants)
+    ]
     ctx = rclpy.Context()
     rclpy.init(context=ctx, domain_id=int(env["ROS_DOMAIN_ID"]))
     node = rclpy.create_node("empty_driver", context=ctx)
@@ -98,8 +104,9 @@ def empty_protocol(env, seconds, participants=3):
     ws = _rclpy.WaitSet(1, 0, 0, 0, 0, 0, ctx.handle)
     try:
         t_end = time.monotonic() + 60.0
-        while (pub.get_subscription_count() < participants or sub.get_publisher_count() < participants) \
-                and time.monotonic() < t_end:
+        while (
+            pub.get_subscription_count() < participants or sub.get_publisher_count() < participants
+        ) and time.monotonic() < t_end:
             time.sleep(0.05)
         time.sleep(0.5)
         frame, answered, steps = 0, 0, 0
@@ -108,6 +115,7 @@ def empty_protocol(env, seconds, participants=3):
         def send():
             state.header.stamp.sec = frame
             pub.publish(state)
+
         send()
         sent = t0 = time.monotonic()
         with sub.handle:
@@ -126,7 +134,7 @@ def empty_protocol(env, seconds, participants=3):
                     frame, answered, steps = frame + 1, 0, steps + 1
                     send()
                     sent = time.monotonic()
-                elif time.monotonic() - sent > 0.25:   # a lost sample: offer the frame again
+                elif time.monotonic() - sent > 0.25:  # a lost sample: offer the frame again
                     send()
                     sent = time.monotonic()
     finally:
@@ -139,6 +147,7 @@ def ping_pong(env, seconds):
     """Round trips per second between this process and an echo process."""
     import rclpy
     from sensor_msgs.msg import JointState
+
     echo = subprocess.Popen([sys.executable, "-c", ECHO], env=env)
     ctx = rclpy.Context()
     rclpy.init(context=ctx, domain_id=int(env["ROS_DOMAIN_ID"]))
@@ -152,10 +161,13 @@ def ping_pong(env, seconds):
     def on_pong(m):
         count[0] += 1
         pub.publish(msg)
+
     node.create_subscription(JointState, "pong", on_pong, 10)
     try:
         t_end = time.monotonic() + 60.0
-        while count[0] == 0 and time.monotonic() < t_end:   # discovery: keep serving until the echo answers
+        while (
+            count[0] == 0 and time.monotonic() < t_end
+        ):  # discovery: keep serving until the echo answers
             pub.publish(msg)
             ex.spin_once(timeout_sec=0.1)
         n0, t0 = count[0], time.monotonic()
@@ -172,11 +184,28 @@ def lockstep(env, seconds):
     """Frames per second of simulator + pitch_hold + roll_autopilot + yaw_damper."""
     import rclpy
     from diagnostic_msgs.msg import DiagnosticArray
-    procs = [subprocess.Popen([str(BIN / "simulator"), "--ros-args", "-p", "vehicle:=b747_cruise",
-                               "-p", "lockstep_controllers:=[pitch_hold, roll_autopilot, yaw_damper]"],
-                              env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
+
+    procs = [
+        subprocess.Popen(
+            [
+                str(BIN / "simulator"),
+                "--ros-args",
+                "-p",
+                "vehicle:=b747_cruise",
+                "-p",
+                "lockstep_controllers:=[pitch_hold, roll_autopilot, yaw_damper]",
+            ],
+            env=env,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
+    ]
     for exe in ("pitch_hold", "roll_autopilot", "yaw_damper"):
-        procs.append(subprocess.Popen([str(BIN / exe)], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        procs.append(
+            subprocess.Popen(
+                [str(BIN / exe)], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+            )
+        )
     ctx = rclpy.Context()
     rclpy.init(context=ctx, domain_id=int(env["ROS_DOMAIN_ID"]))
     node = rclpy.create_node("bench_frames", context=ctx)
@@ -192,10 +221,11 @@ def lockstep(env, seconds):
             if st.name == "simulator: lockstep":
                 values = {kv.key: kv.value for kv in st.values}
                 last[0] = (time.monotonic(), int(values["frame"]))
+
     node.create_subscription(DiagnosticArray, "/diagnostics", on_diag, 10)
     try:
         t_end = time.monotonic() + 120.0
-        while (last[0] is None or last[0][1] < 100) and time.monotonic() < t_end:   # start-up
+        while (last[0] is None or last[0][1] < 100) and time.monotonic() < t_end:  # start-up
             ex.spin_once(timeout_sec=0.1)
         if last[0] is None:
             raise RuntimeError("the simulator never published its lockstep diagnostics")
@@ -213,9 +243,13 @@ def ping_pong_one_core(seconds):
     """:func:`ping_pong` with both processes on one CPU: two processes per core, the density of the lockstep
     run (four processes on this machine's two cores), where the peer above has a core per process."""
     cpu = min(os.sched_getaffinity(0))
-    out = subprocess.run([sys.executable, __file__, "--ping-pong-only", "--seconds", str(seconds)],
-                         preexec_fn=lambda: os.sched_setaffinity(0, {cpu}), capture_output=True, text=True,
-                         timeout=seconds + 120)
+    out = subprocess.run(
+        [sys.executable, __file__, "--ping-pong-only", "--seconds", str(seconds)],
+        preexec_fn=lambda: os.sched_setaffinity(0, {cpu}),
+        capture_output=True,
+        text=True,
+        timeout=seconds + 120,
+    )
     if out.returncode != 0:
         raise RuntimeError(f"one-core ping-pong failed: {out.stderr[-2000:]}")
     return float(out.stdout.split()[-1])
@@ -226,7 +260,11 @@ def main(argv=None):
     ap.add_argument("--seconds", type=float, default=8.0)
     ap.add_argument("--ping-pong-only", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
-    env = dict(os.environ, ROS_DOMAIN_ID=str(150 + os.getpid() % 50), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+    env = dict(
+        os.environ,
+        ROS_DOMAIN_ID=str(150 + os.getpid() % 50),
+        ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
+    )
     os.environ.update(ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
     if args.ping_pong_only:
         print(f"{ping_pong(env, args.seconds):.3f}")
@@ -234,13 +272,21 @@ def main(argv=None):
     peer = ping_pong(env, args.seconds)
     ours = lockstep(env, args.seconds)
     floor = empty_protocol(env, args.seconds)
-    print(f"BENCH lockstep_steps ours={ours:.1f} peer={peer:.1f} ratio={ours / peer:.3f} unit=steps/s")
-    print(f"BENCH lockstep_empty_protocol ours={floor:.1f} peer={peer:.1f} ratio={floor / peer:.3f} unit=steps/s")
-    print(f"BENCH lockstep_steps_vs_empty_protocol ours={ours:.1f} peer={floor:.1f} ratio={ours / floor:.3f} unit=steps/s")
+    print(
+        f"BENCH lockstep_steps ours={ours:.1f} peer={peer:.1f} ratio={ours / peer:.3f} unit=steps/s"
+    )
+    print(
+        f"BENCH lockstep_empty_protocol ours={floor:.1f} peer={peer:.1f} ratio={floor / peer:.3f} unit=steps/s"
+    )
+    print(
+        f"BENCH lockstep_steps_vs_empty_protocol ours={ours:.1f} peer={floor:.1f} ratio={ours / floor:.3f} unit=steps/s"
+    )
     if len(os.sched_getaffinity(0)) >= 2:
         dense = ping_pong_one_core(args.seconds)
-        print(f"BENCH lockstep_ping_pong_one_core ours={dense:.1f} peer={peer:.1f} ratio={dense / peer:.3f} "
-              "unit=round_trips/s")
+        print(
+            f"BENCH lockstep_ping_pong_one_core ours={dense:.1f} peer={peer:.1f} ratio={dense / peer:.3f} "
+            "unit=round_trips/s"
+        )
     return 0
 
 

@@ -16,6 +16,7 @@ Prints (one line each)::
 
 Usage: ``bench/bench_logger.py [--seconds 10] [--full (= 60 s)] [--rate 250] [--vehicles 3]``.
 """
+
 import argparse
 import os
 import shutil
@@ -89,16 +90,36 @@ def main(argv=None):
     ap.add_argument("--vehicles", type=int, default=3)
     args = ap.parse_args(argv)
     seconds = 60.0 if args.full else args.seconds
-    env = dict(os.environ, ROS_DOMAIN_ID=str(101 + os.getpid() % 100), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
-               PATH=f"{VENV_BIN}{os.pathsep}{os.environ.get('PATH', '')}")
+    env = dict(
+        os.environ,
+        ROS_DOMAIN_ID=str(101 + os.getpid() % 100),
+        ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
+        PATH=f"{VENV_BIN}{os.pathsep}{os.environ.get('PATH', '')}",
+    )
     env.pop("ROS_LOCALHOST_ONLY", None)
     tmp = Path(tempfile.mkdtemp(prefix="bench_logger_"))
     bag = tmp / "bench"
-    logger = subprocess.Popen([str(VENV_BIN / "analysis"), "--ros-args", "-p", f"bag:={bag}",
-                               "-p", "discovery_period_s:=0.2", "-p", "queue_depth:=1000"],
-                              env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    pub = subprocess.Popen([sys.executable, "-c", PUBLISHER, str(seconds), str(args.rate), str(args.vehicles)],
-                           env=env, stdout=subprocess.PIPE, text=True)
+    logger = subprocess.Popen(
+        [
+            str(VENV_BIN / "analysis"),
+            "--ros-args",
+            "-p",
+            f"bag:={bag}",
+            "-p",
+            "discovery_period_s:=0.2",
+            "-p",
+            "queue_depth:=1000",
+        ],
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    pub = subprocess.Popen(
+        [sys.executable, "-c", PUBLISHER, str(seconds), str(args.rate), str(args.vehicles)],
+        env=env,
+        stdout=subprocess.PIPE,
+        text=True,
+    )
     try:
         line = pub.stdout.readline()
         if not line.startswith("READY"):
@@ -123,12 +144,16 @@ def main(argv=None):
     from flight_sim.bag.reader import BagReader
 
     reader = BagReader(bag)
-    counts = {t: i.count for t, i in reader.topics().items() if t.startswith(("/vehicle", "/clock"))}
+    counts = {
+        t: i.count for t, i in reader.topics().items() if t.startswith(("/vehicle", "/clock"))
+    }
     published = frames * n_topics
     recorded = sum(counts.values())
     size = sum(f.stat().st_size for f in bag.glob("*.mcap"))
-    print(f"# {n_topics} topics x {frames} frames in {pub_seconds:.1f} s ({published / pub_seconds:.0f} msg/s "
-          f"published), recorded {recorded}; bag {size} B in {len(list(bag.glob('*.mcap')))} file(s)")
+    print(
+        f"# {n_topics} topics x {frames} frames in {pub_seconds:.1f} s ({published / pub_seconds:.0f} msg/s "
+        f"published), recorded {recorded}; bag {size} B in {len(list(bag.glob('*.mcap')))} file(s)"
+    )
     print(f"BENCH logger_msgs_per_s ours={recorded / pub_seconds:.0f} unit=msg/s")
     print(f"BENCH logger_drops ours={published - recorded} unit=msg")
     print(f"BENCH logger_cpu_share ours={(cpu1 - cpu0) / (wall1 - wall0):.3f} unit=fraction")

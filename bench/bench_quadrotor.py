@@ -6,6 +6,7 @@ rotorpy: ``SE3Control``) towards a 1 m lateral setpoint, one controller update +
 the same dt per closed-loop step.  rotorpy integrates each step with scipy ``solve_ivp`` (its default);
 ours with fixed-step RK4 (numba-compiled kernels when numba is installed).  Prints ``BENCH quadrotor_closed_loop_steps ...``.
 """
+
 import time
 
 import numpy as np
@@ -48,8 +49,16 @@ def rotorpy_steps_per_s(sim_time_s=SIM_TIME_S, dt=DT_S):
     vehicle = Multirotor(quad_params)
     controller = SE3Control(quad_params)
     state = {k: np.array(v, dtype=float) for k, v in vehicle.initial_state.items()}
-    flat = {"x": np.array([0.0, 1.0, 0.0]), "x_dot": np.zeros(3), "x_ddot": np.zeros(3), "x_dddot": np.zeros(3),
-            "x_ddddot": np.zeros(3), "yaw": 0.0, "yaw_dot": 0.0, "yaw_ddot": 0.0}
+    flat = {
+        "x": np.array([0.0, 1.0, 0.0]),
+        "x_dot": np.zeros(3),
+        "x_ddot": np.zeros(3),
+        "x_dddot": np.zeros(3),
+        "x_ddddot": np.zeros(3),
+        "yaw": 0.0,
+        "yaw_dot": 0.0,
+        "yaw_ddot": 0.0,
+    }
     n = int(round(sim_time_s / dt))
     t = 0.0
     t0 = time.perf_counter()
@@ -69,9 +78,11 @@ def main():
     # Best of three runs each (the machine is shared; the best run is the least disturbed one).
     ours = max(ours_steps_per_s(sim_time_s=3 * SIM_TIME_S) for _ in range(3))
     fused = max(ours_steps_per_s(sim_time_s=30 * SIM_TIME_S, fused=True) for _ in range(3))
-    print(f"# ours: numba kernels {'on' if HAVE_NUMBA else 'off (pure Python)'}; dt = {DT_S} s; "
-          "quadrotor_closed_loop_steps = one Python call each to controller.step and plant.step per step; "
-          "quadrotor_closed_loop_steps_fused = controller.run (whole loop compiled)")
+    print(
+        f"# ours: numba kernels {'on' if HAVE_NUMBA else 'off (pure Python)'}; dt = {DT_S} s; "
+        "quadrotor_closed_loop_steps = one Python call each to controller.step and plant.step per step; "
+        "quadrotor_closed_loop_steps_fused = controller.run (whole loop compiled)"
+    )
     try:
         peer = max(rotorpy_steps_per_s(sim_time_s=2.0) for _ in range(3))
     except ImportError as exc:
@@ -79,8 +90,12 @@ def main():
         print(f"BENCH quadrotor_closed_loop_steps ours={ours:.0f} unit=steps/s")
         print(f"BENCH quadrotor_closed_loop_steps_fused ours={fused:.0f} unit=steps/s")
         return
-    print(f"BENCH quadrotor_closed_loop_steps ours={ours:.0f} peer={peer:.0f} ratio={ours / peer:.1f} unit=steps/s")
-    print(f"BENCH quadrotor_closed_loop_steps_fused ours={fused:.0f} peer={peer:.0f} ratio={fused / peer:.1f} unit=steps/s")
+    print(
+        f"BENCH quadrotor_closed_loop_steps ours={ours:.0f} peer={peer:.0f} ratio={ours / peer:.1f} unit=steps/s"
+    )
+    print(
+        f"BENCH quadrotor_closed_loop_steps_fused ours={fused:.0f} peer={peer:.0f} ratio={fused / peer:.1f} unit=steps/s"
+    )
 
 
 if __name__ == "__main__":

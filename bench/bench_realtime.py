@@ -13,6 +13,7 @@ Prints ``BENCH realtime_latency_p50 …``, ``BENCH realtime_latency_p99 …`` (u
 with a note where the OS refuses it).  ``--seconds`` sets each window (default 20 s to keep ``make bench``
 short; ``--full`` = the issue's 60 s).
 """
+
 import argparse
 import os
 import subprocess
@@ -20,9 +21,9 @@ import sys
 import time
 from pathlib import Path
 
-from flight_ros.ros_convert import realtime_priority_allowed
-
 from _procs import stop_processes
+
+from flight_ros.ros_convert import realtime_priority_allowed
 
 BIN = Path(sys.executable).parent
 
@@ -48,13 +49,42 @@ def measure(seconds, priority, suffix):
     os.environ.update(ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
     import rclpy
     from diagnostic_msgs.msg import DiagnosticArray
-    procs = [subprocess.Popen([str(BIN / "simulator"), "--ros-args", "-p", "vehicle:=b747_cruise", "-p", "mode:=realtime",
-                               "-p", "rate_hz:=250.0", "-p", f"realtime_priority:={priority}"], env=env,
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
+
+    procs = [
+        subprocess.Popen(
+            [
+                str(BIN / "simulator"),
+                "--ros-args",
+                "-p",
+                "vehicle:=b747_cruise",
+                "-p",
+                "mode:=realtime",
+                "-p",
+                "rate_hz:=250.0",
+                "-p",
+                f"realtime_priority:={priority}",
+            ],
+            env=env,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
+    ]
     for exe in ("pitch_hold", "roll_autopilot", "yaw_damper"):
-        procs.append(subprocess.Popen([str(BIN / exe), "--ros-args", "-p", "rate_hz:=250.0",
-                                       "-p", f"realtime_priority:={priority}"], env=env,
-                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        procs.append(
+            subprocess.Popen(
+                [
+                    str(BIN / exe),
+                    "--ros-args",
+                    "-p",
+                    "rate_hz:=250.0",
+                    "-p",
+                    f"realtime_priority:={priority}",
+                ],
+                env=env,
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.DEVNULL,
+            )
+        )
     ctx = rclpy.Context()
     rclpy.init(context=ctx, domain_id=domain)
     node = rclpy.create_node("bench_realtime", context=ctx)
@@ -67,13 +97,15 @@ def measure(seconds, priority, suffix):
             if st.name == "simulator: timing":
                 timing.clear()
                 timing.update({kv.key: kv.value for kv in st.values})
+
     node.create_subscription(DiagnosticArray, "/diagnostics", on_diag, 10)
     try:
-        t_end = time.monotonic() + 120.0   # start-up: wait until every controller answers
+        t_end = time.monotonic() + 120.0  # start-up: wait until every controller answers
         while int(timing.get("latency_count", "0")) < 3 * 250 and time.monotonic() < t_end:
             ex.spin_once(timeout_sec=0.1)
         # start the statistics with the window: ~/reset (back to trim, counters cleared)
         from std_srvs.srv import Trigger
+
         client = node.create_client(Trigger, "/simulator/reset")
         client.wait_for_service(timeout_sec=30.0)
         future = client.call_async(Trigger.Request())
@@ -86,11 +118,19 @@ def measure(seconds, priority, suffix):
         if not timing:
             raise RuntimeError("no simulator: timing diagnostics received")
         ticks, missed = int(timing["ticks"]), int(timing["missed_ticks"])
-        print(f"BENCH realtime_latency_p50{suffix} ours={float(timing['latency_p50_ms']):.3f} unit=ms")
-        print(f"BENCH realtime_latency_p99{suffix} ours={float(timing['latency_p99_ms']):.3f} unit=ms")
-        print(f"BENCH realtime_missed_ticks{suffix} ours={100.0 * missed / max(1, ticks + missed):.3f} unit=%")
-        print(f"# SCHED_FIFO {priority or 'off'}, window {seconds:g} s, ticks {ticks}, missed {missed}, commands {timing['latency_count']}, "
-              f"max latency {timing['latency_max_ms']} ms, compute p99 {timing['compute_p99_ms']} ms")
+        print(
+            f"BENCH realtime_latency_p50{suffix} ours={float(timing['latency_p50_ms']):.3f} unit=ms"
+        )
+        print(
+            f"BENCH realtime_latency_p99{suffix} ours={float(timing['latency_p99_ms']):.3f} unit=ms"
+        )
+        print(
+            f"BENCH realtime_missed_ticks{suffix} ours={100.0 * missed / max(1, ticks + missed):.3f} unit=%"
+        )
+        print(
+            f"# SCHED_FIFO {priority or 'off'}, window {seconds:g} s, ticks {ticks}, missed {missed}, commands {timing['latency_count']}, "
+            f"max latency {timing['latency_max_ms']} ms, compute p99 {timing['compute_p99_ms']} ms"
+        )
     finally:
         node.destroy_node()
         rclpy.shutdown(context=ctx)

@@ -12,6 +12,7 @@ JSBSim's step does more physics (aero tables, engines, FCS, WGS84 Earth); the co
 project's speed goal for one vehicle ("at least JSBSim's steps per second"), not a like-for-like cost.
 Prints ``BENCH <name> ours=... peer=... ratio=... unit=steps/s``.
 """
+
 import os
 import sys
 import time
@@ -32,7 +33,9 @@ REPEATS = 3
 
 
 def _plant_and_state():
-    mp = rigid_body.MassProperties(1000.0, rigid_body.inertia_tensor(1000.0, 3000.0, 3500.0, ixz=150.0))
+    mp = rigid_body.MassProperties(
+        1000.0, rigid_body.inertia_tensor(1000.0, 3000.0, 3500.0, ixz=150.0)
+    )
     plant = ConstantForcePlant(mp, force_frd=(2000.0, 0.0, -9806.65), moment_frd=(1.0, -2.0, 0.5))
     x = np.zeros(rigid_body.N_STATES)
     x[rigid_body.QUAT] = (1.0, 0.0, 0.0, 0.0)
@@ -77,9 +80,13 @@ def main():
     peer = max(jsbsim_steps_per_second(DT_S, DURATION_S) for _ in range(REPEATS))
     ours = ours_kernel_steps_per_second()
     generic = ours_generic_steps_per_second()
-    print(f"BENCH rigid_body_steps ours={ours:.0f} peer={peer:.0f} ratio={ours / peer:.2f} unit=steps/s")
-    print(f"BENCH rigid_body_steps_generic ours={generic:.0f} peer={peer:.0f} ratio={generic / peer:.2f} "
-          f"unit=steps/s")
+    print(
+        f"BENCH rigid_body_steps ours={ours:.0f} peer={peer:.0f} ratio={ours / peer:.2f} unit=steps/s"
+    )
+    print(
+        f"BENCH rigid_body_steps_generic ours={generic:.0f} peer={peer:.0f} ratio={generic / peer:.2f} "
+        f"unit=steps/s"
+    )
 
 
 if __name__ == "__main__":

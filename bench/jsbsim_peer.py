@@ -18,6 +18,7 @@ so it opens no socket and leaves no file.  The initial condition is the 737's ow
 (30 000 ft, 750 ft/s, level) followed by JSBSim's full trim (``simulation/do_simple_trim = 1``); the
 timed loop is ``fdm.run()`` only.
 """
+
 import contextlib
 import os
 import shutil
@@ -110,7 +111,9 @@ def jsbsim_steps_per_second(dt_s, duration_s):
         Wall-clock steps per second of the timed loop (best of the whole loop, one run).
     """
     if not (dt_s > 0.0 and duration_s > 0.0):
-        raise ValueError(f"dt_s and duration_s must be > 0, got dt_s={dt_s!r}, duration_s={duration_s!r}")
+        raise ValueError(
+            f"dt_s and duration_s must be > 0, got dt_s={dt_s!r}, duration_s={duration_s!r}"
+        )
     n_steps = max(1, int(round(duration_s / dt_s)))
     with _isolated_fdm(dt_s) as fdm:
         run = fdm.run

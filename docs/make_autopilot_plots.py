@@ -4,6 +4,7 @@ Run from the repository root:  .venv/bin/python docs/make_autopilot_plots.py
 Everything comes from flight_control.design / closed_loop (linear, seed matrices) and
 flight_control.offline (nonlinear b747_cruise at 100 Hz).
 """
+
 import math
 import warnings
 from dataclasses import replace
@@ -16,11 +17,15 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from flight_control import closed_loop as cl  # noqa: E402
+from flight_control import design, offline  # noqa: E402
 from flight_control import loop_metrics as lm  # noqa: E402
 from flight_control import statespace as lss  # noqa: E402
-from flight_control import design, offline  # noqa: E402
-from flight_control.autopilot import (AutopilotReference, RollGains,  # noqa: E402
-                                      YawDamperGains, load_gains)
+from flight_control.autopilot import (
+    AutopilotReference,
+    RollGains,  # noqa: E402
+    YawDamperGains,
+    load_gains,
+)
 from flight_sim.trim import trim  # noqa: E402
 from flight_sim.vehicle import load_vehicle  # noqa: E402
 
@@ -57,10 +62,17 @@ def main():
     ks = -np.logspace(-3, 1.5, 400)
     s = __import__("control").tf("s")
     fig, axs = plt.subplots(1, 2, figsize=(11, 4.5))
-    locus_plot(axs[0], lm.root_locus(g_th, ks), ks, seed.analyses["pitch_hold_P"].poles, "P: J = K")
+    locus_plot(
+        axs[0], lm.root_locus(g_th, ks), ks, seed.analyses["pitch_hold_P"].poles, "P: J = K"
+    )
     axs[0].set_title("Pitch hold, P: 1 + K G_θδe = 0 (K < 0); ★ K = −0.5")
-    locus_plot(axs[1], lm.root_locus(lss.clean_tf((1 + 1 / s) * g_th), ks), ks,
-               seed.analyses["pitch_hold_PI"].poles, "PI")
+    locus_plot(
+        axs[1],
+        lm.root_locus(lss.clean_tf((1 + 1 / s) * g_th), ks),
+        ks,
+        seed.analyses["pitch_hold_PI"].poles,
+        "PI",
+    )
     axs[1].set_title("PI: J = K(1 + 1/s); ★ K = −0.5")
     for ax in axs:
         ax.set_xlim(-1.2, 0.1)
@@ -78,20 +90,26 @@ def main():
         t, y = seed.analyses[f"pitch_hold_{v}"].step_response(100.0)
         axs[0].plot(t, y, label=v)
         info = seed.analyses[f"pitch_hold_{v}"].step_info(200.0)
-        print(f"linear pitch hold {v}: dc {seed.analyses[f'pitch_hold_{v}'].dc_gain:.3f}, overshoot "
-              f"{info['Overshoot']:.1f} %, settling(2 %) {info['SettlingTime']:.1f} s, PM "
-              f"{seed.analyses[f'pitch_hold_{v}'].phase_margin_deg:.1f} deg, GM {seed.analyses[f'pitch_hold_{v}'].gain_margin:.3g}")
+        print(
+            f"linear pitch hold {v}: dc {seed.analyses[f'pitch_hold_{v}'].dc_gain:.3f}, overshoot "
+            f"{info['Overshoot']:.1f} %, settling(2 %) {info['SettlingTime']:.1f} s, PM "
+            f"{seed.analyses[f'pitch_hold_{v}'].phase_margin_deg:.1f} deg, GM {seed.analyses[f'pitch_hold_{v}'].gain_margin:.3g}"
+        )
     axs[0].set_title("Seed 747 model, θ/θ_r (J on the error, as in the seed)")
     axs[0].set_xlabel("t [s]")
     axs[0].legend()
     for v in ("PI", "PID"):
         g = replace(gains, pitch_hold=replace(gains.pitch_hold, variant=v))
-        ref = lambda t: AutopilotReference(theta_rad=tp.theta_rad + (math.radians(2.0) if t >= 1.0 else 0.0))  # noqa: E731
+        ref = lambda t: AutopilotReference(
+            theta_rad=tp.theta_rad + (math.radians(2.0) if t >= 1.0 else 0.0)
+        )  # noqa: E731
         res, _ = offline.fly_autopilot(plant, g, tp, ref, 80.0)
         th = np.degrees(res.theta_rad - tp.theta_rad)
         m = offline.step_metrics(res.t_s, th, 0.0, 2.0, 0.05, 1.0)
-        print(f"nonlinear 2 deg pitch {v}: overshoot {m['overshoot_pct']:.1f} %, settling(0.05 deg) "
-              f"{m['settling_time_s']:.1f} s, error at 80 s {m['final_error']:.3f} deg")
+        print(
+            f"nonlinear 2 deg pitch {v}: overshoot {m['overshoot_pct']:.1f} %, settling(0.05 deg) "
+            f"{m['settling_time_s']:.1f} s, error at 80 s {m['final_error']:.3f} deg"
+        )
         axs[1].plot(res.t_s, th, label=v)
     axs[1].axhline(2.0, color="k", lw=0.5)
     axs[1].set_title("Nonlinear 6-DOF, 2° step at 100 Hz (derivative on θ̇)")
@@ -112,7 +130,12 @@ def main():
         return r
 
     fig, ax = plt.subplots(figsize=(6, 4.5))
-    locus_plot(ax, state_feedback_locus(lon, "elevator", sas_row, kq), kq, seed.analyses["pitch_sas"].poles)
+    locus_plot(
+        ax,
+        state_feedback_locus(lon, "elevator", sas_row, kq),
+        kq,
+        seed.analyses["pitch_sas"].poles,
+    )
     ax.set_title("θ/q SAS, k_θ = −0.5: locus of k_q ∈ [0, −3]; ★ k_q = −1")
     fig.tight_layout()
     fig.savefig(IMG / "autopilot_pitch_sas_locus.png", dpi=110)
@@ -124,9 +147,16 @@ def main():
     fig, ax = plt.subplots(figsize=(6.5, 4.8))
     krs = -np.linspace(0.0, 5.0, 250)
     for w0, lab in ((0.1, "washout ω0 = 0.1"), (0.0, "no washout")):
-        br = [cl.yaw_damper(lat, YawDamperGains(k_r=k if k else -1e-9, washout_omega0_radps=w0)).poles for k in krs]
+        br = [
+            cl.yaw_damper(
+                lat, YawDamperGains(k_r=k if k else -1e-9, washout_omega0_radps=w0)
+            ).poles
+            for k in krs
+        ]
         mark = cl.yaw_damper(lat, YawDamperGains(k_r=-1.9, washout_omega0_radps=w0)).poles
-        locus_plot(ax, [np.pad(b, (0, 5 - len(b)), constant_values=np.nan) for b in br], krs, mark, lab)
+        locus_plot(
+            ax, [np.pad(b, (0, 5 - len(b)), constant_values=np.nan) for b in br], krs, mark, lab
+        )
     ax.set_xlim(-1.2, 0.1)
     ax.set_ylim(-1.2, 1.2)
     ax.legend()
@@ -150,18 +180,27 @@ def main():
     axs[0, 0].plot(t, y, label="full lateral + yaw damper")
     axs[0, 0].set_title("Inner loop p/p_r, k_p = −1")
     axs[0, 0].legend()
-    for an, lab in ((seed.analyses["roll_outer"], "seed k_p −1, k_φ 1.5"), (flown.analyses["roll_outer_flown"], "flown")):
+    for an, lab in (
+        (seed.analyses["roll_outer"], "seed k_p −1, k_φ 1.5"),
+        (flown.analyses["roll_outer_flown"], "flown"),
+    ):
         t, y = an.step_response(40.0)
         axs[0, 1].plot(t, y, label=lab)
-        print(f"roll outer {lab}: dc {an.dc_gain:.3f}, zeta_min {an.min_damping:.3f}, PM {an.phase_margin_deg:.1f}")
+        print(
+            f"roll outer {lab}: dc {an.dc_gain:.3f}, zeta_min {an.min_damping:.3f}, PM {an.phase_margin_deg:.1f}"
+        )
     axs[0, 1].set_title("Outer loop φ/φ_r on the full lateral model")
     axs[0, 1].legend()
     for w0, lab in ((0.1, "washout"), (0.0, "no washout")):
         g = replace(gains, yaw_damper=replace(gains.yaw_damper, washout_omega0_radps=w0))
-        ref = lambda t: AutopilotReference(theta_rad=tp.theta_rad, phi_rad=math.radians(30.0) if 1.0 <= t < 21.0 else 0.0)  # noqa: E731
+        ref = lambda t: AutopilotReference(
+            theta_rad=tp.theta_rad, phi_rad=math.radians(30.0) if 1.0 <= t < 21.0 else 0.0
+        )  # noqa: E731
         res, _ = offline.fly_autopilot(plant, g, tp, ref, 41.0)
         axs[1, 0].plot(res.t_s, np.degrees(res.phi_rad), label=f"φ, {lab}")
-        axs[1, 1].plot(res.t_s, np.degrees(res.controls[:, 2] - tp.controls[2]), label=f"δr, {lab}")
+        axs[1, 1].plot(
+            res.t_s, np.degrees(res.controls[:, 2] - tp.controls[2]), label=f"δr, {lab}"
+        )
         axs[1, 1].plot(res.t_s, np.degrees(res.beta_rad), "--", label=f"β, {lab}")
     axs[1, 0].set_title("Nonlinear 30° bank and roll-out")
     axs[1, 0].set_ylabel("[deg]")
@@ -183,16 +222,29 @@ def main():
     # 6. altitude and heading hold (nonlinear)
     h0 = -tp.state[2]
     fig, axs = plt.subplots(1, 2, figsize=(11, 4.2))
-    res, _ = offline.fly_autopilot(plant, gains, tp, AutopilotReference(altitude_m=h0 + 300.0, airspeed_mps=tp.airspeed_mps),
-                                   120.0, airspeed_hold=True)
+    res, _ = offline.fly_autopilot(
+        plant,
+        gains,
+        tp,
+        AutopilotReference(altitude_m=h0 + 300.0, airspeed_mps=tp.airspeed_mps),
+        120.0,
+        airspeed_hold=True,
+    )
     axs[0].plot(res.t_s, res.altitude_m - h0, label="Δh [m]")
     axs[0].plot(res.t_s, 10 * np.degrees(res.theta_rad), label="10·θ [deg]")
     axs[0].plot(res.t_s, 10 * (res.airspeed_mps - tp.airspeed_mps), label="10·ΔV [m/s]")
     axs[0].set_title("Altitude hold + auto-throttle: 300 m climb")
     axs[0].legend()
-    res, _ = offline.fly_autopilot(plant, gains, tp, AutopilotReference(altitude_m=h0, airspeed_mps=tp.airspeed_mps,
-                                                                        psi_rad=math.radians(90.0)),
-                                   120.0, airspeed_hold=True)
+    res, _ = offline.fly_autopilot(
+        plant,
+        gains,
+        tp,
+        AutopilotReference(
+            altitude_m=h0, airspeed_mps=tp.airspeed_mps, psi_rad=math.radians(90.0)
+        ),
+        120.0,
+        airspeed_hold=True,
+    )
     axs[1].plot(res.t_s, np.degrees(res.psi_rad), label="ψ [deg]")
     axs[1].plot(res.t_s, np.degrees(res.phi_rad), label="φ [deg]")
     axs[1].plot(res.t_s, res.altitude_m - h0, label="Δh [m]")
@@ -205,8 +257,12 @@ def main():
     plt.close(fig)
     for key in ("altitude_hold", "heading_hold"):
         an = flown.analyses[key]
-        print(f"{key}: zeta_min {an.min_damping:.3f}, PM {an.phase_margin_deg:.1f}, max Re {np.max(an.poles.real):.4f}")
-    print(f"altitude hold without throttle: max Re pole {np.max(flown.analyses['altitude_hold_no_throttle'].poles.real):.4f}")
+        print(
+            f"{key}: zeta_min {an.min_damping:.3f}, PM {an.phase_margin_deg:.1f}, max Re {np.max(an.poles.real):.4f}"
+        )
+    print(
+        f"altitude hold without throttle: max Re pole {np.max(flown.analyses['altitude_hold_no_throttle'].poles.real):.4f}"
+    )
 
     # 7. missile
     from flight_control.analysis.linear_model import load_model
@@ -223,14 +279,21 @@ def main():
         r[jq] = k
         return r
 
-    locus_plot(axs[0], state_feedback_locus(vgaq, "elevator", q_row, kqs), kqs, md.analyses["q_damper"].poles)
+    locus_plot(
+        axs[0],
+        state_feedback_locus(vgaq, "elevator", q_row, kqs),
+        kqs,
+        md.analyses["q_damper"].poles,
+    )
     axs[0].set_title(f"Missile q damper: locus of k_q ∈ [0, −1]; ★ k_q = {md.pitch_sas.k_q}")
     axs[0].set_xlim(-8, 0.5)
     for key, lab in (("pitch_hold", "θ/θ_r"), ("altitude_hold", "h/h_r")):
         t, y = md.analyses[key].step_response(30.0)
         axs[1].plot(t, y, label=lab)
         an = md.analyses[key]
-        print(f"missile {key}: zeta_min {an.min_damping:.3f}, PM {an.phase_margin_deg:.1f}, dc {an.dc_gain:.3f}")
+        print(
+            f"missile {key}: zeta_min {an.min_damping:.3f}, PM {an.phase_margin_deg:.1f}, dc {an.dc_gain:.3f}"
+        )
     axs[1].set_title("Missile closed loops (seed 000 model)")
     axs[1].set_xlabel("t [s]")
     axs[1].legend()

@@ -18,6 +18,7 @@ except keys ending in ``_deg``.  Trim and linearization of a vehicle use :mod:`f
 (:mod:`flight_sim.seed000`, coefficient-model vehicles).  Exit status 0 on success, 2 on any error
 (with a one-line reason on stderr).
 """
+
 import argparse
 import importlib
 import sys
@@ -30,7 +31,9 @@ FORMS = ("full", "etkin-lon", "etkin-lat", "seed000")
 
 
 def _parser():
-    p = argparse.ArgumentParser(prog="flight-analyze", description="Linear analysis of flight_stack vehicles.")
+    p = argparse.ArgumentParser(
+        prog="flight-analyze", description="Linear analysis of flight_stack vehicles."
+    )
     sub = p.add_subparsers(dest="command", required=True)
 
     def common(sp, model=False, form=False):
@@ -41,12 +44,24 @@ def _parser():
         cond = sp.add_mutually_exclusive_group()
         INITIAL["mach"].add_argument(cond, "--mach", help="Mach number (with --altitude)")
         INITIAL["airspeed_mps"].add_argument(cond, "--speed", help="airspeed")
-        INITIAL["altitude_m"].add_argument(sp, "--altitude", help="altitude (default: the vehicle's nominal)")
-        sp.add_argument("--density", type=float, help="density override [kg/m^3] (default: the file's, else US76)")
-        sp.add_argument("--json", action="store_true", help="print a JSON document instead of tables")
+        INITIAL["altitude_m"].add_argument(
+            sp, "--altitude", help="altitude (default: the vehicle's nominal)"
+        )
+        sp.add_argument(
+            "--density",
+            type=float,
+            help="density override [kg/m^3] (default: the file's, else US76)",
+        )
+        sp.add_argument(
+            "--json", action="store_true", help="print a JSON document instead of tables"
+        )
         if form:
-            sp.add_argument("--form", choices=FORMS, default="full", help="which linear model (default full)")
-            sp.add_argument("--states", help="comma-separated states of a reduced model (e.g. alpha,q)")
+            sp.add_argument(
+                "--form", choices=FORMS, default="full", help="which linear model (default full)"
+            )
+            sp.add_argument(
+                "--states", help="comma-separated states of a reduced model (e.g. alpha,q)"
+            )
 
     t = sub.add_parser("trim", help="trim the vehicle")
     common(t)
@@ -58,10 +73,18 @@ def _parser():
     m.add_argument("--plot", metavar="DIR", help="write pole map and phasor PNGs into DIR")
     tf = sub.add_parser("tf", help="transfer function, seed form, static gain, step info")
     common(tf, model=True, form=True)
-    tf.add_argument("--output", required=True, help="output or state name (e.g. q, alpha, gamma_z)")
+    tf.add_argument(
+        "--output", required=True, help="output or state name (e.g. q, alpha, gamma_z)"
+    )
     tf.add_argument("--input", default="elevator", help="input name (default elevator)")
-    tf.add_argument("--t-final", type=float, help="step-response length [s] (default: 10 slowest time constants)")
-    tf.add_argument("--plot", metavar="DIR", help="write step-response and pole-zero PNGs into DIR")
+    tf.add_argument(
+        "--t-final",
+        type=float,
+        help="step-response length [s] (default: 10 slowest time constants)",
+    )
+    tf.add_argument(
+        "--plot", metavar="DIR", help="write step-response and pole-zero PNGs into DIR"
+    )
     st = sub.add_parser("stability", help="static stability")
     common(st)
     return p

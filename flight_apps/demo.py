@@ -11,6 +11,7 @@ recording off).  The scenario's acceptance criteria (issue 5: 30° bank settles 
 Unless the environment chooses, the demo runs on its own ROS domain (derived from its process id) with
 localhost-only discovery, so it does not meet other ROS graphs on the machine.
 """
+
 import argparse
 import os
 import sys
@@ -24,10 +25,15 @@ SCENARIO = "b747_bank_turn"
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="flight-demo", description=__doc__.splitlines()[0])
     parser.add_argument("--no-log", action="store_true", help="do not record an MCAP bag")
-    parser.add_argument("--duration", type=float, default=None, help="shorten the flight [s of sim time]")
+    parser.add_argument(
+        "--duration", type=float, default=None, help="shorten the flight [s of sim time]"
+    )
     args = parser.parse_args(argv)
-    print(f"flight_stack demo: b747_cruise flies {SCENARIO} (30 deg bank turn, yaw damper) through separate "
-          "processes in lockstep", flush=True)
+    print(
+        f"flight_stack demo: b747_cruise flies {SCENARIO} (30 deg bank turn, yaw damper) through separate "
+        "processes in lockstep",
+        flush=True,
+    )
     os.environ.setdefault("ROS_DOMAIN_ID", str(1 + os.getpid() % 100))
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     fly_args = [SCENARIO]

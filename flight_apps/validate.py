@@ -29,6 +29,7 @@ Command line::
 prints one line per file (``ok <kind> <file>`` or ``error <kind> <message>``) and exits 0 when every file is
 valid, 1 otherwise.
 """
+
 import argparse
 import sys
 from dataclasses import dataclass
@@ -89,12 +90,23 @@ def kind_of(path):
         return "model"
     if "vehicle" in data:
         return "scenario"
-    raise ConfigError(path, None, "cannot tell the kind of this file: put it under config/vehicles, "
-                                  "config/gains, config/scenarios or config/models")
+    raise ConfigError(
+        path,
+        None,
+        "cannot tell the kind of this file: put it under config/vehicles, "
+        "config/gains, config/scenarios or config/models",
+    )
 
 
 _QUAD_GAIN_KEYS = ("method", "pole_placement", "lqr", "limits")
-_AUTOPILOT_GAIN_KEYS = ("rate_hz", "pitch_hold", "pitch_sas", "altitude_hold", "roll", "yaw_damper")
+_AUTOPILOT_GAIN_KEYS = (
+    "rate_hz",
+    "pitch_hold",
+    "pitch_sas",
+    "altitude_hold",
+    "roll",
+    "yaw_damper",
+)
 
 
 def _is_quadrotor_gains(data):
@@ -130,8 +142,12 @@ def _check_gains(path):
     is_quad = load_vehicle_file(vfile).vehicle_type == "quadrotor"
     if quad != is_quad:
         want = "quadrotor" if quad else "fixed_wing"
-        raise ConfigError(path, "vehicle", f"{vehicle!r} is not a {want} vehicle "
-                                           f"({'quadrotor' if quad else 'autopilot'} gains file)")
+        raise ConfigError(
+            path,
+            "vehicle",
+            f"{vehicle!r} is not a {want} vehicle "
+            f"({'quadrotor' if quad else 'autopilot'} gains file)",
+        )
 
 
 def _check_scenario_references(path, scenario):
@@ -141,7 +157,9 @@ def _check_scenario_references(path, scenario):
         try:
             load_vehicle(vehicle_path(vehicle))
         except ConfigError as exc:
-            raise ConfigError(path, "vehicle", f"{vehicle!r} is not a valid vehicle file: {exc}") from None
+            raise ConfigError(
+                path, "vehicle", f"{vehicle!r} is not a valid vehicle file: {exc}"
+            ) from None
     for k, ctl in enumerate(getattr(scenario, "controllers", ())):
         params = dict(getattr(ctl, "parameters", ()))
         gains = params.get("gains_file")
@@ -150,10 +168,16 @@ def _check_scenario_references(path, scenario):
         try:
             gpath = resolve(gains, "gains")
         except ConfigError as exc:
-            raise ConfigError(path, f"controllers[{k}].parameters.gains_file", f"{gains!r}: {exc.reason}") from None
+            raise ConfigError(
+                path, f"controllers[{k}].parameters.gains_file", f"{gains!r}: {exc.reason}"
+            ) from None
         result = validate_file(gpath, "gains")
         if not result.ok:
-            raise ConfigError(path, f"controllers[{k}].parameters.gains_file", f"{gains!r} is invalid: {result.error}")
+            raise ConfigError(
+                path,
+                f"controllers[{k}].parameters.gains_file",
+                f"{gains!r} is invalid: {result.error}",
+            )
 
 
 def validate_file(path, kind=None):
@@ -225,9 +249,13 @@ def require_valid(files=None, root=None):
 
 def main(argv=None):
     """``python -m flight_apps.validate [FILES]``: print one line per file, exit 1 when any is invalid."""
-    parser = argparse.ArgumentParser(prog="python -m flight_apps.validate",
-                                     description="Validate vehicle, gains, scenario and model files.")
-    parser.add_argument("files", nargs="*", help="files to check (default: every file under config/)")
+    parser = argparse.ArgumentParser(
+        prog="python -m flight_apps.validate",
+        description="Validate vehicle, gains, scenario and model files.",
+    )
+    parser.add_argument(
+        "files", nargs="*", help="files to check (default: every file under config/)"
+    )
     parser.add_argument("--root", help="config directory to scan (default: the package's config/)")
     args = parser.parse_args(argv)
     try:

@@ -14,6 +14,12 @@ Named states (SI): longitudinal ``u`` [m/s], ``w`` [m/s], ``q`` [rad/s], ``theta
 augmented); lateral ``v`` [m/s], ``p`` [rad/s], ``r`` [rad/s], ``phi`` [rad] (+ ``psi`` [rad]); inputs
 ``elevator``, ``throttle``, ``aileron``, ``rudder`` (rad, fraction).  Signs: :mod:`flight_sim.aero.base`.
 """
+
+# ------------------------------------------------------------------------------- loops
+# (typing names here, not with the imports at the top: the model-access and metrics code above moves to
+# its own modules; python-control ships no type information, so its systems are Any)
+from typing import TYPE_CHECKING, Any
+
 import control
 import numpy as np
 
@@ -28,15 +34,17 @@ from flight_control.statespace import (
     state_index,
 )
 
-# ------------------------------------------------------------------------------- loops
-# (typing names here, not with the imports at the top: the model-access and metrics code above moves to
-# its own modules; python-control ships no type information, so its systems are Any)
-from typing import TYPE_CHECKING, Any
-
 if TYPE_CHECKING:
+    from flight_control.autopilot import (
+        AirspeedHoldGains,
+        AltitudeHoldGains,
+        HeadingHoldGains,
+        PitchHoldGains,
+        PitchSASGains,
+        RollGains,
+        YawDamperGains,
+    )
     from flight_control.loop_metrics import LoopAnalysis
-    from flight_control.autopilot import (AirspeedHoldGains, AltitudeHoldGains, HeadingHoldGains, PitchHoldGains,
-                                          PitchSASGains, RollGains, YawDamperGains)
 
 
 def pid_tf(kp: float, ki: float = 0.0, kd: float = 0.0, tau_d: float = 0.0) -> Any:
@@ -72,8 +80,15 @@ def pitch_sas(lon: Any, gains: "PitchSASGains") -> "LoopAnalysis":
     c = np.zeros((1, lon.nstates))
     # output θ (or q for a pure rate damper on a model without θ)
     c[0, state_index(lon, "theta_rad" if "theta_rad" in lon.state_labels else "q_radps")] = 1.0
-    cl = control.ss(lon.A - b @ k, b * gains.k_theta, c, 0.0, states=list(lon.state_labels),
-                    inputs=["theta_ref"], outputs=["theta_rad" if "theta_rad" in lon.state_labels else "q_radps"])
+    cl = control.ss(
+        lon.A - b @ k,
+        b * gains.k_theta,
+        c,
+        0.0,
+        states=list(lon.state_labels),
+        inputs=["theta_ref"],
+        outputs=["theta_rad" if "theta_rad" in lon.state_labels else "q_radps"],
+    )
     loop = clean_tf(control.ss2tf(control.ss(lon.A, b, k, 0.0)))
     return analyse_loop("pitch SAS", cl, loop)
 
@@ -87,8 +102,10 @@ class _Builder:
         n = plant.nstates
         self.a = plant.A.copy()
         self.b = plant.B.copy()
-        self.ref_rows = np.zeros(n)      # direct effect of the reference on controller-state derivatives
-        self.u_rows: dict[str, tuple[Any, float]] = {}   # input name -> (row, ref gain)
+        self.ref_rows = np.zeros(
+            n
+        )  # direct effect of the reference on controller-state derivatives
+        self.u_rows: dict[str, tuple[Any, float]] = {}  # input name -> (row, ref gain)
 
     def add_state(self, name):
         n = self.a.shape[0]
@@ -121,8 +138,15 @@ class _Builder:
             if name != broken_at:
                 a_open += np.outer(bi, row)
         c = self.e(output)[None, :]
-        cl_sys = control.ss(a_cl, b_ref[:, None], c, 0.0, states=list(self.names), inputs=["reference"],
-                            outputs=[output])
+        cl_sys = control.ss(
+            a_cl,
+            b_ref[:, None],
+            c,
+            0.0,
+            states=list(self.names),
+            inputs=["reference"],
+            outputs=[output],
+        )
         k_row, _ = self.u_rows[broken_at]
         bb = self.b[:, [input_index(self.plant, broken_at)]]
         loop = clean_tf(control.ss2tf(control.ss(a_open, bb, -self.pad(k_row)[None, :], 0.0)))
@@ -145,9 +169,14 @@ def _add_yaw_damper(bld, gains, airspeed_mps):
     bld.u_rows["rudder"] = (row, 0.0)
 
 
-def lateral_loops(lat: Any, loop: str, roll_gains: "RollGains | None" = None,
-                  yaw_gains: "YawDamperGains | None" = None, heading_gains: "HeadingHoldGains | None" = None,
-                  airspeed_mps: float | None = None) -> "LoopAnalysis":
+def lateral_loops(
+    lat: Any,
+    loop: str,
+    roll_gains: "RollGains | None" = None,
+    yaw_gains: "YawDamperGains | None" = None,
+    heading_gains: "HeadingHoldGains | None" = None,
+    airspeed_mps: float | None = None,
+) -> "LoopAnalysis":
     """Lateral model with the selected loops closed.
 
     ``loop``: ``"yaw"`` (yaw damper only; reference = aileron, output φ), ``"inner"`` (p/p_r),
@@ -184,7 +213,7 @@ def lateral_loops(lat: Any, loop: str, roll_gains: "RollGains | None" = None,
             out = "phi_rad"
         else:
             raise ValueError(f"loop must be yaw, inner, outer or heading, got {loop!r}")
-        err = (phi_r[0] - bld.e("phi_rad"), phi_r[1])                     # φ_r − φ
+        err = (phi_r[0] - bld.e("phi_rad"), phi_r[1])  # φ_r − φ
         p_row, p_ref = g.k_phi * err[0], g.k_phi * err[1]
         if g.ki_phi_per_s2 > 0.0:
             j = bld.add_state("x_roll_integral")
@@ -197,16 +226,24 @@ def lateral_loops(lat: Any, loop: str, roll_gains: "RollGains | None" = None,
     bld.u_rows["aileron"] = (da_row, g.k_p * p_r[1])
     bld.u_rows = {k: (bld.pad(r), gg) for k, (r, gg) in bld.u_rows.items()}
     cl_sys, loop_tf = bld.system(out, "aileron")
-    return analyse_loop({"inner": "roll rate", "outer": "roll attitude", "heading": "heading hold"}[loop], cl_sys, loop_tf)
+    return analyse_loop(
+        {"inner": "roll rate", "outer": "roll attitude", "heading": "heading hold"}[loop],
+        cl_sys,
+        loop_tf,
+    )
 
 
-def yaw_damper(lat: Any, gains: "YawDamperGains", airspeed_mps: float | None = None) -> "LoopAnalysis":
+def yaw_damper(
+    lat: Any, gains: "YawDamperGains", airspeed_mps: float | None = None
+) -> "LoopAnalysis":
     """Yaw damper δr = −k_r W(s) r (− k_β β) on the lateral model: closed loop aileron → φ, its poles,
     and the loop broken at the rudder."""
     return lateral_loops(lat, "yaw", yaw_gains=gains, airspeed_mps=airspeed_mps)
 
 
-def roll_inner_pure_roll(l_p: float, l_da: float, k_p: float) -> "tuple[LoopAnalysis, float, float]":
+def roll_inner_pure_roll(
+    l_p: float, l_da: float, k_p: float
+) -> "tuple[LoopAnalysis, float, float]":
     """Seed 001 pure-roll approximation: G_pδa = L_δa/(s − L_p), closed loop k_p L_δa/(s − L_p + k_p L_δa).
 
     Returns (LoopAnalysis, steady_state_gain, time_constant_s) with
@@ -219,26 +256,44 @@ def roll_inner_pure_roll(l_p: float, l_da: float, k_p: float) -> "tuple[LoopAnal
     return res, -k_p * l_da / lam, abs(1.0 / lam)
 
 
-def roll_inner(lat: Any, roll_gains: "RollGains", yaw_gains: "YawDamperGains | None" = None,
-               airspeed_mps: float | None = None) -> "LoopAnalysis":
+def roll_inner(
+    lat: Any,
+    roll_gains: "RollGains",
+    yaw_gains: "YawDamperGains | None" = None,
+    airspeed_mps: float | None = None,
+) -> "LoopAnalysis":
     """Inner roll loop on the full lateral model (optionally with the yaw damper closed): p/p_r."""
     return lateral_loops(lat, "inner", roll_gains, yaw_gains, airspeed_mps=airspeed_mps)
 
 
-def roll_outer(lat: Any, roll_gains: "RollGains", yaw_gains: "YawDamperGains | None" = None,
-               airspeed_mps: float | None = None) -> "LoopAnalysis":
+def roll_outer(
+    lat: Any,
+    roll_gains: "RollGains",
+    yaw_gains: "YawDamperGains | None" = None,
+    airspeed_mps: float | None = None,
+) -> "LoopAnalysis":
     """Outer φ loop on the inner p loop on the full lateral model: φ/φ_r (loop broken at the aileron)."""
     return lateral_loops(lat, "outer", roll_gains, yaw_gains, airspeed_mps=airspeed_mps)
 
 
-def heading_hold(lat: Any, roll_gains: "RollGains", heading_gains: "HeadingHoldGains",
-                 yaw_gains: "YawDamperGains | None" = None, airspeed_mps: float | None = None) -> "LoopAnalysis":
+def heading_hold(
+    lat: Any,
+    roll_gains: "RollGains",
+    heading_gains: "HeadingHoldGains",
+    yaw_gains: "YawDamperGains | None" = None,
+    airspeed_mps: float | None = None,
+) -> "LoopAnalysis":
     """ψ/ψ_r with φ_r = k_ψ (ψ_r − ψ) on the roll loops (+ yaw damper); lateral model augmented with ψ."""
     return lateral_loops(lat, "heading", roll_gains, yaw_gains, heading_gains, airspeed_mps)
 
 
-def longitudinal_loops(lon: Any, pitch_gains: "PitchHoldGains", alt_gains: "AltitudeHoldGains | None" = None,
-                       speed_gains: "AirspeedHoldGains | None" = None, u0_mps: float | None = None) -> "LoopAnalysis":
+def longitudinal_loops(
+    lon: Any,
+    pitch_gains: "PitchHoldGains",
+    alt_gains: "AltitudeHoldGains | None" = None,
+    speed_gains: "AirspeedHoldGains | None" = None,
+    u0_mps: float | None = None,
+) -> "LoopAnalysis":
     """Pitch hold (derivative on θ̇ = q, as flown) [+ altitude hold] [+ auto-throttle] closed on the
     longitudinal model.  Reference θ_r (output θ), or h_r (output h) when ``alt_gains`` is given.
     Loop broken at the elevator.
@@ -249,7 +304,7 @@ def longitudinal_loops(lon: Any, pitch_gains: "PitchHoldGains", alt_gains: "Alti
     h_name = "altitude_m"
     if alt_gains is not None:
         if "z_m" in lon.state_labels and "w_mps" not in lon.state_labels:
-            h_name = "z_m"                 # seed-000 form: z is the altitude (positive up), ż = V γ
+            h_name = "z_m"  # seed-000 form: z is the altitude (positive up), ż = V γ
         else:
             if u0_mps is None:
                 raise ValueError("altitude hold needs u0_mps (h-dot = u0 theta - w)")
@@ -292,10 +347,17 @@ def longitudinal_loops(lon: Any, pitch_gains: "PitchHoldGains", alt_gains: "Alti
     bld.u_rows["elevator"] = (de_row, de_ref)
     bld.u_rows = {k: (bld.pad(r), gg) for k, (r, gg) in bld.u_rows.items()}
     cl_sys, loop_tf = bld.system(out, "elevator")
-    return analyse_loop("altitude hold" if alt_gains is not None else "pitch hold (flown form)", cl_sys, loop_tf)
+    return analyse_loop(
+        "altitude hold" if alt_gains is not None else "pitch hold (flown form)", cl_sys, loop_tf
+    )
 
 
-def altitude_hold(lon: Any, pitch_gains: "PitchHoldGains", alt_gains: "AltitudeHoldGains", u0_mps: float | None,
-                  speed_gains: "AirspeedHoldGains | None" = None) -> "LoopAnalysis":
+def altitude_hold(
+    lon: Any,
+    pitch_gains: "PitchHoldGains",
+    alt_gains: "AltitudeHoldGains",
+    u0_mps: float | None,
+    speed_gains: "AirspeedHoldGains | None" = None,
+) -> "LoopAnalysis":
     """h/h_r: θ_r = k_h (h_r − h) − k_ḣ ḣ (+ k_ih ∫) on the pitch hold (+ auto-throttle)."""
     return longitudinal_loops(lon, pitch_gains, alt_gains, speed_gains, u0_mps)

@@ -24,6 +24,7 @@ Design procedures (the numbers they give are in ``docs/autopilot.md``)
 * :func:`roll_design_scan`: grid over the roll/yaw gains on the full lateral model.
 * :func:`design_b747_seed`, :func:`design_b747`, :func:`design_missile`: the complete loop sets.
 """
+
 from __future__ import annotations
 
 import math
@@ -39,41 +40,61 @@ from flight_control import closed_loop as cl
 from flight_control import loop_metrics as lm
 from flight_control import statespace as lss
 from flight_control.analysis.linear_model import load_model
-from flight_control.autopilot import (AirspeedHoldGains, AltitudeHoldGains, HeadingHoldGains, PitchHoldGains,
-                                      PitchSASGains, RollGains, YawDamperGains)
+from flight_control.autopilot import (
+    AirspeedHoldGains,
+    AltitudeHoldGains,
+    HeadingHoldGains,
+    PitchHoldGains,
+    PitchSASGains,
+    RollGains,
+    YawDamperGains,
+)
 from flight_sim import linearize as lin
 from flight_sim.constants import FT_M
 from flight_sim.trim import TrimPoint, trim
 from flight_sim.vehicle import load_vehicle
 
-
 # Seed 001 "B747 longitudinal" (English units: u, w [ft/s], q [rad/s], θ [rad]; δe [rad], δt [-]).
-A_LON_SEED = np.array([[-0.006868, 0.01395, 0.0, -32.2],
-                       [-0.09055, -0.3151, 773.98, 0.0],
-                       [0.0001187, -0.001026, -0.4285, 0.0],
-                       [0.0, 0.0, 1.0, 0.0]])
+A_LON_SEED = np.array(
+    [
+        [-0.006868, 0.01395, 0.0, -32.2],
+        [-0.09055, -0.3151, 773.98, 0.0],
+        [0.0001187, -0.001026, -0.4285, 0.0],
+        [0.0, 0.0, 1.0, 0.0],
+    ]
+)
 B_LON_SEED = np.array([[-0.000187, 9.66], [-17.85, 0.0], [-1.158, 0.0], [0.0, 0.0]])
 # Seed 001 "Lateral Dynamic Modes" (v [ft/s], p, r [rad/s], φ [rad]); inputs (δa, δr) [rad].
-A_LAT_SEED = np.array([[-0.0558, 0.0, -774.0, 32.2],
-                       [-0.003865, -0.4342, 0.4136, 0.0],
-                       [0.001086, -0.006112, -0.1458, 0.0],
-                       [0.0, 1.0, 0.0, 0.0]])
+A_LAT_SEED = np.array(
+    [
+        [-0.0558, 0.0, -774.0, 32.2],
+        [-0.003865, -0.4342, 0.4136, 0.0],
+        [0.001086, -0.006112, -0.1458, 0.0],
+        [0.0, 1.0, 0.0, 0.0],
+    ]
+)
 # L'_δa = −0.1431 from seed 001 (roll-loop slide); other entries: course file (see module docstring).
 B_LAT_SEED = np.array([[0.0, 5.642], [-0.1431, 0.1144], [0.003741, -0.4859], [0.0, 0.0]])
-U0_B747_MPS = 774.0 * FT_M          # seed 001 trim speed 774 ft/s = 235.9 m/s
+U0_B747_MPS = 774.0 * FT_M  # seed 001 trim speed 774 ft/s = 235.9 m/s
 
 # Seed 000 numerical application: states (V [m/s], γ, α [rad], q [rad/s], θ [rad], z [m]), input δm [rad].
-A_MISSILE_SEED = np.array([[-0.0146, -0.0362, -0.0011, 0.0, 0.0, 0.0],
-                           [0.0716, 0.0, 0.7884, 0.0, 0.0, 0.0],
-                           [-0.0716, 0.0, -0.7884, 1.0, 0.0, 0.0],
-                           [0.0, 0.0, -13.2258, -0.7808, 0.0, 0.0],
-                           [0.0, 0.0, 0.0, 1.0, 0.0, 0.0],
-                           [0.0, 270.6795, 0.0, 0.0, 0.0, 0.0]])
+A_MISSILE_SEED = np.array(
+    [
+        [-0.0146, -0.0362, -0.0011, 0.0, 0.0, 0.0],
+        [0.0716, 0.0, 0.7884, 0.0, 0.0, 0.0],
+        [-0.0716, 0.0, -0.7884, 1.0, 0.0, 0.0],
+        [0.0, 0.0, -13.2258, -0.7808, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0, 0.0, 0.0],
+        [0.0, 270.6795, 0.0, 0.0, 0.0, 0.0],
+    ]
+)
 B_MISSILE_SEED = np.array([[0.0], [0.1798], [-0.1798], [-13.735], [0.0], [0.0]])
-V_MISSILE_MPS = 270.6795             # seed 000 V_eq (A[5,1] = V_eq: ż = V γ)
+V_MISSILE_MPS = 270.6795  # seed 000 V_eq (A[5,1] = V_eq: ż = V γ)
 
 
-def _to_si(a: npt.NDArray[np.float64], b: npt.NDArray[np.float64], velocity_idx: Sequence[int]) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+def _to_si(
+    a: npt.NDArray[np.float64], b: npt.NDArray[np.float64], velocity_idx: Sequence[int]
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     t = np.ones(a.shape[0])
     t[list(velocity_idx)] = FT_M
     return np.diag(t) @ a @ np.diag(1.0 / t), np.diag(t) @ b
@@ -84,7 +105,9 @@ def seed001_b747_lon() -> Any:
     elevator [rad], throttle [-]."""
     a, b = _to_si(A_LON_SEED, B_LON_SEED, (0, 1))
     names = ["u_mps", "w_mps", "q_radps", "theta_rad"]
-    return control.ss(a, b, np.eye(4), 0.0, states=names, inputs=["elevator", "throttle"], outputs=names)
+    return control.ss(
+        a, b, np.eye(4), 0.0, states=names, inputs=["elevator", "throttle"], outputs=names
+    )
 
 
 def seed001_b747_lat() -> Any:
@@ -92,14 +115,23 @@ def seed001_b747_lat() -> Any:
     rudder [rad]."""
     a, b = _to_si(A_LAT_SEED, B_LAT_SEED, (0,))
     names = ["v_mps", "p_radps", "r_radps", "phi_rad"]
-    return control.ss(a, b, np.eye(4), 0.0, states=names, inputs=["aileron", "rudder"], outputs=names)
+    return control.ss(
+        a, b, np.eye(4), 0.0, states=names, inputs=["aileron", "rudder"], outputs=names
+    )
 
 
 def seed000_missile_lon() -> Any:
     """Missile longitudinal model of seed 000 (states V, gamma, alpha, q, theta, z; input elevator = δm)."""
     names = ["V_rel", "gamma_rad", "alpha_rad", "q_radps", "theta_rad", "z_m"]
-    return control.ss(A_MISSILE_SEED, B_MISSILE_SEED, np.eye(6), 0.0, states=names, inputs=["elevator"],
-                      outputs=names)
+    return control.ss(
+        A_MISSILE_SEED,
+        B_MISSILE_SEED,
+        np.eye(6),
+        0.0,
+        states=names,
+        inputs=["elevator"],
+        outputs=names,
+    )
 
 
 def missile_theta_form(missile: Any) -> Any:
@@ -116,7 +148,7 @@ def missile_theta_form(missile: Any) -> Any:
     ar = sys.A[np.ix_(idx, idx)]
     br = sys.B[idx, :]
     t = np.eye(4)
-    t[2, 1] = 1.0                      # θ = γ + α
+    t[2, 1] = 1.0  # θ = γ + α
     a4 = t @ ar @ np.linalg.inv(t)
     b4 = t @ br
     iz = names.index("z_m")
@@ -132,8 +164,12 @@ def missile_theta_form(missile: Any) -> Any:
 # ----------------------------------------------------------------------------- procedures
 
 
-def gain_for_damping(analyse: Callable[[float], Any], gains: Iterable[float], zeta_target: float,
-                     mode_filter: Callable[[complex], bool] | None = None) -> tuple[float, float]:
+def gain_for_damping(
+    analyse: Callable[[float], Any],
+    gains: Iterable[float],
+    zeta_target: float,
+    mode_filter: Callable[[complex], bool] | None = None,
+) -> tuple[float, float]:
     """Root-locus scan: the gain whose closed loop has the smallest |ζ_min − ζ_target| (stable only).
 
     Parameters
@@ -169,25 +205,41 @@ def roll_rate_gain_for_time_constant(l_p: float, l_da: float, tau_s: float) -> f
     return (l_p + 1.0 / tau_s) / l_da
 
 
-def largest_gain_meeting(analyse: Callable[[float], Any], gains: Iterable[float], zeta_min: float,
-                         phase_margin_min_deg: float = 0.0) -> tuple[float, Any]:
+def largest_gain_meeting(
+    analyse: Callable[[float], Any],
+    gains: Iterable[float],
+    zeta_min: float,
+    phase_margin_min_deg: float = 0.0,
+) -> tuple[float, Any]:
     """Largest |k| in ``gains`` whose closed loop is stable with every oscillatory pole ζ ≥ ``zeta_min``
     and phase margin ≥ ``phase_margin_min_deg``; returns (k, LoopAnalysis)."""
     best: tuple[float, Any] | None = None
     for k in sorted(gains, key=abs):
         res = analyse(k)
-        if np.max(res.poles.real) < 0.0 and res.min_damping >= zeta_min \
-                and (not np.isfinite(res.phase_margin_deg) or res.phase_margin_deg >= phase_margin_min_deg):
+        if (
+            np.max(res.poles.real) < 0.0
+            and res.min_damping >= zeta_min
+            and (
+                not np.isfinite(res.phase_margin_deg)
+                or res.phase_margin_deg >= phase_margin_min_deg
+            )
+        ):
             best = (float(k), res)
     if best is None:
         raise ValueError(f"no gain in the scanned range reaches zeta >= {zeta_min}")
     return best
 
 
-def roll_design_scan(lat: Any, airspeed_mps: float | None, k_p: Sequence[float] = (-1.0, -2.0, -3.0, -4.0),
-                     k_phi: Sequence[float] = (1.0, 1.5, 2.0), ki_phi: Sequence[float] = (0.0, 0.05, 0.1),
-                     k_beta: Sequence[float] = (0.0, 1.0, 2.0), overshoot_max_pct: float = 8.0,
-                     yaw: YawDamperGains | None = None) -> list[tuple[float, ...]]:
+def roll_design_scan(
+    lat: Any,
+    airspeed_mps: float | None,
+    k_p: Sequence[float] = (-1.0, -2.0, -3.0, -4.0),
+    k_phi: Sequence[float] = (1.0, 1.5, 2.0),
+    ki_phi: Sequence[float] = (0.0, 0.05, 0.1),
+    k_beta: Sequence[float] = (0.0, 1.0, 2.0),
+    overshoot_max_pct: float = 8.0,
+    yaw: YawDamperGains | None = None,
+) -> list[tuple[float, ...]]:
     """Grid over (k_p, k_φ, k_iφ, k_β) of the full lateral model with the washout yaw damper closed:
     rows ``(settling_5pct_s, overshoot_pct, k_p, k_phi, ki_phi, k_beta, zeta_min)`` of the stable sets with
     overshoot ≤ ``overshoot_max_pct``, fastest first (φ/φ_r unit step, 40 s)."""
@@ -197,9 +249,14 @@ def roll_design_scan(lat: Any, airspeed_mps: float | None, k_p: Sequence[float] 
         for kphi in k_phi:
             for ki in ki_phi:
                 for kb in k_beta:
-                    res = cl.roll_outer(lat, RollGains(k_p=kp, k_phi=kphi, ki_phi_per_s2=ki),
-                                        YawDamperGains(k_r=yaw.k_r, washout_omega0_radps=yaw.washout_omega0_radps,
-                                                       k_beta=kb), airspeed_mps)
+                    res = cl.roll_outer(
+                        lat,
+                        RollGains(k_p=kp, k_phi=kphi, ki_phi_per_s2=ki),
+                        YawDamperGains(
+                            k_r=yaw.k_r, washout_omega0_radps=yaw.washout_omega0_radps, k_beta=kb
+                        ),
+                        airspeed_mps,
+                    )
                     if np.max(res.poles.real) >= -1e-9:
                         continue
                     t, y = res.step_response(40.0, 2001)
@@ -235,14 +292,18 @@ def design_b747_seed(lon: Any = None, lat: Any = None) -> Design:
     sas = PitchSASGains(k_theta=-0.5, k_q=-1.0)
     yaw = YawDamperGains(k_r=-1.9, washout_omega0_radps=0.1)
     roll = RollGains(k_p=-1.0, k_phi=1.5)
-    an = {"pitch_hold_P": cl.pitch_hold(lon, PitchHoldGains(k=-0.5, variant="P")),
-          "pitch_hold_PI": cl.pitch_hold(lon, PitchHoldGains(k=-0.5, variant="PI")),
-          "pitch_hold_PID": cl.pitch_hold(lon, pitch),
-          "pitch_sas": cl.pitch_sas(lon, sas),
-          "yaw_damper": cl.yaw_damper(lat, yaw),
-          "yaw_damper_no_washout": cl.yaw_damper(lat, YawDamperGains(k_r=-1.9, washout_omega0_radps=0.0)),
-          "roll_inner": cl.roll_inner(lat, roll, yaw),
-          "roll_outer": cl.roll_outer(lat, roll, yaw)}
+    an = {
+        "pitch_hold_P": cl.pitch_hold(lon, PitchHoldGains(k=-0.5, variant="P")),
+        "pitch_hold_PI": cl.pitch_hold(lon, PitchHoldGains(k=-0.5, variant="PI")),
+        "pitch_hold_PID": cl.pitch_hold(lon, pitch),
+        "pitch_sas": cl.pitch_sas(lon, sas),
+        "yaw_damper": cl.yaw_damper(lat, yaw),
+        "yaw_damper_no_washout": cl.yaw_damper(
+            lat, YawDamperGains(k_r=-1.9, washout_omega0_radps=0.0)
+        ),
+        "roll_inner": cl.roll_inner(lat, roll, yaw),
+        "roll_outer": cl.roll_outer(lat, roll, yaw),
+    }
     return Design(pitch, sas, AltitudeHoldGains(), yaw, roll, None, None, an)
 
 
@@ -267,21 +328,40 @@ def design_b747(lon: Any = None, lat: Any = None, u0_mps: float = U0_B747_MPS) -
     lat = seed001_b747_lat() if lat is None else lss.as_statespace(lat)
     seed = design_b747_seed(lon, lat)
     pitch, sas = seed.pitch_hold, seed.pitch_sas
-    yaw = YawDamperGains(k_r=-1.9, washout_omega0_radps=0.1, k_beta=2.0, rudder_limit_rad=math.radians(10.0))
-    roll = RollGains(k_p=-3.0, k_phi=1.5, ki_phi_per_s2=0.05, p_ref_limit_radps=math.radians(10.0),
-                     phi_ref_limit_rad=math.radians(35.0), aileron_limit_rad=math.radians(20.0))
+    yaw = YawDamperGains(
+        k_r=-1.9, washout_omega0_radps=0.1, k_beta=2.0, rudder_limit_rad=math.radians(10.0)
+    )
+    roll = RollGains(
+        k_p=-3.0,
+        k_phi=1.5,
+        ki_phi_per_s2=0.05,
+        p_ref_limit_radps=math.radians(10.0),
+        phi_ref_limit_rad=math.radians(35.0),
+        aileron_limit_rad=math.radians(20.0),
+    )
     speed = AirspeedHoldGains(k_v_per_mps=0.1, ki_v_per_m=0.01)
     an = dict(seed.analyses or {})
     an["roll_outer_flown"] = cl.roll_outer(lat, roll, yaw, u0_mps)
     an["roll_inner_flown"] = cl.roll_inner(lat, roll, yaw, u0_mps)
-    an["altitude_hold_no_throttle"] = cl.altitude_hold(lon, pitch, AltitudeHoldGains(k_h_radpm=5e-4,
-                                                       k_hdot_radpmps=2.5e-3), u0_mps)
+    an["altitude_hold_no_throttle"] = cl.altitude_hold(
+        lon, pitch, AltitudeHoldGains(k_h_radpm=5e-4, k_hdot_radpmps=2.5e-3), u0_mps
+    )
     k_h, an["altitude_hold"] = largest_gain_meeting(
-        lambda k: cl.altitude_hold(lon, pitch, AltitudeHoldGains(k_h_radpm=k, k_hdot_radpmps=5.0 * k), u0_mps, speed),
-        [1e-4 * i for i in range(1, 21)], 0.3)
-    alt = AltitudeHoldGains(k_h_radpm=k_h, k_hdot_radpmps=5.0 * k_h, theta_ref_min_rad=math.radians(-5.0),
-                            theta_ref_max_rad=math.radians(8.0))
-    hdg = HeadingHoldGains(k_psi=math.radians(30.0) / math.radians(15.0), phi_ref_limit_rad=math.radians(30.0))
+        lambda k: cl.altitude_hold(
+            lon, pitch, AltitudeHoldGains(k_h_radpm=k, k_hdot_radpmps=5.0 * k), u0_mps, speed
+        ),
+        [1e-4 * i for i in range(1, 21)],
+        0.3,
+    )
+    alt = AltitudeHoldGains(
+        k_h_radpm=k_h,
+        k_hdot_radpmps=5.0 * k_h,
+        theta_ref_min_rad=math.radians(-5.0),
+        theta_ref_max_rad=math.radians(8.0),
+    )
+    hdg = HeadingHoldGains(
+        k_psi=math.radians(30.0) / math.radians(15.0), phi_ref_limit_rad=math.radians(30.0)
+    )
     an["heading_hold"] = cl.heading_hold(lat, roll, hdg, yaw, u0_mps)
     return Design(pitch, sas, alt, yaw, roll, hdg, speed, an)
 
@@ -309,7 +389,7 @@ def design_missile(model: Any = None) -> Design:
     # step 1 on the printed (V, γ, α, q) states, so the modes can be named from α and q participation
     printed_vgaq = lss.drop_states(model, ["theta_rad", "z_m"])
 
-    def sp_zeta(sys: Any) -> float:   # an overdamped short period splits into two real modes: ζ = 1
+    def sp_zeta(sys: Any) -> float:  # an overdamped short period splits into two real modes: ζ = 1
         try:
             return lm.find_named_mode(sys, "short period").zeta
         except KeyError:
@@ -320,25 +400,44 @@ def design_missile(model: Any = None) -> Design:
         z = sp_zeta(cl.pitch_sas(printed_vgaq, PitchSASGains(k_theta=0.0, k_q=kq)).closed_loop)
         if best is None or abs(z - 0.7) < abs(best[1] - 0.7):
             best = (float(kq), z)
-    assert best is not None   # the scan has 59 gains
+    assert best is not None  # the scan has 59 gains
     k_q = round(best[0], 2)
     ki = 0.2
     mk = lambda k: PitchHoldGains(k=k, variant="PID", integral_per_s=ki, derivative_s=k_q / k)  # noqa: E731
-    k, pitch_an = largest_gain_meeting(lambda k: cl.longitudinal_loops(pitch_sys, mk(k)),
-                                       [-0.25 * i for i in range(1, 25)], 0.35, 45.0)
+    k, pitch_an = largest_gain_meeting(
+        lambda k: cl.longitudinal_loops(pitch_sys, mk(k)),
+        [-0.25 * i for i in range(1, 25)],
+        0.35,
+        45.0,
+    )
     pitch = mk(k)
     k_h, alt_an = largest_gain_meeting(
-        lambda kh: cl.altitude_hold(full, pitch, AltitudeHoldGains(k_h_radpm=kh, k_hdot_radpmps=kh), None),
-        [2.5e-4 * i for i in range(1, 21)], 0.33, 45.0)
-    alt = AltitudeHoldGains(k_h_radpm=k_h, k_hdot_radpmps=k_h, theta_ref_min_rad=math.radians(-10.0),
-                            theta_ref_max_rad=math.radians(10.0))
+        lambda kh: cl.altitude_hold(
+            full, pitch, AltitudeHoldGains(k_h_radpm=kh, k_hdot_radpmps=kh), None
+        ),
+        [2.5e-4 * i for i in range(1, 21)],
+        0.33,
+        45.0,
+    )
+    alt = AltitudeHoldGains(
+        k_h_radpm=k_h,
+        k_hdot_radpmps=k_h,
+        theta_ref_min_rad=math.radians(-10.0),
+        theta_ref_max_rad=math.radians(10.0),
+    )
     sas = PitchSASGains(k_theta=k, k_q=k_q)
-    an = {"q_damper": cl.pitch_sas(printed_vgaq, PitchSASGains(k_theta=0.0, k_q=k_q)),
-          "pitch_hold": pitch_an, "pitch_sas": cl.pitch_sas(pitch_sys, sas), "altitude_hold": alt_an}
+    an = {
+        "q_damper": cl.pitch_sas(printed_vgaq, PitchSASGains(k_theta=0.0, k_q=k_q)),
+        "pitch_hold": pitch_an,
+        "pitch_sas": cl.pitch_sas(pitch_sys, sas),
+        "altitude_hold": alt_an,
+    }
     return Design(pitch, sas, alt, analyses=an)
 
 
-def linear_models_from_plant(plant: Any = None, point: TrimPoint | None = None) -> tuple[Any, Any, TrimPoint]:
+def linear_models_from_plant(
+    plant: Any = None, point: TrimPoint | None = None
+) -> tuple[Any, Any, TrimPoint]:
     """(lon, lat, trim point) of the nonlinear plant: trim (default: the vehicle's nominal condition) and
     Jacobians, in the same named SI forms as :func:`seed001_b747_lon` / :func:`seed001_b747_lat`."""
     plant = load_vehicle("b747_cruise") if plant is None else plant

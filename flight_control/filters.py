@@ -22,6 +22,7 @@ rate of a turn (W(0) = 0).
 Inputs and outputs are floats in the units of the signal being filtered (a washout of r [rad/s] returns
 [rad/s]); corner frequencies are [rad/s], sample times [s].
 """
+
 from __future__ import annotations
 
 import math
@@ -67,8 +68,13 @@ class FirstOrderTF:
 
 
 def _check_positive(name: str, value: float, allow_inf: bool = False) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or math.isnan(value) or value <= 0.0 \
-            or (math.isinf(value) and not allow_inf):
+    if (
+        isinstance(value, bool)
+        or not isinstance(value, (int, float))
+        or math.isnan(value)
+        or value <= 0.0
+        or (math.isinf(value) and not allow_inf)
+    ):
         raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
     return float(value)
 
@@ -96,7 +102,9 @@ class FirstOrderFilter:
         else:
             wp = _check_positive("prewarp_radps", prewarp_radps)
             if wp * self.dt_s >= math.pi:
-                raise ValueError(f"prewarp_radps * dt_s must be < pi (Nyquist), got {wp * self.dt_s:.3g}")
+                raise ValueError(
+                    f"prewarp_radps * dt_s must be < pi (Nyquist), got {wp * self.dt_s:.3g}"
+                )
             k = wp / math.tan(0.5 * wp * self.dt_s)
         c = tf.a1 * k + tf.a0
         if c == 0.0:
@@ -180,13 +188,17 @@ class LeadLag(FirstOrderFilter):
     dt_s : float                     sample time [s]
     """
 
-    def __init__(self, zero_radps: float, pole_radps: float, dt_s: float, gain: float = 1.0) -> None:
+    def __init__(
+        self, zero_radps: float, pole_radps: float, dt_s: float, gain: float = 1.0
+    ) -> None:
         self.zero_radps = _check_positive("zero_radps", zero_radps)
         self.pole_radps = _check_positive("pole_radps", pole_radps)
         if isinstance(gain, bool) or not isinstance(gain, (int, float)) or not math.isfinite(gain):
             raise ValueError(f"gain must be a finite number, got {gain!r}")
         self.gain = float(gain)
-        super().__init__(FirstOrderTF(self.gain / self.zero_radps, self.gain, 1.0 / self.pole_radps, 1.0), dt_s)
+        super().__init__(
+            FirstOrderTF(self.gain / self.zero_radps, self.gain, 1.0 / self.pole_radps, 1.0), dt_s
+        )
 
     @property
     def max_phase_rad(self) -> float:

@@ -1,5 +1,6 @@
 """Metrics of a closed loop: named modes, eigenvalue damping/frequency, gain/phase margins
 (:class:`LoopAnalysis`) and root-locus data, for the loops of :mod:`flight_control.closed_loop`."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -21,7 +22,9 @@ def named_modes(sys: Any) -> list[Mode]:
     "roll subsidence", "spiral", ...; controller states (washout, integrators) count as unknown kinds."""
     sys = as_statespace(sys)
     n = sys.nstates
-    lm = LinearModel(sys.A, sys.B, None, None, tuple(sys.state_labels), ("",) * n, tuple(sys.input_labels))
+    lm = LinearModel(
+        sys.A, sys.B, None, None, tuple(sys.state_labels), ("",) * n, tuple(sys.input_labels)
+    )
     return analysis_modes(lm)
 
 
@@ -81,12 +84,16 @@ class LoopAnalysis:
     gain_crossover_radps: float
     dc_gain: float
 
-    def step_info(self, t_final_s: float, settling_threshold: float = 0.02, n: int = 4001) -> dict[str, float]:
+    def step_info(
+        self, t_final_s: float, settling_threshold: float = 0.02, n: int = 4001
+    ) -> dict[str, float]:
         """``control.step_info`` of the closed loop over [0, t_final_s] (2 % settling by default)."""
         t = np.linspace(0.0, t_final_s, n)
         return control.step_info(self.closed_loop, T=t, SettlingTimeThreshold=settling_threshold)
 
-    def step_response(self, t_final_s: float, n: int = 4001) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    def step_response(
+        self, t_final_s: float, n: int = 4001
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """(t [s], y) of the closed loop's unit step response over [0, t_final_s]."""
         t = np.linspace(0.0, t_final_s, n)
         resp = control.step_response(self.closed_loop, T=t)
@@ -108,7 +115,9 @@ def analyse_loop(name: str, cl: Any, loop_tf: Any) -> LoopAnalysis:
     """The :class:`LoopAnalysis` of closed loop ``cl`` (reference → output) and loop transfer ``loop_tf``."""
     poles = np.sort_complex(control.poles(cl))
     gm, pm, wpc, wgc = _margins(loop_tf)
-    return LoopAnalysis(name, cl, loop_tf, poles, gm, pm, wpc, wgc, float(np.squeeze(control.dcgain(cl))))
+    return LoopAnalysis(
+        name, cl, loop_tf, poles, gm, pm, wpc, wgc, float(np.squeeze(control.dcgain(cl)))
+    )
 
 
 def root_locus(open_loop_tf: Any, gains: npt.ArrayLike) -> npt.NDArray[np.complex128]:

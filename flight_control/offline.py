@@ -12,6 +12,7 @@ checks.  One frame of ``dt_s`` (default 0.01 s = 100 Hz):
 So the measurement used at frame k is the state at t_k and the command acts on [t_k, t_k+1): a one-frame
 computational delay is not modelled (the ROS nodes add their own).
 """
+
 from __future__ import annotations
 
 import math
@@ -22,7 +23,12 @@ from typing import TYPE_CHECKING
 import numpy as np
 import numpy.typing as npt
 
-from flight_control.autopilot import AircraftMeasurement, AutopilotReference, ControlCommand, FixedWingAutopilot
+from flight_control.autopilot import (
+    AircraftMeasurement,
+    AutopilotReference,
+    ControlCommand,
+    FixedWingAutopilot,
+)
 from flight_sim import frames
 from flight_sim.integrate import RK4
 
@@ -32,7 +38,9 @@ if TYPE_CHECKING:
     from flight_sim.trim import TrimPoint
 
 #: A controller of :func:`run`: ``(t_s, measurement, x) -> ControlCommand or array (4,)``.
-Controller = Callable[[float, AircraftMeasurement, npt.NDArray[np.float64]], ControlCommand | npt.ArrayLike]
+Controller = Callable[
+    [float, AircraftMeasurement, npt.NDArray[np.float64]], ControlCommand | npt.ArrayLike
+]
 
 
 def measure(plant: FixedWingPlant, x: npt.NDArray[np.float64]) -> AircraftMeasurement:
@@ -44,10 +52,18 @@ def measure(plant: FixedWingPlant, x: npt.NDArray[np.float64]) -> AircraftMeasur
     phi, theta, psi = frames.euler_from_quat(quat)
     v_ned = frames.dcm_ned_from_frd(quat) @ x[7:10]
     air = plant.air_data(x)
-    return AircraftMeasurement(theta_rad=float(theta), phi_rad=float(phi), psi_rad=float(psi),
-                               p_radps=float(x[10]), q_radps=float(x[11]), r_radps=float(x[12]),
-                               altitude_m=float(-x[2]), hdot_mps=float(-v_ned[2]),
-                               airspeed_mps=float(air.airspeed_mps), beta_rad=float(air.beta_rad))
+    return AircraftMeasurement(
+        theta_rad=float(theta),
+        phi_rad=float(phi),
+        psi_rad=float(psi),
+        p_radps=float(x[10]),
+        q_radps=float(x[11]),
+        r_radps=float(x[12]),
+        altitude_m=float(-x[2]),
+        hdot_mps=float(-v_ned[2]),
+        airspeed_mps=float(air.airspeed_mps),
+        beta_rad=float(air.beta_rad),
+    )
 
 
 @dataclass(frozen=True)
@@ -94,9 +110,15 @@ class OfflineResult:
         return int(np.argmin(np.abs(self.t_s - t_s)))
 
 
-def run(plant: FixedWingPlant, controller: Controller, x0: npt.ArrayLike, u0: npt.ArrayLike, duration_s: float,
-        dt_s: float = 0.01, on_step: Callable[[float, npt.NDArray[np.float64]], object] | None = None
-        ) -> OfflineResult:
+def run(
+    plant: FixedWingPlant,
+    controller: Controller,
+    x0: npt.ArrayLike,
+    u0: npt.ArrayLike,
+    duration_s: float,
+    dt_s: float = 0.01,
+    on_step: Callable[[float, npt.NDArray[np.float64]], object] | None = None,
+) -> OfflineResult:
     """Fly ``plant`` under ``controller`` for ``duration_s`` [s] at ``dt_s`` [s].
 
     Parameters
@@ -145,10 +167,14 @@ def run(plant: FixedWingPlant, controller: Controller, x0: npt.ArrayLike, u0: np
     return OfflineResult(ts, xs, eul, us, cs, aux[:, 0], aux[:, 1], aux[:, 2], aux[:, 3])
 
 
-def autopilot_controller(autopilot: FixedWingAutopilot,
-                         reference: AutopilotReference | Callable[[float], AutopilotReference]) -> Controller:
+def autopilot_controller(
+    autopilot: FixedWingAutopilot,
+    reference: AutopilotReference | Callable[[float], AutopilotReference],
+) -> Controller:
     """Adapter: ``reference`` an :class:`AutopilotReference` or a callable ``t_s -> AutopilotReference``."""
-    ref_fn: Callable[[float], AutopilotReference] = reference if callable(reference) else (lambda t: reference)
+    ref_fn: Callable[[float], AutopilotReference] = (
+        reference if callable(reference) else (lambda t: reference)
+    )
 
     def controller(t: float, m: AircraftMeasurement, x: npt.NDArray[np.float64]) -> ControlCommand:
         return autopilot.update(m, ref_fn(t))
@@ -156,10 +182,16 @@ def autopilot_controller(autopilot: FixedWingAutopilot,
     return controller
 
 
-def fly_autopilot(plant: FixedWingPlant, gains: AutopilotGains, trim_point: TrimPoint,
-                  reference: AutopilotReference | Callable[[float], AutopilotReference], duration_s: float,
-                  yaw_damper: bool = True, airspeed_hold: bool = False, dt_s: float | None = None
-                  ) -> tuple[OfflineResult, FixedWingAutopilot]:
+def fly_autopilot(
+    plant: FixedWingPlant,
+    gains: AutopilotGains,
+    trim_point: TrimPoint,
+    reference: AutopilotReference | Callable[[float], AutopilotReference],
+    duration_s: float,
+    yaw_damper: bool = True,
+    airspeed_hold: bool = False,
+    dt_s: float | None = None,
+) -> tuple[OfflineResult, FixedWingAutopilot]:
     """Trimmed start + :class:`FixedWingAutopilot` with ``gains`` flying ``reference``.
 
     ``trim_point``: a :class:`flight_sim.trim.TrimPoint` (state and controls).  ``dt_s`` defaults to the
@@ -168,12 +200,25 @@ def fly_autopilot(plant: FixedWingPlant, gains: AutopilotGains, trim_point: Trim
     dt_s = gains.dt_s if dt_s is None else dt_s
     trim_cmd = ControlCommand.from_array(trim_point.controls)
     ap = FixedWingAutopilot(gains, trim_cmd, yaw_damper=yaw_damper, airspeed_hold=airspeed_hold)
-    res = run(plant, autopilot_controller(ap, reference), trim_point.state, trim_point.controls, duration_s, dt_s)
+    res = run(
+        plant,
+        autopilot_controller(ap, reference),
+        trim_point.state,
+        trim_point.controls,
+        duration_s,
+        dt_s,
+    )
     return res, ap
 
 
-def step_metrics(t_s: npt.ArrayLike, y: npt.ArrayLike, y0: float, y_ref: float, settle_band: float,
-                 t_step_s: float = 0.0) -> dict[str, float]:
+def step_metrics(
+    t_s: npt.ArrayLike,
+    y: npt.ArrayLike,
+    y0: float,
+    y_ref: float,
+    settle_band: float,
+    t_step_s: float = 0.0,
+) -> dict[str, float]:
     """Overshoot [%], settling time [s after the step] and final error of a step from ``y0`` to ``y_ref``.
 
     Settling time: last time |y − y_ref| > ``settle_band`` (absolute, units of y), measured from the step;
@@ -192,8 +237,19 @@ def step_metrics(t_s: npt.ArrayLike, y: npt.ArrayLike, y0: float, y_ref: float, 
         ts = math.inf
     else:
         ts = float(t[after][outside[-1] + 1] - t_step_s)
-    return {"overshoot_pct": float(overshoot), "settling_time_s": ts, "final_error": float(y[-1] - y_ref)}
+    return {
+        "overshoot_pct": float(overshoot),
+        "settling_time_s": ts,
+        "final_error": float(y[-1] - y_ref),
+    }
 
 
-__all__ = ["measure", "run", "OfflineResult", "autopilot_controller", "fly_autopilot", "step_metrics",
-           "AutopilotReference"]
+__all__ = [
+    "measure",
+    "run",
+    "OfflineResult",
+    "autopilot_controller",
+    "fly_autopilot",
+    "step_metrics",
+    "AutopilotReference",
+]

@@ -28,6 +28,7 @@ follows the measurement; :meth:`PID.engage` initializes the bias so that the fir
 the manual output (bumpless transfer).  :meth:`PID.set_gains` validates, refuses with a reason, and when
 it accepts, re-balances the integrator so that the output does not jump.
 """
+
 from __future__ import annotations
 
 import math
@@ -84,17 +85,29 @@ class PIDGains:
             if isinstance(v, bool) or not isinstance(v, (int, float)) or math.isnan(v):
                 raise ValueError(f"PIDGains.{name} must be a number (inf allowed), got {v!r}")
         if self.derivative_filter_s < 0.0:
-            raise ValueError(f"PIDGains.derivative_filter_s must be >= 0 s, got {self.derivative_filter_s!r}")
+            raise ValueError(
+                f"PIDGains.derivative_filter_s must be >= 0 s, got {self.derivative_filter_s!r}"
+            )
         if self.tracking_time_s <= 0.0:
-            raise ValueError(f"PIDGains.tracking_time_s must be > 0 s, got {self.tracking_time_s!r}")
+            raise ValueError(
+                f"PIDGains.tracking_time_s must be > 0 s, got {self.tracking_time_s!r}"
+            )
         if not self.output_min < self.output_max:
-            raise ValueError(f"PIDGains.output_min ({self.output_min!r}) must be < output_max ({self.output_max!r})")
+            raise ValueError(
+                f"PIDGains.output_min ({self.output_min!r}) must be < output_max ({self.output_max!r})"
+            )
         if not self.rate_limit_per_s > 0.0:
-            raise ValueError(f"PIDGains.rate_limit_per_s must be > 0 (inf = no limit), got {self.rate_limit_per_s!r}")
+            raise ValueError(
+                f"PIDGains.rate_limit_per_s must be > 0 (inf = no limit), got {self.rate_limit_per_s!r}"
+            )
         if self.anti_windup not in ANTI_WINDUP_MODES:
-            raise ValueError(f"PIDGains.anti_windup must be one of {', '.join(ANTI_WINDUP_MODES)}, got {self.anti_windup!r}")
+            raise ValueError(
+                f"PIDGains.anti_windup must be one of {', '.join(ANTI_WINDUP_MODES)}, got {self.anti_windup!r}"
+            )
         if self.derivative_on not in DERIVATIVE_ON:
-            raise ValueError(f"PIDGains.derivative_on must be one of {', '.join(DERIVATIVE_ON)}, got {self.derivative_on!r}")
+            raise ValueError(
+                f"PIDGains.derivative_on must be one of {', '.join(DERIVATIVE_ON)}, got {self.derivative_on!r}"
+            )
 
     @classmethod
     def field_names(cls) -> tuple[str, ...]:
@@ -157,7 +170,7 @@ class PID:
         self.integral: float = 0.0
         self.bias: float = float(output)
         self._d: float = 0.0
-        self._x_prev: float | None = None      # previous value of the differentiated signal
+        self._x_prev: float | None = None  # previous value of the differentiated signal
         self._d_raw_prev: float | None = None  # previous −k_d·rate when the rate is measured
         self._u_prev: float = float(output)
         self._e_prev: float = 0.0
@@ -178,8 +191,13 @@ class PID:
         _finite("output", output)
         self._u_prev = float(output)
 
-    def engage(self, measurement: float, setpoint: float, output: float | None = None,
-               measurement_rate: float | None = None) -> None:
+    def engage(
+        self,
+        measurement: float,
+        setpoint: float,
+        output: float | None = None,
+        measurement_rate: float | None = None,
+    ) -> None:
         """Switch to automatic with bumpless transfer.
 
         The first engaged output, for this (measurement, setpoint[, measured rate]), equals ``output``
@@ -239,8 +257,13 @@ class PID:
             return float(setpoint) - float(measurement)
         return -float(measurement)
 
-    def update(self, measurement: float, setpoint: float, measurement_rate: float | None = None,
-               hold_integral: bool = False) -> float:
+    def update(
+        self,
+        measurement: float,
+        setpoint: float,
+        measurement_rate: float | None = None,
+        hold_integral: bool = False,
+    ) -> float:
         """One sample: returns the command [output units].
 
         Parameters
@@ -256,7 +279,9 @@ class PID:
         measurement = float(measurement)
         setpoint = float(setpoint)
         if not (math.isfinite(measurement) and math.isfinite(setpoint)):
-            raise ValueError(f"PID.update needs finite inputs, got measurement={measurement!r}, setpoint={setpoint!r}")
+            raise ValueError(
+                f"PID.update needs finite inputs, got measurement={measurement!r}, setpoint={setpoint!r}"
+            )
         e = setpoint - measurement
         self.last_error = e
         x = self._diff_signal(measurement, setpoint)

@@ -4,6 +4,7 @@ A ``control.StateSpace`` whose states and inputs carry names (see :func:`as_stat
 name, reduced to one input/output transfer function, or augmented with the altitude ``altitude_m`` [m] or the
 heading ``psi_rad`` [rad].  Named states and signs as in :mod:`flight_control.closed_loop`.
 """
+
 from collections.abc import Collection
 from typing import Any
 
@@ -22,8 +23,15 @@ def as_statespace(model: Any) -> Any:
     b = np.asarray(model.B, dtype=float)
     xs, us = model.x_names, model.u_names
     # Analyses here read states, not outputs: the state-space form always has outputs = states.
-    return control.ss(a, b, np.eye(a.shape[0]), np.zeros((a.shape[0], b.shape[1])), states=list(xs),
-                      inputs=list(us), outputs=list(xs))
+    return control.ss(
+        a,
+        b,
+        np.eye(a.shape[0]),
+        np.zeros((a.shape[0], b.shape[1])),
+        states=list(xs),
+        inputs=list(us),
+        outputs=list(xs),
+    )
 
 
 def drop_states(sys: Any, names: Collection[str]) -> Any:
@@ -32,8 +40,15 @@ def drop_states(sys: Any, names: Collection[str]) -> Any:
     sys = as_statespace(sys)
     keep = [i for i, s in enumerate(sys.state_labels) if s not in names]
     xs = [sys.state_labels[i] for i in keep]
-    return control.ss(sys.A[np.ix_(keep, keep)], sys.B[keep, :], np.eye(len(keep)), 0.0, states=xs,
-                      inputs=list(sys.input_labels), outputs=xs)
+    return control.ss(
+        sys.A[np.ix_(keep, keep)],
+        sys.B[keep, :],
+        np.eye(len(keep)),
+        0.0,
+        states=xs,
+        inputs=list(sys.input_labels),
+        outputs=xs,
+    )
 
 
 def _idx(labels, name, what):
@@ -83,7 +98,9 @@ def augment_lon_altitude(lon: Any, u0_mps: float) -> Any:
     a[n, state_index(lon, "w_mps")] = -1.0
     b = np.vstack([lon.B, np.zeros((1, lon.ninputs))])
     names = list(lon.state_labels) + ["altitude_m"]
-    return control.ss(a, b, np.eye(n + 1), 0.0, states=names, inputs=list(lon.input_labels), outputs=names)
+    return control.ss(
+        a, b, np.eye(n + 1), 0.0, states=names, inputs=list(lon.input_labels), outputs=names
+    )
 
 
 def augment_lat_heading(lat: Any, theta0_rad: float = 0.0) -> Any:
@@ -95,4 +112,6 @@ def augment_lat_heading(lat: Any, theta0_rad: float = 0.0) -> Any:
     a[n, state_index(lat, "r_radps")] = 1.0 / np.cos(theta0_rad)
     b = np.vstack([lat.B, np.zeros((1, lat.ninputs))])
     names = list(lat.state_labels) + ["psi_rad"]
-    return control.ss(a, b, np.eye(n + 1), 0.0, states=names, inputs=list(lat.input_labels), outputs=names)
+    return control.ss(
+        a, b, np.eye(n + 1), 0.0, states=names, inputs=list(lat.input_labels), outputs=names
+    )

@@ -19,6 +19,7 @@ count 4-aligned, then float64 values 8-aligned).  Anything else (big endian, a t
 buffer, non-UTF-8 names) makes :func:`parse` return None, and the caller falls back to rclpy's
 ``deserialize_message``, so rclpy's own checks and error messages still apply to odd input.
 """
+
 import struct
 
 from rclpy.serialization import serialize_message
@@ -35,7 +36,7 @@ def _string(data, off, end):
     off += 4
     if n == 0 or off + n > end or data[off + n - 1] != 0:
         raise ValueError("bad string")
-    return data[off:off + n - 1].decode("utf-8"), off + n
+    return data[off : off + n - 1].decode("utf-8"), off + n
 
 
 def _align(off, k):
@@ -59,7 +60,9 @@ def parse(data):
         off = _align(off, 4)
         (count,) = _U32.unpack_from(data, off)
         off += 4
-        if count > (end - off) // 5:  # each name takes at least 5 bytes: a hostile count must not allocate
+        if (
+            count > (end - off) // 5
+        ):  # each name takes at least 5 bytes: a hostile count must not allocate
             return None
         names = []
         for _ in range(count):
@@ -82,7 +85,14 @@ def parse(data):
                 positions_offset = off
                 positions = list(struct.unpack_from(f"<{n}d", data, off))
             off += 8 * n
-        return sec * 1_000_000_000 + nsec, frame_id, names, positions, positions_offset, count_offset
+        return (
+            sec * 1_000_000_000 + nsec,
+            frame_id,
+            names,
+            positions,
+            positions_offset,
+            count_offset,
+        )
     except (ValueError, struct.error, IndexError, UnicodeDecodeError):
         return None
 
@@ -142,8 +152,14 @@ class Template:
             raise ValueError("rclpy serialized a JointState this module cannot read")
         clean = _encode(*fields[:4])
         check = parse(clean)
-        if check is None or check[:3] + check[4:] != fields[:3] + fields[4:] or len(check[3]) != len(fields[3]):
-            raise ValueError("rclpy serialized a JointState in a layout this module does not write")
+        if (
+            check is None
+            or check[:3] + check[4:] != fields[:3] + fields[4:]
+            or len(check[3]) != len(fields[3])
+        ):
+            raise ValueError(
+                "rclpy serialized a JointState in a layout this module does not write"
+            )
         self.n = len(msg.position)
         self._raw = bytearray(clean)
         self._pos_off = fields[4]
@@ -168,7 +184,7 @@ class CachedNamesReader:
 
     def __init__(self):
         self._frame_id_end = None
-        self._head = None       # bytes from the frame_id length to the end of the name block
+        self._head = None  # bytes from the frame_id length to the end of the name block
         self._frame_id = None
         self._names = None
 
@@ -184,8 +200,12 @@ class CachedNamesReader:
                 if n:
                     off = _align(off, 8)
                 if off + 8 * n <= len(data):
-                    return (sec * 1_000_000_000 + nsec, self._frame_id, self._names,
-                            list(struct.unpack_from(f"<{n}d", data, off)))
+                    return (
+                        sec * 1_000_000_000 + nsec,
+                        self._frame_id,
+                        self._names,
+                        list(struct.unpack_from(f"<{n}d", data, off)),
+                    )
             except struct.error:
                 pass
         fields = parse(data)

@@ -3,6 +3,7 @@
 A flood of bad messages must not flood the log, nor starve the node: the limit is checked here, before
 the logger, because rclpy's ``throttle_duration_sec`` inspects the caller's stack on every call (~1 ms).
 """
+
 import math
 import time
 
@@ -11,7 +12,7 @@ class LogRateLimiter:
     """At most one log line per cause per period, reporting how many refusals it stands for."""
 
     def __init__(self):
-        self._log = {}   # cause -> (monotonic time of its last log line [s], refusals since)
+        self._log = {}  # cause -> (monotonic time of its last log line [s], refusals since)
 
     def admit(self, cause, period_s):
         """Count one refusal under ``cause``; the number of refusals since the previous line (this one

@@ -1,5 +1,6 @@
 """Start-up failure and shutdown order of every node process, kept free of heavy imports (numpy, numba) so
 that the analysis and replay nodes can use it without loading the physics."""
+
 import contextlib
 import signal
 import sys
@@ -27,7 +28,7 @@ def ros_args_error_text(exc):
     """rclpy's error for invalid ROS arguments (``rclpy.init``, ``remove_ros_args``) without rcl's source
     locations (``, at /project/src/rcl/arguments.c:380``)."""
     text = " ".join(str(exc).split())
-    if type(exc).__name__ == "UnknownROSArgsError":   # its text is only the list of arguments
+    if type(exc).__name__ == "UnknownROSArgsError":  # its text is only the list of arguments
         return f"unknown ROS arguments {text}"
     text = text.split(", at /")[0].removeprefix("failed to initialize rcl: ")
     return f"invalid ROS arguments: {text}"
@@ -63,7 +64,7 @@ def stop_signal_handling():
     Further SIGINT/SIGTERM during the teardown are ignored (SIGKILL still ends the process), so a second
     Ctrl-C cannot cut short a logger that is closing its bag.  Safe to call more than once.
     """
-    for _ in range(3):   # a KeyboardInterrupt can still arrive before the handlers are replaced
+    for _ in range(3):  # a KeyboardInterrupt can still arrive before the handlers are replaced
         try:
             uninstall_signal_handlers()
             # SIG_IGN, not a Python function: the interpreter's finalization resets Python-level handlers to

@@ -9,6 +9,7 @@ q_P = [0, 1/√2, 1/√2, 0], q_S = [0, 1, 0, 0] (scalar first; ROS messages sto
 The frame conversions themselves are :func:`flight_sim.frames.enu_from_ned` and friends (one module
 converts, house style 5).  Every function writes into a message object passed in (messages are reused, not re-allocated per step).
 """
+
 import gc
 import math
 import os
@@ -31,14 +32,40 @@ NED_FRAME = "ned"
 FRD_FRAME = "base_link_frd"
 
 #: Names of the ``aero/air_data`` JointState entries (values in ``position``), in order.
-AIR_DATA_NAMES = ("airspeed_mps", "alpha_rad", "beta_rad", "mach", "qbar_pa", "altitude_m", "gamma_rad", "chi_rad")
+AIR_DATA_NAMES = (
+    "airspeed_mps",
+    "alpha_rad",
+    "beta_rad",
+    "mach",
+    "qbar_pa",
+    "altitude_m",
+    "gamma_rad",
+    "chi_rad",
+)
 
 
 #: Names of the ``aero/state`` JointState entries before the applied actuators (values in ``position``):
 #: the 13-entry rigid-body state in NED/FRD (flight_sim.rigid_body layout, quaternion [w, x, y, z] of FRD
 #: w.r.t. NED), the air data, and the 3-2-1 Euler angles.  Then one ``applied_<channel>`` per plant input.
-AERO_STATE_NAMES = ("x_n_m", "y_e_m", "z_d_m", "quat_w", "quat_x", "quat_y", "quat_z", "u_mps", "v_mps", "w_mps",
-                    "p_radps", "q_radps", "r_radps") + AIR_DATA_NAMES + ("phi_rad", "theta_rad", "psi_rad")
+AERO_STATE_NAMES = (
+    (
+        "x_n_m",
+        "y_e_m",
+        "z_d_m",
+        "quat_w",
+        "quat_x",
+        "quat_y",
+        "quat_z",
+        "u_mps",
+        "v_mps",
+        "w_mps",
+        "p_radps",
+        "q_radps",
+        "r_radps",
+    )
+    + AIR_DATA_NAMES
+    + ("phi_rad", "theta_rad", "psi_rad")
+)
 APPLIED_PREFIX = "applied_"
 
 
@@ -113,7 +140,11 @@ def imu_fill(msg, t_ns, x, specific_force_frd):
     o = msg.orientation
     o.w, o.x, o.y, o.z = (float(c) for c in quat_enu_flu)
     w = frames.flu_from_frd(x[rigid_body.OMEGA_FRD])
-    msg.angular_velocity.x, msg.angular_velocity.y, msg.angular_velocity.z = float(w[0]), float(w[1]), float(w[2])
+    msg.angular_velocity.x, msg.angular_velocity.y, msg.angular_velocity.z = (
+        float(w[0]),
+        float(w[1]),
+        float(w[2]),
+    )
     f = frames.flu_from_frd(specific_force_frd)
     a = msg.linear_acceleration
     a.x, a.y, a.z = float(f[0]), float(f[1]), float(f[2])
@@ -151,8 +182,16 @@ def joint_state_items(msg):
 
 def air_data_values(outputs):
     """The ``aero/air_data`` values (order :data:`AIR_DATA_NAMES`) of a :class:`flight_sim.outputs.FlightOutputs`."""
-    return (outputs.airspeed_mps, outputs.alpha_rad, outputs.beta_rad, outputs.mach, outputs.qbar_pa,
-            outputs.altitude_m, outputs.gamma_rad, outputs.chi_rad)
+    return (
+        outputs.airspeed_mps,
+        outputs.alpha_rad,
+        outputs.beta_rad,
+        outputs.mach,
+        outputs.qbar_pa,
+        outputs.altitude_m,
+        outputs.gamma_rad,
+        outputs.chi_rad,
+    )
 
 
 def is_finite_all(values):
@@ -166,24 +205,39 @@ def is_finite_all(values):
 
 def float_descriptor(description, lo=None, hi=None, read_only=False):
     """ParameterDescriptor for a double, with an inclusive range [lo, hi] when both are given."""
-    d = ParameterDescriptor(description=description, type=ParameterType.PARAMETER_DOUBLE, read_only=read_only)
+    d = ParameterDescriptor(
+        description=description, type=ParameterType.PARAMETER_DOUBLE, read_only=read_only
+    )
     if lo is not None and hi is not None:
-        d.floating_point_range = [FloatingPointRange(from_value=float(lo), to_value=float(hi), step=0.0)]
+        d.floating_point_range = [
+            FloatingPointRange(from_value=float(lo), to_value=float(hi), step=0.0)
+        ]
     return d
 
 
 def int_descriptor(description, lo, hi, read_only=False):
-    return ParameterDescriptor(description=description, type=ParameterType.PARAMETER_INTEGER, read_only=read_only,
-                               integer_range=[IntegerRange(from_value=int(lo), to_value=int(hi), step=1)])
+    return ParameterDescriptor(
+        description=description,
+        type=ParameterType.PARAMETER_INTEGER,
+        read_only=read_only,
+        integer_range=[IntegerRange(from_value=int(lo), to_value=int(hi), step=1)],
+    )
 
 
 def typed_descriptor(description, type_name, read_only=False, constraints=""):
     """Descriptor for 'string', 'bool', 'double_array', 'string_array' parameters."""
-    types = {"string": ParameterType.PARAMETER_STRING, "bool": ParameterType.PARAMETER_BOOL,
-             "double_array": ParameterType.PARAMETER_DOUBLE_ARRAY,
-             "string_array": ParameterType.PARAMETER_STRING_ARRAY}
-    return ParameterDescriptor(description=description, type=types[type_name], read_only=read_only,
-                               additional_constraints=constraints)
+    types = {
+        "string": ParameterType.PARAMETER_STRING,
+        "bool": ParameterType.PARAMETER_BOOL,
+        "double_array": ParameterType.PARAMETER_DOUBLE_ARRAY,
+        "string_array": ParameterType.PARAMETER_STRING_ARRAY,
+    }
+    return ParameterDescriptor(
+        description=description,
+        type=types[type_name],
+        read_only=read_only,
+        additional_constraints=constraints,
+    )
 
 
 def descriptor_from_setting(setting, read_only=None):
@@ -197,8 +251,15 @@ def descriptor_from_setting(setting, read_only=None):
         return float_descriptor(setting.param_doc(), *(rng or (None, None)), read_only=ro)
     if setting.kind == "int":
         return int_descriptor(setting.param_doc(), *rng, read_only=ro)
-    names = {"str": "string", "bool": "bool", "float_array": "double_array", "str_array": "string_array"}
-    return typed_descriptor(setting.param_doc(), names[setting.kind], ro, "|".join(setting.choices))
+    names = {
+        "str": "string",
+        "bool": "bool",
+        "float_array": "double_array",
+        "str_array": "string_array",
+    }
+    return typed_descriptor(
+        setting.param_doc(), names[setting.kind], ro, "|".join(setting.choices)
+    )
 
 
 def make_executor():
@@ -209,18 +270,25 @@ def make_executor():
     it would break the clean-shutdown contract.  ``FLIGHT_STACK_EXECUTOR=events`` opts in for experiments.
     """
     if os.environ.get("FLIGHT_STACK_EXECUTOR", "single") == "events":
-        from rclpy.experimental import EventsExecutor   # opt-in only: not loaded by a normal node
+        from rclpy.experimental import EventsExecutor  # opt-in only: not loaded by a normal node
+
         return EventsExecutor()
     return rclpy.executors.SingleThreadedExecutor()
 
 
-REALTIME_PRIORITY_DESCRIPTION = ("SCHED_FIFO priority 1..99 of every thread of the process (its DDS threads "
-                                  "included); 0 = normal scheduling. Needs root or CAP_SYS_NICE")
+REALTIME_PRIORITY_DESCRIPTION = (
+    "SCHED_FIFO priority 1..99 of every thread of the process (its DDS threads "
+    "included); 0 = normal scheduling. Needs root or CAP_SYS_NICE"
+)
 
 
 def declare_realtime_priority(node):
     """Declare the read-only ``realtime_priority`` parameter (see :func:`apply_realtime_priority`)."""
-    return int(node.declare_parameter("realtime_priority", 0, int_descriptor(REALTIME_PRIORITY_DESCRIPTION, 0, 99, True)).value)
+    return int(
+        node.declare_parameter(
+            "realtime_priority", 0, int_descriptor(REALTIME_PRIORITY_DESCRIPTION, 0, 99, True)
+        ).value
+    )
 
 
 def realtime_priority_allowed(priority=10):
@@ -253,8 +321,10 @@ def apply_realtime_priority(priority, logger):
         for tid in tids:
             os.sched_setscheduler(tid, os.SCHED_FIFO, os.sched_param(int(priority)))
     except (PermissionError, OSError, AttributeError) as exc:
-        logger.warning(f"realtime_priority {priority}: the OS refused SCHED_FIFO ({exc}); running with normal "
-                       "scheduling (needs root or CAP_SYS_NICE and ulimit -r >= the priority)")
+        logger.warning(
+            f"realtime_priority {priority}: the OS refused SCHED_FIFO ({exc}); running with normal "
+            "scheduling (needs root or CAP_SYS_NICE and ulimit -r >= the priority)"
+        )
         return False
     logger.info(f"SCHED_FIFO priority {priority} for the {len(tids)} threads of this process")
     return True
@@ -277,10 +347,15 @@ def run_node(factory, args=None, name="node"):
         except (KeyboardInterrupt, ExternalShutdownException):
             return 0
         except Exception as exc:  # rclpy parameter exceptions derive from Exception
-            if not rclpy.ok():  # SIGINT/SIGTERM arrived while starting: a clean stop, not a failure
+            if (
+                not rclpy.ok()
+            ):  # SIGINT/SIGTERM arrived while starting: a clean stop, not a failure
                 return 0
-            text = str(exc) if isinstance(exc, (ValueError, KeyError, TypeError, FileNotFoundError)) \
+            text = (
+                str(exc)
+                if isinstance(exc, (ValueError, KeyError, TypeError, FileNotFoundError))
                 else f"{type(exc).__name__}: {exc}"
+            )
             print(f"{name}: cannot start: {text}", file=sys.stderr)
             return 2
         try:
@@ -300,7 +375,9 @@ def run_node(factory, args=None, name="node"):
             fast = tuple(fast()) if fast is not None else ()
             if fast and os.environ.get("FLIGHT_STACK_FAST_SPIN", "1") != "0":
                 take_pacing = getattr(node, "fast_pacer", None)
-                spin_fast(node, executor, fast, pacer=take_pacing() if take_pacing is not None else None)
+                spin_fast(
+                    node, executor, fast, pacer=take_pacing() if take_pacing is not None else None
+                )
             else:
                 executor.spin()
         except (KeyboardInterrupt, ExternalShutdownException):
@@ -311,7 +388,7 @@ def run_node(factory, args=None, name="node"):
             # the signal handler shut the context down while the executor was building its wait set
     finally:
         stop_signal_handling()
-        gc.unfreeze()   # normal collection again before tearing down (see FLIGHT_STACK_GC_FREEZE above)
+        gc.unfreeze()  # normal collection again before tearing down (see FLIGHT_STACK_GC_FREEZE above)
         if node is not None:
             try:
                 node.destroy_node()

@@ -1,6 +1,7 @@
 """The spin loop of every node process with a hot path: a short wait set for the per-frame subscriptions
 instead of rclpy's executor on each wake-up.  Free of heavy imports (numpy, numba), like
 :mod:`flight_ros.node_shutdown`, so the analysis node can use it without loading the physics."""
+
 import contextlib
 import time
 
@@ -20,7 +21,15 @@ SLOW_PATH_GUARD_S = 0.0015
 DRAIN_LIMIT = 1000
 
 
-def spin_fast(node, executor, subscriptions, slow_period_s=SLOW_PATH_PERIOD_S, pacer=None, drain=False, stop=None):
+def spin_fast(
+    node,
+    executor,
+    subscriptions,
+    slow_period_s=SLOW_PATH_PERIOD_S,
+    pacer=None,
+    drain=False,
+    stop=None,
+):
     """Spin ``node`` with a short wait set for its per-frame ``subscriptions`` (in this order of service).
 
     rclpy's executor rebuilds its wait set with *every* entity of the node (parameter services, QoS event
@@ -58,6 +67,7 @@ def spin_fast(node, executor, subscriptions, slow_period_s=SLOW_PATH_PERIOD_S, p
 
         def current():
             return fixed
+
     sigint = SignalHandlerGuardCondition(context=ctx)
     timeout_ns = int(slow_period_s * 1e9)
     takes = DRAIN_LIMIT if drain else 1
@@ -73,14 +83,17 @@ def spin_fast(node, executor, subscriptions, slow_period_s=SLOW_PATH_PERIOD_S, p
             last_tick = time.monotonic()
             while ctx.ok():
                 latest = current()
-                if latest is not source:   # first pass, or the node subscribed to another topic
+                if latest is not source:  # first pass, or the node subscribed to another topic
                     source, subs = latest, tuple(latest)
                     for sub in subs:
                         if id(sub) not in held:
                             hold.enter_context(sub.handle)
                             held.add(id(sub))
                     # rclpy's executor reads the same attribute (set from the callback's signature)
-                    with_info = tuple(sub._callback_type is Subscription.CallbackType.WithMessageInfo for sub in subs)
+                    with_info = tuple(
+                        sub._callback_type is Subscription.CallbackType.WithMessageInfo
+                        for sub in subs
+                    )
                     wait_set = _rclpy.WaitSet(len(subs), 1, 0, 0, 0, 0, ctx.handle)
                     hold.callback(wait_set.destroy_when_not_in_use)
                 wait_set.clear_entities()
@@ -88,7 +101,9 @@ def spin_fast(node, executor, subscriptions, slow_period_s=SLOW_PATH_PERIOD_S, p
                     wait_set.add_subscription(sub.handle)
                 wait_set.add_guard_condition(sigint.handle)
                 if pacer is None:
-                    wait_set.wait(max(0, int((next_slow - time.monotonic()) * 1e9)) if drain else timeout_ns)
+                    wait_set.wait(
+                        max(0, int((next_slow - time.monotonic()) * 1e9)) if drain else timeout_ns
+                    )
                 else:
                     # the slow path may start from mid-period on, and not within the guard before the deadline
                     span = deadline - last_tick
@@ -126,9 +141,11 @@ def spin_fast(node, executor, subscriptions, slow_period_s=SLOW_PATH_PERIOD_S, p
                     for _ in range(SLOW_PATH_CALLBACKS):
                         executor.spin_once(timeout_sec=0.0)
                     if pacer is not None:
-                        deadline = pacer.next_deadline_s()  # a service (reset) may have restarted the clock
+                        deadline = (
+                            pacer.next_deadline_s()
+                        )  # a service (reset) may have restarted the clock
                     if stop is not None and stop():
                         break
     finally:
-        stop_signal_handling()   # joins rclpy's signal thread: it may still be triggering ``sigint``
+        stop_signal_handling()  # joins rclpy's signal thread: it may still be triggering ``sigint``
         sigint.destroy()

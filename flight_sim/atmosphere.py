@@ -28,6 +28,7 @@ Two entry points: :func:`us76` (scalar or array in, :class:`AtmosphereState` out
 :func:`us76_scalar` (float in, a tuple of floats out, pure ``math``: no array allocation, for the
 simulator's per-step call).
 """
+
 from __future__ import annotations
 
 import math
@@ -58,14 +59,41 @@ _GMR = G0_MPS2 * M0_US76_KGPKMOL / R_STAR_US76_JPKMOLK
 _R_AIR = R_STAR_US76_JPKMOLK / M0_US76_KGPKMOL
 
 #: Table 8: geometric altitude [m] and molecular-weight ratio M/M0 from 80 to 86 km.
-US76_TABLE8_H_M = (80_000.0, 80_500.0, 81_000.0, 81_500.0, 82_000.0, 82_500.0, 83_000.0, 83_500.0,
-                   84_000.0, 84_500.0, 85_000.0, 85_500.0, 86_000.0)
-US76_TABLE8_M_RATIO = (1.000000, 0.999996, 0.999989, 0.999971, 0.999941, 0.999909, 0.999870,
-                       0.999829, 0.999786, 0.999741, 0.999694, 0.999641, 0.999579)
+US76_TABLE8_H_M = (
+    80_000.0,
+    80_500.0,
+    81_000.0,
+    81_500.0,
+    82_000.0,
+    82_500.0,
+    83_000.0,
+    83_500.0,
+    84_000.0,
+    84_500.0,
+    85_000.0,
+    85_500.0,
+    86_000.0,
+)
+US76_TABLE8_M_RATIO = (
+    1.000000,
+    0.999996,
+    0.999989,
+    0.999971,
+    0.999941,
+    0.999909,
+    0.999870,
+    0.999829,
+    0.999786,
+    0.999741,
+    0.999694,
+    0.999641,
+    0.999579,
+)
 
 
 #: A scalar [unit] or an array of them (what :func:`us76` gives for a scalar or an array altitude).
 FloatOrArray = float | npt.NDArray[np.float64]
+
 
 def _layer_bases():
     """Molecular-scale temperature [K] and pressure [Pa] at each layer base (from T0, p0 and Table 4)."""
@@ -159,7 +187,9 @@ def geometric_altitude(geopotential_m: FloatOrArray) -> FloatOrArray:
     return EARTH_RADIUS_US76_M * geopotential_m / (EARTH_RADIUS_US76_M - geopotential_m)
 
 
-def gravity(h_m: npt.ArrayLike, model: str = "inverse_square", g0: float = G0_MPS2) -> FloatOrArray:
+def gravity(
+    h_m: npt.ArrayLike, model: str = "inverse_square", g0: float = G0_MPS2
+) -> FloatOrArray:
     """Acceleration of gravity [m/s²] at geometric altitude h [m].
 
     Parameters
@@ -176,7 +206,9 @@ def gravity(h_m: npt.ArrayLike, model: str = "inverse_square", g0: float = G0_MP
         raise ValueError(f"g0 must be a finite positive number [m/s^2], got {g0!r}")
     h = np.asarray(h_m, dtype=float)
     if np.any(np.isnan(h)) or np.any(h <= -EARTH_RADIUS_US76_M):
-        raise ValueError(f"gravity: altitude must be a number > -{EARTH_RADIUS_US76_M} m, got {h_m!r}")
+        raise ValueError(
+            f"gravity: altitude must be a number > -{EARTH_RADIUS_US76_M} m, got {h_m!r}"
+        )
     if model == "inverse_square":
         out = g0 * (EARTH_RADIUS_US76_M / (EARTH_RADIUS_US76_M + h)) ** 2
     elif model == "constant":
@@ -195,7 +227,8 @@ def _check_range(h):
         bad = lo if lo < US76_MIN_ALTITUDE_M else hi
         raise ValueError(
             f"us76: geometric altitude {bad!r} m is outside the US76 lower atmosphere "
-            f"[{US76_MIN_ALTITUDE_M:.0f}, {US76_MAX_ALTITUDE_M:.0f}] m")
+            f"[{US76_MIN_ALTITUDE_M:.0f}, {US76_MAX_ALTITUDE_M:.0f}] m"
+        )
 
 
 def us76(h_m: npt.ArrayLike) -> AtmosphereState:
@@ -233,11 +266,20 @@ def us76(h_m: npt.ArrayLike) -> AtmosphereState:
     t = t_m * m_ratio
     rho = p / (_R_AIR * t_m)
     a = np.sqrt(GAMMA_AIR_ND * _R_AIR * t_m)
-    mu = SUTHERLAND_BETA_KGPMSK05 * t ** 1.5 / (t + SUTHERLAND_S_K)
+    mu = SUTHERLAND_BETA_KGPMSK05 * t**1.5 / (t + SUTHERLAND_S_K)
     g = G0_MPS2 * (EARTH_RADIUS_US76_M / (EARTH_RADIUS_US76_M + h)) ** 2
     if h.ndim == 0:
-        return AtmosphereState(float(h), float(H), float(t), float(t_m), float(p), float(rho), float(a),
-                               float(mu), float(g))
+        return AtmosphereState(
+            float(h),
+            float(H),
+            float(t),
+            float(t_m),
+            float(p),
+            float(rho),
+            float(a),
+            float(mu),
+            float(g),
+        )
     return AtmosphereState(h, H, t, t_m, p, rho, a, mu, g)
 
 
@@ -256,7 +298,8 @@ def us76_scalar(h_m: float) -> tuple[float, float, float, float]:
     if not (US76_MIN_ALTITUDE_M <= h <= US76_MAX_ALTITUDE_M):  # also catches NaN
         raise ValueError(
             f"us76: geometric altitude {h_m!r} m is NaN or outside the US76 lower atmosphere "
-            f"[{US76_MIN_ALTITUDE_M:.0f}, {US76_MAX_ALTITUDE_M:.0f}] m")
+            f"[{US76_MIN_ALTITUDE_M:.0f}, {US76_MAX_ALTITUDE_M:.0f}] m"
+        )
     H = EARTH_RADIUS_US76_M * h / (EARTH_RADIUS_US76_M + h)
     b = 6
     for i in range(1, 7):
@@ -276,5 +319,7 @@ def us76_scalar(h_m: float) -> tuple[float, float, float, float]:
     if h > US76_TABLE8_H_M[0]:
         k = min(int((h - US76_TABLE8_H_M[0]) / 500.0), 11)
         f = (h - US76_TABLE8_H_M[k]) / 500.0
-        t = t_m * (US76_TABLE8_M_RATIO[k] + f * (US76_TABLE8_M_RATIO[k + 1] - US76_TABLE8_M_RATIO[k]))
+        t = t_m * (
+            US76_TABLE8_M_RATIO[k] + f * (US76_TABLE8_M_RATIO[k + 1] - US76_TABLE8_M_RATIO[k])
+        )
     return t, p, p / (_R_AIR * t_m), math.sqrt(GAMMA_AIR_ND * _R_AIR * t_m)

@@ -7,6 +7,7 @@ before anything is built (nothing half-loaded).
 Degrees may appear in YAML only under keys ending in ``_deg``; :meth:`ConfigReader.angle` converts
 them on load, so the core only ever sees radians.
 """
+
 from __future__ import annotations
 
 import math
@@ -66,7 +67,11 @@ def resolve(name_or_path: str | os.PathLike[str], kind: str) -> Path:
     if _exists(candidate):
         return candidate
     known = sorted(f.stem for f in directory.glob("*.yaml")) if directory.is_dir() else []
-    raise ConfigError(candidate, None, f"no {kind[:-1] if kind.endswith('s') else kind} named {name_or_path!r} (known: {', '.join(known) or 'none'})")
+    raise ConfigError(
+        candidate,
+        None,
+        f"no {kind[:-1] if kind.endswith('s') else kind} named {name_or_path!r} (known: {', '.join(known) or 'none'})",
+    )
 
 
 def load_yaml(path: str | os.PathLike[str]) -> dict[Any, Any]:
@@ -124,9 +129,16 @@ class ConfigReader:
             return default
         return self.data[name]
 
-    def number(self, name: str, default: Any = _MISSING, *, min: float | None = None,
-               max: float | None = None, min_exclusive: bool = False,
-               max_exclusive: bool = False) -> Any:
+    def number(
+        self,
+        name: str,
+        default: Any = _MISSING,
+        *,
+        min: float | None = None,
+        max: float | None = None,
+        min_exclusive: bool = False,
+        max_exclusive: bool = False,
+    ) -> Any:
         """A finite float within [min, max] (``min_exclusive`` for > min, ``max_exclusive`` for
         < max); ``default`` (any type) when absent."""
         value = self.raw(name, default)
@@ -144,8 +156,14 @@ class ConfigReader:
             raise self.error(name, f"{value!r} out of range (allowed: {allowed})")
         return value
 
-    def angle(self, name: str, default: Any = _MISSING, *, min_deg: float | None = None,
-              max_deg: float | None = None) -> Any:
+    def angle(
+        self,
+        name: str,
+        default: Any = _MISSING,
+        *,
+        min_deg: float | None = None,
+        max_deg: float | None = None,
+    ) -> Any:
         """An angle given as ``<name>_deg`` (converted) or ``<name>_rad``; returns radians."""
         deg_key, rad_key = f"{name}_deg", f"{name}_rad"
         if deg_key in self.data:
@@ -158,8 +176,9 @@ class ConfigReader:
             raise self.error(deg_key, f"missing required key ({deg_key} or {rad_key})")
         return default
 
-    def string(self, name: str, default: Any = _MISSING, *,
-               choices: Collection[str] | None = None) -> str:
+    def string(
+        self, name: str, default: Any = _MISSING, *, choices: Collection[str] | None = None
+    ) -> str:
         value = self.raw(name, default)
         if not isinstance(value, str):
             raise self.error(name, f"must be a string, got {value!r}")
@@ -202,10 +221,14 @@ class ConfigReader:
         """Refuse keys that were never read (unknown keys / typos)."""
         unknown = sorted(set(self.data) - self._used)
         if unknown:
-            raise self.error(unknown[0], f"unknown key (known here: {', '.join(sorted(self._used)) or 'none'})")
+            raise self.error(
+                unknown[0], f"unknown key (known here: {', '.join(sorted(self._used)) or 'none'})"
+            )
 
 
-def _range_text(lo: float | None, hi: float | None, lo_exclusive: bool, hi_exclusive: bool = False) -> str:
+def _range_text(
+    lo: float | None, hi: float | None, lo_exclusive: bool, hi_exclusive: bool = False
+) -> str:
     left = "(" if lo_exclusive else "["
     lo_s = "-inf" if lo is None else f"{lo:g}"
     hi_s = "inf" if hi is None else f"{hi:g}"

@@ -50,6 +50,7 @@ when numba is installed, and a step is one compiled call of the shared RK4 step
 from the same routines of :mod:`flight_sim.kernels` (``airspeed_alpha_beta``,
 ``quat_dcm_frd_from_ned``, ``alpha_dot_solve``, ``add_alpha_dot``).
 """
+
 from __future__ import annotations
 
 import math
@@ -60,21 +61,48 @@ from typing import Any, ClassVar, cast
 import numpy as np
 import numpy.typing as npt
 
-from flight_sim import kernels, frames, propulsion as propulsion_module, rigid_body, trim as trim_module
-from flight_sim.kernels import (add_alpha_dot, airspeed_alpha_beta, airspeed_alpha_beta_py,
-                                 alpha_dot_solve, ned_to_frd, normalize_quaternion,
-                                 quat_dcm_frd_from_ned_py, rigid_body_derivatives, rk4_run, rk4_step,
-                                 rotate_frd_from_ned_py)
-from flight_sim.aero import coefficient_model, stability_derivative_model as sdm
+from flight_sim import (
+    frames,
+    kernels,
+    rigid_body,
+)
+from flight_sim import (
+    propulsion as propulsion_module,
+)
+from flight_sim import (
+    trim as trim_module,
+)
+from flight_sim.aero import coefficient_model
+from flight_sim.aero import stability_derivative_model as sdm
+from flight_sim.aero.base import (
+    CONTROL_NAMES,
+    CONTROL_UNITS,
+    THROTTLE,
+    AeroModel,
+    AirData,
+    AlphaDotAeroModel,
+    PropulsionModel,
+)
 from flight_sim.aero.stability_derivative_model import sd_forces_moments
-from flight_sim.aero.base import (CONTROL_NAMES, CONTROL_UNITS, THROTTLE, AeroModel, AirData, AlphaDotAeroModel,
-                                  PropulsionModel)
 from flight_sim.atmosphere import us76
 from flight_sim.config import ConfigError, ConfigReader
-from flight_sim.integrate import RK4
-from flight_sim.jit import jit
 from flight_sim.constants import G0_MPS2
 from flight_sim.initial_condition import InitialCondition, checked_state
+from flight_sim.integrate import RK4
+from flight_sim.jit import jit
+from flight_sim.kernels import (
+    add_alpha_dot,
+    airspeed_alpha_beta,
+    airspeed_alpha_beta_py,
+    alpha_dot_solve,
+    ned_to_frd,
+    normalize_quaternion,
+    quat_dcm_frd_from_ned_py,
+    rigid_body_derivatives,
+    rk4_run,
+    rk4_step,
+    rotate_frd_from_ned_py,
+)
 from flight_sim.limits import ChannelLimits, box_limits
 from flight_sim.outputs import FlightOutputs, flight_outputs
 from flight_sim.plant import specific_force_from_rhs
@@ -127,16 +155,29 @@ class ActuatorLimits:
         for name in ("lower", "upper", "rate"):
             value = tuple(float(v) for v in getattr(self, name))
             if len(value) != 4 or any(math.isnan(v) for v in value):
-                raise ValueError(f"ActuatorLimits.{name} must be 4 numbers, got {getattr(self, name)!r}")
+                raise ValueError(
+                    f"ActuatorLimits.{name} must be 4 numbers, got {getattr(self, name)!r}"
+                )
             object.__setattr__(self, name, value)
         for i, ch in enumerate(CONTROL_NAMES):
-            if not (math.isfinite(self.lower[i]) and math.isfinite(self.upper[i]) and self.lower[i] < self.upper[i]):
-                raise ValueError(f"ActuatorLimits {ch}: need finite lower < upper, got [{self.lower[i]}, {self.upper[i]}]")
+            if not (
+                math.isfinite(self.lower[i])
+                and math.isfinite(self.upper[i])
+                and self.lower[i] < self.upper[i]
+            ):
+                raise ValueError(
+                    f"ActuatorLimits {ch}: need finite lower < upper, got [{self.lower[i]}, {self.upper[i]}]"
+                )
             if not self.rate[i] > 0.0:
                 raise ValueError(f"ActuatorLimits {ch}: rate must be > 0, got {self.rate[i]}")
 
-    def apply(self, u_cmd: Sequence[float] | _F64, u_prev: Sequence[float] | _F64, dt_s: float,
-              out: _F64 | None = None) -> _F64:
+    def apply(
+        self,
+        u_cmd: Sequence[float] | _F64,
+        u_prev: Sequence[float] | _F64,
+        dt_s: float,
+        out: _F64 | None = None,
+    ) -> _F64:
         """Deflections after one step of ``dt_s`` [s]: rate-limited from ``u_prev``, then position-limited.
 
         Returns ``out`` (4,) (allocated when not given); pure in its arguments.
@@ -160,8 +201,10 @@ class ActuatorLimits:
             unit_deg = CONTROL_UNITS[i] == "rad"
             if not self.lower[i] <= u[i] <= self.upper[i]:
                 if unit_deg:
-                    out.append(f"{ch} {math.degrees(u[i]):.2f} deg outside "
-                               f"[{math.degrees(self.lower[i]):.1f}, {math.degrees(self.upper[i]):.1f}] deg")
+                    out.append(
+                        f"{ch} {math.degrees(u[i]):.2f} deg outside "
+                        f"[{math.degrees(self.lower[i]):.1f}, {math.degrees(self.upper[i]):.1f}] deg"
+                    )
                 else:
                     out.append(f"{ch} {u[i]:.3f} outside [{self.lower[i]:g}, {self.upper[i]:g}]")
         return out
@@ -179,23 +222,39 @@ class ValidityRange:
     mach_max: float
 
     def __post_init__(self) -> None:
-        for name in ("alpha_min_rad", "alpha_max_rad", "beta_min_rad", "beta_max_rad", "mach_min", "mach_max"):
+        for name in (
+            "alpha_min_rad",
+            "alpha_max_rad",
+            "beta_min_rad",
+            "beta_max_rad",
+            "mach_min",
+            "mach_max",
+        ):
             value = getattr(self, name)
             if not math.isfinite(value):
                 raise ValueError(f"ValidityRange.{name} must be finite, got {value!r}")
-        if not (self.alpha_min_rad < self.alpha_max_rad and self.beta_min_rad < self.beta_max_rad
-                and 0.0 <= self.mach_min < self.mach_max):
-            raise ValueError("ValidityRange: need alpha_min < alpha_max, beta_min < beta_max, 0 <= mach_min < mach_max")
+        if not (
+            self.alpha_min_rad < self.alpha_max_rad
+            and self.beta_min_rad < self.beta_max_rad
+            and 0.0 <= self.mach_min < self.mach_max
+        ):
+            raise ValueError(
+                "ValidityRange: need alpha_min < alpha_max, beta_min < beta_max, 0 <= mach_min < mach_max"
+            )
 
     def violations(self, alpha_rad: float, beta_rad: float, mach: float) -> list[str]:
         """Text of every limit that (α [rad], β [rad], M) leaves; empty list inside."""
         out = []
         if not self.alpha_min_rad <= alpha_rad <= self.alpha_max_rad:
-            out.append(f"alpha {math.degrees(alpha_rad):.2f} deg outside "
-                       f"[{math.degrees(self.alpha_min_rad):.1f}, {math.degrees(self.alpha_max_rad):.1f}] deg")
+            out.append(
+                f"alpha {math.degrees(alpha_rad):.2f} deg outside "
+                f"[{math.degrees(self.alpha_min_rad):.1f}, {math.degrees(self.alpha_max_rad):.1f}] deg"
+            )
         if not self.beta_min_rad <= beta_rad <= self.beta_max_rad:
-            out.append(f"beta {math.degrees(beta_rad):.2f} deg outside "
-                       f"[{math.degrees(self.beta_min_rad):.1f}, {math.degrees(self.beta_max_rad):.1f}] deg")
+            out.append(
+                f"beta {math.degrees(beta_rad):.2f} deg outside "
+                f"[{math.degrees(self.beta_min_rad):.1f}, {math.degrees(self.beta_max_rad):.1f}] deg"
+            )
         if not self.mach_min <= mach <= self.mach_max:
             out.append(f"Mach {mach:.3f} outside [{self.mach_min:g}, {self.mach_max:g}]")
         return out
@@ -232,7 +291,9 @@ T_MAX, T_RHOREF, T_EXP, T_ZOFF, T_MIN, T_MAXTHR = range(6)
 O_COEF, O_THR, O_CST, O_J, O_JI, N_FLAT = 0, 36, 42, 51, 60, 69
 
 
-def sd_plant_rhs_py(t: float, x: _F64, u: _F64, params: tuple[_F64, _F64, _F64], out: _F64) -> _F64:
+def sd_plant_rhs_py(
+    t: float, x: _F64, u: _F64, params: tuple[_F64, _F64, _F64], out: _F64
+) -> _F64:
     """ẋ (13,) of the stability-derivative fixed wing; ``params`` from :meth:`FixedWingPlant.kernel_params`.
 
     Steps: air data (steady wind, tabulated US76 or density override;
@@ -272,7 +333,9 @@ def sd_plant_rhs_py(t: float, x: _F64, u: _F64, params: tuple[_F64, _F64, _F64],
         rho = cst[C_RHO_OVR]
     vel, alpha, beta = airspeed_alpha_beta(ua, va, wa)
     qbar = 0.5 * rho * (ua * ua + va * va + wa * wa)
-    sd_forces_moments(alpha, beta, vel, qbar, vel / a_snd, p, q, r, u[0], u[1], u[2], coef, aero_out)
+    sd_forces_moments(
+        alpha, beta, vel, qbar, vel / a_snd, p, q, r, u[0], u[1], u[2], coef, aero_out
+    )
     tau = u[3]
     if tau < thr[T_MIN]:
         tau = thr[T_MIN]
@@ -287,8 +350,9 @@ def sd_plant_rhs_py(t: float, x: _F64, u: _F64, params: tuple[_F64, _F64, _F64],
     moment[2] = aero_out[5]
     mass = cst[C_MASS]
     rigid_body_derivatives(x, force, moment, mass, inertia, inertia_inv, cst[C_G], out)
-    alpha_dot = alpha_dot_solve(ua, wa, wfx, wfy, wfz, p, q, r, out[7], out[9], aero_out[6],
-                                aero_out[8], mass)
+    alpha_dot = alpha_dot_solve(
+        ua, wa, wfx, wfy, wfz, p, q, r, out[7], out[9], aero_out[6], aero_out[8], mass
+    )
     add_alpha_dot(alpha_dot, aero_out[6:9], aero_out[9:12], mass, inertia_inv, out)
     return out
 
@@ -297,8 +361,9 @@ def sd_plant_rhs_py(t: float, x: _F64, u: _F64, params: tuple[_F64, _F64, _F64],
 sd_plant_rhs = jit(sd_plant_rhs_py)
 
 
-def _sd_rk4_step_src(t: float, x: _F64, u: _F64, params: tuple[_F64, _F64, _F64], dt: float,
-                     work: _F64) -> _F64:
+def _sd_rk4_step_src(
+    t: float, x: _F64, u: _F64, params: tuple[_F64, _F64, _F64], dt: float, work: _F64
+) -> _F64:
     """One RK4 step (:func:`flight_sim.kernels.rk4_step`) of the stability-derivative plant, then
     quaternion renormalization; x in place, ``work`` is (5, 13).  numba specialises the shared step
     to :func:`sd_plant_rhs` and caches it here (``kernels`` docstring)."""
@@ -307,8 +372,15 @@ def _sd_rk4_step_src(t: float, x: _F64, u: _F64, params: tuple[_F64, _F64, _F64]
     return x
 
 
-def _sd_rk4_run_src(t0: float, x: _F64, u: _F64, params: tuple[_F64, _F64, _F64], dt: float,
-                    n_steps: int, work: _F64) -> _F64:
+def _sd_rk4_run_src(
+    t0: float,
+    x: _F64,
+    u: _F64,
+    params: tuple[_F64, _F64, _F64],
+    dt: float,
+    n_steps: int,
+    work: _F64,
+) -> _F64:
     """``n_steps`` RK4 steps with constant inputs; x in place."""
     return rk4_run(sd_rk4_step, t0, x, u, params, dt, n_steps, work)
 
@@ -349,24 +421,40 @@ class FixedWingPlant:
     INPUT_UNITS: ClassVar[tuple[str, ...]] = CONTROL_UNITS
     N_STATES: ClassVar[int] = rigid_body.N_STATES
 
-    def __init__(self, *, name: str, mass_props: rigid_body.MassProperties, aero: AeroModel,
-                 propulsion: PropulsionModel, actuators: ActuatorLimits, validity: ValidityRange | None = None,
-                 g_mps2: float = G0_MPS2, density_override_kgpm3: float | None = None,
-                 wind_ned_mps: npt.ArrayLike = (0.0, 0.0, 0.0), nominal: NominalCondition | None = None,
-                 source: str = "") -> None:
+    def __init__(
+        self,
+        *,
+        name: str,
+        mass_props: rigid_body.MassProperties,
+        aero: AeroModel,
+        propulsion: PropulsionModel,
+        actuators: ActuatorLimits,
+        validity: ValidityRange | None = None,
+        g_mps2: float = G0_MPS2,
+        density_override_kgpm3: float | None = None,
+        wind_ned_mps: npt.ArrayLike = (0.0, 0.0, 0.0),
+        nominal: NominalCondition | None = None,
+        source: str = "",
+    ) -> None:
         if not isinstance(mass_props, rigid_body.MassProperties):
             raise TypeError("mass_props must be a flight_sim.rigid_body.MassProperties")
         if not (math.isfinite(g_mps2) and g_mps2 > 0.0):
             raise ValueError(f"g_mps2 must be > 0, got {g_mps2!r}")
-        if density_override_kgpm3 is not None and not (math.isfinite(density_override_kgpm3) and density_override_kgpm3 > 0.0):
-            raise ValueError(f"density_override_kgpm3 must be > 0 or None, got {density_override_kgpm3!r}")
+        if density_override_kgpm3 is not None and not (
+            math.isfinite(density_override_kgpm3) and density_override_kgpm3 > 0.0
+        ):
+            raise ValueError(
+                f"density_override_kgpm3 must be > 0 or None, got {density_override_kgpm3!r}"
+            )
         wind = np.asarray(wind_ned_mps, dtype=float)
         if wind.shape != (3,) or not np.all(np.isfinite(wind)):
             raise ValueError(f"wind_ned_mps must be 3 finite numbers, got {wind_ned_mps!r}")
         if validity is None:
             validity = getattr(aero, "validity", None)
         if validity is None:
-            raise ValueError("a validity range is required (none given and the aero model has none)")
+            raise ValueError(
+                "a validity range is required (none given and the aero model has none)"
+            )
         self.name = str(name)
         self.mass_props = mass_props
         self.aero = aero
@@ -374,13 +462,16 @@ class FixedWingPlant:
         self.actuators = actuators
         self.validity = validity
         self._g_mps2 = float(g_mps2)
-        self.density_override_kgpm3 = None if density_override_kgpm3 is None else float(density_override_kgpm3)
+        self.density_override_kgpm3 = (
+            None if density_override_kgpm3 is None else float(density_override_kgpm3)
+        )
         self.nominal = nominal
         self.source = str(source)
         self._atm = _shared_atmosphere_table()
         self._wind = wind.copy()
-        self._fast = (isinstance(aero, sdm.StabilityDerivativeModel)
-                      and isinstance(propulsion, propulsion_module.ThrottleThrust))
+        self._fast = isinstance(aero, sdm.StabilityDerivativeModel) and isinstance(
+            propulsion, propulsion_module.ThrottleThrust
+        )
         self._alpha_dot = hasattr(aero, "alpha_dot_sensitivity")
         self._check_alpha_dot_bracket()
         if self._fast:
@@ -393,13 +484,38 @@ class FixedWingPlant:
     # -------------------------------------------------------------- construction helpers
     def _build_params(self):
         p = self.propulsion
-        thr = np.array([p.max_thrust_n, p.rho_ref_kgpm3, p.density_exponent, p.offset_z_m,
-                        p.throttle_min, p.throttle_max])
-        cst = np.array([self.mass_props.mass_kg, self._g_mps2,
-                        -1.0 if self.density_override_kgpm3 is None else self.density_override_kgpm3,
-                        self._wind[0], self._wind[1], self._wind[2], ATM_H0_M, 1.0 / ATM_DH_M, float(ATM_N)])
-        flat = np.concatenate([self.aero.to_array(), thr, cst, self.mass_props.inertia_frd_kgm2.ravel(),
-                               self.mass_props.inertia_inv.ravel()])
+        thr = np.array(
+            [
+                p.max_thrust_n,
+                p.rho_ref_kgpm3,
+                p.density_exponent,
+                p.offset_z_m,
+                p.throttle_min,
+                p.throttle_max,
+            ]
+        )
+        cst = np.array(
+            [
+                self.mass_props.mass_kg,
+                self._g_mps2,
+                -1.0 if self.density_override_kgpm3 is None else self.density_override_kgpm3,
+                self._wind[0],
+                self._wind[1],
+                self._wind[2],
+                ATM_H0_M,
+                1.0 / ATM_DH_M,
+                float(ATM_N),
+            ]
+        )
+        flat = np.concatenate(
+            [
+                self.aero.to_array(),
+                thr,
+                cst,
+                self.mass_props.inertia_frd_kgm2.ravel(),
+                self.mass_props.inertia_inv.ravel(),
+            ]
+        )
         assert flat.size == N_FLAT
         return (flat, np.ascontiguousarray(self._atm), np.zeros(18))
 
@@ -409,19 +525,41 @@ class FixedWingPlant:
             return
         rho_max = self.density_override_kgpm3 or float(np.max(self._atm[0]))
         v = 100.0
-        air = AirData(np.array([v, 0.0, 0.0]), v, 0.0, 0.0, 0.3, 0.5 * rho_max * v * v, rho_max, 1e5, 340.0, 0.0)
+        air = AirData(
+            np.array([v, 0.0, 0.0]),
+            v,
+            0.0,
+            0.0,
+            0.3,
+            0.5 * rho_max * v * v,
+            rho_max,
+            1e5,
+            340.0,
+            0.0,
+        )
         df, _ = self.aero.alpha_dot_sensitivity(air)
         ratio = abs(df[2] / v) / self.mass_props.mass_kg  # |Z_ẇ| / m, independent of V
         if ratio >= 0.5:
-            raise ValueError(f"|Z_wdot|/m = {ratio:.3f} >= 0.5 at rho = {rho_max:.3f} kg/m^3: the alpha-dot "
-                             "term is too large for the implicit solve (check C_L_alphadot and the mass)")
+            raise ValueError(
+                f"|Z_wdot|/m = {ratio:.3f} >= 0.5 at rho = {rho_max:.3f} kg/m^3: the alpha-dot "
+                "term is too large for the implicit solve (check C_L_alphadot and the mass)"
+            )
 
     def with_density_override(self, density_kgpm3: float | None) -> FixedWingPlant:
         """A copy of this plant with ρ fixed to ``density_kgpm3`` [kg/m³] (None: back to US76)."""
-        return FixedWingPlant(name=self.name, mass_props=self.mass_props, aero=self.aero,
-                              propulsion=self.propulsion, actuators=self.actuators, validity=self.validity,
-                              g_mps2=self._g_mps2, density_override_kgpm3=density_kgpm3, wind_ned_mps=self._wind,
-                              nominal=self.nominal, source=self.source)
+        return FixedWingPlant(
+            name=self.name,
+            mass_props=self.mass_props,
+            aero=self.aero,
+            propulsion=self.propulsion,
+            actuators=self.actuators,
+            validity=self.validity,
+            g_mps2=self._g_mps2,
+            density_override_kgpm3=density_kgpm3,
+            wind_ned_mps=self._wind,
+            nominal=self.nominal,
+            source=self.source,
+        )
 
     def wind_ned_mps(self, t: float = 0.0) -> _F64:
         """Steady wind [m/s] NED (a copy; the same at every sim time ``t`` [s])."""
@@ -434,7 +572,7 @@ class FixedWingPlant:
             raise ValueError(f"wind_ned_mps must be 3 finite numbers, got {wind_ned_mps!r}")
         self._wind[:] = wind
         if self._fast:
-            self._params[0][O_CST + C_WN:O_CST + C_WD + 1] = wind
+            self._params[0][O_CST + C_WN : O_CST + C_WD + 1] = wind
 
     def kernel_params(self) -> tuple[_F64, _F64, _F64] | None:
         """Parameter tuple of :func:`sd_plant_rhs_py` (None for non-kernel aero models)."""
@@ -496,8 +634,9 @@ class FixedWingPlant:
         ua, _, wa = air.v_air_frd_mps
         wind_x, wind_y, wind_z = x[7:10] - air.v_air_frd_mps
         m = self.mass_props.mass_kg
-        alpha_dot = alpha_dot_solve(ua, wa, wind_x, wind_y, wind_z, x[10], x[11], x[12], out[7], out[9],
-                                    df[0], df[2], m)
+        alpha_dot = alpha_dot_solve(
+            ua, wa, wind_x, wind_y, wind_z, x[10], x[11], x[12], out[7], out[9], df[0], df[2], m
+        )
         add_alpha_dot(alpha_dot, df, dm, m, self.mass_props.inertia_inv, out)
         return alpha_dot
 
@@ -507,7 +646,7 @@ class FixedWingPlant:
         s = (altitude_m - ATM_H0_M) / ATM_DH_M
         i = min(max(int(math.floor(s)), 0), ATM_N - 2)
         f = s - i
-        rho, a, p = (self._atm[:, i] + f * (self._atm[:, i + 1] - self._atm[:, i]))
+        rho, a, p = self._atm[:, i] + f * (self._atm[:, i + 1] - self._atm[:, i])
         if self.density_override_kgpm3 is not None:
             rho = self.density_override_kgpm3
         return float(rho), float(a), float(p)
@@ -543,8 +682,12 @@ class FixedWingPlant:
         reasons = list(self.validity.violations(air.alpha_rad, air.beta_rad, air.mach))
         h_top = ATM_H0_M + (ATM_N - 1) * ATM_DH_M
         if not ATM_H0_M <= air.altitude_m <= h_top:
-            reasons.append(f"altitude {air.altitude_m:.0f} m outside the atmosphere table [{ATM_H0_M:g}, {h_top:g}] m")
-        return ValidityStatus(not reasons, tuple(reasons), air.alpha_rad, air.beta_rad, air.mach, air.altitude_m)
+            reasons.append(
+                f"altitude {air.altitude_m:.0f} m outside the atmosphere table [{ATM_H0_M:g}, {h_top:g}] m"
+            )
+        return ValidityStatus(
+            not reasons, tuple(reasons), air.alpha_rad, air.beta_rad, air.mach, air.altitude_m
+        )
 
     def forces_moments(self, x: _F64, u: _F64) -> tuple[_F64, _F64, float]:
         """Total non-gravity force [N] and moment about the CG [N m] in FRD, α̇ included, plus α̇ [rad/s].
@@ -558,7 +701,9 @@ class FixedWingPlant:
         force, moment = f_a + f_p, m_a + m_p
         alpha_dot = 0.0
         if self._alpha_dot:
-            out = rigid_body.derivatives(x, force, moment, self.mass_props, self._g_mps2, np.empty(13))
+            out = rigid_body.derivatives(
+                x, force, moment, self.mass_props, self._g_mps2, np.empty(13)
+            )
             # self._alpha_dot: the model has alpha_dot_sensitivity (probed in __init__)
             df, dm = cast(AlphaDotAeroModel, self.aero).alpha_dot_sensitivity(air)
             alpha_dot = self._apply_alpha_dot(x, air, df, dm, out)
@@ -577,9 +722,19 @@ class FixedWingPlant:
         Mach and q̄ the plant's own (:meth:`air_data`: its atmosphere table, density override and wind)."""
         out = flight_outputs(x, self._wind)
         air = self.air_data(x)
-        return FlightOutputs(out.phi_rad, out.theta_rad, out.psi_rad, float(air.airspeed_mps), float(air.alpha_rad),
-                             float(air.beta_rad), float(air.mach), float(air.qbar_pa), out.altitude_m,
-                             out.gamma_rad, out.chi_rad)
+        return FlightOutputs(
+            out.phi_rad,
+            out.theta_rad,
+            out.psi_rad,
+            float(air.airspeed_mps),
+            float(air.alpha_rad),
+            float(air.beta_rad),
+            float(air.mach),
+            float(air.qbar_pa),
+            out.altitude_m,
+            out.gamma_rad,
+            out.chi_rad,
+        )
 
     def specific_force_frd_mps2(self, t: float, x: _F64, u: _F64) -> _F64:
         """Specific force in FRD [m/s²] at (t, x, u) (from :meth:`rhs`, α̇ terms included)."""
@@ -592,10 +747,18 @@ class FixedWingPlant:
         Vacuum is a density override of 1e-30 kg/m³ (aerodynamic forces ~1e-24 N, far below round-off of
         the weight) and the engines are off (:class:`flight_sim.propulsion.NoThrust`).
         """
-        plant = FixedWingPlant(name=self.name, mass_props=self.mass_props, aero=self.aero,
-                               propulsion=propulsion_module.NoThrust(), actuators=self.actuators,
-                               validity=self.validity, g_mps2=self._g_mps2, density_override_kgpm3=1e-30,
-                               nominal=self.nominal, source=self.source)
+        plant = FixedWingPlant(
+            name=self.name,
+            mass_props=self.mass_props,
+            aero=self.aero,
+            propulsion=propulsion_module.NoThrust(),
+            actuators=self.actuators,
+            validity=self.validity,
+            g_mps2=self._g_mps2,
+            density_override_kgpm3=1e-30,
+            nominal=self.nominal,
+            source=self.source,
+        )
         x = np.zeros(13)
         x[rigid_body.POS_NED] = (10.0, -20.0, -5000.0)
         x[rigid_body.QUAT] = frames.quat_from_euler(0.2, 0.05, 0.5)
@@ -621,11 +784,20 @@ class FixedWingPlant:
         if ic.kind == "state":
             return checked_state(self.STATE_NAMES, ic.state), trim_module.trim(self).controls
         nominal = self.nominal
-        h = ic.altitude_m if not math.isnan(ic.altitude_m) else (math.nan if nominal is None else nominal.altitude_m)
+        h = (
+            ic.altitude_m
+            if not math.isnan(ic.altitude_m)
+            else (math.nan if nominal is None else nominal.altitude_m)
+        )
         if math.isnan(h):
-            raise ValueError("initial.altitude_m is needed: the vehicle file has no nominal condition")
-        kw: dict[str, Any] = dict(gamma_rad=ic.flight_path_rad, heading_rad=ic.heading_rad,
-                                  bank_rad=ic.bank_rad if ic.bank_rad != 0.0 else None)
+            raise ValueError(
+                "initial.altitude_m is needed: the vehicle file has no nominal condition"
+            )
+        kw: dict[str, Any] = dict(
+            gamma_rad=ic.flight_path_rad,
+            heading_rad=ic.heading_rad,
+            bank_rad=ic.bank_rad if ic.bank_rad != 0.0 else None,
+        )
         if not math.isnan(ic.mach):
             spec = trim_module.spec_from_mach(self, ic.mach, h, **kw)
         else:
@@ -633,7 +805,9 @@ class FixedWingPlant:
             if math.isnan(v) and nominal is not None:
                 v = nominal.airspeed_mps
             if math.isnan(v):
-                raise ValueError("initial.airspeed_mps or initial.mach is needed: the vehicle file has no nominal condition")
+                raise ValueError(
+                    "initial.airspeed_mps or initial.mach is needed: the vehicle file has no nominal condition"
+                )
             spec = trim_module.TrimSpec(airspeed_mps=v, altitude_m=h, **kw)
         point = trim_module.trim(self, spec)  # raises TrimError with the reason when not trimmable
         x0 = np.array(point.state, dtype=float)
@@ -641,7 +815,11 @@ class FixedWingPlant:
         return x0, np.asarray(point.controls, dtype=float)
 
     def __repr__(self) -> str:
-        rho = "US76" if self.density_override_kgpm3 is None else f"rho={self.density_override_kgpm3:g} kg/m^3"
+        rho = (
+            "US76"
+            if self.density_override_kgpm3 is None
+            else f"rho={self.density_override_kgpm3:g} kg/m^3"
+        )
         return f"FixedWingPlant({self.name!r}, m={self.mass_props.mass_kg:g} kg, {type(self.aero).__name__}, {rho})"
 
 
@@ -653,20 +831,42 @@ AERO_MODELS = ("coefficient", "stability_derivative")
 
 #: YAML keys of ``aero`` (model: stability_derivative): key -> (field, min, max).
 _SD_KEYS = (
-    ("s_ref_m2", "s_ref_m2", 0.0, None), ("cbar_m", "cbar_m", 0.0, None), ("span_m", "span_m", 0.0, None),
+    ("s_ref_m2", "s_ref_m2", 0.0, None),
+    ("cbar_m", "cbar_m", 0.0, None),
+    ("span_m", "span_m", 0.0, None),
     ("mach_ref", "mach_ref", 0.0, None),
-    ("CL0", "cl0", None, None), ("CL_alpha", "cl_alpha", None, None), ("CL_mach", "cl_mach", None, None),
-    ("CL_q", "cl_q", None, None), ("CL_alphadot", "cl_alphadot", None, None), ("CL_de", "cl_de", None, None),
-    ("CD_min", "cd_min", -1.0, None), ("K_polar", "k_polar", -1.0, None), ("CL_min", "cl_min", None, None),
-    ("CD_mach", "cd_mach", None, None), ("CD_de", "cd_de", None, None),
-    ("Cm0", "cm0", None, None), ("Cm_alpha", "cm_alpha", None, None), ("Cm_mach", "cm_mach", None, None),
-    ("Cm_q", "cm_q", None, None), ("Cm_alphadot", "cm_alphadot", None, None), ("Cm_de", "cm_de", None, None),
-    ("CY_beta", "cy_beta", None, None), ("CY_p", "cy_p", None, None), ("CY_r", "cy_r", None, None),
-    ("CY_da", "cy_da", None, None), ("CY_dr", "cy_dr", None, None),
-    ("Cl_beta", "cl_beta", None, None), ("Cl_p", "cl_p", None, None), ("Cl_r", "cl_r", None, None),
-    ("Cl_da", "cl_da", None, None), ("Cl_dr", "cl_dr", None, None),
-    ("Cn_beta", "cn_beta", None, None), ("Cn_p", "cn_p", None, None), ("Cn_r", "cn_r", None, None),
-    ("Cn_da", "cn_da", None, None), ("Cn_dr", "cn_dr", None, None),
+    ("CL0", "cl0", None, None),
+    ("CL_alpha", "cl_alpha", None, None),
+    ("CL_mach", "cl_mach", None, None),
+    ("CL_q", "cl_q", None, None),
+    ("CL_alphadot", "cl_alphadot", None, None),
+    ("CL_de", "cl_de", None, None),
+    ("CD_min", "cd_min", -1.0, None),
+    ("K_polar", "k_polar", -1.0, None),
+    ("CL_min", "cl_min", None, None),
+    ("CD_mach", "cd_mach", None, None),
+    ("CD_de", "cd_de", None, None),
+    ("Cm0", "cm0", None, None),
+    ("Cm_alpha", "cm_alpha", None, None),
+    ("Cm_mach", "cm_mach", None, None),
+    ("Cm_q", "cm_q", None, None),
+    ("Cm_alphadot", "cm_alphadot", None, None),
+    ("Cm_de", "cm_de", None, None),
+    ("CY_beta", "cy_beta", None, None),
+    ("CY_p", "cy_p", None, None),
+    ("CY_r", "cy_r", None, None),
+    ("CY_da", "cy_da", None, None),
+    ("CY_dr", "cy_dr", None, None),
+    ("Cl_beta", "cl_beta", None, None),
+    ("Cl_p", "cl_p", None, None),
+    ("Cl_r", "cl_r", None, None),
+    ("Cl_da", "cl_da", None, None),
+    ("Cl_dr", "cl_dr", None, None),
+    ("Cn_beta", "cn_beta", None, None),
+    ("Cn_p", "cn_p", None, None),
+    ("Cn_r", "cn_r", None, None),
+    ("Cn_da", "cn_da", None, None),
+    ("Cn_dr", "cn_dr", None, None),
 )
 
 
@@ -752,9 +952,15 @@ def load(reader: ConfigReader) -> FixedWingPlant:
     j = rigid_body.inertia_tensor(ixx, iyy, izz, ixz, ixy, iyz)
     eig = np.linalg.eigvalsh(j)
     if eig[0] <= 0.0:
-        raise ir.error(None, f"inertia tensor is not positive definite (eigenvalues {', '.join(f'{e:.4g}' for e in eig)} kg m^2)")
+        raise ir.error(
+            None,
+            f"inertia tensor is not positive definite (eigenvalues {', '.join(f'{e:.4g}' for e in eig)} kg m^2)",
+        )
     if not (ixx + iyy >= izz and iyy + izz >= ixx and izz + ixx >= iyy):
-        raise ir.error(None, "principal moments violate the triangle inequality (ixx + iyy >= izz etc.): not a physical body")
+        raise ir.error(
+            None,
+            "principal moments violate the triangle inequality (ixx + iyy >= izz etc.): not a physical body",
+        )
     g = reader.number("g_mps2", G0_MPS2, min=0.0, min_exclusive=True)
     rho_override = None
     if reader.has("atmosphere"):
@@ -776,16 +982,26 @@ def load(reader: ConfigReader) -> FixedWingPlant:
     nominal = None
     if reader.has("nominal"):
         nr = reader.section("nominal")
-        nominal = NominalCondition(TRIM_ALTITUDE_M.read(nr),
-                                   nr.number("airspeed_mps", min=0.0, min_exclusive=True))
+        nominal = NominalCondition(
+            TRIM_ALTITUDE_M.read(nr), nr.number("airspeed_mps", min=0.0, min_exclusive=True)
+        )
         nr.finish()
     # Optional tail data for the neutral point; validated by flight_control.analysis.stability.load_tail_data.
     reader.raw("static_stability", None)
     reader.finish()
     try:
         mass_props = rigid_body.MassProperties(mass, j)
-        return FixedWingPlant(name=name, mass_props=mass_props, aero=aero, propulsion=prop, actuators=actuators,
-                              validity=validity, g_mps2=g, density_override_kgpm3=rho_override, nominal=nominal,
-                              source=reader.file)
+        return FixedWingPlant(
+            name=name,
+            mass_props=mass_props,
+            aero=aero,
+            propulsion=prop,
+            actuators=actuators,
+            validity=validity,
+            g_mps2=g,
+            density_override_kgpm3=rho_override,
+            nominal=nominal,
+            source=reader.file,
+        )
     except ValueError as exc:
         raise ConfigError(reader.file, "aero", str(exc)) from None

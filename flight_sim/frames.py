@@ -29,6 +29,7 @@ Conventions (seed 001, "Frames" and "3-2-1 rotation"):
   β = arcsin(v/V_a) with (u, v, w) the air-relative velocity in FRD.  Positive α: air from below the
   nose; positive β: air from the right.  See :func:`wind_angles` for the u = 0 branch.
 """
+
 from __future__ import annotations
 
 import math
@@ -78,12 +79,14 @@ def quat_from_euler(phi: float, theta: float, psi: float) -> npt.NDArray[np.floa
     cr, sr = math.cos(0.5 * phi), math.sin(0.5 * phi)
     cp, sp = math.cos(0.5 * theta), math.sin(0.5 * theta)
     cy, sy = math.cos(0.5 * psi), math.sin(0.5 * psi)
-    return np.array([
-        cr * cp * cy + sr * sp * sy,
-        sr * cp * cy - cr * sp * sy,
-        cr * sp * cy + sr * cp * sy,
-        cr * cp * sy - sr * sp * cy,
-    ])
+    return np.array(
+        [
+            cr * cp * cy + sr * sp * sy,
+            sr * cp * cy - cr * sp * sy,
+            cr * sp * cy + sr * cp * sy,
+            cr * cp * sy - sr * sp * cy,
+        ]
+    )
 
 
 #: |sin θ| above which :func:`euler_from_quat` treats the attitude as gimbal-locked (θ within ~1.4e-6 rad of
@@ -133,12 +136,14 @@ def quat_multiply(a: VectorLike, b: VectorLike) -> npt.NDArray[np.float64]:
     """Hamilton product a ⊗ b of two quaternions [w, x, y, z]."""
     aw, ax, ay, az = a
     bw, bx, by, bz = b
-    return np.array([
-        aw * bw - ax * bx - ay * by - az * bz,
-        aw * bx + ax * bw + ay * bz - az * by,
-        aw * by - ax * bz + ay * bw + az * bx,
-        aw * bz + ax * by - ay * bx + az * bw,
-    ])
+    return np.array(
+        [
+            aw * bw - ax * bx - ay * by - az * bz,
+            aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw,
+        ]
+    )
 
 
 def euler_rates_matrix(phi: float, theta: float) -> npt.NDArray[np.float64]:
@@ -173,22 +178,42 @@ def quat_from_dcm(dcm_ned_from_frd_matrix: npt.ArrayLike) -> npt.NDArray[np.floa
     Shepperd's method (numerically safe for every attitude, including 180° rotations).
     """
     m = np.asarray(dcm_ned_from_frd_matrix, dtype=float)
-    if m.shape != (3, 3) or not np.allclose(m @ m.T, np.eye(3), atol=1e-9) or np.linalg.det(m) < 0.0:
+    if (
+        m.shape != (3, 3)
+        or not np.allclose(m @ m.T, np.eye(3), atol=1e-9)
+        or np.linalg.det(m) < 0.0
+    ):
         raise ValueError("quat_from_dcm needs a proper 3x3 rotation matrix")
     tr = m[0, 0] + m[1, 1] + m[2, 2]
     k = int(np.argmax([tr, m[0, 0], m[1, 1], m[2, 2]]))
     if k == 0:
         w = 0.5 * math.sqrt(1.0 + tr)
-        x, y, z = (m[2, 1] - m[1, 2]) / (4 * w), (m[0, 2] - m[2, 0]) / (4 * w), (m[1, 0] - m[0, 1]) / (4 * w)
+        x, y, z = (
+            (m[2, 1] - m[1, 2]) / (4 * w),
+            (m[0, 2] - m[2, 0]) / (4 * w),
+            (m[1, 0] - m[0, 1]) / (4 * w),
+        )
     elif k == 1:
         x = 0.5 * math.sqrt(1.0 + 2 * m[0, 0] - tr)
-        w, y, z = (m[2, 1] - m[1, 2]) / (4 * x), (m[0, 1] + m[1, 0]) / (4 * x), (m[0, 2] + m[2, 0]) / (4 * x)
+        w, y, z = (
+            (m[2, 1] - m[1, 2]) / (4 * x),
+            (m[0, 1] + m[1, 0]) / (4 * x),
+            (m[0, 2] + m[2, 0]) / (4 * x),
+        )
     elif k == 2:
         y = 0.5 * math.sqrt(1.0 + 2 * m[1, 1] - tr)
-        w, x, z = (m[0, 2] - m[2, 0]) / (4 * y), (m[0, 1] + m[1, 0]) / (4 * y), (m[1, 2] + m[2, 1]) / (4 * y)
+        w, x, z = (
+            (m[0, 2] - m[2, 0]) / (4 * y),
+            (m[0, 1] + m[1, 0]) / (4 * y),
+            (m[1, 2] + m[2, 1]) / (4 * y),
+        )
     else:
         z = 0.5 * math.sqrt(1.0 + 2 * m[2, 2] - tr)
-        w, x, y = (m[1, 0] - m[0, 1]) / (4 * z), (m[0, 2] + m[2, 0]) / (4 * z), (m[1, 2] + m[2, 1]) / (4 * z)
+        w, x, y = (
+            (m[1, 0] - m[0, 1]) / (4 * z),
+            (m[0, 2] + m[2, 0]) / (4 * z),
+            (m[1, 2] + m[2, 1]) / (4 * z),
+        )
     return quat_normalize([w, x, y, z])
 
 
@@ -196,7 +221,9 @@ def quat_from_dcm(dcm_ned_from_frd_matrix: npt.ArrayLike) -> npt.NDArray[np.floa
 # Wind, air-relative velocity and wind axes.
 
 
-def air_velocity_frd(vel_frd_mps: VectorLike, wind_ned_mps: VectorLike, quat_frd_from_ned: VectorLike) -> npt.NDArray[np.float64]:
+def air_velocity_frd(
+    vel_frd_mps: VectorLike, wind_ned_mps: VectorLike, quat_frd_from_ned: VectorLike
+) -> npt.NDArray[np.float64]:
     """Air-relative velocity [m/s] in FRD: V = V^E − W (seed 001), all in FRD components.
 
     Parameters
@@ -209,10 +236,13 @@ def air_velocity_frd(vel_frd_mps: VectorLike, wind_ned_mps: VectorLike, quat_frd
         Attitude [w, x, y, z].
     """
     return np.asarray(vel_frd_mps, dtype=float) - dcm_frd_from_ned(quat_frd_from_ned) @ np.asarray(
-        wind_ned_mps, dtype=float)
+        wind_ned_mps, dtype=float
+    )
 
 
-def ground_velocity_ned(v_air_frd_mps: VectorLike, wind_ned_mps: VectorLike, quat_frd_from_ned: VectorLike) -> npt.NDArray[np.float64]:
+def ground_velocity_ned(
+    v_air_frd_mps: VectorLike, wind_ned_mps: VectorLike, quat_frd_from_ned: VectorLike
+) -> npt.NDArray[np.float64]:
     """Velocity relative to Earth [m/s] in NED: V^E = R_B^E V + W (seed 001's wind example)."""
     return quat_rotate(quat_frd_from_ned, v_air_frd_mps) + np.asarray(wind_ned_mps, dtype=float)
 
@@ -239,15 +269,23 @@ def wind_angles(v_air_frd_mps: VectorLike) -> tuple[float, float, float]:
         ``(V_a [m/s], alpha [rad], beta [rad])``.  Positive α: air from below the nose (w > 0);
         positive β: air from the right (v > 0).
     """
-    return airspeed_alpha_beta_py(float(v_air_frd_mps[0]), float(v_air_frd_mps[1]),
-                                  float(v_air_frd_mps[2]))
+    return airspeed_alpha_beta_py(
+        float(v_air_frd_mps[0]), float(v_air_frd_mps[1]), float(v_air_frd_mps[2])
+    )
 
 
-def air_velocity_from_wind_angles(airspeed_mps: float, alpha_rad: float, beta_rad: float) -> npt.NDArray[np.float64]:
+def air_velocity_from_wind_angles(
+    airspeed_mps: float, alpha_rad: float, beta_rad: float
+) -> npt.NDArray[np.float64]:
     """(u, v, w) [m/s] in FRD of airspeed V_a, α, β (seed 001): V cos β cos α, V sin β, V cos β sin α."""
     cb = math.cos(beta_rad)
-    return np.array([airspeed_mps * cb * math.cos(alpha_rad), airspeed_mps * math.sin(beta_rad),
-                     airspeed_mps * cb * math.sin(alpha_rad)])
+    return np.array(
+        [
+            airspeed_mps * cb * math.cos(alpha_rad),
+            airspeed_mps * math.sin(beta_rad),
+            airspeed_mps * cb * math.sin(alpha_rad),
+        ]
+    )
 
 
 def dcm_stab_from_frd(alpha_rad: float) -> npt.NDArray[np.float64]:
@@ -308,7 +346,9 @@ def quat_enu_flu_from_ned_frd(quat_frd_from_ned: VectorLike) -> npt.NDArray[np.f
 
 def quat_ned_frd_from_enu_flu(quat_enu_flu: VectorLike) -> npt.NDArray[np.float64]:
     """Inverse of :func:`quat_enu_flu_from_ned_frd`: ``q = q_P* ⊗ quat_enu_flu ⊗ q_S*`` (w >= 0)."""
-    return quat_normalize(quat_multiply(quat_multiply(quat_conjugate(_Q_P), quat_enu_flu), quat_conjugate(_Q_S)))
+    return quat_normalize(
+        quat_multiply(quat_multiply(quat_conjugate(_Q_P), quat_enu_flu), quat_conjugate(_Q_S))
+    )
 
 
 def quat_xyzw_from_wxyz(quat_wxyz: VectorLike) -> npt.NDArray[np.float64]:

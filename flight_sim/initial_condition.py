@@ -1,4 +1,5 @@
 """Initial condition of a simulation run: a trim request or a full state (plants turn it into x0, u0)."""
+
 from __future__ import annotations
 
 import math
@@ -44,33 +45,54 @@ class InitialCondition:
             raise ValueError("initial.kind = state needs initial.state (the full plant state)")
         if not math.isnan(self.airspeed_mps) and not math.isnan(self.mach):
             raise ValueError("give initial.airspeed_mps or initial.mach, not both")
-        for s in INITIAL:  # the declared limits (flight_sim.simulator_declarations); NaN = not given
+        for (
+            s
+        ) in INITIAL:  # the declared limits (flight_sim.simulator_declarations); NaN = not given
             if s.kind == "float" and not math.isnan(getattr(self, s.name)):
                 s.check(getattr(self, s.name), "initial")
 
     @classmethod
-    def from_values(cls, *, kind: str = "trim", airspeed_mps: float = 0.0, mach: float = 0.0,
-                    altitude_m: float = -1.0, bank_deg: float = 0.0, flight_path_deg: float = 0.0,
-                    heading_deg: float = 0.0, state: Iterable[float] = ()) -> InitialCondition:
+    def from_values(
+        cls,
+        *,
+        kind: str = "trim",
+        airspeed_mps: float = 0.0,
+        mach: float = 0.0,
+        altitude_m: float = -1.0,
+        bank_deg: float = 0.0,
+        flight_path_deg: float = 0.0,
+        heading_deg: float = 0.0,
+        state: Iterable[float] = (),
+    ) -> InitialCondition:
         """From node-parameter values, where 0 (speeds) and −1 (altitude) mean "vehicle default"."""
-        return cls(kind=kind, airspeed_mps=airspeed_mps if airspeed_mps > 0 else math.nan,
-                   mach=mach if mach > 0 else math.nan, altitude_m=altitude_m if altitude_m >= 0 else math.nan,
-                   bank_rad=math.radians(bank_deg), flight_path_rad=math.radians(flight_path_deg),
-                   heading_rad=math.radians(heading_deg), state=tuple(float(v) for v in state))
+        return cls(
+            kind=kind,
+            airspeed_mps=airspeed_mps if airspeed_mps > 0 else math.nan,
+            mach=mach if mach > 0 else math.nan,
+            altitude_m=altitude_m if altitude_m >= 0 else math.nan,
+            bank_rad=math.radians(bank_deg),
+            flight_path_rad=math.radians(flight_path_deg),
+            heading_rad=math.radians(heading_deg),
+            state=tuple(float(v) for v in state),
+        )
 
 
-
-def checked_state(state_names: Iterable[str], state: Sequence[float] | npt.NDArray[np.float64]
-                  ) -> npt.NDArray[np.float64]:
+def checked_state(
+    state_names: Iterable[str], state: Sequence[float] | npt.NDArray[np.float64]
+) -> npt.NDArray[np.float64]:
     """``state`` as a float64 array (n,) after checks: n finite numbers, entries 3..6 a quaternion of norm
     in (0.5, 2) (renormalized on return).  Raises ValueError naming what is wrong."""
     x = np.array(state, dtype=float)
     names = tuple(state_names)
     if x.shape != (len(names),) or not np.all(np.isfinite(x)):
-        raise ValueError(f"initial.state must be {len(names)} finite numbers ({', '.join(names)}), got {len(state)}")
+        raise ValueError(
+            f"initial.state must be {len(names)} finite numbers ({', '.join(names)}), got {len(state)}"
+        )
     quat = x[rigid_body.QUAT]
     nq = float(np.linalg.norm(quat))
     if not 0.5 < nq < 2.0:
-        raise ValueError(f"initial.state quaternion (entries 3..6) has norm {nq:g}; expected a unit quaternion")
+        raise ValueError(
+            f"initial.state quaternion (entries 3..6) has norm {nq:g}; expected a unit quaternion"
+        )
     x[rigid_body.QUAT] = quat / nq
     return x

@@ -9,6 +9,7 @@ interpreted form (its stage updates compiled when numba is available); the plant
 steps run the same function compiled over their kernel right-hand sides.  :func:`make_kernel_step`
 builds such a step for a kernel ``rhs(t, x, u, params, out)`` given at run time.
 """
+
 from __future__ import annotations
 
 from collections.abc import Callable
@@ -17,8 +18,12 @@ import numpy as np
 import numpy.typing as npt
 
 from flight_sim import kernels
+
 # make_kernel_step, rk4_work: part of this module's API (the kernel-step factory and its scratch).
-from flight_sim.kernels import make_rk4_step as make_kernel_step, rk4_work  # noqa: F401
+from flight_sim.kernels import make_rk4_step as make_kernel_step
+from flight_sim.kernels import rk4_work
+
+__all__ = ["RK4", "make_kernel_step", "rk4_work"]
 
 
 class RK4:
@@ -33,8 +38,12 @@ class RK4:
         ``post_step(x)`` applied in place after each step (e.g. quaternion renormalization).
     """
 
-    def __init__(self, rhs: Callable[..., npt.NDArray[np.float64]], n_states: int,
-                 post_step: Callable[[npt.NDArray[np.float64]], object] | None = None) -> None:
+    def __init__(
+        self,
+        rhs: Callable[..., npt.NDArray[np.float64]],
+        n_states: int,
+        post_step: Callable[[npt.NDArray[np.float64]], object] | None = None,
+    ) -> None:
         if not callable(rhs):
             raise TypeError(f"rhs must be callable rhs(t, x, u, out), got {rhs!r}")
         if int(n_states) < 1:
@@ -49,8 +58,9 @@ class RK4:
         #: The RK4 step (the shared step in its interpreted form: stage updates compiled).
         self._step = kernels.rk4_step_interpreted
 
-    def step(self, t: float, x: npt.NDArray[np.float64], u: npt.NDArray[np.float64],
-             dt: float) -> npt.NDArray[np.float64]:
+    def step(
+        self, t: float, x: npt.NDArray[np.float64], u: npt.NDArray[np.float64], dt: float
+    ) -> npt.NDArray[np.float64]:
         """Advance ``x`` (float64 ndarray (n_states,)) in place from t to t + dt [s]; returns
         ``x``.
 

@@ -18,6 +18,7 @@ old code.  This module therefore stamps every cached kernel of the project with 
 contents of *all* kernel source files (:class:`_ProjectCacheLocator`): an edit of any of them
 recompiles every kernel on the next start (a few seconds, once).
 """
+
 from __future__ import annotations
 
 import glob
@@ -107,8 +108,10 @@ if _numba_caching is not None:
             if numba.config.CACHE_DIR:
                 return None
             path = os.path.abspath(py_file)
-            if not any(path.startswith(os.path.join(_PROJECT_ROOT, pkg) + os.sep)
-                       for pkg in _KERNEL_PACKAGES):
+            if not any(
+                path.startswith(os.path.join(_PROJECT_ROOT, pkg) + os.sep)
+                for pkg in _KERNEL_PACKAGES
+            ):
                 return None
             return super().from_function(py_func, py_file)
 
@@ -123,8 +126,9 @@ def jit(fn: F, inline: bool = False) -> F:
     jitted function is passed as an argument, see the module docstring).
     """
     if HAVE_NUMBA:
-        return numba.njit(cache=True, fastmath=False, error_model="numpy",
-                          inline="always" if inline else "never")(fn)
+        return numba.njit(
+            cache=True, fastmath=False, error_model="numpy", inline="always" if inline else "never"
+        )(fn)
     return fn
 
 

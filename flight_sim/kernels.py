@@ -46,6 +46,7 @@ that one source and give identical numbers.
 Size: over 400 lines on purpose.  Every shared formula lives in this one file, so "written once"
 stays checkable: ``test_kernels.test_physics_is_written_once`` exempts only this file.
 """
+
 from __future__ import annotations
 
 import ast
@@ -76,7 +77,9 @@ QUAT_NORM_GAIN_PER_S = 1.0
 # Attitude: quaternion -> DCM (the one copy), rotations, renormalization.
 
 
-def quat_dcm_frd_from_ned_py(q0: float, q1: float, q2: float, q3: float) -> tuple[float, float, float, float, float, float, float, float, float]:
+def quat_dcm_frd_from_ned_py(
+    q0: float, q1: float, q2: float, q3: float
+) -> tuple[float, float, float, float, float, float, float, float, float]:
     """R_E^B (NED components -> FRD components) of the attitude quaternion [w, x, y, z].
 
     Parameters
@@ -104,18 +107,28 @@ def quat_dcm_frd_from_ned_py(q0: float, q1: float, q2: float, q3: float) -> tupl
     return r11, r12, r13, r21, r22, r23, r31, r32, r33
 
 
-def rotate_frd_from_ned_py(r: Sequence[float], v_n: float, v_e: float, v_d: float) -> tuple[float, float, float]:
+def rotate_frd_from_ned_py(
+    r: Sequence[float], v_n: float, v_e: float, v_d: float
+) -> tuple[float, float, float]:
     """FRD components of the NED vector (v_n, v_e, v_d): R_E^B v, with ``r`` the 9-tuple of
     :func:`quat_dcm_frd_from_ned`.  Returns ``(x, y, z)``, same unit as the input."""
-    return (r[0] * v_n + r[1] * v_e + r[2] * v_d, r[3] * v_n + r[4] * v_e + r[5] * v_d,
-            r[6] * v_n + r[7] * v_e + r[8] * v_d)
+    return (
+        r[0] * v_n + r[1] * v_e + r[2] * v_d,
+        r[3] * v_n + r[4] * v_e + r[5] * v_d,
+        r[6] * v_n + r[7] * v_e + r[8] * v_d,
+    )
 
 
-def rotate_ned_from_frd_py(r: Sequence[float], v_x: float, v_y: float, v_z: float) -> tuple[float, float, float]:
+def rotate_ned_from_frd_py(
+    r: Sequence[float], v_x: float, v_y: float, v_z: float
+) -> tuple[float, float, float]:
     """NED components of the FRD vector (v_x, v_y, v_z): R_B^E v = (R_E^B)ᵀ v, ``r`` as in
     :func:`rotate_frd_from_ned`.  Returns ``(n, e, d)``, same unit as the input."""
-    return (r[0] * v_x + r[3] * v_y + r[6] * v_z, r[1] * v_x + r[4] * v_y + r[7] * v_z,
-            r[2] * v_x + r[5] * v_y + r[8] * v_z)
+    return (
+        r[0] * v_x + r[3] * v_y + r[6] * v_z,
+        r[1] * v_x + r[4] * v_y + r[7] * v_z,
+        r[2] * v_x + r[5] * v_y + r[8] * v_z,
+    )
 
 
 def ned_to_frd_py(x: _F64, v_n: float, v_e: float, v_d: float) -> tuple[float, float, float]:
@@ -125,8 +138,9 @@ def ned_to_frd_py(x: _F64, v_n: float, v_e: float, v_d: float) -> tuple[float, f
     return rotate_frd_from_ned(quat_dcm_frd_from_ned(x[3], x[4], x[5], x[6]), v_n, v_e, v_d)
 
 
-def quat_kinematics_py(q0: float, q1: float, q2: float, q3: float, p: float, q: float, r: float
-                       ) -> tuple[float, float, float, float]:
+def quat_kinematics_py(
+    q0: float, q1: float, q2: float, q3: float, p: float, q: float, r: float
+) -> tuple[float, float, float, float]:
     """q̇ = ½ q ⊗ [0, ω] + k (1 − |q|²) q of the attitude quaternion [w, x, y, z] (FRD from NED).
 
     ``p, q, r``: body rates [rad/s] (FRD); k = :data:`QUAT_NORM_GAIN_PER_S` [1/s], the norm restoring
@@ -134,8 +148,12 @@ def quat_kinematics_py(q0: float, q1: float, q2: float, q3: float, p: float, q: 
     [1/s].
     """
     k = QUAT_NORM_GAIN_PER_S * (1.0 - (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3))
-    return (0.5 * (-p * q1 - q * q2 - r * q3) + k * q0, 0.5 * (p * q0 + r * q2 - q * q3) + k * q1,
-            0.5 * (q * q0 - r * q1 + p * q3) + k * q2, 0.5 * (r * q0 + q * q1 - p * q2) + k * q3)
+    return (
+        0.5 * (-p * q1 - q * q2 - r * q3) + k * q0,
+        0.5 * (p * q0 + r * q2 - q * q3) + k * q1,
+        0.5 * (q * q0 - r * q1 + p * q3) + k * q2,
+        0.5 * (r * q0 + q * q1 - p * q2) + k * q3,
+    )
 
 
 def normalize_quaternion_py(x: _F64) -> _F64:
@@ -191,9 +209,21 @@ def airspeed_alpha_beta_py(u_a: float, v_a: float, w_a: float) -> tuple[float, f
 # The α̇ solve (the one formulation; derivation in the flight_sim.fixed_wing docstring).
 
 
-def alpha_dot_solve_py(u_a: float, w_a: float, wind_x: float, wind_y: float, wind_z: float, p: float,
-                       q: float, r: float, udot0: float, wdot0: float, fad_x: float, fad_z: float,
-                       mass_kg: float) -> float:
+def alpha_dot_solve_py(
+    u_a: float,
+    w_a: float,
+    wind_x: float,
+    wind_y: float,
+    wind_z: float,
+    p: float,
+    q: float,
+    r: float,
+    udot0: float,
+    wdot0: float,
+    fad_x: float,
+    fad_z: float,
+    mass_kg: float,
+) -> float:
     """Exact α̇ [rad/s] of a model whose force is affine in α̇ (F = F0 + F_α̇ α̇), steady wind.
 
     Parameters
@@ -225,8 +255,9 @@ def alpha_dot_solve_py(u_a: float, w_a: float, wind_x: float, wind_y: float, win
     return ((u_a * wda0 - w_a * uda0) / vuw2) / (1.0 - (u_a * cz - w_a * cx) / vuw2)
 
 
-def add_alpha_dot_py(alpha_dot: float, fad: _F64, mad: _F64, mass_kg: float, inertia_inv: _F64,
-                     out: _F64) -> _F64:
+def add_alpha_dot_py(
+    alpha_dot: float, fad: _F64, mad: _F64, mass_kg: float, inertia_inv: _F64, out: _F64
+) -> _F64:
     """Add the α̇ terms to ẋ in place: ``out[7:10] += F_α̇ α̇ / m``, ``out[10:13] += J⁻¹ M_α̇ α̇``.
 
     ``fad`` [N s], ``mad`` [N m s]: FRD arrays (3,) of ∂F/∂α̇, ∂M/∂α̇; ``inertia_inv`` (3, 3)
@@ -259,8 +290,16 @@ add_alpha_dot = jit(add_alpha_dot_py)
 # Rigid-body derivative (seed 001, general equations of motion; layout in flight_sim.rigid_body).
 
 
-def rigid_body_derivatives_py(x: _F64, force_frd: _F64, moment_frd: _F64, mass_kg: float, inertia: _F64,
-                              inertia_inv: _F64, g: float, out: _F64) -> _F64:
+def rigid_body_derivatives_py(
+    x: _F64,
+    force_frd: _F64,
+    moment_frd: _F64,
+    mass_kg: float,
+    inertia: _F64,
+    inertia_inv: _F64,
+    g: float,
+    out: _F64,
+) -> _F64:
     """ẋ of the 13 rigid-body states written into ``out[0:13]``; returns ``out``.
 
     Parameters
@@ -366,6 +405,7 @@ def {name}(rhs, t, x, u, params, dt, work):
     return x
 """
 
+
 def rk4_stage_py(xs: _F64, x: _F64, h: float, k: _F64) -> _F64:
     """RK4 stage state ``xs = x + h k`` in place (element-wise; same rounding as the numpy
     form)."""
@@ -393,13 +433,13 @@ _MACRO_LINE = re.compile(r"^(?P<indent>\s*)(?P<name>STAGE|COMBINE|RHS)\((?P<args
 #: the plant protocol's ``rhs(t, x, u, out)`` (interpreted step; ``params`` unused, no adapter).
 _RHS_DOC = {
     "loops": "``rhs(t, x, u, params, out)`` writing the state derivative into ``out``; a jitted\n"
-             "        kernel when the step runs compiled (numba specialises the step to it).",
+    "        kernel when the step runs compiled (numba specialises the step to it).",
     "calls": "``rhs(t, x, u, out)`` (the plant protocol) writing the state derivative into\n"
-             "        ``out``; ``params`` is not used.",
+    "        ``out``; ``params`` is not used.",
 }
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _module_syntax() -> tuple[str, ast.Module]:
     """(source text, syntax tree) of this file, parsed once."""
     with open(__file__, encoding="utf-8") as fh:
@@ -407,20 +447,23 @@ def _module_syntax() -> tuple[str, ast.Module]:
     return src, ast.parse(src)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _helper_body(fn: Callable[..., Any]) -> tuple[list[str], list[str]]:
     """(parameter names, body lines) of a helper of this module: its statements without docstring
     and ``return``, read from this file's syntax tree (no tokenizer: this runs at every import)."""
     src, tree = _module_syntax()
     node = next(n for n in tree.body if isinstance(n, ast.FunctionDef) and n.name == fn.__name__)
-    stmts = [st for st in node.body
-             if not isinstance(st, ast.Return)
-             and not (isinstance(st, ast.Expr) and isinstance(st.value, ast.Constant))]
-    lines = src.splitlines()[stmts[0].lineno - 1:stmts[-1].end_lineno]
+    stmts = [
+        st
+        for st in node.body
+        if not isinstance(st, ast.Return)
+        and not (isinstance(st, ast.Expr) and isinstance(st.value, ast.Constant))
+    ]
+    lines = src.splitlines()[stmts[0].lineno - 1 : stmts[-1].end_lineno]
     return [a.arg for a in node.args.args], textwrap.dedent("\n".join(lines)).splitlines()
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def expand_rk4_source(flavour: str, name: str) -> str:
     """Source text of :data:`RK4_STEP_SOURCE` as the function ``name``, with each stage macro
     expanded as the body of its helper written out (``flavour="loops"``) or as a call of the
@@ -463,16 +506,27 @@ def _define(source: str, filename: str) -> Callable[..., Any]:
 
 
 #: The step with its stage loops written out: the Python source of the compiled :func:`rk4_step`.
-rk4_step_py = _define(expand_rk4_source("loops", "rk4_step_py"),
-                      "<flight_sim.kernels rk4_step_py (generated)>")
+rk4_step_py = _define(
+    expand_rk4_source("loops", "rk4_step_py"), "<flight_sim.kernels rk4_step_py (generated)>"
+)
 #: The step with its stage updates as calls of the compiled helpers, for a Python plant-protocol
 #: rhs ``rhs(t, x, u, out)`` (:class:`flight_sim.integrate.RK4`).
-rk4_step_interpreted = _define(expand_rk4_source("calls", "rk4_step_interpreted"),
-                               "<flight_sim.kernels rk4_step_interpreted (generated)>")
+rk4_step_interpreted = _define(
+    expand_rk4_source("calls", "rk4_step_interpreted"),
+    "<flight_sim.kernels rk4_step_interpreted (generated)>",
+)
 
 
-def rk4_run_py(step: Callable[..., Any], t0: float, x: _F64, u: Any, params: Any, dt: float, n_steps: int,
-               work: _F64) -> _F64:
+def rk4_run_py(
+    step: Callable[..., Any],
+    t0: float,
+    x: _F64,
+    u: Any,
+    params: Any,
+    dt: float,
+    n_steps: int,
+    work: _F64,
+) -> _F64:
     """``n_steps`` calls ``step(t, x, u, params, dt, work)`` from t0 [s] (t advanced by dt);
     returns x.
 
@@ -487,8 +541,11 @@ def rk4_run_py(step: Callable[..., Any], t0: float, x: _F64, u: Any, params: Any
 
 #: Compiled RK4 step, inlined into each vehicle's cached step (module docstring); not cached itself
 #: (its source is generated, and only its inlined copies in the callers are ever compiled).
-rk4_step = numba.njit(fastmath=False, error_model="numpy", inline="always")(rk4_step_py) \
-    if HAVE_NUMBA else rk4_step_py
+rk4_step = (
+    numba.njit(fastmath=False, error_model="numpy", inline="always")(rk4_step_py)
+    if HAVE_NUMBA
+    else rk4_step_py
+)
 rk4_run = jit(rk4_run_py, inline=True)
 
 
@@ -524,6 +581,7 @@ def make_rk4_step(rhs: Callable[..., Any], compiled: bool | None = None) -> Call
     if compiled and not HAVE_NUMBA:
         raise ValueError("compiled=True needs numba (not installed or FLIGHT_SIM_JIT=0)")
     if compiled:
+
         def step(t, x, u, params, dt, work):
             rk4_step(rhs, t, x, u, params, dt, work)
             normalize_quaternion(x)
@@ -545,7 +603,9 @@ def make_rk4_step(rhs: Callable[..., Any], compiled: bool | None = None) -> Call
 # The constant-force rigid body (benchmark and core tests; flight_sim.plant.ConstantForcePlant).
 
 
-def constant_force_rhs_py(t: float, x: _F64, u: _F64, params: ConstantForceParams, out: _F64) -> _F64:
+def constant_force_rhs_py(
+    t: float, x: _F64, u: _F64, params: ConstantForceParams, out: _F64
+) -> _F64:
     """Kernel right-hand side of a rigid body under a constant FRD force and moment.
 
     ``params = (force_frd [N] (3,), moment_frd [N m] (3,), mass_kg, inertia (3, 3), inertia_inv
@@ -558,8 +618,9 @@ def constant_force_rhs_py(t: float, x: _F64, u: _F64, params: ConstantForceParam
 constant_force_rhs = jit(constant_force_rhs_py)
 
 
-def _rk4_constant_force_step_src(t: float, x: _F64, u: _F64, params: ConstantForceParams, dt: float,
-                                  work: _F64) -> _F64:
+def _rk4_constant_force_step_src(
+    t: float, x: _F64, u: _F64, params: ConstantForceParams, dt: float, work: _F64
+) -> _F64:
     """RK4 step (:func:`rk4_step`) of the constant-force rigid body, then renormalization; x in
     place."""
     rk4_step(constant_force_rhs, t, x, u, params, dt, work)
@@ -567,8 +628,9 @@ def _rk4_constant_force_step_src(t: float, x: _F64, u: _F64, params: ConstantFor
     return x
 
 
-def _rk4_constant_force_run_src(t0: float, x: _F64, u: _F64, params: ConstantForceParams, dt: float,
-                                 n_steps: int, work: _F64) -> _F64:
+def _rk4_constant_force_run_src(
+    t0: float, x: _F64, u: _F64, params: ConstantForceParams, dt: float, n_steps: int, work: _F64
+) -> _F64:
     """``n_steps`` RK4 steps of the constant-force rigid body from t0 [s]; x in place; returns
     x."""
     return rk4_run(rk4_constant_force_step, t0, x, u, params, dt, n_steps, work)

@@ -49,8 +49,9 @@ class ChannelLimits:
             raise ValueError(f"channel {self.name}: neutral must be finite, got {self.neutral}")
 
 
-def unbounded_limits(names: Sequence[str], neutral: Sequence[float] | npt.NDArray[np.float64]
-                     ) -> tuple[ChannelLimits, ...]:
+def unbounded_limits(
+    names: Sequence[str], neutral: Sequence[float] | npt.NDArray[np.float64]
+) -> tuple[ChannelLimits, ...]:
     """One unbounded :class:`ChannelLimits` per name, neutral from ``neutral`` (same order)."""
     names = tuple(names)
     if len(neutral) != len(names):

@@ -3,6 +3,7 @@ names and units and the operating point), and :func:`state_kind`, which recogniz
 state name.  Produced by :mod:`flight_sim.linearize` and :mod:`flight_sim.quadrotor_linear`;
 ``flight_control.analysis.linear_model`` re-exports it for the analysis tools.
 """
+
 import math
 from dataclasses import dataclass
 
@@ -12,13 +13,36 @@ from flight_sim.constants import G0_MPS2
 
 #: Recognized state names (lower case, after stripping prefixes/suffixes) → physical kind.
 STATE_KINDS = {
-    "v": "speed_or_sideslip", "u": "speed", "vt": "speed", "airspeed": "speed", "v_hat": "sideslip",
-    "u_hat": "speed", "v_rel": "speed", "v_norm": "speed",
-    "alpha": "alpha", "w": "alpha", "w_hat": "alpha", "aoa": "alpha",
-    "q": "q", "theta": "theta", "gamma": "gamma",
-    "z": "altitude", "h": "altitude", "altitude": "altitude", "z_d": "altitude", "z_ned": "altitude",
-    "beta": "sideslip", "p": "p", "r": "r", "phi": "phi", "psi": "psi",
-    "x": "position", "y": "position", "x_n": "position", "y_e": "position", "y_e_m": "position",
+    "v": "speed_or_sideslip",
+    "u": "speed",
+    "vt": "speed",
+    "airspeed": "speed",
+    "v_hat": "sideslip",
+    "u_hat": "speed",
+    "v_rel": "speed",
+    "v_norm": "speed",
+    "alpha": "alpha",
+    "w": "alpha",
+    "w_hat": "alpha",
+    "aoa": "alpha",
+    "q": "q",
+    "theta": "theta",
+    "gamma": "gamma",
+    "z": "altitude",
+    "h": "altitude",
+    "altitude": "altitude",
+    "z_d": "altitude",
+    "z_ned": "altitude",
+    "beta": "sideslip",
+    "p": "p",
+    "r": "r",
+    "phi": "phi",
+    "psi": "psi",
+    "x": "position",
+    "y": "position",
+    "x_n": "position",
+    "y_e": "position",
+    "y_e_m": "position",
 }
 _PREFIXES = ("delta_", "d_")
 _SUFFIXES = ("_radps", "_rad", "_mps2", "_mps", "_m", "_deg", "_rel")
@@ -44,7 +68,7 @@ def state_kind(name, all_names=()):
     n = _base_name(name)
     for pre in _PREFIXES:
         if n.startswith(pre):
-            n = n[len(pre):]
+            n = n[len(pre) :]
     for suf in _SUFFIXES:
         if n.endswith(suf) and n[: -len(suf)] in STATE_KINDS:
             n = n[: -len(suf)]
@@ -58,7 +82,11 @@ def state_kind(name, all_names=()):
         if "u" in others:  # body velocities (u, v, w): v is the side velocity
             kind = "sideslip"
         else:
-            kind = "sideslip" if ({"p", "r"} & others) and not ({"alpha", "w", "gamma"} & others) else "speed"
+            kind = (
+                "sideslip"
+                if ({"p", "r"} & others) and not ({"alpha", "w", "gamma"} & others)
+                else "speed"
+            )
     return kind
 
 
@@ -152,7 +180,9 @@ class LinearModel:
         x_units = tuple(str(s) for s in self.x_units)
         u_names = tuple(str(s) for s in self.u_names)
         if len(x_names) != n or len(x_units) != n:
-            raise ValueError(f"LinearModel: need {n} state names and units, got {len(x_names)} and {len(x_units)}")
+            raise ValueError(
+                f"LinearModel: need {n} state names and units, got {len(x_names)} and {len(x_units)}"
+            )
         if len(set(x_names)) != n:
             raise ValueError(f"LinearModel: state names must be unique, got {x_names}")
         if len(u_names) != m:
@@ -175,7 +205,9 @@ class LinearModel:
         set_("C", _matrix(c, p, n, "C"))
         set_("D", _matrix(np.zeros((p, m)) if self.D is None else self.D, p, m, "D"))
         if len(y_names) != p or len(y_units) != p:
-            raise ValueError(f"LinearModel: need {p} output names and units, got {len(y_names)} and {len(y_units)}")
+            raise ValueError(
+                f"LinearModel: need {p} output names and units, got {len(y_names)} and {len(y_units)}"
+            )
         u_units = ("",) * m if self.u_units is None else tuple(str(s) for s in self.u_units)
         if len(u_units) != m:
             raise ValueError(f"LinearModel: need {m} input units, got {len(u_units)}")
@@ -185,8 +217,12 @@ class LinearModel:
         set_("u_units", u_units)
         set_("y_names", y_names)
         set_("y_units", tuple(str(s) for s in y_units))
-        if self.airspeed_mps is not None and not (math.isfinite(self.airspeed_mps) and self.airspeed_mps > 0):
-            raise ValueError(f"LinearModel: airspeed_mps must be > 0 or None, got {self.airspeed_mps!r}")
+        if self.airspeed_mps is not None and not (
+            math.isfinite(self.airspeed_mps) and self.airspeed_mps > 0
+        ):
+            raise ValueError(
+                f"LinearModel: airspeed_mps must be > 0 or None, got {self.airspeed_mps!r}"
+            )
         if not (math.isfinite(self.g_mps2) and self.g_mps2 > 0):
             raise ValueError(f"LinearModel: g_mps2 must be > 0, got {self.g_mps2!r}")
         set_("x0", _vector(self.x0, n, "x0"))
@@ -227,7 +263,9 @@ class LinearModel:
         for i, k in enumerate(self.kinds()):
             if k == want:
                 return i
-        raise KeyError(f"{self.name or 'model'}: no state {name!r} (states: {', '.join(self.x_names)})")
+        raise KeyError(
+            f"{self.name or 'model'}: no state {name!r} (states: {', '.join(self.x_names)})"
+        )
 
     def has_state(self, name):
         try:
@@ -244,7 +282,9 @@ class LinearModel:
             return name
         if name in self.u_names:
             return self.u_names.index(name)
-        raise KeyError(f"{self.name or 'model'}: no input {name!r} (inputs: {', '.join(self.u_names)})")
+        raise KeyError(
+            f"{self.name or 'model'}: no input {name!r} (inputs: {', '.join(self.u_names)})"
+        )
 
     def output_index(self, name):
         """Index of an output by name (or an integer index); KeyError names the choices."""
@@ -252,7 +292,9 @@ class LinearModel:
             return name
         if name in self.y_names:
             return self.y_names.index(name)
-        raise KeyError(f"{self.name or 'model'}: no output {name!r} (outputs: {', '.join(self.y_names)})")
+        raise KeyError(
+            f"{self.name or 'model'}: no output {name!r} (outputs: {', '.join(self.y_names)})"
+        )
 
     def eigenvalues(self):
         """Eigenvalues of A [1/s], sorted by real part then imaginary part."""
@@ -261,8 +303,13 @@ class LinearModel:
 
     # ------------------------------------------------------------------ derived models
     def _same_context(self):
-        return {"name": self.name, "provenance": self.provenance, "airspeed_mps": self.airspeed_mps,
-                "g_mps2": self.g_mps2, "step_error": self.step_error}
+        return {
+            "name": self.name,
+            "provenance": self.provenance,
+            "airspeed_mps": self.airspeed_mps,
+            "g_mps2": self.g_mps2,
+            "step_error": self.step_error,
+        }
 
     def subsystem(self, states, inputs=None, outputs=None, description=None):
         """Reduced model on the exactly named states/inputs/outputs (rows and columns picked, no
@@ -272,12 +319,23 @@ class LinearModel:
         ix = [self.x_names.index(s) for s in states]
         iu = [self.u_names.index(s) for s in inputs]
         iy = [self.y_names.index(s) for s in outputs]
-        return LinearModel(self.A[np.ix_(ix, ix)], self.B[np.ix_(ix, iu)], self.C[np.ix_(iy, ix)],
-                           self.D[np.ix_(iy, iu)], tuple(states), tuple(self.x_units[i] for i in ix),
-                           tuple(inputs), outputs, u_units=tuple(self.u_units[i] for i in iu),
-                           y_units=tuple(self.y_units[i] for i in iy), x0=self.x0[ix], u0=self.u0[iu],
-                           y0=self.y0[iy], description=description if description is not None else self.description,
-                           **self._same_context())
+        return LinearModel(
+            self.A[np.ix_(ix, ix)],
+            self.B[np.ix_(ix, iu)],
+            self.C[np.ix_(iy, ix)],
+            self.D[np.ix_(iy, iu)],
+            tuple(states),
+            tuple(self.x_units[i] for i in ix),
+            tuple(inputs),
+            outputs,
+            u_units=tuple(self.u_units[i] for i in iu),
+            y_units=tuple(self.y_units[i] for i in iy),
+            x0=self.x0[ix],
+            u0=self.u0[iu],
+            y0=self.y0[iy],
+            description=description if description is not None else self.description,
+            **self._same_context(),
+        )
 
     def submodel(self, states, inputs=None, name=None):
         """The model restricted to the states named or by kind (and inputs); outputs become those states.
@@ -286,34 +344,72 @@ class LinearModel:
         are dropped (e.g. the short-period block ``submodel(["alpha", "q"])``).
         """
         idx = [self.state_index(s) for s in states]
-        jdx = list(range(self.n_inputs)) if inputs is None else [self.input_index(u) for u in inputs]
+        jdx = (
+            list(range(self.n_inputs)) if inputs is None else [self.input_index(u) for u in inputs]
+        )
         ctx = self._same_context()
         ctx["name"] = name or f"{self.name}[{','.join(self.x_names[i] for i in idx)}]"
-        return LinearModel(self.A[np.ix_(idx, idx)], self.B[np.ix_(idx, jdx)], None, None,
-                           tuple(self.x_names[i] for i in idx), tuple(self.x_units[i] for i in idx),
-                           tuple(self.u_names[j] for j in jdx), u_units=tuple(self.u_units[j] for j in jdx),
-                           x0=self.x0[idx], u0=self.u0[jdx], y0=self.x0[idx], description=self.description, **ctx)
+        return LinearModel(
+            self.A[np.ix_(idx, idx)],
+            self.B[np.ix_(idx, jdx)],
+            None,
+            None,
+            tuple(self.x_names[i] for i in idx),
+            tuple(self.x_units[i] for i in idx),
+            tuple(self.u_names[j] for j in jdx),
+            u_units=tuple(self.u_units[j] for j in jdx),
+            x0=self.x0[idx],
+            u0=self.u0[jdx],
+            y0=self.x0[idx],
+            description=self.description,
+            **ctx,
+        )
 
     def with_outputs(self, C, D, y_names, y_units=None):
         """The same dynamics with other outputs (operating-point outputs y0 unknown: zeros)."""
-        return LinearModel(self.A, self.B, C, D, self.x_names, self.x_units, self.u_names, y_names,
-                           u_units=self.u_units, y_units=y_units, x0=self.x0, u0=self.u0,
-                           description=self.description, **self._same_context())
+        return LinearModel(
+            self.A,
+            self.B,
+            C,
+            D,
+            self.x_names,
+            self.x_units,
+            self.u_names,
+            y_names,
+            u_units=self.u_units,
+            y_units=y_units,
+            x0=self.x0,
+            u0=self.u0,
+            description=self.description,
+            **self._same_context(),
+        )
 
     def to_ss(self):
         """python-control ``StateSpace`` with the names attached."""
         import control
 
-        return control.ss(self.A, self.B, self.C, self.D, states=list(self.x_names),
-                          inputs=list(self.u_names), outputs=list(self.y_names))
+        return control.ss(
+            self.A,
+            self.B,
+            self.C,
+            self.D,
+            states=list(self.x_names),
+            inputs=list(self.u_names),
+            outputs=list(self.y_names),
+        )
 
     def to_dict(self):
         """Plain-Python document (for ``--json``)."""
         return {
-            "name": self.name, "provenance": self.provenance,
+            "name": self.name,
+            "provenance": self.provenance,
             "states": [{"name": n, "unit": u} for n, u in zip(self.x_names, self.x_units)],
             "inputs": [{"name": n, "unit": u} for n, u in zip(self.u_names, self.u_units)],
             "outputs": [{"name": n, "unit": u} for n, u in zip(self.y_names, self.y_units)],
-            "A": self.A.tolist(), "B": self.B.tolist(), "C": self.C.tolist(), "D": self.D.tolist(),
-            "airspeed_mps": self.airspeed_mps, "g_mps2": self.g_mps2,
+            "A": self.A.tolist(),
+            "B": self.B.tolist(),
+            "C": self.C.tolist(),
+            "D": self.D.tolist(),
+            "airspeed_mps": self.airspeed_mps,
+            "g_mps2": self.g_mps2,
         }

@@ -9,6 +9,7 @@ Jacobians of the full model at a :class:`flight_sim.trim.TrimPoint`, C/D for nam
 re-export it from ``flight_control.analysis.linear_model``; ``as_linear_model`` there gives a model without
 outputs C = I).
 """
+
 from __future__ import annotations
 
 import math
@@ -24,12 +25,21 @@ from flight_sim.linear_model import LinearModel
 from flight_sim.trim import TrimPoint
 
 
-def _steps(v: npt.NDArray[np.float64], rel_step: float | npt.NDArray[np.float64], abs_step: float | npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+def _steps(
+    v: npt.NDArray[np.float64],
+    rel_step: float | npt.NDArray[np.float64],
+    abs_step: float | npt.NDArray[np.float64],
+) -> npt.NDArray[np.float64]:
     return np.maximum(abs_step, rel_step * np.abs(v))
 
 
-def jacobians(f: Callable[[npt.NDArray[np.float64], npt.NDArray[np.float64]], npt.ArrayLike], x0: npt.ArrayLike, u0: npt.ArrayLike, rel_step: float | npt.NDArray[np.float64] = 1e-6,
-              abs_step: float | npt.NDArray[np.float64] = 1e-6) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+def jacobians(
+    f: Callable[[npt.NDArray[np.float64], npt.NDArray[np.float64]], npt.ArrayLike],
+    x0: npt.ArrayLike,
+    u0: npt.ArrayLike,
+    rel_step: float | npt.NDArray[np.float64] = 1e-6,
+    abs_step: float | npt.NDArray[np.float64] = 1e-6,
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """Central-difference Jacobians ``A = ∂f/∂x``, ``B = ∂f/∂u`` at (x0, u0).
 
     Parameters
@@ -50,8 +60,14 @@ def jacobians(f: Callable[[npt.NDArray[np.float64], npt.NDArray[np.float64]], np
     return _jac(lambda x, u: np.asarray(f(x, u)), x0, u0, hx, hu, x0.size)
 
 
-def jacobians_checked(f: Callable[[npt.NDArray[np.float64], npt.NDArray[np.float64]], npt.ArrayLike], x0: npt.ArrayLike, u0: npt.ArrayLike, rel_step: float | npt.NDArray[np.float64] = 1e-6,
-                      abs_step: float | npt.NDArray[np.float64] = 1e-6, factor: float = 4.0) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], float]:
+def jacobians_checked(
+    f: Callable[[npt.NDArray[np.float64], npt.NDArray[np.float64]], npt.ArrayLike],
+    x0: npt.ArrayLike,
+    u0: npt.ArrayLike,
+    rel_step: float | npt.NDArray[np.float64] = 1e-6,
+    abs_step: float | npt.NDArray[np.float64] = 1e-6,
+    factor: float = 4.0,
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], float]:
     """:func:`jacobians` at two step sizes (h and h·factor); returns ``(A, B, max_abs_difference)``.
 
     The difference estimates the truncation/round-off error of the result.
@@ -78,9 +94,19 @@ JACOBIAN_TOL = 1e-5
 
 #: Outputs available for C/D: name -> unit.
 OUTPUT_UNITS = {
-    "airspeed_mps": "m/s", "alpha_rad": "rad", "beta_rad": "rad", "gamma_rad": "rad", "gamma_z_mps2": "m/s^2",
-    "n_z": "-", "altitude_m": "m", "phi_rad": "rad", "theta_rad": "rad", "psi_rad": "rad", "p_radps": "rad/s",
-    "q_radps": "rad/s", "r_radps": "rad/s",
+    "airspeed_mps": "m/s",
+    "alpha_rad": "rad",
+    "beta_rad": "rad",
+    "gamma_rad": "rad",
+    "gamma_z_mps2": "m/s^2",
+    "n_z": "-",
+    "altitude_m": "m",
+    "phi_rad": "rad",
+    "theta_rad": "rad",
+    "psi_rad": "rad",
+    "p_radps": "rad/s",
+    "q_radps": "rad/s",
+    "r_radps": "rad/s",
 }
 
 
@@ -101,7 +127,9 @@ def euler_rhs(plant, xe, u, t=0.0, extra=None):
     return out
 
 
-def fixed_wing_outputs(plant: FixedWingPlant, xe: npt.NDArray[np.float64], u: npt.ArrayLike, names: Sequence[str]) -> npt.NDArray[np.float64]:
+def fixed_wing_outputs(
+    plant: FixedWingPlant, xe: npt.NDArray[np.float64], u: npt.ArrayLike, names: Sequence[str]
+) -> npt.NDArray[np.float64]:
     """Output vector for ``names`` (keys of :data:`OUTPUT_UNITS`) at Euler state ``xe`` and inputs ``u``.
 
     ``gamma_rad`` = air-relative flight-path angle asin(−v_air,d / V_a); ``gamma_z_mps2`` = Γ_z of seed 000: the
@@ -151,9 +179,20 @@ def _column_rel_diff(a1: npt.NDArray[np.float64], a2: npt.NDArray[np.float64]) -
     return worst
 
 
-def linearize(plant: FixedWingPlant, point: TrimPoint,
-              outputs: Sequence[str] = ("airspeed_mps", "alpha_rad", "beta_rad", "gamma_rad", "gamma_z_mps2", "n_z"),
-              step: float = DEFAULT_STEP, check: bool = True) -> LinearModel:
+def linearize(
+    plant: FixedWingPlant,
+    point: TrimPoint,
+    outputs: Sequence[str] = (
+        "airspeed_mps",
+        "alpha_rad",
+        "beta_rad",
+        "gamma_rad",
+        "gamma_z_mps2",
+        "n_z",
+    ),
+    step: float = DEFAULT_STEP,
+    check: bool = True,
+) -> LinearModel:
     """Numerical linearization of the full nonlinear fixed-wing model at a trim point.
 
     Central differences in the seeds' 12-entry Euler state and the 4 inputs, step per variable
@@ -181,7 +220,11 @@ def linearize(plant: FixedWingPlant, point: TrimPoint,
     g = lambda xe, u: fixed_wing_outputs(plant, xe, u, outputs)  # noqa: E731
     hx, hu = step * _EULER_SCALE, step * _INPUT_SCALE
     a, b = _jac(f, xe0, u0, hx, hu, 12)
-    c, d = _jac(g, xe0, u0, hx, hu, len(outputs)) if outputs else (np.zeros((0, 12)), np.zeros((0, 4)))
+    c, d = (
+        _jac(g, xe0, u0, hx, hu, len(outputs))
+        if outputs
+        else (np.zeros((0, 12)), np.zeros((0, 4)))
+    )
     err = 0.0
     if check:
         a4, b4 = _jac(f, xe0, u0, 4.0 * hx, 4.0 * hu, 12)
@@ -190,16 +233,31 @@ def linearize(plant: FixedWingPlant, point: TrimPoint,
             c4, d4 = _jac(g, xe0, u0, 4.0 * hx, 4.0 * hu, len(outputs))
             err = max(err, _column_rel_diff(c, c4), _column_rel_diff(d, d4))
         if err > JACOBIAN_TOL:
-            raise ValueError(f"Jacobian not converged: steps h and 4h disagree by {err:.2e} (> {JACOBIAN_TOL:g}); "
-                             "the model is not smooth at this point (a saturation or a validity edge?)")
+            raise ValueError(
+                f"Jacobian not converged: steps h and 4h disagree by {err:.2e} (> {JACOBIAN_TOL:g}); "
+                "the model is not smooth at this point (a saturation or a validity edge?)"
+            )
     rho = plant.density_override_kgpm3
     rho_txt = f"rho override {rho:g} kg/m^3" if rho is not None else "US76 density"
     desc = f"{plant.name} linearized at {point.spec.describe()} ({rho_txt})"
     y0 = fixed_wing_outputs(plant, xe0, u0, outputs) if outputs else np.zeros(0)
-    return LinearModel(a, b, c, d, rigid_body.EULER_STATE_NAMES, rigid_body.EULER_STATE_UNITS,
-                       tuple(plant.INPUT_NAMES), outputs, u_units=tuple(plant.INPUT_UNITS),
-                       y_units=tuple(OUTPUT_UNITS[n] for n in outputs), x0=xe0, u0=u0, y0=y0,
-                       description=desc, step_error=err)
+    return LinearModel(
+        a,
+        b,
+        c,
+        d,
+        rigid_body.EULER_STATE_NAMES,
+        rigid_body.EULER_STATE_UNITS,
+        tuple(plant.INPUT_NAMES),
+        outputs,
+        u_units=tuple(plant.INPUT_UNITS),
+        y_units=tuple(OUTPUT_UNITS[n] for n in outputs),
+        x0=xe0,
+        u0=u0,
+        y0=y0,
+        description=desc,
+        step_error=err,
+    )
 
 
 def _jac(f, x0, u0, hx, hu, p):
@@ -240,7 +298,11 @@ def etkin_longitudinal(model: LinearModel, stability_axes: bool = True) -> Linea
     """
     sub = model.subsystem(ETKIN_LON_STATES, ETKIN_LON_INPUTS)
     if not stability_axes:
-        return model.subsystem(ETKIN_LON_STATES, ETKIN_LON_INPUTS, description=model.description + "; Etkin longitudinal (body axes)")
+        return model.subsystem(
+            ETKIN_LON_STATES,
+            ETKIN_LON_INPUTS,
+            description=model.description + "; Etkin longitudinal (body axes)",
+        )
     i_u, i_w = model.x_names.index("u_mps"), model.x_names.index("w_mps")
     alpha0 = math.atan2(model.x0[i_w], model.x0[i_u])
     ca, sa = math.cos(alpha0), math.sin(alpha0)
@@ -248,7 +310,10 @@ def etkin_longitudinal(model: LinearModel, stability_axes: bool = True) -> Linea
     t[0:2, 0:2] = [[ca, sa], [-sa, ca]]
     ti = t.T.copy()
     x0 = t @ sub.x0
-    desc = model.description + f"; Etkin longitudinal (stability axes, alpha0 = {math.degrees(alpha0):.4f} deg)"
+    desc = (
+        model.description
+        + f"; Etkin longitudinal (stability axes, alpha0 = {math.degrees(alpha0):.4f} deg)"
+    )
     return replace(sub, A=t @ sub.a @ ti, B=t @ sub.b, x0=x0, description=desc)
 
 
@@ -257,15 +322,22 @@ def etkin_lateral(model: LinearModel, with_heading_position: bool = True) -> Lin
     state-space dynamics matrix": ψ̇ = r sec θ0, ẏ_E = u0 cos θ0 ψ + v).  ``with_heading_position=False``
     gives the 4-state (v, p, r, φ) model."""
     states = ETKIN_LAT_STATES if with_heading_position else ETKIN_LAT_STATES[:4]
-    return model.subsystem(states, ETKIN_LAT_INPUTS, description=model.description + "; Etkin lateral")
+    return model.subsystem(
+        states, ETKIN_LAT_INPUTS, description=model.description + "; Etkin lateral"
+    )
 
 
 SEED000_STATES = ("V_mps", "gamma_rad", "alpha_rad", "q_radps", "theta_rad", "z_m")
 SEED000_UNITS = ("m/s", "rad", "rad", "rad/s", "rad", "m")
 
 
-def seed000_jacobians(plant: FixedWingPlant, s0: npt.ArrayLike, controls: npt.ArrayLike, step: float = DEFAULT_STEP,
-                      xe_ref: npt.NDArray[np.float64] | None = None) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], float, npt.NDArray[np.float64]]:
+def seed000_jacobians(
+    plant: FixedWingPlant,
+    s0: npt.ArrayLike,
+    controls: npt.ArrayLike,
+    step: float = DEFAULT_STEP,
+    xe_ref: npt.NDArray[np.float64] | None = None,
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], float, npt.NDArray[np.float64]]:
     """Central-difference Jacobians of a fixed-wing plant in the seed-000 state (V, γ, α, q, θ, z).
 
     Parameters
@@ -324,7 +396,9 @@ def seed000_jacobians(plant: FixedWingPlant, s0: npt.ArrayLike, controls: npt.Ar
     return a, b, err, ulon0
 
 
-def seed000_longitudinal(plant: FixedWingPlant, point: TrimPoint, step: float = DEFAULT_STEP) -> LinearModel:
+def seed000_longitudinal(
+    plant: FixedWingPlant, point: TrimPoint, step: float = DEFAULT_STEP
+) -> LinearModel:
     """Seed-000 longitudinal form: states (V, γ, α, q, θ, z) with z the altitude, inputs (δm, δτ).
 
     The seed writes the longitudinal equations in aerodynamic axes (V̇, γ̇, α̇ = q − γ̇, q̇, θ̇ = q,
@@ -336,35 +410,75 @@ def seed000_longitudinal(plant: FixedWingPlant, point: TrimPoint, step: float = 
     coefficients follow as X_V = −A[V,V], X_γ = −A[V,γ], X_α = −A[V,α], Z_V = A[γ,V], Z_α = A[γ,α],
     m_α = A[q,α], m_q = A[q,q], Z_δm = B[γ,δm], m_δm = B[q,δm] (:func:`seed000_coefficients`).
     """
-    if abs(point.phi_rad) > 1e-9 or abs(point.beta_rad) > 1e-9 or abs(point.turn_rate_radps) > 1e-12:
-        raise ValueError("seed-000 longitudinal form needs a wings-level, zero-sideslip, straight trim")
+    if (
+        abs(point.phi_rad) > 1e-9
+        or abs(point.beta_rad) > 1e-9
+        or abs(point.turn_rate_radps) > 1e-12
+    ):
+        raise ValueError(
+            "seed-000 longitudinal form needs a wings-level, zero-sideslip, straight trim"
+        )
     xe_ref = np.array(point.euler_state, dtype=float)
-    s0 = np.array([point.airspeed_mps, point.gamma_rad, point.alpha_rad, 0.0, point.theta_rad, -xe_ref[2]])
-    a, b, err, ulon0 = seed000_jacobians(plant, s0, np.array(point.controls, dtype=float), step, xe_ref)
+    s0 = np.array(
+        [point.airspeed_mps, point.gamma_rad, point.alpha_rad, 0.0, point.theta_rad, -xe_ref[2]]
+    )
+    a, b, err, ulon0 = seed000_jacobians(
+        plant, s0, np.array(point.controls, dtype=float), step, xe_ref
+    )
     rho = plant.density_override_kgpm3
     rho_txt = f"rho override {rho:g} kg/m^3" if rho is not None else "US76 density"
     desc = f"{plant.name} seed-000 longitudinal at {point.spec.describe()} ({rho_txt})"
-    return LinearModel(a, b, np.zeros((0, 6)), np.zeros((0, 2)), SEED000_STATES, SEED000_UNITS,
-                       ("elevator", "throttle"), (), u_units=("rad", "-"), y_units=(), x0=s0, u0=ulon0,
-                       description=desc, step_error=err)
+    return LinearModel(
+        a,
+        b,
+        np.zeros((0, 6)),
+        np.zeros((0, 2)),
+        SEED000_STATES,
+        SEED000_UNITS,
+        ("elevator", "throttle"),
+        (),
+        u_units=("rad", "-"),
+        y_units=(),
+        x0=s0,
+        u0=ulon0,
+        description=desc,
+        step_error=err,
+    )
 
 
 def seed000_coefficients(model: LinearModel) -> dict[str, float]:
     """The seed-000 coefficients (X_V, X_γ, X_α, Z_V, Z_α, Z_δm, m_α, m_q, m_δm) of a
     :func:`seed000_longitudinal` model, as a dict (units: 1/s, m/s², m/s², 1/m, 1/s, 1/s, 1/s², 1/s, 1/s²)."""
     a, b = model.a, model.b
-    iv, ig, ia, iq = (model.x_names.index(s) for s in ("V_mps", "gamma_rad", "alpha_rad", "q_radps"))
-    return {"X_V": -a[iv, iv], "X_gamma": -a[iv, ig], "X_alpha": -a[iv, ia], "Z_V": a[ig, iv],
-            "Z_alpha": a[ig, ia], "Z_deltam": b[ig, 0], "m_alpha": a[iq, ia], "m_q": a[iq, iq],
-            "m_deltam": b[iq, 0]}
+    iv, ig, ia, iq = (
+        model.x_names.index(s) for s in ("V_mps", "gamma_rad", "alpha_rad", "q_radps")
+    )
+    return {
+        "X_V": -a[iv, iv],
+        "X_gamma": -a[iv, ig],
+        "X_alpha": -a[iv, ia],
+        "Z_V": a[ig, iv],
+        "Z_alpha": a[ig, ia],
+        "Z_deltam": b[ig, 0],
+        "m_alpha": a[iq, ia],
+        "m_q": a[iq, iq],
+        "m_deltam": b[iq, 0],
+    }
 
 
 def seed000_reduced(model: LinearModel) -> LinearModel:
     """The seed-000 reduced 4-state longitudinal model (V, γ, α, q): drops θ (enters no equation) and z."""
-    return model.subsystem(("V_mps", "gamma_rad", "alpha_rad", "q_radps"), description=model.description + "; reduced (V, gamma, alpha, q)")
+    return model.subsystem(
+        ("V_mps", "gamma_rad", "alpha_rad", "q_radps"),
+        description=model.description + "; reduced (V, gamma, alpha, q)",
+    )
 
 
 def seed000_short_period(model: LinearModel) -> LinearModel:
     """The seed's short-period ("incidence oscillations") 2×2 model (α, q) with input δm: rows and
     columns of α and q of the seed-000 form (seed 000: α̇ = −Z_α α + q − Z_δm δm, q̇ = m_α α + m_q q + m_δm δm)."""
-    return model.subsystem(("alpha_rad", "q_radps"), ("elevator",), description=model.description + "; short period (alpha, q)")
+    return model.subsystem(
+        ("alpha_rad", "q_radps"),
+        ("elevator",),
+        description=model.description + "; short period (alpha, q)",
+    )

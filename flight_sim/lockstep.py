@@ -6,6 +6,7 @@ with the frame's stamp.  A participant that has not answered within a wall-clock
 name and marked *timed out*: later frames no longer wait for it (the run continues with its held
 commands and the failsafe) until it answers again, when it rejoins.
 """
+
 from __future__ import annotations
 
 import math
@@ -30,7 +31,9 @@ class Participant:
         if not self.name or any(c.isspace() for c in self.name):
             raise ValueError(f"participant name must be a non-empty word, got {self.name!r}")
         if self.every_frames < 1:
-            raise ValueError(f"participant {self.name}: every_frames must be >= 1, got {self.every_frames}")
+            raise ValueError(
+                f"participant {self.name}: every_frames must be >= 1, got {self.every_frames}"
+            )
 
 
 def parse_participants(specs: Iterable[str], frame_ns: int) -> tuple[Participant, ...]:
@@ -62,14 +65,18 @@ def parse_participants(specs: Iterable[str], frame_ns: int) -> tuple[Participant
             try:
                 rate_hz = float(rate)
             except ValueError:
-                raise ValueError(f"lockstep participant {spec!r}: rate {rate!r} is not a number") from None
+                raise ValueError(
+                    f"lockstep participant {spec!r}: rate {rate!r} is not a number"
+                ) from None
             if not (rate_hz > 0.0 and math.isfinite(rate_hz)):
                 raise ValueError(f"lockstep participant {spec!r}: rate must be > 0 Hz")
             period_ns = NS_PER_S / rate_hz
             every = int(round(period_ns / frame_ns))
             if every < 1 or abs(every * frame_ns - period_ns) > 1.0:
-                raise ValueError(f"lockstep participant {spec!r}: period {period_ns * 1e-9:g} s must be a whole "
-                                 f"multiple of the frame period {frame_ns * 1e-9:g} s")
+                raise ValueError(
+                    f"lockstep participant {spec!r}: period {period_ns * 1e-9:g} s must be a whole "
+                    f"multiple of the frame period {frame_ns * 1e-9:g} s"
+                )
         if name in seen:
             raise ValueError(f"lockstep participant {name!r} listed twice")
         seen.add(name)
@@ -99,8 +106,11 @@ class LockstepBarrier:
         self.frame_index = int(frame_index)
         self.stamp_ns = int(stamp_ns)
         self.frame_open_wall_s = wall_s
-        self._waiting = {p.name for p in self.participants
-                         if self.frame_index % p.every_frames == 0 and p.name not in self.timed_out}
+        self._waiting = {
+            p.name
+            for p in self.participants
+            if self.frame_index % p.every_frames == 0 and p.name not in self.timed_out
+        }
 
     def due(self, name: str) -> bool:
         """True if ``name`` is expected to answer the current frame (live or timed out)."""
@@ -137,4 +147,3 @@ class LockstepBarrier:
             self._waiting.clear()
             return late
         return ()
-

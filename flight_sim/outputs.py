@@ -4,6 +4,7 @@
 :func:`flight_outputs` computes it from a rigid-body state, a wind and an atmosphere, and
 :func:`specific_force_frd_mps2` turns a plant's ẋ into what an accelerometer at the CG measures.
 """
+
 from __future__ import annotations
 
 import math
@@ -13,7 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from flight_sim import kernels, atmosphere as atmosphere_module, frames, rigid_body
+from flight_sim import atmosphere as atmosphere_module
+from flight_sim import frames, kernels, rigid_body
 
 
 @dataclass(frozen=True)
@@ -38,9 +40,11 @@ class FlightOutputs:
     chi_rad: float
 
 
-def flight_outputs(x: Sequence[float] | npt.NDArray[np.float64],
-                   wind_ned_mps: Sequence[float] | npt.NDArray[np.float64] = (0.0, 0.0, 0.0),
-                   atmosphere: Callable[[float], tuple[float, float]] | None = None) -> FlightOutputs:
+def flight_outputs(
+    x: Sequence[float] | npt.NDArray[np.float64],
+    wind_ned_mps: Sequence[float] | npt.NDArray[np.float64] = (0.0, 0.0, 0.0),
+    atmosphere: Callable[[float], tuple[float, float]] | None = None,
+) -> FlightOutputs:
     """Compute :class:`FlightOutputs` of a 13+ state.
 
     Parameters
@@ -87,8 +91,9 @@ def us76_rho_a(altitude_m: float) -> tuple[float, float]:
     return rho, a
 
 
-def specific_force_frd_mps2(x: npt.NDArray[np.float64], xdot: npt.NDArray[np.float64],
-                            g_mps2: float) -> npt.NDArray[np.float64]:
+def specific_force_frd_mps2(
+    x: npt.NDArray[np.float64], xdot: npt.NDArray[np.float64], g_mps2: float
+) -> npt.NDArray[np.float64]:
     """Specific force f = (F_non-gravity)/m in FRD [m/s²] from a rigid-body state and its derivative.
 
     From the rigid-body equation v̇ = f + R_E^B [0, 0, g] − ω × v (see :mod:`flight_sim.rigid_body`):

@@ -30,7 +30,7 @@ from typing import ClassVar, Protocol, runtime_checkable
 import numpy as np
 import numpy.typing as npt
 
-from flight_sim import kernels, frames, rigid_body
+from flight_sim import frames, kernels, rigid_body
 from flight_sim.constants import G0_MPS2
 from flight_sim.initial_condition import InitialCondition, checked_state
 from flight_sim.limits import ChannelLimits, unbounded_limits
@@ -145,7 +145,9 @@ class Plant(Protocol):
         (quadrotor) or given state, and the neutral inputs that hold it."""
 
 
-def specific_force_from_rhs(plant: Plant, t: float, x: _F64, u: _F64, scratch: _F64 | None = None) -> _F64:
+def specific_force_from_rhs(
+    plant: Plant, t: float, x: _F64, u: _F64, scratch: _F64 | None = None
+) -> _F64:
     """Specific force in FRD [m/s²] from ``plant.rhs`` at (t, x, u) and ``plant.g_mps2``
     (:func:`flight_sim.outputs.specific_force_frd_mps2`); ``scratch`` (N_STATES,) receives ẋ."""
     if scratch is None:
@@ -178,8 +180,13 @@ class ConstantForcePlant:
     INPUT_UNITS: ClassVar[tuple[str, ...]] = ()
     N_STATES: ClassVar[int] = rigid_body.N_STATES
 
-    def __init__(self, mass_props: rigid_body.MassProperties, force_frd: npt.ArrayLike = (0.0, 0.0, 0.0),
-                 moment_frd: npt.ArrayLike = (0.0, 0.0, 0.0), g: float = G0_MPS2) -> None:
+    def __init__(
+        self,
+        mass_props: rigid_body.MassProperties,
+        force_frd: npt.ArrayLike = (0.0, 0.0, 0.0),
+        moment_frd: npt.ArrayLike = (0.0, 0.0, 0.0),
+        g: float = G0_MPS2,
+    ) -> None:
         force = np.array(force_frd, dtype=float)
         moment = np.array(moment_frd, dtype=float)
         if force.shape != (3,) or not np.all(np.isfinite(force)):
@@ -223,7 +230,11 @@ class ConstantForcePlant:
         x[rigid_body.QUAT] = frames.quat_from_euler(0.2, -0.1, 0.5)
         x[rigid_body.VEL_FRD] = (60.0, 2.0, -3.0)
         x[rigid_body.OMEGA_FRD] = (0.3, -0.2, 0.5)
-        return ConstantForcePlant(self.mass_props, g=self._g_mps2), x, np.zeros(len(self.INPUT_NAMES))
+        return (
+            ConstantForcePlant(self.mass_props, g=self._g_mps2),
+            x,
+            np.zeros(len(self.INPUT_NAMES)),
+        )
 
     # ---------------------------------------------------------------- dynamics
     def rhs(self, t: float, x: _F64, u: _F64, out: _F64) -> _F64:

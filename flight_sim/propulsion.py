@@ -10,6 +10,7 @@ whether a wanted thrust is reachable instead of clipping silently.  Both models 
 ``thrust_n(throttle, env)`` with ``env = model.environment(air)`` (P_a for the rocket, ρ for the jet): the
 :class:`ThrustLaw` protocol.
 """
+
 from __future__ import annotations
 
 import math
@@ -76,8 +77,17 @@ class RocketThrust:
     throttle_max: float = 1.0
 
     def __post_init__(self) -> None:
-        for name in ("isp_s", "mass_flow_min_kgps", "mass_flow_max_kgps", "exit_pressure_pa",
-                     "exit_area_m2", "g0_mps2", "offset_z_m", "throttle_min", "throttle_max"):
+        for name in (
+            "isp_s",
+            "mass_flow_min_kgps",
+            "mass_flow_max_kgps",
+            "exit_pressure_pa",
+            "exit_area_m2",
+            "g0_mps2",
+            "offset_z_m",
+            "throttle_min",
+            "throttle_max",
+        ):
             _finite(f"RocketThrust.{name}", getattr(self, name))
         if self.isp_s <= 0.0 or self.g0_mps2 <= 0.0:
             raise ValueError("RocketThrust: isp_s and g0_mps2 must be > 0")
@@ -95,8 +105,10 @@ class RocketThrust:
 
     def thrust_n(self, throttle: float, pressure_pa: float) -> float:
         """Thrust F [N] at throttle τ [-] and ambient pressure P_a [Pa] (seed 000 formula)."""
-        return (self.mass_flow_kgps(throttle) * self.g0_mps2 * self.isp_s
-                + (self.exit_pressure_pa - pressure_pa) * self.exit_area_m2)
+        return (
+            self.mass_flow_kgps(throttle) * self.g0_mps2 * self.isp_s
+            + (self.exit_pressure_pa - pressure_pa) * self.exit_area_m2
+        )
 
     def throttle_for_thrust(self, thrust_n: float, pressure_pa: float) -> float:
         """Throttle τ giving ``thrust_n`` at ambient pressure P_a [Pa]; raises ValueError naming the
@@ -107,16 +119,19 @@ class RocketThrust:
         if not self.throttle_min - 1e-12 <= tau <= self.throttle_max + 1e-12:
             lo = self.thrust_n(self.throttle_min, pressure_pa)
             hi = self.thrust_n(self.throttle_max, pressure_pa)
-            raise ValueError(f"thrust {thrust_n:.1f} N not reachable at P_a = {pressure_pa:.0f} Pa "
-                             f"(range [{lo:.1f}, {hi:.1f}] N; throttle would be {tau:.3f})")
+            raise ValueError(
+                f"thrust {thrust_n:.1f} N not reachable at P_a = {pressure_pa:.0f} Pa "
+                f"(range [{lo:.1f}, {hi:.1f}] N; throttle would be {tau:.3f})"
+            )
         return tau
 
     def environment(self, air: AirData) -> float:
         """The atmospheric quantity this model's thrust depends on: P_a [Pa]."""
         return air.pressure_pa
 
-    def forces_moments_frd(self, air: AirData, throttle: float
-                           ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    def forces_moments_frd(
+        self, air: AirData, throttle: float
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """Thrust along +x_FRD and its pitching moment about the CG (PropulsionModel protocol)."""
         t = self.thrust_n(throttle, air.pressure_pa)
         return np.array([t, 0.0, 0.0]), np.array([0.0, t * self.offset_z_m, 0.0])
@@ -145,7 +160,14 @@ class ThrottleThrust:
     throttle_max: float = 1.0
 
     def __post_init__(self) -> None:
-        for name in ("max_thrust_n", "rho_ref_kgpm3", "density_exponent", "offset_z_m", "throttle_min", "throttle_max"):
+        for name in (
+            "max_thrust_n",
+            "rho_ref_kgpm3",
+            "density_exponent",
+            "offset_z_m",
+            "throttle_min",
+            "throttle_max",
+        ):
             _finite(f"ThrottleThrust.{name}", getattr(self, name))
         if self.max_thrust_n <= 0.0 or self.rho_ref_kgpm3 <= 0.0:
             raise ValueError("ThrottleThrust: max_thrust_n and rho_ref_kgpm3 must be > 0")
@@ -164,16 +186,19 @@ class ThrottleThrust:
         available = self.max_thrust_n * (rho_kgpm3 / self.rho_ref_kgpm3) ** self.density_exponent
         tau = thrust_n / available
         if not self.throttle_min - 1e-12 <= tau <= self.throttle_max + 1e-12:
-            raise ValueError(f"thrust {thrust_n:.1f} N not reachable at rho = {rho_kgpm3:.4f} kg/m^3 "
-                             f"(range [{self.throttle_min * available:.1f}, {self.throttle_max * available:.1f}] N)")
+            raise ValueError(
+                f"thrust {thrust_n:.1f} N not reachable at rho = {rho_kgpm3:.4f} kg/m^3 "
+                f"(range [{self.throttle_min * available:.1f}, {self.throttle_max * available:.1f}] N)"
+            )
         return tau
 
     def environment(self, air: AirData) -> float:
         """The atmospheric quantity this model's thrust depends on: ρ [kg/m³]."""
         return air.rho_kgpm3
 
-    def forces_moments_frd(self, air: AirData, throttle: float
-                           ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    def forces_moments_frd(
+        self, air: AirData, throttle: float
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """Thrust along +x_FRD and its pitching moment about the CG."""
         t = self.thrust_n(throttle, air.rho_kgpm3)
         return np.array([t, 0.0, 0.0]), np.array([0.0, t * self.offset_z_m, 0.0])
@@ -189,8 +214,9 @@ class NoThrust:
         """No atmospheric dependence: 0."""
         return 0.0
 
-    def forces_moments_frd(self, air: AirData, throttle: float
-                           ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    def forces_moments_frd(
+        self, air: AirData, throttle: float
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """Zero force [N] and moment [N m] (PropulsionModel protocol)."""
         return np.zeros(3), np.zeros(3)
 

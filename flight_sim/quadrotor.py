@@ -48,6 +48,7 @@ plain Python on float64 arrays and compiled by numba when it is installed (``FLI
 disables it); ``*_py`` are the interpreted twins the tests compare against.  Rotor numbering, the mixer
 and the seed corrections are also in docs/quadrotor.md.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -60,17 +61,23 @@ from typing import ClassVar
 import numpy as np
 import numpy.typing as npt
 
-from flight_sim import kernels, frames, rigid_body
-from flight_sim.kernels import (normalize_quaternion, quat_dcm_frd_from_ned, quat_kinematics,
-                                 rk4_step, rotate_frd_from_ned, rotate_ned_from_frd)
+from flight_sim import frames, kernels, rigid_body
 from flight_sim.config import ConfigError, ConfigReader, resolve
 from flight_sim.constants import G0_MPS2
 from flight_sim.initial_condition import InitialCondition, checked_state
 from flight_sim.integrate import RK4
+from flight_sim.jit import jit  # also the compiler flight_control.quadrotor imports from here
+from flight_sim.kernels import (
+    normalize_quaternion,
+    quat_dcm_frd_from_ned,
+    quat_kinematics,
+    rk4_step,
+    rotate_frd_from_ned,
+    rotate_ned_from_frd,
+)
 from flight_sim.limits import ChannelLimits, box_limits
 from flight_sim.outputs import FlightOutputs, flight_outputs, us76_rho_a, us76_rho_a_p
 from flight_sim.plant import ALWAYS_VALID, ValidityReport, specific_force_from_rhs
-from flight_sim.jit import jit  # also the compiler flight_control.quadrotor imports from here
 
 #: True when the kernels below are numba-compiled (one switch for the project: :mod:`flight_sim.jit`).
 HAVE_NUMBA = kernels.HAVE_NUMBA
@@ -107,7 +114,9 @@ def x_layout(arm_m: float) -> tuple[tuple[float, float], ...]:
     return tuple((sx * a, sy * a) for sx, sy in X_SIGNS)
 
 
-def mixer_matrix(rotor_xy_frd_m: Sequence[Sequence[float]], spin: Sequence[float], k_m_m: float) -> _F64:
+def mixer_matrix(
+    rotor_xy_frd_m: Sequence[Sequence[float]], spin: Sequence[float], k_m_m: float
+) -> _F64:
     """Control allocation M (4×4): ``[Z_c, L_c, M_c, N_c] = M · f`` (seed 001).
 
     Parameters
@@ -218,7 +227,9 @@ class QuadrotorParams:
         positive("omega_min_radps", self.omega_min_radps, allow_zero=True)
         positive("omega_max_radps", self.omega_max_radps)
         if not self.omega_max_radps > self.omega_min_radps:
-            raise ValueError(f"omega_max_radps ({self.omega_max_radps}) must exceed omega_min_radps ({self.omega_min_radps})")
+            raise ValueError(
+                f"omega_max_radps ({self.omega_max_radps}) must exceed omega_min_radps ({self.omega_min_radps})"
+            )
         positive("drag_nu_kgpm", self.drag_nu_kgpm, allow_zero=True)
         positive("drag_mu_kgm2", self.drag_mu_kgm2, allow_zero=True)
         positive("g_mps2", self.g_mps2)
@@ -234,25 +245,32 @@ class QuadrotorParams:
         mixer = mixer_matrix(xy, spin, self.k_m_m)
         cond = np.linalg.cond(mixer)
         if not np.isfinite(cond) or cond > MIXER_MAX_COND:
-            raise ValueError(f"mixer is not invertible (condition number {cond:.3g} > {MIXER_MAX_COND:g}): "
-                             "rotor positions and spin directions must give independent Z, L, M, N")
+            raise ValueError(
+                f"mixer is not invertible (condition number {cond:.3g} > {MIXER_MAX_COND:g}): "
+                "rotor positions and spin directions must give independent Z, L, M, N"
+            )
         object.__setattr__(self, "mixer", mixer)
         object.__setattr__(self, "mixer_inv", np.linalg.inv(mixer))
-        object.__setattr__(self, "mass_props",
-                           rigid_body.MassProperties(self.mass_kg, rigid_body.inertia_tensor(*inertia)))
+        object.__setattr__(
+            self,
+            "mass_props",
+            rigid_body.MassProperties(self.mass_kg, rigid_body.inertia_tensor(*inertia)),
+        )
         if self.hover_omega_radps >= self.omega_max_radps:
-            raise ValueError(f"cannot hover: hover rotor speed {self.hover_omega_radps:.1f} rad/s reaches "
-                             f"omega_max_radps {self.omega_max_radps}")
+            raise ValueError(
+                f"cannot hover: hover rotor speed {self.hover_omega_radps:.1f} rad/s reaches "
+                f"omega_max_radps {self.omega_max_radps}"
+            )
 
     @property
     def thrust_min_n(self) -> float:
         """Smallest thrust of one rotor [N] (at omega_min)."""
-        return self.k_f * self.omega_min_radps ** 2
+        return self.k_f * self.omega_min_radps**2
 
     @property
     def thrust_max_n(self) -> float:
         """Largest thrust of one rotor [N] (at omega_max)."""
-        return self.k_f * self.omega_max_radps ** 2
+        return self.k_f * self.omega_max_radps**2
 
     @property
     def hover_thrust_n(self) -> float:
@@ -328,7 +346,9 @@ def quad_rhs_py(t: float, x: _F64, u: _F64, prm: _F64, out: _F64) -> _F64:
         out[13 + i] = (ci - wi) * inv_tau
     # R_E^B (NED -> FRD) entries; air-relative velocity v_a = v − R_E^B wind_ned.
     dcm = quat_dcm_frd_from_ned(qw, qx, qy, qz)
-    wind_x, wind_y, wind_z = rotate_frd_from_ned(dcm, prm[P_WIND], prm[P_WIND + 1], prm[P_WIND + 2])
+    wind_x, wind_y, wind_z = rotate_frd_from_ned(
+        dcm, prm[P_WIND], prm[P_WIND + 1], prm[P_WIND + 2]
+    )
     ua = uu - wind_x
     va = vv - wind_y
     wa = ww - wind_z
@@ -410,7 +430,7 @@ class QuadrotorPlant:
         prm[P_WMAX] = p.omega_max_radps
         prm[P_NU] = p.drag_nu_kgpm
         prm[P_MU] = p.drag_mu_kgm2
-        prm[P_MIX:P_MIX + 16] = p.mixer.ravel()
+        prm[P_MIX : P_MIX + 16] = p.mixer.ravel()
         return prm
 
     def set_wind_ned_mps(self, wind: WindInput) -> None:
@@ -418,21 +438,23 @@ class QuadrotorPlant:
         self._wind_fn: Callable[[float], npt.ArrayLike] | None
         if wind is None:
             self._wind_fn = None
-            self._prm[P_WIND:P_WIND + 3] = 0.0
+            self._prm[P_WIND : P_WIND + 3] = 0.0
         elif callable(wind):
             self._wind_fn = wind
         else:
             w = np.asarray(wind, dtype=float)
             if w.shape != (3,) or not np.all(np.isfinite(w)):
-                raise ValueError(f"wind must be a finite NED 3-vector [m/s] or a callable, got {wind!r}")
+                raise ValueError(
+                    f"wind must be a finite NED 3-vector [m/s] or a callable, got {wind!r}"
+                )
             self._wind_fn = None
-            self._prm[P_WIND:P_WIND + 3] = w
+            self._prm[P_WIND : P_WIND + 3] = w
 
     def wind_ned_mps(self, t: float) -> _F64:
         """Wind velocity in NED [m/s] at time t [s] (a copy)."""
         if self._wind_fn is not None:
             return np.asarray(self._wind_fn(t), dtype=float)
-        return self._prm[P_WIND:P_WIND + 3].copy()
+        return self._prm[P_WIND : P_WIND + 3].copy()
 
     @property
     def wind_is_steady(self) -> bool:
@@ -448,8 +470,11 @@ class QuadrotorPlant:
         return self._prm, self._work
 
     # ------------------------------------------------------------------------------------------
-    def initial_state(self, pos_ned_m: Sequence[float] = (0.0, 0.0, 0.0),
-                      euler_rad: Sequence[float] = (0.0, 0.0, 0.0)) -> _F64:
+    def initial_state(
+        self,
+        pos_ned_m: Sequence[float] = (0.0, 0.0, 0.0),
+        euler_rad: Sequence[float] = (0.0, 0.0, 0.0),
+    ) -> _F64:
         """Hover-ready state: at rest, given attitude (φ, θ, ψ) [rad], rotors at the hover speed."""
         x = np.zeros(N_STATES)
         x[rigid_body.POS_NED] = pos_ned_m
@@ -479,7 +504,9 @@ class QuadrotorPlant:
         x : array (≥13,)  rigid-body state
         wrench : array (4,)  [Z_c, L_c, M_c, N_c]
         """
-        va = np.asarray(x[7:10], dtype=float) - frames.dcm_frd_from_ned(x[3:7]) @ self.wind_ned_mps(t)
+        va = np.asarray(x[7:10], dtype=float) - frames.dcm_frd_from_ned(
+            x[3:7]
+        ) @ self.wind_ned_mps(t)
         omega = np.asarray(x[10:13], dtype=float)
         nu, mu = self.params.drag_nu_kgpm, self.params.drag_mu_kgm2
         force = -nu * np.linalg.norm(va) * va
@@ -494,7 +521,7 @@ class QuadrotorPlant:
         Evaluates :func:`quad_rhs` (compiled when numba is available) with the current wind.
         """
         if self._wind_fn is not None:
-            self._prm[P_WIND:P_WIND + 3] = self._wind_fn(t)
+            self._prm[P_WIND : P_WIND + 3] = self._wind_fn(t)
         return quad_rhs(float(t), x, np.asarray(u, dtype=float), self._prm, out)
 
     def step(self, t: float, x: _F64, u: _F64, dt: float) -> _F64:
@@ -505,7 +532,9 @@ class QuadrotorPlant:
         """
         if self._wind_fn is not None:
             return self._rk4.step(t, x, u, dt)
-        return quad_rk4_step(float(t), x, np.asarray(u, dtype=float), self._prm, float(dt), self._work)
+        return quad_rk4_step(
+            float(t), x, np.asarray(u, dtype=float), self._prm, float(dt), self._work
+        )
 
     def post_step(self, x: _F64) -> None:
         """Renormalize the quaternion in place after an integration step."""
@@ -526,7 +555,9 @@ class QuadrotorPlant:
     def free_body(self) -> tuple[QuadrotorPlant, _F64, _F64]:
         """Contract-test hook (:class:`flight_sim.plant.Plant`): a copy without drag and with the rotors
         stopped (ω_min = 0, commands 0), moving and spinning in calm air; ``(plant, x, u)``."""
-        params = dataclasses.replace(self.params, omega_min_radps=0.0, drag_nu_kgpm=0.0, drag_mu_kgm2=0.0)
+        params = dataclasses.replace(
+            self.params, omega_min_radps=0.0, drag_nu_kgpm=0.0, drag_mu_kgm2=0.0
+        )
         x = self.initial_state(pos_ned_m=(1.0, -2.0, -50.0), euler_rad=(0.2, -0.1, 0.5))
         x[rigid_body.VEL_FRD] = (3.0, -2.0, 1.0)
         x[rigid_body.OMEGA_FRD] = (0.5, -0.3, 0.8)
@@ -552,7 +583,9 @@ class QuadrotorPlant:
     def channel_limits(self, neutral: Sequence[float] | _F64) -> tuple[ChannelLimits, ...]:
         """Rotor speed commands limited to [omega_min_radps, omega_max_radps] [rad/s], neutral ``neutral``."""
         p = self.params
-        return box_limits(INPUT_NAMES, (p.omega_min_radps,) * N_ROTORS, (p.omega_max_radps,) * N_ROTORS, neutral)
+        return box_limits(
+            INPUT_NAMES, (p.omega_min_radps,) * N_ROTORS, (p.omega_max_radps,) * N_ROTORS, neutral
+        )
 
     def initial_state_and_inputs(self, ic: InitialCondition) -> tuple[_F64, _F64]:
         """``(x0 (17,), u0 (4,))``: hover at ``ic.altitude_m`` (default 0) and heading, rotors at the hover
@@ -561,7 +594,9 @@ class QuadrotorPlant:
         if ic.kind == "state":
             return checked_state(self.STATE_NAMES, ic.state), u0
         h = 0.0 if math.isnan(ic.altitude_m) else ic.altitude_m
-        return self.initial_state(pos_ned_m=(0.0, 0.0, -h), euler_rad=(0.0, 0.0, ic.heading_rad)), u0
+        return self.initial_state(
+            pos_ned_m=(0.0, 0.0, -h), euler_rad=(0.0, 0.0, ic.heading_rad)
+        ), u0
 
 
 # ----------------------------------------------------------------------------------------------
@@ -585,12 +620,17 @@ def load(reader: ConfigReader) -> QuadrotorPlant:
     reader.raw("sources", None)
     mass = reader.number("mass_kg", min=0.0, min_exclusive=True)
     inertia_reader = reader.section("inertia_kgm2")
-    inertia = tuple(inertia_reader.number(k, min=0.0, min_exclusive=True) for k in ("ixx", "iyy", "izz"))
+    inertia = tuple(
+        inertia_reader.number(k, min=0.0, min_exclusive=True) for k in ("ixx", "iyy", "izz")
+    )
     inertia_reader.finish()
     ixx, iyy, izz = inertia
     if ixx + iyy < izz or iyy + izz < ixx or izz + ixx < iyy:
-        raise reader.error("inertia_kgm2", f"({ixx:g}, {iyy:g}, {izz:g}) violates the triangle inequality "
-                                           "I_x + I_y >= I_z (and cyclic) of a real body")
+        raise reader.error(
+            "inertia_kgm2",
+            f"({ixx:g}, {iyy:g}, {izz:g}) violates the triangle inequality "
+            "I_x + I_y >= I_z (and cyclic) of a real body",
+        )
     arm = reader.number("arm_m", min=0.0, min_exclusive=True)
     k_f = reader.number("k_f", min=0.0, min_exclusive=True)
     k_m = reader.number("k_m_m", min=0.0, min_exclusive=True)
@@ -605,13 +645,17 @@ def load(reader: ConfigReader) -> QuadrotorPlant:
     if reader.has("spin"):
         raw = reader.vector("spin", N_ROTORS)
         if any(s not in (-1.0, 1.0) for s in raw):
-            raise reader.error("spin", f"entries must be +1 (CW seen from above) or -1 (CCW), got {raw!r}")
+            raise reader.error(
+                "spin", f"entries must be +1 (CW seen from above) or -1 (CCW), got {raw!r}"
+            )
         spin = tuple(int(s) for s in raw)
     xy: tuple[tuple[float, float], ...] | None = None
     if reader.has("rotor_xy_frd_m"):
         raw = reader.raw("rotor_xy_frd_m")
         if not isinstance(raw, list) or len(raw) != N_ROTORS:
-            raise reader.error("rotor_xy_frd_m", f"must be a list of {N_ROTORS} [x, y] pairs [m], got {raw!r}")
+            raise reader.error(
+                "rotor_xy_frd_m", f"must be a list of {N_ROTORS} [x, y] pairs [m], got {raw!r}"
+            )
         sub = {f"rotor_{i}": v for i, v in enumerate(raw)}
         rr = type(reader)(sub, reader.file, reader.key("rotor_xy_frd_m"))
         pairs = [rr.vector(f"rotor_{i}", 2) for i in range(N_ROTORS)]
@@ -622,17 +666,34 @@ def load(reader: ConfigReader) -> QuadrotorPlant:
     cond = np.linalg.cond(mixer)
     if not np.isfinite(cond) or cond > MIXER_MAX_COND:
         key = "spin" if reader.has("spin") else ("rotor_xy_frd_m" if xy is not None else "arm_m")
-        raise reader.error(key, f"mixer is not invertible (condition number {cond:.3g}): the rotors cannot "
-                                "produce independent Z_c, L_c, M_c, N_c")
+        raise reader.error(
+            key,
+            f"mixer is not invertible (condition number {cond:.3g}): the rotors cannot "
+            "produce independent Z_c, L_c, M_c, N_c",
+        )
     hover_omega = math.sqrt(mass * G0_MPS2 / (N_ROTORS * k_f))
     if hover_omega >= wmax:
-        raise reader.error("omega_max_radps", f"{wmax!r} is below the hover rotor speed {hover_omega:.1f} rad/s "
-                                              "(m g / (4 k_f)): the vehicle cannot hover")
+        raise reader.error(
+            "omega_max_radps",
+            f"{wmax!r} is below the hover rotor speed {hover_omega:.1f} rad/s "
+            "(m g / (4 k_f)): the vehicle cannot hover",
+        )
     try:
-        params = QuadrotorParams(name=name, mass_kg=mass, inertia_diag_kgm2=inertia, arm_m=arm, k_f=k_f,
-                                 k_m_m=k_m, motor_time_constant_s=tau, omega_min_radps=wmin,
-                                 omega_max_radps=wmax, drag_nu_kgpm=nu, drag_mu_kgm2=mu,
-                                 rotor_xy_frd_m=xy, spin=spin)
+        params = QuadrotorParams(
+            name=name,
+            mass_kg=mass,
+            inertia_diag_kgm2=inertia,
+            arm_m=arm,
+            k_f=k_f,
+            k_m_m=k_m,
+            motor_time_constant_s=tau,
+            omega_min_radps=wmin,
+            omega_max_radps=wmax,
+            drag_nu_kgpm=nu,
+            drag_mu_kgm2=mu,
+            rotor_xy_frd_m=xy,
+            spin=spin,
+        )
     except ValueError as exc:  # every case is caught above; keep the file name on anything left
         raise ConfigError(reader.file, None, str(exc)) from None
     return QuadrotorPlant(params)

@@ -23,6 +23,7 @@ The model decouples into four subsystems, each a :class:`LinearSubsystem`:
 * vertical (z, w) with input Z_c,
 * spin (ψ, r) with input N_c.
 """
+
 from __future__ import annotations
 
 from collections.abc import Sequence
@@ -60,7 +61,12 @@ class HoverModels:
     spin: LinearModel
 
 
-def euler_rhs(plant: QuadrotorPlant, xe: npt.NDArray[np.float64], wrench: npt.NDArray[np.float64], t: float = 0.0) -> npt.NDArray[np.float64]:
+def euler_rhs(
+    plant: QuadrotorPlant,
+    xe: npt.NDArray[np.float64],
+    wrench: npt.NDArray[np.float64],
+    t: float = 0.0,
+) -> npt.NDArray[np.float64]:
     """Seed 001's 12-state quadrotor EOM with the control wrench as input (drag and wind included).
 
     Parameters
@@ -97,12 +103,25 @@ def linearize_hover(plant: QuadrotorPlant, abs_step: float = 1e-6) -> LinearMode
     """
     x0, u0 = hover_trim(plant.params)
     a, b = jacobians(lambda x, u: euler_rhs(plant, x, u), x0, u0, abs_step=abs_step)
-    return LinearModel(a, b, None, None, EULER_STATE_NAMES, EULER_STATE_UNITS, WRENCH_NAMES, u_units=WRENCH_UNITS,
-                       x0=x0, u0=u0, name="quadrotor hover", g_mps2=plant.params.g_mps2)
+    return LinearModel(
+        a,
+        b,
+        None,
+        None,
+        EULER_STATE_NAMES,
+        EULER_STATE_UNITS,
+        WRENCH_NAMES,
+        u_units=WRENCH_UNITS,
+        x0=x0,
+        u0=u0,
+        name="quadrotor hover",
+        g_mps2=plant.params.g_mps2,
+    )
 
 
-def seed_hover_matrices(mass_kg: float, inertia_diag_kgm2: Sequence[float], g_mps2: float
-                        ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+def seed_hover_matrices(
+    mass_kg: float, inertia_diag_kgm2: Sequence[float], g_mps2: float
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """The seed's analytic hover A (12×12) and B (12×4) (module docstring), for comparison."""
     ix, iy, iz = inertia_diag_kgm2
     a = np.zeros((12, 12))
@@ -135,9 +154,13 @@ def decouple(model: LinearModel) -> HoverModels:
         mask_a[np.ix_(ix, ix)] = True
         mask_b[ix, j] = True
         parts[name] = model.submodel([model.x_names[i] for i in idx], [j], name=name)
-    coupling = max(np.max(np.abs(np.where(mask_a, 0.0, a))), np.max(np.abs(np.where(mask_b, 0.0, b))))
+    coupling = max(
+        np.max(np.abs(np.where(mask_a, 0.0, a))), np.max(np.abs(np.where(mask_b, 0.0, b)))
+    )
     if coupling > 1e-6 * scale:
-        raise ValueError(f"model is not decoupled (largest off-block entry {coupling:.3g}); linearize at hover")
+        raise ValueError(
+            f"model is not decoupled (largest off-block entry {coupling:.3g}); linearize at hover"
+        )
     return HoverModels(**parts)
 
 

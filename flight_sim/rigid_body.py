@@ -38,6 +38,7 @@ installed (its pure-Python source, :func:`derivatives_reference`, is what the ph
 Inertia sign convention: products of inertia are I_xz = ∫ x z dm (Etkin's and Beard & McLain's); the
 tensor is J = [[I_x, −I_xy, −I_xz], [−I_xy, I_y, −I_yz], [−I_xz, −I_yz, I_z]].
 """
+
 from __future__ import annotations
 
 from collections.abc import Sequence
@@ -47,11 +48,24 @@ from typing import TYPE_CHECKING
 import numpy as np
 import numpy.typing as npt
 
-from flight_sim import kernels, frames
+from flight_sim import frames, kernels
 from flight_sim.constants import G0_MPS2
 
-STATE_NAMES = ("x_n_m", "y_e_m", "z_d_m", "quat_w", "quat_x", "quat_y", "quat_z", "u_mps", "v_mps", "w_mps",
-               "p_radps", "q_radps", "r_radps")
+STATE_NAMES = (
+    "x_n_m",
+    "y_e_m",
+    "z_d_m",
+    "quat_w",
+    "quat_x",
+    "quat_y",
+    "quat_z",
+    "u_mps",
+    "v_mps",
+    "w_mps",
+    "p_radps",
+    "q_radps",
+    "r_radps",
+)
 STATE_UNITS = ("m", "m", "m", "-", "-", "-", "-", "m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s")
 N_STATES = 13
 POS_NED = slice(0, 3)
@@ -60,17 +74,43 @@ VEL_FRD = slice(7, 10)
 OMEGA_FRD = slice(10, 13)
 
 #: The seeds' 12-state Euler-angle layout, used by trim and linearization.
-EULER_STATE_NAMES = ("x_n_m", "y_e_m", "z_d_m", "phi_rad", "theta_rad", "psi_rad", "u_mps", "v_mps", "w_mps",
-                     "p_radps", "q_radps", "r_radps")
-EULER_STATE_UNITS = ("m", "m", "m", "rad", "rad", "rad", "m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s")
+EULER_STATE_NAMES = (
+    "x_n_m",
+    "y_e_m",
+    "z_d_m",
+    "phi_rad",
+    "theta_rad",
+    "psi_rad",
+    "u_mps",
+    "v_mps",
+    "w_mps",
+    "p_radps",
+    "q_radps",
+    "r_radps",
+)
+EULER_STATE_UNITS = (
+    "m",
+    "m",
+    "m",
+    "rad",
+    "rad",
+    "rad",
+    "m/s",
+    "m/s",
+    "m/s",
+    "rad/s",
+    "rad/s",
+    "rad/s",
+)
 EULER = slice(3, 6)
 
 #: Gain of the quaternion-norm restoring term [1/s]; small against any body rate of interest.
 QUAT_NORM_GAIN_PER_S = kernels.QUAT_NORM_GAIN_PER_S
 
 
-def inertia_tensor(ixx: float, iyy: float, izz: float, ixz: float = 0.0, ixy: float = 0.0,
-                   iyz: float = 0.0) -> npt.NDArray[np.float64]:
+def inertia_tensor(
+    ixx: float, iyy: float, izz: float, ixz: float = 0.0, ixy: float = 0.0, iyz: float = 0.0
+) -> npt.NDArray[np.float64]:
     """Inertia tensor J [kg m²] in FRD from moments and products (products = ∫ x z dm etc.)."""
     return np.array([[ixx, -ixy, -ixz], [-ixy, iyy, -iyz], [-ixz, -iyz, izz]], dtype=float)
 
@@ -109,12 +149,15 @@ class MassProperties:
             raise ValueError("inertia_frd_kgm2 must be symmetric")
         principal = np.linalg.eigvalsh(j)
         if principal[0] <= 0.0:
-            raise ValueError(f"inertia_frd_kgm2 must be positive definite, principal moments {principal}")
+            raise ValueError(
+                f"inertia_frd_kgm2 must be positive definite, principal moments {principal}"
+            )
         # A real mass distribution has I1 + I2 >= I3 for its principal moments (sorted ascending).
         if principal[0] + principal[1] < principal[2] * (1.0 - 1e-9):
             raise ValueError(
                 f"inertia_frd_kgm2 violates the triangle inequality I1 + I2 >= I3 of a real body, "
-                f"principal moments {principal}")
+                f"principal moments {principal}"
+            )
         object.__setattr__(self, "inertia_frd_kgm2", j)
         object.__setattr__(self, "_inertia_inv", np.linalg.inv(j))
 
@@ -124,8 +167,14 @@ class MassProperties:
         return self._inertia_inv
 
 
-def derivatives(x: npt.NDArray[np.float64], force_frd: frames.VectorLike, moment_frd: frames.VectorLike, mass_props: MassProperties, g: float = G0_MPS2,
-                out: npt.NDArray[np.float64] | None = None) -> npt.NDArray[np.float64]:
+def derivatives(
+    x: npt.NDArray[np.float64],
+    force_frd: frames.VectorLike,
+    moment_frd: frames.VectorLike,
+    mass_props: MassProperties,
+    g: float = G0_MPS2,
+    out: npt.NDArray[np.float64] | None = None,
+) -> npt.NDArray[np.float64]:
     """Time derivative of the 13-entry rigid-body state (seed 001, general equations of motion).
 
     Parameters
@@ -156,19 +205,38 @@ def derivatives(x: npt.NDArray[np.float64], force_frd: frames.VectorLike, moment
     if out is None:
         out = np.empty(N_STATES)
     return kernels.rigid_body_derivatives(
-        _as_f64(x), _as_f64(force_frd), _as_f64(moment_frd), float(mass_props.mass_kg),
-        mass_props.inertia_frd_kgm2, mass_props.inertia_inv, float(g), out)
+        _as_f64(x),
+        _as_f64(force_frd),
+        _as_f64(moment_frd),
+        float(mass_props.mass_kg),
+        mass_props.inertia_frd_kgm2,
+        mass_props.inertia_inv,
+        float(g),
+        out,
+    )
 
 
-def derivatives_reference(x: npt.ArrayLike, force_frd: frames.VectorLike, moment_frd: frames.VectorLike, mass_props: MassProperties,
-                          g: float = G0_MPS2, out: npt.NDArray[np.float64] | None = None) -> npt.NDArray[np.float64]:
+def derivatives_reference(
+    x: npt.ArrayLike,
+    force_frd: frames.VectorLike,
+    moment_frd: frames.VectorLike,
+    mass_props: MassProperties,
+    g: float = G0_MPS2,
+    out: npt.NDArray[np.float64] | None = None,
+) -> npt.NDArray[np.float64]:
     """Same as :func:`derivatives`, always through the pure-Python/numpy source (never compiled)."""
     if out is None:
         out = np.empty(N_STATES)
     return kernels.rigid_body_derivatives_py(
-        np.asarray(x, dtype=float), np.asarray(force_frd, dtype=float),
-        np.asarray(moment_frd, dtype=float), float(mass_props.mass_kg),
-        mass_props.inertia_frd_kgm2, mass_props.inertia_inv, float(g), out)
+        np.asarray(x, dtype=float),
+        np.asarray(force_frd, dtype=float),
+        np.asarray(moment_frd, dtype=float),
+        float(mass_props.mass_kg),
+        mass_props.inertia_frd_kgm2,
+        mass_props.inertia_inv,
+        float(g),
+        out,
+    )
 
 
 def _as_f64(a: npt.ArrayLike) -> npt.NDArray[np.float64]:
@@ -178,7 +246,9 @@ def _as_f64(a: npt.ArrayLike) -> npt.NDArray[np.float64]:
     return np.asarray(a, dtype=np.float64)
 
 
-def gravity_frd(quat_frd_from_ned: frames.VectorLike, g: float = G0_MPS2) -> npt.NDArray[np.float64]:
+def gravity_frd(
+    quat_frd_from_ned: frames.VectorLike, g: float = G0_MPS2
+) -> npt.NDArray[np.float64]:
     """Gravity acceleration [m/s²] in FRD: R_E^B [0, 0, g] (the third column of R_E^B times g)."""
     qw, qx, qy, qz = (float(c) for c in quat_frd_from_ned)
     dcm = kernels.quat_dcm_frd_from_ned_py(qw, qx, qy, qz)
@@ -189,10 +259,14 @@ def kinetic_energy(x: npt.NDArray[np.float64], mass_props: MassProperties) -> fl
     """Kinetic energy [J]: ½ m |v|² + ½ ωᵀ J ω (translation relative to Earth plus rotation)."""
     v = np.asarray(x[VEL_FRD], dtype=float)
     w = np.asarray(x[OMEGA_FRD], dtype=float)
-    return 0.5 * mass_props.mass_kg * float(v @ v) + 0.5 * float(w @ mass_props.inertia_frd_kgm2 @ w)
+    return 0.5 * mass_props.mass_kg * float(v @ v) + 0.5 * float(
+        w @ mass_props.inertia_frd_kgm2 @ w
+    )
 
 
-def angular_momentum_ned(x: npt.NDArray[np.float64], mass_props: MassProperties) -> npt.NDArray[np.float64]:
+def angular_momentum_ned(
+    x: npt.NDArray[np.float64], mass_props: MassProperties
+) -> npt.NDArray[np.float64]:
     """Angular momentum about the CG [kg m²/s] in NED components: R_B^E J ω (flat Earth = inertial)."""
     h_frd = mass_props.inertia_frd_kgm2 @ np.asarray(x[OMEGA_FRD], dtype=float)
     return frames.dcm_ned_from_frd(x[QUAT]) @ h_frd
@@ -207,7 +281,9 @@ def euler_state_from_state(x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64
     return xe
 
 
-def state_from_euler_state(xe: Sequence[float] | npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+def state_from_euler_state(
+    xe: Sequence[float] | npt.NDArray[np.float64],
+) -> npt.NDArray[np.float64]:
     """The seeds' 12-entry Euler state -> 13-entry quaternion state."""
     x = np.empty(N_STATES)
     x[POS_NED] = xe[0:3]
@@ -234,17 +310,26 @@ class RigidBodyState:
 
     def to_array(self) -> npt.NDArray[np.float64]:
         """The flat 13-entry state (layout in the module docstring)."""
-        return np.concatenate([self.pos_ned_m, self.quat_frd_from_ned, self.vel_frd_mps, self.omega_frd_radps]).astype(float)
+        return np.concatenate(
+            [self.pos_ned_m, self.quat_frd_from_ned, self.vel_frd_mps, self.omega_frd_radps]
+        ).astype(float)
 
     def __post_init__(self) -> None:
-        for name, n in (("pos_ned_m", 3), ("quat_frd_from_ned", 4), ("vel_frd_mps", 3), ("omega_frd_radps", 3)):
+        for name, n in (
+            ("pos_ned_m", 3),
+            ("quat_frd_from_ned", 4),
+            ("vel_frd_mps", 3),
+            ("omega_frd_radps", 3),
+        ):
             a = np.asarray(getattr(self, name), dtype=float)
             if a.shape != (n,) or not np.all(np.isfinite(a)):
                 raise ValueError(f"{name} must be {n} finite numbers, got {getattr(self, name)!r}")
             object.__setattr__(self, name, a)
         norm = float(np.linalg.norm(self.quat_frd_from_ned))
         if abs(norm - 1.0) > 1e-6:
-            raise ValueError(f"quat_frd_from_ned must be a unit quaternion [w, x, y, z], norm is {norm}")
+            raise ValueError(
+                f"quat_frd_from_ned must be a unit quaternion [w, x, y, z], norm is {norm}"
+            )
 
     @classmethod
     def from_array(cls, x: npt.ArrayLike) -> RigidBodyState:

@@ -25,6 +25,7 @@ m_δm = −13.736 are the table-based values (−32.26, −33.51) times ℓ_ref 
 entry follows from the table.  This module follows the table; the printed matrices are kept as a
 separate reference model, ``config/models/seed000_printed.yaml``.
 """
+
 from __future__ import annotations
 
 import math
@@ -47,8 +48,14 @@ from flight_sim.vehicle import load_vehicle
 #: State names, units and meaning of the seed's longitudinal model.
 STATE_NAMES = ("V_rel", "gamma_rad", "alpha_rad", "q_radps", "theta_rad", "z_m")
 STATE_UNITS = ("-", "rad", "rad", "rad/s", "rad", "m")
-STATE_DOC = ("ΔV/V_eq (relative speed deviation)", "flight-path angle", "incidence", "pitch rate",
-             "pitch angle", "altitude (positive up)")
+STATE_DOC = (
+    "ΔV/V_eq (relative speed deviation)",
+    "flight-path angle",
+    "incidence",
+    "pitch rate",
+    "pitch angle",
+    "altitude (positive up)",
+)
 INPUT_NAMES = ("elevator", "throttle")
 INPUT_UNITS = ("rad", "-")
 
@@ -82,8 +89,15 @@ class LongitudinalDerivatives:
     complete: bool
 
 
-def analytic_derivatives(trim: Seed000Trim, aero: CoefficientAeroModel, mass_kg: float, iyy_kgm2: float, *,
-                         propulsion: Any = None, complete: bool = False) -> LongitudinalDerivatives:
+def analytic_derivatives(
+    trim: Seed000Trim,
+    aero: CoefficientAeroModel,
+    mass_kg: float,
+    iyy_kgm2: float,
+    *,
+    propulsion: Any = None,
+    complete: bool = False,
+) -> LongitudinalDerivatives:
     """The seed's analytic derivatives at a :class:`Seed000Trim` (formulas in the module docstring).
 
     Parameters
@@ -111,8 +125,10 @@ def analytic_derivatives(trim: Seed000Trim, aero: CoefficientAeroModel, mass_kg:
     if complete:
         dm = trim.deltam_rad
         cn_alpha_full = cn_alpha + cx * ca - cz * sa
-        dcndm_dalpha = 2.0 * p.k_polar * p.cz_alpha * p.cz_deltam * sa + cx_dm * ca - p.cz_deltam * sa
-        dcndm_ddm = 2.0 * p.k_polar * p.cz_deltam ** 2 * sa
+        dcndm_dalpha = (
+            2.0 * p.k_polar * p.cz_alpha * p.cz_deltam * sa + cx_dm * ca - p.cz_deltam * sa
+        )
+        dcndm_ddm = 2.0 * p.k_polar * p.cz_deltam**2 * sa
         cm_alpha = x_eff / l * cn_alpha_full + (y_eff - x_eff) / l * dcndm_dalpha * dm
         cm_dm = x_eff / l * cn_dm + (y_eff - x_eff) / l * (cn_dm + dcndm_ddm * dm)
     f_tau = 0.0
@@ -144,7 +160,9 @@ def analytic_derivatives(trim: Seed000Trim, aero: CoefficientAeroModel, mass_kg:
     )
 
 
-def state_space(d: LongitudinalDerivatives, *, with_throttle: bool = False) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+def state_space(
+    d: LongitudinalDerivatives, *, with_throttle: bool = False
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """The seed's 6-state model ``ẋ = A x + B u`` from :class:`LongitudinalDerivatives`.
 
     States :data:`STATE_NAMES` (V relative ΔV/V_eq, γ, α, q, θ, z altitude), inputs (δm[, τ]).
@@ -176,9 +194,17 @@ class LongitudinalPointModel:
     ``thrust_n`` (the seed's "compensated thrust"), and the throttle input has no effect.
     """
 
-    def __init__(self, aero: CoefficientAeroModel, mass_kg: float, iyy_kgm2: float, *, propulsion: Any = None,
-                 thrust_n: float = 0.0, rho_override_kgpm3: float | None = None,
-                 g0_mps2: float = G0_SEED_MPS2) -> None:
+    def __init__(
+        self,
+        aero: CoefficientAeroModel,
+        mass_kg: float,
+        iyy_kgm2: float,
+        *,
+        propulsion: Any = None,
+        thrust_n: float = 0.0,
+        rho_override_kgpm3: float | None = None,
+        g0_mps2: float = G0_SEED_MPS2,
+    ) -> None:
         self.aero = aero
         self.mass_kg = float(mass_kg)
         self.iyy_kgm2 = float(iyy_kgm2)
@@ -192,8 +218,18 @@ class LongitudinalPointModel:
         v, gam, alpha, q, _, z = (float(c) for c in x)
         rho, pressure, a, _ = atmosphere_at(z, self.rho_override)
         qbar = 0.5 * rho * v * v
-        air = AirData(np.array([v * math.cos(alpha), 0.0, v * math.sin(alpha)]), v, alpha, 0.0,
-                      v / a, qbar, rho, pressure, a, z)
+        air = AirData(
+            np.array([v * math.cos(alpha), 0.0, v * math.sin(alpha)]),
+            v,
+            alpha,
+            0.0,
+            v / a,
+            qbar,
+            rho,
+            pressure,
+            a,
+            z,
+        )
         omega = np.array([0.0, q, 0.0])
         controls = np.array([u[0], 0.0, 0.0, u[1]])
         force, moment = self.aero.forces_moments_frd(air, omega, controls)
@@ -208,17 +244,25 @@ class LongitudinalPointModel:
         m, g = self.mass_kg, self.g0
         v_dot = (fx * ca + fz * sa) / m - g * math.sin(gam)
         gam_dot = (fx * sa - fz * ca) / (m * v) - g * math.cos(gam) / v
-        return np.array([v_dot, gam_dot, q - gam_dot, moment[1] / self.iyy_kgm2, q, v * math.sin(gam)])
+        return np.array(
+            [v_dot, gam_dot, q - gam_dot, moment[1] / self.iyy_kgm2, q, v * math.sin(gam)]
+        )
 
-    def trim_state(self, trim: Seed000Trim) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    def trim_state(
+        self, trim: Seed000Trim
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """State and input vectors (x, u) at a :class:`Seed000Trim` (throttle from the propulsion model)."""
-        x = np.array([trim.airspeed_mps, 0.0, trim.alpha_rad, 0.0, trim.alpha_rad, trim.altitude_m])
+        x = np.array(
+            [trim.airspeed_mps, 0.0, trim.alpha_rad, 0.0, trim.alpha_rad, trim.altitude_m]
+        )
         tau = 0.0
         if self.propulsion is not None:
             tau = trim_throttle(trim, self.propulsion)
         return x, np.array([trim.deltam_rad, tau])
 
-    def linearize(self, trim: Seed000Trim) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    def linearize(
+        self, trim: Seed000Trim
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """Central-difference (A, B) at the trim in the seed's states, V made relative (ΔV/V_eq).
 
         Returns ``(A (6, 6), B (6, 2))``; compare with :func:`state_space` of
@@ -252,27 +296,54 @@ class Seed000Vehicle:
     altitude_m: float | None = None
     validity: ValidityRange | None = None
 
-    def trim(self, mach: float | None = None, altitude_m: float | None = None, *,
-             rho_override_kgpm3: float | Literal["file"] | None = "file") -> Seed000Trim:
+    def trim(
+        self,
+        mach: float | None = None,
+        altitude_m: float | None = None,
+        *,
+        rho_override_kgpm3: float | Literal["file"] | None = "file",
+    ) -> Seed000Trim:
         """:func:`trim_level` at (mach, altitude) (defaults: the file's condition and density option)."""
         mach = self.mach if mach is None else mach
         altitude_m = self.altitude_m if altitude_m is None else altitude_m
         if mach is None or altitude_m is None:
-            raise ValueError("trim needs a Mach number and an altitude (the vehicle file gives none)")
+            raise ValueError(
+                "trim needs a Mach number and an altitude (the vehicle file gives none)"
+            )
         rho = self.rho_override_kgpm3 if rho_override_kgpm3 == "file" else rho_override_kgpm3
-        return trim_level(self.aero, self.mass_kg, mach, altitude_m, rho_override_kgpm3=rho, g0_mps2=self.g0_mps2,
-                          validity=self.validity)
+        return trim_level(
+            self.aero,
+            self.mass_kg,
+            mach,
+            altitude_m,
+            rho_override_kgpm3=rho,
+            g0_mps2=self.g0_mps2,
+            validity=self.validity,
+        )
 
     def derivatives(self, trim: Seed000Trim, complete: bool = False) -> LongitudinalDerivatives:
         """:func:`analytic_derivatives` of this vehicle at ``trim``."""
-        return analytic_derivatives(trim, self.aero, self.mass_kg, self.iyy_kgm2,
-                                    propulsion=self.propulsion, complete=complete)
+        return analytic_derivatives(
+            trim,
+            self.aero,
+            self.mass_kg,
+            self.iyy_kgm2,
+            propulsion=self.propulsion,
+            complete=complete,
+        )
 
     def point_model(self, trim: Seed000Trim) -> LongitudinalPointModel:
         """:class:`LongitudinalPointModel` of this vehicle with the trim's density option."""
         rho = trim.rho_kgpm3 if trim.density_source == "override" else None
-        return LongitudinalPointModel(self.aero, self.mass_kg, self.iyy_kgm2, propulsion=self.propulsion,
-                                      thrust_n=trim.thrust_n, rho_override_kgpm3=rho, g0_mps2=self.g0_mps2)
+        return LongitudinalPointModel(
+            self.aero,
+            self.mass_kg,
+            self.iyy_kgm2,
+            propulsion=self.propulsion,
+            thrust_n=trim.thrust_n,
+            rho_override_kgpm3=rho,
+            g0_mps2=self.g0_mps2,
+        )
 
     @classmethod
     def from_plant(cls, plant: FixedWingPlant, mach: float | None = None) -> Seed000Vehicle:
@@ -281,27 +352,40 @@ class Seed000Vehicle:
         The nominal Mach is the plant's nominal airspeed over US76 a(h) unless ``mach`` is given.
         """
         if not isinstance(plant.aero, CoefficientAeroModel):
-            raise ValueError(f"{plant.name}: the seed-000 algorithms need the coefficient aero model "
-                             f"(this vehicle has {type(plant.aero).__name__})")
+            raise ValueError(
+                f"{plant.name}: the seed-000 algorithms need the coefficient aero model "
+                f"(this vehicle has {type(plant.aero).__name__})"
+            )
         alt = plant.nominal.altitude_m if plant.nominal is not None else None
         if mach is None and plant.nominal is not None:
             mach = plant.nominal.airspeed_mps / atmosphere_at(plant.nominal.altitude_m)[2]
-        return cls(aero=plant.aero, propulsion=plant.propulsion, mass_kg=plant.mass_props.mass_kg,
-                   iyy_kgm2=float(plant.mass_props.inertia_frd_kgm2[1, 1]), g0_mps2=plant.g_mps2,
-                   rho_override_kgpm3=plant.density_override_kgpm3, mach=mach, altitude_m=alt,
-                   validity=plant.validity)
+        return cls(
+            aero=plant.aero,
+            propulsion=plant.propulsion,
+            mass_kg=plant.mass_props.mass_kg,
+            iyy_kgm2=float(plant.mass_props.inertia_frd_kgm2[1, 1]),
+            g0_mps2=plant.g_mps2,
+            rho_override_kgpm3=plant.density_override_kgpm3,
+            mach=mach,
+            altitude_m=alt,
+            validity=plant.validity,
+        )
 
 
 def load_seed000_vehicle(name_or_path: str | Path, mach: float | None = None) -> Seed000Vehicle:
     """Load a vehicle file (coefficient aero model) and return its :class:`Seed000Vehicle`."""
     plant = load_vehicle(name_or_path)
     if not isinstance(plant, FixedWingPlant):
-        raise ValueError(f"{name_or_path}: the seed-000 algorithms need a fixed-wing vehicle "
-                         f"(this file makes a {type(plant).__name__})")
+        raise ValueError(
+            f"{name_or_path}: the seed-000 algorithms need a fixed-wing vehicle "
+            f"(this file makes a {type(plant).__name__})"
+        )
     return Seed000Vehicle.from_plant(plant, mach=mach)
 
 
-def trim_state_13(trim: Seed000Trim, throttle: float) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+def trim_state_13(
+    trim: Seed000Trim, throttle: float
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """13-state rigid-body vector and the input (elevator, aileron, rudder, throttle) at a seed trim
     (wings level, heading north, z_ned = −altitude)."""
     e = np.zeros(12)
@@ -312,7 +396,9 @@ def trim_state_13(trim: Seed000Trim, throttle: float) -> tuple[npt.NDArray[np.fl
     return rigid_body.state_from_euler_state(e), np.array([trim.deltam_rad, 0.0, 0.0, throttle])
 
 
-def plant_seed_form(plant: FixedWingPlant, trim: Seed000Trim, throttle: float) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+def plant_seed_form(
+    plant: FixedWingPlant, trim: Seed000Trim, throttle: float
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """Numerical (A, B) of a full 6-DOF plant in the seed's (V rel., γ, α, q, θ, z) form at a trim.
 
     The seed state maps onto the rigid body as u = V cos α, w = V sin α, θ_body = γ + α (wings level,

@@ -19,6 +19,7 @@ extraction of the slides; from the equations it chains, it is (level flight, γ 
 
 At convergence all three equations V̇ = γ̇ = q̇ = 0 of the model hold exactly (a test checks it).
 """
+
 import math
 from dataclasses import dataclass
 
@@ -39,7 +40,9 @@ def atmosphere_at(altitude_m, rho_override_kgpm3=None):
     if rho_override_kgpm3 is None:
         return rho, p, a, "US76"
     if not (math.isfinite(rho_override_kgpm3) and rho_override_kgpm3 > 0.0):
-        raise ValueError(f"rho_override_kgpm3 must be a positive finite number, got {rho_override_kgpm3!r}")
+        raise ValueError(
+            f"rho_override_kgpm3 must be a positive finite number, got {rho_override_kgpm3!r}"
+        )
     return float(rho_override_kgpm3), p, a, "override"
 
 
@@ -82,12 +85,32 @@ class Seed000Trim:
     def air_data(self):
         """:class:`flight_sim.aero.base.AirData` at the equilibrium (wings level, β = 0, still air)."""
         v, a = self.airspeed_mps, self.alpha_rad
-        return AirData(np.array([v * math.cos(a), 0.0, v * math.sin(a)]), v, a, 0.0, self.mach, self.qbar_pa,
-                       self.rho_kgpm3, self.pressure_pa, self.sound_speed_mps, self.altitude_m)
+        return AirData(
+            np.array([v * math.cos(a), 0.0, v * math.sin(a)]),
+            v,
+            a,
+            0.0,
+            self.mach,
+            self.qbar_pa,
+            self.rho_kgpm3,
+            self.pressure_pa,
+            self.sound_speed_mps,
+            self.altitude_m,
+        )
 
 
-def trim_level(aero, mass_kg, mach, altitude_m, *, rho_override_kgpm3=None, g0_mps2=G0_SEED_MPS2,
-               validity=None, tol=1e-12, max_iter=200):
+def trim_level(
+    aero,
+    mass_kg,
+    mach,
+    altitude_m,
+    *,
+    rho_override_kgpm3=None,
+    g0_mps2=G0_SEED_MPS2,
+    validity=None,
+    tol=1e-12,
+    max_iter=200,
+):
     """The seed's successive-approximation equilibrium for level flight at (Mach, altitude).
 
     Parameters
@@ -135,13 +158,18 @@ def trim_level(aero, mass_kg, mach, altitude_m, *, rho_override_kgpm3=None, g0_m
         deltam_new = deltam0 - cn / cn_dm * x_eff / (y_eff - x_eff)
         alpha_new = p.alpha0_rad + cz / p.cz_alpha - p.cz_deltam / p.cz_alpha * deltam_new
         thrust_new = qs * cx / math.cos(alpha_new)
-        done = (abs(alpha_new - alpha) < tol and abs(deltam_new - deltam) < tol
-                and abs(thrust_new - thrust) < tol * max(1.0, abs(thrust_new)))
+        done = (
+            abs(alpha_new - alpha) < tol
+            and abs(deltam_new - deltam) < tol
+            and abs(thrust_new - thrust) < tol * max(1.0, abs(thrust_new))
+        )
         alpha, deltam, thrust = alpha_new, deltam_new, thrust_new
         if done:
             break
     else:
-        raise ValueError(f"seed-000 trim did not converge in {max_iter} iterations at Mach {mach}, {altitude_m} m")
+        raise ValueError(
+            f"seed-000 trim did not converge in {max_iter} iterations at Mach {mach}, {altitude_m} m"
+        )
     # Final coefficients at the converged point.
     sa, ca = math.sin(alpha), math.cos(alpha)
     cz = (mass_kg * g0_mps2 - thrust * sa) / qs
@@ -149,13 +177,30 @@ def trim_level(aero, mass_kg, mach, altitude_m, *, rho_override_kgpm3=None, g0_m
     cx_dm = 2.0 * p.k_polar * cz * p.cz_deltam
     bad = validity.violations(alpha, 0.0, mach) if validity is not None else []
     if bad:
-        raise ValueError(f"seed-000 trim at Mach {mach}, {altitude_m} m leaves the model's validity range: "
-                         + "; ".join(bad))
+        raise ValueError(
+            f"seed-000 trim at Mach {mach}, {altitude_m} m leaves the model's validity range: "
+            + "; ".join(bad)
+        )
     return Seed000Trim(
-        mach=float(mach), altitude_m=float(altitude_m), rho_kgpm3=rho, pressure_pa=pressure,
-        sound_speed_mps=a, density_source=source, airspeed_mps=v, qbar_pa=qbar, cz=cz, cx=cx,
-        cn=cx * sa + cz * ca, cn_deltam=cx_dm * sa + p.cz_deltam * ca, cx_deltam=cx_dm,
-        alpha_rad=alpha, deltam_rad=deltam, thrust_n=thrust, g0_mps2=g0_mps2, iterations=it)
+        mach=float(mach),
+        altitude_m=float(altitude_m),
+        rho_kgpm3=rho,
+        pressure_pa=pressure,
+        sound_speed_mps=a,
+        density_source=source,
+        airspeed_mps=v,
+        qbar_pa=qbar,
+        cz=cz,
+        cx=cx,
+        cn=cx * sa + cz * ca,
+        cn_deltam=cx_dm * sa + p.cz_deltam * ca,
+        cx_deltam=cx_dm,
+        alpha_rad=alpha,
+        deltam_rad=deltam,
+        thrust_n=thrust,
+        g0_mps2=g0_mps2,
+        iterations=it,
+    )
 
 
 def trim_throttle(trim, propulsion):

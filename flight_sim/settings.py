@@ -18,6 +18,7 @@ load; such a key may also be written in radians (``<base>_rad``), checked agains
 
 The plant core's own declarations (the simulator's settings) are in :mod:`flight_sim.simulator_declarations`.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -84,7 +85,9 @@ class Setting:
 
     def __post_init__(self) -> None:
         if self.kind not in KINDS:
-            raise ValueError(f"setting {self.name}: kind {self.kind!r} is not one of {', '.join(KINDS)}")
+            raise ValueError(
+                f"setting {self.name}: kind {self.kind!r} is not one of {', '.join(KINDS)}"
+            )
         if not self.param:
             object.__setattr__(self, "param", self.name)
 
@@ -103,7 +106,11 @@ class Setting:
 
     @property
     def file_unit(self) -> str:
-        return {"rad": "deg", "rad/s": "deg/s"}.get(self.unit, self.unit) if self.scale != 1.0 else self.unit
+        return (
+            {"rad": "deg", "rad/s": "deg/s"}.get(self.unit, self.unit)
+            if self.scale != 1.0
+            else self.unit
+        )
 
     def range_text(self, scale: float = 1.0) -> str:
         """The allowed range as the error messages print it, e.g. ``(0, 1000]``; ``scale`` per SI unit."""
@@ -112,15 +119,19 @@ class Setting:
         lo_num, hi_num = self.bounds(scale)
         lo = "-inf" if lo_num is None else _g(lo_num)
         hi = "inf" if hi_num is None else _g(hi_num)
-        text = f"{'(' if self.min_exclusive else '['}{lo}, {hi}{')' if self.max_exclusive else ']'}"
+        text = (
+            f"{'(' if self.min_exclusive else '['}{lo}, {hi}{')' if self.max_exclusive else ']'}"
+        )
         return text + (" or inf (none)" if self.allow_inf else "")
 
     # ------------------------------------------------------------------ checking
     def bounds(self, scale: float = 1.0) -> tuple[float | None, float | None]:
         """``(lo, hi)`` in units of ``scale`` per SI unit (None = unbounded), rounded to 12 digits so that a
         bound written in degrees compares equal to itself after the conversion."""
+
         def conv(v: float | None) -> float | None:
             return None if v is None else (v if scale == 1.0 else float(f"{v * scale:.12g}"))
+
         return conv(self.min), conv(self.max)
 
     def in_range(self, value: float, scale: float = 1.0) -> bool:
@@ -139,13 +150,23 @@ class Setting:
         and the allowed range if it is refused.  ``owner`` prefixes the name (``RollGains``)."""
         who = f"{owner}.{self.name}" if owner else self.name
         if self.kind in ("float", "int"):
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or math.isnan(value) \
-                    or (math.isinf(value) and not (self.allow_inf and value > 0)):
-                raise SettingError(f"{who} must be a finite number, got {value!r} (allowed: {self.range_text()})")
+            if (
+                isinstance(value, bool)
+                or not isinstance(value, (int, float))
+                or math.isnan(value)
+                or (math.isinf(value) and not (self.allow_inf and value > 0))
+            ):
+                raise SettingError(
+                    f"{who} must be a finite number, got {value!r} (allowed: {self.range_text()})"
+                )
             if self.kind == "int" and int(value) != value:
-                raise SettingError(f"{who} must be an integer, got {value!r} (allowed: {self.range_text()})")
+                raise SettingError(
+                    f"{who} must be an integer, got {value!r} (allowed: {self.range_text()})"
+                )
             if not self.in_range(value):
-                raise SettingError(f"{who} = {value!r} out of range (allowed: {self.range_text()})")
+                raise SettingError(
+                    f"{who} = {value!r} out of range (allowed: {self.range_text()})"
+                )
             return int(value) if self.kind == "int" else float(value)
         if self.kind == "bool":
             if not isinstance(value, bool):
@@ -160,10 +181,15 @@ class Setting:
         items = tuple(value) if isinstance(value, (list, tuple)) else None
         if items is None or (self.length is not None and len(items) != self.length):
             n = f"{self.length} " if self.length is not None else ""
-            raise SettingError(f"{who} must be a list of {n}{'numbers' if self.kind == 'float_array' else 'strings'}, "
-                               f"got {value!r}")
+            raise SettingError(
+                f"{who} must be a list of {n}{'numbers' if self.kind == 'float_array' else 'strings'}, "
+                f"got {value!r}"
+            )
         if self.kind == "float_array":
-            if not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in items):
+            if not all(
+                isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+                for v in items
+            ):
                 raise SettingError(f"{who} must hold finite numbers, got {value!r}")
             return tuple(float(v) for v in items)
         if not all(isinstance(v, str) for v in items):
@@ -195,20 +221,27 @@ class Setting:
                 raise reader.error(key, "missing required key")
             return default
         if self.scale != 1.0 and not reader.has(key):
-            key, scale = self.name, 1.0     # the radian form of a degree key
+            key, scale = self.name, 1.0  # the radian form of a degree key
         else:
             scale = self.scale
         if self.kind == "float":
             lo, hi = self.bounds(scale)
-            value = reader.number(key, min=lo, max=hi, min_exclusive=self.min_exclusive,
-                                  max_exclusive=self.max_exclusive)
+            value = reader.number(
+                key,
+                min=lo,
+                max=hi,
+                min_exclusive=self.min_exclusive,
+                max_exclusive=self.max_exclusive,
+            )
             if si:
                 return self.to_si(value) if scale != 1.0 else value
             return value if scale != 1.0 else self.from_si(value)
         if self.kind == "int":
             raw = reader.raw(key)
             if isinstance(raw, bool) or not isinstance(raw, int) or not self.in_range(raw):
-                raise reader.error(key, f"must be an integer, got {raw!r} (allowed: {self.range_text()})")
+                raise reader.error(
+                    key, f"must be an integer, got {raw!r} (allowed: {self.range_text()})"
+                )
             return raw
         try:
             return self.check(reader.raw(key))
@@ -224,10 +257,16 @@ class Setting:
         if self.default is None or (isinstance(self.default, float) and math.isnan(self.default)):
             return self.unset
         if self.kind == "float":
-            return self.from_si(float(self.default)) if self.param_in_file_units else float(self.default)
+            return (
+                self.from_si(float(self.default))
+                if self.param_in_file_units
+                else float(self.default)
+            )
         if self.kind in ("float_array", "str_array"):
             # ROS types a parameter by its default: an empty list has no element type, so "none" is `unset`
-            return list(self.default) if len(self.default) or self.unset is None else list(self.unset)
+            return (
+                list(self.default) if len(self.default) or self.unset is None else list(self.unset)
+            )
         return self.default
 
     def param_range(self) -> tuple[float, float] | tuple[int, int] | None:
@@ -235,7 +274,12 @@ class Setting:
         the range is open-ended or admits inf (ROS ranges cannot say so: the node checks those values
         through the core's :meth:`check`).  ROS ranges are inclusive: an exclusive bound is enforced by
         the core's check."""
-        if self.kind not in ("float", "int") or self.min is None or self.max is None or self.allow_inf:
+        if (
+            self.kind not in ("float", "int")
+            or self.min is None
+            or self.max is None
+            or self.allow_inf
+        ):
             return None
         lo_b, hi_b = self.bounds(self.param_scale())
         assert lo_b is not None and hi_b is not None  # both bounds were checked above
@@ -270,9 +314,14 @@ class Setting:
             parts.append(f"{'<' if self.max_exclusive else '<='} {_g(hi)}")
         return " and ".join(parts) or "finite"
 
-    def add_argument(self, parser: argparse.ArgumentParser | argparse._ArgumentGroup,
-                     flag: str | None = None, *, help: str | None = None,
-                     **kwargs: Any) -> argparse.Action:
+    def add_argument(
+        self,
+        parser: argparse.ArgumentParser | argparse._ArgumentGroup,
+        flag: str | None = None,
+        *,
+        help: str | None = None,
+        **kwargs: Any,
+    ) -> argparse.Action:
         """Add ``--<flag>`` (default: the file key with ``-``) to an argparse parser, in the file's units
         (degrees for a degree key), its help made from the declaration; the value is checked (and
         converted to SI) by :meth:`option_value`, so the tool reports a refusal its own way."""
@@ -292,7 +341,9 @@ class Setting:
         if value is None:
             return None
         flag = flag or "--" + self.key.replace("_", "-")
-        if self.kind in ("float", "int") and not (isinstance(value, (int, float)) and self.in_range(value, self.scale)):
+        if self.kind in ("float", "int") and not (
+            isinstance(value, (int, float)) and self.in_range(value, self.scale)
+        ):
             unit = f" {self.file_unit}" if self.file_unit != "-" else ""
             raise SettingError(f"{flag} must be {self.requirement()}{unit}, got {value!r}")
         return self.to_si(value) if self.kind == "float" else value
@@ -304,9 +355,13 @@ class Setting:
         elif isinstance(self.default, float):
             default = f"{self.from_si(self.default):.6g}"
         else:
-            default = repr(self.default) if not isinstance(self.default, str) else f"`{self.default}`"
+            default = (
+                repr(self.default) if not isinstance(self.default, str) else f"`{self.default}`"
+            )
         ro = " (read-only)" if self.read_only else ""
-        name = f"`{self.param}`" + (f" / `{self.key}`" if self.key != self.param.rsplit(".", 1)[-1] else "")
+        name = f"`{self.param}`" + (
+            f" / `{self.key}`" if self.key != self.param.rsplit(".", 1)[-1] else ""
+        )
         cells = (name, self.file_unit, self.range_text(self.scale), default, self.doc + ro)
         return "| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |"
 
@@ -334,7 +389,13 @@ class SettingGroup:
         out = []
         for s in self.settings:
             base = s.key if self.params_in_file_units else s.name
-            out.append(replace(s, param=self.param_prefix + base, param_in_file_units=self.params_in_file_units))
+            out.append(
+                replace(
+                    s,
+                    param=self.param_prefix + base,
+                    param_in_file_units=self.params_in_file_units,
+                )
+            )
         object.__setattr__(self, "settings", tuple(out))
         names = [s.name for s in out]
         if len(set(names)) != len(names):
@@ -372,16 +433,24 @@ class SettingGroup:
         return out
 
     def markdown(self) -> str:
-        lines = [f"### {self.name}", "", self.doc, "",
-                 "| name | unit | range | default | doc |", "|---|---|---|---|---|"]
+        lines = [
+            f"### {self.name}",
+            "",
+            self.doc,
+            "",
+            "| name | unit | range | default | doc |",
+            "|---|---|---|---|---|",
+        ]
         return "\n".join(lines + [s.markdown_row() for s in self.settings]) + "\n"
 
 
 def markdown(groups: Iterable[SettingGroup], title: str = "Settings") -> str:
     """The Markdown document of ``groups`` (one table per group)."""
-    head = (f"# {title}\n\nGenerated by `python tools/settings_doc.py > docs/settings.md` from the declarations "
-            "(each group's module is named in the tool); do not edit by hand: a test compares the two.  The name "
-            "column gives the ROS parameter and, where it differs, the YAML key; unit, range and default are the "
-            "YAML key's (degrees for keys ending in `_deg` / `_degps`; a ROS parameter named `_rad` takes "
-            "radians).  Ranges in parentheses exclude the bound.\n")
+    head = (
+        f"# {title}\n\nGenerated by `python tools/settings_doc.py > docs/settings.md` from the declarations "
+        "(each group's module is named in the tool); do not edit by hand: a test compares the two.  The name "
+        "column gives the ROS parameter and, where it differs, the YAML key; unit, range and default are the "
+        "YAML key's (degrees for keys ending in `_deg` / `_degps`; a ROS parameter named `_rad` takes "
+        "radians).  Ranges in parentheses exclude the bound.\n"
+    )
     return head + "".join("\n" + g.markdown() for g in groups)

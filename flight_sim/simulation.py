@@ -43,6 +43,7 @@ This module holds the :class:`Simulation` loop only; its parts live beside it: l
 and the halt / stop / catch-up rules (:mod:`flight_sim.run_control`).  The plant is used only through
 the :class:`flight_sim.plant.Plant` protocol.
 """
+
 from __future__ import annotations
 
 import math
@@ -51,8 +52,15 @@ from collections.abc import Iterable
 import numpy as np
 import numpy.typing as npt
 
-from flight_sim.commands import (ACCEPTED, FUTURE, NOT_FINITE, STALE, UNKNOWN_CHANNEL, ChannelState,
-                                 RejectionCounts)
+from flight_sim.commands import (
+    ACCEPTED,
+    FUTURE,
+    NOT_FINITE,
+    STALE,
+    UNKNOWN_CHANNEL,
+    ChannelState,
+    RejectionCounts,
+)
 from flight_sim.limits import ChannelLimits, unbounded_limits
 from flight_sim.lockstep import LockstepBarrier, Participant
 from flight_sim.plant import Plant
@@ -88,12 +96,25 @@ class Simulation:
         Lockstep participants (ignored in realtime for waiting, still used to name sources).
     """
 
-    def __init__(self, plant: Plant, x0: npt.ArrayLike, *, limits: Iterable[ChannelLimits] | None = None,
-                 u0: npt.ArrayLike | None = None, rate_hz: float = 100.0, publish_every: int = 1,
-                 mode: str = "lockstep", command_timeout_s: float = 0.5,
-                 participants: Iterable[Participant] = ()) -> None:
-        for name, value in (("mode", mode), ("rate_hz", rate_hz), ("publish_every", publish_every),
-                            ("command_timeout_s", command_timeout_s)):
+    def __init__(
+        self,
+        plant: Plant,
+        x0: npt.ArrayLike,
+        *,
+        limits: Iterable[ChannelLimits] | None = None,
+        u0: npt.ArrayLike | None = None,
+        rate_hz: float = 100.0,
+        publish_every: int = 1,
+        mode: str = "lockstep",
+        command_timeout_s: float = 0.5,
+        participants: Iterable[Participant] = (),
+    ) -> None:
+        for name, value in (
+            ("mode", mode),
+            ("rate_hz", rate_hz),
+            ("publish_every", publish_every),
+            ("command_timeout_s", command_timeout_s),
+        ):
             SIMULATOR[name].check(value)  # the declared limits (flight_sim.simulator_declarations)
         self.plant = plant
         self.input_names = tuple(plant.INPUT_NAMES)
@@ -101,7 +122,9 @@ class Simulation:
         x0 = np.array(x0, dtype=float)
         n = len(plant.STATE_NAMES)
         if x0.shape != (n,) or not np.all(np.isfinite(x0)):
-            raise ValueError(f"x0 must be {n} finite numbers ({', '.join(plant.STATE_NAMES)}), got shape {x0.shape}")
+            raise ValueError(
+                f"x0 must be {n} finite numbers ({', '.join(plant.STATE_NAMES)}), got shape {x0.shape}"
+            )
         if limits is None:
             u0_arr = np.zeros(m) if u0 is None else np.asarray(u0, dtype=float)
             if u0_arr.shape != (m,):
@@ -109,7 +132,9 @@ class Simulation:
             limits = unbounded_limits(self.input_names, list(u0_arr))
         limits = tuple(limits)
         if tuple(lim.name for lim in limits) != self.input_names:
-            raise ValueError(f"limits must name the plant inputs in order: {', '.join(self.input_names)}")
+            raise ValueError(
+                f"limits must name the plant inputs in order: {', '.join(self.input_names)}"
+            )
         self.limits = limits
         self._index = {name: i for i, name in enumerate(self.input_names)}
         self._lo = np.array([lim.min_value for lim in limits])
@@ -181,8 +206,14 @@ class Simulation:
         return self._neutral.copy()
 
     # ------------------------------------------------------------------ commands
-    def command(self, source: str, names: Iterable[str], values: Iterable[float], stamp_ns: int,
-                wall_s: float | None = None) -> str:
+    def command(
+        self,
+        source: str,
+        names: Iterable[str],
+        values: Iterable[float],
+        stamp_ns: int,
+        wall_s: float | None = None,
+    ) -> str:
         """Accept a command message.
 
         Parameters

@@ -5,6 +5,7 @@ parameters, the scenario file's ``simulator`` section, :class:`flight_sim.simula
 ``python -m flight_sim.simulator_declarations`` prints their Markdown tables (the whole project's:
 ``tools/settings_doc.py``).
 """
+
 import math
 
 from flight_sim.settings import Setting, SettingGroup, markdown
@@ -17,62 +18,197 @@ IC_KINDS = ("trim", "state")
 #: node or file could set.
 RATE_HZ = Setting("rate_hz", "Hz", "integration rate", 100.0, min=1.0, max=1.0e4, read_only=True)
 
-SIMULATOR = SettingGroup("simulator", "Simulator node parameters and the scenario file's `simulator` section.", (
-    Setting("vehicle", "-", "vehicle file stem under config/vehicles or a path", "b747_cruise", kind="str",
-            read_only=True),
-    RATE_HZ,
-    Setting("publish_every", "-", "integration steps per published frame", 1, kind="int", min=1, max=1000,
-            read_only=True),
-    Setting("mode", "-", "lockstep | realtime", "lockstep", kind="str", choices=MODES, read_only=True),
-    Setting("lockstep_controllers", "-",
+SIMULATOR = SettingGroup(
+    "simulator",
+    "Simulator node parameters and the scenario file's `simulator` section.",
+    (
+        Setting(
+            "vehicle",
+            "-",
+            "vehicle file stem under config/vehicles or a path",
+            "b747_cruise",
+            kind="str",
+            read_only=True,
+        ),
+        RATE_HZ,
+        Setting(
+            "publish_every",
+            "-",
+            "integration steps per published frame",
+            1,
+            kind="int",
+            min=1,
+            max=1000,
+            read_only=True,
+        ),
+        Setting(
+            "mode",
+            "-",
+            "lockstep | realtime",
+            "lockstep",
+            kind="str",
+            choices=MODES,
+            read_only=True,
+        ),
+        Setting(
+            "lockstep_controllers",
+            "-",
             "participants awaited each frame: 'name' or 'name@rate_hz' (name = JointState header.frame_id)",
-            (), kind="str_array", read_only=True, unset=[""]),
-    Setting("lockstep_timeout_s", "s", "wall time a participant may take to answer before it is reported", 1.0,
-            min=0.001, max=600.0),
-    Setting("startup_timeout_s", "s", "wall time allowed for the first answer of every participant", 60.0,
-            min=0.001, max=3600.0),
-    Setting("command_timeout_s", "s", "sim-time age after which a channel goes to neutral (failsafe)", 0.5,
-            min=0.001, max=3600.0),
-    Setting("stop_at_s", "s", "sim time at which to stop advancing; 0 = never", 0.0, min=0.0, max=1.0e7),
-    Setting("wind_ned_mps", "m/s", "constant wind, NED", (0.0, 0.0, 0.0), kind="float_array", length=3,
-            read_only=True),
-))
+            (),
+            kind="str_array",
+            read_only=True,
+            unset=[""],
+        ),
+        Setting(
+            "lockstep_timeout_s",
+            "s",
+            "wall time a participant may take to answer before it is reported",
+            1.0,
+            min=0.001,
+            max=600.0,
+        ),
+        Setting(
+            "startup_timeout_s",
+            "s",
+            "wall time allowed for the first answer of every participant",
+            60.0,
+            min=0.001,
+            max=3600.0,
+        ),
+        Setting(
+            "command_timeout_s",
+            "s",
+            "sim-time age after which a channel goes to neutral (failsafe)",
+            0.5,
+            min=0.001,
+            max=3600.0,
+        ),
+        Setting(
+            "stop_at_s",
+            "s",
+            "sim time at which to stop advancing; 0 = never",
+            0.0,
+            min=0.0,
+            max=1.0e7,
+        ),
+        Setting(
+            "wind_ned_mps",
+            "m/s",
+            "constant wind, NED",
+            (0.0, 0.0, 0.0),
+            kind="float_array",
+            length=3,
+            read_only=True,
+        ),
+    ),
+)
 
 #: Bank of the initial coordinated turn: 80 deg is a load factor 1/cos(80 deg) = 5.8, beyond every vehicle
 #: here (the node and the scenario files allowed 80 deg, the core 85 deg: the tightest one is kept).
 #: Airspeed: 2,000 m/s covers the Mach 5 the `mach` setting allows at any altitude up to 30 km
 #: (a <= 340 m/s, V <= 1,701 m/s); the scenario files allowed 5,000 and the core had no bound.
-INITIAL = SettingGroup("simulator.initial", "Initial condition: simulator parameters `initial.*` and the scenario "
-                       "file's `simulator.initial` section (angles in degrees).", (
-    Setting("kind", "-", "trim | state", "trim", kind="str", choices=IC_KINDS, read_only=True),
-    Setting("airspeed_mps", "m/s", "trim airspeed; not given = initial.mach or the vehicle default", None,
-            min=0.0, min_exclusive=True, max=2000.0, read_only=True, unset=0.0),
-    Setting("mach", "-", "trim Mach; not given = initial.airspeed_mps or the vehicle default", None,
-            min=0.0, min_exclusive=True, max=5.0, read_only=True, unset=0.0),
-    Setting("altitude_m", "m", "trim altitude (-z_ned); not given = the vehicle default (quadrotor: 0)", None,
-            min=0.0, max=30000.0, read_only=True, unset=-1.0),
-    Setting("bank_rad", "rad", "bank of a steady coordinated turn (0: wings level)", 0.0,
-            min=-math.radians(80.0), max=math.radians(80.0), file_key="bank_deg", read_only=True),
-    Setting("flight_path_rad", "rad", "trim flight-path angle", 0.0, min=-math.radians(30.0),
-            max=math.radians(30.0), file_key="flight_path_deg", read_only=True),
-    Setting("heading_rad", "rad", "initial heading from north, positive east", 0.0, min=-2.0 * math.pi,
-            max=2.0 * math.pi, file_key="heading_deg", read_only=True),
-    Setting("state", "-", "full plant state (plant STATE_NAMES order) when kind = state", (),
-            kind="float_array", read_only=True, unset=[0.0]),
-), param_prefix="initial.", params_in_file_units=True)
+INITIAL = SettingGroup(
+    "simulator.initial",
+    "Initial condition: simulator parameters `initial.*` and the scenario "
+    "file's `simulator.initial` section (angles in degrees).",
+    (
+        Setting("kind", "-", "trim | state", "trim", kind="str", choices=IC_KINDS, read_only=True),
+        Setting(
+            "airspeed_mps",
+            "m/s",
+            "trim airspeed; not given = initial.mach or the vehicle default",
+            None,
+            min=0.0,
+            min_exclusive=True,
+            max=2000.0,
+            read_only=True,
+            unset=0.0,
+        ),
+        Setting(
+            "mach",
+            "-",
+            "trim Mach; not given = initial.airspeed_mps or the vehicle default",
+            None,
+            min=0.0,
+            min_exclusive=True,
+            max=5.0,
+            read_only=True,
+            unset=0.0,
+        ),
+        Setting(
+            "altitude_m",
+            "m",
+            "trim altitude (-z_ned); not given = the vehicle default (quadrotor: 0)",
+            None,
+            min=0.0,
+            max=30000.0,
+            read_only=True,
+            unset=-1.0,
+        ),
+        Setting(
+            "bank_rad",
+            "rad",
+            "bank of a steady coordinated turn (0: wings level)",
+            0.0,
+            min=-math.radians(80.0),
+            max=math.radians(80.0),
+            file_key="bank_deg",
+            read_only=True,
+        ),
+        Setting(
+            "flight_path_rad",
+            "rad",
+            "trim flight-path angle",
+            0.0,
+            min=-math.radians(30.0),
+            max=math.radians(30.0),
+            file_key="flight_path_deg",
+            read_only=True,
+        ),
+        Setting(
+            "heading_rad",
+            "rad",
+            "initial heading from north, positive east",
+            0.0,
+            min=-2.0 * math.pi,
+            max=2.0 * math.pi,
+            file_key="heading_deg",
+            read_only=True,
+        ),
+        Setting(
+            "state",
+            "-",
+            "full plant state (plant STATE_NAMES order) when kind = state",
+            (),
+            kind="float_array",
+            read_only=True,
+            unset=[0.0],
+        ),
+    ),
+    param_prefix="initial.",
+    params_in_file_units=True,
+)
 
 #: Altitude of a trim or of a vehicle file's nominal condition (:class:`flight_sim.trim.TrimSpec`,
 #: ``nominal.altitude_m``): the US76 range the fixed-wing models read, -1 km to 32 km (ATM_H0_M).
-TRIM_ALTITUDE_M = Setting("altitude_m", "m", "altitude of a trim / a vehicle's nominal condition", None,
-                          min=-1000.0, max=32000.0)
+TRIM_ALTITUDE_M = Setting(
+    "altitude_m",
+    "m",
+    "altitude of a trim / a vehicle's nominal condition",
+    None,
+    min=-1000.0,
+    max=32000.0,
+)
 
-TRIM = SettingGroup("trim and nominal condition", "Limits of a trim request (`flight_sim.trim.TrimSpec`) and "
-                    "of a vehicle file's `nominal` section.", (TRIM_ALTITUDE_M,))
+TRIM = SettingGroup(
+    "trim and nominal condition",
+    "Limits of a trim request (`flight_sim.trim.TrimSpec`) and "
+    "of a vehicle file's `nominal` section.",
+    (TRIM_ALTITUDE_M,),
+)
 
 #: The plant core's groups, in docs order.
 GROUPS = (SIMULATOR, INITIAL, TRIM)
-
-
 
 
 def main(argv: list[str] | None = None) -> int:

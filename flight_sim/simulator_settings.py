@@ -1,4 +1,5 @@
 """The simulator's settings record (what the simulator node configures), validated on construction."""
+
 from dataclasses import dataclass, field
 
 from flight_sim.initial_condition import InitialCondition

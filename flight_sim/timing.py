@@ -1,4 +1,5 @@
 """Timing statistics of a simulation run: rolling percentiles (latency, compute time) and tick counts."""
+
 import math
 from dataclasses import dataclass, field
 
@@ -54,7 +55,6 @@ class RollingStats:
         self._exact.clear()
         self.count = 0
         self.max = 0.0
-
 
 
 @dataclass

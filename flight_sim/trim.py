@@ -24,6 +24,7 @@ A trim that cannot be reached is never returned as a point: :func:`solve_trim` g
 (e.g. "elevator saturates at -22.0 deg (lower limit)"), the data-range limit left (α, β, Mach), or
 the residual left; :func:`trim` raises :class:`TrimError` with that reason.
 """
+
 from __future__ import annotations
 
 import math
@@ -55,14 +56,23 @@ class TrimError(RuntimeError):
         super().__init__(reason)
 
 
-def _finite(name: str, value: object, lo: float | None = None, hi: float | None = None,
-            lo_exclusive: bool = False) -> None:
+def _finite(
+    name: str,
+    value: object,
+    lo: float | None = None,
+    hi: float | None = None,
+    lo_exclusive: bool = False,
+) -> None:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
         raise ValueError(f"{name} must be a finite number, got {value!r}")
     if lo is not None and (value < lo or (lo_exclusive and value == lo)):
-        raise ValueError(f"{name} = {value!r} out of range (allowed: {'(' if lo_exclusive else '['}{lo:g}, {hi if hi is not None else 'inf'}])")
+        raise ValueError(
+            f"{name} = {value!r} out of range (allowed: {'(' if lo_exclusive else '['}{lo:g}, {hi if hi is not None else 'inf'}])"
+        )
     if hi is not None and value > hi:
-        raise ValueError(f"{name} = {value!r} out of range (allowed: [{lo if lo is not None else '-inf'}, {hi:g}])")
+        raise ValueError(
+            f"{name} = {value!r} out of range (allowed: [{lo if lo is not None else '-inf'}, {hi:g}])"
+        )
 
 
 @dataclass(frozen=True)
@@ -101,9 +111,13 @@ class TrimSpec:
         if self.turn_rate_radps is not None:
             _finite("turn_rate_radps", self.turn_rate_radps, -1.0, 1.0)
         if self.bank_rad is not None:
-            _finite("bank_rad", self.bank_rad, INITIAL["bank_rad"].min, INITIAL["bank_rad"].max)   # the simulator's
+            _finite(
+                "bank_rad", self.bank_rad, INITIAL["bank_rad"].min, INITIAL["bank_rad"].max
+            )  # the simulator's
         if self.is_turn and self.sideslip_rad != 0.0:
-            raise ValueError("a coordinated turn has no prescribed sideslip (sideslip_rad must be 0)")
+            raise ValueError(
+                "a coordinated turn has no prescribed sideslip (sideslip_rad must be 0)"
+            )
 
     @property
     def is_turn(self) -> bool:
@@ -175,14 +189,22 @@ class TrimPoint:
     def summary(self) -> str:
         """Readable multi-line description (degrees for humans)."""
         lines = [f"trim: {self.spec.describe()}"]
-        lines.append(f"  alpha {math.degrees(self.alpha_rad):8.4f} deg   beta {math.degrees(self.beta_rad):8.4f} deg   "
-                     f"theta {math.degrees(self.theta_rad):8.4f} deg   phi {math.degrees(self.phi_rad):8.4f} deg")
+        lines.append(
+            f"  alpha {math.degrees(self.alpha_rad):8.4f} deg   beta {math.degrees(self.beta_rad):8.4f} deg   "
+            f"theta {math.degrees(self.theta_rad):8.4f} deg   phi {math.degrees(self.phi_rad):8.4f} deg"
+        )
         for i, (name, unit) in enumerate(zip(CONTROL_NAMES, CONTROL_UNITS)):
             v = self.controls[i]
-            lines.append(f"  {name:9s} {math.degrees(v):10.4f} deg" if unit == "rad" else f"  {name:9s} {v:10.5f}")
+            lines.append(
+                f"  {name:9s} {math.degrees(v):10.4f} deg"
+                if unit == "rad"
+                else f"  {name:9s} {v:10.5f}"
+            )
         rho_src = "override" if self.density_override_kgpm3 is not None else "US76"
-        lines.append(f"  Mach {self.mach:.4f}  qbar {self.qbar_pa:.1f} Pa  rho {self.rho_kgpm3:.5f} kg/m^3 ({rho_src})  "
-                     f"n {self.load_factor:.4f}  residual {self.residual:.2e}")
+        lines.append(
+            f"  Mach {self.mach:.4f}  qbar {self.qbar_pa:.1f} Pa  rho {self.rho_kgpm3:.5f} kg/m^3 ({rho_src})  "
+            f"n {self.load_factor:.4f}  residual {self.residual:.2e}"
+        )
         return "\n".join(lines)
 
 
@@ -256,9 +278,13 @@ def _residuals(plant, spec, names, z, xdot):
 def _bounds(plant, names):
     act = plant.actuators
     lo, hi = [], []
-    wide = {"alpha": (-math.radians(30.0), math.radians(30.0)), "beta": (-math.radians(30.0), math.radians(30.0)),
-            "theta": (-math.radians(85.0), math.radians(85.0)), "phi": (-math.radians(85.0), math.radians(85.0)),
-            "omega": (-1.0, 1.0)}
+    wide = {
+        "alpha": (-math.radians(30.0), math.radians(30.0)),
+        "beta": (-math.radians(30.0), math.radians(30.0)),
+        "theta": (-math.radians(85.0), math.radians(85.0)),
+        "phi": (-math.radians(85.0), math.radians(85.0)),
+        "omega": (-1.0, 1.0),
+    }
     for n in names:
         if n in CONTROL_NAMES:
             i = CONTROL_NAMES.index(n)
@@ -282,8 +308,17 @@ def _initial_guess(plant, spec, names, lo, hi):
     else:
         phi, omega = 0.0, 0.0
     alpha = math.radians(2.0)
-    guess = {"alpha": alpha, "beta": 0.0, "theta": spec.gamma_rad + alpha, "phi": phi, "omega": omega,
-             "elevator": 0.0, "aileron": 0.0, "rudder": 0.0, "throttle": 0.5}
+    guess = {
+        "alpha": alpha,
+        "beta": 0.0,
+        "theta": spec.gamma_rad + alpha,
+        "phi": phi,
+        "omega": omega,
+        "elevator": 0.0,
+        "aileron": 0.0,
+        "rudder": 0.0,
+        "throttle": 0.5,
+    }
     z0 = np.array([guess[n] for n in names])
     # Keep the guess strictly inside the bounds.
     span = hi - lo
@@ -308,8 +343,13 @@ def _saturation_reason(plant, names, z, lo, hi):
     return msgs
 
 
-def solve_trim(plant: FixedWingLike, spec: TrimSpec, *, tol: float = RESIDUAL_TOL,
-               initial: dict[str, float] | None = None) -> TrimResult:
+def solve_trim(
+    plant: FixedWingLike,
+    spec: TrimSpec,
+    *,
+    tol: float = RESIDUAL_TOL,
+    initial: dict[str, float] | None = None,
+) -> TrimResult:
     """Trim ``plant`` (a :class:`flight_sim.fixed_wing.FixedWingPlant`) for ``spec``.
 
     Parameters
@@ -329,14 +369,27 @@ def solve_trim(plant: FixedWingLike, spec: TrimSpec, *, tol: float = RESIDUAL_TO
     if initial:
         for k, v in initial.items():
             if k not in names:
-                raise ValueError(f"initial: unknown trim variable {k!r} (free here: {', '.join(names)})")
+                raise ValueError(
+                    f"initial: unknown trim variable {k!r} (free here: {', '.join(names)})"
+                )
             z0[names.index(k)] = min(max(float(v), lo[names.index(k)]), hi[names.index(k)])
     xdot = np.empty(len(plant.STATE_NAMES))
     fun = lambda z: _residuals(plant, spec, names, z, xdot)  # noqa: E731
-    where = f"{spec.describe()} (Mach {spec.airspeed_mps / plant.atmosphere(spec.altitude_m)[1]:.3f})"
+    where = (
+        f"{spec.describe()} (Mach {spec.airspeed_mps / plant.atmosphere(spec.altitude_m)[1]:.3f})"
+    )
     try:
-        sol = least_squares(fun, z0, bounds=(lo, hi), method="trf", xtol=1e-15, ftol=1e-15, gtol=1e-15,
-                            max_nfev=400 * len(names), x_scale=np.maximum(hi - lo, 1e-3) * 0.1)
+        sol = least_squares(
+            fun,
+            z0,
+            bounds=(lo, hi),
+            method="trf",
+            xtol=1e-15,
+            ftol=1e-15,
+            gtol=1e-15,
+            max_nfev=400 * len(names),
+            x_scale=np.maximum(hi - lo, 1e-3) * 0.1,
+        )
     except (ValueError, FloatingPointError, ZeroDivisionError) as exc:
         return TrimResult(False, f"trim at {where}: the model could not be evaluated ({exc})")
     z = sol.x
@@ -354,24 +407,43 @@ def solve_trim(plant: FixedWingLike, spec: TrimSpec, *, tol: float = RESIDUAL_TO
     x = rigid_body.state_from_euler_state(xe)
     status = plant.check_validity(x)
     if not status.ok:
-        return TrimResult(False, f"trim at {where} leaves the model's data range: " + "; ".join(status.reasons))
+        return TrimResult(
+            False, f"trim at {where} leaves the model's data range: " + "; ".join(status.reasons)
+        )
     air = plant.air_data(x)
     force, _, _ = plant.forces_moments(x, u)
     load_factor = -force[2] / (plant.mass_props.mass_kg * plant.g_mps2)
     v_air_ned = dcm.T @ v_air
     gamma = math.asin(-v_air_ned[2] / spec.airspeed_mps)
-    point = TrimPoint(spec=spec, state=x, euler_state=xe, controls=u, alpha_rad=alpha, beta_rad=air.beta_rad,
-                      phi_rad=phi, theta_rad=theta, psi_rad=spec.heading_rad, gamma_rad=gamma,
-                      turn_rate_radps=omega, airspeed_mps=air.airspeed_mps, mach=air.mach, qbar_pa=air.qbar_pa,
-                      rho_kgpm3=air.rho_kgpm3, density_override_kgpm3=plant.density_override_kgpm3,
-                      load_factor=float(load_factor), residual=worst)
+    point = TrimPoint(
+        spec=spec,
+        state=x,
+        euler_state=xe,
+        controls=u,
+        alpha_rad=alpha,
+        beta_rad=air.beta_rad,
+        phi_rad=phi,
+        theta_rad=theta,
+        psi_rad=spec.heading_rad,
+        gamma_rad=gamma,
+        turn_rate_radps=omega,
+        airspeed_mps=air.airspeed_mps,
+        mach=air.mach,
+        qbar_pa=air.qbar_pa,
+        rho_kgpm3=air.rho_kgpm3,
+        density_override_kgpm3=plant.density_override_kgpm3,
+        load_factor=float(load_factor),
+        residual=worst,
+    )
     return TrimResult(True, "", point)
 
 
 def spec_from_mach(plant: FixedWingLike, mach: float, altitude_m: float, **kw: Any) -> TrimSpec:
     """A :class:`TrimSpec` at Mach ``mach`` [-] and altitude [m]: V = M a(h) with the plant's US76 a."""
     _finite("mach", mach, 0.0, None, lo_exclusive=True)
-    return TrimSpec(airspeed_mps=mach * plant.atmosphere(altitude_m)[1], altitude_m=altitude_m, **kw)
+    return TrimSpec(
+        airspeed_mps=mach * plant.atmosphere(altitude_m)[1], altitude_m=altitude_m, **kw
+    )
 
 
 def trim(plant: FixedWingLike, spec: TrimSpec | None = None, **spec_kw: Any) -> TrimPoint:
@@ -384,7 +456,9 @@ def trim(plant: FixedWingLike, spec: TrimSpec | None = None, **spec_kw: Any) -> 
         if not spec_kw:
             nominal = plant.nominal
             if nominal is None:
-                raise ValueError("no trim condition given and the vehicle file has no 'nominal' section")
+                raise ValueError(
+                    "no trim condition given and the vehicle file has no 'nominal' section"
+                )
             spec_kw = {"airspeed_mps": nominal.airspeed_mps, "altitude_m": nominal.altitude_m}
         spec = TrimSpec(**spec_kw)
     elif spec_kw:
@@ -396,9 +470,20 @@ def trim(plant: FixedWingLike, spec: TrimSpec | None = None, **spec_kw: Any) -> 
     return result.point
 
 
-def steady_sideslip_ratios(*, y_v: float, l_v: float, n_v: float, y_dr: float, l_dr: float, n_dr: float,
-                           l_da: float, n_da: float, mg: float, u0: float,
-                           y_da: float = 0.0) -> tuple[float, ...]:
+def steady_sideslip_ratios(
+    *,
+    y_v: float,
+    l_v: float,
+    n_v: float,
+    y_dr: float,
+    l_dr: float,
+    n_dr: float,
+    l_da: float,
+    n_da: float,
+    mg: float,
+    u0: float,
+    y_da: float = 0.0,
+) -> tuple[float, ...]:
     """The seed's linear steady-sideslip solve (seed 001 "Steady Sideslip", Etkin eq. 7.8,4).
 
     Solves ``[[Y_δr, Y_δa, m g], [L_δr, L_δa, 0], [N_δr, N_δa, 0]] [δr, δa, φ]ᵀ = −[Y_v, L_v, N_v]ᵀ v``

@@ -9,6 +9,7 @@ The YAML key ``type`` chooses the model family:
 Each family's ``load(reader)`` takes a :class:`flight_sim.config.ConfigReader` of the whole file,
 validates everything (calling ``reader.finish()``) and returns the plant.
 """
+
 from dataclasses import dataclass
 from pathlib import Path
 

@@ -19,6 +19,7 @@ two TUN devices and the user-space forwarder ``tools/delay_link.py`` (fixed dela
 both directions) instead of a veth pair.  On a kernel with netem, ``tc qdisc add dev <veth> root netem delay
 5ms loss 1%`` on a :class:`VethPair` does the same.
 """
+
 import itertools
 import json
 import os
@@ -43,7 +44,10 @@ def _run(*argv, check=True, timeout=20):
 def netns_status():
     """(True, '') when this process may create network namespaces and veth pairs, else (False, reason)."""
     if not hasattr(os, "geteuid") or os.geteuid() != 0:
-        return False, "network namespaces need root (CAP_SYS_ADMIN + CAP_NET_ADMIN); this test runs as a user"
+        return (
+            False,
+            "network namespaces need root (CAP_SYS_ADMIN + CAP_NET_ADMIN); this test runs as a user",
+        )
     if not os.path.exists(IP):
         return False, "the iproute2 'ip' command is not installed"
     name = f"{PREFIX}{os.getpid()}probe"
@@ -52,7 +56,20 @@ def netns_status():
         return False, f"'ip netns add' refused: {out.stderr.strip()}"
     try:
         veth = f"fv{os.getpid() % 100000}p"
-        out = _run(IP, "-n", name, "link", "add", veth + "a", "type", "veth", "peer", "name", veth + "b", check=False)
+        out = _run(
+            IP,
+            "-n",
+            name,
+            "link",
+            "add",
+            veth + "a",
+            "type",
+            "veth",
+            "peer",
+            "name",
+            veth + "b",
+            check=False,
+        )
         if out.returncode != 0:
             return False, f"veth pairs are not available: {out.stderr.strip()}"
     finally:
@@ -67,7 +84,7 @@ def cleanup_stale():
         name = line.split()[0] if line.split() else ""
         if not name.startswith(PREFIX):
             continue
-        digits = "".join(itertools.takewhile(str.isdigit, name[len(PREFIX):]))
+        digits = "".join(itertools.takewhile(str.isdigit, name[len(PREFIX) :]))
         if digits and not os.path.exists(f"/proc/{digits}"):
             _kill_inside(name)
             _run(IP, "netns", "del", name, check=False)
@@ -87,13 +104,31 @@ def netem_status(ns, dev):
     tc = shutil.which("tc")
     if tc is None:
         return False, "tc (iproute2) is not installed"
-    out = _run(IP, "netns", "exec", ns, tc, "qdisc", "add", "dev", dev, "root", "netem", "delay", "5ms",
-               "loss", "1%", check=False)
+    out = _run(
+        IP,
+        "netns",
+        "exec",
+        ns,
+        tc,
+        "qdisc",
+        "add",
+        "dev",
+        dev,
+        "root",
+        "netem",
+        "delay",
+        "5ms",
+        "loss",
+        "1%",
+        check=False,
+    )
     if out.returncode == 0:
         _run(IP, "netns", "exec", ns, tc, "qdisc", "del", "dev", dev, "root", check=False)
         return True, ""
-    return False, (f"'tc qdisc add dev {dev} root netem delay 5ms loss 1%' failed: {out.stderr.strip()} "
-                   "(this kernel has no queueing disciplines: no sch_netem, no modules to load)")
+    return False, (
+        f"'tc qdisc add dev {dev} root netem delay 5ms loss 1%' failed: {out.stderr.strip()} "
+        "(this kernel has no queueing disciplines: no sch_netem, no modules to load)"
+    )
 
 
 def iptables_status():
@@ -135,8 +170,21 @@ class VethPair:
         try:
             for side in "ab":
                 _run(IP, "netns", "add", self.ns[side])
-            _run(IP, "link", "add", self.dev["a"], "netns", self.ns["a"], "type", "veth",
-                 "peer", "name", self.dev["b"], "netns", self.ns["b"])
+            _run(
+                IP,
+                "link",
+                "add",
+                self.dev["a"],
+                "netns",
+                self.ns["a"],
+                "type",
+                "veth",
+                "peer",
+                "name",
+                self.dev["b"],
+                "netns",
+                self.ns["b"],
+            )
             for side in "ab":
                 n = self.ns[side]
                 _run(IP, "-n", n, "link", "set", "lo", "up")
@@ -144,8 +192,21 @@ class VethPair:
                 _run(IP, "-n", n, "link", "set", self.dev[side], "up")
                 _run(IP, "-n", n, "route", "add", "224.0.0.0/4", "dev", self.dev[side])
                 if not self.multicast:
-                    _run(IP, "netns", "exec", n, "iptables", "-A", "OUTPUT", "-o", self.dev[side],
-                         "-d", "224.0.0.0/4", "-j", "DROP")
+                    _run(
+                        IP,
+                        "netns",
+                        "exec",
+                        n,
+                        "iptables",
+                        "-A",
+                        "OUTPUT",
+                        "-o",
+                        self.dev[side],
+                        "-d",
+                        "224.0.0.0/4",
+                        "-j",
+                        "DROP",
+                    )
             self._up = True
             return self
         except BaseException:
@@ -189,7 +250,14 @@ class VethPair:
         """{'tx_bytes', 'rx_bytes', 'tx_packets', 'rx_packets'} of the veth end in ``side``."""
         out = {}
         for key in ("tx_bytes", "rx_bytes", "tx_packets", "rx_packets"):
-            r = _run(IP, "netns", "exec", self.ns[side], "cat", f"/sys/class/net/{self.dev[side]}/statistics/{key}")
+            r = _run(
+                IP,
+                "netns",
+                "exec",
+                self.ns[side],
+                "cat",
+                f"/sys/class/net/{self.dev[side]}/statistics/{key}",
+            )
             out[key] = int(r.stdout.strip())
         return out
 
@@ -197,8 +265,25 @@ class VethPair:
         """Drop outgoing packets on the veth of ``side`` at random with ``probability`` (netfilter, in-kernel)."""
         if not 0.0 <= probability <= 1.0:
             raise ValueError(f"probability must be in [0, 1], got {probability}")
-        _run(IP, "netns", "exec", self.ns[side], "iptables", "-A", "OUTPUT", "-o", self.dev[side], "-m", "statistic",
-             "--mode", "random", "--probability", f"{probability:g}", "-j", "DROP")
+        _run(
+            IP,
+            "netns",
+            "exec",
+            self.ns[side],
+            "iptables",
+            "-A",
+            "OUTPUT",
+            "-o",
+            self.dev[side],
+            "-m",
+            "statistic",
+            "--mode",
+            "random",
+            "--probability",
+            f"{probability:g}",
+            "-j",
+            "DROP",
+        )
 
     def dropped(self, side):
         """Packets dropped so far by :meth:`add_loss` rules of ``side``."""
@@ -250,6 +335,7 @@ def dds_env(base_env, domain_id):
 def wait_for_line(proc, needle, timeout_s):
     """Read ``proc.stdout`` until a line contains ``needle``; return the line (None on timeout / exit)."""
     import selectors
+
     sel = selectors.DefaultSelector()
     sel.register(proc.stdout, selectors.EVENT_READ)
     end = time.monotonic() + timeout_s
@@ -269,7 +355,9 @@ def wait_for_line(proc, needle, timeout_s):
 
 # ----------------------------------------------------------------------------- delay: user-space delay line
 #: The forwarder (tools/delay_link.py) that replaces netem delay on this kernel.
-DELAY_LINK_TOOL = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "tools", "delay_link.py")
+DELAY_LINK_TOOL = os.path.join(
+    os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "tools", "delay_link.py"
+)
 
 
 def tun_status():
@@ -279,24 +367,28 @@ def tun_status():
         return ok, reason
     import fcntl
     import struct
+
     try:
         fd = os.open("/dev/net/tun", os.O_RDWR)
     except OSError as e:
         return False, f"/dev/net/tun cannot be opened ({e}): no TUN devices for the delay link"
     try:
         name = f"fdl{os.getpid() % 100000}p"
-        fcntl.ioctl(fd, 0x400454CA, struct.pack("16sH", name.encode(), 0x0001 | 0x1000))  # TUNSETIFF, TUN|NO_PI
+        fcntl.ioctl(
+            fd, 0x400454CA, struct.pack("16sH", name.encode(), 0x0001 | 0x1000)
+        )  # TUNSETIFF, TUN|NO_PI
     except OSError as e:
         return False, f"TUNSETIFF on /dev/net/tun refused ({e}): no TUN devices for the delay link"
     finally:
-        os.close(fd)            # a non-persistent tun disappears with its fd
+        os.close(fd)  # a non-persistent tun disappears with its fd
     return True, ""
 
 
 def _die_with_parent():
     """preexec_fn: the child gets SIGTERM when the test process dies (prctl PR_SET_PDEATHSIG), even by -9."""
     import ctypes
-    ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGTERM, 0, 0, 0)   # PR_SET_PDEATHSIG = 1
+
+    ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGTERM, 0, 0, 0)  # PR_SET_PDEATHSIG = 1
 
 
 class DelayLink(VethPair):
@@ -327,10 +419,12 @@ class DelayLink(VethPair):
         super().__init__()
         self.rt_priority = rt_priority
         if delay_ms < 0 or jitter_ms < 0 or not 0.0 <= loss <= 1.0:
-            raise ValueError(f"DelayLink: delay_ms={delay_ms} and jitter_ms={jitter_ms} must be >= 0, "
-                             f"loss={loss} in [0, 1]")
+            raise ValueError(
+                f"DelayLink: delay_ms={delay_ms} and jitter_ms={jitter_ms} must be >= 0, "
+                f"loss={loss} in [0, 1]"
+            )
         self.delay_ms, self.loss, self.jitter_ms, self.seed = delay_ms, loss, jitter_ms, seed
-        tag = self.dev["a"][2:-1]                       # '<pid%100000>x<k>' as VethPair chose it
+        tag = self.dev["a"][2:-1]  # '<pid%100000>x<k>' as VethPair chose it
         self.dev = {"a": f"fdl{tag}a", "b": f"fdl{tag}b"}
         self.subnet = int(self.addr["a"].split(".")[2])
         self.addr = {"a": f"10.204.{self.subnet}.1", "b": f"10.204.{self.subnet}.2"}
@@ -342,16 +436,42 @@ class DelayLink(VethPair):
             for side in "ab":
                 _run(IP, "netns", "add", self.ns[side])
             self.forwarder = subprocess.Popen(
-                [sys.executable, DELAY_LINK_TOOL, "--ns-a", self.ns["a"], "--ns-b", self.ns["b"],
-                 "--dev-a", self.dev["a"], "--dev-b", self.dev["b"], "--subnet", str(self.subnet),
-                 "--delay-ms", f"{self.delay_ms:g}", "--jitter-ms", f"{self.jitter_ms:g}",
-                 "--loss", f"{self.loss:g}", "--seed", str(self.seed), "--rt-priority", str(self.rt_priority)],
-                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, preexec_fn=_die_with_parent)
+                [
+                    sys.executable,
+                    DELAY_LINK_TOOL,
+                    "--ns-a",
+                    self.ns["a"],
+                    "--ns-b",
+                    self.ns["b"],
+                    "--dev-a",
+                    self.dev["a"],
+                    "--dev-b",
+                    self.dev["b"],
+                    "--subnet",
+                    str(self.subnet),
+                    "--delay-ms",
+                    f"{self.delay_ms:g}",
+                    "--jitter-ms",
+                    f"{self.jitter_ms:g}",
+                    "--loss",
+                    f"{self.loss:g}",
+                    "--seed",
+                    str(self.seed),
+                    "--rt-priority",
+                    str(self.rt_priority),
+                ],
+                stdout=subprocess.PIPE,
+                stderr=subprocess.STDOUT,
+                text=True,
+                preexec_fn=_die_with_parent,
+            )
             if wait_for_line(self.forwarder, "READY", 20) is None:
                 self.forwarder.kill()
                 out, _ = self.forwarder.communicate(timeout=10)
-                raise RuntimeError(f"{DELAY_LINK_TOOL} did not report READY within 20 s "
-                                   f"(exit {self.forwarder.returncode}): {out.strip()}")
+                raise RuntimeError(
+                    f"{DELAY_LINK_TOOL} did not report READY within 20 s "
+                    f"(exit {self.forwarder.returncode}): {out.strip()}"
+                )
             self._up = True
             return self
         except BaseException:
@@ -379,7 +499,7 @@ class DelayLink(VethPair):
                 out, _ = f.communicate(timeout=10)
             line = next((ln for ln in (out or "").splitlines() if ln.startswith("SUMMARY ")), None)
             if line:
-                self.summary = json.loads(line[len("SUMMARY "):])
+                self.summary = json.loads(line[len("SUMMARY ") :])
         super().close()
 
     def stats(self):

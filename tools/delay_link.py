@@ -31,6 +31,7 @@ By hand (as root)::
     kill %1                                       # prints SUMMARY; the tun devices vanish
     ip netns del A && ip netns del B
 """
+
 import argparse
 import fcntl
 import heapq
@@ -47,10 +48,10 @@ from collections import Counter
 
 IP = "/usr/sbin/ip" if os.path.exists("/usr/sbin/ip") else "ip"
 TUN_PATH = "/dev/net/tun"
-TUNSETIFF = 0x400454CA       # _IOW('T', 202, int), linux/if_tun.h
-IFF_TUN = 0x0001             # linux/if_tun.h: layer-3 device, IP packets
-IFF_NO_PI = 0x1000           # no 4-byte packet-information header before each packet
-IFNAMSIZ = 16                # linux/if.h: interface names are at most 15 characters + NUL
+TUNSETIFF = 0x400454CA  # _IOW('T', 202, int), linux/if_tun.h
+IFF_TUN = 0x0001  # linux/if_tun.h: layer-3 device, IP packets
+IFF_NO_PI = 0x1000  # no 4-byte packet-information header before each packet
+IFNAMSIZ = 16  # linux/if.h: interface names are at most 15 characters + NUL
 MAX_PACKET = 65535
 
 
@@ -64,7 +65,9 @@ def _ip(*args):
 def open_tun(name):
     """Create TUN device ``name`` (IFF_TUN | IFF_NO_PI, non-blocking fd); return the file descriptor."""
     if not 0 < len(name) < IFNAMSIZ:
-        raise ValueError(f"interface name {name!r} must be 1..{IFNAMSIZ - 1} characters (Linux IFNAMSIZ)")
+        raise ValueError(
+            f"interface name {name!r} must be 1..{IFNAMSIZ - 1} characters (Linux IFNAMSIZ)"
+        )
     fd = os.open(TUN_PATH, os.O_RDWR | os.O_NONBLOCK)
     try:
         fcntl.ioctl(fd, TUNSETIFF, struct.pack("16sH", name.encode(), IFF_TUN | IFF_NO_PI))
@@ -103,10 +106,16 @@ class Direction:
                     return us / 1000.0
             return max(self.hold_us) / 1000.0
 
-        return {"read": self.read, "forwarded": self.forwarded, "dropped": self.dropped,
-                "overflow": self.overflow, "write_errors": self.write_errors,
-                "hold_p50_ms": pct(0.5), "hold_p99_ms": pct(0.99),
-                "hold_max_ms": max(self.hold_us) / 1000.0 if n else None}
+        return {
+            "read": self.read,
+            "forwarded": self.forwarded,
+            "dropped": self.dropped,
+            "overflow": self.overflow,
+            "write_errors": self.write_errors,
+            "hold_p50_ms": pct(0.5),
+            "hold_p99_ms": pct(0.99),
+            "hold_max_ms": max(self.hold_us) / 1000.0 if n else None,
+        }
 
 
 class DelayLine:
@@ -129,9 +138,15 @@ class DelayLine:
         if not 0.0 <= loss <= 1.0:
             raise ValueError(f"loss must be a probability in [0, 1], got {loss}")
         self.fds = {"a": fd_a, "b": fd_b}
-        self.delay_s, self.jitter_s, self.loss, self.rng, self.limit = delay_s, jitter_s, loss, rng, limit
-        self.dirs = {"a": Direction(), "b": Direction()}   # keyed by the side the packet came from
-        self._heap = []                                      # (due, seq, from_side, t_read, packet)
+        self.delay_s, self.jitter_s, self.loss, self.rng, self.limit = (
+            delay_s,
+            jitter_s,
+            loss,
+            rng,
+            limit,
+        )
+        self.dirs = {"a": Direction(), "b": Direction()}  # keyed by the side the packet came from
+        self._heap = []  # (due, seq, from_side, t_read, packet)
         self._seq = 0
 
     def _receive(self, side, now):
@@ -143,7 +158,7 @@ class DelayLine:
             except BlockingIOError:
                 return True
             except OSError:
-                return False                                 # device deleted (namespace removed)
+                return False  # device deleted (namespace removed)
             if not pkt:
                 return False
             d.read += 1
@@ -172,8 +187,14 @@ class DelayLine:
             d.hold_us[int(round((time.monotonic() - t_read) * 1e6))] += 1
 
     def stats(self):
-        return {"delay_ms": self.delay_s * 1e3, "jitter_ms": self.jitter_s * 1e3, "loss": self.loss,
-                "pending": len(self._heap), "a_to_b": self.dirs["a"].summary(), "b_to_a": self.dirs["b"].summary()}
+        return {
+            "delay_ms": self.delay_s * 1e3,
+            "jitter_ms": self.jitter_s * 1e3,
+            "loss": self.loss,
+            "pending": len(self._heap),
+            "a_to_b": self.dirs["a"].summary(),
+            "b_to_a": self.dirs["b"].summary(),
+        }
 
     def run(self, wake_fd, on_wake):
         """Forward until ``on_wake()`` (called when ``wake_fd`` is readable) returns False or a device goes away."""
@@ -194,40 +215,77 @@ class DelayLine:
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--ns-a", required=True, help="existing network namespace of side a (ip netns add)")
+    ap.add_argument(
+        "--ns-a", required=True, help="existing network namespace of side a (ip netns add)"
+    )
     ap.add_argument("--ns-b", required=True, help="existing network namespace of side b")
     ap.add_argument("--delay-ms", type=float, default=5.0, help="one-way delay [ms] (default 5)")
-    ap.add_argument("--jitter-ms", type=float, default=0.0, help="uniform jitter half-width [ms] (default 0)")
-    ap.add_argument("--loss", type=float, default=0.0, help="drop probability per packet, each way (default 0)")
+    ap.add_argument(
+        "--jitter-ms", type=float, default=0.0, help="uniform jitter half-width [ms] (default 0)"
+    )
+    ap.add_argument(
+        "--loss", type=float, default=0.0, help="drop probability per packet, each way (default 0)"
+    )
     ap.add_argument("--seed", type=int, default=1, help="seed of the loss/jitter RNG (default 1)")
-    ap.add_argument("--subnet", type=int, default=1 + os.getpid() % 250,
-                    help="third octet: addresses 10.204.<subnet>.1 (a) and .2 (b)")
-    ap.add_argument("--dev-a", default=f"fdl{os.getpid() % 100000}a", help="tun name in namespace a (<= 15 chars)")
-    ap.add_argument("--dev-b", default=f"fdl{os.getpid() % 100000}b", help="tun name in namespace b (<= 15 chars)")
-    ap.add_argument("--limit", type=int, default=10000, help="packets held at once (default 10000)")
-    ap.add_argument("--rt-priority", type=int, default=0,
-                    help="run the forwarder SCHED_FIFO at this priority, 1..99 (default 0: normal scheduling); "
-                         "netem runs in the kernel, and on a loaded machine a normal process is woken late")
+    ap.add_argument(
+        "--subnet",
+        type=int,
+        default=1 + os.getpid() % 250,
+        help="third octet: addresses 10.204.<subnet>.1 (a) and .2 (b)",
+    )
+    ap.add_argument(
+        "--dev-a",
+        default=f"fdl{os.getpid() % 100000}a",
+        help="tun name in namespace a (<= 15 chars)",
+    )
+    ap.add_argument(
+        "--dev-b",
+        default=f"fdl{os.getpid() % 100000}b",
+        help="tun name in namespace b (<= 15 chars)",
+    )
+    ap.add_argument(
+        "--limit", type=int, default=10000, help="packets held at once (default 10000)"
+    )
+    ap.add_argument(
+        "--rt-priority",
+        type=int,
+        default=0,
+        help="run the forwarder SCHED_FIFO at this priority, 1..99 (default 0: normal scheduling); "
+        "netem runs in the kernel, and on a loaded machine a normal process is woken late",
+    )
     args = ap.parse_args(argv)
-    for opt, val, lo, hi in (("--delay-ms", args.delay_ms, 0, 10000), ("--jitter-ms", args.jitter_ms, 0, 10000),
-                             ("--loss", args.loss, 0, 1), ("--subnet", args.subnet, 1, 254), ("--limit", args.limit, 1, 10**7),
-                             ("--rt-priority", args.rt_priority, 0, 99)):
+    for opt, val, lo, hi in (
+        ("--delay-ms", args.delay_ms, 0, 10000),
+        ("--jitter-ms", args.jitter_ms, 0, 10000),
+        ("--loss", args.loss, 0, 1),
+        ("--subnet", args.subnet, 1, 254),
+        ("--limit", args.limit, 1, 10**7),
+        ("--rt-priority", args.rt_priority, 0, 99),
+    ):
         if not lo <= val <= hi:
             ap.error(f"{opt} must be in [{lo}, {hi}], got {val}")
     namespaces = _ip("netns", "list").stdout.split()
     for opt, ns in (("--ns-a", args.ns_a), ("--ns-b", args.ns_b)):
         if ns not in namespaces:
-            ap.error(f"{opt}: network namespace {ns!r} does not exist (create it with 'ip netns add {ns}')")
+            ap.error(
+                f"{opt}: network namespace {ns!r} does not exist (create it with 'ip netns add {ns}')"
+            )
 
     rt = "off"
     if args.rt_priority:
         try:
             os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(args.rt_priority))
             rt = f"SCHED_FIFO {args.rt_priority}"
-        except OSError as e:     # not fatal: the link works, only its wake-ups may come late under load
+        except (
+            OSError
+        ) as e:  # not fatal: the link works, only its wake-ups may come late under load
             rt = f"refused ({e})"
-            print(f"delay_link: --rt-priority {args.rt_priority}: sched_setscheduler refused ({e}); "
-                  "running with normal scheduling", file=sys.stderr, flush=True)
+            print(
+                f"delay_link: --rt-priority {args.rt_priority}: sched_setscheduler refused ({e}); "
+                "running with normal scheduling",
+                file=sys.stderr,
+                flush=True,
+            )
     fds = {}
     try:
         for side, dev in (("a", args.dev_a), ("b", args.dev_b)):
@@ -241,8 +299,15 @@ def main(argv=None):
             os.close(fd)
         return 1
 
-    line = DelayLine(fds["a"], fds["b"], args.delay_ms / 1e3, args.jitter_ms / 1e3, args.loss,
-                     random.Random(args.seed), args.limit)
+    line = DelayLine(
+        fds["a"],
+        fds["b"],
+        args.delay_ms / 1e3,
+        args.jitter_ms / 1e3,
+        args.loss,
+        random.Random(args.seed),
+        args.limit,
+    )
     # Signals only note themselves; the loop reads the self-pipe and acts outside the handler.
     wake_r, wake_w = os.pipe()
     os.set_blocking(wake_r, False)
@@ -266,9 +331,22 @@ def main(argv=None):
                 keep_going = False
         return keep_going
 
-    print("READY " + json.dumps({"ns": {"a": args.ns_a, "b": args.ns_b}, "dev": {"a": args.dev_a, "b": args.dev_b},
-                                 "addr": addr, "delay_ms": args.delay_ms, "jitter_ms": args.jitter_ms,
-                                 "loss": args.loss, "seed": args.seed, "scheduling": rt}), flush=True)
+    print(
+        "READY "
+        + json.dumps(
+            {
+                "ns": {"a": args.ns_a, "b": args.ns_b},
+                "dev": {"a": args.dev_a, "b": args.dev_b},
+                "addr": addr,
+                "delay_ms": args.delay_ms,
+                "jitter_ms": args.jitter_ms,
+                "loss": args.loss,
+                "seed": args.seed,
+                "scheduling": rt,
+            }
+        ),
+        flush=True,
+    )
     reason = line.run(wake_r, on_wake)
     summary = line.stats()
     summary["stopped"] = reason

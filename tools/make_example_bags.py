@@ -8,6 +8,7 @@ its size.  The bags together must stay under 5 MB (``--max-total-mb``).
 
 Usage: ``.venv/bin/python tools/make_example_bags.py [--scenarios a b] [--out bags] [--force]``.
 """
+
 import argparse
 import os
 import shutil
@@ -23,8 +24,13 @@ VENV_BIN = Path(sys.executable).parent
 def run_scenario(name, out_dir, env, timeout_s):
     """Fly ``name`` with logging; returns the bag directory under ``out_dir``."""
     with tempfile.TemporaryDirectory(prefix="example_bag_") as tmp:
-        fly = subprocess.run([str(VENV_BIN / "fly"), name, "--log-dir", tmp], env=env, timeout=timeout_s,
-                             capture_output=True, text=True)
+        fly = subprocess.run(
+            [str(VENV_BIN / "fly"), name, "--log-dir", tmp],
+            env=env,
+            timeout=timeout_s,
+            capture_output=True,
+            text=True,
+        )
         sys.stdout.write(fly.stdout)
         if fly.returncode != 0:
             sys.stderr.write(fly.stderr[-3000:])
@@ -55,8 +61,12 @@ def main(argv=None):
     args = ap.parse_args(argv)
     out_dir = Path(args.out)
     out_dir.mkdir(parents=True, exist_ok=True)
-    env = dict(os.environ, ROS_DOMAIN_ID=str(150 + os.getpid() % 50), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
-               PATH=f"{VENV_BIN}{os.pathsep}{os.environ.get('PATH', '')}")
+    env = dict(
+        os.environ,
+        ROS_DOMAIN_ID=str(150 + os.getpid() % 50),
+        ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
+        PATH=f"{VENV_BIN}{os.pathsep}{os.environ.get('PATH', '')}",
+    )
     env.pop("ROS_LOCALHOST_ONLY", None)
     total = 0
     for name in args.scenarios:
@@ -69,7 +79,9 @@ def main(argv=None):
         total += size
         print(f"{bag}: {size / 1e6:.2f} MB")
     if total > args.max_total_mb * 1e6:
-        raise SystemExit(f"make_example_bags: {total / 1e6:.2f} MB in total, over {args.max_total_mb} MB")
+        raise SystemExit(
+            f"make_example_bags: {total / 1e6:.2f} MB in total, over {args.max_total_mb} MB"
+        )
     return 0
 
 

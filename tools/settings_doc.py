@@ -8,12 +8,13 @@ The declarations live in the cores (:mod:`flight_sim.simulator_declarations`, :m
 :mod:`flight_control.settings`, :mod:`flight_control.autopilot.gains`, :mod:`flight_control.quadrotor`);
 this tool is the application layer that gathers them.  ``--check`` exits 1 when the committed file differs.
 """
+
 import argparse
 import sys
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
-if str(REPO) not in sys.path:   # run as a script from a source tree
+if str(REPO) not in sys.path:  # run as a script from a source tree
     sys.path.insert(0, str(REPO))
 
 from flight_control import autopilot, quadrotor  # noqa: E402
@@ -26,8 +27,16 @@ DOC = REPO / "docs" / "settings.md"
 
 def groups():
     """Every declared group, in the order of the document."""
-    return (*simulator_declarations.GROUPS, SCENARIO, CONTROLLER, *autopilot.GAIN_GROUPS.values(), quadrotor.LOOP,
-            quadrotor.POLE_PLACEMENT, quadrotor.LIMITS, quadrotor.TUNING)
+    return (
+        *simulator_declarations.GROUPS,
+        SCENARIO,
+        CONTROLLER,
+        *autopilot.GAIN_GROUPS.values(),
+        quadrotor.LOOP,
+        quadrotor.POLE_PLACEMENT,
+        quadrotor.LIMITS,
+        quadrotor.TUNING,
+    )
 
 
 def text():
@@ -36,11 +45,17 @@ def text():
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--check", action="store_true", help=f"compare with {DOC.relative_to(REPO)} (exit 1 if stale)")
+    p.add_argument(
+        "--check",
+        action="store_true",
+        help=f"compare with {DOC.relative_to(REPO)} (exit 1 if stale)",
+    )
     args = p.parse_args(argv)
     if args.check:
         if DOC.read_text() != text():
-            sys.stderr.write(f"{DOC} is stale: run python tools/settings_doc.py > {DOC.relative_to(REPO)}\n")
+            sys.stderr.write(
+                f"{DOC} is stale: run python tools/settings_doc.py > {DOC.relative_to(REPO)}\n"
+            )
             return 1
         return 0
     sys.stdout.write(text())

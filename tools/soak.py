@@ -38,6 +38,7 @@ Output: one ``SOAK`` line per node and one for the ticks, then ``SOAK result=pas
 pass, 1 when a threshold is exceeded, 2 when a node died or never reported, or the soak was interrupted
 (SIGINT/SIGTERM: every node is stopped and the figures so far are printed).
 """
+
 import argparse
 import os
 import shutil
@@ -58,7 +59,10 @@ SOAK_DOMAIN_ID = 101
 #: Node suites: (executable, ROS arguments).  The simulator runs in real time at 100 Hz.
 SUITES = {
     "b747": [
-        ("simulator", ["-p", "vehicle:=b747_cruise", "-p", "mode:=realtime", "-p", "rate_hz:=100.0"]),
+        (
+            "simulator",
+            ["-p", "vehicle:=b747_cruise", "-p", "mode:=realtime", "-p", "rate_hz:=100.0"],
+        ),
         ("pitch_hold", []),
         ("roll_autopilot", []),
         ("yaw_damper", []),
@@ -95,6 +99,7 @@ class TickMonitor:
 
         self._rclpy = rclpy
         from rclpy.signals import SignalHandlerOptions
+
         self.context = rclpy.Context()
         # the soak's own SIGINT/SIGTERM handlers stop the run (rclpy's would only end this monitor)
         rclpy.init(context=self.context, signal_handler_options=SignalHandlerOptions.NO)
@@ -102,8 +107,12 @@ class TickMonitor:
         self.values = {}
         self.messages = 0
         self.events = []
-        self.node.create_subscription(DiagnosticArray, "/diagnostics", self._on_diag,
-                                      QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE))
+        self.node.create_subscription(
+            DiagnosticArray,
+            "/diagnostics",
+            self._on_diag,
+            QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE),
+        )
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
         self._thread = threading.Thread(target=self._spin, daemon=True)
@@ -142,10 +151,17 @@ def _env(domain):
 def _start(exe, ros_args, env, log_dir):
     path = shutil.which(exe, path=env["PATH"])
     if path is None:
-        raise SystemExit(f"soak: executable {exe!r} not found on PATH (is the package installed in the venv?)")
+        raise SystemExit(
+            f"soak: executable {exe!r} not found on PATH (is the package installed in the venv?)"
+        )
     log = open(log_dir / f"{exe}.log", "w")
-    proc = subprocess.Popen([path, "--ros-args", *ros_args], env=env, stdout=log, stderr=subprocess.STDOUT,
-                            start_new_session=True)
+    proc = subprocess.Popen(
+        [path, "--ros-args", *ros_args],
+        env=env,
+        stdout=log,
+        stderr=subprocess.STDOUT,
+        start_new_session=True,
+    )
     return proc, log
 
 
@@ -200,6 +216,7 @@ print(json.dumps({"ticks": ticks, "missed": missed, "late_p99_ms": p99 * 1e3,
 def _stop_reference(proc):
     """Stop the reference sleeper; its figures (dict), or None when it printed none."""
     import json
+
     if proc.poll() is None:
         proc.send_signal(signal.SIGINT)
     try:
@@ -235,15 +252,19 @@ def run(args):
     def on_signal(signum, _frame):
         interrupted.append(signal.Signals(signum).name)
         stop.set()
+
     previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
         for exe, ros_args in suite:
             if args.realtime_priority and exe != "analysis":
                 ros_args = [*ros_args, "-p", f"realtime_priority:={args.realtime_priority}"]
             procs.append((exe, *_start(exe, ros_args, env, work)))
-        reference = subprocess.Popen([sys.executable, "-c", REFERENCE_SLEEPER, "100",
-                                      str(args.realtime_priority)], stdout=subprocess.PIPE,
-                                     text=True, start_new_session=True)
+        reference = subprocess.Popen(
+            [sys.executable, "-c", REFERENCE_SLEEPER, "100", str(args.realtime_priority)],
+            stdout=subprocess.PIPE,
+            text=True,
+            start_new_session=True,
+        )
         monitor = TickMonitor(env)
         samples = {exe: [] for exe, _, _ in procs}
         t0 = time.monotonic()
@@ -263,14 +284,18 @@ def run(args):
                 break
             if time.monotonic() >= next_report:
                 v = monitor.values
-                print(f"soak: {elapsed / 60:.1f} min, ticks {v.get('ticks', '?')}, missed {v.get('missed_ticks', '?')}",
-                      flush=True)
+                print(
+                    f"soak: {elapsed / 60:.1f} min, ticks {v.get('ticks', '?')}, missed {v.get('missed_ticks', '?')}",
+                    flush=True,
+                )
                 next_report += 60.0
         timing = dict(monitor.values)
         reference_figures = _stop_reference(reference)
         reference = None
         if interrupted:
-            print(f"SOAK interrupted by {interrupted[0]} after {(time.monotonic() - t0) / 60:.1f} min: figures so far")
+            print(
+                f"SOAK interrupted by {interrupted[0]} after {(time.monotonic() - t0) / 60:.1f} min: figures so far"
+            )
             code = 2
         for exe, proc, _ in procs:
             s = samples[exe]
@@ -278,9 +303,11 @@ def run(args):
             growth = end - start
             ok = growth <= args.max_growth_mib
             code = code or (0 if ok else 1)
-            print(f"SOAK node={exe} pid={proc.pid} rss_start_mib={start:.1f} rss_end_mib={end:.1f} "
-                  f"growth_mib={growth:+.2f} samples={len(s)} limit_mib={args.max_growth_mib:g} "
-                  f"{'ok' if ok else 'FAIL'}")
+            print(
+                f"SOAK node={exe} pid={proc.pid} rss_start_mib={start:.1f} rss_end_mib={end:.1f} "
+                f"growth_mib={growth:+.2f} samples={len(s)} limit_mib={args.max_growth_mib:g} "
+                f"{'ok' if ok else 'FAIL'}"
+            )
         for exe, rc in died:
             print(f"SOAK node={exe} DIED exit={rc} (log: {work / (exe + '.log')})")
             code = 2
@@ -290,21 +317,27 @@ def run(args):
         else:
             ticks = int(timing.get("ticks", 0))
             missed = int(timing.get("missed_ticks", 0))
-            frames = ticks + missed      # every frame is integrated either on its own tick or late in a batch
+            frames = (
+                ticks + missed
+            )  # every frame is integrated either on its own tick or late in a batch
             frac = missed / frames if frames else float("inf")
             ok = frac <= args.max_missed_fraction
             code = code or (0 if ok else 1)
-            print(f"SOAK ticks={ticks} missed={missed} missed_fraction={frac:.2e} "
-                  f"limit={args.max_missed_fraction:g} overruns={timing.get('overruns', '?')} "
-                  f"latency_p99_ms={timing.get('latency_p99_ms', '?')} latency_max_ms={timing.get('latency_max_ms', '?')} "
-                  f"compute_p99_ms={timing.get('compute_p99_ms', '?')} {'ok' if ok else 'FAIL'}")
+            print(
+                f"SOAK ticks={ticks} missed={missed} missed_fraction={frac:.2e} "
+                f"limit={args.max_missed_fraction:g} overruns={timing.get('overruns', '?')} "
+                f"latency_p99_ms={timing.get('latency_p99_ms', '?')} latency_max_ms={timing.get('latency_max_ms', '?')} "
+                f"compute_p99_ms={timing.get('compute_p99_ms', '?')} {'ok' if ok else 'FAIL'}"
+            )
             if reference_figures:
                 r = reference_figures
                 rframes = r["ticks"] + r["missed"]
-                print(f"SOAK reference_sleeper ticks={r['ticks']} missed={r['missed']} "
-                      f"missed_fraction={(r['missed'] / rframes if rframes else 0.0):.2e} "
-                      f"late_p99_ms={r['late_p99_ms']:.3f} late_max_ms={r['late_max_ms']:.3f} "
-                      f"(a process that only wakes at the same 100 Hz deadlines: the machine's share)")
+                print(
+                    f"SOAK reference_sleeper ticks={r['ticks']} missed={r['missed']} "
+                    f"missed_fraction={(r['missed'] / rframes if rframes else 0.0):.2e} "
+                    f"late_p99_ms={r['late_p99_ms']:.3f} late_max_ms={r['late_max_ms']:.3f} "
+                    f"(a process that only wakes at the same 100 Hz deadlines: the machine's share)"
+                )
             expected = int(duration_s * 100)
             print(f"SOAK expected_ticks~{expected} (100 Hz x {duration_s:.0f} s)")
     finally:
@@ -334,19 +367,32 @@ def run(args):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--minutes", type=float, default=30.0, help="soak duration [min] (default 30)")
+    parser.add_argument(
+        "--minutes", type=float, default=30.0, help="soak duration [min] (default 30)"
+    )
     parser.add_argument("--suite", choices=sorted(SUITES), default="b747")
     parser.add_argument("--sample-s", type=float, default=10.0, help="RSS sampling period [s]")
-    parser.add_argument("--warmup-s", type=float, default=60.0,
-                        help="start-up time excluded from the RSS comparison [s] (at most a quarter of the run)")
+    parser.add_argument(
+        "--warmup-s",
+        type=float,
+        default=60.0,
+        help="start-up time excluded from the RSS comparison [s] (at most a quarter of the run)",
+    )
     parser.add_argument("--max-growth-mib", type=float, default=10.0)
     parser.add_argument("--max-missed-fraction", type=float, default=1e-3)
-    parser.add_argument("--no-logger", action="store_true", help="do not run the analysis (bag) node")
+    parser.add_argument(
+        "--no-logger", action="store_true", help="do not run the analysis (bag) node"
+    )
     parser.add_argument("--keep-bag", action="store_true")
     parser.add_argument("--domain", type=int, help=f"ROS_DOMAIN_ID (default {SOAK_DOMAIN_ID})")
-    parser.add_argument("--realtime-priority", type=int, default=0, metavar="N",
-                        help="run the simulator and the controllers under SCHED_FIFO N (their realtime_priority "
-                             "parameter; needs root or CAP_SYS_NICE); default 0 = normal scheduling")
+    parser.add_argument(
+        "--realtime-priority",
+        type=int,
+        default=0,
+        metavar="N",
+        help="run the simulator and the controllers under SCHED_FIFO N (their realtime_priority "
+        "parameter; needs root or CAP_SYS_NICE); default 0 = normal scheduling",
+    )
     args = parser.parse_args(argv)
     if not (args.minutes > 0 and args.sample_s > 0):
         parser.error("--minutes and --sample-s must be > 0")

@@ -8,7 +8,7 @@ links to ``config/`` and ``bags/`` under ``<venv>/share``.  Idempotent.
 
 Usage: python tools/venv_ament.py <venv-prefix>
 """
-import os
+
 import shutil
 import sys
 from pathlib import Path
@@ -22,8 +22,10 @@ def console_script_names():
     sys.path.insert(0, str(REPO))
     text = (REPO / "setup.py").read_text()
     start = text.index("CONSOLE_SCRIPTS = [")
-    block = text[start:text.index("]", start)]
-    return [line.split("=")[0].strip().strip('"') for line in block.splitlines()[1:] if "=" in line]
+    block = text[start : text.index("]", start)]
+    return [
+        line.split("=")[0].strip().strip('"') for line in block.splitlines()[1:] if "=" in line
+    ]
 
 
 def link(target: Path, link_path: Path):
@@ -49,7 +51,9 @@ def main(prefix: str):
     for name in console_script_names():
         exe = prefix / "bin" / name
         if not exe.exists():
-            raise SystemExit(f"venv_ament: console script {exe} is missing; is the package installed?")
+            raise SystemExit(
+                f"venv_ament: console script {exe} is missing; is the package installed?"
+            )
         link(exe, lib / name)
     print(f"venv_ament: ament index for {PACKAGE} under {prefix}")
 

@@ -19,7 +19,6 @@ from flight_sim.config import REPO_ROOT, config_dir
 RECORDER_DRAIN_TIMEOUT_S = 60.0
 
 
-
 #: Fast DDS profile of fly's own participant (short writer heartbeat; the file says why).
 FLY_DDS_PROFILE = "dds/fly_participant.xml"
 
@@ -30,6 +29,7 @@ def use_fly_dds_profile() -> None:
     profile = config_dir() / FLY_DDS_PROFILE
     if "FASTRTPS_DEFAULT_PROFILES_FILE" not in os.environ and profile.is_file():
         os.environ["FASTRTPS_DEFAULT_PROFILES_FILE"] = str(profile)
+
 
 def default_log_dir():
     """Where a scenario with ``logging: true`` logs without ``--log-dir``: ``<repo>/out`` in a source tree

@@ -15,6 +15,7 @@ compared with the analytic linearization of the same vehicle (the ``~/linearize`
 ‖ΔA‖_F / ‖A‖_F, ‖ΔB‖_F / ‖B‖_F and both eigenvalue sets.  The fit needs excitation (a doublet)
 and small perturbations (the analytic model is linear about trim).
 """
+
 from __future__ import annotations
 
 import math
@@ -26,7 +27,6 @@ import numpy.typing as npt
 from flight_control.analysis import linear_report
 from flight_control.analysis.bag_series import BagToolError, first_log_time_ns
 from flight_sim import frames
-
 
 _Q_P_CONJ = np.array([0.0, -math.sqrt(0.5), -math.sqrt(0.5), 0.0])
 _Q_S_CONJ = np.array([0.0, -1.0, 0.0, 0.0])
@@ -41,19 +41,33 @@ def odometry_to_euler_state(msg: Any) -> npt.NDArray[np.float64]:
     """
     p = msg.pose.pose.position
     o = msg.pose.pose.orientation
-    quat = frames.quat_multiply(frames.quat_multiply(_Q_P_CONJ, np.array([o.w, o.x, o.y, o.z])), _Q_S_CONJ)
+    quat = frames.quat_multiply(
+        frames.quat_multiply(_Q_P_CONJ, np.array([o.w, o.x, o.y, o.z])), _Q_S_CONJ
+    )
     phi, theta, psi = frames.euler_from_quat(quat if quat[0] >= 0 else -quat)
     lin, ang = msg.twist.twist.linear, msg.twist.twist.angular
-    return np.array([p.y, p.x, -p.z, phi, theta, psi, lin.x, -lin.y, -lin.z, ang.x, -ang.y, -ang.z])
+    return np.array(
+        [p.y, p.x, -p.z, phi, theta, psi, lin.x, -lin.y, -lin.z, ang.x, -ang.y, -ang.z]
+    )
 
 
-def identify(reader, vehicle, *, trim="nominal", state_topic="odom", actuators_topic="actuators",
-             states=("u_mps", "w_mps", "q_radps", "theta_rad"), inputs=("elevator",), t_start=None, t_end=None):
+def identify(
+    reader,
+    vehicle,
+    *,
+    trim="nominal",
+    state_topic="odom",
+    actuators_topic="actuators",
+    states=("u_mps", "w_mps", "q_radps", "theta_rad"),
+    inputs=("elevator",),
+    t_start=None,
+    t_end=None,
+):
     """Least-squares linear model from the logged flight vs the analytic linearization (mapping)."""
     # here, not at the top: rigid_body loads the numba kernels (0.5 s, ~120 MB RSS), which `flight-analyze
     # bag summary|plot|metrics` do not need
-    from flight_sim import rigid_body
     from flight_control.analysis.linear_model import resolve_name
+    from flight_sim import rigid_body
 
     topics = reader.topics()
     for t in (state_topic, actuators_topic):
@@ -75,15 +89,21 @@ def identify(reader, vehicle, *, trim="nominal", state_topic="odom", actuators_t
         row = []
         for name in inputs:
             if name not in list(js.name):
-                raise BagToolError(f"input {name!r} not in the {actuators_topic} names {list(js.name)}")
+                raise BagToolError(
+                    f"input {name!r} not in the {actuators_topic} names {list(js.name)}"
+                )
             row.append(float(js.position[list(js.name).index(name)]))
         tu.append((m.log_time_ns - t0) / 1e9)
         us.append(row)
     tx, xs, tu, us = np.asarray(tx), np.asarray(xs), np.asarray(tu), np.asarray(us)
     xs[:, 5] = np.unwrap(xs[:, 5])
-    sel = (tx >= (t_start if t_start is not None else -np.inf)) & (tx <= (t_end if t_end is not None else np.inf))
+    sel = (tx >= (t_start if t_start is not None else -np.inf)) & (
+        tx <= (t_end if t_end is not None else np.inf)
+    )
     if sel.sum() < 20 or len(tu) == 0:
-        raise BagToolError(f"too few samples to identify ({int(sel.sum())} states, {len(tu)} actuator messages)")
+        raise BagToolError(
+            f"too few samples to identify ({int(sel.sum())} states, {len(tu)} actuator messages)"
+        )
     ix = [names.index(s) for s in states]
     # midpoint scheme: over [t_k, t_k+1] the held input is the last actuator sample before the
     # midpoint; ẋ ≈ (x_k+1 − x_k)/Δt pairs with x ≈ (x_k + x_k+1)/2 (second-order accurate)
@@ -94,8 +114,8 @@ def identify(reader, vehicle, *, trim="nominal", state_topic="odom", actuators_t
     keep = sel[1:] & sel[:-1] & (t_mid >= tu[0])
     reg = np.hstack([x_mid[keep], u_held[keep], np.ones((keep.sum(), 1))])
     theta, *_ = np.linalg.lstsq(reg, xdot[keep], rcond=None)
-    a_id = theta[:len(ix)].T
-    b_id = theta[len(ix):len(ix) + len(inputs)].T
+    a_id = theta[: len(ix)].T
+    b_id = theta[len(ix) : len(ix) + len(inputs)].T
     resid = xdot[keep] - reg @ theta
     r2 = 1.0 - resid.var(axis=0) / np.maximum(xdot[keep].var(axis=0), 1e-300)
     try:
@@ -112,11 +132,19 @@ def identify(reader, vehicle, *, trim="nominal", state_topic="odom", actuators_t
         e = e[np.lexsort((e.imag, e.real))]
         return [{"re": float(z.real), "im": float(z.imag)} for z in e]
 
-    return {"vehicle": vehicle, "trim": trim, "states": list(states), "inputs": list(inputs),
-            "samples": int(keep.sum()),
-            "A_identified": a_id.tolist(), "B_identified": b_id.tolist(),
-            "A_analytic": a_an.tolist(), "B_analytic": b_an.tolist(),
-            "A_rel_error": float(np.linalg.norm(a_id - a_an) / np.linalg.norm(a_an)),
-            "B_rel_error": float(np.linalg.norm(b_id - b_an) / max(np.linalg.norm(b_an), 1e-300)),
-            "eigenvalues_identified": eig(a_id), "eigenvalues_analytic": eig(a_an),
-            "fit_r2": dict(zip(states, map(float, r2)))}
+    return {
+        "vehicle": vehicle,
+        "trim": trim,
+        "states": list(states),
+        "inputs": list(inputs),
+        "samples": int(keep.sum()),
+        "A_identified": a_id.tolist(),
+        "B_identified": b_id.tolist(),
+        "A_analytic": a_an.tolist(),
+        "B_analytic": b_an.tolist(),
+        "A_rel_error": float(np.linalg.norm(a_id - a_an) / np.linalg.norm(a_an)),
+        "B_rel_error": float(np.linalg.norm(b_id - b_an) / max(np.linalg.norm(b_an), 1e-300)),
+        "eigenvalues_identified": eig(a_id),
+        "eigenvalues_analytic": eig(a_an),
+        "fit_r2": dict(zip(states, map(float, r2))),
+    }

@@ -10,6 +10,7 @@ Dotted attribute paths with indices: ``pose.pose.position.x``, ``vector.z``, ``p
 index that is not a number looks the name up in the message's ``name`` list, so
 ``position[elevator]`` is the elevator entry of a sensor_msgs/JointState.
 """
+
 import os
 import re
 from collections.abc import Sequence
@@ -18,7 +19,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from flight_sim.bag.reader import BagReadError, BagReader
+from flight_sim.bag.reader import BagReader, BagReadError
 
 _INDEX = re.compile(r"^([A-Za-z_][A-Za-z0-9_]*)(?:\[([^\]]+)\])?$")
 
@@ -38,7 +39,9 @@ def field_value(msg: Any, path: str) -> float:
         name, index = m.groups()
         if not hasattr(obj, name):
             fields = [f for f in dir(obj) if not f.startswith("_")]
-            raise BagToolError(f"field path {path!r}: no field {name!r} (has: {', '.join(fields)})")
+            raise BagToolError(
+                f"field path {path!r}: no field {name!r} (has: {', '.join(fields)})"
+            )
         parent, obj = obj, getattr(obj, name)
         if index is not None:
             if re.fullmatch(r"-?\d+", index):
@@ -57,7 +60,9 @@ def field_value(msg: Any, path: str) -> float:
     try:
         return float(obj)
     except (TypeError, ValueError):
-        raise BagToolError(f"field path {path!r} is not a number (got {type(obj).__name__})") from None
+        raise BagToolError(
+            f"field path {path!r} is not a number (got {type(obj).__name__})"
+        ) from None
 
 
 def open_bag(path: str | os.PathLike[str]) -> BagReader:
@@ -78,11 +83,14 @@ def first_log_time_ns(reader: BagReader) -> int:
     return t0
 
 
-def series(reader: BagReader, topic: str, fields: Sequence[str], t0_ns: int | None = None
-           ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+def series(
+    reader: BagReader, topic: str, fields: Sequence[str], t0_ns: int | None = None
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """``(t [s], values (N, len(fields)))`` of ``fields`` on ``topic``."""
     if topic not in reader.topics():
-        raise BagToolError(f"topic {topic} not in the bag (has: {', '.join(sorted(reader.topics()))})")
+        raise BagToolError(
+            f"topic {topic} not in the bag (has: {', '.join(sorted(reader.topics()))})"
+        )
     t0_ns = first_log_time_ns(reader) if t0_ns is None else t0_ns
     ts: list[float] = []
     rows: list[list[float]] = []

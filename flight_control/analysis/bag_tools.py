@@ -28,26 +28,25 @@ field, else the first sample) is shifted to start at 0 and passed to python-cont
 time 10→90 %, settling time (2 % band), overshoot [%], peak, peak time; plus the steady-state error
 ``command − y`` at the end.
 """
+
 import argparse
 import csv
 import json
 import re
 import sys
-from pathlib import Path
-
-import numpy as np
-
-from flight_control.analysis.bag_identify import identify
-from flight_control.analysis.bag_series import BagToolError, first_log_time_ns, open_bag, series
-
 
 # --------------------------------------------------------------------------------------- info / csv
 # (typing names here, not with the imports at the top: the series and identification code above moves to
 # its own modules)
 from collections.abc import Sequence  # noqa: E402
+from pathlib import Path
 from typing import IO, TYPE_CHECKING, Any  # noqa: E402
 
+import numpy as np
 import numpy.typing as npt  # noqa: E402
+
+from flight_control.analysis.bag_identify import identify
+from flight_control.analysis.bag_series import BagToolError, first_log_time_ns, open_bag, series
 
 if TYPE_CHECKING:
     import os
@@ -62,11 +61,18 @@ def info(reader: "BagReader") -> dict[str, Any]:
     for m in reader.messages():
         first = m.log_time_ns if first is None else min(first, m.log_time_ns)
         last = m.log_time_ns if last is None else max(last, m.log_time_ns)
-    return {"bag": str(reader.path), "files": [f.name for f in reader.files],
-            "duration_s": (last - first) / 1e9 if first is not None else 0.0,
-            "start_ns": first, "message_count": sum(t.count for t in topics.values()),
-            "topics": [{"name": t.name, "type": t.type_name, "count": t.count} for t in sorted(topics.values(), key=lambda t: t.name)],
-            "problems": list(reader.problems)}
+    return {
+        "bag": str(reader.path),
+        "files": [f.name for f in reader.files],
+        "duration_s": (last - first) / 1e9 if first is not None else 0.0,
+        "start_ns": first,
+        "message_count": sum(t.count for t in topics.values()),
+        "topics": [
+            {"name": t.name, "type": t.type_name, "count": t.count}
+            for t in sorted(topics.values(), key=lambda t: t.name)
+        ],
+        "problems": list(reader.problems),
+    }
 
 
 def write_csv(reader: "BagReader", topic: str, fields: Sequence[str], out: IO[str]) -> int:
@@ -80,9 +86,13 @@ def write_csv(reader: "BagReader", topic: str, fields: Sequence[str], out: IO[st
 
 
 # --------------------------------------------------------------------------------------- step
-def step_metrics(t: npt.ArrayLike, y: npt.ArrayLike, t_step: float | None = None,
-                 command: tuple[npt.ArrayLike, npt.ArrayLike] | None = None,
-                 t_end: float | None = None) -> dict[str, Any]:
+def step_metrics(
+    t: npt.ArrayLike,
+    y: npt.ArrayLike,
+    t_step: float | None = None,
+    command: tuple[npt.ArrayLike, npt.ArrayLike] | None = None,
+    t_end: float | None = None,
+) -> dict[str, Any]:
     """Step-response figures of recorded data (see module docstring).
 
     Parameters
@@ -122,18 +132,31 @@ def step_metrics(t: npt.ArrayLike, y: npt.ArrayLike, t_step: float | None = None
     if step == 0:
         raise BagToolError("zero step size")
     info5 = control.step_info(ys, timepts=ts, yfinal=step, SettlingTimeThreshold=0.02)
-    return {"t_step_s": t_step, "initial_value": y0, "step_size": step,
-            "rise_time_s": float(info5["RiseTime"]), "settling_time_s": float(info5["SettlingTime"]),
-            "overshoot_pct": float(info5["Overshoot"]), "peak": float(info5["Peak"]) + y0,
-            "peak_time_s": float(info5["PeakTime"]), "final_value": float(y[sel][-1]),
-            "steady_state_error": final_error}
+    return {
+        "t_step_s": t_step,
+        "initial_value": y0,
+        "step_size": step,
+        "rise_time_s": float(info5["RiseTime"]),
+        "settling_time_s": float(info5["SettlingTime"]),
+        "overshoot_pct": float(info5["Overshoot"]),
+        "peak": float(info5["Peak"]) + y0,
+        "peak_time_s": float(info5["PeakTime"]),
+        "final_value": float(y[sel][-1]),
+        "steady_state_error": final_error,
+    }
 
 
 # --------------------------------------------------------------------------------------- plots
-def plot(reader: "BagReader", topic: str, fields: Sequence[str], out_dir: "str | os.PathLike[str]",
-         command: tuple[str, str, str] | None = None) -> list[Path]:
+def plot(
+    reader: "BagReader",
+    topic: str,
+    fields: Sequence[str],
+    out_dir: "str | os.PathLike[str]",
+    command: tuple[str, str, str] | None = None,
+) -> list[Path]:
     """Time-history PNG of ``fields`` (and the tracking error against ``command`` = (topic, field, response field))."""
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
@@ -177,7 +200,9 @@ def plot(reader: "BagReader", topic: str, fields: Sequence[str], out_dir: "str |
 
 # --------------------------------------------------------------------------------------- CLI
 def _parser():
-    p = argparse.ArgumentParser(prog="flight-analyze bag", description="Analyse a recorded flight (bag directory).")
+    p = argparse.ArgumentParser(
+        prog="flight-analyze bag", description="Analyse a recorded flight (bag directory)."
+    )
     sub = p.add_subparsers(dest="cmd", required=True)
     i = sub.add_parser("info", help="topics, types, counts")
     i.add_argument("bag")
@@ -244,8 +269,10 @@ def main(argv: Sequence[str] | None = None, out: IO[str] | None = None) -> int:
                 json.dump(doc, out, indent=2)
                 out.write("\n")
             else:
-                out.write(f"{doc['bag']}: {doc['message_count']} messages, {doc['duration_s']:.3f} s, "
-                          f"files {', '.join(doc['files'])}\n")
+                out.write(
+                    f"{doc['bag']}: {doc['message_count']} messages, {doc['duration_s']:.3f} s, "
+                    f"files {', '.join(doc['files'])}\n"
+                )
                 for t in doc["topics"]:
                     out.write(f"  {t['name']:40s} {t['type']:40s} {t['count']:8d}\n")
                 for pr in doc["problems"]:
@@ -259,11 +286,15 @@ def main(argv: Sequence[str] | None = None, out: IO[str] | None = None) -> int:
                 write_csv(reader, topic, _split(args.fields), out)
         elif args.cmd == "step":
             t, y = series(reader, _resolve_topic(reader, args.topic), [args.field])
-            command: tuple[Any, ...] | None = None   # (t, y) here, (topic, field, response field) for plot
+            command: tuple[Any, ...] | None = (
+                None  # (t, y) here, (topic, field, response field) for plot
+            )
             if args.command_topic:
                 if not args.command_field:
                     raise BagToolError("--command-topic needs --command-field")
-                tc, yc = series(reader, _resolve_topic(reader, args.command_topic), [args.command_field])
+                tc, yc = series(
+                    reader, _resolve_topic(reader, args.command_topic), [args.command_field]
+                )
                 command = (tc, yc[:, 0])
             doc = step_metrics(t, y[:, 0], args.t_step, command, args.t_end)
             if args.json:
@@ -278,24 +309,46 @@ def main(argv: Sequence[str] | None = None, out: IO[str] | None = None) -> int:
             if args.command_topic:
                 if not args.command_field:
                     raise BagToolError("--command-topic needs --command-field")
-                command = (_resolve_topic(reader, args.command_topic), args.command_field, fields[0])
-            for path in plot(reader, _resolve_topic(reader, args.topic), fields, args.out, command):
+                command = (
+                    _resolve_topic(reader, args.command_topic),
+                    args.command_field,
+                    fields[0],
+                )
+            for path in plot(
+                reader, _resolve_topic(reader, args.topic), fields, args.out, command
+            ):
                 out.write(f"{path}\n")
         elif args.cmd == "identify":
-            doc = identify(reader, args.vehicle, trim=args.trim,
-                           state_topic=_resolve_topic(reader, args.state_topic),
-                           actuators_topic=_resolve_topic(reader, args.actuators_topic),
-                           states=tuple(_split(args.states)), inputs=tuple(_split(args.inputs)),
-                           t_start=args.t_start, t_end=args.t_end)
+            doc = identify(
+                reader,
+                args.vehicle,
+                trim=args.trim,
+                state_topic=_resolve_topic(reader, args.state_topic),
+                actuators_topic=_resolve_topic(reader, args.actuators_topic),
+                states=tuple(_split(args.states)),
+                inputs=tuple(_split(args.inputs)),
+                t_start=args.t_start,
+                t_end=args.t_end,
+            )
             if args.json:
                 json.dump(doc, out, indent=2)
                 out.write("\n")
             else:
-                out.write(f"identified from {doc['samples']} samples; states {doc['states']}, inputs {doc['inputs']}\n")
-                out.write(f"  |dA|/|A| = {doc['A_rel_error']:.3g}   |dB|/|B| = {doc['B_rel_error']:.3g}\n")
+                out.write(
+                    f"identified from {doc['samples']} samples; states {doc['states']}, inputs {doc['inputs']}\n"
+                )
+                out.write(
+                    f"  |dA|/|A| = {doc['A_rel_error']:.3g}   |dB|/|B| = {doc['B_rel_error']:.3g}\n"
+                )
                 for a, b in zip(doc["eigenvalues_identified"], doc["eigenvalues_analytic"]):
-                    out.write(f"  eig identified {a['re']:+.5f}{a['im']:+.5f}j   analytic {b['re']:+.5f}{b['im']:+.5f}j\n")
-                out.write("  fit R^2: " + ", ".join(f"{k} {v:.4f}" for k, v in doc["fit_r2"].items()) + "\n")
+                    out.write(
+                        f"  eig identified {a['re']:+.5f}{a['im']:+.5f}j   analytic {b['re']:+.5f}{b['im']:+.5f}j\n"
+                    )
+                out.write(
+                    "  fit R^2: "
+                    + ", ".join(f"{k} {v:.4f}" for k, v in doc["fit_r2"].items())
+                    + "\n"
+                )
         for pr in reader.problems:
             sys.stderr.write(f"flight-analyze bag: warning: {pr}\n")
         return 0

@@ -6,24 +6,32 @@ instead of by position (``alpha_rad``, ``q_radps``, ``beta_rad`` ...; on the com
 without the unit suffix, :func:`resolve_name`).  Reference models live in ``config/models/*.yaml`` (format in
 :func:`load_model`); ``config/models/seed000_printed.yaml`` is the seed-000 printed A and B.
 """
+
 from __future__ import annotations
 
-import os
-from typing import Any
-
-from dataclasses import replace
 import math
+import os
+from dataclasses import replace
+from typing import Any
 
 import numpy as np
 
 from flight_sim.config import ConfigError, ConfigReader, resolve
 from flight_sim.constants import G0_MPS2
+
 # The one definition of the linear model lives in the plant layer (flight_sim must not import
 # flight_control); re-exported here for the analysis tools and their users.
 from flight_sim.linear_model import STATE_KINDS, LinearModel, state_kind
 
-__all__ = ["STATE_KINDS", "UNIT_SUFFIXES", "LinearModel", "as_linear_model", "load_model", "resolve_name",
-           "state_kind"]
+__all__ = [
+    "STATE_KINDS",
+    "UNIT_SUFFIXES",
+    "LinearModel",
+    "as_linear_model",
+    "load_model",
+    "resolve_name",
+    "state_kind",
+]
 
 #: Unit suffixes a user may leave off a state, output or input name on the command line
 #: (``alpha`` for ``alpha_rad``, ``q`` for ``q_radps``, ``V`` for ``V_mps`` or ``V_rel``).
@@ -52,7 +60,9 @@ def resolve_name(name, names, what="state"):
         return hits[0]
     valid = ", ".join(names)
     if hits:
-        raise KeyError(f"{what} {name!r} is ambiguous: it may mean {', '.join(hits)} (valid {what}s: {valid})")
+        raise KeyError(
+            f"{what} {name!r} is ambiguous: it may mean {', '.join(hits)} (valid {what}s: {valid})"
+        )
     raise KeyError(f"no {what} {name!r} (valid {what}s: {valid})")
 
 
@@ -124,14 +134,33 @@ def load_model(name_or_path: str | os.PathLike[str]) -> LinearModel:
         d = _read_matrix(r, "D", len(y_names), m) if r.has("D") else np.zeros((len(y_names), m))
     r.finish()
     try:
-        return LinearModel(a, b, c, d, x_names, x_units, u_names, y_names, u_units=u_units, y_units=y_units,
-                           name=name, provenance=provenance, airspeed_mps=airspeed, g_mps2=g)
+        return LinearModel(
+            a,
+            b,
+            c,
+            d,
+            x_names,
+            x_units,
+            u_names,
+            y_names,
+            u_units=u_units,
+            y_units=y_units,
+            name=name,
+            provenance=provenance,
+            airspeed_mps=airspeed,
+            g_mps2=g,
+        )
     except ValueError as exc:
         raise ConfigError(path, None, str(exc)) from None
 
 
-def as_linear_model(model: Any, *, name: str | None = None, airspeed_mps: float | None = None,
-                    g_mps2: float | None = None) -> LinearModel:
+def as_linear_model(
+    model: Any,
+    *,
+    name: str | None = None,
+    airspeed_mps: float | None = None,
+    g_mps2: float | None = None,
+) -> LinearModel:
     """A :class:`LinearModel` ready for the analysis tools, from a :class:`LinearModel` or any object with
     ``A, B, x_names, x_units, u_names`` (optional ``C, D, y_names, y_units, u_units, x0, description``).
 
@@ -146,13 +175,20 @@ def as_linear_model(model: Any, *, name: str | None = None, airspeed_mps: float 
     """
     if not isinstance(model, LinearModel):
         y_names = tuple(getattr(model, "y_names", ()) or ())
-        model = LinearModel(np.asarray(model.A, dtype=float), np.asarray(model.B, dtype=float),
-                            np.asarray(model.C, dtype=float) if y_names else np.zeros((0, len(model.x_names))),
-                            np.asarray(model.D, dtype=float) if y_names else np.zeros((0, len(model.u_names))),
-                            tuple(model.x_names), tuple(model.x_units), tuple(model.u_names), y_names,
-                            u_units=tuple(getattr(model, "u_units", ("",) * len(model.u_names))),
-                            y_units=tuple(getattr(model, "y_units", ())) or None,
-                            x0=getattr(model, "x0", None), description=getattr(model, "description", ""))
+        model = LinearModel(
+            np.asarray(model.A, dtype=float),
+            np.asarray(model.B, dtype=float),
+            np.asarray(model.C, dtype=float) if y_names else np.zeros((0, len(model.x_names))),
+            np.asarray(model.D, dtype=float) if y_names else np.zeros((0, len(model.u_names))),
+            tuple(model.x_names),
+            tuple(model.x_units),
+            tuple(model.u_names),
+            y_names,
+            u_units=tuple(getattr(model, "u_units", ("",) * len(model.u_names))),
+            y_units=tuple(getattr(model, "y_units", ())) or None,
+            x0=getattr(model, "x0", None),
+            description=getattr(model, "description", ""),
+        )
     changes: dict[str, Any] = {}
     if model.n_outputs == 0:
         changes.update(C=None, D=None, y_names=None, y_units=None, y0=None)
@@ -165,7 +201,9 @@ def as_linear_model(model: Any, *, name: str | None = None, airspeed_mps: float 
     if airspeed_mps is None and model.airspeed_mps is None:
         x_names, x0 = model.x_names, model.x0
         if "u_mps" in x_names:
-            vel = np.array([x0[x_names.index(s)] for s in ("u_mps", "v_mps", "w_mps") if s in x_names])
+            vel = np.array(
+                [x0[x_names.index(s)] for s in ("u_mps", "v_mps", "w_mps") if s in x_names]
+            )
             airspeed_mps = float(np.linalg.norm(vel)) or None
         elif "V_mps" in x_names:
             airspeed_mps = float(x0[x_names.index("V_mps")]) or None

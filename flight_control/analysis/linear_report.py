@@ -32,6 +32,7 @@ nominal condition; ``key=value`` pairs separated by commas, keys ``speed`` [m/s]
 positions last received on ``actuators`` (sensor_msgs/JointState, by name); inputs never received
 take the level-trim value at the current airspeed and altitude (the report says which).
 """
+
 from __future__ import annotations
 
 import json
@@ -47,15 +48,22 @@ import numpy.typing as npt
 from flight_control.analysis import modes as modes_mod
 from flight_sim.config import ConfigError
 
-if TYPE_CHECKING:   # not at run time: see _fixed_wing
+if TYPE_CHECKING:  # not at run time: see _fixed_wing
     from flight_control.analysis.linear_model import LinearModel
     from flight_control.analysis.modes import Mode
 
 FORMAT = "flight_stack.linear_model/1"
 FORMS: tuple[str, ...] = ("full", "etkin-lon", "etkin-lat")
-_TRIM_KEYS = {"speed": "airspeed_mps", "mach": None, "altitude": "altitude_m", "gamma_deg": "gamma_rad",
-              "bank_deg": "bank_rad", "turn_rate_dps": "turn_rate_radps", "sideslip_deg": "sideslip_rad",
-              "heading_deg": "heading_rad"}
+_TRIM_KEYS = {
+    "speed": "airspeed_mps",
+    "mach": None,
+    "altitude": "altitude_m",
+    "gamma_deg": "gamma_rad",
+    "bank_deg": "bank_rad",
+    "turn_rate_dps": "turn_rate_radps",
+    "sideslip_deg": "sideslip_rad",
+    "heading_deg": "heading_rad",
+}
 
 
 class LinearizeRequestError(ValueError):
@@ -80,16 +88,29 @@ def mode_entry(mode: Mode, state_names: Sequence[str]) -> dict[str, Any]:
     order = np.argsort(-part)
     dominant = [state_names[k] for k in order[:3] if part[k] > 0.1]
     lam = complex(mode.eigenvalue)
-    return {"name": mode.name, "eigenvalue": {"re": lam.real, "im": lam.imag},
-            "damping": float(mode.zeta), "natural_frequency_radps": float(mode.wn_radps),
-            "period_s": _finite_or_none(mode.period_s), "time_to_half_s": _finite_or_none(mode.time_to_half_s),
-            "time_to_double_s": _finite_or_none(mode.time_to_double_s), "dominant_states": dominant}
+    return {
+        "name": mode.name,
+        "eigenvalue": {"re": lam.real, "im": lam.imag},
+        "damping": float(mode.zeta),
+        "natural_frequency_radps": float(mode.wn_radps),
+        "period_s": _finite_or_none(mode.period_s),
+        "time_to_half_s": _finite_or_none(mode.time_to_half_s),
+        "time_to_double_s": _finite_or_none(mode.time_to_double_s),
+        "dominant_states": dominant,
+    }
 
 
-def linear_model_document(model: LinearModel, modes: Sequence[Mode], *, vehicle: str = "", trim_spec: str = "",
-                          form: str = "full", x0: Sequence[float] | npt.NDArray[np.float64] | None = None,
-                          u0: Sequence[float] | npt.NDArray[np.float64] | None = None,
-                          trim_info: Mapping[str, Any] | None = None) -> dict[str, Any]:
+def linear_model_document(
+    model: LinearModel,
+    modes: Sequence[Mode],
+    *,
+    vehicle: str = "",
+    trim_spec: str = "",
+    form: str = "full",
+    x0: Sequence[float] | npt.NDArray[np.float64] | None = None,
+    u0: Sequence[float] | npt.NDArray[np.float64] | None = None,
+    trim_info: Mapping[str, Any] | None = None,
+) -> dict[str, Any]:
     """Build the JSON-ready document (see module docstring).
 
     Parameters
@@ -112,15 +133,26 @@ def linear_model_document(model: LinearModel, modes: Sequence[Mode], *, vehicle:
     lam = np.linalg.eigvals(a)
     lam = lam[np.lexsort((lam.imag, lam.real))]
     return {
-        "format": FORMAT, "vehicle": str(vehicle), "trim_spec": str(trim_spec), "form": form,
+        "format": FORMAT,
+        "vehicle": str(vehicle),
+        "trim_spec": str(trim_spec),
+        "form": form,
         "description": getattr(model, "name", "") or getattr(model, "provenance", ""),
-        "trim": {"state": dict(zip(xn, map(float, x0))) if x0 is not None else None,
-                 "input": dict(zip(un, map(float, u0))) if u0 is not None else None,
-                 **(trim_info or {})},
-        "state_names": xn, "state_units": list(model.x_units),
-        "input_names": un, "input_units": list(model.u_units or ()),
-        "output_names": yn, "output_units": list(model.y_units or ()),
-        "A": a.tolist(), "B": b.tolist(), "C": c.tolist(), "D": d.tolist(),
+        "trim": {
+            "state": dict(zip(xn, map(float, x0))) if x0 is not None else None,
+            "input": dict(zip(un, map(float, u0))) if u0 is not None else None,
+            **(trim_info or {}),
+        },
+        "state_names": xn,
+        "state_units": list(model.x_units),
+        "input_names": un,
+        "input_units": list(model.u_units or ()),
+        "output_names": yn,
+        "output_units": list(model.y_units or ()),
+        "A": a.tolist(),
+        "B": b.tolist(),
+        "C": c.tolist(),
+        "D": d.tolist(),
         "eigenvalues": [{"re": float(v.real), "im": float(v.imag)} for v in lam],
         "modes": [mode_entry(m, xn) for m in modes],
     }
@@ -134,8 +166,12 @@ def to_json(doc: Mapping[str, Any]) -> str:
 def matrices(doc: Mapping[str, Any]) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """``(A, B, C, D)`` arrays from a document (e.g. parsed from the service answer)."""
     n, m, p = len(doc["state_names"]), len(doc["input_names"]), len(doc["output_names"])
-    return (np.asarray(doc["A"], dtype=float).reshape(n, n), np.asarray(doc["B"], dtype=float).reshape(n, m),
-            np.asarray(doc["C"], dtype=float).reshape(p, n), np.asarray(doc["D"], dtype=float).reshape(p, m))
+    return (
+        np.asarray(doc["A"], dtype=float).reshape(n, n),
+        np.asarray(doc["B"], dtype=float).reshape(n, m),
+        np.asarray(doc["C"], dtype=float).reshape(p, n),
+        np.asarray(doc["D"], dtype=float).reshape(p, m),
+    )
 
 
 def parse_trim_request(text: str | None) -> dict[str, float]:
@@ -151,12 +187,16 @@ def parse_trim_request(text: str | None) -> dict[str, float]:
         key, sep, value = item.partition("=")
         key = key.strip()
         if not sep or key not in _TRIM_KEYS:
-            raise LinearizeRequestError(f"trim spec {text!r}: {item.strip()!r} is not key=value with key one of "
-                                        f"{', '.join(_TRIM_KEYS)} (or use 'nominal' / 'current')")
+            raise LinearizeRequestError(
+                f"trim spec {text!r}: {item.strip()!r} is not key=value with key one of "
+                f"{', '.join(_TRIM_KEYS)} (or use 'nominal' / 'current')"
+            )
         try:
             v = float(value)
         except ValueError:
-            raise LinearizeRequestError(f"trim spec {text!r}: {key} must be a number, got {value.strip()!r}") from None
+            raise LinearizeRequestError(
+                f"trim spec {text!r}: {key} must be a number, got {value.strip()!r}"
+            ) from None
         if not math.isfinite(v):
             raise LinearizeRequestError(f"trim spec {text!r}: {key} must be finite")
         out[key] = math.radians(v) if key.endswith(("_deg", "_dps")) else v
@@ -174,7 +214,9 @@ def _fixed_wing(plant, vehicle, trim_text, current_state, form, current_controls
     if current_state is not None:
         x = np.asarray(current_state, dtype=float)
         if x.shape != (rigid_body.N_STATES,) or not np.all(np.isfinite(x)):
-            raise LinearizeRequestError("the current state is not a finite 13-entry rigid-body state")
+            raise LinearizeRequestError(
+                "the current state is not a finite 13-entry rigid-body state"
+            )
         v = float(np.linalg.norm(x[rigid_body.VEL_FRD]))
         h = float(-x[2])
         kw = {"airspeed_mps": v, "altitude_m": h}
@@ -182,14 +224,22 @@ def _fixed_wing(plant, vehicle, trim_text, current_state, form, current_controls
         req = parse_trim_request(trim_text)
         alt = req.pop("altitude", nominal.altitude_m if nominal else None)
         if alt is None:
-            raise LinearizeRequestError(f"{vehicle}: no altitude in the trim spec and no nominal condition in the file")
+            raise LinearizeRequestError(
+                f"{vehicle}: no altitude in the trim spec and no nominal condition in the file"
+            )
         if "mach" in req:
             speed = req.pop("mach") * plant.atmosphere(alt)[1]
         else:
             speed = req.pop("speed", nominal.airspeed_mps if nominal else None)
         if speed is None:
-            raise LinearizeRequestError(f"{vehicle}: no speed/mach in the trim spec and no nominal condition in the file")
-        kw = {"airspeed_mps": speed, "altitude_m": alt, **{_TRIM_KEYS[k]: v for k, v in req.items()}}
+            raise LinearizeRequestError(
+                f"{vehicle}: no speed/mach in the trim spec and no nominal condition in the file"
+            )
+        kw = {
+            "airspeed_mps": speed,
+            "altitude_m": alt,
+            **{_TRIM_KEYS[k]: v for k, v in req.items()},
+        }
     try:
         point = trim.trim(plant, **kw)
     except trim.TrimError as exc:
@@ -201,38 +251,61 @@ def _fixed_wing(plant, vehicle, trim_text, current_state, form, current_controls
         xe = rigid_body.euler_state_from_state(np.asarray(current_state, dtype=float))
         controls = np.array(point.controls, dtype=float)
         for i, name in enumerate(plant.INPUT_NAMES):
-            if current_controls and name in current_controls and math.isfinite(current_controls[name]):
+            if (
+                current_controls
+                and name in current_controls
+                and math.isfinite(current_controls[name])
+            ):
                 controls[i] = float(current_controls[name])
             else:
                 from_trim.append(name)
-        what = (f"the current state, {', '.join(from_trim)} from the level trim at {point.spec.describe()}"
-                if from_trim else "the current state and actuator positions")
-        point_for_lin = types.SimpleNamespace(euler_state=xe, controls=controls,
-                                              spec=types.SimpleNamespace(describe=lambda: what))
+        what = (
+            f"the current state, {', '.join(from_trim)} from the level trim at {point.spec.describe()}"
+            if from_trim
+            else "the current state and actuator positions"
+        )
+        point_for_lin = types.SimpleNamespace(
+            euler_state=xe, controls=controls, spec=types.SimpleNamespace(describe=lambda: what)
+        )
     else:
         point_for_lin = point
     try:
         full = linearize.linearize(plant, point_for_lin)
     except ValueError as exc:
         raise LinearizeRequestError(f"linearization failed: {exc}") from None
-    sub = {"full": full, "etkin-lon": linearize.etkin_longitudinal, "etkin-lat": linearize.etkin_lateral}[form]
+    sub = {
+        "full": full,
+        "etkin-lon": linearize.etkin_longitudinal,
+        "etkin-lat": linearize.etkin_lateral,
+    }[form]
     sub = full if form == "full" else sub(full)
     g = plant.g_mps2
     model = as_linear_model(sub, airspeed_mps=point.airspeed_mps, g_mps2=g)
     model = replace(model, g_mps2=g, airspeed_mps=model.airspeed_mps or point.airspeed_mps)
-    info = {"alpha_rad": point.alpha_rad, "beta_rad": point.beta_rad, "theta_rad": point.theta_rad,
-            "phi_rad": point.phi_rad, "gamma_rad": point.gamma_rad, "airspeed_mps": point.airspeed_mps,
-            "mach": point.mach, "altitude_m": kw["altitude_m"], "residual": point.residual,
-            "condition": point_for_lin.spec.describe(), "inputs_from_trim": from_trim}
+    info = {
+        "alpha_rad": point.alpha_rad,
+        "beta_rad": point.beta_rad,
+        "theta_rad": point.theta_rad,
+        "phi_rad": point.phi_rad,
+        "gamma_rad": point.gamma_rad,
+        "airspeed_mps": point.airspeed_mps,
+        "mach": point.mach,
+        "altitude_m": kw["altitude_m"],
+        "residual": point.residual,
+        "condition": point_for_lin.spec.describe(),
+        "inputs_from_trim": from_trim,
+    }
     return model, np.asarray(sub.x0), np.asarray(sub.u0), info
 
 
 def _quadrotor(plant, vehicle, trim_text, current_state, form, current_controls=None):
-    from flight_control.analysis.linear_model import as_linear_model   # heavy: see _fixed_wing
+    from flight_control.analysis.linear_model import as_linear_model  # heavy: see _fixed_wing
     from flight_sim import quadrotor_linear
 
     if current_state is not None or (trim_text or "").strip() not in ("", "nominal", "hover"):
-        raise LinearizeRequestError(f"{vehicle} is a quadrotor: only the hover trim ('nominal' or 'hover') is supported")
+        raise LinearizeRequestError(
+            f"{vehicle} is a quadrotor: only the hover trim ('nominal' or 'hover') is supported"
+        )
     if form != "full":
         raise LinearizeRequestError(f"form {form!r} applies to fixed-wing vehicles only")
     lin = quadrotor_linear.linearize_hover(plant)
@@ -241,8 +314,13 @@ def _quadrotor(plant, vehicle, trim_text, current_state, form, current_controls=
     return model, x0, u0, {"condition": "hover"}
 
 
-def linearize_request(vehicle: str, trim_text: str = "", current_state: npt.ArrayLike | _NoState | None = None,
-                      form: str = "full", current_controls: Mapping[str, float] | None = None) -> dict[str, Any]:
+def linearize_request(
+    vehicle: str,
+    trim_text: str = "",
+    current_state: npt.ArrayLike | _NoState | None = None,
+    form: str = "full",
+    current_controls: Mapping[str, float] | None = None,
+) -> dict[str, Any]:
     """Answer a ``~/linearize`` request: the linear-model document of ``vehicle`` at the trim asked.
 
     Parameters
@@ -263,7 +341,9 @@ def linearize_request(vehicle: str, trim_text: str = "", current_state: npt.Arra
     LinearizeRequestError
         With the reason to send back (no vehicle, unknown vehicle, trim impossible, ...).
     """
-    from flight_sim.vehicle import load_vehicle_file   # heavy (the plants' numba kernels): see _fixed_wing
+    from flight_sim.vehicle import (
+        load_vehicle_file,
+    )  # heavy (the plants' numba kernels): see _fixed_wing
 
     if not vehicle:
         raise LinearizeRequestError("no vehicle: set the analysis node's 'vehicle' parameter")
@@ -279,6 +359,16 @@ def linearize_request(vehicle: str, trim_text: str = "", current_state: npt.Arra
     except ConfigError as exc:
         raise LinearizeRequestError(f"cannot load vehicle: {exc}") from None
     kind = _quadrotor if loaded.vehicle_type == "quadrotor" else _fixed_wing
-    model, x0, u0, info = kind(loaded.plant, vehicle, trim_text, current_state, form, current_controls)
-    return linear_model_document(model, modes_mod.modes(model), vehicle=vehicle, trim_spec=trim_text or "nominal",
-                                 form=form, x0=x0, u0=u0, trim_info=info)
+    model, x0, u0, info = kind(
+        loaded.plant, vehicle, trim_text, current_state, form, current_controls
+    )
+    return linear_model_document(
+        model,
+        modes_mod.modes(model),
+        vehicle=vehicle,
+        trim_spec=trim_text or "nominal",
+        form=form,
+        x0=x0,
+        u0=u0,
+        trim_info=info,
+    )

@@ -26,17 +26,18 @@ Approximations with their error against the full model: short period 2×2, phugo
 phugoid T = π√2 u0/g, roll λ ≈ L_p, spiral (2×2 and −E/D), dutch roll 2×2 (seed 001 "Longitudinal /
 Lateral mode approximations"; seed 000 "Study of incidence oscillations mode", "Phugoid oscillation").
 """
+
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-import math
 from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 import numpy.typing as npt
 
-if TYPE_CHECKING:   # not at run time: see _lm
+if TYPE_CHECKING:  # not at run time: see _lm
     from flight_control.analysis.linear_model import LinearModel
 
 _ZERO = 1e-9
@@ -51,6 +52,7 @@ def _lm(model):
     from flight_control.analysis.linear_model import as_linear_model
 
     return as_linear_model(model)
+
 
 _GROUPS = {
     "short period": ("alpha", "q"),
@@ -93,9 +95,15 @@ class Mode:
     def to_dict(self) -> dict[str, Any]:
         """JSON document ``{"name", "eigenvalue": [re, im], "wn", "zeta", "period", ...}``."""
         fin = lambda v: None if not math.isfinite(v) else float(v)  # noqa: E731
-        return {"name": self.name, "eigenvalue": [float(self.eigenvalue.real), float(self.eigenvalue.imag)],
-                "wn": float(self.wn_radps), "zeta": float(self.zeta), "period": fin(self.period_s),
-                "time_to_half": fin(self.time_to_half_s), "time_to_double": fin(self.time_to_double_s)}
+        return {
+            "name": self.name,
+            "eigenvalue": [float(self.eigenvalue.real), float(self.eigenvalue.imag)],
+            "wn": float(self.wn_radps),
+            "zeta": float(self.zeta),
+            "period": fin(self.period_s),
+            "time_to_half": fin(self.time_to_half_s),
+            "time_to_double": fin(self.time_to_double_s),
+        }
 
 
 def damping(eigenvalue: complex) -> tuple[float, float]:
@@ -117,8 +125,13 @@ def _name(kinds, part, lam, oscillatory):
                 best[k] += part[i]
         k = max(best, key=best.get)
         if best[k] > 0.5:
-            return {"psi": "heading", "altitude": "altitude", "position": "position",
-                    "theta": "pitch attitude", "phi": "bank angle"}[k]
+            return {
+                "psi": "heading",
+                "altitude": "altitude",
+                "position": "position",
+                "theta": "pitch attitude",
+                "phi": "bank angle",
+            }[k]
         return "integrator"
     if known < 0.5:
         return "oscillatory mode" if oscillatory else "real mode"
@@ -136,7 +149,10 @@ def _name(kinds, part, lam, oscillatory):
         if score["spiral"] >= score["dutch roll"]:
             return "spiral"
         return "real lateral mode"
-    if any(k == "altitude" for k in kinds) and sum(part[i] for i, k in enumerate(kinds) if k == "altitude") > 0.5:
+    if (
+        any(k == "altitude" for k in kinds)
+        and sum(part[i] for i, k in enumerate(kinds) if k == "altitude") > 0.5
+    ):
         return "altitude"
     return "short period (real)" if score["short period"] >= score["phugoid"] else "phugoid (real)"
 
@@ -164,13 +180,20 @@ def modes(model: LinearModel) -> list[Mode]:
         wn, zeta = damping(li)
         sigma = li.real
         vec = v[:, i] / np.linalg.norm(v[:, i])
-        out.append(Mode(
-            name=_name(kinds, part, li, oscillatory), eigenvalue=complex(li.real, abs(li.imag)),
-            wn_radps=wn, zeta=zeta,
-            period_s=2.0 * math.pi / abs(li.imag) if oscillatory else math.inf,
-            time_to_half_s=math.log(2.0) / -sigma if sigma < -_ZERO else math.inf,
-            time_to_double_s=math.log(2.0) / sigma if sigma > _ZERO else math.inf,
-            eigenvector=vec if li.imag >= 0 else np.conj(vec), participation=part, oscillatory=oscillatory))
+        out.append(
+            Mode(
+                name=_name(kinds, part, li, oscillatory),
+                eigenvalue=complex(li.real, abs(li.imag)),
+                wn_radps=wn,
+                zeta=zeta,
+                period_s=2.0 * math.pi / abs(li.imag) if oscillatory else math.inf,
+                time_to_half_s=math.log(2.0) / -sigma if sigma < -_ZERO else math.inf,
+                time_to_double_s=math.log(2.0) / sigma if sigma > _ZERO else math.inf,
+                eigenvector=vec if li.imag >= 0 else np.conj(vec),
+                participation=part,
+                oscillatory=oscillatory,
+            )
+        )
     out.sort(key=lambda m: -m.wn_radps)
     return out
 
@@ -178,16 +201,20 @@ def modes(model: LinearModel) -> list[Mode]:
 def find_mode(model_or_modes: LinearModel | Sequence[Mode], name: str) -> Mode:
     """The first mode called ``name`` (KeyError listing the names found)."""
     # a model (or a duck-typed one) has state names; a list of modes has not
-    ms = (modes(cast("LinearModel", model_or_modes)) if hasattr(model_or_modes, "x_names")
-          else model_or_modes)
+    ms = (
+        modes(cast("LinearModel", model_or_modes))
+        if hasattr(model_or_modes, "x_names")
+        else model_or_modes
+    )
     for m in ms:
         if m.name == name:
             return m
     raise KeyError(f"no {name!r} mode (found: {', '.join(m.name for m in ms)})")
 
 
-def phasor(model: LinearModel, mode: Mode, reference: str | None = None, airspeed_mps: float | None = None
-           ) -> tuple[tuple[str, ...], npt.NDArray[np.complex128]]:
+def phasor(
+    model: LinearModel, mode: Mode, reference: str | None = None, airspeed_mps: float | None = None
+) -> tuple[tuple[str, ...], npt.NDArray[np.complex128]]:
     """Eigenvector of ``mode`` normalized for a phasor plot (seed 001).
 
     Divides by the component of ``reference`` (default: θ if the model has it, else φ) so that it
@@ -209,7 +236,9 @@ def phasor(model: LinearModel, mode: Mode, reference: str | None = None, airspee
             if u0 is None:
                 raise ValueError("nondimensional phasors need the trim airspeed (airspeed_mps)")
             vec[i] = vec[i] / u0
-            names[i] = f"{n[:-4] if n.endswith('_mps') else n}_hat"  # u/u0 is non-dimensional: no unit suffix
+            names[i] = (
+                f"{n[:-4] if n.endswith('_mps') else n}_hat"  # u/u0 is non-dimensional: no unit suffix
+            )
     return tuple(names), vec
 
 
@@ -255,10 +284,18 @@ class Approximation:
         """JSON document of the approximation and its errors (non-finite values as None)."""
         fin = lambda v: None if not math.isfinite(v) else float(v)  # noqa: E731
         lam = self.eigenvalues[0]
-        return {"name": self.name, "eigenvalue": [float(lam.real), float(abs(lam.imag))],
-                "wn": float(self.wn_radps), "zeta": float(self.zeta), "period": fin(self.period_s),
-                "full_mode": self.full.name, "wn_error": fin(self.wn_error), "zeta_error": fin(self.zeta_error),
-                "eigenvalue_error": fin(self.eigenvalue_error), "period_error": fin(self.period_error)}
+        return {
+            "name": self.name,
+            "eigenvalue": [float(lam.real), float(abs(lam.imag))],
+            "wn": float(self.wn_radps),
+            "zeta": float(self.zeta),
+            "period": fin(self.period_s),
+            "full_mode": self.full.name,
+            "wn_error": fin(self.wn_error),
+            "zeta_error": fin(self.zeta_error),
+            "eigenvalue_error": fin(self.eigenvalue_error),
+            "period_error": fin(self.period_error),
+        }
 
 
 def _rel(a, b):
@@ -270,9 +307,20 @@ def _approx(name, eig, full):
     lam = max(eig, key=lambda e: e.imag)
     wn, zeta = damping(lam)
     per = 2 * math.pi / abs(lam.imag) if abs(lam.imag) > 1e-12 else math.inf
-    return Approximation(name, eig, full, wn, zeta, _rel(wn, full.wn_radps), _rel(zeta, full.zeta),
-                         abs(lam - full.eigenvalue) / abs(full.eigenvalue), per,
-                         _rel(per, full.period_s) if math.isfinite(per) and math.isfinite(full.period_s) else math.nan)
+    return Approximation(
+        name,
+        eig,
+        full,
+        wn,
+        zeta,
+        _rel(wn, full.wn_radps),
+        _rel(zeta, full.zeta),
+        abs(lam - full.eigenvalue) / abs(full.eigenvalue),
+        per,
+        _rel(per, full.period_s)
+        if math.isfinite(per) and math.isfinite(full.period_s)
+        else math.nan,
+    )
 
 
 def short_period_2x2(model: LinearModel) -> tuple[Approximation, LinearModel]:
@@ -280,7 +328,9 @@ def short_period_2x2(model: LinearModel) -> tuple[Approximation, LinearModel]:
     A_sp with Z_ẇ ≪ m, Z_q ≪ m u0 — the same block of Etkin's A_lon)."""
     model = _lm(model)
     sub = model.submodel(["alpha", "q"])
-    return _approx("short period 2x2", np.linalg.eigvals(sub.A), find_mode(model, "short period")), sub
+    return _approx(
+        "short period 2x2", np.linalg.eigvals(sub.A), find_mode(model, "short period")
+    ), sub
 
 
 def phugoid_2x2(model: LinearModel) -> tuple[Approximation, LinearModel]:
@@ -297,15 +347,24 @@ def phugoid_2x2(model: LinearModel) -> tuple[Approximation, LinearModel]:
     iu, iw, iq, ith = (model.state_index(s) for s in ("speed", "alpha", "q", "theta"))
     u0 = model.airspeed_mps or model.A[iw, iq]
     a = np.array([[model.A[iu, iu], model.A[iu, ith]], [-model.A[iw, iu] / u0, 0.0]])
-    from flight_control.analysis.linear_model import LinearModel as _LinearModel   # heavy: see _lm
+    from flight_control.analysis.linear_model import LinearModel as _LinearModel  # heavy: see _lm
 
-    sub = _LinearModel(a, np.zeros((2, 1)), None, None, (model.x_names[iu], model.x_names[ith]),
-                      (model.x_units[iu], model.x_units[ith]), ("none",), name=f"{model.name} phugoid 2x2")
+    sub = _LinearModel(
+        a,
+        np.zeros((2, 1)),
+        None,
+        None,
+        (model.x_names[iu], model.x_names[ith]),
+        (model.x_units[iu], model.x_units[ith]),
+        ("none",),
+        name=f"{model.name} phugoid 2x2",
+    )
     return _approx("phugoid 2x2", np.linalg.eigvals(a), full), sub
 
 
-def lanchester_phugoid(model: LinearModel, airspeed_mps: float | None = None, g_mps2: float | None = None
-                       ) -> Approximation:
+def lanchester_phugoid(
+    model: LinearModel, airspeed_mps: float | None = None, g_mps2: float | None = None
+) -> Approximation:
     """Lanchester's phugoid (seed 001): period T = π √2 u0 / g, ω_n = √2 g / u0, no damping.
 
     Returns an :class:`Approximation` whose period error is against the full model's phugoid period.
@@ -316,7 +375,9 @@ def lanchester_phugoid(model: LinearModel, airspeed_mps: float | None = None, g_
     if u0 is None:
         raise ValueError("Lanchester's phugoid needs the trim airspeed (airspeed_mps)")
     wn = math.sqrt(2.0) * g / u0
-    return _approx("Lanchester phugoid", (complex(0.0, wn), complex(0.0, -wn)), find_mode(model, "phugoid"))
+    return _approx(
+        "Lanchester phugoid", (complex(0.0, wn), complex(0.0, -wn)), find_mode(model, "phugoid")
+    )
 
 
 def roll_1x1(model: LinearModel) -> Approximation:
@@ -356,9 +417,15 @@ def approximations(model: LinearModel) -> list[Approximation]:
     """Every approximation that applies to the model's states (list of :class:`Approximation`)."""
     model = _lm(model)
     out: list[Approximation] = []
-    trials = [lambda: short_period_2x2(model)[0], lambda: phugoid_2x2(model)[0], lambda: lanchester_phugoid(model),
-              lambda: roll_1x1(model), lambda: spiral_2x2(model), lambda: spiral_char_eqn(model),
-              lambda: dutch_roll_2x2(model)[0]]
+    trials = [
+        lambda: short_period_2x2(model)[0],
+        lambda: phugoid_2x2(model)[0],
+        lambda: lanchester_phugoid(model),
+        lambda: roll_1x1(model),
+        lambda: spiral_2x2(model),
+        lambda: spiral_char_eqn(model),
+        lambda: dutch_roll_2x2(model)[0],
+    ]
     for t in trials:
         try:
             out.append(t())

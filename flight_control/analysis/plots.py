@@ -2,6 +2,7 @@
 
 Each function writes one file and returns its path.
 """
+
 from __future__ import annotations
 
 import math
@@ -41,8 +42,15 @@ def _save(plt: Any, fig: Any, ax: Any, path: str | os.PathLike[str], title: str)
     return out
 
 
-def step_plot(t_s: npt.ArrayLike, y: npt.ArrayLike, path: str | os.PathLike[str], *, title: str, ylabel: str,
-              info: StepInfo | None = None) -> Path:
+def step_plot(
+    t_s: npt.ArrayLike,
+    y: npt.ArrayLike,
+    path: str | os.PathLike[str],
+    *,
+    title: str,
+    ylabel: str,
+    info: StepInfo | None = None,
+) -> Path:
     """Step response y(t) with the ±5 % band around the final value and the 5 % settling time."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(7, 4))
@@ -54,14 +62,21 @@ def step_plot(t_s: npt.ArrayLike, y: npt.ArrayLike, path: str | os.PathLike[str]
             ax.plot([t_s[0], t_s[-1]], [k * yf, k * yf], style, lw=0.8)
         if math.isfinite(info.settling_5pct_s):
             ax.axvline(info.settling_5pct_s, color="r", lw=0.8)
-            ax.annotate(f"5 % settling {info.settling_5pct_s:.2f} s", (info.settling_5pct_s, yf),
-                        textcoords="offset points", xytext=(5, 10), color="r")
+            ax.annotate(
+                f"5 % settling {info.settling_5pct_s:.2f} s",
+                (info.settling_5pct_s, yf),
+                textcoords="offset points",
+                xytext=(5, 10),
+                color="r",
+            )
     ax.set_xlabel("time [s]")
     ax.set_ylabel(ylabel)
     return _save(plt, fig, ax, path, title)
 
 
-def pole_zero_plot(poles: npt.ArrayLike, zeros: npt.ArrayLike, path: str | os.PathLike[str], *, title: str) -> Path:
+def pole_zero_plot(
+    poles: npt.ArrayLike, zeros: npt.ArrayLike, path: str | os.PathLike[str], *, title: str
+) -> Path:
     """Pole-zero map (x poles, o zeros) with constant-damping guide lines ζ = 0.2, 0.5, 0.7."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(6, 5))
@@ -83,15 +98,21 @@ def pole_zero_plot(poles: npt.ArrayLike, zeros: npt.ArrayLike, path: str | os.Pa
     return _save(plt, fig, ax, path, title)
 
 
-def phasor_plot(names: Sequence[str], vector: npt.ArrayLike, path: str | os.PathLike[str], *, title: str) -> Path:
+def phasor_plot(
+    names: Sequence[str], vector: npt.ArrayLike, path: str | os.PathLike[str], *, title: str
+) -> Path:
     """Eigenvector components as arrows in the complex plane (seed 001 phasor plot)."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(5, 5))
     vec = np.asarray(vector, complex)
     m = max(1e-12, float(np.max(np.abs(vec))))
     for n, z in zip(names, vec):
-        ax.annotate("", xy=(z.real, z.imag), xytext=(0, 0), arrowprops=dict(arrowstyle="->", lw=1.5))
-        ax.text(z.real, z.imag, f" {n} ({abs(z):.3g}∠{math.degrees(np.angle(z)):.0f}°)", fontsize=8)
+        ax.annotate(
+            "", xy=(z.real, z.imag), xytext=(0, 0), arrowprops=dict(arrowstyle="->", lw=1.5)
+        )
+        ax.text(
+            z.real, z.imag, f" {n} ({abs(z):.3g}∠{math.degrees(np.angle(z)):.0f}°)", fontsize=8
+        )
     ax.set_xlim(-1.3 * m, 1.3 * m)
     ax.set_ylim(-1.3 * m, 1.3 * m)
     ax.set_aspect("equal")

@@ -20,14 +20,14 @@ Sign checks (both seeds): C_mα < 0 (pitch), C_nβ > 0 (weathercock), C_lβ < 0 
 C_mq < 0 (pitch damping), C_nr < 0 (yaw damping).  The verdict is about the first two (static
 stability in pitch and yaw); the others are listed as checks.
 """
+
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Iterable
-from typing import TYPE_CHECKING, Any
-
 from dataclasses import dataclass
-import math
+from typing import TYPE_CHECKING, Any
 
 from flight_sim.aero.coefficient_model import CoefficientAeroModel
 from flight_sim.config import ConfigReader
@@ -59,7 +59,11 @@ class TailData:
 
     def __post_init__(self) -> None:
         for name, value in self.__dict__.items():
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            if (
+                isinstance(value, bool)
+                or not isinstance(value, (int, float))
+                or not math.isfinite(value)
+            ):
                 raise ValueError(f"TailData.{name} must be a finite number, got {value!r}")
         for name in ("a_wb", "a_t", "s_ref_m2", "s_t_m2", "cbar_m", "l_t_m"):
             if getattr(self, name) <= 0.0:
@@ -75,13 +79,19 @@ class TailData:
     @property
     def cl_alpha(self) -> float:
         """Total lift-curve slope a = a_wb [1 + a_t S_t/(a_wb S)(1 − ∂ε/∂α)] [1/rad]."""
-        return self.a_wb * (1.0 + self.a_t * self.s_t_m2 / (self.a_wb * self.s_ref_m2) * (1.0 - self.deps_dalpha))
+        return self.a_wb * (
+            1.0 + self.a_t * self.s_t_m2 / (self.a_wb * self.s_ref_m2) * (1.0 - self.deps_dalpha)
+        )
 
     @property
     def neutral_point(self) -> float:
         """h_n = h_nwb + (a_t/a) V̄_H (1 − ∂ε/∂α) − (1/a) ∂C_mp/∂α [fraction of c̄]."""
         a = self.cl_alpha
-        return self.h_nwb + self.a_t / a * self.tail_volume * (1.0 - self.deps_dalpha) - self.dcmp_dalpha / a
+        return (
+            self.h_nwb
+            + self.a_t / a * self.tail_volume * (1.0 - self.deps_dalpha)
+            - self.dcmp_dalpha / a
+        )
 
     @property
     def cm_alpha(self) -> float:
@@ -124,8 +134,13 @@ class SignCheck:
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready dict of the fields."""
-        return {"name": self.name, "value": float(self.value), "wanted": self.wanted, "ok": self.ok,
-                "meaning": self.meaning}
+        return {
+            "name": self.name,
+            "value": float(self.value),
+            "wanted": self.wanted,
+            "ok": self.ok,
+            "meaning": self.meaning,
+        }
 
 
 def _check(name: str, value: float, wanted: str, meaning: str) -> SignCheck:
@@ -163,21 +178,35 @@ class StaticStability:
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready dict of the report."""
-        return {"vehicle": self.vehicle, "static_margin": self.static_margin, "margin_unit": self.margin_unit,
-                "neutral_point": self.neutral_point, "cg": self.cg, "position_unit": self.position_unit,
-                "cg_range": self.cg_range, "cm_alpha": self.cm_alpha,
-                "checks": [c.to_dict() for c in self.checks], "verdict": self.verdict, "notes": list(self.notes)}
+        return {
+            "vehicle": self.vehicle,
+            "static_margin": self.static_margin,
+            "margin_unit": self.margin_unit,
+            "neutral_point": self.neutral_point,
+            "cg": self.cg,
+            "position_unit": self.position_unit,
+            "cg_range": self.cg_range,
+            "cm_alpha": self.cm_alpha,
+            "checks": [c.to_dict() for c in self.checks],
+            "verdict": self.verdict,
+            "notes": list(self.notes),
+        }
 
 
 def verdict(checks: Iterable[SignCheck]) -> str:
-    """"statically stable" or "statically unstable in pitch/yaw/pitch and yaw" from the C_mα, C_nβ checks."""
+    """ "statically stable" or "statically unstable in pitch/yaw/pitch and yaw" from the C_mα, C_nβ checks."""
     by = {c.name: c for c in checks}
-    bad = [axis for name, axis in (("Cm_alpha", "pitch"), ("Cn_beta", "yaw")) if name in by and not by[name].ok]
+    bad = [
+        axis
+        for name, axis in (("Cm_alpha", "pitch"), ("Cn_beta", "yaw"))
+        if name in by and not by[name].ok
+    ]
     return "statically stable" if not bad else "statically unstable in " + " and ".join(bad)
 
 
-def _common_checks(cm_alpha: float, cn_beta: float, cl_beta: float, cm_q: float, cn_r: float
-                   ) -> tuple[SignCheck, ...]:
+def _common_checks(
+    cm_alpha: float, cn_beta: float, cl_beta: float, cm_q: float, cn_r: float
+) -> tuple[SignCheck, ...]:
     return (
         _check("Cm_alpha", cm_alpha, "< 0", "pitch stiffness (restoring)"),
         _check("Cn_beta", cn_beta, "> 0", "weathercock stability"),
@@ -187,51 +216,103 @@ def _common_checks(cm_alpha: float, cn_beta: float, cl_beta: float, cm_q: float,
     )
 
 
-def analyze_tail(tail: TailData, *, cn_beta: float, cl_beta: float, cm_q: float, cn_r: float,
-                 vehicle: str = "") -> StaticStability:
+def analyze_tail(
+    tail: TailData, *, cn_beta: float, cl_beta: float, cm_q: float, cn_r: float, vehicle: str = ""
+) -> StaticStability:
     """Report for a conventional aircraft from its :class:`TailData` and lateral derivatives."""
     checks = _common_checks(tail.cm_alpha, cn_beta, cl_beta, cm_q, cn_r)
     h_n = tail.neutral_point
-    return StaticStability(vehicle, h_n - tail.h_cg, "chord", h_n, tail.h_cg, "fraction of cbar",
-                           f"h < {h_n:.4f} (CG ahead of the neutral point)", tail.cm_alpha, checks, verdict(checks),
-                           ("neutral point from tail data: h_n = h_nwb + (a_t/a) V_H (1 - de/da) - (1/a) dCmp/da",))
+    return StaticStability(
+        vehicle,
+        h_n - tail.h_cg,
+        "chord",
+        h_n,
+        tail.h_cg,
+        "fraction of cbar",
+        f"h < {h_n:.4f} (CG ahead of the neutral point)",
+        tail.cm_alpha,
+        checks,
+        verdict(checks),
+        ("neutral point from tail data: h_n = h_nwb + (a_t/a) V_H (1 - de/da) - (1/a) dCmp/da",),
+    )
 
 
-def analyze_derivatives(cl_alpha: float, cm_alpha: float, *, cn_beta: float, cl_beta: float, cm_q: float,
-                        cn_r: float, h_cg: float | None = None, vehicle: str = "") -> StaticStability:
+def analyze_derivatives(
+    cl_alpha: float,
+    cm_alpha: float,
+    *,
+    cn_beta: float,
+    cl_beta: float,
+    cm_q: float,
+    cn_r: float,
+    h_cg: float | None = None,
+    vehicle: str = "",
+) -> StaticStability:
     """Report from the derivatives only: K_n = −C_mα/C_Lα (from C_mα = C_Lα (h − h_n))."""
     if not cl_alpha > 0.0:
         raise ValueError(f"C_L_alpha must be > 0 for a static margin, got {cl_alpha!r}")
     kn = -cm_alpha / cl_alpha
     checks = _common_checks(cm_alpha, cn_beta, cl_beta, cm_q, cn_r)
     h_n = None if h_cg is None else h_cg + kn
-    rng = (f"h < {h_n:.4f}" if h_n is not None else f"CG less than {kn:.4f} cbar aft of its present position")
-    return StaticStability(vehicle, kn, "chord", h_n, h_cg, "fraction of cbar", rng, cm_alpha, checks,
-                           verdict(checks), ("K_n = -Cm_alpha / CL_alpha (no tail data in the vehicle file)",))
+    rng = (
+        f"h < {h_n:.4f}"
+        if h_n is not None
+        else f"CG less than {kn:.4f} cbar aft of its present position"
+    )
+    return StaticStability(
+        vehicle,
+        kn,
+        "chord",
+        h_n,
+        h_cg,
+        "fraction of cbar",
+        rng,
+        cm_alpha,
+        checks,
+        verdict(checks),
+        ("K_n = -Cm_alpha / CL_alpha (no tail data in the vehicle file)",),
+    )
 
 
-def analyze_coefficient_model(aero: CoefficientAeroModel, alpha_rad: float = 0.0, deltam_rad: float = 0.0,
-                              vehicle: str = "") -> StaticStability:
+def analyze_coefficient_model(
+    aero: CoefficientAeroModel, alpha_rad: float = 0.0, deltam_rad: float = 0.0, vehicle: str = ""
+) -> StaticStability:
     """Report for the seed-000 coefficient model about its current CG (positions from the nose tip,
     positive forward).  C_mα is ∂C_m/∂α of the model at (α, δm) (central difference)."""
     p = aero.params
     h = 1e-6
-    cm_alpha = (aero.longitudinal_coefficients(alpha_rad + h, deltam_rad)[5]
-                - aero.longitudinal_coefficients(alpha_rad - h, deltam_rad)[5]) / (2 * h)
+    cm_alpha = (
+        aero.longitudinal_coefficients(alpha_rad + h, deltam_rad)[5]
+        - aero.longitudinal_coefficients(alpha_rad - h, deltam_rad)[5]
+    ) / (2 * h)
     shift = (p.x_ref_m - p.x_cg) / p.l_ref_m
     cn_beta = p.cn_beta + shift * p.cy_beta
     x_eff = p.x_m + p.x_ref_m - p.x_cg
     x_f = p.x_cg + x_eff
     checks = _common_checks(cm_alpha, cn_beta, p.cl_beta, aero.cm_q_cg, aero.cn_r_cg)
     margin = -x_eff / p.l_ref_m
-    return StaticStability(vehicle, margin, "cal", x_f, p.x_cg, "m from nose tip (positive forward)",
-                           f"x_G > {x_f:.3f} m (CG ahead of the aerodynamic centre)", cm_alpha, checks,
-                           verdict(checks),
-                           (f"seed static margin X/l_ref = {x_eff / p.l_ref_m:.3f} cal (stable if negative)",))
+    return StaticStability(
+        vehicle,
+        margin,
+        "cal",
+        x_f,
+        p.x_cg,
+        "m from nose tip (positive forward)",
+        f"x_G > {x_f:.3f} m (CG ahead of the aerodynamic centre)",
+        cm_alpha,
+        checks,
+        verdict(checks),
+        (f"seed static margin X/l_ref = {x_eff / p.l_ref_m:.3f} cal (stable if negative)",),
+    )
 
 
-def analyze_plant(plant: FixedWingPlant, *, alpha_rad: float | None = None, deltam_rad: float | None = None,
-                  tail: TailData | None = None) -> StaticStability:
+def analyze_plant(
+    plant: FixedWingPlant,
+    *,
+    alpha_rad: float | None = None,
+    deltam_rad: float | None = None,
+    tail: TailData | None = None,
+) -> StaticStability:
     """Static-stability report of a :class:`flight_sim.fixed_wing.FixedWingPlant`.
 
     Coefficient model → :func:`analyze_coefficient_model`; stability-derivative model → with ``tail``

@@ -16,16 +16,17 @@ Step information: the 5 % and 2 % settling times need a fine time grid (python-c
 grid is too coarse for them); :func:`step_info` uses ``dt = 1 ms`` by default, as the seed's
 ``step(TaDm_tf, [0:0.001:20])``.
 """
+
 from __future__ import annotations
 
-from dataclasses import dataclass
 import math
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
 
-if TYPE_CHECKING:   # not at run time: it loads flight_sim.linearize and its compiled kernels
+if TYPE_CHECKING:  # not at run time: it loads flight_sim.linearize and its compiled kernels
     from flight_control.analysis.linear_model import LinearModel
 
 # python-control ships no type information: its StateSpace and TransferFunction objects are Any.
@@ -51,13 +52,18 @@ def state_space(model: LinearModel, output: str | int, input_: str | int) -> Any
         d = np.zeros((1, 1))
     else:
         k = model.output_index(output)
-        c = np.asarray(model.C)[k:k + 1, :]
-        d = np.asarray(model.D)[k:k + 1, j:j + 1]
-    return control.ss(model.A, model.B[:, j:j + 1], c, d)
+        c = np.asarray(model.C)[k : k + 1, :]
+        d = np.asarray(model.D)[k : k + 1, j : j + 1]
+    return control.ss(model.A, model.B[:, j : j + 1], c, d)
 
 
-def transfer_function(model: LinearModel, output: str | int, input_: str | int, minimal: bool = False,
-                      tol: float = 1e-9) -> Any:
+def transfer_function(
+    model: LinearModel,
+    output: str | int,
+    input_: str | int,
+    minimal: bool = False,
+    tol: float = 1e-9,
+) -> Any:
     """SISO python-control ``TransferFunction`` output/input (``minreal`` when ``minimal``).
 
     Coefficients below 1e-10 of the largest one (ss2tf round-off) are set to zero, so a zero or a
@@ -65,7 +71,9 @@ def transfer_function(model: LinearModel, output: str | int, input_: str | int, 
     """
     control = _control()
     g = control.ss2tf(state_space(model, output, input_))
-    num, den = (np.atleast_1d(np.squeeze(np.asarray(c, dtype=float))) for c in (g.num[0][0], g.den[0][0]))
+    num, den = (
+        np.atleast_1d(np.squeeze(np.asarray(c, dtype=float))) for c in (g.num[0][0], g.den[0][0])
+    )
     # round-off residue of ss2tf (e.g. 1e-18 for a true zero at s = 0) is set to zero, relative 1e-10
     num = np.where(np.abs(num) < 1e-10 * np.max(np.abs(num), initial=0.0), 0.0, num)
     den = np.where(np.abs(den) < 1e-10 * np.max(np.abs(den)), 0.0, den)
@@ -75,7 +83,9 @@ def transfer_function(model: LinearModel, output: str | int, input_: str | int, 
     return g
 
 
-def static_gain(model_or_tf: Any, output: str | int | None = None, input_: str | int | None = None) -> float:
+def static_gain(
+    model_or_tf: Any, output: str | int | None = None, input_: str | int | None = None
+) -> float:
     """Static (DC) gain G(0) (python-control ``dcgain``); inf/nan for a pole at the origin."""
     control = _control()
     if output is None:
@@ -112,16 +122,24 @@ class SeedForm:
         """JSON-ready dict (non-finite values as None): gain, numerator, denominator, wn, zeta, T, tau_z,
         omega_z."""
         fin = lambda v: None if not math.isfinite(v) else float(v)  # noqa: E731
-        return {"gain": fin(self.gain), "numerator": [float(c) for c in self.numerator],
-                "denominator": [float(c) for c in self.denominator], "wn": fin(self.wn_radps),
-                "zeta": fin(self.zeta), "T": fin(self.time_constant_s), "tau_z": fin(self.tau_z_s),
-                "omega_z": fin(self.omega_z_radps)}
+        return {
+            "gain": fin(self.gain),
+            "numerator": [float(c) for c in self.numerator],
+            "denominator": [float(c) for c in self.denominator],
+            "wn": fin(self.wn_radps),
+            "zeta": fin(self.zeta),
+            "T": fin(self.time_constant_s),
+            "tau_z": fin(self.tau_z_s),
+            "omega_z": fin(self.omega_z_radps),
+        }
 
 
 def _coeffs(tf: Any) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     num = np.atleast_1d(np.squeeze(np.asarray(tf.num[0][0], dtype=float)))
     den = np.atleast_1d(np.squeeze(np.asarray(tf.den[0][0], dtype=float)))
-    num = np.trim_zeros(np.where(np.abs(num) < 1e-12 * max(1.0, np.max(np.abs(num))), 0.0, num), "f")
+    num = np.trim_zeros(
+        np.where(np.abs(num) < 1e-12 * max(1.0, np.max(np.abs(num))), 0.0, num), "f"
+    )
     return (num if num.size else np.zeros(1)), den
 
 
@@ -130,8 +148,10 @@ def seed_form(tf: Any) -> SeedForm:
     num, den = _coeffs(tf)
     n0, d0 = num[-1], den[-1]
     if d0 == 0.0 or n0 == 0.0:
-        raise ValueError("seed form needs nonzero constant terms in numerator and denominator "
-                         "(no pole or zero at the origin); reduce the model first")
+        raise ValueError(
+            "seed form needs nonzero constant terms in numerator and denominator "
+            "(no pole or zero at the origin); reduce the model first"
+        )
     n = tuple(float(c) for c in (num / n0)[::-1])
     d = tuple(float(c) for c in (den / d0)[::-1])
     wn = zeta = t = tau = wz = math.nan
@@ -190,12 +210,22 @@ def step_info(sys: Any, t_final_s: float | None = None, dt_s: float = 1e-3) -> S
     t = np.arange(0.0, t_final_s + 0.5 * dt_s, dt_s)
     i5 = control.step_info(sys, timepts=t, SettlingTimeThreshold=0.05)
     i2 = control.step_info(sys, timepts=t, SettlingTimeThreshold=0.02)
-    return StepInfo(float(i5["Overshoot"]), float(i5["RiseTime"]), float(i5["SettlingTime"]),
-                    float(i2["SettlingTime"]), float(i5["Peak"]), float(i5["PeakTime"]),
-                    float(i5["SteadyStateValue"]), float(dt_s), float(t_final_s))
+    return StepInfo(
+        float(i5["Overshoot"]),
+        float(i5["RiseTime"]),
+        float(i5["SettlingTime"]),
+        float(i2["SettlingTime"]),
+        float(i5["Peak"]),
+        float(i5["PeakTime"]),
+        float(i5["SteadyStateValue"]),
+        float(dt_s),
+        float(t_final_s),
+    )
 
 
-def step_response(sys: Any, t_final_s: float, dt_s: float = 1e-3) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+def step_response(
+    sys: Any, t_final_s: float, dt_s: float = 1e-3
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """(t [s], y) of the unit step response on a fine grid (python-control ``step_response``)."""
     control = _control()
     t = np.arange(0.0, t_final_s + 0.5 * dt_s, dt_s)
@@ -209,7 +239,9 @@ def poles_zeros(sys: Any) -> tuple[npt.NDArray[np.complex128], npt.NDArray[np.co
     return np.asarray(control.poles(sys)), np.asarray(control.zeros(sys))
 
 
-def root_locus(sys: Any, gains: npt.ArrayLike | None = None) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.complex128]]:
+def root_locus(
+    sys: Any, gains: npt.ArrayLike | None = None
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.complex128]]:
     """Root-locus branches: ``(gains (k,), roots (k, n))`` from python-control ``root_locus_map``."""
     control = _control()
     data = control.root_locus_map(sys, gains=gains)

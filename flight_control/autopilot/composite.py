@@ -1,5 +1,6 @@
 """The composite fixed-wing autopilot (:mod:`flight_control.autopilot`): every loop of one aircraft,
 with bumpless mode switches, :class:`FixedWingAutopilot`."""
+
 from __future__ import annotations
 
 import math
@@ -9,8 +10,15 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from flight_control.autopilot.loops import AirspeedHold, AltitudeHold, HeadingHold, PitchHold, RollAutopilot, YawDamper
 from flight_control.autopilot.gains_file import AutopilotGains
+from flight_control.autopilot.loops import (
+    AirspeedHold,
+    AltitudeHold,
+    HeadingHold,
+    PitchHold,
+    RollAutopilot,
+    YawDamper,
+)
 
 
 @dataclass(frozen=True)
@@ -81,8 +89,13 @@ class FixedWingAutopilot:
     airspeed_hold : bool       engage the auto-throttle (else throttle stays at trim)
     """
 
-    def __init__(self, gains: AutopilotGains, trim: ControlCommand, yaw_damper: bool = True,
-                 airspeed_hold: bool = False) -> None:
+    def __init__(
+        self,
+        gains: AutopilotGains,
+        trim: ControlCommand,
+        yaw_damper: bool = True,
+        airspeed_hold: bool = False,
+    ) -> None:
         dt = gains.dt_s
         self.gains = gains
         self.trim = trim
@@ -93,12 +106,20 @@ class FixedWingAutopilot:
         self.roll = RollAutopilot(gains.roll, dt) if gains.roll is not None else None
         if self.roll is not None:
             self.roll.set_trim(trim.aileron_rad)
-        self.heading = HeadingHold(gains.heading_hold, dt) if gains.heading_hold is not None else None
-        self.yaw = YawDamper(gains.yaw_damper, dt) if yaw_damper and gains.yaw_damper is not None else None
+        self.heading = (
+            HeadingHold(gains.heading_hold, dt) if gains.heading_hold is not None else None
+        )
+        self.yaw = (
+            YawDamper(gains.yaw_damper, dt)
+            if yaw_damper and gains.yaw_damper is not None
+            else None
+        )
         if self.yaw is not None:
             self.yaw.set_trim(trim.rudder_rad)
         if airspeed_hold and gains.airspeed_hold is None:
-            raise ValueError(f"airspeed hold requested but the gains of {gains.vehicle} have no airspeed_hold section")
+            raise ValueError(
+                f"airspeed hold requested but the gains of {gains.vehicle} have no airspeed_hold section"
+            )
         self.speed = AirspeedHold(gains.airspeed_hold, dt) if airspeed_hold else None
         self._engaged = False
         self._alt_mode: bool | None = None
@@ -119,7 +140,9 @@ class FixedWingAutopilot:
         if self.speed is not None:
             self.speed.engage(m.airspeed_mps, m.airspeed_mps, t.throttle)
         if ref.psi_rad is not None and self.heading is None:
-            raise ValueError(f"heading hold requested but the gains of {self.gains.vehicle} have none")
+            raise ValueError(
+                f"heading hold requested but the gains of {self.gains.vehicle} have none"
+            )
         self._alt_mode, self._hdg_mode = ref.altitude_m is not None, ref.psi_rad is not None
         self._engaged = True
 
@@ -128,22 +151,38 @@ class FixedWingAutopilot:
         if not self._engaged:
             self._engage(m, ref)
         if (ref.altitude_m is not None) != self._alt_mode:
-            if ref.altitude_m is not None:   # bumpless: start from the present θ, then follow h_ref
+            if ref.altitude_m is not None:  # bumpless: start from the present θ, then follow h_ref
                 self.altitude.engage(m.altitude_m, m.altitude_m, m.hdot_mps, m.theta_rad)
             self._alt_mode = ref.altitude_m is not None
         if (ref.psi_rad is not None) != self._hdg_mode:
             if ref.psi_rad is not None:
                 if self.heading is None:
-                    raise ValueError(f"heading hold requested but the gains of {self.gains.vehicle} have none")
+                    raise ValueError(
+                        f"heading hold requested but the gains of {self.gains.vehicle} have none"
+                    )
                 self.heading.engage(m.psi_rad, m.psi_rad, m.phi_rad)
             self._hdg_mode = ref.psi_rad is not None
-        theta_ref = (self.altitude.update(m.altitude_m, ref.altitude_m, m.hdot_mps)
-                     if self._alt_mode and ref.altitude_m is not None else ref.theta_rad)
+        theta_ref = (
+            self.altitude.update(m.altitude_m, ref.altitude_m, m.hdot_mps)
+            if self._alt_mode and ref.altitude_m is not None
+            else ref.theta_rad
+        )
         de = self.pitch.update(m.theta_rad, theta_ref, m.theta_rate_radps)
-        phi_ref = (self.heading.update(m.psi_rad, ref.psi_rad)
-                   if self._hdg_mode and self.heading is not None and ref.psi_rad is not None else ref.phi_rad)
-        da = self.roll.update(m.phi_rad, m.p_radps, phi_ref) if self.roll is not None else self.trim.aileron_rad
-        dr = self.yaw.update(m.r_radps, m.beta_rad) if self.yaw is not None else self.trim.rudder_rad
+        phi_ref = (
+            self.heading.update(m.psi_rad, ref.psi_rad)
+            if self._hdg_mode and self.heading is not None and ref.psi_rad is not None
+            else ref.phi_rad
+        )
+        da = (
+            self.roll.update(m.phi_rad, m.p_radps, phi_ref)
+            if self.roll is not None
+            else self.trim.aileron_rad
+        )
+        dr = (
+            self.yaw.update(m.r_radps, m.beta_rad)
+            if self.yaw is not None
+            else self.trim.rudder_rad
+        )
         if self.speed is not None and ref.airspeed_mps is not None:
             dt_ = self.speed.update(m.airspeed_mps, ref.airspeed_mps)
         else:

@@ -2,6 +2,7 @@
 
 Units: SI and radians; the seed's values are the defaults (see the package docstring for their sources).
 """
+
 from __future__ import annotations
 
 import math
@@ -18,7 +19,9 @@ PITCH_VARIANTS: tuple[str, ...] = ("P", "PI", "PID")
 #: a hinge at right angles; no surface of the project's vehicles moves beyond 30 deg).
 _SURFACE_LIMIT: dict[str, Any] = dict(min=math.radians(0.1), max=math.radians(60.0))
 #: Surface rate limit: (0, 1000] deg/s, or inf = none.
-_SURFACE_RATE: dict[str, Any] = dict(min=0.0, min_exclusive=True, max=math.radians(1000.0), allow_inf=True)
+_SURFACE_RATE: dict[str, Any] = dict(
+    min=0.0, min_exclusive=True, max=math.radians(1000.0), allow_inf=True
+)
 #: Gain of either sign / non-negative gain bound (the files' [-100, 100]).
 _GAIN: dict[str, Any] = dict(min=-100.0, max=100.0)
 _GAIN_POS: dict[str, Any] = dict(min=0.0, max=100.0)
@@ -27,71 +30,203 @@ _PHI_REF: dict[str, Any] = dict(min=math.radians(1.0), max=math.radians(80.0))
 #: Commanded pitch limits: ±45 deg (the files' bound; the dataclass allowed ±90 deg).
 _THETA_REF: dict[str, Any] = dict(min=-math.radians(45.0), max=math.radians(45.0))
 
-PITCH_HOLD = SettingGroup("gains: pitch_hold", "Pitch-attitude hold δe = K (1 + k_i/s + k_d s)(θ_r − θ).", (
-    Setting("k", "rad/rad", "K; < 0 for this sign convention (seed: -0.5)", -0.5, **_GAIN),
-    Setting("variant", "-", "P, PI or PID", "PID", kind="str", choices=PITCH_VARIANTS),
-    Setting("integral_per_s", "1/s", "k_i (seed: 1), used by PI and PID", 1.0, **_GAIN_POS),
-    Setting("derivative_s", "s", "k_d (seed: 1), used by PID", 1.0, **_GAIN_POS),
-    Setting("derivative_filter_s", "s", "τ of the derivative low-pass (0: none / measured θ̇ used)", 0.0,
-            min=0.0, max=10.0),
-    Setting("elevator_limit_rad", "rad", "|δe − δe_trim| limit", math.radians(20.0), file_key="elevator_limit_deg",
-            **_SURFACE_LIMIT),
-    Setting("elevator_rate_radps", "rad/s", "δe rate limit", math.inf, file_key="elevator_rate_degps", **_SURFACE_RATE),
-), param_prefix="pitch_hold.")
+PITCH_HOLD = SettingGroup(
+    "gains: pitch_hold",
+    "Pitch-attitude hold δe = K (1 + k_i/s + k_d s)(θ_r − θ).",
+    (
+        Setting("k", "rad/rad", "K; < 0 for this sign convention (seed: -0.5)", -0.5, **_GAIN),
+        Setting("variant", "-", "P, PI or PID", "PID", kind="str", choices=PITCH_VARIANTS),
+        Setting("integral_per_s", "1/s", "k_i (seed: 1), used by PI and PID", 1.0, **_GAIN_POS),
+        Setting("derivative_s", "s", "k_d (seed: 1), used by PID", 1.0, **_GAIN_POS),
+        Setting(
+            "derivative_filter_s",
+            "s",
+            "τ of the derivative low-pass (0: none / measured θ̇ used)",
+            0.0,
+            min=0.0,
+            max=10.0,
+        ),
+        Setting(
+            "elevator_limit_rad",
+            "rad",
+            "|δe − δe_trim| limit",
+            math.radians(20.0),
+            file_key="elevator_limit_deg",
+            **_SURFACE_LIMIT,
+        ),
+        Setting(
+            "elevator_rate_radps",
+            "rad/s",
+            "δe rate limit",
+            math.inf,
+            file_key="elevator_rate_degps",
+            **_SURFACE_RATE,
+        ),
+    ),
+    param_prefix="pitch_hold.",
+)
 
-PITCH_SAS = SettingGroup("gains: pitch_sas", "θ and q feedback δe = δe_trim − k_θ (θ − θ_r) − k_q q.", (
-    Setting("k_theta", "rad/rad", "k_θ (seed: -0.5)", -0.5, **_GAIN),
-    Setting("k_q", "s", "k_q [rad/(rad/s)] (seed root locus: -1)", -1.0, **_GAIN),
-    replace(PITCH_HOLD["elevator_limit_rad"], param=""),
-), param_prefix="pitch_sas.")
+PITCH_SAS = SettingGroup(
+    "gains: pitch_sas",
+    "θ and q feedback δe = δe_trim − k_θ (θ − θ_r) − k_q q.",
+    (
+        Setting("k_theta", "rad/rad", "k_θ (seed: -0.5)", -0.5, **_GAIN),
+        Setting("k_q", "s", "k_q [rad/(rad/s)] (seed root locus: -1)", -1.0, **_GAIN),
+        replace(PITCH_HOLD["elevator_limit_rad"], param=""),
+    ),
+    param_prefix="pitch_sas.",
+)
 
-YAW_DAMPER = SettingGroup("gains: yaw_damper", "Yaw damper δr = δr_trim − k_r W(s) r − k_β β.", (
-    Setting("k_r", "s", "k_r [rad δr/(rad/s)], nonzero (seed: -1.9)", -1.9, **_GAIN),
-    Setting("washout_omega0_radps", "rad/s", "washout corner ω0 (seed 0.1); 0 = no washout", 0.1, min=0.0, max=10.0),
-    Setting("k_beta", "rad/rad", "sideslip feedback k_β (seed 0): turn coordination", 0.0, **_GAIN_POS),
-    Setting("rudder_limit_rad", "rad", "|δr − δr_trim| limit", math.radians(25.0), file_key="rudder_limit_deg",
-            **_SURFACE_LIMIT),
-    Setting("rudder_rate_radps", "rad/s", "δr rate limit", math.inf, file_key="rudder_rate_degps", **_SURFACE_RATE),
-), param_prefix="yaw_damper.")
+YAW_DAMPER = SettingGroup(
+    "gains: yaw_damper",
+    "Yaw damper δr = δr_trim − k_r W(s) r − k_β β.",
+    (
+        Setting("k_r", "s", "k_r [rad δr/(rad/s)], nonzero (seed: -1.9)", -1.9, **_GAIN),
+        Setting(
+            "washout_omega0_radps",
+            "rad/s",
+            "washout corner ω0 (seed 0.1); 0 = no washout",
+            0.1,
+            min=0.0,
+            max=10.0,
+        ),
+        Setting(
+            "k_beta",
+            "rad/rad",
+            "sideslip feedback k_β (seed 0): turn coordination",
+            0.0,
+            **_GAIN_POS,
+        ),
+        Setting(
+            "rudder_limit_rad",
+            "rad",
+            "|δr − δr_trim| limit",
+            math.radians(25.0),
+            file_key="rudder_limit_deg",
+            **_SURFACE_LIMIT,
+        ),
+        Setting(
+            "rudder_rate_radps",
+            "rad/s",
+            "δr rate limit",
+            math.inf,
+            file_key="rudder_rate_degps",
+            **_SURFACE_RATE,
+        ),
+    ),
+    param_prefix="yaw_damper.",
+)
 
-ROLL = SettingGroup("gains: roll", "Roll autopilot: inner δa = k_p (p_r − p), outer p_r = k_φ (φ_r − φ) + k_iφ ∫.", (
-    Setting("k_p", "s", "inner gain [rad δa/(rad/s)] (seed -1)", -1.0, **_GAIN),
-    Setting("k_phi", "1/s", "outer gain (seed 1.5)", 1.5, **_GAIN_POS),
-    Setting("ki_phi_per_s2", "1/s²", "outer-loop integral gain (seed 0)", 0.0, **_GAIN_POS),
-    Setting("p_ref_limit_radps", "rad/s", "|p_r| limit", math.radians(10.0), min=0.0, min_exclusive=True,
-            max=math.radians(360.0), file_key="p_ref_limit_degps"),
-    Setting("phi_ref_limit_rad", "rad", "|φ_r| limit", math.radians(35.0), file_key="phi_ref_limit_deg", **_PHI_REF),
-    Setting("aileron_limit_rad", "rad", "|δa − δa_trim| limit", math.radians(20.0), file_key="aileron_limit_deg",
-            **_SURFACE_LIMIT),
-    Setting("aileron_rate_radps", "rad/s", "δa rate limit", math.inf, file_key="aileron_rate_degps",
-            **_SURFACE_RATE),
-), param_prefix="roll.")
+ROLL = SettingGroup(
+    "gains: roll",
+    "Roll autopilot: inner δa = k_p (p_r − p), outer p_r = k_φ (φ_r − φ) + k_iφ ∫.",
+    (
+        Setting("k_p", "s", "inner gain [rad δa/(rad/s)] (seed -1)", -1.0, **_GAIN),
+        Setting("k_phi", "1/s", "outer gain (seed 1.5)", 1.5, **_GAIN_POS),
+        Setting("ki_phi_per_s2", "1/s²", "outer-loop integral gain (seed 0)", 0.0, **_GAIN_POS),
+        Setting(
+            "p_ref_limit_radps",
+            "rad/s",
+            "|p_r| limit",
+            math.radians(10.0),
+            min=0.0,
+            min_exclusive=True,
+            max=math.radians(360.0),
+            file_key="p_ref_limit_degps",
+        ),
+        Setting(
+            "phi_ref_limit_rad",
+            "rad",
+            "|φ_r| limit",
+            math.radians(35.0),
+            file_key="phi_ref_limit_deg",
+            **_PHI_REF,
+        ),
+        Setting(
+            "aileron_limit_rad",
+            "rad",
+            "|δa − δa_trim| limit",
+            math.radians(20.0),
+            file_key="aileron_limit_deg",
+            **_SURFACE_LIMIT,
+        ),
+        Setting(
+            "aileron_rate_radps",
+            "rad/s",
+            "δa rate limit",
+            math.inf,
+            file_key="aileron_rate_degps",
+            **_SURFACE_RATE,
+        ),
+    ),
+    param_prefix="roll.",
+)
 
-ALTITUDE_HOLD = SettingGroup("gains: altitude_hold",
-                             "θ_r = θ_trim + k_h (h_r − h) + k_ih ∫(h_r − h) − k_hdot ḣ, limited to [θ_min, θ_max].", (
-    Setting("k_h_radpm", "rad/m", "altitude gain (> 0: climb when below the target)", 5.0e-4, min=0.0, max=1.0),
-    Setting("ki_h_radpm_s", "rad/(m s)", "altitude integral gain", 0.0, min=0.0, max=1.0),
-    Setting("k_hdot_radpmps", "rad/(m/s)", "climb-rate damping", 5.0e-3, min=0.0, max=1.0),
-    Setting("theta_ref_min_rad", "rad", "lower limit of the commanded θ (< the upper)", math.radians(-5.0),
-            file_key="theta_ref_min_deg", **_THETA_REF),
-    Setting("theta_ref_max_rad", "rad", "upper limit of the commanded θ", math.radians(8.0),
-            file_key="theta_ref_max_deg", **_THETA_REF),
-), param_prefix="altitude_hold.")
+ALTITUDE_HOLD = SettingGroup(
+    "gains: altitude_hold",
+    "θ_r = θ_trim + k_h (h_r − h) + k_ih ∫(h_r − h) − k_hdot ḣ, limited to [θ_min, θ_max].",
+    (
+        Setting(
+            "k_h_radpm",
+            "rad/m",
+            "altitude gain (> 0: climb when below the target)",
+            5.0e-4,
+            min=0.0,
+            max=1.0,
+        ),
+        Setting("ki_h_radpm_s", "rad/(m s)", "altitude integral gain", 0.0, min=0.0, max=1.0),
+        Setting("k_hdot_radpmps", "rad/(m/s)", "climb-rate damping", 5.0e-3, min=0.0, max=1.0),
+        Setting(
+            "theta_ref_min_rad",
+            "rad",
+            "lower limit of the commanded θ (< the upper)",
+            math.radians(-5.0),
+            file_key="theta_ref_min_deg",
+            **_THETA_REF,
+        ),
+        Setting(
+            "theta_ref_max_rad",
+            "rad",
+            "upper limit of the commanded θ",
+            math.radians(8.0),
+            file_key="theta_ref_max_deg",
+            **_THETA_REF,
+        ),
+    ),
+    param_prefix="altitude_hold.",
+)
 
-HEADING_HOLD = SettingGroup("gains: heading_hold", "φ_r = k_ψ wrap(ψ_r − ψ) + k_iψ ∫ wrap(ψ_r − ψ), limited to ±φ_max.", (
-    Setting("k_psi", "rad/rad", "heading gain (> 0)", 1.0, **_GAIN_POS),
-    Setting("ki_psi_per_s", "1/s", "heading integral gain", 0.0, min=0.0, max=10.0),
-    replace(ROLL["phi_ref_limit_rad"], default=math.radians(30.0), param=""),
-), param_prefix="heading_hold.")
+HEADING_HOLD = SettingGroup(
+    "gains: heading_hold",
+    "φ_r = k_ψ wrap(ψ_r − ψ) + k_iψ ∫ wrap(ψ_r − ψ), limited to ±φ_max.",
+    (
+        Setting("k_psi", "rad/rad", "heading gain (> 0)", 1.0, **_GAIN_POS),
+        Setting("ki_psi_per_s", "1/s", "heading integral gain", 0.0, min=0.0, max=10.0),
+        replace(ROLL["phi_ref_limit_rad"], default=math.radians(30.0), param=""),
+    ),
+    param_prefix="heading_hold.",
+)
 
-AIRSPEED_HOLD = SettingGroup("gains: airspeed_hold", "Throttle δt = δt_trim + k_v (V_r − V) + k_iv ∫(V_r − V) in [0, 1].", (
-    Setting("k_v_per_mps", "1/(m/s)", "airspeed gain", 0.05, min=0.0, max=10.0),
-    Setting("ki_v_per_m", "1/m", "airspeed integral gain", 0.005, min=0.0, max=10.0),
-), param_prefix="airspeed_hold.")
+AIRSPEED_HOLD = SettingGroup(
+    "gains: airspeed_hold",
+    "Throttle δt = δt_trim + k_v (V_r − V) + k_iv ∫(V_r − V) in [0, 1].",
+    (
+        Setting("k_v_per_mps", "1/(m/s)", "airspeed gain", 0.05, min=0.0, max=10.0),
+        Setting("ki_v_per_m", "1/m", "airspeed integral gain", 0.005, min=0.0, max=10.0),
+    ),
+    param_prefix="airspeed_hold.",
+)
 
 #: Gains-file section -> its declarations, in the order of the files.
-GAIN_GROUPS: dict[str, SettingGroup] = {"pitch_hold": PITCH_HOLD, "pitch_sas": PITCH_SAS, "yaw_damper": YAW_DAMPER, "roll": ROLL,
-               "altitude_hold": ALTITUDE_HOLD, "heading_hold": HEADING_HOLD, "airspeed_hold": AIRSPEED_HOLD}
+GAIN_GROUPS: dict[str, SettingGroup] = {
+    "pitch_hold": PITCH_HOLD,
+    "pitch_sas": PITCH_SAS,
+    "yaw_damper": YAW_DAMPER,
+    "roll": ROLL,
+    "altitude_hold": ALTITUDE_HOLD,
+    "heading_hold": HEADING_HOLD,
+    "airspeed_hold": AIRSPEED_HOLD,
+}
 
 
 # --------------------------------------------------------------------------------------- gains
@@ -119,15 +254,22 @@ class PitchHoldGains:
     elevator_rate_radps: float = PITCH_HOLD["elevator_rate_radps"].default
 
     def __post_init__(self) -> None:
-        PITCH_HOLD.check(self)   # the declared ranges (one declaration: files, nodes, docs)
+        PITCH_HOLD.check(self)  # the declared ranges (one declaration: files, nodes, docs)
 
     def pid_gains(self, trim: float = 0.0) -> PIDGains:
         """The equivalent :class:`PIDGains` (limits centred on the trim deflection ``trim`` [rad])."""
         ki = self.k * self.integral_per_s if self.variant in ("PI", "PID") else 0.0
         kd = self.k * self.derivative_s if self.variant == "PID" else 0.0
-        return PIDGains(kp=self.k, ki_per_s=ki, kd_s=kd, derivative_filter_s=self.derivative_filter_s,
-                        output_min=trim - self.elevator_limit_rad, output_max=trim + self.elevator_limit_rad,
-                        rate_limit_per_s=self.elevator_rate_radps, anti_windup="clamp")
+        return PIDGains(
+            kp=self.k,
+            ki_per_s=ki,
+            kd_s=kd,
+            derivative_filter_s=self.derivative_filter_s,
+            output_min=trim - self.elevator_limit_rad,
+            output_max=trim + self.elevator_limit_rad,
+            rate_limit_per_s=self.elevator_rate_radps,
+            anti_windup="clamp",
+        )
 
 
 @dataclass(frozen=True)
@@ -146,11 +288,15 @@ class PitchSASGains:
     elevator_limit_rad: float = PITCH_SAS["elevator_limit_rad"].default
 
     def __post_init__(self) -> None:
-        PITCH_SAS.check(self)   # the declared ranges (one declaration: files, nodes, docs)
+        PITCH_SAS.check(self)  # the declared ranges (one declaration: files, nodes, docs)
 
     def pid_gains(self, trim: float = 0.0) -> PIDGains:
-        return PIDGains(kp=self.k_theta, kd_s=self.k_q, output_min=trim - self.elevator_limit_rad,
-                        output_max=trim + self.elevator_limit_rad)
+        return PIDGains(
+            kp=self.k_theta,
+            kd_s=self.k_q,
+            output_min=trim - self.elevator_limit_rad,
+            output_max=trim + self.elevator_limit_rad,
+        )
 
 
 @dataclass(frozen=True)
@@ -174,13 +320,17 @@ class YawDamperGains:
     rudder_rate_radps: float = YAW_DAMPER["rudder_rate_radps"].default
 
     def __post_init__(self) -> None:
-        YAW_DAMPER.check(self)   # the declared ranges (one declaration: files, nodes, docs)
+        YAW_DAMPER.check(self)  # the declared ranges (one declaration: files, nodes, docs)
         if self.k_r == 0.0:
             raise ValueError("YawDamperGains.k_r must be nonzero (disable the yaw damper instead)")
 
     def pid_gains(self, trim: float = 0.0) -> PIDGains:
-        return PIDGains(kp=self.k_r, output_min=trim - self.rudder_limit_rad, output_max=trim + self.rudder_limit_rad,
-                        rate_limit_per_s=self.rudder_rate_radps)
+        return PIDGains(
+            kp=self.k_r,
+            output_min=trim - self.rudder_limit_rad,
+            output_max=trim + self.rudder_limit_rad,
+            rate_limit_per_s=self.rudder_rate_radps,
+        )
 
 
 @dataclass(frozen=True)
@@ -208,7 +358,7 @@ class RollGains:
     aileron_rate_radps: float = ROLL["aileron_rate_radps"].default
 
     def __post_init__(self) -> None:
-        ROLL.check(self)   # the declared ranges (one declaration: files, nodes, docs)
+        ROLL.check(self)  # the declared ranges (one declaration: files, nodes, docs)
 
 
 @dataclass(frozen=True)
@@ -230,7 +380,7 @@ class AltitudeHoldGains:
     theta_ref_max_rad: float = ALTITUDE_HOLD["theta_ref_max_rad"].default
 
     def __post_init__(self) -> None:
-        ALTITUDE_HOLD.check(self)   # the declared ranges (one declaration: files, nodes, docs)
+        ALTITUDE_HOLD.check(self)  # the declared ranges (one declaration: files, nodes, docs)
         if not self.theta_ref_min_rad < self.theta_ref_max_rad:
             raise ValueError("AltitudeHoldGains.theta_ref_min_rad must be < theta_ref_max_rad")
 
@@ -251,7 +401,7 @@ class HeadingHoldGains:
     phi_ref_limit_rad: float = HEADING_HOLD["phi_ref_limit_rad"].default
 
     def __post_init__(self) -> None:
-        HEADING_HOLD.check(self)   # the declared ranges (one declaration: files, nodes, docs)
+        HEADING_HOLD.check(self)  # the declared ranges (one declaration: files, nodes, docs)
 
 
 @dataclass(frozen=True)
@@ -268,4 +418,4 @@ class AirspeedHoldGains:
     ki_v_per_m: float = AIRSPEED_HOLD["ki_v_per_m"].default
 
     def __post_init__(self) -> None:
-        AIRSPEED_HOLD.check(self)   # the declared ranges (one declaration: files, nodes, docs)
+        AIRSPEED_HOLD.check(self)  # the declared ranges (one declaration: files, nodes, docs)

@@ -2,14 +2,23 @@
 
 Errors are :class:`flight_sim.config.ConfigError` naming the file, the key and the allowed range.
 """
+
 from __future__ import annotations
 
 import os
 from dataclasses import dataclass
 from typing import Any
 
-from flight_control.autopilot.gains import (GAIN_GROUPS, AirspeedHoldGains, AltitudeHoldGains, HeadingHoldGains,
-                                            PitchHoldGains, PitchSASGains, RollGains, YawDamperGains)
+from flight_control.autopilot.gains import (
+    GAIN_GROUPS,
+    AirspeedHoldGains,
+    AltitudeHoldGains,
+    HeadingHoldGains,
+    PitchHoldGains,
+    PitchSASGains,
+    RollGains,
+    YawDamperGains,
+)
 from flight_control.settings import RATE_HZ
 from flight_sim.config import ConfigReader, resolve
 
@@ -38,9 +47,15 @@ class AutopilotGains:
 
 
 #: Gains-file section -> its gains dataclass.
-SECTION_CLASSES: dict[str, type[Any]] = {"pitch_hold": PitchHoldGains, "pitch_sas": PitchSASGains, "yaw_damper": YawDamperGains,
-                   "roll": RollGains, "altitude_hold": AltitudeHoldGains, "heading_hold": HeadingHoldGains,
-                   "airspeed_hold": AirspeedHoldGains}
+SECTION_CLASSES: dict[str, type[Any]] = {
+    "pitch_hold": PitchHoldGains,
+    "pitch_sas": PitchSASGains,
+    "yaw_damper": YawDamperGains,
+    "roll": RollGains,
+    "altitude_hold": AltitudeHoldGains,
+    "heading_hold": HeadingHoldGains,
+    "airspeed_hold": AirspeedHoldGains,
+}
 #: Sections every autopilot gains file has.
 REQUIRED_SECTIONS: tuple[str, ...] = ("pitch_hold", "pitch_sas", "altitude_hold")
 
@@ -63,7 +78,7 @@ def load_gains(name_or_path: str | os.PathLike[str]) -> AutopilotGains:
     path = resolve(name_or_path, "gains")
     reader = ConfigReader.from_file(path)
     kwargs = {"vehicle": reader.string("vehicle"), "rate_hz": RATE_HZ.read(reader)}
-    reader.raw("source", None)   # free-text provenance
+    reader.raw("source", None)  # free-text provenance
     for section in GAIN_GROUPS:
         if reader.has(section):
             kwargs[section] = _read(reader.section(section), section)

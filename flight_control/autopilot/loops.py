@@ -4,13 +4,21 @@ Each loop wraps one :class:`flight_control.pid.PID` built from its gains datacla
 (:mod:`flight_control.autopilot.gains`); the laws, sign conventions and the seed's values are in the
 package docstring.
 """
+
 from __future__ import annotations
 
 import math
 from typing import Any, ClassVar
 
-from flight_control.autopilot.gains import (AirspeedHoldGains, AltitudeHoldGains, HeadingHoldGains, PitchHoldGains,
-                                            PitchSASGains, RollGains, YawDamperGains)
+from flight_control.autopilot.gains import (
+    AirspeedHoldGains,
+    AltitudeHoldGains,
+    HeadingHoldGains,
+    PitchHoldGains,
+    PitchSASGains,
+    RollGains,
+    YawDamperGains,
+)
 from flight_control.filters import Washout
 from flight_control.pid import PID, GainChange, PIDGains, apply_gain_changes
 from flight_sim.aero.base import CONTROL_NAMES
@@ -30,11 +38,13 @@ class _Loop:
 
     CHANNEL: ClassVar[str] = ""
     OUTPUT: ClassVar[str] = ""
-    GAINS: ClassVar[type[Any]]   # the loop's gains dataclass, set by each loop
+    GAINS: ClassVar[type[Any]]  # the loop's gains dataclass, set by each loop
 
     def __init__(self, gains: Any, dt_s: float) -> None:
         if not isinstance(gains, self.GAINS):
-            raise TypeError(f"{type(self).__name__} needs {self.GAINS.__name__}, got {type(gains).__name__}")
+            raise TypeError(
+                f"{type(self).__name__} needs {self.GAINS.__name__}, got {type(gains).__name__}"
+            )
         self.gains: Any = gains
         self.trim = 0.0
         self.pid = PID(self._pid_gains(gains), dt_s)
@@ -97,11 +107,18 @@ class PitchHold(_Loop):
     OUTPUT = "elevator_rad"
     GAINS = PitchHoldGains
 
-    def update(self, theta_rad: float, theta_ref_rad: float, theta_rate_radps: float | None = None) -> float:
+    def update(
+        self, theta_rad: float, theta_ref_rad: float, theta_rate_radps: float | None = None
+    ) -> float:
         return self.pid.update(theta_rad, theta_ref_rad, theta_rate_radps)
 
-    def engage(self, theta_rad: float, theta_ref_rad: float, elevator_rad: float | None = None,
-               theta_rate_radps: float | None = None) -> None:
+    def engage(
+        self,
+        theta_rad: float,
+        theta_ref_rad: float,
+        elevator_rad: float | None = None,
+        theta_rate_radps: float | None = None,
+    ) -> None:
         self.pid.engage(theta_rad, theta_ref_rad, elevator_rad, theta_rate_radps)
 
 
@@ -115,8 +132,13 @@ class PitchSAS(_Loop):
     def update(self, theta_rad: float, q_radps: float, theta_ref_rad: float = 0.0) -> float:
         return self.pid.update(theta_rad, theta_ref_rad, q_radps)
 
-    def engage(self, theta_rad: float, q_radps: float, theta_ref_rad: float = 0.0,
-               elevator_rad: float | None = None) -> None:
+    def engage(
+        self,
+        theta_rad: float,
+        q_radps: float,
+        theta_ref_rad: float = 0.0,
+        elevator_rad: float | None = None,
+    ) -> None:
         self.pid.engage(theta_rad, theta_ref_rad, elevator_rad, q_radps)
 
 
@@ -155,7 +177,9 @@ class YawDamper(_Loop):
         """δr [rad] from the yaw rate r [rad/s] (and sideslip β [rad] when k_β > 0)."""
         return self.pid.update(self._signal(r_radps, beta_rad), 0.0)
 
-    def engage(self, r_radps: float, rudder_rad: float | None = None, beta_rad: float = 0.0) -> None:
+    def engage(
+        self, r_radps: float, rudder_rad: float | None = None, beta_rad: float = 0.0
+    ) -> None:
         """Bumpless: the washout starts in its steady state for the present r (output 0)."""
         if self.washout is not None:
             self.washout.reset(r_radps)
@@ -174,7 +198,7 @@ class YawDamper(_Loop):
             self._make_washout()
             now = 0.0
             if self.washout is not None:
-                self.washout.reset(self._r_last)   # steady state for the present r: output 0
+                self.washout.reset(self._r_last)  # steady state for the present r: output 0
             else:
                 now = self._r_last
             # keep δr continuous: the filtered signal jumped from `last` to `now`
@@ -190,8 +214,12 @@ class RollRateLoop(_Loop):
     GAINS = RollGains
 
     def _pid_gains(self, g: RollGains) -> PIDGains:
-        return PIDGains(kp=g.k_p, output_min=self.trim - g.aileron_limit_rad, output_max=self.trim + g.aileron_limit_rad,
-                        rate_limit_per_s=g.aileron_rate_radps)
+        return PIDGains(
+            kp=g.k_p,
+            output_min=self.trim - g.aileron_limit_rad,
+            output_max=self.trim + g.aileron_limit_rad,
+            rate_limit_per_s=g.aileron_rate_radps,
+        )
 
     def update(self, p_radps: float, p_ref_radps: float) -> float:
         return self.pid.update(p_radps, p_ref_radps)
@@ -209,8 +237,13 @@ class RollAttitudeLoop(_Loop):
     GAINS = RollGains
 
     def _pid_gains(self, g: RollGains) -> PIDGains:
-        return PIDGains(kp=g.k_phi, ki_per_s=g.ki_phi_per_s2, output_min=-g.p_ref_limit_radps,
-                        output_max=g.p_ref_limit_radps, anti_windup="clamp")
+        return PIDGains(
+            kp=g.k_phi,
+            ki_per_s=g.ki_phi_per_s2,
+            output_min=-g.p_ref_limit_radps,
+            output_max=g.p_ref_limit_radps,
+            anti_windup="clamp",
+        )
 
     def update(self, phi_rad: float, phi_ref_rad: float, inner_saturated: bool = False) -> float:
         """``inner_saturated``: the aileron loop is at a limit, so the integrator is frozen (anti-windup)."""
@@ -254,10 +287,14 @@ class RollAutopilot:
 
     def update(self, phi_rad: float, p_radps: float, phi_ref_rad: float) -> float:
         lim = self.gains.phi_ref_limit_rad
-        p_ref = self.outer.update(phi_rad, min(max(phi_ref_rad, -lim), lim), self.inner.pid.saturated)
+        p_ref = self.outer.update(
+            phi_rad, min(max(phi_ref_rad, -lim), lim), self.inner.pid.saturated
+        )
         return self.inner.update(p_radps, p_ref)
 
-    def engage(self, phi_rad: float, p_radps: float, phi_ref_rad: float, aileron_rad: float | None = None) -> None:
+    def engage(
+        self, phi_rad: float, p_radps: float, phi_ref_rad: float, aileron_rad: float | None = None
+    ) -> None:
         lim = self.gains.phi_ref_limit_rad
         phi_ref_rad = min(max(phi_ref_rad, -lim), lim)
         self.outer.engage(phi_rad, phi_ref_rad)
@@ -295,8 +332,14 @@ class AltitudeHold(_Loop):
     GAINS = AltitudeHoldGains
 
     def _pid_gains(self, g: AltitudeHoldGains) -> PIDGains:
-        return PIDGains(kp=g.k_h_radpm, ki_per_s=g.ki_h_radpm_s, kd_s=g.k_hdot_radpmps,
-                        output_min=g.theta_ref_min_rad, output_max=g.theta_ref_max_rad, anti_windup="clamp")
+        return PIDGains(
+            kp=g.k_h_radpm,
+            ki_per_s=g.ki_h_radpm_s,
+            kd_s=g.k_hdot_radpmps,
+            output_min=g.theta_ref_min_rad,
+            output_max=g.theta_ref_max_rad,
+            anti_windup="clamp",
+        )
 
     def update(self, h_m: float, h_ref_m: float, hdot_mps: float) -> float:
         return self.pid.update(h_m, h_ref_m, hdot_mps)
@@ -317,8 +360,12 @@ class HeadingHold(_Loop):
     GAINS = HeadingHoldGains
 
     def _pid_gains(self, g: HeadingHoldGains) -> PIDGains:
-        return PIDGains(kp=g.k_psi, ki_per_s=g.ki_psi_per_s, output_min=-g.phi_ref_limit_rad,
-                        output_max=g.phi_ref_limit_rad)
+        return PIDGains(
+            kp=g.k_psi,
+            ki_per_s=g.ki_psi_per_s,
+            output_min=-g.phi_ref_limit_rad,
+            output_max=g.phi_ref_limit_rad,
+        )
 
     def update(self, psi_rad: float, psi_ref_rad: float) -> float:
         return self.pid.update(0.0, _wrap_pi(psi_ref_rad - psi_rad))
@@ -336,15 +383,32 @@ class AirspeedHold(_Loop):
     GAINS = AirspeedHoldGains
 
     def _pid_gains(self, g: AirspeedHoldGains) -> PIDGains:
-        return PIDGains(kp=g.k_v_per_mps, ki_per_s=g.ki_v_per_m, output_min=0.0, output_max=1.0, anti_windup="clamp")
+        return PIDGains(
+            kp=g.k_v_per_mps,
+            ki_per_s=g.ki_v_per_m,
+            output_min=0.0,
+            output_max=1.0,
+            anti_windup="clamp",
+        )
 
     def update(self, airspeed_mps: float, airspeed_ref_mps: float) -> float:
         return self.pid.update(airspeed_mps, airspeed_ref_mps)
 
-    def engage(self, airspeed_mps: float, airspeed_ref_mps: float, throttle: float | None = None) -> None:
+    def engage(
+        self, airspeed_mps: float, airspeed_ref_mps: float, throttle: float | None = None
+    ) -> None:
         self.pid.engage(airspeed_mps, airspeed_ref_mps, throttle)
 
 
 #: Every loop class, for contract tests and for the node engineer.
-LOOP_CLASSES: tuple[type[Any], ...] = (PitchHold, PitchSAS, YawDamper, RollRateLoop, RollAttitudeLoop, RollAutopilot,
-                AltitudeHold, HeadingHold, AirspeedHold)
+LOOP_CLASSES: tuple[type[Any], ...] = (
+    PitchHold,
+    PitchSAS,
+    YawDamper,
+    RollRateLoop,
+    RollAttitudeLoop,
+    RollAutopilot,
+    AltitudeHold,
+    HeadingHold,
+    AirspeedHold,
+)

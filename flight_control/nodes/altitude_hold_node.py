@@ -7,6 +7,7 @@ flat-Earth origin, = −z_ned) and ``setpoint/airspeed`` (std_msgs/Float64, V_r 
 received yet holds the value at engagement.  Publishes ``elevator`` [rad] and ``throttle`` [0..1] on
 ``actuator_cmd``.  Gains: ``altitude_hold.*``, ``pitch_hold.*``, ``airspeed_hold.*``.
 """
+
 from flight_control import autopilot as ap
 from flight_control.nodes import controller_base as cb
 from flight_control.nodes.controller_sample import measurement
@@ -15,17 +16,24 @@ from flight_ros import ros_convert as rc
 
 class AltitudeHoldNode(cb.ControllerNode):
     CHANNELS = ("elevator", "throttle")
-    SETPOINTS = (cb.SetpointDef("altitude", "setpoint/altitude", "m"),
-                 cb.SetpointDef("airspeed", "setpoint/airspeed", "m/s"))
+    SETPOINTS = (
+        cb.SetpointDef("altitude", "setpoint/altitude", "m"),
+        cb.SetpointDef("airspeed", "setpoint/airspeed", "m/s"),
+    )
 
     def __init__(self, **kwargs):
         super().__init__("altitude_hold", **kwargs)
 
     def build_loops(self, dt_s):
         self.speed_hold = self.declare_parameter(
-            "airspeed_hold", True, rc.typed_descriptor("also drive throttle from the airspeed error", "bool", True)).value
+            "airspeed_hold",
+            True,
+            rc.typed_descriptor("also drive throttle from the airspeed error", "bool", True),
+        ).value
         if self.speed_hold and self.gains.airspeed_hold is None:
-            raise ValueError(f"gains file {self.gains_file!r} has no airspeed_hold section (set airspeed_hold:=false)")
+            raise ValueError(
+                f"gains file {self.gains_file!r} has no airspeed_hold section (set airspeed_hold:=false)"
+            )
         self.CHANNELS = ("elevator", "throttle") if self.speed_hold else ("elevator",)
         self.SETPOINTS = type(self).SETPOINTS if self.speed_hold else type(self).SETPOINTS[:1]
         self.altitude = ap.AltitudeHold(self.gains.altitude_hold, dt_s)
@@ -33,10 +41,20 @@ class AltitudeHoldNode(cb.ControllerNode):
         self.speed = ap.AirspeedHold(self.gains.airspeed_hold, dt_s) if self.speed_hold else None
 
     def gain_sections(self):
-        out = {"altitude_hold": (self.altitude, self.gains.altitude_hold, ap.GAIN_GROUPS["altitude_hold"]),
-               "pitch_hold": (self.pitch, self.gains.pitch_hold, ap.GAIN_GROUPS["pitch_hold"])}
+        out = {
+            "altitude_hold": (
+                self.altitude,
+                self.gains.altitude_hold,
+                ap.GAIN_GROUPS["altitude_hold"],
+            ),
+            "pitch_hold": (self.pitch, self.gains.pitch_hold, ap.GAIN_GROUPS["pitch_hold"]),
+        }
         if self.speed is not None:
-            out["airspeed_hold"] = (self.speed, self.gains.airspeed_hold, ap.GAIN_GROUPS["airspeed_hold"])
+            out["airspeed_hold"] = (
+                self.speed,
+                self.gains.airspeed_hold,
+                ap.GAIN_GROUPS["airspeed_hold"],
+            )
         return out
 
     def set_trim(self, trims):
@@ -73,4 +91,5 @@ def main(args=None):
 
 if __name__ == "__main__":
     import sys
+
     sys.exit(main())

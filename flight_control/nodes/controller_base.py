@@ -30,6 +30,7 @@ With ``wait_for_setpoint`` true the node does not answer until every setpoint to
 (deterministic lockstep starts when a launcher publishes the setpoints); otherwise a setpoint not yet
 received means "hold the value at engagement".
 """
+
 import math
 import time
 from dataclasses import dataclass
@@ -55,11 +56,19 @@ from flight_ros.log_limit import LogRateLimiter
 from flight_sim import rigid_body
 from flight_sim.simtime import NS_PER_S
 
-STATE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=20, reliability=ReliabilityPolicy.RELIABLE,
-                       durability=DurabilityPolicy.VOLATILE)
+STATE_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST,
+    depth=20,
+    reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.VOLATILE,
+)
 #: Setpoints: the latest value matters, also for a node that starts later.
-SETPOINT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
+SETPOINT_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST,
+    depth=1,
+    reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.TRANSIENT_LOCAL,
+)
 
 _COMPLETE = 1  # one aero/state message is a complete sample
 
@@ -71,7 +80,7 @@ class SetpointDef:
     name: str
     topic: str
     unit: str
-    kind: str = "float"   # "float" (std_msgs/Float64) or "point" (geometry_msgs/PointStamped)
+    kind: str = "float"  # "float" (std_msgs/Float64) or "point" (geometry_msgs/PointStamped)
 
 
 class ControllerNode(Node):
@@ -111,14 +120,24 @@ class ControllerNode(Node):
         self._fast = []
         for s in self.SETPOINTS:  # created before the state subscriptions (executor order)
             if s.kind == "point":
-                self._fast.append(self.create_subscription(PointStamped, s.topic, self._setpoint_cb(s), SETPOINT_QOS))
+                self._fast.append(
+                    self.create_subscription(
+                        PointStamped, s.topic, self._setpoint_cb(s), SETPOINT_QOS
+                    )
+                )
             else:
-                self._fast.append(self.create_subscription(Float64, s.topic, self._setpoint_cb(s), SETPOINT_QOS))
+                self._fast.append(
+                    self.create_subscription(Float64, s.topic, self._setpoint_cb(s), SETPOINT_QOS)
+                )
         self.pub_cmd = self.create_publisher(JointState, "actuator_cmd", STATE_QOS)
         # One message per frame carries the whole sample (state, air data, applied actuators): one wake-up
         # and one delivery per frame instead of three (docs/topics.md, "Controller nodes").
         # raw: read from the CDR bytes (flight_ros.cdr_joint_state), rclpy's deserializer as fallback
-        self._fast.append(self.create_subscription(JointState, "aero/state", self._on_state_raw, STATE_QOS, raw=True))
+        self._fast.append(
+            self.create_subscription(
+                JointState, "aero/state", self._on_state_raw, STATE_QOS, raw=True
+            )
+        )
         self._state_reader = cdr.CachedNamesReader()
         self._state_index = None
         self._state_names = None
@@ -128,12 +147,16 @@ class ControllerNode(Node):
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self._last_sample_wall = None
         self.state_stale = False
-        self.create_timer(0.1, self._on_state_watchdog, clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self.create_timer(
+            0.1, self._on_state_watchdog, clock=Clock(clock_type=ClockType.STEADY_TIME)
+        )
 
         self.m_cmd = JointState()
         self.m_cmd.header.frame_id = self.participant
         self._cmd_template = None
-        self._xs = [0.0] * rigid_body.N_STATES  # the 13-entry state of the last aero/state (floats)
+        self._xs = [
+            0.0
+        ] * rigid_body.N_STATES  # the 13-entry state of the last aero/state (floats)
         self._stamp = -1
         self._have = 0
         self._air = None
@@ -143,10 +166,12 @@ class ControllerNode(Node):
         self._loops_engaged = False
         self._trim = None
         self.steps = 0
-        self.refused = {}           # cause -> count of refused inputs (hostile or corrupted messages)
+        self.refused = {}  # cause -> count of refused inputs (hostile or corrupted messages)
         self._refusal_log = LogRateLimiter()
-        self.get_logger().info(f"{self.participant}: {', '.join(self.CHANNELS)} at {self.rate_hz:g} Hz, gains "
-                               f"{self.gains_file}, setpoints: {', '.join(s.topic for s in self.SETPOINTS) or 'none'}")
+        self.get_logger().info(
+            f"{self.participant}: {', '.join(self.CHANNELS)} at {self.rate_hz:g} Hz, gains "
+            f"{self.gains_file}, setpoints: {', '.join(s.topic for s in self.SETPOINTS) or 'none'}"
+        )
 
     def fast_subscriptions(self):
         """The per-frame subscriptions, setpoints first (see :func:`flight_ros.spin.spin_fast`)."""
@@ -165,8 +190,9 @@ class ControllerNode(Node):
         (``default`` overrides the declared one: the gains file's rate, the node name); the value is checked
         by the declaration."""
         s = CONTROLLER[name]
-        value = self.declare_parameter(name, s.default if default is None else default,
-                                       rc.descriptor_from_setting(s)).value
+        value = self.declare_parameter(
+            name, s.default if default is None else default, rc.descriptor_from_setting(s)
+        ).value
         return s.check(value)
 
     def _declare_gains(self):
@@ -188,6 +214,7 @@ class ControllerNode(Node):
                 self.setpoints[spec.name] = value
             except Exception as exc:
                 self.refuse("setpoint", f"setpoint refused: {exc}")
+
         return cb
 
     def refuse(self, cause, text, period_s=2.0):
@@ -197,8 +224,10 @@ class ControllerNode(Node):
         since = self._refusal_log.admit(cause, period_s)
         if since is None:
             return
-        self.get_logger().warning(f"{text[:300]} [{since} refused ({self.refused[cause]} in all) for cause '{cause}' "
-                                  "since the last report]")
+        self.get_logger().warning(
+            f"{text[:300]} [{since} refused ({self.refused[cause]} in all) for cause '{cause}' "
+            "since the last report]"
+        )
 
     def point_setpoint(self, msg):
         """PointStamped → NED (3,) [m]; ``header.frame_id`` 'ned' or ENU ('odom', 'map', '' = odom)."""
@@ -216,14 +245,18 @@ class ControllerNode(Node):
         try:
             if request.data and not self.engaged:
                 self.engaged = True
-                self._loops_engaged = False  # engage at the next sample from the present actuator value
+                self._loops_engaged = (
+                    False  # engage at the next sample from the present actuator value
+                )
                 response.message = f"{self.participant} engaged"
             elif not request.data and self.engaged:
                 self.engaged = False
                 self.disengage_loops()
                 response.message = f"{self.participant} disengaged: commanding trim"
             else:
-                response.message = f"{self.participant} already {'engaged' if self.engaged else 'disengaged'}"
+                response.message = (
+                    f"{self.participant} already {'engaged' if self.engaged else 'disengaged'}"
+                )
             response.success = True
         except Exception as exc:
             response.success, response.message = False, f"{type(exc).__name__}: {exc}"
@@ -245,8 +278,10 @@ class ControllerNode(Node):
             age = time.monotonic() - last
             if age > self.state_timeout_s:
                 self.state_stale = True
-                text = (f"state stale: no complete sample for {age:.2f} s (last t = {self._stamp * 1e-9:.6f} s); "
-                        f"holding, last command {self._last_answer}")
+                text = (
+                    f"state stale: no complete sample for {age:.2f} s (last t = {self._stamp * 1e-9:.6f} s); "
+                    f"holding, last command {self._last_answer}"
+                )
                 self.get_logger().warning(text)
                 self._report(1, text)
         except Exception as exc:  # never die from the watchdog
@@ -255,9 +290,15 @@ class ControllerNode(Node):
     def _report(self, level, text):
         arr = DiagnosticArray()
         arr.header.stamp = self.get_clock().now().to_msg()
-        st = DiagnosticStatus(level=level, name=f"{self.participant}: state", message=text, hardware_id=self.participant)
+        st = DiagnosticStatus(
+            level=level,
+            name=f"{self.participant}: state",
+            message=text,
+            hardware_id=self.participant,
+        )
         st.values = [KeyValue(key="stale", value=str(self.state_stale))] + [
-            KeyValue(key=f"refused.{k}", value=str(v)) for k, v in sorted(self.refused.items())]
+            KeyValue(key=f"refused.{k}", value=str(v)) for k, v in sorted(self.refused.items())
+        ]
         arr.status.append(st)
         self.pub_diag.publish(arr)
 
@@ -284,9 +325,16 @@ class ControllerNode(Node):
                 try:
                     msg = deserialize_message(data, JointState)
                 except Exception as exc:
-                    self.refuse("state", f"aero/state: a sample that is not a JointState refused: {exc}")
+                    self.refuse(
+                        "state", f"aero/state: a sample that is not a JointState refused: {exc}"
+                    )
                     return
-                fields = (rc.stamp_to_ns(msg.header.stamp), msg.header.frame_id, msg.name, msg.position)
+                fields = (
+                    rc.stamp_to_ns(msg.header.stamp),
+                    msg.header.frame_id,
+                    msg.name,
+                    msg.position,
+                )
             self._on_state(fields[0], fields[2], fields[3])
         except Exception as exc:
             self.get_logger().error(f"aero/state handling failed: {type(exc).__name__}: {exc}")
@@ -318,7 +366,10 @@ class ControllerNode(Node):
         chans = {ch: where.get(rc.APPLIED_PREFIX + ch) for ch in self.CHANNELS}
         missing += [rc.APPLIED_PREFIX + ch for ch, j in chans.items() if j is None]
         if missing:
-            self.refuse("state", f"aero/state without {', '.join(missing[:4])}: not a state of this vehicle")
+            self.refuse(
+                "state",
+                f"aero/state without {', '.join(missing[:4])}: not a state of this vehicle",
+            )
             return None
         air = {k: where[k] for k in ("airspeed_mps", "alpha_rad", "beta_rad") if k in where}
         return [where[n] for n in needed], air, chans
@@ -332,12 +383,17 @@ class ControllerNode(Node):
         try:
             self._step(t_ns)
         except Exception as exc:  # a node never dies from a message
-            self.refuse("step", f"control step at t = {t_ns * 1e-9:.6f} s failed: {type(exc).__name__}: {exc}")
+            self.refuse(
+                "step",
+                f"control step at t = {t_ns * 1e-9:.6f} s failed: {type(exc).__name__}: {exc}",
+            )
 
     def _step(self, t_ns):
         last = self._last_step_ns
         if last is not None and t_ns < last:
-            self.get_logger().info(f"sim time went back ({last * 1e-9:.3f} -> {t_ns * 1e-9:.3f} s): resetting")
+            self.get_logger().info(
+                f"sim time went back ({last * 1e-9:.3f} -> {t_ns * 1e-9:.3f} s): resetting"
+            )
             last = self._last_step_ns = None
             self._last_answer = None
             self._loops_engaged = False
@@ -365,12 +421,17 @@ class ControllerNode(Node):
             self.set_trim(self._trim)
         if self.engaged:
             if not self._loops_engaged:
-                outputs = tuple(sample.actuators.get(ch, t) for ch, t in zip(self.CHANNELS, self._trim))
+                outputs = tuple(
+                    sample.actuators.get(ch, t) for ch, t in zip(self.CHANNELS, self._trim)
+                )
                 self.engage_loops(sample, self.setpoints, outputs)
                 self._loops_engaged = True
             values = tuple(float(v) for v in self.compute(sample, self.setpoints))
             if not all(math.isfinite(v) for v in values):
-                self.refuse("output", f"non-finite command {values} at t = {t_ns * 1e-9:.6f} s not sent; holding")
+                self.refuse(
+                    "output",
+                    f"non-finite command {values} at t = {t_ns * 1e-9:.6f} s not sent; holding",
+                )
                 values = self._last_answer if self._last_answer is not None else self._trim
         else:
             values = self._trim

@@ -2,6 +2,7 @@
 gains' declarations and changeable live: each change is validated by the loop's own ``set_gains`` and
 applied bumplessly by it (:mod:`flight_control.nodes.controller_base`).
 """
+
 from rcl_interfaces.msg import SetParametersResult
 
 from flight_control.pid import apply_gain_changes
@@ -15,7 +16,13 @@ def gain_parameter_specs(group, gains):
     out = []
     for s in group:
         value = getattr(gains, s.name)
-        out.append((s.param, float(value) if s.kind == "float" else value, rc.descriptor_from_setting(s, read_only=False)))
+        out.append(
+            (
+                s.param,
+                float(value) if s.kind == "float" else value,
+                rc.descriptor_from_setting(s, read_only=False),
+            )
+        )
     return out
 
 

@@ -3,6 +3,7 @@ message by :func:`sample_from_state`), the checks that refuse a corrupted or hos
 reaches the loops (:func:`state_problem`, :func:`sample_problem`), and the autopilot's measurement of it
 (:func:`measurement`).  Used by :mod:`flight_control.nodes.controller_base`; no ROS here.
 """
+
 import math
 from dataclasses import dataclass
 
@@ -44,10 +45,27 @@ def sample_from_state(t_ns, xs, air, act):
     w, qx, qy, qz = xs[3:7]
     u, v, wv = xs[7:10]
     # vertical NED velocity = third column of R_E^B (frames.dcm_frd_from_ned) dotted with v_frd
-    vz_ned = 2.0 * (qx * qz - w * qy) * u + 2.0 * (qy * qz + w * qx) * v + (w * w - qx * qx - qy * qy + qz * qz) * wv
-    return Sample(t_ns, x, phi, theta, psi, xs[10], xs[11], xs[12], -xs[2],
-                  -vz_ned, float(air.get("airspeed_mps", math.nan)), float(air.get("alpha_rad", 0.0)),
-                  float(air.get("beta_rad", 0.0)), dict(act))
+    vz_ned = (
+        2.0 * (qx * qz - w * qy) * u
+        + 2.0 * (qy * qz + w * qx) * v
+        + (w * w - qx * qx - qy * qy + qz * qz) * wv
+    )
+    return Sample(
+        t_ns,
+        x,
+        phi,
+        theta,
+        psi,
+        xs[10],
+        xs[11],
+        xs[12],
+        -xs[2],
+        -vz_ned,
+        float(air.get("airspeed_mps", math.nan)),
+        float(air.get("alpha_rad", 0.0)),
+        float(air.get("beta_rad", 0.0)),
+        dict(act),
+    )
 
 
 def sample_problem(sample, state_checked=False):
@@ -73,7 +91,11 @@ def sample_problem(sample, state_checked=False):
 
 #: Bounds of a usable state (SI), far beyond any vehicle of this project: finite but absurd values (1e300)
 #: overflow inside the loops and stay there (held position, integrators).
-STATE_BOUNDS = (("position", slice(0, 3), 1.0e7), ("velocity", slice(7, 10), 1.0e4), ("body rate", slice(10, 13), 1.0e3))
+STATE_BOUNDS = (
+    ("position", slice(0, 3), 1.0e7),
+    ("velocity", slice(7, 10), 1.0e4),
+    ("body rate", slice(10, 13), 1.0e3),
+)
 
 
 def state_problem(x):
@@ -93,8 +115,20 @@ def state_problem(x):
 
 def measurement(sample):
     """:class:`flight_control.autopilot.AircraftMeasurement` of a sample (air data from the simulator)."""
-    va = sample.airspeed_mps if math.isfinite(sample.airspeed_mps) else float(np.linalg.norm(sample.x[7:10]))
-    return AircraftMeasurement(theta_rad=sample.theta_rad, phi_rad=sample.phi_rad, psi_rad=sample.psi_rad,
-                               p_radps=sample.p_radps, q_radps=sample.q_radps, r_radps=sample.r_radps,
-                               altitude_m=sample.altitude_m, hdot_mps=sample.hdot_mps, airspeed_mps=va,
-                               beta_rad=sample.beta_rad)
+    va = (
+        sample.airspeed_mps
+        if math.isfinite(sample.airspeed_mps)
+        else float(np.linalg.norm(sample.x[7:10]))
+    )
+    return AircraftMeasurement(
+        theta_rad=sample.theta_rad,
+        phi_rad=sample.phi_rad,
+        psi_rad=sample.psi_rad,
+        p_radps=sample.p_radps,
+        q_radps=sample.q_radps,
+        r_radps=sample.r_radps,
+        altitude_m=sample.altitude_m,
+        hdot_mps=sample.hdot_mps,
+        airspeed_mps=va,
+        beta_rad=sample.beta_rad,
+    )

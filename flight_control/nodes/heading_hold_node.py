@@ -4,6 +4,7 @@ Subscribes ``setpoint/heading`` (std_msgs/Float64, ψ_r [rad] from north, positi
 wrapped to (−π, π] so the aircraft turns the short way.  Publishes ``aileron`` [rad] on
 ``actuator_cmd``.  Gains: ``heading_hold.*`` and ``roll.*``.
 """
+
 from flight_control import autopilot as ap
 from flight_control.nodes import controller_base as cb
 
@@ -17,13 +18,21 @@ class HeadingHoldNode(cb.ControllerNode):
 
     def build_loops(self, dt_s):
         if self.gains.heading_hold is None or self.gains.roll is None:
-            raise ValueError(f"gains file {self.gains_file!r} needs heading_hold and roll sections")
+            raise ValueError(
+                f"gains file {self.gains_file!r} needs heading_hold and roll sections"
+            )
         self.heading = ap.HeadingHold(self.gains.heading_hold, dt_s)
         self.roll = ap.RollAutopilot(self.gains.roll, dt_s)
 
     def gain_sections(self):
-        return {"heading_hold": (self.heading, self.gains.heading_hold, ap.GAIN_GROUPS["heading_hold"]),
-                "roll": (self.roll, self.gains.roll, ap.GAIN_GROUPS["roll"])}
+        return {
+            "heading_hold": (
+                self.heading,
+                self.gains.heading_hold,
+                ap.GAIN_GROUPS["heading_hold"],
+            ),
+            "roll": (self.roll, self.gains.roll, ap.GAIN_GROUPS["roll"]),
+        }
 
     def set_trim(self, trims):
         self.roll.set_trim(trims[0])
@@ -48,4 +57,5 @@ def main(args=None):
 
 if __name__ == "__main__":
     import sys
+
     sys.exit(main())

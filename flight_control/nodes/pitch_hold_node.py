@@ -4,6 +4,7 @@ Subscribes ``setpoint/pitch`` (std_msgs/Float64, θ_r [rad], 3-2-1 Euler pitch o
 publishes ``elevator`` [rad] (positive trailing edge down) on ``actuator_cmd``.  Gains: parameters
 ``pitch_hold.*`` (:class:`flight_control.autopilot.PitchHoldGains`).  Protocol: :mod:`flight_control.nodes.controller_base`.
 """
+
 from flight_control import autopilot as ap
 from flight_control.nodes.controller_base import ControllerNode, SetpointDef, main_for
 from flight_control.nodes.controller_sample import measurement
@@ -45,4 +46,5 @@ def main(args=None):
 
 if __name__ == "__main__":
     import sys
+
     sys.exit(main())

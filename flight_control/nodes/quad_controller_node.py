@@ -12,8 +12,8 @@ pole placement or LQR from ``config/gains/quad_<vehicle>.yaml``).
   design (:func:`flight_control.quadrotor.design`) and is refused with the design's reason if it fails.
   The law is memoryless, so a gain change is bumpless in the sense that no internal state jumps.
 """
-import math
-from dataclasses import dataclass, replace
+
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -46,10 +46,13 @@ class QuadTuning:
         self.limits()
 
     def spec(self):
-        return qc.PolePlacementSpec(qc.LoopSpec(self.attitude_zeta, self.attitude_omega_n_radps),
-                                    self.velocity_time_constant_s, self.position_time_constant_s,
-                                    qc.LoopSpec(self.altitude_zeta, self.altitude_omega_n_radps),
-                                    qc.LoopSpec(self.yaw_zeta, self.yaw_omega_n_radps))
+        return qc.PolePlacementSpec(
+            qc.LoopSpec(self.attitude_zeta, self.attitude_omega_n_radps),
+            self.velocity_time_constant_s,
+            self.position_time_constant_s,
+            qc.LoopSpec(self.altitude_zeta, self.altitude_omega_n_radps),
+            qc.LoopSpec(self.yaw_zeta, self.yaw_omega_n_radps),
+        )
 
     def limits(self):
         return qc.ControlLimits(self.max_tilt_rad, self.max_speed_mps, self.max_vertical_speed_mps)
@@ -57,9 +60,19 @@ class QuadTuning:
     @classmethod
     def from_file(cls, gf):
         s, lim = gf.pole_placement, gf.limits
-        return cls(s.attitude.zeta, s.attitude.omega_n_radps, s.velocity_time_constant_s, s.position_time_constant_s,
-                   s.altitude.zeta, s.altitude.omega_n_radps, s.yaw.zeta, s.yaw.omega_n_radps,
-                   lim.max_tilt_rad, lim.max_speed_mps, lim.max_vertical_speed_mps)
+        return cls(
+            s.attitude.zeta,
+            s.attitude.omega_n_radps,
+            s.velocity_time_constant_s,
+            s.position_time_constant_s,
+            s.altitude.zeta,
+            s.altitude.omega_n_radps,
+            s.yaw.zeta,
+            s.yaw.omega_n_radps,
+            lim.max_tilt_rad,
+            lim.max_speed_mps,
+            lim.max_vertical_speed_mps,
+        )
 
 
 class _Designer:
@@ -79,7 +92,9 @@ class _Designer:
 
     def set_gains(self, **changes):
         if self.method != "pole_placement" and any(not k.startswith("max_") for k in changes):
-            return GainChange(False, "design parameters are pole-placement parameters; method is lqr")
+            return GainChange(
+                False, "design parameters are pole-placement parameters; method is lqr"
+            )
         new, reason = apply_gain_changes(self.gains, changes)
         if new is None:
             return GainChange(False, reason)
@@ -93,17 +108,26 @@ class _Designer:
 
 class QuadControllerNode(cb.ControllerNode):
     CHANNELS = tuple(f"rotor_{i}" for i in range(4))
-    SETPOINTS = (cb.SetpointDef("position", "setpoint/position", "m", kind="point"),
-                 cb.SetpointDef("yaw", "setpoint/yaw", "rad"))
+    SETPOINTS = (
+        cb.SetpointDef("position", "setpoint/position", "m", kind="point"),
+        cb.SetpointDef("yaw", "setpoint/yaw", "rad"),
+    )
     DEFAULT_GAINS_FILE = ""
 
     def __init__(self, **kwargs):
         super().__init__("quad_controller", **kwargs)
 
     def load_gains_file(self, name):
-        vehicle = self.declare_parameter("vehicle", "x500", rc.typed_descriptor("quadrotor vehicle file", "string", True)).value
-        method = self.declare_parameter("method", "", rc.typed_descriptor(
-            "pole_placement | lqr (empty: the gains file's choice)", "string", True)).value
+        vehicle = self.declare_parameter(
+            "vehicle", "x500", rc.typed_descriptor("quadrotor vehicle file", "string", True)
+        ).value
+        method = self.declare_parameter(
+            "method",
+            "",
+            rc.typed_descriptor(
+                "pole_placement | lqr (empty: the gains file's choice)", "string", True
+            ),
+        ).value
         plant = load_vehicle(vehicle)
         if not isinstance(plant, QuadrotorPlant):
             raise ValueError(f"vehicle {vehicle!r} is not a quadrotor")
@@ -133,7 +157,9 @@ class QuadControllerNode(cb.ControllerNode):
     def compute(self, sample, setpoints):
         pos = setpoints["position"]
         yaw = setpoints["yaw"]
-        sp = qc.QuadSetpoint(tuple(self._hold_pos if pos is None else pos), self._hold_yaw if yaw is None else yaw)
+        sp = qc.QuadSetpoint(
+            tuple(self._hold_pos if pos is None else pos), self._hold_yaw if yaw is None else yaw
+        )
         x = np.zeros(17)
         x[:13] = sample.x
         return self.designer.controller.step(sample.t_ns * 1e-9, x, sp)
@@ -145,4 +171,5 @@ def main(args=None):
 
 if __name__ == "__main__":
     import sys
+
     sys.exit(main())

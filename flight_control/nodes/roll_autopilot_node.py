@@ -4,6 +4,7 @@ Subscribes ``setpoint/roll`` (std_msgs/Float64, φ_r [rad], positive right wing 
 ``aileron`` [rad] (positive right aileron down) on ``actuator_cmd``.  Gains: parameters ``roll.*``
 (:class:`flight_control.autopilot.RollGains`).  Protocol: :mod:`flight_control.nodes.controller_base`.
 """
+
 from flight_control import autopilot as ap
 from flight_control.nodes.controller_base import ControllerNode, SetpointDef, main_for
 
@@ -44,4 +45,5 @@ def main(args=None):
 
 if __name__ == "__main__":
     import sys
+
     sys.exit(main())

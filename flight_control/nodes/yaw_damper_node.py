@@ -4,6 +4,7 @@ No setpoint; reads r from ``odom`` and β from ``aero/air_data``; publishes ``ru
 trailing edge left) on ``actuator_cmd``.  Gains: parameters ``yaw_damper.*``
 (:class:`flight_control.autopilot.YawDamperGains`).  Protocol: :mod:`flight_control.nodes.controller_base`.
 """
+
 from flight_control import autopilot as ap
 from flight_control.nodes.controller_base import ControllerNode, main_for
 
@@ -39,4 +40,5 @@ def main(args=None):
 
 if __name__ == "__main__":
     import sys
+
     sys.exit(main())

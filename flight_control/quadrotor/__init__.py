@@ -31,20 +31,87 @@ Modules by job: :mod:`~flight_control.quadrotor.design` (pole placement, LQR, th
 :mod:`~flight_control.quadrotor.controller` (setpoints, limits, :class:`QuadrotorController`) and
 :mod:`~flight_control.quadrotor.gains_file` (gains files).
 """
-from flight_control.quadrotor.controller import (LIMITS, AttitudeSetpoint, ControlLimits, QuadrotorController,
-                                                QuadSetpoint)
-from flight_control.quadrotor.design import (LOOP, METHODS, POLE_PLACEMENT, BrysonWeights, DesignReport, LoopReport,
-                                             LoopSpec, LqrSpec, PolePlacementSpec, QuadGains, closed_loop, design,
-                                             lqr_gains, pole_placement_gains, sort_poles)
-from flight_control.quadrotor.gains_file import TUNING, GainsFile, controller_from_files, load_gains
-from flight_control.quadrotor.kernels import (MODE_ATTITUDE, MODE_POSITION, N_CPARAMS, allocate, allocate_kernel,
-                                              allocate_py, attitude_and_ned_velocity, attitude_and_ned_velocity_py,
-                                              attitude_and_ned_velocity_scalar, closed_loop_run, control_law,
-                                              control_law_py)
 
-__all__ = ["LIMITS", "LOOP", "METHODS", "MODE_ATTITUDE", "MODE_POSITION", "N_CPARAMS", "POLE_PLACEMENT", "TUNING",
-           "AttitudeSetpoint", "BrysonWeights", "ControlLimits", "DesignReport", "GainsFile", "LoopReport", "LoopSpec",
-           "LqrSpec", "PolePlacementSpec", "QuadGains", "QuadSetpoint", "QuadrotorController", "allocate",
-           "allocate_kernel", "allocate_py", "attitude_and_ned_velocity", "attitude_and_ned_velocity_py",
-           "attitude_and_ned_velocity_scalar", "closed_loop", "closed_loop_run", "control_law", "control_law_py",
-           "controller_from_files", "design", "load_gains", "lqr_gains", "pole_placement_gains", "sort_poles"]
+from flight_control.quadrotor.controller import (
+    LIMITS,
+    AttitudeSetpoint,
+    ControlLimits,
+    QuadrotorController,
+    QuadSetpoint,
+)
+from flight_control.quadrotor.design import (
+    LOOP,
+    METHODS,
+    POLE_PLACEMENT,
+    BrysonWeights,
+    DesignReport,
+    LoopReport,
+    LoopSpec,
+    LqrSpec,
+    PolePlacementSpec,
+    QuadGains,
+    closed_loop,
+    design,
+    lqr_gains,
+    pole_placement_gains,
+    sort_poles,
+)
+from flight_control.quadrotor.gains_file import (
+    TUNING,
+    GainsFile,
+    controller_from_files,
+    load_gains,
+)
+from flight_control.quadrotor.kernels import (
+    MODE_ATTITUDE,
+    MODE_POSITION,
+    N_CPARAMS,
+    allocate,
+    allocate_kernel,
+    allocate_py,
+    attitude_and_ned_velocity,
+    attitude_and_ned_velocity_py,
+    attitude_and_ned_velocity_scalar,
+    closed_loop_run,
+    control_law,
+    control_law_py,
+)
+
+__all__ = [
+    "LIMITS",
+    "LOOP",
+    "METHODS",
+    "MODE_ATTITUDE",
+    "MODE_POSITION",
+    "N_CPARAMS",
+    "POLE_PLACEMENT",
+    "TUNING",
+    "AttitudeSetpoint",
+    "BrysonWeights",
+    "ControlLimits",
+    "DesignReport",
+    "GainsFile",
+    "LoopReport",
+    "LoopSpec",
+    "LqrSpec",
+    "PolePlacementSpec",
+    "QuadGains",
+    "QuadSetpoint",
+    "QuadrotorController",
+    "allocate",
+    "allocate_kernel",
+    "allocate_py",
+    "attitude_and_ned_velocity",
+    "attitude_and_ned_velocity_py",
+    "attitude_and_ned_velocity_scalar",
+    "closed_loop",
+    "closed_loop_run",
+    "control_law",
+    "control_law_py",
+    "controller_from_files",
+    "design",
+    "load_gains",
+    "lqr_gains",
+    "pole_placement_gains",
+    "sort_poles",
+]

@@ -3,6 +3,7 @@ hover models of :mod:`flight_sim.quadrotor_linear`, with the closed-loop eigenva
 
 The laws and the design rules are written out in the package docstring.
 """
+
 from __future__ import annotations
 
 import math
@@ -32,18 +33,48 @@ def _check_positive(name: str, value: float) -> None:
 
 #: A second-order loop's specification (the gains files' ``attitude``/``altitude``/``yaw`` mappings).  ω_n up
 #: to 100 rad/s: the quad_controller node's bound (the files had none); the fastest shipped loop is 10 rad/s.
-LOOP = SettingGroup("quadrotor gains: pole_placement.<loop>", "One second-order loop (attitude, altitude, yaw).", (
-    Setting("zeta", "-", "damping ratio ζ", None, min=0.0, min_exclusive=True, max=2.0),
-    Setting("omega_n_radps", "rad/s", "natural frequency ω_n", None, min=0.0, min_exclusive=True, max=100.0),
-))
+LOOP = SettingGroup(
+    "quadrotor gains: pole_placement.<loop>",
+    "One second-order loop (attitude, altitude, yaw).",
+    (
+        Setting("zeta", "-", "damping ratio ζ", None, min=0.0, min_exclusive=True, max=2.0),
+        Setting(
+            "omega_n_radps",
+            "rad/s",
+            "natural frequency ω_n",
+            None,
+            min=0.0,
+            min_exclusive=True,
+            max=100.0,
+        ),
+    ),
+)
 
 #: The horizontal loops' time constants (the node's upper bounds, the files had none: shipped 0.3-5 s).
-POLE_PLACEMENT = SettingGroup("quadrotor gains: pole_placement", "Time constants of the horizontal loops.", (
-    Setting("velocity_time_constant_s", "s", "T_v of the horizontal velocity loops (sets k3)", None,
-            min=0.0, min_exclusive=True, max=100.0),
-    Setting("position_time_constant_s", "s", "T of the horizontal position loops, k4 = 1/T (seed: 5 s)", None,
-            min=0.0, min_exclusive=True, max=1000.0),
-))
+POLE_PLACEMENT = SettingGroup(
+    "quadrotor gains: pole_placement",
+    "Time constants of the horizontal loops.",
+    (
+        Setting(
+            "velocity_time_constant_s",
+            "s",
+            "T_v of the horizontal velocity loops (sets k3)",
+            None,
+            min=0.0,
+            min_exclusive=True,
+            max=100.0,
+        ),
+        Setting(
+            "position_time_constant_s",
+            "s",
+            "T of the horizontal position loops, k4 = 1/T (seed: 5 s)",
+            None,
+            min=0.0,
+            min_exclusive=True,
+            max=1000.0,
+        ),
+    ),
+)
 
 
 @dataclass(frozen=True)
@@ -58,7 +89,7 @@ class LoopSpec:
 
     def poles(self) -> npt.NDArray[np.inexact[Any]]:
         """The two closed-loop poles [1/s] of λ² + 2ζω_n λ + ω_n² = 0."""
-        return np.roots([1.0, 2.0 * self.zeta * self.omega_n_radps, self.omega_n_radps ** 2])
+        return np.roots([1.0, 2.0 * self.zeta * self.omega_n_radps, self.omega_n_radps**2])
 
     @property
     def settling_time_s(self) -> float:
@@ -107,12 +138,12 @@ class BrysonWeights:
     @property
     def Q(self) -> npt.NDArray[np.float64]:
         """State weight diag(1/x_max²)."""
-        return np.diag([1.0 / v ** 2 for v in self.max_state])
+        return np.diag([1.0 / v**2 for v in self.max_state])
 
     @property
     def R(self) -> npt.NDArray[np.float64]:
         """Input weight [[1/u_max²]]."""
-        return np.array([[1.0 / self.max_input ** 2]])
+        return np.array([[1.0 / self.max_input**2]])
 
 
 @dataclass(frozen=True)
@@ -155,7 +186,9 @@ class QuadGains:
                 raise ValueError(f"{name} must hold {n} finite numbers, got {k!r}")
             object.__setattr__(self, name, k)
         # The attitude gains must be stabilising (the nonlinear law divides by them).
-        if not (self.k_lat[2] > 0 and self.k_lat[3] > 0 and self.k_lon[2] > 0 and self.k_lon[3] > 0):
+        if not (
+            self.k_lat[2] > 0 and self.k_lat[3] > 0 and self.k_lon[2] > 0 and self.k_lon[3] > 0
+        ):
             raise ValueError("attitude gains k2, k1 (k_lat[2:], k_lon[2:]) must be positive")
 
 
@@ -233,7 +266,9 @@ def lqr_gains(models: HoverModels, spec: LqrSpec) -> QuadGains:
     return QuadGains("lqr", ks["longitudinal"], ks["lateral"], ks["vertical"], ks["spin"])
 
 
-def closed_loop(model: LinearModel, k: Sequence[float] | npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+def closed_loop(
+    model: LinearModel, k: Sequence[float] | npt.NDArray[np.float64]
+) -> npt.NDArray[np.float64]:
     """A − B K of a one-input hover subsystem; ``k`` (n,)."""
     return model.A - model.B @ np.asarray(k, dtype=float).reshape(1, -1)
 
@@ -261,9 +296,15 @@ def design(plant: QuadrotorPlant, method: str, spec: PolePlacementSpec | LqrSpec
             raise TypeError("pole_placement needs a PolePlacementSpec")
         gains = pole_placement_gains(plant.params, spec)
         att = spec.attitude.poles()
-        horizontal = np.concatenate([att, [-1.0 / spec.velocity_time_constant_s, -1.0 / spec.position_time_constant_s]])
-        designed = {"longitudinal": horizontal, "lateral": horizontal,
-                    "vertical": spec.altitude.poles(), "spin": spec.yaw.poles()}
+        horizontal = np.concatenate(
+            [att, [-1.0 / spec.velocity_time_constant_s, -1.0 / spec.position_time_constant_s]]
+        )
+        designed = {
+            "longitudinal": horizontal,
+            "lateral": horizontal,
+            "vertical": spec.altitude.poles(),
+            "spin": spec.yaw.poles(),
+        }
         inner_ts = spec.attitude.settling_time_s
         outer_ts = 5.0 * spec.position_time_constant_s
     elif method == "lqr":
@@ -275,14 +316,22 @@ def design(plant: QuadrotorPlant, method: str, spec: PolePlacementSpec | LqrSpec
     else:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     loops = []
-    for name, k in (("longitudinal", gains.k_lon), ("lateral", gains.k_lat),
-                    ("vertical", gains.k_vert), ("spin", gains.k_spin)):
+    for name, k in (
+        ("longitudinal", gains.k_lon),
+        ("lateral", gains.k_lat),
+        ("vertical", gains.k_vert),
+        ("spin", gains.k_spin),
+    ):
         a_cl = closed_loop(getattr(models, name), k)
         cl = sort_poles(np.linalg.eigvals(a_cl))
         loops.append(LoopReport(name, sort_poles(designed[name]) if designed else cl, cl, a_cl))
     # Inner attitude loops alone: states (φ, p) and (θ, q) are entries 2, 3 of the 4-state models.
-    roll = sort_poles(np.linalg.eigvals(closed_loop(_sub(models.lateral, (2, 3)), gains.k_lat[2:])))
-    pitch = sort_poles(np.linalg.eigvals(closed_loop(_sub(models.longitudinal, (2, 3)), gains.k_lon[2:])))
+    roll = sort_poles(
+        np.linalg.eigvals(closed_loop(_sub(models.lateral, (2, 3)), gains.k_lat[2:]))
+    )
+    pitch = sort_poles(
+        np.linalg.eigvals(closed_loop(_sub(models.longitudinal, (2, 3)), gains.k_lon[2:]))
+    )
     if method == "lqr":
         slow = max(r.closed_loop_poles.real.max() for r in loops[:2])
         fast = max(roll.real.max(), pitch.real.max())

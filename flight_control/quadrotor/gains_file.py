@@ -2,6 +2,7 @@
 
 Errors are :class:`flight_sim.config.ConfigError` naming the file and key.
 """
+
 from __future__ import annotations
 
 import os
@@ -9,8 +10,16 @@ from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 from flight_control.quadrotor.controller import LIMITS, ControlLimits, QuadrotorController
-from flight_control.quadrotor.design import (LOOP, METHODS, POLE_PLACEMENT, BrysonWeights, LoopSpec, LqrSpec,
-                                             PolePlacementSpec, design)
+from flight_control.quadrotor.design import (
+    LOOP,
+    METHODS,
+    POLE_PLACEMENT,
+    BrysonWeights,
+    LoopSpec,
+    LqrSpec,
+    PolePlacementSpec,
+    design,
+)
 from flight_sim.config import ConfigError, ConfigReader, resolve
 from flight_sim.settings import Setting, SettingGroup
 
@@ -25,10 +34,18 @@ def _flat(loop: str, doc: str) -> tuple[Setting, ...]:
 
 #: The pole-placement spec and limits as one flat group: the quad_controller node's ``tuning.*`` parameters
 #: (:class:`flight_control.nodes.quad_controller_node.QuadTuning`), made from the same declarations.
-TUNING = SettingGroup("quadrotor tuning", "The quad_controller node's live `tuning.*` parameters (pole placement "
-                      "and limits, SI units).", (
-    *_flat("attitude", "roll and pitch loops"), *POLE_PLACEMENT, *_flat("altitude", "altitude loop"),
-    *_flat("yaw", "yaw loop"), *LIMITS), param_prefix="tuning.")
+TUNING = SettingGroup(
+    "quadrotor tuning",
+    "The quad_controller node's live `tuning.*` parameters (pole placement and limits, SI units).",
+    (
+        *_flat("attitude", "roll and pitch loops"),
+        *POLE_PLACEMENT,
+        *_flat("altitude", "altitude loop"),
+        *_flat("yaw", "yaw loop"),
+        *LIMITS,
+    ),
+    param_prefix="tuning.",
+)
 
 
 @dataclass(frozen=True)
@@ -76,12 +93,20 @@ def load_gains(name_or_path: str | os.PathLike[str]) -> GainsFile:
     vehicle = reader.string("vehicle", None) if reader.has("vehicle") else None
     method = reader.string("method", choices=METHODS)
     pp = reader.section("pole_placement")
-    pp_spec = PolePlacementSpec(attitude=_loop(pp, "attitude"), altitude=_loop(pp, "altitude"), yaw=_loop(pp, "yaw"),
-                                **{s.name: s.read(pp) for s in POLE_PLACEMENT})
+    pp_spec = PolePlacementSpec(
+        attitude=_loop(pp, "attitude"),
+        altitude=_loop(pp, "altitude"),
+        yaw=_loop(pp, "yaw"),
+        **{s.name: s.read(pp) for s in POLE_PLACEMENT},
+    )
     pp.finish()
     lq = reader.section("lqr")
-    lqr_spec = LqrSpec(_bryson(lq, "longitudinal", 4), _bryson(lq, "lateral", 4),
-                       _bryson(lq, "vertical", 2), _bryson(lq, "spin", 2))
+    lqr_spec = LqrSpec(
+        _bryson(lq, "longitudinal", 4),
+        _bryson(lq, "lateral", 4),
+        _bryson(lq, "vertical", 2),
+        _bryson(lq, "spin", 2),
+    )
     lq.finish()
     lim = reader.section("limits")
     limits = ControlLimits(**{s.name: s.read(lim) for s in LIMITS})
@@ -90,8 +115,11 @@ def load_gains(name_or_path: str | os.PathLike[str]) -> GainsFile:
     return GainsFile(method, pp_spec, lqr_spec, limits, vehicle, str(path))
 
 
-def controller_from_files(vehicle: str | os.PathLike[str], gains_file: str | os.PathLike[str] | None = None,
-                          method: str | None = None) -> tuple[QuadrotorPlant, QuadrotorController, DesignReport]:
+def controller_from_files(
+    vehicle: str | os.PathLike[str],
+    gains_file: str | os.PathLike[str] | None = None,
+    method: str | None = None,
+) -> tuple[QuadrotorPlant, QuadrotorController, DesignReport]:
     """Convenience: plant, controller and design report from a vehicle and gains file.
 
     ``gains_file`` defaults to ``quad_<vehicle name>``; ``method`` overrides the file's choice.
@@ -105,7 +133,11 @@ def controller_from_files(vehicle: str | os.PathLike[str], gains_file: str | os.
         raise ConfigError(vehicle, "type", "is not a quadrotor vehicle file")
     gf = load_gains(gains_file or f"quad_{plant.params.name}")
     if gf.vehicle is not None and gf.vehicle != plant.params.name:
-        raise ConfigError(gf.file, "vehicle", f"gains are for {gf.vehicle!r}, not for vehicle {plant.params.name!r}")
+        raise ConfigError(
+            gf.file,
+            "vehicle",
+            f"gains are for {gf.vehicle!r}, not for vehicle {plant.params.name!r}",
+        )
     chosen = method or gf.method
     if chosen not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {chosen!r}")

@@ -2,6 +2,7 @@
 prioritised allocation and the fused closed loop, written once in plain Python on float64 arrays and
 compiled by numba when it is available (``*_py`` = the interpreted reference).
 """
+
 from __future__ import annotations
 
 import math
@@ -11,8 +12,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 import numpy.typing as npt
 
-from flight_sim.kernels import quat_dcm_frd_from_ned, rotate_ned_from_frd
 from flight_sim.jit import jit, python_twin
+from flight_sim.kernels import quat_dcm_frd_from_ned, rotate_ned_from_frd
 from flight_sim.quadrotor import N_ROTORS, quad_rk4_step
 
 if TYPE_CHECKING:
@@ -29,8 +30,16 @@ N_CPARAMS = 52
 MODE_POSITION, MODE_ATTITUDE = 0, 1
 
 
-def allocate_py(minv: npt.NDArray[np.float64], lo: float, hi: float, z: float, l: float, m: float, n: float,  # noqa: E741
-                f: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+def allocate_py(
+    minv: npt.NDArray[np.float64],
+    lo: float,
+    hi: float,
+    z: float,
+    l: float,
+    m: float,
+    n: float,  # noqa: E741
+    f: npt.NDArray[np.float64],
+) -> npt.NDArray[np.float64]:
     """Prioritised allocation (see :func:`allocate`) into ``f`` (4,); ``minv`` (16,) M⁻¹ row-major."""
     fmin = 1e300
     fmax = -1e300
@@ -70,8 +79,9 @@ def allocate_py(minv: npt.NDArray[np.float64], lo: float, hi: float, z: float, l
     return f
 
 
-def attitude_and_ned_velocity_py(q0: float, q1: float, q2: float, q3: float, u: float, v: float, w: float
-                                 ) -> tuple[float, float, float, float, float, float, float, float]:
+def attitude_and_ned_velocity_py(
+    q0: float, q1: float, q2: float, q3: float, u: float, v: float, w: float
+) -> tuple[float, float, float, float, float, float, float, float]:
     """(φ, θ, ψ) [rad], NED velocity (ẋ, ẏ, ż) [m/s], cos θ, cos φ from a unit quaternion [w, x, y, z]
     (FRD from NED) and the FRD velocity [m/s]."""
     r = quat_dcm_frd_from_ned(q0, q1, q2, q3)  # R_E^B row-major: r[0] = R11, r[1] = R12, ...
@@ -86,13 +96,21 @@ allocate_kernel = jit(allocate_py)
 attitude_and_ned_velocity = jit(attitude_and_ned_velocity_py)
 
 
-def _control_law_src(x: npt.NDArray[np.float64], sp: npt.NDArray[np.float64], mode: int, cp: npt.NDArray[np.float64], out: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+def _control_law_src(
+    x: npt.NDArray[np.float64],
+    sp: npt.NDArray[np.float64],
+    mode: int,
+    cp: npt.NDArray[np.float64],
+    out: npt.NDArray[np.float64],
+) -> npt.NDArray[np.float64]:
     """Autopilot output for state ``x`` (≥13,) and setpoint ``sp`` (4,) in ``mode``.
 
     Writes ``out`` (12,): rotor speed commands [rad/s] (0:4), desired wrench [Z_c, L_c, M_c, N_c]
     (4:8) and the allocated wrench M f (8:12).  Module docstring: the laws and limits.
     """
-    phi, theta, psi, vn, ve, vd, ct, cph = attitude_and_ned_velocity(x[3], x[4], x[5], x[6], x[7], x[8], x[9])
+    phi, theta, psi, vn, ve, vd, ct, cph = attitude_and_ned_velocity(
+        x[3], x[4], x[5], x[6], x[7], x[8], x[9]
+    )
     p = x[10]
     q = x[11]
     r = x[12]
@@ -153,7 +171,7 @@ def _control_law_src(x: npt.NDArray[np.float64], sp: npt.NDArray[np.float64], mo
     out[6] = mc
     out[7] = nc
     f = out[0:4]
-    allocate_kernel(cp[C_MINV:C_MINV + 16], cp[C_FLO], cp[C_FHI], zc, lc, mc, nc, f)
+    allocate_kernel(cp[C_MINV : C_MINV + 16], cp[C_FLO], cp[C_FHI], zc, lc, mc, nc, f)
     for j in range(4):
         acc = 0.0
         for i in range(4):
@@ -171,8 +189,18 @@ control_law_py = _control_law_src
 control_law = jit(_control_law_src)
 
 
-def _closed_loop_run_src(t0: float, x: npt.NDArray[np.float64], sp: npt.NDArray[np.float64], mode: int, cp: npt.NDArray[np.float64], prm: npt.NDArray[np.float64], dt: float,
-                         n_steps: int, work: npt.NDArray[np.float64], out: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+def _closed_loop_run_src(
+    t0: float,
+    x: npt.NDArray[np.float64],
+    sp: npt.NDArray[np.float64],
+    mode: int,
+    cp: npt.NDArray[np.float64],
+    prm: npt.NDArray[np.float64],
+    dt: float,
+    n_steps: int,
+    work: npt.NDArray[np.float64],
+    out: npt.NDArray[np.float64],
+) -> npt.NDArray[np.float64]:
     """``n_steps`` closed-loop steps (control law, then one RK4 plant step) from t0 [s]; x in place."""
     t = t0
     for _ in range(n_steps):
@@ -187,7 +215,9 @@ def _closed_loop_run_src(t0: float, x: npt.NDArray[np.float64], sp: npt.NDArray[
 closed_loop_run = jit(_closed_loop_run_src)
 
 
-def allocate(params: QuadrotorParams, wrench: Sequence[float] | npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+def allocate(
+    params: QuadrotorParams, wrench: Sequence[float] | npt.NDArray[np.float64]
+) -> npt.NDArray[np.float64]:
     """Rotor thrusts [N] (4,) for a desired wrench [Z_c, L_c, M_c, N_c], respecting the thrust limits.
 
     Priority when the rotors saturate (attitude first):
@@ -201,15 +231,26 @@ def allocate(params: QuadrotorParams, wrench: Sequence[float] | npt.NDArray[np.f
     """
     f = np.empty(N_ROTORS)
     w = [float(v) for v in wrench]
-    return allocate_kernel(np.ascontiguousarray(params.mixer_inv.ravel()), params.thrust_min_n,
-                           params.thrust_max_n, w[0], w[1], w[2], w[3], f)
+    return allocate_kernel(
+        np.ascontiguousarray(params.mixer_inv.ravel()),
+        params.thrust_min_n,
+        params.thrust_max_n,
+        w[0],
+        w[1],
+        w[2],
+        w[3],
+        f,
+    )
 
 
 #: plain-float twin (every compiled kernel it calls replaced by its Python source): no dispatch per call
 _attitude_and_ned_velocity_twin = python_twin(attitude_and_ned_velocity_py)
 
 
-def attitude_and_ned_velocity_scalar(q0: float, q1: float, q2: float, q3: float, u: float, v: float, w: float
-                                     ) -> tuple[float, float, float, float, float, float, float, float]:
+def attitude_and_ned_velocity_scalar(
+    q0: float, q1: float, q2: float, q3: float, u: float, v: float, w: float
+) -> tuple[float, float, float, float, float, float, float, float]:
     """Python access to :func:`attitude_and_ned_velocity` (for analysis and tests)."""
-    return _attitude_and_ned_velocity_twin(float(q0), float(q1), float(q2), float(q3), float(u), float(v), float(w))
+    return _attitude_and_ned_velocity_twin(
+        float(q0), float(q1), float(q2), float(q3), float(u), float(v), float(w)
+    )

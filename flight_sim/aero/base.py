@@ -10,6 +10,7 @@ Sign conventions (seed 001, conventional aircraft):
   Throttle: fraction in [0, 1].
 * Forces and moments are returned in FRD, moments about the **current CG**.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -58,9 +59,12 @@ class AirData:
 class AeroModel(Protocol):
     """Aerodynamic forces and moments of one vehicle."""
 
-    def forces_moments_frd(self, air: AirData, omega_frd_radps: npt.NDArray[np.float64],
-                           controls: npt.NDArray[np.float64]
-                           ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    def forces_moments_frd(
+        self,
+        air: AirData,
+        omega_frd_radps: npt.NDArray[np.float64],
+        controls: npt.NDArray[np.float64],
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """Return ``(force_frd_N (3,), moment_frd_Nm (3,))`` about the current CG.
 
         ``controls`` follows :data:`CONTROL_NAMES` (rad, rad, rad, fraction).
@@ -71,8 +75,9 @@ class AlphaDotAeroModel(AeroModel, Protocol):
     """An aero model with α̇ terms (C_Lα̇, C_mα̇): also their force and moment per unit α̇
     (``FixedWingPlant`` probes for it once, on construction)."""
 
-    def alpha_dot_sensitivity(self, air: AirData
-                              ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    def alpha_dot_sensitivity(
+        self, air: AirData
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """``(dforce_frd (3,) [N s/rad], dmoment_frd (3,) [N m s/rad])`` per unit α̇."""
         ...
 
@@ -80,6 +85,7 @@ class AlphaDotAeroModel(AeroModel, Protocol):
 class PropulsionModel(Protocol):
     """Thrust (and its moment) of one vehicle."""
 
-    def forces_moments_frd(self, air: AirData, throttle: float
-                           ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    def forces_moments_frd(
+        self, air: AirData, throttle: float
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """Return ``(force_frd_N (3,), moment_frd_Nm (3,))`` about the current CG."""

@@ -50,10 +50,11 @@ C_Yδn > 0, C_nδn < 0).  Positive β: air from the right, stable weathercock C_
 Simplification (stated): the longitudinal coefficients are rotated by α only (stability axes); at
 the small sideslip angles of interest the cos β factors are dropped.
 """
+
 from __future__ import annotations
 
-from dataclasses import dataclass, fields, replace
 import math
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 import numpy.typing as npt
@@ -116,13 +117,19 @@ class CoefficientAeroParams:
             if v is None and f.name == "x_cg_m":
                 continue
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                raise ValueError(f"CoefficientAeroParams.{f.name} must be a finite number, got {v!r}")
+                raise ValueError(
+                    f"CoefficientAeroParams.{f.name} must be a finite number, got {v!r}"
+                )
         if self.s_ref_m2 <= 0.0 or self.l_ref_m <= 0.0:
             raise ValueError("CoefficientAeroParams: s_ref_m2 and l_ref_m must be > 0")
         if self.k_polar < 0.0 or self.cx0 < 0.0:
-            raise ValueError("CoefficientAeroParams: cx0 and k_polar must be >= 0 (drag cannot be negative)")
+            raise ValueError(
+                "CoefficientAeroParams: cx0 and k_polar must be >= 0 (drag cannot be negative)"
+            )
         if self.y_m == self.x_m:
-            raise ValueError("CoefficientAeroParams: y_m must differ from x_m (control arm Y − X = 0 gives no trim)")
+            raise ValueError(
+                "CoefficientAeroParams: y_m must differ from x_m (control arm Y − X = 0 gives no trim)"
+            )
 
     @property
     def x_cg(self) -> float:
@@ -165,8 +172,9 @@ class CoefficientAeroModel:
         return CoefficientAeroModel(replace(self.params, x_cg_m=float(x_cg_m)))
 
     # --- coefficients -------------------------------------------------------------------------
-    def longitudinal_coefficients(self, alpha_rad: float, deltam_rad: float, q_hat: float = 0.0
-                                  ) -> tuple[float, float, float, float, float, float]:
+    def longitudinal_coefficients(
+        self, alpha_rad: float, deltam_rad: float, q_hat: float = 0.0
+    ) -> tuple[float, float, float, float, float, float]:
         """(C_z, C_x, C_N, C_A, C_Nδm, C_m) at α, δm [rad] and q̂ = ℓ_ref q / V_a [-], about the current CG."""
         p = self.params
         cz = p.cz_alpha * (alpha_rad - p.alpha0_rad) + p.cz_deltam * deltam_rad + p.cz_q * q_hat
@@ -177,12 +185,21 @@ class CoefficientAeroModel:
         cx_dm = 2.0 * p.k_polar * cz * p.cz_deltam
         cn_dm = cx_dm * sa + p.cz_deltam * ca
         l = p.l_ref_m
-        cm = (p.cm0 + p.x_m / l * cn + (p.y_m - p.x_m) / l * cn_dm * deltam_rad
-              + self.cm_q_cg * q_hat + self._cg_shift * cn)
+        cm = (
+            p.cm0
+            + p.x_m / l * cn
+            + (p.y_m - p.x_m) / l * cn_dm * deltam_rad
+            + self.cm_q_cg * q_hat
+            + self._cg_shift * cn
+        )
         return cz, cx, cn, ca_axial, cn_dm, cm
 
-    def forces_moments_frd(self, air: AirData, omega_frd_radps: npt.NDArray[np.float64], controls: npt.NDArray[np.float64]
-                           ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    def forces_moments_frd(
+        self,
+        air: AirData,
+        omega_frd_radps: npt.NDArray[np.float64],
+        controls: npt.NDArray[np.float64],
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """Aerodynamic force [N] and moment about the current CG [N m], both FRD.
 
         Parameters
@@ -196,13 +213,23 @@ class CoefficientAeroModel:
         qbar_s = air.qbar_pa * p.s_ref_m2
         l = p.l_ref_m
         k = l / v if v > 1e-6 else 0.0
-        pr, qr, rr = float(omega_frd_radps[0]), float(omega_frd_radps[1]), float(omega_frd_radps[2])
+        pr, qr, rr = (
+            float(omega_frd_radps[0]),
+            float(omega_frd_radps[1]),
+            float(omega_frd_radps[2]),
+        )
         dm, dl, dn = float(controls[ELEVATOR]), float(controls[AILERON]), float(controls[RUDDER])
         beta = air.beta_rad
         _, _, cn, ca_axial, _, cm = self.longitudinal_coefficients(air.alpha_rad, dm, k * qr)
         cy = p.cy0 + p.cy_beta * beta + p.cy_deltan * dn + p.cy_r * k * rr
         cl = p.cl0 + p.cl_beta * beta + p.cl_deltal * dl + p.cl_p * k * pr
-        cnn = p.cn0 + p.cn_beta * beta + p.cn_deltan * dn + self.cn_r_cg * k * rr + self._cg_shift * cy
+        cnn = (
+            p.cn0
+            + p.cn_beta * beta
+            + p.cn_deltan * dn
+            + self.cn_r_cg * k * rr
+            + self._cg_shift * cy
+        )
         force = np.array([-qbar_s * ca_axial, qbar_s * cy, -qbar_s * cn])
         moment = np.array([qbar_s * l * cl, qbar_s * l * cm, qbar_s * l * cnn])
         return force, moment
@@ -210,11 +237,32 @@ class CoefficientAeroModel:
 
 #: YAML keys of the ``aero`` section (model: coefficient) → parameter names.  Angles as ``*_deg``.
 _NUMBER_KEYS = (
-    "s_ref_m2", "l_ref_m", "cz_alpha", "cz_deltam", "cx0", "k_polar", "x_m", "y_m", "cm_q", "x_ref_m",
+    "s_ref_m2",
+    "l_ref_m",
+    "cz_alpha",
+    "cz_deltam",
+    "cx0",
+    "k_polar",
+    "x_m",
+    "y_m",
+    "cm_q",
+    "x_ref_m",
 )
 _OPTIONAL_KEYS = (
-    "cz_q", "cm0", "cy0", "cy_beta", "cy_deltan", "cy_r", "cl0", "cl_beta", "cl_deltal", "cl_p",
-    "cn0", "cn_beta", "cn_deltan", "cn_r",
+    "cz_q",
+    "cm0",
+    "cy0",
+    "cy_beta",
+    "cy_deltan",
+    "cy_r",
+    "cl0",
+    "cl_beta",
+    "cl_deltal",
+    "cl_p",
+    "cn0",
+    "cn_beta",
+    "cn_deltan",
+    "cn_r",
 )
 
 

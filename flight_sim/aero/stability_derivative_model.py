@@ -45,6 +45,7 @@ The α̇ term
 solves the resulting linear implicit equation exactly (derivation there), so the Jacobian carries
 Z_ẇ = ∂Z/∂ẇ and M_ẇ exactly as Etkin's eq. (4.9,18) needs.
 """
+
 from __future__ import annotations
 
 import math
@@ -55,17 +56,48 @@ from typing import TYPE_CHECKING
 import numpy as np
 import numpy.typing as npt
 
-from flight_sim.jit import jit
 from flight_sim.aero.base import AILERON, ELEVATOR, RUDDER, AirData
+from flight_sim.jit import jit
 
 # Index layout of the flat coefficient array used by the compiled right-hand side.
-(I_S, I_CBAR, I_B, I_MREF,
- I_CL0, I_CLA, I_CLM, I_CLQ, I_CLAD, I_CLDE,
- I_CDMIN, I_K, I_CLMIN, I_CDM, I_CDDE,
- I_CM0, I_CMA, I_CMM, I_CMQ, I_CMAD, I_CMDE,
- I_CYB, I_CYP, I_CYR, I_CYDA, I_CYDR,
- I_CLB, I_CLP, I_CLR, I_CLDA, I_CLDR,
- I_CNB, I_CNP, I_CNR, I_CNDA, I_CNDR) = range(36)
+(
+    I_S,
+    I_CBAR,
+    I_B,
+    I_MREF,
+    I_CL0,
+    I_CLA,
+    I_CLM,
+    I_CLQ,
+    I_CLAD,
+    I_CLDE,
+    I_CDMIN,
+    I_K,
+    I_CLMIN,
+    I_CDM,
+    I_CDDE,
+    I_CM0,
+    I_CMA,
+    I_CMM,
+    I_CMQ,
+    I_CMAD,
+    I_CMDE,
+    I_CYB,
+    I_CYP,
+    I_CYR,
+    I_CYDA,
+    I_CYDR,
+    I_CLB,
+    I_CLP,
+    I_CLR,
+    I_CLDA,
+    I_CLDR,
+    I_CNB,
+    I_CNP,
+    I_CNR,
+    I_CNDA,
+    I_CNDR,
+) = range(36)
 N_COEFFS = 36
 
 
@@ -127,7 +159,11 @@ class StabilityDerivativeModel:
     def __post_init__(self) -> None:
         for f in fields(self):
             value = getattr(self, f.name)
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            if (
+                isinstance(value, bool)
+                or not isinstance(value, (int, float))
+                or not math.isfinite(value)
+            ):
                 raise ValueError(f"{f.name} must be a finite number, got {value!r}")
             object.__setattr__(self, f.name, float(value))
         for name in ("s_ref_m2", "cbar_m", "span_m", "mach_ref"):
@@ -136,7 +172,9 @@ class StabilityDerivativeModel:
         for name in ("k_polar", "cd_min"):
             if getattr(self, name) < 0.0:
                 raise ValueError(f"{name} must be >= 0, got {getattr(self, name)!r}")
-        object.__setattr__(self, "_coef_array", np.array([getattr(self, f.name) for f in fields(self)]))
+        object.__setattr__(
+            self, "_coef_array", np.array([getattr(self, f.name) for f in fields(self)])
+        )
 
     # -- flat array for the compiled right-hand side --------------------------------------------
     def to_array(self) -> npt.NDArray[np.float64]:
@@ -144,8 +182,12 @@ class StabilityDerivativeModel:
         return self._coef_array.copy()
 
     # -- AeroModel protocol ----------------------------------------------------------------------
-    def forces_moments_frd(self, air: AirData, omega_frd_radps: npt.NDArray[np.float64], controls: npt.NDArray[np.float64]
-                           ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    def forces_moments_frd(
+        self,
+        air: AirData,
+        omega_frd_radps: npt.NDArray[np.float64],
+        controls: npt.NDArray[np.float64],
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """Aerodynamic force [N] and moment about the CG [N m] in FRD at α̇ = ``air.alpha_dot_radps``.
 
         Parameters
@@ -155,22 +197,59 @@ class StabilityDerivativeModel:
         controls : array (4,)         (δe, δa, δr [rad], throttle [-]); throttle unused here
         """
         out = np.empty(12)
-        sd_forces_moments(air.alpha_rad, air.beta_rad, air.airspeed_mps, air.qbar_pa, air.mach,
-                          omega_frd_radps[0], omega_frd_radps[1], omega_frd_radps[2],
-                          controls[ELEVATOR], controls[AILERON], controls[RUDDER], self._coef_array, out)
+        sd_forces_moments(
+            air.alpha_rad,
+            air.beta_rad,
+            air.airspeed_mps,
+            air.qbar_pa,
+            air.mach,
+            omega_frd_radps[0],
+            omega_frd_radps[1],
+            omega_frd_radps[2],
+            controls[ELEVATOR],
+            controls[AILERON],
+            controls[RUDDER],
+            self._coef_array,
+            out,
+        )
         ad = air.alpha_dot_radps
         return out[0:3] + out[6:9] * ad, out[3:6] + out[9:12] * ad
 
-    def alpha_dot_sensitivity(self, air: AirData) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    def alpha_dot_sensitivity(
+        self, air: AirData
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """``(∂F/∂α̇ [N s] (3,), ∂M/∂α̇ [N m s] (3,))`` in FRD; the model is linear in α̇."""
         out = np.empty(12)
-        sd_forces_moments(air.alpha_rad, air.beta_rad, air.airspeed_mps, air.qbar_pa, air.mach,
-                          0.0, 0.0, 0.0, 0.0, 0.0, 0.0, self._coef_array, out)
+        sd_forces_moments(
+            air.alpha_rad,
+            air.beta_rad,
+            air.airspeed_mps,
+            air.qbar_pa,
+            air.mach,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            self._coef_array,
+            out,
+        )
         return out[6:9].copy(), out[9:12].copy()
 
-    def coefficients(self, alpha_rad: float, beta_rad: float, mach: float, p_hat: float, q_hat: float,
-                     r_hat: float, alphadot_hat: float, de: float, da: float, dr: float
-                     ) -> tuple[float, float, float, float, float, float]:
+    def coefficients(
+        self,
+        alpha_rad: float,
+        beta_rad: float,
+        mach: float,
+        p_hat: float,
+        q_hat: float,
+        r_hat: float,
+        alphadot_hat: float,
+        de: float,
+        da: float,
+        dr: float,
+    ) -> tuple[float, float, float, float, float, float]:
         """``(C_L, C_D, C_Y, C_l, C_m, C_n)`` at the given nondimensional state (reporting/tests)."""
         c = self
         dm = mach - c.mach_ref
@@ -179,13 +258,33 @@ class StabilityDerivativeModel:
         cd = c.cd_min + c.k_polar * (cla - c.cl_min) ** 2 + c.cd_mach * dm + c.cd_de * de
         cy = c.cy_beta * beta_rad + c.cy_p * p_hat + c.cy_r * r_hat + c.cy_da * da + c.cy_dr * dr
         cll = c.cl_beta * beta_rad + c.cl_p * p_hat + c.cl_r * r_hat + c.cl_da * da + c.cl_dr * dr
-        cm = c.cm0 + c.cm_alpha * alpha_rad + c.cm_mach * dm + c.cm_q * q_hat + c.cm_alphadot * alphadot_hat + c.cm_de * de
+        cm = (
+            c.cm0
+            + c.cm_alpha * alpha_rad
+            + c.cm_mach * dm
+            + c.cm_q * q_hat
+            + c.cm_alphadot * alphadot_hat
+            + c.cm_de * de
+        )
         cn = c.cn_beta * beta_rad + c.cn_p * p_hat + c.cn_r * r_hat + c.cn_da * da + c.cn_dr * dr
         return cl, cd, cy, cll, cm, cn
 
 
-def sd_forces_moments_py(alpha: float, beta: float, v: float, qbar: float, mach: float, p: float, q: float,
-                         r: float, de: float, da: float, dr: float, c: npt.NDArray[np.float64], out: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+def sd_forces_moments_py(
+    alpha: float,
+    beta: float,
+    v: float,
+    qbar: float,
+    mach: float,
+    p: float,
+    q: float,
+    r: float,
+    de: float,
+    da: float,
+    dr: float,
+    c: npt.NDArray[np.float64],
+    out: npt.NDArray[np.float64],
+) -> npt.NDArray[np.float64]:
     """Scalar kernel of the model: writes F (3), M (3), ∂F/∂α̇ (3), ∂M/∂α̇ (3) into ``out`` (12,).
 
     Units: α, β, δ [rad]; V [m/s]; q̄ [Pa]; p, q, r [rad/s]; F [N], M [N m] in FRD about the CG;
@@ -235,11 +334,31 @@ def sd_forces_moments_py(alpha: float, beta: float, v: float, qbar: float, mach:
 sd_forces_moments = jit(sd_forces_moments_py)
 
 
-def from_etkin_derivatives(*, s_ref_m2: float, cbar_m: float, span_m: float, mach_ref: float, cl0: float,
-                           cd0: float, cx_u: float, cx_alpha: float, cz_u: float, cz_alpha: float, cz_q: float,
-                           cz_alphadot: float, cm_u: float, cm_alpha: float, cm_q: float, cm_alphadot: float,
-                           cx_de: float, cz_de: float, cm_de: float, cl_min: float = 0.0, cm0: float = 0.0,
-                           lateral: Mapping[str, float]) -> StabilityDerivativeModel:
+def from_etkin_derivatives(
+    *,
+    s_ref_m2: float,
+    cbar_m: float,
+    span_m: float,
+    mach_ref: float,
+    cl0: float,
+    cd0: float,
+    cx_u: float,
+    cx_alpha: float,
+    cz_u: float,
+    cz_alpha: float,
+    cz_q: float,
+    cz_alphadot: float,
+    cm_u: float,
+    cm_alpha: float,
+    cm_q: float,
+    cm_alphadot: float,
+    cx_de: float,
+    cz_de: float,
+    cm_de: float,
+    cl_min: float = 0.0,
+    cm0: float = 0.0,
+    lateral: Mapping[str, float],
+) -> StabilityDerivativeModel:
     """Convert Etkin's stability-axes nondimensional derivatives (α0 = θ0 = 0) to this model.
 
     ``mach_ref`` must be the Mach of the reference condition in the atmosphere the plant uses, so the
@@ -254,9 +373,26 @@ def from_etkin_derivatives(*, s_ref_m2: float, cbar_m: float, span_m: float, mac
     cd_alpha = cl0 - cx_alpha
     k = cd_alpha / (2.0 * cl_alpha * (cl0 - cl_min))
     return StabilityDerivativeModel(
-        s_ref_m2=s_ref_m2, cbar_m=cbar_m, span_m=span_m, mach_ref=mach_ref,
-        cl0=cl0, cl_alpha=cl_alpha, cl_mach=-cz_u / mach_ref, cl_q=-cz_q, cl_alphadot=-cz_alphadot,
-        cl_de=-cz_de, cd_min=cd0 - k * (cl0 - cl_min) ** 2, k_polar=k, cl_min=cl_min,
-        cd_mach=-(cx_u + 2.0 * cd0) / mach_ref, cd_de=-cx_de,
-        cm0=cm0, cm_alpha=cm_alpha, cm_mach=cm_u / mach_ref, cm_q=cm_q, cm_alphadot=cm_alphadot,
-        cm_de=cm_de, **lateral)
+        s_ref_m2=s_ref_m2,
+        cbar_m=cbar_m,
+        span_m=span_m,
+        mach_ref=mach_ref,
+        cl0=cl0,
+        cl_alpha=cl_alpha,
+        cl_mach=-cz_u / mach_ref,
+        cl_q=-cz_q,
+        cl_alphadot=-cz_alphadot,
+        cl_de=-cz_de,
+        cd_min=cd0 - k * (cl0 - cl_min) ** 2,
+        k_polar=k,
+        cl_min=cl_min,
+        cd_mach=-(cx_u + 2.0 * cd0) / mach_ref,
+        cd_de=-cx_de,
+        cm0=cm0,
+        cm_alpha=cm_alpha,
+        cm_mach=cm_u / mach_ref,
+        cm_q=cm_q,
+        cm_alphadot=cm_alphadot,
+        cm_de=cm_de,
+        **lateral,
+    )

@@ -7,6 +7,7 @@ header (a controller stamps its command with the state it answers and names itse
 id, so the same state gives the same key), otherwise the order of arrival.  :func:`compare_commands` reports, per field, the largest absolute difference and
 the RMS difference over the paired commands, and the commands left unpaired on either side.
 """
+
 from __future__ import annotations
 
 import math
@@ -65,14 +66,22 @@ class CommandComparison:
         return self.paired > 0 and self.max_abs <= tolerance and not self.missing_fields
 
     def to_dict(self) -> dict[str, Any]:
-        return {"paired": self.paired, "only_recorded": self.only_recorded, "only_live": self.only_live,
-                "max_abs_difference": self.max_abs,
-                "fields": {k: {"max_abs": v.max_abs, "rms": v.rms} for k, v in sorted(self.fields.items())},
-                "missing_fields": sorted(self.missing_fields)}
+        return {
+            "paired": self.paired,
+            "only_recorded": self.only_recorded,
+            "only_live": self.only_live,
+            "max_abs_difference": self.max_abs,
+            "fields": {
+                k: {"max_abs": v.max_abs, "rms": v.rms} for k, v in sorted(self.fields.items())
+            },
+            "missing_fields": sorted(self.missing_fields),
+        }
 
 
-def compare_commands(recorded: Sequence[tuple[Any, Mapping[str, Any]]],
-                     live: Sequence[tuple[Any, Mapping[str, Any]]]) -> CommandComparison:
+def compare_commands(
+    recorded: Sequence[tuple[Any, Mapping[str, Any]]],
+    live: Sequence[tuple[Any, Mapping[str, Any]]],
+) -> CommandComparison:
     """Pair and compare commands.
 
     Parameters

@@ -3,6 +3,7 @@ over an in-memory stream that is committed to disk with ``pwrite`` together with
 summary, so that the file is a valid MCAP after every flush (crash safety: module docstring of
 :mod:`flight_sim.bag.writer` and ``docs/bags.md``).
 """
+
 import errno
 import os
 from dataclasses import dataclass, field
@@ -14,7 +15,11 @@ from flight_sim.bag import schema as schema_mod
 
 ROS_DISTRO = "jazzy"
 #: Per-chunk compression by option name (``WriterOptions.compression``).
-COMPRESSION = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4, "none": CompressionType.NONE}
+COMPRESSION = {
+    "zstd": CompressionType.ZSTD,
+    "lz4": CompressionType.LZ4,
+    "none": CompressionType.NONE,
+}
 
 
 class BagWriteError(OSError):
@@ -94,8 +99,12 @@ class CommitStream:
                 self._pwrite_all(self.tail, self.committed)
             except OSError:
                 pass
-            raise BagWriteError(self.path, f"cannot write ({exc.strerror or exc}); the file stays "
-                                f"readable up to its last flush", exc.errno) from None
+            raise BagWriteError(
+                self.path,
+                f"cannot write ({exc.strerror or exc}); the file stays "
+                f"readable up to its last flush",
+                exc.errno,
+            ) from None
         self.committed += len(self.pending)
         self.pending.clear()
         self.tail = bytes(tail)
@@ -113,8 +122,11 @@ class McapFile:
     def __init__(self, path, options):
         self.path = path
         self.stream = CommitStream(path)
-        self.writer = Writer(self.stream, chunk_size=options.chunk_size_bytes,
-                             compression=COMPRESSION[options.compression])
+        self.writer = Writer(
+            self.stream,
+            chunk_size=options.chunk_size_bytes,
+            compression=COMPRESSION[options.compression],
+        )
         self.writer.start(profile="ros2", library="flight_stack/flight_sim.bag")
         self.schema_ids = {}
         self.channel_ids = {}
@@ -128,13 +140,20 @@ class McapFile:
             sid = self.schema_ids.get(info.type_name)
             if sid is None:
                 sid = self.writer.register_schema(
-                    name=info.type_name, encoding="ros2msg",
-                    data=schema_mod.message_definition(info.type_name).encode())
+                    name=info.type_name,
+                    encoding="ros2msg",
+                    data=schema_mod.message_definition(info.type_name).encode(),
+                )
                 self.schema_ids[info.type_name] = sid
             cid = self.writer.register_channel(
-                topic=topic, message_encoding="cdr", schema_id=sid,
-                metadata={"offered_qos_profiles": schema_mod.qos_yaml(info.qos),
-                          "topic_type_hash": info.type_hash})
+                topic=topic,
+                message_encoding="cdr",
+                schema_id=sid,
+                metadata={
+                    "offered_qos_profiles": schema_mod.qos_yaml(info.qos),
+                    "topic_type_hash": info.type_hash,
+                },
+            )
             self.channel_ids[topic] = cid
             self.sequence[topic] = 0
         return cid
@@ -147,8 +166,13 @@ class McapFile:
     def add(self, topic, info, data, log_time_ns, publish_time_ns):
         cid = self.channel(topic, info)
         self.sequence[topic] += 1
-        self.writer.add_message(channel_id=cid, log_time=log_time_ns, data=data,
-                                publish_time=publish_time_ns, sequence=self.sequence[topic])
+        self.writer.add_message(
+            channel_id=cid,
+            log_time=log_time_ns,
+            data=data,
+            publish_time=publish_time_ns,
+            sequence=self.sequence[topic],
+        )
         st = self.stats
         if st.count == 0:
             st.start_ns = st.end_ns = log_time_ns
@@ -172,7 +196,9 @@ class McapFile:
         self.stream.commit(tail)
 
     def final_close(self, metadata_yaml):
-        self.writer.add_metadata("rosbag2", {"serialized_metadata": metadata_yaml, "ROS_DISTRO": ROS_DISTRO})
+        self.writer.add_metadata(
+            "rosbag2", {"serialized_metadata": metadata_yaml, "ROS_DISTRO": ROS_DISTRO}
+        )
         self.writer._Writer__summary_offsets = []
         self.writer.finish()
         self.stream.commit(b"")

@@ -9,6 +9,7 @@ raised, so that replay can play what is readable and say what it skipped.
 Messages are raw CDR bytes; decoding is the caller's business (rclpy in the nodes, ``rosbags`` or
 ``mcap_ros2`` offline, :mod:`flight_sim.bag.cdr` for the few simple types the core needs).
 """
+
 from __future__ import annotations
 
 import heapq
@@ -97,7 +98,9 @@ class BagReader:
                 if files:
                     return files
             except (yaml.YAMLError, KeyError, TypeError) as exc:
-                self.problems.append(f"{meta}: unreadable ({exc!s:.80}); using the .mcap files found")
+                self.problems.append(
+                    f"{meta}: unreadable ({exc!s:.80}); using the .mcap files found"
+                )
         return sorted(self.path.glob("*.mcap"), key=_file_index)
 
     # -- topics ---------------------------------------------------------------------------------
@@ -116,11 +119,15 @@ class BagReader:
         return self._topics
 
     @staticmethod
-    def _channel_info(channel: Channel, schemas: Mapping[int, Schema]) -> tuple[str, tuple[Any, ...], str]:
+    def _channel_info(
+        channel: Channel, schemas: Mapping[int, Schema]
+    ) -> tuple[str, tuple[Any, ...], str]:
         s = schemas.get(channel.schema_id)
         qos: tuple[Any, ...]
         try:
-            qos = tuple(schema_mod.parse_qos_yaml(channel.metadata.get("offered_qos_profiles", "")))
+            qos = tuple(
+                schema_mod.parse_qos_yaml(channel.metadata.get("offered_qos_profiles", ""))
+            )
         except (ValueError, yaml.YAMLError):
             qos = ()
         return (s.name if s else "", qos, channel.metadata.get("topic_type_hash", ""))
@@ -135,7 +142,12 @@ class BagReader:
             out = {}
             for cid, ch in summary.channels.items():
                 type_name, qos, hsh = self._channel_info(ch, summary.schemas)
-                out[ch.topic] = (type_name, summary.statistics.channel_message_counts.get(cid, 0), qos, hsh)
+                out[ch.topic] = (
+                    type_name,
+                    summary.statistics.channel_message_counts.get(cid, 0),
+                    qos,
+                    hsh,
+                )
             return out
         out = {}
         for kind, item in self._records(f, collect_problems=False):
@@ -155,7 +167,9 @@ class BagReader:
                 for rec in StreamReader(fh, skip_magic=False).records:
                     if isinstance(rec, Schema):
                         schemas[rec.id] = rec
-                        self.definitions.setdefault(rec.name, (rec.encoding, rec.data.decode(errors="replace")))
+                        self.definitions.setdefault(
+                            rec.name, (rec.encoding, rec.data.decode(errors="replace"))
+                        )
                     elif isinstance(rec, Channel):
                         if rec.id not in channels:
                             type_name, qos, hsh = self._channel_info(rec, schemas)
@@ -166,11 +180,16 @@ class BagReader:
                         if ch is None:
                             continue
                         count += 1
-                        yield "message", BagMessage(ch[0], ch[1], rec.log_time, rec.publish_time, rec.data)
+                        yield (
+                            "message",
+                            BagMessage(ch[0], ch[1], rec.log_time, rec.publish_time, rec.data),
+                        )
         except Exception as exc:  # noqa: BLE001 - any damage ends the file; report, keep what was read
             if collect_problems:
-                self.problems.append(f"{f}: damaged or truncated after {count} messages "
-                                     f"({type(exc).__name__}: {exc!s:.120}); the rest of this file is skipped")
+                self.problems.append(
+                    f"{f}: damaged or truncated after {count} messages "
+                    f"({type(exc).__name__}: {exc!s:.120}); the rest of this file is skipped"
+                )
 
     def decoder(self, type_name: str) -> Callable[[bytes], Any]:
         """``bytes -> message object`` for ``type_name`` from its ``ros2msg`` schema in the bag.
@@ -180,6 +199,7 @@ class BagReader:
         cache = self.__dict__.setdefault("_decoders", {})
         if type_name not in cache:
             from mcap_ros2._dynamic import generate_dynamic
+
             if type_name not in self.definitions:
                 raise KeyError(f"{self.path}: no schema for {type_name}")
             encoding, text = self.definitions[type_name]
@@ -188,9 +208,14 @@ class BagReader:
             cache[type_name] = generate_dynamic(type_name, text)[type_name]
         return cache[type_name]
 
-    def messages(self, topics: Collection[str] | None = None, start_ns: int | None = None,
-                 stop_ns: int | None = None, log_time_order: bool = False,
-                 reorder_window_ns: int = 10_000_000_000) -> Iterator[BagMessage]:
+    def messages(
+        self,
+        topics: Collection[str] | None = None,
+        start_ns: int | None = None,
+        stop_ns: int | None = None,
+        log_time_order: bool = False,
+        reorder_window_ns: int = 10_000_000_000,
+    ) -> Iterator[BagMessage]:
         """Iterate :class:`BagMessage`, optionally filtered, in file order or in log-time order.
 
         Parameters

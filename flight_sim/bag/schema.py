@@ -14,27 +14,46 @@ The ``.msg`` and ``.json`` files are found under the ``share/`` directory of the
 packages: the ament prefixes in ``$AMENT_PREFIX_PATH`` and the prefix of the running interpreter
 (the project's venv installs the ROS wheels there).
 """
+
 from __future__ import annotations
 
 import json
 import os
 import re
 import sys
-from dataclasses import dataclass
 from collections.abc import Mapping, Sequence
-from functools import lru_cache
+from dataclasses import dataclass
+from functools import cache
 from pathlib import Path
 from typing import Any
 
 import yaml
 
-PRIMITIVE_TYPES = frozenset({"bool", "byte", "char", "float32", "float64", "int8", "uint8",
-                             "int16", "uint16", "int32", "uint32", "int64", "uint64", "string",
-                             "wstring"})
+PRIMITIVE_TYPES = frozenset(
+    {
+        "bool",
+        "byte",
+        "char",
+        "float32",
+        "float64",
+        "int8",
+        "uint8",
+        "int16",
+        "uint16",
+        "int32",
+        "uint32",
+        "int64",
+        "uint64",
+        "string",
+        "wstring",
+    }
+)
 DELIMITER = "=" * 80
 # First token of each non-comment line: the field type (``pkg/Type`` or ``Type``, optional ``[..]``).
 _FIELD_TYPE = re.compile(r"(?:^|\n)\s*([a-zA-Z0-9_/]+)(?:\[[^\]]*\])?\s+")
-_TYPE_NAME = re.compile(r"^([a-zA-Z][a-zA-Z0-9_]*)/(?:([a-zA-Z][a-zA-Z0-9_]*)/)?([a-zA-Z][a-zA-Z0-9_]*)$")
+_TYPE_NAME = re.compile(
+    r"^([a-zA-Z][a-zA-Z0-9_]*)/(?:([a-zA-Z][a-zA-Z0-9_]*)/)?([a-zA-Z][a-zA-Z0-9_]*)$"
+)
 
 #: rmw's "infinite" duration (``RMW_DURATION_INFINITE`` = 2^63 - 1 ns) in rosbag2's {sec, nsec}.
 DURATION_INFINITE_NS = 2**63 - 1
@@ -68,8 +87,10 @@ def _find(type_name: str, ext: str) -> Path:
         p = d / pkg / ns / f"{name}.{ext}"
         if p.is_file():
             return p
-    raise SchemaError(f"no {name}.{ext} for {type_name!r} under share/{pkg}/{ns}/ "
-                      f"(searched {', '.join(str(d) for d in share_dirs())})")
+    raise SchemaError(
+        f"no {name}.{ext} for {type_name!r} under share/{pkg}/{ns}/ "
+        f"(searched {', '.join(str(d) for d in share_dirs())})"
+    )
 
 
 def _dependencies(text: str, package: str) -> list[str]:
@@ -82,12 +103,12 @@ def _dependencies(text: str, package: str) -> list[str]:
     return sorted(deps)
 
 
-@lru_cache(maxsize=None)
+@cache
 def _msg_text(type_name: str) -> str:
     return _find(type_name, "msg").read_text()
 
 
-@lru_cache(maxsize=None)
+@cache
 def message_definition(type_name: str) -> str:
     """The ``ros2msg`` schema text (type plus dependent definitions) for ``type_name``.
 
@@ -117,7 +138,7 @@ def message_definition(type_name: str) -> str:
     return append(type_name, 50)
 
 
-@lru_cache(maxsize=None)
+@cache
 def type_hash(type_name: str) -> str:
     """The RIHS01 type-description hash of ``type_name`` (``'RIHS01_<64 hex>'``), or ``''`` if unknown."""
     try:
@@ -157,14 +178,28 @@ class QosProfile:
     _CHOICES = {
         "history": ("system_default", "keep_last", "keep_all", "unknown", "best_available"),
         "reliability": ("system_default", "reliable", "best_effort", "unknown", "best_available"),
-        "durability": ("system_default", "transient_local", "volatile", "unknown", "best_available"),
-        "liveliness": ("system_default", "automatic", "manual_by_topic", "unknown", "best_available"),
+        "durability": (
+            "system_default",
+            "transient_local",
+            "volatile",
+            "unknown",
+            "best_available",
+        ),
+        "liveliness": (
+            "system_default",
+            "automatic",
+            "manual_by_topic",
+            "unknown",
+            "best_available",
+        ),
     }
 
     def __post_init__(self) -> None:
         for name, allowed in self._CHOICES.items():
             if getattr(self, name) not in allowed:
-                raise ValueError(f"QosProfile.{name}={getattr(self, name)!r} (allowed: {', '.join(allowed)})")
+                raise ValueError(
+                    f"QosProfile.{name}={getattr(self, name)!r} (allowed: {', '.join(allowed)})"
+                )
         if self.depth < 0:
             raise ValueError(f"QosProfile.depth={self.depth} (allowed: >= 0)")
         for name in ("deadline_ns", "lifespan_ns", "liveliness_lease_duration_ns"):
@@ -192,7 +227,12 @@ class QosProfile:
             "history": {0: "system_default", 1: "keep_last", 2: "keep_all", 3: "unknown"},
             "reliability": {0: "system_default", 1: "reliable", 2: "best_effort", 3: "unknown"},
             "durability": {0: "system_default", 1: "transient_local", 2: "volatile", 3: "unknown"},
-            "liveliness": {0: "system_default", 1: "automatic", 3: "manual_by_topic", 4: "unknown"},
+            "liveliness": {
+                0: "system_default",
+                1: "automatic",
+                3: "manual_by_topic",
+                4: "unknown",
+            },
         }
 
         def enum(key):
@@ -201,21 +241,30 @@ class QosProfile:
 
         def dur(key):
             v = d.get(key) or {}
-            return min(int(v.get("sec", 0)) * 1_000_000_000 + int(v.get("nsec", 0)), DURATION_INFINITE_NS)
+            return min(
+                int(v.get("sec", 0)) * 1_000_000_000 + int(v.get("nsec", 0)), DURATION_INFINITE_NS
+            )
 
-        return cls(history=enum("history"), depth=int(d.get("depth", 0)),
-                   reliability=enum("reliability"), durability=enum("durability"),
-                   deadline_ns=dur("deadline"), lifespan_ns=dur("lifespan"),
-                   liveliness=enum("liveliness"),
-                   liveliness_lease_duration_ns=dur("liveliness_lease_duration"),
-                   avoid_ros_namespace_conventions=bool(d.get("avoid_ros_namespace_conventions", False)))
+        return cls(
+            history=enum("history"),
+            depth=int(d.get("depth", 0)),
+            reliability=enum("reliability"),
+            durability=enum("durability"),
+            deadline_ns=dur("deadline"),
+            lifespan_ns=dur("lifespan"),
+            liveliness=enum("liveliness"),
+            liveliness_lease_duration_ns=dur("liveliness_lease_duration"),
+            avoid_ros_namespace_conventions=bool(d.get("avoid_ros_namespace_conventions", False)),
+        )
 
 
 def qos_yaml(profiles: Sequence[QosProfile]) -> str:
     """The ``offered_qos_profiles`` string of MCAP channel metadata (a YAML list of mappings)."""
     if not profiles:
         return ""
-    return yaml.safe_dump([p.to_dict() for p in profiles], sort_keys=False, default_flow_style=False).strip()
+    return yaml.safe_dump(
+        [p.to_dict() for p in profiles], sort_keys=False, default_flow_style=False
+    ).strip()
 
 
 def parse_qos_yaml(text: str) -> list[QosProfile]:

@@ -14,6 +14,7 @@ the receive time on the sim clock whenever the recorder keeps up, and the same a
 does not.  Messages that arrived before any ``/clock`` get the first clock value; messages held
 longer than ``max_hold_ns`` of wall time (the clock stopped) get the last value known.
 """
+
 from __future__ import annotations
 
 import bisect
@@ -35,13 +36,15 @@ class SimClockStamper:
         Messages held at most; beyond, the oldest are released with the last clock value.
     """
 
-    def __init__(self, max_hold_ns: int = 500_000_000, history: int = 4096, max_held: int = 100_000) -> None:
+    def __init__(
+        self, max_hold_ns: int = 500_000_000, history: int = 4096, max_held: int = 100_000
+    ) -> None:
         self.max_hold_ns = int(max_hold_ns)
         self.history = int(history)
         self.max_held = int(max_held)
-        self._src: list[int] = []      # source timestamps of clock samples [ns], ascending
-        self._sim: list[int] = []      # their sim times [ns]
-        self._held: deque[tuple[int, int, str, bytes]] = deque()   # (src_ns, wall_ns, topic, data)
+        self._src: list[int] = []  # source timestamps of clock samples [ns], ascending
+        self._sim: list[int] = []  # their sim times [ns]
+        self._held: deque[tuple[int, int, str, bytes]] = deque()  # (src_ns, wall_ns, topic, data)
 
     @property
     def held(self) -> int:
@@ -80,7 +83,9 @@ class SimClockStamper:
         self._held = keep
         return out
 
-    def on_message(self, src_ns: int, wall_ns: int, topic: str, data: bytes) -> list[tuple[str, bytes, int]]:
+    def on_message(
+        self, src_ns: int, wall_ns: int, topic: str, data: bytes
+    ) -> list[tuple[str, bytes, int]]:
         """A data sample sent at ``src_ns``, arrived at wall time ``wall_ns``."""
         src_ns = int(src_ns)
         if self._src and src_ns < self._src[-1]:

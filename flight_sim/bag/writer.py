@@ -47,6 +47,7 @@ The canonical files are written into ``<bag>/.canonical/`` and renamed over the 
 one (``os.replace``), ``metadata.yaml`` last.  A killed recorder leaves the journal (readable, not
 canonical); after a write error the journal is left as it was at its last flush.
 """
+
 from __future__ import annotations
 
 import errno
@@ -72,7 +73,9 @@ from flight_sim.bag.mcap_file import (
 )
 
 METADATA_VERSION = 9
-_YAML_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)   # libyaml when PyYAML was built with it
+_YAML_DUMPER = getattr(
+    yaml, "CSafeDumper", yaml.SafeDumper
+)  # libyaml when PyYAML was built with it
 
 
 @dataclass(frozen=True)
@@ -104,11 +107,15 @@ class WriterOptions:
 
     def __post_init__(self):
         if self.compression not in COMPRESSION:
-            raise ValueError(f"compression={self.compression!r} (allowed: {', '.join(COMPRESSION)})")
+            raise ValueError(
+                f"compression={self.compression!r} (allowed: {', '.join(COMPRESSION)})"
+            )
         if self.chunk_size_bytes < 1024:
             raise ValueError(f"chunk_size_bytes={self.chunk_size_bytes} (allowed: >= 1024)")
         if self.max_file_bytes < 0 or (0 < self.max_file_bytes < 4096):
-            raise ValueError(f"max_file_bytes={self.max_file_bytes} (allowed: 0 = no split, or >= 4096)")
+            raise ValueError(
+                f"max_file_bytes={self.max_file_bytes} (allowed: 0 = no split, or >= 4096)"
+            )
         if self.max_file_duration_ns < 0:
             raise ValueError(f"max_file_duration_ns={self.max_file_duration_ns} (allowed: >= 0)")
         if self.commit_bytes < self.chunk_size_bytes:
@@ -138,37 +145,47 @@ class BagWriter:
         self.name = self.path.name
         try:
             if self.path.exists() and (not self.path.is_dir() or any(self.path.iterdir())):
-                raise BagWriteError(self.path, "bag directory exists and is not empty (choose a new name)",
-                                    errno.EEXIST)
+                raise BagWriteError(
+                    self.path,
+                    "bag directory exists and is not empty (choose a new name)",
+                    errno.EEXIST,
+                )
             self.path.mkdir(parents=True, exist_ok=True)
         except BagWriteError:
             raise
         except OSError as exc:
-            raise BagWriteError(self.path, f"cannot create bag directory ({exc.strerror or exc})",
-                                exc.errno) from None
+            raise BagWriteError(
+                self.path, f"cannot create bag directory ({exc.strerror or exc})", exc.errno
+            ) from None
         self.topics: dict[str, TopicStats] = {}
         self.files: list[McapFile] = []
         self._failed: BagWriteError | None = None
         self._closed = False
-        self._upfront = False       # register every declared channel when a file opens (canonical pass)
+        self._upfront = False  # register every declared channel when a file opens (canonical pass)
         # topic -> longest offered QoS list seen (update_topic_qos)
         self._longest_qos: dict[str, tuple[Any, ...]] = {}
         self._open_next_file()
         self._write_metadata()
 
     # -- public API -----------------------------------------------------------------------------
-    def add_topic(self, topic: str, type_name: str, qos_profiles: Iterable[schema_mod.QosProfile] = ()) -> None:
+    def add_topic(
+        self, topic: str, type_name: str, qos_profiles: Iterable[schema_mod.QosProfile] = ()
+    ) -> None:
         """Declare a topic (once) with its type ``pkg/msg/Type`` and offered QoS list.
 
         Raises :class:`flight_sim.bag.schema.SchemaError` when the type's definition is not installed.
         """
         if topic in self.topics:
             if self.topics[topic].type_name != type_name:
-                raise ValueError(f"topic {topic!r} already recorded as {self.topics[topic].type_name}, "
-                                 f"not {type_name}")
+                raise ValueError(
+                    f"topic {topic!r} already recorded as {self.topics[topic].type_name}, "
+                    f"not {type_name}"
+                )
             return
-        schema_mod.message_definition(type_name)   # fail now, not at the first message
-        self.topics[topic] = TopicStats(type_name, self._qos_list(qos_profiles), schema_mod.type_hash(type_name))
+        schema_mod.message_definition(type_name)  # fail now, not at the first message
+        self.topics[topic] = TopicStats(
+            type_name, self._qos_list(qos_profiles), schema_mod.type_hash(type_name)
+        )
 
     def update_topic_qos(self, topic: str, qos_profiles: Sequence[schema_mod.QosProfile]) -> bool:
         """Keep the longest offered QoS list seen for a declared topic (one entry per publisher): the list
@@ -186,8 +203,13 @@ class BagWriter:
         q = tuple(qos_profiles)
         return tuple(sorted(q, key=astuple)) if self.options.deterministic else q
 
-    def write(self, topic: str, data: bytes | bytearray | memoryview, log_time_ns: int,
-              publish_time_ns: int | None = None) -> None:
+    def write(
+        self,
+        topic: str,
+        data: bytes | bytearray | memoryview,
+        log_time_ns: int,
+        publish_time_ns: int | None = None,
+    ) -> None:
         """Append one CDR-serialized message ``data`` received at ``log_time_ns`` [ns]."""
         self._check_usable()
         info = self.topics.get(topic)
@@ -197,12 +219,24 @@ class BagWriter:
         current = self.files[-1]
         o = self.options
         if current.stats.count and (
-                (o.max_file_bytes and current.stream.tell() + len(current.stream.tail) >= o.max_file_bytes)
-                or (o.max_file_duration_ns and log_time_ns - current.stats.start_ns >= o.max_file_duration_ns)):
+            (
+                o.max_file_bytes
+                and current.stream.tell() + len(current.stream.tail) >= o.max_file_bytes
+            )
+            or (
+                o.max_file_duration_ns
+                and log_time_ns - current.stats.start_ns >= o.max_file_duration_ns
+            )
+        ):
             self._guard(self._split)
             current = self.files[-1]
-        current.add(topic, info, bytes(data), log_time_ns,
-                    log_time_ns if publish_time_ns is None else int(publish_time_ns))
+        current.add(
+            topic,
+            info,
+            bytes(data),
+            log_time_ns,
+            log_time_ns if publish_time_ns is None else int(publish_time_ns),
+        )
         info.count += 1
         if len(current.stream.pending) >= o.commit_bytes:
             self.flush()
@@ -226,7 +260,11 @@ class BagWriter:
                 self._write_metadata()
             except OSError as exc:
                 current.abandon()
-                self._failed = exc if isinstance(exc, BagWriteError) else BagWriteError(current.path, str(exc))
+                self._failed = (
+                    exc
+                    if isinstance(exc, BagWriteError)
+                    else BagWriteError(current.path, str(exc))
+                )
                 raise self._failed from None
             if self.options.deterministic:
                 self._canonicalize()
@@ -263,7 +301,9 @@ class BagWriter:
             self._failed = exc
             raise
         except OSError as exc:
-            self._failed = BagWriteError(self.path, f"cannot write ({exc.strerror or exc})", exc.errno)
+            self._failed = BagWriteError(
+                self.path, f"cannot write ({exc.strerror or exc})", exc.errno
+            )
             raise self._failed from None
 
     def _canonicalize(self):
@@ -290,9 +330,16 @@ class BagWriter:
             os.replace(tmp_root / self.name / "metadata.yaml", self.path / "metadata.yaml")
             shutil.rmtree(tmp_root)
         except OSError as exc:
-            self._failed = exc if isinstance(exc, BagWriteError) else BagWriteError(
-                tmp_root, f"canonical rewrite failed ({exc.strerror or exc}); the recorded (journal) files are "
-                "kept", exc.errno)
+            self._failed = (
+                exc
+                if isinstance(exc, BagWriteError)
+                else BagWriteError(
+                    tmp_root,
+                    f"canonical rewrite failed ({exc.strerror or exc}); the recorded (journal) files are "
+                    "kept",
+                    exc.errno,
+                )
+            )
             raise self._failed from None
         self.files, self.topics = out.files, out.topics
 
@@ -302,11 +349,13 @@ class BagWriter:
             self.files.append(McapFile(str(path), self.options))
             if self._upfront:
                 self.files[-1].register_all(self.topics)
-            self.files[-1].interim_commit()   # a valid (empty) MCAP from the start
+            self.files[-1].interim_commit()  # a valid (empty) MCAP from the start
         except BagWriteError:
             raise
         except OSError as exc:
-            raise BagWriteError(path, f"cannot create ({exc.strerror or exc})", exc.errno) from None
+            raise BagWriteError(
+                path, f"cannot create ({exc.strerror or exc})", exc.errno
+            ) from None
 
     def _split(self):
         self.files[-1].final_close(self._metadata_text(inner=True))
@@ -325,17 +374,30 @@ class BagWriter:
             "starting_time": {"nanoseconds_since_epoch": start},
             "message_count": sum(f.count for f in files),
             "topics_with_message_count": [
-                {"topic_metadata": {"name": topic, "type": t.type_name, "serialization_format": "cdr",
-                                    "offered_qos_profiles": [q.to_dict() for q in t.qos],
-                                    "type_description_hash": t.type_hash},
-                 "message_count": t.count}
-                for topic, t in self.topics.items()],
+                {
+                    "topic_metadata": {
+                        "name": topic,
+                        "type": t.type_name,
+                        "serialization_format": "cdr",
+                        "offered_qos_profiles": [q.to_dict() for q in t.qos],
+                        "type_description_hash": t.type_hash,
+                    },
+                    "message_count": t.count,
+                }
+                for topic, t in self.topics.items()
+            ],
             "compression_format": "",
             "compression_mode": "",
             "relative_file_paths": [f.path for f in files],
-            "files": [{"path": f.path, "starting_time": {"nanoseconds_since_epoch": f.start_ns},
-                       "duration": {"nanoseconds": f.end_ns - f.start_ns}, "message_count": f.count}
-                      for f in files],
+            "files": [
+                {
+                    "path": f.path,
+                    "starting_time": {"nanoseconds_since_epoch": f.start_ns},
+                    "duration": {"nanoseconds": f.end_ns - f.start_ns},
+                    "message_count": f.count,
+                }
+                for f in files
+            ],
             "custom_data": None,
             "ros_distro": ROS_DISTRO,
         }
@@ -351,18 +413,21 @@ class BagWriter:
             tmp.write_text(self._metadata_text())
             os.replace(tmp, self.path / "metadata.yaml")
         except OSError as exc:
-            raise BagWriteError(self.path / "metadata.yaml", f"cannot write ({exc.strerror or exc})",
-                                exc.errno) from None
+            raise BagWriteError(
+                self.path / "metadata.yaml", f"cannot write ({exc.strerror or exc})", exc.errno
+            ) from None
 
 
-
-def canonical_messages(paths: Iterable[str | os.PathLike[str]]) -> Iterator[tuple[int, str, bytes]]:
+def canonical_messages(
+    paths: Iterable[str | os.PathLike[str]],
+) -> Iterator[tuple[int, str, bytes]]:
     """Messages of the MCAP files ``paths`` as ``(log_time_ns, topic, data)`` in canonical order.
 
     Sorted by log time [ns] (the files' chunk indexes give it exactly, ``iter_messages(log_time_order=True)``),
     then by topic, then by the CDR bytes; a message equal in all three to the one before it is dropped.
     Memory: the chunks overlapping in log time plus one log time's messages.
     """
+
     def one(path):
         with open(path, "rb") as fh:
             for _schema, channel, m in make_reader(fh).iter_messages(log_time_order=True):

@@ -60,6 +60,7 @@ eigenvalues, named modes with damping and frequency).  The same document is publ
 A bad request (no vehicle, unknown trim spec, trim not converged) answers ``success=false`` and the
 reason.
 """
+
 import os
 import struct
 import sys
@@ -68,24 +69,24 @@ from datetime import datetime
 from pathlib import Path
 
 import rclpy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from nav_msgs.msg import Odometry
 from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import serialize_message
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from nav_msgs.msg import Odometry
-from sensor_msgs.msg import JointState
 from rosgraph_msgs.msg import Clock as ClockMsg
+from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
-from flight_sim.bag.schema import SchemaError
-from flight_sim.bag.simclock import SimClockStamper
-from flight_sim.bag.writer import BagWriteError, BagWriter, WriterOptions
 from flight_ros.messages import message_class
 from flight_ros.node_shutdown import construct_node, init_ros, stop_signal_handling
 from flight_ros.spin import spin_fast
+from flight_sim.bag.schema import SchemaError
+from flight_sim.bag.simclock import SimClockStamper
+from flight_sim.bag.writer import BagWriteError, BagWriter, WriterOptions
 from flight_sim.nodes.linearize_service import linearize_answer
 from flight_sim.nodes.recorder_qos import qos_from_rclpy, subscription_qos
 
@@ -98,8 +99,12 @@ ALWAYS_EXCLUDED = ("/parameter_events", "/rosout")
 WALL_CLOCK_TOPICS = ("/diagnostics", "/parameter_events", "/rosout")
 
 
-LINEAR_MODEL_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
+LINEAR_MODEL_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST,
+    depth=1,
+    reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.TRANSIENT_LOCAL,
+)
 
 
 class AnalysisNode(Node):
@@ -125,8 +130,11 @@ class AnalysisNode(Node):
         p("form", "full")
         self.state_topic = p("state_topic", "odom").value
         self.actuators_topic = p("actuators_topic", "actuators").value
-        for name, v, lo in (("discovery_period_s", self.discovery_period_s, 0.01),
-                            ("flush_period_s", self.flush_period_s, 0.01), ("queue_depth", self.queue_depth, 1)):
+        for name, v, lo in (
+            ("discovery_period_s", self.discovery_period_s, 0.01),
+            ("flush_period_s", self.flush_period_s, 0.01),
+            ("queue_depth", self.queue_depth, 1),
+        ):
             if not v >= lo:
                 raise ValueError(f"parameter {name}={v} out of range (allowed: >= {lo})")
         self.selected = {t for t in self.topics_param if t}
@@ -137,8 +145,10 @@ class AnalysisNode(Node):
         self.use_sim_time = bool(self.get_parameter("use_sim_time").value)
         if self.deterministic:
             if not self.use_sim_time:
-                raise ValueError("parameter deterministic=true requires use_sim_time:=true (log times must be "
-                                 "sim time to be the same on every run)")
+                raise ValueError(
+                    "parameter deterministic=true requires use_sim_time:=true (log times must be "
+                    "sim time to be the same on every run)"
+                )
             self.excluded = (self.excluded | set(WALL_CLOCK_TOPICS)) - self.selected
         # deterministic: a message waits for a later clock sample however long that takes (a wall-time
         # expiry stamps with a stale clock when the recorder's /clock queue lags under load)
@@ -152,21 +162,29 @@ class AnalysisNode(Node):
         self._last_state = None
         self._last_controls = {}
         self.linear_model_topic = self.resolve_topic_name("~/linear_model")
-        self.excluded.add(self.linear_model_topic)   # written directly, see _publish_document
+        self.excluded.add(self.linear_model_topic)  # written directly, see _publish_document
         self.model_pub = self.create_publisher(String, "~/linear_model", LINEAR_MODEL_QOS)
         self.srv = self.create_service(Trigger, "~/linearize", self._on_linearize)
         if self.record:
-            options = WriterOptions(compression=compression,
-                                    max_file_bytes=int(max_file_mb * 1e6),
-                                    max_file_duration_ns=int(max_file_duration_s * 1e9),
-                                    deterministic=self.deterministic)
+            options = WriterOptions(
+                compression=compression,
+                max_file_bytes=int(max_file_mb * 1e6),
+                max_file_duration_ns=int(max_file_duration_s * 1e9),
+                deterministic=self.deterministic,
+            )
             try:
                 self.writer = BagWriter(bag, options)
             except BagWriteError as exc:
                 self._fail(exc)
                 return
-            self.writer.add_topic(self.linear_model_topic, "std_msgs/msg/String", [qos_from_rclpy(LINEAR_MODEL_QOS)])
-            self.diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", 10) if self.deterministic else None
+            self.writer.add_topic(
+                self.linear_model_topic, "std_msgs/msg/String", [qos_from_rclpy(LINEAR_MODEL_QOS)]
+            )
+            self.diag_pub = (
+                self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+                if self.deterministic
+                else None
+            )
             steady = Clock(clock_type=ClockType.STEADY_TIME)
             self.create_timer(self.discovery_period_s, self._discover, clock=steady)
             self.create_timer(self.flush_period_s, self._flush, clock=steady)
@@ -196,8 +214,11 @@ class AnalysisNode(Node):
                 # publishers found after the subscription (a node that started later): the longest list
                 # seen is stored, so that it does not depend on discovery timing
                 type_name = self.writer.topics[topic].type_name
-                offered = [i.qos_profile for i in self.get_publishers_info_by_topic(topic)
-                           if i.topic_type == type_name]
+                offered = [
+                    i.qos_profile
+                    for i in self.get_publishers_info_by_topic(topic)
+                    if i.topic_type == type_name
+                ]
                 if offered:
                     self.writer.update_topic_qos(topic, [qos_from_rclpy(q) for q in offered])
                 continue
@@ -216,8 +237,12 @@ class AnalysisNode(Node):
                 self.subs[topic] = None
                 continue
             self.subs[topic] = self.create_subscription(
-                cls, topic, lambda data, info, t=topic: self._on_message(t, data, info),
-                subscription_qos(offered, self.queue_depth), raw=True)
+                cls,
+                topic,
+                lambda data, info, t=topic: self._on_message(t, data, info),
+                subscription_qos(offered, self.queue_depth),
+                raw=True,
+            )
             self.get_logger().info(f"recording {topic} [{type_name}]")
         self._publish_match_status()
 
@@ -228,13 +253,19 @@ class AnalysisNode(Node):
         st = DiagnosticStatus(name="analysis: recording", hardware_id="analysis")
         unmatched = []
         for topic in sorted(t for t, sub in self.subs.items() if sub is not None):
-            matched, in_graph = self.subs[topic].get_publisher_count(), self.count_publishers(topic)
+            matched, in_graph = (
+                self.subs[topic].get_publisher_count(),
+                self.count_publishers(topic),
+            )
             st.values.append(KeyValue(key=topic, value=f"{matched}/{in_graph}"))
             if matched < in_graph:
                 unmatched.append(f"{topic} ({matched} of {in_graph})")
         st.level = DiagnosticStatus.WARN if unmatched else DiagnosticStatus.OK
-        st.message = ("publishers not matched yet: " + ", ".join(unmatched)) if unmatched else \
-            f"{len(st.values)} topics, every publisher matched"
+        st.message = (
+            ("publishers not matched yet: " + ", ".join(unmatched))
+            if unmatched
+            else f"{len(st.values)} topics, every publisher matched"
+        )
         msg = DiagnosticArray(status=[st])
         msg.header.stamp = self.get_clock().now().to_msg()
         self.diag_pub.publish(msg)
@@ -251,8 +282,12 @@ class AnalysisNode(Node):
         info = info or {}
         if self.use_sim_time:
             src = info.get("source_timestamp") or info.get("received_timestamp") or time.time_ns()
-            if (topic == "/clock" and len(data) >= 12 and data[:2] == b"\x00\x01"
-                    and self.writer.topics[topic].type_name == "rosgraph_msgs/msg/Clock"):
+            if (
+                topic == "/clock"
+                and len(data) >= 12
+                and data[:2] == b"\x00\x01"
+                and self.writer.topics[topic].type_name == "rosgraph_msgs/msg/Clock"
+            ):
                 # the recorded clock sample feeds the stamper too (our own /clock reader may have missed it)
                 sec, nanosec = _CLOCK_CDR.unpack_from(data, 4)
                 for item in self.stamper.on_clock(src, sec * 1_000_000_000 + nanosec):
@@ -260,7 +295,9 @@ class AnalysisNode(Node):
             for item in self.stamper.on_message(src, time.time_ns(), topic, data):
                 self._write(*item)
         else:
-            self._write(topic, data, info.get("received_timestamp") or self.get_clock().now().nanoseconds)
+            self._write(
+                topic, data, info.get("received_timestamp") or self.get_clock().now().nanoseconds
+            )
 
     def _write(self, topic, data, log_time_ns):
         try:
@@ -306,7 +343,9 @@ class AnalysisNode(Node):
                     self.error = exc
                 self._closing_logger().error(f"closing the bag failed: {exc}")
             else:
-                self._closing_logger().info(f"bag closed: {self.writer.message_count} messages in {self.writer.path}")
+                self._closing_logger().info(
+                    f"bag closed: {self.writer.message_count} messages in {self.writer.path}"
+                )
         return 1 if self.error is not None else 0
 
     # -- linear models ----------------------------------------------------------------------------
@@ -321,8 +360,13 @@ class AnalysisNode(Node):
         self._last_controls = dict(zip(msg.name, msg.position))
 
     def _on_linearize(self, request, response):
-        answer = linearize_answer(self.get_parameter("vehicle").value, self.get_parameter("trim").value,
-                                  self.get_parameter("form").value, self._last_state, self._last_controls)
+        answer = linearize_answer(
+            self.get_parameter("vehicle").value,
+            self.get_parameter("trim").value,
+            self.get_parameter("form").value,
+            self._last_state,
+            self._last_controls,
+        )
         response.success, response.message = answer.ok, answer.text
         if answer.ok:
             self._publish_document(answer.text)
@@ -337,7 +381,11 @@ class AnalysisNode(Node):
         self.model_pub.publish(msg)
         if self.writer is not None and self.error is None:
             try:
-                self.writer.write(self.linear_model_topic, serialize_message(msg), self.get_clock().now().nanoseconds)
+                self.writer.write(
+                    self.linear_model_topic,
+                    serialize_message(msg),
+                    self.get_clock().now().nanoseconds,
+                )
                 self.writer.flush()
             except BagWriteError as exc:
                 self._fail(exc)
@@ -354,9 +402,13 @@ def main(args=None):
         # SingleThreadedExecutor: rclpy's EventsExecutor cannot hand MessageInfo to raw callbacks
         executor = SingleThreadedExecutor()
         executor.add_node(node)
+
         def write_failed():
             return node.error is not None and node.record
-        if os.environ.get("FLIGHT_STACK_FAST_SPIN", "1") == "0":   # rclpy's executor alone, as the other nodes
+
+        if (
+            os.environ.get("FLIGHT_STACK_FAST_SPIN", "1") == "0"
+        ):  # rclpy's executor alone, as the other nodes
             while rclpy.ok() and not write_failed():
                 executor.spin_once(timeout_sec=0.2)
         elif not write_failed():
@@ -374,7 +426,7 @@ def main(args=None):
         # SIGINT/SIGTERM shut the context down while the executor was building its wait set (RCLError
         # "the given context is not valid"): a clean stop, the bag is closed below as for any other
     finally:
-        stop_signal_handling()   # before anything is destroyed (rclpy's signal thread; see node_shutdown)
+        stop_signal_handling()  # before anything is destroyed (rclpy's signal thread; see node_shutdown)
         if node is not None:
             status = node.close() or status
             node.destroy_node()

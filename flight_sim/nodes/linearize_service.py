@@ -2,6 +2,7 @@
 :mod:`flight_sim.nodes.analysis_node`): the JSON linear-model document of
 :func:`flight_control.analysis.linear_report.linearize_request`, or the reason it cannot be given.
 """
+
 from dataclasses import dataclass
 
 from flight_control.analysis import linear_report
@@ -26,12 +27,19 @@ def linearize_answer(vehicle, trim, form, last_state, last_controls):
             # here, not at the top: ros_convert loads numpy and the numba kernels (0.5 s, ~120 MB
             # RSS), which a recorder that is never asked for the current state does not need
             from flight_ros import ros_convert
-            state = linear_report.NO_STATE if last_state is None else \
-                ros_convert.odometry_to_state(last_state)
-        doc = linear_report.linearize_request(vehicle, trim, current_state=state, form=form,
-                                              current_controls=last_controls)
+
+            state = (
+                linear_report.NO_STATE
+                if last_state is None
+                else ros_convert.odometry_to_state(last_state)
+            )
+        doc = linear_report.linearize_request(
+            vehicle, trim, current_state=state, form=form, current_controls=last_controls
+        )
         return LinearizeAnswer(True, linear_report.to_json(doc))
     except linear_report.LinearizeRequestError as exc:
         return LinearizeAnswer(False, str(exc))
     except Exception as exc:  # noqa: BLE001 - a hostile state must not take the recorder down
-        return LinearizeAnswer(False, f"linearization failed: {type(exc).__name__}: {exc}", failed=True)
+        return LinearizeAnswer(
+            False, f"linearization failed: {type(exc).__name__}: {exc}", failed=True
+        )

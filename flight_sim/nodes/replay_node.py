@@ -39,6 +39,7 @@ Exit status: 0 = played to the end (and, in compare mode, commands within ``--to
 2 = bad arguments or unreadable bag; 3 = bag damaged (what was readable was played);
 4 = compare mode found differences above the tolerance or nothing to compare.
 """
+
 import argparse
 import json
 import sys
@@ -53,44 +54,121 @@ from rclpy.utilities import remove_ros_args
 from rosgraph_msgs.msg import Clock
 
 from flight_ros.messages import message_class
-from flight_ros.node_shutdown import construct_node, init_ros, ros_args_error_text, stop_signal_handling
+from flight_ros.node_shutdown import (
+    construct_node,
+    init_ros,
+    ros_args_error_text,
+    stop_signal_handling,
+)
 from flight_sim.bag.compare import compare_commands, flatten
-from flight_sim.bag.reader import BagReadError, BagReader
+from flight_sim.bag.reader import BagReader, BagReadError
 
 
 def parse_args(argv):
-    ap = argparse.ArgumentParser(prog="replay", description="Play a flight_stack/rosbag2 MCAP bag.")
+    ap = argparse.ArgumentParser(
+        prog="replay", description="Play a flight_stack/rosbag2 MCAP bag."
+    )
     ap.add_argument("bag", help="bag directory or .mcap file")
-    ap.add_argument("--rate", type=float, default=1.0, help="playback rate factor (> 0), default 1")
-    ap.add_argument("--start-offset", type=float, default=0.0, metavar="S",
-                    help="skip the first S seconds of the bag [s]")
-    ap.add_argument("--duration", type=float, default=None, metavar="S",
-                    help="play only S seconds of bag time (after the start offset)")
-    ap.add_argument("--loop", action="store_true", help="play again from the start at the end (until SIGINT)")
-    ap.add_argument("--topics", nargs="+", default=None, metavar="T", help="play only these topics")
-    ap.add_argument("--exclude", nargs="+", default=[], metavar="T", help="do not play these topics")
-    ap.add_argument("--remap", nargs="+", default=[], metavar="/OLD=/NEW",
-                    help="publish OLD under the name NEW (ROS's own '--ros-args -r OLD:=NEW' works too)")
+    ap.add_argument(
+        "--rate", type=float, default=1.0, help="playback rate factor (> 0), default 1"
+    )
+    ap.add_argument(
+        "--start-offset",
+        type=float,
+        default=0.0,
+        metavar="S",
+        help="skip the first S seconds of the bag [s]",
+    )
+    ap.add_argument(
+        "--duration",
+        type=float,
+        default=None,
+        metavar="S",
+        help="play only S seconds of bag time (after the start offset)",
+    )
+    ap.add_argument(
+        "--loop", action="store_true", help="play again from the start at the end (until SIGINT)"
+    )
+    ap.add_argument(
+        "--topics", nargs="+", default=None, metavar="T", help="play only these topics"
+    )
+    ap.add_argument(
+        "--exclude", nargs="+", default=[], metavar="T", help="do not play these topics"
+    )
+    ap.add_argument(
+        "--remap",
+        nargs="+",
+        default=[],
+        metavar="/OLD=/NEW",
+        help="publish OLD under the name NEW (ROS's own '--ros-args -r OLD:=NEW' works too)",
+    )
     ap.add_argument("--no-clock", action="store_true", help="do not publish /clock")
-    ap.add_argument("--clock-lead-ms", type=float, default=0.0, metavar="MS",
-                    help="wall time between /clock and the messages around it (default 0; see doc)")
-    ap.add_argument("--clock-group-ms", type=float, default=0.0, metavar="MS",
-                    help="messages this close in log time share one /clock value (default 0)")
-    ap.add_argument("--wait-for-subscribers", type=float, nargs="?", const=10.0, default=None, metavar="TIMEOUT_S",
-                    help="wait (at most TIMEOUT_S, default 10) until every topic has a subscriber")
-    ap.add_argument("--wait-for", nargs="+", default=None, metavar="T",
-                    help="with --wait-for-subscribers: wait only for subscribers of these topics")
-    ap.add_argument("--compare-command", default=None, metavar="TOPIC",
-                    help="compare a live controller's commands on TOPIC with the recorded ones")
-    ap.add_argument("--tolerance", type=float, default=1e-9, help="compare mode: largest allowed difference")
-    ap.add_argument("--lockstep", default=None, metavar="TRIGGER_TOPIC",
-                    help="compare mode: after each message on TRIGGER_TOPIC (e.g. /odom) wait for the live "
-                         "command with its header stamp before going on")
-    ap.add_argument("--lockstep-timeout", type=float, default=1.0, metavar="S",
-                    help="compare mode: longest wait for that command [s wall] (default 1)")
-    ap.add_argument("--settle", type=float, default=1.0, metavar="S",
-                    help="compare mode: wait S seconds after the last message for the last commands")
-    ap.add_argument("--report", default=None, metavar="FILE", help="compare mode: also write the JSON report here")
+    ap.add_argument(
+        "--clock-lead-ms",
+        type=float,
+        default=0.0,
+        metavar="MS",
+        help="wall time between /clock and the messages around it (default 0; see doc)",
+    )
+    ap.add_argument(
+        "--clock-group-ms",
+        type=float,
+        default=0.0,
+        metavar="MS",
+        help="messages this close in log time share one /clock value (default 0)",
+    )
+    ap.add_argument(
+        "--wait-for-subscribers",
+        type=float,
+        nargs="?",
+        const=10.0,
+        default=None,
+        metavar="TIMEOUT_S",
+        help="wait (at most TIMEOUT_S, default 10) until every topic has a subscriber",
+    )
+    ap.add_argument(
+        "--wait-for",
+        nargs="+",
+        default=None,
+        metavar="T",
+        help="with --wait-for-subscribers: wait only for subscribers of these topics",
+    )
+    ap.add_argument(
+        "--compare-command",
+        default=None,
+        metavar="TOPIC",
+        help="compare a live controller's commands on TOPIC with the recorded ones",
+    )
+    ap.add_argument(
+        "--tolerance", type=float, default=1e-9, help="compare mode: largest allowed difference"
+    )
+    ap.add_argument(
+        "--lockstep",
+        default=None,
+        metavar="TRIGGER_TOPIC",
+        help="compare mode: after each message on TRIGGER_TOPIC (e.g. /odom) wait for the live "
+        "command with its header stamp before going on",
+    )
+    ap.add_argument(
+        "--lockstep-timeout",
+        type=float,
+        default=1.0,
+        metavar="S",
+        help="compare mode: longest wait for that command [s wall] (default 1)",
+    )
+    ap.add_argument(
+        "--settle",
+        type=float,
+        default=1.0,
+        metavar="S",
+        help="compare mode: wait S seconds after the last message for the last commands",
+    )
+    ap.add_argument(
+        "--report",
+        default=None,
+        metavar="FILE",
+        help="compare mode: also write the JSON report here",
+    )
     args = ap.parse_args(argv)
     if not args.rate > 0:
         ap.error(f"--rate must be > 0, got {args.rate}")
@@ -121,17 +199,23 @@ def qos_for(topic_info):
     q = topic_info.qos[0] if topic_info.qos else None
     depth = max(1, q.depth) if q is not None and q.history == "keep_last" else 100
     return QoSProfile(
-        history=HistoryPolicy.KEEP_LAST, depth=depth,
-        reliability=ReliabilityPolicy.BEST_EFFORT if q is not None and q.reliability == "best_effort"
+        history=HistoryPolicy.KEEP_LAST,
+        depth=depth,
+        reliability=ReliabilityPolicy.BEST_EFFORT
+        if q is not None and q.reliability == "best_effort"
         else ReliabilityPolicy.RELIABLE,
-        durability=DurabilityPolicy.TRANSIENT_LOCAL if q is not None and q.durability == "transient_local"
-        else DurabilityPolicy.VOLATILE)
+        durability=DurabilityPolicy.TRANSIENT_LOCAL
+        if q is not None and q.durability == "transient_local"
+        else DurabilityPolicy.VOLATILE,
+    )
 
 
 def message_to_dict(msg):
     """A generated ROS message → nested dict of its fields (arrays as lists)."""
     if hasattr(msg, "get_fields_and_field_types"):
-        return {name: message_to_dict(getattr(msg, name)) for name in msg.get_fields_and_field_types()}
+        return {
+            name: message_to_dict(getattr(msg, name)) for name in msg.get_fields_and_field_types()
+        }
     if isinstance(msg, (str, bytes, bool, int, float)):
         return msg
     try:
@@ -160,12 +244,18 @@ class ReplayNode(Node):
         self.reader = reader
         topics = reader.topics()
         self.compare_topic = args.compare_command
-        excluded = set(args.exclude) | {"/clock"} | ({self.compare_topic} if self.compare_topic else set())
+        excluded = (
+            set(args.exclude)
+            | {"/clock"}
+            | ({self.compare_topic} if self.compare_topic else set())
+        )
         wanted = set(args.topics) if args.topics else None
         unknown = (wanted or set()) - set(topics)
         if unknown:
-            raise ValueError(f"topics not in the bag: {', '.join(sorted(unknown))} "
-                             f"(the bag has: {', '.join(sorted(topics))})")
+            raise ValueError(
+                f"topics not in the bag: {', '.join(sorted(unknown))} "
+                f"(the bag has: {', '.join(sorted(topics))})"
+            )
         self.pubs = {}
         for name, info in topics.items():
             if name in excluded or (wanted is not None and name not in wanted):
@@ -173,7 +263,9 @@ class ReplayNode(Node):
             try:
                 cls = message_class(info.type_name)
             except (ImportError, AttributeError, ValueError):
-                self.get_logger().warning(f"skipping {name}: message type {info.type_name} not installed")
+                self.get_logger().warning(
+                    f"skipping {name}: message type {info.type_name} not installed"
+                )
                 continue
             self.pubs[name] = self.create_publisher(cls, args.remap.get(name, name), qos_for(info))
         self.clock_pub = None if args.no_clock else self.create_publisher(Clock, "/clock", 10)
@@ -183,14 +275,20 @@ class ReplayNode(Node):
         self.recorded = []
         if args.lockstep:
             if args.lockstep not in self.pubs:
-                raise ValueError(f"--lockstep {args.lockstep}: not a played topic (played: {', '.join(sorted(self.pubs))})")
+                raise ValueError(
+                    f"--lockstep {args.lockstep}: not a played topic (played: {', '.join(sorted(self.pubs))})"
+                )
             self.trigger_cls = message_class(topics[args.lockstep].type_name)
         if self.compare_topic:
             if self.compare_topic not in topics:
                 raise ValueError(f"--compare-command {self.compare_topic}: not in the bag")
             self.command_cls = message_class(topics[self.compare_topic].type_name)
-            self.create_subscription(self.command_cls, args.remap.get(self.compare_topic, self.compare_topic),
-                                     self._on_command, qos_for(topics[self.compare_topic]))
+            self.create_subscription(
+                self.command_cls,
+                args.remap.get(self.compare_topic, self.compare_topic),
+                self._on_command,
+                qos_for(topics[self.compare_topic]),
+            )
 
     def _on_command(self, msg):
         key = command_key(msg)
@@ -202,7 +300,9 @@ class ReplayNode(Node):
         """Lockstep compare: spin until a live command stamped like trigger message ``data`` arrives."""
         stamp = command_key(deserialize_message(data, self.trigger_cls))
         if stamp is None:
-            raise ValueError(f"--lockstep {self.args.lockstep}: the trigger messages have no header")
+            raise ValueError(
+                f"--lockstep {self.args.lockstep}: the trigger messages have no header"
+            )
         deadline = time.monotonic() + self.args.lockstep_timeout
         while stamp[0] not in self.live_stamps and time.monotonic() < deadline:
             executor.spin_once(timeout_sec=0.01)
@@ -216,7 +316,9 @@ class ReplayNode(Node):
         if self.args.wait_for:
             unknown = [t for t in self.args.wait_for if t not in self.pubs]
             if unknown:
-                raise ValueError(f"--wait-for: not played: {', '.join(unknown)} (played: {', '.join(sorted(self.pubs))})")
+                raise ValueError(
+                    f"--wait-for: not played: {', '.join(unknown)} (played: {', '.join(sorted(self.pubs))})"
+                )
             pubs = [self.pubs[t] for t in self.args.wait_for]
         else:
             pubs = list(self.pubs.values())
@@ -228,12 +330,16 @@ class ReplayNode(Node):
             executor.spin_once(timeout_sec=0.05)
         if not ok:
             missing = [p.topic_name for p in pubs if p.get_subscription_count() == 0]
-            self.get_logger().warning(f"no subscriber after {timeout_s} s on: {', '.join(missing)}; playing anyway")
+            self.get_logger().warning(
+                f"no subscriber after {timeout_s} s on: {', '.join(missing)}; playing anyway"
+            )
         if self.clock_pub is not None:
             clock_deadline = min(deadline, time.monotonic() + 2.0)
-            while self.clock_pub.get_subscription_count() == 0 and time.monotonic() < clock_deadline:
+            while (
+                self.clock_pub.get_subscription_count() == 0 and time.monotonic() < clock_deadline
+            ):
                 executor.spin_once(timeout_sec=0.05)
-        time.sleep(0.2)     # matching is reported before the last discovery handshakes settle
+        time.sleep(0.2)  # matching is reported before the last discovery handshakes settle
         return ok
 
     def _wait_until(self, executor, t):
@@ -254,7 +360,7 @@ class ReplayNode(Node):
         start = None
         n = 0
         last_clock = None
-        pending = None      # lockstep: (log time, data) of the trigger message awaiting its answer
+        pending = None  # lockstep: (log time, data) of the trigger message awaiting its answer
         lead_s = args.clock_lead_ms / 1e3
         group_ns = int(args.clock_group_ms * 1e6)
         last_data_wall = -1.0
@@ -274,10 +380,12 @@ class ReplayNode(Node):
             if pending is not None and m.log_time_ns != pending[0]:
                 t_wait = time.monotonic()
                 self._wait_for_answer(executor, pending[1])
-                start += time.monotonic() - t_wait      # the wait does not count as lateness
+                start += time.monotonic() - t_wait  # the wait does not count as lateness
                 pending = None
             target = start + (m.log_time_ns - t0) / 1e9 / args.rate
-            if self.clock_pub is not None and (last_clock is None or m.log_time_ns - last_clock >= max(group_ns, 1)):
+            if self.clock_pub is not None and (
+                last_clock is None or m.log_time_ns - last_clock >= max(group_ns, 1)
+            ):
                 self._wait_until(executor, max(target - lead_s, last_data_wall + lead_s))
                 clock.clock.sec, clock.clock.nanosec = divmod(m.log_time_ns, 1_000_000_000)
                 self.clock_pub.publish(clock)
@@ -288,7 +396,7 @@ class ReplayNode(Node):
             last_data_wall = time.monotonic()
             n += 1
             if args.lockstep and m.topic == args.lockstep and pending is None:
-                pending = (m.log_time_ns, m.data)   # wait once the rest of this frame is out
+                pending = (m.log_time_ns, m.data)  # wait once the rest of this frame is out
         if pending is not None:
             self._wait_for_answer(executor, pending[1])
         return n
@@ -297,7 +405,7 @@ class ReplayNode(Node):
 def main(args=None):
     try:
         argv = remove_ros_args(sys.argv if args is None else args)[1:]
-    except Exception as exc:   # rclpy's UnknownROSArgsError / RCLError: invalid --ros-args
+    except Exception as exc:  # rclpy's UnknownROSArgsError / RCLError: invalid --ros-args
         print(f"replay: cannot start: {ros_args_error_text(exc)}", file=sys.stderr)
         return 2
     try:
@@ -313,6 +421,7 @@ def main(args=None):
     # here, not at the top: ros_convert loads the numba kernels (0.5 s, ~120 MB RSS); only a replay that
     # got this far (valid bag) pays for them
     from flight_ros.ros_convert import make_executor
+
     if not init_ros(args, "replay"):
         return 2
     status = 0
@@ -333,9 +442,14 @@ def main(args=None):
             while time.monotonic() < deadline:
                 executor.spin_once(timeout_sec=0.05)
             result = compare_commands(node.recorded, node.live)
-            report = {"bag": str(opts.bag), "command_topic": opts.compare_command,
-                      "tolerance": opts.tolerance, "within_tolerance": result.within(opts.tolerance),
-                      "lockstep_timeouts": node.lockstep_timeouts, **result.to_dict()}
+            report = {
+                "bag": str(opts.bag),
+                "command_topic": opts.compare_command,
+                "tolerance": opts.tolerance,
+                "within_tolerance": result.within(opts.tolerance),
+                "lockstep_timeouts": node.lockstep_timeouts,
+                **result.to_dict(),
+            }
             text = json.dumps(report, indent=1)
             print(text, flush=True)
             if opts.report:
@@ -344,7 +458,9 @@ def main(args=None):
             if not report["within_tolerance"]:
                 status = 4
         else:
-            time.sleep(0.2)   # let the middleware hand the last samples over before the publishers go
+            time.sleep(
+                0.2
+            )  # let the middleware hand the last samples over before the publishers go
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except ValueError as exc:
@@ -355,7 +471,7 @@ def main(args=None):
             raise
         # SIGINT/SIGTERM shut the context down while a publish or a wait was under way: a clean stop
     finally:
-        stop_signal_handling()   # before anything is destroyed (rclpy's signal thread; see node_shutdown)
+        stop_signal_handling()  # before anything is destroyed (rclpy's signal thread; see node_shutdown)
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()

@@ -1,6 +1,7 @@
 """The simulator node's state topics, one frame at a time (docs/topics.md, "Simulator"): publishers,
 reused messages and the publication order (:mod:`flight_sim.nodes.simulator_node`).
 """
+
 import time
 
 from geometry_msgs.msg import Vector3Stamped
@@ -13,13 +14,19 @@ from flight_ros import cdr_joint_state as cdr
 from flight_ros import ros_convert as rc
 
 #: QoS of the state topics and of actuator_cmd: reliable (lockstep must not lose a frame), volatile.
-STATE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=20, reliability=ReliabilityPolicy.RELIABLE,
-                       durability=DurabilityPolicy.VOLATILE)
+STATE_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST,
+    depth=20,
+    reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.VOLATILE,
+)
 #: Depth 100, not 1: a reliable writer resends only what it still holds, so with one sample a reader that
 #: lost one under load (the recorder) was sent a gap instead, and a recorder that misses a clock sample
 #: stamps that whole frame with the previous time (seen once as two lockstep bags differing).  100 frames
 #: leave 0.1 s for the resend at ~1000 lockstep frames/s; a clock sample is 8 bytes of payload.
-CLOCK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.RELIABLE)
+CLOCK_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.RELIABLE
+)
 
 
 class FramePublisher:
@@ -93,7 +100,9 @@ class FramePublisher:
             rc.joint_state_fill(self.m_act, t_ns, sim.u_applied)
             self.pub_act.publish(self.m_act)
         if self.pub_extra is not None and self.pub_extra.get_subscription_count():
-            rc.joint_state_fill(self.m_extra, t_ns, x[13:13 + len(self.m_extra.name)], field="velocity")
+            rc.joint_state_fill(
+                self.m_extra, t_ns, x[13 : 13 + len(self.m_extra.name)], field="velocity"
+            )
             self.pub_extra.publish(self.m_extra)
         if self.pub_imu.get_subscription_count():
             rc.imu_fill(self.m_imu, t_ns, x, sim.specific_force_frd())

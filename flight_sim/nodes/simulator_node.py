@@ -19,6 +19,7 @@ The node itself runs on wall time (it is the source of ``/clock``); ``use_sim_ti
 Apart from the node: its parameters (``simulator_parameters.py``), the state topics of a frame
 (``simulator_frames.py``) and the diagnostics (``simulator_diagnostics.py``).
 """
+
 import math
 import time
 
@@ -33,14 +34,19 @@ from std_srvs.srv import Trigger
 from flight_ros import cdr_joint_state as cdr
 from flight_ros import ros_convert as rc
 from flight_ros.log_limit import LogRateLimiter
+from flight_sim import commands, simulator_declarations
 from flight_sim.nodes.simulator_diagnostics import diagnostics_array
 from flight_sim.nodes.simulator_frames import STATE_QOS, FramePublisher
-from flight_sim.nodes.simulator_parameters import declare_simulator_parameters, settings_from_parameters
-from flight_sim import commands, simulator_declarations
+from flight_sim.nodes.simulator_parameters import (
+    declare_simulator_parameters,
+    settings_from_parameters,
+)
 from flight_sim.sim_builder import build_simulation
 from flight_sim.simtime import NS_PER_S, ns_from_s
 
-DIAG_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE)
+DIAG_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE
+)
 
 REPUBLISH_PERIOD_S = 0.25
 WATCHDOG_PERIOD_S = 0.02
@@ -61,18 +67,20 @@ class SimulatorNode(Node):
         self.built = build_simulation(self.settings)
         self.sim = self.built.sim
         self.run_control = self.built.run_control
-        self._free_run_timer = None   # lockstep without participants only (created below)
+        self._free_run_timer = None  # lockstep without participants only (created below)
         self.add_on_set_parameters_callback(self._on_set_parameters)
 
         self.frames = FramePublisher(self, self.sim.input_names, self.built.extra_state_names)
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", DIAG_QOS)
         # raw: the commands are read from their CDR bytes (flight_ros.cdr_joint_state), rclpy's
         # deserializer is the fallback for anything unusual
-        self.sub_cmd = self.create_subscription(JointState, "actuator_cmd", self._on_command_raw, STATE_QOS, raw=True)
+        self.sub_cmd = self.create_subscription(
+            JointState, "actuator_cmd", self._on_command_raw, STATE_QOS, raw=True
+        )
         self.create_service(Trigger, "~/reset", self._on_reset)
         self.create_service(Trigger, "~/retrim", self._on_retrim)
 
-        self._events = []          # (level, message) raised since the last diagnostics publication
+        self._events = []  # (level, message) raised since the last diagnostics publication
         self._future_reported = {}  # source -> wall time of its last "stamped in the future" event
         self._rejection_log = LogRateLimiter()
         self._last_failsafe = ()
@@ -84,11 +92,14 @@ class SimulatorNode(Node):
             if not self.sim.barrier.participants:
                 self._free_run_timer = self.create_timer(0.001, self._on_free_run)
         else:
-            self._rt_timer = self.create_timer(self.sim.frame_ns / NS_PER_S, self._on_realtime_tick)
+            self._rt_timer = self.create_timer(
+                self.sim.frame_ns / NS_PER_S, self._on_realtime_tick
+            )
         self.create_timer(DIAG_PERIOD_S, self.publish_diagnostics)
         self.get_logger().info(
             f"vehicle {self.settings.vehicle}, {self.sim.mode}, dt {self.sim.dt_s:g} s, frame {self.sim.frame_ns * 1e-9:g} s, "
-            f"participants: {', '.join(s for s in self.settings.lockstep_controllers) or 'none'}")
+            f"participants: {', '.join(s for s in self.settings.lockstep_controllers) or 'none'}"
+        )
 
     def fast_subscriptions(self):
         """Lockstep with participants and real time: serve ``actuator_cmd`` on the short wait set of
@@ -148,8 +159,13 @@ class SimulatorNode(Node):
             self.get_logger().error(f"diagnostics: {exc}")
 
     def _diagnostics(self):
-        arr = diagnostics_array(self.sim, self.run_control, self.settings.vehicle, self._events,
-                                self.get_clock().now().to_msg())
+        arr = diagnostics_array(
+            self.sim,
+            self.run_control,
+            self.settings.vehicle,
+            self._events,
+            self.get_clock().now().to_msg(),
+        )
         self._events.clear()
         return arr
 
@@ -165,9 +181,17 @@ class SimulatorNode(Node):
                     msg = deserialize_message(data, JointState)
                 except Exception as exc:
                     self.sim.reject("?", commands.UNKNOWN_CHANNEL)
-                    self._log_rejection("undecodable", f"actuator_cmd: a sample that is not a JointState refused: {exc}")
+                    self._log_rejection(
+                        "undecodable",
+                        f"actuator_cmd: a sample that is not a JointState refused: {exc}",
+                    )
                     return
-                t_ns, source, names, values = rc.stamp_to_ns(msg.header.stamp), msg.header.frame_id, list(msg.name), list(msg.position)
+                t_ns, source, names, values = (
+                    rc.stamp_to_ns(msg.header.stamp),
+                    msg.header.frame_id,
+                    list(msg.name),
+                    list(msg.position),
+                )
             self._on_command(source, names, values, t_ns)
         except Exception as exc:  # a node never dies from a message
             self.get_logger().error(f"actuator_cmd handling failed: {type(exc).__name__}: {exc}")
@@ -177,8 +201,11 @@ class SimulatorNode(Node):
         try:
             if len(values) != len(names):
                 self.sim.reject(source, commands.UNKNOWN_CHANNEL)
-                self._log_rejection("malformed", f"actuator_cmd from {source[:64]!r} refused: JointState has "
-                                                 f"{len(names)} names but {len(values)} positions")
+                self._log_rejection(
+                    "malformed",
+                    f"actuator_cmd from {source[:64]!r} refused: JointState has "
+                    f"{len(names)} names but {len(values)} positions",
+                )
                 return
             result = self.sim.command(source, names, values, stamp_ns, time.monotonic())
             if result == commands.FUTURE:
@@ -189,12 +216,18 @@ class SimulatorNode(Node):
                 if now - reported.get(source, -math.inf) >= 2.0 and len(reported) < 64:
                     reported[source] = now
                     count = self.sim.rejections.get((source, commands.FUTURE), 0)
-                    self._event(DiagnosticStatus.ERROR, f"protocol error: {source[:64]!r} sent a command stamped in the future "
-                                f"({stamp_ns * 1e-9:.6f} s > {self.sim.t_s:.6f} s); "
-                                f"{count} so far")
+                    self._event(
+                        DiagnosticStatus.ERROR,
+                        f"protocol error: {source[:64]!r} sent a command stamped in the future "
+                        f"({stamp_ns * 1e-9:.6f} s > {self.sim.t_s:.6f} s); "
+                        f"{count} so far",
+                    )
             elif result in (commands.UNKNOWN_CHANNEL, commands.NOT_FINITE):
-                self._log_rejection(result, f"actuator_cmd from {source[:64]!r} refused ({result}): names {names[:8]}; "
-                                            f"known: {', '.join(self.sim.input_names)}")
+                self._log_rejection(
+                    result,
+                    f"actuator_cmd from {source[:64]!r} refused ({result}): names {names[:8]}; "
+                    f"known: {', '.join(self.sim.input_names)}",
+                )
             if self.sim.mode == "lockstep":
                 self._advance_while_complete()
         except Exception as exc:  # a node never dies from a message
@@ -248,8 +281,11 @@ class SimulatorNode(Node):
         fs = self.sim.failsafe_channels
         if fs != self._last_failsafe:
             if fs:
-                self._event(DiagnosticStatus.WARN, f"failsafe: {', '.join(fs)} at neutral (no command for "
-                            f"{self.sim.command_timeout_ns * 1e-9:g} s)")
+                self._event(
+                    DiagnosticStatus.WARN,
+                    f"failsafe: {', '.join(fs)} at neutral (no command for "
+                    f"{self.sim.command_timeout_ns * 1e-9:g} s)",
+                )
             else:
                 self._event(DiagnosticStatus.OK, "failsafe cleared: commands returned")
             self._last_failsafe = fs
@@ -264,8 +300,11 @@ class SimulatorNode(Node):
             timeout = self.startup_timeout_s if sim.frame_index == 0 else self.lockstep_timeout_s
             late = sim.barrier.expire(now, timeout)
             if late:
-                self._event(DiagnosticStatus.ERROR, f"lockstep: no answer from {', '.join(late)} for frame "
-                            f"{sim.frame_index} (t = {sim.t_s:.6f} s) within {timeout:g} s; continuing without them")
+                self._event(
+                    DiagnosticStatus.ERROR,
+                    f"lockstep: no answer from {', '.join(late)} for frame "
+                    f"{sim.frame_index} (t = {sim.t_s:.6f} s) within {timeout:g} s; continuing without them",
+                )
                 self.publish_diagnostics()
                 self._advance_while_complete()
             elif sim.can_advance() and sim.barrier.participants:
@@ -297,7 +336,11 @@ class SimulatorNode(Node):
             self._report_halt(tick.halt_message)
             self._check_failsafe()
             self.publish_frame()
-            self.sim.record_tick(time.perf_counter() - t0, self.run_control.frame_period_s, late_ticks=tick.frames_due - 1)
+            self.sim.record_tick(
+                time.perf_counter() - t0,
+                self.run_control.frame_period_s,
+                late_ticks=tick.frames_due - 1,
+            )
         except Exception as exc:
             self.get_logger().error(f"realtime tick failed: {type(exc).__name__}: {exc}")
 
@@ -329,7 +372,9 @@ class SimulatorNode(Node):
             self.publish_frame()
             self.sim.barrier.frame_open_wall_s = time.monotonic()
             response.success = True
-            response.message = "re-trimmed: " + ", ".join(f"{n}={v:.6g}" for n, v in zip(self.sim.input_names, u0))
+            response.message = "re-trimmed: " + ", ".join(
+                f"{n}={v:.6g}" for n, v in zip(self.sim.input_names, u0)
+            )
         except Exception as exc:
             response.success, response.message = False, f"re-trim failed: {exc}"
         return response
@@ -354,4 +399,5 @@ def main(args=None):
 
 if __name__ == "__main__":
     import sys
+
     sys.exit(main())

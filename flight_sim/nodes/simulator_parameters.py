@@ -1,6 +1,7 @@
 """The simulator node's ROS parameters, declared from :mod:`flight_sim.simulator_declarations` (one
 declaration per setting: names, ranges, defaults, docs), and the settings record made of them.
 """
+
 from flight_ros import ros_convert as rc
 from flight_sim import simulator_declarations
 from flight_sim.initial_condition import InitialCondition
@@ -12,14 +13,20 @@ def declare_simulator_parameters(node):
     returns ``{parameter name: value}``, lists normalized."""
     values = {}
     for s in (*simulator_declarations.SIMULATOR, *simulator_declarations.INITIAL):
-        values[s.param] = node.declare_parameter(s.param, s.param_default(), rc.descriptor_from_setting(s)).value
+        values[s.param] = node.declare_parameter(
+            s.param, s.param_default(), rc.descriptor_from_setting(s)
+        ).value
     # an empty list on the command line (`lockstep_controllers:=[]`) arrives as an unset value (None)
-    values["lockstep_controllers"] = [s for s in (values["lockstep_controllers"] or []) if s.strip()]
+    values["lockstep_controllers"] = [
+        s for s in (values["lockstep_controllers"] or []) if s.strip()
+    ]
     if not values["initial.state"] or list(values["initial.state"]) == [0.0]:
         values["initial.state"] = []
     values["wind_ned_mps"] = list(values["wind_ned_mps"] or [])
     if len(values["wind_ned_mps"]) != 3:
-        raise ValueError(f"parameter wind_ned_mps must have 3 entries, got {len(values['wind_ned_mps'])}")
+        raise ValueError(
+            f"parameter wind_ned_mps must have 3 entries, got {len(values['wind_ned_mps'])}"
+        )
     return values
 
 
@@ -27,11 +34,22 @@ def settings_from_parameters(p):
     """The :class:`flight_sim.simulator_settings.SimulatorSettings` of the declared parameter values ``p``
     (:func:`declare_simulator_parameters`)."""
     return SimulatorSettings(
-        vehicle=p["vehicle"], rate_hz=p["rate_hz"], publish_every=p["publish_every"], mode=p["mode"],
-        command_timeout_s=p["command_timeout_s"], lockstep_controllers=tuple(p["lockstep_controllers"]),
+        vehicle=p["vehicle"],
+        rate_hz=p["rate_hz"],
+        publish_every=p["publish_every"],
+        mode=p["mode"],
+        command_timeout_s=p["command_timeout_s"],
+        lockstep_controllers=tuple(p["lockstep_controllers"]),
         initial=InitialCondition.from_values(
-            kind=p["initial.kind"], airspeed_mps=p["initial.airspeed_mps"], mach=p["initial.mach"],
-            altitude_m=p["initial.altitude_m"], bank_deg=p["initial.bank_deg"],
-            flight_path_deg=p["initial.flight_path_deg"], heading_deg=p["initial.heading_deg"],
-            state=tuple(p["initial.state"])),
-        wind_ned_mps=tuple(p["wind_ned_mps"]), stop_at_s=p["stop_at_s"])
+            kind=p["initial.kind"],
+            airspeed_mps=p["initial.airspeed_mps"],
+            mach=p["initial.mach"],
+            altitude_m=p["initial.altitude_m"],
+            bank_deg=p["initial.bank_deg"],
+            flight_path_deg=p["initial.flight_path_deg"],
+            heading_deg=p["initial.heading_deg"],
+            state=tuple(p["initial.state"]),
+        ),
+        wind_ned_mps=tuple(p["wind_ned_mps"]),
+        stop_at_s=p["stop_at_s"],
+    )

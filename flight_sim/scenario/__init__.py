@@ -27,16 +27,55 @@ The package's modules by job: :mod:`~flight_sim.scenario.schedules` (signals, se
 :mod:`~flight_sim.scenario.spec` (the validated scenario) and :mod:`~flight_sim.scenario.loading`
 (reading and validating a file).
 """
-from flight_sim.scenario.criteria import (CRITERION_KINDS, Criterion, Metric, Recording, all_passed, evaluate,
-                                          format_table, step_metrics)
+
+from flight_sim.scenario.criteria import (
+    CRITERION_KINDS,
+    Criterion,
+    Metric,
+    Recording,
+    all_passed,
+    evaluate,
+    format_table,
+    step_metrics,
+)
 from flight_sim.scenario.loading import load_scenario
-from flight_sim.scenario.schedules import (SEGMENT_KINDS, SETPOINT_TYPES, SIGNAL_INDEX, SIGNAL_NAMES, SIGNAL_UNITS,
-                                           Schedule, Segment, SetpointSpec, is_angular)
+from flight_sim.scenario.schedules import (
+    SEGMENT_KINDS,
+    SETPOINT_TYPES,
+    SIGNAL_INDEX,
+    SIGNAL_NAMES,
+    SIGNAL_UNITS,
+    Schedule,
+    Segment,
+    SetpointSpec,
+    is_angular,
+)
 from flight_sim.scenario.spec import MAX_DURATION_S, MODES, SCENARIO, ControllerSpec, Scenario
 
 load = load_scenario
 
-__all__ = ["CRITERION_KINDS", "MAX_DURATION_S", "MODES", "SEGMENT_KINDS", "SETPOINT_TYPES", "SIGNAL_INDEX",
-           "SIGNAL_NAMES", "SIGNAL_UNITS", "ControllerSpec", "Criterion", "Metric", "Recording", "Scenario",
-           "Schedule", "Segment", "SetpointSpec", "all_passed", "evaluate", "format_table", "is_angular",
-           "load_scenario", "step_metrics"]
+__all__ = [
+    "SCENARIO",
+    "CRITERION_KINDS",
+    "MAX_DURATION_S",
+    "MODES",
+    "SEGMENT_KINDS",
+    "SETPOINT_TYPES",
+    "SIGNAL_INDEX",
+    "SIGNAL_NAMES",
+    "SIGNAL_UNITS",
+    "ControllerSpec",
+    "Criterion",
+    "Metric",
+    "Recording",
+    "Scenario",
+    "Schedule",
+    "Segment",
+    "SetpointSpec",
+    "all_passed",
+    "evaluate",
+    "format_table",
+    "is_angular",
+    "load_scenario",
+    "step_metrics",
+]

@@ -14,6 +14,7 @@ Criteria
 A criterion whose window ends after the run (``--duration`` shortened it) is reported as *not evaluated*
 and neither passes nor fails.
 """
+
 from __future__ import annotations
 
 import math
@@ -39,12 +40,12 @@ class Criterion:
     signal: str
     setpoint: str = ""
     component: int = 0
-    at_s: float = 0.0            # step time (step); window start (max_abs, track)
-    until_s: float = math.inf    # window end; inf = end of the run
-    band: float | None = None    # absolute settling band (step)
-    band_pct: float = 5.0        # settling band in % of the step (step; used when band is None)
+    at_s: float = 0.0  # step time (step); window start (max_abs, track)
+    until_s: float = math.inf  # window end; inf = end of the run
+    band: float | None = None  # absolute settling band (step)
+    band_pct: float = 5.0  # settling band in % of the step (step; used when band is None)
     final_window_s: float = 5.0  # steady-state window before until_s (step)
-    relative: bool = False       # max_abs: relative to the value at t = 0
+    relative: bool = False  # max_abs: relative to the value at t = 0
     overshoot_pct_max: float | None = None
     settling_time_s_max: float | None = None
     steady_state_error_max: float | None = None
@@ -54,15 +55,24 @@ class Criterion:
 
     def __post_init__(self) -> None:
         if self.kind not in CRITERION_KINDS:
-            raise ValueError(f"criterion {self.name}: kind {self.kind!r} is not one of {', '.join(CRITERION_KINDS)}")
+            raise ValueError(
+                f"criterion {self.name}: kind {self.kind!r} is not one of {', '.join(CRITERION_KINDS)}"
+            )
         if self.signal not in SIGNAL_INDEX:
-            raise ValueError(f"criterion {self.name}: signal {self.signal!r} is not one of {', '.join(SIGNAL_NAMES)}")
+            raise ValueError(
+                f"criterion {self.name}: signal {self.signal!r} is not one of {', '.join(SIGNAL_NAMES)}"
+            )
         if self.kind in ("step", "track") and not self.setpoint:
             raise ValueError(f"criterion {self.name}: a {self.kind} criterion needs a setpoint")
         if not self.until_s > self.at_s:
-            raise ValueError(f"criterion {self.name}: until_s {self.until_s} must be > at_s {self.at_s}")
-        limits = {"step": ("overshoot_pct_max", "settling_time_s_max", "steady_state_error_max"),
-                  "max_abs": ("max_abs",), "track": ("rms_error_max", "max_error_max")}[self.kind]
+            raise ValueError(
+                f"criterion {self.name}: until_s {self.until_s} must be > at_s {self.at_s}"
+            )
+        limits = {
+            "step": ("overshoot_pct_max", "settling_time_s_max", "steady_state_error_max"),
+            "max_abs": ("max_abs",),
+            "track": ("rms_error_max", "max_error_max"),
+        }[self.kind]
         if all(getattr(self, k) is None for k in limits):
             raise ValueError(f"criterion {self.name}: give at least one of {', '.join(limits)}")
 
@@ -115,8 +125,9 @@ def _display(signal, value):
     return value, SIGNAL_UNITS[SIGNAL_INDEX[signal]]
 
 
-def step_metrics(t_s: npt.ArrayLike, y: npt.ArrayLike, y0: float, target: float,
-                 band: float) -> tuple[float, float]:
+def step_metrics(
+    t_s: npt.ArrayLike, y: npt.ArrayLike, y0: float, target: float, band: float
+) -> tuple[float, float]:
     """Overshoot [%], settling time [s from t_s[0]] of a step from ``y0`` to ``target``.
 
     Settling time: end of the last sample outside ``|y − target| <= band`` (0 if always inside, inf if
@@ -150,16 +161,21 @@ class ScenarioLike(Protocol):
     def criteria(self) -> Sequence[Criterion]: ...
 
 
-def evaluate(scenario: ScenarioLike, rec: Recording,
-             offsets: Mapping[str, npt.NDArray[np.float64]] | None = None) -> list[Metric]:
+def evaluate(
+    scenario: ScenarioLike,
+    rec: Recording,
+    offsets: Mapping[str, npt.NDArray[np.float64]] | None = None,
+) -> list[Metric]:
     """Evaluate every criterion of ``scenario`` on ``rec``; returns a list of :class:`Metric`.
 
     ``offsets``: setpoint name -> offsets array (default: computed from the first recorded sample).
     """
     by_name = {s.name: s for s in scenario.setpoints}
     if offsets is None:
-        offsets = {s.name: s.offsets(rec.data[0]) if rec.t_s.size else np.zeros(s.schedule.size)
-                   for s in scenario.setpoints}
+        offsets = {
+            s.name: s.offsets(rec.data[0]) if rec.t_s.size else np.zeros(s.schedule.size)
+            for s in scenario.setpoints
+        }
     eps = 1e-9
     out = []
     for c in scenario.criteria:
@@ -175,15 +191,30 @@ def evaluate(scenario: ScenarioLike, rec: Recording,
             passed = None if skipped else bool(value <= limit)
             out.append(Metric(c.name, label, dv, dl, unit, passed, note))
 
-        limits_of = {"step": (("overshoot", c.overshoot_pct_max, "pct"), ("settling_time", c.settling_time_s_max, "s"),
-                              ("steady_state_error", c.steady_state_error_max, c.signal)),
-                     "max_abs": (("max_abs", c.max_abs, c.signal),),
-                     "track": (("rms_error", c.rms_error_max, c.signal), ("max_error", c.max_error_max, c.signal))}[c.kind]
+        limits_of = {
+            "step": (
+                ("overshoot", c.overshoot_pct_max, "pct"),
+                ("settling_time", c.settling_time_s_max, "s"),
+                ("steady_state_error", c.steady_state_error_max, c.signal),
+            ),
+            "max_abs": (("max_abs", c.max_abs, c.signal),),
+            "track": (
+                ("rms_error", c.rms_error_max, c.signal),
+                ("max_error", c.max_error_max, c.signal),
+            ),
+        }[c.kind]
         if rec.t_s.size == 0 or rec.end_s + eps < until:
             for label, limit, unit_signal in limits_of:
                 if limit is not None:
-                    metric(label, math.nan, limit, unit_signal, skipped=True, note="not evaluated: run ended at "
-                           f"{rec.end_s:.2f} s before the window end {until:.2f} s")
+                    metric(
+                        label,
+                        math.nan,
+                        limit,
+                        unit_signal,
+                        skipped=True,
+                        note="not evaluated: run ended at "
+                        f"{rec.end_s:.2f} s before the window end {until:.2f} s",
+                    )
             continue
         win = (rec.t_s >= c.at_s - eps) & (rec.t_s <= until + eps)
         t, y = rec.t_s[win], y_all[win]
@@ -202,7 +233,9 @@ def evaluate(scenario: ScenarioLike, rec: Recording,
             continue
         y0 = float(y[0])
         # the value in force just before the window end (a next step may start exactly at until_s)
-        target = float(sp.schedule.value_at(until - 1e-6)[c.component] + offsets[sp.name][c.component])
+        target = float(
+            sp.schedule.value_at(until - 1e-6)[c.component] + offsets[sp.name][c.component]
+        )
         amp = abs(target - y0)
         band = c.band if c.band is not None else 0.01 * c.band_pct * amp
         over, settle = step_metrics(t, y, y0, target, band)
@@ -210,11 +243,21 @@ def evaluate(scenario: ScenarioLike, rec: Recording,
             metric("overshoot", over, c.overshoot_pct_max, "pct")
         if c.settling_time_s_max is not None:
             dband, bunit = _display(c.signal, band)
-            metric("settling_time", settle, c.settling_time_s_max, "s", note=f"band ±{dband:.3g} {bunit}")
+            metric(
+                "settling_time",
+                settle,
+                c.settling_time_s_max,
+                "s",
+                note=f"band ±{dband:.3g} {bunit}",
+            )
         if c.steady_state_error_max is not None:
             tail = t >= until - c.final_window_s - eps
-            metric("steady_state_error", float(np.max(np.abs(y[tail] - target))), c.steady_state_error_max,
-                   note=f"last {c.final_window_s:g} s")
+            metric(
+                "steady_state_error",
+                float(np.max(np.abs(y[tail] - target))),
+                c.steady_state_error_max,
+                note=f"last {c.final_window_s:g} s",
+            )
     return out
 
 
@@ -228,11 +271,19 @@ def format_table(metrics: Iterable[Metric], title: str = "") -> str:
     head = ("criterion", "metric", "value", "limit", "unit", "result")
     rows = []
     for m in metrics:
-        val = "n/a" if m.value is None or (isinstance(m.value, float) and math.isnan(m.value)) else f"{m.value:.4g}"
+        val = (
+            "n/a"
+            if m.value is None or (isinstance(m.value, float) and math.isnan(m.value))
+            else f"{m.value:.4g}"
+        )
         lim = "" if m.limit is None else f"<= {m.limit:.4g}"
         res = {True: "PASS", False: "FAIL", None: "SKIP"}[m.passed]
-        rows.append((m.criterion, m.metric + (f" ({m.note})" if m.note else ""), val, lim, m.unit, res))
-    widths = [max(len(h), *(len(r[i]) for r in rows)) if rows else len(h) for i, h in enumerate(head)]
+        rows.append(
+            (m.criterion, m.metric + (f" ({m.note})" if m.note else ""), val, lim, m.unit, res)
+        )
+    widths = [
+        max(len(h), *(len(r[i]) for r in rows)) if rows else len(h) for i, h in enumerate(head)
+    ]
     lines = [title] if title else []
     lines.append("  ".join(h.ljust(w) for h, w in zip(head, widths)))
     lines.append("  ".join("-" * w for w in widths))

@@ -2,16 +2,24 @@
 
 Every error is a :class:`flight_sim.config.ConfigError` naming the file, the key path and the allowed range.
 """
+
 import math
 from pathlib import Path
 
 from flight_sim.config import ConfigError, ConfigReader, config_dir, resolve
 from flight_sim.scenario.criteria import CRITERION_KINDS, Criterion
-from flight_sim.scenario.schedules import (SEGMENT_KINDS, SETPOINT_TYPES, SIGNAL_INDEX, SIGNAL_NAMES, Schedule,
-                                           Segment, SetpointSpec, is_angular)
+from flight_sim.scenario.schedules import (
+    SEGMENT_KINDS,
+    SETPOINT_TYPES,
+    SIGNAL_INDEX,
+    SIGNAL_NAMES,
+    Schedule,
+    Segment,
+    SetpointSpec,
+    is_angular,
+)
 from flight_sim.scenario.spec import MODES, SCENARIO, ControllerSpec, Scenario
 from flight_sim.simulator_declarations import INITIAL, RATE_HZ, SIMULATOR
-
 
 #: simulator-section keys (node parameter names; declared in :mod:`flight_sim.simulator_declarations`).
 _SIM_KEYS = ("rate_hz", "command_timeout_s", "startup_timeout_s", "publish_every", "wind_ned_mps")
@@ -26,7 +34,9 @@ def _read_simulator(r):
         s = SIMULATOR[key]
         if s.present(r):
             v = s.read(r)
-            out.append((s.param, list(v) if isinstance(v, tuple) else v))   # lists: the params file is YAML
+            out.append(
+                (s.param, list(v) if isinstance(v, tuple) else v)
+            )  # lists: the params file is YAML
     if r.has("initial"):
         ic = r.section("initial")
         kind = INITIAL["kind"]
@@ -37,7 +47,9 @@ def _read_simulator(r):
                 out.append((s.param, s.read(ic, si=not s.param_in_file_units)))
         if ic.has("state"):
             v = ic.raw("state")
-            if not isinstance(v, list) or not all(isinstance(e, (int, float)) and not isinstance(e, bool) for e in v):
+            if not isinstance(v, list) or not all(
+                isinstance(e, (int, float)) and not isinstance(e, bool) for e in v
+            ):
                 raise ic.error("state", "must be a list of numbers (the plant state)")
             out.append(("initial.state", [float(e) for e in v]))
         ic.finish()
@@ -48,10 +60,16 @@ def _param_value(r, key, value):
     ok = (bool, int, float, str)
     if isinstance(value, ok):
         return value
-    if isinstance(value, list) and value and all(isinstance(v, type(value[0])) for v in value) \
-            and isinstance(value[0], ok):
+    if (
+        isinstance(value, list)
+        and value
+        and all(isinstance(v, type(value[0])) for v in value)
+        and isinstance(value[0], ok)
+    ):
         return value
-    raise r.error(key, f"must be a bool, number, string or a non-empty list of one of those, got {value!r}")
+    raise r.error(
+        key, f"must be a bool, number, string or a non-empty list of one of those, got {value!r}"
+    )
 
 
 def _read_controller(r):
@@ -61,9 +79,14 @@ def _read_controller(r):
     if not isinstance(cmd, list) or not all(isinstance(c, str) and c for c in cmd):
         raise r.error("command", "must be a list of non-empty strings (argv)")
     if bool(exe) == bool(cmd):
-        raise r.error("executable", "give exactly one of executable (a flight_stack executable) or command (argv)")
+        raise r.error(
+            "executable",
+            "give exactly one of executable (a flight_stack executable) or command (argv)",
+        )
     if exe and not all(ch.isalnum() or ch in "_-" for ch in exe):
-        raise r.error("executable", f"{exe!r} is not an executable name (letters, digits, '_', '-')")
+        raise r.error(
+            "executable", f"{exe!r} is not an executable name (letters, digits, '_', '-')"
+        )
     name = name or exe or Path(cmd[0]).stem
     params = r.section("parameters", {})
     pvals = tuple((k, _param_value(params, k, params.raw(k))) for k in sorted(params.data))
@@ -77,7 +100,9 @@ def _read_controller(r):
             raise r.error("params_file", f"file not found: {p}")
         pfile = str(p)
     lockstep = r.boolean("lockstep", True)
-    rate = r.number("lockstep_rate_hz", 0.0, min=0.0, max=RATE_HZ.max)   # at most the simulator's rate
+    rate = r.number(
+        "lockstep_rate_hz", 0.0, min=0.0, max=RATE_HZ.max
+    )  # at most the simulator's rate
     remap = r.section("remap", {})
     remaps = tuple((k, remap.string(k)) for k in sorted(remap.data))
     remap.finish()
@@ -141,8 +166,13 @@ def _read_setpoint(r):
         offsets = ()
     else:
         offsets = (off,) if isinstance(off, str) else tuple(off)
-        if len(offsets) != n or not all(o is None or (isinstance(o, str) and o in SIGNAL_INDEX) for o in offsets):
-            raise r.error("offset_from", f"must be {n} signal name(s) or null (signals: {', '.join(SIGNAL_NAMES)})")
+        if len(offsets) != n or not all(
+            o is None or (isinstance(o, str) and o in SIGNAL_INDEX) for o in offsets
+        ):
+            raise r.error(
+                "offset_from",
+                f"must be {n} signal name(s) or null (signals: {', '.join(SIGNAL_NAMES)})",
+            )
         offsets = tuple(o or "" for o in offsets)
     sched = _read_schedule(r, n)
     r.finish()
@@ -166,14 +196,25 @@ def _read_criterion(r, setpoints):
     signal = r.string("signal", choices=SIGNAL_NAMES)
     setpoint = r.string("setpoint", "")
     if setpoint and setpoint not in setpoints:
-        raise r.error("setpoint", f"unknown setpoint {setpoint!r} (known: {', '.join(sorted(setpoints)) or 'none'})")
+        raise r.error(
+            "setpoint",
+            f"unknown setpoint {setpoint!r} (known: {', '.join(sorted(setpoints)) or 'none'})",
+        )
     n = setpoints[setpoint].schedule.size if setpoint else 1
     comp = r.raw("component", 0)
     if isinstance(comp, bool) or not isinstance(comp, int) or not 0 <= comp < n:
         raise r.error("component", f"{comp!r} out of range (allowed: integers 0..{n - 1})")
     at = r.number("at_s" if kind == "step" else "from_s", 0.0, min=0.0)
     until = r.number("until_s", min=0.0) if r.has("until_s") else math.inf
-    kw = dict(name=name, kind=kind, signal=signal, setpoint=setpoint, component=comp, at_s=at, until_s=until)
+    kw = dict(
+        name=name,
+        kind=kind,
+        signal=signal,
+        setpoint=setpoint,
+        component=comp,
+        at_s=at,
+        until_s=until,
+    )
     if kind == "step":
         kw["band"] = _limit(r, "band", signal)
         kw["band_pct"] = r.number("band_pct", 5.0, min=0.0, max=100.0, min_exclusive=True)
@@ -250,13 +291,27 @@ def load_scenario(name_or_path: str | Path) -> Scenario:
     seen = set()
     for k, c in enumerate(controllers):
         if c.name in seen or c.name in ("simulator", "fly", "analysis"):
-            raise ConfigError(path, f"controllers[{k}].name", f"{c.name!r} is used twice or reserved "
-                              "(simulator, fly, analysis)")
+            raise ConfigError(
+                path,
+                f"controllers[{k}].name",
+                f"{c.name!r} is used twice or reserved (simulator, fly, analysis)",
+            )
         seen.add(c.name)
     r.finish()
-    return Scenario(name=name, vehicle=vehicle, mode=mode, duration_s=duration, simulator_parameters=sim,
-                    controllers=tuple(controllers), setpoints=tuple(setpoints), criteria=tuple(criteria),
-                    logging=logging, description=description, lockstep_timeout_s=timeout, source=source)
+    return Scenario(
+        name=name,
+        vehicle=vehicle,
+        mode=mode,
+        duration_s=duration,
+        simulator_parameters=sim,
+        controllers=tuple(controllers),
+        setpoints=tuple(setpoints),
+        criteria=tuple(criteria),
+        logging=logging,
+        description=description,
+        lockstep_timeout_s=timeout,
+        source=source,
+    )
 
 
 load = load_scenario

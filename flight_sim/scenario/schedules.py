@@ -15,6 +15,7 @@ A schedule is a sequence of segments flown one after the other from t = 0, start
 every value relative to that signal's value in the first recorded frame (t = 0), e.g. a pitch step of +2°
 from the trim attitude or an altitude step of +100 m from the initial altitude.
 """
+
 from __future__ import annotations
 
 import math
@@ -25,11 +26,44 @@ import numpy as np
 import numpy.typing as npt
 
 #: Recorded signals (columns of :class:`Recording`), with units.
-SIGNAL_NAMES = ("phi_rad", "theta_rad", "psi_rad", "p_radps", "q_radps", "r_radps", "airspeed_mps",
-                "alpha_rad", "beta_rad", "mach", "qbar_pa", "altitude_m", "gamma_rad", "chi_rad",
-                "north_m", "east_m", "down_m")
-SIGNAL_UNITS = ("rad", "rad", "rad", "rad/s", "rad/s", "rad/s", "m/s", "rad", "rad", "-", "Pa", "m", "rad",
-                "rad", "m", "m", "m")
+SIGNAL_NAMES = (
+    "phi_rad",
+    "theta_rad",
+    "psi_rad",
+    "p_radps",
+    "q_radps",
+    "r_radps",
+    "airspeed_mps",
+    "alpha_rad",
+    "beta_rad",
+    "mach",
+    "qbar_pa",
+    "altitude_m",
+    "gamma_rad",
+    "chi_rad",
+    "north_m",
+    "east_m",
+    "down_m",
+)
+SIGNAL_UNITS = (
+    "rad",
+    "rad",
+    "rad",
+    "rad/s",
+    "rad/s",
+    "rad/s",
+    "m/s",
+    "rad",
+    "rad",
+    "-",
+    "Pa",
+    "m",
+    "rad",
+    "rad",
+    "m",
+    "m",
+    "m",
+)
 SIGNAL_INDEX = {name: i for i, name in enumerate(SIGNAL_NAMES)}
 
 #: Setpoint message types the launcher can publish: name -> number of components.
@@ -61,7 +95,9 @@ class Segment:
 
     def __post_init__(self) -> None:
         if self.kind not in SEGMENT_KINDS:
-            raise ValueError(f"segment kind {self.kind!r} is not one of {', '.join(SEGMENT_KINDS)}")
+            raise ValueError(
+                f"segment kind {self.kind!r} is not one of {', '.join(SEGMENT_KINDS)}"
+            )
         if not self.duration_s > 0.0:
             raise ValueError(f"segment duration_s must be > 0, got {self.duration_s!r}")
         if self.kind in ("step", "ramp") and not self.value:
@@ -90,7 +126,9 @@ class Schedule:
             for name in ("value", "amplitude"):
                 v = getattr(seg, name)
                 if v and len(v) != n:
-                    raise ValueError(f"segment {k}: {name} has {len(v)} components, the setpoint has {n}")
+                    raise ValueError(
+                        f"segment {k}: {name} has {len(v)} components, the setpoint has {n}"
+                    )
             if math.isinf(seg.duration_s) and k != len(self.segments) - 1:
                 raise ValueError(f"segment {k}: only the last segment may omit duration_s")
 
@@ -129,7 +167,9 @@ class Schedule:
 
     def values(self, t_s: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """``value_at`` over an array of times: array (N, n)."""
-        return np.array([self.value_at(t) for t in np.asarray(t_s, dtype=float)]).reshape(-1, self.size)
+        return np.array([self.value_at(t) for t in np.asarray(t_s, dtype=float)]).reshape(
+            -1, self.size
+        )
 
 
 @dataclass(frozen=True)
@@ -156,18 +196,26 @@ class SetpointSpec:
 
     def __post_init__(self) -> None:
         if self.msg_type not in SETPOINT_TYPES:
-            raise ValueError(f"setpoint {self.name}: type {self.msg_type!r} is not one of {', '.join(SETPOINT_TYPES)}")
+            raise ValueError(
+                f"setpoint {self.name}: type {self.msg_type!r} is not one of {', '.join(SETPOINT_TYPES)}"
+            )
         n = SETPOINT_TYPES[self.msg_type]
         if self.schedule.size != n:
-            raise ValueError(f"setpoint {self.name}: a {self.msg_type} setpoint has {n} components, "
-                             f"the schedule has {self.schedule.size}")
+            raise ValueError(
+                f"setpoint {self.name}: a {self.msg_type} setpoint has {n} components, "
+                f"the schedule has {self.schedule.size}"
+            )
         if self.offset_from and len(self.offset_from) != n:
             raise ValueError(f"setpoint {self.name}: offset_from needs {n} entries")
         for s in self.offset_from:
             if s and s not in SIGNAL_INDEX:
-                raise ValueError(f"setpoint {self.name}: offset_from {s!r} is not a signal ({', '.join(SIGNAL_NAMES)})")
+                raise ValueError(
+                    f"setpoint {self.name}: offset_from {s!r} is not a signal ({', '.join(SIGNAL_NAMES)})"
+                )
 
-    def offsets(self, first_sample: Sequence[float] | npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    def offsets(
+        self, first_sample: Sequence[float] | npt.NDArray[np.float64]
+    ) -> npt.NDArray[np.float64]:
         """Offsets (n,) from the first recorded frame ``first_sample`` (array (len(SIGNAL_NAMES),))."""
         out = np.zeros(self.schedule.size)
         for i, s in enumerate(self.offset_from):

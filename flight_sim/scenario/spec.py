@@ -1,5 +1,6 @@
 """What a scenario file describes once validated: :class:`Scenario` and its :class:`ControllerSpec` entries
 (see :mod:`flight_sim.scenario`; loaded by :func:`flight_sim.scenario.loading.load_scenario`)."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
@@ -14,11 +15,23 @@ from flight_sim.simulator_declarations import MODES, SIMULATOR
 MAX_DURATION_S = 86400.0
 
 #: The scenario file's own top-level numbers (``fly --duration`` is made from ``duration_s``).
-SCENARIO = SettingGroup("scenario", "Top level of a scenario file (`config/scenarios/*.yaml`).", (
-    Setting("duration_s", "s", "sim time the run lasts", None, min=0.0, min_exclusive=True, max=MAX_DURATION_S),
-    # the simulator's setting with a generous default: a dead node is seen by fly at once (process poll)
-    replace(SIMULATOR["lockstep_timeout_s"], default=30.0),
-))
+SCENARIO = SettingGroup(
+    "scenario",
+    "Top level of a scenario file (`config/scenarios/*.yaml`).",
+    (
+        Setting(
+            "duration_s",
+            "s",
+            "sim time the run lasts",
+            None,
+            min=0.0,
+            min_exclusive=True,
+            max=MAX_DURATION_S,
+        ),
+        # the simulator's setting with a generous default: a dead node is seen by fly at once (process poll)
+        replace(SIMULATOR["lockstep_timeout_s"], default=30.0),
+    ),
+)
 
 
 @dataclass(frozen=True)
@@ -87,12 +100,16 @@ class Scenario:
             raise ValueError("setpoint names must be unique")
         for c in self.criteria:
             if c.setpoint and c.setpoint not in sp:
-                raise ValueError(f"criterion {c.name}: unknown setpoint {c.setpoint!r} (known: {', '.join(sorted(sp))})")
+                raise ValueError(
+                    f"criterion {c.name}: unknown setpoint {c.setpoint!r} (known: {', '.join(sorted(sp))})"
+                )
             if c.setpoint:
                 s = next(s for s in self.setpoints if s.name == c.setpoint)
                 if not 0 <= c.component < s.schedule.size:
-                    raise ValueError(f"criterion {c.name}: component {c.component} out of range "
-                                     f"(allowed: [0, {s.schedule.size - 1}])")
+                    raise ValueError(
+                        f"criterion {c.name}: component {c.component} out of range "
+                        f"(allowed: [0, {s.schedule.size - 1}])"
+                    )
 
     def with_duration(self, duration_s: float) -> Scenario:
         """A copy with another duration (``fly --duration``)."""

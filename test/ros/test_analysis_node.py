@@ -10,6 +10,7 @@ References
   linearized numerically (the seed's matrices are the stability-axis linear model).
 * ``flight-analyze linearize --json`` (engineer B's CLI): the service must answer the same A, B, C, D.
 """
+
 import io
 import json
 import subprocess
@@ -47,24 +48,40 @@ def test_747_document_modes_match_etkin(doc_747):
     assert sp["time_to_half_s"] == pytest.approx(np.log(2) / 0.3719, rel=0.03)
     assert set(sp["dominant_states"]) & {"w_mps", "q_radps", "theta_rad"}
     a, b, c, d = L.matrices(doc_747)
-    assert a.shape == (12, 12) and b.shape == (12, 4) and c.shape == (len(doc_747["output_names"]), 12)
-    assert doc_747["state_names"][:6] == ["x_n_m", "y_e_m", "z_d_m", "phi_rad", "theta_rad", "psi_rad"]
+    assert (
+        a.shape == (12, 12)
+        and b.shape == (12, 4)
+        and c.shape == (len(doc_747["output_names"]), 12)
+    )
+    assert doc_747["state_names"][:6] == [
+        "x_n_m",
+        "y_e_m",
+        "z_d_m",
+        "phi_rad",
+        "theta_rad",
+        "psi_rad",
+    ]
     assert doc_747["input_names"] == ["elevator", "aileron", "rudder", "throttle"]
     lam = sorted(np.linalg.eigvals(a), key=lambda z: (z.real, z.imag))
     assert np.allclose([complex(e["re"], e["im"]) for e in doc_747["eigenvalues"]], lam)
-    assert doc_747["trim"]["state"]["u_mps"] == pytest.approx(235.9, rel=1e-6)   # 774 ft/s, the file's nominal
+    assert doc_747["trim"]["state"]["u_mps"] == pytest.approx(
+        235.9, rel=1e-6
+    )  # 774 ft/s, the file's nominal
     json.loads(L.to_json(doc_747))
 
 
 def test_same_matrices_as_flight_analyze_linearize(doc_747):
     from flight_apps import analyze as cli
+
     out = io.StringIO()
     assert cli.main(["linearize", "--vehicle", "b747_cruise", "--json"], out=out) == 0
     ref = json.loads(out.getvalue())
     assert [s["name"] for s in ref["states"]] == doc_747["state_names"]
     assert [s["name"] for s in ref["outputs"]] == doc_747["output_names"]
     for k in "ABCD":
-        np.testing.assert_allclose(np.asarray(doc_747[k]), np.asarray(ref[k]), rtol=1e-12, atol=1e-12, err_msg=k)
+        np.testing.assert_allclose(
+            np.asarray(doc_747[k]), np.asarray(ref[k]), rtol=1e-12, atol=1e-12, err_msg=k
+        )
 
 
 def test_bad_requests_give_reasons():
@@ -85,9 +102,13 @@ def test_bad_requests_give_reasons():
 def test_current_state_linearization_equals_trim_at_trim(doc_747):
     """About the trim state with the trim controls, 'current' must give the trim model back."""
     from flight_sim import rigid_body
-    x13 = rigid_body.state_from_euler_state(np.array([doc_747["trim"]["state"][n] for n in doc_747["state_names"]]))
-    doc = L.linearize_request("b747_cruise", "current", current_state=x13,
-                              current_controls=doc_747["trim"]["input"])
+
+    x13 = rigid_body.state_from_euler_state(
+        np.array([doc_747["trim"]["state"][n] for n in doc_747["state_names"]])
+    )
+    doc = L.linearize_request(
+        "b747_cruise", "current", current_state=x13, current_controls=doc_747["trim"]["input"]
+    )
     assert doc["trim"]["inputs_from_trim"] == []
     np.testing.assert_allclose(doc["A"], doc_747["A"], rtol=1e-6, atol=1e-8)
 
@@ -121,7 +142,9 @@ CLIENT = textwrap.dedent("""
 
 
 def call_linearize(env):
-    p = subprocess.run([sys.executable, "-c", CLIENT], env=env, capture_output=True, text=True, timeout=120)
+    p = subprocess.run(
+        [sys.executable, "-c", CLIENT], env=env, capture_output=True, text=True, timeout=120
+    )
     assert p.returncode == 0, p.stderr + p.stdout
     return json.loads(p.stdout.strip().splitlines()[-1])
 
@@ -142,7 +165,7 @@ def test_linearize_service_topic_and_bag(ros_env, tmp_path, doc_747):
     recorded = list(BagReader(bag).messages(["/analysis/linear_model"]))
     assert len(recorded) == 1
     # std_msgs/String CDR: 4-byte encapsulation, uint32 length (incl. NUL), text, NUL
-    text = recorded[0].data[8:8 + int.from_bytes(recorded[0].data[4:8], "little") - 1].decode()
+    text = recorded[0].data[8 : 8 + int.from_bytes(recorded[0].data[4:8], "little") - 1].decode()
     assert text == res["message"]
 
 

@@ -5,6 +5,7 @@ Read-back references: ``rosbags`` 0.11.9 (rosbag2 directory reader, Jazzy type s
 Each test waits on events (files reporting messages, process exit) with explicit timeouts and
 checks exit codes.
 """
+
 import os
 import signal
 import subprocess
@@ -57,13 +58,19 @@ def start_logger(env, bag, *params):
     cmd = ["analysis", "--ros-args", "-p", f"bag:={bag}", "-p", "discovery_period_s:=0.2"]
     for p in params:
         cmd += ["-p", p]
-    return subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    return subprocess.Popen(
+        cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
+    )
 
 
 def start_publisher(env, count, rate, need_state=True):
-    return subprocess.Popen([sys.executable, "-c", PUBLISHER, str(count), str(rate), "1" if need_state else "0"],
-                            env=env,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    return subprocess.Popen(
+        [sys.executable, "-c", PUBLISHER, str(count), str(rate), "1" if need_state else "0"],
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
 
 
 def wait_line(proc, word, timeout):
@@ -81,7 +88,9 @@ def wait_line(proc, word, timeout):
 
 def metadata_count(bag):
     try:
-        return yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]["message_count"]
+        return yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"][
+            "message_count"
+        ]
     except (OSError, TypeError, KeyError, yaml.YAMLError):
         return 0
 
@@ -100,12 +109,17 @@ def stop(proc, sig=signal.SIGINT, timeout=20):
 
 def read_all(bag):
     with RosbagsReader(bag) as r:
-        rb = [(c.topic, t, TYPESTORE.deserialize_cdr(raw, c.msgtype)) for c, t, raw in r.messages()]
+        rb = [
+            (c.topic, t, TYPESTORE.deserialize_cdr(raw, c.msgtype)) for c, t, raw in r.messages()
+        ]
     mc = []
     for f in sorted(bag.glob("*.mcap")):
         with open(f, "rb") as fh:
             rd = make_reader(fh, decoder_factories=[DecoderFactory()])
-            mc += [(ch.topic, m.log_time, dec) for _, ch, m, dec in rd.iter_decoded_messages(log_time_order=False)]
+            mc += [
+                (ch.topic, m.log_time, dec)
+                for _, ch, m, dec in rd.iter_decoded_messages(log_time_order=False)
+            ]
     return rb, mc
 
 
@@ -133,10 +147,18 @@ def test_records_all_topics_and_closes_on_sigterm(ros_env, tmp_path):
         assert state == [float(i) for i in range(100)]
     meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
     topics = {t["topic_metadata"]["name"]: t for t in meta["topics_with_message_count"]}
-    assert topics["/state"]["topic_metadata"]["offered_qos_profiles"][0]["reliability"] == "best_effort"
-    assert topics["/chatter"]["topic_metadata"]["offered_qos_profiles"][0]["reliability"] == "reliable"
-    assert topics["/chatter"]["topic_metadata"]["type_description_hash"] == \
-        "RIHS01_df668c740482bbd48fb39d76a70dfd4bd59db1288021743503259e948f6b1a18"
+    assert (
+        topics["/state"]["topic_metadata"]["offered_qos_profiles"][0]["reliability"]
+        == "best_effort"
+    )
+    assert (
+        topics["/chatter"]["topic_metadata"]["offered_qos_profiles"][0]["reliability"]
+        == "reliable"
+    )
+    assert (
+        topics["/chatter"]["topic_metadata"]["type_description_hash"]
+        == "RIHS01_df668c740482bbd48fb39d76a70dfd4bd59db1288021743503259e948f6b1a18"
+    )
     # the clean close writes the rosbag2 metadata record (a killed logger's files have none)
     with open(bag / "rec_0.mcap", "rb") as fh:
         assert [m.name for m in make_reader(fh).iter_metadata()] == ["rosbag2"]
@@ -162,11 +184,11 @@ def test_kill_9_leaves_bag_readable_up_to_last_flush(ros_env, tmp_path):
         pub.kill()
         pub.communicate()
     rb, mc = read_all(bag)
-    assert {t for t, _, _ in rb} == {"/chatter"}          # topic selection honoured
+    assert {t for t, _, _ in rb} == {"/chatter"}  # topic selection honoured
     for msgs in (rb, mc):
         idx = [int(m.data.split()[0]) for _, _, m in msgs]
         assert len(idx) >= 150
-        assert idx == list(range(idx[0], idx[0] + len(idx)))        # no gaps, every message decoded
+        assert idx == list(range(idx[0], idx[0] + len(idx)))  # no gaps, every message decoded
         last_sent_ns = int(msgs[-1][2].data.split()[1])
         # flush period 0.5 s: the bag lost at most ~1 s before the kill (0.5 s + delivery and
         # scheduling delay); 1.5 s bound because the CI machine (2 cores) runs the suite in parallel
@@ -177,7 +199,11 @@ def test_kill_9_leaves_bag_readable_up_to_last_flush(ros_env, tmp_path):
 def test_unwritable_bag_directory_is_a_clear_error(ros_env, tmp_path):
     (tmp_path / "afile").write_text("not a directory")
     logger = start_logger(ros_env, tmp_path / "afile" / "bag")
-    rc, out = stop(logger, signal.SIGINT, timeout=30) if logger.poll() is not None else (logger.wait(timeout=30), logger.stdout.read())
+    rc, out = (
+        stop(logger, signal.SIGINT, timeout=30)
+        if logger.poll() is not None
+        else (logger.wait(timeout=30), logger.stdout.read())
+    )
     assert rc == 1
     assert "afile/bag" in out and "cannot create bag directory" in out
 
@@ -211,8 +237,13 @@ def test_message_before_first_clock_gets_first_sim_time(ros_env, tmp_path):
     clock value (42 s here), not 0, so replay timing of the bag stays sane."""
     bag = tmp_path / "latched"
     logger = start_logger(ros_env, bag, "use_sim_time:=true")
-    pub = subprocess.Popen([sys.executable, "-c", LATCHED_THEN_CLOCK], env=ros_env, stdout=subprocess.PIPE,
-                           stderr=subprocess.PIPE, text=True)
+    pub = subprocess.Popen(
+        [sys.executable, "-c", LATCHED_THEN_CLOCK],
+        env=ros_env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     try:
         wait_line(pub, "DONE", 40)
         assert pub.wait(timeout=20) == 0
@@ -222,5 +253,6 @@ def test_message_before_first_clock_gets_first_sim_time(ros_env, tmp_path):
         rc, out = stop(logger)
     assert rc == 0, out
     from flight_sim.bag.reader import BagReader
+
     msgs = list(BagReader(bag).messages(["/config"]))
     assert len(msgs) == 1 and msgs[0].log_time_ns == 42_000_000_000

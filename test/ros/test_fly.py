@@ -13,6 +13,7 @@ Acceptance values (issue 5 / issue 6 text; the nonlinear offline tests in test_a
 meet the same ones): 30° bank step settles within 10 s (band ±5 % of the step), overshoot < 10 %,
 |β| < 2° with the yaw damper.
 """
+
 import os
 import signal
 import subprocess
@@ -73,24 +74,49 @@ def test_bad_scenario_exits_2_naming_file_and_key(ros_env, tmp_path):
     path = _write(tmp_path, "bad", doc)
     r = _fly([str(path)], ros_env, 30.0, tmp_path)
     assert r.returncode == 2
-    assert str(path) in r.stderr and "criteria[0].overshoot_pct_max" in r.stderr and "allowed" in r.stderr
+    assert (
+        str(path) in r.stderr
+        and "criteria[0].overshoot_pct_max" in r.stderr
+        and "allowed" in r.stderr
+    )
 
 
 def test_failing_criterion_exits_1(ros_env, tmp_path):
     """Simulator alone (no controller): the trimmed 747 stays at 12192 m (40,000 ft), so a criterion
     'altitude within 1 m of 0' must fail, and only that one."""
-    doc = {"name": "must_fail", "vehicle": "b747_cruise", "duration_s": 0.5,
-           "criteria": [{"name": "impossible_altitude", "kind": "max_abs", "signal": "altitude_m", "max_abs": 1.0},
-                        {"name": "level", "kind": "max_abs", "signal": "phi_rad", "max_abs_deg": 1.0}]}
+    doc = {
+        "name": "must_fail",
+        "vehicle": "b747_cruise",
+        "duration_s": 0.5,
+        "criteria": [
+            {
+                "name": "impossible_altitude",
+                "kind": "max_abs",
+                "signal": "altitude_m",
+                "max_abs": 1.0,
+            },
+            {"name": "level", "kind": "max_abs", "signal": "phi_rad", "max_abs_deg": 1.0},
+        ],
+    }
     r = _fly([str(_write(tmp_path, "must_fail", doc))], ros_env, 90.0, tmp_path)
     assert r.returncode == 1, r.stdout + r.stderr
-    rows = {ln.split()[0]: ln.split()[-1] for ln in r.stdout.splitlines() if ln.startswith(("impossible", "level"))}
+    rows = {
+        ln.split()[0]: ln.split()[-1]
+        for ln in r.stdout.splitlines()
+        if ln.startswith(("impossible", "level"))
+    }
     assert rows == {"impossible_altitude": "FAIL", "level": "PASS"}
 
 
 def test_node_that_dies_gives_exit_3(ros_env, tmp_path):
-    doc = {"name": "dies", "vehicle": "b747_cruise", "duration_s": 5.0,
-           "controllers": [{"name": "crasher", "command": [sys.executable, "-c", "import sys; sys.exit(4)"]}]}
+    doc = {
+        "name": "dies",
+        "vehicle": "b747_cruise",
+        "duration_s": 5.0,
+        "controllers": [
+            {"name": "crasher", "command": [sys.executable, "-c", "import sys; sys.exit(4)"]}
+        ],
+    }
     r = _fly([str(_write(tmp_path, "dies", doc))], ros_env, 90.0, tmp_path)
     assert r.returncode == 3, r.stdout + r.stderr
     assert "crasher died (exit 4)" in r.stderr
@@ -102,21 +128,38 @@ def test_user_controller_replaces_roll_autopilot_and_lockstep_is_deterministic(r
     |β| < 2°); two lockstep runs give bit-identical state sequences."""
     path = _write(tmp_path, "user_bank", _bank_entry_only(_user_bank_scenario(11.0)))
     runs = []
-    for k, duration in enumerate((None, 4.0)):     # the second run is cut at 4 s: its states must be a prefix
+    for k, duration in enumerate(
+        (None, 4.0)
+    ):  # the second run is cut at 4 s: its states must be a prefix
         npz = tmp_path / f"run{k}.npz"
-        r = _fly([str(path), "--record", str(npz)] + (["--duration", str(duration)] if duration else []),
-                 ros_env, 240.0)
+        r = _fly(
+            [str(path), "--record", str(npz)]
+            + (["--duration", str(duration)] if duration else []),
+            ros_env,
+            240.0,
+        )
         assert r.returncode == 0, r.stdout + r.stderr
         runs.append((np.load(npz), r.stdout + r.stderr))
     (a, out_a), (b, out_b) = runs
-    rows = {tuple(ln.split()[:2]): ln.split()[-1] for ln in out_a.splitlines() if ln.startswith(("bank_in", "side"))}
-    assert rows == {("bank_in", "overshoot"): "PASS", ("bank_in", "settling_time"): "PASS",
-                    ("sideslip", "max_abs"): "PASS"}
-    assert a["t_s"].size == 1101 and b["t_s"].size == 401   # 0..11 s and 0..4 s at 100 Hz, no frame lost
+    rows = {
+        tuple(ln.split()[:2]): ln.split()[-1]
+        for ln in out_a.splitlines()
+        if ln.startswith(("bank_in", "side"))
+    }
+    assert rows == {
+        ("bank_in", "overshoot"): "PASS",
+        ("bank_in", "settling_time"): "PASS",
+        ("sideslip", "max_abs"): "PASS",
+    }
+    assert (
+        a["t_s"].size == 1101 and b["t_s"].size == 401
+    )  # 0..11 s and 0..4 s at 100 Hz, no frame lost
     assert a["t_s"][0] == 0.0
-    np.testing.assert_array_equal(a["x"][:401], b["x"], err_msg=f"run 1:\n{out_a}\nrun 2:\n{out_b}")  # across the step
+    np.testing.assert_array_equal(
+        a["x"][:401], b["x"], err_msg=f"run 1:\n{out_a}\nrun 2:\n{out_b}"
+    )  # across the step
     phi = np.degrees(a["data"][:, 0])
-    assert 28.5 < phi[-1] < 31.5                            # inside the ±5 % band at the end
+    assert 28.5 < phi[-1] < 31.5  # inside the ±5 % band at the end
 
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
@@ -124,10 +167,15 @@ def test_signal_to_fly_stops_every_node_and_leaves_no_orphan(ros_env, tmp_path, 
     doc = yaml.safe_load((REPO / "config" / "scenarios" / "quad_hover_step.yaml").read_text())
     doc["duration_s"] = 600.0
     path = _write(tmp_path, "long", doc)
-    proc = subprocess.Popen([FLY, str(path)], env=dict(ros_env, TMPDIR=str(tmp_path)), stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [FLY, str(path)],
+        env=dict(ros_env, TMPDIR=str(tmp_path)),
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     try:
-        children = _wait_for_children(proc.pid, 2, 60.0)     # simulator, quad_controller
+        children = _wait_for_children(proc.pid, 2, 60.0)  # simulator, quad_controller
         _wait_for_progress(children, 60.0)
         proc.send_signal(sig)
         out, err = proc.communicate(timeout=60.0)
@@ -145,9 +193,22 @@ def test_realtime_mode_runs_to_the_duration(ros_env, tmp_path):
     """Real-time mode: the simulator runs on the wall clock, fly only listens; the x500 left at its hover
     rotor speed (the simulator's neutral) holds its altitude: the hover input balances the weight, so
     the drift over 2 s stays below 1 cm."""
-    doc = {"name": "rt", "vehicle": "x500", "mode": "realtime", "duration_s": 2.0,
-           "simulator": {"initial": {"altitude_m": 10.0}},
-           "criteria": [{"name": "hover", "kind": "max_abs", "signal": "down_m", "relative": True, "max_abs": 0.01}]}
+    doc = {
+        "name": "rt",
+        "vehicle": "x500",
+        "mode": "realtime",
+        "duration_s": 2.0,
+        "simulator": {"initial": {"altitude_m": 10.0}},
+        "criteria": [
+            {
+                "name": "hover",
+                "kind": "max_abs",
+                "signal": "down_m",
+                "relative": True,
+                "max_abs": 0.01,
+            }
+        ],
+    }
     npz = tmp_path / "rt.npz"
     r = _fly([str(_write(tmp_path, "rt", doc)), "--record", str(npz)], ros_env, 120.0)
     assert r.returncode == 0, r.stdout + r.stderr
@@ -158,13 +219,25 @@ def test_realtime_mode_runs_to_the_duration(ros_env, tmp_path):
 def test_node_ignoring_sigint_and_sigterm_is_killed_and_reported(ros_env, tmp_path):
     """The stop sequence SIGINT -> SIGTERM -> SIGKILL reaches a process that ignores the first two;
     fly reports it and exits 3, and nothing is left running."""
-    stubborn = ("import signal, time\nsignal.signal(signal.SIGINT, signal.SIG_IGN)\n"
-                "signal.signal(signal.SIGTERM, signal.SIG_IGN)\ntime.sleep(600)\n")
-    doc = {"name": "stubborn", "vehicle": "x500", "duration_s": 0.5,
-           "controllers": [{"name": "stubborn", "command": [sys.executable, "-c", stubborn], "lockstep": False}]}
-    proc = subprocess.Popen([FLY, str(_write(tmp_path, "stubborn", doc)), "--stop-timeout", "1"],
-                            env=dict(ros_env, TMPDIR=str(tmp_path)),
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    stubborn = (
+        "import signal, time\nsignal.signal(signal.SIGINT, signal.SIG_IGN)\n"
+        "signal.signal(signal.SIGTERM, signal.SIG_IGN)\ntime.sleep(600)\n"
+    )
+    doc = {
+        "name": "stubborn",
+        "vehicle": "x500",
+        "duration_s": 0.5,
+        "controllers": [
+            {"name": "stubborn", "command": [sys.executable, "-c", stubborn], "lockstep": False}
+        ],
+    }
+    proc = subprocess.Popen(
+        [FLY, str(_write(tmp_path, "stubborn", doc)), "--stop-timeout", "1"],
+        env=dict(ros_env, TMPDIR=str(tmp_path)),
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     try:
         children = _wait_for_children(proc.pid, 2, 60.0)
         out, err = proc.communicate(timeout=120.0)
@@ -181,8 +254,10 @@ def test_node_ignoring_sigint_and_sigterm_is_killed_and_reported(ros_env, tmp_pa
 def test_every_scenario_meets_its_acceptance_criteria(ros_env, path):
     full = os.environ.get("FLY_FULL") == "1"
     if path.stem == DEMO_SCENARIO and not full:
-        pytest.skip(f"{DEMO_SCENARIO} is flown in full, logged, by flight-demo: "
-                    "test_package.py::test_demo_executable_runs_through_the_ros2_run_path (FLY_FULL=1 flies it here)")
+        pytest.skip(
+            f"{DEMO_SCENARIO} is flown in full, logged, by flight-demo: "
+            "test_package.py::test_demo_executable_runs_through_the_ros2_run_path (FLY_FULL=1 flies it here)"
+        )
     duration = None if full else SHORT_DURATION.get(path.stem)
     args = [str(path)] + (["--duration", str(duration)] if duration else [])
     r = _fly(args, ros_env, 300.0)
@@ -262,8 +337,8 @@ def _user_controller(kind):
     from std_msgs.msg import Float64
 
     from flight_control.autopilot import RollAutopilot, load_gains
-    from flight_sim import frames
     from flight_ros import ros_convert as rc
+    from flight_sim import frames
 
     if kind != "roll":
         raise SystemExit(f"unknown controller kind {kind!r}")
@@ -272,7 +347,11 @@ def _user_controller(kind):
     gains = load_gains("b747_autopilot")
     loop = RollAutopilot(gains.roll, gains.dt_s)
     qos = QoSProfile(depth=20, reliability=ReliabilityPolicy.RELIABLE)
-    latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    latched = QoSProfile(
+        depth=1,
+        reliability=ReliabilityPolicy.RELIABLE,
+        durability=DurabilityPolicy.TRANSIENT_LOCAL,
+    )
     st = {"trim": None, "phi_ref": None, "last": -1, "answer": None}
     pub = node.create_publisher(JointState, "actuator_cmd", qos)
     cmd = JointState()
@@ -287,7 +366,7 @@ def _user_controller(kind):
         t_ns = rc.stamp_to_ns(msg.header.stamp)
         if st["trim"] is None:
             return
-        if t_ns > st["last"]:           # a new frame (the simulator re-offers frame 0 while it waits)
+        if t_ns > st["last"]:  # a new frame (the simulator re-offers frame 0 while it waits)
             x = rc.odometry_to_state(msg)
             phi = float(frames.euler_from_quat(x[3:7])[0])
             ref = phi if st["phi_ref"] is None else st["phi_ref"]
@@ -302,7 +381,9 @@ def _user_controller(kind):
 
     # setpoint first: when a setpoint and a state are ready in one wake-up, the executor serves the
     # entities in creation order, so the setpoint for t_k is applied before the state t_k is answered
-    node.create_subscription(Float64, "setpoint/roll", lambda m: st.__setitem__("phi_ref", m.data), latched)
+    node.create_subscription(
+        Float64, "setpoint/roll", lambda m: st.__setitem__("phi_ref", m.data), latched
+    )
     node.create_subscription(JointState, "actuators", on_act, qos)
     node.create_subscription(Odometry, "odom", on_odom, qos)
     try:

@@ -13,17 +13,16 @@ answers each frame as soon as it has recorded it.
   other controllers are untouched, and the aircraft holds the commanded 10° bank (seed 001: the outer
   loop's steady-state gain is 1; tolerance 1° after 8 s, the roll settles in < 10 s, issue 5).
 """
+
 import math
 import signal
 
 import numpy as np
-import pytest
-
-from test_nodes import FRAME_NS, START_TIMEOUT_S, Probe, log_text, probe_env, start, stamp_ns, stop  # noqa: F401
-
 from nav_msgs.msg import Odometry  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
 from std_srvs.srv import Trigger  # noqa: E402
+
+from test_nodes import FRAME_NS, START_TIMEOUT_S, Probe, log_text, probe_env, stamp_ns, start, stop  # noqa: F401
 
 PARTICIPANTS = "lockstep_controllers:=[pitch_hold, roll_autopilot, yaw_damper@50, probe]"
 BANK_RAD = math.radians(10.0)
@@ -31,8 +30,21 @@ BANK_RAD = math.radians(10.0)
 
 def _state_row(m):
     p, o, t = m.pose.pose.position, m.pose.pose.orientation, m.twist.twist
-    return (p.x, p.y, p.z, o.w, o.x, o.y, o.z, t.linear.x, t.linear.y, t.linear.z,
-            t.angular.x, t.angular.y, t.angular.z)
+    return (
+        p.x,
+        p.y,
+        p.z,
+        o.w,
+        o.x,
+        o.y,
+        o.z,
+        t.linear.x,
+        t.linear.y,
+        t.linear.z,
+        t.angular.x,
+        t.angular.y,
+        t.angular.z,
+    )
 
 
 class AutoProbe(Probe):
@@ -51,7 +63,9 @@ class AutoProbe(Probe):
         self.rows[t] = _state_row(m)
         if self.user_roll:
             self._fly_roll(m, t)
-        if t == 0 and not self.required0 <= {c.header.frame_id for c in self.cmds if stamp_ns(c.header.stamp) == 0}:
+        if t == 0 and not self.required0 <= {
+            c.header.frame_id for c in self.cmds if stamp_ns(c.header.stamp) == 0
+        }:
             return  # hold frame 0 until this probe hears every controller (the simulator re-offers it)
         if t < self.stop_ns:
             self.answer(t)
@@ -71,10 +85,16 @@ class AutoProbe(Probe):
 
 
 def _start_all(env, tmp_path, with_roll=True):
-    sim = start("simulator", ["-p", "vehicle:=b747_cruise", "-p", PARTICIPANTS, "-p", "lockstep_timeout_s:=20.0"],
-                env, tmp_path)
-    ctls = [start("pitch_hold", [], env, tmp_path),
-            start("yaw_damper", ["-p", "rate_hz:=50.0"], env, tmp_path)]
+    sim = start(
+        "simulator",
+        ["-p", "vehicle:=b747_cruise", "-p", PARTICIPANTS, "-p", "lockstep_timeout_s:=20.0"],
+        env,
+        tmp_path,
+    )
+    ctls = [
+        start("pitch_hold", [], env, tmp_path),
+        start("yaw_damper", ["-p", "rate_hz:=50.0"], env, tmp_path),
+    ]
     if with_roll:
         ctls.append(start("roll_autopilot", ["-p", "wait_for_setpoint:=true"], env, tmp_path))
     return sim, ctls
@@ -87,7 +107,9 @@ def _fly(probe, frames, what):
     return np.array([probe.rows[k * FRAME_NS] for k in range(frames)])
 
 
-def test_fresh_runs_are_identical_decimation_holds_and_a_user_roll_controller_plugs_in(probe_env, tmp_path):
+def test_fresh_runs_are_identical_decimation_holds_and_a_user_roll_controller_plugs_in(
+    probe_env, tmp_path
+):
     frames = 150
     runs = []
     for run in range(2):
@@ -99,11 +121,28 @@ def test_fresh_runs_are_identical_decimation_holds_and_a_user_roll_controller_pl
             # the simulator had every answer to frame frames-2 before publishing frames-1; this probe may
             # receive the last of them a little later
             last_answered = (frames - 2) * FRAME_NS
-            probe.spin_until(lambda: {"roll_autopilot", "yaw_damper"} <= {
-                c.header.frame_id for c in probe.cmds if stamp_ns(c.header.stamp) == last_answered}, 10.0,
-                "the answers to the last stepped frame")
-            yaw_stamps = sorted({stamp_ns(c.header.stamp) for c in probe.cmds if c.header.frame_id == "yaw_damper"})
-            roll_stamps = sorted({stamp_ns(c.header.stamp) for c in probe.cmds if c.header.frame_id == "roll_autopilot"})
+            probe.spin_until(
+                lambda: (
+                    {"roll_autopilot", "yaw_damper"}
+                    <= {
+                        c.header.frame_id
+                        for c in probe.cmds
+                        if stamp_ns(c.header.stamp) == last_answered
+                    }
+                ),
+                10.0,
+                "the answers to the last stepped frame",
+            )
+            yaw_stamps = sorted(
+                {stamp_ns(c.header.stamp) for c in probe.cmds if c.header.frame_id == "yaw_damper"}
+            )
+            roll_stamps = sorted(
+                {
+                    stamp_ns(c.header.stamp)
+                    for c in probe.cmds
+                    if c.header.frame_id == "roll_autopilot"
+                }
+            )
             if run == 1:
                 break  # keep these processes for the user-controller part
         finally:
@@ -114,11 +153,14 @@ def test_fresh_runs_are_identical_decimation_holds_and_a_user_roll_controller_pl
     try:
         # 1. bit-identical state sequences from fresh processes
         np.testing.assert_array_equal(runs[0], runs[1])
-        assert np.max(np.abs(runs[1][-1, 10] - runs[1][0, 10])) > 1e-3   # it did roll (p_flu changed)
+        assert (
+            np.max(np.abs(runs[1][-1, 10] - runs[1][0, 10])) > 1e-3
+        )  # it did roll (p_flu changed)
         # 2. decimation: the 50 Hz yaw damper answered exactly the even frames; roll_autopilot every frame
-        assert yaw_stamps == [k * FRAME_NS for k in range(0, frames - 1, 2)] or \
-            yaw_stamps == [k * FRAME_NS for k in range(0, frames, 2)]
-        assert roll_stamps[:frames - 1] == [k * FRAME_NS for k in range(frames - 1)]
+        assert yaw_stamps == [k * FRAME_NS for k in range(0, frames - 1, 2)] or yaw_stamps == [
+            k * FRAME_NS for k in range(0, frames, 2)
+        ]
+        assert roll_stamps[: frames - 1] == [k * FRAME_NS for k in range(frames - 1)]
 
         # 3. the user's controller replaces roll_autopilot: stop it, reset, answer as 'roll_autopilot'
         roll = ctls[-1]
@@ -132,9 +174,9 @@ def test_fresh_runs_are_identical_decimation_holds_and_a_user_roll_controller_pl
         qw, qx, qy, qz = states[:, 3], states[:, 4], states[:, 5], states[:, 6]
         phi = np.arctan2(2 * (qw * qx + qy * qz), 1 - 2 * (qx * qx + qy * qy))
         assert abs(phi[-1] - BANK_RAD) < math.radians(1.0), math.degrees(phi[-1])
-        assert np.max(phi) < BANK_RAD * 1.10                              # overshoot < 10 % (issue 5)
+        assert np.max(phi) < BANK_RAD * 1.10  # overshoot < 10 % (issue 5)
         lock, _ = probe.diag_values("simulator: lockstep")
-        assert lock is not None and lock.get("timed_out") == "", lock    # nobody timed out
+        assert lock is not None and lock.get("timed_out") == "", lock  # nobody timed out
     finally:
         probe.close()
         codes = stop([*ctls[:-1], sim], signal.SIGTERM)

@@ -13,6 +13,7 @@
 Readers as in test/ros/test_bag_logger.py and test/ros/test_replay_example_bags.py: ``mcap`` 1.6.0 with
 ``mcap_ros2``'s decoder, ``rosbags`` 0.11.9.
 """
+
 import hashlib
 import os
 import signal
@@ -52,8 +53,10 @@ def mcap_records(path):
     """(schemas, channels, messages) of one file in file order; messages as (log_time, topic, seq, data)."""
     with open(path, "rb") as fh:
         rd = make_reader(fh)
-        msgs = [(m.log_time, ch.topic, m.sequence, bytes(m.data))
-                for _s, ch, m in rd.iter_messages(log_time_order=False)]
+        msgs = [
+            (m.log_time, ch.topic, m.sequence, bytes(m.data))
+            for _s, ch, m in rd.iter_messages(log_time_order=False)
+        ]
         summary = rd.get_summary()
     schemas = [(s.id, s.name) for s in summary.schemas.values()]
     channels = [(c.id, c.topic, c.schema_id, dict(c.metadata)) for c in summary.channels.values()]
@@ -73,12 +76,16 @@ def first_difference(bag_a, bag_b):
         if sa != sb:
             lines.append(f"{fa.name}: schemas differ: {sa} vs {sb}")
         if ca != cb:
-            lines.append(f"{fa.name}: channels differ: {[c for c in ca if c not in cb]} vs "
-                         f"{[c for c in cb if c not in ca]}")
+            lines.append(
+                f"{fa.name}: channels differ: {[c for c in ca if c not in cb]} vs "
+                f"{[c for c in cb if c not in ca]}"
+            )
         for i, (x, y) in enumerate(zip(ma, mb)):
             if x != y:
-                lines.append(f"{fa.name}: message #{i} differs: (log_time {x[0]}, {x[1]}, seq {x[2]}, "
-                             f"{len(x[3])} B) vs (log_time {y[0]}, {y[1]}, seq {y[2]}, {len(y[3])} B)")
+                lines.append(
+                    f"{fa.name}: message #{i} differs: (log_time {x[0]}, {x[1]}, seq {x[2]}, "
+                    f"{len(x[3])} B) vs (log_time {y[0]}, {y[1]}, seq {y[2]}, {len(y[3])} B)"
+                )
                 break
         else:
             if len(ma) != len(mb):
@@ -96,13 +103,20 @@ def first_difference(bag_a, bag_b):
 def read_both(bag):
     """Messages of a bag decoded by rosbags and by mcap + mcap_ros2: (rosbags list, mcap list) of (topic, t)."""
     with RosbagsReader(bag) as r:
-        rb = [(c.topic, t) for c, t, raw in r.messages() if TYPESTORE.deserialize_cdr(raw, c.msgtype) is not None]
+        rb = [
+            (c.topic, t)
+            for c, t, raw in r.messages()
+            if TYPESTORE.deserialize_cdr(raw, c.msgtype) is not None
+        ]
     mc = []
     for f in sorted(Path(bag).glob("*.mcap")):
         with open(f, "rb") as fh:
             rd = make_reader(fh, decoder_factories=[DecoderFactory()])
-            mc += [(ch.topic, m.log_time) for _s, ch, m, dec in rd.iter_decoded_messages(log_time_order=False)
-                   if dec is not None]
+            mc += [
+                (ch.topic, m.log_time)
+                for _s, ch, m, dec in rd.iter_decoded_messages(log_time_order=False)
+                if dec is not None
+            ]
     return rb, mc
 
 
@@ -116,9 +130,16 @@ def cdr_string(text):
 
 
 # ------------------------------------------------------------------------------------------ writer core
-TOPICS = {"/x": "std_msgs/msg/Float64", "/chatter": "std_msgs/msg/String", "/y": "std_msgs/msg/Float64"}
-QOS = {"/x": [schema.QosProfile(depth=5), schema.QosProfile(reliability="best_effort")],
-       "/chatter": [schema.QosProfile()], "/y": [schema.QosProfile(durability="transient_local", depth=1)]}
+TOPICS = {
+    "/x": "std_msgs/msg/Float64",
+    "/chatter": "std_msgs/msg/String",
+    "/y": "std_msgs/msg/Float64",
+}
+QOS = {
+    "/x": [schema.QosProfile(depth=5), schema.QosProfile(reliability="best_effort")],
+    "/chatter": [schema.QosProfile()],
+    "/y": [schema.QosProfile(durability="transient_local", depth=1)],
+}
 
 
 def frame_messages(n_frames, frame_ns=10_000_000, changed=None):
@@ -126,8 +147,12 @@ def frame_messages(n_frames, frame_ns=10_000_000, changed=None):
     out = []
     for k in range(n_frames):
         t = k * frame_ns
-        out += [("/x", cdr_float64(k), t), ("/x", cdr_float64(-k - 1.0), t), ("/y", cdr_float64(0.5 * k), t),
-                ("/chatter", cdr_string(f"frame {k}"), t)]
+        out += [
+            ("/x", cdr_float64(k), t),
+            ("/x", cdr_float64(-k - 1.0), t),
+            ("/y", cdr_float64(0.5 * k), t),
+            ("/chatter", cdr_string(f"frame {k}"), t),
+        ]
     if changed is not None:
         out[changed] = (out[changed][0], cdr_float64(1e-300), out[changed][2])
     return out
@@ -143,7 +168,9 @@ def write_bag(path, messages, topic_order, flush_every, options, other_discovery
     for i, (topic, data, t) in enumerate(messages):
         if other_discovery and i == len(messages) // 2:
             assert w.update_topic_qos("/x", QOS["/x"][::-1])
-            assert not w.update_topic_qos("/x", QOS["/x"][:1])     # a publisher gone: the longest list stays
+            assert not w.update_topic_qos(
+                "/x", QOS["/x"][:1]
+            )  # a publisher gone: the longest list stays
         w.write(topic, data, t)
         if i % flush_every == flush_every - 1:
             w.flush()
@@ -151,7 +178,9 @@ def write_bag(path, messages, topic_order, flush_every, options, other_discovery
 
 
 @pytest.mark.parametrize("max_file_bytes", [0, 16_384], ids=["one_file", "split"])
-def test_canonical_bag_bytes_do_not_depend_on_arrival_order_duplicates_or_flushes(tmp_path, max_file_bytes):
+def test_canonical_bag_bytes_do_not_depend_on_arrival_order_duplicates_or_flushes(
+    tmp_path, max_file_bytes
+):
     opts = WriterOptions(deterministic=True, chunk_size_bytes=4096, max_file_bytes=max_file_bytes)
     msgs = frame_messages(600)
     rng = np.random.default_rng(8)
@@ -162,7 +191,9 @@ def test_canonical_bag_bytes_do_not_depend_on_arrival_order_duplicates_or_flushe
     shuffled = [msgs[i] for i in np.argsort(keys, kind="stable")]
     shuffled += [m for m in msgs[:48] for _ in range(int(rng.integers(1, 6)))]
     a = write_bag(tmp_path / "a" / "bag", msgs, ["/x", "/chatter", "/y"], 97, opts)
-    b = write_bag(tmp_path / "b" / "bag", shuffled, ["/y", "/chatter", "/x"], 41, opts, other_discovery=True)
+    b = write_bag(
+        tmp_path / "b" / "bag", shuffled, ["/y", "/chatter", "/x"], 41, opts, other_discovery=True
+    )
     # before close: each journal is a readable bag holding everything up to its last flush (kill -9 case)
     rb, mc = read_both(tmp_path / "b" / "bag")
     assert len(rb) == len(mc) == (len(shuffled) // 41) * 41
@@ -170,18 +201,32 @@ def test_canonical_bag_bytes_do_not_depend_on_arrival_order_duplicates_or_flushe
     b.close()
     ha, hb = bag_hashes(tmp_path / "a" / "bag"), bag_hashes(tmp_path / "b" / "bag")
     assert ha == hb, first_difference(tmp_path / "a" / "bag", tmp_path / "b" / "bag")
-    assert (len(ha) > 2) == bool(max_file_bytes)              # the split case really splits
+    assert (len(ha) > 2) == bool(max_file_bytes)  # the split case really splits
     assert not (tmp_path / "a" / "bag" / ".canonical").exists()
     # canonical order in the file: (log time, topic, bytes), no duplicate; sequence counts per channel from 1
-    file_msgs = [m for f in sorted((tmp_path / "a" / "bag").glob("*.mcap")) for m in mcap_records(f)[2]]
+    file_msgs = [
+        m for f in sorted((tmp_path / "a" / "bag").glob("*.mcap")) for m in mcap_records(f)[2]
+    ]
     assert [(t, tp, d) for t, tp, _s, d in file_msgs] == sorted({(t, tp, d) for tp, d, t in msgs})
     rb, mc = read_both(tmp_path / "a" / "bag")
     assert len(rb) == len(mc) == len(msgs) == 2400
-    meta = yaml.safe_load((tmp_path / "a" / "bag" / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
-    assert [t["topic_metadata"]["name"] for t in meta["topics_with_message_count"]] == ["/chatter", "/x", "/y"]
+    meta = yaml.safe_load((tmp_path / "a" / "bag" / "metadata.yaml").read_text())[
+        "rosbag2_bagfile_information"
+    ]
+    assert [t["topic_metadata"]["name"] for t in meta["topics_with_message_count"]] == [
+        "/chatter",
+        "/x",
+        "/y",
+    ]
     assert meta["message_count"] == 2400
     # negative control: one payload changed gives other bytes
-    c = write_bag(tmp_path / "c" / "bag", frame_messages(600, changed=1001), ["/x", "/chatter", "/y"], 97, opts)
+    c = write_bag(
+        tmp_path / "c" / "bag",
+        frame_messages(600, changed=1001),
+        ["/x", "/chatter", "/y"],
+        97,
+        opts,
+    )
     c.close()
     assert bag_hashes(tmp_path / "c" / "bag") != ha
 
@@ -190,22 +235,35 @@ def test_stamper_takes_each_clock_sample_from_either_reader_once():
     """The recorder feeds the stamper from two /clock readers (its own and the recorded topic): a copy is
     ignored, and a sample one reader missed and the other delivers late still stamps correctly."""
     from flight_sim.bag.simclock import SimClockStamper
+
     s = SimClockStamper(max_hold_ns=2**62)
     assert s.on_clock(10, 1000) == []
     assert s.on_message(15, 0, "/x", b"a") == []
-    assert s.on_clock(10, 1000) == []                           # the same sample from the other reader
+    assert s.on_clock(10, 1000) == []  # the same sample from the other reader
     assert s.on_clock(30, 3000) == [("/x", b"a", 1000)]
-    assert s.on_clock(20, 2000) == []                           # missed by the first reader, late from the other
+    assert s.on_clock(20, 2000) == []  # missed by the first reader, late from the other
     assert s.on_message(25, 1, "/late", b"b") == [("/late", b"b", 2000)]
     assert s.on_message(35, 2, "/y", b"c") == []
-    assert s.expire(10**12) == []                               # no wall-time expiry in deterministic mode
+    assert s.expire(10**12) == []  # no wall-time expiry in deterministic mode
     assert s.on_clock(40, 4000) == [("/y", b"c", 3000)]
 
 
 # ------------------------------------------------------------------------------------------ node
 def test_deterministic_without_sim_time_is_refused(ros_env, tmp_path):
-    p = subprocess.run([str(VENV_BIN / "analysis"), "--ros-args", "-p", f"bag:={tmp_path / 'bag'}",
-                        "-p", "deterministic:=true"], env=ros_env, capture_output=True, text=True, timeout=60)
+    p = subprocess.run(
+        [
+            str(VENV_BIN / "analysis"),
+            "--ros-args",
+            "-p",
+            f"bag:={tmp_path / 'bag'}",
+            "-p",
+            "deterministic:=true",
+        ],
+        env=ros_env,
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert p.returncode == 2, p.stdout + p.stderr
     assert "deterministic=true requires use_sim_time:=true" in p.stderr, p.stderr
     assert not (tmp_path / "bag").exists()
@@ -227,8 +285,13 @@ def _scenario(tmp_path, name, step_deg):
 
 
 def _fly_bag(scenario_path, log_dir, env):
-    r = subprocess.run([str(VENV_BIN / "fly"), str(scenario_path), "--log-dir", str(log_dir)], env=env,
-                       capture_output=True, text=True, timeout=120)
+    r = subprocess.run(
+        [str(VENV_BIN / "fly"), str(scenario_path), "--log-dir", str(log_dir)],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert r.returncode == 0, r.stdout + r.stderr
     bags = sorted(Path(log_dir).glob("*/bag"))
     assert len(bags) == 1, bags
@@ -237,6 +300,7 @@ def _fly_bag(scenario_path, log_dir, env):
 
 def test_two_lockstep_runs_give_identical_bags(ros_env, tmp_path):
     from flight_apps.fly.processes import SIMULATOR_TOPICS
+
     path, doc = _scenario(tmp_path, "missile_short", 2.0)
     bag1 = _fly_bag(path, tmp_path / "run1", ros_env)
     bag2 = _fly_bag(path, tmp_path / "run2", ros_env)
@@ -246,14 +310,14 @@ def test_two_lockstep_runs_give_identical_bags(ros_env, tmp_path):
 
     # both readers decode every message; count = frames x topics
     rb, mc = read_both(bag1)
-    frames = int(round(DURATION_S * doc["simulator"]["rate_hz"])) + 1              # t = 0 .. 2 s inclusive
+    frames = int(round(DURATION_S * doc["simulator"]["rate_hz"])) + 1  # t = 0 .. 2 s inclusive
     counts = {}
     for topic, _t in mc:
         counts[topic] = counts.get(topic, 0) + 1
-    sim_topics = [t for t in SIMULATOR_TOPICS if t != "/rotors"]                # the missile has no rotors
+    sim_topics = [t for t in SIMULATOR_TOPICS if t != "/rotors"]  # the missile has no rotors
     expected = {t: frames for t in sim_topics}
-    expected["/actuator_cmd"] = 2 * frames           # pitch_hold and the launcher answer every frame
-    expected["/setpoint/pitch"] = 2                  # hold value at t = 0, the step (sent in frame 0.49 s)
+    expected["/actuator_cmd"] = 2 * frames  # pitch_hold and the launcher answer every frame
+    expected["/setpoint/pitch"] = 2  # hold value at t = 0, the step (sent in frame 0.49 s)
     assert counts == expected
     assert sorted(rb) == sorted(mc) and len(mc) == frames * (len(sim_topics) + 2) + 2
     assert min(t for _, t in mc) == 0 and max(t for _, t in mc) == int(DURATION_S * 1e9)
@@ -285,20 +349,41 @@ while True:
 def test_killed_deterministic_recorder_leaves_a_readable_bag(ros_env, tmp_path):
     """kill -9 in deterministic mode: the journal is a bag both readers open, up to its last flush."""
     bag = tmp_path / "killed"
-    args = ["-p", f"bag:={bag}", "-p", "use_sim_time:=true", "-p", "deterministic:=true",
-            "-p", "discovery_period_s:=0.2", "-p", "flush_period_s:=0.5", "-p", "topics:=['/chatter']"]
-    logger = subprocess.Popen([str(VENV_BIN / "analysis"), "--ros-args", *args], env=ros_env,
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    pub = subprocess.Popen([sys.executable, "-c", CLOCK_AND_CHATTER], env=ros_env, stdout=subprocess.DEVNULL,
-                           stderr=subprocess.DEVNULL)
+    args = [
+        "-p",
+        f"bag:={bag}",
+        "-p",
+        "use_sim_time:=true",
+        "-p",
+        "deterministic:=true",
+        "-p",
+        "discovery_period_s:=0.2",
+        "-p",
+        "flush_period_s:=0.5",
+        "-p",
+        "topics:=['/chatter']",
+    ]
+    logger = subprocess.Popen(
+        [str(VENV_BIN / "analysis"), "--ros-args", *args],
+        env=ros_env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    pub = subprocess.Popen(
+        [sys.executable, "-c", CLOCK_AND_CHATTER],
+        env=ros_env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     try:
         deadline = time.monotonic() + 30
         count = 0
         while count < 100 and time.monotonic() < deadline:
             time.sleep(0.1)
             try:
-                count = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"][
-                    "message_count"]
+                count = yaml.safe_load((bag / "metadata.yaml").read_text())[
+                    "rosbag2_bagfile_information"
+                ]["message_count"]
             except (OSError, TypeError, KeyError, yaml.YAMLError):
                 count = 0
         assert count >= 100, f"only {count} messages flushed within 30 s"

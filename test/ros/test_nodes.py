@@ -8,6 +8,7 @@ References: REP-103 (ENU world, FLU body; yaw measured from east, counter-clockw
 flight condition (40,000 ft = 12,192 m, level flight so the accelerometer reads +g up in FLU with the
 vehicle file's g = 9.81 m/s²), and the protocol of docs/topics.md.
 """
+
 import math
 import signal
 import subprocess
@@ -21,7 +22,8 @@ import pytest
 rclpy = pytest.importorskip("rclpy")
 from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
 from nav_msgs.msg import Odometry  # noqa: E402
-from rcl_interfaces.msg import Parameter as ParameterMsg, ParameterType, ParameterValue  # noqa: E402
+from rcl_interfaces.msg import Parameter as ParameterMsg  # noqa: E402
+from rcl_interfaces.msg import ParameterType, ParameterValue
 from rcl_interfaces.srv import SetParameters  # noqa: E402
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
 from rosgraph_msgs.msg import Clock  # noqa: E402
@@ -32,8 +34,8 @@ from std_srvs.srv import SetBool, Trigger  # noqa: E402
 from conftest import kill_hung  # noqa: E402
 
 VENV_BIN = Path(sys.executable).parent
-FRAME_NS = 10_000_000          # 100 Hz frames in every test here
-START_TIMEOUT_S = 90.0         # node start-up on a loaded 2-core machine (imports, trim, discovery)
+FRAME_NS = 10_000_000  # 100 Hz frames in every test here
+START_TIMEOUT_S = 90.0  # node start-up on a loaded 2-core machine (imports, trim, discovery)
 EVENT_TIMEOUT_S = 30.0
 
 
@@ -53,10 +55,20 @@ class Probe:
         rel = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
         self.odom, self.imu, self.act, self.cmds, self.clock, self.diag = {}, {}, {}, [], [], []
         n = self.node
-        n.create_subscription(Odometry, "odom", lambda m: self.odom.__setitem__(stamp_ns(m.header.stamp), m), rel)
-        n.create_subscription(Imu, "imu", lambda m: self.imu.__setitem__(stamp_ns(m.header.stamp), m), rel)
-        n.create_subscription(JointState, "actuators",
-                              lambda m: self.act.__setitem__(stamp_ns(m.header.stamp), dict(zip(m.name, m.position))), rel)
+        n.create_subscription(
+            Odometry, "odom", lambda m: self.odom.__setitem__(stamp_ns(m.header.stamp), m), rel
+        )
+        n.create_subscription(
+            Imu, "imu", lambda m: self.imu.__setitem__(stamp_ns(m.header.stamp), m), rel
+        )
+        n.create_subscription(
+            JointState,
+            "actuators",
+            lambda m: self.act.__setitem__(
+                stamp_ns(m.header.stamp), dict(zip(m.name, m.position))
+            ),
+            rel,
+        )
         n.create_subscription(JointState, "actuator_cmd", self.cmds.append, rel)
         n.create_subscription(Clock, "/clock", lambda m: self.clock.append(stamp_ns(m.clock)), 10)
         n.create_subscription(DiagnosticArray, "/diagnostics", self.diag.append, 50)
@@ -79,7 +91,11 @@ class Probe:
             self.executor.spin_once(timeout_sec=0.02)
 
     def wait_frame(self, t_ns, timeout_s=EVENT_TIMEOUT_S):
-        self.spin_until(lambda: t_ns in self.odom and t_ns in self.act, timeout_s, f"state frame t = {t_ns * 1e-9:.3f} s")
+        self.spin_until(
+            lambda: t_ns in self.odom and t_ns in self.act,
+            timeout_s,
+            f"state frame t = {t_ns * 1e-9:.3f} s",
+        )
         return self.odom[t_ns]
 
     def answer(self, t_ns, names=(), values=(), frame_id="probe"):
@@ -92,7 +108,11 @@ class Probe:
 
     def setpoint(self, topic, value):
         if topic not in self._sp:
-            qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+            qos = QoSProfile(
+                depth=1,
+                reliability=ReliabilityPolicy.RELIABLE,
+                durability=DurabilityPolicy.TRANSIENT_LOCAL,
+            )
             self._sp[topic] = self.node.create_publisher(Float64, topic, qos)
         self._sp[topic].publish(Float64(data=float(value)))
 
@@ -126,7 +146,9 @@ class Probe:
         return None, None
 
     def events(self):
-        return [st.message for arr in self.diag for st in arr.status if st.name == "simulator: event"]
+        return [
+            st.message for arr in self.diag for st in arr.status if st.name == "simulator: event"
+        ]
 
     def close(self):
         self.node.destroy_node()
@@ -136,8 +158,13 @@ class Probe:
 
 def start(exe, ros_args, env, log_dir):
     log = open(Path(log_dir) / f"{exe}_{len(list(Path(log_dir).iterdir()))}.log", "w")
-    proc = subprocess.Popen([str(VENV_BIN / exe), "--ros-args", *ros_args], env=env, stdout=log,
-                            stderr=subprocess.STDOUT, text=True)
+    proc = subprocess.Popen(
+        [str(VENV_BIN / exe), "--ros-args", *ros_args],
+        env=env,
+        stdout=log,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
     proc.log_path = log.name
     return proc
 
@@ -181,10 +208,27 @@ def enu_yaw_pitch_roll(o):
 # ---------------------------------------------------------------------------------------------------
 def test_simulator_rep103_lockstep_failsafe_services_and_parameters(probe_env, tmp_path):
     """One simulator (747 trimmed in a 20° right bank, heading 30°) with participants probe and ghost."""
-    sim = start("simulator", ["-p", "vehicle:=b747_cruise", "-p", "initial.bank_deg:=20.0",
-                              "-p", "initial.heading_deg:=30.0", "-p", "lockstep_controllers:=[probe, ghost]",
-                              "-p", "startup_timeout_s:=3.0", "-p", "lockstep_timeout_s:=2.0",
-                              "-p", "command_timeout_s:=0.05"], probe_env, tmp_path)
+    sim = start(
+        "simulator",
+        [
+            "-p",
+            "vehicle:=b747_cruise",
+            "-p",
+            "initial.bank_deg:=20.0",
+            "-p",
+            "initial.heading_deg:=30.0",
+            "-p",
+            "lockstep_controllers:=[probe, ghost]",
+            "-p",
+            "startup_timeout_s:=3.0",
+            "-p",
+            "lockstep_timeout_s:=2.0",
+            "-p",
+            "command_timeout_s:=0.05",
+        ],
+        probe_env,
+        tmp_path,
+    )
     probe = Probe(probe_env)
     try:
         odom = probe.wait_frame(0, START_TIMEOUT_S)
@@ -193,22 +237,30 @@ def test_simulator_rep103_lockstep_failsafe_services_and_parameters(probe_env, t
         assert odom.header.frame_id == "odom" and odom.child_frame_id == "base_link"
         assert odom.pose.pose.position.z == pytest.approx(12192.0, abs=1e-6)
         yaw, pitch, roll = enu_yaw_pitch_roll(odom.pose.pose.orientation)
-        assert math.degrees(yaw) == pytest.approx(60.0, abs=0.5)   # ψ = 30° at t = 0, ±β/turn geometry
+        assert math.degrees(yaw) == pytest.approx(
+            60.0, abs=0.5
+        )  # ψ = 30° at t = 0, ±β/turn geometry
         assert math.degrees(roll) == pytest.approx(20.0, abs=0.5)
         assert abs(math.degrees(pitch)) < 3.0
         # body-frame twist in FLU: forward speed ≈ 235.9 m/s (Etkin u0), x_flu = x_frd
         assert odom.twist.twist.linear.x == pytest.approx(235.9, abs=1.0)
         # the accelerometer in a coordinated 20° turn reads n = 1/cos φ times g along the lift (body up)
-        probe.spin_until(lambda: 0 in probe.imu and probe.clock, EVENT_TIMEOUT_S, "imu and /clock of frame 0")
+        probe.spin_until(
+            lambda: 0 in probe.imu and probe.clock, EVENT_TIMEOUT_S, "imu and /clock of frame 0"
+        )
         imu = probe.imu[0]
-        f = np.array([imu.linear_acceleration.x, imu.linear_acceleration.y, imu.linear_acceleration.z])
+        f = np.array(
+            [imu.linear_acceleration.x, imu.linear_acceleration.y, imu.linear_acceleration.z]
+        )
         assert np.linalg.norm(f) == pytest.approx(9.81 / math.cos(math.radians(20.0)), rel=2e-3)
         assert f[2] > 9.0
         assert probe.clock and probe.clock[0] == 0
 
         # frame 0: the ghost never answers -> reported by name after startup_timeout_s, then no longer awaited
         probe.answer(0)
-        probe.spin_until(lambda: any("ghost" in e for e in probe.events()), 20.0, "a diagnostic naming ghost")
+        probe.spin_until(
+            lambda: any("ghost" in e for e in probe.events()), 20.0, "a diagnostic naming ghost"
+        )
         probe.wait_frame(FRAME_NS)
         # without the probe's answer the simulator does not advance (negative case)
         probe.spin_for(0.5)
@@ -216,8 +268,14 @@ def test_simulator_rep103_lockstep_failsafe_services_and_parameters(probe_env, t
 
         # a future stamp is a protocol error (counted for the sender), and does not advance the frame
         probe.answer(5 * FRAME_NS)
-        probe.spin_until(lambda: (probe.diag_values("simulator: lockstep")[0] or {}).get("protocol_errors.probe") == "1",
-                         10.0, "protocol error counted for probe")
+        probe.spin_until(
+            lambda: (
+                (probe.diag_values("simulator: lockstep")[0] or {}).get("protocol_errors.probe")
+                == "1"
+            ),
+            10.0,
+            "protocol error counted for probe",
+        )
         assert 2 * FRAME_NS not in probe.odom
 
         # failsafe: elevator commanded once, then only empty answers -> after 50 ms back to neutral + WARN
@@ -228,17 +286,22 @@ def test_simulator_rep103_lockstep_failsafe_services_and_parameters(probe_env, t
             t += FRAME_NS
             probe.wait_frame(t)
             probe.answer(t)
-        assert probe.act[t]["elevator"] == pytest.approx(neutral + 0.05, abs=1e-12)   # held
+        assert probe.act[t]["elevator"] == pytest.approx(neutral + 0.05, abs=1e-12)  # held
         for _ in range(4):
             t += FRAME_NS
             probe.wait_frame(t)
             probe.answer(t)
         t += FRAME_NS
         probe.wait_frame(t)
-        assert probe.act[t]["elevator"] == pytest.approx(neutral, abs=1e-12)         # 70 ms > 50 ms
-        probe.spin_until(lambda: (probe.diag_values("simulator: failsafe")[0] or {}).get("channels") == "elevator",
-                         10.0, "failsafe diagnostic naming elevator")
-        probe.answer(t, ["elevator"], [neutral + 0.02])                                 # recovery
+        assert probe.act[t]["elevator"] == pytest.approx(neutral, abs=1e-12)  # 70 ms > 50 ms
+        probe.spin_until(
+            lambda: (
+                (probe.diag_values("simulator: failsafe")[0] or {}).get("channels") == "elevator"
+            ),
+            10.0,
+            "failsafe diagnostic naming elevator",
+        )
+        probe.answer(t, ["elevator"], [neutral + 0.02])  # recovery
         probe.wait_frame(t + FRAME_NS)
         assert probe.act[t + FRAME_NS]["elevator"] == pytest.approx(neutral + 0.02, abs=1e-12)
 
@@ -269,31 +332,51 @@ def test_invalid_start_parameters_exit_2_with_a_reason(probe_env, tmp_path):
     bad_vehicle = start("simulator", ["-p", "vehicle:=no_such_plane"], probe_env, tmp_path)
     bad_gain = start("pitch_hold", ["-p", "pitch_hold.k:=1000.0"], probe_env, tmp_path)
     bad_mode = start("simulator", ["-p", "mode:=warp"], probe_env, tmp_path)
-    bad_remap = start("yaw_damper", ["-r", "__node:=1bad"], probe_env, tmp_path)   # rcl: invalid node name
+    bad_remap = start(
+        "yaw_damper", ["-r", "__node:=1bad"], probe_env, tmp_path
+    )  # rcl: invalid node name
     procs = (bad_vehicle, bad_gain, bad_mode, bad_remap)
     deadline = time.monotonic() + START_TIMEOUT_S
     while time.monotonic() < deadline and any(p.poll() is None for p in procs):
         time.sleep(0.05)
-    codes = stop(procs)        # "hung" for any still running; its log then holds its threads' stacks
+    codes = stop(procs)  # "hung" for any still running; its log then holds its threads' stacks
     assert codes == [2, 2, 2, 2], [log_text(p) for p in procs]
-    assert "no_such_plane" in log_text(bad_vehicle) and "b747_cruise" in log_text(bad_vehicle)  # known list
-    assert "pitch_hold: cannot start" in log_text(bad_gain) and "pitch_hold.k" in log_text(bad_gain)
+    assert "no_such_plane" in log_text(bad_vehicle) and "b747_cruise" in log_text(
+        bad_vehicle
+    )  # known list
+    assert "pitch_hold: cannot start" in log_text(bad_gain) and "pitch_hold.k" in log_text(
+        bad_gain
+    )
     assert "warp" in log_text(bad_mode) and "lockstep" in log_text(bad_mode)
     assert "yaw_damper: cannot start" in log_text(bad_remap) and "__node" in log_text(bad_remap)
     assert not any("Traceback" in log_text(p) for p in procs), [log_text(p) for p in procs]
 
 
-ROS_NODE_EXECUTABLES = {"simulator": [], "pitch_hold": [], "roll_autopilot": [], "yaw_damper": [],
-                        "altitude_hold": [], "heading_hold": [], "quad_controller": [], "analysis": [],
-                        "replay": [str(Path(__file__).resolve().parents[2] / "bags" / "quad_hover_step")]}
+ROS_NODE_EXECUTABLES = {
+    "simulator": [],
+    "pitch_hold": [],
+    "roll_autopilot": [],
+    "yaw_damper": [],
+    "altitude_hold": [],
+    "heading_hold": [],
+    "quad_controller": [],
+    "analysis": [],
+    "replay": [str(Path(__file__).resolve().parents[2] / "bags" / "quad_hover_step")],
+}
 
 
 @pytest.mark.parametrize("exe", sorted(ROS_NODE_EXECUTABLES))
 def test_unknown_ros_arguments_exit_2_with_a_reason(probe_env, tmp_path, exe):
     """rcl refuses ``--ros-args --no-such-flag`` in ``rcl_parse_arguments`` (rclpy: UnknownROSArgsError):
     every node says ``<executable>: cannot start`` and names the argument, with status 2 and no traceback."""
-    p = subprocess.run([str(VENV_BIN / exe), *ROS_NODE_EXECUTABLES[exe], "--ros-args", "--no-such-flag"],
-                       env=probe_env, cwd=tmp_path, capture_output=True, text=True, timeout=START_TIMEOUT_S)
+    p = subprocess.run(
+        [str(VENV_BIN / exe), *ROS_NODE_EXECUTABLES[exe], "--ros-args", "--no-such-flag"],
+        env=probe_env,
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=START_TIMEOUT_S,
+    )
     out = p.stdout + p.stderr
     assert p.returncode == 2, out
     assert f"{exe}: cannot start: unknown ROS arguments" in out and "--no-such-flag" in out, out
@@ -306,9 +389,19 @@ def _run_bank(probe, frames, t_change=None, change=None):
     for k in range(frames):
         t = k * FRAME_NS
         probe.wait_frame(t)
-        probe.spin_until(lambda: any(stamp_ns(c.header.stamp) == t and c.header.frame_id == "roll_autopilot"
-                                     for c in probe.cmds[-5:]), EVENT_TIMEOUT_S, f"roll_autopilot answer t = {t}")
-        cmd = [c for c in probe.cmds if stamp_ns(c.header.stamp) == t and c.header.frame_id == "roll_autopilot"][-1]
+        probe.spin_until(
+            lambda: any(
+                stamp_ns(c.header.stamp) == t and c.header.frame_id == "roll_autopilot"
+                for c in probe.cmds[-5:]
+            ),
+            EVENT_TIMEOUT_S,
+            f"roll_autopilot answer t = {t}",
+        )
+        cmd = [
+            c
+            for c in probe.cmds
+            if stamp_ns(c.header.stamp) == t and c.header.frame_id == "roll_autopilot"
+        ][-1]
         ail.append(cmd.position[0])
         if t_change is not None and t == t_change:
             res = probe.set_param("roll_autopilot", *change)
@@ -318,8 +411,12 @@ def _run_bank(probe, frames, t_change=None, change=None):
 
 
 def test_live_gain_change_takes_effect_and_engage_service(probe_env, tmp_path):
-    sim = start("simulator", ["-p", "vehicle:=b747_cruise", "-p", "lockstep_controllers:=[probe, roll_autopilot]"],
-                probe_env, tmp_path)
+    sim = start(
+        "simulator",
+        ["-p", "vehicle:=b747_cruise", "-p", "lockstep_controllers:=[probe, roll_autopilot]"],
+        probe_env,
+        tmp_path,
+    )
     ctl = start("roll_autopilot", ["-p", "wait_for_setpoint:=true"], probe_env, tmp_path)
     probe = Probe(probe_env)
     try:
@@ -338,21 +435,33 @@ def test_live_gain_change_takes_effect_and_engage_service(probe_env, tmp_path):
         probe.cmds.clear()
         run2 = _run_bank(probe, n, t_change=k_change * FRAME_NS, change=("roll.k_p", -6.0))
         # identical before the change (deterministic lockstep, reset to the same state) ...
-        np.testing.assert_array_equal(run1[:k_change + 1], run2[:k_change + 1])
+        np.testing.assert_array_equal(run1[: k_change + 1], run2[: k_change + 1])
         # ... bumpless at the change (the next command moves by no more than the run's own step-to-step) ...
-        step = np.max(np.abs(np.diff(run1[k_change - 5:k_change + 5])))
+        step = np.max(np.abs(np.diff(run1[k_change - 5 : k_change + 5])))
         assert abs(run2[k_change + 1] - run2[k_change]) <= 3.0 * step + 1e-9
         # ... and the larger inner gain changes the commands that follow
-        assert np.max(np.abs(run2[k_change + 10:] - run1[k_change + 10:])) > 1e-4, (run1, run2)
+        assert np.max(np.abs(run2[k_change + 10 :] - run1[k_change + 10 :])) > 1e-4, (run1, run2)
         # disengaged: the node commands the trim aileron (neutral at t = 0) and keeps answering
         trim = probe.act[0]["aileron"]
         assert probe.call(SetBool, "/roll_autopilot/engage", SetBool.Request(data=False)).success
-        probe.answer(n * FRAME_NS)       # frame n was answered (engaged) before the request; n + 1 is not
+        probe.answer(
+            n * FRAME_NS
+        )  # frame n was answered (engaged) before the request; n + 1 is not
         t = (n + 1) * FRAME_NS
         probe.wait_frame(t)
-        probe.spin_until(lambda: any(stamp_ns(c.header.stamp) == t and c.header.frame_id == "roll_autopilot"
-                                     for c in probe.cmds), EVENT_TIMEOUT_S, "answer while disengaged")
-        cmd = [c for c in probe.cmds if stamp_ns(c.header.stamp) == t and c.header.frame_id == "roll_autopilot"][-1]
+        probe.spin_until(
+            lambda: any(
+                stamp_ns(c.header.stamp) == t and c.header.frame_id == "roll_autopilot"
+                for c in probe.cmds
+            ),
+            EVENT_TIMEOUT_S,
+            "answer while disengaged",
+        )
+        cmd = [
+            c
+            for c in probe.cmds
+            if stamp_ns(c.header.stamp) == t and c.header.frame_id == "roll_autopilot"
+        ][-1]
         assert cmd.position[0] == pytest.approx(trim, abs=1e-12)
     finally:
         probe.close()
@@ -363,21 +472,33 @@ def test_live_gain_change_takes_effect_and_engage_service(probe_env, tmp_path):
 def test_odometry_conversion_is_rep103_and_round_trips():
     """Pure conversion (no processes): REP-103 says a level body facing north has ENU yaw +90° and a
     nose-up pitch is a negative rotation about the FLU y (left) axis; the conversion must invert exactly."""
-    from flight_sim import frames
     from flight_ros import ros_convert as rc
+    from flight_sim import frames
+
     x = np.zeros(13)
-    x[3:7] = frames.quat_from_euler(0.0, math.radians(10.0), 0.0)     # nose 10° up, facing north
-    x[0:3] = (100.0, 20.0, -300.0)                                      # 100 m north, 20 m east, 300 m up
+    x[3:7] = frames.quat_from_euler(0.0, math.radians(10.0), 0.0)  # nose 10° up, facing north
+    x[0:3] = (100.0, 20.0, -300.0)  # 100 m north, 20 m east, 300 m up
     x[7:10] = (50.0, 2.0, -1.0)
     x[10:13] = (0.1, 0.2, 0.3)
     m = rc.state_to_odometry(x, 1_500_000_000, Odometry())
-    assert (m.pose.pose.position.x, m.pose.pose.position.y, m.pose.pose.position.z) == (20.0, 100.0, 300.0)
+    assert (m.pose.pose.position.x, m.pose.pose.position.y, m.pose.pose.position.z) == (
+        20.0,
+        100.0,
+        300.0,
+    )
     yaw, pitch, roll = enu_yaw_pitch_roll(m.pose.pose.orientation)
     assert math.degrees(yaw) == pytest.approx(90.0, abs=1e-9)
     assert math.degrees(pitch) == pytest.approx(-10.0, abs=1e-9)
     assert roll == pytest.approx(0.0, abs=1e-12)
-    assert (m.twist.twist.angular.x, m.twist.twist.angular.y, m.twist.twist.angular.z) == (0.1, -0.2, -0.3)
+    assert (m.twist.twist.angular.x, m.twist.twist.angular.y, m.twist.twist.angular.z) == (
+        0.1,
+        -0.2,
+        -0.3,
+    )
     assert stamp_ns(m.header.stamp) == 1_500_000_000
     np.testing.assert_allclose(rc.odometry_to_state(m), x, atol=1e-12)
     names = rc.aero_state_names(("elevator", "throttle"))
-    assert names[:3] == ["x_n_m", "y_e_m", "z_d_m"] and names[-2:] == ["applied_elevator", "applied_throttle"]
+    assert names[:3] == ["x_n_m", "y_e_m", "z_d_m"] and names[-2:] == [
+        "applied_elevator",
+        "applied_throttle",
+    ]

@@ -6,14 +6,13 @@
 * A real rclpy node started as a subprocess from the venv publishes; this process receives it over DDS.
 * That the two cores import no ROS module is checked with the whole layer table in test/test_layers.py.
 """
+
 import os
 import subprocess
 import sys
-import time
 from pathlib import Path
 from xml.etree import ElementTree
 
-import pytest
 
 from conftest import REPO
 
@@ -23,8 +22,10 @@ VENV = Path(sys.prefix)
 def declared_executables():
     text = (REPO / "setup.py").read_text()
     start = text.index("CONSOLE_SCRIPTS = [")
-    block = text[start:text.index("]", start)]
-    return [line.split("=")[0].strip().strip('"') for line in block.splitlines()[1:] if "=" in line]
+    block = text[start : text.index("]", start)]
+    return [
+        line.split("=")[0].strip().strip('"') for line in block.splitlines()[1:] if "=" in line
+    ]
 
 
 def test_package_xml_format3_with_required_dependencies():
@@ -32,8 +33,17 @@ def test_package_xml_format3_with_required_dependencies():
     assert root.get("format") == "3"
     assert root.findtext("name") == "flight_stack"
     deps = {e.text for e in root.findall("exec_depend")}
-    for dep in ("rclpy", "std_msgs", "geometry_msgs", "sensor_msgs", "nav_msgs", "rosgraph_msgs",
-                "std_srvs", "python3-numpy", "python3-scipy"):
+    for dep in (
+        "rclpy",
+        "std_msgs",
+        "geometry_msgs",
+        "sensor_msgs",
+        "nav_msgs",
+        "rosgraph_msgs",
+        "std_srvs",
+        "python3-numpy",
+        "python3-scipy",
+    ):
         assert dep in deps, dep
     assert root.find("export/build_type").text == "ament_python"
 
@@ -46,9 +56,13 @@ def test_setup_cfg_puts_scripts_where_ros2_run_looks():
 
 def test_ros2_run_lookup_finds_every_executable_in_venv():
     env = dict(os.environ, AMENT_PREFIX_PATH=str(VENV))
-    code = ("from ament_index_python.packages import get_package_prefix, get_package_share_directory;"
-            "print(get_package_prefix('flight_stack')); print(get_package_share_directory('flight_stack'))")
-    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=60)
+    code = (
+        "from ament_index_python.packages import get_package_prefix, get_package_share_directory;"
+        "print(get_package_prefix('flight_stack')); print(get_package_share_directory('flight_stack'))"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=60
+    )
     assert out.returncode == 0, out.stderr
     prefix, share = out.stdout.split()
     assert Path(prefix).resolve() == VENV.resolve()
@@ -63,7 +77,9 @@ def test_ros2_run_lookup_finds_every_executable_in_venv():
 def test_lookup_fails_for_unknown_package():
     env = dict(os.environ, AMENT_PREFIX_PATH=str(VENV))
     code = "from ament_index_python.packages import get_package_prefix; get_package_prefix('no_such_pkg_xyz')"
-    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=60)
+    out = subprocess.run(
+        [sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=60
+    )
     assert out.returncode != 0 and "PackageNotFoundError" in out.stderr
 
 
@@ -95,8 +111,13 @@ finally:
 def test_rclpy_node_in_subprocess_is_received_over_dds(ros_env, tmp_path):
     script = tmp_path / "talker.py"
     script.write_text(TALKER)
-    talker = subprocess.Popen([sys.executable, str(script)], env=ros_env,
-                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    talker = subprocess.Popen(
+        [sys.executable, str(script)],
+        env=ros_env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     listener = (
         "import rclpy, sys\n"
         "from std_msgs.msg import String\n"
@@ -107,9 +128,16 @@ def test_rclpy_node_in_subprocess_is_received_over_dds(ros_env, tmp_path):
         "import time; t0 = time.monotonic()\n"
         "while not got and time.monotonic() - t0 < 30: rclpy.spin_once(n, timeout_sec=0.1)\n"
         "print(got[0] if got else 'NOTHING')\n"
-        "rclpy.shutdown()\n")
+        "rclpy.shutdown()\n"
+    )
     try:
-        out = subprocess.run([sys.executable, "-c", listener], env=ros_env, capture_output=True, text=True, timeout=60)
+        out = subprocess.run(
+            [sys.executable, "-c", listener],
+            env=ros_env,
+            capture_output=True,
+            text=True,
+            timeout=60,
+        )
     finally:
         talker.send_signal(2)
         try:
@@ -125,8 +153,12 @@ def test_listener_on_another_domain_hears_nothing(ros_env, tmp_path):
     """Negative case: isolation by ROS_DOMAIN_ID is what keeps test runs apart."""
     script = tmp_path / "talker.py"
     script.write_text(TALKER)
-    talker = subprocess.Popen([sys.executable, str(script)], env=ros_env,
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    talker = subprocess.Popen(
+        [sys.executable, str(script)],
+        env=ros_env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     other = dict(ros_env, ROS_DOMAIN_ID=str((int(ros_env["ROS_DOMAIN_ID"]) + 50) % 100 + 1))
     listener = (
         "import rclpy, time\n"
@@ -138,9 +170,12 @@ def test_listener_on_another_domain_hears_nothing(ros_env, tmp_path):
         "t0 = time.monotonic()\n"
         "while time.monotonic() - t0 < 3: rclpy.spin_once(n, timeout_sec=0.1)\n"
         "print(len(got))\n"
-        "rclpy.shutdown()\n")
+        "rclpy.shutdown()\n"
+    )
     try:
-        out = subprocess.run([sys.executable, "-c", listener], env=other, capture_output=True, text=True, timeout=60)
+        out = subprocess.run(
+            [sys.executable, "-c", listener], env=other, capture_output=True, text=True, timeout=60
+        )
     finally:
         talker.send_signal(2)
         talker.wait(timeout=10)

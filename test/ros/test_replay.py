@@ -5,6 +5,7 @@ replay publishes from the bag: the issue's acceptance is identical payloads and 
 1 ms at the 99th percentile.  Bags for the damaged-bag and compare tests are written with the
 core writer and CDR-serialized by the independent ``rosbags`` library.
 """
+
 import os
 import subprocess
 import sys
@@ -27,28 +28,52 @@ T = TS.types
 
 def odometry(i, t_ns):
     sec, nsec = divmod(t_ns, 1_000_000_000)
-    return bytes(TS.serialize_cdr(T["nav_msgs/msg/Odometry"](
-        header=T["std_msgs/msg/Header"](stamp=T["builtin_interfaces/msg/Time"](sec=sec, nanosec=nsec), frame_id="odom"),
-        child_frame_id="base_link",
-        pose=T["geometry_msgs/msg/PoseWithCovariance"](
-            pose=T["geometry_msgs/msg/Pose"](position=T["geometry_msgs/msg/Point"](x=float(i), y=0.0, z=0.0),
-                                             orientation=T["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=0.0, w=1.0)),
-            covariance=np.zeros(36)),
-        twist=T["geometry_msgs/msg/TwistWithCovariance"](
-            twist=T["geometry_msgs/msg/Twist"](linear=T["geometry_msgs/msg/Vector3"](x=0.0, y=0.0, z=0.0),
-                                               angular=T["geometry_msgs/msg/Vector3"](x=0.0, y=0.0, z=0.0)),
-            covariance=np.zeros(36))), "nav_msgs/msg/Odometry"))
+    return bytes(
+        TS.serialize_cdr(
+            T["nav_msgs/msg/Odometry"](
+                header=T["std_msgs/msg/Header"](
+                    stamp=T["builtin_interfaces/msg/Time"](sec=sec, nanosec=nsec), frame_id="odom"
+                ),
+                child_frame_id="base_link",
+                pose=T["geometry_msgs/msg/PoseWithCovariance"](
+                    pose=T["geometry_msgs/msg/Pose"](
+                        position=T["geometry_msgs/msg/Point"](x=float(i), y=0.0, z=0.0),
+                        orientation=T["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=0.0, w=1.0),
+                    ),
+                    covariance=np.zeros(36),
+                ),
+                twist=T["geometry_msgs/msg/TwistWithCovariance"](
+                    twist=T["geometry_msgs/msg/Twist"](
+                        linear=T["geometry_msgs/msg/Vector3"](x=0.0, y=0.0, z=0.0),
+                        angular=T["geometry_msgs/msg/Vector3"](x=0.0, y=0.0, z=0.0),
+                    ),
+                    covariance=np.zeros(36),
+                ),
+            ),
+            "nav_msgs/msg/Odometry",
+        )
+    )
 
 
 def command(x, t_ns):
     sec, nsec = divmod(t_ns, 1_000_000_000)
-    return bytes(TS.serialize_cdr(T["geometry_msgs/msg/Vector3Stamped"](
-        header=T["std_msgs/msg/Header"](stamp=T["builtin_interfaces/msg/Time"](sec=sec, nanosec=nsec), frame_id=""),
-        vector=T["geometry_msgs/msg/Vector3"](x=x, y=0.0, z=1.0)), "geometry_msgs/msg/Vector3Stamped"))
+    return bytes(
+        TS.serialize_cdr(
+            T["geometry_msgs/msg/Vector3Stamped"](
+                header=T["std_msgs/msg/Header"](
+                    stamp=T["builtin_interfaces/msg/Time"](sec=sec, nanosec=nsec), frame_id=""
+                ),
+                vector=T["geometry_msgs/msg/Vector3"](x=x, y=0.0, z=1.0),
+            ),
+            "geometry_msgs/msg/Vector3Stamped",
+        )
+    )
 
 
 def run_replay(env, *args, timeout=60):
-    p = subprocess.run(["replay", *map(str, args)], env=env, capture_output=True, text=True, timeout=timeout)
+    p = subprocess.run(
+        ["replay", *map(str, args)], env=env, capture_output=True, text=True, timeout=timeout
+    )
     return p.returncode, p.stdout, p.stderr
 
 
@@ -57,11 +82,16 @@ def test_compare_commands_pairs_by_stamp():
     live = [(2, {"x": 2.5}), (3, {"x": 3.0}), (4, {"x": 9.0})]
     r = compare_commands(rec, live)
     assert (r.paired, r.only_recorded, r.only_live) == (2, 1, 1)
-    assert r.fields["x"].max_abs == pytest.approx(0.5) and r.fields["x"].rms == pytest.approx(0.5 / np.sqrt(2))
+    assert r.fields["x"].max_abs == pytest.approx(0.5) and r.fields["x"].rms == pytest.approx(
+        0.5 / np.sqrt(2)
+    )
     assert not r.within(0.1) and r.within(0.5)
-    assert flatten({"header": {"stamp": 1}, "vector": {"x": 1, "y": [2, 3]}, "name": "n"}) == \
-        {"vector.x": 1.0, "vector.y[0]": 2.0, "vector.y[1]": 3.0}
-    assert not compare_commands([], []).within(1.0)          # nothing compared is not a pass
+    assert flatten({"header": {"stamp": 1}, "vector": {"x": 1, "y": [2, 3]}, "name": "n"}) == {
+        "vector.x": 1.0,
+        "vector.y[0]": 2.0,
+        "vector.y[1]": 3.0,
+    }
+    assert not compare_commands([], []).within(1.0)  # nothing compared is not a pass
 
 
 def test_record_replay_record_identical(ros_env, tmp_path):
@@ -97,7 +127,9 @@ def test_record_replay_record_identical(ros_env, tmp_path):
         assert len(ma) == len(mb) == 300
         assert all(x.data == y.data for x, y in zip(ma, mb))
         dt = np.abs([y.log_time_ns - x.log_time_ns for x, y in zip(ma, mb)])
-        assert np.percentile(dt, 99) < 1e6, f"{topic}: p99 timing error {np.percentile(dt, 99) / 1e6:.3f} ms"
+        assert np.percentile(dt, 99) < 1e6, (
+            f"{topic}: p99 timing error {np.percentile(dt, 99) / 1e6:.3f} ms"
+        )
 
 
 def write_state_bag(path, n=200, gain=2.0, with_commands=True, options=None):
@@ -107,7 +139,7 @@ def write_state_bag(path, n=200, gain=2.0, with_commands=True, options=None):
         w.add_topic("/cmd", "geometry_msgs/msg/Vector3Stamped", [QosProfile()])
     t0 = 5_000_000_000
     for i in range(n):
-        t = t0 + i * 10_000_000                     # 100 Hz
+        t = t0 + i * 10_000_000  # 100 Hz
         w.write("/state", odometry(i, t), t)
         if with_commands:
             w.write("/cmd", command(gain * i, t), t + 2_000_000)
@@ -143,23 +175,43 @@ CONTROLLER = textwrap.dedent("""
 def test_compare_mode_reports_command_differences(ros_env, tmp_path, gain, expect_rc):
     bag = tmp_path / "cmp"
     write_state_bag(bag, n=100, gain=2.0)
-    ctrl = subprocess.Popen([sys.executable, "-c", CONTROLLER, str(gain)], env=ros_env, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+    ctrl = subprocess.Popen(
+        [sys.executable, "-c", CONTROLLER, str(gain)],
+        env=ros_env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     try:
         wait_line(ctrl, "READY", 30)
         report = tmp_path / "report.json"
-        rc, out, err = run_replay(ros_env, bag, "--compare-command", "/cmd", "--tolerance", "1e-9",
-                                  "--wait-for-subscribers", "20", "--report", report)
+        rc, out, err = run_replay(
+            ros_env,
+            bag,
+            "--compare-command",
+            "/cmd",
+            "--tolerance",
+            "1e-9",
+            "--wait-for-subscribers",
+            "20",
+            "--report",
+            report,
+        )
     finally:
         rcc, _ = stop(ctrl)
     assert rcc == 0
     assert rc == expect_rc, err
     import json
+
     doc = json.loads(report.read_text())
     assert doc == json.loads(out)
-    assert doc["paired"] >= 95 and doc["only_live"] == 0      # reliable localhost: ~all states answered
+    assert (
+        doc["paired"] >= 95 and doc["only_live"] == 0
+    )  # reliable localhost: ~all states answered
     # recorded x = 2 i; live x = gain i; i <= 99 -> largest difference (gain - 2) * 99 on a full pairing
-    assert doc["fields"]["vector.x"]["max_abs"] == pytest.approx(abs(gain - 2.0) * 99, abs=abs(gain - 2.0) * 5)
+    assert doc["fields"]["vector.x"]["max_abs"] == pytest.approx(
+        abs(gain - 2.0) * 99, abs=abs(gain - 2.0) * 5
+    )
     assert doc["fields"]["vector.z"]["max_abs"] == 0.0
     assert doc["within_tolerance"] is (expect_rc == 0)
 
@@ -174,8 +226,20 @@ def test_filter_offset_remap_and_damaged_bag(ros_env, tmp_path):
     out_bag = tmp_path / "out"
     logger = start_logger(ros_env, out_bag, "use_sim_time:=true", "topics:=['/replayed']")
     try:
-        rc, out, err = run_replay(ros_env, bag, "--topics", "/state", "--remap", "/state=/replayed",
-                                  "--start-offset", "0.5", "--rate", "4", "--wait-for-subscribers", "20")
+        rc, out, err = run_replay(
+            ros_env,
+            bag,
+            "--topics",
+            "/state",
+            "--remap",
+            "/state=/replayed",
+            "--start-offset",
+            "0.5",
+            "--rate",
+            "4",
+            "--wait-for-subscribers",
+            "20",
+        )
         expected = [m for m in readable if m.log_time_ns >= t0 + 500_000_000]
         deadline = time.monotonic() + 10
         while metadata_count(out_bag) < len(expected) and time.monotonic() < deadline:
@@ -187,7 +251,7 @@ def test_filter_offset_remap_and_damaged_bag(ros_env, tmp_path):
     got = list(BagReader(out_bag).messages())
     assert {m.topic for m in got} == {"/replayed"}
     assert [m.data for m in got] == [m.data for m in expected]
-    assert [m.log_time_ns for m in got] == [m.log_time_ns for m in expected]   # /clock from the bag
+    assert [m.log_time_ns for m in got] == [m.log_time_ns for m in expected]  # /clock from the bag
 
 
 def test_bad_arguments(ros_env, tmp_path):
@@ -202,22 +266,29 @@ def test_bad_arguments(ros_env, tmp_path):
 
 def test_loop_until_sigint_and_no_clock(ros_env, tmp_path):
     bag = tmp_path / "short"
-    write_state_bag(bag, n=5, with_commands=False)          # 40 ms of bag time
+    write_state_bag(bag, n=5, with_commands=False)  # 40 ms of bag time
     out_bag = tmp_path / "looped"
     logger = start_logger(ros_env, out_bag, "topics:=['/state', '/clock']")
     rp = None
     try:
-        rp = subprocess.Popen(["replay", str(bag), "--loop", "--no-clock", "--wait-for-subscribers", "20"],
-                              env=ros_env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        rp = subprocess.Popen(
+            ["replay", str(bag), "--loop", "--no-clock", "--wait-for-subscribers", "20"],
+            env=ros_env,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
         deadline = time.monotonic() + 30
         while metadata_count(out_bag) < 20 and time.monotonic() < deadline:
             time.sleep(0.1)
-        assert rp.poll() is None                               # still looping
+        assert rp.poll() is None  # still looping
         rc_rp, _ = stop(rp)
     finally:
         if rp is not None and rp.poll() is None:
             rp.kill()
         rc_log, log_out = stop(logger)
-    assert rc_rp == 0 and rc_log == 0, f"replay exit {rc_rp}: {rp.stderr.read()[-2000:]}\nlogger exit {rc_log}: {log_out}"
+    assert rc_rp == 0 and rc_log == 0, (
+        f"replay exit {rc_rp}: {rp.stderr.read()[-2000:]}\nlogger exit {rc_log}: {log_out}"
+    )
     got = BagReader(out_bag).topics()
-    assert got["/state"].count >= 20 and "/clock" not in got     # looped; --no-clock honoured
+    assert got["/state"].count >= 20 and "/clock" not in got  # looped; --no-clock honoured

@@ -7,6 +7,7 @@ scenarios): readable by both independent readers, and a controller regression ch
   as the scenario); a deterministic controller fed the same samples must answer the same commands
   (tolerance 1e-9 rad), which is what makes replay a regression test of a controller change.
 """
+
 import json
 import subprocess
 from pathlib import Path
@@ -21,7 +22,9 @@ from flight_sim.bag.reader import BagReader
 from test_bag_logger import stop
 
 BAGS = Path(__file__).resolve().parents[2] / "bags"
-EXAMPLES = sorted(p for p in BAGS.glob("*") if (p / "metadata.yaml").is_file()) if BAGS.is_dir() else []
+EXAMPLES = (
+    sorted(p for p in BAGS.glob("*") if (p / "metadata.yaml").is_file()) if BAGS.is_dir() else []
+)
 NO_BAGS = "no example bags in bags/ yet: run tools/make_example_bags.py (needs the fly scenarios)"
 
 
@@ -38,12 +41,19 @@ def test_example_bag_decodes_in_both_readers(bag):
         pytest.skip(NO_BAGS)
     ts = get_typestore(Stores.ROS2_JAZZY)
     with RosbagsReader(bag) as r:
-        n_rb = sum(1 for c, _, raw in r.messages() if ts.deserialize_cdr(raw, c.msgtype) is not None)
+        n_rb = sum(
+            1 for c, _, raw in r.messages() if ts.deserialize_cdr(raw, c.msgtype) is not None
+        )
         expected = r.message_count
     n_mc = 0
     for f in sorted(bag.glob("*.mcap")):
         with open(f, "rb") as fh:
-            n_mc += sum(1 for _ in make_reader(fh, decoder_factories=[DecoderFactory()]).iter_decoded_messages())
+            n_mc += sum(
+                1
+                for _ in make_reader(
+                    fh, decoder_factories=[DecoderFactory()]
+                ).iter_decoded_messages()
+            )
     assert n_rb == n_mc == expected > 100
 
 
@@ -51,8 +61,20 @@ def test_yaw_damper_regression_by_replay(ros_env, tmp_path):
     bag = BAGS / "b747_bank_turn"
     if not (bag / "metadata.yaml").is_file():
         pytest.skip(NO_BAGS)
-    ctrl = subprocess.Popen(["yaw_damper", "--ros-args", "-p", "gains_file:=b747_autopilot", "-p", "use_sim_time:=true"],
-                            env=ros_env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    ctrl = subprocess.Popen(
+        [
+            "yaw_damper",
+            "--ros-args",
+            "-p",
+            "gains_file:=b747_autopilot",
+            "-p",
+            "use_sim_time:=true",
+        ],
+        env=ros_env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
     try:
         report = tmp_path / "report.json"
         # lockstep compare: after each frame's /odom (the simulator's trigger, published last) the replay
@@ -60,17 +82,46 @@ def test_yaw_damper_regression_by_replay(ros_env, tmp_path):
         played = BagReader(bag).topics()
         # the controllers take their sample from aero/state (one message per frame) when the
         # simulator publishes it, else from odom + aero/air_data + actuators
-        wait_for = ["/aero/state"] if "/aero/state" in played else ["/odom", "/aero/air_data", "/actuators"]
-        p = subprocess.run(["replay", str(bag), "--compare-command", "/actuator_cmd", "--tolerance", "1e-9",
-                            "--wait-for-subscribers", "30", "--wait-for", *wait_for,
-                            "--lockstep", "/odom", "--lockstep-timeout", "10", "--rate", "4", "--duration", "6",
-                            "--report", str(report)],
-                           env=ros_env, capture_output=True, text=True, timeout=180)
+        wait_for = (
+            ["/aero/state"]
+            if "/aero/state" in played
+            else ["/odom", "/aero/air_data", "/actuators"]
+        )
+        p = subprocess.run(
+            [
+                "replay",
+                str(bag),
+                "--compare-command",
+                "/actuator_cmd",
+                "--tolerance",
+                "1e-9",
+                "--wait-for-subscribers",
+                "30",
+                "--wait-for",
+                *wait_for,
+                "--lockstep",
+                "/odom",
+                "--lockstep-timeout",
+                "10",
+                "--rate",
+                "4",
+                "--duration",
+                "6",
+                "--report",
+                str(report),
+            ],
+            env=ros_env,
+            capture_output=True,
+            text=True,
+            timeout=180,
+        )
     finally:
         rc_ctrl, out = stop(ctrl)
     assert rc_ctrl == 0, out
     doc = json.loads(report.read_text())
-    assert p.returncode == 0, p.stderr + json.dumps({k: doc[k] for k in ("paired", "max_abs_difference")})
+    assert p.returncode == 0, p.stderr + json.dumps(
+        {k: doc[k] for k in ("paired", "max_abs_difference")}
+    )
     reader = BagReader(bag)
     stamps = set()
     for m in reader.messages(["/actuator_cmd"], stop_ns=6_000_000_000):

@@ -7,9 +7,8 @@ message).  The fix joins that thread before anything is destroyed.  The race its
 so these tests check the mechanism deterministically: the thread is gone after the call, later signals
 neither interrupt nor kill the teardown, and a node stopped by SIGINT still exits 0.
 """
-import os
+
 import subprocess
-import sys
 import textwrap
 
 import pytest
@@ -44,8 +43,13 @@ PROBE = textwrap.dedent("""
 
 
 def _run(code, ros_env):
-    return subprocess.run([str(VENV_BIN / "python"), "-c", code], env=ros_env, capture_output=True, text=True,
-                          timeout=60)
+    return subprocess.run(
+        [str(VENV_BIN / "python"), "-c", code],
+        env=ros_env,
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
 
 
 def test_signal_thread_is_joined_and_later_signals_are_ignored(ros_env):
@@ -72,8 +76,15 @@ def test_controller_stops_cleanly_on_repeated_sigint(ros_env, exe):
     """SIGINT, then SIGINT again every 10 ms (an impatient Ctrl-C): exit status 0, no traceback."""
     import signal
     import time
-    proc = subprocess.Popen([str(VENV_BIN / exe)], env=ros_env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                            text=True, start_new_session=True)
+
+    proc = subprocess.Popen(
+        [str(VENV_BIN / exe)],
+        env=ros_env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+        start_new_session=True,
+    )
     try:
         deadline = time.monotonic() + 60
         seen = []
@@ -82,7 +93,7 @@ def test_controller_stops_cleanly_on_repeated_sigint(ros_env, exe):
             if not line:
                 break
             seen.append(line)
-            if "[INFO]" in line:      # the node logs its configuration once it is spinning
+            if "[INFO]" in line:  # the node logs its configuration once it is spinning
                 break
         time.sleep(0.5)
         proc.send_signal(signal.SIGINT)

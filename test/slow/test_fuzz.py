@@ -21,12 +21,12 @@ Hostile message classes: NaN, +Inf, -Inf, huge finite values (1e300: accepted an
 limit by design, flight_sim.simulation), unknown joint names, mismatched name/position lengths, empty and
 duplicated names, stale and future stamps, non-normalized nanoseconds, wrong/empty/long/non-ASCII frame ids.
 """
+
 import math
 import os
 import re
 import signal
 import subprocess
-import sys
 import threading
 import time
 
@@ -36,10 +36,12 @@ import pytest
 from conftest import VENV_BIN, kill_hung
 
 N_HOSTILE = 10_000
-BURST = 15            # < the simulator's actuator_cmd depth (20): a burst is never dropped by the queue
-BURST_PERIOD_S = 0.01 # <= 1500 msg/s offered; the closed-loop pacing below adapts to the node
+BURST = 15  # < the simulator's actuator_cmd depth (20): a burst is never dropped by the queue
+BURST_PERIOD_S = 0.01  # <= 1500 msg/s offered; the closed-loop pacing below adapts to the node
 ATTACK_BUDGET_S = 150.0  # reached only on an overloaded machine (~10 s otherwise)
-LOG_PERIOD_S = 2.0    # rate limit of the rejection log: one line per cause per period (+ one at start)
+LOG_PERIOD_S = (
+    2.0  # rate limit of the rejection log: one line per cause per period (+ one at start)
+)
 
 
 # ----------------------------------------------------------------------------- process helpers
@@ -49,8 +51,15 @@ class NodeProcess:
     def __init__(self, exe, ros_args, env, name=None, cwd=None):
         self.name = name or exe
         self.argv = [str(VENV_BIN / exe), *(["--ros-args", *ros_args] if ros_args else [])]
-        self.proc = subprocess.Popen(self.argv, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                     text=True, start_new_session=True, cwd=cwd)
+        self.proc = subprocess.Popen(
+            self.argv,
+            env=env,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            text=True,
+            start_new_session=True,
+            cwd=cwd,
+        )
         self.lines = []
         self._lock = threading.Lock()
         self._reader = threading.Thread(target=self._read, daemon=True)
@@ -201,29 +210,42 @@ def hostile_commands(rng, names, valid_stamp_ns, n):
         elif kind == 3:
             item = (["flap_left", ch], [0.1, 0.1], stamp, frame, "unknown_channel")
         elif kind == 4:
-            item = ([ch, names[0]], [0.1], stamp, frame, "unknown_channel")          # 2 names, 1 position
+            item = ([ch, names[0]], [0.1], stamp, frame, "unknown_channel")  # 2 names, 1 position
         elif kind == 5:
-            item = ([], [0.3, 0.2], stamp, frame, "unknown_channel")                 # positions, no names
+            item = ([], [0.3, 0.2], stamp, frame, "unknown_channel")  # positions, no names
         elif kind == 6:
-            item = ([ch], [0.0], stamp + 10**15, frame, "future")                    # 11.6 days ahead
+            item = ([ch], [0.0], stamp + 10**15, frame, "future")  # 11.6 days ahead
         elif kind == 7:
-            item = ([ch], [0.0], (2**31 - 1) * 10**9, frame, "future")               # sec = INT32_MAX
+            item = ([ch], [0.0], (2**31 - 1) * 10**9, frame, "future")  # sec = INT32_MAX
         elif kind == 8:
-            item = ([ch], [float(rng.normal())], 0, "pilot", "stale")                # older than the held one
+            item = ([ch], [float(rng.normal())], 0, "pilot", "stale")  # older than the held one
         elif kind == 9:
-            item = (["", "\u00e9l\u00e9vateur"], [0.0, 0.0], stamp, "\u2603" * 50, "unknown_channel")
+            item = (
+                ["", "\u00e9l\u00e9vateur"],
+                [0.0, 0.0],
+                stamp,
+                "\u2603" * 50,
+                "unknown_channel",
+            )
         elif kind == 10:
-            item = ([ch], [math.nan], stamp, "x" * 4096, "not_finite")               # huge frame id
+            item = ([ch], [math.nan], stamp, "x" * 4096, "not_finite")  # huge frame id
         elif kind == 11:
-            item = ([ch, ch], [math.nan, 0.0], stamp, "", "not_finite")              # duplicated name
+            item = ([ch, ch], [math.nan, 0.0], stamp, "", "not_finite")  # duplicated name
         else:
-            item = ([ch], [math.nan], stamp, f"intruder{int(rng.integers(10**9))}", "not_finite")  # new sender
+            item = (
+                [ch],
+                [math.nan],
+                stamp,
+                f"intruder{int(rng.integers(10**9))}",
+                "not_finite",
+            )  # new sender
         out.append(item)
     return out
 
 
 def _joint_state(names, positions, t_ns, frame_id):
     from sensor_msgs.msg import JointState
+
     m = JointState()
     m.name = list(names)
     m.position = [float(v) for v in positions]
@@ -240,6 +262,7 @@ VEHICLES = ["x500", "b747_cruise"]
 def _limits(vehicle):
     """(lo, hi) per channel from the vehicle file, as the simulator applies them (plant.channel_limits)."""
     from flight_sim.vehicle import load_vehicle
+
     plant = load_vehicle(vehicle)
     u0 = np.zeros(len(plant.INPUT_NAMES))
     return {c.name: (c.min_value, c.max_value) for c in plant.channel_limits(u0)}
@@ -252,12 +275,17 @@ class Pilot:
 
     def __init__(self, probe, rec, period_s=0.005):
         import threading
+
         from rclpy.qos import QoSProfile, ReliabilityPolicy
         from sensor_msgs.msg import JointState
+
         self.rec, self.period_s = rec, period_s
         self.command = ([], [])
-        self.pub = probe.node.create_publisher(JointState, "actuator_cmd",
-                                               QoSProfile(depth=20, reliability=ReliabilityPolicy.RELIABLE))
+        self.pub = probe.node.create_publisher(
+            JointState,
+            "actuator_cmd",
+            QoSProfile(depth=20, reliability=ReliabilityPolicy.RELIABLE),
+        )
         self._stop = False
         self._thread = threading.Thread(target=self._run, daemon=True)
         self._thread.start()
@@ -270,7 +298,7 @@ class Pilot:
                 continue
             t = self.rec["odom"][-1]
             now = time.monotonic()
-            if t == last and now - last_wall < 0.1:      # answered; re-answer only a re-offered frame
+            if t == last and now - last_wall < 0.1:  # answered; re-answer only a re-offered frame
                 time.sleep(0.001)
                 continue
             if now - last_wall < self.period_s:
@@ -289,9 +317,24 @@ def simulator(request, ros_env):
     """The simulator in lockstep with one participant, this test's :class:`Pilot` (the node then serves
     actuator_cmd on its fast path, flight_ros.spin.spin_fast; in real time rclpy's executor
     serves ~30-50 callbacks/s on this loaded machine, too few to deliver 10,000 messages in a test)."""
-    node = NodeProcess("simulator", ["-p", f"vehicle:={request.param}", "-p", "mode:=lockstep",
-                                     "-p", "lockstep_controllers:=[pilot]", "-p", "lockstep_timeout_s:=5.0",
-                                     "-p", "rate_hz:=100.0", "-p", "command_timeout_s:=0.5"], ros_env)
+    node = NodeProcess(
+        "simulator",
+        [
+            "-p",
+            f"vehicle:={request.param}",
+            "-p",
+            "mode:=lockstep",
+            "-p",
+            "lockstep_controllers:=[pilot]",
+            "-p",
+            "lockstep_timeout_s:=5.0",
+            "-p",
+            "rate_hz:=100.0",
+            "-p",
+            "command_timeout_s:=0.5",
+        ],
+        ros_env,
+    )
     probe = None
     try:
         probe = RosProbe(ros_env)
@@ -315,21 +358,44 @@ def _attach(probe):
 
     def on_odom(m):
         if m.child_frame_id == "fuzz":
-            return                                     # this test's own hostile odom
+            return  # this test's own hostile odom
         p, o, tw = m.pose.pose.position, m.pose.pose.orientation, m.twist.twist
-        vals = (p.x, p.y, p.z, o.w, o.x, o.y, o.z, tw.linear.x, tw.linear.y, tw.linear.z,
-                tw.angular.x, tw.angular.y, tw.angular.z)
+        vals = (
+            p.x,
+            p.y,
+            p.z,
+            o.w,
+            o.x,
+            o.y,
+            o.z,
+            tw.linear.x,
+            tw.linear.y,
+            tw.linear.z,
+            tw.angular.x,
+            tw.angular.y,
+            tw.angular.z,
+        )
         if not all(math.isfinite(v) for v in vals):
             rec["nonfinite_odom"] += 1
         rec["odom"].append(stamp_ns(m.header.stamp))
 
     rec["subs"] = [
         probe.node.create_subscription(Odometry, "odom", on_odom, qos),
-        probe.node.create_subscription(JointState, "actuators", lambda m: rec["act"].append(
-            (stamp_ns(m.header.stamp), dict(zip(m.name, m.position)))), qos),
-        probe.node.create_subscription(DiagnosticArray, "/diagnostics", lambda m: rec["diag"].append(m), 50),
-        probe.node.create_subscription(JointState, "aero/state", lambda m: rec.__setitem__("state", m)
-                                       if m.header.frame_id != "fuzz" else None, qos),
+        probe.node.create_subscription(
+            JointState,
+            "actuators",
+            lambda m: rec["act"].append((stamp_ns(m.header.stamp), dict(zip(m.name, m.position)))),
+            qos,
+        ),
+        probe.node.create_subscription(
+            DiagnosticArray, "/diagnostics", lambda m: rec["diag"].append(m), 50
+        ),
+        probe.node.create_subscription(
+            JointState,
+            "aero/state",
+            lambda m: rec.__setitem__("state", m) if m.header.frame_id != "fuzz" else None,
+            qos,
+        ),
     ]
     rec["pub"] = probe.node.create_publisher(JointState, "actuator_cmd", qos)
     return rec
@@ -354,8 +420,9 @@ def test_simulator_survives_hostile_commands(simulator):
 
 
 def _hostile_commands_attack(node, probe, rec, pilot):
-    assert probe.wait(lambda: len(rec["odom"]) > 20 and rec["pub"].get_subscription_count() > 0, 90), \
-        "simulator never published odom:\n" + "\n".join(node.output()[-30:])
+    assert probe.wait(
+        lambda: len(rec["odom"]) > 20 and rec["pub"].get_subscription_count() > 0, 90
+    ), "simulator never published odom:\n" + "\n".join(node.output()[-30:])
     act0 = rec["act"][-1][1]
     names = list(act0)
     neutral = dict(act0)
@@ -371,14 +438,20 @@ def _hostile_commands_attack(node, probe, rec, pilot):
         valid[ch] = v + step if v + step <= hi else v - step
 
     def send_valid():
-        pilot.command = (list(valid), list(valid.values()))   # the pilot answers every frame with it
+        pilot.command = (
+            list(valid),
+            list(valid.values()),
+        )  # the pilot answers every frame with it
 
     send_valid()
     first = names[0]
-    assert probe.wait(lambda: rec["act"] and abs(rec["act"][-1][1][first] - valid[first]) < 1e-9, 10), \
-        "valid command never applied"
+    assert probe.wait(
+        lambda: rec["act"] and abs(rec["act"][-1][1][first] - valid[first]) < 1e-9, 10
+    ), "valid command never applied"
     rng = np.random.default_rng(8)
-    hostile = hostile_commands(rng, names, 0, 1200)   # stamp 0 here = "the current frame" (set when sent)
+    hostile = hostile_commands(
+        rng, names, 0, 1200
+    )  # stamp 0 here = "the current frame" (set when sent)
     act_start = len(rec["act"])
     log_start = len(node.output())
     t0 = time.monotonic()
@@ -413,7 +486,12 @@ def _hostile_commands_attack(node, probe, rec, pilot):
     for _, pos in rec["act"][act_start:]:
         for ch, v in pos.items():
             assert math.isfinite(v), (ch, v)
-            assert abs(v - valid[ch]) < 1e-9 or abs(v - neutral[ch]) < 1e-9, (ch, v, valid[ch], neutral[ch])
+            assert abs(v - valid[ch]) < 1e-9 or abs(v - neutral[ch]) < 1e-9, (
+                ch,
+                v,
+                valid[ch],
+                neutral[ch],
+            )
 
     # A counter per cause in the simulator's diagnostics ("<source>.<cause>": count).
     values, status = diag_values(rec["diag"], "simulator: commands")
@@ -427,22 +505,33 @@ def _hostile_commands_attack(node, probe, rec, pilot):
     # Bounded bookkeeping: ~90 distinct hostile sender names must not become ~90 counters (memory and
     # diagnostics size would grow with every new name an attacker invents).
     assert len(values) <= 64, f"{len(values)} rejection counters: one per hostile sender name"
-    print(f"\nFUZZ simulator actuator_cmd: {sent} hostile sent in {attack_s:.2f} s, {handled} rejections "
-          f"counted by the node: {by_cause}")
+    print(
+        f"\nFUZZ simulator actuator_cmd: {sent} hostile sent in {attack_s:.2f} s, {handled} rejections "
+        f"counted by the node: {by_cause}"
+    )
     # Logged once per cause, rate-limited: a bounded number of rejection lines for ~10,000 rejections.
     log = node.output()[log_start:]
-    rejection_lines = [ln for ln in log if re.search(r"refused|protocol error|rejected|future", ln)]
+    rejection_lines = [
+        ln for ln in log if re.search(r"refused|protocol error|rejected|future", ln)
+    ]
     print(f"FUZZ simulator log: {len(rejection_lines)} rejection lines for {handled} rejections")
     assert rejection_lines, "rejections were not logged at all"
-    budget = 5 * (math.ceil(attack_s / LOG_PERIOD_S) + 2)   # <= 5 causes (malformed, unknown, NaN, future, other)
-    assert len(rejection_lines) <= budget, f"log flood ({budget} allowed):\n" + "\n".join(rejection_lines[:20])
+    budget = 5 * (
+        math.ceil(attack_s / LOG_PERIOD_S) + 2
+    )  # <= 5 causes (malformed, unknown, NaN, future, other)
+    assert len(rejection_lines) <= budget, f"log flood ({budget} allowed):\n" + "\n".join(
+        rejection_lines[:20]
+    )
     assert handled >= N_HOSTILE, f"the node handled only {handled} hostile messages ({sent} sent)"
-    assert handled >= 0.8 * sent, f"most of the attack was dropped before the node: {handled} of {sent}"
+    assert handled >= 0.8 * sent, (
+        f"most of the attack was dropped before the node: {handled} of {sent}"
+    )
 
     assert not any("Traceback" in ln for ln in node.output())
 
     # Still answers services and exits cleanly.
     from std_srvs.srv import Trigger
+
     res = probe.call(Trigger, "/simulator/reset", Trigger.Request())
     assert res is not None and res.success, res
     assert node.stop() == 0, "\n".join(node.output()[-40:])
@@ -459,8 +548,9 @@ def test_simulator_huge_values_are_clipped_to_the_limits(simulator):
 
 
 def _huge_values(node, probe, rec, pilot):
-    assert probe.wait(lambda: len(rec["odom"]) > 20 and rec["pub"].get_subscription_count() > 0, 90), \
-        "\n".join(node.output()[-30:])
+    assert probe.wait(
+        lambda: len(rec["odom"]) > 20 and rec["pub"].get_subscription_count() > 0, 90
+    ), "\n".join(node.output()[-30:])
     names = list(rec["act"][-1][1]) if rec["act"] else []
     assert names, "no actuators message"
     for k in range(200):
@@ -469,12 +559,12 @@ def _huge_values(node, probe, rec, pilot):
         time.sleep(0.005)
     n0 = len(rec["act"])
 
-    def stopped():   # full deflection may legitimately end the run (ground contact, validity range)
+    def stopped():  # full deflection may legitimately end the run (ground contact, validity range)
         values, st = diag_values(rec["diag"][-3:], "simulator: lockstep")
         return st is not None and st.message.startswith("stopped:")
 
     assert probe.wait(lambda: len(rec["act"]) > n0 + 20 or stopped(), 20)
-    limits = _limits(node.vehicle)   # the vehicle file's actuator limits
+    limits = _limits(node.vehicle)  # the vehicle file's actuator limits
     for _, pos in rec["act"][n0:]:
         for ch, v in pos.items():
             lo, hi = limits[ch]
@@ -485,18 +575,31 @@ def _huge_values(node, probe, rec, pilot):
 
 
 BAD_PARAMETER_VALUES = [
-    ("command_timeout_s", math.nan), ("command_timeout_s", -1.0), ("command_timeout_s", math.inf),
-    ("command_timeout_s", "half a second"), ("command_timeout_s", True), ("command_timeout_s", 1e308),
-    ("lockstep_timeout_s", -math.inf), ("lockstep_timeout_s", 0.0), ("startup_timeout_s", math.nan),
-    ("stop_at_s", -5.0), ("stop_at_s", [1.0, 2.0]),
-    ("rate_hz", 1e9), ("rate_hz", 50.0), ("vehicle", "no_such_vehicle"), ("mode", "warp"),
-    ("publish_every", 0), ("wind_ned_mps", [math.nan, 0.0, 0.0]), ("initial.kind", "sideways"),
+    ("command_timeout_s", math.nan),
+    ("command_timeout_s", -1.0),
+    ("command_timeout_s", math.inf),
+    ("command_timeout_s", "half a second"),
+    ("command_timeout_s", True),
+    ("command_timeout_s", 1e308),
+    ("lockstep_timeout_s", -math.inf),
+    ("lockstep_timeout_s", 0.0),
+    ("startup_timeout_s", math.nan),
+    ("stop_at_s", -5.0),
+    ("stop_at_s", [1.0, 2.0]),
+    ("rate_hz", 1e9),
+    ("rate_hz", 50.0),
+    ("vehicle", "no_such_vehicle"),
+    ("mode", "warp"),
+    ("publish_every", 0),
+    ("wind_ned_mps", [math.nan, 0.0, 0.0]),
+    ("initial.kind", "sideways"),
     ("no_such_parameter", 1.0),
 ]
 
 
 def _param_msg(name, value):
     from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
+
     v = ParameterValue()
     if isinstance(value, bool):
         v.type, v.bool_value = ParameterType.PARAMETER_BOOL, value
@@ -513,7 +616,10 @@ def _param_msg(name, value):
 
 def _get_params(probe, node_name, names):
     from rcl_interfaces.srv import GetParameters
-    res = probe.call(GetParameters, f"/{node_name}/get_parameters", GetParameters.Request(names=names))
+
+    res = probe.call(
+        GetParameters, f"/{node_name}/get_parameters", GetParameters.Request(names=names)
+    )
     assert res is not None, f"{node_name} does not answer get_parameters"
     return [str(v) for v in res.values]
 
@@ -529,14 +635,20 @@ def test_simulator_refuses_bad_parameters_and_stays_up(simulator):
     names = sorted({n for n, _ in BAD_PARAMETER_VALUES if n != "no_such_parameter"})
     before = _get_params(probe, "simulator", names)
     for name, value in BAD_PARAMETER_VALUES:
-        res = probe.call(SetParameters, "/simulator/set_parameters",
-                         SetParameters.Request(parameters=[_param_msg(name, value)]))
+        res = probe.call(
+            SetParameters,
+            "/simulator/set_parameters",
+            SetParameters.Request(parameters=[_param_msg(name, value)]),
+        )
         assert res is not None, f"no answer to set {name}={value!r}"
         assert not res.results[0].successful, f"{name}={value!r} was accepted"
         assert res.results[0].reason, f"{name}={value!r}: refused without a reason"
     # One good change is still accepted (the check is not "refuse everything").
-    res = probe.call(SetParameters, "/simulator/set_parameters",
-                     SetParameters.Request(parameters=[_param_msg("command_timeout_s", 0.4)]))
+    res = probe.call(
+        SetParameters,
+        "/simulator/set_parameters",
+        SetParameters.Request(parameters=[_param_msg("command_timeout_s", 0.4)]),
+    )
     assert res.results[0].successful, res.results[0].reason
     after = _get_params(probe, "simulator", names)
     changed = [n for n, a, b in zip(names, before, after) if a != b and n != "command_timeout_s"]
@@ -547,7 +659,9 @@ def test_simulator_refuses_bad_parameters_and_stays_up(simulator):
         res = probe.call(Trigger, srv, Trigger.Request())
         assert res is not None and res.success, (srv, res)
     n0 = len(rec["odom"])
-    assert probe.wait(lambda: len(rec["odom"]) > n0 + 10, 10), "simulator stopped after the service calls"
+    assert probe.wait(lambda: len(rec["odom"]) > n0 + 10, 10), (
+        "simulator stopped after the service calls"
+    )
     assert rec["nonfinite_odom"] == 0
     assert node.alive()
     pilot.close()
@@ -555,7 +669,7 @@ def test_simulator_refuses_bad_parameters_and_stays_up(simulator):
 
 
 # ----------------------------------------------------------------------------- controllers and logger
-N_CONTROLLER_HOSTILE = 10_000   # spread over the subscribed topics (a third on aero/state)
+N_CONTROLLER_HOSTILE = 10_000  # spread over the subscribed topics (a third on aero/state)
 
 
 def hostile_aero_state(rng, real, t_now_ns, n):
@@ -563,6 +677,7 @@ def hostile_aero_state(rng, real, t_now_ns, n):
     NaN/±Inf/±1e300, a zero quaternion, mismatched name/position lengths, a missing or unknown name,
     stale and future stamps.  ``frame_id`` 'fuzz' marks them."""
     from sensor_msgs.msg import JointState
+
     bad_numbers = (math.nan, math.inf, -math.inf, 1e300, -1e300)
     names, values = list(real.name), list(real.position)
     out = []
@@ -575,19 +690,19 @@ def hostile_aero_state(rng, real, t_now_ns, n):
             vals[int(rng.integers(len(vals)))] = bad_numbers[k % 5]
         elif kind == 1:
             for i in range(3, 7):
-                vals[i] = 0.0                            # zero quaternion
+                vals[i] = 0.0  # zero quaternion
         elif kind == 2:
-            vals = vals[:-1]                             # one position short
+            vals = vals[:-1]  # one position short
         elif kind == 3:
             i = int(rng.integers(len(nm)))
-            del nm[i], vals[i]                           # a needed name missing
+            del nm[i], vals[i]  # a needed name missing
         elif kind == 4:
             nm[int(rng.integers(len(nm)))] = "warp_factor"
         elif kind == 5:
             vals[int(rng.integers(len(vals)))] = bad_numbers[k % 5]
             set_stamp(m.header.stamp, t_now_ns + 10**15)  # future
         else:
-            vals[2] = 1e300                              # stale stamp (0) with an absurd altitude
+            vals[2] = 1e300  # stale stamp (0) with an absurd altitude
             set_stamp(m.header.stamp, 0)
             m.name, m.position = nm, vals
             out.append(("aero/state", m, "state"))
@@ -599,8 +714,14 @@ def hostile_aero_state(rng, real, t_now_ns, n):
     return out
 
 
-def hostile_state_messages(rng, t_now_ns, n, float_topics=("setpoint/yaw",), point_topic="setpoint/position",
-                           real_state=None):
+def hostile_state_messages(
+    rng,
+    t_now_ns,
+    n,
+    float_topics=("setpoint/yaw",),
+    point_topic="setpoint/position",
+    real_state=None,
+):
     """``n`` hostile messages for the controllers' and the logger's subscriptions: (topic, message, cause).
 
     State topics (odom, aero/air_data, actuators, and ``aero/state`` built from ``real_state`` when given),
@@ -613,14 +734,14 @@ def hostile_state_messages(rng, t_now_ns, n, float_topics=("setpoint/yaw",), poi
     bad_numbers = (math.nan, math.inf, -math.inf, 1e300, -1e300)
     states = hostile_aero_state(rng, real_state, t_now_ns, n) if real_state is not None else []
     for k in range(n):
-        if states and k % 3 == 0:                        # a third of the attack on the controllers' state input
+        if states and k % 3 == 0:  # a third of the attack on the controllers' state input
             out.append(states[k])
             continue
         kind = k % 10
         v = bad_numbers[int(rng.integers(len(bad_numbers)))]
         if kind in (0, 1):
             m = Odometry()
-            m.child_frame_id = "fuzz"                  # lets this test tell its own odom from the simulator's
+            m.child_frame_id = "fuzz"  # lets this test tell its own odom from the simulator's
             m.header.frame_id = ("odom", "map", "", "\u2603" * 30)[k % 4]
             set_stamp(m.header.stamp, (t_now_ns, t_now_ns + 10**15, 0)[k % 3])
             m.pose.pose.orientation.w = 1.0
@@ -628,7 +749,7 @@ def hostile_state_messages(rng, t_now_ns, n, float_topics=("setpoint/yaw",), poi
             if field == 0:
                 m.pose.pose.position.z = v
             elif field == 1:
-                m.pose.pose.orientation.w = 0.0        # zero quaternion
+                m.pose.pose.orientation.w = 0.0  # zero quaternion
             elif field == 2:
                 m.twist.twist.linear.x = v
             elif field == 3:
@@ -637,16 +758,27 @@ def hostile_state_messages(rng, t_now_ns, n, float_topics=("setpoint/yaw",), poi
                 m.twist.twist.angular.z = v
             out.append(("odom", m, "state"))
         elif kind in (2, 3):
-            names = ["airspeed_mps", "alpha_rad", "beta_rad", "mach", "qbar_pa", "altitude_m", "gamma_rad", "chi_rad"]
+            names = [
+                "airspeed_mps",
+                "alpha_rad",
+                "beta_rad",
+                "mach",
+                "qbar_pa",
+                "altitude_m",
+                "gamma_rad",
+                "chi_rad",
+            ]
             if kind == 3:
                 names = names[:3] + ["bogus"]
-            m = _joint_state(names, [v] * (len(names) - (k % 2)), (t_now_ns, 0)[k % 2], "x" * (k % 300))
+            m = _joint_state(
+                names, [v] * (len(names) - (k % 2)), (t_now_ns, 0)[k % 2], "x" * (k % 300)
+            )
             out.append(("aero/air_data", m, "air"))
         elif kind in (4, 5):
             names = [f"rotor_{i}" for i in range(4)] if k % 3 else ["elevator", "wing_flap"]
             m = _joint_state(names, [v] * len(names), (t_now_ns, t_now_ns + 10**15)[k % 2], "")
             if k % 4 == 0:
-                m.position = [v]                       # mismatched lengths
+                m.position = [v]  # mismatched lengths
             out.append(("actuators", m, "actuators"))
         elif kind in (6, 7) and point_topic:
             m = PointStamped()
@@ -660,9 +792,15 @@ def hostile_state_messages(rng, t_now_ns, n, float_topics=("setpoint/yaw",), poi
 
 @pytest.fixture
 def quad_stack(ros_env, tmp_path):
-    sim = NodeProcess("simulator", ["-p", "vehicle:=x500", "-p", "mode:=realtime", "-p", "rate_hz:=100.0"], ros_env)
+    sim = NodeProcess(
+        "simulator",
+        ["-p", "vehicle:=x500", "-p", "mode:=realtime", "-p", "rate_hz:=100.0"],
+        ros_env,
+    )
     ctl = NodeProcess("quad_controller", ["-p", "vehicle:=x500"], ros_env)
-    logger = NodeProcess("analysis", ["-p", f"bag:={tmp_path / 'fuzz_bag'}", "-p", "vehicle:=x500"], ros_env)
+    logger = NodeProcess(
+        "analysis", ["-p", f"bag:={tmp_path / 'fuzz_bag'}", "-p", "vehicle:=x500"], ros_env
+    )
     probe = None
     try:
         probe = RosProbe(ros_env)
@@ -689,19 +827,38 @@ def test_controller_and_logger_survive_hostile_state_and_setpoints(quad_stack):
     sim, ctl, logger, probe = quad_stack
     rec = _attach(probe)
     cmds = []
-    probe.node.create_subscription(JointState, "actuator_cmd", lambda m: cmds.append(
-        (m.header.frame_id, list(m.name), list(m.position))), QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE))
+    probe.node.create_subscription(
+        JointState,
+        "actuator_cmd",
+        lambda m: cmds.append((m.header.frame_id, list(m.name), list(m.position))),
+        QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE),
+    )
     state_qos = QoSProfile(depth=20, reliability=ReliabilityPolicy.RELIABLE)
-    sp_qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-    pubs = {"odom": probe.node.create_publisher(Odometry, "odom", state_qos),
-            "aero/air_data": probe.node.create_publisher(JointState, "aero/air_data", state_qos),
-            "actuators": probe.node.create_publisher(JointState, "actuators", state_qos),
-            "aero/state": probe.node.create_publisher(JointState, "aero/state", state_qos),
-            "setpoint/position": probe.node.create_publisher(PointStamped, "setpoint/position", sp_qos),
-            "setpoint/yaw": probe.node.create_publisher(Float64, "setpoint/yaw", sp_qos)}
-    assert probe.wait(lambda: len(rec["odom"]) > 20 and any(c[0] == "quad_controller" for c in cmds)
-                      and all(p.get_subscription_count() > 0 for p in pubs.values()), 120), \
-        "stack did not start:\n" + "\n".join(sim.output()[-10:] + ctl.output()[-20:] + logger.output()[-10:])
+    sp_qos = QoSProfile(
+        depth=1,
+        reliability=ReliabilityPolicy.RELIABLE,
+        durability=DurabilityPolicy.TRANSIENT_LOCAL,
+    )
+    pubs = {
+        "odom": probe.node.create_publisher(Odometry, "odom", state_qos),
+        "aero/air_data": probe.node.create_publisher(JointState, "aero/air_data", state_qos),
+        "actuators": probe.node.create_publisher(JointState, "actuators", state_qos),
+        "aero/state": probe.node.create_publisher(JointState, "aero/state", state_qos),
+        "setpoint/position": probe.node.create_publisher(
+            PointStamped, "setpoint/position", sp_qos
+        ),
+        "setpoint/yaw": probe.node.create_publisher(Float64, "setpoint/yaw", sp_qos),
+    }
+    assert probe.wait(
+        lambda: (
+            len(rec["odom"]) > 20
+            and any(c[0] == "quad_controller" for c in cmds)
+            and all(p.get_subscription_count() > 0 for p in pubs.values())
+        ),
+        120,
+    ), "stack did not start:\n" + "\n".join(
+        sim.output()[-10:] + ctl.output()[-20:] + logger.output()[-10:]
+    )
     # a valid setpoint first: hover 10 m up (ENU z = +10 is 10 m above the start: NED down = -10)
     good = PointStamped()
     good.header.frame_id = "ned"
@@ -717,8 +874,11 @@ def test_controller_and_logger_survive_hostile_state_and_setpoints(quad_stack):
         t_now = rec["odom"][-1]
         for k in range(BURST):
             topic, msg, _ = hostile[(sent + k) % len(hostile)]
-            if hasattr(msg, "header") and stamp_ns(msg.header.stamp) not in (0,) and \
-                    stamp_ns(msg.header.stamp) < 10**14:
+            if (
+                hasattr(msg, "header")
+                and stamp_ns(msg.header.stamp) not in (0,)
+                and stamp_ns(msg.header.stamp) < 10**14
+            ):
                 set_stamp(msg.header.stamp, t_now)
             pubs[topic].publish(msg)
         sent += BURST
@@ -731,10 +891,14 @@ def test_controller_and_logger_survive_hostile_state_and_setpoints(quad_stack):
 
     # The controller kept answering and never sent a non-finite command.
     mine = [c for c in cmds[n_cmd0:] if c[0] == "quad_controller"]
-    assert len(mine) > 50, f"controller stopped answering ({len(mine)} commands during {attack_s:.1f} s)"
+    assert len(mine) > 50, (
+        f"controller stopped answering ({len(mine)} commands during {attack_s:.1f} s)"
+    )
     bad = [c for c in mine if not all(math.isfinite(v) for v in c[2])]
-    print(f"\nFUZZ quad_controller: {sent} hostile messages on 6 topics in {attack_s:.1f} s; "
-          f"{len(mine)} commands sent meanwhile, {len(bad)} non-finite")
+    print(
+        f"\nFUZZ quad_controller: {sent} hostile messages on 6 topics in {attack_s:.1f} s; "
+        f"{len(mine)} commands sent meanwhile, {len(bad)} non-finite"
+    )
     assert not bad, f"{len(bad)} non-finite commands, e.g. {bad[0]}"
     assert rec["nonfinite_odom"] == 0
     log = ctl.output()[n_log_ctl:]
@@ -754,21 +918,51 @@ def test_controller_and_logger_survive_hostile_state_and_setpoints(quad_stack):
 
 
 CONTROLLER_BAD_PARAMETERS = {
-    "pitch_hold": [("pitch_hold.k", math.nan), ("pitch_hold.k", math.inf), ("pitch_hold.k", 1e6),
-                   ("pitch_hold.k", "minus half"), ("pitch_hold.integral_per_s", -1.0),
-                   ("pitch_hold.elevator_limit_rad", -0.1), ("pitch_hold.variant", "PIDF"),
-                   ("rate_hz", 5.0), ("gains_file", "other"), ("no_such_parameter", 1.0)],
-    "quad_controller": [("tuning.attitude_zeta", math.nan), ("tuning.attitude_zeta", -0.7),
-                        ("tuning.attitude_omega_n_radps", math.inf), ("tuning.max_tilt_rad", 3.0),
-                        ("tuning.max_speed_mps", "fast"), ("vehicle", "b747_cruise"), ("method", "magic")],
+    "pitch_hold": [
+        ("pitch_hold.k", math.nan),
+        ("pitch_hold.k", math.inf),
+        ("pitch_hold.k", 1e6),
+        ("pitch_hold.k", "minus half"),
+        ("pitch_hold.integral_per_s", -1.0),
+        ("pitch_hold.elevator_limit_rad", -0.1),
+        ("pitch_hold.variant", "PIDF"),
+        ("rate_hz", 5.0),
+        ("gains_file", "other"),
+        ("no_such_parameter", 1.0),
+    ],
+    "quad_controller": [
+        ("tuning.attitude_zeta", math.nan),
+        ("tuning.attitude_zeta", -0.7),
+        ("tuning.attitude_omega_n_radps", math.inf),
+        ("tuning.max_tilt_rad", 3.0),
+        ("tuning.max_speed_mps", "fast"),
+        ("vehicle", "b747_cruise"),
+        ("method", "magic"),
+    ],
 }
-for _exe, _gain in (("roll_autopilot", "roll.k_phi"), ("yaw_damper", "yaw_damper.k_r"),
-                    ("altitude_hold", "altitude_hold.k_h_radpm"), ("heading_hold", "heading_hold.k_psi")):
-    CONTROLLER_BAD_PARAMETERS[_exe] = [(_gain, math.nan), (_gain, math.inf), (_gain, -1e9), (_gain, "gain"),
-                                       (_gain, [1.0, 2.0]), ("state_timeout_s", 0.5), ("participant_name", "sim")]
-CONTROLLER_GOOD_PARAMETER = {"pitch_hold": ("pitch_hold.k", -0.6), "quad_controller": ("tuning.attitude_zeta", 0.8),
-                             "roll_autopilot": ("roll.k_phi", 1.4), "yaw_damper": ("yaw_damper.k_r", -1.8),
-                             "altitude_hold": ("altitude_hold.k_h_radpm", 0.0006), "heading_hold": ("heading_hold.k_psi", 1.9)}
+for _exe, _gain in (
+    ("roll_autopilot", "roll.k_phi"),
+    ("yaw_damper", "yaw_damper.k_r"),
+    ("altitude_hold", "altitude_hold.k_h_radpm"),
+    ("heading_hold", "heading_hold.k_psi"),
+):
+    CONTROLLER_BAD_PARAMETERS[_exe] = [
+        (_gain, math.nan),
+        (_gain, math.inf),
+        (_gain, -1e9),
+        (_gain, "gain"),
+        (_gain, [1.0, 2.0]),
+        ("state_timeout_s", 0.5),
+        ("participant_name", "sim"),
+    ]
+CONTROLLER_GOOD_PARAMETER = {
+    "pitch_hold": ("pitch_hold.k", -0.6),
+    "quad_controller": ("tuning.attitude_zeta", 0.8),
+    "roll_autopilot": ("roll.k_phi", 1.4),
+    "yaw_damper": ("yaw_damper.k_r", -1.8),
+    "altitude_hold": ("altitude_hold.k_h_radpm", 0.0006),
+    "heading_hold": ("heading_hold.k_psi", 1.9),
+}
 
 
 @pytest.mark.parametrize("exe", sorted(CONTROLLER_BAD_PARAMETERS))
@@ -779,16 +973,26 @@ def test_controller_refuses_bad_parameters(ros_env, exe):
     node = NodeProcess(exe, ["-p", "vehicle:=x500"] if exe == "quad_controller" else [], ros_env)
     probe = RosProbe(ros_env)
     try:
-        assert node.wait_for(r"\bat [0-9.]+ Hz\b", 90), "node did not start:\n" + "\n".join(node.output()[-20:])
+        assert node.wait_for(r"\bat [0-9.]+ Hz\b", 90), "node did not start:\n" + "\n".join(
+            node.output()[-20:]
+        )
         for name, value in CONTROLLER_BAD_PARAMETERS[exe]:
-            res = probe.call(SetParameters, f"/{exe}/set_parameters",
-                             SetParameters.Request(parameters=[_param_msg(name, value)]), timeout_s=30)
+            res = probe.call(
+                SetParameters,
+                f"/{exe}/set_parameters",
+                SetParameters.Request(parameters=[_param_msg(name, value)]),
+                timeout_s=30,
+            )
             assert res is not None, f"no answer to {name}={value!r}"
             assert not res.results[0].successful, f"{exe}: {name}={value!r} accepted"
             assert res.results[0].reason, f"{exe}: {name}={value!r} refused without a reason"
         name, value = CONTROLLER_GOOD_PARAMETER[exe]
-        res = probe.call(SetParameters, f"/{exe}/set_parameters",
-                         SetParameters.Request(parameters=[_param_msg(name, value)]), timeout_s=30)
+        res = probe.call(
+            SetParameters,
+            f"/{exe}/set_parameters",
+            SetParameters.Request(parameters=[_param_msg(name, value)]),
+            timeout_s=30,
+        )
         assert res.results[0].successful, res.results[0].reason
         for data in (False, False, True, True, False, True):
             res = probe.call(SetBool, f"/{exe}/engage", SetBool.Request(data=data), timeout_s=30)
@@ -801,8 +1005,20 @@ def test_controller_refuses_bad_parameters(ros_env, exe):
     assert rc == 0, "\n".join(node.output()[-20:])
 
 
-FIXED_WING_CONTROLLERS = ("pitch_hold", "roll_autopilot", "yaw_damper", "altitude_hold", "heading_hold")
-FIXED_WING_SETPOINTS = ("setpoint/pitch", "setpoint/roll", "setpoint/altitude", "setpoint/airspeed", "setpoint/heading")
+FIXED_WING_CONTROLLERS = (
+    "pitch_hold",
+    "roll_autopilot",
+    "yaw_damper",
+    "altitude_hold",
+    "heading_hold",
+)
+FIXED_WING_SETPOINTS = (
+    "setpoint/pitch",
+    "setpoint/roll",
+    "setpoint/altitude",
+    "setpoint/airspeed",
+    "setpoint/heading",
+)
 
 
 # exclusive: the attack floods DDS until the node has handled N_HOSTILE messages within a wall-clock
@@ -823,21 +1039,44 @@ def test_fixed_wing_controllers_survive_hostile_state_and_setpoints(ros_env):
     try:
         rec = _attach(probe)
         cmds = []
-        probe.node.create_subscription(JointState, "actuator_cmd", lambda m: cmds.append(
-            (m.header.frame_id, list(m.position))), QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
+        probe.node.create_subscription(
+            JointState,
+            "actuator_cmd",
+            lambda m: cmds.append((m.header.frame_id, list(m.position))),
+            QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE),
+        )
         state_qos = QoSProfile(depth=20, reliability=ReliabilityPolicy.RELIABLE)
-        sp_qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        pubs = {"odom": probe.node.create_publisher(Odometry, "odom", state_qos),
-                "aero/air_data": probe.node.create_publisher(JointState, "aero/air_data", state_qos),
-                "actuators": probe.node.create_publisher(JointState, "actuators", state_qos),
-                "aero/state": probe.node.create_publisher(JointState, "aero/state", state_qos)}
+        sp_qos = QoSProfile(
+            depth=1,
+            reliability=ReliabilityPolicy.RELIABLE,
+            durability=DurabilityPolicy.TRANSIENT_LOCAL,
+        )
+        pubs = {
+            "odom": probe.node.create_publisher(Odometry, "odom", state_qos),
+            "aero/air_data": probe.node.create_publisher(JointState, "aero/air_data", state_qos),
+            "actuators": probe.node.create_publisher(JointState, "actuators", state_qos),
+            "aero/state": probe.node.create_publisher(JointState, "aero/state", state_qos),
+        }
         for t in FIXED_WING_SETPOINTS:
             pubs[t] = probe.node.create_publisher(Float64, t, sp_qos)
-        assert probe.wait(lambda: len(rec["odom"]) > 20 and {c[0] for c in cmds} >= set(FIXED_WING_CONTROLLERS), 180), \
-            "stack did not start: " + repr({c[0] for c in cmds}) + "\n" + "\n".join(sim.output()[-10:])
+        assert probe.wait(
+            lambda: len(rec["odom"]) > 20 and {c[0] for c in cmds} >= set(FIXED_WING_CONTROLLERS),
+            180,
+        ), (
+            "stack did not start: "
+            + repr({c[0] for c in cmds})
+            + "\n"
+            + "\n".join(sim.output()[-10:])
+        )
         assert probe.wait(lambda: rec["state"] is not None, 10), "no aero/state from the simulator"
-        hostile = hostile_state_messages(np.random.default_rng(747), rec["odom"][-1], 500,
-                                         float_topics=FIXED_WING_SETPOINTS, point_topic=None, real_state=rec["state"])
+        hostile = hostile_state_messages(
+            np.random.default_rng(747),
+            rec["odom"][-1],
+            500,
+            float_topics=FIXED_WING_SETPOINTS,
+            point_topic=None,
+            real_state=rec["state"],
+        )
         n0 = len(cmds)
         logs0 = {n: len(c.output()) for n, c in ctls.items()}
         t0 = time.monotonic()
@@ -858,20 +1097,27 @@ def test_fixed_wing_controllers_survive_hostile_state_and_setpoints(ros_env):
         after = cmds[n0:]
         per = {name: [c for c in after if c[0] == name] for name in FIXED_WING_CONTROLLERS}
         bad = [c for c in after if c[0] in per and not all(math.isfinite(v) for v in c[1])]
-        print(f"\nFUZZ fixed-wing controllers: {sent} hostile messages on 9 topics in {attack_s:.1f} s; commands "
-              f"meanwhile: {({k: len(v) for k, v in per.items()})}, non-finite: {len(bad)}")
+        print(
+            f"\nFUZZ fixed-wing controllers: {sent} hostile messages on 9 topics in {attack_s:.1f} s; commands "
+            f"meanwhile: { ({k: len(v) for k, v in per.items()}) }, non-finite: {len(bad)}"
+        )
         assert not bad, bad[:3]
         for name, lst in per.items():
             assert len(lst) > 20, f"{name} stopped answering"
         assert rec["nonfinite_odom"] == 0
         budget = 6 * (math.ceil(attack_s / LOG_PERIOD_S) + 2)
         for name, c in ctls.items():
-            noisy = [ln for ln in c.output()[logs0[name]:] if "WARN" in ln or "ERROR" in ln]
-            assert len(noisy) <= budget, f"{name}: log flood ({len(noisy)} > {budget}):\n" + "\n".join(noisy[:10])
+            noisy = [ln for ln in c.output()[logs0[name] :] if "WARN" in ln or "ERROR" in ln]
+            assert len(noisy) <= budget, (
+                f"{name}: log flood ({len(noisy)} > {budget}):\n" + "\n".join(noisy[:10])
+            )
             crashed = [ln for ln in c.output() if "control step" in ln and "failed" in ln]
-            assert not crashed, f"{name}: a hostile message made a control step raise:\n" + "\n".join(crashed[:5])
-            assert not any("Traceback" in ln for ln in c.output()), \
+            assert not crashed, (
+                f"{name}: a hostile message made a control step raise:\n" + "\n".join(crashed[:5])
+            )
+            assert not any("Traceback" in ln for ln in c.output()), (
                 f"{name}: " + "\n".join(ln for ln in c.output() if "Traceback" in ln)[:3000]
+            )
     finally:
         probe.close()
         codes = {n: c.stop() for n, c in ctls.items()}
@@ -880,11 +1126,20 @@ def test_fixed_wing_controllers_survive_hostile_state_and_setpoints(ros_env):
 
 
 ANALYSIS_BAD_REQUESTS = [
-    {"vehicle": ""}, {"vehicle": "no_such_vehicle"}, {"vehicle": "/etc/passwd"}, {"vehicle": "x" * 5000},
-    {"vehicle": "b747_cruise", "trim": "speed=abc"}, {"vehicle": "b747_cruise", "trim": "speed=nan"},
-    {"vehicle": "b747_cruise", "trim": "speed=1e9,altitude=-1e9"}, {"vehicle": "b747_cruise", "trim": "bank_deg=89"},
-    {"vehicle": "b747_cruise", "trim": "warp=9"}, {"vehicle": "b747_cruise", "form": "bogus"},
-    {"vehicle": "b747_cruise", "trim": "current"},      # after hostile odom: NaN / zero-quaternion state
+    {"vehicle": ""},
+    {"vehicle": "no_such_vehicle"},
+    {"vehicle": "/etc/passwd"},
+    {"vehicle": "x" * 5000},
+    {"vehicle": "b747_cruise", "trim": "speed=abc"},
+    {"vehicle": "b747_cruise", "trim": "speed=nan"},
+    {"vehicle": "b747_cruise", "trim": "speed=1e9,altitude=-1e9"},
+    {"vehicle": "b747_cruise", "trim": "bank_deg=89"},
+    {"vehicle": "b747_cruise", "trim": "warp=9"},
+    {"vehicle": "b747_cruise", "form": "bogus"},
+    {
+        "vehicle": "b747_cruise",
+        "trim": "current",
+    },  # after hostile odom: NaN / zero-quaternion state
 ]
 
 
@@ -899,23 +1154,37 @@ def test_analysis_linearize_refuses_bad_requests(ros_env, tmp_path):
     node = NodeProcess("analysis", ["-p", f"bag:={tmp_path / 'bag'}"], ros_env)
     probe = RosProbe(ros_env)
     try:
-        pub = probe.node.create_publisher(Odometry, "odom", QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
-        assert probe.wait(lambda: pub.get_subscription_count() > 0, 90), "\n".join(node.output()[-10:])
+        pub = probe.node.create_publisher(
+            Odometry, "odom", QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+        )
+        assert probe.wait(lambda: pub.get_subscription_count() > 0, 90), "\n".join(
+            node.output()[-10:]
+        )
         bad = Odometry()
-        bad.pose.pose.position.z = math.nan                   # orientation left at the zero quaternion
+        bad.pose.pose.position.z = math.nan  # orientation left at the zero quaternion
         for _ in range(20):
             pub.publish(bad)
         time.sleep(0.5)
         for req in ANALYSIS_BAD_REQUESTS:
-            params = [_param_msg(k, v) for k, v in dict({"trim": "", "form": "full"}, **req).items()]
-            res = probe.call(SetParameters, "/analysis/set_parameters", SetParameters.Request(parameters=params))
+            params = [
+                _param_msg(k, v) for k, v in dict({"trim": "", "form": "full"}, **req).items()
+            ]
+            res = probe.call(
+                SetParameters, "/analysis/set_parameters", SetParameters.Request(parameters=params)
+            )
             assert res is not None and all(r.successful for r in res.results), (req, res)
             ans = probe.call(Trigger, "/analysis/linearize", Trigger.Request(), timeout_s=60)
             assert node.alive(), f"analysis died on {req}:\n" + "\n".join(node.output()[-30:])
             assert ans is not None, f"no answer to {req}"
             assert not ans.success and ans.message, (req, ans.message[:200])
-        params = [_param_msg("vehicle", "b747_cruise"), _param_msg("trim", ""), _param_msg("form", "full")]
-        probe.call(SetParameters, "/analysis/set_parameters", SetParameters.Request(parameters=params))
+        params = [
+            _param_msg("vehicle", "b747_cruise"),
+            _param_msg("trim", ""),
+            _param_msg("form", "full"),
+        ]
+        probe.call(
+            SetParameters, "/analysis/set_parameters", SetParameters.Request(parameters=params)
+        )
         ans = probe.call(Trigger, "/analysis/linearize", Trigger.Request(), timeout_s=120)
         assert ans is not None and ans.success, ans
         assert not any("Traceback" in ln for ln in node.output())

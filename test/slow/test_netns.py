@@ -17,11 +17,11 @@ What is measured and printed (``-s`` shows it; docs/NETWORK.md records the figur
 * the same across a 5 ms (each way) delay link, clean and with 1 % loss (:class:`netns_util.DelayLink`, the
   user-space delay line of tools/delay_link.py that stands in for netem delay), and the ICMP RTT across it.
 """
+
 import json
 import os
 import subprocess
 import sys
-import time
 
 import pytest
 
@@ -31,7 +31,10 @@ from conftest import next_domain_id
 OK, REASON = nu.netns_status()
 # exclusive: the delay-link tests measure round trips to the millisecond and frames per second, so under
 # pytest-xdist no other test of the run shares the two cores with them (test/conftest.py)
-pytestmark = [pytest.mark.skipif(not OK, reason=REASON or "network namespaces unavailable"), pytest.mark.exclusive]
+pytestmark = [
+    pytest.mark.skipif(not OK, reason=REASON or "network namespaces unavailable"),
+    pytest.mark.exclusive,
+]
 
 PY = sys.executable
 
@@ -175,7 +178,9 @@ def test_talker_listener_across_veth(veth):
     assert listener.returncode == 0, err
     assert "RECEIVED 20 hello" in out, (out, err)
     sent = veth.counters("a")["tx_bytes"] - before
-    assert sent > 20 * 20, f"only {sent} bytes left namespace a: the samples did not cross the veth"
+    assert sent > 20 * 20, (
+        f"only {sent} bytes left namespace a: the samples did not cross the veth"
+    )
 
 
 def test_no_cross_talk_without_the_link():
@@ -226,7 +231,7 @@ def _pingpong(veth, qos, rounds, budget_s=40.0, extra_env=None):
     echo.wait(timeout=10)
     line = next((ln for ln in out.splitlines() if ln.startswith("RESULT ")), None)
     assert line, (out, err)
-    return json.loads(line[len("RESULT "):])
+    return json.loads(line[len("RESULT ") :])
 
 
 @pytest.mark.parametrize("qos", ["reliable", "best_effort"])
@@ -235,12 +240,16 @@ def test_lockstep_pingpong_throughput(veth, qos):
     before = veth.counters("a")["tx_bytes"]
     res = _pingpong(veth, qos, rounds=1000)
     sent = veth.counters("a")["tx_bytes"] - before
-    print(f"\nNETNS pingpong {qos} clean: {res['rate_hz']:.0f} rounds/s, rtt p50 {res['rtt_p50_ms']:.3f} ms "
-          f"p99 {res['rtt_p99_ms']:.3f} ms max {res['rtt_max_ms']:.3f} ms, stalls {res['stalls']}, "
-          f"{sent / max(res['rounds'], 1):.0f} B/round out of namespace a")
+    print(
+        f"\nNETNS pingpong {qos} clean: {res['rate_hz']:.0f} rounds/s, rtt p50 {res['rtt_p50_ms']:.3f} ms "
+        f"p99 {res['rtt_p99_ms']:.3f} ms max {res['rtt_max_ms']:.3f} ms, stalls {res['stalls']}, "
+        f"{sent / max(res['rounds'], 1):.0f} B/round out of namespace a"
+    )
     assert res["rounds"] == 1000, res
     assert sent > 1000 * 300, "Odometry samples (>= 300 B each) did not cross the veth"
-    assert res["rate_hz"] > 50.0, res   # far below any measured value (hundreds per second): only a dead path fails
+    assert res["rate_hz"] > 50.0, (
+        res
+    )  # far below any measured value (hundreds per second): only a dead path fails
 
 
 @pytest.mark.skipif(not nu.iptables_status()[0], reason=nu.iptables_status()[1])
@@ -269,13 +278,15 @@ def test_lockstep_pingpong_under_one_percent_loss(veth, qos, tmp_path):
     rounds = 300
     res = _pingpong(veth, base_qos, rounds=rounds, budget_s=60.0, extra_env=env_extra)
     dropped = veth.dropped("a") + veth.dropped("b")
-    print(f"NETNS pingpong {qos} 1% loss: {res['rate_hz']:.0f} rounds/s, rtt p50 {res['rtt_p50_ms']:.3f} ms "
-          f"p99 {res['rtt_p99_ms']:.3f} ms max {res['rtt_max_ms']:.1f} ms, stalls {res['stalls']}, "
-          f"{dropped} packets dropped")
+    print(
+        f"NETNS pingpong {qos} 1% loss: {res['rate_hz']:.0f} rounds/s, rtt p50 {res['rtt_p50_ms']:.3f} ms "
+        f"p99 {res['rtt_p99_ms']:.3f} ms max {res['rtt_max_ms']:.1f} ms, stalls {res['stalls']}, "
+        f"{dropped} packets dropped"
+    )
     assert dropped > 0, "the loss rule dropped nothing"
     assert res["rounds"] == rounds, res
     if qos == "reliable+heartbeat10ms":
-        assert res["stalls"] == 0, res          # no round needed the 0.25 s re-offer
+        assert res["stalls"] == 0, res  # no round needed the 0.25 s re-offer
         assert res["rtt_max_ms"] < 250.0, res
 
 
@@ -330,20 +341,45 @@ def _closed_loop(veth, stop_s, extra_env=None, loss=0.0, budget_s=90.0, log_dir=
         veth.add_loss("a", loss)
         veth.add_loss("b", loss)
     before = veth.counters("a")
-    sim = veth.popen("a", [os.path.join(bin_dir, "simulator"), "--ros-args", "-p", "vehicle:=x500",
-                           "-p", "mode:=lockstep", "-p", "lockstep_controllers:=[quad_controller]",
-                           "-p", "initial.altitude_m:=10.0", "-p", f"stop_at_s:={stop_s}",
-                           "-p", "lockstep_timeout_s:=10.0"], env, stderr=subprocess.STDOUT,
-                     stdout=open(os.path.join(log_dir, "simulator.log"), "w") if log_dir else subprocess.DEVNULL)
+    sim = veth.popen(
+        "a",
+        [
+            os.path.join(bin_dir, "simulator"),
+            "--ros-args",
+            "-p",
+            "vehicle:=x500",
+            "-p",
+            "mode:=lockstep",
+            "-p",
+            "lockstep_controllers:=[quad_controller]",
+            "-p",
+            "initial.altitude_m:=10.0",
+            "-p",
+            f"stop_at_s:={stop_s}",
+            "-p",
+            "lockstep_timeout_s:=10.0",
+        ],
+        env,
+        stderr=subprocess.STDOUT,
+        stdout=open(os.path.join(log_dir, "simulator.log"), "w")
+        if log_dir
+        else subprocess.DEVNULL,
+    )
     obs = veth.popen("a", [PY, "-c", OBSERVER, str(stop_s), str(budget_s)], env)
     assert nu.wait_for_line(obs, "READY", 60), "observer saw no frame 0"
-    ctl = veth.popen("b", [os.path.join(bin_dir, "quad_controller"), "--ros-args", "-p", "vehicle:=x500"], env,
-                     stderr=subprocess.STDOUT,
-                     stdout=open(os.path.join(log_dir, "controller.log"), "w") if log_dir else subprocess.DEVNULL)
+    ctl = veth.popen(
+        "b",
+        [os.path.join(bin_dir, "quad_controller"), "--ros-args", "-p", "vehicle:=x500"],
+        env,
+        stderr=subprocess.STDOUT,
+        stdout=open(os.path.join(log_dir, "controller.log"), "w")
+        if log_dir
+        else subprocess.DEVNULL,
+    )
     out, err = obs.communicate(timeout=budget_s + 60)
     line = next((ln for ln in out.splitlines() if ln.startswith("RESULT ")), None)
     assert line, (out, err)
-    res = json.loads(line[len("RESULT "):])
+    res = json.loads(line[len("RESULT ") :])
     res["bytes_a_to_b"] = veth.counters("a")["tx_bytes"] - before["tx_bytes"]
     res["bytes_b_to_a"] = veth.counters("a")["rx_bytes"] - before["rx_bytes"]
     res["dropped"] = veth.dropped("a") + veth.dropped("b") if loss else 0
@@ -362,16 +398,18 @@ def test_lockstep_closed_loop_across_veth(veth):
     hover is an equilibrium of the controlled plant) and every frame's answer must cross the link."""
     stop_s = 4.0
     res = _closed_loop(veth, stop_s)
-    print(f"\nNETNS closed loop lockstep (x500 + quad_controller across the veth): {res['frames_per_s']:.0f} frames/s "
-          f"({res['frames_per_s'] * 0.01:.2f}x real time), state->command latency p50 {res['latency_p50_ms']} ms "
-          f"p99 {res['latency_p99_ms']} ms, {res['bytes_a_to_b'] / (stop_s * 100):.0f} B/frame sim->ctl, "
-          f"{res['bytes_b_to_a'] / (stop_s * 100):.0f} B/frame ctl->sim")
+    print(
+        f"\nNETNS closed loop lockstep (x500 + quad_controller across the veth): {res['frames_per_s']:.0f} frames/s "
+        f"({res['frames_per_s'] * 0.01:.2f}x real time), state->command latency p50 {res['latency_p50_ms']} ms "
+        f"p99 {res['latency_p99_ms']} ms, {res['bytes_a_to_b'] / (stop_s * 100):.0f} B/frame sim->ctl, "
+        f"{res['bytes_b_to_a'] / (stop_s * 100):.0f} B/frame ctl->sim"
+    )
     assert res["finished"], res
     assert abs(res["last_t_s"] - stop_s) < 1e-9, res
     assert 9.95 <= res["z_min"] and res["z_max"] <= 10.05, res
     # odom + imu + air data + actuators + euler + rates + rotors >= 7 samples/frame of >= 60 B each
     assert res["bytes_a_to_b"] > stop_s * 100 * 400, res
-    assert res["bytes_b_to_a"] > stop_s * 100 * 60, res     # one JointState answer per frame
+    assert res["bytes_b_to_a"] > stop_s * 100 * 60, res  # one JointState answer per frame
 
 
 @pytest.mark.skipif(not nu.iptables_status()[0], reason=nu.iptables_status()[1])
@@ -386,9 +424,11 @@ def test_lockstep_closed_loop_under_loss(veth, tmp_path, profile):
         extra["FASTRTPS_DEFAULT_PROFILES_FILE"] = str(xml)
     stop_s = 2.0
     res = _closed_loop(veth, stop_s, extra_env=extra, loss=0.01, budget_s=150.0)
-    print(f"\nNETNS closed loop lockstep, 1% loss, {profile}: {res['frames_per_s']:.0f} frames/s, latency p50 "
-          f"{res['latency_p50_ms']} ms p99 {res['latency_p99_ms']} ms max {res['latency_max_ms']} ms, "
-          f"{res['dropped']} packets dropped")
+    print(
+        f"\nNETNS closed loop lockstep, 1% loss, {profile}: {res['frames_per_s']:.0f} frames/s, latency p50 "
+        f"{res['latency_p50_ms']} ms p99 {res['latency_p99_ms']} ms max {res['latency_max_ms']} ms, "
+        f"{res['dropped']} packets dropped"
+    )
     assert res["finished"], res
     assert res["dropped"] > 0
     assert 9.95 <= res["z_min"] and res["z_max"] <= 10.05, res
@@ -435,12 +475,15 @@ print('RESULT ' + json.dumps({'rtt_ms': rtts, 'lost': lost}), flush=True)
 
 
 def _icmp_ping(link, count, interval_s=0.05, wait_s=1.0):
-    p = link.popen("a", [PY, "-c", ICMP_PING, link.addr["b"], str(count), str(interval_s), str(wait_s)],
-                   dict(os.environ))
+    p = link.popen(
+        "a",
+        [PY, "-c", ICMP_PING, link.addr["b"], str(count), str(interval_s), str(wait_s)],
+        dict(os.environ),
+    )
     out, err = p.communicate(timeout=count * (interval_s + wait_s) + 30)
     line = next((ln for ln in out.splitlines() if ln.startswith("RESULT ")), None)
     assert p.returncode == 0 and line, (out, err)
-    return json.loads(line[len("RESULT "):])
+    return json.loads(line[len("RESULT ") :])
 
 
 def _median(xs):
@@ -477,9 +520,11 @@ def test_delay_link_ping_rtt(delay_ms):
         st = link.stats()
     assert not link.exists(), "namespaces left behind"
     med = _median(res["rtt_ms"])
-    print(f"\nNETNS delay link d = {delay_ms:g} ms: ping RTT median {med:.2f} ms, min {min(res['rtt_ms']):.2f} ms, "
-          f"max {max(res['rtt_ms']):.2f} ms; forwarder hold p50 {st['a_to_b']['hold_p50_ms']} / "
-          f"{st['b_to_a']['hold_p50_ms']} ms, p99 {st['a_to_b']['hold_p99_ms']} / {st['b_to_a']['hold_p99_ms']} ms")
+    print(
+        f"\nNETNS delay link d = {delay_ms:g} ms: ping RTT median {med:.2f} ms, min {min(res['rtt_ms']):.2f} ms, "
+        f"max {max(res['rtt_ms']):.2f} ms; forwarder hold p50 {st['a_to_b']['hold_p50_ms']} / "
+        f"{st['b_to_a']['hold_p50_ms']} ms, p99 {st['a_to_b']['hold_p99_ms']} / {st['b_to_a']['hold_p99_ms']} ms"
+    )
     assert res["lost"] == 0 and len(res["rtt_ms"]) == 20, res
     assert 2 * delay_ms <= med <= 2 * delay_ms + 3.0, res
     for key in ("a_to_b", "b_to_a"):
@@ -502,8 +547,10 @@ def test_delay_link_loss_fraction():
         st = link.stats()
     assert not link.exists(), "namespaces left behind"
     answered = len(res["rtt_ms"])
-    print(f"\nNETNS delay link loss 10 %: {answered}/200 echoes answered, dropped "
-          f"{st['a_to_b']['dropped']}/{st['a_to_b']['read']} a->b, {st['b_to_a']['dropped']}/{st['b_to_a']['read']} b->a")
+    print(
+        f"\nNETNS delay link loss 10 %: {answered}/200 echoes answered, dropped "
+        f"{st['a_to_b']['dropped']}/{st['a_to_b']['read']} a->b, {st['b_to_a']['dropped']}/{st['b_to_a']['read']} b->a"
+    )
     assert _binomial_ok(answered, 200, 0.81), res
     for key in ("a_to_b", "b_to_a"):
         assert _binomial_ok(st[key]["dropped"], st[key]["read"], 0.10), st
@@ -527,8 +574,12 @@ def test_lockstep_closed_loop_across_delay_link(tmp_path, profile, loss):
     profile under loss (above anything the default timings reached: the profile's purpose), 2 with the
     default timings under loss (each lost sample waits for the 0.25 s re-offer or the 3 s heartbeat; the
     loop must only keep moving)."""
-    floor = {("default", 0.0): 40.0, ("heartbeat10ms", 0.0): 40.0,
-             ("default", 0.01): 2.0, ("heartbeat10ms", 0.01): 30.0}[(profile, loss)]
+    floor = {
+        ("default", 0.0): 40.0,
+        ("heartbeat10ms", 0.0): 40.0,
+        ("default", 0.01): 2.0,
+        ("heartbeat10ms", 0.01): 30.0,
+    }[(profile, loss)]
     d_ms = 5.0
     extra = {}
     if profile == "heartbeat10ms":
@@ -542,15 +593,19 @@ def test_lockstep_closed_loop_across_delay_link(tmp_path, profile, loss):
         res = _closed_loop(link, stop_s, extra_env=extra, budget_s=60.0, log_dir=str(tmp_path))
         st = link.stats()
     assert not link.exists(), "namespaces left behind"
-    if not res["finished"]:   # say why: the processes' last words and the forwarder's counters
-        tails = {n: (tmp_path / n).read_text()[-1500:] for n in ("simulator.log", "controller.log")}
+    if not res["finished"]:  # say why: the processes' last words and the forwarder's counters
+        tails = {
+            n: (tmp_path / n).read_text()[-1500:] for n in ("simulator.log", "controller.log")
+        }
         pytest.fail(f"the loop did not finish: {res}; forwarder {st}; logs {tails}")
     dropped = st["a_to_b"]["dropped"] + st["b_to_a"]["dropped"]
     read = st["a_to_b"]["read"] + st["b_to_a"]["read"]
-    print(f"\nNETNS closed loop lockstep across the delay link (5 ms each way, loss {100 * loss:g} %, {profile}): "
-          f"{res['frames_per_s']:.1f} frames/s, latency p50 {res['latency_p50_ms']} ms p99 {res['latency_p99_ms']} ms "
-          f"max {res['latency_max_ms']} ms, {dropped}/{read} packets dropped, hold p50 "
-          f"{st['a_to_b']['hold_p50_ms']} ms p99 {st['a_to_b']['hold_p99_ms']} ms")
+    print(
+        f"\nNETNS closed loop lockstep across the delay link (5 ms each way, loss {100 * loss:g} %, {profile}): "
+        f"{res['frames_per_s']:.1f} frames/s, latency p50 {res['latency_p50_ms']} ms p99 {res['latency_p99_ms']} ms "
+        f"max {res['latency_max_ms']} ms, {dropped}/{read} packets dropped, hold p50 "
+        f"{st['a_to_b']['hold_p50_ms']} ms p99 {st['a_to_b']['hold_p99_ms']} ms"
+    )
     assert res["finished"], res
     assert abs(res["last_t_s"] - stop_s) < 1e-9, res
     assert 9.95 <= res["z_min"] and res["z_max"] <= 10.05, res

@@ -17,6 +17,7 @@ Sources
 
 Tolerance: 0.1 % relative (issue 2), except where the printed figure has fewer digits (stated).
 """
+
 import math
 
 import numpy as np
@@ -27,8 +28,8 @@ from flight_sim.atmosphere import us76, us76_scalar
 from flight_sim.constants import FT_M, G0_MPS2, G0_SEED_MPS2
 
 MB = 100.0  # Pa per millibar
-SLUG_FT3 = 14.593902937206 / FT_M ** 3  # kg/m^3 per slug/ft^3
-PSF = 4.4482216152605 / FT_M ** 2  # Pa per lbf/ft^2
+SLUG_FT3 = 14.593902937206 / FT_M**3  # kg/m^3 per slug/ft^3
+PSF = 4.4482216152605 / FT_M**2  # Pa per lbf/ft^2
 
 # [T1] geometric altitude [m]: (T [K], p [Pa], rho [kg/m^3]); page of Table I.
 TABLE_I = {
@@ -80,11 +81,18 @@ def test_layer_boundaries_47_51_71_km_geopotential(big_h_m):
     assert s.rho == pytest.approx(rho_ref, rel=REL)
 
 
-@pytest.mark.parametrize("h_m, a_ref", [
-    (0.0, 340.294), (11_000.0 * 1.003, 295.069), (20_000.0, 295.069), (40_000.0 * FT_M, 295.069),
-    (atmosphere.geometric_altitude(47_000.0), 329.799), (atmosphere.geometric_altitude(51_000.0), 329.799),
-    (86_000.0, 274.1),
-])
+@pytest.mark.parametrize(
+    "h_m, a_ref",
+    [
+        (0.0, 340.294),
+        (11_000.0 * 1.003, 295.069),
+        (20_000.0, 295.069),
+        (40_000.0 * FT_M, 295.069),
+        (atmosphere.geometric_altitude(47_000.0), 329.799),
+        (atmosphere.geometric_altitude(51_000.0), 329.799),
+        (86_000.0, 274.1),
+    ],
+)
 def test_speed_of_sound_table_iii(h_m, a_ref):
     assert us76(h_m).a == pytest.approx(a_ref, rel=REL)
 
@@ -113,8 +121,21 @@ def test_kinetic_temperature_above_80_km_uses_table_8():
 
 
 def test_vectorized_equals_scalar_paths():
-    h = np.array([-4000.0, 0.0, 250.0, 10_999.0, 11_019.0676, 30_000.0, 47_350.0, 60_000.0, 80_250.0,
-                  85_999.9, 86_000.0])
+    h = np.array(
+        [
+            -4000.0,
+            0.0,
+            250.0,
+            10_999.0,
+            11_019.0676,
+            30_000.0,
+            47_350.0,
+            60_000.0,
+            80_250.0,
+            85_999.9,
+            86_000.0,
+        ]
+    )
     s = us76(h)
     assert s.T.shape == h.shape
     for i, hi in enumerate(h):

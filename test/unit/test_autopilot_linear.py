@@ -5,6 +5,7 @@ Reference models (transcribed in flight_control.design with provenance):
   course file quoted in shared/reference/b747_etkin.yaml);
 * seed 000, missile at M 0.8 / 500 m: A, B of the numerical application (config/models/seed000_printed.yaml).
 """
+
 import math
 import warnings
 
@@ -13,11 +14,20 @@ import numpy as np
 import pytest
 
 from flight_control import closed_loop as cl
+from flight_control import design
 from flight_control import loop_metrics as lm
 from flight_control import statespace as lss
-from flight_control import design
-from flight_control.autopilot import (AirspeedHoldGains, AltitudeHoldGains, HeadingHoldGains, LOOP_CLASSES,
-                                      PitchHoldGains, PitchSASGains, RollGains, YawDamperGains, load_gains)
+from flight_control.autopilot import (
+    LOOP_CLASSES,
+    AirspeedHoldGains,
+    AltitudeHoldGains,
+    HeadingHoldGains,
+    PitchHoldGains,
+    PitchSASGains,
+    RollGains,
+    YawDamperGains,
+    load_gains,
+)
 from flight_sim.aero.base import CONTROL_NAMES
 from flight_sim.config import ConfigError
 
@@ -53,7 +63,9 @@ def test_pitch_root_locus_starts_at_open_loop_poles_and_ends_at_zeros():
     z = np.sort(np.real(control.zeros(g)))
     np.testing.assert_allclose(z, [-0.2948, -0.0113], rtol=0.01)
     locus = lm.root_locus(g, [0.0, -1e6])
-    np.testing.assert_allclose(np.sort_complex(locus[0]), np.sort_complex(np.linalg.eigvals(LON.A)), atol=1e-9)
+    np.testing.assert_allclose(
+        np.sort_complex(locus[0]), np.sort_complex(np.linalg.eigvals(LON.A)), atol=1e-9
+    )
     finite = sorted(r.real for r in locus[1] if abs(r) < 1.0)
     np.testing.assert_allclose(finite, [-0.2948, -0.0113], rtol=0.01)
 
@@ -72,7 +84,9 @@ def test_pitch_hold_pi_removes_the_steady_state_error():
         assert np.max(res.poles.real) < 0.0
         assert res.dc_gain == pytest.approx(1.0, abs=1e-9)
         t, y = res.step_response(400.0, 8001)
-        assert abs(y[-1] - 1.0) < 0.01     # the step response itself reaches the target (no FVT shortcut)
+        assert (
+            abs(y[-1] - 1.0) < 0.01
+        )  # the step response itself reaches the target (no FVT shortcut)
 
 
 def test_pitch_hold_margins_match_an_independent_frequency_sweep():
@@ -112,7 +126,9 @@ def test_roll_inner_loop_seed_figures():
     t, y = res.step_response(10.0, 10001)
     assert t[np.argmax(y >= (1 - math.exp(-1)) * gain)] == pytest.approx(tau, abs=0.01)
     # the design procedure inverts it: τ = 1.75 s asks for k_p ≈ −1 (seed's choice)
-    assert design.roll_rate_gain_for_time_constant(l_p, l_da, 1.75) == pytest.approx(-1.0, abs=0.05)
+    assert design.roll_rate_gain_for_time_constant(l_p, l_da, 1.75) == pytest.approx(
+        -1.0, abs=0.05
+    )
 
 
 def test_yaw_damper_raises_dutch_roll_damping():
@@ -153,7 +169,9 @@ def test_flown_roll_set_on_the_full_lateral_model():
     res = cl.roll_outer(LAT, g.roll, g.yaw_damper, U0)
     assert np.max(res.poles.real) < 0.0 and res.min_damping >= 0.3
     assert res.dc_gain == pytest.approx(1.0, abs=1e-9)
-    rows = design.roll_design_scan(LAT, U0, k_p=(-3.0,), k_phi=(1.5,), ki_phi=(0.05,), k_beta=(2.0,))
+    rows = design.roll_design_scan(
+        LAT, U0, k_p=(-3.0,), k_phi=(1.5,), ki_phi=(0.05,), k_beta=(2.0,)
+    )
     assert len(rows) == 1 and rows[0][1] <= 8.0
     seed = cl.roll_outer(LAT, RollGains(k_p=-1.0, k_phi=1.5), YawDamperGains(), U0)
     assert seed.dc_gain < 0.99
@@ -210,12 +228,20 @@ def test_missile_design_with_the_analysis_tools():
 
     model = load_model("seed000_printed")
     sp = lm.find_named_mode(lss.drop_states(model, ["theta_rad", "z_m"]), "short period")
-    assert sp.wn_radps == pytest.approx(3.72, abs=0.005) and sp.zeta == pytest.approx(0.211, abs=0.001)
+    assert sp.wn_radps == pytest.approx(3.72, abs=0.005) and sp.zeta == pytest.approx(
+        0.211, abs=0.001
+    )
     d = design.design_missile(model)
-    assert lm.find_named_mode(d.analyses["q_damper"].closed_loop, "short period").zeta == pytest.approx(0.70, abs=0.02)
+    assert lm.find_named_mode(
+        d.analyses["q_damper"].closed_loop, "short period"
+    ).zeta == pytest.approx(0.70, abs=0.02)
     for key in ("pitch_hold", "altitude_hold"):
         res = d.analyses[key]
-        assert np.max(res.poles.real) < 0.0 and res.min_damping >= 0.33 and res.phase_margin_deg >= 45.0
+        assert (
+            np.max(res.poles.real) < 0.0
+            and res.min_damping >= 0.33
+            and res.phase_margin_deg >= 45.0
+        )
         assert res.dc_gain == pytest.approx(1.0, abs=1e-9)
     g = load_gains("missile_m08")
     assert g.pitch_hold.k == pytest.approx(d.pitch_hold.k)
@@ -231,12 +257,18 @@ def test_b747_gain_file_matches_the_design():
     assert (g.pitch_sas.k_theta, g.pitch_sas.k_q) == (-0.5, -1.0)
     assert (g.yaw_damper.k_r, g.yaw_damper.washout_omega0_radps) == (-1.9, 0.1)
     assert g.yaw_damper.k_beta == d.yaw_damper.k_beta
-    assert (g.roll.k_p, g.roll.k_phi, g.roll.ki_phi_per_s2) == (d.roll.k_p, d.roll.k_phi, d.roll.ki_phi_per_s2)
+    assert (g.roll.k_p, g.roll.k_phi, g.roll.ki_phi_per_s2) == (
+        d.roll.k_p,
+        d.roll.k_phi,
+        d.roll.ki_phi_per_s2,
+    )
     assert g.altitude_hold.k_h_radpm == pytest.approx(d.altitude_hold.k_h_radpm)
     assert g.altitude_hold.k_hdot_radpmps == pytest.approx(d.altitude_hold.k_hdot_radpmps)
     assert g.heading_hold.k_psi == pytest.approx(d.heading_hold.k_psi)
-    assert (g.airspeed_hold.k_v_per_mps, g.airspeed_hold.ki_v_per_m) == (d.airspeed_hold.k_v_per_mps,
-                                                                           d.airspeed_hold.ki_v_per_m)
+    assert (g.airspeed_hold.k_v_per_mps, g.airspeed_hold.ki_v_per_m) == (
+        d.airspeed_hold.k_v_per_mps,
+        d.airspeed_hold.ki_v_per_m,
+    )
 
 
 # ------------------------------------------------------------------------- contract + files
@@ -255,18 +287,26 @@ def test_loop_contract(cls):
 
 def test_gain_file_errors_name_file_and_key(tmp_path):
     bad = tmp_path / "bad.yaml"
-    bad.write_text("vehicle: x\nrate_hz: 100\npitch_hold: {k: -0.5, varient: PI}\npitch_sas: {}\naltitude_hold: {}\n")
+    bad.write_text(
+        "vehicle: x\nrate_hz: 100\npitch_hold: {k: -0.5, varient: PI}\npitch_sas: {}\naltitude_hold: {}\n"
+    )
     with pytest.raises(ConfigError, match=r"bad.yaml: pitch_hold.varient: unknown key"):
         load_gains(str(bad))
-    bad.write_text("vehicle: x\nrate_hz: 100\npitch_hold: {elevator_limit_deg: 90}\npitch_sas: {}\naltitude_hold: {}\n")
+    bad.write_text(
+        "vehicle: x\nrate_hz: 100\npitch_hold: {elevator_limit_deg: 90}\npitch_sas: {}\naltitude_hold: {}\n"
+    )
     with pytest.raises(ConfigError, match=r"pitch_hold.elevator_limit_deg: 90.0 out of range"):
         load_gains(str(bad))
     bad.write_text("vehicle: x\nrate_hz: 100\npitch_sas: {}\naltitude_hold: {}\n")
     with pytest.raises(ConfigError, match=r"pitch_hold: missing required section"):
         load_gains(str(bad))
-    bad.write_text("vehicle: x\nrate_hz: 100\npitch_hold: {}\npitch_sas: {}\n"
-                   "altitude_hold: {theta_ref_min_deg: 5, theta_ref_max_deg: 2}\n")
-    with pytest.raises(ConfigError, match=r"altitude_hold: .*theta_ref_min_rad must be < theta_ref_max_rad"):
+    bad.write_text(
+        "vehicle: x\nrate_hz: 100\npitch_hold: {}\npitch_sas: {}\n"
+        "altitude_hold: {theta_ref_min_deg: 5, theta_ref_max_deg: 2}\n"
+    )
+    with pytest.raises(
+        ConfigError, match=r"altitude_hold: .*theta_ref_min_rad must be < theta_ref_max_rad"
+    ):
         load_gains(str(bad))
 
 
@@ -305,8 +345,8 @@ def test_yaw_damper_washout_change_is_bumpless():
     for _ in range(200):
         u = yd.update(0.02)
     assert yd.set_gains(washout_omega0_radps=0.3)
-    assert yd.update(0.02) == pytest.approx(u, abs=2e-4)   # only one sample of washout decay apart
-    assert not yd.set_gains(k_r=0.0)                          # refused: reason given, gains unchanged
+    assert yd.update(0.02) == pytest.approx(u, abs=2e-4)  # only one sample of washout decay apart
+    assert not yd.set_gains(k_r=0.0)  # refused: reason given, gains unchanged
     assert yd.gains.k_r == -1.9
 
 
@@ -314,25 +354,35 @@ def test_heading_hold_turns_the_short_way_and_limits_bank():
     from flight_control.autopilot import HeadingHold
 
     hh = HeadingHold(HeadingHoldGains(k_psi=2.0, phi_ref_limit_rad=math.radians(30.0)), 0.01)
-    phi_r = hh.update(math.radians(170.0), math.radians(-170.0))     # 20° to the right through 180°
-    assert phi_r == pytest.approx(math.radians(30.0))                 # 2 × 20° = 40°, limited to 30°
+    phi_r = hh.update(math.radians(170.0), math.radians(-170.0))  # 20° to the right through 180°
+    assert phi_r == pytest.approx(math.radians(30.0))  # 2 × 20° = 40°, limited to 30°
     assert hh.update(math.radians(10.0), math.radians(5.0)) == pytest.approx(math.radians(-10.0))
 
 
 def test_roll_autopilot_limits_the_commanded_bank_and_rate():
     from flight_control.autopilot import RollAutopilot
 
-    g = RollGains(k_p=-1.0, k_phi=1.5, p_ref_limit_radps=math.radians(10.0), phi_ref_limit_rad=math.radians(35.0),
-                  aileron_limit_rad=math.radians(20.0))
+    g = RollGains(
+        k_p=-1.0,
+        k_phi=1.5,
+        p_ref_limit_radps=math.radians(10.0),
+        phi_ref_limit_rad=math.radians(35.0),
+        aileron_limit_rad=math.radians(20.0),
+    )
     ra = RollAutopilot(g, 0.01)
     da = ra.update(0.0, 0.0, math.radians(80.0))
-    assert ra.p_ref_radps == pytest.approx(math.radians(10.0))        # 1.5 × 35° → limited to 10°/s
-    assert da == pytest.approx(-math.radians(10.0))                   # δa = k_p (p_r − p), roll right = δa < 0
+    assert ra.p_ref_radps == pytest.approx(math.radians(10.0))  # 1.5 × 35° → limited to 10°/s
+    assert da == pytest.approx(-math.radians(10.0))  # δa = k_p (p_r − p), roll right = δa < 0
 
 
 def test_fixed_wing_autopilot_engages_at_trim():
     """Bumpless engagement: the first command equals the trim controls whatever the reference."""
-    from flight_control.autopilot import AircraftMeasurement, AutopilotReference, ControlCommand, FixedWingAutopilot
+    from flight_control.autopilot import (
+        AircraftMeasurement,
+        AutopilotReference,
+        ControlCommand,
+        FixedWingAutopilot,
+    )
 
     g = load_gains("b747_autopilot")
     trim_cmd = ControlCommand(-0.01, 0.0, 0.0, 0.22)
@@ -350,8 +400,11 @@ def test_fixed_wing_autopilot_engages_at_trim():
 def test_root_locus_scan_reproduces_the_seeds_k_q():
     """Seed 001 "from root locus choose k_q = −1" (k_θ = −0.5): scanning k_q for a short-period damping
     of 0.7 on the seed's A_lon lands on −1.0 (grid step 0.1)."""
-    k, zeta = design.gain_for_damping(lambda kq: cl.pitch_sas(LON, PitchSASGains(k_theta=-0.5, k_q=kq)),
-                                      np.round(np.arange(-0.1, -3.01, -0.1), 2), 0.7,
-                                      mode_filter=lambda p: abs(p) > 0.5)
+    k, zeta = design.gain_for_damping(
+        lambda kq: cl.pitch_sas(LON, PitchSASGains(k_theta=-0.5, k_q=kq)),
+        np.round(np.arange(-0.1, -3.01, -0.1), 2),
+        0.7,
+        mode_filter=lambda p: abs(p) > 0.5,
+    )
     assert k == pytest.approx(-1.0, abs=1e-9)
     assert zeta == pytest.approx(0.70, abs=0.01)

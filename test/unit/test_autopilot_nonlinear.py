@@ -5,6 +5,7 @@ start is its trim at the nominal condition (40,000 ft, 235.9 m/s), the controlle
 nodes run (flight_control.autopilot) with config/gains/b747_autopilot.yaml.  Each run lasts only as long
 as its criterion needs.  Step metrics are printed (pytest -s) for the report.
 """
+
 import math
 from dataclasses import replace
 
@@ -52,10 +53,14 @@ def test_pitch_step_steady_state_error(plant, trim_point, gains, variant, durati
     th = np.degrees(res.theta_rad - th0)
     m = offline.step_metrics(res.t_s, th, 0.0, 2.0, 0.05, 1.0)
     tail = res.t_s >= duration_s - 10.0
-    _report(f"pitch 2 deg {variant}", overshoot_pct=m["overshoot_pct"], settling_005deg_s=m["settling_time_s"],
-            final_error_deg=m["final_error"])
+    _report(
+        f"pitch 2 deg {variant}",
+        overshoot_pct=m["overshoot_pct"],
+        settling_005deg_s=m["settling_time_s"],
+        final_error_deg=m["final_error"],
+    )
     assert np.max(np.abs(th[tail] - 2.0)) < 0.05
-    assert m["overshoot_pct"] < 60.0      # seed PI: 53 % on the linear model; PID lower
+    assert m["overshoot_pct"] < 60.0  # seed PI: 53 % on the linear model; PID lower
 
 
 def _bank_run(plant, trim_point, gains, washout_omega0=None, hold_s=20.0):
@@ -63,7 +68,9 @@ def _bank_run(plant, trim_point, gains, washout_omega0=None, hold_s=20.0):
     if washout_omega0 is not None:
         g = replace(g, yaw_damper=replace(g.yaw_damper, washout_omega0_radps=washout_omega0))
     th0 = trim_point.theta_rad
-    ref = lambda t: AutopilotReference(theta_rad=th0, phi_rad=math.radians(30.0) if 1.0 <= t < 1.0 + hold_s else 0.0)  # noqa: E731
+    ref = lambda t: AutopilotReference(
+        theta_rad=th0, phi_rad=math.radians(30.0) if 1.0 <= t < 1.0 + hold_s else 0.0
+    )  # noqa: E731
     res, _ = offline.fly_autopilot(plant, g, trim_point, ref, 1.0 + 2 * hold_s)
     return res
 
@@ -78,13 +85,19 @@ def test_bank_step_and_roll_out(plant, trim_point, gains):
     m_out = offline.step_metrics(res.t_s[i_out:], phi[i_out:], 30.0, 0.0, 1.5, 21.0)
     beta_max = float(np.degrees(np.max(np.abs(res.beta_rad))))
     dr_turn = float(np.degrees(res.controls[i_out - 1, 2] - trim_point.controls[2]))
-    _report("bank 30 deg", in_overshoot_pct=m_in["overshoot_pct"], in_settling_s=m_in["settling_time_s"],
-            out_overshoot_pct=m_out["overshoot_pct"], out_settling_s=m_out["settling_time_s"],
-            beta_max_deg=beta_max, rudder_after_20s_turn_deg=dr_turn)
+    _report(
+        "bank 30 deg",
+        in_overshoot_pct=m_in["overshoot_pct"],
+        in_settling_s=m_in["settling_time_s"],
+        out_overshoot_pct=m_out["overshoot_pct"],
+        out_settling_s=m_out["settling_time_s"],
+        beta_max_deg=beta_max,
+        rudder_after_20s_turn_deg=dr_turn,
+    )
     assert m_in["settling_time_s"] < 10.0 and m_out["settling_time_s"] < 10.0
     assert m_in["overshoot_pct"] < 10.0 and m_out["overshoot_pct"] < 10.0
     assert beta_max < 2.0
-    assert abs(dr_turn) < 0.15      # washed out: e^(−0.1·20 s) of the entry transient is left
+    assert abs(dr_turn) < 0.15  # washed out: e^(−0.1·20 s) of the entry transient is left
     # the rudder did work during the entry (the damper is active, not idle)
     assert np.max(np.abs(np.degrees(res.controls[:i_out, 2] - trim_point.controls[2]))) > 0.3
 
@@ -97,12 +110,18 @@ def test_without_washout_the_rudder_fights_the_turn(plant, trim_point, gains):
     r = res.x[i_turn, 12]
     dr = res.controls[i_turn, 2] - trim_point.controls[2]
     phi = np.degrees(res.phi_rad)
-    m_in = offline.step_metrics(res.t_s[:res.at(21.0)], phi[:res.at(21.0)], 0.0, 30.0, 1.5, 1.0)
-    _report("bank 30 deg, no washout", rudder_in_turn_deg=math.degrees(dr), r_degps=math.degrees(r),
-            in_settling_s=m_in["settling_time_s"])
-    assert r > 0.0 and dr > 0.0                 # right turn, rudder trailing edge left (nose-left moment)
+    m_in = offline.step_metrics(res.t_s[: res.at(21.0)], phi[: res.at(21.0)], 0.0, 30.0, 1.5, 1.0)
+    _report(
+        "bank 30 deg, no washout",
+        rudder_in_turn_deg=math.degrees(dr),
+        r_degps=math.degrees(r),
+        in_settling_s=m_in["settling_time_s"],
+    )
+    assert r > 0.0 and dr > 0.0  # right turn, rudder trailing edge left (nose-left moment)
     # δr = 1.9 r + k_β β: the r part dominates
-    assert dr == pytest.approx(1.9 * r + (-gains.yaw_damper.k_beta) * res.beta_rad[i_turn], rel=0.02)
+    assert dr == pytest.approx(
+        1.9 * r + (-gains.yaw_damper.k_beta) * res.beta_rad[i_turn], rel=0.02
+    )
     assert math.degrees(dr) > 0.5
     assert m_in["settling_time_s"] > 10.0
 
@@ -116,25 +135,41 @@ def test_altitude_hold_through_300_m_climb(plant, trim_point, gains):
     res, ap = offline.fly_autopilot(plant, gains, trim_point, ref, 100.0, airspeed_hold=True)
     dh = res.altitude_m - h0
     m = offline.step_metrics(res.t_s, dh, 0.0, 300.0, 15.0)
-    _report("climb 300 m", overshoot_pct=m["overshoot_pct"], settling_15m_s=m["settling_time_s"],
-            final_error_m=m["final_error"], airspeed_min_dev_mps=float(np.min(res.airspeed_mps) - v0),
-            theta_max_deg=float(np.degrees(np.max(res.theta_rad))))
+    _report(
+        "climb 300 m",
+        overshoot_pct=m["overshoot_pct"],
+        settling_15m_s=m["settling_time_s"],
+        final_error_m=m["final_error"],
+        airspeed_min_dev_mps=float(np.min(res.airspeed_mps) - v0),
+        theta_max_deg=float(np.degrees(np.max(res.theta_rad))),
+    )
     assert m["overshoot_pct"] < 5.0
     assert np.max(np.abs(dh[res.t_s >= 90.0] - 300.0)) < 1.0
     assert np.max(np.abs(res.airspeed_mps - v0)) < 5.0
-    assert gains.altitude_hold.theta_ref_min_rad <= ap.altitude.output <= gains.altitude_hold.theta_ref_max_rad
+    assert (
+        gains.altitude_hold.theta_ref_min_rad
+        <= ap.altitude.output
+        <= gains.altitude_hold.theta_ref_max_rad
+    )
 
 
 def test_heading_hold_through_90_deg_turn(plant, trim_point, gains):
     """Issue 5: heading hold turns 90° (right, the short way) and holds it within 1° after 110 s, with
     the bank inside its 30° command limit (+1° transient), |β| < 2°, altitude held within 50 m."""
     h0 = -trim_point.state[2]
-    ref = AutopilotReference(altitude_m=h0, airspeed_mps=trim_point.airspeed_mps, psi_rad=math.radians(90.0))
+    ref = AutopilotReference(
+        altitude_m=h0, airspeed_mps=trim_point.airspeed_mps, psi_rad=math.radians(90.0)
+    )
     res, _ = offline.fly_autopilot(plant, gains, trim_point, ref, 120.0, airspeed_hold=True)
     psi = np.degrees(res.psi_rad)
     m = offline.step_metrics(res.t_s, psi, 0.0, 90.0, 1.0)
-    _report("heading 90 deg", overshoot_pct=m["overshoot_pct"], settling_1deg_s=m["settling_time_s"],
-            bank_max_deg=float(np.degrees(np.max(res.phi_rad))), altitude_dev_m=float(np.min(res.altitude_m) - h0))
+    _report(
+        "heading 90 deg",
+        overshoot_pct=m["overshoot_pct"],
+        settling_1deg_s=m["settling_time_s"],
+        bank_max_deg=float(np.degrees(np.max(res.phi_rad))),
+        altitude_dev_m=float(np.min(res.altitude_m) - h0),
+    )
     assert np.max(np.abs(psi[res.t_s >= 110.0] - 90.0)) < 1.0
     assert np.max(np.degrees(res.phi_rad)) < 31.0 and np.min(np.degrees(res.phi_rad)) > -1.0
     assert np.max(np.abs(np.degrees(res.beta_rad))) < 2.0
@@ -170,7 +205,7 @@ def test_actuator_saturation_does_not_wind_up(plant, trim_point, gains):
     de = res.commands[:, 0]
     i_rev = res.at(15.0)
     assert np.all(de <= de0 + lim + 1e-12) and np.all(de >= de0 - lim - 1e-12)
-    assert np.isclose(de[i_rev - 1], de0 - lim)                 # saturated (nose-up limit) before the reversal
+    assert np.isclose(de[i_rev - 1], de0 - lim)  # saturated (nose-up limit) before the reversal
     off = np.where(de[i_rev:] > de0 - lim + 1e-9)[0]
     release_s = res.t_s[i_rev + off[0]] - 15.0
     under = float(np.degrees(np.min(res.theta_rad[i_rev:]) - th0))
@@ -180,8 +215,13 @@ def test_actuator_saturation_does_not_wind_up(plant, trim_point, gains):
     off_n = np.where(den[i_rev:] > de0 - lim + 1e-9)[0]
     release_naive_s = naive.t_s[i_rev + off_n[0]] - 15.0 if off_n.size else math.inf
     under_naive = float(np.degrees(np.min(naive.theta_rad[i_rev:]) - th0))
-    _report("saturation", release_s=release_s, undershoot_deg=under, release_no_antiwindup_s=release_naive_s,
-            undershoot_no_antiwindup_deg=under_naive)
+    _report(
+        "saturation",
+        release_s=release_s,
+        undershoot_deg=under,
+        release_no_antiwindup_s=release_naive_s,
+        undershoot_no_antiwindup_deg=under_naive,
+    )
     assert release_s < 0.5
     assert under > -1.0
     assert release_naive_s > 3.0
@@ -196,7 +236,9 @@ def test_missile_pitch_and_altitude_hold_6dof():
     plant = load_vehicle("missile_m08")
     tp = trim(plant)
     g = load_gains("missile_m08")
-    ref = lambda t: AutopilotReference(theta_rad=tp.theta_rad + (math.radians(2.0) if t >= 0.5 else 0.0))  # noqa: E731
+    ref = lambda t: AutopilotReference(
+        theta_rad=tp.theta_rad + (math.radians(2.0) if t >= 0.5 else 0.0)
+    )  # noqa: E731
     res, _ = offline.fly_autopilot(plant, g, tp, ref, 16.0)
     th = np.degrees(res.theta_rad - tp.theta_rad)
     m = offline.step_metrics(res.t_s, th, 0.0, 2.0, 0.05, 0.5)
@@ -204,9 +246,14 @@ def test_missile_pitch_and_altitude_hold_6dof():
     res_h, _ = offline.fly_autopilot(plant, g, tp, AutopilotReference(altitude_m=h0 + 100.0), 40.0)
     dh = res_h.altitude_m - h0
     mh = offline.step_metrics(res_h.t_s, dh, 0.0, 100.0, 5.0)
-    _report("missile", pitch_overshoot_pct=m["overshoot_pct"], pitch_settling_005deg_s=m["settling_time_s"],
-            alt_overshoot_pct=mh["overshoot_pct"], alt_settling_5m_s=mh["settling_time_s"],
-            alt_final_error_m=mh["final_error"])
+    _report(
+        "missile",
+        pitch_overshoot_pct=m["overshoot_pct"],
+        pitch_settling_005deg_s=m["settling_time_s"],
+        alt_overshoot_pct=mh["overshoot_pct"],
+        alt_settling_5m_s=mh["settling_time_s"],
+        alt_final_error_m=mh["final_error"],
+    )
     assert np.max(np.abs(th[res.t_s >= 12.5] - 2.0)) < 0.05
     assert m["overshoot_pct"] < 10.0
     assert mh["overshoot_pct"] < 10.0

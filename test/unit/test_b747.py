@@ -9,6 +9,7 @@ docs/b747_model.md).  Entries the notes print as 0 must be below 1e-4 of the row
 A printed value is also accepted within half a unit of its last printed digit (3-4 significant
 figures are printed).
 """
+
 import math
 
 import numpy as np
@@ -20,15 +21,23 @@ from flight_sim.trim import trim
 from flight_sim.vehicle import load_vehicle
 
 # Seed 001 / reference file targets, English units.
-A_LON = np.array([[-0.006868, 0.01395, 0.0, -32.2],
-                  [-0.09055, -0.3151, 773.98, 0.0],
-                  [0.0001187, -0.001026, -0.4285, 0.0],
-                  [0.0, 0.0, 1.0, 0.0]])
+A_LON = np.array(
+    [
+        [-0.006868, 0.01395, 0.0, -32.2],
+        [-0.09055, -0.3151, 773.98, 0.0],
+        [0.0001187, -0.001026, -0.4285, 0.0],
+        [0.0, 0.0, 1.0, 0.0],
+    ]
+)
 B_LON = np.array([[-0.000187, 9.66], [-17.85, 0.0], [-1.158, 0.0], [0.0, 0.0]])
-A_LAT = np.array([[-0.0558, 0.0, -774.0, 32.2],
-                  [-0.003865, -0.4342, 0.4136, 0.0],
-                  [0.001086, -0.006112, -0.1458, 0.0],
-                  [0.0, 1.0, 0.0, 0.0]])
+A_LAT = np.array(
+    [
+        [-0.0558, 0.0, -774.0, 32.2],
+        [-0.003865, -0.4342, 0.4136, 0.0],
+        [0.001086, -0.006112, -0.1458, 0.0],
+        [0.0, 1.0, 0.0, 0.0],
+    ]
+)
 #: Full B_lat of a public course-derived file (reference file, [CF]); the notes print only L'_δa = −0.1431.
 B_LAT_COURSEFILE = np.array([[0.0, 5.642], [-0.1431, 0.1144], [0.003741, -0.4859], [0.0, 0.0]])
 
@@ -54,8 +63,9 @@ def _check_matrix(ours, target, rtol, label, special=None):
                 assert abs(o) <= 1e-4 * row_scale, f"{label}[{i},{j}] = {o:.4g}, expected 0"
                 continue
             tol = special.get((i, j), rtol)
-            assert abs(o - t) <= max(tol * abs(t), _half_ulp(t)), \
+            assert abs(o - t) <= max(tol * abs(t), _half_ulp(t)), (
                 f"{label}[{i},{j}] = {o:.6g}, target {t:.6g} (rel err {abs(o - t) / abs(t):.3%} > {tol:.1%})"
+            )
 
 
 @pytest.fixture(scope="module")
@@ -74,9 +84,15 @@ def _english(model, length_rows):
 
 def test_vehicle_uses_etkin_density_and_reference_condition(b747):
     plant, point, _ = b747
-    assert plant.density_override_kgpm3 == 0.3045  # Etkin's value (reference file flight_condition)
+    assert (
+        plant.density_override_kgpm3 == 0.3045
+    )  # Etkin's value (reference file flight_condition)
     # Trim of the stability-axes data at the reference condition: alpha0 = theta0 = 0, delta_e0 = 0.
-    assert abs(point.alpha_rad) < 1e-6 and abs(point.theta_rad) < 1e-6 and abs(point.controls[0]) < 1e-6
+    assert (
+        abs(point.alpha_rad) < 1e-6
+        and abs(point.theta_rad) < 1e-6
+        and abs(point.controls[0]) < 1e-6
+    )
     # C_W0 = W/(qbar S) = 0.654 (reference file, [C] 0.65407).
     assert point.qbar_pa * 511.0 == pytest.approx(2.83176e6 / 0.65407, rel=1e-4)
 
@@ -84,7 +100,10 @@ def test_vehicle_uses_etkin_density_and_reference_condition(b747):
 def test_a_lon_and_b_lon_match_seed(b747):
     _, _, model = b747
     lon = etkin_longitudinal(model)
-    assert lon.x_names == ("u_mps", "w_mps", "q_radps", "theta_rad") and lon.u_names == ("elevator", "throttle")
+    assert lon.x_names == ("u_mps", "w_mps", "q_radps", "theta_rad") and lon.u_names == (
+        "elevator",
+        "throttle",
+    )
     a, b = _english(lon, (0, 1))
     _check_matrix(a, A_LON, 0.005, "A_lon")
     _check_matrix(b, B_LON, 0.005, "B_lon", special={(1, 0): 0.015})
@@ -95,7 +114,10 @@ def test_a_lon_and_b_lon_match_seed(b747):
 def test_a_lat_matches_seed(b747):
     _, _, model = b747
     lat = etkin_lateral(model, with_heading_position=False)
-    assert lat.x_names == ("v_mps", "p_radps", "r_radps", "phi_rad") and lat.u_names == ("aileron", "rudder")
+    assert lat.x_names == ("v_mps", "p_radps", "r_radps", "phi_rad") and lat.u_names == (
+        "aileron",
+        "rudder",
+    )
     a, b = _english(lat, (0,))
     _check_matrix(a, A_LAT, 0.005, "A_lat", special={(2, 1): 0.015})
     assert b[1, 0] == pytest.approx(-0.1431, rel=0.005)  # L'_da, seed 001
@@ -120,22 +142,36 @@ def _assert_modes(ev, targets, label):
         # Printed to 2-3 significant figures: accept 0.5 % of |λ| or half the last digit per part.
         tol_re = max(0.005 * abs(t), _half_ulp(t.real))
         tol_im = max(0.005 * abs(t), _half_ulp(t.imag))
-        assert abs(e.real - t.real) <= tol_re and abs(e.imag - t.imag) <= tol_im, f"{label}: {e:.5g} vs {t}"
+        assert abs(e.real - t.real) <= tol_re and abs(e.imag - t.imag) <= tol_im, (
+            f"{label}: {e:.5g} vs {t}"
+        )
 
 
 def test_longitudinal_modes(b747):
     """Seed 001: λ = −0.372 ± 0.888i (short period), −0.0033 ± 0.067i (phugoid)."""
     _, _, model = b747
     ev = np.linalg.eigvals(etkin_longitudinal(model).a)
-    _assert_modes(ev, [complex(-0.372, 0.888), complex(-0.372, -0.888), complex(-0.0033, 0.067),
-                       complex(-0.0033, -0.067)], "lon")
+    _assert_modes(
+        ev,
+        [
+            complex(-0.372, 0.888),
+            complex(-0.372, -0.888),
+            complex(-0.0033, 0.067),
+            complex(-0.0033, -0.067),
+        ],
+        "lon",
+    )
 
 
 def test_lateral_modes(b747):
     """Seed 001: spiral −0.0073, roll −0.562, dutch roll −0.033 ± 0.947i."""
     _, _, model = b747
     ev = np.linalg.eigvals(etkin_lateral(model, with_heading_position=False).a)
-    _assert_modes(ev, [complex(-0.0073, 0), complex(-0.562, 0), complex(-0.033, 0.947), complex(-0.033, -0.947)], "lat")
+    _assert_modes(
+        ev,
+        [complex(-0.0073, 0), complex(-0.562, 0), complex(-0.033, 0.947), complex(-0.033, -0.947)],
+        "lat",
+    )
 
 
 def test_us76_density_option_changes_the_result_and_says_so(b747):

@@ -14,6 +14,7 @@ References
   1 % on the significant B entries (Z_δe, M_δe), 0.5 % on the short-period eigenvalue and 2 % / 10 %
   on the phugoid ω_n / ζ.
 """
+
 import csv
 import io
 import json
@@ -32,6 +33,7 @@ DOUBLET_RAD = math.radians(0.1)
 
 def _serialize():
     from rclpy.serialization import serialize_message
+
     return serialize_message
 
 
@@ -41,8 +43,8 @@ def flight_bag(tmp_path_factory):
     from nav_msgs.msg import Odometry
     from sensor_msgs.msg import JointState
 
-    from flight_sim import trim
     from flight_ros import ros_convert
+    from flight_sim import trim
     from flight_sim.vehicle import load_vehicle
 
     ser = _serialize()
@@ -85,6 +87,7 @@ def test_info_and_dispatch_from_flight_analyze(flight_bag, capsys):
     assert {t["name"]: t["count"] for t in doc["topics"]} == {"/odom": 6000, "/actuators": 6000}
     assert doc["duration_s"] == pytest.approx(5999 * DT, abs=1e-5)
     from flight_apps import analyze as cli
+
     assert cli.main(["bag", str(path)]) == 0
     assert "/odom" in capsys.readouterr().out
 
@@ -92,8 +95,18 @@ def test_info_and_dispatch_from_flight_analyze(flight_bag, capsys):
 def test_csv_export(flight_bag, tmp_path):
     path, u0 = flight_bag
     out = tmp_path / "x.csv"
-    rc, _ = run(["csv", str(path), "--topic", "actuators", "--fields", "position[elevator],position[3]",
-                 "--out", str(out)])
+    rc, _ = run(
+        [
+            "csv",
+            str(path),
+            "--topic",
+            "actuators",
+            "--fields",
+            "position[elevator],position[3]",
+            "--out",
+            str(out),
+        ]
+    )
     assert rc == 0
     rows = list(csv.reader(out.open()))
     assert rows[0] == ["t_s", "position[elevator]", "position[3]"]
@@ -104,7 +117,9 @@ def test_csv_export(flight_bag, tmp_path):
     np.testing.assert_allclose(de[(t > 4.1) & (t < 5.9)], u0[0] - DOUBLET_RAD, rtol=0, atol=1e-15)
     assert float(rows[1][2]) == u0[3]
     rc, out = run(["csv", str(path), "--topic", "/odom", "--fields", "pose.pose.position.z"])
-    assert rc == 0 and float(out.splitlines()[1].split(",")[1]) == pytest.approx(12192.0)   # ENU up = altitude
+    assert rc == 0 and float(out.splitlines()[1].split(",")[1]) == pytest.approx(
+        12192.0
+    )  # ENU up = altitude
 
 
 def test_identification_matches_analytic_linearization(flight_bag):
@@ -112,10 +127,12 @@ def test_identification_matches_analytic_linearization(flight_bag):
     rc, out = run(["identify", str(path), "--vehicle", "b747_cruise", "--json"])
     assert rc == 0, out
     doc = json.loads(out)
-    assert doc["states"] == ["u_mps", "w_mps", "q_radps", "theta_rad"] and doc["inputs"] == ["elevator"]
+    assert doc["states"] == ["u_mps", "w_mps", "q_radps", "theta_rad"] and doc["inputs"] == [
+        "elevator"
+    ]
     assert doc["A_rel_error"] < 0.005
     b_id, b_an = np.array(doc["B_identified"]), np.array(doc["B_analytic"])
-    np.testing.assert_allclose(b_id[1:3], b_an[1:3], rtol=0.01)          # Z_de (w row), M_de (q row)
+    np.testing.assert_allclose(b_id[1:3], b_an[1:3], rtol=0.01)  # Z_de (w row), M_de (q row)
     ei = [complex(e["re"], e["im"]) for e in doc["eigenvalues_identified"]]
     ea = [complex(e["re"], e["im"]) for e in doc["eigenvalues_analytic"]]
     sp_i, sp_a = min(ei, key=lambda z: z.real), min(ea, key=lambda z: z.real)
@@ -144,8 +161,14 @@ def step_bag(tmp_path_factory):
     for k in range(1001):
         t = k * 0.01
         s = t - 1.0
-        y = 0.0 if s < 0 else 1 - math.exp(-zeta * wn * s) * (math.cos(wd * s) + zeta / math.sqrt(1 - zeta**2) * math.sin(wd * s))
-        msg.vector.x = 3.0 + 2.0 * y          # from 3 to 5: a step of 2 about a non-zero trim
+        y = (
+            0.0
+            if s < 0
+            else 1
+            - math.exp(-zeta * wn * s)
+            * (math.cos(wd * s) + zeta / math.sqrt(1 - zeta**2) * math.sin(wd * s))
+        )
+        msg.vector.x = 3.0 + 2.0 * y  # from 3 to 5: a step of 2 about a non-zero trim
         w.write("/y", ser(msg), round(t * 1e9))
         w.write("/cmd", ser(Float64(data=3.0 if s < 0 else 5.0)), round(t * 1e9) + 1)
     w.close()
@@ -153,13 +176,28 @@ def step_bag(tmp_path_factory):
 
 
 def test_step_metrics_match_second_order_theory(step_bag):
-    rc, out = run(["step", str(step_bag), "--topic", "/y", "--field", "vector.x", "--command-topic", "/cmd",
-                   "--command-field", "data", "--json"])
+    rc, out = run(
+        [
+            "step",
+            str(step_bag),
+            "--topic",
+            "/y",
+            "--field",
+            "vector.x",
+            "--command-topic",
+            "/cmd",
+            "--command-field",
+            "data",
+            "--json",
+        ]
+    )
     assert rc == 0, out
     m = json.loads(out)
     assert m["t_step_s"] == pytest.approx(1.0, abs=0.011)
     assert m["step_size"] == pytest.approx(2.0)
-    assert m["overshoot_pct"] == pytest.approx(100 * math.exp(-math.pi * 0.5 / math.sqrt(0.75)), abs=0.1)
+    assert m["overshoot_pct"] == pytest.approx(
+        100 * math.exp(-math.pi * 0.5 / math.sqrt(0.75)), abs=0.1
+    )
     assert m["peak_time_s"] == pytest.approx(math.pi / (2 * math.sqrt(0.75)), abs=0.011)
     assert m["peak"] == pytest.approx(3 + 2 * (1 + 0.16303), abs=1e-3)
     assert m["steady_state_error"] == pytest.approx(0.0, abs=1e-3)
@@ -167,8 +205,22 @@ def test_step_metrics_match_second_order_theory(step_bag):
 
 
 def test_plots_are_png(step_bag, tmp_path):
-    rc, out = run(["plot", str(step_bag), "--topic", "/y", "--fields", "vector.x", "--command-topic", "/cmd",
-                   "--command-field", "data", "--out", str(tmp_path / "png")])
+    rc, out = run(
+        [
+            "plot",
+            str(step_bag),
+            "--topic",
+            "/y",
+            "--fields",
+            "vector.x",
+            "--command-topic",
+            "/cmd",
+            "--command-field",
+            "data",
+            "--out",
+            str(tmp_path / "png"),
+        ]
+    )
     assert rc == 0
     files = out.split()
     assert len(files) == 2 and any("tracking_error" in f for f in files)

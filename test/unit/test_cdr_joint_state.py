@@ -1,4 +1,5 @@
 """flight_ros.cdr_joint_state against rclpy's own (de)serializer (rmw_fastrtps_cpp CDR)."""
+
 import random
 
 from rclpy.serialization import deserialize_message, serialize_message
@@ -10,10 +11,13 @@ from flight_ros import ros_convert as rc
 
 def random_joint_state(rng, with_extra=True):
     m = JointState()
-    m.header.stamp.sec = rng.randint(-2**31, 2**31 - 1)
+    m.header.stamp.sec = rng.randint(-(2**31), 2**31 - 1)
     m.header.stamp.nanosec = rng.randint(0, 10**9 - 1)
     m.header.frame_id = "".join(rng.choice("abcé_ü9") for _ in range(rng.randint(0, 9)))
-    m.name = ["".join(rng.choice("xyzä") for _ in range(rng.randint(0, 7))) for _ in range(rng.randint(0, 6))]
+    m.name = [
+        "".join(rng.choice("xyzä") for _ in range(rng.randint(0, 7)))
+        for _ in range(rng.randint(0, 6))
+    ]
     m.position = [rng.uniform(-1e3, 1e3) for _ in range(rng.randint(0, 6))]
     if with_extra:
         m.velocity = [rng.random() for _ in range(rng.randint(0, 3))]
@@ -22,8 +26,12 @@ def random_joint_state(rng, with_extra=True):
 
 
 def fields_of(ref):
-    return (ref.header.stamp.sec * 10**9 + ref.header.stamp.nanosec, ref.header.frame_id, list(ref.name),
-            list(ref.position))
+    return (
+        ref.header.stamp.sec * 10**9 + ref.header.stamp.nanosec,
+        ref.header.frame_id,
+        list(ref.name),
+        list(ref.position),
+    )
 
 
 def test_parse_equals_rclpy_deserializer():
@@ -53,13 +61,22 @@ def test_cached_reader_follows_name_and_frame_changes():
     reader = cj.CachedNamesReader()
     names = rc.aero_state_names(["elevator", "aileron"])
     for k in range(600):
-        m = JointState(name=names if k % 7 else names[:-1] + ["zz" * (k % 5)],
-                       position=[rng.random() for _ in range(len(names) - (k % 3 == 0))])
+        m = JointState(
+            name=names if k % 7 else names[:-1] + ["zz" * (k % 5)],
+            position=[rng.random() for _ in range(len(names) - (k % 3 == 0))],
+        )
         m.header.frame_id = "x" if k % 11 else "yy"
-        raw = serialize_message(m) if k % 2 else cj.Template(m).serialize(k * 10**9, list(m.position))
+        raw = (
+            serialize_message(m)
+            if k % 2
+            else cj.Template(m).serialize(k * 10**9, list(m.position))
+        )
         ref = deserialize_message(raw, JointState)
         got = reader.parse(raw)
-        assert (got[0], got[1], list(got[2]), got[3]) == (k * 10**9 if k % 2 == 0 else 0, *fields_of(ref)[1:])
+        assert (got[0], got[1], list(got[2]), got[3]) == (
+            k * 10**9 if k % 2 == 0 else 0,
+            *fields_of(ref)[1:],
+        )
 
 
 def test_truncated_foreign_and_hostile_bytes_return_none_not_raise():
@@ -70,11 +87,13 @@ def test_truncated_foreign_and_hostile_bytes_return_none_not_raise():
     for i in range(len(raw)):
         got = cj.parse(raw[:i])
         assert got is None if i < 68 else got == full, i
-    assert cj.parse(b"\x00\x00" + raw[2:]) is None            # big-endian encapsulation: not ours to read
+    assert cj.parse(b"\x00\x00" + raw[2:]) is None  # big-endian encapsulation: not ours to read
     hostile = bytearray(raw)
-    hostile[20:24] = (2**31).to_bytes(4, "little")             # absurd name count
+    hostile[20:24] = (2**31).to_bytes(4, "little")  # absurd name count
     assert cj.parse(bytes(hostile)) is None
     bad_utf8 = bytearray(serialize_message(JointState(name=["ab"])))
-    bad_utf8[28] = 0xFF                                          # first byte of "ab"
+    bad_utf8[28] = 0xFF  # first byte of "ab"
     assert cj.parse(bytes(bad_utf8)) is None
-    assert deserialize_message(serialize_message(JointState(name=["ab"])), JointState).name == ["ab"]
+    assert deserialize_message(serialize_message(JointState(name=["ab"])), JointState).name == [
+        "ab"
+    ]

@@ -4,6 +4,7 @@ Reference numbers as in test_modes / test_transfer (seed 000 printed model: shor
 ξ 0.211; phugoid 0.0498 rad/s, ξ 0.146; α/δm static gain −1.003 and 5 % settling 3.63 s, 3.647 s with
 python-control on a 1 ms grid; trim α_eq 3.4°, δm,eq −3.3°).
 """
+
 import io
 import json
 import subprocess
@@ -29,7 +30,9 @@ def test_modes_json_of_the_printed_model():
     modes = {m["name"]: m for m in doc["modes"]}
     assert set(modes) == {"short period", "phugoid"}
     for m in doc["modes"]:
-        assert set(m) >= {"name", "eigenvalue", "wn", "zeta", "period"} and len(m["eigenvalue"]) == 2
+        assert (
+            set(m) >= {"name", "eigenvalue", "wn", "zeta", "period"} and len(m["eigenvalue"]) == 2
+        )
     assert modes["short period"]["wn"] == pytest.approx(3.72, abs=5e-3)
     assert modes["short period"]["zeta"] == pytest.approx(0.211, abs=5e-4)
     assert modes["phugoid"]["wn"] == pytest.approx(0.0498, abs=5e-5)
@@ -38,7 +41,18 @@ def test_modes_json_of_the_printed_model():
 
 
 def test_tf_json_short_period_alpha():
-    rc, text = run("tf", "--model", "seed000_printed", "--states", "alpha,q", "--output", "alpha", "--t-final", "20", "--json")
+    rc, text = run(
+        "tf",
+        "--model",
+        "seed000_printed",
+        "--states",
+        "alpha,q",
+        "--output",
+        "alpha",
+        "--t-final",
+        "20",
+        "--json",
+    )
     assert rc == 0
     doc = json.loads(text)
     assert doc["static_gain"] == pytest.approx(-1.003, rel=1e-3)
@@ -58,20 +72,45 @@ def test_names_without_their_unit_suffix_resolve_to_one_state():
     with pytest.raises(KeyError, match=r"no state 'w' \(valid states: V_mps, gamma_rad"):
         resolve_name("w", names)
     # the full name and the short one give the same document, which names the state in full
-    rc, short = run("tf", "--model", "seed000_printed", "--states", "alpha,q", "--output", "q", "--json")
-    rc_full, full = run("tf", "--model", "seed000_printed", "--states", "alpha_rad,q_radps", "--output", "q_radps",
-                        "--json")
+    rc, short = run(
+        "tf", "--model", "seed000_printed", "--states", "alpha,q", "--output", "q", "--json"
+    )
+    rc_full, full = run(
+        "tf",
+        "--model",
+        "seed000_printed",
+        "--states",
+        "alpha_rad,q_radps",
+        "--output",
+        "q_radps",
+        "--json",
+    )
     assert rc == rc_full == 0 and json.loads(short) == json.loads(full)
     assert json.loads(short)["output"] == "q_radps"
 
 
 def test_trim_seed_method_and_numerical_trim_agree():
-    rc, text = run("trim", "--vehicle", "missile_m08", "--method", "seed", "--density", "1.170", "--json")
+    rc, text = run(
+        "trim", "--vehicle", "missile_m08", "--method", "seed", "--density", "1.170", "--json"
+    )
     assert rc == 0
     seed = json.loads(text)
-    assert seed["alpha_deg"] == pytest.approx(3.4, abs=0.05) and seed["elevator_deg"] == pytest.approx(-3.3, abs=0.05)
+    assert seed["alpha_deg"] == pytest.approx(3.4, abs=0.05) and seed[
+        "elevator_deg"
+    ] == pytest.approx(-3.3, abs=0.05)
     assert seed["density_source"] == "override"
-    rc, text = run("trim", "--vehicle", "missile_m08", "--mach", "0.8", "--altitude", "500", "--density", "1.170", "--json")
+    rc, text = run(
+        "trim",
+        "--vehicle",
+        "missile_m08",
+        "--mach",
+        "0.8",
+        "--altitude",
+        "500",
+        "--density",
+        "1.170",
+        "--json",
+    )
     assert rc == 0
     num = json.loads(text)
     # the general numerical trim (flight_sim.trim) finds the same point as the seed's algorithm
@@ -83,12 +122,18 @@ def test_trim_seed_method_and_numerical_trim_agree():
 
 def test_tables_are_readable():
     rc, text = run("modes", "--model", "seed000_printed")
-    assert rc == 0 and "short period" in text and "phugoid" in text and "controllability rank" in text
+    assert (
+        rc == 0 and "short period" in text and "phugoid" in text and "controllability rank" in text
+    )
     rc, text = run("stability", "--vehicle", "missile_m08")
     assert rc == 0 and text.splitlines()[0] == "missile_m08: statically stable"
     assert "x_G > -4.796" in text
-    rc, text = run("linearize", "--vehicle", "missile_m08", "--form", "seed000", "--density", "1.17")
-    assert rc == 0 and "dalpha" in text and "-32.5" in text  # m_alpha from the table (docs/seed000_findings.md)
+    rc, text = run(
+        "linearize", "--vehicle", "missile_m08", "--form", "seed000", "--density", "1.17"
+    )
+    assert (
+        rc == 0 and "dalpha" in text and "-32.5" in text
+    )  # m_alpha from the table (docs/seed000_findings.md)
 
 
 def test_stability_json():
@@ -99,27 +144,51 @@ def test_stability_json():
 
 
 def test_plots_are_written(tmp_path):
-    rc, _ = run("tf", "--model", "seed000_printed", "--states", "alpha,q", "--output", "q", "--plot", str(tmp_path))
+    rc, _ = run(
+        "tf",
+        "--model",
+        "seed000_printed",
+        "--states",
+        "alpha,q",
+        "--output",
+        "q",
+        "--plot",
+        str(tmp_path),
+    )
     assert rc == 0
     rc, _ = run("modes", "--model", "seed000_printed", "--plot", str(tmp_path))
     assert rc == 0
     names = sorted(p.name for p in tmp_path.iterdir())
-    assert names == ["phasor_phugoid.png", "phasor_short_period.png", "poles.png", "pzmap_q_elevator.png",
-                     "step_q_elevator.png"]
+    assert names == [
+        "phasor_phugoid.png",
+        "phasor_short_period.png",
+        "poles.png",
+        "pzmap_q_elevator.png",
+        "step_q_elevator.png",
+    ]
     for p in tmp_path.iterdir():
         assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and p.stat().st_size > 5000
 
 
-@pytest.mark.parametrize("argv, message", [
-    (("modes", "--vehicle", "no_such_plane"), "no vehicle named 'no_such_plane'"),
-    (("modes", "--model", "seed000_printed", "--mach", "0.8"), "apply to --vehicle"),
-    (("tf", "--model", "seed000_printed", "--output", "beta"), "no state 'beta'"),
-    (("trim", "--vehicle", "missile_m08", "--speed", "-5"), "--speed must be > 0"),
-    (("trim", "--vehicle", "missile_m08", "--mach", "0.3", "--method", "seed"), "validity range"),
-    # A quadrotor file used to fail with a misleading "no altitude" (it has no nominal fixed-wing condition).
-    (("modes", "--vehicle", "minidrone"), "minidrone is a QuadrotorPlant: flight-analyze modes works on fixed-wing"),
-    (("trim", "--vehicle", "crazyflie", "--density", "1.0"), "works on fixed-wing vehicles"),
-])
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (("modes", "--vehicle", "no_such_plane"), "no vehicle named 'no_such_plane'"),
+        (("modes", "--model", "seed000_printed", "--mach", "0.8"), "apply to --vehicle"),
+        (("tf", "--model", "seed000_printed", "--output", "beta"), "no state 'beta'"),
+        (("trim", "--vehicle", "missile_m08", "--speed", "-5"), "--speed must be > 0"),
+        (
+            ("trim", "--vehicle", "missile_m08", "--mach", "0.3", "--method", "seed"),
+            "validity range",
+        ),
+        # A quadrotor file used to fail with a misleading "no altitude" (it has no nominal fixed-wing condition).
+        (
+            ("modes", "--vehicle", "minidrone"),
+            "minidrone is a QuadrotorPlant: flight-analyze modes works on fixed-wing",
+        ),
+        (("trim", "--vehicle", "crazyflie", "--density", "1.0"), "works on fixed-wing vehicles"),
+    ],
+)
 def test_errors_exit_2_with_a_reason(capsys, argv, message):
     rc, out = run(*argv)
     assert rc == 2 and out == ""
@@ -137,10 +206,18 @@ def test_bag_dispatch(monkeypatch):
 
 def test_console_script_runs():
     exe = Path(sys.executable).with_name("flight-analyze")
-    r = subprocess.run([str(exe), "modes", "--model", "seed000_printed", "--json"], capture_output=True,
-                       text=True, timeout=120)
+    r = subprocess.run(
+        [str(exe), "modes", "--model", "seed000_printed", "--json"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert r.returncode == 0, r.stderr
     assert {m["name"] for m in json.loads(r.stdout)["modes"]} >= {"short period", "phugoid"}
-    bad = subprocess.run([str(exe), "stability", "--vehicle", "missing_vehicle"], capture_output=True, text=True,
-                         timeout=120)
+    bad = subprocess.run(
+        [str(exe), "stability", "--vehicle", "missing_vehicle"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert bad.returncode == 2 and "missing_vehicle" in bad.stderr

@@ -6,17 +6,17 @@ aerodynamic models, quadrotor vehicles, autopilot gains, quadrotor gains, scenar
 of a shipped file with exactly one defect; the message must name the file, the key path and (for ranges) the
 allowed interval as the loader declares it.  The shipped files themselves must all be valid.
 """
+
 import copy
 import math
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 import yaml
 
-from flight_sim.config import config_dir
 from flight_apps.validate import FileResult, kind_of, validate_all, validate_file
+from flight_sim.config import config_dir
 
 CONFIG = config_dir()
 
@@ -24,7 +24,12 @@ CONFIG = config_dir()
 NUMBER_KEYS = [
     ("vehicle-stability-derivative", "vehicles/b747_cruise", ("mass_kg",), "(0, inf]"),
     ("vehicle-stability-derivative", "vehicles/b747_cruise", ("inertia", "ixx_kgm2"), "(0, inf]"),
-    ("vehicle-stability-derivative", "vehicles/b747_cruise", ("validity", "alpha_max_deg"), "[-90, 90]"),
+    (
+        "vehicle-stability-derivative",
+        "vehicles/b747_cruise",
+        ("validity", "alpha_max_deg"),
+        "[-90, 90]",
+    ),
     ("vehicle-coefficient", "vehicles/missile_m08", ("propulsion", "isp_s"), "(0, inf]"),
     ("vehicle-quadrotor", "vehicles/x500", ("arm_m",), "(0, inf]"),
     ("vehicle-quadrotor", "vehicles/crazyflie", ("inertia_kgm2", "izz"), "(0, inf]"),
@@ -75,7 +80,7 @@ def _error(tmp_path, stem, data):
     path = _write(tmp_path, stem, data)
     result = validate_file(path)
     assert not result.ok, f"{stem}: defect not detected"
-    assert str(path) in result.error, result.error   # names the file
+    assert str(path) in result.error, result.error  # names the file
     return result.error
 
 
@@ -88,7 +93,9 @@ def test_every_shipped_file_is_valid():
     assert {"vehicle", "gains", "model"} <= kinds
 
 
-@pytest.mark.parametrize("stem,keys", REQUIRED_KEYS, ids=lambda v: ".".join(v) if isinstance(v, tuple) else v)
+@pytest.mark.parametrize(
+    "stem,keys", REQUIRED_KEYS, ids=lambda v: ".".join(v) if isinstance(v, tuple) else v
+)
 def test_missing_key_is_named(tmp_path, stem, keys):
     msg = _error(tmp_path, stem, _set(_load(stem), keys, delete=True))
     assert ".".join(keys) in msg and "missing" in msg, msg
@@ -97,13 +104,20 @@ def test_missing_key_is_named(tmp_path, stem, keys):
 @pytest.mark.parametrize("stem", FILES)
 def test_unknown_key_is_refused_at_top_level(tmp_path, stem):
     data = _load(stem)
-    data["mass_kgg"] = 1.0   # a typo of a real key
+    data["mass_kgg"] = 1.0  # a typo of a real key
     msg = _error(tmp_path, stem, data)
     assert "mass_kgg" in msg and "unknown key" in msg, msg
 
 
-@pytest.mark.parametrize("stem,section", [("vehicles/b747_cruise", "aero"), ("vehicles/x500", "inertia_kgm2"),
-                                          ("gains/b747_autopilot", "roll"), ("gains/quad_x500", "limits")])
+@pytest.mark.parametrize(
+    "stem,section",
+    [
+        ("vehicles/b747_cruise", "aero"),
+        ("vehicles/x500", "inertia_kgm2"),
+        ("gains/b747_autopilot", "roll"),
+        ("gains/quad_x500", "limits"),
+    ],
+)
 def test_unknown_key_is_refused_in_a_section(tmp_path, stem, section):
     data = _load(stem)
     data[section]["zeta_typo"] = 0.5
@@ -111,18 +125,28 @@ def test_unknown_key_is_refused_in_a_section(tmp_path, stem, section):
     assert f"{section}.zeta_typo" in msg and "unknown key" in msg, msg
 
 
-@pytest.mark.parametrize("family,stem,keys,allowed", NUMBER_KEYS, ids=lambda v: ".".join(v) if isinstance(v, tuple) else v)
+@pytest.mark.parametrize(
+    "family,stem,keys,allowed",
+    NUMBER_KEYS,
+    ids=lambda v: ".".join(v) if isinstance(v, tuple) else v,
+)
 def test_wrong_type_is_named(tmp_path, family, stem, keys, allowed):
     msg = _error(tmp_path, stem, _set(_load(stem), keys, "twelve"))
     assert ".".join(keys) in msg and "must be a number" in msg and "'twelve'" in msg, msg
 
 
 def test_section_of_wrong_type_is_named(tmp_path):
-    msg = _error(tmp_path, "vehicles/b747_cruise", _set(_load("vehicles/b747_cruise"), ("inertia",), 5.0))
+    msg = _error(
+        tmp_path, "vehicles/b747_cruise", _set(_load("vehicles/b747_cruise"), ("inertia",), 5.0)
+    )
     assert "inertia" in msg and "mapping" in msg, msg
 
 
-@pytest.mark.parametrize("family,stem,keys,allowed", NUMBER_KEYS, ids=lambda v: ".".join(v) if isinstance(v, tuple) else v)
+@pytest.mark.parametrize(
+    "family,stem,keys,allowed",
+    NUMBER_KEYS,
+    ids=lambda v: ".".join(v) if isinstance(v, tuple) else v,
+)
 def test_out_of_range_gives_allowed_range(tmp_path, family, stem, keys, allowed):
     msg = _error(tmp_path, stem, _set(_load(stem), keys, -1.0e9))
     assert ".".join(keys) in msg and "out of range" in msg, msg
@@ -130,21 +154,35 @@ def test_out_of_range_gives_allowed_range(tmp_path, family, stem, keys, allowed)
 
 
 @pytest.mark.parametrize("value", [math.nan, math.inf, -math.inf], ids=["nan", "+inf", "-inf"])
-@pytest.mark.parametrize("family,stem,keys,allowed", NUMBER_KEYS, ids=lambda v: ".".join(v) if isinstance(v, tuple) else v)
+@pytest.mark.parametrize(
+    "family,stem,keys,allowed",
+    NUMBER_KEYS,
+    ids=lambda v: ".".join(v) if isinstance(v, tuple) else v,
+)
 def test_non_finite_is_refused(tmp_path, family, stem, keys, allowed, value):
     msg = _error(tmp_path, stem, _set(_load(stem), keys, value))
     assert ".".join(keys) in msg and "must be finite" in msg, msg
 
 
 def test_nan_inside_a_vector_names_the_element(tmp_path):
-    msg = _error(tmp_path, "gains/quad_x500",
-                 _set(_load("gains/quad_x500"), ("lqr", "longitudinal", "max_state"), [0.5, math.nan, 0.3, 2.0]))
+    msg = _error(
+        tmp_path,
+        "gains/quad_x500",
+        _set(
+            _load("gains/quad_x500"),
+            ("lqr", "longitudinal", "max_state"),
+            [0.5, math.nan, 0.3, 2.0],
+        ),
+    )
     assert "lqr.longitudinal.max_state[1]" in msg and "finite" in msg, msg
 
 
 def test_vector_of_wrong_length_is_named(tmp_path):
-    msg = _error(tmp_path, "gains/quad_x500",
-                 _set(_load("gains/quad_x500"), ("lqr", "longitudinal", "max_state"), [0.5, 0.3]))
+    msg = _error(
+        tmp_path,
+        "gains/quad_x500",
+        _set(_load("gains/quad_x500"), ("lqr", "longitudinal", "max_state"), [0.5, 0.3]),
+    )
     assert "lqr.longitudinal.max_state" in msg and "list of 4" in msg, msg
 
 
@@ -154,17 +192,27 @@ def test_choice_out_of_set_lists_the_choices(tmp_path):
 
 
 def test_gains_for_a_missing_vehicle_are_refused(tmp_path):
-    msg = _error(tmp_path, "gains/b747_autopilot", _set(_load("gains/b747_autopilot"), ("vehicle",), "b474_cruise"))
+    msg = _error(
+        tmp_path,
+        "gains/b747_autopilot",
+        _set(_load("gains/b747_autopilot"), ("vehicle",), "b474_cruise"),
+    )
     assert "vehicle" in msg and "b474_cruise" in msg, msg
 
 
 def test_vehicle_name_the_os_refuses_is_a_config_error(tmp_path):
-    msg = _error(tmp_path, "gains/b747_autopilot", _set(_load("gains/b747_autopilot"), ("vehicle",), "x" * 5000))
+    msg = _error(
+        tmp_path,
+        "gains/b747_autopilot",
+        _set(_load("gains/b747_autopilot"), ("vehicle",), "x" * 5000),
+    )
     assert "vehicle" in msg and "names no vehicle file" in msg, msg[:300]
 
 
 def test_gains_for_a_vehicle_of_the_other_type_are_refused(tmp_path):
-    msg = _error(tmp_path, "gains/quad_x500", _set(_load("gains/quad_x500"), ("vehicle",), "b747_cruise"))
+    msg = _error(
+        tmp_path, "gains/quad_x500", _set(_load("gains/quad_x500"), ("vehicle",), "b747_cruise")
+    )
     assert "vehicle" in msg and "quadrotor" in msg, msg
 
 
@@ -196,8 +244,9 @@ def _scenario_files():
     return sorted(d.glob("*.yaml")) if d.is_dir() else []
 
 
-needs_scenarios = pytest.mark.skipif(not _scenario_files(),
-                                     reason="no config/scenarios/*.yaml (scenario files come with issue 6)")
+needs_scenarios = pytest.mark.skipif(
+    not _scenario_files(), reason="no config/scenarios/*.yaml (scenario files come with issue 6)"
+)
 SCEN = "scenarios/b747_pitch_step"
 
 
@@ -233,7 +282,9 @@ def test_scenario_wrong_type(tmp_path):
 @needs_scenarios
 def test_scenario_out_of_range_gives_allowed_range(tmp_path):
     msg = _error(tmp_path, SCEN, _set(_load(SCEN), ("duration_s",), -1.0))
-    assert "duration_s" in msg and "(allowed: (0, 86400])" in msg, msg   # flight_sim.scenario.MAX_DURATION_S
+    assert "duration_s" in msg and "(allowed: (0, 86400])" in msg, (
+        msg
+    )  # flight_sim.scenario.MAX_DURATION_S
 
 
 @needs_scenarios
@@ -256,11 +307,15 @@ def test_scenario_names_a_missing_vehicle(tmp_path):
 @needs_scenarios
 def test_scenario_names_an_invalid_gains_file(tmp_path):
     """Cross-file: the gains file a controller names is validated too (before any process starts)."""
-    bad_gains = _write(tmp_path, "gains/broken_gains", _set(_load("gains/b747_autopilot"), ("rate_hz",), math.nan))
+    bad_gains = _write(
+        tmp_path, "gains/broken_gains", _set(_load("gains/b747_autopilot"), ("rate_hz",), math.nan)
+    )
     data = _load(SCEN)
     data["controllers"][0]["parameters"]["gains_file"] = str(bad_gains)
     msg = _error(tmp_path, SCEN, data)
-    assert "controllers[0].parameters.gains_file" in msg and "rate_hz" in msg and "finite" in msg, msg
+    assert (
+        "controllers[0].parameters.gains_file" in msg and "rate_hz" in msg and "finite" in msg
+    ), msg
     data["controllers"][0]["parameters"]["gains_file"] = "no_such_gains"
     msg = _error(tmp_path, SCEN, data)
     assert "controllers[0].parameters.gains_file" in msg and "no_such_gains" in msg, msg

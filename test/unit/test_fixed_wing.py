@@ -1,5 +1,6 @@
 """Fixed-wing plant: α̇ solve, air data and wind, sign conventions, validity reporting, actuator limits,
 and vehicle-file errors (flight_sim.fixed_wing, flight_sim.aero.stability_derivative_model)."""
+
 import math
 from pathlib import Path
 
@@ -40,15 +41,48 @@ def _state(v_air_frd, h=H0, euler=(0.0, 0.0, 0.0), omega=(0.0, 0.0, 0.0)):
 def test_vehicle_file_matches_etkin_conversion(b747):
     """The file's model-form coefficients are the conversion of Etkin's Table 6.1/6.5 values (reference
     file) by seed 001 Table 5.1 (constant thrust, α0 = θ0 = 0) — rounding of the file's 6 digits only."""
-    lat = dict(cy_beta=-0.8771, cy_p=0.0, cy_r=0.0, cy_da=0.0, cy_dr=0.1146, cl_beta=-0.2797, cl_p=-0.3295,
-               cl_r=0.3040, cl_da=-1.368e-2, cl_dr=6.976e-3, cn_beta=0.1946, cn_p=-0.04073, cn_r=-0.2737,
-               cn_da=-1.973e-4, cn_dr=-0.1257)
-    ref = from_etkin_derivatives(s_ref_m2=511.0, cbar_m=8.324, span_m=59.64, mach_ref=b747.aero.mach_ref,
-                                 cl0=2.83176e6 / (0.5 * 0.3045 * V0 ** 2 * 511.0), cd0=0.043, cx_u=-0.1080,
-                                 cx_alpha=0.2193, cz_u=-0.1060, cz_alpha=-4.920, cz_q=-5.921, cz_alphadot=5.896,
-                                 cm_u=0.1043, cm_alpha=-1.023, cm_q=-23.92, cm_alphadot=-6.314, cx_de=-3.818e-6,
-                                 cz_de=-0.3648, cm_de=-1.444, lateral=lat)
-    assert np.allclose(b747.aero.to_array(), ref.to_array(), rtol=5e-6, atol=1e-12)  # 6 significant digits
+    lat = dict(
+        cy_beta=-0.8771,
+        cy_p=0.0,
+        cy_r=0.0,
+        cy_da=0.0,
+        cy_dr=0.1146,
+        cl_beta=-0.2797,
+        cl_p=-0.3295,
+        cl_r=0.3040,
+        cl_da=-1.368e-2,
+        cl_dr=6.976e-3,
+        cn_beta=0.1946,
+        cn_p=-0.04073,
+        cn_r=-0.2737,
+        cn_da=-1.973e-4,
+        cn_dr=-0.1257,
+    )
+    ref = from_etkin_derivatives(
+        s_ref_m2=511.0,
+        cbar_m=8.324,
+        span_m=59.64,
+        mach_ref=b747.aero.mach_ref,
+        cl0=2.83176e6 / (0.5 * 0.3045 * V0**2 * 511.0),
+        cd0=0.043,
+        cx_u=-0.1080,
+        cx_alpha=0.2193,
+        cz_u=-0.1060,
+        cz_alpha=-4.920,
+        cz_q=-5.921,
+        cz_alphadot=5.896,
+        cm_u=0.1043,
+        cm_alpha=-1.023,
+        cm_q=-23.92,
+        cm_alphadot=-6.314,
+        cx_de=-3.818e-6,
+        cz_de=-0.3648,
+        cm_de=-1.444,
+        lateral=lat,
+    )
+    assert np.allclose(
+        b747.aero.to_array(), ref.to_array(), rtol=5e-6, atol=1e-12
+    )  # 6 significant digits
 
 
 def test_fast_kernel_equals_generic_path(b747):
@@ -58,8 +92,12 @@ def test_fast_kernel_equals_generic_path(b747):
     b747.set_wind_ned_mps([3.0, -4.0, 0.5])
     try:
         for _ in range(20):
-            x = _state(V0 * np.array([1.0, 0.0, 0.0]) + rng.normal(0, 10, 3), h=H0 + rng.normal(0, 300),
-                       euler=rng.normal(0, 0.3, 3), omega=rng.normal(0, 0.1, 3))
+            x = _state(
+                V0 * np.array([1.0, 0.0, 0.0]) + rng.normal(0, 10, 3),
+                h=H0 + rng.normal(0, 300),
+                euler=rng.normal(0, 0.3, 3),
+                omega=rng.normal(0, 0.1, 3),
+            )
             u = np.array([*rng.normal(0, 0.05, 3), rng.uniform(0.1, 0.9)])
             fast = b747.rhs(0.0, x, u, np.empty(13))
             slow = b747._rhs_generic(x, u, np.empty(13))
@@ -80,7 +118,9 @@ def test_alpha_dot_is_solved_exactly(b747):
     air.alpha_dot_radps = alpha_dot
     f_a, m_a = b747.aero.forces_moments_frd(air, x[10:13], u)
     f_p, m_p = b747.propulsion.forces_moments_frd(air, u[3])
-    again = rigid_body.derivatives(x, f_a + f_p, m_a + m_p, b747.mass_props, b747.g_mps2, np.empty(13))
+    again = rigid_body.derivatives(
+        x, f_a + f_p, m_a + m_p, b747.mass_props, b747.g_mps2, np.empty(13)
+    )
     assert np.allclose(again, xdot, rtol=1e-10, atol=1e-12)
     assert abs(alpha_dot) > 1e-3  # the test point really exercises the term
 
@@ -93,7 +133,10 @@ def test_alpha_dot_gives_etkin_z_wdot(b747, level):
     xp, xm = x.copy(), x.copy()
     xp[9] += h
     xm[9] -= h
-    dwdot_dw = (b747.rhs(0, xp, level.controls, np.empty(13))[9] - b747.rhs(0, xm, level.controls, np.empty(13))[9]) / (2 * h)
+    dwdot_dw = (
+        b747.rhs(0, xp, level.controls, np.empty(13))[9]
+        - b747.rhs(0, xm, level.controls, np.empty(13))[9]
+    ) / (2 * h)
     m = b747.mass_props.mass_kg
     assert dwdot_dw == pytest.approx(-9.030e4 / (m - 1.909e3), rel=0.005)
 
@@ -142,7 +185,9 @@ def test_validity_range_is_reported_not_silent(b747, level):
     assert ok.ok and ok.reasons == ()
     high_alpha = _state([V0 * math.cos(0.3), 0.0, V0 * math.sin(0.3)])
     status = b747.check_validity(high_alpha)
-    assert not status.ok and any("alpha 17.19 deg outside [-5.0, 12.0] deg" in r for r in status.reasons)
+    assert not status.ok and any(
+        "alpha 17.19 deg outside [-5.0, 12.0] deg" in r for r in status.reasons
+    )
     fast = _state([300.0, 0.0, 0.0])
     assert any(r.startswith("Mach") for r in b747.check_validity(fast).reasons)
     skid = _state([V0, V0 * math.tan(math.radians(15.0)), 0.0])
@@ -157,13 +202,15 @@ def test_actuator_limits_rate_then_position(b747):
     prev = np.array([0.0, 0.0, 0.0, 0.5])
     cmd = np.array([math.radians(30.0), math.radians(-1.0), 0.0, 0.0])
     out = act.apply(cmd, prev, 0.1)
-    assert out[0] == pytest.approx(math.radians(3.7))     # 37 deg/s for 0.1 s
-    assert out[1] == pytest.approx(math.radians(-1.0))    # within the rate limit
-    assert out[3] == pytest.approx(0.45)                  # 0.5 /s
+    assert out[0] == pytest.approx(math.radians(3.7))  # 37 deg/s for 0.1 s
+    assert out[1] == pytest.approx(math.radians(-1.0))  # within the rate limit
+    assert out[3] == pytest.approx(0.45)  # 0.5 /s
     for _ in range(100):
         out = act.apply(cmd, out, 0.1)
     assert out[0] == pytest.approx(math.radians(17.0)) and out[3] == 0.0
-    assert act.violations(np.array([0.5, 0.0, 0.0, 0.5])) == ["elevator 28.65 deg outside [-22.0, 17.0] deg"]
+    assert act.violations(np.array([0.5, 0.0, 0.0, 0.5])) == [
+        "elevator 28.65 deg outside [-22.0, 17.0] deg"
+    ]
     limits = b747.channel_limits(np.zeros(4))
     assert [c.name for c in limits] == ["elevator", "aileron", "rudder", "throttle"]
     with pytest.raises(ValueError, match="rate"):
@@ -191,22 +238,45 @@ def _write(tmp_path, mutate):
     return path
 
 
-@pytest.mark.parametrize("mutate, key, text", [
-    (lambda d: d["aero"].__setitem__("CL_alfa", 4.9), "aero.CL_alfa", "unknown key"),
-    (lambda d: d.__setitem__("wingspan", 60.0), "wingspan", "unknown key"),
-    (lambda d: d["aero"].pop("Cm_q"), "aero.Cm_q", "missing required key"),
-    (lambda d: d.pop("mass_kg"), "mass_kg", "missing required key"),
-    (lambda d: d.__setitem__("mass_kg", -5.0), "mass_kg", "out of range"),
-    (lambda d: d["inertia"].__setitem__("ixz_kgm2", 5.0e7), "inertia", "not positive definite"),
-    (lambda d: d["inertia"].__setitem__("izz_kgm2", 9.0e7), "inertia", "triangle inequality"),
-    (lambda d: d["aero"].__setitem__("Cl_p", float("nan")), "aero.Cl_p", "finite"),
-    (lambda d: d["aero"].__setitem__("span_m", 0.0), "aero.span_m", "out of range"),
-    (lambda d: d["actuators"]["elevator"].__setitem__("max_deg", -30.0), "actuators.elevator.max_deg", "greater than min"),
-    (lambda d: d["validity"].__setitem__("mach_max", 0.1), "validity.mach_max", "greater than mach_min"),
-    (lambda d: d["aero"].__setitem__("model", "vortex_lattice"), "aero.model", "not one of"),
-    (lambda d: d["propulsion"].__setitem__("max_thrust_n", "lots"), "propulsion.max_thrust_n", "must be a number"),
-    (lambda d: d["atmosphere"].__setitem__("density_override_kgpm3", -0.3), "atmosphere.density_override_kgpm3", "out of range"),
-])
+@pytest.mark.parametrize(
+    "mutate, key, text",
+    [
+        (lambda d: d["aero"].__setitem__("CL_alfa", 4.9), "aero.CL_alfa", "unknown key"),
+        (lambda d: d.__setitem__("wingspan", 60.0), "wingspan", "unknown key"),
+        (lambda d: d["aero"].pop("Cm_q"), "aero.Cm_q", "missing required key"),
+        (lambda d: d.pop("mass_kg"), "mass_kg", "missing required key"),
+        (lambda d: d.__setitem__("mass_kg", -5.0), "mass_kg", "out of range"),
+        (
+            lambda d: d["inertia"].__setitem__("ixz_kgm2", 5.0e7),
+            "inertia",
+            "not positive definite",
+        ),
+        (lambda d: d["inertia"].__setitem__("izz_kgm2", 9.0e7), "inertia", "triangle inequality"),
+        (lambda d: d["aero"].__setitem__("Cl_p", float("nan")), "aero.Cl_p", "finite"),
+        (lambda d: d["aero"].__setitem__("span_m", 0.0), "aero.span_m", "out of range"),
+        (
+            lambda d: d["actuators"]["elevator"].__setitem__("max_deg", -30.0),
+            "actuators.elevator.max_deg",
+            "greater than min",
+        ),
+        (
+            lambda d: d["validity"].__setitem__("mach_max", 0.1),
+            "validity.mach_max",
+            "greater than mach_min",
+        ),
+        (lambda d: d["aero"].__setitem__("model", "vortex_lattice"), "aero.model", "not one of"),
+        (
+            lambda d: d["propulsion"].__setitem__("max_thrust_n", "lots"),
+            "propulsion.max_thrust_n",
+            "must be a number",
+        ),
+        (
+            lambda d: d["atmosphere"].__setitem__("density_override_kgpm3", -0.3),
+            "atmosphere.density_override_kgpm3",
+            "out of range",
+        ),
+    ],
+)
 def test_bad_vehicle_file_names_file_and_key(tmp_path, mutate, key, text):
     path = _write(tmp_path, mutate)
     with pytest.raises(ConfigError) as info:
@@ -228,7 +298,7 @@ def test_airdata_contract_fields(b747, level):
     air = b747.air_data(np.array(level.state))
     assert isinstance(air, AirData)
     assert air.rho_kgpm3 == 0.3045 and air.mach == pytest.approx(V0 / 295.07, rel=1e-4)
-    assert air.qbar_pa == pytest.approx(0.5 * 0.3045 * V0 ** 2, rel=1e-9)
+    assert air.qbar_pa == pytest.approx(0.5 * 0.3045 * V0**2, rel=1e-9)
     assert air.altitude_m == pytest.approx(H0)
 
 

@@ -4,6 +4,7 @@ References: seed 001 ("Orientation": R1, R2, R3 and the closed form of R_E^B = R
 "Wind": the 60 m/s north + 8 m/s east example; "Wind Angles"), seed 000 (α, β with the u = 0
 branch), REP-103 (ENU world, FLU body).  Tolerances are round-off (1e-12) unless stated.
 """
+
 import math
 
 import numpy as np
@@ -24,13 +25,21 @@ def _random_euler(rng, n, max_theta=math.radians(85.0)):
 
 def _seed_r_e_b(phi, theta, psi):
     """Seed 001's printed closed form of R_E^B."""
-    cf, sf, ct, st, cp, sp = (math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta),
-                              math.cos(psi), math.sin(psi))
-    return np.array([
-        [ct * cp, ct * sp, -st],
-        [sf * st * cp - cf * sp, sf * st * sp + cf * cp, sf * ct],
-        [cf * st * cp + sf * sp, cf * st * sp - sf * cp, cf * ct],
-    ])
+    cf, sf, ct, st, cp, sp = (
+        math.cos(phi),
+        math.sin(phi),
+        math.cos(theta),
+        math.sin(theta),
+        math.cos(psi),
+        math.sin(psi),
+    )
+    return np.array(
+        [
+            [ct * cp, ct * sp, -st],
+            [sf * st * cp - cf * sp, sf * st * sp + cf * cp, sf * ct],
+            [cf * st * cp + sf * sp, cf * st * sp - sf * cp, cf * ct],
+        ]
+    )
 
 
 def test_elementary_rotations_match_seed():
@@ -55,7 +64,9 @@ def test_dcm_orthonormal_det_one_transpose_and_seed_closed_form():
         assert np.array_equal(r_be, frames.dcm_frd_from_ned(quat).T)
         assert np.allclose(r_be, r_eb.T, atol=1e-14)
         assert np.allclose(r_be @ r_eb, np.eye(3), atol=1e-14)
-        assert np.allclose(frames.quat_rotate(quat, [1.0, 2.0, 3.0]), r_be @ [1.0, 2.0, 3.0], atol=1e-14)
+        assert np.allclose(
+            frames.quat_rotate(quat, [1.0, 2.0, 3.0]), r_be @ [1.0, 2.0, 3.0], atol=1e-14
+        )
 
 
 def test_seed_wind_example_ground_velocity():
@@ -67,7 +78,9 @@ def test_seed_wind_example_ground_velocity():
     assert np.allclose(v_e, [60.0, 8.0, 0.0], atol=1e-14)
     # Inverse: the state's earth-relative velocity and the wind give back the air-relative one.
     v_frd_earth = frames.dcm_frd_from_ned(q_north) @ v_e
-    assert np.allclose(frames.air_velocity_frd(v_frd_earth, wind_ned, q_north), v_air_frd, atol=1e-14)
+    assert np.allclose(
+        frames.air_velocity_frd(v_frd_earth, wind_ned, q_north), v_air_frd, atol=1e-14
+    )
     va, alpha, beta = frames.wind_angles(v_air_frd)
     assert (va, alpha, beta) == (60.0, 0.0, 0.0)
 
@@ -95,15 +108,22 @@ def test_wind_angles_definitions_and_u_zero_branch():
     assert frames.wind_angles([0.0, 0.0, -5.0])[1] == pytest.approx(-math.pi / 2, rel=1e-15)
     assert frames.wind_angles([0.0, 0.0, 0.0]) == (0.0, 0.0, 0.0)
     # Positive β: air from the right (v > 0); positive α: air from below (w > 0).
-    assert frames.wind_angles([10.0, 1.0, 0.0])[2] > 0.0 and frames.wind_angles([10.0, 0.0, 1.0])[1] > 0.0
+    assert (
+        frames.wind_angles([10.0, 1.0, 0.0])[2] > 0.0
+        and frames.wind_angles([10.0, 0.0, 1.0])[1] > 0.0
+    )
 
 
 def test_wind_angles_reconstruct_velocity_including_tail_slide():
     rng = np.random.default_rng(RNG_SEED + 2)
     for v_air in rng.normal(0.0, 40.0, (50, 3)):
         va, alpha, beta = frames.wind_angles(v_air)
-        assert np.allclose(frames.air_velocity_from_wind_angles(va, alpha, beta), v_air, atol=1e-12)
-        assert np.allclose(frames.dcm_wind_from_frd(alpha, beta) @ v_air, [va, 0.0, 0.0], atol=1e-12)
+        assert np.allclose(
+            frames.air_velocity_from_wind_angles(va, alpha, beta), v_air, atol=1e-12
+        )
+        assert np.allclose(
+            frames.dcm_wind_from_frd(alpha, beta) @ v_air, [va, 0.0, 0.0], atol=1e-12
+        )
         r = frames.dcm_wind_from_frd(alpha, beta)
         assert np.allclose(r @ r.T, np.eye(3), atol=1e-14)
     stab = frames.dcm_stab_from_frd(0.1) @ np.array([math.cos(0.1), 0.0, math.sin(0.1)])
@@ -128,7 +148,9 @@ def test_ros_quaternion_meaning_and_round_trip():
     s = np.diag([1.0, -1.0, -1.0])
     # Level, nose north -> ROS yaw +90° about ENU z; nose east -> ROS identity.
     h = math.sqrt(0.5)
-    assert np.allclose(frames.quat_enu_flu_from_ned_frd([1.0, 0.0, 0.0, 0.0]), [h, 0.0, 0.0, h], atol=1e-15)
+    assert np.allclose(
+        frames.quat_enu_flu_from_ned_frd([1.0, 0.0, 0.0, 0.0]), [h, 0.0, 0.0, h], atol=1e-15
+    )
     q_east = frames.quat_from_euler(0.0, 0.0, math.pi / 2)
     assert np.allclose(frames.quat_enu_flu_from_ned_frd(q_east), [1.0, 0.0, 0.0, 0.0], atol=1e-15)
     rng = np.random.default_rng(RNG_SEED + 4)
@@ -136,7 +158,9 @@ def test_ros_quaternion_meaning_and_round_trip():
         quat = frames.quat_from_euler(phi, theta, psi)
         q_ros = frames.quat_enu_flu_from_ned_frd(quat)
         # R(q_enu_flu) = P R_ned_frd S: the body axes land on the same physical directions.
-        assert np.allclose(frames.dcm_ned_from_frd(q_ros), p @ frames.dcm_ned_from_frd(quat) @ s, atol=1e-14)
+        assert np.allclose(
+            frames.dcm_ned_from_frd(q_ros), p @ frames.dcm_ned_from_frd(quat) @ s, atol=1e-14
+        )
         back = frames.quat_ned_frd_from_enu_flu(q_ros)
         assert np.allclose(back, quat if quat[0] >= 0 else -quat, atol=1e-14)
         xyzw = frames.quat_xyzw_from_wxyz(q_ros)
@@ -145,7 +169,9 @@ def test_ros_quaternion_meaning_and_round_trip():
     # Nose up 10°, heading north: the FLU forward axis points north and up in ENU.
     q_up = frames.quat_enu_flu_from_ned_frd(frames.quat_from_euler(0.0, math.radians(10.0), 0.0))
     fwd = frames.dcm_ned_from_frd(q_up) @ [1.0, 0.0, 0.0]
-    assert np.allclose(fwd, [0.0, math.cos(math.radians(10.0)), math.sin(math.radians(10.0))], atol=1e-15)
+    assert np.allclose(
+        fwd, [0.0, math.cos(math.radians(10.0)), math.sin(math.radians(10.0))], atol=1e-15
+    )
 
 
 def test_quaternion_euler_round_trip_away_from_singularity():
@@ -154,11 +180,20 @@ def test_quaternion_euler_round_trip_away_from_singularity():
         quat = frames.quat_from_euler(phi, theta, psi)
         assert float(quat @ quat) == pytest.approx(1.0, abs=1e-15)
         assert np.allclose(frames.euler_from_quat(quat), (phi, theta, psi), atol=1e-12)
-        assert np.allclose(frames.quat_from_dcm(frames.dcm_ned_from_frd(quat)), quat if quat[0] >= 0 else -quat, atol=1e-14)
+        assert np.allclose(
+            frames.quat_from_dcm(frames.dcm_ned_from_frd(quat)),
+            quat if quat[0] >= 0 else -quat,
+            atol=1e-14,
+        )
 
 
 def test_quat_from_dcm_half_turns():
-    for quat in ([0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0], [0.0, math.sqrt(0.5), math.sqrt(0.5), 0.0]):
+    for quat in (
+        [0.0, 1.0, 0.0, 0.0],
+        [0.0, 0.0, 1.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0],
+        [0.0, math.sqrt(0.5), math.sqrt(0.5), 0.0],
+    ):
         quat = np.array(quat)
         got = frames.quat_from_dcm(frames.dcm_ned_from_frd(quat))
         assert np.allclose(got, quat, atol=1e-15) or np.allclose(got, -quat, atol=1e-15)
@@ -179,7 +214,9 @@ def test_full_loop_quaternion_integration_and_euler_outputs():
     zeros = np.zeros(3)
 
     def rhs(t, xx, u, out):
-        return rigid_body_derivatives_py(xx, zeros, zeros, 1.0, mp.inertia_frd_kgm2, mp.inertia_inv, 0.0, out)
+        return rigid_body_derivatives_py(
+            xx, zeros, zeros, 1.0, mp.inertia_frd_kgm2, mp.inertia_inv, 0.0, out
+        )
 
     from flight_sim.integrate import RK4
 
@@ -198,13 +235,17 @@ def test_full_loop_quaternion_integration_and_euler_outputs():
         assert np.allclose(back, x[3:7], atol=1e-7) or np.allclose(back, -x[3:7], atol=1e-7)
         wrapped = math.remainder(ang, 2 * math.pi)
         if abs(wrapped) < math.pi / 2 - 1e-3:
-            assert theta == pytest.approx(wrapped, abs=1e-8) and abs(phi) < 1e-8 and abs(psi) < 1e-8
+            assert (
+                theta == pytest.approx(wrapped, abs=1e-8) and abs(phi) < 1e-8 and abs(psi) < 1e-8
+            )
         elif abs(abs(wrapped) - math.pi / 2) < 2e-3:
             saw_vertical = True
             assert abs(theta) == pytest.approx(math.pi / 2, abs=3e-3)
         else:
             saw_inverted = True
-            assert abs(phi) == pytest.approx(math.pi, abs=1e-8) and abs(psi) == pytest.approx(math.pi, abs=1e-8)
+            assert abs(phi) == pytest.approx(math.pi, abs=1e-8) and abs(psi) == pytest.approx(
+                math.pi, abs=1e-8
+            )
             assert theta == pytest.approx(math.copysign(math.pi, wrapped) - wrapped, abs=1e-8)
     assert saw_vertical and saw_inverted
 
@@ -239,4 +280,8 @@ def test_euler_at_the_singularity_keeps_the_attitude(theta):
     e = frames.euler_from_quat(quat)
     expected_psi = psi - phi if theta > 0 else psi + phi
     assert e == pytest.approx((0.0, theta, expected_psi), abs=1e-12)
-    assert np.allclose(frames.dcm_frd_from_ned(frames.quat_from_euler(*e)), frames.dcm_frd_from_ned(quat), atol=1e-12)
+    assert np.allclose(
+        frames.dcm_frd_from_ned(frames.quat_from_euler(*e)),
+        frames.dcm_frd_from_ned(quat),
+        atol=1e-12,
+    )

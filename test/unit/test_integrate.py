@@ -4,6 +4,7 @@ systems, no allocation in the step, and the compiled-step factory.
 References: classical RK4 has global error O(dt⁴) (Hairer, Nørsett & Wanner, "Solving ODEs I", §II.1);
 on ẋ = A x one step is exactly the degree-4 Taylor polynomial of exp(A dt).
 """
+
 import math
 
 import numpy as np
@@ -11,7 +12,7 @@ import pytest
 from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
-from flight_sim import kernels, frames, rigid_body
+from flight_sim import frames, kernels, rigid_body
 from flight_sim.integrate import RK4, make_kernel_step, rk4_work
 
 MP = rigid_body.MassProperties(8.0, rigid_body.inertia_tensor(1.2, 2.1, 2.9, ixz=0.25, ixy=-0.05))
@@ -21,8 +22,9 @@ G = 9.80665
 
 
 def _rhs(t, x, u, out):
-    return kernels.rigid_body_derivatives_py(x, FORCE, MOMENT, MP.mass_kg, MP.inertia_frd_kgm2, MP.inertia_inv,
-                                              G, out)
+    return kernels.rigid_body_derivatives_py(
+        x, FORCE, MOMENT, MP.mass_kg, MP.inertia_frd_kgm2, MP.inertia_inv, G, out
+    )
 
 
 def _x0():
@@ -47,8 +49,14 @@ def test_rk4_global_error_is_fourth_order_against_solve_ivp():
     """Tumbling rigid body with force, moment and gravity over 2 s: halving dt divides the error by
     2⁴ = 16 (observed order in [3.7, 4.3]); reference DOP853 at rtol = atol = 1e-13."""
     t_end = 2.0
-    ref = solve_ivp(lambda t, x: _rhs(t, x, None, np.empty(13)), (0.0, t_end), _x0(), method="DOP853",
-                    rtol=1e-13, atol=1e-13).y[:, -1]
+    ref = solve_ivp(
+        lambda t, x: _rhs(t, x, None, np.empty(13)),
+        (0.0, t_end),
+        _x0(),
+        method="DOP853",
+        rtol=1e-13,
+        atol=1e-13,
+    ).y[:, -1]
     dts = (0.04, 0.02, 0.01, 0.005)
     errors = [float(np.max(np.abs(_rk4_solution(dt, t_end) - ref))) for dt in dts]
     orders = [math.log2(errors[i] / errors[i + 1]) for i in range(len(dts) - 1)]
@@ -69,7 +77,9 @@ def test_one_step_on_linear_system_is_fourth_order_taylor_polynomial():
     taylor = np.eye(5) + ad + ad @ ad / 2 + ad @ ad @ ad / 6 + ad @ ad @ ad @ ad / 24
     assert np.allclose(x, taylor @ x0, rtol=1e-14, atol=1e-14)
     # and differs from the exact exp(A dt) by the O(dt^5) remainder, not by more
-    assert np.max(np.abs(x - expm(ad) @ x0)) < np.max(np.abs(ad @ ad @ ad @ ad @ ad @ x0)) / 120 * 2
+    assert (
+        np.max(np.abs(x - expm(ad) @ x0)) < np.max(np.abs(ad @ ad @ ad @ ad @ ad @ x0)) / 120 * 2
+    )
 
 
 def test_step_allocates_no_array():
@@ -143,7 +153,10 @@ def test_compiled_stage_helpers_equal_python_path():
     """RK4 with its compiled stage updates against the all-Python twin of the same step."""
     if not kernels.HAVE_NUMBA:
         pytest.skip("numba not installed (or FLIGHT_SIM_JIT=0): only the Python path exists")
-    a, b = RK4(_rhs, 13, rigid_body.normalize_quaternion), RK4(_rhs, 13, rigid_body.normalize_quaternion)
+    a, b = (
+        RK4(_rhs, 13, rigid_body.normalize_quaternion),
+        RK4(_rhs, 13, rigid_body.normalize_quaternion),
+    )
     b._step = kernels.python_twin(kernels.rk4_step_interpreted)
     assert b._step.__globals__["rk4_stage"].__code__ is kernels.rk4_stage_py.__code__
     xa, xb = _x0(), _x0()

@@ -3,6 +3,7 @@ quaternion DCM, air data and the α̇ solve live once in ``flight_sim.kernels``;
 steps are that one RK4 step specialised by numba; the Python twins are all-Python; the numba cache
 is stamped with every kernel source file.
 """
+
 import ast
 import math
 import os
@@ -11,7 +12,7 @@ import re
 import numpy as np
 import pytest
 
-from flight_sim import kernels, fixed_wing, frames, jit, quadrotor, rigid_body
+from flight_sim import fixed_wing, frames, jit, kernels, quadrotor, rigid_body
 from flight_sim.integrate import RK4
 from flight_sim.plant import ConstantForcePlant
 
@@ -28,14 +29,18 @@ def _x0():
 
 
 # -------------------------------------------------------------------------------------------- RK4
-@pytest.mark.parametrize("fn, flavour", [(kernels.rk4_step_py, "loops"),
-                                         (kernels.rk4_step_interpreted, "calls")])
+@pytest.mark.parametrize(
+    "fn, flavour", [(kernels.rk4_step_py, "loops"), (kernels.rk4_step_interpreted, "calls")]
+)
 def test_rk4_step_forms_are_the_expansions_of_the_one_source(fn, flavour):
     """Both forms of the step are exactly RK4_STEP_SOURCE with its macros expanded (same
     bytecode)."""
     namespace = {}
-    exec(compile(kernels.expand_rk4_source(flavour, fn.__name__), "<test>", "exec"),
-         vars(kernels), namespace)
+    exec(
+        compile(kernels.expand_rk4_source(flavour, fn.__name__), "<test>", "exec"),
+        vars(kernels),
+        namespace,
+    )
     fresh = namespace[fn.__name__]
     assert fn.__code__.co_code == fresh.__code__.co_code
     assert fn.__code__.co_names == fresh.__code__.co_names
@@ -56,9 +61,11 @@ def test_rk4_macros_expand_to_the_helpers():
 
 def test_every_plant_step_is_the_shared_rk4_step():
     """The compiled steps call rk4_step with their rhs; integrate.RK4 runs the interpreted form."""
-    for src, rhs in ((fixed_wing._sd_rk4_step_src, "sd_plant_rhs"),
-                     (quadrotor._quad_rk4_step_src, "quad_rhs"),
-                     (kernels._rk4_constant_force_step_src, "constant_force_rhs")):
+    for src, rhs in (
+        (fixed_wing._sd_rk4_step_src, "sd_plant_rhs"),
+        (quadrotor._quad_rk4_step_src, "quad_rhs"),
+        (kernels._rk4_constant_force_step_src, "constant_force_rhs"),
+    ):
         assert {"rk4_step", rhs, "normalize_quaternion"} <= set(src.__code__.co_names), src
     assert RK4(lambda t, x, u, out: out, 3)._step is kernels.rk4_step_interpreted
 
@@ -91,8 +98,11 @@ def test_python_twins_call_no_compiled_kernel():
             if callable(value) and hasattr(value, "__code__") or isinstance(value, Dispatcher):
                 walk(value, seen)
 
-    for twin in (fixed_wing.sd_rk4_step_py, quadrotor.quad_rk4_step_py,
-                 kernels.rk4_constant_force_run_py):
+    for twin in (
+        fixed_wing.sd_rk4_step_py,
+        quadrotor.quad_rk4_step_py,
+        kernels.rk4_constant_force_run_py,
+    ):
         walk(twin, set())
 
 
@@ -106,10 +116,12 @@ def test_dcm_is_the_one_routine_everywhere():
         assert np.array_equal(r, np.array(kernels.quat_dcm_frd_from_ned_py(*q)).reshape(3, 3))
         np.testing.assert_allclose(r @ r.T, np.eye(3), atol=1e-15)
         v = rng.normal(size=3)
-        np.testing.assert_allclose(kernels.rotate_frd_from_ned(tuple(r.ravel()), *v), r @ v,
-                                   rtol=1e-14, atol=1e-15)
-        np.testing.assert_allclose(kernels.rotate_ned_from_frd(tuple(r.ravel()), *v), r.T @ v,
-                                   rtol=1e-14, atol=1e-15)
+        np.testing.assert_allclose(
+            kernels.rotate_frd_from_ned(tuple(r.ravel()), *v), r @ v, rtol=1e-14, atol=1e-15
+        )
+        np.testing.assert_allclose(
+            kernels.rotate_ned_from_frd(tuple(r.ravel()), *v), r.T @ v, rtol=1e-14, atol=1e-15
+        )
         assert np.allclose(rigid_body.gravity_frd(q, 9.8), r[:, 2] * 9.8, rtol=1e-15)
 
 
@@ -146,8 +158,9 @@ def test_alpha_dot_of_python_path_equals_kernel():
 #: (Removed once the owner's change is merged: see the issue-12 integration notes.)
 KNOWN_COPIES: dict[str, str] = {}
 COPY_PATTERNS = {
-    "quaternion DCM diagonal":
-        re.compile(r"(\w+) \* \1 \+ (\w+) \* \2 - (\w+) \* \3 - (\w+) \* \4"),
+    "quaternion DCM diagonal": re.compile(
+        r"(\w+) \* \1 \+ (\w+) \* \2 - (\w+) \* \3 - (\w+) \* \4"
+    ),
     "RK4 combination": re.compile(r"2\.0 \* \(k2|k2 \+= k3"),
     "angle of attack": re.compile(r"atan2\(\s*w_?a\w*,\s*u_?a"),
 }
@@ -168,23 +181,34 @@ def _code_lines(rel):
 
 
 def test_physics_is_written_once():
-    sources = sorted(os.path.relpath(os.path.join(d, f), ROOT)
-                     for pkg in ("flight_sim", "flight_control")
-                     for d, _, files in os.walk(os.path.join(ROOT, pkg))
-                     for f in files if f.endswith(".py"))
-    found = [f"{rel}:{lineno}: {what}: {code.strip()}"
-             for rel in sources if rel != "flight_sim/kernels.py" and rel not in KNOWN_COPIES
-             for lineno, code in _code_lines(rel)
-             for what, pattern in COPY_PATTERNS.items() if pattern.search(code)]
+    sources = sorted(
+        os.path.relpath(os.path.join(d, f), ROOT)
+        for pkg in ("flight_sim", "flight_control")
+        for d, _, files in os.walk(os.path.join(ROOT, pkg))
+        for f in files
+        if f.endswith(".py")
+    )
+    found = [
+        f"{rel}:{lineno}: {what}: {code.strip()}"
+        for rel in sources
+        if rel != "flight_sim/kernels.py" and rel not in KNOWN_COPIES
+        for lineno, code in _code_lines(rel)
+        for what, pattern in COPY_PATTERNS.items()
+        if pattern.search(code)
+    ]
     assert not found, "physics written out again (call flight_sim.kernels):\n" + "\n".join(found)
 
 
 # ------------------------------------------------------------------------------------ cache stamp
 def test_cache_stamp_covers_every_kernel_source():
     files = {os.path.relpath(p, ROOT) for p in jit.kernel_source_files()}
-    assert {"flight_sim/kernels.py", "flight_sim/fixed_wing.py", "flight_sim/quadrotor.py",
-            "flight_sim/aero/stability_derivative_model.py",
-            "flight_control/quadrotor/kernels.py"} <= files
+    assert {
+        "flight_sim/kernels.py",
+        "flight_sim/fixed_wing.py",
+        "flight_sim/quadrotor.py",
+        "flight_sim/aero/stability_derivative_model.py",
+        "flight_control/quadrotor/kernels.py",
+    } <= files
     assert len(jit.kernel_source_stamp()) == 32  # SHA-256
     if not jit.HAVE_NUMBA or os.environ.get("NUMBA_CACHE_DIR"):
         pytest.skip("numba off or NUMBA_CACHE_DIR set: numba's own locator applies")

@@ -6,6 +6,7 @@ References: seed 001 linearization ("Δu̇ = −g cos θ0 Δθ + ΔX/m", "Δv̇ 
 m − Z_ẇ, the output "Δγ = Δθ − Δw/u0" with C = [0, −1/u0, 0, 1]); Etkin's SI Table 6.2 derivatives
 (reference file ``longitudinal_dim_SI``); seed 000 analytic derivative formulas (flight_sim.seed000).
 """
+
 import math
 
 import numpy as np
@@ -13,8 +14,12 @@ import pytest
 
 from flight_sim import seed000
 from flight_sim.linear_model import LinearModel
-from flight_sim.linearize import (etkin_longitudinal, linearize, seed000_coefficients,
-                                  seed000_longitudinal)
+from flight_sim.linearize import (
+    etkin_longitudinal,
+    linearize,
+    seed000_coefficients,
+    seed000_longitudinal,
+)
 from flight_sim.trim import trim
 from flight_sim.vehicle import load_vehicle
 
@@ -30,14 +35,34 @@ def b747():
 @pytest.fixture(scope="module")
 def climb(b747):
     point = trim(b747, airspeed_mps=V0, altitude_m=H0, gamma_rad=math.radians(4.0))
-    return point, linearize(b747, point, outputs=("gamma_rad", "alpha_rad", "gamma_z_mps2", "n_z", "airspeed_mps"))
+    return point, linearize(
+        b747, point, outputs=("gamma_rad", "alpha_rad", "gamma_z_mps2", "n_z", "airspeed_mps")
+    )
 
 
 def test_model_is_named_and_accurate(climb):
     point, model = climb
     assert isinstance(model, LinearModel)
-    assert model.x_names == ("x_n_m", "y_e_m", "z_d_m", "phi_rad", "theta_rad", "psi_rad", "u_mps", "v_mps", "w_mps", "p_radps", "q_radps", "r_radps")
-    assert model.x_units[6] == "m/s" and model.u_names == ("elevator", "aileron", "rudder", "throttle")
+    assert model.x_names == (
+        "x_n_m",
+        "y_e_m",
+        "z_d_m",
+        "phi_rad",
+        "theta_rad",
+        "psi_rad",
+        "u_mps",
+        "v_mps",
+        "w_mps",
+        "p_radps",
+        "q_radps",
+        "r_radps",
+    )
+    assert model.x_units[6] == "m/s" and model.u_names == (
+        "elevator",
+        "aileron",
+        "rudder",
+        "throttle",
+    )
     assert model.a.shape == (12, 12) and model.b.shape == (12, 4) and model.c.shape == (5, 12)
     assert model.step_error < 1e-6  # h vs 4h
     assert np.allclose(model.x0, point.euler_state)
@@ -61,8 +86,12 @@ def test_kinematic_rows_match_seed_linearization(b747, climb):
     assert a[i["v_mps"], i["r_radps"]] == pytest.approx(-u0, rel=1e-6)
     # Etkin eq. (4.9,18): ẇ row divided by (m − Z_ẇ): −m g sin θ0/(m − Z_ẇ) and (Z_q + m u0)/(m − Z_ẇ)
     # with Z_q = −4.524e5 N s (Table 6.2, evaluated at u0 = 235.9 m/s, the same here).
-    assert a[i["w_mps"], i["theta_rad"]] == pytest.approx(-m * g * math.sin(th0) / (m - Z_WDOT), rel=2e-3)
-    assert a[i["w_mps"], i["q_radps"]] == pytest.approx((-4.524e5 + m * u0) / (m - Z_WDOT), rel=2e-3)
+    assert a[i["w_mps"], i["theta_rad"]] == pytest.approx(
+        -m * g * math.sin(th0) / (m - Z_WDOT), rel=2e-3
+    )
+    assert a[i["w_mps"], i["q_radps"]] == pytest.approx(
+        (-4.524e5 + m * u0) / (m - Z_WDOT), rel=2e-3
+    )
     # Altitude rate: ż_ned = −u sin θ + w cos θ (level wings).
     assert a[i["z_d_m"], i["u_mps"]] == pytest.approx(-math.sin(th0), rel=1e-6)
 
@@ -86,7 +115,9 @@ def test_output_matrices(climb):
     m = 288660.55
     assert dz == pytest.approx(-0.3648 * qs / (m - Z_WDOT), rel=1e-3)
     # Load factor output at trim: n = cos γ for a steady climb (lift balances W cos γ).
-    assert model.y0[model.y_names.index("n_z")] == pytest.approx(math.cos(math.radians(4.0)), rel=1e-3)
+    assert model.y0[model.y_names.index("n_z")] == pytest.approx(
+        math.cos(math.radians(4.0)), rel=1e-3
+    )
 
 
 def test_unknown_output_refused(b747, climb):
@@ -123,9 +154,17 @@ def test_missile_seed000_numeric_matches_analytic():
     v = point.airspeed_mps
     # flight_sim.seed000 uses the relative speed ΔV/V_eq as state: its V̇ row is ours divided by V and
     # its V column ours times V (X_V and the other rows unchanged).
-    pairs = {"X_V": (num["X_V"], d.x_v), "X_alpha": (num["X_alpha"] / v, d.x_alpha), "X_gamma": (num["X_gamma"] / v, d.x_gamma),
-             "Z_V": (num["Z_V"] * v, d.z_v), "Z_alpha": (num["Z_alpha"], d.z_alpha), "Z_deltam": (num["Z_deltam"], d.z_deltam),
-             "m_alpha": (num["m_alpha"], d.m_alpha), "m_q": (num["m_q"], d.m_q), "m_deltam": (num["m_deltam"], d.m_deltam)}
+    pairs = {
+        "X_V": (num["X_V"], d.x_v),
+        "X_alpha": (num["X_alpha"] / v, d.x_alpha),
+        "X_gamma": (num["X_gamma"] / v, d.x_gamma),
+        "Z_V": (num["Z_V"] * v, d.z_v),
+        "Z_alpha": (num["Z_alpha"], d.z_alpha),
+        "Z_deltam": (num["Z_deltam"], d.z_deltam),
+        "m_alpha": (num["m_alpha"], d.m_alpha),
+        "m_q": (num["m_q"], d.m_q),
+        "m_deltam": (num["m_deltam"], d.m_deltam),
+    }
     for name, (ours, theirs) in pairs.items():
         assert ours == pytest.approx(theirs, rel=0.005), name
     # The issue's consequence of the seed's table: m_alpha ≈ −32.3 and a short period near 5.7 rad/s.
@@ -168,4 +207,8 @@ def test_stability_axes_rotation_off_reference(b747):
     assert stab.a[0, 3] == pytest.approx(-9.81, rel=1e-6)
     assert body.a[0, 3] == pytest.approx(-9.81 * math.cos(point.alpha_rad), rel=1e-6)
     assert body.a[1, 3] == pytest.approx(-9.81 * math.sin(point.alpha_rad), rel=1e-6)
-    assert np.allclose(np.sort_complex(np.linalg.eigvals(stab.a)), np.sort_complex(np.linalg.eigvals(body.a)), rtol=1e-9)
+    assert np.allclose(
+        np.sort_complex(np.linalg.eigvals(stab.a)),
+        np.sort_complex(np.linalg.eigvals(body.a)),
+        rtol=1e-9,
+    )

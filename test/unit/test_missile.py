@@ -8,6 +8,7 @@ X = −0.696 m, Y = −3.139 m) and its formulas ("Simplified longitudinal model
 vehicle's numerical Jacobian to match those formulas within 0.5 % (m_α ≈ −32.3, short period near
 5.7 rad/s, ξ ≈ 0.14).
 """
+
 import math
 from pathlib import Path
 
@@ -45,17 +46,30 @@ def _table_formulas(trim):
     cna = cxa * math.sin(a) + cza * math.cos(a)
     cndm = cxdm * math.sin(a) + czdm * math.cos(a)
     return {
-        "X_V": 2 * q * s * cx / (m * v), "X_gamma": g0 / v,
+        "X_V": 2 * q * s * cx / (m * v),
+        "X_gamma": g0 / v,
         "X_alpha": f * math.sin(a) / (m * v) + q * s * cxa / (m * v),
-        "Z_V": 2 * q * s * cz / (m * v), "Z_alpha": f * math.cos(a) / (m * v) + q * s * cza / (m * v),
-        "Z_deltam": q * s * czdm / (m * v), "m_alpha": q * s * l * (x / l * cna) / iyy,
-        "m_q": q * s * l * l * cmq / (iyy * v), "m_deltam": q * s * l * (y / l * cndm) / iyy,
+        "Z_V": 2 * q * s * cz / (m * v),
+        "Z_alpha": f * math.cos(a) / (m * v) + q * s * cza / (m * v),
+        "Z_deltam": q * s * czdm / (m * v),
+        "m_alpha": q * s * l * (x / l * cna) / iyy,
+        "m_q": q * s * l * l * cmq / (iyy * v),
+        "m_deltam": q * s * l * (y / l * cndm) / iyy,
     }
 
 
 def _from_matrix(a, b):
-    return {"X_V": -a[0, 0], "X_gamma": -a[0, 1], "X_alpha": -a[0, 2], "Z_V": a[1, 0], "Z_alpha": a[1, 2],
-            "Z_deltam": b[1, 0], "m_alpha": a[3, 2], "m_q": a[3, 3], "m_deltam": b[3, 0]}
+    return {
+        "X_V": -a[0, 0],
+        "X_gamma": -a[0, 1],
+        "X_alpha": -a[0, 2],
+        "Z_V": a[1, 0],
+        "Z_alpha": a[1, 2],
+        "Z_deltam": b[1, 0],
+        "m_alpha": a[3, 2],
+        "m_q": a[3, 3],
+        "m_deltam": b[3, 0],
+    }
 
 
 def test_plant_jacobian_matches_seed_formulas_on_the_table(setup):
@@ -73,7 +87,9 @@ def test_plant_jacobian_matches_seed_formulas_on_the_table(setup):
     assert np.max(np.abs(a[:, 4])) < 1e-12
     assert a[0, 5] == pytest.approx(0.01 * 1.1673 * 9.81 / (1000.0 * trim.airspeed_mps), rel=0.02)
     assert np.max(np.abs(a[1:4, 5])) < 1e-7
-    assert a[5, 1] == pytest.approx(trim.airspeed_mps, rel=1e-7) and a[4, 3] == pytest.approx(1.0, rel=1e-9)
+    assert a[5, 1] == pytest.approx(trim.airspeed_mps, rel=1e-7) and a[4, 3] == pytest.approx(
+        1.0, rel=1e-9
+    )
 
 
 def test_plant_jacobian_matches_complete_analytic_derivative(setup):
@@ -110,7 +126,9 @@ def test_rocket_thrust_law(setup):
     r = plant.propulsion
     # F = q_e g0 ISP + (P_e - P_a) A_e (seed 000), by hand with the file's numbers
     q_e = 0.0 + tau * (2.0 - 0.0)
-    assert r.thrust_n(tau, trim.pressure_pa) == pytest.approx(q_e * 9.81 * 250.0 + (95000.0 - trim.pressure_pa) * 0.01, rel=1e-12)
+    assert r.thrust_n(tau, trim.pressure_pa) == pytest.approx(
+        q_e * 9.81 * 250.0 + (95000.0 - trim.pressure_pa) * 0.01, rel=1e-12
+    )
     assert r.thrust_n(tau, trim.pressure_pa) == pytest.approx(trim.thrust_n, rel=1e-12)
     with pytest.raises(ValueError, match="not reachable"):
         r.throttle_for_thrust(1e5, trim.pressure_pa)
@@ -156,16 +174,22 @@ def _write(tmp_path, mutate):
     return p
 
 
-@pytest.mark.parametrize("mutate, key", [
-    (lambda d: d["aero"].update(cz_alpah=37.34), "aero.cz_alpah"),
-    (lambda d: d["aero"].pop("cz_alpha"), "aero.cz_alpha"),
-    (lambda d: d.update(mass_kg=-1000.0), "mass_kg"),
-    (lambda d: d["aero"].update(l_ref_m=float("nan")), "aero.l_ref_m"),
-    (lambda d: d["aero"].update(k_polar=-1.0), "aero.k_polar"),
-    (lambda d: d["propulsion"].update(isp_s=0.0), "propulsion.isp_s"),
-    (lambda d: d["propulsion"].update(mass_flow_max_kgps=-2.0), "propulsion.mass_flow_max_kgps"),
-    (lambda d: d["aero"].update(y_m=-0.696), "aero.y_m"),
-])
+@pytest.mark.parametrize(
+    "mutate, key",
+    [
+        (lambda d: d["aero"].update(cz_alpah=37.34), "aero.cz_alpah"),
+        (lambda d: d["aero"].pop("cz_alpha"), "aero.cz_alpha"),
+        (lambda d: d.update(mass_kg=-1000.0), "mass_kg"),
+        (lambda d: d["aero"].update(l_ref_m=float("nan")), "aero.l_ref_m"),
+        (lambda d: d["aero"].update(k_polar=-1.0), "aero.k_polar"),
+        (lambda d: d["propulsion"].update(isp_s=0.0), "propulsion.isp_s"),
+        (
+            lambda d: d["propulsion"].update(mass_flow_max_kgps=-2.0),
+            "propulsion.mass_flow_max_kgps",
+        ),
+        (lambda d: d["aero"].update(y_m=-0.696), "aero.y_m"),
+    ],
+)
 def test_bad_vehicle_file_names_file_and_key(tmp_path, mutate, key):
     path = _write(tmp_path, mutate)
     with pytest.raises(ConfigError) as exc:
@@ -193,7 +217,9 @@ def test_cg_correction_is_the_moment_transfer_of_the_aerodynamic_force():
     assert np.allclose(m_cg, m_ref + np.cross(d, f_ref), rtol=1e-10, atol=1e-6)
     # damping scales as ((x_G - x_Fdm)/(x_ref - x_Fdm))^2 (seed), x_Fdm = x_ref + Y
     x_fdm = -4.10 - 3.139
-    assert shifted.cm_q_cg == pytest.approx(-1011.0 * ((-4.30 - x_fdm) / (-4.10 - x_fdm)) ** 2, rel=1e-12)
+    assert shifted.cm_q_cg == pytest.approx(
+        -1011.0 * ((-4.30 - x_fdm) / (-4.10 - x_fdm)) ** 2, rel=1e-12
+    )
 
 
 def test_aero_sign_conventions():
@@ -206,7 +232,13 @@ def test_aero_sign_conventions():
     v = 270.0
 
     def fm(alpha=0.0, beta=0.0, u=(0.0, 0.0, 0.0, 0.0)):
-        vel = np.array([v * math.cos(alpha) * math.cos(beta), v * math.sin(beta), v * math.sin(alpha) * math.cos(beta)])
+        vel = np.array(
+            [
+                v * math.cos(alpha) * math.cos(beta),
+                v * math.sin(beta),
+                v * math.sin(alpha) * math.cos(beta),
+            ]
+        )
         air = AirData(vel, v, alpha, beta, 0.8, 0.5 * 1.17 * v * v, 1.17, 95461.0, 338.37, 500.0)
         return aero.forces_moments_frd(air, np.zeros(3), np.array(u))
 
@@ -219,26 +251,46 @@ def test_aero_sign_conventions():
     f, m = fm(beta=d)
     assert f[1] < 0 and m[2] > 0
     f, m = fm(alpha=d)
-    assert f[2] < f0[2] and m[1] < m0[1]  # more lift (force up = -z) and a nose-down (stable) moment
+    assert (
+        f[2] < f0[2] and m[1] < m0[1]
+    )  # more lift (force up = -z) and a nose-down (stable) moment
 
 
 def test_propulsion_models_and_validation():
     from flight_sim.propulsion import RocketThrust, ThrottleThrust
 
-    jet = ThrottleThrust(max_thrust_n=1000.0, rho_ref_kgpm3=1.225, density_exponent=0.7, offset_z_m=0.5)
-    assert jet.thrust_n(0.5, 1.225 / 2) == pytest.approx(500.0 * 0.5 ** 0.7, rel=1e-12)
+    jet = ThrottleThrust(
+        max_thrust_n=1000.0, rho_ref_kgpm3=1.225, density_exponent=0.7, offset_z_m=0.5
+    )
+    assert jet.thrust_n(0.5, 1.225 / 2) == pytest.approx(500.0 * 0.5**0.7, rel=1e-12)
     assert jet.thrust_n(1.5, 1.225) == pytest.approx(1000.0)  # clipped to throttle_max
     assert jet.throttle_for_thrust(250.0, 1.225) == pytest.approx(0.25)
     with pytest.raises(ValueError, match="not reachable"):
         jet.throttle_for_thrust(2000.0, 1.225)
-    for bad in (dict(max_thrust_n=-1.0), dict(max_thrust_n=1.0, density_exponent=3.0),
-                dict(max_thrust_n=float("nan")), dict(max_thrust_n=1.0, throttle_min=0.8, throttle_max=0.2)):
+    for bad in (
+        dict(max_thrust_n=-1.0),
+        dict(max_thrust_n=1.0, density_exponent=3.0),
+        dict(max_thrust_n=float("nan")),
+        dict(max_thrust_n=1.0, throttle_min=0.8, throttle_max=0.2),
+    ):
         with pytest.raises(ValueError):
             ThrottleThrust(**bad)
     with pytest.raises(ValueError, match="mass_flow"):
-        RocketThrust(isp_s=250.0, mass_flow_min_kgps=2.0, mass_flow_max_kgps=1.0, exit_pressure_pa=1e5, exit_area_m2=0.01)
-    r = RocketThrust(isp_s=250.0, mass_flow_min_kgps=0.0, mass_flow_max_kgps=2.0, exit_pressure_pa=9.5e4,
-                     exit_area_m2=0.01, offset_z_m=0.1)
+        RocketThrust(
+            isp_s=250.0,
+            mass_flow_min_kgps=2.0,
+            mass_flow_max_kgps=1.0,
+            exit_pressure_pa=1e5,
+            exit_area_m2=0.01,
+        )
+    r = RocketThrust(
+        isp_s=250.0,
+        mass_flow_min_kgps=0.0,
+        mass_flow_max_kgps=2.0,
+        exit_pressure_pa=9.5e4,
+        exit_area_m2=0.01,
+        offset_z_m=0.1,
+    )
     assert r.mass_flow_kgps(0.5) == pytest.approx(1.0)
     # vacuum (P_a = 0): F = q_e g0 ISP + P_e A_e
     assert r.thrust_n(1.0, 0.0) == pytest.approx(2.0 * 9.81 * 250.0 + 950.0)

@@ -13,6 +13,7 @@ Sources:
   û = 0.016 ± 0.024i, ŵ = 1.02 ± 0.36i; phugoid |û| 0.62 ∠92°, |ŵ| 0.036 ∠83°, |q| 0.067 ∠93°;
   roll mode (Δφ = 1) v̂ = −0.0198, r = 0.0316, ψ = −0.0562.
 """
+
 import math
 
 import numpy as np
@@ -21,10 +22,18 @@ import pytest
 from flight_control.analysis import modes as M
 from flight_control.analysis.linear_model import LinearModel, as_linear_model, load_model
 
-A_LON_747 = [[-0.006868, 0.01395, 0.0, -32.2], [-0.09055, -0.3151, 773.98, 0.0],
-             [0.0001187, -0.001026, -0.4285, 0.0], [0.0, 0.0, 1.0, 0.0]]
-A_LAT_747 = [[-0.0558, 0.0, -774.0, 32.2], [-0.003865, -0.4342, 0.4136, 0.0],
-             [0.001086, -0.006112, -0.1458, 0.0], [0.0, 1.0, 0.0, 0.0]]
+A_LON_747 = [
+    [-0.006868, 0.01395, 0.0, -32.2],
+    [-0.09055, -0.3151, 773.98, 0.0],
+    [0.0001187, -0.001026, -0.4285, 0.0],
+    [0.0, 0.0, 1.0, 0.0],
+]
+A_LAT_747 = [
+    [-0.0558, 0.0, -774.0, 32.2],
+    [-0.003865, -0.4342, 0.4136, 0.0],
+    [0.001086, -0.006112, -0.1458, 0.0],
+    [0.0, 1.0, 0.0, 0.0],
+]
 FT = 0.3048
 
 
@@ -35,9 +44,18 @@ def seed4():
 
 @pytest.fixture(scope="module")
 def lon747():
-    return LinearModel(np.array(A_LON_747), np.zeros((4, 1)), None, None, ("u_mps", "w_mps", "q_radps", "theta_rad"),
-                       ("ft/s", "ft/s", "rad/s", "rad"), ("elevator",), airspeed_mps=774.0, g_mps2=32.2,
-                       name="747 lon (seed 001, English units)")
+    return LinearModel(
+        np.array(A_LON_747),
+        np.zeros((4, 1)),
+        None,
+        None,
+        ("u_mps", "w_mps", "q_radps", "theta_rad"),
+        ("ft/s", "ft/s", "rad/s", "rad"),
+        ("elevator",),
+        airspeed_mps=774.0,
+        g_mps2=32.2,
+        name="747 lon (seed 001, English units)",
+    )
 
 
 @pytest.fixture(scope="module")
@@ -46,17 +64,30 @@ def lat747():
     a = np.zeros((5, 5))
     a[:4, :4] = A_LAT_747
     a[4, 2] = 1.0
-    return LinearModel(a, np.zeros((5, 1)), None, None, ("v_mps", "p_radps", "r_radps", "phi_rad", "psi_rad"),
-                       ("ft/s", "rad/s", "rad/s", "rad", "rad"), ("aileron",), airspeed_mps=774.0, g_mps2=32.2)
+    return LinearModel(
+        a,
+        np.zeros((5, 1)),
+        None,
+        None,
+        ("v_mps", "p_radps", "r_radps", "phi_rad", "psi_rad"),
+        ("ft/s", "rad/s", "rad/s", "rad", "rad"),
+        ("aileron",),
+        airspeed_mps=774.0,
+        g_mps2=32.2,
+    )
 
 
 def test_seed000_printed_modes(seed4):
     ms = M.modes(seed4)
     assert [m.name for m in ms] == ["short period", "phugoid"]
     sp, ph = ms
-    assert sp.wn_radps == pytest.approx(3.72, abs=0.005) and sp.zeta == pytest.approx(0.211, abs=5e-4)
+    assert sp.wn_radps == pytest.approx(3.72, abs=0.005) and sp.zeta == pytest.approx(
+        0.211, abs=5e-4
+    )
     assert sp.eigenvalue == pytest.approx(complex(-0.785, 3.64), abs=6e-3)
-    assert ph.wn_radps == pytest.approx(0.0498, abs=5e-5) and ph.zeta == pytest.approx(0.146, abs=1e-3)
+    assert ph.wn_radps == pytest.approx(0.0498, abs=5e-5) and ph.zeta == pytest.approx(
+        0.146, abs=1e-3
+    )
     assert ph.period_s == pytest.approx(2 * math.pi / ph.eigenvalue.imag)
     assert ph.time_to_half_s == pytest.approx(math.log(2) / -ph.eigenvalue.real)
     assert math.isinf(ph.time_to_double_s)
@@ -66,13 +97,18 @@ def test_seed000_printed_modes(seed4):
 def test_seed000_6state_model_adds_two_integrators():
     ms = M.modes(load_model("seed000_printed"))
     names = [m.name for m in ms]
-    assert names[:2] == ["short period", "phugoid"] and sorted(names[2:]) == ["altitude", "pitch attitude"]
+    assert names[:2] == ["short period", "phugoid"] and sorted(names[2:]) == [
+        "altitude",
+        "pitch attitude",
+    ]
 
 
 def test_seed000_approximations(seed4):
     sp, sub = M.short_period_2x2(seed4)
     assert sub.x_names == ("alpha_rad", "q_radps")
-    assert sp.wn_radps == pytest.approx(3.7204, abs=1e-4) and sp.zeta == pytest.approx(0.2109, abs=1e-4)
+    assert sp.wn_radps == pytest.approx(3.7204, abs=1e-4) and sp.zeta == pytest.approx(
+        0.2109, abs=1e-4
+    )
     ph, sub = M.phugoid_2x2(seed4)
     assert sub.x_names == ("V_rel", "gamma_rad")
     assert ph.wn_radps == pytest.approx(0.0509, abs=5e-5)
@@ -85,15 +121,23 @@ def test_747_longitudinal_modes_and_approximations(lon747):
     sp = M.find_mode(lon747, "short period")
     ph = M.find_mode(lon747, "phugoid")
     assert sp.eigenvalue == pytest.approx(complex(-0.372, 0.888), abs=1e-3)
-    assert sp.zeta == pytest.approx(0.387, abs=1e-3) and sp.wn_radps == pytest.approx(0.962, abs=1e-3)
+    assert sp.zeta == pytest.approx(0.387, abs=1e-3) and sp.wn_radps == pytest.approx(
+        0.962, abs=1e-3
+    )
     assert ph.eigenvalue == pytest.approx(complex(-0.00329, 0.0672), abs=1e-4)
-    assert ph.zeta == pytest.approx(0.0489, abs=2e-4) and ph.period_s == pytest.approx(93.0, abs=1.0)
+    assert ph.zeta == pytest.approx(0.0489, abs=2e-4) and ph.period_s == pytest.approx(
+        93.0, abs=1.0
+    )
     spa, _ = M.short_period_2x2(lon747)
     assert spa.eigenvalues[0] == pytest.approx(complex(-0.371, 0.889), abs=1.5e-3)
-    assert spa.zeta == pytest.approx(0.385, abs=1.5e-3) and spa.wn_radps == pytest.approx(0.963, abs=1.5e-3)
+    assert spa.zeta == pytest.approx(0.385, abs=1.5e-3) and spa.wn_radps == pytest.approx(
+        0.963, abs=1.5e-3
+    )
     pha, _ = M.phugoid_2x2(lon747)
     assert pha.eigenvalues[0] == pytest.approx(complex(-3.43e-3, 6.11e-2), abs=3e-4)
-    assert pha.zeta == pytest.approx(0.0561, abs=5e-4) and pha.wn_radps == pytest.approx(0.0612, abs=2e-4)
+    assert pha.zeta == pytest.approx(0.0561, abs=5e-4) and pha.wn_radps == pytest.approx(
+        0.0612, abs=2e-4
+    )
     lan = M.lanchester_phugoid(lon747)
     assert lan.period_s == pytest.approx(107.0, abs=0.5)  # pi sqrt(2) 774 / 32.2
     assert lan.period_error == pytest.approx((107.0 - 93.0) / 93.0, abs=0.01)

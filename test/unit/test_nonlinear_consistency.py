@@ -6,6 +6,7 @@ missile (coefficient model).
 The linear response is the exact zero-order-hold discretization x_{k+1} = e^{A dt} x_k + Γ Δu of the
 12-state Jacobian; the nonlinear one is RK4 (flight_sim.integrate) at the same dt.
 """
+
 import math
 
 import numpy as np
@@ -27,7 +28,11 @@ def _compare(plant, point, dt, duration=5.0, step_rad=math.radians(0.5)):
     e = expm(m_aug)
     phi, gam = e[:n, :n], e[:n, n:]
     du = np.array([step_rad, 0.0, 0.0, 0.0])
-    i_w, i_u, i_q = model.x_names.index("w_mps"), model.x_names.index("u_mps"), model.x_names.index("q_radps")
+    i_w, i_u, i_q = (
+        model.x_names.index("w_mps"),
+        model.x_names.index("u_mps"),
+        model.x_names.index("q_radps"),
+    )
 
     x = np.array(point.state, dtype=float)
     u = np.array(point.controls) + du

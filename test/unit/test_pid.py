@@ -1,10 +1,10 @@
 """Tests of the discrete PID building block (flight_control.pid) against analytic responses."""
+
 import math
 
+import control
 import numpy as np
 import pytest
-import control
-from scipy import signal
 
 from flight_control.pid import PID, PIDGains
 
@@ -25,7 +25,7 @@ def test_filtered_derivative_of_ramp():
     pid = PID(g, DT)
     a = 2.0
     t = np.arange(0, 201) * DT
-    u = np.array([pid.update(-a * tk, 0.0) for tk in t])   # e = a t
+    u = np.array([pid.update(-a * tk, 0.0) for tk in t])  # e = a t
     np.testing.assert_allclose(u[1:], 3.0 * a * (1 - np.exp(-t[1:] / 0.1)), atol=0.01 * 3.0 * a)
 
 
@@ -56,13 +56,13 @@ def test_measured_rate_derivative():
 def test_derivative_on_measurement_has_no_setpoint_kick():
     pid = PID(PIDGains(kp=1.0, kd_s=1.0, derivative_filter_s=0.05), DT)
     pid.update(0.0, 0.0)
-    assert pid.update(0.0, 1.0) == pytest.approx(1.0)   # only k_p·e, no derivative spike
+    assert pid.update(0.0, 1.0) == pytest.approx(1.0)  # only k_p·e, no derivative spike
 
 
 def test_output_limit_and_rate_limit():
     pid = PID(PIDGains(kp=10.0, output_min=-0.3, output_max=0.2, rate_limit_per_s=1.0), DT)
     u = [pid.update(0.0, 1.0) for _ in range(40)]
-    np.testing.assert_allclose(np.diff(u[:15]), 0.01, rtol=1e-9)   # 1 /s at 100 Hz
+    np.testing.assert_allclose(np.diff(u[:15]), 0.01, rtol=1e-9)  # 1 /s at 100 Hz
     assert max(u) == pytest.approx(0.2)
     assert pid.saturated
 
@@ -72,14 +72,21 @@ def test_anti_windup_releases_promptly(mode):
     """A saturated PI held 20 s at a large error: an unprotected integrator would reach k_i·e·20 = 20 and
     take ~20 s to unwind.  With anti-windup the output leaves the limit within 0.5 s of the error
     reversing (back-calculation with T_t = 0.1 s; clamping within one sample)."""
-    g = PIDGains(kp=1.0, ki_per_s=1.0, output_min=-1.0, output_max=1.0, anti_windup=mode, tracking_time_s=0.1)
+    g = PIDGains(
+        kp=1.0,
+        ki_per_s=1.0,
+        output_min=-1.0,
+        output_max=1.0,
+        anti_windup=mode,
+        tracking_time_s=0.1,
+    )
     pid = PID(g, DT)
     for _ in range(2000):
         pid.update(0.0, 1.0)
     assert pid.integral < 1.0 + 1e-9
     u = [pid.update(0.0, -0.5) for _ in range(50)]
     assert u[-1] < 1.0 - 0.1
-    naive = PID(PIDGains(kp=1.0, ki_per_s=1.0), DT)   # same gains, no limits: the wound-up integral
+    naive = PID(PIDGains(kp=1.0, ki_per_s=1.0), DT)  # same gains, no limits: the wound-up integral
     for _ in range(2000):
         naive.update(0.0, 1.0)
     assert naive.integral == pytest.approx(20.0, rel=1e-3)
@@ -88,9 +95,9 @@ def test_anti_windup_releases_promptly(mode):
 def test_bumpless_engage_and_disengage():
     pid = PID(PIDGains(kp=-0.5, ki_per_s=-0.5, kd_s=-0.5), DT, engaged=False)
     pid.hold(-0.04)
-    assert pid.update(0.01, 0.03) == -0.04          # manual: held output
+    assert pid.update(0.01, 0.03) == -0.04  # manual: held output
     pid.engage(0.01, 0.03)
-    assert pid.update(0.01, 0.03) == pytest.approx(-0.04, abs=1e-12)   # no jump at engage
+    assert pid.update(0.01, 0.03) == pytest.approx(-0.04, abs=1e-12)  # no jump at engage
     pid.disengage()
     assert pid.update(0.2, 0.03) == pytest.approx(pid.output)
 
@@ -100,13 +107,15 @@ def test_set_gains_validates_and_is_bumpless():
     u0 = pid.update(0.0, 0.5)
     res = pid.set_gains(kp=-3.0, output_min=2.0, output_max=1.0)
     assert not res and "output_min" in res.reason
-    assert pid.gains.kp == 1.0                       # refused: unchanged
+    assert pid.gains.kp == 1.0  # refused: unchanged
     res = pid.set_gains(kq=2.0)
     assert not res and "unknown gain 'kq'" in res.reason
     res = pid.set_gains(ki_per_s=float("nan"))
     assert not res and "ki_per_s" in res.reason
     assert pid.set_gains(kp=2.0)
-    assert pid.update(0.0, 0.5) == pytest.approx(u0)  # same error: output continuous across the change
+    assert pid.update(0.0, 0.5) == pytest.approx(
+        u0
+    )  # same error: output continuous across the change
 
 
 def test_constructor_refuses_bad_values():

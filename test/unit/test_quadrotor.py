@@ -4,6 +4,7 @@ References: seed 001's mixer, rotor force/torque and drag formulas and its analy
 the moment of a force r × F (independent of the seed's printed matrix); the first-order lag's
 1 − e⁻¹ at t = τ; published vehicle data (rotorpy / Förster 2015, PX4 gz x500).
 """
+
 import dataclasses
 import math
 from pathlib import Path
@@ -33,13 +34,17 @@ def test_mixer_times_inverse_is_identity(plant):
     np.testing.assert_allclose(p.mixer @ p.mixer_inv, np.eye(4), atol=1e-12)
     np.testing.assert_allclose(p.mixer_inv @ p.mixer, np.eye(4), atol=1e-12)
     # The analytic inverse (¼ Mᵀ with scaled rows) equals the numerical one.
-    np.testing.assert_allclose(quadrotor.mixer_inverse_x(p.arm_m, p.k_m_m), p.mixer_inv, rtol=1e-12)
+    np.testing.assert_allclose(
+        quadrotor.mixer_inverse_x(p.arm_m, p.k_m_m), p.mixer_inv, rtol=1e-12
+    )
 
 
 def test_mixer_matches_seed_matrix_and_r_cross_f():
     d, km = 0.0625, 0.02
     a = d / math.sqrt(2.0)
-    seed = np.array([[-1, -1, -1, -1], [-a, -a, a, a], [a, -a, -a, a], [-km, km, -km, km]], dtype=float)
+    seed = np.array(
+        [[-1, -1, -1, -1], [-a, -a, a, a], [a, -a, -a, a], [-km, km, -km, km]], dtype=float
+    )
     m = quadrotor.mixer_matrix(quadrotor.x_layout(d), quadrotor.X_SPIN, km)
     np.testing.assert_allclose(m, seed, rtol=1e-15)
     # Independent of the seed's print: moment of thrust (0, 0, −1) N at each hub is r × F.
@@ -53,7 +58,7 @@ def test_rotor_forces_and_torques_from_rotor_speeds(plant):
     x = plant.initial_state()
     w = np.array([0.9, 1.0, 1.1, 1.05]) * p.hover_omega_radps
     x[quadrotor.ROTOR_SPEED] = w
-    f = p.k_f * w ** 2  # seed: f = k_f ω²
+    f = p.k_f * w**2  # seed: f = k_f ω²
     np.testing.assert_allclose(plant.rotor_thrusts(x), f, rtol=1e-14)
     wrench = plant.control_wrench(x)
     assert wrench[0] == pytest.approx(-f.sum(), rel=1e-14)
@@ -64,7 +69,9 @@ def test_rotor_forces_and_torques_from_rotor_speeds(plant):
 # ---------------------------------------------------------------------------------------------- plant
 def test_hover_is_an_equilibrium(plant):
     p = plant.params
-    assert p.hover_omega_radps == pytest.approx(math.sqrt(p.mass_kg * G0_MPS2 / (4 * p.k_f)), rel=1e-14)
+    assert p.hover_omega_radps == pytest.approx(
+        math.sqrt(p.mass_kg * G0_MPS2 / (4 * p.k_f)), rel=1e-14
+    )
     x = plant.initial_state(pos_ned_m=(3.0, -2.0, -10.0), euler_rad=(0.0, 0.0, 0.7))
     xdot = plant.rhs(0.0, x, plant.hover_input(), np.empty(x.size))
     np.testing.assert_allclose(xdot, 0.0, atol=1e-12)
@@ -95,14 +102,20 @@ def test_drag_force_and_moment_formulas():
     x[7:10] = (3.0, -4.0, 0.0)  # V_a = 5 m/s
     x[10:13] = (0.0, 2.0, 0.0)
     force, moment = plant.forces_moments(0.0, x, np.zeros(4))
-    np.testing.assert_allclose(force, -p.drag_nu_kgpm * 5.0 * np.array([3.0, -4.0, 0.0]), rtol=1e-14)
-    np.testing.assert_allclose(moment, -p.drag_mu_kgm2 * 2.0 * np.array([0.0, 2.0, 0.0]), rtol=1e-14)
+    np.testing.assert_allclose(
+        force, -p.drag_nu_kgpm * 5.0 * np.array([3.0, -4.0, 0.0]), rtol=1e-14
+    )
+    np.testing.assert_allclose(
+        moment, -p.drag_mu_kgm2 * 2.0 * np.array([0.0, 2.0, 0.0]), rtol=1e-14
+    )
     # Moving with the air mass: no drag.
     plant_w = quadrotor.QuadrotorPlant(p, wind_ned_mps=(3.0, -4.0, 0.0))
     force_w, _ = plant_w.forces_moments(0.0, x, np.zeros(4))
     np.testing.assert_allclose(force_w, 0.0, atol=1e-15)
     xdot = plant_w.rhs(0.0, x, plant_w.hover_input(), np.empty(17))
-    assert xdot[7] == pytest.approx(-x[11] * x[9], abs=1e-12)  # only −(ω × v)_x = −(q w − r v) remains
+    assert xdot[7] == pytest.approx(
+        -x[11] * x[9], abs=1e-12
+    )  # only −(ω × v)_x = −(q w − r v) remains
 
 
 def test_free_fall_with_stopped_rotors():
@@ -129,18 +142,24 @@ def test_motor_lag_and_speed_limits():
     np.testing.assert_allclose(x[13:17], w0 + (target - w0) * (1.0 - math.exp(-1.0)), rtol=1e-9)
     for k in range(20 * n):
         rk.step(0.0, x, cmd, tau / n)
-    assert np.all(x[13:17] <= p.omega_max_radps + 1e-9) and np.all(x[13:17] >= p.omega_min_radps - 1e-9)
+    assert np.all(x[13:17] <= p.omega_max_radps + 1e-9) and np.all(
+        x[13:17] >= p.omega_min_radps - 1e-9
+    )
 
 
 def test_state_and_input_names():
     assert quadrotor.QuadrotorPlant.INPUT_NAMES == ("rotor_0", "rotor_1", "rotor_2", "rotor_3")
     assert quadrotor.QuadrotorPlant.INPUT_UNITS == ("rad/s",) * 4
-    assert quadrotor.STATE_NAMES[:13] == rigid_body.STATE_NAMES and len(quadrotor.STATE_NAMES) == 17
+    assert (
+        quadrotor.STATE_NAMES[:13] == rigid_body.STATE_NAMES and len(quadrotor.STATE_NAMES) == 17
+    )
 
 
 # ---------------------------------------------------------------------------------------------- vehicle data
 def test_vehicle_files_hold_the_published_values():
-    cf = load_vehicle("crazyflie").params  # rotorpy crazyflie_params (Förster 2015), Förster inertia
+    cf = load_vehicle(
+        "crazyflie"
+    ).params  # rotorpy crazyflie_params (Förster 2015), Förster inertia
     assert cf.k_f == 2.3e-8 and cf.k_m_m * cf.k_f == pytest.approx(7.8e-10, rel=1e-4)
     assert cf.arm_m == 0.043 and cf.omega_max_radps == 2500.0
     assert cf.inertia_diag_kgm2 == (1.395e-5, 1.436e-5, 2.173e-5)
@@ -164,17 +183,28 @@ def _write(tmp_path, text, name="bad.yaml"):
     return path
 
 
-@pytest.mark.parametrize("edit, key, words", [
-    (("k_f: 3.7e-8", "k_f: -3.7e-8"), "k_f", "out of range"),
-    (("ixx: 7.0e-5", "ixx: -7.0e-5"), "inertia_kgm2.ixx", "out of range"),
-    (("arm_m: 0.0625", "arm_m: 0.0"), "arm_m", "out of range"),
-    (("k_m_m: 0.02  ", "k_m_m: 0.0  "), "k_m_m", "out of range"),
-    (("mass_kg: 0.068", "mass_kg: 0.068\nspin: [1, 1, 1, 1]"), "spin", "mixer is not invertible"),
-    (("k_f: 3.7e-8 ", "# k_f removed "), "k_f", "missing required key"),
-    (("omega_max_radps: 3000.0", "omega_max_radps: 1000.0"), "omega_max_radps", "cannot hover"),
-    (("mass_kg: 0.068", "mass_kg: 0.068\nmas_kg: 1.0"), "mas_kg", "unknown key"),
-    (("izz: 1.2e-4", "izz: 1.2e-3"), "inertia_kgm2", "triangle"),
-])
+@pytest.mark.parametrize(
+    "edit, key, words",
+    [
+        (("k_f: 3.7e-8", "k_f: -3.7e-8"), "k_f", "out of range"),
+        (("ixx: 7.0e-5", "ixx: -7.0e-5"), "inertia_kgm2.ixx", "out of range"),
+        (("arm_m: 0.0625", "arm_m: 0.0"), "arm_m", "out of range"),
+        (("k_m_m: 0.02  ", "k_m_m: 0.0  "), "k_m_m", "out of range"),
+        (
+            ("mass_kg: 0.068", "mass_kg: 0.068\nspin: [1, 1, 1, 1]"),
+            "spin",
+            "mixer is not invertible",
+        ),
+        (("k_f: 3.7e-8 ", "# k_f removed "), "k_f", "missing required key"),
+        (
+            ("omega_max_radps: 3000.0", "omega_max_radps: 1000.0"),
+            "omega_max_radps",
+            "cannot hover",
+        ),
+        (("mass_kg: 0.068", "mass_kg: 0.068\nmas_kg: 1.0"), "mas_kg", "unknown key"),
+        (("izz: 1.2e-4", "izz: 1.2e-3"), "inertia_kgm2", "triangle"),
+    ],
+)
 def test_bad_vehicle_file_is_refused_naming_file_and_key(tmp_path, edit, key, words):
     old, new = edit
     assert old in GOOD, old
@@ -195,11 +225,26 @@ def test_collinear_rotors_make_a_singular_mixer(tmp_path):
 
 
 def test_params_validation_refuses_bad_values_directly():
-    base = dict(name="t", mass_kg=1.0, inertia_diag_kgm2=(0.01, 0.01, 0.018), arm_m=0.2, k_f=1e-5,
-                k_m_m=0.02, motor_time_constant_s=0.02, omega_min_radps=0.0, omega_max_radps=1000.0)
+    base = dict(
+        name="t",
+        mass_kg=1.0,
+        inertia_diag_kgm2=(0.01, 0.01, 0.018),
+        arm_m=0.2,
+        k_f=1e-5,
+        k_m_m=0.02,
+        motor_time_constant_s=0.02,
+        omega_min_radps=0.0,
+        omega_max_radps=1000.0,
+    )
     quadrotor.QuadrotorParams(**base)
-    for key, value in (("k_f", -1e-5), ("mass_kg", 0.0), ("inertia_diag_kgm2", (0.01, -0.01, 0.018)),
-                       ("spin", (1, 1, 1, 1)), ("omega_max_radps", 100.0), ("motor_time_constant_s", 0.0)):
+    for key, value in (
+        ("k_f", -1e-5),
+        ("mass_kg", 0.0),
+        ("inertia_diag_kgm2", (0.01, -0.01, 0.018)),
+        ("spin", (1, 1, 1, 1)),
+        ("omega_max_radps", 100.0),
+        ("motor_time_constant_s", 0.0),
+    ):
         with pytest.raises(ValueError):
             quadrotor.QuadrotorParams(**{**base, key: value})
 
@@ -213,7 +258,12 @@ def test_hover_linearization_equals_seed_analytic_model(plant):
     # derivative at 0 is ν h ~ 1e-7 (the seed: drag drops out at hover).
     np.testing.assert_allclose(lm.A, a, atol=1e-6)
     np.testing.assert_allclose(lm.B, b, rtol=1e-8, atol=1e-9)
-    assert lm.x_names == rigid_body.EULER_STATE_NAMES and lm.u_names == ("Z_c", "L_c", "M_c", "N_c")
+    assert lm.x_names == rigid_body.EULER_STATE_NAMES and lm.u_names == (
+        "Z_c",
+        "L_c",
+        "M_c",
+        "N_c",
+    )
 
 
 def test_drag_drops_out_of_the_hover_model():
@@ -225,7 +275,9 @@ def test_drag_drops_out_of_the_hover_model():
     # Central differences of −c x|x| give −c h: the residue shrinks with the step (a true derivative would
     # not), so the limit is 0.  At h = 1e-6 the residue is below 1e-3 against g ≈ 9.8 in the same matrix.
     assert np.max(np.abs(coarse)) > 1e-3
-    np.testing.assert_allclose(fine, coarse * 1e-2, rtol=1e-6, atol=1e-8)  # ẇ carries g: round-off 1e-10
+    np.testing.assert_allclose(
+        fine, coarse * 1e-2, rtol=1e-6, atol=1e-8
+    )  # ẇ carries g: round-off 1e-10
     assert np.max(np.abs(fine)) < 1e-3
 
 
@@ -236,9 +288,13 @@ def test_decoupled_subsystems_are_the_seeds():
     g = p.g_mps2
     ix, iy, iz = p.inertia_diag_kgm2
     # Seed: lateral A = [[0,1,0,0],[0,0,g,0],[0,0,0,1],[0,0,0,0]], B = [0,0,0,1/I_x].
-    np.testing.assert_allclose(hm.lateral.A, [[0, 1, 0, 0], [0, 0, g, 0], [0, 0, 0, 1], [0, 0, 0, 0]], atol=1e-6)
+    np.testing.assert_allclose(
+        hm.lateral.A, [[0, 1, 0, 0], [0, 0, g, 0], [0, 0, 0, 1], [0, 0, 0, 0]], atol=1e-6
+    )
     np.testing.assert_allclose(hm.lateral.B.ravel(), [0, 0, 0, 1 / ix], rtol=1e-8, atol=1e-9)
-    np.testing.assert_allclose(hm.longitudinal.A, [[0, 1, 0, 0], [0, 0, -g, 0], [0, 0, 0, 1], [0, 0, 0, 0]], atol=1e-6)
+    np.testing.assert_allclose(
+        hm.longitudinal.A, [[0, 1, 0, 0], [0, 0, -g, 0], [0, 0, 0, 1], [0, 0, 0, 0]], atol=1e-6
+    )
     np.testing.assert_allclose(hm.longitudinal.B.ravel(), [0, 0, 0, 1 / iy], rtol=1e-8, atol=1e-9)
     np.testing.assert_allclose(hm.vertical.A, [[0, 1], [0, 0]], atol=1e-6)
     np.testing.assert_allclose(hm.vertical.B.ravel(), [0, 1 / p.mass_kg], rtol=1e-8, atol=1e-9)
@@ -256,15 +312,25 @@ def test_decouple_refuses_a_non_hover_point():
     x0[3] = 0.5  # banked 0.5 rad: lateral/vertical couple
     _, u0 = ql.hover_trim(plant.params)
     a, b = jacobians(lambda x, u: ql.euler_rhs(plant, x, u), x0, u0)
-    model = ql.LinearModel(a, b, None, None, ql.EULER_STATE_NAMES, ql.EULER_STATE_UNITS, ql.WRENCH_NAMES,
-                           u_units=ql.WRENCH_UNITS)
+    model = ql.LinearModel(
+        a,
+        b,
+        None,
+        None,
+        ql.EULER_STATE_NAMES,
+        ql.EULER_STATE_UNITS,
+        ql.WRENCH_NAMES,
+        u_units=ql.WRENCH_UNITS,
+    )
     with pytest.raises(ValueError, match="not decoupled"):
         ql.decouple(model)
 
 
 def test_attitude_kinematics_use_the_quaternion_beyond_90_deg_pitch():
     """Integration is singularity-free: a constant q = 1 rad/s pitch rate passes θ = 90° smoothly."""
-    plant = quadrotor.QuadrotorPlant(dataclasses.replace(load_vehicle("x500").params, drag_mu_kgm2=0.0))
+    plant = quadrotor.QuadrotorPlant(
+        dataclasses.replace(load_vehicle("x500").params, drag_mu_kgm2=0.0)
+    )
     x = plant.initial_state()
     x[quadrotor.ROTOR_SPEED] = 0.0
     x[11] = 1.0
@@ -296,5 +362,5 @@ def test_compiled_whole_step_equals_generic_rk4_over_the_plant_rhs():
         plant.step(k * dt, x_fast, u, dt)
         ref.step(k * dt, x_ref, u, dt)
     assert np.all(np.isfinite(x_fast))
-    assert np.max(np.abs(x_fast - x_start)) > 0.1          # the vehicle really moved (1 s of flight)
+    assert np.max(np.abs(x_fast - x_start)) > 0.1  # the vehicle really moved (1 s of flight)
     assert np.allclose(x_fast, x_ref, rtol=1e-9, atol=1e-9), np.max(np.abs(x_fast - x_ref))

@@ -6,6 +6,7 @@ A − BK; the seed's settling estimates 4.6/(ζω_n) (inner) and ≈ 5 T (outer)
 against scipy's Riccati solver; the static force balance of a hovering vehicle in a steady wind.
 Simulations: RK4 at 200-500 Hz on the full nonlinear 17-state plant with motor lag.
 """
+
 import math
 
 import control
@@ -60,17 +61,25 @@ def test_pole_placement_gains_are_the_seeds_formulas(minidrone):
     spec = fq.load_gains("quad_minidrone").pole_placement
     ix = 7e-5  # seed 001
     zeta, wn = spec.attitude.zeta, spec.attitude.omega_n_radps
-    k1, k2, k4 = 2 * zeta * wn * ix, wn ** 2 * ix, 0.2  # seed: k1 = 2ζω_n I_x, k2 = ω_n² I_x, k4 = 1/5 s
+    k1, k2, k4 = (
+        2 * zeta * wn * ix,
+        wn**2 * ix,
+        0.2,
+    )  # seed: k1 = 2ζω_n I_x, k2 = ω_n² I_x, k4 = 1/5 s
     k3 = k2 / (G0_MPS2 * spec.velocity_time_constant_s)
     np.testing.assert_allclose(rep.gains.k_lat, [k3 * k4, k3, k2, k1], rtol=1e-12)
-    np.testing.assert_allclose(rep.gains.k_lon, [-k3 * k4, -k3, k2, k1], rtol=1e-12)  # I_y = I_x here
+    np.testing.assert_allclose(
+        rep.gains.k_lon, [-k3 * k4, -k3, k2, k1], rtol=1e-12
+    )  # I_y = I_x here
 
 
 def test_closed_loop_eigenvalues_equal_designed_poles(minidrone):
     plant, ctl, rep = minidrone
     spec = fq.load_gains("quad_minidrone").pole_placement
     zeta, wn = spec.attitude.zeta, spec.attitude.omega_n_radps
-    target = -zeta * wn + 1j * wn * math.sqrt(1 - zeta ** 2) * np.array([-1, 1])  # seed: −ζω_n ± iω_n√(1−ζ²)
+    target = -zeta * wn + 1j * wn * math.sqrt(1 - zeta**2) * np.array(
+        [-1, 1]
+    )  # seed: −ζω_n ± iω_n√(1−ζ²)
     np.testing.assert_allclose(rep.attitude_poles_roll, target, rtol=1e-9)
     np.testing.assert_allclose(rep.attitude_poles_pitch, target, rtol=1e-9)
     for name in ("vertical", "spin"):
@@ -81,7 +90,9 @@ def test_closed_loop_eigenvalues_equal_designed_poles(minidrone):
     # s⁴ + (k1/I)s³ + (k2/I)s² + (g k3/I)s + g k3 k4/I (expanding det(sI − A_cl) by hand).
     k3k4, k3, k2, k1 = rep.gains.k_lat
     ix, g = plant.params.inertia_diag_kgm2[0], plant.params.g_mps2
-    a_cl = np.array([[0, 1, 0, 0], [0, 0, g, 0], [0, 0, 0, 1], [-k3k4 / ix, -k3 / ix, -k2 / ix, -k1 / ix]])
+    a_cl = np.array(
+        [[0, 1, 0, 0], [0, 0, g, 0], [0, 0, 0, 1], [-k3k4 / ix, -k3 / ix, -k2 / ix, -k1 / ix]]
+    )
     np.testing.assert_allclose(rep.loop("lateral").A_cl, a_cl, rtol=1e-8, atol=1e-6)
     roots = fq.sort_poles(np.roots([1, k1 / ix, k2 / ix, g * k3 / ix, g * k3k4 / ix]))
     np.testing.assert_allclose(rep.loop("lateral").closed_loop_poles, roots, rtol=1e-7)
@@ -107,7 +118,10 @@ def test_lqr_matches_riccati_and_beats_pole_placement_cost(minidrone):
     lq = fq.design(plant, "lqr", gf.lqr)
     models = ql.hover_models(plant)
     x0 = np.array([1.0, 0.0, 0.0, 0.0])  # 1 m lateral offset
-    for name, k_lqr, k_pp in (("lateral", lq.gains.k_lat, pp.gains.k_lat), ("longitudinal", lq.gains.k_lon, pp.gains.k_lon)):
+    for name, k_lqr, k_pp in (
+        ("lateral", lq.gains.k_lat, pp.gains.k_lat),
+        ("longitudinal", lq.gains.k_lon, pp.gains.k_lon),
+    ):
         model, w = getattr(models, name), getattr(gf.lqr, name)
         p = scipy.linalg.solve_continuous_are(model.A, model.B, w.Q, w.R)
         np.testing.assert_allclose(k_lqr, (np.linalg.solve(w.R, model.B.T @ p)).ravel(), rtol=1e-6)
@@ -178,7 +192,9 @@ def test_lateral_step_settles_in_the_designed_time(vehicle):
     assert xs[:, 1].max() < 1.01 and abs(xs[-1, 2]) < 1e-3  # no overshoot, altitude held
     # Inner loop: 20° initial bank under attitude hold, roll within 1 % of 20° (0.2°).
     x0 = plant.initial_state(euler_rad=(math.radians(20.0), 0.0, 0.0))
-    t, xs, _ = simulate(plant, ctl, x0, fq.AttitudeSetpoint(0.0, 0.0, 0.0, 0.0), 3.0, 0.002, attitude=True)
+    t, xs, _ = simulate(
+        plant, ctl, x0, fq.AttitudeSetpoint(0.0, 0.0, 0.0, 0.0), 3.0, 0.002, attitude=True
+    )
     phi = np.degrees(euler(xs)[:, 0])
     ts_inner = settling_time(t, phi, 0.0, 0.2)
     assert ts_inner == pytest.approx(rep.inner_settling_time_s, rel=0.2)
@@ -192,7 +208,9 @@ def test_20deg_initial_bank_recovers(vehicle):
     t, xs, _ = simulate(plant, ctl, x0, sp, 30.0, 0.005)
     ang = np.degrees(euler(xs))
     after = t > 2.0 * rep.inner_settling_time_s
-    assert np.abs(ang[after, :2]).max() < 2.0  # level again (position loop asks for < 2° afterwards)
+    assert (
+        np.abs(ang[after, :2]).max() < 2.0
+    )  # level again (position loop asks for < 2° afterwards)
     assert np.abs(xs[:, 2] + 2.0).max() < 0.1  # altitude loss bounded: 10 cm
     assert np.linalg.norm(xs[-1, 0:3] - sp.pos_ned_m) < 0.05  # drifted back towards the setpoint
 
@@ -214,8 +232,13 @@ def test_rotor_saturation_never_gives_nan_or_runaway(vehicle):
     late = t > 5.0  # after the recovery transient
     v_ned = xs[:, 7:10]  # FRD ≈ NED directions once level; the norm is frame-free
     speed = np.linalg.norm(v_ned, axis=1)
-    assert speed.max() < 2.0 * math.hypot(math.sqrt(2.0) * lim.max_speed_mps, lim.max_vertical_speed_mps) + 3.0
-    assert speed[late].max() < 1.2 * math.hypot(math.sqrt(2.0) * lim.max_speed_mps, lim.max_vertical_speed_mps)
+    assert (
+        speed.max()
+        < 2.0 * math.hypot(math.sqrt(2.0) * lim.max_speed_mps, lim.max_vertical_speed_mps) + 3.0
+    )
+    assert speed[late].max() < 1.2 * math.hypot(
+        math.sqrt(2.0) * lim.max_speed_mps, lim.max_vertical_speed_mps
+    )
     assert np.abs(ang[late, :2]).max() < math.degrees(lim.max_tilt_rad) + 5.0
     assert np.max(np.abs(ang[t > 10.0, 2] - math.degrees(1.0))) < 2.0  # heading reached
     # Moving towards the far setpoint at no more than the speed limit (plus transients).
@@ -229,12 +252,16 @@ def test_steady_wind_offset_matches_static_balance(minidrone):
     wind = 2.0
     plant = type(plant0)(p, wind_ned_mps=(0.0, wind, 0.0))
     ctl = fq.QuadrotorController(p, rep.gains)
-    t, xs, _ = simulate(plant, ctl, plant.initial_state(), fq.QuadSetpoint((0.0, 0.0, 0.0)), 60.0, 0.01)
-    force = p.drag_nu_kgpm * wind ** 2  # seed: D = ν V_a²
+    t, xs, _ = simulate(
+        plant, ctl, plant.initial_state(), fq.QuadSetpoint((0.0, 0.0, 0.0)), 60.0, 0.01
+    )
+    force = p.drag_nu_kgpm * wind**2  # seed: D = ν V_a²
     k0, _, k2, _ = rep.gains.k_lat
     # Equilibrium: g φ + F/m = 0 (v̇ = 0) and k0 y + k2 φ = 0 (L_c = 0, p = v = 0).
     y_ss = k2 * force / (p.mass_kg * p.g_mps2 * k0)
-    assert xs[-1, 1] == pytest.approx(y_ss, rel=0.03)  # tilt changes thrust direction by cos φ ≈ 0.999
+    assert xs[-1, 1] == pytest.approx(
+        y_ss, rel=0.03
+    )  # tilt changes thrust direction by cos φ ≈ 0.999
 
 
 def test_wind_gust_rejection_is_bounded(minidrone):
@@ -245,14 +272,20 @@ def test_wind_gust_rejection_is_bounded(minidrone):
 
     def gust(t):
         s = t - 1.0  # gust from t = 1 s to 1 s + length
-        v = 0.5 * peak * (1.0 - math.cos(2.0 * math.pi * s / length)) if 0.0 <= s <= length else 0.0
+        v = (
+            0.5 * peak * (1.0 - math.cos(2.0 * math.pi * s / length))
+            if 0.0 <= s <= length
+            else 0.0
+        )
         return (0.0, v, 0.0)
 
     plant = type(plant0)(p, wind_ned_mps=gust)
     ctl = fq.QuadrotorController(p, rep.gains)
-    t, xs, _ = simulate(plant, ctl, plant.initial_state(), fq.QuadSetpoint((0.0, 0.0, 0.0)), 40.0, 0.005)
+    t, xs, _ = simulate(
+        plant, ctl, plant.initial_state(), fq.QuadSetpoint((0.0, 0.0, 0.0)), 40.0, 0.005
+    )
     k0, _, k2, _ = rep.gains.k_lat
-    bound = k2 * p.drag_nu_kgpm * peak ** 2 / (p.mass_kg * p.g_mps2 * k0)
+    bound = k2 * p.drag_nu_kgpm * peak**2 / (p.mass_kg * p.g_mps2 * k0)
     dev = np.abs(xs[:, 1])
     assert 0.0 < dev.max() < bound
     assert dev[-1] < 0.02 * bound + 1e-3  # recovered
@@ -261,12 +294,18 @@ def test_wind_gust_rejection_is_bounded(minidrone):
 
 def test_lqr_nonlinear_step_settles_as_its_linear_model_predicts():
     plant, ctl, rep = fq.controller_from_files("minidrone", method="lqr")
-    t, xs, _ = simulate(plant, ctl, plant.initial_state(), fq.QuadSetpoint((0.0, 1.0, 0.0)), 15.0, 0.005)
+    t, xs, _ = simulate(
+        plant, ctl, plant.initial_state(), fq.QuadSetpoint((0.0, 1.0, 0.0)), 15.0, 0.005
+    )
     models = ql.hover_models(plant)
-    sys = control.ss(fq.closed_loop(models.lateral, rep.gains.k_lat), np.zeros((4, 1)), np.eye(4), 0)
+    sys = control.ss(
+        fq.closed_loop(models.lateral, rep.gains.k_lat), np.zeros((4, 1)), np.eye(4), 0
+    )
     tl = np.linspace(0.0, 15.0, 3001)
     yl = 1.0 + control.initial_response(sys, tl, [-1.0, 0, 0, 0]).outputs[0]
-    assert settling_time(t, xs[:, 1], 1.0, 0.01) == pytest.approx(settling_time(tl, yl, 1.0, 0.01), rel=0.1)
+    assert settling_time(t, xs[:, 1], 1.0, 0.01) == pytest.approx(
+        settling_time(tl, yl, 1.0, 0.01), rel=0.1
+    )
     np.testing.assert_allclose(np.interp(tl, t, xs[:, 1]), yl, atol=0.02)
 
 
@@ -274,12 +313,18 @@ def test_lqr_nonlinear_step_settles_as_its_linear_model_predicts():
 def test_bad_gains_file_is_refused_naming_file_and_key(tmp_path):
     from pathlib import Path
 
-    good = (Path(__file__).resolve().parents[2] / "config" / "gains" / "quad_minidrone.yaml").read_text()
+    good = (
+        Path(__file__).resolve().parents[2] / "config" / "gains" / "quad_minidrone.yaml"
+    ).read_text()
     cases = (
         ("method: pole_placement ", "method: pid ", "method"),
         ("attitude: {zeta: 0.7,", "attitude: {zeta: -0.7,", "pole_placement.attitude.zeta"),
         ("max_tilt_deg: 30.0", "max_tilt_deg: 95.0", "limits.max_tilt_deg"),
-        ("vertical: {max_state: [0.2, 0.5]", "vertical: {max_state: [0.2]", "lqr.vertical.max_state"),
+        (
+            "vertical: {max_state: [0.2, 0.5]",
+            "vertical: {max_state: [0.2]",
+            "lqr.vertical.max_state",
+        ),
     )
     for old, new, key in cases:
         assert old in good, old
@@ -289,7 +334,9 @@ def test_bad_gains_file_is_refused_naming_file_and_key(tmp_path):
             fq.load_gains(str(path))
         assert str(path) in str(err.value) and key in str(err.value), str(err.value)
     # Gains of one vehicle refused for another.
-    with pytest.raises(ConfigError, match="quad_minidrone.yaml: vehicle: gains are for 'minidrone'"):
+    with pytest.raises(
+        ConfigError, match="quad_minidrone.yaml: vehicle: gains are for 'minidrone'"
+    ):
         fq.controller_from_files("x500", gains_file="quad_minidrone")
 
 
@@ -315,9 +362,11 @@ def test_compiled_kernels_equal_their_python_source(minidrone):
     x[7:13] = rng.normal(0.0, 1.0, 6)
     u = plant.params.hover_omega_radps * rng.uniform(0.5, 1.6, 4)
     prm = plant.kernel_params()
-    prm[fsq.P_WIND:fsq.P_WIND + 3] = (1.0, -2.0, 0.5)
+    prm[fsq.P_WIND : fsq.P_WIND + 3] = (1.0, -2.0, 0.5)
     a, b = np.empty(17), np.empty(17)
-    np.testing.assert_allclose(fsq.quad_rhs(0.0, x, u, prm, a), fsq.quad_rhs_py(0.0, x, u, prm, b), rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(
+        fsq.quad_rhs(0.0, x, u, prm, a), fsq.quad_rhs_py(0.0, x, u, prm, b), rtol=1e-12, atol=1e-12
+    )
     xa, xb = x.copy(), x.copy()
     fsq.quad_rk4_step(0.0, xa, u, prm, 0.01, np.zeros((5, 17)))
     fsq.quad_rk4_step_py(0.0, xb, u, prm, 0.01, np.zeros((5, 17)))
@@ -326,12 +375,17 @@ def test_compiled_kernels_equal_their_python_source(minidrone):
     cp = ctl.kernel_params()
     oa, ob = np.empty(12), np.empty(12)
     for mode in (fq.MODE_POSITION, fq.MODE_ATTITUDE):
-        np.testing.assert_allclose(fq.control_law(x, sp, mode, cp, oa), fq.control_law_py(x, sp, mode, cp, ob), rtol=1e-12)
+        np.testing.assert_allclose(
+            fq.control_law(x, sp, mode, cp, oa), fq.control_law_py(x, sp, mode, cp, ob), rtol=1e-12
+        )
     wrench = (-2.0, 0.01, -0.02, 0.003)
     minv = plant.params.mixer_inv.ravel().copy()
     lo, hi = plant.params.thrust_min_n, plant.params.thrust_max_n
-    np.testing.assert_allclose(fq.allocate_kernel(minv, lo, hi, *wrench, np.empty(4)),
-                               fq.allocate_py(minv, lo, hi, *wrench, np.empty(4)), rtol=1e-12)
+    np.testing.assert_allclose(
+        fq.allocate_kernel(minv, lo, hi, *wrench, np.empty(4)),
+        fq.allocate_py(minv, lo, hi, *wrench, np.empty(4)),
+        rtol=1e-12,
+    )
 
 
 def test_fused_run_equals_step_by_step(minidrone):

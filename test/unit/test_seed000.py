@@ -5,6 +5,7 @@ V_eq = 271 m/s, Q = 42 879 Pa, C_z,eq = 1.71, δm,eq = −3.3°, α_eq = 3.4°, 
 X_V = 0.015 (A: 0.0146), X_α = 0.0011, X_γ = 0.036 (A: 0.0362), Z_V = 0.072 (A: 0.0716), Z_α = 0.788
 (A: 0.7884), Z_δm = 0.180 (B: 0.1798), m_q = −0.781 (A: −0.7808); printed m_α = −13.226, m_δm = −13.736.
 """
+
 import math
 
 import numpy as np
@@ -73,10 +74,19 @@ def test_trim_is_an_exact_equilibrium_of_the_6dof_plant(vehicle, trim_seed_rho):
 def test_analytic_derivatives_match_printed_entries(vehicle, trim_seed_rho):
     d = vehicle.derivatives(trim_seed_rho)
     # Printed 4-digit matrix entries; tolerance: half a unit of the last printed digit plus 0.1 %.
-    printed = {"x_v": 0.0146, "x_alpha": 0.0011, "x_gamma": 0.0362, "z_v": 0.0716, "z_alpha": 0.7884,
-               "z_deltam": 0.1798, "m_q": -0.7808}
+    printed = {
+        "x_v": 0.0146,
+        "x_alpha": 0.0011,
+        "x_gamma": 0.0362,
+        "z_v": 0.0716,
+        "z_alpha": 0.7884,
+        "z_deltam": 0.1798,
+        "m_q": -0.7808,
+    }
     for key, ref in printed.items():
-        assert getattr(d, key) == pytest.approx(ref, abs=0.5 * 10 ** (math.floor(math.log10(abs(ref))) - 2) + 1e-3 * abs(ref)), key
+        assert getattr(d, key) == pytest.approx(
+            ref, abs=0.5 * 10 ** (math.floor(math.log10(abs(ref))) - 2) + 1e-3 * abs(ref)
+        ), key
     assert d.v_eq_mps == pytest.approx(270.6795, rel=2e-4)  # A[z, gamma] printed = V_eq
 
 
@@ -91,7 +101,9 @@ def test_printed_m_alpha_and_m_deltam_are_the_table_values_times_l_ref(vehicle, 
     assert d.m_deltam * l_ref == pytest.approx(-13.736, rel=2e-3)
 
 
-def test_complete_derivative_differs_from_seed_formula_by_the_rotation_terms(vehicle, trim_seed_rho):
+def test_complete_derivative_differs_from_seed_formula_by_the_rotation_terms(
+    vehicle, trim_seed_rho
+):
     t = trim_seed_rho
     seed = vehicle.derivatives(t, complete=False)
     full = vehicle.derivatives(t, complete=True)
@@ -99,9 +111,14 @@ def test_complete_derivative_differs_from_seed_formula_by_the_rotation_terms(veh
     # Extra C_N_alpha term C_x cos a - C_z sin a and the fin term (Y - X)/l dC_Ndm/da dm (derivation in seed000.py)
     extra_cn = t.cx * math.cos(t.alpha_rad) - t.cz * math.sin(t.alpha_rad)
     k = t.qbar_pa * p.s_ref_m2 * p.l_ref_m / vehicle.iyy_kgm2
-    dcndm_da = (2 * p.k_polar * p.cz_alpha * p.cz_deltam * math.sin(t.alpha_rad) + t.cx_deltam * math.cos(t.alpha_rad)
-                - p.cz_deltam * math.sin(t.alpha_rad))
-    expected = k * (p.x_m / p.l_ref_m * extra_cn + (p.y_m - p.x_m) / p.l_ref_m * dcndm_da * t.deltam_rad)
+    dcndm_da = (
+        2 * p.k_polar * p.cz_alpha * p.cz_deltam * math.sin(t.alpha_rad)
+        + t.cx_deltam * math.cos(t.alpha_rad)
+        - p.cz_deltam * math.sin(t.alpha_rad)
+    )
+    expected = k * (
+        p.x_m / p.l_ref_m * extra_cn + (p.y_m - p.x_m) / p.l_ref_m * dcndm_da * t.deltam_rad
+    )
     assert full.m_alpha - seed.m_alpha == pytest.approx(expected, rel=1e-9)
     assert abs(full.m_alpha / seed.m_alpha - 1.0) < 0.012  # about 0.9 %, documented
     assert full.m_deltam == pytest.approx(seed.m_deltam, rel=1e-4)
@@ -116,11 +133,14 @@ def test_state_space_layout_matches_seed(vehicle, trim_seed_rho):
     assert np.all(a[:, 4] == 0.0) and np.all(a[:, 5] == 0.0)
 
 
-@pytest.mark.parametrize("kwargs, message", [
-    (dict(mach=-0.8, altitude_m=500.0), "must be > 0"),
-    (dict(mach=float("nan"), altitude_m=500.0), "must be finite"),
-    (dict(mach=0.8, altitude_m=500.0, rho_override_kgpm3=-1.0), "rho_override"),
-])
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        (dict(mach=-0.8, altitude_m=500.0), "must be > 0"),
+        (dict(mach=float("nan"), altitude_m=500.0), "must be finite"),
+        (dict(mach=0.8, altitude_m=500.0, rho_override_kgpm3=-1.0), "rho_override"),
+    ],
+)
 def test_bad_trim_inputs_raise_clear_errors(vehicle, kwargs, message):
     with pytest.raises(ValueError, match=message):
         seed000_trim.trim_level(vehicle.aero, vehicle.mass_kg, **kwargs)

@@ -6,6 +6,7 @@ The file tests write one value just outside each declared bound into a shipped f
 project's loader: the error must name the file key and print the declared range.  The node descriptors are
 compared with the declarations in ``test_settings_descriptors.py`` (it needs ROS).
 """
+
 import copy
 import importlib.util
 import math
@@ -60,9 +61,12 @@ def test_every_group_is_documented_once_and_names_are_unique():
         assert len(set(params)) == len(params), g.name
         for s in g:
             assert s.doc and s.unit, (g.name, s.name)
-            if s.kind in ("float", "int") and s.default is not None and not (isinstance(s.default, float)
-                                                                              and math.isnan(s.default)):
-                s.check(s.default)   # every default lies in its own range
+            if (
+                s.kind in ("float", "int")
+                and s.default is not None
+                and not (isinstance(s.default, float) and math.isnan(s.default))
+            ):
+                s.check(s.default)  # every default lies in its own range
 
 
 def test_the_limits_that_disagreed_are_one_number_each():
@@ -75,15 +79,20 @@ def test_the_limits_that_disagreed_are_one_number_each():
     assert autopilot.PITCH_SAS["elevator_limit_rad"].max == math.radians(60.0)
     from flight_sim.initial_condition import InitialCondition
     from flight_sim.simulator_settings import SimulatorSettings
+
     with pytest.raises(ValueError, match="bank_rad"):
-        InitialCondition(bank_rad=math.radians(82.0))          # the core said 85 deg
+        InitialCondition(bank_rad=math.radians(82.0))  # the core said 85 deg
     with pytest.raises(ValueError, match="rate_hz"):
         SimulatorSettings(rate_hz=2.0e4)
     with pytest.raises(ValueError, match="elevator_limit_rad"):
-        autopilot.PitchHoldGains(elevator_limit_rad=math.radians(70.0))  # the dataclass said 90 deg
+        autopilot.PitchHoldGains(
+            elevator_limit_rad=math.radians(70.0)
+        )  # the dataclass said 90 deg
 
 
-@pytest.mark.parametrize("setting", [s for g in GROUPS for s in _numeric(g)], ids=lambda s: s.param)
+@pytest.mark.parametrize(
+    "setting", [s for g in GROUPS for s in _numeric(g)], ids=lambda s: s.param
+)
 def test_check_refuses_just_outside_and_names_setting_value_and_range(setting):
     for v in _outside(setting):
         v_si = setting.to_si(v) if setting.kind == "float" else v
@@ -109,14 +118,24 @@ def _file_cases():
         cases += [(s, stem, (section,), autopilot.load_gains) for s in _numeric(group)]
     cases.append((CONTROLLER["rate_hz"], "gains/b747_autopilot.yaml", (), autopilot.load_gains))
     for loop in ("attitude", "altitude", "yaw"):
-        cases += [(s, "gains/quad_x500.yaml", ("pole_placement", loop), quadrotor.load_gains)
-                  for s in quadrotor.LOOP]
-    cases += [(s, "gains/quad_x500.yaml", ("pole_placement",), quadrotor.load_gains) for s in quadrotor.POLE_PLACEMENT]
-    cases += [(s, "gains/quad_x500.yaml", ("limits",), quadrotor.load_gains) for s in quadrotor.LIMITS]
+        cases += [
+            (s, "gains/quad_x500.yaml", ("pole_placement", loop), quadrotor.load_gains)
+            for s in quadrotor.LOOP
+        ]
+    cases += [
+        (s, "gains/quad_x500.yaml", ("pole_placement",), quadrotor.load_gains)
+        for s in quadrotor.POLE_PLACEMENT
+    ]
+    cases += [
+        (s, "gains/quad_x500.yaml", ("limits",), quadrotor.load_gains) for s in quadrotor.LIMITS
+    ]
     scen = "scenarios/b747_bank_turn.yaml"
     for name in ("rate_hz", "command_timeout_s", "startup_timeout_s", "publish_every"):
         cases.append((simulator_declarations.SIMULATOR[name], scen, ("simulator",), load_scenario))
-    cases += [(s, scen, ("simulator", "initial"), load_scenario) for s in _numeric(simulator_declarations.INITIAL)]
+    cases += [
+        (s, scen, ("simulator", "initial"), load_scenario)
+        for s in _numeric(simulator_declarations.INITIAL)
+    ]
     cases += [(s, scen, (), load_scenario) for s in SCENARIO]
     return cases
 
@@ -124,9 +143,14 @@ def _file_cases():
 FILE_CASES = _file_cases()
 
 
-@pytest.mark.parametrize("setting,rel,path,loader", FILE_CASES,
-                         ids=[f"{c[1].split('/')[-1]}:{'.'.join(c[2] + (c[0].key,))}" for c in FILE_CASES])
-def test_file_validation_rejects_just_outside_the_declared_range(tmp_path, setting, rel, path, loader):
+@pytest.mark.parametrize(
+    "setting,rel,path,loader",
+    FILE_CASES,
+    ids=[f"{c[1].split('/')[-1]}:{'.'.join(c[2] + (c[0].key,))}" for c in FILE_CASES],
+)
+def test_file_validation_rejects_just_outside_the_declared_range(
+    tmp_path, setting, rel, path, loader
+):
     values = _outside(setting)
     assert values or setting.max is None, setting.name
     for v in values:
@@ -147,5 +171,7 @@ def test_file_validation_rejects_just_outside_the_declared_range(tmp_path, setti
             loader(str(f))
         msg = str(err.value)
         key = ".".join(path + (setting.key,))
-        allowed = setting.range_text(setting.scale).replace(" or inf (none)", "")   # a file holds finite numbers
+        allowed = setting.range_text(setting.scale).replace(
+            " or inf (none)", ""
+        )  # a file holds finite numbers
         assert key in msg and f"(allowed: {allowed})" in msg, msg

@@ -5,6 +5,7 @@ C_mα = C_Lα (h − h_n), K_n = h_n − h > 0 stable; signs C_mα < 0, C_nβ > 
 C_nr < 0); seed 000 table: static margin X/ℓ_ref = −1.697 cal (stable if negative), X = −0.696 m,
 x_G = −4.10 m; Etkin & Reid 747 (C_mα = −1.023, C_zα = −4.920, C_D0 = 0.043 → C_Lα = 4.877).
 """
+
 import pytest
 
 from flight_control.analysis import stability as S
@@ -12,8 +13,18 @@ from flight_sim.vehicle import load_vehicle
 
 
 def _tail(**kw):
-    base = dict(h_cg=0.30, h_nwb=0.25, a_wb=4.5, a_t=3.5, s_ref_m2=16.0, s_t_m2=3.0, cbar_m=1.6,
-                l_t_m=4.8, deps_dalpha=0.4, dcmp_dalpha=0.02)
+    base = dict(
+        h_cg=0.30,
+        h_nwb=0.25,
+        a_wb=4.5,
+        a_t=3.5,
+        s_ref_m2=16.0,
+        s_t_m2=3.0,
+        cbar_m=1.6,
+        l_t_m=4.8,
+        deps_dalpha=0.4,
+        dcmp_dalpha=0.02,
+    )
     base.update(kw)
     return S.TailData(**base)
 
@@ -45,7 +56,9 @@ def test_missile_static_margin_matches_seed_table():
     plant = load_vehicle("missile_m08")
     r = S.analyze_plant(plant)
     assert r.margin_unit == "cal"
-    assert r.static_margin == pytest.approx(1.697, abs=1e-3)  # seed: X/l_ref = -1.697 cal (0.696/0.41 = 1.6976, printed truncated)
+    assert r.static_margin == pytest.approx(
+        1.697, abs=1e-3
+    )  # seed: X/l_ref = -1.697 cal (0.696/0.41 = 1.6976, printed truncated)
     assert r.neutral_point == pytest.approx(-4.10 - 0.696, abs=1e-9)  # x_F = x_G + X
     assert r.verdict == "statically stable"
     assert all(c.ok for c in r.checks)
@@ -69,7 +82,13 @@ def test_747_margin_from_derivatives():
     assert r.static_margin == pytest.approx(1.023 / 4.877, rel=1e-3)
     assert r.verdict == "statically stable"
     names = {c.name: c.ok for c in r.checks}
-    assert names == {"Cm_alpha": True, "Cn_beta": True, "Cl_beta": True, "Cm_q": True, "Cn_r": True}
+    assert names == {
+        "Cm_alpha": True,
+        "Cn_beta": True,
+        "Cl_beta": True,
+        "Cm_q": True,
+        "Cn_r": True,
+    }
 
 
 def test_bad_tail_data_is_refused():
@@ -90,9 +109,19 @@ def test_tail_data_from_a_vehicle_file(tmp_path):
     from flight_sim.vehicle import vehicle_path
 
     data = yaml.safe_load(Path(vehicle_path("b747_cruise")).read_text())
-    data["static_stability"] = dict(h_cg=0.30, h_nwb=0.25, a_wb=4.5, a_t=3.5, s_ref_m2=16.0, s_t_m2=3.0,
-                                    cbar_m=1.6, l_t_m=4.8, deps_dalpha=0.4, dcmp_dalpha=0.02,
-                                    source="test values")
+    data["static_stability"] = dict(
+        h_cg=0.30,
+        h_nwb=0.25,
+        a_wb=4.5,
+        a_t=3.5,
+        s_ref_m2=16.0,
+        s_t_m2=3.0,
+        cbar_m=1.6,
+        l_t_m=4.8,
+        deps_dalpha=0.4,
+        dcmp_dalpha=0.02,
+        source="test values",
+    )
     path = tmp_path / "with_tail.yaml"
     path.write_text(yaml.safe_dump(data))
     plant = load_vehicle(str(path))

@@ -9,6 +9,7 @@ T_α = 1.625 s, K3 = −0.611 s⁻¹, ω_af = 3.720 rad/s, ξ_af = 0.211;
 same block and grid gives 3.647 s and 5.836 s (issue 3): tested within 2 % of the seed.
 Phugoid sub-block: V/δm static gain −2.510536, γ/δm 1.014866.
 """
+
 import numpy as np
 import pytest
 
@@ -28,7 +29,9 @@ def short_period(printed):
     # Gamma_z = -V_eq (Z_alpha alpha + Z_dm dm) (seed 000), outputs alpha, q, Gamma_z
     c = np.array([[1.0, 0.0], [0.0, 1.0], [-v_eq * z_alpha, 0.0]])
     d = np.array([[0.0], [0.0], [-v_eq * z_dm]])
-    return sp.with_outputs(c, d, ("alpha_rad", "q_radps", "gamma_z_mps2"), ("rad", "rad/s", "m/s^2"))
+    return sp.with_outputs(
+        c, d, ("alpha_rad", "q_radps", "gamma_z_mps2"), ("rad", "rad/s", "m/s^2")
+    )
 
 
 def test_alpha_and_q_transfer_functions(short_period):
@@ -74,11 +77,15 @@ def test_seed_form_gamma_z(short_period):
 
 
 def test_settling_times_on_fine_grid(short_period):
-    sa = T.step_info(T.state_space(short_period, "alpha_rad", "elevator"), t_final_s=20.0, dt_s=1e-3)
+    sa = T.step_info(
+        T.state_space(short_period, "alpha_rad", "elevator"), t_final_s=20.0, dt_s=1e-3
+    )
     sq = T.step_info(T.state_space(short_period, "q_radps", "elevator"), t_final_s=20.0, dt_s=1e-3)
     assert sa.settling_5pct_s == pytest.approx(3.63, rel=0.02)
     assert sq.settling_5pct_s == pytest.approx(5.83, rel=0.02)
-    assert sa.settling_5pct_s == pytest.approx(3.647, abs=2e-3)  # python-control, 1 ms grid (issue 3)
+    assert sa.settling_5pct_s == pytest.approx(
+        3.647, abs=2e-3
+    )  # python-control, 1 ms grid (issue 3)
     assert sq.settling_5pct_s == pytest.approx(5.836, abs=2e-3)
     # 2 % settling: the seed's envelope estimate ln(50)/(xi w) = 4.99 s bounds the exact one from above
     assert sa.settling_2pct_s < 4.99 and sa.settling_2pct_s > sa.settling_5pct_s

@@ -5,6 +5,7 @@ Cherokee example δr/β = 0.303, δa/β = −2.96, φ/β = 0.104), seed 000 nume
 V_eq = 271 m/s, α_eq = 3.4°, δm_eq = −3.3°, F_eq = 1986 N, Q = 42,879 Pa), Etkin's 747 data
 (../shared/reference/b747_etkin.yaml).
 """
+
 import dataclasses
 import math
 
@@ -12,12 +13,19 @@ import numpy as np
 import pytest
 
 from flight_sim import rigid_body
-from flight_sim.fixed_wing import ActuatorLimits, FixedWingPlant
-from flight_sim.trim import TrimError, TrimPoint, TrimSpec, solve_trim, steady_sideslip_ratios, trim
+from flight_sim.fixed_wing import FixedWingPlant
+from flight_sim.trim import (
+    TrimError,
+    TrimPoint,
+    TrimSpec,
+    solve_trim,
+    steady_sideslip_ratios,
+    trim,
+)
 from flight_sim.vehicle import load_vehicle
 
 V0, H0 = 235.9, 12192.0  # 747 reference condition (Etkin)
-W_747 = 2.83176e6        # N (reference file)
+W_747 = 2.83176e6  # N (reference file)
 
 
 @pytest.fixture(scope="module")
@@ -54,10 +62,12 @@ def test_climb_and_descent(b747):
         qs = point.qbar_pa * 511.0
         cl = W_747 * math.cos(g) / qs
         # The model's own polar (vehicle file: C_Dmin, K) evaluated at that C_L, plus W sin γ.
-        cd = 0.0138461 + 0.0681478 * cl ** 2
+        cd = 0.0138461 + 0.0681478 * cl**2
         thrust = qs * cd + W_747 * math.sin(g)
         assert point.controls[3] * 849528.0 == pytest.approx(thrust, rel=2e-3)
-        ned_velocity_down = (rigid_body.frames.dcm_ned_from_frd(point.state[3:7]) @ point.state[7:10])[2]
+        ned_velocity_down = (
+            rigid_body.frames.dcm_ned_from_frd(point.state[3:7]) @ point.state[7:10]
+        )[2]
         assert -ned_velocity_down == pytest.approx(V0 * math.sin(g), rel=1e-8)
 
 
@@ -76,7 +86,9 @@ def test_coordinated_turn_by_bank(b747, bank_deg):
     p, q, r = point.euler_state[9:12]
     w = point.turn_rate_radps
     th = point.theta_rad
-    assert (p, q, r) == pytest.approx((-w * math.sin(th), w * math.sin(phi) * math.cos(th), w * math.cos(phi) * math.cos(th)))
+    assert (p, q, r) == pytest.approx(
+        (-w * math.sin(th), w * math.sin(phi) * math.cos(th), w * math.cos(phi) * math.cos(th))
+    )
     force, _, _ = b747.forces_moments(np.array(point.state), point.controls)
     assert abs(force[1]) < 1e-6 * W_747
     u, w = point.euler_state[6], point.euler_state[8]
@@ -97,8 +109,18 @@ def test_seed_steady_sideslip_example():
     The seed prints the matrix [[280.7, 0, 2400], [755.7, −3821.9, 0], [−3663.5, 359, 0]] and the right-hand
     side [2.991, 102.93, −19.394] v = −[Y_v, L_v, N_v] v.  Solving that printed system gives 0.3040 for
     the printed .303 (the printed matrix is rounded): tolerance 0.5 %."""
-    dr, da, phi = steady_sideslip_ratios(y_v=-2.991, l_v=-102.93, n_v=19.394, y_dr=280.7, l_dr=755.7,
-                                         n_dr=-3663.5, l_da=-3821.9, n_da=359.0, mg=2400.0, u0=112.3)
+    dr, da, phi = steady_sideslip_ratios(
+        y_v=-2.991,
+        l_v=-102.93,
+        n_v=19.394,
+        y_dr=280.7,
+        l_dr=755.7,
+        n_dr=-3663.5,
+        l_da=-3821.9,
+        n_da=359.0,
+        mg=2400.0,
+        u0=112.3,
+    )
     assert dr == pytest.approx(0.303, rel=0.005)
     assert da == pytest.approx(-2.96, rel=0.005)
     assert phi == pytest.approx(0.104, rel=0.005)
@@ -109,11 +131,20 @@ def test_747_nonlinear_sideslip_tends_to_the_linear_solve(b747):
     reference file lateral_dim_SI; control derivatives = q̄ S b C from the reference file's Etkin values)."""
     beta = math.radians(0.2)
     point = trim(b747, airspeed_mps=V0, altitude_m=H0, sideslip_rad=beta)
-    qs = 0.5 * 0.3045 * V0 ** 2 * 511.0
+    qs = 0.5 * 0.3045 * V0**2 * 511.0
     b = 59.64
-    dr, da, phi = steady_sideslip_ratios(y_v=-1.61e4, l_v=-3.062e5, n_v=2.131e5, y_dr=qs * 0.1146,
-                                         l_dr=qs * b * 6.976e-3, n_dr=qs * b * -0.1257, l_da=qs * b * -1.368e-2,
-                                         n_da=qs * b * -1.973e-4, mg=W_747, u0=V0)
+    dr, da, phi = steady_sideslip_ratios(
+        y_v=-1.61e4,
+        l_v=-3.062e5,
+        n_v=2.131e5,
+        y_dr=qs * 0.1146,
+        l_dr=qs * b * 6.976e-3,
+        n_dr=qs * b * -0.1257,
+        l_da=qs * b * -1.368e-2,
+        n_da=qs * b * -1.973e-4,
+        mg=W_747,
+        u0=V0,
+    )
     assert point.controls[2] / beta == pytest.approx(dr, rel=0.01)
     assert point.controls[1] / beta == pytest.approx(da, rel=0.01)
     assert point.phi_rad / beta == pytest.approx(phi, rel=0.01)
@@ -130,10 +161,21 @@ def test_unreachable_trims_give_reasons_not_points(b747):
     assert not r.ok and "Mach" in r.reason
     # A 747 whose elevator can move only ±0.5°: a 30° banked turn needs about −1.1°.
     act = b747.actuators
-    tight = dataclasses.replace(act, lower=(math.radians(-0.5),) + act.lower[1:], upper=(math.radians(0.5),) + act.upper[1:])
-    plant = FixedWingPlant(name="tight", mass_props=b747.mass_props, aero=b747.aero, propulsion=b747.propulsion,
-                           actuators=tight, validity=b747.validity, g_mps2=b747.g_mps2,
-                           density_override_kgpm3=b747.density_override_kgpm3)
+    tight = dataclasses.replace(
+        act,
+        lower=(math.radians(-0.5),) + act.lower[1:],
+        upper=(math.radians(0.5),) + act.upper[1:],
+    )
+    plant = FixedWingPlant(
+        name="tight",
+        mass_props=b747.mass_props,
+        aero=b747.aero,
+        propulsion=b747.propulsion,
+        actuators=tight,
+        validity=b747.validity,
+        g_mps2=b747.g_mps2,
+        density_override_kgpm3=b747.density_override_kgpm3,
+    )
     r = solve_trim(plant, TrimSpec(airspeed_mps=V0, altitude_m=H0, bank_rad=math.radians(30.0)))
     assert not r.ok and "elevator saturates at -0.5 deg (lower limit)" in r.reason
     with pytest.raises(TrimError, match="elevator saturates"):
@@ -161,7 +203,9 @@ def test_missile_trim_matches_seed_000():
     assert point.qbar_pa == pytest.approx(42879.0, rel=0.005)
     assert math.degrees(point.alpha_rad) == pytest.approx(3.4, abs=0.05)
     assert math.degrees(point.controls[0]) == pytest.approx(-3.3, abs=0.05)
-    thrust = plant.propulsion.thrust_n(point.controls[3], plant.air_data(np.array(point.state)).pressure_pa)
+    thrust = plant.propulsion.thrust_n(
+        point.controls[3], plant.air_data(np.array(point.state)).pressure_pa
+    )
     assert thrust == pytest.approx(1986.0, rel=0.005)
     assert np.max(np.abs(_rhs(plant, point)[7:13])) < 1e-8
 
