@@ -55,7 +55,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
 from typing import Any, ClassVar, cast
 
 import numpy as np
@@ -72,7 +71,6 @@ from flight_sim import (
 from flight_sim import (
     trim as trim_module,
 )
-from flight_sim.aero import coefficient_model
 from flight_sim.aero import stability_derivative_model as sdm
 from flight_sim.aero.base import (
     CONTROL_NAMES,
@@ -83,313 +81,41 @@ from flight_sim.aero.base import (
     AlphaDotAeroModel,
     PropulsionModel,
 )
-from flight_sim.aero.stability_derivative_model import sd_forces_moments
-from flight_sim.atmosphere import us76
-from flight_sim.config import ConfigError, ConfigReader
 from flight_sim.constants import G0_MPS2
+from flight_sim.fixed_wing_data import (
+    ActuatorLimits,
+    NominalCondition,
+    ValidityRange,
+    ValidityStatus,
+)
+from flight_sim.fixed_wing_kernels import (
+    ATM_DH_M,
+    ATM_H0_M,
+    ATM_N,
+    C_WD,
+    C_WN,
+    N_FLAT,
+    O_CST,
+    sd_plant_rhs,
+    sd_rk4_run,
+    sd_rk4_step,
+    shared_atmosphere_table,
+)
 from flight_sim.initial_condition import InitialCondition, checked_state
 from flight_sim.integrate import RK4
-from flight_sim.jit import jit
 from flight_sim.kernels import (
     add_alpha_dot,
-    airspeed_alpha_beta,
     airspeed_alpha_beta_py,
     alpha_dot_solve,
-    ned_to_frd,
-    normalize_quaternion,
     quat_dcm_frd_from_ned_py,
-    rigid_body_derivatives,
-    rk4_run,
-    rk4_step,
     rotate_frd_from_ned_py,
 )
 from flight_sim.limits import ChannelLimits, box_limits
 from flight_sim.outputs import FlightOutputs, flight_outputs
 from flight_sim.plant import specific_force_from_rhs
-from flight_sim.simulator_declarations import TRIM_ALTITUDE_M
-
-#: Atmosphere table: altitude start [m], step [m], number of points.
-ATM_H0_M = -1000.0
-ATM_DH_M = 10.0
-ATM_N = 3301  # -1 km .. 32 km
-
 
 #: A float64 array (state, inputs, 3-vectors); the shapes are in each docstring.
 _F64 = npt.NDArray[np.float64]
-
-
-def atmosphere_table() -> _F64:
-    """(3, ATM_N) float64 array of US76 ρ [kg/m³], a [m/s], p [Pa] at h = ATM_H0_M + i ATM_DH_M."""
-    s = us76(ATM_H0_M + ATM_DH_M * np.arange(ATM_N))
-    return np.ascontiguousarray(np.vstack([s.rho, s.a, s.p]), dtype=float)
-
-
-_ATM_CACHE: list[_F64] = []
-
-
-def _shared_atmosphere_table() -> _F64:
-    if not _ATM_CACHE:
-        _ATM_CACHE.append(atmosphere_table())
-    return _ATM_CACHE[0]
-
-
-# ----------------------------------------------------------------------------------------------
-# Parameters
-
-
-@dataclass(frozen=True)
-class ActuatorLimits:
-    """Position and rate limits of the four fixed-wing channels (order :data:`CONTROL_NAMES`).
-
-    Attributes
-    ----------
-    lower, upper : tuple of 4 floats   position limits [rad, rad, rad, -] (lower < upper)
-    rate : tuple of 4 floats           rate limits [rad/s, rad/s, rad/s, 1/s] (> 0; inf = none)
-    """
-
-    lower: tuple[float, ...]
-    upper: tuple[float, ...]
-    rate: tuple[float, ...]
-
-    def __post_init__(self) -> None:
-        for name in ("lower", "upper", "rate"):
-            value = tuple(float(v) for v in getattr(self, name))
-            if len(value) != 4 or any(math.isnan(v) for v in value):
-                raise ValueError(
-                    f"ActuatorLimits.{name} must be 4 numbers, got {getattr(self, name)!r}"
-                )
-            object.__setattr__(self, name, value)
-        for i, ch in enumerate(CONTROL_NAMES):
-            if not (
-                math.isfinite(self.lower[i])
-                and math.isfinite(self.upper[i])
-                and self.lower[i] < self.upper[i]
-            ):
-                raise ValueError(
-                    f"ActuatorLimits {ch}: need finite lower < upper, got [{self.lower[i]}, {self.upper[i]}]"
-                )
-            if not self.rate[i] > 0.0:
-                raise ValueError(f"ActuatorLimits {ch}: rate must be > 0, got {self.rate[i]}")
-
-    def apply(
-        self,
-        u_cmd: Sequence[float] | _F64,
-        u_prev: Sequence[float] | _F64,
-        dt_s: float,
-        out: _F64 | None = None,
-    ) -> _F64:
-        """Deflections after one step of ``dt_s`` [s]: rate-limited from ``u_prev``, then position-limited.
-
-        Returns ``out`` (4,) (allocated when not given); pure in its arguments.
-        """
-        if out is None:
-            out = np.empty(4)
-        for i in range(4):
-            d = u_cmd[i] - u_prev[i]
-            step = self.rate[i] * dt_s
-            if d > step:
-                d = step
-            elif d < -step:
-                d = -step
-            out[i] = min(max(u_prev[i] + d, self.lower[i]), self.upper[i])
-        return out
-
-    def violations(self, u: Sequence[float] | _F64) -> list[str]:
-        """Text of every channel of ``u`` outside its position limit (empty when all inside)."""
-        out = []
-        for i, ch in enumerate(CONTROL_NAMES):
-            unit_deg = CONTROL_UNITS[i] == "rad"
-            if not self.lower[i] <= u[i] <= self.upper[i]:
-                if unit_deg:
-                    out.append(
-                        f"{ch} {math.degrees(u[i]):.2f} deg outside "
-                        f"[{math.degrees(self.lower[i]):.1f}, {math.degrees(self.upper[i]):.1f}] deg"
-                    )
-                else:
-                    out.append(f"{ch} {u[i]:.3f} outside [{self.lower[i]:g}, {self.upper[i]:g}]")
-        return out
-
-
-@dataclass(frozen=True)
-class ValidityRange:
-    """Range of the aerodynamic data: α, β [rad], Mach [-]; the plant adds the atmosphere-table altitude."""
-
-    alpha_min_rad: float
-    alpha_max_rad: float
-    beta_min_rad: float
-    beta_max_rad: float
-    mach_min: float
-    mach_max: float
-
-    def __post_init__(self) -> None:
-        for name in (
-            "alpha_min_rad",
-            "alpha_max_rad",
-            "beta_min_rad",
-            "beta_max_rad",
-            "mach_min",
-            "mach_max",
-        ):
-            value = getattr(self, name)
-            if not math.isfinite(value):
-                raise ValueError(f"ValidityRange.{name} must be finite, got {value!r}")
-        if not (
-            self.alpha_min_rad < self.alpha_max_rad
-            and self.beta_min_rad < self.beta_max_rad
-            and 0.0 <= self.mach_min < self.mach_max
-        ):
-            raise ValueError(
-                "ValidityRange: need alpha_min < alpha_max, beta_min < beta_max, 0 <= mach_min < mach_max"
-            )
-
-    def violations(self, alpha_rad: float, beta_rad: float, mach: float) -> list[str]:
-        """Text of every limit that (α [rad], β [rad], M) leaves; empty list inside."""
-        out = []
-        if not self.alpha_min_rad <= alpha_rad <= self.alpha_max_rad:
-            out.append(
-                f"alpha {math.degrees(alpha_rad):.2f} deg outside "
-                f"[{math.degrees(self.alpha_min_rad):.1f}, {math.degrees(self.alpha_max_rad):.1f}] deg"
-            )
-        if not self.beta_min_rad <= beta_rad <= self.beta_max_rad:
-            out.append(
-                f"beta {math.degrees(beta_rad):.2f} deg outside "
-                f"[{math.degrees(self.beta_min_rad):.1f}, {math.degrees(self.beta_max_rad):.1f}] deg"
-            )
-        if not self.mach_min <= mach <= self.mach_max:
-            out.append(f"Mach {mach:.3f} outside [{self.mach_min:g}, {self.mach_max:g}]")
-        return out
-
-
-@dataclass(frozen=True)
-class ValidityStatus:
-    """Result of :meth:`FixedWingPlant.check_validity`: ``ok`` and the reasons when not."""
-
-    ok: bool
-    reasons: tuple[str, ...]
-    alpha_rad: float
-    beta_rad: float
-    mach: float
-    altitude_m: float
-
-
-@dataclass(frozen=True)
-class NominalCondition:
-    """The vehicle file's nominal flight condition (default for trim and analysis tools)."""
-
-    altitude_m: float
-    airspeed_mps: float
-
-
-# ----------------------------------------------------------------------------------------------
-# Kernel (stability-derivative aero + throttle thrust).  Layout of ``cst``:
-C_MASS, C_G, C_RHO_OVR, C_WN, C_WE, C_WD, C_H0, C_DHINV, C_NTAB = range(9)
-# Layout of ``thr``: T_max, rho_ref, exponent, offset_z, throttle_min, throttle_max
-T_MAX, T_RHOREF, T_EXP, T_ZOFF, T_MIN, T_MAXTHR = range(6)
-# The kernel's parameters are ``(flat, atm, work)`` (few arrays: the Python -> compiled call unboxes
-# each one).  ``flat`` concatenates coef (36), thr (6), cst (9), inertia (9), inertia_inv (9);
-# ``work`` holds aero_out (12), force (3), moment (3).
-O_COEF, O_THR, O_CST, O_J, O_JI, N_FLAT = 0, 36, 42, 51, 60, 69
-
-
-def sd_plant_rhs_py(
-    t: float, x: _F64, u: _F64, params: tuple[_F64, _F64, _F64], out: _F64
-) -> _F64:
-    """ẋ (13,) of the stability-derivative fixed wing; ``params`` from :meth:`FixedWingPlant.kernel_params`.
-
-    Steps: air data (steady wind, tabulated US76 or density override;
-    :func:`~flight_sim.kernels.airspeed_alpha_beta`) → aerodynamic forces at α̇ = 0
-    (:func:`flight_sim.aero.stability_derivative_model.sd_forces_moments`) + thrust → rigid body
-    (:func:`flight_sim.kernels.rigid_body_derivatives`) → exact α̇ solve
-    (:func:`flight_sim.kernels.alpha_dot_solve`, module docstring).
-    """
-    flat, atm, work = params
-    coef = flat[O_COEF:O_THR]
-    thr = flat[O_THR:O_CST]
-    cst = flat[O_CST:O_J]
-    inertia = flat[O_J:O_JI].reshape((3, 3))
-    inertia_inv = flat[O_JI:N_FLAT].reshape((3, 3))
-    aero_out = work[0:12]
-    force = work[12:15]
-    moment = work[15:18]
-    wfx, wfy, wfz = ned_to_frd(x, cst[C_WN], cst[C_WE], cst[C_WD])  # steady wind in FRD
-    ua = x[7] - wfx
-    va = x[8] - wfy
-    wa = x[9] - wfz
-    p = x[10]
-    q = x[11]
-    r = x[12]
-    # Atmosphere (linear interpolation; outside the table: linear extrapolation, reported by check_validity).
-    s = (-x[2] - cst[C_H0]) * cst[C_DHINV]
-    n_tab = int(cst[C_NTAB])
-    i = int(math.floor(s))
-    if i < 0:
-        i = 0
-    elif i > n_tab - 2:
-        i = n_tab - 2
-    f = s - i
-    rho = atm[0, i] + f * (atm[0, i + 1] - atm[0, i])
-    a_snd = atm[1, i] + f * (atm[1, i + 1] - atm[1, i])
-    if cst[C_RHO_OVR] > 0.0:
-        rho = cst[C_RHO_OVR]
-    vel, alpha, beta = airspeed_alpha_beta(ua, va, wa)
-    qbar = 0.5 * rho * (ua * ua + va * va + wa * wa)
-    sd_forces_moments(
-        alpha, beta, vel, qbar, vel / a_snd, p, q, r, u[0], u[1], u[2], coef, aero_out
-    )
-    tau = u[3]
-    if tau < thr[T_MIN]:
-        tau = thr[T_MIN]
-    elif tau > thr[T_MAXTHR]:
-        tau = thr[T_MAXTHR]
-    thrust = tau * thr[T_MAX] * (rho / thr[T_RHOREF]) ** thr[T_EXP]
-    force[0] = aero_out[0] + thrust
-    force[1] = aero_out[1]
-    force[2] = aero_out[2]
-    moment[0] = aero_out[3]
-    moment[1] = aero_out[4] + thr[T_ZOFF] * thrust
-    moment[2] = aero_out[5]
-    mass = cst[C_MASS]
-    rigid_body_derivatives(x, force, moment, mass, inertia, inertia_inv, cst[C_G], out)
-    alpha_dot = alpha_dot_solve(
-        ua, wa, wfx, wfy, wfz, p, q, r, out[7], out[9], aero_out[6], aero_out[8], mass
-    )
-    add_alpha_dot(alpha_dot, aero_out[6:9], aero_out[9:12], mass, inertia_inv, out)
-    return out
-
-
-#: Compiled kernel (numba, cached) — the same function when numba is absent or FLIGHT_SIM_JIT=0.
-sd_plant_rhs = jit(sd_plant_rhs_py)
-
-
-def _sd_rk4_step_src(
-    t: float, x: _F64, u: _F64, params: tuple[_F64, _F64, _F64], dt: float, work: _F64
-) -> _F64:
-    """One RK4 step (:func:`flight_sim.kernels.rk4_step`) of the stability-derivative plant, then
-    quaternion renormalization; x in place, ``work`` is (5, 13).  numba specialises the shared step
-    to :func:`sd_plant_rhs` and caches it here (``kernels`` docstring)."""
-    rk4_step(sd_plant_rhs, t, x, u, params, dt, work)
-    normalize_quaternion(x)
-    return x
-
-
-def _sd_rk4_run_src(
-    t0: float,
-    x: _F64,
-    u: _F64,
-    params: tuple[_F64, _F64, _F64],
-    dt: float,
-    n_steps: int,
-    work: _F64,
-) -> _F64:
-    """``n_steps`` RK4 steps with constant inputs; x in place."""
-    return rk4_run(sd_rk4_step, t0, x, u, params, dt, n_steps, work)
-
-
-sd_rk4_step = jit(_sd_rk4_step_src)
-sd_rk4_run = jit(_sd_rk4_run_src)
-#: Pure-Python twin of :func:`sd_rk4_step` (``kernels.python_twin``; the reference of the tests).
-sd_rk4_step_py = kernels.python_twin(sd_rk4_step)
-
 
 # ----------------------------------------------------------------------------------------------
 # Plant
@@ -467,7 +193,7 @@ class FixedWingPlant:
         )
         self.nominal = nominal
         self.source = str(source)
-        self._atm = _shared_atmosphere_table()
+        self._atm = shared_atmosphere_table()
         self._wind = wind.copy()
         self._fast = isinstance(aero, sdm.StabilityDerivativeModel) and isinstance(
             propulsion, propulsion_module.ThrottleThrust
@@ -821,187 +547,3 @@ class FixedWingPlant:
             else f"rho={self.density_override_kgpm3:g} kg/m^3"
         )
         return f"FixedWingPlant({self.name!r}, m={self.mass_props.mass_kg:g} kg, {type(self.aero).__name__}, {rho})"
-
-
-# ----------------------------------------------------------------------------------------------
-# Loading
-
-
-AERO_MODELS = ("coefficient", "stability_derivative")
-
-#: YAML keys of ``aero`` (model: stability_derivative): key -> (field, min, max).
-_SD_KEYS = (
-    ("s_ref_m2", "s_ref_m2", 0.0, None),
-    ("cbar_m", "cbar_m", 0.0, None),
-    ("span_m", "span_m", 0.0, None),
-    ("mach_ref", "mach_ref", 0.0, None),
-    ("CL0", "cl0", None, None),
-    ("CL_alpha", "cl_alpha", None, None),
-    ("CL_mach", "cl_mach", None, None),
-    ("CL_q", "cl_q", None, None),
-    ("CL_alphadot", "cl_alphadot", None, None),
-    ("CL_de", "cl_de", None, None),
-    ("CD_min", "cd_min", -1.0, None),
-    ("K_polar", "k_polar", -1.0, None),
-    ("CL_min", "cl_min", None, None),
-    ("CD_mach", "cd_mach", None, None),
-    ("CD_de", "cd_de", None, None),
-    ("Cm0", "cm0", None, None),
-    ("Cm_alpha", "cm_alpha", None, None),
-    ("Cm_mach", "cm_mach", None, None),
-    ("Cm_q", "cm_q", None, None),
-    ("Cm_alphadot", "cm_alphadot", None, None),
-    ("Cm_de", "cm_de", None, None),
-    ("CY_beta", "cy_beta", None, None),
-    ("CY_p", "cy_p", None, None),
-    ("CY_r", "cy_r", None, None),
-    ("CY_da", "cy_da", None, None),
-    ("CY_dr", "cy_dr", None, None),
-    ("Cl_beta", "cl_beta", None, None),
-    ("Cl_p", "cl_p", None, None),
-    ("Cl_r", "cl_r", None, None),
-    ("Cl_da", "cl_da", None, None),
-    ("Cl_dr", "cl_dr", None, None),
-    ("Cn_beta", "cn_beta", None, None),
-    ("Cn_p", "cn_p", None, None),
-    ("Cn_r", "cn_r", None, None),
-    ("Cn_da", "cn_da", None, None),
-    ("Cn_dr", "cn_dr", None, None),
-)
-
-
-def _load_sd_aero(r: ConfigReader) -> sdm.StabilityDerivativeModel:
-    r.string("model", choices=("stability_derivative",))
-    kw = {}
-    for key, field, lo, hi in _SD_KEYS:
-        if lo == 0.0:
-            kw[field] = r.number(key, min=0.0, min_exclusive=True)
-        elif lo == -1.0:
-            kw[field] = r.number(key, min=0.0)
-        else:
-            kw[field] = r.number(key)
-    r.finish()
-    return sdm.StabilityDerivativeModel(**kw)
-
-
-def _load_actuators(r: ConfigReader) -> ActuatorLimits:
-    lower, upper, rate = [], [], []
-    for ch, unit in zip(CONTROL_NAMES, CONTROL_UNITS):
-        c = r.section(ch)
-        if unit == "rad":
-            lo = c.angle("min", min_deg=-90.0, max_deg=90.0)
-            hi = c.angle("max", min_deg=-90.0, max_deg=90.0)
-            rt = math.radians(c.number("rate_deg_s", min=0.0, min_exclusive=True))
-        else:
-            lo = c.number("min", min=0.0, max=1.0)
-            hi = c.number("max", min=0.0, max=1.0)
-            rt = c.number("rate_per_s", min=0.0, min_exclusive=True)
-        c.finish()
-        if not lo < hi:
-            raise c.error("max" + ("_deg" if unit == "rad" else ""), "must be greater than min")
-        lower.append(lo)
-        upper.append(hi)
-        rate.append(rt)
-    r.finish()
-    return ActuatorLimits(tuple(lower), tuple(upper), tuple(rate))
-
-
-def _load_validity(r: ConfigReader) -> ValidityRange:
-    a_lo = r.angle("alpha_min", min_deg=-90.0, max_deg=90.0)
-    a_hi = r.angle("alpha_max", min_deg=-90.0, max_deg=90.0)
-    b_lo = r.angle("beta_min", min_deg=-90.0, max_deg=90.0)
-    b_hi = r.angle("beta_max", min_deg=-90.0, max_deg=90.0)
-    m_lo = r.number("mach_min", min=0.0)
-    m_hi = r.number("mach_max", min=0.0, min_exclusive=True)
-    r.finish()
-    if not a_lo < a_hi:
-        raise r.error("alpha_max_deg", "must be greater than alpha_min_deg")
-    if not b_lo < b_hi:
-        raise r.error("beta_max_deg", "must be greater than beta_min_deg")
-    if not m_lo < m_hi:
-        raise r.error("mach_max", "must be greater than mach_min")
-    return ValidityRange(a_lo, a_hi, b_lo, b_hi, m_lo, m_hi)
-
-
-def load(reader: ConfigReader) -> FixedWingPlant:
-    """Build a :class:`FixedWingPlant` from a whole vehicle file (``type: fixed_wing``).
-
-    Keys (see ``config/vehicles/b747_cruise.yaml``): ``type``, ``name``, ``mass_kg``, ``inertia``
-    {``ixx_kgm2``, ``iyy_kgm2``, ``izz_kgm2``, ``ixz_kgm2`` (∫xz dm, Etkin's sign), optional ``ixy_kgm2``,
-    ``iyz_kgm2``}, optional ``g_mps2``, optional ``atmosphere`` {``density_override_kgpm3``}, ``aero``
-    {``model``: coefficient | stability_derivative, ...}, ``propulsion`` (:func:`flight_sim.propulsion.load`),
-    ``actuators`` {elevator/aileron/rudder: ``min_deg``, ``max_deg``, ``rate_deg_s``; throttle: ``min``,
-    ``max``, ``rate_per_s``}, ``validity`` (optional when the aero model carries its own) {``alpha_min_deg``,
-    ``alpha_max_deg``, ``beta_min_deg``, ``beta_max_deg``, ``mach_min``, ``mach_max``}, optional
-    ``nominal`` {``altitude_m``, ``airspeed_mps``}.
-
-    Every problem raises one :class:`~flight_sim.config.ConfigError` naming file and key; the plant is
-    built only after the whole file validated (nothing half-loaded).
-    """
-    reader.string("type", choices=("fixed_wing",))
-    name = reader.string("name")
-    mass = reader.number("mass_kg", min=0.0, min_exclusive=True)
-    ir = reader.section("inertia")
-    ixx = ir.number("ixx_kgm2", min=0.0, min_exclusive=True)
-    iyy = ir.number("iyy_kgm2", min=0.0, min_exclusive=True)
-    izz = ir.number("izz_kgm2", min=0.0, min_exclusive=True)
-    ixz = ir.number("ixz_kgm2", 0.0)
-    ixy = ir.number("ixy_kgm2", 0.0)
-    iyz = ir.number("iyz_kgm2", 0.0)
-    ir.finish()
-    j = rigid_body.inertia_tensor(ixx, iyy, izz, ixz, ixy, iyz)
-    eig = np.linalg.eigvalsh(j)
-    if eig[0] <= 0.0:
-        raise ir.error(
-            None,
-            f"inertia tensor is not positive definite (eigenvalues {', '.join(f'{e:.4g}' for e in eig)} kg m^2)",
-        )
-    if not (ixx + iyy >= izz and iyy + izz >= ixx and izz + ixx >= iyy):
-        raise ir.error(
-            None,
-            "principal moments violate the triangle inequality (ixx + iyy >= izz etc.): not a physical body",
-        )
-    g = reader.number("g_mps2", G0_MPS2, min=0.0, min_exclusive=True)
-    rho_override = None
-    if reader.has("atmosphere"):
-        ar = reader.section("atmosphere")
-        rho_override = ar.number("density_override_kgpm3", None, min=0.0, min_exclusive=True)
-        ar.finish()
-    aero_r = reader.section("aero")
-    kind = aero_r.string("model", choices=AERO_MODELS)
-    aero: AeroModel
-    if kind == "stability_derivative":
-        aero = _load_sd_aero(aero_r)
-    else:
-        aero = coefficient_model.load(aero_r)
-    prop = propulsion_module.load(reader.section("propulsion"))
-    actuators = _load_actuators(reader.section("actuators"))
-    validity = None
-    if reader.has("validity") or getattr(aero, "validity", None) is None:
-        validity = _load_validity(reader.section("validity"))
-    nominal = None
-    if reader.has("nominal"):
-        nr = reader.section("nominal")
-        nominal = NominalCondition(
-            TRIM_ALTITUDE_M.read(nr), nr.number("airspeed_mps", min=0.0, min_exclusive=True)
-        )
-        nr.finish()
-    # Optional tail data for the neutral point; validated by flight_control.analysis.stability.load_tail_data.
-    reader.raw("static_stability", None)
-    reader.finish()
-    try:
-        mass_props = rigid_body.MassProperties(mass, j)
-        return FixedWingPlant(
-            name=name,
-            mass_props=mass_props,
-            aero=aero,
-            propulsion=prop,
-            actuators=actuators,
-            validity=validity,
-            g_mps2=g,
-            density_override_kgpm3=rho_override,
-            nominal=nominal,
-            source=reader.file,
-        )
-    except ValueError as exc:
-        raise ConfigError(reader.file, "aero", str(exc)) from None

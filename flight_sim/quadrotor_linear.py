@@ -35,7 +35,8 @@ import numpy.typing as npt
 from flight_sim import frames, rigid_body
 from flight_sim.linear_model import LinearModel
 from flight_sim.linearize import jacobians
-from flight_sim.quadrotor import QuadrotorParams, QuadrotorPlant
+from flight_sim.quadrotor import QuadrotorPlant
+from flight_sim.quadrotor_params import QuadrotorParams
 
 EULER_STATE_NAMES = rigid_body.EULER_STATE_NAMES
 EULER_STATE_UNITS = rigid_body.EULER_STATE_UNITS

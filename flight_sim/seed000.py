@@ -40,7 +40,8 @@ from flight_sim import rigid_body
 from flight_sim.aero.base import AirData
 from flight_sim.aero.coefficient_model import CoefficientAeroModel
 from flight_sim.constants import G0_SEED_MPS2
-from flight_sim.fixed_wing import FixedWingPlant, ValidityRange
+from flight_sim.fixed_wing import FixedWingPlant
+from flight_sim.fixed_wing_data import ValidityRange
 from flight_sim.linearize import jacobians, seed000_jacobians
 from flight_sim.seed000_trim import Seed000Trim, atmosphere_at, trim_level, trim_throttle
 from flight_sim.vehicle import load_vehicle

@@ -3,8 +3,8 @@
 The YAML key ``type`` chooses the model family:
 
 * ``fixed_wing``: aircraft (``aero.model`` chooses the coefficient model of seed 000 or the
-  stability-derivative model of seed 001); built by :func:`flight_sim.fixed_wing.load`.
-* ``quadrotor``: built by :func:`flight_sim.quadrotor.load`.
+  stability-derivative model of seed 001); built by :func:`flight_sim.fixed_wing_file.load`.
+* ``quadrotor``: built by :func:`flight_sim.quadrotor_file.load`.
 
 Each family's ``load(reader)`` takes a :class:`flight_sim.config.ConfigReader` of the whole file,
 validates everything (calling ``reader.finish()``) and returns the plant.
@@ -13,7 +13,7 @@ validates everything (calling ``reader.finish()``) and returns the plant.
 from dataclasses import dataclass
 from pathlib import Path
 
-from flight_sim import fixed_wing, quadrotor
+from flight_sim import fixed_wing_file, quadrotor_file
 from flight_sim.config import ConfigReader, resolve
 from flight_sim.plant import Plant
 
@@ -46,5 +46,5 @@ def load_vehicle_file(name_or_path):
     reader = ConfigReader.from_file(path)
     kind = reader.string("type", choices=VEHICLE_TYPES)
     if kind == "fixed_wing":
-        return VehicleFile(kind, fixed_wing.load(reader))
-    return VehicleFile(kind, quadrotor.load(reader))
+        return VehicleFile(kind, fixed_wing_file.load(reader))
+    return VehicleFile(kind, quadrotor_file.load(reader))

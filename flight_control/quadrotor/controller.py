@@ -36,7 +36,8 @@ from flight_sim.settings import Setting, SettingGroup
 
 if TYPE_CHECKING:
     from flight_control.quadrotor.design import QuadGains
-    from flight_sim.quadrotor import QuadrotorParams, QuadrotorPlant
+    from flight_sim.quadrotor import QuadrotorPlant
+    from flight_sim.quadrotor_params import QuadrotorParams
 
 #: Limits of the nonlinear law (the gains files' ``limits`` section).  Tilt (0, 80] deg: 80 deg is where the
 #: 1/(cos φ cos θ) thrust correction reaches 5.8 (33 at 80 deg on both axes); speeds unbounded above.
@@ -150,7 +151,7 @@ class QuadrotorController:
 
     Parameters
     ----------
-    params : flight_sim.quadrotor.QuadrotorParams
+    params : flight_sim.quadrotor_params.QuadrotorParams
     gains : QuadGains
     limits : ControlLimits
     """
@@ -232,7 +233,7 @@ class QuadrotorController:
             )
         if not (isinstance(x, np.ndarray) and x.dtype == np.float64 and x.shape == (17,)):
             raise ValueError(
-                "x must be a float64 array of 17 entries (flight_sim.quadrotor.STATE_NAMES)"
+                "x must be a float64 array of 17 entries (flight_sim.quadrotor_params.STATE_NAMES)"
             )
         mode = MODE_POSITION if isinstance(setpoint, QuadSetpoint) else MODE_ATTITUDE
         prm, work = plant.compiled_arrays()

@@ -19,8 +19,9 @@ from flight_sim.settings import Setting, SettingGroup
 
 if TYPE_CHECKING:
     from flight_sim.linearize import LinearModel
-    from flight_sim.quadrotor import QuadrotorParams, QuadrotorPlant
+    from flight_sim.quadrotor import QuadrotorPlant
     from flight_sim.quadrotor_linear import HoverModels
+    from flight_sim.quadrotor_params import QuadrotorParams
 
 METHODS: tuple[str, ...] = ("pole_placement", "lqr")
 

@@ -14,10 +14,11 @@ import numpy.typing as npt
 
 from flight_sim.jit import jit, python_twin
 from flight_sim.kernels import quat_dcm_frd_from_ned, rotate_ned_from_frd
-from flight_sim.quadrotor import N_ROTORS, quad_rk4_step
+from flight_sim.quadrotor_kernels import quad_rk4_step
+from flight_sim.quadrotor_params import N_ROTORS
 
 if TYPE_CHECKING:
-    from flight_sim.quadrotor import QuadrotorParams
+    from flight_sim.quadrotor_params import QuadrotorParams
 
 #: Layout of the controller parameter vector (:meth:`QuadrotorController.kernel_params`).
 C_KLAT, C_KLON, C_KVERT, C_KSPIN = 0, 4, 8, 10

@@ -12,7 +12,7 @@ from flight_sim import rigid_body
 from flight_sim.aero.base import AirData
 from flight_sim.aero.stability_derivative_model import from_etkin_derivatives
 from flight_sim.config import ConfigError
-from flight_sim.fixed_wing import ActuatorLimits
+from flight_sim.fixed_wing_data import ActuatorLimits
 from flight_sim.trim import trim
 from flight_sim.vehicle import load_vehicle, vehicle_path
 

@@ -12,7 +12,7 @@ import re
 import numpy as np
 import pytest
 
-from flight_sim import fixed_wing, frames, jit, kernels, quadrotor, rigid_body
+from flight_sim import fixed_wing_kernels, frames, jit, kernels, quadrotor_kernels, rigid_body
 from flight_sim.integrate import RK4
 from flight_sim.plant import ConstantForcePlant
 
@@ -62,8 +62,8 @@ def test_rk4_macros_expand_to_the_helpers():
 def test_every_plant_step_is_the_shared_rk4_step():
     """The compiled steps call rk4_step with their rhs; integrate.RK4 runs the interpreted form."""
     for src, rhs in (
-        (fixed_wing._sd_rk4_step_src, "sd_plant_rhs"),
-        (quadrotor._quad_rk4_step_src, "quad_rhs"),
+        (fixed_wing_kernels._sd_rk4_step_src, "sd_plant_rhs"),
+        (quadrotor_kernels._quad_rk4_step_src, "quad_rhs"),
         (kernels._rk4_constant_force_step_src, "constant_force_rhs"),
     ):
         assert {"rk4_step", rhs, "normalize_quaternion"} <= set(src.__code__.co_names), src
@@ -99,8 +99,8 @@ def test_python_twins_call_no_compiled_kernel():
                 walk(value, seen)
 
     for twin in (
-        fixed_wing.sd_rk4_step_py,
-        quadrotor.quad_rk4_step_py,
+        fixed_wing_kernels.sd_rk4_step_py,
+        quadrotor_kernels.quad_rk4_step_py,
         kernels.rk4_constant_force_run_py,
     ):
         walk(twin, set())
@@ -204,14 +204,14 @@ def test_cache_stamp_covers_every_kernel_source():
     files = {os.path.relpath(p, ROOT) for p in jit.kernel_source_files()}
     assert {
         "flight_sim/kernels.py",
-        "flight_sim/fixed_wing.py",
-        "flight_sim/quadrotor.py",
+        "flight_sim/fixed_wing_kernels.py",
+        "flight_sim/quadrotor_kernels.py",
         "flight_sim/aero/stability_derivative_model.py",
         "flight_control/quadrotor/kernels.py",
     } <= files
     assert len(jit.kernel_source_stamp()) == 32  # SHA-256
     if not jit.HAVE_NUMBA or os.environ.get("NUMBA_CACHE_DIR"):
         pytest.skip("numba off or NUMBA_CACHE_DIR set: numba's own locator applies")
-    locator = fixed_wing.sd_rk4_step._cache._impl.locator
+    locator = fixed_wing_kernels.sd_rk4_step._cache._impl.locator
     assert type(locator).__name__ == "_ProjectCacheLocator"
     assert locator.get_source_stamp() == jit.kernel_source_stamp()

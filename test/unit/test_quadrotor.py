@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from flight_sim import frames, quadrotor, rigid_body
+from flight_sim import frames, quadrotor, quadrotor_params, rigid_body
 from flight_sim import quadrotor_linear as ql
 from flight_sim.config import ConfigError
 from flight_sim.constants import G0_MPS2
@@ -35,7 +35,7 @@ def test_mixer_times_inverse_is_identity(plant):
     np.testing.assert_allclose(p.mixer_inv @ p.mixer, np.eye(4), atol=1e-12)
     # The analytic inverse (¼ Mᵀ with scaled rows) equals the numerical one.
     np.testing.assert_allclose(
-        quadrotor.mixer_inverse_x(p.arm_m, p.k_m_m), p.mixer_inv, rtol=1e-12
+        quadrotor_params.mixer_inverse_x(p.arm_m, p.k_m_m), p.mixer_inv, rtol=1e-12
     )
 
 
@@ -45,10 +45,10 @@ def test_mixer_matches_seed_matrix_and_r_cross_f():
     seed = np.array(
         [[-1, -1, -1, -1], [-a, -a, a, a], [a, -a, -a, a], [-km, km, -km, km]], dtype=float
     )
-    m = quadrotor.mixer_matrix(quadrotor.x_layout(d), quadrotor.X_SPIN, km)
+    m = quadrotor_params.mixer_matrix(quadrotor_params.x_layout(d), quadrotor_params.X_SPIN, km)
     np.testing.assert_allclose(m, seed, rtol=1e-15)
     # Independent of the seed's print: moment of thrust (0, 0, −1) N at each hub is r × F.
-    for i, (x, y) in enumerate(quadrotor.x_layout(d)):
+    for i, (x, y) in enumerate(quadrotor_params.x_layout(d)):
         moment = np.cross([x, y, 0.0], [0.0, 0.0, -1.0])
         np.testing.assert_allclose(m[1:3, i], moment[0:2], atol=1e-15)
 
@@ -57,7 +57,7 @@ def test_rotor_forces_and_torques_from_rotor_speeds(plant):
     p = plant.params
     x = plant.initial_state()
     w = np.array([0.9, 1.0, 1.1, 1.05]) * p.hover_omega_radps
-    x[quadrotor.ROTOR_SPEED] = w
+    x[quadrotor_params.ROTOR_SPEED] = w
     f = p.k_f * w**2  # seed: f = k_f ω²
     np.testing.assert_allclose(plant.rotor_thrusts(x), f, rtol=1e-14)
     wrench = plant.control_wrench(x)
@@ -84,7 +84,7 @@ def test_rhs_agrees_with_rigid_body_core(plant):
     x = plant.initial_state(euler_rad=(0.3, -0.2, 1.0))
     x[7:10] = rng.normal(0.0, 2.0, 3)
     x[10:13] = rng.normal(0.0, 1.0, 3)
-    x[quadrotor.ROTOR_SPEED] = p.hover_omega_radps * rng.uniform(0.8, 1.2, 4)
+    x[quadrotor_params.ROTOR_SPEED] = p.hover_omega_radps * rng.uniform(0.8, 1.2, 4)
     u = p.hover_omega_radps * rng.uniform(0.5, 1.5, 4)
     xdot = plant.rhs(0.0, x, u, np.empty(17))
     f, m = plant.forces_moments(0.0, x, plant.control_wrench(x))
@@ -121,7 +121,7 @@ def test_drag_force_and_moment_formulas():
 def test_free_fall_with_stopped_rotors():
     plant = load_vehicle("crazyflie")
     x = plant.initial_state()
-    x[quadrotor.ROTOR_SPEED] = 0.0
+    x[quadrotor_params.ROTOR_SPEED] = 0.0
     xdot = plant.rhs(0.0, x, np.zeros(4), np.empty(17))
     assert xdot[9] == pytest.approx(G0_MPS2, rel=1e-14)  # ẇ = g at rest, nothing else moves
 
@@ -151,7 +151,7 @@ def test_state_and_input_names():
     assert quadrotor.QuadrotorPlant.INPUT_NAMES == ("rotor_0", "rotor_1", "rotor_2", "rotor_3")
     assert quadrotor.QuadrotorPlant.INPUT_UNITS == ("rad/s",) * 4
     assert (
-        quadrotor.STATE_NAMES[:13] == rigid_body.STATE_NAMES and len(quadrotor.STATE_NAMES) == 17
+        quadrotor_params.STATE_NAMES[:13] == rigid_body.STATE_NAMES and len(quadrotor_params.STATE_NAMES) == 17
     )
 
 
@@ -236,7 +236,7 @@ def test_params_validation_refuses_bad_values_directly():
         omega_min_radps=0.0,
         omega_max_radps=1000.0,
     )
-    quadrotor.QuadrotorParams(**base)
+    quadrotor_params.QuadrotorParams(**base)
     for key, value in (
         ("k_f", -1e-5),
         ("mass_kg", 0.0),
@@ -246,7 +246,7 @@ def test_params_validation_refuses_bad_values_directly():
         ("motor_time_constant_s", 0.0),
     ):
         with pytest.raises(ValueError):
-            quadrotor.QuadrotorParams(**{**base, key: value})
+            quadrotor_params.QuadrotorParams(**{**base, key: value})
 
 
 # ---------------------------------------------------------------------------------------------- linearization
@@ -332,7 +332,7 @@ def test_attitude_kinematics_use_the_quaternion_beyond_90_deg_pitch():
         dataclasses.replace(load_vehicle("x500").params, drag_mu_kgm2=0.0)
     )
     x = plant.initial_state()
-    x[quadrotor.ROTOR_SPEED] = 0.0
+    x[quadrotor_params.ROTOR_SPEED] = 0.0
     x[11] = 1.0
     rk = RK4(plant.rhs, 17, plant.post_step)
     dt = 0.001

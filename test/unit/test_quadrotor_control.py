@@ -354,7 +354,7 @@ def test_setpoint_and_spec_validation():
 # ---------------------------------------------------------------------------------------------- kernels
 def test_compiled_kernels_equal_their_python_source(minidrone):
     """numba kernels (no fastmath) reproduce the interpreted source to round-off."""
-    from flight_sim import quadrotor as fsq
+    from flight_sim import quadrotor_kernels as fsq
 
     plant, ctl, _ = minidrone
     rng = np.random.default_rng(7)
