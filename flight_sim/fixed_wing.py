@@ -1,19 +1,22 @@
-"""Fixed-wing plant: rigid body + aerodynamic model + propulsion + steady wind + actuator limits + validity.
+"""Fixed-wing plant: rigid body + aerodynamic model + propulsion + steady wind + actuator limits +
+validity.
 
-:class:`FixedWingPlant` implements the plant protocol of :mod:`flight_sim.plant` with the 13 rigid-body
-states of :mod:`flight_sim.rigid_body` and the inputs :data:`flight_sim.aero.base.CONTROL_NAMES`
-(elevator, aileron, rudder [rad], throttle [-]).  The inputs of :meth:`FixedWingPlant.rhs` are the
-*surface deflections*; :class:`ActuatorLimits` turns commands into deflections (position and rate
-limits) and :meth:`FixedWingPlant.channel_limits` gives the simulator's position limits.
+:class:`FixedWingPlant` implements the plant protocol of :mod:`flight_sim.plant` with the 13
+rigid-body states of :mod:`flight_sim.rigid_body` and the inputs
+:data:`flight_sim.aero.base.CONTROL_NAMES` (elevator, aileron, rudder [rad], throttle [-]).  The
+inputs of :meth:`FixedWingPlant.rhs` are the *surface deflections*; :class:`ActuatorLimits` turns
+commands into deflections (position and rate limits) and :meth:`FixedWingPlant.channel_limits`
+gives the simulator's position limits.
 
 Air data
 --------
-Air-relative velocity ``v_a = v_frd − R_E^B w_ned`` (steady wind ``w_ned`` [m/s]); α = atan2(w_a, u_a),
-β = asin(v_a/V_a); ρ, a and p from the US Standard Atmosphere 1976 (:func:`flight_sim.atmosphere.us76`)
-at h = −z_ned, tabulated once per plant every 10 m from −1 km to 32 km and interpolated linearly
-(relative error below 1e-6 in ρ: (Δh/H)²/8 with H ≈ 6.3 km).  ``density_override_kgpm3`` replaces ρ by
-a constant (Etkin's 747 data use ρ = 0.3045 kg/m³ at 40,000 ft where US76 gives 0.3027); a and p stay
-US76.  Results say which density they used (:attr:`FixedWingPlant.density_override_kgpm3`).
+Air-relative velocity ``v_a = v_frd − R_E^B w_ned`` (steady wind ``w_ned`` [m/s]); α = atan2(w_a,
+u_a), β = asin(v_a/V_a); ρ, a and p from the US Standard Atmosphere 1976
+(:func:`flight_sim.atmosphere.us76`) at h = −z_ned, tabulated once per plant every 10 m from −1 km
+to 32 km and interpolated linearly (relative error below 1e-6 in ρ: (Δh/H)²/8 with H ≈ 6.3 km).
+``density_override_kgpm3`` replaces ρ by a constant (Etkin's 747 data use ρ = 0.3045 kg/m³ at
+40,000 ft where US76 gives 0.3027); a and p stay US76.  Results say which density they used
+(:attr:`FixedWingPlant.density_override_kgpm3`).
 
 The α̇ terms (implicit, solved exactly)
 -------------------------------------
@@ -28,24 +31,24 @@ and ``u̇ = u̇0 + F_α̇,x α̇ / m``, ``ẇ = ẇ0 + F_α̇,z α̇ / m`` where
 
     α̇ (1 − (u_a F_α̇,z − w_a F_α̇,x) / (m (u_a² + w_a²))) = (u_a ẇ_a0 − w_a u̇_a0) / (u_a² + w_a²)
 
-solved in closed form each evaluation; then ẋ gets ``F_α̇ α̇ / m`` and ``J⁻¹ M_α̇ α̇``.  Linearized at
-w = 0 this is exactly Etkin's ``(m − Z_ẇ) ẇ = …`` and ``I_y q̇ = … + M_ẇ ẇ`` (eq. 4.9,18), so the
-numerical Jacobian reproduces Z_ẇ/M_ẇ with no filter lag.  The bracket is 1 − Z_ẇ/m; the plant refuses
-a model for which it could come near zero (|Z_ẇ|/m ≥ 0.5 at the highest density tabulated).
+solved in closed form each evaluation; then ẋ gets ``F_α̇ α̇ / m`` and ``J⁻¹ M_α̇ α̇``.  Linearized
+at w = 0 this is exactly Etkin's ``(m − Z_ẇ) ẇ = …`` and ``I_y q̇ = … + M_ẇ ẇ`` (eq. 4.9,18), so
+the numerical Jacobian reproduces Z_ẇ/M_ẇ with no filter lag.  The bracket is 1 − Z_ẇ/m; the plant
+refuses a model for which it could come near zero (|Z_ẇ|/m ≥ 0.5 at the highest density tabulated).
 
 Validity range
 --------------
-The vehicle file gives α, β and Mach limits of the aerodynamic data (and the table covers altitude);
-:meth:`FixedWingPlant.check_validity` reports every limit the current state leaves (call it each step
-or each frame; it allocates one small object).  The right-hand side itself does not clip: outside the
-range the model is extrapolated *and reported*, never silently.
+The vehicle file gives α, β and Mach limits of the aerodynamic data (and the table covers
+altitude); :meth:`FixedWingPlant.check_validity` reports every limit the current state leaves (call
+it each step or each frame; it allocates one small object).  The right-hand side itself does not
+clip: outside the range the model is extrapolated *and reported*, never silently.
 
 Speed
 -----
 For the stability-derivative model with the throttle thrust model the right-hand side is one scalar
-kernel (:func:`sd_plant_rhs_py`) over float64 arrays, compiled with numba (:func:`flight_sim.jit.jit`)
-when numba is installed, and a step is one compiled call of the shared RK4 step
-(:func:`flight_sim.kernels.rk4_step`) over it; other aero models go through a Python path
+kernel (:func:`sd_plant_rhs_py`) over float64 arrays, compiled with numba
+(:func:`flight_sim.jit.jit`) when numba is installed, and a step is one compiled call of the shared
+RK4 step (:func:`flight_sim.kernels.rk4_step`) over it; other aero models go through a Python path
 (:class:`flight_sim.integrate.RK4`).  Both paths take air data, the wind rotation and the α̇ solve
 from the same routines of :mod:`flight_sim.kernels` (``airspeed_alpha_beta``,
 ``quat_dcm_frd_from_ned``, ``alpha_dot_solve``, ``add_alpha_dot``).
@@ -127,10 +130,12 @@ class FixedWingPlant:
     Parameters
     ----------
     name : str
-    mass_props : flight_sim.rigid_body.MassProperties   mass [kg], inertia about the CG in FRD [kg m²]
-    aero : AeroModel      :class:`~flight_sim.aero.stability_derivative_model.StabilityDerivativeModel`
-                          or :class:`~flight_sim.aero.coefficient_model.CoefficientAeroModel` (any object
-                          with ``forces_moments_frd``; optional ``alpha_dot_sensitivity``)
+    mass_props : flight_sim.rigid_body.MassProperties
+        mass [kg], inertia about the CG in FRD [kg m²]
+    aero : AeroModel
+        :class:`~flight_sim.aero.stability_derivative_model.StabilityDerivativeModel` or
+        :class:`~flight_sim.aero.coefficient_model.CoefficientAeroModel` (any object with
+        ``forces_moments_frd``; optional ``alpha_dot_sensitivity``)
     propulsion : PropulsionModel  (:mod:`flight_sim.propulsion`)
     actuators : ActuatorLimits
     validity : ValidityRange or None   (None: the aero model's own ``validity`` if it has one)
@@ -306,14 +311,16 @@ class FixedWingPlant:
 
     @property
     def has_compiled_step(self) -> bool:
-        """True when :meth:`step` / :meth:`run` use the whole-step kernel (stability-derivative model)."""
+        """True when :meth:`step` / :meth:`run` use the whole-step kernel (stability-derivative
+        model)."""
         return self._fast
 
     def step(self, t: float, x: _F64, u: _F64, dt: float) -> _F64:
-        """One RK4 step of ``x`` (13,) in place from t to t + dt [s] with deflections ``u`` held; returns x.
+        """One RK4 step of ``x`` (13,) in place from t to t + dt [s] with deflections ``u`` held;
+        returns x.
 
-        Same results as ``integrate.RK4(self.rhs, 13, self.post_step).step`` (to round-off); a single
-        compiled call for the stability-derivative model, the Python RK4 otherwise.
+        Same results as ``integrate.RK4(self.rhs, 13, self.post_step).step`` (to round-off); a
+        single compiled call for the stability-derivative model, the Python RK4 otherwise.
         """
         if self._fast:
             return sd_rk4_step(t, x, u, self._params, dt, self._work)
@@ -322,7 +329,8 @@ class FixedWingPlant:
         return self._stepper.step(t, x, u, dt)
 
     def run(self, t0: float, x: _F64, u: _F64, dt: float, n_steps: int) -> _F64:
-        """``n_steps`` RK4 steps with constant ``u`` (compiled loop for the stability-derivative model)."""
+        """``n_steps`` RK4 steps with constant ``u`` (compiled loop for the stability-derivative
+        model)."""
         if self._fast:
             return sd_rk4_run(t0, x, u, self._params, dt, int(n_steps), self._work)
         t = t0
@@ -333,7 +341,8 @@ class FixedWingPlant:
 
     # -------------------------------------------------------------- plant protocol
     def rhs(self, t: float, x: _F64, u: _F64, out: _F64) -> _F64:
-        """Write ẋ (13,) into ``out`` for state ``x`` (13,) and deflections ``u`` (4,); returns ``out``."""
+        """Write ẋ (13,) into ``out`` for state ``x`` (13,) and deflections ``u`` (4,); returns
+        ``out``."""
         if self._fast:
             return sd_plant_rhs(t, x, u, self._params, out)
         return self._rhs_generic(x, u, out)
@@ -368,7 +377,8 @@ class FixedWingPlant:
 
     # -------------------------------------------------------------- queries (not the hot path)
     def atmosphere(self, altitude_m: float) -> tuple[float, float, float]:
-        """(ρ [kg/m³], a [m/s], p [Pa]) the plant uses at ``altitude_m`` (override applied to ρ)."""
+        """(ρ [kg/m³], a [m/s], p [Pa]) the plant uses at ``altitude_m`` (override applied to
+        ρ)."""
         s = (altitude_m - ATM_H0_M) / ATM_DH_M
         i = min(max(int(math.floor(s)), 0), ATM_N - 2)
         f = s - i
@@ -378,7 +388,8 @@ class FixedWingPlant:
         return float(rho), float(a), float(p)
 
     def air_data(self, x: _F64, out: AirData | None = None) -> AirData:
-        """:class:`~flight_sim.aero.base.AirData` of state ``x`` (α̇ left 0); fills ``out`` when given."""
+        """:class:`~flight_sim.aero.base.AirData` of state ``x`` (α̇ left 0); fills ``out`` when
+        given."""
         dcm = quat_dcm_frd_from_ned_py(float(x[3]), float(x[4]), float(x[5]), float(x[6]))
         wind_x, wind_y, wind_z = rotate_frd_from_ned_py(dcm, *self._wind.tolist())
         ua, va_, wa = float(x[7]) - wind_x, float(x[8]) - wind_y, float(x[9]) - wind_z
@@ -402,24 +413,26 @@ class FixedWingPlant:
         return out
 
     def check_validity(self, x: _F64) -> ValidityStatus:
-        """:class:`ValidityStatus` of state ``x``: α, β, Mach against the data range, altitude against
-        the atmosphere table [−1 km, 32 km]."""
+        """:class:`ValidityStatus` of state ``x``: α, β, Mach against the data range, altitude
+        against the atmosphere table [−1 km, 32 km]."""
         air = self.air_data(x)
         reasons = list(self.validity.violations(air.alpha_rad, air.beta_rad, air.mach))
         h_top = ATM_H0_M + (ATM_N - 1) * ATM_DH_M
         if not ATM_H0_M <= air.altitude_m <= h_top:
             reasons.append(
-                f"altitude {air.altitude_m:.0f} m outside the atmosphere table [{ATM_H0_M:g}, {h_top:g}] m"
+                f"altitude {air.altitude_m:.0f} m outside the atmosphere table "
+                f"[{ATM_H0_M:g}, {h_top:g}] m"
             )
         return ValidityStatus(
             not reasons, tuple(reasons), air.alpha_rad, air.beta_rad, air.mach, air.altitude_m
         )
 
     def forces_moments(self, x: _F64, u: _F64) -> tuple[_F64, _F64, float]:
-        """Total non-gravity force [N] and moment about the CG [N m] in FRD, α̇ included, plus α̇ [rad/s].
+        """Total non-gravity force [N] and moment about the CG [N m] in FRD, α̇ included, plus α̇
+        [rad/s].
 
-        Returns ``(force_frd (3,), moment_frd (3,), alpha_dot_radps)``; used for outputs (load factor,
-        Γ_z), trim and tests (not the hot path).
+        Returns ``(force_frd (3,), moment_frd (3,), alpha_dot_radps)``; used for outputs (load
+        factor, Γ_z), trim and tests (not the hot path).
         """
         air = self.air_data(x)
         f_a, m_a = self.aero.forces_moments_frd(air, x[10:13], u)
@@ -437,15 +450,16 @@ class FixedWingPlant:
             moment = moment + dm * alpha_dot
         return force, moment, alpha_dot
 
-    # -------------------------------------------------------------- plant protocol: environment, outputs
+    # ------------------------------------------------------ plant protocol: environment, outputs
     @property
     def g_mps2(self) -> float:
         """Gravity [m/s²] along +z_ned (the vehicle file's ``g_mps2``)."""
         return self._g_mps2
 
     def flight_outputs(self, t: float, x: _F64) -> FlightOutputs:
-        """:class:`flight_sim.outputs.FlightOutputs` of ``x``: attitude, γ, χ from the state; V_a, α, β,
-        Mach and q̄ the plant's own (:meth:`air_data`: its atmosphere table, density override and wind)."""
+        """:class:`flight_sim.outputs.FlightOutputs` of ``x``: attitude, γ, χ from the state; V_a,
+        α, β, Mach and q̄ the plant's own (:meth:`air_data`: its atmosphere table, density override
+        and wind)."""
         out = flight_outputs(x, self._wind)
         air = self.air_data(x)
         return FlightOutputs(
@@ -467,11 +481,11 @@ class FixedWingPlant:
         return specific_force_from_rhs(self, t, x, u, self._xdot)
 
     def free_body(self) -> tuple[FixedWingPlant, _F64, _F64]:
-        """Contract-test hook (:class:`flight_sim.plant.Plant`): a copy of this plant whose only force is
-        gravity, with a moving, spinning state and neutral inputs; ``(plant, x, u)``.
+        """Contract-test hook (:class:`flight_sim.plant.Plant`): a copy of this plant whose only
+        force is gravity, with a moving, spinning state and neutral inputs; ``(plant, x, u)``.
 
-        Vacuum is a density override of 1e-30 kg/m³ (aerodynamic forces ~1e-24 N, far below round-off of
-        the weight) and the engines are off (:class:`flight_sim.propulsion.NoThrust`).
+        Vacuum is a density override of 1e-30 kg/m³ (aerodynamic forces ~1e-24 N, far below
+        round-off of the weight) and the engines are off (:class:`flight_sim.propulsion.NoThrust`).
         """
         plant = FixedWingPlant(
             name=self.name,
@@ -492,20 +506,22 @@ class FixedWingPlant:
         x[rigid_body.OMEGA_FRD] = (0.2, -0.1, 0.3)
         return plant, x, np.zeros(4)
 
-    # -------------------------------------------------------------- plant protocol: limits, initial condition
+    # ---------------------------------------------- plant protocol: limits, initial condition
     def channel_limits(self, neutral: Sequence[float] | _F64) -> tuple[ChannelLimits, ...]:
-        """Position limits of the vehicle file's actuators as :class:`flight_sim.limits.ChannelLimits`
-        (neutral = trim inputs (4,)); the rate limits are :meth:`ActuatorLimits.apply`'s business."""
+        """Position limits of the vehicle file's actuators as
+        :class:`flight_sim.limits.ChannelLimits` (neutral = trim inputs (4,)); the rate limits are
+        :meth:`ActuatorLimits.apply`'s business."""
         a = self.actuators
         return box_limits(CONTROL_NAMES, a.lower, a.upper, neutral)
 
     def initial_state_and_inputs(self, ic: InitialCondition) -> tuple[_F64, _F64]:
         """``(x0 (13,), u0 (4,))`` for an :class:`~flight_sim.initial_condition.InitialCondition`.
 
-        ``kind == "state"``: the given state, u0 = the nominal trim's controls.  ``kind == "trim"``:
-        :func:`flight_sim.trim.trim` at the requested Mach or airspeed (default: the vehicle file's nominal
-        condition), altitude, bank (steady coordinated turn), γ and heading; x0 at north = east = 0.
-        Raises ValueError naming what is missing, TrimError with the reason when not trimmable.
+        ``kind == "state"``: the given state, u0 = the nominal trim's controls.  ``kind ==
+        "trim"``: :func:`flight_sim.trim.trim` at the requested Mach or airspeed (default: the
+        vehicle file's nominal condition), altitude, bank (steady coordinated turn), γ and heading;
+        x0 at north = east = 0. Raises ValueError naming what is missing, TrimError with the reason
+        when not trimmable.
         """
         if ic.kind == "state":
             return checked_state(self.STATE_NAMES, ic.state), trim_module.trim(self).controls
@@ -532,7 +548,8 @@ class FixedWingPlant:
                 v = nominal.airspeed_mps
             if math.isnan(v):
                 raise ValueError(
-                    "initial.airspeed_mps or initial.mach is needed: the vehicle file has no nominal condition"
+                    "initial.airspeed_mps or initial.mach is needed: "
+                    "the vehicle file has no nominal condition"
                 )
             spec = trim_module.TrimSpec(airspeed_mps=v, altitude_m=h, **kw)
         point = trim_module.trim(self, spec)  # raises TrimError with the reason when not trimmable
@@ -546,4 +563,7 @@ class FixedWingPlant:
             if self.density_override_kgpm3 is None
             else f"rho={self.density_override_kgpm3:g} kg/m^3"
         )
-        return f"FixedWingPlant({self.name!r}, m={self.mass_props.mass_kg:g} kg, {type(self.aero).__name__}, {rho})"
+        return (
+            f"FixedWingPlant({self.name!r}, m={self.mass_props.mass_kg:g} kg, "
+            f"{type(self.aero).__name__}, {rho})"
+        )

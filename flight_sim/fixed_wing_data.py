@@ -1,7 +1,7 @@
 """Value types of the fixed-wing plant (:class:`flight_sim.fixed_wing.FixedWingPlant`) and its
-vehicle file: actuator position and rate limits (:class:`ActuatorLimits`), the validity range of the
-aerodynamic data and its report (:class:`ValidityRange`, :class:`ValidityStatus`) and the nominal
-flight condition (:class:`NominalCondition`)."""
+vehicle file: actuator position and rate limits (:class:`ActuatorLimits`), the validity range of
+the aerodynamic data and its report (:class:`ValidityRange`, :class:`ValidityStatus`) and the
+nominal flight condition (:class:`NominalCondition`)."""
 
 from __future__ import annotations
 
@@ -50,7 +50,8 @@ class ActuatorLimits:
                 and self.lower[i] < self.upper[i]
             ):
                 raise ValueError(
-                    f"ActuatorLimits {ch}: need finite lower < upper, got [{self.lower[i]}, {self.upper[i]}]"
+                    f"ActuatorLimits {ch}: need finite lower < upper, "
+                    f"got [{self.lower[i]}, {self.upper[i]}]"
                 )
             if not self.rate[i] > 0.0:
                 raise ValueError(f"ActuatorLimits {ch}: rate must be > 0, got {self.rate[i]}")
@@ -62,7 +63,8 @@ class ActuatorLimits:
         dt_s: float,
         out: _F64 | None = None,
     ) -> _F64:
-        """Deflections after one step of ``dt_s`` [s]: rate-limited from ``u_prev``, then position-limited.
+        """Deflections after one step of ``dt_s`` [s]: rate-limited from ``u_prev``, then
+        position-limited.
 
         Returns ``out`` (4,) (allocated when not given); pure in its arguments.
         """
@@ -87,7 +89,8 @@ class ActuatorLimits:
                 if unit_deg:
                     out.append(
                         f"{ch} {math.degrees(u[i]):.2f} deg outside "
-                        f"[{math.degrees(self.lower[i]):.1f}, {math.degrees(self.upper[i]):.1f}] deg"
+                        f"[{math.degrees(self.lower[i]):.1f}, "
+                        f"{math.degrees(self.upper[i]):.1f}] deg"
                     )
                 else:
                     out.append(f"{ch} {u[i]:.3f} outside [{self.lower[i]:g}, {self.upper[i]:g}]")
@@ -96,7 +99,8 @@ class ActuatorLimits:
 
 @dataclass(frozen=True)
 class ValidityRange:
-    """Range of the aerodynamic data: α, β [rad], Mach [-]; the plant adds the atmosphere-table altitude."""
+    """Range of the aerodynamic data: α, β [rad], Mach [-]; the plant adds the atmosphere-table
+    altitude."""
 
     alpha_min_rad: float
     alpha_max_rad: float
@@ -123,7 +127,8 @@ class ValidityRange:
             and 0.0 <= self.mach_min < self.mach_max
         ):
             raise ValueError(
-                "ValidityRange: need alpha_min < alpha_max, beta_min < beta_max, 0 <= mach_min < mach_max"
+                "ValidityRange: need alpha_min < alpha_max, beta_min < beta_max, "
+                "0 <= mach_min < mach_max"
             )
 
     def violations(self, alpha_rad: float, beta_rad: float, mach: float) -> list[str]:
@@ -132,12 +137,14 @@ class ValidityRange:
         if not self.alpha_min_rad <= alpha_rad <= self.alpha_max_rad:
             out.append(
                 f"alpha {math.degrees(alpha_rad):.2f} deg outside "
-                f"[{math.degrees(self.alpha_min_rad):.1f}, {math.degrees(self.alpha_max_rad):.1f}] deg"
+                f"[{math.degrees(self.alpha_min_rad):.1f}, "
+                f"{math.degrees(self.alpha_max_rad):.1f}] deg"
             )
         if not self.beta_min_rad <= beta_rad <= self.beta_max_rad:
             out.append(
                 f"beta {math.degrees(beta_rad):.2f} deg outside "
-                f"[{math.degrees(self.beta_min_rad):.1f}, {math.degrees(self.beta_max_rad):.1f}] deg"
+                f"[{math.degrees(self.beta_min_rad):.1f}, "
+                f"{math.degrees(self.beta_max_rad):.1f}] deg"
             )
         if not self.mach_min <= mach <= self.mach_max:
             out.append(f"Mach {mach:.3f} outside [{self.mach_min:g}, {self.mach_max:g}]")

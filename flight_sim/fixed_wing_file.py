@@ -1,7 +1,7 @@
 """Vehicle-file loader of the fixed-wing plant (YAML ``type: fixed_wing``): :func:`load` reads the
-aerodynamic model (``aero.model``: the coefficient model of seed 000 or the stability-derivative model
-of seed 001), propulsion, actuators, validity range and nominal condition, range-checks every key,
-refuses unknown keys and builds a :class:`flight_sim.fixed_wing.FixedWingPlant`."""
+aerodynamic model (``aero.model``: the coefficient model of seed 000 or the stability-derivative
+model of seed 001), propulsion, actuators, validity range and nominal condition, range-checks every
+key, refuses unknown keys and builds a :class:`flight_sim.fixed_wing.FixedWingPlant`."""
 
 from __future__ import annotations
 
@@ -74,7 +74,7 @@ _SD_KEYS = (
 def _load_sd_aero(r: ConfigReader) -> sdm.StabilityDerivativeModel:
     r.string("model", choices=("stability_derivative",))
     kw = {}
-    for key, field, lo, hi in _SD_KEYS:
+    for key, field, lo, _hi in _SD_KEYS:
         if lo == 0.0:
             kw[field] = r.number(key, min=0.0, min_exclusive=True)
         elif lo == -1.0:
@@ -87,7 +87,7 @@ def _load_sd_aero(r: ConfigReader) -> sdm.StabilityDerivativeModel:
 
 def _load_actuators(r: ConfigReader) -> ActuatorLimits:
     lower, upper, rate = [], [], []
-    for ch, unit in zip(CONTROL_NAMES, CONTROL_UNITS):
+    for ch, unit in zip(CONTROL_NAMES, CONTROL_UNITS, strict=True):
         c = r.section(ch)
         if unit == "rad":
             lo = c.angle("min", min_deg=-90.0, max_deg=90.0)
@@ -128,16 +128,17 @@ def load(reader: ConfigReader) -> FixedWingPlant:
     """Build a :class:`FixedWingPlant` from a whole vehicle file (``type: fixed_wing``).
 
     Keys (see ``config/vehicles/b747_cruise.yaml``): ``type``, ``name``, ``mass_kg``, ``inertia``
-    {``ixx_kgm2``, ``iyy_kgm2``, ``izz_kgm2``, ``ixz_kgm2`` (∫xz dm, Etkin's sign), optional ``ixy_kgm2``,
-    ``iyz_kgm2``}, optional ``g_mps2``, optional ``atmosphere`` {``density_override_kgpm3``}, ``aero``
-    {``model``: coefficient | stability_derivative, ...}, ``propulsion`` (:func:`flight_sim.propulsion.load`),
-    ``actuators`` {elevator/aileron/rudder: ``min_deg``, ``max_deg``, ``rate_deg_s``; throttle: ``min``,
-    ``max``, ``rate_per_s``}, ``validity`` (optional when the aero model carries its own) {``alpha_min_deg``,
+    {``ixx_kgm2``, ``iyy_kgm2``, ``izz_kgm2``, ``ixz_kgm2`` (∫xz dm, Etkin's sign), optional
+    ``ixy_kgm2``, ``iyz_kgm2``}, optional ``g_mps2``, optional ``atmosphere``
+    {``density_override_kgpm3``}, ``aero`` {``model``: coefficient | stability_derivative, ...},
+    ``propulsion`` (:func:`flight_sim.propulsion.load`), ``actuators`` {elevator/aileron/rudder:
+    ``min_deg``, ``max_deg``, ``rate_deg_s``; throttle: ``min``, ``max``, ``rate_per_s``},
+    ``validity`` (optional when the aero model carries its own) {``alpha_min_deg``,
     ``alpha_max_deg``, ``beta_min_deg``, ``beta_max_deg``, ``mach_min``, ``mach_max``}, optional
     ``nominal`` {``altitude_m``, ``airspeed_mps``}.
 
-    Every problem raises one :class:`~flight_sim.config.ConfigError` naming file and key; the plant is
-    built only after the whole file validated (nothing half-loaded).
+    Every problem raises one :class:`~flight_sim.config.ConfigError` naming file and key; the plant
+    is built only after the whole file validated (nothing half-loaded).
     """
     reader.string("type", choices=("fixed_wing",))
     name = reader.string("name")
@@ -155,12 +156,14 @@ def load(reader: ConfigReader) -> FixedWingPlant:
     if eig[0] <= 0.0:
         raise ir.error(
             None,
-            f"inertia tensor is not positive definite (eigenvalues {', '.join(f'{e:.4g}' for e in eig)} kg m^2)",
+            "inertia tensor is not positive definite "
+            f"(eigenvalues {', '.join(f'{e:.4g}' for e in eig)} kg m^2)",
         )
     if not (ixx + iyy >= izz and iyy + izz >= ixx and izz + ixx >= iyy):
         raise ir.error(
             None,
-            "principal moments violate the triangle inequality (ixx + iyy >= izz etc.): not a physical body",
+            "principal moments violate the triangle inequality (ixx + iyy >= izz etc.): "
+            "not a physical body",
         )
     g = reader.number("g_mps2", G0_MPS2, min=0.0, min_exclusive=True)
     rho_override = None
@@ -187,7 +190,8 @@ def load(reader: ConfigReader) -> FixedWingPlant:
             TRIM_ALTITUDE_M.read(nr), nr.number("airspeed_mps", min=0.0, min_exclusive=True)
         )
         nr.finish()
-    # Optional tail data for the neutral point; validated by flight_control.analysis.stability.load_tail_data.
+    # Optional tail data for the neutral point; validated by
+    # flight_control.analysis.stability.load_tail_data.
     reader.raw("static_stability", None)
     reader.finish()
     try:

@@ -63,16 +63,17 @@ def shared_atmosphere_table() -> _F64:
 C_MASS, C_G, C_RHO_OVR, C_WN, C_WE, C_WD, C_H0, C_DHINV, C_NTAB = range(9)
 # Layout of ``thr``: T_max, rho_ref, exponent, offset_z, throttle_min, throttle_max
 T_MAX, T_RHOREF, T_EXP, T_ZOFF, T_MIN, T_MAXTHR = range(6)
-# The kernel's parameters are ``(flat, atm, work)`` (few arrays: the Python -> compiled call unboxes
-# each one).  ``flat`` concatenates coef (36), thr (6), cst (9), inertia (9), inertia_inv (9);
-# ``work`` holds aero_out (12), force (3), moment (3).
+# The kernel's parameters are ``(flat, atm, work)`` (few arrays: the Python -> compiled call
+# unboxes each one).  ``flat`` concatenates coef (36), thr (6), cst (9), inertia (9), inertia_inv
+# (9); ``work`` holds aero_out (12), force (3), moment (3).
 O_COEF, O_THR, O_CST, O_J, O_JI, N_FLAT = 0, 36, 42, 51, 60, 69
 
 
 def sd_plant_rhs_py(
     t: float, x: _F64, u: _F64, params: tuple[_F64, _F64, _F64], out: _F64
 ) -> _F64:
-    """ẋ (13,) of the stability-derivative fixed wing; ``params`` from :meth:`FixedWingPlant.kernel_params`.
+    """ẋ (13,) of the stability-derivative fixed wing; ``params`` from
+    :meth:`FixedWingPlant.kernel_params`.
 
     Steps: air data (steady wind, tabulated US76 or density override;
     :func:`~flight_sim.kernels.airspeed_alpha_beta`) → aerodynamic forces at α̇ = 0
@@ -96,7 +97,8 @@ def sd_plant_rhs_py(
     p = x[10]
     q = x[11]
     r = x[12]
-    # Atmosphere (linear interpolation; outside the table: linear extrapolation, reported by check_validity).
+    # Atmosphere (linear interpolation; outside the table: linear extrapolation, reported by
+    # check_validity).
     s = (-x[2] - cst[C_H0]) * cst[C_DHINV]
     n_tab = int(cst[C_NTAB])
     i = int(math.floor(s))

@@ -1,8 +1,8 @@
 """Quadrotor plant: rigid body + four rotors with first-order motor lag (seed 001, "Quadrotors").
 
 State (flat ``np.ndarray``, 17 entries): the 13 rigid-body entries of :mod:`flight_sim.rigid_body`
-(NED position, quaternion [w, x, y, z] of FRD from NED, FRD velocity, FRD body rates) followed by the
-four rotor speeds ``omega_rotor_<i>_radps`` (i = 0..3) [rad/s].
+(NED position, quaternion [w, x, y, z] of FRD from NED, FRD velocity, FRD body rates) followed by
+the four rotor speeds ``omega_rotor_<i>_radps`` (i = 0..3) [rad/s].
 
 Inputs ``rotor_0..rotor_3``: **commanded rotor speeds** [rad/s].  Each command is clipped to
 [``omega_min_radps``, ``omega_max_radps``] and the rotor follows it with the first-order lag
@@ -32,10 +32,11 @@ Forces and moments (seed 001, "Control forces and moments", "Drag forces", "Drag
 
   ``M = [[−1, −1, −1, −1], [−a, −a, a, a], [a, −a, −a, a], [−k_m, k_m, −k_m, k_m]]``, ``a = d/√2``.
 
-  The seed prints the moment-arm entries as ``d/(N√2)``; the "N" is an extraction artefact: the moment
-  of a thrust −f along z at (x, y) is ``(−y f, x f)``, which gives ``a = d/√2`` exactly.  The yaw row
-  is the reaction torque on the airframe, ``−s_i τ_i`` with ``s_i = +1`` for a rotor spinning
-  clockwise seen from above (spin vector along +z_frd), so rotors 0 and 2 spin CW, 1 and 3 CCW.
+  The seed prints the moment-arm entries as ``d/(N√2)``; the "N" is an extraction artefact: the
+  moment of a thrust −f along z at (x, y) is ``(−y f, x f)``, which gives ``a = d/√2`` exactly.
+  The yaw row is the reaction torque on the airframe, ``−s_i τ_i`` with ``s_i = +1`` for a rotor
+  spinning clockwise seen from above (spin vector along +z_frd), so rotors 0 and 2 spin CW, 1 and 3
+  CCW.
 * drag force ``−ν V_a v_a`` [N] (``D = ½ρ V_a² C_D A = ν V_a²`` along −v_a), ``v_a`` the FRD
   air-relative velocity ``v − R_E^B w_ned``.
 * drag moment ``−μ |ω| ω`` [N m].
@@ -43,10 +44,10 @@ Forces and moments (seed 001, "Control forces and moments", "Drag forces", "Drag
 Rotor gyroscopic and inflow effects are neglected, as in the seed.  The inertia is diagonal
 (the seed: symmetric about the x-z and y-z planes, so I_xy = I_yz = I_xz = 0).
 
-Speed: the right-hand side :func:`quad_rhs` and the RK4 step :func:`quad_rk4_step` are written once as
-plain Python on float64 arrays and compiled by numba when it is installed (``FLIGHT_SIM_JIT=0``
-disables it); ``*_py`` are the interpreted twins the tests compare against.  Rotor numbering, the mixer
-and the seed corrections are also in docs/quadrotor.md.
+Speed: the right-hand side :func:`quad_rhs` and the RK4 step :func:`quad_rk4_step` are written once
+as plain Python on float64 arrays and compiled by numba when it is installed (``FLIGHT_SIM_JIT=0``
+disables it); ``*_py`` are the interpreted twins the tests compare against.  Rotor numbering, the
+mixer and the seed corrections are also in docs/quadrotor.md.
 """
 
 from __future__ import annotations
@@ -94,7 +95,8 @@ from flight_sim.quadrotor_params import (
     QuadrotorParams,
 )
 
-#: True when the kernels below are numba-compiled (one switch for the project: :mod:`flight_sim.jit`).
+#: True when the kernels below are numba-compiled (one switch for the project:
+#: :mod:`flight_sim.jit`).
 HAVE_NUMBA = kernels.HAVE_NUMBA
 
 
@@ -105,7 +107,8 @@ WindInput = npt.ArrayLike | Callable[[float], npt.ArrayLike] | None
 
 
 class QuadrotorPlant:
-    """The quadrotor as a :mod:`flight_sim.plant` plant: 17 states, inputs = rotor speed commands [rad/s].
+    """The quadrotor as a :mod:`flight_sim.plant` plant: 17 states, inputs = rotor speed commands
+    [rad/s].
 
     Parameters
     ----------
@@ -113,8 +116,8 @@ class QuadrotorPlant:
     wind_ned_mps : None, array (3,) or callable ``wind(t) -> array (3,)``
         Wind velocity in NED [m/s] (air mass velocity over ground); None = calm.
 
-    Air data for the published outputs (Mach, q̄) come from US76 at h = −z_ned (NaN outside −5 km .. 86 km);
-    the drag model itself needs no density (ν, μ are dimensional).
+    Air data for the published outputs (Mach, q̄) come from US76 at h = −z_ned (NaN outside −5 km
+    .. 86 km); the drag model itself needs no density (ν, μ are dimensional).
     """
 
     STATE_NAMES: ClassVar[tuple[str, ...]] = STATE_NAMES
@@ -132,7 +135,8 @@ class QuadrotorPlant:
         self.set_wind_ned_mps(wind_ned_mps)
 
     def kernel_params(self) -> _F64:
-        """The parameter vector (N_PARAMS,) of :func:`quad_rhs` / :func:`quad_rk4_step` (P_* layout), calm air."""
+        """The parameter vector (N_PARAMS,) of :func:`quad_rhs` / :func:`quad_rk4_step` (P_*
+        layout), calm air."""
         p = self.params
         prm = np.zeros(N_PARAMS)
         prm[P_MASS] = p.mass_kg
@@ -172,14 +176,15 @@ class QuadrotorPlant:
 
     @property
     def wind_is_steady(self) -> bool:
-        """True when the wind is calm or constant (held in the kernel parameters), False for wind(t)."""
+        """True when the wind is calm or constant (held in the kernel parameters), False for
+        wind(t)."""
         return self._wind_fn is None
 
     def compiled_arrays(self) -> tuple[_F64, _F64]:
-        """``(params, work)``: the kernel parameter vector (N_PARAMS,), with the steady wind in it, and
-        the RK4 scratch (5, N_STATES) that :meth:`step` uses, for a caller that fuses its own compiled
-        loop around :func:`quad_rk4_step` (the quadrotor controller's ``closed_loop_run``). Shared, not
-        copies: the caller must not change ``params``.
+        """``(params, work)``: the kernel parameter vector (N_PARAMS,), with the steady wind in it,
+        and the RK4 scratch (5, N_STATES) that :meth:`step` uses, for a caller that fuses its own
+        compiled loop around :func:`quad_rk4_step` (the quadrotor controller's
+        ``closed_loop_run``). Shared, not copies: the caller must not change ``params``.
         """
         return self._prm, self._work
 
@@ -189,7 +194,8 @@ class QuadrotorPlant:
         pos_ned_m: Sequence[float] = (0.0, 0.0, 0.0),
         euler_rad: Sequence[float] = (0.0, 0.0, 0.0),
     ) -> _F64:
-        """Hover-ready state: at rest, given attitude (φ, θ, ψ) [rad], rotors at the hover speed."""
+        """Hover-ready state: at rest, given attitude (φ, θ, ψ) [rad], rotors at the hover
+        speed."""
         x = np.zeros(N_STATES)
         x[rigid_body.POS_NED] = pos_ned_m
         x[rigid_body.QUAT] = frames.quat_from_euler(*euler_rad)
@@ -210,7 +216,8 @@ class QuadrotorPlant:
         return self.params.mixer @ self.rotor_thrusts(x)
 
     def forces_moments(self, t: float, x: _F64, wrench: _F64) -> tuple[_F64, _F64]:
-        """FRD force [N] and moment [N m] (control + drag) for a given control wrench; for linearization.
+        """FRD force [N] and moment [N m] (control + drag) for a given control wrench; for
+        linearization.
 
         Parameters
         ----------
@@ -230,7 +237,8 @@ class QuadrotorPlant:
 
     # ------------------------------------------------------------------------------------------
     def rhs(self, t: float, x: _F64, u: _F64, out: _F64) -> _F64:
-        """ẋ of the 17-entry state for rotor speed commands ``u`` [rad/s] (4,); written into ``out``.
+        """ẋ of the 17-entry state for rotor speed commands ``u`` [rad/s] (4,); written into
+        ``out``.
 
         Evaluates :func:`quad_rhs` (compiled when numba is available) with the current wind.
         """
@@ -241,8 +249,9 @@ class QuadrotorPlant:
     def step(self, t: float, x: _F64, u: _F64, dt: float) -> _F64:
         """Advance ``x`` (17,) in place by one RK4 step of dt [s] with ``u`` held; returns ``x``.
 
-        Equal to ``flight_sim.integrate.RK4(plant.rhs, 17, plant.post_step).step``; one compiled call
-        when the wind is calm or constant (a wind function is evaluated at every stage in Python).
+        Equal to ``flight_sim.integrate.RK4(plant.rhs, 17, plant.post_step).step``; one compiled
+        call when the wind is calm or constant (a wind function is evaluated at every stage in
+        Python).
         """
         if self._wind_fn is not None:
             return self._rk4.step(t, x, u, dt)
@@ -263,12 +272,14 @@ class QuadrotorPlant:
 
     @property
     def mass_props(self) -> rigid_body.MassProperties:
-        """:class:`flight_sim.rigid_body.MassProperties` (mass [kg], diagonal inertia FRD [kg m²])."""
+        """:class:`flight_sim.rigid_body.MassProperties` (mass [kg], diagonal inertia FRD [kg
+        m²])."""
         return self.params.mass_props
 
     def free_body(self) -> tuple[QuadrotorPlant, _F64, _F64]:
-        """Contract-test hook (:class:`flight_sim.plant.Plant`): a copy without drag and with the rotors
-        stopped (ω_min = 0, commands 0), moving and spinning in calm air; ``(plant, x, u)``."""
+        """Contract-test hook (:class:`flight_sim.plant.Plant`): a copy without drag and with the
+        rotors stopped (ω_min = 0, commands 0), moving and spinning in calm air; ``(plant, x,
+        u)``."""
         params = dataclasses.replace(
             self.params, omega_min_radps=0.0, drag_nu_kgpm=0.0, drag_mu_kgm2=0.0
         )
@@ -279,31 +290,37 @@ class QuadrotorPlant:
         return QuadrotorPlant(params), x, np.zeros(N_ROTORS)
 
     def atmosphere(self, altitude_m: float) -> tuple[float, float, float]:
-        """(ρ [kg/m³], a [m/s], p [Pa]) of US76 at ``altitude_m`` [m] (NaN outside −5 km .. 86 km)."""
+        """(ρ [kg/m³], a [m/s], p [Pa]) of US76 at ``altitude_m`` [m] (NaN outside −5 km .. 86
+        km)."""
         return us76_rho_a_p(altitude_m)
 
     def flight_outputs(self, t: float, x: _F64) -> FlightOutputs:
-        """:class:`flight_sim.outputs.FlightOutputs` of ``x`` with the wind at ``t`` [s] and US76 air data."""
+        """:class:`flight_sim.outputs.FlightOutputs` of ``x`` with the wind at ``t`` [s] and US76
+        air data."""
         return flight_outputs(x, self.wind_ned_mps(t), us76_rho_a)
 
     def specific_force_frd_mps2(self, t: float, x: _F64, u: _F64) -> _F64:
-        """Specific force in FRD [m/s²] at (t, x, u) (from :meth:`rhs`): rotor thrust and drag over m."""
+        """Specific force in FRD [m/s²] at (t, x, u) (from :meth:`rhs`): rotor thrust and drag over
+        m."""
         return specific_force_from_rhs(self, t, x, u, self._xdot)
 
     def check_validity(self, x: _F64) -> ValidityReport:
-        """The quadrotor model has no data range: always valid (ground contact is the simulator's rule)."""
+        """The quadrotor model has no data range: always valid (ground contact is the simulator's
+        rule)."""
         return ALWAYS_VALID
 
     def channel_limits(self, neutral: Sequence[float] | _F64) -> tuple[ChannelLimits, ...]:
-        """Rotor speed commands limited to [omega_min_radps, omega_max_radps] [rad/s], neutral ``neutral``."""
+        """Rotor speed commands limited to [omega_min_radps, omega_max_radps] [rad/s], neutral
+        ``neutral``."""
         p = self.params
         return box_limits(
             INPUT_NAMES, (p.omega_min_radps,) * N_ROTORS, (p.omega_max_radps,) * N_ROTORS, neutral
         )
 
     def initial_state_and_inputs(self, ic: InitialCondition) -> tuple[_F64, _F64]:
-        """``(x0 (17,), u0 (4,))``: hover at ``ic.altitude_m`` (default 0) and heading, rotors at the hover
-        speed (``kind == "trim"``), or ``ic.state`` as given; u0 = :meth:`hover_input` in both."""
+        """``(x0 (17,), u0 (4,))``: hover at ``ic.altitude_m`` (default 0) and heading, rotors at
+        the hover speed (``kind == "trim"``), or ``ic.state`` as given; u0 = :meth:`hover_input` in
+        both."""
         u0 = self.hover_input()
         if ic.kind == "state":
             return checked_state(self.STATE_NAMES, ic.state), u0

@@ -23,7 +23,8 @@ from flight_sim.quadrotor_params import (
 
 
 def load(reader: ConfigReader) -> QuadrotorPlant:
-    """Build a :class:`QuadrotorPlant` from a vehicle file (``type: quadrotor``); see docs/quadrotor.md.
+    """Build a :class:`QuadrotorPlant` from a vehicle file (``type: quadrotor``); see
+    docs/quadrotor.md.
 
     Every key is range-checked and unknown keys are refused; a failure raises one
     :class:`flight_sim.config.ConfigError` naming the file and the key.
@@ -119,7 +120,8 @@ def load(reader: ConfigReader) -> QuadrotorPlant:
 
 
 def load_params(name_or_path: str | Path) -> QuadrotorParams:
-    """:class:`QuadrotorParams` of a quadrotor vehicle file (stem under config/vehicles or a path)."""
+    """:class:`QuadrotorParams` of a quadrotor vehicle file (stem under config/vehicles or a
+    path)."""
     reader = ConfigReader.from_file(resolve(name_or_path, "vehicles"))
     if reader.string("type", choices=("fixed_wing", "quadrotor")) != "quadrotor":
         raise ConfigError(name_or_path, "type", "is not a quadrotor vehicle file")

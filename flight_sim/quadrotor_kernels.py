@@ -1,11 +1,13 @@
 """Compiled kernels of the quadrotor: the right-hand side :func:`quad_rhs` and the RK4 step
 :func:`quad_rk4_step` over a flat parameter vector (``P_*`` layout below), written once as plain
-Python on float64 arrays and compiled by numba when available (``*_py``: the uncompiled references).
+Python on float64 arrays and compiled by numba when available (``*_py``: the uncompiled
+references).
 
 They stay module-level functions of this module because numba caches a kernel beside the file that
 compiles it (:mod:`flight_sim.jit`); :class:`flight_sim.quadrotor.QuadrotorPlant` packs the
-parameters (:meth:`~flight_sim.quadrotor.QuadrotorPlant.kernel_params`) and the quadrotor controller
-fuses its closed loop around :func:`quad_rk4_step` (:mod:`flight_control.quadrotor.kernels`)."""
+parameters (:meth:`~flight_sim.quadrotor.QuadrotorPlant.kernel_params`) and the quadrotor
+controller fuses its closed loop around :func:`quad_rk4_step`
+(:mod:`flight_control.quadrotor.kernels`)."""
 
 from __future__ import annotations
 
@@ -51,11 +53,11 @@ def quad_rhs_py(t: float, x: _F64, u: _F64, prm: _F64, out: _F64) -> _F64:
     The equations of :mod:`flight_sim.rigid_body` specialised to a diagonal inertia, with the rotor
     forces f_i = k_f ω_i|ω_i| through the mixer, drag −ν V_a v_a and −μ|ω|ω, and the motor lag.
 
-    Why not :func:`flight_sim.kernels.rigid_body_derivatives`: calling it (with the inertia as views
-    of ``prm`` and a force/moment scratch) was measured 2.5× slower for the whole fused closed-loop
-    step (1.0 µs against 0.41 µs on the bench machine; the kernel itself 200 ns against 30 ns): each
-    array view and argument costs reference counting in the compiled call, which the specialised
-    scalar form avoids.  ``test_quadrotor.py`` checks this kernel against
+    Why not :func:`flight_sim.kernels.rigid_body_derivatives`: calling it (with the inertia as
+    views of ``prm`` and a force/moment scratch) was measured 2.5× slower for the whole fused
+    closed-loop step (1.0 µs against 0.41 µs on the bench machine; the kernel itself 200 ns against
+    30 ns): each array view and argument costs reference counting in the compiled call, which the
+    specialised scalar form avoids.  ``test_quadrotor.py`` checks this kernel against
     :func:`flight_sim.rigid_body.derivatives` (the general form), so the two cannot drift apart.
     """
     qw = x[3]
@@ -128,8 +130,8 @@ def _quad_rk4_step_src(t: float, x: _F64, u: _F64, prm: _F64, dt: float, work: _
     return x
 
 
-#: RK4 step ``(t, x, u, prm, dt, work) -> x`` over :func:`quad_rhs` (compiled when numba is available);
-#: the same algorithm as :class:`flight_sim.integrate.RK4` followed by ``post_step``.
+#: RK4 step ``(t, x, u, prm, dt, work) -> x`` over :func:`quad_rhs` (compiled when numba is
+#: available); the same algorithm as :class:`flight_sim.integrate.RK4` followed by ``post_step``.
 quad_rk4_step = jit(_quad_rk4_step_src)
 #: Pure-Python twin of :func:`quad_rk4_step` (``kernels.python_twin``; the reference of the tests).
 quad_rk4_step_py = kernels.python_twin(quad_rk4_step)

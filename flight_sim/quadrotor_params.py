@@ -25,12 +25,14 @@ INPUT_UNITS = ("rad/s",) * N_ROTORS
 WRENCH_NAMES = ("Z_c", "L_c", "M_c", "N_c")
 WRENCH_UNITS = ("N", "N m", "N m", "N m")
 
-#: Spin direction of each rotor seen from above: +1 clockwise (spin vector +z_frd), −1 counter-clockwise.
+#: Spin direction of each rotor seen from above: +1 clockwise (spin vector +z_frd), −1
+#: counter-clockwise.
 X_SPIN = (1, -1, 1, -1)
 #: Unit-arm X positions (x_frd, y_frd) of rotors 0..3, multiplied by d/√2.
 X_SIGNS = ((1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0))
 
-#: Largest acceptable condition number of the mixer; beyond it the allocation is treated as singular.
+#: Largest acceptable condition number of the mixer; beyond it the allocation is treated as
+#: singular.
 MIXER_MAX_COND = 1e8
 
 
@@ -39,7 +41,8 @@ _F64 = npt.NDArray[np.float64]
 
 
 def x_layout(arm_m: float) -> tuple[tuple[float, float], ...]:
-    """Rotor positions ((x, y) FRD [m], ...) of the seed's X configuration with arm ``arm_m`` [m]."""
+    """Rotor positions ((x, y) FRD [m], ...) of the seed's X configuration with arm ``arm_m``
+    [m]."""
     a = arm_m / math.sqrt(2.0)
     return tuple((sx * a, sy * a) for sx, sy in X_SIGNS)
 
@@ -63,7 +66,7 @@ def mixer_matrix(
     ndarray (4, 4); rows Z_c [N], L_c, M_c, N_c [N m] per newton of rotor thrust.
     """
     m = np.empty((4, N_ROTORS))
-    for i, ((x, y), s) in enumerate(zip(rotor_xy_frd_m, spin)):
+    for i, ((x, y), s) in enumerate(zip(rotor_xy_frd_m, spin, strict=True)):
         m[0, i] = -1.0
         m[1, i] = -y
         m[2, i] = x
@@ -72,14 +75,15 @@ def mixer_matrix(
 
 
 def mixer_inverse_x(arm_m: float, k_m_m: float) -> _F64:
-    """Analytic inverse of the X mixer: ``f = M⁻¹ [Z_c, L_c, M_c, N_c]`` (the seed's "invert" step).
+    """Analytic inverse of the X mixer: ``f = M⁻¹ [Z_c, L_c, M_c, N_c]`` (the seed's "invert"
+    step).
 
-    The rows of the sign pattern are orthogonal, so ``M⁻¹ = ¼ · Mᵀ`` with each row of M divided by its
-    squared scale: ``f_i = ¼ (−Z_c − y_i/a² L_c + x_i/a² M_c − s_i N_c / k_m)`` with a = d/√2.
+    The rows of the sign pattern are orthogonal, so ``M⁻¹ = ¼ · Mᵀ`` with each row of M divided by
+    its squared scale: ``f_i = ¼ (−Z_c − y_i/a² L_c + x_i/a² M_c − s_i N_c / k_m)`` with a = d/√2.
     """
     a = arm_m / math.sqrt(2.0)
     inv = np.empty((N_ROTORS, 4))
-    for i, ((sx, sy), s) in enumerate(zip(X_SIGNS, X_SPIN)):
+    for i, ((sx, sy), s) in enumerate(zip(X_SIGNS, X_SPIN, strict=True)):
         inv[i] = 0.25 * np.array([-1.0, -sy / a, sx / a, -s / k_m_m])
     return inv
 
@@ -147,7 +151,7 @@ class QuadrotorParams:
         inertia = tuple(float(v) for v in self.inertia_diag_kgm2)
         if len(inertia) != 3:
             raise ValueError("inertia_diag_kgm2 must have 3 entries (I_x, I_y, I_z)")
-        for axis, value in zip("xyz", inertia):
+        for axis, value in zip("xyz", inertia, strict=True):
             positive(f"I_{axis}", value)
         object.__setattr__(self, "inertia_diag_kgm2", inertia)
         positive("arm_m", self.arm_m)
@@ -158,7 +162,8 @@ class QuadrotorParams:
         positive("omega_max_radps", self.omega_max_radps)
         if not self.omega_max_radps > self.omega_min_radps:
             raise ValueError(
-                f"omega_max_radps ({self.omega_max_radps}) must exceed omega_min_radps ({self.omega_min_radps})"
+                f"omega_max_radps ({self.omega_max_radps}) must exceed "
+                f"omega_min_radps ({self.omega_min_radps})"
             )
         positive("drag_nu_kgpm", self.drag_nu_kgpm, allow_zero=True)
         positive("drag_mu_kgm2", self.drag_mu_kgm2, allow_zero=True)
