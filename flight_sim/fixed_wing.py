@@ -8,6 +8,15 @@ inputs of :meth:`FixedWingPlant.rhs` are the *surface deflections*; :class:`Actu
 commands into deflections (position and rate limits) and :meth:`FixedWingPlant.channel_limits`
 gives the simulator's position limits.
 
+Module layout: the plant class is here; its value types are in :mod:`flight_sim.fixed_wing_data`
+(:class:`~flight_sim.fixed_wing_data.ActuatorLimits`, ``ValidityRange``, ``ValidityStatus``,
+``NominalCondition``), its compiled kernels in :mod:`flight_sim.fixed_wing_kernels` and the
+vehicle-file loader in :mod:`flight_sim.fixed_wing_file`.  Why this module is over 400 lines: it is
+one class, the fixed-wing implementation of the plant protocol, whose methods share one set of
+invariants (the packed kernel arrays, the wind held in them, the density override, the α̇ bracket
+check); splitting the class would spread those over modules, and this docstring carries the α̇
+derivation that :mod:`flight_sim.kernels` and docs/b747_model.md point to.
+
 Air data
 --------
 Air-relative velocity ``v_a = v_frd − R_E^B w_ned`` (steady wind ``w_ned`` [m/s]); α = atan2(w_a,
@@ -46,11 +55,11 @@ clip: outside the range the model is extrapolated *and reported*, never silently
 Speed
 -----
 For the stability-derivative model with the throttle thrust model the right-hand side is one scalar
-kernel (:func:`sd_plant_rhs_py`) over float64 arrays, compiled with numba
-(:func:`flight_sim.jit.jit`) when numba is installed, and a step is one compiled call of the shared
-RK4 step (:func:`flight_sim.kernels.rk4_step`) over it; other aero models go through a Python path
-(:class:`flight_sim.integrate.RK4`).  Both paths take air data, the wind rotation and the α̇ solve
-from the same routines of :mod:`flight_sim.kernels` (``airspeed_alpha_beta``,
+kernel (:func:`flight_sim.fixed_wing_kernels.sd_plant_rhs_py`) over float64 arrays, compiled with
+numba (:func:`flight_sim.jit.jit`) when numba is installed, and a step is one compiled call of the
+shared RK4 step (:func:`flight_sim.kernels.rk4_step`) over it; other aero models go through a
+Python path (:class:`flight_sim.integrate.RK4`).  Both paths take air data, the wind rotation and
+the α̇ solve from the same routines of :mod:`flight_sim.kernels` (``airspeed_alpha_beta``,
 ``quat_dcm_frd_from_ned``, ``alpha_dot_solve``, ``add_alpha_dot``).
 """
 

@@ -48,6 +48,12 @@ Speed: the right-hand side :func:`quad_rhs` and the RK4 step :func:`quad_rk4_ste
 as plain Python on float64 arrays and compiled by numba when it is installed (``FLIGHT_SIM_JIT=0``
 disables it); ``*_py`` are the interpreted twins the tests compare against.  Rotor numbering, the
 mixer and the seed corrections are also in docs/quadrotor.md.
+
+Module layout: the plant class :class:`QuadrotorPlant` is here; the state and input layout, the
+mixer and :class:`~flight_sim.quadrotor_params.QuadrotorParams` are in
+:mod:`flight_sim.quadrotor_params`, the compiled kernels (:func:`quad_rhs`, :func:`quad_rk4_step`)
+in :mod:`flight_sim.quadrotor_kernels` and the vehicle-file loader in
+:mod:`flight_sim.quadrotor_file`.
 """
 
 from __future__ import annotations
