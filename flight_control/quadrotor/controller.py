@@ -151,7 +151,7 @@ class QuadrotorController:
 
     Parameters
     ----------
-    params : flight_sim.quadrotor_params.QuadrotorParams
+    params : flight_sim.quadrotor.QuadrotorParams
     gains : QuadGains
     limits : ControlLimits
     """
@@ -233,7 +233,7 @@ class QuadrotorController:
             )
         if not (isinstance(x, np.ndarray) and x.dtype == np.float64 and x.shape == (17,)):
             raise ValueError(
-                "x must be a float64 array of 17 entries (flight_sim.quadrotor_params.STATE_NAMES)"
+                "x must be a float64 array of 17 entries (flight_sim.quadrotor.STATE_NAMES)"
             )
         mode = MODE_POSITION if isinstance(setpoint, QuadSetpoint) else MODE_ATTITUDE
         prm, work = plant.compiled_arrays()
