@@ -36,7 +36,8 @@ from flight_sim.settings import Setting, SettingGroup
 
 if TYPE_CHECKING:
     from flight_control.quadrotor.design import QuadGains
-    from flight_sim.quadrotor import QuadrotorParams, QuadrotorPlant
+    from flight_sim.quadrotor import QuadrotorPlant
+    from flight_sim.quadrotor_params import QuadrotorParams
 
 #: Limits of the nonlinear law (the gains files' ``limits`` section).  Tilt (0, 80] deg: 80 deg is where the
 #: 1/(cos φ cos θ) thrust correction reaches 5.8 (33 at 80 deg on both axes); speeds unbounded above.
