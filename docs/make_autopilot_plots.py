@@ -1,4 +1,5 @@
-"""Generate the figures of docs/autopilot.md (docs/img/autopilot_*.png) and print the numbers quoted there.
+"""Generate the figures of docs/autopilot.md (docs/img/autopilot_*.png) and print the numbers
+quoted there.
 
 Run from the repository root:  .venv/bin/python docs/make_autopilot_plots.py
 Everything comes from flight_control.design / closed_loop (linear, seed matrices) and

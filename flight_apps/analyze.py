@@ -1,4 +1,5 @@
-"""``flight-analyze``: trim, linearization, modes, transfer functions and static stability from the shell.
+"""``flight-analyze``: trim, linearization, modes, transfer functions and static stability from the
+shell.
 
 Usage::
 
@@ -10,8 +11,8 @@ Usage::
     flight-analyze stability  --vehicle ... [--json]
     flight-analyze bag ...    (dispatched to flight_control.analysis.bag_tools)
 
-A vehicle is named by its file stem (``config/vehicles/<stem>.yaml``) or a path; ``--model`` names a
-reference linear model (``config/models/<stem>.yaml``, e.g. ``seed000_printed``).  Speeds in m/s,
+A vehicle is named by its file stem (``config/vehicles/<stem>.yaml``) or a path; ``--model`` names
+a reference linear model (``config/models/<stem>.yaml``, e.g. ``seed000_printed``).  Speeds in m/s,
 altitudes in m, density in kg/m³; angles are printed in degrees for humans, JSON is SI/radians
 except keys ending in ``_deg``.  Trim and linearization of a vehicle use :mod:`flight_sim.trim` and
 :mod:`flight_sim.linearize`; ``--method seed`` uses the seed-000 successive approximation
@@ -91,7 +92,8 @@ def _parser():
 
 
 def _bag(argv):
-    # through importlib on dispatch: only `bag` loads bag_tools, and a test substitutes it in sys.modules
+    # through importlib on dispatch: only `bag` loads bag_tools, and a test substitutes it in
+    # sys.modules
     try:
         bag_tools = importlib.import_module("flight_control.analysis.bag_tools")
     except ImportError as exc:

@@ -1,6 +1,6 @@
 """The commands of ``flight-analyze`` (trim, linearize, modes, tf, stability; the parser and the
-``bag`` dispatch are in :mod:`flight_apps.analyze`): each ``cmd_<name>(args, out)`` writes tables or a
-JSON document to ``out`` and returns the exit status; a user error raises :class:`CliError`.
+``bag`` dispatch are in :mod:`flight_apps.analyze`): each ``cmd_<name>(args, out)`` writes tables
+or a JSON document to ``out`` and returns the exit status; a user error raises :class:`CliError`.
 """
 
 import json
@@ -14,16 +14,16 @@ from flight_control.analysis import plots, stability, transfer
 from flight_sim.aero.base import CONTROL_NAMES, CONTROL_UNITS
 from flight_sim.simulator_declarations import INITIAL
 
-# The physics (flight_sim.vehicle, trim, linearize, seed000, flight_control.analysis.linear_model) is
-# imported in the subcommand that needs it, not here: it loads the numba kernels (0.5 s, ~120 MB RSS),
-# which `flight-analyze bag ...` (bag_tools, loaded on dispatch) and `--help` do not need.
+# The physics (flight_sim.vehicle, trim, linearize, seed000, flight_control.analysis.linear_model)
+# is imported in the subcommand that needs it, not here: it loads the numba kernels (0.5 s, ~120 MB
+# RSS), which `flight-analyze bag ...` (bag_tools, loaded on dispatch) and `--help` do not need.
 
 
 class CliError(Exception):
     """A user error with its reason (exit status 2)."""
 
 
-# ------------------------------------------------------------------------------------------ helpers
+# ----------------------------------------------------------------------------------------- helpers
 def _plant(args):
     from flight_sim.vehicle import load_vehicle_file  # numba: see the note at the top
 
@@ -75,7 +75,8 @@ def _trim_point(plant, args):
 
 
 def _normalized_seed000(model):
-    """C's seed-000 form has V in m/s; the seed's state is ΔV/V_eq (A and B rows/columns scaled)."""
+    """C's seed-000 form has V in m/s; the seed's state is ΔV/V_eq (A and B rows/columns
+    scaled)."""
     from flight_control.analysis.linear_model import LinearModel  # numba: see the note at the top
 
     v = float(model.x0[0])
@@ -145,7 +146,7 @@ def _fmt(v, spec="10.5g"):
     return "-" if v is None or (isinstance(v, float) and not math.isfinite(v)) else format(v, spec)
 
 
-# ------------------------------------------------------------------------------------------ commands
+# ---------------------------------------------------------------------------------------- commands
 def cmd_trim(args, out):
     plant = _plant(args)
     if args.method == "seed":
@@ -354,7 +355,8 @@ def cmd_tf(args, out):
     info = None
     if np.all(poles.real < 0) and gain != 0.0:
         t_end = args.t_final or transfer.default_t_final(g)
-        # 1 ms grid (settling times need it), coarser only for very slow responses (>= 200 000 points)
+        # 1 ms grid (settling times need it), coarser only for very slow responses (>= 200 000
+        # points)
         info = transfer.step_info(g, t_final_s=t_end, dt_s=max(1e-3, t_end / 2e5))
     if args.plot:
         tag = (args.output, args.input)

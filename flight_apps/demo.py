@@ -1,15 +1,16 @@
-"""``make demo`` (console script ``flight-demo``): the 747 flies ``b747_bank_turn`` through separate
-processes in lockstep and prints the table of tracking metrics.
+"""``make demo`` (console script ``flight-demo``): the 747 flies ``b747_bank_turn`` through
+separate processes in lockstep and prints the table of tracking metrics.
 
 What runs: the launcher :mod:`flight_apps.fly` with ``config/scenarios/b747_bank_turn.yaml`` — the
-``simulator`` node (b747_cruise trimmed at 40,000 ft, M 0.8), the ``roll_autopilot``, ``yaw_damper`` and
-``pitch_hold`` controller nodes, each in its own process, talking only through topics — and the
-``analysis`` node recording every topic into an MCAP bag under ``out/demo/`` (``--no-log`` turns the
-recording off).  The scenario's acceptance criteria (issue 5: 30° bank settles within 10 s, overshoot
-< 10 %, |β| < 2°) decide the exit status: 0 when all pass, non-zero otherwise (fly's codes).
+``simulator`` node (b747_cruise trimmed at 40,000 ft, M 0.8), the ``roll_autopilot``,
+``yaw_damper`` and ``pitch_hold`` controller nodes, each in its own process, talking only through
+topics — and the ``analysis`` node recording every topic into an MCAP bag under ``out/demo/``
+(``--no-log`` turns the recording off).  The scenario's acceptance criteria (issue 5: 30° bank
+settles within 10 s, overshoot < 10 %, |β| < 2°) decide the exit status: 0 when all pass, non-zero
+otherwise (fly's codes).
 
-Unless the environment chooses, the demo runs on its own ROS domain (derived from its process id) with
-localhost-only discovery, so it does not meet other ROS graphs on the machine.
+Unless the environment chooses, the demo runs on its own ROS domain (derived from its process id)
+with localhost-only discovery, so it does not meet other ROS graphs on the machine.
 """
 
 import argparse

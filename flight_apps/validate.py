@@ -1,7 +1,7 @@
 """Validate every configuration file before anything starts.
 
-Each file is loaded with the project's own loader, so the check is exactly what a node would do at start-up
-and every error has the form of :class:`flight_sim.config.ConfigError`:
+Each file is loaded with the project's own loader, so the check is exactly what a node would do at
+start-up and every error has the form of :class:`flight_sim.config.ConfigError`:
 ``<file>: <key path>: <what is wrong> (allowed: <range>)``.
 
 Kinds and loaders
@@ -11,23 +11,26 @@ kind       recognized by                           loader
 ========== ======================================= ==========================================================
 vehicle    ``config/vehicles/*.yaml`` or ``type:`` :func:`flight_sim.vehicle.load_vehicle`
 gains      ``config/gains/*.yaml``                 quadrotor gains (key ``method``):
-                                                   :func:`flight_control.quadrotor.load_gains`; autopilot
-                                                   gains (otherwise): :func:`flight_control.autopilot.load_gains`
-scenario   ``config/scenarios/*.yaml``             :func:`flight_sim.scenario.load_scenario` (when the
+                                                   :func:`flight_control.quadrotor.load_gains`;
+                                                   autopilot gains (otherwise):
+                                                   :func:`flight_control.autopilot.load_gains`
+scenario   ``config/scenarios/*.yaml``             :func:`flight_sim.scenario.load_scenario` (when
+the
                                                    scenario module is installed)
-model      ``config/models/*.yaml``                :func:`flight_control.analysis.linear_model.load_model`
+model      ``config/models/*.yaml``
+:func:`flight_control.analysis.linear_model.load_model`
 ========== ======================================= ==========================================================
 
-Cross-file checks: a gains file's ``vehicle`` must name an existing vehicle file of the matching type
-(quadrotor gains for a quadrotor, autopilot gains for a fixed-wing aircraft).
+Cross-file checks: a gains file's ``vehicle`` must name an existing vehicle file of the matching
+type (quadrotor gains for a quadrotor, autopilot gains for a fixed-wing aircraft).
 
 Command line::
 
     python -m flight_apps.validate                 # every file under config/
     python -m flight_apps.validate FILE [FILE...]  # just these (kind from directory or content)
 
-prints one line per file (``ok <kind> <file>`` or ``error <kind> <message>``) and exits 0 when every file is
-valid, 1 otherwise.
+prints one line per file (``ok <kind> <file>`` or ``error <kind> <message>``) and exits 0 when
+every file is valid, 1 otherwise.
 """
 
 import argparse
@@ -70,7 +73,8 @@ class FileResult:
 
 
 def kind_of(path):
-    """The kind of a configuration file: from its directory (``config/<kind>s/``), else from its content.
+    """The kind of a configuration file: from its directory (``config/<kind>s/``), else from its
+    content.
 
     Raises
     ------
@@ -112,8 +116,9 @@ _AUTOPILOT_GAIN_KEYS = (
 def _is_quadrotor_gains(data):
     """Quadrotor gains (flight_control.quadrotor) or autopilot gains (flight_control.autopilot)?
 
-    Decided by the sections present (so a file missing one key is still checked by the right loader and the
-    error names that key); when the sections do not tell, by the type of the vehicle the file names.
+    Decided by the sections present (so a file missing one key is still checked by the right loader
+    and the error names that key); when the sections do not tell, by the type of the vehicle the
+    file names.
     """
     quad = any(k in data for k in _QUAD_GAIN_KEYS)
     autopilot = any(k in data for k in _AUTOPILOT_GAIN_KEYS)
@@ -151,7 +156,8 @@ def _check_gains(path):
 
 
 def _check_scenario_references(path, scenario):
-    """The files a scenario names must themselves be valid: its vehicle and each controller's gains file."""
+    """The files a scenario names must themselves be valid: its vehicle and each controller's gains
+    file."""
     vehicle = getattr(scenario, "vehicle", None)
     if vehicle:
         try:
@@ -209,13 +215,15 @@ def validate_file(path, kind=None):
     except ConfigError as exc:
         return FileResult(str(path), kind or "unknown", str(exc))
     except (ValueError, TypeError, KeyError) as exc:
-        # A dataclass __post_init__ or a builder refusing a value the reader let through: still name the file.
+        # A dataclass __post_init__ or a builder refusing a value the reader let through: still
+        # name the file.
         return FileResult(str(path), kind or "unknown", f"{path}: {type(exc).__name__}: {exc}")
     return FileResult(str(path), kind)
 
 
 def config_files(root=None):
-    """Every ``*.yaml`` under ``<root>/{vehicles,gains,scenarios,models}`` (root default :func:`config_dir`)."""
+    """Every ``*.yaml`` under ``<root>/{vehicles,gains,scenarios,models}`` (root default
+    :func:`config_dir`)."""
     root = Path(root) if root is not None else config_dir()
     out = []
     for sub, kind in _DIR_KIND.items():
@@ -239,7 +247,8 @@ def validate_all(files=None, root=None):
 
 
 def require_valid(files=None, root=None):
-    """:func:`validate_all`, raising the first error as :class:`ConfigError` (for launchers: refuse to start)."""
+    """:func:`validate_all`, raising the first error as :class:`ConfigError` (for launchers: refuse
+    to start)."""
     results = validate_all(files, root)
     bad = [r for r in results if not r.ok]
     if bad:
@@ -248,7 +257,8 @@ def require_valid(files=None, root=None):
 
 
 def main(argv=None):
-    """``python -m flight_apps.validate [FILES]``: print one line per file, exit 1 when any is invalid."""
+    """``python -m flight_apps.validate [FILES]``: print one line per file, exit 1 when any is
+    invalid."""
     parser = argparse.ArgumentParser(
         prog="python -m flight_apps.validate",
         description="Validate vehicle, gains, scenario and model files.",

@@ -1,23 +1,25 @@
 """sensor_msgs/JointState in its serialized (CDR) form, for the per-frame hot path of the nodes.
 
-rclpy turns every received message into Python objects (a JointState with a Header and a Time: ~35 µs
-in this project's profile of the simulator, most of a take) and converts every published one back
-(``aero/state`` has 30+ name strings).  In lockstep a frame is three takes and one fan-out publish in
-the simulator and one take + one publish in each controller, so these conversions are a large share of
-a frame.  This module
+rclpy turns every received message into Python objects (a JointState with a Header and a Time: ~35
+µs in this project's profile of the simulator, most of a take) and converts every published one
+back (``aero/state`` has 30+ name strings).  In lockstep a frame is three takes and one fan-out
+publish in the simulator and one take + one publish in each controller, so these conversions are a
+large share of a frame.  This module
 
-* reads the fields the nodes need straight from the bytes (:func:`parse`, :class:`CachedNamesReader`), and
-* writes from a serialized template made once by rclpy itself (:class:`Template`: per frame only the
-  stamp and the ``position`` values are written into a copy of it), which is how ``aero/state`` and
-  ``actuator_cmd`` are published.
+* reads the fields the nodes need straight from the bytes (:func:`parse`,
+  :class:`CachedNamesReader`), and
+* writes from a serialized template made once by rclpy itself (:class:`Template`: per frame only
+  the stamp and the ``position`` values are written into a copy of it), which is how ``aero/state``
+  and ``actuator_cmd`` are published.
 
-Layout (OMG CDR, little endian, as rmw_fastrtps_cpp writes it; XTypes 1.3 §7.4.3.5 "XCDR version 1"):
-a 4-byte encapsulation header ``00 01 00 00`` (CDR_LE), then relative to its end: ``header.stamp.sec``
-int32, ``nanosec`` uint32, ``frame_id`` (uint32 length with the NUL, bytes, NUL), ``name``
-(uint32 count, each a string as above, 4-aligned), ``position``, ``velocity``, ``effort`` (uint32
-count 4-aligned, then float64 values 8-aligned).  Anything else (big endian, a truncated or hostile
-buffer, non-UTF-8 names) makes :func:`parse` return None, and the caller falls back to rclpy's
-``deserialize_message``, so rclpy's own checks and error messages still apply to odd input.
+Layout (OMG CDR, little endian, as rmw_fastrtps_cpp writes it; XTypes 1.3 §7.4.3.5 "XCDR version
+1"): a 4-byte encapsulation header ``00 01 00 00`` (CDR_LE), then relative to its end:
+``header.stamp.sec`` int32, ``nanosec`` uint32, ``frame_id`` (uint32 length with the NUL, bytes,
+NUL), ``name`` (uint32 count, each a string as above, 4-aligned), ``position``, ``velocity``,
+``effort`` (uint32 count 4-aligned, then float64 values 8-aligned).  Anything else (big endian, a
+truncated or hostile buffer, non-UTF-8 names) makes :func:`parse` return None, and the caller falls
+back to rclpy's ``deserialize_message``, so rclpy's own checks and error messages still apply to
+odd input.
 """
 
 import struct
@@ -31,7 +33,8 @@ _BASE = 4  # alignment is relative to the end of the encapsulation header
 
 
 def _string(data, off, end):
-    """(str, next offset) of the CDR string at ``off`` (4-aligned by the caller); raises on bad input."""
+    """(str, next offset) of the CDR string at ``off`` (4-aligned by the caller); raises on bad
+    input."""
     (n,) = _U32.unpack_from(data, off)
     off += 4
     if n == 0 or off + n > end or data[off + n - 1] != 0:
@@ -44,12 +47,14 @@ def _align(off, k):
 
 
 def parse(data):
-    """Fields of a serialized JointState: ``(t_ns, frame_id, names, positions, positions_offset, count_offset)``.
+    """Fields of a serialized JointState:
+    ``(t_ns, frame_id, names, positions, positions_offset, count_offset)``.
 
     ``positions`` is a list of floats, ``positions_offset`` the byte offset of its first value in
-    ``data`` and ``count_offset`` that of its element count (where the name block ends).  ``velocity`` and ``effort`` are checked for well-formedness and otherwise ignored.
-    Returns None when the bytes are not little-endian CDR of a well-formed JointState (the caller then
-    uses rclpy's deserializer).
+    ``data`` and ``count_offset`` that of its element count (where the name block ends).
+    ``velocity`` and ``effort`` are checked for well-formedness and otherwise ignored. Returns None
+    when the bytes are not little-endian CDR of a well-formed JointState (the caller then uses
+    rclpy's deserializer).
     """
     try:
         end = len(data)
@@ -128,12 +133,14 @@ def _encode(t_ns, frame_id, names, positions):
 
 
 class Template:
-    """Serialized JointState with fixed ``name`` and ``frame_id``, ``position`` written per message.
+    """Serialized JointState with fixed ``name`` and ``frame_id``, ``position`` written per
+    message.
 
-    Used for ``aero/state`` (simulator) and ``actuator_cmd`` (controllers): ``Publisher.publish(bytes)``
-    skips rclpy's per-message conversion (lockstep 1030-1080 -> 1140-1180 steps/s in an A/B run).  It was
-    backed out once because nodes died with SIGSEGV at SIGINT while it was on; the native stack later showed
-    the cause, a race in rclpy's signal thread that any node could hit (fixed by
+    Used for ``aero/state`` (simulator) and ``actuator_cmd`` (controllers):
+    ``Publisher.publish(bytes)`` skips rclpy's per-message conversion (lockstep 1030-1080 ->
+    1140-1180 steps/s in an A/B run).  It was backed out once because nodes died with SIGSEGV at
+    SIGINT while it was on; the native stack later showed the cause, a race in rclpy's signal
+    thread that any node could hit (fixed by
     :func:`flight_ros.node_shutdown.stop_signal_handling`), not the raw publishing.
 
     Built from rclpy's own serialization of ``msg`` (its ``name``, ``header.frame_id`` and
@@ -175,7 +182,8 @@ class Template:
 
 
 class CachedNamesReader:
-    """:func:`parse` for a stream of JointStates whose ``name`` list rarely changes (``aero/state``).
+    """:func:`parse` for a stream of JointStates whose ``name`` list rarely changes
+    (``aero/state``).
 
     The serialized name block of the last message is kept; when the next message carries the same
     bytes at the same place, the names are not decoded again (the same list object is returned, so
@@ -189,7 +197,8 @@ class CachedNamesReader:
         self._names = None
 
     def parse(self, data):
-        """As :func:`parse`, without ``positions_offset``: ``(t_ns, frame_id, names, positions)``."""
+        """As :func:`parse`, without ``positions_offset``:
+        ``(t_ns, frame_id, names, positions)``."""
         head = self._head
         if head is not None and data[0:2] == _ENCAPSULATION_LE and data.startswith(head, 12):
             try:

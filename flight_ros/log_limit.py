@@ -1,7 +1,8 @@
 """Rate-limited logging of refused inputs, shared by the simulator and the controller nodes.
 
-A flood of bad messages must not flood the log, nor starve the node: the limit is checked here, before
-the logger, because rclpy's ``throttle_duration_sec`` inspects the caller's stack on every call (~1 ms).
+A flood of bad messages must not flood the log, nor starve the node: the limit is checked here,
+before the logger, because rclpy's ``throttle_duration_sec`` inspects the caller's stack on every
+call (~1 ms).
 """
 
 import math
@@ -15,8 +16,9 @@ class LogRateLimiter:
         self._log = {}  # cause -> (monotonic time of its last log line [s], refusals since)
 
     def admit(self, cause, period_s):
-        """Count one refusal under ``cause``; the number of refusals since the previous line (this one
-        included) when a line is due now, else None (counted, to be reported by the next line)."""
+        """Count one refusal under ``cause``; the number of refusals since the previous line (this
+        one included) when a line is due now, else None (counted, to be reported by the next
+        line)."""
         now = time.monotonic()
         last, count = self._log.get(cause, (-math.inf, 0))
         count += 1

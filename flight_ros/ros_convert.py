@@ -1,13 +1,15 @@
 """Message <-> core conversions for the simulator and controller nodes.
 
-Frames (REP-103, and :mod:`flight_sim.frames`): the core works in NED (world) / FRD (body); ROS messages
-use ENU ``odom`` (world) / FLU ``base_link`` (body).  ``v_enu = P v_ned`` with P = [[0,1,0],[1,0,0],[0,0,-1]],
-``v_flu = S v_frd`` with S = diag(1,-1,-1).  Both P and S are proper rotations (180° about (1,1,0)/√2 and
-about x), so the ROS attitude quaternion is ``q_enu_flu = q_P ⊗ q_ned_frd ⊗ q_S`` with
-q_P = [0, 1/√2, 1/√2, 0], q_S = [0, 1, 0, 0] (scalar first; ROS messages store x, y, z, w).
+Frames (REP-103, and :mod:`flight_sim.frames`): the core works in NED (world) / FRD (body); ROS
+messages use ENU ``odom`` (world) / FLU ``base_link`` (body).  ``v_enu = P v_ned`` with P =
+[[0,1,0],[1,0,0],[0,0,-1]], ``v_flu = S v_frd`` with S = diag(1,-1,-1).  Both P and S are proper
+rotations (180° about (1,1,0)/√2 and about x), so the ROS attitude quaternion is
+``q_enu_flu = q_P ⊗ q_ned_frd ⊗ q_S`` with q_P = [0, 1/√2, 1/√2, 0], q_S = [0, 1, 0, 0] (scalar
+first; ROS messages store x, y, z, w).
 
 The frame conversions themselves are :func:`flight_sim.frames.enu_from_ned` and friends (one module
-converts, house style 5).  Every function writes into a message object passed in (messages are reused, not re-allocated per step).
+converts, house style 5).  Every function writes into a message object passed in (messages are
+reused, not re-allocated per step).
 """
 
 import gc
@@ -44,9 +46,10 @@ AIR_DATA_NAMES = (
 )
 
 
-#: Names of the ``aero/state`` JointState entries before the applied actuators (values in ``position``):
-#: the 13-entry rigid-body state in NED/FRD (flight_sim.rigid_body layout, quaternion [w, x, y, z] of FRD
-#: w.r.t. NED), the air data, and the 3-2-1 Euler angles.  Then one ``applied_<channel>`` per plant input.
+#: Names of the ``aero/state`` JointState entries before the applied actuators (values in
+#: ``position``): the 13-entry rigid-body state in NED/FRD (flight_sim.rigid_body layout,
+#: quaternion [w, x, y, z] of FRD w.r.t. NED), the air data, and the 3-2-1 Euler angles.  Then one
+#: ``applied_<channel>`` per plant input.
 AERO_STATE_NAMES = (
     (
         "x_n_m",
@@ -98,8 +101,8 @@ def state_to_odometry(x, t_ns, msg):
     """Fill nav_msgs/Odometry from a rigid-body state (NED/FRD) in REP-103 form.
 
     pose: position of the CG in ENU ``odom`` [m] and attitude of FLU ``base_link`` w.r.t. ENU;
-    twist: velocity w.r.t. Earth [m/s] and body rates [rad/s], both in FLU ``base_link`` (the child frame,
-    as REP-105 / nav_msgs prescribe).
+    twist: velocity w.r.t. Earth [m/s] and body rates [rad/s], both in FLU ``base_link`` (the child
+    frame, as REP-105 / nav_msgs prescribe).
     """
     set_stamp(msg.header.stamp, t_ns)
     pos_enu = frames.enu_from_ned(x[rigid_body.POS_NED])
@@ -117,7 +120,8 @@ def state_to_odometry(x, t_ns, msg):
 
 
 def odometry_to_state(msg, out=None):
-    """nav_msgs/Odometry (REP-103) -> 13-entry rigid-body state (NED/FRD); inverse of :func:`state_to_odometry`."""
+    """nav_msgs/Odometry (REP-103) -> 13-entry rigid-body state (NED/FRD); inverse of
+    :func:`state_to_odometry`."""
     if out is None:
         out = np.empty(rigid_body.N_STATES)
     p = msg.pose.pose.position
@@ -131,7 +135,8 @@ def odometry_to_state(msg, out=None):
 
 
 def imu_fill(msg, t_ns, x, specific_force_frd):
-    """Fill sensor_msgs/Imu: orientation (as odom), angular velocity [rad/s] and specific force [m/s²] in FLU.
+    """Fill sensor_msgs/Imu: orientation (as odom), angular velocity [rad/s] and specific force
+    [m/s²] in FLU.
 
     Covariances are left at zero ("known"): the simulator's IMU is ideal.
     """
@@ -159,7 +164,8 @@ def vector3_fill(msg, t_ns, xyz):
 
 
 def joint_state_fill(msg, t_ns, values, field="position"):
-    """Write values into a JointState whose ``name`` list is already set; ``field`` 'position' or 'velocity'."""
+    """Write values into a JointState whose ``name`` list is already set; ``field`` 'position' or
+    'velocity'."""
     set_stamp(msg.header.stamp, t_ns)
     setattr(msg, field, [float(v) for v in values])
     return msg
@@ -181,7 +187,8 @@ def joint_state_items(msg):
 
 
 def air_data_values(outputs):
-    """The ``aero/air_data`` values (order :data:`AIR_DATA_NAMES`) of a :class:`flight_sim.outputs.FlightOutputs`."""
+    """The ``aero/air_data`` values (order :data:`AIR_DATA_NAMES`) of a
+    :class:`flight_sim.outputs.FlightOutputs`."""
     return (
         outputs.airspeed_mps,
         outputs.alpha_rad,
@@ -199,8 +206,8 @@ def is_finite_all(values):
 
 
 # ------------------------------------------------------------------------------------------------
-# Node plumbing shared by the simulator and the controller nodes (kept here so every node adapter uses
-# one implementation of parameter descriptors and of the main()/shutdown pattern).
+# Node plumbing shared by the simulator and the controller nodes (kept here so every node adapter
+# uses one implementation of parameter descriptors and of the main()/shutdown pattern).
 
 
 def float_descriptor(description, lo=None, hi=None, read_only=False):
@@ -241,10 +248,11 @@ def typed_descriptor(description, type_name, read_only=False, constraints=""):
 
 
 def descriptor_from_setting(setting, read_only=None):
-    """ParameterDescriptor of a :class:`flight_sim.settings.Setting`: its type, one-line doc with unit and
-    range, the range in the parameter's units (:meth:`~flight_sim.settings.Setting.param_range`; none when
-    open-ended or admitting inf: the core's check refuses those values), ``additional_constraints`` = the
-    choices of a string setting, and read-only as declared unless ``read_only`` says otherwise."""
+    """ParameterDescriptor of a :class:`flight_sim.settings.Setting`: its type, one-line doc with
+    unit and range, the range in the parameter's units
+    (:meth:`~flight_sim.settings.Setting.param_range`; none when open-ended or admitting inf: the
+    core's check refuses those values), ``additional_constraints`` = the choices of a string
+    setting, and read-only as declared unless ``read_only`` says otherwise."""
     ro = setting.read_only if read_only is None else read_only
     rng = setting.param_range()
     if setting.kind == "float":
@@ -265,9 +273,10 @@ def descriptor_from_setting(setting, read_only=None):
 def make_executor():
     """The executor every node spins in: rclpy's SingleThreadedExecutor.
 
-    ``rclpy.experimental.EventsExecutor`` (rclpy 7.1.6) was tried: in this version it neither returns
-    from ``spin()`` on SIGINT/SIGTERM nor idles (a process with one 0.5 s timer used a full core), so
-    it would break the clean-shutdown contract.  ``FLIGHT_STACK_EXECUTOR=events`` opts in for experiments.
+    ``rclpy.experimental.EventsExecutor`` (rclpy 7.1.6) was tried: in this version it neither
+    returns from ``spin()`` on SIGINT/SIGTERM nor idles (a process with one 0.5 s timer used a full
+    core), so it would break the clean-shutdown contract.  ``FLIGHT_STACK_EXECUTOR=events`` opts in
+    for experiments.
     """
     if os.environ.get("FLIGHT_STACK_EXECUTOR", "single") == "events":
         from rclpy.experimental import EventsExecutor  # opt-in only: not loaded by a normal node
@@ -283,7 +292,8 @@ REALTIME_PRIORITY_DESCRIPTION = (
 
 
 def declare_realtime_priority(node):
-    """Declare the read-only ``realtime_priority`` parameter (see :func:`apply_realtime_priority`)."""
+    """Declare the read-only ``realtime_priority`` parameter (see
+    :func:`apply_realtime_priority`)."""
     return int(
         node.declare_parameter(
             "realtime_priority", 0, int_descriptor(REALTIME_PRIORITY_DESCRIPTION, 0, 99, True)
@@ -292,7 +302,8 @@ def declare_realtime_priority(node):
 
 
 def realtime_priority_allowed(priority=10):
-    """True when this process may use SCHED_FIFO at ``priority`` (tried on the calling thread, then undone)."""
+    """True when this process may use SCHED_FIFO at ``priority`` (tried on the calling thread, then
+    undone)."""
     try:
         old = os.sched_getscheduler(0), os.sched_getparam(0)
         os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(int(priority)))
@@ -306,10 +317,10 @@ def apply_realtime_priority(priority, logger):
     """Put every thread of this process (the Python thread and the DDS threads rclpy started) under
     SCHED_FIFO ``priority`` (Linux; 0 = leave the scheduling alone).
 
-    On a loaded machine a real-time frame loop at normal priority waits for the CPU behind every other
-    process; with SCHED_FIFO the frame's threads run as soon as they are woken.  Refused by the OS without
-    root/CAP_SYS_NICE (or above ``ulimit -r``): then a warning says so and the node runs normally.
-    Returns True when the policy was applied to every thread.
+    On a loaded machine a real-time frame loop at normal priority waits for the CPU behind every
+    other process; with SCHED_FIFO the frame's threads run as soon as they are woken.  Refused by
+    the OS without root/CAP_SYS_NICE (or above ``ulimit -r``): then a warning says so and the node
+    runs normally. Returns True when the policy was applied to every thread.
     """
     if not priority:
         return False
@@ -333,8 +344,8 @@ def apply_realtime_priority(priority, logger):
 def run_node(factory, args=None, name="node"):
     """The ``main(args=None)`` pattern: init, build the node, spin, clean shutdown.
 
-    SIGINT and SIGTERM (rclpy's signal handlers) end the spin; returns exit code 0 then.  A node that
-    cannot start (invalid ROS arguments, invalid parameter value, unknown vehicle) prints
+    SIGINT and SIGTERM (rclpy's signal handlers) end the spin; returns exit code 0 then.  A node
+    that cannot start (invalid ROS arguments, invalid parameter value, unknown vehicle) prints
     ``<name>: cannot start: <reason>`` and returns 2.
     """
     if not init_ros(args, name):
@@ -364,11 +375,11 @@ def run_node(factory, args=None, name="node"):
             executor = make_executor()
             executor.add_node(node)
             if os.environ.get("FLIGHT_STACK_GC_FREEZE", "1") != "0":
-                # Move everything allocated while starting (rclpy, numpy, scipy, the vehicle) out of the
-                # collector's generations: a full collection then walks only what the run allocates and
-                # cannot stall a frame for milliseconds.  Real-time 250 Hz, alternating 30 s runs: missed
-                # ticks 0.013 % / 0.013 % with it, 0.134 % / 0.267 % without (docs/topics.md, "Executor").
-                # FLIGHT_STACK_GC_FREEZE=0 turns it off.
+                # Move everything allocated while starting (rclpy, numpy, scipy, the vehicle) out
+                # of the collector's generations: a full collection then walks only what the run
+                # allocates and cannot stall a frame for milliseconds.  Real-time 250 Hz,
+                # alternating 30 s runs: missed ticks 0.013 % / 0.013 % with it, 0.134 % / 0.267 %
+                # without (docs/topics.md, "Executor"). FLIGHT_STACK_GC_FREEZE=0 turns it off.
                 gc.collect()
                 gc.freeze()
             fast = getattr(node, "fast_subscriptions", None)

@@ -1,6 +1,7 @@
-"""The spin loop of every node process with a hot path: a short wait set for the per-frame subscriptions
-instead of rclpy's executor on each wake-up.  Free of heavy imports (numpy, numba), like
-:mod:`flight_ros.node_shutdown`, so the analysis node can use it without loading the physics."""
+"""The spin loop of every node process with a hot path: a short wait set for the per-frame
+subscriptions instead of rclpy's executor on each wake-up.  Free of heavy imports (numpy, numba),
+like :mod:`flight_ros.node_shutdown`, so the analysis node can use it without loading the
+physics."""
 
 import contextlib
 import time
@@ -17,7 +18,8 @@ SLOW_PATH_PERIOD_S = 0.02
 SLOW_PATH_CALLBACKS = 2
 #: With a pacer, the slow path is not started when the next deadline is closer than this [s].
 SLOW_PATH_GUARD_S = 0.0015
-#: With ``drain``, samples taken from one ready subscription per wake-up at most (then the next one's turn).
+#: With ``drain``, samples taken from one ready subscription per wake-up at most (then the next
+#: one's turn).
 DRAIN_LIMIT = 1000
 
 
@@ -30,34 +32,37 @@ def spin_fast(
     drain=False,
     stop=None,
 ):
-    """Spin ``node`` with a short wait set for its per-frame ``subscriptions`` (in this order of service).
+    """Spin ``node`` with a short wait set for its per-frame ``subscriptions`` (in this order of
+    service).
 
-    rclpy's executor rebuilds its wait set with *every* entity of the node (parameter services, QoS event
-    handlers, timers) on each wake-up: ~0.9 ms per frame in a controller (profile in docs/topics.md).
-    Here the hot path waits on the given subscriptions plus the SIGINT guard condition only, takes and
-    handles every ready message in list order (setpoints before state, so a controller sees a setpoint
-    published before the state that follows it), and every ``slow_period_s`` runs one non-blocking pass
-    of the normal executor for services, parameter requests and timers (they are served within that
-    period).  Ends when the context shuts down (SIGINT/SIGTERM), or when ``stop()`` (optional, checked
-    after each slow-path pass) returns true.  Uses rclpy's WaitSet binding exactly as
-    ``rclpy.wait_for_message`` does; a callback gets ``(message)`` or ``(message, MessageInfo)`` as
-    rclpy's executor would hand it.
+    rclpy's executor rebuilds its wait set with *every* entity of the node (parameter services, QoS
+    event handlers, timers) on each wake-up: ~0.9 ms per frame in a controller (profile in
+    docs/topics.md). Here the hot path waits on the given subscriptions plus the SIGINT guard
+    condition only, takes and handles every ready message in list order (setpoints before state, so
+    a controller sees a setpoint published before the state that follows it), and every
+    ``slow_period_s`` runs one non-blocking pass of the normal executor for services, parameter
+    requests and timers (they are served within that period).  Ends when the context shuts down
+    (SIGINT/SIGTERM), or when ``stop()`` (optional, checked after each slow-path pass) returns
+    true.  Uses rclpy's WaitSet binding exactly as ``rclpy.wait_for_message`` does; a callback gets
+    ``(message)`` or ``(message, MessageInfo)`` as rclpy's executor would hand it.
 
-    ``subscriptions`` is a sequence, or a callable returning the current one (called before every wait:
-    for a node that subscribes as it discovers topics; return the same object until it changes, a new
-    object rebuilds the wait set).  ``drain``: take every sample a ready subscription holds (up to
-    :data:`DRAIN_LIMIT`) rather than one per wake-up, for a recorder whose samples arrive from several
-    processes one after the other.
+    ``subscriptions`` is a sequence, or a callable returning the current one (called before every
+    wait: for a node that subscribes as it discovers topics; return the same object until it
+    changes, a new object rebuilds the wait set).  ``drain``: take every sample a ready
+    subscription holds (up to :data:`DRAIN_LIMIT`) rather than one per wake-up, for a recorder
+    whose samples arrive from several processes one after the other.
 
-    ``pacer`` (optional) drives a fixed-rate loop from absolute deadlines instead of an rclpy timer:
-    ``pacer.next_deadline_s()`` is the monotonic time [s] of the next tick and ``pacer.tick()`` runs it.
-    The wait ends at the deadline at the latest (subscriptions are served while waiting), so a tick is
-    late only by the wake-up latency of the OS, never by a wait-set rebuild.  The slow path then runs only
-    in the second half of a period (after the commands answering the last tick have been served, so it
-    never delays them) and is skipped while a deadline is less than :data:`SLOW_PATH_GUARD_S` away.
+    ``pacer`` (optional) drives a fixed-rate loop from absolute deadlines instead of an rclpy
+    timer: ``pacer.next_deadline_s()`` is the monotonic time [s] of the next tick and
+    ``pacer.tick()`` runs it. The wait ends at the deadline at the latest (subscriptions are served
+    while waiting), so a tick is late only by the wake-up latency of the OS, never by a wait-set
+    rebuild.  The slow path then runs only in the second half of a period (after the commands
+    answering the last tick have been served, so it never delays them) and is skipped while a
+    deadline is less than :data:`SLOW_PATH_GUARD_S` away.
 
-    Meant to run once, for the rest of a node's life: on return rclpy's signal handling of the process has
-    been stopped (:func:`stop_signal_handling`, before the SIGINT guard condition is destroyed).
+    Meant to run once, for the rest of a node's life: on return rclpy's signal handling of the
+    process has been stopped (:func:`stop_signal_handling`, before the SIGINT guard condition is
+    destroyed).
     """
     ctx = node.context
     if callable(subscriptions):
@@ -73,8 +78,9 @@ def spin_fast(
     takes = DRAIN_LIMIT if drain else 1
     next_slow = time.monotonic()
     try:
-        # Hold the context and every entity "in use" for the whole loop, as rclpy's executor does around
-        # each wait: a SIGINT shuts the context down but cannot destroy what a pending wait refers to.
+        # Hold the context and every entity "in use" for the whole loop, as rclpy's executor does
+        # around each wait: a SIGINT shuts the context down but cannot destroy what a pending wait
+        # refers to.
         with contextlib.ExitStack() as hold:
             hold.enter_context(ctx.handle)
             hold.enter_context(sigint.handle)
@@ -105,7 +111,8 @@ def spin_fast(
                         max(0, int((next_slow - time.monotonic()) * 1e9)) if drain else timeout_ns
                     )
                 else:
-                    # the slow path may start from mid-period on, and not within the guard before the deadline
+                    # the slow path may start from mid-period on, and not within the guard before
+                    # the deadline
                     span = deadline - last_tick
                     slow_at = max(next_slow, last_tick + 0.5 * span)
                     if slow_at > deadline - min(SLOW_PATH_GUARD_S, 0.25 * span):
@@ -136,8 +143,9 @@ def spin_fast(
                         continue
                 if now >= next_slow and ctx.ok():
                     next_slow = now + slow_period_s
-                    # several passes: spin_once runs one ready callback, and e.g. /clock (use_sim_time)
-                    # may always be ready; the executor yields every entity of one wait before waiting again
+                    # several passes: spin_once runs one ready callback, and e.g. /clock
+                    # (use_sim_time) may always be ready; the executor yields every entity of one
+                    # wait before waiting again
                     for _ in range(SLOW_PATH_CALLBACKS):
                         executor.spin_once(timeout_sec=0.0)
                     if pacer is not None:

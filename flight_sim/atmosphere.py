@@ -11,18 +11,19 @@ Model (all SI; h geometric altitude [m], H geopotential altitude [m']):
   ``T_M = T_M,b + L_M,b (H − H_b)`` (Table 4: lapse −6.5, 0, +1.0, +2.8, 0, −2.8, −2.0 K/km' from
   0, 11, 20, 32, 47, 51, 71 km'; top 84.852 km' = 86 km geometric);
 * pressure (eqs. 33a/33b): ``p = p_b (T_M,b / T_M)^(g0' M0 / (R* L_M,b))`` in gradient layers,
-  ``p = p_b exp(−g0' M0 (H − H_b) / (R* T_M,b))`` in isothermal ones; p_b follows from p0 = 101 325 Pa
-  layer by layer;
+  ``p = p_b exp(−g0' M0 (H − H_b) / (R* T_M,b))`` in isothermal ones; p_b follows from p0 = 101 325
+  Pa layer by layer;
 * density (eq. 42) ``ρ = p M0 / (R* T_M)``; speed of sound (eq. 50) ``a = sqrt(γ R* T_M / M0)``;
-* kinetic temperature ``T = T_M`` below 80 km and ``T = T_M (M/M0)`` from 80 to 86 km with M/M0 from
-  Table 8 (linear in h between its 0.5 km rows; 0.999579 at 86 km gives T = 186.87 K);
-* dynamic viscosity, Sutherland's law (eq. 51): ``μ = β T^1.5 / (T + S)``, β = 1.458e-6 kg/(s m K^½),
-  S = 110.4 K;
+* kinetic temperature ``T = T_M`` below 80 km and ``T = T_M (M/M0)`` from 80 to 86 km with M/M0
+  from Table 8 (linear in h between its 0.5 km rows; 0.999579 at 86 km gives T = 186.87 K);
+* dynamic viscosity, Sutherland's law (eq. 51): ``μ = β T^1.5 / (T + S)``, β = 1.458e-6 kg/(s m
+  K^½), S = 110.4 K;
 * gravity (eq. 17): ``g = g0 (r0 / (r0 + h))²``.  The seeds use a constant g0 = 9.81 m/s²
   (``constants.G0_SEED_MPS2``); :func:`gravity` offers both.
 
-Range: −5 km ≤ h ≤ 86 km (the standard's lower atmosphere; the issue asks for 0..86 km, the standard
-defines layer 0 down to −5 km).  Outside it, or on NaN, a :class:`ValueError` names the bad value.
+Range: −5 km ≤ h ≤ 86 km (the standard's lower atmosphere; the issue asks for 0..86 km, the
+standard defines layer 0 down to −5 km).  Outside it, or on NaN, a :class:`ValueError` names the
+bad value.
 
 Two entry points: :func:`us76` (scalar or array in, :class:`AtmosphereState` out, vectorized) and
 :func:`us76_scalar` (float in, a tuple of floats out, pure ``math``: no array allocation, for the
@@ -96,7 +97,8 @@ FloatOrArray = float | npt.NDArray[np.float64]
 
 
 def _layer_bases():
-    """Molecular-scale temperature [K] and pressure [Pa] at each layer base (from T0, p0 and Table 4)."""
+    """Molecular-scale temperature [K] and pressure [Pa] at each layer base (from T0, p0 and Table
+    4)."""
     t_base = [T0_SL_K]
     p_base = [P0_SL_PA]
     for b in range(6):
@@ -197,8 +199,8 @@ def gravity(
     h_m : float or array
         Geometric altitude [m] (> −r0).
     model : {"inverse_square", "constant"}
-        ``"inverse_square"``: g0 (r0/(r0+h))² (US76 eq. 17); ``"constant"``: g0 at every altitude (the
-        seeds' flat-Earth assumption; pass ``g0=constants.G0_SEED_MPS2`` for their 9.81 m/s²).
+        ``"inverse_square"``: g0 (r0/(r0+h))² (US76 eq. 17); ``"constant"``: g0 at every altitude
+        (the seeds' flat-Earth assumption; pass ``g0=constants.G0_SEED_MPS2`` for their 9.81 m/s²).
     g0 : float
         Sea-level gravity [m/s²] (> 0), default 9.80665.
     """
@@ -242,8 +244,8 @@ def us76(h_m: npt.ArrayLike) -> AtmosphereState:
     Returns
     -------
     AtmosphereState
-        ``T`` [K], ``p`` [Pa], ``rho`` [kg/m³], ``a`` [m/s], ``mu`` [Pa s], ``g`` [m/s²], ``H_m`` [m'],
-        ``T_M`` [K]; floats for a scalar ``h_m``, arrays of its shape otherwise.
+        ``T`` [K], ``p`` [Pa], ``rho`` [kg/m³], ``a`` [m/s], ``mu`` [Pa s], ``g`` [m/s²], ``H_m``
+        [m'], ``T_M`` [K]; floats for a scalar ``h_m``, arrays of its shape otherwise.
 
     Raises
     ------

@@ -33,7 +33,8 @@ class ConfigError(ValueError):
 
 
 def config_dir() -> Path:
-    """The ``config/`` directory: $FLIGHT_STACK_CONFIG, the source tree, or ``<prefix>/share/flight_stack/config``."""
+    """The ``config/`` directory: $FLIGHT_STACK_CONFIG, the source tree, or
+    ``<prefix>/share/flight_stack/config``."""
     env = os.environ.get("FLIGHT_STACK_CONFIG")
     candidates = [Path(env)] if env else []
     candidates.append(REPO_ROOT / "config")
@@ -48,7 +49,8 @@ def config_dir() -> Path:
 
 
 def _exists(path: Path) -> bool:
-    """Path.exists() that answers False instead of raising for names the OS refuses (too long, NUL byte)."""
+    """Path.exists() that answers False instead of raising for names the OS refuses (too long, NUL
+    byte)."""
     try:
         return path.exists()
     except (OSError, ValueError):

@@ -32,7 +32,7 @@ M0_US76_KGPKMOL = 28.9644
 #: US76 limits of the lower atmosphere [m] geometric: -5 km .. 86 km (86 km = 84 852 m', Table 4).
 US76_MIN_ALTITUDE_M = -5_000.0
 US76_MAX_ALTITUDE_M = 86_000.0
-#: US76 layer base geopotential heights H_b [m'] and molecular-scale temperature gradients L_M,b [K/m']
-#: of the seven layers 0..6 (Table 4).
+#: US76 layer base geopotential heights H_b [m'] and molecular-scale temperature gradients L_M,b
+#: [K/m'] of the seven layers 0..6 (Table 4).
 US76_H_BASE_M = (0.0, 11_000.0, 20_000.0, 32_000.0, 47_000.0, 51_000.0, 71_000.0, 84_852.0)
 US76_LAPSE_K_PER_M = (-0.0065, 0.0, 0.0010, 0.0028, 0.0, -0.0028, -0.0020)

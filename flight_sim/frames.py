@@ -2,32 +2,35 @@
 
 Conventions (seed 001, "Frames" and "3-2-1 rotation"):
 
-* Earth frame NED (x north, y east, z down), flat Earth; body frame FRD (x forward, y right, z down).
+* Earth frame NED (x north, y east, z down), flat Earth; body frame FRD (x forward, y right, z
+  down).
 * Euler angles 3-2-1: yaw ψ about z, then pitch θ about the new y, then roll φ about the new x.
   ``R_E^B = R1(φ) R2(θ) R3(ψ)`` maps a vector's NED components to its FRD components
   (``dcm_frd_from_ned``); ``R_B^E = (R_E^B)^T``.
-* Quaternion component order is **scalar first**: ``quat = [w, x, y, z]`` (state names ``quat_w`` ..
-  ``quat_z``; ``q`` is the pitch rate, never the quaternion), the attitude of
-  FRD relative to NED (the rotation that carries the NED axes onto the FRD axes).  This is the one place
-  the order is stated.
-* Attitude is integrated as a unit quaternion, never as Euler angles: Euler kinematics (the matrix T) are
-  singular at θ = ±90°, and users fly loops and vertical climbs.  Euler angles are outputs only.
+* Quaternion component order is **scalar first**: ``quat = [w, x, y, z]`` (state names ``quat_w``
+  .. ``quat_z``; ``q`` is the pitch rate, never the quaternion), the attitude of
+  FRD relative to NED (the rotation that carries the NED axes onto the FRD axes).  This is the one
+  place the order is stated.
+* Attitude is integrated as a unit quaternion, never as Euler angles: Euler kinematics (the matrix
+  T) are singular at θ = ±90°, and users fly loops and vertical climbs.  Euler angles are outputs
+  only.
 * Hamilton product, and ``R(q)`` (the active rotation matrix of q) equals ``R_B^E`` =
-  :func:`dcm_ned_from_frd`: it maps FRD components to NED components; :func:`dcm_frd_from_ned` is its
-  transpose.  ``R(a ⊗ b) = R(a) R(b)``.
+  :func:`dcm_ned_from_frd`: it maps FRD components to NED components; :func:`dcm_frd_from_ned` is
+  its transpose.  ``R(a ⊗ b) = R(a) R(b)``.
 * ROS (REP-103): world ENU (x east, y north, z up), body FLU (x forward, y left, z up).
-  ``enu = P ned`` with P = [[0,1,0],[1,0,0],[0,0,-1]]; ``flu = S frd`` with S = diag(1,-1,-1).  Both are
-  proper rotations (180° about (1,1,0)/√2, and 180° about x), so the ROS attitude of base_link (FLU) in
-  ENU is ``R_enu_flu = P R_ned_frd S``, i.e. ``quat_enu_flu = q_P ⊗ q_ned_frd ⊗ q_S`` with
-  q_P = [0, 1/√2, 1/√2, 0] and q_S = [0, 1, 0, 0].  ROS messages store quaternions as (x, y, z, w):
-  :func:`quat_xyzw_from_wxyz` / :func:`quat_wxyz_from_xyzw` convert the order, nothing else.
+  ``enu = P ned`` with P = [[0,1,0],[1,0,0],[0,0,-1]]; ``flu = S frd`` with S = diag(1,-1,-1).
+  Both are proper rotations (180° about (1,1,0)/√2, and 180° about x), so the ROS attitude of
+  base_link (FLU) in ENU is ``R_enu_flu = P R_ned_frd S``, i.e.
+  ``quat_enu_flu = q_P ⊗ q_ned_frd ⊗ q_S`` with q_P = [0, 1/√2, 1/√2, 0] and q_S = [0, 1, 0, 0].
+  ROS messages store quaternions as (x, y, z, w): :func:`quat_xyzw_from_wxyz` /
+  :func:`quat_wxyz_from_xyzw` convert the order, nothing else.
 * Wind (seed 001, "Wind"): ``V^E = V + W``, ground velocity = air-relative velocity + wind, W the
   velocity of the air mass relative to Earth (an "east wind of 8 m/s" in the seed's example blows
-  *toward* the east: W_ned = [0, 8, 0]).  Seed 000 writes V_a = |V + V_w| with V_w = (u_v, v_v, w_v):
-  its V_w is therefore −W expressed in body axes; :func:`air_velocity_frd` takes W.
+  *toward* the east: W_ned = [0, 8, 0]).  Seed 000 writes V_a = |V + V_w| with V_w = (u_v, v_v,
+  w_v): its V_w is therefore −W expressed in body axes; :func:`air_velocity_frd` takes W.
 * Wind angles (seed 000 / seed 001; seed 001 prints "α = tan(w/u)", a lost "⁻¹"): α = arctan(w/u),
-  β = arcsin(v/V_a) with (u, v, w) the air-relative velocity in FRD.  Positive α: air from below the
-  nose; positive β: air from the right.  See :func:`wind_angles` for the u = 0 branch.
+  β = arcsin(v/V_a) with (u, v, w) the air-relative velocity in FRD.  Positive α: air from below
+  the nose; positive β: air from the right.  See :func:`wind_angles` for the u = 0 branch.
 """
 
 from __future__ import annotations
@@ -89,22 +92,23 @@ def quat_from_euler(phi: float, theta: float, psi: float) -> npt.NDArray[np.floa
     )
 
 
-#: |sin θ| above which :func:`euler_from_quat` treats the attitude as gimbal-locked (θ within ~1.4e-6 rad of
-#: ±90°, where the general formulas lose all their digits).
+#: |sin θ| above which :func:`euler_from_quat` treats the attitude as gimbal-locked (θ within
+#: ~1.4e-6 rad of ±90°, where the general formulas lose all their digits).
 GIMBAL_LOCK_SIN = 1.0 - 1e-12
 
 
 def euler_from_quat(quat: VectorLike) -> tuple[float, float, float]:
     """3-2-1 Euler angles (φ, θ, ψ) [rad] of a quaternion [w, x, y, z] (FRD relative to NED).
 
-    φ, ψ in (−π, π], θ in [−π/2, π/2].  At the singularity (|θ| = 90°, see :data:`GIMBAL_LOCK_SIN`) only
-    ψ − φ (θ = +90°) or ψ + φ (θ = −90°) is defined (seed 001's R_E^B with cos θ = 0); φ is then
-    returned as 0 and ψ carries that combination, so ``quat_from_euler(*euler_from_quat(quat))`` is still
-    the attitude quat.
+    φ, ψ in (−π, π], θ in [−π/2, π/2].  At the singularity (|θ| = 90°, see :data:`GIMBAL_LOCK_SIN`)
+    only ψ − φ (θ = +90°) or ψ + φ (θ = −90°) is defined (seed 001's R_E^B with cos θ = 0); φ is
+    then returned as 0 and ψ carries that combination, so
+    ``quat_from_euler(*euler_from_quat(quat))`` is still the attitude quat.
     """
     w, x, y, z = (float(c) for c in quat)
     n = w * w + x * x + y * y + z * z
-    # The entries of R_E^B (times n for a non-unit quat): sin θ = −r13, tan φ = r23/r33, tan ψ = r12/r11.
+    # The entries of R_E^B (times n for a non-unit quat): sin θ = −r13, tan φ = r23/r33, tan ψ =
+    # r12/r11.
     r11, r12, r13, r21, r22, r23, _, _, r33 = quat_dcm_frd_from_ned_py(w, x, y, z)
     sin_theta = -r13 / n
     if abs(sin_theta) >= GIMBAL_LOCK_SIN:
@@ -147,7 +151,8 @@ def quat_multiply(a: VectorLike, b: VectorLike) -> npt.NDArray[np.float64]:
 
 
 def euler_rates_matrix(phi: float, theta: float) -> npt.NDArray[np.float64]:
-    """Attitude influence matrix T (seed 001): [φ̇, θ̇, ψ̇] = T(φ, θ) [p, q, r].  Singular at θ = ±90°."""
+    """Attitude influence matrix T (seed 001): [φ̇, θ̇, ψ̇] = T(φ, θ) [p, q, r].  Singular at θ =
+    ±90°."""
     sp, cp = math.sin(phi), math.cos(phi)
     tt, ct = math.tan(theta), math.cos(theta)
     return np.array([[1.0, sp * tt, cp * tt], [0.0, cp, -sp], [0.0, sp / ct, cp / ct]])
@@ -159,7 +164,8 @@ def quat_conjugate(quat: VectorLike) -> npt.NDArray[np.float64]:
 
 
 def quat_normalize(quat: VectorLike) -> npt.NDArray[np.float64]:
-    """Unit quaternion of ``quat`` with w >= 0 (quat and −quat are the same attitude).  Raises on a zero norm."""
+    """Unit quaternion of ``quat`` with w >= 0 (quat and −quat are the same attitude).  Raises on a
+    zero norm."""
     quat = np.asarray(quat, dtype=float)
     n = math.sqrt(float(quat @ quat))
     if not (n > 0.0 and math.isfinite(n)):
@@ -248,15 +254,17 @@ def ground_velocity_ned(
 
 
 def wind_angles(v_air_frd_mps: VectorLike) -> tuple[float, float, float]:
-    """Airspeed V_a [m/s], angle of attack α [rad] and sideslip β [rad] of an air-relative velocity.
+    """Airspeed V_a [m/s], angle of attack α [rad] and sideslip β [rad] of an air-relative
+    velocity.
 
     Seed 000: ``V_a = sqrt(u² + v² + w²)``; ``α = arctan(w/u)`` if u ≠ 0 and ``α = sign(w) π/2``
-    otherwise; ``β = arcsin(v / V_a)``.  Implemented as ``α = atan2(w, u)``, which *is* that formula for
-    u > 0 and its u = 0 branch (sign(w) π/2; 0 when w = 0 too), and extends it to u < 0 (tail slides,
-    the top of a stall turn) so that ``u = V_a cos β cos α, v = V_a sin β, w = V_a cos β sin α``
-    (seed 001) always reconstruct the velocity; arctan(w/u) would flip the sign of u there.
-    α in (−π, π], β in [−π/2, π/2].  With no airflow (V_a = 0) α = β = 0.  The one implementation
-    is :func:`flight_sim.kernels.airspeed_alpha_beta` (also in the compiled plant kernels).
+    otherwise; ``β = arcsin(v / V_a)``.  Implemented as ``α = atan2(w, u)``, which *is* that
+    formula for u > 0 and its u = 0 branch (sign(w) π/2; 0 when w = 0 too), and extends it to u < 0
+    (tail slides, the top of a stall turn) so that
+    ``u = V_a cos β cos α, v = V_a sin β, w = V_a cos β sin α`` (seed 001) always reconstruct the
+    velocity; arctan(w/u) would flip the sign of u there. α in (−π, π], β in [−π/2, π/2].  With no
+    airflow (V_a = 0) α = β = 0.  The one implementation is
+    :func:`flight_sim.kernels.airspeed_alpha_beta` (also in the compiled plant kernels).
 
     Parameters
     ----------
@@ -277,7 +285,8 @@ def wind_angles(v_air_frd_mps: VectorLike) -> tuple[float, float, float]:
 def air_velocity_from_wind_angles(
     airspeed_mps: float, alpha_rad: float, beta_rad: float
 ) -> npt.NDArray[np.float64]:
-    """(u, v, w) [m/s] in FRD of airspeed V_a, α, β (seed 001): V cos β cos α, V sin β, V cos β sin α."""
+    """(u, v, w) [m/s] in FRD of airspeed V_a, α, β (seed 001): V cos β cos α, V sin β, V cos β sin
+    α."""
     cb = math.cos(beta_rad)
     return np.array(
         [
@@ -289,7 +298,8 @@ def air_velocity_from_wind_angles(
 
 
 def dcm_stab_from_frd(alpha_rad: float) -> npt.NDArray[np.float64]:
-    """Body FRD -> stability axes (rotation by −α about y): x_stab along the projection of V on x-z."""
+    """Body FRD -> stability axes (rotation by −α about y): x_stab along the projection of V on
+    x-z."""
     return rot2(-alpha_rad)
 
 
@@ -309,7 +319,8 @@ _Q_S = np.array([0.0, 1.0, 0.0, 0.0])
 
 
 def enu_from_ned(v_ned: VectorLike) -> npt.NDArray[np.float64]:
-    """World vector NED -> ENU: [e, n, u] = [y, x, −z].  Positions, velocities, world angular rates."""
+    """World vector NED -> ENU: [e, n, u] = [y, x, −z].  Positions, velocities, world angular
+    rates."""
     return np.array([v_ned[1], v_ned[0], -v_ned[2]], dtype=float)
 
 
@@ -319,7 +330,8 @@ def ned_from_enu(v_enu: VectorLike) -> npt.NDArray[np.float64]:
 
 
 def flu_from_frd(v_frd: VectorLike) -> npt.NDArray[np.float64]:
-    """Body vector FRD -> FLU: [x, −y, −z].  Body velocities, body angular rates (p, −q, −r), forces."""
+    """Body vector FRD -> FLU: [x, −y, −z].  Body velocities, body angular rates (p, −q, −r),
+    forces."""
     return np.array([v_frd[0], -v_frd[1], -v_frd[2]], dtype=float)
 
 
@@ -336,16 +348,18 @@ frd_rates_from_flu = frd_from_flu
 
 
 def quat_enu_flu_from_ned_frd(quat_frd_from_ned: VectorLike) -> npt.NDArray[np.float64]:
-    """ROS orientation [w, x, y, z] of base_link (FLU) in ENU from our attitude quat (FRD from NED).
+    """ROS orientation [w, x, y, z] of base_link (FLU) in ENU from our attitude quat (FRD from
+    NED).
 
-    ``quat_enu_flu = q_P ⊗ q ⊗ q_S`` (module docstring), sign chosen with w >= 0.  Level, nose north
-    (q = [1, 0, 0, 0]) gives a +90° yaw about ENU z: [√½, 0, 0, √½].
+    ``quat_enu_flu = q_P ⊗ q ⊗ q_S`` (module docstring), sign chosen with w >= 0.  Level, nose
+    north (q = [1, 0, 0, 0]) gives a +90° yaw about ENU z: [√½, 0, 0, √½].
     """
     return quat_normalize(quat_multiply(quat_multiply(_Q_P, quat_frd_from_ned), _Q_S))
 
 
 def quat_ned_frd_from_enu_flu(quat_enu_flu: VectorLike) -> npt.NDArray[np.float64]:
-    """Inverse of :func:`quat_enu_flu_from_ned_frd`: ``q = q_P* ⊗ quat_enu_flu ⊗ q_S*`` (w >= 0)."""
+    """Inverse of :func:`quat_enu_flu_from_ned_frd`: ``q = q_P* ⊗ quat_enu_flu ⊗ q_S*`` (w >=
+    0)."""
     return quat_normalize(
         quat_multiply(quat_multiply(quat_conjugate(_Q_P), quat_enu_flu), quat_conjugate(_Q_S))
     )

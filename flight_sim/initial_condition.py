@@ -1,4 +1,5 @@
-"""Initial condition of a simulation run: a trim request or a full state (plants turn it into x0, u0)."""
+"""Initial condition of a simulation run: a trim request or a full state (plants turn it into x0,
+u0)."""
 
 from __future__ import annotations
 
@@ -64,7 +65,8 @@ class InitialCondition:
         heading_deg: float = 0.0,
         state: Iterable[float] = (),
     ) -> InitialCondition:
-        """From node-parameter values, where 0 (speeds) and −1 (altitude) mean "vehicle default"."""
+        """From node-parameter values, where 0 (speeds) and −1 (altitude) mean "vehicle
+        default"."""
         return cls(
             kind=kind,
             airspeed_mps=airspeed_mps if airspeed_mps > 0 else math.nan,
@@ -80,8 +82,8 @@ class InitialCondition:
 def checked_state(
     state_names: Iterable[str], state: Sequence[float] | npt.NDArray[np.float64]
 ) -> npt.NDArray[np.float64]:
-    """``state`` as a float64 array (n,) after checks: n finite numbers, entries 3..6 a quaternion of norm
-    in (0.5, 2) (renormalized on return).  Raises ValueError naming what is wrong."""
+    """``state`` as a float64 array (n,) after checks: n finite numbers, entries 3..6 a quaternion
+    of norm in (0.5, 2) (renormalized on return).  Raises ValueError naming what is wrong."""
     x = np.array(state, dtype=float)
     names = tuple(state_names)
     if x.shape != (len(names),) or not np.all(np.isfinite(x)):

@@ -143,9 +143,9 @@ def quat_kinematics_py(
 ) -> tuple[float, float, float, float]:
     """q̇ = ½ q ⊗ [0, ω] + k (1 − |q|²) q of the attitude quaternion [w, x, y, z] (FRD from NED).
 
-    ``p, q, r``: body rates [rad/s] (FRD); k = :data:`QUAT_NORM_GAIN_PER_S` [1/s], the norm restoring
-    term that keeps |q| = 1 against round-off (:mod:`flight_sim.rigid_body`).  Returns the 4 rates
-    [1/s].
+    ``p, q, r``: body rates [rad/s] (FRD); k = :data:`QUAT_NORM_GAIN_PER_S` [1/s], the norm
+    restoring term that keeps |q| = 1 against round-off (:mod:`flight_sim.rigid_body`).  Returns
+    the 4 rates [1/s].
     """
     k = QUAT_NORM_GAIN_PER_S * (1.0 - (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3))
     return (

@@ -1,7 +1,8 @@
-"""The project's one named linear model: :class:`LinearModel` (A, B, C, D with state, input and output
-names and units and the operating point), and :func:`state_kind`, which recognizes the physical kind of a
-state name.  Produced by :mod:`flight_sim.linearize` and :mod:`flight_sim.quadrotor_linear`;
-``flight_control.analysis.linear_model`` re-exports it for the analysis tools.
+"""The project's one named linear model: :class:`LinearModel` (A, B, C, D with state, input and
+output names and units and the operating point), and :func:`state_kind`, which recognizes the
+physical kind of a state name.  Produced by :mod:`flight_sim.linearize` and
+:mod:`flight_sim.quadrotor_linear`; ``flight_control.analysis.linear_model`` re-exports it for the
+analysis tools.
 """
 
 import math
@@ -49,7 +50,8 @@ _SUFFIXES = ("_radps", "_rad", "_mps2", "_mps", "_m", "_deg", "_rel")
 
 
 def _base_name(name):
-    """``name`` in lower case without its unit suffix (``"alpha_rad"`` -> ``"alpha"``, ``"V_mps"`` -> ``"v"``)."""
+    """``name`` in lower case without its unit suffix (``"alpha_rad"`` -> ``"alpha"``, ``"V_mps"``
+    -> ``"v"``)."""
     n = name.strip().lower()
     for suf in _SUFFIXES:
         if n.endswith(suf) and len(n) > len(suf):
@@ -58,12 +60,13 @@ def _base_name(name):
 
 
 def state_kind(name, all_names=()):
-    """Physical kind of a state name (``speed``, ``alpha``, ``q``, ``theta``, ``gamma``, ``altitude``,
-    ``sideslip``, ``p``, ``r``, ``phi``, ``psi``, ``position``) or ``None`` when not recognized.
+    """Physical kind of a state name (``speed``, ``alpha``, ``q``, ``theta``, ``gamma``,
+    ``altitude``, ``sideslip``, ``p``, ``r``, ``phi``, ``psi``, ``position``) or ``None`` when not
+    recognized.
 
     ``V`` is the seed-000 speed in a longitudinal model and the side velocity ``v`` in a lateral
-    one: the other names of the model (``all_names``) decide (with ``u`` present, or in a model with
-    ``p``/``r`` and no ``alpha``/``w``/``gamma``, it is the side velocity).
+    one: the other names of the model (``all_names``) decide (with ``u`` present, or in a model
+    with ``p``/``r`` and no ``alpha``/``w``/``gamma``, it is the side velocity).
     """
     n = _base_name(name)
     for pre in _PREFIXES:
@@ -116,19 +119,21 @@ def _vector(value, size, what):
 
 @dataclass(frozen=True)
 class LinearModel:
-    """``ẋ = A x + B u``, ``y = C x + D u`` about an operating point, with named, unit-carrying axes.
+    """``ẋ = A x + B u``, ``y = C x + D u`` about an operating point, with named, unit-carrying
+    axes.
 
     The one linear-model class of the project: the linearizers (:func:`linearize`,
-    :func:`seed000_longitudinal`, :func:`flight_sim.quadrotor_linear.linearize_hover`) return it and the
-    analysis tools (``flight_control.analysis``, which re-exports it) consume it.  States are
-    perturbations about ``x0`` in SI units and radians (JSBSim's linearization style: parallel
+    :func:`seed000_longitudinal`, :func:`flight_sim.quadrotor_linear.linearize_hover`) return it
+    and the analysis tools (``flight_control.analysis``, which re-exports it) consume it.  States
+    are perturbations about ``x0`` in SI units and radians (JSBSim's linearization style: parallel
     ``x_names``/``x_units``).  Build it with keywords past ``u_names``.
 
     Attributes
     ----------
     A (n, n), B (n, m), C (p, n), D (p, m) : ndarray (read-only)
-        ``C=None`` means C = I (outputs = states, ``y_names`` default the state names) and ``D=None``
-        means zeros.  An explicit C needs ``y_names`` (``()`` with a (0, n) C: no outputs).
+        ``C=None`` means C = I (outputs = states, ``y_names`` default the state names) and
+        ``D=None`` means zeros.  An explicit C needs ``y_names`` (``()`` with a (0, n) C: no
+        outputs).
     x_names, x_units : tuples (n,) of state names and units
     u_names : tuple (m,) of input names
     y_names : tuple (p,) of output names (None: the state names, with C = I)
@@ -256,7 +261,8 @@ class LinearModel:
         return self.x_names.index(state_name)
 
     def state_index(self, name):
-        """Index of a state by exact name, else by kind (``"alpha"`` finds ``w``); KeyError names the choices."""
+        """Index of a state by exact name, else by kind (``"alpha"`` finds ``w``); KeyError names
+        the choices."""
         if name in self.x_names:
             return self.x_names.index(name)
         want = state_kind(name, self.x_names) or name
@@ -338,7 +344,8 @@ class LinearModel:
         )
 
     def submodel(self, states, inputs=None, name=None):
-        """The model restricted to the states named or by kind (and inputs); outputs become those states.
+        """The model restricted to the states named or by kind (and inputs); outputs become those
+        states.
 
         This is the seeds' "neglect the coupling" reduction: rows and columns of the other states
         are dropped (e.g. the short-period block ``submodel(["alpha", "q"])``).

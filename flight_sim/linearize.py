@@ -4,10 +4,10 @@ Vehicle-specific extraction (fixed-wing longitudinal / lateral forms, quadrotor 
 builds on :func:`jacobians`.  Fixed wing (issue 3, section 3): :func:`linearize` (12-state Euler
 Jacobians of the full model at a :class:`flight_sim.trim.TrimPoint`, C/D for named outputs),
 :func:`etkin_longitudinal`, :func:`etkin_lateral`, :func:`seed000_longitudinal`,
-:func:`seed000_reduced`, :func:`seed000_short_period` and :meth:`LinearModel.subsystem` for the reduced models.
-:class:`flight_sim.linear_model.LinearModel` is the project's one named linear model (the analysis tools
-re-export it from ``flight_control.analysis.linear_model``; ``as_linear_model`` there gives a model without
-outputs C = I).
+:func:`seed000_reduced`, :func:`seed000_short_period` and :meth:`LinearModel.subsystem` for the
+reduced models. :class:`flight_sim.linear_model.LinearModel` is the project's one named linear
+model (the analysis tools re-export it from ``flight_control.analysis.linear_model``;
+``as_linear_model`` there gives a model without outputs C = I).
 """
 
 from __future__ import annotations
@@ -68,7 +68,8 @@ def jacobians_checked(
     abs_step: float | npt.NDArray[np.float64] = 1e-6,
     factor: float = 4.0,
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], float]:
-    """:func:`jacobians` at two step sizes (h and h·factor); returns ``(A, B, max_abs_difference)``.
+    """:func:`jacobians` at two step sizes (h and h·factor); returns
+    ``(A, B, max_abs_difference)``.
 
     The difference estimates the truncation/round-off error of the result.
     """
@@ -81,11 +82,12 @@ def jacobians_checked(
 # ----------------------------------------------------------------------------------------------
 # Fixed-wing forms (issue 3, section 3).
 #
-# The full model is differentiated in the seeds' 12-entry Euler state (x, y, z, φ, θ, ψ, u, v, w, p, q, r)
-# with inputs (δe, δa, δr, δt); the Etkin and seed-000 forms are extracted from it.
+# The full model is differentiated in the seeds' 12-entry Euler state (x, y, z, φ, θ, ψ, u, v, w,
+# p, q, r) with inputs (δe, δa, δr, δt); the Etkin and seed-000 forms are extracted from it.
 
 
-#: Per-variable scale of the Euler state and of the inputs; the step is ``scale * step`` (step ~ 1e-5).
+#: Per-variable scale of the Euler state and of the inputs; the step is ``scale * step`` (step ~
+#: 1e-5).
 _EULER_SCALE = np.array([100.0, 100.0, 100.0, 1.0, 1.0, 1.0, 10.0, 10.0, 10.0, 1.0, 1.0, 1.0])
 _INPUT_SCALE = np.array([1.0, 1.0, 1.0, 1.0])
 DEFAULT_STEP = 1e-5
@@ -111,10 +113,12 @@ OUTPUT_UNITS = {
 
 
 def euler_rhs(plant, xe, u, t=0.0, extra=None):
-    """Derivative of the seeds' 12-entry Euler state (x, y, z, φ, θ, ψ, u, v, w, p, q, r) of a 13-state plant.
+    """Derivative of the seeds' 12-entry Euler state (x, y, z, φ, θ, ψ, u, v, w, p, q, r) of a
+    13-state plant.
 
     Position and velocity/rate rows are the plant's; the attitude rows are (φ̇, θ̇, ψ̇) = T(φ, θ) ω
-    (seed 001).  ``extra`` are the plant's states past the 13 rigid-body ones (held at their values).
+    (seed 001).  ``extra`` are the plant's states past the 13 rigid-body ones (held at their
+    values).
     """
     x = rigid_body.state_from_euler_state(xe)
     if extra is not None:
@@ -130,11 +134,12 @@ def euler_rhs(plant, xe, u, t=0.0, extra=None):
 def fixed_wing_outputs(
     plant: FixedWingPlant, xe: npt.NDArray[np.float64], u: npt.ArrayLike, names: Sequence[str]
 ) -> npt.NDArray[np.float64]:
-    """Output vector for ``names`` (keys of :data:`OUTPUT_UNITS`) at Euler state ``xe`` and inputs ``u``.
+    """Output vector for ``names`` (keys of :data:`OUTPUT_UNITS`) at Euler state ``xe`` and inputs
+    ``u``.
 
-    ``gamma_rad`` = air-relative flight-path angle asin(−v_air,d / V_a); ``gamma_z_mps2`` = Γ_z of seed 000: the
-    non-gravity specific force along the wind-axis z (down) [m/s²] (its perturbation is −V Δγ̇ in
-    level flight); ``n_z`` = −F_z/(m g) with F_z the non-gravity body-z force.
+    ``gamma_rad`` = air-relative flight-path angle asin(−v_air,d / V_a); ``gamma_z_mps2`` = Γ_z of
+    seed 000: the non-gravity specific force along the wind-axis z (down) [m/s²] (its perturbation
+    is −V Δγ̇ in level flight); ``n_z`` = −F_z/(m g) with F_z the non-gravity body-z force.
     """
     x = rigid_body.state_from_euler_state(xe)
     air = plant.air_data(x)
@@ -197,8 +202,9 @@ def linearize(
 
     Central differences in the seeds' 12-entry Euler state and the 4 inputs, step per variable
     ``step * scale`` (positions 1 mm, angles and rates 1e−5, velocities 1e−4 m/s, inputs 1e−5); the
-    accuracy is checked by repeating with 4× the step: the largest row-relative disagreement is stored
-    in ``step_error`` and must stay below :data:`JACOBIAN_TOL` (else ``ValueError``) when ``check``.
+    accuracy is checked by repeating with 4× the step: the largest row-relative disagreement is
+    stored in ``step_error`` and must stay below :data:`JACOBIAN_TOL` (else ``ValueError``) when
+    ``check``.
 
     Parameters
     ----------
@@ -261,8 +267,8 @@ def linearize(
 
 
 def _jac(f, x0, u0, hx, hu, p):
-    """Central differences of ``f(x, u) -> (p,)`` at (x0, u0) with per-variable steps ``hx`` (n,), ``hu`` (m,);
-    returns (∂f/∂x (p, n), ∂f/∂u (p, m))."""
+    """Central differences of ``f(x, u) -> (p,)`` at (x0, u0) with per-variable steps ``hx`` (n,),
+    ``hu`` (m,); returns (∂f/∂x (p, n), ∂f/∂u (p, m))."""
     n, m = x0.size, u0.size
     a = np.empty((p, n))
     b = np.empty((p, m))
@@ -287,14 +293,16 @@ ETKIN_LAT_INPUTS = ("aileron", "rudder")
 
 
 def etkin_longitudinal(model: LinearModel, stability_axes: bool = True) -> LinearModel:
-    """Etkin's eq. (4.9,18) form: states (Δu, Δw, Δq, Δθ), inputs (Δδe, Δδt), from a 12-state model.
+    """Etkin's eq. (4.9,18) form: states (Δu, Δw, Δq, Δθ), inputs (Δδe, Δδt), from a 12-state
+    model.
 
-    Rows/columns are picked from the full Jacobian (no approximation: the α̇ coupling is already in it,
-    i.e. the ẇ row equals Etkin's Z/(m − Z_ẇ) and the q̇ row carries M_ẇ).  With ``stability_axes``
-    (Etkin's choice) (Δu, Δw) are re-expressed in the stability axes of the trim, rotated from the
-    body axes by the trim α0 about y: u_s = u cos α0 + w sin α0, w_s = −u sin α0 + w cos α0 (θ_s = θ − α0
-    differs by a constant, so Δθ and Δq are unchanged); A_s = T A T⁻¹, B_s = T B.  For ``b747_cruise``
-    at its reference condition α0 ≈ 0 and both choices coincide.
+    Rows/columns are picked from the full Jacobian (no approximation: the α̇ coupling is already in
+    it, i.e. the ẇ row equals Etkin's Z/(m − Z_ẇ) and the q̇ row carries M_ẇ).  With
+    ``stability_axes`` (Etkin's choice) (Δu, Δw) are re-expressed in the stability axes of the
+    trim, rotated from the body axes by the trim α0 about y: u_s = u cos α0 + w sin α0, w_s = −u
+    sin α0 + w cos α0 (θ_s = θ − α0 differs by a constant, so Δθ and Δq are unchanged); A_s = T A
+    T⁻¹, B_s = T B.  For ``b747_cruise`` at its reference condition α0 ≈ 0 and both choices
+    coincide.
     """
     sub = model.subsystem(ETKIN_LON_STATES, ETKIN_LON_INPUTS)
     if not stability_axes:
@@ -318,9 +326,9 @@ def etkin_longitudinal(model: LinearModel, stability_axes: bool = True) -> Linea
 
 
 def etkin_lateral(model: LinearModel, with_heading_position: bool = True) -> LinearModel:
-    """Etkin's lateral form: states (Δv, Δp, Δr, Δφ[, Δψ, Δy_E]), inputs (Δδa, Δδr) (seed 001 "Augmented
-    state-space dynamics matrix": ψ̇ = r sec θ0, ẏ_E = u0 cos θ0 ψ + v).  ``with_heading_position=False``
-    gives the 4-state (v, p, r, φ) model."""
+    """Etkin's lateral form: states (Δv, Δp, Δr, Δφ[, Δψ, Δy_E]), inputs (Δδa, Δδr) (seed 001
+    "Augmented state-space dynamics matrix": ψ̇ = r sec θ0, ẏ_E = u0 cos θ0 ψ + v).
+    ``with_heading_position=False`` gives the 4-state (v, p, r, φ) model."""
     states = ETKIN_LAT_STATES if with_heading_position else ETKIN_LAT_STATES[:4]
     return model.subsystem(
         states, ETKIN_LAT_INPUTS, description=model.description + "; Etkin lateral"
@@ -402,8 +410,8 @@ def seed000_longitudinal(
     """Seed-000 longitudinal form: states (V, γ, α, q, θ, z) with z the altitude, inputs (δm, δτ).
 
     The seed writes the longitudinal equations in aerodynamic axes (V̇, γ̇, α̇ = q − γ̇, q̇, θ̇ = q,
-    ż = V sin γ) with forces depending on (V, α) and gravity on γ; θ enters no equation but θ̇ = q.  We
-    reproduce that structure exactly by differentiating the composite map
+    ż = V sin γ) with forces depending on (V, α) and gravity on γ; θ enters no equation but θ̇ = q.
+    We reproduce that structure exactly by differentiating the composite map
     (V, γ, α, q, θ, z) → body state (u = V cos α, w = V sin α, pitch attitude γ + α, q, altitude z)
     → full nonlinear ẋ → (V̇ = (u u̇ + w ẇ)/V, γ̇ = θ̇ − α̇, α̇ = (u ẇ − w u̇)/V², q̇, q, −ż_ned),
     so the θ column is zero as in the seed.  Wings-level, zero-sideslip trims only.  The seed's
@@ -448,7 +456,8 @@ def seed000_longitudinal(
 
 def seed000_coefficients(model: LinearModel) -> dict[str, float]:
     """The seed-000 coefficients (X_V, X_γ, X_α, Z_V, Z_α, Z_δm, m_α, m_q, m_δm) of a
-    :func:`seed000_longitudinal` model, as a dict (units: 1/s, m/s², m/s², 1/m, 1/s, 1/s, 1/s², 1/s, 1/s²)."""
+    :func:`seed000_longitudinal` model, as a dict (units: 1/s, m/s², m/s², 1/m, 1/s, 1/s, 1/s²,
+    1/s, 1/s²)."""
     a, b = model.a, model.b
     iv, ig, ia, iq = (
         model.x_names.index(s) for s in ("V_mps", "gamma_rad", "alpha_rad", "q_radps")
@@ -467,7 +476,8 @@ def seed000_coefficients(model: LinearModel) -> dict[str, float]:
 
 
 def seed000_reduced(model: LinearModel) -> LinearModel:
-    """The seed-000 reduced 4-state longitudinal model (V, γ, α, q): drops θ (enters no equation) and z."""
+    """The seed-000 reduced 4-state longitudinal model (V, γ, α, q): drops θ (enters no equation)
+    and z."""
     return model.subsystem(
         ("V_mps", "gamma_rad", "alpha_rad", "q_radps"),
         description=model.description + "; reduced (V, gamma, alpha, q)",
@@ -476,7 +486,8 @@ def seed000_reduced(model: LinearModel) -> LinearModel:
 
 def seed000_short_period(model: LinearModel) -> LinearModel:
     """The seed's short-period ("incidence oscillations") 2×2 model (α, q) with input δm: rows and
-    columns of α and q of the seed-000 form (seed 000: α̇ = −Z_α α + q − Z_δm δm, q̇ = m_α α + m_q q + m_δm δm)."""
+    columns of α and q of the seed-000 form (seed 000: α̇ = −Z_α α + q − Z_δm δm, q̇ = m_α α + m_q q
+    + m_δm δm)."""
     return model.subsystem(
         ("alpha_rad", "q_radps"),
         ("elevator",),

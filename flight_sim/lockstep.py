@@ -1,10 +1,10 @@
 """Lockstep bookkeeping: the two pacing modes, participants and the per-frame barrier.
 
 Each configured participant answers every frame whose stamp is a multiple of its own period (its
-decimation; default every frame).  The frame is complete when every due, live participant has answered
-with the frame's stamp.  A participant that has not answered within a wall-clock timeout is reported by
-name and marked *timed out*: later frames no longer wait for it (the run continues with its held
-commands and the failsafe) until it answers again, when it rejoins.
+decimation; default every frame).  The frame is complete when every due, live participant has
+answered with the frame's stamp.  A participant that has not answered within a wall-clock timeout
+is reported by name and marked *timed out*: later frames no longer wait for it (the run continues
+with its held commands and the failsafe) until it answers again, when it rejoins.
 """
 
 from __future__ import annotations
@@ -16,8 +16,8 @@ from dataclasses import dataclass
 from flight_sim.commands import ACCEPTED, FUTURE, STALE
 from flight_sim.simtime import NS_PER_S
 
-#: Pacing modes: ``lockstep`` advances when every due participant answered; ``realtime`` on wall-clock
-#: deadlines.
+#: Pacing modes: ``lockstep`` advances when every due participant answered; ``realtime`` on
+#: wall-clock deadlines.
 
 
 @dataclass(frozen=True)
@@ -85,7 +85,8 @@ def parse_participants(specs: Iterable[str], frame_ns: int) -> tuple[Participant
 
 
 class LockstepBarrier:
-    """Which participants answered the current frame; who is late; who timed out (see module doc)."""
+    """Which participants answered the current frame; who is late; who timed out (see module
+    doc)."""
 
     def __init__(self, participants: Iterable[Participant] = ()) -> None:
         self.participants = tuple(participants)
@@ -118,7 +119,8 @@ class LockstepBarrier:
         return p is not None and self.frame_index % p.every_frames == 0
 
     def answer(self, name: str, stamp_ns: int) -> str:
-        """Record an answer; returns ACCEPTED, STALE or FUTURE (non-participants: always ACCEPTED)."""
+        """Record an answer; returns ACCEPTED, STALE or FUTURE (non-participants: always
+        ACCEPTED)."""
         if stamp_ns > self.stamp_ns:
             self.protocol_errors[name] = self.protocol_errors.get(name, 0) + 1
             return FUTURE
@@ -138,7 +140,8 @@ class LockstepBarrier:
         return tuple(sorted(self._waiting))
 
     def expire(self, wall_s: float, timeout_s: float) -> tuple[str, ...]:
-        """Give up on late participants if ``timeout_s`` of wall time passed; returns their names."""
+        """Give up on late participants if ``timeout_s`` of wall time passed; returns their
+        names."""
         if self._waiting and wall_s - self.frame_open_wall_s >= timeout_s:
             late = self.waiting
             for name in late:

@@ -1,8 +1,10 @@
-"""What a simulator publishes besides the state: aerospace flight outputs and the IMU's specific force.
+"""What a simulator publishes besides the state: aerospace flight outputs and the IMU's specific
+force.
 
-:class:`FlightOutputs` is the record every plant's ``flight_outputs`` returns (:mod:`flight_sim.plant`);
-:func:`flight_outputs` computes it from a rigid-body state, a wind and an atmosphere, and
-:func:`specific_force_frd_mps2` turns a plant's ẋ into what an accelerometer at the CG measures.
+:class:`FlightOutputs` is the record every plant's ``flight_outputs`` returns
+(:mod:`flight_sim.plant`); :func:`flight_outputs` computes it from a rigid-body state, a wind and
+an atmosphere, and :func:`specific_force_frd_mps2` turns a plant's ẋ into what an accelerometer at
+the CG measures.
 """
 
 from __future__ import annotations
@@ -52,10 +54,11 @@ def flight_outputs(
     x : array (>=13,)   rigid-body state (layout of :mod:`flight_sim.rigid_body`)
     wind_ned_mps : array (3,)   wind velocity (air w.r.t. Earth) in NED [m/s]
     atmosphere : callable, optional
-        ``atmosphere(altitude_m) -> (rho_kgpm3, sound_speed_mps)``; without it Mach and qbar are NaN.
+        ``atmosphere(altitude_m) -> (rho_kgpm3, sound_speed_mps)``; without it Mach and qbar are
+        NaN.
     """
-    # plain floats: this runs once per published frame, and numpy's per-call cost on 3-vectors exceeds the
-    # arithmetic; the _py twins of the shared kernels are plain-float code
+    # plain floats: this runs once per published frame, and numpy's per-call cost on 3-vectors
+    # exceeds the arithmetic; the _py twins of the shared kernels are plain-float code
     w, qx, qy, qz = (float(c) for c in x[3:7])
     phi, theta, psi = frames.euler_from_quat((w, qx, qy, qz))
     dcm = kernels.quat_dcm_frd_from_ned_py(w, qx, qy, qz)
@@ -76,8 +79,9 @@ def flight_outputs(
 
 
 def us76_rho_a_p(altitude_m: float) -> tuple[float, float, float]:
-    """(ρ [kg/m³], a [m/s], p [Pa]) of the US76 model of :mod:`flight_sim.atmosphere` at ``altitude_m`` [m];
-    NaN outside its altitude range (−5 km .. 86 km), so a quadrotor below −5 km or a glitch never stops a run."""
+    """(ρ [kg/m³], a [m/s], p [Pa]) of the US76 model of :mod:`flight_sim.atmosphere` at
+    ``altitude_m`` [m]; NaN outside its altitude range (−5 km .. 86 km), so a quadrotor below −5 km
+    or a glitch never stops a run."""
     try:
         _, p, rho, a = atmosphere_module.us76_scalar(altitude_m)
     except ValueError:
@@ -86,7 +90,8 @@ def us76_rho_a_p(altitude_m: float) -> tuple[float, float, float]:
 
 
 def us76_rho_a(altitude_m: float) -> tuple[float, float]:
-    """(ρ [kg/m³], a [m/s]) of :func:`us76_rho_a_p`: the ``atmosphere`` argument of :func:`flight_outputs`."""
+    """(ρ [kg/m³], a [m/s]) of :func:`us76_rho_a_p`: the ``atmosphere`` argument of
+    :func:`flight_outputs`."""
     rho, a, _ = us76_rho_a_p(altitude_m)
     return rho, a
 
@@ -94,10 +99,12 @@ def us76_rho_a(altitude_m: float) -> tuple[float, float]:
 def specific_force_frd_mps2(
     x: npt.NDArray[np.float64], xdot: npt.NDArray[np.float64], g_mps2: float
 ) -> npt.NDArray[np.float64]:
-    """Specific force f = (F_non-gravity)/m in FRD [m/s²] from a rigid-body state and its derivative.
+    """Specific force f = (F_non-gravity)/m in FRD [m/s²] from a rigid-body state and its
+    derivative.
 
-    From the rigid-body equation v̇ = f + R_E^B [0, 0, g] − ω × v (see :mod:`flight_sim.rigid_body`):
-    f = v̇ + ω × v − R_E^B [0, 0, g].  What an IMU accelerometer at the CG measures.
+    From the rigid-body equation v̇ = f + R_E^B [0, 0, g] − ω × v (see
+    :mod:`flight_sim.rigid_body`): f = v̇ + ω × v − R_E^B [0, 0, g].  What an IMU accelerometer at
+    the CG measures.
 
     Parameters
     ----------

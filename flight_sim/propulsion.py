@@ -7,8 +7,8 @@ x axis shifted by ``offset_z_m`` = z_T (positive down), so a thrust T gives M_y 
 
 Throttle τ is a fraction clipped to [throttle_min, throttle_max]; :meth:`throttle_for_thrust` tells
 whether a wanted thrust is reachable instead of clipping silently.  Both models share the signature
-``thrust_n(throttle, env)`` with ``env = model.environment(air)`` (P_a for the rocket, ρ for the jet): the
-:class:`ThrustLaw` protocol.
+``thrust_n(throttle, env)`` with ``env = model.environment(air)`` (P_a for the rocket, ρ for the
+jet): the :class:`ThrustLaw` protocol.
 """
 
 from __future__ import annotations
@@ -26,9 +26,10 @@ from flight_sim.constants import G0_SEED_MPS2, RHO0_SL_KGPM3
 
 
 class ThrustLaw(Protocol):
-    """A propulsion model with a throttle-to-thrust law (:class:`RocketThrust`, :class:`ThrottleThrust`),
-    what the seed-000 trim and derivatives need: ``env = model.environment(air)`` is the atmospheric
-    quantity the thrust depends on, passed back to :meth:`thrust_n` and :meth:`throttle_for_thrust`."""
+    """A propulsion model with a throttle-to-thrust law (:class:`RocketThrust`,
+    :class:`ThrottleThrust`), what the seed-000 trim and derivatives need:
+    ``env = model.environment(air)`` is the atmospheric quantity the thrust depends on, passed back
+    to :meth:`thrust_n` and :meth:`throttle_for_thrust`."""
 
     offset_z_m: float
 
@@ -51,9 +52,10 @@ def _finite(name: str, value: object) -> None:
 class RocketThrust:
     """Seed-000 thrust law with throttle-controlled propellant mass flow.
 
-    ``F = q_e(τ) g0 ISP + (P_e − P_a) A_e``  (seed 000, "Thrust force, expressed in aircraft frame"),
-    ``q_e(τ) = q_e,min + τ (q_e,max − q_e,min)``  ("the command τ makes the propellant mass flow vary";
-    the seed gives no law, a linear one is the simplest that spans the engine's range).
+    ``F = q_e(τ) g0 ISP + (P_e − P_a) A_e``  (seed 000, "Thrust force, expressed in aircraft
+    frame"), ``q_e(τ) = q_e,min + τ (q_e,max − q_e,min)``  ("the command τ makes the propellant
+    mass flow vary"; the seed gives no law, a linear one is the simplest that spans the engine's
+    range).
 
     Attributes
     ----------
@@ -111,8 +113,8 @@ class RocketThrust:
         )
 
     def throttle_for_thrust(self, thrust_n: float, pressure_pa: float) -> float:
-        """Throttle τ giving ``thrust_n`` at ambient pressure P_a [Pa]; raises ValueError naming the
-        reachable thrust range when τ would leave [throttle_min, throttle_max]."""
+        """Throttle τ giving ``thrust_n`` at ambient pressure P_a [Pa]; raises ValueError naming
+        the reachable thrust range when τ would leave [throttle_min, throttle_max]."""
         pressure_term = (self.exit_pressure_pa - pressure_pa) * self.exit_area_m2
         q_e = (thrust_n - pressure_term) / (self.g0_mps2 * self.isp_s)
         tau = (q_e - self.mass_flow_min_kgps) / (self.mass_flow_max_kgps - self.mass_flow_min_kgps)
@@ -141,7 +143,8 @@ class RocketThrust:
 class ThrottleThrust:
     """Simple throttle-to-thrust model: ``T = τ T_max (ρ / ρ_ref)^n`` (τ clipped to its limits).
 
-    Thrust does not depend on airspeed (the "constant thrust (jet)" case of seed 001, C_Tu = −2 C_T0).
+    Thrust does not depend on airspeed (the "constant thrust (jet)" case of seed 001, C_Tu = −2
+    C_T0).
 
     Attributes
     ----------
@@ -182,7 +185,8 @@ class ThrottleThrust:
         return tau * self.max_thrust_n * (rho_kgpm3 / self.rho_ref_kgpm3) ** self.density_exponent
 
     def throttle_for_thrust(self, thrust_n: float, rho_kgpm3: float) -> float:
-        """Throttle τ giving ``thrust_n`` at ρ; ValueError naming the reachable range when impossible."""
+        """Throttle τ giving ``thrust_n`` at ρ; ValueError naming the reachable range when
+        impossible."""
         available = self.max_thrust_n * (rho_kgpm3 / self.rho_ref_kgpm3) ** self.density_exponent
         tau = thrust_n / available
         if not self.throttle_min - 1e-12 <= tau <= self.throttle_max + 1e-12:
@@ -208,7 +212,8 @@ PROPULSION_MODELS = ("rocket", "throttle")
 
 
 class NoThrust:
-    """Engines off: no thrust and no moment at any throttle (a glider; the plant contract test's free body)."""
+    """Engines off: no thrust and no moment at any throttle (a glider; the plant contract test's
+    free body)."""
 
     def environment(self, air: AirData) -> float:
         """No atmospheric dependence: 0."""

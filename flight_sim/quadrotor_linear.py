@@ -2,19 +2,21 @@
 
 The seed's 12-state Euler form ``x = (x, y, z, φ, θ, ψ, u, v, w, p, q, r)`` with the control wrench
 ``u = (Z_c, L_c, M_c, N_c)`` as input is linearized numerically (central differences,
-:func:`flight_sim.linearize.jacobians`) at the hover trim ``x0 = 0`` (any position), ``u0 = (−m g, 0, 0, 0)``.
+:func:`flight_sim.linearize.jacobians`) at the hover trim ``x0 = 0`` (any position),
+``u0 = (−m g, 0, 0, 0)``.
 
 The seed derives (and the tests check) that at hover
 
 * Δẋ_E = Δu, Δẏ_E = Δv, Δż_E = Δw; Δφ̇ = Δp, Δθ̇ = Δq, Δψ̇ = Δr;
 * Δu̇ = −g Δθ, Δv̇ = g Δφ, Δẇ = ΔZ_c / m;
 * Δṗ = ΔL_c / I_x, Δq̇ = ΔM_c / I_y, Δṙ = ΔN_c / I_z;
-* the drag terms drop out: ∂(ν V_a v)/∂v = ν (V_a I + v vᵀ/V_a) → 0 as v → 0, and likewise for μ|ω|ω.
+* the drag terms drop out: ∂(ν V_a v)/∂v = ν (V_a I + v vᵀ/V_a) → 0 as v → 0, and likewise for
+  μ|ω|ω.
 
-Seed transcription errors corrected here (derived again from the equations above): the seed's second
-copy of the rate equations prints ``Δq̇ = −ΔM_c/I_y`` (sign dropped in extraction; its own longitudinal
-block has ``+ΔM_c/I_y``), the lateral block prints ``q Δφ`` for ``g Δφ`` and ``I_u``/``I_r`` for
-``I_y``/``I_x``.
+Seed transcription errors corrected here (derived again from the equations above): the seed's
+second copy of the rate equations prints ``Δq̇ = −ΔM_c/I_y`` (sign dropped in extraction; its own
+longitudinal block has ``+ΔM_c/I_y``), the lateral block prints ``q Δφ`` for ``g Δφ`` and
+``I_u``/``I_r`` for ``I_y``/``I_x``.
 
 The model decouples into four subsystems, each a :class:`LinearSubsystem`:
 
@@ -77,7 +79,8 @@ def euler_rhs(
 
     Returns
     -------
-    ndarray (12,): the time derivative, Euler rates from ``T(φ, θ) ω`` (seed's attitude influence matrix).
+    ndarray (12,): the time derivative, Euler rates from ``T(φ, θ) ω`` (seed's attitude influence
+    matrix).
     """
     x = rigid_body.state_from_euler_state(np.asarray(xe, dtype=float))
     force, moment = plant.forces_moments(t, x, wrench)
@@ -139,7 +142,8 @@ def seed_hover_matrices(
 
 
 def decouple(model: LinearModel) -> HoverModels:
-    """Split a 12-state hover :class:`LinearModel` into :class:`HoverModels` (seed's four subsystems).
+    """Split a 12-state hover :class:`LinearModel` into :class:`HoverModels` (seed's four
+    subsystems).
 
     Raises ValueError if the model couples the subsystems (entries outside the blocks larger than
     1e-6 of the largest entry), i.e. if the point is not a hover.

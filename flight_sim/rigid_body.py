@@ -1,4 +1,5 @@
-"""Rigid-body 6-DOF equations of motion over a flat Earth (seed 001, "General equations of motion").
+"""Rigid-body 6-DOF equations of motion over a flat Earth (seed 001, "General equations of
+motion").
 
 State layout (flat ``np.ndarray``, 13 entries; attitude as a unit quaternion, see ``frames``):
 
@@ -7,8 +8,9 @@ index  name                 unit       meaning
 =====  ===================  =========  =========================================================
 0..2   pos_ned              m          position of the CG in NED (north, east, down)
 3..6   quat_frd_from_ned    -          attitude [w, x, y, z] of FRD relative to NED
-7..9   vel_frd              m/s        velocity of the CG relative to Earth, FRD components (u, v, w)
-10..12 omega_frd            rad/s      body rates relative to Earth (inertial, flat Earth) (p, q, r)
+7..9   vel_frd              m/s        velocity of the CG relative to Earth, FRD components (u, v,
+w) 10..12 omega_frd            rad/s      body rates relative to Earth (inertial, flat Earth) (p,
+q, r)
 =====  ===================  =========  =========================================================
 
 The seeds' 12-state form (x, y, z, φ, θ, ψ, u, v, w, p, q, r) is available through
@@ -21,22 +23,23 @@ Equations (seed 001), F and M the non-gravity force [N] and moment about the CG 
 * v̇_frd = F/m + R_E^B [0, 0, g] − ω × v
 * ω̇ = J⁻¹ (M − ω × J ω)
 
-With J having only the I_xz product (symmetric aircraft), ``J⁻¹ (M − ω × Jω)`` is exactly the seed's
-Γ1..Γ8 form (ṗ = Γ1 pq − Γ2 qr + Γ3 L + Γ4 N, q̇ = Γ5 pr − Γ6 (p² − r²) + M/J_y,
+With J having only the I_xz product (symmetric aircraft), ``J⁻¹ (M − ω × Jω)`` is exactly the
+seed's Γ1..Γ8 form (ṗ = Γ1 pq − Γ2 qr + Γ3 L + Γ4 N, q̇ = Γ5 pr − Γ6 (p² − r²) + M/J_y,
 ṙ = Γ7 pq − Γ1 qr + Γ4 L + Γ8 N); :func:`gamma_coefficients` gives them and a test checks the
 equivalence.  The general matrix form also accepts I_xy and I_yz.
 
 Seed erratum (re-derived): seed 001 prints ṙ = Γ7 pq − Γ8 qr and the first entry of J⁻¹ as ``I_z``.
 Inverting J = [[I_x, 0, −I_xz], [0, I_y, 0], [−I_xz, 0, I_z]] gives J⁻¹ = [[I_z/Γ, 0, I_xz/Γ],
-[0, 1/I_y, 0], [I_xz/Γ, 0, I_x/Γ]], and expanding J⁻¹ (−ω × Jω) gives the r-row coefficient of qr as
-−Γ1 (the same Γ1 as in ṗ), not −Γ8 (Beard & McLain, "Small Unmanned Aircraft", eq. 3.17, agrees).
-The code implements the matrix form; the Γ form is the test's cross-check.
+[0, 1/I_y, 0], [I_xz/Γ, 0, I_x/Γ]], and expanding J⁻¹ (−ω × Jω) gives the r-row coefficient of qr
+as −Γ1 (the same Γ1 as in ṗ), not −Γ8 (Beard & McLain, "Small Unmanned Aircraft", eq. 3.17,
+agrees). The code implements the matrix form; the Γ form is the test's cross-check.
 
 Speed: :func:`derivatives` runs the compiled kernel of :mod:`flight_sim.kernels` when numba is
-installed (its pure-Python source, :func:`derivatives_reference`, is what the physics tests integrate).
+installed (its pure-Python source, :func:`derivatives_reference`, is what the physics tests
+integrate).
 
-Inertia sign convention: products of inertia are I_xz = ∫ x z dm (Etkin's and Beard & McLain's); the
-tensor is J = [[I_x, −I_xy, −I_xz], [−I_xy, I_y, −I_yz], [−I_xz, −I_yz, I_z]].
+Inertia sign convention: products of inertia are I_xz = ∫ x z dm (Etkin's and Beard & McLain's);
+the tensor is J = [[I_x, −I_xy, −I_xz], [−I_xy, I_y, −I_yz], [−I_xz, −I_yz, I_z]].
 """
 
 from __future__ import annotations
@@ -180,12 +183,13 @@ def derivatives(
     Parameters
     ----------
     x : ndarray (>= 13,)
-        State, layout in the module docstring.  Entries past 13 (a vehicle's own states) are ignored.
+        State, layout in the module docstring.  Entries past 13 (a vehicle's own states) are
+        ignored.
     force_frd : array (3,)
         Non-gravity external force at the CG [N], FRD (x forward, y right, z down).
     moment_frd : array (3,)
-        External moment about the CG [N m], FRD (L roll right wing down, M pitch nose up, N yaw nose
-        right positive).
+        External moment about the CG [N m], FRD (L roll right wing down, M pitch nose up, N yaw
+        nose right positive).
     mass_props : MassProperties
     g : float
         Gravity [m/s²], along +z_ned (down).  ``constants.G0_MPS2`` by default; the seeds use 9.81.
@@ -200,7 +204,8 @@ def derivatives(
     Notes
     -----
     Runs the compiled kernel :func:`flight_sim.kernels.rigid_body_derivatives` when numba is
-    available (the pure-Python source is ``rigid_body_derivatives_py``, the reference the tests use).
+    available (the pure-Python source is ``rigid_body_derivatives_py``, the reference the tests
+    use).
     """
     if out is None:
         out = np.empty(N_STATES)
@@ -224,7 +229,8 @@ def derivatives_reference(
     g: float = G0_MPS2,
     out: npt.NDArray[np.float64] | None = None,
 ) -> npt.NDArray[np.float64]:
-    """Same as :func:`derivatives`, always through the pure-Python/numpy source (never compiled)."""
+    """Same as :func:`derivatives`, always through the pure-Python/numpy source (never
+    compiled)."""
     if out is None:
         out = np.empty(N_STATES)
     return kernels.rigid_body_derivatives_py(
@@ -267,13 +273,15 @@ def kinetic_energy(x: npt.NDArray[np.float64], mass_props: MassProperties) -> fl
 def angular_momentum_ned(
     x: npt.NDArray[np.float64], mass_props: MassProperties
 ) -> npt.NDArray[np.float64]:
-    """Angular momentum about the CG [kg m²/s] in NED components: R_B^E J ω (flat Earth = inertial)."""
+    """Angular momentum about the CG [kg m²/s] in NED components: R_B^E J ω (flat Earth =
+    inertial)."""
     h_frd = mass_props.inertia_frd_kgm2 @ np.asarray(x[OMEGA_FRD], dtype=float)
     return frames.dcm_ned_from_frd(x[QUAT]) @ h_frd
 
 
 def euler_state_from_state(x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-    """13-entry quaternion state -> the seeds' 12-entry Euler state (x, y, z, φ, θ, ψ, u, v, w, p, q, r)."""
+    """13-entry quaternion state -> the seeds' 12-entry Euler state (x, y, z, φ, θ, ψ, u, v, w, p,
+    q, r)."""
     xe = np.empty(12)
     xe[0:3] = x[POS_NED]
     xe[3:6] = frames.euler_from_quat(x[QUAT])
@@ -293,7 +301,8 @@ def state_from_euler_state(
 
 
 def normalize_quaternion(x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-    """Renormalize the quaternion ``x[3:7]`` of state ``x`` in place (after each integration step)."""
+    """Renormalize the quaternion ``x[3:7]`` of state ``x`` in place (after each integration
+    step)."""
     if type(x) is np.ndarray and x.dtype == np.float64:
         return kernels.normalize_quaternion(x)
     return kernels.normalize_quaternion_py(x)

@@ -15,10 +15,11 @@ dependence of the coefficients; V is the *relative* speed deviation ΔV/V_eq)::
     m_q = Q S ℓ_ref² C_mq / (I_yy V)
     m_δm = Q S ℓ_ref C_mδm / I_yy,   C_mδm = (Y / ℓ_ref) C_Nδm
 
-The seed's C_Nα holds the rotation angle fixed.  Differentiating C_N = C_x sin α + C_z cos α and the
-fin term of C_m completely adds ``C_x cos α − C_z sin α`` to C_Nα and ``(Y − X)/ℓ_ref ∂C_Nδm/∂α δm``
-to C_mα: about 0.9 % of m_α for ``missile_m08``.  :func:`analytic_derivatives` gives both
-(``complete=False`` is the seed's formula, ``complete=True`` what the model's Jacobian must equal).
+The seed's C_Nα holds the rotation angle fixed.  Differentiating C_N = C_x sin α + C_z cos α and
+the fin term of C_m completely adds ``C_x cos α − C_z sin α`` to C_Nα and
+``(Y − X)/ℓ_ref ∂C_Nδm/∂α δm`` to C_mα: about 0.9 % of m_α for ``missile_m08``.
+:func:`analytic_derivatives` gives both (``complete=False`` is the seed's formula,
+``complete=True`` what the model's Jacobian must equal).
 
 Known inconsistency (see ``docs/seed000_findings.md``): the seed's printed m_α = −13.226 and
 m_δm = −13.736 are the table-based values (−32.26, −33.51) times ℓ_ref = 0.41; every other printed
@@ -98,7 +99,8 @@ def analytic_derivatives(
     propulsion: Any = None,
     complete: bool = False,
 ) -> LongitudinalDerivatives:
-    """The seed's analytic derivatives at a :class:`Seed000Trim` (formulas in the module docstring).
+    """The seed's analytic derivatives at a :class:`Seed000Trim` (formulas in the module
+    docstring).
 
     Parameters
     ----------
@@ -251,7 +253,8 @@ class LongitudinalPointModel:
     def trim_state(
         self, trim: Seed000Trim
     ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-        """State and input vectors (x, u) at a :class:`Seed000Trim` (throttle from the propulsion model)."""
+        """State and input vectors (x, u) at a :class:`Seed000Trim` (throttle from the propulsion
+        model)."""
         x = np.array(
             [trim.airspeed_mps, 0.0, trim.alpha_rad, 0.0, trim.alpha_rad, trim.altitude_m]
         )
@@ -303,7 +306,8 @@ class Seed000Vehicle:
         *,
         rho_override_kgpm3: float | Literal["file"] | None = "file",
     ) -> Seed000Trim:
-        """:func:`trim_level` at (mach, altitude) (defaults: the file's condition and density option)."""
+        """:func:`trim_level` at (mach, altitude) (defaults: the file's condition and density
+        option)."""
         mach = self.mach if mach is None else mach
         altitude_m = self.altitude_m if altitude_m is None else altitude_m
         if mach is None or altitude_m is None:
@@ -347,7 +351,8 @@ class Seed000Vehicle:
 
     @classmethod
     def from_plant(cls, plant: FixedWingPlant, mach: float | None = None) -> Seed000Vehicle:
-        """The seed view of a :class:`flight_sim.fixed_wing.FixedWingPlant` with a coefficient model.
+        """The seed view of a :class:`flight_sim.fixed_wing.FixedWingPlant` with a coefficient
+        model.
 
         The nominal Mach is the plant's nominal airspeed over US76 a(h) unless ``mach`` is given.
         """
@@ -386,8 +391,8 @@ def load_seed000_vehicle(name_or_path: str | Path, mach: float | None = None) ->
 def trim_state_13(
     trim: Seed000Trim, throttle: float
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-    """13-state rigid-body vector and the input (elevator, aileron, rudder, throttle) at a seed trim
-    (wings level, heading north, z_ned = −altitude)."""
+    """13-state rigid-body vector and the input (elevator, aileron, rudder, throttle) at a seed
+    trim (wings level, heading north, z_ned = −altitude)."""
     e = np.zeros(12)
     e[2] = -trim.altitude_m
     e[4] = trim.alpha_rad
@@ -401,11 +406,12 @@ def plant_seed_form(
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """Numerical (A, B) of a full 6-DOF plant in the seed's (V rel., γ, α, q, θ, z) form at a trim.
 
-    The seed state maps onto the rigid body as u = V cos α, w = V sin α, θ_body = γ + α (wings level,
-    β = p = r = 0), z_ned = −z; the seed's θ state is the integral of q, so its column is zero, as in
-    the seed.  Rows: V̇ = (u u̇ + w ẇ)/V, α̇ = (u ẇ − w u̇)/V², γ̇ = q − α̇, q̇, θ̇ = q, ż = −ż_ned
-    (the Jacobians of :func:`flight_sim.linearize.seed000_jacobians`), with V scaled to ΔV/V_eq as
-    the seed writes it.  Inputs: (elevator, throttle).  Returns ``(A (6, 6), B (6, 2))``.
+    The seed state maps onto the rigid body as u = V cos α, w = V sin α, θ_body = γ + α (wings
+    level, β = p = r = 0), z_ned = −z; the seed's θ state is the integral of q, so its column is
+    zero, as in the seed.  Rows: V̇ = (u u̇ + w ẇ)/V, α̇ = (u ẇ − w u̇)/V², γ̇ = q − α̇, q̇, θ̇ = q, ż =
+    −ż_ned (the Jacobians of :func:`flight_sim.linearize.seed000_jacobians`), with V scaled to
+    ΔV/V_eq as the seed writes it.  Inputs: (elevator, throttle).  Returns
+    ``(A (6, 6), B (6, 2))``.
     """
     _, u0 = trim_state_13(trim, throttle)
     xs0 = np.array([trim.airspeed_mps, 0.0, trim.alpha_rad, 0.0, trim.alpha_rad, trim.altitude_m])

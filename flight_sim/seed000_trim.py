@@ -1,6 +1,6 @@
-"""Seed 000 ("Control of aircraft"): the level-flight equilibrium by successive approximation on the
-coefficient model of :mod:`flight_sim.aero.coefficient_model` (the derivatives and the state-space model
-built on it: :mod:`flight_sim.seed000`).
+"""Seed 000 ("Control of aircraft"): the level-flight equilibrium by successive approximation on
+the coefficient model of :mod:`flight_sim.aero.coefficient_model` (the derivatives and the
+state-space model built on it: :mod:`flight_sim.seed000`).
 
 Equilibrium (seed pages "Search for equilibrium conditions", "Fin deflection at equilibrium",
 "Incidence at equilibrium", "Initializations").  The algorithm's flow chart did not survive the
@@ -31,7 +31,8 @@ from flight_sim.constants import G0_SEED_MPS2
 
 
 def atmosphere_at(altitude_m, rho_override_kgpm3=None):
-    """(ρ [kg/m³], p [Pa], a [m/s], source) at geometric altitude [m] from US76, ρ optionally overridden.
+    """(ρ [kg/m³], p [Pa], a [m/s], source) at geometric altitude [m] from US76, ρ optionally
+    overridden.
 
     The override exists because the seed's numerical application used ρ = 1.170 kg/m³ at 500 m
     where US76 gives 1.1673 kg/m³; speed of sound and pressure stay US76.
@@ -83,7 +84,8 @@ class Seed000Trim:
     iterations: int
 
     def air_data(self):
-        """:class:`flight_sim.aero.base.AirData` at the equilibrium (wings level, β = 0, still air)."""
+        """:class:`flight_sim.aero.base.AirData` at the equilibrium (wings level, β = 0, still
+        air)."""
         v, a = self.airspeed_mps, self.alpha_rad
         return AirData(
             np.array([v * math.cos(a), 0.0, v * math.sin(a)]),
@@ -204,6 +206,7 @@ def trim_level(
 
 
 def trim_throttle(trim, propulsion):
-    """Throttle τ [-] at which ``propulsion`` (a :class:`flight_sim.propulsion.ThrustLaw`) gives the trim
-    thrust F_eq in the trim's atmosphere; ValueError naming the reachable range when it cannot."""
+    """Throttle τ [-] at which ``propulsion`` (a :class:`flight_sim.propulsion.ThrustLaw`) gives
+    the trim thrust F_eq in the trim's atmosphere; ValueError naming the reachable range when it
+    cannot."""
     return propulsion.throttle_for_thrust(trim.thrust_n, propulsion.environment(trim.air_data()))

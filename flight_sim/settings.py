@@ -3,20 +3,23 @@
 A :class:`Setting` is the one source of a setting's limits; everything that checks or shows one is
 produced from it, so the limits cannot disagree:
 
-* the core's dataclasses check their fields with :meth:`SettingGroup.check` (or :meth:`Setting.check`);
+* the core's dataclasses check their fields with :meth:`SettingGroup.check` (or
+  :meth:`Setting.check`);
 * the YAML loaders read a section with :meth:`SettingGroup.read` through
   :class:`flight_sim.config.ConfigReader` (errors name the file, the key and the allowed range);
-* the ROS nodes declare their parameters from :attr:`Setting.param`, :meth:`Setting.param_default` and
-  :meth:`Setting.param_range` (the descriptor itself is made in the adapter layer,
+* the ROS nodes declare their parameters from :attr:`Setting.param`, :meth:`Setting.param_default`
+  and :meth:`Setting.param_range` (the descriptor itself is made in the adapter layer,
   ``ros_convert.descriptor_from_setting``: the core imports no ROS module);
 * the command-line tools add their options with :meth:`Setting.add_argument`;
 * ``docs/settings.md`` is generated from the groups (``tools/settings_doc.py``).
 
-Units: values are SI (radians) inside.  A setting whose file key ends in ``_deg`` (``_degps``) while its
-name ends in ``_rad`` (``_radps``) is written in degrees in YAML and on the command line, converted on
-load; such a key may also be written in radians (``<base>_rad``), checked against the same range.
+Units: values are SI (radians) inside.  A setting whose file key ends in ``_deg`` (``_degps``)
+while its name ends in ``_rad`` (``_radps``) is written in degrees in YAML and on the command line,
+converted on load; such a key may also be written in radians (``<base>_rad``), checked against the
+same range.
 
-The plant core's own declarations (the simulator's settings) are in :mod:`flight_sim.simulator_declarations`.
+The plant core's own declarations (the simulator's settings) are in
+:mod:`flight_sim.simulator_declarations`.
 """
 
 from __future__ import annotations
@@ -35,7 +38,8 @@ _MISSING = object()
 
 
 class SettingError(ValueError):
-    """A value refused by a :class:`Setting`; the message names the setting, the value and the range."""
+    """A value refused by a :class:`Setting`; the message names the setting, the value and the
+    range."""
 
 
 def _g(v: object) -> str:
@@ -99,7 +103,8 @@ class Setting:
 
     @property
     def scale(self) -> float:
-        """File (and command-line) units per SI unit: 180/π for a degree key of a radian setting, else 1."""
+        """File (and command-line) units per SI unit: 180/π for a degree key of a radian setting,
+        else 1."""
         if self.key != self.name and (self.key.endswith("_deg") or self.key.endswith("_degps")):
             return 180.0 / math.pi
         return 1.0
@@ -113,7 +118,8 @@ class Setting:
         )
 
     def range_text(self, scale: float = 1.0) -> str:
-        """The allowed range as the error messages print it, e.g. ``(0, 1000]``; ``scale`` per SI unit."""
+        """The allowed range as the error messages print it, e.g. ``(0, 1000]``; ``scale`` per SI
+        unit."""
         if self.kind not in ("float", "int"):
             return ", ".join(self.choices) if self.choices else ""
         lo_num, hi_num = self.bounds(scale)
@@ -126,8 +132,8 @@ class Setting:
 
     # ------------------------------------------------------------------ checking
     def bounds(self, scale: float = 1.0) -> tuple[float | None, float | None]:
-        """``(lo, hi)`` in units of ``scale`` per SI unit (None = unbounded), rounded to 12 digits so that a
-        bound written in degrees compares equal to itself after the conversion."""
+        """``(lo, hi)`` in units of ``scale`` per SI unit (None = unbounded), rounded to 12 digits
+        so that a bound written in degrees compares equal to itself after the conversion."""
 
         def conv(v: float | None) -> float | None:
             return None if v is None else (v if scale == 1.0 else float(f"{v * scale:.12g}"))
@@ -135,7 +141,8 @@ class Setting:
         return conv(self.min), conv(self.max)
 
     def in_range(self, value: float, scale: float = 1.0) -> bool:
-        """True when a number (in units of ``scale``) lies in the range (``inf`` counts when ``allow_inf``)."""
+        """True when a number (in units of ``scale``) lies in the range (``inf`` counts when
+        ``allow_inf``)."""
         if self.allow_inf and value == math.inf:
             return True
         if not math.isfinite(value):
@@ -146,8 +153,9 @@ class Setting:
         return not (hi is not None and (value > hi or (self.max_exclusive and value == hi)))
 
     def check(self, value: Any, owner: str = "") -> Any:
-        """``value`` (SI) converted to the setting's type; :class:`SettingError` naming the setting, the value
-        and the allowed range if it is refused.  ``owner`` prefixes the name (``RollGains``)."""
+        """``value`` (SI) converted to the setting's type; :class:`SettingError` naming the
+        setting, the value and the allowed range if it is refused.  ``owner`` prefixes the name
+        (``RollGains``)."""
         who = f"{owner}.{self.name}" if owner else self.name
         if self.kind in ("float", "int"):
             if (
@@ -202,7 +210,8 @@ class Setting:
         return reader.has(self.key) or (self.scale != 1.0 and reader.has(self.name))
 
     def to_si(self, value: Any) -> Any:
-        """A value in the file's units → SI (``math.radians`` for a degree key, as the loaders always did)."""
+        """A value in the file's units → SI (``math.radians`` for a degree key, as the loaders
+        always did)."""
         return math.radians(value) if self.scale != 1.0 else value
 
     def from_si(self, value: Any) -> Any:
@@ -210,11 +219,11 @@ class Setting:
         return math.degrees(value) if self.scale != 1.0 else value
 
     def read(self, reader: ConfigReader, default: Any = _MISSING, si: bool = True) -> Any:
-        """The value (SI; in the file's units with ``si=False``) from a YAML section; ``default`` when
-        absent (else "missing required key").
+        """The value (SI; in the file's units with ``si=False``) from a YAML section; ``default``
+        when absent (else "missing required key").
 
-        Errors are :class:`flight_sim.config.ConfigError` naming the file, the key and the allowed range in
-        the key's units."""
+        Errors are :class:`flight_sim.config.ConfigError` naming the file, the key and the allowed
+        range in the key's units."""
         key = self.key
         if not self.present(reader):
             if default is _MISSING:
@@ -248,12 +257,13 @@ class Setting:
         except SettingError as exc:
             raise reader.error(key, str(exc).split(" ", 1)[1]) from None
 
-    # ------------------------------------------------------------------ ROS parameters (no ROS import)
+    # -------------------------------------------------------------- ROS parameters (no ROS import)
     def param_scale(self) -> float:
         return self.scale if self.param_in_file_units else 1.0
 
     def param_default(self) -> Any:
-        """The ROS parameter's default: ``unset`` when the core has none, in the parameter's units."""
+        """The ROS parameter's default: ``unset`` when the core has none, in the parameter's
+        units."""
         if self.default is None or (isinstance(self.default, float) and math.isnan(self.default)):
             return self.unset
         if self.kind == "float":
@@ -263,17 +273,18 @@ class Setting:
                 else float(self.default)
             )
         if self.kind in ("float_array", "str_array"):
-            # ROS types a parameter by its default: an empty list has no element type, so "none" is `unset`
+            # ROS types a parameter by its default: an empty list has no element type, so "none" is
+            # `unset`
             return (
                 list(self.default) if len(self.default) or self.unset is None else list(self.unset)
             )
         return self.default
 
     def param_range(self) -> tuple[float, float] | tuple[int, int] | None:
-        """``(lo, hi)`` for the ROS descriptor in the parameter's units (including ``unset``), or None when
-        the range is open-ended or admits inf (ROS ranges cannot say so: the node checks those values
-        through the core's :meth:`check`).  ROS ranges are inclusive: an exclusive bound is enforced by
-        the core's check."""
+        """``(lo, hi)`` for the ROS descriptor in the parameter's units (including ``unset``), or
+        None when the range is open-ended or admits inf (ROS ranges cannot say so: the node checks
+        those values through the core's :meth:`check`).  ROS ranges are inclusive: an exclusive
+        bound is enforced by the core's check."""
         if (
             self.kind not in ("float", "int")
             or self.min is None
@@ -289,7 +300,8 @@ class Setting:
         return (int(lo), int(hi)) if self.kind == "int" else (float(lo), float(hi))
 
     def param_doc(self) -> str:
-        """The descriptor's one-line description: doc, unit and range (in the parameter's units)."""
+        """The descriptor's one-line description: doc, unit and range (in the parameter's
+        units)."""
         unit = self.file_unit if self.param_in_file_units else self.unit
         rng = self.range_text(self.param_scale())
         extra = f"; {self.unset!r} = not given" if self.unset is not None else ""
@@ -322,9 +334,10 @@ class Setting:
         help: str | None = None,
         **kwargs: Any,
     ) -> argparse.Action:
-        """Add ``--<flag>`` (default: the file key with ``-``) to an argparse parser, in the file's units
-        (degrees for a degree key), its help made from the declaration; the value is checked (and
-        converted to SI) by :meth:`option_value`, so the tool reports a refusal its own way."""
+        """Add ``--<flag>`` (default: the file key with ``-``) to an argparse parser, in the file's
+        units (degrees for a degree key), its help made from the declaration; the value is checked
+        (and converted to SI) by :meth:`option_value`, so the tool reports a refusal its own
+        way."""
         flag = flag or "--" + self.key.replace("_", "-")
         unit = f" [{self.file_unit}]" if self.file_unit != "-" else ""
         text = help or self.doc
@@ -336,8 +349,9 @@ class Setting:
         return parser.add_argument(flag, **kwargs)
 
     def option_value(self, value: Any, flag: str | None = None) -> Any:
-        """A command-line value (file units) checked against the declaration and converted to SI; None stays
-        None.  :class:`SettingError` ``<flag> must be > 0 and <= 2000 m/s, got -5.0`` on refusal."""
+        """A command-line value (file units) checked against the declaration and converted to SI;
+        None stays None.  :class:`SettingError` ``<flag> must be > 0 and <= 2000 m/s, got -5.0`` on
+        refusal."""
         if value is None:
             return None
         flag = flag or "--" + self.key.replace("_", "-")
@@ -418,14 +432,16 @@ class SettingGroup:
         return any(name in (s.name, s.key, s.param) for s in self.settings)
 
     def check(self, obj: object, owner: str | None = None) -> None:
-        """Check every declared field of a dataclass instance ``obj`` (:class:`SettingError` on refusal)."""
+        """Check every declared field of a dataclass instance ``obj`` (:class:`SettingError` on
+        refusal)."""
         owner = owner or type(obj).__name__
         for s in self.settings:
             if hasattr(obj, s.name):
                 s.check(getattr(obj, s.name), owner)
 
     def read(self, reader: ConfigReader, names: Iterable[str] | None = None) -> dict[str, Any]:
-        """``{name: SI value}`` of the settings a YAML section gives (absent ones left out; no finish)."""
+        """``{name: SI value}`` of the settings a YAML section gives (absent ones left out; no
+        finish)."""
         out = {}
         for s in self.settings:
             if (names is None or s.name in names) and s.present(reader):

@@ -1,7 +1,7 @@
-"""The simulator's pure core loop: the plant stepped through its protocol, actuator limits, command hold
-and failsafe, the lockstep barrier and timing statistics, on integer-ns time.  No ROS import: everything
-the simulator node does is runnable and testable here and in the modules beside it (list below); the
-node (:mod:`flight_sim.nodes.simulator_node`) only converts messages and reports.
+"""The simulator's pure core loop: the plant stepped through its protocol, actuator limits, command
+hold and failsafe, the lockstep barrier and timing statistics, on integer-ns time.  No ROS import:
+everything the simulator node does is runnable and testable here and in the modules beside it (list
+below); the node (:mod:`flight_sim.nodes.simulator_node`) only converts messages and reports.
 
 Time
 ----
@@ -12,26 +12,27 @@ published, and in lockstep the barrier is taken, once per frame.
 
 Commands
 --------
-A command is a set of ``(channel, value)`` pairs with a stamp (the sim time of the state it answers) and
-a source (the answering controller's name).  Channels are the plant's ``INPUT_NAMES`` (fixed wing:
-``elevator`` [rad], ``aileron`` [rad], ``rudder`` [rad], ``throttle`` [-, 0..1]; quadrotor:
-``rotor_0..3`` in the plant's unit).  Values are held (zero-order hold) until the next command of that
-channel.  Applied value = ``clip(held, min, max)``; a channel whose last command is older than
-``command_timeout_s`` of **sim time** falls back to its neutral (trim) value and is reported as in
-failsafe until a fresh command arrives (recovery).  Channels never commanded stay at neutral and are not
-in failsafe.
+A command is a set of ``(channel, value)`` pairs with a stamp (the sim time of the state it
+answers) and a source (the answering controller's name).  Channels are the plant's ``INPUT_NAMES``
+(fixed wing: ``elevator`` [rad], ``aileron`` [rad], ``rudder`` [rad], ``throttle`` [-, 0..1];
+quadrotor: ``rotor_0..3`` in the plant's unit).  Values are held (zero-order hold) until the next
+command of that channel.  Applied value = ``clip(held, min, max)``; a channel whose last command is
+older than ``command_timeout_s`` of **sim time** falls back to its neutral (trim) value and is
+reported as in failsafe until a fresh command arrives (recovery).  Channels never commanded stay at
+neutral and are not in failsafe.
 
 Stamp rules
 -----------
 * lockstep: only a command stamped with the **current** frame counts; an older stamp is dropped
   (``stale``); a stamp later than the current frame is a protocol error (``future``), dropped.
-* realtime: a command answers some earlier state, so any stamp ``<= t`` is accepted unless it is older
-  than the channel's last accepted stamp (out of order → ``stale``); a stamp ``> t`` is ``future``.
+* realtime: a command answers some earlier state, so any stamp ``<= t`` is accepted unless it is
+  older than the channel's last accepted stamp (out of order → ``stale``); a stamp ``> t`` is
+  ``future``.
 
 Lockstep barrier
 ----------------
-:class:`flight_sim.lockstep.LockstepBarrier`: every due, live participant answers each frame; a silent
-one times out by name and rejoins when it answers again.
+:class:`flight_sim.lockstep.LockstepBarrier`: every due, live participant answers each frame; a
+silent one times out by name and rejoins when it answers again.
 
 Modules
 -------
@@ -39,9 +40,10 @@ This module holds the :class:`Simulation` loop only; its parts live beside it: l
 (:mod:`flight_sim.limits`), command records (:mod:`flight_sim.commands`), lockstep
 (:mod:`flight_sim.lockstep`), timing statistics (:mod:`flight_sim.timing`), outputs
 (:mod:`flight_sim.outputs`), initial condition and settings (:mod:`flight_sim.initial_condition`,
-:mod:`flight_sim.simulator_settings`), the builder from a vehicle file (:mod:`flight_sim.sim_builder`)
-and the halt / stop / catch-up rules (:mod:`flight_sim.run_control`).  The plant is used only through
-the :class:`flight_sim.plant.Plant` protocol.
+:mod:`flight_sim.simulator_settings`), the builder from a vehicle file
+(:mod:`flight_sim.sim_builder`) and the halt / stop / catch-up rules
+(:mod:`flight_sim.run_control`).  The plant is used only through the
+:class:`flight_sim.plant.Plant` protocol.
 """
 
 from __future__ import annotations
@@ -77,12 +79,14 @@ class Simulation:
     Parameters
     ----------
     plant : flight_sim.plant.Plant
-        Used through the protocol only: ``STATE_NAMES``, ``INPUT_NAMES``, ``step`` (one RK4 step with the
-        quaternion renormalisation, compiled where the plant has a kernel) and ``specific_force_frd_mps2``.
+        Used through the protocol only: ``STATE_NAMES``, ``INPUT_NAMES``, ``step`` (one RK4 step
+        with the quaternion renormalisation, compiled where the plant has a kernel) and
+        ``specific_force_frd_mps2``.
     x0 : array (n,)
         Initial state (also the reset state).
     limits : sequence of flight_sim.limits.ChannelLimits, optional
-        One per plant input, in ``INPUT_NAMES`` order; default ``[-inf, inf]`` with neutral = ``u0``.
+        One per plant input, in ``INPUT_NAMES`` order; default ``[-inf, inf]`` with neutral =
+        ``u0``.
     u0 : array (m,), optional
         Neutral/trim inputs, used when ``limits`` is not given (default zeros).
     rate_hz : float
@@ -170,9 +174,11 @@ class Simulation:
         return self.step_index // self.publish_every
 
     def reset(self, x0: npt.ArrayLike | None = None, neutral: npt.ArrayLike | None = None) -> None:
-        """Back to t = 0 at ``x0`` (default: the stored initial state); clears commands and statistics.
+        """Back to t = 0 at ``x0`` (default: the stored initial state); clears commands and
+        statistics.
 
-        ``neutral`` (array (m,)) replaces the neutral/trim inputs (re-trim).  Validates before changing.
+        ``neutral`` (array (m,)) replaces the neutral/trim inputs (re-trim).  Validates before
+        changing.
         """
         x0_arr = neutral_arr = None
         if x0 is not None:
@@ -274,10 +280,10 @@ class Simulation:
         return ACCEPTED
 
     def reject(self, source: str, reason: str) -> str:
-        """Count one refused command of ``source`` for ``reason`` (one of the results of :meth:`command`)
-        in :attr:`rejections`; returns ``reason``.  For refusals decided before :meth:`command` (a sample
-        that does not decode); the number of sources counted by name is bounded
-        (:class:`flight_sim.commands.RejectionCounts`)."""
+        """Count one refused command of ``source`` for ``reason`` (one of the results of
+        :meth:`command`) in :attr:`rejections`; returns ``reason``.  For refusals decided before
+        :meth:`command` (a sample that does not decode); the number of sources counted by name is
+        bounded (:class:`flight_sim.commands.RejectionCounts`)."""
         return self.rejections.count(source, reason)
 
     def mark_published(self, wall_s: float) -> None:
@@ -330,7 +336,8 @@ class Simulation:
         return self.barrier.complete
 
     def record_tick(self, compute_s: float, period_s: float, late_ticks: int = 0) -> None:
-        """Real-time accounting of one tick: its compute time, whether it overran, ticks skipped."""
+        """Real-time accounting of one tick: its compute time, whether it overran, ticks
+        skipped."""
         t = self.ticks
         t.ticks += 1
         t.compute.add(compute_s)
@@ -340,6 +347,6 @@ class Simulation:
 
     # ------------------------------------------------------------------ outputs
     def specific_force_frd(self) -> npt.NDArray[np.float64]:
-        """Specific force (F_non-gravity)/m in FRD [m/s²] at the current state and applied inputs: what an
-        IMU accelerometer at the CG measures (the plant's ``specific_force_frd_mps2``)."""
+        """Specific force (F_non-gravity)/m in FRD [m/s²] at the current state and applied inputs:
+        what an IMU accelerometer at the CG measures (the plant's ``specific_force_frd_mps2``)."""
         return self.plant.specific_force_frd_mps2(self.t_s, self.x, self.u_applied)

@@ -1,5 +1,6 @@
-"""The plant core's settings, declared once with :mod:`flight_sim.settings`: the simulator's (simulator node
-parameters, the scenario file's ``simulator`` section, :class:`flight_sim.simulator_settings.SimulatorSettings` and
+"""The plant core's settings, declared once with :mod:`flight_sim.settings`: the simulator's
+(simulator node parameters, the scenario file's ``simulator`` section,
+:class:`flight_sim.simulator_settings.SimulatorSettings` and
 :class:`flight_sim.initial_condition.InitialCondition`) and the limits of a trim request.
 
 ``python -m flight_sim.simulator_declarations`` prints their Markdown tables (the whole project's:
@@ -13,9 +14,9 @@ from flight_sim.settings import Setting, SettingGroup, markdown
 MODES = ("lockstep", "realtime")
 IC_KINDS = ("trim", "state")
 
-#: Integration rate: 10 kHz is 100x the 100 Hz every shipped scenario uses and about 8x slower than real
-#: time at the measured lockstep rate (1,200-1,300 steps/s); the core's former 100 kHz admitted rates no
-#: node or file could set.
+#: Integration rate: 10 kHz is 100x the 100 Hz every shipped scenario uses and about 8x slower than
+#: real time at the measured lockstep rate (1,200-1,300 steps/s); the core's former 100 kHz
+#: admitted rates no node or file could set.
 RATE_HZ = Setting("rate_hz", "Hz", "integration rate", 100.0, min=1.0, max=1.0e4, read_only=True)
 
 SIMULATOR = SettingGroup(
@@ -103,10 +104,11 @@ SIMULATOR = SettingGroup(
     ),
 )
 
-#: Bank of the initial coordinated turn: 80 deg is a load factor 1/cos(80 deg) = 5.8, beyond every vehicle
-#: here (the node and the scenario files allowed 80 deg, the core 85 deg: the tightest one is kept).
-#: Airspeed: 2,000 m/s covers the Mach 5 the `mach` setting allows at any altitude up to 30 km
-#: (a <= 340 m/s, V <= 1,701 m/s); the scenario files allowed 5,000 and the core had no bound.
+#: Bank of the initial coordinated turn: 80 deg is a load factor 1/cos(80 deg) = 5.8, beyond every
+#: vehicle here (the node and the scenario files allowed 80 deg, the core 85 deg: the tightest one
+#: is kept). Airspeed: 2,000 m/s covers the Mach 5 the `mach` setting allows at any altitude up to
+#: 30 km (a <= 340 m/s, V <= 1,701 m/s); the scenario files allowed 5,000 and the core had no
+#: bound.
 INITIAL = SettingGroup(
     "simulator.initial",
     "Initial condition: simulator parameters `initial.*` and the scenario "
@@ -212,7 +214,8 @@ GROUPS = (SIMULATOR, INITIAL, TRIM)
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m flight_sim.simulator_declarations``: the Markdown tables of the plant core's groups."""
+    """``python -m flight_sim.simulator_declarations``: the Markdown tables of the plant core's
+    groups."""
     print(markdown(GROUPS, "Simulator settings"), end="")
     return 0
 

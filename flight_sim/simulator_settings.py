@@ -1,4 +1,5 @@
-"""The simulator's settings record (what the simulator node configures), validated on construction."""
+"""The simulator's settings record (what the simulator node configures), validated on
+construction."""
 
 from dataclasses import dataclass, field
 

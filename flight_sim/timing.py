@@ -1,4 +1,5 @@
-"""Timing statistics of a simulation run: rolling percentiles (latency, compute time) and tick counts."""
+"""Timing statistics of a simulation run: rolling percentiles (latency, compute time) and tick
+counts."""
 
 import math
 from dataclasses import dataclass, field
@@ -7,14 +8,16 @@ import numpy as np
 
 
 class RollingStats:
-    """Count, maximum and percentiles of every sample since the last reset (latency / compute time) [s].
+    """Count, maximum and percentiles of every sample since the last reset (latency / compute time)
+    [s].
 
-    Exact (``numpy.percentile`` of the stored samples) up to :attr:`EXACT_SAMPLES` samples; beyond that the
-    percentiles come from a histogram with logarithmic bins of relative width :attr:`RESOLUTION` (0.5 %)
-    between :attr:`LOW_S` and :attr:`HIGH_S`, so a query costs the same after an hour as after a second
-    (the simulator answers them in the slack of its real-time loop: a percentile of 45,000 stored samples
-    took ~0.6 ms, enough to make the next 4 ms frame late) and memory stays fixed.  Histogram percentiles
-    are the geometric centre of the bin holding the rank, i.e. within ±0.25 % of the exact value.
+    Exact (``numpy.percentile`` of the stored samples) up to :attr:`EXACT_SAMPLES` samples; beyond
+    that the percentiles come from a histogram with logarithmic bins of relative width
+    :attr:`RESOLUTION` (0.5 %) between :attr:`LOW_S` and :attr:`HIGH_S`, so a query costs the same
+    after an hour as after a second (the simulator answers them in the slack of its real-time loop:
+    a percentile of 45,000 stored samples took ~0.6 ms, enough to make the next 4 ms frame late)
+    and memory stays fixed.  Histogram percentiles are the geometric centre of the bin holding the
+    rank, i.e. within ±0.25 % of the exact value.
     """
 
     EXACT_SAMPLES = 1000
@@ -59,7 +62,8 @@ class RollingStats:
 
 @dataclass
 class TickStats:
-    """Real-time tick accounting: ticks run, ticks missed (a tick started after its successor was due)."""
+    """Real-time tick accounting: ticks run, ticks missed (a tick started after its successor was
+    due)."""
 
     ticks: int = 0
     missed: int = 0

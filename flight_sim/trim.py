@@ -1,23 +1,25 @@
 """General numerical trim of the full nonlinear fixed-wing model (scipy.optimize.least_squares).
 
-Trim conditions (:class:`TrimSpec`), all at a given airspeed V_a [m/s], altitude h [m] and air-relative
-flight-path angle γ [rad] (γ > 0 climbing), heading ψ [rad]:
+Trim conditions (:class:`TrimSpec`), all at a given airspeed V_a [m/s], altitude h [m] and
+air-relative flight-path angle γ [rad] (γ > 0 climbing), heading ψ [rad]:
 
 * **straight** flight (level when γ = 0, steady climb/descent otherwise) at a given sideslip β
   (default 0: symmetric flight).  With β ≠ 0 this is the seed's **steady sideslip** (seed 001,
   "Steady Sideslip": Y + m g sin φ = 0, L = 0, N = 0 solved for δr, δa, φ; here the full nonlinear
   equations, so the seed's linear ratios δr/β, δa/β, φ/β are the small-β limit).
 * **coordinated turn** at a given turn rate ω = ψ̇ [rad/s] *or* bank angle φ [rad] (seed 001,
-  "Coordinated Turn": the angular velocity is constant and vertical, ω_frd = ω (−sin θ, sin φ cos θ,
-  cos φ cos θ); no aerodynamic side force, i.e. zero lateral specific force f_y = Y/m = 0 — the ball
-  is centred).  For level turns the seed derives tan φ = ω u0/g and n = sec φ; the tests check these.
+  "Coordinated Turn": the angular velocity is constant and vertical, ω_frd = ω (−sin θ, sin φ cos
+  θ, cos φ cos θ); no aerodynamic side force, i.e. zero lateral specific force f_y = Y/m = 0 — the
+  ball is centred).  For level turns the seed derives tan φ = ω u0/g and n = sec φ; the tests check
+  these.
 
 Unknowns and equations.  The state is built from (α, β, φ, θ, ω): body air velocity
 (V cos α cos β, V sin β, V sin α cos β) plus the steady wind in FRD, body rates from ω as above,
 position (0, 0, −h).  The residuals are the six rigid-body accelerations (u̇, v̇, ẇ [m/s²] scaled by
 1/g; ṗ, q̇, ṙ [rad/s²]), the flight-path constraint γ_a(state) − γ, and for a turn f_y/g.  Free
-variables: straight — α, θ, φ, δe, δa, δr, δt (7 = 7 equations); turn — α, β, θ, φ or ω, δe, δa, δr,
-δt (8 = 8).  The controls are bounded by the actuator limits (:class:`flight_sim.fixed_wing.ActuatorLimits`).
+variables: straight — α, θ, φ, δe, δa, δr, δt (7 = 7 equations); turn — α, β, θ, φ or ω, δe, δa,
+δr, δt (8 = 8).  The controls are bounded by the actuator limits
+(:class:`flight_sim.fixed_wing.ActuatorLimits`).
 
 A trim that cannot be reached is never returned as a point: :func:`solve_trim` gives a
 :class:`TrimResult` with ``ok = False`` and a reason naming the saturated control and its limit
@@ -39,7 +41,8 @@ from flight_sim import frames, rigid_body
 from flight_sim.aero.base import CONTROL_NAMES, CONTROL_UNITS
 from flight_sim.simulator_declarations import INITIAL, TRIM_ALTITUDE_M
 
-#: Largest scaled residual accepted as a trim (accelerations / g, angular accelerations [rad/s²], γ [rad]).
+#: Largest scaled residual accepted as a trim (accelerations / g, angular accelerations [rad/s²], γ
+#: [rad]).
 RESIDUAL_TOL = 1e-8
 
 #: The plant trim works on: a :class:`flight_sim.fixed_wing.FixedWingPlant` (not imported here:
@@ -89,7 +92,8 @@ class TrimSpec:
     turn_rate_radps : float or None   ω = ψ̇ [rad/s] of a coordinated turn (> 0 right turn)
     bank_rad : float or None  φ [rad] of a coordinated turn (> 0 right wing down), |φ| < 80°
 
-    At most one of ``turn_rate_radps`` / ``bank_rad``; a turn has ``sideslip_rad = 0`` (its β is an unknown).
+    At most one of ``turn_rate_radps`` / ``bank_rad``; a turn has ``sideslip_rad = 0`` (its β is an
+    unknown).
     """
 
     airspeed_mps: float
@@ -439,7 +443,8 @@ def solve_trim(
 
 
 def spec_from_mach(plant: FixedWingLike, mach: float, altitude_m: float, **kw: Any) -> TrimSpec:
-    """A :class:`TrimSpec` at Mach ``mach`` [-] and altitude [m]: V = M a(h) with the plant's US76 a."""
+    """A :class:`TrimSpec` at Mach ``mach`` [-] and altitude [m]: V = M a(h) with the plant's US76
+    a."""
     _finite("mach", mach, 0.0, None, lo_exclusive=True)
     return TrimSpec(
         airspeed_mps=mach * plant.atmosphere(altitude_m)[1], altitude_m=altitude_m, **kw
@@ -447,7 +452,8 @@ def spec_from_mach(plant: FixedWingLike, mach: float, altitude_m: float, **kw: A
 
 
 def trim(plant: FixedWingLike, spec: TrimSpec | None = None, **spec_kw: Any) -> TrimPoint:
-    """:func:`solve_trim` returning the :class:`TrimPoint` or raising :class:`TrimError` (reason inside).
+    """:func:`solve_trim` returning the :class:`TrimPoint` or raising :class:`TrimError` (reason
+    inside).
 
     ``trim(plant, TrimSpec(...))`` or ``trim(plant, airspeed_mps=..., altitude_m=..., ...)``; with
     neither, the plant's nominal condition (``plant.nominal``) in straight and level flight.
@@ -486,7 +492,8 @@ def steady_sideslip_ratios(
 ) -> tuple[float, ...]:
     """The seed's linear steady-sideslip solve (seed 001 "Steady Sideslip", Etkin eq. 7.8,4).
 
-    Solves ``[[Y_δr, Y_δa, m g], [L_δr, L_δa, 0], [N_δr, N_δa, 0]] [δr, δa, φ]ᵀ = −[Y_v, L_v, N_v]ᵀ v``
+    Solves
+    ``[[Y_δr, Y_δa, m g], [L_δr, L_δa, 0], [N_δr, N_δa, 0]] [δr, δa, φ]ᵀ = −[Y_v, L_v, N_v]ᵀ v``
     (dimensional derivatives, any consistent unit system; ``mg`` the weight, ``u0`` the speed) and
     returns ``(δr/β, δa/β, φ/β)`` with β = v/u0 [rad/rad].  The nonlinear :func:`solve_trim` with
     ``sideslip_rad`` tends to these ratios as β → 0.

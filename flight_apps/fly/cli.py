@@ -1,4 +1,5 @@
-"""``fly`` command line: parse and check the arguments, load the scenario, run it under a signal handler."""
+"""``fly`` command line: parse and check the arguments, load the scenario, run it under a signal
+handler."""
 
 import argparse
 import dataclasses

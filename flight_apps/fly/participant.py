@@ -1,12 +1,12 @@
-"""The launcher's ROS side: a lockstep participant named ``fly`` that records, drives the setpoints and
-supervises the run (the protocol in the module docstring of :mod:`flight_apps.fly`).
+"""The launcher's ROS side: a lockstep participant named ``fly`` that records, drives the setpoints
+and supervises the run (the protocol in the module docstring of :mod:`flight_apps.fly`).
 
-For frame k it waits until both state topics stamped t_k have arrived (:class:`SampleRecorder`), then
-answers on ``actuator_cmd`` with an empty JointState stamped t_k (``frame_id = fly``); when a setpoint
-changes at t_{k+1} the answer first waits for every due controller's answer to frame k and for the
-acknowledgement of the new setpoints (:class:`SetpointPublisher`).  Frame 0 is answered only once every
-awaited node, setpoint subscriber and (with logging) the recorder's subscriptions are matched.  In real-time
-mode it only listens and publishes the setpoints of the latest state.
+For frame k it waits until both state topics stamped t_k have arrived (:class:`SampleRecorder`),
+then answers on ``actuator_cmd`` with an empty JointState stamped t_k (``frame_id = fly``); when a
+setpoint changes at t_{k+1} the answer first waits for every due controller's answer to frame k and
+for the acknowledgement of the new setpoints (:class:`SetpointPublisher`).  Frame 0 is answered
+only once every awaited node, setpoint subscriber and (with logging) the recorder's subscriptions
+are matched.  In real-time mode it only listens and publishes the setpoints of the latest state.
 """
 
 import signal
@@ -25,12 +25,14 @@ from flight_apps.fly.setpoints import ACK_TIMEOUT_S, SetpointPublisher
 from flight_apps.fly.status import EXIT_INTERRUPTED, EXIT_NODE, EXIT_OK
 from flight_ros import ros_convert as rc
 
-#: Wall time between "the recorder subscribes to every state topic" and the first lockstep answer [s].
+#: Wall time between "the recorder subscribes to every state topic" and the first lockstep answer
+#: [s].
 RECORDER_SETTLE_S = 2.0
 
 
 def frame_ns(scenario):
-    """Frame period [ns] of the scenario's simulator (rate_hz default 100, publish_every default 1)."""
+    """Frame period [ns] of the scenario's simulator (rate_hz default 100, publish_every default
+    1)."""
     rate = float(scenario.simulator_parameter("rate_hz", 100.0))
     return int(round(1e9 / rate)) * int(scenario.simulator_parameter("publish_every", 1))
 
@@ -87,7 +89,7 @@ class LockstepParticipant:
                 )
                 self.participants.append((c.name, every))
 
-    # -- ROS set-up ---------------------------------------------------------------------------------
+    # -- ROS set-up -------------------------------------------------------------------------------
     def _init_ros(self):
         rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
         self.node = rclpy.create_node("fly")
@@ -111,7 +113,7 @@ class LockstepParticipant:
         self.executor = rc.make_executor()
         self.executor.add_node(n)
 
-    # -- callbacks ------------------------------------------------------------------------------------
+    # -- callbacks --------------------------------------------------------------------------------
     def _on_diag(self, msg):
         for s in msg.status:
             if s.name == "analysis: recording":
@@ -144,7 +146,8 @@ class LockstepParticipant:
             self.finished = True
 
     def _on_cmd(self, msg):
-        """Answers of the controllers (``actuator_cmd``): which participant answered which frame."""
+        """Answers of the controllers (``actuator_cmd``): which participant answered which
+        frame."""
         src = msg.header.frame_id
         if src == "fly":
             return
@@ -153,16 +156,16 @@ class LockstepParticipant:
         if self.pending_ns == t_ns:
             self._answer(t_ns)
 
-    # -- lockstep answers -----------------------------------------------------------------------------
+    # -- lockstep answers -------------------------------------------------------------------------
     def _due(self, t_ns):
         """Lockstep participants (controllers) due to answer the frame stamped ``t_ns``."""
         k = t_ns // self.frame_ns
         return {name for name, every in self.participants if k % every == 0}
 
     def _answer(self, t_ns, force=False):
-        """Lockstep answer of frame k (docstring of :mod:`flight_apps.fly`): when a setpoint changes at t_{k+1},
-        first wait until every due controller has answered frame k, publish the setpoints and wait for
-        their acknowledgements; then the empty answer stamped t_k."""
+        """Lockstep answer of frame k (docstring of :mod:`flight_apps.fly`): when a setpoint
+        changes at t_{k+1}, first wait until every due controller has answered frame k, publish the
+        setpoints and wait for their acknowledgements; then the empty answer stamped t_k."""
         if t_ns <= self.answered_ns:
             self._send_answer(t_ns)  # frame re-offered by the simulator: answer again
             return
@@ -194,7 +197,7 @@ class LockstepParticipant:
     def recording(self):
         return self.recorder.recording(self.end_ns)
 
-    # -- readiness and supervision ---------------------------------------------------------------------
+    # -- readiness and supervision ----------------------------------------------------------------
     def _check_ready(self):
         n = self.node
         names = {name for name, _ns in n.get_node_names_and_namespaces()}
@@ -223,10 +226,11 @@ class LockstepParticipant:
         return waiting
 
     def _recorder_unmatched(self):
-        """What keeps the recorder from receiving every publisher's messages from frame 0 on: the graph
-        shows a publisher before DDS has matched it with the recorder's subscription (seconds under load),
-        so wait for the recorder's own count (``analysis: recording`` on /diagnostics), sent after every
-        lockstep participant's actuator_cmd publisher is in the graph."""
+        """What keeps the recorder from receiving every publisher's messages from frame 0 on: the
+        graph shows a publisher before DDS has matched it with the recorder's subscription (seconds
+        under load), so wait for the recorder's own count (``analysis: recording`` on
+        /diagnostics), sent after every lockstep participant's actuator_cmd publisher is in the
+        graph."""
         now = time.monotonic()
         want = {name for name, _every in self.participants} | {"fly"}
         have = {i.node_name for i in self.node.get_publishers_info_by_topic("/actuator_cmd")}
@@ -245,7 +249,8 @@ class LockstepParticipant:
         return [f"the recorder to match {', '.join(short)}"] if short else []
 
     def spin(self):
-        """Run to the end; returns the exit status so far (EXIT_OK, EXIT_NODE, EXIT_INTERRUPTED)."""
+        """Run to the end; returns the exit status so far (EXIT_OK, EXIT_NODE,
+        EXIT_INTERRUPTED)."""
         self._init_ros()
         try:
             return self._spin()
@@ -302,8 +307,9 @@ class LockstepParticipant:
                 last_check = now
                 waiting = self._check_ready()
                 if not waiting and self.expect_recorder and self.ready_since is None:
-                    # the graph shows the recorder's subscriptions before every publisher has matched
-                    # them: give discovery time (frame 0 is re-offered meanwhile, so nothing is lost)
+                    # the graph shows the recorder's subscriptions before every publisher has
+                    # matched them: give discovery time (frame 0 is re-offered meanwhile, so
+                    # nothing is lost)
                     self.ready_since = now
                 if not waiting and (
                     not self.expect_recorder or now - self.ready_since >= RECORDER_SETTLE_S

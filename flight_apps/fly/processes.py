@@ -1,9 +1,11 @@
-"""The launcher's child processes: their command lines and params files, start, CPU-idle wait, stop.
+"""The launcher's child processes: their command lines and params files, start, CPU-idle wait,
+stop.
 
-Children are spawned before the launcher starts ROS (no DDS threads are running at ``fork``), each in its
-own session, with ``PR_SET_PDEATHSIG = SIGTERM`` so that they end even if the launcher is SIGKILLed.  Their
-output goes to ``<run dir>/<name>.log``.  Stopping: first the simulator, then every other child: SIGINT,
-SIGTERM to those still running after the stop timeout, SIGKILL after another; every child is reaped.
+Children are spawned before the launcher starts ROS (no DDS threads are running at ``fork``), each
+in its own session, with ``PR_SET_PDEATHSIG = SIGTERM`` so that they end even if the launcher is
+SIGKILLed.  Their output goes to ``<run dir>/<name>.log``.  Stopping: first the simulator, then
+every other child: SIGINT, SIGTERM to those still running after the stop timeout, SIGKILL after
+another; every child is reaped.
 """
 
 import ctypes
@@ -20,7 +22,8 @@ _PR_SET_PDEATHSIG = 1
 
 
 def _child_setup():
-    """In the child before exec: end with the launcher (Linux PR_SET_PDEATHSIG); no-op elsewhere."""
+    """In the child before exec: end with the launcher (Linux PR_SET_PDEATHSIG); no-op
+    elsewhere."""
     try:
         ctypes.CDLL("libc.so.6", use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
     except (OSError, AttributeError):
@@ -139,7 +142,8 @@ def build_processes(scenario, run_dir, bin_dir, log_dir=None, bag_path=None):
             ("vehicle", scenario.vehicle),
         ]
         if scenario.mode == "lockstep":
-            # byte-identical bags on every run (issue 8): canonical recording of the scenario's topics only
+            # byte-identical bags on every run (issue 8): canonical recording of the scenario's
+            # topics only
             params += [("deterministic", True), ("topics", recorded_topics(scenario))]
         pf = write_params_file(run_dir, "analysis", params)
         procs.append(
@@ -174,10 +178,10 @@ SIMULATOR_TOPICS = (
 
 
 def recorded_topics(scenario):
-    """Topics the recorder records in a lockstep run (sorted, absolute): the simulator's state topics,
-    ``/actuator_cmd`` (every controller's and the launcher's answers) and the scenario's setpoint topics.
-    ``/diagnostics`` is left out: its content (latencies) is wall-clock measurement, and the bag's users
-    (``flight-analyze bag``, replay) do not read it."""
+    """Topics the recorder records in a lockstep run (sorted, absolute): the simulator's state
+    topics, ``/actuator_cmd`` (every controller's and the launcher's answers) and the scenario's
+    setpoint topics. ``/diagnostics`` is left out: its content (latencies) is wall-clock
+    measurement, and the bag's users (``flight-analyze bag``, replay) do not read it."""
     setpoints = {s.topic if s.topic.startswith("/") else "/" + s.topic for s in scenario.setpoints}
     return sorted(set(SIMULATOR_TOPICS) | {"/actuator_cmd"} | setpoints)
 
@@ -192,8 +196,9 @@ def _cpu_ticks(pid):
 
 
 def wait_until_idle(p, timeout_s, window_s=0.5, max_ticks=2, stop=lambda: False):
-    """Wait until process ``p`` has used at most ``max_ticks`` CPU ticks in ``window_s`` of wall time
-    (the recorder has drained its queues); returns False on timeout.  ``stop()`` true ends the wait."""
+    """Wait until process ``p`` has used at most ``max_ticks`` CPU ticks in ``window_s`` of wall
+    time (the recorder has drained its queues); returns False on timeout.  ``stop()`` true ends the
+    wait."""
     deadline = time.monotonic() + timeout_s
     last = _cpu_ticks(p.proc.pid)
     while last is not None and time.monotonic() < deadline and not stop():

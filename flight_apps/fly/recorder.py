@@ -1,7 +1,9 @@
-"""The launcher's record of the run: one row per frame stamp joining ``aero/air_data`` and ``odom``.
+"""The launcher's record of the run: one row per frame stamp joining ``aero/air_data`` and
+``odom``.
 
-The Euler angles and body rates of a row are computed from ``odom``'s quaternion and twist (the same numbers
-``aero/euler_ned`` / ``aero/rates_frd`` carry), so two state topics make a complete sample.
+The Euler angles and body rates of a row are computed from ``odom``'s quaternion and twist (the
+same numbers ``aero/euler_ned`` / ``aero/rates_frd`` carry), so two state topics make a complete
+sample.
 """
 
 import numpy as np
@@ -18,8 +20,8 @@ COMPLETE = AIR | ODOM
 class SampleRecorder:
     """Rows ``t_ns -> [mask, signals (len SIGNAL_NAMES), x (13)]`` filled from the state messages.
 
-    ``on_complete(t_ns, signals)`` is called after every message that leaves the row of its frame complete
-    (again when the simulator re-offers a frame: the lockstep answer is then sent again).
+    ``on_complete(t_ns, signals)`` is called after every message that leaves the row of its frame
+    complete (again when the simulator re-offers a frame: the lockstep answer is then sent again).
     """
 
     def __init__(self, on_complete):

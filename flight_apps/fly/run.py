@@ -1,5 +1,6 @@
-"""One run of ``fly``: run directory, children started before ROS, the participant spun to the end, the
-children stopped, the acceptance criteria evaluated and the verdict printed (:mod:`flight_apps.fly`)."""
+"""One run of ``fly``: run directory, children started before ROS, the participant spun to the end,
+the children stopped, the acceptance criteria evaluated and the verdict printed
+(:mod:`flight_apps.fly`)."""
 
 import os
 import shutil
@@ -24,23 +25,24 @@ FLY_DDS_PROFILE = "dds/fly_participant.xml"
 
 
 def use_fly_dds_profile() -> None:
-    """Select :data:`FLY_DDS_PROFILE` for this process (not the children, already started) unless the
-    user set their own ``FASTRTPS_DEFAULT_PROFILES_FILE``; call before rclpy is loaded."""
+    """Select :data:`FLY_DDS_PROFILE` for this process (not the children, already started) unless
+    the user set their own ``FASTRTPS_DEFAULT_PROFILES_FILE``; call before rclpy is loaded."""
     profile = config_dir() / FLY_DDS_PROFILE
     if "FASTRTPS_DEFAULT_PROFILES_FILE" not in os.environ and profile.is_file():
         os.environ["FASTRTPS_DEFAULT_PROFILES_FILE"] = str(profile)
 
 
 def default_log_dir():
-    """Where a scenario with ``logging: true`` logs without ``--log-dir``: ``<repo>/out`` in a source tree
-    (gitignored; not the repository's ``bags/``), else ``./out``."""
+    """Where a scenario with ``logging: true`` logs without ``--log-dir``: ``<repo>/out`` in a
+    source tree (gitignored; not the repository's ``bags/``), else ``./out``."""
     if (REPO_ROOT / ".git").exists() and os.access(REPO_ROOT, os.W_OK):
         return REPO_ROOT / "out"
     return Path.cwd() / "out"
 
 
 class Interrupted:
-    """Signal handler that only records the signal; the run loop polls ``signum`` and stops the children."""
+    """Signal handler that only records the signal; the run loop polls ``signum`` and stops the
+    children."""
 
     def __init__(self):
         self.signum = None
@@ -95,9 +97,9 @@ def run(
     try:
         for p in procs:
             p.start(env)
-        # rclpy, its DDS libraries and the message packages are loaded only now: the children above were
-        # forked from a process without them, and a run refused before this point (bad scenario, missing
-        # executable) never pays their start-up
+        # rclpy, its DDS libraries and the message packages are loaded only now: the children above
+        # were forked from a process without them, and a run refused before this point (bad
+        # scenario, missing executable) never pays their start-up
         use_fly_dds_profile()
         from flight_apps.fly.participant import LockstepParticipant
 

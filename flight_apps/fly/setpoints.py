@@ -1,9 +1,10 @@
-"""The scenario's setpoints on the sim clock: which changed at a frame, publishing them, waiting for the acks.
+"""The scenario's setpoints on the sim clock: which changed at a frame, publishing them, waiting
+for the acks.
 
-Setpoints are published reliable and transient-local (depth 1), so a late subscriber still gets the present
-value.  In lockstep each publication waits until every subscriber has acknowledged it
-(``wait_for_all_acked``): the setpoints then sit in the controllers' queues before the simulator can
-publish the state they apply to (module docstring of :mod:`flight_apps.fly`).
+Setpoints are published reliable and transient-local (depth 1), so a late subscriber still gets the
+present value.  In lockstep each publication waits until every subscriber has acknowledged it
+(``wait_for_all_acked``): the setpoints then sit in the controllers' queues before the simulator
+can publish the state they apply to (module docstring of :mod:`flight_apps.fly`).
 """
 
 import numpy as np
@@ -22,7 +23,8 @@ MESSAGE_TYPES = {"float64": Float64, "point": PointStamped, "vector3": Vector3St
 
 
 class SetpointPublisher:
-    """One publisher per setpoint of the scenario on ``node``; remembers the last value sent of each."""
+    """One publisher per setpoint of the scenario on ``node``; remembers the last value sent of
+    each."""
 
     def __init__(self, node, setpoints, lockstep, err):
         qos = QoSProfile(
@@ -47,7 +49,8 @@ class SetpointPublisher:
         self.last_sent = {}
 
     def set_offsets(self, signals):
-        """Offsets of the relative setpoints from the first complete sample's ``signals`` (later calls: no-op)."""
+        """Offsets of the relative setpoints from the first complete sample's ``signals`` (later
+        calls: no-op)."""
         if self.offsets is None:
             self.offsets = {s.name: s.offsets(signals) for s in self.setpoints}
 
@@ -55,8 +58,8 @@ class SetpointPublisher:
         return [s.topic for s in self.setpoints]
 
     def changes(self, t_ns):
-        """[(spec, publisher, class, value)] of the setpoints whose value at ``t_ns`` differs from the
-        last sent."""
+        """[(spec, publisher, class, value)] of the setpoints whose value at ``t_ns`` differs from
+        the last sent."""
         if self.offsets is None:
             return []
         t_s = t_ns * 1e-9
@@ -69,9 +72,9 @@ class SetpointPublisher:
         return out
 
     def publish(self, t_ns, changes=None):
-        """Publish ``changes`` (default: every setpoint whose value at ``t_ns`` changed); in lockstep wait
-        until every subscriber acknowledged them (reliable QoS), so that they sit in the controllers'
-        queues before the simulator can publish the state they apply to."""
+        """Publish ``changes`` (default: every setpoint whose value at ``t_ns`` changed); in
+        lockstep wait until every subscriber acknowledged them (reliable QoS), so that they sit in
+        the controllers' queues before the simulator can publish the state they apply to."""
         if changes is None:
             changes = self.changes(t_ns)
         sent = []

@@ -1,6 +1,6 @@
-"""Exit status of ``fly`` (module docstring of :mod:`flight_apps.fly`): 0 every criterion passed, 1 a
-criterion failed, 2 bad scenario or arguments, 3 a node died, did not stop cleanly, or the run stalled /
-timed out, 130 interrupted (SIGINT/SIGTERM)."""
+"""Exit status of ``fly`` (module docstring of :mod:`flight_apps.fly`): 0 every criterion passed, 1
+a criterion failed, 2 bad scenario or arguments, 3 a node died, did not stop cleanly, or the run
+stalled / timed out, 130 interrupted (SIGINT/SIGTERM)."""
 
 EXIT_OK, EXIT_CRITERIA, EXIT_USAGE, EXIT_NODE, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
 

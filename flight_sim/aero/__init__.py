@@ -2,6 +2,7 @@
 
 Two families implement :class:`flight_sim.aero.base.AeroModel`:
 
-* :mod:`flight_sim.aero.coefficient_model`: the body/aerodynamic-axes coefficient model of seed 000.
+* :mod:`flight_sim.aero.coefficient_model`: the body/aerodynamic-axes coefficient model of seed
+  000.
 * :mod:`flight_sim.aero.stability_derivative_model`: the stability-derivative model of seed 001.
 """

@@ -27,7 +27,8 @@ ELEVATOR, AILERON, RUDDER, THROTTLE = range(4)
 
 @dataclass
 class AirData:
-    """Air-relative quantities at one instant (mutable so the plant can reuse one instance per step).
+    """Air-relative quantities at one instant (mutable so the plant can reuse one instance per
+    step).
 
     Attributes
     ----------

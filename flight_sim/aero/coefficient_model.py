@@ -34,8 +34,8 @@ Centre-of-gravity correction (seed): with the current CG at x_G(t),
     C_mq(t) = C_mq,ref ((x_G(t) − x_Fδm) / (x_ref − x_Fδm))²   (likewise C_nr)
 
 The seed writes the first two with C_N and C_Y; we derived the sign again: a force F_z = −Q S C_N
-applied at a point d = x_ref − x_G ahead of the CG on the body x axis gives M_y = −d F_z = d Q S C_N,
-so the correction is + d / ℓ_ref · C_N as printed.
+applied at a point d = x_ref − x_G ahead of the CG on the body x axis gives M_y = −d F_z = d Q S
+C_N, so the correction is + d / ℓ_ref · C_N as printed.
 
 Forces and moments (seed "Aerodynamic forces and moments in aircraft frame")::
 
@@ -138,7 +138,8 @@ class CoefficientAeroParams:
 
     @property
     def static_margin_cal(self) -> float:
-        """X / ℓ_ref about the *current* CG [calibres]; negative = statically stable (seed table)."""
+        """X / ℓ_ref about the *current* CG [calibres]; negative = statically stable (seed
+        table)."""
         return (self.x_m + self.x_ref_m - self.x_cg) / self.l_ref_m
 
 
@@ -150,7 +151,8 @@ class CoefficientAeroModel:
     params : CoefficientAeroParams
 
     The data's validity range (α, β, Mach) belongs to the vehicle file's top-level ``validity``
-    section and is checked by the plant (:meth:`flight_sim.fixed_wing.FixedWingPlant.check_validity`).
+    section and is checked by the plant
+    (:meth:`flight_sim.fixed_wing.FixedWingPlant.check_validity`).
     """
 
     validity = None
@@ -168,14 +170,16 @@ class CoefficientAeroModel:
         self.cn_r_cg = p.cn_r * ratio
 
     def with_cg(self, x_cg_m: float) -> CoefficientAeroModel:
-        """A copy of the model with the current CG at ``x_cg_m`` [m from the nose tip, positive forward]."""
+        """A copy of the model with the current CG at ``x_cg_m`` [m from the nose tip, positive
+        forward]."""
         return CoefficientAeroModel(replace(self.params, x_cg_m=float(x_cg_m)))
 
     # --- coefficients -------------------------------------------------------------------------
     def longitudinal_coefficients(
         self, alpha_rad: float, deltam_rad: float, q_hat: float = 0.0
     ) -> tuple[float, float, float, float, float, float]:
-        """(C_z, C_x, C_N, C_A, C_Nδm, C_m) at α, δm [rad] and q̂ = ℓ_ref q / V_a [-], about the current CG."""
+        """(C_z, C_x, C_N, C_A, C_Nδm, C_m) at α, δm [rad] and q̂ = ℓ_ref q / V_a [-], about the
+        current CG."""
         p = self.params
         cz = p.cz_alpha * (alpha_rad - p.alpha0_rad) + p.cz_deltam * deltam_rad + p.cz_q * q_hat
         cx = p.cx0 + p.k_polar * cz * cz
@@ -270,8 +274,9 @@ def load(reader: ConfigReader) -> CoefficientAeroModel:
     """Build a :class:`CoefficientAeroModel` from the ``aero`` section of a vehicle file.
 
     ``reader`` is a :class:`flight_sim.config.ConfigReader` of that section (``model: coefficient``
-    is read here too, so the section can be finished).  Keys: see ``config/vehicles/missile_m08.yaml``.
-    Unknown keys are refused (``reader.finish()``); every error names the file and key.
+    is read here too, so the section can be finished).  Keys: see
+    ``config/vehicles/missile_m08.yaml``. Unknown keys are refused (``reader.finish()``); every
+    error names the file and key.
     """
     reader.string("model", choices=("coefficient",))
     values = {}

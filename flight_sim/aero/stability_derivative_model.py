@@ -1,4 +1,5 @@
-"""Stability-derivative aerodynamic model of seed 001 ("Conventional A/C forces", "Stability derivatives").
+"""Stability-derivative aerodynamic model of seed 001 ("Conventional A/C forces", "Stability
+derivatives").
 
 Coefficients (seed 001 nondimensionalization table: forces by ½ρV²S, pitching moment by ½ρV²S c̄,
 rolling/yawing moments by ½ρV²S b; rates q̂ = q c̄/(2V), α̇̂ = α̇ c̄/(2V), p̂ = p b/(2V), r̂ = r b/(2V)):
@@ -15,27 +16,28 @@ Body forces from lift and drag (seed 001, "Lift + Drag -> body coordinates"):
 ``Z = −D sin α − L cos α``; the side force ``Y = ½ρV²S C_Y`` acts along body y.  This 2-D rotation
 ignores the β-rotation of drag (as the seed and Beard & McLain do); it is exact at β = 0.
 
-Frames and signs (:mod:`flight_sim.aero.base`): the "body" frame of this model is the FRD frame in which
-its derivatives were measured — for Etkin's 747 data the *stability axes* of the reference flight
-condition (x along the trim velocity, θ0 = α0 = 0).  α = atan2(w_a, u_a), β = asin(v_a/V_a) (positive:
-air from the right).  δe > 0 trailing edge down (C_mδe < 0), δa > 0 right aileron down (C_lδa < 0),
-δr > 0 trailing edge left (C_nδr < 0).  Moments are about the CG.
+Frames and signs (:mod:`flight_sim.aero.base`): the "body" frame of this model is the FRD frame in
+which its derivatives were measured — for Etkin's 747 data the *stability axes* of the reference
+flight condition (x along the trim velocity, θ0 = α0 = 0).  α = atan2(w_a, u_a), β = asin(v_a/V_a)
+(positive: air from the right).  δe > 0 trailing edge down (C_mδe < 0), δa > 0 right aileron down
+(C_lδa < 0), δr > 0 trailing edge left (C_nδr < 0).  Moments are about the CG.
 
 Relation to Etkin's nondimensional derivatives (seed 001, Table 5.1, at α0 = 0, θ0 = 0, constant
 thrust): ``C_zα = −(C_Lα + C_D0)``, ``C_xα = C_L0 − C_Dα``, ``C_zq = −C_Lq``, ``C_zα̇ = −C_Lα̇``,
-``C_zu = −M0 ∂C_L/∂M``, ``C_mu = M0 ∂C_m/∂M``, and with constant thrust ``C_Tu = −2 C_T0 = −2 C_D0`` so
-``C_xu = −M0 ∂C_D/∂M − 2 C_D0``.  :func:`from_etkin_derivatives` performs this conversion; the vehicle
-file carries the converted numbers with the formula in a comment.
+``C_zu = −M0 ∂C_L/∂M``, ``C_mu = M0 ∂C_m/∂M``, and with constant thrust
+``C_Tu = −2 C_T0 = −2 C_D0`` so ``C_xu = −M0 ∂C_D/∂M − 2 C_D0``.  :func:`from_etkin_derivatives`
+performs this conversion; the vehicle file carries the converted numbers with the formula in a
+comment.
 
 Drag polar
 ----------
-Seed 001 writes ``C_D = C_Dmin + K (C_L(α, q, δe) − C_Lmin)²``.  Taken literally the rate and control
-lift increments would then create drag: ∂C_D/∂q̂ = 2K(C_L0 − C_Lmin) C_Lq ≈ −0.53 for the 747, while
-Etkin's Table 6.1 gives C_xq = C_xα̇ = 0 and C_xδe = −3.8e−6.  Those increments are mostly tail lift,
-whose induced drag is negligible at the wing's scale, so the polar here uses the angle-of-attack
-lift ``C_L,α`` and the elevator drag is a separate (tiny) ``C_Dδe``; all Mach dependence of drag is in
-``C_DM`` (Table 5.1 lumps it into C_xu the same way).  This is the model that reproduces the seed's
-A_lon/B_lon.
+Seed 001 writes ``C_D = C_Dmin + K (C_L(α, q, δe) − C_Lmin)²``.  Taken literally the rate and
+control lift increments would then create drag: ∂C_D/∂q̂ = 2K(C_L0 − C_Lmin) C_Lq ≈ −0.53 for the
+747, while Etkin's Table 6.1 gives C_xq = C_xα̇ = 0 and C_xδe = −3.8e−6.  Those increments are
+mostly tail lift, whose induced drag is negligible at the wing's scale, so the polar here uses the
+angle-of-attack lift ``C_L,α`` and the elevator drag is a separate (tiny) ``C_Dδe``; all Mach
+dependence of drag is in ``C_DM`` (Table 5.1 lumps it into C_xu the same way).  This is the model
+that reproduces the seed's A_lon/B_lon.
 
 The α̇ term
 -----------
@@ -188,7 +190,8 @@ class StabilityDerivativeModel:
         omega_frd_radps: npt.NDArray[np.float64],
         controls: npt.NDArray[np.float64],
     ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-        """Aerodynamic force [N] and moment about the CG [N m] in FRD at α̇ = ``air.alpha_dot_radps``.
+        """Aerodynamic force [N] and moment about the CG [N m] in FRD at α̇ =
+        ``air.alpha_dot_radps``.
 
         Parameters
         ----------
@@ -250,7 +253,8 @@ class StabilityDerivativeModel:
         da: float,
         dr: float,
     ) -> tuple[float, float, float, float, float, float]:
-        """``(C_L, C_D, C_Y, C_l, C_m, C_n)`` at the given nondimensional state (reporting/tests)."""
+        """``(C_L, C_D, C_Y, C_l, C_m, C_n)`` at the given nondimensional state
+        (reporting/tests)."""
         c = self
         dm = mach - c.mach_ref
         cla = c.cl0 + c.cl_alpha * alpha_rad
@@ -361,9 +365,9 @@ def from_etkin_derivatives(
 ) -> StabilityDerivativeModel:
     """Convert Etkin's stability-axes nondimensional derivatives (α0 = θ0 = 0) to this model.
 
-    ``mach_ref`` must be the Mach of the reference condition in the atmosphere the plant uses, so the
-    Mach terms vanish there and ∂C/∂û = M0 ∂C/∂M.  Uses seed 001 Table 5.1 at α0 = 0 with constant
-    thrust (C_Tu = −2 C_D0): C_Lα = −C_zα − C_D0,
+    ``mach_ref`` must be the Mach of the reference condition in the atmosphere the plant uses, so
+    the Mach terms vanish there and ∂C/∂û = M0 ∂C/∂M.  Uses seed 001 Table 5.1 at α0 = 0 with
+    constant thrust (C_Tu = −2 C_D0): C_Lα = −C_zα − C_D0,
     C_Dα = C_L0 − C_xα and K = C_Dα / (2 C_Lα (C_L0 − C_Lmin)), C_Dmin = C_D0 − K (C_L0 − C_Lmin)²,
     C_Lq = −C_zq, C_Lα̇ = −C_zα̇, C_Lδe = −C_zδe, C_Dδe = −C_xδe, ∂C_L/∂M = −C_zu/M0,
     ∂C_D/∂M = −(C_xu + 2 C_D0)/M0, ∂C_m/∂M = C_mu/M0.  ``lateral`` is a dict of the ``cy_*``,

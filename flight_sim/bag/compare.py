@@ -4,8 +4,9 @@ A command message is reduced to a flat mapping ``{field path: float}`` (numbers,
 arrays; strings and the header are skipped: they carry no command).  Live and recorded commands
 are paired by their key: the message's ``(header.stamp [ns], header.frame_id)`` when it has a
 header (a controller stamps its command with the state it answers and names itself in the frame
-id, so the same state gives the same key), otherwise the order of arrival.  :func:`compare_commands` reports, per field, the largest absolute difference and
-the RMS difference over the paired commands, and the commands left unpaired on either side.
+id, so the same state gives the same key), otherwise the order of arrival.
+:func:`compare_commands` reports, per field, the largest absolute difference and the RMS difference
+over the paired commands, and the commands left unpaired on either side.
 """
 
 from __future__ import annotations
@@ -17,7 +18,8 @@ from typing import Any
 
 
 def flatten(values: Any, prefix: str = "") -> dict[str, float]:
-    """Flatten nested ``{name: value}`` (values: numbers, sequences, mappings) into ``{path: float}``."""
+    """Flatten nested ``{name: value}`` (values: numbers, sequences, mappings) into
+    ``{path: float}``."""
     out = {}
     if isinstance(values, dict):
         for k, v in values.items():
@@ -49,7 +51,8 @@ class FieldDifference:
 
 @dataclass
 class CommandComparison:
-    """Result of :func:`compare_commands` (``fields`` maps field path → :class:`FieldDifference`)."""
+    """Result of :func:`compare_commands` (``fields`` maps field path →
+    :class:`FieldDifference`)."""
 
     paired: int = 0
     only_recorded: int = 0
@@ -62,7 +65,8 @@ class CommandComparison:
         return max((f.max_abs for f in self.fields.values()), default=0.0)
 
     def within(self, tolerance: float) -> bool:
-        """True when every paired field differs by at most ``tolerance`` and the field sets agree."""
+        """True when every paired field differs by at most ``tolerance`` and the field sets
+        agree."""
         return self.paired > 0 and self.max_abs <= tolerance and not self.missing_fields
 
     def to_dict(self) -> dict[str, Any]:

@@ -1,7 +1,7 @@
-"""One ``.mcap`` file of a bag as :class:`flight_sim.bag.writer.BagWriter` writes it: the MCAP writer
-over an in-memory stream that is committed to disk with ``pwrite`` together with a complete interim
-summary, so that the file is a valid MCAP after every flush (crash safety: module docstring of
-:mod:`flight_sim.bag.writer` and ``docs/bags.md``).
+"""One ``.mcap`` file of a bag as :class:`flight_sim.bag.writer.BagWriter` writes it: the MCAP
+writer over an in-memory stream that is committed to disk with ``pwrite`` together with a complete
+interim summary, so that the file is a valid MCAP after every flush (crash safety: module docstring
+of :mod:`flight_sim.bag.writer` and ``docs/bags.md``).
 """
 
 import errno
@@ -88,7 +88,8 @@ class CommitStream:
             offset += n
 
     def commit(self, tail):
-        """Write pending data + ``tail`` at the committed offset; on error restore the previous tail."""
+        """Write pending data + ``tail`` at the committed offset; on error restore the previous
+        tail."""
         data = bytes(self.pending) + bytes(tail)
         try:
             self._pwrite_all(data, self.committed)
@@ -159,7 +160,8 @@ class McapFile:
         return cid
 
     def register_all(self, topics):
-        """Register the schemas and channels of ``topics`` ({topic: TopicStats}) in sorted topic order."""
+        """Register the schemas and channels of ``topics`` ({topic: TopicStats}) in sorted topic
+        order."""
         for topic in sorted(topics):
             self.channel(topic, topics[topic])
 

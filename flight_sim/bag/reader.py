@@ -105,7 +105,8 @@ class BagReader:
 
     # -- topics ---------------------------------------------------------------------------------
     def topics(self) -> dict[str, TopicInfo]:
-        """``{topic: TopicInfo}`` over all files (from the summary where valid, else by scanning)."""
+        """``{topic: TopicInfo}`` over all files (from the summary where valid, else by
+        scanning)."""
         if self._topics is None:
             acc: dict[str, tuple[str, int, tuple[Any, ...], str]] = {}
             for f in self.files:
@@ -159,7 +160,8 @@ class BagReader:
 
     # -- messages -------------------------------------------------------------------------------
     def _records(self, f, collect_problems=True):
-        """Yield ``('channel', (topic, type, qos, hash))`` and ``('message', BagMessage)`` in file order."""
+        """Yield ``('channel', (topic, type, qos, hash))`` and ``('message', BagMessage)`` in file
+        order."""
         schemas, channels = {}, {}
         count = 0
         try:

@@ -49,7 +49,8 @@ PRIMITIVE_TYPES = frozenset(
     }
 )
 DELIMITER = "=" * 80
-# First token of each non-comment line: the field type (``pkg/Type`` or ``Type``, optional ``[..]``).
+# First token of each non-comment line: the field type (``pkg/Type`` or ``Type``, optional
+# ``[..]``).
 _FIELD_TYPE = re.compile(r"(?:^|\n)\s*([a-zA-Z0-9_/]+)(?:\[[^\]]*\])?\s+")
 _TYPE_NAME = re.compile(
     r"^([a-zA-Z][a-zA-Z0-9_]*)/(?:([a-zA-Z][a-zA-Z0-9_]*)/)?([a-zA-Z][a-zA-Z0-9_]*)$"
@@ -74,7 +75,8 @@ def share_dirs() -> list[Path]:
 
 
 def split_type(type_name: str) -> tuple[str, str, str]:
-    """``'geometry_msgs/msg/Pose'`` or ``'geometry_msgs/Pose'`` → ``('geometry_msgs', 'msg', 'Pose')``."""
+    """``'geometry_msgs/msg/Pose'`` or ``'geometry_msgs/Pose'`` →
+    ``('geometry_msgs', 'msg', 'Pose')``."""
     m = _TYPE_NAME.match(type_name)
     if not m:
         raise SchemaError(f"message type {type_name!r} is not of the form pkg/msg/Type")
@@ -140,7 +142,8 @@ def message_definition(type_name: str) -> str:
 
 @cache
 def type_hash(type_name: str) -> str:
-    """The RIHS01 type-description hash of ``type_name`` (``'RIHS01_<64 hex>'``), or ``''`` if unknown."""
+    """The RIHS01 type-description hash of ``type_name`` (``'RIHS01_<64 hex>'``), or ``''`` if
+    unknown."""
     try:
         path = _find(type_name, "json")
     except SchemaError:

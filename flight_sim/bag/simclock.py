@@ -98,7 +98,8 @@ class SimClockStamper:
         return out
 
     def expire(self, wall_ns: int) -> list[tuple[str, bytes, int]]:
-        """Release messages held longer than ``max_hold_ns`` (stamped with the last clock value)."""
+        """Release messages held longer than ``max_hold_ns`` (stamped with the last clock
+        value)."""
         if not self._sim:
             return []
         out: list[tuple[str, bytes, int]] = []

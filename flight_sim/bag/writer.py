@@ -43,9 +43,9 @@ same bytes whatever their arrival order and flush times:
   records, ``commit_bytes``, ``max_file_bytes``/``max_file_duration_ns`` of log time);
 * nothing taken from the wall clock (log time and publish time are the given log times).
 
-The canonical files are written into ``<bag>/.canonical/`` and renamed over the journal files one by
-one (``os.replace``), ``metadata.yaml`` last.  A killed recorder leaves the journal (readable, not
-canonical); after a write error the journal is left as it was at its last flush.
+The canonical files are written into ``<bag>/.canonical/`` and renamed over the journal files one
+by one (``os.replace``), ``metadata.yaml`` last.  A killed recorder leaves the journal (readable,
+not canonical); after a write error the journal is left as it was at its last flush.
 """
 
 from __future__ import annotations
@@ -95,7 +95,8 @@ class WriterOptions:
     commit_bytes : int
         Pending bytes that trigger an automatic flush between timer flushes [B] (bounds memory).
     deterministic : bool
-        Rewrite the bag in canonical form at a clean close (module docstring): same messages, same bytes.
+        Rewrite the bag in canonical form at a clean close (module docstring): same messages, same
+        bytes.
     """
 
     compression: str = "zstd"
@@ -173,7 +174,8 @@ class BagWriter:
     ) -> None:
         """Declare a topic (once) with its type ``pkg/msg/Type`` and offered QoS list.
 
-        Raises :class:`flight_sim.bag.schema.SchemaError` when the type's definition is not installed.
+        Raises :class:`flight_sim.bag.schema.SchemaError` when the type's definition is not
+        installed.
         """
         if topic in self.topics:
             if self.topics[topic].type_name != type_name:
@@ -188,10 +190,11 @@ class BagWriter:
         )
 
     def update_topic_qos(self, topic: str, qos_profiles: Sequence[schema_mod.QosProfile]) -> bool:
-        """Keep the longest offered QoS list seen for a declared topic (one entry per publisher): the list
-        the recorder saw at subscription time depends on discovery timing.  Returns True when replaced.
-        It goes into the canonical bag (deterministic mode); the journal keeps the list of ``add_topic``
-        (its channels and ``metadata.yaml`` must agree for a reader of a killed recorder's bag)."""
+        """Keep the longest offered QoS list seen for a declared topic (one entry per publisher):
+        the list the recorder saw at subscription time depends on discovery timing.  Returns True
+        when replaced. It goes into the canonical bag (deterministic mode); the journal keeps the
+        list of ``add_topic`` (its channels and ``metadata.yaml`` must agree for a reader of a
+        killed recorder's bag)."""
         info = self.topics[topic]
         if len(qos_profiles) <= len(self._longest_qos.get(topic, info.qos)):
             return False
@@ -199,7 +202,8 @@ class BagWriter:
         return True
 
     def _qos_list(self, qos_profiles):
-        """The offered QoS list as stored; sorted in deterministic mode (graph order is discovery order)."""
+        """The offered QoS list as stored; sorted in deterministic mode (graph order is discovery
+        order)."""
         q = tuple(qos_profiles)
         return tuple(sorted(q, key=astuple)) if self.options.deterministic else q
 
@@ -307,7 +311,8 @@ class BagWriter:
             raise self._failed from None
 
     def _canonicalize(self):
-        """Rewrite the closed journal files in canonical form (module docstring) and put them in place."""
+        """Rewrite the closed journal files in canonical form (module docstring) and put them in
+        place."""
         tmp_root = self.path / ".canonical"
         journal = [Path(f.path) for f in self.files]
         try:
@@ -404,7 +409,8 @@ class BagWriter:
 
     def _metadata_text(self, inner=False):
         data = self._metadata() if inner else {"rosbag2_bagfile_information": self._metadata()}
-        # libyaml's emitter (same text as the pure-Python SafeDumper, ~5x faster: this runs at every flush)
+        # libyaml's emitter (same text as the pure-Python SafeDumper, ~5x faster: this runs at
+        # every flush)
         return yaml.dump(data, Dumper=_YAML_DUMPER, sort_keys=False, default_flow_style=False)
 
     def _write_metadata(self):
@@ -423,9 +429,10 @@ def canonical_messages(
 ) -> Iterator[tuple[int, str, bytes]]:
     """Messages of the MCAP files ``paths`` as ``(log_time_ns, topic, data)`` in canonical order.
 
-    Sorted by log time [ns] (the files' chunk indexes give it exactly, ``iter_messages(log_time_order=True)``),
-    then by topic, then by the CDR bytes; a message equal in all three to the one before it is dropped.
-    Memory: the chunks overlapping in log time plus one log time's messages.
+    Sorted by log time [ns] (the files' chunk indexes give it exactly,
+    ``iter_messages(log_time_order=True)``), then by topic, then by the CDR bytes; a message equal
+    in all three to the one before it is dropped. Memory: the chunks overlapping in log time plus
+    one log time's messages.
     """
 
     def one(path):

@@ -14,31 +14,32 @@ Log time = receive time.  Without sim time: the middleware's reception timestamp
 With ``use_sim_time``: the sim time in effect when the sample was sent, from its DDS source
 timestamp and those of the ``/clock`` samples (:class:`flight_sim.bag.simclock.SimClockStamper`):
 a message waits (at most one clock period, or 0.5 s of wall time if the clock stops; no wall-time
-limit in deterministic mode) until a later clock sample has arrived, so the stamp does not depend on
-delivery order or machine load.  The recorded ``/clock`` samples feed the stamper as well as the
-node's own ``/clock`` subscription (a clock writer that keeps one sample, as many do, cannot resend one a
-lagging reader lost, and a missed sample stamps a whole frame with the previous time; ours keeps 100).
-When the recorder keeps up this is the receive time on the sim clock; a lockstep run therefore
-gives the same log times on every run.  Messages before the first ``/clock`` get its value.
+limit in deterministic mode) until a later clock sample has arrived, so the stamp does not depend
+on delivery order or machine load.  The recorded ``/clock`` samples feed the stamper as well as the
+node's own ``/clock`` subscription (a clock writer that keeps one sample, as many do, cannot resend
+one a lagging reader lost, and a missed sample stamps a whole frame with the previous time; ours
+keeps 100). When the recorder keeps up this is the receive time on the sim clock; a lockstep run
+therefore gives the same log times on every run.  Messages before the first ``/clock`` get its
+value.
 
-Deterministic recording (``deterministic``, bool, default false; requires ``use_sim_time``, else the
-node refuses to start with exit status 2): two lockstep runs give byte-identical bags (``.mcap``
-files and ``metadata.yaml``).  While recording, the bag is written as below (arrival order, flushed
-on the timer, so a killed recorder still leaves a readable bag up to its last flush); at a clean
-close it is rewritten in canonical form (:mod:`flight_sim.bag.writer`): messages sorted by
-(log time, topic, CDR bytes) with exact duplicates (the simulator's re-offered frames) dropped, topics
-and channels registered in sorted order, chunks cut by content only, no wall-clock byte.  The
-offered QoS stored with a topic is re-read at every discovery, the longest list seen (one entry per
-publisher) stored sorted.  The wall-clock topics ``/diagnostics``, ``/rosout`` and
+Deterministic recording (``deterministic``, bool, default false; requires ``use_sim_time``, else
+the node refuses to start with exit status 2): two lockstep runs give byte-identical bags
+(``.mcap`` files and ``metadata.yaml``).  While recording, the bag is written as below (arrival
+order, flushed on the timer, so a killed recorder still leaves a readable bag up to its last
+flush); at a clean close it is rewritten in canonical form (:mod:`flight_sim.bag.writer`): messages
+sorted by (log time, topic, CDR bytes) with exact duplicates (the simulator's re-offered frames)
+dropped, topics and channels registered in sorted order, chunks cut by content only, no wall-clock
+byte.  The offered QoS stored with a topic is re-read at every discovery, the longest list seen
+(one entry per publisher) stored sorted.  The wall-clock topics ``/diagnostics``, ``/rosout`` and
 ``/parameter_events`` (their content is wall-clock measurement: latencies, log stamps) are not
-recorded in this mode unless ``topics`` lists them.  Messages must carry no wall-clock data of their
-own for the bags to be identical.
+recorded in this mode unless ``topics`` lists them.  Messages must carry no wall-clock data of
+their own for the bags to be identical.
 
-In deterministic mode, every discovery pass the recorder publishes on ``/diagnostics`` (which it then
-does not record, unless listed) the status ``analysis: recording``: one value per recorded topic,
-``"<matched>/<in graph>"`` publishers (matched = publishers whose samples reach the recorder's
-subscription, ``Subscription.get_publisher_count``), level OK when every publisher in the graph
-has matched, else WARN.  ``fly`` waits for it before the first lockstep answer:
+In deterministic mode, every discovery pass the recorder publishes on ``/diagnostics`` (which it
+then does not record, unless listed) the status ``analysis: recording``: one value per recorded
+topic, ``"<matched>/<in graph>"`` publishers (matched = publishers whose samples reach the
+recorder's subscription, ``Subscription.get_publisher_count``), level OK when every publisher in
+the graph has matched, else WARN.  ``fly`` waits for it before the first lockstep answer:
 the graph shows a publisher before DDS has matched it with the recorder (seconds on a loaded
 machine), and its messages until then are lost.
 
@@ -53,11 +54,12 @@ Service ``~/linearize`` (std_srvs/Trigger).  Parameters (read at each request, s
 set`` chooses): ``vehicle`` (a vehicle file stem or path), ``trim`` (``nominal``, a spec such as
 ``speed=230,altitude=12000,bank_deg=20``, or ``current`` = about the last state received on
 ``state_topic`` with the actuator positions of ``actuators_topic``), ``form`` (``full``,
-``etkin-lon``, ``etkin-lat``); see :mod:`flight_control.analysis.linear_report`.  The answer's ``message`` is the JSON document of
-:func:`flight_control.analysis.linear_report.linear_model_document` (trim, A/B/C/D with names and units,
-eigenvalues, named modes with damping and frequency).  The same document is published on
-``~/linear_model`` (std_msgs/String, transient-local) and written into the bag on that topic.
-A bad request (no vehicle, unknown trim spec, trim not converged) answers ``success=false`` and the
+``etkin-lon``, ``etkin-lat``); see :mod:`flight_control.analysis.linear_report`.  The answer's
+``message`` is the JSON document of
+:func:`flight_control.analysis.linear_report.linear_model_document` (trim, A/B/C/D with names and
+units, eigenvalues, named modes with damping and frequency).  The same document is published on
+``~/linear_model`` (std_msgs/String, transient-local) and written into the bag on that topic. A bad
+request (no vehicle, unknown trim spec, trim not converged) answers ``success=false`` and the
 reason.
 """
 
@@ -90,12 +92,14 @@ from flight_sim.bag.writer import BagWriteError, BagWriter, WriterOptions
 from flight_sim.nodes.linearize_service import linearize_answer
 from flight_sim.nodes.recorder_qos import qos_from_rclpy, subscription_qos
 
-# rosgraph_msgs/Clock in CDR, little endian, after the 4-byte encapsulation header: int32 sec, uint32 nanosec.
+# rosgraph_msgs/Clock in CDR, little endian, after the 4-byte encapsulation header: int32 sec,
+# uint32 nanosec.
 _CLOCK_CDR = struct.Struct("<iI")
 
 # Topics never recorded: the ROS graph's own bookkeeping.
 ALWAYS_EXCLUDED = ("/parameter_events", "/rosout")
-# Topics whose content is wall-clock measurement: not recorded in deterministic mode unless listed in ``topics``.
+# Topics whose content is wall-clock measurement: not recorded in deterministic mode unless listed
+# in ``topics``.
 WALL_CLOCK_TOPICS = ("/diagnostics", "/parameter_events", "/rosout")
 
 
@@ -150,12 +154,14 @@ class AnalysisNode(Node):
                     "sim time to be the same on every run)"
                 )
             self.excluded = (self.excluded | set(WALL_CLOCK_TOPICS)) - self.selected
-        # deterministic: a message waits for a later clock sample however long that takes (a wall-time
-        # expiry stamps with a stale clock when the recorder's /clock queue lags under load)
+        # deterministic: a message waits for a later clock sample however long that takes (a
+        # wall-time expiry stamps with a stale clock when the recorder's /clock queue lags under
+        # load)
         self.stamper = SimClockStamper(max_hold_ns=2**62 if self.deterministic else int(0.5e9))
         if self.use_sim_time:
             # our own /clock subscription, created before any recording subscription so that it is
-            # served first when both are ready (spin_fast and rclpy's executor go in creation order)
+            # served first when both are ready (spin_fast and rclpy's executor go in creation
+            # order)
             self.create_subscription(ClockMsg, "/clock", self._on_clock, 100)
         self.subs = {}
         self.received = 0
@@ -211,8 +217,8 @@ class AnalysisNode(Node):
             return
         for topic, types in self.get_topic_names_and_types():
             if self.deterministic and self.subs.get(topic) is not None:
-                # publishers found after the subscription (a node that started later): the longest list
-                # seen is stored, so that it does not depend on discovery timing
+                # publishers found after the subscription (a node that started later): the longest
+                # list seen is stored, so that it does not depend on discovery timing
                 type_name = self.writer.topics[topic].type_name
                 offered = [
                     i.qos_profile
@@ -247,7 +253,8 @@ class AnalysisNode(Node):
         self._publish_match_status()
 
     def _publish_match_status(self):
-        """``/diagnostics`` status ``analysis: recording``: matched/graph publishers per recorded topic."""
+        """``/diagnostics`` status ``analysis: recording``: matched/graph publishers per recorded
+        topic."""
         if self.diag_pub is None:
             return
         st = DiagnosticStatus(name="analysis: recording", hardware_id="analysis")
@@ -288,7 +295,8 @@ class AnalysisNode(Node):
                 and data[:2] == b"\x00\x01"
                 and self.writer.topics[topic].type_name == "rosgraph_msgs/msg/Clock"
             ):
-                # the recorded clock sample feeds the stamper too (our own /clock reader may have missed it)
+                # the recorded clock sample feeds the stamper too (our own /clock reader may have
+                # missed it)
                 sec, nanosec = _CLOCK_CDR.unpack_from(data, 4)
                 for item in self.stamper.on_clock(src, sec * 1_000_000_000 + nanosec):
                     self._write(*item)
@@ -324,8 +332,9 @@ class AnalysisNode(Node):
         self.subs = {t: None for t in self.subs}
 
     def _closing_logger(self):
-        """The node's logger, or after SIGINT (rclpy has shut the context down by then) a console-only
-        child logger: the node's own would try to publish on /rosout and print an rcl error instead."""
+        """The node's logger, or after SIGINT (rclpy has shut the context down by then) a
+        console-only child logger: the node's own would try to publish on /rosout and print an rcl
+        error instead."""
         if self.context.ok():
             return self.get_logger()
         return rclpy.logging.get_logger(f"{self.get_name()}.bag")
@@ -392,7 +401,8 @@ class AnalysisNode(Node):
 
 
 def main(args=None):
-    """Run the node until SIGINT/SIGTERM (status 0) or a write error (status 1); 2 = bad parameters."""
+    """Run the node until SIGINT/SIGTERM (status 0) or a write error (status 1); 2 = bad
+    parameters."""
     if not init_ros(args, "analysis"):
         return 2
     status = 0
@@ -412,8 +422,9 @@ def main(args=None):
             while rclpy.ok() and not write_failed():
                 executor.spin_once(timeout_sec=0.2)
         elif not write_failed():
-            # the subscriptions on a short wait set, each ready one drained; timers and services every 20 ms
-            # (rclpy's executor alone: ~0.7 ms of CPU per sample, 0.8 of a core for the 747 soak's 1,100/s)
+            # the subscriptions on a short wait set, each ready one drained; timers and services
+            # every 20 ms (rclpy's executor alone: ~0.7 ms of CPU per sample, 0.8 of a core for the
+            # 747 soak's 1,100/s)
             spin_fast(node, executor, node.fast_subscriptions, drain=True, stop=write_failed)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
@@ -423,8 +434,9 @@ def main(args=None):
     except Exception:
         if rclpy.ok():
             raise
-        # SIGINT/SIGTERM shut the context down while the executor was building its wait set (RCLError
-        # "the given context is not valid"): a clean stop, the bag is closed below as for any other
+        # SIGINT/SIGTERM shut the context down while the executor was building its wait set
+        # (RCLError "the given context is not valid"): a clean stop, the bag is closed below as for
+        # any other
     finally:
         stop_signal_handling()  # before anything is destroyed (rclpy's signal thread; see node_shutdown)
         if node is not None:

@@ -10,8 +10,9 @@ from flight_control.analysis import linear_report
 
 @dataclass(frozen=True)
 class LinearizeAnswer:
-    """``ok``: ``text`` is the JSON document; else ``text`` is the reason, ``failed`` telling an error
-    of the linearization (logged as an error) from a refused request (bad vehicle, trim spec, ...)."""
+    """``ok``: ``text`` is the JSON document; else ``text`` is the reason, ``failed`` telling an
+    error of the linearization (logged as an error) from a refused request (bad vehicle, trim spec,
+    ...)."""
 
     ok: bool
     text: str
@@ -20,7 +21,8 @@ class LinearizeAnswer:
 
 def linearize_answer(vehicle, trim, form, last_state, last_controls):
     """Answer one request for ``vehicle`` at ``trim`` (``current``: about ``last_state``, a
-    nav_msgs/Odometry or None, with the actuator positions ``last_controls``) in ``form``; never raises."""
+    nav_msgs/Odometry or None, with the actuator positions ``last_controls``) in ``form``; never
+    raises."""
     state = None
     try:
         if trim.strip() == "current":

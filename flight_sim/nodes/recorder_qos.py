@@ -1,6 +1,6 @@
 """The recorder's subscription QoS: the publishers' offered QoS as stored in the bag
-(:class:`flight_sim.bag.schema.QosProfile`) and the adaptive subscription QoS of ``ros2 bag record``
-(:mod:`flight_sim.nodes.analysis_node`).
+(:class:`flight_sim.bag.schema.QosProfile`) and the adaptive subscription QoS of
+``ros2 bag record`` (:mod:`flight_sim.nodes.analysis_node`).
 """
 
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -14,7 +14,8 @@ def _duration_ns(d):
 
 
 def qos_from_rclpy(q):
-    """rclpy QoSProfile (offered QoS from the graph) → :class:`flight_sim.bag.schema.QosProfile`."""
+    """rclpy QoSProfile (offered QoS from the graph) →
+    :class:`flight_sim.bag.schema.QosProfile`."""
 
     def name(policy):
         return policy.name.lower() if policy is not None else "unknown"
@@ -33,7 +34,8 @@ def qos_from_rclpy(q):
 
 
 def subscription_qos(offered, depth):
-    """Adaptive QoS, as ``ros2 bag record``: reliable/transient-local only when every publisher is."""
+    """Adaptive QoS, as ``ros2 bag record``: reliable/transient-local only when every publisher
+    is."""
     reliable = bool(offered) and all(q.reliability == ReliabilityPolicy.RELIABLE for q in offered)
     latched = bool(offered) and all(
         q.durability == DurabilityPolicy.TRANSIENT_LOCAL for q in offered

@@ -1,4 +1,5 @@
-"""``replay BAG``: play a recorded bag with its recorded timing, publishing ``/clock`` from the bag.
+"""``replay BAG``: play a recorded bag with its recorded timing, publishing ``/clock`` from the
+bag.
 
 Usage::
 
@@ -28,9 +29,10 @@ and its commands on TOPIC are collected and compared with the recorded ones (see
 :mod:`flight_sim.bag.compare`).  A JSON report is printed on stdout (and written to ``--report``).
 
 ``--lockstep TRIGGER`` makes the comparison independent of machine load: after each message on the
-trigger topic (the simulator's last state topic of a frame, ``/odom``) the replay waits for the live
-command stamped with that frame (up to ``--lockstep-timeout``) before it goes on, as the simulator
-does in lockstep; a controller that does not answer every frame costs one timeout per frame it skips.
+trigger topic (the simulator's last state topic of a frame, ``/odom``) the replay waits for the
+live command stamped with that frame (up to ``--lockstep-timeout``) before it goes on, as the
+simulator does in lockstep; a controller that does not answer every frame costs one timeout per
+frame it skips.
 
 A damaged or truncated bag: every readable message is played, then the damage is reported on
 stderr (file and reason).
@@ -236,7 +238,8 @@ def command_key(msg):
 
 
 class ReplayNode(Node):
-    """Publishers for the played topics, ``/clock``, and (compare mode) the command subscription."""
+    """Publishers for the played topics, ``/clock``, and (compare mode) the command
+    subscription."""
 
     def __init__(self, reader, args):
         super().__init__("replay")
@@ -297,7 +300,8 @@ class ReplayNode(Node):
             self.live_stamps.add(key[0])
 
     def _wait_for_answer(self, executor, data):
-        """Lockstep compare: spin until a live command stamped like trigger message ``data`` arrives."""
+        """Lockstep compare: spin until a live command stamped like trigger message ``data``
+        arrives."""
         stamp = command_key(deserialize_message(data, self.trigger_cls))
         if stamp is None:
             raise ValueError(
@@ -418,8 +422,8 @@ def main(args=None):
     except BagReadError as exc:
         print(f"replay: {exc}", file=sys.stderr)
         return 2
-    # here, not at the top: ros_convert loads the numba kernels (0.5 s, ~120 MB RSS); only a replay that
-    # got this far (valid bag) pays for them
+    # here, not at the top: ros_convert loads the numba kernels (0.5 s, ~120 MB RSS); only a replay
+    # that got this far (valid bag) pays for them
     from flight_ros.ros_convert import make_executor
 
     if not init_ros(args, "replay"):
@@ -469,7 +473,8 @@ def main(args=None):
     except Exception:
         if rclpy.ok():
             raise
-        # SIGINT/SIGTERM shut the context down while a publish or a wait was under way: a clean stop
+        # SIGINT/SIGTERM shut the context down while a publish or a wait was under way: a clean
+        # stop
     finally:
         stop_signal_handling()  # before anything is destroyed (rclpy's signal thread; see node_shutdown)
         if node is not None:

@@ -1,14 +1,16 @@
 """The simulator node's ``/diagnostics`` message (docs/topics.md, "Diagnostics"), built from the
-simulation's lockstep, failsafe, timing and command-rejection state (:mod:`flight_sim.nodes.simulator_node`).
+simulation's lockstep, failsafe, timing and command-rejection state
+(:mod:`flight_sim.nodes.simulator_node`).
 """
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
 
 def diagnostics_array(sim, run_control, vehicle, events, stamp):
-    """The simulator's ``/diagnostics`` message: lockstep (waiting, timed out, protocol errors, halt),
-    failsafe, timing (latency and tick statistics), rejected commands, and the last 20 of ``events``
-    ((level, message) pairs raised since the previous publication; the caller clears them) at ``stamp``."""
+    """The simulator's ``/diagnostics`` message: lockstep (waiting, timed out, protocol errors,
+    halt), failsafe, timing (latency and tick statistics), rejected commands, and the last 20 of
+    ``events`` ((level, message) pairs raised since the previous publication; the caller clears
+    them) at ``stamp``."""
     arr = DiagnosticArray()
     arr.header.stamp = stamp
 

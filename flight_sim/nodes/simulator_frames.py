@@ -1,5 +1,5 @@
-"""The simulator node's state topics, one frame at a time (docs/topics.md, "Simulator"): publishers,
-reused messages and the publication order (:mod:`flight_sim.nodes.simulator_node`).
+"""The simulator node's state topics, one frame at a time (docs/topics.md, "Simulator"):
+publishers, reused messages and the publication order (:mod:`flight_sim.nodes.simulator_node`).
 """
 
 import time
@@ -13,25 +13,28 @@ from sensor_msgs.msg import Imu, JointState
 from flight_ros import cdr_joint_state as cdr
 from flight_ros import ros_convert as rc
 
-#: QoS of the state topics and of actuator_cmd: reliable (lockstep must not lose a frame), volatile.
+#: QoS of the state topics and of actuator_cmd: reliable (lockstep must not lose a frame),
+#: volatile.
 STATE_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST,
     depth=20,
     reliability=ReliabilityPolicy.RELIABLE,
     durability=DurabilityPolicy.VOLATILE,
 )
-#: Depth 100, not 1: a reliable writer resends only what it still holds, so with one sample a reader that
-#: lost one under load (the recorder) was sent a gap instead, and a recorder that misses a clock sample
-#: stamps that whole frame with the previous time (seen once as two lockstep bags differing).  100 frames
-#: leave 0.1 s for the resend at ~1000 lockstep frames/s; a clock sample is 8 bytes of payload.
+#: Depth 100, not 1: a reliable writer resends only what it still holds, so with one sample a
+#: reader that lost one under load (the recorder) was sent a gap instead, and a recorder that
+#: misses a clock sample stamps that whole frame with the previous time (seen once as two lockstep
+#: bags differing).  100 frames leave 0.1 s for the resend at ~1000 lockstep frames/s; a clock
+#: sample is 8 bytes of payload.
 CLOCK_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.RELIABLE
 )
 
 
 class FramePublisher:
-    """The simulator's state topics (``/clock``, ``aero/state``, ``aero/*``, ``actuators``, ``rotors``,
-    ``imu``, ``odom``): their publishers on ``node`` and the messages reused every frame."""
+    """The simulator's state topics (``/clock``, ``aero/state``, ``aero/*``, ``actuators``,
+    ``rotors``, ``imu``, ``odom``): their publishers on ``node`` and the messages reused every
+    frame."""
 
     def __init__(self, node, input_names, extra_state_names):
         self.pub_clock = node.create_publisher(Clock, "/clock", CLOCK_QOS)
@@ -69,14 +72,14 @@ class FramePublisher:
         self.m_extra.name = list(extra_state_names)
 
     def publish(self, sim, outputs):
-        """Publish the current frame of ``sim`` (``outputs()`` gives its flight outputs): ``/clock``, then
-        ``aero/state`` (the sample our controllers answer, so they start computing while the rest goes out),
-        then the other state topics with ``odom`` last (the trigger for a controller that reads ``odom`` +
-        ``imu``/``aero/*``), all stamped t_k.  Returns the wall time [s, monotonic] at which the frame was
-        marked published.
+        """Publish the current frame of ``sim`` (``outputs()`` gives its flight outputs):
+        ``/clock``, then ``aero/state`` (the sample our controllers answer, so they start computing
+        while the rest goes out), then the other state topics with ``odom`` last (the trigger for a
+        controller that reads ``odom`` + ``imu``/``aero/*``), all stamped t_k.  Returns the wall
+        time [s, monotonic] at which the frame was marked published.
 
-        A state topic nobody subscribes to is neither filled nor published (its samples would be dropped
-        anyway: the topics are volatile); a new subscriber receives from the next frame on.
+        A state topic nobody subscribes to is neither filled nor published (its samples would be
+        dropped anyway: the topics are volatile); a new subscriber receives from the next frame on.
         """
         t_ns = sim.t_ns
         x = sim.x

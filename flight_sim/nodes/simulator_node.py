@@ -1,18 +1,21 @@
-"""``simulator``: the vehicle simulation as a ROS 2 node (topics, QoS and protocol: docs/topics.md).
+"""``simulator``: the vehicle simulation as a ROS 2 node (topics, QoS and protocol:
+docs/topics.md).
 
-The physics, command hold, failsafe and lockstep bookkeeping live in :class:`flight_sim.simulation.Simulation`,
-the halt / stop / real-time catch-up rules in :class:`flight_sim.run_control.RunControl`; this node converts
-messages, drives the loop and reports:
+The physics, command hold, failsafe and lockstep bookkeeping live in
+:class:`flight_sim.simulation.Simulation`, the halt / stop / real-time catch-up rules in
+:class:`flight_sim.run_control.RunControl`; this node converts messages, drives the loop and
+reports:
 
-* lockstep: publish ``/clock`` = t_k, ``aero/state`` (everything a controller needs in one message), then
-  the other ``aero/*`` topics, ``actuators``, ``imu`` and ``odom`` (last: the trigger for controllers that
-  read ``odom``), all stamped t_k (topics without a subscriber are skipped); advance only when every due participant of
-  ``lockstep_controllers`` has answered on ``actuator_cmd`` with ``header.stamp`` = t_k and
-  ``header.frame_id`` = its name.  A participant silent for ``lockstep_timeout_s`` of wall time is
-  reported by name (log + ``/diagnostics``) and no longer waited for until it answers again.
+* lockstep: publish ``/clock`` = t_k, ``aero/state`` (everything a controller needs in one
+  message), then the other ``aero/*`` topics, ``actuators``, ``imu`` and ``odom`` (last: the
+  trigger for controllers that read ``odom``), all stamped t_k (topics without a subscriber are
+  skipped); advance only when every due participant of ``lockstep_controllers`` has answered on
+  ``actuator_cmd`` with ``header.stamp`` = t_k and ``header.frame_id`` = its name.  A participant
+  silent for ``lockstep_timeout_s`` of wall time is reported by name (log + ``/diagnostics``) and
+  no longer waited for until it answers again.
 * realtime: frames on absolute wall-clock deadlines (:meth:`SimulatorNode.fast_pacer`, paced by
-  ``spin_fast``; an rclpy timer at the frame rate with ``FLIGHT_STACK_FAST_SPIN=0``); commands are held;
-  overruns, missed ticks and the state→command latency go to ``/diagnostics``.
+  ``spin_fast``; an rclpy timer at the frame rate with ``FLIGHT_STACK_FAST_SPIN=0``); commands are
+  held; overruns, missed ticks and the state→command latency go to ``/diagnostics``.
 
 The node itself runs on wall time (it is the source of ``/clock``); ``use_sim_time`` is ignored.
 
@@ -102,17 +105,18 @@ class SimulatorNode(Node):
         )
 
     def fast_subscriptions(self):
-        """Lockstep with participants and real time: serve ``actuator_cmd`` on the short wait set of
-        :func:`flight_ros.spin.spin_fast` (timers and services every 20 ms; real time paced by
+        """Lockstep with participants and real time: serve ``actuator_cmd`` on the short wait set
+        of :func:`flight_ros.spin.spin_fast` (timers and services every 20 ms; real time paced by
         :meth:`fast_pacer`).  Free run keeps the normal executor (its timer is the clock)."""
         if self.sim.mode == "realtime" or self.sim.barrier.participants:
             return (self.sub_cmd,)
         return ()
 
     def fast_pacer(self):
-        """Real time on the fast path: the frame loop is paced by :func:`~flight_ros.spin.spin_fast`
-        from absolute deadlines (``t_start + k * frame``, monotonic clock) instead of the rclpy timer, which
-        is cancelled here; None in lockstep (no pacing: the answers drive it)."""
+        """Real time on the fast path: the frame loop is paced by
+        :func:`~flight_ros.spin.spin_fast` from absolute deadlines (``t_start + k * frame``,
+        monotonic clock) instead of the rclpy timer, which is cancelled here; None in lockstep (no
+        pacing: the answers drive it)."""
         if self.sim.mode != "realtime":
             return None
         self._rt_timer.cancel()
@@ -120,8 +124,8 @@ class SimulatorNode(Node):
 
     # ------------------------------------------------------------------ parameters
     def _on_set_parameters(self, params):
-        """Validate live changes: rclpy checks read-only and the descriptor ranges, the declarations the rest
-        (finite values, exclusive bounds)."""
+        """Validate live changes: rclpy checks read-only and the descriptor ranges, the
+        declarations the rest (finite values, exclusive bounds)."""
         for prm in params:
             if prm.name in simulator_declarations.SIMULATOR:
                 try:
@@ -171,7 +175,8 @@ class SimulatorNode(Node):
 
     # ------------------------------------------------------------------ commands and stepping
     def _on_command_raw(self, data):
-        """``actuator_cmd`` as CDR bytes: the fields straight from the bytes, else rclpy's deserializer."""
+        """``actuator_cmd`` as CDR bytes: the fields straight from the bytes, else rclpy's
+        deserializer."""
         try:
             fields = cdr.parse(data)
             if fields is not None:
@@ -197,7 +202,8 @@ class SimulatorNode(Node):
             self.get_logger().error(f"actuator_cmd handling failed: {type(exc).__name__}: {exc}")
 
     def _on_command(self, source, names, values, stamp_ns):
-        """One command: ``source`` = header.frame_id, channel ``names`` with ``values`` (position), stamp [ns]."""
+        """One command: ``source`` = header.frame_id, channel ``names`` with ``values`` (position),
+        stamp [ns]."""
         try:
             if len(values) != len(names):
                 self.sim.reject(source, commands.UNKNOWN_CHANNEL)
@@ -209,8 +215,8 @@ class SimulatorNode(Node):
                 return
             result = self.sim.command(source, names, values, stamp_ns, time.monotonic())
             if result == commands.FUTURE:
-                # Rate-limited (one event per source per 2 s, with the running count): a sender stuck on
-                # future stamps must not flood the log and the diagnostics.
+                # Rate-limited (one event per source per 2 s, with the running count): a sender
+                # stuck on future stamps must not flood the log and the diagnostics.
                 now = time.monotonic()
                 reported = self._future_reported
                 if now - reported.get(source, -math.inf) >= 2.0 and len(reported) < 64:
@@ -234,16 +240,16 @@ class SimulatorNode(Node):
             self.get_logger().error(f"actuator_cmd handling failed: {type(exc).__name__}: {exc}")
 
     def _log_rejection(self, cause, text, period_s=2.0):
-        """Log a refused command at most once per ``period_s`` per cause, with the count since the last line
-        (:class:`flight_ros.log_limit.LogRateLimiter`)."""
+        """Log a refused command at most once per ``period_s`` per cause, with the count since the
+        last line (:class:`flight_ros.log_limit.LogRateLimiter`)."""
         count = self._rejection_log.admit(cause, period_s)
         if count is None:
             return
         self.get_logger().warning(f"{text} [{count} refused for this cause since the last report]")
 
     def _report_halt(self, message):
-        """The run halted (:class:`~flight_sim.run_control.RunControl`): log, /diagnostics (every publication,
-        until ~/reset or ~/retrim)."""
+        """The run halted (:class:`~flight_sim.run_control.RunControl`): log, /diagnostics (every
+        publication, until ~/reset or ~/retrim)."""
         if message:
             self.get_logger().error(message)
             self._event(DiagnosticStatus.ERROR, message)
@@ -260,10 +266,10 @@ class SimulatorNode(Node):
         return stopped
 
     def _advance_while_complete(self, max_frames=100000, budget_s=FREE_RUN_BATCH_S):
-        """Advance while no participant is awaited, for at most ``budget_s`` of wall time: when every
-        participant has timed out, frames stay complete, and an unbounded loop here blocked the executor
-        (no command, rejoining answer, service or diagnostics served) for up to ``max_frames`` frames.
-        The watchdog carries on with the next batch."""
+        """Advance while no participant is awaited, for at most ``budget_s`` of wall time: when
+        every participant has timed out, frames stay complete, and an unbounded loop here blocked
+        the executor (no command, rejoining answer, service or diagnostics served) for up to
+        ``max_frames`` frames. The watchdog carries on with the next batch."""
         n = 0
         end = time.monotonic() + budget_s
         while self.sim.can_advance() and n < max_frames and not self._stopped():
@@ -388,7 +394,8 @@ class _RealtimePacer:
         self.tick = node._on_realtime_tick
 
     def next_deadline_s(self):
-        """Monotonic time [s] of the next frame (:meth:`flight_sim.run_control.RunControl.next_deadline_s`)."""
+        """Monotonic time [s] of the next frame
+        (:meth:`flight_sim.run_control.RunControl.next_deadline_s`)."""
         return self.node.run_control.next_deadline_s(time.monotonic())
 
 

@@ -9,14 +9,16 @@ from flight_sim.simulator_settings import SimulatorSettings
 
 
 def declare_simulator_parameters(node):
-    """Declare every parameter of ``node`` from its declaration (:data:`flight_sim.simulator_declarations.SIMULATOR`, ``INITIAL``);
-    returns ``{parameter name: value}``, lists normalized."""
+    """Declare every parameter of ``node`` from its declaration
+    (:data:`flight_sim.simulator_declarations.SIMULATOR`, ``INITIAL``); returns
+    ``{parameter name: value}``, lists normalized."""
     values = {}
     for s in (*simulator_declarations.SIMULATOR, *simulator_declarations.INITIAL):
         values[s.param] = node.declare_parameter(
             s.param, s.param_default(), rc.descriptor_from_setting(s)
         ).value
-    # an empty list on the command line (`lockstep_controllers:=[]`) arrives as an unset value (None)
+    # an empty list on the command line (`lockstep_controllers:=[]`) arrives as an unset value
+    # (None)
     values["lockstep_controllers"] = [
         s for s in (values["lockstep_controllers"] or []) if s.strip()
     ]
@@ -31,8 +33,8 @@ def declare_simulator_parameters(node):
 
 
 def settings_from_parameters(p):
-    """The :class:`flight_sim.simulator_settings.SimulatorSettings` of the declared parameter values ``p``
-    (:func:`declare_simulator_parameters`)."""
+    """The :class:`flight_sim.simulator_settings.SimulatorSettings` of the declared parameter
+    values ``p`` (:func:`declare_simulator_parameters`)."""
     return SimulatorSettings(
         vehicle=p["vehicle"],
         rate_hz=p["rate_hz"],

@@ -1,18 +1,20 @@
-"""Acceptance criteria of a scenario, evaluated on the launcher's recording (see :mod:`flight_sim.scenario`).
+"""Acceptance criteria of a scenario, evaluated on the launcher's recording (see
+:mod:`flight_sim.scenario`).
 
 Criteria
 --------
-* ``step``: a step of a setpoint component seen in a signal.  y0 = the signal at ``at_s``; the target =
-  the setpoint in force just before ``until_s``.  Overshoot [%] = 100·max(0, max((y − y0)/(target − y0)) − 1) over
-  [at_s, until_s]; settling time [s after at_s] = the end of the last excursion outside the band
-  (``band`` absolute, or ``band_pct`` of |target − y0|, default 5 %); steady-state error = max |y − target|
-  over the last ``final_window_s`` before ``until_s``.  The same definitions as MATLAB ``stepinfo``
-  (SettlingTimeThreshold) and :func:`flight_control.offline.step_metrics`.
+* ``step``: a step of a setpoint component seen in a signal.  y0 = the signal at ``at_s``; the
+  target = the setpoint in force just before ``until_s``.  Overshoot [%] = 100·max(0, max((y −
+  y0)/(target − y0)) − 1) over [at_s, until_s]; settling time [s after at_s] = the end of the last
+  excursion outside the band (``band`` absolute, or ``band_pct`` of |target − y0|, default 5 %);
+  steady-state error = max |y − target| over the last ``final_window_s`` before ``until_s``.  The
+  same definitions as MATLAB ``stepinfo`` (SettlingTimeThreshold) and
+  :func:`flight_control.offline.step_metrics`.
 * ``max_abs``: max |y| (or max |y − y(t=0)| with ``relative: true``) over [from_s, until_s].
 * ``track``: RMS and max of |y − setpoint| over [from_s, until_s].
 
-A criterion whose window ends after the run (``--duration`` shortened it) is reported as *not evaluated*
-and neither passes nor fails.
+A criterion whose window ends after the run (``--duration`` shortened it) is reported as *not
+evaluated* and neither passes nor fails.
 """
 
 from __future__ import annotations
@@ -32,8 +34,8 @@ CRITERION_KINDS = ("step", "max_abs", "track")
 
 @dataclass(frozen=True)
 class Criterion:
-    """One acceptance criterion (see the module docstring).  Limits are ``None`` when not checked; all in
-    the signal's SI unit (radians for angles)."""
+    """One acceptance criterion (see the module docstring).  Limits are ``None`` when not checked;
+    all in the signal's SI unit (radians for angles)."""
 
     name: str
     kind: str
@@ -79,8 +81,8 @@ class Criterion:
 
 @dataclass(frozen=True)
 class Metric:
-    """One evaluated figure of a criterion: ``value`` against ``limit`` (both in ``unit``; angles in
-    degrees here, for the table).  ``passed`` is None when the criterion was not evaluated."""
+    """One evaluated figure of a criterion: ``value`` against ``limit`` (both in ``unit``; angles
+    in degrees here, for the table).  ``passed`` is None when the criterion was not evaluated."""
 
     criterion: str
     metric: str
@@ -93,8 +95,8 @@ class Metric:
 
 @dataclass
 class Recording:
-    """Samples recorded by the launcher: ``t_s`` (N,) and ``data`` (N, len(SIGNAL_NAMES)), plus the raw
-    13-entry rigid-body states ``x`` (N, 13) (NED/FRD, :mod:`flight_sim.rigid_body` layout)."""
+    """Samples recorded by the launcher: ``t_s`` (N,) and ``data`` (N, len(SIGNAL_NAMES)), plus the
+    raw 13-entry rigid-body states ``x`` (N, 13) (NED/FRD, :mod:`flight_sim.rigid_body` layout)."""
 
     t_s: npt.NDArray[np.float64]
     data: npt.NDArray[np.float64]
@@ -130,8 +132,8 @@ def step_metrics(
 ) -> tuple[float, float]:
     """Overshoot [%], settling time [s from t_s[0]] of a step from ``y0`` to ``target``.
 
-    Settling time: end of the last sample outside ``|y − target| <= band`` (0 if always inside, inf if
-    outside at the last sample).  Overshoot: 100·max(0, max((y − y0)/(target − y0)) − 1).
+    Settling time: end of the last sample outside ``|y − target| <= band`` (0 if always inside, inf
+    if outside at the last sample).  Overshoot: 100·max(0, max((y − y0)/(target − y0)) − 1).
     """
     t = np.asarray(t_s, dtype=float)
     y = np.asarray(y, dtype=float)

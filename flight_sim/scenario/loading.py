@@ -1,6 +1,8 @@
-"""Loading and validating a scenario file (``config/scenarios/<name>.yaml``): :func:`load_scenario`.
+"""Loading and validating a scenario file (``config/scenarios/<name>.yaml``):
+:func:`load_scenario`.
 
-Every error is a :class:`flight_sim.config.ConfigError` naming the file, the key path and the allowed range.
+Every error is a :class:`flight_sim.config.ConfigError` naming the file, the key path and the
+allowed range.
 """
 
 import math
@@ -21,14 +23,15 @@ from flight_sim.scenario.schedules import (
 from flight_sim.scenario.spec import MODES, SCENARIO, ControllerSpec, Scenario
 from flight_sim.simulator_declarations import INITIAL, RATE_HZ, SIMULATOR
 
-#: simulator-section keys (node parameter names; declared in :mod:`flight_sim.simulator_declarations`).
+#: simulator-section keys (node parameter names; declared in
+#: :mod:`flight_sim.simulator_declarations`).
 _SIM_KEYS = ("rate_hz", "command_timeout_s", "startup_timeout_s", "publish_every", "wind_ned_mps")
 _IC_KEYS = ("airspeed_mps", "mach", "altitude_m", "bank_rad", "flight_path_rad", "heading_rad")
 
 
 def _read_simulator(r):
-    """The ``simulator`` section -> ((parameter, value), …) for the simulator node (values in the node
-    parameters' units: degrees for the ``initial.*_deg`` angles)."""
+    """The ``simulator`` section -> ((parameter, value), …) for the simulator node (values in the
+    node parameters' units: degrees for the ``initial.*_deg`` angles)."""
     out = []
     for key in _SIM_KEYS:
         s = SIMULATOR[key]
@@ -114,7 +117,8 @@ def _read_controller(r):
 
 
 def _read_components(r, key, n, angular_ok=True):
-    """A value: a number (n == 1) or a list of n numbers; ``<key>_deg`` for angles (scalar only)."""
+    """A value: a number (n == 1) or a list of n numbers; ``<key>_deg`` for angles (scalar
+    only)."""
     if n == 1:
         if angular_ok and (r.has(f"{key}_deg") or r.has(f"{key}_rad")):
             return (r.angle(key),)

@@ -1,4 +1,5 @@
-"""Setpoint schedules of a scenario and the recorded signals they refer to (see :mod:`flight_sim.scenario`).
+"""Setpoint schedules of a scenario and the recorded signals they refer to (see
+:mod:`flight_sim.scenario`).
 
 Schedules
 ---------
@@ -8,12 +9,13 @@ A schedule is a sequence of segments flown one after the other from t = 0, start
 * ``hold``: keep the present value;
 * ``step``: jump to ``value`` at the segment start and keep it;
 * ``ramp``: go linearly from the present value to ``value`` over the segment;
-* ``doublet``: ``+amplitude`` for the first half of the segment, ``−amplitude`` for the second half, then
-  back to the value before the doublet (a zero-mean pulse pair, the classic identification input).
+* ``doublet``: ``+amplitude`` for the first half of the segment, ``−amplitude`` for the second
+  half, then back to the value before the doublet (a zero-mean pulse pair, the classic
+  identification input).
 
-``offset_from`` (a signal name, or one per component for vector setpoints; ``null`` entries = none) makes
-every value relative to that signal's value in the first recorded frame (t = 0), e.g. a pitch step of +2°
-from the trim attitude or an altitude step of +100 m from the initial altitude.
+``offset_from`` (a signal name, or one per component for vector setpoints; ``null`` entries = none)
+makes every value relative to that signal's value in the first recorded frame (t = 0), e.g. a pitch
+step of +2° from the trim attitude or an altitude step of +100 m from the initial altitude.
 """
 
 from __future__ import annotations
@@ -72,7 +74,8 @@ SEGMENT_KINDS = ("hold", "step", "ramp", "doublet")
 
 
 def is_angular(signal: str) -> bool:
-    """True for a signal in radians or radians per second (thresholds written in degrees in YAML)."""
+    """True for a signal in radians or radians per second (thresholds written in degrees in
+    YAML)."""
     return signal.endswith("_rad") or signal.endswith("_radps")
 
 
@@ -216,7 +219,8 @@ class SetpointSpec:
     def offsets(
         self, first_sample: Sequence[float] | npt.NDArray[np.float64]
     ) -> npt.NDArray[np.float64]:
-        """Offsets (n,) from the first recorded frame ``first_sample`` (array (len(SIGNAL_NAMES),))."""
+        """Offsets (n,) from the first recorded frame ``first_sample`` (array
+        (len(SIGNAL_NAMES),))."""
         out = np.zeros(self.schedule.size)
         for i, s in enumerate(self.offset_from):
             if s:

@@ -1,5 +1,6 @@
-"""What a scenario file describes once validated: :class:`Scenario` and its :class:`ControllerSpec` entries
-(see :mod:`flight_sim.scenario`; loaded by :func:`flight_sim.scenario.loading.load_scenario`)."""
+"""What a scenario file describes once validated: :class:`Scenario` and its :class:`ControllerSpec`
+entries (see :mod:`flight_sim.scenario`; loaded by
+:func:`flight_sim.scenario.loading.load_scenario`)."""
 
 from __future__ import annotations
 
@@ -28,7 +29,8 @@ SCENARIO = SettingGroup(
             min_exclusive=True,
             max=MAX_DURATION_S,
         ),
-        # the simulator's setting with a generous default: a dead node is seen by fly at once (process poll)
+        # the simulator's setting with a generous default: a dead node is seen by fly at once
+        # (process poll)
         replace(SIMULATOR["lockstep_timeout_s"], default=30.0),
     ),
 )
