@@ -94,7 +94,8 @@ def main():
         print(
             f"linear pitch hold {v}: dc {seed.analyses[f'pitch_hold_{v}'].dc_gain:.3f}, overshoot "
             f"{info['Overshoot']:.1f} %, settling(2 %) {info['SettlingTime']:.1f} s, PM "
-            f"{seed.analyses[f'pitch_hold_{v}'].phase_margin_deg:.1f} deg, GM {seed.analyses[f'pitch_hold_{v}'].gain_margin:.3g}"
+            f"{seed.analyses[f'pitch_hold_{v}'].phase_margin_deg:.1f} deg, GM "
+            f"{seed.analyses[f'pitch_hold_{v}'].gain_margin:.3g}"
         )
     axs[0].set_title("Seed 747 model, θ/θ_r (J on the error, as in the seed)")
     axs[0].set_xlabel("t [s]")
@@ -188,7 +189,8 @@ def main():
         t, y = an.step_response(40.0)
         axs[0, 1].plot(t, y, label=lab)
         print(
-            f"roll outer {lab}: dc {an.dc_gain:.3f}, zeta_min {an.min_damping:.3f}, PM {an.phase_margin_deg:.1f}"
+            f"roll outer {lab}: dc {an.dc_gain:.3f}, zeta_min {an.min_damping:.3f}, PM "
+            f"{an.phase_margin_deg:.1f}"
         )
     axs[0, 1].set_title("Outer loop φ/φ_r on the full lateral model")
     axs[0, 1].legend()
@@ -259,10 +261,12 @@ def main():
     for key in ("altitude_hold", "heading_hold"):
         an = flown.analyses[key]
         print(
-            f"{key}: zeta_min {an.min_damping:.3f}, PM {an.phase_margin_deg:.1f}, max Re {np.max(an.poles.real):.4f}"
+            f"{key}: zeta_min {an.min_damping:.3f}, PM {an.phase_margin_deg:.1f}, max Re "
+            f"{np.max(an.poles.real):.4f}"
         )
     print(
-        f"altitude hold without throttle: max Re pole {np.max(flown.analyses['altitude_hold_no_throttle'].poles.real):.4f}"
+        "altitude hold without throttle: max Re pole "
+        f"{np.max(flown.analyses['altitude_hold_no_throttle'].poles.real):.4f}"
     )
 
     # 7. missile
@@ -293,7 +297,8 @@ def main():
         axs[1].plot(t, y, label=lab)
         an = md.analyses[key]
         print(
-            f"missile {key}: zeta_min {an.min_damping:.3f}, PM {an.phase_margin_deg:.1f}, dc {an.dc_gain:.3f}"
+            f"missile {key}: zeta_min {an.min_damping:.3f}, PM {an.phase_margin_deg:.1f}, dc "
+            f"{an.dc_gain:.3f}"
         )
     axs[1].set_title("Missile closed loops (seed 000 model)")
     axs[1].set_xlabel("t [s]")

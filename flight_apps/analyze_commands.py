@@ -34,7 +34,8 @@ def _plant(args):
     ):  # the commands trim/linearize/modes/tf/stability are fixed-wing tools
         raise CliError(
             f"{args.vehicle} is a {type(plant).__name__}: flight-analyze {args.command} works on "
-            "fixed-wing vehicles (quadrotor hover models: flight_sim.quadrotor_linear.hover_models, "
+            "fixed-wing vehicles (quadrotor hover models: "
+            "flight_sim.quadrotor_linear.hover_models, "
             "or the analysis node's ~/linearize service)"
         )
     if args.density is not None:
@@ -179,7 +180,8 @@ def cmd_trim(args, out):
             out.write("\n")
             return 0
         out.write(
-            f"{plant.name}: seed-000 equilibrium (successive approximation, {t.iterations} passes)\n"
+            f"{plant.name}: seed-000 equilibrium (successive approximation, {t.iterations} "
+            "passes)\n"
         )
         rows = [
             ("Mach", t.mach, "-"),
@@ -281,7 +283,8 @@ def cmd_modes(args, out):
         ev = f"{lam.real:.4g}" + (f" ± {lam.imag:.4g}i" if m.oscillatory else "")
         out.write(
             f"  {m.name:18s} {ev:>24s} {_fmt(m.wn_radps, '11.4g')} {_fmt(m.zeta, '8.4f')} "
-            f"{_fmt(m.period_s, '11.4g')} {_fmt(m.time_to_half_s, '11.4g')} {_fmt(m.time_to_double_s, '12.4g')}\n"
+            f"{_fmt(m.period_s, '11.4g')} {_fmt(m.time_to_half_s, '11.4g')} "
+            f"{_fmt(m.time_to_double_s, '12.4g')}\n"
         )
     if approx:
         out.write("  approximations (error against the full model):\n")
@@ -408,12 +411,14 @@ def cmd_tf(args, out):
             out.write(f", T = {form.time_constant_s:.5g} s")
         if math.isfinite(form.tau_z_s):
             out.write(
-                f", tau_z = {form.tau_z_s:.4g} s, omega_z = {_fmt(form.omega_z_radps, '.5g')} rad/s"
+                f", tau_z = {form.tau_z_s:.4g} s, omega_z = {_fmt(form.omega_z_radps, '.5g')} "
+                "rad/s"
             )
         out.write("\n")
     if info:
         out.write(
-            f"  step: overshoot {info.overshoot_pct:.1f} %, rise (10-90 %) {info.rise_time_s:.3f} s, "
+            f"  step: overshoot {info.overshoot_pct:.1f} %, rise (10-90 %) {info.rise_time_s:.3f} "
+            "s, "
             f"settling 5 % {info.settling_5pct_s:.3f} s, 2 % {info.settling_2pct_s:.3f} s "
             f"(grid {1000 * info.dt_s:g} ms)\n"
         )
@@ -449,7 +454,8 @@ def cmd_stability(args, out):
     out.write(f"  CG range for a positive margin: {r.cg_range}\n")
     for c in r.checks:
         out.write(
-            f"  {c.name:9s} {c.value:12.5g}  want {c.wanted}  {'ok' if c.ok else 'NOT OK'}  ({c.meaning})\n"
+            f"  {c.name:9s} {c.value:12.5g}  want {c.wanted}  {'ok' if c.ok else 'NOT OK'}  "
+            f"({c.meaning})\n"
         )
     for n in r.notes:
         out.write(f"  note: {n}\n")

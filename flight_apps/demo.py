@@ -31,7 +31,8 @@ def main(argv=None):
     )
     args = parser.parse_args(argv)
     print(
-        f"flight_stack demo: b747_cruise flies {SCENARIO} (30 deg bank turn, yaw damper) through separate "
+        f"flight_stack demo: b747_cruise flies {SCENARIO} (30 deg bank turn, yaw damper) through "
+        "separate "
         "processes in lockstep",
         flush=True,
     )

@@ -333,7 +333,8 @@ def apply_realtime_priority(priority, logger):
             os.sched_setscheduler(tid, os.SCHED_FIFO, os.sched_param(int(priority)))
     except (PermissionError, OSError, AttributeError) as exc:
         logger.warning(
-            f"realtime_priority {priority}: the OS refused SCHED_FIFO ({exc}); running with normal "
+            f"realtime_priority {priority}: the OS refused SCHED_FIFO ({exc}); running with "
+            "normal "
             "scheduling (needs root or CAP_SYS_NICE and ulimit -r >= the priority)"
         )
         return False

@@ -72,7 +72,8 @@ def resolve(name_or_path: str | os.PathLike[str], kind: str) -> Path:
     raise ConfigError(
         candidate,
         None,
-        f"no {kind[:-1] if kind.endswith('s') else kind} named {name_or_path!r} (known: {', '.join(known) or 'none'})",
+        f"no {kind[:-1] if kind.endswith('s') else kind} named {name_or_path!r} (known: "
+        f"{', '.join(known) or 'none'})",
     )
 
 

@@ -88,7 +88,8 @@ def checked_state(
     names = tuple(state_names)
     if x.shape != (len(names),) or not np.all(np.isfinite(x)):
         raise ValueError(
-            f"initial.state must be {len(names)} finite numbers ({', '.join(names)}), got {len(state)}"
+            f"initial.state must be {len(names)} finite numbers ({', '.join(names)}), got "
+            f"{len(state)}"
         )
     quat = x[rigid_body.QUAT]
     nq = float(np.linalg.norm(quat))

@@ -186,7 +186,8 @@ class LinearModel:
         u_names = tuple(str(s) for s in self.u_names)
         if len(x_names) != n or len(x_units) != n:
             raise ValueError(
-                f"LinearModel: need {n} state names and units, got {len(x_names)} and {len(x_units)}"
+                f"LinearModel: need {n} state names and units, got {len(x_names)} and "
+                f"{len(x_units)}"
             )
         if len(set(x_names)) != n:
             raise ValueError(f"LinearModel: state names must be unique, got {x_names}")
@@ -211,7 +212,8 @@ class LinearModel:
         set_("D", _matrix(np.zeros((p, m)) if self.D is None else self.D, p, m, "D"))
         if len(y_names) != p or len(y_units) != p:
             raise ValueError(
-                f"LinearModel: need {p} output names and units, got {len(y_names)} and {len(y_units)}"
+                f"LinearModel: need {p} output names and units, got {len(y_names)} and "
+                f"{len(y_units)}"
             )
         u_units = ("",) * m if self.u_units is None else tuple(str(s) for s in self.u_units)
         if len(u_units) != m:

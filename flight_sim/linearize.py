@@ -240,7 +240,8 @@ def linearize(
             err = max(err, _column_rel_diff(c, c4), _column_rel_diff(d, d4))
         if err > JACOBIAN_TOL:
             raise ValueError(
-                f"Jacobian not converged: steps h and 4h disagree by {err:.2e} (> {JACOBIAN_TOL:g}); "
+                f"Jacobian not converged: steps h and 4h disagree by {err:.2e} (> "
+                f"{JACOBIAN_TOL:g}); "
                 "the model is not smooth at this point (a saturation or a validity edge?)"
             )
     rho = plant.density_override_kgpm3

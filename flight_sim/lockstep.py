@@ -74,7 +74,8 @@ def parse_participants(specs: Iterable[str], frame_ns: int) -> tuple[Participant
             every = int(round(period_ns / frame_ns))
             if every < 1 or abs(every * frame_ns - period_ns) > 1.0:
                 raise ValueError(
-                    f"lockstep participant {spec!r}: period {period_ns * 1e-9:g} s must be a whole "
+                    f"lockstep participant {spec!r}: period {period_ns * 1e-9:g} s must be a "
+                    "whole "
                     f"multiple of the frame period {frame_ns * 1e-9:g} s"
                 )
         if name in seen:

@@ -192,7 +192,8 @@ class ThrottleThrust:
         if not self.throttle_min - 1e-12 <= tau <= self.throttle_max + 1e-12:
             raise ValueError(
                 f"thrust {thrust_n:.1f} N not reachable at rho = {rho_kgpm3:.4f} kg/m^3 "
-                f"(range [{self.throttle_min * available:.1f}, {self.throttle_max * available:.1f}] N)"
+                f"(range [{self.throttle_min * available:.1f}, "
+                f"{self.throttle_max * available:.1f}] N)"
             )
         return tau
 

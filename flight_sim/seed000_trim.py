@@ -170,7 +170,8 @@ def trim_level(
             break
     else:
         raise ValueError(
-            f"seed-000 trim did not converge in {max_iter} iterations at Mach {mach}, {altitude_m} m"
+            f"seed-000 trim did not converge in {max_iter} iterations at Mach {mach}, "
+            f"{altitude_m} m"
         )
     # Final coefficients at the converged point.
     sa, ca = math.sin(alpha), math.cos(alpha)

@@ -127,7 +127,8 @@ class Simulation:
         n = len(plant.STATE_NAMES)
         if x0.shape != (n,) or not np.all(np.isfinite(x0)):
             raise ValueError(
-                f"x0 must be {n} finite numbers ({', '.join(plant.STATE_NAMES)}), got shape {x0.shape}"
+                f"x0 must be {n} finite numbers ({', '.join(plant.STATE_NAMES)}), got shape "
+                f"{x0.shape}"
             )
         if limits is None:
             u0_arr = np.zeros(m) if u0 is None else np.asarray(u0, dtype=float)

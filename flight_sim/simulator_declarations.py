@@ -54,7 +54,8 @@ SIMULATOR = SettingGroup(
         Setting(
             "lockstep_controllers",
             "-",
-            "participants awaited each frame: 'name' or 'name@rate_hz' (name = JointState header.frame_id)",
+            "participants awaited each frame: 'name' or 'name@rate_hz' (name = JointState "
+            "header.frame_id)",
             (),
             kind="str_array",
             read_only=True,

@@ -70,11 +70,13 @@ def _finite(
         raise ValueError(f"{name} must be a finite number, got {value!r}")
     if lo is not None and (value < lo or (lo_exclusive and value == lo)):
         raise ValueError(
-            f"{name} = {value!r} out of range (allowed: {'(' if lo_exclusive else '['}{lo:g}, {hi if hi is not None else 'inf'}])"
+            f"{name} = {value!r} out of range (allowed: {'(' if lo_exclusive else '['}{lo:g}, "
+            f"{hi if hi is not None else 'inf'}])"
         )
     if hi is not None and value > hi:
         raise ValueError(
-            f"{name} = {value!r} out of range (allowed: [{lo if lo is not None else '-inf'}, {hi:g}])"
+            f"{name} = {value!r} out of range (allowed: [{lo if lo is not None else '-inf'}, "
+            f"{hi:g}])"
         )
 
 
@@ -194,8 +196,10 @@ class TrimPoint:
         """Readable multi-line description (degrees for humans)."""
         lines = [f"trim: {self.spec.describe()}"]
         lines.append(
-            f"  alpha {math.degrees(self.alpha_rad):8.4f} deg   beta {math.degrees(self.beta_rad):8.4f} deg   "
-            f"theta {math.degrees(self.theta_rad):8.4f} deg   phi {math.degrees(self.phi_rad):8.4f} deg"
+            f"  alpha {math.degrees(self.alpha_rad):8.4f} deg   beta "
+            f"{math.degrees(self.beta_rad):8.4f} deg   "
+            f"theta {math.degrees(self.theta_rad):8.4f} deg   phi "
+            f"{math.degrees(self.phi_rad):8.4f} deg"
         )
         for i, (name, unit) in enumerate(zip(CONTROL_NAMES, CONTROL_UNITS)):
             v = self.controls[i]
@@ -206,7 +210,8 @@ class TrimPoint:
             )
         rho_src = "override" if self.density_override_kgpm3 is not None else "US76"
         lines.append(
-            f"  Mach {self.mach:.4f}  qbar {self.qbar_pa:.1f} Pa  rho {self.rho_kgpm3:.5f} kg/m^3 ({rho_src})  "
+            f"  Mach {self.mach:.4f}  qbar {self.qbar_pa:.1f} Pa  rho {self.rho_kgpm3:.5f} kg/m^3 "
+            f"({rho_src})  "
             f"n {self.load_factor:.4f}  residual {self.residual:.2e}"
         )
         return "\n".join(lines)

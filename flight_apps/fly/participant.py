@@ -272,7 +272,8 @@ class LockstepParticipant:
             now = time.monotonic()
             if self.interrupted.signum is not None:
                 print(
-                    f"fly: {signal.Signals(self.interrupted.signum).name} received: stopping every node",
+                    f"fly: {signal.Signals(self.interrupted.signum).name} received: stopping "
+                    "every node",
                     file=self.err,
                 )
                 return EXIT_INTERRUPTED
@@ -298,7 +299,8 @@ class LockstepParticipant:
             ):
                 missing = sorted(self.pending_missing - self.answers.get(self.pending_ns, set()))
                 print(
-                    f"fly: no answer from {', '.join(missing)} for t = {self.pending_ns * 1e-9:.3f} s within "
+                    f"fly: no answer from {', '.join(missing)} for t = "
+                    f"{self.pending_ns * 1e-9:.3f} s within "
                     f"{self.sc.lockstep_timeout_s:g} s; publishing the setpoints anyway",
                     file=self.err,
                 )
@@ -320,7 +322,8 @@ class LockstepParticipant:
                         self._answer(t)
                 elif now - t_start > self.startup_timeout_s:
                     print(
-                        f"fly: not ready after {self.startup_timeout_s:g} s, waiting for: {', '.join(waiting)}",
+                        f"fly: not ready after {self.startup_timeout_s:g} s, waiting for: "
+                        f"{', '.join(waiting)}",
                         file=self.err,
                     )
                     return EXIT_NODE
@@ -328,7 +331,8 @@ class LockstepParticipant:
                 self.ready or not self.lockstep
             ) and now - self.last_progress > self.stall_timeout_s:
                 print(
-                    f"fly: sim time stalled at {max(self.last_t_ns, 0) * 1e-9:.3f} s for {self.stall_timeout_s:g} s "
+                    f"fly: sim time stalled at {max(self.last_t_ns, 0) * 1e-9:.3f} s for "
+                    f"{self.stall_timeout_s:g} s "
                     "of wall time",
                     file=self.err,
                 )

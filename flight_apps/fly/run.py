@@ -121,7 +121,8 @@ def run(
                 recorder, RECORDER_DRAIN_TIMEOUT_S, stop=lambda: interrupted.signum is not None
             ):
                 print(
-                    f"fly: the recorder was still busy after {RECORDER_DRAIN_TIMEOUT_S:g} s; the bag may miss the "
+                    f"fly: the recorder was still busy after {RECORDER_DRAIN_TIMEOUT_S:g} s; the "
+                    "bag may miss the "
                     "end of the run",
                     file=err,
                 )
@@ -132,7 +133,8 @@ def run(
             continue
         if not clean_exit(p):
             print(
-                f"fly: {p.name} did not stop cleanly (exit {p.exit_code}, needed {p.signal_needed}); log "
+                f"fly: {p.name} did not stop cleanly (exit {p.exit_code}, needed "
+                f"{p.signal_needed}); log "
                 f"{p.log_path}:\n{p.tail()}",
                 file=err,
             )

@@ -128,7 +128,8 @@ class CoefficientAeroParams:
             )
         if self.y_m == self.x_m:
             raise ValueError(
-                "CoefficientAeroParams: y_m must differ from x_m (control arm Y − X = 0 gives no trim)"
+                "CoefficientAeroParams: y_m must differ from x_m (control arm Y − X = 0 gives no "
+                "trim)"
             )
 
     @property

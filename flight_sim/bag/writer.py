@@ -340,7 +340,8 @@ class BagWriter:
                 if isinstance(exc, BagWriteError)
                 else BagWriteError(
                     tmp_root,
-                    f"canonical rewrite failed ({exc.strerror or exc}); the recorded (journal) files are "
+                    f"canonical rewrite failed ({exc.strerror or exc}); the recorded (journal) "
+                    "files are "
                     "kept",
                     exc.errno,
                 )

@@ -279,7 +279,8 @@ class ReplayNode(Node):
         if args.lockstep:
             if args.lockstep not in self.pubs:
                 raise ValueError(
-                    f"--lockstep {args.lockstep}: not a played topic (played: {', '.join(sorted(self.pubs))})"
+                    f"--lockstep {args.lockstep}: not a played topic (played: "
+                    f"{', '.join(sorted(self.pubs))})"
                 )
             self.trigger_cls = message_class(topics[args.lockstep].type_name)
         if self.compare_topic:
@@ -321,7 +322,8 @@ class ReplayNode(Node):
             unknown = [t for t in self.args.wait_for if t not in self.pubs]
             if unknown:
                 raise ValueError(
-                    f"--wait-for: not played: {', '.join(unknown)} (played: {', '.join(sorted(self.pubs))})"
+                    f"--wait-for: not played: {', '.join(unknown)} (played: "
+                    f"{', '.join(sorted(self.pubs))})"
                 )
             pubs = [self.pubs[t] for t in self.args.wait_for]
         else:

@@ -100,7 +100,8 @@ class SimulatorNode(Node):
             )
         self.create_timer(DIAG_PERIOD_S, self.publish_diagnostics)
         self.get_logger().info(
-            f"vehicle {self.settings.vehicle}, {self.sim.mode}, dt {self.sim.dt_s:g} s, frame {self.sim.frame_ns * 1e-9:g} s, "
+            f"vehicle {self.settings.vehicle}, {self.sim.mode}, dt {self.sim.dt_s:g} s, frame "
+            f"{self.sim.frame_ns * 1e-9:g} s, "
             f"participants: {', '.join(s for s in self.settings.lockstep_controllers) or 'none'}"
         )
 
@@ -309,7 +310,8 @@ class SimulatorNode(Node):
                 self._event(
                     DiagnosticStatus.ERROR,
                     f"lockstep: no answer from {', '.join(late)} for frame "
-                    f"{sim.frame_index} (t = {sim.t_s:.6f} s) within {timeout:g} s; continuing without them",
+                    f"{sim.frame_index} (t = {sim.t_s:.6f} s) within {timeout:g} s; continuing "
+                    "without them",
                 )
                 self.publish_diagnostics()
                 self._advance_while_complete()

@@ -58,11 +58,13 @@ class Criterion:
     def __post_init__(self) -> None:
         if self.kind not in CRITERION_KINDS:
             raise ValueError(
-                f"criterion {self.name}: kind {self.kind!r} is not one of {', '.join(CRITERION_KINDS)}"
+                f"criterion {self.name}: kind {self.kind!r} is not one of "
+                f"{', '.join(CRITERION_KINDS)}"
             )
         if self.signal not in SIGNAL_INDEX:
             raise ValueError(
-                f"criterion {self.name}: signal {self.signal!r} is not one of {', '.join(SIGNAL_NAMES)}"
+                f"criterion {self.name}: signal {self.signal!r} is not one of "
+                f"{', '.join(SIGNAL_NAMES)}"
             )
         if self.kind in ("step", "track") and not self.setpoint:
             raise ValueError(f"criterion {self.name}: a {self.kind} criterion needs a setpoint")

@@ -200,7 +200,8 @@ class SetpointSpec:
     def __post_init__(self) -> None:
         if self.msg_type not in SETPOINT_TYPES:
             raise ValueError(
-                f"setpoint {self.name}: type {self.msg_type!r} is not one of {', '.join(SETPOINT_TYPES)}"
+                f"setpoint {self.name}: type {self.msg_type!r} is not one of "
+                f"{', '.join(SETPOINT_TYPES)}"
             )
         n = SETPOINT_TYPES[self.msg_type]
         if self.schedule.size != n:
@@ -213,7 +214,8 @@ class SetpointSpec:
         for s in self.offset_from:
             if s and s not in SIGNAL_INDEX:
                 raise ValueError(
-                    f"setpoint {self.name}: offset_from {s!r} is not a signal ({', '.join(SIGNAL_NAMES)})"
+                    f"setpoint {self.name}: offset_from {s!r} is not a signal "
+                    f"({', '.join(SIGNAL_NAMES)})"
                 )
 
     def offsets(

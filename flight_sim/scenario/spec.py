@@ -103,7 +103,8 @@ class Scenario:
         for c in self.criteria:
             if c.setpoint and c.setpoint not in sp:
                 raise ValueError(
-                    f"criterion {c.name}: unknown setpoint {c.setpoint!r} (known: {', '.join(sorted(sp))})"
+                    f"criterion {c.name}: unknown setpoint {c.setpoint!r} (known: "
+                    f"{', '.join(sorted(sp))})"
                 )
             if c.setpoint:
                 s = next(s for s in self.setpoints if s.name == c.setpoint)
