@@ -6,20 +6,18 @@ start-up and every error has the form of :class:`flight_sim.config.ConfigError`:
 
 Kinds and loaders
 -----------------
-========== ======================================= ==========================================================
-kind       recognized by                           loader
-========== ======================================= ==========================================================
-vehicle    ``config/vehicles/*.yaml`` or ``type:`` :func:`flight_sim.vehicle.load_vehicle`
-gains      ``config/gains/*.yaml``                 quadrotor gains (key ``method``):
-                                                   :func:`flight_control.quadrotor.load_gains`;
-                                                   autopilot gains (otherwise):
-                                                   :func:`flight_control.autopilot.load_gains`
-scenario   ``config/scenarios/*.yaml``             :func:`flight_sim.scenario.load_scenario` (when
-the
-                                                   scenario module is installed)
-model      ``config/models/*.yaml``
-:func:`flight_control.analysis.linear_model.load_model`
-========== ======================================= ==========================================================
+======== =========================== ==============================================================
+kind     recognized by               loader
+======== =========================== ==============================================================
+vehicle  ``config/vehicles/*.yaml``  :func:`flight_sim.vehicle.load_vehicle`
+         or ``type:``
+gains    ``config/gains/*.yaml``     quadrotor gains (key ``method``):
+                                     :func:`flight_control.quadrotor.load_gains`; autopilot gains
+                                     (otherwise): :func:`flight_control.autopilot.load_gains`
+scenario ``config/scenarios/*.yaml`` :func:`flight_sim.scenario.load_scenario` (when the scenario
+                                     module is installed)
+model    ``config/models/*.yaml``    :func:`flight_control.analysis.linear_model.load_model`
+======== =========================== ==============================================================
 
 Cross-file checks: a gains file's ``vehicle`` must name an existing vehicle file of the matching
 type (quadrotor gains for a quadrotor, autopilot gains for a fixed-wing aircraft).

@@ -3,15 +3,14 @@ motion").
 
 State layout (flat ``np.ndarray``, 13 entries; attitude as a unit quaternion, see ``frames``):
 
-=====  ===================  =========  =========================================================
-index  name                 unit       meaning
-=====  ===================  =========  =========================================================
-0..2   pos_ned              m          position of the CG in NED (north, east, down)
-3..6   quat_frd_from_ned    -          attitude [w, x, y, z] of FRD relative to NED
-7..9   vel_frd              m/s        velocity of the CG relative to Earth, FRD components (u, v,
-w) 10..12 omega_frd            rad/s      body rates relative to Earth (inertial, flat Earth) (p,
-q, r)
-=====  ===================  =========  =========================================================
+======  =================  =====  ===============================================================
+index   name               unit   meaning
+======  =================  =====  ===============================================================
+0..2    pos_ned            m      position of the CG in NED (north, east, down)
+3..6    quat_frd_from_ned  -      attitude [w, x, y, z] of FRD relative to NED
+7..9    vel_frd            m/s    velocity of the CG relative to Earth, FRD components (u, v, w)
+10..12  omega_frd          rad/s  body rates relative to Earth (inertial, flat Earth) (p, q, r)
+======  =================  =====  ===============================================================
 
 The seeds' 12-state form (x, y, z, φ, θ, ψ, u, v, w, p, q, r) is available through
 :func:`euler_state_from_state` / :func:`state_from_euler_state`; trim and linearization use it.
