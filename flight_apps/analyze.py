@@ -3,11 +3,13 @@ shell.
 
 Usage::
 
-    flight-analyze trim       --vehicle NAME_OR_PATH [--mach M --altitude H | --speed V] [--density RHO]
-                              [--method numerical|seed] [--json]
+    flight-analyze trim       --vehicle NAME_OR_PATH [--mach M --altitude H | --speed V]
+                              [--density RHO] [--method numerical|seed] [--json]
     flight-analyze linearize  --vehicle ... [--form full|etkin-lon|etkin-lat|seed000] [--json]
-    flight-analyze modes      (--vehicle ... [--form ...] | --model NAME) [--states a,b] [--json] [--plot DIR]
-    flight-analyze tf         (--vehicle ... | --model NAME) --output Y --input U [--states a,b] [--json] [--plot DIR]
+    flight-analyze modes      (--vehicle ... [--form ...] | --model NAME) [--states a,b] [--json]
+                              [--plot DIR]
+    flight-analyze tf         (--vehicle ... | --model NAME) --output Y --input U [--states a,b]
+                              [--json] [--plot DIR]
     flight-analyze stability  --vehicle ... [--json]
     flight-analyze bag ...    (dispatched to flight_control.analysis.bag_tools)
 

@@ -400,7 +400,8 @@ def run_node(factory, args=None, name="node"):
             # the signal handler shut the context down while the executor was building its wait set
     finally:
         stop_signal_handling()
-        gc.unfreeze()  # normal collection again before tearing down (see FLIGHT_STACK_GC_FREEZE above)
+        # normal collection again before tearing down (see FLIGHT_STACK_GC_FREEZE above)
+        gc.unfreeze()
         if node is not None:
             try:
                 node.destroy_node()

@@ -155,5 +155,6 @@ def spin_fast(
                     if stop is not None and stop():
                         break
     finally:
-        stop_signal_handling()  # joins rclpy's signal thread: it may still be triggering ``sigint``
+        # joins rclpy's signal thread: it may still be triggering ``sigint``
+        stop_signal_handling()
         sigint.destroy()

@@ -139,7 +139,8 @@ class LinearModel:
     y_names : tuple (p,) of output names (None: the state names, with C = I)
     u_units, y_units : optional tuples of units (defaults: "" / the state units with C = I)
     name, provenance : what the model is and where its numbers come from
-    airspeed_mps : trim airspeed u0 / V_eq [m/s] (for nondimensional phasors and Lanchester), or None
+    airspeed_mps : trim airspeed u0 / V_eq [m/s] (for nondimensional phasors and Lanchester), or
+        None
     g_mps2 : gravity used by the model [m/s²] (for the Lanchester phugoid)
     x0, u0, y0 : ndarray (n,), (m,), (p,)
         Operating point (zeros when not given).

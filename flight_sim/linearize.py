@@ -352,11 +352,13 @@ def seed000_jacobians(
     Parameters
     ----------
     plant : FixedWingPlant (still air)
-    s0 : array (6,)   operating point V [m/s], γ [rad], α [rad], q [rad/s], θ [rad], z = altitude [m]
-    controls : array (4,)   plant inputs (elevator, aileron, rudder [rad], throttle [-]) at the point;
-        the seed's inputs (δm, δτ) are entries 0 and 3
+    s0 : array (6,)   operating point V [m/s], γ [rad], α [rad], q [rad/s], θ [rad], z = altitude
+                      [m]
+    controls : array (4,)   plant inputs (elevator, aileron, rudder [rad], throttle [-]) at the
+                            point; the seed's inputs (δm, δτ) are entries 0 and 3
     step : float      relative step (per-state scale V 10, angles 1, z 100; inputs 1)
-    xe_ref : array (12,), optional   Euler state supplying x, y, ψ (default zeros: at the origin, heading north)
+    xe_ref : array (12,), optional   Euler state supplying x, y, ψ (default zeros: at the origin,
+                                     heading north)
 
     Returns
     -------

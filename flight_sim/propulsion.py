@@ -64,7 +64,8 @@ class RocketThrust:
     exit_pressure_pa : nozzle exit pressure P_e [Pa]
     exit_area_m2 : nozzle exit area A_e [m²]
     g0_mps2 : gravity in the ISP definition; the seed uses 9.81 m/s² [m/s²]
-    offset_z_m : thrust line below the CG [m] (> 0 gives a nose-up moment M_y = z_T T; 0 in the seed)
+    offset_z_m : thrust line below the CG [m] (> 0 gives a nose-up moment M_y = z_T T; 0 in the
+        seed)
     throttle_min, throttle_max : throttle limits [-] (τ is clipped to them)
     """
 

@@ -65,9 +65,12 @@ INPUT_UNITS = ("rad", "-")
 class LongitudinalDerivatives:
     """The seed's longitudinal derivatives (V relative: ΔV/V_eq) [1/s, 1/s², per rad ...].
 
-    x_v, x_alpha, x_gamma, x_deltam, x_tau : [1/s] (speed equation ``V̇ = −X_V V − X_γ γ − X_α α − ...``)
-    z_v, z_alpha, z_gamma, z_deltam, z_tau : [1/s] (``γ̇ = Z_V V + Z_γ γ + Z_α α + Z_δm δm + Z_τ τ``)
-    m_alpha, m_deltam : [1/s²], m_q : [1/s], m_tau : [1/s²] (``q̇ = m_α α + m_q q + m_δm δm + m_τ τ``)
+    x_v, x_alpha, x_gamma, x_deltam, x_tau : [1/s] (speed equation
+        ``V̇ = −X_V V − X_γ γ − X_α α − ...``)
+    z_v, z_alpha, z_gamma, z_deltam, z_tau : [1/s]
+        (``γ̇ = Z_V V + Z_γ γ + Z_α α + Z_δm δm + Z_τ τ``)
+    m_alpha, m_deltam : [1/s²], m_q : [1/s], m_tau : [1/s²]
+        (``q̇ = m_α α + m_q q + m_δm δm + m_τ τ``)
     v_eq_mps : V_eq [m/s]
     complete : False = the seed's formulas, True = complete derivative of the model's C_m
     """

@@ -52,7 +52,8 @@ class Setting:
 
     Attributes
     ----------
-    name : str             the core's name, with its unit suffix (``bank_rad``, ``rate_hz``, ``k_phi``)
+    name : str             the core's name, with its unit suffix (``bank_rad``, ``rate_hz``,
+                           ``k_phi``)
     unit : str             SI unit of the value (``rad``, ``Hz``, ``m/s``, ``-``)
     doc : str              one line
     default : object       the core's default (None: no default, see ``doc``)
@@ -391,7 +392,8 @@ class SettingGroup:
     doc : str            one line
     settings : tuple of Setting
     param_prefix : str   prefix of the ROS parameter names (``roll.``, ``initial.``)
-    params_in_file_units : bool  the ROS parameters use the file keys and units (degrees), not SI names
+    params_in_file_units : bool  the ROS parameters use the file keys and units (degrees), not SI
+                                 names
     """
 
     name: str

@@ -90,7 +90,8 @@ class TrimSpec:
     altitude_m : float        h [m]
     gamma_rad : float         air-relative flight-path angle [rad], |γ| < 60°
     heading_rad : float       ψ [rad] (initial, for a turn)
-    sideslip_rad : float      β [rad] of straight flight (steady sideslip); |β| < 30°; 0 = symmetric
+    sideslip_rad : float      β [rad] of straight flight (steady sideslip); |β| < 30°; 0 =
+                              symmetric
     turn_rate_radps : float or None   ω = ψ̇ [rad/s] of a coordinated turn (> 0 right turn)
     bank_rad : float or None  φ [rad] of a coordinated turn (> 0 right wing down), |φ| < 80°
 
@@ -137,7 +138,10 @@ class TrimSpec:
         return "sideslip" if self.sideslip_rad != 0.0 else "straight"
 
     def describe(self) -> str:
-        s = f"V = {self.airspeed_mps:.2f} m/s, h = {self.altitude_m:.0f} m, gamma = {math.degrees(self.gamma_rad):.2f} deg"
+        s = (
+            f"V = {self.airspeed_mps:.2f} m/s, h = {self.altitude_m:.0f} m, "
+            f"gamma = {math.degrees(self.gamma_rad):.2f} deg"
+        )
         if self.turn_rate_radps is not None:
             s += f", turn rate {math.degrees(self.turn_rate_radps):.3f} deg/s"
         if self.bank_rad is not None:
@@ -363,7 +367,8 @@ def solve_trim(
 
     Parameters
     ----------
-    plant : FixedWingPlant (or any plant with ``rhs``, ``g``, ``actuators``, ``validity``, ``air_data``)
+    plant : FixedWingPlant (or any plant with ``rhs``, ``g``, ``actuators``, ``validity``,
+        ``air_data``)
     spec : TrimSpec
     tol : float     accepted max |scaled residual|
     initial : dict, optional   starting values by free-variable name (``alpha``, ``theta``, ...)
@@ -409,7 +414,10 @@ def solve_trim(
         if sat:
             reason = f"trim not reachable at {where}: " + "; ".join(sat)
         else:
-            reason = f"trim not found at {where}: residual {worst:.3g} left (no control saturated; {sol.message})"
+            reason = (
+                f"trim not found at {where}: residual {worst:.3g} left "
+                f"(no control saturated; {sol.message})"
+            )
         return TrimResult(False, reason)
     alpha, beta, phi, theta, omega, u = _unpack(spec, names, z)
     xe, dcm, v_air = _build_state(plant, spec, alpha, beta, phi, theta, omega)

@@ -41,7 +41,8 @@ class AirData:
     pressure_pa : float            static pressure [Pa]
     sound_speed_mps : float        speed of sound [m/s]
     altitude_m : float             geometric altitude above the flat-Earth origin (−z_ned) [m]
-    alpha_dot_radps : float        α̇ [rad/s] (for C_Lα̇ / C_mα̇ terms; 0 where the plant does not supply it)
+    alpha_dot_radps : float        α̇ [rad/s] (for C_Lα̇ / C_mα̇ terms; 0 where the plant does not
+                                   supply it)
     """
 
     v_air_frd_mps: npt.NDArray[np.float64]

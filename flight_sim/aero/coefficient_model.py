@@ -39,7 +39,8 @@ C_N, so the correction is + d / ℓ_ref · C_N as printed.
 
 Forces and moments (seed "Aerodynamic forces and moments in aircraft frame")::
 
-    F_FRD = Q S_ref (−C_A, C_Y, −C_N),    M_FRD = Q S_ref ℓ_ref (C_l, C_m, C_n)   about the current CG
+    F_FRD = Q S_ref (−C_A, C_Y, −C_N),
+    M_FRD = Q S_ref ℓ_ref (C_l, C_m, C_n)   about the current CG
 
 Controls and sign conventions (those of :mod:`flight_sim.aero.base`): δm = ``elevator``
 (positive trailing edge down: more normal force, nose-down moment, C_mδm = Y/ℓ_ref C_Nδm < 0 for a

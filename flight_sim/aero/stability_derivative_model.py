@@ -196,7 +196,8 @@ class StabilityDerivativeModel:
         Parameters
         ----------
         air : flight_sim.aero.base.AirData
-        omega_frd_radps : array (3,)  body rates (p, q, r) [rad/s] (air-relative = inertial, steady wind)
+        omega_frd_radps : array (3,)  body rates (p, q, r) [rad/s] (air-relative = inertial,
+                                      steady wind)
         controls : array (4,)         (δe, δa, δr [rad], throttle [-]); throttle unused here
         """
         out = np.empty(12)

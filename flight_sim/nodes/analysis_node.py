@@ -438,7 +438,8 @@ def main(args=None):
         # (RCLError "the given context is not valid"): a clean stop, the bag is closed below as for
         # any other
     finally:
-        stop_signal_handling()  # before anything is destroyed (rclpy's signal thread; see node_shutdown)
+        # before anything is destroyed (rclpy's signal thread; see node_shutdown)
+        stop_signal_handling()
         if node is not None:
             status = node.close() or status
             node.destroy_node()

@@ -3,8 +3,9 @@ bag.
 
 Usage::
 
-    replay BAG [--rate R] [--start-offset S] [--duration S] [--loop] [--topics T [T ...]] [--exclude T [T ...]]
-               [--remap /OLD=/NEW ...] [--no-clock] [--wait-for-subscribers [TIMEOUT_S] [--wait-for T ...]]
+    replay BAG [--rate R] [--start-offset S] [--duration S] [--loop] [--topics T [T ...]]
+               [--exclude T [T ...]] [--remap /OLD=/NEW ...] [--no-clock]
+               [--wait-for-subscribers [TIMEOUT_S] [--wait-for T ...]]
                [--compare-command TOPIC [--tolerance TOL] [--report FILE] [--lockstep TRIGGER]]
                [--ros-args ...]
 
@@ -478,7 +479,8 @@ def main(args=None):
         # SIGINT/SIGTERM shut the context down while a publish or a wait was under way: a clean
         # stop
     finally:
-        stop_signal_handling()  # before anything is destroyed (rclpy's signal thread; see node_shutdown)
+        # before anything is destroyed (rclpy's signal thread; see node_shutdown)
+        stop_signal_handling()
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()

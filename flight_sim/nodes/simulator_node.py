@@ -316,9 +316,11 @@ class SimulatorNode(Node):
                 self.publish_diagnostics()
                 self._advance_while_complete()
             elif sim.can_advance() and sim.barrier.participants:
-                self._advance_while_complete()  # every participant timed out: run on, one batch per tick
+                # every participant timed out: run on, one batch per tick
+                self._advance_while_complete()
             elif not sim.can_advance() and now - self._last_publish_wall > REPUBLISH_PERIOD_S:
-                self.publish_frame()  # late joiners and lost samples: offer the current frame again
+                # late joiners and lost samples: offer the current frame again
+                self.publish_frame()
         except Exception as exc:
             self.get_logger().error(f"watchdog failed: {type(exc).__name__}: {exc}")
 

@@ -43,7 +43,8 @@ class ControllerSpec:
     Attributes
     ----------
     name : str             ROS node name (``__node:=``) and lockstep participant name
-    executable : str       console script of this package (``roll_autopilot``); empty if ``command``
+    executable : str       console script of this package (``roll_autopilot``); empty if
+                           ``command``
     command : tuple        full argv of a user's controller (``--ros-args`` … is appended)
     parameters : tuple     ((name, value), …) ROS parameters (written to a params file)
     params_file : str      an extra ``--params-file`` (path; relative paths resolve under config/)
