@@ -102,9 +102,12 @@ def main():
     axs[0].legend()
     for v in ("PI", "PID"):
         g = replace(gains, pitch_hold=replace(gains.pitch_hold, variant=v))
-        ref = lambda t: AutopilotReference(
-            theta_rad=tp.theta_rad + (math.radians(2.0) if t >= 1.0 else 0.0)
-        )  # noqa: E731
+
+        def ref(t):
+            return AutopilotReference(
+                theta_rad=tp.theta_rad + (math.radians(2.0) if t >= 1.0 else 0.0)
+            )
+
         res, _ = offline.fly_autopilot(plant, g, tp, ref, 80.0)
         th = np.degrees(res.theta_rad - tp.theta_rad)
         m = offline.step_metrics(res.t_s, th, 0.0, 2.0, 0.05, 1.0)
@@ -196,9 +199,12 @@ def main():
     axs[0, 1].legend()
     for w0, lab in ((0.1, "washout"), (0.0, "no washout")):
         g = replace(gains, yaw_damper=replace(gains.yaw_damper, washout_omega0_radps=w0))
-        ref = lambda t: AutopilotReference(
-            theta_rad=tp.theta_rad, phi_rad=math.radians(30.0) if 1.0 <= t < 21.0 else 0.0
-        )  # noqa: E731
+
+        def ref(t):
+            return AutopilotReference(
+                theta_rad=tp.theta_rad, phi_rad=math.radians(30.0) if 1.0 <= t < 21.0 else 0.0
+            )
+
         res, _ = offline.fly_autopilot(plant, g, tp, ref, 41.0)
         axs[1, 0].plot(res.t_s, np.degrees(res.phi_rad), label=f"φ, {lab}")
         axs[1, 1].plot(

@@ -217,10 +217,11 @@ def cmd_trim(args, out):
         "residual": point.residual,
         "controls": {
             n: (math.degrees(v) if u == "rad" else float(v))
-            for n, u, v in zip(CONTROL_NAMES, CONTROL_UNITS, point.controls)
+            for n, u, v in zip(CONTROL_NAMES, CONTROL_UNITS, point.controls, strict=True)
         },
         "controls_units": {
-            n: ("deg" if u == "rad" else u) for n, u in zip(CONTROL_NAMES, CONTROL_UNITS)
+            n: ("deg" if u == "rad" else u)
+            for n, u in zip(CONTROL_NAMES, CONTROL_UNITS, strict=True)
         },
     }
     if args.json:
@@ -342,7 +343,7 @@ def cmd_tf(args, out):
             args.output, model.y_names + tuple(n for n in model.x_names if n not in model.y_names)
         )
         input_ = resolve_name(args.input, model.u_names, "input")
-        sys_ss = transfer.state_space(model, output, input_)
+        transfer.state_space(model, output, input_)  # KeyError for a pair it cannot form
     except KeyError as exc:
         raise CliError(exc.args[0]) from None
     g = transfer.transfer_function(model, output, input_, minimal=True)

@@ -122,7 +122,7 @@ def spin_fast(
                     break
                 ready = wait_set.get_ready_entities("subscription")
                 if ready:
-                    for sub, info_too in zip(subs, with_info):
+                    for sub, info_too in zip(subs, with_info, strict=True):
                         if sub.handle.pointer in ready:
                             for _ in range(takes):
                                 taken = sub.handle.take_message(sub.msg_type, sub.raw)

@@ -488,9 +488,11 @@ def expand_rk4_source(flavour: str, name: str) -> str:
             lines.append(f"{indent}{helper.__name__[:-3]}({args})")
             continue
         params, body = _helper_body(helper)
-        subst = dict(zip(params, (a.strip() for a in args.split(","))))
+        subst = dict(zip(params, (a.strip() for a in args.split(",")), strict=True))
         for ln in body:
-            lines.append(indent + _WORD.sub(lambda w: subst.get(w.group(0), w.group(0)), ln))
+            lines.append(
+                indent + _WORD.sub(lambda w, subst=subst: subst.get(w.group(0), w.group(0)), ln)
+            )
     return "\n".join(lines) + "\n"
 
 

@@ -58,7 +58,9 @@ def unbounded_limits(
         raise ValueError(
             f"neutral must have {len(names)} entries ({', '.join(names)}), got {len(neutral)}"
         )
-    return tuple(ChannelLimits(name, neutral=float(v)) for name, v in zip(names, neutral))
+    return tuple(
+        ChannelLimits(name, neutral=float(v)) for name, v in zip(names, neutral, strict=True)
+    )
 
 
 def box_limits(
@@ -76,5 +78,5 @@ def box_limits(
         )
     return tuple(
         ChannelLimits(n, float(lo), float(hi), float(v))
-        for n, lo, hi, v in zip(names, lower, upper, neutral)
+        for n, lo, hi, v in zip(names, lower, upper, neutral, strict=True)
     )

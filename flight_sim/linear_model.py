@@ -413,9 +413,15 @@ class LinearModel:
         return {
             "name": self.name,
             "provenance": self.provenance,
-            "states": [{"name": n, "unit": u} for n, u in zip(self.x_names, self.x_units)],
-            "inputs": [{"name": n, "unit": u} for n, u in zip(self.u_names, self.u_units)],
-            "outputs": [{"name": n, "unit": u} for n, u in zip(self.y_names, self.y_units)],
+            "states": [
+                {"name": n, "unit": u} for n, u in zip(self.x_names, self.x_units, strict=True)
+            ],
+            "inputs": [
+                {"name": n, "unit": u} for n, u in zip(self.u_names, self.u_units, strict=True)
+            ],
+            "outputs": [
+                {"name": n, "unit": u} for n, u in zip(self.y_names, self.y_units, strict=True)
+            ],
             "A": self.A.tolist(),
             "B": self.B.tolist(),
             "C": self.C.tolist(),

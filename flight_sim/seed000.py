@@ -118,15 +118,15 @@ def analytic_derivatives(
     m, v, qs = mass_kg, trim.airspeed_mps, trim.qbar_pa * p.s_ref_m2
     a, f, cz, cx = trim.alpha_rad, trim.thrust_n, trim.cz, trim.cx
     sa, ca = math.sin(a), math.cos(a)
-    l = p.l_ref_m
+    l_ref = p.l_ref_m
     x_eff = p.x_m + p.x_ref_m - p.x_cg
     y_eff = p.y_m + p.x_ref_m - p.x_cg
     cx_alpha = 2.0 * p.k_polar * cz * p.cz_alpha
     cx_dm = trim.cx_deltam
     cn_dm = trim.cn_deltam
     cn_alpha = cx_alpha * sa + p.cz_alpha * ca
-    cm_alpha = x_eff / l * cn_alpha
-    cm_dm = y_eff / l * cn_dm
+    cm_alpha = x_eff / l_ref * cn_alpha
+    cm_dm = y_eff / l_ref * cn_dm
     if complete:
         dm = trim.deltam_rad
         cn_alpha_full = cn_alpha + cx * ca - cz * sa
@@ -134,8 +134,8 @@ def analytic_derivatives(
             2.0 * p.k_polar * p.cz_alpha * p.cz_deltam * sa + cx_dm * ca - p.cz_deltam * sa
         )
         dcndm_ddm = 2.0 * p.k_polar * p.cz_deltam**2 * sa
-        cm_alpha = x_eff / l * cn_alpha_full + (y_eff - x_eff) / l * dcndm_dalpha * dm
-        cm_dm = x_eff / l * cn_dm + (y_eff - x_eff) / l * (cn_dm + dcndm_ddm * dm)
+        cm_alpha = x_eff / l_ref * cn_alpha_full + (y_eff - x_eff) / l_ref * dcndm_dalpha * dm
+        cm_dm = x_eff / l_ref * cn_dm + (y_eff - x_eff) / l_ref * (cn_dm + dcndm_ddm * dm)
     f_tau = 0.0
     z_t = 0.0
     if propulsion is not None:
@@ -156,9 +156,9 @@ def analytic_derivatives(
         z_gamma=0.0,
         z_deltam=qs * p.cz_deltam / (m * v),
         z_tau=f_tau * sa / (m * v),
-        m_alpha=qs * l * cm_alpha / iyy_kgm2,
-        m_q=qs * l * l * cm_q / (iyy_kgm2 * v),
-        m_deltam=qs * l * cm_dm / iyy_kgm2,
+        m_alpha=qs * l_ref * cm_alpha / iyy_kgm2,
+        m_q=qs * l_ref * l_ref * cm_q / (iyy_kgm2 * v),
+        m_deltam=qs * l_ref * cm_dm / iyy_kgm2,
         m_tau=f_tau * z_t / iyy_kgm2,
         v_eq_mps=v,
         complete=bool(complete),

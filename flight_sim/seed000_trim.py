@@ -145,18 +145,18 @@ def trim_level(
     v = mach * a
     qbar = 0.5 * rho * v * v
     qs = qbar * p.s_ref_m2
-    l = p.l_ref_m
+    l_ref = p.l_ref_m
     x_eff = p.x_m + p.x_ref_m - p.x_cg  # X about the current CG
     y_eff = p.y_m + p.x_ref_m - p.x_cg
     alpha, thrust, deltam = p.alpha0_rad, 0.0, 0.0
-    for it in range(1, max_iter + 1):
+    for it in range(1, max_iter + 1):  # noqa: B007 (read after the loop: iterations=it)
         sa, ca = math.sin(alpha), math.cos(alpha)
         cz = (mass_kg * g0_mps2 - thrust * sa) / qs
         cx = p.cx0 + p.k_polar * cz * cz
         cx_dm = 2.0 * p.k_polar * cz * p.cz_deltam
         cn = cx * sa + cz * ca
         cn_dm = cx_dm * sa + p.cz_deltam * ca
-        deltam0 = -p.cm0 * l / (cn_dm * (y_eff - x_eff))
+        deltam0 = -p.cm0 * l_ref / (cn_dm * (y_eff - x_eff))
         deltam_new = deltam0 - cn / cn_dm * x_eff / (y_eff - x_eff)
         alpha_new = p.alpha0_rad + cz / p.cz_alpha - p.cz_deltam / p.cz_alpha * deltam_new
         thrust_new = qs * cx / math.cos(alpha_new)

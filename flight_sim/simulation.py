@@ -197,7 +197,7 @@ class Simulation:
         self.x[:] = self.x0
         self.t_ns = 0
         self.step_index = 0
-        for ch, v in zip(self.channels, self._neutral):
+        for ch, v in zip(self.channels, self._neutral, strict=True):
             ch.value, ch.stamp_ns, ch.source, ch.failsafe = float(v), -1, "", False
         self.u_applied[:] = self._neutral
         self.rejections = RejectionCounts()
@@ -247,7 +247,7 @@ class Simulation:
         if len(names) != len(values):
             return self.reject(source, UNKNOWN_CHANNEL)
         idx = []
-        for name, value in zip(names, values):
+        for name, value in zip(names, values, strict=True):
             i = self._index.get(name)
             if i is None:
                 return self.reject(source, UNKNOWN_CHANNEL)
@@ -269,7 +269,7 @@ class Simulation:
                     return self.reject(source, STALE)
             if self.barrier.is_participant(source) and stamp_ns == self.barrier.stamp_ns:
                 self.barrier.answer(source, stamp_ns)
-        for i, value in zip(idx, values):
+        for i, value in zip(idx, values, strict=True):
             ch = self.channels[i]
             ch.value = float(value)
             ch.stamp_ns = int(stamp_ns)
@@ -310,7 +310,9 @@ class Simulation:
     @property
     def failsafe_channels(self) -> tuple[str, ...]:
         """Names of channels currently held at neutral because their commands stopped."""
-        return tuple(name for name, ch in zip(self.input_names, self.channels) if ch.failsafe)
+        return tuple(
+            name for name, ch in zip(self.input_names, self.channels, strict=True) if ch.failsafe
+        )
 
     # ------------------------------------------------------------------ stepping
     def step(self) -> npt.NDArray[np.float64]:

@@ -205,7 +205,7 @@ class TrimPoint:
             f"theta {math.degrees(self.theta_rad):8.4f} deg   phi "
             f"{math.degrees(self.phi_rad):8.4f} deg"
         )
-        for i, (name, unit) in enumerate(zip(CONTROL_NAMES, CONTROL_UNITS)):
+        for i, (name, unit) in enumerate(zip(CONTROL_NAMES, CONTROL_UNITS, strict=True)):
             v = self.controls[i]
             lines.append(
                 f"  {name:9s} {math.degrees(v):10.4f} deg"
@@ -257,7 +257,7 @@ def _layout(spec):
 
 
 def _unpack(spec, names, z):
-    d = dict(zip(names, z))
+    d = dict(zip(names, z, strict=True))
     alpha = d["alpha"]
     theta = d["theta"]
     if spec.is_turn:
@@ -349,7 +349,7 @@ def _saturation_reason(plant, names, z, lo, hi):
                     val = f"{math.degrees(bound):.1f} deg" if unit_rad else f"{bound:g}"
                     msgs.append(f"{n} saturates at {val} ({which} limit)")
         else:
-            for bound, which in ((lo[i], "lower"), (hi[i], "upper")):
+            for bound in (lo[i], hi[i]):
                 if abs(z[i] - bound) <= tol:
                     val = f"{math.degrees(bound):.1f} deg" if n != "omega" else f"{bound:g} rad/s"
                     msgs.append(f"{n} reaches the trim search bound {val}")

@@ -45,7 +45,7 @@ class SampleRecorder:
         if row is None:
             return
         idx = sc.SIGNAL_INDEX
-        for name, value in zip(msg.name, msg.position):
+        for name, value in zip(msg.name, msg.position, strict=False):
             if name in idx:
                 row[1][idx[name]] = value
         row[0] |= AIR

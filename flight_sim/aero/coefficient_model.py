@@ -190,11 +190,11 @@ class CoefficientAeroModel:
         ca_axial = cx * ca - cz * sa
         cx_dm = 2.0 * p.k_polar * cz * p.cz_deltam
         cn_dm = cx_dm * sa + p.cz_deltam * ca
-        l = p.l_ref_m
+        l_ref = p.l_ref_m
         cm = (
             p.cm0
-            + p.x_m / l * cn
-            + (p.y_m - p.x_m) / l * cn_dm * deltam_rad
+            + p.x_m / l_ref * cn
+            + (p.y_m - p.x_m) / l_ref * cn_dm * deltam_rad
             + self.cm_q_cg * q_hat
             + self._cg_shift * cn
         )
@@ -217,8 +217,8 @@ class CoefficientAeroModel:
         p = self.params
         v = air.airspeed_mps
         qbar_s = air.qbar_pa * p.s_ref_m2
-        l = p.l_ref_m
-        k = l / v if v > 1e-6 else 0.0
+        l_ref = p.l_ref_m
+        k = l_ref / v if v > 1e-6 else 0.0
         pr, qr, rr = (
             float(omega_frd_radps[0]),
             float(omega_frd_radps[1]),
@@ -237,7 +237,7 @@ class CoefficientAeroModel:
             + self._cg_shift * cy
         )
         force = np.array([-qbar_s * ca_axial, qbar_s * cy, -qbar_s * cn])
-        moment = np.array([qbar_s * l * cl, qbar_s * l * cm, qbar_s * l * cnn])
+        moment = np.array([qbar_s * l_ref * cl, qbar_s * l_ref * cm, qbar_s * l_ref * cnn])
         return force, moment
 
 

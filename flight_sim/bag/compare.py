@@ -116,11 +116,11 @@ def compare_commands(
         pairs = [(recorded[i][1], live[i][1]) for i in range(n)]
         res.only_recorded = len(recorded) - n
         res.only_live = len(live) - n
-    for r, l in pairs:
+    for r, lv in pairs:
         res.paired += 1
-        res.missing_fields |= set(r) ^ set(l)
-        for name in set(r) & set(l):
-            d = abs(r[name] - l[name])
+        res.missing_fields |= set(r) ^ set(lv)
+        for name in set(r) & set(lv):
+            d = abs(r[name] - lv[name])
             fd = res.fields.setdefault(name, FieldDifference())
             fd.max_abs = max(fd.max_abs, d) if math.isfinite(d) else math.inf
             fd.sum_sq += d * d

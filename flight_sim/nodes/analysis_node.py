@@ -366,7 +366,7 @@ class AnalysisNode(Node):
         self._last_state = msg
 
     def _on_actuators(self, msg, info=None):
-        self._last_controls = dict(zip(msg.name, msg.position))
+        self._last_controls = dict(zip(msg.name, msg.position, strict=False))
 
     def _on_linearize(self, request, response):
         answer = linearize_answer(

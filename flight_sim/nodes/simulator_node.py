@@ -383,7 +383,7 @@ class SimulatorNode(Node):
             self.sim.barrier.frame_open_wall_s = time.monotonic()
             response.success = True
             response.message = "re-trimmed: " + ", ".join(
-                f"{n}={v:.6g}" for n, v in zip(self.sim.input_names, u0)
+                f"{n}={v:.6g}" for n, v in zip(self.sim.input_names, u0, strict=False)
             )
         except Exception as exc:
             response.success, response.message = False, f"re-trim failed: {exc}"

@@ -186,14 +186,14 @@ def evaluate(
         until = scenario.duration_s if math.isinf(c.until_s) else c.until_s
         y_all = rec.signal(c.signal)
 
-        def metric(label, value, limit, unit_signal=c.signal, skipped=False, note=""):
+        def metric(label, value, limit, unit_signal=c.signal, skipped=False, note="", crit=c):
             if unit_signal in ("pct", "s"):
                 dv, dl, unit = value, limit, {"pct": "%", "s": "s"}[unit_signal]
             else:
                 dv, unit = _display(unit_signal, value)
                 dl, _ = _display(unit_signal, limit)
             passed = None if skipped else bool(value <= limit)
-            out.append(Metric(c.name, label, dv, dl, unit, passed, note))
+            out.append(Metric(crit.name, label, dv, dl, unit, passed, note))
 
         limits_of = {
             "step": (
@@ -289,9 +289,9 @@ def format_table(metrics: Iterable[Metric], title: str = "") -> str:
         max(len(h), *(len(r[i]) for r in rows)) if rows else len(h) for i, h in enumerate(head)
     ]
     lines = [title] if title else []
-    lines.append("  ".join(h.ljust(w) for h, w in zip(head, widths)))
+    lines.append("  ".join(h.ljust(w) for h, w in zip(head, widths, strict=True)))
     lines.append("  ".join("-" * w for w in widths))
-    lines += ["  ".join(c.ljust(w) for c, w in zip(r, widths)) for r in rows]
+    lines += ["  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)) for r in rows]
     if not rows:
         lines.append("(no acceptance criteria)")
     return "\n".join(lines)
