@@ -34,7 +34,7 @@ warnings.filterwarnings("ignore", category=RuntimeWarning)
 IMG = Path(__file__).resolve().parent / "img"
 
 
-def locus_plot(ax, branches, gains, mark=None, label=""):
+def locus_plot(ax, branches, gains, mark=None, label="") -> None:
     br = np.asarray(branches)
     ax.plot(br.real.ravel(), br.imag.ravel(), ".", ms=2, label=label)
     ax.plot(br[0].real, br[0].imag, "kx", ms=7)
@@ -46,13 +46,13 @@ def locus_plot(ax, branches, gains, mark=None, label=""):
     ax.set_ylabel("Im [rad/s]")
 
 
-def state_feedback_locus(sys, input_name, row_fn, gains):
+def state_feedback_locus(sys, input_name, row_fn, gains) -> list[np.ndarray]:
     sys = lss.as_statespace(sys)
     b = sys.B[:, [lss.input_index(sys, input_name)]]
     return [np.linalg.eigvals(sys.A - b @ row_fn(k)[None, :]) for k in gains]
 
 
-def main():
+def main() -> None:
     IMG.mkdir(exist_ok=True)
     lon, lat, u0 = design.seed001_b747_lon(), design.seed001_b747_lat(), design.U0_B747_MPS
     seed = design.design_b747_seed()

@@ -6,9 +6,12 @@ analysis tools.
 """
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from flight_sim.constants import G0_MPS2
 
@@ -59,7 +62,7 @@ def _base_name(name):
     return n
 
 
-def state_kind(name, all_names=()):
+def state_kind(name: str, all_names: Sequence[str] = ()) -> str | None:
     """Physical kind of a state name (``speed``, ``alpha``, ``q``, ``theta``, ``gamma``,
     ``altitude``, ``sideslip``, ``p``, ``r``, ``phi``, ``psi``, ``position``) or ``None`` when not
     recognized.
@@ -152,27 +155,29 @@ class LinearModel:
     ``a``, ``b``, ``c``, ``d`` are lower-case aliases of ``A`` .. ``D``.
     """
 
+    # The fields that may be given as None (or as any array-like / sequence) are typed Any: after
+    # __post_init__ every one holds an ndarray or a tuple of str, which is how they are read.
     A: np.ndarray
     B: np.ndarray
-    C: np.ndarray | None
-    D: np.ndarray | None
+    C: Any
+    D: Any
     x_names: tuple
     x_units: tuple
     u_names: tuple
-    y_names: tuple | None = None
-    u_units: tuple | None = None
-    y_units: tuple | None = None
+    y_names: Any = None
+    u_units: Any = None
+    y_units: Any = None
     name: str = ""
     provenance: str = ""
     airspeed_mps: float | None = None
     g_mps2: float = G0_MPS2
-    x0: np.ndarray | None = None
-    u0: np.ndarray | None = None
-    y0: np.ndarray | None = None
+    x0: Any = None
+    u0: Any = None
+    y0: Any = None
     description: str = ""
     step_error: float = 0.0
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         a = np.asarray(self.A, dtype=float)
         if a.ndim != 2 or a.shape[0] != a.shape[1]:
             raise ValueError(f"LinearModel: A must be square, got shape {a.shape}")
@@ -244,26 +249,26 @@ class LinearModel:
     d = property(lambda self: self.D)
 
     @property
-    def n_states(self):
+    def n_states(self) -> int:
         return self.A.shape[0]
 
     @property
-    def n_inputs(self):
+    def n_inputs(self) -> int:
         return self.B.shape[1]
 
     @property
-    def n_outputs(self):
+    def n_outputs(self) -> int:
         return self.C.shape[0]
 
-    def kinds(self):
+    def kinds(self) -> tuple[str | None, ...]:
         """:func:`state_kind` of every state (tuple, ``None`` for unrecognized names)."""
         return tuple(state_kind(n, self.x_names) for n in self.x_names)
 
-    def index(self, state_name):
+    def index(self, state_name: str) -> int:
         """Index of a state by its exact name (ValueError when absent)."""
         return self.x_names.index(state_name)
 
-    def state_index(self, name):
+    def state_index(self, name: str) -> int:
         """Index of a state by exact name, else by kind (``"alpha"`` finds ``w``); KeyError names
         the choices."""
         if name in self.x_names:
@@ -276,14 +281,14 @@ class LinearModel:
             f"{self.name or 'model'}: no state {name!r} (states: {', '.join(self.x_names)})"
         )
 
-    def has_state(self, name):
+    def has_state(self, name: str) -> bool:
         try:
             self.state_index(name)
             return True
         except KeyError:
             return False
 
-    def input_index(self, name):
+    def input_index(self, name: str | int) -> int:
         """Index of an input by name (or an integer index); KeyError names the choices."""
         if isinstance(name, int):
             if not 0 <= name < self.n_inputs:
@@ -295,7 +300,7 @@ class LinearModel:
             f"{self.name or 'model'}: no input {name!r} (inputs: {', '.join(self.u_names)})"
         )
 
-    def output_index(self, name):
+    def output_index(self, name: str | int) -> int:
         """Index of an output by name (or an integer index); KeyError names the choices."""
         if isinstance(name, int):
             return name
@@ -305,7 +310,7 @@ class LinearModel:
             f"{self.name or 'model'}: no output {name!r} (outputs: {', '.join(self.y_names)})"
         )
 
-    def eigenvalues(self):
+    def eigenvalues(self) -> np.ndarray:
         """Eigenvalues of A [1/s], sorted by real part then imaginary part."""
         ev = np.linalg.eigvals(self.A)
         return ev[np.lexsort((ev.imag, ev.real))]
@@ -320,7 +325,13 @@ class LinearModel:
             "step_error": self.step_error,
         }
 
-    def subsystem(self, states, inputs=None, outputs=None, description=None):
+    def subsystem(
+        self,
+        states: Sequence[str],
+        inputs: Sequence[str] | None = None,
+        outputs: Sequence[str] | None = None,
+        description: str | None = None,
+    ) -> "LinearModel":
         """Reduced model on the exactly named states/inputs/outputs (rows and columns picked, no
         residualization); ``outputs=None`` keeps no outputs (a (0, k) C)."""
         inputs = self.u_names if inputs is None else tuple(inputs)
@@ -346,7 +357,12 @@ class LinearModel:
             **self._same_context(),
         )
 
-    def submodel(self, states, inputs=None, name=None):
+    def submodel(
+        self,
+        states: Sequence[str],
+        inputs: Sequence[str | int] | None = None,
+        name: str | None = None,
+    ) -> "LinearModel":
         """The model restricted to the states named or by kind (and inputs); outputs become those
         states.
 
@@ -375,7 +391,13 @@ class LinearModel:
             **ctx,
         )
 
-    def with_outputs(self, C, D, y_names, y_units=None):
+    def with_outputs(
+        self,
+        C: npt.ArrayLike | None,
+        D: npt.ArrayLike | None,
+        y_names: Sequence[str],
+        y_units: Sequence[str] | None = None,
+    ) -> "LinearModel":
         """The same dynamics with other outputs (operating-point outputs y0 unknown: zeros)."""
         return LinearModel(
             self.A,
@@ -394,7 +416,7 @@ class LinearModel:
             **self._same_context(),
         )
 
-    def to_ss(self):
+    def to_ss(self) -> Any:
         """python-control ``StateSpace`` with the names attached."""
         import control
 
@@ -408,7 +430,7 @@ class LinearModel:
             outputs=list(self.y_names),
         )
 
-    def to_dict(self):
+    def to_dict(self) -> dict[str, Any]:
         """Plain-Python document (for ``--json``)."""
         return {
             "name": self.name,
