@@ -4,14 +4,20 @@ interim summary, so that the file is a valid MCAP after every flush (crash safet
 of :mod:`flight_sim.bag.writer` and ``docs/bags.md``).
 """
 
+from __future__ import annotations
+
 import errno
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import IO, TYPE_CHECKING, cast
 
 from mcap.writer import CompressionType, Writer
 
 from flight_sim.bag import schema as schema_mod
+
+if TYPE_CHECKING:
+    from flight_sim.bag.writer import WriterOptions
 
 ROS_DISTRO = "jazzy"
 #: Per-chunk compression by option name (``WriterOptions.compression``).
@@ -25,7 +31,7 @@ COMPRESSION = {
 class BagWriteError(OSError):
     """Writing a bag failed; ``path`` names the file, ``reason`` the OS error text."""
 
-    def __init__(self, path, reason, errno_=None):
+    def __init__(self, path: str | os.PathLike[str], reason: str, errno_: int | None = None):
         self.path = str(path)
         self.reason = reason
         super().__init__(errno_ or errno.EIO, f"{self.path}: {reason}")
@@ -56,26 +62,26 @@ class CommitStream:
     MCAP writer's chunk and summary offsets are right.
     """
 
-    def __init__(self, path):
+    def __init__(self, path: str):
         self.path = path
         self.fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_TRUNC, 0o644)
         self.committed = 0
         self.pending = bytearray()
-        self.capture = None
+        self.capture: bytearray | None = None
         self.tail = b""
 
-    def write(self, data):
+    def write(self, data: bytes) -> int:
         if self.capture is not None:
             self.capture += data
         else:
             self.pending += data
         return len(data)
 
-    def tell(self):
+    def tell(self) -> int:
         n = self.committed + len(self.pending)
         return n + len(self.capture) if self.capture is not None else n
 
-    def flush(self):
+    def flush(self) -> None:
         """Nothing to do: data reach the file only in :meth:`commit`."""
 
     def _pwrite_all(self, data, offset):
@@ -87,7 +93,7 @@ class CommitStream:
             view = view[n:]
             offset += n
 
-    def commit(self, tail):
+    def commit(self, tail: bytes) -> None:
         """Write pending data + ``tail`` at the committed offset; on error restore the previous
         tail."""
         data = bytes(self.pending) + bytes(tail)
@@ -110,32 +116,33 @@ class CommitStream:
         self.pending.clear()
         self.tail = bytes(tail)
 
-    def size(self):
+    def size(self) -> int:
         return self.committed + len(self.tail)
 
-    def close(self):
+    def close(self) -> None:
         os.close(self.fd)
 
 
 class McapFile:
     """One ``.mcap`` file of the bag."""
 
-    def __init__(self, path, options):
+    def __init__(self, path: str, options: WriterOptions):
         self.path = path
         self.stream = CommitStream(path)
         self.writer = Writer(
-            self.stream,
+            # a file-like object (write, tell, flush), which is all the writer uses of an IO
+            cast("IO[bytes]", self.stream),
             chunk_size=options.chunk_size_bytes,
             compression=COMPRESSION[options.compression],
         )
         self.writer.start(profile="ros2", library="flight_stack/flight_sim.bag")
-        self.schema_ids = {}
-        self.channel_ids = {}
-        self.sequence = {}
+        self.schema_ids: dict[str, int] = {}
+        self.channel_ids: dict[str, int] = {}
+        self.sequence: dict[str, int] = {}
         self.stats = FileStats(path=Path(path).name)
         self.closed = False
 
-    def channel(self, topic, info):
+    def channel(self, topic: str, info: TopicStats) -> int:
         cid = self.channel_ids.get(topic)
         if cid is None:
             sid = self.schema_ids.get(info.type_name)
@@ -159,13 +166,15 @@ class McapFile:
             self.sequence[topic] = 0
         return cid
 
-    def register_all(self, topics):
+    def register_all(self, topics: dict[str, TopicStats]) -> None:
         """Register the schemas and channels of ``topics`` ({topic: TopicStats}) in sorted topic
         order."""
         for topic in sorted(topics):
             self.channel(topic, topics[topic])
 
-    def add(self, topic, info, data, log_time_ns, publish_time_ns):
+    def add(
+        self, topic: str, info: TopicStats, data: bytes, log_time_ns: int, publish_time_ns: int
+    ) -> None:
         cid = self.channel(topic, info)
         self.sequence[topic] += 1
         self.writer.add_message(
@@ -183,13 +192,13 @@ class McapFile:
         st.count += 1
         st.topic_counts[topic] = st.topic_counts.get(topic, 0) + 1
 
-    def interim_commit(self):
+    def interim_commit(self) -> None:
         """Close the open chunk and write data + a complete interim summary (see module doc)."""
         self.writer.flush()
         self.stream.capture = bytearray()
         # mcap 1.6.0 appends the summary offsets of every finish() to one list; start it empty so
         # this interim summary lists only its own groups.  (The pinned version's private field.)
-        self.writer._Writer__summary_offsets = []
+        self.writer._Writer__summary_offsets = []  # type: ignore[attr-defined]
         try:
             self.writer.finish()
             tail = bytes(self.stream.capture)
@@ -197,17 +206,17 @@ class McapFile:
             self.stream.capture = None
         self.stream.commit(tail)
 
-    def final_close(self, metadata_yaml):
+    def final_close(self, metadata_yaml: str) -> None:
         self.writer.add_metadata(
             "rosbag2", {"serialized_metadata": metadata_yaml, "ROS_DISTRO": ROS_DISTRO}
         )
-        self.writer._Writer__summary_offsets = []
+        self.writer._Writer__summary_offsets = []  # type: ignore[attr-defined]
         self.writer.finish()
         self.stream.commit(b"")
         self.stream.close()
         self.closed = True
 
-    def abandon(self):
+    def abandon(self) -> None:
         if not self.closed:
             self.stream.close()
             self.closed = True

@@ -106,7 +106,7 @@ class WriterOptions:
     commit_bytes: int = 8 << 20
     deterministic: bool = False
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if self.compression not in COMPRESSION:
             raise ValueError(
                 f"compression={self.compression!r} (allowed: {', '.join(COMPRESSION)})"
