@@ -10,14 +10,11 @@ import errno
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import IO, TYPE_CHECKING, cast
+from typing import IO, Protocol, cast
 
 from mcap.writer import CompressionType, Writer
 
 from flight_sim.bag import schema as schema_mod
-
-if TYPE_CHECKING:
-    from flight_sim.bag.writer import WriterOptions
 
 ROS_DISTRO = "jazzy"
 #: Per-chunk compression by option name (``WriterOptions.compression``).
@@ -26,6 +23,13 @@ COMPRESSION = {
     "lz4": CompressionType.LZ4,
     "none": CompressionType.NONE,
 }
+
+
+class FileOptions(Protocol):
+    """What a file needs of :class:`flight_sim.bag.writer.WriterOptions`."""
+
+    chunk_size_bytes: int
+    compression: str
 
 
 class BagWriteError(OSError):
@@ -126,7 +130,7 @@ class CommitStream:
 class McapFile:
     """One ``.mcap`` file of the bag."""
 
-    def __init__(self, path: str, options: WriterOptions):
+    def __init__(self, path: str, options: FileOptions):
         self.path = path
         self.stream = CommitStream(path)
         self.writer = Writer(
