@@ -489,10 +489,11 @@ def expand_rk4_source(flavour: str, name: str) -> str:
             continue
         params, body = _helper_body(helper)
         subst = dict(zip(params, (a.strip() for a in args.split(",")), strict=True))
-        for ln in body:
-            lines.append(
-                indent + _WORD.sub(lambda w, subst=subst: subst.get(w.group(0), w.group(0)), ln)
-            )
+
+        def word(w: re.Match[str], subst: dict[str, str] = subst) -> str:
+            return subst.get(w.group(0), w.group(0))
+
+        lines.extend(indent + _WORD.sub(word, ln) for ln in body)
     return "\n".join(lines) + "\n"
 
 

@@ -22,6 +22,7 @@ import numpy.typing as npt
 from flight_sim import frames, rigid_body
 from flight_sim.fixed_wing import FixedWingPlant
 from flight_sim.linear_model import LinearModel
+from flight_sim.plant import Plant
 from flight_sim.trim import TrimPoint
 
 
@@ -112,7 +113,13 @@ OUTPUT_UNITS = {
 }
 
 
-def euler_rhs(plant, xe, u, t=0.0, extra=None):
+def euler_rhs(
+    plant: Plant,
+    xe: npt.NDArray[np.float64],
+    u: npt.ArrayLike,
+    t: float = 0.0,
+    extra: npt.ArrayLike | None = None,
+) -> npt.NDArray[np.float64]:
     """Derivative of the seeds' 12-entry Euler state (x, y, z, φ, θ, ψ, u, v, w, p, q, r) of a
     13-state plant.
 

@@ -33,7 +33,7 @@ class ThrustLaw(Protocol):
 
     offset_z_m: float
 
-    def environment(self, air) -> float:
+    def environment(self, air: AirData) -> float:
         """The atmospheric quantity of ``air`` (an AirData) the thrust depends on."""
 
     def thrust_n(self, throttle: float, env: float) -> float:

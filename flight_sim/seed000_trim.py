@@ -22,15 +22,20 @@ At convergence all three equations V̇ = γ̇ = q̇ = 0 of the model hold exactl
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from flight_sim.aero.base import AirData
+from flight_sim.aero.coefficient_model import CoefficientAeroModel
 from flight_sim.atmosphere import us76_scalar
 from flight_sim.constants import G0_SEED_MPS2
+from flight_sim.propulsion import ThrustLaw
 
 
-def atmosphere_at(altitude_m, rho_override_kgpm3=None):
+def atmosphere_at(
+    altitude_m: float, rho_override_kgpm3: float | None = None
+) -> tuple[float, float, float, str]:
     """(ρ [kg/m³], p [Pa], a [m/s], source) at geometric altitude [m] from US76, ρ optionally
     overridden.
 
@@ -83,7 +88,7 @@ class Seed000Trim:
     g0_mps2: float
     iterations: int
 
-    def air_data(self):
+    def air_data(self) -> AirData:
         """:class:`flight_sim.aero.base.AirData` at the equilibrium (wings level, β = 0, still
         air)."""
         v, a = self.airspeed_mps, self.alpha_rad
@@ -102,17 +107,17 @@ class Seed000Trim:
 
 
 def trim_level(
-    aero,
-    mass_kg,
-    mach,
-    altitude_m,
+    aero: CoefficientAeroModel,
+    mass_kg: float,
+    mach: float,
+    altitude_m: float,
     *,
-    rho_override_kgpm3=None,
-    g0_mps2=G0_SEED_MPS2,
-    validity=None,
-    tol=1e-12,
-    max_iter=200,
-):
+    rho_override_kgpm3: float | None = None,
+    g0_mps2: float = G0_SEED_MPS2,
+    validity: Any = None,
+    tol: float = 1e-12,
+    max_iter: int = 200,
+) -> Seed000Trim:
     """The seed's successive-approximation equilibrium for level flight at (Mach, altitude).
 
     Parameters
@@ -206,7 +211,7 @@ def trim_level(
     )
 
 
-def trim_throttle(trim, propulsion):
+def trim_throttle(trim: Seed000Trim, propulsion: ThrustLaw) -> float:
     """Throttle τ [-] at which ``propulsion`` (a :class:`flight_sim.propulsion.ThrustLaw`) gives
     the trim thrust F_eq in the trim's atmosphere; ValueError naming the reachable range when it
     cannot."""

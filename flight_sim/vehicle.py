@@ -27,7 +27,7 @@ class VehicleFile:
     linearization, quadrotor hover models) decide by ``vehicle_type``, not by probing the plant."""
 
     vehicle_type: str
-    plant: object
+    plant: Plant
 
 
 def vehicle_path(name_or_path: str | Path) -> Path:
@@ -40,7 +40,7 @@ def load_vehicle(name_or_path: str | Path) -> Plant:
     return load_vehicle_file(name_or_path).plant
 
 
-def load_vehicle_file(name_or_path):
+def load_vehicle_file(name_or_path: str | Path) -> VehicleFile:
     """Load and validate a vehicle file; returns its :class:`VehicleFile` (family and plant)."""
     path = vehicle_path(name_or_path)
     reader = ConfigReader.from_file(path)
