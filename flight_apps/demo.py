@@ -24,7 +24,9 @@ SCENARIO = "b747_bank_turn"
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(prog="flight-demo", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(
+        prog="flight-demo", description=" ".join(__doc__.split("\n\n")[0].split())
+    )
     parser.add_argument("--no-log", action="store_true", help="do not record an MCAP bag")
     parser.add_argument(
         "--duration", type=float, default=None, help="shorten the flight [s of sim time]"
