@@ -10,6 +10,7 @@ Each family's ``load(reader)`` takes a :class:`flight_sim.config.ConfigReader` o
 validates everything (calling ``reader.finish()``) and returns the plant.
 """
 
+import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -30,17 +31,17 @@ class VehicleFile:
     plant: Plant
 
 
-def vehicle_path(name_or_path: str | Path) -> Path:
+def vehicle_path(name_or_path: str | os.PathLike[str]) -> Path:
     """Path of a vehicle file given its stem (``b747_cruise``) or a path."""
     return resolve(name_or_path, "vehicles")
 
 
-def load_vehicle(name_or_path: str | Path) -> Plant:
+def load_vehicle(name_or_path: str | os.PathLike[str]) -> Plant:
     """Load and validate a vehicle file; returns the plant (see :mod:`flight_sim.plant`)."""
     return load_vehicle_file(name_or_path).plant
 
 
-def load_vehicle_file(name_or_path: str | Path) -> VehicleFile:
+def load_vehicle_file(name_or_path: str | os.PathLike[str]) -> VehicleFile:
     """Load and validate a vehicle file; returns its :class:`VehicleFile` (family and plant)."""
     path = vehicle_path(name_or_path)
     reader = ConfigReader.from_file(path)
