@@ -1,4 +1,5 @@
-"""Generate the figures of docs/autopilot.md (docs/img/autopilot_*.png) and print the numbers quoted there.
+"""Generate the figures of docs/autopilot.md (docs/img/autopilot_*.png) and print the numbers
+quoted there.
 
 Run from the repository root:  .venv/bin/python docs/make_autopilot_plots.py
 Everything comes from flight_control.design / closed_loop (linear, seed matrices) and
@@ -33,7 +34,7 @@ warnings.filterwarnings("ignore", category=RuntimeWarning)
 IMG = Path(__file__).resolve().parent / "img"
 
 
-def locus_plot(ax, branches, gains, mark=None, label=""):
+def locus_plot(ax, branches, gains, mark=None, label="") -> None:
     br = np.asarray(branches)
     ax.plot(br.real.ravel(), br.imag.ravel(), ".", ms=2, label=label)
     ax.plot(br[0].real, br[0].imag, "kx", ms=7)
@@ -45,13 +46,13 @@ def locus_plot(ax, branches, gains, mark=None, label=""):
     ax.set_ylabel("Im [rad/s]")
 
 
-def state_feedback_locus(sys, input_name, row_fn, gains):
+def state_feedback_locus(sys, input_name, row_fn, gains) -> list[np.ndarray]:
     sys = lss.as_statespace(sys)
     b = sys.B[:, [lss.input_index(sys, input_name)]]
     return [np.linalg.eigvals(sys.A - b @ row_fn(k)[None, :]) for k in gains]
 
 
-def main():
+def main() -> None:
     IMG.mkdir(exist_ok=True)
     lon, lat, u0 = design.seed001_b747_lon(), design.seed001_b747_lat(), design.U0_B747_MPS
     seed = design.design_b747_seed()
@@ -93,16 +94,20 @@ def main():
         print(
             f"linear pitch hold {v}: dc {seed.analyses[f'pitch_hold_{v}'].dc_gain:.3f}, overshoot "
             f"{info['Overshoot']:.1f} %, settling(2 %) {info['SettlingTime']:.1f} s, PM "
-            f"{seed.analyses[f'pitch_hold_{v}'].phase_margin_deg:.1f} deg, GM {seed.analyses[f'pitch_hold_{v}'].gain_margin:.3g}"
+            f"{seed.analyses[f'pitch_hold_{v}'].phase_margin_deg:.1f} deg, GM "
+            f"{seed.analyses[f'pitch_hold_{v}'].gain_margin:.3g}"
         )
     axs[0].set_title("Seed 747 model, θ/θ_r (J on the error, as in the seed)")
     axs[0].set_xlabel("t [s]")
     axs[0].legend()
     for v in ("PI", "PID"):
         g = replace(gains, pitch_hold=replace(gains.pitch_hold, variant=v))
-        ref = lambda t: AutopilotReference(
-            theta_rad=tp.theta_rad + (math.radians(2.0) if t >= 1.0 else 0.0)
-        )  # noqa: E731
+
+        def ref(t):
+            return AutopilotReference(
+                theta_rad=tp.theta_rad + (math.radians(2.0) if t >= 1.0 else 0.0)
+            )
+
         res, _ = offline.fly_autopilot(plant, g, tp, ref, 80.0)
         th = np.degrees(res.theta_rad - tp.theta_rad)
         m = offline.step_metrics(res.t_s, th, 0.0, 2.0, 0.05, 1.0)
@@ -187,15 +192,19 @@ def main():
         t, y = an.step_response(40.0)
         axs[0, 1].plot(t, y, label=lab)
         print(
-            f"roll outer {lab}: dc {an.dc_gain:.3f}, zeta_min {an.min_damping:.3f}, PM {an.phase_margin_deg:.1f}"
+            f"roll outer {lab}: dc {an.dc_gain:.3f}, zeta_min {an.min_damping:.3f}, PM "
+            f"{an.phase_margin_deg:.1f}"
         )
     axs[0, 1].set_title("Outer loop φ/φ_r on the full lateral model")
     axs[0, 1].legend()
     for w0, lab in ((0.1, "washout"), (0.0, "no washout")):
         g = replace(gains, yaw_damper=replace(gains.yaw_damper, washout_omega0_radps=w0))
-        ref = lambda t: AutopilotReference(
-            theta_rad=tp.theta_rad, phi_rad=math.radians(30.0) if 1.0 <= t < 21.0 else 0.0
-        )  # noqa: E731
+
+        def ref(t):
+            return AutopilotReference(
+                theta_rad=tp.theta_rad, phi_rad=math.radians(30.0) if 1.0 <= t < 21.0 else 0.0
+            )
+
         res, _ = offline.fly_autopilot(plant, g, tp, ref, 41.0)
         axs[1, 0].plot(res.t_s, np.degrees(res.phi_rad), label=f"φ, {lab}")
         axs[1, 1].plot(
@@ -258,10 +267,12 @@ def main():
     for key in ("altitude_hold", "heading_hold"):
         an = flown.analyses[key]
         print(
-            f"{key}: zeta_min {an.min_damping:.3f}, PM {an.phase_margin_deg:.1f}, max Re {np.max(an.poles.real):.4f}"
+            f"{key}: zeta_min {an.min_damping:.3f}, PM {an.phase_margin_deg:.1f}, max Re "
+            f"{np.max(an.poles.real):.4f}"
         )
     print(
-        f"altitude hold without throttle: max Re pole {np.max(flown.analyses['altitude_hold_no_throttle'].poles.real):.4f}"
+        "altitude hold without throttle: max Re pole "
+        f"{np.max(flown.analyses['altitude_hold_no_throttle'].poles.real):.4f}"
     )
 
     # 7. missile
@@ -292,7 +303,8 @@ def main():
         axs[1].plot(t, y, label=lab)
         an = md.analyses[key]
         print(
-            f"missile {key}: zeta_min {an.min_damping:.3f}, PM {an.phase_margin_deg:.1f}, dc {an.dc_gain:.3f}"
+            f"missile {key}: zeta_min {an.min_damping:.3f}, PM {an.phase_margin_deg:.1f}, dc "
+            f"{an.dc_gain:.3f}"
         )
     axs[1].set_title("Missile closed loops (seed 000 model)")
     axs[1].set_xlabel("t [s]")

@@ -1,6 +1,6 @@
 """The commands of ``flight-analyze`` (trim, linearize, modes, tf, stability; the parser and the
-``bag`` dispatch are in :mod:`flight_apps.analyze`): each ``cmd_<name>(args, out)`` writes tables or a
-JSON document to ``out`` and returns the exit status; a user error raises :class:`CliError`.
+``bag`` dispatch are in :mod:`flight_apps.analyze`): each ``cmd_<name>(args, out)`` writes tables
+or a JSON document to ``out`` and returns the exit status; a user error raises :class:`CliError`.
 """
 
 import json
@@ -14,16 +14,16 @@ from flight_control.analysis import plots, stability, transfer
 from flight_sim.aero.base import CONTROL_NAMES, CONTROL_UNITS
 from flight_sim.simulator_declarations import INITIAL
 
-# The physics (flight_sim.vehicle, trim, linearize, seed000, flight_control.analysis.linear_model) is
-# imported in the subcommand that needs it, not here: it loads the numba kernels (0.5 s, ~120 MB RSS),
-# which `flight-analyze bag ...` (bag_tools, loaded on dispatch) and `--help` do not need.
+# The physics (flight_sim.vehicle, trim, linearize, seed000, flight_control.analysis.linear_model)
+# is imported in the subcommand that needs it, not here: it loads the numba kernels (0.5 s, ~120 MB
+# RSS), which `flight-analyze bag ...` (bag_tools, loaded on dispatch) and `--help` do not need.
 
 
 class CliError(Exception):
     """A user error with its reason (exit status 2)."""
 
 
-# ------------------------------------------------------------------------------------------ helpers
+# ----------------------------------------------------------------------------------------- helpers
 def _plant(args):
     from flight_sim.vehicle import load_vehicle_file  # numba: see the note at the top
 
@@ -34,7 +34,8 @@ def _plant(args):
     ):  # the commands trim/linearize/modes/tf/stability are fixed-wing tools
         raise CliError(
             f"{args.vehicle} is a {type(plant).__name__}: flight-analyze {args.command} works on "
-            "fixed-wing vehicles (quadrotor hover models: flight_sim.quadrotor_linear.hover_models, "
+            "fixed-wing vehicles (quadrotor hover models: "
+            "flight_sim.quadrotor_linear.hover_models, "
             "or the analysis node's ~/linearize service)"
         )
     if args.density is not None:
@@ -75,7 +76,8 @@ def _trim_point(plant, args):
 
 
 def _normalized_seed000(model):
-    """C's seed-000 form has V in m/s; the seed's state is ΔV/V_eq (A and B rows/columns scaled)."""
+    """C's seed-000 form has V in m/s; the seed's state is ΔV/V_eq (A and B rows/columns
+    scaled)."""
     from flight_control.analysis.linear_model import LinearModel  # numba: see the note at the top
 
     v = float(model.x0[0])
@@ -145,7 +147,7 @@ def _fmt(v, spec="10.5g"):
     return "-" if v is None or (isinstance(v, float) and not math.isfinite(v)) else format(v, spec)
 
 
-# ------------------------------------------------------------------------------------------ commands
+# ---------------------------------------------------------------------------------------- commands
 def cmd_trim(args, out):
     plant = _plant(args)
     if args.method == "seed":
@@ -178,7 +180,8 @@ def cmd_trim(args, out):
             out.write("\n")
             return 0
         out.write(
-            f"{plant.name}: seed-000 equilibrium (successive approximation, {t.iterations} passes)\n"
+            f"{plant.name}: seed-000 equilibrium (successive approximation, {t.iterations} "
+            "passes)\n"
         )
         rows = [
             ("Mach", t.mach, "-"),
@@ -214,10 +217,11 @@ def cmd_trim(args, out):
         "residual": point.residual,
         "controls": {
             n: (math.degrees(v) if u == "rad" else float(v))
-            for n, u, v in zip(CONTROL_NAMES, CONTROL_UNITS, point.controls)
+            for n, u, v in zip(CONTROL_NAMES, CONTROL_UNITS, point.controls, strict=True)
         },
         "controls_units": {
-            n: ("deg" if u == "rad" else u) for n, u in zip(CONTROL_NAMES, CONTROL_UNITS)
+            n: ("deg" if u == "rad" else u)
+            for n, u in zip(CONTROL_NAMES, CONTROL_UNITS, strict=True)
         },
     }
     if args.json:
@@ -280,7 +284,8 @@ def cmd_modes(args, out):
         ev = f"{lam.real:.4g}" + (f" ± {lam.imag:.4g}i" if m.oscillatory else "")
         out.write(
             f"  {m.name:18s} {ev:>24s} {_fmt(m.wn_radps, '11.4g')} {_fmt(m.zeta, '8.4f')} "
-            f"{_fmt(m.period_s, '11.4g')} {_fmt(m.time_to_half_s, '11.4g')} {_fmt(m.time_to_double_s, '12.4g')}\n"
+            f"{_fmt(m.period_s, '11.4g')} {_fmt(m.time_to_half_s, '11.4g')} "
+            f"{_fmt(m.time_to_double_s, '12.4g')}\n"
         )
     if approx:
         out.write("  approximations (error against the full model):\n")
@@ -338,7 +343,7 @@ def cmd_tf(args, out):
             args.output, model.y_names + tuple(n for n in model.x_names if n not in model.y_names)
         )
         input_ = resolve_name(args.input, model.u_names, "input")
-        sys_ss = transfer.state_space(model, output, input_)
+        transfer.state_space(model, output, input_)  # KeyError for a pair it cannot form
     except KeyError as exc:
         raise CliError(exc.args[0]) from None
     g = transfer.transfer_function(model, output, input_, minimal=True)
@@ -354,7 +359,8 @@ def cmd_tf(args, out):
     info = None
     if np.all(poles.real < 0) and gain != 0.0:
         t_end = args.t_final or transfer.default_t_final(g)
-        # 1 ms grid (settling times need it), coarser only for very slow responses (>= 200 000 points)
+        # 1 ms grid (settling times need it), coarser only for very slow responses (>= 200 000
+        # points)
         info = transfer.step_info(g, t_final_s=t_end, dt_s=max(1e-3, t_end / 2e5))
     if args.plot:
         tag = (args.output, args.input)
@@ -406,12 +412,14 @@ def cmd_tf(args, out):
             out.write(f", T = {form.time_constant_s:.5g} s")
         if math.isfinite(form.tau_z_s):
             out.write(
-                f", tau_z = {form.tau_z_s:.4g} s, omega_z = {_fmt(form.omega_z_radps, '.5g')} rad/s"
+                f", tau_z = {form.tau_z_s:.4g} s, omega_z = {_fmt(form.omega_z_radps, '.5g')} "
+                "rad/s"
             )
         out.write("\n")
     if info:
         out.write(
-            f"  step: overshoot {info.overshoot_pct:.1f} %, rise (10-90 %) {info.rise_time_s:.3f} s, "
+            f"  step: overshoot {info.overshoot_pct:.1f} %, rise (10-90 %) {info.rise_time_s:.3f} "
+            "s, "
             f"settling 5 % {info.settling_5pct_s:.3f} s, 2 % {info.settling_2pct_s:.3f} s "
             f"(grid {1000 * info.dt_s:g} ms)\n"
         )
@@ -447,7 +455,8 @@ def cmd_stability(args, out):
     out.write(f"  CG range for a positive margin: {r.cg_range}\n")
     for c in r.checks:
         out.write(
-            f"  {c.name:9s} {c.value:12.5g}  want {c.wanted}  {'ok' if c.ok else 'NOT OK'}  ({c.meaning})\n"
+            f"  {c.name:9s} {c.value:12.5g}  want {c.wanted}  {'ok' if c.ok else 'NOT OK'}  "
+            f"({c.meaning})\n"
         )
     for n in r.notes:
         out.write(f"  note: {n}\n")

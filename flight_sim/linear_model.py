@@ -1,13 +1,17 @@
-"""The project's one named linear model: :class:`LinearModel` (A, B, C, D with state, input and output
-names and units and the operating point), and :func:`state_kind`, which recognizes the physical kind of a
-state name.  Produced by :mod:`flight_sim.linearize` and :mod:`flight_sim.quadrotor_linear`;
-``flight_control.analysis.linear_model`` re-exports it for the analysis tools.
+"""The project's one named linear model: :class:`LinearModel` (A, B, C, D with state, input and
+output names and units and the operating point), and :func:`state_kind`, which recognizes the
+physical kind of a state name.  Produced by :mod:`flight_sim.linearize` and
+:mod:`flight_sim.quadrotor_linear`; ``flight_control.analysis.linear_model`` re-exports it for the
+analysis tools.
 """
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from flight_sim.constants import G0_MPS2
 
@@ -49,7 +53,8 @@ _SUFFIXES = ("_radps", "_rad", "_mps2", "_mps", "_m", "_deg", "_rel")
 
 
 def _base_name(name):
-    """``name`` in lower case without its unit suffix (``"alpha_rad"`` -> ``"alpha"``, ``"V_mps"`` -> ``"v"``)."""
+    """``name`` in lower case without its unit suffix (``"alpha_rad"`` -> ``"alpha"``, ``"V_mps"``
+    -> ``"v"``)."""
     n = name.strip().lower()
     for suf in _SUFFIXES:
         if n.endswith(suf) and len(n) > len(suf):
@@ -57,13 +62,14 @@ def _base_name(name):
     return n
 
 
-def state_kind(name, all_names=()):
-    """Physical kind of a state name (``speed``, ``alpha``, ``q``, ``theta``, ``gamma``, ``altitude``,
-    ``sideslip``, ``p``, ``r``, ``phi``, ``psi``, ``position``) or ``None`` when not recognized.
+def state_kind(name: str, all_names: Sequence[str] = ()) -> str | None:
+    """Physical kind of a state name (``speed``, ``alpha``, ``q``, ``theta``, ``gamma``,
+    ``altitude``, ``sideslip``, ``p``, ``r``, ``phi``, ``psi``, ``position``) or ``None`` when not
+    recognized.
 
     ``V`` is the seed-000 speed in a longitudinal model and the side velocity ``v`` in a lateral
-    one: the other names of the model (``all_names``) decide (with ``u`` present, or in a model with
-    ``p``/``r`` and no ``alpha``/``w``/``gamma``, it is the side velocity).
+    one: the other names of the model (``all_names``) decide (with ``u`` present, or in a model
+    with ``p``/``r`` and no ``alpha``/``w``/``gamma``, it is the side velocity).
     """
     n = _base_name(name)
     for pre in _PREFIXES:
@@ -116,25 +122,28 @@ def _vector(value, size, what):
 
 @dataclass(frozen=True)
 class LinearModel:
-    """``ẋ = A x + B u``, ``y = C x + D u`` about an operating point, with named, unit-carrying axes.
+    """``ẋ = A x + B u``, ``y = C x + D u`` about an operating point, with named, unit-carrying
+    axes.
 
     The one linear-model class of the project: the linearizers (:func:`linearize`,
-    :func:`seed000_longitudinal`, :func:`flight_sim.quadrotor_linear.linearize_hover`) return it and the
-    analysis tools (``flight_control.analysis``, which re-exports it) consume it.  States are
-    perturbations about ``x0`` in SI units and radians (JSBSim's linearization style: parallel
+    :func:`seed000_longitudinal`, :func:`flight_sim.quadrotor_linear.linearize_hover`) return it
+    and the analysis tools (``flight_control.analysis``, which re-exports it) consume it.  States
+    are perturbations about ``x0`` in SI units and radians (JSBSim's linearization style: parallel
     ``x_names``/``x_units``).  Build it with keywords past ``u_names``.
 
     Attributes
     ----------
     A (n, n), B (n, m), C (p, n), D (p, m) : ndarray (read-only)
-        ``C=None`` means C = I (outputs = states, ``y_names`` default the state names) and ``D=None``
-        means zeros.  An explicit C needs ``y_names`` (``()`` with a (0, n) C: no outputs).
+        ``C=None`` means C = I (outputs = states, ``y_names`` default the state names) and
+        ``D=None`` means zeros.  An explicit C needs ``y_names`` (``()`` with a (0, n) C: no
+        outputs).
     x_names, x_units : tuples (n,) of state names and units
     u_names : tuple (m,) of input names
     y_names : tuple (p,) of output names (None: the state names, with C = I)
     u_units, y_units : optional tuples of units (defaults: "" / the state units with C = I)
     name, provenance : what the model is and where its numbers come from
-    airspeed_mps : trim airspeed u0 / V_eq [m/s] (for nondimensional phasors and Lanchester), or None
+    airspeed_mps : trim airspeed u0 / V_eq [m/s] (for nondimensional phasors and Lanchester), or
+        None
     g_mps2 : gravity used by the model [m/s²] (for the Lanchester phugoid)
     x0, u0, y0 : ndarray (n,), (m,), (p,)
         Operating point (zeros when not given).
@@ -146,27 +155,29 @@ class LinearModel:
     ``a``, ``b``, ``c``, ``d`` are lower-case aliases of ``A`` .. ``D``.
     """
 
+    # The fields that may be given as None (or as any array-like / sequence) are typed Any: after
+    # __post_init__ every one holds an ndarray or a tuple of str, which is how they are read.
     A: np.ndarray
     B: np.ndarray
-    C: np.ndarray | None
-    D: np.ndarray | None
+    C: Any
+    D: Any
     x_names: tuple
     x_units: tuple
     u_names: tuple
-    y_names: tuple | None = None
-    u_units: tuple | None = None
-    y_units: tuple | None = None
+    y_names: Any = None
+    u_units: Any = None
+    y_units: Any = None
     name: str = ""
     provenance: str = ""
     airspeed_mps: float | None = None
     g_mps2: float = G0_MPS2
-    x0: np.ndarray | None = None
-    u0: np.ndarray | None = None
-    y0: np.ndarray | None = None
+    x0: Any = None
+    u0: Any = None
+    y0: Any = None
     description: str = ""
     step_error: float = 0.0
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         a = np.asarray(self.A, dtype=float)
         if a.ndim != 2 or a.shape[0] != a.shape[1]:
             raise ValueError(f"LinearModel: A must be square, got shape {a.shape}")
@@ -181,7 +192,8 @@ class LinearModel:
         u_names = tuple(str(s) for s in self.u_names)
         if len(x_names) != n or len(x_units) != n:
             raise ValueError(
-                f"LinearModel: need {n} state names and units, got {len(x_names)} and {len(x_units)}"
+                f"LinearModel: need {n} state names and units, got {len(x_names)} and "
+                f"{len(x_units)}"
             )
         if len(set(x_names)) != n:
             raise ValueError(f"LinearModel: state names must be unique, got {x_names}")
@@ -206,7 +218,8 @@ class LinearModel:
         set_("D", _matrix(np.zeros((p, m)) if self.D is None else self.D, p, m, "D"))
         if len(y_names) != p or len(y_units) != p:
             raise ValueError(
-                f"LinearModel: need {p} output names and units, got {len(y_names)} and {len(y_units)}"
+                f"LinearModel: need {p} output names and units, got {len(y_names)} and "
+                f"{len(y_units)}"
             )
         u_units = ("",) * m if self.u_units is None else tuple(str(s) for s in self.u_units)
         if len(u_units) != m:
@@ -236,27 +249,28 @@ class LinearModel:
     d = property(lambda self: self.D)
 
     @property
-    def n_states(self):
+    def n_states(self) -> int:
         return self.A.shape[0]
 
     @property
-    def n_inputs(self):
+    def n_inputs(self) -> int:
         return self.B.shape[1]
 
     @property
-    def n_outputs(self):
+    def n_outputs(self) -> int:
         return self.C.shape[0]
 
-    def kinds(self):
+    def kinds(self) -> tuple[str | None, ...]:
         """:func:`state_kind` of every state (tuple, ``None`` for unrecognized names)."""
         return tuple(state_kind(n, self.x_names) for n in self.x_names)
 
-    def index(self, state_name):
+    def index(self, state_name: str) -> int:
         """Index of a state by its exact name (ValueError when absent)."""
         return self.x_names.index(state_name)
 
-    def state_index(self, name):
-        """Index of a state by exact name, else by kind (``"alpha"`` finds ``w``); KeyError names the choices."""
+    def state_index(self, name: str) -> int:
+        """Index of a state by exact name, else by kind (``"alpha"`` finds ``w``); KeyError names
+        the choices."""
         if name in self.x_names:
             return self.x_names.index(name)
         want = state_kind(name, self.x_names) or name
@@ -267,14 +281,14 @@ class LinearModel:
             f"{self.name or 'model'}: no state {name!r} (states: {', '.join(self.x_names)})"
         )
 
-    def has_state(self, name):
+    def has_state(self, name: str) -> bool:
         try:
             self.state_index(name)
             return True
         except KeyError:
             return False
 
-    def input_index(self, name):
+    def input_index(self, name: str | int) -> int:
         """Index of an input by name (or an integer index); KeyError names the choices."""
         if isinstance(name, int):
             if not 0 <= name < self.n_inputs:
@@ -286,7 +300,7 @@ class LinearModel:
             f"{self.name or 'model'}: no input {name!r} (inputs: {', '.join(self.u_names)})"
         )
 
-    def output_index(self, name):
+    def output_index(self, name: str | int) -> int:
         """Index of an output by name (or an integer index); KeyError names the choices."""
         if isinstance(name, int):
             return name
@@ -296,7 +310,7 @@ class LinearModel:
             f"{self.name or 'model'}: no output {name!r} (outputs: {', '.join(self.y_names)})"
         )
 
-    def eigenvalues(self):
+    def eigenvalues(self) -> np.ndarray:
         """Eigenvalues of A [1/s], sorted by real part then imaginary part."""
         ev = np.linalg.eigvals(self.A)
         return ev[np.lexsort((ev.imag, ev.real))]
@@ -311,7 +325,13 @@ class LinearModel:
             "step_error": self.step_error,
         }
 
-    def subsystem(self, states, inputs=None, outputs=None, description=None):
+    def subsystem(
+        self,
+        states: Sequence[str],
+        inputs: Sequence[str] | None = None,
+        outputs: Sequence[str] | None = None,
+        description: str | None = None,
+    ) -> "LinearModel":
         """Reduced model on the exactly named states/inputs/outputs (rows and columns picked, no
         residualization); ``outputs=None`` keeps no outputs (a (0, k) C)."""
         inputs = self.u_names if inputs is None else tuple(inputs)
@@ -337,8 +357,14 @@ class LinearModel:
             **self._same_context(),
         )
 
-    def submodel(self, states, inputs=None, name=None):
-        """The model restricted to the states named or by kind (and inputs); outputs become those states.
+    def submodel(
+        self,
+        states: Sequence[str],
+        inputs: Sequence[str | int] | None = None,
+        name: str | None = None,
+    ) -> "LinearModel":
+        """The model restricted to the states named or by kind (and inputs); outputs become those
+        states.
 
         This is the seeds' "neglect the coupling" reduction: rows and columns of the other states
         are dropped (e.g. the short-period block ``submodel(["alpha", "q"])``).
@@ -365,7 +391,13 @@ class LinearModel:
             **ctx,
         )
 
-    def with_outputs(self, C, D, y_names, y_units=None):
+    def with_outputs(
+        self,
+        C: npt.ArrayLike | None,
+        D: npt.ArrayLike | None,
+        y_names: Sequence[str],
+        y_units: Sequence[str] | None = None,
+    ) -> "LinearModel":
         """The same dynamics with other outputs (operating-point outputs y0 unknown: zeros)."""
         return LinearModel(
             self.A,
@@ -384,7 +416,7 @@ class LinearModel:
             **self._same_context(),
         )
 
-    def to_ss(self):
+    def to_ss(self) -> Any:
         """python-control ``StateSpace`` with the names attached."""
         import control
 
@@ -398,14 +430,20 @@ class LinearModel:
             outputs=list(self.y_names),
         )
 
-    def to_dict(self):
+    def to_dict(self) -> dict[str, Any]:
         """Plain-Python document (for ``--json``)."""
         return {
             "name": self.name,
             "provenance": self.provenance,
-            "states": [{"name": n, "unit": u} for n, u in zip(self.x_names, self.x_units)],
-            "inputs": [{"name": n, "unit": u} for n, u in zip(self.u_names, self.u_units)],
-            "outputs": [{"name": n, "unit": u} for n, u in zip(self.y_names, self.y_units)],
+            "states": [
+                {"name": n, "unit": u} for n, u in zip(self.x_names, self.x_units, strict=True)
+            ],
+            "inputs": [
+                {"name": n, "unit": u} for n, u in zip(self.u_names, self.u_units, strict=True)
+            ],
+            "outputs": [
+                {"name": n, "unit": u} for n, u in zip(self.y_names, self.y_units, strict=True)
+            ],
             "A": self.A.tolist(),
             "B": self.B.tolist(),
             "C": self.C.tolist(),

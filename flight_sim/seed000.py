@@ -15,10 +15,11 @@ dependence of the coefficients; V is the *relative* speed deviation ΔV/V_eq)::
     m_q = Q S ℓ_ref² C_mq / (I_yy V)
     m_δm = Q S ℓ_ref C_mδm / I_yy,   C_mδm = (Y / ℓ_ref) C_Nδm
 
-The seed's C_Nα holds the rotation angle fixed.  Differentiating C_N = C_x sin α + C_z cos α and the
-fin term of C_m completely adds ``C_x cos α − C_z sin α`` to C_Nα and ``(Y − X)/ℓ_ref ∂C_Nδm/∂α δm``
-to C_mα: about 0.9 % of m_α for ``missile_m08``.  :func:`analytic_derivatives` gives both
-(``complete=False`` is the seed's formula, ``complete=True`` what the model's Jacobian must equal).
+The seed's C_Nα holds the rotation angle fixed.  Differentiating C_N = C_x sin α + C_z cos α and
+the fin term of C_m completely adds ``C_x cos α − C_z sin α`` to C_Nα and
+``(Y − X)/ℓ_ref ∂C_Nδm/∂α δm`` to C_mα: about 0.9 % of m_α for ``missile_m08``.
+:func:`analytic_derivatives` gives both (``complete=False`` is the seed's formula,
+``complete=True`` what the model's Jacobian must equal).
 
 Known inconsistency (see ``docs/seed000_findings.md``): the seed's printed m_α = −13.226 and
 m_δm = −13.736 are the table-based values (−32.26, −33.51) times ℓ_ref = 0.41; every other printed
@@ -65,9 +66,12 @@ INPUT_UNITS = ("rad", "-")
 class LongitudinalDerivatives:
     """The seed's longitudinal derivatives (V relative: ΔV/V_eq) [1/s, 1/s², per rad ...].
 
-    x_v, x_alpha, x_gamma, x_deltam, x_tau : [1/s] (speed equation ``V̇ = −X_V V − X_γ γ − X_α α − ...``)
-    z_v, z_alpha, z_gamma, z_deltam, z_tau : [1/s] (``γ̇ = Z_V V + Z_γ γ + Z_α α + Z_δm δm + Z_τ τ``)
-    m_alpha, m_deltam : [1/s²], m_q : [1/s], m_tau : [1/s²] (``q̇ = m_α α + m_q q + m_δm δm + m_τ τ``)
+    x_v, x_alpha, x_gamma, x_deltam, x_tau : [1/s] (speed equation
+        ``V̇ = −X_V V − X_γ γ − X_α α − ...``)
+    z_v, z_alpha, z_gamma, z_deltam, z_tau : [1/s]
+        (``γ̇ = Z_V V + Z_γ γ + Z_α α + Z_δm δm + Z_τ τ``)
+    m_alpha, m_deltam : [1/s²], m_q : [1/s], m_tau : [1/s²]
+        (``q̇ = m_α α + m_q q + m_δm δm + m_τ τ``)
     v_eq_mps : V_eq [m/s]
     complete : False = the seed's formulas, True = complete derivative of the model's C_m
     """
@@ -99,7 +103,8 @@ def analytic_derivatives(
     propulsion: Any = None,
     complete: bool = False,
 ) -> LongitudinalDerivatives:
-    """The seed's analytic derivatives at a :class:`Seed000Trim` (formulas in the module docstring).
+    """The seed's analytic derivatives at a :class:`Seed000Trim` (formulas in the module
+    docstring).
 
     Parameters
     ----------
@@ -114,15 +119,15 @@ def analytic_derivatives(
     m, v, qs = mass_kg, trim.airspeed_mps, trim.qbar_pa * p.s_ref_m2
     a, f, cz, cx = trim.alpha_rad, trim.thrust_n, trim.cz, trim.cx
     sa, ca = math.sin(a), math.cos(a)
-    l = p.l_ref_m
+    l_ref = p.l_ref_m
     x_eff = p.x_m + p.x_ref_m - p.x_cg
     y_eff = p.y_m + p.x_ref_m - p.x_cg
     cx_alpha = 2.0 * p.k_polar * cz * p.cz_alpha
     cx_dm = trim.cx_deltam
     cn_dm = trim.cn_deltam
     cn_alpha = cx_alpha * sa + p.cz_alpha * ca
-    cm_alpha = x_eff / l * cn_alpha
-    cm_dm = y_eff / l * cn_dm
+    cm_alpha = x_eff / l_ref * cn_alpha
+    cm_dm = y_eff / l_ref * cn_dm
     if complete:
         dm = trim.deltam_rad
         cn_alpha_full = cn_alpha + cx * ca - cz * sa
@@ -130,8 +135,8 @@ def analytic_derivatives(
             2.0 * p.k_polar * p.cz_alpha * p.cz_deltam * sa + cx_dm * ca - p.cz_deltam * sa
         )
         dcndm_ddm = 2.0 * p.k_polar * p.cz_deltam**2 * sa
-        cm_alpha = x_eff / l * cn_alpha_full + (y_eff - x_eff) / l * dcndm_dalpha * dm
-        cm_dm = x_eff / l * cn_dm + (y_eff - x_eff) / l * (cn_dm + dcndm_ddm * dm)
+        cm_alpha = x_eff / l_ref * cn_alpha_full + (y_eff - x_eff) / l_ref * dcndm_dalpha * dm
+        cm_dm = x_eff / l_ref * cn_dm + (y_eff - x_eff) / l_ref * (cn_dm + dcndm_ddm * dm)
     f_tau = 0.0
     z_t = 0.0
     if propulsion is not None:
@@ -152,9 +157,9 @@ def analytic_derivatives(
         z_gamma=0.0,
         z_deltam=qs * p.cz_deltam / (m * v),
         z_tau=f_tau * sa / (m * v),
-        m_alpha=qs * l * cm_alpha / iyy_kgm2,
-        m_q=qs * l * l * cm_q / (iyy_kgm2 * v),
-        m_deltam=qs * l * cm_dm / iyy_kgm2,
+        m_alpha=qs * l_ref * cm_alpha / iyy_kgm2,
+        m_q=qs * l_ref * l_ref * cm_q / (iyy_kgm2 * v),
+        m_deltam=qs * l_ref * cm_dm / iyy_kgm2,
         m_tau=f_tau * z_t / iyy_kgm2,
         v_eq_mps=v,
         complete=bool(complete),
@@ -252,7 +257,8 @@ class LongitudinalPointModel:
     def trim_state(
         self, trim: Seed000Trim
     ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-        """State and input vectors (x, u) at a :class:`Seed000Trim` (throttle from the propulsion model)."""
+        """State and input vectors (x, u) at a :class:`Seed000Trim` (throttle from the propulsion
+        model)."""
         x = np.array(
             [trim.airspeed_mps, 0.0, trim.alpha_rad, 0.0, trim.alpha_rad, trim.altitude_m]
         )
@@ -304,7 +310,8 @@ class Seed000Vehicle:
         *,
         rho_override_kgpm3: float | Literal["file"] | None = "file",
     ) -> Seed000Trim:
-        """:func:`trim_level` at (mach, altitude) (defaults: the file's condition and density option)."""
+        """:func:`trim_level` at (mach, altitude) (defaults: the file's condition and density
+        option)."""
         mach = self.mach if mach is None else mach
         altitude_m = self.altitude_m if altitude_m is None else altitude_m
         if mach is None or altitude_m is None:
@@ -348,7 +355,8 @@ class Seed000Vehicle:
 
     @classmethod
     def from_plant(cls, plant: FixedWingPlant, mach: float | None = None) -> Seed000Vehicle:
-        """The seed view of a :class:`flight_sim.fixed_wing.FixedWingPlant` with a coefficient model.
+        """The seed view of a :class:`flight_sim.fixed_wing.FixedWingPlant` with a coefficient
+        model.
 
         The nominal Mach is the plant's nominal airspeed over US76 a(h) unless ``mach`` is given.
         """
@@ -387,8 +395,8 @@ def load_seed000_vehicle(name_or_path: str | Path, mach: float | None = None) ->
 def trim_state_13(
     trim: Seed000Trim, throttle: float
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-    """13-state rigid-body vector and the input (elevator, aileron, rudder, throttle) at a seed trim
-    (wings level, heading north, z_ned = −altitude)."""
+    """13-state rigid-body vector and the input (elevator, aileron, rudder, throttle) at a seed
+    trim (wings level, heading north, z_ned = −altitude)."""
     e = np.zeros(12)
     e[2] = -trim.altitude_m
     e[4] = trim.alpha_rad
@@ -402,11 +410,12 @@ def plant_seed_form(
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """Numerical (A, B) of a full 6-DOF plant in the seed's (V rel., γ, α, q, θ, z) form at a trim.
 
-    The seed state maps onto the rigid body as u = V cos α, w = V sin α, θ_body = γ + α (wings level,
-    β = p = r = 0), z_ned = −z; the seed's θ state is the integral of q, so its column is zero, as in
-    the seed.  Rows: V̇ = (u u̇ + w ẇ)/V, α̇ = (u ẇ − w u̇)/V², γ̇ = q − α̇, q̇, θ̇ = q, ż = −ż_ned
-    (the Jacobians of :func:`flight_sim.linearize.seed000_jacobians`), with V scaled to ΔV/V_eq as
-    the seed writes it.  Inputs: (elevator, throttle).  Returns ``(A (6, 6), B (6, 2))``.
+    The seed state maps onto the rigid body as u = V cos α, w = V sin α, θ_body = γ + α (wings
+    level, β = p = r = 0), z_ned = −z; the seed's θ state is the integral of q, so its column is
+    zero, as in the seed.  Rows: V̇ = (u u̇ + w ẇ)/V, α̇ = (u ẇ − w u̇)/V², γ̇ = q − α̇, q̇, θ̇ = q, ż =
+    −ż_ned (the Jacobians of :func:`flight_sim.linearize.seed000_jacobians`), with V scaled to
+    ΔV/V_eq as the seed writes it.  Inputs: (elevator, throttle).  Returns
+    ``(A (6, 6), B (6, 2))``.
     """
     _, u0 = trim_state_13(trim, throttle)
     xs0 = np.array([trim.airspeed_mps, 0.0, trim.alpha_rad, 0.0, trim.alpha_rad, trim.altitude_m])

@@ -1,6 +1,6 @@
-"""Seed 000 ("Control of aircraft"): the level-flight equilibrium by successive approximation on the
-coefficient model of :mod:`flight_sim.aero.coefficient_model` (the derivatives and the state-space model
-built on it: :mod:`flight_sim.seed000`).
+"""Seed 000 ("Control of aircraft"): the level-flight equilibrium by successive approximation on
+the coefficient model of :mod:`flight_sim.aero.coefficient_model` (the derivatives and the
+state-space model built on it: :mod:`flight_sim.seed000`).
 
 Equilibrium (seed pages "Search for equilibrium conditions", "Fin deflection at equilibrium",
 "Incidence at equilibrium", "Initializations").  The algorithm's flow chart did not survive the
@@ -22,16 +22,22 @@ At convergence all three equations V̇ = γ̇ = q̇ = 0 of the model hold exactl
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from flight_sim.aero.base import AirData
+from flight_sim.aero.coefficient_model import CoefficientAeroModel
 from flight_sim.atmosphere import us76_scalar
 from flight_sim.constants import G0_SEED_MPS2
+from flight_sim.propulsion import ThrustLaw
 
 
-def atmosphere_at(altitude_m, rho_override_kgpm3=None):
-    """(ρ [kg/m³], p [Pa], a [m/s], source) at geometric altitude [m] from US76, ρ optionally overridden.
+def atmosphere_at(
+    altitude_m: float, rho_override_kgpm3: float | None = None
+) -> tuple[float, float, float, str]:
+    """(ρ [kg/m³], p [Pa], a [m/s], source) at geometric altitude [m] from US76, ρ optionally
+    overridden.
 
     The override exists because the seed's numerical application used ρ = 1.170 kg/m³ at 500 m
     where US76 gives 1.1673 kg/m³; speed of sound and pressure stay US76.
@@ -82,8 +88,9 @@ class Seed000Trim:
     g0_mps2: float
     iterations: int
 
-    def air_data(self):
-        """:class:`flight_sim.aero.base.AirData` at the equilibrium (wings level, β = 0, still air)."""
+    def air_data(self) -> AirData:
+        """:class:`flight_sim.aero.base.AirData` at the equilibrium (wings level, β = 0, still
+        air)."""
         v, a = self.airspeed_mps, self.alpha_rad
         return AirData(
             np.array([v * math.cos(a), 0.0, v * math.sin(a)]),
@@ -100,17 +107,17 @@ class Seed000Trim:
 
 
 def trim_level(
-    aero,
-    mass_kg,
-    mach,
-    altitude_m,
+    aero: CoefficientAeroModel,
+    mass_kg: float,
+    mach: float,
+    altitude_m: float,
     *,
-    rho_override_kgpm3=None,
-    g0_mps2=G0_SEED_MPS2,
-    validity=None,
-    tol=1e-12,
-    max_iter=200,
-):
+    rho_override_kgpm3: float | None = None,
+    g0_mps2: float = G0_SEED_MPS2,
+    validity: Any = None,
+    tol: float = 1e-12,
+    max_iter: int = 200,
+) -> Seed000Trim:
     """The seed's successive-approximation equilibrium for level flight at (Mach, altitude).
 
     Parameters
@@ -143,18 +150,18 @@ def trim_level(
     v = mach * a
     qbar = 0.5 * rho * v * v
     qs = qbar * p.s_ref_m2
-    l = p.l_ref_m
+    l_ref = p.l_ref_m
     x_eff = p.x_m + p.x_ref_m - p.x_cg  # X about the current CG
     y_eff = p.y_m + p.x_ref_m - p.x_cg
     alpha, thrust, deltam = p.alpha0_rad, 0.0, 0.0
-    for it in range(1, max_iter + 1):
+    for it in range(1, max_iter + 1):  # noqa: B007 (read after the loop: iterations=it)
         sa, ca = math.sin(alpha), math.cos(alpha)
         cz = (mass_kg * g0_mps2 - thrust * sa) / qs
         cx = p.cx0 + p.k_polar * cz * cz
         cx_dm = 2.0 * p.k_polar * cz * p.cz_deltam
         cn = cx * sa + cz * ca
         cn_dm = cx_dm * sa + p.cz_deltam * ca
-        deltam0 = -p.cm0 * l / (cn_dm * (y_eff - x_eff))
+        deltam0 = -p.cm0 * l_ref / (cn_dm * (y_eff - x_eff))
         deltam_new = deltam0 - cn / cn_dm * x_eff / (y_eff - x_eff)
         alpha_new = p.alpha0_rad + cz / p.cz_alpha - p.cz_deltam / p.cz_alpha * deltam_new
         thrust_new = qs * cx / math.cos(alpha_new)
@@ -168,7 +175,8 @@ def trim_level(
             break
     else:
         raise ValueError(
-            f"seed-000 trim did not converge in {max_iter} iterations at Mach {mach}, {altitude_m} m"
+            f"seed-000 trim did not converge in {max_iter} iterations at Mach {mach}, "
+            f"{altitude_m} m"
         )
     # Final coefficients at the converged point.
     sa, ca = math.sin(alpha), math.cos(alpha)
@@ -203,7 +211,8 @@ def trim_level(
     )
 
 
-def trim_throttle(trim, propulsion):
-    """Throttle τ [-] at which ``propulsion`` (a :class:`flight_sim.propulsion.ThrustLaw`) gives the trim
-    thrust F_eq in the trim's atmosphere; ValueError naming the reachable range when it cannot."""
+def trim_throttle(trim: Seed000Trim, propulsion: ThrustLaw) -> float:
+    """Throttle τ [-] at which ``propulsion`` (a :class:`flight_sim.propulsion.ThrustLaw`) gives
+    the trim thrust F_eq in the trim's atmosphere; ValueError naming the reachable range when it
+    cannot."""
     return propulsion.throttle_for_thrust(trim.thrust_n, propulsion.environment(trim.air_data()))

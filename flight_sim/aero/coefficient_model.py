@@ -34,12 +34,13 @@ Centre-of-gravity correction (seed): with the current CG at x_G(t),
     C_mq(t) = C_mq,ref ((x_G(t) − x_Fδm) / (x_ref − x_Fδm))²   (likewise C_nr)
 
 The seed writes the first two with C_N and C_Y; we derived the sign again: a force F_z = −Q S C_N
-applied at a point d = x_ref − x_G ahead of the CG on the body x axis gives M_y = −d F_z = d Q S C_N,
-so the correction is + d / ℓ_ref · C_N as printed.
+applied at a point d = x_ref − x_G ahead of the CG on the body x axis gives M_y = −d F_z = d Q S
+C_N, so the correction is + d / ℓ_ref · C_N as printed.
 
 Forces and moments (seed "Aerodynamic forces and moments in aircraft frame")::
 
-    F_FRD = Q S_ref (−C_A, C_Y, −C_N),    M_FRD = Q S_ref ℓ_ref (C_l, C_m, C_n)   about the current CG
+    F_FRD = Q S_ref (−C_A, C_Y, −C_N),
+    M_FRD = Q S_ref ℓ_ref (C_l, C_m, C_n)   about the current CG
 
 Controls and sign conventions (those of :mod:`flight_sim.aero.base`): δm = ``elevator``
 (positive trailing edge down: more normal force, nose-down moment, C_mδm = Y/ℓ_ref C_Nδm < 0 for a
@@ -128,7 +129,8 @@ class CoefficientAeroParams:
             )
         if self.y_m == self.x_m:
             raise ValueError(
-                "CoefficientAeroParams: y_m must differ from x_m (control arm Y − X = 0 gives no trim)"
+                "CoefficientAeroParams: y_m must differ from x_m (control arm Y − X = 0 gives no "
+                "trim)"
             )
 
     @property
@@ -138,7 +140,8 @@ class CoefficientAeroParams:
 
     @property
     def static_margin_cal(self) -> float:
-        """X / ℓ_ref about the *current* CG [calibres]; negative = statically stable (seed table)."""
+        """X / ℓ_ref about the *current* CG [calibres]; negative = statically stable (seed
+        table)."""
         return (self.x_m + self.x_ref_m - self.x_cg) / self.l_ref_m
 
 
@@ -150,7 +153,8 @@ class CoefficientAeroModel:
     params : CoefficientAeroParams
 
     The data's validity range (α, β, Mach) belongs to the vehicle file's top-level ``validity``
-    section and is checked by the plant (:meth:`flight_sim.fixed_wing.FixedWingPlant.check_validity`).
+    section and is checked by the plant
+    (:meth:`flight_sim.fixed_wing.FixedWingPlant.check_validity`).
     """
 
     validity = None
@@ -168,14 +172,16 @@ class CoefficientAeroModel:
         self.cn_r_cg = p.cn_r * ratio
 
     def with_cg(self, x_cg_m: float) -> CoefficientAeroModel:
-        """A copy of the model with the current CG at ``x_cg_m`` [m from the nose tip, positive forward]."""
+        """A copy of the model with the current CG at ``x_cg_m`` [m from the nose tip, positive
+        forward]."""
         return CoefficientAeroModel(replace(self.params, x_cg_m=float(x_cg_m)))
 
     # --- coefficients -------------------------------------------------------------------------
     def longitudinal_coefficients(
         self, alpha_rad: float, deltam_rad: float, q_hat: float = 0.0
     ) -> tuple[float, float, float, float, float, float]:
-        """(C_z, C_x, C_N, C_A, C_Nδm, C_m) at α, δm [rad] and q̂ = ℓ_ref q / V_a [-], about the current CG."""
+        """(C_z, C_x, C_N, C_A, C_Nδm, C_m) at α, δm [rad] and q̂ = ℓ_ref q / V_a [-], about the
+        current CG."""
         p = self.params
         cz = p.cz_alpha * (alpha_rad - p.alpha0_rad) + p.cz_deltam * deltam_rad + p.cz_q * q_hat
         cx = p.cx0 + p.k_polar * cz * cz
@@ -184,11 +190,11 @@ class CoefficientAeroModel:
         ca_axial = cx * ca - cz * sa
         cx_dm = 2.0 * p.k_polar * cz * p.cz_deltam
         cn_dm = cx_dm * sa + p.cz_deltam * ca
-        l = p.l_ref_m
+        l_ref = p.l_ref_m
         cm = (
             p.cm0
-            + p.x_m / l * cn
-            + (p.y_m - p.x_m) / l * cn_dm * deltam_rad
+            + p.x_m / l_ref * cn
+            + (p.y_m - p.x_m) / l_ref * cn_dm * deltam_rad
             + self.cm_q_cg * q_hat
             + self._cg_shift * cn
         )
@@ -211,8 +217,8 @@ class CoefficientAeroModel:
         p = self.params
         v = air.airspeed_mps
         qbar_s = air.qbar_pa * p.s_ref_m2
-        l = p.l_ref_m
-        k = l / v if v > 1e-6 else 0.0
+        l_ref = p.l_ref_m
+        k = l_ref / v if v > 1e-6 else 0.0
         pr, qr, rr = (
             float(omega_frd_radps[0]),
             float(omega_frd_radps[1]),
@@ -231,7 +237,7 @@ class CoefficientAeroModel:
             + self._cg_shift * cy
         )
         force = np.array([-qbar_s * ca_axial, qbar_s * cy, -qbar_s * cn])
-        moment = np.array([qbar_s * l * cl, qbar_s * l * cm, qbar_s * l * cnn])
+        moment = np.array([qbar_s * l_ref * cl, qbar_s * l_ref * cm, qbar_s * l_ref * cnn])
         return force, moment
 
 
@@ -270,8 +276,9 @@ def load(reader: ConfigReader) -> CoefficientAeroModel:
     """Build a :class:`CoefficientAeroModel` from the ``aero`` section of a vehicle file.
 
     ``reader`` is a :class:`flight_sim.config.ConfigReader` of that section (``model: coefficient``
-    is read here too, so the section can be finished).  Keys: see ``config/vehicles/missile_m08.yaml``.
-    Unknown keys are refused (``reader.finish()``); every error names the file and key.
+    is read here too, so the section can be finished).  Keys: see
+    ``config/vehicles/missile_m08.yaml``. Unknown keys are refused (``reader.finish()``); every
+    error names the file and key.
     """
     reader.string("model", choices=("coefficient",))
     values = {}

@@ -1,9 +1,11 @@
-"""``replay BAG``: play a recorded bag with its recorded timing, publishing ``/clock`` from the bag.
+"""``replay BAG``: play a recorded bag with its recorded timing, publishing ``/clock`` from the
+bag.
 
 Usage::
 
-    replay BAG [--rate R] [--start-offset S] [--duration S] [--loop] [--topics T [T ...]] [--exclude T [T ...]]
-               [--remap /OLD=/NEW ...] [--no-clock] [--wait-for-subscribers [TIMEOUT_S] [--wait-for T ...]]
+    replay BAG [--rate R] [--start-offset S] [--duration S] [--loop] [--topics T [T ...]]
+               [--exclude T [T ...]] [--remap /OLD=/NEW ...] [--no-clock]
+               [--wait-for-subscribers [TIMEOUT_S] [--wait-for T ...]]
                [--compare-command TOPIC [--tolerance TOL] [--report FILE] [--lockstep TRIGGER]]
                [--ros-args ...]
 
@@ -28,9 +30,10 @@ and its commands on TOPIC are collected and compared with the recorded ones (see
 :mod:`flight_sim.bag.compare`).  A JSON report is printed on stdout (and written to ``--report``).
 
 ``--lockstep TRIGGER`` makes the comparison independent of machine load: after each message on the
-trigger topic (the simulator's last state topic of a frame, ``/odom``) the replay waits for the live
-command stamped with that frame (up to ``--lockstep-timeout``) before it goes on, as the simulator
-does in lockstep; a controller that does not answer every frame costs one timeout per frame it skips.
+trigger topic (the simulator's last state topic of a frame, ``/odom``) the replay waits for the
+live command stamped with that frame (up to ``--lockstep-timeout``) before it goes on, as the
+simulator does in lockstep; a controller that does not answer every frame costs one timeout per
+frame it skips.
 
 A damaged or truncated bag: every readable message is played, then the damage is reported on
 stderr (file and reason).
@@ -236,7 +239,8 @@ def command_key(msg):
 
 
 class ReplayNode(Node):
-    """Publishers for the played topics, ``/clock``, and (compare mode) the command subscription."""
+    """Publishers for the played topics, ``/clock``, and (compare mode) the command
+    subscription."""
 
     def __init__(self, reader, args):
         super().__init__("replay")
@@ -276,7 +280,8 @@ class ReplayNode(Node):
         if args.lockstep:
             if args.lockstep not in self.pubs:
                 raise ValueError(
-                    f"--lockstep {args.lockstep}: not a played topic (played: {', '.join(sorted(self.pubs))})"
+                    f"--lockstep {args.lockstep}: not a played topic (played: "
+                    f"{', '.join(sorted(self.pubs))})"
                 )
             self.trigger_cls = message_class(topics[args.lockstep].type_name)
         if self.compare_topic:
@@ -297,7 +302,8 @@ class ReplayNode(Node):
             self.live_stamps.add(key[0])
 
     def _wait_for_answer(self, executor, data):
-        """Lockstep compare: spin until a live command stamped like trigger message ``data`` arrives."""
+        """Lockstep compare: spin until a live command stamped like trigger message ``data``
+        arrives."""
         stamp = command_key(deserialize_message(data, self.trigger_cls))
         if stamp is None:
             raise ValueError(
@@ -317,7 +323,8 @@ class ReplayNode(Node):
             unknown = [t for t in self.args.wait_for if t not in self.pubs]
             if unknown:
                 raise ValueError(
-                    f"--wait-for: not played: {', '.join(unknown)} (played: {', '.join(sorted(self.pubs))})"
+                    f"--wait-for: not played: {', '.join(unknown)} (played: "
+                    f"{', '.join(sorted(self.pubs))})"
                 )
             pubs = [self.pubs[t] for t in self.args.wait_for]
         else:
@@ -418,8 +425,8 @@ def main(args=None):
     except BagReadError as exc:
         print(f"replay: {exc}", file=sys.stderr)
         return 2
-    # here, not at the top: ros_convert loads the numba kernels (0.5 s, ~120 MB RSS); only a replay that
-    # got this far (valid bag) pays for them
+    # here, not at the top: ros_convert loads the numba kernels (0.5 s, ~120 MB RSS); only a replay
+    # that got this far (valid bag) pays for them
     from flight_ros.ros_convert import make_executor
 
     if not init_ros(args, "replay"):
@@ -469,9 +476,11 @@ def main(args=None):
     except Exception:
         if rclpy.ok():
             raise
-        # SIGINT/SIGTERM shut the context down while a publish or a wait was under way: a clean stop
+        # SIGINT/SIGTERM shut the context down while a publish or a wait was under way: a clean
+        # stop
     finally:
-        stop_signal_handling()  # before anything is destroyed (rclpy's signal thread; see node_shutdown)
+        # before anything is destroyed (rclpy's signal thread; see node_shutdown)
+        stop_signal_handling()
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()

@@ -1,18 +1,20 @@
-"""Acceptance criteria of a scenario, evaluated on the launcher's recording (see :mod:`flight_sim.scenario`).
+"""Acceptance criteria of a scenario, evaluated on the launcher's recording (see
+:mod:`flight_sim.scenario`).
 
 Criteria
 --------
-* ``step``: a step of a setpoint component seen in a signal.  y0 = the signal at ``at_s``; the target =
-  the setpoint in force just before ``until_s``.  Overshoot [%] = 100·max(0, max((y − y0)/(target − y0)) − 1) over
-  [at_s, until_s]; settling time [s after at_s] = the end of the last excursion outside the band
-  (``band`` absolute, or ``band_pct`` of |target − y0|, default 5 %); steady-state error = max |y − target|
-  over the last ``final_window_s`` before ``until_s``.  The same definitions as MATLAB ``stepinfo``
-  (SettlingTimeThreshold) and :func:`flight_control.offline.step_metrics`.
+* ``step``: a step of a setpoint component seen in a signal.  y0 = the signal at ``at_s``; the
+  target = the setpoint in force just before ``until_s``.  Overshoot [%] = 100·max(0, max((y −
+  y0)/(target − y0)) − 1) over [at_s, until_s]; settling time [s after at_s] = the end of the last
+  excursion outside the band (``band`` absolute, or ``band_pct`` of |target − y0|, default 5 %);
+  steady-state error = max |y − target| over the last ``final_window_s`` before ``until_s``.  The
+  same definitions as MATLAB ``stepinfo`` (SettlingTimeThreshold) and
+  :func:`flight_control.offline.step_metrics`.
 * ``max_abs``: max |y| (or max |y − y(t=0)| with ``relative: true``) over [from_s, until_s].
 * ``track``: RMS and max of |y − setpoint| over [from_s, until_s].
 
-A criterion whose window ends after the run (``--duration`` shortened it) is reported as *not evaluated*
-and neither passes nor fails.
+A criterion whose window ends after the run (``--duration`` shortened it) is reported as *not
+evaluated* and neither passes nor fails.
 """
 
 from __future__ import annotations
@@ -32,8 +34,8 @@ CRITERION_KINDS = ("step", "max_abs", "track")
 
 @dataclass(frozen=True)
 class Criterion:
-    """One acceptance criterion (see the module docstring).  Limits are ``None`` when not checked; all in
-    the signal's SI unit (radians for angles)."""
+    """One acceptance criterion (see the module docstring).  Limits are ``None`` when not checked;
+    all in the signal's SI unit (radians for angles)."""
 
     name: str
     kind: str
@@ -56,11 +58,13 @@ class Criterion:
     def __post_init__(self) -> None:
         if self.kind not in CRITERION_KINDS:
             raise ValueError(
-                f"criterion {self.name}: kind {self.kind!r} is not one of {', '.join(CRITERION_KINDS)}"
+                f"criterion {self.name}: kind {self.kind!r} is not one of "
+                f"{', '.join(CRITERION_KINDS)}"
             )
         if self.signal not in SIGNAL_INDEX:
             raise ValueError(
-                f"criterion {self.name}: signal {self.signal!r} is not one of {', '.join(SIGNAL_NAMES)}"
+                f"criterion {self.name}: signal {self.signal!r} is not one of "
+                f"{', '.join(SIGNAL_NAMES)}"
             )
         if self.kind in ("step", "track") and not self.setpoint:
             raise ValueError(f"criterion {self.name}: a {self.kind} criterion needs a setpoint")
@@ -79,8 +83,8 @@ class Criterion:
 
 @dataclass(frozen=True)
 class Metric:
-    """One evaluated figure of a criterion: ``value`` against ``limit`` (both in ``unit``; angles in
-    degrees here, for the table).  ``passed`` is None when the criterion was not evaluated."""
+    """One evaluated figure of a criterion: ``value`` against ``limit`` (both in ``unit``; angles
+    in degrees here, for the table).  ``passed`` is None when the criterion was not evaluated."""
 
     criterion: str
     metric: str
@@ -93,8 +97,8 @@ class Metric:
 
 @dataclass
 class Recording:
-    """Samples recorded by the launcher: ``t_s`` (N,) and ``data`` (N, len(SIGNAL_NAMES)), plus the raw
-    13-entry rigid-body states ``x`` (N, 13) (NED/FRD, :mod:`flight_sim.rigid_body` layout)."""
+    """Samples recorded by the launcher: ``t_s`` (N,) and ``data`` (N, len(SIGNAL_NAMES)), plus the
+    raw 13-entry rigid-body states ``x`` (N, 13) (NED/FRD, :mod:`flight_sim.rigid_body` layout)."""
 
     t_s: npt.NDArray[np.float64]
     data: npt.NDArray[np.float64]
@@ -130,8 +134,8 @@ def step_metrics(
 ) -> tuple[float, float]:
     """Overshoot [%], settling time [s from t_s[0]] of a step from ``y0`` to ``target``.
 
-    Settling time: end of the last sample outside ``|y − target| <= band`` (0 if always inside, inf if
-    outside at the last sample).  Overshoot: 100·max(0, max((y − y0)/(target − y0)) − 1).
+    Settling time: end of the last sample outside ``|y − target| <= band`` (0 if always inside, inf
+    if outside at the last sample).  Overshoot: 100·max(0, max((y − y0)/(target − y0)) − 1).
     """
     t = np.asarray(t_s, dtype=float)
     y = np.asarray(y, dtype=float)
@@ -182,14 +186,14 @@ def evaluate(
         until = scenario.duration_s if math.isinf(c.until_s) else c.until_s
         y_all = rec.signal(c.signal)
 
-        def metric(label, value, limit, unit_signal=c.signal, skipped=False, note=""):
+        def metric(label, value, limit, unit_signal=c.signal, skipped=False, note="", crit=c):
             if unit_signal in ("pct", "s"):
                 dv, dl, unit = value, limit, {"pct": "%", "s": "s"}[unit_signal]
             else:
                 dv, unit = _display(unit_signal, value)
                 dl, _ = _display(unit_signal, limit)
             passed = None if skipped else bool(value <= limit)
-            out.append(Metric(c.name, label, dv, dl, unit, passed, note))
+            out.append(Metric(crit.name, label, dv, dl, unit, passed, note))
 
         limits_of = {
             "step": (
@@ -285,9 +289,9 @@ def format_table(metrics: Iterable[Metric], title: str = "") -> str:
         max(len(h), *(len(r[i]) for r in rows)) if rows else len(h) for i, h in enumerate(head)
     ]
     lines = [title] if title else []
-    lines.append("  ".join(h.ljust(w) for h, w in zip(head, widths)))
+    lines.append("  ".join(h.ljust(w) for h, w in zip(head, widths, strict=True)))
     lines.append("  ".join("-" * w for w in widths))
-    lines += ["  ".join(c.ljust(w) for c, w in zip(r, widths)) for r in rows]
+    lines += ["  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)) for r in rows]
     if not rows:
         lines.append("(no acceptance criteria)")
     return "\n".join(lines)

@@ -1,5 +1,6 @@
-"""What a scenario file describes once validated: :class:`Scenario` and its :class:`ControllerSpec` entries
-(see :mod:`flight_sim.scenario`; loaded by :func:`flight_sim.scenario.loading.load_scenario`)."""
+"""What a scenario file describes once validated: :class:`Scenario` and its :class:`ControllerSpec`
+entries (see :mod:`flight_sim.scenario`; loaded by
+:func:`flight_sim.scenario.loading.load_scenario`)."""
 
 from __future__ import annotations
 
@@ -28,7 +29,8 @@ SCENARIO = SettingGroup(
             min_exclusive=True,
             max=MAX_DURATION_S,
         ),
-        # the simulator's setting with a generous default: a dead node is seen by fly at once (process poll)
+        # the simulator's setting with a generous default: a dead node is seen by fly at once
+        # (process poll)
         replace(SIMULATOR["lockstep_timeout_s"], default=30.0),
     ),
 )
@@ -41,7 +43,8 @@ class ControllerSpec:
     Attributes
     ----------
     name : str             ROS node name (``__node:=``) and lockstep participant name
-    executable : str       console script of this package (``roll_autopilot``); empty if ``command``
+    executable : str       console script of this package (``roll_autopilot``); empty if
+                           ``command``
     command : tuple        full argv of a user's controller (``--ros-args`` … is appended)
     parameters : tuple     ((name, value), …) ROS parameters (written to a params file)
     params_file : str      an extra ``--params-file`` (path; relative paths resolve under config/)
@@ -101,7 +104,8 @@ class Scenario:
         for c in self.criteria:
             if c.setpoint and c.setpoint not in sp:
                 raise ValueError(
-                    f"criterion {c.name}: unknown setpoint {c.setpoint!r} (known: {', '.join(sorted(sp))})"
+                    f"criterion {c.name}: unknown setpoint {c.setpoint!r} (known: "
+                    f"{', '.join(sorted(sp))})"
                 )
             if c.setpoint:
                 s = next(s for s in self.setpoints if s.name == c.setpoint)
