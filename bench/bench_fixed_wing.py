@@ -1,15 +1,16 @@
-"""Benchmark: steps per second of the full nonlinear b747_cruise model vs JSBSim's 737 at the same dt.
+"""Benchmark: steps per second of the full nonlinear b747_cruise model vs JSBSim's 737 at the same
+dt.
 
-Ours: ``config/vehicles/b747_cruise.yaml`` trimmed in cruise, one Python call per step as a simulator
-does, complete model per step (US76/override air data, stability-derivative aerodynamics with the exact
-α̇ solve, throttle thrust, 6-DOF rigid body, RK4 with four derivative evaluations):
+Ours: ``config/vehicles/b747_cruise.yaml`` trimmed in cruise, one Python call per step as a
+simulator does, complete model per step (US76/override air data, stability-derivative aerodynamics
+with the exact α̇ solve, throttle thrust, 6-DOF rigid body, RK4 with four derivative evaluations):
 
 * ``fixed_wing_b747_steps``: ``plant.step(t, x, u, dt)`` — the compiled whole-step kernel;
-* ``fixed_wing_b747_steps_generic``: ``integrate.RK4(plant.rhs, 13, plant.post_step).step`` — Python RK4
-  over the compiled derivative (the path of the generic simulator core).
+* ``fixed_wing_b747_steps_generic``: ``integrate.RK4(plant.rhs, 13, plant.post_step).step`` —
+  Python RK4 over the compiled derivative (the path of the generic simulator core).
 
-Peer: JSBSim 1.3.3's bundled 737, trimmed cruise, ``fdm.run()`` at the same dt (bench/jsbsim_peer.py).
-Prints ``BENCH <name> ours=... peer=... ratio=... unit=steps/s``.
+Peer: JSBSim 1.3.3's bundled 737, trimmed cruise, ``fdm.run()`` at the same dt
+(bench/jsbsim_peer.py).  Prints ``BENCH <name> ours=... peer=... ratio=... unit=steps/s``.
 """
 
 import os

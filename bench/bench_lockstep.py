@@ -1,25 +1,29 @@
-"""Lockstep throughput: simulator + 3 fixed-wing controller processes, against the rclpy ping-pong limit.
+"""Lockstep throughput: simulator + 3 fixed-wing controller processes, against the rclpy ping-pong
+limit.
 
 * ours: frames per second of wall time of ``simulator`` (b747_cruise, 100 Hz frames, lockstep) with
-  ``pitch_hold``, ``roll_autopilot`` and ``yaw_damper`` as participants, each its own process, measured
-  with the frame counter of the simulator's ``/diagnostics`` over a window after start-up.
+  ``pitch_hold``, ``roll_autopilot`` and ``yaw_damper`` as participants, each its own process,
+  measured with the frame counter of the simulator's ``/diagnostics`` over a window after start-up.
 * peer: the round-trip rate 1/RTT of two rclpy processes that bounce a sensor_msgs/JointState
-  (``ping`` → ``pong`` → ``ping`` …, reliable, SingleThreadedExecutor): the ceiling of any protocol that
-  needs one message each way per step.  Measured in the same run, on the same machine load.
+  (``ping`` → ``pong`` → ``ping`` …, reliable, SingleThreadedExecutor): the ceiling of any protocol
+  that needs one message each way per step.  Measured in the same run, on the same machine load.
 
-* the protocol alone (context for the two figures above): the same fan-out with no work, one process
-  publishing a JointState the size of ``aero/state`` to three echo processes that answer with a one-channel
-  JointState, each waiting on a bare rclpy WaitSet as ``spin_fast`` does; the driver advances when all three
-  answered.  This is the ceiling of any simulator + 3 controllers over rclpy on this machine.
+* the protocol alone (context for the two figures above): the same fan-out with no work, one
+  process publishing a JointState the size of ``aero/state`` to three echo processes that answer
+  with a one-channel JointState, each waiting on a bare rclpy WaitSet as ``spin_fast`` does; the
+  driver advances when all three answered.  This is the ceiling of any simulator + 3 controllers
+  over rclpy on this machine.
 
-* context: the ping-pong again with both of its processes on one CPU (``lockstep_ping_pong_one_core``): two
-  processes per core, the density the lockstep run has with four processes on a two-core machine.
+* context: the ping-pong again with both of its processes on one CPU
+  (``lockstep_ping_pong_one_core``): two processes per core, the density the lockstep run has with
+  four processes on a two-core machine.
 
-Prints ``BENCH lockstep_steps ours=<steps/s> peer=<round trips/s> ratio=<ours/peer> unit=steps/s`` (the issue's
-figure), ``BENCH lockstep_empty_protocol ours=<steps/s> peer=<round trips/s> ratio=… unit=steps/s``,
-``BENCH lockstep_steps_vs_empty_protocol ours=<steps/s> peer=<empty protocol steps/s> ratio=… unit=steps/s``
-and ``BENCH lockstep_ping_pong_one_core ours=<round trips/s, one CPU> peer=<round trips/s> ratio=…``.
-Options: ``--seconds`` (measurement window of each part, default 8).
+Prints ``BENCH lockstep_steps ours=<steps/s> peer=<round trips/s> ratio=<ours/peer> unit=steps/s``
+(the issue's figure), ``BENCH lockstep_empty_protocol ours=<steps/s> peer=<round trips/s> ratio=…
+unit=steps/s``, ``BENCH lockstep_steps_vs_empty_protocol ours=<steps/s> peer=<empty protocol
+steps/s> ratio=… unit=steps/s`` and ``BENCH lockstep_ping_pong_one_core ours=<round trips/s, one
+CPU> peer=<round trips/s> ratio=…``.  Options: ``--seconds`` (measurement window of each part,
+default 8).
 """
 
 import argparse
@@ -211,9 +215,9 @@ def lockstep(env, seconds):
     node = rclpy.create_node("bench_frames", context=ctx)
     ex = rclpy.executors.SingleThreadedExecutor(context=ctx)
     ex.add_node(node)
-    # The frame counter comes from the simulator's /diagnostics (2 Hz), not from /clock: a probe taking every
-    # /clock sample through an rclpy executor costs ~0.2 ms of CPU per frame on this 2-core machine, which
-    # the four measured processes would have to share.
+    # The frame counter comes from the simulator's /diagnostics (2 Hz), not from /clock: a probe
+    # taking every /clock sample through an rclpy executor costs ~0.2 ms of CPU per frame on this
+    # 2-core machine, which the four measured processes would have to share.
     last = [None]
 
     def on_diag(arr):
@@ -240,8 +244,9 @@ def lockstep(env, seconds):
 
 
 def ping_pong_one_core(seconds):
-    """:func:`ping_pong` with both processes on one CPU: two processes per core, the density of the lockstep
-    run (four processes on this machine's two cores), where the peer above has a core per process."""
+    """:func:`ping_pong` with both processes on one CPU: two processes per core, the density of the
+    lockstep run (four processes on this machine's two cores), where the peer above has a core per
+    process."""
     cpu = min(os.sched_getaffinity(0))
     out = subprocess.run(
         [sys.executable, __file__, "--ping-pong-only", "--seconds", str(seconds)],

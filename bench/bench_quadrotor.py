@@ -1,10 +1,12 @@
-"""Closed-loop quadrotor steps per second: flight_stack vs rotorpy (issue 4 benchmark; goal >= 100x).
+"""Closed-loop quadrotor steps per second: flight_stack vs rotorpy (issue 4 benchmark; goal >=
+100x).
 
 Both sides fly the Crazyflie 2.x (ours: config/vehicles/crazyflie.yaml, rotorpy: its
-``crazyflie_params``) with their own cascaded controller (ours: the seed's pole-placement autopilot;
-rotorpy: ``SE3Control``) towards a 1 m lateral setpoint, one controller update + one plant step of
-the same dt per closed-loop step.  rotorpy integrates each step with scipy ``solve_ivp`` (its default);
-ours with fixed-step RK4 (numba-compiled kernels when numba is installed).  Prints ``BENCH quadrotor_closed_loop_steps ...``.
+``crazyflie_params``) with their own cascaded controller (ours: the seed's pole-placement
+autopilot; rotorpy: ``SE3Control``) towards a 1 m lateral setpoint, one controller update + one
+plant step of the same dt per closed-loop step.  rotorpy integrates each step with scipy
+``solve_ivp`` (its default); ours with fixed-step RK4 (numba-compiled kernels when numba is
+installed).  Prints ``BENCH quadrotor_closed_loop_steps ...``.
 """
 
 import time
@@ -16,7 +18,8 @@ SIM_TIME_S = 10.0
 
 
 def ours_steps_per_s(sim_time_s=SIM_TIME_S, dt=DT_S, fused=False):
-    """Our closed loop: ``controller.step`` + ``plant.step`` from Python per step, or ``controller.run`` (fused)."""
+    """Our closed loop: ``controller.step`` + ``plant.step`` from Python per step, or
+    ``controller.run`` (fused)."""
     from flight_control.quadrotor import QuadSetpoint, controller_from_files
 
     plant, ctl, _ = controller_from_files("crazyflie")

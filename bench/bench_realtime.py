@@ -1,17 +1,17 @@
 """Real-time mode at 250 Hz: state→command latency p50/p99 and missed ticks.
 
-``simulator`` (b747_cruise, ``mode:=realtime``, ``rate_hz:=250``) with ``pitch_hold``, ``roll_autopilot``
-and ``yaw_damper`` at 250 Hz, each its own process.  The simulator measures the latency from publishing
-the state of frame t_k to receiving a command stamped t_k (steady clock, per command) and counts ticks
-that started after the next one was due (missed ticks); both are read from its ``/diagnostics``
-``simulator: timing`` status at the end of the window (statistics cleared by ``~/reset`` when the
-window starts, so start-up is not counted).
+``simulator`` (b747_cruise, ``mode:=realtime``, ``rate_hz:=250``) with ``pitch_hold``,
+``roll_autopilot`` and ``yaw_damper`` at 250 Hz, each its own process.  The simulator measures the
+latency from publishing the state of frame t_k to receiving a command stamped t_k (steady clock,
+per command) and counts ticks that started after the next one was due (missed ticks); both are read
+from its ``/diagnostics`` ``simulator: timing`` status at the end of the window (statistics cleared
+by ``~/reset`` when the window starts, so start-up is not counted).
 
-Prints ``BENCH realtime_latency_p50 …``, ``BENCH realtime_latency_p99 …`` (unit ms; goal p99 ≤ 2 ms) and
-``BENCH realtime_missed_ticks …`` (unit %, goal ≤ 0.1 %) with normal scheduling, then the same three with
-``_fifo`` appended for a second run with every node under SCHED_FIFO 10 (``realtime_priority:=10``; skipped
-with a note where the OS refuses it).  ``--seconds`` sets each window (default 20 s to keep ``make bench``
-short; ``--full`` = the issue's 60 s).
+Prints ``BENCH realtime_latency_p50 …``, ``BENCH realtime_latency_p99 …`` (unit ms; goal p99 ≤ 2
+ms) and ``BENCH realtime_missed_ticks …`` (unit %, goal ≤ 0.1 %) with normal scheduling, then the
+same three with ``_fifo`` appended for a second run with every node under SCHED_FIFO 10
+(``realtime_priority:=10``; skipped with a note where the OS refuses it).  ``--seconds`` sets each
+window (default 20 s to keep ``make bench`` short; ``--full`` = the issue's 60 s).
 """
 
 import argparse

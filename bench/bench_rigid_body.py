@@ -1,16 +1,16 @@
 """Benchmark: steps per second of our 13-state rigid-body EOM + RK4 vs JSBSim's 737 at the same dt.
 
-Ours: :class:`flight_sim.plant.ConstantForcePlant` (constant FRD force and moment plus gravity), one
-Python call per step, as the simulator node does:
+Ours: :class:`flight_sim.plant.ConstantForcePlant` (constant FRD force and moment plus gravity),
+one Python call per step, as the simulator node does:
 
 * ``rigid_body_steps``: ``plant.step(t, x, u, dt)``, the compiled whole-step RK4 kernel;
 * ``rigid_body_steps_generic``: ``integrate.RK4(plant.rhs, 13, plant.post_step).step`` (Python RK4
   driving the compiled derivative), the path a plant with a Python force model takes.
 
-Peer: JSBSim 1.3.3's bundled 737, trimmed cruise, ``fdm.run()`` at the same dt (bench/jsbsim_peer.py).
-JSBSim's step does more physics (aero tables, engines, FCS, WGS84 Earth); the comparison is the
-project's speed goal for one vehicle ("at least JSBSim's steps per second"), not a like-for-like cost.
-Prints ``BENCH <name> ours=... peer=... ratio=... unit=steps/s``.
+Peer: JSBSim 1.3.3's bundled 737, trimmed cruise, ``fdm.run()`` at the same dt
+(bench/jsbsim_peer.py).  JSBSim's step does more physics (aero tables, engines, FCS, WGS84 Earth);
+the comparison is the project's speed goal for one vehicle ("at least JSBSim's steps per second"),
+not a like-for-like cost.  Prints ``BENCH <name> ours=... peer=... ratio=... unit=steps/s``.
 """
 
 import os

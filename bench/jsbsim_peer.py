@@ -1,22 +1,22 @@
 """JSBSim peer for the benchmarks: steps per second of JSBSim's bundled Boeing 737 at a given dt.
 
-Bench scripts run as ``python bench/bench_x.py``, so ``bench/`` is on ``sys.path`` and they import this
-helper as ``from jsbsim_peer import jsbsim_steps_per_second``.
+Bench scripts run as ``python bench/bench_x.py``, so ``bench/`` is on ``sys.path`` and they import
+this helper as ``from jsbsim_peer import jsbsim_steps_per_second``.
 
 Isolation (issue 2, section 4): JSBSim's bundled 737 declares network listeners (top-level
 ``<input port=...>`` elements: a telnet interface and a QTJSBSIM socket) and aircraft may declare
 top-level ``<output>`` elements that write logs on load.  :func:`jsbsim_steps_per_second` therefore
 
-* copies the 737 into a temporary JSBSim root directory and removes every ``<input>`` and ``<output>``
-  element that is a child of ``<fdm_config>`` (the I/O directives; the ``<input>``/``<output>`` tags
-  *inside* flight-control components name properties, are no I/O, and are kept, otherwise the FCS
-  would not load);
+* copies the 737 into a temporary JSBSim root directory and removes every ``<input>`` and
+  ``<output>`` element that is a child of ``<fdm_config>`` (the I/O directives; the
+  ``<input>``/``<output>`` tags *inside* flight-control components name properties, are no I/O, and
+  are kept, otherwise the FCS would not load);
 * sets ``JSBSIM_DEBUG=0`` before the executive is created (no console banner);
 * runs with the temporary directory as the current directory and removes it afterwards,
 
 so it opens no socket and leaves no file.  The initial condition is the 737's own ``cruise_init``
-(30 000 ft, 750 ft/s, level) followed by JSBSim's full trim (``simulation/do_simple_trim = 1``); the
-timed loop is ``fdm.run()`` only.
+(30 000 ft, 750 ft/s, level) followed by JSBSim's full trim (``simulation/do_simple_trim = 1``);
+the timed loop is ``fdm.run()`` only.
 """
 
 import contextlib
@@ -37,10 +37,11 @@ def _jsbsim_root():
 
 
 def _write_isolated_root(dst_root, aircraft=AIRCRAFT):
-    """Create a JSBSim root in ``dst_root`` with a copy of ``aircraft`` stripped of its I/O elements.
+    """Create a JSBSim root in ``dst_root`` with a copy of ``aircraft`` stripped of its I/O
+    elements.
 
-    ``engine/`` and ``systems/`` are copied too, so that JSBSim resolves every path inside the root.
-    Returns the number of top-level ``<input>``/``<output>`` elements removed.
+    ``engine/`` and ``systems/`` are copied too, so that JSBSim resolves every path inside the
+    root.  Returns the number of top-level ``<input>``/``<output>`` elements removed.
     """
     src_root = _jsbsim_root()
     src_dir = os.path.join(src_root, "aircraft", aircraft)
@@ -64,7 +65,8 @@ def _write_isolated_root(dst_root, aircraft=AIRCRAFT):
 
 @contextlib.contextmanager
 def _isolated_fdm(dt_s, aircraft=AIRCRAFT, init_file=INIT_FILE):
-    """Context manager yielding a trimmed ``jsbsim.FGFDMExec`` running in a temporary root and cwd."""
+    """Context manager yielding a trimmed ``jsbsim.FGFDMExec`` running in a temporary root and
+    cwd."""
     os.environ["JSBSIM_DEBUG"] = "0"
     import jsbsim
 
@@ -96,7 +98,8 @@ def _isolated_fdm(dt_s, aircraft=AIRCRAFT, init_file=INIT_FILE):
 
 
 def jsbsim_steps_per_second(dt_s, duration_s):
-    """Steps per second [1/s] of JSBSim's 737 (``fdm.run()`` at ``dt_s``) over ``duration_s`` sim time.
+    """Steps per second [1/s] of JSBSim's 737 (``fdm.run()`` at ``dt_s``) over ``duration_s`` sim
+    time.
 
     Parameters
     ----------

@@ -1,23 +1,25 @@
 """Closed-loop linear analysis of the autopilot loops with python-control.
 
-Each function combines a plant linear model (a ``control.StateSpace`` whose states and inputs carry the
-names used below, see :func:`flight_control.design.seed001_b747_lon` / ``..._lat``, or a
-:class:`flight_sim.linear_model.LinearModel`, see :func:`flight_control.statespace.as_statespace`) with one loop of
-:mod:`flight_control.autopilot`, and returns a :class:`flight_control.loop_metrics.LoopAnalysis`: the closed-loop system from the
-reference to the controlled output, its poles, the loop transfer function broken at the actuator and
-its gain/phase margins, and step metrics (``control.step_info``).
+Each function combines a plant linear model (a ``control.StateSpace`` whose states and inputs carry
+the names used below, see :func:`flight_control.design.seed001_b747_lon` / ``..._lat``, or a
+:class:`flight_sim.linear_model.LinearModel`, see :func:`flight_control.statespace.as_statespace`)
+with one loop of :mod:`flight_control.autopilot`, and returns a
+:class:`flight_control.loop_metrics.LoopAnalysis`: the closed-loop system from the reference to the
+controlled output, its poles, the loop transfer function broken at the actuator and its gain/phase
+margins, and step metrics (``control.step_info``).
 
 The controllers are analysed in continuous time: at 100 Hz the zero-order hold adds a phase lag of
 ωT/2 = 0.3° at 1 rad/s, negligible against the margins reported.
 
-Named states (SI): longitudinal ``u`` [m/s], ``w`` [m/s], ``q`` [rad/s], ``theta`` [rad] (+ ``h`` [m] when
-augmented); lateral ``v`` [m/s], ``p`` [rad/s], ``r`` [rad/s], ``phi`` [rad] (+ ``psi`` [rad]); inputs
-``elevator``, ``throttle``, ``aileron``, ``rudder`` (rad, fraction).  Signs: :mod:`flight_sim.aero.base`.
+Named states (SI): longitudinal ``u`` [m/s], ``w`` [m/s], ``q`` [rad/s], ``theta`` [rad] (+ ``h``
+[m] when augmented); lateral ``v`` [m/s], ``p`` [rad/s], ``r`` [rad/s], ``phi`` [rad] (+ ``psi``
+[rad]); inputs ``elevator``, ``throttle``, ``aileron``, ``rudder`` (rad, fraction).  Signs:
+:mod:`flight_sim.aero.base`.
 """
 
 # ------------------------------------------------------------------------------- loops
-# (typing names here, not with the imports at the top: the model-access and metrics code above moves to
-# its own modules; python-control ships no type information, so its systems are Any)
+# (typing names here, not with the imports at the top: the model-access and metrics code above
+# moves to its own modules; python-control ships no type information, so its systems are Any)
 from typing import TYPE_CHECKING, Any
 
 import control
@@ -48,7 +50,8 @@ if TYPE_CHECKING:
 
 
 def pid_tf(kp: float, ki: float = 0.0, kd: float = 0.0, tau_d: float = 0.0) -> Any:
-    """C(s) = k_p + k_i/s + k_d s/(τ_d s + 1) (improper when k_d ≠ 0 and τ_d = 0; fine inside L(s))."""
+    """C(s) = k_p + k_i/s + k_d s/(τ_d s + 1) (improper when k_d ≠ 0 and τ_d = 0; fine inside
+    L(s))."""
     s = control.tf("s")
     c = control.tf([kp], [1.0])
     if ki:
@@ -61,7 +64,8 @@ def pid_tf(kp: float, ki: float = 0.0, kd: float = 0.0, tau_d: float = 0.0) -> A
 def pitch_hold(lon: Any, gains: "PitchHoldGains") -> "LoopAnalysis":
     """Pitch hold J(s)(θ_r − θ) on the longitudinal model (seed 001): θ/θ_r.
 
-    ``gains`` a :class:`flight_control.autopilot.PitchHoldGains`; J acts on the error as in the seed.
+    ``gains`` a :class:`flight_control.autopilot.PitchHoldGains`; J acts on the error as in the
+    seed.
     """
     g = gains.pid_gains()
     j = pid_tf(g.kp, g.ki_per_s, g.kd_s, g.derivative_filter_s)
@@ -94,7 +98,8 @@ def pitch_sas(lon: Any, gains: "PitchSASGains") -> "LoopAnalysis":
 
 
 class _Builder:
-    """Plant + controller states, with every signal written as (row over the states, gain on the reference)."""
+    """Plant + controller states, with every signal written as (row over the states, gain on the
+    reference)."""
 
     def __init__(self, plant: Any) -> None:
         self.plant = plant
@@ -180,8 +185,8 @@ def lateral_loops(
     """Lateral model with the selected loops closed.
 
     ``loop``: ``"yaw"`` (yaw damper only; reference = aileron, output φ), ``"inner"`` (p/p_r),
-    ``"outer"`` (φ/φ_r) or ``"heading"`` (ψ/ψ_r).  The yaw damper is closed when ``yaw_gains`` is given.
-    Loop transfer broken at the rudder for ``"yaw"``, else at the aileron.
+    ``"outer"`` (φ/φ_r) or ``"heading"`` (ψ/ψ_r).  The yaw damper is closed when ``yaw_gains`` is
+    given.  Loop transfer broken at the rudder for ``"yaw"``, else at the aileron.
     """
     lat = as_statespace(lat)
     if loop == "heading":
@@ -236,15 +241,16 @@ def lateral_loops(
 def yaw_damper(
     lat: Any, gains: "YawDamperGains", airspeed_mps: float | None = None
 ) -> "LoopAnalysis":
-    """Yaw damper δr = −k_r W(s) r (− k_β β) on the lateral model: closed loop aileron → φ, its poles,
-    and the loop broken at the rudder."""
+    """Yaw damper δr = −k_r W(s) r (− k_β β) on the lateral model: closed loop aileron → φ, its
+    poles, and the loop broken at the rudder."""
     return lateral_loops(lat, "yaw", yaw_gains=gains, airspeed_mps=airspeed_mps)
 
 
 def roll_inner_pure_roll(
     l_p: float, l_da: float, k_p: float
 ) -> "tuple[LoopAnalysis, float, float]":
-    """Seed 001 pure-roll approximation: G_pδa = L_δa/(s − L_p), closed loop k_p L_δa/(s − L_p + k_p L_δa).
+    """Seed 001 pure-roll approximation: G_pδa = L_δa/(s − L_p), closed loop k_p L_δa/(s − L_p +
+    k_p L_δa).
 
     Returns (LoopAnalysis, steady_state_gain, time_constant_s) with
     gain = −k_p L_δa/(L_p − k_p L_δa), τ = |1/(L_p − k_p L_δa)|.
@@ -272,7 +278,8 @@ def roll_outer(
     yaw_gains: "YawDamperGains | None" = None,
     airspeed_mps: float | None = None,
 ) -> "LoopAnalysis":
-    """Outer φ loop on the inner p loop on the full lateral model: φ/φ_r (loop broken at the aileron)."""
+    """Outer φ loop on the inner p loop on the full lateral model: φ/φ_r (loop broken at the
+    aileron)."""
     return lateral_loops(lat, "outer", roll_gains, yaw_gains, airspeed_mps=airspeed_mps)
 
 
@@ -283,7 +290,8 @@ def heading_hold(
     yaw_gains: "YawDamperGains | None" = None,
     airspeed_mps: float | None = None,
 ) -> "LoopAnalysis":
-    """ψ/ψ_r with φ_r = k_ψ (ψ_r − ψ) on the roll loops (+ yaw damper); lateral model augmented with ψ."""
+    """ψ/ψ_r with φ_r = k_ψ (ψ_r − ψ) on the roll loops (+ yaw damper); lateral model augmented
+    with ψ."""
     return lateral_loops(lat, "heading", roll_gains, yaw_gains, heading_gains, airspeed_mps)
 
 
@@ -294,9 +302,9 @@ def longitudinal_loops(
     speed_gains: "AirspeedHoldGains | None" = None,
     u0_mps: float | None = None,
 ) -> "LoopAnalysis":
-    """Pitch hold (derivative on θ̇ = q, as flown) [+ altitude hold] [+ auto-throttle] closed on the
-    longitudinal model.  Reference θ_r (output θ), or h_r (output h) when ``alt_gains`` is given.
-    Loop broken at the elevator.
+    """Pitch hold (derivative on θ̇ = q, as flown) [+ altitude hold] [+ auto-throttle] closed on
+    the longitudinal model.  Reference θ_r (output θ), or h_r (output h) when ``alt_gains`` is
+    given.  Loop broken at the elevator.
 
     Auto-throttle: δt = k_v (0 − u) + k_iv ∫(0 − u) (speed perturbation held at zero).
     """

@@ -1,26 +1,29 @@
-"""Gain design for the autopilot loops: the seeds' linear models and the procedures that pick each gain.
+"""Gain design for the autopilot loops: the seeds' linear models and the procedures that pick each
+gain.
 
 Linear models
 -------------
-* :func:`seed001_b747_lon`, :func:`seed001_b747_lat`: the Boeing 747 (40,000 ft, M 0.8, Etkin & Reid)
-  matrices printed in seed 001 (English units there: u, w, v [ft/s]), converted here to SI by
+* :func:`seed001_b747_lon`, :func:`seed001_b747_lat`: the Boeing 747 (40,000 ft, M 0.8, Etkin &
+  Reid) matrices printed in seed 001 (English units there: u, w, v [ft/s]), converted here to SI by
   x_SI = T x with T = diag(0.3048 for velocities, 1 for rates/angles): A_SI = T A T⁻¹, B_SI = T B.
   A_lat, A_lon, B_lon and L'_δa = −0.1431 are the seed's; the rest of B_lat (Y_δr/m, L'_δr, N'_δa,
   N'_δr) is not printed in the seed and is taken from the course-derived file quoted in
   ``shared/reference/b747_etkin.yaml`` (``B_lat_coursefile``).  The seed's roll-loop slide prints
   A_lat(1,3) as "−0.774": a slip for −774 (the lateral-modes slide and the yaml agree on −774).
-* :func:`seed000_missile_lon`: the 1000 kg missile at Mach 0.8, 500 m of seed 000 (states V, γ, α, q, θ, z
-  with z the altitude, input δm), exactly as printed there.
-* :func:`linear_models_from_plant`: the same (u, w, q, θ) / (v, p, r, φ) forms from the nonlinear plant
-  by trim + central-difference Jacobians (:mod:`flight_sim.trim`, :mod:`flight_sim.linearize`).
+* :func:`seed000_missile_lon`: the 1000 kg missile at Mach 0.8, 500 m of seed 000 (states V, γ, α,
+  q, θ, z with z the altitude, input δm), exactly as printed there.
+* :func:`linear_models_from_plant`: the same (u, w, q, θ) / (v, p, r, φ) forms from the nonlinear
+  plant by trim + central-difference Jacobians (:mod:`flight_sim.trim`,
+  :mod:`flight_sim.linearize`).
 
 Design procedures (the numbers they give are in ``docs/autopilot.md``)
 -----------------------------------------------------------------------
-* :func:`gain_for_damping`: scan a gain along the root locus and pick the one whose closed-loop mode
-  reaches a target damping (seed 001 picks k_q = −1 this way; the phugoid 2×2 gives k_θ = −0.2 for
-  ζ = 0.7, the seed then uses k_θ = −0.5).
+* :func:`gain_for_damping`: scan a gain along the root locus and pick the one whose closed-loop
+  mode reaches a target damping (seed 001 picks k_q = −1 this way; the phugoid 2×2 gives k_θ = −0.2
+  for ζ = 0.7, the seed then uses k_θ = −0.5).
 * :func:`roll_rate_gain_for_time_constant`: k_p from τ of the pure-roll closed loop.
-* :func:`largest_gain_meeting`: the largest gain whose closed loop keeps ζ ≥ ζ_min (and a phase margin).
+* :func:`largest_gain_meeting`: the largest gain whose closed loop keeps ζ ≥ ζ_min (and a phase
+  margin).
 * :func:`roll_design_scan`: grid over the roll/yaw gains on the full lateral model.
 * :func:`design_b747_seed`, :func:`design_b747`, :func:`design_missile`: the complete loop sets.
 """
@@ -73,11 +76,13 @@ A_LAT_SEED = np.array(
         [0.0, 1.0, 0.0, 0.0],
     ]
 )
-# L'_δa = −0.1431 from seed 001 (roll-loop slide); other entries: course file (see module docstring).
+# L'_δa = −0.1431 from seed 001 (roll-loop slide); other entries: course file (see module
+# docstring).
 B_LAT_SEED = np.array([[0.0, 5.642], [-0.1431, 0.1144], [0.003741, -0.4859], [0.0, 0.0]])
 U0_B747_MPS = 774.0 * FT_M  # seed 001 trim speed 774 ft/s = 235.9 m/s
 
-# Seed 000 numerical application: states (V [m/s], γ, α [rad], q [rad/s], θ [rad], z [m]), input δm [rad].
+# Seed 000 numerical application: states (V [m/s], γ, α [rad], q [rad/s], θ [rad], z [m]), input δm
+# [rad].
 A_MISSILE_SEED = np.array(
     [
         [-0.0146, -0.0362, -0.0011, 0.0, 0.0, 0.0],
@@ -111,8 +116,8 @@ def seed001_b747_lon() -> Any:
 
 
 def seed001_b747_lat() -> Any:
-    """747 lateral model of seed 001 in SI: states v [m/s], p, r [rad/s], phi [rad]; inputs aileron,
-    rudder [rad]."""
+    """747 lateral model of seed 001 in SI: states v [m/s], p, r [rad/s], phi [rad]; inputs
+    aileron, rudder [rad]."""
     a, b = _to_si(A_LAT_SEED, B_LAT_SEED, (0,))
     names = ["v_mps", "p_radps", "r_radps", "phi_rad"]
     return control.ss(
@@ -121,7 +126,8 @@ def seed001_b747_lat() -> Any:
 
 
 def seed000_missile_lon() -> Any:
-    """Missile longitudinal model of seed 000 (states V, gamma, alpha, q, theta, z; input elevator = δm)."""
+    """Missile longitudinal model of seed 000 (states V, gamma, alpha, q, theta, z; input elevator
+    = δm)."""
     names = ["V_rel", "gamma_rad", "alpha_rad", "q_radps", "theta_rad", "z_m"]
     return control.ss(
         A_MISSILE_SEED,
@@ -139,8 +145,9 @@ def missile_theta_form(missile: Any) -> Any:
 
     In the printed form θ is a sixth state integrating q while α̇ = q − γ̇ already holds,
     so θ − α − γ is constant: an uncontrollable pole at exactly 0 that would remain in every closed
-    loop.  With x_r = (V, γ, α, q) and x' = T x_r, T mapping α → θ = α + γ: A' = T A_r T⁻¹, B' = T B_r;
-    z (altitude, ż = V_eq γ) is kept.  Accepts a ``control.StateSpace`` or an analysis ``LinearModel``.
+    loop.  With x_r = (V, γ, α, q) and x' = T x_r, T mapping α → θ = α + γ: A' = T A_r T⁻¹, B' = T
+    B_r; z (altitude, ż = V_eq γ) is kept.  Accepts a ``control.StateSpace`` or an analysis
+    ``LinearModel``.
     """
     sys = lss.as_statespace(missile)
     names = list(sys.state_labels)
@@ -240,9 +247,9 @@ def roll_design_scan(
     overshoot_max_pct: float = 8.0,
     yaw: YawDamperGains | None = None,
 ) -> list[tuple[float, ...]]:
-    """Grid over (k_p, k_φ, k_iφ, k_β) of the full lateral model with the washout yaw damper closed:
-    rows ``(settling_5pct_s, overshoot_pct, k_p, k_phi, ki_phi, k_beta, zeta_min)`` of the stable sets with
-    overshoot ≤ ``overshoot_max_pct``, fastest first (φ/φ_r unit step, 40 s)."""
+    """Grid over (k_p, k_φ, k_iφ, k_β) of the full lateral model with the washout yaw damper
+    closed: rows ``(settling_5pct_s, overshoot_pct, k_p, k_phi, ki_phi, k_beta, zeta_min)`` of the
+    stable sets with overshoot ≤ ``overshoot_max_pct``, fastest first (φ/φ_r unit step, 40 s)."""
     yaw = YawDamperGains() if yaw is None else yaw
     rows: list[tuple[float, ...]] = []
     for kp in k_p:
@@ -270,7 +277,8 @@ def roll_design_scan(
 
 @dataclass(frozen=True)
 class Design:
-    """A designed loop set: gains plus the closed-loop analyses that justify them (name → LoopAnalysis)."""
+    """A designed loop set: gains plus the closed-loop analyses that justify them (name →
+    LoopAnalysis)."""
 
     pitch_hold: PitchHoldGains
     pitch_sas: PitchSASGains
@@ -283,9 +291,9 @@ class Design:
 
 
 def design_b747_seed(lon: Any = None, lat: Any = None) -> Design:
-    """Seed 001's loop set on the 747 linear models (default: the seed's printed matrices): pitch hold
-    P/PI/PID with K = −0.5, SAS k_θ = −0.5, k_q = −1, yaw damper k_r = −1.9 with ω0 = 0.1 rad/s, roll
-    k_p = −1, k_φ = 1.5.  Returns a :class:`Design` whose analyses hold every loop."""
+    """Seed 001's loop set on the 747 linear models (default: the seed's printed matrices): pitch
+    hold P/PI/PID with K = −0.5, SAS k_θ = −0.5, k_q = −1, yaw damper k_r = −1.9 with ω0 = 0.1
+    rad/s, roll k_p = −1, k_φ = 1.5.  Returns a :class:`Design` whose analyses hold every loop."""
     lon = seed001_b747_lon() if lon is None else lss.as_statespace(lon)
     lat = seed001_b747_lat() if lat is None else lss.as_statespace(lat)
     pitch = PitchHoldGains(k=-0.5, variant="PID")
@@ -308,21 +316,22 @@ def design_b747_seed(lon: Any = None, lat: Any = None) -> Design:
 
 
 def design_b747(lon: Any = None, lat: Any = None, u0_mps: float = U0_B747_MPS) -> Design:
-    """The flown loop set (``config/gains/b747_autopilot.yaml``), designed on the 747 linear models.
+    """The flown loop set (``config/gains/b747_autopilot.yaml``), designed on the 747 linear
+    models.
 
     * pitch hold, pitch SAS, yaw-damper k_r and ω0: the seed's (see :func:`design_b747_seed`);
-    * roll: the seed's k_p = −1, k_φ = 1.5 settle slowly on the full lateral model (a steady turn needs
-      a steady aileron, so a P outer loop keeps a bank error, and the sideslip built up in the roll
-      slows it); :func:`roll_design_scan` shortlists (k_p, k_φ, k_iφ, k_β) by linear 5 % settling with
-      overshoot ≤ 8 %; the first entry with k_iφ > 0 (no steady bank error) that also settles the
-      nonlinear 30° step and roll-out within 10 s is k_p = −3, k_φ = 1.5, k_iφ = 0.05 1/s², k_β = 2
-      (docs/autopilot.md lists the candidates tried);
-    * auto-throttle k_v = 0.1 1/(m/s), k_iv = 0.01 1/m: at M 0.8 and constant thrust, holding altitude
-      with the elevator alone is unstable on this model (pole at +0.0015 1/s: raising θ at constant
-      thrust ends in a descent), so altitude hold is designed with the speed loop closed;
+    * roll: the seed's k_p = −1, k_φ = 1.5 settle slowly on the full lateral model (a steady turn
+      needs a steady aileron, so a P outer loop keeps a bank error, and the sideslip built up in
+      the roll slows it); :func:`roll_design_scan` shortlists (k_p, k_φ, k_iφ, k_β) by linear 5 %
+      settling with overshoot ≤ 8 %; the first entry with k_iφ > 0 (no steady bank error) that also
+      settles the nonlinear 30° step and roll-out within 10 s is k_p = −3, k_φ = 1.5, k_iφ = 0.05
+      1/s², k_β = 2 (docs/autopilot.md lists the candidates tried);
+    * auto-throttle k_v = 0.1 1/(m/s), k_iv = 0.01 1/m: at M 0.8 and constant thrust, holding
+      altitude with the elevator alone is unstable on this model (pole at +0.0015 1/s: raising θ at
+      constant thrust ends in a descent), so altitude hold is designed with the speed loop closed;
     * altitude hold: largest k_h (k_ḣ = 5 k_h s) with every closed-loop pair ζ ≥ 0.3;
-    * heading hold: k_ψ = φ_max/15° = 2 (a 15° heading error asks for the 30° bank limit), checked on
-      the lateral model with ψ.
+    * heading hold: k_ψ = φ_max/15° = 2 (a 15° heading error asks for the 30° bank limit), checked
+      on the lateral model with ψ.
     """
     lon = seed001_b747_lon() if lon is None else lss.as_statespace(lon)
     lat = seed001_b747_lat() if lat is None else lss.as_statespace(lat)
@@ -367,26 +376,30 @@ def design_b747(lon: Any = None, lat: Any = None, u0_mps: float = U0_B747_MPS) -
 
 
 def design_missile(model: Any = None) -> Design:
-    """Longitudinal loop set for ``missile_m08`` on seed 000's printed model, with the analysis tools.
+    """Longitudinal loop set for ``missile_m08`` on seed 000's printed model, with the analysis
+    tools.
 
-    ``model``: default ``flight_control.analysis.linear_model.load_model("seed000_printed")``; used in
-    the minimal (V, γ, θ, q, z) form of :func:`missile_theta_form`.
+    ``model``: default ``flight_control.analysis.linear_model.load_model("seed000_printed")``; used
+    in the minimal (V, γ, θ, q, z) form of :func:`missile_theta_form`.
 
     1. Pitch-rate damper δm = −k_q q: root locus of k_q; the short period (named by participation
        factors, :func:`flight_control.loop_metrics.named_modes`) reaches ζ = 0.7 (open loop 0.211).
-    2. Pitch hold δm = K(1 + k_i/s)(θ_r − θ) − k_q q (the PID with its derivative on the measured θ̇ = q,
+    2. Pitch hold δm = K(1 + k_i/s)(θ_r − θ) − k_q q (the PID with its derivative on the measured
+       θ̇ = q,
        k_d = k_q/K): k_i = 0.2 1/s; largest |K| with every pair ζ ≥ 0.35 and phase margin ≥ 45°.
     3. Altitude hold θ_r = k_h (h_r − h) − k_ḣ ḣ, k_ḣ = 1 s · k_h: largest k_h with ζ ≥ 0.33 and
-       phase margin ≥ 45° (the missile, on the front side of its drag curve, needs no auto-throttle).
+       phase margin ≥ 45° (the missile, on the front side of its drag curve, needs no
+       auto-throttle).
 
-    Lateral loops are not designed: seed 000 gives no lateral data (a cruciform missile's yaw channel
-    would reuse the pitch design by symmetry).
+    Lateral loops are not designed: seed 000 gives no lateral data (a cruciform missile's yaw
+    channel would reuse the pitch design by symmetry).
     """
     if model is None:
         model = load_model("seed000_printed")
     full = missile_theta_form(model)
     pitch_sys = lss.drop_states(full, ["z_m"])
-    # step 1 on the printed (V, γ, α, q) states, so the modes can be named from α and q participation
+    # step 1 on the printed (V, γ, α, q) states, so the modes can be named from α and q
+    # participation
     printed_vgaq = lss.drop_states(model, ["theta_rad", "z_m"])
 
     def sp_zeta(sys: Any) -> float:  # an overdamped short period splits into two real modes: ζ = 1
@@ -438,8 +451,9 @@ def design_missile(model: Any = None) -> Design:
 def linear_models_from_plant(
     plant: Any = None, point: TrimPoint | None = None
 ) -> tuple[Any, Any, TrimPoint]:
-    """(lon, lat, trim point) of the nonlinear plant: trim (default: the vehicle's nominal condition) and
-    Jacobians, in the same named SI forms as :func:`seed001_b747_lon` / :func:`seed001_b747_lat`."""
+    """(lon, lat, trim point) of the nonlinear plant: trim (default: the vehicle's nominal
+    condition) and Jacobians, in the same named SI forms as :func:`seed001_b747_lon` /
+    :func:`seed001_b747_lat`."""
     plant = load_vehicle("b747_cruise") if plant is None else plant
     point = trim(plant) if point is None else point
     full = lin.linearize(plant, point, outputs=())

@@ -4,23 +4,24 @@ Every filter is a first-order continuous transfer function
 
     H(s) = (b1 s + b0) / (a1 s + a0)
 
-discretized with the bilinear (Tustin) substitution ``s = (2/T) (z − 1)/(z + 1)`` at the sample time
-``T = dt_s`` of the controller that owns it.  Substituting and collecting powers of z⁻¹ gives the
-difference equation implemented by :meth:`FirstOrderFilter.update`
+discretized with the bilinear (Tustin) substitution ``s = (2/T) (z − 1)/(z + 1)`` at the sample
+time ``T = dt_s`` of the controller that owns it.  Substituting and collecting powers of z⁻¹ gives
+the difference equation implemented by :meth:`FirstOrderFilter.update`
 
     y_k = (n0 u_k + n1 u_{k−1} − d1 y_{k−1}),
     n0 = (2 b1/T + b0)/c,  n1 = (b0 − 2 b1/T)/c,  d1 = (a0 − 2 a1/T)/c,  c = 2 a1/T + a0.
 
-Tustin maps the stable left half-plane onto the unit disc (a stable H stays stable at any T) and keeps
-the DC gain H(0) = b0/a0 exactly; it warps frequencies, ω_d = (2/T) tan(ω_c T/2), which at 100 Hz and
-ω ≤ 10 rad/s is below 0.1 %.  An optional ``prewarp_radps`` makes the response exact at that frequency.
+Tustin maps the stable left half-plane onto the unit disc (a stable H stays stable at any T) and
+keeps the DC gain H(0) = b0/a0 exactly; it warps frequencies, ω_d = (2/T) tan(ω_c T/2), which at
+100 Hz and ω ≤ 10 rad/s is below 0.1 %.  An optional ``prewarp_radps`` makes the response exact at
+that frequency.
 
 The washout W(s) = s/(s + ω0) is seed 001's "Washout / High Pass Filter" of the 747 yaw damper
 (ω0 = 0.1 rad/s): it passes the dutch-roll band (|W(jω)| → 1 for ω ≫ ω0) and blocks the steady yaw
 rate of a turn (W(0) = 0).
 
-Inputs and outputs are floats in the units of the signal being filtered (a washout of r [rad/s] returns
-[rad/s]); corner frequencies are [rad/s], sample times [s].
+Inputs and outputs are floats in the units of the signal being filtered (a washout of r [rad/s]
+returns [rad/s]); corner frequencies are [rad/s], sample times [s].
 """
 
 from __future__ import annotations
@@ -58,7 +59,8 @@ class FirstOrderTF:
         return self.b0 / self.a0 if self.a0 != 0.0 else math.copysign(math.inf, self.b0 or 1.0)
 
     def num_den(self) -> tuple[list[float], list[float]]:
-        """``([b1, b0], [a1, a0])``, highest power first (for ``control.tf`` / ``scipy.signal``)."""
+        """``([b1, b0], [a1, a0])``, highest power first (for ``control.tf`` /
+        ``scipy.signal``)."""
         return [float(self.b1), float(self.b0)], [float(self.a1), float(self.a0)]
 
     def frequency_response(self, omega_radps: float) -> complex:
@@ -128,7 +130,8 @@ class FirstOrderFilter:
     def reset(self, u0: float = 0.0) -> None:
         """Put the filter in the steady state for a constant input ``u0`` (y = H(0) u0).
 
-        For a filter with an integrator (a0 = 0) the steady state is undefined; the state is set to zero.
+        For a filter with an integrator (a0 = 0) the steady state is undefined; the state is set to
+        zero.
         """
         u0 = float(u0)
         if not math.isfinite(u0):

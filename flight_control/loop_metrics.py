@@ -19,7 +19,8 @@ from flight_control.statespace import as_statespace, clean_tf
 def named_modes(sys: Any) -> list[Mode]:
     """Modes of a (closed-loop) state-space system named by participation factors with the analysis
     tools (:func:`flight_control.analysis.modes.modes`): "short period", "phugoid", "dutch roll",
-    "roll subsidence", "spiral", ...; controller states (washout, integrators) count as unknown kinds."""
+    "roll subsidence", "spiral", ...; controller states (washout, integrators) count as unknown
+    kinds."""
     sys = as_statespace(sys)
     n = sys.nstates
     lm = LinearModel(
@@ -40,8 +41,8 @@ def find_named_mode(sys: Any, name: str) -> Mode:
 def modes(a: npt.ArrayLike) -> list[tuple[complex, float, float]]:
     """Eigenvalues of ``a`` with damping ζ and natural frequency ω_n [rad/s], sorted by ω_n.
 
-    Returns a list of ``(eigenvalue, zeta, omega_n)``; one entry per complex pair (positive imaginary
-    part) and per real eigenvalue.
+    Returns a list of ``(eigenvalue, zeta, omega_n)``; one entry per complex pair (positive
+    imaginary part) and per real eigenvalue.
     """
     ev = np.linalg.eigvals(np.asarray(a, dtype=float))
     out: list[tuple[complex, float, float]] = []
@@ -87,7 +88,8 @@ class LoopAnalysis:
     def step_info(
         self, t_final_s: float, settling_threshold: float = 0.02, n: int = 4001
     ) -> dict[str, float]:
-        """``control.step_info`` of the closed loop over [0, t_final_s] (2 % settling by default)."""
+        """``control.step_info`` of the closed loop over [0, t_final_s] (2 % settling by
+        default)."""
         t = np.linspace(0.0, t_final_s, n)
         return control.step_info(self.closed_loop, T=t, SettlingTimeThreshold=settling_threshold)
 
@@ -112,7 +114,8 @@ def _margins(loop_tf):
 
 
 def analyse_loop(name: str, cl: Any, loop_tf: Any) -> LoopAnalysis:
-    """The :class:`LoopAnalysis` of closed loop ``cl`` (reference → output) and loop transfer ``loop_tf``."""
+    """The :class:`LoopAnalysis` of closed loop ``cl`` (reference → output) and loop transfer
+    ``loop_tf``."""
     poles = np.sort_complex(control.poles(cl))
     gm, pm, wpc, wgc = _margins(loop_tf)
     return LoopAnalysis(

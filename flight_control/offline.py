@@ -5,12 +5,13 @@ checks.  One frame of ``dt_s`` (default 0.01 s = 100 Hz):
 
 1. measure the state (:func:`measure`: Euler angles, body rates, altitude, climb rate, airspeed);
 2. the controller returns actuator commands (δe, δa, δr [rad], throttle [-]);
-3. the plant's actuator model (position and rate limits, :class:`flight_sim.fixed_wing.ActuatorLimits`)
-   turns commands into deflections, held constant over the frame (zero-order hold);
+3. the plant's actuator model (position and rate limits,
+   :class:`flight_sim.fixed_wing.ActuatorLimits`) turns commands into deflections, held constant
+   over the frame (zero-order hold);
 4. the plant advances one RK4 step of ``dt_s``.
 
-So the measurement used at frame k is the state at t_k and the command acts on [t_k, t_k+1): a one-frame
-computational delay is not modelled (the ROS nodes add their own).
+So the measurement used at frame k is the state at t_k and the command acts on [t_k, t_k+1): a
+one-frame computational delay is not modelled (the ROS nodes add their own).
 """
 
 from __future__ import annotations
@@ -46,7 +47,8 @@ Controller = Callable[
 def measure(plant: FixedWingPlant, x: npt.NDArray[np.float64]) -> AircraftMeasurement:
     """:class:`AircraftMeasurement` of the rigid-body state ``x`` (13,) (perfect sensors).
 
-    Altitude h = −z_ned [m]; climb rate ḣ = −(R_B^E v_frd)_z [m/s]; airspeed from the plant's air data.
+    Altitude h = −z_ned [m]; climb rate ḣ = −(R_B^E v_frd)_z [m/s]; airspeed from the plant's air
+    data.
     """
     quat = x[3:7]
     phi, theta, psi = frames.euler_from_quat(quat)
@@ -171,7 +173,8 @@ def autopilot_controller(
     autopilot: FixedWingAutopilot,
     reference: AutopilotReference | Callable[[float], AutopilotReference],
 ) -> Controller:
-    """Adapter: ``reference`` an :class:`AutopilotReference` or a callable ``t_s -> AutopilotReference``."""
+    """Adapter: ``reference`` an :class:`AutopilotReference` or a callable ``t_s ->
+    AutopilotReference``."""
     ref_fn: Callable[[float], AutopilotReference] = (
         reference if callable(reference) else (lambda t: reference)
     )
@@ -194,8 +197,8 @@ def fly_autopilot(
 ) -> tuple[OfflineResult, FixedWingAutopilot]:
     """Trimmed start + :class:`FixedWingAutopilot` with ``gains`` flying ``reference``.
 
-    ``trim_point``: a :class:`flight_sim.trim.TrimPoint` (state and controls).  ``dt_s`` defaults to the
-    gains' rate.  Returns ``(OfflineResult, autopilot)``.
+    ``trim_point``: a :class:`flight_sim.trim.TrimPoint` (state and controls).  ``dt_s`` defaults
+    to the gains' rate.  Returns ``(OfflineResult, autopilot)``.
     """
     dt_s = gains.dt_s if dt_s is None else dt_s
     trim_cmd = ControlCommand.from_array(trim_point.controls)
@@ -219,7 +222,8 @@ def step_metrics(
     settle_band: float,
     t_step_s: float = 0.0,
 ) -> dict[str, float]:
-    """Overshoot [%], settling time [s after the step] and final error of a step from ``y0`` to ``y_ref``.
+    """Overshoot [%], settling time [s after the step] and final error of a step from ``y0`` to
+    ``y_ref``.
 
     Settling time: last time |y − y_ref| > ``settle_band`` (absolute, units of y), measured from the step;
     0 if always inside, ``inf`` if still outside at the end.

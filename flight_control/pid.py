@@ -5,28 +5,30 @@ Control law (error ``e = setpoint − measurement``, all signals in the loop's o
     u = bias + k_p e + I + D,          I = k_i ∫ e dt,
     D = k_d · d/dt(·) filtered by 1/(τ_d s + 1)
 
-Seed 001's pitch-hold compensators map onto it directly: P ``J = K`` is (k_p, k_i, k_d) = (K, 0, 0),
-PI ``J = K(1 + 1/s)`` is (K, K, 0) and PID ``J = K(1 + 1/s + s)`` is (K, K, K), with K = −0.5.
+Seed 001's pitch-hold compensators map onto it directly: P ``J = K`` is (k_p, k_i, k_d) = (K, 0,
+0), PI ``J = K(1 + 1/s)`` is (K, K, 0) and PID ``J = K(1 + 1/s + s)`` is (K, K, K), with K = −0.5.
 
 Discretization at the controller's own sample time T = ``dt_s``:
 
 * integral: forward rectangle, ``I_k+1 = I_k + k_i e_k T`` (the output at step k uses I_k, so the
   integrator adds no direct feed-through);
-* derivative: Tustin of k_d s/(τ_d s + 1) when τ_d > 0, a backward difference when τ_d = 0 (Tustin of a
-  pure differentiator has a pole at z = −1 and rings); or, when the caller passes the measured rate
-  (``measurement_rate``, e.g. q for a θ loop), ``D = −k_d · rate`` with no differentiation at all;
-* ``derivative_on = "measurement"`` (default) differentiates −measurement, so a setpoint step gives no
-  derivative kick; ``"error"`` differentiates e (the seed's textbook J(s), used for linear comparisons).
+* derivative: Tustin of k_d s/(τ_d s + 1) when τ_d > 0, a backward difference when τ_d = 0 (Tustin
+  of a pure differentiator has a pole at z = −1 and rings); or, when the caller passes the measured
+  rate (``measurement_rate``, e.g. q for a θ loop), ``D = −k_d · rate`` with no differentiation at
+  all;
+* ``derivative_on = "measurement"`` (default) differentiates −measurement, so a setpoint step gives
+  no derivative kick; ``"error"`` differentiates e (the seed's textbook J(s), used for linear
+  comparisons).
 
-Limits and anti-windup: the raw output is clipped to [output_min, output_max] and then rate limited to
-``rate_limit_per_s`` [units/s].  Anti-windup is ``"clamp"`` (conditional integration: the integrator is
-frozen while the output is limited and the error would drive it further into the limit) or
-``"back_calculation"`` (``İ = k_i e + (u_limited − u_raw)/T_t``, tracking time T_t).
+Limits and anti-windup: the raw output is clipped to [output_min, output_max] and then rate limited
+to ``rate_limit_per_s`` [units/s].  Anti-windup is ``"clamp"`` (conditional integration: the
+integrator is frozen while the output is limited and the error would drive it further into the
+limit) or ``"back_calculation"`` (``İ = k_i e + (u_limited − u_raw)/T_t``, tracking time T_t).
 
 Engage/disengage: while disengaged :meth:`PID.update` returns the held (manual) output and only
-follows the measurement; :meth:`PID.engage` initializes the bias so that the first engaged output equals
-the manual output (bumpless transfer).  :meth:`PID.set_gains` validates, refuses with a reason, and when
-it accepts, re-balances the integrator so that the output does not jump.
+follows the measurement; :meth:`PID.engage` initializes the bias so that the first engaged output
+equals the manual output (bumpless transfer).  :meth:`PID.set_gains` validates, refuses with a
+reason, and when it accepts, re-balances the integrator so that the output does not jump.
 """
 
 from __future__ import annotations
@@ -51,7 +53,8 @@ def _finite(name: str, v: object) -> None:
 
 @dataclass(frozen=True)
 class PIDGains:
-    """Gains and limits of one PID loop; validated on construction (``ValueError`` names the field).
+    """Gains and limits of one PID loop; validated on construction (``ValueError`` names the
+    field).
 
     Attributes
     ----------
@@ -116,7 +119,8 @@ class PIDGains:
 
 @dataclass(frozen=True)
 class GainChange:
-    """Result of a gain update: ``accepted`` and, when refused, the ``reason`` (truthy when accepted)."""
+    """Result of a gain update: ``accepted`` and, when refused, the ``reason`` (truthy when
+    accepted)."""
 
     accepted: bool
     reason: str = ""
@@ -126,7 +130,8 @@ class GainChange:
 
 
 def apply_gain_changes(gains: _G, changes: dict[str, Any]) -> tuple[_G | None, str | None]:
-    """``dataclasses.replace(gains, **changes)`` returning ``(new_gains, None)`` or ``(None, reason)``.
+    """``dataclasses.replace(gains, **changes)`` returning ``(new_gains, None)`` or ``(None,
+    reason)``.
 
     Unknown names and invalid values are refused with a reason naming the field; nothing changes.
     """
@@ -165,7 +170,8 @@ class PID:
 
     # ----------------------------------------------------------------- state
     def reset(self, output: float = 0.0) -> None:
-        """Clear integrator, derivative and limiter memories; hold ``output`` as bias and last output."""
+        """Clear integrator, derivative and limiter memories; hold ``output`` as bias and last
+        output."""
         _finite("output", output)
         self.integral: float = 0.0
         self.bias: float = float(output)
@@ -187,7 +193,8 @@ class PID:
         return self._u_prev
 
     def hold(self, output: float) -> None:
-        """While disengaged: set the manual output that :meth:`update` returns and engage starts from."""
+        """While disengaged: set the manual output that :meth:`update` returns and engage starts
+        from."""
         _finite("output", output)
         self._u_prev = float(output)
 
@@ -200,11 +207,12 @@ class PID:
     ) -> None:
         """Switch to automatic with bumpless transfer.
 
-        The first engaged output, for this (measurement, setpoint[, measured rate]), equals ``output``
-        (default: the held output).  With integral action the difference ``−(k_p e + D)`` is loaded into
-        the integrator, which then removes any lasting offset; without it, it is held in the bias, i.e. a
-        P loop engaged with a nonzero error keeps that offset (engage with ``setpoint = measurement``, as
-        :class:`flight_control.autopilot.FixedWingAutopilot` does, and step the setpoint afterwards).
+        The first engaged output, for this (measurement, setpoint[, measured rate]), equals
+        ``output`` (default: the held output).  With integral action the difference ``−(k_p e +
+        D)`` is loaded into the integrator, which then removes any lasting offset; without it, it
+        is held in the bias, i.e. a P loop engaged with a nonzero error keeps that offset (engage
+        with ``setpoint = measurement``, as :class:`flight_control.autopilot.FixedWingAutopilot`
+        does, and step the setpoint afterwards).
         """
         u0 = self._u_prev if output is None else float(output)
         _finite("output", u0)
@@ -247,7 +255,8 @@ class PID:
             if new is None:
                 return GainChange(False, reason or "")
         self.bias += (self.gains.kp - new.kp) * self.last_error
-        # The integral is stored in output units (k_i already applied), so it is continuous as it is.
+        # The integral is stored in output units (k_i already applied), so it is continuous as it
+        # is.
         self.gains = new
         return GainChange(True, "")
 
@@ -273,7 +282,8 @@ class PID:
             Time derivative of the measurement [input units/s] when it is measured (e.g. q for θ);
             the derivative term is then ``−k_d · measurement_rate`` (no numerical differentiation).
         hold_integral : bool
-            Freeze the integrator this sample (anti-windup of an outer loop whose inner loop saturates).
+            Freeze the integrator this sample (anti-windup of an outer loop whose inner loop
+            saturates).
         """
         g, dt = self.gains, self.dt_s
         measurement = float(measurement)

@@ -1,9 +1,10 @@
-"""The control core's own settings: the controller nodes' parameters besides their gains (declared with
-:mod:`flight_sim.settings`; no ROS import).
+"""The control core's own settings: the controller nodes' parameters besides their gains (declared
+with :mod:`flight_sim.settings`; no ROS import).
 
-The gains are declared next to their dataclasses (:data:`flight_control.autopilot.gains.GAIN_GROUPS`,
-:data:`flight_control.quadrotor.design.TUNING`); the ROS descriptors are made from these declarations by
-``ros_convert.descriptor_from_setting``.
+The gains are declared next to their dataclasses
+(:data:`flight_control.autopilot.gains.GAIN_GROUPS`,
+:data:`flight_control.quadrotor.design.TUNING`); the ROS descriptors are made from these
+declarations by ``ros_convert.descriptor_from_setting``.
 """
 
 from flight_sim.settings import Setting, SettingGroup

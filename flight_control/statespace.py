@@ -1,8 +1,10 @@
-"""Named-state access to linear models for the closed-loop analyses (:mod:`flight_control.closed_loop`).
+"""Named-state access to linear models for the closed-loop analyses
+(:mod:`flight_control.closed_loop`).
 
-A ``control.StateSpace`` whose states and inputs carry names (see :func:`as_statespace`), looked up by
-name, reduced to one input/output transfer function, or augmented with the altitude ``altitude_m`` [m] or the
-heading ``psi_rad`` [rad].  Named states and signs as in :mod:`flight_control.closed_loop`.
+A ``control.StateSpace`` whose states and inputs carry names (see :func:`as_statespace`), looked up
+by name, reduced to one input/output transfer function, or augmented with the altitude
+``altitude_m`` [m] or the heading ``psi_rad`` [rad].  Named states and signs as in
+:mod:`flight_control.closed_loop`.
 """
 
 from collections.abc import Collection
@@ -11,12 +13,14 @@ from typing import Any
 import control
 import numpy as np
 
-# python-control ships no type information: its StateSpace and TransferFunction objects are Any here.
+# python-control ships no type information: its StateSpace and TransferFunction objects are Any
+# here.
 
 
 def as_statespace(model: Any) -> Any:
-    """A ``control.StateSpace`` from a StateSpace, or from a :class:`flight_sim.linear_model.LinearModel`
-    (``A``, ``B``, state names ``x_names``, input names ``u_names``)."""
+    """A ``control.StateSpace`` from a StateSpace, or from a
+    :class:`flight_sim.linear_model.LinearModel` (``A``, ``B``, state names ``x_names``, input
+    names ``u_names``)."""
     if isinstance(model, control.StateSpace):
         return model
     a = np.asarray(model.A, dtype=float)
@@ -35,8 +39,9 @@ def as_statespace(model: Any) -> Any:
 
 
 def drop_states(sys: Any, names: Collection[str]) -> Any:
-    """The model without the named states (rows and columns removed; for states nothing else depends on,
-    such as the altitude z of seed 000, whose pole at 0 would otherwise stay in every closed loop)."""
+    """The model without the named states (rows and columns removed; for states nothing else
+    depends on, such as the altitude z of seed 000, whose pole at 0 would otherwise stay in every
+    closed loop)."""
     sys = as_statespace(sys)
     keep = [i for i, s in enumerate(sys.state_labels) if s not in names]
     xs = [sys.state_labels[i] for i in keep]
@@ -89,7 +94,8 @@ def siso_tf(sys: Any, input_name: str, state_name: str) -> Any:
 
 
 def augment_lon_altitude(lon: Any, u0_mps: float) -> Any:
-    """Add ``altitude_m`` h [m]: ḣ = u0 sin θ − w cos θ ≈ u0 θ − w at θ0 = 0 (level trim, stability axes)."""
+    """Add ``altitude_m`` h [m]: ḣ = u0 sin θ − w cos θ ≈ u0 θ − w at θ0 = 0 (level trim, stability
+    axes)."""
     lon = as_statespace(lon)
     n = lon.nstates
     a = np.zeros((n + 1, n + 1))
@@ -104,7 +110,8 @@ def augment_lon_altitude(lon: Any, u0_mps: float) -> Any:
 
 
 def augment_lat_heading(lat: Any, theta0_rad: float = 0.0) -> Any:
-    """Add ``psi_rad`` ψ [rad]: ψ̇ = r sec θ0 (seed 001 "Augmented State Space Dynamics Matrix")."""
+    """Add ``psi_rad`` ψ [rad]: ψ̇ = r sec θ0 (seed 001 "Augmented State Space Dynamics
+    Matrix")."""
     lat = as_statespace(lat)
     n = lat.nstates
     a = np.zeros((n + 1, n + 1))

@@ -1,23 +1,25 @@
 """Network-namespace helpers for the tests that put DDS on a real interface (test_netns.py).
 
-:class:`VethPair` creates two namespaces joined by a veth pair, each end with an address in a private
-/24 (``10.203.<n>.1`` and ``.2``), loopback up and a multicast route on the veth (Fast DDS discovery uses
-multicast 239.255.0.1), and deletes both namespaces on exit, also when the test fails.  Deleting a
-namespace deletes its veth end, and the peer with it.  Processes still running inside a namespace at
-teardown were started by the test (nothing else runs in a namespace it just created) and are killed first.
+:class:`VethPair` creates two namespaces joined by a veth pair, each end with an address in a
+private /24 (``10.203.<n>.1`` and ``.2``), loopback up and a multicast route on the veth (Fast DDS
+discovery uses multicast 239.255.0.1), and deletes both namespaces on exit, also when the test
+fails.  Deleting a namespace deletes its veth end, and the peer with it.  Processes still running
+inside a namespace at teardown were started by the test (nothing else runs in a namespace it just
+created) and are killed first.
 
-Names are unique per test run: ``fsn<pid>x<k>a`` / ``...b`` (namespaces), ``fv<pid>x<k>a`` (veth; Linux
-limits interface names to 15 characters).  :func:`cleanup_stale` removes namespaces of earlier runs whose
-pytest process is gone (a run killed with -9 cannot clean up after itself).
+Names are unique per test run: ``fsn<pid>x<k>a`` / ``...b`` (namespaces), ``fv<pid>x<k>a`` (veth;
+Linux limits interface names to 15 characters).  :func:`cleanup_stale` removes namespaces of
+earlier runs whose pytest process is gone (a run killed with -9 cannot clean up after itself).
 
-Impairment: the kernel of the development machine has no queueing disciplines (``tc qdisc add ... netem``
-answers "Specified qdisc kind is unknown"), so netem delay cannot be applied; :func:`netem_status` probes
-for it and returns the exact reason.  Random packet loss is applied in the kernel with netfilter instead
-(``iptables -m statistic --mode random --probability p -j DROP`` on the veth), which drops real packets
-on the real interface: :meth:`VethPair.add_loss`.  Delay: :class:`DelayLink` joins the two namespaces by
-two TUN devices and the user-space forwarder ``tools/delay_link.py`` (fixed delay, seeded random loss,
-both directions) instead of a veth pair.  On a kernel with netem, ``tc qdisc add dev <veth> root netem delay
-5ms loss 1%`` on a :class:`VethPair` does the same.
+Impairment: the kernel of the development machine has no queueing disciplines (``tc qdisc add ...
+netem`` answers "Specified qdisc kind is unknown"), so netem delay cannot be applied;
+:func:`netem_status` probes for it and returns the exact reason.  Random packet loss is applied in
+the kernel with netfilter instead (``iptables -m statistic --mode random --probability p -j DROP``
+on the veth), which drops real packets on the real interface: :meth:`VethPair.add_loss`.  Delay:
+:class:`DelayLink` joins the two namespaces by two TUN devices and the user-space forwarder
+``tools/delay_link.py`` (fixed delay, seeded random loss, both directions) instead of a veth pair.
+On a kernel with netem, ``tc qdisc add dev <veth> root netem delay 5ms loss 1%`` on a
+:class:`VethPair` does the same.
 """
 
 import itertools
@@ -42,7 +44,8 @@ def _run(*argv, check=True, timeout=20):
 
 
 def netns_status():
-    """(True, '') when this process may create network namespaces and veth pairs, else (False, reason)."""
+    """(True, '') when this process may create network namespaces and veth pairs, else (False,
+    reason)."""
     if not hasattr(os, "geteuid") or os.geteuid() != 0:
         return (
             False,
@@ -100,7 +103,8 @@ def _kill_inside(ns):
 
 
 def netem_status(ns, dev):
-    """Try ``tc qdisc add dev <dev> root netem delay 5ms loss 1%`` in ``ns``: (True, '') or (False, reason)."""
+    """Try ``tc qdisc add dev <dev> root netem delay 5ms loss 1%`` in ``ns``: (True, '') or (False,
+    reason)."""
     tc = shutil.which("tc")
     if tc is None:
         return False, "tc (iproute2) is not installed"
@@ -141,10 +145,10 @@ def iptables_status():
 class VethPair:
     """Two fresh namespaces ``a`` and ``b`` joined by a veth pair; a context manager.
 
-    ``multicast=False`` drops every multicast packet leaving the veth (netfilter, needs iptables): the
-    namespaces then behave like hosts on a network that does not carry multicast (some Wi-Fi, cloud VPCs),
-    where only static peers can discover each other.  (Removing the multicast route instead is not the same:
-    Fast DDS then fails to discover even its static peers.)
+    ``multicast=False`` drops every multicast packet leaving the veth (netfilter, needs iptables):
+    the namespaces then behave like hosts on a network that does not carry multicast (some Wi-Fi,
+    cloud VPCs), where only static peers can discover each other.  (Removing the multicast route
+    instead is not the same: Fast DDS then fails to discover even its static peers.)
 
     Attributes
     ----------
@@ -218,7 +222,8 @@ class VethPair:
         return False
 
     def close(self):
-        """Stop every process started here, kill whatever still runs inside, delete both namespaces."""
+        """Stop every process started here, kill whatever still runs inside, delete both
+        namespaces."""
         for p in self._procs:
             if p.poll() is None:
                 p.kill()
@@ -262,7 +267,8 @@ class VethPair:
         return out
 
     def add_loss(self, side, probability):
-        """Drop outgoing packets on the veth of ``side`` at random with ``probability`` (netfilter, in-kernel)."""
+        """Drop outgoing packets on the veth of ``side`` at random with ``probability`` (netfilter,
+        in-kernel)."""
         if not 0.0 <= probability <= 1.0:
             raise ValueError(f"probability must be in [0, 1], got {probability}")
         _run(
@@ -296,10 +302,11 @@ class VethPair:
         return total
 
 
-#: Fast DDS profile for lossy links (docs/NETWORK.md): a reliable writer announces its samples every 10 ms
-#: (heartbeat) instead of the default 3 s, and NACKs are answered at once, so a lost sample is repaired within
-#: about one heartbeat instead of stalling a lockstep loop for seconds.  ROS QoS (reliability, depth) still
-#: come from the node; only these timing attributes come from the file.
+#: Fast DDS profile for lossy links (docs/NETWORK.md): a reliable writer announces its samples
+#: every 10 ms (heartbeat) instead of the default 3 s, and NACKs are answered at once, so a lost
+#: sample is repaired within about one heartbeat instead of stalling a lockstep loop for seconds.
+#: ROS QoS (reliability, depth) still come from the node; only these timing attributes come from
+#: the file.
 FASTDDS_LOSSY_LINK_XML = """<?xml version="1.0" encoding="UTF-8" ?>
 <profiles xmlns="http://www.eprosima.com/XMLSchemaProfiles">
   <data_writer profile_name="flight_stack_writer" is_default_profile="true">
@@ -320,8 +327,9 @@ FASTDDS_LOSSY_LINK_XML = """<?xml version="1.0" encoding="UTF-8" ?>
 def dds_env(base_env, domain_id):
     """Environment for a node inside a namespace: DDS over UDPv4 only, subnet discovery.
 
-    ``FASTDDS_BUILTIN_TRANSPORTS=UDPv4`` disables Fast DDS's shared-memory transport: both namespaces share
-    /dev/shm, and Fast DDS would otherwise move the samples through shared memory, not the veth.
+    ``FASTDDS_BUILTIN_TRANSPORTS=UDPv4`` disables Fast DDS's shared-memory transport: both
+    namespaces share /dev/shm, and Fast DDS would otherwise move the samples through shared memory,
+    not the veth.
     """
     env = dict(base_env)
     env["ROS_DOMAIN_ID"] = str(domain_id)
@@ -333,7 +341,8 @@ def dds_env(base_env, domain_id):
 
 
 def wait_for_line(proc, needle, timeout_s):
-    """Read ``proc.stdout`` until a line contains ``needle``; return the line (None on timeout / exit)."""
+    """Read ``proc.stdout`` until a line contains ``needle``; return the line (None on timeout /
+    exit)."""
     import selectors
 
     sel = selectors.DefaultSelector()
@@ -361,7 +370,8 @@ DELAY_LINK_TOOL = os.path.join(
 
 
 def tun_status():
-    """(True, '') when this process may create TUN devices (root, /dev/net/tun, TUNSETIFF), else (False, reason)."""
+    """(True, '') when this process may create TUN devices (root, /dev/net/tun, TUNSETIFF), else
+    (False, reason)."""
     ok, reason = netns_status()
     if not ok:
         return ok, reason
@@ -385,23 +395,26 @@ def tun_status():
 
 
 def _die_with_parent():
-    """preexec_fn: the child gets SIGTERM when the test process dies (prctl PR_SET_PDEATHSIG), even by -9."""
+    """preexec_fn: the child gets SIGTERM when the test process dies (prctl PR_SET_PDEATHSIG), even
+    by -9."""
     import ctypes
 
     ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGTERM, 0, 0, 0)  # PR_SET_PDEATHSIG = 1
 
 
 class DelayLink(VethPair):
-    """Two fresh namespaces joined by the user-space delay line of tools/delay_link.py; a context manager.
+    """Two fresh namespaces joined by the user-space delay line of tools/delay_link.py; a context
+    manager.
 
-    The same interface as :class:`VethPair` (``ns``, ``dev``, ``addr``, ``popen``, ``counters``, ``exists``),
-    but the link is a pair of TUN devices (``fdl<pid>x<k>a`` / ``...b``, ``10.204.<n>.1`` / ``.2``) whose
-    packets a forwarder process in the root namespace holds for ``delay_ms`` each way and drops with
-    probability ``loss`` (seeded), because this kernel has no netem (:func:`netem_status`).  On exit (also when
-    the body fails) the processes started with :meth:`popen` are stopped, the forwarder gets SIGTERM (its
-    ``SUMMARY`` is kept in :attr:`summary`; the tun devices vanish with it) and both namespaces are deleted.
-    The forwarder also receives SIGTERM if the test process dies (PR_SET_PDEATHSIG); :func:`cleanup_stale`
-    removes the namespaces of such a run.
+    The same interface as :class:`VethPair` (``ns``, ``dev``, ``addr``, ``popen``, ``counters``,
+    ``exists``), but the link is a pair of TUN devices (``fdl<pid>x<k>a`` / ``...b``,
+    ``10.204.<n>.1`` / ``.2``) whose packets a forwarder process in the root namespace holds for
+    ``delay_ms`` each way and drops with probability ``loss`` (seeded), because this kernel has no
+    netem (:func:`netem_status`).  On exit (also when the body fails) the processes started with
+    :meth:`popen` are stopped, the forwarder gets SIGTERM (its ``SUMMARY`` is kept in
+    :attr:`summary`; the tun devices vanish with it) and both namespaces are deleted.  The
+    forwarder also receives SIGTERM if the test process dies (PR_SET_PDEATHSIG);
+    :func:`cleanup_stale` removes the namespaces of such a run.
 
     Parameters
     ----------
@@ -410,9 +423,10 @@ class DelayLink(VethPair):
     jitter_ms : float uniform jitter half-width [ms] (0: fixed delay)
     seed : int        seed of the forwarder's loss/jitter RNG
     rt_priority : int the forwarder runs SCHED_FIFO at this priority (0: normal scheduling).  netem runs in
-                      the kernel; a normal-priority forwarder on the shared 2-core machine was once woken
-                      hundreds of ms late (hold p99 347 ms) while other suites kept both cores busy.  The loop
-                      sleeps in select between packets, so it takes little CPU.
+                      the kernel; a normal-priority forwarder on the shared 2-core machine was once
+                      woken hundreds of ms late (hold p99 347 ms) while other suites kept both
+                      cores busy.  The loop sleeps in select between packets, so it takes little
+                      CPU.
     """
 
     def __init__(self, delay_ms=5.0, loss=0.0, jitter_ms=0.0, seed=1, rt_priority=10):
@@ -479,7 +493,8 @@ class DelayLink(VethPair):
             raise
 
     def close(self):
-        """Stop the test's processes, then the forwarder (keeping its summary), then delete both namespaces."""
+        """Stop the test's processes, then the forwarder (keeping its summary), then delete both
+        namespaces."""
         for p in self._procs:
             if p.poll() is None:
                 p.kill()
@@ -503,7 +518,8 @@ class DelayLink(VethPair):
         super().close()
 
     def stats(self):
-        """The forwarder's counters now (SIGUSR1 -> its ``STATS`` line), as a dict; see tools/delay_link.py."""
+        """The forwarder's counters now (SIGUSR1 -> its ``STATS`` line), as a dict; see
+        tools/delay_link.py."""
         if self.forwarder is None or self.forwarder.poll() is not None:
             raise RuntimeError("DelayLink.stats: the forwarder is not running")
         self.forwarder.send_signal(signal.SIGUSR1)

@@ -1,27 +1,31 @@
 #!/usr/bin/env python3
-"""User-space impairment link ("delay line") between two network namespaces: fixed delay and random loss.
+"""User-space impairment link ("delay line") between two network namespaces: fixed delay and random
+loss.
 
 Why: the kernel of the development machine has no queueing disciplines at all, so
-``tc qdisc add dev <veth> root netem delay 5ms loss 1%`` answers "Specified qdisc kind is unknown" and there
-are no modules to load ``sch_netem`` from (docs/NETWORK.md, "The delay link").  On a kernel with netem that
-one-liner on a veth pair does the same job; this tool is the replacement where it is missing.
+``tc qdisc add dev <veth> root netem delay 5ms loss 1%`` answers "Specified qdisc kind is unknown"
+and there are no modules to load ``sch_netem`` from (docs/NETWORK.md, "The delay link").  On a
+kernel with netem that one-liner on a veth pair does the same job; this tool is the replacement
+where it is missing.
 
 How: this process (root namespace, root user) opens two TUN devices (``IFF_TUN | IFF_NO_PI``: each read
-returns one whole IPv4/IPv6 packet, each write injects one), moves each into one of the two namespaces
-(``ip link set <tun> netns <ns>``; the open file descriptor stays valid across the move), gives them the
-addresses ``10.204.<subnet>.1/24`` (side a) and ``.2/24`` (side b), multicast on, up, loopback up and a
-multicast route ``224.0.0.0/4`` on the tun (Fast DDS discovery is multicast).  Every packet read from one tun
-is written to the other after ``delay + U(-jitter, +jitter)`` (never before it was read), unless the seeded
-RNG drops it with probability ``loss``; both directions, independently.  The loop waits in ``select`` with
-the timeout of the earliest packet due (a heap of due times): no busy loop.  The tun devices are not
-persistent: they disappear when this process exits, whatever the reason.
+returns one whole IPv4/IPv6 packet, each write injects one), moves each into one of the two
+namespaces (``ip link set <tun> netns <ns>``; the open file descriptor stays valid across the
+move), gives them the addresses ``10.204.<subnet>.1/24`` (side a) and ``.2/24`` (side b), multicast
+on, up, loopback up and a multicast route ``224.0.0.0/4`` on the tun (Fast DDS discovery is
+multicast).  Every packet read from one tun is written to the other after ``delay + U(-jitter,
++jitter)`` (never before it was read), unless the seeded RNG drops it with probability ``loss``;
+both directions, independently.  The loop waits in ``select`` with the timeout of the earliest
+packet due (a heap of due times): no busy loop.  The tun devices are not persistent: they disappear
+when this process exits, whatever the reason.
 
 Output (stdout, one line each): ``READY {json}`` once the link is up; ``STATS {json}`` on SIGUSR1;
-``SUMMARY {json}`` on SIGTERM/SIGINT, then exit 0.  ``--rt-priority N`` runs the forwarder SCHED_FIFO (as root)
-so that a loaded machine does not wake it late (netem runs in the kernel; measured without it: a hold-time
-p99 of 347 ms while other test suites kept both cores busy).  The counters are per direction (``a_to_b``, ``b_to_a``):
-packets read, forwarded, dropped (random loss), overflowed (queue limit) and the hold time actually applied
-(read → written, monotonic clock) as p50/p99/max in ms.
+``SUMMARY {json}`` on SIGTERM/SIGINT, then exit 0.  ``--rt-priority N`` runs the forwarder
+SCHED_FIFO (as root) so that a loaded machine does not wake it late (netem runs in the kernel;
+measured without it: a hold-time p99 of 347 ms while other test suites kept both cores busy).  The
+counters are per direction (``a_to_b``, ``b_to_a``): packets read, forwarded, dropped (random
+loss), overflowed (queue limit) and the hold time actually applied (read → written, monotonic
+clock) as p50/p99/max in ms.
 
 By hand (as root)::
 
@@ -78,7 +82,8 @@ def open_tun(name):
 
 
 def configure_side(ns, dev, addr_cidr):
-    """Move ``dev`` into namespace ``ns`` and give it ``addr_cidr``, multicast, up, a multicast route."""
+    """Move ``dev`` into namespace ``ns`` and give it ``addr_cidr``, multicast, up, a multicast
+    route."""
     _ip("link", "set", dev, "netns", ns)
     _ip("-n", ns, "link", "set", "lo", "up")
     _ip("-n", ns, "addr", "add", addr_cidr, "dev", dev)
@@ -150,7 +155,8 @@ class DelayLine:
         self._seq = 0
 
     def _receive(self, side, now):
-        """Read every packet waiting on ``side``; schedule or drop each.  False when the device is gone."""
+        """Read every packet waiting on ``side``; schedule or drop each.  False when the device is
+        gone."""
         d = self.dirs[side]
         while True:
             try:
@@ -197,7 +203,8 @@ class DelayLine:
         }
 
     def run(self, wake_fd, on_wake):
-        """Forward until ``on_wake()`` (called when ``wake_fd`` is readable) returns False or a device goes away."""
+        """Forward until ``on_wake()`` (called when ``wake_fd`` is readable) returns False or a
+        device goes away."""
         fd_side = {self.fds["a"]: "a", self.fds["b"]: "b"}
         watch = [self.fds["a"], self.fds["b"], wake_fd]
         while True:

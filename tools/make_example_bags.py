@@ -1,10 +1,11 @@
 """Make the example bags under ``bags/`` by flying the project's own scenarios.
 
 For each scenario (default: ``b747_bank_turn`` — the 747's 30° bank turn with the yaw damper — and
-``quad_hover_step``) this runs ``fly <scenario> --log-dir <tmp>`` (engineer F's launcher: simulator,
-controller nodes and the setpoint schedule in lockstep, with the ``analysis`` node recording the
-simulator's topics, ``/actuator_cmd`` and the setpoints in deterministic mode, docs/bags.md), then moves the recorded bag to ``bags/<scenario>/`` (files renamed after it) and prints
-its size.  The bags together must stay under 5 MB (``--max-total-mb``).
+``quad_hover_step``) this runs ``fly <scenario> --log-dir <tmp>`` (engineer F's launcher:
+simulator, controller nodes and the setpoint schedule in lockstep, with the ``analysis`` node
+recording the simulator's topics, ``/actuator_cmd`` and the setpoints in deterministic mode,
+docs/bags.md), then moves the recorded bag to ``bags/<scenario>/`` (files renamed after it) and
+prints its size.  The bags together must stay under 5 MB (``--max-total-mb``).
 
 Usage: ``.venv/bin/python tools/make_example_bags.py [--scenarios a b] [--out bags] [--force]``.
 """

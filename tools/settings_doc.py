@@ -1,12 +1,14 @@
-"""Write ``docs/settings.md``: one table per declared settings group (name, unit, range, default, doc).
+"""Write ``docs/settings.md``: one table per declared settings group (name, unit, range, default,
+doc).
 
 Usage::
 
     python tools/settings_doc.py > docs/settings.md      # or: python tools/settings_doc.py --check
 
-The declarations live in the cores (:mod:`flight_sim.simulator_declarations`, :mod:`flight_sim.scenario.spec`,
-:mod:`flight_control.settings`, :mod:`flight_control.autopilot.gains`, :mod:`flight_control.quadrotor`);
-this tool is the application layer that gathers them.  ``--check`` exits 1 when the committed file differs.
+The declarations live in the cores (:mod:`flight_sim.simulator_declarations`,
+:mod:`flight_sim.scenario.spec`, :mod:`flight_control.settings`,
+:mod:`flight_control.autopilot.gains`, :mod:`flight_control.quadrotor`); this tool is the
+application layer that gathers them.  ``--check`` exits 1 when the committed file differs.
 """
 
 import argparse

@@ -1,42 +1,48 @@
-"""Real-time soak: the simulator, its controllers and the logger at 100 Hz for N minutes (``make soak``).
+"""Real-time soak: the simulator, its controllers and the logger at 100 Hz for N minutes (``make
+soak``).
 
 Usage::
 
     python tools/soak.py --minutes 30            # the issue-8 soak (make soak)
     python tools/soak.py --minutes 1 --suite quad
 
-What runs: the nodes of ``--suite`` (``b747``: simulator in ``realtime`` mode at 100 Hz flying the 747 with
-the autopilot controller nodes; ``quad``: the x500 with ``quad_controller``), plus the ``analysis`` node
-recording every topic into a bag in a temporary directory (removed afterwards unless ``--keep-bag``).
-Each node is a separate process in its own ROS domain (unique ``ROS_DOMAIN_ID``, localhost discovery).
+What runs: the nodes of ``--suite`` (``b747``: simulator in ``realtime`` mode at 100 Hz flying the
+747 with the autopilot controller nodes; ``quad``: the x500 with ``quad_controller``), plus the
+``analysis`` node recording every topic into a bag in a temporary directory (removed afterwards
+unless ``--keep-bag``).  Each node is a separate process in its own ROS domain (unique
+``ROS_DOMAIN_ID``, localhost discovery).
 
 What is measured
 ----------------
-* RSS of every node process (``VmRSS`` of ``/proc/<pid>/status``) every ``--sample-s`` seconds.  The first
-  ``--warmup-s`` seconds are start-up (imports, compiled kernels, DDS discovery, first allocations of
-  buffers) and are not part of the comparison.  ``rss_start`` = median of the first three samples after
-  warm-up, ``rss_end`` = median of the last three.
-* The simulator's tick statistics from its ``/diagnostics`` ``simulator: timing`` status: ticks, missed
-  ticks (a timer callback that came more than one period late, so two or more frames were integrated in
-  one callback), overruns (a tick whose computation took longer than the period), state→command latency.
-* The same tick count for a *reference sleeper*: a process that does nothing but wake at the same 100 Hz
-  deadlines, beside the nodes for the whole run (``SOAK reference_sleeper``).  What it misses is the
-  machine's (a VM whose host stalls it, the other processes on its cores), not the simulator's.
+* RSS of every node process (``VmRSS`` of ``/proc/<pid>/status``) every ``--sample-s`` seconds.
+  The first ``--warmup-s`` seconds are start-up (imports, compiled kernels, DDS discovery, first
+  allocations of buffers) and are not part of the comparison.  ``rss_start`` = median of the first
+  three samples after warm-up, ``rss_end`` = median of the last three.
+* The simulator's tick statistics from its ``/diagnostics`` ``simulator: timing`` status: ticks,
+  missed ticks (a timer callback that came more than one period late, so two or more frames were
+  integrated in one callback), overruns (a tick whose computation took longer than the period),
+  state→command latency.
+* The same tick count for a *reference sleeper*: a process that does nothing but wake at the same
+  100 Hz deadlines, beside the nodes for the whole run (``SOAK reference_sleeper``).  What it
+  misses is the machine's (a VM whose host stalls it, the other processes on its cores), not the
+  simulator's.
 
-Scheduling: normal by default; ``--realtime-priority N`` (``SOAK_PRIORITY=N make soak``) runs the simulator and
-the controllers under SCHED_FIFO N, as a real-time bench on a shared machine would.
+Scheduling: normal by default; ``--realtime-priority N`` (``SOAK_PRIORITY=N make soak``) runs the
+simulator and the controllers under SCHED_FIFO N, as a real-time bench on a shared machine would.
 
 Thresholds (defaults; each a command-line option)
 -------------------------------------------------
-* memory flat: ``rss_end - rss_start <= --max-growth-mib`` (default 10 MiB) for every node.  CPython's
-  allocator keeps freed arenas and Fast DDS grows its history pools up to the QoS depth, so a few MiB of
-  movement is normal; a leak of one message per tick (~1 kB) would grow ~170 MiB in 30 min at 100 Hz.
-* ticks: ``missed / (ticks + missed) <= --max-missed-fraction``, the fraction of frames that were not
-  integrated on their own tick (default 0.001 = 0.1 %, i.e. at most 1.8 s worth of late frames in 30 min).
+* memory flat: ``rss_end - rss_start <= --max-growth-mib`` (default 10 MiB) for every node.
+  CPython's allocator keeps freed arenas and Fast DDS grows its history pools up to the QoS depth,
+  so a few MiB of movement is normal; a leak of one message per tick (~1 kB) would grow ~170 MiB in
+  30 min at 100 Hz.
+* ticks: ``missed / (ticks + missed) <= --max-missed-fraction``, the fraction of frames that were
+  not integrated on their own tick (default 0.001 = 0.1 %, i.e. at most 1.8 s worth of late frames
+  in 30 min).
 
 Output: one ``SOAK`` line per node and one for the ticks, then ``SOAK result=pass|fail``.  Exit status 0 on
-pass, 1 when a threshold is exceeded, 2 when a node died or never reported, or the soak was interrupted
-(SIGINT/SIGTERM: every node is stopped and the figures so far are printed).
+pass, 1 when a threshold is exceeded, 2 when a node died or never reported, or the soak was
+interrupted (SIGINT/SIGTERM: every node is stopped and the figures so far are printed).
 """
 
 import argparse
@@ -52,8 +58,9 @@ import time
 from pathlib import Path
 
 VENV_BIN = Path(sys.executable).parent
-#: Default ROS domain of the soak: outside 1..100, the range test/conftest.py gives to test runs, so a soak
-#: in the background never shares a domain with a test (a shared domain mixes two simulators' topics).
+#: Default ROS domain of the soak: outside 1..100, the range test/conftest.py gives to test runs,
+#: so a soak in the background never shares a domain with a test (a shared domain mixes two
+#: simulators' topics).
 SOAK_DOMAIN_ID = 101
 
 #: Node suites: (executable, ROS arguments).  The simulator runs in real time at 100 Hz.
@@ -87,7 +94,8 @@ def rss_kib(pid):
 
 
 class TickMonitor:
-    """Subscribes to ``/diagnostics`` and keeps the last ``simulator: timing`` values (rclpy, own thread)."""
+    """Subscribes to ``/diagnostics`` and keeps the last ``simulator: timing`` values (rclpy, own
+    thread)."""
 
     def __init__(self, env):
         for key in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE"):
@@ -178,9 +186,10 @@ def _stop(proc, timeout_s=10.0):
 
 
 #: The machine's own share of missed ticks: a process that does nothing but wake at the simulator's
-#: deadlines (100 Hz, absolute, as the real-time pacer) and counts them the simulator's way (a wake-up
-#: that comes a whole period or more late misses every frame it skipped).  It runs beside the nodes for
-#: the whole soak, under the same scheduling, so a VM that stalls all its processes at once shows here too.
+#: deadlines (100 Hz, absolute, as the real-time pacer) and counts them the simulator's way (a
+#: wake-up that comes a whole period or more late misses every frame it skipped).  It runs beside
+#: the nodes for the whole soak, under the same scheduling, so a VM that stalls all its processes
+#: at once shows here too.
 REFERENCE_SLEEPER = r"""
 import json, os, signal, sys, time
 period = 1.0 / float(sys.argv[1])

@@ -11,9 +11,9 @@ intercept ``c`` (absorbs the trim offset).  Midpoint scheme: over each sample in
 the interval's midpoint (the inputs are held between frames), which keeps input steps from
 smearing into the derivative.  The result is
 compared with the analytic linearization of the same vehicle (the ``~/linearize`` document,
-:func:`flight_control.analysis.linear_report.linearize_request`) restricted to S and I: relative error
-‖ΔA‖_F / ‖A‖_F, ‖ΔB‖_F / ‖B‖_F and both eigenvalue sets.  The fit needs excitation (a doublet)
-and small perturbations (the analytic model is linear about trim).
+:func:`flight_control.analysis.linear_report.linearize_request`) restricted to S and I: relative
+error ‖ΔA‖_F / ‖A‖_F, ‖ΔB‖_F / ‖B‖_F and both eigenvalue sets.  The fit needs excitation (a
+doublet) and small perturbations (the analytic model is linear about trim).
 """
 
 from __future__ import annotations
@@ -33,7 +33,8 @@ _Q_S_CONJ = np.array([0.0, -1.0, 0.0, 0.0])
 
 
 def odometry_to_euler_state(msg: Any) -> npt.NDArray[np.float64]:
-    """nav_msgs/Odometry (REP-103 ENU ``odom`` / FLU ``base_link``) → seeds' NED/FRD Euler 12-state.
+    """nav_msgs/Odometry (REP-103 ENU ``odom`` / FLU ``base_link``) → seeds' NED/FRD Euler
+    12-state.
 
     Position ENU → NED (x_n = y_e... swap, z down), attitude q_ned_frd = q_P* ⊗ q_enu_flu ⊗ q_S*
     (q_P, q_S the 180° rotations of :mod:`flight_ros.ros_convert`), body velocity and rates
@@ -63,8 +64,10 @@ def identify(
     t_start=None,
     t_end=None,
 ):
-    """Least-squares linear model from the logged flight vs the analytic linearization (mapping)."""
-    # here, not at the top: rigid_body loads the numba kernels (0.5 s, ~120 MB RSS), which `flight-analyze
+    """Least-squares linear model from the logged flight vs the analytic linearization
+    (mapping)."""
+    # here, not at the top: rigid_body loads the numba kernels (0.5 s, ~120 MB RSS), which
+    # `flight-analyze
     # bag summary|plot|metrics` do not need
     from flight_control.analysis.linear_model import resolve_name
     from flight_sim import rigid_body

@@ -1,8 +1,9 @@
 """Reading recorded flights: numeric series of message fields from a bag (no ROS needed), for
 ``flight-analyze bag`` (:mod:`flight_control.analysis.bag_tools`).
 
-Messages are decoded from the schemas stored in the bag (``mcap_ros2``).  Times are log times (receive
-time on the recorder's clock, the sim clock in a scenario) in seconds from the first message of the bag.
+Messages are decoded from the schemas stored in the bag (``mcap_ros2``).  Times are log times
+(receive time on the recorder's clock, the sim clock in a scenario) in seconds from the first
+message of the bag.
 
 Field paths
 -----------

@@ -36,8 +36,8 @@ import re
 import sys
 
 # --------------------------------------------------------------------------------------- info / csv
-# (typing names here, not with the imports at the top: the series and identification code above moves to
-# its own modules)
+# (typing names here, not with the imports at the top: the series and identification code above
+# moves to its own modules)
 from collections.abc import Sequence  # noqa: E402
 from pathlib import Path
 from typing import IO, TYPE_CHECKING, Any  # noqa: E402
@@ -76,7 +76,8 @@ def info(reader: "BagReader") -> dict[str, Any]:
 
 
 def write_csv(reader: "BagReader", topic: str, fields: Sequence[str], out: IO[str]) -> int:
-    """Write ``t_s`` and ``fields`` of ``topic`` as CSV rows to ``out``; returns the number of rows."""
+    """Write ``t_s`` and ``fields`` of ``topic`` as CSV rows to ``out``; returns the number of
+    rows."""
     t, v = series(reader, topic, fields)
     w = csv.writer(out)
     w.writerow(["t_s", *fields])
@@ -154,7 +155,8 @@ def plot(
     out_dir: "str | os.PathLike[str]",
     command: tuple[str, str, str] | None = None,
 ) -> list[Path]:
-    """Time-history PNG of ``fields`` (and the tracking error against ``command`` = (topic, field, response field))."""
+    """Time-history PNG of ``fields`` (and the tracking error against ``command`` = (topic, field,
+    response field))."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -255,7 +257,8 @@ def _resolve_topic(reader, topic):
 
 
 def main(argv: Sequence[str] | None = None, out: IO[str] | None = None) -> int:
-    """``flight-analyze bag ...``; returns the exit status (0 ok, 2 error with a reason on stderr)."""
+    """``flight-analyze bag ...``; returns the exit status (0 ok, 2 error with a reason on
+    stderr)."""
     out = out or sys.stdout
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv and argv[0] not in ("info", "csv", "step", "plot", "identify", "-h", "--help"):

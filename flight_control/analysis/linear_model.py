@@ -3,8 +3,9 @@
 A :class:`LinearModel` carries parallel name/unit tuples for states, inputs and outputs (JSBSim's
 linearization output style), so analysis tools find states by name
 instead of by position (``alpha_rad``, ``q_radps``, ``beta_rad`` ...; on the command line
-without the unit suffix, :func:`resolve_name`).  Reference models live in ``config/models/*.yaml`` (format in
-:func:`load_model`); ``config/models/seed000_printed.yaml`` is the seed-000 printed A and B.
+without the unit suffix, :func:`resolve_name`).  Reference models live in ``config/models/*.yaml``
+(format in :func:`load_model`); ``config/models/seed000_printed.yaml`` is the seed-000 printed A
+and B.
 """
 
 from __future__ import annotations
@@ -39,8 +40,8 @@ UNIT_SUFFIXES = ("_radps", "_rad", "_mps2", "_mps", "_m", "_rel")
 
 
 def resolve_name(name, names, what="state"):
-    """The entry of ``names`` that the user's ``name`` means: ``name`` itself, else the one entry that
-    is ``name`` plus a unit suffix of :data:`UNIT_SUFFIXES`.
+    """The entry of ``names`` that the user's ``name`` means: ``name`` itself, else the one entry
+    that is ``name`` plus a unit suffix of :data:`UNIT_SUFFIXES`.
 
     Every command-line path that takes state, output or input names resolves them here, so that
     ``--states alpha,q --output q`` names ``alpha_rad``, ``q_radps`` in every model.
@@ -48,8 +49,8 @@ def resolve_name(name, names, what="state"):
     Raises
     ------
     KeyError
-        ``name`` is unknown, or ambiguous (two entries differ from it by a unit suffix); the message
-        lists the valid names.
+        ``name`` is unknown, or ambiguous (two entries differ from it by a unit suffix); the
+        message lists the valid names.
     """
     name = str(name).strip()
     names = tuple(names)
@@ -161,17 +162,20 @@ def as_linear_model(
     airspeed_mps: float | None = None,
     g_mps2: float | None = None,
 ) -> LinearModel:
-    """A :class:`LinearModel` ready for the analysis tools, from a :class:`LinearModel` or any object with
-    ``A, B, x_names, x_units, u_names`` (optional ``C, D, y_names, y_units, u_units, x0, description``).
+    """A :class:`LinearModel` ready for the analysis tools, from a :class:`LinearModel` or any
+    object with ``A, B, x_names, x_units, u_names`` (optional ``C, D, y_names, y_units, u_units,
+    x0, description``).
 
-    * A model without outputs (``y_names`` empty, e.g. :func:`flight_sim.linearize.etkin_longitudinal`)
-      gets C = I: its outputs are its states.
+    * A model without outputs (``y_names`` empty, e.g.
+      :func:`flight_sim.linearize.etkin_longitudinal`) gets C = I: its outputs are its states.
     * ``name`` defaults to the model's ``name``, else its ``description``; ``provenance`` likewise.
-    * ``airspeed_mps`` [m/s] defaults to the model's, else, for a 12-state Euler model (``u_mps, v_mps, w_mps``
+    * ``airspeed_mps`` [m/s] defaults to the model's, else, for a 12-state Euler model (``u_mps,
+      v_mps, w_mps``
       among the states) with an operating point ``x0``, to |(u0, v0, w0)| (or ``V_mps``); ``g_mps2``
       [m/s²] defaults to the model's (standard gravity when not set).
 
-    A :class:`LinearModel` that already has outputs, a name and nothing to change is returned as is.
+    A :class:`LinearModel` that already has outputs, a name and nothing to change is returned as
+    is.
     """
     if not isinstance(model, LinearModel):
         y_names = tuple(getattr(model, "y_names", ()) or ())

@@ -4,9 +4,10 @@ The numbers come from the same library calls as ``flight-analyze linearize`` (en
 :mod:`flight_apps.analyze`), so the service and the CLI answer the same matrices:
 
 * fixed wing: :func:`flight_sim.vehicle.load_vehicle` → :func:`flight_sim.trim.trim` at the
-  requested condition (default: the vehicle file's ``nominal``) → :func:`flight_sim.linearize.linearize`
-  (12-state Euler form, outputs airspeed, α, β, γ, γ_z, n_z) → optionally
-  :func:`~flight_sim.linearize.etkin_longitudinal` / :func:`~flight_sim.linearize.etkin_lateral` →
+  requested condition (default: the vehicle file's ``nominal``) →
+  :func:`flight_sim.linearize.linearize` (12-state Euler form, outputs airspeed, α, β, γ, γ_z, n_z)
+  → optionally :func:`~flight_sim.linearize.etkin_longitudinal` /
+  :func:`~flight_sim.linearize.etkin_lateral` →
   :func:`flight_control.analysis.linear_model.as_linear_model`;
 * quadrotor: hover trim and :func:`flight_sim.quadrotor_linear.linearize_hover`;
 * modes: :func:`flight_control.analysis.modes.modes` (participation-factor names: short period,
@@ -27,10 +28,11 @@ T = 2π/ω_d, t_½ = ln 2/(−σ) (σ < 0), t_2 = ln 2/σ (σ > 0); ``null`` whe
 
 Trim request strings (the node's ``trim`` parameter): ``""`` or ``nominal`` = the vehicle file's
 nominal condition; ``key=value`` pairs separated by commas, keys ``speed`` [m/s] or ``mach``,
-``altitude`` [m], ``gamma_deg``, ``bank_deg``, ``turn_rate_dps``, ``sideslip_deg``, ``heading_deg``;
-``current`` = about the state last received on the node's state topic (``odom``), with the actuator
-positions last received on ``actuators`` (sensor_msgs/JointState, by name); inputs never received
-take the level-trim value at the current airspeed and altitude (the report says which).
+``altitude`` [m], ``gamma_deg``, ``bank_deg``, ``turn_rate_dps``, ``sideslip_deg``,
+``heading_deg``; ``current`` = about the state last received on the node's state topic (``odom``),
+with the actuator positions last received on ``actuators`` (sensor_msgs/JointState, by name);
+inputs never received take the level-trim value at the current airspeed and altitude (the report
+says which).
 """
 
 from __future__ import annotations
@@ -204,9 +206,9 @@ def parse_trim_request(text: str | None) -> dict[str, float]:
 
 
 def _fixed_wing(plant, vehicle, trim_text, current_state, form, current_controls=None):
-    # the physics modules are imported per request, not at the top: the analysis node (the recorder)
-    # imports this module, and they load the numba kernels (0.5 s, ~120 MB RSS) that a recorder never
-    # asked for a linear model does not need
+    # the physics modules are imported per request, not at the top: the analysis node (the
+    # recorder) imports this module, and they load the numba kernels (0.5 s, ~120 MB RSS) that a
+    # recorder never asked for a linear model does not need
     from flight_control.analysis.linear_model import as_linear_model
     from flight_sim import linearize, rigid_body, trim
 
@@ -321,7 +323,8 @@ def linearize_request(
     form: str = "full",
     current_controls: Mapping[str, float] | None = None,
 ) -> dict[str, Any]:
-    """Answer a ``~/linearize`` request: the linear-model document of ``vehicle`` at the trim asked.
+    """Answer a ``~/linearize`` request: the linear-model document of ``vehicle`` at the trim
+    asked.
 
     Parameters
     ----------

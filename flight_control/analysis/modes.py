@@ -24,7 +24,8 @@ Phasors (seed 001 "For consistent phasor plots"): eigenvectors normalized so tha
 
 Approximations with their error against the full model: short period 2×2, phugoid 2×2, Lanchester
 phugoid T = π√2 u0/g, roll λ ≈ L_p, spiral (2×2 and −E/D), dutch roll 2×2 (seed 001 "Longitudinal /
-Lateral mode approximations"; seed 000 "Study of incidence oscillations mode", "Phugoid oscillation").
+Lateral mode approximations"; seed 000 "Study of incidence oscillations mode", "Phugoid
+oscillation").
 """
 
 from __future__ import annotations
@@ -44,11 +45,13 @@ _ZERO = 1e-9
 
 
 def _lm(model):
-    """The model as the analysis tools read it (:func:`~flight_control.analysis.linear_model.as_linear_model`:
-    a :class:`~flight_sim.linear_model.LinearModel` without outputs gets C = I; duck-typed models are converted)."""
-    # imported here, not at the top: linear_model loads flight_sim.linearize and the numba kernels (0.5 s,
-    # ~120 MB RSS), which the recorder's ~/linearize report and `flight-analyze modes FILE` do not need
-    # until a model arrives
+    """The model as the analysis tools read it
+    (:func:`~flight_control.analysis.linear_model.as_linear_model`: a
+    :class:`~flight_sim.linear_model.LinearModel` without outputs gets C = I; duck-typed models are
+    converted)."""
+    # imported here, not at the top: linear_model loads flight_sim.linearize and the numba kernels
+    # (0.5 s, ~120 MB RSS), which the recorder's ~/linearize report and `flight-analyze modes FILE`
+    # do not need until a model arrives
     from flight_control.analysis.linear_model import as_linear_model
 
     return as_linear_model(model)
@@ -248,7 +251,8 @@ def state_kind_is_velocity(model: LinearModel, i: int) -> bool:
 
 
 def controllability_rank(model: LinearModel, tol: float | None = None) -> int:
-    """Rank of [B, AB, …, A^{n−1}B] (python-control ``ctrb``); equal to n for a controllable model."""
+    """Rank of [B, AB, …, A^{n−1}B] (python-control ``ctrb``); equal to n for a controllable
+    model."""
     model = _lm(model)
     import control
 
@@ -337,8 +341,8 @@ def phugoid_2x2(model: LinearModel) -> tuple[Approximation, LinearModel]:
     """Phugoid approximation.  Seed-000 form (model with γ): the (V, γ) block, ω² = X_γ Z_V,
     2ζω = X_V.  Seed-001 form (u, w, q, θ): ``[[X_u/m, −g], [−Z_u/(m u0), 0]]`` built from A_lon
     (Z_u/m ≈ A[w, u] with Z_ẇ ≪ m; u0 from the model, else A[w, q]).  The seed-001 form assumes
-    stability axes at trim (α0 = θ0 = 0); in body axes at a nonzero trim α it is poor (the missile's
-    12-state body-axes model: −48 % in ω_n) — use the seed-000 form there."""
+    stability axes at trim (α0 = θ0 = 0); in body axes at a nonzero trim α it is poor (the
+    missile's 12-state body-axes model: −48 % in ω_n) — use the seed-000 form there."""
     model = _lm(model)
     full = find_mode(model, "phugoid")
     if model.has_state("gamma"):
@@ -367,7 +371,8 @@ def lanchester_phugoid(
 ) -> Approximation:
     """Lanchester's phugoid (seed 001): period T = π √2 u0 / g, ω_n = √2 g / u0, no damping.
 
-    Returns an :class:`Approximation` whose period error is against the full model's phugoid period.
+    Returns an :class:`Approximation` whose period error is against the full model's phugoid
+    period.
     """
     model = _lm(model)
     u0 = airspeed_mps if airspeed_mps is not None else model.airspeed_mps

@@ -32,7 +32,8 @@ def _safe(name: str) -> str:
 
 
 def _save(plt: Any, fig: Any, ax: Any, path: str | os.PathLike[str], title: str) -> Path:
-    """Title, grid, tight layout; write ``path`` (PNG, 100 dpi), close the figure; returns the Path."""
+    """Title, grid, tight layout; write ``path`` (PNG, 100 dpi), close the figure; returns the
+    Path."""
     ax.set_title(title)
     ax.grid(True, which="both")
     fig.tight_layout()
@@ -122,7 +123,8 @@ def phasor_plot(
 
 
 def file_name(directory: str | os.PathLike[str], *parts: str) -> Path:
-    """``directory/<parts joined by _>.png`` with unsafe characters replaced; creates the directory."""
+    """``directory/<parts joined by _>.png`` with unsafe characters replaced; creates the
+    directory."""
     d = Path(directory)
     d.mkdir(parents=True, exist_ok=True)
     return d / (_safe("_".join(parts)) + ".png")

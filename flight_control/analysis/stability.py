@@ -1,4 +1,5 @@
-"""Static stability (seed 001 "Longitudinal stability", seed 000 "Aerodynamic stability of the aircraft").
+"""Static stability (seed 001 "Longitudinal stability", seed 000 "Aerodynamic stability of the
+aircraft").
 
 Conventional aircraft (seed 001), CG and neutral point as fractions h of the mean chord c̄ from its
 leading edge::
@@ -8,12 +9,12 @@ leading edge::
     h_n = h_nwb + (a_t / a) V̄_H (1 − ∂ε/∂α) − (1/a) ∂C_mp/∂α  neutral point
     C_mα = C_Lα (h − h_n),   K_n = h_n − h > 0 for stability   static margin
 
-(the seed's slide writes "a_+" for a_t: the "+" is a lost "t").  Without tail data the margin follows
-from the derivatives alone, K_n = −C_mα / C_Lα.
+(the seed's slide writes "a_+" for a_t: the "+" is a lost "t").  Without tail data the margin
+follows from the derivatives alone, K_n = −C_mα / C_Lα.
 
 Seed-000 coefficient model: the static margin is X/ℓ_ref [calibres] with X = x_F − x_G (lengths
-positive forward), "stable if negative"; the aerodynamic centre (neutral point) is x_F = x_G + X and
-the CG must stay ahead of it: x_G > x_F.  We also report K_n = −X/ℓ_ref so that, as for an
+positive forward), "stable if negative"; the aerodynamic centre (neutral point) is x_F = x_G + X
+and the CG must stay ahead of it: x_G > x_F.  We also report K_n = −X/ℓ_ref so that, as for an
 aircraft, positive means stable.
 
 Sign checks (both seeds): C_mα < 0 (pitch), C_nβ > 0 (weathercock), C_lβ < 0 (dihedral effect),
@@ -100,10 +101,11 @@ class TailData:
 
 
 def load_tail_data(reader: ConfigReader) -> TailData:
-    """:class:`TailData` from a ``static_stability`` section (ConfigReader; errors name file and key).
+    """:class:`TailData` from a ``static_stability`` section (ConfigReader; errors name file and
+    key).
 
-    Keys: ``h_cg``, ``h_nwb``, ``a_wb``, ``a_t`` [1/rad], ``s_t_m2``, ``l_t_m``, optional ``s_ref_m2``,
-    ``cbar_m`` (default: the aero section's), ``deps_dalpha``, ``dcmp_dalpha``.
+    Keys: ``h_cg``, ``h_nwb``, ``a_wb``, ``a_t`` [1/rad], ``s_t_m2``, ``l_t_m``, optional
+    ``s_ref_m2``, ``cbar_m`` (default: the aero section's), ``deps_dalpha``, ``dcmp_dalpha``.
     """
     kw = dict(
         h_cg=reader.number("h_cg", min=-2.0, max=3.0),
@@ -194,7 +196,8 @@ class StaticStability:
 
 
 def verdict(checks: Iterable[SignCheck]) -> str:
-    """ "statically stable" or "statically unstable in pitch/yaw/pitch and yaw" from the C_mα, C_nβ checks."""
+    """ "statically stable" or "statically unstable in pitch/yaw/pitch and yaw" from the C_mα, C_nβ
+    checks."""
     by = {c.name: c for c in checks}
     bad = [
         axis
@@ -315,8 +318,8 @@ def analyze_plant(
 ) -> StaticStability:
     """Static-stability report of a :class:`flight_sim.fixed_wing.FixedWingPlant`.
 
-    Coefficient model → :func:`analyze_coefficient_model`; stability-derivative model → with ``tail``
-    (:class:`TailData`) :func:`analyze_tail`, else :func:`analyze_derivatives`.
+    Coefficient model → :func:`analyze_coefficient_model`; stability-derivative model → with
+    ``tail`` (:class:`TailData`) :func:`analyze_tail`, else :func:`analyze_derivatives`.
     """
     aero = plant.aero
     name = plant.name
@@ -329,7 +332,8 @@ def analyze_plant(
 
 
 def tail_data_from_file(path: str | os.PathLike[str]) -> TailData | None:
-    """:class:`TailData` from the ``static_stability`` section of a vehicle file, or None if absent."""
+    """:class:`TailData` from the ``static_stability`` section of a vehicle file, or None if
+    absent."""
     r = ConfigReader.from_file(path)
     if not r.has("static_stability"):
         return None

@@ -41,7 +41,8 @@ def _control() -> Any:
 def state_space(model: LinearModel, output: str | int, input_: str | int) -> Any:
     """SISO python-control ``StateSpace`` from ``input_`` to ``output`` (names or indices).
 
-    ``output`` may name an output of the model or, when it is not one, a state (C row = unit vector).
+    ``output`` may name an output of the model or, when it is not one, a state (C row = unit
+    vector).
     """
     control = _control()
     j = model.input_index(input_)
@@ -74,7 +75,8 @@ def transfer_function(
     num, den = (
         np.atleast_1d(np.squeeze(np.asarray(c, dtype=float))) for c in (g.num[0][0], g.den[0][0])
     )
-    # round-off residue of ss2tf (e.g. 1e-18 for a true zero at s = 0) is set to zero, relative 1e-10
+    # round-off residue of ss2tf (e.g. 1e-18 for a true zero at s = 0) is set to zero, relative
+    # 1e-10
     num = np.where(np.abs(num) < 1e-10 * np.max(np.abs(num), initial=0.0), 0.0, num)
     den = np.where(np.abs(den) < 1e-10 * np.max(np.abs(den)), 0.0, den)
     g = control.tf(num, den)
@@ -119,8 +121,8 @@ class SeedForm:
     omega_z_radps: float
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dict (non-finite values as None): gain, numerator, denominator, wn, zeta, T, tau_z,
-        omega_z."""
+        """JSON-ready dict (non-finite values as None): gain, numerator, denominator, wn, zeta, T,
+        tau_z, omega_z."""
         fin = lambda v: None if not math.isfinite(v) else float(v)  # noqa: E731
         return {
             "gain": fin(self.gain),
@@ -242,7 +244,8 @@ def poles_zeros(sys: Any) -> tuple[npt.NDArray[np.complex128], npt.NDArray[np.co
 def root_locus(
     sys: Any, gains: npt.ArrayLike | None = None
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.complex128]]:
-    """Root-locus branches: ``(gains (k,), roots (k, n))`` from python-control ``root_locus_map``."""
+    """Root-locus branches: ``(gains (k,), roots (k, n))`` from python-control
+    ``root_locus_map``."""
     control = _control()
     data = control.root_locus_map(sys, gains=gains)
     return np.asarray(data.gains), np.asarray(data.loci)

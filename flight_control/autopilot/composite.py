@@ -1,5 +1,5 @@
-"""The composite fixed-wing autopilot (:mod:`flight_control.autopilot`): every loop of one aircraft,
-with bumpless mode switches, :class:`FixedWingAutopilot`."""
+"""The composite fixed-wing autopilot (:mod:`flight_control.autopilot`): every loop of one
+aircraft, with bumpless mode switches, :class:`FixedWingAutopilot`."""
 
 from __future__ import annotations
 
@@ -25,8 +25,9 @@ from flight_control.autopilot.loops import (
 class AircraftMeasurement:
     """What the autopilot reads each sample (SI; Euler angles 3-2-1 of FRD from NED).
 
-    Attributes: theta_rad, phi_rad, psi_rad; p_radps, q_radps, r_radps (FRD); altitude_m (= −z_ned);
-    hdot_mps (climb rate = −ż_ned); airspeed_mps; beta_rad (sideslip, positive: air from the right).
+    Attributes: theta_rad, phi_rad, psi_rad; p_radps, q_radps, r_radps (FRD); altitude_m (=
+    −z_ned); hdot_mps (climb rate = −ż_ned); airspeed_mps; beta_rad (sideslip, positive: air from
+    the right).
     """
 
     theta_rad: float
@@ -77,14 +78,15 @@ class ControlCommand:
 
 
 class FixedWingAutopilot:
-    """The full loop set for one aircraft: pitch hold (+ altitude hold), roll (+ heading hold), yaw damper,
-    auto-throttle.  ``update(meas, ref) -> ControlCommand``.
+    """The full loop set for one aircraft: pitch hold (+ altitude hold), roll (+ heading hold), yaw
+    damper, auto-throttle.  ``update(meas, ref) -> ControlCommand``.
 
     Parameters
     ----------
     gains : AutopilotGains
     trim : ControlCommand
-        Trim actuator values: the loops' outputs are centred on them and start from them (bumpless).
+        Trim actuator values: the loops' outputs are centred on them and start from them
+        (bumpless).
     yaw_damper : bool          engage the yaw damper
     airspeed_hold : bool       engage the auto-throttle (else throttle stays at trim)
     """
@@ -126,8 +128,8 @@ class FixedWingAutopilot:
         self._hdg_mode: bool | None = None
 
     def _engage(self, m: AircraftMeasurement, ref: AutopilotReference) -> None:
-        """Engage every loop holding the present state (setpoints = measurements, outputs = trim), so no
-        loop carries an offset; the reference is then followed from the next sample on."""
+        """Engage every loop holding the present state (setpoints = measurements, outputs = trim),
+        so no loop carries an offset; the reference is then followed from the next sample on."""
         t = self.trim
         self.altitude.engage(m.altitude_m, m.altitude_m, m.hdot_mps, m.theta_rad)
         self.pitch.engage(m.theta_rad, m.theta_rad, t.elevator_rad, m.theta_rate_radps)
@@ -147,7 +149,8 @@ class FixedWingAutopilot:
         self._engaged = True
 
     def update(self, m: AircraftMeasurement, ref: AutopilotReference) -> ControlCommand:
-        """One sample at ``gains.rate_hz``: measurement → actuator command (mode switches are bumpless)."""
+        """One sample at ``gains.rate_hz``: measurement → actuator command (mode switches are
+        bumpless)."""
         if not self._engaged:
             self._engage(m, ref)
         if (ref.altitude_m is not None) != self._alt_mode:

@@ -1,6 +1,8 @@
-"""Gains of the autopilot loops (:mod:`flight_control.autopilot`): frozen dataclasses validated on construction.
+"""Gains of the autopilot loops (:mod:`flight_control.autopilot`): frozen dataclasses validated on
+construction.
 
-Units: SI and radians; the seed's values are the defaults (see the package docstring for their sources).
+Units: SI and radians; the seed's values are the defaults (see the package docstring for their
+sources).
 """
 
 from __future__ import annotations
@@ -257,7 +259,8 @@ class PitchHoldGains:
         PITCH_HOLD.check(self)  # the declared ranges (one declaration: files, nodes, docs)
 
     def pid_gains(self, trim: float = 0.0) -> PIDGains:
-        """The equivalent :class:`PIDGains` (limits centred on the trim deflection ``trim`` [rad])."""
+        """The equivalent :class:`PIDGains` (limits centred on the trim deflection ``trim``
+        [rad])."""
         ki = self.k * self.integral_per_s if self.variant in ("PI", "PID") else 0.0
         kd = self.k * self.derivative_s if self.variant == "PID" else 0.0
         return PIDGains(
@@ -308,7 +311,8 @@ class YawDamperGains:
     k_r : float                 k_r [rad δr/(rad/s)] = [s]; seed −1.9 (see module docstring for the sign)
     washout_omega0_radps : float  washout corner ω0 [rad/s] (seed 0.1); 0 = no washout (pure r feedback)
     k_beta : float              sideslip feedback δr −= k_β β [rad/rad] (≥ 0; seed 0): turn coordination,
-                                positive β (air from the right) → δr < 0 (nose right, into the wind)
+                                positive β (air from the right) → δr < 0 (nose right, into the
+                                wind)
     rudder_limit_rad : float    |δr − δr_trim| limit [rad]
     rudder_rate_radps : float   δr rate limit [rad/s] (inf = none)
     """
@@ -342,7 +346,8 @@ class RollGains:
     k_p : float                 inner gain [rad δa/(rad/s)] = [s] (seed −1)
     k_phi : float               outer gain [1/s] (seed 1.5)
     ki_phi_per_s2 : float       outer-loop integral gain [1/s²] (≥ 0; seed 0): p_r += k_iφ ∫(φ_r − φ);
-                                removes the bank error of a P loop, which needs a steady δa in a turn
+                                removes the bank error of a P loop, which needs a steady δa in a
+                                turn
     p_ref_limit_radps : float   |p_r| limit [rad/s]
     phi_ref_limit_rad : float   |φ_r| limit [rad]
     aileron_limit_rad : float   |δa − δa_trim| limit [rad]

@@ -25,7 +25,8 @@ from flight_sim.config import ConfigReader, resolve
 
 @dataclass(frozen=True)
 class AutopilotGains:
-    """All loop gains of one vehicle (one ``config/gains/<name>.yaml``); ``None`` = loop not designed."""
+    """All loop gains of one vehicle (one ``config/gains/<name>.yaml``); ``None`` = loop not
+    designed."""
 
     vehicle: str
     rate_hz: float
@@ -73,7 +74,8 @@ def _read(reader, section):
 def load_gains(name_or_path: str | os.PathLike[str]) -> AutopilotGains:
     """Load ``config/gains/<name>.yaml`` (or a path) into :class:`AutopilotGains`.
 
-    Errors are :class:`flight_sim.config.ConfigError` naming the file, the key and the allowed range.
+    Errors are :class:`flight_sim.config.ConfigError` naming the file, the key and the allowed
+    range.
     """
     path = resolve(name_or_path, "gains")
     reader = ConfigReader.from_file(path)

@@ -1,8 +1,9 @@
-"""The autopilot loops (:mod:`flight_control.autopilot`): one class per loop, all with the same interface.
+"""The autopilot loops (:mod:`flight_control.autopilot`): one class per loop, all with the same
+interface.
 
 Each loop wraps one :class:`flight_control.pid.PID` built from its gains dataclass
-(:mod:`flight_control.autopilot.gains`); the laws, sign conventions and the seed's values are in the
-package docstring.
+(:mod:`flight_control.autopilot.gains`); the laws, sign conventions and the seed's values are in
+the package docstring.
 """
 
 from __future__ import annotations
@@ -23,7 +24,8 @@ from flight_control.filters import Washout
 from flight_control.pid import PID, GainChange, PIDGains, apply_gain_changes
 from flight_sim.aero.base import CONTROL_NAMES
 
-#: Channel names (the actuator each loop finally drives), as in :data:`flight_sim.aero.base.CONTROL_NAMES`.
+#: Channel names (the actuator each loop finally drives), as in
+#: :data:`flight_sim.aero.base.CONTROL_NAMES`.
 ELEVATOR, AILERON, RUDDER, THROTTLE = CONTROL_NAMES
 
 
@@ -34,7 +36,8 @@ def _wrap_pi(a: float) -> float:
 
 # --------------------------------------------------------------------------------------- loops
 class _Loop:
-    """Common machinery: one :class:`PID` built from the loop's gains, engage/disengage, set_gains."""
+    """Common machinery: one :class:`PID` built from the loop's gains, engage/disengage,
+    set_gains."""
 
     CHANNEL: ClassVar[str] = ""
     OUTPUT: ClassVar[str] = ""
@@ -81,7 +84,8 @@ class _Loop:
         return self.pid.set_gains(self._pid_gains(self.gains))
 
     def set_gains(self, **changes: Any) -> GainChange:
-        """Change gain fields by name (validated); returns :class:`GainChange` (refused: nothing changes)."""
+        """Change gain fields by name (validated); returns :class:`GainChange` (refused: nothing
+        changes)."""
         new, reason = apply_gain_changes(self.gains, changes)
         if new is None:
             return GainChange(False, reason or "")
@@ -96,7 +100,8 @@ class _Loop:
 
 
 class PitchHold(_Loop):
-    """Pitch-attitude hold, P/PI/PID (seed 001).  ``update(theta_rad, theta_ref_rad, theta_rate_radps)``.
+    """Pitch-attitude hold, P/PI/PID (seed 001).  ``update(theta_rad, theta_ref_rad,
+    theta_rate_radps)``.
 
     The derivative term uses the measured θ̇ = q cos φ − r sin φ [rad/s] when given (no numerical
     differentiation; same J(s) on the linear model where θ̇ = q), else a filtered difference of −θ.
@@ -123,7 +128,8 @@ class PitchHold(_Loop):
 
 
 class PitchSAS(_Loop):
-    """θ/q stability augmentation δe = δe_trim − k_θ (θ − θ_r) − k_q q (seed 001); returns δe [rad]."""
+    """θ/q stability augmentation δe = δe_trim − k_θ (θ − θ_r) − k_q q (seed 001); returns δe
+    [rad]."""
 
     CHANNEL = ELEVATOR
     OUTPUT = "elevator_rad"
@@ -143,7 +149,8 @@ class PitchSAS(_Loop):
 
 
 class YawDamper(_Loop):
-    """Washout yaw damper δr = δr_trim − k_r W(s) r (seed 001); ``update(r_radps)`` returns δr [rad].
+    """Washout yaw damper δr = δr_trim − k_r W(s) r (seed 001); ``update(r_radps)`` returns δr
+    [rad].
 
     With ``washout_omega0_radps = 0`` the law is the seed's first design δr = −k_r r, which holds a
     rudder deflection −k_r r through a steady turn (the rudder "fights" the turn).
@@ -207,7 +214,8 @@ class YawDamper(_Loop):
 
 
 class RollRateLoop(_Loop):
-    """Inner roll loop δa = δa_trim + k_p (p_r − p) (seed 001); ``update(p_radps, p_ref_radps)`` → δa [rad]."""
+    """Inner roll loop δa = δa_trim + k_p (p_r − p) (seed 001); ``update(p_radps, p_ref_radps)`` →
+    δa [rad]."""
 
     CHANNEL = AILERON
     OUTPUT = "aileron_rad"
@@ -246,7 +254,8 @@ class RollAttitudeLoop(_Loop):
         )
 
     def update(self, phi_rad: float, phi_ref_rad: float, inner_saturated: bool = False) -> float:
-        """``inner_saturated``: the aileron loop is at a limit, so the integrator is frozen (anti-windup)."""
+        """``inner_saturated``: the aileron loop is at a limit, so the integrator is frozen
+        (anti-windup)."""
         return self.pid.update(phi_rad, phi_ref_rad, hold_integral=inner_saturated)
 
     def engage(self, phi_rad: float, phi_ref_rad: float) -> None:
@@ -325,7 +334,8 @@ class RollAutopilot:
 
 
 class AltitudeHold(_Loop):
-    """Altitude hold on top of pitch hold; ``update(h_m, h_ref_m, hdot_mps)`` → θ_r [rad] (limited)."""
+    """Altitude hold on top of pitch hold; ``update(h_m, h_ref_m, hdot_mps)`` → θ_r [rad]
+    (limited)."""
 
     CHANNEL = ELEVATOR
     OUTPUT = "theta_ref_rad"
@@ -350,7 +360,8 @@ class AltitudeHold(_Loop):
 
 
 class HeadingHold(_Loop):
-    """Heading hold on top of the roll autopilot; ``update(psi_rad, psi_ref_rad)`` → φ_r [rad] (limited).
+    """Heading hold on top of the roll autopilot; ``update(psi_rad, psi_ref_rad)`` → φ_r [rad]
+    (limited).
 
     The error is wrapped to (−π, π], so the aircraft turns the short way.
     """

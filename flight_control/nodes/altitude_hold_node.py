@@ -1,11 +1,13 @@
-"""``altitude_hold``: altitude hold θ_r = f(h_r − h, ḣ) on an inner pitch hold, with the auto-throttle.
+"""``altitude_hold``: altitude hold θ_r = f(h_r − h, ḣ) on an inner pitch hold, with the
+auto-throttle.
 
 The 747 gains file notes that elevator-only altitude hold is unstable at this condition
-(docs/autopilot.md), so the node also drives ``throttle`` from the airspeed error unless the parameter
-``airspeed_hold`` is false.  Subscribes ``setpoint/altitude`` (std_msgs/Float64, h_r [m] above the
-flat-Earth origin, = −z_ned) and ``setpoint/airspeed`` (std_msgs/Float64, V_r [m/s]); a setpoint not
-received yet holds the value at engagement.  Publishes ``elevator`` [rad] and ``throttle`` [0..1] on
-``actuator_cmd``.  Gains: ``altitude_hold.*``, ``pitch_hold.*``, ``airspeed_hold.*``.
+(docs/autopilot.md), so the node also drives ``throttle`` from the airspeed error unless the
+parameter ``airspeed_hold`` is false.  Subscribes ``setpoint/altitude`` (std_msgs/Float64, h_r [m]
+above the flat-Earth origin, = −z_ned) and ``setpoint/airspeed`` (std_msgs/Float64, V_r [m/s]); a
+setpoint not received yet holds the value at engagement.  Publishes ``elevator`` [rad] and
+``throttle`` [0..1] on ``actuator_cmd``.  Gains: ``altitude_hold.*``, ``pitch_hold.*``,
+``airspeed_hold.*``.
 """
 
 from flight_control import autopilot as ap

@@ -2,33 +2,34 @@
 
 A controller node
 
-* subscribes to the simulator's ``aero/state`` (sensor_msgs/JointState, reliable, depth 20): one message
-  per frame with the NED/FRD rigid-body state, the air data and the applied actuators of stamp t_k, so
-  each frame costs one delivery and one wake-up, and the sample is consistent by construction (an
-  earlier version assembled it from ``odom`` + ``aero/air_data`` + ``actuators``: three deliveries per
-  frame and controller, which made lockstep 2-3 times slower);
-* subscribes to its setpoint topics (std_msgs/Float64, or geometry_msgs/PointStamped for the quadrotor;
-  reliable, transient-local depth 1 so a late joiner gets the present value), created before the state
-  subscriptions;
-* publishes only its own channel(s) on ``actuator_cmd`` (sensor_msgs/JointState, ``name`` = channels,
-  ``position`` = values [rad, fraction or rad/s], ``header.stamp`` = t_k of the state answered,
-  ``header.frame_id`` = the participant name, default the node name) - the lockstep answer;
+* subscribes to the simulator's ``aero/state`` (sensor_msgs/JointState, reliable, depth 20): one
+  message per frame with the NED/FRD rigid-body state, the air data and the applied actuators of
+  stamp t_k, so each frame costs one delivery and one wake-up, and the sample is consistent by
+  construction (an earlier version assembled it from ``odom`` + ``aero/air_data`` + ``actuators``:
+  three deliveries per frame and controller, which made lockstep 2-3 times slower);
+* subscribes to its setpoint topics (std_msgs/Float64, or geometry_msgs/PointStamped for the
+  quadrotor; reliable, transient-local depth 1 so a late joiner gets the present value), created
+  before the state subscriptions;
+* publishes only its own channel(s) on ``actuator_cmd`` (sensor_msgs/JointState, ``name`` =
+  channels, ``position`` = values [rad, fraction or rad/s], ``header.stamp`` = t_k of the state
+  answered, ``header.frame_id`` = the participant name, default the node name) - the lockstep
+  answer;
 * runs at ``rate_hz`` on the sim clock: it steps on the first sample of each period
-  (``t_k // T > t_prev // T``, T = 1/rate_hz) and answers only those samples, which is the simulator's
-  ``name@rate_hz`` decimation rule; a repeated sample (the simulator re-offering a frame) is answered
-  again with the same command, without stepping; a stamp going back in time (simulator reset) resets
-  the loop;
+  (``t_k // T > t_prev // T``, T = 1/rate_hz) and answers only those samples, which is the
+  simulator's ``name@rate_hz`` decimation rule; a repeated sample (the simulator re-offering a
+  frame) is answered again with the same command, without stepping; a stamp going back in time
+  (simulator reset) resets the loop;
 * exposes its gains as ROS parameters ``<section>.<field>`` (the gains-file sections of
   :func:`flight_control.autopilot.load_gains`, SI/radian values), changeable live: each change is
   validated by the loop's own ``set_gains`` (refused with its reason, nothing changed) and applied
   bumplessly by it;
 * ``~/engage`` (std_srvs/SetBool): disengaged, it commands the trim value of its channel(s) (the
-  simulator's neutral, read from ``actuators`` at the first sample) and keeps answering; engaging again
-  starts from the actuator position it had (bumpless transfer).
+  simulator's neutral, read from ``actuators`` at the first sample) and keeps answering; engaging
+  again starts from the actuator position it had (bumpless transfer).
 
-With ``wait_for_setpoint`` true the node does not answer until every setpoint topic has delivered a value
-(deterministic lockstep starts when a launcher publishes the setpoints); otherwise a setpoint not yet
-received means "hold the value at engagement".
+With ``wait_for_setpoint`` true the node does not answer until every setpoint topic has delivered a
+value (deterministic lockstep starts when a launcher publishes the setpoints); otherwise a setpoint
+not yet received means "hold the value at engagement".
 """
 
 import math
@@ -75,7 +76,8 @@ _COMPLETE = 1  # one aero/state message is a complete sample
 
 @dataclass(frozen=True)
 class SetpointDef:
-    """A setpoint input: ``name`` (parameter/ key), ``topic``, ``unit`` (documentation), Float64 unless ``kind``."""
+    """A setpoint input: ``name`` (parameter/ key), ``topic``, ``unit`` (documentation), Float64
+    unless ``kind``."""
 
     name: str
     topic: str
@@ -90,10 +92,10 @@ class ControllerNode(Node):
     Hooks
     -----
     ``build_loops(dt_s)``: create the pure loops (gains from ``self.gains_file``).
-    ``gain_sections()``: ``{section: (loop_object_with_set_gains, gains_instance, declarations)}`` (the
-    gains' :class:`flight_sim.settings.SettingGroup`, whose parameter prefix is ``<section>.``).
-    ``engage_loops(sample, setpoints, outputs)``: bumpless engagement, ``outputs`` = applied actuators.
-    ``compute(sample, setpoints) -> tuple``: one step, one value per channel.
+    ``gain_sections()``: ``{section: (loop_object_with_set_gains, gains_instance, declarations)}``
+    (the gains' :class:`flight_sim.settings.SettingGroup`, whose parameter prefix is
+    ``<section>.``). ``engage_loops(sample, setpoints, outputs)``: bumpless engagement, ``outputs``
+    = applied actuators. ``compute(sample, setpoints) -> tuple``: one step, one value per channel.
     ``set_trim(trims)``: centre the loops' limits on the trim values (tuple per channel).
     """
 
@@ -130,9 +132,10 @@ class ControllerNode(Node):
                     self.create_subscription(Float64, s.topic, self._setpoint_cb(s), SETPOINT_QOS)
                 )
         self.pub_cmd = self.create_publisher(JointState, "actuator_cmd", STATE_QOS)
-        # One message per frame carries the whole sample (state, air data, applied actuators): one wake-up
-        # and one delivery per frame instead of three (docs/topics.md, "Controller nodes").
-        # raw: read from the CDR bytes (flight_ros.cdr_joint_state), rclpy's deserializer as fallback
+        # One message per frame carries the whole sample (state, air data, applied actuators): one
+        # wake-up and one delivery per frame instead of three (docs/topics.md, "Controller nodes").
+        # raw: read from the CDR bytes (flight_ros.cdr_joint_state), rclpy's deserializer as
+        # fallback
         self._fast.append(
             self.create_subscription(
                 JointState, "aero/state", self._on_state_raw, STATE_QOS, raw=True
@@ -142,7 +145,8 @@ class ControllerNode(Node):
         self._state_index = None
         self._state_names = None
         self.create_service(SetBool, "~/engage", self._on_engage)
-        # Stale-state watchdog on the steady clock (runs even when sim time stops, i.e. the simulator died).
+        # Stale-state watchdog on the steady clock (runs even when sim time stops, i.e. the
+        # simulator died).
         self.state_timeout_s = self._declare("state_timeout_s")
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self._last_sample_wall = None
@@ -187,8 +191,8 @@ class ControllerNode(Node):
     # ------------------------------------------------------------------ parameters
     def _declare(self, name, default=None):
         """Declare one of the node's own parameters from :data:`flight_control.settings.CONTROLLER`
-        (``default`` overrides the declared one: the gains file's rate, the node name); the value is checked
-        by the declaration."""
+        (``default`` overrides the declared one: the gains file's rate, the node name); the value
+        is checked by the declaration."""
         s = CONTROLLER[name]
         value = self.declare_parameter(
             name, s.default if default is None else default, rc.descriptor_from_setting(s)
@@ -218,8 +222,8 @@ class ControllerNode(Node):
         return cb
 
     def refuse(self, cause, text, period_s=2.0):
-        """Count a refused input under ``cause``; log it at most once per ``period_s`` per cause, with the
-        count since the last line (:class:`flight_ros.log_limit.LogRateLimiter`)."""
+        """Count a refused input under ``cause``; log it at most once per ``period_s`` per cause,
+        with the count since the last line (:class:`flight_ros.log_limit.LogRateLimiter`)."""
         self.refused[cause] = self.refused.get(cause, 0) + 1
         since = self._refusal_log.admit(cause, period_s)
         if since is None:
@@ -230,7 +234,8 @@ class ControllerNode(Node):
         )
 
     def point_setpoint(self, msg):
-        """PointStamped → NED (3,) [m]; ``header.frame_id`` 'ned' or ENU ('odom', 'map', '' = odom)."""
+        """PointStamped → NED (3,) [m]; ``header.frame_id`` 'ned' or ENU ('odom', 'map', '' =
+        odom)."""
         p = (msg.point.x, msg.point.y, msg.point.z)
         if not all(math.isfinite(v) for v in p):
             raise ValueError(f"position setpoint {p} is not finite")
@@ -266,11 +271,12 @@ class ControllerNode(Node):
         """Hook: leave the loops disengaged (default: nothing to do; the node sends trim)."""
 
     def _on_state_watchdog(self):
-        """Report (log + /diagnostics) when complete state samples stop arriving, and when they resume.
+        """Report (log + /diagnostics) when complete state samples stop arriving, and when they
+        resume.
 
-        While stale the node sends nothing (it has nothing to answer): the simulator holds the last command
-        it received, or engages its failsafe; the loops keep their state, and a simulator restart (sim time
-        going back) resets them at the next sample."""
+        While stale the node sends nothing (it has nothing to answer): the simulator holds the last
+        command it received, or engages its failsafe; the loops keep their state, and a simulator
+        restart (sim time going back) resets them at the next sample."""
         try:
             last = self._last_sample_wall
             if last is None or self.state_stale:
@@ -359,7 +365,8 @@ class ControllerNode(Node):
             self.get_logger().error(f"aero/state handling failed: {type(exc).__name__}: {exc}")
 
     def _index_state(self, names):
-        """Positions of the needed entries in an ``aero/state`` name list; None (refused) if any is missing."""
+        """Positions of the needed entries in an ``aero/state`` name list; None (refused) if any is
+        missing."""
         where = {n: i for i, n in enumerate(names)}
         needed = rc.AERO_STATE_NAMES[:13]
         missing = [n for n in needed if n not in where]
@@ -410,8 +417,8 @@ class ControllerNode(Node):
         sample = None if bad else self._sample(t_ns)
         bad = bad or sample_problem(sample, state_checked=True)
         if bad:
-            # Corrupted or hostile state: do not feed it to the loops (a NaN would stay in an integrator);
-            # answer this frame with the last command (hold), so lockstep goes on.
+            # Corrupted or hostile state: do not feed it to the loops (a NaN would stay in an
+            # integrator); answer this frame with the last command (hold), so lockstep goes on.
             self.refuse("state", f"state at t = {t_ns * 1e-9:.6f} s refused: {bad}")
             if self._last_answer is not None:
                 self._publish(t_ns, self._last_answer)
@@ -441,9 +448,9 @@ class ControllerNode(Node):
         self._publish(t_ns, values)
 
     def _publish(self, t_ns, values):
-        """Answer on ``actuator_cmd``: this node's channels, stamped ``t_ns``, frame_id = participant name
-        (serialized from a template made by rclpy once: :class:`flight_ros.cdr_joint_state.Template`;
-        an ordinary JointState on the wire)."""
+        """Answer on ``actuator_cmd``: this node's channels, stamped ``t_ns``, frame_id =
+        participant name (serialized from a template made by rclpy once:
+        :class:`flight_ros.cdr_joint_state.Template`; an ordinary JointState on the wire)."""
         if self._cmd_template is None:
             m = self.m_cmd
             m.name = list(self.CHANNELS)
@@ -453,6 +460,6 @@ class ControllerNode(Node):
 
 
 def main_for(cls, args=None, name=None):
-    """Console-script body shared by the controller nodes; ``name`` (the executable, e.g. ``pitch_hold``)
-    prefixes a start-up error, as the simulator's does."""
+    """Console-script body shared by the controller nodes; ``name`` (the executable, e.g.
+    ``pitch_hold``) prefixes a start-up error, as the simulator's does."""
     return rc.run_node(cls, args, name or cls.__name__)

@@ -1,6 +1,6 @@
-"""A controller node's gains as ROS parameters ``<section>.<field>`` (SI/radian values), declared from the
-gains' declarations and changeable live: each change is validated by the loop's own ``set_gains`` and
-applied bumplessly by it (:mod:`flight_control.nodes.controller_base`).
+"""A controller node's gains as ROS parameters ``<section>.<field>`` (SI/radian values), declared
+from the gains' declarations and changeable live: each change is validated by the loop's own
+``set_gains`` and applied bumplessly by it (:mod:`flight_control.nodes.controller_base`).
 """
 
 from rcl_interfaces.msg import SetParametersResult
@@ -11,8 +11,9 @@ from flight_ros import ros_convert as rc
 
 def gain_parameter_specs(group, gains):
     """(param name, value, descriptor) of every declared field of a gains dataclass (``group``: its
-    :class:`flight_sim.settings.SettingGroup`; parameters ``<section>.<field>`` in SI units, live-changeable:
-    each change is checked by the loop's ``set_gains``, i.e. by the same declaration)."""
+    :class:`flight_sim.settings.SettingGroup`; parameters ``<section>.<field>`` in SI units,
+    live-changeable: each change is checked by the loop's ``set_gains``, i.e. by the same
+    declaration)."""
     out = []
     for s in group:
         value = getattr(gains, s.name)
@@ -27,9 +28,9 @@ def gain_parameter_specs(group, gains):
 
 
 def declare_gain_parameters(node, sections):
-    """Declare ``<section>.<field>`` for every gain of ``sections`` (``{section: (loop, gains, declarations)}``,
-    :meth:`ControllerNode.gain_sections`); a value given at start-up is set through the loop's ``set_gains``
-    (ValueError with its reason when refused)."""
+    """Declare ``<section>.<field>`` for every gain of ``sections`` (``{section: (loop, gains,
+    declarations)}``, :meth:`ControllerNode.gain_sections`); a value given at start-up is set
+    through the loop's ``set_gains`` (ValueError with its reason when refused)."""
     for section, (_, gains, group) in sections.items():
         for name, default, desc in gain_parameter_specs(group, gains):
             value = node.declare_parameter(name, default, desc).value
@@ -41,8 +42,8 @@ def declare_gain_parameters(node, sections):
 
 
 def on_set_gain_parameters(sections, params, logger):
-    """The parameter callback of the gains: validate every gain change with the loop itself (refused: reason,
-    nothing changed), then apply; returns the SetParametersResult."""
+    """The parameter callback of the gains: validate every gain change with the loop itself
+    (refused: reason, nothing changed), then apply; returns the SetParametersResult."""
     try:
         changes = {}
         for prm in params:

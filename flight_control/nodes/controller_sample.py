@@ -1,7 +1,8 @@
 """The state sample a controller node steps on (:class:`Sample`, decoded from one ``aero/state``
-message by :func:`sample_from_state`), the checks that refuse a corrupted or hostile sample before it
-reaches the loops (:func:`state_problem`, :func:`sample_problem`), and the autopilot's measurement of it
-(:func:`measurement`).  Used by :mod:`flight_control.nodes.controller_base`; no ROS here.
+message by :func:`sample_from_state`), the checks that refuse a corrupted or hostile sample before
+it reaches the loops (:func:`state_problem`, :func:`sample_problem`), and the autopilot's
+measurement of it (:func:`measurement`).  Used by :mod:`flight_control.nodes.controller_base`; no
+ROS here.
 """
 
 import math
@@ -37,9 +38,9 @@ class Sample:
 
 
 def sample_from_state(t_ns, xs, air, act):
-    """The :class:`Sample` of stamp ``t_ns`` [ns] from the 13 rigid-body entries ``xs`` (list of floats), the air
-    data ``air`` and the applied actuators ``act`` (dicts) of one ``aero/state`` message (plain floats: numpy
-    calls on 3-vectors cost more than the arithmetic)."""
+    """The :class:`Sample` of stamp ``t_ns`` [ns] from the 13 rigid-body entries ``xs`` (list of
+    floats), the air data ``air`` and the applied actuators ``act`` (dicts) of one ``aero/state``
+    message (plain floats: numpy calls on 3-vectors cost more than the arithmetic)."""
     x = np.array(xs)
     phi, theta, psi = frames.euler_from_quat(xs[3:7])
     w, qx, qy, qz = xs[3:7]
@@ -69,7 +70,8 @@ def sample_from_state(t_ns, xs, air, act):
 
 
 def sample_problem(sample, state_checked=False):
-    """Why a sample cannot be used (non-finite state, air data or actuator value, degenerate quaternion), or ''.
+    """Why a sample cannot be used (non-finite state, air data or actuator value, degenerate
+    quaternion), or ''.
 
     ``state_checked``: the 13-entry state was already checked by :func:`state_problem`."""
     bad = "" if state_checked else state_problem(sample.x.tolist())
@@ -89,8 +91,8 @@ def sample_problem(sample, state_checked=False):
     return ""
 
 
-#: Bounds of a usable state (SI), far beyond any vehicle of this project: finite but absurd values (1e300)
-#: overflow inside the loops and stay there (held position, integrators).
+#: Bounds of a usable state (SI), far beyond any vehicle of this project: finite but absurd values
+#: (1e300) overflow inside the loops and stay there (held position, integrators).
 STATE_BOUNDS = (
     ("position", slice(0, 3), 1.0e7),
     ("velocity", slice(7, 10), 1.0e4),
@@ -99,9 +101,9 @@ STATE_BOUNDS = (
 
 
 def state_problem(x):
-    """Why a 13-entry rigid-body state (sequence of floats, :mod:`flight_sim.rigid_body` layout) cannot be
-    used, or '' (checked before Euler angles are computed from it: a zero quaternion raised
-    ZeroDivisionError there)."""
+    """Why a 13-entry rigid-body state (sequence of floats, :mod:`flight_sim.rigid_body` layout)
+    cannot be used, or '' (checked before Euler angles are computed from it: a zero quaternion
+    raised ZeroDivisionError there)."""
     if not all(math.isfinite(v) for v in x):
         return "non-finite state"
     for what, part, bound in STATE_BOUNDS:
@@ -114,7 +116,8 @@ def state_problem(x):
 
 
 def measurement(sample):
-    """:class:`flight_control.autopilot.AircraftMeasurement` of a sample (air data from the simulator)."""
+    """:class:`flight_control.autopilot.AircraftMeasurement` of a sample (air data from the
+    simulator)."""
     va = (
         sample.airspeed_mps
         if math.isfinite(sample.airspeed_mps)

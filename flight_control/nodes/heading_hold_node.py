@@ -1,7 +1,7 @@
 """``heading_hold``: heading hold φ_r = k_ψ wrap(ψ_r − ψ) on the roll autopilot (seed 001 loops).
 
-Subscribes ``setpoint/heading`` (std_msgs/Float64, ψ_r [rad] from north, positive east); the error is
-wrapped to (−π, π] so the aircraft turns the short way.  Publishes ``aileron`` [rad] on
+Subscribes ``setpoint/heading`` (std_msgs/Float64, ψ_r [rad] from north, positive east); the error
+is wrapped to (−π, π] so the aircraft turns the short way.  Publishes ``aileron`` [rad] on
 ``actuator_cmd``.  Gains: ``heading_hold.*`` and ``roll.*``.
 """
 

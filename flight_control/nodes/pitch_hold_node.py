@@ -2,7 +2,8 @@
 
 Subscribes ``setpoint/pitch`` (std_msgs/Float64, θ_r [rad], 3-2-1 Euler pitch of FRD w.r.t. NED);
 publishes ``elevator`` [rad] (positive trailing edge down) on ``actuator_cmd``.  Gains: parameters
-``pitch_hold.*`` (:class:`flight_control.autopilot.PitchHoldGains`).  Protocol: :mod:`flight_control.nodes.controller_base`.
+``pitch_hold.*`` (:class:`flight_control.autopilot.PitchHoldGains`).  Protocol:
+:mod:`flight_control.nodes.controller_base`.
 """
 
 from flight_control import autopilot as ap

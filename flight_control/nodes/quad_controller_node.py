@@ -1,16 +1,19 @@
-"""``quad_controller``: the cascaded quadrotor position/attitude autopilot of seed 001 as one process.
+"""``quad_controller``: the cascaded quadrotor position/attitude autopilot of seed 001 as one
+process.
 
-Wraps :class:`flight_control.quadrotor.QuadrotorController` (memoryless PD state feedback designed by
-pole placement or LQR from ``config/gains/quad_<vehicle>.yaml``).
+Wraps :class:`flight_control.quadrotor.QuadrotorController` (memoryless PD state feedback designed
+by pole placement or LQR from ``config/gains/quad_<vehicle>.yaml``).
 
-* Subscribes ``setpoint/position`` (geometry_msgs/PointStamped [m]; ``header.frame_id`` ``odom``/``map``/
-  empty = ENU per REP-103, or ``ned``) and ``setpoint/yaw`` (std_msgs/Float64, ψ_r [rad] from north,
-  positive east, NED).  Before a setpoint arrives it holds the position/heading at engagement.
+* Subscribes ``setpoint/position`` (geometry_msgs/PointStamped [m]; ``header.frame_id``
+  ``odom``/``map``/ empty = ENU per REP-103, or ``ned``) and ``setpoint/yaw`` (std_msgs/Float64,
+  ψ_r [rad] from north, positive east, NED).  Before a setpoint arrives it holds the
+  position/heading at engagement.
 * Publishes ``rotor_0..rotor_3`` commanded rotor speeds [rad/s] on ``actuator_cmd``.
-* Parameters: ``vehicle`` (x500), ``gains_file`` (default ``quad_<vehicle>``), ``method``; live-changeable
-  design parameters ``tuning.*`` (pole-placement ζ, ω_n, time constants) and limits: a change re-runs the
-  design (:func:`flight_control.quadrotor.design`) and is refused with the design's reason if it fails.
-  The law is memoryless, so a gain change is bumpless in the sense that no internal state jumps.
+* Parameters: ``vehicle`` (x500), ``gains_file`` (default ``quad_<vehicle>``), ``method``;
+  live-changeable design parameters ``tuning.*`` (pole-placement ζ, ω_n, time constants) and
+  limits: a change re-runs the design (:func:`flight_control.quadrotor.design`) and is refused with
+  the design's reason if it fails.  The law is memoryless, so a gain change is bumpless in the
+  sense that no internal state jumps.
 """
 
 from dataclasses import dataclass
@@ -76,7 +79,8 @@ class QuadTuning:
 
 
 class _Designer:
-    """``gains`` / ``set_gains`` face of the quadrotor design, for the base class' parameter handling."""
+    """``gains`` / ``set_gains`` face of the quadrotor design, for the base class' parameter
+    handling."""
 
     def __init__(self, plant, method, gains_file):
         self.plant = plant

@@ -1,8 +1,10 @@
-"""``roll_autopilot``: bank-angle hold, outer p_r = k_φ(φ_r − φ) on inner δa = k_p(p_r − p) (seed 001).
+"""``roll_autopilot``: bank-angle hold, outer p_r = k_φ(φ_r − φ) on inner δa = k_p(p_r − p) (seed
+001).
 
 Subscribes ``setpoint/roll`` (std_msgs/Float64, φ_r [rad], positive right wing down); publishes
 ``aileron`` [rad] (positive right aileron down) on ``actuator_cmd``.  Gains: parameters ``roll.*``
-(:class:`flight_control.autopilot.RollGains`).  Protocol: :mod:`flight_control.nodes.controller_base`.
+(:class:`flight_control.autopilot.RollGains`).  Protocol:
+:mod:`flight_control.nodes.controller_base`.
 """
 
 from flight_control import autopilot as ap

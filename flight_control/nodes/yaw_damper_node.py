@@ -1,8 +1,9 @@
 """``yaw_damper``: washout yaw damper δr = δr_trim − k_r W(s) r − k_β β, W = s/(s + ω0) (seed 001).
 
-No setpoint; reads r from ``odom`` and β from ``aero/air_data``; publishes ``rudder`` [rad] (positive
-trailing edge left) on ``actuator_cmd``.  Gains: parameters ``yaw_damper.*``
-(:class:`flight_control.autopilot.YawDamperGains`).  Protocol: :mod:`flight_control.nodes.controller_base`.
+No setpoint; reads r from ``odom`` and β from ``aero/air_data``; publishes ``rudder`` [rad]
+(positive trailing edge left) on ``actuator_cmd``.  Gains: parameters ``yaw_damper.*``
+(:class:`flight_control.autopilot.YawDamperGains`).  Protocol:
+:mod:`flight_control.nodes.controller_base`.
 """
 
 from flight_control import autopilot as ap

@@ -1,5 +1,6 @@
-"""The discrete quadrotor controller (:mod:`flight_control.quadrotor`): setpoints, the nonlinear law's limits and
-:class:`QuadrotorController`, which drives the compiled kernels of :mod:`flight_control.quadrotor.kernels`."""
+"""The discrete quadrotor controller (:mod:`flight_control.quadrotor`): setpoints, the nonlinear
+law's limits and :class:`QuadrotorController`, which drives the compiled kernels of
+:mod:`flight_control.quadrotor.kernels`."""
 
 from __future__ import annotations
 
@@ -38,8 +39,9 @@ if TYPE_CHECKING:
     from flight_control.quadrotor.design import QuadGains
     from flight_sim.quadrotor import QuadrotorParams, QuadrotorPlant
 
-#: Limits of the nonlinear law (the gains files' ``limits`` section).  Tilt (0, 80] deg: 80 deg is where the
-#: 1/(cos φ cos θ) thrust correction reaches 5.8 (33 at 80 deg on both axes); speeds unbounded above.
+#: Limits of the nonlinear law (the gains files' ``limits`` section).  Tilt (0, 80] deg: 80 deg is
+#: where the 1/(cos φ cos θ) thrust correction reaches 5.8 (33 at 80 deg on both axes); speeds
+#: unbounded above.
 LIMITS = SettingGroup(
     "quadrotor gains: limits",
     "Limits of the nonlinear law.",
@@ -76,8 +78,8 @@ LIMITS = SettingGroup(
 
 @dataclass(frozen=True)
 class ControlLimits:
-    """Nonlinear-law limits (:data:`LIMITS`): tilt command [rad], horizontal speed command [m/s] per
-    heading-frame axis, vertical speed command [m/s]."""
+    """Nonlinear-law limits (:data:`LIMITS`): tilt command [rad], horizontal speed command [m/s]
+    per heading-frame axis, vertical speed command [m/s]."""
 
     max_tilt_rad: float = LIMITS["max_tilt_rad"].default
     max_speed_mps: float = LIMITS["max_speed_mps"].default
@@ -117,7 +119,8 @@ class QuadSetpoint:
 
 @dataclass(frozen=True)
 class AttitudeSetpoint:
-    """Attitude-hold setpoint: roll φ, pitch θ, yaw ψ [rad] and NED down position z [m] (altitude hold)."""
+    """Attitude-hold setpoint: roll φ, pitch θ, yaw ψ [rad] and NED down position z [m] (altitude
+    hold)."""
 
     phi_rad: float
     theta_rad: float
@@ -142,11 +145,13 @@ class AttitudeSetpoint:
 
 
 class QuadrotorController:
-    """Discrete cascaded autopilot: ``step(t, state, setpoint) -> rotor speed commands [rad/s] (4,)``.
+    """Discrete cascaded autopilot: ``step(t, state, setpoint) -> rotor speed commands [rad/s]
+    (4,)``.
 
     Memoryless (PD state feedback), so a call at any rate is valid; ``t`` [s] is accepted for the
     common controller interface.  After each call ``last_wrench_desired`` and ``last_wrench`` (the
-    allocated, achievable one) hold [Z_c, L_c, M_c, N_c] and ``saturated`` tells whether they differ.
+    allocated, achievable one) hold [Z_c, L_c, M_c, N_c] and ``saturated`` tells whether they
+    differ.
 
     Parameters
     ----------
@@ -165,7 +170,8 @@ class QuadrotorController:
         self._out = np.zeros(12)
 
     def kernel_params(self) -> npt.NDArray[np.float64]:
-        """The controller parameter vector (N_CPARAMS,) read by :func:`control_law` (C_* layout)."""
+        """The controller parameter vector (N_CPARAMS,) read by :func:`control_law` (C_*
+        layout)."""
         g, lim, p = self.gains, self.limits, self.params
         cp = np.zeros(N_CPARAMS)
         cp[C_KLAT : C_KLAT + 4] = g.k_lat
@@ -208,7 +214,8 @@ class QuadrotorController:
     def step_attitude(
         self, t: float, state: npt.ArrayLike, setpoint: AttitudeSetpoint
     ) -> npt.NDArray[np.float64]:
-        """Rotor speed commands [rad/s] (4,) holding an :class:`AttitudeSetpoint` (inner loops only)."""
+        """Rotor speed commands [rad/s] (4,) holding an :class:`AttitudeSetpoint` (inner loops
+        only)."""
         control_law(_as_state(state), setpoint._array, MODE_ATTITUDE, self._cp, self._out)
         return self._out[0:4].copy()
 
@@ -221,7 +228,8 @@ class QuadrotorController:
         dt: float,
         n_steps: int,
     ) -> npt.NDArray[np.float64]:
-        """Fly ``n_steps`` closed-loop steps of dt [s] from t0 in one call (:func:`closed_loop_run`).
+        """Fly ``n_steps`` closed-loop steps of dt [s] from t0 in one call
+        (:func:`closed_loop_run`).
 
         ``x`` (17,) is advanced in place and returned; the plant's wind must be calm or constant.
         Identical to alternating :meth:`step` and ``plant.step``.

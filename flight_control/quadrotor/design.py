@@ -1,5 +1,5 @@
-"""Gain design of the quadrotor autopilot (:mod:`flight_control.quadrotor`): pole placement and LQR on the
-hover models of :mod:`flight_sim.quadrotor_linear`, with the closed-loop eigenvalue report.
+"""Gain design of the quadrotor autopilot (:mod:`flight_control.quadrotor`): pole placement and LQR
+on the hover models of :mod:`flight_sim.quadrotor_linear`, with the closed-loop eigenvalue report.
 
 The laws and the design rules are written out in the package docstring.
 """
@@ -31,8 +31,9 @@ def _check_positive(name: str, value: float) -> None:
         raise ValueError(f"{name} must be a finite positive number, got {value!r}")
 
 
-#: A second-order loop's specification (the gains files' ``attitude``/``altitude``/``yaw`` mappings).  ω_n up
-#: to 100 rad/s: the quad_controller node's bound (the files had none); the fastest shipped loop is 10 rad/s.
+#: A second-order loop's specification (the gains files' ``attitude``/``altitude``/``yaw``
+#: mappings).  ω_n up to 100 rad/s: the quad_controller node's bound (the files had none); the
+#: fastest shipped loop is 10 rad/s.
 LOOP = SettingGroup(
     "quadrotor gains: pole_placement.<loop>",
     "One second-order loop (attitude, altitude, yaw).",
@@ -50,7 +51,8 @@ LOOP = SettingGroup(
     ),
 )
 
-#: The horizontal loops' time constants (the node's upper bounds, the files had none: shipped 0.3-5 s).
+#: The horizontal loops' time constants (the node's upper bounds, the files had none: shipped 0.3-5
+#: s).
 POLE_PLACEMENT = SettingGroup(
     "quadrotor gains: pole_placement",
     "Time constants of the horizontal loops.",
@@ -79,7 +81,8 @@ POLE_PLACEMENT = SettingGroup(
 
 @dataclass(frozen=True)
 class LoopSpec:
-    """Second-order loop specification: damping ratio ζ [-] in (0, 2] and natural frequency ω_n [rad/s]."""
+    """Second-order loop specification: damping ratio ζ [-] in (0, 2] and natural frequency ω_n
+    [rad/s]."""
 
     zeta: float
     omega_n_radps: float
@@ -124,7 +127,8 @@ class PolePlacementSpec:
 
 @dataclass(frozen=True)
 class BrysonWeights:
-    """LQR weights by Bryson's rule for one subsystem: largest acceptable state deviations and input."""
+    """LQR weights by Bryson's rule for one subsystem: largest acceptable state deviations and
+    input."""
 
     max_state: tuple[float, ...]
     max_input: float
@@ -148,7 +152,8 @@ class BrysonWeights:
 
 @dataclass(frozen=True)
 class LqrSpec:
-    """Bryson weights of the four hover subsystems (state orders as in :mod:`flight_sim.quadrotor_linear`)."""
+    """Bryson weights of the four hover subsystems (state orders as in
+    :mod:`flight_sim.quadrotor_linear`)."""
 
     longitudinal: BrysonWeights
     lateral: BrysonWeights
@@ -204,7 +209,8 @@ class LoopReport:
 
 @dataclass(frozen=True)
 class DesignReport:
-    """Result of :func:`design`: gains, per-loop pole report, the settling-time predictions of the seed."""
+    """Result of :func:`design`: gains, per-loop pole report, the settling-time predictions of the
+    seed."""
 
     gains: QuadGains
     loops: tuple[LoopReport, ...]
@@ -214,7 +220,8 @@ class DesignReport:
     outer_settling_time_s: float
 
     def loop(self, name: str) -> LoopReport:
-        """The report of subsystem ``name`` (``longitudinal``, ``lateral``, ``vertical``, ``spin``)."""
+        """The report of subsystem ``name`` (``longitudinal``, ``lateral``, ``vertical``,
+        ``spin``)."""
         for r in self.loops:
             if r.name == name:
                 return r
@@ -255,7 +262,8 @@ def pole_placement_gains(params: QuadrotorParams, spec: PolePlacementSpec) -> Qu
 
 
 def lqr_gains(models: HoverModels, spec: LqrSpec) -> QuadGains:
-    """LQR gains (python-control ``lqr``) on the decoupled hover models; returns :class:`QuadGains`."""
+    """LQR gains (python-control ``lqr``) on the decoupled hover models; returns
+    :class:`QuadGains`."""
     import control
 
     ks: dict[str, tuple[float, ...]] = {}
@@ -286,8 +294,9 @@ def design(plant: QuadrotorPlant, method: str, spec: PolePlacementSpec | LqrSpec
     DesignReport
         For pole placement, a loop's ``designed_poles`` are the seed's targets: the attitude pair,
         −1/T_v and −1/T for the horizontal loops, the (ζ, ω_n) pairs for altitude and yaw.  For LQR
-        they are the LQR closed-loop poles.  ``attitude_poles_roll/pitch`` are the eigenvalues of the
-        (φ, p) / (θ, q) inner loops alone (exactly the attitude spec's poles under pole placement).
+        they are the LQR closed-loop poles.  ``attitude_poles_roll/pitch`` are the eigenvalues of
+        the (φ, p) / (θ, q) inner loops alone (exactly the attitude spec's poles under pole
+        placement).
     """
     models = hover_models(plant)
     designed: dict[str, npt.NDArray[np.inexact[Any]]] | None

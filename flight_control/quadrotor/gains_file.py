@@ -1,4 +1,5 @@
-"""Quadrotor gains files (``config/gains/quad_*.yaml``): :func:`load_gains` and :func:`controller_from_files`.
+"""Quadrotor gains files (``config/gains/quad_*.yaml``): :func:`load_gains` and
+:func:`controller_from_files`.
 
 Errors are :class:`flight_sim.config.ConfigError` naming the file and key.
 """
@@ -32,8 +33,9 @@ def _flat(loop: str, doc: str) -> tuple[Setting, ...]:
     return tuple(replace(s, name=f"{loop}_{s.name}", doc=f"{s.doc} of the {doc}") for s in LOOP)
 
 
-#: The pole-placement spec and limits as one flat group: the quad_controller node's ``tuning.*`` parameters
-#: (:class:`flight_control.nodes.quad_controller_node.QuadTuning`), made from the same declarations.
+#: The pole-placement spec and limits as one flat group: the quad_controller node's ``tuning.*``
+#: parameters (:class:`flight_control.nodes.quad_controller_node.QuadTuning`), made from the same
+#: declarations.
 TUNING = SettingGroup(
     "quadrotor tuning",
     "The quad_controller node's live `tuning.*` parameters (pole placement and limits, SI units).",
@@ -50,7 +52,8 @@ TUNING = SettingGroup(
 
 @dataclass(frozen=True)
 class GainsFile:
-    """Everything a gains file defines: the selected method, both specs, the limits, the vehicle it is for."""
+    """Everything a gains file defines: the selected method, both specs, the limits, the vehicle it
+    is for."""
 
     method: str
     pole_placement: PolePlacementSpec
@@ -83,7 +86,8 @@ def _bryson(reader: ConfigReader, name: str, n: int) -> BrysonWeights:
 
 
 def load_gains(name_or_path: str | os.PathLike[str]) -> GainsFile:
-    """Read and validate a quadrotor gains file (stem under config/gains or a path): :class:`GainsFile`.
+    """Read and validate a quadrotor gains file (stem under config/gains or a path):
+    :class:`GainsFile`.
 
     Errors are :class:`flight_sim.config.ConfigError` naming the file and key.
     """

@@ -1,6 +1,6 @@
-"""Compiled kernels of the quadrotor autopilot (:mod:`flight_control.quadrotor`): the control law, the
-prioritised allocation and the fused closed loop, written once in plain Python on float64 arrays and
-compiled by numba when it is available (``*_py`` = the interpreted reference).
+"""Compiled kernels of the quadrotor autopilot (:mod:`flight_control.quadrotor`): the control law,
+the prioritised allocation and the fused closed loop, written once in plain Python on float64
+arrays and compiled by numba when it is available (``*_py`` = the interpreted reference).
 """
 
 from __future__ import annotations
@@ -40,7 +40,8 @@ def allocate_py(
     n: float,  # noqa: E741
     f: npt.NDArray[np.float64],
 ) -> npt.NDArray[np.float64]:
-    """Prioritised allocation (see :func:`allocate`) into ``f`` (4,); ``minv`` (16,) M⁻¹ row-major."""
+    """Prioritised allocation (see :func:`allocate`) into ``f`` (4,); ``minv`` (16,) M⁻¹
+    row-major."""
     fmin = 1e300
     fmax = -1e300
     for i in range(4):
@@ -82,8 +83,8 @@ def allocate_py(
 def attitude_and_ned_velocity_py(
     q0: float, q1: float, q2: float, q3: float, u: float, v: float, w: float
 ) -> tuple[float, float, float, float, float, float, float, float]:
-    """(φ, θ, ψ) [rad], NED velocity (ẋ, ẏ, ż) [m/s], cos θ, cos φ from a unit quaternion [w, x, y, z]
-    (FRD from NED) and the FRD velocity [m/s]."""
+    """(φ, θ, ψ) [rad], NED velocity (ẋ, ẏ, ż) [m/s], cos θ, cos φ from a unit quaternion [w, x, y,
+    z] (FRD from NED) and the FRD velocity [m/s]."""
     r = quat_dcm_frd_from_ned(q0, q1, q2, q3)  # R_E^B row-major: r[0] = R11, r[1] = R12, ...
     theta = math.asin(min(1.0, max(-1.0, -r[2])))
     phi = math.atan2(r[5], r[8])
@@ -183,9 +184,11 @@ def _control_law_src(
     return out
 
 
-#: The control law as interpreted Python (its two helpers are the compiled kernels when numba is present).
+#: The control law as interpreted Python (its two helpers are the compiled kernels when numba is
+#: present).
 control_law_py = _control_law_src
-#: The control law used by :class:`QuadrotorController` (compiled and cached when numba is available).
+#: The control law used by :class:`QuadrotorController` (compiled and cached when numba is
+#: available).
 control_law = jit(_control_law_src)
 
 
@@ -201,7 +204,8 @@ def _closed_loop_run_src(
     work: npt.NDArray[np.float64],
     out: npt.NDArray[np.float64],
 ) -> npt.NDArray[np.float64]:
-    """``n_steps`` closed-loop steps (control law, then one RK4 plant step) from t0 [s]; x in place."""
+    """``n_steps`` closed-loop steps (control law, then one RK4 plant step) from t0 [s]; x in
+    place."""
     t = t0
     for _ in range(n_steps):
         control_law(x, sp, mode, cp, out)
@@ -211,19 +215,21 @@ def _closed_loop_run_src(
 
 
 #: Fused closed loop (compiled when numba is available): the same calls as
-#: ``QuadrotorController.step`` followed by ``QuadrotorPlant.step``, without the interpreter between them.
+#: ``QuadrotorController.step`` followed by ``QuadrotorPlant.step``, without the interpreter
+#: between them.
 closed_loop_run = jit(_closed_loop_run_src)
 
 
 def allocate(
     params: QuadrotorParams, wrench: Sequence[float] | npt.NDArray[np.float64]
 ) -> npt.NDArray[np.float64]:
-    """Rotor thrusts [N] (4,) for a desired wrench [Z_c, L_c, M_c, N_c], respecting the thrust limits.
+    """Rotor thrusts [N] (4,) for a desired wrench [Z_c, L_c, M_c, N_c], respecting the thrust
+    limits.
 
     Priority when the rotors saturate (attitude first):
 
-    1. roll/pitch differential thrust ``M⁻¹ [0, L, M, 0]``; if its spread exceeds the thrust range it
-       is scaled down (direction kept);
+    1. roll/pitch differential thrust ``M⁻¹ [0, L, M, 0]``; if its spread exceeds the thrust range
+       it is scaled down (direction kept);
     2. the collective part ``M⁻¹ [Z, 0, 0, 0]`` is clipped to what is left of the range;
     3. the yaw part ``M⁻¹ [0, 0, 0, N]`` is scaled by the largest factor in [0, 1] that still fits.
 
@@ -243,7 +249,8 @@ def allocate(
     )
 
 
-#: plain-float twin (every compiled kernel it calls replaced by its Python source): no dispatch per call
+#: plain-float twin (every compiled kernel it calls replaced by its Python source): no dispatch per
+#: call
 _attitude_and_ned_velocity_twin = python_twin(attitude_and_ned_velocity_py)
 
 

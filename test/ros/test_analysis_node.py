@@ -8,7 +8,8 @@ References
   λ = −0.0033 ± 0.0672j, dutch roll λ = −0.0330 ± 0.9465j, roll subsidence λ = −0.5625, spiral
   λ = −0.0073 [1/s].  Tolerance 2 % on ω_n and 3 % on ζ: our model is the full nonlinear one
   linearized numerically (the seed's matrices are the stability-axis linear model).
-* ``flight-analyze linearize --json`` (engineer B's CLI): the service must answer the same A, B, C, D.
+* ``flight-analyze linearize --json`` (engineer B's CLI): the service must answer the same A, B, C,
+  D.
 """
 
 import io

@@ -191,8 +191,8 @@ def test_kill_9_leaves_bag_readable_up_to_last_flush(ros_env, tmp_path):
         assert idx == list(range(idx[0], idx[0] + len(idx)))  # no gaps, every message decoded
         last_sent_ns = int(msgs[-1][2].data.split()[1])
         # flush period 0.5 s: the bag lost at most ~1 s before the kill (0.5 s + delivery and
-        # scheduling delay); 1.5 s bound because the CI machine (2 cores) runs the suite in parallel
-        # with other process-heavy tests (load average 10+ observed)
+        # scheduling delay); 1.5 s bound because the CI machine (2 cores) runs the suite in
+        # parallel with other process-heavy tests (load average 10+ observed)
         assert t_kill_ns - last_sent_ns < 1.5e9
 
 

@@ -2,23 +2,25 @@
 """Faults (issue 8): kill -9 of a controller, of the simulator, of the logger; signals to ``fly``;
 numerical divergence and leaving the validity range.
 
-Every node is a subprocess (``ros_env``: own ROS domain, localhost discovery); this process observes the
-topics with rclpy (:class:`test_fuzz.RosProbe`).  The vehicle is the x500 quadrotor (config/vehicles/x500.yaml)
-hovering 10 m up in real time at 100 Hz with ``quad_controller`` at 100 Hz (one command period = 10 ms).
+Every node is a subprocess (``ros_env``: own ROS domain, localhost discovery); this process
+observes the topics with rclpy (:class:`test_fuzz.RosProbe`).  The vehicle is the x500 quadrotor
+(config/vehicles/x500.yaml) hovering 10 m up in real time at 100 Hz with ``quad_controller`` at 100
+Hz (one command period = 10 ms).
 
 Criteria and where they come from (issue 8):
 
-* controller killed: the simulator's failsafe engages within two command periods (``command_timeout_s`` =
-  15 ms: the channel goes to neutral at the second missed period) and says so on ``/diagnostics``;
-  restarted, the controller re-engages bumplessly (its first command within 5 % of the rotor range of the
-  applied rotor speed) and the relaxed criterion holds: altitude within 0.5 m of its value before the kill
-  over the 3 s after re-engagement.
-* simulator killed: the controller reports the stale state (log and ``/diagnostics``) and sends nothing;
-  restarted, the controller resumes (answers the new frames).
-* logger killed: the bag is readable up to its last flush; a restarted logger writes a new bag and the
-  old one is unchanged.
+* controller killed: the simulator's failsafe engages within two command periods
+  (``command_timeout_s`` = 15 ms: the channel goes to neutral at the second missed period) and says
+  so on ``/diagnostics``; restarted, the controller re-engages bumplessly (its first command within
+  5 % of the rotor range of the applied rotor speed) and the relaxed criterion holds: altitude
+  within 0.5 m of its value before the kill over the 3 s after re-engagement.
+* simulator killed: the controller reports the stale state (log and ``/diagnostics``) and sends
+  nothing; restarted, the controller resumes (answers the new frames).
+* logger killed: the bag is readable up to its last flush; a restarted logger writes a new bag and
+  the old one is unchanged.
 * ``fly`` interrupted with SIGINT or SIGTERM: every child ends and no process of the run is left.
-* divergence / validity: the run stops with the reason on ``/diagnostics`` and in the log, no traceback.
+* divergence / validity: the run stops with the reason on ``/diagnostics`` and in the log, no
+  traceback.
 """
 
 import hashlib
@@ -73,8 +75,9 @@ class Observer:
         from rclpy.qos import QoSProfile, ReliabilityPolicy
         from sensor_msgs.msg import JointState
 
-        # deep enough that this process never loses a sample while it lags (up to 5x real time in lockstep,
-        # five topics): a lost /actuators sample would put the measured failsafe at a later frame
+        # deep enough that this process never loses a sample while it lags (up to 5x real time in
+        # lockstep, five topics): a lost /actuators sample would put the measured failsafe at a
+        # later frame
         qos = QoSProfile(depth=10000, reliability=ReliabilityPolicy.RELIABLE)
         self.odom, self.act, self.cmd, self.diag, self.pitch = [], [], [], [], []
         n = probe.node
@@ -135,9 +138,10 @@ class Observer:
 
 
 class Pacer:
-    """A second lockstep participant ("pacer", as ``fly`` is one): answers each new frame with an empty
-    command, at most one frame per ``period_s`` of wall time, so the simulator keeps running at about real
-    time while the controller is down (alone it would free-run once the controller timed out)."""
+    """A second lockstep participant ("pacer", as ``fly`` is one): answers each new frame with an
+    empty command, at most one frame per ``period_s`` of wall time, so the simulator keeps running
+    at about real time while the controller is down (alone it would free-run once the controller
+    timed out)."""
 
     def __init__(self, probe, obs, period_s=PERIOD_S):
         import threading
@@ -241,7 +245,8 @@ def _wait_flying(probe, obs, procs, n_cmds=100):
 
 
 def _settled(count, quiet_s):
-    """A condition for ``probe.wait``: true once ``count()`` has not changed for ``quiet_s`` seconds."""
+    """A condition for ``probe.wait``: true once ``count()`` has not changed for ``quiet_s``
+    seconds."""
     state = {"n": None, "since": time.monotonic()}
 
     def check():
@@ -254,9 +259,9 @@ def _settled(count, quiet_s):
 
 
 def test_controller_killed_failsafe_then_bumpless_restart(b747_lockstep, ros_env):
-    """747 with pitch_hold (PID, seed 001) in lockstep, so that the command answering frame k is the one
-    applied from frame k (no transport latency in the measurement): the last command answered frame s, the
-    failsafe must show at s + 2 periods at the latest."""
+    """747 with pitch_hold (PID, seed 001) in lockstep, so that the command answering frame k is
+    the one applied from frame k (no transport latency in the measurement): the last command
+    answered frame s, the failsafe must show at s + 2 periods at the latest."""
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
     from std_msgs.msg import Float64
 
@@ -292,8 +297,8 @@ def test_controller_killed_failsafe_then_bumpless_restart(b747_lockstep, ros_env
     ), "no failsafe on /diagnostics"
     fs = [d for d in obs.statuses("simulator: failsafe", t_kill) if _level(d) != 0][0]
     print(f"\nFAULT failsafe diagnostic: level {_level(fs)} '{fs.message}'")
-    # this process may still be working through queued samples when the diagnostic arrives: wait until the
-    # dead controller's commands stop coming in, then for the neutral frame
+    # this process may still be working through queued samples when the diagnostic arrives: wait
+    # until the dead controller's commands stop coming in, then for the neutral frame
     assert probe.wait(_settled(lambda: len(obs.cmds_from("pitch_hold")), quiet_s=0.5), 20)
     last_stamp = obs.cmds_from("pitch_hold")[-1][0]
 
@@ -335,7 +340,8 @@ def test_controller_killed_failsafe_then_bumpless_restart(b747_lockstep, ros_env
         lambda: any(_level(d) == 0 for d in obs.statuses("simulator: failsafe", t_restart)), 20
     ), "failsafe not cleared after the restart"
     # Relaxed criterion: |theta - theta_ref| < 0.5 deg from 20 s after re-engagement to 25 s (the scenario
-    # b747_pitch_step asks 0.05 deg over the last 5 s of 30 s from trim; relaxed tenfold after a fault).
+    # b747_pitch_step asks 0.05 deg over the last 5 s of 30 s from trim; relaxed tenfold after a
+    # fault).
     t_first = first[0]
     assert probe.wait(lambda: obs.odom[-1][0] >= t_first + 25 * 10**9, 120), "run too slow"
     err = [
@@ -405,8 +411,9 @@ LEASE_S = 20.0  # Fast DDS default participant lease duration [s] (the rmw does 
 
 
 def _wait_for_flushed_odom(directory, old_bag, count, timeout_s):
-    """Seconds until a bag in ``directory`` other than ``old_bag`` holds more than ``count`` flushed odom
-    messages (every flush leaves a complete MCAP: docs/bags.md), or None after ``timeout_s``."""
+    """Seconds until a bag in ``directory`` other than ``old_bag`` holds more than ``count``
+    flushed odom messages (every flush leaves a complete MCAP: docs/bags.md), or None after
+    ``timeout_s``."""
     t0 = time.monotonic()
     while time.monotonic() - t0 < timeout_s:
         for bag in directory.glob("flight_*"):
@@ -423,10 +430,11 @@ def _wait_for_flushed_odom(directory, old_bag, count, timeout_s):
 
 
 def test_logger_killed_bag_readable_restart_writes_a_new_bag(ros_env, tmp_path):
-    """The bag of a logger killed with SIGKILL holds everything up to its last flush (the analysis node
-    flushes every 0.5 s: docs/bags.md); checked against the odom samples this test received from 1 s after
-    the logger subscribed to 1 s (two flush periods) before the kill.  Restarted with the same command line
-    in the same directory (default bag name), it writes a new bag and the old one stays byte-identical."""
+    """The bag of a logger killed with SIGKILL holds everything up to its last flush (the analysis
+    node flushes every 0.5 s: docs/bags.md); checked against the odom samples this test received
+    from 1 s after the logger subscribed to 1 s (two flush periods) before the kill.  Restarted
+    with the same command line in the same directory (default bag name), it writes a new bag and
+    the old one stays byte-identical."""
     sim = NodeProcess("simulator", _sim_args(), ros_env)
     probe = RosProbe(ros_env)
     obs = Observer(probe)
@@ -459,9 +467,10 @@ def test_logger_killed_bag_readable_restart_writes_a_new_bag(ros_env, tmp_path):
         assert logger.wait_for(r"recording /odom", 90), "restart did not record:\n" + "\n".join(
             logger.output()[-10:]
         )
-        # after a SIGKILL the simulator still holds the dead recorder's participant until its lease ends
-        # (Fast DDS default 20 s), and matching the new one takes longer than after a clean stop (measured
-        # 0.3-3.1 s to the first flushed odom against ~0.5 s; docs/bags.md), so wait for data, within the lease
+        # after a SIGKILL the simulator still holds the dead recorder's participant until its lease
+        # ends (Fast DDS default 20 s), and matching the new one takes longer than after a clean
+        # stop (measured 0.3-3.1 s to the first flushed odom against ~0.5 s; docs/bags.md), so wait
+        # for data, within the lease
         delay = _wait_for_flushed_odom(tmp_path, first, 10, LEASE_S + 5.0)
         print(
             f"FAULT restarted logger: first > 10 odom messages flushed {delay} s after it subscribed"
@@ -511,7 +520,8 @@ def test_logger_restart_with_an_existing_explicit_bag_name_overwrites_nothing(ro
 
 # ----------------------------------------------------------------------------- fly and signals
 def _processes_with_env(key, value):
-    """PIDs (not this process) whose environment has ``key=value`` (the test's unique ROS_DOMAIN_ID)."""
+    """PIDs (not this process) whose environment has ``key=value`` (the test's unique
+    ROS_DOMAIN_ID)."""
     needle = f"{key}={value}".encode()
     out = []
     for d in Path("/proc").iterdir():
@@ -581,8 +591,9 @@ def test_fly_stops_every_child_on_signal(ros_env, tmp_path, sig):
 
 # ----------------------------------------------------------------------------- divergence and validity range
 def _halt_case(ros_env, sim_args, command):
-    """Start the simulator, send ``command`` = (names, values) every 50 ms stamped with the latest state,
-    and return (node, observer, probe, halted diagnostic message) once the run reports it stopped."""
+    """Start the simulator, send ``command`` = (names, values) every 50 ms stamped with the latest
+    state, and return (node, observer, probe, halted diagnostic message) once the run reports it
+    stopped."""
     from rclpy.qos import QoSProfile, ReliabilityPolicy
     from sensor_msgs.msg import JointState
 
@@ -629,8 +640,8 @@ def _check_halted(node, obs, message, expect):
 
 
 def test_alpha_beyond_the_table_stops_the_run(ros_env):
-    # full nose-up elevator (b747_cruise.yaml: elevator min -22 deg; negative = trailing edge up) pitches the
-    # 747 beyond the data's alpha_max = 12 deg (validity section of the vehicle file)
+    # full nose-up elevator (b747_cruise.yaml: elevator min -22 deg; negative = trailing edge up)
+    # pitches the 747 beyond the data's alpha_max = 12 deg (validity section of the vehicle file)
     node, obs, probe, msg = _halt_case(
         ros_env,
         ["-p", "vehicle:=b747_cruise", "-p", "mode:=realtime"],
@@ -677,7 +688,8 @@ def test_ground_contact_stops_the_run_and_reset_resumes(ros_env):
 
 
 def test_numerical_divergence_stops_the_run(ros_env):
-    # a finite but absurd initial body speed (1e160 m/s): drag ~ V^2 overflows to inf at the first step
+    # a finite but absurd initial body speed (1e160 m/s): drag ~ V^2 overflows to inf at the first
+    # step
     state = [
         0.0,
         0.0,

@@ -1,16 +1,18 @@
 """Multi-process tests of the scenario launcher ``fly`` (topic level, HIL style).
 
-Every test runs ``fly`` as a subprocess on its own ROS_DOMAIN_ID with localhost discovery (``ros_env``),
-with an explicit wall-clock timeout, and checks its exit status; the nodes ``fly`` starts are separate
-processes that only talk through topics.
+Every test runs ``fly`` as a subprocess on its own ROS_DOMAIN_ID with localhost discovery
+(``ros_env``), with an explicit wall-clock timeout, and checks its exit status; the nodes ``fly``
+starts are separate processes that only talk through topics.
 
-Run as a script (``python test/ros/test_fly.py roll``), this file is also the *user's controller* of
-the tests: a node outside the package that subscribes to ``odom`` and ``setpoint/roll`` and publishes
-``aileron`` on ``actuator_cmd`` — the same :class:`flight_control.autopilot.RollAutopilot` loop the
-package's ``roll_autopilot`` wraps, so the acceptance criteria of issues 5/6 apply to it unchanged.
+Run as a script (``python test/ros/test_fly.py roll``), this file is also the *user's controller*
+of the tests: a node outside the package that subscribes to ``odom`` and ``setpoint/roll`` and
+publishes ``aileron`` on ``actuator_cmd`` — the same
+:class:`flight_control.autopilot.RollAutopilot` loop the package's ``roll_autopilot`` wraps, so the
+acceptance criteria of issues 5/6 apply to it unchanged.
 
-Acceptance values (issue 5 / issue 6 text; the nonlinear offline tests in test_autopilot_nonlinear.py
-meet the same ones): 30° bank step settles within 10 s (band ±5 % of the step), overshoot < 10 %,
+Acceptance values (issue 5 / issue 6 text; the nonlinear offline tests in
+test_autopilot_nonlinear.py meet the same ones): 30° bank step settles within 10 s (band ±5 % of
+the step), overshoot < 10 %,
 |β| < 2° with the yaw damper.
 """
 
@@ -33,8 +35,8 @@ THIS = str(Path(__file__).resolve())
 
 
 def _fly(args, env, timeout_s=180.0, tmp_path=None):
-    """Run fly to completion; returns CompletedProcess (text).  With ``tmp_path``, the node logs fly keeps
-    after a failure go there (TMPDIR) instead of the system temp directory."""
+    """Run fly to completion; returns CompletedProcess (text).  With ``tmp_path``, the node logs
+    fly keeps after a failure go there (TMPDIR) instead of the system temp directory."""
     if tmp_path is not None:
         env = dict(env, TMPDIR=str(tmp_path))
     return subprocess.run([FLY, *args], env=env, capture_output=True, text=True, timeout=timeout_s)
@@ -47,8 +49,9 @@ def _write(tmp_path, name, doc):
 
 
 def _user_bank_scenario(duration_s):
-    """config/scenarios/b747_bank_turn.yaml with ``roll_autopilot`` replaced by the user's controller (this
-    file run as a node) and nothing else changed; the run is cut at ``duration_s``."""
+    """config/scenarios/b747_bank_turn.yaml with ``roll_autopilot`` replaced by the user's
+    controller (this file run as a node) and nothing else changed; the run is cut at
+    ``duration_s``."""
     doc = yaml.safe_load((REPO / "config" / "scenarios" / "b747_bank_turn.yaml").read_text())
     ctl = doc["controllers"]
     i = [c.get("executable") for c in ctl].index("roll_autopilot")
@@ -82,8 +85,8 @@ def test_bad_scenario_exits_2_naming_file_and_key(ros_env, tmp_path):
 
 
 def test_failing_criterion_exits_1(ros_env, tmp_path):
-    """Simulator alone (no controller): the trimmed 747 stays at 12192 m (40,000 ft), so a criterion
-    'altitude within 1 m of 0' must fail, and only that one."""
+    """Simulator alone (no controller): the trimmed 747 stays at 12192 m (40,000 ft), so a
+    criterion 'altitude within 1 m of 0' must fail, and only that one."""
     doc = {
         "name": "must_fail",
         "vehicle": "b747_cruise",
@@ -123,8 +126,9 @@ def test_node_that_dies_gives_exit_3(ros_env, tmp_path):
 
 
 def test_user_controller_replaces_roll_autopilot_and_lockstep_is_deterministic(ros_env, tmp_path):
-    """Issue 6: replacing ``roll_autopilot`` by a user's node (this file) works with no other change: the
-    30° bank entry meets the issue-5 values (settles within 10 s in the ±5 % band, overshoot < 10 %,
+    """Issue 6: replacing ``roll_autopilot`` by a user's node (this file) works with no other
+    change: the 30° bank entry meets the issue-5 values (settles within 10 s in the ±5 % band,
+    overshoot < 10 %,
     |β| < 2°); two lockstep runs give bit-identical state sequences."""
     path = _write(tmp_path, "user_bank", _bank_entry_only(_user_bank_scenario(11.0)))
     runs = []
@@ -190,9 +194,9 @@ def test_signal_to_fly_stops_every_node_and_leaves_no_orphan(ros_env, tmp_path, 
 
 
 def test_realtime_mode_runs_to_the_duration(ros_env, tmp_path):
-    """Real-time mode: the simulator runs on the wall clock, fly only listens; the x500 left at its hover
-    rotor speed (the simulator's neutral) holds its altitude: the hover input balances the weight, so
-    the drift over 2 s stays below 1 cm."""
+    """Real-time mode: the simulator runs on the wall clock, fly only listens; the x500 left at its
+    hover rotor speed (the simulator's neutral) holds its altitude: the hover input balances the
+    weight, so the drift over 2 s stays below 1 cm."""
     doc = {
         "name": "rt",
         "vehicle": "x500",
@@ -266,10 +270,12 @@ def test_every_scenario_meets_its_acceptance_criteria(ros_env, path):
     assert "PASS" in r.stdout and "FAIL" not in r.stdout.replace("FAIL (", "")
 
 
-#: Scenarios flown shorter in the suite to keep it within its time budget (criteria whose window ends
-#: later are reported SKIP by fly); ``FLY_FULL=1`` flies them in full (results in docs/scenarios.md).
+#: Scenarios flown shorter in the suite to keep it within its time budget (criteria whose window
+#: ends later are reported SKIP by fly); ``FLY_FULL=1`` flies them in full (results in
+#: docs/scenarios.md).
 SHORT_DURATION = {"b747_altitude_heading": 8.0, "quad_square": 31.0, "missile_pitch_doublet": 9.0}
-#: Flown in full (41 s, logged) by ``flight-demo``, whose exit status is that of this scenario's criteria.
+#: Flown in full (41 s, logged) by ``flight-demo``, whose exit status is that of this scenario's
+#: criteria.
 DEMO_SCENARIO = "b747_bank_turn"
 
 
@@ -306,7 +312,8 @@ def _wait_for_children(pid, n, timeout_s):
 
 
 def _wait_for_progress(children, timeout_s, ticks_min=150):
-    """Wait until every child has used ``ticks_min`` CPU ticks (1.5 s at 100 Hz: imports done, node up)."""
+    """Wait until every child has used ``ticks_min`` CPU ticks (1.5 s at 100 Hz: imports done, node
+    up)."""
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
         ticks = []
@@ -324,11 +331,12 @@ def _wait_for_progress(children, timeout_s, ticks_min=150):
 
 # ------------------------------------------------------------------------------------------ user controller
 def _user_controller(kind):
-    """A roll controller outside the package (see the module docstring): the seed-001 roll autopilot
-    (:class:`flight_control.autopilot.RollAutopilot`, gains of config/gains/b747_autopilot.yaml) on
-    ``setpoint/roll`` (std_msgs/Float64 [rad]) and ``odom``; answers every state on ``actuator_cmd`` with
-    ``aileron`` only, stamped with the state's stamp, ``frame_id`` = its node name.  The aileron trim is
-    the first ``actuators`` value (the simulator's neutral)."""
+    """A roll controller outside the package (see the module docstring): the seed-001 roll
+    autopilot (:class:`flight_control.autopilot.RollAutopilot`, gains of
+    config/gains/b747_autopilot.yaml) on ``setpoint/roll`` (std_msgs/Float64 [rad]) and ``odom``;
+    answers every state on ``actuator_cmd`` with ``aileron`` only, stamped with the state's stamp,
+    ``frame_id`` = its node name.  The aileron trim is the first ``actuators`` value (the
+    simulator's neutral)."""
     import rclpy
     from nav_msgs.msg import Odometry
     from rclpy.executors import ExternalShutdownException
@@ -380,7 +388,8 @@ def _user_controller(kind):
         pub.publish(cmd)
 
     # setpoint first: when a setpoint and a state are ready in one wake-up, the executor serves the
-    # entities in creation order, so the setpoint for t_k is applied before the state t_k is answered
+    # entities in creation order, so the setpoint for t_k is applied before the state t_k is
+    # answered
     node.create_subscription(
         Float64, "setpoint/roll", lambda m: st.__setitem__("phi_ref", m.data), latched
     )

@@ -1,17 +1,19 @@
 """Lockstep over topics with separate processes: determinism, decimation, and a user's controller.
 
-The simulator and the controller nodes run as subprocesses (``ros_env``: own ROS_DOMAIN_ID, localhost
-discovery); this test process is one more lockstep participant (``probe``, see test_nodes.Probe) that
-answers each frame as soon as it has recorded it.
+The simulator and the controller nodes run as subprocesses (``ros_env``: own ROS_DOMAIN_ID,
+localhost discovery); this test process is one more lockstep participant (``probe``, see
+test_nodes.Probe) that answers each frame as soon as it has recorded it.
 
 * Two runs from fresh processes give bit-identical state sequences (the PX4-SITL lockstep property:
   the result does not depend on machine load).
-* ``yaw_damper`` at 50 Hz on 100 Hz frames answers exactly the even frames (``name@50`` decimation).
+* ``yaw_damper`` at 50 Hz on 100 Hz frames answers exactly the even frames (``name@50``
+  decimation).
 * Replacing ``roll_autopilot`` by a node of the user's (here: the probe answering as
   ``roll_autopilot`` with the seed-001 law δa = k_p (k_φ (φ_r − φ) − p), k_p = −3, k_φ = 1.5 of
-  config/gains/b747_autopilot.yaml) works with no other change: the simulator's configuration and the
-  other controllers are untouched, and the aircraft holds the commanded 10° bank (seed 001: the outer
-  loop's steady-state gain is 1; tolerance 1° after 8 s, the roll settles in < 10 s, issue 5).
+  config/gains/b747_autopilot.yaml) works with no other change: the simulator's configuration and
+  the other controllers are untouched, and the aircraft holds the commanded 10° bank (seed 001: the
+  outer loop's steady-state gain is 1; tolerance 1° after 8 s, the roll settles in < 10 s, issue
+  5).
 """
 
 import math
@@ -48,7 +50,8 @@ def _state_row(m):
 
 
 class AutoProbe(Probe):
-    """Answers every frame up to ``stop_ns`` from its odom callback; optionally flies the roll channel."""
+    """Answers every frame up to ``stop_ns`` from its odom callback; optionally flies the roll
+    channel."""
 
     def __init__(self, env, stop_ns, user_roll=False):
         super().__init__(env)
@@ -72,7 +75,8 @@ class AutoProbe(Probe):
 
     def _fly_roll(self, m, t):
         o, w = m.pose.pose.orientation, m.twist.twist.angular
-        # the user's own conversion: ROS FLU roll about x equals the FRD roll φ; p_frd = +x_flu rate
+        # the user's own conversion: ROS FLU roll about x equals the FRD roll φ; p_frd = +x_flu
+        # rate
         x, y, z, qw = o.x, o.y, o.z, o.w
         phi = math.atan2(2 * (qw * x + y * z), 1 - 2 * (x * x + y * y))
         p = w.x
@@ -118,8 +122,8 @@ def test_fresh_runs_are_identical_decimation_holds_and_a_user_roll_controller_pl
         probe.required0 = {"pitch_hold", "yaw_damper", "roll_autopilot"}
         try:
             runs.append(_fly(probe, frames, f"run {run}: {frames} frames"))
-            # the simulator had every answer to frame frames-2 before publishing frames-1; this probe may
-            # receive the last of them a little later
+            # the simulator had every answer to frame frames-2 before publishing frames-1; this
+            # probe may receive the last of them a little later
             last_answered = (frames - 2) * FRAME_NS
             probe.spin_until(
                 lambda: (
@@ -156,13 +160,15 @@ def test_fresh_runs_are_identical_decimation_holds_and_a_user_roll_controller_pl
         assert (
             np.max(np.abs(runs[1][-1, 10] - runs[1][0, 10])) > 1e-3
         )  # it did roll (p_flu changed)
-        # 2. decimation: the 50 Hz yaw damper answered exactly the even frames; roll_autopilot every frame
+        # 2. decimation: the 50 Hz yaw damper answered exactly the even frames; roll_autopilot
+        #    every frame
         assert yaw_stamps == [k * FRAME_NS for k in range(0, frames - 1, 2)] or yaw_stamps == [
             k * FRAME_NS for k in range(0, frames, 2)
         ]
         assert roll_stamps[: frames - 1] == [k * FRAME_NS for k in range(frames - 1)]
 
-        # 3. the user's controller replaces roll_autopilot: stop it, reset, answer as 'roll_autopilot'
+        # 3. the user's controller replaces roll_autopilot: stop it, reset, answer as
+        #    'roll_autopilot'
         roll = ctls[-1]
         assert stop([roll]) == [0], log_text(roll)
         probe.user_roll = True

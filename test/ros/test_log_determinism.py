@@ -1,17 +1,19 @@
 """Issue 8: two lockstep runs give bit-identical logs (``analysis`` parameter ``deterministic``).
 
-* Writer core (no ROS): the same messages, declared and delivered in different orders, with duplicates
-  and flushes at different points, give byte-identical ``.mcap`` files and ``metadata.yaml`` after
-  ``close()``; between flushes the journal is a readable bag (the kill -9 guarantee).
-* Node: ``deterministic:=true`` without ``use_sim_time`` is refused with a reason (exit 2); a recorder
-  killed with SIGKILL in this mode leaves a bag both readers open (its journal, up to the last flush).
+* Writer core (no ROS): the same messages, declared and delivered in different orders, with
+  duplicates and flushes at different points, give byte-identical ``.mcap`` files and
+  ``metadata.yaml`` after ``close()``; between flushes the journal is a readable bag (the kill -9
+  guarantee).
+* Node: ``deterministic:=true`` without ``use_sim_time`` is refused with a reason (exit 2); a
+  recorder killed with SIGKILL in this mode leaves a bag both readers open (its journal, up to the
+  last flush).
 * Launcher: ``fly`` runs a shortened ``missile_pitch_step`` (lockstep, logging) twice into two log
-  directories (same bag name ``bag``): sha256 of every file equal, both bags decode in ``mcap`` (with
-  ``mcap_ros2``) and ``rosbags`` (Jazzy type store), and the message count is frames × topics.  Negative
-  control: a different setpoint step gives different bytes.
+  directories (same bag name ``bag``): sha256 of every file equal, both bags decode in ``mcap``
+  (with ``mcap_ros2``) and ``rosbags`` (Jazzy type store), and the message count is frames ×
+  topics.  Negative control: a different setpoint step gives different bytes.
 
-Readers as in test/ros/test_bag_logger.py and test/ros/test_replay_example_bags.py: ``mcap`` 1.6.0 with
-``mcap_ros2``'s decoder, ``rosbags`` 0.11.9.
+Readers as in test/ros/test_bag_logger.py and test/ros/test_replay_example_bags.py: ``mcap`` 1.6.0
+with ``mcap_ros2``'s decoder, ``rosbags`` 0.11.9.
 """
 
 import hashlib
@@ -50,7 +52,8 @@ def bag_hashes(bag):
 
 
 def mcap_records(path):
-    """(schemas, channels, messages) of one file in file order; messages as (log_time, topic, seq, data)."""
+    """(schemas, channels, messages) of one file in file order; messages as (log_time, topic, seq,
+    data)."""
     with open(path, "rb") as fh:
         rd = make_reader(fh)
         msgs = [
@@ -64,7 +67,8 @@ def mcap_records(path):
 
 
 def first_difference(bag_a, bag_b):
-    """Text naming the first differing record of two bags (message by message with the ``mcap`` reader)."""
+    """Text naming the first differing record of two bags (message by message with the ``mcap``
+    reader)."""
     lines = []
     for fa in sorted(Path(bag_a).glob("*.mcap")):
         fb = Path(bag_b) / fa.name
@@ -101,7 +105,8 @@ def first_difference(bag_a, bag_b):
 
 
 def read_both(bag):
-    """Messages of a bag decoded by rosbags and by mcap + mcap_ros2: (rosbags list, mcap list) of (topic, t)."""
+    """Messages of a bag decoded by rosbags and by mcap + mcap_ros2: (rosbags list, mcap list) of
+    (topic, t)."""
     with RosbagsReader(bag) as r:
         rb = [
             (c.topic, t)
@@ -143,7 +148,8 @@ QOS = {
 
 
 def frame_messages(n_frames, frame_ns=10_000_000, changed=None):
-    """One message per topic per frame, and two publishers on /x (different payloads, same log time)."""
+    """One message per topic per frame, and two publishers on /x (different payloads, same log
+    time)."""
     out = []
     for k in range(n_frames):
         t = k * frame_ns
@@ -159,8 +165,8 @@ def frame_messages(n_frames, frame_ns=10_000_000, changed=None):
 
 
 def write_bag(path, messages, topic_order, flush_every, options, other_discovery=False):
-    """``other_discovery``: QoS lists in reverse order, and /x declared with one publisher, the second one
-    discovered mid-run (as the recorder sees a publisher that starts later)."""
+    """``other_discovery``: QoS lists in reverse order, and /x declared with one publisher, the
+    second one discovered mid-run (as the recorder sees a publisher that starts later)."""
     w = BagWriter(path, options)
     for topic in topic_order:
         qos = QOS[topic][::-1] if other_discovery else QOS[topic]
@@ -185,8 +191,8 @@ def test_canonical_bag_bytes_do_not_depend_on_arrival_order_duplicates_or_flushe
     msgs = frame_messages(600)
     rng = np.random.default_rng(8)
     # run B: messages displaced by up to 30 frames (a lagging executor queue), the first 12 frames
-    # re-offered 1..5 times (the simulator's frame re-offers), other flush points, topics declared reversed,
-    # a publisher discovered late
+    # re-offered 1..5 times (the simulator's frame re-offers), other flush points, topics declared
+    # reversed, a publisher discovered late
     keys = np.arange(len(msgs)) + rng.uniform(0, 120, len(msgs))
     shuffled = [msgs[i] for i in np.argsort(keys, kind="stable")]
     shuffled += [m for m in msgs[:48] for _ in range(int(rng.integers(1, 6)))]
@@ -194,7 +200,8 @@ def test_canonical_bag_bytes_do_not_depend_on_arrival_order_duplicates_or_flushe
     b = write_bag(
         tmp_path / "b" / "bag", shuffled, ["/y", "/chatter", "/x"], 41, opts, other_discovery=True
     )
-    # before close: each journal is a readable bag holding everything up to its last flush (kill -9 case)
+    # before close: each journal is a readable bag holding everything up to its last flush (kill -9
+    # case)
     rb, mc = read_both(tmp_path / "b" / "bag")
     assert len(rb) == len(mc) == (len(shuffled) // 41) * 41
     a.close()
@@ -203,7 +210,8 @@ def test_canonical_bag_bytes_do_not_depend_on_arrival_order_duplicates_or_flushe
     assert ha == hb, first_difference(tmp_path / "a" / "bag", tmp_path / "b" / "bag")
     assert (len(ha) > 2) == bool(max_file_bytes)  # the split case really splits
     assert not (tmp_path / "a" / "bag" / ".canonical").exists()
-    # canonical order in the file: (log time, topic, bytes), no duplicate; sequence counts per channel from 1
+    # canonical order in the file: (log time, topic, bytes), no duplicate; sequence counts per
+    # channel from 1
     file_msgs = [
         m for f in sorted((tmp_path / "a" / "bag").glob("*.mcap")) for m in mcap_records(f)[2]
     ]
@@ -232,8 +240,9 @@ def test_canonical_bag_bytes_do_not_depend_on_arrival_order_duplicates_or_flushe
 
 
 def test_stamper_takes_each_clock_sample_from_either_reader_once():
-    """The recorder feeds the stamper from two /clock readers (its own and the recorded topic): a copy is
-    ignored, and a sample one reader missed and the other delivers late still stamps correctly."""
+    """The recorder feeds the stamper from two /clock readers (its own and the recorded topic): a
+    copy is ignored, and a sample one reader missed and the other delivers late still stamps
+    correctly."""
     from flight_sim.bag.simclock import SimClockStamper
 
     s = SimClockStamper(max_hold_ns=2**62)
@@ -274,7 +283,8 @@ DURATION_S = 2.0
 
 
 def _scenario(tmp_path, name, step_deg):
-    """config/scenarios/missile_pitch_step.yaml cut to DURATION_S (criterion window too), step ``step_deg``."""
+    """config/scenarios/missile_pitch_step.yaml cut to DURATION_S (criterion window too), step
+    ``step_deg``."""
     doc = yaml.safe_load((REPO / "config" / "scenarios" / "missile_pitch_step.yaml").read_text())
     doc["duration_s"] = DURATION_S
     doc["setpoints"][0]["schedule"][1]["value_deg"] = step_deg
@@ -347,7 +357,8 @@ while True:
 
 
 def test_killed_deterministic_recorder_leaves_a_readable_bag(ros_env, tmp_path):
-    """kill -9 in deterministic mode: the journal is a bag both readers open, up to its last flush."""
+    """kill -9 in deterministic mode: the journal is a bag both readers open, up to its last
+    flush."""
     bag = tmp_path / "killed"
     args = [
         "-p",

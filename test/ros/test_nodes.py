@@ -1,12 +1,13 @@
-"""Topic-level tests of the simulator and controller nodes (HIL style): the nodes run as subprocesses
-from the venv on a unique ROS_DOMAIN_ID with localhost discovery (``ros_env``); this test process is
-a *probe* node (in-process rclpy on its own context) that plays the lockstep participant, so every
-frame advances only when the test says so.  Waits are on events (a message with a given stamp, a
-service), each with an explicit wall-clock timeout; exit codes are checked after SIGINT/SIGTERM.
+"""Topic-level tests of the simulator and controller nodes (HIL style): the nodes run as
+subprocesses from the venv on a unique ROS_DOMAIN_ID with localhost discovery (``ros_env``); this
+test process is a *probe* node (in-process rclpy on its own context) that plays the lockstep
+participant, so every frame advances only when the test says so.  Waits are on events (a message
+with a given stamp, a service), each with an explicit wall-clock timeout; exit codes are checked
+after SIGINT/SIGTERM.
 
 References: REP-103 (ENU world, FLU body; yaw measured from east, counter-clockwise), the Etkin 747
-flight condition (40,000 ft = 12,192 m, level flight so the accelerometer reads +g up in FLU with the
-vehicle file's g = 9.81 m/s²), and the protocol of docs/topics.md.
+flight condition (40,000 ft = 12,192 m, level flight so the accelerometer reads +g up in FLU with
+the vehicle file's g = 9.81 m/s²), and the protocol of docs/topics.md.
 """
 
 import math
@@ -44,7 +45,8 @@ def stamp_ns(stamp):
 
 
 class Probe:
-    """In-process test node: records every state topic by stamp, answers lockstep frames on demand."""
+    """In-process test node: records every state topic by stamp, answers lockstep frames on
+    demand."""
 
     def __init__(self, env, name="probe"):
         self.ctx = rclpy.Context()
@@ -190,14 +192,15 @@ def log_text(proc):
 
 @pytest.fixture
 def probe_env(ros_env, monkeypatch):
-    """``ros_env`` (a domain of this run's locked block in conftest) with localhost discovery in this
-    process too, for the in-process probe node."""
+    """``ros_env`` (a domain of this run's locked block in conftest) with localhost discovery in
+    this process too, for the in-process probe node."""
     monkeypatch.setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     return dict(ros_env)
 
 
 def enu_yaw_pitch_roll(o):
-    """(yaw, pitch, roll) [rad] of a ROS (x, y, z, w) quaternion, ZYX about the parent's axes (tf convention)."""
+    """(yaw, pitch, roll) [rad] of a ROS (x, y, z, w) quaternion, ZYX about the parent's axes (tf
+    convention)."""
     x, y, z, w = o.x, o.y, o.z, o.w
     yaw = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
     pitch = math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
@@ -207,7 +210,8 @@ def enu_yaw_pitch_roll(o):
 
 # ---------------------------------------------------------------------------------------------------
 def test_simulator_rep103_lockstep_failsafe_services_and_parameters(probe_env, tmp_path):
-    """One simulator (747 trimmed in a 20° right bank, heading 30°) with participants probe and ghost."""
+    """One simulator (747 trimmed in a 20° right bank, heading 30°) with participants probe and
+    ghost."""
     sim = start(
         "simulator",
         [
@@ -232,8 +236,9 @@ def test_simulator_rep103_lockstep_failsafe_services_and_parameters(probe_env, t
     probe = Probe(probe_env)
     try:
         odom = probe.wait_frame(0, START_TIMEOUT_S)
-        # REP-103: world ENU 'odom', body FLU 'base_link'; altitude up; heading 30° from north = yaw 60°
-        # from east; right bank (φ > 0 about x_frd) is positive roll about x_flu; level-ish pitch.
+        # REP-103: world ENU 'odom', body FLU 'base_link'; altitude up; heading 30° from north =
+        # yaw 60° from east; right bank (φ > 0 about x_frd) is positive roll about x_flu; level-ish
+        # pitch.
         assert odom.header.frame_id == "odom" and odom.child_frame_id == "base_link"
         assert odom.pose.pose.position.z == pytest.approx(12192.0, abs=1e-6)
         yaw, pitch, roll = enu_yaw_pitch_roll(odom.pose.pose.orientation)
@@ -244,7 +249,8 @@ def test_simulator_rep103_lockstep_failsafe_services_and_parameters(probe_env, t
         assert abs(math.degrees(pitch)) < 3.0
         # body-frame twist in FLU: forward speed ≈ 235.9 m/s (Etkin u0), x_flu = x_frd
         assert odom.twist.twist.linear.x == pytest.approx(235.9, abs=1.0)
-        # the accelerometer in a coordinated 20° turn reads n = 1/cos φ times g along the lift (body up)
+        # the accelerometer in a coordinated 20° turn reads n = 1/cos φ times g along the lift
+        # (body up)
         probe.spin_until(
             lambda: 0 in probe.imu and probe.clock, EVENT_TIMEOUT_S, "imu and /clock of frame 0"
         )
@@ -256,7 +262,8 @@ def test_simulator_rep103_lockstep_failsafe_services_and_parameters(probe_env, t
         assert f[2] > 9.0
         assert probe.clock and probe.clock[0] == 0
 
-        # frame 0: the ghost never answers -> reported by name after startup_timeout_s, then no longer awaited
+        # frame 0: the ghost never answers -> reported by name after startup_timeout_s, then no
+        # longer awaited
         probe.answer(0)
         probe.spin_until(
             lambda: any("ghost" in e for e in probe.events()), 20.0, "a diagnostic naming ghost"
@@ -266,7 +273,8 @@ def test_simulator_rep103_lockstep_failsafe_services_and_parameters(probe_env, t
         probe.spin_for(0.5)
         assert 2 * FRAME_NS not in probe.odom
 
-        # a future stamp is a protocol error (counted for the sender), and does not advance the frame
+        # a future stamp is a protocol error (counted for the sender), and does not advance the
+        # frame
         probe.answer(5 * FRAME_NS)
         probe.spin_until(
             lambda: (
@@ -278,7 +286,8 @@ def test_simulator_rep103_lockstep_failsafe_services_and_parameters(probe_env, t
         )
         assert 2 * FRAME_NS not in probe.odom
 
-        # failsafe: elevator commanded once, then only empty answers -> after 50 ms back to neutral + WARN
+        # failsafe: elevator commanded once, then only empty answers -> after 50 ms back to neutral
+        # + WARN
         neutral = probe.act[0]["elevator"]
         probe.answer(FRAME_NS, ["elevator"], [neutral + 0.05])
         t = FRAME_NS
@@ -305,7 +314,8 @@ def test_simulator_rep103_lockstep_failsafe_services_and_parameters(probe_env, t
         probe.wait_frame(t + FRAME_NS)
         assert probe.act[t + FRAME_NS]["elevator"] == pytest.approx(neutral + 0.02, abs=1e-12)
 
-        # parameters: read-only and out-of-range values refused with a reason; a valid change accepted
+        # parameters: read-only and out-of-range values refused with a reason; a valid change
+        # accepted
         res = probe.set_param("simulator", "rate_hz", 50.0)
         assert not res.successful and res.reason
         res = probe.set_param("simulator", "command_timeout_s", -1.0)
@@ -367,8 +377,9 @@ ROS_NODE_EXECUTABLES = {
 
 @pytest.mark.parametrize("exe", sorted(ROS_NODE_EXECUTABLES))
 def test_unknown_ros_arguments_exit_2_with_a_reason(probe_env, tmp_path, exe):
-    """rcl refuses ``--ros-args --no-such-flag`` in ``rcl_parse_arguments`` (rclpy: UnknownROSArgsError):
-    every node says ``<executable>: cannot start`` and names the argument, with status 2 and no traceback."""
+    """rcl refuses ``--ros-args --no-such-flag`` in ``rcl_parse_arguments`` (rclpy:
+    UnknownROSArgsError): every node says ``<executable>: cannot start`` and names the argument,
+    with status 2 and no traceback."""
     p = subprocess.run(
         [str(VENV_BIN / exe), *ROS_NODE_EXECUTABLES[exe], "--ros-args", "--no-such-flag"],
         env=probe_env,
@@ -384,7 +395,8 @@ def test_unknown_ros_arguments_exit_2_with_a_reason(probe_env, tmp_path, exe):
 
 
 def _run_bank(probe, frames, t_change=None, change=None):
-    """Drive frames 0..frames-1 (probe answers each after the controller did); returns aileron commands."""
+    """Drive frames 0..frames-1 (probe answers each after the controller did); returns aileron
+    commands."""
     ail = []
     for k in range(frames):
         t = k * FRAME_NS
@@ -436,7 +448,8 @@ def test_live_gain_change_takes_effect_and_engage_service(probe_env, tmp_path):
         run2 = _run_bank(probe, n, t_change=k_change * FRAME_NS, change=("roll.k_p", -6.0))
         # identical before the change (deterministic lockstep, reset to the same state) ...
         np.testing.assert_array_equal(run1[: k_change + 1], run2[: k_change + 1])
-        # ... bumpless at the change (the next command moves by no more than the run's own step-to-step) ...
+        # ... bumpless at the change (the next command moves by no more than the run's own
+        # step-to-step) ...
         step = np.max(np.abs(np.diff(run1[k_change - 5 : k_change + 5])))
         assert abs(run2[k_change + 1] - run2[k_change]) <= 3.0 * step + 1e-9
         # ... and the larger inner gain changes the commands that follow
@@ -470,8 +483,9 @@ def test_live_gain_change_takes_effect_and_engage_service(probe_env, tmp_path):
 
 
 def test_odometry_conversion_is_rep103_and_round_trips():
-    """Pure conversion (no processes): REP-103 says a level body facing north has ENU yaw +90° and a
-    nose-up pitch is a negative rotation about the FLU y (left) axis; the conversion must invert exactly."""
+    """Pure conversion (no processes): REP-103 says a level body facing north has ENU yaw +90° and
+    a nose-up pitch is a negative rotation about the FLU y (left) axis; the conversion must invert
+    exactly."""
     from flight_ros import ros_convert as rc
     from flight_sim import frames
 

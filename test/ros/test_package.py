@@ -1,10 +1,13 @@
 """The package installs and runs the way users start it.
 
-* ``ros2 run flight_stack <exe>`` resolves ``ament_index_python.get_package_prefix('flight_stack')``
-  through the ament index marker and runs ``<prefix>/lib/flight_stack/<exe>``: test exactly that
-  lookup with ``AMENT_PREFIX_PATH`` pointing at the venv (the ``ros2`` CLI is not on this machine).
-* A real rclpy node started as a subprocess from the venv publishes; this process receives it over DDS.
-* That the two cores import no ROS module is checked with the whole layer table in test/test_layers.py.
+* ``ros2 run flight_stack <exe>`` resolves
+  ``ament_index_python.get_package_prefix('flight_stack')`` through the ament index marker and runs
+  ``<prefix>/lib/flight_stack/<exe>``: test exactly that lookup with ``AMENT_PREFIX_PATH`` pointing
+  at the venv (the ``ros2`` CLI is not on this machine).
+* A real rclpy node started as a subprocess from the venv publishes; this process receives it over
+  DDS.
+* That the two cores import no ROS module is checked with the whole layer table in
+  test/test_layers.py.
 """
 
 import os

@@ -1,7 +1,8 @@
-"""``realtime_priority``: SCHED_FIFO for every thread of a node process, refused values, refused by the OS.
+"""``realtime_priority``: SCHED_FIFO for every thread of a node process, refused values, refused by
+the OS.
 
-The policy is read back from the kernel (``sched_getscheduler`` of each thread in ``/proc/<pid>/task``),
-not from the node's own log.
+The policy is read back from the kernel (``sched_getscheduler`` of each thread in
+``/proc/<pid>/task``), not from the node's own log.
 """
 
 import os
@@ -19,7 +20,8 @@ BIN = Path(sys.executable).parent
 
 
 def wait_for_line(proc, text, timeout_s=60.0):
-    """Lines of ``proc``'s output until one contains ``text`` (AssertionError with the output on timeout)."""
+    """Lines of ``proc``'s output until one contains ``text`` (AssertionError with the output on
+    timeout)."""
     lines = []
     end = time.monotonic() + timeout_s
     os.set_blocking(proc.stdout.fileno(), False)

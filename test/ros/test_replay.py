@@ -1,4 +1,5 @@
-"""``replay``: record → replay → record, filters/offset/remap, damaged bags, compare mode, bad input.
+"""``replay``: record → replay → record, filters/offset/remap, damaged bags, compare mode, bad
+input.
 
 The second recording runs with ``use_sim_time``, so its log times come from the ``/clock`` the
 replay publishes from the bag: the issue's acceptance is identical payloads and log times within
@@ -208,7 +209,8 @@ def test_compare_mode_reports_command_differences(ros_env, tmp_path, gain, expec
     assert (
         doc["paired"] >= 95 and doc["only_live"] == 0
     )  # reliable localhost: ~all states answered
-    # recorded x = 2 i; live x = gain i; i <= 99 -> largest difference (gain - 2) * 99 on a full pairing
+    # recorded x = 2 i; live x = gain i; i <= 99 -> largest difference (gain - 2) * 99 on a full
+    # pairing
     assert doc["fields"]["vector.x"]["max_abs"] == pytest.approx(
         abs(gain - 2.0) * 99, abs=abs(gain - 2.0) * 5
     )

@@ -77,8 +77,8 @@ def test_yaw_damper_regression_by_replay(ros_env, tmp_path):
     )
     try:
         report = tmp_path / "report.json"
-        # lockstep compare: after each frame's /odom (the simulator's trigger, published last) the replay
-        # waits for the live answer, so the result does not depend on the machine's load
+        # lockstep compare: after each frame's /odom (the simulator's trigger, published last) the
+        # replay waits for the live answer, so the result does not depend on the machine's load
         played = BagReader(bag).topics()
         # the controllers take their sample from aero/state (one message per frame) when the
         # simulator publishes it, else from odom + aero/air_data + actuators

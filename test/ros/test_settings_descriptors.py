@@ -1,8 +1,9 @@
 """Every node parameter descriptor is made from its declaration (issue 12, deliverable 4).
 
-Builds the simulator, the five autopilot nodes and the quadrotor controller in this process (no spinning, a
-private ROS domain from conftest) and compares each declared parameter's descriptor (type, range, read-only,
-doc) with :mod:`flight_sim.settings` / :mod:`flight_control.settings` and the gains declarations.
+Builds the simulator, the five autopilot nodes and the quadrotor controller in this process (no
+spinning, a private ROS domain from conftest) and compares each declared parameter's descriptor
+(type, range, read-only, doc) with :mod:`flight_sim.settings` / :mod:`flight_control.settings` and
+the gains declarations.
 """
 
 import importlib

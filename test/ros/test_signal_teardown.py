@@ -1,11 +1,13 @@
-"""Teardown after SIGINT/SIGTERM without the signal-thread race (flight_ros.node_shutdown.stop_signal_handling).
+"""Teardown after SIGINT/SIGTERM without the signal-thread race
+(flight_ros.node_shutdown.stop_signal_handling).
 
-rclpy runs a helper thread that triggers every registered SIGINT guard condition when a signal arrives,
-walking the list without a lock; destroying a guard condition while it walks the list crashed our nodes
-with SIGSEGV at SIGINT (about 1 stop in 7 in test_fuzz before the fix, native stack in the commit
-message).  The fix joins that thread before anything is destroyed.  The race itself is timing-dependent,
-so these tests check the mechanism deterministically: the thread is gone after the call, later signals
-neither interrupt nor kill the teardown, and a node stopped by SIGINT still exits 0.
+rclpy runs a helper thread that triggers every registered SIGINT guard condition when a signal
+arrives, walking the list without a lock; destroying a guard condition while it walks the list
+crashed our nodes with SIGSEGV at SIGINT (about 1 stop in 7 in test_fuzz before the fix, native
+stack in the commit message).  The fix joins that thread before anything is destroyed.  The race
+itself is timing-dependent, so these tests check the mechanism deterministically: the thread is
+gone after the call, later signals neither interrupt nor kill the teardown, and a node stopped by
+SIGINT still exits 0.
 """
 
 import subprocess
@@ -64,8 +66,9 @@ def test_signal_thread_is_joined_and_later_signals_are_ignored(ros_env):
 
 
 def test_without_the_fix_a_signal_during_teardown_interrupts_it(ros_env):
-    """Negative control for the test above: with rclpy's handlers still installed, SIGINT during the
-    teardown raises KeyboardInterrupt (Python's own handler, which rclpy chains to) in the middle of it."""
+    """Negative control for the test above: with rclpy's handlers still installed, SIGINT during
+    the teardown raises KeyboardInterrupt (Python's own handler, which rclpy chains to) in the
+    middle of it."""
     code = PROBE.replace("stop_signal_handling()", "pass")
     res = _run(code, ros_env)
     assert res.returncode != 0 and "KeyboardInterrupt" in res.stderr, res.stdout + res.stderr
@@ -98,8 +101,9 @@ def test_controller_stops_cleanly_on_repeated_sigint(ros_env, exe):
         time.sleep(0.5)
         proc.send_signal(signal.SIGINT)
         time.sleep(0.002)
-        # keep interrupting every 10 ms until it has exited: some signal then lands in every phase of the
-        # teardown, the interpreter's finalization included (where Python resets its own handlers)
+        # keep interrupting every 10 ms until it has exited: some signal then lands in every phase
+        # of the teardown, the interpreter's finalization included (where Python resets its own
+        # handlers)
         end = time.monotonic() + 20
         while proc.poll() is None and time.monotonic() < end:
             proc.send_signal(signal.SIGINT)

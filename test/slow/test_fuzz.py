@@ -1,25 +1,26 @@
 # Size (~900 lines): one attacker harness shared by every node's hostile-input cases.
 """Hostile input to every node (issue 8, "Bad input").
 
-Nodes run as subprocesses (the ``ros_env`` fixture: own ROS domain, localhost discovery).  This process
-is the attacker: it publishes at least 10,000 malformed or hostile messages to every topic a node
-subscribes to, calls every service, and sets every parameter to bad values.  Messages go out in bursts
-smaller than the subscriber's queue depth, paced so the node really receives them; the node's own counters
-(``/diagnostics``) show how many it handled.
+Nodes run as subprocesses (the ``ros_env`` fixture: own ROS domain, localhost discovery).  This
+process is the attacker: it publishes at least 10,000 malformed or hostile messages to every topic
+a node subscribes to, calls every service, and sets every parameter to bad values.  Messages go out
+in bursts smaller than the subscriber's queue depth, paced so the node really receives them; the
+node's own counters (``/diagnostics``) show how many it handled.
 
 Pass criteria (issue 8):
 
 * no node dies (process still running at the end, clean exit code after SIGINT);
-* each rejection is logged once per cause with a counter, rate-limited: the node's log holds a bounded
-  number of rejection lines while it rejected thousands of messages, and its diagnostics carry a counter
-  per (source, cause);
-* the last valid command is held (or the failsafe engages): the applied actuator positions published on
-  ``actuators`` are only ever the valid command, the trim (neutral) value, or a limit;
+* each rejection is logged once per cause with a counter, rate-limited: the node's log holds a
+  bounded number of rejection lines while it rejected thousands of messages, and its diagnostics
+  carry a counter per (source, cause);
+* the last valid command is held (or the failsafe engages): the applied actuator positions
+  published on ``actuators`` are only ever the valid command, the trim (neutral) value, or a limit;
 * the simulated state never becomes NaN: every ``odom`` received during the attack is finite.
 
-Hostile message classes: NaN, +Inf, -Inf, huge finite values (1e300: accepted and clipped to the actuator
-limit by design, flight_sim.simulation), unknown joint names, mismatched name/position lengths, empty and
-duplicated names, stale and future stamps, non-normalized nanoseconds, wrong/empty/long/non-ASCII frame ids.
+Hostile message classes: NaN, +Inf, -Inf, huge finite values (1e300: accepted and clipped to the
+actuator limit by design, flight_sim.simulation), unknown joint names, mismatched name/position
+lengths, empty and duplicated names, stale and future stamps, non-normalized nanoseconds,
+wrong/empty/long/non-ASCII frame ids.
 """
 
 import math
@@ -180,7 +181,8 @@ def set_stamp(stamp, t_ns):
 
 
 def diag_values(arrays, status_name):
-    """Latest key/value dict of the DiagnosticStatus named ``status_name`` among received arrays."""
+    """Latest key/value dict of the DiagnosticStatus named ``status_name`` among received
+    arrays."""
     for arr in reversed(arrays):
         for s in arr.status:
             if s.name == status_name:
@@ -190,7 +192,8 @@ def diag_values(arrays, status_name):
 
 # ----------------------------------------------------------------------------- hostile messages
 def hostile_commands(rng, names, valid_stamp_ns, n):
-    """``n`` hostile JointState field sets (names, positions, stamp_ns, frame_id, cause) for actuator_cmd.
+    """``n`` hostile JointState field sets (names, positions, stamp_ns, frame_id, cause) for
+    actuator_cmd.
 
     ``cause`` is the rejection the simulator must report (flight_sim.simulation): unknown_channel,
     not_finite, future, stale; or 'huge' (accepted, clipped to the limit).
@@ -255,12 +258,14 @@ def _joint_state(names, positions, t_ns, frame_id):
 
 
 # ----------------------------------------------------------------------------- the simulator
-#: The attacked vehicle: a quadrotor (x500, rotor_0..3 [rad/s]) and the 747 (control surfaces, throttle).
+#: The attacked vehicle: a quadrotor (x500, rotor_0..3 [rad/s]) and the 747 (control surfaces,
+#: throttle).
 VEHICLES = ["x500", "b747_cruise"]
 
 
 def _limits(vehicle):
-    """(lo, hi) per channel from the vehicle file, as the simulator applies them (plant.channel_limits)."""
+    """(lo, hi) per channel from the vehicle file, as the simulator applies them
+    (plant.channel_limits)."""
     from flight_sim.vehicle import load_vehicle
 
     plant = load_vehicle(vehicle)
@@ -269,9 +274,9 @@ def _limits(vehicle):
 
 
 class Pilot:
-    """The lockstep participant 'pilot' of the simulator fixture: answers every new frame (at most one per
-    ``period_s`` of wall time) with ``self.command`` = (names, values) (initially empty: a pure lockstep
-    answer).  Runs in its own thread with its own publisher."""
+    """The lockstep participant 'pilot' of the simulator fixture: answers every new frame (at most
+    one per ``period_s`` of wall time) with ``self.command`` = (names, values) (initially empty: a
+    pure lockstep answer).  Runs in its own thread with its own publisher."""
 
     def __init__(self, probe, rec, period_s=0.005):
         import threading
@@ -314,9 +319,10 @@ class Pilot:
 
 @pytest.fixture(params=VEHICLES)
 def simulator(request, ros_env):
-    """The simulator in lockstep with one participant, this test's :class:`Pilot` (the node then serves
-    actuator_cmd on its fast path, flight_ros.spin.spin_fast; in real time rclpy's executor
-    serves ~30-50 callbacks/s on this loaded machine, too few to deliver 10,000 messages in a test)."""
+    """The simulator in lockstep with one participant, this test's :class:`Pilot` (the node then
+    serves actuator_cmd on its fast path, flight_ros.spin.spin_fast; in real time rclpy's executor
+    serves ~30-50 callbacks/s on this loaded machine, too few to deliver 10,000 messages in a
+    test)."""
     node = NodeProcess(
         "simulator",
         [
@@ -406,8 +412,9 @@ def _rejected(rec):
     return sum(int(v) for v in values.values()) if values else 0
 
 
-# exclusive: the attack floods DDS until the node has handled N_HOSTILE messages within a wall-clock
-# budget; under pytest-xdist no other test of the run shares the cores with it (test/conftest.py)
+# exclusive: the attack floods DDS until the node has handled N_HOSTILE messages within a
+# wall-clock budget; under pytest-xdist no other test of the run shares the cores with it
+# (test/conftest.py)
 @pytest.mark.exclusive
 def test_simulator_survives_hostile_commands(simulator):
     node, probe = simulator
@@ -429,8 +436,8 @@ def _hostile_commands_attack(node, probe, rec, pilot):
     limits = _limits(node.vehicle)
     assert set(names) == set(limits), (names, limits)
 
-    # A valid command from 'pilot' (a small step from trim inside the limits), re-sent every 20 bursts
-    # (well inside command_timeout_s = 0.5 s).
+    # A valid command from 'pilot' (a small step from trim inside the limits), re-sent every 20
+    # bursts (well inside command_timeout_s = 0.5 s).
     valid = {}
     for ch, v in neutral.items():
         lo, hi = limits[ch]
@@ -456,9 +463,10 @@ def _hostile_commands_attack(node, probe, rec, pilot):
     log_start = len(node.output())
     t0 = time.monotonic()
     sent = 0
-    # Closed-loop pacing on the node's own counter (published every 0.5 s): keep at most ~600 messages
-    # unaccounted for, so the attack is not just dropped by the subscription queue, and stop once the node
-    # has handled N_HOSTILE (or after ATTACK_BUDGET_S on a very loaded machine; then the check below fails).
+    # Closed-loop pacing on the node's own counter (published every 0.5 s): keep at most ~600
+    # messages unaccounted for, so the attack is not just dropped by the subscription queue, and
+    # stop once the node has handled N_HOSTILE (or after ATTACK_BUDGET_S on a very loaded machine;
+    # then the check below fails).
     while _rejected(rec) < N_HOSTILE and time.monotonic() - t0 < ATTACK_BUDGET_S:
         if (sent // BURST) % 20 == 0:
             send_valid()
@@ -502,14 +510,15 @@ def _hostile_commands_attack(node, probe, rec, pilot):
     for cause in ("not_finite", "unknown_channel", "future", "stale"):
         assert by_cause.get(cause, 0) > 0, (cause, values)
     handled = sum(by_cause.values())
-    # Bounded bookkeeping: ~90 distinct hostile sender names must not become ~90 counters (memory and
-    # diagnostics size would grow with every new name an attacker invents).
+    # Bounded bookkeeping: ~90 distinct hostile sender names must not become ~90 counters (memory
+    # and diagnostics size would grow with every new name an attacker invents).
     assert len(values) <= 64, f"{len(values)} rejection counters: one per hostile sender name"
     print(
         f"\nFUZZ simulator actuator_cmd: {sent} hostile sent in {attack_s:.2f} s, {handled} rejections "
         f"counted by the node: {by_cause}"
     )
-    # Logged once per cause, rate-limited: a bounded number of rejection lines for ~10,000 rejections.
+    # Logged once per cause, rate-limited: a bounded number of rejection lines for ~10,000
+    # rejections.
     log = node.output()[log_start:]
     rejection_lines = [
         ln for ln in log if re.search(r"refused|protocol error|rejected|future", ln)
@@ -673,9 +682,9 @@ N_CONTROLLER_HOSTILE = 10_000  # spread over the subscribed topics (a third on a
 
 
 def hostile_aero_state(rng, real, t_now_ns, n):
-    """``n`` corrupted copies of a real ``aero/state`` message (the controllers' state input): one entry
-    NaN/±Inf/±1e300, a zero quaternion, mismatched name/position lengths, a missing or unknown name,
-    stale and future stamps.  ``frame_id`` 'fuzz' marks them."""
+    """``n`` corrupted copies of a real ``aero/state`` message (the controllers' state input): one
+    entry NaN/±Inf/±1e300, a zero quaternion, mismatched name/position lengths, a missing or
+    unknown name, stale and future stamps.  ``frame_id`` 'fuzz' marks them."""
     from sensor_msgs.msg import JointState
 
     bad_numbers = (math.nan, math.inf, -math.inf, 1e300, -1e300)
@@ -722,10 +731,12 @@ def hostile_state_messages(
     point_topic="setpoint/position",
     real_state=None,
 ):
-    """``n`` hostile messages for the controllers' and the logger's subscriptions: (topic, message, cause).
+    """``n`` hostile messages for the controllers' and the logger's subscriptions: (topic, message,
+    cause).
 
-    State topics (odom, aero/air_data, actuators, and ``aero/state`` built from ``real_state`` when given),
-    the Float64 setpoint topics ``float_topics`` and the PointStamped setpoint ``point_topic`` (None: none)."""
+    State topics (odom, aero/air_data, actuators, and ``aero/state`` built from ``real_state`` when
+    given), the Float64 setpoint topics ``float_topics`` and the PointStamped setpoint
+    ``point_topic`` (None: none)."""
     from geometry_msgs.msg import PointStamped
     from nav_msgs.msg import Odometry
     from std_msgs.msg import Float64
@@ -813,8 +824,9 @@ def quad_stack(ros_env, tmp_path):
                 n.stop()
 
 
-# exclusive: the attack floods DDS until the node has handled N_HOSTILE messages within a wall-clock
-# budget; under pytest-xdist no other test of the run shares the cores with it (test/conftest.py)
+# exclusive: the attack floods DDS until the node has handled N_HOSTILE messages within a
+# wall-clock budget; under pytest-xdist no other test of the run shares the cores with it
+# (test/conftest.py)
 @pytest.mark.exclusive
 def test_controller_and_logger_survive_hostile_state_and_setpoints(quad_stack):
     from geometry_msgs.msg import PointStamped
@@ -1021,13 +1033,14 @@ FIXED_WING_SETPOINTS = (
 )
 
 
-# exclusive: the attack floods DDS until the node has handled N_HOSTILE messages within a wall-clock
-# budget; under pytest-xdist no other test of the run shares the cores with it (test/conftest.py)
+# exclusive: the attack floods DDS until the node has handled N_HOSTILE messages within a
+# wall-clock budget; under pytest-xdist no other test of the run shares the cores with it
+# (test/conftest.py)
 @pytest.mark.exclusive
 def test_fixed_wing_controllers_survive_hostile_state_and_setpoints(ros_env):
-    """The five 747 autopilot nodes together (conflicting channels do not matter here) under 10,000 hostile
-    messages spread over aero/state (their state input), odom, aero/air_data, actuators and their five
-    setpoint topics."""
+    """The five 747 autopilot nodes together (conflicting channels do not matter here) under 10,000
+    hostile messages spread over aero/state (their state input), odom, aero/air_data, actuators and
+    their five setpoint topics."""
     from nav_msgs.msg import Odometry
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
     from sensor_msgs.msg import JointState
@@ -1144,8 +1157,9 @@ ANALYSIS_BAD_REQUESTS = [
 
 
 def test_analysis_linearize_refuses_bad_requests(ros_env, tmp_path):
-    """~/linearize with bad parameter values (and about a hostile 'current' state) answers success=false with
-    a reason every time and the node stays up; a good request still succeeds afterwards."""
+    """~/linearize with bad parameter values (and about a hostile 'current' state) answers
+    success=false with a reason every time and the node stays up; a good request still succeeds
+    afterwards."""
     from nav_msgs.msg import Odometry
     from rcl_interfaces.srv import SetParameters
     from rclpy.qos import QoSProfile, ReliabilityPolicy

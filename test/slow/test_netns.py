@@ -1,21 +1,25 @@
 # Size (~560 lines): netns/veth set-up and DDS runs share one harness; split, each would copy it.
-"""DDS over a real interface: two network namespaces joined by a veth pair (issue 8, "A real network path").
+"""DDS over a real interface: two network namespaces joined by a veth pair (issue 8, "A real
+network path").
 
-Each test builds its own pair of namespaces (:class:`netns_util.VethPair`, unique names, deleted on exit),
-runs ROS 2 processes in both with Fast DDS restricted to UDPv4 (no shared memory, which would bypass the
-veth) and subnet discovery, and checks from the veth byte counters that the traffic really crossed the
-interface.  Skipped, with the reason, only where the machine forbids namespaces (not root, no veth).
+Each test builds its own pair of namespaces (:class:`netns_util.VethPair`, unique names, deleted on
+exit), runs ROS 2 processes in both with Fast DDS restricted to UDPv4 (no shared memory, which
+would bypass the veth) and subnet discovery, and checks from the veth byte counters that the
+traffic really crossed the interface.  Skipped, with the reason, only where the machine forbids
+namespaces (not root, no veth).
 
 What is measured and printed (``-s`` shows it; docs/NETWORK.md records the figures):
 
 * a plain talker/listener (rclpy, std_msgs) across the veth;
-* a lockstep-style ping-pong with the simulator's message types (Odometry out, JointState back, each
-  round waits for the answer to the previous one): rounds per second = the lockstep throughput bound of
-  one participant over this path, with RELIABLE and BEST_EFFORT QoS, without and with 1 % random loss
-  (netfilter drop on the veth: the kernel has no netem, see :func:`netns_util.netem_status`);
+* a lockstep-style ping-pong with the simulator's message types (Odometry out, JointState back,
+  each round waits for the answer to the previous one): rounds per second = the lockstep throughput
+  bound of one participant over this path, with RELIABLE and BEST_EFFORT QoS, without and with 1 %
+  random loss (netfilter drop on the veth: the kernel has no netem, see
+  :func:`netns_util.netem_status`);
 * the simulator and a controller node in the two namespaces closing the loop in lockstep;
-* the same across a 5 ms (each way) delay link, clean and with 1 % loss (:class:`netns_util.DelayLink`, the
-  user-space delay line of tools/delay_link.py that stands in for netem delay), and the ICMP RTT across it.
+* the same across a 5 ms (each way) delay link, clean and with 1 % loss
+  (:class:`netns_util.DelayLink`, the user-space delay line of tools/delay_link.py that stands in
+  for netem delay), and the ICMP RTT across it.
 """
 
 import json
@@ -29,8 +33,8 @@ import netns_util as nu
 from conftest import next_domain_id
 
 OK, REASON = nu.netns_status()
-# exclusive: the delay-link tests measure round trips to the millisecond and frames per second, so under
-# pytest-xdist no other test of the run shares the two cores with them (test/conftest.py)
+# exclusive: the delay-link tests measure round trips to the millisecond and frames per second, so
+# under pytest-xdist no other test of the run shares the two cores with them (test/conftest.py)
 pytestmark = [
     pytest.mark.skipif(not OK, reason=REASON or "network namespaces unavailable"),
     pytest.mark.exclusive,
@@ -65,9 +69,10 @@ while time.monotonic() < end and len(got) < 20:
 print('RECEIVED', len(got), got[-1] if got else '', flush=True)
 """
 
-# Ping-pong: 'echo' answers every Odometry on 'ping' with a JointState on 'pong' carrying the same stamp;
-# 'ping' sends round k only after the answer to round k-1 (lockstep).  A round not answered within
-# RESEND_S is offered again (as the simulator republishes its frame every 0.25 s) and counted as a stall.
+# Ping-pong: 'echo' answers every Odometry on 'ping' with a JointState on 'pong' carrying the same
+# stamp; 'ping' sends round k only after the answer to round k-1 (lockstep).  A round not answered
+# within RESEND_S is offered again (as the simulator republishes its frame every 0.25 s) and
+# counted as a stall.
 PINGPONG = r"""
 import json, sys, time, rclpy
 from nav_msgs.msg import Odometry
@@ -200,8 +205,8 @@ def test_no_cross_talk_without_the_link():
 @pytest.mark.parametrize("with_peers", [True, False], ids=["static-peers", "no-peers"])
 def test_static_peers_without_multicast(with_peers):
     """Multicast dropped on the link (as on networks that do not carry it): LOCALHOST discovery +
-    ROS_STATIC_PEERS = the other side's address connects the two sides; without the peers they never meet
-    (negative case)."""
+    ROS_STATIC_PEERS = the other side's address connects the two sides; without the peers they
+    never meet (negative case)."""
     pair = nu.VethPair(multicast=False)
     with pair:
         domain = next_domain_id()
@@ -236,7 +241,8 @@ def _pingpong(veth, qos, rounds, budget_s=40.0, extra_env=None):
 
 @pytest.mark.parametrize("qos", ["reliable", "best_effort"])
 def test_lockstep_pingpong_throughput(veth, qos):
-    """Every round completes over the clean veth; the rate is the one-participant lockstep bound."""
+    """Every round completes over the clean veth; the rate is the one-participant lockstep
+    bound."""
     before = veth.counters("a")["tx_bytes"]
     res = _pingpong(veth, qos, rounds=1000)
     sent = veth.counters("a")["tx_bytes"] - before
@@ -257,12 +263,13 @@ def test_lockstep_pingpong_throughput(veth, qos):
 def test_lockstep_pingpong_under_one_percent_loss(veth, qos, tmp_path):
     """1 % random loss each way (netfilter on both veth ends; the kernel has no netem).
 
-    Every variant finishes every round (the sender offers an unanswered frame again after 0.25 s, as the
-    simulator does), what differs is the throughput and the worst round: with the default Fast DDS reliable
-    writer a lost sample waits for the next heartbeat (3 s by default), best effort waits for the 0.25 s
-    re-offer, and a reliable writer with a 10 ms heartbeat (:data:`netns_util.FASTDDS_LOSSY_LINK_XML`)
-    repairs the loss within milliseconds.  Only the last is asserted to stay near the clean rate: it is the
-    configuration docs/NETWORK.md recommends for a lossy link.
+    Every variant finishes every round (the sender offers an unanswered frame again after 0.25 s,
+    as the simulator does), what differs is the throughput and the worst round: with the default
+    Fast DDS reliable writer a lost sample waits for the next heartbeat (3 s by default), best
+    effort waits for the 0.25 s re-offer, and a reliable writer with a 10 ms heartbeat
+    (:data:`netns_util.FASTDDS_LOSSY_LINK_XML`) repairs the loss within milliseconds.  Only the
+    last is asserted to stay near the clean rate: it is the configuration docs/NETWORK.md
+    recommends for a lossy link.
     """
     ok, reason = nu.netem_status(veth.ns["a"], veth.dev["a"])
     print(f"\nNETNS netem available: {ok} {reason}")
@@ -330,10 +337,11 @@ print('RESULT ' + json.dumps({'finished': state['finished'], 'stopped': state['s
 
 
 def _closed_loop(veth, stop_s, extra_env=None, loss=0.0, budget_s=90.0, log_dir=None):
-    """Simulator (+ observer) in namespace a, quad_controller in b; lockstep until ``stop_s`` of sim time.
+    """Simulator (+ observer) in namespace a, quad_controller in b; lockstep until ``stop_s`` of
+    sim time.
 
-    ``log_dir``: write the simulator's and the controller's output to ``simulator.log`` / ``controller.log``
-    there (default: discarded)."""
+    ``log_dir``: write the simulator's and the controller's output to ``simulator.log`` /
+    ``controller.log`` there (default: discarded)."""
     env = _env(next_domain_id())
     env.update(extra_env or {})
     bin_dir = os.path.dirname(PY)
@@ -393,9 +401,10 @@ def _closed_loop(veth, stop_s, extra_env=None, loss=0.0, budget_s=90.0, log_dir=
 
 
 def test_lockstep_closed_loop_across_veth(veth):
-    """The simulator waits every frame for quad_controller, which runs in the other namespace: the loop
-    closes only through DDS over the veth.  The x500 must hold its 10 m hover (within 5 cm: the trimmed
-    hover is an equilibrium of the controlled plant) and every frame's answer must cross the link."""
+    """The simulator waits every frame for quad_controller, which runs in the other namespace: the
+    loop closes only through DDS over the veth.  The x500 must hold its 10 m hover (within 5 cm:
+    the trimmed hover is an equilibrium of the controlled plant) and every frame's answer must
+    cross the link."""
     stop_s = 4.0
     res = _closed_loop(veth, stop_s)
     print(
@@ -415,8 +424,8 @@ def test_lockstep_closed_loop_across_veth(veth):
 @pytest.mark.skipif(not nu.iptables_status()[0], reason=nu.iptables_status()[1])
 @pytest.mark.parametrize("profile", ["default", "heartbeat10ms"])
 def test_lockstep_closed_loop_under_loss(veth, tmp_path, profile):
-    """1 % random loss each way.  The loop must still finish (reliable QoS + the simulator's re-offer);
-    the figure of merit is the throughput, printed for docs/NETWORK.md."""
+    """1 % random loss each way.  The loop must still finish (reliable QoS + the simulator's
+    re-offer); the figure of merit is the throughput, printed for docs/NETWORK.md."""
     extra = {}
     if profile == "heartbeat10ms":
         xml = tmp_path / "fastdds_lossy_link.xml"
@@ -435,13 +444,14 @@ def test_lockstep_closed_loop_under_loss(veth, tmp_path, profile):
 
 
 # ----------------------------------------------------------------------------- delay: the user-space delay link
-# The kernel has no netem (netns_util.netem_status); tools/delay_link.py holds every packet between two TUN
-# devices for a fixed delay and drops a seeded random fraction (netns_util.DelayLink).
+# The kernel has no netem (netns_util.netem_status); tools/delay_link.py holds every packet between
+# two TUN devices for a fixed delay and drops a seeded random fraction (netns_util.DelayLink).
 TUN_OK, TUN_REASON = nu.tun_status()
 needs_tun = pytest.mark.skipif(not TUN_OK, reason=TUN_REASON or "TUN devices unavailable")
 
-# ICMP echo over a raw socket (we are root; iputils ping need not be installed).  Sends ``count`` echo
-# requests ``interval`` s apart, each waiting up to ``wait`` s for its reply; prints the RTTs [ms].
+# ICMP echo over a raw socket (we are root; iputils ping need not be installed).  Sends ``count``
+# echo requests ``interval`` s apart, each waiting up to ``wait`` s for its reply; prints the RTTs
+# [ms].
 ICMP_PING = r"""
 import json, os, socket, struct, sys, time
 dst, count, interval, wait = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
@@ -510,9 +520,9 @@ def test_delay_link_removed_when_the_body_fails():
 @pytest.mark.parametrize("delay_ms", [0.0, 5.0, 20.0])
 def test_delay_link_ping_rtt(delay_ms):
     """ICMP echo across the delay link: median RTT in [2d, 2d + 3 ms] (two one-way delays, plus the
-    forwarder's wake-up and the kernel's echo path, measured well under 1 ms each way on this machine); d = 0
-    is the contrast: the 10 ms at d = 5 ms come from the forwarder, not from the set-up.  The forwarder's own
-    hold time (read -> written) has its median in [d, d + 1 ms]."""
+    forwarder's wake-up and the kernel's echo path, measured well under 1 ms each way on this
+    machine); d = 0 is the contrast: the 10 ms at d = 5 ms come from the forwarder, not from the
+    set-up.  The forwarder's own hold time (read -> written) has its median in [d, d + 1 ms]."""
     nu.cleanup_stale()
     link = nu.DelayLink(delay_ms=delay_ms)
     with link:
@@ -533,14 +543,15 @@ def test_delay_link_ping_rtt(delay_ms):
 
 
 def _binomial_ok(k, n, p, z=4.5):
-    """k successes in n Bernoulli(p) trials lie within z standard deviations of n p (z = 4.5: ~7e-6 two-sided)."""
+    """k successes in n Bernoulli(p) trials lie within z standard deviations of n p (z = 4.5: ~7e-6
+    two-sided)."""
     return abs(k - n * p) <= z * (n * p * (1 - p)) ** 0.5 + 1
 
 
 @needs_tun
 def test_delay_link_loss_fraction():
-    """Loss 10 % each way: the forwarder drops a binomial fraction of what it reads, and an echo survives
-    both ways with probability 0.9² = 0.81 (binomial bounds, 4.5 σ)."""
+    """Loss 10 % each way: the forwarder drops a binomial fraction of what it reads, and an echo
+    survives both ways with probability 0.9² = 0.81 (binomial bounds, 4.5 σ)."""
     link = nu.DelayLink(delay_ms=1.0, loss=0.10, seed=7)
     with link:
         res = _icmp_ping(link, 200, interval_s=0.005, wait_s=0.1)
@@ -560,20 +571,22 @@ def test_delay_link_loss_fraction():
 @pytest.mark.parametrize("loss", [0.0, 0.01], ids=["clean", "loss1pct"])
 @pytest.mark.parametrize("profile", ["default", "heartbeat10ms"])
 def test_lockstep_closed_loop_across_delay_link(tmp_path, profile, loss):
-    """The closed loop of :func:`test_lockstep_closed_loop_across_veth` across a 5 ms (each way) delay link,
-    clean and with 1 % random loss each way, with the default Fast DDS timings and with the 10 ms heartbeat
-    profile (:data:`netns_util.FASTDDS_LOSSY_LINK_XML`).  Stable = the run finishes at ``stop_at_s`` with the
-    hover held within 5 cm.  Physics bound: every lockstep frame waits for one round trip (state out,
-    command back), so frames/s <= 1 / (2 d) = 100 (1 % allowance: the rate is timed from the observer's
-    receive times of two frames, each late by up to a few ms of scheduling).  The simulator's own round-trip
-    latency (state published -> answer received) cannot be below 2 d either.
+    """The closed loop of :func:`test_lockstep_closed_loop_across_veth` across a 5 ms (each way)
+    delay link, clean and with 1 % random loss each way, with the default Fast DDS timings and with
+    the 10 ms heartbeat profile (:data:`netns_util.FASTDDS_LOSSY_LINK_XML`).  Stable = the run
+    finishes at ``stop_at_s`` with the hover held within 5 cm.  Physics bound: every lockstep frame
+    waits for one round trip (state out, command back), so frames/s <= 1 / (2 d) = 100 (1 %
+    allowance: the rate is timed from the observer's receive times of two frames, each late by up
+    to a few ms of scheduling).  The simulator's own round-trip latency (state published -> answer
+    received) cannot be below 2 d either.
 
-    Floors (measured 73-89 frames/s clean, 82-86 with the heartbeat profile under loss, 13-24 with the default
-    timings under loss, on the shared 2-core machine at load 1-4; docs/NETWORK.md; the floors leave room for
-    heavier load, which slows the simulator and controller too; 46 seen at load 4): 40 frames/s clean, 30 with the heartbeat
-    profile under loss (above anything the default timings reached: the profile's purpose), 2 with the
-    default timings under loss (each lost sample waits for the 0.25 s re-offer or the 3 s heartbeat; the
-    loop must only keep moving)."""
+    Floors (measured 73-89 frames/s clean, 82-86 with the heartbeat profile under loss, 13-24 with
+    the default timings under loss, on the shared 2-core machine at load 1-4; docs/NETWORK.md; the
+    floors leave room for heavier load, which slows the simulator and controller too; 46 seen at
+    load 4): 40 frames/s clean, 30 with the heartbeat profile under loss (above anything the
+    default timings reached: the profile's purpose), 2 with the default timings under loss (each
+    lost sample waits for the 0.25 s re-offer or the 3 s heartbeat; the loop must only keep
+    moving)."""
     floor = {
         ("default", 0.0): 40.0,
         ("heartbeat10ms", 0.0): 40.0,

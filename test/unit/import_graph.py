@@ -1,14 +1,16 @@
-"""Import graph of a Python source tree, for test/test_layers.py: every ``import`` / ``from ... import``
-(module level or inside a function, relative imports resolved, ``importlib.import_module("literal")``),
-strongly connected components (cycles), ROS imports, private names used across modules.  The layer table
-itself is data in test/test_layers.py; the functions here take it as an argument (``layer_of``)."""
+"""Import graph of a Python source tree, for test/test_layers.py: every ``import`` / ``from ...
+import`` (module level or inside a function, relative imports resolved,
+``importlib.import_module("literal")``), strongly connected components (cycles), ROS imports,
+private names used across modules.  The layer table itself is data in test/test_layers.py; the
+functions here take it as an argument (``layer_of``)."""
 
 import ast
 import re
 from collections import defaultdict
 
 #: Top-level modules that are ROS (the cores must not import them); besides these, every
-#: ``*_msgs``/``*_srvs``/``*_interfaces`` package.  ``mcap_ros2`` (the MCAP file library) is not ROS.
+#: ``*_msgs``/``*_srvs``/``*_interfaces`` package.  ``mcap_ros2`` (the MCAP file library) is not
+#: ROS.
 ROS_MODULES = {
     "rclpy",
     "rcl_interfaces",
@@ -25,12 +27,13 @@ ROS_MODULES = {
 ROS_PATTERN = re.compile(r".+_(msgs|srvs|interfaces)$")
 
 
-# -- the graph ------------------------------------------------------------------------------------------
+# -- the graph
+# ------------------------------------------------------------------------------------------
 
 
 class Module:
-    """One parsed source file: dotted name, path, syntax tree; :func:`collect` fills ``imports`` and
-    ``defined``."""
+    """One parsed source file: dotted name, path, syntax tree; :func:`collect` fills ``imports``
+    and ``defined``."""
 
     def __init__(self, name, path, root):
         self.name = name
@@ -43,7 +46,8 @@ class Module:
 
 
 def discover(root, packages):
-    """{dotted name: Module} of every ``.py`` file under ``root/<package>`` for each of ``packages``."""
+    """{dotted name: Module} of every ``.py`` file under ``root/<package>`` for each of
+    ``packages``."""
     modules = {}
     for pkg in packages:
         for path in sorted((root / pkg).rglob("*.py")):
@@ -56,7 +60,8 @@ def discover(root, packages):
 
 
 def resolve_from(mod, node):
-    """Absolute module name of ``from <node.module> import ...`` in ``mod`` (relative levels resolved)."""
+    """Absolute module name of ``from <node.module> import ...`` in ``mod`` (relative levels
+    resolved)."""
     if not node.level:
         return node.module
     base = mod.name.split(".") if mod.is_package else mod.name.split(".")[:-1]
@@ -65,8 +70,8 @@ def resolve_from(mod, node):
 
 
 def collect(modules, packages):
-    """Fill ``imports`` and ``defined`` of every module; returns the edges {importer: {imported: line}} between
-    project modules (those whose top-level package is one of ``packages``)."""
+    """Fill ``imports`` and ``defined`` of every module; returns the edges {importer: {imported:
+    line}} between project modules (those whose top-level package is one of ``packages``)."""
     edges = defaultdict(dict)
     for mod in modules.values():
         for node in ast.walk(mod.tree):
@@ -90,7 +95,8 @@ def collect(modules, packages):
                 and isinstance(node.args[0], ast.Constant)
                 and isinstance(node.args[0].value, str)
             ):
-                # importlib.import_module("a.b"): an import all the same (flight-analyze's bag dispatch)
+                # importlib.import_module("a.b"): an import all the same (flight-analyze's bag
+                # dispatch)
                 mod.imports.append((node.args[0].value, node.lineno, None))
         for target, line, names in mod.imports:
             if target.split(".")[0] not in packages:
@@ -116,12 +122,13 @@ def in_package(module, pkg):
     return module == pkg or module.startswith(pkg + ".")
 
 
-# -- the checks -----------------------------------------------------------------------------------------
+# -- the checks
+# -----------------------------------------------------------------------------------------
 
 
 def layer_violations(modules, edges, layer_of, node_packages, adapter_package):
-    """Arrows up a layer (``layer_of(name) -> (number, name)``), and ``adapter_package`` importing a module
-    of ``node_packages``."""
+    """Arrows up a layer (``layer_of(name) -> (number, name)``), and ``adapter_package`` importing
+    a module of ``node_packages``."""
     out = []
     for src, dests in sorted(edges.items()):
         n_src, name_src = layer_of(src)
@@ -193,7 +200,8 @@ def strongly_connected(edges, nodes):
 
 
 def cycle_path(edges, comp):
-    """One cycle through the first module of ``comp``, as 'a -> b -> a' (breadth-first, inside comp)."""
+    """One cycle through the first module of ``comp``, as 'a -> b -> a' (breadth-first, inside
+    comp)."""
     start = comp[0]
     members = set(comp)
     prev = {start: None}
@@ -213,7 +221,8 @@ def cycle_path(edges, comp):
 
 
 def cycle_violations(modules, edges):
-    """[(key 'cycle: <sorted members>', one cycle 'a -> b -> a')] for every strongly connected component."""
+    """[(key 'cycle: <sorted members>', one cycle 'a -> b -> a')] for every strongly connected
+    component."""
     return [
         (f"cycle: {' '.join(comp)}", cycle_path(edges, comp))
         for comp in strongly_connected(edges, modules)
@@ -221,8 +230,9 @@ def cycle_violations(modules, edges):
 
 
 def private_violations(modules, packages):
-    """``from x import _y``, ``x._y`` on a project module ``x``, and ``obj._y`` where ``_y`` is defined only
-    in other project modules (a private attribute reached from outside the module that owns it)."""
+    """``from x import _y``, ``x._y`` on a project module ``x``, and ``obj._y`` where ``_y`` is
+    defined only in other project modules (a private attribute reached from outside the module that
+    owns it)."""
     defined_in = defaultdict(set)
     for mod in modules.values():
         for name in mod.defined:
@@ -234,7 +244,8 @@ def private_violations(modules, packages):
         return name.startswith("_") and not (name.startswith("__") and name.endswith("__"))
 
     def private_module_outside(module):
-        """The first private component of ``module`` whose package does not hold ``mod``, or None."""
+        """The first private component of ``module`` whose package does not hold ``mod``, or
+        None."""
         parts = module.split(".")
         for i, part in enumerate(parts):
             if private(part) and not in_package(mod.name, ".".join(parts[:i])):
@@ -303,5 +314,6 @@ def dotted_name(node):
 
 
 def key(violation):
-    """The part of a violation's text that KNOWN_VIOLATIONS lists (without line numbers and owners)."""
+    """The part of a violation's text that KNOWN_VIOLATIONS lists (without line numbers and
+    owners)."""
     return violation.split(" at ")[0].split(" (defined in")[0]

@@ -3,16 +3,17 @@
 Sources
 -------
 [T1]  NOAA/NASA/USAF, "U.S. Standard Atmosphere, 1976" (NOAA-S/T 76-1562, NASA-TM-X-74335), Part 4,
-      Table I, geometric-altitude pages (metric): T [K], p [mb], rho [kg/m^3] as printed (document page
-      in the comment).  40,000 ft is from the English-unit pages of Table I (389.97 °R, 393.12 lbf/ft²,
-      5.8727e-4 slug/ft³), converted exactly.
+      Table I, geometric-altitude pages (metric): T [K], p [mb], rho [kg/m^3] as printed (document
+      page in the comment).  40,000 ft is from the English-unit pages of Table I (389.97 °R, 393.12
+      lbf/ft², 5.8727e-4 slug/ft³), converted exactly.
 [T4]  Same document, Part 1, Table 4: layer-base geopotential heights H_b, molecular-scale
-      temperatures T_M,b and pressures P_b (the 47, 51 and 71 km' layer boundaries; density at them from
-      the same tables, 4 figures).
+      temperatures T_M,b and pressures P_b (the 47, 51 and 71 km' layer boundaries; density at them
+      from the same tables, 4 figures).
 [T3]  Speed of sound and viscosity, Table III of the same document: sea level 340.294 m/s and
       1.7894e-5 Pa s; isothermal layers 295.069 m/s (216.65 K) and 329.799 m/s (270.65 K); 86 km
       274.1 m/s and 12.53e-6 Pa s (4 figures).
-[S0]  Seed 000 numerical application (Mach 0.8, z = 500 m, "US standard atmosphere 76"): rho = 1.170
+[S0]  Seed 000 numerical application (Mach 0.8, z = 500 m, "US standard atmosphere 76"): rho =
+1.170
       kg/m^3 and V_eq = 270.6795 m/s (the z-row entry of its A matrix), i.e. a = 270.6795 / 0.8.
 
 Tolerance: 0.1 % relative (issue 2), except where the printed figure has fewer digits (stated).
@@ -71,7 +72,8 @@ def test_table_i_temperature_pressure_density(h_m):
 
 @pytest.mark.parametrize("big_h_m", sorted(LAYER_BASES))
 def test_layer_boundaries_47_51_71_km_geopotential(big_h_m):
-    """The 11, 20, 32, 47, 51, 71 km' layer boundaries (Table 4), reached through eq. 18's inverse."""
+    """The 11, 20, 32, 47, 51, 71 km' layer boundaries (Table 4), reached through eq. 18's
+    inverse."""
     t_ref, p_ref, rho_ref = LAYER_BASES[big_h_m]
     h = atmosphere.geometric_altitude(big_h_m)
     s = us76(h)

@@ -1,9 +1,10 @@
 """Closed-loop linear analysis of the autopilot loops against the figures printed in the seeds.
 
 Reference models (transcribed in flight_control.design with provenance):
-* seed 001, Boeing 747 at 40,000 ft / M 0.8: A_lon, B_lon, A_lat, L'_δa = −0.1431 (rest of B_lat from the
-  course file quoted in shared/reference/b747_etkin.yaml);
-* seed 000, missile at M 0.8 / 500 m: A, B of the numerical application (config/models/seed000_printed.yaml).
+* seed 001, Boeing 747 at 40,000 ft / M 0.8: A_lon, B_lon, A_lat, L'_δa = −0.1431 (rest of B_lat
+  from the course file quoted in shared/reference/b747_etkin.yaml);
+* seed 000, missile at M 0.8 / 500 m: A, B of the numerical application
+  (config/models/seed000_printed.yaml).
 """
 
 import math
@@ -40,9 +41,10 @@ U0 = design.U0_B747_MPS
 
 # ------------------------------------------------------------------------- transcription checks
 def test_seed_747_matrices_reproduce_the_seeds_printed_modes():
-    """Seed 001 prints eig(A_lon) = −0.372 ± 0.888i, −0.0033 ± 0.067i and eig(A_lat) = −0.0073, −0.562,
-    −0.033 ± 0.947i (ζ_dr = 0.0349).  The SI conversion is a similarity transform, so the modes must
-    match to the printed 3 digits (tolerance: half a unit of the last printed digit, 2 % on 0.0033)."""
+    """Seed 001 prints eig(A_lon) = −0.372 ± 0.888i, −0.0033 ± 0.067i and eig(A_lat) = −0.0073,
+    −0.562, −0.033 ± 0.947i (ζ_dr = 0.0349).  The SI conversion is a similarity transform, so the
+    modes must match to the printed 3 digits (tolerance: half a unit of the last printed digit, 2 %
+    on 0.0033)."""
     ev = np.sort_complex(np.linalg.eigvals(LON.A))
     np.testing.assert_allclose(sorted(ev.real), [-0.372, -0.372, -0.0033, -0.0033], rtol=0.02)
     np.testing.assert_allclose(sorted(abs(ev.imag)), [0.067, 0.067, 0.888, 0.888], atol=6e-4)
@@ -57,7 +59,8 @@ def test_seed_747_matrices_reproduce_the_seeds_printed_modes():
 
 def test_pitch_root_locus_starts_at_open_loop_poles_and_ends_at_zeros():
     """Seed 001 "B747 long dynamics with Δδe = −KΔθ": O.L. poles −0.37 ± 0.89i, −0.0033 ± 0.067i;
-    O.L. zeros −0.0113, −0.2948.  The locus of 1 + K G = 0 starts (K → 0) at the poles and two branches
+    O.L. zeros −0.0113, −0.2948.  The locus of 1 + K G = 0 starts (K → 0) at the poles and two
+    branches
     end (|K| → ∞) at the zeros."""
     g = lss.siso_tf(LON, "elevator", "theta_rad")
     z = np.sort(np.real(control.zeros(g)))
@@ -73,8 +76,8 @@ def test_pitch_root_locus_starts_at_open_loop_poles_and_ends_at_zeros():
 # ------------------------------------------------------------------------- pitch hold
 def test_pitch_hold_pi_removes_the_steady_state_error():
     """Seed 001 pitch hold, K = −0.5: the P loop keeps a steady-state error (closed-loop DC gain
-    K G(0)/(1 + K G(0)) with G(0) = −0.003873/0.004196, i.e. 0.316: 68 % error); PI and PID (integral
-    action) have DC gain exactly 1."""
+    K G(0)/(1 + K G(0)) with G(0) = −0.003873/0.004196, i.e. 0.316: 68 % error); PI and PID
+    (integral action) have DC gain exactly 1."""
     p = cl.pitch_hold(LON, PitchHoldGains(k=-0.5, variant="P"))
     g0 = float(np.squeeze(control.dcgain(lss.siso_tf(LON, "elevator", "theta_rad"))))
     assert p.dc_gain == pytest.approx(-0.5 * g0 / (1 - 0.5 * g0), rel=1e-9)
@@ -104,8 +107,9 @@ def test_pitch_hold_margins_match_an_independent_frequency_sweep():
 
 
 def test_pitch_sas_damps_the_phugoid():
-    """Seed 001 θ/q SAS (k_θ = −0.5, k_q = −1 "from root locus"): the open-loop phugoid has ζ = 0.049
-    (eigenvalue −0.0033 ± 0.067i); the SAS brings it above 0.7 and the short period to ≈ 0.7."""
+    """Seed 001 θ/q SAS (k_θ = −0.5, k_q = −1 "from root locus"): the open-loop phugoid has ζ =
+    0.049 (eigenvalue −0.0033 ± 0.067i); the SAS brings it above 0.7 and the short period to ≈
+    0.7."""
     assert lm.find_named_mode(LON, "phugoid").zeta == pytest.approx(0.049, abs=0.002)
     res = cl.pitch_sas(LON, PitchSASGains(k_theta=-0.5, k_q=-1.0))
     assert lm.find_named_mode(res.closed_loop, "phugoid").zeta > 0.7
@@ -114,8 +118,8 @@ def test_pitch_sas_damps_the_phugoid():
 
 # ------------------------------------------------------------------------- lateral
 def test_roll_inner_loop_seed_figures():
-    """Seed 001: with k_p = −1 the pure-roll closed loop has steady-state gain ≈ 0.25 and τ ≈ 1.75 s
-    (L_p = −0.4342, L_δa = −0.1431 read from the transcribed A_lat, B_lat)."""
+    """Seed 001: with k_p = −1 the pure-roll closed loop has steady-state gain ≈ 0.25 and τ ≈ 1.75
+    s (L_p = −0.4342, L_δa = −0.1431 read from the transcribed A_lat, B_lat)."""
     l_p = LAT.A[lss.state_index(LAT, "p_radps"), lss.state_index(LAT, "p_radps")]
     l_da = LAT.B[lss.state_index(LAT, "p_radps"), lss.input_index(LAT, "aileron")]
     res, gain, tau = cl.roll_inner_pure_roll(l_p, l_da, -1.0)
@@ -132,9 +136,9 @@ def test_roll_inner_loop_seed_figures():
 
 
 def test_yaw_damper_raises_dutch_roll_damping():
-    """Seed 001 yaw damper δr = −k_r W(s) r, k_r = −1.9, ω0 = 0.1 rad/s: the dutch roll (ζ ≈ 0.035 open
-    loop) becomes ≥ 0.3 damped.  Modes named by participation factors; with the washout the dutch roll
-    couples with roll/spiral into two oscillatory lateral pairs: both must be ≥ 0.3."""
+    """Seed 001 yaw damper δr = −k_r W(s) r, k_r = −1.9, ω0 = 0.1 rad/s: the dutch roll (ζ ≈ 0.035
+    open loop) becomes ≥ 0.3 damped.  Modes named by participation factors; with the washout the
+    dutch roll couples with roll/spiral into two oscillatory lateral pairs: both must be ≥ 0.3."""
     assert lm.find_named_mode(LAT, "dutch roll").zeta == pytest.approx(0.035, abs=0.001)
     for w0 in (0.1, 0.0):
         res = cl.yaw_damper(LAT, YawDamperGains(k_r=-1.9, washout_omega0_radps=w0))
@@ -144,16 +148,17 @@ def test_yaw_damper_raises_dutch_roll_damping():
 
 
 def test_yaw_damper_sign_matches_the_model_convention():
-    """The seed's k_r = −1.9 is a damper in this model's convention (+δr = nose-left moment, N_δr < 0):
-    the opposite sign lowers the dutch-roll damping to an unstable oscillation."""
+    """The seed's k_r = −1.9 is a damper in this model's convention (+δr = nose-left moment, N_δr <
+    0): the opposite sign lowers the dutch-roll damping to an unstable oscillation."""
     assert LAT.B[lss.state_index(LAT, "r_radps"), lss.input_index(LAT, "rudder")] < 0.0
     wrong = cl.yaw_damper(LAT, YawDamperGains(k_r=+1.9, washout_omega0_radps=0.1))
     assert np.max(wrong.poles.real) > 0.0
 
 
 def test_washout_blocks_the_steady_turn_rudder():
-    """Seed 001: "in a steady right turn r > 0 and with k_r = −1.9, δr > 0"; the washout makes δr → 0 at
-    low frequency.  DC gain r → δr of the feedback law: −k_r W(0) = 0 with washout, 1.9 without."""
+    """Seed 001: "in a steady right turn r > 0 and with k_r = −1.9, δr > 0"; the washout makes δr →
+    0 at low frequency.  DC gain r → δr of the feedback law: −k_r W(0) = 0 with washout, 1.9
+    without."""
     for w0, dc in ((0.1, 0.0), (0.0, 1.9)):
         g = YawDamperGains(k_r=-1.9, washout_omega0_radps=w0)
         law = -g.k_r * (control.tf([1.0, 0.0], [1.0, w0]) if w0 else control.tf([1.0], [1.0]))
@@ -161,10 +166,10 @@ def test_washout_blocks_the_steady_turn_rudder():
 
 
 def test_flown_roll_set_on_the_full_lateral_model():
-    """The flown roll gains (k_p = −3, k_φ = 1.5, k_iφ = 0.05, k_β = 2 with the washout yaw damper) on the
-    full 4-state model: stable, zero steady bank error (integral), ζ ≥ 0.3 everywhere, and on the
-    design scan's shortlist (overshoot ≤ 8 %).  The seed's P loop (k_p = −1, k_φ = 1.5) keeps a bank
-    error: DC gain below 0.99 (documented in docs/autopilot.md)."""
+    """The flown roll gains (k_p = −3, k_φ = 1.5, k_iφ = 0.05, k_β = 2 with the washout yaw damper)
+    on the full 4-state model: stable, zero steady bank error (integral), ζ ≥ 0.3 everywhere, and
+    on the design scan's shortlist (overshoot ≤ 8 %).  The seed's P loop (k_p = −1, k_φ = 1.5)
+    keeps a bank error: DC gain below 0.99 (documented in docs/autopilot.md)."""
     g = load_gains("b747_autopilot")
     res = cl.roll_outer(LAT, g.roll, g.yaw_damper, U0)
     assert np.max(res.poles.real) < 0.0 and res.min_damping >= 0.3
@@ -186,10 +191,10 @@ def test_heading_hold_linear():
 
 # ------------------------------------------------------------------------- altitude hold
 def test_altitude_hold_needs_the_auto_throttle():
-    """Steady state of the seed's A_lon at fixed thrust with θ held: u̇ = ẇ = 0 give ḣ = u0 θ − w < 0 for
-    θ > 0 (the 747 here is on the back side: nose up at constant thrust ends in a descent), so an
-    elevator-only altitude hold has a real pole in the right half-plane; with the auto-throttle it is
-    stable with ζ ≥ 0.3 (the design rule of design_b747)."""
+    """Steady state of the seed's A_lon at fixed thrust with θ held: u̇ = ẇ = 0 give ḣ = u0 θ − w <
+    0 for θ > 0 (the 747 here is on the back side: nose up at constant thrust ends in a descent),
+    so an elevator-only altitude hold has a real pole in the right half-plane; with the
+    auto-throttle it is stable with ζ ≥ 0.3 (the design rule of design_b747)."""
     a = LON.A
     # steady (u, w) for θ = 1 rad at δe such that q = 0: solve rows u̇, ẇ with q = 0
     uw = np.linalg.solve(a[:2, :2], -a[:2, 3])
@@ -206,8 +211,8 @@ def test_altitude_hold_needs_the_auto_throttle():
 # ------------------------------------------------------------------------- the plant's own Jacobian
 def test_designs_hold_on_the_plant_linearization():
     """The same figures from trim + Jacobian of the nonlinear b747_cruise plant (flight_sim.trim /
-    flight_sim.linearize) instead of the printed matrices: roll gain 0.25 ± 0.02, τ 1.75 ± 0.1 s, dutch
-    roll ζ ≈ 0.035 → ≥ 0.3, PI pitch hold DC gain 1."""
+    flight_sim.linearize) instead of the printed matrices: roll gain 0.25 ± 0.02, τ 1.75 ± 0.1 s,
+    dutch roll ζ ≈ 0.035 → ≥ 0.3, PI pitch hold DC gain 1."""
     lon, lat, _ = design.linear_models_from_plant()
     l_p = lat.A[lss.state_index(lat, "p_radps"), lss.state_index(lat, "p_radps")]
     l_da = lat.B[lss.state_index(lat, "p_radps"), lss.input_index(lat, "aileron")]
@@ -222,8 +227,9 @@ def test_designs_hold_on_the_plant_linearization():
 # ------------------------------------------------------------------------- missile
 def test_missile_design_with_the_analysis_tools():
     """Seed 000: open-loop short period ω = 3.72 rad/s, ζ = 0.211 (damp(Ar) printout).  The design
-    raises it to ζ = 0.70 ± 0.02 with the q damper; pitch hold and altitude hold are stable with DC gain
-    1, ζ ≥ 0.33 and phase margin ≥ 45° (the design rules), and match config/gains/missile_m08.yaml."""
+    raises it to ζ = 0.70 ± 0.02 with the q damper; pitch hold and altitude hold are stable with DC
+    gain 1, ζ ≥ 0.33 and phase margin ≥ 45° (the design rules), and match
+    config/gains/missile_m08.yaml."""
     from flight_control.analysis.linear_model import load_model
 
     model = load_model("seed000_printed")
@@ -274,8 +280,8 @@ def test_b747_gain_file_matches_the_design():
 # ------------------------------------------------------------------------- contract + files
 @pytest.mark.parametrize("cls", LOOP_CLASSES, ids=lambda c: c.__name__)
 def test_loop_contract(cls):
-    """Every loop: CHANNEL names an actuator, and the node-facing methods exist; set_gains refuses a bad
-    value with a reason and changes nothing."""
+    """Every loop: CHANNEL names an actuator, and the node-facing methods exist; set_gains refuses
+    a bad value with a reason and changes nothing."""
     assert cls.CHANNEL in CONTROL_NAMES and cls.OUTPUT
     for name in ("update", "engage", "disengage", "reset", "set_gains", "hold"):
         assert callable(getattr(cls, name))
@@ -390,7 +396,8 @@ def test_fixed_wing_autopilot_engages_at_trim():
     m = AircraftMeasurement(0.02, 0.0, 0.0, 0.0, 0.0, 0.0, 12000.0, 0.0, 236.0)
     cmd = ap.update(m, AutopilotReference(theta_rad=0.02, phi_rad=0.0, airspeed_mps=236.0))
     np.testing.assert_allclose(cmd.to_array(), trim_cmd.to_array(), atol=1e-12)
-    # then a step in the reference moves the elevator nose-up (δe < trim) at once: proportional action
+    # then a step in the reference moves the elevator nose-up (δe < trim) at once: proportional
+    # action
     cmd = ap.update(m, AutopilotReference(theta_rad=0.04, airspeed_mps=236.0))
     assert cmd.elevator_rad == pytest.approx(-0.01 - 0.5 * 0.02, abs=1e-12)
     with pytest.raises(ValueError, match="airspeed hold requested"):
@@ -398,8 +405,8 @@ def test_fixed_wing_autopilot_engages_at_trim():
 
 
 def test_root_locus_scan_reproduces_the_seeds_k_q():
-    """Seed 001 "from root locus choose k_q = −1" (k_θ = −0.5): scanning k_q for a short-period damping
-    of 0.7 on the seed's A_lon lands on −1.0 (grid step 0.1)."""
+    """Seed 001 "from root locus choose k_q = −1" (k_θ = −0.5): scanning k_q for a short-period
+    damping of 0.7 on the seed's A_lon lands on −1.0 (grid step 0.1)."""
     k, zeta = design.gain_for_damping(
         lambda kq: cl.pitch_sas(LON, PitchSASGains(k_theta=-0.5, k_q=kq)),
         np.round(np.arange(-0.1, -3.01, -0.1), 2),

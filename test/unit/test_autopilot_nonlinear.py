@@ -1,9 +1,11 @@
-"""Nonlinear flight tests of the autopilot: full 6-DOF b747_cruise plant at 100 Hz, offline (no ROS).
+"""Nonlinear flight tests of the autopilot: full 6-DOF b747_cruise plant at 100 Hz, offline (no
+ROS).
 
-The plant is flight_sim.fixed_wing (stability-derivative model of seed 001 / Etkin, Etkin's density), the
-start is its trim at the nominal condition (40,000 ft, 235.9 m/s), the controllers are exactly those the
-nodes run (flight_control.autopilot) with config/gains/b747_autopilot.yaml.  Each run lasts only as long
-as its criterion needs.  Step metrics are printed (pytest -s) for the report.
+The plant is flight_sim.fixed_wing (stability-derivative model of seed 001 / Etkin, Etkin's
+density), the start is its trim at the nominal condition (40,000 ft, 235.9 m/s), the controllers
+are exactly those the nodes run (flight_control.autopilot) with config/gains/b747_autopilot.yaml.
+Each run lasts only as long as its criterion needs.  Step metrics are printed (pytest -s) for the
+report.
 """
 
 import math
@@ -42,9 +44,9 @@ def _report(name, **figures):
 def test_pitch_step_steady_state_error(plant, trim_point, gains, variant, duration_s):
     """Issue 5: a 2° pitch-attitude step with PI/PID leaves a steady-state error < 0.05°.
 
-    The linear seed model predicts for the same gains (flown form, derivative on θ̇): overshoot ≈ 53 %
-    (PI) and the slow closed-loop pole −0.011 1/s of the speed mode, whose residue is small; the run is
-    long enough for the error to be inside 0.05° for the last 10 s."""
+    The linear seed model predicts for the same gains (flown form, derivative on θ̇): overshoot ≈
+    53 % (PI) and the slow closed-loop pole −0.011 1/s of the speed mode, whose residue is small;
+    the run is long enough for the error to be inside 0.05° for the last 10 s."""
     g = replace(gains, pitch_hold=replace(gains.pitch_hold, variant=variant))
     th0 = trim_point.theta_rad
     step = math.radians(2.0)
@@ -76,7 +78,8 @@ def _bank_run(plant, trim_point, gains, washout_omega0=None, hold_s=20.0):
 
 
 def test_bank_step_and_roll_out(plant, trim_point, gains):
-    """Issue 5: 30° bank step and roll-out settle within 10 s (band ±5 % of the step = ±1.5°), overshoot
+    """Issue 5: 30° bank step and roll-out settle within 10 s (band ±5 % of the step = ±1.5°),
+    overshoot
     < 10 %, |β| < 2° with the yaw damper on; with the washout the rudder returns to trim in the turn."""
     res = _bank_run(plant, trim_point, gains)
     phi = np.degrees(res.phi_rad)
@@ -103,8 +106,8 @@ def test_bank_step_and_roll_out(plant, trim_point, gains):
 
 
 def test_without_washout_the_rudder_fights_the_turn(plant, trim_point, gains):
-    """Seed 001: with δr = −k_r r (no washout) a steady turn holds δr = 1.9 r > 0, against the turn,
-    and the bank is not reached in 10 s; with the washout δr → 0 (previous test)."""
+    """Seed 001: with δr = −k_r r (no washout) a steady turn holds δr = 1.9 r > 0, against the
+    turn, and the bank is not reached in 10 s; with the washout δr → 0 (previous test)."""
     res = _bank_run(plant, trim_point, gains, washout_omega0=0.0)
     i_turn = res.at(20.9)
     r = res.x[i_turn, 12]
@@ -127,8 +130,9 @@ def test_without_washout_the_rudder_fights_the_turn(plant, trim_point, gains):
 
 
 def test_altitude_hold_through_300_m_climb(plant, trim_point, gains):
-    """Issue 5: altitude hold (with the auto-throttle holding the trim airspeed) climbs 300 m and holds it:
-    overshoot < 5 %, within 1 m after 90 s, airspeed within 5 m/s, commanded θ within its limits."""
+    """Issue 5: altitude hold (with the auto-throttle holding the trim airspeed) climbs 300 m and
+    holds it: overshoot < 5 %, within 1 m after 90 s, airspeed within 5 m/s, commanded θ within its
+    limits."""
     h0 = -trim_point.state[2]
     v0 = trim_point.airspeed_mps
     ref = AutopilotReference(altitude_m=h0 + 300.0, airspeed_mps=v0)
@@ -154,7 +158,8 @@ def test_altitude_hold_through_300_m_climb(plant, trim_point, gains):
 
 
 def test_heading_hold_through_90_deg_turn(plant, trim_point, gains):
-    """Issue 5: heading hold turns 90° (right, the short way) and holds it within 1° after 110 s, with
+    """Issue 5: heading hold turns 90° (right, the short way) and holds it within 1° after 110 s,
+    with
     the bank inside its 30° command limit (+1° transient), |β| < 2°, altitude held within 50 m."""
     h0 = -trim_point.state[2]
     ref = AutopilotReference(
@@ -177,12 +182,12 @@ def test_heading_hold_through_90_deg_turn(plant, trim_point, gains):
 
 
 def test_actuator_saturation_does_not_wind_up(plant, trim_point, gains):
-    """A 6° pitch command with only ±1° of elevator authority saturates the PID for 15 s; then the command
-    returns to trim.  With anti-windup (clamping, as flown) the elevator leaves the limit within 0.5 s of
-    the reversal and θ comes back undershooting trim by less than 1° (the unsaturated PID itself
-    overshoots ≈ 37 %, previous test).  The same PID without anti-windup (back-calculation with an
-    infinite tracking time) winds up: it stays on the limit for more than 3 s after the reversal and
-    undershoots by at least 1.5° more."""
+    """A 6° pitch command with only ±1° of elevator authority saturates the PID for 15 s; then the
+    command returns to trim.  With anti-windup (clamping, as flown) the elevator leaves the limit
+    within 0.5 s of the reversal and θ comes back undershooting trim by less than 1° (the
+    unsaturated PID itself overshoots ≈ 37 %, previous test).  The same PID without anti-windup
+    (back-calculation with an infinite tracking time) winds up: it stays on the limit for more than
+    3 s after the reversal and undershoots by at least 1.5° more."""
     th0 = trim_point.theta_rad
     de0 = trim_point.controls[0]
     lim = math.radians(1.0)
@@ -229,10 +234,10 @@ def test_actuator_saturation_does_not_wind_up(plant, trim_point, gains):
 
 
 def test_missile_pitch_and_altitude_hold_6dof():
-    """missile_m08 (seed 000 vehicle, 6-DOF, US76) flown with the gains designed on seed 000's printed
-    linear model (config/gains/missile_m08.yaml): a 2° pitch step settles to < 0.05° error within 12 s
-    with overshoot < 10 % (linear design: ζ_min 0.36), a 100 m altitude step overshoots < 10 % and is
-    within 1.5 m for the last 5 s of 40 s (no throttle loop; the speed drifts)."""
+    """missile_m08 (seed 000 vehicle, 6-DOF, US76) flown with the gains designed on seed 000's
+    printed linear model (config/gains/missile_m08.yaml): a 2° pitch step settles to < 0.05° error
+    within 12 s with overshoot < 10 % (linear design: ζ_min 0.36), a 100 m altitude step overshoots
+    < 10 % and is within 1.5 m for the last 5 s of 40 s (no throttle loop; the speed drifts)."""
     plant = load_vehicle("missile_m08")
     tp = trim(plant)
     g = load_gains("missile_m08")

@@ -1,13 +1,14 @@
-"""Boeing 747 at 40,000 ft, M 0.8: vehicle data -> trim -> numerical Jacobian -> Etkin's forms and modes.
+"""Boeing 747 at 40,000 ft, M 0.8: vehicle data -> trim -> numerical Jacobian -> Etkin's forms and
+modes.
 
-Reference values: seed 001 (course notes, "Conventional A/C long. modes" and "Lateral dynamic modes"),
-which print Etkin & Reid's 747 matrices in English units (ft, s, rad) — copied in
-../shared/reference/b747_etkin.yaml ``targets``.  Tolerances (issue 3, section 3): 0.5 % element-wise,
-N'_p 1.5 % (a difference of two nearly equal terms), ẇ/δe 1.5 % (the published Cz_δe = −0.3648 gives
-−18.07 where the notes print −17.85: the notes' number does not follow from the table, see
-docs/b747_model.md).  Entries the notes print as 0 must be below 1e-4 of the row's largest entry.
-A printed value is also accepted within half a unit of its last printed digit (3-4 significant
-figures are printed).
+Reference values: seed 001 (course notes, "Conventional A/C long. modes" and "Lateral dynamic
+modes"), which print Etkin & Reid's 747 matrices in English units (ft, s, rad) — copied in
+../shared/reference/b747_etkin.yaml ``targets``.  Tolerances (issue 3, section 3): 0.5 %
+element-wise, N'_p 1.5 % (a difference of two nearly equal terms), ẇ/δe 1.5 % (the published Cz_δe
+= −0.3648 gives −18.07 where the notes print −17.85: the notes' number does not follow from the
+table, see docs/b747_model.md).  Entries the notes print as 0 must be below 1e-4 of the row's
+largest entry.  A printed value is also accepted within half a unit of its last printed digit (3-4
+significant figures are printed).
 """
 
 import math
@@ -38,12 +39,14 @@ A_LAT = np.array(
         [0.0, 1.0, 0.0, 0.0],
     ]
 )
-#: Full B_lat of a public course-derived file (reference file, [CF]); the notes print only L'_δa = −0.1431.
+#: Full B_lat of a public course-derived file (reference file, [CF]); the notes print only L'_δa =
+#: −0.1431.
 B_LAT_COURSEFILE = np.array([[0.0, 5.642], [-0.1431, 0.1144], [0.003741, -0.4859], [0.0, 0.0]])
 
 
 def _half_ulp(x):
-    """Half a unit in the last printed digit of a number printed with 4 significant figures or fewer."""
+    """Half a unit in the last printed digit of a number printed with 4 significant figures or
+    fewer."""
     if x == 0.0:
         return 0.0
     s = f"{abs(x):.6g}"
@@ -87,7 +90,8 @@ def test_vehicle_uses_etkin_density_and_reference_condition(b747):
     assert (
         plant.density_override_kgpm3 == 0.3045
     )  # Etkin's value (reference file flight_condition)
-    # Trim of the stability-axes data at the reference condition: alpha0 = theta0 = 0, delta_e0 = 0.
+    # Trim of the stability-axes data at the reference condition: alpha0 = theta0 = 0, delta_e0 =
+    # 0.
     assert (
         abs(point.alpha_rad) < 1e-6
         and abs(point.theta_rad) < 1e-6
@@ -180,13 +184,14 @@ def test_us76_density_option_changes_the_result_and_says_so(b747):
     assert us.density_override_kgpm3 is None
     point = trim(us)
     assert point.density_override_kgpm3 is None
-    # Reference file: US Std Atm 1976 at 40,000 ft gives 0.3027 kg/m^3 (0.6 % below Etkin's 0.3045).
+    # Reference file: US Std Atm 1976 at 40,000 ft gives 0.3027 kg/m^3 (0.6 % below Etkin's
+    # 0.3045).
     assert point.rho_kgpm3 == pytest.approx(0.3027, abs=0.00005)
     model = linearize(us, point)
     assert "US76" in model.description
     assert "0.3045" in linearize(plant, trim(plant)).description
-    # Lower density: higher lift coefficient.  Seed 001 "Linear trim estimation" (Cramer's rule) with
-    # the reference-file derivatives: [[CL_a, CL_de], [Cm_a, Cm_de]] [a, de] = [dCL, 0].
+    # Lower density: higher lift coefficient.  Seed 001 "Linear trim estimation" (Cramer's rule)
+    # with the reference-file derivatives: [[CL_a, CL_de], [Cm_a, Cm_de]] [a, de] = [dCL, 0].
     d_cl = 0.65407 * (0.3045 / point.rho_kgpm3 - 1.0)
     cl_a, cl_de, cm_a, cm_de = 4.920 - 0.043, 0.3648, -1.023, -1.444
     det = cl_a * cm_de - cl_de * cm_a
@@ -204,9 +209,10 @@ def test_phugoid_lanchester_period_order(b747):
 
 
 def test_named_modes_through_the_analysis_tools(b747):
-    """The chain the CLI uses: our Etkin forms -> flight_control.analysis (modes, names) -> the seed's
-    values (seed 001: short period ω_n 0.962, ζ 0.387; phugoid ω_n 0.0673, ζ 0.0489; roll −0.562;
-    spiral −0.0073 (τ = 137 s); dutch roll ω_n 0.947, ζ 0.0349).  Tolerance 0.5 % (printed to 3 figures)."""
+    """The chain the CLI uses: our Etkin forms -> flight_control.analysis (modes, names) -> the
+    seed's values (seed 001: short period ω_n 0.962, ζ 0.387; phugoid ω_n 0.0673, ζ 0.0489; roll
+    −0.562; spiral −0.0073 (τ = 137 s); dutch roll ω_n 0.947, ζ 0.0349).  Tolerance 0.5 % (printed
+    to 3 figures)."""
     from flight_control.analysis.linear_model import as_linear_model
     from flight_control.analysis.modes import find_mode
 

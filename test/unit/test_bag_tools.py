@@ -6,13 +6,13 @@ References
   sin ω_d t), ζ = 0.5, ω_n = 2 rad/s: overshoot 100 e^{−πζ/√(1−ζ²)} = 16.303 %, peak time
   π/ω_d = 1.8138 s, final value 1 (textbook results; python-control's ``step_info`` definitions).
   Tolerances: times ± one sample (10 ms), overshoot ± 0.1 %.
-* Identification: data from the full nonlinear 747 model (flight_sim.fixed_wing, RK4 at 50 Hz) after
-  a ±0.1° elevator doublet from trim, fitted by least squares; compared with the numerical
+* Identification: data from the full nonlinear 747 model (flight_sim.fixed_wing, RK4 at 50 Hz)
+  after a ±0.1° elevator doublet from trim, fitted by least squares; compared with the numerical
   Jacobian linearization at the same trim (an independent method).  The fit sees the nonlinear
   terms (q·w in u̇ and the like), which scale with the doublet amplitude: at 0.1° they move the
-  small X-row entries by a few percent (18 % at 0.5°), so the tolerances are 0.5 % on A (Frobenius),
-  1 % on the significant B entries (Z_δe, M_δe), 0.5 % on the short-period eigenvalue and 2 % / 10 %
-  on the phugoid ω_n / ζ.
+  small X-row entries by a few percent (18 % at 0.5°), so the tolerances are 0.5 % on A
+  (Frobenius), 1 % on the significant B entries (Z_δe, M_δe), 0.5 % on the short-period eigenvalue
+  and 2 % / 10 % on the phugoid ω_n / ζ.
 """
 
 import csv
@@ -145,8 +145,8 @@ def test_identification_matches_analytic_linearization(flight_bag):
 
 @pytest.fixture(scope="module")
 def step_bag(tmp_path_factory):
-    """Analytic 2nd-order step (zeta 0.5, wn 2) starting at t = 1 s on /y (Vector3Stamped vector.x),
-    command on /cmd (Float64)."""
+    """Analytic 2nd-order step (zeta 0.5, wn 2) starting at t = 1 s on /y (Vector3Stamped
+    vector.x), command on /cmd (Float64)."""
     from geometry_msgs.msg import Vector3Stamped
     from std_msgs.msg import Float64
 

@@ -3,13 +3,14 @@
 References
 ----------
 * MCAP reader: the ``mcap`` library (1.6.0) with ``mcap_ros2``'s decoder, which decodes every
-  message from the ``ros2msg`` schema stored in the file (so a wrong concatenated definition fails).
-* ``rosbags`` 0.11.9 (Ternaris), its rosbag2 directory reader (``metadata.yaml`` + MCAP storage) and
-  its built-in Jazzy type store for CDR decoding.
+  message from the ``ros2msg`` schema stored in the file (so a wrong concatenated definition
+  fails).
+* ``rosbags`` 0.11.9 (Ternaris), its rosbag2 directory reader (``metadata.yaml`` + MCAP storage)
+  and its built-in Jazzy type store for CDR decoding.
 * rosbag2's ``docs/message_definition_encoding.md`` and ``LocalMessageDefinitionSource``: the
   ros2msg form (80 ``=``, ``MSG: pkg/Type``, dependencies depth-first, each once, sorted).
-* RIHS01 hashes: ``share/<pkg>/msg/<Type>.json`` of the installed ROS wheels; the std_msgs/String hash
-  is also the one printed by ``ros2 interface`` on Jazzy:
+* RIHS01 hashes: ``share/<pkg>/msg/<Type>.json`` of the installed ROS wheels; the std_msgs/String
+  hash is also the one printed by ``ros2 interface`` on Jazzy:
   RIHS01_df668c740482bbd48fb39d76a70dfd4bd59db1288021743503259e948f6b1a18.
 """
 
@@ -218,7 +219,8 @@ def test_split_by_size_and_duration(tmp_path):
 
 
 def test_unflushed_writer_state_is_a_valid_bag(tmp_path):
-    """What a SIGKILL leaves: the files as of the last flush (copied before close) open in both readers."""
+    """What a SIGKILL leaves: the files as of the last flush (copied before close) open in both
+    readers."""
     bag = tmp_path / "killed"
     w = write_example(bag, n=250, flush_every=100)  # flushed after 100 and 200; 50 pending
     copy = tmp_path / "copy"

@@ -82,8 +82,9 @@ def test_cached_reader_follows_name_and_frame_changes():
 def test_truncated_foreign_and_hostile_bytes_return_none_not_raise():
     raw = serialize_message(JointState(name=["a", "bb"], position=[1.0, 2.0]))
     full = cj.parse(raw)
-    # layout (empty frame_id): encapsulation 0-3, stamp 4-11, frame_id 12-16, name count 20-23, "a" 24-29,
-    # "bb" 32-38, position count 40-43, values 44-59, velocity/effort counts 60-67, then rclpy's padding
+    # layout (empty frame_id): encapsulation 0-3, stamp 4-11, frame_id 12-16, name count 20-23, "a"
+    # 24-29, "bb" 32-38, position count 40-43, values 44-59, velocity/effort counts 60-67, then
+    # rclpy's padding
     for i in range(len(raw)):
         got = cj.parse(raw[:i])
         assert got is None if i < 68 else got == full, i

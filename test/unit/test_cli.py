@@ -1,8 +1,8 @@
 """``flight-analyze`` end to end: documents, tables, plots, errors and the ``bag`` dispatch.
 
-Reference numbers as in test_modes / test_transfer (seed 000 printed model: short period 3.72 rad/s,
-ξ 0.211; phugoid 0.0498 rad/s, ξ 0.146; α/δm static gain −1.003 and 5 % settling 3.63 s, 3.647 s with
-python-control on a 1 ms grid; trim α_eq 3.4°, δm,eq −3.3°).
+Reference numbers as in test_modes / test_transfer (seed 000 printed model: short period 3.72
+rad/s, ξ 0.211; phugoid 0.0498 rad/s, ξ 0.146; α/δm static gain −1.003 and 5 % settling 3.63 s,
+3.647 s with python-control on a 1 ms grid; trim α_eq 3.4°, δm,eq −3.3°).
 """
 
 import io
@@ -181,7 +181,8 @@ def test_plots_are_written(tmp_path):
             ("trim", "--vehicle", "missile_m08", "--mach", "0.3", "--method", "seed"),
             "validity range",
         ),
-        # A quadrotor file used to fail with a misleading "no altitude" (it has no nominal fixed-wing condition).
+        # A quadrotor file used to fail with a misleading "no altitude" (it has no nominal
+        # fixed-wing condition).
         (
             ("modes", "--vehicle", "minidrone"),
             "minidrone is a QuadrotorPlant: flight-analyze modes works on fixed-wing",

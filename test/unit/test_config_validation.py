@@ -1,10 +1,11 @@
 """Every vehicle, gain and scenario file is validated before anything starts (issue 8, "Config").
 
-One test per class of error (missing key, unknown key, wrong type, out of range with the allowed range in
-the message, NaN / infinite value, cross-file reference) for each family of file: fixed-wing vehicles of both
-aerodynamic models, quadrotor vehicles, autopilot gains, quadrotor gains, scenarios.  Each bad file is a copy
-of a shipped file with exactly one defect; the message must name the file, the key path and (for ranges) the
-allowed interval as the loader declares it.  The shipped files themselves must all be valid.
+One test per class of error (missing key, unknown key, wrong type, out of range with the allowed
+range in the message, NaN / infinite value, cross-file reference) for each family of file:
+fixed-wing vehicles of both aerodynamic models, quadrotor vehicles, autopilot gains, quadrotor
+gains, scenarios.  Each bad file is a copy of a shipped file with exactly one defect; the message
+must name the file, the key path and (for ranges) the allowed interval as the loader declares it.
+The shipped files themselves must all be valid.
 """
 
 import copy
@@ -39,7 +40,8 @@ NUMBER_KEYS = [
     ("gains-quadrotor", "gains/quad_x500", ("pole_placement", "attitude", "zeta"), "(0, 2]"),
     ("gains-quadrotor", "gains/quad_minidrone", ("limits", "max_speed_mps"), "(0, inf]"),
 ]
-# Keys whose absence is an error (optional gains are not in this list: they have documented defaults).
+# Keys whose absence is an error (optional gains are not in this list: they have documented
+# defaults).
 REQUIRED_KEYS = [
     ("vehicles/b747_cruise", ("aero", "Cm_alpha")),
     ("vehicles/missile_m08", ("mass_kg",)),
@@ -57,7 +59,8 @@ def _load(stem):
 
 
 def _write(tmp_path, stem, data):
-    """Write ``data`` as ``<tmp>/<kind dir>/<name>.yaml`` (the directory tells the validator the kind)."""
+    """Write ``data`` as ``<tmp>/<kind dir>/<name>.yaml`` (the directory tells the validator the
+    kind)."""
     path = tmp_path / f"{stem}.yaml"
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(yaml.safe_dump(data, sort_keys=False))
@@ -306,7 +309,8 @@ def test_scenario_names_a_missing_vehicle(tmp_path):
 
 @needs_scenarios
 def test_scenario_names_an_invalid_gains_file(tmp_path):
-    """Cross-file: the gains file a controller names is validated too (before any process starts)."""
+    """Cross-file: the gains file a controller names is validated too (before any process
+    starts)."""
     bad_gains = _write(
         tmp_path, "gains/broken_gains", _set(_load("gains/b747_autopilot"), ("rate_hz",), math.nan)
     )

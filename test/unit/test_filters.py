@@ -31,8 +31,9 @@ def test_coefficients_match_scipy_bilinear(num, den):
 
 
 def test_washout_step_response_is_exponential():
-    """Analytic: the step response of s/(s+ω0) is exp(−ω0 t).  Tustin error at ω0 T = 1e-3 is O((ω0T)²)
-    per unit time, plus the half-sample initial value 2/(2+ω0T) ≈ 1 − 5e-4: tolerance 1e-3."""
+    """Analytic: the step response of s/(s+ω0) is exp(−ω0 t).  Tustin error at ω0 T = 1e-3 is
+    O((ω0T)²) per unit time, plus the half-sample initial value 2/(2+ω0T) ≈ 1 − 5e-4: tolerance
+    1e-3."""
     w = Washout(0.1, DT)
     t = np.arange(1, 3001) * DT
     y = np.array([w.update(1.0) for _ in t])
@@ -50,7 +51,8 @@ def test_washout_blocks_dc_and_passes_dutch_roll():
     assert abs(w.tf.frequency_response(0.947)) == pytest.approx(
         0.947 / math.hypot(0.947, 0.1), rel=1e-12
     )
-    # Discrete frequency response at the dutch-roll frequency: within 0.01 % of continuous (warping).
+    # Discrete frequency response at the dutch-roll frequency: within 0.01 % of continuous
+    # (warping).
     _, h = signal.freqz(*w.coefficients, worN=[0.947 * DT])
     assert abs(h[0]) == pytest.approx(abs(w.tf.frequency_response(0.947)), rel=1e-4)
 

@@ -1,5 +1,6 @@
-"""Fixed-wing plant: α̇ solve, air data and wind, sign conventions, validity reporting, actuator limits,
-and vehicle-file errors (flight_sim.fixed_wing, flight_sim.aero.stability_derivative_model)."""
+"""Fixed-wing plant: α̇ solve, air data and wind, sign conventions, validity reporting, actuator
+limits, and vehicle-file errors (flight_sim.fixed_wing,
+flight_sim.aero.stability_derivative_model)."""
 
 import math
 from pathlib import Path
@@ -39,8 +40,9 @@ def _state(v_air_frd, h=H0, euler=(0.0, 0.0, 0.0), omega=(0.0, 0.0, 0.0)):
 
 
 def test_vehicle_file_matches_etkin_conversion(b747):
-    """The file's model-form coefficients are the conversion of Etkin's Table 6.1/6.5 values (reference
-    file) by seed 001 Table 5.1 (constant thrust, α0 = θ0 = 0) — rounding of the file's 6 digits only."""
+    """The file's model-form coefficients are the conversion of Etkin's Table 6.1/6.5 values
+    (reference file) by seed 001 Table 5.1 (constant thrust, α0 = θ0 = 0) — rounding of the file's
+    6 digits only."""
     lat = dict(
         cy_beta=-0.8771,
         cy_p=0.0,
@@ -86,8 +88,8 @@ def test_vehicle_file_matches_etkin_conversion(b747):
 
 
 def test_fast_kernel_equals_generic_path(b747):
-    """The scalar kernel and the protocol path (AirData + forces_moments_frd + rigid_body.derivatives)
-    are two implementations of one model: they must agree to round-off."""
+    """The scalar kernel and the protocol path (AirData + forces_moments_frd +
+    rigid_body.derivatives) are two implementations of one model: they must agree to round-off."""
     rng = np.random.default_rng(7)
     b747.set_wind_ned_mps([3.0, -4.0, 0.5])
     try:
@@ -107,8 +109,8 @@ def test_fast_kernel_equals_generic_path(b747):
 
 
 def test_alpha_dot_is_solved_exactly(b747):
-    """The rhs' α̇ is a fixed point: forces evaluated *with* that α̇ reproduce the same ẋ, and α̇ equals
-    (u ẇ − w u̇)/(u² + w²) of the returned derivative (module docstring derivation)."""
+    """The rhs' α̇ is a fixed point: forces evaluated *with* that α̇ reproduce the same ẋ, and α̇
+    equals (u ẇ − w u̇)/(u² + w²) of the returned derivative (module docstring derivation)."""
     x = _state([V0 * math.cos(0.03), 1.0, V0 * math.sin(0.03)], omega=(0.01, 0.02, -0.01))
     u = np.array([0.02, 0.01, -0.01, 0.3])
     xdot = b747.rhs(0.0, x, u, np.empty(13))
@@ -142,7 +144,8 @@ def test_alpha_dot_gives_etkin_z_wdot(b747, level):
 
 
 def test_air_data_with_steady_wind_is_galilean(b747, level):
-    """Flying the same air-relative velocity in a steady wind gives the same accelerations (ω = 0)."""
+    """Flying the same air-relative velocity in a steady wind gives the same accelerations (ω =
+    0)."""
     x = np.array(level.state)
     still = b747.rhs(0.0, x, level.controls, np.empty(13))
     wind = np.array([20.0, -15.0, 2.0])
@@ -160,8 +163,9 @@ def test_air_data_with_steady_wind_is_galilean(b747, level):
 
 
 def test_sign_conventions(b747, level):
-    """flight_sim.aero.base: +δe → nose-down moment, +δa → negative roll, +δr → negative yaw and positive
-    side force; +β (air from the right) → positive yaw moment (C_nβ > 0) and negative roll (C_lβ < 0)."""
+    """flight_sim.aero.base: +δe → nose-down moment, +δa → negative roll, +δr → negative yaw and
+    positive side force; +β (air from the right) → positive yaw moment (C_nβ > 0) and negative roll
+    (C_lβ < 0)."""
     x = np.array(level.state)
     u0 = level.controls
     base = b747.forces_moments(x, u0)
@@ -303,7 +307,8 @@ def test_airdata_contract_fields(b747, level):
 
 
 def test_whole_step_kernel_equals_python_rk4(b747, level):
-    """plant.step (one compiled call) is the same RK4 as flight_sim.integrate.RK4 over plant.rhs."""
+    """plant.step (one compiled call) is the same RK4 as flight_sim.integrate.RK4 over
+    plant.rhs."""
     from flight_sim.integrate import RK4
 
     x1 = np.array(level.state)
@@ -322,8 +327,9 @@ def test_whole_step_kernel_equals_python_rk4(b747, level):
 
 
 def test_tabulated_atmosphere_matches_us76(b747):
-    """The plant's 10 m table vs flight_sim.atmosphere.us76 between grid points (relative 2e-6), and the
-    US Standard Atmosphere 1976 tables (NOAA-S/T 76-1562) at 5 km and 10 km (5 significant figures)."""
+    """The plant's 10 m table vs flight_sim.atmosphere.us76 between grid points (relative 2e-6),
+    and the US Standard Atmosphere 1976 tables (NOAA-S/T 76-1562) at 5 km and 10 km (5 significant
+    figures)."""
     from flight_sim.atmosphere import us76
 
     us = b747.with_density_override(None)

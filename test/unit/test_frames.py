@@ -70,7 +70,8 @@ def test_dcm_orthonormal_det_one_transpose_and_seed_closed_form():
 
 
 def test_seed_wind_example_ground_velocity():
-    """Seed 001: nose north, 60 m/s north relative to the air, wind blowing east at 8 m/s -> [60, 8, 0]."""
+    """Seed 001: nose north, 60 m/s north relative to the air, wind blowing east at 8 m/s -> [60,
+    8, 0]."""
     q_north = frames.quat_from_euler(0.0, 0.0, 0.0)
     wind_ned = np.array([0.0, 8.0, 0.0])
     v_air_frd = np.array([60.0, 0.0, 0.0])
@@ -202,9 +203,9 @@ def test_quat_from_dcm_half_turns():
 
 
 def test_full_loop_quaternion_integration_and_euler_outputs():
-    """Pitch loop at q = 0.5 rad/s from level flight heading north, integrated as a quaternion (RK4 of
-    the reference derivative, dt = 10 ms, 4π/q s = two loops).  Closed form: q(t) = [cos(qt/2), 0,
-    sin(qt/2), 0].  Euler outputs: θ climbs to +90°, then φ = ψ = 180° and θ = 180° − qt while
+    """Pitch loop at q = 0.5 rad/s from level flight heading north, integrated as a quaternion (RK4
+    of the reference derivative, dt = 10 ms, 4π/q s = two loops).  Closed form: q(t) = [cos(qt/2),
+    0, sin(qt/2), 0].  Euler outputs: θ climbs to +90°, then φ = ψ = 180° and θ = 180° − qt while
     inverted; the quaternion → Euler → quaternion round trip holds all the way round."""
     mp = rigid_body.MassProperties(1.0, rigid_body.inertia_tensor(2.0, 2.0, 2.0))
     rate = 0.5
@@ -251,8 +252,9 @@ def test_full_loop_quaternion_integration_and_euler_outputs():
 
 
 def test_euler_rates_matrix_matches_quaternion_kinematics():
-    """T(φ, θ) (seed 001): [φ̇, θ̇, ψ̇] = T [p, q, r], checked by central differences of the Euler angles
-    of the exactly rotated quaternion quat ⊗ exp(ω h / 2).  Tolerance 1e-6 rad/s (h = 1e-5 s)."""
+    """T(φ, θ) (seed 001): [φ̇, θ̇, ψ̇] = T [p, q, r], checked by central differences of the Euler
+    angles of the exactly rotated quaternion quat ⊗ exp(ω h / 2).  Tolerance 1e-6 rad/s (h = 1e-5
+    s)."""
     rng = np.random.default_rng(RNG_SEED + 6)
     h = 1e-5
     for phi, theta, psi in _random_euler(rng, 20, max_theta=math.radians(80.0)):

@@ -1,8 +1,8 @@
-"""Fixed-step RK4: convergence order against scipy's solve_ivp, the exact one-step property on linear
-systems, no allocation in the step, and the compiled-step factory.
+"""Fixed-step RK4: convergence order against scipy's solve_ivp, the exact one-step property on
+linear systems, no allocation in the step, and the compiled-step factory.
 
-References: classical RK4 has global error O(dt⁴) (Hairer, Nørsett & Wanner, "Solving ODEs I", §II.1);
-on ẋ = A x one step is exactly the degree-4 Taylor polynomial of exp(A dt).
+References: classical RK4 has global error O(dt⁴) (Hairer, Nørsett & Wanner, "Solving ODEs I",
+§II.1); on ẋ = A x one step is exactly the degree-4 Taylor polynomial of exp(A dt).
 """
 
 import math
@@ -83,9 +83,10 @@ def test_one_step_on_linear_system_is_fourth_order_taylor_polynomial():
 
 
 def test_step_allocates_no_array():
-    """RK4.step evaluates the right-hand side only on its own preallocated buffers: over 1 000 steps
-    the rhs sees exactly two state arrays (the caller's x and one stage buffer) and four output
-    buffers.  A step that built arrays (``x + h k``) would hand the rhs a new array at every stage."""
+    """RK4.step evaluates the right-hand side only on its own preallocated buffers: over 1 000
+    steps the rhs sees exactly two state arrays (the caller's x and one stage buffer) and four
+    output buffers.  A step that built arrays (``x + h k``) would hand the rhs a new array at every
+    stage."""
     seen_x, seen_out = {}, {}  # id -> array: holding a reference stops ids from being recycled
     a = np.eye(13) * -0.1
 

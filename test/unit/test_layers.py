@@ -1,20 +1,20 @@
 """The import layers of docs/ARCHITECTURE.md, enforced from the source (issue 12, deliverable 1).
 
 Every ``.py`` file of the four project packages is parsed with :mod:`ast`; every ``import`` and
-``from ... import`` statement counts, at module level or inside a function, relative imports resolved, and
-so does ``importlib.import_module("a.literal.name")``.
+``from ... import`` statement counts, at module level or inside a function, relative imports
+resolved, and so does ``importlib.import_module("a.literal.name")``.
 From them the module import graph is built and checked:
 
 * no arrow goes up a layer (:data:`LAYER_TABLE`: a module may import its own layer and lower ones);
 * the two cores import no ROS module (rclpy, rcl_interfaces, any message/service package);
 * ``flight_ros`` imports no node module;
 * no import cycle among project modules;
-* no private name (``_name``) of one project module is used by another (``from x import _y``, ``x._y``;
-  a private *module* such as ``flight_sim.kernels`` may be imported inside its own package), nor a private
-  attribute that only another project module defines (``obj._y``).
+* no private name (``_name``) of one project module is used by another (``from x import _y``,
+  ``x._y``; a private *module* such as ``flight_sim.kernels`` may be imported inside its own
+  package), nor a private attribute that only another project module defines (``obj._y``).
 
-:data:`LAYER_TABLE` is the one statement of the layers: docs/ARCHITECTURE.md shows the same table, and
-:func:`test_architecture_doc_shows_the_layer_table` checks that it does.
+:data:`LAYER_TABLE` is the one statement of the layers: docs/ARCHITECTURE.md shows the same table,
+and :func:`test_architecture_doc_shows_the_layer_table` checks that it does.
 """
 
 import pytest
@@ -30,9 +30,9 @@ from import_graph import (
     ros_violations,
 )
 
-#: The layers, lowest first: (number, name, packages, what it holds).  A module belongs to the row whose
-#: package is the longest prefix of its name (``flight_sim.nodes.x`` is an adapter, ``flight_sim.x`` plant
-#: core).  A module may import its own layer and lower ones.
+#: The layers, lowest first: (number, name, packages, what it holds).  A module belongs to the row
+#: whose package is the longest prefix of its name (``flight_sim.nodes.x`` is an adapter,
+#: ``flight_sim.x`` plant core).  A module may import its own layer and lower ones.
 LAYER_TABLE = (
     (
         1,
@@ -65,11 +65,13 @@ NODE_PACKAGES = ("flight_sim.nodes", "flight_control.nodes")
 ADAPTER_PACKAGE = "flight_ros"
 CORE_LAYERS = (1, 2)
 
-#: Violations other branches of the issue-12 redesign remove; the integrator empties this set after merging.
+#: Violations other branches of the issue-12 redesign remove; the integrator empties this set after
+#: merging.
 KNOWN_VIOLATIONS: set[str] = set()
 
 
-# -- the table ------------------------------------------------------------------------------------------
+# -- the table
+# ------------------------------------------------------------------------------------------
 
 
 def layer_of(module):
@@ -115,7 +117,8 @@ def graph():
     return modules, collect(modules, PACKAGES)
 
 
-# -- tests ------------------------------------------------------------------------------------------------
+# -- tests
+# ------------------------------------------------------------------------------------------------
 
 
 def test_every_project_module_has_a_layer(graph):
@@ -173,9 +176,9 @@ def test_architecture_doc_shows_the_layer_table():
 
 
 def test_the_checks_catch_what_they_are_for(tmp_path):
-    """Negative cases on a synthetic tree: an upward import (also through importlib), a ROS import in a core,
-    flight_ros importing a node module, a cycle and a private name (imported, or read on the module) are
-    each reported."""
+    """Negative cases on a synthetic tree: an upward import (also through importlib), a ROS import
+    in a core, flight_ros importing a node module, a cycle and a private name (imported, or read on
+    the module) are each reported."""
     files = {
         "flight_sim/__init__.py": "",
         "flight_sim/a.py": "from flight_sim import b\nimport rclpy\n",

@@ -1,10 +1,11 @@
 """Fixed-wing linearization (flight_sim.linearize): full 12-state Jacobians, C/D outputs, Etkin and
 seed-000 forms.
 
-References: seed 001 linearization ("Δu̇ = −g cos θ0 Δθ + ΔX/m", "Δv̇ = −u0 Δr + g cos θ0 Δφ + ΔY/m",
-"Δẇ = u0 Δq − g sin θ0 Δθ + ΔZ/m", "Δθ̇ = Δq", "Δφ̇ = Δp + Δr tan θ0", Etkin's A_lon with
+References: seed 001 linearization ("Δu̇ = −g cos θ0 Δθ + ΔX/m", "Δv̇ = −u0 Δr + g cos θ0 Δφ +
+ΔY/m", "Δẇ = u0 Δq − g sin θ0 Δθ + ΔZ/m", "Δθ̇ = Δq", "Δφ̇ = Δp + Δr tan θ0", Etkin's A_lon with
 m − Z_ẇ, the output "Δγ = Δθ − Δw/u0" with C = [0, −1/u0, 0, 1]); Etkin's SI Table 6.2 derivatives
-(reference file ``longitudinal_dim_SI``); seed 000 analytic derivative formulas (flight_sim.seed000).
+(reference file ``longitudinal_dim_SI``); seed 000 analytic derivative formulas
+(flight_sim.seed000).
 """
 
 import math
@@ -69,7 +70,8 @@ def test_model_is_named_and_accurate(climb):
 
 
 def test_kinematic_rows_match_seed_linearization(b747, climb):
-    """At θ0 = 4° (γ = 4°, α ≈ 0) the kinematic entries of the seed's small-perturbation equations."""
+    """At θ0 = 4° (γ = 4°, α ≈ 0) the kinematic entries of the seed's small-perturbation
+    equations."""
     point, model = climb
     i = {n: k for k, n in enumerate(model.x_names)}
     a = model.a
@@ -84,8 +86,8 @@ def test_kinematic_rows_match_seed_linearization(b747, climb):
     assert a[i["u_mps"], i["theta_rad"]] == pytest.approx(-g * math.cos(th0), rel=1e-6)
     assert a[i["v_mps"], i["phi_rad"]] == pytest.approx(g * math.cos(th0), rel=1e-6)
     assert a[i["v_mps"], i["r_radps"]] == pytest.approx(-u0, rel=1e-6)
-    # Etkin eq. (4.9,18): ẇ row divided by (m − Z_ẇ): −m g sin θ0/(m − Z_ẇ) and (Z_q + m u0)/(m − Z_ẇ)
-    # with Z_q = −4.524e5 N s (Table 6.2, evaluated at u0 = 235.9 m/s, the same here).
+    # Etkin eq. (4.9,18): ẇ row divided by (m − Z_ẇ): −m g sin θ0/(m − Z_ẇ) and (Z_q + m u0)/(m −
+    # Z_ẇ) with Z_q = −4.524e5 N s (Table 6.2, evaluated at u0 = 235.9 m/s, the same here).
     assert a[i["w_mps"], i["theta_rad"]] == pytest.approx(
         -m * g * math.sin(th0) / (m - Z_WDOT), rel=2e-3
     )
@@ -127,9 +129,9 @@ def test_unknown_output_refused(b747, climb):
 
 
 def test_etkin_and_seed000_forms_have_the_same_dynamics(b747):
-    """Two coordinate choices of the same longitudinal dynamics (u, w, q, θ) vs (V, γ, α, q, θ, z) must
-    give the same short-period and phugoid eigenvalues (z and the seed's redundant θ add zero/height
-    modes); both 4-state subsets leave out the altitude coupling."""
+    """Two coordinate choices of the same longitudinal dynamics (u, w, q, θ) vs (V, γ, α, q, θ, z)
+    must give the same short-period and phugoid eigenvalues (z and the seed's redundant θ add
+    zero/height modes); both 4-state subsets leave out the altitude coupling."""
     plant = b747
     point = trim(plant)
     etkin = np.linalg.eigvals(etkin_longitudinal(linearize(plant, point)).a)
@@ -142,8 +144,9 @@ def test_etkin_and_seed000_forms_have_the_same_dynamics(b747):
 
 
 def test_missile_seed000_numeric_matches_analytic():
-    """Seed 000: the numerical Jacobian of the full 6-DOF missile model vs the seed's analytic formulas
-    (flight_sim.seed000.analytic_derivatives with the complete ∂C_m/∂α), 0.5 % (issue 3)."""
+    """Seed 000: the numerical Jacobian of the full 6-DOF missile model vs the seed's analytic
+    formulas (flight_sim.seed000.analytic_derivatives with the complete ∂C_m/∂α), 0.5 % (issue
+    3)."""
     plant = load_vehicle("missile_m08")
     veh = seed000.Seed000Vehicle.from_plant(plant, mach=0.8)
     strim = veh.trim(0.8, 500.0)
@@ -152,8 +155,8 @@ def test_missile_seed000_numeric_matches_analytic():
     point = trim(plant, airspeed_mps=0.8 * a, altitude_m=500.0)
     num = seed000_coefficients(seed000_longitudinal(plant, point))
     v = point.airspeed_mps
-    # flight_sim.seed000 uses the relative speed ΔV/V_eq as state: its V̇ row is ours divided by V and
-    # its V column ours times V (X_V and the other rows unchanged).
+    # flight_sim.seed000 uses the relative speed ΔV/V_eq as state: its V̇ row is ours divided by V
+    # and its V column ours times V (X_V and the other rows unchanged).
     pairs = {
         "X_V": (num["X_V"], d.x_v),
         "X_alpha": (num["X_alpha"] / v, d.x_alpha),
@@ -167,7 +170,8 @@ def test_missile_seed000_numeric_matches_analytic():
     }
     for name, (ours, theirs) in pairs.items():
         assert ours == pytest.approx(theirs, rel=0.005), name
-    # The issue's consequence of the seed's table: m_alpha ≈ −32.3 and a short period near 5.7 rad/s.
+    # The issue's consequence of the seed's table: m_alpha ≈ −32.3 and a short period near 5.7
+    # rad/s.
     assert num["m_alpha"] == pytest.approx(-32.3, rel=0.02)
     sp = np.linalg.eigvals(np.array([[-num["Z_alpha"], 1.0], [num["m_alpha"], num["m_q"]]]))
     assert abs(sp[0]) == pytest.approx(5.7, abs=0.1)
@@ -193,11 +197,11 @@ def test_reduced_seed000_models_keep_the_seed_structure():
 
 
 def test_stability_axes_rotation_off_reference(b747):
-    """Level flight at 200 m/s (α0 ≈ 1.9°): in stability axes Etkin's A_lon has θ0 = γ0 = 0, so the ẇ-row
-    θ entry −m g sin θ0/(m − Z_ẇ) vanishes and the u̇-row θ entry is −g (eq. 4.9,18); in body axes the
-    θ entries are −g cos α0 and −g sin α0 (no 1/(m − Z_ẇ) factor here: in level flight a pitch-attitude
-    change tilts gravity along the velocity, u ∂ẇ/∂θ − w ∂u̇/∂θ = g(−u sin θ0 + w cos θ0) = 0, so it
-    causes no α̇).  The eigenvalues do not depend on the axes."""
+    """Level flight at 200 m/s (α0 ≈ 1.9°): in stability axes Etkin's A_lon has θ0 = γ0 = 0, so the
+    ẇ-row θ entry −m g sin θ0/(m − Z_ẇ) vanishes and the u̇-row θ entry is −g (eq. 4.9,18); in body
+    axes the θ entries are −g cos α0 and −g sin α0 (no 1/(m − Z_ẇ) factor here: in level flight a
+    pitch-attitude change tilts gravity along the velocity, u ∂ẇ/∂θ − w ∂u̇/∂θ = g(−u sin θ0 + w
+    cos θ0) = 0, so it causes no α̇).  The eigenvalues do not depend on the axes."""
     point = trim(b747, airspeed_mps=200.0, altitude_m=H0)
     assert point.alpha_rad > math.radians(1.0)
     model = linearize(b747, point)

@@ -1,6 +1,6 @@
 """The seed-000 vehicle ``missile_m08`` in the full 6-DOF plant: its Jacobian against the seed's
-derivative formulas evaluated on the seed's table, its short period, a nonlinear elevator step against
-the linear model, the rocket thrust law, and vehicle-file validation.
+derivative formulas evaluated on the seed's table, its short period, a nonlinear elevator step
+against the linear model, the rocket thrust law, and vehicle-file validation.
 
 References: seed 000 numerical application (table: m = 1000 kg, C_zα = 37.34, C_zδm = 8.60,
 C_mq = −1011, k = 0.00024976, C_x0 = 0.35, ℓ_ref = 0.41 m, S = 0.132 m², I_yy = 4552 kg m²,
@@ -36,7 +36,8 @@ def setup():
 
 
 def _table_formulas(trim):
-    """The seed's derivative formulas with the seed's table typed in here (not read from our files)."""
+    """The seed's derivative formulas with the seed's table typed in here (not read from our
+    files)."""
     m, g0, s, l, iyy = 1000.0, 9.81, 0.132, 0.41, 4552.0
     cza, czdm, cmq, k, cx0, x, y = 37.34, 8.60, -1011.0, 0.00024976, 0.35, -0.696, -3.139
     v, q, a, f = trim.airspeed_mps, trim.qbar_pa, trim.alpha_rad, trim.thrust_n
@@ -78,7 +79,8 @@ def test_plant_jacobian_matches_seed_formulas_on_the_table(setup):
     got = _from_matrix(a, b)
     for key, value in ref.items():
         # 0.5 % (issue 3 §3); m_alpha 1.2 %: the seed's C_Nα holds the α rotation fixed, the model
-        # differentiates it completely (+0.9 %, derived in flight_sim/seed000.py and docs/seed000_findings.md)
+        # differentiates it completely (+0.9 %, derived in flight_sim/seed000.py and
+        # docs/seed000_findings.md)
         tol = 1.2e-2 if key == "m_alpha" else 5e-3
         assert got[key] == pytest.approx(value, rel=tol), key
     assert got["m_alpha"] == pytest.approx(-32.3, rel=1.2e-2)
@@ -199,9 +201,9 @@ def test_bad_vehicle_file_names_file_and_key(tmp_path, mutate, key):
 
 
 def test_cg_correction_is_the_moment_transfer_of_the_aerodynamic_force():
-    """Seed: C_m(t) = C_m,ref + (x_ref − x_G)/ℓ_ref C_N, C_n(t) = C_n,ref + (x_ref − x_G)/ℓ_ref C_Y.
-    Checked against rigid-body statics M_G = M_ref + d × F with d = (x_ref − x_G, 0, 0) (at zero
-    rates, where the C_mq/C_nr scaling does not enter)."""
+    """Seed: C_m(t) = C_m,ref + (x_ref − x_G)/ℓ_ref C_N, C_n(t) = C_n,ref + (x_ref − x_G)/ℓ_ref
+    C_Y.  Checked against rigid-body statics M_G = M_ref + d × F with d = (x_ref − x_G, 0, 0) (at
+    zero rates, where the C_mq/C_nr scaling does not enter)."""
     from flight_sim.aero.base import AirData
 
     aero = load_vehicle("missile_m08").aero
@@ -223,9 +225,9 @@ def test_cg_correction_is_the_moment_transfer_of_the_aerodynamic_force():
 
 
 def test_aero_sign_conventions():
-    """flight_sim.aero.base conventions: +elevator nose-down moment, +aileron negative roll, +rudder
-    positive side force and negative yaw; positive sideslip (air from the right) gives a restoring
-    positive yaw moment and a negative side force."""
+    """flight_sim.aero.base conventions: +elevator nose-down moment, +aileron negative roll,
+    +rudder positive side force and negative yaw; positive sideslip (air from the right) gives a
+    restoring positive yaw moment and a negative side force."""
     from flight_sim.aero.base import AirData
 
     aero = load_vehicle("missile_m08").aero

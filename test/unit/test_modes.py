@@ -112,7 +112,8 @@ def test_seed000_approximations(seed4):
     ph, sub = M.phugoid_2x2(seed4)
     assert sub.x_names == ("V_rel", "gamma_rad")
     assert ph.wn_radps == pytest.approx(0.0509, abs=5e-5)
-    # printed 0.1438 used X_V = 0.01465 (seed's python TF listing); the printed matrix has 0.0146: 0.3 %
+    # printed 0.1438 used X_V = 0.01465 (seed's python TF listing); the printed matrix has 0.0146:
+    # 0.3 %
     assert ph.zeta == pytest.approx(0.1438, rel=5e-3)
     assert ph.wn_error == pytest.approx((0.0509 - 0.0498) / 0.0498, abs=2e-3)
 
@@ -199,8 +200,8 @@ def test_unrecognized_states_get_generic_names():
 
 def test_full_747_model_from_vehicle_file_names_all_modes():
     """b747_cruise → trim → 12-state Jacobian (flight_sim.trim / flight_sim.linearize): the naming
-    finds every mode; eigenvalues as in seed 001 (tolerances of issue 3: the 747 model's own test is
-    with the fixed-wing tests; here these tolerances are enough to show which mode is which)."""
+    finds every mode; eigenvalues as in seed 001 (tolerances of issue 3: the 747 model's own test
+    is with the fixed-wing tests; here these tolerances are enough to show which mode is which)."""
     from flight_sim import linearize, trim
     from flight_sim.vehicle import load_vehicle
 

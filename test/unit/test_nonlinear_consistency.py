@@ -3,8 +3,8 @@ linear model at that trim, for a 0.5° elevator step: α and q agree within 5 % 
 response) over 5 s, for the 747 (stability-derivative model, with its α̇ terms) and the seed-000
 missile (coefficient model).
 
-The linear response is the exact zero-order-hold discretization x_{k+1} = e^{A dt} x_k + Γ Δu of the
-12-state Jacobian; the nonlinear one is RK4 (flight_sim.integrate) at the same dt.
+The linear response is the exact zero-order-hold discretization x_{k+1} = e^{A dt} x_k + Γ Δu of
+the 12-state Jacobian; the nonlinear one is RK4 (flight_sim.integrate) at the same dt.
 """
 
 import math
@@ -81,8 +81,8 @@ def test_missile_elevator_step_nonlinear_vs_linear():
 
 
 def test_consistency_check_can_fail():
-    """Guard for the comparison itself: a 10× larger step on a model linearized for 0.5° is still linear
-    enough for the 747, but a deliberately wrong linear model (B doubled) is caught."""
+    """Guard for the comparison itself: a 10× larger step on a model linearized for 0.5° is still
+    linear enough for the 747, but a deliberately wrong linear model (B doubled) is caught."""
     plant = load_vehicle("b747_cruise")
     point = trim(plant)
     nl_a, _, li_a, _ = _compare(plant, point, dt=0.02, duration=3.0)

@@ -12,15 +12,16 @@ DT = 0.01
 
 
 def test_pi_on_constant_error_is_ramp():
-    """Analytic: u(t) = k_p e + k_i e t for constant e (forward-rectangle integral: t = k·T exactly)."""
+    """Analytic: u(t) = k_p e + k_i e t for constant e (forward-rectangle integral: t = k·T
+    exactly)."""
     pid = PID(PIDGains(kp=2.0, ki_per_s=0.5), DT)
     u = [pid.update(0.0, 1.0) for _ in range(101)]
     np.testing.assert_allclose(u, 2.0 + 0.5 * np.arange(101) * DT, rtol=1e-12)
 
 
 def test_filtered_derivative_of_ramp():
-    """Analytic: k_d s/(τ s + 1) on a ramp of slope a gives k_d a (1 − e^(−t/τ)); Tustin at T/τ = 0.1,
-    tolerance 1 % of the final value."""
+    """Analytic: k_d s/(τ s + 1) on a ramp of slope a gives k_d a (1 − e^(−t/τ)); Tustin at T/τ =
+    0.1, tolerance 1 % of the final value."""
     g = PIDGains(kp=0.0, kd_s=3.0, derivative_filter_s=0.1, derivative_on="error")
     pid = PID(g, DT)
     a = 2.0
@@ -69,9 +70,9 @@ def test_output_limit_and_rate_limit():
 
 @pytest.mark.parametrize("mode", ["clamp", "back_calculation"])
 def test_anti_windup_releases_promptly(mode):
-    """A saturated PI held 20 s at a large error: an unprotected integrator would reach k_i·e·20 = 20 and
-    take ~20 s to unwind.  With anti-windup the output leaves the limit within 0.5 s of the error
-    reversing (back-calculation with T_t = 0.1 s; clamping within one sample)."""
+    """A saturated PI held 20 s at a large error: an unprotected integrator would reach k_i·e·20 =
+    20 and take ~20 s to unwind.  With anti-windup the output leaves the limit within 0.5 s of the
+    error reversing (back-calculation with T_t = 0.1 s; clamping within one sample)."""
     g = PIDGains(
         kp=1.0,
         ki_per_s=1.0,

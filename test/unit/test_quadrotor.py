@@ -254,8 +254,8 @@ def test_hover_linearization_equals_seed_analytic_model(plant):
     p = plant.params
     lm = ql.linearize_hover(plant)
     a, b = ql.seed_hover_matrices(p.mass_kg, p.inertia_diag_kgm2, p.g_mps2)
-    # Central differences with h = 1e-6: truncation-free for this model except the drag terms, whose
-    # derivative at 0 is ν h ~ 1e-7 (the seed: drag drops out at hover).
+    # Central differences with h = 1e-6: truncation-free for this model except the drag terms,
+    # whose derivative at 0 is ν h ~ 1e-7 (the seed: drag drops out at hover).
     np.testing.assert_allclose(lm.A, a, atol=1e-6)
     np.testing.assert_allclose(lm.B, b, rtol=1e-8, atol=1e-9)
     assert lm.x_names == rigid_body.EULER_STATE_NAMES and lm.u_names == (
@@ -273,7 +273,8 @@ def test_drag_drops_out_of_the_hover_model():
     coarse = ql.linearize_hover(quadrotor.QuadrotorPlant(heavy), abs_step=1e-4).A[6:12, 6:12]
     fine = ql.linearize_hover(quadrotor.QuadrotorPlant(heavy), abs_step=1e-6).A[6:12, 6:12]
     # Central differences of −c x|x| give −c h: the residue shrinks with the step (a true derivative would
-    # not), so the limit is 0.  At h = 1e-6 the residue is below 1e-3 against g ≈ 9.8 in the same matrix.
+    # not), so the limit is 0.  At h = 1e-6 the residue is below 1e-3 against g ≈ 9.8 in the same
+    # matrix.
     assert np.max(np.abs(coarse)) > 1e-3
     np.testing.assert_allclose(
         fine, coarse * 1e-2, rtol=1e-6, atol=1e-8
@@ -327,7 +328,8 @@ def test_decouple_refuses_a_non_hover_point():
 
 
 def test_attitude_kinematics_use_the_quaternion_beyond_90_deg_pitch():
-    """Integration is singularity-free: a constant q = 1 rad/s pitch rate passes θ = 90° smoothly."""
+    """Integration is singularity-free: a constant q = 1 rad/s pitch rate passes θ = 90°
+    smoothly."""
     plant = quadrotor.QuadrotorPlant(
         dataclasses.replace(load_vehicle("x500").params, drag_mu_kgm2=0.0)
     )
@@ -343,8 +345,9 @@ def test_attitude_kinematics_use_the_quaternion_beyond_90_deg_pitch():
 
 
 def test_compiled_whole_step_equals_generic_rk4_over_the_plant_rhs():
-    """The simulator integrates with ``QuadrotorPlant.step`` (compiled RK4) when it exists; it must be the
-    same RK4 as ``integrate.RK4`` over ``plant.rhs`` (round-off only: 1e-9 relative over 200 steps)."""
+    """The simulator integrates with ``QuadrotorPlant.step`` (compiled RK4) when it exists; it must
+    be the same RK4 as ``integrate.RK4`` over ``plant.rhs`` (round-off only: 1e-9 relative over 200
+    steps)."""
     import numpy as np
 
     from flight_sim.integrate import RK4

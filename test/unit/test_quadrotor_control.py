@@ -1,10 +1,11 @@
-"""Quadrotor autopilot: pole placement, LQR, nonlinear closed loop (issue 4; seed 001 "Control law").
+"""Quadrotor autopilot: pole placement, LQR, nonlinear closed loop (issue 4; seed 001 "Control
+law").
 
-References: seed 001's gain formulas k1 = 2ζω_n I_x, k2 = ω_n² I_x, k4 = 1/T_y = 0.2 and its closed-loop
-A − BK; the seed's settling estimates 4.6/(ζω_n) (inner) and ≈ 5 T (outer); LQR optimality
-(x0ᵀ P x0 is the least quadratic cost of any stabilising state feedback, Kalman 1960) with P checked
-against scipy's Riccati solver; the static force balance of a hovering vehicle in a steady wind.
-Simulations: RK4 at 200-500 Hz on the full nonlinear 17-state plant with motor lag.
+References: seed 001's gain formulas k1 = 2ζω_n I_x, k2 = ω_n² I_x, k4 = 1/T_y = 0.2 and its
+closed-loop A − BK; the seed's settling estimates 4.6/(ζω_n) (inner) and ≈ 5 T (outer); LQR
+optimality (x0ᵀ P x0 is the least quadratic cost of any stabilising state feedback, Kalman 1960)
+with P checked against scipy's Riccati solver; the static force balance of a hovering vehicle in a
+steady wind.  Simulations: RK4 at 200-500 Hz on the full nonlinear 17-state plant with motor lag.
 """
 
 import math
@@ -134,7 +135,8 @@ def test_lqr_matches_riccati_and_beats_pole_placement_cost(minidrone):
 
         assert cost(k_lqr) == pytest.approx(x0 @ p @ x0, rel=1e-6)
         assert cost(k_lqr) < cost(k_pp)
-    # Both designs' step responses on the linear lateral model settle; LQR (these weights) is faster.
+    # Both designs' step responses on the linear lateral model settle; LQR (these weights) is
+    # faster.
     ts = {}
     for label, k in (("pp", pp.gains.k_lat), ("lqr", lq.gains.k_lat)):
         sys = control.ss(fq.closed_loop(models.lateral, k), np.zeros((4, 1)), np.eye(4), 0)
@@ -265,7 +267,8 @@ def test_steady_wind_offset_matches_static_balance(minidrone):
 
 
 def test_wind_gust_rejection_is_bounded(minidrone):
-    """A 1-cosine gust (peak 3 m/s, 2 s): deviation below the steady-wind offset of the peak, then back."""
+    """A 1-cosine gust (peak 3 m/s, 2 s): deviation below the steady-wind offset of the peak, then
+    back."""
     plant0, _, rep = minidrone
     p = plant0.params
     peak, length = 3.0, 2.0

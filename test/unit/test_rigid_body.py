@@ -1,13 +1,15 @@
-"""Rigid-body equations of motion (seed 001, "General equations of motion") against analytic results.
+"""Rigid-body equations of motion (seed 001, "General equations of motion") against analytic
+results.
 
-The physics tests integrate the pure-Python reference kernels (``kernels.*_py``); one test checks that
-the compiled kernels give the same numbers (1e-12 relative).
+The physics tests integrate the pure-Python reference kernels (``kernels.*_py``); one test checks
+that the compiled kernels give the same numbers (1e-12 relative).
 
 References: conservation of kinetic energy and of inertial angular momentum for a torque-free rigid
 body, and the intermediate-axis theorem with the small-perturbation growth rate
-λ = Ω sqrt((I2 − I1)(I3 − I2) / (I1 I3)) (Euler's equations linearized about a spin Ω about the axis of
-intermediate inertia I2; e.g. Goldstein, "Classical Mechanics", §5.6); free fall z = g t²/2; the seed's
-Γ1..Γ8 moment equations (with the r-row coefficient of qr re-derived as −Γ1, see rigid_body docstring).
+λ = Ω sqrt((I2 − I1)(I3 − I2) / (I1 I3)) (Euler's equations linearized about a spin Ω about the
+axis of intermediate inertia I2; e.g. Goldstein, "Classical Mechanics", §5.6); free fall z = g
+t²/2; the seed's Γ1..Γ8 moment equations (with the r-row coefficient of qr re-derived as −Γ1, see
+rigid_body docstring).
 """
 
 import math
@@ -52,9 +54,9 @@ ASYMMETRIC = rigid_body.MassProperties(
 def test_torque_free_body_conserves_energy_and_inertial_angular_momentum():
     """100 s at dt = 1 ms (100 000 RK4 steps): |ΔT|/T and |ΔH|/|H| < 1e-9.
 
-    Integrated with the simulator's kernel (compiled when numba is installed; it equals the pure-Python
-    reference to 1e-12 per step, test_compiled_kernels_agree_with_reference): the same check, ~14 s
-    faster than stepping the interpreted reference 100 000 times.
+    Integrated with the simulator's kernel (compiled when numba is installed; it equals the
+    pure-Python reference to 1e-12 per step, test_compiled_kernels_agree_with_reference): the same
+    check, ~14 s faster than stepping the interpreted reference 100 000 times.
     """
     mp = ASYMMETRIC
     x = _state(
@@ -87,9 +89,9 @@ def test_torque_free_body_conserves_energy_and_inertial_angular_momentum():
 def test_intermediate_axis_is_unstable_and_extreme_axes_are_stable():
     """Spin Ω = 2 rad/s about each principal axis of diag(1, 2, 3) with a 1e-6 rad/s perturbation.
 
-    Intermediate axis: the perturbation grows as exp(λ t), λ = Ω sqrt((2−1)(3−2)/(1·3)) = 1.1547 1/s
-    (fitted between 4 s and 8 s, 2 % tolerance), then the body flips (ω_y changes sign).  Minimum and
-    maximum axes: the perturbation stays below 1e-5 over the same 20 s.
+    Intermediate axis: the perturbation grows as exp(λ t), λ = Ω sqrt((2−1)(3−2)/(1·3)) = 1.1547
+    1/s (fitted between 4 s and 8 s, 2 % tolerance), then the body flips (ω_y changes sign).
+    Minimum and maximum axes: the perturbation stays below 1e-5 over the same 20 s.
     """
     mp = rigid_body.MassProperties(1.0, rigid_body.inertia_tensor(1.0, 2.0, 3.0))
     spin = 2.0
@@ -127,8 +129,8 @@ def test_intermediate_axis_is_unstable_and_extreme_axes_are_stable():
 
 
 def test_vacuum_drop_matches_closed_form():
-    """No force but gravity: z = z0 + g t²/2, x = v0 t, whatever the (fixed) attitude; RK4 integrates
-    the quadratic exactly (tolerance 1e-9 m after 10 s)."""
+    """No force but gravity: z = z0 + g t²/2, x = v0 t, whatever the (fixed) attitude; RK4
+    integrates the quadratic exactly (tolerance 1e-9 m after 10 s)."""
     mp = rigid_body.MassProperties(5.0, rigid_body.inertia_tensor(1.0, 1.0, 1.0))
     quat = frames.quat_from_euler(0.5, 0.3, -1.2)
     v0_ned = np.array([20.0, -3.0, 0.0])
@@ -177,7 +179,8 @@ def test_gamma_form_equals_matrix_form():
 
 
 def test_translational_and_kinematic_equations():
-    """ṗ = R_B^E v, v̇ = F/m + R_E^B g − ω × v, d(quat)/dt = ½ quat ⊗ [0, ω] at a random state (matrix forms)."""
+    """ṗ = R_B^E v, v̇ = F/m + R_E^B g − ω × v, d(quat)/dt = ½ quat ⊗ [0, ω] at a random state
+    (matrix forms)."""
     rng = np.random.default_rng(RNG_SEED + 1)
     mp = ASYMMETRIC
     quat = frames.quat_from_euler(*rng.uniform(-1.0, 1.0, 3))

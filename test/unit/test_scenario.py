@@ -1,8 +1,9 @@
-"""Pure tests of flight_sim.scenario: schedules, step metrics, criteria, validation errors (no ROS).
+"""Pure tests of flight_sim.scenario: schedules, step metrics, criteria, validation errors (no
+ROS).
 
 References: the MATLAB ``stepinfo`` help example (also python-control's ``step_info`` test):
-G(s) = (s² + 5 s + 5)/(s⁴ + 1.65 s³ + 5 s² + 6.5 s + 2), settling time 27.9762 s (2 % band of the final
-value 2.5), overshoot 7.4915 %; the closed-form second-order step overshoot exp(−πζ/√(1−ζ²)).
+G(s) = (s² + 5 s + 5)/(s⁴ + 1.65 s³ + 5 s² + 6.5 s + 2), settling time 27.9762 s (2 % band of the
+final value 2.5), overshoot 7.4915 %; the closed-form second-order step overshoot exp(−πζ/√(1−ζ²)).
 """
 
 import math
@@ -84,11 +85,12 @@ def test_open_segment_must_be_last():
 
 # ----------------------------------------------------------------------------------------- step metrics
 def test_step_metrics_match_matlab_stepinfo_example():
-    """MATLAB stepinfo help: SettlingTime 27.9762 s, Overshoot 7.4915 % (2 % of the final value 2.5).
+    """MATLAB stepinfo help: SettlingTime 27.9762 s, Overshoot 7.4915 % (2 % of the final value
+    2.5).
 
-    MATLAB evaluates the response on its own coarse grid (printed Peak 2.6873 at 8.0530 s); the peak of
-    the continuous response is 2.68782 at 8.084 s (7.513 %), hence the 0.03 % tolerance on overshoot
-    and 10 ms on the settling time."""
+    MATLAB evaluates the response on its own coarse grid (printed Peak 2.6873 at 8.0530 s); the
+    peak of the continuous response is 2.68782 at 8.084 s (7.513 %), hence the 0.03 % tolerance on
+    overshoot and 10 ms on the settling time."""
     sys_ = signal.lti([1.0, 5.0, 5.0], [1.0, 1.65, 5.0, 6.5, 2.0])
     dt = 0.001
     t = np.arange(0.0, 60.0 + dt / 2, dt)
@@ -149,8 +151,8 @@ def _scenario(criteria, duration_s=20.0, sched=None):
 
 
 def test_step_criterion_on_a_first_order_response():
-    """y = A(1 − e^(−t/τ)), τ = 1 s: settling into ±5 % at −τ ln 0.05 = 2.996 s, no overshoot, final
-    error A e^(−19/τ) ≈ 0."""
+    """y = A(1 − e^(−t/τ)), τ = 1 s: settling into ±5 % at −τ ln 0.05 = 2.996 s, no overshoot,
+    final error A e^(−19/τ) ≈ 0."""
     c = sc.Criterion(
         "bank",
         "step",
@@ -379,7 +381,8 @@ def test_with_duration_replaces_only_the_duration():
 
 
 def test_demo_flies_the_bank_turn_into_the_gitignored_out_dir():
-    """make demo = flight-demo: b747_bank_turn (issue 6), bag under <repo>/out (gitignored, not bags/)."""
+    """make demo = flight-demo: b747_bank_turn (issue 6), bag under <repo>/out (gitignored, not
+    bags/)."""
     from flight_apps import demo
     from flight_apps.fly.run import default_log_dir
     from flight_sim.config import REPO_ROOT

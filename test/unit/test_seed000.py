@@ -1,9 +1,11 @@
-"""Seed 000 equilibrium algorithm and analytic derivatives against the seed's numerical application.
+"""Seed 000 equilibrium algorithm and analytic derivatives against the seed's numerical
+application.
 
-Reference values: seed 000 ("Control of aircraft", numerical application, 1000 kg, Mach 0.8, 500 m):
-V_eq = 271 m/s, Q = 42 879 Pa, C_z,eq = 1.71, δm,eq = −3.3°, α_eq = 3.4°, C_x,eq = 0.35, F_eq = 1986 N;
-X_V = 0.015 (A: 0.0146), X_α = 0.0011, X_γ = 0.036 (A: 0.0362), Z_V = 0.072 (A: 0.0716), Z_α = 0.788
-(A: 0.7884), Z_δm = 0.180 (B: 0.1798), m_q = −0.781 (A: −0.7808); printed m_α = −13.226, m_δm = −13.736.
+Reference values: seed 000 ("Control of aircraft", numerical application, 1000 kg, Mach 0.8, 500
+m): V_eq = 271 m/s, Q = 42 879 Pa, C_z,eq = 1.71, δm,eq = −3.3°, α_eq = 3.4°, C_x,eq = 0.35, F_eq =
+1986 N; X_V = 0.015 (A: 0.0146), X_α = 0.0011, X_γ = 0.036 (A: 0.0362), Z_V = 0.072 (A: 0.0716),
+Z_α = 0.788 (A: 0.7884), Z_δm = 0.180 (B: 0.1798), m_q = −0.781 (A: −0.7808); printed m_α =
+−13.226, m_δm = −13.736.
 """
 
 import math
@@ -36,15 +38,17 @@ def trim_us76(vehicle):
 def test_trim_with_seed_density_matches_printed_values(trim_seed_rho):
     t = trim_seed_rho
     assert t.density_source == "override" and t.rho_kgpm3 == SEED_RHO
-    # Printed precision: 271 m/s, C_z 1.71, delta_m -3.3 deg, alpha 3.4 deg, C_x 0.35 (rounding half-units).
+    # Printed precision: 271 m/s, C_z 1.71, delta_m -3.3 deg, alpha 3.4 deg, C_x 0.35 (rounding
+    # half-units).
     assert abs(t.airspeed_mps - 271.0) <= 0.5
     assert abs(t.cz - 1.71) <= 0.005
     assert abs(math.degrees(t.deltam_rad) - (-3.3)) <= 0.05
     assert abs(math.degrees(t.alpha_rad) - 3.4) <= 0.05
     assert abs(t.cx - 0.35) <= 0.005
-    # Q and F: the seed's own Q = 42 879 Pa needs rho V^2 = 85 758 (rho = 1.1705 with its V = 270.68 m/s),
-    # and its F = 1986 N is 0.13 % below Q S C_x / cos(alpha) evaluated with its own Q (1988.6 N):
-    # docs/seed000_findings.md.  Tolerances 0.05 % (Q) and 0.2 % (F) cover these printed-value slips.
+    # Q and F: the seed's own Q = 42 879 Pa needs rho V^2 = 85 758 (rho = 1.1705 with its V =
+    # 270.68 m/s), and its F = 1986 N is 0.13 % below Q S C_x / cos(alpha) evaluated with its own Q
+    # (1988.6 N): docs/seed000_findings.md.  Tolerances 0.05 % (Q) and 0.2 % (F) cover these
+    # printed-value slips.
     assert t.qbar_pa == pytest.approx(42879.0, rel=5e-4)
     assert t.thrust_n == pytest.approx(1986.0, rel=2e-3)
 
@@ -108,7 +112,8 @@ def test_complete_derivative_differs_from_seed_formula_by_the_rotation_terms(
     seed = vehicle.derivatives(t, complete=False)
     full = vehicle.derivatives(t, complete=True)
     p = vehicle.aero.params
-    # Extra C_N_alpha term C_x cos a - C_z sin a and the fin term (Y - X)/l dC_Ndm/da dm (derivation in seed000.py)
+    # Extra C_N_alpha term C_x cos a - C_z sin a and the fin term (Y - X)/l dC_Ndm/da dm
+    # (derivation in seed000.py)
     extra_cn = t.cx * math.cos(t.alpha_rad) - t.cz * math.sin(t.alpha_rad)
     k = t.qbar_pa * p.s_ref_m2 * p.l_ref_m / vehicle.iyy_kgm2
     dcndm_da = (

@@ -1,10 +1,10 @@
-"""Every setting declared once (issue 12, deliverable 4): the declarations of :mod:`flight_sim.settings`
-and the control core, the documentation generated from them, the file validation and the node parameter
-descriptors made from them.
+"""Every setting declared once (issue 12, deliverable 4): the declarations of
+:mod:`flight_sim.settings` and the control core, the documentation generated from them, the file
+validation and the node parameter descriptors made from them.
 
-The file tests write one value just outside each declared bound into a shipped file and load it with the
-project's loader: the error must name the file key and print the declared range.  The node descriptors are
-compared with the declarations in ``test_settings_descriptors.py`` (it needs ROS).
+The file tests write one value just outside each declared bound into a shipped file and load it
+with the project's loader: the error must name the file key and print the declared range.  The node
+descriptors are compared with the declarations in ``test_settings_descriptors.py`` (it needs ROS).
 """
 
 import copy
@@ -34,7 +34,8 @@ def _numeric(group):
 
 
 def _outside(s):
-    """Values (in the file key's units) just outside the declared range: below min and above max."""
+    """Values (in the file key's units) just outside the declared range: below min and above
+    max."""
     lo, hi = s.bounds(s.scale)
     out = []
     for bound, sign, exclusive in ((lo, -1.0, s.min_exclusive), (hi, 1.0, s.max_exclusive)):
@@ -49,7 +50,8 @@ def _outside(s):
 
 # ------------------------------------------------------------------------------- the declarations
 def test_committed_settings_doc_is_the_generated_one():
-    """docs/settings.md is produced by tools/settings_doc.py; regenerate it when a declaration changes."""
+    """docs/settings.md is produced by tools/settings_doc.py; regenerate it when a declaration
+    changes."""
     assert (REPO / "docs" / "settings.md").read_text() == settings_doc.text()
 
 
@@ -70,7 +72,8 @@ def test_every_group_is_documented_once_and_names_are_unique():
 
 
 def test_the_limits_that_disagreed_are_one_number_each():
-    """Issue 12: bank 80/80/85 deg, rate_hz 1e4/1e4/1e5, airspeed 2000/5000/none, elevator 60/90 deg."""
+    """Issue 12: bank 80/80/85 deg, rate_hz 1e4/1e4/1e5, airspeed 2000/5000/none, elevator 60/90
+    deg."""
     bank = simulator_declarations.INITIAL["bank_rad"]
     assert (bank.min, bank.max) == (-math.radians(80.0), math.radians(80.0))
     assert simulator_declarations.SIMULATOR["rate_hz"].max == 1.0e4
@@ -111,7 +114,8 @@ def _load_yaml(rel):
 
 
 def _file_cases():
-    """(setting, shipped file, key path of its section, loader) for every declaration a file holds."""
+    """(setting, shipped file, key path of its section, loader) for every declaration a file
+    holds."""
     cases = []
     for section, group in autopilot.GAIN_GROUPS.items():
         stem = "gains/b747_autopilot.yaml"

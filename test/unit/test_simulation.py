@@ -1,10 +1,11 @@
 """The simulator's pure core (flight_sim.simulation): no ROS, no processes.
 
-References: analytic kinematics (free fall z = ½ g t², exact for RK4 on a quadratic), the definitions of
-α, β (seed 001, "Aerodynamic angles": α = atan2(w, u), β = asin(v / V)), hover equilibrium (specific
-force = −g along z_frd), the Etkin 747 flight condition (u0 = 774 ft/s = 235.9 m/s at 40,000 ft =
-12,192 m, ../shared/reference/b747_etkin.yaml), and the lockstep / failsafe rules stated in the module
-docstring of flight_sim.simulation and in docs/topics.md (run rules: flight_sim.run_control).
+References: analytic kinematics (free fall z = ½ g t², exact for RK4 on a quadratic), the
+definitions of α, β (seed 001, "Aerodynamic angles": α = atan2(w, u), β = asin(v / V)), hover
+equilibrium (specific force = −g along z_frd), the Etkin 747 flight condition (u0 = 774 ft/s =
+235.9 m/s at 40,000 ft = 12,192 m, ../shared/reference/b747_etkin.yaml), and the lockstep /
+failsafe rules stated in the module docstring of flight_sim.simulation and in docs/topics.md (run
+rules: flight_sim.run_control).
 """
 
 import math
@@ -241,7 +242,8 @@ def test_quadrotor_hover_build_and_specific_force():
     )
     for _ in range(100):
         sim.advance_frame()
-    # hover: position held to round-off over 1 s, accelerometer reads −g along z_frd (thrust balances weight)
+    # hover: position held to round-off over 1 s, accelerometer reads −g along z_frd (thrust
+    # balances weight)
     assert abs(sim.x[2] + 10.0) < 1e-9
     np.testing.assert_allclose(sim.specific_force_frd(), [0.0, 0.0, -G0_MPS2], atol=1e-9)
 
@@ -275,8 +277,8 @@ def test_bad_initial_conditions_are_refused():
 
 
 def test_rolling_stats_percentiles_past_the_exact_buffer_within_the_stated_resolution():
-    """Beyond EXACT_SAMPLES the percentiles come from the log histogram: within ±0.25 % (half a bin) of
-    numpy's exact percentile of the same samples (lognormal latencies, 0.1 .. 10 ms)."""
+    """Beyond EXACT_SAMPLES the percentiles come from the log histogram: within ±0.25 % (half a
+    bin) of numpy's exact percentile of the same samples (lognormal latencies, 0.1 .. 10 ms)."""
     rng = np.random.default_rng(7)
     samples = np.exp(rng.normal(math.log(1e-3), 0.8, 50_000))
     stats = RollingStats()

@@ -1,9 +1,9 @@
 """Static stability: neutral point, static margin, sign checks and verdicts.
 
-References: seed 001 "Longitudinal stability" (h_n = h_nwb + (a_t/a) V̄_H (1 − ∂ε/∂α) − (1/a) ∂C_mp/∂α,
-C_mα = C_Lα (h − h_n), K_n = h_n − h > 0 stable; signs C_mα < 0, C_nβ > 0, C_lβ < 0, C_mq < 0,
-C_nr < 0); seed 000 table: static margin X/ℓ_ref = −1.697 cal (stable if negative), X = −0.696 m,
-x_G = −4.10 m; Etkin & Reid 747 (C_mα = −1.023, C_zα = −4.920, C_D0 = 0.043 → C_Lα = 4.877).
+References: seed 001 "Longitudinal stability" (h_n = h_nwb + (a_t/a) V̄_H (1 − ∂ε/∂α) − (1/a)
+∂C_mp/∂α, C_mα = C_Lα (h − h_n), K_n = h_n − h > 0 stable; signs C_mα < 0, C_nβ > 0, C_lβ < 0, C_mq
+< 0, C_nr < 0); seed 000 table: static margin X/ℓ_ref = −1.697 cal (stable if negative), X = −0.696
+m, x_G = −4.10 m; Etkin & Reid 747 (C_mα = −1.023, C_zα = −4.920, C_D0 = 0.043 → C_Lα = 4.877).
 """
 
 import pytest

@@ -5,8 +5,8 @@ Seed 000, short-period sub-block of the printed matrix (Ai = Ar[2:4, 2:4]):
 q/δm = (−13.74 s − 8.451)/(s² + 1.569 s + 13.84), static gain −0.610736;
 T_α = 1.625 s, K3 = −0.611 s⁻¹, ω_af = 3.720 rad/s, ξ_af = 0.211;
 Γz/δm: K1 = −165.275 m/s²/rad, ω_z = 6.856 rad/s, τ_z = 0.017 s (see the sign note below);
-5 % settling (MATLAB stepinfo on a 1 ms grid): 3.63 s (α), 5.83 s (q).  python-control 0.10.2 on the
-same block and grid gives 3.647 s and 5.836 s (issue 3): tested within 2 % of the seed.
+5 % settling (MATLAB stepinfo on a 1 ms grid): 3.63 s (α), 5.83 s (q).  python-control 0.10.2 on
+the same block and grid gives 3.647 s and 5.836 s (issue 3): tested within 2 % of the seed.
 Phugoid sub-block: V/δm static gain −2.510536, γ/δm 1.014866.
 """
 
@@ -44,7 +44,8 @@ def test_alpha_and_q_transfer_functions(short_period):
 
 
 def test_static_gains(short_period, printed):
-    # the seed's -1.002661 / -0.610736 used B = -13.7381 / -13.7335 variants; with the printed -13.735: 0.1 %
+    # the seed's -1.002661 / -0.610736 used B = -13.7381 / -13.7335 variants; with the printed
+    # -13.735: 0.1 %
     assert T.static_gain(short_period, "alpha_rad", "elevator") == pytest.approx(-1.003, rel=1e-3)
     assert T.static_gain(short_period, "q_radps", "elevator") == pytest.approx(-0.611, rel=1e-3)
     ph = printed.submodel(["V_rel", "gamma_rad"])
@@ -62,8 +63,8 @@ def test_seed_form_q(short_period):
 
 def test_seed_form_gamma_z(short_period):
     """|K1| = 165.275 and |τ_z| = 0.017 as printed; the signs follow the seed's own formulas
-    (K1 = −V(−m_α Z_δm + m_δm Z_α)/(−m_q Z_α − m_α) > 0, τ_z = −Z_δm m_q/(−m_α Z_δm + m_δm Z_α) < 0 with
-    the printed numbers), opposite to the printed values: docs/seed000_findings.md."""
+    (K1 = −V(−m_α Z_δm + m_δm Z_α)/(−m_q Z_α − m_α) > 0, τ_z = −Z_δm m_q/(−m_α Z_δm + m_δm Z_α) < 0
+    with the printed numbers), opposite to the printed values: docs/seed000_findings.md."""
     f = T.seed_form(T.transfer_function(short_period, "gamma_z_mps2", "elevator"))
     assert abs(f.gain) == pytest.approx(165.275, rel=1e-3)
     assert f.omega_z_radps == pytest.approx(6.856, abs=5e-4)
@@ -87,7 +88,8 @@ def test_settling_times_on_fine_grid(short_period):
         3.647, abs=2e-3
     )  # python-control, 1 ms grid (issue 3)
     assert sq.settling_5pct_s == pytest.approx(5.836, abs=2e-3)
-    # 2 % settling: the seed's envelope estimate ln(50)/(xi w) = 4.99 s bounds the exact one from above
+    # 2 % settling: the seed's envelope estimate ln(50)/(xi w) = 4.99 s bounds the exact one from
+    # above
     assert sa.settling_2pct_s < 4.99 and sa.settling_2pct_s > sa.settling_5pct_s
     assert sa.steady_state == pytest.approx(-1.0025, rel=1e-3)
     assert sa.overshoot_pct > 0 and 0 < sa.rise_time_s < 1.0

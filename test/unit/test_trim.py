@@ -1,9 +1,9 @@
 """General numerical trim of the full nonlinear model (flight_sim.trim).
 
-References: seed 001 ("Coordinated Turn": tan φ = ω u0/g, n = sec φ; "Steady Sideslip": Etkin's Piper
-Cherokee example δr/β = 0.303, δa/β = −2.96, φ/β = 0.104), seed 000 numerical application (missile,
-V_eq = 271 m/s, α_eq = 3.4°, δm_eq = −3.3°, F_eq = 1986 N, Q = 42,879 Pa), Etkin's 747 data
-(../shared/reference/b747_etkin.yaml).
+References: seed 001 ("Coordinated Turn": tan φ = ω u0/g, n = sec φ; "Steady Sideslip": Etkin's
+Piper Cherokee example δr/β = 0.303, δa/β = −2.96, φ/β = 0.104), seed 000 numerical application
+(missile, V_eq = 271 m/s, α_eq = 3.4°, δm_eq = −3.3°, F_eq = 1986 N, Q = 42,879 Pa), Etkin's 747
+data (../shared/reference/b747_etkin.yaml).
 """
 
 import dataclasses
@@ -73,9 +73,9 @@ def test_climb_and_descent(b747):
 
 @pytest.mark.parametrize("bank_deg", [15.0, 30.0, 45.0])
 def test_coordinated_turn_by_bank(b747, bank_deg):
-    """Seed 001: tan φ = ω u0 / g and n = sec φ, derived with θ and α small (errors of order α² ≈ 0.3 % at
-    45°: tolerance 0.5 %); and the exact lateral balance of the body-axis EOM (v̇ = 0, Y = 0):
-    r u − p w = g cos θ sin φ with p = −ω sin θ, r = ω cos φ cos θ."""
+    """Seed 001: tan φ = ω u0 / g and n = sec φ, derived with θ and α small (errors of order α² ≈
+    0.3 % at 45°: tolerance 0.5 %); and the exact lateral balance of the body-axis EOM (v̇ = 0, Y =
+    0): r u − p w = g cos θ sin φ with p = −ω sin θ, r = ω cos φ cos θ."""
     phi = math.radians(bank_deg)
     point = trim(b747, airspeed_mps=V0, altitude_m=H0, bank_rad=phi)
     assert point.phi_rad == pytest.approx(phi)
@@ -104,11 +104,12 @@ def test_coordinated_turn_by_rate_matches_bank(b747):
 
 
 def test_seed_steady_sideslip_example():
-    """Seed 001 (Etkin eq. 7.8,4, Piper Cherokee, u0 = 112.3 ft/s): δr/β = .303, δa/β = −2.96, φ/β = .104.
+    """Seed 001 (Etkin eq. 7.8,4, Piper Cherokee, u0 = 112.3 ft/s): δr/β = .303, δa/β = −2.96, φ/β
+    = .104.
 
-    The seed prints the matrix [[280.7, 0, 2400], [755.7, −3821.9, 0], [−3663.5, 359, 0]] and the right-hand
-    side [2.991, 102.93, −19.394] v = −[Y_v, L_v, N_v] v.  Solving that printed system gives 0.3040 for
-    the printed .303 (the printed matrix is rounded): tolerance 0.5 %."""
+    The seed prints the matrix [[280.7, 0, 2400], [755.7, −3821.9, 0], [−3663.5, 359, 0]] and the
+    right-hand side [2.991, 102.93, −19.394] v = −[Y_v, L_v, N_v] v.  Solving that printed system
+    gives 0.3040 for the printed .303 (the printed matrix is rounded): tolerance 0.5 %."""
     dr, da, phi = steady_sideslip_ratios(
         y_v=-2.991,
         l_v=-102.93,
@@ -127,8 +128,9 @@ def test_seed_steady_sideslip_example():
 
 
 def test_747_nonlinear_sideslip_tends_to_the_linear_solve(b747):
-    """Nonlinear trim at β = 0.2° vs the seed's linear solve with Etkin's dimensional derivatives (SI,
-    reference file lateral_dim_SI; control derivatives = q̄ S b C from the reference file's Etkin values)."""
+    """Nonlinear trim at β = 0.2° vs the seed's linear solve with Etkin's dimensional derivatives
+    (SI, reference file lateral_dim_SI; control derivatives = q̄ S b C from the reference file's
+    Etkin values)."""
     beta = math.radians(0.2)
     point = trim(b747, airspeed_mps=V0, altitude_m=H0, sideslip_rad=beta)
     qs = 0.5 * 0.3045 * V0**2 * 511.0
@@ -211,7 +213,8 @@ def test_missile_trim_matches_seed_000():
 
 
 def test_spec_from_mach_and_reason_names_the_mach():
-    """Seed 000: Mach 0.8 at 500 m is V_eq = 271 m/s (US76 a = 338.37 m/s); a failed trim says its Mach."""
+    """Seed 000: Mach 0.8 at 500 m is V_eq = 271 m/s (US76 a = 338.37 m/s); a failed trim says its
+    Mach."""
     from flight_sim.trim import spec_from_mach
 
     plant = load_vehicle("missile_m08")
