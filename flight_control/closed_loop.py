@@ -131,7 +131,6 @@ class _Builder:
 
     def system(self, output, broken_at):
         """(closed loop ref → output, loop transfer broken at input ``broken_at``)."""
-        n = self.a.shape[0]
         a_cl = self.a.copy()
         b_ref = self.ref_rows.copy()
         a_open = self.a.copy()

@@ -19,6 +19,7 @@ doublet) and small perturbations (the analytic model is linear about trim).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -53,22 +54,21 @@ def odometry_to_euler_state(msg: Any) -> npt.NDArray[np.float64]:
 
 
 def identify(
-    reader,
-    vehicle,
+    reader: Any,
+    vehicle: Any,
     *,
-    trim="nominal",
-    state_topic="odom",
-    actuators_topic="actuators",
-    states=("u_mps", "w_mps", "q_radps", "theta_rad"),
-    inputs=("elevator",),
-    t_start=None,
-    t_end=None,
-):
+    trim: Any = "nominal",
+    state_topic: str = "odom",
+    actuators_topic: str = "actuators",
+    states: Sequence[str] = ("u_mps", "w_mps", "q_radps", "theta_rad"),
+    inputs: Sequence[str] = ("elevator",),
+    t_start: float | None = None,
+    t_end: float | None = None,
+) -> dict[str, Any]:
     """Least-squares linear model from the logged flight vs the analytic linearization
     (mapping)."""
     # here, not at the top: rigid_body loads the numba kernels (0.5 s, ~120 MB RSS), which
-    # `flight-analyze
-    # bag summary|plot|metrics` do not need
+    # `flight-analyze bag summary|plot|metrics` do not need
     from flight_control.analysis.linear_model import resolve_name
     from flight_sim import rigid_body
 
@@ -82,23 +82,26 @@ def identify(
     except KeyError as exc:
         raise BagToolError(exc.args[0]) from None
     t0 = first_log_time_ns(reader)
-    tx, xs = [], []
+    tx_list: list[float] = []
+    xs_list: list[npt.NDArray[np.float64]] = []
     for m in reader.messages([state_topic], log_time_order=True):
-        tx.append((m.log_time_ns - t0) / 1e9)
-        xs.append(odometry_to_euler_state(reader.decoder(m.type_name)(m.data)))
-    tu, us = [], []
+        tx_list.append((m.log_time_ns - t0) / 1e9)
+        xs_list.append(odometry_to_euler_state(reader.decoder(m.type_name)(m.data)))
+    tu_list: list[float] = []
+    us_list: list[list[float]] = []
     for m in reader.messages([actuators_topic], log_time_order=True):
         js = reader.decoder(m.type_name)(m.data)
-        row = []
+        row: list[float] = []
         for name in inputs:
             if name not in list(js.name):
                 raise BagToolError(
                     f"input {name!r} not in the {actuators_topic} names {list(js.name)}"
                 )
             row.append(float(js.position[list(js.name).index(name)]))
-        tu.append((m.log_time_ns - t0) / 1e9)
-        us.append(row)
-    tx, xs, tu, us = np.asarray(tx), np.asarray(xs), np.asarray(tu), np.asarray(us)
+        tu_list.append((m.log_time_ns - t0) / 1e9)
+        us_list.append(row)
+    tx, xs = np.asarray(tx_list), np.asarray(xs_list)
+    tu, us = np.asarray(tu_list), np.asarray(us_list)
     xs[:, 5] = np.unwrap(xs[:, 5])
     sel = (tx >= (t_start if t_start is not None else -np.inf)) & (
         tx <= (t_end if t_end is not None else np.inf)
@@ -146,8 +149,10 @@ def identify(
         "A_analytic": a_an.tolist(),
         "B_analytic": b_an.tolist(),
         "A_rel_error": float(np.linalg.norm(a_id - a_an) / np.linalg.norm(a_an)),
-        "B_rel_error": float(np.linalg.norm(b_id - b_an) / max(np.linalg.norm(b_an), 1e-300)),
+        "B_rel_error": float(
+            np.linalg.norm(b_id - b_an) / max(float(np.linalg.norm(b_an)), 1e-300)
+        ),
         "eigenvalues_identified": eig(a_id),
         "eigenvalues_analytic": eig(a_an),
-        "fit_r2": dict(zip(states, map(float, r2))),
+        "fit_r2": dict(zip(states, map(float, r2), strict=True)),
     }

@@ -34,16 +34,12 @@ import csv
 import json
 import re
 import sys
-
-# --------------------------------------------------------------------------------------- info / csv
-# (typing names here, not with the imports at the top: the series and identification code above
-# moves to its own modules)
-from collections.abc import Sequence  # noqa: E402
+from collections.abc import Sequence
 from pathlib import Path
-from typing import IO, TYPE_CHECKING, Any  # noqa: E402
+from typing import IO, TYPE_CHECKING, Any
 
 import numpy as np
-import numpy.typing as npt  # noqa: E402
+import numpy.typing as npt
 
 from flight_control.analysis.bag_identify import identify
 from flight_control.analysis.bag_series import BagToolError, first_log_time_ns, open_bag, series
@@ -54,17 +50,19 @@ if TYPE_CHECKING:
     from flight_sim.bag.reader import BagReader
 
 
+# --------------------------------------------------------------------------------------- info / csv
 def info(reader: "BagReader") -> dict[str, Any]:
     """Topics, types, counts, time span and problems of a bag (mapping)."""
     topics = reader.topics()
-    first = last = None
+    first: int | None = None
+    last: int | None = None
     for m in reader.messages():
         first = m.log_time_ns if first is None else min(first, m.log_time_ns)
         last = m.log_time_ns if last is None else max(last, m.log_time_ns)
     return {
         "bag": str(reader.path),
         "files": [f.name for f in reader.files],
-        "duration_s": (last - first) / 1e9 if first is not None else 0.0,
+        "duration_s": (last - first) / 1e9 if first is not None and last is not None else 0.0,
         "start_ns": first,
         "message_count": sum(t.count for t in topics.values()),
         "topics": [
@@ -81,7 +79,7 @@ def write_csv(reader: "BagReader", topic: str, fields: Sequence[str], out: IO[st
     t, v = series(reader, topic, fields)
     w = csv.writer(out)
     w.writerow(["t_s", *fields])
-    for ti, row in zip(t, v):
+    for ti, row in zip(t, v, strict=True):
         w.writerow([f"{ti:.9f}", *[repr(float(x)) for x in row]])
     return len(t)
 
@@ -343,7 +341,9 @@ def main(argv: Sequence[str] | None = None, out: IO[str] | None = None) -> int:
                 out.write(
                     f"  |dA|/|A| = {doc['A_rel_error']:.3g}   |dB|/|B| = {doc['B_rel_error']:.3g}\n"
                 )
-                for a, b in zip(doc["eigenvalues_identified"], doc["eigenvalues_analytic"]):
+                for a, b in zip(
+                    doc["eigenvalues_identified"], doc["eigenvalues_analytic"], strict=True
+                ):
                     out.write(
                         f"  eig identified {a['re']:+.5f}{a['im']:+.5f}j   analytic {b['re']:+.5f}{b['im']:+.5f}j\n"
                     )

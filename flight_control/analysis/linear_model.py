@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Iterable
 from dataclasses import replace
 from typing import Any
 
@@ -39,7 +40,7 @@ __all__ = [
 UNIT_SUFFIXES = ("_radps", "_rad", "_mps2", "_mps", "_m", "_rel")
 
 
-def resolve_name(name, names, what="state"):
+def resolve_name(name: object, names: Iterable[str], what: str = "state") -> str:
     """The entry of ``names`` that the user's ``name`` means: ``name`` itself, else the one entry
     that is ``name`` plus a unit suffix of :data:`UNIT_SUFFIXES`.
 

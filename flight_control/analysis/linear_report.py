@@ -141,8 +141,8 @@ def linear_model_document(
         "form": form,
         "description": getattr(model, "name", "") or getattr(model, "provenance", ""),
         "trim": {
-            "state": dict(zip(xn, map(float, x0))) if x0 is not None else None,
-            "input": dict(zip(un, map(float, u0))) if u0 is not None else None,
+            "state": dict(zip(xn, map(float, x0), strict=True)) if x0 is not None else None,
+            "input": dict(zip(un, map(float, u0), strict=True)) if u0 is not None else None,
             **(trim_info or {}),
         },
         "state_names": xn,

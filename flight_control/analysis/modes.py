@@ -234,7 +234,7 @@ def phasor(
     vec = vec / vec[k]
     u0 = airspeed_mps if airspeed_mps is not None else model.airspeed_mps
     names = list(model.x_names)
-    for i, (n, unit) in enumerate(zip(model.x_names, model.x_units)):
+    for i, (n, unit) in enumerate(zip(model.x_names, model.x_units, strict=True)):
         if unit in ("m/s", "ft/s") and state_kind_is_velocity(model, i):
             if u0 is None:
                 raise ValueError("nondimensional phasors need the trim airspeed (airspeed_mps)")

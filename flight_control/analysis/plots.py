@@ -107,7 +107,7 @@ def phasor_plot(
     fig, ax = plt.subplots(figsize=(5, 5))
     vec = np.asarray(vector, complex)
     m = max(1e-12, float(np.max(np.abs(vec))))
-    for n, z in zip(names, vec):
+    for n, z in zip(names, vec, strict=True):
         ax.annotate(
             "", xy=(z.real, z.imag), xytext=(0, 0), arrowprops=dict(arrowstyle="->", lw=1.5)
         )

@@ -31,6 +31,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from flight_sim.aero.coefficient_model import CoefficientAeroModel
+from flight_sim.aero.stability_derivative_model import StabilityDerivativeModel
 from flight_sim.config import ConfigReader
 
 if TYPE_CHECKING:
@@ -325,6 +326,8 @@ def analyze_plant(
     name = plant.name
     if isinstance(aero, CoefficientAeroModel):
         return analyze_coefficient_model(aero, alpha_rad or 0.0, deltam_rad or 0.0, vehicle=name)
+    if not isinstance(aero, StabilityDerivativeModel):
+        raise TypeError(f"{name}: no static-stability analysis for {type(aero).__name__}")
     lat = dict(cn_beta=aero.cn_beta, cl_beta=aero.cl_beta, cm_q=aero.cm_q, cn_r=aero.cn_r)
     if tail is not None:
         return analyze_tail(tail, vehicle=name, **lat)

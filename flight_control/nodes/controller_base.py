@@ -429,7 +429,8 @@ class ControllerNode(Node):
         if self.engaged:
             if not self._loops_engaged:
                 outputs = tuple(
-                    sample.actuators.get(ch, t) for ch, t in zip(self.CHANNELS, self._trim)
+                    sample.actuators.get(ch, t)
+                    for ch, t in zip(self.CHANNELS, self._trim, strict=True)
                 )
                 self.engage_loops(sample, self.setpoints, outputs)
                 self._loops_engaged = True

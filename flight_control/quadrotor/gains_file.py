@@ -132,13 +132,13 @@ def controller_from_files(
     from flight_sim.quadrotor import QuadrotorPlant
     from flight_sim.vehicle import load_vehicle
 
-    plant = load_vehicle(vehicle)
+    plant = load_vehicle(os.fspath(vehicle))
     if not isinstance(plant, QuadrotorPlant):
         raise ConfigError(vehicle, "type", "is not a quadrotor vehicle file")
     gf = load_gains(gains_file or f"quad_{plant.params.name}")
     if gf.vehicle is not None and gf.vehicle != plant.params.name:
         raise ConfigError(
-            gf.file,
+            gf.file or os.fspath(gains_file or f"quad_{plant.params.name}"),
             "vehicle",
             f"gains are for {gf.vehicle!r}, not for vehicle {plant.params.name!r}",
         )

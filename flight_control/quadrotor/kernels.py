@@ -35,9 +35,9 @@ def allocate_py(
     lo: float,
     hi: float,
     z: float,
-    l: float,
+    l: float,  # noqa: E741 (l, m, n: the body roll, pitch, yaw moments' textbook names)
     m: float,
-    n: float,  # noqa: E741
+    n: float,
     f: npt.NDArray[np.float64],
 ) -> npt.NDArray[np.float64]:
     """Prioritised allocation (see :func:`allocate`) into ``f`` (4,); ``minv`` (16,) M⁻¹
