@@ -278,18 +278,22 @@ def main(argv=None):
     ours = lockstep(env, args.seconds)
     floor = empty_protocol(env, args.seconds)
     print(
-        f"BENCH lockstep_steps ours={ours:.1f} peer={peer:.1f} ratio={ours / peer:.3f} unit=steps/s"
+        f"BENCH lockstep_steps ours={ours:.1f} peer={peer:.1f} ratio={ours / peer:.3f} "
+        "unit=steps/s"
     )
     print(
-        f"BENCH lockstep_empty_protocol ours={floor:.1f} peer={peer:.1f} ratio={floor / peer:.3f} unit=steps/s"
+        f"BENCH lockstep_empty_protocol ours={floor:.1f} peer={peer:.1f} ratio={floor / peer:.3f} "
+        "unit=steps/s"
     )
     print(
-        f"BENCH lockstep_steps_vs_empty_protocol ours={ours:.1f} peer={floor:.1f} ratio={ours / floor:.3f} unit=steps/s"
+        f"BENCH lockstep_steps_vs_empty_protocol ours={ours:.1f} peer={floor:.1f} "
+        f"ratio={ours / floor:.3f} unit=steps/s"
     )
     if len(os.sched_getaffinity(0)) >= 2:
         dense = ping_pong_one_core(args.seconds)
         print(
-            f"BENCH lockstep_ping_pong_one_core ours={dense:.1f} peer={peer:.1f} ratio={dense / peer:.3f} "
+            f"BENCH lockstep_ping_pong_one_core ours={dense:.1f} peer={peer:.1f} "
+            f"ratio={dense / peer:.3f} "
             "unit=round_trips/s"
         )
     return 0

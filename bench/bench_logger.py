@@ -151,7 +151,8 @@ def main(argv=None):
     recorded = sum(counts.values())
     size = sum(f.stat().st_size for f in bag.glob("*.mcap"))
     print(
-        f"# {n_topics} topics x {frames} frames in {pub_seconds:.1f} s ({published / pub_seconds:.0f} msg/s "
+        f"# {n_topics} topics x {frames} frames in {pub_seconds:.1f} s "
+        f"({published / pub_seconds:.0f} msg/s "
         f"published), recorded {recorded}; bag {size} B in {len(list(bag.glob('*.mcap')))} file(s)"
     )
     print(f"BENCH logger_msgs_per_s ours={recorded / pub_seconds:.0f} unit=msg/s")

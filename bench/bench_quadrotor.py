@@ -83,7 +83,8 @@ def main():
     fused = max(ours_steps_per_s(sim_time_s=30 * SIM_TIME_S, fused=True) for _ in range(3))
     print(
         f"# ours: numba kernels {'on' if HAVE_NUMBA else 'off (pure Python)'}; dt = {DT_S} s; "
-        "quadrotor_closed_loop_steps = one Python call each to controller.step and plant.step per step; "
+        "quadrotor_closed_loop_steps = one Python call each to controller.step and plant.step per "
+        "step; "
         "quadrotor_closed_loop_steps_fused = controller.run (whole loop compiled)"
     )
     try:
@@ -94,10 +95,12 @@ def main():
         print(f"BENCH quadrotor_closed_loop_steps_fused ours={fused:.0f} unit=steps/s")
         return
     print(
-        f"BENCH quadrotor_closed_loop_steps ours={ours:.0f} peer={peer:.0f} ratio={ours / peer:.1f} unit=steps/s"
+        f"BENCH quadrotor_closed_loop_steps ours={ours:.0f} peer={peer:.0f} "
+        f"ratio={ours / peer:.1f} unit=steps/s"
     )
     print(
-        f"BENCH quadrotor_closed_loop_steps_fused ours={fused:.0f} peer={peer:.0f} ratio={fused / peer:.1f} unit=steps/s"
+        f"BENCH quadrotor_closed_loop_steps_fused ours={fused:.0f} peer={peer:.0f} "
+        f"ratio={fused / peer:.1f} unit=steps/s"
     )
 
 

@@ -119,16 +119,20 @@ def measure(seconds, priority, suffix):
             raise RuntimeError("no simulator: timing diagnostics received")
         ticks, missed = int(timing["ticks"]), int(timing["missed_ticks"])
         print(
-            f"BENCH realtime_latency_p50{suffix} ours={float(timing['latency_p50_ms']):.3f} unit=ms"
+            f"BENCH realtime_latency_p50{suffix} ours={float(timing['latency_p50_ms']):.3f} "
+            "unit=ms"
         )
         print(
-            f"BENCH realtime_latency_p99{suffix} ours={float(timing['latency_p99_ms']):.3f} unit=ms"
+            f"BENCH realtime_latency_p99{suffix} ours={float(timing['latency_p99_ms']):.3f} "
+            "unit=ms"
         )
         print(
-            f"BENCH realtime_missed_ticks{suffix} ours={100.0 * missed / max(1, ticks + missed):.3f} unit=%"
+            f"BENCH realtime_missed_ticks{suffix} "
+            f"ours={100.0 * missed / max(1, ticks + missed):.3f} unit=%"
         )
         print(
-            f"# SCHED_FIFO {priority or 'off'}, window {seconds:g} s, ticks {ticks}, missed {missed}, commands {timing['latency_count']}, "
+            f"# SCHED_FIFO {priority or 'off'}, window {seconds:g} s, ticks {ticks}, missed "
+            f"{missed}, commands {timing['latency_count']}, "
             f"max latency {timing['latency_max_ms']} ms, compute p99 {timing['compute_p99_ms']} ms"
         )
     finally:

@@ -81,10 +81,12 @@ def main():
     ours = ours_kernel_steps_per_second()
     generic = ours_generic_steps_per_second()
     print(
-        f"BENCH rigid_body_steps ours={ours:.0f} peer={peer:.0f} ratio={ours / peer:.2f} unit=steps/s"
+        f"BENCH rigid_body_steps ours={ours:.0f} peer={peer:.0f} ratio={ours / peer:.2f} "
+        "unit=steps/s"
     )
     print(
-        f"BENCH rigid_body_steps_generic ours={generic:.0f} peer={peer:.0f} ratio={generic / peer:.2f} "
+        f"BENCH rigid_body_steps_generic ours={generic:.0f} peer={peer:.0f} "
+        f"ratio={generic / peer:.2f} "
         f"unit=steps/s"
     )
 

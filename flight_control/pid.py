@@ -97,19 +97,23 @@ class PIDGains:
             )
         if not self.output_min < self.output_max:
             raise ValueError(
-                f"PIDGains.output_min ({self.output_min!r}) must be < output_max ({self.output_max!r})"
+                f"PIDGains.output_min ({self.output_min!r}) must be < output_max "
+                f"({self.output_max!r})"
             )
         if not self.rate_limit_per_s > 0.0:
             raise ValueError(
-                f"PIDGains.rate_limit_per_s must be > 0 (inf = no limit), got {self.rate_limit_per_s!r}"
+                "PIDGains.rate_limit_per_s must be > 0 (inf = no limit), got "
+                f"{self.rate_limit_per_s!r}"
             )
         if self.anti_windup not in ANTI_WINDUP_MODES:
             raise ValueError(
-                f"PIDGains.anti_windup must be one of {', '.join(ANTI_WINDUP_MODES)}, got {self.anti_windup!r}"
+                f"PIDGains.anti_windup must be one of {', '.join(ANTI_WINDUP_MODES)}, got "
+                f"{self.anti_windup!r}"
             )
         if self.derivative_on not in DERIVATIVE_ON:
             raise ValueError(
-                f"PIDGains.derivative_on must be one of {', '.join(DERIVATIVE_ON)}, got {self.derivative_on!r}"
+                f"PIDGains.derivative_on must be one of {', '.join(DERIVATIVE_ON)}, got "
+                f"{self.derivative_on!r}"
             )
 
     @classmethod
@@ -290,7 +294,8 @@ class PID:
         setpoint = float(setpoint)
         if not (math.isfinite(measurement) and math.isfinite(setpoint)):
             raise ValueError(
-                f"PID.update needs finite inputs, got measurement={measurement!r}, setpoint={setpoint!r}"
+                f"PID.update needs finite inputs, got measurement={measurement!r}, "
+                f"setpoint={setpoint!r}"
             )
         e = setpoint - measurement
         self.last_error = e

@@ -49,7 +49,8 @@ def netns_status():
     if not hasattr(os, "geteuid") or os.geteuid() != 0:
         return (
             False,
-            "network namespaces need root (CAP_SYS_ADMIN + CAP_NET_ADMIN); this test runs as a user",
+            "network namespaces need root (CAP_SYS_ADMIN + CAP_NET_ADMIN); this test runs as a "
+            "user",
         )
     if not os.path.exists(IP):
         return False, "the iproute2 'ip' command is not installed"

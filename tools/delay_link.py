@@ -275,7 +275,8 @@ def main(argv=None):
     for opt, ns in (("--ns-a", args.ns_a), ("--ns-b", args.ns_b)):
         if ns not in namespaces:
             ap.error(
-                f"{opt}: network namespace {ns!r} does not exist (create it with 'ip netns add {ns}')"
+                f"{opt}: network namespace {ns!r} does not exist (create it with 'ip netns add "
+                f"{ns}')"
             )
 
     rt = "off"

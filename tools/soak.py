@@ -294,7 +294,8 @@ def run(args):
             if time.monotonic() >= next_report:
                 v = monitor.values
                 print(
-                    f"soak: {elapsed / 60:.1f} min, ticks {v.get('ticks', '?')}, missed {v.get('missed_ticks', '?')}",
+                    f"soak: {elapsed / 60:.1f} min, ticks {v.get('ticks', '?')}, missed "
+                    f"{v.get('missed_ticks', '?')}",
                     flush=True,
                 )
                 next_report += 60.0
@@ -303,7 +304,8 @@ def run(args):
         reference = None
         if interrupted:
             print(
-                f"SOAK interrupted by {interrupted[0]} after {(time.monotonic() - t0) / 60:.1f} min: figures so far"
+                f"SOAK interrupted by {interrupted[0]} after {(time.monotonic() - t0) / 60:.1f} "
+                "min: figures so far"
             )
             code = 2
         for exe, proc, _ in procs:
@@ -335,7 +337,8 @@ def run(args):
             print(
                 f"SOAK ticks={ticks} missed={missed} missed_fraction={frac:.2e} "
                 f"limit={args.max_missed_fraction:g} overruns={timing.get('overruns', '?')} "
-                f"latency_p99_ms={timing.get('latency_p99_ms', '?')} latency_max_ms={timing.get('latency_max_ms', '?')} "
+                f"latency_p99_ms={timing.get('latency_p99_ms', '?')} "
+                f"latency_max_ms={timing.get('latency_max_ms', '?')} "
                 f"compute_p99_ms={timing.get('compute_p99_ms', '?')} {'ok' if ok else 'FAIL'}"
             )
             if reference_figures:
@@ -345,7 +348,8 @@ def run(args):
                     f"SOAK reference_sleeper ticks={r['ticks']} missed={r['missed']} "
                     f"missed_fraction={(r['missed'] / rframes if rframes else 0.0):.2e} "
                     f"late_p99_ms={r['late_p99_ms']:.3f} late_max_ms={r['late_max_ms']:.3f} "
-                    f"(a process that only wakes at the same 100 Hz deadlines: the machine's share)"
+                    "(a process that only wakes at the same 100 Hz deadlines: the machine's "
+                    "share)"
                 )
             expected = int(duration_s * 100)
             print(f"SOAK expected_ticks~{expected} (100 Hz x {duration_s:.0f} s)")

@@ -336,16 +336,19 @@ def main(argv: Sequence[str] | None = None, out: IO[str] | None = None) -> int:
                 out.write("\n")
             else:
                 out.write(
-                    f"identified from {doc['samples']} samples; states {doc['states']}, inputs {doc['inputs']}\n"
+                    f"identified from {doc['samples']} samples; states {doc['states']}, inputs "
+                    f"{doc['inputs']}\n"
                 )
                 out.write(
-                    f"  |dA|/|A| = {doc['A_rel_error']:.3g}   |dB|/|B| = {doc['B_rel_error']:.3g}\n"
+                    f"  |dA|/|A| = {doc['A_rel_error']:.3g}   |dB|/|B| = "
+                    f"{doc['B_rel_error']:.3g}\n"
                 )
                 for a, b in zip(
                     doc["eigenvalues_identified"], doc["eigenvalues_analytic"], strict=True
                 ):
                     out.write(
-                        f"  eig identified {a['re']:+.5f}{a['im']:+.5f}j   analytic {b['re']:+.5f}{b['im']:+.5f}j\n"
+                        f"  eig identified {a['re']:+.5f}{a['im']:+.5f}j   analytic "
+                        f"{b['re']:+.5f}{b['im']:+.5f}j\n"
                     )
                 out.write(
                     "  fit R^2: "

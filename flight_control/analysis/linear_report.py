@@ -262,7 +262,8 @@ def _fixed_wing(plant, vehicle, trim_text, current_state, form, current_controls
             else:
                 from_trim.append(name)
         what = (
-            f"the current state, {', '.join(from_trim)} from the level trim at {point.spec.describe()}"
+            f"the current state, {', '.join(from_trim)} from the level trim at "
+            f"{point.spec.describe()}"
             if from_trim
             else "the current state and actuator positions"
         )

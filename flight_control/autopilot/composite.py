@@ -120,7 +120,8 @@ class FixedWingAutopilot:
             self.yaw.set_trim(trim.rudder_rad)
         if airspeed_hold and gains.airspeed_hold is None:
             raise ValueError(
-                f"airspeed hold requested but the gains of {gains.vehicle} have no airspeed_hold section"
+                f"airspeed hold requested but the gains of {gains.vehicle} have no airspeed_hold "
+                "section"
             )
         self.speed = AirspeedHold(gains.airspeed_hold, dt) if airspeed_hold else None
         self._engaged = False

@@ -34,7 +34,8 @@ class AltitudeHoldNode(cb.ControllerNode):
         ).value
         if self.speed_hold and self.gains.airspeed_hold is None:
             raise ValueError(
-                f"gains file {self.gains_file!r} has no airspeed_hold section (set airspeed_hold:=false)"
+                f"gains file {self.gains_file!r} has no airspeed_hold section (set "
+                "airspeed_hold:=false)"
             )
         self.CHANNELS = ("elevator", "throttle") if self.speed_hold else ("elevator",)
         self.SETPOINTS = type(self).SETPOINTS if self.speed_hold else type(self).SETPOINTS[:1]

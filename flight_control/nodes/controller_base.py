@@ -285,7 +285,8 @@ class ControllerNode(Node):
             if age > self.state_timeout_s:
                 self.state_stale = True
                 text = (
-                    f"state stale: no complete sample for {age:.2f} s (last t = {self._stamp * 1e-9:.6f} s); "
+                    f"state stale: no complete sample for {age:.2f} s (last t = "
+                    f"{self._stamp * 1e-9:.6f} s); "
                     f"holding, last command {self._last_answer}"
                 )
                 self.get_logger().warning(text)

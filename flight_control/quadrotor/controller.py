@@ -102,7 +102,8 @@ class QuadSetpoint:
         p = tuple(float(v) for v in self.pos_ned_m)
         if len(p) != 3 or not all(math.isfinite(v) for v in p) or not math.isfinite(self.psi_rad):
             raise ValueError(
-                f"pos_ned_m must be 3 finite numbers [m] and psi_rad finite, got {self.pos_ned_m!r}, {self.psi_rad!r}"
+                "pos_ned_m must be 3 finite numbers [m] and psi_rad finite, got "
+                f"{self.pos_ned_m!r}, {self.psi_rad!r}"
             )
         object.__setattr__(self, "pos_ned_m", p)
         object.__setattr__(self, "_array", np.array([*p, float(self.psi_rad)]))

@@ -315,7 +315,8 @@ def test_controller_killed_failsafe_then_bumpless_restart(b747_lockstep, ros_env
     )
     delay_s = (at_neutral()[0] - last_stamp) * 1e-9
     print(
-        f"FAULT failsafe {delay_s * 1e3:.1f} ms of sim time after the last command (limit {2 * PERIOD_S * 1e3:.0f} ms)"
+        f"FAULT failsafe {delay_s * 1e3:.1f} ms of sim time after the last command (limit "
+        f"{2 * PERIOD_S * 1e3:.0f} ms)"
     )
     assert delay_s <= 2 * PERIOD_S + 1e-9
     events = [d.message for d in obs.statuses("simulator: event", t_kill)]
@@ -351,7 +352,8 @@ def test_controller_killed_failsafe_then_bumpless_restart(b747_lockstep, ros_env
     ]
     assert err, "no pitch samples"
     print(
-        f"FAULT after re-engagement: |theta - theta_ref| <= {math.degrees(max(err)):.3f} deg over 20-25 s (limit 0.5 deg)"
+        f"FAULT after re-engagement: |theta - theta_ref| <= {math.degrees(max(err)):.3f} deg over "
+        "20-25 s (limit 0.5 deg)"
     )
     assert max(err) <= math.radians(0.5)
     assert procs["sim"].alive()
@@ -457,7 +459,8 @@ def test_logger_killed_bag_readable_restart_writes_a_new_bag(ros_env, tmp_path):
         odom = sum(n for t, n in counts.items() if t.endswith("odom"))
         expected = [t for t, _, w in obs.odom if t_sub + 1.0 <= w <= t_kill - 1.0]
         print(
-            f"\nFAULT logger killed: {first.name} readable, {odom} odom messages ({len(expected)} required), "
+            f"\nFAULT logger killed: {first.name} readable, {odom} odom messages ({len(expected)} "
+            "required), "
             f"problems: {problems}"
         )
         assert len(expected) > 10, "too few odom samples to judge"
@@ -473,7 +476,8 @@ def test_logger_killed_bag_readable_restart_writes_a_new_bag(ros_env, tmp_path):
         # for data, within the lease
         delay = _wait_for_flushed_odom(tmp_path, first, 10, LEASE_S + 5.0)
         print(
-            f"FAULT restarted logger: first > 10 odom messages flushed {delay} s after it subscribed"
+            f"FAULT restarted logger: first > 10 odom messages flushed {delay} s after it "
+            "subscribed"
         )
         assert delay is not None, f"the restarted logger recorded no odom within {LEASE_S + 5.0} s"
         assert logger.stop() == 0, "\n".join(logger.output()[-10:])
@@ -576,7 +580,8 @@ def test_fly_stops_every_child_on_signal(ros_env, tmp_path, sig):
         out, _ = fly.communicate(timeout=60)
         left = _processes_with_env("FLIGHT_STACK_TEST_TAG", env["FLIGHT_STACK_TEST_TAG"])
         print(
-            f"\nFAULT fly {sig.name}: exit {fly.returncode}, {len(children)} children, left after exit: {left}"
+            f"\nFAULT fly {sig.name}: exit {fly.returncode}, {len(children)} children, left after "
+            f"exit: {left}"
         )
         assert not left, f"orphans left: {left}"
         assert fly.returncode == 130, out[-2000:]  # fly's documented status for an interrupted run

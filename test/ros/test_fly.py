@@ -260,7 +260,8 @@ def test_every_scenario_meets_its_acceptance_criteria(ros_env, path):
     if path.stem == DEMO_SCENARIO and not full:
         pytest.skip(
             f"{DEMO_SCENARIO} is flown in full, logged, by flight-demo: "
-            "test_package.py::test_demo_executable_runs_through_the_ros2_run_path (FLY_FULL=1 flies it here)"
+            "test_package.py::test_demo_executable_runs_through_the_ros2_run_path (FLY_FULL=1 "
+            "flies it here)"
         )
     duration = None if full else SHORT_DURATION.get(path.stem)
     args = [str(path)] + (["--duration", str(duration)] if duration else [])

@@ -61,7 +61,8 @@ def test_ros2_run_lookup_finds_every_executable_in_venv():
     env = dict(os.environ, AMENT_PREFIX_PATH=str(VENV))
     code = (
         "from ament_index_python.packages import get_package_prefix, get_package_share_directory;"
-        "print(get_package_prefix('flight_stack')); print(get_package_share_directory('flight_stack'))"
+        "print(get_package_prefix('flight_stack')); "
+        "print(get_package_share_directory('flight_stack'))"
     )
     out = subprocess.run(
         [sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=60

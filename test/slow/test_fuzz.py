@@ -514,7 +514,8 @@ def _hostile_commands_attack(node, probe, rec, pilot):
     # and diagnostics size would grow with every new name an attacker invents).
     assert len(values) <= 64, f"{len(values)} rejection counters: one per hostile sender name"
     print(
-        f"\nFUZZ simulator actuator_cmd: {sent} hostile sent in {attack_s:.2f} s, {handled} rejections "
+        f"\nFUZZ simulator actuator_cmd: {sent} hostile sent in {attack_s:.2f} s, {handled} "
+        "rejections "
         f"counted by the node: {by_cause}"
     )
     # Logged once per cause, rate-limited: a bounded number of rejection lines for ~10,000
@@ -1111,7 +1112,8 @@ def test_fixed_wing_controllers_survive_hostile_state_and_setpoints(ros_env):
         per = {name: [c for c in after if c[0] == name] for name in FIXED_WING_CONTROLLERS}
         bad = [c for c in after if c[0] in per and not all(math.isfinite(v) for v in c[1])]
         print(
-            f"\nFUZZ fixed-wing controllers: {sent} hostile messages on 9 topics in {attack_s:.1f} s; commands "
+            f"\nFUZZ fixed-wing controllers: {sent} hostile messages on 9 topics in "
+            f"{attack_s:.1f} s; commands "
             f"meanwhile: { ({k: len(v) for k, v in per.items()}) }, non-finite: {len(bad)}"
         )
         assert not bad, bad[:3]

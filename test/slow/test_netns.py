@@ -247,7 +247,8 @@ def test_lockstep_pingpong_throughput(veth, qos):
     res = _pingpong(veth, qos, rounds=1000)
     sent = veth.counters("a")["tx_bytes"] - before
     print(
-        f"\nNETNS pingpong {qos} clean: {res['rate_hz']:.0f} rounds/s, rtt p50 {res['rtt_p50_ms']:.3f} ms "
+        f"\nNETNS pingpong {qos} clean: {res['rate_hz']:.0f} rounds/s, rtt p50 "
+        f"{res['rtt_p50_ms']:.3f} ms "
         f"p99 {res['rtt_p99_ms']:.3f} ms max {res['rtt_max_ms']:.3f} ms, stalls {res['stalls']}, "
         f"{sent / max(res['rounds'], 1):.0f} B/round out of namespace a"
     )
@@ -286,7 +287,8 @@ def test_lockstep_pingpong_under_one_percent_loss(veth, qos, tmp_path):
     res = _pingpong(veth, base_qos, rounds=rounds, budget_s=60.0, extra_env=env_extra)
     dropped = veth.dropped("a") + veth.dropped("b")
     print(
-        f"NETNS pingpong {qos} 1% loss: {res['rate_hz']:.0f} rounds/s, rtt p50 {res['rtt_p50_ms']:.3f} ms "
+        f"NETNS pingpong {qos} 1% loss: {res['rate_hz']:.0f} rounds/s, rtt p50 "
+        f"{res['rtt_p50_ms']:.3f} ms "
         f"p99 {res['rtt_p99_ms']:.3f} ms max {res['rtt_max_ms']:.1f} ms, stalls {res['stalls']}, "
         f"{dropped} packets dropped"
     )
@@ -408,9 +410,12 @@ def test_lockstep_closed_loop_across_veth(veth):
     stop_s = 4.0
     res = _closed_loop(veth, stop_s)
     print(
-        f"\nNETNS closed loop lockstep (x500 + quad_controller across the veth): {res['frames_per_s']:.0f} frames/s "
-        f"({res['frames_per_s'] * 0.01:.2f}x real time), state->command latency p50 {res['latency_p50_ms']} ms "
-        f"p99 {res['latency_p99_ms']} ms, {res['bytes_a_to_b'] / (stop_s * 100):.0f} B/frame sim->ctl, "
+        "\nNETNS closed loop lockstep (x500 + quad_controller across the veth): "
+        f"{res['frames_per_s']:.0f} frames/s "
+        f"({res['frames_per_s'] * 0.01:.2f}x real time), state->command latency p50 "
+        f"{res['latency_p50_ms']} ms "
+        f"p99 {res['latency_p99_ms']} ms, {res['bytes_a_to_b'] / (stop_s * 100):.0f} B/frame "
+        "sim->ctl, "
         f"{res['bytes_b_to_a'] / (stop_s * 100):.0f} B/frame ctl->sim"
     )
     assert res["finished"], res
@@ -434,8 +439,10 @@ def test_lockstep_closed_loop_under_loss(veth, tmp_path, profile):
     stop_s = 2.0
     res = _closed_loop(veth, stop_s, extra_env=extra, loss=0.01, budget_s=150.0)
     print(
-        f"\nNETNS closed loop lockstep, 1% loss, {profile}: {res['frames_per_s']:.0f} frames/s, latency p50 "
-        f"{res['latency_p50_ms']} ms p99 {res['latency_p99_ms']} ms max {res['latency_max_ms']} ms, "
+        f"\nNETNS closed loop lockstep, 1% loss, {profile}: {res['frames_per_s']:.0f} frames/s, "
+        "latency p50 "
+        f"{res['latency_p50_ms']} ms p99 {res['latency_p99_ms']} ms max {res['latency_max_ms']} "
+        "ms, "
         f"{res['dropped']} packets dropped"
     )
     assert res["finished"], res
@@ -531,9 +538,11 @@ def test_delay_link_ping_rtt(delay_ms):
     assert not link.exists(), "namespaces left behind"
     med = _median(res["rtt_ms"])
     print(
-        f"\nNETNS delay link d = {delay_ms:g} ms: ping RTT median {med:.2f} ms, min {min(res['rtt_ms']):.2f} ms, "
+        f"\nNETNS delay link d = {delay_ms:g} ms: ping RTT median {med:.2f} ms, min "
+        f"{min(res['rtt_ms']):.2f} ms, "
         f"max {max(res['rtt_ms']):.2f} ms; forwarder hold p50 {st['a_to_b']['hold_p50_ms']} / "
-        f"{st['b_to_a']['hold_p50_ms']} ms, p99 {st['a_to_b']['hold_p99_ms']} / {st['b_to_a']['hold_p99_ms']} ms"
+        f"{st['b_to_a']['hold_p50_ms']} ms, p99 {st['a_to_b']['hold_p99_ms']} / "
+        f"{st['b_to_a']['hold_p99_ms']} ms"
     )
     assert res["lost"] == 0 and len(res["rtt_ms"]) == 20, res
     assert 2 * delay_ms <= med <= 2 * delay_ms + 3.0, res
@@ -560,7 +569,8 @@ def test_delay_link_loss_fraction():
     answered = len(res["rtt_ms"])
     print(
         f"\nNETNS delay link loss 10 %: {answered}/200 echoes answered, dropped "
-        f"{st['a_to_b']['dropped']}/{st['a_to_b']['read']} a->b, {st['b_to_a']['dropped']}/{st['b_to_a']['read']} b->a"
+        f"{st['a_to_b']['dropped']}/{st['a_to_b']['read']} a->b, "
+        f"{st['b_to_a']['dropped']}/{st['b_to_a']['read']} b->a"
     )
     assert _binomial_ok(answered, 200, 0.81), res
     for key in ("a_to_b", "b_to_a"):
@@ -614,8 +624,10 @@ def test_lockstep_closed_loop_across_delay_link(tmp_path, profile, loss):
     dropped = st["a_to_b"]["dropped"] + st["b_to_a"]["dropped"]
     read = st["a_to_b"]["read"] + st["b_to_a"]["read"]
     print(
-        f"\nNETNS closed loop lockstep across the delay link (5 ms each way, loss {100 * loss:g} %, {profile}): "
-        f"{res['frames_per_s']:.1f} frames/s, latency p50 {res['latency_p50_ms']} ms p99 {res['latency_p99_ms']} ms "
+        f"\nNETNS closed loop lockstep across the delay link (5 ms each way, loss {100 * loss:g} "
+        f"%, {profile}): "
+        f"{res['frames_per_s']:.1f} frames/s, latency p50 {res['latency_p50_ms']} ms p99 "
+        f"{res['latency_p99_ms']} ms "
         f"max {res['latency_max_ms']} ms, {dropped}/{read} packets dropped, hold p50 "
         f"{st['a_to_b']['hold_p50_ms']} ms p99 {st['a_to_b']['hold_p99_ms']} ms"
     )

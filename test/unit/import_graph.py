@@ -263,7 +263,8 @@ def private_violations(modules, packages):
                         )
                         if private_module_outside(a.name):
                             out.add(
-                                f"private: {mod.name} imports the private module {private_module_outside(a.name)}"
+                                f"private: {mod.name} imports the private module "
+                                f"{private_module_outside(a.name)}"
                             )
             elif isinstance(node, ast.ImportFrom):
                 base = resolve_from(mod, node)
@@ -271,7 +272,8 @@ def private_violations(modules, packages):
                     continue
                 if private_module_outside(base):
                     out.add(
-                        f"private: {mod.name} imports the private module {private_module_outside(base)}"
+                        f"private: {mod.name} imports the private module "
+                        f"{private_module_outside(base)}"
                     )
                 for a in node.names:
                     sub = f"{base}.{a.name}"
@@ -298,7 +300,8 @@ def private_violations(modules, packages):
             owners = defined_in.get(node.attr, set())
             if owners and mod.name not in owners:
                 out.add(
-                    f"private: {mod.name} uses .{node.attr} (defined in {', '.join(sorted(owners))})"
+                    f"private: {mod.name} uses .{node.attr} (defined in "
+                    f"{', '.join(sorted(owners))})"
                 )
     return sorted(out)
 

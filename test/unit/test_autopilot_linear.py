@@ -294,12 +294,14 @@ def test_loop_contract(cls):
 def test_gain_file_errors_name_file_and_key(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text(
-        "vehicle: x\nrate_hz: 100\npitch_hold: {k: -0.5, varient: PI}\npitch_sas: {}\naltitude_hold: {}\n"
+        "vehicle: x\nrate_hz: 100\npitch_hold: {k: -0.5, varient: PI}\npitch_sas: "
+        "{}\naltitude_hold: {}\n"
     )
     with pytest.raises(ConfigError, match=r"bad.yaml: pitch_hold.varient: unknown key"):
         load_gains(str(bad))
     bad.write_text(
-        "vehicle: x\nrate_hz: 100\npitch_hold: {elevator_limit_deg: 90}\npitch_sas: {}\naltitude_hold: {}\n"
+        "vehicle: x\nrate_hz: 100\npitch_hold: {elevator_limit_deg: 90}\npitch_sas: "
+        "{}\naltitude_hold: {}\n"
     )
     with pytest.raises(ConfigError, match=r"pitch_hold.elevator_limit_deg: 90.0 out of range"):
         load_gains(str(bad))

@@ -67,7 +67,8 @@ def _check_matrix(ours, target, rtol, label, special=None):
                 continue
             tol = special.get((i, j), rtol)
             assert abs(o - t) <= max(tol * abs(t), _half_ulp(t)), (
-                f"{label}[{i},{j}] = {o:.6g}, target {t:.6g} (rel err {abs(o - t) / abs(t):.3%} > {tol:.1%})"
+                f"{label}[{i},{j}] = {o:.6g}, target {t:.6g} (rel err {abs(o - t) / abs(t):.3%} > "
+                f"{tol:.1%})"
             )
 
 

@@ -38,7 +38,8 @@ LAYER_TABLE = (
         1,
         "plant core",
         ("flight_sim",),
-        "physics, vehicles, trim, linearization, simulation core, scenarios, bags; no ROS, no flight_control",
+        "physics, vehicles, trim, linearization, simulation core, scenarios, bags; no ROS, no "
+        "flight_control",
     ),
     (
         2,
@@ -50,7 +51,8 @@ LAYER_TABLE = (
         3,
         "ROS adapters",
         ("flight_ros", "flight_sim.nodes", "flight_control.nodes"),
-        "flight_ros: message conversion, parameter descriptors, start-up/shutdown, spinning; the node modules "
+        "flight_ros: message conversion, parameter descriptors, start-up/shutdown, spinning; the "
+        "node modules "
         "(flight_ros imports no node module)",
     ),
     (
