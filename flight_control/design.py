@@ -177,7 +177,8 @@ def gain_for_damping(
     zeta_target: float,
     mode_filter: Callable[[complex], bool] | None = None,
 ) -> tuple[float, float]:
-    """Root-locus scan: the gain whose closed loop has the smallest |ζ_min − ζ_target| (stable only).
+    """Root-locus scan: the gain whose closed loop has the smallest |ζ_min − ζ_target| (stable
+    only).
 
     Parameters
     ----------
@@ -206,7 +207,8 @@ def gain_for_damping(
 
 
 def roll_rate_gain_for_time_constant(l_p: float, l_da: float, tau_s: float) -> float:
-    """k_p with τ = 1/|L_p − k_p L_δa| for the pure-roll closed loop (seed 001): k_p = (L_p + 1/τ)/L_δa."""
+    """k_p with τ = 1/|L_p − k_p L_δa| for the pure-roll closed loop (seed 001): k_p = (L_p +
+    1/τ)/L_δa."""
     if tau_s <= 0.0:
         raise ValueError(f"tau_s must be > 0, got {tau_s!r}")
     return (l_p + 1.0 / tau_s) / l_da
@@ -218,8 +220,8 @@ def largest_gain_meeting(
     zeta_min: float,
     phase_margin_min_deg: float = 0.0,
 ) -> tuple[float, Any]:
-    """Largest |k| in ``gains`` whose closed loop is stable with every oscillatory pole ζ ≥ ``zeta_min``
-    and phase margin ≥ ``phase_margin_min_deg``; returns (k, LoopAnalysis)."""
+    """Largest |k| in ``gains`` whose closed loop is stable with every oscillatory pole ζ ≥
+    ``zeta_min`` and phase margin ≥ ``phase_margin_min_deg``; returns (k, LoopAnalysis)."""
     best: tuple[float, Any] | None = None
     for k in sorted(gains, key=abs):
         res = analyse(k)

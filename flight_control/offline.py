@@ -225,8 +225,8 @@ def step_metrics(
     """Overshoot [%], settling time [s after the step] and final error of a step from ``y0`` to
     ``y_ref``.
 
-    Settling time: last time |y − y_ref| > ``settle_band`` (absolute, units of y), measured from the step;
-    0 if always inside, ``inf`` if still outside at the end.
+    Settling time: last time |y − y_ref| > ``settle_band`` (absolute, units of y), measured from
+    the step; 0 if always inside, ``inf`` if still outside at the end.
     """
     t = np.asarray(t_s)
     y = np.asarray(y)

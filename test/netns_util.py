@@ -363,7 +363,7 @@ def wait_for_line(proc, needle, timeout_s):
     return None
 
 
-# ----------------------------------------------------------------------------- delay: user-space delay line
+# -------------------------------------------------------------------- delay: user-space delay line
 #: The forwarder (tools/delay_link.py) that replaces netem delay on this kernel.
 DELAY_LINK_TOOL = os.path.join(
     os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "tools", "delay_link.py"

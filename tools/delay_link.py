@@ -8,8 +8,8 @@ and there are no modules to load ``sch_netem`` from (docs/NETWORK.md, "The delay
 kernel with netem that one-liner on a veth pair does the same job; this tool is the replacement
 where it is missing.
 
-How: this process (root namespace, root user) opens two TUN devices (``IFF_TUN | IFF_NO_PI``: each read
-returns one whole IPv4/IPv6 packet, each write injects one), moves each into one of the two
+How: this process (root namespace, root user) opens two TUN devices (``IFF_TUN | IFF_NO_PI``: each
+read returns one whole IPv4/IPv6 packet, each write injects one), moves each into one of the two
 namespaces (``ip link set <tun> netns <ns>``; the open file descriptor stays valid across the
 move), gives them the addresses ``10.204.<subnet>.1/24`` (side a) and ``.2/24`` (side b), multicast
 on, up, loopback up and a multicast route ``224.0.0.0/4`` on the tun (Fast DDS discovery is
@@ -67,7 +67,8 @@ def _ip(*args):
 
 
 def open_tun(name):
-    """Create TUN device ``name`` (IFF_TUN | IFF_NO_PI, non-blocking fd); return the file descriptor."""
+    """Create TUN device ``name`` (IFF_TUN | IFF_NO_PI, non-blocking fd); return the file
+    descriptor."""
     if not 0 < len(name) < IFNAMSIZ:
         raise ValueError(
             f"interface name {name!r} must be 1..{IFNAMSIZ - 1} characters (Linux IFNAMSIZ)"

@@ -40,9 +40,9 @@ Thresholds (defaults; each a command-line option)
   not integrated on their own tick (default 0.001 = 0.1 %, i.e. at most 1.8 s worth of late frames
   in 30 min).
 
-Output: one ``SOAK`` line per node and one for the ticks, then ``SOAK result=pass|fail``.  Exit status 0 on
-pass, 1 when a threshold is exceeded, 2 when a node died or never reported, or the soak was
-interrupted (SIGINT/SIGTERM: every node is stopped and the figures so far are printed).
+Output: one ``SOAK`` line per node and one for the ticks, then ``SOAK result=pass|fail``.  Exit
+status 0 on pass, 1 when a threshold is exceeded, 2 when a node died or never reported, or the soak
+was interrupted (SIGINT/SIGTERM: every node is stopped and the figures so far are printed).
 """
 
 import argparse

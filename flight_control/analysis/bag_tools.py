@@ -50,7 +50,7 @@ if TYPE_CHECKING:
     from flight_sim.bag.reader import BagReader
 
 
-# --------------------------------------------------------------------------------------- info / csv
+# -------------------------------------------------------------------------------------- info / csv
 def info(reader: "BagReader") -> dict[str, Any]:
     """Topics, types, counts, time span and problems of a bag (mapping)."""
     topics = reader.topics()

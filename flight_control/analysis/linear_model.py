@@ -172,8 +172,8 @@ def as_linear_model(
     * ``name`` defaults to the model's ``name``, else its ``description``; ``provenance`` likewise.
     * ``airspeed_mps`` [m/s] defaults to the model's, else, for a 12-state Euler model (``u_mps,
       v_mps, w_mps``
-      among the states) with an operating point ``x0``, to |(u0, v0, w0)| (or ``V_mps``); ``g_mps2``
-      [m/s²] defaults to the model's (standard gravity when not set).
+      among the states) with an operating point ``x0``, to |(u0, v0, w0)| (or ``V_mps``);
+      ``g_mps2`` [m/s²] defaults to the model's (standard gravity when not set).
 
     A :class:`LinearModel` that already has outputs, a name and nothing to change is returned as
     is.

@@ -259,7 +259,7 @@ def controllability_rank(model: LinearModel, tol: float | None = None) -> int:
     return int(np.linalg.matrix_rank(control.ctrb(model.A, model.B), tol=tol))
 
 
-# ---------------------------------------------------------------------------------------- approximations
+# ---------------------------------------------------------------------------------- approximations
 
 
 @dataclass(frozen=True)

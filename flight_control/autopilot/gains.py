@@ -17,8 +17,8 @@ from flight_sim.settings import Setting, SettingGroup
 PITCH_VARIANTS: tuple[str, ...] = ("P", "PI", "PID")
 
 
-#: Surface deflection limit |δ − δ_trim|: 60 deg, the gains files' bound (the dataclasses allowed 90 deg,
-#: a hinge at right angles; no surface of the project's vehicles moves beyond 30 deg).
+#: Surface deflection limit |δ − δ_trim|: 60 deg, the gains files' bound (the dataclasses allowed
+#: 90 deg, a hinge at right angles; no surface of the project's vehicles moves beyond 30 deg).
 _SURFACE_LIMIT: dict[str, Any] = dict(min=math.radians(0.1), max=math.radians(60.0))
 #: Surface rate limit: (0, 1000] deg/s, or inf = none.
 _SURFACE_RATE: dict[str, Any] = dict(
@@ -27,7 +27,8 @@ _SURFACE_RATE: dict[str, Any] = dict(
 #: Gain of either sign / non-negative gain bound (the files' [-100, 100]).
 _GAIN: dict[str, Any] = dict(min=-100.0, max=100.0)
 _GAIN_POS: dict[str, Any] = dict(min=0.0, max=100.0)
-#: Commanded bank limit |φ_r|: [1, 80] deg (80 deg: the simulator's bank limit, flight_sim.settings).
+#: Commanded bank limit |φ_r|: [1, 80] deg (80 deg: the simulator's bank limit,
+#: flight_sim.settings).
 _PHI_REF: dict[str, Any] = dict(min=math.radians(1.0), max=math.radians(80.0))
 #: Commanded pitch limits: ±45 deg (the files' bound; the dataclass allowed ±90 deg).
 _THETA_REF: dict[str, Any] = dict(min=-math.radians(45.0), max=math.radians(45.0))

@@ -237,8 +237,8 @@ class RollRateLoop(_Loop):
 
 
 class RollAttitudeLoop(_Loop):
-    """Outer roll loop p_r = k_φ (φ_r − φ) [+ k_iφ ∫(φ_r − φ)], |p_r| ≤ p_ref_limit (seed 001); returns
-    p_r [rad/s]."""
+    """Outer roll loop p_r = k_φ (φ_r − φ) [+ k_iφ ∫(φ_r − φ)], |p_r| ≤ p_ref_limit (seed 001);
+    returns p_r [rad/s]."""
 
     CHANNEL = AILERON
     OUTPUT = "p_ref_radps"

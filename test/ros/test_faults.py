@@ -340,9 +340,9 @@ def test_controller_killed_failsafe_then_bumpless_restart(b747_lockstep, ros_env
     assert probe.wait(
         lambda: any(_level(d) == 0 for d in obs.statuses("simulator: failsafe", t_restart)), 20
     ), "failsafe not cleared after the restart"
-    # Relaxed criterion: |theta - theta_ref| < 0.5 deg from 20 s after re-engagement to 25 s (the scenario
-    # b747_pitch_step asks 0.05 deg over the last 5 s of 30 s from trim; relaxed tenfold after a
-    # fault).
+    # Relaxed criterion: |theta - theta_ref| < 0.5 deg from 20 s after re-engagement to 25 s (the
+    # scenario b747_pitch_step asks 0.05 deg over the last 5 s of 30 s from trim; relaxed tenfold
+    # after a fault).
     t_first = first[0]
     assert probe.wait(lambda: obs.odom[-1][0] >= t_first + 25 * 10**9, 120), "run too slow"
     err = [
@@ -594,7 +594,7 @@ def test_fly_stops_every_child_on_signal(ros_env, tmp_path, sig):
             os.kill(p, signal.SIGKILL)
 
 
-# ----------------------------------------------------------------------------- divergence and validity range
+# ------------------------------------------------------------------- divergence and validity range
 def _halt_case(ros_env, sim_args, command):
     """Start the simulator, send ``command`` = (names, values) every 50 ms stamped with the latest
     state, and return (node, observer, probe, halted diagnostic message) once the run reports it

@@ -280,7 +280,7 @@ SHORT_DURATION = {"b747_altitude_heading": 8.0, "quad_square": 31.0, "missile_pi
 DEMO_SCENARIO = "b747_bank_turn"
 
 
-# ------------------------------------------------------------------------------------------ helpers
+# ----------------------------------------------------------------------------------------- helpers
 def _children_of(pid):
     out = []
     for d in Path("/proc").iterdir():
@@ -330,7 +330,7 @@ def _wait_for_progress(children, timeout_s, ticks_min=150):
     raise AssertionError("the nodes did not start working")
 
 
-# ------------------------------------------------------------------------------------------ user controller
+# --------------------------------------------------------------------------------- user controller
 def _user_controller(kind):
     """A roll controller outside the package (see the module docstring): the seed-001 roll
     autopilot (:class:`flight_control.autopilot.RollAutopilot`, gains of

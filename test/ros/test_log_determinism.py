@@ -41,7 +41,7 @@ VENV_BIN = Path(sys.executable).parent
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 
 
-# ------------------------------------------------------------------------------------------ helpers
+# ----------------------------------------------------------------------------------------- helpers
 def sha256(path):
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
@@ -134,7 +134,7 @@ def cdr_string(text):
     return b"\x00\x01\x00\x00" + struct.pack("<I", len(b)) + b
 
 
-# ------------------------------------------------------------------------------------------ writer core
+# ------------------------------------------------------------------------------------- writer core
 TOPICS = {
     "/x": "std_msgs/msg/Float64",
     "/chatter": "std_msgs/msg/String",
@@ -278,7 +278,7 @@ def test_deterministic_without_sim_time_is_refused(ros_env, tmp_path):
     assert not (tmp_path / "bag").exists()
 
 
-# ------------------------------------------------------------------------------------------ launcher
+# ---------------------------------------------------------------------------------------- launcher
 DURATION_S = 2.0
 
 

@@ -208,7 +208,7 @@ def enu_yaw_pitch_roll(o):
     return yaw, pitch, roll
 
 
-# ---------------------------------------------------------------------------------------------------
+# -------------------------------------------------------------------------------------------------
 def test_simulator_rep103_lockstep_failsafe_services_and_parameters(probe_env, tmp_path):
     """One simulator (747 trimmed in a 20° right bank, heading 30°) with participants probe and
     ghost."""

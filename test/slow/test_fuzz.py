@@ -678,7 +678,7 @@ def test_simulator_refuses_bad_parameters_and_stays_up(simulator):
     assert node.stop() == 0, "\n".join(node.output()[-40:])
 
 
-# ----------------------------------------------------------------------------- controllers and logger
+# -------------------------------------------------------------------------- controllers and logger
 N_CONTROLLER_HOSTILE = 10_000  # spread over the subscribed topics (a third on aero/state)
 
 

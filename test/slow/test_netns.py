@@ -299,7 +299,7 @@ def test_lockstep_pingpong_under_one_percent_loss(veth, qos, tmp_path):
         assert res["rtt_max_ms"] < 250.0, res
 
 
-# ----------------------------------------------------------------------------- the closed loop across the veth
+# ----------------------------------------------------------------- the closed loop across the veth
 OBSERVER = r"""
 import json, sys, time, rclpy
 from nav_msgs.msg import Odometry
@@ -450,7 +450,7 @@ def test_lockstep_closed_loop_under_loss(veth, tmp_path, profile):
     assert 9.95 <= res["z_min"] and res["z_max"] <= 10.05, res
 
 
-# ----------------------------------------------------------------------------- delay: the user-space delay link
+# ---------------------------------------------------------------- delay: the user-space delay link
 # The kernel has no netem (netns_util.netem_status); tools/delay_link.py holds every packet between
 # two TUN devices for a fixed delay and drops a seeded random fraction (netns_util.DelayLink).
 TUN_OK, TUN_REASON = nu.tun_status()

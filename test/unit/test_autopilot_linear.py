@@ -93,7 +93,8 @@ def test_pitch_hold_pi_removes_the_steady_state_error():
 
 
 def test_pitch_hold_margins_match_an_independent_frequency_sweep():
-    """python-control ``margin`` on L = J G (PI) against a direct search of |L(jω)| = 1 on a fine grid."""
+    """python-control ``margin`` on L = J G (PI) against a direct search of |L(jω)| = 1 on a fine
+    grid."""
     res = cl.pitch_hold(LON, PitchHoldGains(k=-0.5, variant="PI"))
     w = np.logspace(-3, 1, 200001)
     resp = res.loop_tf(1j * w)
@@ -208,7 +209,7 @@ def test_altitude_hold_needs_the_auto_throttle():
     assert with_thr.dc_gain == pytest.approx(1.0, abs=1e-9)
 
 
-# ------------------------------------------------------------------------- the plant's own Jacobian
+# ------------------------------------------------------------------------ the plant's own Jacobian
 def test_designs_hold_on_the_plant_linearization():
     """The same figures from trim + Jacobian of the nonlinear b747_cruise plant (flight_sim.trim /
     flight_sim.linearize) instead of the printed matrices: roll gain 0.25 ± 0.02, τ 1.75 ± 0.1 s,
@@ -333,7 +334,7 @@ def test_gains_dataclasses_refuse_bad_values():
         AirspeedHoldGains(ki_v_per_m=-0.1)
 
 
-# ------------------------------------------------------------------------- loop behaviour (discrete)
+# ----------------------------------------------------------------------- loop behaviour (discrete)
 def test_yaw_damper_output_washes_out_exponentially():
     """Analytic: a yaw-rate step r0 through δr = −k_r W(s) r gives δr(t) = −k_r r0 e^(−ω0 t)
     (k_r = −1.9, ω0 = 0.1 rad/s); Tustin at 100 Hz within 1e-3 of 1.9 r0."""

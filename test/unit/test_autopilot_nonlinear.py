@@ -80,7 +80,8 @@ def _bank_run(plant, trim_point, gains, washout_omega0=None, hold_s=20.0):
 def test_bank_step_and_roll_out(plant, trim_point, gains):
     """Issue 5: 30° bank step and roll-out settle within 10 s (band ±5 % of the step = ±1.5°),
     overshoot
-    < 10 %, |β| < 2° with the yaw damper on; with the washout the rudder returns to trim in the turn."""
+    < 10 %, |β| < 2° with the yaw damper on; with the washout the rudder returns to trim in the
+    turn."""
     res = _bank_run(plant, trim_point, gains)
     phi = np.degrees(res.phi_rad)
     i_out = res.at(21.0)

@@ -241,7 +241,7 @@ def test_kind_from_content_outside_config_tree(tmp_path):
     assert kind_of(p) == "gains"
 
 
-# ------------------------------------------------------------------ scenarios (flight_sim/scenario/)
+# ---------------------------------------------------------------- scenarios (flight_sim/scenario/)
 def _scenario_files():
     d = CONFIG / "scenarios"
     return sorted(d.glob("*.yaml")) if d.is_dir() else []

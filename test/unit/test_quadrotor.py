@@ -28,7 +28,7 @@ def plant(request):
     return load_vehicle(request.param)
 
 
-# ---------------------------------------------------------------------------------------------- mixer
+# ------------------------------------------------------------------------------------------- mixer
 def test_mixer_times_inverse_is_identity(plant):
     p = plant.params
     np.testing.assert_allclose(p.mixer @ p.mixer_inv, np.eye(4), atol=1e-12)
@@ -66,7 +66,7 @@ def test_rotor_forces_and_torques_from_rotor_speeds(plant):
     assert wrench[3] == pytest.approx(p.k_m_m * (-f[0] + f[1] - f[2] + f[3]), rel=1e-12)
 
 
-# ---------------------------------------------------------------------------------------------- plant
+# ------------------------------------------------------------------------------------------- plant
 def test_hover_is_an_equilibrium(plant):
     p = plant.params
     assert p.hover_omega_radps == pytest.approx(
@@ -95,7 +95,8 @@ def test_rhs_agrees_with_rigid_body_core(plant):
 
 
 def test_drag_force_and_moment_formulas():
-    """Seed: drag force −ν V_a v, drag moment −μ |ω| ω; wind enters through the air-relative velocity."""
+    """Seed: drag force −ν V_a v, drag moment −μ |ω| ω; wind enters through the air-relative
+    velocity."""
     plant = load_vehicle("x500")
     p = plant.params
     x = plant.initial_state()
@@ -155,7 +156,7 @@ def test_state_and_input_names():
     )
 
 
-# ---------------------------------------------------------------------------------------------- vehicle data
+# ------------------------------------------------------------------------------------ vehicle data
 def test_vehicle_files_hold_the_published_values():
     cf = load_vehicle(
         "crazyflie"
@@ -173,7 +174,7 @@ def test_vehicle_files_hold_the_published_values():
         assert 1.5 < 4 * p.thrust_max_n / (p.mass_kg * G0_MPS2) < 2.5
 
 
-# ---------------------------------------------------------------------------------------------- bad files
+# --------------------------------------------------------------------------------------- bad files
 GOOD = (VEHICLE_DIR / "minidrone.yaml").read_text()
 
 
@@ -249,7 +250,7 @@ def test_params_validation_refuses_bad_values_directly():
             quadrotor.QuadrotorParams(**{**base, key: value})
 
 
-# ---------------------------------------------------------------------------------------------- linearization
+# ----------------------------------------------------------------------------------- linearization
 def test_hover_linearization_equals_seed_analytic_model(plant):
     p = plant.params
     lm = ql.linearize_hover(plant)
@@ -272,9 +273,9 @@ def test_drag_drops_out_of_the_hover_model():
     heavy = dataclasses.replace(p, drag_nu_kgpm=50.0, drag_mu_kgm2=5.0)
     coarse = ql.linearize_hover(quadrotor.QuadrotorPlant(heavy), abs_step=1e-4).A[6:12, 6:12]
     fine = ql.linearize_hover(quadrotor.QuadrotorPlant(heavy), abs_step=1e-6).A[6:12, 6:12]
-    # Central differences of −c x|x| give −c h: the residue shrinks with the step (a true derivative would
-    # not), so the limit is 0.  At h = 1e-6 the residue is below 1e-3 against g ≈ 9.8 in the same
-    # matrix.
+    # Central differences of −c x|x| give −c h: the residue shrinks with the step (a true
+    # derivative would not), so the limit is 0.  At h = 1e-6 the residue is below 1e-3 against g ≈
+    # 9.8 in the same matrix.
     assert np.max(np.abs(coarse)) > 1e-3
     np.testing.assert_allclose(
         fine, coarse * 1e-2, rtol=1e-6, atol=1e-8

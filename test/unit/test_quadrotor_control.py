@@ -56,7 +56,7 @@ def minidrone():
     return fq.controller_from_files("minidrone")
 
 
-# ---------------------------------------------------------------------------------------------- design
+# ------------------------------------------------------------------------------------------ design
 def test_pole_placement_gains_are_the_seeds_formulas(minidrone):
     plant, ctl, rep = minidrone
     spec = fq.load_gains("quad_minidrone").pole_placement
@@ -147,7 +147,7 @@ def test_lqr_matches_riccati_and_beats_pole_placement_cost(minidrone):
     assert ts["pp"] == pytest.approx(5.0 * gf.pole_placement.position_time_constant_s, rel=0.2)
 
 
-# ---------------------------------------------------------------------------------------------- allocation
+# -------------------------------------------------------------------------------------- allocation
 def test_allocation_is_the_mixer_inverse_inside_the_limits():
     p = load_vehicle("x500").params
     w = np.array([-p.mass_kg * G0_MPS2, 0.3, -0.2, 0.05])
@@ -171,7 +171,7 @@ def test_allocation_keeps_attitude_first_when_rotors_saturate():
     assert 0.0 <= achieved[3] < w[3]
 
 
-# ---------------------------------------------------------------------------------------------- nonlinear
+# --------------------------------------------------------------------------------------- nonlinear
 @pytest.mark.parametrize("vehicle", VEHICLES)
 def test_hover_holds_position_within_1cm_for_30s(vehicle):
     plant, ctl, _ = fq.controller_from_files(vehicle)
@@ -312,7 +312,7 @@ def test_lqr_nonlinear_step_settles_as_its_linear_model_predicts():
     np.testing.assert_allclose(np.interp(tl, t, xs[:, 1]), yl, atol=0.02)
 
 
-# ---------------------------------------------------------------------------------------------- bad input
+# --------------------------------------------------------------------------------------- bad input
 def test_bad_gains_file_is_refused_naming_file_and_key(tmp_path):
     from pathlib import Path
 
@@ -354,7 +354,7 @@ def test_setpoint_and_spec_validation():
     assert fq.QuadSetpoint.from_array(sp.to_array()) == sp
 
 
-# ---------------------------------------------------------------------------------------------- kernels
+# ----------------------------------------------------------------------------------------- kernels
 def test_compiled_kernels_equal_their_python_source(minidrone):
     """numba kernels (no fastmath) reproduce the interpreted source to round-off."""
     from flight_sim import quadrotor as fsq

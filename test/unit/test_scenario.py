@@ -22,7 +22,7 @@ def _schedule(initial, *segs):
     return sc.Schedule(tuple(initial), tuple(segs))
 
 
-# ----------------------------------------------------------------------------------------- schedules
+# --------------------------------------------------------------------------------------- schedules
 def test_step_hold_ramp_doublet_sequence():
     s = _schedule(
         (1.0,),
@@ -83,7 +83,7 @@ def test_open_segment_must_be_last():
         _schedule((0.0,), sc.Segment("hold", math.inf), sc.Segment("step", 1.0, (1.0,)))
 
 
-# ----------------------------------------------------------------------------------------- step metrics
+# ------------------------------------------------------------------------------------ step metrics
 def test_step_metrics_match_matlab_stepinfo_example():
     """MATLAB stepinfo help: SettlingTime 27.9762 s, Overshoot 7.4915 % (2 % of the final value
     2.5).
@@ -122,7 +122,7 @@ def test_settling_time_edge_cases():
     assert over == pytest.approx(50.0) and settle == 2.0  # from the window start
 
 
-# ----------------------------------------------------------------------------------------- criteria
+# ---------------------------------------------------------------------------------------- criteria
 def _first_order_recording(tau=1.0, t_step=1.0, amp_rad=math.radians(30.0), end=20.0, dt=0.01):
     t = np.arange(0.0, end + dt / 2, dt)
     data = np.zeros((t.size, len(sc.SIGNAL_NAMES)))
