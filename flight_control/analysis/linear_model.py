@@ -171,9 +171,8 @@ def as_linear_model(
       :func:`flight_sim.linearize.etkin_longitudinal`) gets C = I: its outputs are its states.
     * ``name`` defaults to the model's ``name``, else its ``description``; ``provenance`` likewise.
     * ``airspeed_mps`` [m/s] defaults to the model's, else, for a 12-state Euler model (``u_mps,
-      v_mps, w_mps``
-      among the states) with an operating point ``x0``, to |(u0, v0, w0)| (or ``V_mps``);
-      ``g_mps2`` [m/s²] defaults to the model's (standard gravity when not set).
+      v_mps, w_mps`` among the states) with an operating point ``x0``, to |(u0, v0, w0)| (or
+      ``V_mps``); ``g_mps2`` [m/s²] defaults to the model's (standard gravity when not set).
 
     A :class:`LinearModel` that already has outputs, a name and nothing to change is returned as
     is.

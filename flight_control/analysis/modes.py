@@ -239,9 +239,8 @@ def phasor(
             if u0 is None:
                 raise ValueError("nondimensional phasors need the trim airspeed (airspeed_mps)")
             vec[i] = vec[i] / u0
-            names[i] = (
-                f"{n[:-4] if n.endswith('_mps') else n}_hat"  # u/u0 is non-dimensional: no unit suffix
-            )
+            # u/u0 is non-dimensional: no unit suffix
+            names[i] = f"{n[:-4] if n.endswith('_mps') else n}_hat"
     return tuple(names), vec
 
 

@@ -45,7 +45,8 @@ class TailData:
     h_cg, h_nwb : CG and wing-body neutral point, fractions of c̄ from its leading edge [-]
     a_wb, a_t : wing-body and tail lift-curve slopes [1/rad] (> 0)
     s_ref_m2, s_t_m2 : wing and tail areas [m²]; cbar_m : mean chord [m]; l_t_m : tail arm [m]
-    deps_dalpha : downwash gradient ∂ε/∂α [-] (in [0, 1)); dcmp_dalpha : propulsion ∂C_mp/∂α [1/rad]
+    deps_dalpha : downwash gradient ∂ε/∂α [-] (in [0, 1))
+    dcmp_dalpha : propulsion ∂C_mp/∂α [1/rad]
     """
 
     h_cg: float
@@ -155,7 +156,8 @@ def _check(name: str, value: float, wanted: str, meaning: str) -> SignCheck:
 class StaticStability:
     """Static-stability report.
 
-    static_margin : K_n (> 0 stable) in ``margin_unit`` ("chord" = fraction of c̄, "cal" = calibres ℓ_ref)
+    static_margin : K_n (> 0 stable) in ``margin_unit``
+        ("chord" = fraction of c̄, "cal" = calibres ℓ_ref)
     neutral_point, cg : positions in ``position_unit`` (fraction of c̄ aft of the leading edge, or
         metres from the nose tip positive forward); neutral_point is None when unknown
     cg_range : text of the CG positions with a positive margin

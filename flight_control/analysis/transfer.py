@@ -107,8 +107,8 @@ class SeedForm:
     numerator, denominator : normalized coefficients, ascending powers (first entry 1)
     wn_radps, zeta : ω and ξ of a second-order denominator (nan otherwise)
     time_constant_s : T of a first-order numerator (nan otherwise)
-    tau_z_s, omega_z_radps : τ_z and ω_z of a second-order numerator (nan otherwise; ω_z is nan when
-        n2 > 0, i.e. complex zeros)
+    tau_z_s, omega_z_radps : τ_z and ω_z of a second-order numerator (nan otherwise; ω_z is nan
+        when n2 > 0, i.e. complex zeros)
     """
 
     gain: float

@@ -23,8 +23,9 @@ Loops and the seed's gains
   PID (K(1 + 1/s + s)), K = −0.5 (seed 001 "Designing a Pitch-Hold Controller"; the slide's PID
   line "K(1 + 1/s + 1/s²)" is a transcription slip: the chosen law printed under it is K(1 + 1/s +
   s)).  K < 0 because δe > 0 pitches the nose down.
-* :class:`PitchSAS`   δe = −k_θ (θ − θ_r) − k_q q, k_θ = −0.5, k_q = −1 (seed: "from root locus choose
-  k_q = −1"); damps the phugoid to ζ ≈ 0.9 and the short period to ζ ≈ 0.7 on the seed's A_lon.
+* :class:`PitchSAS`   δe = −k_θ (θ − θ_r) − k_q q, k_θ = −0.5, k_q = −1 (seed: "from root locus
+  choose k_q = −1"); damps the phugoid to ζ ≈ 0.9 and the short period to ζ ≈ 0.7 on the seed's
+  A_lon.
 * :class:`YawDamper`  δr = −k_r W(s) r, W(s) = s/(s + ω0), ω0 = 0.1 rad/s, k_r = −1.9.  Sign check
   against the model: with k_r < 0 a yaw rate r > 0 (nose right) gives δr > 0, i.e. trailing edge
   left, whose moment N_δr δr < 0 (B_lat ṙ/δr = −0.4859 1/s² in the course file) opposes r: it is a

@@ -309,11 +309,13 @@ class YawDamperGains:
 
     Attributes
     ----------
-    k_r : float                 k_r [rad δr/(rad/s)] = [s]; seed −1.9 (see module docstring for the sign)
-    washout_omega0_radps : float  washout corner ω0 [rad/s] (seed 0.1); 0 = no washout (pure r feedback)
-    k_beta : float              sideslip feedback δr −= k_β β [rad/rad] (≥ 0; seed 0): turn coordination,
-                                positive β (air from the right) → δr < 0 (nose right, into the
-                                wind)
+    k_r : float                 k_r [rad δr/(rad/s)] = [s]; seed −1.9 (see module docstring for
+                                the sign)
+    washout_omega0_radps : float  washout corner ω0 [rad/s] (seed 0.1); 0 = no washout (pure r
+                                feedback)
+    k_beta : float              sideslip feedback δr −= k_β β [rad/rad] (≥ 0; seed 0): turn
+                                coordination, positive β (air from the right) → δr < 0 (nose
+                                right, into the wind)
     rudder_limit_rad : float    |δr − δr_trim| limit [rad]
     rudder_rate_radps : float   δr rate limit [rad/s] (inf = none)
     """
@@ -346,9 +348,9 @@ class RollGains:
     ----------
     k_p : float                 inner gain [rad δa/(rad/s)] = [s] (seed −1)
     k_phi : float               outer gain [1/s] (seed 1.5)
-    ki_phi_per_s2 : float       outer-loop integral gain [1/s²] (≥ 0; seed 0): p_r += k_iφ ∫(φ_r − φ);
-                                removes the bank error of a P loop, which needs a steady δa in a
-                                turn
+    ki_phi_per_s2 : float       outer-loop integral gain [1/s²] (≥ 0; seed 0): p_r += k_iφ
+                                ∫(φ_r − φ); removes the bank error of a P loop, which needs a
+                                steady δa in a turn
     p_ref_limit_radps : float   |p_r| limit [rad/s]
     phi_ref_limit_rad : float   |φ_r| limit [rad]
     aileron_limit_rad : float   |δa − δa_trim| limit [rad]
