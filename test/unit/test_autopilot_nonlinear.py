@@ -70,9 +70,12 @@ def _bank_run(plant, trim_point, gains, washout_omega0=None, hold_s=20.0):
     if washout_omega0 is not None:
         g = replace(g, yaw_damper=replace(g.yaw_damper, washout_omega0_radps=washout_omega0))
     th0 = trim_point.theta_rad
-    ref = lambda t: AutopilotReference(
-        theta_rad=th0, phi_rad=math.radians(30.0) if 1.0 <= t < 1.0 + hold_s else 0.0
-    )  # noqa: E731
+
+    def ref(t):
+        return AutopilotReference(
+            theta_rad=th0, phi_rad=math.radians(30.0) if 1.0 <= t < 1.0 + hold_s else 0.0
+        )
+
     res, _ = offline.fly_autopilot(plant, g, trim_point, ref, 1.0 + 2 * hold_s)
     return res
 
@@ -242,9 +245,12 @@ def test_missile_pitch_and_altitude_hold_6dof():
     plant = load_vehicle("missile_m08")
     tp = trim(plant)
     g = load_gains("missile_m08")
-    ref = lambda t: AutopilotReference(
-        theta_rad=tp.theta_rad + (math.radians(2.0) if t >= 0.5 else 0.0)
-    )  # noqa: E731
+
+    def ref(t):
+        return AutopilotReference(
+            theta_rad=tp.theta_rad + (math.radians(2.0) if t >= 0.5 else 0.0)
+        )
+
     res, _ = offline.fly_autopilot(plant, g, tp, ref, 16.0)
     th = np.degrees(res.theta_rad - tp.theta_rad)
     m = offline.step_metrics(res.t_s, th, 0.0, 2.0, 0.05, 0.5)

@@ -20,7 +20,7 @@ def _random_euler(rng, n, max_theta=math.radians(85.0)):
     phi = rng.uniform(-math.pi, math.pi, n)
     theta = rng.uniform(-max_theta, max_theta, n)
     psi = rng.uniform(-math.pi, math.pi, n)
-    return zip(phi, theta, psi)
+    return zip(phi, theta, psi, strict=True)
 
 
 def _seed_r_e_b(phi, theta, psi):
@@ -262,7 +262,7 @@ def test_euler_rates_matrix_matches_quaternion_kinematics():
         omega = rng.normal(0.0, 0.5, 3)
         wn = float(np.linalg.norm(omega))
 
-        def rotated(dt):
+        def rotated(dt, quat=quat, omega=omega, wn=wn):
             half = 0.5 * wn * dt
             dq = np.concatenate([[math.cos(half)], math.sin(half) * omega / wn])
             return frames.quat_multiply(quat, dq)

@@ -184,7 +184,9 @@ def test_the_checks_catch_what_they_are_for(tmp_path):
     files = {
         "flight_sim/__init__.py": "",
         "flight_sim/a.py": "from flight_sim import b\nimport rclpy\n",
-        "flight_sim/b.py": "def f():\n    from . import a\n    from flight_control.x import _hidden\n",
+        "flight_sim/b.py": (
+            "def f():\n    from . import a\n    from flight_control.x import _hidden\n"
+        ),
         "flight_sim/nodes/__init__.py": "",
         "flight_sim/nodes/n.py": "",
         "flight_control/__init__.py": "",

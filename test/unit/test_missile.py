@@ -38,7 +38,7 @@ def setup():
 def _table_formulas(trim):
     """The seed's derivative formulas with the seed's table typed in here (not read from our
     files)."""
-    m, g0, s, l, iyy = 1000.0, 9.81, 0.132, 0.41, 4552.0
+    m, g0, s, l_ref, iyy = 1000.0, 9.81, 0.132, 0.41, 4552.0
     cza, czdm, cmq, k, cx0, x, y = 37.34, 8.60, -1011.0, 0.00024976, 0.35, -0.696, -3.139
     v, q, a, f = trim.airspeed_mps, trim.qbar_pa, trim.alpha_rad, trim.thrust_n
     cz = (m * g0 - f * math.sin(a)) / (q * s)
@@ -53,9 +53,9 @@ def _table_formulas(trim):
         "Z_V": 2 * q * s * cz / (m * v),
         "Z_alpha": f * math.cos(a) / (m * v) + q * s * cza / (m * v),
         "Z_deltam": q * s * czdm / (m * v),
-        "m_alpha": q * s * l * (x / l * cna) / iyy,
-        "m_q": q * s * l * l * cmq / (iyy * v),
-        "m_deltam": q * s * l * (y / l * cndm) / iyy,
+        "m_alpha": q * s * l_ref * (x / l_ref * cna) / iyy,
+        "m_q": q * s * l_ref * l_ref * cmq / (iyy * v),
+        "m_deltam": q * s * l_ref * (y / l_ref * cndm) / iyy,
     }
 
 

@@ -152,7 +152,7 @@ def test_747_phasors(lon747):
     assert v[1] == pytest.approx(complex(1.02, 0.36), abs=6e-3)
     ph = M.find_mode(lon747, "phugoid")
     _, v = M.phasor(lon747, ph)
-    for value, (mag, deg) in zip(v[:3], ((0.62, 92.0), (0.036, 83.0), (0.067, 93.0))):
+    for value, (mag, deg) in zip(v[:3], ((0.62, 92.0), (0.036, 83.0), (0.067, 93.0)), strict=True):
         assert abs(value) == pytest.approx(mag, rel=0.02)
         assert math.degrees(np.angle(value)) == pytest.approx(deg, abs=1.0)
 

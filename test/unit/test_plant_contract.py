@@ -67,7 +67,7 @@ def _shipped_vehicles():
 def _instances():
     """(id, plant) of every shipped vehicle file and every ``examples()`` instance."""
     out = [(name, load_vehicle(name)) for name in _shipped_vehicles()]
-    for qualname, cls in discover_plant_classes().items():
+    for cls in discover_plant_classes().values():
         examples = getattr(cls, "examples", None)
         if examples is not None:
             out += [(f"{cls.__name__}[{i}]", p) for i, p in enumerate(examples())]
@@ -165,7 +165,7 @@ def test_initial_condition_outputs_and_validity_are_finite(plant):
     assert x0.shape == (plant.N_STATES,) and np.all(np.isfinite(x0))
     assert u0.shape == (len(plant.INPUT_NAMES),) and np.all(np.isfinite(u0))
     assert abs(np.linalg.norm(x0[rigid_body.QUAT]) - 1.0) < 1e-12
-    for c, v in zip(plant.channel_limits(u0), u0):
+    for c, v in zip(plant.channel_limits(u0), u0, strict=True):
         assert c.min_value <= v <= c.max_value, c
     status = plant.check_validity(x0)
     assert status.ok and tuple(status.reasons) == (), status.reasons

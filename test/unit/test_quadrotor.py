@@ -141,7 +141,7 @@ def test_motor_lag_and_speed_limits():
         rk.step(k * tau / n, x, cmd, tau / n)
     target = np.array([w0 + 200.0, w0 - 200.0, p.omega_max_radps, p.omega_min_radps])
     np.testing.assert_allclose(x[13:17], w0 + (target - w0) * (1.0 - math.exp(-1.0)), rtol=1e-9)
-    for k in range(20 * n):
+    for _ in range(20 * n):
         rk.step(0.0, x, cmd, tau / n)
     assert np.all(x[13:17] <= p.omega_max_radps + 1e-9) and np.all(
         x[13:17] >= p.omega_min_radps - 1e-9

@@ -127,7 +127,7 @@ def test_lqr_matches_riccati_and_beats_pole_placement_cost(minidrone):
         p = scipy.linalg.solve_continuous_are(model.A, model.B, w.Q, w.R)
         np.testing.assert_allclose(k_lqr, (np.linalg.solve(w.R, model.B.T @ p)).ravel(), rtol=1e-6)
 
-        def cost(k):  # J = x0ᵀ X x0 with A_clᵀ X + X A_cl + Q + Kᵀ R K = 0
+        def cost(k, model=model, w=w):  # J = x0ᵀ X x0 with A_clᵀ X + X A_cl + Q + Kᵀ R K = 0
             a_cl = fq.closed_loop(model, k)
             kk = np.asarray(k).reshape(1, -1)
             x = scipy.linalg.solve_continuous_lyapunov(a_cl.T, -(w.Q + kk.T @ w.R @ kk))
