@@ -37,7 +37,8 @@ PUBLISHER = textwrap.dedent("""
     from geometry_msgs.msg import Vector3Stamped
     from rosgraph_msgs.msg import Clock
     from rclpy.qos import QoSProfile, ReliabilityPolicy
-    seconds, rate, vehicles, n_topics_expected = float(sys.argv[1]), float(sys.argv[2]), int(sys.argv[3]), 0
+    seconds, rate = float(sys.argv[1]), float(sys.argv[2])
+    vehicles, n_topics_expected = int(sys.argv[3]), 0
     rclpy.init()
     n = rclpy.create_node('bench_scenario')
     qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
@@ -46,7 +47,8 @@ PUBLISHER = textwrap.dedent("""
         ns = f'/vehicle{v}'
         for name, cls in (('odom', Odometry), ('imu', Imu), ('aero/euler_ned', Vector3Stamped),
                           ('aero/rates_frd', Vector3Stamped), ('aero/air_data', JointState),
-                          ('actuators', JointState), ('actuator_cmd', JointState), ('rotors', JointState)):
+                          ('actuators', JointState), ('actuator_cmd', JointState),
+                          ('rotors', JointState)):
             msg = cls()
             if cls is JointState:
                 msg.name = ['a', 'b', 'c', 'd', 'e', 'f', 'g', 'h']

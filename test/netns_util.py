@@ -423,11 +423,11 @@ class DelayLink(VethPair):
     loss : float      drop probability per packet, each direction, in [0, 1]
     jitter_ms : float uniform jitter half-width [ms] (0: fixed delay)
     seed : int        seed of the forwarder's loss/jitter RNG
-    rt_priority : int the forwarder runs SCHED_FIFO at this priority (0: normal scheduling).  netem runs in
-                      the kernel; a normal-priority forwarder on the shared 2-core machine was once
-                      woken hundreds of ms late (hold p99 347 ms) while other suites kept both
-                      cores busy.  The loop sleeps in select between packets, so it takes little
-                      CPU.
+    rt_priority : int the forwarder runs SCHED_FIFO at this priority (0: normal scheduling).
+                      netem runs in the kernel; a normal-priority forwarder on the shared 2-core
+                      machine was once woken hundreds of ms late (hold p99 347 ms) while other
+                      suites kept both cores busy.  The loop sleeps in select between packets, so
+                      it takes little CPU.
     """
 
     def __init__(self, delay_ms=5.0, loss=0.0, jitter_ms=0.0, seed=1, rt_priority=10):

@@ -131,11 +131,12 @@ class DelayLine:
     ----------
     fd_a, fd_b : int  non-blocking TUN file descriptors of side a and side b
     delay_s : float   one-way delay [s], >= 0
-    jitter_s : float  half-width of a uniform jitter added to each packet's delay [s], >= 0 (0: none;
-                      with jitter packets may be reordered, as with netem)
+    jitter_s : float  half-width of a uniform jitter added to each packet's delay [s], >= 0 (0:
+                      none; with jitter packets may be reordered, as with netem)
     loss : float      probability in [0, 1] that a packet is dropped, each direction independently
     rng : random.Random  seeded generator for loss and jitter
-    limit : int       packets held at once (both directions); beyond it a packet is dropped ("overflow")
+    limit : int       packets held at once (both directions); beyond it a packet is dropped
+                      ("overflow")
     """
 
     def __init__(self, fd_a, fd_b, delay_s, jitter_s, loss, rng, limit=10000):
@@ -258,8 +259,9 @@ def main(argv=None):
         "--rt-priority",
         type=int,
         default=0,
-        help="run the forwarder SCHED_FIFO at this priority, 1..99 (default 0: normal scheduling); "
-        "netem runs in the kernel, and on a loaded machine a normal process is woken late",
+        help="run the forwarder SCHED_FIFO at this priority, 1..99 (default 0: normal "
+        "scheduling); netem runs in the kernel, and on a loaded machine a normal process is woken "
+        "late",
     )
     args = ap.parse_args(argv)
     for opt, val, lo, hi in (
