@@ -33,7 +33,8 @@ PUBLISHER = textwrap.dedent("""
     rclpy.init()
     n = rclpy.create_node('test_publisher')
     p1 = n.create_publisher(String, '/chatter', 10)
-    p2 = n.create_publisher(Odometry, '/state', QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT))
+    p2 = n.create_publisher(
+        Odometry, '/state', QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT))
     t0 = time.monotonic()
     need_state = sys.argv[3] == '1'
     while (p1.get_subscription_count() == 0 or (need_state and p2.get_subscription_count() == 0)) \
@@ -103,7 +104,9 @@ def stop(proc, sig=signal.SIGINT, timeout=20):
     except subprocess.TimeoutExpired:
         proc.kill()
         out, _ = proc.communicate()
-        raise AssertionError(f"{proc.args[:3]} did not exit within {timeout} s after {sig}")
+        raise AssertionError(
+            f"{proc.args[:3]} did not exit within {timeout} s after {sig}"
+        ) from None
     return proc.returncode, out
 
 
@@ -215,7 +218,8 @@ LATCHED_THEN_CLOCK = textwrap.dedent("""
     from rclpy.qos import QoSProfile, DurabilityPolicy
     rclpy.init()
     n = rclpy.create_node('latched_publisher')
-    latched = n.create_publisher(String, '/config', QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL))
+    latched = n.create_publisher(
+        String, '/config', QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL))
     latched.publish(String(data='latched before any clock'))
     clock = n.create_publisher(Clock, '/clock', 10)
     t0 = time.monotonic()

@@ -94,7 +94,7 @@ class Observer:
                 JointState,
                 "actuators",
                 lambda m: self.act.append(
-                    (stamp_ns(m.header.stamp), dict(zip(m.name, m.position)))
+                    (stamp_ns(m.header.stamp), dict(zip(m.name, m.position, strict=True)))
                 ),
                 qos,
             ),

@@ -369,7 +369,7 @@ def _user_controller(kind):
 
     def on_act(msg):
         if st["trim"] is None:
-            st["trim"] = dict(zip(msg.name, msg.position))["aileron"]
+            st["trim"] = dict(zip(msg.name, msg.position, strict=True))["aileron"]
 
     def on_odom(msg):
         t_ns = rc.stamp_to_ns(msg.header.stamp)

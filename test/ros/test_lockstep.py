@@ -69,7 +69,8 @@ class AutoProbe(Probe):
         if t == 0 and not self.required0 <= {
             c.header.frame_id for c in self.cmds if stamp_ns(c.header.stamp) == 0
         }:
-            return  # hold frame 0 until this probe hears every controller (the simulator re-offers it)
+            # hold frame 0 until this probe hears every controller (the simulator re-offers it)
+            return
         if t < self.stop_ns:
             self.answer(t)
 
@@ -126,7 +127,7 @@ def test_fresh_runs_are_identical_decimation_holds_and_a_user_roll_controller_pl
             # probe may receive the last of them a little later
             last_answered = (frames - 2) * FRAME_NS
             probe.spin_until(
-                lambda: (
+                lambda probe=probe, last_answered=last_answered: (
                     {"roll_autopilot", "yaw_damper"}
                     <= {
                         c.header.frame_id

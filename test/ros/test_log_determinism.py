@@ -84,7 +84,7 @@ def first_difference(bag_a, bag_b):
                 f"{fa.name}: channels differ: {[c for c in ca if c not in cb]} vs "
                 f"{[c for c in cb if c not in ca]}"
             )
-        for i, (x, y) in enumerate(zip(ma, mb)):
+        for i, (x, y) in enumerate(zip(ma, mb, strict=False)):
             if x != y:
                 lines.append(
                     f"{fa.name}: message #{i} differs: (log_time {x[0]}, {x[1]}, seq {x[2]}, "
@@ -97,7 +97,7 @@ def first_difference(bag_a, bag_b):
             elif sa == sb and ca == cb:
                 lines.append(f"{fa.name}: same records; the bytes differ in chunking or summary")
     meta_a, meta_b = (Path(b, "metadata.yaml").read_text().splitlines() for b in (bag_a, bag_b))
-    for k, (x, y) in enumerate(zip(meta_a, meta_b)):
+    for k, (x, y) in enumerate(zip(meta_a, meta_b, strict=False)):
         if x != y:
             lines.append(f"metadata.yaml line {k + 1}: {x!r} vs {y!r}")
             break

@@ -24,7 +24,7 @@ rclpy = pytest.importorskip("rclpy")
 from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
 from nav_msgs.msg import Odometry  # noqa: E402
 from rcl_interfaces.msg import Parameter as ParameterMsg  # noqa: E402
-from rcl_interfaces.msg import ParameterType, ParameterValue
+from rcl_interfaces.msg import ParameterType, ParameterValue  # noqa: E402
 from rcl_interfaces.srv import SetParameters  # noqa: E402
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
 from rosgraph_msgs.msg import Clock  # noqa: E402
@@ -67,7 +67,7 @@ class Probe:
             JointState,
             "actuators",
             lambda m: self.act.__setitem__(
-                stamp_ns(m.header.stamp), dict(zip(m.name, m.position))
+                stamp_ns(m.header.stamp), dict(zip(m.name, m.position, strict=True))
             ),
             rel,
         )
@@ -402,7 +402,7 @@ def _run_bank(probe, frames, t_change=None, change=None):
         t = k * FRAME_NS
         probe.wait_frame(t)
         probe.spin_until(
-            lambda: any(
+            lambda t=t: any(
                 stamp_ns(c.header.stamp) == t and c.header.frame_id == "roll_autopilot"
                 for c in probe.cmds[-5:]
             ),

@@ -16,7 +16,6 @@ import sys
 from pathlib import Path
 from xml.etree import ElementTree
 
-
 from conftest import REPO
 
 VENV = Path(sys.prefix)
@@ -80,7 +79,10 @@ def test_ros2_run_lookup_finds_every_executable_in_venv():
 
 def test_lookup_fails_for_unknown_package():
     env = dict(os.environ, AMENT_PREFIX_PATH=str(VENV))
-    code = "from ament_index_python.packages import get_package_prefix; get_package_prefix('no_such_pkg_xyz')"
+    code = (
+        "from ament_index_python.packages import get_package_prefix; "
+        "get_package_prefix('no_such_pkg_xyz')"
+    )
     out = subprocess.run(
         [sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=60
     )

@@ -126,8 +126,8 @@ def test_record_replay_record_identical(ros_env, tmp_path):
     for topic in ("/chatter", "/state"):
         ma, mb = list(a.messages([topic])), list(b.messages([topic]))
         assert len(ma) == len(mb) == 300
-        assert all(x.data == y.data for x, y in zip(ma, mb))
-        dt = np.abs([y.log_time_ns - x.log_time_ns for x, y in zip(ma, mb)])
+        assert all(x.data == y.data for x, y in zip(ma, mb, strict=True))
+        dt = np.abs([y.log_time_ns - x.log_time_ns for x, y in zip(ma, mb, strict=True)])
         assert np.percentile(dt, 99) < 1e6, (
             f"{topic}: p99 timing error {np.percentile(dt, 99) / 1e6:.3f} ms"
         )

@@ -26,8 +26,9 @@ PROBE = textwrap.dedent("""
     def threads():
         return len(os.listdir("/proc/self/task"))
 
-    # Python's own SIGINT handler, which rclpy chains to: a shell that started the test run in the background
-    # leaves SIGINT ignored in its children, and the negative control below then sees no KeyboardInterrupt
+    # Python's own SIGINT handler, which rclpy chains to: a shell that started the test run in the
+    # background leaves SIGINT ignored in its children, and the negative control below then sees no
+    # KeyboardInterrupt
     signal.signal(signal.SIGINT, signal.default_int_handler)
     rclpy.init()
     gc = SignalHandlerGuardCondition()

@@ -390,7 +390,9 @@ def _attach(probe):
         probe.node.create_subscription(
             JointState,
             "actuators",
-            lambda m: rec["act"].append((stamp_ns(m.header.stamp), dict(zip(m.name, m.position)))),
+            lambda m: rec["act"].append(
+                (stamp_ns(m.header.stamp), dict(zip(m.name, m.position, strict=True)))
+            ),
             qos,
         ),
         probe.node.create_subscription(
@@ -478,7 +480,7 @@ def _hostile_commands_attack(node, probe, rec, pilot):
         sent += BURST
         time.sleep(BURST_PERIOD_S)
         if sent - _rejected(rec) > 600:
-            probe.wait(lambda: _rejected(rec) >= sent - 300, 2.0, step_s=0.05)
+            probe.wait(lambda sent=sent: _rejected(rec) >= sent - 300, 2.0, step_s=0.05)
             send_valid()
     send_valid()
     attack_s = time.monotonic() - t0
@@ -661,7 +663,11 @@ def test_simulator_refuses_bad_parameters_and_stays_up(simulator):
     )
     assert res.results[0].successful, res.results[0].reason
     after = _get_params(probe, "simulator", names)
-    changed = [n for n, a, b in zip(names, before, after) if a != b and n != "command_timeout_s"]
+    changed = [
+        n
+        for n, a, b in zip(names, before, after, strict=True)
+        if a != b and n != "command_timeout_s"
+    ]
     assert not changed, changed
     # Services hammered: 50 resets and re-trims in a row.
     for k in range(50):
