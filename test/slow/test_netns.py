@@ -100,9 +100,12 @@ if role == 'echo':
     sys.exit(0)
 pub = n.create_publisher(Odometry, 'ping', qos)
 last = [-1]
-n.create_subscription(JointState, 'pong', lambda m: last.__setitem__(0, m.header.stamp.sec * 1000000000 + m.header.stamp.nanosec), qos)
+def on_pong(m):
+    last[0] = m.header.stamp.sec * 1000000000 + m.header.stamp.nanosec
+n.create_subscription(JointState, 'pong', on_pong, qos)
 t_end = time.monotonic() + budget_s
-while time.monotonic() < t_end and (pub.get_subscription_count() == 0 or n.count_publishers('pong') == 0):
+while time.monotonic() < t_end and (
+        pub.get_subscription_count() == 0 or n.count_publishers('pong') == 0):
     rclpy.spin_once(n, timeout_sec=0.05)
 # warm-up round trip (discovery complete both ways)
 msg = Odometry()
@@ -134,9 +137,11 @@ for k in range(1, rounds + 1):
 elapsed = time.monotonic() - start
 rtts.sort()
 pct = lambda q: rtts[min(len(rtts) - 1, int(q * len(rtts)))] if rtts else float('nan')
-print('RESULT ' + json.dumps({'qos': qos_name, 'rounds': done, 'elapsed_s': elapsed, 'stalls': stalls,
-      'rate_hz': done / elapsed if elapsed > 0 else 0.0, 'rtt_p50_ms': 1e3 * pct(0.5),
-      'rtt_p99_ms': 1e3 * pct(0.99), 'rtt_max_ms': 1e3 * (rtts[-1] if rtts else float('nan'))}), flush=True)
+print('RESULT ' + json.dumps({
+    'qos': qos_name, 'rounds': done, 'elapsed_s': elapsed, 'stalls': stalls,
+    'rate_hz': done / elapsed if elapsed > 0 else 0.0, 'rtt_p50_ms': 1e3 * pct(0.5),
+    'rtt_p99_ms': 1e3 * pct(0.99), 'rtt_max_ms': 1e3 * (rtts[-1] if rtts else float('nan'))}),
+    flush=True)
 """
 
 
@@ -310,7 +315,8 @@ rclpy.init()
 n = rclpy.create_node('netns_observer')
 od, timing, state = [], {}, {'finished': False, 'stopped': ''}
 def on_odom(m):
-    od.append((m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec, time.monotonic(), m.pose.pose.position.z))
+    od.append((m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec, time.monotonic(),
+               m.pose.pose.position.z))
 def on_diag(a):
     for s in a.status:
         if s.name == 'simulator: timing':
@@ -319,10 +325,12 @@ def on_diag(a):
             state['finished'] = state['finished'] or s.message == 'finished'
             if s.message.startswith('stopped'):
                 state['stopped'] = s.message
-n.create_subscription(Odometry, 'odom', on_odom, QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE))
+n.create_subscription(Odometry, 'odom', on_odom,
+                      QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE))
 n.create_subscription(DiagnosticArray, '/diagnostics', on_diag, 50)
 end = time.monotonic() + budget_s
-while time.monotonic() < end and not od:          # frame 0 (the simulator waits for the controller)
+# frame 0 (the simulator waits for the controller)
+while time.monotonic() < end and not od:
     rclpy.spin_once(n, timeout_sec=0.05)
 print('READY', flush=True)
 while time.monotonic() < end and not state['finished'] and not state['stopped']:
@@ -331,10 +339,14 @@ t0 = next((w for t, w, _ in od if t >= 0.5), None)
 t1 = od[-1][1] if od else None
 t_last = od[-1][0] if od else 0.0
 z = [z for t, _, z in od if t >= 0.5]
-print('RESULT ' + json.dumps({'finished': state['finished'], 'stopped': state['stopped'],
-      'last_t_s': od[-1][0] if od else 0.0, 'frames_per_s': (t_last - 0.5) / 0.01 / (t1 - t0) if t0 and t1 and t1 > t0 else 0.0,
-      'z_min': min(z) if z else None, 'z_max': max(z) if z else None, 'latency_p50_ms': timing.get('latency_p50_ms'),
-      'latency_p99_ms': timing.get('latency_p99_ms'), 'latency_max_ms': timing.get('latency_max_ms')}), flush=True)
+print('RESULT ' + json.dumps({
+    'finished': state['finished'], 'stopped': state['stopped'],
+    'last_t_s': od[-1][0] if od else 0.0,
+    'frames_per_s': (t_last - 0.5) / 0.01 / (t1 - t0) if t0 and t1 and t1 > t0 else 0.0,
+    'z_min': min(z) if z else None, 'z_max': max(z) if z else None,
+    'latency_p50_ms': timing.get('latency_p50_ms'),
+    'latency_p99_ms': timing.get('latency_p99_ms'),
+    'latency_max_ms': timing.get('latency_max_ms')}), flush=True)
 """
 
 
@@ -470,7 +482,8 @@ sock = socket.socket(socket.AF_INET, socket.SOCK_RAW, socket.IPPROTO_ICMP)
 ident, rtts, lost = os.getpid() & 0xFFFF, [], 0
 for seq in range(count):
     body = bytes(56)
-    pkt = struct.pack('!BBHHH', 8, 0, csum(struct.pack('!BBHHH', 8, 0, 0, ident, seq) + body), ident, seq) + body
+    check = csum(struct.pack('!BBHHH', 8, 0, 0, ident, seq) + body)
+    pkt = struct.pack('!BBHHH', 8, 0, check, ident, seq) + body
     t0 = time.monotonic()
     sock.sendto(pkt, (dst, 0))
     got = False
