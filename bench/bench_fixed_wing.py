@@ -21,11 +21,11 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from jsbsim_peer import jsbsim_steps_per_second  # noqa: E402
+from jsbsim_peer import jsbsim_steps_per_second  # noqa: E402 (bench dir on sys.path first)
 
-from flight_sim.integrate import RK4  # noqa: E402
-from flight_sim.trim import trim  # noqa: E402
-from flight_sim.vehicle import load_vehicle  # noqa: E402
+from flight_sim.integrate import RK4  # noqa: E402 (bench dir on sys.path first)
+from flight_sim.trim import trim  # noqa: E402 (bench dir on sys.path first)
+from flight_sim.vehicle import load_vehicle  # noqa: E402 (bench dir on sys.path first)
 
 DT_S = 1.0 / 120.0  # JSBSim's default step
 DURATION_S = 200.0  # simulated seconds per timed run (24 000 steps)

@@ -418,7 +418,10 @@ def design_missile(model: Any = None) -> Design:
     assert best is not None  # the scan has 59 gains
     k_q = round(best[0], 2)
     ki = 0.2
-    mk = lambda k: PitchHoldGains(k=k, variant="PID", integral_per_s=ki, derivative_s=k_q / k)  # noqa: E731
+
+    def mk(k: float) -> PitchHoldGains:
+        return PitchHoldGains(k=k, variant="PID", integral_per_s=ki, derivative_s=k_q / k)
+
     k, pitch_an = largest_gain_meeting(
         lambda k: cl.longitudinal_loops(pitch_sys, mk(k)),
         [-0.25 * i for i in range(1, 25)],

@@ -19,10 +19,10 @@ REPO = Path(__file__).resolve().parents[1]
 if str(REPO) not in sys.path:  # run as a script from a source tree
     sys.path.insert(0, str(REPO))
 
-from flight_control import autopilot, quadrotor  # noqa: E402
-from flight_control.settings import CONTROLLER  # noqa: E402
-from flight_sim import settings, simulator_declarations  # noqa: E402
-from flight_sim.scenario import SCENARIO  # noqa: E402
+from flight_control import autopilot, quadrotor  # noqa: E402 (repo on sys.path first)
+from flight_control.settings import CONTROLLER  # noqa: E402 (repo on sys.path first)
+from flight_sim import settings, simulator_declarations  # noqa: E402 (repo on sys.path first)
+from flight_sim.scenario import SCENARIO  # noqa: E402 (repo on sys.path first)
 
 DOC = REPO / "docs" / "settings.md"
 

@@ -97,7 +97,10 @@ class Mode:
 
     def to_dict(self) -> dict[str, Any]:
         """JSON document ``{"name", "eigenvalue": [re, im], "wn", "zeta", "period", ...}``."""
-        fin = lambda v: None if not math.isfinite(v) else float(v)  # noqa: E731
+
+        def fin(v: float) -> float | None:
+            return None if not math.isfinite(v) else float(v)
+
         return {
             "name": self.name,
             "eigenvalue": [float(self.eigenvalue.real), float(self.eigenvalue.imag)],
@@ -285,7 +288,10 @@ class Approximation:
 
     def to_dict(self) -> dict[str, Any]:
         """JSON document of the approximation and its errors (non-finite values as None)."""
-        fin = lambda v: None if not math.isfinite(v) else float(v)  # noqa: E731
+
+        def fin(v: float) -> float | None:
+            return None if not math.isfinite(v) else float(v)
+
         lam = self.eigenvalues[0]
         return {
             "name": self.name,

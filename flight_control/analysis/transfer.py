@@ -123,7 +123,10 @@ class SeedForm:
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready dict (non-finite values as None): gain, numerator, denominator, wn, zeta, T,
         tau_z, omega_z."""
-        fin = lambda v: None if not math.isfinite(v) else float(v)  # noqa: E731
+
+        def fin(v: float) -> float | None:
+            return None if not math.isfinite(v) else float(v)
+
         return {
             "gain": fin(self.gain),
             "numerator": [float(c) for c in self.numerator],

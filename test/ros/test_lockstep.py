@@ -20,11 +20,11 @@ import math
 import signal
 
 import numpy as np
-from nav_msgs.msg import Odometry  # noqa: E402
-from sensor_msgs.msg import JointState  # noqa: E402
-from std_srvs.srv import Trigger  # noqa: E402
+from nav_msgs.msg import Odometry  # noqa: E402 (after importorskip)
+from sensor_msgs.msg import JointState  # noqa: E402 (after importorskip)
+from std_srvs.srv import Trigger  # noqa: E402 (after importorskip)
 
-from test_nodes import FRAME_NS, START_TIMEOUT_S, Probe, log_text, probe_env, stamp_ns, start, stop  # noqa: F401
+from test_nodes import FRAME_NS, START_TIMEOUT_S, Probe, log_text, probe_env, stamp_ns, start, stop  # noqa: F401 (pytest fixtures)
 
 PARTICIPANTS = "lockstep_controllers:=[pitch_hold, roll_autopilot, yaw_damper@50, probe]"
 BANK_RAD = math.radians(10.0)

@@ -21,18 +21,18 @@ import numpy as np
 import pytest
 
 rclpy = pytest.importorskip("rclpy")
-from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
-from nav_msgs.msg import Odometry  # noqa: E402
-from rcl_interfaces.msg import Parameter as ParameterMsg  # noqa: E402
-from rcl_interfaces.msg import ParameterType, ParameterValue  # noqa: E402
-from rcl_interfaces.srv import SetParameters  # noqa: E402
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
-from rosgraph_msgs.msg import Clock  # noqa: E402
-from sensor_msgs.msg import Imu, JointState  # noqa: E402
-from std_msgs.msg import Float64  # noqa: E402
-from std_srvs.srv import SetBool, Trigger  # noqa: E402
+from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402 (after importorskip)
+from nav_msgs.msg import Odometry  # noqa: E402 (after importorskip)
+from rcl_interfaces.msg import Parameter as ParameterMsg  # noqa: E402 (after importorskip)
+from rcl_interfaces.msg import ParameterType, ParameterValue  # noqa: E402 (after importorskip)
+from rcl_interfaces.srv import SetParameters  # noqa: E402 (after importorskip)
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402 (after importorskip)
+from rosgraph_msgs.msg import Clock  # noqa: E402 (after importorskip)
+from sensor_msgs.msg import Imu, JointState  # noqa: E402 (after importorskip)
+from std_msgs.msg import Float64  # noqa: E402 (after importorskip)
+from std_srvs.srv import SetBool, Trigger  # noqa: E402 (after importorskip)
 
-from conftest import kill_hung  # noqa: E402
+from conftest import kill_hung  # noqa: E402 (after importorskip)
 
 VENV_BIN = Path(sys.executable).parent
 FRAME_NS = 10_000_000  # 100 Hz frames in every test here

@@ -50,7 +50,10 @@ def test_pitch_step_steady_state_error(plant, trim_point, gains, variant, durati
     g = replace(gains, pitch_hold=replace(gains.pitch_hold, variant=variant))
     th0 = trim_point.theta_rad
     step = math.radians(2.0)
-    ref = lambda t: AutopilotReference(theta_rad=th0 + (step if t >= 1.0 else 0.0))  # noqa: E731
+
+    def ref(t):
+        return AutopilotReference(theta_rad=th0 + (step if t >= 1.0 else 0.0))
+
     res, _ = offline.fly_autopilot(plant, g, trim_point, ref, duration_s)
     th = np.degrees(res.theta_rad - th0)
     m = offline.step_metrics(res.t_s, th, 0.0, 2.0, 0.05, 1.0)
@@ -195,7 +198,10 @@ def test_actuator_saturation_does_not_wind_up(plant, trim_point, gains):
     th0 = trim_point.theta_rad
     de0 = trim_point.controls[0]
     lim = math.radians(1.0)
-    ref_theta = lambda t: th0 + (math.radians(6.0) if t < 15.0 else 0.0)  # noqa: E731
+
+    def ref_theta(t):
+        return th0 + (math.radians(6.0) if t < 15.0 else 0.0)
+
     base = PIDGains(kp=-0.5, ki_per_s=-0.5, kd_s=-0.5, output_min=de0 - lim, output_max=de0 + lim)
 
     def fly(pid_gains):

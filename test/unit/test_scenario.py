@@ -32,7 +32,10 @@ def test_step_hold_ramp_doublet_sequence():
         sc.Segment("doublet", 2.0, amplitude=(0.5,)),
         sc.Segment("hold", math.inf),
     )
-    v = lambda t: float(s.value_at(t)[0])  # noqa: E731
+
+    def v(t):
+        return float(s.value_at(t)[0])
+
     assert v(-1.0) == 1.0 and v(0.0) == 1.0 and v(0.999) == 1.0  # hold the initial value
     assert v(1.0) == 3.0 and v(2.999) == 3.0  # step at 1 s
     assert (
