@@ -94,7 +94,7 @@ class Observer:
                 JointState,
                 "actuators",
                 lambda m: self.act.append(
-                    (stamp_ns(m.header.stamp), dict(zip(m.name, m.position, strict=True)))
+                    (stamp_ns(m.header.stamp), dict(zip(m.name, m.position, strict=False)))
                 ),
                 qos,
             ),

@@ -67,7 +67,7 @@ class Probe:
             JointState,
             "actuators",
             lambda m: self.act.__setitem__(
-                stamp_ns(m.header.stamp), dict(zip(m.name, m.position, strict=True))
+                stamp_ns(m.header.stamp), dict(zip(m.name, m.position, strict=False))
             ),
             rel,
         )

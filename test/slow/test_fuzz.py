@@ -391,7 +391,7 @@ def _attach(probe):
             JointState,
             "actuators",
             lambda m: rec["act"].append(
-                (stamp_ns(m.header.stamp), dict(zip(m.name, m.position, strict=True)))
+                (stamp_ns(m.header.stamp), dict(zip(m.name, m.position, strict=False)))
             ),
             qos,
         ),
