@@ -1,15 +1,16 @@
-"""Benchmark: steps per second of the full nonlinear b747_cruise model vs JSBSim's 737 at the same dt.
+"""Benchmark: steps per second of the full nonlinear b747_cruise model vs JSBSim's 737 at the same
+dt.
 
-Ours: ``config/vehicles/b747_cruise.yaml`` trimmed in cruise, one Python call per step as a simulator
-does, complete model per step (US76/override air data, stability-derivative aerodynamics with the exact
-α̇ solve, throttle thrust, 6-DOF rigid body, RK4 with four derivative evaluations):
+Ours: ``config/vehicles/b747_cruise.yaml`` trimmed in cruise, one Python call per step as a
+simulator does, complete model per step (US76/override air data, stability-derivative aerodynamics
+with the exact α̇ solve, throttle thrust, 6-DOF rigid body, RK4 with four derivative evaluations):
 
 * ``fixed_wing_b747_steps``: ``plant.step(t, x, u, dt)`` — the compiled whole-step kernel;
-* ``fixed_wing_b747_steps_generic``: ``integrate.RK4(plant.rhs, 13, plant.post_step).step`` — Python RK4
-  over the compiled derivative (the path of the generic simulator core).
+* ``fixed_wing_b747_steps_generic``: ``integrate.RK4(plant.rhs, 13, plant.post_step).step`` —
+  Python RK4 over the compiled derivative (the path of the generic simulator core).
 
-Peer: JSBSim 1.3.3's bundled 737, trimmed cruise, ``fdm.run()`` at the same dt (bench/jsbsim_peer.py).
-Prints ``BENCH <name> ours=... peer=... ratio=... unit=steps/s``.
+Peer: JSBSim 1.3.3's bundled 737, trimmed cruise, ``fdm.run()`` at the same dt
+(bench/jsbsim_peer.py).  Prints ``BENCH <name> ours=... peer=... ratio=... unit=steps/s``.
 """
 
 import os
@@ -20,11 +21,11 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from jsbsim_peer import jsbsim_steps_per_second  # noqa: E402
+from jsbsim_peer import jsbsim_steps_per_second  # noqa: E402 (bench dir on sys.path first)
 
-from flight_sim.integrate import RK4  # noqa: E402
-from flight_sim.trim import trim  # noqa: E402
-from flight_sim.vehicle import load_vehicle  # noqa: E402
+from flight_sim.integrate import RK4  # noqa: E402 (bench dir on sys.path first)
+from flight_sim.trim import trim  # noqa: E402 (bench dir on sys.path first)
+from flight_sim.vehicle import load_vehicle  # noqa: E402 (bench dir on sys.path first)
 
 DT_S = 1.0 / 120.0  # JSBSim's default step
 DURATION_S = 200.0  # simulated seconds per timed run (24 000 steps)
@@ -80,10 +81,12 @@ def main():
     ours = ours_steps_per_second()
     generic = ours_generic_steps_per_second()
     print(
-        f"BENCH fixed_wing_b747_steps ours={ours:.0f} peer={peer:.0f} ratio={ours / peer:.2f} unit=steps/s"
+        f"BENCH fixed_wing_b747_steps ours={ours:.0f} peer={peer:.0f} ratio={ours / peer:.2f} "
+        "unit=steps/s"
     )
     print(
-        f"BENCH fixed_wing_b747_steps_generic ours={generic:.0f} peer={peer:.0f} ratio={generic / peer:.2f} "
+        f"BENCH fixed_wing_b747_steps_generic ours={generic:.0f} peer={peer:.0f} "
+        f"ratio={generic / peer:.2f} "
         f"unit=steps/s"
     )
 

@@ -1,10 +1,12 @@
-"""Closed-loop quadrotor steps per second: flight_stack vs rotorpy (issue 4 benchmark; goal >= 100x).
+"""Closed-loop quadrotor steps per second: flight_stack vs rotorpy (issue 4 benchmark; goal >=
+100x).
 
 Both sides fly the Crazyflie 2.x (ours: config/vehicles/crazyflie.yaml, rotorpy: its
-``crazyflie_params``) with their own cascaded controller (ours: the seed's pole-placement autopilot;
-rotorpy: ``SE3Control``) towards a 1 m lateral setpoint, one controller update + one plant step of
-the same dt per closed-loop step.  rotorpy integrates each step with scipy ``solve_ivp`` (its default);
-ours with fixed-step RK4 (numba-compiled kernels when numba is installed).  Prints ``BENCH quadrotor_closed_loop_steps ...``.
+``crazyflie_params``) with their own cascaded controller (ours: the seed's pole-placement
+autopilot; rotorpy: ``SE3Control``) towards a 1 m lateral setpoint, one controller update + one
+plant step of the same dt per closed-loop step.  rotorpy integrates each step with scipy
+``solve_ivp`` (its default); ours with fixed-step RK4 (numba-compiled kernels when numba is
+installed).  Prints ``BENCH quadrotor_closed_loop_steps ...``.
 """
 
 import time
@@ -16,7 +18,8 @@ SIM_TIME_S = 10.0
 
 
 def ours_steps_per_s(sim_time_s=SIM_TIME_S, dt=DT_S, fused=False):
-    """Our closed loop: ``controller.step`` + ``plant.step`` from Python per step, or ``controller.run`` (fused)."""
+    """Our closed loop: ``controller.step`` + ``plant.step`` from Python per step, or
+    ``controller.run`` (fused)."""
     from flight_control.quadrotor import QuadSetpoint, controller_from_files
 
     plant, ctl, _ = controller_from_files("crazyflie")
@@ -80,7 +83,8 @@ def main():
     fused = max(ours_steps_per_s(sim_time_s=30 * SIM_TIME_S, fused=True) for _ in range(3))
     print(
         f"# ours: numba kernels {'on' if HAVE_NUMBA else 'off (pure Python)'}; dt = {DT_S} s; "
-        "quadrotor_closed_loop_steps = one Python call each to controller.step and plant.step per step; "
+        "quadrotor_closed_loop_steps = one Python call each to controller.step and plant.step per "
+        "step; "
         "quadrotor_closed_loop_steps_fused = controller.run (whole loop compiled)"
     )
     try:
@@ -91,10 +95,12 @@ def main():
         print(f"BENCH quadrotor_closed_loop_steps_fused ours={fused:.0f} unit=steps/s")
         return
     print(
-        f"BENCH quadrotor_closed_loop_steps ours={ours:.0f} peer={peer:.0f} ratio={ours / peer:.1f} unit=steps/s"
+        f"BENCH quadrotor_closed_loop_steps ours={ours:.0f} peer={peer:.0f} "
+        f"ratio={ours / peer:.1f} unit=steps/s"
     )
     print(
-        f"BENCH quadrotor_closed_loop_steps_fused ours={fused:.0f} peer={peer:.0f} ratio={fused / peer:.1f} unit=steps/s"
+        f"BENCH quadrotor_closed_loop_steps_fused ours={fused:.0f} peer={peer:.0f} "
+        f"ratio={fused / peer:.1f} unit=steps/s"
     )
 
 

@@ -1,17 +1,17 @@
 """Real-time mode at 250 Hz: state→command latency p50/p99 and missed ticks.
 
-``simulator`` (b747_cruise, ``mode:=realtime``, ``rate_hz:=250``) with ``pitch_hold``, ``roll_autopilot``
-and ``yaw_damper`` at 250 Hz, each its own process.  The simulator measures the latency from publishing
-the state of frame t_k to receiving a command stamped t_k (steady clock, per command) and counts ticks
-that started after the next one was due (missed ticks); both are read from its ``/diagnostics``
-``simulator: timing`` status at the end of the window (statistics cleared by ``~/reset`` when the
-window starts, so start-up is not counted).
+``simulator`` (b747_cruise, ``mode:=realtime``, ``rate_hz:=250``) with ``pitch_hold``,
+``roll_autopilot`` and ``yaw_damper`` at 250 Hz, each its own process.  The simulator measures the
+latency from publishing the state of frame t_k to receiving a command stamped t_k (steady clock,
+per command) and counts ticks that started after the next one was due (missed ticks); both are read
+from its ``/diagnostics`` ``simulator: timing`` status at the end of the window (statistics cleared
+by ``~/reset`` when the window starts, so start-up is not counted).
 
-Prints ``BENCH realtime_latency_p50 …``, ``BENCH realtime_latency_p99 …`` (unit ms; goal p99 ≤ 2 ms) and
-``BENCH realtime_missed_ticks …`` (unit %, goal ≤ 0.1 %) with normal scheduling, then the same three with
-``_fifo`` appended for a second run with every node under SCHED_FIFO 10 (``realtime_priority:=10``; skipped
-with a note where the OS refuses it).  ``--seconds`` sets each window (default 20 s to keep ``make bench``
-short; ``--full`` = the issue's 60 s).
+Prints ``BENCH realtime_latency_p50 …``, ``BENCH realtime_latency_p99 …`` (unit ms; goal p99 ≤ 2
+ms) and ``BENCH realtime_missed_ticks …`` (unit %, goal ≤ 0.1 %) with normal scheduling, then the
+same three with ``_fifo`` appended for a second run with every node under SCHED_FIFO 10
+(``realtime_priority:=10``; skipped with a note where the OS refuses it).  ``--seconds`` sets each
+window (default 20 s to keep ``make bench`` short; ``--full`` = the issue's 60 s).
 """
 
 import argparse
@@ -119,16 +119,20 @@ def measure(seconds, priority, suffix):
             raise RuntimeError("no simulator: timing diagnostics received")
         ticks, missed = int(timing["ticks"]), int(timing["missed_ticks"])
         print(
-            f"BENCH realtime_latency_p50{suffix} ours={float(timing['latency_p50_ms']):.3f} unit=ms"
+            f"BENCH realtime_latency_p50{suffix} ours={float(timing['latency_p50_ms']):.3f} "
+            "unit=ms"
         )
         print(
-            f"BENCH realtime_latency_p99{suffix} ours={float(timing['latency_p99_ms']):.3f} unit=ms"
+            f"BENCH realtime_latency_p99{suffix} ours={float(timing['latency_p99_ms']):.3f} "
+            "unit=ms"
         )
         print(
-            f"BENCH realtime_missed_ticks{suffix} ours={100.0 * missed / max(1, ticks + missed):.3f} unit=%"
+            f"BENCH realtime_missed_ticks{suffix} "
+            f"ours={100.0 * missed / max(1, ticks + missed):.3f} unit=%"
         )
         print(
-            f"# SCHED_FIFO {priority or 'off'}, window {seconds:g} s, ticks {ticks}, missed {missed}, commands {timing['latency_count']}, "
+            f"# SCHED_FIFO {priority or 'off'}, window {seconds:g} s, ticks {ticks}, missed "
+            f"{missed}, commands {timing['latency_count']}, "
             f"max latency {timing['latency_max_ms']} ms, compute p99 {timing['compute_p99_ms']} ms"
         )
     finally:

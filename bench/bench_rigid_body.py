@@ -1,16 +1,16 @@
 """Benchmark: steps per second of our 13-state rigid-body EOM + RK4 vs JSBSim's 737 at the same dt.
 
-Ours: :class:`flight_sim.plant.ConstantForcePlant` (constant FRD force and moment plus gravity), one
-Python call per step, as the simulator node does:
+Ours: :class:`flight_sim.plant.ConstantForcePlant` (constant FRD force and moment plus gravity),
+one Python call per step, as the simulator node does:
 
 * ``rigid_body_steps``: ``plant.step(t, x, u, dt)``, the compiled whole-step RK4 kernel;
 * ``rigid_body_steps_generic``: ``integrate.RK4(plant.rhs, 13, plant.post_step).step`` (Python RK4
   driving the compiled derivative), the path a plant with a Python force model takes.
 
-Peer: JSBSim 1.3.3's bundled 737, trimmed cruise, ``fdm.run()`` at the same dt (bench/jsbsim_peer.py).
-JSBSim's step does more physics (aero tables, engines, FCS, WGS84 Earth); the comparison is the
-project's speed goal for one vehicle ("at least JSBSim's steps per second"), not a like-for-like cost.
-Prints ``BENCH <name> ours=... peer=... ratio=... unit=steps/s``.
+Peer: JSBSim 1.3.3's bundled 737, trimmed cruise, ``fdm.run()`` at the same dt
+(bench/jsbsim_peer.py).  JSBSim's step does more physics (aero tables, engines, FCS, WGS84 Earth);
+the comparison is the project's speed goal for one vehicle ("at least JSBSim's steps per second"),
+not a like-for-like cost.  Prints ``BENCH <name> ours=... peer=... ratio=... unit=steps/s``.
 """
 
 import os
@@ -21,11 +21,11 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from jsbsim_peer import jsbsim_steps_per_second  # noqa: E402
+from jsbsim_peer import jsbsim_steps_per_second  # noqa: E402 (bench dir on sys.path first)
 
-from flight_sim import rigid_body  # noqa: E402
-from flight_sim.integrate import RK4  # noqa: E402
-from flight_sim.plant import ConstantForcePlant  # noqa: E402
+from flight_sim import rigid_body  # noqa: E402 (bench dir on sys.path first)
+from flight_sim.integrate import RK4  # noqa: E402 (bench dir on sys.path first)
+from flight_sim.plant import ConstantForcePlant  # noqa: E402 (bench dir on sys.path first)
 
 DT_S = 1.0 / 120.0  # JSBSim's default step
 DURATION_S = 300.0  # simulated seconds per timed run (36 000 steps)
@@ -81,10 +81,12 @@ def main():
     ours = ours_kernel_steps_per_second()
     generic = ours_generic_steps_per_second()
     print(
-        f"BENCH rigid_body_steps ours={ours:.0f} peer={peer:.0f} ratio={ours / peer:.2f} unit=steps/s"
+        f"BENCH rigid_body_steps ours={ours:.0f} peer={peer:.0f} ratio={ours / peer:.2f} "
+        "unit=steps/s"
     )
     print(
-        f"BENCH rigid_body_steps_generic ours={generic:.0f} peer={peer:.0f} ratio={generic / peer:.2f} "
+        f"BENCH rigid_body_steps_generic ours={generic:.0f} peer={peer:.0f} "
+        f"ratio={generic / peer:.2f} "
         f"unit=steps/s"
     )
 

@@ -1,12 +1,14 @@
-"""Write ``docs/settings.md``: one table per declared settings group (name, unit, range, default, doc).
+"""Write ``docs/settings.md``: one table per declared settings group (name, unit, range, default,
+doc).
 
 Usage::
 
     python tools/settings_doc.py > docs/settings.md      # or: python tools/settings_doc.py --check
 
-The declarations live in the cores (:mod:`flight_sim.simulator_declarations`, :mod:`flight_sim.scenario.spec`,
-:mod:`flight_control.settings`, :mod:`flight_control.autopilot.gains`, :mod:`flight_control.quadrotor`);
-this tool is the application layer that gathers them.  ``--check`` exits 1 when the committed file differs.
+The declarations live in the cores (:mod:`flight_sim.simulator_declarations`,
+:mod:`flight_sim.scenario.spec`, :mod:`flight_control.settings`,
+:mod:`flight_control.autopilot.gains`, :mod:`flight_control.quadrotor`); this tool is the
+application layer that gathers them.  ``--check`` exits 1 when the committed file differs.
 """
 
 import argparse
@@ -17,10 +19,10 @@ REPO = Path(__file__).resolve().parents[1]
 if str(REPO) not in sys.path:  # run as a script from a source tree
     sys.path.insert(0, str(REPO))
 
-from flight_control import autopilot, quadrotor  # noqa: E402
-from flight_control.settings import CONTROLLER  # noqa: E402
-from flight_sim import settings, simulator_declarations  # noqa: E402
-from flight_sim.scenario import SCENARIO  # noqa: E402
+from flight_control import autopilot, quadrotor  # noqa: E402 (repo on sys.path first)
+from flight_control.settings import CONTROLLER  # noqa: E402 (repo on sys.path first)
+from flight_sim import settings, simulator_declarations  # noqa: E402 (repo on sys.path first)
+from flight_sim.scenario import SCENARIO  # noqa: E402 (repo on sys.path first)
 
 DOC = REPO / "docs" / "settings.md"
 

@@ -1,4 +1,5 @@
-"""Static stability (seed 001 "Longitudinal stability", seed 000 "Aerodynamic stability of the aircraft").
+"""Static stability (seed 001 "Longitudinal stability", seed 000 "Aerodynamic stability of the
+aircraft").
 
 Conventional aircraft (seed 001), CG and neutral point as fractions h of the mean chord c̄ from its
 leading edge::
@@ -8,12 +9,12 @@ leading edge::
     h_n = h_nwb + (a_t / a) V̄_H (1 − ∂ε/∂α) − (1/a) ∂C_mp/∂α  neutral point
     C_mα = C_Lα (h − h_n),   K_n = h_n − h > 0 for stability   static margin
 
-(the seed's slide writes "a_+" for a_t: the "+" is a lost "t").  Without tail data the margin follows
-from the derivatives alone, K_n = −C_mα / C_Lα.
+(the seed's slide writes "a_+" for a_t: the "+" is a lost "t").  Without tail data the margin
+follows from the derivatives alone, K_n = −C_mα / C_Lα.
 
 Seed-000 coefficient model: the static margin is X/ℓ_ref [calibres] with X = x_F − x_G (lengths
-positive forward), "stable if negative"; the aerodynamic centre (neutral point) is x_F = x_G + X and
-the CG must stay ahead of it: x_G > x_F.  We also report K_n = −X/ℓ_ref so that, as for an
+positive forward), "stable if negative"; the aerodynamic centre (neutral point) is x_F = x_G + X
+and the CG must stay ahead of it: x_G > x_F.  We also report K_n = −X/ℓ_ref so that, as for an
 aircraft, positive means stable.
 
 Sign checks (both seeds): C_mα < 0 (pitch), C_nβ > 0 (weathercock), C_lβ < 0 (dihedral effect),
@@ -30,6 +31,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from flight_sim.aero.coefficient_model import CoefficientAeroModel
+from flight_sim.aero.stability_derivative_model import StabilityDerivativeModel
 from flight_sim.config import ConfigReader
 
 if TYPE_CHECKING:
@@ -43,7 +45,8 @@ class TailData:
     h_cg, h_nwb : CG and wing-body neutral point, fractions of c̄ from its leading edge [-]
     a_wb, a_t : wing-body and tail lift-curve slopes [1/rad] (> 0)
     s_ref_m2, s_t_m2 : wing and tail areas [m²]; cbar_m : mean chord [m]; l_t_m : tail arm [m]
-    deps_dalpha : downwash gradient ∂ε/∂α [-] (in [0, 1)); dcmp_dalpha : propulsion ∂C_mp/∂α [1/rad]
+    deps_dalpha : downwash gradient ∂ε/∂α [-] (in [0, 1))
+    dcmp_dalpha : propulsion ∂C_mp/∂α [1/rad]
     """
 
     h_cg: float
@@ -100,10 +103,11 @@ class TailData:
 
 
 def load_tail_data(reader: ConfigReader) -> TailData:
-    """:class:`TailData` from a ``static_stability`` section (ConfigReader; errors name file and key).
+    """:class:`TailData` from a ``static_stability`` section (ConfigReader; errors name file and
+    key).
 
-    Keys: ``h_cg``, ``h_nwb``, ``a_wb``, ``a_t`` [1/rad], ``s_t_m2``, ``l_t_m``, optional ``s_ref_m2``,
-    ``cbar_m`` (default: the aero section's), ``deps_dalpha``, ``dcmp_dalpha``.
+    Keys: ``h_cg``, ``h_nwb``, ``a_wb``, ``a_t`` [1/rad], ``s_t_m2``, ``l_t_m``, optional
+    ``s_ref_m2``, ``cbar_m`` (default: the aero section's), ``deps_dalpha``, ``dcmp_dalpha``.
     """
     kw = dict(
         h_cg=reader.number("h_cg", min=-2.0, max=3.0),
@@ -152,7 +156,8 @@ def _check(name: str, value: float, wanted: str, meaning: str) -> SignCheck:
 class StaticStability:
     """Static-stability report.
 
-    static_margin : K_n (> 0 stable) in ``margin_unit`` ("chord" = fraction of c̄, "cal" = calibres ℓ_ref)
+    static_margin : K_n (> 0 stable) in ``margin_unit``
+        ("chord" = fraction of c̄, "cal" = calibres ℓ_ref)
     neutral_point, cg : positions in ``position_unit`` (fraction of c̄ aft of the leading edge, or
         metres from the nose tip positive forward); neutral_point is None when unknown
     cg_range : text of the CG positions with a positive margin
@@ -194,7 +199,8 @@ class StaticStability:
 
 
 def verdict(checks: Iterable[SignCheck]) -> str:
-    """ "statically stable" or "statically unstable in pitch/yaw/pitch and yaw" from the C_mα, C_nβ checks."""
+    """ "statically stable" or "statically unstable in pitch/yaw/pitch and yaw" from the C_mα, C_nβ
+    checks."""
     by = {c.name: c for c in checks}
     bad = [
         axis
@@ -315,13 +321,15 @@ def analyze_plant(
 ) -> StaticStability:
     """Static-stability report of a :class:`flight_sim.fixed_wing.FixedWingPlant`.
 
-    Coefficient model → :func:`analyze_coefficient_model`; stability-derivative model → with ``tail``
-    (:class:`TailData`) :func:`analyze_tail`, else :func:`analyze_derivatives`.
+    Coefficient model → :func:`analyze_coefficient_model`; stability-derivative model → with
+    ``tail`` (:class:`TailData`) :func:`analyze_tail`, else :func:`analyze_derivatives`.
     """
     aero = plant.aero
     name = plant.name
     if isinstance(aero, CoefficientAeroModel):
         return analyze_coefficient_model(aero, alpha_rad or 0.0, deltam_rad or 0.0, vehicle=name)
+    if not isinstance(aero, StabilityDerivativeModel):
+        raise TypeError(f"{name}: no static-stability analysis for {type(aero).__name__}")
     lat = dict(cn_beta=aero.cn_beta, cl_beta=aero.cl_beta, cm_q=aero.cm_q, cn_r=aero.cn_r)
     if tail is not None:
         return analyze_tail(tail, vehicle=name, **lat)
@@ -329,7 +337,8 @@ def analyze_plant(
 
 
 def tail_data_from_file(path: str | os.PathLike[str]) -> TailData | None:
-    """:class:`TailData` from the ``static_stability`` section of a vehicle file, or None if absent."""
+    """:class:`TailData` from the ``static_stability`` section of a vehicle file, or None if
+    absent."""
     r = ConfigReader.from_file(path)
     if not r.has("static_stability"):
         return None

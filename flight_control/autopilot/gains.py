@@ -1,6 +1,8 @@
-"""Gains of the autopilot loops (:mod:`flight_control.autopilot`): frozen dataclasses validated on construction.
+"""Gains of the autopilot loops (:mod:`flight_control.autopilot`): frozen dataclasses validated on
+construction.
 
-Units: SI and radians; the seed's values are the defaults (see the package docstring for their sources).
+Units: SI and radians; the seed's values are the defaults (see the package docstring for their
+sources).
 """
 
 from __future__ import annotations
@@ -15,8 +17,8 @@ from flight_sim.settings import Setting, SettingGroup
 PITCH_VARIANTS: tuple[str, ...] = ("P", "PI", "PID")
 
 
-#: Surface deflection limit |δ − δ_trim|: 60 deg, the gains files' bound (the dataclasses allowed 90 deg,
-#: a hinge at right angles; no surface of the project's vehicles moves beyond 30 deg).
+#: Surface deflection limit |δ − δ_trim|: 60 deg, the gains files' bound (the dataclasses allowed
+#: 90 deg, a hinge at right angles; no surface of the project's vehicles moves beyond 30 deg).
 _SURFACE_LIMIT: dict[str, Any] = dict(min=math.radians(0.1), max=math.radians(60.0))
 #: Surface rate limit: (0, 1000] deg/s, or inf = none.
 _SURFACE_RATE: dict[str, Any] = dict(
@@ -25,7 +27,8 @@ _SURFACE_RATE: dict[str, Any] = dict(
 #: Gain of either sign / non-negative gain bound (the files' [-100, 100]).
 _GAIN: dict[str, Any] = dict(min=-100.0, max=100.0)
 _GAIN_POS: dict[str, Any] = dict(min=0.0, max=100.0)
-#: Commanded bank limit |φ_r|: [1, 80] deg (80 deg: the simulator's bank limit, flight_sim.settings).
+#: Commanded bank limit |φ_r|: [1, 80] deg (80 deg: the simulator's bank limit,
+#: flight_sim.settings).
 _PHI_REF: dict[str, Any] = dict(min=math.radians(1.0), max=math.radians(80.0))
 #: Commanded pitch limits: ±45 deg (the files' bound; the dataclass allowed ±90 deg).
 _THETA_REF: dict[str, Any] = dict(min=-math.radians(45.0), max=math.radians(45.0))
@@ -257,7 +260,8 @@ class PitchHoldGains:
         PITCH_HOLD.check(self)  # the declared ranges (one declaration: files, nodes, docs)
 
     def pid_gains(self, trim: float = 0.0) -> PIDGains:
-        """The equivalent :class:`PIDGains` (limits centred on the trim deflection ``trim`` [rad])."""
+        """The equivalent :class:`PIDGains` (limits centred on the trim deflection ``trim``
+        [rad])."""
         ki = self.k * self.integral_per_s if self.variant in ("PI", "PID") else 0.0
         kd = self.k * self.derivative_s if self.variant == "PID" else 0.0
         return PIDGains(
@@ -305,10 +309,13 @@ class YawDamperGains:
 
     Attributes
     ----------
-    k_r : float                 k_r [rad δr/(rad/s)] = [s]; seed −1.9 (see module docstring for the sign)
-    washout_omega0_radps : float  washout corner ω0 [rad/s] (seed 0.1); 0 = no washout (pure r feedback)
-    k_beta : float              sideslip feedback δr −= k_β β [rad/rad] (≥ 0; seed 0): turn coordination,
-                                positive β (air from the right) → δr < 0 (nose right, into the wind)
+    k_r : float                 k_r [rad δr/(rad/s)] = [s]; seed −1.9 (see module docstring for
+                                the sign)
+    washout_omega0_radps : float  washout corner ω0 [rad/s] (seed 0.1); 0 = no washout (pure r
+                                feedback)
+    k_beta : float              sideslip feedback δr −= k_β β [rad/rad] (≥ 0; seed 0): turn
+                                coordination, positive β (air from the right) → δr < 0 (nose
+                                right, into the wind)
     rudder_limit_rad : float    |δr − δr_trim| limit [rad]
     rudder_rate_radps : float   δr rate limit [rad/s] (inf = none)
     """
@@ -341,8 +348,9 @@ class RollGains:
     ----------
     k_p : float                 inner gain [rad δa/(rad/s)] = [s] (seed −1)
     k_phi : float               outer gain [1/s] (seed 1.5)
-    ki_phi_per_s2 : float       outer-loop integral gain [1/s²] (≥ 0; seed 0): p_r += k_iφ ∫(φ_r − φ);
-                                removes the bank error of a P loop, which needs a steady δa in a turn
+    ki_phi_per_s2 : float       outer-loop integral gain [1/s²] (≥ 0; seed 0): p_r += k_iφ
+                                ∫(φ_r − φ); removes the bank error of a P loop, which needs a
+                                steady δa in a turn
     p_ref_limit_radps : float   |p_r| limit [rad/s]
     phi_ref_limit_rad : float   |φ_r| limit [rad]
     aileron_limit_rad : float   |δa − δa_trim| limit [rad]

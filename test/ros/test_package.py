@@ -1,10 +1,13 @@
 """The package installs and runs the way users start it.
 
-* ``ros2 run flight_stack <exe>`` resolves ``ament_index_python.get_package_prefix('flight_stack')``
-  through the ament index marker and runs ``<prefix>/lib/flight_stack/<exe>``: test exactly that
-  lookup with ``AMENT_PREFIX_PATH`` pointing at the venv (the ``ros2`` CLI is not on this machine).
-* A real rclpy node started as a subprocess from the venv publishes; this process receives it over DDS.
-* That the two cores import no ROS module is checked with the whole layer table in test/test_layers.py.
+* ``ros2 run flight_stack <exe>`` resolves
+  ``ament_index_python.get_package_prefix('flight_stack')`` through the ament index marker and runs
+  ``<prefix>/lib/flight_stack/<exe>``: test exactly that lookup with ``AMENT_PREFIX_PATH`` pointing
+  at the venv (the ``ros2`` CLI is not on this machine).
+* A real rclpy node started as a subprocess from the venv publishes; this process receives it over
+  DDS.
+* That the two cores import no ROS module is checked with the whole layer table in
+  test/test_layers.py.
 """
 
 import os
@@ -12,7 +15,6 @@ import subprocess
 import sys
 from pathlib import Path
 from xml.etree import ElementTree
-
 
 from conftest import REPO
 
@@ -58,7 +60,8 @@ def test_ros2_run_lookup_finds_every_executable_in_venv():
     env = dict(os.environ, AMENT_PREFIX_PATH=str(VENV))
     code = (
         "from ament_index_python.packages import get_package_prefix, get_package_share_directory;"
-        "print(get_package_prefix('flight_stack')); print(get_package_share_directory('flight_stack'))"
+        "print(get_package_prefix('flight_stack')); "
+        "print(get_package_share_directory('flight_stack'))"
     )
     out = subprocess.run(
         [sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=60
@@ -76,7 +79,10 @@ def test_ros2_run_lookup_finds_every_executable_in_venv():
 
 def test_lookup_fails_for_unknown_package():
     env = dict(os.environ, AMENT_PREFIX_PATH=str(VENV))
-    code = "from ament_index_python.packages import get_package_prefix; get_package_prefix('no_such_pkg_xyz')"
+    code = (
+        "from ament_index_python.packages import get_package_prefix; "
+        "get_package_prefix('no_such_pkg_xyz')"
+    )
     out = subprocess.run(
         [sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=60
     )

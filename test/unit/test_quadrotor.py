@@ -28,7 +28,7 @@ def plant(request):
     return load_vehicle(request.param)
 
 
-# ---------------------------------------------------------------------------------------------- mixer
+# ------------------------------------------------------------------------------------------- mixer
 def test_mixer_times_inverse_is_identity(plant):
     p = plant.params
     np.testing.assert_allclose(p.mixer @ p.mixer_inv, np.eye(4), atol=1e-12)
@@ -66,7 +66,7 @@ def test_rotor_forces_and_torques_from_rotor_speeds(plant):
     assert wrench[3] == pytest.approx(p.k_m_m * (-f[0] + f[1] - f[2] + f[3]), rel=1e-12)
 
 
-# ---------------------------------------------------------------------------------------------- plant
+# ------------------------------------------------------------------------------------------- plant
 def test_hover_is_an_equilibrium(plant):
     p = plant.params
     assert p.hover_omega_radps == pytest.approx(
@@ -95,7 +95,8 @@ def test_rhs_agrees_with_rigid_body_core(plant):
 
 
 def test_drag_force_and_moment_formulas():
-    """Seed: drag force −ν V_a v, drag moment −μ |ω| ω; wind enters through the air-relative velocity."""
+    """Seed: drag force −ν V_a v, drag moment −μ |ω| ω; wind enters through the air-relative
+    velocity."""
     plant = load_vehicle("x500")
     p = plant.params
     x = plant.initial_state()
@@ -140,7 +141,7 @@ def test_motor_lag_and_speed_limits():
         rk.step(k * tau / n, x, cmd, tau / n)
     target = np.array([w0 + 200.0, w0 - 200.0, p.omega_max_radps, p.omega_min_radps])
     np.testing.assert_allclose(x[13:17], w0 + (target - w0) * (1.0 - math.exp(-1.0)), rtol=1e-9)
-    for k in range(20 * n):
+    for _ in range(20 * n):
         rk.step(0.0, x, cmd, tau / n)
     assert np.all(x[13:17] <= p.omega_max_radps + 1e-9) and np.all(
         x[13:17] >= p.omega_min_radps - 1e-9
@@ -155,7 +156,7 @@ def test_state_and_input_names():
     )
 
 
-# ---------------------------------------------------------------------------------------------- vehicle data
+# ------------------------------------------------------------------------------------ vehicle data
 def test_vehicle_files_hold_the_published_values():
     cf = load_vehicle(
         "crazyflie"
@@ -173,7 +174,7 @@ def test_vehicle_files_hold_the_published_values():
         assert 1.5 < 4 * p.thrust_max_n / (p.mass_kg * G0_MPS2) < 2.5
 
 
-# ---------------------------------------------------------------------------------------------- bad files
+# --------------------------------------------------------------------------------------- bad files
 GOOD = (VEHICLE_DIR / "minidrone.yaml").read_text()
 
 
@@ -249,13 +250,13 @@ def test_params_validation_refuses_bad_values_directly():
             quadrotor_params.QuadrotorParams(**{**base, key: value})
 
 
-# ---------------------------------------------------------------------------------------------- linearization
+# ----------------------------------------------------------------------------------- linearization
 def test_hover_linearization_equals_seed_analytic_model(plant):
     p = plant.params
     lm = ql.linearize_hover(plant)
     a, b = ql.seed_hover_matrices(p.mass_kg, p.inertia_diag_kgm2, p.g_mps2)
-    # Central differences with h = 1e-6: truncation-free for this model except the drag terms, whose
-    # derivative at 0 is ν h ~ 1e-7 (the seed: drag drops out at hover).
+    # Central differences with h = 1e-6: truncation-free for this model except the drag terms,
+    # whose derivative at 0 is ν h ~ 1e-7 (the seed: drag drops out at hover).
     np.testing.assert_allclose(lm.A, a, atol=1e-6)
     np.testing.assert_allclose(lm.B, b, rtol=1e-8, atol=1e-9)
     assert lm.x_names == rigid_body.EULER_STATE_NAMES and lm.u_names == (
@@ -272,8 +273,9 @@ def test_drag_drops_out_of_the_hover_model():
     heavy = dataclasses.replace(p, drag_nu_kgpm=50.0, drag_mu_kgm2=5.0)
     coarse = ql.linearize_hover(quadrotor.QuadrotorPlant(heavy), abs_step=1e-4).A[6:12, 6:12]
     fine = ql.linearize_hover(quadrotor.QuadrotorPlant(heavy), abs_step=1e-6).A[6:12, 6:12]
-    # Central differences of −c x|x| give −c h: the residue shrinks with the step (a true derivative would
-    # not), so the limit is 0.  At h = 1e-6 the residue is below 1e-3 against g ≈ 9.8 in the same matrix.
+    # Central differences of −c x|x| give −c h: the residue shrinks with the step (a true
+    # derivative would not), so the limit is 0.  At h = 1e-6 the residue is below 1e-3 against g ≈
+    # 9.8 in the same matrix.
     assert np.max(np.abs(coarse)) > 1e-3
     np.testing.assert_allclose(
         fine, coarse * 1e-2, rtol=1e-6, atol=1e-8
@@ -327,7 +329,8 @@ def test_decouple_refuses_a_non_hover_point():
 
 
 def test_attitude_kinematics_use_the_quaternion_beyond_90_deg_pitch():
-    """Integration is singularity-free: a constant q = 1 rad/s pitch rate passes θ = 90° smoothly."""
+    """Integration is singularity-free: a constant q = 1 rad/s pitch rate passes θ = 90°
+    smoothly."""
     plant = quadrotor.QuadrotorPlant(
         dataclasses.replace(load_vehicle("x500").params, drag_mu_kgm2=0.0)
     )
@@ -343,8 +346,9 @@ def test_attitude_kinematics_use_the_quaternion_beyond_90_deg_pitch():
 
 
 def test_compiled_whole_step_equals_generic_rk4_over_the_plant_rhs():
-    """The simulator integrates with ``QuadrotorPlant.step`` (compiled RK4) when it exists; it must be the
-    same RK4 as ``integrate.RK4`` over ``plant.rhs`` (round-off only: 1e-9 relative over 200 steps)."""
+    """The simulator integrates with ``QuadrotorPlant.step`` (compiled RK4) when it exists; it must
+    be the same RK4 as ``integrate.RK4`` over ``plant.rhs`` (round-off only: 1e-9 relative over 200
+    steps)."""
     import numpy as np
 
     from flight_sim.integrate import RK4

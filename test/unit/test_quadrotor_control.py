@@ -1,10 +1,11 @@
-"""Quadrotor autopilot: pole placement, LQR, nonlinear closed loop (issue 4; seed 001 "Control law").
+"""Quadrotor autopilot: pole placement, LQR, nonlinear closed loop (issue 4; seed 001 "Control
+law").
 
-References: seed 001's gain formulas k1 = 2ζω_n I_x, k2 = ω_n² I_x, k4 = 1/T_y = 0.2 and its closed-loop
-A − BK; the seed's settling estimates 4.6/(ζω_n) (inner) and ≈ 5 T (outer); LQR optimality
-(x0ᵀ P x0 is the least quadratic cost of any stabilising state feedback, Kalman 1960) with P checked
-against scipy's Riccati solver; the static force balance of a hovering vehicle in a steady wind.
-Simulations: RK4 at 200-500 Hz on the full nonlinear 17-state plant with motor lag.
+References: seed 001's gain formulas k1 = 2ζω_n I_x, k2 = ω_n² I_x, k4 = 1/T_y = 0.2 and its
+closed-loop A − BK; the seed's settling estimates 4.6/(ζω_n) (inner) and ≈ 5 T (outer); LQR
+optimality (x0ᵀ P x0 is the least quadratic cost of any stabilising state feedback, Kalman 1960)
+with P checked against scipy's Riccati solver; the static force balance of a hovering vehicle in a
+steady wind.  Simulations: RK4 at 200-500 Hz on the full nonlinear 17-state plant with motor lag.
 """
 
 import math
@@ -55,7 +56,7 @@ def minidrone():
     return fq.controller_from_files("minidrone")
 
 
-# ---------------------------------------------------------------------------------------------- design
+# ------------------------------------------------------------------------------------------ design
 def test_pole_placement_gains_are_the_seeds_formulas(minidrone):
     plant, ctl, rep = minidrone
     spec = fq.load_gains("quad_minidrone").pole_placement
@@ -126,7 +127,7 @@ def test_lqr_matches_riccati_and_beats_pole_placement_cost(minidrone):
         p = scipy.linalg.solve_continuous_are(model.A, model.B, w.Q, w.R)
         np.testing.assert_allclose(k_lqr, (np.linalg.solve(w.R, model.B.T @ p)).ravel(), rtol=1e-6)
 
-        def cost(k):  # J = x0ᵀ X x0 with A_clᵀ X + X A_cl + Q + Kᵀ R K = 0
+        def cost(k, model=model, w=w):  # J = x0ᵀ X x0 with A_clᵀ X + X A_cl + Q + Kᵀ R K = 0
             a_cl = fq.closed_loop(model, k)
             kk = np.asarray(k).reshape(1, -1)
             x = scipy.linalg.solve_continuous_lyapunov(a_cl.T, -(w.Q + kk.T @ w.R @ kk))
@@ -134,7 +135,8 @@ def test_lqr_matches_riccati_and_beats_pole_placement_cost(minidrone):
 
         assert cost(k_lqr) == pytest.approx(x0 @ p @ x0, rel=1e-6)
         assert cost(k_lqr) < cost(k_pp)
-    # Both designs' step responses on the linear lateral model settle; LQR (these weights) is faster.
+    # Both designs' step responses on the linear lateral model settle; LQR (these weights) is
+    # faster.
     ts = {}
     for label, k in (("pp", pp.gains.k_lat), ("lqr", lq.gains.k_lat)):
         sys = control.ss(fq.closed_loop(models.lateral, k), np.zeros((4, 1)), np.eye(4), 0)
@@ -145,7 +147,7 @@ def test_lqr_matches_riccati_and_beats_pole_placement_cost(minidrone):
     assert ts["pp"] == pytest.approx(5.0 * gf.pole_placement.position_time_constant_s, rel=0.2)
 
 
-# ---------------------------------------------------------------------------------------------- allocation
+# -------------------------------------------------------------------------------------- allocation
 def test_allocation_is_the_mixer_inverse_inside_the_limits():
     p = load_vehicle("x500").params
     w = np.array([-p.mass_kg * G0_MPS2, 0.3, -0.2, 0.05])
@@ -169,7 +171,7 @@ def test_allocation_keeps_attitude_first_when_rotors_saturate():
     assert 0.0 <= achieved[3] < w[3]
 
 
-# ---------------------------------------------------------------------------------------------- nonlinear
+# --------------------------------------------------------------------------------------- nonlinear
 @pytest.mark.parametrize("vehicle", VEHICLES)
 def test_hover_holds_position_within_1cm_for_30s(vehicle):
     plant, ctl, _ = fq.controller_from_files(vehicle)
@@ -265,7 +267,8 @@ def test_steady_wind_offset_matches_static_balance(minidrone):
 
 
 def test_wind_gust_rejection_is_bounded(minidrone):
-    """A 1-cosine gust (peak 3 m/s, 2 s): deviation below the steady-wind offset of the peak, then back."""
+    """A 1-cosine gust (peak 3 m/s, 2 s): deviation below the steady-wind offset of the peak, then
+    back."""
     plant0, _, rep = minidrone
     p = plant0.params
     peak, length = 3.0, 2.0
@@ -309,7 +312,7 @@ def test_lqr_nonlinear_step_settles_as_its_linear_model_predicts():
     np.testing.assert_allclose(np.interp(tl, t, xs[:, 1]), yl, atol=0.02)
 
 
-# ---------------------------------------------------------------------------------------------- bad input
+# --------------------------------------------------------------------------------------- bad input
 def test_bad_gains_file_is_refused_naming_file_and_key(tmp_path):
     from pathlib import Path
 
@@ -351,7 +354,7 @@ def test_setpoint_and_spec_validation():
     assert fq.QuadSetpoint.from_array(sp.to_array()) == sp
 
 
-# ---------------------------------------------------------------------------------------------- kernels
+# ----------------------------------------------------------------------------------------- kernels
 def test_compiled_kernels_equal_their_python_source(minidrone):
     """numba kernels (no fastmath) reproduce the interpreted source to round-off."""
     from flight_sim import quadrotor_kernels as fsq
