@@ -152,7 +152,8 @@ def test_state_and_input_names():
     assert quadrotor.QuadrotorPlant.INPUT_NAMES == ("rotor_0", "rotor_1", "rotor_2", "rotor_3")
     assert quadrotor.QuadrotorPlant.INPUT_UNITS == ("rad/s",) * 4
     assert (
-        quadrotor_params.STATE_NAMES[:13] == rigid_body.STATE_NAMES and len(quadrotor_params.STATE_NAMES) == 17
+        quadrotor_params.STATE_NAMES[:13] == rigid_body.STATE_NAMES
+        and len(quadrotor_params.STATE_NAMES) == 17
     )
 
 
