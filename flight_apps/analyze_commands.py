@@ -1,6 +1,8 @@
 """The commands of ``flight-analyze`` (trim, linearize, modes, tf, stability; the parser and the
 ``bag`` dispatch are in :mod:`flight_apps.analyze`): each ``cmd_<name>(args, out)`` writes tables
 or a JSON document to ``out`` and returns the exit status; a user error raises :class:`CliError`.
+Size: five sibling commands on one set of plant/trim/linear-model helpers (``_plant``,
+``_trim_point``, ``_linear``).
 """
 
 import json

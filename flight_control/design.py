@@ -1,5 +1,7 @@
 """Gain design for the autopilot loops: the seeds' linear models and the procedures that pick each
 gain.
+Size: each seed model sits with the procedure that picks gains on it, with the provenance of
+its numbers; the gain types are in flight_control.autopilot.gains.
 
 Linear models
 -------------

@@ -1,4 +1,6 @@
 """Message <-> core conversions for the simulator and controller nodes.
+Size: every message <-> core conversion and parameter descriptor of the nodes (one module
+converts); the spin loop and shutdown order are already in spin.py / node_shutdown.py.
 
 Frames (REP-103, and :mod:`flight_sim.frames`): the core works in NED (world) / FRD (body); ROS
 messages use ENU ``odom`` (world) / FLU ``base_link`` (body).  ``v_enu = P v_ned`` with P =

@@ -3,6 +3,8 @@ output names and units and the operating point), and :func:`state_kind`, which r
 physical kind of a state name.  Produced by :mod:`flight_sim.linearize` and
 :mod:`flight_sim.quadrotor_linear`; ``flight_control.analysis.linear_model`` re-exports it for the
 analysis tools.
+Size: one dataclass whose validation, index lookups and sub-model methods all keep the names,
+units and operating point consistent with the matrices.
 """
 
 import math

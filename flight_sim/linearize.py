@@ -1,4 +1,6 @@
 """Numerical linearization: central-difference Jacobians of any ``f(x, u) -> ẋ``.
+Size: the generic Jacobians and the vehicle-form extractions built on them share the step sizes
+and right-hand-side conventions; the model type is already in linear_model.py.
 
 Vehicle-specific extraction (fixed-wing longitudinal / lateral forms, quadrotor hover subsystems)
 builds on :func:`jacobians`.  Fixed wing (issue 3, section 3): :func:`linearize` (12-state Euler

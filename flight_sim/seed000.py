@@ -1,6 +1,8 @@
 """Seed 000 ("Control of aircraft"): the equilibrium by successive approximation
 (:mod:`flight_sim.seed000_trim`), the analytic longitudinal derivatives and the (V, γ, α, q, θ, z)
 state-space model.
+Size: derivatives, state-space matrices, point model and vehicle all use the seed's one
+(V, γ, α, q, θ, z) convention; the trim iteration is already in seed000_trim.py.
 
 Everything here works on the coefficient model of :mod:`flight_sim.aero.coefficient_model`.
 

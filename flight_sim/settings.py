@@ -1,4 +1,6 @@
 """Settings declared once: name, unit, range, default and a one-line doc per setting.
+Size: :class:`Setting` holds every view of one setting (check, YAML, ROS parameter, CLI option,
+docs row) so they cannot disagree; splitting it would undo exactly that.
 
 A :class:`Setting` is the one source of a setting's limits; everything that checks or shows one is
 produced from it, so the limits cannot disagree:

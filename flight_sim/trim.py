@@ -1,4 +1,6 @@
 """General numerical trim of the full nonlinear fixed-wing model (scipy.optimize.least_squares).
+Size: spec, residuals, bounds, initial guess and result of one least-squares problem, tied
+together by the layout of its unknowns (``_layout`` / ``_unpack``).
 
 Trim conditions (:class:`TrimSpec`), all at a given airspeed V_a [m/s], altitude h [m] and
 air-relative flight-path angle γ [rad] (γ > 0 climbing), heading ψ [rad]:

@@ -1,4 +1,6 @@
 """Network-namespace helpers for the tests that put DDS on a real interface (test_netns.py).
+Size: :class:`VethPair` and its subclass :class:`DelayLink` share the namespace lifecycle and
+the capability probes that decide whether the tests can run.
 
 :class:`VethPair` creates two namespaces joined by a veth pair, each end with an address in a
 private /24 (``10.203.<n>.1`` and ``.2``), loopback up and a multicast route on the veth (Fast DDS

@@ -1,5 +1,7 @@
 """Real-time soak: the simulator, its controllers and the logger at 100 Hz for N minutes (``make
 soak``).
+Size: one script: :func:`run` starts the suite, samples RSS and tick statistics and judges them
+against one set of thresholds; the helpers around it exist only for that run.
 
 Usage::
 

@@ -1,4 +1,6 @@
 """Modal analysis of a :class:`~flight_control.analysis.linear_model.LinearModel`.
+Size: the seeds' low-order approximations are judged against the modes named here
+(:func:`find_mode`, :func:`damping`); the two halves change together.
 
 Eigenvalues λ = σ ± iω_d give (seed 001 "Eigenvectors", seed 000 ``mdamp``):
 

@@ -1,5 +1,7 @@
 """Gains of the autopilot loops (:mod:`flight_control.autopilot`): frozen dataclasses validated on
 construction.
+Size: each loop's SettingGroup (names, units, ranges) sits next to the frozen dataclass it
+validates, seven pairs; the gains-file reader is already in gains_file.py.
 
 Units: SI and radians; the seed's values are the defaults (see the package docstring for their
 sources).

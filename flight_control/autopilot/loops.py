@@ -1,5 +1,7 @@
 """The autopilot loops (:mod:`flight_control.autopilot`): one class per loop, all with the same
 interface.
+Size: eight loop classes on one base (:class:`_Loop`: engage, hold, bumpless gain change); the
+shared interface is the point of the module, so the loops stay side by side.
 
 Each loop wraps one :class:`flight_control.pid.PID` built from its gains dataclass
 (:mod:`flight_control.autopilot.gains`); the laws, sign conventions and the seed's values are in

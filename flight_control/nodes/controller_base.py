@@ -1,4 +1,6 @@
 """Common machinery of the controller nodes (one autopilot loop per process), docs/topics.md.
+Size: one base class whose state intake, watchdog, setpoints and publishing share each
+controller's lockstep bookkeeping; gain parameters and sampling are in controller_gains/_sample.
 
 A controller node
 

@@ -1,5 +1,7 @@
 """Stability-derivative aerodynamic model of seed 001 ("Conventional A/C forces", "Stability
 derivatives").
+Size: the derivative dataclass, its compiled force/moment kernel and the Etkin loader share one
+coefficient layout (:meth:`StabilityDerivativeModel.to_array`); apart, they would drift.
 
 Coefficients (seed 001 nondimensionalization table: forces by ½ρV²S, pitching moment by ½ρV²S c̄,
 rolling/yawing moments by ½ρV²S b; rates q̂ = q c̄/(2V), α̇̂ = α̇ c̄/(2V), p̂ = p b/(2V), r̂ = r b/(2V)):

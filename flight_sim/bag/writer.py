@@ -1,4 +1,6 @@
 """rosbag2-compatible bag writer: ``metadata.yaml`` plus chunked, compressed MCAP files.
+Size: one writer class whose chunking, canonical rewrite and metadata share its open-file state;
+MCAP records and schemas are already in mcap_file.py / schema.py.
 
 What the files contain (so that ``ros2 bag info``/``play``, Foxglove, the ``mcap`` library and the
 ``rosbags`` library accept them):

@@ -1,4 +1,6 @@
 """``analysis`` node: records topics into a rosbag2-compatible MCAP bag and serves linear models.
+Size: one node class holding the recorder's subscriptions, QoS matching and writer; the bag
+format, clock stamps and linear-model answer are in bag.writer / bag.simclock / linearize_service.
 
 Recording
 ---------

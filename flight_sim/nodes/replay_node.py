@@ -1,5 +1,7 @@
 """``replay BAG``: play a recorded bag with its recorded timing, publishing ``/clock`` from the
 bag.
+Size: the replay tool's options and the node that plays them, one command; bag reading and the
+command comparison are already in flight_sim.bag.reader / flight_sim.bag.compare.
 
 Usage::
 

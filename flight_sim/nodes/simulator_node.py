@@ -1,5 +1,7 @@
 """``simulator``: the vehicle simulation as a ROS 2 node (topics, QoS and protocol:
 docs/topics.md).
+Size: one node class whose callbacks share the simulation, pacer and failsafe state; parameters,
+frames and diagnostics are already in simulator_parameters / _frames / _diagnostics.py.
 
 The physics, command hold, failsafe and lockstep bookkeeping live in
 :class:`flight_sim.simulation.Simulation`, the halt / stop / real-time catch-up rules in

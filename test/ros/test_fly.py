@@ -1,4 +1,6 @@
 """Multi-process tests of the scenario launcher ``fly`` (topic level, HIL style).
+Size: every case drives ``fly`` through one harness (``_fly``, the process-tree helpers), and the
+file doubles as the user's controller script the cases launch.
 
 Every test runs ``fly`` as a subprocess on its own ROS_DOMAIN_ID with localhost discovery
 (``ros_env``), with an explicit wall-clock timeout, and checks its exit status; the nodes ``fly``

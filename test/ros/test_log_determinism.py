@@ -1,4 +1,6 @@
 """Issue 8: two lockstep runs give bit-identical logs (``analysis`` parameter ``deterministic``).
+Size: writer, node and launcher cases of one guarantee, on shared bag-building, hashing and
+diffing helpers (``write_bag``, ``bag_hashes``, ``first_difference``).
 
 * Writer core (no ROS): the same messages, declared and delivered in different orders, with
   duplicates and flushes at different points, give byte-identical ``.mcap`` files and

@@ -4,6 +4,7 @@ test process is a *probe* node (in-process rclpy on its own context) that plays 
 participant, so every frame advances only when the test says so.  Waits are on events (a message
 with a given stamp, a service), each with an explicit wall-clock timeout; exit codes are checked
 after SIGINT/SIGTERM.
+Size: the cases share the :class:`Probe` lockstep participant and the start/stop harness.
 
 References: REP-103 (ENU world, FLU body; yaw measured from east, counter-clockwise), the Etkin 747
 flight condition (40,000 ft = 12,192 m, level flight so the accelerometer reads +g up in FLU with

@@ -1,4 +1,6 @@
 """Closed-loop linear analysis of the autopilot loops against the figures printed in the seeds.
+Size: every case checks a loop of flight_control.design against the same transcribed seed
+models and gain files; the nonlinear checks are already in test_autopilot_nonlinear.py.
 
 Reference models (transcribed in flight_control.design with provenance):
 * seed 001, Boeing 747 at 40,000 ft / M 0.8: A_lon, B_lon, A_lat, L'_δa = −0.1431 (rest of B_lat

@@ -1,5 +1,7 @@
 """Quadrotor autopilot: pole placement, LQR, nonlinear closed loop (issue 4; seed 001 "Control
 law").
+Size: the design, allocation and closed-loop cases share ``simulate``, ``settling_time`` and the
+``minidrone`` fixture.
 
 References: seed 001's gain formulas k1 = 2ζω_n I_x, k2 = ω_n² I_x, k4 = 1/T_y = 0.2 and its
 closed-loop A − BK; the seed's settling estimates 4.6/(ζω_n) (inner) and ≈ 5 T (outer); LQR
