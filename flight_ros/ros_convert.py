@@ -20,13 +20,14 @@ import sys
 import numpy as np
 import rclpy
 import rclpy.executors
-from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, ParameterType
 from rclpy.executors import ExternalShutdownException
 
+from flight_ros import parameters
 from flight_ros.node_shutdown import construct_node, init_ros, stop_signal_handling
 from flight_ros.spin import spin_fast
 from flight_sim import frames, rigid_body
 from flight_sim.simtime import NS_PER_S
+from flight_sim.simulator_declarations import REALTIME_PRIORITY
 
 ODOM_FRAME = "odom"
 BASE_FRAME = "base_link"
@@ -207,67 +208,8 @@ def is_finite_all(values):
 
 # ------------------------------------------------------------------------------------------------
 # Node plumbing shared by the simulator and the controller nodes (kept here so every node adapter
-# uses one implementation of parameter descriptors and of the main()/shutdown pattern).
-
-
-def float_descriptor(description, lo=None, hi=None, read_only=False):
-    """ParameterDescriptor for a double, with an inclusive range [lo, hi] when both are given."""
-    d = ParameterDescriptor(
-        description=description, type=ParameterType.PARAMETER_DOUBLE, read_only=read_only
-    )
-    if lo is not None and hi is not None:
-        d.floating_point_range = [
-            FloatingPointRange(from_value=float(lo), to_value=float(hi), step=0.0)
-        ]
-    return d
-
-
-def int_descriptor(description, lo, hi, read_only=False):
-    return ParameterDescriptor(
-        description=description,
-        type=ParameterType.PARAMETER_INTEGER,
-        read_only=read_only,
-        integer_range=[IntegerRange(from_value=int(lo), to_value=int(hi), step=1)],
-    )
-
-
-def typed_descriptor(description, type_name, read_only=False, constraints=""):
-    """Descriptor for 'string', 'bool', 'double_array', 'string_array' parameters."""
-    types = {
-        "string": ParameterType.PARAMETER_STRING,
-        "bool": ParameterType.PARAMETER_BOOL,
-        "double_array": ParameterType.PARAMETER_DOUBLE_ARRAY,
-        "string_array": ParameterType.PARAMETER_STRING_ARRAY,
-    }
-    return ParameterDescriptor(
-        description=description,
-        type=types[type_name],
-        read_only=read_only,
-        additional_constraints=constraints,
-    )
-
-
-def descriptor_from_setting(setting, read_only=None):
-    """ParameterDescriptor of a :class:`flight_sim.settings.Setting`: its type, one-line doc with
-    unit and range, the range in the parameter's units
-    (:meth:`~flight_sim.settings.Setting.param_range`; none when open-ended or admitting inf: the
-    core's check refuses those values), ``additional_constraints`` = the choices of a string
-    setting, and read-only as declared unless ``read_only`` says otherwise."""
-    ro = setting.read_only if read_only is None else read_only
-    rng = setting.param_range()
-    if setting.kind == "float":
-        return float_descriptor(setting.param_doc(), *(rng or (None, None)), read_only=ro)
-    if setting.kind == "int":
-        return int_descriptor(setting.param_doc(), *rng, read_only=ro)
-    names = {
-        "str": "string",
-        "bool": "bool",
-        "float_array": "double_array",
-        "str_array": "string_array",
-    }
-    return typed_descriptor(
-        setting.param_doc(), names[setting.kind], ro, "|".join(setting.choices)
-    )
+# uses one implementation of the main()/shutdown pattern; the parameter descriptors are
+# flight_ros.parameters).
 
 
 def make_executor():
@@ -285,19 +227,13 @@ def make_executor():
     return rclpy.executors.SingleThreadedExecutor()
 
 
-REALTIME_PRIORITY_DESCRIPTION = (
-    "SCHED_FIFO priority 1..99 of every thread of the process (its DDS threads "
-    "included); 0 = normal scheduling. Needs root or CAP_SYS_NICE"
-)
-
-
 def declare_realtime_priority(node):
-    """Declare the read-only ``realtime_priority`` parameter (see
-    :func:`apply_realtime_priority`)."""
-    return int(
-        node.declare_parameter(
-            "realtime_priority", 0, int_descriptor(REALTIME_PRIORITY_DESCRIPTION, 0, 99, True)
-        ).value
+    """Declare the read-only ``realtime_priority`` parameter from its declaration
+    (:data:`flight_sim.simulator_declarations.REALTIME_PRIORITY`; see
+    :func:`apply_realtime_priority`); returns the checked value."""
+    s = REALTIME_PRIORITY
+    return s.check(
+        node.declare_parameter(s.param, s.default, parameters.descriptor_from_setting(s)).value
     )
 
 

@@ -210,8 +210,28 @@ TRIM = SettingGroup(
     (TRIM_ALTITUDE_M,),
 )
 
+#: Every node process's scheduling (simulator and controllers; applied by
+#: ``ros_convert.apply_realtime_priority``): the SCHED_FIFO priorities Linux offers, 1..99.
+REALTIME_PRIORITY = Setting(
+    "realtime_priority",
+    "-",
+    "SCHED_FIFO priority 1..99 of every thread of the process (its DDS threads included); "
+    "0 = normal scheduling. Needs root or CAP_SYS_NICE",
+    0,
+    kind="int",
+    min=0,
+    max=99,
+    read_only=True,
+)
+
+PROCESS = SettingGroup(
+    "node processes",
+    "Parameters of the simulator and of every controller node's process.",
+    (REALTIME_PRIORITY,),
+)
+
 #: The plant core's groups, in docs order.
-GROUPS = (SIMULATOR, INITIAL, TRIM)
+GROUPS = (SIMULATOR, INITIAL, TRIM, PROCESS)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -7,7 +7,8 @@ Usage::
 
 The declarations live in the cores (:mod:`flight_sim.simulator_declarations`,
 :mod:`flight_sim.scenario.spec`, :mod:`flight_control.settings`,
-:mod:`flight_control.autopilot.gains`, :mod:`flight_control.quadrotor`); this tool is the
+:mod:`flight_control.autopilot.gains`, :mod:`flight_control.quadrotor`,
+:mod:`flight_sim.recorder_declarations`); this tool is the
 application layer that gathers them.  ``--check`` exits 1 when the committed file differs.
 """
 
@@ -20,8 +21,15 @@ if str(REPO) not in sys.path:  # run as a script from a source tree
     sys.path.insert(0, str(REPO))
 
 from flight_control import autopilot, quadrotor  # noqa: E402 (repo on sys.path first)
+from flight_control.quadrotor.gains_file import (  # noqa: E402 (repo on sys.path first)
+    QUAD_CONTROLLER,
+)
 from flight_control.settings import CONTROLLER  # noqa: E402 (repo on sys.path first)
-from flight_sim import settings, simulator_declarations  # noqa: E402 (repo on sys.path first)
+from flight_sim import (  # noqa: E402 (repo on sys.path first)
+    recorder_declarations,
+    settings,
+    simulator_declarations,
+)
 from flight_sim.scenario import SCENARIO  # noqa: E402 (repo on sys.path first)
 
 DOC = REPO / "docs" / "settings.md"
@@ -38,6 +46,8 @@ def groups():
         quadrotor.POLE_PLACEMENT,
         quadrotor.LIMITS,
         quadrotor.TUNING,
+        QUAD_CONTROLLER,
+        recorder_declarations.ANALYSIS,
     )
 
 

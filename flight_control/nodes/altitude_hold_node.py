@@ -13,7 +13,7 @@ setpoint not received yet holds the value at engagement.  Publishes ``elevator``
 from flight_control import autopilot as ap
 from flight_control.nodes import controller_base as cb
 from flight_control.nodes.controller_sample import measurement
-from flight_ros import ros_convert as rc
+from flight_ros import parameters
 
 
 class AltitudeHoldNode(cb.ControllerNode):
@@ -30,7 +30,9 @@ class AltitudeHoldNode(cb.ControllerNode):
         self.speed_hold = self.declare_parameter(
             "airspeed_hold",
             True,
-            rc.typed_descriptor("also drive throttle from the airspeed error", "bool", True),
+            parameters.typed_descriptor(
+                "also drive throttle from the airspeed error", "bool", True
+            ),
         ).value
         if self.speed_hold and self.gains.airspeed_hold is None:
             raise ValueError(

@@ -52,6 +52,7 @@ from flight_control.nodes.controller_gains import declare_gain_parameters, on_se
 from flight_control.nodes.controller_sample import sample_from_state, sample_problem, state_problem
 from flight_control.settings import CONTROLLER
 from flight_ros import cdr_joint_state as cdr
+from flight_ros import parameters
 from flight_ros import ros_convert as rc
 from flight_ros.log_limit import LogRateLimiter
 from flight_sim import rigid_body
@@ -195,7 +196,7 @@ class ControllerNode(Node):
         is checked by the declaration."""
         s = CONTROLLER[name]
         value = self.declare_parameter(
-            name, s.default if default is None else default, rc.descriptor_from_setting(s)
+            name, s.default if default is None else default, parameters.descriptor_from_setting(s)
         ).value
         return s.check(value)
 

@@ -6,7 +6,7 @@ from the gains' declarations and changeable live: each change is validated by th
 from rcl_interfaces.msg import SetParametersResult
 
 from flight_control.pid import apply_gain_changes
-from flight_ros import ros_convert as rc
+from flight_ros import parameters
 
 
 def gain_parameter_specs(group, gains):
@@ -21,7 +21,7 @@ def gain_parameter_specs(group, gains):
             (
                 s.param,
                 float(value) if s.kind == "float" else value,
-                rc.descriptor_from_setting(s, read_only=False),
+                parameters.descriptor_from_setting(s, read_only=False),
             )
         )
     return out

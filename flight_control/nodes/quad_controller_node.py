@@ -23,7 +23,8 @@ import numpy as np
 from flight_control import quadrotor as qc
 from flight_control.nodes import controller_base as cb
 from flight_control.pid import GainChange, apply_gain_changes
-from flight_ros import ros_convert as rc
+from flight_control.quadrotor.gains_file import QUAD_CONTROLLER
+from flight_ros import parameters
 from flight_sim.quadrotor import QuadrotorPlant
 from flight_sim.vehicle import load_vehicle
 
@@ -122,23 +123,21 @@ class QuadControllerNode(cb.ControllerNode):
         super().__init__("quad_controller", **kwargs)
 
     def load_gains_file(self, name):
-        vehicle = self.declare_parameter(
-            "vehicle", "x500", rc.typed_descriptor("quadrotor vehicle file", "string", True)
-        ).value
-        method = self.declare_parameter(
-            "method",
-            "",
-            rc.typed_descriptor(
-                "pole_placement | lqr (empty: the gains file's choice)", "string", True
-            ),
-        ).value
+        own = {}
+        for setting in QUAD_CONTROLLER:
+            value = self.declare_parameter(
+                setting.param,
+                setting.param_default(),
+                parameters.descriptor_from_setting(setting),
+            ).value
+            value = setting.from_param(value)
+            own[setting.name] = None if value is None else setting.check(value)
+        vehicle, method = own["vehicle"], own["method"]
         plant = load_vehicle(vehicle)
         if not isinstance(plant, QuadrotorPlant):
             raise ValueError(f"vehicle {vehicle!r} is not a quadrotor")
         gf = qc.load_gains(name or f"quad_{plant.params.name}")
         method = method or gf.method
-        if method not in qc.METHODS:
-            raise ValueError(f"method {method!r} is not one of {', '.join(qc.METHODS)}")
         self.designer = _Designer(plant, method, gf)
         self.gains = gf
 

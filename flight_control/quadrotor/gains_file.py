@@ -147,3 +147,31 @@ def controller_from_files(
         raise ValueError(f"method must be one of {METHODS}, got {chosen!r}")
     report = design(plant, chosen, gf.spec(chosen))
     return plant, QuadrotorController(plant.params, report.gains, gf.limits), report
+
+
+#: The quad_controller node's own parameters besides :data:`flight_control.settings.CONTROLLER`
+#: (its gains are :data:`TUNING`); the methods are the designer's (:data:`METHODS`).
+QUAD_CONTROLLER = SettingGroup(
+    "quad_controller node",
+    "Parameters of the quadrotor controller node besides those of every controller node.",
+    (
+        Setting(
+            "vehicle",
+            "-",
+            "quadrotor vehicle file stem under config/vehicles or a path",
+            "x500",
+            kind="str",
+            read_only=True,
+        ),
+        Setting(
+            "method",
+            "-",
+            "gain design: " + " | ".join(METHODS) + " (not given: the gains file's choice)",
+            None,
+            kind="str",
+            choices=METHODS,
+            read_only=True,
+            unset="",
+        ),
+    ),
+)

@@ -83,6 +83,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
+from flight_ros import parameters
 from flight_ros.messages import message_class
 from flight_ros.node_shutdown import construct_node, init_ros, stop_signal_handling
 from flight_ros.spin import spin_fast
@@ -91,6 +92,7 @@ from flight_sim.bag.simclock import SimClockStamper
 from flight_sim.bag.writer import BagWriteError, BagWriter, WriterOptions
 from flight_sim.nodes.linearize_service import linearize_answer
 from flight_sim.nodes.recorder_qos import qos_from_rclpy, subscription_qos
+from flight_sim.recorder_declarations import ANALYSIS
 
 # rosgraph_msgs/Clock in CDR, little endian, after the 4-byte encapsulation header: int32 sec,
 # uint32 nanosec.
@@ -117,30 +119,20 @@ class AnalysisNode(Node):
     def __init__(self, **kwargs):
         super().__init__("analysis", **kwargs)
         self._fast_subs = ()
-        p = self.declare_parameter
-        self.record = p("record", True).value
-        bag = p("bag", "").value or f"flight_{datetime.now().strftime('%Y%m%d_%H%M%S')}"
-        self.topics_param = list(p("topics", [""]).value)
-        self.exclude_param = list(p("exclude_topics", [""]).value)
-        self.discovery_period_s = float(p("discovery_period_s", 0.5).value)
-        self.flush_period_s = float(p("flush_period_s", 0.5).value)
-        self.queue_depth = int(p("queue_depth", 1000).value)
-        compression = p("compression", "zstd").value
-        max_file_mb = float(p("max_file_mb", 0.0).value)
-        max_file_duration_s = float(p("max_file_duration_s", 0.0).value)
-        self.deterministic = bool(p("deterministic", False).value)
-        p("vehicle", "")
-        p("trim", "")
-        p("form", "full")
-        self.state_topic = p("state_topic", "odom").value
-        self.actuators_topic = p("actuators_topic", "actuators").value
-        for name, v, lo in (
-            ("discovery_period_s", self.discovery_period_s, 0.01),
-            ("flush_period_s", self.flush_period_s, 0.01),
-            ("queue_depth", self.queue_depth, 1),
-        ):
-            if not v >= lo:
-                raise ValueError(f"parameter {name}={v} out of range (allowed: >= {lo})")
+        p = self._declare_settings()
+        self.record = p["record"]
+        bag = p["bag"] or f"flight_{datetime.now().strftime('%Y%m%d_%H%M%S')}"
+        self.topics_param = list(p["topics"] or ())
+        self.exclude_param = list(p["exclude_topics"] or ())
+        self.discovery_period_s = p["discovery_period_s"]
+        self.flush_period_s = p["flush_period_s"]
+        self.queue_depth = p["queue_depth"]
+        compression = p["compression"]
+        max_file_mb = p["max_file_mb"]
+        max_file_duration_s = p["max_file_duration_s"]
+        self.deterministic = p["deterministic"]
+        self.state_topic = p["state_topic"]
+        self.actuators_topic = p["actuators_topic"]
         self.selected = {t for t in self.topics_param if t}
         self.excluded = set(ALWAYS_EXCLUDED) | {t for t in self.exclude_param if t}
         self.error = None
@@ -197,6 +189,19 @@ class AnalysisNode(Node):
             self.get_logger().info(f"recording into {Path(bag).resolve()}")
             self._discover()
         self._subscribe_state()
+
+    def _declare_settings(self):
+        """Declare every parameter from :data:`flight_sim.recorder_declarations.ANALYSIS`;
+        ``{name: value}`` checked by the declarations (None = not given; SettingError, a
+        ValueError, on refusal).  The ``~/linearize`` parameters are read again at each request."""
+        out = {}
+        for setting in ANALYSIS:
+            value = self.declare_parameter(
+                setting.param, setting.param_default(), parameters.descriptor_from_setting(setting)
+            ).value
+            value = setting.from_param(value)
+            out[setting.name] = None if value is None else setting.check(value)
+        return out
 
     # -- recording ------------------------------------------------------------------------------
     def fast_subscriptions(self):

@@ -2,7 +2,7 @@
 declaration per setting: names, ranges, defaults, docs), and the settings record made of them.
 """
 
-from flight_ros import ros_convert as rc
+from flight_ros import parameters
 from flight_sim import simulator_declarations
 from flight_sim.initial_condition import InitialCondition
 from flight_sim.simulator_settings import SimulatorSettings
@@ -15,7 +15,7 @@ def declare_simulator_parameters(node):
     values = {}
     for s in (*simulator_declarations.SIMULATOR, *simulator_declarations.INITIAL):
         values[s.param] = node.declare_parameter(
-            s.param, s.param_default(), rc.descriptor_from_setting(s)
+            s.param, s.param_default(), parameters.descriptor_from_setting(s)
         ).value
     # an empty list on the command line (`lockstep_controllers:=[]`) arrives as an unset value
     # (None)

@@ -1,9 +1,10 @@
 """Every node parameter descriptor is made from its declaration (issue 12, deliverable 4).
 
-Builds the simulator, the five autopilot nodes and the quadrotor controller in this process (no
-spinning, a private ROS domain from conftest) and compares each declared parameter's descriptor
-(type, range, read-only, doc) with :mod:`flight_sim.settings` / :mod:`flight_control.settings` and
-the gains declarations.
+Builds the simulator, the five autopilot nodes, the quadrotor controller and the analysis node in
+this process (no spinning, a private ROS domain from conftest) and compares each declared
+parameter's descriptor (type, range, read-only, doc) with :mod:`flight_sim.simulator_declarations`
+(including ``realtime_priority``), :mod:`flight_control.settings`, the gains declarations, the
+quad_controller's own and :mod:`flight_sim.recorder_declarations`.
 """
 
 import importlib
@@ -12,8 +13,10 @@ import os
 import pytest
 
 from flight_control import autopilot, quadrotor
+from flight_control.quadrotor.gains_file import QUAD_CONTROLLER
 from flight_control.settings import CONTROLLER
-from flight_sim import simulator_declarations
+from flight_sim import recorder_declarations, simulator_declarations
+from flight_sim.simulator_declarations import REALTIME_PRIORITY
 
 
 @pytest.fixture(scope="module")
@@ -31,7 +34,11 @@ def ros_context():
 def _node_cases():
     sim = [
         ("simulator", s)
-        for s in (*simulator_declarations.SIMULATOR, *simulator_declarations.INITIAL)
+        for s in (
+            *simulator_declarations.SIMULATOR,
+            *simulator_declarations.INITIAL,
+            REALTIME_PRIORITY,
+        )
     ]
     ctl = []
     for node, sections in (
@@ -41,10 +48,14 @@ def _node_cases():
         ("heading_hold", ("heading_hold", "roll")),
         ("altitude_hold", ("altitude_hold", "pitch_hold")),
     ):
-        ctl += [(node, s) for s in CONTROLLER]
+        ctl += [(node, s) for s in (*CONTROLLER, REALTIME_PRIORITY)]
         ctl += [(node, s) for sec in sections for s in autopilot.GAIN_GROUPS[sec]]
-    ctl += [("quad_controller", s) for s in (*CONTROLLER, *quadrotor.TUNING)]
-    return sim + ctl
+    ctl += [
+        ("quad_controller", s)
+        for s in (*CONTROLLER, REALTIME_PRIORITY, *QUAD_CONTROLLER, *quadrotor.TUNING)
+    ]
+    analysis = [("analysis", s) for s in recorder_declarations.ANALYSIS]
+    return sim + ctl + analysis
 
 
 NODE_CASES = _node_cases()
@@ -56,6 +67,7 @@ def _node(name, ctx):
         mod = {
             "simulator": "flight_sim.nodes.simulator_node",
             "quad_controller": "flight_control.nodes.quad_controller_node",
+            "analysis": "flight_sim.nodes.analysis_node",
         }
         cls = {
             "simulator": "SimulatorNode",
@@ -65,9 +77,18 @@ def _node(name, ctx):
             "heading_hold": "HeadingHoldNode",
             "altitude_hold": "AltitudeHoldNode",
             "quad_controller": "QuadControllerNode",
+            "analysis": "AnalysisNode",
         }[name]
+        from rclpy.parameter import Parameter
+
         module = importlib.import_module(mod.get(name, f"flight_control.nodes.{name}_node"))
-        _NODES[name] = getattr(module, cls)(context=ctx)
+        # the analysis node records nothing here (record:=false: no bag directory is created)
+        kwargs = (
+            {"parameter_overrides": [Parameter("record", value=False)]}
+            if name == "analysis"
+            else {}
+        )
+        _NODES[name] = getattr(module, cls)(context=ctx, **kwargs)
     return _NODES[name]
 
 
