@@ -4,7 +4,7 @@ with :mod:`flight_sim.settings`; no ROS import).
 The gains are declared next to their dataclasses
 (:data:`flight_control.autopilot.gains.GAIN_GROUPS`,
 :data:`flight_control.quadrotor.design.TUNING`); the ROS descriptors are made from these
-declarations by ``ros_convert.descriptor_from_setting``.
+declarations by ``flight_ros.parameters.descriptor_from_setting``.
 """
 
 from flight_sim.settings import Setting, SettingGroup

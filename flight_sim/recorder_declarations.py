@@ -1,6 +1,6 @@
 """The analysis node's settings (recorder and ``~/linearize``), declared once with
 :mod:`flight_sim.settings`; no ROS import (the descriptors are made by
-``ros_convert.descriptor_from_setting``).
+``flight_ros.parameters.descriptor_from_setting``).
 
 The bag options are those of :class:`flight_sim.bag.writer.WriterOptions`: the compression choices
 are its own (:data:`flight_sim.bag.mcap_file.COMPRESSION`), the defaults its defaults.

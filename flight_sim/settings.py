@@ -9,7 +9,7 @@ produced from it, so the limits cannot disagree:
   :class:`flight_sim.config.ConfigReader` (errors name the file, the key and the allowed range);
 * the ROS nodes declare their parameters from :attr:`Setting.param`, :meth:`Setting.param_default`
   and :meth:`Setting.param_range` (the descriptor itself is made in the adapter layer,
-  ``ros_convert.descriptor_from_setting``: the core imports no ROS module);
+  ``flight_ros.parameters.descriptor_from_setting``: the core imports no ROS module);
 * the command-line tools add their options with :meth:`Setting.add_argument`;
 * ``docs/settings.md`` is generated from the groups (``tools/settings_doc.py``).
 
