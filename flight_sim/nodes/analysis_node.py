@@ -74,6 +74,7 @@ import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock, ClockType
+from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -433,7 +434,8 @@ def main(args=None):
             spin_fast(node, executor, node.fast_subscriptions, drain=True, stop=write_failed)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
-    except ValueError as exc:
+    except (ValueError, ParameterException) as exc:
+        # a value refused by its declaration: by the descriptor's range (rclpy) or Setting.check
         print(f"analysis: cannot start: {exc}", file=sys.stderr)
         status = 2
     except Exception:
