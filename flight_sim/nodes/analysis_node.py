@@ -1,5 +1,9 @@
 """``analysis`` node: records topics into a rosbag2-compatible MCAP bag and serves linear models.
 
+Every parameter (name, unit, range, default, doc) is declared once in
+:data:`flight_sim.recorder_declarations.ANALYSIS` (``docs/settings.md``); the recording ones are
+read-only, read at start.
+
 Recording
 ---------
 Every ``discovery_period_s`` the node lists the graph's topics and subscribes to each new one that
