@@ -1,7 +1,8 @@
 """Vehicle-file loader of the fixed-wing plant (YAML ``type: fixed_wing``): :func:`load` reads the
 aerodynamic model (``aero.model``: the coefficient model of seed 000 or the stability-derivative
 model of seed 001), propulsion, actuators, validity range and nominal condition, range-checks every
-key, refuses unknown keys and builds a :class:`flight_sim.fixed_wing.FixedWingPlant`."""
+key, refuses unknown keys and builds a :class:`flight_sim.fixed_wing.FixedWingPlant`.  The keys'
+units, ranges and defaults are declared in :mod:`flight_sim.vehicle_declarations`."""
 
 from __future__ import annotations
 
@@ -15,6 +16,7 @@ from flight_sim import (
 from flight_sim import (
     rigid_body,
 )
+from flight_sim import vehicle_declarations as vd
 from flight_sim.aero import coefficient_model
 from flight_sim.aero import stability_derivative_model as sdm
 from flight_sim.aero.base import (
@@ -23,64 +25,16 @@ from flight_sim.aero.base import (
     AeroModel,
 )
 from flight_sim.config import ConfigError, ConfigReader
-from flight_sim.constants import G0_MPS2
 from flight_sim.fixed_wing import FixedWingPlant
 from flight_sim.fixed_wing_data import ActuatorLimits, NominalCondition, ValidityRange
 from flight_sim.simulator_declarations import TRIM_ALTITUDE_M
 
 AERO_MODELS = ("coefficient", "stability_derivative")
 
-#: YAML keys of ``aero`` (model: stability_derivative): key -> (field, min, max).
-_SD_KEYS = (
-    ("s_ref_m2", "s_ref_m2", 0.0, None),
-    ("cbar_m", "cbar_m", 0.0, None),
-    ("span_m", "span_m", 0.0, None),
-    ("mach_ref", "mach_ref", 0.0, None),
-    ("CL0", "cl0", None, None),
-    ("CL_alpha", "cl_alpha", None, None),
-    ("CL_mach", "cl_mach", None, None),
-    ("CL_q", "cl_q", None, None),
-    ("CL_alphadot", "cl_alphadot", None, None),
-    ("CL_de", "cl_de", None, None),
-    ("CD_min", "cd_min", -1.0, None),
-    ("K_polar", "k_polar", -1.0, None),
-    ("CL_min", "cl_min", None, None),
-    ("CD_mach", "cd_mach", None, None),
-    ("CD_de", "cd_de", None, None),
-    ("Cm0", "cm0", None, None),
-    ("Cm_alpha", "cm_alpha", None, None),
-    ("Cm_mach", "cm_mach", None, None),
-    ("Cm_q", "cm_q", None, None),
-    ("Cm_alphadot", "cm_alphadot", None, None),
-    ("Cm_de", "cm_de", None, None),
-    ("CY_beta", "cy_beta", None, None),
-    ("CY_p", "cy_p", None, None),
-    ("CY_r", "cy_r", None, None),
-    ("CY_da", "cy_da", None, None),
-    ("CY_dr", "cy_dr", None, None),
-    ("Cl_beta", "cl_beta", None, None),
-    ("Cl_p", "cl_p", None, None),
-    ("Cl_r", "cl_r", None, None),
-    ("Cl_da", "cl_da", None, None),
-    ("Cl_dr", "cl_dr", None, None),
-    ("Cn_beta", "cn_beta", None, None),
-    ("Cn_p", "cn_p", None, None),
-    ("Cn_r", "cn_r", None, None),
-    ("Cn_da", "cn_da", None, None),
-    ("Cn_dr", "cn_dr", None, None),
-)
-
 
 def _load_sd_aero(r: ConfigReader) -> sdm.StabilityDerivativeModel:
     r.string("model", choices=("stability_derivative",))
-    kw = {}
-    for key, field, lo, _hi in _SD_KEYS:
-        if lo == 0.0:
-            kw[field] = r.number(key, min=0.0, min_exclusive=True)
-        elif lo == -1.0:
-            kw[field] = r.number(key, min=0.0)
-        else:
-            kw[field] = r.number(key)
+    kw = vd.read_group(vd.SD_AERO, r)
     r.finish()
     return sdm.StabilityDerivativeModel(**kw)
 
@@ -90,13 +44,10 @@ def _load_actuators(r: ConfigReader) -> ActuatorLimits:
     for ch, unit in zip(CONTROL_NAMES, CONTROL_UNITS, strict=True):
         c = r.section(ch)
         if unit == "rad":
-            lo = c.angle("min", min_deg=-90.0, max_deg=90.0)
-            hi = c.angle("max", min_deg=-90.0, max_deg=90.0)
-            rt = math.radians(c.number("rate_deg_s", min=0.0, min_exclusive=True))
+            lo, hi, rate_deg_s = vd.read_group(vd.ACTUATOR_SURFACE, c).values()
+            rt = math.radians(rate_deg_s)
         else:
-            lo = c.number("min", min=0.0, max=1.0)
-            hi = c.number("max", min=0.0, max=1.0)
-            rt = c.number("rate_per_s", min=0.0, min_exclusive=True)
+            lo, hi, rt = vd.read_group(vd.ACTUATOR_THROTTLE, c).values()
         c.finish()
         if not lo < hi:
             raise c.error("max" + ("_deg" if unit == "rad" else ""), "must be greater than min")
@@ -108,12 +59,7 @@ def _load_actuators(r: ConfigReader) -> ActuatorLimits:
 
 
 def _load_validity(r: ConfigReader) -> ValidityRange:
-    a_lo = r.angle("alpha_min", min_deg=-90.0, max_deg=90.0)
-    a_hi = r.angle("alpha_max", min_deg=-90.0, max_deg=90.0)
-    b_lo = r.angle("beta_min", min_deg=-90.0, max_deg=90.0)
-    b_hi = r.angle("beta_max", min_deg=-90.0, max_deg=90.0)
-    m_lo = r.number("mach_min", min=0.0)
-    m_hi = r.number("mach_max", min=0.0, min_exclusive=True)
+    a_lo, a_hi, b_lo, b_hi, m_lo, m_hi = vd.read_group(vd.VALIDITY, r).values()
     r.finish()
     if not a_lo < a_hi:
         raise r.error("alpha_max_deg", "must be greater than alpha_min_deg")
@@ -142,14 +88,9 @@ def load(reader: ConfigReader) -> FixedWingPlant:
     """
     reader.string("type", choices=("fixed_wing",))
     name = reader.string("name")
-    mass = reader.number("mass_kg", min=0.0, min_exclusive=True)
+    mass = vd.read(vd.FIXED_WING["mass_kg"], reader)
     ir = reader.section("inertia")
-    ixx = ir.number("ixx_kgm2", min=0.0, min_exclusive=True)
-    iyy = ir.number("iyy_kgm2", min=0.0, min_exclusive=True)
-    izz = ir.number("izz_kgm2", min=0.0, min_exclusive=True)
-    ixz = ir.number("ixz_kgm2", 0.0)
-    ixy = ir.number("ixy_kgm2", 0.0)
-    iyz = ir.number("iyz_kgm2", 0.0)
+    ixx, iyy, izz, ixz, ixy, iyz = vd.read_group(vd.FIXED_WING_INERTIA, ir).values()
     ir.finish()
     j = rigid_body.inertia_tensor(ixx, iyy, izz, ixz, ixy, iyz)
     eig = np.linalg.eigvalsh(j)
@@ -165,11 +106,11 @@ def load(reader: ConfigReader) -> FixedWingPlant:
             "principal moments violate the triangle inequality (ixx + iyy >= izz etc.): "
             "not a physical body",
         )
-    g = reader.number("g_mps2", G0_MPS2, min=0.0, min_exclusive=True)
+    g = vd.read(vd.FIXED_WING["g_mps2"], reader)
     rho_override = None
     if reader.has("atmosphere"):
         ar = reader.section("atmosphere")
-        rho_override = ar.number("density_override_kgpm3", None, min=0.0, min_exclusive=True)
+        rho_override = vd.read(vd.DENSITY_OVERRIDE_KGPM3, ar, None)
         ar.finish()
     aero_r = reader.section("aero")
     kind = aero_r.string("model", choices=AERO_MODELS)
@@ -186,9 +127,7 @@ def load(reader: ConfigReader) -> FixedWingPlant:
     nominal = None
     if reader.has("nominal"):
         nr = reader.section("nominal")
-        nominal = NominalCondition(
-            TRIM_ALTITUDE_M.read(nr), nr.number("airspeed_mps", min=0.0, min_exclusive=True)
-        )
+        nominal = NominalCondition(TRIM_ALTITUDE_M.read(nr), vd.read(vd.NOMINAL_AIRSPEED_MPS, nr))
         nr.finish()
     # Optional tail data for the neutral point; validated by
     # flight_control.analysis.stability.load_tail_data.

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from flight_sim import vehicle_declarations as vd
 from flight_sim.config import ConfigError, ConfigReader, resolve
 from flight_sim.constants import G0_MPS2
 from flight_sim.quadrotor import QuadrotorPlant
@@ -26,7 +27,8 @@ def load(reader: ConfigReader) -> QuadrotorPlant:
     """Build a :class:`QuadrotorPlant` from a vehicle file (``type: quadrotor``); see
     docs/quadrotor.md.
 
-    Every key is range-checked and unknown keys are refused; a failure raises one
+    Every key is range-checked (ranges declared in
+    :mod:`flight_sim.vehicle_declarations`) and unknown keys are refused; a failure raises one
     :class:`flight_sim.config.ConfigError` naming the file and the key.
 
     Keys: ``name``, ``mass_kg``, ``inertia_kgm2: {ixx, iyy, izz}``, ``arm_m``, ``k_f``
@@ -38,11 +40,10 @@ def load(reader: ConfigReader) -> QuadrotorPlant:
     name = reader.string("name")
     reader.raw("description", None)
     reader.raw("sources", None)
-    mass = reader.number("mass_kg", min=0.0, min_exclusive=True)
+    q = vd.read_group(vd.QUADROTOR, reader)
+    mass = q["mass_kg"]
     inertia_reader = reader.section("inertia_kgm2")
-    inertia = tuple(
-        inertia_reader.number(k, min=0.0, min_exclusive=True) for k in ("ixx", "iyy", "izz")
-    )
+    inertia = tuple(vd.read_group(vd.QUADROTOR_INERTIA, inertia_reader).values())
     inertia_reader.finish()
     ixx, iyy, izz = inertia
     if ixx + iyy < izz or iyy + izz < ixx or izz + ixx < iyy:
@@ -51,16 +52,11 @@ def load(reader: ConfigReader) -> QuadrotorPlant:
             f"({ixx:g}, {iyy:g}, {izz:g}) violates the triangle inequality "
             "I_x + I_y >= I_z (and cyclic) of a real body",
         )
-    arm = reader.number("arm_m", min=0.0, min_exclusive=True)
-    k_f = reader.number("k_f", min=0.0, min_exclusive=True)
-    k_m = reader.number("k_m_m", min=0.0, min_exclusive=True)
-    tau = reader.number("motor_time_constant_s", min=0.0, min_exclusive=True)
-    wmin = reader.number("omega_min_radps", min=0.0)
-    wmax = reader.number("omega_max_radps", min=0.0, min_exclusive=True)
+    arm, k_f, k_m, tau = q["arm_m"], q["k_f"], q["k_m_m"], q["motor_time_constant_s"]
+    wmin, wmax = q["omega_min_radps"], q["omega_max_radps"]
     if wmax <= wmin:
         raise reader.error("omega_max_radps", f"{wmax!r} must exceed omega_min_radps {wmin!r}")
-    nu = reader.number("drag_nu_kgpm", 0.0, min=0.0)
-    mu = reader.number("drag_mu_kgm2", 0.0, min=0.0)
+    nu, mu = q["drag_nu_kgpm"], q["drag_mu_kgm2"]
     spin: tuple[float, ...] = X_SPIN
     if reader.has("spin"):
         raw = reader.vector("spin", N_ROTORS)

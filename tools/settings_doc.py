@@ -8,7 +8,7 @@ Usage::
 The declarations live in the cores (:mod:`flight_sim.simulator_declarations`,
 :mod:`flight_sim.scenario.spec`, :mod:`flight_control.settings`,
 :mod:`flight_control.autopilot.gains`, :mod:`flight_control.quadrotor`,
-:mod:`flight_sim.recorder_declarations`); this tool is the
+:mod:`flight_sim.recorder_declarations`, :mod:`flight_sim.vehicle_declarations`); this tool is the
 application layer that gathers them.  ``--check`` exits 1 when the committed file differs.
 """
 
@@ -29,6 +29,7 @@ from flight_sim import (  # noqa: E402 (repo on sys.path first)
     recorder_declarations,
     settings,
     simulator_declarations,
+    vehicle_declarations,
 )
 from flight_sim.scenario import SCENARIO  # noqa: E402 (repo on sys.path first)
 
@@ -48,6 +49,7 @@ def groups():
         quadrotor.TUNING,
         QUAD_CONTROLLER,
         recorder_declarations.ANALYSIS,
+        *vehicle_declarations.GROUPS,
     )
 
 

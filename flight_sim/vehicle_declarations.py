@@ -1,0 +1,352 @@
+"""The vehicle files' numeric keys, declared once with :mod:`flight_sim.settings`: name (the file
+key, with its unit suffix where it has one), unit, the range the loader checks, the default of an
+optional key and a one-line doc.  The loaders (:mod:`flight_sim.fixed_wing_file`,
+:mod:`flight_sim.quadrotor_file`) read the keys through these groups, and ``docs/settings.md``
+shows them (``tools/settings_doc.py``).
+
+The groups hold no ROS parameters: a vehicle is chosen by file, not tuned by parameter.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from flight_sim.config import ConfigReader
+from flight_sim.constants import G0_MPS2
+from flight_sim.settings import Setting, SettingGroup, markdown
+from flight_sim.simulator_declarations import TRIM_ALTITUDE_M
+
+_MISSING = object()
+
+
+def read(setting: Setting, reader: ConfigReader, default: Any = _MISSING) -> Any:
+    """The SI value of ``setting`` in a vehicle-file section: the declared default when the key is
+    absent (``default`` overrides it; a setting without either is required).
+
+    A missing degree key is reported with its radian alternative, as ``ConfigReader.angle`` does.
+    """
+    if default is _MISSING:
+        default = setting.default if setting.default is not None else _MISSING
+    if default is _MISSING and not setting.present(reader) and setting.scale != 1.0:
+        raise reader.error(setting.key, f"missing required key ({setting.key} or {setting.name})")
+    if default is _MISSING:
+        return setting.read(reader)
+    if default is None and reader.has(setting.key) and reader.raw(setting.key) is None:
+        return None  # an explicit null of an optional key without default, as ConfigReader.number
+    return setting.read(reader, default)
+
+
+def read_group(group: SettingGroup, reader: ConfigReader) -> dict[str, Any]:
+    """``{name: SI value}`` of every setting of ``group`` (:func:`read`), in declaration order."""
+    return {s.name: read(s, reader) for s in group}
+
+
+_RAD90 = math.radians(90.0)
+
+# ----------------------------------------------------------------------------------- fixed wing
+FIXED_WING = SettingGroup(
+    "vehicle: fixed_wing",
+    "Top-level numeric keys of a fixed-wing vehicle file (`type: fixed_wing`).",
+    (
+        Setting("mass_kg", "kg", "vehicle mass", min=0.0, min_exclusive=True),
+        Setting(
+            "g_mps2", "m/s^2", "gravitational acceleration", G0_MPS2, min=0.0, min_exclusive=True
+        ),
+    ),
+)
+
+FIXED_WING_INERTIA = SettingGroup(
+    "vehicle: fixed_wing inertia",
+    "The `inertia` section of a fixed-wing vehicle file (body FRD axes about the centre of "
+    "mass; the tensor must be positive definite and the principal moments obey the triangle "
+    "inequality).",
+    (
+        Setting("ixx_kgm2", "kg m^2", "roll moment of inertia", min=0.0, min_exclusive=True),
+        Setting("iyy_kgm2", "kg m^2", "pitch moment of inertia", min=0.0, min_exclusive=True),
+        Setting("izz_kgm2", "kg m^2", "yaw moment of inertia", min=0.0, min_exclusive=True),
+        Setting("ixz_kgm2", "kg m^2", "product of inertia ∫xz dm (Etkin's sign)", 0.0),
+        Setting("ixy_kgm2", "kg m^2", "product of inertia ∫xy dm", 0.0),
+        Setting("iyz_kgm2", "kg m^2", "product of inertia ∫yz dm", 0.0),
+    ),
+)
+
+#: Optional; absent means the standard atmosphere's density.
+DENSITY_OVERRIDE_KGPM3 = Setting(
+    "density_override_kgpm3",
+    "kg/m^3",
+    "air density used instead of the standard atmosphere's (optional)",
+    min=0.0,
+    min_exclusive=True,
+)
+
+ATMOSPHERE = SettingGroup(
+    "vehicle: fixed_wing atmosphere",
+    "The optional `atmosphere` section of a fixed-wing vehicle file.",
+    (DENSITY_OVERRIDE_KGPM3,),
+)
+
+SD_AERO = SettingGroup(
+    "vehicle: fixed_wing aero (stability_derivative)",
+    "The `aero` section of a `model: stability_derivative` vehicle file (seed 001): geometry and "
+    "nondimensional derivatives (per rad; rates made nondimensional with c̄ / (2 V) or "
+    "b / (2 V); `*_mach` per unit Mach from `mach_ref`).  All required.",
+    (
+        Setting("s_ref_m2", "m^2", "wing reference area S", min=0.0, min_exclusive=True),
+        Setting("cbar_m", "m", "mean aerodynamic chord c̄", min=0.0, min_exclusive=True),
+        Setting("span_m", "m", "wing span b", min=0.0, min_exclusive=True),
+        Setting(
+            "mach_ref", "-", "reference Mach of the `*_mach` terms", min=0.0, min_exclusive=True
+        ),
+        Setting(
+            "cl0",
+            "-",
+            "lift coefficient at zero alpha, reference Mach, zero elevator",
+            file_key="CL0",
+        ),
+        Setting("cl_alpha", "1/rad", "lift-curve slope", file_key="CL_alpha"),
+        Setting("cl_mach", "-", "lift change per unit Mach from mach_ref", file_key="CL_mach"),
+        Setting("cl_q", "-", "lift per nondimensional pitch rate q c̄ / (2 V)", file_key="CL_q"),
+        Setting(
+            "cl_alphadot",
+            "-",
+            "lift per nondimensional alpha rate α̇ c̄ / (2 V)",
+            file_key="CL_alphadot",
+        ),
+        Setting("cl_de", "1/rad", "lift per elevator deflection", file_key="CL_de"),
+        Setting(
+            "cd_min", "-", "minimum drag coefficient of the polar", file_key="CD_min", min=0.0
+        ),
+        Setting(
+            "k_polar",
+            "-",
+            "induced-drag factor of the polar CD = CD_min + K (CL - CL_min)^2",
+            file_key="K_polar",
+            min=0.0,
+        ),
+        Setting("cl_min", "-", "lift coefficient of minimum drag", file_key="CL_min"),
+        Setting("cd_mach", "-", "drag change per unit Mach from mach_ref", file_key="CD_mach"),
+        Setting("cd_de", "1/rad", "drag per elevator deflection", file_key="CD_de"),
+        Setting(
+            "cm0",
+            "-",
+            "pitching-moment coefficient at zero alpha, reference Mach, zero elevator",
+            file_key="Cm0",
+        ),
+        Setting(
+            "cm_alpha",
+            "1/rad",
+            "pitching moment per alpha (static stability)",
+            file_key="Cm_alpha",
+        ),
+        Setting(
+            "cm_mach",
+            "-",
+            "pitching-moment change per unit Mach from mach_ref",
+            file_key="Cm_mach",
+        ),
+        Setting(
+            "cm_q",
+            "-",
+            "pitching moment per nondimensional pitch rate (pitch damping)",
+            file_key="Cm_q",
+        ),
+        Setting(
+            "cm_alphadot",
+            "-",
+            "pitching moment per nondimensional alpha rate",
+            file_key="Cm_alphadot",
+        ),
+        Setting(
+            "cm_de",
+            "1/rad",
+            "pitching moment per elevator deflection (elevator power)",
+            file_key="Cm_de",
+        ),
+        Setting("cy_beta", "1/rad", "side force per sideslip", file_key="CY_beta"),
+        Setting(
+            "cy_p", "-", "side force per nondimensional roll rate p b / (2 V)", file_key="CY_p"
+        ),
+        Setting(
+            "cy_r", "-", "side force per nondimensional yaw rate r b / (2 V)", file_key="CY_r"
+        ),
+        Setting("cy_da", "1/rad", "side force per aileron deflection", file_key="CY_da"),
+        Setting("cy_dr", "1/rad", "side force per rudder deflection", file_key="CY_dr"),
+        Setting(
+            "cl_beta", "1/rad", "rolling moment per sideslip (dihedral effect)", file_key="Cl_beta"
+        ),
+        Setting(
+            "cl_p",
+            "-",
+            "rolling moment per nondimensional roll rate (roll damping)",
+            file_key="Cl_p",
+        ),
+        Setting("cl_r", "-", "rolling moment per nondimensional yaw rate", file_key="Cl_r"),
+        Setting(
+            "cl_da",
+            "1/rad",
+            "rolling moment per aileron deflection (aileron power)",
+            file_key="Cl_da",
+        ),
+        Setting("cl_dr", "1/rad", "rolling moment per rudder deflection", file_key="Cl_dr"),
+        Setting(
+            "cn_beta",
+            "1/rad",
+            "yawing moment per sideslip (weathercock stability)",
+            file_key="Cn_beta",
+        ),
+        Setting("cn_p", "-", "yawing moment per nondimensional roll rate", file_key="Cn_p"),
+        Setting(
+            "cn_r", "-", "yawing moment per nondimensional yaw rate (yaw damping)", file_key="Cn_r"
+        ),
+        Setting(
+            "cn_da",
+            "1/rad",
+            "yawing moment per aileron deflection (adverse yaw)",
+            file_key="Cn_da",
+        ),
+        Setting(
+            "cn_dr",
+            "1/rad",
+            "yawing moment per rudder deflection (rudder power)",
+            file_key="Cn_dr",
+        ),
+    ),
+)
+
+ACTUATOR_SURFACE = SettingGroup(
+    "vehicle: fixed_wing actuators (elevator, aileron, rudder)",
+    "Each control surface's section under `actuators` (`min` must be below `max`).",
+    (
+        Setting(
+            "min_rad", "rad", "lower deflection limit", file_key="min_deg", min=-_RAD90, max=_RAD90
+        ),
+        Setting(
+            "max_rad", "rad", "upper deflection limit", file_key="max_deg", min=-_RAD90, max=_RAD90
+        ),
+        # The file key reads deg_s, not degps, so Setting does not convert it: the loader does.
+        Setting("rate_deg_s", "deg/s", "deflection rate limit", min=0.0, min_exclusive=True),
+    ),
+)
+
+ACTUATOR_THROTTLE = SettingGroup(
+    "vehicle: fixed_wing actuators (throttle)",
+    "The `actuators.throttle` section (`min` must be below `max`).",
+    (
+        Setting("min", "-", "lower throttle limit", min=0.0, max=1.0),
+        Setting("max", "-", "upper throttle limit", min=0.0, max=1.0),
+        Setting("rate_per_s", "1/s", "throttle rate limit", min=0.0, min_exclusive=True),
+    ),
+)
+
+VALIDITY = SettingGroup(
+    "vehicle: fixed_wing validity",
+    "The `validity` section: the flight envelope the aero data covers (each min below its max; "
+    "optional when the aero model carries its own).",
+    (
+        Setting(
+            "alpha_min_rad",
+            "rad",
+            "lowest angle of attack",
+            file_key="alpha_min_deg",
+            min=-_RAD90,
+            max=_RAD90,
+        ),
+        Setting(
+            "alpha_max_rad",
+            "rad",
+            "highest angle of attack",
+            file_key="alpha_max_deg",
+            min=-_RAD90,
+            max=_RAD90,
+        ),
+        Setting(
+            "beta_min_rad",
+            "rad",
+            "lowest sideslip",
+            file_key="beta_min_deg",
+            min=-_RAD90,
+            max=_RAD90,
+        ),
+        Setting(
+            "beta_max_rad",
+            "rad",
+            "highest sideslip",
+            file_key="beta_max_deg",
+            min=-_RAD90,
+            max=_RAD90,
+        ),
+        Setting("mach_min", "-", "lowest Mach", min=0.0),
+        Setting("mach_max", "-", "highest Mach", min=0.0, min_exclusive=True),
+    ),
+)
+
+NOMINAL_AIRSPEED_MPS = Setting(
+    "airspeed_mps", "m/s", "nominal true airspeed", min=0.0, min_exclusive=True
+)
+
+NOMINAL = SettingGroup(
+    "vehicle: fixed_wing nominal",
+    "The optional `nominal` section: the condition the vehicle is trimmed at by default.",
+    (TRIM_ALTITUDE_M, NOMINAL_AIRSPEED_MPS),
+)
+
+# ----------------------------------------------------------------------------------- quadrotor
+QUADROTOR = SettingGroup(
+    "vehicle: quadrotor",
+    "Numeric keys of a quadrotor vehicle file (`type: quadrotor`, docs/quadrotor.md); "
+    "`omega_max_radps` must exceed `omega_min_radps` and the hover rotor speed.",
+    (
+        Setting("mass_kg", "kg", "vehicle mass", min=0.0, min_exclusive=True),
+        Setting("arm_m", "m", "rotor arm length of the X layout", min=0.0, min_exclusive=True),
+        Setting(
+            "k_f",
+            "N/(rad/s)^2",
+            "rotor thrust coefficient: T = k_f ω²",
+            min=0.0,
+            min_exclusive=True,
+        ),
+        Setting(
+            "k_m_m", "m", "rotor torque-to-thrust ratio: Q = k_m T", min=0.0, min_exclusive=True
+        ),
+        Setting(
+            "motor_time_constant_s",
+            "s",
+            "first-order motor time constant",
+            min=0.0,
+            min_exclusive=True,
+        ),
+        Setting("omega_min_radps", "rad/s", "lowest rotor speed", min=0.0),
+        Setting("omega_max_radps", "rad/s", "highest rotor speed", min=0.0, min_exclusive=True),
+        Setting("drag_nu_kgpm", "kg/m", "translational drag coefficient", 0.0, min=0.0),
+        Setting("drag_mu_kgm2", "kg m^2", "rotational drag coefficient", 0.0, min=0.0),
+    ),
+)
+
+QUADROTOR_INERTIA = SettingGroup(
+    "vehicle: quadrotor inertia_kgm2",
+    "The `inertia_kgm2` section: principal moments in body FRD axes (triangle inequality "
+    "checked).",
+    (
+        Setting("ixx", "kg m^2", "roll moment of inertia", min=0.0, min_exclusive=True),
+        Setting("iyy", "kg m^2", "pitch moment of inertia", min=0.0, min_exclusive=True),
+        Setting("izz", "kg m^2", "yaw moment of inertia", min=0.0, min_exclusive=True),
+    ),
+)
+
+GROUPS = (
+    FIXED_WING,
+    FIXED_WING_INERTIA,
+    ATMOSPHERE,
+    SD_AERO,
+    ACTUATOR_SURFACE,
+    ACTUATOR_THROTTLE,
+    VALIDITY,
+    NOMINAL,
+    QUADROTOR,
+    QUADROTOR_INERTIA,
+)
+
+
+if __name__ == "__main__":
+    print(markdown(GROUPS, "Vehicle file settings"), end="")
