@@ -20,6 +20,7 @@ from typing import Protocol
 import numpy as np
 import numpy.typing as npt
 
+from flight_sim import vehicle_declarations as vd
 from flight_sim.aero.base import AirData
 from flight_sim.config import ConfigReader
 from flight_sim.constants import G0_SEED_MPS2, RHO0_SL_KGPM3
@@ -234,34 +235,20 @@ def load(reader: ConfigReader) -> RocketThrust | ThrottleThrust:
     ``model: rocket`` → :class:`RocketThrust` (keys isp_s, mass_flow_min_kgps, mass_flow_max_kgps,
     exit_pressure_pa, exit_area_m2, optional g0_mps2, offset_z_m, throttle_min, throttle_max);
     ``model: throttle`` → :class:`ThrottleThrust` (max_thrust_n, optional rho_ref_kgpm3,
-    density_exponent, offset_z_m, throttle_min, throttle_max).  Unknown keys are refused; errors
+    density_exponent, offset_z_m, throttle_min, throttle_max; declared in
+    :mod:`flight_sim.vehicle_declarations`).  Unknown keys are refused; errors
     name file and key.
     """
     kind = reader.string("model", choices=PROPULSION_MODELS)
-    common = dict(
-        offset_z_m=reader.number("offset_z_m", 0.0),
-        throttle_min=reader.number("throttle_min", 0.0, min=0.0, max=1.0),
-        throttle_max=reader.number("throttle_max", 1.0, min=0.0, max=1.0),
-    )
+    common = vd.read_group(vd.PROPULSION, reader)
     if common["throttle_min"] >= common["throttle_max"]:
         raise reader.error("throttle_max", "must be greater than throttle_min")
     if kind == "rocket":
-        kw = dict(
-            isp_s=reader.number("isp_s", min=0.0, min_exclusive=True),
-            mass_flow_min_kgps=reader.number("mass_flow_min_kgps", min=0.0),
-            mass_flow_max_kgps=reader.number("mass_flow_max_kgps", min=0.0, min_exclusive=True),
-            exit_pressure_pa=reader.number("exit_pressure_pa", min=0.0),
-            exit_area_m2=reader.number("exit_area_m2", min=0.0),
-            g0_mps2=reader.number("g0_mps2", G0_SEED_MPS2, min=0.0, min_exclusive=True),
-        )
+        kw = vd.read_group(vd.PROPULSION_ROCKET, reader)
         if kw["mass_flow_min_kgps"] >= kw["mass_flow_max_kgps"]:
             raise reader.error("mass_flow_max_kgps", "must be greater than mass_flow_min_kgps")
         reader.finish()
         return RocketThrust(**kw, **common)
-    kw = dict(
-        max_thrust_n=reader.number("max_thrust_n", min=0.0, min_exclusive=True),
-        rho_ref_kgpm3=reader.number("rho_ref_kgpm3", RHO0_SL_KGPM3, min=0.0, min_exclusive=True),
-        density_exponent=reader.number("density_exponent", 0.0, min=0.0, max=2.0),
-    )
+    kw = vd.read_group(vd.PROPULSION_THROTTLE, reader)
     reader.finish()
     return ThrottleThrust(**kw, **common)

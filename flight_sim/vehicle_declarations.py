@@ -1,7 +1,11 @@
-"""The vehicle files' numeric keys, declared once with :mod:`flight_sim.settings`: name (the file
+"""Size: one declaration per vehicle-file key (about 110 keys over four loaders), a table rather
+than code; splitting it by loader would scatter the one place a vehicle file's keys are listed.
+
+The vehicle files' numeric keys, declared once with :mod:`flight_sim.settings`: name (the file
 key, with its unit suffix where it has one), unit, the range the loader checks, the default of an
 optional key and a one-line doc.  The loaders (:mod:`flight_sim.fixed_wing_file`,
-:mod:`flight_sim.quadrotor_file`) read the keys through these groups, and ``docs/settings.md``
+:mod:`flight_sim.quadrotor_file`, :func:`flight_sim.aero.coefficient_model.load`,
+:func:`flight_sim.propulsion.load`) read the keys through these groups, and ``docs/settings.md``
 shows them (``tools/settings_doc.py``).
 
 The groups hold no ROS parameters: a vehicle is chosen by file, not tuned by parameter.
@@ -13,7 +17,7 @@ import math
 from typing import Any
 
 from flight_sim.config import ConfigReader
-from flight_sim.constants import G0_MPS2
+from flight_sim.constants import G0_MPS2, G0_SEED_MPS2, RHO0_SL_KGPM3
 from flight_sim.settings import Setting, SettingGroup, markdown
 from flight_sim.simulator_declarations import TRIM_ALTITUDE_M
 
@@ -291,6 +295,116 @@ NOMINAL = SettingGroup(
     (TRIM_ALTITUDE_M, NOMINAL_AIRSPEED_MPS),
 )
 
+COEFFICIENT_AERO = SettingGroup(
+    "vehicle: fixed_wing aero (coefficient)",
+    "The `aero` section of a `model: coefficient` vehicle file (seed 000, tail-controlled "
+    "missile): lift and polar in aerodynamic axes, moments about `x_ref_m`; rate terms multiply "
+    "ℓ_ref q / V_a.  `y_m` must differ from `x_m`.",
+    (
+        Setting("s_ref_m2", "m^2", "reference area S", min=0.0, min_exclusive=True),
+        Setting("l_ref_m", "m", "reference length ℓ_ref", min=0.0, min_exclusive=True),
+        Setting("cz_alpha", "1/rad", "lift slope C_zα"),
+        Setting("cz_deltam", "1/rad", "lift per pitch-fin deflection C_zδm"),
+        Setting("cx0", "-", "zero-lift drag C_x0 of the polar C_x = C_x0 + k C_z²", min=0.0),
+        Setting("k_polar", "-", "induced-drag factor k of the polar", min=0.0),
+        Setting("x_m", "m", "X = x_F − x_G,ref: aerodynamic centre ahead of the reference CG"),
+        Setting(
+            "y_m", "m", "Y = x_Fδm − x_G,ref: fin centre of pressure ahead of the reference CG"
+        ),
+        Setting("cm_q", "-", "pitch damping C_mq"),
+        Setting("x_ref_m", "m", "reference point of the moment data from the nose tip, forward"),
+        Setting("cz_q", "-", "lift per pitch rate C_zq", 0.0),
+        Setting("cm0", "-", "pitching moment at zero normal force about x_ref", 0.0),
+        Setting("cy0", "-", "side force at zero sideslip", 0.0),
+        Setting("cy_beta", "1/rad", "side force per sideslip", 0.0),
+        Setting("cy_deltan", "1/rad", "side force per yaw-fin deflection", 0.0),
+        Setting("cy_r", "-", "side force per yaw rate", 0.0),
+        Setting("cl0", "-", "rolling moment at zero sideslip", 0.0),
+        Setting("cl_beta", "1/rad", "rolling moment per sideslip", 0.0),
+        Setting("cl_deltal", "1/rad", "rolling moment per roll-fin deflection", 0.0),
+        Setting("cl_p", "-", "roll damping", 0.0),
+        Setting("cn0", "-", "yawing moment at zero sideslip about x_ref", 0.0),
+        Setting("cn_beta", "1/rad", "yawing moment per sideslip", 0.0),
+        Setting("cn_deltan", "1/rad", "yawing moment per yaw-fin deflection", 0.0),
+        Setting("cn_r", "-", "yaw damping", 0.0),
+        Setting(
+            "alpha0_rad",
+            "rad",
+            "incidence of zero lift at zero pitch-fin deflection",
+            0.0,
+            file_key="alpha0_deg",
+            min=math.radians(-30.0),
+            max=math.radians(30.0),
+        ),
+        Setting("x_cg_m", "m", "current CG from the nose tip, forward (absent: at x_ref_m)"),
+    ),
+)
+
+# ----------------------------------------------------------------------------------- propulsion
+PROPULSION = SettingGroup(
+    "vehicle: propulsion",
+    "Keys of the `propulsion` section common to both models (`throttle_min` below "
+    "`throttle_max`).",
+    (
+        Setting("offset_z_m", "m", "thrust line below the CG (> 0: nose-up moment)", 0.0),
+        Setting("throttle_min", "-", "lower throttle limit", 0.0, min=0.0, max=1.0),
+        Setting("throttle_max", "-", "upper throttle limit", 1.0, min=0.0, max=1.0),
+    ),
+)
+
+PROPULSION_ROCKET = SettingGroup(
+    "vehicle: propulsion (rocket)",
+    "`model: rocket` (seed 000): thrust from ISP, propellant flow and nozzle exit "
+    "(`mass_flow_max_kgps` above `mass_flow_min_kgps`).",
+    (
+        Setting("isp_s", "s", "vacuum specific impulse", min=0.0, min_exclusive=True),
+        Setting("mass_flow_min_kgps", "kg/s", "propellant flow at zero throttle", min=0.0),
+        Setting(
+            "mass_flow_max_kgps",
+            "kg/s",
+            "propellant flow at full throttle",
+            min=0.0,
+            min_exclusive=True,
+        ),
+        Setting("exit_pressure_pa", "Pa", "nozzle exit pressure", min=0.0),
+        Setting("exit_area_m2", "m^2", "nozzle exit area", min=0.0),
+        Setting(
+            "g0_mps2",
+            "m/s^2",
+            "gravity in the ISP definition (the seed's 9.81)",
+            G0_SEED_MPS2,
+            min=0.0,
+            min_exclusive=True,
+        ),
+    ),
+)
+
+PROPULSION_THROTTLE = SettingGroup(
+    "vehicle: propulsion (throttle)",
+    "`model: throttle`: T = τ T_max (ρ / ρ_ref)^n.",
+    (
+        Setting(
+            "max_thrust_n", "N", "thrust at full throttle and ρ_ref", min=0.0, min_exclusive=True
+        ),
+        Setting(
+            "rho_ref_kgpm3",
+            "kg/m^3",
+            "density at which max_thrust_n is given",
+            RHO0_SL_KGPM3,
+            min=0.0,
+            min_exclusive=True,
+        ),
+        Setting(
+            "density_exponent",
+            "-",
+            "n (0: thrust independent of altitude; about 0.7 for jets)",
+            0.0,
+            min=0.0,
+            max=2.0,
+        ),
+    ),
+)
+
 # ----------------------------------------------------------------------------------- quadrotor
 QUADROTOR = SettingGroup(
     "vehicle: quadrotor",
@@ -339,6 +453,10 @@ GROUPS = (
     FIXED_WING_INERTIA,
     ATMOSPHERE,
     SD_AERO,
+    COEFFICIENT_AERO,
+    PROPULSION,
+    PROPULSION_ROCKET,
+    PROPULSION_THROTTLE,
     ACTUATOR_SURFACE,
     ACTUATOR_THROTTLE,
     VALIDITY,

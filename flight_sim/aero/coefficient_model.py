@@ -60,6 +60,7 @@ from dataclasses import dataclass, fields, replace
 import numpy as np
 import numpy.typing as npt
 
+from flight_sim import vehicle_declarations
 from flight_sim.aero.base import AILERON, ELEVATOR, RUDDER, AirData
 from flight_sim.config import ConfigReader
 
@@ -241,58 +242,19 @@ class CoefficientAeroModel:
         return force, moment
 
 
-#: YAML keys of the ``aero`` section (model: coefficient) → parameter names.  Angles as ``*_deg``.
-_NUMBER_KEYS = (
-    "s_ref_m2",
-    "l_ref_m",
-    "cz_alpha",
-    "cz_deltam",
-    "cx0",
-    "k_polar",
-    "x_m",
-    "y_m",
-    "cm_q",
-    "x_ref_m",
-)
-_OPTIONAL_KEYS = (
-    "cz_q",
-    "cm0",
-    "cy0",
-    "cy_beta",
-    "cy_deltan",
-    "cy_r",
-    "cl0",
-    "cl_beta",
-    "cl_deltal",
-    "cl_p",
-    "cn0",
-    "cn_beta",
-    "cn_deltan",
-    "cn_r",
-)
-
-
 def load(reader: ConfigReader) -> CoefficientAeroModel:
     """Build a :class:`CoefficientAeroModel` from the ``aero`` section of a vehicle file.
 
     ``reader`` is a :class:`flight_sim.config.ConfigReader` of that section (``model: coefficient``
     is read here too, so the section can be finished).  Keys: see
-    ``config/vehicles/missile_m08.yaml``. Unknown keys are refused (``reader.finish()``); every
-    error names the file and key.
+    ``config/vehicles/missile_m08.yaml``; units, ranges and defaults are declared in
+    :data:`flight_sim.vehicle_declarations.COEFFICIENT_AERO`.  Unknown keys are refused
+    (``reader.finish()``); every error names the file and key.
     """
     reader.string("model", choices=("coefficient",))
-    values = {}
-    for key in _NUMBER_KEYS:
-        lo = 0.0 if key in ("s_ref_m2", "l_ref_m") else None
-        values[key] = reader.number(key, min=lo, min_exclusive=lo is not None)
-    for key in ("cx0", "k_polar"):
-        if values[key] < 0.0:
-            raise reader.error(key, f"{values[key]!r} out of range (allowed: [0, inf])")
-    for key in _OPTIONAL_KEYS:
-        values[key] = reader.number(key, 0.0)
-    values["alpha0_rad"] = reader.angle("alpha0", 0.0, min_deg=-30.0, max_deg=30.0)
-    x_cg = reader.number("x_cg_m", None)
-    values["x_cg_m"] = x_cg
+    group = vehicle_declarations.COEFFICIENT_AERO
+    values = {s.name: vehicle_declarations.read(s, reader) for s in group if s.name != "x_cg_m"}
+    values["x_cg_m"] = vehicle_declarations.read(group["x_cg_m"], reader, None)
     if values["y_m"] == values["x_m"]:
         raise reader.error("y_m", "must differ from x_m (control arm Y − X = 0)")
     reader.finish()
