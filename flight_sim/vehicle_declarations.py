@@ -340,6 +340,31 @@ COEFFICIENT_AERO = SettingGroup(
     ),
 )
 
+STATIC_STABILITY = SettingGroup(
+    "vehicle: fixed_wing static_stability",
+    "The optional `static_stability` section: tail data for the neutral point (seed 001), read "
+    "by `flight_control.analysis.stability.load_tail_data`; h values are fractions of c̄ from its "
+    "leading edge.",
+    (
+        Setting("h_cg", "-", "CG position h", min=-2.0, max=3.0),
+        Setting("h_nwb", "-", "neutral point of the wing-body h_nwb", min=-2.0, max=3.0),
+        Setting("a_wb", "1/rad", "wing-body lift-curve slope", min=0.0, min_exclusive=True),
+        Setting("a_t", "1/rad", "tail lift-curve slope", min=0.0, min_exclusive=True),
+        Setting("s_ref_m2", "m^2", "wing reference area S", min=0.0, min_exclusive=True),
+        Setting("s_t_m2", "m^2", "tail area S_t", min=0.0, min_exclusive=True),
+        Setting("cbar_m", "m", "mean aerodynamic chord c̄", min=0.0, min_exclusive=True),
+        Setting(
+            "l_t_m",
+            "m",
+            "tail arm l_t (CG to tail aerodynamic centre)",
+            min=0.0,
+            min_exclusive=True,
+        ),
+        Setting("deps_dalpha", "-", "downwash gradient ∂ε/∂α", 0.0, min=0.0, max=0.999),
+        Setting("dcmp_dalpha", "1/rad", "propulsive pitching-moment slope ∂C_mp/∂α", 0.0),
+    ),
+)
+
 # ----------------------------------------------------------------------------------- propulsion
 PROPULSION = SettingGroup(
     "vehicle: propulsion",
@@ -461,6 +486,7 @@ GROUPS = (
     ACTUATOR_THROTTLE,
     VALIDITY,
     NOMINAL,
+    STATIC_STABILITY,
     QUADROTOR,
     QUADROTOR_INERTIA,
 )

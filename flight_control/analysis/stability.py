@@ -30,6 +30,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
+from flight_sim import vehicle_declarations
 from flight_sim.aero.coefficient_model import CoefficientAeroModel
 from flight_sim.aero.stability_derivative_model import StabilityDerivativeModel
 from flight_sim.config import ConfigReader
@@ -106,21 +107,11 @@ def load_tail_data(reader: ConfigReader) -> TailData:
     """:class:`TailData` from a ``static_stability`` section (ConfigReader; errors name file and
     key).
 
-    Keys: ``h_cg``, ``h_nwb``, ``a_wb``, ``a_t`` [1/rad], ``s_t_m2``, ``l_t_m``, optional
-    ``s_ref_m2``, ``cbar_m`` (default: the aero section's), ``deps_dalpha``, ``dcmp_dalpha``.
+    Keys (declared in :data:`flight_sim.vehicle_declarations.STATIC_STABILITY`): ``h_cg``,
+    ``h_nwb``, ``a_wb``, ``a_t`` [1/rad], ``s_ref_m2``, ``cbar_m``, ``s_t_m2``, ``l_t_m``, optional
+    ``deps_dalpha``, ``dcmp_dalpha``.
     """
-    kw = dict(
-        h_cg=reader.number("h_cg", min=-2.0, max=3.0),
-        h_nwb=reader.number("h_nwb", min=-2.0, max=3.0),
-        a_wb=reader.number("a_wb", min=0.0, min_exclusive=True),
-        a_t=reader.number("a_t", min=0.0, min_exclusive=True),
-        s_ref_m2=reader.number("s_ref_m2", min=0.0, min_exclusive=True),
-        s_t_m2=reader.number("s_t_m2", min=0.0, min_exclusive=True),
-        cbar_m=reader.number("cbar_m", min=0.0, min_exclusive=True),
-        l_t_m=reader.number("l_t_m", min=0.0, min_exclusive=True),
-        deps_dalpha=reader.number("deps_dalpha", 0.0, min=0.0, max=0.999),
-        dcmp_dalpha=reader.number("dcmp_dalpha", 0.0),
-    )
+    kw = vehicle_declarations.read_group(vehicle_declarations.STATIC_STABILITY, reader)
     reader.string("source", "")
     reader.finish()
     return TailData(**kw)

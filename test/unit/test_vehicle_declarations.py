@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 import yaml
 
+from flight_control.analysis.stability import tail_data_from_file
 from flight_sim import vehicle_declarations as vd
 from flight_sim.config import ConfigError, config_dir
 from flight_sim.vehicle import load_vehicle
@@ -24,6 +25,21 @@ def _outside(s):
     return out
 
 
+#: A ``static_stability`` section (test values) added to the 747 for its declarations' cases.
+TAIL = dict(
+    h_cg=0.30,
+    h_nwb=0.25,
+    a_wb=4.5,
+    a_t=3.5,
+    s_ref_m2=16.0,
+    s_t_m2=3.0,
+    cbar_m=1.6,
+    l_t_m=4.8,
+    deps_dalpha=0.4,
+    dcmp_dalpha=0.02,
+)
+
+
 def _cases():
     """(setting, shipped vehicle file, key path of its section) for every bounded declaration."""
     sections = [
@@ -35,6 +51,7 @@ def _cases():
         (vd.PROPULSION_THROTTLE, "b747_cruise", ("propulsion",)),
         (vd.VALIDITY, "b747_cruise", ("validity",)),
         (vd.NOMINAL, "b747_cruise", ("nominal",)),
+        (vd.STATIC_STABILITY, "b747_cruise", ("static_stability",)),
         (vd.COEFFICIENT_AERO, "missile_m08", ("aero",)),
         (vd.PROPULSION_ROCKET, "missile_m08", ("propulsion",)),
         (vd.QUADROTOR, "x500", ()),
@@ -62,6 +79,9 @@ def test_every_declared_vehicle_group_is_exercised():
 )
 def test_vehicle_file_rejects_just_outside_the_declared_range(tmp_path, setting, stem, path):
     src = yaml.safe_load((config_dir() / "vehicles" / f"{stem}.yaml").read_text())
+    src["static_stability"] = dict(TAIL)
+    # the tail section is read by the analysis (flight_control), not by the plant's loader
+    load = tail_data_from_file if path == ("static_stability",) else load_vehicle
     for v in _outside(setting):
         doc = copy.deepcopy(src)
         sec = doc
@@ -73,7 +93,7 @@ def test_vehicle_file_rejects_just_outside_the_declared_range(tmp_path, setting,
         f = tmp_path / f"{stem}.yaml"
         f.write_text(yaml.safe_dump(doc))
         with pytest.raises(ConfigError) as err:
-            load_vehicle(str(f))
+            load(str(f))
         msg = str(err.value)
         key = ".".join(path + (setting.key,))
         assert key in msg and f"(allowed: {setting.range_text(setting.scale)})" in msg, msg
