@@ -94,6 +94,17 @@ SIMULATOR = SettingGroup(
             max=1.0e7,
         ),
         Setting(
+            "realtime_start_subscribers",
+            "-",
+            "real time: hold the clock at t = 0 until odom has this many subscribers; "
+            "0 = start at once",
+            0,
+            kind="int",
+            min=0,
+            max=100,
+            read_only=True,
+        ),
+        Setting(
             "wind_ned_mps",
             "m/s",
             "constant wind, NED",

@@ -97,6 +97,10 @@ def build_processes(scenario, run_dir, bin_dir, log_dir=None, bag_path=None):
         ("stop_at_s", float(scenario.duration_s)),
     ]
     sim_params += list(scenario.simulator_parameters)
+    if scenario.mode == "realtime":
+        # fly's own odom subscription, and the recorder's: the clock waits for both to match
+        # (a 2 s run could otherwise end before fly has discovered the simulator)
+        sim_params.append(("realtime_start_subscribers", 1 + (bag_path is not None)))
     if scenario.mode == "lockstep":
         sim_params.append(
             (

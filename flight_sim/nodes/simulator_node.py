@@ -69,6 +69,7 @@ class SimulatorNode(Node):
         self.realtime_priority = rc.declare_realtime_priority(self)
         self.lockstep_timeout_s = p["lockstep_timeout_s"]
         self.startup_timeout_s = p["startup_timeout_s"]
+        self.realtime_start_subscribers = p["realtime_start_subscribers"]
         self.built = build_simulation(self.settings)
         self.sim = self.built.sim
         self.run_control = self.built.run_control
@@ -340,6 +341,12 @@ class SimulatorNode(Node):
 
     def _on_realtime_tick(self):
         try:
+            if self.run_control.rt_start_s is None and (
+                self.frames.pub_odom.get_subscription_count() < self.realtime_start_subscribers
+            ):
+                # a listener started with this node (fly, its recorder) must not miss the run's
+                # first frames: the wall clock starts when it has matched
+                return
             t0 = time.perf_counter()
             tick = self.run_control.realtime_tick(time.monotonic())
             self._report_finished(tick.finished_message)

@@ -517,3 +517,46 @@ def test_odometry_conversion_is_rep103_and_round_trips():
         "applied_elevator",
         "applied_throttle",
     ]
+
+
+@pytest.mark.parametrize("subscribers", [1, 0])
+def test_realtime_clock_waits_for_the_listeners_it_is_told_of(probe_env, tmp_path, subscribers):
+    """Real time with ``realtime_start_subscribers:=1``: a listener that joins 2 s after the
+    simulator started still gets the run from its first frame (fly and its recorder start this
+    way; a 2 s run used to end before fly had matched).  Negative case: with 0 the clock starts at
+    once and a 1 s run is over (or nearly) before the late listener joins."""
+    sim = start(
+        "simulator",
+        [
+            "-p",
+            "vehicle:=x500",
+            "-p",
+            "mode:=realtime",
+            "-p",
+            "stop_at_s:=1.0",
+            "-p",
+            f"realtime_start_subscribers:={subscribers}",
+        ],
+        probe_env,
+        tmp_path,
+    )
+    try:
+        end = time.monotonic() + START_TIMEOUT_S
+        while "vehicle x500, realtime" not in log_text(sim) and time.monotonic() < end:
+            assert sim.poll() is None, log_text(sim)
+            time.sleep(0.1)
+        assert "vehicle x500, realtime" in log_text(sim), log_text(sim)
+        time.sleep(2.0)  # longer than the whole 1 s run: without the hold it is over by now
+        probe = Probe(probe_env)
+        try:
+            if subscribers:
+                probe.wait_frame(1_000_000_000, EVENT_TIMEOUT_S)
+                first = min(probe.odom)
+                assert first <= 20_000_000, f"first frame received at t = {first * 1e-9:.3f} s"
+            else:
+                probe.spin_for(3.0)
+                assert not probe.odom or min(probe.odom) >= 500_000_000, sorted(probe.odom)[:3]
+        finally:
+            probe.close()
+    finally:
+        assert stop([sim]) == [0], log_text(sim)
