@@ -54,23 +54,7 @@ AIR_DATA_NAMES = (
 #: quaternion [w, x, y, z] of FRD w.r.t. NED), the air data, and the 3-2-1 Euler angles.  Then one
 #: ``applied_<channel>`` per plant input.
 AERO_STATE_NAMES = (
-    (
-        "x_n_m",
-        "y_e_m",
-        "z_d_m",
-        "quat_w",
-        "quat_x",
-        "quat_y",
-        "quat_z",
-        "u_mps",
-        "v_mps",
-        "w_mps",
-        "p_radps",
-        "q_radps",
-        "r_radps",
-    )
-    + AIR_DATA_NAMES
-    + ("phi_rad", "theta_rad", "psi_rad")
+    rigid_body.STATE_NAMES + AIR_DATA_NAMES + rigid_body.EULER_STATE_NAMES[rigid_body.EULER]
 )
 APPLIED_PREFIX = "applied_"
 

@@ -11,7 +11,9 @@ gives the simulator's position limits.
 Module layout: the plant class is here; its value types are in :mod:`flight_sim.fixed_wing_data`
 (:class:`~flight_sim.fixed_wing_data.ActuatorLimits`, ``ValidityRange``, ``ValidityStatus``,
 ``NominalCondition``), its compiled kernels in :mod:`flight_sim.fixed_wing_kernels` and the
-vehicle-file loader in :mod:`flight_sim.fixed_wing_file`.  Why this module is over 400 lines: it is
+vehicle-file loader in :mod:`flight_sim.fixed_wing_file`.
+
+Size: over 400 lines because it is
 one class, the fixed-wing implementation of the plant protocol, whose methods share one set of
 invariants (the packed kernel arrays, the wind held in them, the density override, the α̇ bracket
 check); splitting the class would spread those over modules, and this docstring carries the α̇

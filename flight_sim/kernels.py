@@ -1,5 +1,8 @@
 """The one copy of each piece of rigid-body physics, compiled with numba, with pure-Python twins.
 
+Size: over 400 lines on purpose.  Every shared formula lives in this one file, so "written once"
+stays checkable: ``test_kernels.test_physics_is_written_once`` exempts only this file.
+
 Why compiled: the simulator takes one fixed step per call, and the project's goal is at least
 JSBSim's steps per second for one vehicle.  Interpreted scalar Python spends ~10 µs per derivative;
 the same source compiled by numba spends well under 1 µs.
@@ -42,9 +45,6 @@ on a 600 ns rigid-body step), and as calls of the compiled helpers :func:`rk4_st
 :func:`rk4_combine` in :func:`rk4_step_interpreted` (Python loops over the state would cost ~4 µs
 per step there).  ``test_kernels.py`` checks that both functions are exactly the expansions of
 that one source and give identical numbers.
-
-Size: over 400 lines on purpose.  Every shared formula lives in this one file, so "written once"
-stays checkable: ``test_kernels.test_physics_is_written_once`` exempts only this file.
 """
 
 from __future__ import annotations

@@ -9,6 +9,7 @@ only once every awaited node, setpoint subscriber and (with logging) the recorde
 are matched.  In real-time mode it only listens and publishes the setpoints of the latest state.
 """
 
+import contextlib
 import signal
 import time
 
@@ -255,11 +256,10 @@ class LockstepParticipant:
         try:
             return self._spin()
         finally:
-            try:
+            # teardown after the verdict: a failing shutdown must not change the run's exit code
+            with contextlib.suppress(Exception):
                 self.executor.shutdown(timeout_sec=1.0)
                 self.node.destroy_node()
-            except Exception:
-                pass
             rclpy.try_shutdown()
 
     def _spin(self):

@@ -8,6 +8,7 @@ every other child: SIGINT, SIGTERM to those still running after the stop timeout
 another; every child is reaped.
 """
 
+import contextlib
 import ctypes
 import os
 import signal
@@ -24,10 +25,8 @@ _PR_SET_PDEATHSIG = 1
 def _child_setup():
     """In the child before exec: end with the launcher (Linux PR_SET_PDEATHSIG); no-op
     elsewhere."""
-    try:
+    with contextlib.suppress(OSError, AttributeError):  # not Linux/glibc: no parent-death signal
         ctypes.CDLL("libc.so.6", use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
-    except (OSError, AttributeError):
-        pass
 
 
 def _nest(params):
@@ -228,10 +227,8 @@ def stop_processes(procs, timeout_s=5.0, out=sys.stderr):
             except subprocess.TimeoutExpired:
                 p.exit_code = None
             # the session may hold grandchildren: make sure none is left
-            try:
+            with contextlib.suppress(ProcessLookupError, PermissionError):  # already gone
                 os.killpg(p.proc.pid, signal.SIGKILL)
-            except (ProcessLookupError, PermissionError):
-                pass
         if p.log is not None:
             p.log.close()
             p.log = None
@@ -248,10 +245,8 @@ def _escalate(procs, timeout_s, out):
             break
         for p in alive:
             p.signal_needed = name
-            try:
+            with contextlib.suppress(ProcessLookupError):  # exited meanwhile
                 os.killpg(p.proc.pid, sig)
-            except ProcessLookupError:
-                pass
         deadline = time.monotonic() + timeout_s
         while time.monotonic() < deadline and any(p.running() for p in alive):
             time.sleep(0.02)

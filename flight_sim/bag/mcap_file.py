@@ -6,6 +6,7 @@ of :mod:`flight_sim.bag.writer` and ``docs/bags.md``).
 
 from __future__ import annotations
 
+import contextlib
 import errno
 import os
 from dataclasses import dataclass, field
@@ -105,11 +106,10 @@ class CommitStream:
             self._pwrite_all(data, self.committed)
             os.ftruncate(self.fd, self.committed + len(data))
         except OSError as exc:
-            try:
+            # best effort on the error path: the original OSError is what the caller reports
+            with contextlib.suppress(OSError):
                 os.ftruncate(self.fd, self.committed)
                 self._pwrite_all(self.tail, self.committed)
-            except OSError:
-                pass
             raise BagWriteError(
                 self.path,
                 f"cannot write ({exc.strerror or exc}); the file stays "
