@@ -18,19 +18,28 @@ a reference linear model (``config/models/<stem>.yaml``, e.g. ``seed000_printed`
 altitudes in m, density in kg/m³; angles are printed in degrees for humans, JSON is SI/radians
 except keys ending in ``_deg``.  Trim and linearization of a vehicle use :mod:`flight_sim.trim` and
 :mod:`flight_sim.linearize`; ``--method seed`` uses the seed-000 successive approximation
-(:mod:`flight_sim.seed000`, coefficient-model vehicles).  Exit status 0 on success, 2 on any error
-(with a one-line reason on stderr).
+(:mod:`flight_sim.seed000`, coefficient-model vehicles).  The seed workflows added beside these
+(``locus``, ``bode``, ``response``, ``design``, ``atmosphere``) are in
+:mod:`flight_apps.analyze_extra`.
+
+Exit status (docs/analyze.md): 0 success; 1 the analysis failed on valid input (trim did not
+converge, no such mode, a loop that cannot be formed); 2 bad input or usage (unknown vehicle,
+option out of range, unwritable ``--plot`` directory), with one line on stderr naming the argument.
+A reader that closes the pipe early (``| head``) ends the command silently with status 0.
 """
 
 import argparse
 import importlib
+import os
 import sys
 
-from flight_apps.analyze_commands import COMMANDS, CliError
+from flight_apps import analyze_extra
+from flight_apps.analyze_commands import COMMANDS, AnalysisError, CliError
 from flight_sim.config import ConfigError
 from flight_sim.simulator_declarations import INITIAL
 
-FORMS = ("full", "etkin-lon", "etkin-lat", "seed000")
+# the last four: a quadrotor's decoupled hover subsystems (flight_apps.analyze_quad)
+FORMS = ("full", "etkin-lon", "etkin-lat", "seed000", "longitudinal", "lateral", "vertical", "spin")
 
 
 def _parser():
@@ -90,6 +99,16 @@ def _parser():
     )
     st = sub.add_parser("stability", help="static stability")
     common(st)
+    analyze_extra.add_stability_options(st)
+    analyze_extra.add_modes_options(m)
+    analyze_extra.add_tf_options(tf)
+    analyze_extra.add_parsers(sub, common)
+    # listed for --help only: main() hands `bag ...` to bag_tools before this parser runs
+    sub.add_parser(
+        "bag",
+        help="bag tools: csv, plot, step, identify ... (flight-analyze bag --help)",
+        add_help=False,
+    )
     return p
 
 
@@ -111,13 +130,40 @@ def main(argv=None, out=None):
     if argv and argv[0] == "bag":
         return _bag(argv[1:])
     args = _parser().parse_args(argv)
-
+    commands = {**COMMANDS, **analyze_extra.commands()}
     try:
-        return COMMANDS[args.command](args, out)
+        return commands[args.command](args, out)
+    except BrokenPipeError:
+        return _closed_stdout(out)
+    except AnalysisError as exc:
+        return _error(args.command, str(exc), 1)
     except (CliError, ConfigError, KeyError, ValueError) as exc:
         msg = exc.args[0] if isinstance(exc, KeyError) and exc.args else str(exc)
-        sys.stderr.write(f"flight-analyze {args.command}: error: {msg}\n")
-        return 2
+        return _error(args.command, msg, 2)
+    except OSError as exc:  # an output that cannot be written (--plot DIR on a read-only disk)
+        what = f"cannot write {exc.filename}" if exc.filename else "cannot write the output"
+        return _error(args.command, f"{what}: {exc.strerror or exc}", 2)
+
+
+def _error(command, msg, status):
+    # one line: a message that spans lines (a python-control warning, a YAML excerpt) is joined
+    text = " ".join(str(msg).split())
+    try:
+        sys.stderr.write(f"flight-analyze {command}: error: {text}\n")
+    except BrokenPipeError:
+        pass  # stderr closed too: the status is all that is left to report
+    return status
+
+
+def _closed_stdout(out):
+    # the reader went away (`| head`): what it wanted was delivered.  Point the file descriptor
+    # at /dev/null so that the interpreter's final flush does not raise again (Python docs,
+    # "Note on SIGPIPE")
+    if out is sys.stdout or out is sys.__stdout__:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    return 0
 
 
 if __name__ == "__main__":

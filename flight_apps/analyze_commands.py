@@ -25,20 +25,34 @@ class CliError(Exception):
     """A user error with its reason (exit status 2)."""
 
 
+class AnalysisError(Exception):
+    """The analysis failed on valid input (trim did not converge, ...): exit status 1."""
+
+
 # ----------------------------------------------------------------------------------------- helpers
+#: Commands that also take a quadrotor (about hover, :mod:`flight_apps.analyze_quad`).
+QUADROTOR_COMMANDS = ("linearize", "modes", "design")
+
+
 def _plant(args):
     from flight_sim.vehicle import load_vehicle_file  # numba: see the note at the top
 
     vehicle = load_vehicle_file(args.vehicle)
     plant = vehicle.plant
+    if vehicle.vehicle_type == "quadrotor" and args.command in QUADROTOR_COMMANDS:
+        if args.density is not None or args.mach is not None or args.speed is not None:
+            raise CliError(
+                f"{args.vehicle} is a quadrotor: --mach/--speed/--density do not apply (the "
+                "model is about hover)"
+            )
+        return plant
     if (
         vehicle.vehicle_type != "fixed_wing"
     ):  # the commands trim/linearize/modes/tf/stability are fixed-wing tools
         raise CliError(
             f"{args.vehicle} is a {type(plant).__name__}: flight-analyze {args.command} works on "
-            "fixed-wing vehicles (quadrotor hover models: "
-            "flight_sim.quadrotor_linear.hover_models, "
-            "or the analysis node's ~/linearize service)"
+            "fixed-wing vehicles (for a quadrotor: flight-analyze linearize, modes or design "
+            f"--vehicle {args.vehicle})"
         )
     if args.density is not None:
         if not (math.isfinite(args.density) and args.density > 0):
@@ -74,7 +88,7 @@ def _trim_point(plant, args):
     try:
         return trim.trim(plant, airspeed_mps=v, altitude_m=h)
     except trim.TrimError as exc:
-        raise CliError(f"trim failed: {exc}") from None
+        raise AnalysisError(f"trim failed: {exc}") from None
 
 
 def _normalized_seed000(model):
@@ -120,8 +134,17 @@ def _linear(args, plant=None):
         from flight_sim import linearize  # numba: see the note at the top
 
         plant = plant or _plant(args)
-        point = _trim_point(plant, args)
+        if not hasattr(plant, "aero"):  # a quadrotor (only QUADROTOR_COMMANDS reach here)
+            from flight_apps.analyze_quad import hover_model
+
+            return _reduce(hover_model(plant, args), getattr(args, "states", None))
         form = getattr(args, "form", "full")
+        if form in ("longitudinal", "lateral", "vertical", "spin"):
+            raise CliError(
+                f"--form {form} is a quadrotor hover subsystem (fixed wing: full, etkin-lon, "
+                "etkin-lat, seed000)"
+            )
+        point = _trim_point(plant, args)
         g = plant.g_mps2
         if form == "seed000":
             model = _normalized_seed000(linearize.seed000_longitudinal(plant, point))
@@ -133,16 +156,94 @@ def _linear(args, plant=None):
                 "etkin-lat": linearize.etkin_lateral(full),
             }[form]
             model = as_linear_model(sub, airspeed_mps=point.airspeed_mps, g_mps2=g)
+            model = flow_angle_outputs(model)
 
         model = replace(model, g_mps2=g, airspeed_mps=model.airspeed_mps or point.airspeed_mps)
-    states = getattr(args, "states", None)
-    if states:
-        try:
-            names = [resolve_name(s, model.x_names) for s in states.split(",") if s.strip()]
-        except KeyError as exc:
-            raise CliError(exc.args[0]) from None
-        model = model.submodel(names)
-    return model
+    return _reduce(model, getattr(args, "states", None))
+
+
+def _reduce(model, states):
+    """``model`` reduced to the comma-separated ``states`` (None: unchanged), keeping each output
+    of the model that depends on the kept states only (the seed's Γz = −V(Z_α α + Z_δm δm) on the
+    (α, q) block)."""
+    from flight_control.analysis.linear_model import resolve_name  # numba: see the note at the top
+
+    if not states:
+        return model
+    try:
+        names = [resolve_name(s, model.x_names) for s in states.split(",") if s.strip()]
+    except KeyError as exc:
+        raise CliError(f"--states: {exc.args[0]}") from None
+    if not names:
+        raise CliError("--states: no state named")
+    sub = model.submodel(names)
+    if not model.n_outputs:
+        return sub
+    idx = [model.state_index(n) for n in names]
+    rest = [i for i in range(model.n_states) if i not in idx]
+    c, d = np.asarray(model.C), np.asarray(model.D)
+    keep = [
+        k
+        for k, y in enumerate(model.y_names)
+        if y not in sub.x_names and not np.any(c[k, rest]) and np.any(c[k, idx])
+    ]
+    if not keep:
+        return sub
+    y_units = model.y_units or ("",) * model.n_outputs
+    return sub.with_outputs(
+        np.vstack([np.eye(sub.n_states), c[np.ix_(keep, idx)]]),
+        np.vstack([np.zeros((sub.n_states, sub.n_inputs)), d[keep, :]]),
+        tuple(sub.x_names) + tuple(model.y_names[k] for k in keep),
+        tuple(sub.x_units) + tuple(y_units[k] for k in keep),
+    )
+
+
+def flow_angle_outputs(model):
+    """``model`` (body-axis u, w, θ among its states, e.g. ``--form etkin-lon`` or ``full``) with
+    the outputs Δα and Δγ added after the states (C = I above them):
+
+        Δα = (u0 Δw − w0 Δu) / (u0² + w0²)   (linearized α = atan(w/u))
+        Δγ = Δθ − Δα                          (γ = θ − α, wings level, seed 000 "Kinematics")
+
+    A model without those states is returned unchanged.
+    """
+    names = model.x_names
+    if not all(n in names for n in ("u_mps", "w_mps", "theta_rad")) or model.n_outputs and any(
+        y in ("alpha_rad", "gamma_rad") for y in model.y_names
+    ):
+        return model
+    iu, iw, ith = (names.index(n) for n in ("u_mps", "w_mps", "theta_rad"))
+    u0, w0 = float(model.x0[iu]), float(model.x0[iw])
+    v2 = u0 * u0 + w0 * w0
+    if v2 <= 0.0:
+        return model
+    alpha = np.zeros(model.n_states)
+    alpha[iw], alpha[iu] = u0 / v2, -w0 / v2
+    gamma = -alpha
+    gamma[ith] += 1.0
+    n, m = model.n_states, model.n_inputs
+    return model.with_outputs(
+        np.vstack([np.eye(n), alpha, gamma]),
+        np.zeros((n + 2, m)),
+        tuple(names) + ("alpha_rad", "gamma_rad"),
+        tuple(model.x_units) + ("rad", "rad"),
+    )
+
+
+def plot_dir(path, option="--plot"):
+    """``path`` created and checked writable before any analysis runs (a CliError naming
+    ``option`` otherwise), so that a bad directory changes nothing and costs no computation."""
+    import tempfile
+    from pathlib import Path
+
+    d = Path(path)
+    try:
+        d.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=d):
+            pass
+    except OSError as exc:
+        raise CliError(f"{option} {path}: cannot write there ({exc.strerror or exc})") from None
+    return d
 
 
 def _fmt(v, spec="10.5g"):
@@ -256,17 +357,20 @@ def cmd_linearize(args, out):
 
 
 def cmd_modes(args, out):
+    directory = plot_dir(args.plot) if args.plot else None
     model = _linear(args)
     ms = modes_lib.modes(model)
     approx = modes_lib.approximations(model)
     rank = modes_lib.controllability_rank(model)
-    if args.plot:
-        _plot_modes(model, ms, args.plot)
+    if directory is not None:
+        _plot_modes(model, ms, directory)
     if args.json:
         json.dump(
             {
                 "model": model.name,
-                "modes": [m.to_dict() for m in ms],
+                "state_names": list(model.x_names),
+                "state_units": list(model.x_units),
+                "modes": [m.to_dict(model.x_names) for m in ms],
                 "approximations": [a.to_dict() for a in approx],
                 "controllability_rank": rank,
                 "n_states": model.n_states,
@@ -279,7 +383,7 @@ def cmd_modes(args, out):
     out.write(f"{model.name}\n")
     out.write(
         f"  {'mode':18s} {'eigenvalue':>24s} {'wn [rad/s]':>11s} {'zeta':>8s} {'period [s]':>11s} "
-        f"{'t_half [s]':>11s} {'t_double [s]':>12s}\n"
+        f"{'t_half [s]':>11s} {'t_double [s]':>12s} {'ln50/zwn [s]':>12s}\n"
     )
     for m in ms:
         lam = m.eigenvalue
@@ -287,8 +391,13 @@ def cmd_modes(args, out):
         out.write(
             f"  {m.name:18s} {ev:>24s} {_fmt(m.wn_radps, '11.4g')} {_fmt(m.zeta, '8.4f')} "
             f"{_fmt(m.period_s, '11.4g')} {_fmt(m.time_to_half_s, '11.4g')} "
-            f"{_fmt(m.time_to_double_s, '12.4g')}\n"
+            f"{_fmt(m.time_to_double_s, '12.4g')} {_fmt(m.settling_estimate_s, '12.4g')}\n"
         )
+    out.write("  (ln50/zwn: the seed's settling estimate ln(50)/(zeta wn), good for zeta < 0.7)\n")
+    if getattr(args, "eigenvectors", False):
+        from flight_apps.analyze_extra import eigenvector_table
+
+        out.write(eigenvector_table(model, ms))
     if approx:
         out.write("  approximations (error against the full model):\n")
         for a in approx:
@@ -314,40 +423,35 @@ def _plot_modes(model, ms, directory):
     plots.pole_zero_plot(
         poles, [], plots.file_name(directory, "poles"), title=f"Poles: {model.name}"
     )
+    free = ("heading", "altitude", "position", "pitch attitude", "integrator", "velocity")
     for m in ms:
-        if not m.oscillatory and m.name in (
-            "heading",
-            "altitude",
-            "position",
-            "pitch attitude",
-            "integrator",
-        ):
+        if not m.oscillatory and (m.name in free or m.name in ("bank angle", "angular rate")):
             continue
         try:
             names, vec = modes_lib.phasor(model, m)
-        except ValueError:
+        except (KeyError, ValueError):
             names, vec = model.x_names, m.eigenvector
+        units = [
+            "-" if n.endswith("_hat") else u for n, u in zip(names, model.x_units, strict=True)
+        ]
         plots.phasor_plot(
             names,
             vec,
             plots.file_name(directory, "phasor", m.name),
             title=f"{m.name}: λ = {m.eigenvalue.real:.4g} + {m.eigenvalue.imag:.4g}i",
+            units=units,
         )
 
 
-def cmd_tf(args, out):
+def _unit_of(model, name):
+    """Unit of output or state ``name`` of ``model`` ("" when not known)."""
+    if model.n_outputs and name in model.y_names and model.y_units:
+        return model.y_units[model.y_names.index(name)]
+    return model.x_units[model.x_names.index(name)] if name in model.x_names else ""
 
-    from flight_control.analysis.linear_model import resolve_name  # numba: see the note at the top
 
-    model = _linear(args)
-    try:
-        output = resolve_name(
-            args.output, model.y_names + tuple(n for n in model.x_names if n not in model.y_names)
-        )
-        input_ = resolve_name(args.input, model.u_names, "input")
-        transfer.state_space(model, output, input_)  # KeyError for a pair it cannot form
-    except KeyError as exc:
-        raise CliError(exc.args[0]) from None
+def _tf_one(model, output, input_, args):
+    """(document, transfer function, step info or None) of one output/input pair."""
     g = transfer.transfer_function(model, output, input_, minimal=True)
     num, den = (np.atleast_1d(np.squeeze(c)).tolist() for c in (g.num[0][0], g.den[0][0]))
     gain = transfer.static_gain(g)
@@ -364,28 +468,12 @@ def cmd_tf(args, out):
         # 1 ms grid (settling times need it), coarser only for very slow responses (>= 200 000
         # points)
         info = transfer.step_info(g, t_final_s=t_end, dt_s=max(1e-3, t_end / 2e5))
-    if args.plot:
-        tag = (args.output, args.input)
-        plots.pole_zero_plot(
-            poles,
-            zeros,
-            plots.file_name(args.plot, "pzmap", *tag),
-            title=f"{args.output}/{args.input}: poles and zeros",
-        )
-        t_end = info.t_final_s if info else (args.t_final or 10.0)
-        t, y = transfer.step_response(g, t_end, dt_s=max(1e-3, t_end / 20000))
-        plots.step_plot(
-            t,
-            y,
-            plots.file_name(args.plot, "step", *tag),
-            title=f"Step response {args.output}/{args.input}",
-            ylabel=args.output,
-            info=info,
-        )
     doc = {
         "model": model.name,
         "output": output,
+        "output_unit": _unit_of(model, output),
         "input": input_,
+        "input_unit": model.u_units[model.u_names.index(input_)] if model.u_units else "",
         "num": num,
         "den": den,
         "static_gain": gain if math.isfinite(gain) else None,
@@ -394,16 +482,19 @@ def cmd_tf(args, out):
         "seed_form": form.to_dict() if form else None,
         "step_info": info.to_dict() if info else None,
     }
-    if args.json:
-        json.dump(doc, out, indent=2)
-        out.write("\n")
-        return 0
+    return doc, g, form, info
+
+
+def _tf_text(doc, g, form, info, out):
+    output, input_, gain = doc["output"], doc["input"], doc["static_gain"]
+    gain = math.nan if gain is None else gain
     body = [
         ln
         for ln in str(g).splitlines()
         if ln.strip() and not ln.startswith(("<TransferFunction>", "Inputs", "Outputs"))
     ]
-    out.write(f"{model.name}: {output}/{input_}\n" + "".join(f"  {ln}\n" for ln in body))
+    unit = f" [{doc['output_unit']}/{doc['input_unit']}]" if doc["output_unit"] else ""
+    out.write(f"{doc['model']}: {output}/{input_}{unit}\n" + "".join(f"  {ln}\n" for ln in body))
     out.write(f"  static gain {_fmt(gain)}\n")
     if form:
         out.write(
@@ -429,7 +520,78 @@ def cmd_tf(args, out):
         out.write("  step info: not defined (zero static gain: the response returns to 0)\n")
     else:
         out.write("  step info: not defined (unstable or marginally stable poles)\n")
+
+
+def cmd_tf(args, out):
+    """One or more outputs (``--output alpha,q``) over one input: transfer function, seed form,
+    static gain, step information; ``--plot`` one step plot with every output overlaid (±5 %
+    bands, as the seed's ``stepalphaq`` figure) and a pole-zero map per output."""
+    from flight_control.analysis.linear_model import resolve_name  # numba: see the note at the top
+
+    directory = plot_dir(args.plot) if args.plot else None
+    model = _linear(args)
+    outputs = [o for o in args.output.split(",") if o.strip()]
+    if not outputs:
+        raise CliError("--output: no output named")
+    pairs = []
+    for name in outputs:
+        try:
+            output = resolve_name(
+                name, model.y_names + tuple(n for n in model.x_names if n not in model.y_names)
+            )
+            input_ = resolve_name(args.input, model.u_names, "input")
+            transfer.state_space(model, output, input_)  # KeyError for a pair it cannot form
+        except KeyError as exc:
+            opt = "--input" if "input" in str(exc.args[0]).split(" ")[:2] else "--output"
+            raise CliError(f"{opt}: {exc.args[0]}") from None
+        pairs.append((output, input_))
+    results = [_tf_one(model, o, i, args) for o, i in pairs]
+    if directory is not None:
+        _plot_tf(model, results, directory, args, [o.strip() for o in outputs])
+    if args.json:
+        doc = results[0][0] if len(results) == 1 else {"model": model.name,
+                                                        "transfer_functions": [r[0] for r in results]}
+        json.dump(doc, out, indent=2)
+        out.write("\n")
+        return 0
+    for r in results:
+        _tf_text(*r, out)
     return 0
+
+
+def _plot_tf(model, results, directory, args, tags):
+    curves = []
+    for (doc, g, _, info), tag_out in zip(results, tags, strict=True):
+        tag = (tag_out, args.input)
+        poles = np.array([complex(*p) for p in doc["poles"]])
+        zeros = np.array([complex(*z) for z in doc["zeros"]])
+        plots.pole_zero_plot(
+            poles,
+            zeros,
+            plots.file_name(directory, "pzmap", *tag),
+            title=f"{doc['output']}/{doc['input']}: poles and zeros ({model.name})",
+        )
+        curves.append((doc, g, info))
+    t_end = max(
+        (info.t_final_s if info else (args.t_final or 10.0)) for _, _, info in curves
+    )
+    series = []
+    for doc, g, info in curves:
+        t, y = transfer.step_response(g, t_end, dt_s=max(1e-3, t_end / 20000))
+        series.append(
+            plots.StepSeries(
+                f"{doc['output']}/{doc['input']}",
+                t,
+                y,
+                unit=f"{doc['output_unit']}/{doc['input_unit']}" if doc["output_unit"] else "",
+                info=info,
+            )
+        )
+    plots.step_overlay_plot(
+        series,
+        plots.file_name(directory, "step", "_".join(tags), args.input),
+        title=f"Unit step responses, {model.name}",
+    )
 
 
 def cmd_stability(args, out):

@@ -7,6 +7,8 @@ Eigenvalues λ = σ ± iω_d give (seed 001 "Eigenvectors", seed 000 ``mdamp``):
 * natural frequency ω_n = |λ| [rad/s], damping ratio ζ = −σ / |λ| [-]
 * period T = 2π / ω_d [s] (oscillatory modes only)
 * time to half amplitude t_½ = ln 2 / (−σ) for σ < 0, time to double t_2 = ln 2 / σ for σ > 0 [s]
+* settling estimate t ≈ ln(50) / (ζ ω_n) = ln(50) / (−σ) [s] for σ < 0 (seed 000 "for ξ < 0.7, we
+  have the settling time t_r2% ≈ ln(50)/(ω ξ)": the 2 % envelope time with √(1 − ξ²) ≈ 1)
 
 Mode naming from the eigenvectors
 ---------------------------------
@@ -81,7 +83,9 @@ class Mode:
     period_s : float         2π / Im λ [s] (inf for a real mode)
     time_to_half_s : float   ln 2 / (−Re λ) [s] (inf when Re λ ≥ 0)
     time_to_double_s : float ln 2 / Re λ [s] (inf when Re λ ≤ 0)
-    eigenvector : ndarray    right eigenvector (complex, unit 2-norm) in the model's state units
+    eigenvector : ndarray    right eigenvector (complex, unit 2-norm, largest component real and
+                             positive: LAPACK's/Matlab's ``eig`` convention up to sign) in the
+                             model's state units
     participation : ndarray  participation factors (n,), sum 1
     oscillatory : bool
     """
@@ -97,13 +101,22 @@ class Mode:
     participation: npt.NDArray[np.float64]
     oscillatory: bool
 
-    def to_dict(self) -> dict[str, Any]:
-        """JSON document ``{"name", "eigenvalue": [re, im], "wn", "zeta", "period", ...}``."""
+    @property
+    def settling_estimate_s(self) -> float:
+        """Seed 000's settling estimate ln(50) / (ζ ω_n) = ln(50) / (−Re λ) [s] (inf when
+        Re λ ≥ 0); the 2 % time of the envelope, good for ζ < 0.7."""
+        sigma = self.eigenvalue.real
+        return math.log(50.0) / -sigma if sigma < -_ZERO else math.inf
+
+    def to_dict(self, state_names: Sequence[str] | None = None) -> dict[str, Any]:
+        """JSON document ``{"name", "eigenvalue": [re, im], "wn", "zeta", "period", ...,
+        "settling_estimate", "eigenvector": [[re, im], ...]}`` (with ``state_names`` also
+        ``"eigenvector_states"``)."""
 
         def fin(v: float) -> float | None:
             return None if not math.isfinite(v) else float(v)
 
-        return {
+        doc: dict[str, Any] = {
             "name": self.name,
             "eigenvalue": [float(self.eigenvalue.real), float(self.eigenvalue.imag)],
             "wn": float(self.wn_radps),
@@ -111,7 +124,12 @@ class Mode:
             "period": fin(self.period_s),
             "time_to_half": fin(self.time_to_half_s),
             "time_to_double": fin(self.time_to_double_s),
+            "settling_estimate": fin(self.settling_estimate_s),
+            "eigenvector": [[float(z.real), float(z.imag)] for z in self.eigenvector],
         }
+        if state_names is not None:
+            doc["eigenvector_states"] = list(state_names)
+        return doc
 
 
 def damping(eigenvalue: complex) -> tuple[float, float]:
@@ -123,24 +141,32 @@ def damping(eigenvalue: complex) -> tuple[float, float]:
     return wn, -lam.real / wn + 0.0  # + 0.0: no negative zero for an undamped mode
 
 
-def _name(kinds, part, lam, oscillatory):
+#: Free integrators (|λ| ≈ 0) named by the kind of state they move most.
+_ZERO_NAMES = {
+    "psi": "heading",
+    "altitude": "altitude",
+    "position": "position",
+    "theta": "pitch attitude",
+    "phi": "bank angle",
+    "speed": "velocity",
+    "alpha": "velocity",
+    "sideslip": "velocity",
+    "p": "angular rate",
+    "q": "angular rate",
+    "r": "angular rate",
+}
+
+
+def _name(kinds, part, lam, oscillatory, zero_tol=_ZERO):
     score = {g: sum(part[i] for i, k in enumerate(kinds) if k in ks) for g, ks in _GROUPS.items()}
     known = sum(part[i] for i, k in enumerate(kinds) if k is not None)
-    if abs(lam) < _ZERO:
-        best = {k: 0.0 for k in ("psi", "altitude", "position", "theta", "phi")}
+    if abs(lam) < zero_tol:
+        best: dict[str, float] = {}
         for i, k in enumerate(kinds):
-            if k in best:
-                best[k] += part[i]
-        k = max(best, key=best.get)
-        if best[k] > 0.5:
-            return {
-                "psi": "heading",
-                "altitude": "altitude",
-                "position": "position",
-                "theta": "pitch attitude",
-                "phi": "bank angle",
-            }[k]
-        return "integrator"
+            if k in _ZERO_NAMES:
+                best[_ZERO_NAMES[k]] = best.get(_ZERO_NAMES[k], 0.0) + part[i]
+        name = max(best, key=lambda n: best[n]) if best else ""
+        return name if name and best[name] > 0.5 else "integrator"
     if known < 0.5:
         return "oscillatory mode" if oscillatory else "real mode"
     if oscillatory:
@@ -165,19 +191,41 @@ def _name(kinds, part, lam, oscillatory):
     return "short period (real)" if score["short period"] >= score["phugoid"] else "phugoid (real)"
 
 
+def _lapack_phase(vec: npt.NDArray[np.complex128]) -> npt.NDArray[np.complex128]:
+    """``vec`` turned so that its largest component is real and positive (LAPACK ``geev``
+    makes it real; Matlab's ``eig`` prints the same vectors, up to sign)."""
+    k = int(np.argmax(np.abs(vec)))
+    return vec * (abs(vec[k]) / vec[k]) if abs(vec[k]) > 0 else vec
+
+
+def _clean(a: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    """A with entries below 1e-10 of its largest set to zero: finite-difference Jacobians carry
+    round-off (1e-12) where the model has exact zeros, and a chain of integrators (a hover
+    quadrotor's x → u → θ → q) then splits its multiple eigenvalue 0 into a ring of radius
+    (1e-12)^(1/4) ≈ 1e-3 that reads as slow aircraft modes."""
+    a = np.asarray(a, dtype=float)
+    return np.where(np.abs(a) < 1e-10 * max(float(np.max(np.abs(a), initial=0.0)), 1.0), 0.0, a)
+
+
 def modes(model: LinearModel) -> list[Mode]:
     """All modes of ``model.A``, fastest first, each conjugate pair once (:class:`Mode` list)."""
     model = _lm(model)
-    a = model.A
+    a = _clean(model.A)
     lam, v = np.linalg.eig(a)
     try:
         w = np.linalg.inv(v)
     except np.linalg.LinAlgError:
         w = np.linalg.pinv(v)
     kinds = model.kinds()
+    # |λ| below 1e-6 of the matrix scale is a free integrator (a hover quadrotor's position,
+    # velocity and attitude: finite-difference Jacobians leave 1e-8 there, which named them
+    # "phugoid (real)" and "short period (real)")
+    zero_tol = max(_ZERO, 1e-6 * max(1.0, float(np.max(np.abs(a), initial=0.0))))
     out: list[Mode] = []
     for i in range(lam.size):
         li = complex(lam[i])
+        if abs(li) < zero_tol:
+            li = 0j  # a free integrator: report λ = 0, not round-off (t_½ of 4e7 s)
         scale = max(1.0, float(np.max(np.abs(a))))
         if li.imag < -1e-12 * scale:
             continue  # the conjugate with Im > 0 represents the pair
@@ -187,10 +235,10 @@ def modes(model: LinearModel) -> list[Mode]:
         part = part / total if total > 0 else part
         wn, zeta = damping(li)
         sigma = li.real
-        vec = v[:, i] / np.linalg.norm(v[:, i])
+        vec = _lapack_phase(v[:, i] / np.linalg.norm(v[:, i]))
         out.append(
             Mode(
-                name=_name(kinds, part, li, oscillatory),
+                name=_name(kinds, part, li, oscillatory, zero_tol),
                 eigenvalue=complex(li.real, abs(li.imag)),
                 wn_radps=wn,
                 zeta=zeta,
@@ -230,12 +278,23 @@ def phasor(
     û, ŵ, v̂.  Returns ``(names, complex ndarray)``.
     """
     model = _lm(model)
-    if reference is None:
-        reference = "theta" if model.has_state("theta") else "phi"
-    k = model.state_index(reference)
     vec = np.array(mode.eigenvector, dtype=complex)
+    if reference is None:
+        # θ (longitudinal) or φ (lateral) as in the seed; a model with neither (the seed-000
+        # (V, γ, α, q) reduction) is normalized by its largest angle component, else its
+        # largest component
+        refs = [r for r in ("theta", "phi") if model.has_state(r)]
+        if refs:  # the larger of the two: θ for a longitudinal mode, φ for a lateral one
+            reference = max(refs, key=lambda r: abs(vec[model.state_index(r)]))
+    if reference is None:
+        angles = [i for i, u in enumerate(model.x_units) if u == "rad"] or list(range(vec.size))
+        k = max(angles, key=lambda i: abs(vec[i]))
+    else:
+        k = model.state_index(reference)
     if abs(vec[k]) < 1e-14:
-        raise ValueError(f"mode {mode.name!r} has no {reference} component to normalize by")
+        raise ValueError(
+            f"mode {mode.name!r} has no {model.x_names[k]} component to normalize by"
+        )
     vec = vec / vec[k]
     u0 = airspeed_mps if airspeed_mps is not None else model.airspeed_mps
     names = list(model.x_names)

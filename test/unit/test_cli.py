@@ -182,10 +182,11 @@ def test_plots_are_written(tmp_path):
             "validity range",
         ),
         # A quadrotor file used to fail with a misleading "no altitude" (it has no nominal
-        # fixed-wing condition).
+        # fixed-wing condition).  `modes` and `linearize` now take a quadrotor (about hover,
+        # test_analyze_cli.py); `tf` does not.
         (
-            ("modes", "--vehicle", "minidrone"),
-            "minidrone is a QuadrotorPlant: flight-analyze modes works on fixed-wing",
+            ("tf", "--vehicle", "minidrone", "--output", "q"),
+            "minidrone is a QuadrotorPlant: flight-analyze tf works on fixed-wing",
         ),
         (("trim", "--vehicle", "crazyflie", "--density", "1.0"), "works on fixed-wing vehicles"),
     ],
