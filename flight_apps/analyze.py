@@ -39,7 +39,16 @@ from flight_sim.config import ConfigError
 from flight_sim.simulator_declarations import INITIAL
 
 # the last four: a quadrotor's decoupled hover subsystems (flight_apps.analyze_quad)
-FORMS = ("full", "etkin-lon", "etkin-lat", "seed000", "longitudinal", "lateral", "vertical", "spin")
+FORMS = (
+    "full",
+    "etkin-lon",
+    "etkin-lat",
+    "seed000",
+    "longitudinal",
+    "lateral",
+    "vertical",
+    "spin",
+)
 
 
 def _parser():

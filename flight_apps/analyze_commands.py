@@ -121,7 +121,6 @@ def _linear(args, plant=None):
     from flight_control.analysis.linear_model import (
         as_linear_model,
         load_model,
-        resolve_name,
     )  # numba: see the note at the top
 
     if getattr(args, "model", None):
@@ -135,7 +134,7 @@ def _linear(args, plant=None):
 
         plant = plant or _plant(args)
         if not hasattr(plant, "aero"):  # a quadrotor (only QUADROTOR_COMMANDS reach here)
-            from flight_apps.analyze_quad import hover_model
+            from flight_apps.analyze_hover import hover_model
 
             return _reduce(hover_model(plant, args), getattr(args, "states", None))
         form = getattr(args, "form", "full")
@@ -208,8 +207,10 @@ def flow_angle_outputs(model):
     A model without those states is returned unchanged.
     """
     names = model.x_names
-    if not all(n in names for n in ("u_mps", "w_mps", "theta_rad")) or model.n_outputs and any(
-        y in ("alpha_rad", "gamma_rad") for y in model.y_names
+    if (
+        not all(n in names for n in ("u_mps", "w_mps", "theta_rad"))
+        or model.n_outputs
+        and any(y in ("alpha_rad", "gamma_rad") for y in model.y_names)
     ):
         return model
     iu, iw, ith = (names.index(n) for n in ("u_mps", "w_mps", "theta_rad"))
@@ -395,8 +396,6 @@ def cmd_modes(args, out):
         )
     out.write("  (ln50/zwn: the seed's settling estimate ln(50)/(zeta wn), good for zeta < 0.7)\n")
     if getattr(args, "eigenvectors", False):
-        from flight_apps.analyze_extra import eigenvector_table
-
         out.write(eigenvector_table(model, ms))
     if approx:
         out.write("  approximations (error against the full model):\n")
@@ -415,6 +414,29 @@ def cmd_modes(args, out):
             )
     out.write(f"  controllability rank {rank} of {model.n_states}\n")
     return 0
+
+
+def eigenvector_table(model, ms) -> str:
+    """Text table: one column per mode (its eigenvalue on top), one row per state, each entry
+    ``re ± im i`` (unit 2-norm, largest component real and positive) as seed 000 prints
+    ``[vectorsp, valuesp] = eig(Ar)``."""
+    width = 22
+    lines = ["  eigenvectors (columns; unit 2-norm, largest component real):"]
+    head = "".join(f"{(m.name[: width - 2])!s:>{width}s}" for m in ms)
+    lines.append(f"  {'':18s}{head}")
+    lam = "".join(
+        f"{m.eigenvalue.real:>{width - 11}.4f}{m.eigenvalue.imag:+.4f}i  "
+        if m.oscillatory
+        else f"{m.eigenvalue.real:>{width}.4g}"
+        for m in ms
+    )
+    lines.append(f"  {'lambda':18s}{lam}")
+    for i, (n, u) in enumerate(zip(model.x_names, model.x_units, strict=True)):
+        row = "".join(
+            f"{m.eigenvector[i].real:>{width - 11}.4f}{m.eigenvector[i].imag:+.4f}i  " for m in ms
+        )
+        lines.append(f"  {(n + ' [' + u + ']')[:18]:18s}{row}")
+    return "\n".join(lines) + "\n"
 
 
 def _plot_modes(model, ms, directory):
@@ -549,8 +571,11 @@ def cmd_tf(args, out):
     if directory is not None:
         _plot_tf(model, results, directory, args, [o.strip() for o in outputs])
     if args.json:
-        doc = results[0][0] if len(results) == 1 else {"model": model.name,
-                                                        "transfer_functions": [r[0] for r in results]}
+        doc = (
+            results[0][0]
+            if len(results) == 1
+            else {"model": model.name, "transfer_functions": [r[0] for r in results]}
+        )
         json.dump(doc, out, indent=2)
         out.write("\n")
         return 0
@@ -572,9 +597,7 @@ def _plot_tf(model, results, directory, args, tags):
             title=f"{doc['output']}/{doc['input']}: poles and zeros ({model.name})",
         )
         curves.append((doc, g, info))
-    t_end = max(
-        (info.t_final_s if info else (args.t_final or 10.0)) for _, _, info in curves
-    )
+    t_end = max((info.t_final_s if info else (args.t_final or 10.0)) for _, _, info in curves)
     series = []
     for doc, g, info in curves:
         t, y = transfer.step_response(g, t_end, dt_s=max(1e-3, t_end / 20000))
@@ -598,7 +621,24 @@ def cmd_stability(args, out):
     from flight_sim.vehicle import vehicle_path  # numba: see the note at the top
 
     plant = _plant(args)
-    tail = stability.tail_data_from_file(vehicle_path(args.vehicle))
+    tail_file = getattr(args, "tail", None)
+    if tail_file:
+        from pathlib import Path
+
+        if not Path(tail_file).is_file():
+            raise CliError(f"--tail {tail_file}: no such file")
+        tail = stability.tail_data_from_file(tail_file)
+        if tail is None:
+            raise CliError(f"--tail {tail_file}: no static_stability section")
+    else:
+        tail = stability.tail_data_from_file(vehicle_path(args.vehicle))
+    ar = getattr(args, "aspect_ratio", None)
+    helmbold = None
+    if ar is not None:
+        try:
+            helmbold = stability.helmbold_cl_alpha(ar)
+        except ValueError as exc:
+            raise CliError(f"--aspect-ratio: {exc}") from None
     alpha = deltam = None
     try:
         point = _trim_point(plant, args)
@@ -606,10 +646,31 @@ def cmd_stability(args, out):
     except CliError:
         point = None
     r = stability.analyze_plant(plant, alpha_rad=alpha, deltam_rad=deltam, tail=tail)
+    doc = r.to_dict()
+    if tail is not None:
+        doc["tail"] = {
+            "tail_volume": tail.tail_volume,
+            "cl_alpha": tail.cl_alpha,
+            "neutral_point": tail.neutral_point,
+            "h_cg": tail.h_cg,
+        }
+    if helmbold is not None:
+        doc["helmbold"] = {"aspect_ratio": ar, "cl_alpha_per_rad": helmbold}
     if args.json:
-        json.dump(r.to_dict(), out, indent=2)
+        json.dump(doc, out, indent=2)
         out.write("\n")
         return 0
+    if tail is not None:
+        out.write(
+            f"  tail data: V_H = l_t S_t/(c S) = {tail.tail_volume:.4g}, C_L_alpha = "
+            f"{tail.cl_alpha:.4g} /rad, neutral point h_n = {tail.neutral_point:.4f} c "
+            f"(CG h = {tail.h_cg:.4f} c)\n"
+        )
+    if helmbold is not None:
+        out.write(
+            f"  Helmbold: C_L_alpha = pi AR/(1 + sqrt(1 + (AR/2)^2)) = {helmbold:.4g} /rad "
+            f"(AR = {ar:g})\n"
+        )
     out.write(f"{plant.name}: {r.verdict}\n")
     out.write(f"  static margin K_n = {r.static_margin:.4f} {r.margin_unit} (positive = stable)\n")
     if r.neutral_point is not None:
@@ -636,3 +697,6 @@ COMMANDS = {
     "tf": cmd_tf,
     "stability": cmd_stability,
 }
+
+#: The vehicle-or-model linear model of a command's arguments, for the sibling modules.
+linear = _linear

@@ -24,10 +24,10 @@ import math
 
 import numpy as np
 
-from flight_apps.analyze_commands import AnalysisError, CliError, _linear, plot_dir
+from flight_apps.analyze_commands import AnalysisError, CliError, linear, plot_dir
 from flight_control.analysis import plots
 
-# --------------------------------------------------------------------------- options of old commands
+# ------------------------------------------------------------------------ options of old commands
 
 
 def add_modes_options(parser):
@@ -60,32 +60,6 @@ def add_stability_options(parser):
         help="YAML file with a static_stability section (tail data for the tail-volume neutral "
         "point) when the vehicle file has none",
     )
-
-
-def eigenvector_table(model, ms) -> str:
-    """Text table: one column per mode (its eigenvalue on top), one row per state, each entry
-    ``re ± im i`` (unit 2-norm, largest component real and positive) as seed 000 prints
-    ``[vectorsp, valuesp] = eig(Ar)``."""
-    width = 22
-    lines = ["  eigenvectors (columns; unit 2-norm, largest component real):"]
-    head = "".join(
-        f"{(m.name[:width - 2])!s:>{width}s}" for m in ms
-    )
-    lines.append(f"  {'':18s}{head}")
-    lam = "".join(
-        f"{m.eigenvalue.real:>{width - 11}.4f}{m.eigenvalue.imag:+.4f}i  "
-        if m.oscillatory
-        else f"{m.eigenvalue.real:>{width}.4g}"
-        for m in ms
-    )
-    lines.append(f"  {'lambda':18s}{lam}")
-    for i, (n, u) in enumerate(zip(model.x_names, model.x_units, strict=True)):
-        row = "".join(
-            f"{m.eigenvector[i].real:>{width - 11}.4f}{m.eigenvector[i].imag:+.4f}i  "
-            for m in ms
-        )
-        lines.append(f"  {(n + ' [' + u + ']')[:18]:18s}{row}")
-    return "\n".join(lines) + "\n"
 
 
 # ----------------------------------------------------------------------------------- new commands
@@ -126,7 +100,9 @@ def _altitudes(text):
         else:
             hs = np.array([float(v) for v in text.split(",") if v.strip()])
     except ValueError:
-        raise CliError(f"--altitudes {text!r}: not first:last:step or a comma list of numbers") from None
+        raise CliError(
+            f"--altitudes {text!r}: not first:last:step or a comma list of numbers"
+        ) from None
     if hs.size == 0 or hs.size > 10000 or not np.all(np.isfinite(hs)):
         raise CliError(f"--altitudes {text!r}: want 1 to 10000 finite altitudes")
     if np.any(hs < -5000.0) or np.any(hs > 86000.0):
@@ -160,7 +136,9 @@ def cmd_atmosphere(args, out):
         out.write("\n")
         return 0
     out.write("US Standard Atmosphere 1976 (geometric altitude)\n")
-    out.write(f"  {'h [m]':>9s} {'T [K]':>9s} {'p [Pa]':>11s} {'rho [kg/m^3]':>13s} {'a [m/s]':>9s}\n")
+    out.write(
+        f"  {'h [m]':>9s} {'T [K]':>9s} {'p [Pa]':>11s} {'rho [kg/m^3]':>13s} {'a [m/s]':>9s}\n"
+    )
     for row in zip(hs, t, p, rho, a, strict=True):
         out.write(f"  {row[0]:9.0f} {row[1]:9.3f} {row[2]:11.5g} {row[3]:13.5g} {row[4]:9.3f}\n")
     return 0
@@ -170,14 +148,14 @@ _US76_FIELDS = ("T", "p", "rho", "a")  # flight_sim.atmosphere.AtmosphereState
 
 
 def cmd_response(args, out):
-    """Free response x(t) = Re(v e^{λt}) from x(0) = Re(v), v the mode's eigenvector (python-control
-    ``initial_response``; for a complex pair Re(v) excites that pair only)."""
+    """Free response x(t) = Re(v e^{λt}) from x(0) = Re(v), v the mode's eigenvector
+    (python-control ``initial_response``; for a complex pair Re(v) excites that pair only)."""
     import control
 
     from flight_control.analysis import modes as modes_lib
 
     directory = plot_dir(args.plot) if args.plot else None
-    model = _linear(args)
+    model = linear(args)
     ms = modes_lib.modes(model)
     try:
         mode = modes_lib.find_mode(ms, args.mode)
@@ -229,16 +207,15 @@ def cmd_response(args, out):
         json.dump(doc, out, indent=2)
         out.write("\n")
         return 0
+    pair = f" ± {lam.imag:.4g}i" if mode.oscillatory else ""
     out.write(
         f"{model.name}: free response from the {mode.name} eigenvector "
-        f"(λ = {lam.real:.4g}{' ± ' + format(lam.imag, '.4g') + 'i' if mode.oscillatory else ''}), "
+        f"(λ = {lam.real:.4g}{pair}), "
         f"{t_end:.4g} s\n"
     )
     out.write(f"  {'state':14s} {'x(0)':>11s} {'max |x|':>11s} {'x(end)':>11s}  unit\n")
     for i, (nm, u) in enumerate(zip(model.x_names, model.x_units, strict=True)):
-        out.write(
-            f"  {nm:14s} {x0[i]:11.4g} {np.max(np.abs(x[i])):11.4g} {x[i, -1]:11.4g}  {u}\n"
-        )
+        out.write(f"  {nm:14s} {x0[i]:11.4g} {np.max(np.abs(x[i])):11.4g} {x[i, -1]:11.4g}  {u}\n")
     if math.isfinite(half):
         out.write(f"  time to half amplitude ln2/(-Re lambda) = {half:.4g} s\n")
     if math.isfinite(mode.settling_estimate_s):

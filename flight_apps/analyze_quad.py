@@ -22,25 +22,7 @@ import numpy as np
 from flight_apps.analyze_commands import CliError, plot_dir
 from flight_control.analysis import plots
 
-HOVER_FORMS = ("full", "longitudinal", "lateral", "vertical", "spin")
 METHODS = {"pole-placement": "pole_placement", "lqr": "lqr"}
-
-
-def hover_model(plant, args):
-    """The hover :class:`~flight_sim.linear_model.LinearModel` of ``--form`` (HOVER_FORMS)."""
-    from flight_control.analysis.linear_model import as_linear_model
-    from flight_sim import quadrotor_linear
-
-    form = getattr(args, "form", "full") or "full"
-    name = plant.params.name
-    if form == "full":
-        return as_linear_model(quadrotor_linear.linearize_hover(plant), name=f"{name} at hover")
-    if form not in HOVER_FORMS:
-        raise CliError(
-            f"--form {form}: a quadrotor's forms are {', '.join(HOVER_FORMS)} (about hover)"
-        )
-    sub = getattr(quadrotor_linear.hover_models(plant), form)
-    return as_linear_model(sub, name=f"{name} at hover, {form}")
 
 
 def add_parsers(sub, common):
@@ -84,7 +66,7 @@ def cmd_design(args, out):
     g = rep.gains
     doc = {
         "vehicle": plant.params.name,
-        "gains_file": gf.path,
+        "gains_file": gf.file,
         "method": method,
         "gains": {"k_lon": g.k_lon, "k_lat": g.k_lat, "k_vert": g.k_vert, "k_spin": g.k_spin},
         "gain_states": {
@@ -118,7 +100,7 @@ def cmd_design(args, out):
         json.dump(doc, out, indent=2)
         out.write("\n")
         return 0
-    out.write(f"{plant.params.name}: {method.replace('_', ' ')} ({gf.path})\n")
+    out.write(f"{plant.params.name}: {method.replace('_', ' ')} ({gf.file})\n")
     for key, states in doc["gain_states"].items():
         vals = ", ".join(f"{s} {v:.5g}" for s, v in zip(states, doc["gains"][key], strict=True))
         out.write(f"  {key:7s} {vals}\n")

@@ -292,9 +292,7 @@ def phasor(
     else:
         k = model.state_index(reference)
     if abs(vec[k]) < 1e-14:
-        raise ValueError(
-            f"mode {mode.name!r} has no {model.x_names[k]} component to normalize by"
-        )
+        raise ValueError(f"mode {mode.name!r} has no {model.x_names[k]} component to normalize by")
     vec = vec / vec[k]
     u0 = airspeed_mps if airspeed_mps is not None else model.airspeed_mps
     names = list(model.x_names)

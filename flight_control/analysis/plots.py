@@ -49,8 +49,9 @@ def _save(plt: Any, fig: Any, ax: Any, path: str | os.PathLike[str], title: str)
     if ax is None:
         fig.suptitle(_wrap(fig, title), fontsize=11)
     else:
-        ax.set_title(_wrap(fig, title, ax.get_position().width * fig.get_size_inches()[0]),
-                     fontsize=10)
+        ax.set_title(
+            _wrap(fig, title, ax.get_position().width * fig.get_size_inches()[0]), fontsize=10
+        )
         ax.grid(True, which="both")
     fig.tight_layout(rect=(0.0, 0.0, 1.0, 0.94) if ax is None else None)
     out = Path(path)
@@ -159,14 +160,11 @@ def pole_zero_plot(
         ax.plot(zeros.real, zeros.imag, "o", ms=8, mfc="none", mew=1.5, label="zeros")
     pts = np.concatenate([poles, zeros]) if zeros.size else poles
     r = max(1e-3, float(np.max(np.abs(pts))) * 1.2) if pts.size else 1.0
-    for zeta in (0.2, 0.5, 0.7):
-        ang = math.acos(zeta)
-        ax.plot([0, -r * math.cos(ang)], [0, r * math.sin(ang)], "k:", lw=0.6)
-        ax.plot([0, -r * math.cos(ang)], [0, -r * math.sin(ang)], "k:", lw=0.6)
+    _zeta_lines(ax, r)
     ax.axhline(0, color="k", lw=0.5)
     ax.axvline(0, color="k", lw=0.5)
-    ax.set_xlabel("Re [1/s]")
-    ax.set_ylabel("Im [rad/s]")
+    ax.set_xlabel("Re λ [1/s]")
+    ax.set_ylabel("Im λ [rad/s]")
     ax.legend()
     return _save(plt, fig, ax, path, title)
 
@@ -242,6 +240,164 @@ def phasor_plot(
         ax.grid(True)
         ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(0.0, -0.14), ncol=1, frameon=False)
     return _save(plt, fig, None, path, title)
+
+
+def _zeta_lines(ax: Any, r: float) -> None:
+    for zeta in (0.2, 0.5, 0.7):
+        ang = math.acos(zeta)
+        for sgn in (1, -1):
+            ax.plot([0, -r * math.cos(ang)], [0, sgn * r * math.sin(ang)], "k:", lw=0.6)
+        ax.annotate(
+            f"ζ={zeta}",
+            (-r * math.cos(ang) * 0.9, r * math.sin(ang) * 0.9),
+            fontsize=7,
+            color="0.4",
+        )
+
+
+def root_locus_plot(
+    branches: npt.ArrayLike,
+    open_loop_poles: npt.ArrayLike,
+    zeros: npt.ArrayLike,
+    design_poles: npt.ArrayLike,
+    path: str | os.PathLike[str],
+    *,
+    title: str,
+) -> Path:
+    """Root locus: branches (gains × n) as dots, open-loop poles ×, zeros ○, the closed-loop
+    poles at the design gain ★; the view spans the poles and zeros (far branches clipped)."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(7.5, 6))
+    br = np.asarray(branches, complex)
+    olp, zs = np.asarray(open_loop_poles, complex), np.asarray(zeros, complex)
+    dp = np.asarray(design_poles, complex)
+    ax.plot(br.real.ravel(), br.imag.ravel(), ".", ms=1.5, color="C0", label="locus")
+    ax.plot(olp.real, olp.imag, "kx", ms=9, mew=2, label="open-loop poles")
+    if zs.size:
+        ax.plot(zs.real, zs.imag, "o", ms=8, mfc="none", mec="k", mew=1.5, label="zeros")
+    ax.plot(dp.real, dp.imag, "r*", ms=13, label="closed loop at the design gain")
+    pts = np.concatenate([olp, zs, dp])
+    r = max(1e-3, float(np.max(np.abs(pts)))) * 1.25
+    _zeta_lines(ax, r)
+    ax.set_xlim(-r, max(0.15 * r, float(np.max(pts.real)) + 0.1 * r))
+    ax.set_ylim(-r, r)
+    ax.axhline(0, color="k", lw=0.5)
+    ax.axvline(0, color="k", lw=0.5)
+    ax.set_xlabel("Re λ [1/s]")
+    ax.set_ylabel("Im λ [rad/s]")
+    ax.legend(fontsize=8, loc="upper left")
+    return _save(plt, fig, ax, path, title)
+
+
+def bode_plot(
+    w_radps: npt.ArrayLike,
+    mag: npt.ArrayLike,
+    phase_rad: npt.ArrayLike,
+    margins: dict[str, float],
+    path: str | os.PathLike[str],
+    *,
+    title: str,
+) -> Path:
+    """Bode plot |L(jω)| [dB] and arg L(jω) [deg] against ω [rad/s] with the gain margin (at the
+    phase crossover) and the phase margin (at the gain crossover) drawn."""
+    plt = _plt()
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True)
+    w = np.asarray(w_radps)
+    db = 20.0 * np.log10(np.maximum(np.asarray(mag), 1e-300))
+    ph = np.degrees(np.asarray(phase_rad))
+    # the phase branch nearest to −180° at the crossover (np.unwrap may start one turn off)
+    ph = ph - 360.0 * np.round((np.median(ph) + 180.0) / 360.0) if ph.size else ph
+    a1.semilogx(w, db, lw=1.6)
+    a1.axhline(0.0, color="k", lw=0.7)
+    a2.semilogx(w, ph, lw=1.6)
+    a2.axhline(-180.0, color="k", lw=0.7)
+    wpc, wgc = margins["phase_crossover_radps"], margins["gain_crossover_radps"]
+    gm_db, pm = margins["gain_margin_db"], margins["phase_margin_deg"]
+    if math.isfinite(wpc) and math.isfinite(gm_db):
+        a1.plot([wpc, wpc], [0.0, -gm_db], "r-", lw=2)
+        a1.annotate(
+            f"GM {gm_db:.1f} dB at {wpc:.3g} rad/s",
+            (wpc, -gm_db / 2),
+            color="r",
+            textcoords="offset points",
+            xytext=(6, 0),
+            fontsize=9,
+        )
+    if math.isfinite(wgc) and math.isfinite(pm):
+        a2.plot([wgc, wgc], [-180.0, -180.0 + pm], "g-", lw=2)
+        a2.annotate(
+            f"PM {pm:.1f}° at {wgc:.3g} rad/s",
+            (wgc, -180.0 + pm / 2),
+            color="g",
+            textcoords="offset points",
+            xytext=(6, 0),
+            fontsize=9,
+        )
+    a1.set_ylabel("|L(jω)| [dB]")
+    a2.set_ylabel("arg L(jω) [deg]")
+    a2.set_xlabel("ω [rad/s]")
+    for ax in (a1, a2):
+        ax.grid(True, which="both")
+    return _save(plt, fig, None, path, title)
+
+
+def response_plot(
+    t_s: npt.ArrayLike,
+    x: npt.ArrayLike,
+    names: Sequence[str],
+    units: Sequence[str],
+    path: str | os.PathLike[str],
+    *,
+    title: str,
+    t_half_s: float = math.inf,
+) -> Path:
+    """Free response x(t) (states × time), one panel per unit, with t_½ marked."""
+    plt = _plt()
+    xs = np.asarray(x)
+    groups: dict[str, list[int]] = {}
+    for i, u in enumerate(units):
+        if float(np.max(np.abs(xs[i]))) > 1e-9 * float(np.max(np.abs(xs))):
+            groups.setdefault(u or "-", []).append(i)
+    fig, axs = plt.subplots(
+        len(groups), 1, figsize=(8, 2.4 * len(groups) + 0.8), sharex=True, squeeze=False
+    )
+    for ax, (unit, idx) in zip(axs[:, 0], groups.items(), strict=True):
+        for i in idx:
+            ax.plot(t_s, xs[i], lw=1.5, label=names[i])
+        if math.isfinite(t_half_s):
+            ax.axvline(t_half_s, color="k", ls=":", lw=0.8)
+        ax.set_ylabel(f"[{unit}]")
+        ax.legend(fontsize=8, loc="upper right")
+        ax.grid(True)
+    axs[-1, 0].set_xlabel(
+        "time [s]" + (f"   (dotted: t½ = {t_half_s:.3g} s)" if math.isfinite(t_half_s) else "")
+    )
+    return _save(plt, fig, None, path, title)
+
+
+def atmosphere_plot(
+    h_m: npt.ArrayLike,
+    t_k: npt.ArrayLike,
+    p_pa: npt.ArrayLike,
+    rho_kgpm3: npt.ArrayLike,
+    a_mps: npt.ArrayLike,
+    path: str | os.PathLike[str],
+) -> Path:
+    """US76 temperature, pressure, density and speed of sound against altitude (altitude up)."""
+    plt = _plt()
+    fig, axs = plt.subplots(1, 4, figsize=(13, 4.8), sharey=True)
+    h_km = np.asarray(h_m) / 1000.0
+    for ax, v, lab in zip(
+        axs,
+        (t_k, np.asarray(p_pa) / 1000.0, rho_kgpm3, a_mps),
+        ("temperature T [K]", "pressure p [kPa]", "density ρ [kg/m³]", "speed of sound a [m/s]"),
+        strict=True,
+    ):
+        ax.plot(v, h_km, lw=1.6)
+        ax.set_xlabel(lab)
+        ax.grid(True)
+    axs[0].set_ylabel("geometric altitude h [km]")
+    return _save(plt, fig, None, path, "US Standard Atmosphere 1976")
 
 
 def file_name(directory: str | os.PathLike[str], *parts: str) -> Path:

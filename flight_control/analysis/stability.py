@@ -103,6 +103,21 @@ class TailData:
         return self.cl_alpha * (self.h_cg - self.neutral_point)
 
 
+def helmbold_cl_alpha(aspect_ratio: float) -> float:
+    """Helmbold's lift-curve slope of a wing from its aspect ratio AR [-] (seed 001, "Stability
+    derivatives, estimated from geometric data"):
+
+        C_Lα ≈ π AR / (1 + √(1 + (AR/2)²))   [1/rad]
+
+    It tends to 2π (thin-aerofoil theory) as AR → ∞ and to π AR / 2 (slender wing) as AR → 0.
+    Raises ValueError unless AR is a finite number > 0.
+    """
+    ar = float(aspect_ratio)
+    if not (math.isfinite(ar) and ar > 0.0):
+        raise ValueError(f"aspect ratio must be a finite number > 0, got {aspect_ratio!r}")
+    return math.pi * ar / (1.0 + math.sqrt(1.0 + (ar / 2.0) ** 2))
+
+
 def load_tail_data(reader: ConfigReader) -> TailData:
     """:class:`TailData` from a ``static_stability`` section (ConfigReader; errors name file and
     key).

@@ -46,7 +46,12 @@ def test_help_lists_bag():
 def test_modes_plot_of_a_model_without_theta_or_phi(tmp_path):
     # regression: "no state 'phi'" after writing poles.png (phasors normalized by θ, else φ)
     rc, _ = run(
-        "modes", "--model", "seed000_printed", "--states", "V,gamma,alpha,q", "--plot",
+        "modes",
+        "--model",
+        "seed000_printed",
+        "--states",
+        "V,gamma,alpha,q",
+        "--plot",
         str(tmp_path),
     )
     assert rc == 0
@@ -119,8 +124,18 @@ def test_gamma_output_on_etkin_lon():
 
 def test_two_outputs_overlay(tmp_path):
     rc, text = run(
-        "tf", "--model", "seed000_printed", "--states", "alpha,q", "--output", "alpha,q",
-        "--t-final", "20", "--json", "--plot", str(tmp_path),
+        "tf",
+        "--model",
+        "seed000_printed",
+        "--states",
+        "alpha,q",
+        "--output",
+        "alpha,q",
+        "--t-final",
+        "20",
+        "--json",
+        "--plot",
+        str(tmp_path),
     )
     assert rc == 0
     doc = json.loads(text)
@@ -158,9 +173,7 @@ def test_closed_stdout_ends_quietly():
     # traceback.  The reader is closed before the command writes anything, so the first write
     # meets EPIPE on every run.
     for argv in (["modes", "--model", "seed000_printed", "--json"], ["atmosphere"]):
-        p = subprocess.Popen(
-            [EXE, *argv], stdout=subprocess.PIPE, stderr=subprocess.PIPE
-        )
+        p = subprocess.Popen([EXE, *argv], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
         p.stdout.close()
         err = p.stderr.read().decode()
         assert p.wait(timeout=120) == 0
@@ -210,3 +223,179 @@ def test_usage_error_is_exit_2():
         timeout=120,
     )
     assert r.returncode == 2 and "--bogus" in r.stderr and "Traceback" not in r.stderr
+
+
+# ------------------------------------------------------------------ root locus, Bode (seed 001)
+def _cx(pairs):
+    return sorted((complex(*p) for p in pairs), key=lambda z: (z.real, z.imag))
+
+
+def test_pitch_hold_locus_starts_and_ends_where_the_seed_says(tmp_path):
+    # seed 001 "TFs and root loci": O.L. poles −0.372 ± 0.888i, −0.0033 ± 0.067i (printed to 3
+    # digits), O.L. zeros −0.0113, −0.2948
+    rc, text = run("locus", "--loop", "pitch-hold-p", "--json", "--plot", str(tmp_path))
+    assert rc == 0, text
+    doc = json.loads(text)
+    want = [-0.372 - 0.888j, -0.372 + 0.888j, -0.0033 - 0.067j, -0.0033 + 0.067j]
+    for got, w in zip(
+        _cx(doc["open_loop_poles"]), sorted(want, key=lambda z: (z.real, z.imag)), strict=True
+    ):
+        assert abs(got - w) < 1.5e-3
+    assert [z.real for z in _cx(doc["zeros"])] == pytest.approx([-0.2948, -0.0113], abs=1e-4)
+    assert doc["gain"] == -0.5 and doc["stable"]
+    assert (tmp_path / "locus_pitch-hold-p.png").stat().st_size > 5000
+
+
+def test_locus_closed_loop_poles_agree_with_python_control_feedback():
+    # independent reference: control.feedback(K (1 + 1/s) G_θδe, 1) on the seed's 747 matrices
+    import control
+    import numpy as np
+
+    from flight_control import design
+
+    lon = design.seed001_b747_lon()
+    g = control.ss2tf(control.ss(lon.A, lon.B[:, [0]], [[0, 0, 0, 1]], 0))
+    s = control.tf("s")
+    ref = np.sort_complex(control.poles(control.feedback(-0.5 * (1 + 1 / s) * g, 1)))
+    rc, text = run("locus", "--loop", "pitch-hold-pi", "--json")
+    got = [complex(*p["pole"]) for p in json.loads(text)["closed_loop_poles"]]
+    got = np.sort_complex(got + [z.conjugate() for z in got if abs(z.imag) > 1e-12])
+    assert np.allclose(got, ref, atol=1e-8)
+
+
+def test_yaw_damper_locus_from_the_seeds_dutch_roll():
+    # seed 001: λ_dr = −0.033 ± 0.947i for the 747; washout W = s/(s + 0.1)
+    rc, text = run("locus", "--loop", "yaw-damper", "--json")
+    assert rc == 0
+    doc = json.loads(text)
+    dr = [z for z in _cx(doc["open_loop_poles"]) if z.imag > 0.5]
+    assert len(dr) == 1 and abs(dr[0] - (-0.033 + 0.947j)) < 1e-3
+    assert any(abs(z + 0.1) < 1e-12 for z in _cx(doc["open_loop_poles"]))  # the washout pole
+    assert min(p["zeta"] for p in doc["closed_loop_poles"]) > 0.3  # the damper's purpose
+
+
+def test_pure_roll_time_constant_matches_the_seed():
+    # seed 001: τ = |1/(L_p − k_p L_δa)| ≈ 1.75 s with k_p = −1
+    rc, text = run("locus", "--loop", "roll-inner-pure", "--json")
+    (p,) = json.loads(text)["closed_loop_poles"]
+    assert 1.0 / -p["pole"][0] == pytest.approx(1.75, abs=0.03)
+
+
+def test_bode_margins_agree_with_python_control(tmp_path):
+    import control
+
+    from flight_control import design
+
+    lon = design.seed001_b747_lon()
+    g = control.ss2tf(control.ss(lon.A, lon.B[:, [0]], [[0, 0, 0, 1]], 0))
+    s = control.tf("s")
+    gm, pm, _, _ = control.margin(-0.5 * (1 + 1 / s) * g)
+    rc, text = run("bode", "--loop", "pitch-hold-pi", "--json", "--plot", str(tmp_path))
+    assert rc == 0
+    doc = json.loads(text)
+    assert doc["phase_margin_deg"] == pytest.approx(pm, rel=1e-6)
+    assert doc["gain_margin"] == pytest.approx(gm, rel=1e-6)
+    assert (tmp_path / "bode_pitch-hold-pi.png").stat().st_size > 5000
+
+
+def test_quadrotor_attitude_locus_meets_the_pole_placement_spec():
+    # seed 001: k1 = 2ζω_n I_x, k2 = ω_n² I_x give λ² + 2ζω_n λ + ω_n² = 0; x500: ζ 0.7, ω_n 8
+    import numpy as np
+
+    rc, text = run("locus", "--loop", "quad-roll", "--vehicle", "x500", "--json")
+    assert rc == 0, text
+    (p,) = json.loads(text)["closed_loop_poles"]
+    assert p["wn"] == pytest.approx(8.0, rel=1e-9) and p["zeta"] == pytest.approx(0.7, rel=1e-9)
+    rc, text = run("design", "--vehicle", "x500", "--method", "pole-placement", "--json")
+    doc = json.loads(text)
+    want = np.roots([1.0, 2 * 0.7 * 8.0, 64.0])
+    got = np.array([complex(*z) for z in doc["attitude_poles_roll"]])
+    assert np.allclose(np.sort_complex(got), np.sort_complex(want), atol=1e-9)
+    assert doc["inner_settling_time_s"] == pytest.approx(4.6 / (0.7 * 8.0))
+    rc, text = run("design", "--vehicle", "x500", "--method", "lqr", "--json")
+    assert rc == 0 and json.loads(text)["method"] == "lqr"
+    assert all(z[0] < 0 for lp in json.loads(text)["loops"] for z in lp["closed_loop_poles"])
+
+
+def test_locus_of_a_quad_loop_without_vehicle_is_exit_2(capsys):
+    rc, _ = run("locus", "--loop", "quad-roll")
+    assert rc == 2 and "--vehicle" in capsys.readouterr().err
+
+
+# --------------------------------------------------------------- modal response, stability, US76
+def test_modal_response_is_the_eigenvector_times_exp_lambda_t(tmp_path):
+    # analytic: x(t) = Re(v e^{λt}) from x(0) = Re(v)
+    import numpy as np
+
+    rc, text = run(
+        "response",
+        "--model",
+        "seed000_printed",
+        "--states",
+        "alpha,q",
+        "--mode",
+        "short period",
+        "--json",
+        "--plot",
+        str(tmp_path),
+    )
+    assert rc == 0, text
+    doc = json.loads(text)
+    rc, mtext = run("modes", "--model", "seed000_printed", "--states", "alpha,q", "--json")
+    m = json.loads(mtext)["modes"][0]
+    lam = complex(*m["eigenvalue"])
+    v = np.array([complex(*z) for z in m["eigenvector"]])
+    t_end = doc["t_final_s"]
+    assert t_end == pytest.approx(3 * math.log(50) / 0.7846, rel=1e-3)
+    final = np.real(v * np.exp(lam * t_end))
+    assert [doc["final"]["alpha_rad"], doc["final"]["q_radps"]] == pytest.approx(final, abs=1e-6)
+    assert doc["time_to_half_s"] == pytest.approx(math.log(2) / 0.7846, rel=1e-3)
+    assert (tmp_path / "response_short_period.png").stat().st_size > 5000
+
+
+def test_helmbold_and_tail_volume_neutral_point(tmp_path):
+    # hand derivation: AR 7 -> π·7/(1 + √(1 + 3.5²)) = 21.9911/4.6401 = 4.7394 /rad; tail data:
+    # V_H = 20·60/(8·500) = 0.3, a = 4.5 (1 + 4·60/(4.5·500)·0.6) = 4.788,
+    # h_n = 0.25 + 4/4.788 · 0.3 · 0.6 = 0.40038
+    tail = tmp_path / "tail.yaml"
+    tail.write_text(
+        "static_stability:\n  h_cg: 0.3\n  h_nwb: 0.25\n  a_wb: 4.5\n  a_t: 4.0\n"
+        "  s_ref_m2: 500.0\n  s_t_m2: 60.0\n  cbar_m: 8.0\n  l_t_m: 20.0\n  deps_dalpha: 0.4\n"
+    )
+    rc, text = run(
+        "stability",
+        "--vehicle",
+        "b747_cruise",
+        "--aspect-ratio",
+        "7",
+        "--tail",
+        str(tail),
+        "--json",
+    )
+    assert rc == 0, text
+    doc = json.loads(text)
+    assert doc["helmbold"]["cl_alpha_per_rad"] == pytest.approx(
+        math.pi * 7 / (1 + math.sqrt(1 + 3.5**2)), rel=1e-12
+    )
+    assert doc["helmbold"]["cl_alpha_per_rad"] == pytest.approx(4.7394, abs=1e-4)
+    assert doc["tail"]["tail_volume"] == pytest.approx(0.3)
+    assert doc["tail"]["neutral_point"] == pytest.approx(0.25 + 4 / 4.788 * 0.3 * 0.6, rel=1e-4)
+    assert doc["static_margin"] == pytest.approx(doc["tail"]["neutral_point"] - 0.3, rel=1e-6)
+    rc, _ = run("stability", "--vehicle", "b747_cruise", "--aspect-ratio", "-1")
+    assert rc == 2
+
+
+def test_atmosphere_table_matches_us76(tmp_path):
+    # U.S. Standard Atmosphere 1976 (NOAA-S/T 76-1562), Table I: sea level 288.15 K, 101325 Pa,
+    # 1.2250 kg/m³, 340.29 m/s; 11 km geometric: 216.77 K, 22700 Pa, 0.36480 kg/m³ (published to
+    # 5 digits)
+    rc, text = run("atmosphere", "--altitudes", "0,11000", "--json", "--plot", str(tmp_path))
+    assert rc == 0
+    doc = json.loads(text)
+    assert doc["temperature_k"] == pytest.approx([288.15, 216.77], abs=0.01)
+    assert doc["pressure_pa"] == pytest.approx([101325.0, 22700.0], rel=1e-3)
+    assert doc["density_kgpm3"] == pytest.approx([1.2250, 0.36480], rel=1e-3)
+    assert doc["speed_of_sound_mps"][0] == pytest.approx(340.29, abs=0.01)
+    assert (tmp_path / "atmosphere_us76.png").stat().st_size > 5000
+    rc, _ = run("atmosphere", "--altitudes", "0:-5:1")
+    assert rc == 2
