@@ -34,6 +34,13 @@ warnings.filterwarnings("ignore", category=RuntimeWarning)
 IMG = Path(__file__).resolve().parent / "img"
 
 
+def _finish(fig) -> None:
+    """Grid on every axis, layout that keeps titles and labels inside the figure."""
+    for a in fig.axes:
+        a.grid(True, alpha=0.4)
+    fig.tight_layout()
+
+
 def locus_plot(ax, branches, gains, mark=None, label="") -> None:
     br = np.asarray(branches)
     ax.plot(br.real.ravel(), br.imag.ravel(), ".", ms=2, label=label)
@@ -42,8 +49,13 @@ def locus_plot(ax, branches, gains, mark=None, label="") -> None:
         ax.plot(np.real(mark), np.imag(mark), "r*", ms=10)
     ax.axvline(0.0, color="0.6", lw=0.5)
     ax.axhline(0.0, color="0.6", lw=0.5)
-    ax.set_xlabel("Re [1/s]")
-    ax.set_ylabel("Im [rad/s]")
+    ax.set_xlabel("Re λ [1/s]")
+    ax.set_ylabel("Im λ [rad/s]")
+    if label or mark is not None:
+        ax.plot([], [], "kx", label="open-loop poles")
+        if mark is not None:
+            ax.plot([], [], "r*", label="closed loop at the design gain")
+        ax.legend(fontsize=8, loc="upper left")
 
 
 def state_feedback_locus(sys, input_name, row_fn, gains) -> list[np.ndarray]:
@@ -66,7 +78,7 @@ def main() -> None:
     locus_plot(
         axs[0], lm.root_locus(g_th, ks), ks, seed.analyses["pitch_hold_P"].poles, "P: J = K"
     )
-    axs[0].set_title("Pitch hold, P: 1 + K G_θδe = 0 (K < 0); ★ K = −0.5")
+    axs[0].set_title("Pitch hold, P: 1 + K G_θδe = 0 (K < 0)\n★ K = −0.5", fontsize=10)
     locus_plot(
         axs[1],
         lm.root_locus(lss.clean_tf((1 + 1 / s) * g_th), ks),
@@ -74,11 +86,11 @@ def main() -> None:
         seed.analyses["pitch_hold_PI"].poles,
         "PI",
     )
-    axs[1].set_title("PI: J = K(1 + 1/s); ★ K = −0.5")
+    axs[1].set_title("PI: J = K(1 + 1/s)\n★ K = −0.5", fontsize=10)
     for ax in axs:
         ax.set_xlim(-1.2, 0.1)
         ax.set_ylim(-1.6, 1.6)
-    fig.tight_layout()
+    _finish(fig)
     fig.savefig(IMG / "autopilot_pitch_root_locus.png", dpi=110)
     plt.close(fig)
 
@@ -97,8 +109,9 @@ def main() -> None:
             f"{seed.analyses[f'pitch_hold_{v}'].phase_margin_deg:.1f} deg, GM "
             f"{seed.analyses[f'pitch_hold_{v}'].gain_margin:.3g}"
         )
-    axs[0].set_title("Seed 747 model, θ/θ_r (J on the error, as in the seed)")
-    axs[0].set_xlabel("t [s]")
+    axs[0].set_title("Seed 747 model, θ/θ_r\n(J on the error, as in the seed)", fontsize=10)
+    axs[0].set_xlabel("time [s]")
+    axs[0].set_ylabel("θ/θ_r [rad/rad]")
     axs[0].legend()
     for v in ("PI", "PID"):
         g = replace(gains, pitch_hold=replace(gains.pitch_hold, variant=v))
@@ -117,11 +130,11 @@ def main() -> None:
         )
         axs[1].plot(res.t_s, th, label=v)
     axs[1].axhline(2.0, color="k", lw=0.5)
-    axs[1].set_title("Nonlinear 6-DOF, 2° step at 100 Hz (derivative on θ̇)")
-    axs[1].set_xlabel("t [s]")
+    axs[1].set_title("Nonlinear 6-DOF, 2° step at 100 Hz\n(derivative on θ̇)", fontsize=10)
+    axs[1].set_xlabel("time [s]")
     axs[1].set_ylabel("Δθ [deg]")
     axs[1].legend()
-    fig.tight_layout()
+    _finish(fig)
     fig.savefig(IMG / "autopilot_pitch_steps.png", dpi=110)
     plt.close(fig)
 
@@ -141,8 +154,8 @@ def main() -> None:
         kq,
         seed.analyses["pitch_sas"].poles,
     )
-    ax.set_title("θ/q SAS, k_θ = −0.5: locus of k_q ∈ [0, −3]; ★ k_q = −1")
-    fig.tight_layout()
+    ax.set_title("θ/q SAS, k_θ = −0.5: locus of k_q ∈ [0, −3]\n★ k_q = −1", fontsize=10)
+    _finish(fig)
     fig.savefig(IMG / "autopilot_pitch_sas_locus.png", dpi=110)
     plt.close(fig)
     for m in lm.named_modes(seed.analyses["pitch_sas"].closed_loop):
@@ -165,8 +178,8 @@ def main() -> None:
     ax.set_xlim(-1.2, 0.1)
     ax.set_ylim(-1.2, 1.2)
     ax.legend()
-    ax.set_title("Yaw damper: locus of k_r ∈ [0, −5]; ★ k_r = −1.9")
-    fig.tight_layout()
+    ax.set_title("Yaw damper: locus of k_r ∈ [0, −5]; ★ k_r = −1.9", fontsize=10)
+    _finish(fig)
     fig.savefig(IMG / "autopilot_yaw_damper_locus.png", dpi=110)
     plt.close(fig)
     for key in ("yaw_damper", "yaw_damper_no_washout"):
@@ -183,7 +196,8 @@ def main() -> None:
     axs[0, 0].plot(t, y, label="pure roll (seed)")
     t, y = cl.roll_inner(lat, RollGains(), YawDamperGains()).step_response(10.0)
     axs[0, 0].plot(t, y, label="full lateral + yaw damper")
-    axs[0, 0].set_title("Inner loop p/p_r, k_p = −1")
+    axs[0, 0].set_title("Inner loop p/p_r, k_p = −1", fontsize=10)
+    axs[0, 0].set_ylabel("p/p_r [(rad/s)/(rad/s)]")
     axs[0, 0].legend()
     for an, lab in (
         (seed.analyses["roll_outer"], "seed k_p −1, k_φ 1.5"),
@@ -195,7 +209,8 @@ def main() -> None:
             f"roll outer {lab}: dc {an.dc_gain:.3f}, zeta_min {an.min_damping:.3f}, PM "
             f"{an.phase_margin_deg:.1f}"
         )
-    axs[0, 1].set_title("Outer loop φ/φ_r on the full lateral model")
+    axs[0, 1].set_title("Outer loop φ/φ_r on the full lateral model", fontsize=10)
+    axs[0, 1].set_ylabel("φ/φ_r [rad/rad]")
     axs[0, 1].legend()
     for w0, lab in ((0.1, "washout"), (0.0, "no washout")):
         g = replace(gains, yaw_damper=replace(gains.yaw_damper, washout_omega0_radps=w0))
@@ -212,14 +227,14 @@ def main() -> None:
         )
         axs[1, 1].plot(res.t_s, np.degrees(res.beta_rad), "--", label=f"β, {lab}")
     axs[1, 0].set_title("Nonlinear 30° bank and roll-out")
-    axs[1, 0].set_ylabel("[deg]")
+    axs[1, 0].set_ylabel("bank angle φ [deg]")
     axs[1, 0].legend()
     axs[1, 1].set_title("Rudder and sideslip")
-    axs[1, 1].set_ylabel("[deg]")
+    axs[1, 1].set_ylabel("Δδr, β [deg]")
     axs[1, 1].legend(fontsize=8)
     for ax in axs.flat:
-        ax.set_xlabel("t [s]")
-    fig.tight_layout()
+        ax.set_xlabel("time [s]")
+    _finish(fig)
     fig.savefig(IMG / "autopilot_roll.png", dpi=110)
     plt.close(fig)
 
@@ -242,7 +257,8 @@ def main() -> None:
     axs[0].plot(res.t_s, res.altitude_m - h0, label="Δh [m]")
     axs[0].plot(res.t_s, 10 * np.degrees(res.theta_rad), label="10·θ [deg]")
     axs[0].plot(res.t_s, 10 * (res.airspeed_mps - tp.airspeed_mps), label="10·ΔV [m/s]")
-    axs[0].set_title("Altitude hold + auto-throttle: 300 m climb")
+    axs[0].set_title("Altitude hold + auto-throttle: 300 m climb", fontsize=10)
+    axs[0].set_ylabel("Δh [m], 10·θ [deg], 10·ΔV [m/s]")
     axs[0].legend()
     res, _ = offline.fly_autopilot(
         plant,
@@ -257,11 +273,12 @@ def main() -> None:
     axs[1].plot(res.t_s, np.degrees(res.psi_rad), label="ψ [deg]")
     axs[1].plot(res.t_s, np.degrees(res.phi_rad), label="φ [deg]")
     axs[1].plot(res.t_s, res.altitude_m - h0, label="Δh [m]")
-    axs[1].set_title("Heading hold: 90° turn")
+    axs[1].set_title("Heading hold: 90° turn", fontsize=10)
+    axs[1].set_ylabel("ψ, φ [deg]; Δh [m]")
     axs[1].legend()
     for ax in axs:
-        ax.set_xlabel("t [s]")
-    fig.tight_layout()
+        ax.set_xlabel("time [s]")
+    _finish(fig)
     fig.savefig(IMG / "autopilot_altitude_heading.png", dpi=110)
     plt.close(fig)
     for key in ("altitude_hold", "heading_hold"):
@@ -296,7 +313,9 @@ def main() -> None:
         kqs,
         md.analyses["q_damper"].poles,
     )
-    axs[0].set_title(f"Missile q damper: locus of k_q ∈ [0, −1]; ★ k_q = {md.pitch_sas.k_q}")
+    axs[0].set_title(
+        f"Missile q damper: locus of k_q ∈ [0, −1]\n★ k_q = {md.pitch_sas.k_q}", fontsize=10
+    )
     axs[0].set_xlim(-8, 0.5)
     for key, lab in (("pitch_hold", "θ/θ_r"), ("altitude_hold", "h/h_r")):
         t, y = md.analyses[key].step_response(30.0)
@@ -306,10 +325,11 @@ def main() -> None:
             f"missile {key}: zeta_min {an.min_damping:.3f}, PM {an.phase_margin_deg:.1f}, dc "
             f"{an.dc_gain:.3f}"
         )
-    axs[1].set_title("Missile closed loops (seed 000 model)")
-    axs[1].set_xlabel("t [s]")
+    axs[1].set_title("Missile closed loops (seed 000 model)", fontsize=10)
+    axs[1].set_xlabel("time [s]")
+    axs[1].set_ylabel("θ/θ_r [rad/rad], h/h_r [m/m]")
     axs[1].legend()
-    fig.tight_layout()
+    _finish(fig)
     fig.savefig(IMG / "autopilot_missile.png", dpi=110)
     plt.close(fig)
     print("missile gains:", md.pitch_hold, md.pitch_sas, md.altitude_hold)

@@ -248,7 +248,10 @@ def plot_dir(path, option="--plot"):
 
 
 def _fmt(v, spec="10.5g"):
-    return "-" if v is None or (isinstance(v, float) and not math.isfinite(v)) else format(v, spec)
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        width = "".join(c for c in spec.split(".")[0] if c.isdigit())
+        return "-".rjust(int(width)) if width else "-"
+    return format(v, spec)
 
 
 # ---------------------------------------------------------------------------------------- commands
@@ -442,8 +445,13 @@ def eigenvector_table(model, ms) -> str:
 def _plot_modes(model, ms, directory):
 
     poles = np.linalg.eigvals(model.A)
+    named = [(m.eigenvalue, m.name) for m in ms if abs(m.eigenvalue) > 0]
     plots.pole_zero_plot(
-        poles, [], plots.file_name(directory, "poles"), title=f"Poles: {model.name}"
+        poles,
+        [],
+        plots.file_name(directory, "poles"),
+        title=f"Poles: {model.name}",
+        labels=named,
     )
     free = ("heading", "altitude", "position", "pitch attitude", "integrator", "velocity")
     for m in ms:
@@ -584,6 +592,14 @@ def cmd_tf(args, out):
     return 0
 
 
+def _bare(name):
+    """``alpha_rad`` -> ``alpha`` for labels that carry the unit in brackets."""
+    for suffix in ("_radps", "_rad", "_mps2", "_mps", "_m"):
+        if name.endswith(suffix):
+            return name[: -len(suffix)]
+    return name
+
+
 def _plot_tf(model, results, directory, args, tags):
     curves = []
     for (doc, g, _, info), tag_out in zip(results, tags, strict=True):
@@ -603,7 +619,7 @@ def _plot_tf(model, results, directory, args, tags):
         t, y = transfer.step_response(g, t_end, dt_s=max(1e-3, t_end / 20000))
         series.append(
             plots.StepSeries(
-                f"{doc['output']}/{doc['input']}",
+                f"{_bare(doc['output'])}/{doc['input']}",
                 t,
                 y,
                 unit=f"{doc['output_unit']}/{doc['input_unit']}" if doc["output_unit"] else "",

@@ -463,6 +463,8 @@ def spiral_2x2(model: LinearModel) -> Approximation:
     iv, ip, ir = (model.state_index(s) for s in ("sideslip", "p", "r"))
     a = model.A
     lv, lr, nv, nr = a[ip, iv], a[ip, ir], a[ir, iv], a[ir, ir]
+    if lv == 0.0:  # no dihedral effect (a hover quadrotor): the approximation does not exist
+        raise ValueError("spiral 2x2 needs L_v != 0")
     return _approx("spiral 2x2", (complex((nr * lv - nv * lr) / lv),), find_mode(model, "spiral"))
 
 

@@ -52,7 +52,8 @@ def _save(plt: Any, fig: Any, ax: Any, path: str | os.PathLike[str], title: str)
         ax.set_title(
             _wrap(fig, title, ax.get_position().width * fig.get_size_inches()[0]), fontsize=10
         )
-        ax.grid(True, which="both")
+        ax.grid(True, which="major")
+        ax.grid(True, which="minor", alpha=0.25, lw=0.5)
     fig.tight_layout(rect=(0.0, 0.0, 1.0, 0.94) if ax is None else None)
     out = Path(path)
     # bbox "tight": legends placed below an axis (phasors) are inside the image, not cut off
@@ -149,9 +150,15 @@ def step_overlay_plot(
 
 
 def pole_zero_plot(
-    poles: npt.ArrayLike, zeros: npt.ArrayLike, path: str | os.PathLike[str], *, title: str
+    poles: npt.ArrayLike,
+    zeros: npt.ArrayLike,
+    path: str | os.PathLike[str],
+    *,
+    title: str,
+    labels: Sequence[tuple[complex, str]] = (),
 ) -> Path:
-    """Pole-zero map (x poles, o zeros) with constant-damping guide lines ζ = 0.2, 0.5, 0.7."""
+    """Pole-zero map (x poles, o zeros) with constant-damping guide lines ζ = 0.2, 0.5, 0.7;
+    ``labels`` (pole, text) name poles (the modes' names)."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(6, 5))
     poles, zeros = np.asarray(poles, complex), np.asarray(zeros, complex)
@@ -161,11 +168,21 @@ def pole_zero_plot(
     pts = np.concatenate([poles, zeros]) if zeros.size else poles
     r = max(1e-3, float(np.max(np.abs(pts))) * 1.2) if pts.size else 1.0
     _zeta_lines(ax, r)
+    for k, (p, text) in enumerate(labels):
+        ax.annotate(
+            text,
+            (p.real, p.imag),
+            textcoords="offset points",
+            xytext=(-8, 8 + 10 * (k % 2)),
+            ha="right",
+            fontsize=8,
+            color="C3",
+        )
     ax.axhline(0, color="k", lw=0.5)
     ax.axvline(0, color="k", lw=0.5)
     ax.set_xlabel("Re λ [1/s]")
     ax.set_ylabel("Im λ [rad/s]")
-    ax.legend()
+    ax.legend(loc="lower left", fontsize=8)
     return _save(plt, fig, ax, path, title)
 
 
