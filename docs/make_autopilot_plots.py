@@ -74,7 +74,7 @@ def main() -> None:
     g_th = lss.siso_tf(lon, "elevator", "theta_rad")
     ks = -np.logspace(-3, 1.5, 400)
     s = __import__("control").tf("s")
-    fig, axs = plt.subplots(1, 2, figsize=(11, 4.5))
+    fig, axs = plt.subplots(1, 3, figsize=(15, 4.8))
     locus_plot(
         axs[0], lm.root_locus(g_th, ks), ks, seed.analyses["pitch_hold_P"].poles, "P: J = K"
     )
@@ -87,6 +87,14 @@ def main() -> None:
         "PI",
     )
     axs[1].set_title("PI: J = K(1 + 1/s)\n★ K = −0.5", fontsize=10)
+    locus_plot(
+        axs[2],
+        lm.root_locus(lss.clean_tf((1 + 1 / s + s) * g_th), ks),
+        ks,
+        seed.analyses["pitch_hold_PID"].poles,
+        "PID",
+    )
+    axs[2].set_title("PID: J = K(1 + 1/s + s)\n★ K = −0.5", fontsize=10)
     for ax in axs:
         ax.set_xlim(-1.2, 0.1)
         ax.set_ylim(-1.6, 1.6)

@@ -129,7 +129,10 @@ def _bag(argv):
     except ImportError as exc:
         sys.stderr.write(f"flight-analyze bag: bag tools are not available ({exc})\n")
         return 2
-    return bag_tools.main(argv)
+    try:
+        return bag_tools.main(argv)
+    except BrokenPipeError:  # `flight-analyze bag csv ... | head`
+        return _closed_stdout(sys.stdout)
 
 
 def main(argv=None, out=None):

@@ -158,7 +158,13 @@ def _linear(args, plant=None):
             model = flow_angle_outputs(model)
 
         model = replace(model, g_mps2=g, airspeed_mps=model.airspeed_mps or point.airspeed_mps)
-    return _reduce(model, getattr(args, "states", None))
+    model = _reduce(model, getattr(args, "states", None))
+    if getattr(args, "decouple", False):
+        try:
+            model = modes_lib.decoupled_longitudinal(model)
+        except ValueError as exc:
+            raise CliError(f"--decouple: {exc}") from None
+    return model
 
 
 def _reduce(model, states):
@@ -616,6 +622,8 @@ def _plot_tf(model, results, directory, args, tags):
     t_end = max((info.t_final_s if info else (args.t_final or 10.0)) for _, _, info in curves)
     series = []
     for doc, g, info in curves:
+        if len(curves) > 2:  # one panel each (plots.step_overlay_plot): each its own span
+            t_end = info.t_final_s if info else (args.t_final or 10.0)
         t, y = transfer.step_response(g, t_end, dt_s=max(1e-3, t_end / 20000))
         series.append(
             plots.StepSeries(

@@ -30,8 +30,19 @@ from flight_control.analysis import plots
 # ------------------------------------------------------------------------ options of old commands
 
 
+def add_decouple_option(parser):
+    """``--decouple``: the seed's decoupled longitudinal model (modes, tf, response)."""
+    parser.add_argument(
+        "--decouple",
+        action="store_true",
+        help="neglect the coupling between {V, gamma, theta, z} and {alpha, q} (seed 000's "
+        "decoupled A_r: block-diagonal A)",
+    )
+
+
 def add_modes_options(parser):
-    """``modes --eigenvectors``."""
+    """``modes --eigenvectors --decouple``."""
+    add_decouple_option(parser)
     parser.add_argument(
         "--eigenvectors",
         action="store_true",
@@ -41,8 +52,8 @@ def add_modes_options(parser):
 
 
 def add_tf_options(parser):
-    """Nothing yet: ``tf --output`` takes a comma-separated list (an overlay of outputs)."""
-    del parser
+    """``tf --decouple`` (``tf --output`` takes a comma-separated list: one figure)."""
+    add_decouple_option(parser)
 
 
 def add_stability_options(parser):
@@ -76,6 +87,7 @@ def add_parsers(sub, common):
     r.add_argument("--mode", required=True, help="mode name as `modes` lists it (e.g. phugoid)")
     r.add_argument("--t-final", type=float, help="length [s] (default: 3 settling estimates)")
     r.add_argument("--plot", metavar="DIR", help="write the response PNG into DIR")
+    add_decouple_option(r)
     a = sub.add_parser("atmosphere", help="US76 standard atmosphere table and plot")
     a.add_argument(
         "--altitudes",

@@ -311,6 +311,30 @@ def state_kind_is_velocity(model: LinearModel, i: int) -> bool:
     return model.kinds()[i] in ("speed", "alpha", "sideslip")
 
 
+def decoupled_longitudinal(model: LinearModel) -> LinearModel:
+    """The seed's decoupled longitudinal model: the couplings between the slow states (speed,
+    γ, θ, altitude kinds) and the fast ones (α or w, q) set to zero in A, so that A is block
+    diagonal (seed 000 "Hypothesis: we neglect coupling between {V, γ} and {α, q}": its decoupled
+    A_r keeps the (V, γ) and (α, q) blocks).  B, C, D are kept.  ValueError if the model has no
+    fast or no slow longitudinal state, or a lateral one.
+    """
+    model = _lm(model)
+    kinds = model.kinds()
+    fast = [i for i, k in enumerate(kinds) if k in ("alpha", "q")]
+    slow = [i for i, k in enumerate(kinds) if k in ("speed", "gamma", "theta", "altitude")]
+    if not fast or not slow or len(fast) + len(slow) != model.n_states:
+        raise ValueError(
+            "decoupling needs a longitudinal model of speed/gamma/theta/altitude and alpha/q "
+            f"states only (states: {', '.join(model.x_names)})"
+        )
+    a = np.array(model.A, dtype=float)
+    a[np.ix_(fast, slow)] = 0.0
+    a[np.ix_(slow, fast)] = 0.0
+    from dataclasses import replace
+
+    return replace(model, A=a, name=f"{model.name} decoupled")
+
+
 def controllability_rank(model: LinearModel, tol: float | None = None) -> int:
     """Rank of [B, AB, …, A^{n−1}B] (python-control ``ctrb``); equal to n for a controllable
     model."""

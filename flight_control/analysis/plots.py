@@ -113,6 +113,8 @@ def step_overlay_plot(
     its final value (dashed), its ±5 % band (dotted) and its 5 % settling time marked (■ and
     value), in the curve's colour.  The y label lists the quantities with their units."""
     plt = _plt()
+    if len(series) > 2:  # seed 000 "step response of the decoupled system": one panel each
+        return _step_panels(plt, series, path, title)
     fig, ax = plt.subplots(figsize=(8, 4.5))
     labels = []
     for k, sr in enumerate(series):
@@ -147,6 +149,36 @@ def step_overlay_plot(
     ax.minorticks_on()
     ax.legend(fontsize=9, loc="best")
     return _save(plt, fig, ax, path, title)
+
+
+def _step_panels(plt: Any, series: Sequence[StepSeries], path: Any, title: str) -> Path:
+    rows = (len(series) + 1) // 2
+    fig, axs = plt.subplots(rows, 2, figsize=(11, 3.0 * rows + 0.8), squeeze=False)
+    for k, ax in enumerate(axs.flat):
+        if k >= len(series):
+            ax.set_visible(False)
+            continue
+        sr = series[k]
+        t, y = np.asarray(sr.t_s), np.asarray(sr.y)
+        ax.plot(t, y, color=f"C{k}", lw=1.6)
+        info = sr.info
+        if info is not None and math.isfinite(info.steady_state):
+            yf = info.steady_state
+            ax.plot([t[0], t[-1]], [yf, yf], "k--", lw=0.8)
+            for band in (1.05, 0.95):
+                ax.plot([t[0], t[-1]], [band * yf, band * yf], "k:", lw=0.8)
+            if math.isfinite(info.settling_5pct_s):
+                ts = info.settling_5pct_s
+                ax.plot([ts], [float(np.interp(ts, t, y))], "ks", ms=5)
+                ax.set_title(f"{sr.label}: 5 % settling {ts:.3g} s", fontsize=9)
+            else:
+                ax.set_title(sr.label, fontsize=9)
+        else:
+            ax.set_title(sr.label, fontsize=9)
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel(f"{sr.label} [{sr.unit}]" if sr.unit else sr.label)
+        ax.grid(True)
+    return _save(plt, fig, None, path, title)
 
 
 def pole_zero_plot(

@@ -399,3 +399,42 @@ def test_atmosphere_table_matches_us76(tmp_path):
     assert (tmp_path / "atmosphere_us76.png").stat().st_size > 5000
     rc, _ = run("atmosphere", "--altitudes", "0:-5:1")
     assert rc == 2
+
+
+def test_decoupled_model_matches_the_seeds_phugoid_block(tmp_path):
+    # seed 000 "phugoid oscillation", 2×2 (V, γ) block: damp(Ap) −7.33e-03 ± 5.04e-02i,
+    # ξ 0.144; static gains V/δm −2.510536, γ/δm 1.014866 (its den 0.01465 s + 0.002596 carries
+    # one more digit than the printed A: 0.3 %)
+    rc, text = run(
+        "modes",
+        "--model",
+        "seed000_printed",
+        "--states",
+        "V,gamma,alpha,q",
+        "--decouple",
+        "--json",
+    )
+    assert rc == 0, text
+    m = {m["name"]: m for m in json.loads(text)["modes"]}
+    assert complex(*m["phugoid"]["eigenvalue"]) == pytest.approx(-7.33e-3 + 5.04e-2j, abs=1e-4)
+    assert m["phugoid"]["zeta"] == pytest.approx(0.144, abs=1e-3)
+    rc, text = run(
+        "tf",
+        "--model",
+        "seed000_printed",
+        "--states",
+        "V,gamma,alpha,q",
+        "--decouple",
+        "--output",
+        "V,gamma,alpha,q",
+        "--json",
+        "--plot",
+        str(tmp_path),
+    )
+    assert rc == 0, text
+    gains = [d["static_gain"] for d in json.loads(text)["transfer_functions"]]
+    assert gains[:2] == pytest.approx([-2.510536, 1.014866], rel=3e-3)
+    assert gains[2:] == pytest.approx([-1.002661, -0.610736], rel=2e-3)
+    assert (tmp_path / "step_V_gamma_alpha_q_elevator.png").stat().st_size > 5000
+    rc, _ = run("modes", "--vehicle", "b747_cruise", "--form", "etkin-lat", "--decouple")
+    assert rc == 2
