@@ -228,6 +228,21 @@ _PHASOR_GROUPS = (
 )
 
 
+def phasor_groups(units: Sequence[str], vector: npt.ArrayLike) -> list[tuple[str, list[int]]]:
+    """The panels of :func:`phasor_plot`: ``[(label, component indices)]`` by unit group
+    (:data:`_PHASOR_GROUPS`, all-zero groups left out, unknown units in "other")."""
+    vec = np.asarray(vector, complex)
+    groups = []
+    for label, members in _PHASOR_GROUPS:
+        idx = [i for i, u in enumerate(units) if u in members]
+        if idx and float(np.max(np.abs(vec[idx]))) > 0.0:
+            groups.append((label, idx))
+    other = [i for i, u in enumerate(units) if not any(u in m for _, m in _PHASOR_GROUPS)]
+    if other:
+        groups.append(("other", other))
+    return groups or [("components", list(range(vec.size)))]
+
+
 def phasor_plot(
     names: Sequence[str],
     vector: npt.ArrayLike,
@@ -245,16 +260,7 @@ def phasor_plot(
     plt = _plt()
     vec = np.asarray(vector, complex)
     units = list(units) if units is not None else [""] * vec.size
-    groups = []
-    for label, members in _PHASOR_GROUPS:
-        idx = [i for i, u in enumerate(units) if u in members]
-        if idx and float(np.max(np.abs(vec[idx]))) > 0.0:
-            groups.append((label, idx))
-    other = [i for i, u in enumerate(units) if not any(u in m for _, m in _PHASOR_GROUPS)]
-    if other:
-        groups.append(("other", other))
-    if not groups:
-        groups = [("components", list(range(vec.size)))]
+    groups = phasor_groups(units, vec)
     fig, axs = plt.subplots(1, len(groups), figsize=(4.6 * len(groups), 5.2), squeeze=False)
     for ax, (label, idx) in zip(axs[0], groups, strict=True):
         m = max(1e-12, float(np.max(np.abs(vec[idx]))))
