@@ -1,8 +1,10 @@
-"""The commands of ``flight-analyze`` (trim, linearize, modes, tf, stability; the parser and the
-``bag`` dispatch are in :mod:`flight_apps.analyze`): each ``cmd_<name>(args, out)`` writes tables
-or a JSON document to ``out`` and returns the exit status; a user error raises :class:`CliError`.
-Size: five sibling commands on one set of plant/trim/linear-model helpers (``_plant``,
-``_trim_point``, ``_linear``).
+"""The commands of ``flight-analyze`` (trim, linearize, modes, stability; the parser and the
+``bag`` dispatch are in :mod:`flight_apps.analyze`, ``tf`` in :mod:`flight_apps.analyze_tf`, the
+other seed workflows in :mod:`flight_apps.analyze_extra`): each ``cmd_<name>(args, out)`` writes
+tables or a JSON document to ``out`` and returns the exit status; a user error raises
+:class:`CliError` (exit 2), an analysis that fails on valid input :class:`AnalysisError` (exit 1).
+Size: four sibling commands on the one set of plant/trim/linear-model helpers (``_plant``,
+``_trim_point``, ``_linear``) that every other analyze module uses.
 """
 
 import json
@@ -12,7 +14,7 @@ from dataclasses import replace
 import numpy as np
 
 from flight_control.analysis import modes as modes_lib
-from flight_control.analysis import plots, stability, transfer
+from flight_control.analysis import plots, stability
 from flight_sim.aero.base import CONTROL_NAMES, CONTROL_UNITS
 from flight_sim.simulator_declarations import INITIAL
 
@@ -118,6 +120,7 @@ def _normalized_seed000(model):
 
 def _linear(args, plant=None):
     """The LinearModel the command works on (vehicle + form, or --model), reduced to --states."""
+    from flight_control.analysis import model_tools  # numba: see the note at the top
     from flight_control.analysis.linear_model import (
         as_linear_model,
         load_model,
@@ -155,7 +158,7 @@ def _linear(args, plant=None):
                 "etkin-lat": linearize.etkin_lateral(full),
             }[form]
             model = as_linear_model(sub, airspeed_mps=point.airspeed_mps, g_mps2=g)
-            model = flow_angle_outputs(model)
+            model = model_tools.flow_angle_outputs(model)
 
         model = replace(model, g_mps2=g, airspeed_mps=model.airspeed_mps or point.airspeed_mps)
     model = _reduce(model, getattr(args, "states", None))
@@ -168,73 +171,16 @@ def _linear(args, plant=None):
 
 
 def _reduce(model, states):
-    """``model`` reduced to the comma-separated ``states`` (None: unchanged), keeping each output
-    of the model that depends on the kept states only (the seed's Γz = −V(Z_α α + Z_δm δm) on the
-    (α, q) block)."""
-    from flight_control.analysis.linear_model import resolve_name  # numba: see the note at the top
+    """``model`` reduced to the comma-separated ``--states`` (None: unchanged), outputs that
+    depend on the kept states only kept (:func:`~flight_control.analysis.model_tools.reduce`)."""
+    from flight_control.analysis import model_tools  # numba: see the note at the top
 
     if not states:
         return model
     try:
-        names = [resolve_name(s, model.x_names) for s in states.split(",") if s.strip()]
-    except KeyError as exc:
+        return model_tools.reduce(model, [s for s in states.split(",") if s.strip()])
+    except (KeyError, ValueError) as exc:
         raise CliError(f"--states: {exc.args[0]}") from None
-    if not names:
-        raise CliError("--states: no state named")
-    sub = model.submodel(names)
-    if not model.n_outputs:
-        return sub
-    idx = [model.state_index(n) for n in names]
-    rest = [i for i in range(model.n_states) if i not in idx]
-    c, d = np.asarray(model.C), np.asarray(model.D)
-    keep = [
-        k
-        for k, y in enumerate(model.y_names)
-        if y not in sub.x_names and not np.any(c[k, rest]) and np.any(c[k, idx])
-    ]
-    if not keep:
-        return sub
-    y_units = model.y_units or ("",) * model.n_outputs
-    return sub.with_outputs(
-        np.vstack([np.eye(sub.n_states), c[np.ix_(keep, idx)]]),
-        np.vstack([np.zeros((sub.n_states, sub.n_inputs)), d[keep, :]]),
-        tuple(sub.x_names) + tuple(model.y_names[k] for k in keep),
-        tuple(sub.x_units) + tuple(y_units[k] for k in keep),
-    )
-
-
-def flow_angle_outputs(model):
-    """``model`` (body-axis u, w, θ among its states, e.g. ``--form etkin-lon`` or ``full``) with
-    the outputs Δα and Δγ added after the states (C = I above them):
-
-        Δα = (u0 Δw − w0 Δu) / (u0² + w0²)   (linearized α = atan(w/u))
-        Δγ = Δθ − Δα                          (γ = θ − α, wings level, seed 000 "Kinematics")
-
-    A model without those states is returned unchanged.
-    """
-    names = model.x_names
-    if (
-        not all(n in names for n in ("u_mps", "w_mps", "theta_rad"))
-        or model.n_outputs
-        and any(y in ("alpha_rad", "gamma_rad") for y in model.y_names)
-    ):
-        return model
-    iu, iw, ith = (names.index(n) for n in ("u_mps", "w_mps", "theta_rad"))
-    u0, w0 = float(model.x0[iu]), float(model.x0[iw])
-    v2 = u0 * u0 + w0 * w0
-    if v2 <= 0.0:
-        return model
-    alpha = np.zeros(model.n_states)
-    alpha[iw], alpha[iu] = u0 / v2, -w0 / v2
-    gamma = -alpha
-    gamma[ith] += 1.0
-    n, m = model.n_states, model.n_inputs
-    return model.with_outputs(
-        np.vstack([np.eye(n), alpha, gamma]),
-        np.zeros((n + 2, m)),
-        tuple(names) + ("alpha_rad", "gamma_rad"),
-        tuple(model.x_units) + ("rad", "rad"),
-    )
 
 
 def plot_dir(path, option="--plot"):
@@ -405,7 +351,7 @@ def cmd_modes(args, out):
         )
     out.write("  (ln50/zwn: the seed's settling estimate ln(50)/(zeta wn), good for zeta < 0.7)\n")
     if getattr(args, "eigenvectors", False):
-        out.write(eigenvector_table(model, ms))
+        out.write(modes_lib.eigenvector_table(model, ms))
     if approx:
         out.write("  approximations (error against the full model):\n")
         for a in approx:
@@ -423,29 +369,6 @@ def cmd_modes(args, out):
             )
     out.write(f"  controllability rank {rank} of {model.n_states}\n")
     return 0
-
-
-def eigenvector_table(model, ms) -> str:
-    """Text table: one column per mode (its eigenvalue on top), one row per state, each entry
-    ``re ± im i`` (unit 2-norm, largest component real and positive) as seed 000 prints
-    ``[vectorsp, valuesp] = eig(Ar)``."""
-    width = 22
-    lines = ["  eigenvectors (columns; unit 2-norm, largest component real):"]
-    head = "".join(f"{(m.name[: width - 2])!s:>{width}s}" for m in ms)
-    lines.append(f"  {'':18s}{head}")
-    lam = "".join(
-        f"{m.eigenvalue.real:>{width - 11}.4f}{m.eigenvalue.imag:+.4f}i  "
-        if m.oscillatory
-        else f"{m.eigenvalue.real:>{width}.4g}"
-        for m in ms
-    )
-    lines.append(f"  {'lambda':18s}{lam}")
-    for i, (n, u) in enumerate(zip(model.x_names, model.x_units, strict=True)):
-        row = "".join(
-            f"{m.eigenvector[i].real:>{width - 11}.4f}{m.eigenvector[i].imag:+.4f}i  " for m in ms
-        )
-        lines.append(f"  {(n + ' [' + u + ']')[:18]:18s}{row}")
-    return "\n".join(lines) + "\n"
 
 
 def _plot_modes(model, ms, directory):
@@ -477,168 +400,6 @@ def _plot_modes(model, ms, directory):
             title=f"{m.name}: λ = {m.eigenvalue.real:.4g} + {m.eigenvalue.imag:.4g}i",
             units=units,
         )
-
-
-def _unit_of(model, name):
-    """Unit of output or state ``name`` of ``model`` ("" when not known)."""
-    if model.n_outputs and name in model.y_names and model.y_units:
-        return model.y_units[model.y_names.index(name)]
-    return model.x_units[model.x_names.index(name)] if name in model.x_names else ""
-
-
-def _tf_one(model, output, input_, args):
-    """(document, transfer function, step info or None) of one output/input pair."""
-    g = transfer.transfer_function(model, output, input_, minimal=True)
-    num, den = (np.atleast_1d(np.squeeze(c)).tolist() for c in (g.num[0][0], g.den[0][0]))
-    gain = transfer.static_gain(g)
-    try:
-        form = transfer.seed_form(g)
-    except ValueError:
-        form = None
-    poles, zeros = transfer.poles_zeros(
-        g
-    )  # of the minimal realization (pole-zero pairs at s = 0 cancelled)
-    info = None
-    if np.all(poles.real < 0) and gain != 0.0:
-        t_end = args.t_final or transfer.default_t_final(g)
-        # 1 ms grid (settling times need it), coarser only for very slow responses (>= 200 000
-        # points)
-        info = transfer.step_info(g, t_final_s=t_end, dt_s=max(1e-3, t_end / 2e5))
-    doc = {
-        "model": model.name,
-        "output": output,
-        "output_unit": _unit_of(model, output),
-        "input": input_,
-        "input_unit": model.u_units[model.u_names.index(input_)] if model.u_units else "",
-        "num": num,
-        "den": den,
-        "static_gain": gain if math.isfinite(gain) else None,
-        "poles": [[float(p.real), float(p.imag)] for p in poles],
-        "zeros": [[float(z.real), float(z.imag)] for z in zeros],
-        "seed_form": form.to_dict() if form else None,
-        "step_info": info.to_dict() if info else None,
-    }
-    return doc, g, form, info
-
-
-def _tf_text(doc, g, form, info, out):
-    output, input_, gain = doc["output"], doc["input"], doc["static_gain"]
-    gain = math.nan if gain is None else gain
-    body = [
-        ln
-        for ln in str(g).splitlines()
-        if ln.strip() and not ln.startswith(("<TransferFunction>", "Inputs", "Outputs"))
-    ]
-    unit = f" [{doc['output_unit']}/{doc['input_unit']}]" if doc["output_unit"] else ""
-    out.write(f"{doc['model']}: {output}/{input_}{unit}\n" + "".join(f"  {ln}\n" for ln in body))
-    out.write(f"  static gain {_fmt(gain)}\n")
-    if form:
-        out.write(
-            f"  seed form: K = {form.gain:.5g}, wn = {_fmt(form.wn_radps, '.5g')} rad/s, "
-            f"zeta = {_fmt(form.zeta, '.4g')}"
-        )
-        if math.isfinite(form.time_constant_s):
-            out.write(f", T = {form.time_constant_s:.5g} s")
-        if math.isfinite(form.tau_z_s):
-            out.write(
-                f", tau_z = {form.tau_z_s:.4g} s, omega_z = {_fmt(form.omega_z_radps, '.5g')} "
-                "rad/s"
-            )
-        out.write("\n")
-    if info:
-        out.write(
-            f"  step: overshoot {info.overshoot_pct:.1f} %, rise (10-90 %) {info.rise_time_s:.3f} "
-            "s, "
-            f"settling 5 % {info.settling_5pct_s:.3f} s, 2 % {info.settling_2pct_s:.3f} s "
-            f"(grid {1000 * info.dt_s:g} ms)\n"
-        )
-    elif gain == 0.0:
-        out.write("  step info: not defined (zero static gain: the response returns to 0)\n")
-    else:
-        out.write("  step info: not defined (unstable or marginally stable poles)\n")
-
-
-def cmd_tf(args, out):
-    """One or more outputs (``--output alpha,q``) over one input: transfer function, seed form,
-    static gain, step information; ``--plot`` one step plot with every output overlaid (±5 %
-    bands, as the seed's ``stepalphaq`` figure) and a pole-zero map per output."""
-    from flight_control.analysis.linear_model import resolve_name  # numba: see the note at the top
-
-    directory = plot_dir(args.plot) if args.plot else None
-    model = _linear(args)
-    outputs = [o for o in args.output.split(",") if o.strip()]
-    if not outputs:
-        raise CliError("--output: no output named")
-    pairs = []
-    for name in outputs:
-        try:
-            output = resolve_name(
-                name, model.y_names + tuple(n for n in model.x_names if n not in model.y_names)
-            )
-            input_ = resolve_name(args.input, model.u_names, "input")
-            transfer.state_space(model, output, input_)  # KeyError for a pair it cannot form
-        except KeyError as exc:
-            opt = "--input" if "input" in str(exc.args[0]).split(" ")[:2] else "--output"
-            raise CliError(f"{opt}: {exc.args[0]}") from None
-        pairs.append((output, input_))
-    results = [_tf_one(model, o, i, args) for o, i in pairs]
-    if directory is not None:
-        _plot_tf(model, results, directory, args, [o.strip() for o in outputs])
-    if args.json:
-        doc = (
-            results[0][0]
-            if len(results) == 1
-            else {"model": model.name, "transfer_functions": [r[0] for r in results]}
-        )
-        json.dump(doc, out, indent=2)
-        out.write("\n")
-        return 0
-    for r in results:
-        _tf_text(*r, out)
-    return 0
-
-
-def _bare(name):
-    """``alpha_rad`` -> ``alpha`` for labels that carry the unit in brackets."""
-    for suffix in ("_radps", "_rad", "_mps2", "_mps", "_m"):
-        if name.endswith(suffix):
-            return name[: -len(suffix)]
-    return name
-
-
-def _plot_tf(model, results, directory, args, tags):
-    curves = []
-    for (doc, g, _, info), tag_out in zip(results, tags, strict=True):
-        tag = (tag_out, args.input)
-        poles = np.array([complex(*p) for p in doc["poles"]])
-        zeros = np.array([complex(*z) for z in doc["zeros"]])
-        plots.pole_zero_plot(
-            poles,
-            zeros,
-            plots.file_name(directory, "pzmap", *tag),
-            title=f"{doc['output']}/{doc['input']}: poles and zeros ({model.name})",
-        )
-        curves.append((doc, g, info))
-    t_end = max((info.t_final_s if info else (args.t_final or 10.0)) for _, _, info in curves)
-    series = []
-    for doc, g, info in curves:
-        if len(curves) > 2:  # one panel each (plots.step_overlay_plot): each its own span
-            t_end = info.t_final_s if info else (args.t_final or 10.0)
-        t, y = transfer.step_response(g, t_end, dt_s=max(1e-3, t_end / 20000))
-        series.append(
-            plots.StepSeries(
-                f"{_bare(doc['output'])}/{doc['input']}",
-                t,
-                y,
-                unit=f"{doc['output_unit']}/{doc['input_unit']}" if doc["output_unit"] else "",
-                info=info,
-            )
-        )
-    plots.step_overlay_plot(
-        series,
-        plots.file_name(directory, "step", "_".join(tags), args.input),
-        title=f"Unit step responses, {model.name}",
-    )
 
 
 def cmd_stability(args, out):
@@ -718,9 +479,10 @@ COMMANDS = {
     "trim": cmd_trim,
     "linearize": cmd_linearize,
     "modes": cmd_modes,
-    "tf": cmd_tf,
     "stability": cmd_stability,
 }
 
-#: The vehicle-or-model linear model of a command's arguments, for the sibling modules.
+#: The vehicle-or-model linear model of a command's arguments, and the table number format, for
+#: the sibling modules (analyze_tf, analyze_extra).
 linear = _linear
+fmt = _fmt

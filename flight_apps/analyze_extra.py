@@ -237,9 +237,10 @@ def cmd_response(args, out):
 
 def commands():
     """The command table of this module and of the loop and quadrotor modules."""
-    from flight_apps import analyze_loops, analyze_quad
+    from flight_apps import analyze_loops, analyze_quad, analyze_tf
 
     return {
+        **analyze_tf.COMMANDS,
         "response": cmd_response,
         "atmosphere": cmd_atmosphere,
         **analyze_loops.COMMANDS,

@@ -1,6 +1,7 @@
 """Modal analysis of a :class:`~flight_control.analysis.linear_model.LinearModel`.
 Size: the seeds' low-order approximations are judged against the modes named here
-(:func:`find_mode`, :func:`damping`); the two halves change together.
+(:func:`find_mode`, :func:`damping`); the two halves change together (with the decoupled model
+and the eigenvector table that present the same modes).
 
 Eigenvalues λ = σ ± iω_d give (seed 001 "Eigenvectors", seed 000 ``mdamp``):
 
@@ -333,6 +334,29 @@ def decoupled_longitudinal(model: LinearModel) -> LinearModel:
     from dataclasses import replace
 
     return replace(model, A=a, name=f"{model.name} decoupled")
+
+
+def eigenvector_table(model: LinearModel, ms: Sequence[Mode]) -> str:
+    """Text table: one column per mode (its eigenvalue on top), one row per state, each entry
+    ``re ± im i`` (unit 2-norm, largest component real and positive) as seed 000 prints
+    ``[vectorsp, valuesp] = eig(Ar)``."""
+    width = 22
+    lines = ["  eigenvectors (columns; unit 2-norm, largest component real):"]
+    head = "".join(f"{(m.name[: width - 2])!s:>{width}s}" for m in ms)
+    lines.append(f"  {'':18s}{head}")
+    lam = "".join(
+        f"{m.eigenvalue.real:>{width - 11}.4f}{m.eigenvalue.imag:+.4f}i  "
+        if m.oscillatory
+        else f"{m.eigenvalue.real:>{width}.4g}"
+        for m in ms
+    )
+    lines.append(f"  {'lambda':18s}{lam}")
+    for i, (n, u) in enumerate(zip(model.x_names, model.x_units, strict=True)):
+        row = "".join(
+            f"{m.eigenvector[i].real:>{width - 11}.4f}{m.eigenvector[i].imag:+.4f}i  " for m in ms
+        )
+        lines.append(f"  {(n + ' [' + u + ']')[:18]:18s}{row}")
+    return "\n".join(lines) + "\n"
 
 
 def controllability_rank(model: LinearModel, tol: float | None = None) -> int:
