@@ -25,7 +25,9 @@ except keys ending in ``_deg``.  Trim and linearization of a vehicle use :mod:`f
 Exit status (docs/analyze.md): 0 success; 1 the analysis failed on valid input (trim did not
 converge, no such mode, a loop that cannot be formed); 2 bad input or usage (unknown vehicle,
 option out of range, unwritable ``--plot`` directory), with one line on stderr naming the argument.
-A reader that closes the pipe early (``| head``) ends the command silently with status 0.
+A reader that closes the pipe early (``| head``) ends the command silently with status 0; an
+unexpected exception (a defect) is one line with status 1, its traceback with
+``FLIGHT_ANALYZE_TRACEBACK=1``.
 """
 
 import argparse
@@ -155,6 +157,14 @@ def main(argv=None, out=None):
     except OSError as exc:  # an output that cannot be written (--plot DIR on a read-only disk)
         what = f"cannot write {exc.filename}" if exc.filename else "cannot write the output"
         return _error(args.command, f"{what}: {exc.strerror or exc}", 2)
+    except Exception as exc:  # a defect of ours: still one line, the traceback on request
+        if os.environ.get("FLIGHT_ANALYZE_TRACEBACK"):
+            raise
+        return _error(
+            args.command,
+            f"internal error {type(exc).__name__}: {exc} (FLIGHT_ANALYZE_TRACEBACK=1 shows where)",
+            1,
+        )
 
 
 def _error(command, msg, status):

@@ -101,6 +101,8 @@ def cmd_tf(args, out):
     bands, as the seed's ``stepalphaq`` figure) and a pole-zero map per output."""
     from flight_control.analysis.linear_model import resolve_name  # numba: see the note at the top
 
+    if args.t_final is not None and not (math.isfinite(args.t_final) and args.t_final > 0.0):
+        raise CliError(f"--t-final must be a finite time > 0 s, got {args.t_final}")
     directory = plot_dir(args.plot) if args.plot else None
     model = linear(args)
     outputs = [o for o in args.output.split(",") if o.strip()]

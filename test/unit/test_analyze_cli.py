@@ -438,3 +438,34 @@ def test_decoupled_model_matches_the_seeds_phugoid_block(tmp_path):
     assert (tmp_path / "step_V_gamma_alpha_q_elevator.png").stat().st_size > 5000
     rc, _ = run("modes", "--vehicle", "b747_cruise", "--form", "etkin-lat", "--decouple")
     assert rc == 2
+
+
+@pytest.mark.parametrize("t_final", ["-1", "nan", "0"])
+def test_tf_t_final_must_be_positive(capsys, t_final):
+    # regression: --t-final -1 ended in an IndexError traceback inside python-control
+    rc, _ = run(
+        "tf",
+        "--model",
+        "seed000_printed",
+        "--states",
+        "alpha,q",
+        "--output",
+        "q",
+        "--t-final",
+        t_final,
+    )
+    err = capsys.readouterr().err
+    assert rc == 2 and "--t-final" in err and err.count("\n") == 1
+
+
+def test_an_unexpected_exception_is_one_line(monkeypatch, capsys):
+    from flight_apps import analyze_commands
+
+    def boom(args, out):
+        raise IndexError("index -1 is out of bounds")
+
+    monkeypatch.setitem(analyze_commands.COMMANDS, "trim", boom)
+    monkeypatch.delenv("FLIGHT_ANALYZE_TRACEBACK", raising=False)
+    rc, _ = run("trim", "--vehicle", "b747_cruise")
+    err = capsys.readouterr().err
+    assert rc == 1 and err.count("\n") == 1 and "internal error IndexError" in err
