@@ -28,6 +28,7 @@ missile-q-damper         δm = −k_q q (seed 000 printed model)      k_q       
 quad-roll, quad-pitch    L_c = −k1 p − k2 φ (hover, seed 001)      k2          ω_n² I
 quad-altitude            Z_c = −k_z z − k_w w                      k_z         m ω_n²
 quad-yaw                 N_c = −k_ψ ψ − k_r r                      k_ψ         I_z ω_n²
+quad-position-x, -y      M_c (L_c) = −K (x, u, θ, q), vary k_x     k_x, k_y    −k3 k4, k3 k4
 =======================  =======================================  ==========  =============
 
 The quadrotor loops take their gains from the vehicle's gains file (pole placement).
@@ -36,6 +37,7 @@ The quadrotor loops take their gains from the vehicle's gains file (pole placeme
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
 from typing import Any
 
@@ -44,7 +46,14 @@ import numpy.typing as npt
 
 _B747 = ("pitch-hold-p", "pitch-hold-pi", "pitch-hold-pid", "pitch-sas")
 _B747_LAT = ("yaw-damper", "yaw-damper-no-washout", "roll-inner-pure", "roll-inner", "roll-outer")
-_QUAD = ("quad-roll", "quad-pitch", "quad-altitude", "quad-yaw")
+_QUAD = (
+    "quad-roll",
+    "quad-pitch",
+    "quad-altitude",
+    "quad-yaw",
+    "quad-position-x",
+    "quad-position-y",
+)
 LOOPS: tuple[str, ...] = (*_B747, *_B747_LAT, "missile-q-damper", *_QUAD)
 
 
@@ -300,6 +309,24 @@ def _quad(name: str, vehicle: str, gains_file: str | None) -> Loop:
     gf = load_gains(gains_file or f"quad_{plant.params.name}")
     k = pole_placement_gains(plant.params, gf.pole_placement)
     hm = hover_models(plant)
+    if name in ("quad-position-x", "quad-position-y"):
+        sub, rows = (hm.longitudinal, k.k_lon) if name.endswith("x") else (hm.lateral, k.k_lat)
+        a = np.where(np.abs(np.asarray(sub.A)) < 1e-6, 0.0, np.asarray(sub.A))
+        kk = np.array(rows, dtype=float)
+        axis = name[-1]
+        return Loop(
+            name,
+            f"outer position loop on {axis} with the velocity and attitude loops closed "
+            f"(seed 001 k4 = 1/T, {os.path.basename(gf.file or '')})",
+            f"k_{axis}",
+            float(kk[0]),
+            a,
+            np.asarray(sub.B),
+            np.concatenate([[0.0], kk[1:]]),
+            np.array([1.0, 0.0, 0.0, 0.0]),
+            tuple(sub.x_names),
+            f"{plant.params.name} at hover",
+        )
     sub, rows, idx, law, gname = {
         "quad-roll": (hm.lateral, k.k_lat, (2, 3), "L_c = −k1 p − k2 φ", "k2"),
         "quad-pitch": (hm.longitudinal, k.k_lon, (2, 3), "M_c = −k1 q − k2 θ", "k2"),
@@ -312,7 +339,7 @@ def _quad(name: str, vehicle: str, gains_file: str | None) -> Loop:
     a = np.where(np.abs(a) < 1e-6, 0.0, a)  # hover drag residue of the finite differences
     return Loop(
         name,
-        f"{law} (seed 001 pole placement, {gf.file})",
+        f"{law} (seed 001 pole placement, {os.path.basename(gf.file or '')})",
         gname,
         float(kk[0]),
         a,

@@ -312,6 +312,13 @@ def test_quadrotor_attitude_locus_meets_the_pole_placement_spec():
     got = np.array([complex(*z) for z in doc["attitude_poles_roll"]])
     assert np.allclose(np.sort_complex(got), np.sort_complex(want), atol=1e-9)
     assert doc["inner_settling_time_s"] == pytest.approx(4.6 / (0.7 * 8.0))
+    # the outer loop's closed loop is the design's A − BK of the longitudinal hover model
+    rc, text = run("locus", "--loop", "quad-position-x", "--vehicle", "x500", "--json")
+    got = [complex(*p["pole"]) for p in json.loads(text)["closed_loop_poles"]]
+    got = np.sort_complex(got + [z.conjugate() for z in got if abs(z.imag) > 1e-12])
+    (lon,) = [lp for lp in doc["loops"] if lp["name"] == "longitudinal"]
+    want = np.sort_complex([complex(*z) for z in lon["closed_loop_poles"]])
+    assert np.allclose(got, want, atol=1e-6)
     rc, text = run("design", "--vehicle", "x500", "--method", "lqr", "--json")
     assert rc == 0 and json.loads(text)["method"] == "lqr"
     assert all(z[0] < 0 for lp in json.loads(text)["loops"] for z in lp["closed_loop_poles"])
