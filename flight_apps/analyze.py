@@ -10,8 +10,17 @@ Usage::
                               [--plot DIR]
     flight-analyze tf         (--vehicle ... | --model NAME) --output Y --input U [--states a,b]
                               [--json] [--plot DIR]
-    flight-analyze stability  --vehicle ... [--json]
+    flight-analyze stability  --vehicle ... [--aspect-ratio AR] [--tail FILE] [--json]
+    flight-analyze locus      --loop NAME [--gain G] [--vehicle QUAD] [--json] [--plot DIR]
+    flight-analyze bode       --loop NAME [--gain G] [--vehicle QUAD] [--json] [--plot DIR]
+    flight-analyze response   (--vehicle ... | --model NAME) --mode NAME [--json] [--plot DIR]
+    flight-analyze design     --vehicle QUAD [--method pole-placement|lqr] [--json] [--plot DIR]
+    flight-analyze atmosphere [--altitudes A:B:STEP] [--json] [--plot DIR]
     flight-analyze bag ...    (dispatched to flight_control.analysis.bag_tools)
+
+``modes`` and ``linearize`` also take a quadrotor (about hover); ``modes``/``tf`` take
+``--decouple``, ``modes --eigenvectors``, ``tf --output a,b`` (one figure).  Reference:
+docs/analyze.md.
 
 A vehicle is named by its file stem (``config/vehicles/<stem>.yaml``) or a path; ``--model`` names
 a reference linear model (``config/models/<stem>.yaml``, e.g. ``seed000_printed``).  Speeds in m/s,
@@ -97,7 +106,9 @@ def _parser():
     tf = sub.add_parser("tf", help="transfer function, seed form, static gain, step info")
     common(tf, model=True, form=True)
     tf.add_argument(
-        "--output", required=True, help="output or state name (e.g. q, alpha, gamma_z)"
+        "--output",
+        required=True,
+        help="output or state name, or a comma list on one figure (e.g. q, gamma_z, alpha,q)",
     )
     tf.add_argument("--input", default="elevator", help="input name (default elevator)")
     tf.add_argument(
