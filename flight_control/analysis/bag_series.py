@@ -14,7 +14,7 @@ index that is not a number looks the name up in the message's ``name`` list, so
 
 import os
 import re
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from typing import Any
 
 import numpy as np
@@ -26,7 +26,52 @@ _INDEX = re.compile(r"^([A-Za-z_][A-Za-z0-9_]*)(?:\[([^\]]+)\])?$")
 
 
 class BagToolError(ValueError):
-    """A user error with its reason (exit status 2)."""
+    """A user error with its reason (exit status 2: bad input or usage)."""
+
+
+class BagAnalysisError(RuntimeError):
+    """The input is valid but the analysis cannot give a trustworthy answer (exit status 1); the
+    message says why and what data would do."""
+
+
+def decoded(reader: BagReader, topics: Sequence[str]) -> Iterator[tuple[Any, Any]]:
+    """``(BagMessage, decoded message)`` of ``topics`` in log-time order.
+
+    A bag is untrusted input: a schema that cannot be turned into a decoder ends in one
+    BagToolError naming the topic and type; a payload that does not decode is skipped and
+    counted, and the count goes into ``reader.problems`` (printed by the CLI) so that nothing is
+    dropped silently.  When no message of a topic decodes, BagToolError.
+    """
+    failed: dict[str, list[Any]] = {}
+    good: dict[str, int] = {}
+    for m in reader.messages(list(topics), log_time_order=True):
+        try:
+            dec = reader.decoder(m.type_name)
+        except Exception as exc:  # noqa: BLE001 - any schema text from the file may fail to build
+            raise BagToolError(
+                f"topic {m.topic}: the bag's schema of {m.type_name} cannot be used "
+                f"({type(exc).__name__}: {_short(exc)})"
+            ) from None
+        try:
+            msg = dec(m.data)
+        except Exception as exc:  # noqa: BLE001 - any payload byte pattern may fail to decode
+            entry = failed.setdefault(m.topic, [0, f"{type(exc).__name__}: {_short(exc)}"])
+            entry[0] += 1
+            continue
+        good[m.topic] = good.get(m.topic, 0) + 1
+        yield m, msg
+    for topic, (count, reason) in failed.items():
+        if not good.get(topic):
+            raise BagToolError(f"topic {topic}: none of its {count} messages decodes ({reason})")
+        reader.problems.append(
+            f"topic {topic}: {count} of {count + good[topic]} messages do not decode and were "
+            f"skipped (first: {reason})"
+        )
+
+
+def _short(exc: BaseException, limit: int = 100) -> str:
+    text = str(exc).replace("\n", " ")
+    return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
 # --------------------------------------------------------------------------------------- fields
@@ -95,8 +140,7 @@ def series(
     t0_ns = first_log_time_ns(reader) if t0_ns is None else t0_ns
     ts: list[float] = []
     rows: list[list[float]] = []
-    for m in reader.messages([topic], log_time_order=True):
-        msg = reader.decoder(m.type_name)(m.data)
+    for m, msg in decoded(reader, [topic]):
         ts.append((m.log_time_ns - t0_ns) / 1e9)
         rows.append([field_value(msg, f) for f in fields])
     if not ts:

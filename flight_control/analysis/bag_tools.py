@@ -42,7 +42,13 @@ import numpy as np
 import numpy.typing as npt
 
 from flight_control.analysis.bag_identify import identify
-from flight_control.analysis.bag_series import BagToolError, first_log_time_ns, open_bag, series
+from flight_control.analysis.bag_series import (
+    BagAnalysisError,
+    BagToolError,
+    first_log_time_ns,
+    open_bag,
+    series,
+)
 
 if TYPE_CHECKING:
     import os
@@ -198,6 +204,67 @@ def plot(
     return written
 
 
+def write_identify_table(doc: dict[str, Any], out: IO[str]) -> None:
+    """Human-readable ``identify`` report: method, closed-loop test, A and B entries with standard
+    errors beside the analytic values, modes with 95 % intervals."""
+    d, cl = doc["data"], doc["closed_loop"]
+    out.write(
+        f"identified from {doc['samples']} intervals ({doc['time_base']}, dt {d['dt_s']:.4g} s; "
+        f"dropped {d['state_duplicates_dropped']} repeated state times, "
+        f"{d['state_out_of_order']} out of order, {d['gaps_skipped']} gaps)\n"
+    )
+    fb = ", ".join(f"{k} {v:.3f}" for k, v in cl["feedback_partial_r2"].items())
+    out.write(
+        f"  closed loop: {'yes' if cl['detected'] else 'no'} (feedback partial R^2 {fb}; "
+        f"threshold {cl['threshold']})   method: {doc['method']}"
+    )
+    if doc["iv"]:
+        iv = doc["iv"]
+        out.write(
+            f" (instruments from {', '.join(iv['instrument_signals'])}; smallest canonical "
+            f"correlation {iv['min_canonical_correlation']:.3f})"
+        )
+    out.write("\n")
+    for note in doc["notes"]:
+        out.write(f"  note: {note}\n")
+    out.write(
+        f"  |dA|/|A| = {doc['A_rel_error']:.3g}   |dB|/|B| = {doc['B_rel_error']:.3g}\n"
+        f"  {'entry':28s} {'identified':>13s} {'std err':>11s} {'analytic':>13s} {'z':>8s}\n"
+    )
+    cols = doc["states"] + doc["inputs"]
+    for i, row in enumerate(doc["states"]):
+        for j, col in enumerate(cols):
+            key = "A" if j < len(doc["states"]) else "B"
+            jj = j if key == "A" else j - len(doc["states"])
+            z = doc[f"{key}_z_score"][i][jj]
+            out.write(
+                f"  {key}[{row}, {col}]".ljust(30)
+                + f" {doc[key + '_identified'][i][jj]:+13.5g}"
+                f" {doc[key + '_standard_error'][i][jj]:11.3g}"
+                f" {doc[key + '_analytic'][i][jj]:+13.5g}"
+                f" {'-' if z is None else format(z, '+8.2f'):>8s}\n"
+            )
+    for m, an, rel in zip(
+        doc["modes_identified"],
+        doc["eigenvalues_analytic"],
+        doc["eigenvalue_rel_error"],
+        strict=True,
+    ):
+        line = (
+            f"  eig {m['re']:+.5f}{m['im']:+.5f}j  analytic {an['re']:+.5f}{an['im']:+.5f}j "
+            f" (rel. diff {rel:.3g})  w_n {m['natural_frequency_radps']:.4g} rad/s "
+            f"[{m['natural_frequency_95'][0]:.4g}, {m['natural_frequency_95'][1]:.4g}]"
+        )
+        if "damping" in m:
+            line += (
+                f"  zeta {m['damping']:.4f} [{m['damping_95'][0]:.4f}, {m['damping_95'][1]:.4f}]"
+            )
+        out.write(line + "\n")
+    out.write(
+        "  fit R^2: " + ", ".join(f"{k} {v:.4f}" for k, v in doc["fit_r2"].items()) + "\n"
+    )
+
+
 # --------------------------------------------------------------------------------------- CLI
 def _parser():
     p = argparse.ArgumentParser(
@@ -238,6 +305,24 @@ def _parser():
     d.add_argument("--inputs", default="elevator")
     d.add_argument("--t-start", type=float)
     d.add_argument("--t-end", type=float)
+    d.add_argument(
+        "--method",
+        choices=("auto", "ls", "iv"),
+        default="auto",
+        help="auto: least squares in open loop, instrumental variables in closed loop",
+    )
+    d.add_argument(
+        "--instruments",
+        default="",
+        help="exogenous signals TOPIC:FIELD,... (default: every setpoint/* field that changes)",
+    )
+    d.add_argument(
+        "--input-sample",
+        choices=("end", "start"),
+        default="end",
+        help="which actuator sample holds over an interval: the one stamped at its end "
+        "(the simulator's) or at its start",
+    )
     d.add_argument("--json", action="store_true")
     return p
 
@@ -330,34 +415,24 @@ def main(argv: Sequence[str] | None = None, out: IO[str] | None = None) -> int:
                 inputs=tuple(_split(args.inputs)),
                 t_start=args.t_start,
                 t_end=args.t_end,
+                method=args.method,
+                instruments=tuple(
+                    _resolve_topic(reader, t.partition(":")[0]) + ":" + t.partition(":")[2]
+                    for t in _split(args.instruments)
+                ),
+                input_sample=args.input_sample,
             )
             if args.json:
                 json.dump(doc, out, indent=2)
                 out.write("\n")
             else:
-                out.write(
-                    f"identified from {doc['samples']} samples; states {doc['states']}, inputs "
-                    f"{doc['inputs']}\n"
-                )
-                out.write(
-                    f"  |dA|/|A| = {doc['A_rel_error']:.3g}   |dB|/|B| = "
-                    f"{doc['B_rel_error']:.3g}\n"
-                )
-                for a, b in zip(
-                    doc["eigenvalues_identified"], doc["eigenvalues_analytic"], strict=True
-                ):
-                    out.write(
-                        f"  eig identified {a['re']:+.5f}{a['im']:+.5f}j   analytic "
-                        f"{b['re']:+.5f}{b['im']:+.5f}j\n"
-                    )
-                out.write(
-                    "  fit R^2: "
-                    + ", ".join(f"{k} {v:.4f}" for k, v in doc["fit_r2"].items())
-                    + "\n"
-                )
+                write_identify_table(doc, out)
         for pr in reader.problems:
             sys.stderr.write(f"flight-analyze bag: warning: {pr}\n")
         return 0
     except BagToolError as exc:
         sys.stderr.write(f"flight-analyze bag {args.cmd}: error: {exc}\n")
         return 2
+    except BagAnalysisError as exc:
+        sys.stderr.write(f"flight-analyze bag {args.cmd}: refused: {exc}\n")
+        return 1

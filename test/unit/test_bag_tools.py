@@ -66,9 +66,10 @@ def flight_bag(tmp_path_factory):
             u[0] -= DOUBLET_RAD
         t_ns = round(t * 1e9)
         w.write("/odom", ser(ros_convert.state_to_odometry(x, t_ns, odo)), t_ns)
-        js.position = [float(v) for v in u]
-        w.write("/actuators", ser(js), t_ns + 1000)
         x = plant.step(t, x, u, DT)
+        # as the simulator: the frame at t + DT reports the inputs applied over [t, t + DT]
+        js.position = [float(v) for v in u]
+        w.write("/actuators", ser(js), round((t + DT) * 1e9) + 1000)
     w.close()
     return path, u0
 
@@ -85,7 +86,8 @@ def test_info_and_dispatch_from_flight_analyze(flight_bag, capsys):
     assert rc == 0
     doc = json.loads(out)
     assert {t["name"]: t["count"] for t in doc["topics"]} == {"/odom": 6000, "/actuators": 6000}
-    assert doc["duration_s"] == pytest.approx(5999 * DT, abs=1e-5)
+    # states at 0 .. 5999 DT, actuators at DT .. 6000 DT (+1 µs), as the simulator publishes them
+    assert doc["duration_s"] == pytest.approx(6000 * DT, abs=1e-5)
     from flight_apps import analyze as cli
 
     assert cli.main(["bag", str(path)]) == 0
