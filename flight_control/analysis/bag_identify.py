@@ -110,7 +110,9 @@ def _read(reader, topic, row_of):
     return np.asarray(log, np.int64), stamps, rows
 
 
-def clean_times(t_ns: npt.NDArray[np.int64], rows: Array) -> tuple[Array, Array, dict[str, int]]:
+def clean_times(
+    t_ns: npt.NDArray[np.int64], rows: Array
+) -> tuple[npt.NDArray[np.int64], Array, dict[str, int]]:
     """Sort by time (stable) and keep the last-logged sample of each repeated time.
 
     Returns ``(t_ns, rows, counts)`` with counts ``out_of_order`` (samples logged after a later
@@ -158,7 +160,11 @@ def _exogenous(reader, topics, t_grid_ns, t0, use_stamps, instruments):
 
 def _numeric_fields(msg: Any) -> list[str]:
     """Float fields of a setpoint message: ``data`` (std_msgs), ``point.x/y/z``, ``vector.*``."""
-    for path in (("data",), ("point.x", "point.y", "point.z"), ("vector.x", "vector.y", "vector.z")):
+    for path in (
+        ("data",),
+        ("point.x", "point.y", "point.z"),
+        ("vector.x", "vector.y", "vector.z"),
+    ):
         try:
             for p in path:
                 field_value(msg, p)
@@ -213,7 +219,9 @@ def identify(
         js_names = list(js.name)
         missing = [n for n in inputs if n not in js_names]
         if missing:
-            raise BagToolError(f"input {missing[0]!r} not in the {actuators_topic} names {js_names}")
+            raise BagToolError(
+                f"input {missing[0]!r} not in the {actuators_topic} names {js_names}"
+            )
         return [float(js.position[js_names.index(n)]) for n in inputs]
 
     lx, sx, xrows = _read(reader, state_topic, odometry_to_euler_state)

@@ -238,8 +238,7 @@ def write_identify_table(doc: dict[str, Any], out: IO[str]) -> None:
             jj = j if key == "A" else j - len(doc["states"])
             z = doc[f"{key}_z_score"][i][jj]
             out.write(
-                f"  {key}[{row}, {col}]".ljust(30)
-                + f" {doc[key + '_identified'][i][jj]:+13.5g}"
+                f"  {key}[{row}, {col}]".ljust(30) + f" {doc[key + '_identified'][i][jj]:+13.5g}"
                 f" {doc[key + '_standard_error'][i][jj]:11.3g}"
                 f" {doc[key + '_analytic'][i][jj]:+13.5g}"
                 f" {'-' if z is None else format(z, '+8.2f'):>8s}\n"
@@ -260,9 +259,7 @@ def write_identify_table(doc: dict[str, Any], out: IO[str]) -> None:
                 f"  zeta {m['damping']:.4f} [{m['damping_95'][0]:.4f}, {m['damping_95'][1]:.4f}]"
             )
         out.write(line + "\n")
-    out.write(
-        "  fit R^2: " + ", ".join(f"{k} {v:.4f}" for k, v in doc["fit_r2"].items()) + "\n"
-    )
+    out.write("  fit R^2: " + ", ".join(f"{k} {v:.4f}" for k, v in doc["fit_r2"].items()) + "\n")
 
 
 # --------------------------------------------------------------------------------------- CLI

@@ -149,8 +149,12 @@ def canonical_correlations(a: Array, b: Array) -> Array:
     if qa.shape[1] < a.shape[1] or qb.shape[1] == 0:
         # a regressor that is constant or a combination of others: not identifiable at all
         pad = a.shape[1] - qa.shape[1]
-        cc = np.linalg.svd(qa.T @ qb, compute_uv=False) if qa.shape[1] and qb.shape[1] else []
-        return np.concatenate([np.asarray(cc, float), np.zeros(pad)])
+        cc: Array = (
+            np.linalg.svd(qa.T @ qb, compute_uv=False)
+            if qa.shape[1] and qb.shape[1]
+            else np.zeros(0)
+        )
+        return np.concatenate([cc, np.zeros(pad)])
     return np.clip(np.linalg.svd(qa.T @ qb, compute_uv=False), 0.0, 1.0)
 
 
@@ -226,7 +230,8 @@ def exogenous_instruments(s: Array, dt_s: float, span_s: float, n_filters: int =
 
 
 def sorted_eigenvalues(a: Array) -> npt.NDArray[np.complex128]:
-    e = np.linalg.eigvals(a)
+    """Eigenvalues of ``a`` (complex) sorted by real, then imaginary part."""
+    e = np.asarray(np.linalg.eigvals(a), complex)
     return e[np.lexsort((e.imag, e.real))]
 
 
@@ -282,7 +287,8 @@ def eigenvalues(a: Array) -> list[dict[str, float]]:
 
 
 def matched_relative_error(
-    identified: Sequence[complex], reference: Sequence[complex]
+    identified: Sequence[complex] | npt.NDArray[np.complex128],
+    reference: Sequence[complex] | npt.NDArray[np.complex128],
 ) -> list[float]:
     """|λ_id − λ_ref| / |λ_ref| per reference eigenvalue, pairs matched by least total
     distance."""
