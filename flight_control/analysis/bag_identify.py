@@ -11,7 +11,7 @@ States from nav_msgs/Odometry (REP-103 ENU/FLU, converted to the seeds' NED/FRD 
 inputs from the applied actuator positions (sensor_msgs/JointState by name).  Time base: the
 header stamps when both topics carry them (the simulator stamps every frame with its sim time,
 which stays right when the recorder logs a frame late), else the log times.  Samples are sorted
-by time; repeated times (re-offered frames) keep one sample (the last logged), and the count of
+by time; repeated times (re-offered frames) keep one sample (the first logged), and the count of
 dropped repeats and of samples that were out of order is reported.  Intervals longer than 1.5
 times the median step (a recorder that lost messages) are left out and counted.
 
@@ -113,7 +113,11 @@ def _read(reader, topic, row_of):
 def clean_times(
     t_ns: npt.NDArray[np.int64], rows: Array
 ) -> tuple[npt.NDArray[np.int64], Array, dict[str, int]]:
-    """Sort by time (stable) and keep the last-logged sample of each repeated time.
+    """Sort by time (stable) and keep the first-logged sample of each repeated time.
+
+    The first, because a recorder that falls behind stamps the samples it catches up on with the
+    clock it last saw: the first sample at a repeated log time is the one logged when that time
+    was current (issue 17: 34 frames of the 747 bag logged at 23.89 s, up to 330 ms early).
 
     Returns ``(t_ns, rows, counts)`` with counts ``out_of_order`` (samples logged after a later
     time) and ``duplicates`` (samples dropped because their time repeats).
@@ -121,9 +125,13 @@ def clean_times(
     out_of_order = int(np.sum(t_ns[1:] < np.maximum.accumulate(t_ns)[:-1])) if len(t_ns) else 0
     order = np.argsort(t_ns, kind="stable")
     t_s, r_s = t_ns[order], rows[order]
-    last = np.ones(len(t_s), bool)
-    last[:-1] = t_s[1:] != t_s[:-1]
-    return t_s[last], r_s[last], {"out_of_order": out_of_order, "duplicates": int((~last).sum())}
+    first = np.ones(len(t_s), bool)
+    first[1:] = t_s[1:] != t_s[:-1]
+    return (
+        t_s[first],
+        r_s[first],
+        {"out_of_order": out_of_order, "duplicates": int((~first).sum())},
+    )
 
 
 def _exogenous(reader, topics, t_grid_ns, t0, use_stamps, instruments):

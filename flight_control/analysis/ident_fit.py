@@ -176,7 +176,11 @@ def feedback_test(u: Array, x: Array, s: Array | None = None, lags: int = 2) -> 
     """Partial R² (per input column) of the states x_k … x_k−lags in the regression of u_k on
     u_k−1 … u_k−lags, the exogenous signals s_k … s_k−lags, x_k … x_k−lags and a constant: the
     share of what u's own past and the exogenous signals leave unexplained that the state
-    explains.  ≈ 0 for an exogenous input, → 1 for feedback.
+    explains, in the median of the squared residuals (1 − med r_full² / med r_own²): a setpoint
+    step that was not recorded leaves a few large residuals at its instants, which would
+    dominate a sum of squares and hide the feedback everywhere else (measured: the bank-turn
+    aileron 0.53 by sums with the setpoint, 0.04 without).  ≈ 0 for an exogenous input, → 1 for
+    feedback.
 
     ``u`` (N, m): the input applied over sample interval k (decided at t_k); ``x`` (N, n): the
     state at t_k (every state a controller might use); ``s`` (N, r): setpoints or other
@@ -194,14 +198,14 @@ def feedback_test(u: Array, x: Array, s: Array | None = None, lags: int = 2) -> 
         sst = float(target @ target)
         if sst == 0:
             continue
-        rss = []
+        med = []
         for reg in (own, full):
             sc = _scale(reg)
             c = np.linalg.lstsq(reg / sc, target, rcond=None)[0]
             r = target - (reg / sc) @ c
-            rss.append(float(r @ r))
-        if rss[0] > PREDICTABLE * sst:
-            out[j] = max(0.0, 1.0 - rss[1] / rss[0])
+            med.append(float(np.median(r * r)))
+        if med[0] > PREDICTABLE * sst / len(target):
+            out[j] = max(0.0, 1.0 - med[1] / med[0])
     return out
 
 
