@@ -30,8 +30,10 @@ time 10→90 %, settling time (2 % band), overshoot [%], peak, peak time; plus t
 """
 
 import argparse
+import contextlib
 import csv
 import json
+import os
 import re
 import sys
 from collections.abc import Sequence
@@ -117,6 +119,12 @@ def step_metrics(
             if jumps.size == 0 or jumps.max() == 0:
                 raise BagToolError("the command field never changes: give --t-step")
             t_step = float(tc[int(np.argmax(jumps)) + 1])
+        if t_end is None:
+            # the response to this step ends where the command changes again (the bank turn's
+            # roll setpoint goes 0 → 30° → 0: over the whole record the "step" was zero)
+            later = np.flatnonzero((tc > t_step) & (np.abs(np.diff(yc, prepend=yc[0])) > 0))
+            if later.size:
+                t_end = float(np.nextafter(tc[later[0]], -np.inf))
     if t_step is None:
         t_step = float(t[0])
     sel = (t >= t_step) & (t <= (t_end if t_end is not None else np.inf))
@@ -337,8 +345,10 @@ def _resolve_topic(reader, topic):
 
 
 def main(argv: Sequence[str] | None = None, out: IO[str] | None = None) -> int:
-    """``flight-analyze bag ...``; returns the exit status (0 ok, 2 error with a reason on
-    stderr)."""
+    """``flight-analyze bag ...``; returns the exit status: 0 ok (also when the reader of stdout
+    closed it early, ``| head``), 1 the analysis refused the data (``identify`` in closed loop
+    without instruments, with the reason), 2 bad input or usage (one line on stderr naming the
+    argument, topic or field)."""
     out = out or sys.stdout
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv and argv[0] not in ("info", "csv", "step", "plot", "identify", "-h", "--help"):
@@ -363,7 +373,13 @@ def main(argv: Sequence[str] | None = None, out: IO[str] | None = None) -> int:
         elif args.cmd == "csv":
             topic = _resolve_topic(reader, args.topic)
             if args.out:
-                with open(args.out, "w", newline="") as f:
+                try:
+                    f = open(args.out, "w", newline="")  # noqa: SIM115 - closed below
+                except OSError as exc:
+                    raise BagToolError(
+                        f"--out {args.out}: cannot write ({exc.strerror})"
+                    ) from None
+                with f:
                     write_csv(reader, topic, _split(args.fields), f)
             else:
                 write_csv(reader, topic, _split(args.fields), out)
@@ -428,6 +444,15 @@ def main(argv: Sequence[str] | None = None, out: IO[str] | None = None) -> int:
             sys.stderr.write(f"flight-analyze bag: warning: {pr}\n")
         return 0
     except BagToolError as exc:
+        sys.stderr.write(f"flight-analyze bag {args.cmd}: error: {exc}\n")
+        return 2
+    except BrokenPipeError:
+        # the reader of our output went away (`... | head`): nothing more to say, and the
+        # interpreter's final flush of stdout must not raise again
+        with contextlib.suppress(OSError):
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
+    except OSError as exc:
         sys.stderr.write(f"flight-analyze bag {args.cmd}: error: {exc}\n")
         return 2
     except BagAnalysisError as exc:

@@ -177,11 +177,9 @@ def test_open_loop_recovers_the_linearization_within_the_noise(open_loop_noise, 
     assert np.all((ratio > 1 / 1.5) & (ratio < 1.5)), ratio
     # the modal interval contains the analytic short period
     sp = min(doc["modes_identified"], key=lambda m: m["re"])
-    wn_an = abs(complex(*min(((e["re"], e["im"]) for e in doc["eigenvalues_analytic"]))))
+    wn_an = abs(complex(*min((e["re"], e["im"]) for e in doc["eigenvalues_analytic"])))
     lo, hi = sp["natural_frequency_95"]
-    assert lo - 1e-9 <= wn_an <= hi + 1e-9 or abs(sp["natural_frequency_radps"] - wn_an) < (
-        2 * (hi - lo)
-    )
+    assert lo <= wn_an <= hi
 
 
 @pytest.fixture(scope="module")
@@ -214,7 +212,7 @@ def test_closed_loop_iv_is_consistent_where_least_squares_is_biased(closed_loop_
     assert max_z(iv) < 4.5
     assert iv["B_rel_error"] < 0.5 * ls["B_rel_error"]
     # the analytic short period lies in IV's 95 % modal interval, not in LS's
-    wn_an = abs(complex(*min(((e["re"], e["im"]) for e in iv["eigenvalues_analytic"]))))
+    wn_an = abs(complex(*min((e["re"], e["im"]) for e in iv["eigenvalues_analytic"])))
     lo, hi = min(iv["modes_identified"], key=lambda m: m["re"])["natural_frequency_95"]
     assert lo <= wn_an <= hi
     lo, hi = min(ls["modes_identified"], key=lambda m: m["re"])["natural_frequency_95"]

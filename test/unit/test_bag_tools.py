@@ -238,3 +238,89 @@ def test_errors_name_the_problem(step_bag, tmp_path, capsys):
     assert "/cmd, /y" in capsys.readouterr().err
     assert run(["csv", str(step_bag), "--topic", "/y", "--fields", "vector.w"])[0] == 2
     assert "no field 'w'" in capsys.readouterr().err
+
+
+def test_step_ends_at_the_next_command_change(tmp_path):
+    """Regression (issue 15): a command that steps and steps back (the bank turn's roll setpoint
+    0 → 30° → 0) gave "zero step size" unless --t-end was given."""
+    from geometry_msgs.msg import Vector3Stamped
+    from std_msgs.msg import Float64
+
+    ser = _serialize()
+    w = BagWriter(tmp_path / "b")
+    w.add_topic("/y", "geometry_msgs/msg/Vector3Stamped", [QosProfile()])
+    w.add_topic("/cmd", "std_msgs/msg/Float64", [QosProfile()])
+    msg = Vector3Stamped()
+    for k, (t, c) in enumerate([(0.0, 0.0), (1.0, 2.0), (6.0, 0.0)]):
+        w.write("/cmd", ser(Float64(data=c)), round(t * 1e9) + k)
+    for k in range(1001):
+        t = k * 0.01
+        msg.vector.x = 2.0 * (1 - math.exp(-(t - 1.0) / 0.5)) if 1.0 <= t < 6.0 else 0.0
+        w.write("/y", ser(msg), round(t * 1e9))
+    w.close()
+    rc, out = run(
+        ["step", str(tmp_path / "b"), "--topic", "/y", "--field", "vector.x"]
+        + ["--command-topic", "/cmd", "--command-field", "data", "--json"]
+    )
+    assert rc == 0, out
+    m = json.loads(out)
+    assert m["step_size"] == pytest.approx(2.0)
+    # first-order lag τ = 0.5 s: rise time 10→90 % = τ ln 9 = 1.0986 s (± one sample)
+    assert m["rise_time_s"] == pytest.approx(0.5 * math.log(9), abs=0.011)
+
+
+def test_csv_errors_are_one_line_and_broken_pipe_is_quiet(step_bag, tmp_path, capsys):
+    import subprocess
+    import sys
+
+    rc, _ = run(
+        [
+            "csv",
+            str(step_bag),
+            "--topic",
+            "/y",
+            "--fields",
+            "vector.x",
+            "--out",
+            "/nonexistent/x.csv",
+        ]
+    )
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1 and "--out /nonexistent/x.csv" in err
+    # undecodable payloads: counted and skipped, one warning line; none decodable: one error line
+    from std_msgs.msg import Float64
+
+    w = BagWriter(tmp_path / "bad")
+    w.add_topic("/s", "std_msgs/msg/Float64", [QosProfile()])
+    w.add_topic("/f", "std_msgs/msg/Float64", [QosProfile()])
+    w.write("/s", _serialize()(Float64(data=1.5)), 1)
+    w.write("/s", b"\x00\x01\x00\x00\xff", 2)  # truncated float64
+    w.write("/f", b"\x00\x01\x00\x00\x01", 3)
+    w.close()
+    rc, out = run(["csv", str(tmp_path / "bad"), "--topic", "/s", "--fields", "data"])
+    err = capsys.readouterr().err
+    assert rc == 0 and out.splitlines()[1:] == ["0.000000000,1.5"]
+    assert err.count("\n") == 1 and "topic /s: 1 of 2 messages do not decode" in err
+    rc, _ = run(["csv", str(tmp_path / "bad"), "--topic", "/f", "--fields", "data"])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1 and "topic /f: none of its 1 messages decodes" in err
+    cmd = [
+        sys.executable,
+        "-c",
+        "import sys; from flight_control.analysis import bag_tools; "
+        "sys.exit(bag_tools.main(sys.argv[1:]))",
+        "csv",
+        str(step_bag),
+        "--topic",
+        "/y",
+        "--fields",
+        "vector.x",
+    ]
+    p = subprocess.run(
+        f"{' '.join(map(repr, cmd))} | head -n 2",
+        shell=True,
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert p.stdout.count("\n") == 2 and "Traceback" not in p.stderr and "Broken" not in p.stderr
