@@ -43,6 +43,7 @@ from typing import IO, TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
+from flight_control.analysis import bag_units
 from flight_control.analysis.bag_identify import identify
 from flight_control.analysis.bag_series import (
     BagAnalysisError,
@@ -160,6 +161,15 @@ def step_metrics(
 
 
 # --------------------------------------------------------------------------------------- plots
+def _save(fig: Any, path: Path) -> None:
+    try:
+        fig.savefig(path, dpi=100)
+    except OSError as exc:
+        raise BagToolError(
+            f"--out {path.parent}: cannot write {path.name} ({exc.strerror})"
+        ) from None
+
+
 def plot(
     reader: "BagReader",
     topic: str,
@@ -175,38 +185,58 @@ def plot(
     import matplotlib.pyplot as plt
 
     out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise BagToolError(
+            f"--out {out_dir}: cannot create the directory ({exc.strerror})"
+        ) from None
     t0 = first_log_time_ns(reader)
     t, v = series(reader, topic, fields, t0)
     written = []
-    fig, ax = plt.subplots(figsize=(8, 4.5))
+    labels = [bag_units.quantity(topic, f) for f in fields]
+    fig, ax = plt.subplots(figsize=(8, 4.5), layout="constrained")
     for i, f in enumerate(fields):
-        ax.plot(t, v[:, i], label=f"{topic} {f}")
+        q, u = labels[i]
+        ax.plot(t, v[:, i], label=f"{q}{f' [{u}]' if u else ''}  ({topic} {f})")
     if command is not None:
         ctopic, cfield, _ = command
         tc, vc = series(reader, ctopic, [cfield], t0)
-        ax.step(tc, vc[:, 0], where="post", ls="--", label=f"{ctopic} {cfield} (command)")
-    ax.set_xlabel("t [s]")
+        cq, cu = bag_units.quantity(ctopic, cfield)
+        labels.append((cq, cu))
+        # held until the end of the response (a setpoint is sent at its changes only)
+        tc_plot = np.append(tc, t[-1]) if t[-1] > tc[-1] else tc
+        ax.step(
+            tc_plot,
+            np.append(vc[:, 0], vc[-1, 0])[: len(tc_plot)],
+            where="post",
+            ls="--",
+            label=f"{cq}{f' [{cu}]' if cu else ''}  ({ctopic} {cfield}, command)",
+        )
+    ax.set_xlabel("time t [s] from the first message of the bag")
+    ax.set_ylabel(bag_units.axis_label(labels))
     ax.grid(True)
     ax.legend(fontsize=8)
     ax.set_title(f"{reader.path.name}: {topic}")
     name = re.sub(r"[^A-Za-z0-9_.-]+", "_", topic.strip("/")) or "topic"
     path = out_dir / f"{name}_history.png"
-    fig.savefig(path, dpi=100)
+    _save(fig, path)
     plt.close(fig)
     written.append(path)
     if command is not None:
         _, _, rfield = command
         k = fields.index(rfield) if rfield in fields else 0
         held = vc[np.clip(np.searchsorted(tc, t, side="right") - 1, 0, len(tc) - 1), 0]
-        fig, ax = plt.subplots(figsize=(8, 3.5))
+        fig, ax = plt.subplots(figsize=(8, 3.5), layout="constrained")
         ax.plot(t, held - v[:, k])
-        ax.set_xlabel("t [s]")
-        ax.set_ylabel(f"{cfield} − {fields[k]}")
-        ax.set_title("tracking error")
+        ax.set_xlabel("time t [s] from the first message of the bag")
+        rq, ru = labels[k]
+        unit = ru if ru == cu else ""
+        ax.set_ylabel(f"{cq} − {rq}{f' [{unit}]' if unit else ''}")
+        ax.set_title(f"tracking error: {ctopic} {cfield} − {topic} {fields[k]}")
         ax.grid(True)
         path = out_dir / f"{name}_tracking_error.png"
-        fig.savefig(path, dpi=100)
+        _save(fig, path)
         plt.close(fig)
         written.append(path)
     return written

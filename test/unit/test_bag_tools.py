@@ -324,3 +324,62 @@ def test_csv_errors_are_one_line_and_broken_pipe_is_quiet(step_bag, tmp_path, ca
         timeout=60,
     )
     assert p.stdout.count("\n") == 2 and "Traceback" not in p.stderr and "Broken" not in p.stderr
+
+
+def test_plot_axes_carry_quantity_and_unit_and_nothing_is_clipped(step_bag, tmp_path, monkeypatch):
+    """Regression (issue 15): the y axis said nothing (legend `vector.x`), the x label was cut off
+    at the bottom edge.  Units as docs/topics.md gives them."""
+    from matplotlib.figure import Figure
+
+    from flight_control.analysis import bag_units
+
+    assert bag_units.quantity("/aero/euler_ned", "vector.x") == ("roll angle φ", "rad")
+    assert bag_units.quantity("aero/rates_frd", "vector.y") == ("pitch rate q", "rad/s")
+    assert bag_units.quantity("/setpoint/roll", "data") == ("roll setpoint φ_r", "rad")
+    assert bag_units.quantity("/actuators", "position[elevator]") == ("elevator δe", "rad")
+    assert bag_units.quantity("/aero/air_data", "position[qbar_pa]")[1] == "Pa"
+    assert bag_units.quantity("/odom", "twist.twist.angular.x") == ("body rate x (FLU)", "rad/s")
+    assert bag_units.quantity("/imu", "linear_acceleration.z")[1] == "m/s²"
+    assert bag_units.quantity("/y", "vector.x") == ("vector.x", "")  # unknown: no guessed unit
+    seen = []
+    original = Figure.savefig
+
+    def spy(self, path, **kw):
+        renderer = self.canvas.get_renderer()
+        self.draw(renderer)
+        box, fig_box = self.get_tightbbox(renderer), self.bbox_inches
+        ax = self.axes[0]
+        seen.append((ax.get_xlabel(), ax.get_ylabel(), box, fig_box))
+        return original(self, path, **kw)
+
+    monkeypatch.setattr(Figure, "savefig", spy)
+    w = BagWriter(tmp_path / "roll")
+    from geometry_msgs.msg import Vector3Stamped
+    from std_msgs.msg import Float64
+
+    ser = _serialize()
+    w.add_topic("/aero/euler_ned", "geometry_msgs/msg/Vector3Stamped", [QosProfile()])
+    w.add_topic("/setpoint/roll", "std_msgs/msg/Float64", [QosProfile()])
+    w.write("/setpoint/roll", ser(Float64(data=0.5)), 0)
+    msg = Vector3Stamped()
+    for k in range(200):
+        msg.vector.x = 0.5 * (1 - math.exp(-k / 50))
+        w.write("/aero/euler_ned", ser(msg), k * 10_000_000 + 1)
+    w.close()
+    rc, _ = run(
+        ["plot", str(tmp_path / "roll"), "--topic", "/aero/euler_ned", "--fields", "vector.x"]
+        + ["--command-topic", "/setpoint/roll", "--command-field", "data", "--out", str(tmp_path)]
+    )
+    assert rc == 0 and len(seen) == 2
+    (x1, y1, b1, f1), (x2, y2, b2, f2) = seen
+    assert x1 == x2 == "time t [s] from the first message of the bag"
+    assert y1 == "roll angle φ, roll setpoint φ_r [rad]"
+    assert y2 == "roll setpoint φ_r − roll angle φ [rad]"
+    for box, fig_box in ((b1, f1), (b2, f2)):  # every label inside the figure
+        assert box.x0 >= fig_box.x0 - 1e-6 and box.y0 >= fig_box.y0 - 1e-6
+        assert box.x1 <= fig_box.x1 + 1e-6 and box.y1 <= fig_box.y1 + 1e-6
+    rc, _ = run(
+        ["plot", str(tmp_path / "roll"), "--topic", "/aero/euler_ned", "--fields", "vector.x"]
+        + ["--out", "/proc/version/x"]
+    )
+    assert rc == 2
