@@ -69,6 +69,9 @@ FEEDBACK_R2 = 0.5
 (measured: ≤ 0.02 on open-loop doublets and random inputs, ≥ 0.9 on the closed-loop bags)."""
 WEAK_INSTRUMENT = 0.05
 """Smallest canonical correlation of regressors and instruments below which IV refuses."""
+WEAK_NOTE = 0.2
+"""Below this smallest canonical correlation the report carries a weak-instrument note (the
+bank turn's longitudinal fit, 0.11, was 148 % off with standard errors of the same size)."""
 GAP_FACTOR = 1.5
 METHODS = ("auto", "ls", "iv")
 
@@ -267,6 +270,13 @@ def identify(
     xdot = (xs[k + 1][:, ix] - xs[k][:, ix]) / dt[k, None]
     x_mid = 0.5 * (xs[k + 1][:, ix] + xs[k][:, ix])
     u_int = us[iu[k]]
+    columns = zip([*states, *inputs], np.hstack([x_mid, u_int]).T, strict=True)
+    flat = [n for n, c in columns if np.ptp(c) == 0]
+    if flat:
+        raise BagAnalysisError(
+            f"constant in the window: {', '.join(flat)}; the data say nothing about their "
+            "coefficients: leave them out of --states/--inputs"
+        )
     phi = np.hstack([x_mid, u_int, np.ones((n_int, 1))])
     s_exo, s_names = _exogenous(reader, topics, tx_ns[k], t0, use_stamps, instruments)
     r2_feedback = ident_fit.feedback_test(u_int, xs[k], s_exo, lags=2)
@@ -302,6 +312,11 @@ def identify(
                 f"regressors {cc.min():.3g} < {WEAK_INSTRUMENT}): the manoeuvre does not excite "
                 f"the states {', '.join(states)} and inputs independently; add an excitation"
             )
+        if cc.min() < WEAK_NOTE:
+            notes.append(
+                f"weak instruments (smallest canonical correlation {cc.min():.3g}): expect large "
+                "standard errors; a manoeuvre that excites these states directly does better"
+            )
         fit = ident_fit.instrumental_variables(phi, xdot, z)
     else:
         fit = ident_fit.least_squares(phi, xdot)
@@ -332,51 +347,70 @@ def identify(
     modes = ident_fit.modal_uncertainty(fit, n_s, np.random.default_rng(seed))
     eig_an = ident_fit.sorted_eigenvalues(a_an)
     rel = ident_fit.matched_relative_error([complex(m["re"], m["im"]) for m in modes], eig_an)
-    return {
-        "vehicle": vehicle,
-        "trim": trim,
-        "states": list(states),
-        "inputs": list(inputs),
-        "samples": n_int,
-        "method": chosen,
-        "time_base": "header.stamp" if use_stamps else "log time",
-        "data": {
-            "state_samples": int(len(xs)),
-            "actuator_samples": int(len(us)),
-            "state_duplicates_dropped": cx["duplicates"],
-            "state_out_of_order": cx["out_of_order"],
-            "actuator_duplicates_dropped": cu["duplicates"],
-            "actuator_out_of_order": cu["out_of_order"],
-            "gaps_skipped": int(gaps.sum()),
-            "dt_s": dt_med,
-            "input_sample": input_sample,
-        },
-        "closed_loop": {
-            "detected": closed,
-            "feedback_partial_r2": dict(zip(inputs, map(float, r2_feedback), strict=True)),
-            "threshold": FEEDBACK_R2,
-        },
-        "iv": iv_info,
-        "notes": notes,
-        "A_identified": a_id.tolist(),
-        "A_standard_error": a_se.tolist(),
-        "B_identified": b_id.tolist(),
-        "B_standard_error": b_se.tolist(),
-        "A_analytic": a_an.tolist(),
-        "B_analytic": b_an.tolist(),
-        "A_z_score": _nan_none(ident_fit.z_scores(a_id, a_an, a_se)),
-        "B_z_score": _nan_none(ident_fit.z_scores(b_id, b_an, b_se)),
-        "hac_bandwidth_samples": fit.bandwidth,
-        "A_rel_error": float(np.linalg.norm(a_id - a_an) / np.linalg.norm(a_an)),
-        "B_rel_error": float(
-            np.linalg.norm(b_id - b_an) / max(float(np.linalg.norm(b_an)), 1e-300)
-        ),
-        "eigenvalues_identified": ident_fit.eigenvalues(a_id),
-        "eigenvalues_analytic": ident_fit.eigenvalues(a_an),
-        "modes_identified": modes,
-        "eigenvalue_rel_error": rel,
-        "fit_r2": dict(zip(states, map(float, r2), strict=True)),
-    }
+    undecided = [m for m in modes if m["re_95"][0] < 0 < m["re_95"][1]]
+    if undecided:
+        notes.append(
+            f"{len(undecided)} identified eigenvalue(s) have a 95 % interval of the real part "
+            "that contains 0: their stability is not determined by these data"
+        )
+    return _finite(
+        {
+            "vehicle": vehicle,
+            "trim": trim,
+            "states": list(states),
+            "inputs": list(inputs),
+            "samples": n_int,
+            "method": chosen,
+            "time_base": "header.stamp" if use_stamps else "log time",
+            "data": {
+                "state_samples": int(len(xs)),
+                "actuator_samples": int(len(us)),
+                "state_duplicates_dropped": cx["duplicates"],
+                "state_out_of_order": cx["out_of_order"],
+                "actuator_duplicates_dropped": cu["duplicates"],
+                "actuator_out_of_order": cu["out_of_order"],
+                "gaps_skipped": int(gaps.sum()),
+                "dt_s": dt_med,
+                "input_sample": input_sample,
+            },
+            "closed_loop": {
+                "detected": closed,
+                "feedback_partial_r2": dict(zip(inputs, map(float, r2_feedback), strict=True)),
+                "threshold": FEEDBACK_R2,
+            },
+            "iv": iv_info,
+            "notes": notes,
+            "A_identified": a_id.tolist(),
+            "A_standard_error": a_se.tolist(),
+            "B_identified": b_id.tolist(),
+            "B_standard_error": b_se.tolist(),
+            "A_analytic": a_an.tolist(),
+            "B_analytic": b_an.tolist(),
+            "A_z_score": _nan_none(ident_fit.z_scores(a_id, a_an, a_se)),
+            "B_z_score": _nan_none(ident_fit.z_scores(b_id, b_an, b_se)),
+            "hac_bandwidth_samples": fit.bandwidth,
+            "A_rel_error": float(np.linalg.norm(a_id - a_an) / np.linalg.norm(a_an)),
+            "B_rel_error": float(
+                np.linalg.norm(b_id - b_an) / max(float(np.linalg.norm(b_an)), 1e-300)
+            ),
+            "eigenvalues_identified": ident_fit.eigenvalues(a_id),
+            "eigenvalues_analytic": ident_fit.eigenvalues(a_an),
+            "modes_identified": modes,
+            "eigenvalue_rel_error": rel,
+            "fit_r2": dict(zip(states, map(float, r2), strict=True)),
+        }
+    )
+
+
+def _finite(obj: Any) -> Any:
+    """``obj`` with every non-finite float replaced by None (the report is strict JSON)."""
+    if isinstance(obj, dict):
+        return {k: _finite(v) for k, v in obj.items()}
+    if isinstance(obj, list):
+        return [_finite(v) for v in obj]
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    return obj
 
 
 def _nan_none(m: Array) -> list[list[float | None]]:

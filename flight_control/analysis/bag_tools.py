@@ -389,7 +389,7 @@ def main(argv: Sequence[str] | None = None, out: IO[str] | None = None) -> int:
         if args.cmd == "info":
             doc = info(reader)
             if args.json:
-                json.dump(doc, out, indent=2)
+                json.dump(doc, out, indent=2, allow_nan=False)
                 out.write("\n")
             else:
                 out.write(
@@ -427,7 +427,7 @@ def main(argv: Sequence[str] | None = None, out: IO[str] | None = None) -> int:
                 command = (tc, yc[:, 0])
             doc = step_metrics(t, y[:, 0], args.t_step, command, args.t_end)
             if args.json:
-                json.dump(doc, out, indent=2)
+                json.dump(doc, out, indent=2, allow_nan=False)
                 out.write("\n")
             else:
                 for k, v in doc.items():
@@ -466,7 +466,7 @@ def main(argv: Sequence[str] | None = None, out: IO[str] | None = None) -> int:
                 input_sample=args.input_sample,
             )
             if args.json:
-                json.dump(doc, out, indent=2)
+                json.dump(doc, out, indent=2, allow_nan=False)
                 out.write("\n")
             else:
                 write_identify_table(doc, out)
