@@ -12,6 +12,8 @@ index that is not a number looks the name up in the message's ``name`` list, so
 ``position[elevator]`` is the elevator entry of a sensor_msgs/JointState.
 """
 
+import contextlib
+import io
 import os
 import re
 from collections.abc import Iterator, Sequence
@@ -46,7 +48,10 @@ def decoded(reader: BagReader, topics: Sequence[str]) -> Iterator[tuple[Any, Any
     good: dict[str, int] = {}
     for m in reader.messages(list(topics), log_time_order=True):
         try:
-            dec = reader.decoder(m.type_name)
+            # the vendored rosidl parser prints its own line to stderr before raising: the one
+            # line below says it all
+            with contextlib.redirect_stderr(io.StringIO()):
+                dec = reader.decoder(m.type_name)
         except Exception as exc:  # noqa: BLE001 - any schema text from the file may fail to build
             raise BagToolError(
                 f"topic {m.topic}: the bag's schema of {m.type_name} cannot be used "

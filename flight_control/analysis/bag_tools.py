@@ -11,7 +11,13 @@ Usage::
                                 --out DIRECTORY
     flight-analyze bag identify DIR --vehicle V [--trim SPEC] [--state-topic odom]
                                 [--actuators-topic actuators] [--states u,w,q,theta]
-                                [--inputs elevator] [--t-start S] [--t-end S] [--json]
+                                [--inputs elevator] [--t-start S] [--t-end S]
+                                [--method auto|ls|iv] [--instruments TOPIC:FIELD,...]
+                                [--input-sample end|start] [--json]
+
+Exit status: 0 ok (also when the reader of stdout stops early, ``| head``), 1 the analysis
+refused the data with the reason (``identify``: closed loop without usable instruments, a
+constant column), 2 bad input or usage (one line naming the argument, topic or field).
 
 Messages are decoded from the schemas stored in the bag (``mcap_ros2``), so a bag from any ROS 2
 machine works.  Times are log times (receive time on the recorder's clock, the sim clock in a
@@ -26,7 +32,14 @@ The response y(t) after the step time t_s (``--t-step``, default: the largest ju
 field, else the first sample) is shifted to start at 0 and passed to python-control's
 ``step_info`` (data form) with the command step size (or the final value) as ``yfinal``: rise
 time 10→90 %, settling time (2 % band), overshoot [%], peak, peak time; plus the steady-state error
-``command − y`` at the end.
+``command − y`` at the end.  Without ``--t-end`` the window ends at the last response sample
+before the command changes again.
+
+Plots (``plot``)
+----------------
+Axes carry quantity and unit from the topic vocabulary of docs/topics.md
+(:mod:`flight_control.analysis.bag_units`; unknown fields keep their path and get no unit);
+the legend names topic and field path; constrained layout keeps every label inside the figure.
 """
 
 import argparse
@@ -124,8 +137,9 @@ def step_metrics(
             # the response to this step ends where the command changes again (the bank turn's
             # roll setpoint goes 0 → 30° → 0: over the whole record the "step" was zero)
             later = np.flatnonzero((tc > t_step) & (np.abs(np.diff(yc, prepend=yc[0])) > 0))
-            if later.size:
-                t_end = float(np.nextafter(tc[later[0]], -np.inf))
+            before = t[t < tc[later[0]]] if later.size else t[:0]
+            if before.size:
+                t_end = float(before[-1])
     if t_step is None:
         t_step = float(t[0])
     sel = (t >= t_step) & (t <= (t_end if t_end is not None else np.inf))
@@ -362,6 +376,17 @@ def _parser():
     return p
 
 
+def _json_safe(obj: Any) -> Any:
+    """``obj`` with non-finite floats as None: strict JSON that every reader accepts."""
+    if isinstance(obj, dict):
+        return {k: _json_safe(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_json_safe(v) for v in obj]
+    if isinstance(obj, float) and not np.isfinite(obj):
+        return None
+    return obj
+
+
 def _split(text):
     return [f.strip() for f in text.split(",") if f.strip()]
 
@@ -389,7 +414,7 @@ def main(argv: Sequence[str] | None = None, out: IO[str] | None = None) -> int:
         if args.cmd == "info":
             doc = info(reader)
             if args.json:
-                json.dump(doc, out, indent=2, allow_nan=False)
+                json.dump(_json_safe(doc), out, indent=2, allow_nan=False)
                 out.write("\n")
             else:
                 out.write(
@@ -427,7 +452,7 @@ def main(argv: Sequence[str] | None = None, out: IO[str] | None = None) -> int:
                 command = (tc, yc[:, 0])
             doc = step_metrics(t, y[:, 0], args.t_step, command, args.t_end)
             if args.json:
-                json.dump(doc, out, indent=2, allow_nan=False)
+                json.dump(_json_safe(doc), out, indent=2, allow_nan=False)
                 out.write("\n")
             else:
                 for k, v in doc.items():
@@ -466,7 +491,7 @@ def main(argv: Sequence[str] | None = None, out: IO[str] | None = None) -> int:
                 input_sample=args.input_sample,
             )
             if args.json:
-                json.dump(doc, out, indent=2, allow_nan=False)
+                json.dump(_json_safe(doc), out, indent=2, allow_nan=False)
                 out.write("\n")
             else:
                 write_identify_table(doc, out)

@@ -255,7 +255,7 @@ def test_step_ends_at_the_next_command_change(tmp_path):
         w.write("/cmd", ser(Float64(data=c)), round(t * 1e9) + k)
     for k in range(1001):
         t = k * 0.01
-        msg.vector.x = 2.0 * (1 - math.exp(-(t - 1.0) / 0.5)) if 1.0 <= t < 6.0 else 0.0
+        msg.vector.x = 2.0 * (1 - math.exp(-(t - 1.0) / 0.5)) if 1.0 <= t <= 6.0 else 0.0
         w.write("/y", ser(msg), round(t * 1e9))
     w.close()
     rc, out = run(
@@ -267,6 +267,9 @@ def test_step_ends_at_the_next_command_change(tmp_path):
     assert m["step_size"] == pytest.approx(2.0)
     # first-order lag τ = 0.5 s: rise time 10→90 % = τ ln 9 = 1.0986 s (± one sample)
     assert m["rise_time_s"] == pytest.approx(0.5 * math.log(9), abs=0.011)
+    # settled within 2 % after τ ln 50 = 1.956 s; the window ends before the step back at 6 s
+    assert m["settling_time_s"] == pytest.approx(0.5 * math.log(50), abs=0.011)
+    assert m["steady_state_error"] == pytest.approx(2.0 * math.exp(-5.0 / 0.5), abs=1e-4)
 
 
 def test_csv_errors_are_one_line_and_broken_pipe_is_quiet(step_bag, tmp_path, capsys):
@@ -383,3 +386,24 @@ def test_plot_axes_carry_quantity_and_unit_and_nothing_is_clipped(step_bag, tmp_
         + ["--out", "/proc/version/x"]
     )
     assert rc == 2
+
+
+def test_unusable_schema_is_one_line(tmp_path, capsys):
+    """Regression (issue 18): a schema from the file that the ros2msg parser refuses ended in an
+    InvalidResourceName/NameError traceback."""
+    from mcap.writer import Writer
+
+    (tmp_path / "b").mkdir()
+    with open(tmp_path / "b" / "b_0.mcap", "wb") as f:
+        w = Writer(f)
+        w.start(profile="ros2", library="test")
+        sid = w.register_schema(name="bad/msg/Thing", encoding="ros2msg", data=b"float64 1x\n")
+        cid = w.register_channel(topic="/t", message_encoding="cdr", schema_id=sid)
+        w.add_message(
+            channel_id=cid, log_time=1, data=b"\x00\x01\x00\x00" + bytes(8), publish_time=1
+        )
+        w.finish()
+    rc, out = run(["csv", str(tmp_path / "b"), "--topic", "/t", "--fields", "x"])
+    err = capsys.readouterr().err
+    assert rc == 2 and out == "" and err.count("\n") == 1
+    assert "topic /t: the bag's schema of bad/msg/Thing cannot be used" in err
