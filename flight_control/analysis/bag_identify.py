@@ -2,7 +2,7 @@
 uncertainty, compared with the analytic linearization (:mod:`flight_control.analysis.bag_tools`
 is the CLI, :mod:`flight_control.analysis.ident_fit` the estimators).
 
-Size: ~330 lines; reading the bag onto one time grid, the closed-loop decision and the report
+Size: ~420 lines; reading the bag onto one time grid, the closed-loop decision and the report
 belong together (each step's numbers are in the report), the numerics are in ident_fit.
 
 Data

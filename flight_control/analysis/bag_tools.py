@@ -47,21 +47,18 @@ import contextlib
 import csv
 import json
 import os
-import re
 import sys
 from collections.abc import Sequence
-from pathlib import Path
 from typing import IO, TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
 
-from flight_control.analysis import bag_units
+from flight_control.analysis import bag_plot, bag_report
 from flight_control.analysis.bag_identify import identify
 from flight_control.analysis.bag_series import (
     BagAnalysisError,
     BagToolError,
-    first_log_time_ns,
     open_bag,
     series,
 )
@@ -174,146 +171,6 @@ def step_metrics(
     }
 
 
-# --------------------------------------------------------------------------------------- plots
-def _save(fig: Any, path: Path) -> None:
-    try:
-        fig.savefig(path, dpi=100)
-    except OSError as exc:
-        raise BagToolError(
-            f"--out {path.parent}: cannot write {path.name} ({exc.strerror})"
-        ) from None
-
-
-def plot(
-    reader: "BagReader",
-    topic: str,
-    fields: Sequence[str],
-    out_dir: "str | os.PathLike[str]",
-    command: tuple[str, str, str] | None = None,
-) -> list[Path]:
-    """Time-history PNG of ``fields`` (and the tracking error against ``command`` = (topic, field,
-    response field))."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    out_dir = Path(out_dir)
-    try:
-        out_dir.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise BagToolError(
-            f"--out {out_dir}: cannot create the directory ({exc.strerror})"
-        ) from None
-    t0 = first_log_time_ns(reader)
-    t, v = series(reader, topic, fields, t0)
-    written = []
-    labels = [bag_units.quantity(topic, f) for f in fields]
-    fig, ax = plt.subplots(figsize=(8, 4.5), layout="constrained")
-    for i, f in enumerate(fields):
-        q, u = labels[i]
-        ax.plot(t, v[:, i], label=f"{q}{f' [{u}]' if u else ''}  ({topic} {f})")
-    if command is not None:
-        ctopic, cfield, _ = command
-        tc, vc = series(reader, ctopic, [cfield], t0)
-        cq, cu = bag_units.quantity(ctopic, cfield)
-        labels.append((cq, cu))
-        # held until the end of the response (a setpoint is sent at its changes only)
-        tc_plot = np.append(tc, t[-1]) if t[-1] > tc[-1] else tc
-        ax.step(
-            tc_plot,
-            np.append(vc[:, 0], vc[-1, 0])[: len(tc_plot)],
-            where="post",
-            ls="--",
-            label=f"{cq}{f' [{cu}]' if cu else ''}  ({ctopic} {cfield}, command)",
-        )
-    ax.set_xlabel("time t [s] from the first message of the bag")
-    ax.set_ylabel(bag_units.axis_label(labels))
-    ax.grid(True)
-    ax.legend(fontsize=8)
-    ax.set_title(f"{reader.path.name}: {topic}")
-    name = re.sub(r"[^A-Za-z0-9_.-]+", "_", topic.strip("/")) or "topic"
-    path = out_dir / f"{name}_history.png"
-    _save(fig, path)
-    plt.close(fig)
-    written.append(path)
-    if command is not None:
-        _, _, rfield = command
-        k = fields.index(rfield) if rfield in fields else 0
-        held = vc[np.clip(np.searchsorted(tc, t, side="right") - 1, 0, len(tc) - 1), 0]
-        fig, ax = plt.subplots(figsize=(8, 3.5), layout="constrained")
-        ax.plot(t, held - v[:, k])
-        ax.set_xlabel("time t [s] from the first message of the bag")
-        rq, ru = labels[k]
-        unit = ru if ru == cu else ""
-        ax.set_ylabel(f"{cq} − {rq}{f' [{unit}]' if unit else ''}")
-        ax.set_title(f"tracking error: {ctopic} {cfield} − {topic} {fields[k]}")
-        ax.grid(True)
-        path = out_dir / f"{name}_tracking_error.png"
-        _save(fig, path)
-        plt.close(fig)
-        written.append(path)
-    return written
-
-
-def write_identify_table(doc: dict[str, Any], out: IO[str]) -> None:
-    """Human-readable ``identify`` report: method, closed-loop test, A and B entries with standard
-    errors beside the analytic values, modes with 95 % intervals."""
-    d, cl = doc["data"], doc["closed_loop"]
-    out.write(
-        f"identified from {doc['samples']} intervals ({doc['time_base']}, dt {d['dt_s']:.4g} s; "
-        f"dropped {d['state_duplicates_dropped']} repeated state times, "
-        f"{d['state_out_of_order']} out of order, {d['gaps_skipped']} gaps)\n"
-    )
-    fb = ", ".join(f"{k} {v:.3f}" for k, v in cl["feedback_partial_r2"].items())
-    out.write(
-        f"  closed loop: {'yes' if cl['detected'] else 'no'} (feedback partial R^2 {fb}; "
-        f"threshold {cl['threshold']})   method: {doc['method']}"
-    )
-    if doc["iv"]:
-        iv = doc["iv"]
-        out.write(
-            f" (instruments from {', '.join(iv['instrument_signals'])}; smallest canonical "
-            f"correlation {iv['min_canonical_correlation']:.3f})"
-        )
-    out.write("\n")
-    for note in doc["notes"]:
-        out.write(f"  note: {note}\n")
-    out.write(
-        f"  |dA|/|A| = {doc['A_rel_error']:.3g}   |dB|/|B| = {doc['B_rel_error']:.3g}\n"
-        f"  {'entry':28s} {'identified':>13s} {'std err':>11s} {'analytic':>13s} {'z':>8s}\n"
-    )
-    cols = doc["states"] + doc["inputs"]
-    for i, row in enumerate(doc["states"]):
-        for j, col in enumerate(cols):
-            key = "A" if j < len(doc["states"]) else "B"
-            jj = j if key == "A" else j - len(doc["states"])
-            z = doc[f"{key}_z_score"][i][jj]
-            out.write(
-                f"  {key}[{row}, {col}]".ljust(30) + f" {doc[key + '_identified'][i][jj]:+13.5g}"
-                f" {doc[key + '_standard_error'][i][jj]:11.3g}"
-                f" {doc[key + '_analytic'][i][jj]:+13.5g}"
-                f" {'-' if z is None else format(z, '+8.2f'):>8s}\n"
-            )
-    for m, an, rel in zip(
-        doc["modes_identified"],
-        doc["eigenvalues_analytic"],
-        doc["eigenvalue_rel_error"],
-        strict=True,
-    ):
-        line = (
-            f"  eig {m['re']:+.5f}{m['im']:+.5f}j  analytic {an['re']:+.5f}{an['im']:+.5f}j "
-            f" (rel. diff {rel:.3g})  w_n {m['natural_frequency_radps']:.4g} rad/s "
-            f"[{m['natural_frequency_95'][0]:.4g}, {m['natural_frequency_95'][1]:.4g}]"
-        )
-        if "damping" in m:
-            line += (
-                f"  zeta {m['damping']:.4f} [{m['damping_95'][0]:.4f}, {m['damping_95'][1]:.4f}]"
-            )
-        out.write(line + "\n")
-    out.write("  fit R^2: " + ", ".join(f"{k} {v:.4f}" for k, v in doc["fit_r2"].items()) + "\n")
-
-
 # --------------------------------------------------------------------------------------- CLI
 def _parser():
     p = argparse.ArgumentParser(
@@ -376,17 +233,6 @@ def _parser():
     return p
 
 
-def _json_safe(obj: Any) -> Any:
-    """``obj`` with non-finite floats as None: strict JSON that every reader accepts."""
-    if isinstance(obj, dict):
-        return {k: _json_safe(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_json_safe(v) for v in obj]
-    if isinstance(obj, float) and not np.isfinite(obj):
-        return None
-    return obj
-
-
 def _split(text):
     return [f.strip() for f in text.split(",") if f.strip()]
 
@@ -414,7 +260,7 @@ def main(argv: Sequence[str] | None = None, out: IO[str] | None = None) -> int:
         if args.cmd == "info":
             doc = info(reader)
             if args.json:
-                json.dump(_json_safe(doc), out, indent=2, allow_nan=False)
+                json.dump(bag_report.json_safe(doc), out, indent=2, allow_nan=False)
                 out.write("\n")
             else:
                 out.write(
@@ -452,7 +298,7 @@ def main(argv: Sequence[str] | None = None, out: IO[str] | None = None) -> int:
                 command = (tc, yc[:, 0])
             doc = step_metrics(t, y[:, 0], args.t_step, command, args.t_end)
             if args.json:
-                json.dump(_json_safe(doc), out, indent=2, allow_nan=False)
+                json.dump(bag_report.json_safe(doc), out, indent=2, allow_nan=False)
                 out.write("\n")
             else:
                 for k, v in doc.items():
@@ -468,7 +314,7 @@ def main(argv: Sequence[str] | None = None, out: IO[str] | None = None) -> int:
                     args.command_field,
                     fields[0],
                 )
-            for path in plot(
+            for path in bag_plot.plot(
                 reader, _resolve_topic(reader, args.topic), fields, args.out, command
             ):
                 out.write(f"{path}\n")
@@ -491,10 +337,10 @@ def main(argv: Sequence[str] | None = None, out: IO[str] | None = None) -> int:
                 input_sample=args.input_sample,
             )
             if args.json:
-                json.dump(_json_safe(doc), out, indent=2, allow_nan=False)
+                json.dump(bag_report.json_safe(doc), out, indent=2, allow_nan=False)
                 out.write("\n")
             else:
-                write_identify_table(doc, out)
+                bag_report.write_identify_table(doc, out)
         for pr in reader.problems:
             sys.stderr.write(f"flight-analyze bag: warning: {pr}\n")
         return 0
