@@ -178,15 +178,21 @@ at rounding level (a smooth controller output leaves ~1e-10 of its variance, mea
 bank-turn bag's rudder)."""
 
 
+def _residual(reg: Array, target: Array) -> Array:
+    sc = _scale(reg)
+    return target - (reg / sc) @ np.linalg.lstsq(reg / sc, target, rcond=None)[0]
+
+
 def feedback_test(u: Array, x: Array, s: Array | None = None, lags: int = 2) -> Array:
     """Partial R² (per input column) of the states x_k … x_k−lags in the regression of u_k on
     u_k−1 … u_k−lags, the exogenous signals s_k … s_k−lags, x_k … x_k−lags and a constant: the
     share of what u's own past and the exogenous signals leave unexplained that the state
-    explains, in the median of the squared residuals (1 − med r_full² / med r_own²): a setpoint
-    step that was not recorded leaves a few large residuals at its instants, which would
-    dominate a sum of squares and hide the feedback everywhere else (measured: the bank-turn
-    aileron 0.53 by sums with the setpoint, 0.04 without).  ≈ 0 for an exogenous input, → 1 for
-    feedback.
+    explains, in the median of the squared residuals (1 − med r_full² / med r_own²), after
+    leaving out the samples whose full-regression residual exceeds 10 median absolute
+    residuals: a setpoint step that was not recorded leaves a few large residuals at its
+    instants, which would dominate a sum of squares and hide the feedback everywhere else
+    (the bank-turn bag's aileron, saturated for seconds after each step: 0.04 by sums without
+    the setpoint, 0.94 so).  ≈ 0 for an exogenous input, → 1 for feedback.
 
     ``u`` (N, m): the input applied over sample interval k (decided at t_k); ``x`` (N, n): the
     state at t_k (every state a controller might use); ``s`` (N, r): setpoints or other
@@ -204,12 +210,12 @@ def feedback_test(u: Array, x: Array, s: Array | None = None, lags: int = 2) -> 
         sst = float(target @ target)
         if sst == 0:
             continue
-        med = []
-        for reg in (own, full):
-            sc = _scale(reg)
-            c = np.linalg.lstsq(reg / sc, target, rcond=None)[0]
-            r = target - (reg / sc) @ c
-            med.append(float(np.median(r * r)))
+        # one trimming pass: the instants of an unrecorded setpoint step are outliers of the
+        # full regression, and left in they pull its coefficients off everywhere else
+        r_full = _residual(full, target)
+        mad = float(np.median(np.abs(r_full)))
+        rows = np.abs(r_full) <= 10 * mad if mad > 0 else np.ones(len(target), bool)
+        med = [float(np.median(_residual(reg[rows], target[rows]) ** 2)) for reg in (own, full)]
         if med[0] > PREDICTABLE * sst / len(target):
             out[j] = max(0.0, 1.0 - med[1] / med[0])
     return out

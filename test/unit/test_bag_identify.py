@@ -327,3 +327,51 @@ def test_repeated_and_out_of_order_times_do_not_crash(doublet_bags):
     assert doc["data"]["state_duplicates_dropped"] == 12 + 33
     assert doc["data"]["gaps_skipped"] >= 1
     assert doc["A_rel_error"] < 0.01
+
+
+# ------------------------------------------------------------------------------- estimators
+def test_hac_equals_the_newey_west_sum():
+    """ident_fit.hac (moving sums) against the Newey–West definition
+    Σ_k g_k g_kᵀ + Σ_l (1 − l/(L+1)) (Γ_l + Γ_lᵀ) written out."""
+    from flight_control.analysis import ident_fit
+
+    rng = np.random.default_rng(3)
+    g = rng.standard_normal((400, 3)).cumsum(axis=0) * 0.1 + rng.standard_normal((400, 3))
+    for lag_max in (0, 1, 9):
+        s = g.T @ g
+        for lag in range(1, lag_max + 1):
+            gam = g[lag:].T @ g[:-lag]
+            s += (1 - lag / (lag_max + 1)) * (gam + gam.T)
+        np.testing.assert_allclose(ident_fit.hac(g, lag_max), s, rtol=1e-10, atol=1e-9)
+
+
+def test_feedback_test_separates_exogenous_inputs_from_feedback():
+    """Exogenous: white noise, random steps, a pure sine (an exact recursion of its own past):
+    ≈ 0.  Feedback u = −K x (+ an unrecorded setpoint step): ≈ 1."""
+    from flight_control.analysis import ident_fit
+
+    rng = np.random.default_rng(5)
+    n, dt = 3000, 0.02
+    a_d = np.array([[0.99, 0.05], [-0.05, 0.98]])
+    b_d = np.array([0.0, 0.02])
+
+    def run(u_of):
+        x = np.zeros((n, 2))
+        u = np.zeros(n)
+        for k in range(n):
+            u[k] = u_of(k, x[k])
+            if k + 1 < n:
+                x[k + 1] = a_d @ x[k] + b_d * u[k] + 1e-3 * rng.standard_normal(2)
+        return u[:, None], x
+
+    white = rng.standard_normal(n)
+    steps = np.repeat(rng.choice([-1.0, 1.0], n // 100), 100)
+    for u_of in (
+        lambda k, x: white[k],
+        lambda k, x: steps[k],
+        lambda k, x: math.sin(0.7 * k * dt),
+    ):
+        assert ident_fit.feedback_test(*run(u_of))[0] < 0.05
+    sp = np.where(np.arange(n) < n // 2, 0.0, 1.0)
+    assert ident_fit.feedback_test(*run(lambda k, x: -(2.0 * x[0] + 0.5 * x[1])))[0] > 0.95
+    assert ident_fit.feedback_test(*run(lambda k, x: sp[k] - 2.0 * x[0] - 0.5 * x[1]))[0] > 0.95
