@@ -343,6 +343,7 @@ def main(argv: Sequence[str] | None = None, out: IO[str] | None = None) -> int:
                 bag_report.write_identify_table(doc, out)
         for pr in reader.problems:
             sys.stderr.write(f"flight-analyze bag: warning: {pr}\n")
+        out.flush()  # here, so that a closed pipe is met inside the handler below
         return 0
     except BagToolError as exc:
         sys.stderr.write(f"flight-analyze bag {args.cmd}: error: {exc}\n")

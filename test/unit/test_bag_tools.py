@@ -272,7 +272,7 @@ def test_step_ends_at_the_next_command_change(tmp_path):
     assert m["steady_state_error"] == pytest.approx(2.0 * math.exp(-5.0 / 0.5), abs=1e-4)
 
 
-def test_csv_errors_are_one_line_and_broken_pipe_is_quiet(step_bag, tmp_path, capsys):
+def test_csv_errors_are_one_line_and_broken_pipe_is_quiet(step_bag, flight_bag, tmp_path, capsys):
     import subprocess
     import sys
 
@@ -313,12 +313,12 @@ def test_csv_errors_are_one_line_and_broken_pipe_is_quiet(step_bag, tmp_path, ca
         "import sys; from flight_control.analysis import bag_tools; "
         "sys.exit(bag_tools.main(sys.argv[1:]))",
         "csv",
-        str(step_bag),
+        str(flight_bag[0]),
         "--topic",
-        "/y",
+        "/odom",
         "--fields",
-        "vector.x",
-    ]
+        "pose.pose.position.x,pose.pose.position.y,pose.pose.position.z,twist.twist.linear.x",
+    ]  # 6000 rows, ~0.5 MB: more than a pipe holds, so the writer meets the closed pipe
     p = subprocess.run(
         f"{' '.join(map(repr, cmd))} | head -n 2",
         shell=True,
