@@ -2,7 +2,7 @@
 uncertainty, compared with the analytic linearization (:mod:`flight_control.analysis.bag_tools`
 is the CLI, :mod:`flight_control.analysis.ident_fit` the estimators).
 
-Size: ~420 lines; reading the bag onto one time grid, the closed-loop decision and the report
+Size: ~425 lines; reading the bag onto one time grid, the closed-loop decision and the report
 belong together (each step's numbers are in the report), the numerics are in ident_fit.
 
 Data
@@ -66,7 +66,9 @@ _Q_S_CONJ = np.array([0.0, -1.0, 0.0, 0.0])
 
 FEEDBACK_R2 = 0.5
 """Partial R² of the state in the command regression above which the data count as closed loop
-(measured: ≤ 0.02 on open-loop doublets and random inputs, ≥ 0.9 on the closed-loop bags)."""
+(measured: 0.000 on the open-loop doublet and random-step recordings of the tests, with and
+without noise; 0.90 on the bank-turn bag's aileron, saturated for seconds after each step, and
+1.000 on every other closed-loop input)."""
 WEAK_INSTRUMENT = 0.05
 """Smallest canonical correlation of regressors and instruments below which IV refuses."""
 WEAK_NOTE = 0.2

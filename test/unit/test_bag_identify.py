@@ -182,6 +182,24 @@ def test_open_loop_recovers_the_linearization_within_the_noise(open_loop_noise, 
     assert lo <= wn_an <= hi
 
 
+def test_open_loop_coloured_disturbance_iv_with_the_inputs(lin747, tmp_path):
+    """A coloured equation error (turbulence-like) biases least squares in open loop too; IV
+    with instruments from the recorded inputs (``method="iv"``) stays within its errors."""
+    rng = np.random.default_rng(20261218)
+    t, xs, us, _, _ = _simulate(lin747, rng, 4000, closed_loop=False, colored=True, sigma=0.05)
+    _write_bag(tmp_path / "b", t, xs, us)
+    kw = {"state_topic": "/odom", "actuators_topic": "/actuators"}
+    ls = identify(open_bag(tmp_path / "b"), "b747_cruise", method="ls", **kw)
+    iv = identify(open_bag(tmp_path / "b"), "b747_cruise", method="iv", **kw)
+    assert iv["iv"]["instrument_source"] == "inputs (open loop)"
+    assert _max_z(ls) > 6.0
+    assert _max_z(iv) < 4.5
+
+
+def _max_z(d):
+    return max(abs(v) for row in d["A_z_score"] + d["B_z_score"] for v in row if v is not None)
+
+
 @pytest.fixture(scope="module")
 def closed_loop_bags(lin747, tmp_path_factory):
     rng = np.random.default_rng(7)
@@ -204,12 +222,8 @@ def test_closed_loop_iv_is_consistent_where_least_squares_is_biased(closed_loop_
     assert iv["method"] == "iv" and iv["iv"]["instrument_signals"] == ["/setpoint/pitch:data"]
     assert ls["notes"] and "biased" in ls["notes"][0]
 
-    def max_z(d):
-        z = [v for row in d["A_z_score"] + d["B_z_score"] for v in row if v is not None]
-        return max(abs(v) for v in z)
-
-    assert max_z(ls) > 6.0
-    assert max_z(iv) < 4.5
+    assert _max_z(ls) > 6.0
+    assert _max_z(iv) < 4.5
     assert iv["B_rel_error"] < 0.5 * ls["B_rel_error"]
     # the analytic short period lies in IV's 95 % modal interval, not in LS's
     wn_an = abs(complex(*min((e["re"], e["im"]) for e in iv["eigenvalues_analytic"])))
