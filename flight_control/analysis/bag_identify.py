@@ -265,7 +265,7 @@ def identify(
         raise BagToolError(
             f"too few samples to identify: {n_int} usable intervals between {state_topic} "
             f"samples ({len(xs)} states, {len(us)} actuator samples"
-            f"{', window ' + str(t_start) + '..' + str(t_end) + ' s' if t_start or t_end else ''})"
+            f"{_window(t_start, t_end)})"
         )
     ix = [names.index(s) for s in states]
     k = np.flatnonzero(keep)
@@ -402,6 +402,14 @@ def identify(
             "fit_r2": dict(zip(states, map(float, r2), strict=True)),
         }
     )
+
+
+def _window(t_start: float | None, t_end: float | None) -> str:
+    if t_start is None and t_end is None:
+        return ""
+    lo = "start" if t_start is None else f"{t_start:g} s"
+    hi = "end" if t_end is None else f"{t_end:g} s"
+    return f"; window {lo} .. {hi}"
 
 
 def _finite(obj: Any) -> Any:

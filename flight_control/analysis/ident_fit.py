@@ -263,10 +263,11 @@ def modal_uncertainty(
     a_of = lambda th: th[:n_states].T  # noqa: E731 - (p, n) θ → A (n, n)
     nominal = sorted_eigenvalues(a_of(fit.theta))
     vec = fit.theta.T.ravel()
-    try:
-        samples = rng.multivariate_normal(vec, fit.cov, size=draws, method="eigh")
-    except np.linalg.LinAlgError:
-        samples = np.repeat(vec[None, :], draws, axis=0)
+    # N(θ̂, Cov) by the symmetric square root; rounding leaves eigenvalues of order −1e-20,
+    # clipped to 0
+    lam_c, vec_c = np.linalg.eigh(0.5 * (fit.cov + fit.cov.T))
+    root = vec_c * np.sqrt(np.clip(lam_c, 0.0, None))
+    samples = vec + rng.standard_normal((draws, len(vec))) @ root.T
     lam = np.empty((draws, n_states), complex)
     for i, v in enumerate(samples):
         e = np.linalg.eigvals(a_of(v.reshape(n, p).T))
