@@ -11,7 +11,13 @@ Usage::
                                 --out DIRECTORY
     flight-analyze bag identify DIR --vehicle V [--trim SPEC] [--state-topic odom]
                                 [--actuators-topic actuators] [--states u,w,q,theta]
-                                [--inputs elevator] [--t-start S] [--t-end S] [--json]
+                                [--inputs elevator] [--t-start S] [--t-end S]
+                                [--method auto|ls|iv] [--instruments TOPIC:FIELD,...]
+                                [--input-sample end|start] [--json]
+
+Exit status: 0 ok (also when the reader of stdout stops early, ``| head``), 1 the analysis
+refused the data with the reason (``identify``: closed loop without usable instruments, a
+constant column), 2 bad input or usage (one line naming the argument, topic or field).
 
 Messages are decoded from the schemas stored in the bag (``mcap_ros2``), so a bag from any ROS 2
 machine works.  Times are log times (receive time on the recorder's clock, the sim clock in a
@@ -26,23 +32,36 @@ The response y(t) after the step time t_s (``--t-step``, default: the largest ju
 field, else the first sample) is shifted to start at 0 and passed to python-control's
 ``step_info`` (data form) with the command step size (or the final value) as ``yfinal``: rise
 time 10→90 %, settling time (2 % band), overshoot [%], peak, peak time; plus the steady-state error
-``command − y`` at the end.
+``command − y`` at the end.  Without ``--t-end`` the window ends at the last response sample
+before the command changes again.
+
+Plots (``plot``)
+----------------
+Axes carry quantity and unit from the topic vocabulary of docs/topics.md
+(:mod:`flight_control.analysis.bag_units`; unknown fields keep their path and get no unit);
+the legend names topic and field path; constrained layout keeps every label inside the figure.
 """
 
 import argparse
+import contextlib
 import csv
 import json
-import re
+import os
 import sys
 from collections.abc import Sequence
-from pathlib import Path
 from typing import IO, TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
 
+from flight_control.analysis import bag_plot, bag_report
 from flight_control.analysis.bag_identify import identify
-from flight_control.analysis.bag_series import BagToolError, first_log_time_ns, open_bag, series
+from flight_control.analysis.bag_series import (
+    BagAnalysisError,
+    BagToolError,
+    open_bag,
+    series,
+)
 
 if TYPE_CHECKING:
     import os
@@ -111,6 +130,13 @@ def step_metrics(
             if jumps.size == 0 or jumps.max() == 0:
                 raise BagToolError("the command field never changes: give --t-step")
             t_step = float(tc[int(np.argmax(jumps)) + 1])
+        if t_end is None:
+            # the response to this step ends where the command changes again (the bank turn's
+            # roll setpoint goes 0 → 30° → 0: over the whole record the "step" was zero)
+            later = np.flatnonzero((tc > t_step) & (np.abs(np.diff(yc, prepend=yc[0])) > 0))
+            before = t[t < tc[later[0]]] if later.size else t[:0]
+            if before.size:
+                t_end = float(before[-1])
     if t_step is None:
         t_step = float(t[0])
     sel = (t >= t_step) & (t <= (t_end if t_end is not None else np.inf))
@@ -143,59 +169,6 @@ def step_metrics(
         "final_value": float(y[sel][-1]),
         "steady_state_error": final_error,
     }
-
-
-# --------------------------------------------------------------------------------------- plots
-def plot(
-    reader: "BagReader",
-    topic: str,
-    fields: Sequence[str],
-    out_dir: "str | os.PathLike[str]",
-    command: tuple[str, str, str] | None = None,
-) -> list[Path]:
-    """Time-history PNG of ``fields`` (and the tracking error against ``command`` = (topic, field,
-    response field))."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    t0 = first_log_time_ns(reader)
-    t, v = series(reader, topic, fields, t0)
-    written = []
-    fig, ax = plt.subplots(figsize=(8, 4.5))
-    for i, f in enumerate(fields):
-        ax.plot(t, v[:, i], label=f"{topic} {f}")
-    if command is not None:
-        ctopic, cfield, _ = command
-        tc, vc = series(reader, ctopic, [cfield], t0)
-        ax.step(tc, vc[:, 0], where="post", ls="--", label=f"{ctopic} {cfield} (command)")
-    ax.set_xlabel("t [s]")
-    ax.grid(True)
-    ax.legend(fontsize=8)
-    ax.set_title(f"{reader.path.name}: {topic}")
-    name = re.sub(r"[^A-Za-z0-9_.-]+", "_", topic.strip("/")) or "topic"
-    path = out_dir / f"{name}_history.png"
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-    written.append(path)
-    if command is not None:
-        _, _, rfield = command
-        k = fields.index(rfield) if rfield in fields else 0
-        held = vc[np.clip(np.searchsorted(tc, t, side="right") - 1, 0, len(tc) - 1), 0]
-        fig, ax = plt.subplots(figsize=(8, 3.5))
-        ax.plot(t, held - v[:, k])
-        ax.set_xlabel("t [s]")
-        ax.set_ylabel(f"{cfield} − {fields[k]}")
-        ax.set_title("tracking error")
-        ax.grid(True)
-        path = out_dir / f"{name}_tracking_error.png"
-        fig.savefig(path, dpi=100)
-        plt.close(fig)
-        written.append(path)
-    return written
 
 
 # --------------------------------------------------------------------------------------- CLI
@@ -238,6 +211,24 @@ def _parser():
     d.add_argument("--inputs", default="elevator")
     d.add_argument("--t-start", type=float)
     d.add_argument("--t-end", type=float)
+    d.add_argument(
+        "--method",
+        choices=("auto", "ls", "iv"),
+        default="auto",
+        help="auto: least squares in open loop, instrumental variables in closed loop",
+    )
+    d.add_argument(
+        "--instruments",
+        default="",
+        help="exogenous signals TOPIC:FIELD,... (default: every setpoint/* field that changes)",
+    )
+    d.add_argument(
+        "--input-sample",
+        choices=("end", "start"),
+        default="end",
+        help="which actuator sample holds over an interval: the one stamped at its end "
+        "(the simulator's) or at its start",
+    )
     d.add_argument("--json", action="store_true")
     return p
 
@@ -255,8 +246,10 @@ def _resolve_topic(reader, topic):
 
 
 def main(argv: Sequence[str] | None = None, out: IO[str] | None = None) -> int:
-    """``flight-analyze bag ...``; returns the exit status (0 ok, 2 error with a reason on
-    stderr)."""
+    """``flight-analyze bag ...``; returns the exit status: 0 ok (also when the reader of stdout
+    closed it early, ``| head``), 1 the analysis refused the data (``identify`` in closed loop
+    without instruments, with the reason), 2 bad input or usage (one line on stderr naming the
+    argument, topic or field)."""
     out = out or sys.stdout
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv and argv[0] not in ("info", "csv", "step", "plot", "identify", "-h", "--help"):
@@ -267,7 +260,7 @@ def main(argv: Sequence[str] | None = None, out: IO[str] | None = None) -> int:
         if args.cmd == "info":
             doc = info(reader)
             if args.json:
-                json.dump(doc, out, indent=2)
+                json.dump(bag_report.json_safe(doc), out, indent=2, allow_nan=False)
                 out.write("\n")
             else:
                 out.write(
@@ -281,7 +274,13 @@ def main(argv: Sequence[str] | None = None, out: IO[str] | None = None) -> int:
         elif args.cmd == "csv":
             topic = _resolve_topic(reader, args.topic)
             if args.out:
-                with open(args.out, "w", newline="") as f:
+                try:
+                    f = open(args.out, "w", newline="")  # noqa: SIM115 - closed below
+                except OSError as exc:
+                    raise BagToolError(
+                        f"--out {args.out}: cannot write ({exc.strerror})"
+                    ) from None
+                with f:
                     write_csv(reader, topic, _split(args.fields), f)
             else:
                 write_csv(reader, topic, _split(args.fields), out)
@@ -299,7 +298,7 @@ def main(argv: Sequence[str] | None = None, out: IO[str] | None = None) -> int:
                 command = (tc, yc[:, 0])
             doc = step_metrics(t, y[:, 0], args.t_step, command, args.t_end)
             if args.json:
-                json.dump(doc, out, indent=2)
+                json.dump(bag_report.json_safe(doc), out, indent=2, allow_nan=False)
                 out.write("\n")
             else:
                 for k, v in doc.items():
@@ -315,7 +314,7 @@ def main(argv: Sequence[str] | None = None, out: IO[str] | None = None) -> int:
                     args.command_field,
                     fields[0],
                 )
-            for path in plot(
+            for path in bag_plot.plot(
                 reader, _resolve_topic(reader, args.topic), fields, args.out, command
             ):
                 out.write(f"{path}\n")
@@ -330,34 +329,34 @@ def main(argv: Sequence[str] | None = None, out: IO[str] | None = None) -> int:
                 inputs=tuple(_split(args.inputs)),
                 t_start=args.t_start,
                 t_end=args.t_end,
+                method=args.method,
+                instruments=tuple(
+                    _resolve_topic(reader, t.partition(":")[0]) + ":" + t.partition(":")[2]
+                    for t in _split(args.instruments)
+                ),
+                input_sample=args.input_sample,
             )
             if args.json:
-                json.dump(doc, out, indent=2)
+                json.dump(bag_report.json_safe(doc), out, indent=2, allow_nan=False)
                 out.write("\n")
             else:
-                out.write(
-                    f"identified from {doc['samples']} samples; states {doc['states']}, inputs "
-                    f"{doc['inputs']}\n"
-                )
-                out.write(
-                    f"  |dA|/|A| = {doc['A_rel_error']:.3g}   |dB|/|B| = "
-                    f"{doc['B_rel_error']:.3g}\n"
-                )
-                for a, b in zip(
-                    doc["eigenvalues_identified"], doc["eigenvalues_analytic"], strict=True
-                ):
-                    out.write(
-                        f"  eig identified {a['re']:+.5f}{a['im']:+.5f}j   analytic "
-                        f"{b['re']:+.5f}{b['im']:+.5f}j\n"
-                    )
-                out.write(
-                    "  fit R^2: "
-                    + ", ".join(f"{k} {v:.4f}" for k, v in doc["fit_r2"].items())
-                    + "\n"
-                )
+                bag_report.write_identify_table(doc, out)
         for pr in reader.problems:
             sys.stderr.write(f"flight-analyze bag: warning: {pr}\n")
+        out.flush()  # here, so that a closed pipe is met inside the handler below
         return 0
     except BagToolError as exc:
         sys.stderr.write(f"flight-analyze bag {args.cmd}: error: {exc}\n")
         return 2
+    except BrokenPipeError:
+        # the reader of our output went away (`... | head`): nothing more to say, and the
+        # interpreter's final flush of stdout must not raise again
+        with contextlib.suppress(OSError):
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
+    except OSError as exc:
+        sys.stderr.write(f"flight-analyze bag {args.cmd}: error: {exc}\n")
+        return 2
+    except BagAnalysisError as exc:
+        sys.stderr.write(f"flight-analyze bag {args.cmd}: refused: {exc}\n")
+        return 1

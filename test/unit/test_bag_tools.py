@@ -66,9 +66,10 @@ def flight_bag(tmp_path_factory):
             u[0] -= DOUBLET_RAD
         t_ns = round(t * 1e9)
         w.write("/odom", ser(ros_convert.state_to_odometry(x, t_ns, odo)), t_ns)
-        js.position = [float(v) for v in u]
-        w.write("/actuators", ser(js), t_ns + 1000)
         x = plant.step(t, x, u, DT)
+        # as the simulator: the frame at t + DT reports the inputs applied over [t, t + DT]
+        js.position = [float(v) for v in u]
+        w.write("/actuators", ser(js), round((t + DT) * 1e9) + 1000)
     w.close()
     return path, u0
 
@@ -85,7 +86,8 @@ def test_info_and_dispatch_from_flight_analyze(flight_bag, capsys):
     assert rc == 0
     doc = json.loads(out)
     assert {t["name"]: t["count"] for t in doc["topics"]} == {"/odom": 6000, "/actuators": 6000}
-    assert doc["duration_s"] == pytest.approx(5999 * DT, abs=1e-5)
+    # states at 0 .. 5999 DT, actuators at DT .. 6000 DT (+1 µs), as the simulator publishes them
+    assert doc["duration_s"] == pytest.approx(6000 * DT, abs=1e-5)
     from flight_apps import analyze as cli
 
     assert cli.main(["bag", str(path)]) == 0
@@ -236,3 +238,172 @@ def test_errors_name_the_problem(step_bag, tmp_path, capsys):
     assert "/cmd, /y" in capsys.readouterr().err
     assert run(["csv", str(step_bag), "--topic", "/y", "--fields", "vector.w"])[0] == 2
     assert "no field 'w'" in capsys.readouterr().err
+
+
+def test_step_ends_at_the_next_command_change(tmp_path):
+    """Regression (issue 15): a command that steps and steps back (the bank turn's roll setpoint
+    0 → 30° → 0) gave "zero step size" unless --t-end was given."""
+    from geometry_msgs.msg import Vector3Stamped
+    from std_msgs.msg import Float64
+
+    ser = _serialize()
+    w = BagWriter(tmp_path / "b")
+    w.add_topic("/y", "geometry_msgs/msg/Vector3Stamped", [QosProfile()])
+    w.add_topic("/cmd", "std_msgs/msg/Float64", [QosProfile()])
+    msg = Vector3Stamped()
+    for k, (t, c) in enumerate([(0.0, 0.0), (1.0, 2.0), (6.0, 0.0)]):
+        w.write("/cmd", ser(Float64(data=c)), round(t * 1e9) + k)
+    for k in range(1001):
+        t = k * 0.01
+        msg.vector.x = 2.0 * (1 - math.exp(-(t - 1.0) / 0.5)) if 1.0 <= t <= 6.0 else 0.0
+        w.write("/y", ser(msg), round(t * 1e9))
+    w.close()
+    rc, out = run(
+        ["step", str(tmp_path / "b"), "--topic", "/y", "--field", "vector.x"]
+        + ["--command-topic", "/cmd", "--command-field", "data", "--json"]
+    )
+    assert rc == 0, out
+    m = json.loads(out)
+    assert m["step_size"] == pytest.approx(2.0)
+    # first-order lag τ = 0.5 s: rise time 10→90 % = τ ln 9 = 1.0986 s (± one sample)
+    assert m["rise_time_s"] == pytest.approx(0.5 * math.log(9), abs=0.011)
+    # settled within 2 % after τ ln 50 = 1.956 s; the window ends before the step back at 6 s
+    assert m["settling_time_s"] == pytest.approx(0.5 * math.log(50), abs=0.011)
+    assert m["steady_state_error"] == pytest.approx(2.0 * math.exp(-5.0 / 0.5), abs=1e-4)
+
+
+def test_csv_errors_are_one_line_and_broken_pipe_is_quiet(step_bag, flight_bag, tmp_path, capsys):
+    import subprocess
+    import sys
+
+    rc, _ = run(
+        [
+            "csv",
+            str(step_bag),
+            "--topic",
+            "/y",
+            "--fields",
+            "vector.x",
+            "--out",
+            "/nonexistent/x.csv",
+        ]
+    )
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1 and "--out /nonexistent/x.csv" in err
+    # undecodable payloads: counted and skipped, one warning line; none decodable: one error line
+    from std_msgs.msg import Float64
+
+    w = BagWriter(tmp_path / "bad")
+    w.add_topic("/s", "std_msgs/msg/Float64", [QosProfile()])
+    w.add_topic("/f", "std_msgs/msg/Float64", [QosProfile()])
+    w.write("/s", _serialize()(Float64(data=1.5)), 1)
+    w.write("/s", b"\x00\x01\x00\x00\xff", 2)  # truncated float64
+    w.write("/f", b"\x00\x01\x00\x00\x01", 3)
+    w.close()
+    rc, out = run(["csv", str(tmp_path / "bad"), "--topic", "/s", "--fields", "data"])
+    err = capsys.readouterr().err
+    assert rc == 0 and out.splitlines()[1:] == ["0.000000000,1.5"]
+    assert err.count("\n") == 1 and "topic /s: 1 of 2 messages do not decode" in err
+    rc, _ = run(["csv", str(tmp_path / "bad"), "--topic", "/f", "--fields", "data"])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1 and "topic /f: none of its 1 messages decodes" in err
+    cmd = [
+        sys.executable,
+        "-c",
+        "import sys; from flight_control.analysis import bag_tools; "
+        "sys.exit(bag_tools.main(sys.argv[1:]))",
+        "csv",
+        str(flight_bag[0]),
+        "--topic",
+        "/odom",
+        "--fields",
+        "pose.pose.position.x,pose.pose.position.y,pose.pose.position.z,twist.twist.linear.x",
+    ]  # 6000 rows, ~0.5 MB: more than a pipe holds, so the writer meets the closed pipe
+    p = subprocess.run(
+        f"{' '.join(map(repr, cmd))} | head -n 2",
+        shell=True,
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert p.stdout.count("\n") == 2 and "Traceback" not in p.stderr and "Broken" not in p.stderr
+
+
+def test_plot_axes_carry_quantity_and_unit_and_nothing_is_clipped(step_bag, tmp_path, monkeypatch):
+    """Regression (issue 15): the y axis said nothing (legend `vector.x`), the x label was cut off
+    at the bottom edge.  Units as docs/topics.md gives them."""
+    from matplotlib.figure import Figure
+
+    from flight_control.analysis import bag_units
+
+    assert bag_units.quantity("/aero/euler_ned", "vector.x") == ("roll angle φ", "rad")
+    assert bag_units.quantity("aero/rates_frd", "vector.y") == ("pitch rate q", "rad/s")
+    assert bag_units.quantity("/setpoint/roll", "data") == ("roll setpoint φ_r", "rad")
+    assert bag_units.quantity("/actuators", "position[elevator]") == ("elevator δe", "rad")
+    assert bag_units.quantity("/aero/air_data", "position[qbar_pa]")[1] == "Pa"
+    assert bag_units.quantity("/odom", "twist.twist.angular.x") == ("body rate x (FLU)", "rad/s")
+    assert bag_units.quantity("/imu", "linear_acceleration.z")[1] == "m/s²"
+    assert bag_units.quantity("/y", "vector.x") == ("vector.x", "")  # unknown: no guessed unit
+    seen = []
+    original = Figure.savefig
+
+    def spy(self, path, **kw):
+        renderer = self.canvas.get_renderer()
+        self.draw(renderer)
+        box, fig_box = self.get_tightbbox(renderer), self.bbox_inches
+        ax = self.axes[0]
+        seen.append((ax.get_xlabel(), ax.get_ylabel(), box, fig_box))
+        return original(self, path, **kw)
+
+    monkeypatch.setattr(Figure, "savefig", spy)
+    w = BagWriter(tmp_path / "roll")
+    from geometry_msgs.msg import Vector3Stamped
+    from std_msgs.msg import Float64
+
+    ser = _serialize()
+    w.add_topic("/aero/euler_ned", "geometry_msgs/msg/Vector3Stamped", [QosProfile()])
+    w.add_topic("/setpoint/roll", "std_msgs/msg/Float64", [QosProfile()])
+    w.write("/setpoint/roll", ser(Float64(data=0.5)), 0)
+    msg = Vector3Stamped()
+    for k in range(200):
+        msg.vector.x = 0.5 * (1 - math.exp(-k / 50))
+        w.write("/aero/euler_ned", ser(msg), k * 10_000_000 + 1)
+    w.close()
+    rc, _ = run(
+        ["plot", str(tmp_path / "roll"), "--topic", "/aero/euler_ned", "--fields", "vector.x"]
+        + ["--command-topic", "/setpoint/roll", "--command-field", "data", "--out", str(tmp_path)]
+    )
+    assert rc == 0 and len(seen) == 2
+    (x1, y1, b1, f1), (x2, y2, b2, f2) = seen
+    assert x1 == x2 == "time t [s] from the first message of the bag"
+    assert y1 == "roll angle φ, roll setpoint φ_r [rad]"
+    assert y2 == "roll setpoint φ_r − roll angle φ [rad]"
+    for box, fig_box in ((b1, f1), (b2, f2)):  # every label inside the figure
+        assert box.x0 >= fig_box.x0 - 1e-6 and box.y0 >= fig_box.y0 - 1e-6
+        assert box.x1 <= fig_box.x1 + 1e-6 and box.y1 <= fig_box.y1 + 1e-6
+    rc, _ = run(
+        ["plot", str(tmp_path / "roll"), "--topic", "/aero/euler_ned", "--fields", "vector.x"]
+        + ["--out", "/proc/version/x"]
+    )
+    assert rc == 2
+
+
+def test_unusable_schema_is_one_line(tmp_path, capsys):
+    """Regression (issue 18): a schema from the file that the ros2msg parser refuses ended in an
+    InvalidResourceName/NameError traceback."""
+    from mcap.writer import Writer
+
+    (tmp_path / "b").mkdir()
+    with open(tmp_path / "b" / "b_0.mcap", "wb") as f:
+        w = Writer(f)
+        w.start(profile="ros2", library="test")
+        sid = w.register_schema(name="bad/msg/Thing", encoding="ros2msg", data=b"float64 1x\n")
+        cid = w.register_channel(topic="/t", message_encoding="cdr", schema_id=sid)
+        w.add_message(
+            channel_id=cid, log_time=1, data=b"\x00\x01\x00\x00" + bytes(8), publish_time=1
+        )
+        w.finish()
+    rc, out = run(["csv", str(tmp_path / "b"), "--topic", "/t", "--fields", "x"])
+    err = capsys.readouterr().err
+    assert rc == 2 and out == "" and err.count("\n") == 1
+    assert "topic /t: the bag's schema of bad/msg/Thing cannot be used" in err
