@@ -23,11 +23,16 @@ Air data
 --------
 Air-relative velocity ``v_a = v_frd − R_E^B w_ned`` (steady wind ``w_ned`` [m/s]); α = atan2(w_a,
 u_a), β = asin(v_a/V_a); ρ, a and p from the US Standard Atmosphere 1976
-(:func:`flight_sim.atmosphere.us76`) at h = −z_ned, tabulated once per plant every 10 m from −1 km
-to 32 km and interpolated linearly (relative error below 1e-6 in ρ: (Δh/H)²/8 with H ≈ 6.3 km).
+(:func:`flight_sim.atmosphere.us76`) at h = −z_ned over its whole range −5 km … 86 km, from the
+piecewise-cubic table of :mod:`flight_sim.atmosphere_kernel` (nodes on every layer boundary;
+relative error below 1e-8 in ρ and p, a exact).
 ``density_override_kgpm3`` replaces ρ by a constant (Etkin's 747 data use ρ = 0.3045 kg/m³ at
-40,000 ft where US76 gives 0.3027); a and p stay US76.  Results say which density they used
-(:attr:`FixedWingPlant.density_override_kgpm3`).
+40,000 ft where US76 gives 0.3027).  A data set given at one flight condition is a *frozen*
+atmosphere: ``sound_speed_override_mps`` fixes a too (the vehicle file's ``atmosphere`` section
+sets it to US76 a at the nominal altitude unless given), so Mach does not change with altitude and
+the full 12-state linearization agrees with the 4-state forms of the same data (with ρ frozen and a
+from US76 the Mach derivatives coupled the altitude mode in: 1.6 % in damping).  p stays US76.
+Results say which atmosphere they used (:meth:`FixedWingPlant.atmosphere_note`).
 
 The α̇ terms (implicit, solved exactly)
 -------------------------------------
@@ -46,6 +51,15 @@ solved in closed form each evaluation; then ẋ gets ``F_α̇ α̇ / m`` and ``J
 at w = 0 this is exactly Etkin's ``(m − Z_ẇ) ẇ = …`` and ``I_y q̇ = … + M_ẇ ẇ`` (eq. 4.9,18), so
 the numerical Jacobian reproduces Z_ẇ/M_ẇ with no filter lag.  The bracket is 1 − Z_ẇ/m; the plant
 refuses a model for which it could come near zero (|Z_ẇ|/m ≥ 0.5 at the highest density tabulated).
+
+Low speed and rest
+------------------
+The plant is defined down to V_a = 0 (a vehicle may start at rest or fall from rest): α = β = 0 by
+convention when there is no airflow (:func:`flight_sim.kernels.airspeed_alpha_beta`), q̄ = 0, the
+rate and α̇ terms (∝ V) go to 0 with V and the other aerodynamic forces as V², so the forces fade
+to zero continuously; α̇ is held finite below 0.01 m/s (:func:`flight_sim.kernels.alpha_dot_solve`).
+The model's data are not valid there: :meth:`FixedWingPlant.check_validity` says "no airflow" and
+names the α/β/Mach limits left (the simulator halts on them; the plant itself can be stepped).
 
 Validity range
 --------------
@@ -95,6 +109,12 @@ from flight_sim.aero.base import (
     AlphaDotAeroModel,
     PropulsionModel,
 )
+from flight_sim.atmosphere_kernel import (
+    ALTITUDE_MAX_M,
+    ALTITUDE_MIN_M,
+    shared_table,
+    us76_table_eval,
+)
 from flight_sim.constants import G0_MPS2
 from flight_sim.fixed_wing_data import (
     ActuatorLimits,
@@ -103,9 +123,6 @@ from flight_sim.fixed_wing_data import (
     ValidityStatus,
 )
 from flight_sim.fixed_wing_kernels import (
-    ATM_DH_M,
-    ATM_H0_M,
-    ATM_N,
     C_WD,
     C_WN,
     N_FLAT,
@@ -113,11 +130,11 @@ from flight_sim.fixed_wing_kernels import (
     sd_plant_rhs,
     sd_rk4_run,
     sd_rk4_step,
-    shared_atmosphere_table,
 )
 from flight_sim.initial_condition import InitialCondition, checked_state
 from flight_sim.integrate import RK4
 from flight_sim.kernels import (
+    ALPHA_DOT_V_MIN_MPS,
     add_alpha_dot,
     airspeed_alpha_beta_py,
     alpha_dot_solve,
@@ -152,6 +169,7 @@ class FixedWingPlant:
     validity : ValidityRange or None   (None: the aero model's own ``validity`` if it has one)
     g_mps2 : float        gravity [m/s²] (> 0)
     density_override_kgpm3 : float or None   constant ρ instead of US76 (see module docstring)
+    sound_speed_override_mps : float or None  constant a instead of US76 (module docstring)
     wind_ned_mps : array (3,)   steady wind [m/s], NED (direction the air moves *to*)
     nominal : NominalCondition or None
     source : str          file the plant was loaded from (for messages)
@@ -177,6 +195,7 @@ class FixedWingPlant:
         wind_ned_mps: npt.ArrayLike = (0.0, 0.0, 0.0),
         nominal: NominalCondition | None = None,
         source: str = "",
+        sound_speed_override_mps: float | None = None,
     ) -> None:
         if not isinstance(mass_props, rigid_body.MassProperties):
             raise TypeError("mass_props must be a flight_sim.rigid_body.MassProperties")
@@ -187,6 +206,12 @@ class FixedWingPlant:
         ):
             raise ValueError(
                 f"density_override_kgpm3 must be > 0 or None, got {density_override_kgpm3!r}"
+            )
+        if sound_speed_override_mps is not None and not (
+            math.isfinite(sound_speed_override_mps) and sound_speed_override_mps > 0.0
+        ):
+            raise ValueError(
+                f"sound_speed_override_mps must be > 0 or None, got {sound_speed_override_mps!r}"
             )
         wind = np.asarray(wind_ned_mps, dtype=float)
         if wind.shape != (3,) or not np.all(np.isfinite(wind)):
@@ -207,9 +232,12 @@ class FixedWingPlant:
         self.density_override_kgpm3 = (
             None if density_override_kgpm3 is None else float(density_override_kgpm3)
         )
+        self.sound_speed_override_mps = (
+            None if sound_speed_override_mps is None else float(sound_speed_override_mps)
+        )
         self.nominal = nominal
         self.source = str(source)
-        self._atm = shared_atmosphere_table()
+        self._atm = shared_table()
         self._wind = wind.copy()
         self._fast = isinstance(aero, sdm.StabilityDerivativeModel) and isinstance(
             propulsion, propulsion_module.ThrottleThrust
@@ -244,9 +272,7 @@ class FixedWingPlant:
                 self._wind[0],
                 self._wind[1],
                 self._wind[2],
-                ATM_H0_M,
-                1.0 / ATM_DH_M,
-                float(ATM_N),
+                -1.0 if self.sound_speed_override_mps is None else self.sound_speed_override_mps,
             ]
         )
         flat = np.concatenate(
@@ -265,7 +291,8 @@ class FixedWingPlant:
         """Refuse a model whose α̇ bracket 1 − Z_ẇ/m could approach 0 (module docstring)."""
         if not self._alpha_dot:
             return
-        rho_max = self.density_override_kgpm3 or float(np.max(self._atm[0]))
+        # The densest air the plant can fly in: the override, or US76 at the bottom (-5 km).
+        rho_max = self.density_override_kgpm3 or us76_table_eval(ALTITUDE_MIN_M, self._atm)[0]
         v = 100.0
         air = AirData(
             np.array([v, 0.0, 0.0]),
@@ -287,8 +314,21 @@ class FixedWingPlant:
                 "term is too large for the implicit solve (check C_L_alphadot and the mass)"
             )
 
-    def with_density_override(self, density_kgpm3: float | None) -> FixedWingPlant:
-        """A copy of this plant with ρ fixed to ``density_kgpm3`` [kg/m³] (None: back to US76)."""
+    def with_density_override(
+        self, density_kgpm3: float | None, sound_speed_mps: float | None | str = "keep"
+    ) -> FixedWingPlant:
+        """A copy of this plant with ρ fixed to ``density_kgpm3`` [kg/m³] (None: back to US76).
+
+        ``sound_speed_mps`` [m/s]: the speed of sound to freeze with it (module docstring, "Air
+        data").  ``"keep"`` (default): this plant's sound-speed override when ρ is fixed, none when
+        ρ goes back to US76; None: a from US76 (the Mach terms then see altitude while ρ does not).
+        """
+        if sound_speed_mps == "keep":
+            sound_speed_mps = None if density_kgpm3 is None else self.sound_speed_override_mps
+        elif isinstance(sound_speed_mps, str):
+            raise ValueError(
+                f"sound_speed_mps must be a number, None or 'keep', got {sound_speed_mps!r}"
+            )
         return FixedWingPlant(
             name=self.name,
             mass_props=self.mass_props,
@@ -301,6 +341,7 @@ class FixedWingPlant:
             wind_ned_mps=self._wind,
             nominal=self.nominal,
             source=self.source,
+            sound_speed_override_mps=sound_speed_mps,
         )
 
     def wind_ned_mps(self, t: float = 0.0) -> _F64:
@@ -388,15 +429,28 @@ class FixedWingPlant:
 
     # -------------------------------------------------------------- queries (not the hot path)
     def atmosphere(self, altitude_m: float) -> tuple[float, float, float]:
-        """(ρ [kg/m³], a [m/s], p [Pa]) the plant uses at ``altitude_m`` (override applied to
-        ρ)."""
-        s = (altitude_m - ATM_H0_M) / ATM_DH_M
-        i = min(max(int(math.floor(s)), 0), ATM_N - 2)
-        f = s - i
-        rho, a, p = self._atm[:, i] + f * (self._atm[:, i + 1] - self._atm[:, i])
+        """(ρ [kg/m³], a [m/s], p [Pa]) the plant uses at ``altitude_m`` [m]: the kernel's US76
+        table (:mod:`flight_sim.atmosphere_kernel`), then the density and sound-speed overrides
+        (p stays US76)."""
+        rho, a, p = us76_table_eval(float(altitude_m), self._atm)
         if self.density_override_kgpm3 is not None:
             rho = self.density_override_kgpm3
+        if self.sound_speed_override_mps is not None:
+            a = self.sound_speed_override_mps
         return float(rho), float(a), float(p)
+
+    def atmosphere_note(self) -> str:
+        """What the plant's atmosphere is, for results and messages ("US76", or the overrides)."""
+        if self.density_override_kgpm3 is None and self.sound_speed_override_mps is None:
+            return "US76"
+        parts = []
+        if self.density_override_kgpm3 is not None:
+            parts.append(f"rho override {self.density_override_kgpm3:g} kg/m^3")
+        if self.sound_speed_override_mps is not None:
+            parts.append(f"speed of sound frozen at {self.sound_speed_override_mps:.6g} m/s")
+        else:
+            parts.append("speed of sound US76 (varies with altitude)")
+        return ", ".join(parts)
 
     def air_data(self, x: _F64, out: AirData | None = None) -> AirData:
         """:class:`~flight_sim.aero.base.AirData` of state ``x`` (α̇ left 0); fills ``out`` when
@@ -425,14 +479,20 @@ class FixedWingPlant:
 
     def check_validity(self, x: _F64) -> ValidityStatus:
         """:class:`ValidityStatus` of state ``x``: α, β, Mach against the data range, altitude
-        against the atmosphere table [−1 km, 32 km]."""
+        against the US76 range [−5 km, 86 km]."""
         air = self.air_data(x)
         reasons = list(self.validity.violations(air.alpha_rad, air.beta_rad, air.mach))
-        h_top = ATM_H0_M + (ATM_N - 1) * ATM_DH_M
-        if not ATM_H0_M <= air.altitude_m <= h_top:
+        if air.airspeed_mps < ALPHA_DOT_V_MIN_MPS:
+            reasons.insert(
+                0,
+                f"no airflow (airspeed {air.airspeed_mps:.3g} m/s < {ALPHA_DOT_V_MIN_MPS:g} m/s): "
+                "alpha = beta = 0 by convention and the aerodynamic forces are ~0 "
+                "(docs/trim.md, 'Low speed and rest')",
+            )
+        if not ALTITUDE_MIN_M <= air.altitude_m <= ALTITUDE_MAX_M:
             reasons.append(
-                f"altitude {air.altitude_m:.0f} m outside the atmosphere table "
-                f"[{ATM_H0_M:g}, {h_top:g}] m"
+                f"altitude {air.altitude_m:.0f} m outside the US76 atmosphere "
+                f"[{ALTITUDE_MIN_M:g}, {ALTITUDE_MAX_M:g}] m"
             )
         return ValidityStatus(
             not reasons, tuple(reasons), air.alpha_rad, air.beta_rad, air.mach, air.altitude_m
@@ -569,12 +629,7 @@ class FixedWingPlant:
         return x0, np.asarray(point.controls, dtype=float)
 
     def __repr__(self) -> str:
-        rho = (
-            "US76"
-            if self.density_override_kgpm3 is None
-            else f"rho={self.density_override_kgpm3:g} kg/m^3"
-        )
         return (
             f"FixedWingPlant({self.name!r}, m={self.mass_props.mass_kg:g} kg, "
-            f"{type(self.aero).__name__}, {rho})"
+            f"{type(self.aero).__name__}, {self.atmosphere_note()})"
         )

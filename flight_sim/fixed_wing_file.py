@@ -24,6 +24,7 @@ from flight_sim.aero.base import (
     CONTROL_UNITS,
     AeroModel,
 )
+from flight_sim.atmosphere import us76
 from flight_sim.config import ConfigError, ConfigReader
 from flight_sim.fixed_wing import FixedWingPlant
 from flight_sim.fixed_wing_data import ActuatorLimits, NominalCondition, ValidityRange
@@ -76,7 +77,9 @@ def load(reader: ConfigReader) -> FixedWingPlant:
     Keys (see ``config/vehicles/b747_cruise.yaml``): ``type``, ``name``, ``mass_kg``, ``inertia``
     {``ixx_kgm2``, ``iyy_kgm2``, ``izz_kgm2``, ``ixz_kgm2`` (∫xz dm, Etkin's sign), optional
     ``ixy_kgm2``, ``iyz_kgm2``}, optional ``g_mps2``, optional ``atmosphere``
-    {``density_override_kgpm3``}, ``aero`` {``model``: coefficient | stability_derivative, ...},
+    {``density_override_kgpm3``, ``sound_speed_override_mps`` (with a density override and a
+    ``nominal`` section, default US76 a at the nominal altitude: a frozen atmosphere)}, ``aero``
+    {``model``: coefficient | stability_derivative, ...},
     ``propulsion`` (:func:`flight_sim.propulsion.load`), ``actuators`` {elevator/aileron/rudder:
     ``min_deg``, ``max_deg``, ``rate_deg_s``; throttle: ``min``, ``max``, ``rate_per_s``},
     ``validity`` (optional when the aero model carries its own) {``alpha_min_deg``,
@@ -107,10 +110,11 @@ def load(reader: ConfigReader) -> FixedWingPlant:
             "not a physical body",
         )
     g = vd.read(vd.FIXED_WING["g_mps2"], reader)
-    rho_override = None
+    rho_override = a_override = None
     if reader.has("atmosphere"):
         ar = reader.section("atmosphere")
         rho_override = vd.read(vd.DENSITY_OVERRIDE_KGPM3, ar, None)
+        a_override = vd.read(vd.SOUND_SPEED_OVERRIDE_MPS, ar, None)
         ar.finish()
     aero_r = reader.section("aero")
     kind = aero_r.string("model", choices=AERO_MODELS)
@@ -129,6 +133,9 @@ def load(reader: ConfigReader) -> FixedWingPlant:
         nr = reader.section("nominal")
         nominal = NominalCondition(TRIM_ALTITUDE_M.read(nr), vd.read(vd.NOMINAL_AIRSPEED_MPS, nr))
         nr.finish()
+    if rho_override is not None and a_override is None and nominal is not None:
+        # Data given at one flight condition: freeze a with ρ (flight_sim.fixed_wing, "Air data").
+        a_override = float(us76(nominal.altitude_m).a)
     # Optional tail data for the neutral point; validated by
     # flight_control.analysis.stability.load_tail_data.
     reader.raw("static_stability", None)
@@ -144,6 +151,7 @@ def load(reader: ConfigReader) -> FixedWingPlant:
             validity=validity,
             g_mps2=g,
             density_override_kgpm3=rho_override,
+            sound_speed_override_mps=a_override,
             nominal=nominal,
             source=reader.file,
         )

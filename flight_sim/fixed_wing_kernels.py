@@ -1,6 +1,5 @@
-"""Compiled kernels of the stability-derivative fixed wing: the tabulated US76 atmosphere, the
-right-hand side :func:`sd_plant_rhs` and the RK4 step and run over it (:func:`sd_rk4_step`,
-:func:`sd_rk4_run`).
+"""Compiled kernels of the stability-derivative fixed wing: the right-hand side
+:func:`sd_plant_rhs` and the RK4 step and run over it (:func:`sd_rk4_step`, :func:`sd_rk4_run`).
 
 They stay module-level functions of this module because numba caches a kernel beside the file that
 compiles it (:mod:`flight_sim.jit`).  The plant :class:`flight_sim.fixed_wing.FixedWingPlant` packs
@@ -9,8 +8,6 @@ their parameters (:meth:`~flight_sim.fixed_wing.FixedWingPlant.kernel_params`, l
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import numpy.typing as npt
 
@@ -18,7 +15,7 @@ from flight_sim import (
     kernels,
 )
 from flight_sim.aero.stability_derivative_model import sd_forces_moments
-from flight_sim.atmosphere import us76
+from flight_sim.atmosphere_kernel import us76_table_eval
 from flight_sim.jit import jit
 from flight_sim.kernels import (
     add_alpha_dot,
@@ -31,42 +28,22 @@ from flight_sim.kernels import (
     rk4_step,
 )
 
-#: Atmosphere table: altitude start [m], step [m], number of points.
-ATM_H0_M = -1000.0
-ATM_DH_M = 10.0
-ATM_N = 3301  # -1 km .. 32 km
-
-
 #: A float64 array (state, inputs, 3-vectors); the shapes are in each docstring.
 _F64 = npt.NDArray[np.float64]
 
 
-def atmosphere_table() -> _F64:
-    """(3, ATM_N) float64 array of US76 ρ [kg/m³], a [m/s], p [Pa] at h = ATM_H0_M + i ATM_DH_M."""
-    s = us76(ATM_H0_M + ATM_DH_M * np.arange(ATM_N))
-    return np.ascontiguousarray(np.vstack([s.rho, s.a, s.p]), dtype=float)
-
-
-_ATM_CACHE: list[_F64] = []
-
-
-def shared_atmosphere_table() -> _F64:
-    """The :func:`atmosphere_table` of this process, computed once and shared by every plant
-    (read only)."""
-    if not _ATM_CACHE:
-        _ATM_CACHE.append(atmosphere_table())
-    return _ATM_CACHE[0]
-
-
 # ----------------------------------------------------------------------------------------------
 # Kernel (stability-derivative aero + throttle thrust).  Layout of ``cst``:
-C_MASS, C_G, C_RHO_OVR, C_WN, C_WE, C_WD, C_H0, C_DHINV, C_NTAB = range(9)
+# mass [kg], g [m/s²], density override [kg/m³] (<= 0: US76), wind NED [m/s] (3), sound-speed
+# override [m/s] (<= 0: US76).
+C_MASS, C_G, C_RHO_OVR, C_WN, C_WE, C_WD, C_A_OVR = range(7)
 # Layout of ``thr``: T_max, rho_ref, exponent, offset_z, throttle_min, throttle_max
 T_MAX, T_RHOREF, T_EXP, T_ZOFF, T_MIN, T_MAXTHR = range(6)
 # The kernel's parameters are ``(flat, atm, work)`` (few arrays: the Python -> compiled call
-# unboxes each one).  ``flat`` concatenates coef (36), thr (6), cst (9), inertia (9), inertia_inv
-# (9); ``work`` holds aero_out (12), force (3), moment (3).
-O_COEF, O_THR, O_CST, O_J, O_JI, N_FLAT = 0, 36, 42, 51, 60, 69
+# unboxes each one).  ``flat`` concatenates coef (36), thr (6), cst (7), inertia (9), inertia_inv
+# (9); ``atm`` is the US76 table of :mod:`flight_sim.atmosphere_kernel`; ``work`` holds aero_out
+# (12), force (3), moment (3).
+O_COEF, O_THR, O_CST, O_J, O_JI, N_FLAT = 0, 36, 42, 49, 58, 67
 
 
 def sd_plant_rhs_py(
@@ -75,7 +52,7 @@ def sd_plant_rhs_py(
     """ẋ (13,) of the stability-derivative fixed wing; ``params`` from
     :meth:`FixedWingPlant.kernel_params`.
 
-    Steps: air data (steady wind, tabulated US76 or density override;
+    Steps: air data (steady wind, tabulated US76 or the density / sound-speed overrides;
     :func:`~flight_sim.kernels.airspeed_alpha_beta`) → aerodynamic forces at α̇ = 0
     (:func:`flight_sim.aero.stability_derivative_model.sd_forces_moments`) + thrust → rigid body
     (:func:`flight_sim.kernels.rigid_body_derivatives`) → exact α̇ solve
@@ -97,20 +74,13 @@ def sd_plant_rhs_py(
     p = x[10]
     q = x[11]
     r = x[12]
-    # Atmosphere (linear interpolation; outside the table: linear extrapolation, reported by
-    # check_validity).
-    s = (-x[2] - cst[C_H0]) * cst[C_DHINV]
-    n_tab = int(cst[C_NTAB])
-    i = int(math.floor(s))
-    if i < 0:
-        i = 0
-    elif i > n_tab - 2:
-        i = n_tab - 2
-    f = s - i
-    rho = atm[0, i] + f * (atm[0, i + 1] - atm[0, i])
-    a_snd = atm[1, i] + f * (atm[1, i + 1] - atm[1, i])
+    # Atmosphere: the US76 table (outside -5 .. 86 km extrapolated, reported by check_validity),
+    # then the overrides.
+    rho, a_snd, _ = us76_table_eval(-x[2], atm)
     if cst[C_RHO_OVR] > 0.0:
         rho = cst[C_RHO_OVR]
+    if cst[C_A_OVR] > 0.0:
+        a_snd = cst[C_A_OVR]
     vel, alpha, beta = airspeed_alpha_beta(ua, va, wa)
     qbar = 0.5 * rho * (ua * ua + va * va + wa * wa)
     sd_forces_moments(

@@ -209,6 +209,15 @@ def airspeed_alpha_beta_py(u_a: float, v_a: float, w_a: float) -> tuple[float, f
 # The α̇ solve (the one formulation; derivation in the flight_sim.fixed_wing docstring).
 
 
+#: Below this air-relative speed in the body x-z plane [m/s] α̇ is computed with u_a² + w_a²
+#: held at its square: α = atan2(w_a, u_a) has no derivative at u_a = w_a = 0, while the α̇ terms
+#: themselves (∝ q̄ c̄/(2V) ∝ V) vanish there.  0.01 m/s is below any speed a flight model is used
+#: at (the formula is exact above it) and keeps α̇ finite and continuous through rest; at rest
+#: α̇ = 0.
+ALPHA_DOT_V_MIN_MPS = 0.01
+_ALPHA_DOT_VUW2_MIN = ALPHA_DOT_V_MIN_MPS * ALPHA_DOT_V_MIN_MPS
+
+
 def alpha_dot_solve_py(
     u_a: float,
     w_a: float,
@@ -245,9 +254,12 @@ def alpha_dot_solve_py(
     float
         α̇ solving ``α̇ (1 − (u_a F_α̇,z − w_a F_α̇,x) / (m (u_a² + w_a²))) = (u_a ẇ_a0 − w_a
         u̇_a0) / (u_a² + w_a²)`` with ``v̇_a = v̇ + ω × (R w_ned)``.  Linearized at w = 0 this is
-        Etkin's ``(m − Z_ẇ) ẇ = …`` (eq. 4.9,18).
+        Etkin's ``(m − Z_ẇ) ẇ = …`` (eq. 4.9,18).  Below :data:`ALPHA_DOT_V_MIN_MPS`
+        u_a² + w_a² is held at that speed squared (α̇ → 0 at rest, never NaN).
     """
     vuw2 = u_a * u_a + w_a * w_a
+    if vuw2 < _ALPHA_DOT_VUW2_MIN:
+        vuw2 = _ALPHA_DOT_VUW2_MIN
     uda0 = udot0 + (q * wind_z - r * wind_y)
     wda0 = wdot0 + (p * wind_y - q * wind_x)
     cx = fad_x / mass_kg

@@ -118,9 +118,9 @@ SIMULATOR = SettingGroup(
 
 #: Bank of the initial coordinated turn: 80 deg is a load factor 1/cos(80 deg) = 5.8, beyond every
 #: vehicle here (the node and the scenario files allowed 80 deg, the core 85 deg: the tightest one
-#: is kept). Airspeed: 2,000 m/s covers the Mach 5 the `mach` setting allows at any altitude up to
-#: 30 km (a <= 340 m/s, V <= 1,701 m/s); the scenario files allowed 5,000 and the core had no
-#: bound.
+#: is kept). Airspeed: 2,000 m/s covers the Mach 5 the `mach` setting allows at any altitude of
+#: the US76 range (a <= 340 m/s, V <= 1,701 m/s); the scenario files allowed 5,000 and the core
+#: had no bound.  Altitude: up to the top of US76 (86 km), the fixed-wing plants' atmosphere.
 INITIAL = SettingGroup(
     "simulator.initial",
     "Initial condition: simulator parameters `initial.*` and the scenario "
@@ -155,7 +155,7 @@ INITIAL = SettingGroup(
             "trim altitude (-z_ned); not given = the vehicle default (quadrotor: 0)",
             None,
             min=0.0,
-            max=30000.0,
+            max=86000.0,
             read_only=True,
             unset=-1.0,
         ),
@@ -204,14 +204,15 @@ INITIAL = SettingGroup(
 )
 
 #: Altitude of a trim or of a vehicle file's nominal condition (:class:`flight_sim.trim.TrimSpec`,
-#: ``nominal.altitude_m``): the US76 range the fixed-wing models read, -1 km to 32 km (ATM_H0_M).
+#: ``nominal.altitude_m``): the US76 range the fixed-wing models read, -5 km to 86 km
+#: (flight_sim.atmosphere_kernel).
 TRIM_ALTITUDE_M = Setting(
     "altitude_m",
     "m",
     "altitude of a trim / a vehicle's nominal condition",
     None,
-    min=-1000.0,
-    max=32000.0,
+    min=-5000.0,
+    max=86000.0,
 )
 
 TRIM = SettingGroup(

@@ -84,10 +84,21 @@ DENSITY_OVERRIDE_KGPM3 = Setting(
     min_exclusive=True,
 )
 
+#: Optional; absent with a density override means US76 a at the nominal altitude (a frozen
+#: atmosphere: flight_sim.fixed_wing, "Air data"), absent without one means US76 a.
+SOUND_SPEED_OVERRIDE_MPS = Setting(
+    "sound_speed_override_mps",
+    "m/s",
+    "speed of sound used instead of the standard atmosphere's (optional; with a density "
+    "override, default US76 a at the nominal altitude)",
+    min=0.0,
+    min_exclusive=True,
+)
+
 ATMOSPHERE = SettingGroup(
     "vehicle: fixed_wing atmosphere",
     "The optional `atmosphere` section of a fixed-wing vehicle file.",
-    (DENSITY_OVERRIDE_KGPM3,),
+    (DENSITY_OVERRIDE_KGPM3, SOUND_SPEED_OVERRIDE_MPS),
 )
 
 SD_AERO = SettingGroup(

@@ -296,12 +296,16 @@ def sd_forces_moments_py(
 
     Units: α, β, δ [rad]; V [m/s]; q̄ [Pa]; p, q, r [rad/s]; F [N], M [N m] in FRD about the CG;
     ``c`` is :meth:`StabilityDerivativeModel.to_array`.  Plain float arithmetic (numba-compilable).
+    At V = 0 every force, moment and α̇ sensitivity is 0 (q̄ = 0; the rate terms, ∝ V, are set to
+    their limit 0); they grow as V² (rate and α̇ terms as V) from there.
     """
     s = c[I_S]
     cbar = c[I_CBAR]
     b = c[I_B]
-    half_c_over_v = 0.5 * cbar / v
-    half_b_over_v = 0.5 * b / v
+    # V = 0 (at rest): the rate terms q̄ S C_*q q̂ = ¼ ρ V S c̄ C_*q q vanish with V, and so do
+    # the α̇ sensitivities; 0 here instead of q̄ · ∞ = NaN (docs/trim.md, "Low speed and rest").
+    half_c_over_v = 0.5 * cbar / v if v > 0.0 else 0.0
+    half_b_over_v = 0.5 * b / v if v > 0.0 else 0.0
     qh = q * half_c_over_v
     ph = p * half_b_over_v
     rh = r * half_b_over_v

@@ -185,3 +185,70 @@ def test_ratios_and_kinematic_viscosity():
     assert s.sigma == pytest.approx(1.0, rel=1e-5)
     assert s.nu == pytest.approx(1.4607e-5, rel=REL)  # Table III sea-level kinematic viscosity
     assert math.isclose(s.H_m, 0.0)
+
+
+# ------------------------------------------------------------------ the plant's compiled table
+# flight_sim.atmosphere_kernel: what every fixed-wing plant flies in (issue 13, deliverable 5).
+
+
+def test_plant_table_meets_1e_6_against_us76_over_the_whole_range():
+    """The documented accuracy: relative error <= 1e-6 in rho, a and p against us76 from -5 to
+    86 km (dense grid, every 2.5 m; 11,019 m is where the former 10 m linear table missed by
+    2.5e-5)."""
+    from flight_sim.atmosphere_kernel import shared_table, us76_table_eval
+
+    tab = shared_table()
+    h = np.concatenate([np.linspace(-5000.0, 86000.0, 36401), [11_019.0, 11_019.0676]])
+    ref = us76(h)
+    got = np.array([us76_table_eval(float(x), tab) for x in h])
+    for j, want in enumerate((ref.rho, ref.a, ref.p)):
+        rel = np.max(np.abs(got[:, j] / want - 1.0))
+        assert rel <= 1e-6, (("rho", "a", "p")[j], rel)
+
+
+@pytest.mark.parametrize(
+    "big_h_m", [0.0, 11_000.0, 20_000.0, 32_000.0, 47_000.0, 51_000.0, 71_000.0]
+)
+def test_plant_table_is_exact_at_layer_boundaries(big_h_m):
+    """Every layer base is a table node: the value there and one ulp either side is exact
+    (1e-12), so the kink of rho(h) is not smoothed (linear interpolation across 11,019 m was)."""
+    from flight_sim.atmosphere_kernel import shared_table, us76_table_eval
+
+    tab = shared_table()
+    h = atmosphere.geometric_altitude(big_h_m)
+    for x in (np.nextafter(h, -1e9), h, np.nextafter(h, 1e9)):
+        rho, a, p = us76_table_eval(float(x), tab)
+        s = us76(float(x))
+        assert (rho, a, p) == pytest.approx((s.rho, s.a, s.p), rel=1e-12)
+
+
+@pytest.mark.parametrize("h_m", sorted(TABLE_I))
+def test_plant_table_against_the_published_table_i(h_m):
+    """The plant's atmosphere against NOAA-S/T 76-1562 Table I [T1]: the printed figures have 5
+    significant digits (half a unit of the last digit is up to 5e-5 relative); 1e-4 allows that
+    and the standard's own rounding of its constants."""
+    from flight_sim.atmosphere_kernel import shared_table, us76_table_eval
+
+    _, p_ref, rho_ref = TABLE_I[h_m]
+    rho, _, p = us76_table_eval(h_m, shared_table())
+    assert rho == pytest.approx(rho_ref, rel=1e-4)
+    assert p == pytest.approx(p_ref, rel=1e-4)
+
+
+def test_plant_atmosphere_and_validity_cover_86_km():
+    """A fixed-wing plant reads US76 up to 86 km (the former table stopped at 32 km) and reports an
+    altitude outside -5 .. 86 km through check_validity."""
+    from flight_sim.vehicle import load_vehicle
+
+    plant = load_vehicle("b747_cruise").with_density_override(None)
+    for h in (40_000.0, 60_000.0, 85_999.0):
+        rho, a, p = plant.atmosphere(h)
+        s = us76(h)
+        assert (rho, a, p) == pytest.approx((s.rho, s.a, s.p), rel=1e-6)
+    x = np.zeros(13)
+    x[3] = 1.0
+    x[7] = 250.0
+    for h, ok in ((60_000.0, True), (86_500.0, False), (-5_500.0, False)):
+        x[2] = -h
+        reasons = plant.check_validity(x).reasons
+        assert any("altitude" in r for r in reasons) != ok, (h, reasons)

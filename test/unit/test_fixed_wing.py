@@ -196,7 +196,7 @@ def test_validity_range_is_reported_not_silent(b747, level):
     assert any(r.startswith("Mach") for r in b747.check_validity(fast).reasons)
     skid = _state([V0, V0 * math.tan(math.radians(15.0)), 0.0])
     assert any(r.startswith("beta") for r in b747.check_validity(skid).reasons)
-    space = _state([V0, 0.0, 0.0], h=40000.0)
+    space = _state([V0, 0.0, 0.0], h=90000.0)  # above the US76 range (86 km)
     assert any("altitude" in r for r in b747.check_validity(space).reasons)
 
 
@@ -341,3 +341,62 @@ def test_tabulated_atmosphere_matches_us76(b747):
     assert us.atmosphere(10000.0)[0] == pytest.approx(0.41351, rel=1e-4)
     assert us.atmosphere(10000.0)[1] == pytest.approx(299.53, rel=1e-4)
     assert b747.atmosphere(5000.0)[0] == 0.3045  # the override replaces rho only
+
+
+def _modes_full_and_4_state(plant, v, h):
+    from flight_control.analysis import modes as modes_lib
+    from flight_control.analysis.linear_model import as_linear_model
+    from flight_sim import linearize
+
+    point = trim(plant, airspeed_mps=v, altitude_m=h)
+    full = linearize.linearize(plant, point)
+    out = {}
+    for form, sub in (("full", full), ("lon", linearize.etkin_longitudinal(full))):
+        model = as_linear_model(sub, airspeed_mps=v, g_mps2=plant.g_mps2)
+        out[form] = {m.name: m for m in modes_lib.modes(model)}
+    return out
+
+
+def test_density_override_freezes_the_speed_of_sound(tmp_path):
+    """Issue 13, deliverable 5: data given at one flight condition (the 747's file moved to 6 km,
+    where a varies with altitude, with its density override) load as a frozen atmosphere: a is
+    US76 a at the nominal altitude, the plant says so, and the full 12-state modes equal the
+    4-state Etkin forms (1e-9).  With a left to vary (``sound_speed_mps=None``) the Mach terms
+    couple the altitude mode into the phugoid: its damping moves by about 0.9 %."""
+    from flight_sim.atmosphere import us76
+
+    h = 6000.0
+    path = _write(tmp_path, lambda d: d["nominal"].__setitem__("altitude_m", h))
+    plant = load_vehicle(str(path))
+    assert plant.sound_speed_override_mps == pytest.approx(float(us76(h).a), rel=1e-12)
+    assert plant.atmosphere(h + 3000.0)[1] == plant.sound_speed_override_mps
+    assert "speed of sound frozen" in plant.atmosphere_note()
+    frozen = _modes_full_and_4_state(plant, V0, h)
+    for mode in ("phugoid", "short period"):
+        assert frozen["full"][mode].zeta == pytest.approx(frozen["lon"][mode].zeta, rel=1e-9)
+        assert frozen["full"][mode].eigenvalue == pytest.approx(
+            frozen["lon"][mode].eigenvalue, rel=1e-9
+        )
+    varying = plant.with_density_override(0.3045, sound_speed_mps=None)
+    assert "varies with altitude" in varying.atmosphere_note()
+    loose = _modes_full_and_4_state(varying, V0, h)
+    assert abs(loose["full"]["phugoid"].zeta / loose["lon"]["phugoid"].zeta - 1.0) > 5e-3
+    # Back to US76: both overrides go.
+    us = plant.with_density_override(None)
+    assert us.sound_speed_override_mps is None
+    assert us.atmosphere(h)[1] == pytest.approx(float(us76(h).a), rel=1e-12)
+
+
+def test_sound_speed_override_in_the_vehicle_file(tmp_path):
+    """An explicit ``atmosphere.sound_speed_override_mps`` is used as written; a bad one names the
+    key."""
+    path = _write(
+        tmp_path, lambda d: d["atmosphere"].__setitem__("sound_speed_override_mps", 300.0)
+    )
+    assert load_vehicle(str(path)).atmosphere(0.0)[1] == 300.0
+    path = _write(
+        tmp_path, lambda d: d["atmosphere"].__setitem__("sound_speed_override_mps", -1.0)
+    )
+    with pytest.raises(ConfigError) as info:
+        load_vehicle(str(path))
+    assert info.value.key == "atmosphere.sound_speed_override_mps"
