@@ -4,7 +4,9 @@ shell.
 Usage::
 
     flight-analyze trim       --vehicle NAME_OR_PATH [--mach M --altitude H | --speed V]
-                              [--density RHO] [--method numerical|seed] [--json]
+                              [trim condition: --gamma-deg, --bank-deg, --turn-rate-degps,
+                              --sideslip-deg, --load-factor, --throttle, --solve-for]
+                              [--density RHO] [--method numerical|seed|linear] [--json]
     flight-analyze linearize  --vehicle ... [--form full|etkin-lon|etkin-lat|seed000] [--json]
     flight-analyze modes      (--vehicle ... [--form ...] | --model NAME) [--states a,b] [--json]
                               [--plot DIR]
@@ -16,16 +18,19 @@ Usage::
 A vehicle is named by its file stem (``config/vehicles/<stem>.yaml``) or a path; ``--model`` names
 a reference linear model (``config/models/<stem>.yaml``, e.g. ``seed000_printed``).  Speeds in m/s,
 altitudes in m, density in kg/m³; angles are printed in degrees for humans, JSON is SI/radians
-except keys ending in ``_deg``.  Trim and linearization of a vehicle use :mod:`flight_sim.trim` and
-:mod:`flight_sim.linearize`; ``--method seed`` uses the seed-000 successive approximation
-(:mod:`flight_sim.seed000`, coefficient-model vehicles).  Exit status 0 on success, 2 on any error
-(with a one-line reason on stderr).
+except keys ending in ``_deg``.  The trim-condition options (:mod:`flight_apps.analyze_trim`,
+docs/trim.md) apply to every vehicle command.  Trim and linearization of a vehicle use
+:mod:`flight_sim.trim` and :mod:`flight_sim.linearize`; ``--method seed`` uses the seed-000
+successive approximation (:mod:`flight_sim.seed000`, coefficient-model vehicles), ``--method
+linear`` the seed-001 linear estimate (:mod:`flight_sim.trim_linear`).  Exit status 0 on
+success, 2 on any error (with a one-line reason on stderr).
 """
 
 import argparse
 import importlib
 import sys
 
+from flight_apps import analyze_trim
 from flight_apps.analyze_commands import COMMANDS, CliError
 from flight_sim.config import ConfigError
 from flight_sim.simulator_declarations import INITIAL
@@ -47,6 +52,7 @@ def _parser():
         cond = sp.add_mutually_exclusive_group()
         INITIAL["mach"].add_argument(cond, "--mach", help="Mach number (with --altitude)")
         INITIAL["airspeed_mps"].add_argument(cond, "--speed", help="airspeed")
+        INITIAL["airspeed_mps"].add_argument(cond, "--airspeed", dest="speed", help="airspeed")
         INITIAL["altitude_m"].add_argument(
             sp, "--altitude", help="altitude (default: the vehicle's nominal)"
         )
@@ -58,6 +64,7 @@ def _parser():
         sp.add_argument(
             "--json", action="store_true", help="print a JSON document instead of tables"
         )
+        analyze_trim.add_trim_options(sp)
         if form:
             sp.add_argument(
                 "--form", choices=FORMS, default="full", help="which linear model (default full)"
@@ -68,7 +75,7 @@ def _parser():
 
     t = sub.add_parser("trim", help="trim the vehicle")
     common(t)
-    t.add_argument("--method", choices=("numerical", "seed"), default="numerical")
+    t.add_argument("--method", choices=("numerical", "seed", "linear"), default="numerical")
     lin = sub.add_parser("linearize", help="linear model at trim")
     common(lin, form=True)
     m = sub.add_parser("modes", help="modes, approximations, controllability")

@@ -11,6 +11,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from flight_apps import analyze_trim
 from flight_control.analysis import modes as modes_lib
 from flight_control.analysis import plots, stability, transfer
 from flight_sim.aero.base import CONTROL_NAMES, CONTROL_UNITS
@@ -71,8 +72,8 @@ def _trim_point(plant, args):
     from flight_sim import trim  # numba: see the note at the top
 
     v, h, _ = _condition(plant, args)
-    try:
-        return trim.trim(plant, airspeed_mps=v, altitude_m=h)
+    try:  # the trim condition of the options (flight_apps.analyze_trim)
+        return analyze_trim.trim_point(plant, args, v, h)
     except trim.TrimError as exc:
         raise CliError(f"trim failed: {exc}") from None
 
@@ -201,7 +202,19 @@ def cmd_trim(args, out):
         for name, value, unit in rows:
             out.write(f"  {name:12s} {value:12.5g} {unit}\n")
         return 0
+    if args.method == "linear":
+        v, h, _ = _condition(plant, args)
+        est = analyze_trim.linear_estimate_doc(plant, analyze_trim.trim_spec(args, v, h))
+        if "error" in est:
+            raise CliError(est["error"])
+        if args.json:
+            json.dump({"vehicle": plant.name, **est}, out, indent=2)
+            out.write("\n")
+            return 0
+        out.write(f"{plant.name}\n" + analyze_trim.linear_estimate_text(est))
+        return 0
     point = _trim_point(plant, args)
+    estimate = analyze_trim.linear_estimate_doc(plant, point.spec)
 
     doc = {
         "vehicle": plant.name,
@@ -225,12 +238,14 @@ def cmd_trim(args, out):
             n: ("deg" if u == "rad" else u)
             for n, u in zip(CONTROL_NAMES, CONTROL_UNITS, strict=True)
         },
+        **analyze_trim.point_doc(point),
+        "linear_estimate": estimate,
     }
     if args.json:
         json.dump(doc, out, indent=2)
         out.write("\n")
         return 0
-    out.write(f"{plant.name}\n{point.summary()}\n")
+    out.write(f"{plant.name}\n{point.summary()}\n" + analyze_trim.linear_estimate_text(estimate))
     return 0
 
 

@@ -590,9 +590,11 @@ class FixedWingPlant:
 
         ``kind == "state"``: the given state, u0 = the nominal trim's controls.  ``kind ==
         "trim"``: :func:`flight_sim.trim.trim` at the requested Mach or airspeed (default: the
-        vehicle file's nominal condition), altitude, bank (steady coordinated turn), γ and heading;
-        x0 at north = east = 0. Raises ValueError naming what is missing, TrimError with the reason
-        when not trimmable.
+        vehicle file's nominal condition), altitude and the trim condition of
+        :meth:`~flight_sim.initial_condition.InitialCondition.trim_keywords` (γ, heading, bank or
+        turn rate, sideslip, pull-up load factor, fixed throttle and what it frees); x0 at north =
+        east = 0. Raises ValueError naming what is missing, TrimError with the reason when not
+        trimmable.
         """
         if ic.kind == "state":
             return checked_state(self.STATE_NAMES, ic.state), trim_module.trim(self).controls
@@ -606,11 +608,7 @@ class FixedWingPlant:
             raise ValueError(
                 "initial.altitude_m is needed: the vehicle file has no nominal condition"
             )
-        kw: dict[str, Any] = dict(
-            gamma_rad=ic.flight_path_rad,
-            heading_rad=ic.heading_rad,
-            bank_rad=ic.bank_rad if ic.bank_rad != 0.0 else None,
-        )
+        kw: dict[str, Any] = ic.trim_keywords()
         if not math.isnan(ic.mach):
             spec = trim_module.spec_from_mach(self, ic.mach, h, **kw)
         else:

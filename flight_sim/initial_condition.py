@@ -4,8 +4,9 @@ u0)."""
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -25,9 +26,18 @@ class InitialCondition:
     mach : float           trim Mach [-]; NaN = use ``airspeed_mps`` or the vehicle's default
     altitude_m : float     trim altitude [m] (−z_ned); NaN = vehicle default (quadrotor: 0)
     bank_rad : float       bank of a steady coordinated turn [rad] (0: wings level)
-    flight_path_rad : float  flight-path angle γ [rad]
+    flight_path_rad : float  flight-path angle γ [rad] (the guess when ``solve_for == "gamma"``)
     heading_rad : float    initial heading ψ [rad] from north, positive east
+    turn_rate_radps : float  turn rate of a steady coordinated turn [rad/s] (0: not given; not
+                           with a bank)
+    sideslip_rad : float   sideslip of a steady straight sideslip [rad] (0: symmetric)
+    load_factor : float    load factor of a wings-level pull-up [-]; NaN = straight flight
+    throttle : float       fixed throttle [-] (a glide: 0); NaN = the trim solves for it
+    solve_for : str        "auto" | "throttle" | "gamma" | "airspeed" (``TrimSpec.solve_for``)
     state : tuple          the full plant state (``kind == "state"``), plant ``STATE_NAMES`` order
+
+    The trim fields are those of :class:`flight_sim.trim.TrimSpec` (docs/trim.md); the plant checks
+    their combination when it trims.
     """
 
     kind: str = "trim"
@@ -37,6 +47,11 @@ class InitialCondition:
     bank_rad: float = 0.0
     flight_path_rad: float = 0.0
     heading_rad: float = 0.0
+    turn_rate_radps: float = 0.0
+    sideslip_rad: float = 0.0
+    load_factor: float = math.nan
+    throttle: float = math.nan
+    solve_for: str = "auto"
     state: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:
@@ -51,6 +66,9 @@ class InitialCondition:
         ) in INITIAL:  # the declared limits (flight_sim.simulator_declarations); NaN = not given
             if s.kind == "float" and not math.isnan(getattr(self, s.name)):
                 s.check(getattr(self, s.name), "initial")
+        INITIAL["solve_for"].check(self.solve_for, "initial")
+        if self.bank_rad != 0.0 and self.turn_rate_radps != 0.0:
+            raise ValueError("give initial.bank_deg or initial.turn_rate_degps, not both")
 
     @classmethod
     def from_values(
@@ -63,10 +81,15 @@ class InitialCondition:
         bank_deg: float = 0.0,
         flight_path_deg: float = 0.0,
         heading_deg: float = 0.0,
+        turn_rate_degps: float = 0.0,
+        sideslip_deg: float = 0.0,
+        load_factor: float = 0.0,
+        throttle: float = -1.0,
+        solve_for: str = "auto",
         state: Iterable[float] = (),
     ) -> InitialCondition:
-        """From node-parameter values, where 0 (speeds) and −1 (altitude) mean "vehicle
-        default"."""
+        """From node-parameter values, where 0 (speeds, load factor) and −1 (altitude, throttle)
+        mean "not given" (the vehicle default, or the trim solves for it)."""
         return cls(
             kind=kind,
             airspeed_mps=airspeed_mps if airspeed_mps > 0 else math.nan,
@@ -75,8 +98,36 @@ class InitialCondition:
             bank_rad=math.radians(bank_deg),
             flight_path_rad=math.radians(flight_path_deg),
             heading_rad=math.radians(heading_deg),
+            turn_rate_radps=math.radians(turn_rate_degps),
+            sideslip_rad=math.radians(sideslip_deg),
+            load_factor=load_factor if load_factor > 0 else math.nan,
+            throttle=throttle if throttle >= 0 else math.nan,
+            solve_for=solve_for,
             state=tuple(float(v) for v in state),
         )
+
+    @classmethod
+    def from_parameters(cls, values: Mapping[str, Any]) -> InitialCondition:
+        """From the simulator node's parameter values ``{"initial.<file key>": value}`` (every
+        setting of :data:`flight_sim.simulator_declarations.INITIAL`; absent ones take their
+        "not given" value)."""
+        kw = {s.key: values[s.param] for s in INITIAL if s.param in values and s.key != "state"}
+        kw["state"] = tuple(values.get("initial.state", ()))
+        return cls.from_values(**kw)
+
+    def trim_keywords(self) -> dict[str, Any]:
+        """The :class:`flight_sim.trim.TrimSpec` keywords of this condition apart from speed and
+        altitude (γ, heading, turn, sideslip, pull-up, fixed throttle)."""
+        return {
+            "gamma_rad": self.flight_path_rad,
+            "heading_rad": self.heading_rad,
+            "bank_rad": self.bank_rad if self.bank_rad != 0.0 else None,
+            "turn_rate_radps": self.turn_rate_radps if self.turn_rate_radps != 0.0 else None,
+            "sideslip_rad": self.sideslip_rad,
+            "load_factor": None if math.isnan(self.load_factor) else self.load_factor,
+            "throttle": None if math.isnan(self.throttle) else self.throttle,
+            "solve_for": self.solve_for,
+        }
 
 
 def checked_state(

@@ -13,6 +13,8 @@ from flight_sim.settings import Setting, SettingGroup, markdown
 
 MODES = ("lockstep", "realtime")
 IC_KINDS = ("trim", "state")
+#: What a trim with a fixed throttle solves for instead (flight_sim.trim.TrimSpec.solve_for).
+SOLVE_FOR = ("auto", "throttle", "gamma", "airspeed")
 
 #: Integration rate: 10 kHz is 100x the 100 Hz every shipped scenario uses and about 8x slower than
 #: real time at the measured lockstep rate (1,200-1,300 steps/s); the core's former 100 kHz
@@ -190,6 +192,57 @@ INITIAL = SettingGroup(
             read_only=True,
         ),
         Setting(
+            "turn_rate_radps",
+            "rad/s",
+            "turn rate of a steady coordinated turn (instead of a bank; 0: not given)",
+            0.0,
+            min=-1.0,
+            max=1.0,
+            file_key="turn_rate_degps",
+            read_only=True,
+        ),
+        Setting(
+            "sideslip_rad",
+            "rad",
+            "sideslip of a steady straight sideslip (0: symmetric flight)",
+            0.0,
+            min=-math.radians(30.0),
+            max=math.radians(30.0),
+            file_key="sideslip_deg",
+            read_only=True,
+        ),
+        Setting(
+            "load_factor",
+            "-",
+            "load factor of a wings-level pull-up; not given = straight flight",
+            None,
+            min=0.0,
+            min_exclusive=True,
+            max=10.0,
+            read_only=True,
+            unset=0.0,
+        ),
+        Setting(
+            "throttle",
+            "-",
+            "fixed throttle (e.g. 0: a glide); not given = the trim solves for it",
+            None,
+            min=0.0,
+            max=1.0,
+            read_only=True,
+            unset=-1.0,
+        ),
+        Setting(
+            "solve_for",
+            "-",
+            "with a fixed throttle: gamma (flight_path_deg is then a guess) or airspeed; auto = "
+            "throttle, or gamma when the throttle is fixed",
+            "auto",
+            kind="str",
+            choices=SOLVE_FOR,
+            read_only=True,
+        ),
+        Setting(
             "state",
             "-",
             "full plant state (plant STATE_NAMES order) when kind = state",
@@ -215,11 +268,79 @@ TRIM_ALTITUDE_M = Setting(
     max=86000.0,
 )
 
+#: The trim request's conditions (flight_sim.trim.TrimSpec; flight-analyze's trim options). γ:
+#: ±60 deg (beyond it a "steady" climb is a zoom); sideslip ±30 deg (the validity ranges of the
+#: shipped data stop well inside); turn rate 1 rad/s (57 deg/s, beyond every fixed wing here);
+#: load factor up to 10 (a pull-up; 0 = zero-g is not a trim); throttle as the vehicle files'
+#: [0, 1] (each vehicle's own limits are checked by the trim).
+TRIM_GAMMA_RAD = Setting(
+    "gamma_rad",
+    "rad",
+    "air-relative flight-path angle (> 0 climbing; with a fixed throttle and solve_for = gamma: "
+    "the first guess)",
+    0.0,
+    min=-math.radians(60.0),
+    max=math.radians(60.0),
+    file_key="gamma_deg",
+)
+TRIM_SIDESLIP_RAD = Setting(
+    "sideslip_rad",
+    "rad",
+    "sideslip of a steady straight sideslip (> 0 air from the right; 0 = symmetric flight)",
+    0.0,
+    min=-math.radians(30.0),
+    max=math.radians(30.0),
+    file_key="sideslip_deg",
+)
+TRIM_TURN_RATE_RADPS = Setting(
+    "turn_rate_radps",
+    "rad/s",
+    "turn rate psi-dot of a steady coordinated turn (> 0 right turn; not with a bank)",
+    None,
+    min=-1.0,
+    max=1.0,
+    file_key="turn_rate_degps",
+)
+TRIM_LOAD_FACTOR = Setting(
+    "load_factor",
+    "-",
+    "load factor n of a wings-level pull-up (q = (n - cos gamma) g / V; 1 = straight flight)",
+    None,
+    min=0.0,
+    min_exclusive=True,
+    max=10.0,
+)
+TRIM_THROTTLE = Setting(
+    "throttle",
+    "-",
+    "fixed throttle (e.g. 0 for a glide): the trim then solves for gamma or the airspeed",
+    None,
+    min=0.0,
+    max=1.0,
+)
+TRIM_SOLVE_FOR = Setting(
+    "solve_for",
+    "-",
+    "the variable a trim solves for: throttle (gamma and airspeed given), gamma or airspeed "
+    "(with a fixed throttle); auto = throttle, or gamma when the throttle is fixed",
+    "auto",
+    kind="str",
+    choices=SOLVE_FOR,
+)
+
 TRIM = SettingGroup(
     "trim and nominal condition",
-    "Limits of a trim request (`flight_sim.trim.TrimSpec`) and "
-    "of a vehicle file's `nominal` section.",
-    (TRIM_ALTITUDE_M,),
+    "Limits of a trim request (`flight_sim.trim.TrimSpec`, the trim options of `flight-analyze`) "
+    "and of a vehicle file's `nominal` section.",
+    (
+        TRIM_ALTITUDE_M,
+        TRIM_GAMMA_RAD,
+        TRIM_SIDESLIP_RAD,
+        TRIM_TURN_RATE_RADPS,
+        TRIM_LOAD_FACTOR,
+        TRIM_THROTTLE,
+        TRIM_SOLVE_FOR,
+    ),
 )
 
 #: Every node process's scheduling (simulator and controllers; applied by

@@ -2,8 +2,9 @@
 Size: spec, residuals, bounds, initial guess and result of one least-squares problem, tied
 together by the layout of its unknowns (``_layout`` / ``_unpack``).
 
-Trim conditions (:class:`TrimSpec`), all at a given airspeed V_a [m/s], altitude h [m] and
-air-relative flight-path angle γ [rad] (γ > 0 climbing), heading ψ [rad]:
+Trim conditions (:class:`TrimSpec`; docs/trim.md), all at a given airspeed V_a [m/s] (or Mach, via
+:func:`spec_from_mach`), altitude h [m] and air-relative flight-path angle γ [rad] (γ > 0
+climbing), heading ψ [rad]:
 
 * **straight** flight (level when γ = 0, steady climb/descent otherwise) at a given sideslip β
   (default 0: symmetric flight).  With β ≠ 0 this is the seed's **steady sideslip** (seed 001,
@@ -14,25 +15,35 @@ air-relative flight-path angle γ [rad] (γ > 0 climbing), heading ψ [rad]:
   θ, cos φ cos θ); no aerodynamic side force, i.e. zero lateral specific force f_y = Y/m = 0 — the
   ball is centred).  For level turns the seed derives tan φ = ω u0/g and n = sec φ; the tests check
   these.
+* **pull-up** at a load factor n (wings level, the instant the flight path passes γ): body rate
+  q = γ̇ = (n − cos γ) g / V, ω_frd = (0, q, 0) (Stevens & Lewis, "Aircraft Control and
+  Simulation", 3rd ed., §3.6 "pull-up" trim; Etkin's steady pull-up at γ = 0: q = (n − 1) g/V);
+  the accelerations u̇, ẇ, q̇ vanish at that instant.
+* **glide or fixed throttle**: ``throttle`` holds δt (e.g. 0, the idle glide) and frees either γ
+  (``solve_for="gamma"``, the default then: the glide angle at the given speed) or V
+  (``solve_for="airspeed"``: the speed at the given γ); a trim whose throttle would leave its
+  limits names that limit and, where a glide is possible, the γ the aircraft flies with the
+  throttle held there.
 
-Unknowns and equations.  The state is built from (α, β, φ, θ, ω): body air velocity
-(V cos α cos β, V sin β, V sin α cos β) plus the steady wind in FRD, body rates from ω as above,
-position (0, 0, −h).  The residuals are the six rigid-body accelerations (u̇, v̇, ẇ [m/s²] scaled by
-1/g; ṗ, q̇, ṙ [rad/s²]), the flight-path constraint γ_a(state) − γ, and for a turn f_y/g.  Free
-variables: straight — α, θ, φ, δe, δa, δr, δt (7 = 7 equations); turn — α, β, θ, φ or ω, δe, δa,
-δr, δt (8 = 8).  The controls are bounded by the actuator limits
-(:class:`flight_sim.fixed_wing.ActuatorLimits`).
+Unknowns and equations.  The state is built from (α, β, φ, θ, ω, q, V, γ): body air velocity
+(V cos α cos β, V sin β, V sin α cos β) plus the steady wind in FRD, body rates from ω (turn) or q
+(pull-up) as above, position (0, 0, −h).  The residuals are the six rigid-body accelerations (u̇,
+v̇, ẇ [m/s²] scaled by 1/g; ṗ, q̇, ṙ [rad/s²]), the flight-path constraint γ_a(state) − γ, and for
+a turn f_y/g.  Free variables: straight and pull-up — α, θ, φ, δe, δa, δr, δt (7 = 7 equations);
+turn — α, β, θ, φ or ω, δe, δa, δr, δt (8 = 8); a fixed throttle swaps δt for γ or V.  The
+controls are bounded by the actuator limits (:class:`flight_sim.fixed_wing.ActuatorLimits`).
 
 A trim that cannot be reached is never returned as a point: :func:`solve_trim` gives a
 :class:`TrimResult` with ``ok = False`` and a reason naming the saturated control and its limit
 (e.g. "elevator saturates at -22.0 deg (lower limit)"), the data-range limit left (α, β, Mach), or
-the residual left; :func:`trim` raises :class:`TrimError` with that reason.
+the residual left; :func:`trim` raises :class:`TrimError` with that reason.  The seed's linear
+estimate (Cramer's rule) is :func:`flight_sim.trim_linear.linear_trim`.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -40,8 +51,8 @@ import numpy.typing as npt
 from scipy.optimize import least_squares
 
 from flight_sim import frames, rigid_body
-from flight_sim.aero.base import CONTROL_NAMES, CONTROL_UNITS
-from flight_sim.simulator_declarations import INITIAL, TRIM_ALTITUDE_M
+from flight_sim.aero.base import CONTROL_NAMES, CONTROL_UNITS, THROTTLE
+from flight_sim.simulator_declarations import INITIAL, SOLVE_FOR, TRIM
 
 #: Largest scaled residual accepted as a trim (accelerations / g, angular accelerations [rad/s²], γ
 #: [rad]).
@@ -82,23 +93,34 @@ def _finite(
         )
 
 
+def _declared(setting: Any, value: object) -> None:
+    """Check a TrimSpec field against its declaration (flight_sim.simulator_declarations.TRIM)."""
+    lo, hi = setting.bounds()
+    _finite(setting.name, value, lo, hi, lo_exclusive=setting.min_exclusive)
+
+
 @dataclass(frozen=True)
 class TrimSpec:
-    """What to trim for (SI, radians).
+    """What to trim for (SI, radians); limits from :data:`flight_sim.simulator_declarations.TRIM`.
 
     Attributes
     ----------
-    airspeed_mps : float      V_a > 0 [m/s]
-    altitude_m : float        h [m]
-    gamma_rad : float         air-relative flight-path angle [rad], |γ| < 60°
+    airspeed_mps : float      V_a > 0 [m/s] (with ``solve_for="airspeed"``: the first guess)
+    altitude_m : float        h [m], −5 km … 86 km (US76)
+    gamma_rad : float         air-relative flight-path angle [rad], |γ| ≤ 60° (with
+                              ``solve_for="gamma"``: the first guess)
     heading_rad : float       ψ [rad] (initial, for a turn)
-    sideslip_rad : float      β [rad] of straight flight (steady sideslip); |β| < 30°; 0 =
+    sideslip_rad : float      β [rad] of straight flight (steady sideslip); |β| ≤ 30°; 0 =
                               symmetric
     turn_rate_radps : float or None   ω = ψ̇ [rad/s] of a coordinated turn (> 0 right turn)
-    bank_rad : float or None  φ [rad] of a coordinated turn (> 0 right wing down), |φ| < 80°
+    bank_rad : float or None  φ [rad] of a coordinated turn (> 0 right wing down), |φ| ≤ 80°
+    load_factor : float or None  n [-] of a wings-level pull-up, 0 < n ≤ 10 (module docstring)
+    throttle : float or None  fixed throttle δt [-] (None: the trim solves for it)
+    solve_for : str           "throttle" | "gamma" | "airspeed" (or "auto": throttle, or gamma
+                              when ``throttle`` is given)
 
     At most one of ``turn_rate_radps`` / ``bank_rad``; a turn has ``sideslip_rad = 0`` (its β is an
-    unknown).
+    unknown); a pull-up is wings level, symmetric and not a turn.
     """
 
     airspeed_mps: float
@@ -108,17 +130,20 @@ class TrimSpec:
     sideslip_rad: float = 0.0
     turn_rate_radps: float | None = None
     bank_rad: float | None = None
+    load_factor: float | None = None
+    throttle: float | None = None
+    solve_for: str = "auto"
 
     def __post_init__(self) -> None:
         _finite("airspeed_mps", self.airspeed_mps, 0.0, None, lo_exclusive=True)
-        _finite("altitude_m", self.altitude_m, TRIM_ALTITUDE_M.min, TRIM_ALTITUDE_M.max)
-        _finite("gamma_rad", self.gamma_rad, -math.radians(60.0), math.radians(60.0))
+        _declared(TRIM["altitude_m"], self.altitude_m)
+        _declared(TRIM["gamma_rad"], self.gamma_rad)
         _finite("heading_rad", self.heading_rad)
-        _finite("sideslip_rad", self.sideslip_rad, -math.radians(30.0), math.radians(30.0))
+        _declared(TRIM["sideslip_rad"], self.sideslip_rad)
         if self.turn_rate_radps is not None and self.bank_rad is not None:
             raise ValueError("give turn_rate_radps or bank_rad, not both")
         if self.turn_rate_radps is not None:
-            _finite("turn_rate_radps", self.turn_rate_radps, -1.0, 1.0)
+            _declared(TRIM["turn_rate_radps"], self.turn_rate_radps)
         if self.bank_rad is not None:
             _finite(
                 "bank_rad", self.bank_rad, INITIAL["bank_rad"].min, INITIAL["bank_rad"].max
@@ -127,6 +152,31 @@ class TrimSpec:
             raise ValueError(
                 "a coordinated turn has no prescribed sideslip (sideslip_rad must be 0)"
             )
+        if self.load_factor is not None:
+            _declared(TRIM["load_factor"], self.load_factor)
+            if self.is_turn or self.sideslip_rad != 0.0:
+                raise ValueError(
+                    "load_factor is a wings-level pull-up: not with a turn (bank_rad, "
+                    "turn_rate_radps) or a sideslip"
+                )
+        if self.throttle is not None:
+            _declared(TRIM["throttle"], self.throttle)
+        if self.solve_for not in SOLVE_FOR:
+            raise ValueError(
+                f"solve_for must be one of {', '.join(SOLVE_FOR)}, got {self.solve_for!r}"
+            )
+        if self.solve_for == "auto":
+            object.__setattr__(self, "solve_for", "throttle" if self.throttle is None else "gamma")
+        if self.solve_for == "throttle" and self.throttle is not None:
+            raise ValueError(
+                "a fixed throttle frees gamma or the airspeed (solve_for='gamma' or 'airspeed'), "
+                "not the throttle"
+            )
+        if self.solve_for != "throttle" and self.throttle is None:
+            raise ValueError(
+                f"solve_for={self.solve_for!r} needs a fixed throttle (throttle=...): with the "
+                "throttle free, gamma and the airspeed are both given"
+            )
 
     @property
     def is_turn(self) -> bool:
@@ -134,22 +184,29 @@ class TrimSpec:
 
     @property
     def kind(self) -> str:
-        """'turn', 'sideslip' or 'straight'."""
+        """'turn', 'pull-up', 'sideslip' or 'straight'."""
         if self.is_turn:
             return "turn"
+        if self.load_factor is not None:
+            return "pull-up"
         return "sideslip" if self.sideslip_rad != 0.0 else "straight"
 
     def describe(self) -> str:
-        s = (
-            f"V = {self.airspeed_mps:.2f} m/s, h = {self.altitude_m:.0f} m, "
-            f"gamma = {math.degrees(self.gamma_rad):.2f} deg"
+        v = f"{self.airspeed_mps:.2f} m/s" + (" (guess)" if self.solve_for == "airspeed" else "")
+        gam = f"{math.degrees(self.gamma_rad):.2f} deg" + (
+            " (guess)" if self.solve_for == "gamma" else ""
         )
+        s = f"V = {v}, h = {self.altitude_m:.0f} m, gamma = {gam}"
         if self.turn_rate_radps is not None:
             s += f", turn rate {math.degrees(self.turn_rate_radps):.3f} deg/s"
         if self.bank_rad is not None:
             s += f", bank {math.degrees(self.bank_rad):.2f} deg"
         if self.sideslip_rad:
             s += f", sideslip {math.degrees(self.sideslip_rad):.2f} deg"
+        if self.load_factor is not None:
+            s += f", pull-up n = {self.load_factor:.3f}"
+        if self.throttle is not None:
+            s += f", throttle held at {self.throttle:g} (solving for {self.solve_for})"
         return s
 
 
@@ -171,6 +228,8 @@ class TrimPoint:
     density_override_kgpm3 : float or None
     load_factor : float          n = −F_z/(m g), F_z the non-gravity body-z force [-]
     residual : float             max |scaled residual| (see module docstring)
+    atmosphere_note : str        the plant's atmosphere: US76, or its density / sound-speed
+                                 overrides (``FixedWingPlant.atmosphere_note``)
     """
 
     spec: TrimSpec
@@ -191,6 +250,7 @@ class TrimPoint:
     density_override_kgpm3: float | None
     load_factor: float
     residual: float
+    atmosphere_note: str = ""
 
     def __post_init__(self) -> None:
         for name in ("state", "euler_state", "controls"):
@@ -216,10 +276,17 @@ class TrimPoint:
             )
         rho_src = "override" if self.density_override_kgpm3 is not None else "US76"
         lines.append(
+            f"  V {self.airspeed_mps:.3f} m/s  gamma {math.degrees(self.gamma_rad):.4f} deg  "
+            f"turn rate {math.degrees(self.turn_rate_radps):.4f} deg/s  "
+            f"q {math.degrees(float(self.euler_state[10])):.4f} deg/s"
+        )
+        lines.append(
             f"  Mach {self.mach:.4f}  qbar {self.qbar_pa:.1f} Pa  rho {self.rho_kgpm3:.5f} kg/m^3 "
             f"({rho_src})  "
             f"n {self.load_factor:.4f}  residual {self.residual:.2e}"
         )
+        if self.atmosphere_note and self.atmosphere_note != "US76":
+            lines.append(f"  atmosphere: {self.atmosphere_note}")
         return "\n".join(lines)
 
 
@@ -232,20 +299,44 @@ class TrimResult:
     point: TrimPoint | None = None
 
 
-def _build_state(plant, spec, alpha, beta, phi, theta, omega):
-    v = spec.airspeed_mps
+@dataclass(frozen=True)
+class _Vars:
+    """One value of the trim unknowns, with the given quantities filled in (SI, radians)."""
+
+    alpha: float
+    beta: float
+    phi: float
+    theta: float
+    omega: float  # turn rate ψ̇ [rad/s]
+    v: float  # airspeed [m/s]
+    gamma: float  # flight-path angle [rad]
+    controls: npt.NDArray[np.float64]
+
+
+def _pull_up_rate(plant, spec, v, gamma):
+    """q = γ̇ = (n − cos γ) g / V [rad/s] of a wings-level pull-up (module docstring); 0 when the
+    spec is not one."""
+    if spec.load_factor is None:
+        return 0.0
+    return (spec.load_factor - math.cos(gamma)) * plant.g_mps2 / v
+
+
+def _build_state(plant, spec, var):
+    v = var.v
+    phi, theta, omega = var.phi, var.theta, var.omega
     xe = np.zeros(12)
     xe[2] = -spec.altitude_m
     xe[3] = phi
     xe[4] = theta
     xe[5] = spec.heading_rad
-    ca, sa, cb, sb = math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta)
+    ca, sa = math.cos(var.alpha), math.sin(var.alpha)
+    cb, sb = math.cos(var.beta), math.sin(var.beta)
     v_air = np.array([v * ca * cb, v * sb, v * sa * cb])
     wind = plant.wind_ned_mps(0.0)
     dcm = frames.dcm_frd_from_ned_euler(phi, theta, spec.heading_rad)
     xe[6:9] = v_air + dcm @ wind
     xe[9] = -omega * math.sin(theta)
-    xe[10] = omega * math.sin(phi) * math.cos(theta)
+    xe[10] = omega * math.sin(phi) * math.cos(theta) + _pull_up_rate(plant, spec, v, var.gamma)
     xe[11] = omega * math.cos(phi) * math.cos(theta)
     return xe, dcm, v_air
 
@@ -253,15 +344,17 @@ def _build_state(plant, spec, alpha, beta, phi, theta, omega):
 def _layout(spec):
     """Names of the free variables for this spec."""
     if not spec.is_turn:
-        return ("alpha", "theta", "phi", "elevator", "aileron", "rudder", "throttle")
-    third = "phi" if spec.turn_rate_radps is not None else "omega"
-    return ("alpha", "beta", "theta", third, "elevator", "aileron", "rudder", "throttle")
+        names = ["alpha", "theta", "phi", "elevator", "aileron", "rudder", "throttle"]
+    else:
+        third = "phi" if spec.turn_rate_radps is not None else "omega"
+        names = ["alpha", "beta", "theta", third, "elevator", "aileron", "rudder", "throttle"]
+    if spec.throttle is not None:
+        names[names.index("throttle")] = "gamma" if spec.solve_for == "gamma" else "airspeed"
+    return tuple(names)
 
 
 def _unpack(spec, names, z):
     d = dict(zip(names, z, strict=True))
-    alpha = d["alpha"]
-    theta = d["theta"]
     if spec.is_turn:
         beta = d["beta"]
         if spec.turn_rate_radps is not None:
@@ -270,19 +363,29 @@ def _unpack(spec, names, z):
             omega, phi = d["omega"], spec.bank_rad
     else:
         beta, omega, phi = spec.sideslip_rad, 0.0, d["phi"]
-    u = np.array([d["elevator"], d["aileron"], d["rudder"], d["throttle"]])
-    return alpha, beta, phi, theta, omega, u
+    throttle = d["throttle"] if spec.throttle is None else spec.throttle
+    u = np.array([d["elevator"], d["aileron"], d["rudder"], throttle])
+    return _Vars(
+        alpha=d["alpha"],
+        beta=beta,
+        phi=phi,
+        theta=d["theta"],
+        omega=omega,
+        v=d.get("airspeed", spec.airspeed_mps),
+        gamma=d.get("gamma", spec.gamma_rad),
+        controls=u,
+    )
 
 
 def _residuals(plant, spec, names, z, xdot):
-    alpha, beta, phi, theta, omega, u = _unpack(spec, names, z)
-    xe, dcm, v_air = _build_state(plant, spec, alpha, beta, phi, theta, omega)
+    var = _unpack(spec, names, z)
+    xe, dcm, v_air = _build_state(plant, spec, var)
     x = rigid_body.state_from_euler_state(xe)
-    plant.rhs(0.0, x, u, xdot)
+    plant.rhs(0.0, x, var.controls, xdot)
     g = plant.g_mps2
     res = [xdot[7] / g, xdot[8] / g, xdot[9] / g, xdot[10], xdot[11], xdot[12]]
     v_air_ned = dcm.T @ v_air
-    res.append(math.asin(max(-1.0, min(1.0, -v_air_ned[2] / spec.airspeed_mps))) - spec.gamma_rad)
+    res.append(math.asin(max(-1.0, min(1.0, -v_air_ned[2] / var.v))) - var.gamma)
     if spec.is_turn:
         # Lateral specific force f_y = v̇ + (r u − p w) − g_y  (non-gravity side force / m).
         f_y = xdot[8] + (xe[11] * xe[6] - xe[9] * xe[8]) - g * dcm[1, 2]
@@ -290,15 +393,19 @@ def _residuals(plant, spec, names, z, xdot):
     return np.array(res)
 
 
-def _bounds(plant, names):
+def _bounds(plant, spec, names):
     act = plant.actuators
     lo, hi = [], []
+    gamma = TRIM["gamma_rad"]
     wide = {
         "alpha": (-math.radians(30.0), math.radians(30.0)),
         "beta": (-math.radians(30.0), math.radians(30.0)),
         "theta": (-math.radians(85.0), math.radians(85.0)),
         "phi": (-math.radians(85.0), math.radians(85.0)),
         "omega": (-1.0, 1.0),
+        "gamma": (gamma.min, gamma.max),
+        # A speed search from a third to three times the guess: beyond that the guess is not one.
+        "airspeed": (spec.airspeed_mps / 3.0, 3.0 * spec.airspeed_mps),
     }
     for n in names:
         if n in CONTROL_NAMES:
@@ -333,6 +440,8 @@ def _initial_guess(plant, spec, names, lo, hi):
         "aileron": 0.0,
         "rudder": 0.0,
         "throttle": 0.5,
+        "gamma": spec.gamma_rad,
+        "airspeed": v,
     }
     z0 = np.array([guess[n] for n in names])
     # Keep the guess strictly inside the bounds.
@@ -341,7 +450,8 @@ def _initial_guess(plant, spec, names, lo, hi):
 
 
 def _saturation_reason(plant, names, z, lo, hi):
-    msgs = []
+    """(messages, names of the saturated controls) for the unknowns at a bound."""
+    msgs, saturated = [], []
     for i, n in enumerate(names):
         tol = 1e-6 * max(1.0, hi[i] - lo[i])
         if n in CONTROL_NAMES:
@@ -350,12 +460,36 @@ def _saturation_reason(plant, names, z, lo, hi):
                 if abs(z[i] - bound) <= tol:
                     val = f"{math.degrees(bound):.1f} deg" if unit_rad else f"{bound:g}"
                     msgs.append(f"{n} saturates at {val} ({which} limit)")
+                    saturated.append((n, float(bound)))
         else:
             for bound in (lo[i], hi[i]):
                 if abs(z[i] - bound) <= tol:
-                    val = f"{math.degrees(bound):.1f} deg" if n != "omega" else f"{bound:g} rad/s"
+                    if n == "omega":
+                        val = f"{bound:g} rad/s"
+                    elif n == "airspeed":
+                        val = f"{bound:.1f} m/s"
+                    else:
+                        val = f"{math.degrees(bound):.1f} deg"
                     msgs.append(f"{n} reaches the trim search bound {val}")
-    return msgs
+    return msgs, saturated
+
+
+def _held_throttle_hint(plant, spec, throttle):
+    """With the throttle held at a limit it saturated at: the γ the aircraft flies there, as a
+    clause for the failure reason ("" when that trim fails too)."""
+    try:
+        alt = replace(spec, throttle=throttle, solve_for="gamma")
+    except ValueError:
+        return ""
+    r = solve_trim(plant, alt)
+    if not r.ok or r.point is None:
+        return ""
+    return (
+        f"; with the throttle held at {throttle:g} the steady flight path at this speed is "
+        f"gamma = {math.degrees(r.point.gamma_rad):.2f} deg (TrimSpec(throttle={throttle:g}) or "
+        f"--throttle {throttle:g} frees gamma; solve_for='airspeed' or --solve-for airspeed "
+        "frees the speed instead)"
+    )
 
 
 def solve_trim(
@@ -380,7 +514,15 @@ def solve_trim(
     TrimResult  (``ok`` with ``point``, or not ``ok`` with ``reason`` — never a wrong point)
     """
     names = _layout(spec)
-    lo, hi = _bounds(plant, names)
+    lo, hi = _bounds(plant, spec, names)
+    if spec.throttle is not None:
+        t_lo, t_hi = plant.actuators.lower[THROTTLE], plant.actuators.upper[THROTTLE]
+        if not t_lo <= spec.throttle <= t_hi:
+            return TrimResult(
+                False,
+                f"throttle {spec.throttle:g} is outside the vehicle's throttle limits "
+                f"[{t_lo:g}, {t_hi:g}]",
+            )
     z0 = _initial_guess(plant, spec, names, lo, hi)
     if initial:
         for k, v in initial.items():
@@ -412,17 +554,21 @@ def solve_trim(
     res = fun(z)
     worst = float(np.max(np.abs(res)))
     if not np.isfinite(worst) or worst > tol:
-        sat = _saturation_reason(plant, names, z, lo, hi)
+        sat, saturated = _saturation_reason(plant, names, z, lo, hi)
         if sat:
             reason = f"trim not reachable at {where}: " + "; ".join(sat)
+            held = [b for n, b in saturated if n == "throttle"]
+            if held and spec.throttle is None:
+                reason += _held_throttle_hint(plant, spec, held[0])
         else:
             reason = (
                 f"trim not found at {where}: residual {worst:.3g} left "
                 f"(no control saturated; {sol.message})"
             )
         return TrimResult(False, reason)
-    alpha, beta, phi, theta, omega, u = _unpack(spec, names, z)
-    xe, dcm, v_air = _build_state(plant, spec, alpha, beta, phi, theta, omega)
+    var = _unpack(spec, names, z)
+    u = var.controls
+    xe, dcm, v_air = _build_state(plant, spec, var)
     x = rigid_body.state_from_euler_state(xe)
     status = plant.check_validity(x)
     if not status.ok:
@@ -433,19 +579,19 @@ def solve_trim(
     force, _, _ = plant.forces_moments(x, u)
     load_factor = -force[2] / (plant.mass_props.mass_kg * plant.g_mps2)
     v_air_ned = dcm.T @ v_air
-    gamma = math.asin(-v_air_ned[2] / spec.airspeed_mps)
+    gamma = math.asin(-v_air_ned[2] / var.v)
     point = TrimPoint(
         spec=spec,
         state=x,
         euler_state=xe,
         controls=u,
-        alpha_rad=alpha,
+        alpha_rad=var.alpha,
         beta_rad=air.beta_rad,
-        phi_rad=phi,
-        theta_rad=theta,
+        phi_rad=var.phi,
+        theta_rad=var.theta,
         psi_rad=spec.heading_rad,
         gamma_rad=gamma,
-        turn_rate_radps=omega,
+        turn_rate_radps=var.omega,
         airspeed_mps=air.airspeed_mps,
         mach=air.mach,
         qbar_pa=air.qbar_pa,
@@ -453,6 +599,7 @@ def solve_trim(
         density_override_kgpm3=plant.density_override_kgpm3,
         load_factor=float(load_factor),
         residual=worst,
+        atmosphere_note=plant.atmosphere_note(),
     )
     return TrimResult(True, "", point)
 

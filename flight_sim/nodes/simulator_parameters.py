@@ -42,16 +42,7 @@ def settings_from_parameters(p):
         mode=p["mode"],
         command_timeout_s=p["command_timeout_s"],
         lockstep_controllers=tuple(p["lockstep_controllers"]),
-        initial=InitialCondition.from_values(
-            kind=p["initial.kind"],
-            airspeed_mps=p["initial.airspeed_mps"],
-            mach=p["initial.mach"],
-            altitude_m=p["initial.altitude_m"],
-            bank_deg=p["initial.bank_deg"],
-            flight_path_deg=p["initial.flight_path_deg"],
-            heading_deg=p["initial.heading_deg"],
-            state=tuple(p["initial.state"]),
-        ),
+        initial=InitialCondition.from_parameters(p),
         wind_ned_mps=tuple(p["wind_ned_mps"]),
         stop_at_s=p["stop_at_s"],
     )

@@ -26,7 +26,19 @@ from flight_sim.simulator_declarations import INITIAL, RATE_HZ, SIMULATOR
 #: simulator-section keys (node parameter names; declared in
 #: :mod:`flight_sim.simulator_declarations`).
 _SIM_KEYS = ("rate_hz", "command_timeout_s", "startup_timeout_s", "publish_every", "wind_ned_mps")
-_IC_KEYS = ("airspeed_mps", "mach", "altitude_m", "bank_rad", "flight_path_rad", "heading_rad")
+_IC_KEYS = (
+    "airspeed_mps",
+    "mach",
+    "altitude_m",
+    "bank_rad",
+    "flight_path_rad",
+    "heading_rad",
+    "turn_rate_radps",
+    "sideslip_rad",
+    "load_factor",
+    "throttle",
+    "solve_for",
+)
 
 
 def _read_simulator(r):
