@@ -112,7 +112,8 @@ class InitialCondition:
         setting of :data:`flight_sim.simulator_declarations.INITIAL`; absent ones take their
         "not given" value)."""
         kw = {s.key: values[s.param] for s in INITIAL if s.param in values and s.key != "state"}
-        kw["state"] = tuple(values.get("initial.state", ()))
+        state = tuple(values.get("initial.state") or ())
+        kw["state"] = () if state == tuple(INITIAL["state"].unset) else state
         return cls.from_values(**kw)
 
     def trim_keywords(self) -> dict[str, Any]:
