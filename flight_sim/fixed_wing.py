@@ -25,13 +25,14 @@ Air-relative velocity ``v_a = v_frd − R_E^B w_ned`` (steady wind ``w_ned`` [m/
 u_a), β = asin(v_a/V_a); ρ, a and p from the US Standard Atmosphere 1976
 (:func:`flight_sim.atmosphere.us76`) at h = −z_ned over its whole range −5 km … 86 km, from the
 piecewise-cubic table of :mod:`flight_sim.atmosphere_kernel` (nodes on every layer boundary;
-relative error below 1e-8 in ρ and p, a exact).
+relative error below 1.1e-8 in ρ and p, 1e-11 in a).
 ``density_override_kgpm3`` replaces ρ by a constant (Etkin's 747 data use ρ = 0.3045 kg/m³ at
 40,000 ft where US76 gives 0.3027).  A data set given at one flight condition is a *frozen*
 atmosphere: ``sound_speed_override_mps`` fixes a too (the vehicle file's ``atmosphere`` section
 sets it to US76 a at the nominal altitude unless given), so Mach does not change with altitude and
 the full 12-state linearization agrees with the 4-state forms of the same data (with ρ frozen and a
-from US76 the Mach derivatives coupled the altitude mode in: 1.6 % in damping).  p stays US76.
+from US76 the Mach derivatives coupled the altitude mode into the phugoid: 0.9 % in its damping
+for the 747's data moved to 6 km, up to 1.6 % for the aircraft of issue 13).  p stays US76.
 Results say which atmosphere they used (:meth:`FixedWingPlant.atmosphere_note`).
 
 The α̇ terms (implicit, solved exactly)

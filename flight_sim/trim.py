@@ -486,9 +486,9 @@ def _held_throttle_hint(plant, spec, throttle):
         return ""
     return (
         f"; with the throttle held at {throttle:g} the steady flight path at this speed is "
-        f"gamma = {math.degrees(r.point.gamma_rad):.2f} deg (TrimSpec(throttle={throttle:g}) or "
-        f"--throttle {throttle:g} frees gamma; solve_for='airspeed' or --solve-for airspeed "
-        "frees the speed instead)"
+        f"gamma = {math.degrees(r.point.gamma_rad):.2f} deg (a held throttle frees gamma: "
+        f"TrimSpec(throttle={throttle:g}), --throttle {throttle:g}, initial.throttle: "
+        f"{throttle:g}; solve_for airspeed frees the speed instead)"
     )
 
 
