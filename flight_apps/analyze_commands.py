@@ -204,7 +204,8 @@ def cmd_trim(args, out):
         return 0
     if args.method == "linear":
         v, h, _ = _condition(plant, args)
-        est = analyze_trim.linear_estimate_doc(plant, analyze_trim.trim_spec(args, v, h))
+        spec = analyze_trim.trim_spec(args, v, h, plant.nominal)
+        est = analyze_trim.linear_estimate_doc(plant, spec)
         if "error" in est:
             raise CliError(est["error"])
         if args.json:

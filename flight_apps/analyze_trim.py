@@ -50,10 +50,19 @@ def add_trim_options(parser):
     TRIM["solve_for"].add_argument(grp, "--solve-for", default=None)
 
 
-def trim_keywords(args):
+def trim_keywords(args, nominal=None):
     """The :class:`flight_sim.trim.TrimSpec` keywords of the parsed options (SI), checked against
-    their declarations (a :class:`flight_sim.settings.SettingError` names the option)."""
+    their declarations (a :class:`flight_sim.settings.SettingError` names the option).  Without
+    any of --gamma-*, --throttle, --solve-for the flight-path group is the vehicle's ``nominal``
+    one (a :class:`flight_sim.fixed_wing_data.NominalCondition`), when given."""
     kw = {}
+    if nominal is not None:
+        kw.update(nominal.flight_path_keywords())
+    if any(
+        getattr(args, k, None) is not None
+        for k in ("gamma_file_units", "gamma_si", "throttle", "solve_for")
+    ):
+        kw = {}
     for stem, setting in _ANGLE_OPTIONS:
         deg = getattr(args, f"{stem}_file_units", None)
         rad = getattr(args, f"{stem}_si", None)
@@ -76,12 +85,14 @@ def trim_keywords(args):
     return kw
 
 
-def trim_spec(args, airspeed_mps, altitude_m):
+def trim_spec(args, airspeed_mps, altitude_m, nominal=None):
     """The :class:`flight_sim.trim.TrimSpec` of the options at the given speed [m/s] and altitude
-    [m] (ValueError naming what is wrong)."""
+    [m], the flight-path group defaulting to ``nominal``'s (ValueError naming what is wrong)."""
     from flight_sim.trim import TrimSpec  # numba: see analyze_commands
 
-    return TrimSpec(airspeed_mps=airspeed_mps, altitude_m=altitude_m, **trim_keywords(args))
+    return TrimSpec(
+        airspeed_mps=airspeed_mps, altitude_m=altitude_m, **trim_keywords(args, nominal)
+    )
 
 
 def trim_point(plant, args, airspeed_mps, altitude_m):
@@ -89,7 +100,7 @@ def trim_point(plant, args, airspeed_mps, altitude_m):
     :class:`flight_sim.trim.TrimError` with the reason)."""
     from flight_sim import trim  # numba: see analyze_commands
 
-    return trim.trim(plant, trim_spec(args, airspeed_mps, altitude_m))
+    return trim.trim(plant, trim_spec(args, airspeed_mps, altitude_m, plant.nominal))
 
 
 def linear_estimate_doc(plant, spec):

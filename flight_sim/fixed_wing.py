@@ -610,6 +610,8 @@ class FixedWingPlant:
                 "initial.altitude_m is needed: the vehicle file has no nominal condition"
             )
         kw: dict[str, Any] = ic.trim_keywords()
+        if nominal is not None and not ic.gives_flight_path:
+            kw.update(nominal.flight_path_keywords())  # the vehicle file's γ, throttle, solve_for
         if not math.isnan(ic.mach):
             spec = trim_module.spec_from_mach(self, ic.mach, h, **kw)
         else:

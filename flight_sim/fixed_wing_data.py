@@ -8,6 +8,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -165,7 +166,22 @@ class ValidityStatus:
 
 @dataclass(frozen=True)
 class NominalCondition:
-    """The vehicle file's nominal flight condition (default for trim and analysis tools)."""
+    """The vehicle file's nominal flight condition (default for trim and analysis tools).
+
+    ``altitude_m`` [m], ``airspeed_mps`` [m/s]; the flight-path group (docs/trim.md):
+    ``gamma_rad`` [rad], ``throttle`` [-] (None: the trim solves for it), ``solve_for``.
+    """
 
     altitude_m: float
     airspeed_mps: float
+    gamma_rad: float = 0.0
+    throttle: float | None = None
+    solve_for: str = "auto"
+
+    def flight_path_keywords(self) -> dict[str, Any]:
+        """The :class:`flight_sim.trim.TrimSpec` keywords of the flight-path group."""
+        return {
+            "gamma_rad": self.gamma_rad,
+            "throttle": self.throttle,
+            "solve_for": self.solve_for,
+        }

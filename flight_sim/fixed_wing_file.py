@@ -28,7 +28,7 @@ from flight_sim.atmosphere import us76
 from flight_sim.config import ConfigError, ConfigReader
 from flight_sim.fixed_wing import FixedWingPlant
 from flight_sim.fixed_wing_data import ActuatorLimits, NominalCondition, ValidityRange
-from flight_sim.simulator_declarations import TRIM_ALTITUDE_M
+from flight_sim.trim import TrimSpec
 
 AERO_MODELS = ("coefficient", "stability_derivative")
 
@@ -131,8 +131,20 @@ def load(reader: ConfigReader) -> FixedWingPlant:
     nominal = None
     if reader.has("nominal"):
         nr = reader.section("nominal")
-        nominal = NominalCondition(TRIM_ALTITUDE_M.read(nr), vd.read(vd.NOMINAL_AIRSPEED_MPS, nr))
+        values = {s.name: vd.read(s, nr, s.default) for s in vd.NOMINAL}
+        for required in ("altitude_m", "airspeed_mps"):
+            if values[required] is None:
+                raise nr.error(vd.NOMINAL[required].key, "missing required key")
         nr.finish()
+        nominal = NominalCondition(**values)
+        try:  # the flight-path group as a trim request would take it (one clear line if not)
+            TrimSpec(
+                airspeed_mps=nominal.airspeed_mps,
+                altitude_m=nominal.altitude_m,
+                **nominal.flight_path_keywords(),
+            )
+        except ValueError as exc:
+            raise nr.error(None, str(exc)) from None
     if rho_override is not None and a_override is None and nominal is not None:
         # Data given at one flight condition: freeze a with ρ (flight_sim.fixed_wing, "Air data").
         a_override = float(us76(nominal.altitude_m).a)

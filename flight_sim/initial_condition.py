@@ -116,6 +116,16 @@ class InitialCondition:
         kw["state"] = () if state == tuple(INITIAL["state"].unset) else state
         return cls.from_values(**kw)
 
+    @property
+    def gives_flight_path(self) -> bool:
+        """True when the flight-path group (γ, fixed throttle, solve_for) is given; else a
+        vehicle's nominal condition supplies it (docs/trim.md)."""
+        return (
+            self.flight_path_rad != 0.0
+            or not math.isnan(self.throttle)
+            or self.solve_for != "auto"
+        )
+
     def trim_keywords(self) -> dict[str, Any]:
         """The :class:`flight_sim.trim.TrimSpec` keywords of this condition apart from speed and
         altitude (γ, heading, turn, sideslip, pull-up, fixed throttle)."""

@@ -618,7 +618,8 @@ def trim(plant: FixedWingLike, spec: TrimSpec | None = None, **spec_kw: Any) -> 
     inside).
 
     ``trim(plant, TrimSpec(...))`` or ``trim(plant, airspeed_mps=..., altitude_m=..., ...)``; with
-    neither, the plant's nominal condition (``plant.nominal``) in straight and level flight.
+    neither, the plant's nominal condition (``plant.nominal``: speed, altitude and its flight-path
+    group γ, throttle, solve_for), straight and wings level.
     """
     if spec is None:
         if not spec_kw:
@@ -627,7 +628,11 @@ def trim(plant: FixedWingLike, spec: TrimSpec | None = None, **spec_kw: Any) -> 
                 raise ValueError(
                     "no trim condition given and the vehicle file has no 'nominal' section"
                 )
-            spec_kw = {"airspeed_mps": nominal.airspeed_mps, "altitude_m": nominal.altitude_m}
+            spec_kw = {
+                "airspeed_mps": nominal.airspeed_mps,
+                "altitude_m": nominal.altitude_m,
+                **nominal.flight_path_keywords(),
+            }
         spec = TrimSpec(**spec_kw)
     elif spec_kw:
         raise ValueError("give a TrimSpec or keyword arguments, not both")

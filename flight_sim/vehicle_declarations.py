@@ -19,7 +19,12 @@ from typing import Any
 from flight_sim.config import ConfigReader
 from flight_sim.constants import G0_MPS2, G0_SEED_MPS2, RHO0_SL_KGPM3
 from flight_sim.settings import Setting, SettingGroup, markdown
-from flight_sim.simulator_declarations import TRIM_ALTITUDE_M
+from flight_sim.simulator_declarations import (
+    TRIM_ALTITUDE_M,
+    TRIM_GAMMA_RAD,
+    TRIM_SOLVE_FOR,
+    TRIM_THROTTLE,
+)
 
 _MISSING = object()
 
@@ -302,8 +307,9 @@ NOMINAL_AIRSPEED_MPS = Setting(
 
 NOMINAL = SettingGroup(
     "vehicle: fixed_wing nominal",
-    "The optional `nominal` section: the condition the vehicle is trimmed at by default.",
-    (TRIM_ALTITUDE_M, NOMINAL_AIRSPEED_MPS),
+    "The optional `nominal` section: the condition the vehicle is trimmed at by default "
+    "(flight path, fixed throttle and what it frees as in docs/trim.md).",
+    (TRIM_ALTITUDE_M, NOMINAL_AIRSPEED_MPS, TRIM_GAMMA_RAD, TRIM_THROTTLE, TRIM_SOLVE_FOR),
 )
 
 COEFFICIENT_AERO = SettingGroup(

@@ -322,3 +322,46 @@ def test_cli_trim_options_and_linear_estimate(capsys):
         "modes", "--vehicle", "b747_cruise", "--airspeed", "230", "--load-factor", "1.2"
     )
     assert rc == 0 and "pull-up n = 1.200" in text
+
+
+def _vehicle_file(tmp_path, nominal_extra):
+    import yaml
+
+    from flight_sim.vehicle import vehicle_path
+
+    data = yaml.safe_load(open(vehicle_path("b747_cruise")).read())
+    data["nominal"].update(nominal_extra)
+    path = tmp_path / "b747_variant.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return str(path)
+
+
+def test_vehicle_file_nominal_flight_path_is_the_default_trim(tmp_path, b747):
+    """A vehicle file's ``nominal`` section may give the flight-path group (an idle glide here):
+    trim(plant), the simulator's default initial condition and flight-analyze use it; an option
+    or an initial-condition value of the group replaces it."""
+    path = _vehicle_file(tmp_path, {"throttle": 0.0})
+    plant = load_vehicle(path)
+    idle = trim(b747, TrimSpec(airspeed_mps=V0, altitude_m=H0, throttle=0.0))
+    assert trim(plant).gamma_rad == pytest.approx(idle.gamma_rad, abs=1e-9)
+    x0, u0 = plant.initial_state_and_inputs(InitialCondition())
+    assert u0[3] == 0.0 and np.allclose(x0[3:], idle.state[3:], atol=1e-9)
+    _, u_level = plant.initial_state_and_inputs(InitialCondition(flight_path_rad=0.01))
+    assert u_level[3] > 0.2  # γ given: the throttle is solved for again
+    rc, text = _cli("trim", "--vehicle", path, "--json")
+    assert rc == 0 and json.loads(text)["gamma_deg"] == pytest.approx(
+        math.degrees(idle.gamma_rad), abs=1e-6
+    )
+    rc, text = _cli("trim", "--vehicle", path, "--gamma-deg", "0", "--json")
+    assert rc == 0 and json.loads(text)["gamma_deg"] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_vehicle_file_nominal_flight_path_is_checked(tmp_path):
+    from flight_sim.config import ConfigError
+
+    with pytest.raises(ConfigError) as info:
+        load_vehicle(_vehicle_file(tmp_path, {"solve_for": "airspeed"}))
+    assert info.value.key == "nominal" and "needs a fixed throttle" in str(info.value)
+    with pytest.raises(ConfigError) as info:
+        load_vehicle(_vehicle_file(tmp_path, {"gamma_deg": 75.0}))
+    assert info.value.key == "nominal.gamma_deg" and "out of range" in str(info.value)
