@@ -241,7 +241,7 @@ def test_plant_atmosphere_and_validity_cover_86_km():
     from flight_sim.vehicle import load_vehicle
 
     plant = load_vehicle("b747_cruise").with_density_override(None)
-    for h in (40_000.0, 60_000.0, 85_999.0):
+    for h in (11_019.0, 40_000.0, 60_000.0, 85_999.0):  # 11,019 m: the former table's 2.5e-5
         rho, a, p = plant.atmosphere(h)
         s = us76(h)
         assert (rho, a, p) == pytest.approx((s.rho, s.a, s.p), rel=1e-6)
