@@ -206,9 +206,7 @@ class LockstepParticipant:
         # non-participant controller may be any process and is not waited for)
         awaited = {"simulator", "analysis"} | {name for name, _every in self.participants}
         waiting = [p.name for p in self.procs if p.name in awaited and p.name not in names]
-        for topic in self.setpoints.topics():
-            if n.count_subscribers(topic) < 1:
-                waiting.append(f"a subscriber on {topic}")
+        waiting += self.setpoints.unmatched(n)
         if self.expect_recorder:
             for topic in (
                 "/odom",

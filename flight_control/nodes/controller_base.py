@@ -10,8 +10,10 @@ A controller node
   construction (an earlier version assembled it from ``odom`` + ``aero/air_data`` + ``actuators``:
   three deliveries per frame and controller, which made lockstep 2-3 times slower);
 * subscribes to its setpoint topics (std_msgs/Float64, or geometry_msgs/PointStamped for the
-  quadrotor; reliable, transient-local depth 1 so a late joiner gets the present value), created
-  before the state subscriptions;
+  quadrotor; reliable, volatile, depth 1: both ``ros2 topic pub`` and a latched publisher match,
+  a controller started after the last publication holds its engagement value until the next one,
+  :mod:`flight_ros.qos`; a publisher that cannot match is reported and counted), created before
+  the state subscriptions;
 * publishes only its own channel(s) on ``actuator_cmd`` (sensor_msgs/JointState, ``name`` =
   channels, ``position`` = values [rad, fraction or rad/s], ``header.stamp`` = t_k of the state
   answered, ``header.frame_id`` = the participant name, default the node name) - the lockstep
@@ -42,8 +44,9 @@ import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PointStamped
 from rclpy.clock import Clock, ClockType
+from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import qos_policy_name_from_kind
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
@@ -54,25 +57,17 @@ from flight_control.nodes.controller_gains import declare_gain_parameters, on_se
 from flight_control.nodes.controller_sample import sample_from_state, sample_problem, state_problem
 from flight_control.settings import CONTROLLER
 from flight_ros import cdr_joint_state as cdr
-from flight_ros import parameters
+from flight_ros import parameters, qos
 from flight_ros import ros_convert as rc
 from flight_ros.log_limit import LogRateLimiter
 from flight_sim import rigid_body
 from flight_sim.simtime import NS_PER_S
 
-STATE_QOS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST,
-    depth=20,
-    reliability=ReliabilityPolicy.RELIABLE,
-    durability=DurabilityPolicy.VOLATILE,
-)
-#: Setpoints: the latest value matters, also for a node that starts later.
-SETPOINT_QOS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST,
-    depth=1,
-    reliability=ReliabilityPolicy.RELIABLE,
-    durability=DurabilityPolicy.TRANSIENT_LOCAL,
-)
+#: ``aero/state``: as the simulator publishes it (reliable, volatile, depth 20).
+STATE_QOS = qos.COMMAND_QOS
+#: Setpoints: reliable + volatile, which both ``ros2 topic pub`` (volatile) and a latched
+#: (transient-local) publisher match; what a late joiner misses: :mod:`flight_ros.qos`.
+SETPOINT_QOS = qos.SETPOINT_SUB_QOS
 
 _COMPLETE = 1  # one aero/state message is a complete sample
 
@@ -124,17 +119,19 @@ class ControllerNode(Node):
         self.setpoints = {s.name: None for s in self.SETPOINTS}
         self._fast = []
         for s in self.SETPOINTS:  # created before the state subscriptions (executor order)
-            if s.kind == "point":
-                self._fast.append(
-                    self.create_subscription(
-                        PointStamped, s.topic, self._setpoint_cb(s), SETPOINT_QOS
-                    )
+            msg_type = PointStamped if s.kind == "point" else Float64
+            self._fast.append(
+                self.create_subscription(
+                    msg_type,
+                    s.topic,
+                    self._setpoint_cb(s),
+                    SETPOINT_QOS,
+                    event_callbacks=SubscriptionEventCallbacks(
+                        incompatible_qos=self._incompatible_cb(s.topic)
+                    ),
                 )
-            else:
-                self._fast.append(
-                    self.create_subscription(Float64, s.topic, self._setpoint_cb(s), SETPOINT_QOS)
-                )
-        self.pub_cmd = self.create_publisher(JointState, "actuator_cmd", STATE_QOS)
+            )
+        self.pub_cmd = self.create_publisher(JointState, "actuator_cmd", qos.COMMAND_QOS)
         # One message per frame carries the whole sample (state, air data, applied actuators): one
         # wake-up and one delivery per frame instead of three (docs/topics.md, "Controller nodes").
         # raw: read from the CDR bytes (flight_ros.cdr_joint_state), rclpy's deserializer as
@@ -221,6 +218,25 @@ class ControllerNode(Node):
                 self.setpoints[spec.name] = value
             except Exception as exc:
                 self.refuse("setpoint", f"setpoint refused: {exc}")
+
+        return cb
+
+    def _incompatible_cb(self, topic):
+        """A publisher on ``topic`` whose QoS cannot match (e.g. best effort): refused, counted
+        under ``setpoint_qos`` and reported with what the subscription requests."""
+
+        def cb(event):
+            try:
+                policy = qos_policy_name_from_kind(event.last_policy_kind)
+            except Exception:  # an unknown policy kind must not hide the report
+                policy = str(event.last_policy_kind)
+            self.refuse(
+                "setpoint_qos",
+                f"{topic}: a publisher with incompatible QoS ({policy}) is not connected; "
+                f"setpoints are subscribed {qos.policy_text(SETPOINT_QOS)} (publish reliable, "
+                "volatile or transient_local)",
+                period_s=0.0,
+            )
 
         return cb
 

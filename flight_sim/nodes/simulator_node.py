@@ -37,11 +37,12 @@ from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
 from flight_ros import cdr_joint_state as cdr
+from flight_ros import qos
 from flight_ros import ros_convert as rc
 from flight_ros.log_limit import LogRateLimiter
 from flight_sim import commands, simulator_declarations
 from flight_sim.nodes.simulator_diagnostics import diagnostics_array
-from flight_sim.nodes.simulator_frames import STATE_QOS, FramePublisher
+from flight_sim.nodes.simulator_frames import FramePublisher
 from flight_sim.nodes.simulator_parameters import (
     declare_simulator_parameters,
     settings_from_parameters,
@@ -81,7 +82,7 @@ class SimulatorNode(Node):
         # raw: the commands are read from their CDR bytes (flight_ros.cdr_joint_state), rclpy's
         # deserializer is the fallback for anything unusual
         self.sub_cmd = self.create_subscription(
-            JointState, "actuator_cmd", self._on_command_raw, STATE_QOS, raw=True
+            JointState, "actuator_cmd", self._on_command_raw, qos.COMMAND_QOS, raw=True
         )
         self.create_service(Trigger, "~/reset", self._on_reset)
         self.create_service(Trigger, "~/retrim", self._on_retrim)
