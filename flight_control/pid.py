@@ -26,9 +26,22 @@ integrator is frozen while the output is limited and the error would drive it fu
 limit) or ``"back_calculation"`` (``İ = k_i e + (u_limited − u_raw)/T_t``, tracking time T_t).
 
 Engage/disengage: while disengaged :meth:`PID.update` returns the held (manual) output and only
-follows the measurement; :meth:`PID.engage` initializes the bias so that the first engaged output
-equals the manual output (bumpless transfer).  :meth:`PID.set_gains` validates, refuses with a
-reason, and when it accepts, re-balances the integrator so that the output does not jump.
+follows the measurement.  :meth:`PID.engage` is a bumpless transfer that does not absorb the
+error: the law's neutral (``bias``) becomes the held output (or a given ``neutral``), the
+integrator starts at zero, and the difference between the held output and the law's first output
+(``−(k_p e₀ + D₀)`` with the default neutral) goes into a *transfer* term ``x_t`` that is added to
+the raw output and ramps linearly to zero over ``transfer_time_s``::
+
+    u = bias + k_p e + I + D + x_t,    x_t(0) = u_held − (bias + k_p e₀ + D₀)
+
+So the first engaged output equals the held one, and from the second sample on the output moves
+toward the law's value, i.e. toward the setpoint, within the output and rate limits; after
+``transfer_time_s`` nothing of the engagement remains (no lasting offset in a P loop).  The older
+form loaded ``−k_p e₀`` into the bias of a P loop (it then never moved toward a setpoint held at
+engagement) and, in a cascade, took e₀ from an unlimited inner reference (the roll autopilot drove
+to the wrong aileron limit: issue 17).  :meth:`PID.set_gains` validates, refuses with a reason, and
+when it accepts, puts the jump of the proportional (and measured-rate derivative) term into the
+same transfer term, so the output is continuous and, again, no offset stays.
 """
 
 from __future__ import annotations
@@ -67,6 +80,8 @@ class PIDGains:
     anti_windup : str          ``"clamp"`` or ``"back_calculation"``
     tracking_time_s : float    back-calculation tracking time T_t [s] (> 0)
     derivative_on : str        ``"measurement"`` or ``"error"``
+    transfer_time_s : float    bumpless-transfer ramp [s] (≥ 0; 0 = the law at once): engagement
+                               and gain changes fade their output difference out over this time
     """
 
     kp: float
@@ -79,9 +94,17 @@ class PIDGains:
     anti_windup: str = "clamp"
     tracking_time_s: float = 1.0
     derivative_on: str = "measurement"
+    transfer_time_s: float = 1.0
 
     def __post_init__(self) -> None:
-        for name in ("kp", "ki_per_s", "kd_s", "derivative_filter_s", "tracking_time_s"):
+        for name in (
+            "kp",
+            "ki_per_s",
+            "kd_s",
+            "derivative_filter_s",
+            "tracking_time_s",
+            "transfer_time_s",
+        ):
             _finite(f"PIDGains.{name}", getattr(self, name))
         for name in ("output_min", "output_max", "rate_limit_per_s"):
             v = getattr(self, name)
@@ -90,6 +113,10 @@ class PIDGains:
         if self.derivative_filter_s < 0.0:
             raise ValueError(
                 f"PIDGains.derivative_filter_s must be >= 0 s, got {self.derivative_filter_s!r}"
+            )
+        if self.transfer_time_s < 0.0:
+            raise ValueError(
+                f"PIDGains.transfer_time_s must be >= 0 s, got {self.transfer_time_s!r}"
             )
         if self.tracking_time_s <= 0.0:
             raise ValueError(
@@ -184,6 +211,9 @@ class PID:
         self._d_raw_prev: float | None = None  # previous −k_d·rate when the rate is measured
         self._u_prev: float = float(output)
         self._e_prev: float = 0.0
+        self._rate_prev: float | None = None  # last measured rate (derivative on a measured rate)
+        self.transfer: float = 0.0  # x_t [output units], ramps to 0 (module docstring)
+        self._transfer_step: float = 0.0  # |x_t| removed per sample
         self.saturated: bool = False
         self.last_error: float = 0.0
 
@@ -208,34 +238,57 @@ class PID:
         setpoint: float,
         output: float | None = None,
         measurement_rate: float | None = None,
+        neutral: float | None = None,
+        fade: bool = True,
     ) -> None:
-        """Switch to automatic with bumpless transfer.
+        """Switch to automatic with bumpless transfer (module docstring).
 
         The first engaged output, for this (measurement, setpoint[, measured rate]), equals
-        ``output`` (default: the held output).  With integral action the difference ``−(k_p e +
-        D)`` is loaded into the integrator, which then removes any lasting offset; without it, it
-        is held in the bias, i.e. a P loop engaged with a nonzero error keeps that offset (engage
-        with ``setpoint = measurement``, as :class:`flight_control.autopilot.FixedWingAutopilot`
-        does, and step the setpoint afterwards).
+        ``output`` (default: the held output); from then on the output moves toward the law's
+        value ``neutral + k_p e + I + D`` (``neutral`` default: ``output``, the actuator position
+        the loop takes over), reaching it after ``transfer_time_s``.  The integrator starts at 0.
+        ``fade=False`` starts from the law itself (no transfer; ``output`` is ignored), for an
+        outer loop whose inner loop does the bumpless transfer.
         """
-        u0 = self._u_prev if output is None else float(output)
-        _finite("output", u0)
         e = float(setpoint) - float(measurement)
         self._d = 0.0
         self._d_raw_prev = None
         self._x_prev = self._diff_signal(measurement, setpoint)
         d0 = 0.0
+        self._rate_prev = None
         if measurement_rate is not None:
             _finite("measurement_rate", measurement_rate)
             d0 = -self.gains.kd_s * float(measurement_rate)
-        if self.gains.ki_per_s != 0.0:
-            self.bias = u0
-            self.integral = -self.gains.kp * e - d0
+            self._rate_prev = float(measurement_rate)
+        self.integral = 0.0
+        self.last_error = e
+        if not fade:
+            self.bias = 0.0 if neutral is None else float(neutral)
+            _finite("neutral", self.bias)
+            law = self.bias + self.gains.kp * e + d0
+            self._u_prev = min(max(law, self.gains.output_min), self.gains.output_max)
+            self.start_transfer(0.0)
         else:
-            self.bias = u0 - self.gains.kp * e - d0
-            self.integral = 0.0
-        self._u_prev = u0
+            u0 = self._u_prev if output is None else float(output)
+            _finite("output", u0)
+            self.bias = u0 if neutral is None else float(neutral)
+            _finite("neutral", self.bias)
+            self._u_prev = u0
+            self.start_transfer(u0 - (self.bias + self.gains.kp * e + d0))
         self._engaged = True
+
+    def start_transfer(self, x_t: float) -> None:
+        """Set the transfer term to ``x_t`` [output units] and ramp it linearly to 0 over
+        ``transfer_time_s`` (a loop that changes its own signal path keeps its output continuous
+        with it, e.g. the yaw damper's washout change)."""
+        _finite("transfer", x_t)
+        self.transfer = float(x_t)
+        t_s = self.gains.transfer_time_s
+        if t_s <= 0.0 or x_t == 0.0:
+            self.transfer = 0.0
+            self._transfer_step = 0.0
+        else:
+            self._transfer_step = abs(self.transfer) * self.dt_s / t_s
 
     def disengage(self) -> None:
         """Switch to manual: the output is held at its last value (change it with :meth:`hold`)."""
@@ -258,10 +311,24 @@ class PID:
             new, reason = apply_gain_changes(self.gains, changes)
             if new is None:
                 return GainChange(False, reason or "")
-        self.bias += (self.gains.kp - new.kp) * self.last_error
-        # The integral is stored in output units (k_i already applied), so it is continuous as it
-        # is.
+        # The output stays continuous: the jump of the proportional term (and of a derivative on
+        # the measured rate) goes into the transfer term, which fades it out, so no offset stays
+        # (moving it into the bias, as before, left a P loop with a lasting offset).  The integral
+        # is stored in output units (k_i already applied), so it is continuous as it is.
+        jump = (new.kp - self.gains.kp) * self.last_error
+        if self._rate_prev is not None and self._d_raw_prev is None:
+            jump -= (new.kd_s - self.gains.kd_s) * self._rate_prev
+        elif self.gains.kd_s != 0.0:
+            # filtered derivative state: scaled with k_d, the jump faded like the others
+            scaled = self._d * new.kd_s / self.gains.kd_s
+            jump += scaled - self._d
+            self._d = scaled
+            if self._d_raw_prev is not None:
+                self._d_raw_prev *= new.kd_s / self.gains.kd_s
+        old_transfer = self.transfer
         self.gains = new
+        if self._engaged:
+            self.start_transfer(old_transfer - jump)
         return GainChange(True, "")
 
     # ---------------------------------------------------------------- update
@@ -305,12 +372,14 @@ class PID:
             return self._u_prev
 
         # derivative term
-        if g.kd_s == 0.0:
-            d = 0.0
-        elif measurement_rate is not None:
+        if measurement_rate is not None:
             rate = float(measurement_rate)
             if not math.isfinite(rate):
                 raise ValueError(f"measurement_rate must be finite, got {rate!r}")
+            self._rate_prev = rate
+        if g.kd_s == 0.0:
+            d = 0.0
+        elif measurement_rate is not None:
             if g.derivative_filter_s > 0.0:
                 a = (2.0 * g.derivative_filter_s - dt) / (2.0 * g.derivative_filter_s + dt)
                 d_raw = -g.kd_s * rate
@@ -330,7 +399,10 @@ class PID:
         self._d = d
         self._x_prev = x
 
-        u_raw = self.bias + g.kp * e + self.integral + d
+        u_raw = self.bias + g.kp * e + self.integral + d + self.transfer
+        if self.transfer != 0.0:  # the bumpless-transfer ramp (module docstring)
+            step = min(abs(self.transfer), self._transfer_step)
+            self.transfer -= math.copysign(step, self.transfer)
         u_lim = min(max(u_raw, g.output_min), g.output_max)
         if math.isfinite(g.rate_limit_per_s):
             step = g.rate_limit_per_s * dt

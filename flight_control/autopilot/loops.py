@@ -210,8 +210,9 @@ class YawDamper(_Loop):
                 self.washout.reset(self._r_last)  # steady state for the present r: output 0
             else:
                 now = self._r_last
-            # keep δr continuous: the filtered signal jumped from `last` to `now`
-            self.pid.bias -= self.gains.k_r * (last - now)
+            # keep δr continuous: the filtered signal jumped from `last` to `now`; the difference
+            # fades out (PID transfer term), so no rudder offset stays
+            self.pid.start_transfer(self.pid.transfer - self.gains.k_r * (last - now))
         return res
 
 
@@ -261,8 +262,9 @@ class RollAttitudeLoop(_Loop):
         return self.pid.update(phi_rad, phi_ref_rad, hold_integral=inner_saturated)
 
     def engage(self, phi_rad: float, phi_ref_rad: float) -> None:
-        """The outer loop carries no memory: engaging starts from the plain law (no bias)."""
-        self.pid.engage(phi_rad, phi_ref_rad, self.gains.k_phi * (phi_ref_rad - phi_rad))
+        """The outer loop carries no memory: engaging starts from the plain law, limited to
+        ±p_ref_limit (no bias, no transfer: the inner loop does the bumpless transfer)."""
+        self.pid.engage(phi_rad, phi_ref_rad, neutral=0.0, fade=False)
 
 
 class RollAutopilot:
@@ -306,6 +308,9 @@ class RollAutopilot:
     def engage(
         self, phi_rad: float, p_radps: float, phi_ref_rad: float, aileron_rad: float | None = None
     ) -> None:
+        """Bumpless: the first δa is ``aileron_rad``; the inner loop then moves from it toward
+        k_p (p_r − p) with p_r the outer law's *limited* output (a transfer term fading over
+        ``transfer_time_s``, :mod:`flight_control.pid`), i.e. toward φ_r."""
         lim = self.gains.phi_ref_limit_rad
         phi_ref_rad = min(max(phi_ref_rad, -lim), lim)
         self.outer.engage(phi_rad, phi_ref_rad)
@@ -357,7 +362,9 @@ class AltitudeHold(_Loop):
         return self.pid.update(h_m, h_ref_m, hdot_mps)
 
     def engage(self, h_m: float, h_ref_m: float, hdot_mps: float, theta_ref_rad: float) -> None:
-        """Bumpless: the first θ_r equals ``theta_ref_rad`` (normally the present θ)."""
+        """Bumpless: the first θ_r equals ``theta_ref_rad`` (normally the present θ, which is also
+        the law's neutral); it then moves toward the law's value, i.e. toward h_r, over
+        ``transfer_time_s``."""
         self.pid.engage(h_m, h_ref_m, theta_ref_rad, hdot_mps)
 
 
@@ -384,8 +391,14 @@ class HeadingHold(_Loop):
         return self.pid.update(0.0, _wrap_pi(psi_ref_rad - psi_rad))
 
     def engage(self, psi_rad: float, psi_ref_rad: float, phi_ref_rad: float | None = None) -> None:
+        """Bumpless: the first φ_r is ``phi_ref_rad`` (normally the present bank; default the plain
+        law); it then moves to k_ψ wrap(ψ_r − ψ) over ``transfer_time_s``.  The law's neutral is
+        wings level (a bank held as a bias would turn for ever)."""
         e = _wrap_pi(psi_ref_rad - psi_rad)
-        self.pid.engage(0.0, e, self.gains.k_psi * e if phi_ref_rad is None else phi_ref_rad)
+        if phi_ref_rad is None:
+            self.pid.engage(0.0, e, neutral=0.0, fade=False)
+        else:
+            self.pid.engage(0.0, e, phi_ref_rad, neutral=0.0)
 
 
 class AirspeedHold(_Loop):

@@ -43,7 +43,9 @@ class HeadingHoldNode(cb.ControllerNode):
 
     def engage_loops(self, sample, setpoints, outputs):
         self._hold = sample.psi_rad
-        self.heading.engage(sample.psi_rad, sample.psi_rad, sample.phi_rad)
+        # bumpless from the present bank toward the held heading setpoint (not from "no error":
+        # that would step φ_r at the next sample)
+        self.heading.engage(sample.psi_rad, self._ref(setpoints), sample.phi_rad)
         self.roll.engage(sample.phi_rad, sample.p_radps, sample.phi_rad, outputs[0])
 
     def compute(self, sample, setpoints):
