@@ -22,13 +22,25 @@ PITCH_VARIANTS: tuple[str, ...] = ("P", "PI", "PID")
 #: Surface deflection limit |δ − δ_trim|: 60 deg, the gains files' bound (the dataclasses allowed
 #: 90 deg, a hinge at right angles; no surface of the project's vehicles moves beyond 30 deg).
 _SURFACE_LIMIT: dict[str, Any] = dict(min=math.radians(0.1), max=math.radians(60.0))
-#: Surface rate limit: (0, 1000] deg/s, or inf = none.
-_SURFACE_RATE: dict[str, Any] = dict(
-    min=0.0, min_exclusive=True, max=math.radians(1000.0), allow_inf=True
-)
-#: Gain of either sign / non-negative gain bound (the files' [-100, 100]).
-_GAIN: dict[str, Any] = dict(min=-100.0, max=100.0)
-_GAIN_POS: dict[str, Any] = dict(min=0.0, max=100.0)
+#: Surface rate limit: [0, 1000] deg/s, 0 = none.  Not inf for "none": rclpy's parameter-file
+#: loader (``ros2 param load``, ``parameter_dict_from_yaml_file``) re-reads a dumped ``.inf`` as
+#: the string 'inf' (it parses ``str(value)``), so a dump of an inf parameter could not be loaded
+#: back; a zero rate limit would freeze the surface, so 0 is free to mean "no limit".
+_SURFACE_RATE: dict[str, Any] = dict(min=0.0, max=math.radians(1000.0))
+#: Magnitude bound of a gain (the files' 100).  Each gain's sign is fixed by the sign conventions
+#: of flight_sim.aero.base (docs/autopilot.md, "Sign conventions"): the opposite sign turns the
+#: loop into positive feedback, so it is refused (negative gains: (-100, 0); positive: (0, 100]).
+_GAIN_NEG: dict[str, Any] = dict(min=-100.0, max=0.0, max_exclusive=True)
+_GAIN_NONPOS: dict[str, Any] = dict(min=-100.0, max=0.0)
+_GAIN_POS: dict[str, Any] = dict(min=0.0, min_exclusive=True, max=100.0)
+_GAIN_NONNEG: dict[str, Any] = dict(min=0.0, max=100.0)
+
+
+def rate_limit(rate_radps: float) -> float:
+    """A surface rate-limit setting [rad/s] as :class:`PIDGains` takes it: 0 (none) → inf."""
+    return rate_radps if rate_radps > 0.0 else math.inf
+
+
 #: Commanded bank limit |φ_r|: [1, 80] deg (80 deg: the simulator's bank limit,
 #: flight_sim.settings).
 _PHI_REF: dict[str, Any] = dict(min=math.radians(1.0), max=math.radians(80.0))
@@ -39,10 +51,16 @@ PITCH_HOLD = SettingGroup(
     "gains: pitch_hold",
     "Pitch-attitude hold δe = K (1 + k_i/s + k_d s)(θ_r − θ).",
     (
-        Setting("k", "rad/rad", "K; < 0 for this sign convention (seed: -0.5)", -0.5, **_GAIN),
+        Setting(
+            "k",
+            "rad/rad",
+            "K; < 0: θ_r > θ must give δe < 0, nose up (seed: -0.5)",
+            -0.5,
+            **_GAIN_NEG,
+        ),
         Setting("variant", "-", "P, PI or PID", "PID", kind="str", choices=PITCH_VARIANTS),
-        Setting("integral_per_s", "1/s", "k_i (seed: 1), used by PI and PID", 1.0, **_GAIN_POS),
-        Setting("derivative_s", "s", "k_d (seed: 1), used by PID", 1.0, **_GAIN_POS),
+        Setting("integral_per_s", "1/s", "k_i (seed: 1), used by PI and PID", 1.0, **_GAIN_NONNEG),
+        Setting("derivative_s", "s", "k_d (seed: 1), used by PID", 1.0, **_GAIN_NONNEG),
         Setting(
             "derivative_filter_s",
             "s",
@@ -62,8 +80,8 @@ PITCH_HOLD = SettingGroup(
         Setting(
             "elevator_rate_radps",
             "rad/s",
-            "δe rate limit",
-            math.inf,
+            "δe rate limit; 0 = none",
+            0.0,
             file_key="elevator_rate_degps",
             **_SURFACE_RATE,
         ),
@@ -75,8 +93,14 @@ PITCH_SAS = SettingGroup(
     "gains: pitch_sas",
     "θ and q feedback δe = δe_trim − k_θ (θ − θ_r) − k_q q.",
     (
-        Setting("k_theta", "rad/rad", "k_θ (seed: -0.5)", -0.5, **_GAIN),
-        Setting("k_q", "s", "k_q [rad/(rad/s)] (seed root locus: -1)", -1.0, **_GAIN),
+        Setting("k_theta", "rad/rad", "k_θ, ≤ 0 as K (seed: -0.5)", -0.5, **_GAIN_NONPOS),
+        Setting(
+            "k_q",
+            "s",
+            "k_q [rad/(rad/s)], ≤ 0: q > 0 must give δe > 0, damping (seed root locus: -1)",
+            -1.0,
+            **_GAIN_NONPOS,
+        ),
         replace(PITCH_HOLD["elevator_limit_rad"], param=""),
     ),
     param_prefix="pitch_sas.",
@@ -86,7 +110,13 @@ YAW_DAMPER = SettingGroup(
     "gains: yaw_damper",
     "Yaw damper δr = δr_trim − k_r W(s) r − k_β β.",
     (
-        Setting("k_r", "s", "k_r [rad δr/(rad/s)], nonzero (seed: -1.9)", -1.9, **_GAIN),
+        Setting(
+            "k_r",
+            "s",
+            "k_r [rad δr/(rad/s)], < 0: r > 0 must give δr > 0, N_δr δr < 0 (seed: -1.9)",
+            -1.9,
+            **_GAIN_NEG,
+        ),
         Setting(
             "washout_omega0_radps",
             "rad/s",
@@ -98,9 +128,9 @@ YAW_DAMPER = SettingGroup(
         Setting(
             "k_beta",
             "rad/rad",
-            "sideslip feedback k_β (seed 0): turn coordination",
+            "sideslip feedback k_β ≥ 0 (seed 0): turn coordination",
             0.0,
-            **_GAIN_POS,
+            **_GAIN_NONNEG,
         ),
         Setting(
             "rudder_limit_rad",
@@ -113,8 +143,8 @@ YAW_DAMPER = SettingGroup(
         Setting(
             "rudder_rate_radps",
             "rad/s",
-            "δr rate limit",
-            math.inf,
+            "δr rate limit; 0 = none",
+            0.0,
             file_key="rudder_rate_degps",
             **_SURFACE_RATE,
         ),
@@ -126,9 +156,15 @@ ROLL = SettingGroup(
     "gains: roll",
     "Roll autopilot: inner δa = k_p (p_r − p), outer p_r = k_φ (φ_r − φ) + k_iφ ∫.",
     (
-        Setting("k_p", "s", "inner gain [rad δa/(rad/s)] (seed -1)", -1.0, **_GAIN),
-        Setting("k_phi", "1/s", "outer gain (seed 1.5)", 1.5, **_GAIN_POS),
-        Setting("ki_phi_per_s2", "1/s²", "outer-loop integral gain (seed 0)", 0.0, **_GAIN_POS),
+        Setting(
+            "k_p",
+            "s",
+            "inner gain [rad δa/(rad/s)], < 0 because L_δa < 0 (seed -1)",
+            -1.0,
+            **_GAIN_NEG,
+        ),
+        Setting("k_phi", "1/s", "outer gain, > 0 (seed 1.5)", 1.5, **_GAIN_POS),
+        Setting("ki_phi_per_s2", "1/s²", "outer-loop integral gain (seed 0)", 0.0, **_GAIN_NONNEG),
         Setting(
             "p_ref_limit_radps",
             "rad/s",
@@ -158,8 +194,8 @@ ROLL = SettingGroup(
         Setting(
             "aileron_rate_radps",
             "rad/s",
-            "δa rate limit",
-            math.inf,
+            "δa rate limit; 0 = none",
+            0.0,
             file_key="aileron_rate_degps",
             **_SURFACE_RATE,
         ),
@@ -177,6 +213,7 @@ ALTITUDE_HOLD = SettingGroup(
             "altitude gain (> 0: climb when below the target)",
             5.0e-4,
             min=0.0,
+            min_exclusive=True,
             max=1.0,
         ),
         Setting("ki_h_radpm_s", "rad/(m s)", "altitude integral gain", 0.0, min=0.0, max=1.0),
@@ -205,7 +242,7 @@ HEADING_HOLD = SettingGroup(
     "gains: heading_hold",
     "φ_r = k_ψ wrap(ψ_r − ψ) + k_iψ ∫ wrap(ψ_r − ψ), limited to ±φ_max.",
     (
-        Setting("k_psi", "rad/rad", "heading gain (> 0)", 1.0, **_GAIN_POS),
+        Setting("k_psi", "rad/rad", "heading gain, > 0: turn toward ψ_r", 1.0, **_GAIN_POS),
         Setting("ki_psi_per_s", "1/s", "heading integral gain", 0.0, min=0.0, max=10.0),
         replace(ROLL["phi_ref_limit_rad"], default=math.radians(30.0), param=""),
     ),
@@ -247,7 +284,7 @@ class PitchHoldGains:
     derivative_s : float         k_d [s] (seed: 1), used by PID
     derivative_filter_s : float  τ of the derivative low-pass [s] (0: none / measured θ̇ used)
     elevator_limit_rad : float   |δe − δe_trim| ≤ this [rad] (> 0)
-    elevator_rate_radps : float  δe rate limit [rad/s] (> 0; inf = none)
+    elevator_rate_radps : float  δe rate limit [rad/s] (≥ 0; 0 = none)
     """
 
     k: float = PITCH_HOLD["k"].default
@@ -273,7 +310,7 @@ class PitchHoldGains:
             derivative_filter_s=self.derivative_filter_s,
             output_min=trim - self.elevator_limit_rad,
             output_max=trim + self.elevator_limit_rad,
-            rate_limit_per_s=self.elevator_rate_radps,
+            rate_limit_per_s=rate_limit(self.elevator_rate_radps),
             anti_windup="clamp",
         )
 
@@ -319,7 +356,7 @@ class YawDamperGains:
                                 coordination, positive β (air from the right) → δr < 0 (nose
                                 right, into the wind)
     rudder_limit_rad : float    |δr − δr_trim| limit [rad]
-    rudder_rate_radps : float   δr rate limit [rad/s] (inf = none)
+    rudder_rate_radps : float   δr rate limit [rad/s] (0 = none)
     """
 
     k_r: float = YAW_DAMPER["k_r"].default
@@ -329,16 +366,16 @@ class YawDamperGains:
     rudder_rate_radps: float = YAW_DAMPER["rudder_rate_radps"].default
 
     def __post_init__(self) -> None:
-        YAW_DAMPER.check(self)  # the declared ranges (one declaration: files, nodes, docs)
-        if self.k_r == 0.0:
+        if self.k_r == 0.0:  # the more useful message first
             raise ValueError("YawDamperGains.k_r must be nonzero (disable the yaw damper instead)")
+        YAW_DAMPER.check(self)  # the declared ranges (one declaration: files, nodes, docs)
 
     def pid_gains(self, trim: float = 0.0) -> PIDGains:
         return PIDGains(
             kp=self.k_r,
             output_min=trim - self.rudder_limit_rad,
             output_max=trim + self.rudder_limit_rad,
-            rate_limit_per_s=self.rudder_rate_radps,
+            rate_limit_per_s=rate_limit(self.rudder_rate_radps),
         )
 
 
@@ -356,7 +393,7 @@ class RollGains:
     p_ref_limit_radps : float   |p_r| limit [rad/s]
     phi_ref_limit_rad : float   |φ_r| limit [rad]
     aileron_limit_rad : float   |δa − δa_trim| limit [rad]
-    aileron_rate_radps : float  δa rate limit [rad/s]
+    aileron_rate_radps : float  δa rate limit [rad/s] (0 = none)
     """
 
     k_p: float = ROLL["k_p"].default

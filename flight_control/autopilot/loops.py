@@ -21,6 +21,7 @@ from flight_control.autopilot.gains import (
     PitchSASGains,
     RollGains,
     YawDamperGains,
+    rate_limit,
 )
 from flight_control.filters import Washout
 from flight_control.pid import PID, GainChange, PIDGains, apply_gain_changes
@@ -229,7 +230,7 @@ class RollRateLoop(_Loop):
             kp=g.k_p,
             output_min=self.trim - g.aileron_limit_rad,
             output_max=self.trim + g.aileron_limit_rad,
-            rate_limit_per_s=g.aileron_rate_radps,
+            rate_limit_per_s=rate_limit(g.aileron_rate_radps),
         )
 
     def update(self, p_radps: float, p_ref_radps: float) -> float:

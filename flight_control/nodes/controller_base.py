@@ -103,6 +103,8 @@ class ControllerNode(Node):
 
     def __init__(self, default_name, **kwargs):
         super().__init__(default_name, **kwargs)
+        # `ros2 param set ... roll.k_phi 2`: an integer for a double parameter is taken as 2.0
+        parameters.accept_integers_for_doubles(self)
         self.gains_file = self._declare("gains_file", self.DEFAULT_GAINS_FILE)
         self.load_gains_file(self.gains_file)
         self.rate_hz = self._declare("rate_hz", float(self.default_rate_hz()))
@@ -172,6 +174,7 @@ class ControllerNode(Node):
         self.steps = 0
         self.refused = {}  # cause -> count of refused inputs (hostile or corrupted messages)
         self._refusal_log = LogRateLimiter()
+        self.time_went_back = 0  # samples whose stamp went back (simulator reset, replay loop)
         self.get_logger().info(
             f"{self.participant}: {', '.join(self.CHANNELS)} at {self.rate_hz:g} Hz, gains "
             f"{self.gains_file}, setpoints: {', '.join(s.topic for s in self.SETPOINTS) or 'none'}"
@@ -194,8 +197,11 @@ class ControllerNode(Node):
         (``default`` overrides the declared one: the gains file's rate, the node name); the value
         is checked by the declaration."""
         s = CONTROLLER[name]
-        value = self.declare_parameter(
-            name, s.default if default is None else default, parameters.descriptor_from_setting(s)
+        value = parameters.declare(
+            self,
+            name,
+            s.default if default is None else default,
+            parameters.descriptor_from_setting(s),
         ).value
         return s.check(value)
 
@@ -322,9 +328,10 @@ class ControllerNode(Node):
             message=text,
             hardware_id=self.participant,
         )
-        st.values = [KeyValue(key="stale", value=str(self.state_stale))] + [
-            KeyValue(key=f"refused.{k}", value=str(v)) for k, v in sorted(self.refused.items())
-        ]
+        st.values = [
+            KeyValue(key="stale", value=str(self.state_stale)),
+            KeyValue(key="time_went_back", value=str(self.time_went_back)),
+        ] + [KeyValue(key=f"refused.{k}", value=str(v)) for k, v in sorted(self.refused.items())]
         arr.status.append(st)
         self.pub_diag.publish(arr)
 
@@ -418,9 +425,15 @@ class ControllerNode(Node):
     def _step(self, t_ns):
         last = self._last_step_ns
         if last is not None and t_ns < last:
-            self.get_logger().info(
-                f"sim time went back ({last * 1e-9:.3f} -> {t_ns * 1e-9:.3f} s): resetting"
-            )
+            # at most one line per 2 s with the count (a replay looping over a bag, or stamps
+            # alternating between two sources, gave 1,485 lines in one burst)
+            self.time_went_back += 1
+            since = self._refusal_log.admit("time_went_back", 2.0)
+            if since is not None:
+                self.get_logger().info(
+                    f"sim time went back ({last * 1e-9:.3f} -> {t_ns * 1e-9:.3f} s): resetting "
+                    f"[{since} time(s) since the last report, {self.time_went_back} in all]"
+                )
             last = self._last_step_ns = None
             self._last_answer = None
             self._loops_engaged = False

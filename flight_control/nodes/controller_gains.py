@@ -33,7 +33,7 @@ def declare_gain_parameters(node, sections):
     through the loop's ``set_gains`` (ValueError with its reason when refused)."""
     for section, (_, gains, group) in sections.items():
         for name, default, desc in gain_parameter_specs(group, gains):
-            value = node.declare_parameter(name, default, desc).value
+            value = parameters.declare(node, name, default, desc).value
             if value != default:
                 field = name.split(".", 1)[1]
                 res = sections[section][0].set_gains(**{field: value})

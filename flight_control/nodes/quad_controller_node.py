@@ -125,7 +125,8 @@ class QuadControllerNode(cb.ControllerNode):
     def load_gains_file(self, name):
         own = {}
         for setting in QUAD_CONTROLLER:
-            value = self.declare_parameter(
+            value = parameters.declare(
+                self,
                 setting.param,
                 setting.param_default(),
                 parameters.descriptor_from_setting(setting),
@@ -136,7 +137,9 @@ class QuadControllerNode(cb.ControllerNode):
         plant = load_vehicle(vehicle)
         if not isinstance(plant, QuadrotorPlant):
             raise ValueError(f"vehicle {vehicle!r} is not a quadrotor")
-        gf = qc.load_gains(name or f"quad_{plant.params.name}")
+        # the file actually read, for the start-up log ("gains ," when the parameter is empty)
+        self.gains_file = name or f"quad_{plant.params.name}"
+        gf = qc.load_gains(self.gains_file)
         method = method or gf.method
         self.designer = _Designer(plant, method, gf)
         self.gains = gf

@@ -25,6 +25,11 @@ if TYPE_CHECKING:
 
 METHODS: tuple[str, ...] = ("pole_placement", "lqr")
 
+#: Least decay rate a designed hover loop must have [1/s] (its slowest pole's real part ≤ −this):
+#: a tenth of the slowest pole a valid spec can ask for (k4 = 1/T with T ≤ 1000 s, POLE_PLACEMENT),
+#: so a marginal loop (a pole at ≈ 0 or right of it) is refused, not flown.
+MIN_DECAY_PER_S = 1.0e-4
+
 
 def _check_positive(name: str, value: float) -> None:
     """Raise ValueError naming ``name`` unless ``value`` is a finite number > 0."""
@@ -342,6 +347,21 @@ def design(plant: QuadrotorPlant, method: str, spec: PolePlacementSpec | LqrSpec
     pitch = sort_poles(
         np.linalg.eigvals(closed_loop(_sub(models.longitudinal, (2, 3)), gains.k_lon[2:]))
     )
+    # The seed's pole placement assumes the attitude loop much faster than the velocity loop
+    # (k3 = k2/(g T_v) treats it as instantaneous).  When it is not, the realised poles of A − BK
+    # leave the designed ones and cross into the right half plane: on the x500 (T_v = 0.4 s) at
+    # attitude ω_n ≤ 2 rad/s (pair 0.018 ± 1.88i at 2, 0.24 ± 0.75i at 0.5: the quad_controller
+    # parameter `tuning.attitude_omega_n_radps 0.5` flew 18 m into the ground).  Refuse such a
+    # design: every pole must have a real part ≤ −MIN_DECAY_PER_S.
+    for r in loops:
+        worst = r.closed_loop_poles[np.argmax(r.closed_loop_poles.real)]
+        if worst.real > -MIN_DECAY_PER_S:
+            raise ValueError(
+                f"the {r.name} closed loop on the hover model is not stable (pole "
+                f"{worst.real:.3g}{worst.imag:+.3g}i 1/s, need a real part <= "
+                f"-{MIN_DECAY_PER_S:g}): the attitude loop must be much faster than the velocity "
+                "loop (raise attitude omega_n or velocity_time_constant_s)"
+            )
     if method == "lqr":
         slow = max(r.closed_loop_poles.real.max() for r in loops[:2])
         fast = max(roll.real.max(), pitch.real.max())

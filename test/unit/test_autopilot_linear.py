@@ -154,7 +154,10 @@ def test_yaw_damper_sign_matches_the_model_convention():
     """The seed's k_r = −1.9 is a damper in this model's convention (+δr = nose-left moment, N_δr <
     0): the opposite sign lowers the dutch-roll damping to an unstable oscillation."""
     assert LAT.B[lss.state_index(LAT, "r_radps"), lss.input_index(LAT, "rudder")] < 0.0
-    wrong = cl.yaw_damper(LAT, YawDamperGains(k_r=+1.9, washout_omega0_radps=0.1))
+    wrong_gains = YawDamperGains(washout_omega0_radps=0.1)
+    # the declaration refuses k_r > 0 (issue 17: sign constraints); this test is the reason
+    object.__setattr__(wrong_gains, "k_r", +1.9)
+    wrong = cl.yaw_damper(LAT, wrong_gains)
     assert np.max(wrong.poles.real) > 0.0
 
 

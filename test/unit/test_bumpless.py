@@ -179,7 +179,7 @@ def test_roll_rate_loop_engages_toward_its_reference():
 def test_roll_gain_change_is_continuous_and_leaves_no_offset(field, value):
     """A gain change with an error present: the output is continuous, and after the transfer time
     it is the new law's value (the old bias kept (k_old − k_new) e for ever)."""
-    g = replace(GAINS.roll, ki_phi_per_s2=0.0, aileron_rate_radps=math.inf)
+    g = replace(GAINS.roll, ki_phi_per_s2=0.0, aileron_rate_radps=0.0)  # 0: no rate limit
     ra = RollAutopilot(g, DT)
     ra.engage(0.0, 0.0, 0.0, 0.0)
     phi = math.radians(2.0)  # small error: no limit active

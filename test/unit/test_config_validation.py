@@ -35,8 +35,8 @@ NUMBER_KEYS = [
     ("vehicle-quadrotor", "vehicles/x500", ("arm_m",), "(0, inf]"),
     ("vehicle-quadrotor", "vehicles/crazyflie", ("inertia_kgm2", "izz"), "(0, inf]"),
     ("gains-autopilot", "gains/b747_autopilot", ("rate_hz",), "[1, 1000]"),
-    ("gains-autopilot", "gains/b747_autopilot", ("pitch_hold", "k"), "[-100, 100]"),
-    ("gains-autopilot", "gains/missile_m08", ("altitude_hold", "k_h_radpm"), "[0, 1]"),
+    ("gains-autopilot", "gains/b747_autopilot", ("pitch_hold", "k"), "[-100, 0)"),
+    ("gains-autopilot", "gains/missile_m08", ("altitude_hold", "k_h_radpm"), "(0, 1]"),
     ("gains-quadrotor", "gains/quad_x500", ("pole_placement", "attitude", "zeta"), "(0, 2]"),
     ("gains-quadrotor", "gains/quad_minidrone", ("limits", "max_speed_mps"), "(0, inf]"),
 ]
