@@ -12,10 +12,17 @@ subscription (what the setpoints had) refuses every volatile publisher: the READ
 
 What a volatile subscription gives up: a latched publisher's stored sample is not delivered to a
 subscription that matches it *after* the sample was written (DDS hands historical data only to
-transient-local readers).  A controller started after the setpoint was published therefore holds
-the attitude/position it had at engagement until the setpoint is published again; ``ros2 topic
-pub`` repeats its message every second by default (``-r 1``), ``--once`` does not; ``fly`` waits
-until every setpoint subscription is matched before it publishes (``SetpointPublisher``).
+transient-local readers).  The controllers make up for it: when a transient-local publisher
+matches a setpoint topic before any value has arrived, the node opens a transient-local
+subscription for a few seconds (``controller_base.CATCH_UP_S``) that takes the latched sample and
+only fills a setpoint still missing; it is short-lived because while it exists a volatile
+publisher (``ros2 topic pub``) prints "requesting incompatible QoS ... DURABILITY" for it (the
+volatile subscription still gets its messages).  A volatile publisher's messages written before
+the controller matched are lost, as with any volatile topic; ``ros2 topic pub`` repeats its
+message every second by default (``-r 1``), and with ``--once`` it waits for a matching
+subscription before it publishes (``--wait-matching-subscriptions`` defaults to 1 then).
+``fly`` waits until every setpoint subscription is matched before it publishes
+(``SetpointPublisher.unmatched``).
 
 Best-effort publishers are refused (reliability is requested because a setpoint or a lockstep
 answer that is lost is not sent again); the refusal is reported by the subscriber (a warning

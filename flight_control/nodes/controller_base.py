@@ -11,9 +11,9 @@ A controller node
   three deliveries per frame and controller, which made lockstep 2-3 times slower);
 * subscribes to its setpoint topics (std_msgs/Float64, or geometry_msgs/PointStamped for the
   quadrotor; reliable, volatile, depth 1: both ``ros2 topic pub`` and a latched publisher match,
-  a controller started after the last publication holds its engagement value until the next one,
-  :mod:`flight_ros.qos`; a publisher that cannot match is reported and counted), created before
-  the state subscriptions;
+  :mod:`flight_ros.qos`; a controller that starts after a latched setpoint was published catches
+  up on it with a short-lived transient-local subscription; a publisher that cannot match is
+  reported and counted), created before the state subscriptions;
 * publishes only its own channel(s) on ``actuator_cmd`` (sensor_msgs/JointState, ``name`` =
   channels, ``position`` = values [rad, fraction or rad/s], ``header.stamp`` = t_k of the state
   answered, ``header.frame_id`` = the participant name, default the node name) - the lockstep
@@ -46,7 +46,7 @@ from geometry_msgs.msg import PointStamped
 from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
-from rclpy.qos import qos_policy_name_from_kind
+from rclpy.qos import DurabilityPolicy, qos_policy_name_from_kind
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
@@ -70,6 +70,13 @@ STATE_QOS = qos.COMMAND_QOS
 SETPOINT_QOS = qos.SETPOINT_SUB_QOS
 
 _COMPLETE = 1  # one aero/state message is a complete sample
+#: Lifetime of a late joiner's transient-local catch-up subscription [s]
+#: (:meth:`ControllerNode._matched_cb`): a latched sample is sent right after matching.
+CATCH_UP_S = 5.0
+
+
+def _msg_type(spec):
+    return PointStamped if spec.kind == "point" else Float64
 
 
 @dataclass(frozen=True)
@@ -120,16 +127,17 @@ class ControllerNode(Node):
 
         self.setpoints = {s.name: None for s in self.SETPOINTS}
         self._fast = []
+        self._catch_up = {}  # setpoint name -> [transient-local subscription, monotonic end [s]]
         for s in self.SETPOINTS:  # created before the state subscriptions (executor order)
-            msg_type = PointStamped if s.kind == "point" else Float64
             self._fast.append(
                 self.create_subscription(
-                    msg_type,
+                    _msg_type(s),
                     s.topic,
                     self._setpoint_cb(s),
                     SETPOINT_QOS,
                     event_callbacks=SubscriptionEventCallbacks(
-                        incompatible_qos=self._incompatible_cb(s.topic)
+                        incompatible_qos=self._incompatible_cb(s.topic),
+                        matched=self._matched_cb(s),
                     ),
                 )
             )
@@ -212,8 +220,13 @@ class ControllerNode(Node):
         return on_set_gain_parameters(self._sections, params, self.get_logger())
 
     # ------------------------------------------------------------------ inputs
-    def _setpoint_cb(self, spec):
+    def _setpoint_cb(self, spec, fill_only=False):
+        """The setpoint callback; ``fill_only`` (the late-joiner catch-up): only while no value
+        has arrived, so a latched sample never replaces a newer one of the main subscription."""
+
         def cb(msg):
+            if fill_only and self.setpoints[spec.name] is not None:
+                return
             try:
                 if spec.kind == "point":
                     value = self.point_setpoint(msg)
@@ -226,6 +239,53 @@ class ControllerNode(Node):
                 self.refuse("setpoint", f"setpoint refused: {exc}")
 
         return cb
+
+    def _matched_cb(self, spec):
+        """A publisher matched ``spec.topic``: if a transient-local one is in the graph, catch up
+        on its latched sample with a transient-local subscription for :data:`CATCH_UP_S`.
+
+        The main subscription is volatile (both ``ros2 topic pub`` and latched publishers match
+        it, :mod:`flight_ros.qos`) and so never gets a sample written before it matched: a
+        controller started after a latched setpoint was published would hold its engagement
+        value.  The catch-up subscription is short-lived because it cannot match a volatile
+        publisher, whose side then reports "requesting incompatible QoS"; it only fills a
+        setpoint that has not arrived (``fill_only``)."""
+
+        def cb(info):
+            try:
+                if info.current_count_change <= 0 or self.setpoints[spec.name] is not None:
+                    return
+                pubs = self.get_publishers_info_by_topic(self.resolve_topic_name(spec.topic))
+                latched = any(
+                    p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for p in pubs
+                )
+                # the graph may list a matched publisher a moment later: unknown counts as latched
+                if not latched and len(pubs) >= info.current_count:
+                    return
+                end = time.monotonic() + CATCH_UP_S
+                if spec.name in self._catch_up:
+                    self._catch_up[spec.name][1] = end
+                    return
+                sub = self.create_subscription(
+                    _msg_type(spec),
+                    spec.topic,
+                    self._setpoint_cb(spec, fill_only=True),
+                    qos.SETPOINT_PUB_QOS,
+                    event_callbacks=SubscriptionEventCallbacks(
+                        incompatible_qos=lambda _event: None  # volatile publishers: expected
+                    ),
+                )
+                self._catch_up[spec.name] = [sub, end]
+            except Exception as exc:  # never die from a graph event
+                self.get_logger().error(f"{spec.topic}: catch-up failed: {exc}")
+
+        return cb
+
+    def _end_catch_up(self, now):
+        for name, (sub, end) in list(self._catch_up.items()):
+            if now >= end or self.setpoints[name] is not None:
+                self.destroy_subscription(sub)
+                del self._catch_up[name]
 
     def _incompatible_cb(self, topic):
         """A publisher on ``topic`` whose QoS cannot match (e.g. best effort): refused, counted
@@ -303,6 +363,8 @@ class ControllerNode(Node):
         command it received, or engages its failsafe; the loops keep their state, and a simulator
         restart (sim time going back) resets them at the next sample."""
         try:
+            if self._catch_up:
+                self._end_catch_up(time.monotonic())
             last = self._last_sample_wall
             if last is None or self.state_stale:
                 return

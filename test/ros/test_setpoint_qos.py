@@ -182,7 +182,7 @@ def probe_env(ros_env, monkeypatch):
     return dict(ros_env)
 
 
-def _start(env, tmp_path):
+def _start(env, tmp_path, *extra):
     log = open(tmp_path / "roll_autopilot.log", "w")
     proc = subprocess.Popen(
         # an integer for a double at start-up (rclpy refused it: the node did not start); no
@@ -194,6 +194,7 @@ def _start(env, tmp_path):
             "state_timeout_s:=60.0",
             "-p",
             "roll.ki_phi_per_s2:=0",
+            *extra,
         ],
         env=env,
         stdout=log,
@@ -322,3 +323,23 @@ def test_setpoints_from_every_user_qos_and_every_engage_path(probe_env, tmp_path
     went_back = [ln for ln in log.splitlines() if "sim time went back" in ln]
     assert 1 <= len(went_back) <= 2 + burst_s / 2.0, (burst_s, went_back)
     assert re.search(r"\d+ in all\]", went_back[-1])
+
+
+def test_a_controller_started_after_a_latched_setpoint_gets_it(probe_env, tmp_path):
+    """A latched setpoint published once, before the controller exists (a launch file's pattern):
+    the volatile main subscription cannot get it, the node's transient-local catch-up does.  With
+    ``wait_for_setpoint`` the node answers only once it has the value, so the first answer is the
+    engagement at trim and the next ones go toward φ_r = −30° (δa > 0)."""
+    sim = FakeSimulator(probe_env)
+    pub = sim.publisher(LATCHED)
+    pub.publish(Float64(data=-PHI_30))
+    proc = _start(probe_env, tmp_path, "-p", "wait_for_setpoint:=true")
+    try:
+        sim.spin_until(lambda: pub.get_subscription_count() >= 1, START_TIMEOUT_S, "a match")
+        u = sim.run(0, 120)
+        _toward(u, 0.0, 1.0)
+        assert u[-1] == pytest.approx(DA_LIM, abs=1e-9)
+    finally:
+        code = _stop(proc)
+        sim.close()
+    assert code == 0, Path(proc.log_path).read_text()[-3000:]
