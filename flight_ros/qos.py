@@ -14,9 +14,9 @@ What a volatile subscription gives up: a latched publisher's stored sample is no
 subscription that matches it *after* the sample was written (DDS hands historical data only to
 transient-local readers).  The controllers make up for it: when a transient-local publisher
 matches a setpoint topic before any value has arrived, the node opens a transient-local
-subscription for a few seconds (``controller_base.CATCH_UP_S``) that takes the latched sample and
-only fills a setpoint still missing; it is short-lived because while it exists a volatile
-publisher (``ros2 topic pub``) prints "requesting incompatible QoS ... DURABILITY" for it (the
+subscription for a few seconds (``controller_setpoints.CATCH_UP_S``) that takes the latched
+sample and only fills a setpoint still missing; it is short-lived because while it exists a
+volatile publisher (``ros2 topic pub``) prints "requesting incompatible QoS ... DURABILITY" (the
 volatile subscription still gets its messages).  A volatile publisher's messages written before
 the controller matched are lost, as with any volatile topic; ``ros2 topic pub`` repeats its
 message every second by default (``-r 1``), and with ``--once`` it waits for a matching

@@ -38,23 +38,21 @@ not yet received means "hold the value at engagement".
 
 import math
 import time
-from dataclasses import dataclass
 
-import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import PointStamped
 from rclpy.clock import Clock, ClockType
-from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, qos_policy_name_from_kind
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Float64
 from std_srvs.srv import SetBool
 
 from flight_control.autopilot import load_gains
 from flight_control.nodes.controller_gains import declare_gain_parameters, on_set_gain_parameters
 from flight_control.nodes.controller_sample import sample_from_state, sample_problem, state_problem
+from flight_control.nodes.controller_setpoints import (  # noqa: F401 (SetpointDef: re-exported)
+    SetpointDef,
+    SetpointInputs,
+)
 from flight_control.settings import CONTROLLER
 from flight_ros import cdr_joint_state as cdr
 from flight_ros import parameters, qos
@@ -65,32 +63,10 @@ from flight_sim.simtime import NS_PER_S
 
 #: ``aero/state``: as the simulator publishes it (reliable, volatile, depth 20).
 STATE_QOS = qos.COMMAND_QOS
-#: Setpoints: reliable + volatile, which both ``ros2 topic pub`` (volatile) and a latched
-#: (transient-local) publisher match; what a late joiner misses: :mod:`flight_ros.qos`.
-SETPOINT_QOS = qos.SETPOINT_SUB_QOS
-
 _COMPLETE = 1  # one aero/state message is a complete sample
-#: Lifetime of a late joiner's transient-local catch-up subscription [s]
-#: (:meth:`ControllerNode._matched_cb`): a latched sample is sent right after matching.
-CATCH_UP_S = 5.0
 
 
-def _msg_type(spec):
-    return PointStamped if spec.kind == "point" else Float64
-
-
-@dataclass(frozen=True)
-class SetpointDef:
-    """A setpoint input: ``name`` (parameter/ key), ``topic``, ``unit`` (documentation), Float64
-    unless ``kind``."""
-
-    name: str
-    topic: str
-    unit: str
-    kind: str = "float"  # "float" (std_msgs/Float64) or "point" (geometry_msgs/PointStamped)
-
-
-class ControllerNode(Node):
+class ControllerNode(SetpointInputs, Node):
     """Base class: subclasses set ``CHANNELS``, ``SETPOINTS`` and define the loop hooks below (the
     node calls them; there is no default implementation).
 
@@ -129,18 +105,7 @@ class ControllerNode(Node):
         self._fast = []
         self._catch_up = {}  # setpoint name -> [transient-local subscription, monotonic end [s]]
         for s in self.SETPOINTS:  # created before the state subscriptions (executor order)
-            self._fast.append(
-                self.create_subscription(
-                    _msg_type(s),
-                    s.topic,
-                    self._setpoint_cb(s),
-                    SETPOINT_QOS,
-                    event_callbacks=SubscriptionEventCallbacks(
-                        incompatible_qos=self._incompatible_cb(s.topic),
-                        matched=self._matched_cb(s),
-                    ),
-                )
-            )
+            self._fast.append(self.setpoint_subscription(s))
         self.pub_cmd = self.create_publisher(JointState, "actuator_cmd", qos.COMMAND_QOS)
         # One message per frame carries the whole sample (state, air data, applied actuators): one
         # wake-up and one delivery per frame instead of three (docs/topics.md, "Controller nodes").
@@ -220,92 +185,6 @@ class ControllerNode(Node):
         return on_set_gain_parameters(self._sections, params, self.get_logger())
 
     # ------------------------------------------------------------------ inputs
-    def _setpoint_cb(self, spec, fill_only=False):
-        """The setpoint callback; ``fill_only`` (the late-joiner catch-up): only while no value
-        has arrived, so a latched sample never replaces a newer one of the main subscription."""
-
-        def cb(msg):
-            if fill_only and self.setpoints[spec.name] is not None:
-                return
-            try:
-                if spec.kind == "point":
-                    value = self.point_setpoint(msg)
-                else:
-                    value = float(msg.data)
-                    if not math.isfinite(value):
-                        raise ValueError(f"{spec.topic}: {value!r} is not finite")
-                self.setpoints[spec.name] = value
-            except Exception as exc:
-                self.refuse("setpoint", f"setpoint refused: {exc}")
-
-        return cb
-
-    def _matched_cb(self, spec):
-        """A publisher matched ``spec.topic``: if a transient-local one is in the graph, catch up
-        on its latched sample with a transient-local subscription for :data:`CATCH_UP_S`.
-
-        The main subscription is volatile (both ``ros2 topic pub`` and latched publishers match
-        it, :mod:`flight_ros.qos`) and so never gets a sample written before it matched: a
-        controller started after a latched setpoint was published would hold its engagement
-        value.  The catch-up subscription is short-lived because it cannot match a volatile
-        publisher, whose side then reports "requesting incompatible QoS"; it only fills a
-        setpoint that has not arrived (``fill_only``)."""
-
-        def cb(info):
-            try:
-                if info.current_count_change <= 0 or self.setpoints[spec.name] is not None:
-                    return
-                pubs = self.get_publishers_info_by_topic(self.resolve_topic_name(spec.topic))
-                latched = any(
-                    p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for p in pubs
-                )
-                # the graph may list a matched publisher a moment later: unknown counts as latched
-                if not latched and len(pubs) >= info.current_count:
-                    return
-                end = time.monotonic() + CATCH_UP_S
-                if spec.name in self._catch_up:
-                    self._catch_up[spec.name][1] = end
-                    return
-                sub = self.create_subscription(
-                    _msg_type(spec),
-                    spec.topic,
-                    self._setpoint_cb(spec, fill_only=True),
-                    qos.SETPOINT_PUB_QOS,
-                    event_callbacks=SubscriptionEventCallbacks(
-                        incompatible_qos=lambda _event: None  # volatile publishers: expected
-                    ),
-                )
-                self._catch_up[spec.name] = [sub, end]
-            except Exception as exc:  # never die from a graph event
-                self.get_logger().error(f"{spec.topic}: catch-up failed: {exc}")
-
-        return cb
-
-    def _end_catch_up(self, now):
-        for name, (sub, end) in list(self._catch_up.items()):
-            if now >= end or self.setpoints[name] is not None:
-                self.destroy_subscription(sub)
-                del self._catch_up[name]
-
-    def _incompatible_cb(self, topic):
-        """A publisher on ``topic`` whose QoS cannot match (e.g. best effort): refused, counted
-        under ``setpoint_qos`` and reported with what the subscription requests."""
-
-        def cb(event):
-            try:
-                policy = qos_policy_name_from_kind(event.last_policy_kind)
-            except Exception:  # an unknown policy kind must not hide the report
-                policy = str(event.last_policy_kind)
-            self.refuse(
-                "setpoint_qos",
-                f"{topic}: a publisher with incompatible QoS ({policy}) is not connected; "
-                f"setpoints are subscribed {qos.policy_text(SETPOINT_QOS)} (publish reliable, "
-                "volatile or transient_local)",
-                period_s=0.0,
-            )
-
-        return cb
-
     def refuse(self, cause, text, period_s=2.0):
         """Count a refused input under ``cause``; log it at most once per ``period_s`` per cause,
         with the count since the last line (:class:`flight_ros.log_limit.LogRateLimiter`)."""
@@ -317,19 +196,6 @@ class ControllerNode(Node):
             f"{text[:300]} [{since} refused ({self.refused[cause]} in all) for cause '{cause}' "
             "since the last report]"
         )
-
-    def point_setpoint(self, msg):
-        """PointStamped → NED (3,) [m]; ``header.frame_id`` 'ned' or ENU ('odom', 'map', '' =
-        odom)."""
-        p = (msg.point.x, msg.point.y, msg.point.z)
-        if not all(math.isfinite(v) for v in p):
-            raise ValueError(f"position setpoint {p} is not finite")
-        frame = msg.header.frame_id
-        if frame == "ned":
-            return np.array(p, dtype=float)
-        if frame in ("", "odom", "map"):
-            return np.array([p[1], p[0], -p[2]])
-        raise ValueError(f"position setpoint frame_id {frame!r} unknown (allowed: ned, odom, map)")
 
     def _on_engage(self, request, response):
         try:
