@@ -34,6 +34,10 @@ _GAIN_NEG: dict[str, Any] = dict(min=-100.0, max=0.0, max_exclusive=True)
 _GAIN_NONPOS: dict[str, Any] = dict(min=-100.0, max=0.0)
 _GAIN_POS: dict[str, Any] = dict(min=0.0, min_exclusive=True, max=100.0)
 _GAIN_NONNEG: dict[str, Any] = dict(min=0.0, max=100.0)
+#: Yaw damper k_r: [-5, 0).  On the seed's 747 lateral model (design.seed001_b747_lat) the closed
+#: loop gets a right-half-plane pole from k_r = -6.1 on (ω0 0 or 0.1 rad/s; -6.3 at ω0 = 1), so
+#: -5 keeps a 20 % gain margin; -1.9 is the seed's.
+_YAW_DAMPER_GAIN: dict[str, Any] = dict(min=-5.0, max=0.0, max_exclusive=True)
 
 
 def rate_limit(rate_radps: float) -> float:
@@ -115,7 +119,7 @@ YAW_DAMPER = SettingGroup(
             "s",
             "k_r [rad δr/(rad/s)], < 0: r > 0 must give δr > 0, N_δr δr < 0 (seed: -1.9)",
             -1.9,
-            **_GAIN_NEG,
+            **_YAW_DAMPER_GAIN,
         ),
         Setting(
             "washout_omega0_radps",

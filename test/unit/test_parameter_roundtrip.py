@@ -90,6 +90,7 @@ def test_integer_for_a_double_becomes_the_double():
         ("roll", "k_phi", -1.5),
         ("pitch_hold", "k", 0.5),  # δe > 0 is nose down: K > 0 pitches away from θ_r
         ("yaw_damper", "k_r", 1.9),  # unstable dutch roll (test_autopilot_linear)
+        ("yaw_damper", "k_r", -20.0),  # too much: unstable lateral closed loop (below)
         ("pitch_sas", "k_q", 1.0),
         ("heading_hold", "k_psi", 0.0),
         ("altitude_hold", "k_h_radpm", 0.0),
@@ -118,3 +119,20 @@ def test_read_only_parameters_say_so_in_their_description():
     assert d.read_only and "read-only" in d.description and "wind_ned_mps" in d.description
     live = parameters.descriptor_from_setting(autopilot.ROLL["k_p"], read_only=False)
     assert "read-only" not in live.description
+
+
+def test_yaw_damper_gain_range_ends_inside_the_stable_region():
+    """The k_r bound is a stability bound of the seed's 747 lateral model (hand scan: a pole
+    crosses into the right half plane at k_r ≈ −6.1): −5 is stable, −6.5 and −20 (which the old
+    range [−100, 100] accepted) are not."""
+    from flight_control import closed_loop as cl
+    from flight_control import design as fd
+    from flight_control.autopilot import YawDamperGains
+
+    lat = fd.seed001_b747_lat()
+    lo = autopilot.YAW_DAMPER["k_r"].min
+    assert max(cl.yaw_damper(lat, YawDamperGains(k_r=lo)).poles.real) < 0.0
+    for k_r in (-6.5, -20.0):
+        g = YawDamperGains()
+        object.__setattr__(g, "k_r", k_r)  # refused by the declaration: built unchecked
+        assert max(cl.yaw_damper(lat, g).poles.real) > 0.0
