@@ -343,3 +343,90 @@ def test_a_controller_started_after_a_latched_setpoint_gets_it(probe_env, tmp_pa
         code = _stop(proc)
         sim.close()
     assert code == 0, Path(proc.log_path).read_text()[-3000:]
+
+
+def test_commands_from_cli_and_latched_publishers_reach_the_simulator(probe_env, tmp_path):
+    """``actuator_cmd`` with ``ros2 topic pub``'s default QoS and latched: both applied by a real
+    time simulator (``actuators`` shows the value); best effort: refused, rclpy's warning in the
+    simulator's log.  A command is stamped with the latest state's stamp (docs/topics.md)."""
+    from nav_msgs.msg import Odometry
+
+    log = open(tmp_path / "simulator.log", "w")
+    proc = subprocess.Popen(
+        [
+            str(VENV_BIN / "simulator"),
+            "--ros-args",
+            "-p",
+            "vehicle:=b747_cruise",
+            "-p",
+            "mode:=realtime",
+            "-p",
+            "command_timeout_s:=1000.0",
+        ],
+        env=probe_env,
+        stdout=log,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, domain_id=int(probe_env["ROS_DOMAIN_ID"]))
+    node = rclpy.create_node("user", context=ctx)
+    ex = rclpy.executors.SingleThreadedExecutor(context=ctx)
+    ex.add_node(node)
+    rel = QoSProfile(depth=20, reliability=ReliabilityPolicy.RELIABLE)
+    last = {}
+    node.create_subscription(
+        Odometry, "odom", lambda m: last.__setitem__("stamp", m.header.stamp), rel
+    )
+    node.create_subscription(
+        JointState,
+        "actuators",
+        lambda m: last.__setitem__(
+            "aileron", dict(zip(m.name, m.position, strict=True))["aileron"]
+        ),
+        rel,
+    )
+    incompatible = []
+
+    def spin_until(pred, timeout_s, what):
+        end = time.monotonic() + timeout_s
+        while not pred():
+            assert time.monotonic() < end, f"timed out waiting for {what}"
+            ex.spin_once(timeout_sec=0.02)
+
+    try:
+        spin_until(lambda: "aileron" in last and "stamp" in last, START_TIMEOUT_S, "the simulator")
+        for qos, value in ((CLI_DEFAULT, 0.05), (LATCHED, -0.04)):
+            pub = node.create_publisher(JointState, "actuator_cmd", qos)
+            spin_until(lambda pub=pub: pub.get_subscription_count() >= 1, EVENT_TIMEOUT_S, "match")
+            m = JointState(name=["aileron"], position=[value])
+            m.header.stamp = last["stamp"]
+            m.header.frame_id = "user"
+            pub.publish(m)
+            spin_until(
+                lambda v=value: abs(last["aileron"] - v) < 1e-12, EVENT_TIMEOUT_S, f"{value}"
+            )
+        be = node.create_publisher(
+            JointState,
+            "actuator_cmd",
+            BEST_EFFORT,
+            event_callbacks=PublisherEventCallbacks(
+                incompatible_qos=lambda e: incompatible.append(e.last_policy_kind)
+            ),
+        )
+        spin_until(lambda: incompatible, EVENT_TIMEOUT_S, "the incompatible-QoS event")
+        m = JointState(name=["aileron"], position=[0.0])
+        m.header.stamp = last["stamp"]
+        be.publish(m)
+        t_end = time.monotonic() + 1.0
+        while time.monotonic() < t_end:
+            ex.spin_once(timeout_sec=0.02)
+        assert last["aileron"] == pytest.approx(-0.04, abs=1e-12)  # not applied
+    finally:
+        code = _stop(proc)
+        node.destroy_node()
+        ex.shutdown()
+        rclpy.shutdown(context=ctx)
+    text = Path(log.name).read_text()
+    assert code == 0, text[-3000:]
+    assert "offering incompatible QoS" in text and "RELIABILITY" in text, text[-3000:]
