@@ -10,8 +10,10 @@ A controller node
   construction (an earlier version assembled it from ``odom`` + ``aero/air_data`` + ``actuators``:
   three deliveries per frame and controller, which made lockstep 2-3 times slower);
 * subscribes to its setpoint topics (std_msgs/Float64, or geometry_msgs/PointStamped for the
-  quadrotor; reliable, transient-local depth 1 so a late joiner gets the present value), created
-  before the state subscriptions;
+  quadrotor; reliable, volatile, depth 1: both ``ros2 topic pub`` and a latched publisher match,
+  :mod:`flight_ros.qos`; a controller that starts after a latched setpoint was published catches
+  up on it with a short-lived transient-local subscription; a publisher that cannot match is
+  reported and counted), created before the state subscriptions;
 * publishes only its own channel(s) on ``actuator_cmd`` (sensor_msgs/JointState, ``name`` =
   channels, ``position`` = values [rad, fraction or rad/s], ``header.stamp`` = t_k of the state
   answered, ``header.frame_id`` = the participant name, default the node name) - the lockstep
@@ -36,59 +38,35 @@ not yet received means "hold the value at engagement".
 
 import math
 import time
-from dataclasses import dataclass
 
-import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import PointStamped
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Float64
 from std_srvs.srv import SetBool
 
 from flight_control.autopilot import load_gains
 from flight_control.nodes.controller_gains import declare_gain_parameters, on_set_gain_parameters
 from flight_control.nodes.controller_sample import sample_from_state, sample_problem, state_problem
+from flight_control.nodes.controller_setpoints import (  # noqa: F401 (SetpointDef: re-exported)
+    SetpointDef,
+    SetpointInputs,
+)
 from flight_control.settings import CONTROLLER
 from flight_ros import cdr_joint_state as cdr
-from flight_ros import parameters
+from flight_ros import parameters, qos
 from flight_ros import ros_convert as rc
 from flight_ros.log_limit import LogRateLimiter
 from flight_sim import rigid_body
 from flight_sim.simtime import NS_PER_S
 
-STATE_QOS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST,
-    depth=20,
-    reliability=ReliabilityPolicy.RELIABLE,
-    durability=DurabilityPolicy.VOLATILE,
-)
-#: Setpoints: the latest value matters, also for a node that starts later.
-SETPOINT_QOS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST,
-    depth=1,
-    reliability=ReliabilityPolicy.RELIABLE,
-    durability=DurabilityPolicy.TRANSIENT_LOCAL,
-)
-
+#: ``aero/state``: as the simulator publishes it (reliable, volatile, depth 20).
+STATE_QOS = qos.COMMAND_QOS
 _COMPLETE = 1  # one aero/state message is a complete sample
 
 
-@dataclass(frozen=True)
-class SetpointDef:
-    """A setpoint input: ``name`` (parameter/ key), ``topic``, ``unit`` (documentation), Float64
-    unless ``kind``."""
-
-    name: str
-    topic: str
-    unit: str
-    kind: str = "float"  # "float" (std_msgs/Float64) or "point" (geometry_msgs/PointStamped)
-
-
-class ControllerNode(Node):
+class ControllerNode(SetpointInputs, Node):
     """Base class: subclasses set ``CHANNELS``, ``SETPOINTS`` and define the loop hooks below (the
     node calls them; there is no default implementation).
 
@@ -108,6 +86,8 @@ class ControllerNode(Node):
 
     def __init__(self, default_name, **kwargs):
         super().__init__(default_name, **kwargs)
+        # `ros2 param set ... roll.k_phi 2`: an integer for a double parameter is taken as 2.0
+        parameters.accept_integers_for_doubles(self)
         self.gains_file = self._declare("gains_file", self.DEFAULT_GAINS_FILE)
         self.load_gains_file(self.gains_file)
         self.rate_hz = self._declare("rate_hz", float(self.default_rate_hz()))
@@ -123,18 +103,10 @@ class ControllerNode(Node):
 
         self.setpoints = {s.name: None for s in self.SETPOINTS}
         self._fast = []
+        self._catch_up = {}  # setpoint name -> [transient-local subscription, monotonic end [s]]
         for s in self.SETPOINTS:  # created before the state subscriptions (executor order)
-            if s.kind == "point":
-                self._fast.append(
-                    self.create_subscription(
-                        PointStamped, s.topic, self._setpoint_cb(s), SETPOINT_QOS
-                    )
-                )
-            else:
-                self._fast.append(
-                    self.create_subscription(Float64, s.topic, self._setpoint_cb(s), SETPOINT_QOS)
-                )
-        self.pub_cmd = self.create_publisher(JointState, "actuator_cmd", STATE_QOS)
+            self._fast.append(self.setpoint_subscription(s))
+        self.pub_cmd = self.create_publisher(JointState, "actuator_cmd", qos.COMMAND_QOS)
         # One message per frame carries the whole sample (state, air data, applied actuators): one
         # wake-up and one delivery per frame instead of three (docs/topics.md, "Controller nodes").
         # raw: read from the CDR bytes (flight_ros.cdr_joint_state), rclpy's deserializer as
@@ -175,6 +147,7 @@ class ControllerNode(Node):
         self.steps = 0
         self.refused = {}  # cause -> count of refused inputs (hostile or corrupted messages)
         self._refusal_log = LogRateLimiter()
+        self.time_went_back = 0  # samples whose stamp went back (simulator reset, replay loop)
         self.get_logger().info(
             f"{self.participant}: {', '.join(self.CHANNELS)} at {self.rate_hz:g} Hz, gains "
             f"{self.gains_file}, setpoints: {', '.join(s.topic for s in self.SETPOINTS) or 'none'}"
@@ -197,8 +170,11 @@ class ControllerNode(Node):
         (``default`` overrides the declared one: the gains file's rate, the node name); the value
         is checked by the declaration."""
         s = CONTROLLER[name]
-        value = self.declare_parameter(
-            name, s.default if default is None else default, parameters.descriptor_from_setting(s)
+        value = parameters.declare(
+            self,
+            name,
+            s.default if default is None else default,
+            parameters.descriptor_from_setting(s),
         ).value
         return s.check(value)
 
@@ -209,21 +185,6 @@ class ControllerNode(Node):
         return on_set_gain_parameters(self._sections, params, self.get_logger())
 
     # ------------------------------------------------------------------ inputs
-    def _setpoint_cb(self, spec):
-        def cb(msg):
-            try:
-                if spec.kind == "point":
-                    value = self.point_setpoint(msg)
-                else:
-                    value = float(msg.data)
-                    if not math.isfinite(value):
-                        raise ValueError(f"{spec.topic}: {value!r} is not finite")
-                self.setpoints[spec.name] = value
-            except Exception as exc:
-                self.refuse("setpoint", f"setpoint refused: {exc}")
-
-        return cb
-
     def refuse(self, cause, text, period_s=2.0):
         """Count a refused input under ``cause``; log it at most once per ``period_s`` per cause,
         with the count since the last line (:class:`flight_ros.log_limit.LogRateLimiter`)."""
@@ -235,19 +196,6 @@ class ControllerNode(Node):
             f"{text[:300]} [{since} refused ({self.refused[cause]} in all) for cause '{cause}' "
             "since the last report]"
         )
-
-    def point_setpoint(self, msg):
-        """PointStamped → NED (3,) [m]; ``header.frame_id`` 'ned' or ENU ('odom', 'map', '' =
-        odom)."""
-        p = (msg.point.x, msg.point.y, msg.point.z)
-        if not all(math.isfinite(v) for v in p):
-            raise ValueError(f"position setpoint {p} is not finite")
-        frame = msg.header.frame_id
-        if frame == "ned":
-            return np.array(p, dtype=float)
-        if frame in ("", "odom", "map"):
-            return np.array([p[1], p[0], -p[2]])
-        raise ValueError(f"position setpoint frame_id {frame!r} unknown (allowed: ned, odom, map)")
 
     def _on_engage(self, request, response):
         try:
@@ -281,6 +229,8 @@ class ControllerNode(Node):
         command it received, or engages its failsafe; the loops keep their state, and a simulator
         restart (sim time going back) resets them at the next sample."""
         try:
+            if self._catch_up:
+                self._end_catch_up(time.monotonic())
             last = self._last_sample_wall
             if last is None or self.state_stale:
                 return
@@ -306,9 +256,10 @@ class ControllerNode(Node):
             message=text,
             hardware_id=self.participant,
         )
-        st.values = [KeyValue(key="stale", value=str(self.state_stale))] + [
-            KeyValue(key=f"refused.{k}", value=str(v)) for k, v in sorted(self.refused.items())
-        ]
+        st.values = [
+            KeyValue(key="stale", value=str(self.state_stale)),
+            KeyValue(key="time_went_back", value=str(self.time_went_back)),
+        ] + [KeyValue(key=f"refused.{k}", value=str(v)) for k, v in sorted(self.refused.items())]
         arr.status.append(st)
         self.pub_diag.publish(arr)
 
@@ -402,9 +353,15 @@ class ControllerNode(Node):
     def _step(self, t_ns):
         last = self._last_step_ns
         if last is not None and t_ns < last:
-            self.get_logger().info(
-                f"sim time went back ({last * 1e-9:.3f} -> {t_ns * 1e-9:.3f} s): resetting"
-            )
+            # at most one line per 2 s with the count (a replay looping over a bag, or stamps
+            # alternating between two sources, gave 1,485 lines in one burst)
+            self.time_went_back += 1
+            since = self._refusal_log.admit("time_went_back", 2.0)
+            if since is not None:
+                self.get_logger().info(
+                    f"sim time went back ({last * 1e-9:.3f} -> {t_ns * 1e-9:.3f} s): resetting "
+                    f"[{since} time(s) since the last report, {self.time_went_back} in all]"
+                )
             last = self._last_step_ns = None
             self._last_answer = None
             self._loops_engaged = False
