@@ -17,6 +17,8 @@ import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
 from nav_msgs.msg import Odometry
 from rclpy.duration import Duration
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import JointState
@@ -24,11 +26,15 @@ from sensor_msgs.msg import JointState
 from flight_apps.fly.recorder import SampleRecorder
 from flight_apps.fly.setpoints import ACK_TIMEOUT_S, SetpointPublisher
 from flight_apps.fly.status import EXIT_INTERRUPTED, EXIT_NODE, EXIT_OK
-from flight_ros import ros_convert as rc
+from flight_ros import cdr_joint_state as cdr
 
-#: Wall time between "the recorder subscribes to every state topic" and the first lockstep answer
-#: [s].
-RECORDER_SETTLE_S = 2.0
+#: Wall time between "the recorder's own count says every publisher matched" and the first
+#: lockstep answer [s]: the recorder sees a publisher (reader side) before that publisher's writer
+#: has matched the recorder's reader; the end-of-run bag check
+#: (:func:`flight_apps.fly.bagcheck.missing_frames`) reports any frame lost anyway.
+RECORDER_SETTLE_S = 0.5
+#: Period of the launcher's slow path: /diagnostics, readiness, supervision, progress [s].
+SLOW_PERIOD_S = 0.02
 
 
 def frame_ns(scenario):
@@ -51,8 +57,14 @@ class LockstepParticipant:
         stall_timeout_s,
         startup_timeout_s,
         expect_recorder,
+        progress=None,
+        phases=None,
+        domain_id=None,
     ):
         self.sc = scenario
+        self.domain_id = domain_id
+        self.progress = progress
+        self.phases = phases
         self.procs = procs
         self.out, self.err = out, err
         self.interrupted = interrupted
@@ -92,8 +104,10 @@ class LockstepParticipant:
 
     # -- ROS set-up -------------------------------------------------------------------------------
     def _init_ros(self):
-        rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
-        self.node = rclpy.create_node("fly")
+        kwargs = {} if self.domain_id is None else {"domain_id": self.domain_id}
+        rclpy.init(signal_handler_options=SignalHandlerOptions.NO, **kwargs)
+        # no parameter services: six fewer endpoints for every other participant to discover
+        self.node = rclpy.create_node("fly", start_parameter_services=False)
         state_qos = QoSProfile(
             history=HistoryPolicy.KEEP_LAST,
             depth=100,
@@ -101,17 +115,33 @@ class LockstepParticipant:
             durability=DurabilityPolicy.VOLATILE,
         )
         n = self.node
-        n.create_subscription(JointState, "aero/air_data", self.recorder.on_air, state_qos)
-        n.create_subscription(Odometry, "odom", self.recorder.on_odom, state_qos)
-        n.create_subscription(DiagnosticArray, "/diagnostics", self._on_diag, 50)
+        # the hot path (:meth:`_spin`): serialized messages on a wait set of their own; answers
+        # first, so that a controller's answer to frame k is known when frame k+1's state is read
+        self.fast_subs = []
         if self.lockstep:
-            n.create_subscription(JointState, "actuator_cmd", self._on_cmd, state_qos)
+            self.fast_subs.append(
+                n.create_subscription(JointState, "actuator_cmd", self._on_cmd, state_qos, raw=True)
+            )
+        self.fast_subs.append(
+            n.create_subscription(
+                JointState, "aero/state", self.recorder.on_state, state_qos, raw=True
+            )
+        )
+        if not self.lockstep:
+            # the real-time simulator holds its clock at 0 until ``odom`` has
+            # ``realtime_start_subscribers`` subscribers (fly's and the recorder's,
+            # processes.build_processes): this one only counts, its samples are dropped
+            self.fast_subs.append(
+                n.create_subscription(Odometry, "odom", lambda _data: None, state_qos, raw=True)
+            )
+        n.create_subscription(DiagnosticArray, "/diagnostics", self._on_diag, 50)
         self.pub_cmd = n.create_publisher(JointState, "actuator_cmd", state_qos)
-        self.m_cmd = JointState()
-        self.m_cmd.header.frame_id = "fly"
+        answer = JointState()
+        answer.header.frame_id = "fly"
+        self.answer_template = cdr.Template(answer)
         self.setpoints = SetpointPublisher(n, self.sc.setpoints, self.lockstep, self.err)
         self.ack_timeout = Duration(seconds=ACK_TIMEOUT_S)
-        self.executor = rc.make_executor()
+        self.executor = SingleThreadedExecutor()
         self.executor.add_node(n)
 
     # -- callbacks --------------------------------------------------------------------------------
@@ -146,13 +176,15 @@ class LockstepParticipant:
         if t_ns >= self.end_ns:
             self.finished = True
 
-    def _on_cmd(self, msg):
-        """Answers of the controllers (``actuator_cmd``): which participant answered which
-        frame."""
-        src = msg.header.frame_id
+    def _on_cmd(self, data):
+        """Answers of the controllers (serialized ``actuator_cmd``): which participant answered
+        which frame."""
+        fields = cdr.parse(data)
+        if fields is None:
+            return  # not little-endian CDR of a JointState: not one of our controllers' answers
+        t_ns, src = fields[0], fields[1]
         if src == "fly":
             return
-        t_ns = rc.stamp_to_ns(msg.header.stamp)
         self.answers.setdefault(t_ns, set()).add(src)
         if self.pending_ns == t_ns:
             self._answer(t_ns)
@@ -189,8 +221,7 @@ class LockstepParticipant:
         self._send_answer(t_ns)
 
     def _send_answer(self, t_ns):
-        rc.set_stamp(self.m_cmd.header.stamp, t_ns)
-        self.pub_cmd.publish(self.m_cmd)
+        self.pub_cmd.publish(self.answer_template.serialize(t_ns, ()))
 
     def offsets_by_name(self):
         return self.setpoints.offsets if self.setpoints is not None else None
@@ -212,6 +243,7 @@ class LockstepParticipant:
         if self.expect_recorder:
             for topic in (
                 "/odom",
+                "/aero/state",
                 "/aero/air_data",
                 "/aero/euler_ned",
                 "/actuators",
@@ -256,6 +288,8 @@ class LockstepParticipant:
         try:
             return self._spin()
         finally:
+            if self.progress is not None:
+                self.progress.done()
             # teardown after the verdict: a failing shutdown must not change the run's exit code
             with contextlib.suppress(Exception):
                 self.executor.shutdown(timeout_sec=1.0)
@@ -263,80 +297,122 @@ class LockstepParticipant:
             rclpy.try_shutdown()
 
     def _spin(self):
-        t_start = time.monotonic()
-        self.last_progress = t_start
-        waiting = ["?"]
-        last_check = 0.0
-        while True:
-            self.executor.spin_once(timeout_sec=0.02)
-            now = time.monotonic()
-            if self.interrupted.signum is not None:
+        """The hot path on a wait set of :attr:`fast_subs` (serialized messages, no executor: its
+        per-wake-up rebuild of the wait set with every entity of the node is what
+        :func:`flight_ros.spin.spin_fast` avoids in the nodes), and every :data:`SLOW_PERIOD_S` the
+        slow path: the executor for /diagnostics, then :meth:`_supervise`."""
+        ctx = self.node.context
+        with contextlib.ExitStack() as hold:
+            # held "in use" for the whole loop, as rclpy's executor does around each wait
+            hold.enter_context(ctx.handle)
+            for sub in self.fast_subs:
+                hold.enter_context(sub.handle)
+            wait_set = _rclpy.WaitSet(len(self.fast_subs), 0, 0, 0, 0, 0, ctx.handle)
+            hold.callback(wait_set.destroy_when_not_in_use)
+            self.t_start = time.monotonic()
+            self.last_progress = self.t_start
+            self.waiting = ["the nodes"] if self.lockstep else []
+            self.last_check = 0.0
+            next_slow = self.t_start
+            while True:
+                wait_set.clear_entities()
+                for sub in self.fast_subs:
+                    wait_set.add_subscription(sub.handle)
+                wait_set.wait(max(0, int((next_slow - time.monotonic()) * 1e9)))
+                ready = wait_set.get_ready_entities("subscription")
+                for sub in self.fast_subs:
+                    if sub.handle.pointer in ready:
+                        for _ in range(100):  # bounded: the slow path must come round
+                            taken = sub.handle.take_message(sub.msg_type, True)
+                            if taken is None:
+                                break
+                            sub.callback(taken[0])
+                now = time.monotonic()
+                if now < next_slow:
+                    continue
+                next_slow = now + SLOW_PERIOD_S
+                for _ in range(2):
+                    self.executor.spin_once(timeout_sec=0.0)
+                status = self._supervise(time.monotonic())
+                if status is not None:
+                    return status
+
+    def _supervise(self, now):
+        """One pass of the slow path; returns the exit status when the run is over, else None."""
+        if self.interrupted.signum is not None:
+            print(
+                f"fly: {signal.Signals(self.interrupted.signum).name} received: stopping "
+                "every node",
+                file=self.err,
+            )
+            return EXIT_INTERRUPTED
+        dead = [p for p in self.procs if not p.running()]
+        if dead:
+            if self.progress is not None:
+                self.progress.done()
+            for p in dead:
+                p.died_early = True
+                p.exit_code = p.proc.returncode
+                t_s = max(self.last_t_ns, 0) * 1e-9
                 print(
-                    f"fly: {signal.Signals(self.interrupted.signum).name} received: stopping "
-                    "every node",
+                    f"fly: node {p.name} died (exit {p.exit_code}) at sim time {t_s:.3f} s; "
+                    f"log {p.log_path}:\n{p.tail()}",
                     file=self.err,
                 )
-                return EXIT_INTERRUPTED
-            dead = [p for p in self.procs if not p.running()]
-            if dead:
-                for p in dead:
-                    p.died_early = True
-                    p.exit_code = p.proc.returncode
-                    t_s = max(self.last_t_ns, 0) * 1e-9
-                    print(
-                        f"fly: node {p.name} died (exit {p.exit_code}) at sim time {t_s:.3f} s; "
-                        f"log {p.log_path}:\n{p.tail()}",
-                        file=self.err,
-                    )
-                return EXIT_NODE
-            if self.finished:
-                # the answer to the last frame must reach the recorder before this node goes away
-                self.pub_cmd.wait_for_all_acked(self.ack_timeout)
-                return EXIT_OK
-            if (
-                self.pending_ns is not None
-                and now - self.pending_since > self.sc.lockstep_timeout_s
+            return EXIT_NODE
+        if self.finished:
+            if self.phases is not None:
+                self.phases.mark("finished")
+            # the answer to the last frame must reach the recorder before this node goes away
+            self.pub_cmd.wait_for_all_acked(self.ack_timeout)
+            return EXIT_OK
+        if self.progress is not None:
+            self.progress.update(max(self.last_t_ns, 0) * 1e-9, self.waiting)
+        if self.pending_ns is not None and now - self.pending_since > self.sc.lockstep_timeout_s:
+            missing = sorted(self.pending_missing - self.answers.get(self.pending_ns, set()))
+            print(
+                f"fly: no answer from {', '.join(missing)} for t = "
+                f"{self.pending_ns * 1e-9:.3f} s within "
+                f"{self.sc.lockstep_timeout_s:g} s; publishing the setpoints anyway",
+                file=self.err,
+            )
+            self._answer(self.pending_ns, force=True)
+        if self.lockstep and not self.ready and now - self.last_check > 0.1:
+            self.last_check = now
+            self.waiting = self._check_ready()
+            if self.waiting:
+                self.ready_since = None
+            elif self.expect_recorder and self.ready_since is None:
+                # the graph shows the recorder's subscriptions before every publisher has matched
+                # them: give discovery time (frame 0 is re-offered meanwhile, so nothing is lost)
+                self.ready_since = now
+            if not self.waiting and (
+                not self.expect_recorder or now - self.ready_since >= RECORDER_SETTLE_S
             ):
-                missing = sorted(self.pending_missing - self.answers.get(self.pending_ns, set()))
+                self.ready = True
+                self.last_progress = now
+                if self.phases is not None:
+                    self.phases.mark("ready")
+                for t in self.recorder.complete_stamps():
+                    self._answer(t)
+            elif now - self.t_start > self.startup_timeout_s:
                 print(
-                    f"fly: no answer from {', '.join(missing)} for t = "
-                    f"{self.pending_ns * 1e-9:.3f} s within "
-                    f"{self.sc.lockstep_timeout_s:g} s; publishing the setpoints anyway",
-                    file=self.err,
-                )
-                self._answer(self.pending_ns, force=True)
-            if self.lockstep and not self.ready and now - last_check > 0.1:
-                last_check = now
-                waiting = self._check_ready()
-                if not waiting and self.expect_recorder and self.ready_since is None:
-                    # the graph shows the recorder's subscriptions before every publisher has
-                    # matched them: give discovery time (frame 0 is re-offered meanwhile, so
-                    # nothing is lost)
-                    self.ready_since = now
-                if not waiting and (
-                    not self.expect_recorder or now - self.ready_since >= RECORDER_SETTLE_S
-                ):
-                    self.ready = True
-                    self.last_progress = now
-                    for t in self.recorder.complete_stamps():
-                        self._answer(t)
-                elif now - t_start > self.startup_timeout_s:
-                    print(
-                        f"fly: not ready after {self.startup_timeout_s:g} s, waiting for: "
-                        f"{', '.join(waiting)}",
-                        file=self.err,
-                    )
-                    return EXIT_NODE
-            if (
-                self.ready or not self.lockstep
-            ) and now - self.last_progress > self.stall_timeout_s:
-                print(
-                    f"fly: sim time stalled at {max(self.last_t_ns, 0) * 1e-9:.3f} s for "
-                    f"{self.stall_timeout_s:g} s "
-                    "of wall time",
+                    f"fly: not ready after {self.startup_timeout_s:g} s, waiting for: "
+                    f"{', '.join(self.waiting)}",
                     file=self.err,
                 )
                 return EXIT_NODE
-            if not self.lockstep and self.last_t_ns < 0 and now - t_start > self.startup_timeout_s:
-                print(f"fly: no state received within {self.startup_timeout_s:g} s", file=self.err)
-                return EXIT_NODE
+        if not self.lockstep and self.phases is not None and self.phases.ready is None:
+            if self.last_t_ns >= 0:
+                self.phases.mark("ready")
+        if (self.ready or not self.lockstep) and now - self.last_progress > self.stall_timeout_s:
+            print(
+                f"fly: sim time stalled at {max(self.last_t_ns, 0) * 1e-9:.3f} s for "
+                f"{self.stall_timeout_s:g} s of wall time",
+                file=self.err,
+            )
+            return EXIT_NODE
+        if not self.lockstep and self.last_t_ns < 0 and now - self.t_start > self.startup_timeout_s:
+            print(f"fly: no state received within {self.startup_timeout_s:g} s", file=self.err)
+            return EXIT_NODE
+        return None

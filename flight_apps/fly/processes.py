@@ -3,9 +3,10 @@ stop.
 
 Children are spawned before the launcher starts ROS (no DDS threads are running at ``fork``), each
 in its own session, with ``PR_SET_PDEATHSIG = SIGTERM`` so that they end even if the launcher is
-SIGKILLed.  Their output goes to ``<run dir>/<name>.log``.  Stopping: first the simulator, then
-every other child: SIGINT, SIGTERM to those still running after the stop timeout, SIGKILL after
-another; every child is reaped.
+SIGKILLed.  Their output goes to ``<run dir>/<name>.log``.  Stopping: every child but the recorder
+at once, then the recorder (it closes its bag, and gets the time that takes while it works):
+SIGINT, SIGTERM to those still running after the stop timeout, SIGKILL after another; every child
+is reaped.
 """
 
 import contextlib
@@ -198,28 +199,54 @@ def _cpu_ticks(pid):
         return None
 
 
-def wait_until_idle(p, timeout_s, window_s=0.5, max_ticks=2, stop=lambda: False):
-    """Wait until process ``p`` has used at most ``max_ticks`` CPU ticks in ``window_s`` of wall
-    time (the recorder has drained its queues); returns False on timeout.  ``stop()`` true ends the
-    wait."""
+def _demand_ns(pid):
+    """Time the threads of a process have run plus waited to run [ns] (``/proc/<pid>/task/*/
+    schedstat``: on-CPU time, run-queue wait), or None when it is gone.  Its growth over a window
+    is the CPU the process *wanted*: a process with work keeps wanting a whole core even when the
+    machine is loaded and it gets only part of one, while an idle one sleeps."""
+    total = 0
+    try:
+        tasks = list((Path("/proc") / str(pid) / "task").iterdir())
+    except OSError:
+        return None
+    for task in tasks:
+        try:
+            run_ns, wait_ns = (task / "schedstat").read_text().split()[:2]
+            total += int(run_ns) + int(wait_ns)
+        except (OSError, ValueError):
+            continue  # a thread that ended meanwhile
+    return total
+
+
+def wait_until_idle(p, timeout_s, window_s=0.25, busy_share=0.5, stop=lambda: False):
+    """Wait until process ``p`` has wanted less than ``busy_share`` of one core over ``window_s`` of
+    wall time (:func:`_demand_ns`: the recorder has taken what its queues held); returns False on
+    timeout.  ``stop()`` true ends the wait.
+
+    CPU use alone (the ticks a process got) misjudged this on a loaded machine: an idle recorder's
+    20 ms service loop and a busy recorder starved of CPU look alike there ("still busy after
+    60 s" for complete bags, issue 17)."""
     deadline = time.monotonic() + timeout_s
-    last = _cpu_ticks(p.proc.pid)
+    last, t_last = _demand_ns(p.proc.pid), time.monotonic()
     while last is not None and time.monotonic() < deadline and not stop():
         time.sleep(window_s)
-        now = _cpu_ticks(p.proc.pid)
-        if now is None or now - last <= max_ticks:
+        now, t_now = _demand_ns(p.proc.pid), time.monotonic()
+        if now is None or now - last < busy_share * (t_now - t_last) * 1e9:
             return True
-        last = now
+        last, t_last = now, t_now
     return last is None or time.monotonic() < deadline
 
 
-def stop_processes(procs, timeout_s=5.0, out=sys.stderr):
-    """Stop the simulator first (no more state flows, so the others are idle when they get their
-    signal), then every other child; each group: SIGINT to its sessions, then SIGTERM, then SIGKILL
-    after ``timeout_s`` each.  Reap all; record exit codes."""
-    first = [p for p in procs if p.name == "simulator"]
-    _escalate(first, timeout_s, out)
-    _escalate([p for p in procs if p not in first], timeout_s, out)
+def stop_processes(procs, timeout_s=5.0, out=sys.stderr, recorder_limit_s=600.0):
+    """Stop every child but the recorder at once (the run is over: no more state flows), then the
+    recorder (``analysis``), which closes its bag after SIGINT: it gets ``timeout_s`` at a time for
+    as long as it keeps working (:func:`_escalate` with ``working``), up to ``recorder_limit_s``,
+    since a long run's bag takes long to close (issue 18: 300 s logged, "analysis needed
+    SIGTERM").  Each group: SIGINT to its sessions, then SIGTERM, then SIGKILL after ``timeout_s``
+    each.  Reap all; record exit codes."""
+    last = [p for p in procs if p.name == "analysis"]
+    _escalate([p for p in procs if p not in last], timeout_s, out)
+    _escalate(last, timeout_s, out, working_limit_s=recorder_limit_s)
     for p in procs:
         if p.proc is not None:
             try:
@@ -234,7 +261,10 @@ def stop_processes(procs, timeout_s=5.0, out=sys.stderr):
             p.log = None
 
 
-def _escalate(procs, timeout_s, out):
+def _escalate(procs, timeout_s, out, working_limit_s=0.0):
+    """SIGINT, SIGTERM, SIGKILL to the sessions of ``procs``, ``timeout_s`` apart.  With
+    ``working_limit_s`` > 0 the wait after SIGINT is extended, ``timeout_s`` at a time up to that
+    limit, while any of them used CPU in the last ``timeout_s`` (it is closing its files)."""
     for sig, name in (
         (signal.SIGINT, "SIGINT"),
         (signal.SIGTERM, "SIGTERM"),
@@ -247,8 +277,21 @@ def _escalate(procs, timeout_s, out):
             p.signal_needed = name
             with contextlib.suppress(ProcessLookupError):  # exited meanwhile
                 os.killpg(p.proc.pid, sig)
-        deadline = time.monotonic() + timeout_s
-        while time.monotonic() < deadline and any(p.running() for p in alive):
+        start = time.monotonic()
+        deadline = start + timeout_s
+        ticks = {p.name: _cpu_ticks(p.proc.pid) for p in alive}
+        while any(p.running() for p in alive):
+            now = time.monotonic()
+            if now >= deadline:
+                if name != "SIGINT" or now - start >= working_limit_s:
+                    break
+                before, ticks = ticks, {p.name: _cpu_ticks(p.proc.pid) for p in alive}
+                if not any(
+                    t is not None and before.get(n) is not None and t > before[n]
+                    for n, t in ticks.items()
+                ):
+                    break  # none of them worked in the last timeout_s: stuck, not busy
+                deadline = now + timeout_s
             time.sleep(0.02)
         if name != "SIGINT":
             for p in alive:

@@ -98,17 +98,25 @@ class Metric:
 @dataclass
 class Recording:
     """Samples recorded by the launcher: ``t_s`` (N,) and ``data`` (N, len(SIGNAL_NAMES)), plus the
-    raw 13-entry rigid-body states ``x`` (N, 13) (NED/FRD, :mod:`flight_sim.rigid_body` layout)."""
+    raw 13-entry rigid-body states ``x`` (N, 13) (NED/FRD, :mod:`flight_sim.rigid_body` layout) and
+    the commands the plant applied, ``inputs`` (N, len(input_names)) in the plant's input units
+    (radians for surfaces, throttle fraction, rotor speed [rad/s]), named ``input_names``."""
 
     t_s: npt.NDArray[np.float64]
     data: npt.NDArray[np.float64]
     x: npt.NDArray[np.float64] | None = field(default=None)
+    inputs: npt.NDArray[np.float64] | None = field(default=None)
+    input_names: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         self.t_s = np.asarray(self.t_s, dtype=float)
         self.data = np.asarray(self.data, dtype=float).reshape(-1, len(SIGNAL_NAMES))
         if self.data.shape[0] != self.t_s.size:
             raise ValueError(f"Recording: {self.t_s.size} times but {self.data.shape[0]} rows")
+        if self.inputs is not None:
+            self.inputs = np.asarray(self.inputs, dtype=float).reshape(
+                self.t_s.size, len(self.input_names)
+            )
 
     def signal(self, name: str) -> npt.NDArray[np.float64]:
         return self.data[:, SIGNAL_INDEX[name]]

@@ -20,7 +20,7 @@ from flight_sim.scenario.schedules import (
     SetpointSpec,
     is_angular,
 )
-from flight_sim.scenario.spec import MODES, SCENARIO, ControllerSpec, Scenario
+from flight_sim.scenario.spec import MODES, SCENARIO, ControllerSpec, Scenario, check_name
 from flight_sim.simulator_declarations import INITIAL, RATE_HZ, SIMULATOR
 
 #: simulator-section keys (node parameter names; declared in
@@ -264,6 +264,10 @@ def load_scenario(name_or_path: str | Path) -> Scenario:
     path = resolve(name_or_path, "scenarios")
     r = ConfigReader.from_file(path)
     name = r.string("name", Path(path).stem)
+    try:
+        check_name(name)
+    except ValueError as exc:
+        raise r.error("name", str(exc)) from None
     description = r.string("description", "")
     source = r.string("source", "")
     vehicle = r.string("vehicle")

@@ -14,6 +14,31 @@ from flight_sim.simulator_declarations import MODES, SIMULATOR
 
 #: Upper bound of a scenario's duration [s] (a day of sim time).
 MAX_DURATION_S = 86400.0
+#: Longest scenario name: it becomes part of a directory name (``<name>_<stamp>_<pid>``).
+MAX_NAME_LENGTH = 100
+_NAME_CHARS = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.")
+
+
+def check_name(name: str) -> str:
+    """``name`` if it can be one path component of the run directory; else ValueError saying why.
+
+    Allowed: 1..:data:`MAX_NAME_LENGTH` ASCII letters, digits, ``_``, ``-`` and ``.``, not
+    starting with ``.`` or ``-`` (no ``..``, no hidden directory, no option-like name).  Checked
+    before the name is joined to ``--log-dir`` (issue 18: ``name: ../../../../tmp/escaped`` wrote
+    the run directory and bag outside it)."""
+    if not isinstance(name, str) or not name:
+        raise ValueError("must be a non-empty string")
+    if len(name) > MAX_NAME_LENGTH:
+        raise ValueError(f"is {len(name)} characters long (allowed: at most {MAX_NAME_LENGTH})")
+    bad = sorted(set(name) - _NAME_CHARS)
+    if bad:
+        raise ValueError(
+            f"{name[:MAX_NAME_LENGTH]!r} contains {''.join(bad)!r} (allowed: letters, digits, "
+            "'_', '-', '.'; it names the run directory)"
+        )
+    if name[0] in ".-":
+        raise ValueError(f"{name!r} must not start with '.' or '-' (it names the run directory)")
+    return name
 
 #: The scenario file's own top-level numbers (``fly --duration`` is made from ``duration_s``).
 SCENARIO = SettingGroup(
@@ -92,6 +117,10 @@ class Scenario:
     source: str = ""
 
     def __post_init__(self) -> None:
+        try:
+            check_name(self.name)
+        except ValueError as exc:
+            raise ValueError(f"scenario name {exc}") from None
         if self.mode not in MODES:
             raise ValueError(f"mode {self.mode!r} is not one of {', '.join(MODES)}")
         SCENARIO.check(self)
