@@ -20,6 +20,8 @@ from pathlib import Path
 
 import yaml
 
+from flight_apps.fly.forked import entry_point, start_forked
+
 _PR_SET_PDEATHSIG = 1
 
 
@@ -64,6 +66,10 @@ class ProcessSpec:
 
     def start(self, env):
         self.log = open(self.log_path, "wb")
+        value = entry_point(self.argv[0])
+        if value is not None:
+            self.proc = start_forked(value, self.argv, env, self.log)
+            return
         self.proc = subprocess.Popen(
             self.argv,
             stdin=subprocess.DEVNULL,

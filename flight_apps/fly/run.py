@@ -15,7 +15,14 @@ from flight_apps.fly import bagcheck
 from flight_apps.fly.domain import choose_domain
 from flight_apps.fly.processes import build_processes, clean_exit, stop_processes, wait_until_idle
 from flight_apps.fly.progress import Phases, Progress
-from flight_apps.fly.status import EXIT_CRITERIA, EXIT_NODE, EXIT_OK, EXIT_USAGE, VERDICTS
+from flight_apps.fly.status import (
+    EXIT_CRITERIA,
+    EXIT_NODE,
+    EXIT_OK,
+    EXIT_RECORDING,
+    EXIT_USAGE,
+    VERDICTS,
+)
 from flight_sim import scenario as sc
 from flight_sim.config import REPO_ROOT, config_dir
 
@@ -193,10 +200,9 @@ def run(
                 recorder_failed = True
             elif status == EXIT_OK:
                 status = EXIT_NODE
+    bag_ok = True
     if bag_path is not None and status == EXIT_OK:
         bag_note, bag_ok = _check_bag(bag_path, scenario, rec, recorder_failed)
-        if not bag_ok:
-            status = EXIT_NODE
     if rec is not None and rec.t_s.size:
         metrics = sc.evaluate(scenario, rec, runner.offsets_by_name())
         print(
@@ -209,6 +215,8 @@ def run(
         )
         if status == EXIT_OK and not sc.all_passed(metrics):
             status = EXIT_CRITERIA
+    if status == EXIT_OK and not bag_ok:
+        status = EXIT_RECORDING
         if record_path is not None:
             try:
                 np.savez(
@@ -223,14 +231,14 @@ def run(
             except OSError as exc:
                 print(f"fly: cannot write --record {record_path}: {exc.strerror}", file=err)
                 status = EXIT_NODE if status in (EXIT_OK, EXIT_CRITERIA) else status
-        if keep_dir and plots:
-            _write_report(run_dir, scenario, rec, metrics, runner, bag_path, err, out)
+    verdict = VERDICTS.get(status, f"status {status}")
+    if status == EXIT_NODE and metrics and sc.all_passed(metrics):
+        verdict += " (the criteria evaluated passed)"
+    if keep_dir and plots and rec is not None and rec.t_s.size:
+        _write_report(run_dir, scenario, rec, metrics, runner, bag_path, verdict, err, out)
     if bag_path is not None:
         print(f"fly: bag {bag_path}" + (f": {bag_note}" if bag_note else ""), file=out)
     print(f"fly: {phases.summary(rec.end_s if rec is not None else 0.0)}", file=out)
-    verdict = VERDICTS.get(status, f"status {status}")
-    if status == EXIT_NODE and metrics and sc.all_passed(metrics):
-        verdict += " (criteria passed)"
     print(f"fly: {scenario.name}: {verdict}", file=out)
     if keep_dir:
         print(f"fly: node logs in {run_dir}", file=out)
@@ -256,7 +264,7 @@ def _check_bag(bag_path, scenario, rec, recorder_failed):
     return f"complete ({rec.t_s.size} frames, {sum(counts.values())} messages)", True
 
 
-def _write_report(run_dir, scenario, rec, metrics, runner, bag_path, err, out):
+def _write_report(run_dir, scenario, rec, metrics, runner, bag_path, verdict, err, out):
     """The plots and report.md (:mod:`flight_apps.fly.report`); a failure is reported, never
     raised (the run's verdict is already decided)."""
     try:
@@ -264,7 +272,13 @@ def _write_report(run_dir, scenario, rec, metrics, runner, bag_path, err, out):
         from flight_apps.fly.report import write_report
 
         path = write_report(
-            run_dir, scenario, rec, metrics, offsets=runner.offsets_by_name(), bag_path=bag_path
+            run_dir,
+            scenario,
+            rec,
+            metrics,
+            offsets=runner.offsets_by_name(),
+            bag_path=bag_path,
+            verdict=verdict,
         )
     except (OSError, ValueError, RuntimeError) as exc:
         print(f"fly: report not written: {exc}", file=err)

@@ -173,6 +173,26 @@ class ScenarioLike(Protocol):
     def criteria(self) -> Sequence[Criterion]: ...
 
 
+def step_reference(
+    c: Criterion,
+    setpoint: SetpointSpec,
+    offsets: npt.NDArray[np.float64],
+    y0: float,
+    until_s: float,
+) -> tuple[float, float, float]:
+    """``(y0, target, band)`` of a step criterion (the module docstring's definitions): the
+    target is the setpoint component in force just before ``until_s`` (a next step may start
+    exactly there), the band ``c.band`` or ``band_pct`` of |target − y0|; signal units."""
+    target = float(setpoint.schedule.value_at(until_s - 1e-6)[c.component] + offsets[c.component])
+    band = c.band if c.band is not None else 0.01 * c.band_pct * abs(target - y0)
+    return y0, target, band
+
+
+def window_end(scenario: ScenarioLike, c: Criterion) -> float:
+    """End of a criterion's window [s]: ``until_s``, or the scenario's duration when open."""
+    return scenario.duration_s if math.isinf(c.until_s) else c.until_s
+
+
 def evaluate(
     scenario: ScenarioLike,
     rec: Recording,
@@ -191,7 +211,7 @@ def evaluate(
     eps = 1e-9
     out = []
     for c in scenario.criteria:
-        until = scenario.duration_s if math.isinf(c.until_s) else c.until_s
+        until = window_end(scenario, c)
         y_all = rec.signal(c.signal)
 
         def metric(label, value, limit, unit_signal=c.signal, skipped=False, note="", crit=c):
@@ -243,13 +263,7 @@ def evaluate(
             if c.max_error_max is not None:
                 metric("max_error", float(np.max(e)), c.max_error_max)
             continue
-        y0 = float(y[0])
-        # the value in force just before the window end (a next step may start exactly at until_s)
-        target = float(
-            sp.schedule.value_at(until - 1e-6)[c.component] + offsets[sp.name][c.component]
-        )
-        amp = abs(target - y0)
-        band = c.band if c.band is not None else 0.01 * c.band_pct * amp
+        y0, target, band = step_reference(c, sp, offsets[sp.name], float(y[0]), until)
         over, settle = step_metrics(t, y, y0, target, band)
         if c.overshoot_pct_max is not None:
             metric("overshoot", over, c.overshoot_pct_max, "pct")

@@ -6,7 +6,9 @@ G(s) = (s² + 5 s + 5)/(s⁴ + 1.65 s³ + 5 s² + 6.5 s + 2), settling time 27.9
 final value 2.5), overshoot 7.4915 %; the closed-form second-order step overshoot exp(−πζ/√(1−ζ²)).
 """
 
+import dataclasses
 import math
+import os
 from pathlib import Path
 
 import numpy as np
@@ -395,3 +397,249 @@ def test_demo_flies_the_bank_turn_into_the_gitignored_out_dir():
     assert out.name == "out" and out.parent in (REPO_ROOT, Path.cwd())
     if out.parent == REPO_ROOT:
         assert "/out/" in (REPO_ROOT / ".gitignore").read_text().split()
+
+
+# ------------------------------------------------------------------- names, fly's bad-input exits
+@pytest.mark.parametrize(
+    "name", ["../../../../tmp/escaped", "a/b", "..", ".hidden", "-rf", "x" * 101, "bank turn"]
+)
+def test_scenario_name_that_is_not_one_path_component_is_refused(tmp_path, name):
+    """Issue 18 item 7: the name becomes the run directory under --log-dir; refused on load with
+    the file and key named."""
+    doc = yaml.safe_load((config_dir() / "scenarios" / "quad_hover_step.yaml").read_text())
+    doc["name"] = name
+    path = tmp_path / "escape.yaml"
+    path.write_text(yaml.safe_dump(doc))
+    with pytest.raises(ConfigError) as err:
+        sc.load_scenario(path)
+    assert str(path) in str(err.value) and "name" in str(err.value)
+    with pytest.raises(ValueError, match="scenario name"):
+        dataclasses.replace(sc.load_scenario("quad_hover_step"), name=name)
+
+
+def test_run_directory_stays_inside_the_log_dir(tmp_path):
+    from flight_apps.fly.run import make_run_dir
+
+    inside = make_run_dir(tmp_path / "logs", "quad_hover_step.v2")
+    assert inside.parent == tmp_path / "logs" and inside.is_dir()
+    with pytest.raises(OSError, match="outside"):
+        make_run_dir(tmp_path / "logs", "../escaped")
+    assert not list(tmp_path.glob("escaped*"))
+
+
+def _fly_main(argv, monkeypatch=None):
+    from flight_apps.fly import cli
+
+    return cli.main(argv)
+
+
+def test_fly_refuses_an_unwritable_record_path_before_starting(tmp_path, capsys):
+    """Issue 18 item 11: ``--record /bad/x.npz`` failed only after the whole run; now exit 2
+    before anything is started (this returns without ROS: no node could run here)."""
+    missing_dir = tmp_path / "no_such_dir" / "x.npz"
+    assert _fly_main(["quad_hover_step", "--record", str(missing_dir)]) == 2
+    err = capsys.readouterr().err
+    assert "--record" in err and "does not exist" in err
+    assert _fly_main(["quad_hover_step", "--record", str(tmp_path)]) == 2
+    assert "is a directory" in capsys.readouterr().err
+
+
+def test_fly_refuses_an_unusable_log_dir_with_exit_2(tmp_path, capsys):
+    """Issue 18 item 11: an unusable --log-dir exited 3 (node/run error); it is bad input: 2."""
+    a_file = tmp_path / "file"
+    a_file.write_text("")
+    assert _fly_main(["quad_hover_step", "--log-dir", str(a_file / "logs")]) == 2
+    assert "--log-dir" in capsys.readouterr().err
+    if os.geteuid() != 0:  # root writes into a mode-555 directory: only the case above holds then
+        ro = tmp_path / "ro"
+        ro.mkdir(mode=0o555)
+        assert _fly_main(["quad_hover_step", "--log-dir", str(ro)]) == 2
+        assert "not writable" in capsys.readouterr().err
+
+
+def test_fly_maps_a_loader_running_out_of_memory_to_exit_2(monkeypatch, capsys):
+    """Issue 18 item 6: a YAML alias bomb ended in a MemoryError traceback (exit 1, "criteria
+    failed"); whatever the loader raises for a file too large to load is bad input: exit 2.  (The
+    loaders refusing aliases outright, flight_sim/config.py, give a ConfigError: exit 2 as every
+    ConfigError, test_fly.py::test_bad_scenario_exits_2_naming_file_and_key.)"""
+
+    def bomb(_name):
+        raise MemoryError
+
+    monkeypatch.setattr(sc, "load_scenario", bomb)
+    assert _fly_main(["quad_hover_step"]) == 2
+    assert "too large" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("bad", ["233", "-1", "x", "1.5"])
+def test_fly_domain_option_is_checked(bad, capsys):
+    assert _fly_main(["quad_hover_step", "--domain", bad]) == 2
+    assert "--domain" in capsys.readouterr().err
+
+
+# ------------------------------------------------------------------------------ fly's own domain
+def test_private_domains_are_exclusive_per_lock_and_skip_domains_in_use(tmp_path):
+    """Issue 18 item 1: two fly runs never share a domain (flock per domain), and a domain whose
+    RTPS ports (7400 + 250 d ...) are bound on this host is not chosen."""
+    from flight_apps.fly import domain as dm
+
+    cands = range(215, 219)
+    a = dm.acquire_private_domain(cands, lock_dir=tmp_path, ports=set())
+    b = dm.acquire_private_domain(cands, lock_dir=tmp_path, ports=set())
+    assert (a.domain_id, b.domain_id) == (215, 216)
+    # 217's metatraffic unicast port of participant 0 (RTPS 2.2 §9.6.1.1: 7400 + 250·217 + 10)
+    c = dm.acquire_private_domain(cands, lock_dir=tmp_path, ports={7400 + 250 * 217 + 10})
+    assert c.domain_id == 218
+    d = dm.acquire_private_domain(cands, lock_dir=tmp_path, ports=set())
+    assert d.domain_id == 217
+    with pytest.raises(OSError, match="no free ROS domain"):
+        dm.acquire_private_domain(cands, lock_dir=tmp_path, ports=set())
+    a.close()
+    again = dm.acquire_private_domain(cands, lock_dir=tmp_path, ports=set())
+    assert again.domain_id == 215
+    for lease in (b, c, d, again):
+        lease.close()
+    assert dm.domain_in_use(0, {7400}) and not dm.domain_in_use(0, {7650})
+    assert 7410 in dm.bound_udp_ports(paths=[_udp_table(tmp_path, 7410)])
+
+
+def _udp_table(tmp_path, port):
+    path = tmp_path / "udp"
+    path.write_text(
+        "  sl  local_address rem_address   st\n"
+        f"   0: 00000000:{port:04X} 00000000:0000 07\n"
+    )
+    return path
+
+
+def test_auto_domain_avoids_the_callers_own(tmp_path, monkeypatch):
+    from flight_apps.fly import domain as dm
+
+    monkeypatch.setattr(dm, "LOCK_DIR", tmp_path)
+    monkeypatch.setattr(dm, "bound_udp_ports", lambda: set())
+    lease = dm.choose_domain("auto", {"ROS_DOMAIN_ID": "215"})
+    assert lease.domain_id == 216
+    lease.close()
+    assert dm.choose_domain("inherit", {"ROS_DOMAIN_ID": "45"}).domain_id == 45
+    assert dm.choose_domain(7, {}).domain_id == 7
+
+
+# ------------------------------------------------------------------------ progress and bag check
+class _Clock:
+    def __init__(self):
+        self.t = 100.0
+
+    def __call__(self):
+        return self.t
+
+
+def test_progress_line_every_few_seconds_off_a_terminal_and_in_place_on_one():
+    import io
+
+    from flight_apps.fly.progress import LINE_PERIOD_S, Phases, Progress
+
+    clock = _Clock()
+    phases = Phases(clock)
+    out = io.StringIO()
+    p = Progress(out, 41.0, phases, tty=False, clock=clock)
+    p.update(0.0, ["simulator"])
+    assert out.getvalue() == ""  # nothing before the first period
+    clock.t += LINE_PERIOD_S
+    p.update(0.0, ["simulator"])
+    assert out.getvalue() == f"fly: starting ({LINE_PERIOD_S:.1f} s): waiting for simulator\n"
+    phases.mark("ready")
+    clock.t += LINE_PERIOD_S
+    p.update(20.5, [])
+    # 20.5 s of sim time in 5 s of flight: 4.1x real time
+    assert out.getvalue().splitlines()[-1] == (
+        "fly: sim 20.50 of 41.00 s (50 %), wall 10.0 s, real-time factor 4.1x"
+    )
+    tty = io.StringIO()
+    q = Progress(tty, 41.0, phases, tty=True, clock=clock)
+    clock.t += 1.0
+    q.update(41.0)
+    q.done()
+    assert tty.getvalue().startswith("\rfly: sim 41.00 of 41.00 s (100 %)")
+    assert "\n" not in tty.getvalue()
+    phases.mark("finished")
+    clock.t += 0.5
+    phases.mark("stopped")
+    assert phases.summary(41.0) == (
+        "wall 11.5 s: start-up 5.0 s, flight 6.0 s (41.00 s of sim time, 6.8x real time), "
+        "stop 0.5 s"
+    )
+
+
+def test_bag_check_names_the_topics_short_of_frames(tmp_path):
+    from flight_apps.fly import bagcheck
+
+    topics = [(t, 4101) for t in bagcheck.FRAME_TOPICS] + [("/actuator_cmd", 16404)]
+    topics[-2] = ("/odom", 4090)
+    doc = {
+        "rosbag2_bagfile_information": {
+            "topics_with_message_count": [
+                {"topic_metadata": {"name": t}, "message_count": n} for t, n in topics
+            ]
+        }
+    }
+    (tmp_path / "metadata.yaml").write_text(yaml.safe_dump(doc))
+    counts = bagcheck.topic_counts(tmp_path)
+    assert bagcheck.missing_frames(counts, 4101) == ["/odom 4090 of 4101"]
+    assert bagcheck.missing_frames(counts, 4090) == []
+    with pytest.raises(OSError):
+        bagcheck.topic_counts(tmp_path / "none")
+
+
+# ----------------------------------------------------------------------------------- the report
+def _bank_turn_recording():
+    """b747_bank_turn as a first-order roll response (τ 2 s) to its bank schedule, β a small
+    sinusoid, the aileron a made-up history: only the geometry of the report is under test."""
+    scen = sc.load_scenario("b747_bank_turn")
+    t = np.arange(0, 4101) * 0.01
+    bank = next(s for s in scen.setpoints if s.name == "bank")
+    ref = bank.schedule.values(t)[:, 0]
+    phi = np.zeros_like(t)
+    for k in range(1, t.size):
+        phi[k] = phi[k - 1] + 0.01 / 2.0 * (ref[k - 1] - phi[k - 1])
+    data = np.zeros((t.size, len(sc.SIGNAL_NAMES)))
+    data[:, sc.SIGNAL_INDEX["phi_rad"]] = phi
+    data[:, sc.SIGNAL_INDEX["beta_rad"]] = np.radians(0.5) * np.sin(t)
+    inputs = np.column_stack([0.01 * np.sin(t), -0.1 * np.cos(t), 0 * t, 0.22 + 0 * t])
+    rec = sc.Recording(t, data, np.zeros((t.size, 13)), inputs, ("elevator", "aileron", "rudder", "throttle"))
+    return scen, rec
+
+
+def test_report_draws_each_criterion_with_its_band_limit_and_units(tmp_path):
+    """Issue 15 deliverable 3: setpoints, responses and commands with the criteria drawn on them,
+    every axis labelled with quantity and unit, report.md linking the PNGs."""
+    from flight_apps.fly import report
+
+    scen, rec = _bank_turn_recording()
+    metrics = sc.evaluate(scen, rec)
+    figures = dict(report.build_figures(scen, rec, metrics))
+    assert set(figures) == {"setpoint_bank.png", "setpoint_pitch.png", "limits.png", "commands.png"}
+    ax = figures["setpoint_bank.png"].axes[0]
+    gids = {a.get_gid() for a in ax.get_children() if a.get_gid()}
+    for part in ("window", "band", "overshoot", "settling"):
+        assert f"criterion:bank_in:{part}" in gids and f"criterion:roll_out:{part}" in gids
+    # the settling band of bank_in: ±5 % of the 30° step around 30° (the scenario's band_pct)
+    band = next(a for a in ax.get_children() if a.get_gid() == "criterion:bank_in:band")
+    ys = band.get_paths()[0].vertices[:, 1]
+    assert min(ys) == pytest.approx(28.5) and max(ys) == pytest.approx(31.5)
+    # overshoot limit 10 % above the 30° target: 33°
+    over = next(a for a in ax.get_children() if a.get_gid() == "criterion:bank_in:overshoot")
+    assert over.get_segments()[0][:, 1] == pytest.approx([33.0, 33.0], abs=1e-9)
+    settle = next(a for a in ax.get_children() if a.get_gid() == "criterion:bank_in:settling")
+    assert settle.get_xdata()[0] == pytest.approx(11.0)  # at_s 1 + settling_time_s_max 10
+    lim_ax = figures["limits.png"].axes[0]
+    limit = next(a for a in lim_ax.get_children() if a.get_gid() == "criterion:sideslip:limit")
+    assert sorted(s[0][1] for s in limit.get_segments()) == pytest.approx([-2.0, 2.0])
+    for name, fig in figures.items():
+        for a in fig.axes:
+            assert "[" in a.get_ylabel() and a.get_ylabel().endswith("]"), (name, a.get_ylabel())
+        assert fig.axes[-1].get_xlabel() == "time t [s]"
+    path = report.write_report(tmp_path, scen, rec, metrics, verdict="PASS")
+    text = path.read_text()
+    for name in figures:
+        assert (tmp_path / name).stat().st_size > 10_000 and f"]({name})" in text
+    assert "| bank_in | overshoot |" in text and "**PASS**" in text
