@@ -11,10 +11,13 @@ Each run's phases come from fly's own ``fly: wall … start-up … flight … st
 ``BENCH fly_b747_bank_turn_wall ours=<median s> peer=<median s> ratio=<ours/peer> unit=s``, the
 same for ``fly_b747_bank_turn_startup``, ``_flight`` and ``_stop``, and ``# goal`` with the
 machine's load average (the figure depends on it: measure on a quiet machine).  Options:
-``--runs`` (pairs, default 3), ``--scenario``.
+``--runs`` (pairs, default 3), ``--scenario``, ``--baseline FLY`` (another fly executable as the
+peer, e.g. an older checkout's, for the wall figure; with ``ROS_DOMAIN_ID`` set by the caller,
+since an older fly has no domain of its own).
 """
 
 import argparse
+import math
 import os
 import re
 import statistics
@@ -31,12 +34,13 @@ _SUMMARY = re.compile(
 GOAL_S = 8.0
 
 
-def one_run(scenario, spawn):
-    """(process wall time [s], {phase: s}) of one ``fly`` run; raises on failure."""
+def one_run(scenario, spawn, fly=None):
+    """(process wall time [s], {phase: s}) of one ``fly`` run; raises on failure.  ``fly``: another
+    fly executable (``--baseline``), whose phases are not known (NaN)."""
     env = dict(os.environ, FLY_SPAWN=spawn)
     t0 = time.monotonic()
     r = subprocess.run(
-        [str(BIN / "fly"), scenario, "--no-plots"],
+        [fly, scenario] if fly else [str(BIN / "fly"), scenario, "--no-plots"],
         env=env,
         capture_output=True,
         text=True,
@@ -46,6 +50,8 @@ def one_run(scenario, spawn):
     if r.returncode != 0:
         raise RuntimeError(f"fly {scenario} ({spawn}) exit {r.returncode}:\n{r.stdout}{r.stderr}")
     m = _SUMMARY.search(r.stdout)
+    if fly:
+        return wall, dict.fromkeys(("wall", "startup", "flight", "stop"), math.nan)
     if m is None:
         raise RuntimeError(f"no wall-time summary in fly's output:\n{r.stdout}")
     return wall, {k: float(v) for k, v in m.groupdict().items()}
@@ -55,25 +61,33 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--runs", type=int, default=3, help="pairs of runs (default 3)")
     parser.add_argument("--scenario", default="b747_bank_turn")
+    parser.add_argument(
+        "--baseline",
+        default=None,
+        help="another fly executable as the peer (e.g. an older checkout's .venv/bin/fly), run in "
+        "the caller's environment; prints only the wall figure then",
+    )
     args = parser.parse_args(argv)
     load0 = os.getloadavg()[0]
     ours, peer = [], []
     for _ in range(args.runs):
         ours.append(one_run(args.scenario, "fork"))
-        peer.append(one_run(args.scenario, "exec"))
+        peer.append(one_run(args.scenario, "exec", args.baseline))
     name = f"fly_{args.scenario}"
 
     def med(runs, key):
         return statistics.median(w if key == "process" else p[key] for w, p in runs)
 
-    for key, suffix in (("process", "wall"), ("startup", "startup"), ("flight", "flight")):
+    keys = (("process", "wall"), ("startup", "startup"), ("flight", "flight"))
+    for key, suffix in keys[:1] if args.baseline else keys:
         o, p = med(ours, key), med(peer, key)
         print(
             f"BENCH {name}_{suffix} ours={o:.2f} peer={p:.2f} ratio={o / p:.2f} unit=s",
             flush=True,
         )
     o, p = med(ours, "stop"), med(peer, "stop")
-    print(f"BENCH {name}_stop ours={o:.2f} peer={p:.2f} unit=s")
+    if not args.baseline:
+        print(f"BENCH {name}_stop ours={o:.2f} peer={p:.2f} unit=s")
     print(
         f"# goal wall <= {GOAL_S:g} s on a quiet 2-core machine; load average "
         f"{load0:.2f} -> {os.getloadavg()[0]:.2f} during these {2 * args.runs} runs; "

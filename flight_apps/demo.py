@@ -9,12 +9,12 @@ topics — and the ``analysis`` node recording every topic into an MCAP bag unde
 settles within 10 s, overshoot < 10 %, |β| < 2°) decide the exit status: 0 when all pass, non-zero
 otherwise (fly's codes).
 
-Unless the environment chooses, the demo runs on its own ROS domain (derived from its process id)
-with localhost-only discovery, so it does not meet other ROS graphs on the machine.
+The demo runs on a ROS domain of its own with localhost-only discovery (fly's default, ``fly
+--domain auto``: a free domain locked against other runs, :mod:`flight_apps.fly.domain`), so it
+does not meet other ROS graphs on the machine, nor another demo started beside it.
 """
 
 import argparse
-import os
 import sys
 
 from flight_apps.fly import cli as fly_cli
@@ -38,8 +38,6 @@ def main(argv=None):
         "processes in lockstep",
         flush=True,
     )
-    os.environ.setdefault("ROS_DOMAIN_ID", str(1 + os.getpid() % 100))
-    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     fly_args = [SCENARIO]
     if not args.no_log:
         log_dir = default_log_dir() / "demo"

@@ -9,18 +9,19 @@ or the scenario's own command for a user's controller) and, with logging, the ``
 MCAP bag under ``--log-dir``; in lockstep with ``deterministic: true`` and the topics of
 :func:`~flight_apps.fly.processes.recorded_topics`, so that two runs give byte-identical bags,
 docs/bags.md).  Parameters go through a params file per
-process; every node but the simulator gets ``use_sim_time: true``.  Children are spawned before
+process; every node but the simulator gets ``use_sim_time: true``.  Children are started before
 this process starts ROS (no DDS threads are running at ``fork``), each in its own session, with
-``PR_SET_PDEATHSIG = SIGTERM`` so that they end even if the launcher is SIGKILLed.  Their output
-goes to ``<log dir>/<name>.log``.
+``PR_SET_PDEATHSIG = SIGTERM`` so that they end even if the launcher is SIGKILLed; this package's
+own nodes are forked with their modules imported once (:mod:`~flight_apps.fly.forked`), a user's
+command is exec'd.  Their output goes to ``<log dir>/<name>.log``.  The run has a ROS domain of its
+own (:mod:`~flight_apps.fly.domain`, ``--domain``).
 
 Lockstep (the simulator node's protocol, docs/topics.md)
 --------------------------------------------------------
-The launcher is itself a lockstep participant named ``fly``: for frame k it waits until both state
-topics stamped t_k have arrived (``aero/air_data`` and ``odom``; the Euler angles and body rates
-are computed from ``odom``'s quaternion and twist, the same numbers ``aero/euler_ned`` /
-``aero/rates_frd`` carry), records the sample and answers on ``actuator_cmd`` with an empty
-JointState stamped t_k (``frame_id = fly``).  When a setpoint changes at t_{k+1}, the answer waits:
+The launcher is itself a lockstep participant named ``fly``: for frame k it waits for
+``aero/state`` stamped t_k (one message with the state, the air data, the Euler angles and the
+applied commands; read from its serialized bytes, :mod:`~flight_apps.fly.recorder`), records the
+sample and answers on ``actuator_cmd`` with an empty JointState stamped t_k (``frame_id = fly``).  When a setpoint changes at t_{k+1}, the answer waits:
 first until every due controller has answered frame k (the launcher listens to ``actuator_cmd``),
 so that no controller computes frame k with the new value; then the new setpoints are published and
 the launcher waits until every subscriber has acknowledged them (reliable QoS,
@@ -33,7 +34,7 @@ therefore never answer).
 
 Frame 0 is answered only once every participating controller node is in the graph, every setpoint
 topic has a subscriber and (with logging) the recorder subscribes to the state topics, plus
-``RECORDER_SETTLE_S`` for the publishers to match it (the simulator re-offers frame 0 meanwhile, so
+``RECORDER_SETTLE_S`` (0.5 s) for the publishers to match it (the simulator re-offers frame 0 meanwhile, so
 the bag starts at t = 0). Setpoints are published reliable and transient-local (depth 1), so a late
 subscriber still gets the present value.
 
@@ -41,13 +42,22 @@ In real-time mode the launcher only listens and publishes the setpoint of the la
 
 Stopping
 --------
-At the end of the duration (sim time) — with logging, once the recorder has drained its queues (its
-CPU use has dropped to idle) — on SIGINT/SIGTERM to the launcher, when a node dies or when sim
-time stalls: first the simulator, then every other child: SIGINT, SIGTERM to those still running
-after ``--stop-timeout`` s, SIGKILL after another ``--stop-timeout`` s; every child is reaped.
+At the end of the duration (sim time) — with logging, once the recorder has taken what its queues
+hold (it wants less than half a core, :func:`~flight_apps.fly.processes.wait_until_idle`) — on
+SIGINT/SIGTERM to the launcher, when a node dies or when sim time stalls: every child but the
+recorder at once, then the recorder: SIGINT, SIGTERM to those still running after
+``--stop-timeout`` s, SIGKILL after another ``--stop-timeout`` s (the recorder, closing its bag,
+gets ``--stop-timeout`` s at a time for as long as it keeps working); every child is reaped.  The
+bag is then checked from its metadata (:mod:`~flight_apps.fly.bagcheck`: one message per frame on
+every state topic).
 
-Exit status: 0 all criteria passed; 1 a criterion failed; 2 bad scenario or arguments; 3 a node
-died, did not stop cleanly, or the run stalled / timed out; 130 interrupted (SIGINT/SIGTERM).
+While it runs, a progress line (sim time, wall time, real-time factor) goes to stderr; at the end
+``fly: wall … s: start-up … s, flight … s (…x real time), stop … s`` and, when the run directory
+is kept (``--log-dir``), the report (:mod:`~flight_apps.fly.report`; ``--no-plots`` skips it).
+
+Exit status (:mod:`~flight_apps.fly.status`, table in docs/scenarios.md): 0 all criteria passed; 1
+a criterion failed; 2 bad scenario or arguments; 3 a node died, did not stop cleanly, or the run
+stalled / timed out; 4 the flight passed but the recording failed; 130 interrupted.
 
 Modules
 -------
@@ -55,5 +65,8 @@ Modules
 start to verdict), :mod:`~flight_apps.fly.processes` (children: command lines, start, stop),
 :mod:`~flight_apps.fly.participant` (the ROS side: lockstep answers, readiness, supervision),
 :mod:`~flight_apps.fly.recorder` (samples), :mod:`~flight_apps.fly.setpoints` (setpoint
-publication), :mod:`~flight_apps.fly.status` (exit status).
+publication), :mod:`~flight_apps.fly.status` (exit status), :mod:`~flight_apps.fly.forked`
+(nodes started by fork), :mod:`~flight_apps.fly.domain` (the run's ROS domain),
+:mod:`~flight_apps.fly.progress` (progress line, wall-time phases), :mod:`~flight_apps.fly.bagcheck`
+(is the bag complete), :mod:`~flight_apps.fly.report` (plots and report.md).
 """

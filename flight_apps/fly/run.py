@@ -215,8 +215,6 @@ def run(
         )
         if status == EXIT_OK and not sc.all_passed(metrics):
             status = EXIT_CRITERIA
-    if status == EXIT_OK and not bag_ok:
-        status = EXIT_RECORDING
         if record_path is not None:
             try:
                 np.savez(
@@ -231,6 +229,8 @@ def run(
             except OSError as exc:
                 print(f"fly: cannot write --record {record_path}: {exc.strerror}", file=err)
                 status = EXIT_NODE if status in (EXIT_OK, EXIT_CRITERIA) else status
+    if status == EXIT_OK and not bag_ok:
+        status = EXIT_RECORDING
     verdict = VERDICTS.get(status, f"status {status}")
     if status == EXIT_NODE and metrics and sc.all_passed(metrics):
         verdict += " (the criteria evaluated passed)"

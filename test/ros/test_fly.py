@@ -273,6 +273,154 @@ def test_every_scenario_meets_its_acceptance_criteria(ros_env, path):
     assert "PASS" in r.stdout and "FAIL" not in r.stdout.replace("FAIL (", "")
 
 
+def _metric_rows(stdout):
+    """{(criterion, metric): (value, result)} of fly's table."""
+    rows = {}
+    for ln in stdout.splitlines():
+        f = ln.split()
+        if len(f) >= 4 and f[-1] in ("PASS", "FAIL", "SKIP") and not ln.startswith("fly:"):
+            rows[(f[0], f[1])] = (f[-4] if f[-1] != "SKIP" else "n/a", f[-1])
+    return rows
+
+
+def test_two_concurrent_runs_in_one_domain_match_their_solo_runs(ros_env, tmp_path):
+    """Issue 18 item 1: ``fly quad_hover_step & fly quad_square`` from one shell (one
+    ROS_DOMAIN_ID) spoiled each other (north drift 1.04 m, altitude error 500x).  Each fly now
+    runs in a private domain: both pass, and each run's lockstep states are bit-identical to its
+    solo run's, and so are its metrics."""
+    runs = {
+        "quad_hover_step": ["quad_hover_step"],
+        "quad_square": ["quad_square", "--duration", "6"],
+    }
+    solo = {}
+    for name, args in runs.items():
+        npz = tmp_path / f"solo_{name}.npz"
+        r = _fly([*args, "--record", str(npz)], ros_env, 240.0, tmp_path)
+        assert r.returncode == 0, r.stdout + r.stderr
+        solo[name] = (np.load(npz), _metric_rows(r.stdout))
+    procs = {}
+    for name, args in runs.items():
+        procs[name] = subprocess.Popen(
+            [FLY, *args, "--record", str(tmp_path / f"both_{name}.npz")],
+            env=dict(ros_env, TMPDIR=str(tmp_path)),
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+    outs = {}
+    try:
+        for name, p in procs.items():
+            outs[name] = p.communicate(timeout=300.0)
+    finally:
+        for p in procs.values():
+            if p.poll() is None:
+                p.kill()
+                p.wait()
+    domains = set()
+    for name, p in procs.items():
+        out, err = outs[name]
+        assert p.returncode == 0, out + err
+        rec, rows = np.load(tmp_path / f"both_{name}.npz"), _metric_rows(out)
+        assert rows == solo[name][1] and rows, (name, out)
+        np.testing.assert_array_equal(rec["x"], solo[name][0]["x"], err_msg=name)
+        domains |= {ln.split()[3] for ln in err.splitlines() if ln.startswith("fly: ROS domain")}
+    assert len(domains) == 2  # two private domains, neither the caller's
+    assert ros_env["ROS_DOMAIN_ID"] not in domains
+
+
+def test_logged_run_writes_the_report_and_checks_its_bag(ros_env, tmp_path):
+    """Issue 15 deliverable 3: a kept run directory gets the PNGs and report.md; ``--no-plots``
+    skips them.  Issue 17 item 7: no false "recorder still busy" wait; the bag is judged on its own
+    metadata: complete (exit 0), or the missing frames are named (exit 4, the flight's verdict
+    apart) when the recorder fell behind the lockstep on this loaded machine."""
+    for plots in (True, False):
+        logs = tmp_path / f"logs_{plots}"
+        args = ["quad_hover_step", "--log-dir", str(logs)] + ([] if plots else ["--no-plots"])
+        t0 = time.monotonic()
+        r = _fly(args, ros_env, 240.0, tmp_path)
+        wall = time.monotonic() - t0
+        out = r.stdout + r.stderr
+        assert "still busy" not in out
+        assert r.returncode in (0, 4), out
+        bag_line = next(ln for ln in r.stdout.splitlines() if ln.startswith("fly: bag "))
+        if r.returncode == 0:
+            assert ": complete (501 frames" in bag_line, out
+        else:
+            assert ": INCOMPLETE: " in bag_line and "PASS (criteria), FAIL (recording)" in out
+        (run_dir,) = logs.iterdir()
+        if plots:
+            report = (run_dir / "report.md").read_text()
+            for png in ("setpoint_position.png", "limits.png", "commands.png"):
+                assert (run_dir / png).stat().st_size > 10_000 and f"]({png})" in report
+            assert "| climb_1m | overshoot |" in report
+        else:
+            assert not list(run_dir.glob("*.png")) and not (run_dir / "report.md").exists()
+        assert wall < 120.0, out
+
+
+def test_recorder_closing_its_bag_gets_the_time_it_needs_and_a_stuck_child_does_not(tmp_path):
+    """Issue 18 item 11: 300 s logged -> "analysis needed SIGTERM" -> exit 3 after a passing
+    flight.  A child that works for 3 s after SIGINT (a recorder rewriting a long bag) is now
+    waited for past the 1 s stop timeout while it uses CPU; one that sleeps after SIGINT still
+    gets SIGTERM after the timeout."""
+    from flight_apps.fly import processes as fp
+
+    closing = (
+        "import signal, sys, time\n"
+        "def close(*_):\n"
+        "    t = time.process_time()\n"
+        "    while time.process_time() - t < 3.0: pass\n"
+        "    sys.exit(0)\n"
+        "signal.signal(signal.SIGINT, close)\n"
+        "time.sleep(600)\n"
+    )
+    stuck = (
+        "import signal, time\n"
+        "signal.signal(signal.SIGINT, lambda *_: None)\n"
+        "time.sleep(600)\n"
+    )
+    procs = []
+    for name, code in (("analysis", closing), ("stuck", stuck)):
+        p = fp.ProcessSpec(name, [sys.executable, "-c", code], tmp_path / f"{name}.log")
+        p.start(dict(os.environ))
+        procs.append(p)
+    time.sleep(1.0)  # both have installed their handlers
+    fp.stop_processes(procs, timeout_s=1.0, out=sys.stderr, recorder_limit_s=60.0)
+    rec, st = procs
+    assert (rec.exit_code, rec.signal_needed) == (0, "SIGINT") and fp.clean_exit(rec)
+    assert st.signal_needed == "SIGTERM" and not fp.clean_exit(st)
+
+
+def test_recorder_idle_is_judged_by_demand_not_cpu_ticks_under_load(tmp_path):
+    """Issue 17 item 7: "the recorder was still busy after 60 s" for complete bags on a loaded
+    machine.  A process that wakes every 20 ms for 1.5 ms of work (a recorder's service loop,
+    7.5 % of a core: more than the 2 ticks per 0.5 s the old test allowed) beside two CPU hogs is
+    idle within a second; a process that spins is busy (timeout)."""
+    from flight_apps.fly import processes as fp
+
+    service = (
+        "import time\n"
+        "while True:\n"
+        "    t = time.perf_counter()\n"
+        "    while time.perf_counter() - t < 0.0015: pass\n"
+        "    time.sleep(0.0185)\n"
+    )
+    hog = "while True: pass\n"
+    procs = []
+    try:
+        for name, code in (("hog1", hog), ("hog2", hog), ("service", service), ("spin", hog)):
+            p = fp.ProcessSpec(name, [sys.executable, "-c", code], tmp_path / f"{name}.log")
+            p.start(dict(os.environ))
+            procs.append(p)
+        time.sleep(1.0)
+        t0 = time.monotonic()
+        assert fp.wait_until_idle(procs[2], 10.0)
+        assert time.monotonic() - t0 < 2.0
+        assert not fp.wait_until_idle(procs[3], 2.0)
+    finally:
+        fp.stop_processes(procs, timeout_s=2.0, out=sys.stderr)
+
+
 #: Scenarios flown shorter in the suite to keep it within its time budget (criteria whose window
 #: ends later are reported SKIP by fly); ``FLY_FULL=1`` flies them in full (results in
 #: docs/scenarios.md).
