@@ -1,5 +1,5 @@
-"""Wall time of ``fly b747_bank_turn`` (41 s of sim time, 4,101 lockstep frames, simulator and three
-controller processes; no bag), the figure of issue 17 (goal: at most 8 s on a quiet 2-core
+"""Wall time of ``fly b747_bank_turn`` (41 s of sim time, 4,101 lockstep frames, simulator and
+three controller processes; no bag), the figure of issue 17 (goal: at most 8 s on a quiet 2-core
 machine; 16.2 s before the start-up work).
 
 * ours: ``fly`` as shipped (nodes forked from the launcher with their modules imported once,

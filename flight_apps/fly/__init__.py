@@ -21,11 +21,11 @@ Lockstep (the simulator node's protocol, docs/topics.md)
 The launcher is itself a lockstep participant named ``fly``: for frame k it waits for
 ``aero/state`` stamped t_k (one message with the state, the air data, the Euler angles and the
 applied commands; read from its serialized bytes, :mod:`~flight_apps.fly.recorder`), records the
-sample and answers on ``actuator_cmd`` with an empty JointState stamped t_k (``frame_id = fly``).  When a setpoint changes at t_{k+1}, the answer waits:
-first until every due controller has answered frame k (the launcher listens to ``actuator_cmd``),
-so that no controller computes frame k with the new value; then the new setpoints are published and
-the launcher waits until every subscriber has acknowledged them (reliable QoS,
-``wait_for_all_acked``); then it answers.  The simulator therefore cannot publish the state t_{k+1}
+sample and answers on ``actuator_cmd`` with an empty JointState stamped t_k (``frame_id = fly``).
+When a setpoint changes at t_{k+1}, the answer waits: first until every due controller has
+answered frame k (the launcher listens to ``actuator_cmd``), so that no controller computes
+frame k with the new value; then the new setpoints are published and the launcher waits until
+every subscriber has acknowledged them (reliable QoS, ``wait_for_all_acked``); then it answers.  The simulator therefore cannot publish the state t_{k+1}
 before the setpoints for t_{k+1} sit in every controller's queue, and no controller sees them
 before its answer to t_k (a controller must create its setpoint subscriptions before its state
 subscriptions, so that its executor serves them first): two runs give identical state sequences.
@@ -34,9 +34,9 @@ therefore never answer).
 
 Frame 0 is answered only once every participating controller node is in the graph, every setpoint
 topic has a subscriber and (with logging) the recorder subscribes to the state topics, plus
-``RECORDER_SETTLE_S`` (0.5 s) for the publishers to match it (the simulator re-offers frame 0 meanwhile, so
-the bag starts at t = 0). Setpoints are published reliable and transient-local (depth 1), so a late
-subscriber still gets the present value.
+``RECORDER_SETTLE_S`` (0.5 s) for the publishers to match it (the simulator re-offers frame 0
+meanwhile, so the bag starts at t = 0). Setpoints are published reliable and transient-local
+(depth 1), so a late subscriber still gets the present value.
 
 In real-time mode the launcher only listens and publishes the setpoint of the latest state.
 
@@ -67,6 +67,7 @@ start to verdict), :mod:`~flight_apps.fly.processes` (children: command lines, s
 :mod:`~flight_apps.fly.recorder` (samples), :mod:`~flight_apps.fly.setpoints` (setpoint
 publication), :mod:`~flight_apps.fly.status` (exit status), :mod:`~flight_apps.fly.forked`
 (nodes started by fork), :mod:`~flight_apps.fly.domain` (the run's ROS domain),
-:mod:`~flight_apps.fly.progress` (progress line, wall-time phases), :mod:`~flight_apps.fly.bagcheck`
-(is the bag complete), :mod:`~flight_apps.fly.report` (plots and report.md).
+:mod:`~flight_apps.fly.progress` (progress line, wall-time phases),
+:mod:`~flight_apps.fly.bagcheck` (is the bag complete), :mod:`~flight_apps.fly.report` (plots
+and report.md).
 """

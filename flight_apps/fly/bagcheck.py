@@ -40,6 +40,4 @@ def topic_counts(bag_dir):
 def missing_frames(counts, n_frames):
     """["/odom 4090 of 4101", …]: the frame topics with fewer messages than ``n_frames``."""
     topics = list(FRAME_TOPICS) + (["/rotors"] if "/rotors" in counts else [])
-    return [
-        f"{t} {counts.get(t, 0)} of {n_frames}" for t in topics if counts.get(t, 0) < n_frames
-    ]
+    return [f"{t} {counts.get(t, 0)} of {n_frames}" for t in topics if counts.get(t, 0) < n_frames]

@@ -117,8 +117,7 @@ def main(argv=None):
     except (MemoryError, RecursionError) as exc:
         # a YAML alias bomb or a deeply nested file, before the loader refused it: bad input too
         print(
-            f"fly: {args.scenario}: too large or too deeply nested to load "
-            f"({type(exc).__name__})",
+            f"fly: {args.scenario}: too large or too deeply nested to load ({type(exc).__name__})",
             file=sys.stderr,
         )
         return EXIT_USAGE

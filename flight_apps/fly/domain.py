@@ -4,9 +4,9 @@ one domain spoiled each other silently).
 
 ``--domain auto`` (the default) picks the first domain id of :data:`PRIVATE_DOMAINS` that
 
-* no other ``fly`` holds: each run holds an exclusive ``flock`` on ``<tmp>/flight_stack_fly_domains/
-  domain_<id>.lock`` for its whole life (the kernel drops it when the process ends, however it
-  ends, so a killed run never leaves a domain blocked), and
+* no other ``fly`` holds: each run holds an exclusive ``flock`` on
+  ``<tmp>/flight_stack_fly_domains/domain_<id>.lock`` for its whole life (the kernel drops it
+  when the process ends, however it ends, so a killed run never leaves a domain blocked), and
 * no DDS participant on this host uses: none of the domain's UDP ports (RTPS port mapping, below)
   is bound in ``/proc/net/udp`` / ``udp6`` (a user's nodes, another tool), and
 * is not the caller's own ``ROS_DOMAIN_ID``.

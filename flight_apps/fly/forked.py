@@ -98,7 +98,9 @@ def start_forked(value, argv, env, log_file):
     module_name, _, func_name = value.partition(":")
     func = getattr(importlib.import_module(module_name), func_name)
     for stream in (sys.stdout, sys.stderr):
-        with contextlib.suppress(OSError, ValueError):  # a closed or broken stream: nothing to lose
+        with contextlib.suppress(
+            OSError, ValueError
+        ):  # a closed or broken stream: nothing to lose
             stream.flush()
     parent = os.getpid()
     pid = os.fork()

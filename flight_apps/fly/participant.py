@@ -120,7 +120,9 @@ class LockstepParticipant:
         self.fast_subs = []
         if self.lockstep:
             self.fast_subs.append(
-                n.create_subscription(JointState, "actuator_cmd", self._on_cmd, state_qos, raw=True)
+                n.create_subscription(
+                    JointState, "actuator_cmd", self._on_cmd, state_qos, raw=True
+                )
             )
         self.fast_subs.append(
             n.create_subscription(
@@ -412,7 +414,11 @@ class LockstepParticipant:
                 file=self.err,
             )
             return EXIT_NODE
-        if not self.lockstep and self.last_t_ns < 0 and now - self.t_start > self.startup_timeout_s:
+        if (
+            not self.lockstep
+            and self.last_t_ns < 0
+            and now - self.t_start > self.startup_timeout_s
+        ):
             print(f"fly: no state received within {self.startup_timeout_s:g} s", file=self.err)
             return EXIT_NODE
         return None

@@ -225,9 +225,9 @@ def _demand_ns(pid):
 
 
 def wait_until_idle(p, timeout_s, window_s=0.25, busy_share=0.5, stop=lambda: False):
-    """Wait until process ``p`` has wanted less than ``busy_share`` of one core over ``window_s`` of
-    wall time (:func:`_demand_ns`: the recorder has taken what its queues held); returns False on
-    timeout.  ``stop()`` true ends the wait.
+    """Wait until process ``p`` has wanted less than ``busy_share`` of one core over ``window_s``
+    of wall time (:func:`_demand_ns`: the recorder has taken what its queues held); returns False
+    on timeout.  ``stop()`` true ends the wait.
 
     CPU use alone (the ticks a process got) misjudged this on a loaded machine: an idle recorder's
     20 ms service loop and a busy recorder starved of CPU look alike there ("still busy after

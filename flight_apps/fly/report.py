@@ -344,9 +344,7 @@ def markdown(scenario, rec, metrics, files, verdict="", bag_path=None):
             limit = "" if m.limit is None else f"≤ {m.limit:.4g}"
             result = {True: "PASS", False: "FAIL", None: "SKIP"}[m.passed]
             metric = m.metric + (f" ({m.note})" if m.note else "")
-            lines.append(
-                f"| {m.criterion} | {metric} | {value} | {limit} | {m.unit} | {result} |"
-            )
+            lines.append(f"| {m.criterion} | {metric} | {value} | {limit} | {m.unit} | {result} |")
     else:
         lines.append("(no acceptance criteria)")
     lines += ["", "## Time histories", ""]

@@ -141,7 +141,8 @@ def run(
         env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
         os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
         print(
-            f"fly: ROS domain {lease.domain_id} (private to this run; --domain inherit uses yours)",
+            f"fly: ROS domain {lease.domain_id} (private to this run; --domain inherit uses "
+            "yours)",
             file=err,
         )
     status = EXIT_OK

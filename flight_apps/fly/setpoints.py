@@ -13,7 +13,6 @@ from rclpy.duration import Duration
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Float64
 
-
 #: Wall time a setpoint publication may take to be acknowledged by every subscriber [s].
 ACK_TIMEOUT_S = 5.0
 

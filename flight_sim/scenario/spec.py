@@ -40,6 +40,7 @@ def check_name(name: str) -> str:
         raise ValueError(f"{name!r} must not start with '.' or '-' (it names the run directory)")
     return name
 
+
 #: The scenario file's own top-level numbers (``fly --duration`` is made from ``duration_s``).
 SCENARIO = SettingGroup(
     "scenario",

@@ -374,11 +374,7 @@ def test_recorder_closing_its_bag_gets_the_time_it_needs_and_a_stuck_child_does_
         "signal.signal(signal.SIGINT, close)\n"
         "time.sleep(600)\n"
     )
-    stuck = (
-        "import signal, time\n"
-        "signal.signal(signal.SIGINT, lambda *_: None)\n"
-        "time.sleep(600)\n"
-    )
+    stuck = "import signal, time\nsignal.signal(signal.SIGINT, lambda *_: None)\ntime.sleep(600)\n"
     procs = []
     for name, code in (("analysis", closing), ("stuck", stuck)):
         p = fp.ProcessSpec(name, [sys.executable, "-c", code], tmp_path / f"{name}.log")

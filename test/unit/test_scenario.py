@@ -506,8 +506,7 @@ def test_private_domains_are_exclusive_per_lock_and_skip_domains_in_use(tmp_path
 def _udp_table(tmp_path, port):
     path = tmp_path / "udp"
     path.write_text(
-        "  sl  local_address rem_address   st\n"
-        f"   0: 00000000:{port:04X} 00000000:0000 07\n"
+        f"  sl  local_address rem_address   st\n   0: 00000000:{port:04X} 00000000:0000 07\n"
     )
     return path
 
@@ -605,7 +604,9 @@ def _bank_turn_recording():
     data[:, sc.SIGNAL_INDEX["phi_rad"]] = phi
     data[:, sc.SIGNAL_INDEX["beta_rad"]] = np.radians(0.5) * np.sin(t)
     inputs = np.column_stack([0.01 * np.sin(t), -0.1 * np.cos(t), 0 * t, 0.22 + 0 * t])
-    rec = sc.Recording(t, data, np.zeros((t.size, 13)), inputs, ("elevator", "aileron", "rudder", "throttle"))
+    rec = sc.Recording(
+        t, data, np.zeros((t.size, 13)), inputs, ("elevator", "aileron", "rudder", "throttle")
+    )
     return scen, rec
 
 
@@ -617,7 +618,12 @@ def test_report_draws_each_criterion_with_its_band_limit_and_units(tmp_path):
     scen, rec = _bank_turn_recording()
     metrics = sc.evaluate(scen, rec)
     figures = dict(report.build_figures(scen, rec, metrics))
-    assert set(figures) == {"setpoint_bank.png", "setpoint_pitch.png", "limits.png", "commands.png"}
+    assert set(figures) == {
+        "setpoint_bank.png",
+        "setpoint_pitch.png",
+        "limits.png",
+        "commands.png",
+    }
     ax = figures["setpoint_bank.png"].axes[0]
     gids = {a.get_gid() for a in ax.get_children() if a.get_gid()}
     for part in ("window", "band", "overshoot", "settling"):
