@@ -25,10 +25,11 @@ sample and answers on ``actuator_cmd`` with an empty JointState stamped t_k (``f
 When a setpoint changes at t_{k+1}, the answer waits: first until every due controller has
 answered frame k (the launcher listens to ``actuator_cmd``), so that no controller computes
 frame k with the new value; then the new setpoints are published and the launcher waits until
-every subscriber has acknowledged them (reliable QoS, ``wait_for_all_acked``); then it answers.  The simulator therefore cannot publish the state t_{k+1}
-before the setpoints for t_{k+1} sit in every controller's queue, and no controller sees them
-before its answer to t_k (a controller must create its setpoint subscriptions before its state
-subscriptions, so that its executor serves them first): two runs give identical state sequences.
+every subscriber has acknowledged them (reliable QoS, ``wait_for_all_acked``); then it answers.
+The simulator therefore cannot publish the state t_{k+1} before the setpoints for t_{k+1} sit in
+every controller's queue, and no controller sees them before its answer to t_k (a controller must
+create its setpoint subscriptions before its state subscriptions, so that its executor serves
+them first): two runs give identical state sequences.
 The first setpoints go out after frame 0 is answered (a controller with ``wait_for_setpoint`` would
 therefore never answer).
 
