@@ -33,6 +33,12 @@ from flight_ros import cdr_joint_state as cdr
 #: has matched the recorder's reader; the end-of-run bag check
 #: (:func:`flight_apps.fly.bagcheck.missing_frames`) reports any frame lost anyway.
 RECORDER_SETTLE_S = 0.5
+#: With logging, every this many frames the answer waits until the earlier answers are
+#: acknowledged by every subscriber, the recorder among them
+#: (:meth:`LockstepParticipant._send_answer`).
+RECORDER_PACE_FRAMES = 8
+#: Longest such wait [s] (a recorder that died is seen by the process poll).
+RECORDER_PACE_TIMEOUT_S = 2.0
 #: Period of the launcher's slow path: /diagnostics, readiness, supervision, progress [s].
 SLOW_PERIOD_S = 0.02
 
@@ -87,6 +93,9 @@ class LockstepParticipant:
             None  # when every lockstep publisher of actuator_cmd was first in the graph
         )
         self.ready_since = None
+        self.paced_ns = -1  # last frame whose answer waited for the recorder's acknowledgements
+        self.pace_timeouts = 0
+        self.pace_timeout = Duration(seconds=RECORDER_PACE_TIMEOUT_S)
         self.answers = {}  # t_ns -> participants that answered that frame
         self.answered_ns = -1  # last frame the launcher answered
         self.pending_ns = None  # frame whose answer waits for the controllers' answers
@@ -223,6 +232,20 @@ class LockstepParticipant:
         self._send_answer(t_ns)
 
     def _send_answer(self, t_ns):
+        if (
+            self.expect_recorder
+            and self.ready
+            and t_ns // self.frame_ns % RECORDER_PACE_FRAMES == 0
+            and t_ns > self.paced_ns
+        ):
+            # backpressure for the recorder (it is no lockstep participant): the simulator's state
+            # writers keep 20 samples, so a recorder starved of CPU for longer than 20 frames lost
+            # them (a loaded machine: 12 of 501 frames of quad_hover_step).  Its process acks our
+            # answers once its DDS threads have taken them, after the simulator's frames sent
+            # before them on the same transport; until then frame k is not answered
+            self.paced_ns = t_ns
+            if not self.pub_cmd.wait_for_all_acked(self.pace_timeout):
+                self.pace_timeouts += 1
         self.pub_cmd.publish(self.answer_template.serialize(t_ns, ()))
 
     def offsets_by_name(self):
@@ -365,6 +388,12 @@ class LockstepParticipant:
         if self.finished:
             if self.phases is not None:
                 self.phases.mark("finished")
+            if self.pace_timeouts:
+                print(
+                    f"fly: the recorder did not acknowledge within {RECORDER_PACE_TIMEOUT_S:g} s "
+                    f"{self.pace_timeouts} times (frames may be missing from the bag)",
+                    file=self.err,
+                )
             # the answer to the last frame must reach the recorder before this node goes away
             self.pub_cmd.wait_for_all_acked(self.ack_timeout)
             return EXIT_OK
