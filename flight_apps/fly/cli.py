@@ -68,7 +68,11 @@ def main(argv=None):
         "--record", default=None, help="write the recorded samples to this .npz file"
     )
     parser.add_argument(
-        "--stop-timeout", type=float, default=5.0, help="wall seconds per stop signal (default 5)"
+        "--stop-timeout",
+        type=float,
+        default=5.0,
+        help="wall seconds per stop signal (default 5; the recorder, closing its bag, gets this "
+        "again and again while it keeps working)",
     )
     parser.add_argument(
         "--domain",

@@ -649,3 +649,34 @@ def test_report_draws_each_criterion_with_its_band_limit_and_units(tmp_path):
     for name in figures:
         assert (tmp_path / name).stat().st_size > 10_000 and f"]({name})" in text
     assert "| bank_in | overshoot |" in text and "**PASS**" in text
+
+
+def test_fly_reads_its_samples_from_the_simulators_aero_state_bytes():
+    """fly's recorder reads aero/state (the simulator's layout, ros_convert.aero_state_names) from
+    its serialized bytes: each signal from the entry of its name, the NED position from the
+    state's first three entries, the inputs from ``applied_*``; a message of another layout is
+    counted, not raised."""
+    from rclpy.serialization import serialize_message
+    from sensor_msgs.msg import JointState
+
+    from flight_apps.fly.recorder import SampleRecorder
+    from flight_ros import cdr_joint_state as cj
+    from flight_ros import ros_convert as rc
+
+    names = rc.aero_state_names(("elevator", "aileron", "rudder", "throttle"))
+    values = [float(k) for k in range(len(names))]
+    template = cj.Template(JointState(name=names, position=[0.0] * len(names)))
+    seen = []
+    rec = SampleRecorder(lambda t_ns, signals: seen.append((t_ns, signals.copy())))
+    rec.on_state(template.serialize(10_000_000, values))
+    rec.on_state(template.serialize(10_000_000, values))  # a re-offered frame: answered again
+    rec.on_state(serialize_message(JointState(name=["x"], position=[1.0])))
+    assert rec.unreadable == 1 and [t for t, _ in seen] == [10_000_000, 10_000_000]
+    r = rec.recording(10_000_000)
+    by_name = dict(zip(names, values, strict=True))
+    for sig in sc.SIGNAL_NAMES:
+        src = {"north_m": "x_n_m", "east_m": "y_e_m", "down_m": "z_d_m"}.get(sig, sig)
+        assert r.signal(sig)[0] == by_name[src], sig
+    np.testing.assert_array_equal(r.x[0], values[:13])
+    assert r.input_names == ("elevator", "aileron", "rudder", "throttle")
+    np.testing.assert_array_equal(r.inputs[0], [by_name[f"applied_{n}"] for n in r.input_names])
