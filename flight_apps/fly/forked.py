@@ -18,6 +18,10 @@ locked; the threads a plain import starts (OpenBLAS's pool, which re-initialises
 ``fork`` through its ``pthread_atfork`` handlers) are the same a freshly exec'd node starts.
 ``FLY_SPAWN=exec`` in the environment turns this off (every node exec'd, as a user's command
 always is).
+
+Seen from outside, a forked node keeps the launcher's command line and initial environment in
+``/proc/<pid>/cmdline`` / ``environ`` (``ps`` shows ``fly …``); its thread name (``comm``, what
+``top`` and ``ps -o comm`` show) is set to the node's executable name.
 """
 
 import contextlib
@@ -35,6 +39,7 @@ from pathlib import Path
 #: The distribution whose console scripts are started by fork.
 DISTRIBUTION = "flight_stack"
 _PR_SET_PDEATHSIG = 1
+_PR_SET_NAME = 15
 
 
 @cache
@@ -129,7 +134,9 @@ def _become_child(parent, argv, env, log_file):
     start_new_session=True)`` plus the parent-death signal would have given the child."""
     os.setsid()
     with contextlib.suppress(OSError, AttributeError):  # not Linux/glibc: no parent-death signal
-        ctypes.CDLL("libc.so.6", use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
+        libc = ctypes.CDLL("libc.so.6", use_errno=True)
+        libc.prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
+        libc.prctl(_PR_SET_NAME, ctypes.c_char_p(Path(argv[0]).name.encode()[:15]))
     if os.getppid() != parent:  # the launcher died before the line above
         os._exit(1)
     devnull = os.open(os.devnull, os.O_RDONLY)
