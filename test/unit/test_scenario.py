@@ -1,5 +1,7 @@
 """Pure tests of flight_sim.scenario: schedules, step metrics, criteria, validation errors (no
-ROS).
+ROS), and of the parts of ``fly`` that need no node: bad-input exits, the private domain, the
+progress line, the bag check, the report's figures, the reading of ``aero/state``.
+Size: one file for the scenario package and fly's in-process parts, which share its fixtures.
 
 References: the MATLAB ``stepinfo`` help example (also python-control's ``step_info`` test):
 G(s) = (s² + 5 s + 5)/(s⁴ + 1.65 s³ + 5 s² + 6.5 s + 2), settling time 27.9762 s (2 % band of the
