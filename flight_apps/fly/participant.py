@@ -5,10 +5,11 @@ state (frames answered, answers seen, what is still awaited); the recording, the
 progress line and the processes are modules of their own.
 
 For frame k it waits for ``aero/state`` stamped t_k (:class:`SampleRecorder`), then answers on
-``actuator_cmd`` with an empty JointState stamped t_k (``frame_id = fly``); when a setpoint changes at t_{k+1} the answer first waits for every due controller's answer to frame k and
-for the acknowledgement of the new setpoints (:class:`SetpointPublisher`).  Frame 0 is answered
-only once every awaited node, setpoint subscriber and (with logging) the recorder's subscriptions
-are matched.  In real-time mode it only listens and publishes the setpoints of the latest state.
+``actuator_cmd`` with an empty JointState stamped t_k (``frame_id = fly``); when a setpoint
+changes at t_{k+1} the answer first waits for every due controller's answer to frame k and for
+the acknowledgement of the new setpoints (:class:`SetpointPublisher`).  Frame 0 is answered only
+once every awaited node, setpoint subscriber and (with logging) the recorder's subscriptions are
+matched.  In real-time mode it only listens and publishes the setpoints of the latest state.
 """
 
 import contextlib
