@@ -50,7 +50,8 @@ def main(argv=None):
         prog="fly",
         description="Fly a scenario: start its nodes, drive its setpoints, "
         "check its acceptance criteria (exit 0 pass, 1 criteria failed, 2 bad input, "
-        "3 node/run error, 130 interrupted; docs/scenarios.md).",
+        "3 node/run error, 4 flight passed but recording failed, 130 interrupted; "
+        "docs/scenarios.md).",
     )
     parser.add_argument("scenario", help="scenario file (path) or name under config/scenarios/")
     sc.SCENARIO["duration_s"].add_argument(
