@@ -13,6 +13,8 @@ from rclpy.duration import Duration
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Float64
 
+from flight_ros import ros_convert as rc
+
 #: Wall time a setpoint publication may take to be acknowledged by every subscriber [s].
 ACK_TIMEOUT_S = 5.0
 
@@ -82,7 +84,7 @@ class SetpointPublisher:
             if s.msg_type == "float64":
                 m.data = float(v[0])
             else:
-                m.header.stamp.sec, m.header.stamp.nanosec = divmod(t_ns, 1_000_000_000)
+                rc.set_stamp(m.header.stamp, t_ns)
                 m.header.frame_id = s.frame_id
                 tgt = m.point if s.msg_type == "point" else m.vector
                 tgt.x, tgt.y, tgt.z = (float(e) for e in v)
