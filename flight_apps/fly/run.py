@@ -38,7 +38,8 @@ FLY_DDS_PROFILE = "dds/fly_participant.xml"
 
 def use_fly_dds_profile() -> None:
     """Select :data:`FLY_DDS_PROFILE` for this process (not the children, already started) unless
-    the user set their own ``FASTRTPS_DEFAULT_PROFILES_FILE``; call before rclpy is loaded."""
+    the user set their own ``FASTRTPS_DEFAULT_PROFILES_FILE``; call before rclpy is initialised
+    (the profile is read when the DDS participant is made)."""
     profile = config_dir() / FLY_DDS_PROFILE
     if "FASTRTPS_DEFAULT_PROFILES_FILE" not in os.environ and profile.is_file():
         os.environ["FASTRTPS_DEFAULT_PROFILES_FILE"] = str(profile)
@@ -153,9 +154,9 @@ def run(
     try:
         for p in procs:
             p.start(env)
-        # rclpy, its DDS libraries and the message packages are loaded only now: the children above
-        # were forked from a process without them, and a run refused before this point (bad
-        # scenario, missing executable) never pays their start-up
+        # ROS starts (rclpy.init, the DDS participant) only now: the children above were forked
+        # from a process without DDS threads, and a run refused before this point (bad scenario,
+        # missing executable) never pays their start-up
         use_fly_dds_profile()
         from flight_apps.fly.participant import LockstepParticipant
 
