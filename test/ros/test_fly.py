@@ -86,6 +86,20 @@ def test_bad_scenario_exits_2_naming_file_and_key(ros_env, tmp_path):
     )
 
 
+def test_scenario_name_cannot_escape_the_log_dir(ros_env, tmp_path):
+    """Issue 18 item 7: ``name: ../../../../tmp/escaped`` wrote the run directory and bag outside
+    --log-dir; now exit 2 naming the key, and nothing is created (no node is started)."""
+    doc = yaml.safe_load((REPO / "config" / "scenarios" / "quad_hover_step.yaml").read_text())
+    target = tmp_path / "outside"
+    depth = len((tmp_path / "logs").parts)
+    doc["name"] = "../" * depth + str(target).lstrip("/")
+    path = _write(tmp_path, "escape", doc)
+    r = _fly([str(path), "--log-dir", str(tmp_path / "logs")], ros_env, 60.0, tmp_path)
+    assert r.returncode == 2, r.stdout + r.stderr
+    assert str(path) in r.stderr and "name" in r.stderr
+    assert not list(tmp_path.glob("outside*")) and not (tmp_path / "logs").exists()
+
+
 def test_failing_criterion_exits_1(ros_env, tmp_path):
     """Simulator alone (no controller): the trimmed 747 stays at 12192 m (40,000 ft), so a
     criterion 'altitude within 1 m of 0' must fail, and only that one."""
