@@ -98,17 +98,25 @@ class Metric:
 @dataclass
 class Recording:
     """Samples recorded by the launcher: ``t_s`` (N,) and ``data`` (N, len(SIGNAL_NAMES)), plus the
-    raw 13-entry rigid-body states ``x`` (N, 13) (NED/FRD, :mod:`flight_sim.rigid_body` layout)."""
+    raw 13-entry rigid-body states ``x`` (N, 13) (NED/FRD, :mod:`flight_sim.rigid_body` layout) and
+    the commands the plant applied, ``inputs`` (N, len(input_names)) in the plant's input units
+    (radians for surfaces, throttle fraction, rotor speed [rad/s]), named ``input_names``."""
 
     t_s: npt.NDArray[np.float64]
     data: npt.NDArray[np.float64]
     x: npt.NDArray[np.float64] | None = field(default=None)
+    inputs: npt.NDArray[np.float64] | None = field(default=None)
+    input_names: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         self.t_s = np.asarray(self.t_s, dtype=float)
         self.data = np.asarray(self.data, dtype=float).reshape(-1, len(SIGNAL_NAMES))
         if self.data.shape[0] != self.t_s.size:
             raise ValueError(f"Recording: {self.t_s.size} times but {self.data.shape[0]} rows")
+        if self.inputs is not None:
+            self.inputs = np.asarray(self.inputs, dtype=float).reshape(
+                self.t_s.size, len(self.input_names)
+            )
 
     def signal(self, name: str) -> npt.NDArray[np.float64]:
         return self.data[:, SIGNAL_INDEX[name]]
@@ -165,6 +173,26 @@ class ScenarioLike(Protocol):
     def criteria(self) -> Sequence[Criterion]: ...
 
 
+def step_reference(
+    c: Criterion,
+    setpoint: SetpointSpec,
+    offsets: npt.NDArray[np.float64],
+    y0: float,
+    until_s: float,
+) -> tuple[float, float, float]:
+    """``(y0, target, band)`` of a step criterion (the module docstring's definitions): the
+    target is the setpoint component in force just before ``until_s`` (a next step may start
+    exactly there), the band ``c.band`` or ``band_pct`` of |target − y0|; signal units."""
+    target = float(setpoint.schedule.value_at(until_s - 1e-6)[c.component] + offsets[c.component])
+    band = c.band if c.band is not None else 0.01 * c.band_pct * abs(target - y0)
+    return y0, target, band
+
+
+def window_end(scenario: ScenarioLike, c: Criterion) -> float:
+    """End of a criterion's window [s]: ``until_s``, or the scenario's duration when open."""
+    return scenario.duration_s if math.isinf(c.until_s) else c.until_s
+
+
 def evaluate(
     scenario: ScenarioLike,
     rec: Recording,
@@ -183,7 +211,7 @@ def evaluate(
     eps = 1e-9
     out = []
     for c in scenario.criteria:
-        until = scenario.duration_s if math.isinf(c.until_s) else c.until_s
+        until = window_end(scenario, c)
         y_all = rec.signal(c.signal)
 
         def metric(label, value, limit, unit_signal=c.signal, skipped=False, note="", crit=c):
@@ -235,13 +263,7 @@ def evaluate(
             if c.max_error_max is not None:
                 metric("max_error", float(np.max(e)), c.max_error_max)
             continue
-        y0 = float(y[0])
-        # the value in force just before the window end (a next step may start exactly at until_s)
-        target = float(
-            sp.schedule.value_at(until - 1e-6)[c.component] + offsets[sp.name][c.component]
-        )
-        amp = abs(target - y0)
-        band = c.band if c.band is not None else 0.01 * c.band_pct * amp
+        y0, target, band = step_reference(c, sp, offsets[sp.name], float(y[0]), until)
         over, settle = step_metrics(t, y, y0, target, band)
         if c.overshoot_pct_max is not None:
             metric("overshoot", over, c.overshoot_pct_max, "pct")
