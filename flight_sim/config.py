@@ -18,6 +18,8 @@ from typing import Any, overload
 
 import yaml
 
+from flight_sim.safe_yaml import YamlRefused, brief, load_text, read_text
+
 REPO_ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -72,25 +74,39 @@ def resolve(name_or_path: str | os.PathLike[str], kind: str) -> Path:
     raise ConfigError(
         candidate,
         None,
-        f"no {kind[:-1] if kind.endswith('s') else kind} named {name_or_path!r} (known: "
+        f"no {kind[:-1] if kind.endswith('s') else kind} named {brief(name_or_path)} (known: "
         f"{', '.join(known) or 'none'})",
     )
 
 
 def load_yaml(path: str | os.PathLike[str]) -> dict[Any, Any]:
-    """Parse a YAML mapping; errors name the file."""
+    """Parse a YAML mapping of plain data (:func:`flight_sim.safe_yaml.load_text`: no anchors or
+    aliases, bounded size and depth); errors name the file."""
     path = Path(path)
     try:
-        text = path.read_text()
+        text = read_text(path)
+        data = load_text(text)
     except OSError as exc:
         raise ConfigError(path, None, f"cannot read: {exc.strerror}") from None
-    try:
-        data = yaml.safe_load(text)
+    except UnicodeDecodeError as exc:
+        raise ConfigError(path, None, f"not UTF-8 text (byte {exc.start})") from None
+    except YamlRefused as exc:
+        raise ConfigError(path, None, f"refused: {exc}") from None
     except yaml.YAMLError as exc:
-        raise ConfigError(path, None, f"invalid YAML: {exc}") from None
+        raise ConfigError(path, None, f"invalid YAML: {_yaml_error_text(exc)}") from None
     if not isinstance(data, dict):
         raise ConfigError(path, None, "top level must be a mapping")
     return data
+
+
+def _yaml_error_text(exc: yaml.YAMLError) -> str:
+    """PyYAML's error on one line: the problem and where (its own text spans several lines, with
+    a snippet of the offending line)."""
+    if isinstance(exc, yaml.MarkedYAMLError) and exc.problem_mark is not None:
+        mark = exc.problem_mark
+        context = f"{exc.context}: " if exc.context else ""
+        return f"{context}{exc.problem} (line {mark.line + 1}, column {mark.column + 1})"
+    return " ".join(str(exc).split())
 
 
 _MISSING = object()
@@ -148,15 +164,15 @@ class ConfigReader:
         if value is None and default is None:
             return None
         if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise self.error(name, f"must be a number, got {value!r}")
+            raise self.error(name, f"must be a number, got {brief(value)}")
         value = float(value)
         if not math.isfinite(value):
-            raise self.error(name, f"must be finite, got {value!r}")
+            raise self.error(name, f"must be finite, got {brief(value)}")
         allowed = _range_text(min, max, min_exclusive, max_exclusive)
         if min is not None and (value < min or (min_exclusive and value == min)):
-            raise self.error(name, f"{value!r} out of range (allowed: {allowed})")
+            raise self.error(name, f"{brief(value)} out of range (allowed: {allowed})")
         if max is not None and (value > max or (max_exclusive and value == max)):
-            raise self.error(name, f"{value!r} out of range (allowed: {allowed})")
+            raise self.error(name, f"{brief(value)} out of range (allowed: {allowed})")
         return value
 
     def angle(
@@ -184,25 +200,25 @@ class ConfigReader:
     ) -> str:
         value = self.raw(name, default)
         if not isinstance(value, str):
-            raise self.error(name, f"must be a string, got {value!r}")
+            raise self.error(name, f"must be a string, got {brief(value)}")
         if choices is not None and value not in choices:
-            raise self.error(name, f"{value!r} is not one of {', '.join(choices)}")
+            raise self.error(name, f"{brief(value)} is not one of {', '.join(choices)}")
         return value
 
     def boolean(self, name: str, default: Any = _MISSING) -> bool:
         value = self.raw(name, default)
         if not isinstance(value, bool):
-            raise self.error(name, f"must be true or false, got {value!r}")
+            raise self.error(name, f"must be true or false, got {brief(value)}")
         return value
 
     def vector(self, name: str, length: int, default: Any = _MISSING) -> list[float]:
         value = self.raw(name, default)
         if not isinstance(value, (list, tuple)) or len(value) != length:
-            raise self.error(name, f"must be a list of {length} numbers, got {value!r}")
+            raise self.error(name, f"must be a list of {length} numbers, got {brief(value)}")
         out = []
         for i, v in enumerate(value):
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                raise self.error(f"{name}[{i}]", f"must be a finite number, got {v!r}")
+                raise self.error(f"{name}[{i}]", f"must be a finite number, got {brief(v)}")
             out.append(float(v))
         return out
 
@@ -222,10 +238,13 @@ class ConfigReader:
 
     def finish(self) -> None:
         """Refuse keys that were never read (unknown keys / typos)."""
-        unknown = sorted(set(self.data) - self._used)
+        # keys of a file may be of any type (``1:``, ``? [a, b]``): ordered by their text
+        unknown = sorted(set(self.data) - self._used, key=str)
         if unknown:
+            first = unknown[0]
+            name = first if isinstance(first, str) and len(first) <= 60 else brief(first)
             raise self.error(
-                unknown[0], f"unknown key (known here: {', '.join(sorted(self._used)) or 'none'})"
+                name, f"unknown key (known here: {', '.join(sorted(self._used)) or 'none'})"
             )
 
 

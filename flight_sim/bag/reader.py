@@ -27,6 +27,7 @@ from mcap.records import Channel, Message, Schema
 from mcap.stream_reader import StreamReader
 
 from flight_sim.bag import schema as schema_mod
+from flight_sim.safe_yaml import load_text, read_text
 
 
 class BagReadError(OSError):
@@ -89,7 +90,7 @@ class BagReader:
         meta = self.path / "metadata.yaml"
         if meta.is_file():
             try:
-                info = yaml.safe_load(meta.read_text())["rosbag2_bagfile_information"]
+                info = load_text(read_text(meta))["rosbag2_bagfile_information"]
                 files = [self.path / Path(p).name for p in info["relative_file_paths"]]
                 missing = [f.name for f in files if not f.is_file()]
                 if missing:
@@ -97,7 +98,7 @@ class BagReader:
                 files = [f for f in files if f.is_file()]
                 if files:
                     return files
-            except (yaml.YAMLError, KeyError, TypeError) as exc:
+            except (yaml.YAMLError, KeyError, TypeError, OSError, UnicodeDecodeError) as exc:
                 self.problems.append(
                     f"{meta}: unreadable ({exc!s:.80}); using the .mcap files found"
                 )

@@ -29,6 +29,8 @@ from typing import Any
 
 import yaml
 
+from flight_sim.safe_yaml import load_text
+
 PRIMITIVE_TYPES = frozenset(
     {
         "bool",
@@ -274,7 +276,7 @@ def parse_qos_yaml(text: str) -> list[QosProfile]:
     """Inverse of :func:`qos_yaml`; ``''`` gives ``[]``."""
     if not text:
         return []
-    data = yaml.safe_load(text)
+    data = load_text(text)
     if not isinstance(data, list):
         raise ValueError(f"offered_qos_profiles is not a YAML list: {text[:80]!r}")
     return [QosProfile.from_dict(d) for d in data]
