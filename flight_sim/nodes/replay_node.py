@@ -9,7 +9,20 @@ Usage::
                [--exclude T [T ...]] [--remap /OLD=/NEW ...] [--no-clock]
                [--wait-for-subscribers [TIMEOUT_S] [--wait-for T ...]]
                [--compare-command TOPIC [--tolerance TOL] [--report FILE] [--lockstep TRIGGER]]
-               [--ros-args ...]
+               [--progress auto|never] [--ros-args ...]
+
+Options are parsed and checked in :mod:`flight_sim.nodes.replay_options` (finite, in range, one
+line naming the option); the progress line is :mod:`flight_sim.nodes.replay_progress`.
+
+A bag is untrusted input.  Message types are resolved only against the ROS interface packages
+installed here (:func:`flight_ros.messages.message_class`, the ament index), never imported by
+a name from the file: a topic of an unknown type is not played (one line says so), and one named
+by ``--topics``, ``--compare-command`` or ``--lockstep`` is an error.  A recorded message that
+does not deserialize as its type (compare and trigger topics, which replay decodes) is skipped
+and counted.
+
+Stopping: SIGINT or SIGTERM ends the replay within ~50 ms, also in a long gap between log times
+(the waits are slices that check the ROS context, which rclpy's signal handler shuts down).
 
 Timing: message k is published at wall time ``t_start + (log_time_k − log_time_0 − S) / R`` (log
 time = receive time when it was recorded).  ``/clock`` (rosgraph_msgs/Clock) carries the log
@@ -40,12 +53,12 @@ frame it skips.
 A damaged or truncated bag: every readable message is played, then the damage is reported on
 stderr (file and reason).
 
-Exit status: 0 = played to the end (and, in compare mode, commands within ``--tolerance``);
-2 = bad arguments or unreadable bag; 3 = bag damaged (what was readable was played);
+Exit status: 0 = played to the end (and, in compare mode, commands within ``--tolerance``), or
+stopped by SIGINT/SIGTERM; 2 = bad arguments, unreadable bag, or nothing in it of an installed
+type; 3 = bag damaged (what was readable was played; undecodable messages count as damage);
 4 = compare mode found differences above the tolerance or nothing to compare.
 """
 
-import argparse
 import json
 import sys
 import time
@@ -58,7 +71,7 @@ from rclpy.serialization import deserialize_message
 from rclpy.utilities import remove_ros_args
 from rosgraph_msgs.msg import Clock
 
-from flight_ros.messages import message_class
+from flight_ros.messages import UnknownMessageType, message_class
 from flight_ros.node_shutdown import (
     construct_node,
     init_ros,
@@ -67,136 +80,11 @@ from flight_ros.node_shutdown import (
 )
 from flight_sim.bag.compare import compare_commands, flatten
 from flight_sim.bag.reader import BagReader, BagReadError
+from flight_sim.nodes.replay_options import parse_args
+from flight_sim.nodes.replay_progress import Progress
 
-
-def parse_args(argv):
-    ap = argparse.ArgumentParser(
-        prog="replay", description="Play a flight_stack/rosbag2 MCAP bag."
-    )
-    ap.add_argument("bag", help="bag directory or .mcap file")
-    ap.add_argument(
-        "--rate", type=float, default=1.0, help="playback rate factor (> 0), default 1"
-    )
-    ap.add_argument(
-        "--start-offset",
-        type=float,
-        default=0.0,
-        metavar="S",
-        help="skip the first S seconds of the bag [s]",
-    )
-    ap.add_argument(
-        "--duration",
-        type=float,
-        default=None,
-        metavar="S",
-        help="play only S seconds of bag time (after the start offset)",
-    )
-    ap.add_argument(
-        "--loop", action="store_true", help="play again from the start at the end (until SIGINT)"
-    )
-    ap.add_argument(
-        "--topics", nargs="+", default=None, metavar="T", help="play only these topics"
-    )
-    ap.add_argument(
-        "--exclude", nargs="+", default=[], metavar="T", help="do not play these topics"
-    )
-    ap.add_argument(
-        "--remap",
-        nargs="+",
-        default=[],
-        metavar="/OLD=/NEW",
-        help="publish OLD under the name NEW (ROS's own '--ros-args -r OLD:=NEW' works too)",
-    )
-    ap.add_argument("--no-clock", action="store_true", help="do not publish /clock")
-    ap.add_argument(
-        "--clock-lead-ms",
-        type=float,
-        default=0.0,
-        metavar="MS",
-        help="wall time between /clock and the messages around it (default 0; see doc)",
-    )
-    ap.add_argument(
-        "--clock-group-ms",
-        type=float,
-        default=0.0,
-        metavar="MS",
-        help="messages this close in log time share one /clock value (default 0)",
-    )
-    ap.add_argument(
-        "--wait-for-subscribers",
-        type=float,
-        nargs="?",
-        const=10.0,
-        default=None,
-        metavar="TIMEOUT_S",
-        help="wait (at most TIMEOUT_S, default 10) until every topic has a subscriber",
-    )
-    ap.add_argument(
-        "--wait-for",
-        nargs="+",
-        default=None,
-        metavar="T",
-        help="with --wait-for-subscribers: wait only for subscribers of these topics",
-    )
-    ap.add_argument(
-        "--compare-command",
-        default=None,
-        metavar="TOPIC",
-        help="compare a live controller's commands on TOPIC with the recorded ones",
-    )
-    ap.add_argument(
-        "--tolerance", type=float, default=1e-9, help="compare mode: largest allowed difference"
-    )
-    ap.add_argument(
-        "--lockstep",
-        default=None,
-        metavar="TRIGGER_TOPIC",
-        help="compare mode: after each message on TRIGGER_TOPIC (e.g. /odom) wait for the live "
-        "command with its header stamp before going on",
-    )
-    ap.add_argument(
-        "--lockstep-timeout",
-        type=float,
-        default=1.0,
-        metavar="S",
-        help="compare mode: longest wait for that command [s wall] (default 1)",
-    )
-    ap.add_argument(
-        "--settle",
-        type=float,
-        default=1.0,
-        metavar="S",
-        help="compare mode: wait S seconds after the last message for the last commands",
-    )
-    ap.add_argument(
-        "--report",
-        default=None,
-        metavar="FILE",
-        help="compare mode: also write the JSON report here",
-    )
-    args = ap.parse_args(argv)
-    if not args.rate > 0:
-        ap.error(f"--rate must be > 0, got {args.rate}")
-    if args.lockstep and not args.compare_command:
-        ap.error("--lockstep needs --compare-command")
-    if not args.lockstep_timeout > 0:
-        ap.error(f"--lockstep-timeout must be > 0, got {args.lockstep_timeout}")
-    if not 0 <= args.clock_lead_ms <= 100:
-        ap.error(f"--clock-lead-ms must be in [0, 100], got {args.clock_lead_ms}")
-    if not 0 <= args.clock_group_ms <= 100:
-        ap.error(f"--clock-group-ms must be in [0, 100], got {args.clock_group_ms}")
-    if args.duration is not None and not args.duration > 0:
-        ap.error(f"--duration must be > 0, got {args.duration}")
-    if args.start_offset < 0:
-        ap.error(f"--start-offset must be >= 0, got {args.start_offset}")
-    remap = {}
-    for item in args.remap:
-        old, sep, new = item.partition("=")
-        if not sep or not old.startswith("/") or not new.startswith("/"):
-            ap.error(f"--remap expects /OLD=/NEW, got {item!r}")
-        remap[old] = new
-    args.remap = remap
-    return args
+#: Longest single sleep or spin while waiting for a message's wall time [s]: the stop latency.
+WAIT_SLICE_S = 0.05
 
 
 def qos_for(topic_info):
@@ -263,18 +151,31 @@ class ReplayNode(Node):
                 f"(the bag has: {', '.join(sorted(topics))})"
             )
         self.pubs = {}
+        #: ``{topic: reason}`` of the topics not played because their type is not installed
+        self.refused = {}
+        #: ``{topic: [count, first error]}`` of recorded messages that did not deserialize
+        self.undecodable = {}
+        self.classes = {}
         for name, info in topics.items():
             if name in excluded or (wanted is not None and name not in wanted):
                 continue
             try:
                 cls = message_class(info.type_name)
-            except (ImportError, AttributeError, ValueError):
-                self.get_logger().warning(
-                    f"skipping {name}: message type {info.type_name} not installed"
-                )
+            except UnknownMessageType as exc:
+                if wanted is not None:
+                    raise ValueError(f"--topics {name}: {exc}") from None
+                self.refused[name] = str(exc)
                 continue
+            self.classes[name] = cls
             self.pubs[name] = self.create_publisher(cls, args.remap.get(name, name), qos_for(info))
+        if self.refused and not self.pubs and not self.compare_topic:
+            raise ValueError(
+                "nothing to play: "
+                + "; ".join(f"{t}: {reason}" for t, reason in sorted(self.refused.items()))
+            )
         self.clock_pub = None if args.no_clock else self.create_publisher(Clock, "/clock", 10)
+        self.played_log_s = 0.0  # log time of the last message published [s from the start]
+        self.sent = 0  # messages published, over every loop
         self.live = []
         self.live_stamps = set()
         self.lockstep_timeouts = 0
@@ -285,11 +186,14 @@ class ReplayNode(Node):
                     f"--lockstep {args.lockstep}: not a played topic (played: "
                     f"{', '.join(sorted(self.pubs))})"
                 )
-            self.trigger_cls = message_class(topics[args.lockstep].type_name)
+            self.trigger_cls = self.classes[args.lockstep]
         if self.compare_topic:
             if self.compare_topic not in topics:
                 raise ValueError(f"--compare-command {self.compare_topic}: not in the bag")
-            self.command_cls = message_class(topics[self.compare_topic].type_name)
+            try:
+                self.command_cls = message_class(topics[self.compare_topic].type_name)
+            except UnknownMessageType as exc:
+                raise ValueError(f"--compare-command {self.compare_topic}: {exc}") from None
             self.create_subscription(
                 self.command_cls,
                 args.remap.get(self.compare_topic, self.compare_topic),
@@ -303,10 +207,24 @@ class ReplayNode(Node):
         if key is not None:
             self.live_stamps.add(key[0])
 
+    def decode(self, topic, data, cls):
+        """A recorded message deserialized as ``cls``, or None (counted in
+        :attr:`undecodable`) when its bytes are not a valid CDR message of that type: a bag is
+        untrusted, and rclpy's RMWError used to end a compare run with a traceback."""
+        try:
+            return deserialize_message(data, cls)
+        except Exception as exc:  # rclpy raises RMWError (a RuntimeError) for bad CDR
+            entry = self.undecodable.setdefault(topic, [0, " ".join(str(exc).split())[:160]])
+            entry[0] += 1
+            return None
+
     def _wait_for_answer(self, executor, data):
         """Lockstep compare: spin until a live command stamped like trigger message ``data``
         arrives."""
-        stamp = command_key(deserialize_message(data, self.trigger_cls))
+        trigger = self.decode(self.args.lockstep, data, self.trigger_cls)
+        if trigger is None:
+            return  # counted; no stamp to wait for
+        stamp = command_key(trigger)
         if stamp is None:
             raise ValueError(
                 f"--lockstep {self.args.lockstep}: the trigger messages have no header"
@@ -351,18 +269,32 @@ class ReplayNode(Node):
         time.sleep(0.2)  # matching is reported before the last discovery handshakes settle
         return ok
 
-    def _wait_until(self, executor, t):
+    def _wait_until(self, executor, t, progress=None, log_s=0.0, sent=0):
+        """Wait until monotonic time ``t`` [s] in slices of at most :data:`WAIT_SLICE_S`,
+        ending early (ExternalShutdownException) once the context is shut down.
+
+        rclpy's signal handler shuts the context down on SIGINT/SIGTERM but raises nothing where
+        SIGINT has no Python handler (a process started in the background of a script: SIGINT
+        ignored) or for SIGTERM: one long sleep sat out a gap between log times (20 s)."""
         while True:
+            if not self.context.ok():
+                raise ExternalShutdownException()
             wait = t - time.monotonic()
             if wait <= 0:
                 return
+            if progress is not None:
+                # the bag time now: the coming message's log time less the wait still ahead
+                progress.update(max(self.played_log_s, log_s - wait * self.args.rate), sent)
             if self.compare_topic:
-                executor.spin_once(timeout_sec=min(wait, 0.05))
+                executor.spin_once(timeout_sec=min(wait, WAIT_SLICE_S))
             else:
-                time.sleep(min(wait, 0.05))
+                time.sleep(min(wait, WAIT_SLICE_S))
 
-    def play_once(self, executor):
-        """Play the bag once with recorded timing; returns the number of messages published."""
+    def play_once(self, executor, progress=None):
+        """Play the bag once with recorded timing; returns the number of messages published.
+
+        ``progress`` (a :class:`~flight_sim.nodes.replay_progress.Progress`) is told the log
+        time played and :attr:`sent`."""
         args = self.args
         clock = Clock()
         t0 = None
@@ -382,9 +314,11 @@ class ReplayNode(Node):
                 continue
             if args.duration is not None and m.log_time_ns >= t0 + args.duration * 1e9:
                 break
+            log_s = (m.log_time_ns - t0) / 1e9
             if m.topic == self.compare_topic:
-                msg = deserialize_message(m.data, self.command_cls)
-                self.recorded.append((command_key(msg), flatten(message_to_dict(msg))))
+                msg = self.decode(m.topic, m.data, self.command_cls)
+                if msg is not None:
+                    self.recorded.append((command_key(msg), flatten(message_to_dict(msg))))
                 continue
             if pending is not None and m.log_time_ns != pending[0]:
                 t_wait = time.monotonic()
@@ -395,15 +329,25 @@ class ReplayNode(Node):
             if self.clock_pub is not None and (
                 last_clock is None or m.log_time_ns - last_clock >= max(group_ns, 1)
             ):
-                self._wait_until(executor, max(target - lead_s, last_data_wall + lead_s))
+                self._wait_until(
+                    executor,
+                    max(target - lead_s, last_data_wall + lead_s),
+                    progress,
+                    log_s,
+                    self.sent,
+                )
                 clock.clock.sec, clock.clock.nanosec = divmod(m.log_time_ns, 1_000_000_000)
                 self.clock_pub.publish(clock)
                 last_clock = m.log_time_ns
                 target = max(target, time.monotonic() + lead_s)
-            self._wait_until(executor, target)
+            self._wait_until(executor, target, progress, log_s, self.sent)
             self.pubs[m.topic].publish(m.data)
             last_data_wall = time.monotonic()
             n += 1
+            self.sent += 1
+            self.played_log_s = log_s
+            if progress is not None:
+                progress.update(log_s, self.sent)
             if args.lockstep and m.topic == args.lockstep and pending is None:
                 pending = (m.log_time_ns, m.data)  # wait once the rest of this frame is out
         if pending is not None:
@@ -435,14 +379,18 @@ def main(args=None):
         return 2
     status = 0
     node = None
+    progress = Progress("never")
     try:
         node = construct_node(ReplayNode, reader, opts)
+        for topic, reason in sorted(node.refused.items()):
+            print(f"replay: not playing {topic}: {reason}", file=sys.stderr)
         executor = make_executor()
         executor.add_node(node)
         if opts.wait_for_subscribers is not None:
             node.wait_for_subscribers(executor, opts.wait_for_subscribers)
+        progress = Progress(opts.progress)  # wall time counts from the first message
         while True:
-            n = node.play_once(executor)
+            n = node.play_once(executor, progress)
             node.get_logger().info(f"played {n} messages from {opts.bag}")
             if not opts.loop or n == 0:
                 break
@@ -486,9 +434,18 @@ def main(args=None):
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
+    if node is not None and opts.progress != "never":
+        progress.finish(node.played_log_s, node.sent)
     for problem in reader.problems:
         print(f"replay: damaged bag: {problem}", file=sys.stderr)
-    if reader.problems and status == 0:
+    undecodable = node.undecodable if node is not None else {}
+    for topic, (count, first) in sorted(undecodable.items()):
+        print(
+            f"replay: damaged bag: {count} message(s) on {topic} do not deserialize as their "
+            f"type, skipped (first: {first})",
+            file=sys.stderr,
+        )
+    if (reader.problems or undecodable) and status == 0:
         status = 3
     return status
 

@@ -8,6 +8,7 @@ core writer and CDR-serialized by the independent ``rosbags`` library.
 """
 
 import os
+import signal
 import subprocess
 import sys
 import textwrap
@@ -294,3 +295,246 @@ def test_loop_until_sigint_and_no_clock(ros_env, tmp_path):
     )
     got = BagReader(out_bag).topics()
     assert got["/state"].count >= 20 and "/clock" not in got  # looped; --no-clock honoured
+
+
+# ----------------------------------------------------------- untrusted bags (issue 18, items 5, 9)
+def write_raw_mcap(path, channels):
+    """An MCAP file written with the ``mcap`` library directly, so that schema names and payloads
+    can be anything: ``channels`` is ``[(topic, schema name, schema text, [(log_ns, bytes)])]``."""
+    from mcap.writer import Writer
+
+    with open(path, "wb") as f:
+        w = Writer(f)
+        w.start(profile="ros2", library="test_replay")
+        messages = []
+        for topic, schema_name, schema_text, msgs in channels:
+            sid = w.register_schema(schema_name, "ros2msg", schema_text.encode())
+            cid = w.register_channel(topic, "cdr", sid)
+            messages += [(t, cid, data) for t, data in msgs]
+        for seq, (t, cid, data) in enumerate(sorted(messages, key=lambda x: x[0])):
+            w.add_message(cid, log_time=t, data=data, publish_time=t, sequence=seq)
+        w.finish()
+    return path
+
+
+ZEN_LINE = "Beautiful is better than ugly"
+
+
+def test_bag_schema_names_are_never_imported(ros_env, tmp_path):
+    """``this/msg/Zen`` printed the Zen of Python and ``os/path/join`` ended in an AttributeError
+    traceback: a type is looked up only among the installed interface packages (ament index)."""
+    states = [(5_000_000_000 + i * 10_000_000, odometry(i, 5_000_000_000)) for i in range(3)]
+    bag = write_raw_mcap(
+        tmp_path / "hostile.mcap",
+        [
+            ("/zen", "this/msg/Zen", "string data\n", [(5_000_000_000, b"\x00\x01\x00\x00")]),
+            ("/join", "os/path/join", "string data\n", [(5_000_000_000, b"\x00\x01\x00\x00")]),
+            ("/state", "nav_msgs/msg/Odometry", "", states),
+        ],
+    )
+    rc, out, err = run_replay(ros_env, bag)
+    assert ZEN_LINE not in out + err and "Traceback" not in err, err
+    assert rc == 0, err
+    assert (
+        "replay: not playing /zen: message type 'this/msg/Zen' is not installed (no interface "
+        "package 'this' listing msg/Zen in the ament index)" in err
+    )
+    assert "replay: not playing /join: 'os/path/join' is not a ROS message type name" in err
+    assert "played 3 messages" in err  # the valid topic still plays
+
+    only_zen = write_raw_mcap(
+        tmp_path / "zen.mcap",
+        [("/zen", "this/msg/Zen", "string data\n", [(5_000_000_000, b"\x00\x01\x00\x00")])],
+    )
+    rc, out, err = run_replay(ros_env, only_zen)
+    assert ZEN_LINE not in out + err and "Traceback" not in err, err
+    assert rc == 2 and err.strip().splitlines() == [
+        "replay: nothing to play: /zen: message type 'this/msg/Zen' is not installed (no "
+        "interface package 'this' listing msg/Zen in the ament index)"
+    ], err
+    rc, out, err = run_replay(ros_env, bag, "--topics", "/zen", "/state")
+    assert rc == 2 and "replay: --topics /zen: message type 'this/msg/Zen' is not installed" in err
+    assert ZEN_LINE not in out + err and "Traceback" not in err
+
+
+def test_message_class_resolves_installed_types_only():
+    from nav_msgs.msg import Odometry
+    from rcl_interfaces.srv import SetParameters_Event
+
+    from flight_ros.messages import UnknownMessageType, message_class
+
+    assert message_class("nav_msgs/msg/Odometry") is Odometry
+    assert message_class("rcl_interfaces/srv/SetParameters_Event") is SetParameters_Event
+    for bad in (
+        "this/msg/Zen",
+        "antigravity/msg/Fly",
+        "os/path/join",
+        "std_msgs/msg/NoSuchType",
+        "std_msgs/msg/String\n",
+        "../../x/msg/Y",
+        "std_msgs/msg/String_Event",  # a suffix only for srv/action
+        42,
+    ):
+        with pytest.raises(UnknownMessageType):
+            message_class(bad)
+    assert "antigravity" not in sys.modules and "this" not in sys.modules
+
+
+PROBE = textwrap.dedent("""
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+    from nav_msgs.msg import Odometry
+    rclpy.init()
+    n = rclpy.create_node('gap_probe')
+    def on_state(m):
+        print('GOT', flush=True)
+    n.create_subscription(Odometry, '/state', on_state, 10)
+    print('READY', flush=True)
+    try:
+        rclpy.spin(n)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    rclpy.try_shutdown()
+""")
+
+
+def _ignore_sigint():
+    """A child started in the background of a script: SIGINT ignored, as a shell's ``&`` does."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+@pytest.mark.parametrize(
+    "sig,preexec", [(signal.SIGTERM, None), (signal.SIGINT, _ignore_sigint)], ids=["TERM", "INT"]
+)
+def test_stops_at_once_in_a_long_gap_between_log_times(ros_env, tmp_path, sig, preexec):
+    """A 30 s gap after the second message: SIGINT (no Python handler) and SIGTERM sat the gap
+    out (measured 30.3 s for SIGTERM before the fix); now the replay ends within 5 s (the wait
+    checks the context every 50 ms; the rest is teardown on a loaded machine, ~0.8 s)."""
+    bag = tmp_path / "gap"
+    w = BagWriter(bag)
+    w.add_topic("/state", "nav_msgs/msg/Odometry", [QosProfile()])
+    for i, t in enumerate((5_000_000_000, 5_100_000_000, 35_100_000_000)):
+        w.write("/state", odometry(i, t), t)
+    w.close()
+    probe = subprocess.Popen(
+        [sys.executable, "-c", PROBE], env=ros_env, stdout=subprocess.PIPE, text=True
+    )
+    rp = None
+    try:
+        wait_line(probe, "READY", 30)
+        rp = subprocess.Popen(
+            ["replay", str(bag), "--wait-for-subscribers", "20"],
+            env=ros_env,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+            preexec_fn=preexec,
+        )
+        wait_line(probe, "GOT", 60)
+        wait_line(probe, "GOT", 10)  # the second message: the replay is in the gap now
+        time.sleep(0.5)
+        t0 = time.monotonic()
+        rp.send_signal(sig)
+        rc = rp.wait(timeout=25)
+        elapsed = time.monotonic() - t0
+    finally:
+        if rp is not None and rp.poll() is None:
+            rp.kill()
+        stop(probe)
+    err = rp.stderr.read()
+    assert rc == 0, err
+    assert elapsed < 5.0, f"replay took {elapsed:.1f} s to stop"
+    assert "replay: log 0.100 s" in err  # the final progress line: the last message played
+    assert "sent 2 messages" in err
+
+
+def test_compare_mode_counts_undecodable_commands(ros_env, tmp_path):
+    """Recorded commands that do not deserialize ended compare mode in an RMWError traceback:
+    now they are skipped, counted and reported, and the rest is compared."""
+    t0 = 5_000_000_000
+    states, commands = [], []
+    for i in range(40):
+        t = t0 + i * 10_000_000
+        states.append((t, odometry(i, t)))
+        # every fourth recorded command is garbage (a truncated CDR payload)
+        commands.append(
+            (t + 2_000_000, b"\x00\x01\x00\x00\xff" if i % 4 == 0 else command(2.0 * i, t))
+        )
+    bag = write_raw_mcap(
+        tmp_path / "bad_cmd.mcap",
+        [
+            ("/state", "nav_msgs/msg/Odometry", "", states),
+            ("/cmd", "geometry_msgs/msg/Vector3Stamped", "", commands),
+        ],
+    )
+    ctrl = subprocess.Popen(
+        [sys.executable, "-c", CONTROLLER, "2.0"],
+        env=ros_env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        wait_line(ctrl, "READY", 30)
+        rc, out, err = run_replay(
+            ros_env, bag, "--compare-command", "/cmd", "--wait-for-subscribers", "20"
+        )
+    finally:
+        stop(ctrl)
+    assert "Traceback" not in err, err
+    assert rc == 3, err  # within tolerance, but the bag is damaged
+    assert (
+        "replay: damaged bag: 10 message(s) on /cmd do not deserialize as their type, skipped"
+        in err
+    )
+    import json
+
+    doc = json.loads(out)
+    assert doc["within_tolerance"] and doc["paired"] >= 25  # of the 30 decodable commands
+
+
+def test_bad_numbers_are_one_line_exit_2(ros_env, tmp_path):
+    """``--start-offset nan`` ended in "cannot convert float NaN to integer" (a traceback)."""
+    write_state_bag(tmp_path / "ok", n=5, with_commands=False)
+    rc, out, err = run_replay(ros_env, tmp_path / "ok", "--start-offset", "nan")
+    assert rc == 2 and err.strip().splitlines() == [
+        "replay: --start-offset must be a finite number, got nan (see replay --help)"
+    ], err
+
+
+def test_progress_in_place_on_a_terminal(ros_env, tmp_path):
+    """On a TTY the progress line is rewritten in place (CR, erase to end of line) and ends with a
+    newline; 1 s of bag at rate 1 gives at least two refreshes (every 0.25 s)."""
+    import pty
+
+    bag = tmp_path / "prog"
+    w = BagWriter(bag)
+    w.add_topic("/state", "nav_msgs/msg/Odometry", [QosProfile()])
+    for i in range(11):
+        t = 5_000_000_000 + i * 100_000_000
+        w.write("/state", odometry(i, t), t)
+    w.close()
+    leader, follower = pty.openpty()
+    try:
+        p = subprocess.Popen(
+            ["replay", str(bag)], env=ros_env, stdout=subprocess.DEVNULL, stderr=follower
+        )
+        os.close(follower)
+        chunks = []
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:
+            try:
+                data = os.read(leader, 4096)
+            except OSError:  # EIO: the child closed the terminal
+                break
+            if not data:
+                break
+            chunks.append(data)
+        rc = p.wait(timeout=30)
+    finally:
+        os.close(leader)
+    text = b"".join(chunks).decode(errors="replace")
+    assert rc == 0, text
+    assert text.count("\rreplay: log ") >= 3, text  # >= 2 refreshes + the final line
+    assert "\x1b[K" in text
+    assert "replay: log 1.000 s" in text and "sent 11 messages" in text
