@@ -8,13 +8,20 @@ import sys
 import rclpy
 from rclpy.signals import uninstall_signal_handlers
 
+from flight_ros.dds_profile import apply_dds_defaults
+
 
 def init_ros(args, name):
     """``rclpy.init(args=args)``; False after printing ``<name>: cannot start: ...`` to stderr when
     the ROS arguments are invalid (a remap such as ``-r __node:=1bad``, a malformed ``-p``): rcl
     refuses them in ``rcl_parse_arguments`` and rclpy raises its RCLError, which would otherwise
     end the process with a traceback and status 1.  The caller then returns 2, as for any other
-    node that cannot start."""
+    node that cannot start.
+
+    First the DDS defaults that keep the process private (:func:`flight_ros.dds_profile.
+    apply_dds_defaults`: loopback and shared memory only, unless the user opted in to other
+    hosts): every node and ``replay`` start here, so none can miss them."""
+    apply_dds_defaults(name)
     try:
         rclpy.init(args=args)
     except (KeyboardInterrupt, SystemExit):

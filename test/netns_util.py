@@ -328,7 +328,8 @@ FASTDDS_LOSSY_LINK_XML = """<?xml version="1.0" encoding="UTF-8" ?>
 
 
 def dds_env(base_env, domain_id):
-    """Environment for a node inside a namespace: DDS over UDPv4 only, subnet discovery.
+    """Environment for a node inside a namespace: DDS over UDPv4 only, subnet discovery, and the
+    project's opt-in to other hosts (``FLIGHT_STACK_DDS_NETWORK=1``).
 
     ``FASTDDS_BUILTIN_TRANSPORTS=UDPv4`` disables Fast DDS's shared-memory transport: both
     namespaces share /dev/shm, and Fast DDS would otherwise move the samples through shared memory,
@@ -336,11 +337,51 @@ def dds_env(base_env, domain_id):
     """
     env = dict(base_env)
     env["ROS_DOMAIN_ID"] = str(domain_id)
+    # the project's executables keep to loopback unless told otherwise (flight_ros/dds_profile.py)
+    env["FLIGHT_STACK_DDS_NETWORK"] = "1"
     env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "SUBNET"
     env["FASTDDS_BUILTIN_TRANSPORTS"] = "UDPv4"
     env.pop("ROS_LOCALHOST_ONLY", None)
     env.pop("ROS_STATIC_PEERS", None)
     return env
+
+
+def udp_bindings(pid):
+    """``[(local IPv4 address, port)]`` of the UDP sockets process ``pid`` holds, from
+    ``/proc/<pid>/fd`` (socket inodes) and ``/proc/<pid>/net/udp`` (the table of the process's own
+    network namespace; addresses little-endian hex, as the kernel prints them).  IPv6 sockets
+    (``net/udp6``) are listed as ``("::", port)`` whatever their address: Fast DDS opens none
+    here, and any would be a finding."""
+    inodes = set()
+    try:
+        for fd in os.listdir(f"/proc/{pid}/fd"):
+            try:
+                link = os.readlink(f"/proc/{pid}/fd/{fd}")
+            except OSError:
+                continue  # closed meanwhile
+            if link.startswith("socket:["):
+                inodes.add(link[len("socket:[") : -1])
+    except OSError:
+        return []
+    out = []
+    for table in ("udp", "udp6"):
+        try:
+            with open(f"/proc/{pid}/net/{table}") as f:
+                lines = f.read().splitlines()[1:]
+        except OSError:
+            continue
+        for line in lines:
+            cols = line.split()
+            if len(cols) < 10 or cols[9] not in inodes:
+                continue
+            addr_hex, port_hex = cols[1].split(":")
+            port = int(port_hex, 16)
+            if table == "udp":
+                octets = bytes.fromhex(addr_hex)[::-1]
+                out.append((".".join(str(b) for b in octets), port))
+            else:
+                out.append(("::", port))
+    return sorted(out)
 
 
 def wait_for_line(proc, needle, timeout_s):
