@@ -26,6 +26,7 @@ import json
 import os
 import subprocess
 import sys
+import time
 
 import pytest
 
@@ -229,6 +230,90 @@ def test_static_peers_without_multicast(with_peers):
             assert "RECEIVED 20 hello" in out, (out, err)
         else:
             assert "RECEIVED 0" in out, (out, err)
+
+
+# ----------------------------------------------------- exposure: injection from another namespace
+INTRUDER = r"""
+import sys, time, rclpy
+from nav_msgs.msg import Odometry
+from sensor_msgs.msg import JointState
+rclpy.init()
+n = rclpy.create_node('intruder')
+pub = n.create_publisher(JointState, '/actuator_cmd', 10)
+odom = []
+n.create_subscription(Odometry, '/odom', lambda m: odom.append(m), 10)
+end = time.monotonic() + float(sys.argv[1])
+while time.monotonic() < end and not (pub.get_subscription_count() and odom):
+    rclpy.spin_once(n, timeout_sec=0.1)
+    if pub.get_subscription_count():
+        cmd = JointState(name=['elevator'], position=[0.4])
+        pub.publish(cmd)
+print('RESULT', pub.get_subscription_count(), len(odom), flush=True)
+"""
+
+
+@pytest.mark.parametrize(
+    "victim_env",
+    [{}, {"FLIGHT_STACK_DDS_NETWORK": "1"}],
+    ids=["default", "network-opt-in"],
+)
+def test_injection_from_another_namespace(veth, victim_env):
+    """Issue 18, item 4: a process in another network namespace with ``ROS_STATIC_PEERS=<victim
+    address>`` matched the simulator's ``actuator_cmd`` subscription and injected commands.  The
+    simulator started the default way (nothing DDS-related set: flight_ros.dds_profile's loopback
+    profile) must neither accept the intruder's writer nor let it read ``/odom`` within 20 s;
+    under the opt-in ``FLIGHT_STACK_DDS_NETWORK=1`` the same intruder matches both (the negative
+    case: the attempt is a working attack where the network is open)."""
+    domain = next_domain_id()
+    base = dict(os.environ, PYTHONUNBUFFERED="1", ROS_DOMAIN_ID=str(domain))
+    for key in (
+        "ROS_AUTOMATIC_DISCOVERY_RANGE",
+        "FASTRTPS_DEFAULT_PROFILES_FILE",
+        "FLIGHT_STACK_DDS_NETWORK",
+        "ROS_STATIC_PEERS",
+        "FASTDDS_BUILTIN_TRANSPORTS",
+        "ROS_LOCALHOST_ONLY",
+    ):
+        base.pop(key, None)
+    victim = veth.popen(
+        "a",
+        [os.path.join(os.path.dirname(PY), "simulator"), "--ros-args", "-p", "vehicle:=x500"],
+        dict(base, **victim_env),
+        stdout=subprocess.DEVNULL,
+    )
+    intruder_env = dict(
+        base,
+        ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
+        ROS_STATIC_PEERS=veth.addr["a"],
+        FASTDDS_BUILTIN_TRANSPORTS="UDPv4",  # /dev/shm is shared: only the network is tried
+        FLIGHT_STACK_DDS_NETWORK="1",  # not one of our executables: no profile either way
+    )
+    try:
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and len(nu.udp_bindings(victim.pid)) < 3:
+            assert victim.poll() is None, victim.stderr.read()
+            time.sleep(0.2)
+        bindings = nu.udp_bindings(victim.pid)
+        intruder = veth.popen("b", [PY, "-c", INTRUDER, "20"], intruder_env)
+        out, err = intruder.communicate(timeout=90)
+    finally:
+        victim.send_signal(2)
+        try:
+            victim.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            victim.kill()
+    line = next((ln for ln in out.splitlines() if ln.startswith("RESULT ")), None)
+    assert line, (out, err)
+    matched, odom = map(int, line.split()[1:])
+    print(
+        f"\nNETNS injection {victim_env or 'default'}: victim UDP {bindings}; intruder "
+        f"matched {matched} subscriber(s), read {odom} odom sample(s)"
+    )
+    if victim_env:
+        assert matched >= 1 and odom >= 1, (bindings, out, err)
+    else:
+        assert all(a == "127.0.0.1" for a, _ in bindings), bindings
+        assert matched == 0 and odom == 0, (bindings, out, err)
 
 
 def _pingpong(veth, qos, rounds, budget_s=40.0, extra_env=None):
