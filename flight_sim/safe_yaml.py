@@ -63,8 +63,9 @@ def load_text(text: str) -> Any:
         line = event.start_mark.line + 1 if event.start_mark is not None else 0
         if isinstance(event, yaml.AliasEvent):
             raise YamlRefused(f"line {line}: YAML aliases (*{event.anchor}) are not accepted")
-        if getattr(event, "anchor", None) is not None:
-            raise YamlRefused(f"line {line}: YAML anchors (&{event.anchor}) are not accepted")
+        anchor = getattr(event, "anchor", None)  # scalars, sequences and mappings may carry one
+        if anchor is not None:
+            raise YamlRefused(f"line {line}: YAML anchors (&{anchor}) are not accepted")
         if isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
             depth += 1
             if depth > MAX_DEPTH:
