@@ -18,8 +18,8 @@ A bag is untrusted input.  Message types are resolved only against the ROS inter
 installed here (:func:`flight_ros.messages.message_class`, the ament index), never imported by
 a name from the file: a topic of an unknown type is not played (one line says so), and one named
 by ``--topics``, ``--compare-command`` or ``--lockstep`` is an error.  A recorded message that
-does not deserialize as its type (compare and trigger topics, which replay decodes) is skipped
-and counted.
+does not deserialize as its type is not published (a subscriber's middleware would drop it
+without a word), and is counted and reported as damage (exit 3).
 
 Stopping: SIGINT or SIGTERM ends the replay within ~50 ms, also in a long gap between log times
 (the waits are slices that check the ROS context, which rclpy's signal handler shuts down).
@@ -214,7 +214,8 @@ class ReplayNode(Node):
         try:
             return deserialize_message(data, cls)
         except Exception as exc:  # rclpy raises RMWError (a RuntimeError) for bad CDR
-            entry = self.undecodable.setdefault(topic, [0, " ".join(str(exc).split())[:160]])
+            reason = " ".join(str(exc).split()).split(", at /")[0]  # without rmw source lines
+            entry = self.undecodable.setdefault(topic, [0, reason[:160]])
             entry[0] += 1
             return None
 
@@ -319,6 +320,11 @@ class ReplayNode(Node):
                 msg = self.decode(m.topic, m.data, self.command_cls)
                 if msg is not None:
                     self.recorded.append((command_key(msg), flatten(message_to_dict(msg))))
+                continue
+            # a payload that does not deserialize as its type would be dropped silently by every
+            # subscriber's middleware (measured: an rclpy subscriber got 5 of 10, no error): it is
+            # counted and reported as damage instead, and not published
+            if self.decode(m.topic, m.data, self.classes[m.topic]) is None:
                 continue
             if pending is not None and m.log_time_ns != pending[0]:
                 t_wait = time.monotonic()

@@ -538,3 +538,26 @@ def test_progress_in_place_on_a_terminal(ros_env, tmp_path):
     assert text.count("\rreplay: log ") >= 3, text  # >= 2 refreshes + the final line
     assert "\x1b[K" in text
     assert "replay: log 1.000 s" in text and "sent 11 messages" in text
+
+
+def test_undecodable_played_messages_are_counted_not_published(ros_env, tmp_path):
+    """A subscriber's middleware drops a payload that does not deserialize without a word (an
+    rclpy subscriber got 5 of these 10 messages and no error): replay checks each one, does not
+    publish the bad ones and reports them as damage (exit 3); before, it published all 10 and
+    exited 0."""
+    t0 = 5_000_000_000
+    msgs = [
+        (t0 + i * 10_000_000, b"\x00\x01\x00\x00\xff\xff" if i % 2 else odometry(i, t0))
+        for i in range(10)
+    ]
+    bag = write_raw_mcap(
+        tmp_path / "bad_state.mcap", [("/state", "nav_msgs/msg/Odometry", "", msgs)]
+    )
+    rc, out, err = run_replay(ros_env, bag, "--progress", "never")
+    assert rc == 3, err
+    assert "played 5 messages" in err
+    assert (
+        "replay: damaged bag: 5 message(s) on /state do not deserialize as their type, skipped "
+        "(first: failed to deserialize ROS message: Fast CDR exception deserializing message of "
+        "type nav_msgs::msg::dds_::Odometry_.)"
+    ) in err, err
