@@ -1,7 +1,8 @@
 """``replay BAG``: play a recorded bag with its recorded timing, publishing ``/clock`` from the
 bag.
-Size: the replay tool's options and the node that plays them, one command; bag reading and the
-command comparison are already in flight_sim.bag.reader / flight_sim.bag.compare.
+Size: the node that plays a bag (timing, clock, lockstep compare, type and payload checks) and
+its main, one command; its options, progress line, bag reading and command comparison are already
+in replay_options / replay_progress / flight_sim.bag.reader / flight_sim.bag.compare.
 
 Usage::
 

@@ -1,3 +1,5 @@
+# Size (~560 lines): one bag-writing and replay harness shared by every replay case; split, each
+# file would copy it.
 """``replay``: record → replay → record, filters/offset/remap, damaged bags, compare mode, bad
 input.
 
