@@ -42,6 +42,7 @@ PROFILES_ENV = "FASTRTPS_DEFAULT_PROFILES_FILE"
 PROFILES_IN_CWD = "DEFAULT_FASTRTPS_PROFILES.xml"
 RANGE_ENV = "ROS_AUTOMATIC_DISCOVERY_RANGE"
 PEERS_ENV = "ROS_STATIC_PEERS"
+LOCALHOST_ONLY_ENV = "ROS_LOCALHOST_ONLY"
 #: The default profile, relative to the config directory.
 LOCAL_PROFILE = "dds/flight_stack_local.xml"
 #: fly's own participant: the local profile plus a 20 ms writer heartbeat (the file says why).
@@ -132,6 +133,9 @@ def apply_dds_defaults(
     env[PROFILES_ENV] = str(path)
     if asked != "OFF":  # OFF (no discovery at all) is stricter still and needs no transport
         env[RANGE_ENV] = "SYSTEM_DEFAULT"
+    # the deprecated ROS_LOCALHOST_ONLY=1 makes rcl choose LOCALHOST whatever the range says
+    # (measured: 0.0.0.0 and the interface address bound again); the profile does its job
+    env.pop(LOCALHOST_ONLY_ENV, None)
     return LOCAL
 
 

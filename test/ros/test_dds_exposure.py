@@ -67,6 +67,7 @@ def _default_env(ros_env, **extra):
         "FLIGHT_STACK_DDS_NETWORK",
         "ROS_STATIC_PEERS",
         "FASTDDS_BUILTIN_TRANSPORTS",
+        "ROS_LOCALHOST_ONLY",
     ):
         env.pop(key, None)
     env.update(extra)
@@ -75,8 +76,8 @@ def _default_env(ros_env, **extra):
 
 @pytest.mark.parametrize(
     "extra",
-    [{}, {"ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}],
-    ids=["nothing-set", "LOCALHOST"],
+    [{}, {"ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}, {"ROS_LOCALHOST_ONLY": "1"}],
+    ids=["nothing-set", "LOCALHOST", "LOCALHOST_ONLY"],
 )
 def test_simulator_binds_loopback_only(ros_env, extra):
     proc = _start(_default_env(ros_env, **extra), ["simulator"])

@@ -27,6 +27,14 @@ def test_default_is_the_local_profile_with_rmw_leaving_transports_alone(tmp_path
     assert env == {dp.PROFILES_ENV: LOCAL, dp.RANGE_ENV: "SYSTEM_DEFAULT"}
 
 
+def test_deprecated_localhost_only_is_dropped_with_the_profile(tmp_path):
+    """rcl turns ROS_LOCALHOST_ONLY=1 into rmw's LOCALHOST mode whatever the range says, and that
+    mode binds 0.0.0.0 again; the profile already keeps the process on this host."""
+    env = {dp.LOCALHOST_ONLY_ENV: "1"}
+    assert apply(env, tmp_path)[0] == dp.LOCAL
+    assert env == {dp.PROFILES_ENV: LOCAL, dp.RANGE_ENV: "SYSTEM_DEFAULT"}
+
+
 def test_off_stays_off(tmp_path):
     env = {dp.RANGE_ENV: "OFF"}
     assert apply(env, tmp_path)[0] == dp.LOCAL
