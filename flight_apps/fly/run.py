@@ -24,7 +24,7 @@ from flight_apps.fly.status import (
     VERDICTS,
 )
 from flight_sim import scenario as sc
-from flight_sim.config import REPO_ROOT, config_dir
+from flight_sim.config import REPO_ROOT
 
 #: Longest wait for the recorder to take what its queues hold after the end of the run [s]; the
 #: bag is checked afterwards in any case (:mod:`flight_apps.fly.bagcheck`).
@@ -32,17 +32,15 @@ RECORDER_DRAIN_TIMEOUT_S = 10.0
 #: Longest time the recorder may take to close its bag after SIGINT while it keeps working [s].
 RECORDER_CLOSE_LIMIT_S = 600.0
 
-#: Fast DDS profile of fly's own participant (short writer heartbeat; the file says why).
-FLY_DDS_PROFILE = "dds/fly_participant.xml"
-
 
 def use_fly_dds_profile() -> None:
-    """Select :data:`FLY_DDS_PROFILE` for this process (not the children, already started) unless
-    the user set their own ``FASTRTPS_DEFAULT_PROFILES_FILE``; call before rclpy is initialised
-    (the profile is read when the DDS participant is made)."""
-    profile = config_dir() / FLY_DDS_PROFILE
-    if "FASTRTPS_DEFAULT_PROFILES_FILE" not in os.environ and profile.is_file():
-        os.environ["FASTRTPS_DEFAULT_PROFILES_FILE"] = str(profile)
+    """Make this process's DDS participant private (``config/dds/fly_participant.xml``: loopback
+    and shared memory, a short writer heartbeat) unless the user chose their own profile or the
+    network opt-in (:func:`flight_ros.dds_profile.apply_dds_defaults`); call before rclpy is
+    initialised.  The children choose theirs in their own ``init_ros``."""
+    from flight_ros.dds_profile import FLY_NETWORK_PROFILE, FLY_PROFILE, apply_dds_defaults
+
+    apply_dds_defaults("fly", FLY_PROFILE, FLY_NETWORK_PROFILE)
 
 
 def default_log_dir():
