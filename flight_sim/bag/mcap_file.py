@@ -44,10 +44,16 @@ class BagWriteError(OSError):
 
 @dataclass
 class TopicStats:
+    """One connection of the bag: a topic with one of its types (a topic recorded with two types,
+    as rosbag2 does when publishers disagree, has one TopicStats and one MCAP channel per type).
+    ``late``: messages released after a later log time had been written (their log time was raised
+    to keep the file in log-time order; :class:`flight_sim.bag.writer.BagWriter`)."""
+
     type_name: str
     qos: tuple
     type_hash: str
     count: int = 0
+    late: int = 0
 
 
 @dataclass
@@ -141,13 +147,17 @@ class McapFile:
         )
         self.writer.start(profile="ros2", library="flight_stack/flight_sim.bag")
         self.schema_ids: dict[str, int] = {}
-        self.channel_ids: dict[str, int] = {}
-        self.sequence: dict[str, int] = {}
+        # keyed by (topic, type name): one channel per type seen on a topic
+        self.channel_ids: dict[tuple[str, str], int] = {}
+        self.sequence: dict[tuple[str, str], int] = {}
         self.stats = FileStats(path=Path(path).name)
         self.closed = False
 
     def channel(self, topic: str, info: TopicStats) -> int:
-        cid = self.channel_ids.get(topic)
+        """The channel id of ``topic`` with ``info.type_name``, its schema and channel registered
+        (written with the next commit) on first use."""
+        key = (topic, info.type_name)
+        cid = self.channel_ids.get(key)
         if cid is None:
             sid = self.schema_ids.get(info.type_name)
             if sid is None:
@@ -166,27 +176,28 @@ class McapFile:
                     "topic_type_hash": info.type_hash,
                 },
             )
-            self.channel_ids[topic] = cid
-            self.sequence[topic] = 0
+            self.channel_ids[key] = cid
+            self.sequence[key] = 0
         return cid
 
-    def register_all(self, topics: dict[str, TopicStats]) -> None:
-        """Register the schemas and channels of ``topics`` ({topic: TopicStats}) in sorted topic
-        order."""
-        for topic in sorted(topics):
-            self.channel(topic, topics[topic])
+    def register_all(self, connections: dict[tuple[str, str], TopicStats]) -> None:
+        """Register the schemas and channels of ``connections`` ({(topic, type): TopicStats}) in
+        sorted (topic, type) order."""
+        for key in sorted(connections):
+            self.channel(key[0], connections[key])
 
     def add(
         self, topic: str, info: TopicStats, data: bytes, log_time_ns: int, publish_time_ns: int
     ) -> None:
         cid = self.channel(topic, info)
-        self.sequence[topic] += 1
+        key = (topic, info.type_name)
+        self.sequence[key] += 1
         self.writer.add_message(
             channel_id=cid,
             log_time=log_time_ns,
             data=data,
             publish_time=publish_time_ns,
-            sequence=self.sequence[topic],
+            sequence=self.sequence[key],
         )
         st = self.stats
         if st.count == 0:
@@ -194,7 +205,7 @@ class McapFile:
         st.start_ns = min(st.start_ns, log_time_ns)
         st.end_ns = max(st.end_ns, log_time_ns)
         st.count += 1
-        st.topic_counts[topic] = st.topic_counts.get(topic, 0) + 1
+        st.topic_counts[key] = st.topic_counts.get(key, 0) + 1
 
     def interim_commit(self) -> None:
         """Close the open chunk and write data + a complete interim summary (see module doc)."""

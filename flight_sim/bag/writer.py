@@ -6,10 +6,21 @@ What the files contain (so that ``ros2 bag info``/``play``, Foxglove, the ``mcap
 ``rosbags`` library accept them):
 
 * MCAP header profile ``ros2``; one Schema per message type, encoding ``ros2msg``, data from
-  :func:`flight_sim.bag.schema.message_definition`; one Channel per topic, message encoding
+  :func:`flight_sim.bag.schema.message_definition`; one Channel per topic and type (a topic whose
+  publishers disagree on the type is recorded once per type, as rosbag2 does), message encoding
   ``cdr``, channel metadata ``offered_qos_profiles`` (version-9 YAML) and ``topic_type_hash``
   (RIHS01); Message records with ``log_time`` = receive time [ns] on the recorder's clock (the sim
   clock when the recorder runs with ``use_sim_time``).
+* Schema and channel are written when a topic is declared (:meth:`BagWriter.add_topic`, as
+  rosbag2's MCAP plugin does in ``create_topic``), and again at the start of every split file, so
+  every topic of ``metadata.yaml`` has its schema and channel in the file even with no message
+  (``rosbags-convert`` needs the type of every listed topic).
+* Messages in log-time order in the file: they are held between two flushes and written sorted by
+  log time; a message whose log time is older than one already written (a lagging topic) is
+  written with the newest written log time instead (its own in ``publish_time``) and counted as
+  *late* per topic (``custom_data`` ``flight_stack.late_messages`` in the metadata).  Deterministic
+  bags are not clamped (that would depend on timing): their journal may be out of order, the
+  canonical file written at close is sorted.
 * Chunks compressed with zstd (or lz4, or none), each followed by its message indexes; a summary
   with schemas, channels, a Statistics record, chunk indexes, metadata indexes and summary offsets;
   a Metadata record named ``rosbag2`` holding the serialized bag metadata and ``ROS_DISTRO``, as
@@ -160,48 +171,80 @@ class BagWriter:
             raise BagWriteError(
                 self.path, f"cannot create bag directory ({exc.strerror or exc})", exc.errno
             ) from None
-        self.topics: dict[str, TopicStats] = {}
+        # (topic, type name) -> its stats, in declaration order
+        self.connections: dict[tuple[str, str], TopicStats] = {}
+        #: extra ``custom_data`` entries of the metadata (rosbag2: a string -> string map)
+        self.custom_data: dict[str, str] = {}
         self.files: list[McapFile] = []
+        # messages since the last flush, released sorted at the next one: (log, seq, key, data, pub)
+        self._pending: list[tuple[int, int, tuple[str, str], bytes, int]] = []
+        self._pending_bytes = 0
+        self._seq = itertools.count()
+        self._written_ns: int | None = None  # newest log time handed to the file
         self._failed: BagWriteError | None = None
         self._closed = False
-        self._upfront = False  # register every declared channel when a file opens (canonical pass)
         # topic -> longest offered QoS list seen (update_topic_qos)
-        self._longest_qos: dict[str, tuple[Any, ...]] = {}
+        self._longest_qos: dict[tuple[str, str], tuple[Any, ...]] = {}
         self._open_next_file()
         self._write_metadata()
 
     # -- public API -----------------------------------------------------------------------------
+    @property
+    def topics(self) -> dict[str, TopicStats]:
+        """``{topic: TopicStats}`` of each topic's first declared type."""
+        out: dict[str, TopicStats] = {}
+        for (topic, _type), info in self.connections.items():
+            out.setdefault(topic, info)
+        return out
+
+    def types_of(self, topic: str) -> list[str]:
+        """The types declared for ``topic``, in declaration order."""
+        return [t for (name, t) in self.connections if name == topic]
+
     def add_topic(
         self, topic: str, type_name: str, qos_profiles: Iterable[schema_mod.QosProfile] = ()
     ) -> None:
-        """Declare a topic (once) with its type ``pkg/msg/Type`` and offered QoS list.
+        """Declare a topic with its type ``pkg/msg/Type`` and offered QoS list (once per type: a
+        second type on the same topic is a second connection, with its own channel).  The schema
+        and channel go into the file now (with the next flush), messages or not.
 
         Raises :class:`flight_sim.bag.schema.SchemaError` when the type's definition is not
         installed.
         """
-        if topic in self.topics:
-            if self.topics[topic].type_name != type_name:
-                raise ValueError(
-                    f"topic {topic!r} already recorded as {self.topics[topic].type_name}, "
-                    f"not {type_name}"
-                )
+        key = (topic, type_name)
+        if key in self.connections:
             return
         schema_mod.message_definition(type_name)  # fail now, not at the first message
-        self.topics[topic] = TopicStats(
-            type_name, self._qos_list(qos_profiles), schema_mod.type_hash(type_name)
-        )
+        info = TopicStats(type_name, self._qos_list(qos_profiles), schema_mod.type_hash(type_name))
+        self.connections[key] = info
+        if not self._closed and self._failed is None:
+            self.files[-1].channel(topic, info)
 
-    def update_topic_qos(self, topic: str, qos_profiles: Sequence[schema_mod.QosProfile]) -> bool:
+    def update_topic_qos(
+        self,
+        topic: str,
+        qos_profiles: Sequence[schema_mod.QosProfile],
+        type_name: str | None = None,
+    ) -> bool:
         """Keep the longest offered QoS list seen for a declared topic (one entry per publisher):
         the list the recorder saw at subscription time depends on discovery timing.  Returns True
         when replaced. It goes into the canonical bag (deterministic mode); the journal keeps the
         list of ``add_topic`` (its channels and ``metadata.yaml`` must agree for a reader of a
         killed recorder's bag)."""
-        info = self.topics[topic]
-        if len(qos_profiles) <= len(self._longest_qos.get(topic, info.qos)):
+        key = self._key(topic, type_name)
+        info = self.connections[key]
+        if len(qos_profiles) <= len(self._longest_qos.get(key, info.qos)):
             return False
-        self._longest_qos[topic] = self._qos_list(qos_profiles)
+        self._longest_qos[key] = self._qos_list(qos_profiles)
         return True
+
+    def _key(self, topic, type_name):
+        if type_name is not None:
+            return (topic, type_name)
+        for key in self.connections:
+            if key[0] == topic:
+                return key
+        raise KeyError(f"topic {topic!r} not declared with add_topic()")
 
     def _qos_list(self, qos_profiles):
         """The offered QoS list as stored; sorted in deterministic mode (graph order is discovery
@@ -215,13 +258,37 @@ class BagWriter:
         data: bytes | bytearray | memoryview,
         log_time_ns: int,
         publish_time_ns: int | None = None,
+        type_name: str | None = None,
     ) -> None:
-        """Append one CDR-serialized message ``data`` received at ``log_time_ns`` [ns]."""
+        """Append one CDR-serialized message ``data`` received at ``log_time_ns`` [ns] (on the
+        channel of ``type_name``; None = the topic's first declared type).  Held until the next
+        flush, then written in log-time order (module docstring)."""
         self._check_usable()
-        info = self.topics.get(topic)
-        if info is None:
-            raise KeyError(f"topic {topic!r} not declared with add_topic()")
+        key = self._key(topic, type_name)
         log_time_ns = int(log_time_ns)
+        publish = log_time_ns if publish_time_ns is None else int(publish_time_ns)
+        if (
+            not self.options.deterministic
+            and self._written_ns is not None
+            and log_time_ns < self._written_ns
+        ):
+            # older than what the file already holds: written now, at the newest written time
+            self.connections[key].late += 1
+            log_time_ns = self._written_ns
+        self._pending.append((log_time_ns, next(self._seq), key, bytes(data), publish))
+        self._pending_bytes += len(data) + 64
+        if self._pending_bytes + len(self.files[-1].stream.pending) >= self.options.commit_bytes:
+            self.flush()
+
+    def _release(self):
+        """Hand the held messages to the file in (log time, arrival) order."""
+        pending, self._pending, self._pending_bytes = self._pending, [], 0
+        pending.sort(key=lambda item: (item[0], item[1]))
+        for log_time_ns, _seq, key, data, publish in pending:
+            self._add(key, data, log_time_ns, publish)
+
+    def _add(self, key, data, log_time_ns, publish_time_ns):
+        info = self.connections[key]
         current = self.files[-1]
         o = self.options
         if current.stats.count and (
@@ -236,20 +303,15 @@ class BagWriter:
         ):
             self._guard(self._split)
             current = self.files[-1]
-        current.add(
-            topic,
-            info,
-            bytes(data),
-            log_time_ns,
-            log_time_ns if publish_time_ns is None else int(publish_time_ns),
-        )
+        current.add(key[0], info, data, log_time_ns, publish_time_ns)
         info.count += 1
-        if len(current.stream.pending) >= o.commit_bytes:
-            self.flush()
+        if self._written_ns is None or log_time_ns > self._written_ns:
+            self._written_ns = log_time_ns
 
     def flush(self) -> None:
         """Make everything written so far durable against a killed process (see module doc)."""
         self._check_usable()
+        self._guard(self._release)
         self._guard(self.files[-1].interim_commit)
         self._guard(self._write_metadata)
 
@@ -259,27 +321,38 @@ class BagWriter:
         if self._closed:
             return
         self._closed = True
-        current = self.files[-1]
         if self._failed is None:
             try:
+                self._release()
+                current = self.files[-1]
                 current.final_close(self._metadata_text(inner=True))
                 self._write_metadata()
             except OSError as exc:
-                current.abandon()
+                self.files[-1].abandon()
                 self._failed = (
                     exc
                     if isinstance(exc, BagWriteError)
-                    else BagWriteError(current.path, str(exc))
+                    else BagWriteError(self.files[-1].path, str(exc))
                 )
                 raise self._failed from None
             if self.options.deterministic:
                 self._canonicalize()
         else:
-            current.abandon()
+            self.files[-1].abandon()
 
     @property
     def message_count(self) -> int:
-        return sum(t.count for t in self.topics.values())
+        """Messages written so far, held ones included."""
+        return sum(t.count for t in self.connections.values()) + len(self._pending)
+
+    @property
+    def late_counts(self) -> dict[str, int]:
+        """``{topic: late messages}`` (module docstring), topics with any."""
+        out: dict[str, int] = {}
+        for (topic, _type), info in self.connections.items():
+            if info.late:
+                out[topic] = out.get(topic, 0) + info.late
+        return out
 
     @property
     def failed(self) -> BagWriteError | None:
@@ -320,13 +393,13 @@ class BagWriter:
         try:
             shutil.rmtree(tmp_root, ignore_errors=True)
             out = BagWriter(tmp_root / self.name, replace(self.options, deterministic=False))
-            for topic in sorted(self.topics):
-                t = self.topics[topic]
-                out.add_topic(topic, t.type_name, self._longest_qos.get(topic, t.qos))
-            out._upfront = True
-            out.files[-1].register_all(out.topics)
-            for log_time_ns, topic, data in canonical_messages(journal):
-                out.write(topic, data, log_time_ns)
+            out.custom_data = dict(self.custom_data)
+            for key in sorted(self.connections):
+                t = self.connections[key]
+                out.add_topic(key[0], key[1], self._longest_qos.get(key, t.qos))
+            # sorted input: nothing is late, and none of the clamping applies
+            for log_time_ns, topic, type_name, data in canonical_messages(journal):
+                out.write(topic, data, log_time_ns, type_name=type_name)
             out.close()
             names = [Path(f.path).name for f in out.files]
             for name in names:
@@ -349,14 +422,15 @@ class BagWriter:
                 )
             )
             raise self._failed from None
-        self.files, self.topics = out.files, out.topics
+        self.files, self.connections = out.files, out.connections
 
     def _open_next_file(self):
         path = self.path / f"{self.name}_{len(self.files)}.mcap"
         try:
             self.files.append(McapFile(str(path), self.options))
-            if self._upfront:
-                self.files[-1].register_all(self.topics)
+            # every declared topic's schema and channel in every file, as rosbag2 re-creates its
+            # topics in a split file
+            self.files[-1].register_all(self.connections)
             self.files[-1].interim_commit()  # a valid (empty) MCAP from the start
         except BagWriteError:
             raise
@@ -392,7 +466,7 @@ class BagWriter:
                     },
                     "message_count": t.count,
                 }
-                for topic, t in self.topics.items()
+                for (topic, _type), t in self._sorted_connections()
             ],
             "compression_format": "",
             "compression_mode": "",
@@ -406,9 +480,22 @@ class BagWriter:
                 }
                 for f in files
             ],
-            "custom_data": None,
+            "custom_data": self._custom_data(),
             "ros_distro": ROS_DISTRO,
         }
+
+    def _sorted_connections(self):
+        items = list(self.connections.items())
+        return sorted(items) if self.options.deterministic else items
+
+    def _custom_data(self):
+        data = dict(self.custom_data)
+        late = self.late_counts
+        if late:
+            data["flight_stack.late_messages"] = ", ".join(
+                f"{t}={n}" for t, n in sorted(late.items())
+            )
+        return data or None
 
     def _metadata_text(self, inner=False):
         data = self._metadata() if inner else {"rosbag2_bagfile_information": self._metadata()}
@@ -429,21 +516,22 @@ class BagWriter:
 
 def canonical_messages(
     paths: Iterable[str | os.PathLike[str]],
-) -> Iterator[tuple[int, str, bytes]]:
-    """Messages of the MCAP files ``paths`` as ``(log_time_ns, topic, data)`` in canonical order.
+) -> Iterator[tuple[int, str, str, bytes]]:
+    """Messages of the MCAP files ``paths`` as ``(log_time_ns, topic, type_name, data)`` in
+    canonical order.
 
     Sorted by log time [ns] (the files' chunk indexes give it exactly,
-    ``iter_messages(log_time_order=True)``), then by topic, then by the CDR bytes; a message equal
-    in all three to the one before it is dropped. Memory: the chunks overlapping in log time plus
-    one log time's messages.
+    ``iter_messages(log_time_order=True)``), then by topic, type and CDR bytes; a message equal in
+    all four to the one before it is dropped. Memory: the chunks overlapping in log time plus one
+    log time's messages.
     """
 
     def one(path):
         with open(path, "rb") as fh:
-            for _schema, channel, m in make_reader(fh).iter_messages(log_time_order=True):
-                yield m.log_time, channel.topic, bytes(m.data)
+            for schema, channel, m in make_reader(fh).iter_messages(log_time_order=True):
+                yield m.log_time, channel.topic, schema.name if schema else "", bytes(m.data)
 
     merged = heapq.merge(*(one(p) for p in paths), key=lambda item: item[0])
     for log_time_ns, group in itertools.groupby(merged, key=lambda item: item[0]):
-        for topic, data in sorted({(topic, data) for _t, topic, data in group}):
-            yield log_time_ns, topic, data
+        for topic, type_name, data in sorted({item[1:] for item in group}):
+            yield log_time_ns, topic, type_name, data
