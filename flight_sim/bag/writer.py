@@ -176,7 +176,7 @@ class BagWriter:
         #: extra ``custom_data`` entries of the metadata (rosbag2: a string -> string map)
         self.custom_data: dict[str, str] = {}
         self.files: list[McapFile] = []
-        # messages since the last flush, released sorted at the next one: (log, seq, key, data, pub)
+        # messages since the last flush, released sorted at the next: (log, seq, key, data, pub)
         self._pending: list[tuple[int, int, tuple[str, str], bytes, int]] = []
         self._pending_bytes = 0
         self._seq = itertools.count()

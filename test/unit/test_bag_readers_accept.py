@@ -154,10 +154,10 @@ def test_log_times_never_go_back_in_the_file(tmp_path):
     late = [r for r in rows if r[0] == "/slow" and r[3] == 170 * ms]
     assert late == [("/slow", "std_msgs/msg/Float64", 190 * ms, 170 * ms)]
     # those sorted inside the interval keep their own log time
-    assert sorted(r[2] for r in rows if r[0] == "/slow")[:7] == [100 * ms + i * 10 * ms for i in range(7)]
-    assert metadata(tmp_path / "late")["custom_data"] == {
-        "flight_stack.late_messages": "/slow=1"
-    }
+    assert sorted(r[2] for r in rows if r[0] == "/slow")[:7] == [
+        100 * ms + i * 10 * ms for i in range(7)
+    ]
+    assert metadata(tmp_path / "late")["custom_data"] == {"flight_stack.late_messages": "/slow=1"}
     with RosbagsReader(tmp_path / "late") as r:
         assert r.message_count == 19
 
@@ -171,7 +171,10 @@ def test_two_types_on_one_topic_get_one_channel_each(tmp_path):
     for k in range(20):
         w.write("/clock", cdr_string(f"evil {k}"), k * 10_000_000, type_name="std_msgs/msg/String")
         w.write(
-            "/clock", cdr_clock(k * 10_000_000), k * 10_000_000, type_name="rosgraph_msgs/msg/Clock"
+            "/clock",
+            cdr_clock(k * 10_000_000),
+            k * 10_000_000,
+            type_name="rosgraph_msgs/msg/Clock",
         )
     w.close()
     bag = tmp_path / "clash"
@@ -186,7 +189,11 @@ def test_two_types_on_one_topic_get_one_channel_each(tmp_path):
         decoded = {}
         for c, _t, raw in r.messages():
             decoded.setdefault(c.msgtype, []).append(TYPESTORE.deserialize_cdr(raw, c.msgtype))
-    assert [m.clock.nanosec for m in decoded["rosgraph_msgs/msg/Clock"]][:3] == [0, 10**7, 2 * 10**7]
+    assert [m.clock.nanosec for m in decoded["rosgraph_msgs/msg/Clock"]][:3] == [
+        0,
+        10**7,
+        2 * 10**7,
+    ]
     assert decoded["std_msgs/msg/String"][0].data == "evil 0"
     rc, out = convert(bag, tmp_path / "db", "--dst-storage", "sqlite3")
     assert rc == 0, out
