@@ -10,7 +10,12 @@ Recording
 ---------
 Every ``discovery_period_s`` the node lists the graph's topics and subscribes to each new one that
 ``topics`` selects (empty = every topic that has a publisher, minus ``exclude_topics``), with
-``raw=True`` so the CDR bytes go straight into the file (no deserialization).  The subscription
+``raw=True`` so the CDR bytes go straight into the file (no deserialization).  A topic whose
+publishers disagree on the type (a ``std_msgs/String`` publisher on ``/clock`` beside the
+simulator's ``rosgraph_msgs/Clock``) is recorded once per type, each on its own channel, as
+rosbag2 does; the clash is logged and reported on ``/diagnostics`` (status ``analysis: topic
+types``), and only the ``rosgraph_msgs/Clock`` samples of ``/clock`` feed the sim-time stamping.
+The subscription
 QoS adapts to the publishers as ``ros2 bag record`` does: reliable only if every publisher is
 reliable, transient-local only if every publisher is; depth ``queue_depth``.  The offered QoS of
 the publishers is stored with the topic.
@@ -25,8 +30,16 @@ on delivery order or machine load.  The recorded ``/clock`` samples feed the sta
 node's own ``/clock`` subscription (a clock writer that keeps one sample, as many do, cannot resend
 one a lagging reader lost, and a missed sample stamps a whole frame with the previous time; ours
 keeps 100). When the recorder keeps up this is the receive time on the sim clock; a lockstep run
-therefore gives the same log times on every run.  Messages before the first ``/clock`` get its
-value.
+therefore gives the same log times on every run.  Messages sent before the first ``/clock`` sample
+the recorder received (a recorder started by hand beside a running simulation) get their header
+stamp when they have one and it is at most the first clock value, else that value
+(:mod:`flight_sim.bag.simclock`).
+
+Nothing lost silently: every sample's DDS publication sequence number is checked
+(:mod:`flight_sim.bag.gaps`); samples that never arrived (the recorder fell behind and a
+publisher's history or its own queue overwrote them) are counted per topic, logged, published on
+``/diagnostics`` (status ``analysis: gaps``, every discovery pass) and written into the bag's
+metadata (``custom_data`` ``flight_stack.gaps``: ``<topic>=<gaps> gaps/<lost> lost``).
 
 Deterministic recording (``deterministic``, bool, default false; requires ``use_sim_time``, else
 the node refuses to start with exit status 2): two lockstep runs give byte-identical bags
@@ -54,9 +67,18 @@ when sim time is paused): a SIGKILL loses at most that much.  SIGINT/SIGTERM clo
 A write error (disk full, unwritable directory) is logged with the file and reason, recording
 stops, the bag stays readable up to its last flush, and the process exits with status 1.
 
+Parameters
+----------
+A live change of a recording parameter (``ros2 param set``) is refused with the reason (read at
+start only); a ``~/linearize`` parameter is validated before it is accepted
+(:mod:`flight_sim.nodes.analysis_params`).
+
 Linear models
 -------------
-Service ``~/linearize`` (std_srvs/Trigger).  Parameters (read at each request, so ``ros2 param
+Service ``~/linearize`` (std_srvs/Trigger), answered by a low-priority worker process
+(:class:`flight_sim.nodes.linearize_service.LinearizeWorker`, ``nice`` +10) while the recorder
+keeps recording: the service callback is a coroutine that waits for the worker's answer without
+blocking the loop.  Parameters (read at each request, so ``ros2 param
 set`` chooses): ``vehicle`` (a vehicle file stem or path), ``trim`` (``nominal``, a spec such as
 ``speed=230,altitude=12000,bank_deg=20``, or ``current`` = about the last state received on
 ``state_topic`` with the actuator positions of ``actuators_topic``), ``form`` (``full``,
@@ -94,10 +116,12 @@ from flight_ros import parameters
 from flight_ros.messages import message_class
 from flight_ros.node_shutdown import construct_node, init_ros, stop_signal_handling
 from flight_ros.spin import spin_fast
+from flight_sim.bag.gaps import GapCounter
 from flight_sim.bag.schema import SchemaError
-from flight_sim.bag.simclock import SimClockStamper
+from flight_sim.bag.simclock import SimClockStamper, header_stamp_ns
 from flight_sim.bag.writer import BagWriteError, BagWriter, WriterOptions
-from flight_sim.nodes.linearize_service import linearize_answer
+from flight_sim.nodes.analysis_params import on_set_parameters
+from flight_sim.nodes.linearize_service import LinearizeWorker
 from flight_sim.nodes.recorder_qos import qos_from_rclpy, subscription_qos
 from flight_sim.recorder_declarations import ANALYSIS
 
@@ -110,6 +134,18 @@ ALWAYS_EXCLUDED = ("/parameter_events", "/rosout")
 # Topics whose content is wall-clock measurement: not recorded in deterministic mode unless listed
 # in ``topics``.
 WALL_CLOCK_TOPICS = ("/diagnostics", "/parameter_events", "/rosout")
+
+
+CLOCK_TYPE = "rosgraph_msgs/msg/Clock"
+STRING_TYPE = "std_msgs/msg/String"
+
+
+class _Poll:
+    """Awaitable that gives the executor back once (rclpy's Task resumes a pending coroutine on
+    each executor pass)."""
+
+    def __await__(self):
+        yield
 
 
 LINEAR_MODEL_QOS = QoSProfile(
@@ -127,6 +163,7 @@ class AnalysisNode(Node):
         super().__init__("analysis", **kwargs)
         self._fast_subs = ()
         p = self._declare_settings()
+        self.add_on_set_parameters_callback(on_set_parameters)
         self.record = p["record"]
         bag = p["bag"] or f"flight_{datetime.now().strftime('%Y%m%d_%H%M%S')}"
         self.topics_param = list(p["topics"] or ())
@@ -162,7 +199,12 @@ class AnalysisNode(Node):
             # served first when both are ready (spin_fast and rclpy's executor go in creation
             # order)
             self.create_subscription(ClockMsg, "/clock", self._on_clock, 100)
-        self.subs = {}
+        self.subs = {}  # (topic, type) -> Subscription, or None when refused
+        self.gaps = GapCounter()
+        self._pub_counts = {}  # (topic, type) -> publishers in the graph (last discovery pass)
+        self._gaps_logged = {}  # (topic, type) -> lost samples already logged
+        self._clashes = {}  # topic -> its types, when more than one
+        self.worker = LinearizeWorker()
         self.received = 0
         self._last_state = None
         self._last_controls = {}
@@ -183,13 +225,9 @@ class AnalysisNode(Node):
                 self._fail(exc)
                 return
             self.writer.add_topic(
-                self.linear_model_topic, "std_msgs/msg/String", [qos_from_rclpy(LINEAR_MODEL_QOS)]
+                self.linear_model_topic, STRING_TYPE, [qos_from_rclpy(LINEAR_MODEL_QOS)]
             )
-            self.diag_pub = (
-                self.create_publisher(DiagnosticArray, "/diagnostics", 10)
-                if self.deterministic
-                else None
-            )
+            self.diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
             steady = Clock(clock_type=ClockType.STEADY_TIME)
             self.create_timer(self.discovery_period_s, self._discover, clock=steady)
             self.create_timer(self.flush_period_s, self._flush, clock=steady)
@@ -228,54 +266,128 @@ class AnalysisNode(Node):
         if self.writer is None or self.error is not None:
             return
         for topic, types in self.get_topic_names_and_types():
-            if self.deterministic and self.subs.get(topic) is not None:
-                # publishers found after the subscription (a node that started later): the longest
-                # list seen is stored, so that it does not depend on discovery timing
-                type_name = self.writer.topics[topic].type_name
-                offered = [
-                    i.qos_profile
-                    for i in self.get_publishers_info_by_topic(topic)
-                    if i.topic_type == type_name
-                ]
-                if offered:
-                    self.writer.update_topic_qos(topic, [qos_from_rclpy(q) for q in offered])
-                continue
-            if topic in self.subs or not self._wanted(topic):
+            if not self._wanted(topic):
                 continue
             pubs = self.get_publishers_info_by_topic(topic)
-            if not pubs:
-                continue
-            type_name = types[0]
-            offered = [i.qos_profile for i in pubs if i.topic_type == type_name]
-            try:
-                cls = message_class(type_name)
-                self.writer.add_topic(topic, type_name, [qos_from_rclpy(q) for q in offered])
-            except (ImportError, AttributeError, ValueError, SchemaError) as exc:
-                self.get_logger().warning(f"not recording {topic} ({type_name}): {exc}")
-                self.subs[topic] = None
-                continue
-            self.subs[topic] = self.create_subscription(
-                cls,
-                topic,
-                lambda data, info, t=topic: self._on_message(t, data, info),
-                subscription_qos(offered, self.queue_depth),
-                raw=True,
-            )
-            self.get_logger().info(f"recording {topic} [{type_name}]")
-        self._publish_match_status()
+            for type_name in types:
+                self._discover_type(topic, type_name, pubs)
+            if len(types) > 1 and self._clashes.get(topic) != sorted(types):
+                self._clashes[topic] = sorted(types)
+                self.get_logger().warning(
+                    f"{topic} has publishers of {len(types)} types ({', '.join(sorted(types))}): "
+                    "each is recorded on its own channel"
+                    + (
+                        "; only rosgraph_msgs/msg/Clock samples give the sim time"
+                        if topic == "/clock"
+                        else ""
+                    )
+                )
+        self._report_gaps()
+        self._publish_status()
 
-    def _publish_match_status(self):
-        """``/diagnostics`` status ``analysis: recording``: matched/graph publishers per recorded
-        topic."""
+    def _discover_type(self, topic, type_name, pubs):
+        """Subscribe to ``topic`` with ``type_name`` if a publisher of that type is in ``pubs``
+        (the graph's publisher infos of the topic) and it is not subscribed yet."""
+        key = (topic, type_name)
+        offered = [i.qos_profile for i in pubs if i.topic_type == type_name]
+        self._pub_counts[key] = len(offered)
+        if self.subs.get(key) is not None:
+            if self.deterministic and offered:
+                # publishers found after the subscription (a node that started later): the longest
+                # list seen is stored, so that it does not depend on discovery timing
+                self.writer.update_topic_qos(
+                    topic, [qos_from_rclpy(q) for q in offered], type_name=type_name
+                )
+            return
+        if key in self.subs or not offered:
+            return
+        try:
+            cls = message_class(type_name)
+            self.writer.add_topic(topic, type_name, [qos_from_rclpy(q) for q in offered])
+        except (ImportError, AttributeError, ValueError, SchemaError) as exc:
+            self.get_logger().warning(f"not recording {topic} ({type_name}): {exc}")
+            self.subs[key] = None
+            return
+        self.subs[key] = self.create_subscription(
+            cls,
+            topic,
+            lambda data, info, k=key: self._on_message(k, data, info),
+            subscription_qos(offered, self.queue_depth),
+            raw=True,
+        )
+        self.get_logger().info(f"recording {topic} [{type_name}]")
+
+    def _report_gaps(self):
+        """New holes since the last pass: logged, and the totals put into the bag's metadata."""
+        found = self.gaps.summary()
+        for key, g in sorted(found.items()):
+            if g.lost != self._gaps_logged.get(key, 0):
+                self.get_logger().warning(
+                    f"{key[0]} [{key[1]}]: {g.lost - self._gaps_logged.get(key, 0)} samples never "
+                    f"received since the last report ({g.lost} in {g.gaps} gaps so far): the "
+                    "recorder fell behind"
+                )
+                self._gaps_logged[key] = g.lost
+        if found and self.writer is not None:
+            self.writer.custom_data["flight_stack.gaps"] = ", ".join(
+                f"{k[0]}={g.gaps} gaps/{g.lost} lost" for k, g in sorted(found.items())
+            )
+
+    def _publish_status(self):
+        """``/diagnostics``: ``analysis: gaps`` and ``analysis: topic types`` always, ``analysis:
+        recording`` in deterministic mode (``fly`` waits for it)."""
         if self.diag_pub is None:
             return
+        statuses = [self._gaps_status()]
+        if self._clashes:
+            statuses.append(
+                DiagnosticStatus(
+                    name="analysis: topic types",
+                    hardware_id="analysis",
+                    level=DiagnosticStatus.WARN,
+                    message="topics with publishers of several types (one channel per type): "
+                    + ", ".join(sorted(self._clashes)),
+                    values=[
+                        KeyValue(key=t, value=", ".join(types))
+                        for t, types in sorted(self._clashes.items())
+                    ],
+                )
+            )
+        if self.deterministic:
+            statuses.append(self._match_status())
+        msg = DiagnosticArray(status=statuses)
+        msg.header.stamp = self.get_clock().now().to_msg()
+        self.diag_pub.publish(msg)
+
+    def _gaps_status(self):
+        found = self.gaps.summary()
+        st = DiagnosticStatus(name="analysis: gaps", hardware_id="analysis")
+        st.level = DiagnosticStatus.WARN if found else DiagnosticStatus.OK
+        st.message = (
+            "samples never received: "
+            + ", ".join(f"{k[0]} {g.lost} in {g.gaps} gaps" for k, g in sorted(found.items()))
+            if found
+            else "no sample lost"
+        )
+        st.values = [
+            KeyValue(key=k[0], value=f"{g.lost} lost in {g.gaps} gaps")
+            for k, g in sorted(found.items())
+        ]
+        return st
+
+    def _match_status(self):
+        """Status ``analysis: recording``: matched/graph publishers per recorded topic (every
+        type's subscription counted)."""
         st = DiagnosticStatus(name="analysis: recording", hardware_id="analysis")
         unmatched = []
-        for topic in sorted(t for t, sub in self.subs.items() if sub is not None):
-            matched, in_graph = (
-                self.subs[topic].get_publisher_count(),
-                self.count_publishers(topic),
-            )
+        matched_by_topic = {}
+        for (topic, _type), sub in self.subs.items():
+            if sub is not None:
+                matched_by_topic[topic] = (
+                    matched_by_topic.get(topic, 0) + sub.get_publisher_count()
+                )
+        for topic in sorted(matched_by_topic):
+            matched, in_graph = matched_by_topic[topic], self.count_publishers(topic)
             st.values.append(KeyValue(key=topic, value=f"{matched}/{in_graph}"))
             if matched < in_graph:
                 unmatched.append(f"{topic} ({matched} of {in_graph})")
@@ -285,43 +397,43 @@ class AnalysisNode(Node):
             if unmatched
             else f"{len(st.values)} topics, every publisher matched"
         )
-        msg = DiagnosticArray(status=[st])
-        msg.header.stamp = self.get_clock().now().to_msg()
-        self.diag_pub.publish(msg)
+        return st
 
     def _on_clock(self, msg, info):
         src = info.get("source_timestamp") or info.get("received_timestamp") or time.time_ns()
         for item in self.stamper.on_clock(src, msg.clock.sec * 1_000_000_000 + msg.clock.nanosec):
             self._write(*item)
 
-    def _on_message(self, topic, data, info=None):
+    def _on_message(self, key, data, info=None):
+        """One recorded sample of ``key`` = (topic, type)."""
         if self.error is not None:
             return
         self.received += 1
         info = info or {}
+        self.gaps.observe(
+            key, info.get("publication_sequence_number"), self._pub_counts.get(key, 1)
+        )
         if self.use_sim_time:
             src = info.get("source_timestamp") or info.get("received_timestamp") or time.time_ns()
-            if (
-                topic == "/clock"
-                and len(data) >= 12
-                and data[:2] == b"\x00\x01"
-                and self.writer.topics[topic].type_name == "rosgraph_msgs/msg/Clock"
-            ):
+            if key == ("/clock", CLOCK_TYPE) and len(data) >= 12 and data[:2] == b"\x00\x01":
                 # the recorded clock sample feeds the stamper too (our own /clock reader may have
                 # missed it)
                 sec, nanosec = _CLOCK_CDR.unpack_from(data, 4)
                 for item in self.stamper.on_clock(src, sec * 1_000_000_000 + nanosec):
                     self._write(*item)
-            for item in self.stamper.on_message(src, time.time_ns(), topic, data):
+            header_ns = (
+                header_stamp_ns(key[1], data) if self.stamper.before_first_clock(src) else None
+            )
+            for item in self.stamper.on_message(src, time.time_ns(), key, data, header_ns):
                 self._write(*item)
         else:
             self._write(
-                topic, data, info.get("received_timestamp") or self.get_clock().now().nanoseconds
+                key, data, info.get("received_timestamp") or self.get_clock().now().nanoseconds
             )
 
-    def _write(self, topic, data, log_time_ns):
+    def _write(self, key, data, log_time_ns):
         try:
-            self.writer.write(topic, data, log_time_ns)
+            self.writer.write(key[0], data, log_time_ns, type_name=key[1])
         except BagWriteError as exc:
             self._fail(exc)
 
@@ -330,6 +442,7 @@ class AnalysisNode(Node):
             return
         for item in self.stamper.expire(time.time_ns()):
             self._write(*item)
+        self._report_gaps()
         try:
             self.writer.flush()
         except BagWriteError as exc:
@@ -353,9 +466,11 @@ class AnalysisNode(Node):
 
     def close(self):
         """Close the bag (final summary + metadata.yaml); returns the process exit status."""
+        self.worker.close()
         if self.writer is not None and self.error is None:
             for item in self.stamper.drain():
                 self._write(*item)
+            self._report_gaps()
         if self.writer is not None:
             try:
                 self.writer.close()
@@ -371,23 +486,30 @@ class AnalysisNode(Node):
 
     # -- linear models ----------------------------------------------------------------------------
     def _subscribe_state(self):
-        self.create_subscription(Odometry, self.state_topic, self._on_state, 10)
+        self.create_subscription(Odometry, self.state_topic, self._on_state, 10, raw=True)
         self.create_subscription(JointState, self.actuators_topic, self._on_actuators, 10)
 
     def _on_state(self, msg, info=None):
-        self._last_state = msg
+        self._last_state = msg  # CDR bytes (raw subscription): the worker decodes it
 
     def _on_actuators(self, msg, info=None):
         self._last_controls = dict(zip(msg.name, msg.position, strict=False))
 
-    def _on_linearize(self, request, response):
-        answer = linearize_answer(
+    async def _on_linearize(self, request, response):
+        """Hand the request to the worker process and wait for its answer without blocking the
+        executor (each pass polls for at most 1 ms)."""
+        while self.worker.busy:  # one request at a time: a second caller waits its turn
+            await _Poll()
+        self.worker.submit(
             self.get_parameter("vehicle").value,
             self.get_parameter("trim").value,
             self.get_parameter("form").value,
             self._last_state,
-            self._last_controls,
+            dict(self._last_controls),
         )
+        while not self.worker.done(timeout_s=0.001):
+            await _Poll()
+        answer = self.worker.answer()
         response.success, response.message = answer.ok, answer.text
         if answer.ok:
             self._publish_document(answer.text)
