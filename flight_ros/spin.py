@@ -84,17 +84,24 @@ def spin_fast(
         with contextlib.ExitStack() as hold:
             hold.enter_context(ctx.handle)
             hold.enter_context(sigint.handle)
-            source, subs, with_info, held, wait_set = None, (), (), set(), None
+            # id(subscription) -> the stack holding its handle; released when the subscription
+            # leaves the list, so that a destroyed subscription is destroyed now, not at the end
+            # of the loop (the recorder replaces a topic's subscription by one of another type)
+            held = {}
+            hold.callback(lambda: [stack.close() for stack in held.values()])
+            source, subs, with_info, wait_set = None, (), (), None
             deadline = pacer.next_deadline_s() if pacer is not None else None
             last_tick = time.monotonic()
             while ctx.ok():
                 latest = current()
                 if latest is not source:  # first pass, or the node subscribed to another topic
                     source, subs = latest, tuple(latest)
+                    for gone in set(held) - {id(sub) for sub in subs}:
+                        held.pop(gone).close()
                     for sub in subs:
                         if id(sub) not in held:
-                            hold.enter_context(sub.handle)
-                            held.add(id(sub))
+                            held[id(sub)] = contextlib.ExitStack()
+                            held[id(sub)].enter_context(sub.handle)
                     # rclpy's executor reads the same attribute (set from the callback's signature)
                     with_info = tuple(
                         sub._callback_type is Subscription.CallbackType.WithMessageInfo

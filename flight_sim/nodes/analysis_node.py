@@ -12,9 +12,11 @@ Every ``discovery_period_s`` the node lists the graph's topics and subscribes to
 ``topics`` selects (empty = every topic that has a publisher, minus ``exclude_topics``), with
 ``raw=True`` so the CDR bytes go straight into the file (no deserialization).  A topic whose
 publishers disagree on the type (a ``std_msgs/String`` publisher on ``/clock`` beside the
-simulator's ``rosgraph_msgs/Clock``) is recorded once per type, each on its own channel, as
-rosbag2 does; the clash is logged and reported on ``/diagnostics`` (status ``analysis: topic
-types``), and only the ``rosgraph_msgs/Clock`` samples of ``/clock`` feed the sim-time stamping.
+simulator's ``rosgraph_msgs/Clock``) is recorded with one type, chosen by
+:mod:`flight_sim.nodes.recorder_types` (the standard type of a ROS topic, else the type most other
+nodes use), and the others are refused; the clash is logged and reported on ``/diagnostics``
+(status ``analysis: topic types``).  Only ``rosgraph_msgs/Clock`` samples of ``/clock`` feed the
+sim-time stamping.
 The subscription
 QoS adapts to the publishers as ``ros2 bag record`` does: reliable only if every publisher is
 reliable, transient-local only if every publisher is; depth ``queue_depth``.  The offered QoS of
@@ -76,7 +78,7 @@ start only); a ``~/linearize`` parameter is validated before it is accepted
 Linear models
 -------------
 Service ``~/linearize`` (std_srvs/Trigger), answered by a low-priority worker process
-(:class:`flight_sim.nodes.linearize_service.LinearizeWorker`, ``nice`` +10) while the recorder
+(:class:`flight_sim.nodes.linearize_service.LinearizeWorker`, ``nice`` +5) while the recorder
 keeps recording: the service callback is a coroutine that waits for the worker's answer without
 blocking the loop.  Parameters (read at each request, so ``ros2 param
 set`` chooses): ``vehicle`` (a vehicle file stem or path), ``trim`` (``nominal``, a spec such as
@@ -104,6 +106,7 @@ from nav_msgs.msg import Odometry
 from rclpy.clock import Clock, ClockType
 from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import serialize_message
@@ -123,6 +126,7 @@ from flight_sim.bag.writer import BagWriteError, BagWriter, WriterOptions
 from flight_sim.nodes.analysis_params import on_set_parameters
 from flight_sim.nodes.linearize_service import LinearizeWorker
 from flight_sim.nodes.recorder_qos import qos_from_rclpy, subscription_qos
+from flight_sim.nodes.recorder_types import choose_type
 from flight_sim.recorder_declarations import ANALYSIS
 
 # rosgraph_msgs/Clock in CDR, little endian, after the 4-byte encapsulation header: int32 sec,
@@ -136,6 +140,7 @@ ALWAYS_EXCLUDED = ("/parameter_events", "/rosout")
 WALL_CLOCK_TOPICS = ("/diagnostics", "/parameter_events", "/rosout")
 
 
+RCLError = _rclpy.RCLError
 CLOCK_TYPE = "rosgraph_msgs/msg/Clock"
 STRING_TYPE = "std_msgs/msg/String"
 
@@ -203,8 +208,12 @@ class AnalysisNode(Node):
         self.gaps = GapCounter()
         self._pub_counts = {}  # (topic, type) -> publishers in the graph (last discovery pass)
         self._gaps_logged = {}  # (topic, type) -> lost samples already logged
-        self._clashes = {}  # topic -> its types, when more than one
-        self.worker = LinearizeWorker()
+        self._clashes = {}  # topic -> (type recorded, types refused), when several
+        self._recorded_type = {}  # topic -> the type subscribed
+        self._subscribe_failed = set()  # (topic, type) whose subscription rmw refused (logged)
+        # warmed with the vehicle given at start (a later `ros2 param set vehicle` is loaded at its
+        # first request)
+        self.worker = LinearizeWorker(p["vehicle"] or "")
         self.received = 0
         self._last_state = None
         self._last_controls = {}
@@ -212,6 +221,8 @@ class AnalysisNode(Node):
         self.excluded.add(self.linear_model_topic)  # written directly, see _publish_document
         self.model_pub = self.create_publisher(String, "~/linear_model", LINEAR_MODEL_QOS)
         self.srv = self.create_service(Trigger, "~/linearize", self._on_linearize)
+        self._worker_logged = False
+        self.create_timer(0.5, self._poll_worker, clock=Clock(clock_type=ClockType.STEADY_TIME))
         if self.record:
             options = WriterOptions(
                 compression=compression,
@@ -269,21 +280,42 @@ class AnalysisNode(Node):
             if not self._wanted(topic):
                 continue
             pubs = self.get_publishers_info_by_topic(topic)
-            for type_name in types:
-                self._discover_type(topic, type_name, pubs)
-            if len(types) > 1 and self._clashes.get(topic) != sorted(types):
-                self._clashes[topic] = sorted(types)
-                self.get_logger().warning(
-                    f"{topic} has publishers of {len(types)} types ({', '.join(sorted(types))}): "
-                    "each is recorded on its own channel"
-                    + (
-                        "; only rosgraph_msgs/msg/Clock samples give the sim time"
-                        if topic == "/clock"
-                        else ""
-                    )
-                )
+            if len(types) > 1:
+                self._resolve_clash(topic, types, pubs)
+            else:
+                self._discover_type(topic, types[0], pubs)
         self._report_gaps()
         self._publish_status()
+
+    def _resolve_clash(self, topic, types, pubs):
+        """Publishers of several types on ``topic``: record the one
+        :func:`flight_sim.nodes.recorder_types.choose_type` picks, refuse the others, say so."""
+        me = (self.get_name(), self.get_namespace())
+        endpoints = dict.fromkeys(types, 0)
+        for info in [*pubs, *self.get_subscriptions_info_by_topic(topic)]:
+            if info.topic_type in endpoints and (info.node_name, info.node_namespace) != me:
+                endpoints[info.topic_type] += 1
+        current = self._recorded_type.get(topic)
+        chosen = choose_type(topic, endpoints, current)
+        if current is not None and current != chosen:
+            sub = self.subs.pop((topic, current), None)
+            if sub is not None:
+                self.destroy_subscription(sub)
+            del self._recorded_type[topic]
+        self._discover_type(topic, chosen, pubs)
+        refused = sorted(t for t in types if t != chosen)
+        report = (chosen, tuple(refused))
+        if self._clashes.get(topic) != report:
+            self._clashes[topic] = report
+            self.get_logger().warning(
+                f"{topic} has publishers of {len(types)} types: recording {chosen}"
+                + (f" (switched from {current})" if current not in (None, chosen) else "")
+                + ", refusing "
+                + ", ".join(
+                    f"{t} ({sum(1 for i in pubs if i.topic_type == t)} publishers)"
+                    for t in refused
+                )
+            )
 
     def _discover_type(self, topic, type_name, pubs):
         """Subscribe to ``topic`` with ``type_name`` if a publisher of that type is in ``pubs``
@@ -308,13 +340,25 @@ class AnalysisNode(Node):
             self.get_logger().warning(f"not recording {topic} ({type_name}): {exc}")
             self.subs[key] = None
             return
-        self.subs[key] = self.create_subscription(
-            cls,
-            topic,
-            lambda data, info, k=key: self._on_message(k, data, info),
-            subscription_qos(offered, self.queue_depth),
-            raw=True,
-        )
+        try:
+            self.subs[key] = self.create_subscription(
+                cls,
+                topic,
+                lambda data, info, k=key: self._on_message(k, data, info),
+                subscription_qos(offered, self.queue_depth),
+                raw=True,
+            )
+        except RCLError as exc:
+            # the node still reads the topic with another type (its own /clock reader, or the
+            # subscription just replaced, destroyed once the spin loop lets go of it): tried
+            # again at the next discovery pass
+            if key not in self._subscribe_failed:
+                self._subscribe_failed.add(key)
+                self.get_logger().warning(
+                    f"cannot record {topic} as {type_name} yet (retried): {exc}"
+                )
+            return
+        self._recorded_type[topic] = type_name
         self.get_logger().info(f"recording {topic} [{type_name}]")
 
     def _report_gaps(self):
@@ -345,11 +389,11 @@ class AnalysisNode(Node):
                     name="analysis: topic types",
                     hardware_id="analysis",
                     level=DiagnosticStatus.WARN,
-                    message="topics with publishers of several types (one channel per type): "
+                    message="topics with publishers of several types, one recorded: "
                     + ", ".join(sorted(self._clashes)),
                     values=[
-                        KeyValue(key=t, value=", ".join(types))
-                        for t, types in sorted(self._clashes.items())
+                        KeyValue(key=t, value=f"recording {rec}; refused {', '.join(refused)}")
+                        for t, (rec, refused) in sorted(self._clashes.items())
                     ],
                 )
             )
@@ -494,6 +538,17 @@ class AnalysisNode(Node):
 
     def _on_actuators(self, msg, info=None):
         self._last_controls = dict(zip(msg.name, msg.position, strict=False))
+
+    def _poll_worker(self):
+        """Log once when the ``~/linearize`` worker has loaded its modules (then requests are
+        answered within ~0.5 s, docs/bags.md)."""
+        if self._worker_logged:
+            return
+        self.worker.poll()
+        if self.worker.ready is not None:
+            self._worker_logged = True
+            pid, nice = self.worker.ready
+            self.get_logger().info(f"linearize worker ready (pid {pid}, nice {nice})")
 
     async def _on_linearize(self, request, response):
         """Hand the request to the worker process and wait for its answer without blocking the

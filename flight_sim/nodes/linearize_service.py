@@ -6,8 +6,11 @@ computed in a low-priority worker process so that it cannot starve the recorder.
 Why a process: a trim and linearization is pure-Python/numpy CPU work (0.2 s for the 747 once the
 modules are loaded, 1.8 s to import them and load the numba kernels on the 2-core machine, ~5 s
 under load when it ran inside the recorder).  In a thread it would hold the GIL for most of that
-time and the recorder's loop would not take its samples; in its own process at ``nice`` +10
-(:data:`WORKER_NICE`) the scheduler gives the recorder and the simulator the CPU first.  The
+time and the recorder's loop would not take its samples; in its own process at ``nice`` +5
+(:data:`WORKER_NICE`) the scheduler gives the recorder and the simulator the CPU first: CFS
+weights 335 against 1024, so beside a busy process of normal priority on each core it still gets
+about a quarter of one (+10, weight 110, took 22 s to import and over 1 s per answer beside two
+CPU hogs on the 2-core machine; measured in test/ros/test_recorder_trust.py).  The
 worker is started (and its modules imported) when the node starts, so the first request does not
 pay the import.
 """
@@ -23,7 +26,7 @@ import signal
 from dataclasses import dataclass
 
 #: Niceness added to the worker process (Linux: 0 = normal, 19 = lowest priority).
-WORKER_NICE = 10
+WORKER_NICE = 5
 _PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
 
 
@@ -106,10 +109,12 @@ def linearize_answer(vehicle, trim, form, last_state, last_controls):
         )
 
 
-def _worker_main(conn):
-    """The worker process: lower its priority, import what a request needs (so the first answer
-    does not wait for it), then answer ``(vehicle, trim, form, state, controls)`` requests from
-    ``conn`` until ``None`` or the recorder's end of the pipe closes."""
+def _worker_main(conn, warm_vehicle=""):
+    """The worker process: lower its priority, import what a request needs and, given
+    ``warm_vehicle``, linearize it once at its nominal trim (loads the file and the plant's
+    kernels: the first answer took 4.9 s instead of 0.3 s beside two CPU hogs without it), then
+    answer ``(vehicle, trim, form, state, controls)`` requests from ``conn`` until ``None`` or the
+    recorder's end of the pipe closes."""
     os.nice(WORKER_NICE)
     # Ctrl-C in a terminal reaches the whole process group: the recorder stops the worker itself
     signal.signal(signal.SIGINT, signal.SIG_IGN)
@@ -120,6 +125,9 @@ def _worker_main(conn):
     from flight_ros import ros_convert  # noqa: F401 - loads numpy and the numba kernels
     from flight_sim import vehicle  # noqa: F401
 
+    if warm_vehicle:
+        linearize_answer(warm_vehicle, "nominal", "full", None, {})  # a failure is answered later
+    conn.send(("ready", os.getpid(), os.nice(0)))
     while True:
         try:
             request = conn.recv()
@@ -127,9 +135,6 @@ def _worker_main(conn):
             return
         if request is None:
             return
-        if request == "info":
-            conn.send((os.getpid(), os.nice(0)))
-            continue
         conn.send(linearize_answer(*request))
 
 
@@ -140,34 +145,49 @@ class LinearizeWorker:
     copy half-way.  A worker that died (killed, out of memory) is replaced at the next request;
     the request it was computing answers that it died."""
 
-    def __init__(self):
+    def __init__(self, warm_vehicle=""):
+        self._warm_vehicle = warm_vehicle or ""
         self._ctx = multiprocessing.get_context("spawn")
         self._proc = None
         self._conn = None
         self.busy = False
+        self.ready = None  # (pid, niceness) once the worker has loaded its modules
+        self._answer = None
         self._start()
 
     def _start(self):
+        self.ready = None
         self._conn, child = self._ctx.Pipe()
         self._proc = self._ctx.Process(
-            target=_worker_main, args=(child,), name="analysis-linearize", daemon=True
+            target=_worker_main,
+            args=(child, self._warm_vehicle),
+            name="analysis-linearize",
+            daemon=True,
         )
         self._proc.start()
         child.close()
 
-    def info(self, timeout_s=60.0):
-        """``(pid, niceness)`` of the worker process (waits until it is up); for tests."""
-        self._conn.send("info")
-        if not self._conn.poll(timeout_s):
-            raise TimeoutError("linearize worker did not answer")
-        return self._conn.recv()
+    def poll(self, timeout_s=0.0):
+        """Read what the worker sent (its ready note, an answer); never blocks longer than
+        ``timeout_s``."""
+        try:
+            while self._conn is not None and self._conn.poll(timeout_s):
+                msg = self._conn.recv()
+                timeout_s = 0.0
+                if isinstance(msg, tuple) and msg and msg[0] == "ready":
+                    self.ready = (msg[1], msg[2])
+                else:
+                    self._answer = msg
+        except (EOFError, OSError, ValueError):
+            pass  # the worker died: done() says so
 
     def submit(self, vehicle, trim, form, state_cdr, controls):
         """Send one request (the worker must not be ``busy``); poll :meth:`done`, then read
         :meth:`answer`."""
         if self._proc is None or not self._proc.is_alive():
-            self._start()
+            self._restart()
         self.busy = True
+        self._answer = None
         try:
             self._conn.send((vehicle, trim, form, state_cdr, controls))
         except (OSError, ValueError):
@@ -176,19 +196,16 @@ class LinearizeWorker:
 
     def done(self, timeout_s=0.0):
         """True when the answer is there or the worker died."""
-        try:
-            return self._conn.poll(timeout_s) or not self._proc.is_alive()
-        except (OSError, ValueError):
-            return True
+        self.poll(timeout_s)
+        return self._answer is not None or self._proc is None or not self._proc.is_alive()
 
     def answer(self):
         """The :class:`LinearizeAnswer` of the request sent (after :meth:`done`)."""
         self.busy = False
-        try:
-            if self._conn.poll(0):
-                return self._conn.recv()
-        except (EOFError, OSError, ValueError):
-            pass  # the worker died: answered below
+        self.poll()
+        answer, self._answer = self._answer, None
+        if answer is not None:
+            return answer
         self._restart()
         return LinearizeAnswer(
             False, "linearization failed: the worker process died (it is restarted)", failed=True

@@ -7,8 +7,8 @@ References
 * The ``mcap`` 1.6.0 reader: the file's records in file order (``log_time_order=False``), to check
   that log times never go back as they do not in a bag of rosbag2 (log time = receive time).
 * rosbag2's MCAP storage plugin writes a topic's schema and channel in ``create_topic``, before any
-  message, and records a topic whose publishers disagree on the type once per type (one channel
-  each).
+  message.  MCAP allows one topic on several channels of different schemas; the recorder uses that
+  when it switches a clashing topic to another type (flight_sim/nodes/recorder_types.py).
 """
 
 import struct
@@ -163,8 +163,9 @@ def test_log_times_never_go_back_in_the_file(tmp_path):
 
 
 def test_two_types_on_one_topic_get_one_channel_each(tmp_path):
-    """Issue 18 item 8: a std_msgs/String publisher on /clock beside the simulator's
-    rosgraph_msgs/Clock: both recorded, each on its own channel, readable and convertible."""
+    """Issue 18 item 8: what was recorded of a std_msgs/String impostor on /clock before the
+    recorder switched to rosgraph_msgs/Clock: each type on its own channel, readable and
+    convertible."""
     w = BagWriter(tmp_path / "clash")
     w.add_topic("/clock", "std_msgs/msg/String")
     w.add_topic("/clock", "rosgraph_msgs/msg/Clock")
