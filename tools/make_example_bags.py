@@ -26,7 +26,9 @@ def run_scenario(name, out_dir, env, timeout_s):
     """Fly ``name`` with logging; returns the bag directory under ``out_dir``."""
     with tempfile.TemporaryDirectory(prefix="example_bag_") as tmp:
         fly = subprocess.run(
-            [str(VENV_BIN / "fly"), name, "--log-dir", tmp],
+            # a generous stop timeout: the recorder's canonical close (docs/bags.md) must not be
+            # cut short by SIGTERM on a loaded machine
+            [str(VENV_BIN / "fly"), name, "--log-dir", tmp, "--stop-timeout", "30"],
             env=env,
             timeout=timeout_s,
             capture_output=True,
@@ -71,11 +73,19 @@ def main(argv=None):
     env.pop("ROS_LOCALHOST_ONLY", None)
     total = 0
     for name in args.scenarios:
-        if (out_dir / name).exists():
-            if not args.force:
-                raise SystemExit(f"make_example_bags: {out_dir / name} exists (use --force)")
-            shutil.rmtree(out_dir / name)
-        bag = run_scenario(name, out_dir, env, args.timeout)
+        if (out_dir / name).exists() and not args.force:
+            raise SystemExit(f"make_example_bags: {out_dir / name} exists (use --force)")
+    for name in args.scenarios:
+        # made beside the old one, which is replaced only once the new one is complete
+        staging = Path(tempfile.mkdtemp(prefix=f".{name}_", dir=out_dir))
+        try:
+            made = run_scenario(name, staging, env, args.timeout)
+            if (out_dir / name).exists():
+                shutil.rmtree(out_dir / name)
+            made.rename(out_dir / name)
+        finally:
+            shutil.rmtree(staging, ignore_errors=True)
+        bag = out_dir / name
         size = sum(f.stat().st_size for f in bag.iterdir())
         total += size
         print(f"{bag}: {size / 1e6:.2f} MB")

@@ -181,6 +181,9 @@ class BagWriter:
         self._pending_bytes = 0
         self._seq = itertools.count()
         self._written_ns: int | None = None  # newest log time handed to the file
+        # every message handed to the files so far came at or after the one before (then the
+        # canonical rewrite reads the journal in file order, without the reader's merge heap)
+        self._in_order = True
         self._failed: BagWriteError | None = None
         self._closed = False
         # topic -> longest offered QoS list seen (update_topic_qos)
@@ -307,6 +310,8 @@ class BagWriter:
         info.count += 1
         if self._written_ns is None or log_time_ns > self._written_ns:
             self._written_ns = log_time_ns
+        elif log_time_ns < self._written_ns:
+            self._in_order = False
 
     def flush(self) -> None:
         """Make everything written so far durable against a killed process (see module doc)."""
@@ -398,7 +403,9 @@ class BagWriter:
                 t = self.connections[key]
                 out.add_topic(key[0], key[1], self._longest_qos.get(key, t.qos))
             # sorted input: nothing is late, and none of the clamping applies
-            for log_time_ns, topic, type_name, data in canonical_messages(journal):
+            for log_time_ns, topic, type_name, data in canonical_messages(
+                journal, in_file_order=self._in_order
+            ):
                 out.write(topic, data, log_time_ns, type_name=type_name)
             out.close()
             names = [Path(f.path).name for f in out.files]
@@ -515,7 +522,7 @@ class BagWriter:
 
 
 def canonical_messages(
-    paths: Iterable[str | os.PathLike[str]],
+    paths: Iterable[str | os.PathLike[str]], in_file_order: bool = False
 ) -> Iterator[tuple[int, str, str, bytes]]:
     """Messages of the MCAP files ``paths`` as ``(log_time_ns, topic, type_name, data)`` in
     canonical order.
@@ -523,12 +530,14 @@ def canonical_messages(
     Sorted by log time [ns] (the files' chunk indexes give it exactly,
     ``iter_messages(log_time_order=True)``), then by topic, type and CDR bytes; a message equal in
     all four to the one before it is dropped. Memory: the chunks overlapping in log time plus one
-    log time's messages.
+    log time's messages.  ``in_file_order``: the files are known to be in log-time order already
+    (the writer's own journal), so they are read in file order (no merge heap: ~3x faster).
     """
 
     def one(path):
         with open(path, "rb") as fh:
-            for schema, channel, m in make_reader(fh).iter_messages(log_time_order=True):
+            reader = make_reader(fh)
+            for schema, channel, m in reader.iter_messages(log_time_order=not in_file_order):
                 yield m.log_time, channel.topic, schema.name if schema else "", bytes(m.data)
 
     merged = heapq.merge(*(one(p) for p in paths), key=lambda item: item[0])
