@@ -49,7 +49,10 @@ same bytes whatever their arrival order and flush times:
 
 * messages sorted by ``(log_time, topic, CDR bytes)``; a message identical in all three to one
   already written is dropped (the simulator re-offers its current frame while it waits for
-  lockstep answers, and how often depends on wall time);
+  lockstep answers, and how often depends on wall time); so is a message whose type begins with a
+  ``std_msgs/Header`` and whose bytes equal one written less than :data:`RESEND_WINDOW_NS` of log
+  time before (same stamp, same content: a controller's answer to a re-offered frame that was sent
+  after the next frame's clock, seen once at 23.38 s in the 747 bank turn);
 * topics in metadata.yaml sorted by name, each one's offered QoS list sorted; schemas and channels
   registered up-front in that order (start of the first chunk, and in the summary);
 * chunk boundaries and file splits decided by content only (``chunk_size_bytes`` of uncompressed
@@ -63,6 +66,7 @@ not canonical); after a write error the journal is left as it was at its last fl
 
 from __future__ import annotations
 
+import collections
 import errno
 import heapq
 import itertools
@@ -84,8 +88,11 @@ from flight_sim.bag.mcap_file import (
     McapFile,
     TopicStats,
 )
+from flight_sim.bag.simclock import starts_with_header
 
 METADATA_VERSION = 9
+#: Log time [ns] within which a canonical bag writes a stamped message sent again only once.
+RESEND_WINDOW_NS = 2_000_000_000
 _YAML_DUMPER = getattr(
     yaml, "CSafeDumper", yaml.SafeDumper
 )  # libyaml when PyYAML was built with it
@@ -541,6 +548,15 @@ def canonical_messages(
                 yield m.log_time, channel.topic, schema.name if schema else "", bytes(m.data)
 
     merged = heapq.merge(*(one(p) for p in paths), key=lambda item: item[0])
+    recent: collections.deque[tuple[int, tuple[str, str, bytes]]] = collections.deque()
+    recent_keys: set[tuple[str, str, bytes]] = set()
     for log_time_ns, group in itertools.groupby(merged, key=lambda item: item[0]):
-        for topic, type_name, data in sorted({item[1:] for item in group}):
-            yield log_time_ns, topic, type_name, data
+        while recent and recent[0][0] < log_time_ns - RESEND_WINDOW_NS:
+            recent_keys.discard(recent.popleft()[1])
+        for item in sorted({item[1:] for item in group}):
+            if item in recent_keys:
+                continue  # a stamped message sent again (module docstring)
+            if starts_with_header(item[1]):
+                recent.append((log_time_ns, item))
+                recent_keys.add(item)
+            yield log_time_ns, *item

@@ -218,3 +218,45 @@ def test_deterministic_bag_with_two_types_is_canonical(tmp_path):
     a, b = (sorted(p.glob("*.mcap")) for p in bags)
     assert [f.read_bytes() for f in a] == [f.read_bytes() for f in b]
     assert (bags[0] / "metadata.yaml").read_text() == (bags[1] / "metadata.yaml").read_text()
+
+
+def joint_state_cdr(sec, nanosec, value):
+    """A sensor_msgs/JointState stamped (sec, nanosec) with one position."""
+    msg = TYPESTORE.types["sensor_msgs/msg/JointState"]
+    hdr = TYPESTORE.types["std_msgs/msg/Header"]
+    t = TYPESTORE.types["builtin_interfaces/msg/Time"]
+    import numpy as np
+
+    m = msg(
+        header=hdr(stamp=t(sec=sec, nanosec=nanosec), frame_id="roll_autopilot"),
+        name=["aileron"],
+        position=np.array([value]),
+        velocity=np.array([], dtype=float),
+        effort=np.array([], dtype=float),
+    )
+    return bytes(TYPESTORE.serialize_cdr(m, "sensor_msgs/msg/JointState"))
+
+
+def test_canonical_bag_writes_a_resent_stamped_message_once(tmp_path):
+    """A lockstep answer to a re-offered frame sent again after the next frame's clock (seen at
+    23.38 s in the 747 bank turn: the same answer logged at 23.38 and 23.39 s): a stamped message
+    with the same bytes is written once, at its first log time; an unstamped value repeated (a
+    setpoint sent twice) is kept."""
+    ms = 1_000_000
+    w = BagWriter(tmp_path / "resend" / "bag", WriterOptions(deterministic=True))
+    w.add_topic("/actuator_cmd", "sensor_msgs/msg/JointState")
+    w.add_topic("/setpoint/roll", "std_msgs/msg/Float64")
+    answer = joint_state_cdr(23, 380 * ms, 0.321)
+    w.write("/actuator_cmd", answer, 23_380 * ms)
+    w.write("/actuator_cmd", joint_state_cdr(23, 390 * ms, 0.322), 23_390 * ms)
+    w.write("/actuator_cmd", answer, 23_390 * ms)
+    w.write("/setpoint/roll", cdr_float64(0.5), 23_380 * ms)
+    w.write("/setpoint/roll", cdr_float64(0.5), 23_390 * ms)
+    w.close()
+    rows, _ = file_records(tmp_path / "resend" / "bag")
+    assert [(r[0], r[2]) for r in rows] == [
+        ("/actuator_cmd", 23_380 * ms),
+        ("/setpoint/roll", 23_380 * ms),
+        ("/actuator_cmd", 23_390 * ms),
+        ("/setpoint/roll", 23_390 * ms),
+    ]
