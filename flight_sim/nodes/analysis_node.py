@@ -124,7 +124,7 @@ from flight_sim.bag.schema import SchemaError
 from flight_sim.bag.simclock import SimClockStamper, header_stamp_ns
 from flight_sim.bag.writer import BagWriteError, BagWriter, WriterOptions
 from flight_sim.nodes.analysis_params import on_set_parameters
-from flight_sim.nodes.linearize_service import LinearizeWorker
+from flight_sim.nodes.linearize_service import LinearizeWorker, linearize_answer
 from flight_sim.nodes.recorder_qos import qos_from_rclpy, subscription_qos
 from flight_sim.nodes.recorder_types import choose_type
 from flight_sim.recorder_declarations import ANALYSIS
@@ -169,6 +169,7 @@ class AnalysisNode(Node):
         self._fast_subs = ()
         p = self._declare_settings()
         self.add_on_set_parameters_callback(on_set_parameters)
+        self.add_post_set_parameters_callback(self._after_set_parameters)
         self.record = p["record"]
         bag = p["bag"] or f"flight_{datetime.now().strftime('%Y%m%d_%H%M%S')}"
         self.topics_param = list(p["topics"] or ())
@@ -211,9 +212,9 @@ class AnalysisNode(Node):
         self._clashes = {}  # topic -> (type recorded, types refused), when several
         self._recorded_type = {}  # topic -> the type subscribed
         self._subscribe_failed = set()  # (topic, type) whose subscription rmw refused (logged)
-        # warmed with the vehicle given at start (a later `ros2 param set vehicle` is loaded at its
-        # first request)
-        self.worker = LinearizeWorker(p["vehicle"] or "")
+        # started (and warmed) with the vehicle given at start, else when one is set: a recorder
+        # never asked for a linear model runs no worker
+        self.worker = LinearizeWorker(p["vehicle"] or "", start=bool(p["vehicle"]))
         self.received = 0
         self._last_state = None
         self._last_controls = {}
@@ -539,10 +540,15 @@ class AnalysisNode(Node):
     def _on_actuators(self, msg, info=None):
         self._last_controls = dict(zip(msg.name, msg.position, strict=False))
 
+    def _after_set_parameters(self, params):
+        for param in params:
+            if param.name == "vehicle" and param.value:
+                self.worker.ensure_started(param.value)
+
     def _poll_worker(self):
         """Log once when the ``~/linearize`` worker has loaded its modules (then requests are
         answered within ~0.5 s, docs/bags.md)."""
-        if self._worker_logged:
+        if self._worker_logged or not self.worker.started:
             return
         self.worker.poll()
         if self.worker.ready is not None:
@@ -553,18 +559,22 @@ class AnalysisNode(Node):
     async def _on_linearize(self, request, response):
         """Hand the request to the worker process and wait for its answer without blocking the
         executor (each pass polls for at most 1 ms)."""
-        while self.worker.busy:  # one request at a time: a second caller waits its turn
-            await _Poll()
-        self.worker.submit(
+        request_args = (
             self.get_parameter("vehicle").value,
             self.get_parameter("trim").value,
             self.get_parameter("form").value,
             self._last_state,
             dict(self._last_controls),
         )
-        while not self.worker.done(timeout_s=0.001):
-            await _Poll()
-        answer = self.worker.answer()
+        if not request_args[0]:
+            answer = linearize_answer(*request_args)  # refused at once: no vehicle
+        else:
+            while self.worker.busy:  # one request at a time: a second caller waits its turn
+                await _Poll()
+            self.worker.submit(*request_args)
+            while not self.worker.done(timeout_s=0.001):
+                await _Poll()
+            answer = self.worker.answer()
         response.success, response.message = answer.ok, answer.text
         if answer.ok:
             self._publish_document(answer.text)

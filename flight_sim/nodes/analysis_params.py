@@ -34,8 +34,8 @@ def check_linearize_parameter(name, value):
     if name == "vehicle" and value:
         try:
             resolve(value, "vehicles")
-        except ConfigError as exc:
-            return f"vehicle {value!r}: {exc}"
+        except (ConfigError, OSError, ValueError) as exc:
+            return f"vehicle {value[:80]!r}: {str(exc)[:300]}"
     return None
 
 

@@ -145,7 +145,7 @@ class LinearizeWorker:
     copy half-way.  A worker that died (killed, out of memory) is replaced at the next request;
     the request it was computing answers that it died."""
 
-    def __init__(self, warm_vehicle=""):
+    def __init__(self, warm_vehicle="", start=True):
         self._warm_vehicle = warm_vehicle or ""
         self._ctx = multiprocessing.get_context("spawn")
         self._proc = None
@@ -153,7 +153,18 @@ class LinearizeWorker:
         self.busy = False
         self.ready = None  # (pid, niceness) once the worker has loaded its modules
         self._answer = None
-        self._start()
+        if start:
+            self._start()
+
+    @property
+    def started(self):
+        return self._proc is not None
+
+    def ensure_started(self, warm_vehicle=""):
+        """Start the worker (warmed with ``warm_vehicle``) unless it runs already."""
+        if self._proc is None:
+            self._warm_vehicle = warm_vehicle or self._warm_vehicle
+            self._start()
 
     def _start(self):
         self.ready = None
@@ -170,6 +181,8 @@ class LinearizeWorker:
     def poll(self, timeout_s=0.0):
         """Read what the worker sent (its ready note, an answer); never blocks longer than
         ``timeout_s``."""
+        if self._conn is None:
+            return
         try:
             while self._conn is not None and self._conn.poll(timeout_s):
                 msg = self._conn.recv()

@@ -3,12 +3,20 @@ scenarios): readable by both independent readers, and a controller regression ch
 
 * Every message of every bag decodes with ``rosbags`` 0.11.9 (Jazzy type store) and with the
   ``mcap`` 1.6.0 reader + ``mcap_ros2`` (from the schemas in the bag).
+* What a scenario bag must satisfy (``test/bag_checks.py``, measured with the ``mcap`` reader):
+  every metadata topic with its channel and schema, log times in file order never going back, one
+  message per frame on every simulator topic, frame 0 once per topic and sender, no stamp twice,
+  log time = stamp (setpoints: published one frame ahead of their stamp); ``rosbags-convert`` to
+  sqlite3 and to ROS 1 succeeds; docs/bags.md's figures are the bags' own.
+  (``mcap doctor``, the Rust CLI, is not installed here; the file-order check is its log-time
+  check.)
 * Compare mode: the recorded 747 states are replayed to a live ``yaw_damper`` node (same gains file
   as the scenario); a deterministic controller fed the same samples must answer the same commands
   (tolerance 1e-9 rad), which is what makes replay a regression test of a controller change.
 """
 
 import json
+import re
 import subprocess
 from pathlib import Path
 
@@ -18,6 +26,7 @@ from mcap_ros2.decoder import DecoderFactory
 from rosbags.rosbag2 import Reader as RosbagsReader
 from rosbags.typesys import Stores, get_typestore
 
+from bag_checks import convert, facts, problems
 from flight_sim.bag.reader import BagReader
 from test_bag_logger import stop
 
@@ -55,6 +64,50 @@ def test_example_bag_decodes_in_both_readers(bag):
                 ).iter_decoded_messages()
             )
     assert n_rb == n_mc == expected > 100
+
+
+FRAME_NS = 10_000_000  # both scenarios run at 100 Hz (config/scenarios/*.yaml)
+
+
+@pytest.mark.parametrize("bag", EXAMPLES or [None], ids=[p.name for p in EXAMPLES] or ["none"])
+def test_example_bag_is_a_clean_scenario_recording(bag):
+    """Before (issue 17): frame 0 written 13-16 times, frames logged up to 330 ms before their own
+    stamps, 110 duplicate /odom log times, 14,893 out-of-order log times."""
+    if bag is None:
+        pytest.skip(NO_BAGS)
+    f = facts(bag)
+    assert problems(f, FRAME_NS) == []
+    assert set(f.senders) >= {"fly"} and len(set(f.senders.values())) == 1, f.senders
+
+
+@pytest.mark.parametrize("bag", EXAMPLES or [None], ids=[p.name for p in EXAMPLES] or ["none"])
+def test_example_bag_converts_to_sqlite3_and_ros1(bag, tmp_path):
+    if bag is None:
+        pytest.skip(NO_BAGS)
+    rc, out = convert(bag, tmp_path / "db", "--dst-storage", "sqlite3")
+    assert rc == 0, out
+    with RosbagsReader(tmp_path / "db") as r, RosbagsReader(bag) as src:
+        assert r.message_count == src.message_count
+    rc, out = convert(bag, tmp_path / "ros1.bag")
+    assert rc == 0, out
+
+
+def test_docs_figures_are_the_example_bags():
+    """docs/bags.md's "Example bags" and canonical-close figures: duration, rate, size, message
+    count."""
+    if not EXAMPLES:
+        pytest.skip(NO_BAGS)
+    doc = (BAGS.parent / "docs" / "bags.md").read_text()
+    section = doc.split("## Example bags", 1)[1].split("\n## ", 1)[0]
+    for name in ("b747_bank_turn", "quad_hover_step"):
+        pattern = rf"`bags/{name}` \([^)]*?(\d+) s at (\d+) Hz,\s+([\d.]+) MB,\s+([\d,]+) messages"
+        m = re.search(pattern, section)
+        assert m, f"docs/bags.md: no figures for {name}"
+        f = facts(BAGS / name)
+        assert f.duration_ns == int(m[1]) * 10**9, name
+        assert 10**9 // FRAME_NS == int(m[2]), name
+        assert abs(f.size_bytes / 1e6 - float(m[3])) <= 0.05, (name, f.size_bytes)
+        assert f.message_count == int(m[4].replace(",", "")), (name, f.message_count)
 
 
 def test_yaw_damper_regression_by_replay(ros_env, tmp_path):

@@ -1194,7 +1194,12 @@ def test_analysis_linearize_refuses_bad_requests(ros_env, tmp_path):
             res = probe.call(
                 SetParameters, "/analysis/set_parameters", SetParameters.Request(parameters=params)
             )
-            assert res is not None and all(r.successful for r in res.results), (req, res)
+            assert res is not None, req
+            if not all(r.successful for r in res.results):
+                # refused when set, with a reason (issue 18 item 10): nothing to ask
+                assert all(r.reason for r in res.results if not r.successful), (req, res)
+                assert node.alive(), f"analysis died on {req}:\n" + "\n".join(node.output()[-30:])
+                continue
             ans = probe.call(Trigger, "/analysis/linearize", Trigger.Request(), timeout_s=60)
             assert node.alive(), f"analysis died on {req}:\n" + "\n".join(node.output()[-30:])
             assert ans is not None, f"no answer to {req}"
