@@ -104,9 +104,13 @@ class BagReader:
         return sorted(self.path.glob("*.mcap"), key=_file_index)
 
     # -- topics ---------------------------------------------------------------------------------
-    def topics(self) -> dict[str, TopicInfo]:
+    def topics(self, include_empty: bool = False) -> dict[str, TopicInfo]:
         """``{topic: TopicInfo}`` over all files (from the summary where valid, else by
-        scanning)."""
+        scanning), of the topics with at least one message unless ``include_empty``: the writer
+        declares a topic's channel before its first message (``/analysis/linear_model`` of a
+        recording in which ``~/linearize`` was never called has none).  A topic recorded with two
+        types (the recorder switched, docs/bags.md "Type clashes") is given with the type of its
+        most messages and its total count."""
         if self._topics is None:
             acc: dict[str, tuple[str, int, tuple[Any, ...], str]] = {}
             for f in self.files:
@@ -117,7 +121,9 @@ class BagReader:
                     else:
                         acc[name] = (type_name, count, qos, hsh)
             self._topics = {n: TopicInfo(n, *v) for n, v in acc.items()}
-        return self._topics
+        if include_empty:
+            return dict(self._topics)
+        return {n: t for n, t in self._topics.items() if t.count}
 
     @staticmethod
     def _channel_info(
@@ -143,12 +149,15 @@ class BagReader:
             out = {}
             for cid, ch in summary.channels.items():
                 type_name, qos, hsh = self._channel_info(ch, summary.schemas)
-                out[ch.topic] = (
-                    type_name,
-                    summary.statistics.channel_message_counts.get(cid, 0),
-                    qos,
-                    hsh,
-                )
+                n = summary.statistics.channel_message_counts.get(cid, 0)
+                if ch.topic in out:  # a second type on the topic: the busier one names it
+                    other = out[ch.topic]
+                    if n > other[1]:
+                        out[ch.topic] = (type_name, n + other[1], qos, hsh)
+                    else:
+                        out[ch.topic] = (other[0], n + other[1], other[2], other[3])
+                else:
+                    out[ch.topic] = (type_name, n, qos, hsh)
             return out
         out = {}
         for kind, item in self._records(f, collect_problems=False):

@@ -40,7 +40,8 @@ stamp when they have one and it is at most the first clock value, else that valu
 Nothing lost silently: every sample's DDS publication sequence number is checked
 (:mod:`flight_sim.bag.gaps`); samples that never arrived (the recorder fell behind and a
 publisher's history or its own queue overwrote them) are counted per topic, logged, published on
-``/diagnostics`` (status ``analysis: gaps``, every discovery pass) and written into the bag's
+``/diagnostics`` (status ``analysis: gaps``, every discovery pass once a sample was lost, always in
+deterministic mode) and written into the bag's
 metadata (``custom_data`` ``flight_stack.gaps``: ``<topic>=<gaps> gaps/<lost> lost``).
 
 Deterministic recording (``deterministic``, bool, default false; requires ``use_sim_time``, else
@@ -379,11 +380,15 @@ class AnalysisNode(Node):
             )
 
     def _publish_status(self):
-        """``/diagnostics``: ``analysis: gaps`` and ``analysis: topic types`` always, ``analysis:
-        recording`` in deterministic mode (``fly`` waits for it)."""
+        """``/diagnostics``: ``analysis: gaps`` once a sample was lost or a type refused (in
+        deterministic mode always), ``analysis: topic types`` on a clash, ``analysis: recording``
+        in deterministic mode (``fly`` waits for it).  A normal recording in which nothing goes
+        wrong publishes nothing (it would record its own status)."""
         if self.diag_pub is None:
             return
-        statuses = [self._gaps_status()]
+        statuses = []
+        if self.deterministic or self.gaps.summary() or self._clashes:
+            statuses.append(self._gaps_status())
         if self._clashes:
             statuses.append(
                 DiagnosticStatus(
@@ -400,6 +405,8 @@ class AnalysisNode(Node):
             )
         if self.deterministic:
             statuses.append(self._match_status())
+        if not statuses:
+            return
         msg = DiagnosticArray(status=statuses)
         msg.header.stamp = self.get_clock().now().to_msg()
         self.diag_pub.publish(msg)

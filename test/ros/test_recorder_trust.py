@@ -91,6 +91,7 @@ CLASH_PUBLISHER = textwrap.dedent("""
         time.sleep(0.05)
     print('READY', flush=True)
     k = 0
+    t0 = time.monotonic()
     while time.monotonic() - t0 < seconds:
         if phase == 'evil':
             for p in pubs:
@@ -407,8 +408,8 @@ def test_no_gaps_reported_when_nothing_is_lost(ros_env, tmp_path):
     assert rc == 0, out
     m = metadata(bag)
     assert "flight_stack.gaps" not in (m["custom_data"] or {}), m["custom_data"]
-    status = json.loads(line.split(" ", 2)[2])
-    assert status is not None and status["level"] == 0 and status["values"] == {}, status
+    # nothing wrong, nothing published (a normal recording would record its own status)
+    assert json.loads(line.split(" ", 2)[2]) is None
 
 
 # -- issue 17 deliverable 4: ~/linearize beside the recording, with a CPU hog --------------------
