@@ -15,6 +15,7 @@ import sys
 import textwrap
 import time
 
+import numpy as np
 import pytest
 import yaml
 from rosbags.rosbag2 import Reader as RosbagsReader
@@ -487,3 +488,91 @@ def test_linearize_runs_in_a_low_priority_worker_and_loses_no_sample(ros_env, tm
     assert any(line.split()[0] == "5" for line in children.splitlines()), children
     m = metadata(bag)
     assert "flight_stack.gaps" not in (m["custom_data"] or {}), m["custom_data"]
+
+
+# -- issue 17 deliverable 4: the README's real-time tour beside a CPU hog ----------------------
+SETPOINT_PUB = textwrap.dedent("""
+    import sys, time, rclpy
+    from std_msgs.msg import Float64
+    rclpy.init()
+    n = rclpy.create_node('tour_setpoint')
+    # what `ros2 topic pub /setpoint/roll std_msgs/msg/Float64 "{data: 0.5236}"` does: volatile,
+    # reliable, depth 1, one sample per second
+    p = n.create_publisher(Float64, '/setpoint/roll', 1)
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < float(sys.argv[1]):
+        p.publish(Float64(data=0.5236))
+        time.sleep(1.0)
+    rclpy.shutdown()
+""")
+
+
+def node_proc(env, *cmd):
+    return subprocess.Popen(
+        list(cmd), env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
+    )
+
+
+@pytest.mark.exclusive
+def test_realtime_tour_with_a_cpu_hog_loses_nothing(ros_env, tmp_path):
+    """README step 3 and 4 (simulator real time, roll_autopilot, yaw_damper, the analysis node
+    recording, two ``~/linearize`` calls) for 30 s of wall time beside a busy-loop CPU hog: the
+    recorder counts no gap on any topic (every sample the simulator published arrived, by its DDS
+    sequence numbers) and records no stamp twice, and ``~/linearize`` answers within 1 s.  The
+    simulator itself publishes one frame per real-time tick and skips the frames it catches up on
+    after a late tick (flight_sim/run_control.py), so /odom stamps step by more than 10 ms there:
+    printed, not a recorder loss.  (Before: 13 % of /odom lost in 130 holes, the longest 4.7 s,
+    and nothing said; the failsafe fired while ~/linearize computed.)"""
+    from flight_sim.bag.reader import BagReader
+
+    bag = tmp_path / "tour"
+    hog = subprocess.Popen([sys.executable, "-c", HOG])
+    procs = []
+    try:
+        procs.append(
+            node_proc(
+                ros_env,
+                "simulator",
+                "--ros-args",
+                "-p",
+                "vehicle:=b747_cruise",
+                "-p",
+                "mode:=realtime",
+            )
+        )
+        for ctl in ("roll_autopilot", "yaw_damper"):
+            procs.append(node_proc(ros_env, ctl, "--ros-args", "-p", "use_sim_time:=true"))
+        logger = start_logger(ros_env, bag, "vehicle:=b747_cruise")
+        procs.append(logger)
+        wait_contains(logger, "linearize worker ready", 120)
+        setpoint = start_script(ros_env, SETPOINT_PUB, 30)
+        timer = start_script(ros_env, LINEARIZE_TIMER, 2)
+        times = json.loads(wait_line(timer, "TIMES", 120).split(" ", 1)[1])
+        setpoint.wait(timeout=60)
+    finally:
+        hog.kill()
+        hog.wait(timeout=10)
+        outputs = {}
+        for p in reversed(procs):  # the recorder first, the simulator last
+            outputs[p.args[0]] = stop(p)
+    for name, (rc, out) in outputs.items():
+        assert rc == 0, (name, out[-3000:])
+    m = metadata(bag)
+    assert "flight_stack.gaps" not in (m["custom_data"] or {}), m["custom_data"]
+    reader = BagReader(bag)
+    odom = list(reader.messages(["/odom"]))
+    decode = reader.decoder("nav_msgs/msg/Odometry")
+    stamps = sorted(
+        decode(x.data).header.stamp.sec * 10**9 + decode(x.data).header.stamp.nanosec for x in odom
+    )
+    steps = np.diff(stamps) if len(stamps) > 1 else np.array([])
+    failsafe = [ln for ln in outputs["simulator"][1].splitlines() if "failsafe" in ln.lower()]
+    print(
+        f"tour: {len(odom)} /odom over {(stamps[-1] - stamps[0]) / 1e9:.2f} s of sim time, "
+        f"{int((steps > 10_000_000).sum())} simulator catch-up steps (largest "
+        f"{steps.max() / 1e6:.0f} ms), linearize answers {[round(t, 3) for t, _ in times]} s, "
+        f"simulator failsafe lines: {failsafe}"
+    )
+    assert len(odom) > 1000
+    assert steps.min() > 0  # no frame twice
+    assert all(ok for _t, ok in times) and max(t for t, _ in times) < 1.0, times
