@@ -423,10 +423,10 @@ LINEARIZE_TIMER = textwrap.dedent("""
     assert cli.wait_for_service(timeout_sec=60)
     out = []
     for _ in range(int(sys.argv[1])):
-        t0 = time.monotonic()
+        t0, wall0 = time.monotonic(), time.time()
         fut = cli.call_async(Trigger.Request())
         rclpy.spin_until_future_complete(n, fut, timeout_sec=60)
-        out.append([time.monotonic() - t0, fut.result().success])
+        out.append([time.monotonic() - t0, fut.result().success, wall0])
         time.sleep(0.5)
     print('TIMES', json.dumps(out), flush=True)
     rclpy.shutdown()
@@ -481,9 +481,9 @@ def test_linearize_runs_in_a_low_priority_worker_and_loses_no_sample(ros_env, tm
                 kill(p)
         rc, out = stop(logger)
     assert rc == 0, out
-    assert all(ok for _t, ok in times), times
-    print("linearize answer times [s]:", [round(t, 3) for t, _ in times])
-    assert max(t for t, _ in times) < 1.0, times
+    assert all(ok for _t, ok, _w in times), times
+    print("linearize answer times [s]:", [round(t, 3) for t, *_ in times])
+    assert max(t for t, *_ in times) < 1.0, times
     assert "nice 5" in ready
     assert any(line.split()[0] == "5" for line in children.splitlines()), children
     m = metadata(bag)
@@ -545,6 +545,7 @@ def test_realtime_tour_with_a_cpu_hog_loses_nothing(ros_env, tmp_path):
         logger = start_logger(ros_env, bag, "vehicle:=b747_cruise")
         procs.append(logger)
         wait_contains(logger, "linearize worker ready", 120)
+        up_wall = time.time()
         setpoint = start_script(ros_env, SETPOINT_PUB, 30)
         timer = start_script(ros_env, LINEARIZE_TIMER, 2)
         times = json.loads(wait_line(timer, "TIMES", 120).split(" ", 1)[1])
@@ -570,9 +571,10 @@ def test_realtime_tour_with_a_cpu_hog_loses_nothing(ros_env, tmp_path):
     print(
         f"tour: {len(odom)} /odom over {(stamps[-1] - stamps[0]) / 1e9:.2f} s of sim time, "
         f"{int((steps > 10_000_000).sum())} simulator catch-up steps (largest "
-        f"{steps.max() / 1e6:.0f} ms), linearize answers {[round(t, 3) for t, _ in times]} s, "
+        f"{steps.max() / 1e6:.0f} ms), linearize answers {[round(t, 3) for t, *_ in times]} s "
+        f"sent at wall {[round(w, 2) for *_, w in times]}, recorder up at wall {up_wall:.2f}, "
         f"simulator failsafe lines: {failsafe}"
     )
     assert len(odom) > 1000
     assert steps.min() > 0  # no frame twice
-    assert all(ok for _t, ok in times) and max(t for t, _ in times) < 1.0, times
+    assert all(ok for _t, ok, _w in times) and max(t for t, *_ in times) < 1.0, times
