@@ -240,7 +240,11 @@ class AnalysisNode(Node):
             self.writer.add_topic(
                 self.linear_model_topic, STRING_TYPE, [qos_from_rclpy(LINEAR_MODEL_QOS)]
             )
-            self.diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+            # deterministic: at once (fly waits for the match status); else at the first status
+            # to report, so that a recording with nothing to report has no /diagnostics topic of
+            # its own
+            if self.deterministic:
+                self.diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
             steady = Clock(clock_type=ClockType.STEADY_TIME)
             self.create_timer(self.discovery_period_s, self._discover, clock=steady)
             self.create_timer(self.flush_period_s, self._flush, clock=steady)
@@ -384,7 +388,7 @@ class AnalysisNode(Node):
         deterministic mode always), ``analysis: topic types`` on a clash, ``analysis: recording``
         in deterministic mode (``fly`` waits for it).  A normal recording in which nothing goes
         wrong publishes nothing (it would record its own status)."""
-        if self.diag_pub is None:
+        if self.writer is None:
             return
         statuses = []
         if self.deterministic or self.gaps.summary() or self._clashes:
@@ -407,6 +411,8 @@ class AnalysisNode(Node):
             statuses.append(self._match_status())
         if not statuses:
             return
+        if self.diag_pub is None:
+            self.diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         msg = DiagnosticArray(status=statuses)
         msg.header.stamp = self.get_clock().now().to_msg()
         self.diag_pub.publish(msg)
