@@ -154,3 +154,34 @@ def test_live_parameter_refused_with_reason(name, value, word):
 )
 def test_live_parameter_accepted(name, value):
     assert on_set_parameters([Parameter(name, value=value)]).successful
+
+
+def test_trim_current_answer_summary_agrees_with_its_state():
+    """The whole ``~/linearize`` answer path (the worker's function, fed the Odometry CDR bytes the
+    recorder keeps): about the 747 trim rolled to φ = 0.53 rad, the summary's φ is the state's
+    (before: φ ≈ 0 from the level trim beside 0.53 rad in the state)."""
+    import json
+
+    import numpy as np
+    from nav_msgs.msg import Odometry
+    from rclpy.serialization import serialize_message
+
+    from flight_control.analysis import linear_report as L
+    from flight_ros import ros_convert
+    from flight_sim import rigid_body
+    from flight_sim.nodes.linearize_service import linearize_answer
+
+    trim = L.linearize_request("b747_cruise", "nominal")
+    xe = np.array([trim["trim"]["state"][n] for n in trim["state_names"]])
+    xe[trim["state_names"].index("phi_rad")] = 0.53
+    odom = Odometry()
+    ros_convert.state_to_odometry(rigid_body.state_from_euler_state(xe), 0, odom)
+    answer = linearize_answer(
+        "b747_cruise", "current", "full", serialize_message(odom), trim["trim"]["input"]
+    )
+    assert answer.ok, answer.text
+    t = json.loads(answer.text)["trim"]
+    assert t["state"]["phi_rad"] == pytest.approx(0.53, abs=1e-9)
+    assert t["phi_rad"] == pytest.approx(0.53, abs=1e-9)
+    assert t["theta_rad"] == pytest.approx(t["state"]["theta_rad"], abs=1e-12)
+    assert abs(t["level_trim"]["phi_rad"]) < 1e-6
