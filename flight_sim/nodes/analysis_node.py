@@ -79,7 +79,9 @@ start only); a ``~/linearize`` parameter is validated before it is accepted
 Linear models
 -------------
 Service ``~/linearize`` (std_srvs/Trigger), answered by a low-priority worker process
-(:class:`flight_sim.nodes.linearize_service.LinearizeWorker`, ``nice`` +5) while the recorder
+(:class:`flight_sim.nodes.linearize_service.LinearizeWorker`, ``nice`` +5; started with the node
+when ``vehicle`` is given, except in deterministic mode, else at the first request) while the
+recorder
 keeps recording: the service callback is a coroutine that waits for the worker's answer without
 blocking the loop.  Parameters (read at each request, so ``ros2 param
 set`` chooses): ``vehicle`` (a vehicle file stem or path), ``trim`` (``nominal``, a spec such as
@@ -214,8 +216,12 @@ class AnalysisNode(Node):
         self._recorded_type = {}  # topic -> the type subscribed
         self._subscribe_failed = set()  # (topic, type) whose subscription rmw refused (logged)
         # started (and warmed) with the vehicle given at start, else when one is set: a recorder
-        # never asked for a linear model runs no worker
-        self.worker = LinearizeWorker(p["vehicle"] or "", start=bool(p["vehicle"]))
+        # never asked for a linear model runs no worker.  Not in deterministic mode (fly's
+        # scenario recordings, which never ask): there the ~2 s of CPU of its imports would go to
+        # the lockstep run; it starts at the first request instead.
+        self.worker = LinearizeWorker(
+            p["vehicle"] or "", start=bool(p["vehicle"]) and not self.deterministic
+        )
         self.received = 0
         self._last_state = None
         self._last_controls = {}
