@@ -1,6 +1,7 @@
 """``analysis`` node: records topics into a rosbag2-compatible MCAP bag and serves linear models.
-Size: one node class holding the recorder's subscriptions, QoS matching and writer; the bag
-format, clock stamps and linear-model answer are in bag.writer / bag.simclock / linearize_service.
+Size: one node class holding the recorder's subscriptions, QoS matching, status and writer; the
+bag format, clock stamps, gap counting, clash rule, parameter checks and linear-model worker are
+in bag.writer / bag.simclock / bag.gaps / recorder_types / analysis_params / linearize_service.
 
 Every parameter (name, unit, range, default, doc) is declared once in
 :data:`flight_sim.recorder_declarations.ANALYSIS` (``docs/settings.md``); the recording ones are

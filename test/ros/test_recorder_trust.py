@@ -1,3 +1,4 @@
+# Size (~580 lines): the recorder's ROS-boundary cases share their publisher scripts and helpers.
 """The recorder at the ROS boundary: type clashes, gaps, live parameters, stamps before the first
 clock, ``~/linearize`` beside the recording (issue 17 deliverables 3, 4 and item 8; issue 18 items
 8 and 10).
