@@ -36,7 +36,7 @@ Forming filters (|H(j omega)|^2 = Phi(omega) for unit-intensity noise as defined
 The von Karman filters are the rational approximations of MIL-HDBK-1797 (Appendix A, 4.9.2;
 written there with its half lengths, 2 L_v(1797) = L_v here; also MATLAB's von Karman blocks).
 Measured here (test_turbulence.py): within 0.15 dB (u) and 0.20 dB (v, w) of the exact spectrum
-for L omega / V <= 10, 0.4 / 0.6 dB to 30, diverging to -5.9 / -5.3 dB at 1000 (the omega^-2 tail of
+for L omega / V <= 10, 0.93 / 0.49 dB to 30.5 (always below it there), diverging to -5.9 / -5.3 dB at 1000 (the omega^-2 tail of
 the filter against the spectrum's omega^-5/3); their variance is 0.9687 sigma_u^2 and
 0.9623 sigma_v^2 (the missing tail).  The gains are kept as published, so the spectrum in the band
 is right and the variance is 3-4 % low; :func:`filter_variance` gives the exact figure.
@@ -476,6 +476,35 @@ class TurbulenceField:
         while self.k_next <= k:
             self._advance(altitude_m, airspeed_mps)
         return self.y.copy()
+
+    def run(self, n_samples: int, altitude_m: float, airspeed_mps: float) -> _F64:
+        """The next ``n_samples`` samples (n_samples, 6) at a fixed flight condition, through the
+        compiled loop: the same numbers, from the same noise stream, as ``n_samples`` calls of
+        :meth:`sample` at successive sample times (no retune inside a run)."""
+        if n_samples < 0:
+            raise ValueError(f"n_samples must be >= 0, got {n_samples!r}")
+        out = np.empty((n_samples, 6))
+        if n_samples == 0:
+            return out
+        self._advance(altitude_m, airspeed_mps)  # makes the filters (and retunes) as sample() does
+        out[0] = self.y
+        f = self.filters
+        assert f is not None
+        i = 1
+        while i < n_samples:
+            if self._z_used >= self._z.shape[0]:
+                # Larger blocks than sample() draws: the stream is the same (filled in order).
+                rows = max(self.block_steps, min(n_samples - i, 65536))
+                self._z = self.rng.standard_normal((rows, f.n_states))
+                self._z_used = 0
+            m = min(n_samples - i, self._z.shape[0] - self._z_used)
+            z = self._z[self._z_used : self._z_used + m]
+            turbulence_run(self.x, f.phi, f.gain, z, f.c, out[i : i + m], self._work)
+            self._z_used += m
+            i += m
+        self.y = out[-1].copy()
+        self.k_next += n_samples - 1
+        return out
 
     def gust_velocity_mps(self, t_s: float, altitude_m: float, airspeed_mps: float) -> _F64:
         """(u_g, v_g, w_g) [m/s] (3,) in the turbulence frame (:mod:`flight_sim.environment.wind`)."""

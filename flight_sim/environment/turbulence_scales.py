@@ -135,6 +135,11 @@ def mil_f_8785c_scales(
     if not (math.isfinite(w20) and w20 >= 0.0):
         raise ValueError(f"w20_mps must be finite and >= 0 m/s, got {w20_mps!r}")
     p = EXCEEDANCE[severity] if exceedance is None else exceedance
+    if p not in POE_SIGMA_FTPS:
+        raise ValueError(
+            f"probability of exceedance {p!r} is not one of "
+            f"{', '.join(f'{q:g}' for q in POE_SIGMA_FTPS)}"
+        )
     h_ft = altitude_m / FT_M
     w20_ftps = w20 / FT_M
 
