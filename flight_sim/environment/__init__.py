@@ -7,7 +7,8 @@ turbulence (MIL-F-8785C / MIL-HDBK-1797), in the plant core (no ROS import).
 * :mod:`flight_sim.environment.turbulence_scales`: intensities and scale lengths by altitude and
   severity.
 * :mod:`flight_sim.environment.turbulence`: the Dryden and von Karman forming filters, their exact
-  discretization, the compiled step and :class:`~flight_sim.environment.turbulence.TurbulenceField`.
+  discretization, the compiled step and
+  :class:`~flight_sim.environment.turbulence.TurbulenceField`.
 
 Sign conventions (docs/environment.md): wind is the velocity of the air mass over ground (NED,
 m/s; the direction the air moves *to*); the gust angular rates are the angular velocity of the air

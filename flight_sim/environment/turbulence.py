@@ -8,18 +8,20 @@ Spectra (one-sided, per rad/s of temporal frequency omega = Omega V, so that
 ``integral_0^inf Phi(omega) d omega = sigma^2``; Taylor's frozen field at airspeed V [m/s])::
 
     Dryden       Phi_u = sigma_u^2 2 L_u / (pi V) / (1 + (L_u omega / V)^2)
-                 Phi_v = sigma_v^2 L_v / (pi V) (1 + 3 (L_v omega / V)^2) / (1 + (L_v omega / V)^2)^2
+                 Phi_v = sigma_v^2 L_v / (pi V) (1 + 3 (L_v omega / V)^2)
+                                              / (1 + (L_v omega / V)^2)^2
     von Karman   Phi_u = sigma_u^2 2 L_u / (pi V) / (1 + (1.339 L_u omega / V)^2)^(5/6)
                  Phi_v = sigma_v^2 L_v / (pi V) (1 + 8/3 (1.339 L_v omega / V)^2)
                                               / (1 + (1.339 L_v omega / V)^2)^(11/6)
     (w as v with L_w, sigma_w; MIL-F-8785C Table IV)
-    p_g          Phi_p = sigma_w^2 0.8 / (V L_w) (pi L_w / (4 b))^(1/3) / (1 + (4 b omega / (pi V))^2)
+    p_g          Phi_p = sigma_w^2 0.8 / (V L_w) (pi L_w / (4 b))^(1/3)
+                                              / (1 + (4 b omega / (pi V))^2)
     q_g          Phi_q = (omega / V)^2 / (1 + (4 b omega / (pi V))^2) Phi_w
     r_g          Phi_r = (omega / V)^2 / (1 + (3 b omega / (pi V))^2) Phi_v
 
 with b the wingspan [m].  The rate forms are MIL-F-8785C's Dryden ones; they are used with both
-velocity forms (MIL-HDBK-1797 does the same; the von Karman q_g and r_g are the filters below applied
-to the von Karman w_g and v_g).
+velocity forms (MIL-HDBK-1797 does the same; the von Karman q_g and r_g are the filters below
+applied to the von Karman w_g and v_g).
 
 Forming filters (|H(j omega)|^2 = Phi(omega) for unit-intensity noise as defined below)::
 
@@ -36,10 +38,11 @@ Forming filters (|H(j omega)|^2 = Phi(omega) for unit-intensity noise as defined
 The von Karman filters are the rational approximations of MIL-HDBK-1797 (Appendix A, 4.9.2;
 written there with its half lengths, 2 L_v(1797) = L_v here; also MATLAB's von Karman blocks).
 Measured here (test_turbulence.py): within 0.15 dB (u) and 0.20 dB (v, w) of the exact spectrum
-for L omega / V <= 10, 0.93 / 0.49 dB to 30.5 (always below it there), diverging to -5.9 / -5.3 dB at 1000 (the omega^-2 tail of
-the filter against the spectrum's omega^-5/3); their variance is 0.9687 sigma_u^2 and
-0.9623 sigma_v^2 (the missing tail).  The gains are kept as published, so the spectrum in the band
-is right and the variance is 3-4 % low; :func:`filter_variance` gives the exact figure.
+for L omega / V <= 10, 0.93 / 0.49 dB to 30.5 (always below it there), diverging to -5.9 /
+-5.3 dB at 1000 (the omega^-2 tail of the filter against the spectrum's omega^-5/3); their
+variance is 0.9687 sigma_u^2 and 0.9623 sigma_v^2 (the missing tail).  The gains are kept as
+published, so the spectrum in the band is right and the variance is 3-4 % low;
+:func:`filter_variance` gives the exact figure.
 
 Signs: the gust rates are the angular velocity of the air mass (aerodynamic rates = omega - rates):
 a field w_g(x) frozen in the air and flown through in +x gives, at a station x ahead of the CG,
@@ -507,7 +510,8 @@ class TurbulenceField:
         return out
 
     def gust_velocity_mps(self, t_s: float, altitude_m: float, airspeed_mps: float) -> _F64:
-        """(u_g, v_g, w_g) [m/s] (3,) in the turbulence frame (:mod:`flight_sim.environment.wind`)."""
+        """(u_g, v_g, w_g) [m/s] (3,) in the turbulence frame
+        (:mod:`flight_sim.environment.wind`)."""
         return self.sample(t_s, altitude_m, airspeed_mps)[:3]
 
     def gust_rates_frd_radps(self, t_s: float, altitude_m: float, airspeed_mps: float) -> _F64:
