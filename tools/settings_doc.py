@@ -8,7 +8,8 @@ Usage::
 The declarations live in the cores (:mod:`flight_sim.simulator_declarations`,
 :mod:`flight_sim.scenario.spec`, :mod:`flight_control.settings`,
 :mod:`flight_control.autopilot.gains`, :mod:`flight_control.quadrotor`,
-:mod:`flight_sim.recorder_declarations`, :mod:`flight_sim.vehicle_declarations`); this tool is the
+:mod:`flight_sim.recorder_declarations`, :mod:`flight_sim.vehicle_declarations`,
+:mod:`flight_sim.environment_declarations`); this tool is the
 application layer that gathers them.  ``--check`` exits 1 when the committed file differs.
 """
 
@@ -26,6 +27,7 @@ from flight_control.quadrotor.gains_file import (  # noqa: E402 (repo on sys.pat
 )
 from flight_control.settings import CONTROLLER  # noqa: E402 (repo on sys.path first)
 from flight_sim import (  # noqa: E402 (repo on sys.path first)
+    environment_declarations,
     recorder_declarations,
     settings,
     simulator_declarations,
@@ -50,6 +52,7 @@ def groups():
         QUAD_CONTROLLER,
         recorder_declarations.ANALYSIS,
         *vehicle_declarations.GROUPS,
+        *environment_declarations.GROUPS,
     )
 
 

@@ -33,7 +33,8 @@ def test_log_shear_is_mil_f_8785c():
     assert 30.0 * shear.factor(100 * FT_M) == pytest.approx(50.9691, abs=1e-4)
     assert shear.factor(H_REF_20FT_M) == pytest.approx(1.0, rel=1e-15)
     assert shear.factor(Z0_OTHER_M) == 0.0 and shear.factor(-1.0) == 0.0
-    # Category C (z0 = 0.15 ft): at 200 ft ln(200 / 0.15) / ln(20 / 0.15) = 7.19543 / 4.89285 = 1.47060.
+    # Category C (z0 = 0.15 ft): at 200 ft ln(200 / 0.15) / ln(20 / 0.15)
+    # = 7.19543 / 4.89285 = 1.47060.
     cat_c = ShearProfile("log", H_REF_20FT_M, Z0_CATEGORY_C_M)
     assert cat_c.factor(200 * FT_M) == pytest.approx(1.47060, abs=1e-5)
     for h in (1.0, 7.0, 50.0, 300.0):
@@ -113,3 +114,30 @@ def test_turbulence_is_resolved_in_the_mean_wind_frame_or_the_body():
 def test_bad_wind_settings_are_named(make, text):
     with pytest.raises(ValueError, match=text):
         make()
+
+
+def test_environment_settings_build_the_declared_wind_model():
+    from flight_sim.environment.builder import EnvironmentSettings, build_wind_model
+    from flight_sim.environment_declarations import ENVIRONMENT
+
+    calm = build_wind_model(EnvironmentSettings(), (3.0, -4.0, 0.0))
+    np.testing.assert_array_equal(calm.wind_ned_mps(7.0, (0, 0, -500.0), 80.0), (3.0, -4.0, 0.0))
+    assert calm.gusts == () and calm.turbulence is None and calm.shear.model == "none"
+    s = EnvironmentSettings.from_values(
+        {
+            "turbulence_model": "von_karman",
+            "turbulence_seed": 4,
+            "gust_amplitude_ned_mps": (0, 0, 2),
+        }
+    )
+    model = build_wind_model(s, wingspan_m=20.0, dt_s=0.01)
+    assert model.turbulence.model == "von_karman" and model.turbulence.seed == 4
+    assert model.gusts[0].length_m == ENVIRONMENT["gust_length_m"].default
+    with pytest.raises(ValueError, match="turbulence_wingspan_m is needed"):
+        build_wind_model(s, dt_s=0.01)
+    with pytest.raises(ValueError, match=r"environment.shear_z0_m = -1.0 out of range"):
+        EnvironmentSettings(shear_z0_m=-1.0)
+    with pytest.raises(ValueError, match="turbulence_severity 'extreme' is not one of"):
+        EnvironmentSettings(turbulence_severity="extreme")
+    with pytest.raises(ValueError, match="unknown setting.s. gust_height_m"):
+        EnvironmentSettings.from_values({"gust_height_m": 3.0})
