@@ -412,6 +412,7 @@ class TurbulenceField:
         self._z_used = 0
         self._work = np.zeros(0)
         self.retunes = 0
+        self._checked = (math.nan, math.nan)
 
     def scales_at(self, altitude_m: float) -> TurbulenceScales:
         """The intensities and lengths at ``altitude_m`` [m] above ground."""
@@ -445,20 +446,33 @@ class TurbulenceField:
         self._z_used += 1
         return z
 
+    def _moved(self, altitude_m: float, airspeed_mps: float) -> bool:
+        """True when the condition left the last checked one by a tenth of the retune fraction
+        (altitude relative to at least 10 m): the scales are recomputed only then (they cost
+        more than the filter step)."""
+        tol = 0.1 * self.retune_fraction
+        return abs(altitude_m - self._checked[0]) > tol * max(abs(self._checked[0]), 10.0) or abs(
+            airspeed_mps - self._checked[1]
+        ) > tol * max(self._checked[1], MIN_AIRSPEED_MPS)
+
     def _advance(self, altitude_m: float, airspeed_mps: float) -> None:
-        scales = self.scales_at(altitude_m)
         if self.filters is None:
+            scales = self.scales_at(altitude_m)
             self.filters = build_filters(
                 scales, airspeed_mps, self.wingspan_m, self.dt_s, self.model
             )
             n = self.filters.n_states
             self._work = np.zeros(n)
             self.x = _sqrt_psd(self.filters.p_stationary) @ self.rng.standard_normal(n)
-        elif self._needs_retune(scales, airspeed_mps):
-            self.filters = build_filters(
-                scales, airspeed_mps, self.wingspan_m, self.dt_s, self.model
-            )
-            self.retunes += 1
+            self._checked = (altitude_m, airspeed_mps)
+        elif self._moved(altitude_m, airspeed_mps):
+            self._checked = (altitude_m, airspeed_mps)
+            scales = self.scales_at(altitude_m)
+            if self._needs_retune(scales, airspeed_mps):
+                self.filters = build_filters(
+                    scales, airspeed_mps, self.wingspan_m, self.dt_s, self.model
+                )
+                self.retunes += 1
         f = self.filters
         turbulence_step(self.x, f.phi, f.gain, self._noise(), f.c, self.y, self._work)
         self.k_next += 1
