@@ -68,7 +68,7 @@ def build_wind_model(
     """
     s = settings
     shear = ShearProfile(s.shear_model, s.shear_h_ref_m, s.shear_z0_m, s.shear_exponent)
-    gusts = ()
+    gusts: tuple[OneMinusCosineGust, ...] = ()
     if any(v != 0.0 for v in s.gust_amplitude_ned_mps):
         gusts = (
             OneMinusCosineGust(

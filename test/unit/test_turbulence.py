@@ -356,3 +356,21 @@ def test_the_von_karman_psd_is_the_exact_spectrum_within_the_filter_error(record
             return turb.analytic_psd(c, w, scales, AIRSPEED_MPS, WINGSPAN_M, model)
 
         _band_check(model, comp, y[:, j], exact, widen_db=0.94)
+
+
+@pytest.mark.parametrize(
+    "make, text",
+    [
+        (lambda: turb.TurbulenceField("karman", 30.0, 0.01, 1), "model 'karman'"),
+        (lambda: turb.TurbulenceField("dryden", 0.0, 0.01, 1), "wingspan must be finite"),
+        (lambda: turb.TurbulenceField("dryden", 30.0, -0.01, 1), "dt must be finite and > 0"),
+        (lambda: turb.TurbulenceField("dryden", 30.0, 0.01, 1, "extreme"), "severity 'extreme'"),
+        (
+            lambda: turb.TurbulenceField("dryden", 30.0, 0.01, 1).sample(math.nan, 100.0, 50.0),
+            "time must be finite",
+        ),
+    ],
+)
+def test_bad_field_input_is_named(make, text):
+    with pytest.raises(ValueError, match=text):
+        make()
