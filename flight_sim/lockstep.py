@@ -5,6 +5,18 @@ decimation; default every frame).  The frame is complete when every due, live pa
 answered with the frame's stamp.  A participant that has not answered within a wall-clock timeout
 is reported by name and marked *timed out*: later frames no longer wait for it (the run continues
 with its held commands and the failsafe) until it answers again, when it rejoins.
+
+Rejoining
+---------
+A timed-out participant rejoins on its first answer stamped with the frame it timed out on or any
+later one, **stale or current**: an answer proves it is alive again.  It is then awaited again from
+the current frame on (if it is due now; else from its next due frame).  Only answering the current
+frame would not do: with nothing else pacing the simulator, frames run as fast as the simulator can
+step once everyone has timed out, so every answer of the late participant arrives after its frame
+has gone, and it stayed "timed out" for the rest of the run while ~65 answers/s were refused as
+stale (issue 18).  Answers older than the frame it timed out on may be samples that were under way
+before it stalled and do not count.  Each rejoin is kept in :attr:`LockstepBarrier.rejoined` for
+the caller to report.
 """
 
 from __future__ import annotations
@@ -97,6 +109,11 @@ class LockstepBarrier:
         self._waiting: set[str] = set()
         self.timed_out: set[str] = set()
         self.timeout_counts = {p.name: 0 for p in self.participants}
+        self.rejoin_counts = {p.name: 0 for p in self.participants}
+        # name -> stamp [ns] of the frame it timed out on; answers from then on rejoin it
+        self._timed_out_at_ns: dict[str, int] = {}
+        #: (name, stamp of the answer that rejoined it [ns]) since the caller last cleared it
+        self.rejoined: list[tuple[str, int]] = []
         self.protocol_errors: dict[str, int] = {}
         self.frame_open_wall_s = 0.0
 
@@ -126,14 +143,31 @@ class LockstepBarrier:
             self.protocol_errors[name] = self.protocol_errors.get(name, 0) + 1
             return FUTURE
         if stamp_ns < self.stamp_ns:
+            if name in self.timed_out and stamp_ns >= self._timed_out_at_ns.get(name, 0):
+                self._rejoin(name, stamp_ns)
+                if self.due(name):
+                    self._waiting.add(name)  # awaited from this frame on again
             return STALE
         self._waiting.discard(name)
-        self.timed_out.discard(name)  # a timed-out participant rejoins by answering
+        if name in self.timed_out:
+            self._rejoin(name, stamp_ns)
         return ACCEPTED
+
+    def _rejoin(self, name: str, stamp_ns: int) -> None:
+        self.timed_out.discard(name)
+        self._timed_out_at_ns.pop(name, None)
+        if name in self.rejoin_counts:
+            self.rejoin_counts[name] += 1
+            if len(self.rejoined) < 64:  # bounded if the caller never reports
+                self.rejoined.append((name, int(stamp_ns)))
 
     @property
     def complete(self) -> bool:
         return not self._waiting
+
+    def awaited(self, name: str) -> bool:
+        """True if the current frame still waits for ``name``'s answer."""
+        return name in self._waiting
 
     @property
     def waiting(self) -> tuple[str, ...]:
@@ -147,6 +181,7 @@ class LockstepBarrier:
             late = self.waiting
             for name in late:
                 self.timed_out.add(name)
+                self._timed_out_at_ns[name] = self.stamp_ns
                 self.timeout_counts[name] += 1
             self._waiting.clear()
             return late

@@ -56,6 +56,7 @@ import numpy.typing as npt
 
 from flight_sim.commands import (
     ACCEPTED,
+    DUPLICATE_CHANNEL,
     FUTURE,
     NOT_FINITE,
     STALE,
@@ -239,7 +240,8 @@ class Simulation:
         Returns
         -------
         str
-            ACCEPTED, STALE, FUTURE, UNKNOWN_CHANNEL or NOT_FINITE.  Anything but ACCEPTED changes
+            ACCEPTED, STALE, FUTURE, UNKNOWN_CHANNEL, NOT_FINITE or DUPLICATE_CHANNEL (a channel
+            named twice).  Anything but ACCEPTED changes
             nothing but the rejection counters (``rejections[(source, reason)]``).
         """
         names = list(names)
@@ -254,12 +256,16 @@ class Simulation:
             if not math.isfinite(value):
                 return self.reject(source, NOT_FINITE)
             idx.append(i)
+        if len(set(idx)) != len(idx):
+            return self.reject(source, DUPLICATE_CHANNEL)
         if stamp_ns > self.t_ns:
             if self.barrier.is_participant(source):
                 self.barrier.answer(source, stamp_ns)
             return self.reject(source, FUTURE)
         if self.mode == "lockstep":
             if stamp_ns < self.t_ns:
+                if self.barrier.is_participant(source):
+                    self.barrier.answer(source, stamp_ns)  # a timed-out participant rejoins
                 return self.reject(source, STALE)
             if self.barrier.is_participant(source):
                 self.barrier.answer(source, stamp_ns)

@@ -14,6 +14,13 @@ Multi-process tests start nodes as subprocesses from the venv. Each test gets it
 test runs on one machine, or two pytest-xdist workers of one run, never see each other) and
 ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``.
 
+No process outlives its test: every environment made here carries :data:`OWNER_ENV` = this
+pytest process's id, and after each test (:func:`_no_process_left_behind`) and at the end of the
+session every process still running that carries it, or descends from this process, is ended
+(SIGTERM to its process group, then SIGKILL): a test that fails half-way through its own teardown
+(issue 17: a lockstep test left its ``roll_autopilot`` running, reparented to init, 15 minutes
+later) cannot leave a node behind to disturb the next test.
+
 Tests marked ``exclusive`` measure wall-clock timing: ``make test`` runs them after the others, in
 one process; under a direct ``pytest -n`` they run with no other test of the run beside them (see
 :func:`pytest_runtest_protocol`).
@@ -73,6 +80,144 @@ def next_domain_id():
     return 1 + _BLOCK * DOMAIN_BLOCK + next(_domains) % DOMAIN_BLOCK
 
 
+#: Environment variable that marks a process as started by this test process (value: its pid).
+OWNER_ENV = "FLIGHT_STACK_TEST_OWNER"
+#: Seconds a leftover process gets after SIGTERM before SIGKILL.
+LEFTOVER_GRACE_S = 3.0
+# Inherited by every child, however the test starts it (its own environment dict copies this one);
+# each pytest process (an xdist worker too) marks its own children.
+os.environ[OWNER_ENV] = str(os.getpid())
+
+
+def _proc_table():
+    """{pid: (ppid, pgid)} of every process readable in /proc."""
+    table = {}
+    for entry in os.listdir("/proc"):
+        if not entry.isdigit():
+            continue
+        try:
+            with open(f"/proc/{entry}/stat", "rb") as fh:
+                stat = fh.read()
+        except OSError:
+            continue
+        # the command name may hold spaces and parentheses: the fields follow the last ')'
+        fields = stat[stat.rfind(b")") + 2 :].split()
+        if fields[0] != b"Z":  # a zombie is already dead (its parent reaps it)
+            table[int(entry)] = (int(fields[1]), int(fields[2]))
+    return table
+
+
+def _owned(pid):
+    try:
+        with open(f"/proc/{pid}/environ", "rb") as fh:
+            return f"{OWNER_ENV}={os.getpid()}".encode() in fh.read().split(b"\0")
+    except OSError:
+        return False
+
+
+def processes_of_this_run():
+    """Process ids of the live descendants of this process and of every process carrying this
+    process's :data:`OWNER_ENV` (reparented ones included), sorted."""
+    table = _proc_table()
+    me = os.getpid()
+    children = {}
+    for pid, (ppid, _) in table.items():
+        children.setdefault(ppid, []).append(pid)
+    found, todo = set(), list(children.get(me, ()))
+    while todo:
+        pid = todo.pop()
+        if pid not in found:
+            found.add(pid)
+            todo.extend(children.get(pid, ()))
+    found |= {pid for pid in table if pid != me and _owned(pid)}
+    return sorted(found)
+
+
+def end_processes(pids, grace_s=LEFTOVER_GRACE_S):
+    """SIGTERM to each process (to its whole group when it leads one, as a node started with
+    ``start_new_session`` does), SIGKILL to whatever is left after ``grace_s``; returns the
+    ``(pid, command line)`` of those that were running."""
+    import time
+
+    ended = []
+    for pid in pids:
+        try:
+            with open(f"/proc/{pid}/cmdline", "rb") as fh:
+                cmd = fh.read().replace(b"\0", b" ").decode(errors="replace").strip()
+        except OSError:
+            continue
+        ended.append((pid, cmd))
+        _signal(pid, signal.SIGTERM)
+    end = time.monotonic() + grace_s
+    while time.monotonic() < end and any(_alive(pid) for pid, _ in ended):
+        time.sleep(0.05)
+    for pid, _ in ended:
+        if _alive(pid):
+            _signal(pid, signal.SIGKILL)
+    return ended
+
+
+def _signal(pid, sig):
+    try:
+        if os.getpgid(pid) == pid and pid != os.getpgid(0):
+            os.killpg(pid, sig)
+        else:
+            os.kill(pid, sig)
+    except (ProcessLookupError, PermissionError):
+        pass
+
+
+def _alive(pid):
+    try:
+        with open(f"/proc/{pid}/stat", "rb") as fh:
+            stat = fh.read()
+    except OSError:
+        return False
+    if stat[stat.rfind(b")") + 2 :].split()[0] == b"Z":
+        try:
+            os.waitpid(pid, os.WNOHANG)  # our own child: reap it
+        except ChildProcessError:
+            pass
+        return False
+    return True
+
+
+@pytest.fixture(autouse=True)
+def _no_process_left_behind(request):
+    """After every test: end any process it started that is still running (module docstring),
+    and say so in a warning naming them."""
+    before = set(processes_of_this_run())
+    yield
+    left = [pid for pid in processes_of_this_run() if pid not in before]
+    if left:
+        ended = end_processes(left)
+        if ended:
+            request.node.warn(
+                pytest.PytestWarning(
+                    "processes still running after the test were ended: "
+                    + "; ".join(f"{pid} {cmd[:160]}" for pid, cmd in ended)
+                )
+            )
+
+
+def pytest_sessionfinish(session, exitstatus):
+    """The end of the session (also after Ctrl-C): nothing of this run keeps running.  Not in the
+    pytest-xdist controller, whose descendants are the workers (each cleans up its own)."""
+    controller = not hasattr(session.config, "workerinput") and (
+        session.config.pluginmanager.has_plugin("dsession")
+    )
+    if not controller:
+        end_processes(processes_of_this_run())
+
+
+def die_with_parent():
+    """``preexec_fn`` for a test's node process: it gets SIGTERM when the test process dies, even
+    by SIGKILL (prctl PR_SET_PDEATHSIG), when no teardown of ours can run."""
+    import ctypes
+
+    ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGTERM, 0, 0, 0)  # PR_SET_PDEATHSIG = 1
+
+
 def kill_hung(proc, grace_s=5.0):
     """End a subprocess that did not exit in time: SIGABRT first, so that Python's faulthandler
     (``PYTHONFAULTHANDLER=1`` in :func:`ros_env`) writes where every thread of it hangs into its
@@ -90,6 +235,7 @@ def kill_hung(proc, grace_s=5.0):
 def ros_env():
     """Environment for subprocess nodes: unique domain, localhost discovery, this venv on PATH."""
     env = dict(os.environ)
+    env[OWNER_ENV] = str(os.getpid())  # found and ended after the test (module docstring)
     env["ROS_DOMAIN_ID"] = str(next_domain_id())
     env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     env["PATH"] = f"{VENV_BIN}{os.pathsep}{env.get('PATH', '')}"

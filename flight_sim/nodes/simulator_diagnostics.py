@@ -5,14 +5,20 @@ simulation's lockstep, failsafe, timing and command-rejection state
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
+from flight_ros import ros_convert as rc
 
-def diagnostics_array(sim, run_control, vehicle, events, stamp):
-    """The simulator's ``/diagnostics`` message: lockstep (waiting, timed out, protocol errors,
-    halt), failsafe, timing (latency and tick statistics), rejected commands, and the last 20 of
-    ``events`` ((level, message) pairs raised since the previous publication; the caller clears
-    them) at ``stamp``."""
+
+def diagnostics_array(
+    sim, run_control, vehicle, events, stamp_ns, senders=None, domain_warning=None
+):
+    """The simulator's ``/diagnostics`` message: lockstep (waiting, timed out, rejoins, protocol
+    errors, halt, the participants' senders), failsafe, timing (latency and tick statistics),
+    rejected commands, another /clock source in the domain (``domain_warning``), and the last 20
+    of ``events`` ((level, message) pairs raised since the previous publication; the caller
+    clears them), stamped ``stamp_ns`` [ns of sim time, as the controllers stamp theirs].
+    ``senders``: a :class:`flight_sim.commands.SenderLog`."""
     arr = DiagnosticArray()
-    arr.header.stamp = stamp
+    rc.set_stamp(arr.header.stamp, stamp_ns)
 
     def status(name, level, message, values):
         s = DiagnosticStatus(
@@ -39,6 +45,11 @@ def diagnostics_array(sim, run_control, vehicle, events, stamp):
         ("timed_out", ",".join(late)),
     ]
     lock_values += [(f"timeouts.{n}", c) for n, c in sorted(b.timeout_counts.items())]
+    lock_values += [(f"rejoins.{n}", c) for n, c in sorted(b.rejoin_counts.items())]
+    if senders is not None:
+        lock_values += [(f"sender.{n}", g or "-") for n, g in sorted(senders.gid.items())]
+        lock_values += [(f"sender_changes.{n}", c) for n, c in sorted(senders.changes.items())]
+        lock_values += [(f"lost.{n}", c) for n, c in sorted(senders.lost.items())]
     lock_values += [(f"protocol_errors.{n}", c) for n, c in sorted(b.protocol_errors.items())]
     arr.status.append(status("lockstep", lvl, msg, lock_values))
     fs = sim.failsafe_channels
@@ -75,6 +86,14 @@ def diagnostics_array(sim, run_control, vehicle, events, stamp):
             DiagnosticStatus.WARN if rej else DiagnosticStatus.OK,
             "rejected commands" if rej else "no rejected commands",
             [(f"{src or '?'}.{reason}", n) for (src, reason), n in rej],
+        )
+    )
+    arr.status.append(
+        status(
+            "domain",
+            DiagnosticStatus.ERROR if domain_warning else DiagnosticStatus.OK,
+            domain_warning or "no other /clock source in this domain",
+            [],
         )
     )
     for level, message in events[-20:]:

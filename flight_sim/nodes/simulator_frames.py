@@ -12,6 +12,7 @@ from sensor_msgs.msg import Imu, JointState
 
 from flight_ros import cdr_joint_state as cdr
 from flight_ros import ros_convert as rc
+from flight_sim.nodes.simulator_domain import ClockRecord
 
 #: QoS of the state topics and of actuator_cmd: reliable (lockstep must not lose a frame),
 #: volatile.
@@ -38,6 +39,8 @@ class FramePublisher:
 
     def __init__(self, node, input_names, extra_state_names):
         self.pub_clock = node.create_publisher(Clock, "/clock", CLOCK_QOS)
+        # our /clock samples, to tell them from another publisher's (simulator_domain.py)
+        self.clock_record = ClockRecord()
         self.pub_odom = node.create_publisher(Odometry, "odom", STATE_QOS)
         self.pub_imu = node.create_publisher(Imu, "imu", STATE_QOS)
         self.pub_euler = node.create_publisher(Vector3Stamped, "aero/euler_ned", STATE_QOS)
@@ -84,7 +87,9 @@ class FramePublisher:
         t_ns = sim.t_ns
         x = sim.x
         rc.set_stamp(self.m_clock.clock, t_ns)
+        before = time.time_ns()
         self.pub_clock.publish(self.m_clock)
+        self.clock_record.note(t_ns, before, time.time_ns())
         out = outputs()
         state = self._state_template.serialize(t_ns, rc.aero_state_values(x, out, sim.u_applied))
         wall = time.monotonic()

@@ -32,16 +32,16 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
-from rclpy.serialization import deserialize_message
-from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-from flight_ros import cdr_joint_state as cdr
 from flight_ros import ros_convert as rc
 from flight_ros.log_limit import LogRateLimiter
+from flight_ros.node_shutdown import construct_node
 from flight_sim import commands, simulator_declarations
+from flight_sim.nodes import simulator_domain
 from flight_sim.nodes.simulator_diagnostics import diagnostics_array
 from flight_sim.nodes.simulator_frames import STATE_QOS, FramePublisher
+from flight_sim.nodes.simulator_intake import CommandIntake
 from flight_sim.nodes.simulator_parameters import (
     declare_simulator_parameters,
     settings_from_parameters,
@@ -53,6 +53,9 @@ DIAG_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE
 )
 
+#: QoS of the actuator_cmd subscriptions: the state topics' (reliable, volatile, KEEP_LAST 20);
+#: each participant has a queue of its own (simulator_intake.py).
+CMD_QOS = STATE_QOS
 REPUBLISH_PERIOD_S = 0.25
 WATCHDOG_PERIOD_S = 0.02
 DIAG_PERIOD_S = 0.5
@@ -79,10 +82,16 @@ class SimulatorNode(Node):
         self.frames = FramePublisher(self, self.sim.input_names, self.built.extra_state_names)
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", DIAG_QOS)
         # raw: the commands are read from their CDR bytes (flight_ros.cdr_joint_state), rclpy's
-        # deserializer is the fallback for anything unusual
-        self.sub_cmd = self.create_subscription(
-            JointState, "actuator_cmd", self._on_command_raw, STATE_QOS, raw=True
-        )
+        # deserializer is the fallback for anything unusual; one queue per participant,
+        # admission, draining and the sender check: simulator_intake.py
+        self.intake = CommandIntake(self)
+        self.cmd_subs, shared_why = self.intake.subscribe(CMD_QOS)
+        self.sub_cmd = self.cmd_subs[-1]  # everything that is no participant's answer
+        if shared_why:
+            self.get_logger().warning(
+                "actuator_cmd: one queue shared by every sender (a flood can push a "
+                f"participant's answers out of it): content filters unavailable: {shared_why}"
+            )
         self.create_service(Trigger, "~/reset", self._on_reset)
         self.create_service(Trigger, "~/retrim", self._on_retrim)
 
@@ -90,6 +99,11 @@ class SimulatorNode(Node):
         self._future_reported = {}  # source -> wall time of its last "stamped in the future" event
         self._rejection_log = LogRateLimiter()
         self._last_failsafe = ()
+        self.exit_code = 0  # 2 once the node refused to run on (simulator_domain.py)
+        self.domain_warning = None  # another /clock source listed in the graph (diagnostics)
+        self.domain = simulator_domain.DomainWatch(
+            self, self.frames.clock_record, self.frames.pub_odom.topic_name
+        )
         self._last_publish_wall = 0.0
         self.publish_frame()
         self.sim.barrier.frame_open_wall_s = time.monotonic()
@@ -102,6 +116,7 @@ class SimulatorNode(Node):
                 self.sim.frame_ns / NS_PER_S, self._on_realtime_tick
             )
         self.create_timer(DIAG_PERIOD_S, self.publish_diagnostics)
+        self.create_timer(simulator_domain.CHECK_PERIOD_S, self._on_domain_check)
         self.get_logger().info(
             f"vehicle {self.settings.vehicle}, {self.sim.mode}, dt {self.sim.dt_s:g} s, frame "
             f"{self.sim.frame_ns * 1e-9:g} s, "
@@ -113,7 +128,7 @@ class SimulatorNode(Node):
         of :func:`flight_ros.spin.spin_fast` (timers and services every 20 ms; real time paced by
         :meth:`fast_pacer`).  Free run keeps the normal executor (its timer is the clock)."""
         if self.sim.mode == "realtime" or self.sim.barrier.participants:
-            return (self.sub_cmd,)
+            return self.cmd_subs  # the participants' queues first
         return ()
 
     def fast_pacer(self):
@@ -125,6 +140,12 @@ class SimulatorNode(Node):
             return None
         self._rt_timer.cancel()
         return _RealtimePacer(self)
+
+    def destroy_node(self):
+        domain = getattr(self, "domain", None)  # absent if the constructor failed before it
+        if domain is not None:
+            domain.destroy()
+        return super().destroy_node()
 
     # ------------------------------------------------------------------ parameters
     def _on_set_parameters(self, params):
@@ -157,8 +178,10 @@ class SimulatorNode(Node):
         self._events.append((level, message))
         if level == DiagnosticStatus.OK:
             self.get_logger().info(message)
-        else:
+        elif level == DiagnosticStatus.WARN:
             self.get_logger().warning(message)
+        else:
+            self.get_logger().error(message)
 
     def publish_diagnostics(self):
         try:
@@ -167,51 +190,28 @@ class SimulatorNode(Node):
             self.get_logger().error(f"diagnostics: {exc}")
 
     def _diagnostics(self):
+        # stamped with sim time (the controllers stamp theirs with /clock too: one time base on
+        # the topic, and a bag orders them by it); issue 17
         arr = diagnostics_array(
             self.sim,
             self.run_control,
             self.settings.vehicle,
             self._events,
-            self.get_clock().now().to_msg(),
+            self.sim.t_ns,
+            senders=self.intake.senders,
+            domain_warning=self.domain_warning,
         )
         self._events.clear()
         return arr
 
     # ------------------------------------------------------------------ commands and stepping
-    def _on_command_raw(self, data):
-        """``actuator_cmd`` as CDR bytes: the fields straight from the bytes, else rclpy's
-        deserializer."""
-        try:
-            fields = cdr.parse(data)
-            if fields is not None:
-                t_ns, source, names, values = fields[:4]
-            else:
-                try:
-                    msg = deserialize_message(data, JointState)
-                except Exception as exc:
-                    self.sim.reject("?", commands.UNKNOWN_CHANNEL)
-                    self._log_rejection(
-                        "undecodable",
-                        f"actuator_cmd: a sample that is not a JointState refused: {exc}",
-                    )
-                    return
-                t_ns, source, names, values = (
-                    rc.stamp_to_ns(msg.header.stamp),
-                    msg.header.frame_id,
-                    list(msg.name),
-                    list(msg.position),
-                )
-            self._on_command(source, names, values, t_ns)
-        except Exception as exc:  # a node never dies from a message
-            self.get_logger().error(f"actuator_cmd handling failed: {type(exc).__name__}: {exc}")
-
-    def _on_command(self, source, names, values, stamp_ns):
-        """One command: ``source`` = header.frame_id, channel ``names`` with ``values`` (position),
-        stamp [ns]."""
+    def on_command(self, source, names, values, stamp_ns):
+        """One command (from :class:`~flight_sim.nodes.simulator_intake.CommandIntake`):
+        ``source`` = header.frame_id, channel ``names`` with ``values`` (position), stamp [ns]."""
         try:
             if len(values) != len(names):
                 self.sim.reject(source, commands.UNKNOWN_CHANNEL)
-                self._log_rejection(
+                self.log_rejection(
                     "malformed",
                     f"actuator_cmd from {source[:64]!r} refused: JointState has "
                     f"{len(names)} names but {len(values)} positions",
@@ -233,17 +233,95 @@ class SimulatorNode(Node):
                         f"{count} so far",
                     )
             elif result in (commands.UNKNOWN_CHANNEL, commands.NOT_FINITE):
-                self._log_rejection(
+                self.log_rejection(
                     result,
                     f"actuator_cmd from {source[:64]!r} refused ({result}): names {names[:8]}; "
                     f"known: {', '.join(self.sim.input_names)}",
                 )
+            elif result == commands.DUPLICATE_CHANNEL:
+                self.log_rejection(
+                    result,
+                    f"actuator_cmd from {source[:64]!r} refused: a channel named twice in one "
+                    f"command ({', '.join(n[:32] for n in names[:8])}); which value was meant "
+                    "is unknown",
+                )
+            self._report_rejoined()
             if self.sim.mode == "lockstep":
                 self._advance_while_complete()
         except Exception as exc:  # a node never dies from a message
             self.get_logger().error(f"actuator_cmd handling failed: {type(exc).__name__}: {exc}")
 
-    def _log_rejection(self, cause, text, period_s=2.0):
+    def _report_rejoined(self):
+        """Participants back in the barrier (:attr:`LockstepBarrier.rejoined`): log,
+        /diagnostics."""
+        rejoined = self.sim.barrier.rejoined
+        if rejoined:
+            for name, stamp_ns in rejoined:
+                self._event(
+                    DiagnosticStatus.OK,
+                    f"lockstep: {name} answered again (stamp {stamp_ns * 1e-9:.6f} s); awaited "
+                    f"again from frame {self.sim.frame_index} (t = {self.sim.t_s:.6f} s) on",
+                )
+            rejoined.clear()
+            self.publish_diagnostics()
+
+    def report_sender_change(self, name, how):
+        """Another writer answers as participant ``name`` (or it restarted): log and /diagnostics,
+        at most once per 2 s per name, with the publishers of actuator_cmd the graph lists."""
+        count = self._rejection_log.admit(("sender", name), 2.0)
+        if count is None:
+            return
+        try:
+            pubs = ", ".join(
+                f"{i.node_namespace.rstrip('/')}/{i.node_name} (gid {_gid_hex(i.endpoint_gid)})"
+                for i in self.get_publishers_info_by_topic(self.sub_cmd.topic_name)
+            )
+        except Exception as exc:  # the report must not fail on a graph query
+            pubs = f"? ({exc})"
+        self._event(
+            DiagnosticStatus.WARN,
+            f"actuator_cmd: the sender answering as {name!r} changed ({how}): another "
+            f"publisher uses this name, or the participant restarted [{count} such samples since "
+            f"the last report]; publishers of actuator_cmd: {pubs}",
+        )
+
+    def _on_domain_check(self):
+        """One simulator per domain (simulator_domain.py): warn while the graph lists another
+        /clock source, refuse to run on once another writer's /clock samples arrive; also the
+        participants' publisher GIDs."""
+        try:
+            warning, refusal = self.domain.check()
+            self.domain_warning = warning
+            if self.domain.warning_is_new(warning):
+                self._event(DiagnosticStatus.ERROR, warning)
+                self.publish_diagnostics()
+            self._note_sender_gids()
+            if refusal and self.exit_code == 0:
+                self.exit_code = simulator_domain.EXIT_REFUSED
+                self.run_control.halted = refusal
+                self._event(DiagnosticStatus.ERROR, refusal)
+                self.publish_diagnostics()
+                self.context.try_shutdown()  # ends the spin; main() returns exit_code
+        except Exception as exc:
+            self.get_logger().error(f"domain check failed: {type(exc).__name__}: {exc}")
+
+    def _note_sender_gids(self):
+        """The graph's publisher GID for each participant's node name (SenderLog.note_gid); a new
+        GID under a name is reported as a change of sender."""
+        senders = self.intake.senders
+        if not senders.gid:
+            return
+        found = {}
+        for i in self.get_publishers_info_by_topic(self.sub_cmd.topic_name):
+            if i.node_name in senders.gid:
+                found.setdefault(i.node_name, []).append(_gid_hex(i.endpoint_gid))
+        for name, gids in found.items():
+            gid = ",".join(sorted(gids))
+            previous = senders.note_gid(name, gid)
+            if previous is not None:
+                self.report_sender_change(name, f"publisher GID {previous} -> {gid}")
+
+    def log_rejection(self, cause, text, period_s=2.0):
         """Log a refused command at most once per ``period_s`` per cause, with the count since the
         last line (:class:`flight_ros.log_limit.LogRateLimiter`)."""
         count = self._rejection_log.admit(cause, period_s)
@@ -255,8 +333,7 @@ class SimulatorNode(Node):
         """The run halted (:class:`~flight_sim.run_control.RunControl`): log, /diagnostics (every
         publication, until ~/reset or ~/retrim)."""
         if message:
-            self.get_logger().error(message)
-            self._event(DiagnosticStatus.ERROR, message)
+            self._event(DiagnosticStatus.ERROR, message)  # logged there
             self.publish_diagnostics()
 
     def _report_finished(self, message):
@@ -337,7 +414,8 @@ class SimulatorNode(Node):
                     return
                 self._advance_one()
         except Exception as exc:
-            self.get_logger().error(f"free run failed: {type(exc).__name__}: {exc}")
+            if self.context.ok():  # not the context shut down by SIGINT between two frames
+                self.get_logger().error(f"free run failed: {type(exc).__name__}: {exc}")
 
     def _on_realtime_tick(self):
         try:
@@ -399,6 +477,10 @@ class SimulatorNode(Node):
         return response
 
 
+def _gid_hex(gid):
+    return bytes(gid).hex() if gid is not None else "?"
+
+
 class _RealtimePacer:
     """Deadlines of the real-time frame loop for :func:`flight_ros.spin.spin_fast`."""
 
@@ -413,8 +495,16 @@ class _RealtimePacer:
 
 
 def main(args=None):
-    """Console script ``simulator``."""
-    return rc.run_node(SimulatorNode, args, "simulator")
+    """Console script ``simulator``: 0 after SIGINT/SIGTERM, 2 if it cannot start or refused to
+    run on beside another simulator (simulator_domain.py)."""
+    made = []
+
+    def factory():
+        made.append(construct_node(SimulatorNode))
+        return made[-1]
+
+    code = rc.run_node(factory, args, "simulator")
+    return code or (made[0].exit_code if made else 0)
 
 
 if __name__ == "__main__":

@@ -92,7 +92,17 @@ class AutoProbe(Probe):
 def _start_all(env, tmp_path, with_roll=True):
     sim = start(
         "simulator",
-        ["-p", "vehicle:=b747_cruise", "-p", PARTICIPANTS, "-p", "lockstep_timeout_s:=20.0"],
+        [
+            "-p",
+            "vehicle:=b747_cruise",
+            "-p",
+            PARTICIPANTS,
+            # generous: a participant that times out under load makes the two runs differ
+            "-p",
+            "lockstep_timeout_s:=30.0",
+            "-p",
+            f"startup_timeout_s:={START_TIMEOUT_S}",
+        ],
         env,
         tmp_path,
     )
@@ -117,11 +127,13 @@ def test_fresh_runs_are_identical_decimation_holds_and_a_user_roll_controller_pl
 ):
     frames = 150
     runs = []
-    for run in range(2):
-        sim, ctls = _start_all(probe_env, tmp_path)
-        probe = AutoProbe(probe_env, stop_ns=(frames - 1) * FRAME_NS)
-        probe.required0 = {"pitch_hold", "yaw_damper", "roll_autopilot"}
-        try:
+    procs, probe = [], None  # what is running, stopped in the finally below whatever fails
+    try:
+        for run in range(2):
+            sim, ctls = _start_all(probe_env, tmp_path)
+            procs = [*ctls, sim]
+            probe = AutoProbe(probe_env, stop_ns=(frames - 1) * FRAME_NS)
+            probe.required0 = {"pitch_hold", "yaw_damper", "roll_autopilot"}
             runs.append(_fly(probe, frames, f"run {run}: {frames} frames"))
             # the simulator had every answer to frame frames-2 before publishing frames-1; this
             # probe may receive the last of them a little later
@@ -150,12 +162,11 @@ def test_fresh_runs_are_identical_decimation_holds_and_a_user_roll_controller_pl
             )
             if run == 1:
                 break  # keep these processes for the user-controller part
-        finally:
-            if run == 0:
-                probe.close()
-                codes = stop([*ctls, sim])
-                assert codes == [0] * len(codes), [log_text(p) for p in (*ctls, sim)]
-    try:
+            probe.close()
+            probe = None
+            codes, stopped, procs = stop(procs), procs, []
+            assert codes == [0] * len(codes), [log_text(p) for p in stopped]
+
         # 1. bit-identical state sequences from fresh processes
         np.testing.assert_array_equal(runs[0], runs[1])
         assert (
@@ -171,6 +182,7 @@ def test_fresh_runs_are_identical_decimation_holds_and_a_user_roll_controller_pl
         # 3. the user's controller replaces roll_autopilot: stop it, reset, answer as
         #    'roll_autopilot'
         roll = ctls[-1]
+        procs.remove(roll)
         assert stop([roll]) == [0], log_text(roll)
         probe.user_roll = True
         probe.required0 = {"pitch_hold", "yaw_damper"}
@@ -184,7 +196,11 @@ def test_fresh_runs_are_identical_decimation_holds_and_a_user_roll_controller_pl
         assert np.max(phi) < BANK_RAD * 1.10  # overshoot < 10 % (issue 5)
         lock, _ = probe.diag_values("simulator: lockstep")
         assert lock is not None and lock.get("timed_out") == "", lock  # nobody timed out
-    finally:
         probe.close()
-        codes = stop([*ctls[:-1], sim], signal.SIGTERM)
-    assert codes == [0] * len(codes), [log_text(p) for p in (*ctls[:-1], sim)]
+        probe = None
+        codes, stopped, procs = stop(procs, signal.SIGTERM), procs, []
+        assert codes == [0] * len(codes), [log_text(p) for p in stopped]
+    finally:
+        if probe is not None:
+            probe.close()
+        stop(procs, signal.SIGTERM)  # only after a failure: nothing is left running

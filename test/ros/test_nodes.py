@@ -33,7 +33,7 @@ from sensor_msgs.msg import Imu, JointState  # noqa: E402 (after importorskip)
 from std_msgs.msg import Float64  # noqa: E402 (after importorskip)
 from std_srvs.srv import SetBool, Trigger  # noqa: E402 (after importorskip)
 
-from conftest import kill_hung  # noqa: E402 (after importorskip)
+from conftest import die_with_parent, kill_hung  # noqa: E402 (after importorskip)
 
 VENV_BIN = Path(sys.executable).parent
 FRAME_NS = 10_000_000  # 100 Hz frames in every test here
@@ -72,7 +72,9 @@ class Probe:
             ),
             rel,
         )
-        n.create_subscription(JointState, "actuator_cmd", self.cmds.append, rel)
+        # deep: every command is counted by some tests, and this process may lag under load
+        deep = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+        n.create_subscription(JointState, "actuator_cmd", self.cmds.append, deep)
         n.create_subscription(Clock, "/clock", lambda m: self.clock.append(stamp_ns(m.clock)), 10)
         n.create_subscription(DiagnosticArray, "/diagnostics", self.diag.append, 50)
         self.pub_cmd = n.create_publisher(JointState, "actuator_cmd", rel)
@@ -161,12 +163,15 @@ class Probe:
 
 def start(exe, ros_args, env, log_dir):
     log = open(Path(log_dir) / f"{exe}_{len(list(Path(log_dir).iterdir()))}.log", "w")
+    # its own process group (the teardown in conftest ends the group), and it dies with us
     proc = subprocess.Popen(
         [str(VENV_BIN / exe), "--ros-args", *ros_args],
         env=env,
         stdout=log,
         stderr=subprocess.STDOUT,
         text=True,
+        start_new_session=True,
+        preexec_fn=die_with_parent,
     )
     proc.log_path = log.name
     return proc

@@ -14,7 +14,16 @@ import numpy as np
 import pytest
 
 from flight_sim import rigid_body
-from flight_sim.commands import ACCEPTED, FUTURE, NOT_FINITE, STALE, UNKNOWN_CHANNEL
+from flight_sim.commands import (
+    ACCEPTED,
+    DUPLICATE_CHANNEL,
+    FUTURE,
+    NOT_FINITE,
+    STALE,
+    UNKNOWN_CHANNEL,
+    Admission,
+    SenderLog,
+)
 from flight_sim.constants import G0_MPS2
 from flight_sim.initial_condition import InitialCondition
 from flight_sim.integrate import RK4
@@ -289,3 +298,77 @@ def test_rolling_stats_percentiles_past_the_exact_buffer_within_the_stated_resol
         assert stats.percentile(pct) == pytest.approx(np.percentile(samples, pct), rel=0.0026)
     stats.reset()
     assert stats.count == 0 and math.isnan(stats.percentile(50))
+
+
+def test_timed_out_participant_rejoins_on_a_stale_answer_when_nothing_else_paces():
+    """Issue 18: with the only participant timed out, frames run free, so every answer it sends
+    after it wakes up is stale by the time it arrives; the first of them (stamped at or after the
+    frame it timed out on) puts it back in the barrier, and the run waits for it again."""
+    frame = 10_000_000
+    sim = _sim(participants=parse_participants(["pitch"], frame))
+    for k in range(3):
+        assert sim.command("pitch", [], [], k * frame) == ACCEPTED
+        sim.advance_frame(wall_s=100.0)
+    assert sim.barrier.expire(101.0, 1.0) == ("pitch",)  # silent at frame 3
+    for _ in range(50):  # nothing paces the run now
+        assert sim.can_advance()
+        sim.advance_frame(wall_s=101.0)
+    assert sim.barrier.timed_out == {"pitch"}
+    # an answer older than the frame it timed out on (under way before it stalled) does not count
+    assert sim.command("pitch", [], [], 2 * frame) == STALE
+    assert sim.barrier.timed_out == {"pitch"} and sim.can_advance()
+    assert sim.command("pitch", [], [], 7 * frame) == STALE  # woken, answering its backlog
+    assert sim.barrier.timed_out == set() and sim.barrier.rejoined == [("pitch", 7 * frame)]
+    assert sim.barrier.rejoin_counts == {"pitch": 1}
+    assert not sim.can_advance() and sim.barrier.waiting == ("pitch",)  # awaited again, now
+    assert sim.command("pitch", [], [], 8 * frame) == STALE  # the rest of its backlog
+    assert sim.command("pitch", [], [], sim.t_ns) == ACCEPTED  # the current frame
+    assert sim.can_advance()
+    sim.advance_frame(wall_s=102.0)
+    assert sim.barrier.waiting == ("pitch",) and sim.barrier.rejoin_counts == {"pitch": 1}
+
+
+def test_timed_out_decimated_participant_is_awaited_from_its_next_due_frame():
+    frame = 10_000_000
+    sim = _sim(participants=parse_participants(["fast", "slow@50"], frame))
+    sim.barrier.open(0, 0, wall_s=100.0)
+    sim.command("fast", [], [], 0)
+    assert sim.barrier.expire(101.0, 1.0) == ("slow",)
+    sim.advance_frame(wall_s=101.0)  # frame 1: slow not due
+    assert sim.command("slow", [], [], 0) == STALE  # alive again
+    assert sim.barrier.waiting == ("fast",)  # not due at frame 1
+    sim.command("fast", [], [], frame)
+    sim.advance_frame(wall_s=101.0)  # frame 2
+    assert sim.barrier.waiting == ("fast", "slow")
+
+
+def test_a_channel_named_twice_refuses_the_whole_command():
+    sim = _sim()
+    assert sim.command("ctl", ["thrust", "thrust"], [1.0, 2.0], 0) == DUPLICATE_CHANNEL
+    assert sim.channels[0].stamp_ns == -1  # nothing applied, neither value wins
+    assert sim.rejections[("ctl", DUPLICATE_CHANNEL)] == 1
+    assert sim.command("ctl", ["thrust"], [2.0], 0) == ACCEPTED
+
+
+def test_admission_budget_per_sender_and_frame_but_never_for_an_awaited_answer():
+    adm = Admission()
+    assert all(adm.admit("flood", 0, False) for _ in range(Admission.MAX_PER_FRAME))
+    assert not adm.admit("flood", 0, False)  # over its budget in this frame
+    assert adm.admit("pilot", 0, False)  # another sender has its own budget
+    assert all(adm.admit("flood", 0, True) for _ in range(100))  # awaited answers always pass
+    assert adm.admit("flood", 1, False)  # a new frame, a new budget
+    for k in range(Admission.MAX_SOURCES):
+        assert adm.admit(f"s{k}", 2, False)
+    assert not adm.admit("one_more", 2, False)  # bounded number of senders per frame
+    assert adm.admit("s0", 2, False)  # a sender already counted keeps its budget
+
+
+def test_sender_log_reports_a_second_writer_under_one_name():
+    log = SenderLog(n for n in ["pitch"])  # any iterable
+    assert [log.note("pitch", s) for s in (1, 2, 3)] == [None, None, None]
+    assert log.note("pitch", 1) == 3  # another writer's numbering (or a restart)
+    assert log.changes == {"pitch": 1} and log.lost == {"pitch": 0}
+    assert log.note("pitch", 5) is None and log.lost == {"pitch": 3}  # 2, 3, 4 never arrived
+    assert log.note("other", 1) is None and log.note("pitch", None) is None
+    assert log.note_gid("pitch", "aa") is None and log.note_gid("pitch", "aa") is None
+    assert log.note_gid("pitch", "bb") == "aa" and log.changes == {"pitch": 2}
