@@ -85,7 +85,7 @@ class ClockRecord:
         )
 
 
-def _clock_ns(data):
+def clock_ns(data):
     """The value [ns] of a serialized rosgraph_msgs/Clock (CDR: 4-byte encapsulation, int32 sec,
     uint32 nanosec), or None."""
     if len(data) < 12 or data[0:2] not in (b"\x00\x01", b"\x00\x00"):
@@ -160,7 +160,7 @@ class DomainWatch:
                 data, info = taken
                 ours = self.record.is_ours(
                     info.get("publication_sequence_number"),
-                    _clock_ns(data),
+                    clock_ns(data),
                     info.get("source_timestamp"),
                 )
                 if ours is False:
