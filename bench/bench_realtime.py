@@ -26,6 +26,9 @@ from _procs import stop_processes
 from flight_ros.ros_convert import realtime_priority_allowed
 
 BIN = Path(sys.executable).parent
+#: The goals of issue 17 (docs/topics.md, "Real-time mode").
+GOAL_P99_MS = 2.0
+GOAL_MISSED_PCT = 0.1
 
 
 def main(argv=None):
@@ -129,6 +132,14 @@ def measure(seconds, priority, suffix):
         print(
             f"BENCH realtime_missed_ticks{suffix} "
             f"ours={100.0 * missed / max(1, ticks + missed):.3f} unit=%"
+        )
+        p99 = float(timing["latency_p99_ms"])
+        missed_pct = 100.0 * missed / max(1, ticks + missed)
+        met = p99 <= GOAL_P99_MS and missed_pct <= GOAL_MISSED_PCT
+        print(
+            f"# goal p99 <= {GOAL_P99_MS:g} ms and <= {GOAL_MISSED_PCT:g} % missed ticks: "
+            + ("met" if met else "NOT met")
+            + ("" if met or priority else " (on a loaded machine it takes realtime_priority:=10)")
         )
         print(
             f"# SCHED_FIFO {priority or 'off'}, window {seconds:g} s, ticks {ticks}, missed "

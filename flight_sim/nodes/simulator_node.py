@@ -1,7 +1,8 @@
 """``simulator``: the vehicle simulation as a ROS 2 node (topics, QoS and protocol:
 docs/topics.md).
 Size: one node class whose callbacks share the simulation, pacer and failsafe state; parameters,
-frames and diagnostics are already in simulator_parameters / _frames / _diagnostics.py.
+frames, diagnostics, the command intake and the domain check are already in simulator_parameters /
+_frames / _diagnostics / _intake / _domain.py; what is left is their reporting.
 
 The physics, command hold, failsafe and lockstep bookkeeping live in
 :class:`flight_sim.simulation.Simulation`, the halt / stop / real-time catch-up rules in
@@ -14,7 +15,7 @@ reports:
   skipped); advance only when every due participant of ``lockstep_controllers`` has answered on
   ``actuator_cmd`` with ``header.stamp`` = t_k and ``header.frame_id`` = its name.  A participant
   silent for ``lockstep_timeout_s`` of wall time is reported by name (log + ``/diagnostics``) and
-  no longer waited for until it answers again.
+  no longer waited for until it answers again (a stale answer counts: :mod:`flight_sim.lockstep`).
 * realtime: frames on absolute wall-clock deadlines (:meth:`SimulatorNode.fast_pacer`, paced by
   ``spin_fast``; an rclpy timer at the frame rate with ``FLIGHT_STACK_FAST_SPIN=0``); commands are
   held; overruns, missed ticks and the state→command latency go to ``/diagnostics``.
