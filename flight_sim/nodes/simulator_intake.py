@@ -2,18 +2,27 @@
 sender, decoded, checked and handed to :meth:`SimulatorNode.on_command` (docs/topics.md,
 "Commands under load"; issue 18).
 
-* **One queue per participant**: a DDS reader's queue (KEEP_LAST) is shared by every writer of a
-  keyless topic, so a sender flooding ``actuator_cmd`` pushed the participants' answers out of it
-  before they were read (290,000 samples in 10 s cut lockstep from 390 to 21 frames/s in issue
+* **A queue of the participants' own**: a DDS reader's queue (KEEP_LAST) is shared by every writer
+  of a keyless topic, so a sender flooding ``actuator_cmd`` pushed the participants' answers out of
+  it before they were read (290,000 samples in 10 s cut lockstep from 390 to 21 frames/s in issue
   18), whatever the node did with what it read.  The simulator therefore reads ``actuator_cmd``
-  with one subscription per lockstep participant, each with the DDS content filter
-  ``header.frame_id = '<name>'``, and one for everything else (``header.frame_id <> ...``): Fast
-  DDS drops a sample that does not pass a reader's filter before it enters that reader's queue,
-  so no other sender can fill a participant's queue (a sender using the participant's own name
-  can; that is reported by the sender check below).  rclpy 7.1 (Jazzy) has no API for content
-  filters, so they are set through rcl's C API (``rcl_subscription_set_content_filter``) on the
-  subscription rclpy made (:func:`set_content_filter`); where that fails (another RMW without
-  content filters) the node falls back to one shared subscription and says so at start-up.
+  through two subscriptions with DDS content filters: ``header.frame_id = '<a>' OR
+  header.frame_id = '<b>' ...`` (the lockstep participants) and its negation (everyone else).
+  Fast DDS drops a sample that does not pass a reader's filter before it enters that reader's
+  queue (and a writer that knows the filter does not even send it), so no other sender can fill
+  the participants' queue.  Two filters, not one per participant: every filtered reader costs each
+  writer an evaluation of its filter per sample (publish and take of one command in one process:
+  ~50 µs of CPU with one plain reader, ~60 µs with one filtered reader beside it, ~110 µs with four
+  filtered readers; measured on the shared 2-core machine), so a sender using a participant's name
+  can still crowd the participants' queue; the sender check below reports it.  rclpy 7.1 (Jazzy)
+  has no API for content filters, so they are set through rcl's C API
+  (``rcl_subscription_set_content_filter``) on the subscriptions rclpy made
+  (:func:`set_content_filter`); where that fails (another RMW without content filters) the node
+  falls back to one shared subscription and says so at start-up.  The queues are the node's; the
+  transport below them is not: a flood over Fast DDS's shared memory fills the simulator's
+  shared-memory port too, and the answers dropped there (2 and 0 in 5 s in two runs of
+  test_lockstep_recovery.py) are recovered when the simulator re-offers the waiting frame (every
+  0.25 s).
 * **Draining**: each wake-up takes every sample a reader holds (up to :data:`DRAIN_LIMIT`), not
   one.
 * **Per-sender admission** (:class:`flight_sim.commands.Admission`): the stamp and the sender are
@@ -109,14 +118,16 @@ def set_content_filter(sub, expression, parameters):
 
 class _Reader:
     """Callback of one actuator_cmd subscription: hands its samples to the intake with the
-    subscription to drain."""
+    subscription to drain; ``skip`` = the participant names whose samples another subscription
+    serves."""
 
-    def __init__(self, intake):
+    def __init__(self, intake, skip=frozenset()):
         self.intake = intake
+        self.skip = skip
         self.sub = None
 
     def __call__(self, data, info):
-        self.intake.on_sample(self.sub, data, info)
+        self.intake.on_sample(self, data, info)
 
 
 class CommandIntake:
@@ -128,14 +139,14 @@ class CommandIntake:
         self.senders = commands.SenderLog(p.name for p in node.sim.barrier.participants)
 
     def subscribe(self, qos):
-        """The actuator_cmd subscriptions of the module docstring (one per participant, then the
-        rest), or one shared subscription if content filters cannot be set; returns
-        ``(subscriptions, problem)``, ``problem`` None or why the queues are shared."""
+        """The actuator_cmd subscriptions of the module docstring (the participants' queue, then
+        the rest), or one shared subscription if the content filter cannot be set; returns
+        ``(subscriptions, problem)``, ``problem`` None or why the queue is shared."""
         node = self.node
         names = [p.name for p in node.sim.barrier.participants]
 
-        def make():
-            reader = _Reader(self)
+        def make(skip=frozenset()):
+            reader = _Reader(self, skip)
             reader.sub = node.create_subscription(
                 JointState, "actuator_cmd", reader, qos, raw=True
             )
@@ -146,43 +157,47 @@ class CommandIntake:
         if any("'" in n for n in names):
             problem = "a participant name holds a quote (no content filter can name it)"
         else:
-            subs, problem = [], None
-            for name in names:
-                subs.append(make())
-                problem = problem or set_content_filter(
-                    subs[-1], "header.frame_id = %0", [f"'{name}'"]
-                )
-            subs.append(make())
+            answers = make()
+            problem = set_content_filter(
+                answers,
+                " OR ".join(f"header.frame_id = %{i}" for i in range(len(names))),
+                [f"'{n}'" for n in names],
+            )
+            rest = make(frozenset(names))
             problem = problem or set_content_filter(
-                subs[-1],
+                rest,
                 " AND ".join(f"header.frame_id <> %{i}" for i in range(len(names))),
                 [f"'{n}'" for n in names],
             )
             if problem is None:
-                return tuple(subs), None
-            for sub in subs:
-                node.destroy_subscription(sub)
+                return (answers, rest), None
+            node.destroy_subscription(answers)
+            node.destroy_subscription(rest)
         return (make(),), problem
 
-    def on_sample(self, sub, data, info=None):
-        """Subscription callback: this sample, then whatever else ``sub``'s reader holds."""
-        self.sample(data, info)
-        handle = sub.handle
+    def on_sample(self, reader, data, info=None):
+        """Subscription callback: this sample, then whatever else the reader holds."""
+        skip = reader.skip
+        self.sample(data, info, skip)
+        handle = reader.sub.handle
         with handle:
             for _ in range(DRAIN_LIMIT):
                 taken = handle.take_message(JointState, True)
                 if taken is None:
                     break
-                self.sample(*taken)
+                self.sample(taken[0], taken[1], skip)
 
-    def sample(self, data, info=None):
-        """One serialized sample with its MessageInfo (dict, may be None)."""
+    def sample(self, data, info=None, skip=frozenset()):
+        """One serialized sample with its MessageInfo (dict, may be None); a sample of a sender
+        in ``skip`` is left to the subscription that serves it."""
         node = self.node
         try:
             sim = node.sim
             head = peek(data)
             if head is not None:
                 stamp_ns, source = head
+                if source in skip:
+                    return
                 barrier = sim.barrier
                 priority = stamp_ns == barrier.stamp_ns and barrier.awaited(source)
                 if not self.admission.admit(source, sim.frame_index, priority):
@@ -212,6 +227,8 @@ class CommandIntake:
                     list(msg.name),
                     list(msg.position),
                 )
+            if source in skip:  # a sample peek could not read: the same rule
+                return
             if info is not None:
                 previous = self.senders.note(source, info.get("publication_sequence_number"))
                 if previous is not None:

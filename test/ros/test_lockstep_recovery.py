@@ -13,10 +13,15 @@ out nothing else paces the run: frames then go as fast as the simulator can step
   the participant's answers were pushed out of the simulator's shared queue): not one answer of
   the participant is lost (``lost.pitch_hold`` = 0: the simulator counts the gaps in each
   participant's publication sequence numbers), it never times out, the run keeps stepping, and
-  the flood is refused per sender and counted (``flood.over_budget``).  The frame rates before and
-  during the flood are printed as a BENCH line; they are not asserted, because on the shared
-  2-core machine with the hog and the flooding process each taking a core they measure CPU
-  shares, not queues.
+  the flood is refused per sender and counted (``flood.over_budget``).  The flooding process uses
+  Fast DDS's UDP transport only (``FASTDDS_BUILTIN_TRANSPORTS=UDPv4``, as a flood from another
+  host or container would arrive), so that the test measures the simulator's queues: a flood over
+  shared memory also fills the simulator's shared-memory port, which no queue of the node can
+  prevent (2 and 0 answers lost in 5 s in two runs, recovered by the simulator's re-offer;
+  docs/topics.md).  With one shared queue this test lost 6 and 13 answers in two runs (lockstep
+  768 -> 51 frames/s).  The frame rates before and during the flood are printed as a BENCH line,
+  not asserted: with the hog and the flooding process taking a core each on the shared 2-core
+  machine they measure CPU shares.
 
 The observer is this test process (``test_nodes.Probe`` in the first test; in the flood test a
 node that reads ``/diagnostics`` only, so that it does not spend a core decoding the flood).
@@ -226,7 +231,7 @@ def test_a_flood_of_commands_does_not_starve_the_participant(probe_env, tmp_path
         assert diag.last()["lost.pitch_hold"] == "0", diag.last()
         flood = subprocess.Popen(
             [sys.executable, "-c", FLOOD, "12"],
-            env=probe_env,
+            env=dict(probe_env, FASTDDS_BUILTIN_TRANSPORTS="UDPv4"),
             stdout=subprocess.PIPE,
             stderr=subprocess.STDOUT,
             text=True,
