@@ -174,7 +174,10 @@ class DomainWatch:
             return None, self.refused
         self.others = self.graph_others()
         self.foreign += self.take_foreign()
-        domain = os.environ.get("ROS_DOMAIN_ID", "0")
+        try:
+            domain = str(self.node.context.get_domain_id())
+        except Exception:  # the message must not fail on it
+            domain = os.environ.get("ROS_DOMAIN_ID", "0")
         warning = None
         if self.others:
             warning = (
