@@ -55,7 +55,7 @@ DIAG_QOS = QoSProfile(
 )
 
 #: QoS of the actuator_cmd subscriptions: the state topics' (reliable, volatile, KEEP_LAST 20);
-#: each participant has a queue of its own (simulator_intake.py).
+#: the participants' answers have a queue of their own (simulator_intake.py).
 CMD_QOS = STATE_QOS
 REPUBLISH_PERIOD_S = 0.25
 WATCHDOG_PERIOD_S = 0.02
@@ -83,7 +83,7 @@ class SimulatorNode(Node):
         self.frames = FramePublisher(self, self.sim.input_names, self.built.extra_state_names)
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", DIAG_QOS)
         # raw: the commands are read from their CDR bytes (flight_ros.cdr_joint_state), rclpy's
-        # deserializer is the fallback for anything unusual; one queue per participant,
+        # deserializer is the fallback for anything unusual; the participants' own queue,
         # admission, draining and the sender check: simulator_intake.py
         self.intake = CommandIntake(self)
         self.cmd_subs, shared_why = self.intake.subscribe(CMD_QOS)
@@ -129,7 +129,7 @@ class SimulatorNode(Node):
         of :func:`flight_ros.spin.spin_fast` (timers and services every 20 ms; real time paced by
         :meth:`fast_pacer`).  Free run keeps the normal executor (its timer is the clock)."""
         if self.sim.mode == "realtime" or self.sim.barrier.participants:
-            return self.cmd_subs  # the participants' queues first
+            return self.cmd_subs  # the participants' queue first
         return ()
 
     def fast_pacer(self):
@@ -282,7 +282,7 @@ class SimulatorNode(Node):
         self._event(
             DiagnosticStatus.WARN,
             f"actuator_cmd: the sender answering as {name!r} changed ({how}): another "
-            f"publisher uses this name, or the participant restarted [{count} such samples since "
+            f"publisher uses this name, or the participant restarted [{count} such changes since "
             f"the last report]; publishers of actuator_cmd: {pubs}",
         )
 
