@@ -12,9 +12,15 @@ on 300 of 600 samples), the controllers answer both, and each run's verdict is w
    Fast DDS's default), and restarting a crashed simulator at once is a legitimate use;
 2. watches ``/clock`` itself, with a subscription on a hidden helper node that no executor spins
    (its samples are taken here, once per check, never on the frame path), and **refuses** to run
-   on once :data:`REFUSE_AFTER_FOREIGN` samples came from another writer: the run stops, the reason
-   is logged and published, and the node exits with status 2 (the environment is wrong, as for a
-   node that cannot start).  Both simulators see each other's clock and both stop.
+   on when another writer's samples arrive: the run stops (nothing more is published), the reason
+   is logged and published, and :data:`LINGER_S` later the node exits with status 2 (the
+   environment is wrong, as for a node that cannot start).
+   The newcomer goes: a simulator younger than :data:`YOUNG_S` refuses at the first check that
+   finds :data:`REFUSE_AFTER_FOREIGN` foreign samples; an older one reports the intrusion (ERROR)
+   and refuses only if it persists for :data:`PERSIST_CHECKS` checks in a row (a second clock that
+   does not stop by itself, e.g. ``replay`` or a simulator without this check).  So a careless
+   second start into a running domain stops within about a second and the run already there
+   goes on with a report of it; two simulators started together may both stop.
 
 Telling our own ``/clock`` samples from another's: DDS numbers every writer's samples 1, 2, 3, …
 (the RTPS sequence number, in ``MessageInfo.publication_sequence_number``) and stamps them with the
@@ -37,10 +43,18 @@ from rosgraph_msgs.msg import Clock
 #: Wall time between two checks [s].  A graph query costs ~0.2-1 ms; once a second keeps it out
 #: of the way of the real-time frame loop.
 CHECK_PERIOD_S = 1.0
-#: Samples from another writer of /clock after which the simulator refuses to run on.
+#: Samples from another writer of /clock after which a young simulator refuses to run on.
 REFUSE_AFTER_FOREIGN = 3
+#: Wall time since start [s] within which a simulator counts as the newcomer.
+YOUNG_S = 5.0
+#: Checks in a row with foreign /clock samples after which an older simulator refuses too.
+PERSIST_CHECKS = 3
 #: Exit status of a simulator that refused to run on.
 EXIT_REFUSED = 2
+#: Wall time [s] a refusing simulator stays in the graph, halted (publishing nothing), before it
+#: exits: the other simulator sees it there and reports it (its own check runs once a second,
+#: and discovery takes a moment).
+LINGER_S = 2.0
 
 _WATCH_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=20, reliability=ReliabilityPolicy.BEST_EFFORT
@@ -105,6 +119,8 @@ class DomainWatch:
         self.record = record
         self.odom_topic = odom_topic
         self.foreign = 0  # samples of another /clock writer seen so far
+        self.foreign_checks = 0  # checks in a row that found some
+        self.started_s = time.monotonic()
         self.others = ()  # what the last graph query listed
         self.refused = None  # the refusal message, once refused
         self._last_warning = None
@@ -169,28 +185,36 @@ class DomainWatch:
 
     def check(self):
         """One check; returns ``(warning, refusal)``: a warning text while the graph lists another
-        source (None else), and the refusal text once the simulator must stop (None else)."""
+        source or its samples arrive (None else), and the refusal text once the simulator must
+        stop (None else)."""
         if self.refused:
             return None, self.refused
         self.others = self.graph_others()
-        self.foreign += self.take_foreign()
+        new = self.take_foreign()
+        self.foreign += new
+        self.foreign_checks = self.foreign_checks + 1 if new else 0
         try:
             domain = str(self.node.context.get_domain_id())
         except Exception:  # the message must not fail on it
             domain = os.environ.get("ROS_DOMAIN_ID", "0")
+        listed = "; ".join(self.others) or "not in the graph yet"
         warning = None
-        if self.others:
+        if self.others or new:
             warning = (
-                f"another /clock source in ROS_DOMAIN_ID {domain}: {'; '.join(self.others)}. Two "
-                "simulators in one domain corrupt each other's runs: give each run its own "
-                "ROS_DOMAIN_ID (a process killed a moment ago stays listed until its DDS lease "
-                "ends, ~20 s)"
+                f"another /clock source in ROS_DOMAIN_ID {domain}: {listed}"
+                + (f" ({new} of its /clock samples in the last check)" if new else "")
+                + ". Two simulators in one domain corrupt each other's runs: give each run its "
+                "own ROS_DOMAIN_ID (a process killed a moment ago stays listed until its DDS "
+                "lease ends, ~20 s)"
             )
-        if self.foreign >= REFUSE_AFTER_FOREIGN:
+        young = time.monotonic() - self.started_s < YOUNG_S
+        if (young and self.foreign >= REFUSE_AFTER_FOREIGN) or (
+            self.foreign_checks >= PERSIST_CHECKS
+        ):
             self.refused = (
                 f"refusing to run on: {self.foreign} /clock samples from another publisher in "
-                f"ROS_DOMAIN_ID {domain} ({'; '.join(self.others) or 'not in the graph yet'}); "
-                "two clocks in one domain corrupt both runs: give each run its own ROS_DOMAIN_ID"
+                f"ROS_DOMAIN_ID {domain} ({listed}); two clocks in one domain corrupt both runs: "
+                "give each run its own ROS_DOMAIN_ID"
             )
             return warning, self.refused
         return warning, None

@@ -302,7 +302,9 @@ class SimulatorNode(Node):
                 self.run_control.halted = refusal
                 self._event(DiagnosticStatus.ERROR, refusal)
                 self.publish_diagnostics()
-                self.context.try_shutdown()  # ends the spin; main() returns exit_code
+                # halted, it publishes no frame; it stays listed a moment so that the other
+                # simulator reports it, then ends the spin (main() returns exit_code)
+                self.create_timer(simulator_domain.LINGER_S, self.context.try_shutdown)
         except Exception as exc:
             self.get_logger().error(f"domain check failed: {type(exc).__name__}: {exc}")
 

@@ -3,10 +3,11 @@ item 8), over DDS with the simulator as a subprocess and this test process as th
 (``test_nodes.Probe``; own ROS domain, localhost discovery).
 
 * Two simulators in one domain: the second refuses to run on (exit status 2, the reason and the
-  domain in its log) once it receives the first one's ``/clock``; the first reports the intrusion
-  (``simulator: domain`` at ERROR on ``/diagnostics``, and its log).  Alone, a simulator reports
-  ``simulator: domain`` OK and runs on (negative case); a simulator restarted at once after
-  SIGKILL, while the dead one is still listed in the graph, is not refused
+  domain in its log) once it receives the first one's ``/clock``; the first, older than the
+  newcomer window (``simulator_domain.YOUNG_S``), reports the intrusion (``simulator: domain`` at
+  ERROR on ``/diagnostics``, and its log) and runs on (status 0 after SIGINT).  Alone, a
+  simulator reports ``simulator: domain`` OK and runs on (negative case); a simulator restarted
+  at once after SIGKILL, while the dead one is still listed in the graph, is not refused
   (test_faults.test_simulator_killed_controller_reports_stale_then_resumes).
 * ``/diagnostics`` is stamped with sim time, like the controllers' diagnostics on the same topic
   (its stamp equals the ``t_s`` it reports while the run waits for the probe).
@@ -56,11 +57,11 @@ def test_a_second_simulator_in_the_domain_is_refused(probe_env, tmp_path):
     probe = Probe(probe_env)
     second = None
     try:
-        # alone: domain OK for three checks, running
+        # alone: domain OK for 6 s of checks (past the newcomer window of 5 s), running
         probe.spin_until(
-            lambda: len(_domain_statuses(probe, "b747_cruise")) >= 6,
+            lambda: len(_domain_statuses(probe, "b747_cruise")) >= 12,
             START_TIMEOUT_S,
-            "three seconds of the first simulator's diagnostics",
+            "six seconds of the first simulator's diagnostics",
         )
         assert all(_level(st) == 0 for st in _domain_statuses(probe, "b747_cruise"))
         assert first.poll() is None, log_text(first)
@@ -81,11 +82,11 @@ def test_a_second_simulator_in_the_domain_is_refused(probe_env, tmp_path):
         )
         first_log = log_text(first)
         assert "another /clock source" in first_log, first_log
+        assert first.poll() is None and "refusing" not in first_log, first_log
     finally:
         probe.close()
         codes = stop([p for p in (first, second) if p is not None])
-    # the first one either ran on (0 after SIGINT) or refused too (2), never crashed
-    assert codes[0] in (0, 2), log_text(first)
+    assert codes[0] == 0, log_text(first)  # the first one ran on
 
 
 def test_sim_time_diagnostics_duplicate_channels_and_a_second_sender(probe_env, tmp_path):
