@@ -35,6 +35,7 @@ why the sample's origin is established this way.
 
 import os
 import time
+from array import array
 
 from rclpy.node import Node
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -65,14 +66,14 @@ class ClockRecord:
     """The last :attr:`SIZE` ``/clock`` publications of this process's writer: sequence number,
     value [ns] and the wall-clock interval [ns, CLOCK_REALTIME] around the ``publish`` call."""
 
-    SIZE = 1024
+    SIZE = 4096
 
     def __init__(self):
         self.count = 0  # samples written so far = the sequence number of the last one
-        self._seq = [0] * self.SIZE
-        self._t_ns = [0] * self.SIZE
-        self._before = [0] * self.SIZE
-        self._after = [0] * self.SIZE
+        self._seq = array("q", bytes(8 * self.SIZE))
+        self._t_ns = array("q", bytes(8 * self.SIZE))
+        self._before = array("q", bytes(8 * self.SIZE))
+        self._after = array("q", bytes(8 * self.SIZE))
 
     def note(self, t_ns, before_ns, after_ns):
         """One more publication of value ``t_ns`` written between ``before_ns`` and
@@ -83,15 +84,19 @@ class ClockRecord:
         self._before[k], self._after[k] = before_ns, after_ns
 
     def is_ours(self, seq, t_ns, source_ns):
-        """True if (sequence number, value, source timestamp) is one of ours; None if ``seq`` is
-        older than the record (undecided); False otherwise."""
+        """True if (sequence number, value, source timestamp) is one of ours, False otherwise;
+        None when that cannot be decided: no number or timestamp, or a number older than the
+        record with a timestamp older than the record too (one of ours delivered very late, or
+        not).  A number outside the record stamped while the record was written is another
+        writer's (a simulator started later numbers its samples from 1)."""
         if seq is None or source_ns is None:
             return None
         if seq > self.count:
             return False
         k = seq % self.SIZE
         if self._seq[k] != seq:
-            return None
+            oldest = self._before[(self.count + 1) % self.SIZE if self.count >= self.SIZE else 1]
+            return False if source_ns >= oldest else None
         # 1 ms of slack: the two clocks are read by different code, with their own granularity
         return (
             self._t_ns[k] == t_ns

@@ -5,7 +5,8 @@ item 8), over DDS with the simulator as a subprocess and this test process as th
 * Two simulators in one domain: the second refuses to run on (exit status 2, the reason and the
   domain in its log) once it receives the first one's ``/clock``; the first, older than the
   newcomer window (``simulator_domain.YOUNG_S``), reports the intrusion (``simulator: domain`` at
-  ERROR on ``/diagnostics``, and its log) and runs on (status 0 after SIGINT).  Alone, a
+  ERROR on ``/diagnostics``, and its log) and runs on; a second clock that keeps coming (here
+  from the probe, as a ``replay`` into the live domain would) stops it too (status 2).  Alone, a
   simulator reports ``simulator: domain`` OK and runs on (negative case); a simulator restarted
   at once after SIGKILL, while the dead one is still listed in the graph, is not refused
   (test_faults.test_simulator_killed_controller_reports_stale_then_resumes).
@@ -20,6 +21,7 @@ item 8), over DDS with the simulator as a subprocess and this test process as th
 
 import signal
 import subprocess
+import time
 
 import pytest
 from rclpy.qos import QoSProfile, ReliabilityPolicy
@@ -82,11 +84,22 @@ def test_a_second_simulator_in_the_domain_is_refused(probe_env, tmp_path):
         )
         first_log = log_text(first)
         assert "another /clock source" in first_log, first_log
-        assert first.poll() is None and "refusing" not in first_log, first_log
+        assert first.poll() is None and "refusing" not in first_log, first_log  # it ran on
+
+        # a second clock that keeps coming (a replay into the live domain) stops it too
+        from rosgraph_msgs.msg import Clock
+
+        clock = probe.node.create_publisher(Clock, "/clock", 10)
+        end = time.monotonic() + 30.0
+        while first.poll() is None and time.monotonic() < end:
+            clock.publish(Clock())
+            probe.spin_for(0.02)
+        assert first.poll() == 2, log_text(first)
+        assert "refusing to run on" in log_text(first)
     finally:
         probe.close()
         codes = stop([p for p in (first, second) if p is not None])
-    assert codes[0] == 0, log_text(first)  # the first one ran on
+    assert codes[0] == 2, log_text(first)
 
 
 def test_sim_time_diagnostics_duplicate_channels_and_a_second_sender(probe_env, tmp_path):

@@ -41,6 +41,7 @@ def test_clock_value_from_bytes():
 
 def test_clock_record_tells_its_own_samples_from_another_writers():
     rec = ClockRecord()
+    n = ClockRecord.SIZE + 1000  # more than the record holds
     for k in range(1, 2001):  # sequence numbers 1..2000, values 10 ms apart, written at k µs
         rec.note((k - 1) * 10_000_000, k * 1000, k * 1000 + 500)
     assert rec.is_ours(2000, 1999 * 10_000_000, 2_000_200) is True
@@ -48,5 +49,12 @@ def test_clock_record_tells_its_own_samples_from_another_writers():
     assert rec.is_ours(2000, 1999 * 10_000_000, 9_000_000_000) is False
     assert rec.is_ours(2000, 5 * 10_000_000, 2_000_200) is False  # another value
     assert rec.is_ours(2001, 2000 * 10_000_000, 2_001_200) is False  # beyond what we wrote
-    assert rec.is_ours(5, 4 * 10_000_000, 5_200) is None  # older than the record: undecided
     assert rec.is_ours(None, 0, 0) is None
+    for k in range(2001, n + 1):
+        rec.note((k - 1) * 10_000_000, k * 1000, k * 1000 + 500)
+    # a number older than the record, stamped while the record was written: another writer's (a
+    # simulator started later numbers from 1)
+    assert rec.is_ours(5, 0, (n - 10) * 1000) is False
+    # ... stamped before the record began: perhaps one of ours, very late: undecided
+    assert rec.is_ours(5, 4 * 10_000_000, 5_200) is None
+    assert rec.is_ours(n, (n - 1) * 10_000_000, n * 1000 + 200) is True
