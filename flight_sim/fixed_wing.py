@@ -83,7 +83,7 @@ the α̇ solve from the same routines of :mod:`flight_sim.kernels` (``airspeed_a
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any, ClassVar, cast
 
 import numpy as np
@@ -171,6 +171,12 @@ class FixedWingPlant:
     g_mps2 : float        gravity [m/s²] (> 0)
     density_override_kgpm3 : float or None   constant ρ instead of US76 (see module docstring)
     sound_speed_override_mps : float or None  constant a instead of US76 (module docstring)
+    atmosphere_model : callable or None  ``h [m] -> (ρ [kg/m³], a [m/s], p [Pa])`` instead of the
+        US76 table (e.g. :func:`flight_sim.atmosphere_stevens_lewis.stevens_lewis_atmosphere`);
+        the overrides still apply on top; generic (Python) path only
+    engine_momentum_x_kgm2ps : float   engine rotor angular momentum h_E along +x_FRD [kg m²/s]:
+        adds the gyroscopic moment −ω × (h_E, 0, 0) (the HE terms of the moment equations of
+        Stevens & Lewis's subroutine F16, 2nd ed., Section 3.6); generic path only
     wind_ned_mps : array (3,)   steady wind [m/s], NED (direction the air moves *to*)
     nominal : NominalCondition or None
     source : str          file the plant was loaded from (for messages)
@@ -197,6 +203,8 @@ class FixedWingPlant:
         nominal: NominalCondition | None = None,
         source: str = "",
         sound_speed_override_mps: float | None = None,
+        atmosphere_model: Callable[[float], tuple[float, float, float]] | None = None,
+        engine_momentum_x_kgm2ps: float = 0.0,
     ) -> None:
         if not isinstance(mass_props, rigid_body.MassProperties):
             raise TypeError("mass_props must be a flight_sim.rigid_body.MassProperties")
@@ -240,8 +248,17 @@ class FixedWingPlant:
         self.source = str(source)
         self._atm = shared_table()
         self._wind = wind.copy()
-        self._fast = isinstance(aero, sdm.StabilityDerivativeModel) and isinstance(
-            propulsion, propulsion_module.ThrottleThrust
+        if not math.isfinite(engine_momentum_x_kgm2ps):
+            raise ValueError(
+                f"engine_momentum_x_kgm2ps must be finite, got {engine_momentum_x_kgm2ps!r}"
+            )
+        self.atmosphere_model = atmosphere_model
+        self.engine_momentum_x_kgm2ps = float(engine_momentum_x_kgm2ps)
+        self._fast = (
+            isinstance(aero, sdm.StabilityDerivativeModel)
+            and isinstance(propulsion, propulsion_module.ThrottleThrust)
+            and atmosphere_model is None
+            and self.engine_momentum_x_kgm2ps == 0.0
         )
         self._alpha_dot = hasattr(aero, "alpha_dot_sensitivity")
         self._check_alpha_dot_bracket()
@@ -343,6 +360,8 @@ class FixedWingPlant:
             nominal=self.nominal,
             source=self.source,
             sound_speed_override_mps=sound_speed_mps,
+            atmosphere_model=self.atmosphere_model,
+            engine_momentum_x_kgm2ps=self.engine_momentum_x_kgm2ps,
         )
 
     def wind_ned_mps(self, t: float = 0.0) -> _F64:
@@ -411,11 +430,18 @@ class FixedWingPlant:
         f_p, m_p = self.propulsion.forces_moments_frd(air, u[THROTTLE])
         force = f_a + f_p
         moment = m_a + m_p
+        if self.engine_momentum_x_kgm2ps:
+            moment = moment + self._gyro_moment(omega)
         rigid_body.derivatives(x, force, moment, self.mass_props, self._g_mps2, out)
         if self._alpha_dot:
             df, dm = self.aero.alpha_dot_sensitivity(air)
             self._apply_alpha_dot(x, air, df, dm, out)
         return out
+
+    def _gyro_moment(self, omega):
+        """−ω × (h_E, 0, 0) = (0, −r h_E, q h_E) [N m], FRD (engine rotor gyroscopic moment)."""
+        h = self.engine_momentum_x_kgm2ps
+        return np.array([0.0, -float(omega[2]) * h, float(omega[1]) * h])
 
     def _apply_alpha_dot(self, x, air, df, dm, out):
         """Solve α̇ (:func:`flight_sim.kernels.alpha_dot_solve`) and add its terms to ``out``."""
@@ -433,7 +459,10 @@ class FixedWingPlant:
         """(ρ [kg/m³], a [m/s], p [Pa]) the plant uses at ``altitude_m`` [m]: the kernel's US76
         table (:mod:`flight_sim.atmosphere_kernel`), then the density and sound-speed overrides
         (p stays US76)."""
-        rho, a, p = us76_table_eval(float(altitude_m), self._atm)
+        if self.atmosphere_model is not None:
+            rho, a, p = self.atmosphere_model(float(altitude_m))
+        else:
+            rho, a, p = us76_table_eval(float(altitude_m), self._atm)
         if self.density_override_kgpm3 is not None:
             rho = self.density_override_kgpm3
         if self.sound_speed_override_mps is not None:
@@ -442,6 +471,10 @@ class FixedWingPlant:
 
     def atmosphere_note(self) -> str:
         """What the plant's atmosphere is, for results and messages ("US76", or the overrides)."""
+        if self.atmosphere_model is not None:
+            base = getattr(self.atmosphere_model, "__name__", "custom atmosphere")
+            if self.density_override_kgpm3 is None and self.sound_speed_override_mps is None:
+                return base
         if self.density_override_kgpm3 is None and self.sound_speed_override_mps is None:
             return "US76"
         parts = []
@@ -510,6 +543,8 @@ class FixedWingPlant:
         f_a, m_a = self.aero.forces_moments_frd(air, x[10:13], u)
         f_p, m_p = self.propulsion.forces_moments_frd(air, u[THROTTLE])
         force, moment = f_a + f_p, m_a + m_p
+        if self.engine_momentum_x_kgm2ps:
+            moment = moment + self._gyro_moment(x[10:13])
         alpha_dot = 0.0
         if self._alpha_dot:
             out = rigid_body.derivatives(

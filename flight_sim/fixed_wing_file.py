@@ -14,23 +14,26 @@ from flight_sim import (
     propulsion as propulsion_module,
 )
 from flight_sim import (
+    propulsion_power_lag,
     rigid_body,
 )
 from flight_sim import vehicle_declarations as vd
-from flight_sim.aero import coefficient_model
+from flight_sim.aero import coefficient_model, table_model
 from flight_sim.aero import stability_derivative_model as sdm
 from flight_sim.aero.base import (
     CONTROL_NAMES,
     CONTROL_UNITS,
     AeroModel,
+    PropulsionModel,
 )
 from flight_sim.atmosphere import us76
+from flight_sim.atmosphere_stevens_lewis import stevens_lewis_atmosphere
 from flight_sim.config import ConfigError, ConfigReader
 from flight_sim.fixed_wing import FixedWingPlant
 from flight_sim.fixed_wing_data import ActuatorLimits, NominalCondition, ValidityRange
 from flight_sim.trim import TrimSpec
 
-AERO_MODELS = ("coefficient", "stability_derivative")
+AERO_MODELS = ("coefficient", "stability_derivative", "table")
 
 
 def _load_sd_aero(r: ConfigReader) -> sdm.StabilityDerivativeModel:
@@ -77,10 +80,12 @@ def load(reader: ConfigReader) -> FixedWingPlant:
     Keys (see ``config/vehicles/b747_cruise.yaml``): ``type``, ``name``, ``mass_kg``, ``inertia``
     {``ixx_kgm2``, ``iyy_kgm2``, ``izz_kgm2``, ``ixz_kgm2`` (∫xz dm, Etkin's sign), optional
     ``ixy_kgm2``, ``iyz_kgm2``}, optional ``g_mps2``, optional ``atmosphere``
-    {``density_override_kgpm3``, ``sound_speed_override_mps`` (with a density override and a
+    {``model``: us76 | stevens_lewis, ``density_override_kgpm3``, ``sound_speed_override_mps``
+    (with a density override and a
     ``nominal`` section, default US76 a at the nominal altitude: a frozen atmosphere)}, ``aero``
-    {``model``: coefficient | stability_derivative, ...},
-    ``propulsion`` (:func:`flight_sim.propulsion.load`), ``actuators`` {elevator/aileron/rudder:
+    {``model``: coefficient | stability_derivative | table, ...},
+    ``propulsion`` (:func:`flight_sim.propulsion.load`; ``model: power_lag``:
+    :func:`flight_sim.propulsion_power_lag.load`), ``actuators`` {elevator/aileron/rudder:
     ``min_deg``, ``max_deg``, ``rate_deg_s``; throttle: ``min``, ``max``, ``rate_per_s``},
     ``validity`` (optional when the aero model carries its own) {``alpha_min_deg``,
     ``alpha_max_deg``, ``beta_min_deg``, ``beta_max_deg``, ``mach_min``, ``mach_max``}, optional
@@ -111,8 +116,10 @@ def load(reader: ConfigReader) -> FixedWingPlant:
         )
     g = vd.read(vd.FIXED_WING["g_mps2"], reader)
     rho_override = a_override = None
+    atmosphere_kind = "us76"
     if reader.has("atmosphere"):
         ar = reader.section("atmosphere")
+        atmosphere_kind = vd.read(vd.ATMOSPHERE_MODEL, ar)
         rho_override = vd.read(vd.DENSITY_OVERRIDE_KGPM3, ar, None)
         a_override = vd.read(vd.SOUND_SPEED_OVERRIDE_MPS, ar, None)
         ar.finish()
@@ -121,9 +128,19 @@ def load(reader: ConfigReader) -> FixedWingPlant:
     aero: AeroModel
     if kind == "stability_derivative":
         aero = _load_sd_aero(aero_r)
+    elif kind == "table":
+        aero = table_model.load(aero_r)
     else:
         aero = coefficient_model.load(aero_r)
-    prop = propulsion_module.load(reader.section("propulsion"))
+    prop_r = reader.section("propulsion")
+    prop: PropulsionModel
+    engine_momentum = 0.0
+    if prop_r.data.get("model") == "power_lag":
+        engine = propulsion_power_lag.load(prop_r)
+        engine_momentum = engine.angular_momentum_kgm2ps
+        prop = engine
+    else:
+        prop = propulsion_module.load(prop_r)
     actuators = _load_actuators(reader.section("actuators"))
     validity = None
     if reader.has("validity") or getattr(aero, "validity", None) is None:
@@ -166,6 +183,10 @@ def load(reader: ConfigReader) -> FixedWingPlant:
             sound_speed_override_mps=a_override,
             nominal=nominal,
             source=reader.file,
+            atmosphere_model=(
+                stevens_lewis_atmosphere if atmosphere_kind == "stevens_lewis" else None
+            ),
+            engine_momentum_x_kgm2ps=engine_momentum,
         )
     except ValueError as exc:
         raise ConfigError(reader.file, "aero", str(exc)) from None

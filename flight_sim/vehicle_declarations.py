@@ -100,10 +100,21 @@ SOUND_SPEED_OVERRIDE_MPS = Setting(
     min_exclusive=True,
 )
 
+#: The atmosphere model of the plant: US76 (default) or the book's ADC of Stevens & Lewis
+#: (flight_sim.atmosphere_stevens_lewis, the F-16's own).
+ATMOSPHERE_MODEL = Setting(
+    "model",
+    "-",
+    "atmosphere model: us76 or stevens_lewis (the F-16 book's ADC)",
+    "us76",
+    kind="str",
+    choices=("us76", "stevens_lewis"),
+)
+
 ATMOSPHERE = SettingGroup(
     "vehicle: fixed_wing atmosphere",
     "The optional `atmosphere` section of a fixed-wing vehicle file.",
-    (DENSITY_OVERRIDE_KGPM3, SOUND_SPEED_OVERRIDE_MPS),
+    (ATMOSPHERE_MODEL, DENSITY_OVERRIDE_KGPM3, SOUND_SPEED_OVERRIDE_MPS),
 )
 
 SD_AERO = SettingGroup(
@@ -490,6 +501,81 @@ QUADROTOR_INERTIA = SettingGroup(
     ),
 )
 
+# ----------------------------------------------------------------------- table aero, power lag
+TABLE_AERO = SettingGroup(
+    "vehicle: aero (model: table)",
+    "Scalar keys of the table-lookup aerodynamic model (flight_sim/aero/table_model.py, "
+    "docs/f16.md); the tables and the coefficient build-up are lists, described there.",
+    (
+        Setting("s_ref_m2", "m^2", "reference (wing) area S", min=0.0, min_exclusive=True),
+        Setting(
+            "b_ref_m",
+            "m",
+            "reference span b (C_l, C_n, p and r terms)",
+            min=0.0,
+            min_exclusive=True,
+        ),
+        Setting(
+            "c_ref_m", "m", "mean aerodynamic chord (C_m, q terms)", min=0.0, min_exclusive=True
+        ),
+        Setting("x_ref_m", "m", "moment reference point, body x, positive forward"),
+        Setting("x_cg_m", "m", "current CG, body x, positive forward (default: x_ref_m)"),
+        Setting(
+            "out_of_range",
+            "-",
+            "beyond the breakpoints: extrapolate (the book's subroutines) or clamp",
+            "extrapolate",
+            kind="str",
+            choices=("extrapolate", "clamp"),
+        ),
+    ),
+)
+
+POWER_LAG_ENGINE = SettingGroup(
+    "vehicle: propulsion (model: power_lag)",
+    "Scalar keys of the idle/military/maximum thrust-table engine with the Stevens & Lewis power "
+    "lag (flight_sim/propulsion_power_lag.py, docs/f16.md); the thrust tables are lists.",
+    (
+        Setting(
+            "throttle_break",
+            "-",
+            "throttle of the military-power detent (TGEAR)",
+            min=0.0,
+            max=1.0,
+            min_exclusive=True,
+            max_exclusive=True,
+        ),
+        Setting(
+            "gear_low_pct",
+            "%",
+            "commanded power per unit throttle below the detent",
+            min=0.0,
+            min_exclusive=True,
+        ),
+        Setting(
+            "gear_high_pct",
+            "%",
+            "commanded power per unit throttle above the detent",
+            min=0.0,
+            min_exclusive=True,
+        ),
+        Setting(
+            "gear_high_offset_pct",
+            "%",
+            "offset of the gearing above the detent: P_c = gear_high * throttle - offset",
+            min=0.0,
+        ),
+        Setting("throttle_min", "-", "lowest throttle", 0.0, min=0.0, max=1.0),
+        Setting("throttle_max", "-", "highest throttle", 1.0, min=0.0, max=1.0),
+        Setting(
+            "angular_momentum_kgm2ps",
+            "kg m^2/s",
+            "engine rotor angular momentum along +x body (gyroscopic moment -omega x h)",
+            0.0,
+        ),
+    ),
+)
+
 GROUPS = (
     FIXED_WING,
     FIXED_WING_INERTIA,
@@ -506,6 +592,8 @@ GROUPS = (
     STATIC_STABILITY,
     QUADROTOR,
     QUADROTOR_INERTIA,
+    TABLE_AERO,
+    POWER_LAG_ENGINE,
 )
 
 

@@ -56,6 +56,8 @@ def _cases():
         (vd.PROPULSION_ROCKET, "missile_m08", ("propulsion",)),
         (vd.QUADROTOR, "x500", ()),
         (vd.QUADROTOR_INERTIA, "x500", ("inertia_kgm2",)),
+        (vd.TABLE_AERO, "f16", ("aero",)),
+        (vd.POWER_LAG_ENGINE, "f16", ("propulsion",)),
     ]
     sections += [
         (vd.ACTUATOR_SURFACE, "b747_cruise", ("actuators", ch))

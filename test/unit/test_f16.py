@@ -1,0 +1,267 @@
+"""The Stevens & Lewis F-16 (config/vehicles/f16.yaml) against the book's published numbers.
+
+Reference: B. L. Stevens and F. L. Lewis, "Aircraft Control and Simulation", 2nd ed. (Wiley
+2003).
+
+* Table 3.5-2 (p. 187), the check case of the F-16 model: state x and controls u below with the
+  CG at 0.4 c̄, the state derivative printed to 7 significant digits for all 13 states (the same
+  digits are quoted by the public implementations we looked at, e.g. AeroBenchVVPython's tests).
+  Book state: VT = 500 ft/s, α = 0.5, β = −0.2, φ = −1, θ = 1, ψ = −1 rad, P = 0.7, Q = −0.8,
+  R = 0.9 rad/s, north = 1000, east = 900, h = 10 000 ft, POW = 90 %; u = (throttle 0.9,
+  elevator 20°, aileron −15°, rudder −20°).
+
+Our plant has the 13 rigid-body states (position, quaternion, body velocity, body rates); we
+convert its ẋ to the book's: V̇_T = (u u̇ + v v̇ + w ẇ)/V_T, α̇ = (u ẇ − w u̇)/(u² + w²),
+β̇ = (V_T v̇ − v V̇_T) cos β/(u² + w²) (the book's equations in subroutine F16), the Euler-angle
+rates by differentiating the quaternion's Euler angles along q̇ (central difference, step 1e-6:
+error ~1e-12), positions in ft/s.  The engine power POW is not a plant state (docs/f16.md): the
+thrust is evaluated at the book's POW = 90 % (``with_fixed_power``) and Ṗ by the engine's own
+power-lag function.
+
+Tolerances, per state, from what the book's digits allow:
+
+* printed to 7 significant digits: half a unit in the last digit is ≤ 5e-7 relative; we allow
+  1e-6 where nothing else differs (Euler rates, positions, Ṗ);
+* the book's force equations use RM = 1/m = 1.57e-3 /slug (3 digits) while the file has
+  m = W/g = 20 500/32.17 = 637.24 slug (1/m = 1.5693e-3): 4.7e-4 relative in the aerodynamic and
+  thrust accelerations.  With the file's mass V̇_T, α̇, β̇ are checked to 6e-4 relative; with the
+  book's RM (a test below swaps the mass) to 2e-5, what is left once the mass is the book's
+  (printed digits, the book's 57.3 in CZ);
+* the book's moment equations use the inertia constants c1..c9 rounded to 4 digits (c3 =
+  1.055e-4, c4 = 1.642e-6, c7 = 1.792e-5, c9 = 1.587e-5: up to 4.7e-4 relative each against the
+  exact values from Jx, Jy, Jz, Jxz); our rigid body uses the exact inertia tensor, so Ṗ, Q̇, Ṙ
+  are checked to 5e-4 relative.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from flight_sim import frames, rigid_body
+from flight_sim.aero.table_model import Table, TableAeroModel, Term
+from flight_sim.atmosphere_stevens_lewis import (
+    SLUG_KG,
+    stevens_lewis_atmosphere,
+)
+from flight_sim.fixed_wing import FixedWingPlant
+from flight_sim.vehicle import load_vehicle
+
+FT = 0.3048
+
+#: Stevens & Lewis 2nd ed. Table 3.5-2: the printed ẋ, book order and units
+#: (ft/s², rad/s, rad/s, rad/s ×3, rad/s² ×3, ft/s ×3, %/s).
+BOOK_XDOT = (
+    -75.23724,
+    -0.8813491,
+    -0.4759990,
+    2.505734,
+    0.3250820,
+    2.145926,
+    12.62679,
+    0.9649671,
+    0.5809759,
+    342.4439,
+    -266.7707,
+    248.1241,
+    -58.68999,
+)
+BOOK_NAMES = ("VT", "alpha", "beta", "phi", "theta", "psi", "P", "Q", "R", "N", "E", "h", "POW")
+#: Relative tolerance per book state with the file's mass (module docstring).
+TOL_FILE_MASS = (6e-4, 6e-4, 6e-4, 1e-6, 1e-6, 1e-6, 5e-4, 5e-4, 5e-4, 1e-6, 1e-6, 1e-6, 1e-6)
+
+
+@pytest.fixture(scope="module")
+def f16():
+    return load_vehicle("f16")
+
+
+def _check_case_plant(f16, mass_kg=None):
+    c = f16.aero.c_ref_m
+    mass = (
+        f16.mass_props
+        if mass_kg is None
+        else rigid_body.MassProperties(mass_kg, f16.mass_props.inertia_frd_kgm2)
+    )
+    return FixedWingPlant(
+        name="f16-check",
+        mass_props=mass,
+        aero=f16.aero.with_cg(-0.4 * c),  # x_cg = 0.4 cbar aft of the MAC leading edge
+        propulsion=f16.propulsion.with_fixed_power(90.0),
+        actuators=f16.actuators,
+        validity=f16.validity,
+        g_mps2=f16.g_mps2,
+        atmosphere_model=f16.atmosphere_model,
+        engine_momentum_x_kgm2ps=f16.engine_momentum_x_kgm2ps,
+    )
+
+
+def _book_xdot(plant, engine):
+    """Our ẋ at the check-case state, converted to the book's 13 states and units."""
+    vt, alpha, beta = 500.0 * FT, 0.5, -0.2
+    phi, theta, psi = -1.0, 1.0, -1.0
+    x = np.zeros(13)
+    x[rigid_body.POS_NED] = (1000.0 * FT, 900.0 * FT, -10_000.0 * FT)
+    x[rigid_body.QUAT] = frames.quat_from_euler(phi, theta, psi)
+    x[rigid_body.VEL_FRD] = (
+        vt * math.cos(alpha) * math.cos(beta),
+        vt * math.sin(beta),
+        vt * math.sin(alpha) * math.cos(beta),
+    )
+    x[rigid_body.OMEGA_FRD] = (0.7, -0.8, 0.9)
+    u = np.array([math.radians(20.0), math.radians(-15.0), math.radians(-20.0), 0.9])
+    xd = plant.rhs(0.0, x, u, np.empty(13))
+    (uu, vv, ww), (ud, vd, wd) = x[7:10], xd[7:10]
+    vtd = (uu * ud + vv * vd + ww * wd) / vt
+    dum = uu * uu + ww * ww
+    h = 1e-6
+    q = x[rigid_body.QUAT]
+    qd = xd[rigid_body.QUAT]
+    e_plus = np.array(frames.euler_from_quat(q + h * qd))
+    e_minus = np.array(frames.euler_from_quat(q - h * qd))
+    euler_rates = (e_plus - e_minus) / (2.0 * h)
+    pdot = engine.power_rate_pctps(90.0, engine.commanded_power_pct(0.9))
+    return np.array(
+        [
+            vtd / FT,
+            (uu * wd - ww * ud) / dum,
+            (vt * vd - vv * vtd) * math.cos(beta) / dum,
+            *euler_rates,
+            *xd[rigid_body.OMEGA_FRD],
+            xd[0] / FT,
+            xd[1] / FT,
+            -xd[2] / FT,
+            pdot,
+        ]
+    )
+
+
+def test_check_case_table_3_5_2(f16):
+    ours = _book_xdot(_check_case_plant(f16), f16.propulsion)
+    rel = np.abs(ours - BOOK_XDOT) / np.abs(BOOK_XDOT)
+    for name, r, tol, o, b in zip(BOOK_NAMES, rel, TOL_FILE_MASS, ours, BOOK_XDOT, strict=True):
+        assert r <= tol, f"{name}dot: ours {o:.7g}, book {b:.7g} (rel {r:.2e} > {tol:g})"
+
+
+def test_check_case_forces_with_the_books_mass(f16):
+    """With the book's RM = 1.57e-3 /slug the force equations agree to the printed digits."""
+    plant = _check_case_plant(f16, mass_kg=SLUG_KG / 1.57e-3)
+    ours = _book_xdot(plant, f16.propulsion)
+    rel = np.abs(ours[:3] - BOOK_XDOT[:3]) / np.abs(BOOK_XDOT[:3])
+    assert np.all(rel <= 2e-5), rel
+
+
+def test_check_case_needs_the_gyroscopic_term(f16):
+    """Negative case: without the engine momentum (HE = 160 slug ft²/s) Q̇ and Ṙ leave their
+    tolerance by a factor > 4, so the check above does test that term."""
+    plant = _check_case_plant(f16)
+    bare = FixedWingPlant(
+        name="f16-no-he",
+        mass_props=plant.mass_props,
+        aero=plant.aero,
+        propulsion=plant.propulsion,
+        actuators=plant.actuators,
+        validity=plant.validity,
+        g_mps2=plant.g_mps2,
+        atmosphere_model=plant.atmosphere_model,
+    )
+    ours = _book_xdot(bare, f16.propulsion)
+    rel = np.abs(ours[6:9] - BOOK_XDOT[6:9]) / np.abs(BOOK_XDOT[6:9])
+    # measured: Q 2.6e-3, R 3.4e-3 relative, five times the 5e-4 tolerance
+    assert rel[1] > 4 * TOL_FILE_MASS[7] and rel[2] > 4 * TOL_FILE_MASS[8], rel
+
+
+# ------------------------------------------------------------------ atmosphere, engine, tables
+def test_book_atmosphere_sea_level_and_stratosphere():
+    """ADC: ρ0 = 2.377e-3 slug/ft³ (= 1.22505 kg/m³), a0 = sqrt(1.4 · 1716.3 · 519) = 1116.720
+    ft/s (hand calculation); above 35 000 ft T = 390 °R (a = 968.039 ft/s) while ρ keeps the
+    troposphere formula."""
+    rho, a, _ = stevens_lewis_atmosphere(0.0)
+    assert rho == pytest.approx(2.377e-3 * 515.378818, rel=1e-8)
+    assert a == pytest.approx(1116.720 * FT, rel=1e-6)
+    rho, a, _ = stevens_lewis_atmosphere(40_000.0 * FT)
+    assert a == pytest.approx(968.039 * FT, rel=1e-6)
+    assert rho == pytest.approx(
+        2.377e-3 * (1 - 0.703e-5 * 40_000.0) ** 4.14 * 515.378818, rel=1e-8
+    )
+    with pytest.raises(ValueError, match="Stevens & Lewis atmosphere"):
+        stevens_lewis_atmosphere(50_000.0)
+
+
+def test_power_lag_and_gearing(f16):
+    """TGEAR and PDOT cases worked by hand from the book's definitions (Section 3.6)."""
+    e = f16.propulsion
+    assert e.commanded_power_pct(0.5) == pytest.approx(32.47, abs=1e-12)
+    assert e.commanded_power_pct(1.0) == pytest.approx(100.0, abs=1e-12)
+    # below military, small step: 1/tau = 1 /s
+    assert e.power_rate_pctps(20.0, 30.0) == pytest.approx(10.0)
+    # command into afterburner from 20 %: target 60 %, dp = 40, 1/tau = 1.9 - 0.036*40 = 0.46
+    assert e.power_rate_pctps(20.0, 80.0) == pytest.approx(0.46 * 40.0)
+    # in afterburner, command below military: target 40 %, 1/tau = 5 /s
+    assert e.power_rate_pctps(70.0, 10.0) == pytest.approx(5.0 * (40.0 - 70.0))
+
+
+def test_thrust_table_nodes_and_blend(f16):
+    """At table nodes the thrust is the book's number (lbf; the file holds N to 1e-4 N); between
+    idle and military the blend is linear in power (THRUST)."""
+    e = f16.propulsion
+    lbf = 4.4482216152605
+    assert e.thrust_n(50.0, 0.0, 0.0) == pytest.approx(12680.0 * lbf, abs=1e-4)
+    assert e.thrust_n(100.0, 10_000 * FT, 0.4) == pytest.approx(16860.0 * lbf, abs=1e-4)
+    assert e.thrust_n(0.0, 20_000 * FT, 0.6) == pytest.approx(-300.0 * lbf, abs=1e-4)
+    assert e.thrust_n(25.0, 0.0, 0.2) == pytest.approx((635 + 12680) / 2 * lbf, abs=1e-4)
+
+
+def test_table_interpolation_matches_scipy():
+    """Multilinear interpolation inside a 3-D table equals scipy's RegularGridInterpolator."""
+    from scipy.interpolate import RegularGridInterpolator
+
+    rng = np.random.default_rng(13)
+    bps = (np.array([-0.2, 0.0, 0.3, 0.7]), np.array([0.1, 0.5, 0.9]), np.array([-0.4, 0.4]))
+    values = rng.normal(size=(4, 3, 2))
+    tab = Table("t", ("alpha", "mach", "elevator"), bps, values)
+    ref = RegularGridInterpolator(bps, values)
+    for _ in range(50):
+        pt = [rng.uniform(b[0], b[-1]) for b in bps]
+        got = tab.evaluate({"alpha": pt[0], "mach": pt[1], "elevator": pt[2]})
+        assert got == pytest.approx(float(ref(pt)[0]), rel=1e-12, abs=1e-14)
+
+
+def test_table_out_of_range_extrapolates_or_clamps():
+    """Beyond the breakpoints: the end interval's slope (the book's subroutines) or the edge."""
+    tab = Table("t", ("alpha",), (np.array([0.0, 1.0, 2.0]),), np.array([0.0, 1.0, 3.0]))
+    assert tab.evaluate({"alpha": 3.0}) == pytest.approx(5.0)
+    assert tab.evaluate({"alpha": -1.0}) == pytest.approx(-1.0)
+    assert tab.evaluate({"alpha": 3.0}, clamp=True) == pytest.approx(3.0)
+    assert tab.evaluate({"alpha": -1.0}, clamp=True) == pytest.approx(0.0)
+
+
+def test_f16_validity_reports_states_outside_the_data(f16):
+    """α = 50° is outside the tables (−10…45°): check_validity names it; the table model names
+    the deflection outside its breakpoints too."""
+    x = np.zeros(13)
+    x[rigid_body.POS_NED] = (0.0, 0.0, -3000.0)
+    x[rigid_body.QUAT] = (1.0, 0.0, 0.0, 0.0)
+    a = math.radians(50.0)
+    x[rigid_body.VEL_FRD] = (150.0 * math.cos(a), 0.0, 150.0 * math.sin(a))
+    status = f16.check_validity(x)
+    assert not status.ok and any("alpha" in r for r in status.reasons)
+    air = f16.air_data(x)
+    msgs = f16.aero.range_violations(air, np.array([math.radians(25.0), 0.0, 0.0, 0.5]))
+    assert any("alpha" in m for m in msgs) and any("elevator" in m for m in msgs)
+
+
+def test_table_model_cg_transfer_is_the_books():
+    """ΔC_m = C_Z (x_cg,ref − x_cg) and ΔC_n = −C_Y (x_cg,ref − x_cg) c̄/b (book, subroutine F16)
+    for a CG 0.05 c̄ aft, with constant C_Y = 0.1, C_Z = −0.5."""
+    c, b = 3.0, 9.0
+    terms = {"cy": (Term(None, (), 0.1),), "cz": (Term(None, (), -0.5),)}
+    ref = TableAeroModel(
+        s_ref_m2=1.0, b_ref_m=b, c_ref_m=c, x_ref_m=-0.35 * c, terms=terms
+    ).with_cg(-0.40 * c)
+    from flight_sim.aero.base import AirData
+
+    air = AirData(np.array([100.0, 0, 0]), 100.0, 0.0, 0.0, 0.3, 1000.0, 1.2, 1e5, 340.0, 0.0)
+    _, _, _, _, cm, cn = ref.coefficients(air, np.zeros(3), np.zeros(4))
+    assert cm == pytest.approx(-0.5 * (0.35 - 0.40))
+    assert cn == pytest.approx(-0.1 * (0.35 - 0.40) * c / b)
