@@ -265,3 +265,139 @@ def test_table_model_cg_transfer_is_the_books():
     _, _, _, _, cm, cn = ref.coefficients(air, np.zeros(3), np.zeros(4))
     assert cm == pytest.approx(-0.5 * (0.35 - 0.40))
     assert cn == pytest.approx(-0.1 * (0.35 - 0.40) * c / b)
+
+
+# ---------------------------------------------------------------------------- trim, Table 3.6-3
+#: Stevens & Lewis 2nd ed. Table 3.6-3 (p. 197): steady trims at VT = 502 ft/s, h = 0, γ = 0
+#: (digits as quoted in a public test transcription of the table, test_f16.py of a CasADi F-16
+#: port; cross-checked against our own trims below).  (x_cg/c̄, throttle, α [rad], δe [deg]).
+BOOK_LEVEL_TRIMS = (
+    (0.35, 0.1385, 0.03691, -0.7588),
+    (0.30, 0.1485, 0.03936, -1.931),
+    (0.38, 0.1325, 0.03544, -0.0559),
+)
+#: Same table: coordinated turn ψ̇ = 0.3 rad/s at x_cg = 0.30 c̄.
+BOOK_TURN = dict(
+    throttle=0.8499,
+    alpha=0.2485,
+    beta=4.8e-4,
+    phi=1.367,
+    theta=0.05185,
+    p=-0.0155,
+    q=0.2934,
+    r=0.06071,
+    elevator_deg=-6.256,
+    aileron_deg=0.09891,
+    rudder_deg=-0.4218,
+)
+
+
+def _unit(printed):
+    """One unit in the last printed digit of ``printed`` (4 significant digits: 0.1385 -> 1e-4)."""
+    text = f"{abs(printed):.4g}"
+    mant = text.split("e")[0]
+    exp = int(text.split("e")[1]) if "e" in text else 0
+    decimals = len(mant.split(".")[1]) if "." in mant else 0
+    return 10.0 ** (exp - decimals)
+
+
+def _trim_plant(f16, xcg, book_mass=True):
+    c = f16.aero.c_ref_m
+    mass = (
+        rigid_body.MassProperties(SLUG_KG / 1.57e-3, f16.mass_props.inertia_frd_kgm2)
+        if book_mass
+        else f16.mass_props
+    )
+    return FixedWingPlant(
+        name="f16-trim",
+        mass_props=mass,
+        aero=f16.aero.with_cg(-xcg * c),
+        propulsion=f16.propulsion,
+        actuators=f16.actuators,
+        validity=f16.validity,
+        g_mps2=f16.g_mps2,
+        atmosphere_model=f16.atmosphere_model,
+        engine_momentum_x_kgm2ps=f16.engine_momentum_x_kgm2ps,
+    )
+
+
+def _alpha_beta(x):
+    v = float(np.linalg.norm(x[7:10]))
+    return math.atan2(x[9], x[7]), math.asin(x[8] / v)
+
+
+@pytest.mark.parametrize("xcg,thr,alpha,de_deg", BOOK_LEVEL_TRIMS)
+def test_level_trim_table_3_6_3(f16, xcg, thr, alpha, de_deg):
+    """flight_sim.trim at the book's conditions, with the book's RM = 1/m = 1.57e-3 /slug: every
+    printed value within one unit of its last printed digit (half a unit of rounding plus the
+    book's own trim convergence and its 4-digit inertia constants)."""
+    from flight_sim import trim
+
+    point = trim.trim(
+        _trim_plant(f16, xcg), trim.TrimSpec(airspeed_mps=502.0 * FT, altitude_m=0.0)
+    )
+    a, _ = _alpha_beta(point.state)
+    assert point.controls[3] == pytest.approx(thr, abs=_unit(thr))
+    assert a == pytest.approx(alpha, abs=_unit(alpha))
+    assert math.degrees(point.controls[0]) == pytest.approx(de_deg, abs=_unit(de_deg))
+
+
+def test_level_trim_with_the_files_mass(f16):
+    """With the file's m = W/g (0.047 % heavier than the book's 1/RM) the nominal trim needs
+    0.047 % more lift: α moves by ≈ 3e-5 rad (C_Lα ≈ 3.6 /rad), throttle and δe by < 0.1 %.
+    Tolerances: α 1e-3 relative, throttle 1e-3 relative, δe 2e-3 relative (5 units of 1e-4 deg)."""
+    from flight_sim import trim
+
+    point = trim.trim(f16)  # the file's nominal: 502 ft/s, h = 0, x_cg = 0.35
+    a, _ = _alpha_beta(point.state)
+    xcg, thr, alpha, de_deg = BOOK_LEVEL_TRIMS[0]
+    assert point.controls[3] == pytest.approx(thr, rel=1e-3)
+    assert a == pytest.approx(alpha, rel=1e-3)
+    assert math.degrees(point.controls[0]) == pytest.approx(de_deg, rel=2e-3)
+
+
+def test_coordinated_turn_trim_table_3_6_3(f16):
+    """The book's turn (ψ̇ = 0.3 rad/s, x_cg = 0.30): each value within one unit of its last
+    printed digit, the aileron within three (δa is a small balance of rolling moments the book's
+    4-digit c3, c4 constants shift by up to 5e-4 of C_l's terms)."""
+    from flight_sim import trim
+
+    point = trim.trim(
+        _trim_plant(f16, 0.30),
+        trim.TrimSpec(airspeed_mps=502.0 * FT, altitude_m=0.0, turn_rate_radps=0.3),
+    )
+    x, u = point.state, point.controls
+    a, b = _alpha_beta(x)
+    phi, theta, _ = frames.euler_from_quat(x[rigid_body.QUAT])
+    ours = dict(
+        throttle=u[3],
+        alpha=a,
+        beta=b,
+        phi=phi,
+        theta=theta,
+        p=x[10],
+        q=x[11],
+        r=x[12],
+        elevator_deg=math.degrees(u[0]),
+        aileron_deg=math.degrees(u[1]),
+        rudder_deg=math.degrees(u[2]),
+    )
+    for key, book in BOOK_TURN.items():
+        tol = _unit(book) * (3.0 if key == "aileron_deg" else 1.0)
+        assert ours[key] == pytest.approx(book, abs=tol), (
+            f"{key}: ours {ours[key]:.6g}, book {book}"
+        )
+
+
+def test_pull_up_beyond_full_throttle_is_refused(f16):
+    """The table's pull-up (θ̇ = 0.3 rad/s at 502 ft/s, n = 1 + q V/g = 5.68) needs throttle
+    1.023 in the book, beyond the throttle's range [0, 1]: our trim refuses it and names the
+    throttle (the book's simplex trim does not bound the throttle)."""
+    from flight_sim import trim
+
+    n = 1.0 + 0.3 * 502.0 / 32.17
+    with pytest.raises(trim.TrimError, match="throttle"):
+        trim.trim(
+            _trim_plant(f16, 0.30),
+            trim.TrimSpec(airspeed_mps=502.0 * FT, altitude_m=0.0, load_factor=n),
+        )
