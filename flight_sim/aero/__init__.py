@@ -1,8 +1,10 @@
 """Aerodynamic models of fixed-wing vehicles.
 
-Two families implement :class:`flight_sim.aero.base.AeroModel`:
+Three families implement :class:`flight_sim.aero.base.AeroModel`:
 
 * :mod:`flight_sim.aero.coefficient_model`: the body/aerodynamic-axes coefficient model of seed
   000.
 * :mod:`flight_sim.aero.stability_derivative_model`: the stability-derivative model of seed 001.
+* :mod:`flight_sim.aero.table_model`: table-lookup coefficients (α, β, Mach, deflections), the
+  Stevens & Lewis F-16 (config/vehicles/f16.yaml, docs/f16.md).
 """

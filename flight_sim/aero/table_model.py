@@ -122,29 +122,42 @@ class Table:
             )
         if not np.all(np.isfinite(self.values)):
             raise ValueError(f"table {self.name}: values must be finite")
+        # plain-float copies for the per-call lookups (bisect and indexing on lists, not arrays)
+        object.__setattr__(self, "_bp_lists", tuple(bp.tolist() for bp in self.breakpoints))
+        object.__setattr__(self, "_flat", self.values.ravel().tolist())
+        strides = []
+        acc = 1
+        for n in reversed(shape):
+            strides.append(acc)
+            acc *= n
+        object.__setattr__(self, "_strides", tuple(reversed(strides)))
 
     def evaluate(self, inputs: dict[str, float], clamp: bool = False) -> float:
         """Multilinear interpolation at ``inputs`` (name → value [rad or -]); beyond the
         breakpoints linear extrapolation from the end interval, or the edge value if ``clamp``."""
-        pairs = zip(self.axes, self.breakpoints, strict=True)
-        cells = [cell(bp, inputs[a], clamp) for a, bp in pairs]
+        pairs = zip(self.axes, self._bp_lists, strict=True)
+        cells = [_cell_list(bp, inputs[a], clamp) for a, bp in pairs]
+        flat, strides = self._flat, self._strides
         total = 0.0
         for corner in product((0, 1), repeat=len(cells)):
             w = 1.0
-            idx = []
-            for (i, t), c in zip(cells, corner, strict=True):
+            k = 0
+            for (i, t), c, stride in zip(cells, corner, strides, strict=True):
                 w *= t if c else 1.0 - t
-                idx.append(i + c)
-            total += w * float(self.values[tuple(idx)])
+                k += (i + c) * stride
+            total += w * flat[k]
         return total
 
 
 def cell(breakpoints: npt.NDArray[np.float64], x: float, clamp: bool) -> tuple[int, float]:
     """(i, t): the interval ``[b_i, b_i+1]`` used for ``x`` (the end one outside the table) and
     the fraction ``t = (x − b_i) / (b_i+1 − b_i)`` (outside [0, 1] when extrapolating)."""
-    n = breakpoints.size
-    i = min(max(bisect.bisect_right(breakpoints.tolist(), x) - 1, 0), n - 2)
-    lo, hi = float(breakpoints[i]), float(breakpoints[i + 1])
+    return _cell_list(breakpoints.tolist(), x, clamp)
+
+
+def _cell_list(bp: list[float], x: float, clamp: bool) -> tuple[int, float]:
+    i = min(max(bisect.bisect_right(bp, x) - 1, 0), len(bp) - 2)
+    lo, hi = bp[i], bp[i + 1]
     t = (x - lo) / (hi - lo)
     if clamp:
         t = min(max(t, 0.0), 1.0)
