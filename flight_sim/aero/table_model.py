@@ -47,7 +47,7 @@ from __future__ import annotations
 
 import bisect
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from itertools import product
 
 import numpy as np
@@ -101,6 +101,9 @@ class Table:
     axes: tuple[str, ...]
     breakpoints: tuple[npt.NDArray[np.float64], ...]
     values: npt.NDArray[np.float64]
+    _bp_lists: tuple[list[float], ...] = field(init=False, repr=False, compare=False, default=())
+    _flat: list[float] = field(init=False, repr=False, compare=False, default_factory=list)
+    _strides: tuple[int, ...] = field(init=False, repr=False, compare=False, default=())
 
     def __post_init__(self) -> None:
         if not 1 <= len(self.axes) <= 3:
