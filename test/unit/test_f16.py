@@ -401,3 +401,118 @@ def test_pull_up_beyond_full_throttle_is_refused(f16):
             _trim_plant(f16, 0.30),
             trim.TrimSpec(airspeed_mps=502.0 * FT, altitude_m=0.0, load_factor=n),
         )
+
+
+# ---------------------------------------------------------- linear models at 502 ft/s, x_cg 0.30
+#: Stevens & Lewis 2nd ed., the F-16 linearization example of Section 3.8 (502 ft/s, h = 0,
+#: x_cg = 0.30 c̄, engine power and altitude held): longitudinal A in (VT [ft/s], α, θ, q) and
+#: lateral A in (β, φ, p, r), 5 significant digits (as quoted in a public MATLAB comparison of
+#: the book's examples, compare_stevens_modes.m; the 7.9472e-11 is the book's numerical zero).
+BOOK_A_LON = (
+    (-0.020244, 7.8763, -32.170, -0.65020),
+    (-0.00025372, -1.0190, 0.0, 0.90484),
+    (0.0, 0.0, 0.0, 1.0),
+    (7.9472e-11, -2.4982, 0.0, -1.3861),
+)
+BOOK_A_LAT = (
+    (-0.32200, 0.064032, 0.038904, -0.99156),
+    (0.0, 0.0, 1.0, 0.039385),
+    (-30.919, 0.0, -3.6730, 0.67425),
+    (9.4742, 0.0, -0.026358, -0.49849),
+)
+
+
+def _book_jacobians(f16):
+    """Central-difference Jacobians of our plant in the book's coordinates, at the book's trim
+    (book RM, x_cg = 0.30 c̄), thrust held at the trim power (POW held), altitude held."""
+    from flight_sim import trim
+
+    plant = _trim_plant(f16, 0.30)
+    point = trim.trim(plant, trim.TrimSpec(airspeed_mps=502.0 * FT, altitude_m=0.0))
+    u = np.array(point.controls)
+    held = FixedWingPlant(
+        name="f16-held-power",
+        mass_props=plant.mass_props,
+        aero=plant.aero,
+        propulsion=f16.propulsion.with_fixed_power(f16.propulsion.commanded_power_pct(u[3])),
+        actuators=plant.actuators,
+        validity=plant.validity,
+        g_mps2=plant.g_mps2,
+        atmosphere_model=plant.atmosphere_model,
+        engine_momentum_x_kgm2ps=plant.engine_momentum_x_kgm2ps,
+    )
+    alpha0, _ = _alpha_beta(point.state)
+
+    def book_rates(vt_ftps, alpha, beta, phi, theta, p, q, r):
+        x = np.zeros(13)
+        x[rigid_body.QUAT] = frames.quat_from_euler(phi, theta, 0.0)
+        v = vt_ftps * FT
+        x[rigid_body.VEL_FRD] = (
+            v * math.cos(alpha) * math.cos(beta),
+            v * math.sin(beta),
+            v * math.sin(alpha) * math.cos(beta),
+        )
+        x[rigid_body.OMEGA_FRD] = (p, q, r)
+        xd = held.rhs(0.0, x, u, np.empty(13))
+        (uu, vv, ww), (ud, vd, wd) = x[7:10], xd[7:10]
+        vtd = (uu * ud + vv * vd + ww * wd) / v
+        dum = uu * uu + ww * ww
+        qq, qd = x[rigid_body.QUAT], xd[rigid_body.QUAT]
+        h = 1e-6
+        e_rates = (
+            np.array(frames.euler_from_quat(qq + h * qd))
+            - np.array(frames.euler_from_quat(qq - h * qd))
+        ) / (2 * h)
+        return dict(
+            vt=vtd / FT,
+            alpha=(uu * wd - ww * ud) / dum,
+            beta=(v * vd - vv * vtd) * math.cos(beta) / dum,
+            phi=e_rates[0],
+            theta=e_rates[1],
+            p=xd[10],
+            q=xd[11],
+            r=xd[12],
+        )
+
+    x0 = dict(vt_ftps=502.0, alpha=alpha0, beta=0.0, phi=0.0, theta=alpha0, p=0.0, q=0.0, r=0.0)
+    steps = dict(vt_ftps=1e-3, alpha=1e-6, beta=1e-6, phi=1e-6, theta=1e-6, p=1e-6, q=1e-6, r=1e-6)
+
+    def jac(rows, cols):
+        out = np.zeros((len(rows), len(cols)))
+        for j, col in enumerate(cols):
+            hi, lo = dict(x0), dict(x0)
+            hi[col] += steps[col]
+            lo[col] -= steps[col]
+            f_hi, f_lo = book_rates(**hi), book_rates(**lo)
+            for i, row in enumerate(rows):
+                out[i, j] = (f_hi[row] - f_lo[row]) / (2 * steps[col])
+        return out
+
+    lon = jac(("vt", "alpha", "theta", "q"), ("vt_ftps", "alpha", "theta", "q"))
+    lat = jac(("beta", "phi", "p", "r"), ("beta", "phi", "p", "r"))
+    return lon, lat
+
+
+def test_linear_models_of_the_section_3_8_example(f16):
+    """Each entry within 3e-4 relative plus half a unit of its 5th printed digit: the book's
+    c7 = 1.792e-5 is 1.8e-4 above 1/Jy (the q̇ row), c3 2.2e-4 above Jz/Γ (the ṗ row); in the
+    lateral ṗ and ṙ rows also 4e-5 of the larger of the two rows' entries (the book's rounded c4,
+    below); exact zeros and ones within 1e-6 (central differences, steps 1e-6 and 1e-3 ft/s)."""
+    lon, lat = _book_jacobians(f16)
+    for ours, book in ((lon, np.array(BOOK_A_LON)), (lat, np.array(BOOK_A_LAT))):
+        # half a unit of the 5th significant digit; exact zeros and ones are structural
+        half_unit = np.array(
+            [
+                [0.0 if v in (0.0, 1.0) else 0.5 * 10.0 ** (math.floor(math.log10(abs(v))) - 4)]
+                for row in book
+                for v in row
+            ]
+        ).reshape(book.shape)
+        tol = 3e-4 * np.abs(book) + half_unit + 1e-6
+        if ours is lat:
+            # ṗ = c3 L + c4 N, ṙ = c4 L + c9 N: the book's c4 is 5e-10 off Jxz/Γ, i.e. 3.2e-5 of c9
+            # and 4.7e-6 of c3, which couples that fraction of the other row into each entry
+            cross = np.maximum(np.abs(book[2]), np.abs(book[3]))
+            tol[2:4] += 4e-5 * cross
+        err = np.abs(ours - book)
+        assert np.all(err <= tol), f"ours\n{ours}\nbook\n{book}\nerr/tol\n{err / tol}"
