@@ -282,7 +282,11 @@ def cmd_trim(args, out):
         "altitude_m": -float(point.euler_state[2]),
         "qbar_pa": point.qbar_pa,
         "rho_kgpm3": point.rho_kgpm3,
-        "density_source": "override" if point.density_override_kgpm3 is not None else "US76",
+        "density_source": (
+            "override"
+            if point.density_override_kgpm3 is not None
+            else (point.atmosphere_note or "US76")
+        ),
         "alpha_deg": math.degrees(point.alpha_rad),
         "theta_deg": math.degrees(point.theta_rad),
         "gamma_deg": math.degrees(point.gamma_rad),

@@ -254,7 +254,12 @@ def linearize(
                 "the model is not smooth at this point (a saturation or a validity edge?)"
             )
     rho = plant.density_override_kgpm3
-    rho_txt = f"rho override {rho:g} kg/m^3" if rho is not None else "US76 density"
+    note = plant.atmosphere_note()
+    rho_txt = (
+        f"rho override {rho:g} kg/m^3"
+        if rho is not None
+        else ("US76 density" if note == "US76" else f"{note} density")
+    )
     desc = f"{plant.name} linearized at {point.spec.describe()} ({rho_txt})"
     y0 = fixed_wing_outputs(plant, xe0, u0, outputs) if outputs else np.zeros(0)
     return LinearModel(
@@ -446,7 +451,12 @@ def seed000_longitudinal(
         plant, s0, np.array(point.controls, dtype=float), step, xe_ref
     )
     rho = plant.density_override_kgpm3
-    rho_txt = f"rho override {rho:g} kg/m^3" if rho is not None else "US76 density"
+    note = plant.atmosphere_note()
+    rho_txt = (
+        f"rho override {rho:g} kg/m^3"
+        if rho is not None
+        else ("US76 density" if note == "US76" else f"{note} density")
+    )
     desc = f"{plant.name} seed-000 longitudinal at {point.spec.describe()} ({rho_txt})"
     return LinearModel(
         a,

@@ -274,7 +274,11 @@ class TrimPoint:
                 if unit == "rad"
                 else f"  {name:9s} {v:10.5f}"
             )
-        rho_src = "override" if self.density_override_kgpm3 is not None else "US76"
+        rho_src = (
+            "override"
+            if self.density_override_kgpm3 is not None
+            else (self.atmosphere_note or "US76")
+        )
         lines.append(
             f"  V {self.airspeed_mps:.3f} m/s  gamma {math.degrees(self.gamma_rad):.4f} deg  "
             f"turn rate {math.degrees(self.turn_rate_radps):.4f} deg/s  "

@@ -516,3 +516,86 @@ def test_linear_models_of_the_section_3_8_example(f16):
             tol[2:4] += 4e-5 * cross
         err = np.abs(ours - book)
         assert np.all(err <= tol), f"ours\n{ours}\nbook\n{book}\nerr/tol\n{err / tol}"
+
+
+# ------------------------------------------------------------------- vehicle file: bad input
+def _f16_data():
+    import yaml
+
+    from flight_sim.config import config_dir
+
+    with open(config_dir() / "vehicles" / "f16.yaml", encoding="utf-8") as fh:
+        return yaml.safe_load(fh)
+
+
+def _load_error(tmp_path, data):
+    import yaml
+
+    from flight_sim.config import ConfigError
+
+    path = tmp_path / "f16_bad.yaml"
+    path.write_text(yaml.safe_dump(data), encoding="utf-8")
+    with pytest.raises(ConfigError) as info:
+        load_vehicle(str(path))
+    return str(info.value)
+
+
+def _bad_axis(d):
+    d["aero"]["tables"]["cx"]["axes"] = ["elevator_deg", "alpha_rad"]
+
+
+def _bad_shape(d):
+    d["aero"]["tables"]["cm"]["values"] = d["aero"]["tables"]["cm"]["values"][:-1]
+
+
+def _bad_table_name(d):
+    d["aero"]["coefficients"]["cm"][0]["table"] = "cmm"
+
+
+def _unused_table(d):
+    d["aero"]["coefficients"]["cm"] = d["aero"]["coefficients"]["cm"][1:]
+
+
+def _bad_factor(d):
+    d["aero"]["coefficients"]["cx"][1]["factors"] = ["q_bar"]
+
+
+def _bad_atmosphere(d):
+    d["atmosphere"]["model"] = "isa"
+
+
+def _bad_gearing(d):
+    d["propulsion"]["gear_high_offset_pct"] = 100.0
+
+
+@pytest.mark.parametrize(
+    "edit,key,text",
+    [
+        (_bad_axis, "aero.tables.cx.axes", "unknown axis key 'alpha_rad'"),
+        (_bad_shape, "aero.tables.cm", "shape"),
+        (_bad_table_name, "aero.coefficients.cm[0].table", "no table named 'cmm'"),
+        (_unused_table, "aero.tables.cm", "not used"),
+        (_bad_factor, "aero.coefficients.cx[1].factors", "q_hat"),
+        (_bad_atmosphere, "atmosphere.model", "stevens_lewis"),
+        (_bad_gearing, "propulsion", "jumps"),
+    ],
+)
+def test_bad_table_file_is_refused_naming_the_key(tmp_path, edit, key, text):
+    """One clear line naming file and key (common.md standards), nothing half-loaded."""
+    data = _f16_data()
+    edit(data)
+    msg = _load_error(tmp_path, data)
+    assert "f16_bad.yaml" in msg and key in msg and text in msg, msg
+
+
+def test_results_name_the_books_atmosphere(f16):
+    """Regression: the trim summary and the linear model's description said "US76" for the F-16,
+    whose atmosphere is the book's ADC."""
+    from flight_sim import trim
+    from flight_sim.linearize import linearize
+
+    point = trim.trim(f16)
+    summary = point.summary()
+    assert "stevens_lewis" in summary and "(US76)" not in summary, summary
+    model = linearize(f16, point)
+    assert "stevens_lewis" in model.description and "US76" not in model.description
