@@ -40,7 +40,12 @@ end cells and ``DA`` may exceed 1); ``clamp`` holds the edge value.  Either way 
 (control deflections are bounded by the actuators; :meth:`TableAeroModel.range_violations` names
 any deflection outside its tables too).
 
-Speed: the generic (Python) path; no compiled kernel for tables yet.
+Speed: the generic (Python) path; no compiled kernel for tables yet (docs/f16.md: 170 µs per
+right-hand side for the F-16).
+
+Size: over 400 lines because the vehicle-file loader of the ``tables`` / ``coefficients``
+sections lives beside the model it builds: the loader's checks (axis keys, shapes, unused tables)
+are the model's invariants, kept in one place.
 """
 
 from __future__ import annotations

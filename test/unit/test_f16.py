@@ -31,6 +31,10 @@ Tolerances, per state, from what the book's digits allow:
   1.055e-4, c4 = 1.642e-6, c7 = 1.792e-5, c9 = 1.587e-5: up to 4.7e-4 relative each against the
   exact values from Jx, Jy, Jz, Jxz); our rigid body uses the exact inertia tensor, so Ṗ, Q̇, Ṙ
   are checked to 5e-4 relative.
+
+Size: over 400 lines because it holds every published F-16 check (Tables 3.5-2 and 3.6-3, the
+Section 3.8 linear models) with the values and their tolerances written out, plus the table
+model's and the vehicle file's own checks.
 """
 
 import math
