@@ -13,10 +13,12 @@ Criterion: at every sample time, every quantity lies within the participants' en
 [min, max], widened on each side by 1 % of its width (:data:`ENVELOPE_MARGIN`) and by a floor
 where the participants agree to their printed digits (a spread of zero cannot be met by any other
 arithmetic).  The 1 %: the participants' own constants differ by more than our distance to the
-envelope's edge; the cannonballs (cases 9, 10) sit at its upper edge next to sim 04 because the
-exact US76 sea-level density 1.225 kg/m³ = 2.3768908e-3 slug/ft³ is 8.6e-7 below sim 04's
-2.3768928e-3 (sims 01, 05: 2.3769e-3), which lifts the apogee by 3.6e-3 ft of an envelope 4.3 ft
-wide; with sim 04's density the distance is 2e-4 ft.  docs/nesc_check_cases.md gives the margins.
+envelope's edge; the cannonballs (cases 9, 10) sit at its upper edge next to sim 04 because
+US76's sea-level density from its own constants, P0 / (R T0) = 1.2249991 kg/m³ = 2.3768908e-3
+slug/ft³ (flight_sim.atmosphere; Table I prints the rounded 1.2250 = 2.3768924e-3), is 8.6e-7
+below sim 04's 2.3768928e-3 (sims 01, 05: 2.3769e-3), which lifts the apogee by 3.6e-3 ft of an
+envelope 4.3 ft wide; with sim 04's density the distance is 2e-4 ft.  docs/nesc_check_cases.md
+gives the margins.
 """
 
 import csv
