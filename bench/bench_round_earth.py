@@ -1,0 +1,69 @@
+"""Benchmark: the cost of the round-Earth step (issue 14) against today's flat-Earth step.
+
+Ours: :class:`flight_sim.round_earth.RoundEarthBody` over the rotating WGS-84 Earth with J2
+gravitation and the NESC sphere's drag in US76 air (geodetic height every stage), one Python call
+per step; the Python right-hand side driven by :class:`flight_sim.integrate.RK4`.
+
+Peers, the same rigid body on the flat Earth with constant g
+(:class:`flight_sim.plant.ConstantForcePlant`): ``round_earth_vs_flat_compiled``, its compiled
+whole-step kernel (what the simulator runs today); ``round_earth_vs_flat_generic``,
+``integrate.RK4(plant.rhs, 13, plant.post_step)``, the path of a plant with a Python force model.
+Prints ``BENCH <name> ours=... peer=... ratio=... unit=steps/s``.
+"""
+
+import math
+import os
+import sys
+import time
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+from bench_rigid_body import (  # noqa: E402 (bench dir on sys.path first)
+    ours_generic_steps_per_second,
+    ours_kernel_steps_per_second,
+)
+
+from flight_sim import rigid_body, round_earth  # noqa: E402 (bench dir on sys.path first)
+
+DT_S = 1.0 / 120.0
+N_STEPS = 3_000
+REPEATS = 3
+
+
+def round_earth_steps_per_second():
+    mp = rigid_body.MassProperties(14.59, np.eye(3) * 0.45)
+    body = round_earth.RoundEarthBody(mp, round_earth.DragAndDamping(cd_nd=0.1, area_m2=0.018))
+    x0 = round_earth.state_from_geodetic(
+        math.radians(37.0), math.radians(-122.0), 9_000.0, v_ned_mps=(200.0, 10.0, 0.0)
+    )
+    u = np.zeros(0)
+    body.step(0.0, x0.copy(), u, DT_S)  # compile / load the kernels outside the timing
+    best = 0.0
+    for _ in range(REPEATS):
+        x = x0.copy()  # 25 s of flight from 9 km each time
+        t, t0 = 0.0, time.perf_counter()
+        for _ in range(N_STEPS):
+            body.step(t, x, u, DT_S)
+            t += DT_S
+        best = max(best, N_STEPS / (time.perf_counter() - t0))
+    return best
+
+
+def main():
+    ours = round_earth_steps_per_second()
+    flat = ours_kernel_steps_per_second()
+    generic = ours_generic_steps_per_second()
+    print(
+        f"BENCH round_earth_vs_flat_compiled ours={ours:.0f} peer={flat:.0f} "
+        f"ratio={ours / flat:.4f} unit=steps/s"
+    )
+    print(
+        f"BENCH round_earth_vs_flat_generic ours={ours:.0f} peer={generic:.0f} "
+        f"ratio={ours / generic:.3f} unit=steps/s"
+    )
+
+
+if __name__ == "__main__":
+    main()
