@@ -133,6 +133,22 @@ class DragAndDamping:
     cmq_nd: float = 0.0
     cnr_nd: float = 0.0
 
+    def __post_init__(self) -> None:
+        for name in ("cd_nd", "area_m2", "span_m", "chord_m", "clp_nd", "cmq_nd", "cnr_nd"):
+            value = getattr(self, name)
+            if not math.isfinite(value):
+                raise ValueError(f"DragAndDamping.{name} must be finite, got {value!r}")
+        for name in ("cd_nd", "area_m2"):
+            if getattr(self, name) < 0.0:
+                raise ValueError(
+                    f"DragAndDamping.{name} must be >= 0, got {getattr(self, name)!r}"
+                )
+        for name in ("span_m", "chord_m"):
+            if not getattr(self, name) > 0.0:
+                raise ValueError(
+                    f"DragAndDamping.{name} must be > 0 m, got {getattr(self, name)!r}"
+                )
+
     def forces_moments_frd(self, air: AirData) -> tuple[_F64, _F64]:
         """(drag force, damping moment), FRD [N], [N m]."""
         v = air.v_air_frd_mps

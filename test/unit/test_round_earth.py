@@ -161,6 +161,12 @@ def test_drag_opposes_the_air_relative_velocity_and_wind_counts():
     )
 
 
-def test_bad_rotation_rate_is_refused():
+def test_bad_parameters_are_refused():
     with pytest.raises(ValueError, match="omega_radps"):
         round_earth.RoundEarthBody(BRICK, omega_radps=math.nan)
+    with pytest.raises(ValueError, match="area_m2 must be >= 0"):
+        round_earth.DragAndDamping(area_m2=-1.0)
+    with pytest.raises(ValueError, match="span_m must be > 0"):
+        round_earth.DragAndDamping(span_m=0.0)
+    with pytest.raises(ValueError, match="clp_nd must be finite"):
+        round_earth.DragAndDamping(clp_nd=math.inf)
