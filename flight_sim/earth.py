@@ -6,7 +6,7 @@ Frames (docs/earth.md):
   (the rotation axis); y completes the right-handed set (through 0°, 90° E).  It rotates with the
   Earth at ``omega_radps`` about z relative to the inertial frame ``eci``.
 * ``eci``: Earth-centred inertial, coincident with ``ecef`` at t = 0 (the NESC check cases'
-  convention, NASA/TM-2015-218675 §B): ``r_eci = R3(-ω t) r_ecef``.
+  convention, NASA/TM-2015-218675): ``r_eci = R3(-ω t) r_ecef``.
 * ``ned``: local geodetic north-east-down at a point: z along the inward ellipsoid normal (geodetic
   latitude φ), x north, y east.  Over a flat Earth (``flight_sim.frames``) it is the world frame.
 
@@ -14,14 +14,15 @@ Geodetic coordinates: latitude φ (geodetic, positive north), longitude λ (posi
 above the ellipsoid along its normal [m].  All angles in radians.
 
 Sources: NIMA TR8350.2, "Department of Defense World Geodetic System 1984", 3rd ed., amendment 2
-(2004), Tables 3.1 and 3.3 (defining and derived constants); the forward conversion is TR8350.2
-eq. (4-14); the inverse is Heikkinen's closed form (M. Heikkinen, "Geschlossene Formeln zur
-Berechnung räumlicher geodätischer Koordinaten aus rechtwinkligen Koordinaten", Z. Vermess. 107,
-1982), in the arrangement of J. Zhu, "Conversion of Earth-centered Earth-fixed coordinates to
-geodetic coordinates", IEEE Trans. Aerosp. Electron. Syst. 30(3), 1994.  It is exact (no
-iteration); its error is round-off, below 1e-8 m and 1e-15 rad for heights from -10 km to 10,000 km
-(``test/unit/test_earth.py``: round trips), and it holds for every point more than ~45 km from the
-Earth's centre (where its intermediate G = p² + (1 − e²) z² − e² (a² − b²) stays positive).
+(2004), Tables 3.1 and 3.3 (defining and derived constants); the forward conversion is that of
+IOGP/EPSG Guidance Note 7-2 (method 9602); the inverse is Heikkinen's closed form (M. Heikkinen,
+"Geschlossene Formeln zur Berechnung räumlicher geodätischer Koordinaten aus rechtwinkligen
+Koordinaten", Z. Vermess. 107, 1982), in the arrangement of J. Zhu, "Conversion of Earth-centered
+Earth-fixed coordinates to geodetic coordinates", IEEE Trans. Aerosp. Electron. Syst. 30(3), 1994.
+It is exact (no iteration); its error is round-off, below 1e-14 rad and 1e-8 m (1e-7 m at 10,000
+km) for heights from -10 km to 10,000 km (``test/unit/test_earth.py``: round trips), and it holds
+for every point more than ~45 km from the Earth's centre (where its intermediate G = p² + (1 − e²)
+z² − e² (a² − b²) stays positive).
 """
 
 import math
@@ -43,10 +44,10 @@ WGS84_OMEGA_RADPS = 7.292115e-5
 #: The NESC case-1 data (Atmos_01_sim_01.csv, ``localGravity_ft_s2`` at t = 0) agree with the J2
 #: field of these constants to 1.4e-8 relative (``test/unit/test_gravity.py``).
 WGS84_GM_M3PS2 = 3.986004418e14
-#: Second zonal harmonic J2 [-]: -sqrt(5) C̄20 with the WGS-84 EGM96 C̄20 = -0.484166774985e-3
-#: (TR8350.2, Table 5.3), = 1.08262982e-3, the value the NESC check cases use (NASA/TM-2015-218675,
-#: Appendix B; simupy-flight's ``earth_J2_constant``).  (TR8350.2's Table 3.3 gives the *normal*
-#: ellipsoid's J2 = 1.08263e-3; it is the value behind normal gravity, not this field.)
+#: Second zonal harmonic J2 [-] = -sqrt(5) C̄20 with the WGS-84 ellipsoid's (normal field's)
+#: C̄20 = -0.484166774985e-3 (TR8350.2 ch. 3): 1.08262982e-3, the value the NESC check cases use
+#: (simupy-flight's ``earth_J2_constant``).  EGM96's C̄20 = -0.484165371736e-3 would give
+#: 1.0826267e-3.
 WGS84_J2_ND = 1.08262982e-3
 
 
@@ -91,7 +92,7 @@ class Ellipsoid:
 
     def prime_vertical_radius_m(self, lat_rad: float) -> float:
         """Radius of curvature in the prime vertical N(φ) = a / sqrt(1 - e² sin²φ) [m]
-        (TR8350.2, eq. 4-15)."""
+        (TR8350.2, ch. 4)."""
         return self.a_m / math.sqrt(1.0 - self.e2_nd * math.sin(lat_rad) ** 2)
 
     def meridian_radius_m(self, lat_rad: float) -> float:
@@ -112,7 +113,7 @@ def sphere(radius_m: float = WGS84_A_M) -> Ellipsoid:
 def ecef_from_geodetic(
     lat_rad: float, lon_rad: float, h_m: float, ellipsoid: Ellipsoid = WGS84
 ) -> npt.NDArray[np.float64]:
-    """ECEF position [m], shape (3,), of a geodetic point (TR8350.2, eq. 4-14).
+    """ECEF position [m], shape (3,), of a geodetic point (IOGP/EPSG GN 7-2, method 9602).
 
     x = (N + h) cos φ cos λ, y = (N + h) cos φ sin λ, z = (N (1 - e²) + h) sin φ.
     """
@@ -137,7 +138,7 @@ def geodetic_from_ecef(
 ) -> tuple[float, float, float]:
     """Geodetic (latitude [rad], longitude [rad], height [m]) of an ECEF position [m], shape (3,).
 
-    Heikkinen's closed form (Zhu 1994, eqs. 1-13; module docstring): exact up to round-off.
+    Heikkinen's closed form (Zhu 1994; module docstring): exact up to round-off.
     Longitude in (-π, π]; on the polar axis it is 0.
 
     Raises
@@ -186,7 +187,7 @@ def dcm_ned_from_ecef(lat_rad: float, lon_rad: float) -> npt.NDArray[np.float64]
     """Rotation matrix C_ned_ecef, shape (3, 3): ECEF components → local NED components.
 
     ``C = R2(-φ - π/2) R3(λ)`` (Stevens, Lewis & Johnson, "Aircraft Control and Simulation",
-    3rd ed., eq. 1.6-19 with geodetic latitude):
+    3rd ed., ch. 1, with geodetic latitude):
 
         [[-sinφ cosλ, -sinφ sinλ,  cosφ],
          [   -sinλ,       cosλ,      0 ],

@@ -1,6 +1,6 @@
 """Gravitation models in ECEF, the centrifugal term of the rotating frame, WGS-84 normal gravity.
 
-Words (TR8350.2 ch. 4; NASA/TM-2015-218675 App. B): *gravitation* is the mass attraction alone, the
+Words (TR8350.2 ch. 4): *gravitation* is the mass attraction alone, the
 acceleration of a body in free fall relative to the inertial frame; *gravity* is gravitation plus
 the centrifugal acceleration ``-ω × (ω × r)`` of the rotating Earth-fixed frame, what a plumb line
 or an accelerometer at rest on the Earth feels.  A rigid-body step in inertial coordinates uses
@@ -14,7 +14,7 @@ components) position [m], shape (3,), and returns the acceleration [m/s²] in th
   down the radius; with a sphere and no rotation it is the flat model's field);
 * :class:`InverseSquareGravitation`: ``-GM r / |r|³`` (a spherical Earth);
 * :class:`J2Gravitation`: the point mass plus the J2 zonal term (Vallado, "Fundamentals of
-  Astrodynamics and Applications", 4th ed., eq. 8-30; the model of the NESC check cases):
+  Astrodynamics and Applications", 4th ed., ch. 8; the model of the NESC check cases):
   ``g = -GM/r³ [x (1 - k (5 z²/r² - 1)), y (same), z (1 - k (5 z²/r² - 3))]``,
   ``k = 3/2 J2 (a/r)²``.
 
@@ -126,7 +126,7 @@ class J2Gravitation:
             raise ValueError(f"J2Gravitation.j2_nd must be finite, got {self.j2_nd}")
 
     def gravitation_ecef_mps2(self, r_ecef_m: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-        """Gravitational acceleration [m/s²], shape (3,) (Vallado eq. 8-30)."""
+        """Gravitational acceleration [m/s²], shape (3,) (Vallado, 4th ed., ch. 8)."""
         r = _radius_m(r_ecef_m)
         x, y, z = (float(c) for c in r_ecef_m)
         k = 1.5 * self.j2_nd * (self.a_m / r) ** 2

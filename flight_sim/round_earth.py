@@ -14,8 +14,8 @@ The inertial velocity is kept apart from the Earth-relative one: ``v_i = v + ω_
 (:func:`inertial_velocity_ecef_mps`); the attitude and velocity relative to the local NED frame
 are outputs (:func:`outputs`).  With ``omega_radps = 0`` ECEF is inertial.
 
-Equations (Stevens, Lewis & Johnson, "Aircraft Control and Simulation", 3rd ed., eqs. 1.7-14 to
-1.7-18, written in ECEF; NASA/TM-2015-218675, App. B):
+Equations (Stevens, Lewis & Johnson, "Aircraft Control and Simulation", 3rd ed., ch. 1, written
+in ECEF):
 
 * ṙ = v;
 * v̇ = C_ecef_frd F/m + g(r) − 2 ω_E × v − ω_E × (ω_E × r) (gravitation g from
@@ -234,7 +234,7 @@ class RoundEarthBody:
         )
         out[7] += 2.0 * w_e * v[1]
         out[8] -= 2.0 * w_e * v[0]
-        w_rel = w - w_e * c_ecef_frd[2]  # C_frd_ecef ω_E = ω_E × (row 2 of C_ecef_frd)
+        w_rel = w - w_e * c_ecef_frd[2]  # C_frd_ecef ω_E = ω_E · (row 2 of C_ecef_frd)
         out[QUAT_ECEF] = kernels.quat_kinematics(
             x[3], x[4], x[5], x[6], float(w_rel[0]), float(w_rel[1]), float(w_rel[2])
         )

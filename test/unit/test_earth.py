@@ -1,12 +1,12 @@
 """WGS-84 geometry (flight_sim.earth) against published values and round trips.
 
 References: NIMA TR8350.2 (3rd ed., amendment 2), Table 3.3 (derived constants b, e²); IOGP/EPSG
-Guidance Note 7-2 (2019), §2.2.1 example "geographic/geocentric conversions" (WGS 84 point in the
-North Sea: 53°48'33.820" N, 2°07'46.380" E, h = 73.0 m ↔ X = 3 771 793.968 m, Y = 140 253.342 m,
-Z = 5 124 304.349 m, printed to the millimetre and 0.001"); the NESC check cases' initial
-position (NASA/TM-2015-218675, case 1: latitude 0, longitude 0, 30 000 ft;
-nasa/simupy-flight NESC_data/Atmospheric_checkcases/Atmos_01_DroppedSphere/Atmos_01_sim_01.csv,
-t = 0: gePosition_ft_X = 2.09556463253E7 ft, printed to 1e-4 ft).
+Guidance Note 7-2, the worked example of method 9602 "geographic/geocentric conversions" (WGS 84
+point in the North Sea: 53°48'33.820" N, 2°07'46.380" E, h = 73.0 m ↔ X = 3 771 793.968 m, Y = 140
+253.342 m, Z = 5 124 304.349 m, printed to the millimetre and 0.001"); the NESC check cases'
+initial position (NASA/TM-2015-218675, case 1: latitude 0, longitude 0, 30 000 ft;
+nasa/simupy-flight NESC_data/Atmospheric_checkcases/Atmos_01_DroppedSphere/Atmos_01_sim_01.csv, t =
+0: gePosition_ft_X = 2.09556463253E7 ft, printed to 1e-4 ft).
 """
 
 import math
@@ -123,7 +123,7 @@ def test_dcm_ned_from_ecef():
     lat, lon = 0.6, -1.9
     c = earth.dcm_ned_from_ecef(lat, lon)
     sl, cl, so, co = math.sin(lat), math.cos(lat), math.sin(lon), math.cos(lon)
-    # Stevens, Lewis & Johnson eq. 1.6-19, written out.
+    # Stevens, Lewis & Johnson, 3rd ed., ch. 1, written out.
     expected = np.array([[-sl * co, -sl * so, cl], [-so, co, 0.0], [-cl * co, -cl * so, -sl]])
     np.testing.assert_allclose(c, expected, atol=1e-15)
     np.testing.assert_allclose(c @ c.T, np.eye(3), atol=1e-15)

@@ -3,7 +3,7 @@
 References: NIMA TR8350.2 (3rd ed., amendment 2), Table 3.4: normal gravity γ_e = 9.7803253359 and
 γ_p = 9.8321849378 m/s², m = ω² a² b / GM = 0.00344978650684; eq. 4-1 (Somigliana), 4-3 (height
 correction); the free-air gradient of normal gravity, ∂γ/∂h ≈ -0.3086 mGal/m = -3.086e-6 s⁻²
-(Heiskanen & Moritz, "Physical Geodesy", 1967, eq. 2-124); the NESC check case 1 data
+(Heiskanen & Moritz, "Physical Geodesy", 1967, ch. 2); the NESC check case 1 data
 (nasa/simupy-flight at 70754e6, NESC_data/Atmospheric_checkcases/Atmos_01_DroppedSphere/
 Atmos_01_sim_01.csv, t = 0: localGravity_ft_s2 = 32.1065364063 at latitude 0, 30 000 ft).
 """
@@ -19,14 +19,14 @@ from flight_sim.constants import G0_MPS2
 FT_M = 0.3048
 
 #: The J2 field is the normal field truncated after J2: the normal field's J4 = -2.37091e-6
-#: (TR8350.2, Table 3.3 derived from the ellipsoid) contributes of order 5 · |J4| · GM/a²
+#: (of the WGS-84 ellipsoid, TR8350.2 ch. 3) contributes of order 5 · |J4| · GM/a²
 #: ≈ 1.2e-4 m/s² at the surface.  The J2 term itself is 1.6e-2 m/s² and the centrifugal term
 #: 3.4e-2 m/s² at the equator, so a tolerance of 2e-4 m/s² still fails without either.
 J4_TRUNCATION_MPS2 = 2e-4
 
 
 def j2_potential(r):
-    """U = -GM/r [1 - J2 (a/r)² P2(sin ψ)] (Vallado, 4th ed., eq. 8-20), ψ geocentric latitude."""
+    """U = -GM/r [1 - J2 (a/r)² P2(sin ψ)] (Vallado, 4th ed., ch. 8), ψ geocentric latitude."""
     rn = float(np.linalg.norm(r))
     s = r[2] / rn
     p2 = 0.5 * (3.0 * s * s - 1.0)

@@ -4,8 +4,8 @@ References: the rotating-frame equations are checked against the same motion int
 inertial frame (ω_E = 0, where ECEF is ECI) and rotated by R3(ω_E t) (the J2 field is symmetric
 about z, so both see the same field); the Jacobi integral ½|v|² + U(r) − ½ ω_E² (x² + y²) of
 motion in a uniformly rotating frame under a time-independent potential (Goldstein, "Classical
-Mechanics", 3rd ed., §3.12), with the J2 potential of Vallado eq. 8-20; the torque-free
-invariants ½ ωᵀJω and |Jω| (Stevens, Lewis & Johnson, 3rd ed., eq. 1.7-21) with ω the inertial
+Mechanics", 3rd ed., §3.12), with the J2 potential (Vallado, 4th ed., ch. 8); the torque-free
+invariants ½ ωᵀJω and |Jω| (Stevens, Lewis & Johnson, 3rd ed., ch. 1) with ω the inertial
 body rate. Tolerances: RK4 at dt = 0.01 s has a local error of order (dt/T)⁵ of the orbital
 period T ≈ 5000 s and of the tumbling period ≈ 5 s; the bounds below leave a factor ≥ 10 over
 what was measured (in the comments).
