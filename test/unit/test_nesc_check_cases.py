@@ -22,6 +22,7 @@ gives the margins.
 """
 
 import csv
+import dataclasses
 import math
 from collections import defaultdict
 from pathlib import Path
@@ -187,3 +188,17 @@ def test_reference_data_are_the_published_ones():
     assert 15598.9043522 in ref[1]["altitudeMsl_ft"][30.0]
     assert 610.549656587 in ref[9]["feVelocity_ft_s_Y"][30.0]
     assert sorted(ref) == list(range(1, 11))
+
+
+def test_constant_gravity_fails_case_1():
+    # The criterion can tell: the issue's flat-Earth g0 = 9.80665 m/s² (here pointed at the centre
+    # of the same rotating WGS-84 Earth) leaves the participants' 0.0021 ft envelope by 27 ft
+    # at 30 s (issue 14: 77 ft over the flat Earth).
+    body, x, _ = setup(1)
+    body = dataclasses.replace(body, gravitation=gravity.ConstantGravitation())
+    u = np.zeros(0)
+    for i in range(round(30.0 / DT_S)):
+        body.step(i * DT_S, x, u, DT_S)
+    h_ft = round_earth.outputs(x).h_m / FT_M
+    values = reference()[1]["altitudeMsl_ft"][30.0]
+    assert min(values) - h_ft > 10.0
