@@ -272,6 +272,9 @@ def _fixed_wing(plant, vehicle, trim_text, current_state, form, current_controls
         )
     else:
         point_for_lin = point
+    notes = []
+    if current_state is not None:
+        notes = current_point_notes(plant, np.asarray(current_state, dtype=float), controls)
     try:
         full = linearize.linearize(plant, point_for_lin)
     except ValueError as exc:
@@ -298,7 +301,36 @@ def _fixed_wing(plant, vehicle, trim_text, current_state, form, current_controls
         "condition": point_for_lin.spec.describe(),
         "inputs_from_trim": from_trim,
     }
+    if current_state is not None:
+        info["validity_notes"] = notes
     return model, np.asarray(sub.x0), np.asarray(sub.u0), info
+
+
+#: Above these the current state is reported as no equilibrium: the linear model then describes
+#: the response about a moving point, not small perturbations about a steady flight.
+EQUILIBRIUM_ACCEL_MPS2 = 0.1
+EQUILIBRIUM_ANGULAR_ACCEL_RADPS2 = 0.01
+
+
+def current_point_notes(plant, x, controls) -> list[str]:
+    """Notes on a linearization about the current state ``x`` (13,) with ``controls``: every
+    limit of the model's data the state leaves (``plant.check_validity``), and how far it is from
+    an equilibrium: the body-axis accelerations |(u̇, v̇, ẇ)| [m/s²] and |(ṗ, q̇, ṙ)| [rad/s²] of
+    ``plant.rhs`` against :data:`EQUILIBRIUM_ACCEL_MPS2` / :data:`EQUILIBRIUM_ANGULAR_ACCEL_RADPS2`
+    (issue 18 item 11: a halted, far-off-trim state was linearized without a word)."""
+    from flight_sim import rigid_body
+
+    notes = [f"outside the model's data: {r}" for r in plant.check_validity(x).reasons]
+    xdot = plant.rhs(0.0, x, np.asarray(controls, dtype=float), np.zeros(rigid_body.N_STATES))
+    accel = float(np.linalg.norm(xdot[rigid_body.VEL_FRD]))
+    ang = float(np.linalg.norm(xdot[rigid_body.OMEGA_FRD]))
+    if not (accel <= EQUILIBRIUM_ACCEL_MPS2 and ang <= EQUILIBRIUM_ANGULAR_ACCEL_RADPS2):
+        notes.append(
+            f"not an equilibrium: |d(u,v,w)/dt| = {accel:.3g} m/s^2, |d(p,q,r)/dt| = "
+            f"{ang:.3g} rad/s^2 (limits {EQUILIBRIUM_ACCEL_MPS2} m/s^2, "
+            f"{EQUILIBRIUM_ANGULAR_ACCEL_RADPS2} rad/s^2): the model is about a moving point"
+        )
+    return notes
 
 
 def _quadrotor(plant, vehicle, trim_text, current_state, form, current_controls=None):

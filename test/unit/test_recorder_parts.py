@@ -185,3 +185,41 @@ def test_trim_current_answer_summary_agrees_with_its_state():
     assert t["phi_rad"] == pytest.approx(0.53, abs=1e-9)
     assert t["theta_rad"] == pytest.approx(t["state"]["theta_rad"], abs=1e-12)
     assert abs(t["level_trim"]["phi_rad"]) < 1e-6
+
+
+def test_linearize_about_the_current_state_says_when_it_is_no_equilibrium_or_outside_the_data():
+    """Issue 18 item 11: a halted, far-off-trim state was linearized with no note.  The level trim
+    itself gets none (its accelerations are the trim residual, far below the limits); the same
+    state pitched up 60 deg at 0.5 rad/s with alpha 46 deg at the trim airspeed (outside the
+    747 data's alpha range) gets the 'not an equilibrium' note with its accelerations, and the
+    plant's own validity reasons when it leaves the data."""
+    import numpy as np
+
+    from flight_control.analysis import linear_report as L
+    from flight_sim import rigid_body
+
+    trim = L.linearize_request("b747_cruise", "nominal")
+    names = trim["state_names"]
+    xe = np.array([trim["trim"]["state"][n] for n in names])
+    quiet = L.linearize_request(
+        "b747_cruise",
+        "current",
+        current_state=rigid_body.state_from_euler_state(xe),
+        current_controls=trim["trim"]["input"],
+    )
+    assert quiet["trim"]["validity_notes"] == []
+    off = xe.copy()
+    off[names.index("theta_rad")] = 1.05
+    off[names.index("q_radps")] = 0.5
+    speed = float(np.hypot(xe[names.index("u_mps")], xe[names.index("w_mps")]))
+    off[names.index("u_mps")] = speed * np.cos(0.8)  # alpha 46 deg at the trim airspeed
+    off[names.index("w_mps")] = speed * np.sin(0.8)
+    doc = L.linearize_request(
+        "b747_cruise",
+        "current",
+        current_state=rigid_body.state_from_euler_state(off),
+        current_controls=trim["trim"]["input"],
+    )
+    notes = doc["trim"]["validity_notes"]
+    assert any(n.startswith("not an equilibrium: |d(u,v,w)/dt| = ") for n in notes), notes
+    assert any(n.startswith("outside the model's data: ") for n in notes), notes
