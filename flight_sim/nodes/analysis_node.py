@@ -264,9 +264,13 @@ class AnalysisNode(Node):
         ``{name: value}`` checked by the declarations (None = not given; SettingError, a
         ValueError, on refusal).  The ``~/linearize`` parameters are read again at each request."""
         out = {}
+        parameters.accept_integers_for_doubles(self)  # `-p flush_period_s:=2` is a double
         for setting in ANALYSIS:
-            value = self.declare_parameter(
-                setting.param, setting.param_default(), parameters.descriptor_from_setting(setting)
+            value = parameters.declare(
+                self,
+                setting.param,
+                setting.param_default(),
+                parameters.descriptor_from_setting(setting),
             ).value
             value = setting.from_param(value)
             out[setting.name] = None if value is None else setting.check(value)

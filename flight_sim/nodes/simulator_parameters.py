@@ -13,9 +13,12 @@ def declare_simulator_parameters(node):
     (:data:`flight_sim.simulator_declarations.SIMULATOR`, ``INITIAL``); returns
     ``{parameter name: value}``, lists normalized."""
     values = {}
+    # `ros2 param set /simulator initial.altitude_m 9000`, `-p initial.airspeed_mps:=230`: users
+    # type integers for doubles
+    parameters.accept_integers_for_doubles(node)
     for s in (*simulator_declarations.SIMULATOR, *simulator_declarations.INITIAL):
-        values[s.param] = node.declare_parameter(
-            s.param, s.param_default(), parameters.descriptor_from_setting(s)
+        values[s.param] = parameters.declare(
+            node, s.param, s.param_default(), parameters.descriptor_from_setting(s)
         ).value
     # an empty list on the command line (`lockstep_controllers:=[]`) arrives as an unset value
     # (None)
