@@ -1,0 +1,214 @@
+"""One campaign run: the draws of run i applied to the scenario's files, flown on the campaign path
+(:func:`flight_apps.campaign.offline.fly_offline`), reduced to one row of results.
+
+Dispersed vehicle and gains values are written into copies of the files' YAML mappings, which the
+project's own loaders then read (so every range check of the vehicle and gains files applies to a
+dispersed value too); the copies go to a temporary directory that is removed after the run.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import re
+import tempfile
+import time
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from flight_apps.campaign.offline import (
+    controller_gains_file,
+    fly_offline,
+    simulator_parameters,
+)
+from flight_apps.campaign.spec import WIND_AXES, Campaign, Member
+from flight_sim import scenario as sc
+from flight_sim.config import ConfigError, load_yaml, resolve
+from flight_sim.vehicle import load_vehicle
+
+
+def _lookup(data: Any, path: tuple[str, ...]) -> Any:
+    for key in path:
+        if not isinstance(data, dict) or key not in data:
+            return None
+        data = data[key]
+    return data
+
+
+def _is_number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _value(member: Member, nominal: float, d: float) -> float:
+    if member.apply == "scale":
+        return nominal * d
+    if member.apply == "add":
+        return nominal + d
+    return d
+
+
+class RunInputs:
+    """The scenario and nominal files of a campaign, loaded once per process; :meth:`fly` runs
+    one draw.
+
+    Raises ConfigError naming the campaign file and the target when a target does not name a
+    number of the scenario's files (checked once, before any run)."""
+
+    def __init__(self, campaign: Campaign) -> None:
+        self.campaign = campaign
+        self.scenario = sc.load_scenario(campaign.scenario)
+        self.vehicle_path = resolve(self.scenario.vehicle, "vehicles")
+        self.vehicle_data = load_yaml(self.vehicle_path)
+        self.gains_data: dict[str, tuple[Path, dict[str, Any]]] = {}
+        for spec in self.scenario.controllers:
+            name = controller_gains_file(spec)
+            if spec.executable == "quad_controller" and not name:
+                vehicle = str(dict(spec.parameters).get("vehicle", "x500"))
+                name = "quad_" + str(load_yaml(resolve(vehicle, "vehicles")).get("name", vehicle))
+                # the node's default gains file, named explicitly for the dispersed copy
+            if name and name not in self.gains_data:
+                path = resolve(name, "gains")
+                self.gains_data[name] = (path, load_yaml(path))
+        self.sim_params = simulator_parameters(self.scenario)
+        self.check_targets()
+
+    def _error(self, member: Member, message: str) -> ConfigError:
+        k = next(
+            i for i, d in enumerate(self.campaign.dispersions) if member in d.members
+        )
+        return ConfigError(
+            self.campaign.source, f"dispersions[{k}].target", f"{member.target}: {message}"
+        )
+
+    def check_targets(self) -> None:
+        """Every target names a number of the scenario's files (module docstring of
+        :mod:`flight_apps.campaign.spec`)."""
+        for m in self.campaign.members:
+            if m.kind == "vehicle":
+                if not _is_number(_lookup(self.vehicle_data, m.path)):
+                    raise self._error(m, f"no number at that key in {self.vehicle_path}")
+            elif m.kind == "gains":
+                if not any(_is_number(_lookup(d, m.path)) for _p, d in self.gains_data.values()):
+                    files = ", ".join(str(p) for p, _d in self.gains_data.values()) or "none"
+                    raise self._error(m, f"no number at that key in the gains files ({files})")
+            elif m.kind == "initial":
+                v = self.sim_params.get(m.target)
+                if not _is_number(v):
+                    raise self._error(m, "not a numeric initial.* simulator parameter")
+                if m.apply != "set" and v in (0.0, -1.0) and m.target not in dict(
+                    self.scenario.simulator_parameters
+                ):
+                    raise self._error(
+                        m, f"apply {m.apply} needs the scenario to give {m.target} (not given)"
+                    )
+
+    def nominal(self, m: Member) -> float:
+        """The nominal value of a dispersed parameter (first gains file that has a gains key)."""
+        if m.kind == "vehicle":
+            return float(_lookup(self.vehicle_data, m.path))
+        if m.kind == "gains":
+            for _p, d in self.gains_data.values():
+                v = _lookup(d, m.path)
+                if _is_number(v):
+                    return float(v)
+        if m.kind == "initial":
+            return float(self.sim_params[m.target])
+        return float(self.sim_params["wind_ned_mps"][WIND_AXES[m.path[0]]])
+
+    def values(self, draws: Mapping[str, float]) -> dict[str, float]:
+        """The parameter values of a run: ``{target: value}`` after ``apply``."""
+        return {
+            m.target: _value(m, self.nominal(m), draws[m.target]) for m in self.campaign.members
+        }
+
+    def fly(self, run: int) -> dict[str, Any]:
+        """Fly run ``run`` of the campaign; returns its results row (:func:`result_row`)."""
+        t0 = time.perf_counter()
+        values = self.values(self.campaign.draws(run))
+        vehicle = copy.deepcopy(self.vehicle_data)
+        gains = {n: copy.deepcopy(d) for n, (_p, d) in self.gains_data.items()}
+        overrides: dict[str, Any] = {}
+        wind = list(self.sim_params["wind_ned_mps"])
+        for m in self.campaign.members:
+            v = values[m.target]
+            if m.kind == "vehicle":
+                _lookup(vehicle, m.path[:-1])[m.path[-1]] = v
+            elif m.kind == "gains":
+                for d in gains.values():
+                    parent = _lookup(d, m.path[:-1])
+                    if _is_number(_lookup(d, m.path)):
+                        parent[m.path[-1]] = v
+            elif m.kind == "initial":
+                overrides[m.target] = v
+            else:
+                wind[WIND_AXES[m.path[0]]] = v
+        overrides["wind_ned_mps"] = wind
+        error = ""
+        metrics: list[sc.Metric] = []
+        halted = ""
+        try:
+            with tempfile.TemporaryDirectory(prefix="flight_campaign_") as tmp:
+                vpath = Path(tmp) / "vehicle.yaml"
+                vpath.write_text(yaml.safe_dump(vehicle))
+                gpaths = {}
+                for n, d in gains.items():
+                    gp = Path(tmp) / f"gains_{len(gpaths)}.yaml"
+                    gp.write_text(yaml.safe_dump(d))
+                    gpaths[n] = str(gp)
+                    if n.startswith("quad_") and n not in {
+                        controller_gains_file(s) for s in self.scenario.controllers
+                    }:
+                        gpaths[""] = str(gp)
+                plant = load_vehicle(vpath)
+                res = fly_offline(
+                    self.scenario, plant=plant, gains_paths=gpaths, simulator_overrides=overrides
+                )
+                metrics, halted = res.metrics, res.halted
+        except (ConfigError, ValueError, FloatingPointError, RuntimeError) as exc:
+            # a dispersed value a loader refuses, or a trim that does not converge: the run fails
+            # with its reason (kept in the results), the campaign goes on
+            error = re.sub(r"\S*flight_campaign_\w+/", "dispersed copy of the ", str(exc))
+            error = f"{type(exc).__name__}: {error}"
+        return result_row(run, values, metrics, halted, error, time.perf_counter() - t0)
+
+
+def metric_key(m: sc.Metric) -> str:
+    """Column name of a criterion metric: ``<criterion>.<metric>``."""
+    return f"{m.criterion}.{m.metric}"
+
+
+def result_row(
+    run: int,
+    values: Mapping[str, float],
+    metrics: list[sc.Metric],
+    halted: str,
+    error: str,
+    wall_s: float,
+) -> dict[str, Any]:
+    """One run's results: ``run``, ``params`` {target: value}, ``metrics`` {criterion.metric:
+    {value, limit, unit, passed}}, ``passed`` (all evaluated metrics passed, no halt, no error),
+    ``halted``, ``error``, ``wall_s``.  Values are JSON-ready (nan/inf as None / strings are
+    avoided: non-finite values are written as null with ``passed`` False)."""
+    mets = {}
+    for m in metrics:
+        v = m.value
+        finite = v is not None and math.isfinite(v)
+        mets[metric_key(m)] = {
+            "value": float(v) if finite else None,
+            "limit": m.limit,
+            "unit": m.unit,
+            "passed": m.passed,
+        }
+    passed = not error and not halted and all(m.passed is not False for m in metrics)
+    return {
+        "run": int(run),
+        "params": {k: float(v) for k, v in values.items()},
+        "metrics": mets,
+        "passed": bool(passed),
+        "halted": halted,
+        "error": error,
+        "wall_s": round(float(wall_s), 4),
+    }
