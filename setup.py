@@ -37,6 +37,7 @@ CONSOLE_SCRIPTS = [
     "replay = flight_sim.nodes.replay_node:main",
     "flight-analyze = flight_apps.analyze:main",
     "flight-demo = flight_apps.demo:main",
+    "flight-campaign = flight_apps.campaign.cli:main",
 ]
 
 setup(
