@@ -19,7 +19,7 @@ Each entry of ``dispersions`` draws one number per run for a ``target``:
 
 * ``normal``: ``mean``, ``std``;
 * ``truncated_normal``: ``mean``, ``std``, ``low``, ``high`` (drawn by inverse CDF,
-  ``scipy.stats.truncnorm``);
+  :func:`truncated_normal`);
 * ``uniform``: ``low``, ``high``;
 * ``choice``: ``values`` (numbers), optional ``weights`` (normalised);
 * ``correlated``: a group: ``members`` (each a ``target``, ``apply``, ``mean``, ``std``) and
@@ -41,7 +41,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from scipy import stats
+from scipy import special
 
 from flight_sim.config import ConfigError, ConfigReader, config_dir, resolve
 
@@ -51,6 +51,20 @@ TARGET_KINDS = ("vehicle", "gains", "initial", "wind")
 WIND_AXES = {"north_mps": 0, "east_mps": 1, "down_mps": 2}
 #: Most runs a campaign file may ask for (a campaign beyond this is split into several files).
 MAX_RUNS = 10_000_000
+
+
+def truncated_normal(u: float, mean: float, std: float, low: float, high: float) -> float:
+    """The quantile at ``u`` in [0, 1) of the normal (``mean``, ``std``) truncated to [``low``,
+    ``high``]: mean + std·Φ⁻¹(Φ(a) + u (Φ(b) − Φ(a))), a, b the standardized bounds (the
+    distribution of ``scipy.stats.truncnorm``).  Computed on the side of the lower tail (bounds
+    negated when a > 0), where Φ keeps its relative precision; ~1 µs against ~1 ms for
+    ``truncnorm.ppf``."""
+    a, b = (low - mean) / std, (high - mean) / std
+    if a > 0.0:
+        return 2.0 * mean - truncated_normal(1.0 - u, mean, std, 2.0 * mean - high, 2.0 * mean - low)
+    fa, fb = special.ndtr(a), special.ndtr(b)
+    x = mean + std * float(special.ndtri(fa + u * (fb - fa)))
+    return min(max(x, low), high)
 
 
 @dataclass(frozen=True)
@@ -87,10 +101,7 @@ class Dispersion:
         if self.dist == "normal":
             return [float(rng.normal(p["mean"], p["std"]))]
         if self.dist == "truncated_normal":
-            a = (p["low"] - p["mean"]) / p["std"]
-            b = (p["high"] - p["mean"]) / p["std"]
-            u = rng.random()
-            return [float(stats.truncnorm.ppf(u, a, b, loc=p["mean"], scale=p["std"]))]
+            return [truncated_normal(rng.random(), p["mean"], p["std"], p["low"], p["high"])]
         if self.dist == "uniform":
             return [float(rng.uniform(p["low"], p["high"]))]
         if self.dist == "choice":

@@ -1,0 +1,154 @@
+"""Campaign runs (flight_apps.campaign.apply / offline / runner), in process: a campaign with zero
+dispersion reproduces the single scenario's metrics exactly; a dispersed value reaches the plant
+and the laws (against the same run flown from hand-written files); run i repeats alone; a results
+file resumes; the report files are written.
+
+The single scenario is flown by :func:`flight_apps.campaign.offline.fly_offline` from the files
+under config/ as the simulator and controller nodes load them; "exactly" is bit-identical floats
+(the dispersed copy of a file is written with PyYAML, whose float repr round-trips).
+"""
+
+import json
+import textwrap
+
+import pytest
+import yaml
+
+from flight_apps.campaign import report, stats
+from flight_apps.campaign.apply import RunInputs, metric_key
+from flight_apps.campaign.offline import fly_offline
+from flight_apps.campaign.runner import read_results, run_campaign
+from flight_apps.campaign.spec import load_campaign
+from flight_sim import scenario as sc
+from flight_sim.config import config_dir
+
+
+def _campaign(tmp_path, scenario, dispersions="[]", runs=2, seed=1):
+    p = tmp_path / f"{scenario}_mc.yaml"
+    body = f"name: t_{scenario}\nscenario: {scenario}\nruns: {runs}\nseed: {seed}\n"
+    if dispersions == "[]":
+        body += "dispersions: []\n"
+    else:
+        body += "dispersions:\n" + textwrap.indent(textwrap.dedent(dispersions).strip("\n"), "  ")
+    p.write_text(body + "\n")
+    return load_campaign(p)
+
+
+def _values(metrics):
+    return {metric_key(m): m.value for m in metrics}
+
+
+@pytest.mark.parametrize("scenario", ["b747_bank_turn", "missile_pitch_step"])
+def test_zero_dispersion_reproduces_the_scenario_exactly(tmp_path, scenario):
+    single = fly_offline(sc.load_scenario(scenario))
+    assert not single.halted and single.passed
+    ref = _values(single.metrics)
+    # no dispersion at all, and dispersions of width zero that go through the dispersed copies of
+    # the vehicle and gains files (scale by exactly 1, add exactly 0)
+    gains_key = "roll.k_p" if scenario.startswith("b747") else "pitch_hold.k"
+    for disp in (
+        "[]",
+        f"""
+        - {{target: vehicle.mass_kg, apply: scale, dist: choice, values: [1.0]}}
+        - {{target: gains.{gains_key}, apply: add, dist: choice, values: [0.0]}}
+        - {{target: wind.north_mps, dist: choice, values: [0.0]}}
+        """,
+    ):
+        inputs = RunInputs(_campaign(tmp_path, scenario, disp))
+        for run in (0, 1):
+            row = inputs.fly(run)
+            assert row["error"] == "" and row["halted"] == ""
+            assert {k: m["value"] for k, m in row["metrics"].items()} == ref
+            assert row["passed"]
+
+
+def test_dispersed_values_reach_the_plant_and_the_laws(tmp_path):
+    """A run with mass ×1.2 and pitch-hold k ×0.8 against the scenario flown from files edited by
+    hand with those values."""
+    c = _campaign(
+        tmp_path,
+        "missile_pitch_step",
+        """
+        - {target: vehicle.mass_kg, apply: scale, dist: choice, values: [1.2]}
+        - {target: gains.pitch_hold.k, apply: scale, dist: choice, values: [0.8]}
+        """,
+    )
+    row = RunInputs(c).fly(0)
+    vehicle = yaml.safe_load((config_dir() / "vehicles" / "missile_m08.yaml").read_text())
+    gains = yaml.safe_load((config_dir() / "gains" / "missile_m08.yaml").read_text())
+    assert row["params"] == {
+        "vehicle.mass_kg": vehicle["mass_kg"] * 1.2,
+        "gains.pitch_hold.k": gains["pitch_hold"]["k"] * 0.8,
+    }
+    vehicle["mass_kg"] *= 1.2
+    gains["pitch_hold"]["k"] *= 0.8
+    (tmp_path / "v.yaml").write_text(yaml.safe_dump(vehicle))
+    (tmp_path / "g.yaml").write_text(yaml.safe_dump(gains))
+    from flight_sim.vehicle import load_vehicle
+
+    hand = fly_offline(
+        sc.load_scenario("missile_pitch_step"),
+        plant=load_vehicle(tmp_path / "v.yaml"),
+        gains_paths={"missile_m08": str(tmp_path / "g.yaml")},
+    )
+    assert {k: m["value"] for k, m in row["metrics"].items()} == _values(hand.metrics)
+    nominal = _values(fly_offline(sc.load_scenario("missile_pitch_step")).metrics)
+    assert row["metrics"]["pitch_step.overshoot"]["value"] != nominal["pitch_step.overshoot"]
+
+
+def test_a_refused_draw_is_a_failed_run_with_its_reason(tmp_path):
+    c = _campaign(
+        tmp_path,
+        "missile_pitch_step",
+        "- {target: vehicle.mass_kg, apply: scale, dist: choice, values: [-1.0]}",
+    )
+    row = RunInputs(c).fly(0)
+    assert not row["passed"] and row["metrics"] == {}
+    assert row["error"].startswith("ConfigError: dispersed copy of the vehicle.yaml: mass_kg")
+
+
+def test_runs_repeat_alone_and_results_resume(tmp_path):
+    c = _campaign(
+        tmp_path,
+        "missile_pitch_step",
+        """
+        - {target: vehicle.aero.cz_deltam, apply: scale, dist: uniform, low: 0.8, high: 1.2}
+        - {target: gains.pitch_hold.k, apply: scale, dist: normal, mean: 1.0, std: 0.05}
+        """,
+        runs=4,
+        seed=99,
+    )
+    res = tmp_path / "out" / "results.jsonl"
+    log = tmp_path / "log.txt"
+    with log.open("w") as out:
+        first = run_campaign(c, res, in_process=True, out=out)
+    assert [r["run"] for r in first] == [0, 1, 2, 3]
+    assert "4/4 runs (100 %)" in log.read_text()
+    # run 2 alone, in a fresh process state: the same row but for the wall time
+    alone = RunInputs(c).fly(2)
+    assert {k: v for k, v in alone.items() if k != "wall_s"} == {
+        k: v for k, v in first[2].items() if k != "wall_s"
+    }
+    # a crash cut the last line short: resume drops it and flies that run again
+    lines = res.read_text().splitlines()
+    res.write_text("\n".join(lines[:-1] + [lines[-1][:25]]) + "\n")
+    with log.open("w") as out:
+        again = run_campaign(c, res, in_process=True, out=out)
+    text = log.read_text()
+    assert "resuming" in text and "3 runs done, 1 unreadable line(s) dropped, 1 to fly" in text
+    assert [r["run"] for r in again] == [0, 1, 2, 3]
+    rows, bad = read_results(res, c)
+    assert bad == 0 and sorted(r["run"] for r in rows) == [0, 1, 2, 3]
+    # another campaign's results file is refused by name
+    other = _campaign(tmp_path, "missile_pitch_step", runs=4, seed=100)
+    with pytest.raises(ValueError, match="results of another campaign"):
+        run_campaign(other, res, in_process=True)
+    # the report files
+    summary = stats.summarize(again, c.parameter_names)
+    written = report.write_outputs(tmp_path / "out", c, again, summary, with_plots=False)
+    assert [p.name for p in written] == ["results.csv", "summary.json", "report.md"]
+    js = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert js["runs"] == 4 and js["criteria"]["pitch_step"]["runs"] == 4
+    csv_lines = (tmp_path / "out" / "results.csv").read_text().splitlines()
+    assert len(csv_lines) == 5 and csv_lines[0].startswith("run,passed,halted,error,")
+    assert "Clopper–Pearson 95 %" in (tmp_path / "out" / "report.md").read_text()
