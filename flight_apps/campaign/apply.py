@@ -76,9 +76,7 @@ class RunInputs:
         self.check_targets()
 
     def _error(self, member: Member, message: str) -> ConfigError:
-        k = next(
-            i for i, d in enumerate(self.campaign.dispersions) if member in d.members
-        )
+        k = next(i for i, d in enumerate(self.campaign.dispersions) if member in d.members)
         return ConfigError(
             self.campaign.source, f"dispersions[{k}].target", f"{member.target}: {message}"
         )
@@ -98,8 +96,10 @@ class RunInputs:
                 v = self.sim_params.get(m.target)
                 if not _is_number(v):
                     raise self._error(m, "not a numeric initial.* simulator parameter")
-                if m.apply != "set" and v in (0.0, -1.0) and m.target not in dict(
-                    self.scenario.simulator_parameters
+                if (
+                    m.apply != "set"
+                    and v in (0.0, -1.0)
+                    and m.target not in dict(self.scenario.simulator_parameters)
                 ):
                     raise self._error(
                         m, f"apply {m.apply} needs the scenario to give {m.target} (not given)"

@@ -34,7 +34,9 @@ def parser() -> argparse.ArgumentParser:
         "results.csv, summary.json, report.md and plots",
     )
     p.add_argument("--scheduler", help="address of an existing Dask scheduler (tcp://HOST:PORT)")
-    p.add_argument("--workers", type=int, help="worker processes of the local cluster (default: cores)")
+    p.add_argument(
+        "--workers", type=int, help="worker processes of the local cluster (default: cores)"
+    )
     p.add_argument(
         "--serial", action="store_true", help="fly the runs in this process, without Dask"
     )

@@ -51,7 +51,10 @@ def write_csv(path: Path, rows: Sequence[Mapping[str, Any]], parameters: Sequenc
                     line += ["", ""]
                 else:
                     v = m["value"]
-                    line += ["" if v is None else repr(v), "" if m["passed"] is None else int(m["passed"])]
+                    line += [
+                        "" if v is None else repr(v),
+                        "" if m["passed"] is None else int(m["passed"]),
+                    ]
             w.writerow(line)
 
 
@@ -87,7 +90,8 @@ def markdown(campaign: Campaign, summary: Mapping[str, Any], worst: Sequence[int
         rates["(all criteria)"] = summary["passed"]
     for name, pr in rates.items():
         lines.append(
-            f"| {name} | {pr.passes} | {pr.runs} | {pr.rate:.4f} | {pr.lower:.4f} | {pr.upper:.4f} |"
+            f"| {name} | {pr.passes} | {pr.runs} | {pr.rate:.4f} | {pr.lower:.4f} | "
+            f"{pr.upper:.4f} |"
         )
     lines += [
         "",
@@ -134,7 +138,9 @@ def markdown(campaign: Campaign, summary: Mapping[str, Any], worst: Sequence[int
     return "\n".join(lines) + "\n"
 
 
-def plots(out_dir: Path, rows: Sequence[Mapping[str, Any]], summary: Mapping[str, Any]) -> list[Path]:
+def plots(
+    out_dir: Path, rows: Sequence[Mapping[str, Any]], summary: Mapping[str, Any]
+) -> list[Path]:
     """Histogram of each metric with its limit, and the metric against the parameter of largest
     |ρ| (limit drawn); returns the files written."""
     # matplotlib is imported only when plots are asked for (0.5 s)

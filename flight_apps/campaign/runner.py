@@ -117,7 +117,9 @@ class Progress:
         now = time.monotonic()
         if now - self.last >= self.period_s or self.done == self.total:
             self.last = now
-            self.out.write(("\r" if self.tty else "") + self.line(now) + ("" if self.tty else "\n"))
+            self.out.write(
+                ("\r" if self.tty else "") + self.line(now) + ("" if self.tty else "\n")
+            )
             self.out.flush()
 
     def line(self, now: float) -> str:
@@ -167,6 +169,7 @@ def run_campaign(
     retries: int = 2,
     out: IO[str] = sys.stderr,
     on_row: Callable[[dict[str, Any]], object] | None = None,
+    client: Any = None,
 ) -> list[dict[str, Any]]:
     """Fly every run of ``campaign`` not yet in ``results_path``; returns all rows (old and new),
     sorted by run.
@@ -178,6 +181,9 @@ def run_campaign(
     in_process : fly the runs one after the other in this process (no Dask)
     retries : extra attempts of a task that raised
     on_row : called with each new row (after it is written)
+    client : a ``distributed.Client`` to use (left open), instead of ``scheduler`` / a new
+        LocalCluster (one process holds one client: two synchronous clients in one process
+        share an event loop badly)
     """
     path = Path(results_path)
     rows, bad = read_results(path, campaign)
@@ -214,7 +220,7 @@ def run_campaign(
             for i in todo:
                 keep(fly_run(campaign, i))
         else:
-            _run_dask(campaign, todo, scheduler, workers, retries, keep)
+            _run_dask(campaign, todo, scheduler, workers, retries, keep, client)
     progress.finish()
     return sorted(rows, key=lambda r: r["run"])
 
@@ -226,12 +232,13 @@ def _run_dask(
     workers: int | None,
     retries: int,
     keep: Callable[[dict[str, Any]], None],
+    given: Any = None,
 ) -> None:
     from distributed import as_completed
 
     from flight_apps.campaign.apply import result_row
 
-    client, cluster = _client(scheduler, workers)
+    client, cluster = (given, None) if given is not None else _client(scheduler, workers)
     try:
         futures = {
             client.submit(fly_run, campaign, i, retries=retries, pure=False, key=f"run-{i}"): i
@@ -242,11 +249,10 @@ def _run_dask(
             try:
                 row = fut.result()
             except Exception as exc:  # the task failed on every attempt: keep the reason
-                row = result_row(
-                    i, {}, [], "", f"task failed: {type(exc).__name__}: {exc}", 0.0
-                )
+                row = result_row(i, {}, [], "", f"task failed: {type(exc).__name__}: {exc}", 0.0)
             keep(row)
     finally:
-        client.close()
+        if given is None:
+            client.close()
         if cluster is not None:
             cluster.close()

@@ -61,7 +61,9 @@ def truncated_normal(u: float, mean: float, std: float, low: float, high: float)
     ``truncnorm.ppf``."""
     a, b = (low - mean) / std, (high - mean) / std
     if a > 0.0:
-        return 2.0 * mean - truncated_normal(1.0 - u, mean, std, 2.0 * mean - high, 2.0 * mean - low)
+        return 2.0 * mean - truncated_normal(
+            1.0 - u, mean, std, 2.0 * mean - high, 2.0 * mean - low
+        )
     fa, fb = special.ndtr(a), special.ndtr(b)
     x = mean + std * float(special.ndtri(fa + u * (fb - fa)))
     return min(max(x, low), high)

@@ -44,7 +44,8 @@ def test_normal_uniform_truncated_normal_follow_scipy(tmp_path):
         """
         - {target: vehicle.mass_kg, dist: normal, mean: 1000.0, std: 20.0}
         - {target: vehicle.aero.x_m, dist: uniform, low: -0.8, high: -0.6}
-        - {target: vehicle.aero.cz_alpha, dist: truncated_normal, mean: 37.0, std: 2.0, low: 35.0, high: 42.0}
+        - {target: vehicle.aero.cz_alpha, dist: truncated_normal, mean: 37.0, std: 2.0,
+           low: 35.0, high: 42.0}
         """,
     )
     d = _draws(c, "vehicle.mass_kg")
@@ -62,7 +63,11 @@ def test_normal_uniform_truncated_normal_follow_scipy(tmp_path):
 
 def test_truncated_normal_quantile_matches_scipy():
     u = np.linspace(0.0, 0.999999, 101)
-    for mean, std, low, high in ((0.0, 1.0, -1.0, 2.0), (37.0, 2.0, 41.0, 50.0), (1.0, 0.1, -5.0, 0.9)):
+    for mean, std, low, high in (
+        (0.0, 1.0, -1.0, 2.0),
+        (37.0, 2.0, 41.0, 50.0),
+        (1.0, 0.1, -5.0, 0.9),
+    ):
         ref = stats.truncnorm.ppf(u, (low - mean) / std, (high - mean) / std, loc=mean, scale=std)
         got = [truncated_normal(v, mean, std, low, high) for v in u]
         np.testing.assert_allclose(got, ref, rtol=1e-9, atol=1e-9 * std)
@@ -129,12 +134,24 @@ def test_run_i_draws_depend_only_on_seed_and_i(tmp_path):
 @pytest.mark.parametrize(
     "entry, key, text",
     [
-        ("{target: vehicle.mass_kg, dist: gauss, mean: 1, std: 1}", "dispersions[0].dist", "gauss"),
+        (
+            "{target: vehicle.mass_kg, dist: gauss, mean: 1, std: 1}",
+            "dispersions[0].dist",
+            "gauss",
+        ),
         ("{target: vehicle.mass_kg, dist: normal, mean: 1, std: -1}", "dispersions[0].std", "> 0"),
-        ("{target: vehicle.mass_kg, dist: uniform, low: 2, high: 1}", "dispersions[0].high", "> low"),
+        (
+            "{target: vehicle.mass_kg, dist: uniform, low: 2, high: 1}",
+            "dispersions[0].high",
+            "> low",
+        ),
         ("{target: mass_kg, dist: normal, mean: 1, std: 1}", "dispersions[0].target", "kind"),
         ("{target: wind.up_mps, dist: normal, mean: 1, std: 1}", "dispersions[0].target", "wind"),
-        ("{target: vehicle.mass_kg, dist: normal, mean: 1, std: 1, stdev: 2}", "dispersions[0]", "stdev"),
+        (
+            "{target: vehicle.mass_kg, dist: normal, mean: 1, std: 1, stdev: 2}",
+            "dispersions[0]",
+            "stdev",
+        ),
         (
             "{target: vehicle.mass_kg, dist: choice, values: [1, 2], weights: [1]}",
             "dispersions[0].weights",

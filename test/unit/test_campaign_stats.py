@@ -90,7 +90,9 @@ def _row(run, passed, value, param, error=""):
     return {
         "run": run,
         "params": {"p": param},
-        "metrics": {} if error else {"c.m": {"value": value, "limit": 1.0, "unit": "s", "passed": passed}},
+        "metrics": {}
+        if error
+        else {"c.m": {"value": value, "limit": 1.0, "unit": "s", "passed": passed}},
         "passed": passed and not error,
         "halted": "",
         "error": error,
