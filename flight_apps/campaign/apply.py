@@ -128,24 +128,7 @@ class RunInputs:
         """Fly run ``run`` of the campaign; returns its results row (:func:`result_row`)."""
         t0 = time.perf_counter()
         values = self.values(self.campaign.draws(run))
-        vehicle = copy.deepcopy(self.vehicle_data)
-        gains = {n: copy.deepcopy(d) for n, (_p, d) in self.gains_data.items()}
-        overrides: dict[str, Any] = {}
-        wind = list(self.sim_params["wind_ned_mps"])
-        for m in self.campaign.members:
-            v = values[m.target]
-            if m.kind == "vehicle":
-                _lookup(vehicle, m.path[:-1])[m.path[-1]] = v
-            elif m.kind == "gains":
-                for d in gains.values():
-                    parent = _lookup(d, m.path[:-1])
-                    if _is_number(_lookup(d, m.path)):
-                        parent[m.path[-1]] = v
-            elif m.kind == "initial":
-                overrides[m.target] = v
-            else:
-                wind[WIND_AXES[m.path[0]]] = v
-        overrides["wind_ned_mps"] = wind
+        vehicle, gains, overrides = dispersed_files(self, values)
         error = ""
         metrics: list[sc.Metric] = []
         halted = ""
@@ -173,6 +156,31 @@ class RunInputs:
             error = re.sub(r"\S*flight_campaign_\w+/", "dispersed copy of the ", str(exc))
             error = f"{type(exc).__name__}: {error}"
         return result_row(run, values, metrics, halted, error, time.perf_counter() - t0)
+
+
+def dispersed_files(
+    inputs: RunInputs, values: Mapping[str, float]
+) -> tuple[dict[str, Any], dict[str, dict[str, Any]], dict[str, Any]]:
+    """The dispersed copies of a run: (vehicle mapping, {gains file name: mapping}, simulator
+    parameter overrides ``{initial.*: value, wind_ned_mps: [n, e, d]}``)."""
+    vehicle = copy.deepcopy(inputs.vehicle_data)
+    gains = {n: copy.deepcopy(d) for n, (_p, d) in inputs.gains_data.items()}
+    overrides: dict[str, Any] = {}
+    wind = list(inputs.sim_params["wind_ned_mps"])
+    for m in inputs.campaign.members:
+        v = values[m.target]
+        if m.kind == "vehicle":
+            _lookup(vehicle, m.path[:-1])[m.path[-1]] = v
+        elif m.kind == "gains":
+            for d in gains.values():
+                if _is_number(_lookup(d, m.path)):
+                    _lookup(d, m.path[:-1])[m.path[-1]] = v
+        elif m.kind == "initial":
+            overrides[m.target] = v
+        else:
+            wind[WIND_AXES[m.path[0]]] = v
+    overrides["wind_ned_mps"] = [float(w) for w in wind]
+    return vehicle, gains, overrides
 
 
 def metric_key(m: sc.Metric) -> str:

@@ -46,6 +46,13 @@ def parser() -> argparse.ArgumentParser:
         metavar="I",
         help="fly run I alone (its draws depend only on the seed and I) and print its row as JSON",
     )
+    p.add_argument(
+        "--export",
+        metavar="DIR",
+        help="with --run: write the run as a scenario for fly under DIR; without: the worst "
+        "failed runs (at most --export-max) under DIR/run_<i>/ (default with a campaign: none)",
+    )
+    p.add_argument("--export-max", type=int, default=5, help="failed runs to export (5)")
     p.add_argument("--confidence", type=float, default=0.95, help="pass-rate confidence (0.95)")
     p.add_argument("--no-plots", action="store_true", help="no PNG plots")
     return p
@@ -79,6 +86,10 @@ def main(argv: list[str] | None = None) -> int:
             return EXIT_USAGE
         row = inputs.fly(args.run)
         print(json.dumps(row, indent=1))
+        if args.export:
+            from flight_apps.campaign.export import export_run
+
+            print(f"fly {export_run(inputs, args.run, args.export)}", file=err)
         return EXIT_OK if row["passed"] else EXIT_FAILED
 
     from flight_apps.campaign.report import write_outputs
@@ -116,6 +127,17 @@ def main(argv: list[str] | None = None) -> int:
     )
     for name, c in summary["criteria"].items():
         print(f"  {name}: {c.passes}/{c.runs} passed, CI [{c.lower:.4f}, {c.upper:.4f}]")
+    if args.export:
+        from flight_apps.campaign.export import export_run
+
+        # worst first: most failed metrics, then the run number
+        failed = sorted(
+            (r for r in rows if not r["passed"] and not r["error"]),
+            key=lambda r: (-sum(m["passed"] is False for m in r["metrics"].values()), r["run"]),
+        )
+        for r in failed[: max(0, args.export_max)]:
+            path = export_run(inputs, r["run"], Path(args.export) / f"run_{r['run']}")
+            print(f"  run {r['run']} failed: replay with  fly {path}")
     return EXIT_OK if pr.passes == pr.runs else EXIT_FAILED
 
 

@@ -1,0 +1,63 @@
+"""A campaign run written out as an ordinary scenario that ``fly`` replays through the ROS node
+suite: ``<dir>/scenario.yaml`` naming ``<dir>/vehicle.yaml`` (the dispersed vehicle file) and, for
+each controller, its dispersed gains file ``<dir>/gains_<name>.yaml``; the dispersed initial
+condition and wind go into its ``simulator`` section.  So a failure found offline is debugged with
+the real nodes and a bag (``fly <dir>/scenario.yaml --log-dir …``).
+
+The quadrotor controller keeps its ``vehicle`` parameter (the nominal file it designs on), as on
+the campaign path.
+"""
+
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from flight_apps.campaign.apply import RunInputs, dispersed_files
+from flight_apps.campaign.offline import controller_gains_file
+from flight_sim.config import load_yaml, resolve
+
+
+def export_run(inputs: RunInputs, run: int, out_dir: str | Path) -> Path:
+    """Write run ``run`` of the campaign of ``inputs`` as a scenario under ``out_dir``; returns
+    the scenario file's path."""
+    out = Path(out_dir).resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    scenario = inputs.scenario
+    values = inputs.values(inputs.campaign.draws(run))
+    vehicle, gains, overrides = dispersed_files(inputs, values)
+    (out / "vehicle.yaml").write_text(yaml.safe_dump(vehicle, sort_keys=False))
+    doc: dict[str, Any] = copy.deepcopy(load_yaml(resolve(inputs.campaign.scenario, "scenarios")))
+    doc["name"] = f"{scenario.name}_run{run}"
+    doc["description"] = (
+        f"run {run} of campaign {inputs.campaign.name} (seed {inputs.campaign.seed}): "
+        + ", ".join(f"{k} = {v:.6g}" for k, v in values.items())
+    )
+    doc["vehicle"] = str(out / "vehicle.yaml")
+    written: dict[str, str] = {}
+    for k, spec in enumerate(scenario.controllers):
+        name = controller_gains_file(spec)
+        key = name or next((n for n in gains if n.startswith("quad_")), "")
+        if key not in gains:
+            continue
+        if key not in written:
+            path = out / f"gains_{len(written)}_{Path(key).stem}.yaml"
+            path.write_text(yaml.safe_dump(gains[key], sort_keys=False))
+            written[key] = str(path)
+        doc["controllers"][k].setdefault("parameters", {})["gains_file"] = written[key]
+    sim = doc.setdefault("simulator", {})
+    for param, v in overrides.items():
+        if param == "wind_ned_mps":
+            if any(w != 0.0 for w in v) or "wind_ned_mps" in sim:
+                sim["wind_ned_mps"] = [float(w) for w in v]
+        else:
+            sim.setdefault("initial", {"kind": "trim"})[param.removeprefix("initial.")] = v
+    path = out / "scenario.yaml"
+    path.write_text(
+        f"# Run {run} of campaign {inputs.campaign.source}, written by flight-campaign --export.\n"
+        + yaml.safe_dump(doc, sort_keys=False)
+    )
+    return path

@@ -1,0 +1,64 @@
+"""The same dispersed run through the lockstep node suite (``fly`` on the scenario that
+``flight-campaign --run I --export DIR`` writes) and through the campaign path
+(:func:`flight_apps.campaign.offline.fly_offline`): the recorded signals and the criterion metrics
+agree.
+
+Tolerance: the node suite's recorded Euler angles and position come from ``odom`` after the
+NED→ENU→NED conversion (flight_ros.ros_convert), the campaign path's from the state itself; the
+states, air data and commands are the same float64 numbers on both paths (CDR carries them
+bit-exactly).  The signals are compared at 1e-9 (relative to each signal's scale, 1 where it is
+below 1), the metrics at 1e-9 relative; measured: see the assertion messages.
+"""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from flight_apps.campaign.apply import RunInputs, metric_key
+from flight_apps.campaign.export import export_run
+from flight_apps.campaign.offline import fly_offline
+from flight_apps.campaign.spec import load_campaign
+from flight_sim import scenario as sc
+
+VENV_BIN = Path(sys.executable).parent
+
+
+@pytest.mark.parametrize("campaign, run", [("missile_pitch_step_mc", 3), ("b747_bank_turn_mc", 1)])
+def test_exported_run_flies_the_same_through_the_node_suite(ros_env, tmp_path, campaign, run):
+    inputs = RunInputs(load_campaign(campaign))
+    row = inputs.fly(run)
+    assert row["error"] == ""
+    path = export_run(inputs, run, tmp_path / "run")
+    scen = sc.load_scenario(path)
+    offline = fly_offline(scen)
+    # the exported scenario, flown offline, is the campaign's run
+    assert {metric_key(m): m.value for m in offline.metrics} == {
+        k: m["value"] for k, m in row["metrics"].items()
+    }
+    npz = tmp_path / "rec.npz"
+    r = subprocess.run(
+        [str(VENV_BIN / "fly"), str(path), "--record", str(npz)],
+        env=dict(ros_env, TMPDIR=str(tmp_path)),
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert r.returncode in (0, 1), r.stdout + r.stderr
+    rec = np.load(npz)
+    ours = offline.recording
+    assert rec["t_s"].shape == ours.t_s.shape
+    np.testing.assert_array_equal(rec["t_s"], ours.t_s)
+    scale = np.maximum(1.0, np.nanmax(np.abs(ours.data), axis=0))
+    err = np.nanmax(np.abs(rec["data"] - ours.data), axis=0) / scale
+    worst = {n: float(e) for n, e in zip(sc.SIGNAL_NAMES, err, strict=True)}
+    print(f"{campaign} run {run}: largest signal difference {max(worst.values()):.3g}")
+    assert max(worst.values()) < 1e-9, worst
+    theirs = sc.evaluate(scen, sc.Recording(rec["t_s"], rec["data"], rec["x"]))
+    for a, b in zip(theirs, offline.metrics, strict=True):
+        assert (a.criterion, a.metric, a.passed) == (b.criterion, b.metric, b.passed)
+        assert a.value == pytest.approx(b.value, rel=1e-9, abs=1e-12), (a, b)
+    expected = "PASS" if row["passed"] else "FAIL"
+    assert expected in r.stdout
