@@ -6,8 +6,9 @@ agree.
 Tolerance: the node suite's recorded Euler angles and position come from ``odom`` after the
 NED→ENU→NED conversion (flight_ros.ros_convert), the campaign path's from the state itself; the
 states, air data and commands are the same float64 numbers on both paths (CDR carries them
-bit-exactly).  The signals are compared at 1e-9 (relative to each signal's scale, 1 where it is
-below 1), the metrics at 1e-9 relative; measured: see the assertion messages.
+bit-exactly).  The signals are compared at 1e-12 (relative to each signal's scale, 1 where it is
+below 1; measured 2026-12-18: 6.8e-16 missile run 3, 3.9e-16 747 run 1), the metrics at 1e-9
+relative (a settling time moves by a whole frame when a sample crosses the band edge by 1e-16).
 """
 
 import subprocess
@@ -55,7 +56,7 @@ def test_exported_run_flies_the_same_through_the_node_suite(ros_env, tmp_path, c
     err = np.nanmax(np.abs(rec["data"] - ours.data), axis=0) / scale
     worst = {n: float(e) for n, e in zip(sc.SIGNAL_NAMES, err, strict=True)}
     print(f"{campaign} run {run}: largest signal difference {max(worst.values()):.3g}")
-    assert max(worst.values()) < 1e-9, worst
+    assert max(worst.values()) < 1e-12, worst
     theirs = sc.evaluate(scen, sc.Recording(rec["t_s"], rec["data"], rec["x"]))
     for a, b in zip(theirs, offline.metrics, strict=True):
         assert (a.criterion, a.metric, a.passed) == (b.criterion, b.metric, b.passed)

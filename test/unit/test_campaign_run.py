@@ -152,3 +152,51 @@ def test_runs_repeat_alone_and_results_resume(tmp_path):
     csv_lines = (tmp_path / "out" / "results.csv").read_text().splitlines()
     assert len(csv_lines) == 5 and csv_lines[0].startswith("run,passed,halted,error,")
     assert "Clopper–Pearson 95 %" in (tmp_path / "out" / "report.md").read_text()
+
+
+def test_exported_run_is_an_ordinary_scenario_of_the_same_run(tmp_path):
+    from flight_apps.campaign.export import export_run
+
+    c = _campaign(
+        tmp_path,
+        "b747_bank_turn",
+        """
+        - {target: vehicle.aero.Cl_da, apply: scale, dist: uniform, low: 0.8, high: 1.2}
+        - {target: gains.roll.k_p, apply: scale, dist: uniform, low: 0.9, high: 1.1}
+        - {target: initial.altitude_m, dist: uniform, low: 12000.0, high: 12400.0}
+        - {target: wind.east_mps, dist: uniform, low: 0.0, high: 5.0}
+        """,
+        runs=3,
+    )
+    inputs = RunInputs(c)
+    row = inputs.fly(2)
+    path = export_run(inputs, 2, tmp_path / "run2")
+    scen = sc.load_scenario(path)
+    assert scen.vehicle == str(tmp_path / "run2" / "vehicle.yaml")
+    assert (
+        dict(scen.simulator_parameters)["initial.altitude_m"]
+        == row["params"]["initial.altitude_m"]
+    )
+    again = fly_offline(scen)
+    assert _values(again.metrics) == {k: m["value"] for k, m in row["metrics"].items()}
+
+
+def test_command_line(tmp_path, capsys):
+    from flight_apps.campaign.cli import main
+
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: x\nscenario: missile_pitch_step\nruns: 3\nseed: -2\n")
+    assert main([str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "bad.yaml: seed: must be a whole number >= 0" in err
+    assert main(["missile_pitch_step_mc", "--runs", "0"]) == 2
+    assert "--runs must be in" in capsys.readouterr().err
+    assert main(["missile_pitch_step_mc", "--run", "100"]) == 2
+    assert main(["missile_pitch_step_mc", "--run", "1"]) in (0, 1)
+    row = json.loads(capsys.readouterr().out)
+    assert row["run"] == 1 and "pitch_step.overshoot" in row["metrics"]
+    out = tmp_path / "o"
+    code = main(["missile_pitch_step_mc", "--runs", "2", "--serial", "--out", str(out)])
+    text = capsys.readouterr().out
+    assert code == (0 if "2/2 runs passed" in text else 1)
+    assert (out / "report.md").is_file() and (out / "hist_pitch_step.overshoot.png").is_file()
