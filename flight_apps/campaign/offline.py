@@ -194,6 +194,10 @@ def fly_offline(
     xs = np.zeros((n_max, 13))
     offsets: dict[str, npt.NDArray[np.float64]] = {}
     held: dict[str, Any] = {}
+    # a controller subscribes ``setpoint/<its setpoint name>`` (relative names)
+    setpoint_keys = [
+        (s, s.topic.lstrip("/").removeprefix("setpoint/")) for s in scenario.setpoints
+    ]
     halted = ""
     k = 0
     while True:
@@ -206,12 +210,9 @@ def fly_offline(
         if k == 0:
             offsets = {s.name: s.offsets(data[0]) for s in scenario.setpoints}
         else:
-            for s in scenario.setpoints:
+            for s, key in setpoint_keys:
                 v = s.value_at(t_ns * 1e-9, offsets[s.name])
-                # a controller subscribes ``setpoint/<its setpoint name>`` (relative names)
-                held[s.topic.lstrip("/").removeprefix("setpoint/")] = (
-                    float(v[0]) if v.size == 1 else v
-                )
+                held[key] = float(v[0]) if v.size == 1 else v
         k += 1
         if t_ns >= end_ns:
             break
