@@ -150,9 +150,10 @@ class RunInputs:
                     self.scenario, plant=plant, gains_paths=gpaths, simulator_overrides=overrides
                 )
                 metrics, halted = res.metrics, res.halted
-        except (ConfigError, ValueError, FloatingPointError, RuntimeError) as exc:
-            # a dispersed value a loader refuses, or a trim that does not converge: the run fails
-            # with its reason (kept in the results), the campaign goes on
+        except Exception as exc:
+            # a dispersed value a loader refuses, a trim that does not converge, a law that
+            # raises: the run fails with its reason (kept in the results and counted in the
+            # report), the campaign goes on
             error = re.sub(r"\S*flight_campaign_\w+/", "dispersed copy of the ", str(exc))
             error = f"{type(exc).__name__}: {error}"
         return result_row(run, values, metrics, halted, error, time.perf_counter() - t0)

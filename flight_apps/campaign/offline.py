@@ -44,7 +44,6 @@ from flight_sim.plant import Plant
 from flight_sim.sim_builder import build_simulation
 from flight_sim.simtime import ns_from_s
 from flight_sim.simulator_settings import SimulatorSettings
-from flight_sim.vehicle import load_vehicle
 
 _I = sc.SIGNAL_INDEX
 
@@ -182,7 +181,7 @@ def fly_offline(
                                                ``wind_ned_mps``)
     """
     settings = settings_for(scenario, simulator_overrides)
-    built = build_simulation(settings, plant=plant if plant is not None else None)
+    built = build_simulation(settings, plant=plant)
     sim, rc = built.sim, built.run_control
     controllers = build_controllers(scenario, gains_paths)
     names = sim.input_names
@@ -235,8 +234,3 @@ def fly_offline(
     rec = sc.Recording(ts[:k], data[:k], xs[:k])
     metrics = sc.evaluate(scenario, rec, offsets)
     return OfflineRun(rec, metrics, halted, offsets)
-
-
-def load_plant(path: str) -> Plant:
-    """A vehicle file (stem or path) as its plant."""
-    return load_vehicle(path)

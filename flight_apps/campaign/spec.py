@@ -43,7 +43,7 @@ from typing import Any
 import numpy as np
 from scipy import special
 
-from flight_sim.config import ConfigError, ConfigReader, config_dir, resolve
+from flight_sim.config import ConfigError, ConfigReader, resolve
 
 DISTRIBUTIONS = ("normal", "truncated_normal", "uniform", "choice", "correlated")
 APPLY = ("set", "scale", "add")
@@ -288,10 +288,6 @@ def load_campaign(name_or_path: str | os.PathLike[str]) -> Campaign:
         str(r.data.get("description", "")),
         str(path),
     )
-
-
-def campaigns_dir() -> Path:
-    return config_dir() / "campaigns"
 
 
 __all__ = [

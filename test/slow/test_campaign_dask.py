@@ -197,3 +197,31 @@ def test_flight_campaign_command_on_the_cluster(cluster, tmp_path):
     )
     assert p3.returncode == 2
     assert p3.stderr.strip().count("\n") == 0 and "tcp://HOST:PORT" in p3.stderr
+
+
+def test_sigterm_stops_cleanly_and_the_campaign_resumes(tmp_path):
+    """SIGTERM in the middle of a serial campaign: exit 130 with one line naming the results file,
+    which holds every finished run; the same command then flies only the rest."""
+    path = _campaign_file(tmp_path)
+    out = tmp_path / "out"
+    cmd = [str(VENV_BIN / "flight-campaign"), str(path), "--serial", "--out", str(out)]
+    cmd += ["--no-plots"]
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    res = out / "results.jsonl"
+    try:
+        _wait_for(lambda: res.exists() and len(res.read_text().splitlines()) >= 3, 300, "two runs")
+        p.send_signal(signal.SIGTERM)
+        stdout, stderr = p.communicate(timeout=60)
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.wait(timeout=10)
+    assert p.returncode == 130, stderr
+    assert "interrupted; finished runs are in" in stderr and str(res) in stderr
+    done = len(res.read_text().splitlines()) - 1
+    assert 2 <= done < RUNS
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    assert r.returncode in (0, 1), r.stderr
+    assert f"{done} runs done" in r.stderr and f"{RUNS - done} to fly" in r.stderr
+    runs = [json.loads(line)["run"] for line in res.read_text().splitlines()[1:]]
+    assert sorted(runs) == list(range(RUNS))
