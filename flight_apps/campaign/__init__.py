@@ -8,5 +8,6 @@ i), :mod:`~flight_apps.campaign.laws` (the controller nodes' laws without ROS),
 :mod:`~flight_apps.campaign.runner` (in process or on Dask, results streamed to a resumable
 file), :mod:`~flight_apps.campaign.stats` (pass rates, percentiles, rank correlations),
 :mod:`~flight_apps.campaign.report` (CSV, JSON, Markdown, plots),
-:mod:`~flight_apps.campaign.export` (a run as a scenario ``fly`` replays), :mod:`~flight_apps.campaign.cli`.
+:mod:`~flight_apps.campaign.export` (a run as a scenario ``fly`` replays),
+:mod:`~flight_apps.campaign.cli`.
 """
