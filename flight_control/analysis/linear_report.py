@@ -312,7 +312,7 @@ EQUILIBRIUM_ACCEL_MPS2 = 0.1
 EQUILIBRIUM_ANGULAR_ACCEL_RADPS2 = 0.01
 
 
-def current_point_notes(plant, x, controls) -> list[str]:
+def current_point_notes(plant: Any, x: npt.NDArray[np.float64], controls: Any) -> list[str]:
     """Notes on a linearization about the current state ``x`` (13,) with ``controls``: every
     limit of the model's data the state leaves (``plant.check_validity``), and how far it is from
     an equilibrium: the body-axis accelerations |(u̇, v̇, ẇ)| [m/s²] and |(ṗ, q̇, ṙ)| [rad/s²] of
