@@ -5,8 +5,9 @@ one domain spoiled each other silently).
 ``--domain auto`` (the default) picks the first domain id of :data:`PRIVATE_DOMAINS` that
 
 * no other ``fly`` holds: each run holds an exclusive ``flock`` on
-  ``<tmp>/flight_stack_fly_domains/domain_<id>.lock`` for its whole life (the kernel drops it
-  when the process ends, however it ends, so a killed run never leaves a domain blocked), and
+  ``/tmp/flight_stack_fly_domains/domain_<id>.lock`` (not under TMPDIR) for its whole life (the
+  kernel drops it when the process ends, however it ends, so a killed run never leaves a domain
+  blocked), and
 * no DDS participant on this host uses: none of the domain's UDP ports (RTPS port mapping, below)
   is bound in ``/proc/net/udp`` / ``udp6`` (a user's nodes, another tool), and
 * is not the caller's own ``ROS_DOMAIN_ID``.
@@ -33,7 +34,13 @@ PRIVATE_DOMAINS = range(215, 233)
 MAX_DOMAIN_ID = 232
 _PB, _DG = 7400, 250
 
-LOCK_DIR = Path(tempfile.gettempdir()) / "flight_stack_fly_domains"
+#: The locks must be shared by every ``fly`` on the host, whatever its TMPDIR (a test, a user's
+#: shell or a CI job may give each run a TMPDIR of its own, and two runs then both took domain 215:
+#: the simulator's guard refused the second): /tmp, the one directory every process sees, unless
+#: it is missing.
+LOCK_DIR = (Path("/tmp") if Path("/tmp").is_dir() else Path(tempfile.gettempdir())) / (
+    "flight_stack_fly_domains"
+)
 
 
 def bound_udp_ports(paths=("/proc/net/udp", "/proc/net/udp6")):

@@ -505,6 +505,46 @@ def test_private_domains_are_exclusive_per_lock_and_skip_domains_in_use(tmp_path
     assert 7410 in dm.bound_udp_ports(paths=[_udp_table(tmp_path, 7410)])
 
 
+def test_domain_locks_are_shared_whatever_the_tmpdir(tmp_path):
+    """Two fly processes with different TMPDIRs (test_fly gives each run its own) both took domain
+    215 in a clean-clone run, and the simulator's guard refused the second: the lock directory was
+    under TMPDIR.  A process holding a lease with one TMPDIR must keep another process, with
+    another TMPDIR, out of that domain."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\n"
+        "from flight_apps.fly import domain as dm\n"
+        "lease = dm.acquire_private_domain(range(225, 227), ports=set())\n"
+        "print(lease.domain_id, flush=True)\n"
+        "sys.stdin.readline()\n"
+    )
+    envs = [dict(os.environ, TMPDIR=str(tmp_path / d)) for d in ("a", "b")]
+    for d in ("a", "b"):
+        (tmp_path / d).mkdir()
+    holder = subprocess.Popen(
+        [sys.executable, "-c", code],
+        env=envs[0],
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        first = holder.stdout.readline().strip()
+        second = subprocess.run(
+            [sys.executable, "-c", code],
+            env=envs[1],
+            input="\n",
+            capture_output=True,
+            text=True,
+            timeout=60,
+        ).stdout.strip()
+        assert first and second and first != second, (first, second)
+    finally:
+        holder.communicate("\n", timeout=60)
+
+
 def _udp_table(tmp_path, port):
     path = tmp_path / "udp"
     path.write_text(
