@@ -6,10 +6,10 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.flight_stack-installed
 BENCH_STAMP := $(VENV)/.flight_stack-bench-installed
 DEV_STAMP := $(VENV)/.flight_stack-dev-installed
-# pytest-xdist workers of `make test`: three on the 2-core machine, since the multi-process tests
-# spend most of their time waiting on DDS and their nodes (the suite holds with a CPU hog beside
-# two workers, the same load); TEST_WORKERS=0 runs in one process.
-TEST_WORKERS ?= 3
+# pytest-xdist workers of `make test`: two, the machine's cores (three ran the first pass in
+# 5 min 09 s instead of 6 min 15 s, but with a CPU hog beside them a lockstep recording came out
+# incomplete; two hold with the hog); TEST_WORKERS=0 runs in one process.
+TEST_WORKERS ?= 2
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 
 .PHONY: all venv demo test test-unit lint bench soak clean
