@@ -44,6 +44,7 @@ unexpected exception (a defect) is one line with status 1, its traceback with
 """
 
 import argparse
+import contextlib
 import importlib
 import os
 import sys
@@ -187,10 +188,9 @@ def main(argv=None, out=None):
 def _error(command, msg, status):
     # one line: a message that spans lines (a python-control warning, a YAML excerpt) is joined
     text = " ".join(str(msg).split())
-    try:
+    # stderr closed too (BrokenPipeError): the status is all that is left to report
+    with contextlib.suppress(BrokenPipeError):
         sys.stderr.write(f"flight-analyze {command}: error: {text}\n")
-    except BrokenPipeError:
-        pass  # stderr closed too: the status is all that is left to report
     return status
 
 

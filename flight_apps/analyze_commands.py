@@ -193,8 +193,7 @@ def plot_dir(path, option="--plot"):
     d = Path(path)
     try:
         d.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryFile(dir=d):
-            pass
+        tempfile.TemporaryFile(dir=d).close()
     except OSError as exc:
         raise CliError(f"{option} {path}: cannot write there ({exc.strerror or exc})") from None
     return d

@@ -1,5 +1,8 @@
 """Discrete PID building block shared by every autopilot loop (nodes, offline runs and tests).
 
+Size: over 400 lines because the law, its limits, anti-windup and the bumpless-transfer term
+share one state and its invariants; the docstrings carry the discrete law's derivation.
+
 Control law (error ``e = setpoint − measurement``, all signals in the loop's own units)::
 
     u = bias + k_p e + I + D,          I = k_i ∫ e dt,

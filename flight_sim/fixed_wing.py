@@ -1,6 +1,12 @@
 """Fixed-wing plant: rigid body + aerodynamic model + propulsion + steady wind + actuator limits +
 validity.
 
+Size: over 400 lines because it is
+one class, the fixed-wing implementation of the plant protocol, whose methods share one set of
+invariants (the packed kernel arrays, the wind held in them, the density override, the α̇ bracket
+check); splitting the class would spread those over modules, and this docstring carries the α̇
+derivation that :mod:`flight_sim.kernels` and docs/b747_model.md point to.
+
 :class:`FixedWingPlant` implements the plant protocol of :mod:`flight_sim.plant` with the 13
 rigid-body states of :mod:`flight_sim.rigid_body` and the inputs
 :data:`flight_sim.aero.base.CONTROL_NAMES` (elevator, aileron, rudder [rad], throttle [-]).  The
@@ -13,11 +19,6 @@ Module layout: the plant class is here; its value types are in :mod:`flight_sim.
 ``NominalCondition``), its compiled kernels in :mod:`flight_sim.fixed_wing_kernels` and the
 vehicle-file loader in :mod:`flight_sim.fixed_wing_file`.
 
-Size: over 400 lines because it is
-one class, the fixed-wing implementation of the plant protocol, whose methods share one set of
-invariants (the packed kernel arrays, the wind held in them, the density override, the α̇ bracket
-check); splitting the class would spread those over modules, and this docstring carries the α̇
-derivation that :mod:`flight_sim.kernels` and docs/b747_model.md point to.
 
 Air data
 --------

@@ -26,6 +26,7 @@ one process; under a direct ``pytest -n`` they run with no other test of the run
 :func:`pytest_runtest_protocol`).
 """
 
+import contextlib
 import fcntl
 import itertools
 import os
@@ -164,7 +165,7 @@ def _signal(pid, sig):
         else:
             os.kill(pid, sig)
     except (ProcessLookupError, PermissionError):
-        pass
+        return  # already gone, or not ours to signal
 
 
 def _alive(pid):
@@ -174,10 +175,8 @@ def _alive(pid):
     except OSError:
         return False
     if stat[stat.rfind(b")") + 2 :].split()[0] == b"Z":
-        try:
+        with contextlib.suppress(ChildProcessError):  # not our child: init reaps it
             os.waitpid(pid, os.WNOHANG)  # our own child: reap it
-        except ChildProcessError:
-            pass
         return False
     return True
 

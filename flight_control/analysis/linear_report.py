@@ -1,5 +1,8 @@
 """The linear-model JSON document of the analysis node's ``~/linearize`` service (pure; no ROS).
 
+Size: over 400 lines because the one document (its fixed-wing and quadrotor parts, the trim
+request parser, the validity notes and the JSON encoding) keeps its field names in one place.
+
 The numbers come from the same library calls as ``flight-analyze linearize`` (engineer B's CLI,
 :mod:`flight_apps.analyze`), so the service and the CLI answer the same matrices:
 

@@ -2,6 +2,10 @@
 control deflections (1-D to 3-D) and damping tables of α, the form NASA wind-tunnel data (e.g.
 Nguyen et al., NASA TP-1538, 1979) and JSBSim files come in.
 
+Size: over 400 lines because the vehicle-file loader of the ``tables`` / ``coefficients``
+sections lives beside the model it builds: the loader's checks (axis keys, shapes, unused tables)
+are the model's invariants, kept in one place.
+
 Build-up
 --------
 Each of the six body-axis coefficients (C_X, C_Y, C_Z, C_l, C_m, C_n) is a sum of terms::
@@ -42,10 +46,6 @@ any deflection outside its tables too).
 
 Speed: the generic (Python) path; no compiled kernel for tables yet (docs/f16.md: 170 µs per
 right-hand side for the F-16).
-
-Size: over 400 lines because the vehicle-file loader of the ``tables`` / ``coefficients``
-sections lives beside the model it builds: the loader's checks (axis keys, shapes, unused tables)
-are the model's invariants, kept in one place.
 """
 
 from __future__ import annotations

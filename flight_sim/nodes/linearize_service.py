@@ -192,7 +192,7 @@ class LinearizeWorker:
                 else:
                     self._answer = msg
         except (EOFError, OSError, ValueError):
-            pass  # the worker died: done() says so
+            return  # the worker died: done() says so
 
     def submit(self, vehicle, trim, form, state_cdr, controls):
         """Send one request (the worker must not be ``busy``); poll :meth:`done`, then read

@@ -71,4 +71,4 @@ class Progress:
             )
             self.stream.flush()
         except (OSError, ValueError):
-            pass
+            self.mode = "never"  # a closed or broken stderr: no more progress lines

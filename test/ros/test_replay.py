@@ -170,7 +170,7 @@ CONTROLLER = textwrap.dedent("""
     try:
         rclpy.spin(n)
     except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        print('STOPPING', flush=True)  # interrupted by the test: shut down below
     rclpy.try_shutdown()
 """)
 
@@ -395,7 +395,7 @@ PROBE = textwrap.dedent("""
     try:
         rclpy.spin(n)
     except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        print('STOPPING', flush=True)  # interrupted by the test: shut down below
     rclpy.try_shutdown()
 """)
 
