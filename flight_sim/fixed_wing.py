@@ -207,6 +207,18 @@ class FixedWingPlant:
     INPUT_UNITS: ClassVar[tuple[str, ...]] = CONTROL_UNITS
     N_STATES: ClassVar[int] = rigid_body.N_STATES
 
+    def __new__(cls, *args: Any, **kw: Any) -> FixedWingPlant:
+        """``FixedWingPlant(aero=<TableAeroModel>, ...)`` builds the compiled table plant
+        :class:`flight_sim.fixed_wing_table.TableFixedWingPlant` (a subclass: every engine, α̇
+        terms included), so no table model falls back to the Python path unasked."""
+        if cls is FixedWingPlant:
+            from flight_sim.aero.table_model import TableAeroModel
+            from flight_sim.fixed_wing_table import TableFixedWingPlant
+
+            if isinstance(kw.get("aero"), TableAeroModel):
+                return object.__new__(TableFixedWingPlant)
+        return object.__new__(cls)
+
     def __init__(
         self,
         *,
@@ -283,7 +295,9 @@ class FixedWingPlant:
             and atmosphere_model is None
             and self.engine_momentum_x_kgm2ps == 0.0
         )
-        self._alpha_dot = hasattr(aero, "alpha_dot_sensitivity")
+        self._alpha_dot = hasattr(aero, "alpha_dot_sensitivity") and bool(
+            getattr(aero, "has_alpha_dot_terms", True)
+        )
         # Body-axis acceleration derivatives (the linear forms, docs/aero_forms.md): joint solve.
         self._accel = isinstance(aero, sdm.StabilityDerivativeModel) and bool(
             aero.has_acceleration_terms
@@ -455,6 +469,14 @@ class FixedWingPlant:
         """True when :meth:`step` / :meth:`run` use the whole-step kernel (stability-derivative
         model)."""
         return self._fast
+
+    @property
+    def compiled_kernel(self) -> str:
+        """Which compiled right-hand side :meth:`kernel_params` belongs to:
+        ``"stability_derivative"`` (:func:`~flight_sim.fixed_wing_kernels.sd_plant_rhs`),
+        ``"table"`` (:func:`flight_sim.fixed_wing_table.tab_plant_rhs`, the subclasses), or
+        ``""`` (the Python path)."""
+        return "stability_derivative" if self._fast else ""
 
     def step(self, t: float, x: _F64, u: _F64, dt: float) -> _F64:
         """One RK4 step of ``x`` (13,) in place from t to t + dt [s] with deflections ``u`` held;

@@ -16,7 +16,10 @@ input index of each axis (:data:`flight_sim.aero.table_model.INPUTS` order), bre
 count per axis, value offset, stride per axis); terms into an int row each (:data:`TERM_COLS`:
 coefficient index, table index or −1, number of factors, factor indices
 (:data:`flight_sim.aero.table_model.FACTORS` order)) and a float gain.  Up to
-:data:`MAX_FACTORS` factors per term (the F-16 uses one).
+:data:`MAX_FACTORS` factors per term (the F-16 uses one).  An α̇ term (factor ``alpha_dot_hat``)
+is packed under coefficient index 6 + i, its α̇ factor dropped: :func:`term_sums_py` from 0 gives
+the coefficients at α̇ = 0, from 6 the sums ∂C_i/∂α̇ · 2V/c̄
+(:meth:`~flight_sim.aero.table_model.TableAeroModel.alpha_dot_sensitivity`).
 """
 
 from __future__ import annotations
@@ -24,7 +27,14 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from flight_sim.aero.table_model import COEFFICIENTS, FACTORS, INPUTS, Table, TableAeroModel
+from flight_sim.aero.table_model import (
+    ALPHA_DOT_FACTOR,
+    COEFFICIENTS,
+    FACTORS,
+    INPUTS,
+    Table,
+    TableAeroModel,
+)
 from flight_sim.jit import jit
 
 _F64 = npt.NDArray[np.float64]
@@ -50,9 +60,10 @@ N_FACTORS = len(FACTORS)
 #: Header of the packed int array: counts, then offsets of the axis, table and term rows (in
 #: the int array) and of the breakpoints, values and gains (in the float array).
 H_NAX, H_NTAB, H_NTERM, H_AROWS, H_TROWS, H_MROWS, H_BP, H_VAL, H_GAIN = range(9)
-#: Then the index of the first term of each of the six coefficients and the end (7 entries).
+#: Then the index of the first term of each of the six coefficients, of their six α̇ sums, and
+#: the end (13 entries).
 H_CSTART = 9
-N_HEADER = H_CSTART + 7
+N_HEADER = H_CSTART + 13
 
 
 def pack(
@@ -90,18 +101,22 @@ def pack(
     index = {id(t): i for i, t in enumerate(tables)}
     terms: list[list[int]] = []
     gains: list[float] = []
-    for c, name in enumerate(COEFFICIENTS):
-        for term in model.terms[name]:
-            if len(term.factors) > MAX_FACTORS:
-                raise ValueError(
-                    f"coefficient {name}: a term with {len(term.factors)} factors (the compiled "
-                    f"path takes up to {MAX_FACTORS})"
-                )
-            row = [c, -1 if term.table is None else index[id(term.table)], len(term.factors)]
-            row += [FACTORS.index(f) for f in term.factors]
-            row += [0] * (TERM_COLS - len(row))
-            terms.append(row)
-            gains.append(term.gain)
+    for alpha_dot in (False, True):  # the α̇ sums after the six coefficients
+        for c, name in enumerate(COEFFICIENTS):
+            for term in model.terms[name]:
+                if (ALPHA_DOT_FACTOR in term.factors) != alpha_dot:
+                    continue
+                factors = [f for f in term.factors if f != ALPHA_DOT_FACTOR]
+                if len(factors) > MAX_FACTORS:
+                    raise ValueError(
+                        f"coefficient {name}: a term with {len(factors)} factors (the compiled "
+                        f"path takes up to {MAX_FACTORS})"
+                    )
+                row = [c + 6 * alpha_dot, -1 if term.table is None else index[id(term.table)]]
+                row += [len(factors)] + [FACTORS.index(f) for f in factors]
+                row += [0] * (TERM_COLS - len(row))
+                terms.append(row)
+                gains.append(term.gain)
     axes = np.array(axis_rows, dtype=np.int64).reshape(-1, AX_COLS)
     # breakpoint and value offsets absolute in the float array
     axes[:, AX_BPOFF] += float_base
@@ -115,7 +130,7 @@ def pack(
     head[H_VAL] = float_base + len(bps)
     head[H_GAIN] = float_base + len(bps) + len(vals)
     coef_of = [row[TM_COEF] for row in terms]
-    for c in range(7):
+    for c in range(13):
         head[H_CSTART + c] = sum(1 for k in coef_of if k < c)
     ints = np.concatenate(
         [head, axes.ravel(), rows.ravel(), np.array(terms, dtype=np.int64).ravel()]
@@ -214,18 +229,17 @@ def table_eval_py(k: int, ip: _I64, h: int, fp: _F64, cells: _F64) -> float:
 table_eval = jit(table_eval_py, inline=True)
 
 
-def table_coefficients_py(
-    ip: _I64, h: int, fp: _F64, factors: _F64, cells: _F64, coef_out: _F64
+def term_sums_py(
+    ip: _I64, h: int, fp: _F64, factors: _F64, cells: _F64, first: int, out: _F64
 ) -> _F64:
-    """The six body-axis coefficients (C_X, C_Y, C_Z, C_l, C_m, C_n) about the moment reference
-    point into ``coef_out`` (6,): Σ gain · table · Π factors per coefficient
-    (:meth:`TableAeroModel.coefficients` before its CG transfer), tables from the axis cells of
-    :func:`axis_cells_py`; ``factors`` in :data:`FACTORS` order."""
+    """Σ gain · table · Π factors of the packed coefficients ``first`` … ``first + 5`` into
+    ``out`` (6,) (0: the six coefficients at α̇ = 0, 6: their α̇ sums; module docstring), tables
+    from the axis cells of :func:`axis_cells_py`; ``factors`` in :data:`FACTORS` order."""
     o = ip[h + H_MROWS]
     g = ip[h + H_GAIN]
     for c in range(6):
         total = 0.0  # a local sum (in a register), the terms of coefficient c in file order
-        for j in range(ip[h + H_CSTART + c], ip[h + H_CSTART + c + 1]):
+        for j in range(ip[h + H_CSTART + first + c], ip[h + H_CSTART + first + c + 1]):
             r = o + j * TERM_COLS
             value = fp[g + j]
             k = ip[r + TM_TABLE]
@@ -234,8 +248,20 @@ def table_coefficients_py(
             for f in range(ip[r + TM_NF]):
                 value *= factors[ip[r + TM_F + f]]
             total += value
-        coef_out[c] = total
-    return coef_out
+        out[c] = total
+    return out
+
+
+term_sums = jit(term_sums_py, inline=True)
+
+
+def table_coefficients_py(
+    ip: _I64, h: int, fp: _F64, factors: _F64, cells: _F64, coef_out: _F64
+) -> _F64:
+    """The six body-axis coefficients (C_X, C_Y, C_Z, C_l, C_m, C_n) about the moment reference
+    point at α̇ = 0 into ``coef_out`` (6,) (:meth:`TableAeroModel.coefficients` before its CG
+    transfer): :func:`term_sums_py` from 0."""
+    return term_sums(ip, h, fp, factors, cells, 0, coef_out)
 
 
 table_coefficients = jit(table_coefficients_py)

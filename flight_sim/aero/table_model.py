@@ -19,7 +19,13 @@ where ``T_k`` is a table (omitted: 1) and ``f_kj`` are factors from :data:`FACTO
 * ``sign_beta`` (+1 for β ≥ 0, −1 below: the odd-in-β tables of Stevens & Lewis, given over |β|),
   ``one_minus_beta_sq`` = 1 − β² [β in rad];
 * ``p_hat = p b / (2 V)``, ``q_hat = q c̄ / (2 V)``, ``r_hat = r b / (2 V)`` (body rates [rad/s]
-  in FRD; 0 at V = 0, where q̄ = 0 anyway).
+  in FRD; 0 at V = 0, where q̄ = 0 anyway);
+* ``alpha_dot_hat = α̇ c̄ / (2 V)`` (α̇ [rad/s]; the C_Lα̇, C_mα̇ damping of NASA and JSBSim data,
+  e.g. a C_mα̇(α) table).  A term with it is an *α̇ term*: the force becomes affine in α̇, which
+  the plant solves exactly (:mod:`flight_sim.fixed_wing`, "The α̇ terms");
+  :meth:`TableAeroModel.alpha_dot_sensitivity` gives the force and moment per unit α̇.  An α̇ term
+  takes the factor once, and its table and other factors depend on air data only (α, β, |β|,
+  Mach, altitude; no deflection, no rate), so the sensitivity is a function of the air data.
 
 Table inputs (:data:`INPUTS`) are ``alpha``, ``beta``, ``abs_beta`` (|β|), ``elevator``,
 ``aileron``, ``rudder`` [rad], ``mach`` [-] and ``altitude`` [m].  Forces and moments (body
@@ -46,8 +52,9 @@ any deflection outside its tables too).
 
 Speed: this is the Python path (docs/f16.md: ~0.1 to 0.17 ms per right-hand side for the F-16); the
 compiled twin of the interpolation and build-up is :mod:`flight_sim.aero.table_kernels` (same
-operations, same order: it agrees to rounding), used by
-:class:`flight_sim.fixed_wing_power_lag.PowerLagFixedWingPlant`.
+operations, same order: it agrees to rounding), used by the table plants of
+:mod:`flight_sim.fixed_wing_table` with every engine (and by
+:class:`flight_sim.fixed_wing_power_lag.PowerLagFixedWingPlant`).
 """
 
 from __future__ import annotations
@@ -86,7 +93,13 @@ FACTORS = (
     "p_hat",
     "q_hat",
     "r_hat",
+    "alpha_dot_hat",
 )
+#: The factor that makes a term an α̇ term (module docstring).
+ALPHA_DOT_FACTOR = "alpha_dot_hat"
+#: What an α̇ term's table axes and other factors may be: air data only (module docstring).
+ALPHA_DOT_TERM_INPUTS = ("alpha", "beta", "abs_beta", "mach", "altitude")
+ALPHA_DOT_TERM_FACTORS = ("alpha", "beta", "mach", "sign_beta", "one_minus_beta_sq")
 #: The six body-axis coefficients, in the order of :meth:`TableAeroModel.coefficients`.
 COEFFICIENTS = ("cx", "cy", "cz", "cl", "cm", "cn")
 OUT_OF_RANGE = ("extrapolate", "clamp")
@@ -200,6 +213,33 @@ class Term:
             raise ValueError(f"gain must be finite, got {self.gain!r}")
 
 
+_NO_CONTROLS = np.zeros(4)
+
+
+def _check_alpha_dot_term(coefficient: str, term: Term) -> None:
+    """ValueError naming the coefficient unless an α̇ term takes its factor once and depends on
+    air data only (module docstring); other terms pass."""
+    n = term.factors.count(ALPHA_DOT_FACTOR)
+    if n == 0:
+        return
+    where = f"coefficient {coefficient}: a term with {ALPHA_DOT_FACTOR}"
+    if n > 1:
+        raise ValueError(f"{where} takes it once (the force must be affine in alpha-dot)")
+    other = [f for f in term.factors if f != ALPHA_DOT_FACTOR and f not in ALPHA_DOT_TERM_FACTORS]
+    if other:
+        raise ValueError(
+            f"{where} may have the factors {', '.join(ALPHA_DOT_TERM_FACTORS)} besides it, "
+            f"got {', '.join(other)}"
+        )
+    if term.table is not None:
+        bad = [a for a in term.table.axes if a not in ALPHA_DOT_TERM_INPUTS]
+        if bad:
+            raise ValueError(
+                f"{where}: its table {term.table.name} may have the axes "
+                f"{', '.join(ALPHA_DOT_TERM_INPUTS)} only, got {', '.join(bad)}"
+            )
+
+
 class TableAeroModel:
     """Table-lookup aerodynamics (an :class:`~flight_sim.aero.base.AeroModel`).
 
@@ -238,7 +278,24 @@ class TableAeroModel:
         self.x_cg_m = self.x_ref_m if x_cg_m is None else float(x_cg_m)
         self.out_of_range = out_of_range
         self.terms = {c: tuple(terms.get(c, ())) for c in COEFFICIENTS}
+        for c in COEFFICIENTS:
+            for term in self.terms[c]:
+                _check_alpha_dot_term(c, term)
+        # the α̇ terms apart (coefficients: at α̇ = 0; alpha_dot_sensitivity: per unit α̇)
+        self._static_terms = {
+            c: tuple(t for t in self.terms[c] if ALPHA_DOT_FACTOR not in t.factors)
+            for c in COEFFICIENTS
+        }
+        self._alpha_dot_terms = {
+            c: tuple(t for t in self.terms[c] if ALPHA_DOT_FACTOR in t.factors)
+            for c in COEFFICIENTS
+        }
         self.validity = self._table_range()
+
+    @property
+    def has_alpha_dot_terms(self) -> bool:
+        """True when a term has the ``alpha_dot_hat`` factor (the plant then solves α̇)."""
+        return any(self._alpha_dot_terms.values())
 
     def with_cg(self, x_cg_m: float) -> TableAeroModel:
         """A copy with the current CG at ``x_cg_m`` [m, body x, positive forward]."""
@@ -334,7 +391,7 @@ class TableAeroModel:
         c = []
         for name in COEFFICIENTS:
             total = 0.0
-            for term in self.terms[name]:
+            for term in self._static_terms[name]:
                 value = term.gain
                 if term.table is not None:
                     value *= term.table.evaluate(inputs, clamp)
@@ -348,14 +405,54 @@ class TableAeroModel:
         cn += d / self.b_ref_m * cy
         return cx, cy, cz, cl, cm, cn
 
+    def alpha_dot_sensitivity(
+        self, air: AirData
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+        """``(dforce_frd (3,) [N s/rad], dmoment_frd (3,) [N m s/rad])``: force and moment about
+        the current CG per unit α̇ [rad/s] from the α̇ terms (zeros without any).
+
+        ∂C_i/∂α̇ = c̄/(2V) Σ gain · T(air data) · Π (other factors) over the α̇ terms of C_i, then
+        the CG transfer and q̄ S (b, c̄, b) as :meth:`forces_moments_frd`; 0 at V = 0.  The
+        compiled kernel (:func:`flight_sim.fixed_wing_table.tab_plant_rhs_py`) does the same
+        operations in the same order."""
+        v = float(air.airspeed_mps)
+        k_c = self.c_ref_m / (2.0 * v) if v > 1e-6 else 0.0
+        inputs = self._inputs(air, _NO_CONTROLS)
+        factors = dict(inputs)
+        beta = inputs["beta"]
+        factors["sign_beta"] = 1.0 if beta >= 0.0 else -1.0
+        factors["one_minus_beta_sq"] = 1.0 - beta * beta
+        clamp = self.out_of_range == "clamp"
+        s = []
+        for name in COEFFICIENTS:
+            total = 0.0
+            for term in self._alpha_dot_terms[name]:
+                value = term.gain
+                if term.table is not None:
+                    value *= term.table.evaluate(inputs, clamp)
+                for f in term.factors:
+                    if f != ALPHA_DOT_FACTOR:
+                        value *= factors[f]
+                total += value
+            s.append(total * k_c)
+        dcx, dcy, dcz, dcl, dcm, dcn = s
+        d = self.x_ref_m - self.x_cg_m
+        dcm += -d / self.c_ref_m * dcz
+        dcn += d / self.b_ref_m * dcy
+        qs = float(air.qbar_pa) * self.s_ref_m2
+        return (
+            np.array([qs * dcx, qs * dcy, qs * dcz]),
+            np.array([qs * self.b_ref_m * dcl, qs * self.c_ref_m * dcm, qs * self.b_ref_m * dcn]),
+        )
+
     def forces_moments_frd(
         self,
         air: AirData,
         omega_frd_radps: npt.NDArray[np.float64],
         controls: npt.NDArray[np.float64],
     ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-        """Aerodynamic force [N] and moment about the current CG [N m], both FRD (module
-        docstring)."""
+        """Aerodynamic force [N] and moment about the current CG [N m], both FRD, at α̇ = 0 (the
+        plant adds the α̇ terms: :meth:`alpha_dot_sensitivity`; module docstring)."""
         cx, cy, cz, cl, cm, cn = self.coefficients(air, omega_frd_radps, controls)
         qs = float(air.qbar_pa) * self.s_ref_m2
         force = np.array([qs * cx, qs * cy, qs * cz])
