@@ -153,7 +153,9 @@ class RoundEarthPlant:
         # The stability-derivative fixed wing has a compiled flat right-hand side: the whole
         # round-Earth step is then one compiled call (round_earth_kernels.re_sd_rk4_step); every
         # other plant goes through its Python rhs.
-        self._compiled = isinstance(inner, FixedWingPlant) and inner.has_compiled_step
+        self._compiled = (
+            isinstance(inner, FixedWingPlant) and inner.compiled_kernel == "stability_derivative"
+        )
         inner_rhs = inner.rhs
         self._inner_rhs = lambda t, x, u, _params, out: inner_rhs(t, x, u, out)
         self._rhs_py = getattr(rek.round_earth_rhs, "py_func", rek.round_earth_rhs)
