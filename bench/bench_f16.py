@@ -9,7 +9,13 @@ its CG transfer, thrust tables at the engine-power state, power lag, engine gyro
 * ``f16_step``: ``plant.step(t, x, u, dt)``, the compiled table path
   (:mod:`flight_sim.fixed_wing_power_lag`, :mod:`flight_sim.aero.table_kernels`);
 * ``f16_step_generic``: the same plant on its Python path (``with_compiled(False)``), the path the
-  F-16 had before.
+  F-16 had before;
+* ``f16_tables_throttle_alpha_dot_step``: the same tables with a throttle engine
+  (:class:`flight_sim.propulsion.ThrottleThrust`, 13 states) and α̇ terms added to C_Z and C_m
+  (synthetic values, :func:`_tables_throttle_alpha_dot`), trimmed at the same condition: the
+  table kernel of :mod:`flight_sim.fixed_wing_table` with its exact α̇ solve; before issue 13's
+  last item this configuration stepped on the Python path, timed as
+  ``f16_tables_throttle_alpha_dot_step_generic``.
 
 Peer: JSBSim 1.3.3's bundled ``aircraft/f16`` copied into a temporary JSBSim root with every
 top-level ``<input>``/``<output>`` element removed (no socket, no file: bench/jsbsim_peer.py),
@@ -39,7 +45,14 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 from jsbsim_peer import _write_isolated_root  # noqa: E402 (bench dir on sys.path first)
 
+from flight_sim.aero.table_model import (  # noqa: E402 (bench dir on sys.path first)
+    Table,
+    TableAeroModel,
+    Term,
+)
 from flight_sim.constants import FT_M  # noqa: E402 (bench dir on sys.path first)
+from flight_sim.fixed_wing import FixedWingPlant  # noqa: E402 (bench dir on sys.path first)
+from flight_sim.propulsion import ThrottleThrust  # noqa: E402 (bench dir on sys.path first)
 from flight_sim.trim import TrimSpec, trim  # noqa: E402 (bench dir on sys.path first)
 from flight_sim.vehicle import load_vehicle  # noqa: E402 (bench dir on sys.path first)
 
@@ -50,12 +63,48 @@ ALTITUDE_FT = 10_000.0
 AIRSPEED_FTPS = 502.0
 
 
-def _setup():
-    plant = load_vehicle("f16")
+def _tables_throttle_alpha_dot(f16):
+    """The F-16's tables with α̇ terms (C_Zα̇(α), C_mα̇(α); synthetic values of the usual size)
+    and a throttle engine of about the F-16's military thrust, on the compiled table path."""
+    a = f16.aero
+    alpha = tuple(np.radians([-10.0, 10.0, 45.0]))
+    czad = Table("czad", ("alpha",), (np.array(alpha),), np.array([-1.5, -1.8, -1.0]))
+    cmad = Table("cmad", ("alpha",), (np.array(alpha),), np.array([-4.0, -6.0, -3.0]))
+    terms = dict(a.terms)
+    terms["cz"] = terms["cz"] + (Term(czad, ("alpha_dot_hat",)),)
+    terms["cm"] = terms["cm"] + (Term(cmad, ("alpha_dot_hat",)),)
+    aero = TableAeroModel(
+        s_ref_m2=a.s_ref_m2,
+        b_ref_m=a.b_ref_m,
+        c_ref_m=a.c_ref_m,
+        x_ref_m=a.x_ref_m,
+        terms=terms,
+        x_cg_m=a.x_cg_m,
+        out_of_range=a.out_of_range,
+    )
+    return FixedWingPlant(
+        name="f16_tables_throttle_alpha_dot",
+        mass_props=f16.mass_props,
+        aero=aero,
+        propulsion=ThrottleThrust(max_thrust_n=64e3, density_exponent=0.7),
+        actuators=f16.actuators,
+        validity=f16.validity,
+        g_mps2=f16.g_mps2,
+        atmosphere_model=f16.atmosphere_model,
+    )
+
+
+def _trimmed(plant):
     point = trim(plant, TrimSpec(airspeed_mps=AIRSPEED_FTPS * FT_M, altitude_m=ALTITUDE_FT * FT_M))
     x = np.array(point.state)
     u = np.array(point.controls)
     u[0] += 0.002  # a small elevator offset so the run is not a fixed point
+    return x, u
+
+
+def _setup():
+    plant = load_vehicle("f16")
+    x, u = _trimmed(plant)
     return plant, x, u
 
 
@@ -124,15 +173,22 @@ def main():
     assert plant.has_compiled_step, "the F-16 should step on the compiled table path"
     generic = plant.with_compiled(False)
     plant.step(0.0, x0.copy(), u, DT_S)  # compile / load from the cache outside the timing
+    other = _tables_throttle_alpha_dot(plant)
+    assert other.has_compiled_step, "the throttle + alpha-dot table plant should be compiled"
+    other_generic = other.with_compiled(False)
+    x1, u1 = _trimmed(other)
+    other.step(0.0, x1.copy(), u1, DT_S)
     with _jsbsim_f16() as (fdm, removed, trimmed):
         run = fdm.run
         for _ in range(100):  # warm-up
             run()
-        peer = ours = slow = np.zeros(2)  # best (wall, CPU) steps/s
+        peer = ours = slow = other_fast = other_slow = np.zeros(2)  # best (wall, CPU) steps/s
         for _ in range(REPEATS):
             peer = np.maximum(peer, _timed_peer(run, n))
             ours = np.maximum(ours, _timed(plant.step, x0, u, n))
             slow = np.maximum(slow, _timed(generic.step, x0, u, n // 100))
+            other_fast = np.maximum(other_fast, _timed(other.step, x1, u1, n))
+            other_slow = np.maximum(other_slow, _timed(other_generic.step, x1, u1, n // 100))
         vt = fdm["velocities/vt-fps"]
         h = fdm["position/h-sl-ft"]
     print(
@@ -143,7 +199,12 @@ def main():
         f"# wall clock: ours {ours[0]:.0f}, generic {slow[0]:.0f}, JSBSim {peer[0]:.0f} steps/s "
         f"(ratio {ours[0] / peer[0]:.2f}); BENCH lines: CPU time of the stepping thread"
     )
-    for name, value in (("f16_step", ours[1]), ("f16_step_generic", slow[1])):
+    for name, value in (
+        ("f16_step", ours[1]),
+        ("f16_step_generic", slow[1]),
+        ("f16_tables_throttle_alpha_dot_step", other_fast[1]),
+        ("f16_tables_throttle_alpha_dot_step_generic", other_slow[1]),
+    ):
         print(
             f"BENCH {name} ours={value:.0f} peer={peer[1]:.0f} ratio={value / peer[1]:.2f} "
             "unit=steps/s"

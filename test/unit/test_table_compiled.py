@@ -31,6 +31,7 @@ from flight_sim import frames, rigid_body
 from flight_sim.aero.table_model import Table, TableAeroModel, Term
 from flight_sim.atmosphere_stevens_lewis import stevens_lewis_atmosphere
 from flight_sim.config import ConfigError
+from flight_sim.earth_declarations import EarthSettings
 from flight_sim.fixed_wing import FixedWingPlant
 from flight_sim.fixed_wing_power_lag import POWER, PowerLagFixedWingPlant
 from flight_sim.fixed_wing_table import TableFixedWingPlant
@@ -39,7 +40,6 @@ from flight_sim.linearize import linearize
 from flight_sim.propulsion import NoThrust, RocketThrust, ThrottleThrust
 from flight_sim.propulsion_vectored import VectoredThrust
 from flight_sim.round_earth_plant import RoundEarthPlant
-from flight_sim.earth_declarations import EarthSettings
 from flight_sim.trim import TrimSpec, trim
 from flight_sim.vehicle import load_vehicle
 
@@ -145,7 +145,11 @@ def _states(rng, n, n_states):
         a = rng.uniform(-12.0, 48.0) * DEG
         b = rng.uniform(-32.0, 32.0) * DEG
         x = np.zeros(n_states)
-        x[rigid_body.POS_NED] = (rng.uniform(-1e3, 1e3), rng.uniform(-1e3, 1e3), -rng.uniform(0, 13e3))
+        x[rigid_body.POS_NED] = (
+            rng.uniform(-1e3, 1e3),
+            rng.uniform(-1e3, 1e3),
+            -rng.uniform(0, 13e3),
+        )
         x[rigid_body.QUAT] = frames.quat_from_euler(*rng.uniform(-1.0, 1.0, 3))
         x[rigid_body.VEL_FRD] = (
             v * math.cos(a) * math.cos(b),
@@ -360,7 +364,9 @@ def test_trim_and_linearize_agree_on_both_paths(throttle_vehicle_file):
 
 def test_alpha_dot_term_with_a_deflection_is_refused_with_one_line(throttle_vehicle_file):
     data = yaml.safe_load(throttle_vehicle_file.read_text())
-    data["aero"]["coefficients"]["cm"].append({"table": "cmad", "factors": ["alpha_dot_hat", "elevator"]})
+    data["aero"]["coefficients"]["cm"].append(
+        {"table": "cmad", "factors": ["alpha_dot_hat", "elevator"]}
+    )
     bad = throttle_vehicle_file.with_name("bad.yaml")
     bad.write_text(yaml.safe_dump(data))
     with pytest.raises(ConfigError, match="alpha_dot_hat.*elevator"):
