@@ -104,6 +104,7 @@ import numpy as np
 import numpy.typing as npt
 
 from flight_sim import (
+    fixed_wing_table,
     frames,
     kernels,
     propulsion_vectored,
@@ -125,6 +126,7 @@ from flight_sim.aero.base import (
     AlphaDotAeroModel,
     PropulsionModel,
 )
+from flight_sim.aero.table_model import TableAeroModel
 from flight_sim.atmosphere_kernel import (
     ALTITUDE_MAX_M,
     ALTITUDE_MIN_M,
@@ -207,18 +209,6 @@ class FixedWingPlant:
     INPUT_UNITS: ClassVar[tuple[str, ...]] = CONTROL_UNITS
     N_STATES: ClassVar[int] = rigid_body.N_STATES
 
-    def __new__(cls, *args: Any, **kw: Any) -> FixedWingPlant:
-        """``FixedWingPlant(aero=<TableAeroModel>, ...)`` builds the compiled table plant
-        :class:`flight_sim.fixed_wing_table.TableFixedWingPlant` (a subclass: every engine, α̇
-        terms included), so no table model falls back to the Python path unasked."""
-        if cls is FixedWingPlant:
-            from flight_sim.aero.table_model import TableAeroModel
-            from flight_sim.fixed_wing_table import TableFixedWingPlant
-
-            if isinstance(kw.get("aero"), TableAeroModel):
-                return object.__new__(TableFixedWingPlant)
-        return object.__new__(cls)
-
     def __init__(
         self,
         *,
@@ -236,6 +226,7 @@ class FixedWingPlant:
         sound_speed_override_mps: float | None = None,
         atmosphere_model: Callable[[float], tuple[float, float, float]] | None = None,
         engine_momentum_x_kgm2ps: float = 0.0,
+        compiled: bool = True,
     ) -> None:
         if not isinstance(mass_props, rigid_body.MassProperties):
             raise TypeError("mass_props must be a flight_sim.rigid_body.MassProperties")
@@ -286,8 +277,10 @@ class FixedWingPlant:
             )
         self.atmosphere_model = atmosphere_model
         self.engine_momentum_x_kgm2ps = float(engine_momentum_x_kgm2ps)
+        self._compiled_requested = bool(compiled)
         self._fast = (
-            isinstance(aero, sdm.StabilityDerivativeModel)
+            self._compiled_requested
+            and isinstance(aero, sdm.StabilityDerivativeModel)
             and isinstance(
                 propulsion,
                 (propulsion_module.ThrottleThrust, propulsion_vectored.VectoredThrust),
@@ -306,11 +299,20 @@ class FixedWingPlant:
         if self._fast:
             self._params = self._build_params()
             self._work = kernels.rk4_work(13)
+        # Table-lookup aerodynamics: the table kernel (flight_sim.fixed_wing_table), any engine.
+        self._table: fixed_wing_table.TableParams | None = None
+        if isinstance(aero, TableAeroModel):
+            self._table = self._pack_table(self._compiled_requested)
+            self._table_work = kernels.rk4_work(self.N_STATES)
         self._stepper: RK4 | None = None
         self._air = AirData(np.zeros(3), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
         self._xdot = np.empty(self.N_STATES)
 
     # -------------------------------------------------------------- construction helpers
+    def _pack_table(self, compiled: bool) -> fixed_wing_table.TableParams | None:
+        """The table kernel's parameters (None: not compiled; one warning line says why)."""
+        return fixed_wing_table.compiled_params_or_none(self, compiled, power_state=False)
+
     def _build_params(self):
         p = self.propulsion
         if isinstance(p, propulsion_vectored.VectoredThrust):
@@ -428,7 +430,31 @@ class FixedWingPlant:
             sound_speed_override_mps=sound_speed_mps,
             atmosphere_model=self.atmosphere_model,
             engine_momentum_x_kgm2ps=self.engine_momentum_x_kgm2ps,
+            compiled=self._compiled_requested,
         )
+
+    def with_compiled(self, compiled: bool) -> FixedWingPlant:
+        """A copy on the compiled path (True, where the model has one) or the Python path
+        (False: the reference of the kernels' tests); wind and gust rates carried over."""
+        plant = type(self)(
+            name=self.name,
+            mass_props=self.mass_props,
+            aero=self.aero,
+            propulsion=self.propulsion,
+            actuators=self.actuators,
+            validity=self.validity,
+            g_mps2=self._g_mps2,
+            density_override_kgpm3=self.density_override_kgpm3,
+            wind_ned_mps=self._wind,
+            nominal=self.nominal,
+            source=self.source,
+            sound_speed_override_mps=self.sound_speed_override_mps,
+            atmosphere_model=self.atmosphere_model,
+            engine_momentum_x_kgm2ps=self.engine_momentum_x_kgm2ps,
+            compiled=compiled,
+        )
+        plant.set_gust_rates_frd_radps(self._gust_rates)
+        return plant
 
     def wind_ned_mps(self, t: float = 0.0) -> _F64:
         """Steady wind [m/s] NED (a copy; the same at every sim time ``t`` [s])."""
@@ -442,6 +468,8 @@ class FixedWingPlant:
         self._wind[:] = wind
         if self._fast:
             self._params[0][O_CST + C_WN : O_CST + C_WD + 1] = wind
+        if self._table is not None:
+            fixed_wing_table.set_wind(self._table, self._wind)
 
     def set_gust_rates_frd_radps(self, rates_frd_radps: npt.ArrayLike) -> None:
         """Set the angular velocity of the air mass (p_g, q_g, r_g), FRD [rad/s] (turbulence,
@@ -455,28 +483,34 @@ class FixedWingPlant:
         self._gust_rates[:] = rates
         if self._fast:
             self._params[0][O_CST + C_PG : O_CST + C_RG + 1] = rates
+        if self._table is not None:
+            fixed_wing_table.set_gust_rates(self._table, self._gust_rates)
 
     def gust_rates_frd_radps(self) -> _F64:
         """The air mass's angular velocity FRD [rad/s] now applied (a copy)."""
         return self._gust_rates.copy()
 
-    def kernel_params(self) -> tuple[_F64, _F64, _F64] | None:
-        """Parameter tuple of :func:`sd_plant_rhs_py` (None for non-kernel aero models)."""
-        return self._params if self._fast else None
+    def kernel_params(self) -> Any:
+        """Parameter tuple of the compiled right-hand side :attr:`compiled_kernel` names
+        (:func:`sd_plant_rhs_py` or :func:`flight_sim.fixed_wing_table.tab_plant_rhs_py`), None on
+        the Python path."""
+        return self._params if self._fast else self._table
 
     @property
     def has_compiled_step(self) -> bool:
-        """True when :meth:`step` / :meth:`run` use the whole-step kernel (stability-derivative
-        model)."""
-        return self._fast
+        """True when :meth:`rhs` / :meth:`step` / :meth:`run` are compiled kernels
+        (stability-derivative or table-lookup model)."""
+        return self._fast or self._table is not None
 
     @property
     def compiled_kernel(self) -> str:
         """Which compiled right-hand side :meth:`kernel_params` belongs to:
         ``"stability_derivative"`` (:func:`~flight_sim.fixed_wing_kernels.sd_plant_rhs`),
-        ``"table"`` (:func:`flight_sim.fixed_wing_table.tab_plant_rhs`, the subclasses), or
-        ``""`` (the Python path)."""
-        return "stability_derivative" if self._fast else ""
+        ``"table"`` (:func:`flight_sim.fixed_wing_table.tab_plant_rhs`), or ``""`` (the Python
+        path)."""
+        if self._fast:
+            return "stability_derivative"
+        return "" if self._table is None else "table"
 
     def step(self, t: float, x: _F64, u: _F64, dt: float) -> _F64:
         """One RK4 step of ``x`` (13,) in place from t to t + dt [s] with deflections ``u`` held;
@@ -487,6 +521,9 @@ class FixedWingPlant:
         """
         if self._fast:
             return sd_rk4_step(t, x, u, self._params, dt, self._work)
+        if self._table is not None:
+            fixed_wing_table.tab_rk4_step(t, x, u, self._table, dt, self._table_work)
+            return x
         if self._stepper is None:
             self._stepper = RK4(self.rhs, self.N_STATES, self.post_step)
         return self._stepper.step(t, x, u, dt)
@@ -496,6 +533,10 @@ class FixedWingPlant:
         model)."""
         if self._fast:
             return sd_rk4_run(t0, x, u, self._params, dt, int(n_steps), self._work)
+        if self._table is not None:
+            return fixed_wing_table.tab_rk4_run(
+                t0, x, u, self._table, dt, int(n_steps), self._table_work
+            )
         t = t0
         for _ in range(int(n_steps)):
             self.step(t, x, u, dt)
@@ -508,6 +549,8 @@ class FixedWingPlant:
         ``out``."""
         if self._fast:
             return sd_plant_rhs(t, x, u, self._params, out)
+        if self._table is not None:
+            return fixed_wing_table.tab_plant_rhs(t, x, u, self._table, out)
         return self._rhs_generic(x, u, out)
 
     def post_step(self, x: _F64) -> None:
@@ -731,6 +774,7 @@ class FixedWingPlant:
             density_override_kgpm3=1e-30,
             nominal=self.nominal,
             source=self.source,
+            compiled=self._compiled_requested,
         )
         x = np.zeros(13)
         x[rigid_body.POS_NED] = (10.0, -20.0, -5000.0)

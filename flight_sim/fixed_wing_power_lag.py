@@ -32,7 +32,7 @@ import numpy as np
 import numpy.typing as npt
 
 from flight_sim import fixed_wing_table as fwt
-from flight_sim import frames, kernels, rigid_body
+from flight_sim import frames, rigid_body
 from flight_sim.aero.base import THROTTLE
 from flight_sim.aero.table_model import Table
 from flight_sim.fixed_wing import FixedWingPlant
@@ -86,8 +86,7 @@ class PowerLagFixedWingPlant(FixedWingPlant):
     N_STATES: ClassVar[int] = N_STATES_POWER
 
     def __init__(self, *, compiled: bool = True, **kw: object) -> None:
-        super().__init__(**kw)  # type: ignore[arg-type]
-        engine = self.propulsion
+        engine = kw.get("propulsion")
         if not isinstance(engine, PowerLagEngine):
             raise ValueError("PowerLagFixedWingPlant needs a PowerLagEngine (propulsion)")
         if engine.fixed_power_pct is not None:
@@ -96,59 +95,21 @@ class PowerLagFixedWingPlant(FixedWingPlant):
                 "(engine_power_pct), not as a held power"
             )
         self.engine: PowerLagEngine = engine
-        self._tpl_params = fwt.compiled_params_or_none(self, compiled, power_state=True)
-        self._compiled = self._tpl_params is not None
-        self._tpl_work = kernels.rk4_work(self.N_STATES)
+        super().__init__(compiled=compiled, **kw)  # type: ignore[arg-type]
 
-    # -------------------------------------------------------------- compiled path
-    @property
-    def has_compiled_step(self) -> bool:
-        """True when :meth:`step` / :meth:`run` / :meth:`rhs` use the compiled table kernel."""
-        return self._compiled
-
-    @property
-    def compiled_kernel(self) -> str:
-        """``"table"`` on the compiled path (:func:`tpl_plant_rhs`), else ``""``."""
-        return "table" if self._compiled else ""
-
-    def kernel_params(self) -> fwt.TableParams | None:  # type: ignore[override]
-        """Parameter tuple of :func:`tpl_plant_rhs_py` (None on the Python path)."""
-        return self._tpl_params
-
-    def set_wind_ned_mps(self, wind_ned_mps: npt.ArrayLike) -> None:
-        """Change the steady wind [m/s] NED in place (the compiled kernel's copy too)."""
-        super().set_wind_ned_mps(wind_ned_mps)
-        if self._tpl_params is not None:
-            fwt.set_wind(self._tpl_params, self._wind)
-
-    def set_gust_rates_frd_radps(self, rates_frd_radps: npt.ArrayLike) -> None:
-        """Set the air mass's angular velocity FRD [rad/s] (the compiled kernel's copy too)."""
-        super().set_gust_rates_frd_radps(rates_frd_radps)
-        if self._tpl_params is not None:
-            fwt.set_gust_rates(self._tpl_params, self._gust_rates)
+    def _pack_table(self, compiled: bool) -> fwt.TableParams | None:
+        """The table kernel with the engine power as the 14th state (None on the Python path)."""
+        return fwt.compiled_params_or_none(self, compiled, power_state=True)
 
     def rhs(self, t: float, x: _F64, u: _F64, out: _F64) -> _F64:
         """Write ẋ (14,) into ``out`` for state ``x`` (14,) and deflections ``u`` (4,)."""
-        if self._tpl_params is not None:
-            return tpl_plant_rhs(t, x, u, self._tpl_params, out)
+        if self._table is not None:
+            return tpl_plant_rhs(t, x, u, self._table, out)
         self._rhs_generic(x, u, out)
         out[POWER] = self.engine.power_rate_pctps(
             float(x[POWER]), self.engine.commanded_power_pct(float(u[THROTTLE]))
         )
         return out
-
-    def step(self, t: float, x: _F64, u: _F64, dt: float) -> _F64:
-        """One RK4 step of ``x`` (14,) in place (one compiled call on the compiled path)."""
-        if self._tpl_params is not None:
-            tpl_rk4_step(t, x, u, self._tpl_params, dt, self._tpl_work)
-            return x
-        return super().step(t, x, u, dt)
-
-    def run(self, t0: float, x: _F64, u: _F64, dt: float, n_steps: int) -> _F64:
-        """``n_steps`` RK4 steps with constant ``u`` (a compiled loop on the compiled path)."""
-        if self._tpl_params is not None:
-            return tpl_rk4_run(t0, x, u, self._tpl_params, dt, int(n_steps), self._tpl_work)
-        return super().run(t0, x, u, dt, n_steps)
 
     # -------------------------------------------------------------- engine state
     def _propulsion_forces_moments(self, x, air, u):
@@ -178,7 +139,7 @@ class PowerLagFixedWingPlant(FixedWingPlant):
             density_override_kgpm3=1e-30,
             nominal=self.nominal,
             source=self.source,
-            compiled=self._compiled,
+            compiled=self._compiled_requested,
         )
         x = np.zeros(self.N_STATES)
         x[rigid_body.POS_NED] = (10.0, -20.0, -5000.0)
@@ -187,23 +148,3 @@ class PowerLagFixedWingPlant(FixedWingPlant):
         x[rigid_body.OMEGA_FRD] = (0.2, -0.1, 0.3)
         x[POWER] = 0.0
         return plant, x, np.zeros(4)
-
-    def with_compiled(self, compiled: bool) -> PowerLagFixedWingPlant:
-        """A copy on the compiled (True, where available) or the Python path (False)."""
-        return PowerLagFixedWingPlant(
-            name=self.name,
-            mass_props=self.mass_props,
-            aero=self.aero,
-            propulsion=self.propulsion,
-            actuators=self.actuators,
-            validity=self.validity,
-            g_mps2=self.g_mps2,
-            density_override_kgpm3=self.density_override_kgpm3,
-            wind_ned_mps=self._wind,
-            nominal=self.nominal,
-            source=self.source,
-            sound_speed_override_mps=self.sound_speed_override_mps,
-            atmosphere_model=self.atmosphere_model,
-            engine_momentum_x_kgm2ps=self.engine_momentum_x_kgm2ps,
-            compiled=compiled,
-        )

@@ -1,9 +1,10 @@
 """Compiled path of every table-lookup fixed wing: one right-hand side kernel
 :func:`tab_plant_rhs` for a :class:`~flight_sim.aero.table_model.TableAeroModel` with any engine a
-vehicle file allows, with or without α̇ terms, its RK4 step and run, the parameter packer
-:func:`pack_table_params` and :class:`TableFixedWingPlant`, the 13-state table plant
-(:class:`flight_sim.fixed_wing_power_lag.PowerLagFixedWingPlant`, 14 states, uses the same
-kernel).
+vehicle file allows, with or without α̇ terms, its RK4 step and run, and the parameter packer
+:func:`pack_table_params`.  :class:`flight_sim.fixed_wing.FixedWingPlant` takes this path for
+every table model (13 states), :class:`flight_sim.fixed_wing_power_lag.PowerLagFixedWingPlant`
+with the engine power as the 14th state; the plants hold the packed parameters
+(``kernel_params()``, ``compiled_kernel == "table"``).
 
 Size: over 400 lines because the kernel, its parameter layout (the ``F_*``, ``I_*`` and ``W_*``
 offsets) and the packer that fills that layout are one unit: apart, a change of the layout would
@@ -51,7 +52,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from flight_sim import frames, kernels, propulsion_vectored, rigid_body
+from flight_sim import kernels, propulsion_vectored, rigid_body
 from flight_sim import propulsion as propulsion_module
 from flight_sim.aero.table_kernels import (
     H_NAX,
@@ -64,9 +65,8 @@ from flight_sim.aero.table_kernels import (
     term_sums,
 )
 from flight_sim.aero.table_model import ALPHA_DOT_FACTOR, TableAeroModel
-from flight_sim.atmosphere_kernel import us76_table_eval
+from flight_sim.atmosphere_kernel import shared_table, us76_table_eval
 from flight_sim.atmosphere_stevens_lewis import stevens_lewis_atmosphere, stevens_lewis_eval
-from flight_sim.fixed_wing import FixedWingPlant
 from flight_sim.fixed_wing_kernels import (
     N_THR,
     T_COS,
@@ -374,7 +374,7 @@ tab_rk4_step_py = kernels.python_twin(tab_rk4_step)
 # Packing
 
 
-def compiled_reason(plant: FixedWingPlant) -> str:
+def compiled_reason(plant: Any) -> str:
     """Why ``plant`` (a table-aero fixed wing) cannot take :func:`tab_plant_rhs`, or ''."""
     aero = plant.aero
     if not isinstance(aero, TableAeroModel):
@@ -401,7 +401,7 @@ def compiled_reason(plant: FixedWingPlant) -> str:
     return ""
 
 
-def pack_table_params(plant: FixedWingPlant, *, power_state: bool) -> TableParams:
+def pack_table_params(plant: Any, *, power_state: bool) -> TableParams:
     """The parameter tuple of :func:`tab_plant_rhs_py` for ``plant`` (its aero a
     :class:`TableAeroModel`; ``power_state``: a :class:`PowerLagEngine` whose power is the 14th
     state).  Raises ValueError with :func:`compiled_reason` when it cannot be compiled."""
@@ -497,7 +497,7 @@ def pack_table_params(plant: FixedWingPlant, *, power_state: bool) -> TableParam
     mats = np.ascontiguousarray(
         np.stack([plant.mass_props.inertia_frd_kgm2, plant.mass_props.inertia_inv])
     )
-    return fp, ip, np.ascontiguousarray(plant._atm), mats
+    return fp, ip, np.ascontiguousarray(shared_table()), mats
 
 
 def set_wind(params: TableParams, wind_ned_mps: _F64) -> None:
@@ -512,7 +512,7 @@ def set_gust_rates(params: TableParams, rates_frd_radps: _F64) -> None:
 
 
 def compiled_params_or_none(
-    plant: FixedWingPlant, compiled: bool, *, power_state: bool
+    plant: Any, compiled: bool, *, power_state: bool
 ) -> TableParams | None:
     """:func:`pack_table_params`, or None when ``compiled`` is False or the plant cannot be
     compiled: then one warning line says why (the plant steps on the Python path)."""
@@ -527,111 +527,3 @@ def compiled_params_or_none(
         )
         return None
     return pack_table_params(plant, power_state=power_state)
-
-
-# ----------------------------------------------------------------------------------------------
-# Plant
-
-
-class TableFixedWingPlant(FixedWingPlant):
-    """:class:`~flight_sim.fixed_wing.FixedWingPlant` with table-lookup aerodynamics, 13 states,
-    on the compiled path (module docstring).  ``FixedWingPlant(...)`` with a
-    :class:`TableAeroModel` builds one of these.  Same parameters; ``compiled`` False forces the
-    Python path (the reference of the tests)."""
-
-    def __init__(self, *, compiled: bool = True, **kw: Any) -> None:
-        super().__init__(**kw)
-        if not isinstance(self.aero, TableAeroModel):
-            raise ValueError("TableFixedWingPlant needs a TableAeroModel (aero)")
-        self._tab_params = compiled_params_or_none(self, compiled, power_state=False)
-        self._tab_work = kernels.rk4_work(self.N_STATES)
-
-    # -------------------------------------------------------------- compiled path
-    @property
-    def has_compiled_step(self) -> bool:
-        """True when :meth:`step` / :meth:`run` / :meth:`rhs` use the compiled table kernel."""
-        return self._tab_params is not None
-
-    @property
-    def compiled_kernel(self) -> str:
-        """``"table"`` on the compiled path (:func:`tab_plant_rhs`), else ``""``."""
-        return "table" if self._tab_params is not None else ""
-
-    def kernel_params(self) -> TableParams | None:  # type: ignore[override]
-        """Parameter tuple of :func:`tab_plant_rhs_py` (None on the Python path)."""
-        return self._tab_params
-
-    def set_wind_ned_mps(self, wind_ned_mps: npt.ArrayLike) -> None:
-        """Change the steady wind [m/s] NED in place (the compiled kernel's copy too)."""
-        super().set_wind_ned_mps(wind_ned_mps)
-        if self._tab_params is not None:
-            set_wind(self._tab_params, self._wind)
-
-    def set_gust_rates_frd_radps(self, rates_frd_radps: npt.ArrayLike) -> None:
-        """Set the air mass's angular velocity FRD [rad/s] (the compiled kernel's copy too)."""
-        super().set_gust_rates_frd_radps(rates_frd_radps)
-        if self._tab_params is not None:
-            set_gust_rates(self._tab_params, self._gust_rates)
-
-    def rhs(self, t: float, x: _F64, u: _F64, out: _F64) -> _F64:
-        """Write ẋ (13,) into ``out`` for state ``x`` (13,) and deflections ``u`` (4,)."""
-        if self._tab_params is not None:
-            return tab_plant_rhs(t, x, u, self._tab_params, out)
-        return self._rhs_generic(x, u, out)
-
-    def step(self, t: float, x: _F64, u: _F64, dt: float) -> _F64:
-        """One RK4 step of ``x`` (13,) in place (one compiled call on the compiled path)."""
-        if self._tab_params is not None:
-            tab_rk4_step(t, x, u, self._tab_params, dt, self._tab_work)
-            return x
-        return super().step(t, x, u, dt)
-
-    def run(self, t0: float, x: _F64, u: _F64, dt: float, n_steps: int) -> _F64:
-        """``n_steps`` RK4 steps with constant ``u`` (a compiled loop on the compiled path)."""
-        if self._tab_params is not None:
-            return tab_rk4_run(t0, x, u, self._tab_params, dt, int(n_steps), self._tab_work)
-        return super().run(t0, x, u, dt, n_steps)
-
-    def free_body(self) -> tuple[FixedWingPlant, _F64, _F64]:
-        """Contract-test hook (:meth:`FixedWingPlant.free_body`), on this plant's path."""
-        plant = TableFixedWingPlant(
-            name=self.name,
-            mass_props=self.mass_props,
-            aero=self.aero,
-            propulsion=propulsion_module.NoThrust(),
-            actuators=self.actuators,
-            validity=self.validity,
-            g_mps2=self.g_mps2,
-            density_override_kgpm3=1e-30,
-            nominal=self.nominal,
-            source=self.source,
-            compiled=self.has_compiled_step,
-        )
-        x = np.zeros(13)
-        x[rigid_body.POS_NED] = (10.0, -20.0, -5000.0)
-        x[rigid_body.QUAT] = frames.quat_from_euler(0.2, 0.05, 0.5)
-        x[rigid_body.VEL_FRD] = (150.0, 3.0, 8.0)
-        x[rigid_body.OMEGA_FRD] = (0.2, -0.1, 0.3)
-        return plant, x, np.zeros(4)
-
-    def with_compiled(self, compiled: bool) -> TableFixedWingPlant:
-        """A copy on the compiled (True, where available) or the Python path (False)."""
-        plant = TableFixedWingPlant(
-            name=self.name,
-            mass_props=self.mass_props,
-            aero=self.aero,
-            propulsion=self.propulsion,
-            actuators=self.actuators,
-            validity=self.validity,
-            g_mps2=self.g_mps2,
-            density_override_kgpm3=self.density_override_kgpm3,
-            wind_ned_mps=self._wind,
-            nominal=self.nominal,
-            source=self.source,
-            sound_speed_override_mps=self.sound_speed_override_mps,
-            atmosphere_model=self.atmosphere_model,
-            engine_momentum_x_kgm2ps=self.engine_momentum_x_kgm2ps,
-            compiled=compiled,
-        )
-        plant.set_gust_rates_frd_radps(self._gust_rates)
-        return plant

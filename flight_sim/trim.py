@@ -534,7 +534,8 @@ def _compiled_solve(plant, spec, names, z0, lo, hi, x_scale, tol, fun):
     solve that did not end where the least-squares path would return the same root (residual
     within ``tol`` by the Python residuals ``fun``, every unknown off its bounds by more than the
     saturation test's margin of :func:`_saturation_reason`)."""
-    params = plant.kernel_params() if getattr(plant, "has_compiled_step", False) else None
+    compiled_sd = getattr(plant, "compiled_kernel", "") == "stability_derivative"
+    params = plant.kernel_params() if compiled_sd else None
     # the base class's rhs is the kernel for a compiled plant (a subclass may add states or terms)
     rhs = getattr(type(plant), "rhs", None)
     if (

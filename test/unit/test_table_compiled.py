@@ -34,7 +34,6 @@ from flight_sim.config import ConfigError
 from flight_sim.earth_declarations import EarthSettings
 from flight_sim.fixed_wing import FixedWingPlant
 from flight_sim.fixed_wing_power_lag import POWER, PowerLagFixedWingPlant
-from flight_sim.fixed_wing_table import TableFixedWingPlant
 from flight_sim.jit import HAVE_NUMBA
 from flight_sim.linearize import linearize
 from flight_sim.propulsion import NoThrust, RocketThrust, ThrottleThrust
@@ -190,7 +189,6 @@ def test_compiled_rhs_matches_the_python_path(f16, engine, alpha_dot):
     """Regression (issue 13): before, every table plant but the power-lag F-16 without α̇ terms
     stepped on the Python path (has_compiled_step False)."""
     plant = _plant(f16, engine, alpha_dot=alpha_dot)
-    assert isinstance(plant, TableFixedWingPlant)
     assert plant.has_compiled_step and plant.compiled_kernel == "table"
     slow = plant.with_compiled(False)
     assert not slow.has_compiled_step
@@ -335,7 +333,7 @@ def test_trim_and_linearize_agree_on_both_paths(throttle_vehicle_file):
     table plant; trim and linearization give the same numbers on both paths, and the α̇ terms
     show in the linear model (Z_ẇ, M_ẇ: the ẇ column of the q̇ row moves)."""
     plant = load_vehicle(throttle_vehicle_file)
-    assert isinstance(plant, TableFixedWingPlant) and plant.has_compiled_step
+    assert plant.compiled_kernel == "table" and plant.N_STATES == 13
     slow = plant.with_compiled(False)
     spec = TrimSpec(airspeed_mps=150.0, altitude_m=3000.0, gamma_rad=2.0 * DEG)
     pa, pb = trim(plant, spec), trim(slow, spec)
