@@ -91,10 +91,10 @@ def compiled_reason(flight: OfflineFlight) -> str:
     plant = flight.sim.plant
     if not isinstance(plant, FixedWingPlant) or not plant.has_compiled_step:
         return "plant without a compiled step"
-    if plant.compiled_kernel != "stability_derivative":
-        return f"plant with the {plant.compiled_kernel} kernel (campaign: stability_derivative)"
     if len(plant.STATE_NAMES) != 13:
         return "plant with extra states"
+    if plant.compiled_kernel != "stability_derivative":
+        return f"plant with the {plant.compiled_kernel} kernel (campaign: stability_derivative)"
     if plant.atmosphere_model is not None:
         return "custom atmosphere model"
     for c in flight.controllers:
