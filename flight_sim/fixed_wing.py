@@ -87,8 +87,12 @@ For the stability-derivative model (which is also the canonical form of every li
 form, docs/aero_forms.md) with the throttle or vectored thrust model the right-hand side is one
 scalar kernel (:func:`flight_sim.fixed_wing_kernels.sd_plant_rhs_py`) over float64 arrays,
 compiled with numba (:func:`flight_sim.jit.jit`) when numba is installed, and a step is one
-compiled call of the shared RK4 step (:func:`flight_sim.kernels.rk4_step`) over it; other aero
-models go through a Python path (:class:`flight_sim.integrate.RK4`).  Both paths take air data,
+compiled call of the shared RK4 step (:func:`flight_sim.kernels.rk4_step`) over it.  A
+table-lookup model (:class:`~flight_sim.aero.table_model.TableAeroModel`) with any engine, α̇ terms
+included, takes the table kernel :func:`flight_sim.fixed_wing_table.tab_plant_rhs` the same way
+(:attr:`FixedWingPlant.compiled_kernel` says which; what cannot be compiled warns in one line).
+Other aero models go through a Python path (:class:`flight_sim.integrate.RK4`); ``compiled=False``
+(:meth:`FixedWingPlant.with_compiled`) forces it, the reference of the kernels' tests.  Both paths take air data,
 the wind rotation and the α̇ solve from the same routines of :mod:`flight_sim.kernels`
 (``airspeed_alpha_beta``, ``quat_dcm_frd_from_ned``, ``alpha_dot_solve``, ``add_alpha_dot``) and
 the acceleration solve from :func:`flight_sim.fixed_wing_kernels.accel_solve`.
