@@ -215,6 +215,18 @@ def test_power_state_plant_with_alpha_dot_terms_is_compiled(f16, alpha_dot):
 
 
 @needs_numba
+def test_the_f16_kernel_sees_the_gust_rates(f16):
+    """Regression: the F-16's compiled kernel used the body rates where the Python path uses the
+    rates relative to the air mass (turbulence, set_gust_rates_frd_radps), so the damping terms
+    of the two paths differed in turbulence."""
+    plant = load_vehicle("f16")
+    plant.set_gust_rates_frd_radps((0.05, -0.04, 0.03))
+    slow = plant.with_compiled(False)
+    np.testing.assert_array_equal(slow.gust_rates_frd_radps(), (0.05, -0.04, 0.03))
+    _assert_rhs_agree(plant, slow, _states(np.random.default_rng(17), 6, 14))
+
+
+@needs_numba
 @pytest.mark.parametrize("engine", ["throttle", "power_lag_quasi_steady"])
 def test_wind_gusts_overrides_and_atmospheres_on_both_paths(f16, engine):
     """Steady wind, air-mass rates (turbulence), density / sound-speed overrides and the book's
