@@ -92,10 +92,11 @@ table-lookup model (:class:`~flight_sim.aero.table_model.TableAeroModel`) with a
 included, takes the table kernel :func:`flight_sim.fixed_wing_table.tab_plant_rhs` the same way
 (:attr:`FixedWingPlant.compiled_kernel` says which; what cannot be compiled warns in one line).
 Other aero models go through a Python path (:class:`flight_sim.integrate.RK4`); ``compiled=False``
-(:meth:`FixedWingPlant.with_compiled`) forces it, the reference of the kernels' tests.  Both
-paths take air data, the wind rotation and the α̇ solve from the same routines of :mod:`flight_sim.kernels`
-(``airspeed_alpha_beta``, ``quat_dcm_frd_from_ned``, ``alpha_dot_solve``, ``add_alpha_dot``) and
-the acceleration solve from :func:`flight_sim.fixed_wing_kernels.accel_solve`.
+(:meth:`FixedWingPlant.with_compiled`) forces it, the reference of the kernels' tests.  All
+paths take air data, the wind rotation and the α̇ solve from the same routines of
+:mod:`flight_sim.kernels` (``airspeed_alpha_beta``, ``quat_dcm_frd_from_ned``,
+``alpha_dot_solve``, ``add_alpha_dot``) and the acceleration solve from
+:func:`flight_sim.fixed_wing_kernels.accel_solve`.
 """
 
 from __future__ import annotations
