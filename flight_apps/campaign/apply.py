@@ -27,11 +27,14 @@ from flight_apps.campaign.offline import (
     fly_offline,
     simulator_parameters,
 )
+from flight_apps.campaign.sensed import on_sensors, suite_spec_of_mapping
 from flight_apps.campaign.spec import WIND_AXES, Campaign, Member
 from flight_control.autopilot.gains_file import gains_from_reader
 from flight_sim import fixed_wing_file, quadrotor_file
 from flight_sim import scenario as sc
 from flight_sim.config import ConfigError, ConfigReader, load_yaml, resolve
+from flight_sim.sensors.declarations import PART_GROUPS
+from flight_sim.sensors.declarations import RUN as SENSOR_RUN
 from flight_sim.vehicle import VEHICLE_TYPES, load_vehicle
 
 
@@ -49,10 +52,28 @@ def _is_number(v: Any) -> bool:
 
 def _value(member: Member, nominal: float, d: float) -> float:
     if member.apply == "scale":
-        return nominal * d
-    if member.apply == "add":
-        return nominal + d
-    return d
+        v = nominal * d
+    elif member.apply == "add":
+        v = nominal + d
+    else:
+        v = d
+    if member.target == SENSOR_SEED:
+        return float(round(v))  # a seed is a whole number (sensors.seed is an int parameter)
+    return v
+
+
+#: The target of the simulator's sensor seed.
+SENSOR_SEED = SENSOR_RUN["seed"].param
+
+
+def vehicle_path_of(member: Member) -> tuple[str, ...]:
+    """The key path of a vehicle-file target: ``vehicle.<path>`` and ``sensors.<sensor>.<key>``
+    (the file's ``sensors`` section)."""
+    return ("sensors", *member.path) if member.kind == "sensors" else member.path
+
+
+def _is_vehicle(member: Member) -> bool:
+    return member.kind == "vehicle" or (member.kind == "sensors" and member.target != SENSOR_SEED)
 
 
 class RunInputs:
@@ -100,7 +121,9 @@ class RunInputs:
         """Every target names a number of the scenario's files (module docstring of
         :mod:`flight_apps.campaign.spec`)."""
         for m in self.campaign.members:
-            if m.kind == "vehicle":
+            if m.kind == "sensors":
+                self._check_sensor_target(m)
+            elif m.kind == "vehicle":
                 if not _is_number(_lookup(self.vehicle_data, m.path)):
                     raise self._error(m, f"no number at that key in {self.vehicle_path}")
             elif m.kind == "gains":
@@ -120,11 +143,40 @@ class RunInputs:
                         m, f"apply {m.apply} needs the scenario to give {m.target} (not given)"
                     )
 
+    def _check_sensor_target(self, m: Member) -> None:
+        if not on_sensors(self.scenario):
+            raise self._error(
+                m, "no controller of the scenario flies on the sensors (state_source: sensors)"
+            )
+        if m.target == SENSOR_SEED:
+            return
+        sensor, key = m.path
+        if sensor not in PART_GROUPS:
+            raise self._error(m, f"no sensor {sensor!r} (sensors: {', '.join(PART_GROUPS)})")
+        keys = {s.key for s in PART_GROUPS[sensor]}
+        if key not in keys:
+            raise self._error(m, f"no setting {key!r} of sensors.{sensor} ({', '.join(keys)})")
+        if not _is_number(_lookup(self.vehicle_data, vehicle_path_of(m))):
+            raise self._error(
+                m, f"no number at sensors.{sensor}.{key} in {self.vehicle_path} (its sensors)"
+            )
+
+    def _sensor_spec(self, vehicle: dict[str, Any]) -> Any:
+        """The run's sensors: the dispersed mapping's ``sensors`` section through the
+        declarations (ranges checked; errors name the dispersed copy), None (the file's) when no
+        sensor value is dispersed."""
+        if not any(
+            _is_vehicle(m) and vehicle_path_of(m)[0] == "sensors" for m in self.campaign.members
+        ):
+            return None
+        return suite_spec_of_mapping(vehicle, f"dispersed copy of {self.vehicle_path}")
+
     def _plant(self, vehicle: dict[str, Any]) -> Any:
         """The plant of a run: the dispersed mapping through the vehicle loaders (every range
         check of the file applies; errors name the dispersed copy), the nominal file when no
         vehicle value is dispersed."""
         if not any(m.kind == "vehicle" for m in self.campaign.members):
+            # sensor values are not read by the plant: the nominal file
             return load_vehicle(self.vehicle_path)
         reader = ConfigReader(vehicle, f"dispersed copy of {self.vehicle_path}")
         if reader.string("type", choices=VEHICLE_TYPES) == "fixed_wing":
@@ -140,6 +192,10 @@ class RunInputs:
                 v = _lookup(d, m.path)
                 if _is_number(v):
                     return float(v)
+        if m.kind == "sensors":
+            if m.target == SENSOR_SEED:
+                return float(self.sim_params[SENSOR_SEED])
+            return float(_lookup(self.vehicle_data, vehicle_path_of(m)))
         if m.kind == "initial":
             return float(self.sim_params[m.target])
         return float(self.sim_params["wind_ned_mps"][WIND_AXES[m.path[0]]])
@@ -165,6 +221,7 @@ class RunInputs:
         needs_files = any(n.startswith("quad_") for n in self.dispersed_gains)
         try:
             plant = self._plant(vehicle)
+            sensor_spec = self._sensor_spec(vehicle)
             with (
                 tempfile.TemporaryDirectory(prefix="flight_campaign_")
                 if needs_files
@@ -190,6 +247,7 @@ class RunInputs:
                         plant=plant,
                         gains_paths=gpaths,
                         simulator_overrides=overrides,
+                        sensor_spec=sensor_spec,
                     )
                 else:
                     res, path = (
@@ -198,6 +256,7 @@ class RunInputs:
                             plant=plant,
                             gains_paths=gpaths,
                             simulator_overrides=overrides,
+                            sensor_spec=sensor_spec,
                         ),
                         "frame by frame (compiled=False)",
                     )
@@ -221,15 +280,18 @@ def dispersed_files(
     inputs: RunInputs, values: Mapping[str, float]
 ) -> tuple[dict[str, Any], dict[str, dict[str, Any]], dict[str, Any]]:
     """The dispersed copies of a run: (vehicle mapping, {gains file name: mapping}, simulator
-    parameter overrides ``{initial.*: value, wind_ned_mps: [n, e, d]}``)."""
+    parameter overrides ``{initial.*: value, wind_ned_mps: [n, e, d], sensors.seed: n}``)."""
     vehicle = copy.deepcopy(inputs.vehicle_data)
     gains = {n: copy.deepcopy(d) for n, (_p, d) in inputs.gains_data.items()}
     overrides: dict[str, Any] = {}
     wind = list(inputs.sim_params["wind_ned_mps"])
     for m in inputs.campaign.members:
         v = values[m.target]
-        if m.kind == "vehicle":
-            _lookup(vehicle, m.path[:-1])[m.path[-1]] = v
+        if m.target == SENSOR_SEED:
+            overrides[SENSOR_SEED] = int(v)
+        elif _is_vehicle(m):
+            path = vehicle_path_of(m)
+            _lookup(vehicle, path[:-1])[path[-1]] = v
         elif m.kind == "gains":
             for d in gains.values():
                 if _is_number(_lookup(d, m.path)):

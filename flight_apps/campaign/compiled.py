@@ -89,6 +89,8 @@ def memo_scenario(scenario: sc.Scenario) -> sc.Scenario:
 def compiled_reason(flight: OfflineFlight) -> str:
     """Why ``flight`` cannot take the compiled path, or ''."""
     plant = flight.sim.plant
+    if flight.sensed is not None:
+        return "controllers on the sensors (no compiled estimator)"
     if not isinstance(plant, FixedWingPlant) or not plant.has_compiled_step:
         return "plant without a compiled step"
     if len(plant.STATE_NAMES) != 13:
@@ -237,6 +239,7 @@ def fly_fast(
     plant: Any = None,
     gains_paths: Mapping[str, str] | None = None,
     simulator_overrides: Mapping[str, Any] | None = None,
+    sensor_spec: Any = None,
 ) -> tuple[OfflineRun, str]:
     """Fly ``scenario`` (arguments of :func:`flight_apps.campaign.offline.fly_offline`) on the
     compiled path where it applies; returns (the run, which path flew it: ``"compiled"``, or the
@@ -245,6 +248,7 @@ def fly_fast(
         "plant": plant,
         "gains_paths": gains_paths,
         "simulator_overrides": simulator_overrides,
+        "sensor_spec": sensor_spec,
     }
     scenario = memo_scenario(scenario)
     flight = OfflineFlight(scenario, **kwargs)

@@ -1,7 +1,9 @@
 """A campaign run written out as an ordinary scenario that ``fly`` replays through the ROS node
 suite: ``<dir>/scenario.yaml`` naming ``<dir>/vehicle.yaml`` (the dispersed vehicle file) and, for
 each controller, its dispersed gains file ``<dir>/gains_<name>.yaml``; the dispersed initial
-condition and wind go into its ``simulator`` section.  So a failure found offline is debugged with
+condition and wind go into its ``simulator`` section, the sensor seed into its ``sensors``
+section, and a controller on the sensors reads the dispersed vehicle file's sensor rates
+(``sensor_vehicle``).  So a failure found offline is debugged with
 the real nodes and a bag (``fly <dir>/scenario.yaml --log-dir …``).
 
 The quadrotor controller keeps its ``vehicle`` parameter (the nominal file it designs on), as on
@@ -16,8 +18,9 @@ from typing import Any
 
 import yaml
 
-from flight_apps.campaign.apply import RunInputs, dispersed_files
+from flight_apps.campaign.apply import SENSOR_SEED, RunInputs, dispersed_files
 from flight_apps.campaign.offline import controller_gains_file
+from flight_apps.campaign.sensed import sensor_settings
 from flight_sim.config import load_yaml, resolve
 
 
@@ -38,7 +41,14 @@ def export_run(inputs: RunInputs, run: int, out_dir: str | Path) -> Path:
     )
     doc["vehicle"] = str(out / "vehicle.yaml")
     written: dict[str, str] = {}
+    own_vehicle = resolve(scenario.vehicle, "vehicles")
     for k, spec in enumerate(scenario.controllers):
+        sensed = sensor_settings(spec)
+        if sensed is not None and resolve(sensed["sensor_vehicle"], "vehicles") == own_vehicle:
+            # a controller on the sensors waits for the rates of its sensor_vehicle file: the
+            # dispersed copy, as on the campaign path
+            params = doc["controllers"][k].setdefault("parameters", {})
+            params["sensor_vehicle"] = str(out / "vehicle.yaml")
         name = controller_gains_file(spec)
         key = name or next((n for n in gains if n.startswith("quad_")), "")
         if key not in gains:
@@ -50,7 +60,9 @@ def export_run(inputs: RunInputs, run: int, out_dir: str | Path) -> Path:
         doc["controllers"][k].setdefault("parameters", {})["gains_file"] = written[key]
     sim = doc.setdefault("simulator", {})
     for param, v in overrides.items():
-        if param == "wind_ned_mps":
+        if param == SENSOR_SEED:
+            doc.setdefault("sensors", {})["seed"] = int(v)
+        elif param == "wind_ned_mps":
             if any(w != 0.0 for w in v) or "wind_ned_mps" in sim:
                 sim["wind_ned_mps"] = [float(w) for w in v]
         else:

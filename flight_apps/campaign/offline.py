@@ -33,6 +33,7 @@ import numpy as np
 import numpy.typing as npt
 
 from flight_apps.campaign import laws
+from flight_apps.campaign.sensed import SensedInputs, on_sensors
 from flight_control.autopilot import load_gains
 from flight_control.nodes.controller_sample import sample_from_state
 from flight_control.settings import CONTROLLER
@@ -45,6 +46,8 @@ from flight_sim.environment.builder import EnvironmentSettings
 from flight_sim.environment_declarations import ENVIRONMENT
 from flight_sim.initial_condition import InitialCondition
 from flight_sim.plant import Plant
+from flight_sim.sensors.declarations import RUN as SENSOR_RUN
+from flight_sim.sensors.suite import SuiteSpec
 from flight_sim.sim_builder import build_simulation
 from flight_sim.simtime import ns_from_s
 from flight_sim.simulator_settings import SimulatorSettings
@@ -79,7 +82,8 @@ def simulator_parameters(
     """The simulator node's parameter values for ``scenario`` (declared defaults, then the
     scenario's ``simulator`` section, then ``overrides``: ``{parameter name: value}``)."""
     p = {
-        s.param: s.param_default() for s in (*decl.SIMULATOR, *decl.INITIAL, *EARTH, *ENVIRONMENT)
+        s.param: s.param_default()
+        for s in (*decl.SIMULATOR, *decl.INITIAL, *EARTH, *ENVIRONMENT, *SENSOR_RUN)
     }
     p.update(dict(scenario.simulator_parameters))
     p.update(overrides or {})
@@ -207,12 +211,20 @@ class OfflineFlight:
         plant: Plant | None = None,
         gains_paths: Mapping[str, Any] | None = None,
         simulator_overrides: Mapping[str, Any] | None = None,
+        sensor_spec: SuiteSpec | None = None,
     ) -> None:
         self.scenario = scenario
         settings = settings_for(scenario, simulator_overrides)
         self.built = built = build_simulation(settings, plant=plant)
         self.sim, self.rc = built.sim, built.run_control
         self.controllers = build_controllers(scenario, gains_paths)
+        #: the sensor suite and estimators when a controller flies on the sensors, else None
+        self.sensed: SensedInputs | None = None
+        if on_sensors(scenario):
+            seed = simulator_parameters(scenario, simulator_overrides)[SENSOR_RUN["seed"].param]
+            self.sensed = SensedInputs(
+                scenario, sensor_spec, int(seed), self.sim.frame_ns, built.geodetic
+            )
         self.end_ns = ns_from_s(scenario.duration_s)
         # the loop ends at the first frame at or after the end (the simulator's stop_at_s)
         self.n_frames = -(-self.end_ns // self.sim.frame_ns) + 1
@@ -252,12 +264,16 @@ class OfflineFlight:
         xl = [float(v) for v in x[:13]]
         air = {key: float(getattr(out, key)) for key in ("airspeed_mps", "alpha_rad", "beta_rad")}
         act = {ch: float(u) for ch, u in zip(sim.input_names, sim.u_applied, strict=True)}
+        sensed = self.sensed
+        if sensed is not None:  # the simulator publishes the frame's samples before aero/state
+            sensed.frame(t_ns, sim, out)
         sample = None
-        for c in self.controllers:
+        for i, c in enumerate(self.controllers):
             if c.due(t_ns):
-                if sample is None:
+                own = None if sensed is None else sensed.sample(i, t_ns, act)
+                if own is None and sample is None:
                     sample = sample_from_state(t_ns, xl, air, act)
-                values = c.step(sample, self.held)
+                values = c.step(own if own is not None else sample, self.held)
                 sim.command(c.name, c.channels, values, t_ns)
         if not sim.can_advance():
             raise RuntimeError(f"lockstep frame at t = {t_ns * 1e-9:.3f} s not complete")
@@ -282,6 +298,7 @@ def fly_offline(
     plant: Plant | None = None,
     gains_paths: Mapping[str, Any] | None = None,
     simulator_overrides: Mapping[str, Any] | None = None,
+    sensor_spec: SuiteSpec | None = None,
 ) -> OfflineRun:
     """Fly ``scenario`` on the campaign path (module docstring) and evaluate its criteria.
 
@@ -292,10 +309,18 @@ def fly_offline(
     gains_paths : {gains file name: path}      dispersed gains files (see
                                                :func:`build_controllers`)
     simulator_overrides : {parameter: value}   simulator node parameters (``initial.*``,
-                                               ``wind_ned_mps``)
+                                               ``wind_ned_mps``, ``sensors.seed``)
+    sensor_spec : SuiteSpec, optional          the vehicle's sensors instead of its file's (a
+                                               dispersed copy); used when a controller flies
+                                               on the sensors (:mod:`~flight_apps.campaign.
+                                               sensed`)
     """
     flight = OfflineFlight(
-        scenario, plant=plant, gains_paths=gains_paths, simulator_overrides=simulator_overrides
+        scenario,
+        plant=plant,
+        gains_paths=gains_paths,
+        simulator_overrides=simulator_overrides,
+        sensor_spec=sensor_spec,
     )
     while flight.frame():
         continue  # frame() flies one frame; False once the run is over

@@ -12,7 +12,12 @@ Each entry of ``dispersions`` draws one number per run for a ``target``:
 * ``initial.<name>``: a simulator ``initial.*`` parameter (``initial.altitude_m``,
   ``initial.bank_deg``), in the parameter's unit;
 * ``wind.north_mps`` | ``wind.east_mps`` | ``wind.down_mps``: the steady wind (NED, air-mass
-  velocity relative to Earth [m/s]).
+  velocity relative to Earth [m/s]);
+* ``sensors.<sensor>.<key>``: a number of the ``sensors`` section of the scenario's vehicle file
+  (``sensors.imu.gyro_noise_density_radps_rthz``, ``sensors.baro.offset_sigma_pa``,
+  ``sensors.vanes.noise_sigma_deg``, ``sensors.gnss.rate_hz``), in the file's unit;
+  ``sensors.seed``: the simulator's ``sensors.seed`` (the drawn value rounded to a whole
+  number), the seed of every sensor draw (turn-on biases, scale factors, noise).
 
 ``apply`` says what the drawn number d does to the nominal value v0: ``set`` (v = d, the default),
 ``scale`` (v = v0·d) or ``add`` (v = v0 + d).  Distributions (``dist``):
@@ -47,7 +52,7 @@ from flight_sim.config import ConfigError, ConfigReader, resolve
 
 DISTRIBUTIONS = ("normal", "truncated_normal", "uniform", "choice", "correlated")
 APPLY = ("set", "scale", "add")
-TARGET_KINDS = ("vehicle", "gains", "initial", "wind")
+TARGET_KINDS = ("vehicle", "gains", "initial", "wind", "sensors")
 WIND_AXES = {"north_mps": 0, "east_mps": 1, "down_mps": 2}
 #: Most runs a campaign file may ask for (a campaign beyond this is split into several files).
 MAX_RUNS = 10_000_000
@@ -164,6 +169,8 @@ def _member(r: ConfigReader) -> Member:
         raise r.error("target", f"wind targets are wind.{' | wind.'.join(WIND_AXES)}")
     if kind == "initial" and target.count(".") != 1:
         raise r.error("target", "initial targets are initial.<parameter> (one level)")
+    if kind == "sensors" and target != "sensors.seed" and target.count(".") != 2:
+        raise r.error("target", "sensors targets are sensors.seed or sensors.<sensor>.<key>")
     apply = r.string("apply", "set", choices=APPLY) if r.has("apply") else "set"
     return Member(target, apply)
 

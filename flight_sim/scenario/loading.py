@@ -24,6 +24,7 @@ from flight_sim.scenario.schedules import (
     is_angular,
 )
 from flight_sim.scenario.spec import MODES, SCENARIO, ControllerSpec, Scenario, check_name
+from flight_sim.sensors.declarations import RUN as SENSOR_RUN
 from flight_sim.simulator_declarations import INITIAL, RATE_HZ, SIMULATOR
 
 #: simulator-section keys (node parameter names; declared in
@@ -106,6 +107,17 @@ def _read_environment(r):
         (ENVIRONMENT[name].param, list(v) if isinstance(v, tuple) else v)
         for name, v in values.items()
     )
+
+
+def _read_sensors(r):
+    """The optional ``sensors`` section -> ((``sensors.seed``, value),) for the simulator node
+    (:data:`flight_sim.sensors.declarations.RUN`; docs/sensors.md)."""
+    if not r.has("sensors"):
+        return ()
+    sec = r.section("sensors")
+    values = SENSOR_RUN.read(sec)
+    sec.finish()
+    return tuple((SENSOR_RUN[name].param, v) for name, v in values.items())
 
 
 def _param_value(r, key, value):
@@ -333,6 +345,7 @@ def load_scenario(name_or_path: str | Path) -> Scenario:
     sec.finish()
     sim += _read_earth(r)
     sim += _read_environment(r)
+    sim += _read_sensors(r)
     controllers = []
     for k, item in enumerate(_list(r, "controllers")):
         controllers.append(_read_controller(ConfigReader(item, path, f"controllers[{k}]")))
