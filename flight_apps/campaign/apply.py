@@ -33,6 +33,7 @@ from flight_control.autopilot.gains_file import gains_from_reader
 from flight_sim import fixed_wing_file, quadrotor_file
 from flight_sim import scenario as sc
 from flight_sim.config import ConfigError, ConfigReader, load_yaml, resolve
+from flight_sim.environment_declarations import ENVIRONMENT
 from flight_sim.sensors.declarations import PART_GROUPS
 from flight_sim.sensors.declarations import RUN as SENSOR_RUN
 from flight_sim.vehicle import VEHICLE_TYPES, load_vehicle
@@ -57,13 +58,19 @@ def _value(member: Member, nominal: float, d: float) -> float:
         v = nominal + d
     else:
         v = d
-    if member.target == SENSOR_SEED:
-        return float(round(v))  # a seed is a whole number (sensors.seed is an int parameter)
+    if member.target in WHOLE_NUMBER_TARGETS:
+        return float(round(v))  # a seed is a whole number (an int parameter)
     return v
 
 
 #: The target of the simulator's sensor seed.
 SENSOR_SEED = SENSOR_RUN["seed"].param
+#: The numeric environment settings a campaign may disperse: target -> Setting.
+ENVIRONMENT_TARGETS = {s.param: s for s in ENVIRONMENT if s.kind in ("float", "int")}
+#: Targets whose value is rounded to a whole number (int parameters).
+WHOLE_NUMBER_TARGETS = frozenset(
+    {SENSOR_SEED} | {t for t, s in ENVIRONMENT_TARGETS.items() if s.kind == "int"}
+)
 
 
 def vehicle_path_of(member: Member) -> tuple[str, ...]:
@@ -123,6 +130,8 @@ class RunInputs:
         for m in self.campaign.members:
             if m.kind == "sensors":
                 self._check_sensor_target(m)
+            elif m.kind == "environment":
+                self._check_environment_target(m)
             elif m.kind == "vehicle":
                 if not _is_number(_lookup(self.vehicle_data, m.path)):
                     raise self._error(m, f"no number at that key in {self.vehicle_path}")
@@ -142,6 +151,17 @@ class RunInputs:
                     raise self._error(
                         m, f"apply {m.apply} needs the scenario to give {m.target} (not given)"
                     )
+
+    def _check_environment_target(self, m: Member) -> None:
+        setting = ENVIRONMENT_TARGETS.get(m.target)
+        if setting is None:
+            names = ", ".join(ENVIRONMENT_TARGETS)
+            raise self._error(m, f"not a numeric environment setting ({names})")
+        v = self.sim_params.get(m.target)
+        if m.apply != "set" and (not _is_number(v) or v == setting.unset):
+            raise self._error(
+                m, f"apply {m.apply} needs the scenario to give {m.target} (not given)"
+            )
 
     def _check_sensor_target(self, m: Member) -> None:
         if not on_sensors(self.scenario):
@@ -192,6 +212,9 @@ class RunInputs:
                 v = _lookup(d, m.path)
                 if _is_number(v):
                     return float(v)
+        if m.kind == "environment":
+            v = self.sim_params[m.target]
+            return float(v) if _is_number(v) else math.nan
         if m.kind == "sensors":
             if m.target == SENSOR_SEED:
                 return float(self.sim_params[SENSOR_SEED])
@@ -280,15 +303,18 @@ def dispersed_files(
     inputs: RunInputs, values: Mapping[str, float]
 ) -> tuple[dict[str, Any], dict[str, dict[str, Any]], dict[str, Any]]:
     """The dispersed copies of a run: (vehicle mapping, {gains file name: mapping}, simulator
-    parameter overrides ``{initial.*: value, wind_ned_mps: [n, e, d], sensors.seed: n}``)."""
+    parameter overrides ``{initial.*: value, wind_ned_mps: [n, e, d], sensors.seed: n,
+    environment.*: value}``)."""
     vehicle = copy.deepcopy(inputs.vehicle_data)
     gains = {n: copy.deepcopy(d) for n, (_p, d) in inputs.gains_data.items()}
     overrides: dict[str, Any] = {}
     wind = list(inputs.sim_params["wind_ned_mps"])
     for m in inputs.campaign.members:
         v = values[m.target]
-        if m.target == SENSOR_SEED:
-            overrides[SENSOR_SEED] = int(v)
+        if m.target in WHOLE_NUMBER_TARGETS:
+            overrides[m.target] = int(v)
+        elif m.kind == "environment":
+            overrides[m.target] = float(v)
         elif _is_vehicle(m):
             path = vehicle_path_of(m)
             _lookup(vehicle, path[:-1])[path[-1]] = v

@@ -28,6 +28,8 @@ from flight_control.autopilot import compiled_loop as cl
 from flight_control.autopilot import hooks
 from flight_sim import scenario as sc
 from flight_sim.atmosphere_kernel import ALTITUDE_MAX_M, ALTITUDE_MIN_M
+from flight_sim.environment.air_mass import BODY_AXES_ABOVE_M, AirMassPlant
+from flight_sim.environment.turbulence import MIN_AIRSPEED_MPS, TurbulenceField, build_filters
 from flight_sim.fixed_wing import FixedWingPlant
 from flight_sim.kernels import ALPHA_DOT_V_MIN_MPS, rk4_work
 
@@ -91,6 +93,13 @@ def compiled_reason(flight: OfflineFlight) -> str:
     plant = flight.sim.plant
     if flight.sensed is not None:
         return "controllers on the sensors (no compiled estimator)"
+    if isinstance(plant, AirMassPlant):
+        wind = plant.wind
+        if wind.shear.model != "none" or wind.gusts:
+            return "wind shear or a discrete gust (no compiled copy)"
+        if not plant._rates:
+            return "plant without gust rates"
+        plant = plant.inner
     if not isinstance(plant, FixedWingPlant) or not plant.has_compiled_step:
         return "plant without a compiled step"
     if len(plant.STATE_NAMES) != 13:
@@ -230,7 +239,119 @@ def _pack(flight: OfflineFlight) -> dict[str, Any]:
         "ps": ps,
         "wash": np.array(wash, dtype=float).reshape(-1, cl.N_W) if wash else np.zeros((1, 5)),
         "sp": np.ascontiguousarray(sp),
+        "rk4_work": rk4_work(13),
     }
+
+
+def _pack_environment(flight: OfflineFlight, a: dict[str, Any]) -> TurbulenceField | None:
+    """The environment arrays of :func:`~flight_control.autopilot.compiled_loop.fly_frames`
+    into ``a`` (the field's state after frame 0, the rest of its noise stream drawn now: the
+    same numbers, in the same order, as its blocks of ``block_steps`` rows); returns the field
+    (None: steady wind only, the arrays are placeholders)."""
+    plant = flight.sim.plant
+    field = plant.wind.turbulence if isinstance(plant, AirMassPlant) else None
+    ef = np.zeros(cl.N_E)
+    ei = np.zeros(cl.N_EI, dtype=np.int64)
+    a["ef"], a["ei"] = ef, ei
+    if field is None or field.filters is None:
+        one = np.zeros(1)
+        a["tx"], a["phi"], a["gain"], a["tc"] = (
+            one,
+            np.zeros((1, 1)),
+            np.zeros((1, 1)),
+            np.zeros((1, 1)),
+        )
+        a["z"], a["ty"], a["twork"] = np.zeros((1, 1)), np.zeros(6), one.copy()
+        return None
+    f = field.filters
+    n = f.n_states
+    # samples still to come: the run's remaining steps (+ one: the update after the last step)
+    steps_left = (flight.n_frames - 1) * flight.sim.publish_every + 2
+    samples = int(steps_left * flight.sim.dt_s / field.dt_s) + 2
+    rows = [field._z[field._z_used :]]
+    have = rows[0].shape[0]
+    if have < samples:
+        rows.append(field.rng.standard_normal((samples - have, n)))
+    # the field's own copy advances no further: the compiled loop owns the stream from here
+    field._z, field._z_used = np.zeros((0, n)), 0
+    ef[cl.E_DT] = field.dt_s
+    ef[cl.E_TOL] = 0.1 * field.retune_fraction
+    ef[cl.E_CHK_H], ef[cl.E_CHK_V] = field._checked
+    ef[cl.E_BODY_ABOVE] = BODY_AXES_ABOVE_M
+    ef[cl.E_VMIN] = MIN_AIRSPEED_MPS
+    ef[cl.E_MEAN_N : cl.E_MEAN_D + 1] = plant.wind.mean_wind_ned_mps(0.0)  # no shear: steady
+    ei[cl.I_KNEXT] = field.k_next
+    ei[cl.I_ON] = 1
+    a["tx"] = field.x.copy()
+    a["phi"], a["gain"], a["tc"] = f.phi.copy(), f.gain.copy(), np.ascontiguousarray(f.c)
+    a["z"] = np.ascontiguousarray(np.concatenate(rows, axis=0))
+    a["ty"] = field.y.copy()
+    a["twork"] = np.zeros(n)
+    # the plant's constants get the wind and gust rates of each step: a copy, so that a run
+    # flown again frame by frame starts from the plant's own
+    flat, atm, work = a["plant_params"]
+    a["plant_params"] = (flat.copy(), atm, work)
+    a["wind"] = np.array(plant.wind_now_ned_mps, dtype=float)
+    return field
+
+
+def _retune_check(field: TurbulenceField, a: dict[str, Any]) -> None:
+    """``TurbulenceField._advance``'s check when the condition moved (the compiled loop returned
+    TURB_CHECK): the condition checked, the scales at its altitude, the filters made again when
+    they moved by more than the retune fraction (state and noise stream kept)."""
+    ef = a["ef"]
+    h, v = float(ef[cl.E_ASK_H]), float(ef[cl.E_ASK_V])
+    field._checked = (h, v)
+    ef[cl.E_CHK_H], ef[cl.E_CHK_V] = h, v
+    scales = field.scales_at(h)
+    if field._needs_retune(scales, v):
+        field.filters = build_filters(scales, v, field.wingspan_m, field.dt_s, field.model)
+        field.retunes += 1
+        a["phi"][:] = field.filters.phi
+        a["gain"][:] = field.filters.gain
+        a["tc"][:] = field.filters.c
+
+
+def _fly(flight: OfflineFlight, a: dict[str, Any], x: _F64, k0: int, resume: bool) -> Any:
+    sim = flight.sim
+    return cl.fly_frames(
+        k0,
+        flight.n_frames,
+        sim.publish_every,
+        sim.dt_ns,
+        x,
+        a["plant_params"],
+        a["rk4_work"],
+        a["wind"],
+        a["plant_params"][1],
+        a["rho_ovr"],
+        a["a_ovr"],
+        a["validity"],
+        a["ch_value"],
+        a["ch_stamp"],
+        a["neutral"],
+        a["lo"],
+        a["hi"],
+        sim.command_timeout_ns,
+        a["ci"],
+        a["cf"],
+        a["pg"],
+        a["ps"],
+        a["wash"],
+        a["sp"],
+        flight.data,
+        flight.xs,
+        resume,
+        a["ef"],
+        a["ei"],
+        a["tx"],
+        a["phi"],
+        a["gain"],
+        a["tc"],
+        a["z"],
+        a["ty"],
+        a["twork"],
+    )
 
 
 def fly_fast(
@@ -260,36 +381,16 @@ def fly_fast(
     if not flight.frame():  # frame 0 ended the run (a halt)
         return flight.result(), "ended at frame 0"
     a = _pack(flight)
+    field = _pack_environment(flight, a)
     sim = flight.sim
     x = np.ascontiguousarray(sim.x[:13], dtype=float).copy()
-    status, k = cl.fly_frames(
-        1,
-        flight.n_frames,
-        sim.publish_every,
-        sim.dt_ns,
-        x,
-        a["plant_params"],
-        rk4_work(13),
-        a["wind"],
-        a["plant_params"][1],
-        a["rho_ovr"],
-        a["a_ovr"],
-        a["validity"],
-        a["ch_value"],
-        a["ch_stamp"],
-        a["neutral"],
-        a["lo"],
-        a["hi"],
-        sim.command_timeout_ns,
-        a["ci"],
-        a["cf"],
-        a["pg"],
-        a["ps"],
-        a["wash"],
-        a["sp"],
-        flight.data,
-        flight.xs,
-    )
+    k0, resume = 1, False
+    while True:
+        status, k = _fly(flight, a, x, k0, resume)
+        if status != cl.TURB_CHECK or field is None:
+            break
+        _retune_check(field, a)
+        k0, resume = k - 1, True
     if status != cl.DONE:
         # a halt or an input the compiled laws refuse: the frame-by-frame path from the start
         # (same numbers up to that frame, and the exact reason); the plant object is reused as

@@ -2,9 +2,9 @@
 suite: ``<dir>/scenario.yaml`` naming ``<dir>/vehicle.yaml`` (the dispersed vehicle file) and, for
 each controller, its dispersed gains file ``<dir>/gains_<name>.yaml``; the dispersed initial
 condition and wind go into its ``simulator`` section, the sensor seed into its ``sensors``
-section, and a controller on the sensors reads the dispersed vehicle file's sensor rates
-(``sensor_vehicle``).  So a failure found offline is debugged with
-the real nodes and a bag (``fly <dir>/scenario.yaml --log-dir …``).
+section, the environment settings into its ``environment`` section, and a controller on the
+sensors reads the dispersed vehicle file's sensor rates (``sensor_vehicle``).  So a failure found
+offline is debugged with the real nodes and a bag (``fly <dir>/scenario.yaml --log-dir …``).
 
 The quadrotor controller keeps its ``vehicle`` parameter (the nominal file it designs on), as on
 the campaign path.
@@ -18,7 +18,12 @@ from typing import Any
 
 import yaml
 
-from flight_apps.campaign.apply import SENSOR_SEED, RunInputs, dispersed_files
+from flight_apps.campaign.apply import (
+    ENVIRONMENT_TARGETS,
+    SENSOR_SEED,
+    RunInputs,
+    dispersed_files,
+)
 from flight_apps.campaign.offline import controller_gains_file
 from flight_apps.campaign.sensed import sensor_settings
 from flight_sim.config import load_yaml, resolve
@@ -62,6 +67,8 @@ def export_run(inputs: RunInputs, run: int, out_dir: str | Path) -> Path:
     for param, v in overrides.items():
         if param == SENSOR_SEED:
             doc.setdefault("sensors", {})["seed"] = int(v)
+        elif param in ENVIRONMENT_TARGETS:
+            doc.setdefault("environment", {})[ENVIRONMENT_TARGETS[param].key] = v
         elif param == "wind_ned_mps":
             if any(w != 0.0 for w in v) or "wind_ned_mps" in sim:
                 sim["wind_ned_mps"] = [float(w) for w in v]

@@ -17,7 +17,10 @@ Each entry of ``dispersions`` draws one number per run for a ``target``:
   (``sensors.imu.gyro_noise_density_radps_rthz``, ``sensors.baro.offset_sigma_pa``,
   ``sensors.vanes.noise_sigma_deg``, ``sensors.gnss.rate_hz``), in the file's unit;
   ``sensors.seed``: the simulator's ``sensors.seed`` (the drawn value rounded to a whole
-  number), the seed of every sensor draw (turn-on biases, scale factors, noise).
+  number), the seed of every sensor draw (turn-on biases, scale factors, noise);
+* ``environment.<setting>``: a numeric simulator ``environment.*`` setting (docs/environment.md:
+  ``environment.turbulence_seed``, rounded to a whole number; ``environment.turbulence_w20_mps``,
+  ``environment.shear_exponent``, ``environment.gust_length_m``), in the setting's unit.
 
 ``apply`` says what the drawn number d does to the nominal value v0: ``set`` (v = d, the default),
 ``scale`` (v = v0·d) or ``add`` (v = v0 + d).  Distributions (``dist``):
@@ -52,7 +55,7 @@ from flight_sim.config import ConfigError, ConfigReader, resolve
 
 DISTRIBUTIONS = ("normal", "truncated_normal", "uniform", "choice", "correlated")
 APPLY = ("set", "scale", "add")
-TARGET_KINDS = ("vehicle", "gains", "initial", "wind", "sensors")
+TARGET_KINDS = ("vehicle", "gains", "initial", "wind", "sensors", "environment")
 WIND_AXES = {"north_mps": 0, "east_mps": 1, "down_mps": 2}
 #: Most runs a campaign file may ask for (a campaign beyond this is split into several files).
 MAX_RUNS = 10_000_000
@@ -169,6 +172,8 @@ def _member(r: ConfigReader) -> Member:
         raise r.error("target", f"wind targets are wind.{' | wind.'.join(WIND_AXES)}")
     if kind == "initial" and target.count(".") != 1:
         raise r.error("target", "initial targets are initial.<parameter> (one level)")
+    if kind == "environment" and target.count(".") != 1:
+        raise r.error("target", "environment targets are environment.<setting> (one level)")
     if kind == "sensors" and target != "sensors.seed" and target.count(".") != 2:
         raise r.error("target", "sensors targets are sensors.seed or sensors.<sensor>.<key>")
     apply = r.string("apply", "set", choices=APPLY) if r.has("apply") else "set"

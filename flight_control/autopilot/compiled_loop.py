@@ -42,7 +42,8 @@ import numpy.typing as npt
 
 from flight_control.pid import PID, PIDGains
 from flight_sim.atmosphere_kernel import us76_table_eval
-from flight_sim.fixed_wing_kernels import sd_rk4_step
+from flight_sim.environment.turbulence import turbulence_step
+from flight_sim.fixed_wing_kernels import C_PG, C_QG, C_RG, C_WD, C_WE, C_WN, O_CST, sd_rk4_step
 from flight_sim.frames import GIMBAL_LOCK_SIN
 from flight_sim.jit import jit
 from flight_sim.kernels import (
@@ -105,8 +106,32 @@ F_TRIM0, F_TRIM1, F_LAST0, F_LAST1, F_P0, F_P1, N_CF = range(7)
 W_N0, W_N1, W_D1, W_U, W_Y, N_W = range(6)
 #: Validity row: α, β, Mach bounds, the least airspeed, altitude bounds, ground tolerance.
 V_AMIN, V_AMAX, V_BMIN, V_BMAX, V_MMIN, V_MMAX, V_VMIN, V_HMIN, V_HMAX, V_GROUND, N_V = range(11)
-#: Status of :func:`fly_frames`.
-DONE, HALT, BAD_INPUT = 0, 1, 2
+#: Status of :func:`fly_frames`: done, a halt rule, a law input not finite, the turbulence
+#: field's flight condition moved (the caller checks its scales and retune in Python, then calls
+#: again with ``resume``).
+DONE, HALT, BAD_INPUT, TURB_CHECK = 0, 1, 2, 3
+#: Float entries of the environment row ``ef`` (turbulent runs, :func:`env_update`): the
+#: turbulence sample interval [s], 0.1 × its retune fraction, the condition last checked
+#: (altitude [m], airspeed [m/s]), the height above which turbulence is resolved in body axes
+#: [m], the least airspeed of the filters [m/s], the steady wind NED [m/s] (3), the condition of
+#: a pending check (altitude, airspeed).
+(
+    E_DT,
+    E_TOL,
+    E_CHK_H,
+    E_CHK_V,
+    E_BODY_ABOVE,
+    E_VMIN,
+    E_MEAN_N,
+    E_MEAN_E,
+    E_MEAN_D,
+    E_ASK_H,
+    E_ASK_V,
+    N_E,
+) = range(12)
+#: Integer entries of ``ei``: the next turbulence sample index, noise rows used, turbulence on,
+#: the step of the frame whose environment update is pending (``TURB_CHECK``).
+I_KNEXT, I_ZUSED, I_ON, I_STEP, N_EI = range(5)
 
 
 def pack_pid(pid: PID) -> tuple[_F64, _F64]:
@@ -291,6 +316,193 @@ def _roll_update_py(
 roll_update = jit(_roll_update_py)
 
 
+def _env_update_py(
+    t_s: float,
+    x: _F64,
+    flat: _F64,
+    wind: _F64,
+    ef: _F64,
+    ei: _I64,
+    tx: _F64,
+    phi: _F64,
+    gain: _F64,
+    tc: _F64,
+    z: _F64,
+    ty: _F64,
+    twork: _F64,
+    check: bool,
+) -> int:
+    """:meth:`flight_sim.environment.air_mass.AirMassPlant.update` at ``t_s`` [s] and state ``x``
+    for steady wind and turbulence (no shear, no gust): the airspeed with the wind last set
+    (``wind``), the turbulence field advanced to the sample of ``t_s``
+    (:meth:`~flight_sim.environment.turbulence.TurbulenceField.sample`: its
+    ``_advance`` with the same compiled :func:`~flight_sim.environment.turbulence.turbulence_step`
+    and the next rows of the same noise stream ``z``), the wind mean + R · gust (R_B^E above
+    ``ef[E_BODY_ABOVE]``, else the mean-wind frame's; the entries in numpy's matrix-vector
+    order) and the gust rates written into the plant's constants ``flat`` and into ``wind``.
+
+    Returns DONE, or TURB_CHECK (nothing advanced) when the condition left the one last checked
+    (``TurbulenceField._moved``) and ``check`` is set: the caller runs the field's scale and
+    retune check in Python, then calls again with ``check`` False."""
+    r = quat_dcm_frd_from_ned(x[3], x[4], x[5], x[6])
+    w_x, w_y, w_z = rotate_frd_from_ned(r, wind[0], wind[1], wind[2])
+    airspeed, _, _ = airspeed_alpha_beta(x[7] - w_x, x[8] - w_y, x[9] - w_z)
+    height = -x[2]
+    k = int(math.floor(t_s / ef[E_DT] + 1e-9))
+    while ei[I_KNEXT] <= k:
+        if check:
+            tol = ef[E_TOL]
+            h0, v0 = ef[E_CHK_H], ef[E_CHK_V]
+            if abs(height - h0) > tol * _max(abs(h0), 10.0) or abs(airspeed - v0) > tol * _max(
+                v0, ef[E_VMIN]
+            ):
+                ef[E_ASK_H], ef[E_ASK_V] = height, airspeed
+                return TURB_CHECK
+        check = True
+        turbulence_step(tx, phi, gain, z[ei[I_ZUSED]], tc, ty, twork)
+        ei[I_ZUSED] += 1
+        ei[I_KNEXT] += 1
+    gx, gy, gz = ty[0], ty[1], ty[2]
+    mn, me, md = ef[E_MEAN_N], ef[E_MEAN_E], ef[E_MEAN_D]
+    if height > ef[E_BODY_ABOVE]:
+        # (R_B^E @ gust)_i = sum_j R_B^E[i, j] gust_j = sum_j r[3 j + i] gust_j
+        dn = r[0] * gx + r[3] * gy + r[6] * gz
+        de = r[1] * gx + r[4] * gy + r[7] * gz
+        dd = r[2] * gx + r[5] * gy + r[8] * gz
+    else:  # wind.mean_wind_frame_dcm: [[c, -s, 0], [s, c, 0], [0, 0, 1]]
+        psi = math.atan2(me, mn) if math.hypot(mn, me) > 0.0 else 0.0
+        cp, sp = math.cos(psi), math.sin(psi)
+        dn = cp * gx + -sp * gy + 0.0 * gz
+        de = sp * gx + cp * gy + 0.0 * gz
+        dd = 0.0 * gx + 0.0 * gy + 1.0 * gz
+    wind[0], wind[1], wind[2] = mn + dn, me + de, md + dd
+    flat[O_CST + C_WN] = wind[0]
+    flat[O_CST + C_WE] = wind[1]
+    flat[O_CST + C_WD] = wind[2]
+    flat[O_CST + C_PG] = ty[3]
+    flat[O_CST + C_QG] = ty[4]
+    flat[O_CST + C_RG] = ty[5]
+    return DONE
+
+
+env_update = jit(_env_update_py)
+
+
+def _record_and_step_laws_py(
+    k: int,
+    n_frames: int,
+    t_ns: int,
+    x: _F64,
+    vel: float,
+    alpha: float,
+    beta: float,
+    mach: float,
+    qbar: float,
+    ci: _I64,
+    cf: _F64,
+    pg: _F64,
+    ps: _F64,
+    wash: _F64,
+    sp: _F64,
+    data: _F64,
+    xs: _F64,
+    ch_value: _F64,
+    ch_stamp: _I64,
+    vals: _F64,
+) -> int:
+    """Parts 1 and 2 of frame ``k`` (:func:`fly_frames`): its recorded row, then the due laws
+    and their answers into the channels; returns -1 to go on, DONE at the last frame, BAD_INPUT
+    for a setpoint that is not finite."""
+    nc = ci.shape[0]
+    # 1. the frame's recorded signals (the launcher's row; offline._signals)
+    phi, theta, psi = euler_from_quat(x[3], x[4], x[5], x[6])
+    gamma, chi = flight_path(x, psi)
+    row = data[k]
+    row[0], row[1], row[2] = phi, theta, psi
+    row[3], row[4], row[5] = x[10], x[11], x[12]
+    row[6], row[7], row[8], row[9], row[10] = vel, alpha, beta, mach, qbar
+    row[11] = -x[2]
+    row[12], row[13] = gamma, chi
+    row[14], row[15], row[16] = x[0], x[1], x[2]
+    for j in range(13):
+        xs[k, j] = x[j]
+    if k == n_frames - 1:
+        return DONE
+    # 2. the sample (controller_sample.sample_from_state, measurement) and the due laws
+    w, qx, qy, qz = x[3], x[4], x[5], x[6]
+    vz_ned = (
+        2.0 * (qx * qz - w * qy) * x[7]
+        + 2.0 * (qy * qz + w * qx) * x[8]
+        + (w * w - qx * qx - qy * qy + qz * qz) * x[9]
+    )
+    h = -x[2]
+    hdot = -vz_ned
+    va = vel if math.isfinite(vel) else math.sqrt(x[7] * x[7] + x[8] * x[8] + x[9] * x[9])
+    theta_rate = x[11] * math.cos(phi) - x[12] * math.sin(phi)
+    for c in range(nc):
+        period = ci[c, C_PERIOD]
+        if not t_ns // period > ci[c, C_LAST] // period:
+            continue
+        nch = ci[c, C_NCH]
+        if ci[c, C_ENGAGED] == 0:
+            vals[0], vals[1] = cf[c, F_TRIM0], cf[c, F_TRIM1]
+        else:
+            kind = ci[c, C_KIND]
+            ref0 = sp[k, ci[c, C_SP0]] if ci[c, C_SP0] >= 0 else 0.0
+            if not math.isfinite(ref0):
+                return BAD_INPUT
+            a = ci[c, C_PA]
+            if kind == ROLL:
+                vals[0] = roll_update(pg, ps, a, ci[c, C_PB], cf[c, F_P0], phi, x[10], ref0)
+            elif kind == PITCH:
+                vals[0] = pid_update(pg[a], ps[a], theta, ref0, True, theta_rate, False)
+            elif kind == YAW:
+                wi = ci[c, C_WASH]
+                r = x[12]
+                if wi >= 0:
+                    wr = wash[wi]
+                    sig = wr[W_N0] * r + wr[W_N1] * wr[W_U] - wr[W_D1] * wr[W_Y]
+                    wr[W_U] = r
+                    wr[W_Y] = sig
+                else:
+                    sig = r
+                if ci[c, C_FLAG] != 0:
+                    sig += cf[c, F_P0] / cf[c, F_P1] * beta
+                vals[0] = pid_update(pg[a], ps[a], sig, 0.0, False, 0.0, False)
+            elif kind == ALTITUDE:
+                theta_ref = pid_update(pg[a], ps[a], h, ref0, True, hdot, False)
+                b = ci[c, C_PB]
+                vals[0] = pid_update(pg[b], ps[b], theta, theta_ref, True, theta_rate, False)
+                if nch == 2:
+                    ref1 = sp[k, ci[c, C_SP1]]
+                    if not math.isfinite(ref1):
+                        return BAD_INPUT
+                    cc = ci[c, C_PC]
+                    vals[1] = pid_update(pg[cc], ps[cc], va, ref1, False, 0.0, False)
+            else:  # HEADING
+                phi_ref = pid_update(pg[a], ps[a], 0.0, wrap_pi(ref0 - psi), False, 0.0, False)
+                vals[0] = roll_update(
+                    pg, ps, ci[c, C_PB], ci[c, C_PC], cf[c, F_P0], phi, x[10], phi_ref
+                )
+            ok = True
+            for j in range(nch):
+                if not math.isfinite(vals[j]):
+                    ok = False
+            if not ok:  # OfflineController.step: hold the last answer
+                vals[0], vals[1] = cf[c, F_LAST0], cf[c, F_LAST1]
+        ci[c, C_LAST] = t_ns
+        cf[c, F_LAST0], cf[c, F_LAST1] = vals[0], vals[1]
+        ch_value[ci[c, C_CH0]] = vals[0]
+        ch_stamp[ci[c, C_CH0]] = t_ns
+        if nch == 2:
+            ch_value[ci[c, C_CH1]] = vals[1]
+            ch_stamp[ci[c, C_CH1]] = t_ns
+    return -1
+
+
+_record_and_step_laws = jit(_record_and_step_laws_py)
+
+
 def _fly_frames_py(
     k0: int,
     n_frames: int,
@@ -318,120 +530,102 @@ def _fly_frames_py(
     sp: _F64,
     data: _F64,
     xs: _F64,
+    resume: bool,
+    ef: _F64,
+    ei: _I64,
+    tx: _F64,
+    phi: _F64,
+    gain: _F64,
+    tc: _F64,
+    z: _F64,
+    ty: _F64,
+    twork: _F64,
 ) -> tuple[int, int]:
     """Frames ``k0`` … ``n_frames − 1`` of a lockstep run (module docstring); returns (status,
-    frames recorded so far).  ``x`` (13,) is the state at frame ``k0``; ``data`` (n_frames, 17)
+    frames recorded so far).  With ``ei[I_ON]`` the plant flies in turbulence: after each step
+    :func:`env_update` sets the wind and gust rates at the new time (``wind`` is the wind now);
+    ``resume`` continues frame ``k0`` at the environment update of its step ``ei[I_STEP]`` that
+    returned TURB_CHECK (recorded, stepped and integrated to there; the check done).
+
+    ``x`` (13,) is the state at frame ``k0``; ``data`` (n_frames, 17)
     and ``xs`` (n_frames, 13) receive the signals (:data:`flight_sim.scenario.SIGNAL_NAMES`) and
     states of each frame; ``sp`` (n_frames, columns) the setpoint of each controller column at
     each frame.  The arrays of the controllers and channels are updated in place."""
     n_ch = ch_value.size
     u = np.empty(n_ch)
     dt_s = dt_ns / 1e9
-    nc = ci.shape[0]
     vals = np.zeros(2)
     # the air data of the frame's state: computed once, after the step that reached it (the halt
     # check reads it too)
     vel, alpha, beta, mach, qbar = air_data(x, wind, atm, rho_ovr, a_ovr)
+    turbulent = ei[I_ON] != 0
+    flat = plant_params[0]
     for k in range(k0, n_frames):
         step_index = k * frame_steps
         t_ns = step_index * dt_ns
-        # 1. the frame's recorded signals (the launcher's row; offline._signals)
-        phi, theta, psi = euler_from_quat(x[3], x[4], x[5], x[6])
-        gamma, chi = flight_path(x, psi)
-        row = data[k]
-        row[0], row[1], row[2] = phi, theta, psi
-        row[3], row[4], row[5] = x[10], x[11], x[12]
-        row[6], row[7], row[8], row[9], row[10] = vel, alpha, beta, mach, qbar
-        row[11] = -x[2]
-        row[12], row[13] = gamma, chi
-        row[14], row[15], row[16] = x[0], x[1], x[2]
-        for j in range(13):
-            xs[k, j] = x[j]
-        if k == n_frames - 1:
-            return DONE, k + 1
-        # 2. the sample (controller_sample.sample_from_state, measurement) and the due laws
-        w, qx, qy, qz = x[3], x[4], x[5], x[6]
-        vz_ned = (
-            2.0 * (qx * qz - w * qy) * x[7]
-            + 2.0 * (qy * qz + w * qx) * x[8]
-            + (w * w - qx * qx - qy * qy + qz * qz) * x[9]
-        )
-        h = -x[2]
-        hdot = -vz_ned
-        va = vel if math.isfinite(vel) else math.sqrt(x[7] * x[7] + x[8] * x[8] + x[9] * x[9])
-        theta_rate = x[11] * math.cos(phi) - x[12] * math.sin(phi)
-        for c in range(nc):
-            period = ci[c, C_PERIOD]
-            if not t_ns // period > ci[c, C_LAST] // period:
-                continue
-            nch = ci[c, C_NCH]
-            if ci[c, C_ENGAGED] == 0:
-                vals[0], vals[1] = cf[c, F_TRIM0], cf[c, F_TRIM1]
-            else:
-                kind = ci[c, C_KIND]
-                ref0 = sp[k, ci[c, C_SP0]] if ci[c, C_SP0] >= 0 else 0.0
-                if not math.isfinite(ref0):
-                    return BAD_INPUT, k + 1
-                a = ci[c, C_PA]
-                if kind == ROLL:
-                    vals[0] = roll_update(pg, ps, a, ci[c, C_PB], cf[c, F_P0], phi, x[10], ref0)
-                elif kind == PITCH:
-                    vals[0] = pid_update(pg[a], ps[a], theta, ref0, True, theta_rate, False)
-                elif kind == YAW:
-                    wi = ci[c, C_WASH]
-                    r = x[12]
-                    if wi >= 0:
-                        wr = wash[wi]
-                        sig = wr[W_N0] * r + wr[W_N1] * wr[W_U] - wr[W_D1] * wr[W_Y]
-                        wr[W_U] = r
-                        wr[W_Y] = sig
-                    else:
-                        sig = r
-                    if ci[c, C_FLAG] != 0:
-                        sig += cf[c, F_P0] / cf[c, F_P1] * beta
-                    vals[0] = pid_update(pg[a], ps[a], sig, 0.0, False, 0.0, False)
-                elif kind == ALTITUDE:
-                    theta_ref = pid_update(pg[a], ps[a], h, ref0, True, hdot, False)
-                    b = ci[c, C_PB]
-                    vals[0] = pid_update(pg[b], ps[b], theta, theta_ref, True, theta_rate, False)
-                    if nch == 2:
-                        ref1 = sp[k, ci[c, C_SP1]]
-                        if not math.isfinite(ref1):
-                            return BAD_INPUT, k + 1
-                        cc = ci[c, C_PC]
-                        vals[1] = pid_update(pg[cc], ps[cc], va, ref1, False, 0.0, False)
-                else:  # HEADING
-                    phi_ref = pid_update(pg[a], ps[a], 0.0, wrap_pi(ref0 - psi), False, 0.0, False)
-                    vals[0] = roll_update(
-                        pg, ps, ci[c, C_PB], ci[c, C_PC], cf[c, F_P0], phi, x[10], phi_ref
-                    )
-                ok = True
-                for j in range(nch):
-                    if not math.isfinite(vals[j]):
-                        ok = False
-                if not ok:  # OfflineController.step: hold the last answer
-                    vals[0], vals[1] = cf[c, F_LAST0], cf[c, F_LAST1]
-            ci[c, C_LAST] = t_ns
-            cf[c, F_LAST0], cf[c, F_LAST1] = vals[0], vals[1]
-            ch_value[ci[c, C_CH0]] = vals[0]
-            ch_stamp[ci[c, C_CH0]] = t_ns
-            if nch == 2:
-                ch_value[ci[c, C_CH1]] = vals[1]
-                ch_stamp[ci[c, C_CH1]] = t_ns
+        s0 = 0
+        if resume and k == k0:
+            s0 = ei[I_STEP]
+        else:
+            status = _record_and_step_laws(
+                k,
+                n_frames,
+                t_ns,
+                x,
+                vel,
+                alpha,
+                beta,
+                mach,
+                qbar,
+                ci,
+                cf,
+                pg,
+                ps,
+                wash,
+                sp,
+                data,
+                xs,
+                ch_value,
+                ch_stamp,
+                vals,
+            )
+            if status >= 0:
+                return status, k + 1
         # 3. the frame: Simulation.step (inputs: hold, timeout -> neutral, limits) x publish_every
-        for _ in range(frame_steps):
-            t_step = step_index * dt_ns
-            for i in range(n_ch):
-                if ch_stamp[i] >= 0 and t_step - ch_stamp[i] > timeout_ns:
-                    v = neutral[i]
-                else:
-                    v = ch_value[i]
-                u[i] = _min(_max(v, lo[i]), hi[i])
-            sd_rk4_step(t_step / 1e9, x, u, plant_params, dt_s, rk4_work)
-            step_index += 1
-            for j in range(13):
-                if not math.isfinite(x[j]):
-                    return HALT, k + 1
+        for s in range(s0, frame_steps):
+            t_step = (step_index + s) * dt_ns
+            if not (resume and k == k0 and s == s0):
+                for i in range(n_ch):
+                    if ch_stamp[i] >= 0 and t_step - ch_stamp[i] > timeout_ns:
+                        v = neutral[i]
+                    else:
+                        v = ch_value[i]
+                    u[i] = _min(_max(v, lo[i]), hi[i])
+                sd_rk4_step(t_step / 1e9, x, u, plant_params, dt_s, rk4_work)
+                for j in range(13):
+                    if not math.isfinite(x[j]):
+                        return HALT, k + 1
+            if turbulent:
+                check = not (resume and k == k0 and s == s0)
+                st = env_update(
+                    t_step / 1e9 + dt_s,
+                    x,
+                    flat,
+                    wind,
+                    ef,
+                    ei,
+                    tx,
+                    phi,
+                    gain,
+                    tc,
+                    z,
+                    ty,
+                    twork,
+                    check,
+                )
+                if st != DONE:
+                    ei[I_STEP] = s
+                    return st, k + 1
         # RunControl.halt_reason: the validity range and ground contact
         vel, alpha, beta, mach, qbar = air_data(x, wind, atm, rho_ovr, a_ovr)
         if not (

@@ -10,7 +10,9 @@ bit-exactly).  The signals are compared at 1e-12 (relative to each signal's scal
 below 1; measured 2026-12-18: 6.8e-16 missile run 3, 3.9e-16 747 run 1; after the compiled
 loop of flight_apps.campaign.compiled, same day: 0 for both; the 747 on the sensors, run 1 of
 b747_bank_turn_sensors_mc: sensor seed, part figures, mass dispersed, the controllers' estimators
-fed by flight_apps.campaign.sensed: measured 0 the same day), the metrics at 1e-9
+fed by flight_apps.campaign.sensed: measured 0 the same day; the 747 in turbulence, run 1 of
+b747_bank_turn_turbulence_mc, whose campaign row the compiled loop flies with the field's gust
+sequence: measured 0 the same day), the metrics at 1e-9
 relative (a settling time moves by a whole frame when a sample crosses the band edge by 1e-16).
 """
 
@@ -32,7 +34,12 @@ VENV_BIN = Path(sys.executable).parent
 
 @pytest.mark.parametrize(
     "campaign, run",
-    [("missile_pitch_step_mc", 3), ("b747_bank_turn_mc", 1), ("b747_bank_turn_sensors_mc", 1)],
+    [
+        ("missile_pitch_step_mc", 3),
+        ("b747_bank_turn_mc", 1),
+        ("b747_bank_turn_sensors_mc", 1),
+        ("b747_bank_turn_turbulence_mc", 1),
+    ],
 )
 def test_exported_run_flies_the_same_through_the_node_suite(ros_env, tmp_path, campaign, run):
     inputs = RunInputs(load_campaign(campaign))
