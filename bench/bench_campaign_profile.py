@@ -1,0 +1,197 @@
+"""Benchmark: where the time of a campaign run of the 747 bank turn goes, against JSBSim's B747 per
+step (issue 16's speed goal: vehicle-steps/s at least 10 × a JSBSim pool of the same size).
+
+Per vehicle-step, in this process (compiled kernels warm; least CPU time of :data:`REPEATS`):
+
+* ``campaign_profile_rhs_ns``: one evaluation of the stability-derivative plant's right-hand
+  side (:func:`flight_sim.fixed_wing_kernels.sd_plant_rhs`: air data, US76 table, derivative
+  model, thrust, rigid body, α̇ solve) on the trimmed cruise state;
+* ``campaign_profile_rk4_ns``: one RK4 step (:func:`~flight_sim.fixed_wing_kernels.sd_rk4_step`:
+  four evaluations, the stage sums, the quaternion renormalization);
+* ``campaign_profile_frame_ns``: one frame of the compiled closed loop
+  (:func:`flight_control.autopilot.compiled_loop.fly_frames`: recording, three laws, command
+  rules, one RK4 step, halt checks), timed over the 4,100 frames of a run;
+* ``campaign_profile_run_ns_per_step``: a whole campaign run (draws, dispersed files, trim, frame
+  0 in Python, the compiled loop, criteria, the results row) per vehicle-step;
+* ``campaign_profile_batched_rk4_ns``: many runs per compiled call: :data:`BATCH` dispersed
+  plants stepped together, the inner loop over runs (state laid out (13, runs): structure of
+  arrays), against one compiled loop per run (``peer`` = the latter); the per-run kernel is
+  called per run and stage (its arithmetic is scalar: numba does not vectorise a call), so this
+  measures the layout and call overhead, not SIMD;
+* ``campaign_profile_jsbsim_ns``: JSBSim 1.3.3's B747 ``fdm.run()`` per step (CPU time), as
+  bench/bench_campaign.py steps it.
+
+The BENCH lines compare ours with JSBSim's step (``peer``).  Prints ``BENCH <name> ours=...
+peer=... ratio=... unit=... load=<1-min load>``.
+"""
+
+import os
+import time
+
+import bench_campaign
+import numba
+import numpy as np
+
+from flight_apps.campaign import compiled as cp
+from flight_apps.campaign.apply import RunInputs
+from flight_apps.campaign.offline import OfflineFlight
+from flight_sim import scenario as sc
+from flight_sim.fixed_wing_kernels import C_MASS, O_CST, sd_plant_rhs, sd_rk4_step
+from flight_sim.kernels import rk4_work
+
+REPEATS = 5
+N_EVAL = 200_000
+BATCH = 64
+BATCH_STEPS = 4_100
+
+
+@numba.njit(cache=False)
+def _rhs_loop(n, x, u, params, out):  # pragma: no cover - compiled driver
+    acc = 0.0
+    for _ in range(n):
+        sd_plant_rhs(0.0, x, u, params, out)
+        acc += out[7]
+    return acc
+
+
+@numba.njit(cache=False)
+def _rk4_loop(n, x, u, params, dt, work):  # pragma: no cover - compiled driver
+    for i in range(n):
+        sd_rk4_step(i * dt, x, u, params, dt, work)
+    return x[0]
+
+
+@numba.njit(cache=False)
+def _runs_one_by_one(xs, us, flats, atm, works, rk, dt, n_steps):  # pragma: no cover
+    """One loop per run: runs outer, steps inner (xs (runs, 13))."""
+    for r in range(xs.shape[0]):
+        x = xs[r]
+        params = (flats[r], atm, works[r])
+        for i in range(n_steps):
+            sd_rk4_step(i * dt, x, us[r], params, dt, rk[r])
+    return xs[0, 0]
+
+
+@numba.njit(cache=False)
+def _runs_batched(xt, us, flats, atm, works, rk, dt, n_steps):  # pragma: no cover
+    """Many runs per call: steps outer, runs inner, the states as (13, runs) (structure of
+    arrays), gathered into each run's row for its kernel call and scattered back."""
+    n_runs = xt.shape[1]
+    x = np.empty(13)
+    for i in range(n_steps):
+        for r in range(n_runs):
+            for j in range(13):
+                x[j] = xt[j, r]
+            sd_rk4_step(i * dt, x, us[r], (flats[r], atm, works[r]), dt, rk[r])
+            for j in range(13):
+                xt[j, r] = x[j]
+    return xt[0, 0]
+
+
+def _best(f, *args):
+    """Least CPU time [s] of ``REPEATS`` calls (CPU, as the peer's: on a loaded machine the
+    wall time says how much CPU the process got)."""
+    best = float("inf")
+    for _ in range(REPEATS):
+        t0 = time.process_time()
+        f(*args)
+        best = min(best, time.process_time() - t0)
+    return best
+
+
+def _trimmed():
+    """(plant, trimmed state (13,), inputs (4,), params) of the 747 cruise of the bank turn."""
+    flight = OfflineFlight(sc.load_scenario("b747_bank_turn"))
+    sim = flight.sim
+    return sim.plant, sim.x[:13].copy(), np.array(sim.u_applied, dtype=float)
+
+
+def main() -> None:
+    load = lambda: f"{os.getloadavg()[0]:.2f}"  # noqa: E731
+    jsb_ns = 1e9 * min(
+        c / m for m, _, c in (bench_campaign._jsbsim_747_steps(41_000) for _ in range(3))
+    )
+    plant, x0, u0 = _trimmed()
+    params = plant.kernel_params()
+    out = np.zeros(13)
+    _rhs_loop(10, x0.copy(), u0, params, out)
+    t = _best(_rhs_loop, N_EVAL, x0.copy(), u0, params, out)
+    rhs_ns = t / N_EVAL * 1e9
+    print(
+        f"BENCH campaign_profile_rhs_ns ours={rhs_ns:.0f} peer={jsb_ns:.0f} "
+        f"ratio={jsb_ns / rhs_ns:.2f} unit=ns/evaluation(peer:ns/step) load={load()}"
+    )
+    work = rk4_work(13)
+    _rk4_loop(10, x0.copy(), u0, params, 0.01, work)
+    t = _best(_rk4_loop, N_EVAL // 4, x0.copy(), u0, params, 0.01, work)
+    rk4_ns = t / (N_EVAL // 4) * 1e9
+    print(
+        f"BENCH campaign_profile_rk4_ns ours={rk4_ns:.0f} peer={jsb_ns:.0f} "
+        f"ratio={jsb_ns / rk4_ns:.2f} unit=ns/step load={load()}"
+    )
+    # the compiled closed loop of one run, and the whole run
+    scen = cp.memo_scenario(sc.load_scenario("b747_bank_turn"))
+    loop_s = []
+    orig = cp._fly
+
+    def timed(*args):
+        t0 = time.process_time()
+        r = orig(*args)
+        loop_s.append(time.process_time() - t0)
+        return r
+
+    cp._fly = timed
+    try:
+        for _ in range(REPEATS + 1):
+            run, path = cp.fly_fast(scen)
+            assert path == "compiled", path
+    finally:
+        cp._fly = orig
+    frames = len(run.recording.t_s) - 1
+    frame_ns = min(loop_s[1:]) / frames * 1e9
+    print(
+        f"BENCH campaign_profile_frame_ns ours={frame_ns:.0f} peer={jsb_ns:.0f} "
+        f"ratio={jsb_ns / frame_ns:.2f} unit=ns/frame load={load()}"
+    )
+    inputs = RunInputs(bench_campaign.campaign(12))
+    inputs.fly(0)
+    best = float("inf")
+    for i in range(1, 12):
+        t0 = time.process_time()
+        row = inputs.fly(i)
+        best = min(best, (time.process_time() - t0) / row["vehicle_steps"])
+    run_ns = best * 1e9
+    print(
+        f"BENCH campaign_profile_run_ns_per_step ours={run_ns:.0f} peer={jsb_ns:.0f} "
+        f"ratio={jsb_ns / run_ns:.2f} unit=ns/vehicle-step load={load()}"
+    )
+    # many runs per compiled call against one loop per run: BATCH plants of dispersed mass
+    rng = np.random.default_rng(1)
+    flat, atm, _ = params
+    flats = np.repeat(flat[None, :], BATCH, axis=0)
+    flats[:, O_CST + C_MASS] *= 1.0 + 0.03 * rng.standard_normal(BATCH)
+    works = np.zeros((BATCH, params[2].shape[0]))
+    us = np.repeat(u0[None, :], BATCH, axis=0)
+    rk = np.zeros((BATCH, 5, 13))
+    xs = np.repeat(x0[None, :], BATCH, axis=0)
+    _runs_one_by_one(xs.copy(), us, flats, atm, works, rk, 0.01, 2)
+    _runs_batched(np.ascontiguousarray(xs.T), us, flats, atm, works, rk, 0.01, 2)
+    t_one = _best(_runs_one_by_one, xs.copy(), us, flats, atm, works, rk, 0.01, BATCH_STEPS)
+    t_bat = _best(
+        _runs_batched, np.ascontiguousarray(xs.T), us, flats, atm, works, rk, 0.01, BATCH_STEPS
+    )
+    one_ns = t_one / (BATCH * BATCH_STEPS) * 1e9
+    bat_ns = t_bat / (BATCH * BATCH_STEPS) * 1e9
+    print(
+        f"BENCH campaign_profile_batched_rk4_ns ours={bat_ns:.0f} peer={one_ns:.0f} "
+        f"ratio={one_ns / bat_ns:.2f} unit=ns/vehicle-step(peer:one_loop_per_run) "
+        f"runs={BATCH} load={load()}"
+    )
+    print(
+        f"BENCH campaign_profile_jsbsim_ns ours={jsb_ns:.0f} peer={jsb_ns:.0f} ratio=1.00 "
+        f"unit=ns/step(cpu) load={load()}"
+    )
+
+
+if __name__ == "__main__":
+    main()
