@@ -3,15 +3,18 @@
 campaign path (:class:`flight_apps.campaign.offline.OfflineFlight`).
 
 :func:`fly_fast` flies a run this way when everything in it has a compiled copy: a fixed-wing
-plant with the stability-derivative model (its compiled step) and the US76 table, steady wind, the
-fixed-wing controller laws (roll, pitch, yaw damper, altitude, heading), float setpoints.  Any
+plant with the stability-derivative model (its compiled step) and the US76 table, steady wind and
+continuous turbulence (:func:`~flight_control.autopilot.compiled_loop.env_update`; the field's
+retune check in Python between compiled stretches, :func:`_retune_check`), the fixed-wing
+controller laws (roll, pitch, yaw damper, altitude, heading), float setpoints.  Any
 other run, and a run the compiled loop stops (a halt rule, a non-finite law input), is flown on
 the frame-by-frame path from the start, which gives the same results and the exact reason of a
 halt (test/unit/test_campaign_compiled.py checks both paths against each other).
 
 Bit for bit: the compiled loop performs the same floating-point operations in the same order as
 the Python path (module docstring of :mod:`~flight_control.autopilot.compiled_loop`); the test
-asserts equal recordings and metrics.
+asserts equal recordings and metrics.  In turbulence the wind's R · gust product rounds within
+1 ulp of numpy's (test/unit/test_campaign_turbulence.py states the tolerance).
 """
 
 from __future__ import annotations

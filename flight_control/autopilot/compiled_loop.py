@@ -29,7 +29,13 @@ The compiled copies
   :func:`flight_sim.outputs.flight_outputs`, all on the shared compiled kernels
   (:mod:`flight_sim.kernels`) whose Python twins the originals call;
 * the loop laws (:data:`ROLL` … :data:`HEADING`) are the ``compute`` hooks of
-  :mod:`flight_control.autopilot.hooks`.
+  :mod:`flight_control.autopilot.hooks`;
+* :func:`env_update` is :meth:`flight_sim.environment.air_mass.AirMassPlant.update` for steady
+  wind and continuous turbulence (the field's own compiled step on its noise stream); its
+  R · gust product is the one operation rounded differently (numpy's matmul fuses the
+  multiply-adds on an FMA machine: ≤ 1 ulp per wind component; the turbulent runs are compared
+  with a stated tolerance, test/unit/test_campaign_turbulence.py).  The field's scale and retune
+  check (scipy) stays in Python: :func:`fly_frames` returns ``TURB_CHECK`` and is resumed.
 """
 
 from __future__ import annotations
