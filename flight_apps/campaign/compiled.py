@@ -1,6 +1,8 @@
 """The campaign's fast path: a run flown as one compiled closed loop
 (:func:`flight_control.autopilot.compiled_loop.fly_frames`) after frame 0 of the ordinary
 campaign path (:class:`flight_apps.campaign.offline.OfflineFlight`).
+Size: over 400 lines because the packing of the loops', the channels' and the turbulence field's
+state sits next to the call that consumes it and the resume between compiled stretches.
 
 :func:`fly_fast` flies a run this way when everything in it has a compiled copy: a fixed-wing
 plant with the stability-derivative model (its compiled step) and the US76 table, steady wind and
@@ -32,7 +34,7 @@ from flight_control.autopilot import hooks
 from flight_sim import scenario as sc
 from flight_sim.atmosphere_kernel import ALTITUDE_MAX_M, ALTITUDE_MIN_M
 from flight_sim.environment.air_mass import BODY_AXES_ABOVE_M, AirMassPlant
-from flight_sim.environment.turbulence import MIN_AIRSPEED_MPS, TurbulenceField, build_filters
+from flight_sim.environment.turbulence import MIN_AIRSPEED_MPS, TurbulenceField
 from flight_sim.fixed_wing import FixedWingPlant
 from flight_sim.kernels import ALPHA_DOT_V_MIN_MPS, rk4_work
 
@@ -100,8 +102,6 @@ def compiled_reason(flight: OfflineFlight) -> str:
         wind = plant.wind
         if wind.shear.model != "none" or wind.gusts:
             return "wind shear or a discrete gust (no compiled copy)"
-        if not plant._rates:
-            return "plant without gust rates"
         plant = plant.inner
     if not isinstance(plant, FixedWingPlant) or not plant.has_compiled_step:
         return "plant without a compiled step"
@@ -271,15 +271,9 @@ def _pack_environment(flight: OfflineFlight, a: dict[str, Any]) -> TurbulenceFie
     # samples still to come: the run's remaining steps (+ one: the update after the last step)
     steps_left = (flight.n_frames - 1) * flight.sim.publish_every + 2
     samples = int(steps_left * flight.sim.dt_s / field.dt_s) + 2
-    rows = [field._z[field._z_used :]]
-    have = rows[0].shape[0]
-    if have < samples:
-        rows.append(field.rng.standard_normal((samples - have, n)))
-    # the field's own copy advances no further: the compiled loop owns the stream from here
-    field._z, field._z_used = np.zeros((0, n)), 0
     ef[cl.E_DT] = field.dt_s
     ef[cl.E_TOL] = 0.1 * field.retune_fraction
-    ef[cl.E_CHK_H], ef[cl.E_CHK_V] = field._checked
+    ef[cl.E_CHK_H], ef[cl.E_CHK_V] = field.checked
     ef[cl.E_BODY_ABOVE] = BODY_AXES_ABOVE_M
     ef[cl.E_VMIN] = MIN_AIRSPEED_MPS
     ef[cl.E_MEAN_N : cl.E_MEAN_D + 1] = plant.wind.mean_wind_ned_mps(0.0)  # no shear: steady
@@ -287,7 +281,7 @@ def _pack_environment(flight: OfflineFlight, a: dict[str, Any]) -> TurbulenceFie
     ei[cl.I_ON] = 1
     a["tx"] = field.x.copy()
     a["phi"], a["gain"], a["tc"] = f.phi.copy(), f.gain.copy(), np.ascontiguousarray(f.c)
-    a["z"] = np.ascontiguousarray(np.concatenate(rows, axis=0))
+    a["z"] = np.ascontiguousarray(field.take_noise(samples))
     a["ty"] = field.y.copy()
     a["twork"] = np.zeros(n)
     # the plant's constants get the wind and gust rates of each step: a copy, so that a run
@@ -299,17 +293,14 @@ def _pack_environment(flight: OfflineFlight, a: dict[str, Any]) -> TurbulenceFie
 
 
 def _retune_check(field: TurbulenceField, a: dict[str, Any]) -> None:
-    """``TurbulenceField._advance``'s check when the condition moved (the compiled loop returned
-    TURB_CHECK): the condition checked, the scales at its altitude, the filters made again when
-    they moved by more than the retune fraction (state and noise stream kept)."""
+    """The field's condition check (:meth:`TurbulenceField.check_condition`, what its sample
+    does when the condition moved) after the compiled loop returned TURB_CHECK; new filters
+    into the loop's arrays when it made them."""
     ef = a["ef"]
     h, v = float(ef[cl.E_ASK_H]), float(ef[cl.E_ASK_V])
-    field._checked = (h, v)
     ef[cl.E_CHK_H], ef[cl.E_CHK_V] = h, v
-    scales = field.scales_at(h)
-    if field._needs_retune(scales, v):
-        field.filters = build_filters(scales, v, field.wingspan_m, field.dt_s, field.model)
-        field.retunes += 1
+    if field.check_condition(h, v):
+        assert field.filters is not None
         a["phi"][:] = field.filters.phi
         a["gain"][:] = field.filters.gain
         a["tc"][:] = field.filters.c

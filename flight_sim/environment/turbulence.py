@@ -466,16 +466,44 @@ class TurbulenceField:
             self.x = _sqrt_psd(self.filters.p_stationary) @ self.rng.standard_normal(n)
             self._checked = (altitude_m, airspeed_mps)
         elif self._moved(altitude_m, airspeed_mps):
-            self._checked = (altitude_m, airspeed_mps)
-            scales = self.scales_at(altitude_m)
-            if self._needs_retune(scales, airspeed_mps):
-                self.filters = build_filters(
-                    scales, airspeed_mps, self.wingspan_m, self.dt_s, self.model
-                )
-                self.retunes += 1
+            self.check_condition(altitude_m, airspeed_mps)
         f = self.filters
         turbulence_step(self.x, f.phi, f.gain, self._noise(), f.c, self.y, self._work)
         self.k_next += 1
+
+    @property
+    def checked(self) -> tuple[float, float]:
+        """(altitude [m], airspeed [m/s]) of the last condition check (NaN before the first
+        sample)."""
+        return self._checked
+
+    def check_condition(self, altitude_m: float, airspeed_mps: float) -> bool:
+        """The check a sample makes when the condition moved (:meth:`_moved`): the condition
+        noted, the scales at ``altitude_m``, the filters made again (state kept) when the scales
+        or the airspeed moved by more than ``retune_fraction``; True when they were.  Also called
+        by a compiled loop that steps the filters itself (flight_apps.campaign.compiled)."""
+        self._checked = (altitude_m, airspeed_mps)
+        scales = self.scales_at(altitude_m)
+        if not self._needs_retune(scales, airspeed_mps):
+            return False
+        self.filters = build_filters(scales, airspeed_mps, self.wingspan_m, self.dt_s, self.model)
+        self.retunes += 1
+        return True
+
+    def take_noise(self, n_rows: int) -> _F64:
+        """The next ``n_rows`` rows (n_rows, n_states) of the noise stream, consumed: the rest of
+        the current block, then new rows of the generator (the stream is the same whatever the
+        block sizes).  For a compiled loop that steps the filters itself; the field's own samples
+        continue after them."""
+        if self.filters is None:
+            raise ValueError("take_noise: no filters yet (before the first sample)")
+        n = self.filters.n_states
+        rest = self._z[self._z_used :]
+        self._z, self._z_used = np.zeros((0, n)), 0
+        if rest.shape[0] >= n_rows:
+            self._z, self._z_used = rest, n_rows
+            return rest[:n_rows].copy()
+        return np.concatenate([rest, self.rng.standard_normal((n_rows - rest.shape[0], n))])
 
     def sample(self, t_s: float, altitude_m: float, airspeed_mps: float) -> _F64:
         """(u_g, v_g, w_g [m/s], p_g, q_g, r_g [rad/s]) (6,) held over the sample interval that
