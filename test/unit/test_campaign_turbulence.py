@@ -126,3 +126,25 @@ def test_bad_environment_targets_are_refused(tmp_path, entry, text):
     with pytest.raises(ConfigError) as e:
         RunInputs(load_campaign(p))
     assert "c.yaml: dispersions[0].target" in str(e.value) and text in str(e.value)
+
+
+@pytest.mark.parametrize("n_rows", [10, 1000])
+def test_take_noise_is_the_fields_own_stream(n_rows):
+    """The rows the compiled loop takes are the rows the field's samples would have used: the
+    generator's stream after the start draw (numpy fills arrays in order, so blocks of any size
+    give the same numbers), and the field's own samples go on after them."""
+    from flight_sim.environment.turbulence import TurbulenceField, turbulence_step
+
+    field = TurbulenceField("dryden", 59.6, 0.01, 3, "moderate")
+    field.sample(0.0, 1000.0, 200.0)  # the start state and the first row of a 256-row block
+    n = field.filters.n_states
+    ref = np.random.default_rng(3)
+    ref.standard_normal(n)
+    stream = ref.standard_normal((n_rows + 300, n))
+    np.testing.assert_array_equal(field.take_noise(n_rows), stream[1 : 1 + n_rows])
+    # the next sample steps the filters (their compiled step) with the next row of the stream
+    x = field.x.copy()
+    field.sample(0.01, 1000.0, 200.0)
+    f = field.filters
+    turbulence_step(x, f.phi, f.gain, stream[1 + n_rows], f.c, np.zeros(6), np.zeros(n))
+    np.testing.assert_array_equal(field.x, x)
