@@ -18,6 +18,11 @@ Per vehicle-step, in this process (compiled kernels warm; least CPU time of :dat
   arrays), against one compiled loop per run (``peer`` = the latter); the per-run kernel is
   called per run and stage (its arithmetic is scalar: numba does not vectorise a call), so this
   measures the layout and call overhead, not SIMD;
+* ``campaign_profile_rigid_body_soa_ns``: the rigid-body part of the right-hand side
+  (:func:`flight_sim.kernels.rigid_body_derivatives`) for :data:`SOA_RUNS` runs, written over
+  states laid out (13, runs) with its scalar sub-kernels (``quat_dcm_frd_from_ned``,
+  ``rotate_ned_from_frd``, ``quat_kinematics``) inlined in the loop over runs, against the
+  kernel called once per run (``peer``); the two agree bit for bit (checked here);
 * ``campaign_profile_jsbsim_ns``: JSBSim 1.3.3's B747 ``fdm.run()`` per step (CPU time), as
   bench/bench_campaign.py steps it.
 
@@ -37,12 +42,53 @@ from flight_apps.campaign.apply import RunInputs
 from flight_apps.campaign.offline import OfflineFlight
 from flight_sim import scenario as sc
 from flight_sim.fixed_wing_kernels import C_MASS, O_CST, sd_plant_rhs, sd_rk4_step
-from flight_sim.kernels import rk4_work
+from flight_sim.kernels import (
+    quat_dcm_frd_from_ned,
+    quat_kinematics,
+    rigid_body_derivatives,
+    rk4_work,
+    rotate_ned_from_frd,
+)
 
 REPEATS = 5
 N_EVAL = 200_000
 BATCH = 64
 BATCH_STEPS = 4_100
+SOA_RUNS = 256
+SOA_REPEATS = 2_000
+
+
+@numba.njit(cache=False)
+def _rigid_body_soa(n_rep, x, f, m, inv_m, j, ji, g, out):  # pragma: no cover
+    """rigid_body_derivatives_py's arithmetic, in its order, over runs (arrays (k, runs))."""
+    for _ in range(n_rep):
+        for r in range(x.shape[1]):
+            qw, qx, qy, qz = x[3, r], x[4, r], x[5, r], x[6, r]
+            u, v, w, p, q, rr = x[7, r], x[8, r], x[9, r], x[10, r], x[11, r], x[12, r]
+            dcm = quat_dcm_frd_from_ned(qw, qx, qy, qz)
+            out[0, r], out[1, r], out[2, r] = rotate_ned_from_frd(dcm, u, v, w)
+            out[3, r], out[4, r], out[5, r], out[6, r] = quat_kinematics(qw, qx, qy, qz, p, q, rr)
+            out[7, r] = f[0, r] * inv_m[r] + g * dcm[2] - (q * w - rr * v)
+            out[8, r] = f[1, r] * inv_m[r] + g * dcm[5] - (rr * u - p * w)
+            out[9, r] = f[2, r] * inv_m[r] + g * dcm[8] - (p * v - q * u)
+            hx = j[0, 0] * p + j[0, 1] * q + j[0, 2] * rr
+            hy = j[1, 0] * p + j[1, 1] * q + j[1, 2] * rr
+            hz = j[2, 0] * p + j[2, 1] * q + j[2, 2] * rr
+            mx = m[0, r] - (q * hz - rr * hy)
+            my = m[1, r] - (rr * hx - p * hz)
+            mz = m[2, r] - (p * hy - q * hx)
+            out[10, r] = ji[0, 0] * mx + ji[0, 1] * my + ji[0, 2] * mz
+            out[11, r] = ji[1, 0] * mx + ji[1, 1] * my + ji[1, 2] * mz
+            out[12, r] = ji[2, 0] * mx + ji[2, 1] * my + ji[2, 2] * mz
+    return out[0, 0]
+
+
+@numba.njit(cache=False)
+def _rigid_body_per_run(n_rep, x, f, m, mass, j, ji, g, out):  # pragma: no cover
+    for _ in range(n_rep):
+        for r in range(x.shape[0]):
+            rigid_body_derivatives(x[r], f[r], m[r], mass[r], j, ji, g, out[r])
+    return out[0, 0]
 
 
 @numba.njit(cache=False)
@@ -186,6 +232,26 @@ def main() -> None:
         f"BENCH campaign_profile_batched_rk4_ns ours={bat_ns:.0f} peer={one_ns:.0f} "
         f"ratio={one_ns / bat_ns:.2f} unit=ns/vehicle-step(peer:one_loop_per_run) "
         f"runs={BATCH} load={load()}"
+    )
+    x = rng.normal(size=(SOA_RUNS, 13))
+    x[:, 3:7] /= np.linalg.norm(x[:, 3:7], axis=1)[:, None]
+    f = rng.normal(size=(SOA_RUNS, 3)) * 1e5
+    m = rng.normal(size=(SOA_RUNS, 3)) * 1e6
+    mass = 3e5 * (1.0 + 0.03 * rng.standard_normal(SOA_RUNS))
+    j = np.diag([2.4e7, 4.5e7, 6.7e7]) + 1e5
+    ji = np.linalg.inv(j)
+    out_a, out_s = np.zeros((SOA_RUNS, 13)), np.zeros((13, SOA_RUNS))
+    xt, ft, mt = (np.ascontiguousarray(a.T) for a in (x, f, m))
+    _rigid_body_per_run(1, x, f, m, mass, j, ji, 9.8, out_a)
+    _rigid_body_soa(1, xt, ft, mt, 1.0 / mass, j, ji, 9.8, out_s)
+    assert np.array_equal(out_s.T, out_a), "the SoA rigid body is not the kernel's"
+    t_a = _best(_rigid_body_per_run, SOA_REPEATS, x, f, m, mass, j, ji, 9.8, out_a)
+    t_s = _best(_rigid_body_soa, SOA_REPEATS, xt, ft, mt, 1.0 / mass, j, ji, 9.8, out_s)
+    n_ev = SOA_REPEATS * SOA_RUNS
+    print(
+        f"BENCH campaign_profile_rigid_body_soa_ns ours={t_s / n_ev * 1e9:.1f} "
+        f"peer={t_a / n_ev * 1e9:.1f} ratio={t_a / t_s:.2f} "
+        f"unit=ns/evaluation(peer:kernel_per_run) runs={SOA_RUNS} load={load()}"
     )
     print(
         f"BENCH campaign_profile_jsbsim_ns ours={jsb_ns:.0f} peer={jsb_ns:.0f} ratio=1.00 "
