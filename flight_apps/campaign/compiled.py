@@ -280,7 +280,7 @@ def _pack_environment(flight: OfflineFlight, a: dict[str, Any]) -> TurbulenceFie
     ei[cl.I_KNEXT] = field.k_next
     ei[cl.I_ON] = 1
     a["tx"] = field.x.copy()
-    a["phi"], a["gain"], a["tc"] = f.phi.copy(), f.gain.copy(), np.ascontiguousarray(f.c)
+    a["phi"], a["gain"], a["tc"] = f.phi.copy(), f.gain.copy(), f.c.copy()
     a["z"] = np.ascontiguousarray(field.take_noise(samples))
     a["ty"] = field.y.copy()
     a["twork"] = np.zeros(n)

@@ -303,6 +303,33 @@ def build_filters(
     )
 
 
+#: Per process: the filters made so far, by their exact arguments (a campaign's runs start at the
+#: same condition: ``build_filters`` is scipy's ``expm`` of the Van Loan blocks, ~30 ms a call on
+#: a loaded machine, the largest part of a compiled turbulent run).
+_FILTERS: dict[tuple[object, ...], TurbulenceFilters] = {}
+
+
+def filters_cached(
+    scales: TurbulenceScales,
+    airspeed_mps: float,
+    wingspan_m: float,
+    dt_s: float,
+    model: str = "dryden",
+) -> TurbulenceFilters:
+    """:func:`build_filters` of the same arguments, made once per process (the same object: its
+    arrays are read-only)."""
+    key = (scales, float(airspeed_mps), float(wingspan_m), float(dt_s), model)
+    f = _FILTERS.get(key)
+    if f is None:
+        if len(_FILTERS) > 256:
+            _FILTERS.clear()
+        f = build_filters(scales, airspeed_mps, wingspan_m, dt_s, model)
+        for a in (f.a, f.b, f.c, f.phi, f.gain, f.p_stationary):
+            a.setflags(write=False)
+        _FILTERS[key] = f
+    return f
+
+
 def filter_variance(filters: TurbulenceFilters) -> _F64:
     """Stationary variances (6,) of the filter outputs (:data:`OUTPUT_NAMES`): diag(C P C^T)."""
     return np.asarray(np.diag(filters.c @ filters.p_stationary @ filters.c.T))
@@ -458,7 +485,7 @@ class TurbulenceField:
     def _advance(self, altitude_m: float, airspeed_mps: float) -> None:
         if self.filters is None:
             scales = self.scales_at(altitude_m)
-            self.filters = build_filters(
+            self.filters = filters_cached(
                 scales, airspeed_mps, self.wingspan_m, self.dt_s, self.model
             )
             n = self.filters.n_states
@@ -486,7 +513,7 @@ class TurbulenceField:
         scales = self.scales_at(altitude_m)
         if not self._needs_retune(scales, airspeed_mps):
             return False
-        self.filters = build_filters(scales, airspeed_mps, self.wingspan_m, self.dt_s, self.model)
+        self.filters = filters_cached(scales, airspeed_mps, self.wingspan_m, self.dt_s, self.model)
         self.retunes += 1
         return True
 

@@ -42,8 +42,8 @@ def _count_checks(monkeypatch):
     orig = cp._retune_check
 
     def counted(field, a):
-        calls.append(field.retunes)
         orig(field, a)
+        calls.append(field.retunes)  # filters made again in this run so far
 
     monkeypatch.setattr(cp, "_retune_check", counted)
     return calls
@@ -89,7 +89,9 @@ def test_dispersed_turbulent_runs_agree_with_the_reference_path(tmp_path, monkey
             inputs.scenario, plant=inputs._plant(vehicle), simulator_overrides=overrides
         )
         _close_runs(fast, ref)
-    assert len(calls) > 0
+    # the condition checks ran, and at low altitude (the scales move with height) some made the
+    # filters again: the compiled loop continued on the new filters
+    assert len(calls) > 0 and max(calls) > 0
 
 
 def test_turbulence_dispersions_reach_the_run(tmp_path):
