@@ -1,17 +1,22 @@
 """The campaign's fast path: a run flown as one compiled closed loop
 (:func:`flight_control.autopilot.compiled_loop.fly_frames`) after frame 0 of the ordinary
 campaign path (:class:`flight_apps.campaign.offline.OfflineFlight`).
+Size: over 400 lines because the packing of the loops', the channels' and the turbulence field's
+state sits next to the call that consumes it and the resume between compiled stretches.
 
 :func:`fly_fast` flies a run this way when everything in it has a compiled copy: a fixed-wing
-plant with the stability-derivative model (its compiled step) and the US76 table, steady wind, the
-fixed-wing controller laws (roll, pitch, yaw damper, altitude, heading), float setpoints.  Any
+plant with the stability-derivative model (its compiled step) and the US76 table, steady wind and
+continuous turbulence (:func:`~flight_control.autopilot.compiled_loop.env_update`; the field's
+retune check in Python between compiled stretches, :func:`_retune_check`), the fixed-wing
+controller laws (roll, pitch, yaw damper, altitude, heading), float setpoints.  Any
 other run, and a run the compiled loop stops (a halt rule, a non-finite law input), is flown on
 the frame-by-frame path from the start, which gives the same results and the exact reason of a
 halt (test/unit/test_campaign_compiled.py checks both paths against each other).
 
 Bit for bit: the compiled loop performs the same floating-point operations in the same order as
 the Python path (module docstring of :mod:`~flight_control.autopilot.compiled_loop`); the test
-asserts equal recordings and metrics.
+asserts equal recordings and metrics.  In turbulence the wind's R · gust product rounds within
+1 ulp of numpy's (test/unit/test_campaign_turbulence.py states the tolerance).
 """
 
 from __future__ import annotations
@@ -28,6 +33,8 @@ from flight_control.autopilot import compiled_loop as cl
 from flight_control.autopilot import hooks
 from flight_sim import scenario as sc
 from flight_sim.atmosphere_kernel import ALTITUDE_MAX_M, ALTITUDE_MIN_M
+from flight_sim.environment.air_mass import BODY_AXES_ABOVE_M, AirMassPlant
+from flight_sim.environment.turbulence import MIN_AIRSPEED_MPS, TurbulenceField
 from flight_sim.fixed_wing import FixedWingPlant
 from flight_sim.kernels import ALPHA_DOT_V_MIN_MPS, rk4_work
 
@@ -89,6 +96,13 @@ def memo_scenario(scenario: sc.Scenario) -> sc.Scenario:
 def compiled_reason(flight: OfflineFlight) -> str:
     """Why ``flight`` cannot take the compiled path, or ''."""
     plant = flight.sim.plant
+    if flight.sensed is not None:
+        return "controllers on the sensors (no compiled estimator)"
+    if isinstance(plant, AirMassPlant):
+        wind = plant.wind
+        if wind.shear.model != "none" or wind.gusts:
+            return "wind shear or a discrete gust (no compiled copy)"
+        plant = plant.inner
     if not isinstance(plant, FixedWingPlant) or not plant.has_compiled_step:
         return "plant without a compiled step"
     if len(plant.STATE_NAMES) != 13:
@@ -230,44 +244,80 @@ def _pack(flight: OfflineFlight) -> dict[str, Any]:
         "ps": ps,
         "wash": np.array(wash, dtype=float).reshape(-1, cl.N_W) if wash else np.zeros((1, 5)),
         "sp": np.ascontiguousarray(sp),
+        "rk4_work": rk4_work(13),
     }
 
 
-def fly_fast(
-    scenario: sc.Scenario,
-    *,
-    plant: Any = None,
-    gains_paths: Mapping[str, str] | None = None,
-    simulator_overrides: Mapping[str, Any] | None = None,
-) -> tuple[OfflineRun, str]:
-    """Fly ``scenario`` (arguments of :func:`flight_apps.campaign.offline.fly_offline`) on the
-    compiled path where it applies; returns (the run, which path flew it: ``"compiled"``, or the
-    reason it was flown frame by frame)."""
-    kwargs: dict[str, Any] = {
-        "plant": plant,
-        "gains_paths": gains_paths,
-        "simulator_overrides": simulator_overrides,
-    }
-    scenario = memo_scenario(scenario)
-    flight = OfflineFlight(scenario, **kwargs)
-    reason = compiled_reason(flight)
-    if reason:
-        while flight.frame():
-            continue
-        return flight.result(), reason
-    if not flight.frame():  # frame 0 ended the run (a halt)
-        return flight.result(), "ended at frame 0"
-    a = _pack(flight)
+def _pack_environment(flight: OfflineFlight, a: dict[str, Any]) -> TurbulenceField | None:
+    """The environment arrays of :func:`~flight_control.autopilot.compiled_loop.fly_frames`
+    into ``a`` (the field's state after frame 0, the rest of its noise stream drawn now: the
+    same numbers, in the same order, as its blocks of ``block_steps`` rows); returns the field
+    (None: steady wind only, the arrays are placeholders)."""
+    plant = flight.sim.plant
+    field = plant.wind.turbulence if isinstance(plant, AirMassPlant) else None
+    ef = np.zeros(cl.N_E)
+    ei = np.zeros(cl.N_EI, dtype=np.int64)
+    a["ef"], a["ei"] = ef, ei
+    if field is None or field.filters is None:
+        one = np.zeros(1)
+        a["tx"], a["phi"], a["gain"], a["tc"] = (
+            one,
+            np.zeros((1, 1)),
+            np.zeros((1, 1)),
+            np.zeros((1, 1)),
+        )
+        a["z"], a["ty"], a["twork"] = np.zeros((1, 1)), np.zeros(6), one.copy()
+        return None
+    f = field.filters
+    n = f.n_states
+    # samples still to come: the run's remaining steps (+ one: the update after the last step)
+    steps_left = (flight.n_frames - 1) * flight.sim.publish_every + 2
+    samples = int(steps_left * flight.sim.dt_s / field.dt_s) + 2
+    ef[cl.E_DT] = field.dt_s
+    ef[cl.E_TOL] = 0.1 * field.retune_fraction
+    ef[cl.E_CHK_H], ef[cl.E_CHK_V] = field.checked
+    ef[cl.E_BODY_ABOVE] = BODY_AXES_ABOVE_M
+    ef[cl.E_VMIN] = MIN_AIRSPEED_MPS
+    ef[cl.E_MEAN_N : cl.E_MEAN_D + 1] = plant.wind.mean_wind_ned_mps(0.0)  # no shear: steady
+    ei[cl.I_KNEXT] = field.k_next
+    ei[cl.I_ON] = 1
+    a["tx"] = field.x.copy()
+    a["phi"], a["gain"], a["tc"] = f.phi.copy(), f.gain.copy(), f.c.copy()
+    a["z"] = np.ascontiguousarray(field.take_noise(samples))
+    a["ty"] = field.y.copy()
+    a["twork"] = np.zeros(n)
+    # the plant's constants get the wind and gust rates of each step: a copy, so that a run
+    # flown again frame by frame starts from the plant's own
+    flat, atm, work = a["plant_params"]
+    a["plant_params"] = (flat.copy(), atm, work)
+    a["wind"] = np.array(plant.wind_now_ned_mps, dtype=float)
+    return field
+
+
+def _retune_check(field: TurbulenceField, a: dict[str, Any]) -> None:
+    """The field's condition check (:meth:`TurbulenceField.check_condition`, what its sample
+    does when the condition moved) after the compiled loop returned TURB_CHECK; new filters
+    into the loop's arrays when it made them."""
+    ef = a["ef"]
+    h, v = float(ef[cl.E_ASK_H]), float(ef[cl.E_ASK_V])
+    ef[cl.E_CHK_H], ef[cl.E_CHK_V] = h, v
+    if field.check_condition(h, v):
+        assert field.filters is not None
+        a["phi"][:] = field.filters.phi
+        a["gain"][:] = field.filters.gain
+        a["tc"][:] = field.filters.c
+
+
+def _fly(flight: OfflineFlight, a: dict[str, Any], x: _F64, k0: int, resume: bool) -> Any:
     sim = flight.sim
-    x = np.ascontiguousarray(sim.x[:13], dtype=float).copy()
-    status, k = cl.fly_frames(
-        1,
+    return cl.fly_frames(
+        k0,
         flight.n_frames,
         sim.publish_every,
         sim.dt_ns,
         x,
         a["plant_params"],
-        rk4_work(13),
+        a["rk4_work"],
         a["wind"],
         a["plant_params"][1],
         a["rho_ovr"],
@@ -287,7 +337,56 @@ def fly_fast(
         a["sp"],
         flight.data,
         flight.xs,
+        resume,
+        a["ef"],
+        a["ei"],
+        a["tx"],
+        a["phi"],
+        a["gain"],
+        a["tc"],
+        a["z"],
+        a["ty"],
+        a["twork"],
     )
+
+
+def fly_fast(
+    scenario: sc.Scenario,
+    *,
+    plant: Any = None,
+    gains_paths: Mapping[str, str] | None = None,
+    simulator_overrides: Mapping[str, Any] | None = None,
+    sensor_spec: Any = None,
+) -> tuple[OfflineRun, str]:
+    """Fly ``scenario`` (arguments of :func:`flight_apps.campaign.offline.fly_offline`) on the
+    compiled path where it applies; returns (the run, which path flew it: ``"compiled"``, or the
+    reason it was flown frame by frame)."""
+    kwargs: dict[str, Any] = {
+        "plant": plant,
+        "gains_paths": gains_paths,
+        "simulator_overrides": simulator_overrides,
+        "sensor_spec": sensor_spec,
+    }
+    scenario = memo_scenario(scenario)
+    flight = OfflineFlight(scenario, **kwargs)
+    reason = compiled_reason(flight)
+    if reason:
+        while flight.frame():
+            continue
+        return flight.result(), reason
+    if not flight.frame():  # frame 0 ended the run (a halt)
+        return flight.result(), "ended at frame 0"
+    a = _pack(flight)
+    field = _pack_environment(flight, a)
+    sim = flight.sim
+    x = np.ascontiguousarray(sim.x[:13], dtype=float).copy()
+    k0, resume = 1, False
+    while True:
+        status, k = _fly(flight, a, x, k0, resume)
+        if status != cl.TURB_CHECK or field is None:
+            break
+        _retune_check(field, a)
+        k0, resume = k - 1, True
     if status != cl.DONE:
         # a halt or an input the compiled laws refuse: the frame-by-frame path from the start
         # (same numbers up to that frame, and the exact reason); the plant object is reused as
