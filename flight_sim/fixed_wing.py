@@ -144,12 +144,18 @@ from flight_sim.fixed_wing_kernels import (
     C_WD,
     C_WN,
     N_FLAT,
-    N_WORK,
     O_CST,
     accel_solve,
     sd_plant_rhs,
     sd_rk4_run,
-    sd_rk4_step,
+)
+from flight_sim.fixed_wing_lean import (
+    N_WORK_STEP,
+    lean_applies,
+    sd_plant_rhs_lean,
+    sd_rk4_run_lean,
+    sd_step_full,
+    sd_step_lean,
 )
 from flight_sim.initial_condition import InitialCondition, checked_state
 from flight_sim.integrate import RK4
@@ -292,6 +298,9 @@ class FixedWingPlant:
         if self._fast:
             self._params = self._build_params()
             self._work = kernels.rk4_work(13)
+            # the parts of the lean test that do not change after construction (the gust rates do)
+            self._lean_static = lean_applies(self._params, calm=True)
+            self._select_kernels()
         self._stepper: RK4 | None = None
         self._air = AirData(np.zeros(3), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
         self._xdot = np.empty(self.N_STATES)
@@ -342,7 +351,20 @@ class FixedWingPlant:
             ]
         )
         assert flat.size >= N_FLAT  # the optional thrust table follows the fixed layout
-        return (flat, np.ascontiguousarray(self._atm), np.zeros(N_WORK))
+        # work: the rhs scratch (N_WORK), then the RK4 scratch of the step entries (N_WORK_STEP).
+        return (flat, np.ascontiguousarray(self._atm), np.zeros(N_WORK_STEP))
+
+    def _select_kernels(self):
+        """Choose the compiled kernels once for the current parameters: the lean ones
+        (:mod:`flight_sim.fixed_wing_lean`) when they compute exactly what the full ones do (no
+        acceleration derivatives, extension terms, thrust table, speed factor or inclination, calm
+        air mass), the full ones otherwise."""
+        if self._lean_static and not self._gust_rates.any():
+            self._step_kernel, self._run_kernel = sd_step_lean, sd_rk4_run_lean
+            self._rhs_kernel = sd_plant_rhs_lean
+        else:
+            self._step_kernel, self._run_kernel = sd_step_full, sd_rk4_run
+            self._rhs_kernel = sd_plant_rhs
 
     def _check_alpha_dot_bracket(self):
         """Refuse a model whose α̇ bracket 1 − Z_ẇ/m could approach 0 (module docstring)."""
@@ -441,6 +463,7 @@ class FixedWingPlant:
         self._gust_rates[:] = rates
         if self._fast:
             self._params[0][O_CST + C_PG : O_CST + C_RG + 1] = rates
+            self._select_kernels()
 
     def gust_rates_frd_radps(self) -> _F64:
         """The air mass's angular velocity FRD [rad/s] now applied (a copy)."""
@@ -464,7 +487,9 @@ class FixedWingPlant:
         single compiled call for the stability-derivative model, the Python RK4 otherwise.
         """
         if self._fast:
-            return sd_rk4_step(t, x, u, self._params, dt, self._work)
+            # the step entry returns nothing (fixed_wing_lean docstring: cheaper to call)
+            self._step_kernel(t, x, u, self._params, dt)
+            return x
         if self._stepper is None:
             self._stepper = RK4(self.rhs, self.N_STATES, self.post_step)
         return self._stepper.step(t, x, u, dt)
@@ -473,7 +498,7 @@ class FixedWingPlant:
         """``n_steps`` RK4 steps with constant ``u`` (compiled loop for the stability-derivative
         model)."""
         if self._fast:
-            return sd_rk4_run(t0, x, u, self._params, dt, int(n_steps), self._work)
+            return self._run_kernel(t0, x, u, self._params, dt, int(n_steps), self._work)
         t = t0
         for _ in range(int(n_steps)):
             self.step(t, x, u, dt)
@@ -485,7 +510,7 @@ class FixedWingPlant:
         """Write ẋ (13,) into ``out`` for state ``x`` (13,) and deflections ``u`` (4,); returns
         ``out``."""
         if self._fast:
-            return sd_plant_rhs(t, x, u, self._params, out)
+            return self._rhs_kernel(t, x, u, self._params, out)
         return self._rhs_generic(x, u, out)
 
     def post_step(self, x: _F64) -> None:
