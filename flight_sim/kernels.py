@@ -670,6 +670,45 @@ def _rk4_constant_force_run_src(
 rk4_constant_force_step = jit(_rk4_constant_force_step_src)
 rk4_constant_force_run = jit(_rk4_constant_force_run_src)
 
+#: Layout of the packed parameters of :func:`rk4_constant_force_step_packed` (one float64 array):
+#: force FRD [N] (3), moment FRD [N m] (3), mass [kg], inertia (9, row-major) [kg m²], its inverse
+#: (9), g [m/s²], then the RK4 scratch (5, 13).
+CF_FORCE, CF_MOMENT, CF_MASS, CF_J, CF_JI, CF_G, CF_WORK = 0, 3, 6, 7, 16, 25, 26
+CF_N = CF_WORK + 5 * 13
+
+
+def constant_force_rhs_packed_py(t: float, x: _F64, u: Any, params: _F64, out: _F64) -> _F64:
+    """:func:`constant_force_rhs` with its parameters packed in one array (``CF_*`` layout); the
+    same numbers reach :func:`rigid_body_derivatives`, so the same results."""
+    return rigid_body_derivatives(
+        x,
+        params[CF_FORCE:CF_MOMENT],
+        params[CF_MOMENT:CF_MASS],
+        params[CF_MASS],
+        params[CF_J:CF_JI].reshape((3, 3)),
+        params[CF_JI:CF_G].reshape((3, 3)),
+        params[CF_G],
+        out,
+    )
+
+
+constant_force_rhs_packed = jit(constant_force_rhs_packed_py)
+
+
+def _rk4_constant_force_step_packed_src(t: float, x: _F64, params: _F64, dt: float) -> None:
+    """RK4 step + renormalization of the constant-force body, x in place, the RK4 scratch in
+    ``params[CF_WORK:]``; returns nothing.  The entry :class:`flight_sim.plant.ConstantForcePlant`
+    calls once per step from Python: two arrays to unbox and no array to box (returning ``x``
+    costs ~250 ns a call, each unboxed array ~70 ns, on a ~600 ns step)."""
+    rk4_step(
+        constant_force_rhs_packed, t, x, params, params, dt, params[CF_WORK:CF_N].reshape((5, 13))
+    )
+    normalize_quaternion(x)
+
+
+rk4_constant_force_step_packed = jit(_rk4_constant_force_step_packed_src)
+
 #: Pure-Python twins (the reference of the physics tests).
 rk4_constant_force_step_py = python_twin(rk4_constant_force_step)
 rk4_constant_force_run_py = python_twin(rk4_constant_force_run)
+rk4_constant_force_step_packed_py = python_twin(rk4_constant_force_step_packed)

@@ -196,6 +196,17 @@ class ConstantForcePlant:
         if not (np.isfinite(g) and g >= 0.0):
             raise ValueError(f"g must be a finite number >= 0 [m/s^2], got {g!r}")
         self.mass_props = mass_props
+        # One packed parameter array for the per-step entry (kernels.CF_*); force_frd and
+        # moment_frd are views of it, so an in-place change reaches both kernel paths.
+        self._packed = np.zeros(kernels.CF_N)
+        self._packed[kernels.CF_FORCE : kernels.CF_MOMENT] = force
+        self._packed[kernels.CF_MOMENT : kernels.CF_MASS] = moment
+        self._packed[kernels.CF_MASS] = mass_props.mass_kg
+        self._packed[kernels.CF_J : kernels.CF_JI] = mass_props.inertia_frd_kgm2.ravel()
+        self._packed[kernels.CF_JI : kernels.CF_G] = mass_props.inertia_inv.ravel()
+        self._packed[kernels.CF_G] = float(g)
+        force = self._packed[kernels.CF_FORCE : kernels.CF_MOMENT]
+        moment = self._packed[kernels.CF_MOMENT : kernels.CF_MASS]
         self.force_frd = force
         self.moment_frd = moment
         self._g_mps2 = float(g)
@@ -252,9 +263,9 @@ class ConstantForcePlant:
         ``u`` is unused (no inputs).  Same algorithm and results as ``integrate.RK4(self.rhs, 13,
         self.post_step).step`` (to round-off), without per-stage Python overhead.
         """
-        return kernels.rk4_constant_force_step(
-            t, x, self._no_input, self.kernel_params, dt, self._work
-        )
+        # the packed entry returns nothing (kernels: cheaper to call from Python)
+        kernels.rk4_constant_force_step_packed(t, x, self._packed, dt)
+        return x
 
     def run(self, t0: float, x: _F64, u: _F64, dt: float, n_steps: int) -> _F64:
         """``n_steps`` RK4 steps of ``x`` in place from t0 [s] (compiled loop; ``u`` unused);
