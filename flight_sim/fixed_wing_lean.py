@@ -1,4 +1,4 @@
-"""The lean compiled step of the stability-derivative fixed wing, and the Python-facing step entries.
+"""The lean compiled step of the stability-derivative fixed wing, and its per-step entries.
 
 Lean kernel
 -----------
@@ -120,7 +120,7 @@ _F64 = npt.NDArray[np.float64]
 #: States of the stability-derivative fixed wing (the rigid body's 13).
 N_STATES = 13
 #: Size of the ``work`` array of the kernel parameters: the right-hand side's scratch
-#: (:data:`flight_sim.fixed_wing_kernels.N_WORK`), then the RK4 scratch (5, 13) of the step entries.
+#: (:data:`flight_sim.fixed_wing_kernels.N_WORK`), then the step entries' RK4 scratch (5, 13).
 N_WORK_STEP = N_WORK + 5 * N_STATES
 
 
@@ -285,7 +285,9 @@ def _sd_rk4_run_lean_src(
     return rk4_run(sd_rk4_step_lean, t0, x, u, params, dt, n_steps, work)
 
 
-def _sd_step_lean_src(t: float, x: _F64, u: _F64, params: tuple[_F64, _F64, _F64], dt: float):
+def _sd_step_lean_src(
+    t: float, x: _F64, u: _F64, params: tuple[_F64, _F64, _F64], dt: float
+) -> None:
     """One lean RK4 step of x in place, scratch in ``params[2]`` (module docstring, "Step
     entries"); returns nothing."""
     work = params[2][N_WORK:N_WORK_STEP].reshape((5, N_STATES))
@@ -293,7 +295,9 @@ def _sd_step_lean_src(t: float, x: _F64, u: _F64, params: tuple[_F64, _F64, _F64
     normalize_quaternion(x)
 
 
-def _sd_step_full_src(t: float, x: _F64, u: _F64, params: tuple[_F64, _F64, _F64], dt: float):
+def _sd_step_full_src(
+    t: float, x: _F64, u: _F64, params: tuple[_F64, _F64, _F64], dt: float
+) -> None:
     """One RK4 step of the full plant (:func:`flight_sim.fixed_wing_kernels.sd_plant_rhs`) of x
     in place, scratch in ``params[2]``; returns nothing."""
     work = params[2][N_WORK:N_WORK_STEP].reshape((5, N_STATES))

@@ -1,5 +1,5 @@
-"""The lean compiled step of the fixed wing and the per-step entries (flight_sim/fixed_wing_lean.py,
-the constant-force body's packed entry in flight_sim/kernels.py).
+"""The lean compiled step of the fixed wing and the per-step entries
+(flight_sim/fixed_wing_lean.py; the constant-force body's packed entry in flight_sim/kernels.py).
 
 The lean kernel leaves out only terms that are exact zeros of the full kernel in its case, so the
 reference here is the full kernel itself (:func:`flight_sim.fixed_wing_kernels.sd_rk4_step`,
@@ -15,7 +15,7 @@ import os
 import numpy as np
 import pytest
 
-import test_aero_forms as forms  # the shared 747 data of the linear forms (test/unit on pythonpath)
+import test_aero_forms as forms  # the linear forms' shared 747 data (test/unit on pythonpath)
 from conftest import REPO
 from flight_sim import fixed_wing_lean, kernels, rigid_body
 from flight_sim.fixed_wing import FixedWingPlant
@@ -186,6 +186,7 @@ def test_constant_force_in_place_change_reaches_both_paths():
         0.0, xb, np.zeros(0), plant.kernel_params, 0.01, kernels.rk4_work(13)
     )
     np.testing.assert_array_equal(xa, xb)
-    ref = ConstantForcePlant(plant.mass_props, force_frd=(-500.0, 0.0, -9806.65),
-                             moment_frd=(1.0, -2.0, 3.0))
+    ref = ConstantForcePlant(
+        plant.mass_props, force_frd=(-500.0, 0.0, -9806.65), moment_frd=(1.0, -2.0, 3.0)
+    )
     np.testing.assert_array_equal(xa, ref.step(0.0, x0.copy(), np.zeros(0), 0.01))
