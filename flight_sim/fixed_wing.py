@@ -146,13 +146,13 @@ from flight_sim.fixed_wing_kernels import (
     N_FLAT,
     O_CST,
     accel_solve,
-    sd_plant_rhs,
     sd_rk4_run,
 )
 from flight_sim.fixed_wing_lean import (
     N_WORK_STEP,
     lean_applies,
-    sd_plant_rhs_lean,
+    sd_rhs_full_into,
+    sd_rhs_lean_into,
     sd_rk4_run_lean,
     sd_step_full,
     sd_step_lean,
@@ -361,10 +361,10 @@ class FixedWingPlant:
         air mass), the full ones otherwise."""
         if self._lean_static and not self._gust_rates.any():
             self._step_kernel, self._run_kernel = sd_step_lean, sd_rk4_run_lean
-            self._rhs_kernel = sd_plant_rhs_lean
+            self._rhs_kernel = sd_rhs_lean_into
         else:
             self._step_kernel, self._run_kernel = sd_step_full, sd_rk4_run
-            self._rhs_kernel = sd_plant_rhs
+            self._rhs_kernel = sd_rhs_full_into
 
     def _check_alpha_dot_bracket(self):
         """Refuse a model whose α̇ bracket 1 − Z_ẇ/m could approach 0 (module docstring)."""
@@ -510,7 +510,8 @@ class FixedWingPlant:
         """Write ẋ (13,) into ``out`` for state ``x`` (13,) and deflections ``u`` (4,); returns
         ``out``."""
         if self._fast:
-            return self._rhs_kernel(t, x, u, self._params, out)
+            self._rhs_kernel(t, x, u, self._params, out)  # returns nothing: cheaper to call
+            return out
         return self._rhs_generic(x, u, out)
 
     def post_step(self, x: _F64) -> None:

@@ -22,6 +22,8 @@ plant calls from Python once per step.  Two things make them cheaper to call tha
 nothing (numba's boxing of a returned array costs ~250 ns per call; the plant returns ``x``
 itself), and the RK4 scratch sits in the kernel parameters' ``work`` array after the right-hand
 side's own scratch (``work[N_WORK:N_WORK_STEP]``, :data:`N_WORK_STEP`), one array fewer to unbox.
+:func:`sd_rhs_lean_into` and :func:`sd_rhs_full_into` are the plant's ``rhs`` entries, returning
+nothing for the same reason.
 """
 
 from __future__ import annotations
@@ -305,6 +307,23 @@ def _sd_step_full_src(
     normalize_quaternion(x)
 
 
+def _sd_rhs_lean_into_src(
+    t: float, x: _F64, u: _F64, params: tuple[_F64, _F64, _F64], out: _F64
+) -> None:
+    """:func:`sd_plant_rhs_lean` into ``out``, returning nothing (the plant's ``rhs`` entry from
+    Python: module docstring, "Step entries")."""
+    sd_plant_rhs_lean(t, x, u, params, out)
+
+
+def _sd_rhs_full_into_src(
+    t: float, x: _F64, u: _F64, params: tuple[_F64, _F64, _F64], out: _F64
+) -> None:
+    """:func:`flight_sim.fixed_wing_kernels.sd_plant_rhs` into ``out``, returning nothing."""
+    sd_plant_rhs(t, x, u, params, out)
+
+
+sd_rhs_lean_into = jit(_sd_rhs_lean_into_src)
+sd_rhs_full_into = jit(_sd_rhs_full_into_src)
 sd_rk4_step_lean = jit(_sd_rk4_step_lean_src)
 sd_rk4_run_lean = jit(_sd_rk4_run_lean_src)
 sd_step_lean = jit(_sd_step_lean_src)

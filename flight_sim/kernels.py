@@ -706,7 +706,14 @@ def _rk4_constant_force_step_packed_src(t: float, x: _F64, params: _F64, dt: flo
     normalize_quaternion(x)
 
 
+def _constant_force_rhs_into_src(t: float, x: _F64, params: _F64, out: _F64) -> None:
+    """:func:`constant_force_rhs_packed` into ``out``, returning nothing (the plant's ``rhs``
+    entry from Python, cheaper to call for the same reasons)."""
+    constant_force_rhs_packed(t, x, params, params, out)
+
+
 rk4_constant_force_step_packed = jit(_rk4_constant_force_step_packed_src)
+constant_force_rhs_into = jit(_constant_force_rhs_into_src)
 
 #: Pure-Python twins (the reference of the physics tests).
 rk4_constant_force_step_py = python_twin(rk4_constant_force_step)

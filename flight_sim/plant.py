@@ -250,7 +250,8 @@ class ConstantForcePlant:
     # ---------------------------------------------------------------- dynamics
     def rhs(self, t: float, x: _F64, u: _F64, out: _F64) -> _F64:
         """ẋ of the 13-entry state into ``out`` (``t`` [s] and ``u`` unused)."""
-        return kernels.constant_force_rhs(t, x, self._no_input, self.kernel_params, out)
+        kernels.constant_force_rhs_into(t, x, self._packed, out)  # returns nothing: cheaper
+        return out
 
     def post_step(self, x: _F64) -> None:
         """Renormalize the attitude quaternion in place."""

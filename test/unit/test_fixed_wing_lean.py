@@ -63,7 +63,7 @@ def test_the_747_steps_with_the_lean_kernel_bit_for_bit_as_the_full_one():
     xc = plant.run(0.0, x0.copy(), u, DT_S, 2400)
     np.testing.assert_array_equal(xc, xb)
     out_lean, out_full = np.empty(13), np.empty(13)
-    plant.rhs(0.0, xb, u, out_lean)
+    assert plant.rhs(0.0, xb, u, out_lean) is out_lean
     sd_plant_rhs(0.0, xb, u, plant.kernel_params(), out_full)
     np.testing.assert_array_equal(out_lean, out_full)
 
@@ -76,6 +76,11 @@ def test_gust_rates_switch_to_the_full_kernel_and_back():
     for k in range(600):
         plant.step(k * DT_S, xa, u, DT_S)
     np.testing.assert_array_equal(xa, _full_steps(plant, x0.copy(), u, 600))
+    out_plant, out_full = np.empty(13), np.empty(13)
+    assert plant.rhs(0.0, xa, u, out_plant) is out_plant
+    np.testing.assert_array_equal(
+        out_plant, sd_plant_rhs(0.0, xa, u, plant.kernel_params(), out_full)
+    )
     calm = plant.step(0.0, x0.copy(), u, DT_S)
     plant.set_gust_rates_frd_radps([0.0, 0.0, 0.0])
     assert plant._step_kernel is fixed_wing_lean.sd_step_lean
@@ -174,6 +179,14 @@ def test_constant_force_packed_step_is_the_tuple_step():
     for k in range(50):
         kernels.rk4_constant_force_step_packed_py(k * 0.01, xc, plant._packed, 0.01)
     np.testing.assert_allclose(xc, plant.run(0.0, x0.copy(), no_input, 0.01, 50), rtol=1e-15)
+
+
+def test_constant_force_rhs_entry_is_the_tuple_rhs():
+    plant, x0 = _constant_force_plant()
+    out_plant, out_tuple = np.empty(13), np.empty(13)
+    assert plant.rhs(0.0, x0, np.zeros(0), out_plant) is out_plant
+    kernels.constant_force_rhs(0.0, x0, np.zeros(0), plant.kernel_params, out_tuple)
+    np.testing.assert_array_equal(out_plant, out_tuple)
 
 
 def test_constant_force_in_place_change_reaches_both_paths():
