@@ -151,12 +151,18 @@ from flight_sim.fixed_wing_kernels import (
     C_WD,
     C_WN,
     N_FLAT,
-    N_WORK,
     O_CST,
     accel_solve,
-    sd_plant_rhs,
     sd_rk4_run,
-    sd_rk4_step,
+)
+from flight_sim.fixed_wing_lean import (
+    N_WORK_STEP,
+    lean_applies,
+    sd_rhs_full_into,
+    sd_rhs_lean_into,
+    sd_rk4_run_lean,
+    sd_step_full,
+    sd_step_lean,
 )
 from flight_sim.initial_condition import InitialCondition, checked_state
 from flight_sim.integrate import RK4
@@ -304,6 +310,9 @@ class FixedWingPlant:
         if self._fast:
             self._params = self._build_params()
             self._work = kernels.rk4_work(13)
+            # the parts of the lean test that do not change after construction (the gust rates do)
+            self._lean_static = lean_applies(self._params, calm=True)
+            self._select_kernels()
         # Table-lookup aerodynamics: the table kernel (flight_sim.fixed_wing_table), any engine.
         self._table: fixed_wing_table.TableParams | None = None
         if isinstance(aero, TableAeroModel):
@@ -363,7 +372,20 @@ class FixedWingPlant:
             ]
         )
         assert flat.size >= N_FLAT  # the optional thrust table follows the fixed layout
-        return (flat, np.ascontiguousarray(self._atm), np.zeros(N_WORK))
+        # work: the rhs scratch (N_WORK), then the RK4 scratch of the step entries (N_WORK_STEP).
+        return (flat, np.ascontiguousarray(self._atm), np.zeros(N_WORK_STEP))
+
+    def _select_kernels(self):
+        """Choose the compiled kernels once for the current parameters: the lean ones
+        (:mod:`flight_sim.fixed_wing_lean`) when they compute exactly what the full ones do (no
+        acceleration derivatives, extension terms, thrust table, speed factor or inclination, calm
+        air mass), the full ones otherwise."""
+        if self._lean_static and not self._gust_rates.any():
+            self._step_kernel, self._run_kernel = sd_step_lean, sd_rk4_run_lean
+            self._rhs_kernel = sd_rhs_lean_into
+        else:
+            self._step_kernel, self._run_kernel = sd_step_full, sd_rk4_run
+            self._rhs_kernel = sd_rhs_full_into
 
     def _check_alpha_dot_bracket(self):
         """Refuse a model whose α̇ bracket 1 − Z_ẇ/m could approach 0 (module docstring)."""
@@ -488,6 +510,7 @@ class FixedWingPlant:
         self._gust_rates[:] = rates
         if self._fast:
             self._params[0][O_CST + C_PG : O_CST + C_RG + 1] = rates
+            self._select_kernels()
         if self._table is not None:
             fixed_wing_table.set_gust_rates(self._table, self._gust_rates)
 
@@ -525,7 +548,9 @@ class FixedWingPlant:
         single compiled call for the stability-derivative model, the Python RK4 otherwise.
         """
         if self._fast:
-            return sd_rk4_step(t, x, u, self._params, dt, self._work)
+            # the step entry returns nothing (fixed_wing_lean docstring: cheaper to call)
+            self._step_kernel(t, x, u, self._params, dt)
+            return x
         if self._table is not None:
             fixed_wing_table.tab_rk4_step(t, x, u, self._table, dt, self._table_work)
             return x
@@ -537,7 +562,7 @@ class FixedWingPlant:
         """``n_steps`` RK4 steps with constant ``u`` (compiled loop for the stability-derivative
         model)."""
         if self._fast:
-            return sd_rk4_run(t0, x, u, self._params, dt, int(n_steps), self._work)
+            return self._run_kernel(t0, x, u, self._params, dt, int(n_steps), self._work)
         if self._table is not None:
             return fixed_wing_table.tab_rk4_run(
                 t0, x, u, self._table, dt, int(n_steps), self._table_work
@@ -553,7 +578,8 @@ class FixedWingPlant:
         """Write ẋ (13,) into ``out`` for state ``x`` (13,) and deflections ``u`` (4,); returns
         ``out``."""
         if self._fast:
-            return sd_plant_rhs(t, x, u, self._params, out)
+            self._rhs_kernel(t, x, u, self._params, out)  # returns nothing: cheaper to call
+            return out
         if self._table is not None:
             return fixed_wing_table.tab_plant_rhs(t, x, u, self._table, out)
         return self._rhs_generic(x, u, out)
