@@ -17,6 +17,16 @@ has gone, and it stayed "timed out" for the rest of the run while ~65 answers/s 
 stale (issue 18).  Answers older than the frame it timed out on may be samples that were under way
 before it stalled and do not count.  Each rejoin is kept in :attr:`LockstepBarrier.rejoined` for
 the caller to report.
+
+Deferring
+---------
+An answer may name the participant's next due frame (:data:`NEXT_DUE_ENTRY`, the stamp [ns] of
+that frame): the due frames before it are not awaited.  ``fly`` uses it: it records every frame
+but has to hold the simulator only where a setpoint changes and every few frames (backpressure),
+and a participant answering every frame was one more process woken, one more answer and one more
+hop on the critical path of every frame (b747_bank_turn: flight 8.0 s of wall time for 4,101
+frames on the quiet 2-core machine; bench_fly figures in docs/scenarios.md).  A deferral lasts
+until the named frame, an answer without the entry, or a reset.
 """
 
 from __future__ import annotations
@@ -30,6 +40,11 @@ from flight_sim.simtime import NS_PER_S
 
 #: Pacing modes: ``lockstep`` advances when every due participant answered; ``realtime`` on
 #: wall-clock deadlines.
+
+#: The one JointState entry (name) of a lockstep answer that is no plant channel: its ``position``
+#: is the stamp [ns] of the next frame the participant will answer (module docstring,
+#: "Deferring").  The stamp is a whole number of ns, exact in a float64 below 2**53 ns (104 days).
+NEXT_DUE_ENTRY = "lockstep.next_due_ns"
 
 
 @dataclass(frozen=True)
@@ -114,6 +129,8 @@ class LockstepBarrier:
         self._timed_out_at_ns: dict[str, int] = {}
         #: (name, stamp of the answer that rejoined it [ns]) since the caller last cleared it
         self.rejoined: list[tuple[str, int]] = []
+        # name -> stamp [ns] before which its due frames are not awaited ("Deferring")
+        self._next_due_ns: dict[str, int] = {}
         self.protocol_errors: dict[str, int] = {}
         self.frame_open_wall_s = 0.0
 
@@ -128,17 +145,25 @@ class LockstepBarrier:
         self._waiting = {
             p.name
             for p in self.participants
-            if self.frame_index % p.every_frames == 0 and p.name not in self.timed_out
+            if self.frame_index % p.every_frames == 0
+            and p.name not in self.timed_out
+            and self.stamp_ns >= self._next_due_ns.get(p.name, 0)
         }
 
     def due(self, name: str) -> bool:
         """True if ``name`` is expected to answer the current frame (live or timed out)."""
         p = self._by_name.get(name)
-        return p is not None and self.frame_index % p.every_frames == 0
+        return (
+            p is not None
+            and self.frame_index % p.every_frames == 0
+            and self.stamp_ns >= self._next_due_ns.get(name, 0)
+        )
 
-    def answer(self, name: str, stamp_ns: int) -> str:
+    def answer(self, name: str, stamp_ns: int, next_due_ns: int | None = None) -> str:
         """Record an answer; returns ACCEPTED, STALE or FUTURE (non-participants: always
-        ACCEPTED)."""
+        ACCEPTED).  ``next_due_ns``: the stamp [ns] of the next frame ``name`` will answer (module
+        docstring, "Deferring"); taken from an accepted answer of a participant only, and None
+        ends a deferral."""
         if stamp_ns > self.stamp_ns:
             self.protocol_errors[name] = self.protocol_errors.get(name, 0) + 1
             return FUTURE
@@ -149,6 +174,11 @@ class LockstepBarrier:
                     self._waiting.add(name)  # awaited from this frame on again
             return STALE
         self._waiting.discard(name)
+        if name in self._by_name:
+            if next_due_ns is not None and next_due_ns > stamp_ns:
+                self._next_due_ns[name] = int(next_due_ns)
+            else:
+                self._next_due_ns.pop(name, None)
         if name in self.timed_out:
             self._rejoin(name, stamp_ns)
         return ACCEPTED

@@ -65,7 +65,7 @@ from flight_sim.commands import (
     RejectionCounts,
 )
 from flight_sim.limits import ChannelLimits, unbounded_limits
-from flight_sim.lockstep import LockstepBarrier, Participant
+from flight_sim.lockstep import NEXT_DUE_ENTRY, LockstepBarrier, Participant
 from flight_sim.plant import Plant
 from flight_sim.simtime import NS_PER_S, ns_from_s
 from flight_sim.simulator_declarations import SIMULATOR
@@ -230,6 +230,10 @@ class Simulation:
             Name of the answering controller (JointState ``header.frame_id`` on the ROS side).
         names : sequence of str
             Channel names, any subset of the plant inputs (may be empty: a pure lockstep answer).
+            A lockstep participant may add :data:`flight_sim.lockstep.NEXT_DUE_ENTRY`, whose value
+            is the stamp [ns] of the next frame it will answer (frames before it do not wait for
+            it; :mod:`flight_sim.lockstep`, "Deferring"); from anyone else it is an unknown
+            channel.
         values : sequence of float
             One value per name, unit of the channel.
         stamp_ns : int
@@ -248,6 +252,17 @@ class Simulation:
         values = list(values)
         if len(names) != len(values):
             return self.reject(source, UNKNOWN_CHANNEL)
+        next_due_ns = None
+        if NEXT_DUE_ENTRY in names:
+            if not self.barrier.is_participant(source):
+                return self.reject(source, UNKNOWN_CHANNEL)
+            if names.count(NEXT_DUE_ENTRY) > 1:
+                return self.reject(source, DUPLICATE_CHANNEL)
+            j = names.index(NEXT_DUE_ENTRY)
+            if not math.isfinite(values[j]):
+                return self.reject(source, NOT_FINITE)
+            next_due_ns = int(values[j])
+            del names[j], values[j]
         idx = []
         for name, value in zip(names, values, strict=True):
             i = self._index.get(name)
@@ -268,7 +283,7 @@ class Simulation:
                     self.barrier.answer(source, stamp_ns)  # a timed-out participant rejoins
                 return self.reject(source, STALE)
             if self.barrier.is_participant(source):
-                self.barrier.answer(source, stamp_ns)
+                self.barrier.answer(source, stamp_ns, next_due_ns)
         else:
             for i in idx:
                 if stamp_ns < self.channels[i].stamp_ns:

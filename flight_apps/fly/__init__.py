@@ -9,7 +9,9 @@ or the scenario's own command for a user's controller) and, with logging, the ``
 MCAP bag under ``--log-dir``; in lockstep with ``deterministic: true`` and the topics of
 :func:`~flight_apps.fly.processes.recorded_topics`, so that two runs give byte-identical bags,
 docs/bags.md).  Parameters go through a params file per
-process; every node but the simulator gets ``use_sim_time: true``.  Children are started before
+process; the recorder and a user's own controller command get ``use_sim_time: true``, this
+package's controllers do not (their time base is the stamp of ``aero/state``, and a ``/clock``
+subscription each cost the simulator one delivery per frame).  Children are started before
 this process starts ROS (no DDS threads are running at ``fork``), each in its own session, with
 ``PR_SET_PDEATHSIG = SIGTERM`` so that they end even if the launcher is SIGKILLed; this package's
 own nodes are forked with their modules imported once (:mod:`~flight_apps.fly.forked`), a user's
@@ -20,9 +22,14 @@ Lockstep (the simulator node's protocol, docs/topics.md)
 --------------------------------------------------------
 The launcher is itself a lockstep participant named ``fly``: for frame k it waits for
 ``aero/state`` stamped t_k (one message with the state, the air data, the Euler angles and the
-applied commands; read from its serialized bytes, :mod:`~flight_apps.fly.recorder`), records the
-sample and answers on ``actuator_cmd`` with an empty JointState stamped t_k (``frame_id = fly``).
-When a setpoint changes at t_{k+1}, the answer waits: first until every due controller has
+applied commands; read from its serialized bytes, :mod:`~flight_apps.fly.recorder`) and records
+the sample.  It answers on ``actuator_cmd`` (a JointState stamped t_k, ``frame_id = fly``) only the
+frames where it must hold the simulator: the frame before each setpoint change and every
+``ANSWER_EVERY_FRAMES`` (8) frames; each answer names the next frame it will answer
+(:data:`flight_sim.lockstep.NEXT_DUE_ENTRY`), and the simulator does not wait for it before
+(:mod:`flight_sim.lockstep`, "Deferring").  Answering every frame put a fifth process and a fifth
+answer on the critical path of every frame (docs/scenarios.md, "Wall time of a run").
+When a setpoint changes at t_{k+1}, the answer to frame k waits: first until every due controller has
 answered frame k (the launcher listens to ``actuator_cmd``), so that no controller computes
 frame k with the new value; then the new setpoints are published and the launcher waits until
 every subscriber has acknowledged them (reliable QoS, ``wait_for_all_acked``); then it answers.

@@ -4,10 +4,14 @@ Size: one class, because answers, readiness, supervision and the hot-path loop s
 state (frames answered, answers seen, what is still awaited); the recording, the setpoints, the
 progress line and the processes are modules of their own.
 
-For frame k it waits for ``aero/state`` stamped t_k (:class:`SampleRecorder`), then answers on
-``actuator_cmd`` with an empty JointState stamped t_k (``frame_id = fly``); when a setpoint
-changes at t_{k+1} the answer first waits for every due controller's answer to frame k and for
-the acknowledgement of the new setpoints (:class:`SetpointPublisher`).  Frame 0 is answered only
+For frame k it waits for ``aero/state`` stamped t_k (:class:`SampleRecorder`) and records it.  It
+answers only the frames where it must hold the simulator, on ``actuator_cmd`` with a JointState
+stamped t_k (``frame_id = fly``) whose one entry names the next frame it will answer
+(:data:`flight_sim.lockstep.NEXT_DUE_ENTRY`; the simulator does not wait for it before): the
+frame before each setpoint change and every :data:`ANSWER_EVERY_FRAMES` frames (it must not fall
+further behind than the state writers' history).  When a setpoint changes at t_{k+1} the answer
+first waits for every due controller's answer to frame k and for the acknowledgement of the new
+setpoints (:class:`SetpointPublisher`).  Frame 0 is answered only
 once every awaited node, setpoint subscriber and (with logging) the recorder's subscriptions are
 matched.  In real-time mode it only listens and publishes the setpoints of the latest state.
 """
@@ -31,6 +35,7 @@ from flight_apps.fly.recorder import SampleRecorder
 from flight_apps.fly.setpoints import ACK_TIMEOUT_S, SetpointPublisher
 from flight_apps.fly.status import EXIT_INTERRUPTED, EXIT_NODE, EXIT_OK
 from flight_ros import cdr_joint_state as cdr
+from flight_sim.lockstep import NEXT_DUE_ENTRY
 from flight_sim.nodes import recorder_progress
 
 #: Wall time between "the recorder's own count says every publisher matched" and the first
@@ -42,6 +47,12 @@ RECORDER_SETTLE_S = 0.5
 #: acknowledged by every subscriber, the recorder among them
 #: (:meth:`LockstepParticipant._send_answer`).
 RECORDER_PACE_FRAMES = 8
+#: The launcher answers at least every this many frames, whether a setpoint changes or not: it
+#: records every frame and must not fall further behind the simulator than the state writers keep
+#: (KEEP_LAST 20, flight_sim.nodes.simulator_frames.STATE_QOS), and with logging these are the
+#: answers that wait for the recorder.  Answering every frame made it one more process woken and
+#: one more answer on the critical path of each frame (flight_sim.lockstep, "Deferring").
+ANSWER_EVERY_FRAMES = RECORDER_PACE_FRAMES
 #: Longest such wait [s] (a recorder that died is seen by the process poll).
 RECORDER_PACE_TIMEOUT_S = 2.0
 #: Longest wait, at the end of a lockstep run with logging, for the recorder to report every frame
@@ -110,6 +121,7 @@ class LockstepParticipant:
         self.pace_timeout = Duration(seconds=RECORDER_PACE_TIMEOUT_S)
         self.answers = {}  # t_ns -> participants that answered that frame
         self.answered_ns = -1  # last frame the launcher answered
+        self.next_due_ns = 0  # the frame it answers next (named in its last answer)
         self.pending_ns = None  # frame whose answer waits for the controllers' answers
         self.pending_since = 0.0
         self.pending_missing = set()
@@ -139,12 +151,12 @@ class LockstepParticipant:
         # the hot path (:meth:`_spin`): serialized messages on a wait set of their own; answers
         # first, so that a controller's answer to frame k is known when frame k+1's state is read
         self.fast_subs = []
+        self.cmd_sub = None
         if self.lockstep:
-            self.fast_subs.append(
-                n.create_subscription(
-                    JointState, "actuator_cmd", self._on_cmd, state_qos, raw=True
-                )
+            self.cmd_sub = n.create_subscription(
+                JointState, "actuator_cmd", self._on_cmd, state_qos, raw=True
             )
+            self.fast_subs.append(self.cmd_sub)
         self.fast_subs.append(
             n.create_subscription(
                 JointState, "aero/state", self.recorder.on_state, state_qos, raw=True
@@ -161,6 +173,8 @@ class LockstepParticipant:
         self.pub_cmd = n.create_publisher(JointState, "actuator_cmd", state_qos)
         answer = JointState()
         answer.header.frame_id = "fly"
+        answer.name = [NEXT_DUE_ENTRY]
+        answer.position = [0.0]
         self.answer_template = cdr.Template(answer)
         self.setpoints = SetpointPublisher(n, self.sc.setpoints, self.lockstep, self.err)
         self.ack_timeout = Duration(seconds=ACK_TIMEOUT_S)
@@ -229,6 +243,8 @@ class LockstepParticipant:
         if t_ns <= self.answered_ns:
             self._send_answer(t_ns)  # frame re-offered by the simulator: answer again
             return
+        if t_ns < self.next_due_ns:
+            return  # recorded; the simulator does not wait for this frame's answer
         changes = self.setpoints.changes(t_ns + self.frame_ns)
         if changes and not force:
             missing = self._due(t_ns) - self.answers.get(t_ns, set())
@@ -243,9 +259,21 @@ class LockstepParticipant:
         self.pending_ns = None
         self.setpoints.publish(t_ns + self.frame_ns, changes)
         self.answered_ns = t_ns
+        self.next_due_ns = self._next_due_ns(t_ns)
         for old in [t for t in self.answers if t < t_ns]:
             del self.answers[old]
         self._send_answer(t_ns)
+
+    def _next_due_ns(self, t_ns):
+        """The next frame to answer after frame ``t_ns`` (whose setpoints were just published):
+        the frame before the next setpoint change, or the next multiple of
+        :data:`ANSWER_EVERY_FRAMES` if that comes first [ns]."""
+        k = t_ns // self.frame_ns
+        grid = (k // ANSWER_EVERY_FRAMES + 1) * ANSWER_EVERY_FRAMES
+        for m in range(k + 2, grid + 1):
+            if self.setpoints.changes(m * self.frame_ns):
+                return (m - 1) * self.frame_ns
+        return grid * self.frame_ns
 
     def _send_answer(self, t_ns):
         if (
@@ -262,7 +290,8 @@ class LockstepParticipant:
             self.paced_ns = t_ns
             if not self.pub_cmd.wait_for_all_acked(self.pace_timeout):
                 self.pace_timeouts += 1
-        self.pub_cmd.publish(self.answer_template.serialize(t_ns, ()))
+        next_due = self.next_due_ns if t_ns == self.answered_ns else t_ns + self.frame_ns
+        self.pub_cmd.publish(self.answer_template.serialize(t_ns, (float(next_due),)))
 
     def offsets_by_name(self):
         return self.setpoints.offsets if self.setpoints is not None else None
@@ -387,6 +416,11 @@ class LockstepParticipant:
             while True:
                 wait_set.clear_entities()
                 for sub in self.fast_subs:
+                    if sub is self.cmd_sub and self.pending_ns is None:
+                        # the controllers' answers matter only while an answer of ours waits
+                        # for them (a setpoint change): no wake-up for the other three per frame;
+                        # they wait in the reader's queue (KEEP_LAST 100), the newest kept
+                        continue
                     wait_set.add_subscription(sub.handle)
                 wait_set.wait(max(0, int((next_slow - time.monotonic()) * 1e9)))
                 ready = wait_set.get_ready_entities("subscription")

@@ -129,7 +129,10 @@ def build_processes(scenario, run_dir, bin_dir, log_dir=None, bag_path=None):
         )
     )
     for c in scenario.controllers:
-        params = [("use_sim_time", True)] + list(c.parameters)
+        # this package's controllers run on the stamps of aero/state and need no /clock (one
+        # delivery per frame and controller less for the simulator: flight_control.nodes.
+        # controller_base, "Time base"); a user's command gets sim time as every other node
+        params = [("use_sim_time", not c.executable)] + list(c.parameters)
         if c.executable and c.lockstep_rate_hz > 0 and "rate_hz" not in dict(c.parameters):
             params.append(
                 ("rate_hz", float(c.lockstep_rate_hz))

@@ -31,6 +31,12 @@ A controller node
   simulator's neutral, read from ``actuators`` at the first sample) and keeps answering; engaging
   again starts from the actuator position it had (bumpless transfer).
 
+Time base: the stamps of ``aero/state`` (sim time in every mode); the node's clock drives nothing
+(its one timer, the state watchdog, runs on the steady clock) and stamps only a report made before
+the first sample.  ``use_sim_time`` therefore changes nothing but that, and ``fly`` starts the
+controllers without it: each one's ``/clock`` subscription cost the simulator one more delivery
+per frame (docs/scenarios.md, "Wall time of a run").
+
 With ``wait_for_setpoint`` true the node does not answer until every setpoint topic has delivered a
 value (deterministic lockstep starts when a launcher publishes the setpoints); otherwise a setpoint
 not yet received means "hold the value at engagement".
@@ -255,7 +261,12 @@ class ControllerNode(SetpointInputs, Node):
 
     def _report(self, level, text):
         arr = DiagnosticArray()
-        arr.header.stamp = self.get_clock().now().to_msg()
+        # sim time: the stamp of the last state sample (the node's time base; /clock is not
+        # needed, see the module docstring), the node clock before the first one
+        if self._stamp >= 0:
+            rc.set_stamp(arr.header.stamp, self._stamp)
+        else:
+            arr.header.stamp = self.get_clock().now().to_msg()
         st = DiagnosticStatus(
             level=level,
             name=f"{self.participant}: state",

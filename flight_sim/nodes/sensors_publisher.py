@@ -108,6 +108,9 @@ class SensorPublisher:
                 m = _TYPES[topic]()
                 m.header.frame_id = ENU_FRAME if topic.endswith("/vel") else rc.BASE_FRAME
                 self.msgs[topic] = m
+        self._pubs_by_sensor = tuple(
+            (name, tuple(self.pubs[t] for t in TOPICS[name])) for name in suite.spec.parts
+        )
         self._fill_constants()
 
     def _fill_constants(self):
@@ -144,16 +147,27 @@ class SensorPublisher:
 
     def wanted(self):
         """The sensors with at least one subscribed topic."""
-        return {
-            name
-            for name in self.suite.spec.parts
-            if any(self.pubs[t].get_subscription_count() for t in TOPICS[name])
-        }
+        wanted = set()
+        for name, pubs in self._pubs_by_sensor:
+            for pub in pubs:
+                if pub.get_subscription_count():
+                    wanted.add(name)
+                    break
+        return wanted
 
     def publish(self, t_ns, sim, out):
         """Measure and publish the samples due at frame ``t_ns`` of ``sim`` (flight outputs
-        ``out``) whose topics have subscribers."""
+        ``out``) whose topics have subscribers.
+
+        Nothing is computed while no sensor topic has a subscriber (the truth, its geodetic
+        position and the measurements cost ~10 µs of the simulator's frame, 828f039 -> f867691 in
+        bench_lockstep); the draws depend on seed and sample index only, so the values published
+        stay the same.  The GNSS truth buffer is then not filled either: a GNSS subscriber that
+        joins mid-run gets its first fix one latency after it joined (one whose truth is known).
+        """
         wanted = self.wanted()
+        if not wanted:
+            return
         # the specific force costs a right-hand-side evaluation: only for an IMU sample
         imu_due = "imu" in wanted and any(n == "imu" for n, _ in self.suite.spec.due(t_ns))
         f_frd = sim.specific_force_frd() if imu_due else None
