@@ -29,8 +29,8 @@ frames where it must hold the simulator: the frame before each setpoint change a
 (:data:`flight_sim.lockstep.NEXT_DUE_ENTRY`), and the simulator does not wait for it before
 (:mod:`flight_sim.lockstep`, "Deferring").  Answering every frame put a fifth process and a fifth
 answer on the critical path of every frame (docs/scenarios.md, "Wall time of a run").
-When a setpoint changes at t_{k+1}, the answer to frame k waits: first until every due controller has
-answered frame k (the launcher listens to ``actuator_cmd``), so that no controller computes
+When a setpoint changes at t_{k+1}, the answer to frame k waits: first until every due controller
+has answered frame k (the launcher listens to ``actuator_cmd``), so that no controller computes
 frame k with the new value; then the new setpoints are published and the launcher waits until
 every subscriber has acknowledged them (reliable QoS, ``wait_for_all_acked``); then it answers.
 The simulator therefore cannot publish the state t_{k+1} before the setpoints for t_{k+1} sit in
