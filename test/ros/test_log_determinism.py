@@ -313,6 +313,7 @@ def _fly_bag(scenario_path, log_dir, env):
 
 
 def test_two_lockstep_runs_give_identical_bags(ros_env, tmp_path):
+    from flight_apps.fly.participant import ANSWER_EVERY_FRAMES
     from flight_apps.fly.processes import SIMULATOR_TOPICS
 
     path, doc = _scenario(tmp_path, "missile_short", 2.0)
@@ -331,10 +332,15 @@ def test_two_lockstep_runs_give_identical_bags(ros_env, tmp_path):
     # the missile has no rotors and no engine state
     sim_topics = [t for t in SIMULATOR_TOPICS if t not in ("/rotors", "/engine")]
     expected = {t: frames for t in sim_topics}
-    expected["/actuator_cmd"] = 2 * frames  # pitch_hold and the launcher answer every frame
+    # pitch_hold answers every frame; the launcher every ANSWER_EVERY_FRAMES frames and the frame
+    # before the step (flight_apps.fly.participant), each answer once (deterministic mode drops
+    # the re-offers of frame 0)
+    launcher = {k for k in range(frames) if k % ANSWER_EVERY_FRAMES == 0} | {49}  # step at 0.50 s
+    expected["/actuator_cmd"] = frames + len(launcher)
     expected["/setpoint/pitch"] = 2  # hold value at t = 0, the step (sent in frame 0.49 s)
     assert counts == expected
-    assert sorted(rb) == sorted(mc) and len(mc) == frames * (len(sim_topics) + 2) + 2
+    assert sorted(rb) == sorted(mc)
+    assert len(mc) == frames * (len(sim_topics) + 1) + len(launcher) + 2
     assert min(t for _, t in mc) == 0 and max(t for _, t in mc) == int(DURATION_S * 1e9)
 
     # negative control: another setpoint gives other bytes
