@@ -77,7 +77,12 @@ def test_example_bag_is_a_clean_scenario_recording(bag):
         pytest.skip(NO_BAGS)
     f = facts(bag)
     assert problems(f, FRAME_NS) == []
-    assert set(f.senders) >= {"fly"} and len(set(f.senders.values())) == 1, f.senders
+    # every controller answers every frame; fly the frames it is due for, at least every 8th
+    # (flight_apps.fly.participant.ANSWER_EVERY_FRAMES; bags made before that: every frame)
+    controllers = {s: n for s, n in f.senders.items() if s != "fly"}
+    assert "fly" in f.senders and controllers and len(set(controllers.values())) == 1, f.senders
+    frames = next(iter(controllers.values()))
+    assert frames / 8 <= f.senders["fly"] <= frames, f.senders
 
 
 @pytest.mark.parametrize("bag", EXAMPLES or [None], ids=[p.name for p in EXAMPLES] or ["none"])
