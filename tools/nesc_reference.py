@@ -11,7 +11,10 @@ Kept: every 5 s from 0 to 30 s, the columns that every participant prints (the E
 velocity in local NED, geodetic height, latitude, longitude) and the attitude and body rates
 where printed (empty otherwise); units as in the source (ft, ft/s, deg, deg/s).  Case 11 (the
 trimmed subsonic F-16 across the Earth, 180 s; sims 02, 04, 05): every 20 s from 0 to 180 s, the
-same columns (docs/nesc_check_cases.md says why the other F-16 cases are not kept).
+same columns.  The F-16 cases flown with the NESC F-16's DAVE-ML model and control laws (12: every
+10 s of 0-180 s; 13.1, 13.2: every 1 s of 0-20 s; 13.3: every 2 s of 0-30 s; 13.4: every 4 s of
+0-60 s; 15, 16: every 10 s of 0-180 s; sims 02, 04, 05): test/data/nesc_atmos_12_16.csv (sim 05
+prints single-precision times, hence the 1e-4 s match there).
 
     python tools/nesc_reference.py /work/.mirror/nasa+simupy-flight/repo 70754e6
 """
@@ -45,6 +48,17 @@ OUTPUTS = (
     (("11",), tuple(20.0 * k for k in range(10)), OUT.with_name("nesc_atmos_11.csv"), "11",
      "every 20 s"),
 )  # fmt: skip
+#: the DAVE-ML F-16 cases: case -> sample times [s] (one file)
+F16_DAVEML_TIMES = {
+    "12": tuple(10.0 * k for k in range(19)),
+    "13p1": tuple(float(k) for k in range(21)),
+    "13p2": tuple(float(k) for k in range(21)),
+    "13p3": tuple(2.0 * k for k in range(16)),
+    "13p4": tuple(4.0 * k for k in range(16)),
+    "15": tuple(10.0 * k for k in range(19)),
+    "16": tuple(10.0 * k for k in range(19)),
+}
+OUT_F16 = OUT.with_name("nesc_atmos_12_16.csv")
 
 
 def git(repo, *args):
@@ -56,9 +70,12 @@ def git(repo, *args):
 def main(repo, commit):
     for cases, times, out, label, every in OUTPUTS:
         write(repo, commit, cases, times, out, label, every)
+    write(repo, commit, tuple(F16_DAVEML_TIMES), F16_DAVEML_TIMES, OUT_F16, "12-16",
+          "(times per case in tools/nesc_reference.py)", 1e-4)  # fmt: skip
 
 
-def write(repo, commit, cases, times, out, label, every):
+def write(repo, commit, cases, times, out, label, every, match_s=1e-6):
+    """Write the rows of ``cases`` at ``times`` (a tuple, or a dict case -> tuple) to ``out``."""
     names = [
         p
         for p in git(repo, "ls-tree", "-r", "--name-only", commit, DIR).split()
@@ -81,10 +98,12 @@ def write(repo, commit, cases, times, out, label, every):
             if not rec:
                 continue
             t = float(rec[index["time"]])
-            if not any(abs(t - ts) < 1e-6 for ts in times):
+            wanted = times[case] if isinstance(times, dict) else times
+            hit = [ts for ts in wanted if abs(t - ts) < match_s]
+            if not hit:
                 continue
             rows.append(
-                [case, sim, f"{round(t, 6):g}"]
+                [case, sim, f"{round(hit[0], 6):g}"]
                 + [rec[index[c]].strip() if c in index else "" for c in COLUMNS]
             )
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -1,0 +1,207 @@
+"""The NESC F-16's own control laws, read from DAVE-ML, and the offline loop that flies them.
+
+``F16_control.dml`` (check cases 11, 13.1-13.4) and ``F16_gnc.dml`` (15, 16) are the stability
+augmentation system and autopilot of the NESC check cases (NASA/TM-2015-218675, Appendix B; the
+files in ``config/models/nesc_f16/``): an LQR about the design point of case 11 on
+(ΔV_eq, Δα, q, Δθ) -> (stick, throttle) and (Δφ, β, p, r) -> (stick, pedal), an altitude hold
+(θ_cmd = θ_trim − 0.05 Δh, limited to ±5°), a heading / track hold (φ_cmd = −10 χ_err limited to
+±30°, χ_cmd = χ_base − 0.01 y_offset limited to ±30°) and, in ``F16_gnc.dml``, the guidance that
+circles the north pole or a point on the equator at the date line.  They are stateless: each call
+evaluates the file (:mod:`flight_sim.aero.daveml`) at the feedback of that instant.
+
+:func:`fly` integrates a round-Earth plant (:class:`flight_sim.round_earth_plant.RoundEarthPlant`)
+by classical RK4 with the control law evaluated at every stage (the controller is algebraic in
+the participants' simulations and in simupy-flight's ``nesc_case13p*.py``), together with the
+lateral offset of case 13, ẏ = V_g sin(χ_g − χ_base) (simupy-flight ``nesc_case11.py``,
+``latOffsetStateEquation``: the ground-speed magnitude and course over ground).
+
+Feedback, as the files name it (units theirs): altitude above sea level (geodetic height) [ft],
+equivalent airspeed V_T √(ρ/ρ₀) [kt], α, β, φ, θ, ψ [deg], the body rates relative to the local
+NED frame p, q, r [rad/s] (simupy-flight's ``p_B, q_B, r_B``); for ``F16_gnc.dml`` also geodetic
+latitude and longitude [deg].  Outputs δe, δa, δr [deg] and PWR [%] become the plant's inputs
+(rad, rad, rad, throttle = PWR / 100).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from flight_sim import frames, rigid_body
+from flight_sim.aero import daveml
+from flight_sim.aero.nesc_f16 import FT_M, model_file
+from flight_sim.round_earth_plant import RoundEarthPlant
+
+_F64 = npt.NDArray[np.float64]
+KT_MPS = 1852.0 / 3600.0
+#: the feedback each file reads, in the order of :class:`Feedback`'s ``values``
+FEEDBACK = ("altMsl", "Vequiv", "alpha", "beta", "phi", "theta", "psi", "pb", "qb", "rb")
+OUTPUTS = ("el", "ail", "rdr", "PWR")
+
+
+@dataclass(frozen=True)
+class Feedback:
+    """One instant's feedback in the files' units (module docstring)."""
+
+    alt_ft: float
+    keas_kt: float
+    alpha_deg: float
+    beta_deg: float
+    phi_deg: float
+    theta_deg: float
+    psi_deg: float
+    p_radps: float
+    q_radps: float
+    r_radps: float
+    lat_deg: float
+    lon_deg: float
+    v_north_mps: float
+    v_east_mps: float
+
+
+class NescF16ControlLaw:
+    """``F16_control.dml`` (``gnc=False``) or ``F16_gnc.dml`` (``gnc=True``) as a controller.
+
+    Parameters
+    ----------
+    throttle_trim, long_stick_trim : the trim's throttle [-] and longitudinal stick [-]
+        (:func:`stick_trim`)
+    sas_on, ap_on : stability augmentation, autopilot (the autopilot forces the SAS on)
+    circle_pole : ``F16_gnc.dml`` only: circle the north pole (case 15) or the equator / date-line
+        point (case 16)
+    """
+
+    def __init__(
+        self,
+        throttle_trim: float,
+        long_stick_trim: float,
+        *,
+        sas_on: bool,
+        ap_on: bool,
+        gnc: bool = False,
+        circle_pole: bool = True,
+    ) -> None:
+        self.gnc = gnc
+        self.model = daveml.load(model_file("gnc" if gnc else "control"))
+        fixed = {"throttle": 0.0, "longStk": 0.0, "latStk": 0.0, "pedal": 0.0,
+                 "sasOn": float(sas_on), "apOn": float(ap_on),
+                 "throttleTrim": float(throttle_trim), "longStkTrim": float(long_stick_trim)}  # fmt: skip
+        if gnc:
+            fixed["circlePoleSW"] = float(circle_pole)
+            commands: tuple[str, ...] = ("keasCmd", "altCmd", "ownshipN_deg", "ownshipE_deg")
+        else:
+            commands = ("keasCmd", "altCmd", "latOffset", "baseChiCmd")
+        self._fixed = tuple(fixed.values())
+        self._eval = self.model.evaluator((*fixed, *commands, *FEEDBACK), OUTPUTS)
+
+    def __call__(self, fb: Feedback, commands: Sequence[float]) -> _F64:
+        """Plant inputs (δe, δa, δr [rad], throttle [-]) for feedback ``fb`` and the commands:
+        ``F16_control``: (KEAS [kt], altitude [ft], lateral offset [ft, + right], base course
+        [deg]); ``F16_gnc``: (KEAS [kt], altitude [ft])."""
+        extra = (fb.lat_deg, fb.lon_deg) if self.gnc else ()
+        el, ail, rdr, pwr = self._eval(
+            [*self._fixed, *commands, *extra, fb.alt_ft, fb.keas_kt, fb.alpha_deg, fb.beta_deg,
+             fb.phi_deg, fb.theta_deg, fb.psi_deg, fb.p_radps, fb.q_radps, fb.r_radps]
+        )  # fmt: skip
+        return np.array([math.radians(el), math.radians(ail), math.radians(rdr), pwr / 100.0])
+
+
+def stick_trim(elevator_rad: float, throttle: float) -> tuple[float, float]:
+    """(throttleTrim, longStkTrim) of a trim with elevator δe [rad] and throttle [-]: the files'
+    gearing δe = −25° × stick, PWR = 100 × throttle."""
+    return float(throttle), -math.degrees(elevator_rad) / 25.0
+
+
+def feedback(plant: RoundEarthPlant, t: float, x: _F64, rho0_kgpm3: float) -> Feedback:
+    """The control laws' feedback at state ``x`` of ``plant`` (still air)."""
+    out = plant.flight_outputs(t, x)
+    lat, lon, h = plant.geodetic(x)
+    q = x[rigid_body.QUAT]
+    c_frd_ned = frames.dcm_frd_from_ned(q / np.linalg.norm(q))
+    v_ned = c_frd_ned.T @ x[rigid_body.VEL_FRD]
+    el = plant.ellipsoid
+    w = plant.omega_radps
+    frame_rate_ned = np.array(
+        [
+            w * math.cos(lat) + v_ned[1] / (el.prime_vertical_radius_m(lat) + h),
+            -v_ned[0] / (el.meridian_radius_m(lat) + h),
+            -w * math.sin(lat) - v_ned[1] * math.tan(lat) / (el.prime_vertical_radius_m(lat) + h),
+        ]
+    )
+    p, qr, r = x[rigid_body.OMEGA_FRD] - c_frd_ned @ frame_rate_ned
+    rho = plant.atmosphere(h)[0]
+    return Feedback(
+        h / FT_M,
+        out.airspeed_mps * math.sqrt(rho / rho0_kgpm3) / KT_MPS,
+        math.degrees(out.alpha_rad),
+        math.degrees(out.beta_rad),
+        math.degrees(out.phi_rad),
+        math.degrees(out.theta_rad),
+        math.degrees(out.psi_rad),
+        float(p),
+        float(qr),
+        float(r),
+        math.degrees(lat),
+        math.degrees(lon),
+        float(v_ned[0]),
+        float(v_ned[1]),
+    )
+
+
+#: commands(t, y_offset_ft) -> the law's commands (NescF16ControlLaw.__call__)
+Commands = Callable[[float, float], Sequence[float]]
+
+
+def fly(
+    plant: RoundEarthPlant,
+    x0: _F64,
+    law: NescF16ControlLaw,
+    commands: Commands,
+    base_course_deg: Callable[[float], float],
+    t_end_s: float,
+    dt_s: float,
+    record: Callable[[float, _F64], None],
+    record_every: int,
+) -> _F64:
+    """Fly ``plant`` from ``x0`` for ``t_end_s`` [s] by RK4 at ``dt_s`` [s] under ``law``.
+
+    ``commands(t, y_ft)`` gives the law's commands from the time and the integrated lateral offset
+    y [ft] (ẏ = V_g sin(χ_g − χ_base), χ_base = ``base_course_deg(t)``); ``record(t, x)`` is
+    called at t = 0 and every ``record_every`` steps.  Returns the final state.
+    """
+    rho0 = plant.atmosphere(0.0)[0]
+    n = plant.N_STATES
+    xdot = np.empty(n)
+
+    def deriv(t: float, xs: _F64, y_m: float) -> tuple[_F64, float]:
+        fb = feedback(plant, t, xs, rho0)
+        u = law(fb, commands(t, y_m / FT_M))
+        out = plant.rhs(t, xs, u, np.empty(n))
+        vg = math.hypot(fb.v_north_mps, fb.v_east_mps)
+        chi = math.atan2(fb.v_east_mps, fb.v_north_mps)
+        return out, vg * math.sin(chi - math.radians(base_course_deg(t)))
+
+    x = np.array(x0, dtype=float)
+    y = 0.0
+    steps = int(round(t_end_s / dt_s))
+    record(0.0, x)
+    for k in range(steps):
+        t = k * dt_s
+        k1, l1 = deriv(t, x, y)
+        xs = x + 0.5 * dt_s * k1
+        k2, l2 = deriv(t + 0.5 * dt_s, xs, y + 0.5 * dt_s * l1)
+        xs = x + 0.5 * dt_s * k2
+        k3, l3 = deriv(t + 0.5 * dt_s, xs, y + 0.5 * dt_s * l2)
+        xs = x + dt_s * k3
+        k4, l4 = deriv(t + dt_s, xs, y + dt_s * l3)
+        xdot[:] = (k1 + 2.0 * k2 + 2.0 * k3 + k4) / 6.0
+        x += dt_s * xdot
+        y += dt_s * (l1 + 2.0 * l2 + 2.0 * l3 + l4) / 6.0
+        plant.post_step(x)
+        if (k + 1) % record_every == 0:
+            record((k + 1) * dt_s, x)
+    return x
