@@ -16,9 +16,14 @@ lateral offset of case 13, ẏ = V_g sin(χ_g − χ_base) (simupy-flight ``nesc
 ``latOffsetStateEquation``: the ground-speed magnitude and course over ground).
 
 Feedback, as the files name it (units theirs): altitude above sea level (geodetic height) [ft],
-equivalent airspeed V_T √(ρ/ρ₀) [kt], α, β, φ, θ, ψ [deg], the body rates relative to the local
-NED frame p, q, r [rad/s] (simupy-flight's ``p_B, q_B, r_B``); for ``F16_gnc.dml`` also geodetic
-latitude and longitude [deg].  Outputs δe, δa, δr [deg] and PWR [%] become the plant's inputs
+equivalent airspeed V_T √(ρ/ρ₀) [kt], α, β, φ, θ, ψ [deg], the inertial body rates p, q, r
+[rad/s] (what a gyro measures); for ``F16_gnc.dml`` also geodetic latitude and longitude [deg].
+The rates are the inertial ones because the participants' case 15 says so: near the pole the
+local NED frame turns at 1.8°/s about the vertical (the transport rate v_E tan φ / (N + h)), and
+with the rates relative to it (simupy-flight's ``p_B, q_B, r_B``) the SAS's pitch-rate gain turns
+that into 0.035° less pitch and the aircraft leaves the 30° bank limit 10 s before sims 02, 04
+and 05; with the inertial (or the Earth-relative) rates it stays inside their spread.  Elsewhere
+the difference is below their spread (case 13.1: 5e-4° of roll).  Outputs δe, δa, δr [deg] and PWR [%] become the plant's inputs
 (rad, rad, rad, throttle = PWR / 100).
 """
 
@@ -86,6 +91,7 @@ class NescF16ControlLaw:
         circle_pole: bool = True,
     ) -> None:
         self.gnc = gnc
+        self.sas_on, self.ap_on, self.circle_pole = sas_on, ap_on, circle_pole
         self.model = daveml.load(model_file("gnc" if gnc else "control"))
         fixed = {"throttle": 0.0, "longStk": 0.0, "latStk": 0.0, "pedal": 0.0,
                  "sasOn": float(sas_on), "apOn": float(ap_on),
@@ -116,6 +122,28 @@ def stick_trim(elevator_rad: float, throttle: float) -> tuple[float, float]:
     return float(throttle), -math.degrees(elevator_rad) / 25.0
 
 
+def engaged_trim(
+    law: NescF16ControlLaw, fb: Feedback, commands: Sequence[float], elevator_rad: float,
+    throttle: float,
+) -> tuple[float, float]:
+    """(throttleTrim, longStkTrim) with which ``law`` (its SAS and autopilot as configured)
+    puts out the trim's elevator δe [rad] and throttle at the trim's feedback ``fb`` and
+    ``commands``: the bare-airframe trim (:func:`stick_trim`) less what the LQR adds there.
+
+    The SAS acts on the offsets from its design point (case 11's α = θ = 2.6538°), which a trim
+    elsewhere (θ = 2.6389° in case 13) does not meet; with the bare trim's stick the SAS would
+    pitch the aircraft up by 0.013° in the first second, which sim 05 does not do (θ holds to
+    8e-5° until the step at 5 s).  Exact while no limit is reached: stick and throttle enter the
+    law's sums linearly.
+    """  # fmt: skip
+    thr0, stk0 = stick_trim(elevator_rad, throttle)
+    probe = NescF16ControlLaw(thr0, stk0, sas_on=law.sas_on, ap_on=law.ap_on, gnc=law.gnc,
+                              circle_pole=law.circle_pole)  # fmt: skip
+    u = probe(fb, commands)
+    # δe = −25 (stk + LQR_e) [deg], throttle = thr + LQR_t
+    return 2.0 * thr0 - float(u[3]), 2.0 * stk0 + math.degrees(float(u[0])) / 25.0
+
+
 def feedback(plant: RoundEarthPlant, t: float, x: _F64, rho0_kgpm3: float) -> Feedback:
     """The control laws' feedback at state ``x`` of ``plant`` (still air)."""
     out = plant.flight_outputs(t, x)
@@ -123,16 +151,7 @@ def feedback(plant: RoundEarthPlant, t: float, x: _F64, rho0_kgpm3: float) -> Fe
     q = x[rigid_body.QUAT]
     c_frd_ned = frames.dcm_frd_from_ned(q / np.linalg.norm(q))
     v_ned = c_frd_ned.T @ x[rigid_body.VEL_FRD]
-    el = plant.ellipsoid
-    w = plant.omega_radps
-    frame_rate_ned = np.array(
-        [
-            w * math.cos(lat) + v_ned[1] / (el.prime_vertical_radius_m(lat) + h),
-            -v_ned[0] / (el.meridian_radius_m(lat) + h),
-            -w * math.sin(lat) - v_ned[1] * math.tan(lat) / (el.prime_vertical_radius_m(lat) + h),
-        ]
-    )
-    p, qr, r = x[rigid_body.OMEGA_FRD] - c_frd_ned @ frame_rate_ned
+    p, qr, r = x[rigid_body.OMEGA_FRD]  # inertial (module docstring)
     rho = plant.atmosphere(h)[0]
     return Feedback(
         h / FT_M,
@@ -152,8 +171,8 @@ def feedback(plant: RoundEarthPlant, t: float, x: _F64, rho0_kgpm3: float) -> Fe
     )
 
 
-#: commands(t, y_offset_ft) -> the law's commands (NescF16ControlLaw.__call__)
-Commands = Callable[[float, float], Sequence[float]]
+#: commands(t, feedback, y_offset_ft) -> the law's commands (NescF16ControlLaw.__call__)
+Commands = Callable[[float, Feedback, float], Sequence[float]]
 
 
 def fly(
@@ -166,23 +185,34 @@ def fly(
     dt_s: float,
     record: Callable[[float, _F64], None],
     record_every: int,
+    offset_from_s: float = 0.0,
 ) -> _F64:
     """Fly ``plant`` from ``x0`` for ``t_end_s`` [s] by RK4 at ``dt_s`` [s] under ``law``.
 
-    ``commands(t, y_ft)`` gives the law's commands from the time and the integrated lateral offset
-    y [ft] (ẏ = V_g sin(χ_g − χ_base), χ_base = ``base_course_deg(t)``); ``record(t, x)`` is
-    called at t = 0 and every ``record_every`` steps.  Returns the final state.
+    ``commands(t, fb, y_ft)`` gives the law's commands from the time, the feedback and the
+    integrated lateral offset y [ft] (ẏ = V_g sin(χ_g − χ_base), χ_base = ``base_course_deg(t)``); ``record(t, x)`` is
+    called at t = 0 and every ``record_every`` steps; the offset is integrated from
+    ``offset_from_s`` [s] on (0 before).  Returns the final state.
+
+    The commands' time is the step's start, held over its four stages: a command step at a
+    multiple of ``dt_s`` then acts from that instant on, as at the restart of the participants'
+    (and simupy-flight's event-located) integration at the step, and a sample at that instant is
+    the state before it (the participants' records show the step at 5 s first in the 5.1 s row).
     """
     rho0 = plant.atmosphere(0.0)[0]
     n = plant.N_STATES
     xdot = np.empty(n)
 
+    t_step = 0.0
+
     def deriv(t: float, xs: _F64, y_m: float) -> tuple[_F64, float]:
         fb = feedback(plant, t, xs, rho0)
-        u = law(fb, commands(t, y_m / FT_M))
+        u = law(fb, commands(t_step, fb, y_m / FT_M))
         out = plant.rhs(t, xs, u, np.empty(n))
         vg = math.hypot(fb.v_north_mps, fb.v_east_mps)
         chi = math.atan2(fb.v_east_mps, fb.v_north_mps)
+        if t_step < offset_from_s - 1e-9:
+            return out, 0.0
         return out, vg * math.sin(chi - math.radians(base_course_deg(t)))
 
     x = np.array(x0, dtype=float)
@@ -190,7 +220,7 @@ def fly(
     steps = int(round(t_end_s / dt_s))
     record(0.0, x)
     for k in range(steps):
-        t = k * dt_s
+        t = t_step = k * dt_s
         k1, l1 = deriv(t, x, y)
         xs = x + 0.5 * dt_s * k1
         k2, l2 = deriv(t + 0.5 * dt_s, xs, y + 0.5 * dt_s * l1)

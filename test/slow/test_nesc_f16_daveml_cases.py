@@ -1,0 +1,173 @@
+"""NASA NESC atmospheric check cases 12, 13.1-13.4, 15 and 16 (NASA/TM-2015-218675) flown the way
+the participants flew them: the NESC's own F-16 read from its DAVE-ML files
+(config/models/nesc_f16/: aerodynamics, engine, mass properties as plant parts,
+flight_sim.aero.nesc_f16) and its own stability augmentation and autopilot (F16_control.dml,
+F16_gnc.dml, evaluated by the same reader, flight_control.nesc_f16_autopilot), over rotating
+WGS-84 with J2 gravitation and US76, still air, RK4.
+
+Reference: test/data/nesc_atmos_12_16.csv (tools/nesc_reference.py: sims 02, 04, 05 of
+github.com/nasa/simupy-flight@70754e6).  Set-ups (simupy-flight nesc_test_cases/nesc_case13p*.py,
+nesc_case15.py, nesc_case16.py and the report): case 12 the trimmed F-16 at 30 013 ft, 2000 ft/s
+(Mach 2.07), heading 45°, controls held; 13.x the trim of case 11 (10 013 ft above KFFA,
+V_N = V_E = 400 ft/s) with SAS and autopilot on and a step at the given time: +100 ft of altitude
+command at 5 s (13.1), −5 kt of KEAS at 5 s (13.2), +15° of course at 15 s (13.3), −2000 ft of
+lateral offset (the aircraft is to move 2000 ft right) at 20 s (13.4); 15: F16_gnc circling the
+north pole at 3 nmi from 89.95° N, 45° W, heading 90°, 563.643 ft/s; 16: circling the point 0° N,
+180° E from 0° N, 179.95° W, heading 0°.  The CG at 25 % MAC; trimmed on the round Earth for θ,
+elevator and throttle (flight_sim.round_earth_trim, as case 11), with the SAS's own contribution at
+the trim taken off the trim stick (flight_control.nesc_f16_autopilot.engaged_trim).
+
+Criterion: that of cases 1-11 (test_nesc_f16_cases.py): at every sample every compared quantity
+lies within the participants' envelope [min, max], widened by 1 % of its width on each side and by
+the floor of their printed digits; where a case does not meet it, the case's own stated margin
+(:data:`MARGIN`), with the measured excess and its reason in docs/nesc_check_cases.md.
+"""
+
+import csv
+import math
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from flight_control import nesc_f16_autopilot as ap
+from flight_sim import frames, round_earth
+from flight_sim.aero.nesc_f16 import FT_M, load_nesc_f16
+from flight_sim.earth_declarations import EarthSettings
+from flight_sim.fixed_wing import FixedWingPlant
+from flight_sim.round_earth_plant import RoundEarthPlant
+from flight_sim.round_earth_trim import trim_level_from
+
+DATA = Path(__file__).resolve().parents[1] / "data" / "nesc_atmos_12_16.csv"
+ENVELOPE_MARGIN = 0.01
+KFFA = (36.01916667, -75.67444444)
+
+#: case -> (lat, lon [deg], height [ft], V_NED [ft/s], heading [deg], duration [s], dt [s],
+#: control file, SAS and autopilot on)
+CASES = {
+    "12": (*KFFA, 30_013.0, (2000 / math.sqrt(2), 2000 / math.sqrt(2), 0.0), 45.0, 180.0, 0.05,
+           "control", False),
+    "13p1": (*KFFA, 10_013.0, (400.0, 400.0, 0.0), 45.0, 20.0, 0.02, "control", True),
+    "13p2": (*KFFA, 10_013.0, (400.0, 400.0, 0.0), 45.0, 20.0, 0.02, "control", True),
+    "13p3": (*KFFA, 10_013.0, (400.0, 400.0, 0.0), 45.0, 30.0, 0.02, "control", True),
+    "13p4": (*KFFA, 10_013.0, (400.0, 400.0, 0.0), 45.0, 60.0, 0.02, "control", True),
+    "15": (89.95, -45.0, 10_000.0, (0.0, 563.643, 0.0), 90.0, 180.0, 0.05, "pole", True),
+    "16": (0.0, -179.95, 10_000.0, (563.643, 0.0, 0.0), 0.0, 180.0, 0.05, "equator", True),
+}  # fmt: skip
+
+#: column -> (our value from RoundEarthOutputs in the data's unit, floor of the envelope, angle?)
+#: (floors: sim 02's printed digits, as case 11)
+COLUMNS = {
+    "altitudeMsl_ft": (lambda o: o.h_m / FT_M, 1e-4, False),
+    "latitude_deg": (lambda o: math.degrees(o.lat_rad), 1e-6, False),
+    "longitude_deg": (lambda o: math.degrees(o.lon_rad), 1e-6, True),
+    "feVelocity_ft_s_X": (lambda o: o.v_ned_mps[0] / FT_M, 1e-6, False),
+    "feVelocity_ft_s_Y": (lambda o: o.v_ned_mps[1] / FT_M, 1e-6, False),
+    "feVelocity_ft_s_Z": (lambda o: o.v_ned_mps[2] / FT_M, 1e-6, False),
+    "eulerAngle_deg_Roll": (lambda o: math.degrees(o.euler_rad[0]), 1e-6, True),
+    "eulerAngle_deg_Pitch": (lambda o: math.degrees(o.euler_rad[1]), 1e-6, False),
+    "eulerAngle_deg_Yaw": (lambda o: math.degrees(o.euler_rad[2]), 1e-6, True),
+    "bodyAngularRateWrtEi_deg_s_Roll": (lambda o: math.degrees(o.omega_frd_radps[0]), 1e-6, False),
+    "bodyAngularRateWrtEi_deg_s_Pitch": (lambda o: math.degrees(o.omega_frd_radps[1]), 1e-6, False),
+    "bodyAngularRateWrtEi_deg_s_Yaw": (lambda o: math.degrees(o.omega_frd_radps[2]), 1e-6, False),
+}  # fmt: skip
+
+#: case -> the margin (fraction of the envelope's width on each side) the case is held to where
+#: the 1 % of cases 1-11 is not met; measured excesses and reasons in docs/nesc_check_cases.md
+MARGIN = {"12": ENVELOPE_MARGIN}
+
+
+def reference():
+    """{case: {column: {time: {sim: value}}}}."""
+    out = defaultdict(lambda: defaultdict(lambda: defaultdict(dict)))
+    with DATA.open() as f:
+        for row in csv.DictReader(line for line in f if not line.startswith("#")):
+            for name in COLUMNS:
+                if row[name] != "":
+                    out[row["case"]][name][float(row["time_s"])][row["sim"]] = float(row[name])
+    return out
+
+
+def nesc_plant(lat_deg, lon_deg):
+    f = load_nesc_f16(25.0)
+    flat = FixedWingPlant(name="nesc_f16", mass_props=f.mass_props, aero=f.aero,
+                          propulsion=f.engine, actuators=f.actuators, validity=f.aero.validity)  # fmt: skip
+    earth = EarthSettings(model="wgs84", origin_lat_rad=math.radians(lat_deg),
+                          origin_lon_rad=math.radians(lon_deg))  # fmt: skip
+    return RoundEarthPlant(flat, earth)
+
+
+def fly_case(case, times):
+    """Our values {column: {time: value}} of ``case`` at ``times``, and the trim."""
+    lat, lon, h_ft, v_ned_fps, psi_deg, t_end, dt, law_file, augmented = CASES[case]
+    plant = nesc_plant(lat, lon)
+    guess = np.zeros(13)
+    guess[3:7] = frames.quat_from_euler(0.0, math.radians(2.6), math.radians(psi_deg))
+    tr = trim_level_from(plant, guess, np.array([math.radians(-3.0), 0.0, 0.0, 0.15]),
+                         h_ft * FT_M, np.array(v_ned_fps) * FT_M, math.radians(psi_deg))  # fmt: skip
+    rho0 = plant.atmosphere(0.0)[0]
+    fb0 = ap.feedback(plant, 0.0, tr.state, rho0)
+    keas0 = fb0.keas_kt
+    gnc = law_file != "control"
+    base_law = ap.NescF16ControlLaw(0.0, 0.0, sas_on=augmented, ap_on=augmented, gnc=gnc,
+                                    circle_pole=law_file == "pole")  # fmt: skip
+
+    def commands(t, fb, y_ft):
+        keas = keas0 - (5.0 if case == "13p2" and t >= 5.0 - 1e-9 else 0.0)
+        alt = h_ft + (100.0 if case == "13p1" and t >= 5.0 - 1e-9 else 0.0)
+        if gnc:
+            return (keas, alt)
+        offset = y_ft - 2000.0 if case == "13p4" and t >= 20.0 - 1e-9 else 0.0
+        return (keas, alt, offset, base_course(t))
+
+    def base_course(t):
+        return psi_deg + (15.0 if case == "13p3" and t >= 15.0 - 1e-9 else 0.0)
+
+    thr, stk = ap.engaged_trim(base_law, fb0, commands(0.0, fb0, 0.0), tr.inputs[0], tr.inputs[3])
+    law = ap.NescF16ControlLaw(thr, stk, sas_on=augmented, ap_on=augmented, gnc=gnc,
+                               circle_pole=law_file == "pole")  # fmt: skip
+    ours = defaultdict(dict)
+    wanted = {round(t, 6) for t in times}
+
+    def record(t, x):
+        if round(t, 6) in wanted:
+            out = round_earth.outputs(plant.ecef_state(x))
+            for name, (value, _, _) in COLUMNS.items():
+                ours[name][round(t, 6)] = value(out)
+
+    ap.fly(plant, tr.state, law, commands, base_course, t_end, dt, record, 1, offset_from_s=20.0)
+    return ours, tr
+
+
+def excesses(case, ours, ref):
+    """[(excess as a fraction of the envelope's width, text)] of every compared value beyond the
+    floor-widened envelope."""
+    out = []
+    for name, (_, floor, angle) in COLUMNS.items():
+        for t, by_sim in ref[name].items():
+            values = list(by_sim.values())
+            assert len(values) == 3, (case, name, t)
+            v = ours[name][round(t, 6)]
+            if angle:  # the same turn as the first participant's value (date line, ±180°)
+                values = [values[0] + (w - values[0] + 180.0) % 360.0 - 180.0 for w in values]
+                v = values[0] + (v - values[0] + 180.0) % 360.0 - 180.0
+            lo, hi = min(values), max(values)
+            beyond = max(lo - floor - v, v - hi - floor, 0.0)
+            if beyond > 0.0:
+                out.append((beyond / max(hi - lo, 1e-300),
+                            f"{name} at {t:g} s: ours {v:.10g}, [{lo:.10g}, {hi:.10g}]"))  # fmt: skip
+    return sorted(out, reverse=True)
+
+
+@pytest.fixture(scope="module")
+def ref():
+    return reference()
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_case_within_the_participants_spread(case, ref):
+    ours, tr = fly_case(case, sorted(ref[case]["altitudeMsl_ft"]))
+    margin = MARGIN.get(case, ENVELOPE_MARGIN)
+    bad = [text for frac, text in excesses(case, ours, ref[case]) if frac > margin]
+    assert not bad, f"NESC case {case} (margin {margin:.0%} of the width):\n" + "\n".join(bad)
