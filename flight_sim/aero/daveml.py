@@ -36,19 +36,16 @@ from __future__ import annotations
 
 import bisect
 import math
-import operator
 import xml.etree.ElementTree as ET
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from functools import reduce
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 
 MATHML = "{http://www.w3.org/1998/Math/MathML}"
 
-Env = dict[str, float]
-Expr = Callable[[Env], float]
 
 
 class DaveMLError(ValueError):
@@ -121,29 +118,46 @@ class GriddedFunction:
         object.__setattr__(self, "_flat", [float(v) for v in self.data.ravel()])
         object.__setattr__(self, "_strides", strides)
 
+    def _axis(self, d: int, v: float) -> tuple[int, float]:
+        """(lower breakpoint index, fraction) of input ``d`` at value ``v``."""
+        spec, bps = self.inputs[d], self.breakpoints[d]
+        if spec.min_value is not None and v < spec.min_value:
+            v = spec.min_value
+        if spec.max_value is not None and v > spec.max_value:
+            v = spec.max_value
+        n = len(bps)
+        if n == 1:
+            return 0, 0.0
+        if v <= bps[0] and not spec.extrapolate_low:
+            return 0, 0.0
+        if v >= bps[-1] and not spec.extrapolate_high:
+            return n - 2, 1.0
+        i = min(max(bisect.bisect_right(bps, v) - 1, 0), n - 2)
+        return i, (v - bps[i]) / (bps[i + 1] - bps[i])
+
     def __call__(self, values: Sequence[float]) -> float:
         """Multilinear interpolation at the input ``values`` (limited and held or extrapolated at
         the ends as the inputs say)."""
+        flat = self._flat
+        if len(values) == 1 and len(self.breakpoints[0]) > 1:
+            i, f = self._axis(0, values[0])
+            return flat[i] + f * (flat[i + 1] - flat[i])
+        if len(values) == 2 and len(self.breakpoints[0]) > 1 and len(self.breakpoints[1]) > 1:
+            i, f = self._axis(0, values[0])
+            j, g = self._axis(1, values[1])
+            k = i * self._strides[0] + j
+            k2 = k + self._strides[0]
+            lo = flat[k] + g * (flat[k + 1] - flat[k])
+            hi = flat[k2] + g * (flat[k2 + 1] - flat[k2])
+            return lo + f * (hi - lo)
         base = 0
         axes: list[tuple[int, float]] = []  # (stride, fraction) of the axes that interpolate
-        for spec, bps, stride, v in zip(
-            self.inputs, self.breakpoints, self._strides, values, strict=True
-        ):
-            if spec.min_value is not None and v < spec.min_value:
-                v = spec.min_value
-            if spec.max_value is not None and v > spec.max_value:
-                v = spec.max_value
-            n = len(bps)
-            if n == 1:
+        for d, (bps, stride) in enumerate(zip(self.breakpoints, self._strides, strict=True)):
+            if len(bps) == 1:
                 continue
-            if v <= bps[0] and not spec.extrapolate_low:
-                v = bps[0]
-            elif v >= bps[-1] and not spec.extrapolate_high:
-                v = bps[-1]
-            i = min(max(bisect.bisect_right(bps, v) - 1, 0), n - 2)
+            i, f = self._axis(d, values[d])
             base += i * stride
-            axes.append((stride, (v - bps[i]) / (bps[i + 1] - bps[i])))
-        flat = self._flat
+            axes.append((stride, f))
         total = 0.0
         for corner in range(1 << len(axes)):
             weight = 1.0
@@ -170,82 +184,67 @@ class StaticShot:
     outputs: dict[str, tuple[float, float]]
 
 
-def _bool(x: float) -> float:
-    return 1.0 if x else 0.0
-
-
-def _nary(fn: Callable[[float, float], float]) -> Callable[[list[float]], float]:
-    return lambda a: reduce(fn, a)
-
-
-def _minus(a: list[float]) -> float:
-    return -a[0] if len(a) == 1 else a[0] - a[1]
-
-
-def _relation(fn: Callable[[float, float], bool]) -> Callable[[list[float]], float]:
-    return lambda a: _bool(all(fn(a[i], a[i + 1]) for i in range(len(a) - 1)))
-
-
-#: MathML-2 content operators (element name -> function of the evaluated arguments)
-OPERATORS: dict[str, Callable[[list[float]], float]] = {
-    "plus": lambda a: math.fsum(a) if len(a) > 2 else (a[0] + a[1] if len(a) == 2 else a[0]),
-    "minus": _minus,
-    "times": _nary(operator.mul),
-    "divide": lambda a: a[0] / a[1],
-    "power": lambda a: a[0] ** a[1],
-    "abs": lambda a: abs(a[0]),
-    "sin": lambda a: math.sin(a[0]),
-    "cos": lambda a: math.cos(a[0]),
-    "tan": lambda a: math.tan(a[0]),
-    "arcsin": lambda a: math.asin(a[0]),
-    "arccos": lambda a: math.acos(a[0]),
-    "arctan": lambda a: math.atan(a[0]),
-    "sinh": lambda a: math.sinh(a[0]),
-    "cosh": lambda a: math.cosh(a[0]),
-    "tanh": lambda a: math.tanh(a[0]),
-    "exp": lambda a: math.exp(a[0]),
-    "ln": lambda a: math.log(a[0]),
-    "floor": lambda a: float(math.floor(a[0])),
-    "ceiling": lambda a: float(math.ceil(a[0])),
-    "min": lambda a: min(a),
-    "max": lambda a: max(a),
-    "rem": lambda a: math.fmod(a[0], a[1]),
-    "quotient": lambda a: float(math.trunc(a[0] / a[1])),
-    "lt": _relation(operator.lt),
-    "leq": _relation(operator.le),
-    "gt": _relation(operator.gt),
-    "geq": _relation(operator.ge),
-    "eq": _relation(operator.eq),
-    "neq": lambda a: _bool(a[0] != a[1]),
-    "and": lambda a: _bool(all(a)),
-    "or": lambda a: _bool(any(a)),
-    "xor": lambda a: _bool(sum(1 for v in a if v) % 2 == 1),
-    "not": lambda a: _bool(not a[0]),
-}
+#: MathML-2 content operators -> Python source of their application to argument sources
+#: (each a parenthesized expression); relations and logic give Python bools, which arithmetic
+#: reads as 1 and 0
+_FUNCTIONS = {"abs": "abs", "sin": "_m.sin", "cos": "_m.cos", "tan": "_m.tan",
+              "arcsin": "_m.asin", "arccos": "_m.acos", "arctan": "_m.atan", "sinh": "_m.sinh",
+              "cosh": "_m.cosh", "tanh": "_m.tanh", "exp": "_m.exp", "ln": "_m.log",
+              "min": "min", "max": "max", "rem": "_m.fmod"}  # fmt: skip
+_INFIX = {"plus": " + ", "times": " * ", "and": " and ", "or": " or "}
+_RELATIONS = {"lt": " < ", "leq": " <= ", "gt": " > ", "geq": " >= ", "eq": " == ", "neq": " != "}
 CONSTANTS = {"pi": math.pi, "exponentiale": math.e, "true": 1.0, "false": 0.0}
 
 
-class _MathCompiler:
-    """MathML-2 content -> closure ``f(env) -> float``; collects the ``ci`` names it reads."""
+def _operator_source(tag: str, a: list[str]) -> str | None:
+    """Python source of operator ``tag`` applied to sources ``a``; None when unknown."""
+    if tag in _INFIX:
+        return "(" + _INFIX[tag].join(a) + ")"
+    if tag in _RELATIONS:  # chained: a < b < c
+        return "(" + _RELATIONS[tag].join(a) + ")"
+    if tag in _FUNCTIONS:
+        return f"{_FUNCTIONS[tag]}({', '.join(a)})"
+    if tag == "minus":
+        return f"(-{a[0]})" if len(a) == 1 else f"({a[0]} - {a[1]})"
+    if tag == "divide":
+        return f"({a[0]} / {a[1]})"
+    if tag == "power":
+        return f"({a[0]} ** {a[1]})"
+    if tag in ("floor", "ceiling"):
+        return f"float(_m.{'floor' if tag == 'floor' else 'ceil'}({a[0]}))"
+    if tag == "quotient":
+        return f"float(_m.trunc({a[0]} / {a[1]}))"
+    if tag == "xor":
+        return f"(sum(1 for _x in ({', '.join(a)},) if _x) % 2 == 1)"
+    if tag == "not":
+        return f"(not {a[0]})"
+    return None
 
-    def __init__(self, where: str) -> None:
+
+class _MathCompiler:
+    """MathML-2 content -> a Python expression (source text) over the variables' identifiers
+    (``ident(varID)``); collects the ``ci`` names it reads.  Compiled with the other variables
+    into one function by :meth:`DaveModel.evaluator` (one straight-line function is what makes the
+    evaluation fast enough for a right-hand side)."""
+
+    def __init__(self, where: str, ident: Callable[[str], str]) -> None:
         self.where = where
+        self.ident = ident
         self.reads: set[str] = set()
 
     def fail(self, what: str) -> DaveMLError:
         return DaveMLError(f"{self.where}: {what}")
 
-    def compile(self, e: ET.Element) -> Expr:
+    def compile(self, e: ET.Element) -> str:
         tag = _local(e.tag)
         if tag == "ci":
             name = (e.text or "").strip()
             self.reads.add(name)
-            return lambda env: env[name]
+            return self.ident(name)
         if tag == "cn":
-            return self._number(e)
+            return repr(self._number(e))
         if tag in CONSTANTS:
-            value = CONSTANTS[tag]
-            return lambda env: value
+            return repr(CONSTANTS[tag])
         if tag == "piecewise":
             return self._piecewise(e)
         if tag == "apply":
@@ -254,25 +253,23 @@ class _MathCompiler:
             return self.compile(e[0])
         raise self.fail(f"MathML element <{tag}> is not supported")
 
-    def _number(self, e: ET.Element) -> Expr:
+    def _number(self, e: ET.Element) -> float:
         kind = e.get("type", "real")
         try:
             if kind == "e-notation":
                 exponent = _child(e, "sep")
                 mantissa = float((e.text or "").strip())
                 power = float(((exponent.tail if exponent is not None else "") or "0").strip())
-                value = mantissa * 10.0**power
-            elif kind in ("real", "integer", "double"):
-                value = float((e.text or "").strip())
-            else:
-                raise self.fail(f"<cn type={kind!r}> is not supported")
+                return mantissa * 10.0**power
+            if kind in ("real", "integer", "double"):
+                return float((e.text or "").strip())
         except ValueError:
             raise self.fail(f"<cn> {e.text!r} is not a number") from None
-        return lambda env: value
+        raise self.fail(f"<cn type={kind!r}> is not supported")
 
-    def _piecewise(self, e: ET.Element) -> Expr:
-        pieces: list[tuple[Expr, Expr]] = []
-        otherwise: Expr | None = None
+    def _piecewise(self, e: ET.Element) -> str:
+        pieces: list[tuple[str, str]] = []
+        otherwise = f"_no_piece({self.where!r})"
         for c in e:
             tag = _local(c.tag)
             if tag == "piece" and len(c) == 2:
@@ -281,49 +278,38 @@ class _MathCompiler:
                 otherwise = self.compile(c[0])
             else:
                 raise self.fail(f"<piecewise> holds <{tag}> with {len(c)} children")
-        fallback = otherwise
+        out = otherwise
+        for value, cond in reversed(pieces):
+            out = f"({value} if {cond} else {out})"
+        return out
 
-        def piecewise(env: Env) -> float:
-            for value, cond in pieces:
-                if cond(env):
-                    return value(env)
-            if fallback is None:
-                raise DaveMLError(f"{self.where}: no piece applies and no <otherwise>")
-            return fallback(env)
-
-        return piecewise
-
-    def _apply(self, e: ET.Element) -> Expr:
+    def _apply(self, e: ET.Element) -> str:
         if not len(e):
             raise self.fail("empty <apply>")
         head, rest = e[0], list(e[1:])
         tag = _local(head.tag)
         if tag == "piecewise" and not rest:  # <apply><piecewise/></apply> as some files write it
             return self._piecewise(head)
+        qualifier = [c for c in rest if _local(c.tag) in ("logbase", "degree")]
+        args = [self.compile(c) for c in rest if c not in qualifier]
+        if not args:
+            raise self.fail(f"<{tag}> without arguments")
         if tag == "csymbol":
             name = (head.text or "").strip()
             if name != "atan2" and not (head.get("definitionURL") or "").endswith("#atan2"):
                 raise self.fail(f"csymbol {name!r} is not supported")
-            fn: Callable[[list[float]], float] = lambda a: math.atan2(a[0], a[1])  # noqa: E731
-        elif tag in ("log", "root"):
-            qualifier = [c for c in rest if _local(c.tag) in ("logbase", "degree")]
-            rest = [c for c in rest if c not in qualifier]
-            base = self.compile(qualifier[0][0])({}) if qualifier else (10.0 if tag == "log" else 2)
-            fn = (lambda a: math.log(a[0], base)) if tag == "log" else (lambda a: a[0] ** (1 / base))
-        elif tag in OPERATORS:
-            fn = OPERATORS[tag]
-        else:
+            return f"_m.atan2({args[0]}, {args[1]})"
+        if tag in ("log", "root"):
+            base = self.compile(qualifier[0][0]) if qualifier else ("10.0" if tag == "log" else "2.0")
+            return f"_m.log({args[0]}, {base})" if tag == "log" else f"({args[0]} ** (1.0 / {base}))"
+        out = _operator_source(tag, args)
+        if out is None:
             raise self.fail(f"MathML operator <{tag}> is not supported")
-        args = [self.compile(c) for c in rest]
-        if not args:
-            raise self.fail(f"<{tag}> without arguments")
-        if len(args) == 1:
-            a0 = args[0]
-            return lambda env: fn([a0(env)])
-        if len(args) == 2:
-            a0, a1 = args
-            return lambda env: fn([a0(env), a1(env)])
-        return lambda env: fn([a(env) for a in args])
+        return out
+
+
+def _no_piece(where: str) -> float:
+    raise DaveMLError(f"{where}: no piece applies and no <otherwise>")
 
 
 @dataclass
@@ -332,10 +318,12 @@ class DaveModel:
 
     source: str
     variables: dict[str, VariableDef]
-    calculations: dict[str, tuple[Expr, frozenset[str]]]
+    calculations: dict[str, tuple[str, frozenset[str]]]
     functions: dict[str, GriddedFunction]
     check_cases: list[StaticShot]
     order: list[str] = field(default_factory=list)
+    #: varID -> the Python identifier of the variable in the compiled evaluator
+    idents: dict[str, str] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         self.order = self._dependency_order()
@@ -384,47 +372,47 @@ class DaveModel:
         self, inputs: Sequence[str], outputs: Sequence[str]
     ) -> Callable[[Sequence[float]], list[float]]:
         """A function of the values of ``inputs`` (varIDs, in this order) returning those of
-        ``outputs`` (varIDs); every other input keeps its ``initialValue``."""
+        ``outputs`` (varIDs); every other input keeps its ``initialValue``.
+
+        The model becomes the source of one Python function (the variables in dependency order,
+        each limited to its minValue / maxValue), compiled once.
+        """
         for vid in (*inputs, *outputs):
             if vid not in self.variables:
                 raise DaveMLError(f"{self.source}: no variable with varID {vid!r}")
         given = tuple(inputs)
-        steps: list[tuple[str, Callable[[Env], float] | None, float | None, float | None]] = []
-        constants: Env = {}
+        names = {vid: self.idents[vid] for vid in self.variables}
+        lines = [f"def _evaluate(_values):",
+                 f"    if len(_values) != {len(given)}:",
+                 f"        raise _Error({self.source!r} + ': {len(given)} inputs expected, got '"
+                 " + str(len(_values)))"]  # fmt: skip
+        if given:
+            lines.append(f"    ({', '.join(names[v] for v in given)},) = _values")
+        scope: dict[str, object] = {"_m": math, "_Error": DaveMLError, "_no_piece": _no_piece}
         for vid in self.order:
             v = self.variables[vid]
+            x = names[vid]
             if vid in given:
-                steps.append((vid, None, v.min_value, v.max_value))
-                continue
-            if vid in self.calculations:
-                fn: Callable[[Env], float] = self.calculations[vid][0]
+                expr = f"float({x})"
+            elif vid in self.calculations:
+                expr = self.calculations[vid][0]
             elif vid in self.functions:
                 f = self.functions[vid]
-                names = tuple(i.var_id for i in f.inputs)
-                fn = lambda env, f=f, names=names: f([env[n] for n in names])  # noqa: E731
+                scope[f"_t_{x}"] = f
+                expr = f"_t_{x}(({''.join(names[i.var_id] + ', ' for i in f.inputs)}))"
             elif v.initial_value is not None:
-                constants[vid] = _limit(v.initial_value, v.min_value, v.max_value)
-                continue
+                expr = repr(float(v.initial_value))
             else:
-                fn = _undefined(self.source, vid)
-            steps.append((vid, fn, v.min_value, v.max_value))
-        out_ids = tuple(outputs)
-
-        def evaluate(values: Sequence[float]) -> list[float]:
-            if len(values) != len(given):
-                raise DaveMLError(f"{self.source}: {len(given)} inputs expected, got {len(values)}")
-            env = dict(constants)
-            env.update(zip(given, (float(v) for v in values), strict=True))
-            for vid, fn, lo, hi in steps:
-                value = env[vid] if fn is None else fn(env)
-                if lo is not None and value < lo:
-                    value = lo
-                if hi is not None and value > hi:
-                    value = hi
-                env[vid] = value
-            return [env[o] for o in out_ids]
-
-        return evaluate
+                scope[f"_u_{x}"] = _undefined(self.source, vid)
+                expr = f"_u_{x}()"
+            lines.append(f"    {x} = {expr}")
+            if v.min_value is not None:
+                lines.append(f"    if {x} < {v.min_value!r}: {x} = {v.min_value!r}")
+            if v.max_value is not None:
+                lines.append(f"    if {x} > {v.max_value!r}: {x} = {v.max_value!r}")
+        lines.append(f"    return [{', '.join(names[o] for o in outputs)}]")
+        exec(compile("\n".join(lines), f"<DAVE-ML {self.source}>", "exec"), scope)  # noqa: S102
+        return cast(Callable[[Sequence[float]], list[float]], scope["_evaluate"])
 
     def evaluate(self, inputs: Mapping[str, float]) -> dict[str, float]:
         """Every variable's value for the given inputs (by varID)."""
@@ -433,16 +421,8 @@ class DaveModel:
         return dict(zip(self.order, values, strict=True))
 
 
-def _limit(v: float, lo: float | None, hi: float | None) -> float:
-    if lo is not None and v < lo:
-        return lo
-    if hi is not None and v > hi:
-        return hi
-    return v
-
-
-def _undefined(source: str, vid: str) -> Callable[[Env], float]:
-    def fail(env: Env) -> float:
+def _undefined(source: str, vid: str) -> Callable[[], float]:
+    def fail() -> float:
         raise DaveMLError(f"{source}: variable {vid!r} has no value (no input, initialValue, "
                           "calculation or function)")  # fmt: skip
 
@@ -478,7 +458,14 @@ def parse(text: str, source: str = "<string>") -> DaveModel:
     if _local(root.tag) != "DAVEfunc":
         raise DaveMLError(f"{source}: root element is <{_local(root.tag)}>, not <DAVEfunc>")
     variables: dict[str, VariableDef] = {}
-    calculations: dict[str, tuple[Expr, frozenset[str]]] = {}
+    calculations: dict[str, tuple[str, frozenset[str]]] = {}
+    idents: dict[str, str] = {}
+
+    def ident(vid: str) -> str:
+        if vid not in idents:
+            idents[vid] = f"v{len(idents)}_" + "".join(c if c.isalnum() else "_" for c in vid)
+        return idents[vid]
+
     for e in _children(root, "variableDef"):
         vid = e.get("varID") or ""
         where = f"{source}: variableDef {vid!r}"
@@ -499,7 +486,7 @@ def parse(text: str, source: str = "<string>") -> DaveModel:
             math_el = next((c for c in calc if _local(c.tag) == "math"), None)
             if math_el is None or len(math_el) != 1:
                 raise DaveMLError(f"{where}: <calculation> needs one <math> with one expression")
-            mc = _MathCompiler(where)
+            mc = _MathCompiler(where, ident)
             calculations[vid] = (mc.compile(math_el[0]), frozenset(mc.reads))
     breakpoints = {
         e.get("bpID", ""): tuple(_numbers(_child_text(e, "bpVals"), f"{source}: {e.get('bpID')}"))
@@ -514,7 +501,9 @@ def parse(text: str, source: str = "<string>") -> DaveModel:
         if f.output in calculations or f.output in functions:
             raise DaveMLError(f"{source}: variable {f.output!r} is defined twice")
         functions[f.output] = f
-    model = DaveModel(source, variables, calculations, functions, [])
+    for vid in variables:
+        ident(vid)
+    model = DaveModel(source, variables, calculations, functions, [], idents=idents)
     check = _child(root, "checkData")
     if check is not None:
         model.check_cases = [_static_shot(s, model) for s in _children(check, "staticShot")]

@@ -46,14 +46,14 @@ KFFA = (36.01916667, -75.67444444)
 #: case -> (lat, lon [deg], height [ft], V_NED [ft/s], heading [deg], duration [s], dt [s],
 #: control file, SAS and autopilot on)
 CASES = {
-    "12": (*KFFA, 30_013.0, (2000 / math.sqrt(2), 2000 / math.sqrt(2), 0.0), 45.0, 180.0, 0.05,
+    "12": (*KFFA, 30_013.0, (2000 / math.sqrt(2), 2000 / math.sqrt(2), 0.0), 45.0, 180.0, 0.02,
            "control", False),
     "13p1": (*KFFA, 10_013.0, (400.0, 400.0, 0.0), 45.0, 20.0, 0.02, "control", True),
     "13p2": (*KFFA, 10_013.0, (400.0, 400.0, 0.0), 45.0, 20.0, 0.02, "control", True),
     "13p3": (*KFFA, 10_013.0, (400.0, 400.0, 0.0), 45.0, 30.0, 0.02, "control", True),
     "13p4": (*KFFA, 10_013.0, (400.0, 400.0, 0.0), 45.0, 60.0, 0.02, "control", True),
-    "15": (89.95, -45.0, 10_000.0, (0.0, 563.643, 0.0), 90.0, 180.0, 0.05, "pole", True),
-    "16": (0.0, -179.95, 10_000.0, (563.643, 0.0, 0.0), 0.0, 180.0, 0.05, "equator", True),
+    "15": (89.95, -45.0, 10_000.0, (0.0, 563.643, 0.0), 90.0, 180.0, 0.02, "pole", True),
+    "16": (0.0, -179.95, 10_000.0, (563.643, 0.0, 0.0), 0.0, 180.0, 0.02, "equator", True),
 }  # fmt: skip
 
 #: column -> (our value from RoundEarthOutputs in the data's unit, floor of the envelope, angle?)
