@@ -23,7 +23,8 @@ local NED frame turns at 1.8°/s about the vertical (the transport rate v_E tan 
 with the rates relative to it (simupy-flight's ``p_B, q_B, r_B``) the SAS's pitch-rate gain turns
 that into 0.035° less pitch and the aircraft leaves the 30° bank limit 10 s before sims 02, 04
 and 05; with the inertial (or the Earth-relative) rates it stays inside their spread.  Elsewhere
-the difference is below their spread (case 13.1: 5e-4° of roll).  Outputs δe, δa, δr [deg] and PWR [%] become the plant's inputs
+the difference is below their spread (case 13.1: 5e-4° of roll).  Outputs δe, δa, δr [deg] and
+PWR [%] become the plant's inputs
 (rad, rad, rad, throttle = PWR / 100).
 """
 
@@ -93,9 +94,16 @@ class NescF16ControlLaw:
         self.gnc = gnc
         self.sas_on, self.ap_on, self.circle_pole = sas_on, ap_on, circle_pole
         self.model = daveml.load(model_file("gnc" if gnc else "control"))
-        fixed = {"throttle": 0.0, "longStk": 0.0, "latStk": 0.0, "pedal": 0.0,
-                 "sasOn": float(sas_on), "apOn": float(ap_on),
-                 "throttleTrim": float(throttle_trim), "longStkTrim": float(long_stick_trim)}  # fmt: skip
+        fixed = {
+            "throttle": 0.0,
+            "longStk": 0.0,
+            "latStk": 0.0,
+            "pedal": 0.0,
+            "sasOn": float(sas_on),
+            "apOn": float(ap_on),
+            "throttleTrim": float(throttle_trim),
+            "longStkTrim": float(long_stick_trim),
+        }
         if gnc:
             fixed["circlePoleSW"] = float(circle_pole)
             commands: tuple[str, ...] = ("keasCmd", "altCmd", "ownshipN_deg", "ownshipE_deg")
@@ -110,9 +118,22 @@ class NescF16ControlLaw:
         [deg]); ``F16_gnc``: (KEAS [kt], altitude [ft])."""
         extra = (fb.lat_deg, fb.lon_deg) if self.gnc else ()
         el, ail, rdr, pwr = self._eval(
-            [*self._fixed, *commands, *extra, fb.alt_ft, fb.keas_kt, fb.alpha_deg, fb.beta_deg,
-             fb.phi_deg, fb.theta_deg, fb.psi_deg, fb.p_radps, fb.q_radps, fb.r_radps]
-        )  # fmt: skip
+            [
+                *self._fixed,
+                *commands,
+                *extra,
+                fb.alt_ft,
+                fb.keas_kt,
+                fb.alpha_deg,
+                fb.beta_deg,
+                fb.phi_deg,
+                fb.theta_deg,
+                fb.psi_deg,
+                fb.p_radps,
+                fb.q_radps,
+                fb.r_radps,
+            ]
+        )
         return np.array([math.radians(el), math.radians(ail), math.radians(rdr), pwr / 100.0])
 
 
@@ -123,7 +144,10 @@ def stick_trim(elevator_rad: float, throttle: float) -> tuple[float, float]:
 
 
 def engaged_trim(
-    law: NescF16ControlLaw, fb: Feedback, commands: Sequence[float], elevator_rad: float,
+    law: NescF16ControlLaw,
+    fb: Feedback,
+    commands: Sequence[float],
+    elevator_rad: float,
     throttle: float,
 ) -> tuple[float, float]:
     """(throttleTrim, longStkTrim) with which ``law`` (its SAS and autopilot as configured)
@@ -135,32 +159,41 @@ def engaged_trim(
     pitch the aircraft up by 0.013° in the first second, which sim 05 does not do (θ holds to
     8e-5° until the step at 5 s).  Exact while no limit is reached: stick and throttle enter the
     law's sums linearly.
-    """  # fmt: skip
+    """
     thr0, stk0 = stick_trim(elevator_rad, throttle)
-    probe = NescF16ControlLaw(thr0, stk0, sas_on=law.sas_on, ap_on=law.ap_on, gnc=law.gnc,
-                              circle_pole=law.circle_pole)  # fmt: skip
+    probe = NescF16ControlLaw(
+        thr0, stk0, sas_on=law.sas_on, ap_on=law.ap_on, gnc=law.gnc, circle_pole=law.circle_pole
+    )
     u = probe(fb, commands)
     # δe = −25 (stk + LQR_e) [deg], throttle = thr + LQR_t
     return 2.0 * thr0 - float(u[3]), 2.0 * stk0 + math.degrees(float(u[0])) / 25.0
 
 
-def feedback(plant: RoundEarthPlant, t: float, x: _F64, rho0_kgpm3: float) -> Feedback:
-    """The control laws' feedback at state ``x`` of ``plant`` (still air)."""
-    out = plant.flight_outputs(t, x)
-    lat, lon, h = plant.geodetic(x)
-    q = x[rigid_body.QUAT]
-    c_frd_ned = frames.dcm_frd_from_ned(q / np.linalg.norm(q))
+def feedback(
+    plant: RoundEarthPlant, t: float, x: _F64, rho0_kgpm3: float, geodetic: bool = True
+) -> Feedback:
+    """The control laws' feedback at state ``x`` of ``plant`` in still air, from the view state
+    (its ``z_d = −h`` is the geodetic height, its attitude relative to the local NED frame, its
+    velocity relative to the Earth and so to the still air); latitude and longitude (NaN without
+    ``geodetic``) from the ECEF state."""
+    w, qx, qy, qz = (float(c) for c in x[rigid_body.QUAT])
+    c_frd_ned = frames.dcm_frd_from_ned(np.array([w, qx, qy, qz]))
+    phi, theta, psi = frames.euler_from_quat((w, qx, qy, qz))
+    u, v, wz = (float(c) for c in x[rigid_body.VEL_FRD])
     v_ned = c_frd_ned.T @ x[rigid_body.VEL_FRD]
+    vt = math.sqrt(u * u + v * v + wz * wz)
+    h = -float(x[2])
     p, qr, r = x[rigid_body.OMEGA_FRD]  # inertial (module docstring)
     rho = plant.atmosphere(h)[0]
+    lat, lon = plant.geodetic(x)[:2] if geodetic else (math.nan, math.nan)
     return Feedback(
         h / FT_M,
-        out.airspeed_mps * math.sqrt(rho / rho0_kgpm3) / KT_MPS,
-        math.degrees(out.alpha_rad),
-        math.degrees(out.beta_rad),
-        math.degrees(out.phi_rad),
-        math.degrees(out.theta_rad),
-        math.degrees(out.psi_rad),
+        vt * math.sqrt(rho / rho0_kgpm3) / KT_MPS,
+        math.degrees(math.atan2(wz, u)),
+        math.degrees(math.asin(v / vt)),
+        math.degrees(phi),
+        math.degrees(theta),
+        math.degrees(psi),
         float(p),
         float(qr),
         float(r),
@@ -190,7 +223,8 @@ def fly(
     """Fly ``plant`` from ``x0`` for ``t_end_s`` [s] by RK4 at ``dt_s`` [s] under ``law``.
 
     ``commands(t, fb, y_ft)`` gives the law's commands from the time, the feedback and the
-    integrated lateral offset y [ft] (ẏ = V_g sin(χ_g − χ_base), χ_base = ``base_course_deg(t)``); ``record(t, x)`` is
+    integrated lateral offset y [ft] (ẏ = V_g sin(χ_g − χ_base), χ_base =
+    ``base_course_deg(t)``); ``record(t, x)`` is
     called at t = 0 and every ``record_every`` steps; the offset is integrated from
     ``offset_from_s`` [s] on (0 before).  Returns the final state.
 
@@ -206,7 +240,7 @@ def fly(
     t_step = 0.0
 
     def deriv(t: float, xs: _F64, y_m: float) -> tuple[_F64, float]:
-        fb = feedback(plant, t, xs, rho0)
+        fb = feedback(plant, t, xs, rho0, geodetic=law.gnc)
         u = law(fb, commands(t_step, fb, y_m / FT_M))
         out = plant.rhs(t, xs, u, np.empty(n))
         vg = math.hypot(fb.v_north_mps, fb.v_east_mps)

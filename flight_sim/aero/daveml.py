@@ -13,8 +13,9 @@ interpolation) or a MathML-2 content expression (``calculation``).  What is read
   ``dataTable`` stored with the *last* breakpoint varying fastest) inside a ``functionDefn`` or at
   top level through ``griddedTableRef``;
 * ``function`` with ``independentVarRef`` (``min`` / ``max`` limit the input; ``extrapolate``
-  ``neither`` (the default) / ``min`` / ``max`` / ``both`` says past which end of the breakpoints the
-  table is extrapolated linearly instead of held at its end value; ``interpolate`` ``linear`` only);
+  ``neither`` (the default) / ``min`` / ``max`` / ``both`` says past which end of the breakpoints
+  the table is extrapolated linearly instead of held at its end value; ``interpolate`` ``linear``
+  only);
 * MathML-2 content: ``apply`` with ``plus minus times divide power abs sin cos tan arcsin arccos
   arctan sinh cosh tanh exp ln log root floor ceiling min max rem quotient``, the relations ``lt
   leq gt geq eq neq``, ``and or not xor``, ``piecewise`` / ``piece`` / ``otherwise``, ``ci``,
@@ -45,7 +46,6 @@ from typing import cast
 import numpy as np
 
 MATHML = "{http://www.w3.org/1998/Math/MathML}"
-
 
 
 class DaveMLError(ValueError):
@@ -187,10 +187,23 @@ class StaticShot:
 #: MathML-2 content operators -> Python source of their application to argument sources
 #: (each a parenthesized expression); relations and logic give Python bools, which arithmetic
 #: reads as 1 and 0
-_FUNCTIONS = {"abs": "abs", "sin": "_m.sin", "cos": "_m.cos", "tan": "_m.tan",
-              "arcsin": "_m.asin", "arccos": "_m.acos", "arctan": "_m.atan", "sinh": "_m.sinh",
-              "cosh": "_m.cosh", "tanh": "_m.tanh", "exp": "_m.exp", "ln": "_m.log",
-              "min": "min", "max": "max", "rem": "_m.fmod"}  # fmt: skip
+_FUNCTIONS = {
+    "abs": "abs",
+    "sin": "_m.sin",
+    "cos": "_m.cos",
+    "tan": "_m.tan",
+    "arcsin": "_m.asin",
+    "arccos": "_m.acos",
+    "arctan": "_m.atan",
+    "sinh": "_m.sinh",
+    "cosh": "_m.cosh",
+    "tanh": "_m.tanh",
+    "exp": "_m.exp",
+    "ln": "_m.log",
+    "min": "min",
+    "max": "max",
+    "rem": "_m.fmod",
+}
 _INFIX = {"plus": " + ", "times": " * ", "and": " and ", "or": " or "}
 _RELATIONS = {"lt": " < ", "leq": " <= ", "gt": " > ", "geq": " >= ", "eq": " == ", "neq": " != "}
 CONSTANTS = {"pi": math.pi, "exponentiale": math.e, "true": 1.0, "false": 0.0}
@@ -300,8 +313,12 @@ class _MathCompiler:
                 raise self.fail(f"csymbol {name!r} is not supported")
             return f"_m.atan2({args[0]}, {args[1]})"
         if tag in ("log", "root"):
-            base = self.compile(qualifier[0][0]) if qualifier else ("10.0" if tag == "log" else "2.0")
-            return f"_m.log({args[0]}, {base})" if tag == "log" else f"({args[0]} ** (1.0 / {base}))"
+            base = (
+                self.compile(qualifier[0][0]) if qualifier else ("10.0" if tag == "log" else "2.0")
+            )
+            return (
+                f"_m.log({args[0]}, {base})" if tag == "log" else f"({args[0]} ** (1.0 / {base}))"
+            )
         out = _operator_source(tag, args)
         if out is None:
             raise self.fail(f"MathML operator <{tag}> is not supported")
@@ -382,10 +399,12 @@ class DaveModel:
                 raise DaveMLError(f"{self.source}: no variable with varID {vid!r}")
         given = tuple(inputs)
         names = {vid: self.idents[vid] for vid in self.variables}
-        lines = [f"def _evaluate(_values):",
-                 f"    if len(_values) != {len(given)}:",
-                 f"        raise _Error({self.source!r} + ': {len(given)} inputs expected, got '"
-                 " + str(len(_values)))"]  # fmt: skip
+        lines = [
+            "def _evaluate(_values):",
+            f"    if len(_values) != {len(given)}:",
+            f"        raise _Error({self.source!r} + ': {len(given)} inputs expected, got '"
+            " + str(len(_values)))",
+        ]
         if given:
             lines.append(f"    ({', '.join(names[v] for v in given)},) = _values")
         scope: dict[str, object] = {"_m": math, "_Error": DaveMLError, "_no_piece": _no_piece}
@@ -423,8 +442,10 @@ class DaveModel:
 
 def _undefined(source: str, vid: str) -> Callable[[], float]:
     def fail() -> float:
-        raise DaveMLError(f"{source}: variable {vid!r} has no value (no input, initialValue, "
-                          "calculation or function)")  # fmt: skip
+        raise DaveMLError(
+            f"{source}: variable {vid!r} has no value (no input, initialValue, "
+            "calculation or function)"
+        )
 
     return fail
 
@@ -543,8 +564,10 @@ def _function(
     dep = _child(e, "dependentVarRef")
     defn = _child(e, "functionDefn")
     if dep is None or defn is None or not inputs:
-        raise DaveMLError(f"{where}: needs independentVarRef, dependentVarRef and functionDefn "
-                          "(simple independentVarPts tables are not supported)")  # fmt: skip
+        raise DaveMLError(
+            f"{where}: needs independentVarRef, dependentVarRef and functionDefn "
+            "(simple independentVarPts tables are not supported)"
+        )
     table = _child(defn, "griddedTableDef")
     if table is None:
         ref_el = _child(defn, "griddedTableRef")
@@ -564,10 +587,17 @@ def _function(
     data = np.array(_numbers(_child_text(table, "dataTable"), f"{where}: dataTable"))
     shape = tuple(len(b) for b in bps)
     if data.size != math.prod(shape):
-        raise DaveMLError(f"{where}: dataTable has {data.size} values, breakpoints need "
-                          f"{math.prod(shape)} {shape}")  # fmt: skip
-    return GriddedFunction(name, tuple(inputs), dep.get("varID", ""), tuple(bps),
-                           np.ascontiguousarray(data.reshape(shape)))  # fmt: skip
+        raise DaveMLError(
+            f"{where}: dataTable has {data.size} values, breakpoints need "
+            f"{math.prod(shape)} {shape}"
+        )
+    return GriddedFunction(
+        name,
+        tuple(inputs),
+        dep.get("varID", ""),
+        tuple(bps),
+        np.ascontiguousarray(data.reshape(shape)),
+    )
 
 
 def _static_shot(e: ET.Element, model: DaveModel) -> StaticShot:

@@ -64,12 +64,11 @@ class DaveMLF16Aero:
         fa = next(f for f in model.functions.values() if f.inputs[-1].var_id == "alpha")
         ab = fa.breakpoints[-1]
         #: the tables' range (outside it the file holds the end values)
-        self.validity = ValidityRange(np.radians(ab[0]), np.radians(ab[-1]),
-                                      np.radians(-30.0), np.radians(30.0), 0.0, 1.0)  # fmt: skip
+        self.validity = ValidityRange(
+            np.radians(ab[0]), np.radians(ab[-1]), np.radians(-30.0), np.radians(30.0), 0.0, 1.0
+        )
 
-    def coefficients(
-        self, air: AirData, omega_frd_radps: _F64, controls: _F64
-    ) -> list[float]:
+    def coefficients(self, air: AirData, omega_frd_radps: _F64, controls: _F64) -> list[float]:
         """(C_X, C_Y, C_Z, C_l, C_m, C_n) about the moment reference centre."""
         p, q, r = omega_frd_radps
         return self._eval(

@@ -19,7 +19,9 @@ def model(body):
 
 def var(vid, extra="", calc=None, attrs=""):
     c = f"<calculation>{M}{calc}</math></calculation>" if calc else ""
-    return f'<variableDef name="{vid}_name" varID="{vid}" units="nd" {attrs}>{c}{extra}</variableDef>'
+    return (
+        f'<variableDef name="{vid}_name" varID="{vid}" units="nd" {attrs}>{c}{extra}</variableDef>'
+    )
 
 
 TABLE_2D = (
@@ -30,8 +32,9 @@ TABLE_2D = (
     + '<breakpointDef bpID="BY"><bpVals>10 20</bpVals></breakpointDef>'
     + '<function name="f"><independentVarRef varID="x" extrapolate="neither"/>'
     + '<independentVarRef varID="y" min="12" extrapolate="max"/><dependentVarRef varID="z"/>'
-    + '<functionDefn><griddedTableDef gtID="t"><breakpointRefs><bpRef bpID="BX"/><bpRef bpID="BY"/>'
-    + "</breakpointRefs><dataTable>1, 2,  3, 5,  7, 11</dataTable></griddedTableDef></functionDefn>"
+    + '<functionDefn><griddedTableDef gtID="t"><breakpointRefs>'
+    + '<bpRef bpID="BX"/><bpRef bpID="BY"/></breakpointRefs>'
+    + "<dataTable>1, 2,  3, 5,  7, 11</dataTable></griddedTableDef></functionDefn>"
     + "</function>"
 )
 
@@ -99,10 +102,12 @@ def test_constants_and_dependency_order():
         (var("a", calc="<ci>b</ci>") + var("b", calc="<ci>a</ci>"), "circular definition"),
         (var("a") + var("a"), "repeated varID"),
         (TABLE_2D.replace("1, 2,  3, 5,  7, 11", "1, 2, 3"), "dataTable has 3 values"),
-        (TABLE_2D.replace('varID="x" extrapolate', 'varID="x" interpolate="cubic" extrapolate'),
-         "interpolate='cubic'"),
+        (
+            TABLE_2D.replace('varID="x" extrapolate', 'varID="x" interpolate="cubic" extrapolate'),
+            "interpolate='cubic'",
+        ),
     ],
-)  # fmt: skip
+)
 def test_bad_files_refused_with_one_line_naming_the_place(body, message):
     with pytest.raises(daveml.DaveMLError, match="test.dml") as err:
         model(body)
@@ -135,7 +140,9 @@ def test_nesc_f16_mass_properties_and_cg_transfer():
     f = load_nesc_f16(25.0)
     slug_ft2 = 14.593902937 * 0.3048**2
     j = f.mass_props.inertia_frd_kgm2 / slug_ft2
-    assert (j[0, 0], j[1, 1], j[2, 2], j[0, 2]) == pytest.approx((9496.0, 55814.0, 63100.0, -982.0))
+    assert (j[0, 0], j[1, 1], j[2, 2], j[0, 2]) == pytest.approx(
+        (9496.0, 55814.0, 63100.0, -982.0)
+    )
     assert f.mass_props.mass_kg / 14.593902937 == pytest.approx(637.1595)
     # CG 10 % of c̄ ahead of the 35 % MAC reference: DXCG = 0.1 · 11.32 ft
     assert f.aero.dxcg_m == pytest.approx(1.132 * 0.3048)
