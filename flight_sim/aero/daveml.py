@@ -29,7 +29,7 @@ with one line naming the file, the variable and the element.  Evaluation is by a
 once: the variables in dependency order, each a closure over the previous values
 (:meth:`DaveModel.evaluator`).
 
-Size: ~420 lines: the MathML operator table, the gridded-table interpolation and the check-case
+Size: ~630 lines: the MathML-to-Python compiler, the gridded-table interpolation and the check-case
 reader belong to one format and are read together.
 """
 

@@ -126,8 +126,9 @@ def nesc_plant(lat_deg, lon_deg):
     return RoundEarthPlant(flat, earth)
 
 
-def fly_case(case, times):
-    """Our values {column: {time: value}} of ``case`` at ``times``, and the trim."""
+def fly_case(case, times, engaged=True):
+    """Our values {column: {time: value}} of ``case`` at ``times``, and the trim (``engaged``: the
+    trim stick with the SAS engaged, else the bare airframe's)."""
     lat, lon, h_ft, v_ned_fps, psi_deg, t_end, dt, law_file, augmented = CASES[case]
     plant = nesc_plant(lat, lon)
     guess = np.zeros(13)
@@ -159,7 +160,10 @@ def fly_case(case, times):
     def base_course(t):
         return psi_deg + (15.0 if case == "13p3" and t >= 15.0 - 1e-9 else 0.0)
 
-    thr, stk = ap.engaged_trim(base_law, fb0, commands(0.0, fb0, 0.0), tr.inputs[0], tr.inputs[3])
+    if engaged:
+        thr, stk = ap.engaged_trim(base_law, fb0, commands(0.0, fb0, 0.0), *tr.inputs[[0, 3]])
+    else:
+        thr, stk = ap.stick_trim(tr.inputs[0], tr.inputs[3])
     law = ap.NescF16ControlLaw(
         thr, stk, sas_on=augmented, ap_on=augmented, gnc=gnc, circle_pole=law_file == "pole"
     )
@@ -211,3 +215,11 @@ def test_case_within_the_participants_spread(case, ref):
     margin = MARGIN.get(case, ENVELOPE_MARGIN)
     bad = [text for frac, text in excesses(case, ours, ref[case]) if frac > margin]
     assert not bad, f"NESC case {case} (margin {margin:.0%} of the width):\n" + "\n".join(bad)
+
+
+def test_case_13p1_with_the_bare_trim_stick_leaves_the_margin(ref):
+    # the criterion can tell: with the bare airframe's trim stick the SAS pitches the aircraft up
+    # by 0.013 deg in the first second (docs/nesc_check_cases.md, choice 1), where sim 05 holds
+    ours, _ = fly_case("13p1", sorted(ref["13p1"]["altitudeMsl_ft"]), engaged=False)
+    worst = excesses("13p1", ours, ref["13p1"])[0]
+    assert worst[0] > 3 * MARGIN["13p1"], worst
