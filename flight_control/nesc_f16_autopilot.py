@@ -22,9 +22,9 @@ The rates are the inertial ones because the participants' case 15 says so: near 
 local NED frame turns at 1.8°/s about the vertical (the transport rate v_E tan φ / (N + h)), and
 with the rates relative to it (simupy-flight's ``p_B, q_B, r_B``) the SAS's pitch-rate gain turns
 that into 0.034° less pitch and the aircraft comes off the 30° bank limit before 30 s, sims 02,
-04 and 05 after it; with the inertial (or the Earth-relative) rates it stays close to their spread.  Elsewhere
-the difference is below their spread (case 13.1: 5e-4° of roll).  Outputs δe, δa, δr [deg] and
-PWR [%] become the plant's inputs
+04 and 05 after it; with the inertial (or the Earth-relative) rates it stays close to their
+spread.  Elsewhere the difference is below their spread (case 13.1: 5e-4° of roll).  Outputs δe,
+δa, δr [deg] and PWR [%] become the plant's inputs
 (rad, rad, rad, throttle = PWR / 100).
 """
 
