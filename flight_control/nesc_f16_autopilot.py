@@ -1,6 +1,6 @@
 """The NESC F-16's own control laws, read from DAVE-ML, and the offline loop that flies them.
 
-``F16_control.dml`` (check cases 11, 13.1-13.4) and ``F16_gnc.dml`` (15, 16) are the stability
+``F16_control.dml`` (check cases 11, 12, 13.1-13.4) and ``F16_gnc.dml`` (15, 16) are the stability
 augmentation system and autopilot of the NESC check cases (NASA/TM-2015-218675, Appendix B; the
 files in ``config/models/nesc_f16/``): an LQR about the design point of case 11 on
 (ΔV_eq, Δα, q, Δθ) -> (stick, throttle) and (Δφ, β, p, r) -> (stick, pedal), an altitude hold
@@ -13,7 +13,8 @@ evaluates the file (:mod:`flight_sim.aero.daveml`) at the feedback of that insta
 by classical RK4 with the control law evaluated at every stage (the controller is algebraic in
 the participants' simulations and in simupy-flight's ``nesc_case13p*.py``), together with the
 lateral offset of case 13, ẏ = V_g sin(χ_g − χ_base) (simupy-flight ``nesc_case11.py``,
-``latOffsetStateEquation``: the ground-speed magnitude and course over ground).
+``latOffsetStateEquation``: the ground-speed magnitude and course over ground), integrated from
+the offset step on (docs/nesc_check_cases.md, "Cases 12 to 16", says why).
 
 Feedback, as the files name it (units theirs): altitude above sea level (geodetic height) [ft],
 equivalent airspeed V_T √(ρ/ρ₀) [kt], α, β, φ, θ, ψ [deg], the inertial body rates p, q, r
@@ -233,6 +234,11 @@ def fly(
     (and simupy-flight's event-located) integration at the step, and a sample at that instant is
     the state before it (the participants' records show the step at 5 s first in the 5.1 s row).
     """
+    if not (dt_s > 0.0 and t_end_s >= 0.0 and record_every >= 1):
+        raise ValueError(
+            f"fly: need dt_s > 0, t_end_s >= 0, record_every >= 1; got {dt_s!r}, {t_end_s!r}, "
+            f"{record_every!r}"
+        )
     rho0 = plant.atmosphere(0.0)[0]
     n = plant.N_STATES
     xdot = np.empty(n)
