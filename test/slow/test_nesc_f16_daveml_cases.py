@@ -60,7 +60,9 @@ CASES = {
     "13p2": (*KFFA, 10_013.0, (400.0, 400.0, 0.0), 45.0, 20.0, 0.02, "control", True),
     "13p3": (*KFFA, 10_013.0, (400.0, 400.0, 0.0), 45.0, 30.0, 0.02, "control", True),
     "13p4": (*KFFA, 10_013.0, (400.0, 400.0, 0.0), 45.0, 60.0, 0.02, "control", True),
-    "15": (89.95, -45.0, 10_000.0, (0.0, 563.643, 0.0), 90.0, 180.0, 0.02, "pole", True),
+    # dt 0.01 s: at 0.02 s RK4's truncation error leaves the steady circle's roll rate 5.6e-4 °/s
+    # low (docs/nesc_check_cases.md; test_case_15_steady_roll_rate_needs_the_step_of_0p01_s)
+    "15": (89.95, -45.0, 10_000.0, (0.0, 563.643, 0.0), 90.0, 180.0, 0.01, "pole", True),
     "16": (0.0, -179.95, 10_000.0, (563.643, 0.0, 0.0), 0.0, 180.0, 0.02, "equator", True),
 }
 
@@ -86,16 +88,17 @@ COLUMNS = {
 }
 
 #: case -> the margin (fraction of the envelope's width on each side) each case is held to: the 1 %
-#: of cases 1-11 where it is met (case 12), else about 1.5 times the largest excess measured
-#: (2026-12-18; the quantity, the time and the reason in docs/nesc_check_cases.md)
+#: of cases 1-11 where it is met (case 12), else the largest excess measured (2026-12-18) with
+#: about 10 % headroom (the runs are deterministic; the quantity, the time and the reason in
+#: docs/nesc_check_cases.md)
 MARGIN = {
     "12": ENVELOPE_MARGIN,  # measured: none beyond the floors' envelope
-    "13p1": 0.15,  # measured 0.101: w at 8 s, 0.030 ft/s beyond a 0.29 ft/s width
-    "13p2": 0.35,  # measured 0.254: V_E at 7 s, 0.017 ft/s beyond 0.068 ft/s
-    "13p3": 0.30,  # measured 0.215: θ at 22 s, 4.5e-4° beyond 2.1e-3°
-    "13p4": 0.90,  # measured 0.651: w at 40 s, 5.2e-4 ft/s beyond 8.0e-4 ft/s
-    "15": 2.5,  # measured 1.65: p at 80 s, 5.8e-4 °/s below a 3.5e-4 °/s width
-    "16": 0.6,  # measured 0.41: w at 30 s, 6.8e-5 ft/s beyond 1.6e-4 ft/s
+    "13p1": 0.11,  # measured 0.101: w at 8 s, 0.030 ft/s beyond a 0.29 ft/s width
+    "13p2": 0.28,  # measured 0.254: V_E at 7 s, 0.017 ft/s beyond 0.068 ft/s
+    "13p3": 0.24,  # measured 0.215: θ at 22 s, 4.5e-4° beyond 2.1e-3°
+    "13p4": 0.72,  # measured 0.651: w at 40 s, 5.2e-4 ft/s beyond 8.0e-4 ft/s
+    "15": 1.77,  # measured 1.607: w at 10 s, 0.010 ft/s beyond 6.3e-3 ft/s
+    "16": 0.45,  # measured 0.410: w at 30 s, 6.8e-5 ft/s beyond 1.6e-4 ft/s
 }
 
 
@@ -209,9 +212,19 @@ def ref():
     return reference()
 
 
+_FLOWN: dict[str, dict] = {}
+
+
+def flown(case, ref):
+    """Our values of ``case`` at the reference's sample times, flown once per module run."""
+    if case not in _FLOWN:
+        _FLOWN[case] = fly_case(case, sorted(ref[case]["altitudeMsl_ft"]))[0]
+    return _FLOWN[case]
+
+
 @pytest.mark.parametrize("case", list(CASES))
 def test_case_within_the_participants_spread(case, ref):
-    ours, tr = fly_case(case, sorted(ref[case]["altitudeMsl_ft"]))
+    ours = flown(case, ref)
     margin = MARGIN.get(case, ENVELOPE_MARGIN)
     bad = [text for frac, text in excesses(case, ours, ref[case]) if frac > margin]
     assert not bad, f"NESC case {case} (margin {margin:.0%} of the width):\n" + "\n".join(bad)
@@ -223,3 +236,20 @@ def test_case_13p1_with_the_bare_trim_stick_leaves_the_margin(ref):
     ours, _ = fly_case("13p1", sorted(ref["13p1"]["altitudeMsl_ft"]), engaged=False)
     worst = excesses("13p1", ours, ref["13p1"])[0]
     assert worst[0] > 3 * MARGIN["13p1"], worst
+
+
+def test_case_15_steady_roll_rate_needs_the_step_of_0p01_s(ref):
+    # In the steady circle round the pole (100-180 s) the inertial roll rate p = -Omega sin(theta)
+    # is a small remainder of the 1.72 deg/s turn; RK4 at dt = 0.02 s put it 5.6e-4 deg/s below
+    # sims 04 and 05 (0.86-1.65 envelope widths beyond, 80-180 s), converging at 4th order
+    # (dt 0.01 s: 3.4e-5 below the 0.005 s value; 0.005 s: within 3e-6 deg/s of sim 05).
+    # Measured at dt 0.01 s: at most 1.4 % of the width below the envelope.
+    assert CASES["15"][6] == 0.01
+    ours = flown("15", ref)
+    name = "bodyAngularRateWrtEi_deg_s_Roll"
+    late = [
+        (frac, text)
+        for frac, text in excesses("15", ours, ref["15"])
+        if text.startswith(name) and float(text.split(" at ")[1].split(" s")[0]) >= 100.0
+    ]
+    assert all(frac < 0.05 for frac, _ in late), late
