@@ -241,7 +241,7 @@ def test_case_13p1_with_the_bare_trim_stick_leaves_the_margin(ref):
 def test_case_15_steady_roll_rate_needs_the_step_of_0p01_s(ref):
     # In the steady circle round the pole (100-180 s) the inertial roll rate p = -Omega sin(theta)
     # is a small remainder of the 1.72 deg/s turn; RK4 at dt = 0.02 s put it 5.6e-4 deg/s below
-    # sims 04 and 05 (0.78-1.65 envelope widths beyond, 80-180 s), converging at 4th order
+    # sims 04 and 05 (0.75-1.65 envelope widths beyond, 80-180 s), converging at 4th order
     # (dt 0.01 s: 3.4e-5 below the 0.005 s value; 0.005 s: within 3e-6 deg/s of sim 05).
     # Measured at dt 0.01 s: 1.2-2.3 % of the width below the envelope at 100-180 s.
     assert CASES["15"][6] == 0.01
