@@ -36,7 +36,7 @@ from typing import Any
 
 import numpy as np
 
-from flight_sim import frames
+from flight_sim import earth, frames
 from flight_sim.atmosphere import us76_scalar
 from flight_sim.constants import GAMMA_AIR_ND, R_AIR_JPKGK
 from flight_sim.kernels import quat_dcm_frd_from_ned_py
@@ -142,7 +142,7 @@ class SensorFusion:
         self, t_s: float, lat_rad: float, lon_rad: float, h_m: float, v_ned_mps: Sequence[float]
     ) -> None:
         """A fix measured at ``t_s`` [s] (its stamp: it arrives ``latency`` later)."""
-        self.pos_ned_m = list(models.flat_ned_from_geodetic(*self.origin, lat_rad, lon_rad, h_m))
+        self.pos_ned_m = list(earth.flat_ned_from_geodetic(*self.origin, lat_rad, lon_rad, h_m))
         v = [float(c) for c in v_ned_mps]
         if self.have_gnss:
             # GNSS acceleration over (t − P, t], rotated into FRD with each IMU sample's

@@ -217,3 +217,44 @@ def dcm_ecef_from_eci(
 
     ECI coincides with ECEF at t = 0; ``omega_radps`` [rad/s] about z."""
     return rot3(omega_radps * t_s)
+
+
+def geodetic_from_flat_ned(
+    origin_lat_rad: float,
+    origin_lon_rad: float,
+    pos_ned_m: npt.NDArray[np.float64],
+    ellipsoid: Ellipsoid = WGS84,
+) -> tuple[float, float, float]:
+    """(lat [rad], lon [rad], h [m]) of a flat-Earth NED position (the first three entries of
+    ``pos_ned_m`` [m]; a whole flat state may be passed) whose origin is at (origin_lat,
+    origin_lon) on the ellipsoid, h = 0 there.
+
+    The flat frame is laid tangent to the ellipsoid at the origin: lat = lat0 + x_n / M(lat0),
+    lon = lon0 + y_e / (N(lat0) cos lat0) (wrapped to [-π, π]), h = −z_d, with the meridian and
+    prime-vertical radii M, N (:class:`Ellipsoid`).  The flat Earth's own approximation, exact at
+    the origin; it keeps h equal to the flat simulation's altitude, so that baro and GNSS agree (a
+    tangent-plane projection would put h d²/2R above it: 18 m after 15 km).  Used for the flat
+    simulation's ``truth/navsat`` and by its GNSS model (flight_sim.sensors)."""
+    m = ellipsoid.meridian_radius_m(origin_lat_rad)
+    # the cosine is floored so that an origin at a pole gives a finite (meaningless) longitude
+    cos_lat = max(math.cos(origin_lat_rad), 1e-12)
+    n_cos = ellipsoid.prime_vertical_radius_m(origin_lat_rad) * cos_lat
+    lat = origin_lat_rad + float(pos_ned_m[0]) / m
+    lon = origin_lon_rad + float(pos_ned_m[1]) / n_cos
+    return lat, math.remainder(lon, 2.0 * math.pi), -float(pos_ned_m[2])
+
+
+def flat_ned_from_geodetic(
+    origin_lat_rad: float,
+    origin_lon_rad: float,
+    lat_rad: float,
+    lon_rad: float,
+    h_m: float,
+    ellipsoid: Ellipsoid = WGS84,
+) -> tuple[float, float, float]:
+    """The inverse of :func:`geodetic_from_flat_ned`: flat-Earth NED position [m] of a geodetic
+    point (lat, lon [rad], h [m]); the longitude difference is taken across ±π."""
+    m = ellipsoid.meridian_radius_m(origin_lat_rad)
+    n = ellipsoid.prime_vertical_radius_m(origin_lat_rad)
+    dlon = math.remainder(lon_rad - origin_lon_rad, 2.0 * math.pi)
+    return (lat_rad - origin_lat_rad) * m, dlon * n * math.cos(origin_lat_rad), -h_m

@@ -44,6 +44,7 @@ from flight_sim.earth import (
     dcm_ned_from_ecef,
     ecef_from_geodetic,
     geodetic_from_ecef,
+    geodetic_from_flat_ned,
     sphere,
 )
 from flight_sim.earth_declarations import EarthSettings
@@ -87,16 +88,11 @@ def gravitation_of(earth: EarthSettings, g_flat_mps2: float) -> GravitationModel
 def flat_geodetic(
     origin_lat_rad: float, origin_lon_rad: float
 ) -> Callable[[_F64], tuple[float, float, float]]:
-    """Geodetic (lat [rad], lon [rad], h [m]) of a flat-Earth state: the flat frame laid tangent to
-    WGS-84 at the origin, x north over the meridian radius M, y east over N cos φ, h = −z_ned (the
-    flat Earth's own approximation; exact at the origin)."""
-    m0 = WGS84.meridian_radius_m(origin_lat_rad)
-    n0 = WGS84.prime_vertical_radius_m(origin_lat_rad) * max(math.cos(origin_lat_rad), 1e-12)
+    """``geodetic(x)``: (lat [rad], lon [rad], h [m]) of a flat-Earth state ``x``, the flat frame
+    laid tangent to WGS-84 at the origin (:func:`flight_sim.earth.geodetic_from_flat_ned`)."""
 
     def geodetic(x: _F64) -> tuple[float, float, float]:
-        lon = origin_lon_rad + float(x[1]) / n0
-        lon = (lon + math.pi) % (2.0 * math.pi) - math.pi
-        return origin_lat_rad + float(x[0]) / m0, lon, -float(x[2])
+        return geodetic_from_flat_ned(origin_lat_rad, origin_lon_rad, x)
 
     return geodetic
 

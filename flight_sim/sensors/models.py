@@ -151,45 +151,11 @@ def _sat_quant(y, limit, lsb):
 
 
 # ---------------------------------------------------------------------------------------- GNSS
-def geodetic_from_flat_ned(
-    origin_lat_rad: float,
-    origin_lon_rad: float,
-    pos_ned_m: Vec,
-    ellipsoid: earth.Ellipsoid = earth.WGS84,
-) -> tuple[float, float, float]:
-    """(lat [rad], lon [rad], h [m]) of a flat-Earth NED position whose origin is at
-    (origin_lat, origin_lon) on the ellipsoid (h = 0 there; the flat world's altitude −z is the
-    height): lat = lat0 + x_n / M(lat0), lon = lon0 + y_e / (N(lat0) cos lat0), h = −z_d, with the
-    meridian and prime-vertical radii M, N (:class:`flight_sim.earth.Ellipsoid`).  Keeps h equal
-    to the simulator's altitude, so baro and GNSS agree (a tangent-plane projection would put h
-    d²/2R above it: 18 m after 15 km)."""
-    m = ellipsoid.meridian_radius_m(origin_lat_rad)
-    n = ellipsoid.prime_vertical_radius_m(origin_lat_rad)
-    lat = origin_lat_rad + float(pos_ned_m[0]) / m
-    lon = origin_lon_rad + float(pos_ned_m[1]) / (n * math.cos(origin_lat_rad))
-    return lat, math.remainder(lon, 2.0 * math.pi), -float(pos_ned_m[2])
-
-
-def flat_ned_from_geodetic(
-    origin_lat_rad: float,
-    origin_lon_rad: float,
-    lat_rad: float,
-    lon_rad: float,
-    h_m: float,
-    ellipsoid: earth.Ellipsoid = earth.WGS84,
-) -> tuple[float, float, float]:
-    """The inverse of :func:`geodetic_from_flat_ned`: NED position [m]."""
-    m = ellipsoid.meridian_radius_m(origin_lat_rad)
-    n = ellipsoid.prime_vertical_radius_m(origin_lat_rad)
-    dlon = math.remainder(lon_rad - origin_lon_rad, 2.0 * math.pi)
-    return (lat_rad - origin_lat_rad) * m, dlon * n * math.cos(origin_lat_rad), -h_m
-
-
 class GnssModel:
     """``measure(n, lat_rad, lon_rad, h_m, v_ned_mps)`` -> (lat, lon, h, v_ned): position errors
     north/east σ_h and down σ_v [m], velocity σ_vel per NED axis [m/s], white at the fix rate.
     Works from the truth geodetic position, whether a round-Earth plant gives it or
-    :func:`geodetic_from_flat_ned` makes it from the flat-Earth state."""
+    :func:`flight_sim.earth.geodetic_from_flat_ned` makes it from the flat-Earth state."""
 
     def __init__(self, p: dict, seed: int) -> None:
         self.p = p

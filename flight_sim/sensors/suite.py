@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from flight_sim import config, frames
+from flight_sim import config, earth, frames
 from flight_sim.atmosphere import us76_scalar
 from flight_sim.config import ConfigError, ConfigReader
 from flight_sim.sensors import models
@@ -152,8 +152,8 @@ def truth_from_flat_state(
 ) -> Truth:
     """:func:`truth_from_state` of a flat-Earth state whose origin is (``origin_lat_rad``,
     ``origin_lon_rad``) (geodetic position by
-    :func:`flight_sim.sensors.models.geodetic_from_flat_ned`, the flat simulation's mapping)."""
-    geo = models.geodetic_from_flat_ned(origin_lat_rad, origin_lon_rad, x[0:3])
+    :func:`flight_sim.earth.geodetic_from_flat_ned`, the flat simulation's mapping)."""
+    geo = earth.geodetic_from_flat_ned(origin_lat_rad, origin_lon_rad, x[0:3])
     return truth_from_state(x, f_frd, out, geo)
 
 

@@ -206,11 +206,11 @@ def test_gnss_errors_in_metres_and_the_flat_earth_mapping():
     for axis in range(3):
         assert _var_ok(v[:, axis], 0.0425)[0]
     # flat-Earth mapping: 1 km north = 1 km / M(lat0) of latitude, altitude = -z, and back
-    lat, lon, h = models.geodetic_from_flat_ned(lat0, lon0, np.array([1000.0, -500.0, -12192.0]))
+    lat, lon, h = earth.geodetic_from_flat_ned(lat0, lon0, np.array([1000.0, -500.0, -12192.0]))
     assert (lat - lat0) * w.meridian_radius_m(lat0) == pytest.approx(1000.0, rel=1e-12)
     assert h == 12192.0
     np.testing.assert_allclose(
-        models.flat_ned_from_geodetic(lat0, lon0, lat, lon, h),
+        earth.flat_ned_from_geodetic(lat0, lon0, lat, lon, h),
         (1000.0, -500.0, -12192.0),
         atol=1e-8,
     )
