@@ -26,10 +26,8 @@ other to 0.15 ft and 1.1e-6 deg at 180 s) ours is within 0.15 ft, 3.8e-6 deg of 
 1.7e-5 deg of longitude and 5e-3 deg of yaw at 180 s.
 """
 
-import csv
 import math
 from collections import defaultdict
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -40,12 +38,12 @@ from flight_sim.fixed_wing import FixedWingPlant
 from flight_sim.round_earth_plant import RoundEarthPlant
 from flight_sim.round_earth_trim import trim_level
 from flight_sim.vehicle import load_vehicle
+from nesc_envelope import DATA_DIR, FT_M, columns, outside
+from nesc_envelope import reference as read_reference
 
-FT_M = 0.3048
-DATA = Path(__file__).resolve().parents[1] / "data" / "nesc_atmos_11.csv"
+DATA = DATA_DIR / "nesc_atmos_11.csv"
 DT_S = 0.02
 TIMES_S = tuple(20.0 * k for k in range(10))
-ENVELOPE_MARGIN = 0.01
 #: θ: the trim difference of the two F-16 data sets (module docstring) [deg]
 PITCH_MODEL_ALLOWANCE_DEG = 1e-3
 LAT0_DEG, LON0_DEG, H0_FT = 36.01916667, -75.67444444, 10_013.0
@@ -53,31 +51,27 @@ LAT0_DEG, LON0_DEG, H0_FT = 36.01916667, -75.67444444, 10_013.0
 #: column -> (our value from (plant, x) in the data's unit, floor of the envelope): the floors are
 #: the last printed digit of sim 02 (the fewest digits: 1e-5 ft, 1e-6 deg of latitude (its t = 0
 #: row), 1e-7 ft/s, 1e-9 deg, 1e-16 deg/s)
-COLUMNS = {
-    "altitudeMsl_ft": (lambda o: o.h_m / FT_M, 1e-4),
-    "latitude_deg": (lambda o: math.degrees(o.lat_rad), 1e-6),
-    "longitude_deg": (lambda o: math.degrees(o.lon_rad), 1e-6),
-    "feVelocity_ft_s_X": (lambda o: o.v_ned_mps[0] / FT_M, 1e-6),
-    "feVelocity_ft_s_Y": (lambda o: o.v_ned_mps[1] / FT_M, 1e-6),
-    "feVelocity_ft_s_Z": (lambda o: o.v_ned_mps[2] / FT_M, 1e-6),
-    "eulerAngle_deg_Roll": (lambda o: math.degrees(o.euler_rad[0]), 1e-6),
-    "eulerAngle_deg_Pitch": (lambda o: math.degrees(o.euler_rad[1]), 1e-6),
-    "eulerAngle_deg_Yaw": (lambda o: math.degrees(o.euler_rad[2]), 1e-6),
-    "bodyAngularRateWrtEi_deg_s_Roll": (lambda o: math.degrees(o.omega_frd_radps[0]), 1e-6),
-    "bodyAngularRateWrtEi_deg_s_Pitch": (lambda o: math.degrees(o.omega_frd_radps[1]), 1e-6),
-    "bodyAngularRateWrtEi_deg_s_Yaw": (lambda o: math.degrees(o.omega_frd_radps[2]), 1e-6),
-}
+COLUMNS = columns(
+    {
+        "altitudeMsl_ft": 1e-4,
+        "latitude_deg": 1e-6,
+        "longitude_deg": 1e-6,
+        "feVelocity_ft_s_X": 1e-6,
+        "feVelocity_ft_s_Y": 1e-6,
+        "feVelocity_ft_s_Z": 1e-6,
+        "eulerAngle_deg_Roll": 1e-6,
+        "eulerAngle_deg_Pitch": 1e-6,
+        "eulerAngle_deg_Yaw": 1e-6,
+        "bodyAngularRateWrtEi_deg_s_Roll": 1e-6,
+        "bodyAngularRateWrtEi_deg_s_Pitch": 1e-6,
+        "bodyAngularRateWrtEi_deg_s_Yaw": 1e-6,
+    }
+)
 
 
 def reference():
     """{column: {time: {sim: value}}} of case 11."""
-    out = defaultdict(lambda: defaultdict(dict))
-    with DATA.open() as f:
-        for row in csv.DictReader(line for line in f if not line.startswith("#")):
-            for name in COLUMNS:
-                if row[name] != "":
-                    out[name][float(row["time_s"])][row["sim"]] = float(row[name])
-    return out
+    return read_reference(DATA)[11]
 
 
 def nesc_f16():
@@ -128,12 +122,10 @@ def test_case_11_within_the_participants_spread(case11):
         for t in TIMES_S:
             values = list(ref[name][t].values())
             assert len(values) == 3, (name, t)
-            lo, hi = min(values), max(values)
-            widen = floor + ENVELOPE_MARGIN * (hi - lo)
-            if name == "eulerAngle_deg_Pitch":
-                widen += PITCH_MODEL_ALLOWANCE_DEG
-            if not lo - widen <= ours[name][t] <= hi + widen:
-                bad.append(f"{name} at {t:g} s: ours {ours[name][t]:.10g}, [{lo:.10g}, {hi:.10g}]")
+            allowance = PITCH_MODEL_ALLOWANCE_DEG if name == "eulerAngle_deg_Pitch" else 0.0
+            line = outside(name, t, ours[name][t], values, floor, allowance)
+            if line is not None:
+                bad.append(line)
     assert not bad, "NESC case 11:\n" + "\n".join(bad)
 
 

@@ -9,70 +9,62 @@ conditions) are those of the report, as the same repository's nesc_test_cases/ne
 them; units converted with 1 ft = 0.3048 m and 1 slug = 14.593902937 kg (0.45359237 kg/lb ·
 9.80665 m/s² / 0.3048 m/ft).
 
-Criterion: at every sample time, every quantity lies within the participants' envelope
-[min, max], widened on each side by 1 % of its width (:data:`ENVELOPE_MARGIN`) and by a floor
-where the participants agree to their printed digits (a spread of zero cannot be met by any other
-arithmetic).  The 1 %: the participants' own constants differ by more than our distance to the
-envelope's edge; the cannonballs (cases 9, 10) sit at its upper edge next to sim 04 because
-US76's sea-level density from its own constants, P0 / (R T0) = 1.2249991 kg/m³ = 2.3768908e-3
-slug/ft³ (flight_sim.atmosphere; Table I prints the rounded 1.2250 = 2.3768924e-3), is 8.6e-7
-below sim 04's 2.3768928e-3 (sims 01, 05: 2.3769e-3), which lifts the apogee by 3.6e-3 ft of an
-envelope 4.3 ft wide; with sim 04's density the distance is 2e-4 ft.  docs/nesc_check_cases.md
-gives the margins.
+Criterion (test/nesc_envelope.py): at every sample time, every quantity lies within the
+participants' envelope [min, max], widened on each side by 1 % of its width
+(``nesc_envelope.ENVELOPE_MARGIN``) and by a floor where the participants agree to their printed
+digits (a spread of zero cannot be met by any other arithmetic).  The 1 %: the participants' own
+constants differ by more than our distance to the envelope's edge; the cannonballs (cases 9, 10)
+sit at its upper edge next to sim 04 because US76's sea-level density from its own constants, P0 /
+(R T0) = 1.2249991 kg/m³ = 2.3768908e-3 slug/ft³ (flight_sim.atmosphere; Table I prints the rounded
+1.2250 = 2.3768924e-3), is 8.6e-7 below sim 04's 2.3768928e-3 (sims 01, 05: 2.3769e-3), which lifts
+the apogee by 3.6e-3 ft of an envelope 4.3 ft wide; with sim 04's density the distance is 2e-4 ft.
+docs/nesc_check_cases.md gives the margins.
 """
 
-import csv
 import dataclasses
-import math
 from collections import defaultdict
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from flight_sim import earth, gravity, rigid_body, round_earth
+from nesc_envelope import DATA_DIR, FT_M, columns, outside
+from nesc_envelope import reference as read_reference
 
-FT_M = 0.3048
 SLUG_KG = 0.45359237 * 9.80665 / 0.3048
 SLUGFT2_KGM2 = SLUG_KG * FT_M**2
-DATA = Path(__file__).resolve().parents[1] / "data" / "nesc_atmos_01_10.csv"
+DATA = DATA_DIR / "nesc_atmos_01_10.csv"
 DT_S = 0.01
-#: Widening of the participants' envelope on each side, as a fraction of its width (docstring).
-ENVELOPE_MARGIN = 0.01
 TIMES_S = (0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0)
 
-#: (column of the data, our value from RoundEarthOutputs in the data's unit, floor of the envelope)
+#: (column of the data: our value from RoundEarthOutputs in the data's unit, floor of the envelope)
 #: Floors: the last printed digit of the participants that print the fewest (sim 02: 1e-5 ft,
 #: 1e-7 deg, 1e-6 ft/s) or a round-off floor far below any physical effect.
-TRANSLATION = {
-    "altitudeMsl_ft": (lambda o: o.h_m / FT_M, 1e-4),
-    "latitude_deg": (lambda o: math.degrees(o.lat_rad), 1e-9),
-    "longitude_deg": (lambda o: math.degrees(o.lon_rad), 1e-9),
-    "feVelocity_ft_s_X": (lambda o: o.v_ned_mps[0] / FT_M, 1e-6),
-    "feVelocity_ft_s_Y": (lambda o: o.v_ned_mps[1] / FT_M, 1e-6),
-    "feVelocity_ft_s_Z": (lambda o: o.v_ned_mps[2] / FT_M, 1e-6),
-}
-ROTATION = {
-    "eulerAngle_deg_Roll": (lambda o: math.degrees(o.euler_rad[0]), 1e-6),
-    "eulerAngle_deg_Pitch": (lambda o: math.degrees(o.euler_rad[1]), 1e-6),
-    "eulerAngle_deg_Yaw": (lambda o: math.degrees(o.euler_rad[2]), 1e-6),
-    "bodyAngularRateWrtEi_deg_s_Roll": (lambda o: math.degrees(o.omega_frd_radps[0]), 1e-6),
-    "bodyAngularRateWrtEi_deg_s_Pitch": (lambda o: math.degrees(o.omega_frd_radps[1]), 1e-6),
-    "bodyAngularRateWrtEi_deg_s_Yaw": (lambda o: math.degrees(o.omega_frd_radps[2]), 1e-6),
-}
+TRANSLATION = columns(
+    {
+        "altitudeMsl_ft": 1e-4,
+        "latitude_deg": 1e-9,
+        "longitude_deg": 1e-9,
+        "feVelocity_ft_s_X": 1e-6,
+        "feVelocity_ft_s_Y": 1e-6,
+        "feVelocity_ft_s_Z": 1e-6,
+    }
+)
+ROTATION = columns(
+    {
+        "eulerAngle_deg_Roll": 1e-6,
+        "eulerAngle_deg_Pitch": 1e-6,
+        "eulerAngle_deg_Yaw": 1e-6,
+        "bodyAngularRateWrtEi_deg_s_Roll": 1e-6,
+        "bodyAngularRateWrtEi_deg_s_Pitch": 1e-6,
+        "bodyAngularRateWrtEi_deg_s_Yaw": 1e-6,
+    }
+)
 
 
 def reference():
-    """{case: {column: {time: [values of the participants]}}} from the decimated data."""
-    out = defaultdict(lambda: defaultdict(lambda: defaultdict(list)))
-    with DATA.open() as f:
-        rows = csv.DictReader(line for line in f if not line.startswith("#"))
-        for row in rows:
-            case, t = int(row["case"]), float(row["time_s"])
-            for name, value in row.items():
-                if name not in ("case", "sim", "time_s") and value != "":
-                    out[case][name][t].append(float(value))
-    return out
+    """{case: {column: {time: {sim: value}}}} from the decimated data."""
+    return read_reference(DATA)
 
 
 def sphere_mass():
@@ -162,7 +154,7 @@ def margins(case):
     out = []
     for name, (_, floor) in columns.items():
         for t in TIMES_S:
-            values = ref[name][t]
+            values = list(ref[name][t].values())
             assert values, f"case {case}: no reference for {name} at {t} s"
             out.append((name, t, ours[name][t], min(values), max(values), floor))
     return out
@@ -171,11 +163,9 @@ def margins(case):
 @pytest.mark.parametrize("case", range(1, 11))
 def test_case_within_the_participants_spread(case):
     bad = [
-        f"{name} at {t:g} s: ours {v:.10g}, participants [{lo:.10g}, {hi:.10g}]"
+        line
         for name, t, v, lo, hi, floor in margins(case)
-        if not lo - floor - ENVELOPE_MARGIN * (hi - lo)
-        <= v
-        <= hi + floor + ENVELOPE_MARGIN * (hi - lo)
+        if (line := outside(name, t, v, (lo, hi), floor)) is not None
     ]
     assert not bad, f"NESC case {case}:\n" + "\n".join(bad)
 
@@ -185,8 +175,8 @@ def test_reference_data_are_the_published_ones():
     # Atmos_01_sim_04.csv, t = 30 s, altitudeMsl_ft = 15598.9043522; Atmos_09_sim_01.csv, t = 30 s,
     # feVelocity_ft_s_Y = 610.549656587.
     ref = reference()
-    assert 15598.9043522 in ref[1]["altitudeMsl_ft"][30.0]
-    assert 610.549656587 in ref[9]["feVelocity_ft_s_Y"][30.0]
+    assert ref[1]["altitudeMsl_ft"][30.0]["04"] == 15598.9043522
+    assert ref[9]["feVelocity_ft_s_Y"][30.0]["01"] == 610.549656587
     assert sorted(ref) == list(range(1, 11))
 
 
@@ -200,5 +190,5 @@ def test_constant_gravity_fails_case_1():
     for i in range(round(30.0 / DT_S)):
         body.step(i * DT_S, x, u, DT_S)
     h_ft = round_earth.outputs(x).h_m / FT_M
-    values = reference()[1]["altitudeMsl_ft"][30.0]
+    values = reference()[1]["altitudeMsl_ft"][30.0].values()
     assert min(values) - h_ft > 10.0
