@@ -12,14 +12,13 @@ import copy
 import math
 import os
 import sys
-import time
 
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "test", "unit"))
 
-from jsbsim_peer import jsbsim_steps_per_second  # noqa: E402
+from jsbsim_peer import best_steps_per_second, jsbsim_steps_per_second  # noqa: E402
 
 import test_aero_forms as forms  # noqa: E402 (the forms' vehicle data)
 from flight_sim.config import ConfigReader  # noqa: E402
@@ -63,17 +62,7 @@ def _steps_per_second(plant):
     x0, u = np.array(point.state), np.array(point.controls)
     u[0] += 0.002
     n = int(round(DURATION_S / DT_S))
-    step = plant.step
-    x = x0.copy()
-    step(0.0, x, u, DT_S)
-    best = 0.0
-    for _ in range(REPEATS):
-        x = x0.copy()
-        t, t0 = 0.0, time.perf_counter()
-        for _ in range(n):
-            step(t, x, u, DT_S)
-            t += DT_S
-        best = max(best, n / (time.perf_counter() - t0))
+    best, x = best_steps_per_second(plant.step, x0, u, DT_S, n, REPEATS)
     assert np.all(np.isfinite(x)) and math.isfinite(best)
     return best
 

@@ -15,13 +15,15 @@ Peer: JSBSim 1.3.3's bundled 737, trimmed cruise, ``fdm.run()`` at the same dt
 
 import os
 import sys
-import time
 
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from jsbsim_peer import jsbsim_steps_per_second  # noqa: E402 (bench dir on sys.path first)
+from jsbsim_peer import (  # noqa: E402 (bench dir on sys.path first)
+    best_steps_per_second,
+    jsbsim_steps_per_second,
+)
 
 from flight_sim.integrate import RK4  # noqa: E402 (bench dir on sys.path first)
 from flight_sim.trim import trim  # noqa: E402 (bench dir on sys.path first)
@@ -44,36 +46,16 @@ def _setup():
 def ours_steps_per_second():
     plant, x0, u = _setup()
     n = int(round(DURATION_S / DT_S))
-    step = plant.step
-    x = x0.copy()
-    step(0.0, x, u, DT_S)  # compile / load from cache outside the timing
-    best = 0.0
-    for _ in range(REPEATS):
-        x = x0.copy()
-        t, t0 = 0.0, time.perf_counter()
-        for _ in range(n):
-            step(t, x, u, DT_S)
-            t += DT_S
-        best = max(best, n / (time.perf_counter() - t0))
+    best, x = best_steps_per_second(plant.step, x0, u, DT_S, n, REPEATS)
     assert np.all(np.isfinite(x))
     return best
 
 
 def ours_generic_steps_per_second():
     plant, x0, u = _setup()
-    n = int(round(DURATION_S / DT_S)) // 4
     stepper = RK4(plant.rhs, 13, plant.post_step)
-    x = x0.copy()
-    stepper.step(0.0, x, u, DT_S)
-    best = 0.0
-    for _ in range(REPEATS):
-        x = x0.copy()
-        t, t0 = 0.0, time.perf_counter()
-        for _ in range(n):
-            stepper.step(t, x, u, DT_S)
-            t += DT_S
-        best = max(best, n / (time.perf_counter() - t0))
-    return best
+    n = int(round(DURATION_S / DT_S)) // 4
+    return best_steps_per_second(stepper.step, x0, u, DT_S, n, REPEATS)[0]
 
 
 def main():

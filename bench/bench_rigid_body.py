@@ -15,13 +15,15 @@ not a like-for-like cost.  Prints ``BENCH <name> ours=... peer=... ratio=... uni
 
 import os
 import sys
-import time
 
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from jsbsim_peer import jsbsim_steps_per_second  # noqa: E402 (bench dir on sys.path first)
+from jsbsim_peer import (  # noqa: E402 (bench dir on sys.path first)
+    best_steps_per_second,
+    jsbsim_steps_per_second,
+)
 
 from flight_sim import rigid_body  # noqa: E402 (bench dir on sys.path first)
 from flight_sim.integrate import RK4  # noqa: E402 (bench dir on sys.path first)
@@ -47,33 +49,14 @@ def _plant_and_state():
 def ours_kernel_steps_per_second():
     plant, x = _plant_and_state()
     n = int(round(DURATION_S / DT_S))
-    step = plant.step
-    u = np.zeros(0)
-    step(0.0, x, u, DT_S)  # compile / load from cache outside the timing
-    best = 0.0
-    for _ in range(REPEATS):
-        t, t0 = 0.0, time.perf_counter()
-        for _ in range(n):
-            step(t, x, u, DT_S)
-            t += DT_S
-        best = max(best, n / (time.perf_counter() - t0))
-    return best
+    return best_steps_per_second(plant.step, x, np.zeros(0), DT_S, n, REPEATS)[0]
 
 
 def ours_generic_steps_per_second():
     plant, x = _plant_and_state()
     n = int(round(DURATION_S / DT_S)) // 4
     stepper = RK4(plant.rhs, rigid_body.N_STATES, plant.post_step)
-    u = np.zeros(0)
-    stepper.step(0.0, x, u, DT_S)
-    best = 0.0
-    for _ in range(REPEATS):
-        t, t0 = 0.0, time.perf_counter()
-        for _ in range(n):
-            stepper.step(t, x, u, DT_S)
-            t += DT_S
-        best = max(best, n / (time.perf_counter() - t0))
-    return best
+    return best_steps_per_second(stepper.step, x, np.zeros(0), DT_S, n, REPEATS)[0]
 
 
 def main():

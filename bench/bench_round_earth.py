@@ -32,6 +32,7 @@ from bench_rigid_body import (  # noqa: E402 (bench dir on sys.path first)
     ours_generic_steps_per_second,
     ours_kernel_steps_per_second,
 )
+from jsbsim_peer import best_steps_per_second  # noqa: E402 (bench dir on sys.path first)
 
 from flight_sim import rigid_body, round_earth  # noqa: E402 (bench dir on sys.path first)
 from flight_sim.earth_declarations import EarthSettings  # noqa: E402
@@ -50,17 +51,8 @@ def round_earth_steps_per_second():
     x0 = round_earth.state_from_geodetic(
         math.radians(37.0), math.radians(-122.0), 9_000.0, v_ned_mps=(200.0, 10.0, 0.0)
     )
-    u = np.zeros(0)
-    body.step(0.0, x0.copy(), u, DT_S)  # compile / load the kernels outside the timing
-    best = 0.0
-    for _ in range(REPEATS):
-        x = x0.copy()  # 25 s of flight from 9 km each time
-        t, t0 = 0.0, time.perf_counter()
-        for _ in range(N_STEPS):
-            body.step(t, x, u, DT_S)
-            t += DT_S
-        best = max(best, N_STEPS / (time.perf_counter() - t0))
-    return best
+    # 25 s of flight from 9 km each time
+    return best_steps_per_second(body.step, x0, np.zeros(0), DT_S, N_STEPS, REPEATS)[0]
 
 
 def _plant_steps_per_second(plant, n_steps):

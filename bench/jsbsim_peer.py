@@ -1,7 +1,8 @@
 """JSBSim peer for the benchmarks: steps per second of JSBSim's bundled Boeing 737 at a given dt.
 
 Bench scripts run as ``python bench/bench_x.py``, so ``bench/`` is on ``sys.path`` and they import
-this helper as ``from jsbsim_peer import jsbsim_steps_per_second``.
+this helper as ``from jsbsim_peer import jsbsim_steps_per_second``; :func:`best_steps_per_second`
+times our side of such a comparison (a plant's ``step`` called from Python, as a simulator does).
 
 Isolation (issue 2, section 4): JSBSim's bundled 737 declares network listeners (top-level
 ``<input port=...>`` elements: a telnet interface and a QTJSBSIM socket) and aircraft may declare
@@ -127,6 +128,25 @@ def jsbsim_steps_per_second(dt_s, duration_s):
             run()
         elapsed = time.perf_counter() - t0
     return n_steps / elapsed
+
+
+def best_steps_per_second(step, x0, u, dt_s, n_steps, repeats):
+    """Steps per second [1/s] of ``step(t, x, u, dt_s)`` called ``n_steps`` times in a Python loop,
+    the best of ``repeats`` timed runs, each from a copy of ``x0``.
+
+    One untimed step first compiles the kernels or loads them from numba's cache.  Returns
+    ``(best, x)``, ``x`` the state at the end of the last run (for a finiteness check)."""
+    x = x0.copy()
+    step(0.0, x, u, dt_s)
+    best = 0.0
+    for _ in range(repeats):
+        x = x0.copy()
+        t, t0 = 0.0, time.perf_counter()
+        for _ in range(n_steps):
+            step(t, x, u, dt_s)
+            t += dt_s
+        best = max(best, n_steps / (time.perf_counter() - t0))
+    return best, x
 
 
 if __name__ == "__main__":
