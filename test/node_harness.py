@@ -39,16 +39,70 @@ def stamp_ns(stamp):
     return stamp.sec * 1_000_000_000 + stamp.nanosec
 
 
-class Probe:
-    """In-process test node: records every state topic by stamp, answers lockstep frames on
-    demand."""
+class InProcessNode:
+    """An rclpy node of this test process on a context and executor of its own (so that several
+    can coexist and each is shut down alone), with the waits every multi-process test uses.
 
-    def __init__(self, env, name="probe"):
+    Subclasses set :attr:`SPIN_S`, the longest single ``spin_once`` of :meth:`spin_until` [s]: how
+    late a predicate that no callback changes (a service becoming ready) is seen at most."""
+
+    SPIN_S = 0.05
+
+    def __init__(self, env, name):
         self.ctx = rclpy.Context()
         rclpy.init(context=self.ctx, domain_id=int(env["ROS_DOMAIN_ID"]))
         self.node = rclpy.create_node(name, context=self.ctx)
         self.executor = rclpy.executors.SingleThreadedExecutor(context=self.ctx)
         self.executor.add_node(self.node)
+
+    def spin_until(self, predicate, timeout_s, what):
+        end = time.monotonic() + timeout_s
+        while time.monotonic() < end:
+            if predicate():
+                return
+            self.executor.spin_once(timeout_sec=self.SPIN_S)
+        if predicate():
+            return
+        raise AssertionError(f"timed out after {timeout_s:g} s waiting for {what}")
+
+    def spin_for(self, seconds):
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            self.executor.spin_once(timeout_sec=0.02)
+
+    def call(self, srv_type, name, request, timeout_s=EVENT_TIMEOUT_S):
+        client = self.node.create_client(srv_type, name)
+        self.spin_until(client.service_is_ready, timeout_s, f"service {name}")
+        future = client.call_async(request)
+        self.spin_until(future.done, timeout_s, f"reply of {name}")
+        return future.result()
+
+    def set_param(self, node_name, name, value):
+        """SetParameters on ``node_name``; returns the SetParametersResult."""
+        pv = ParameterValue()
+        if isinstance(value, bool):
+            pv.type, pv.bool_value = ParameterType.PARAMETER_BOOL, value
+        elif isinstance(value, float):
+            pv.type, pv.double_value = ParameterType.PARAMETER_DOUBLE, value
+        elif isinstance(value, int):
+            pv.type, pv.integer_value = ParameterType.PARAMETER_INTEGER, value
+        else:
+            pv.type, pv.string_value = ParameterType.PARAMETER_STRING, value
+        req = SetParameters.Request(parameters=[ParameterMsg(name=name, value=pv)])
+        return self.call(SetParameters, f"/{node_name}/set_parameters", req).results[0]
+
+    def close(self):
+        self.node.destroy_node()
+        self.executor.shutdown()
+        rclpy.shutdown(context=self.ctx)
+
+
+class Probe(InProcessNode):
+    """In-process test node: records every state topic by stamp, answers lockstep frames on
+    demand."""
+
+    def __init__(self, env, name="probe"):
+        super().__init__(env, name)
         rel = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
         self.odom, self.imu, self.act, self.cmds, self.clock, self.diag = {}, {}, {}, [], [], []
         n = self.node
@@ -73,21 +127,6 @@ class Probe:
         n.create_subscription(DiagnosticArray, "/diagnostics", self.diag.append, 50)
         self.pub_cmd = n.create_publisher(JointState, "actuator_cmd", rel)
         self._sp = {}
-
-    def spin_until(self, predicate, timeout_s, what):
-        end = time.monotonic() + timeout_s
-        while time.monotonic() < end:
-            if predicate():
-                return
-            self.executor.spin_once(timeout_sec=0.05)
-        if predicate():
-            return
-        raise AssertionError(f"timed out after {timeout_s:g} s waiting for {what}")
-
-    def spin_for(self, seconds):
-        end = time.monotonic() + seconds
-        while time.monotonic() < end:
-            self.executor.spin_once(timeout_sec=0.02)
 
     def wait_frame(self, t_ns, timeout_s=EVENT_TIMEOUT_S):
         self.spin_until(
@@ -115,27 +154,6 @@ class Probe:
             self._sp[topic] = self.node.create_publisher(Float64, topic, qos)
         self._sp[topic].publish(Float64(data=float(value)))
 
-    def call(self, srv_type, name, request, timeout_s=EVENT_TIMEOUT_S):
-        client = self.node.create_client(srv_type, name)
-        self.spin_until(client.service_is_ready, timeout_s, f"service {name}")
-        future = client.call_async(request)
-        self.spin_until(future.done, timeout_s, f"reply of {name}")
-        return future.result()
-
-    def set_param(self, node_name, name, value):
-        """SetParameters on ``node_name``; returns the SetParametersResult."""
-        pv = ParameterValue()
-        if isinstance(value, bool):
-            pv.type, pv.bool_value = ParameterType.PARAMETER_BOOL, value
-        elif isinstance(value, float):
-            pv.type, pv.double_value = ParameterType.PARAMETER_DOUBLE, value
-        elif isinstance(value, int):
-            pv.type, pv.integer_value = ParameterType.PARAMETER_INTEGER, value
-        else:
-            pv.type, pv.string_value = ParameterType.PARAMETER_STRING, value
-        req = SetParameters.Request(parameters=[ParameterMsg(name=name, value=pv)])
-        return self.call(SetParameters, f"/{node_name}/set_parameters", req).results[0]
-
     def diag_values(self, status_name):
         """key → value of the newest /diagnostics status named ``status_name``."""
         for arr in reversed(self.diag):
@@ -148,11 +166,6 @@ class Probe:
         return [
             st.message for arr in self.diag for st in arr.status if st.name == "simulator: event"
         ]
-
-    def close(self):
-        self.node.destroy_node()
-        self.executor.shutdown()
-        rclpy.shutdown(context=self.ctx)
 
 
 def start(exe, ros_args, env, log_dir):

@@ -1,4 +1,3 @@
-# Size (~420 lines): every setpoint QoS and engage path against one roll_autopilot harness.
 """Setpoint QoS and the controller node's engage paths, over DDS (issue 17, deliverables 1 and 2).
 
 A real ``roll_autopilot`` process; this test process plays the simulator: it publishes
@@ -28,9 +27,8 @@ from pathlib import Path
 import pytest
 
 rclpy = pytest.importorskip("rclpy")
-from rcl_interfaces.msg import Parameter as ParameterMsg  # noqa: E402 (after importorskip)
-from rcl_interfaces.msg import ParameterType, ParameterValue  # noqa: E402 (after importorskip)
-from rcl_interfaces.srv import GetParameters, SetParameters  # noqa: E402 (after importorskip)
+from rcl_interfaces.msg import ParameterType  # noqa: E402 (after importorskip)
+from rcl_interfaces.srv import GetParameters  # noqa: E402 (after importorskip)
 from rclpy.event_handler import PublisherEventCallbacks  # noqa: E402 (after importorskip)
 from rclpy.qos import (  # noqa: E402 (after importorskip)
     QoSPresetProfiles,
@@ -44,7 +42,10 @@ from std_srvs.srv import SetBool  # noqa: E402 (after importorskip)
 from conftest import kill_hung  # noqa: E402 (after importorskip)
 from flight_ros import ros_convert as rc  # noqa: E402 (after importorskip)
 from flight_ros.qos import SETPOINT_PUB_QOS  # noqa: E402 (after importorskip)
-from node_harness import probe_env  # noqa: E402, F401 (after importorskip; a pytest fixture)
+from node_harness import (  # noqa: E402 (after importorskip)
+    InProcessNode,
+    probe_env,  # noqa: F401 (a pytest fixture)
+)
 
 VENV_BIN = Path(sys.executable).parent
 FRAME_NS = 10_000_000  # the gains file's 100 Hz
@@ -66,15 +67,13 @@ BEST_EFFORT = QoSProfile(
 )
 
 
-class FakeSimulator:
+class FakeSimulator(InProcessNode):
     """In-process node: publishes ``aero/state`` frames, collects the answers by stamp."""
 
+    SPIN_S = 0.02
+
     def __init__(self, env):
-        self.ctx = rclpy.Context()
-        rclpy.init(context=self.ctx, domain_id=int(env["ROS_DOMAIN_ID"]))
-        self.node = rclpy.create_node("fake_simulator", context=self.ctx)
-        self.executor = rclpy.executors.SingleThreadedExecutor(context=self.ctx)
-        self.executor.add_node(self.node)
+        super().__init__(env, "fake_simulator")
         rel = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
         self.pub_state = self.node.create_publisher(JointState, "aero/state", rel)
         self.answers = {}  # stamp [ns] -> aileron
@@ -87,21 +86,6 @@ class FakeSimulator:
         if m.header.frame_id == "roll_autopilot" and "aileron" in m.name:
             t = m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec
             self.answers[t] = m.position[list(m.name).index("aileron")]
-
-    def spin_until(self, predicate, timeout_s, what):
-        end = time.monotonic() + timeout_s
-        while time.monotonic() < end:
-            if predicate():
-                return
-            self.executor.spin_once(timeout_sec=0.02)
-        if predicate():
-            return
-        raise AssertionError(f"timed out after {timeout_s:g} s waiting for {what}")
-
-    def spin_for(self, seconds):
-        end = time.monotonic() + seconds
-        while time.monotonic() < end:
-            self.executor.spin_once(timeout_sec=0.02)
 
     def frame(self, t_ns, timeout_s=EVENT_TIMEOUT_S):
         """Publish the frozen state stamped ``t_ns`` (re-offered every 0.25 s, as the simulator
@@ -146,30 +130,9 @@ class FakeSimulator:
     def wait_matched(self, pub):
         self.spin_until(lambda: pub.get_subscription_count() >= 1, EVENT_TIMEOUT_S, "a match")
 
-    def call(self, srv_type, name, request):
-        client = self.node.create_client(srv_type, name)
-        self.spin_until(client.service_is_ready, EVENT_TIMEOUT_S, f"service {name}")
-        future = client.call_async(request)
-        self.spin_until(future.done, EVENT_TIMEOUT_S, f"reply of {name}")
-        return future.result()
-
-    def set_param(self, name, value):
-        pv = ParameterValue()
-        if isinstance(value, float):
-            pv.type, pv.double_value = ParameterType.PARAMETER_DOUBLE, value
-        else:
-            pv.type, pv.integer_value = ParameterType.PARAMETER_INTEGER, value
-        req = SetParameters.Request(parameters=[ParameterMsg(name=name, value=pv)])
-        return self.call(SetParameters, "/roll_autopilot/set_parameters", req).results[0]
-
     def get_param(self, name):
         req = GetParameters.Request(names=[name])
         return self.call(GetParameters, "/roll_autopilot/get_parameters", req).values[0]
-
-    def close(self):
-        self.node.destroy_node()
-        self.executor.shutdown()
-        rclpy.shutdown(context=self.ctx)
 
 
 def _start(env, tmp_path, *extra):
@@ -278,7 +241,7 @@ def test_setpoints_from_every_user_qos_and_every_engage_path(probe_env, tmp_path
         u = sim.run(t, 150)  # φ_r step: the P law at once (no engagement), δa = k_p k_φ φ_r
         t += 150 * FRAME_NS
         assert before == pytest.approx(DA_LIM) and u[-1] == pytest.approx(K_P * K_PHI * 0.05)
-        r = sim.set_param("roll.k_phi", 2)
+        r = sim.set_param("roll_autopilot", "roll.k_phi", 2)
         assert r.successful, r.reason
         v = sim.get_param("roll.k_phi")
         assert v.type == ParameterType.PARAMETER_DOUBLE and v.double_value == 2.0
@@ -286,9 +249,10 @@ def test_setpoints_from_every_user_qos_and_every_engage_path(probe_env, tmp_path
         t += 150 * FRAME_NS
         assert u2[0] == pytest.approx(u[-1], abs=1e-9)  # continuous
         assert u2[-1] == pytest.approx(K_P * 2.0 * 0.05, abs=1e-9)  # the new law, no offset
-        r = sim.set_param("roll.k_p", 1.0)
+        r = sim.set_param("roll_autopilot", "roll.k_p", 1.0)
         assert not r.successful and "k_p" in r.reason and "range" in r.reason, r.reason
-        r = sim.set_param("roll.k_p", 0.0)  # inside the ROS range (inclusive), refused by the core
+        # inside the ROS range (inclusive), refused by the core
+        r = sim.set_param("roll_autopilot", "roll.k_p", 0.0)
         assert not r.successful and "k_p" in r.reason and "allowed" in r.reason, r.reason
 
         # 6. simulator reset: time goes back, the loop restarts bumpless from the trim the
@@ -358,11 +322,9 @@ def test_commands_from_cli_and_latched_publishers_reach_the_simulator(probe_env,
         stderr=subprocess.STDOUT,
         text=True,
     )
-    ctx = rclpy.Context()
-    rclpy.init(context=ctx, domain_id=int(probe_env["ROS_DOMAIN_ID"]))
-    node = rclpy.create_node("user", context=ctx)
-    ex = rclpy.executors.SingleThreadedExecutor(context=ctx)
-    ex.add_node(node)
+    user = InProcessNode(probe_env, "user")
+    user.SPIN_S = 0.02
+    node = user.node
     rel = QoSProfile(depth=20, reliability=ReliabilityPolicy.RELIABLE)
     last = {}
     node.create_subscription(
@@ -377,12 +339,7 @@ def test_commands_from_cli_and_latched_publishers_reach_the_simulator(probe_env,
         rel,
     )
     incompatible = []
-
-    def spin_until(pred, timeout_s, what):
-        end = time.monotonic() + timeout_s
-        while not pred():
-            assert time.monotonic() < end, f"timed out waiting for {what}"
-            ex.spin_once(timeout_sec=0.02)
+    spin_until = user.spin_until
 
     try:
         spin_until(lambda: "aileron" in last and "stamp" in last, START_TIMEOUT_S, "the simulator")
@@ -408,15 +365,11 @@ def test_commands_from_cli_and_latched_publishers_reach_the_simulator(probe_env,
         m = JointState(name=["aileron"], position=[0.0])
         m.header.stamp = last["stamp"]
         be.publish(m)
-        t_end = time.monotonic() + 1.0
-        while time.monotonic() < t_end:
-            ex.spin_once(timeout_sec=0.02)
+        user.spin_for(1.0)
         assert last["aileron"] == pytest.approx(-0.04, abs=1e-12)  # not applied
     finally:
         code = _stop(proc)
-        node.destroy_node()
-        ex.shutdown()
-        rclpy.shutdown(context=ctx)
+        user.close()
     text = Path(log.name).read_text()
     assert code == 0, text[-3000:]
     assert "offering incompatible QoS" in text and "RELIABILITY" in text, text[-3000:]
