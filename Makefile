@@ -19,11 +19,15 @@ all: venv
 
 venv: $(STAMP)
 
+# pip compiles every installed module to bytecode one file after the other (~6,000 files, about
+# 18 s of CPU, half of what the venv costs); --no-compile and one compileall over both cores
+# afterwards does the same work in about half the wall time.
 $(STAMP): requirements.txt constraints.txt setup.py setup.cfg pyproject.toml package.xml tools/venv_ament.py
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --upgrade pip==26.0.1 setuptools==80.9.0 wheel==0.45.1
-	$(PY) -m pip install --quiet -r requirements.txt -c constraints.txt
-	$(PY) -m pip install --quiet --no-deps --no-build-isolation -e .
+	$(PY) -m pip install --quiet --no-compile --upgrade pip==26.0.1 setuptools==80.9.0 wheel==0.45.1
+	$(PY) -m pip install --quiet --no-compile -r requirements.txt -c constraints.txt
+	$(PY) -m pip install --quiet --no-compile --no-deps --no-build-isolation -e .
+	$(PY) -m compileall -q -j 0 $(VENV)/lib >/dev/null
 	$(PY) tools/venv_ament.py $(VENV)
 	@touch $@
 
@@ -42,11 +46,14 @@ demo: $(STAMP)
 # test not marked `exclusive` on $(TEST_WORKERS) pytest-xdist workers, then the `exclusive` ones (wall-
 # clock timing: the network-namespace links, the DDS flood budgets) in one plain process, as they
 # were measured; both passes run, and the target fails if either does. The slowest tests of each
-# pass are listed at its end (--durations), so the CI log says where its time goes.
+# pass are listed at its end (--durations), so the CI log says where its time goes. The exclusive
+# pass collects only the files that mark tests exclusive (EXCLUSIVE_FILES; test/conftest.py refuses
+# an exclusive test whose file does not say so), not all ~90 modules again.
+EXCLUSIVE_FILES = $(shell grep -rl --include='test_*.py' 'mark\.exclusive' test)
 test: $(STAMP)
 	@status=0; \
 	$(PY) -m pytest -q -n $(TEST_WORKERS) --dist worksteal --durations=30 -m "not exclusive" test || status=1; \
-	$(PY) -m pytest -q -p no:xdist --durations=10 -m exclusive test || status=1; \
+	$(PY) -m pytest -q -p no:xdist --durations=10 -m exclusive $(or $(EXCLUSIVE_FILES),test) || status=1; \
 	exit $$status
 
 # In-process tests only (no node, no DDS): well under a minute.

@@ -22,7 +22,8 @@ session every process still running that carries it, or descends from this proce
 later) cannot leave a node behind to disturb the next test.
 
 Tests marked ``exclusive`` measure wall-clock timing: ``make test`` runs them after the others, in
-one process; under a direct ``pytest -n`` they run with no other test of the run beside them (see
+one process, collecting only the files that mark them (:data:`EXCLUSIVE_MARK_TEXT`); under a direct
+``pytest -n`` they run with no other test of the run beside them (see
 :func:`pytest_runtest_protocol`).
 """
 
@@ -284,7 +285,29 @@ def pytest_collection_modifyitems(config, items):
                     "test/ros or test/slow (see test/conftest.py)"
                 )
             )
+    _check_exclusive_files(items)
     items.sort(key=_run_order)
+
+
+#: What a test file holds when it marks tests ``exclusive``: ``make test`` runs its exclusive pass
+#: over the files that hold it (the Makefile's EXCLUSIVE_FILES, a grep), not over all of test/.
+EXCLUSIVE_MARK_TEXT = "mark.exclusive"
+
+
+def _check_exclusive_files(items):
+    """Refuse an exclusive test whose file does not say ``mark.exclusive`` (a marker applied from
+    elsewhere): ``make test`` would run it in neither pass."""
+    seen = {}
+    for item in items:
+        if not _is_exclusive(item):
+            continue
+        if item.path not in seen:
+            seen[item.path] = EXCLUSIVE_MARK_TEXT in item.path.read_text()
+        if not seen[item.path]:
+            raise pytest.UsageError(
+                f"{item.nodeid} is marked exclusive but {item.path.name} does not say "
+                f"{EXCLUSIVE_MARK_TEXT!r}: mark it in the file (the Makefile's EXCLUSIVE_FILES)"
+            )
 
 
 # --------------------------------------------------------------------- exclusive tests under xdist

@@ -4,8 +4,9 @@ For each scenario (default: ``b747_bank_turn`` — the 747's 30° bank turn with
 ``quad_hover_step``) this runs ``fly <scenario> --log-dir <tmp>`` (engineer F's launcher:
 simulator, controller nodes and the setpoint schedule in lockstep, with the ``analysis`` node
 recording the simulator's topics, ``/actuator_cmd`` and the setpoints in deterministic mode,
-docs/bags.md), then moves the recorded bag to ``bags/<scenario>/`` (files renamed after it) and
-prints its size.  The bags together must stay under 5 MB (``--max-total-mb``).
+docs/bags.md; the scenarios fly at the same time), then moves the recorded bag to
+``bags/<scenario>/`` (files renamed after it) and prints its size.  The bags together must stay
+under 5 MB (``--max-total-mb``).
 
 Usage: ``.venv/bin/python tools/make_example_bags.py [--scenarios a b] [--out bags] [--force]``.
 """
@@ -16,6 +17,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
@@ -34,7 +36,7 @@ def run_scenario(name, out_dir, env, timeout_s):
             capture_output=True,
             text=True,
         )
-        sys.stdout.write(fly.stdout)
+        sys.stdout.write(fly.stdout)  # in one piece: the scenarios fly in parallel threads
         if fly.returncode != 0:
             sys.stderr.write(fly.stderr[-3000:])
             raise SystemExit(f"make_example_bags: fly {name} exited with {fly.returncode}")
@@ -75,16 +77,25 @@ def main(argv=None):
     for name in args.scenarios:
         if (out_dir / name).exists() and not args.force:
             raise SystemExit(f"make_example_bags: {out_dir / name} exists (use --force)")
-    for name in args.scenarios:
-        # made beside the old one, which is replaced only once the new one is complete
-        staging = Path(tempfile.mkdtemp(prefix=f".{name}_", dir=out_dir))
-        try:
-            made = run_scenario(name, staging, env, args.timeout)
+    # made beside the old ones, which are replaced only once every new one is complete; the
+    # scenarios fly at the same time (fly gives each run a private domain; lockstep makes each
+    # bag independent of the other's load)
+    staging = {n: Path(tempfile.mkdtemp(prefix=f".{n}_", dir=out_dir)) for n in args.scenarios}
+    try:
+        with ThreadPoolExecutor(max_workers=len(args.scenarios)) as pool:
+            runs = {
+                n: pool.submit(run_scenario, n, staging[n], env, args.timeout)
+                for n in args.scenarios
+            }
+        made = {n: run.result() for n, run in runs.items()}  # the first failure raises here
+        for name in args.scenarios:
             if (out_dir / name).exists():
                 shutil.rmtree(out_dir / name)
-            made.rename(out_dir / name)
-        finally:
-            shutil.rmtree(staging, ignore_errors=True)
+            made[name].rename(out_dir / name)
+    finally:
+        for tmp in staging.values():
+            shutil.rmtree(tmp, ignore_errors=True)
+    for name in args.scenarios:
         bag = out_dir / name
         size = sum(f.stat().st_size for f in bag.iterdir())
         total += size

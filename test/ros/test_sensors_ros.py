@@ -3,8 +3,9 @@
 * the simulator publishes ``sensors/*`` on the standard messages with REP-103 frames, at each
   sensor's rate, the GNSS fix ``latency_s`` late and stamped with its measurement time;
 * ``fly`` flies config/scenarios/b747_bank_turn_sensors.yaml (every controller on
-  ``state_source: sensors``) to a PASS, and a second, shorter run gives a bit-identical prefix
-  of the state (lockstep stays deterministic with the sensors and the frame-by-frame wait).
+  ``state_source: sensors``) to a PASS, and a second, shorter run flown at the same time gives a
+  bit-identical prefix of the state (lockstep stays deterministic with the sensors and the
+  frame-by-frame wait).
 
 Tolerances: the readings are checked against the truth of the trimmed 747 (40,000 ft, M 0.8,
 wings level, heading north) within 5σ of the part's declared errors (offset and noise).
@@ -225,21 +226,41 @@ def test_gnss_over_the_wgs84_earth_reads_the_truth_navsat_position(probe_env, tm
         assert f.altitude == pytest.approx(t.altitude, abs=5 * sv)
 
 
+#: The second run's length [s]: the bank step at 1 s and 3 s of the roll-in on the sensors, enough
+#: to show that the runs agree bit for bit (noise draws, GNSS latency, the frame-by-frame wait)
+SHORT_RUN_S = 4.0
+
+
 def test_the_747_bank_turn_flies_on_the_sensors_deterministically(ros_env, tmp_path):
+    # the two runs fly at the same time (fly gives each a private domain): each is the other's
+    # load, which lockstep must not see
     path = REPO / "config" / "scenarios" / "b747_bank_turn_sensors.yaml"
-    runs = []
-    for k, duration in enumerate((None, 10.0)):
+    procs = []
+    for k, duration in enumerate((None, SHORT_RUN_S)):
         npz = tmp_path / f"run{k}.npz"
         args = [str(VENV_BIN / "fly"), str(path), "--record", str(npz), "--no-plots"]
-        r = subprocess.run(
+        log = open(tmp_path / f"fly{k}.log", "w+")
+        p = subprocess.Popen(
             args + (["--duration", str(duration)] if duration else []),
             env=ros_env,
-            capture_output=True,
+            stdout=log,
+            stderr=subprocess.STDOUT,
             text=True,
-            timeout=400.0,
+            preexec_fn=die_with_parent,
         )
-        assert r.returncode == 0, r.stdout + r.stderr
-        runs.append((np.load(npz), r.stdout))
+        procs.append((p, log, npz))
+    runs = []
+    for p, log, npz in procs:
+        try:
+            code = p.wait(timeout=400.0)
+        except subprocess.TimeoutExpired:
+            kill_hung(p)
+            code = "hung"
+        log.seek(0)
+        out = log.read()
+        log.close()
+        assert code == 0, out
+        runs.append((np.load(npz), out))
     (a, out_a), (b, _) = runs
     rows = [
         ln.split()
@@ -247,5 +268,6 @@ def test_the_747_bank_turn_flies_on_the_sensors_deterministically(ros_env, tmp_p
         if ln.startswith(("bank_in", "roll_out", "sideslip"))
     ]
     assert len(rows) == 5 and all(row[-1] == "PASS" for row in rows), out_a
-    assert a["t_s"].size == 4101 and b["t_s"].size == 1001
-    np.testing.assert_array_equal(a["x"][:1001], b["x"])
+    n_short = round(SHORT_RUN_S * 100) + 1
+    assert a["t_s"].size == 4101 and b["t_s"].size == n_short
+    np.testing.assert_array_equal(a["x"][:n_short], b["x"])
