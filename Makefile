@@ -46,12 +46,16 @@ demo: $(STAMP)
 # test not marked `exclusive` on $(TEST_WORKERS) pytest-xdist workers, then the `exclusive` ones (wall-
 # clock timing: the network-namespace links, the DDS flood budgets) in one plain process, as they
 # were measured; both passes run, and the target fails if either does. The slowest tests of each
-# pass are listed at its end (--durations), so the CI log says where its time goes. The exclusive
+# pass are listed at its end (--durations), so the CI log says where its time goes. First,
+# tools/warm_kernels.py fills numba's cache in two processes at once (a fresh clone has none, and
+# the node processes of the first minutes would each compile the same kernels). The exclusive
 # pass collects only the files that mark tests exclusive (EXCLUSIVE_FILES; test/conftest.py refuses
 # an exclusive test whose file does not say so), not all ~90 modules again.
 EXCLUSIVE_FILES = $(shell grep -rl --include='test_*.py' 'mark\.exclusive' test)
 test: $(STAMP)
 	@status=0; \
+	$(PY) tools/warm_kernels.py b747 & warm=$$!; $(PY) tools/warm_kernels.py others || status=1; \
+	wait $$warm || status=1; \
 	$(PY) -m pytest -q -n $(TEST_WORKERS) --dist worksteal --durations=30 -m "not exclusive" test || status=1; \
 	$(PY) -m pytest -q -p no:xdist --durations=10 -m exclusive $(or $(EXCLUSIVE_FILES),test) || status=1; \
 	exit $$status

@@ -1,0 +1,84 @@
+"""Fill numba's on-disk cache (``__pycache__`` beside each kernel, flight_sim/jit.py) before many
+processes start at once.
+
+In a fresh clone the cache is empty, and every simulator that ``make test``'s workers start in its
+first minutes compiles the same kernels again (about 13 s of CPU for a 747 simulator), beside the
+others doing the same, until one of them has written the cache.  This builds and steps, in one
+process, the simulations the node tests start: every shipped vehicle over the flat Earth, the 747
+over WGS-84 and in Dryden turbulence, and the quadrotor over WGS-84; with the cache already warm
+it only loads it (a few seconds).
+
+Usage: ``.venv/bin/python tools/warm_kernels.py [b747] [others]`` (default: both groups; the
+Makefile's ``test`` target runs the two groups as two processes at once, before the tests).
+"""
+
+import math
+import sys
+import time
+
+FLAT_VEHICLES = (
+    "b747_cruise",
+    "b747_etkin_dimensional",
+    "f16",
+    "missile_m08",
+    "x500",
+    "crazyflie",
+    "minidrone",
+)
+QUADS = ("x500", "crazyflie", "minidrone")
+
+
+def _settings(vehicle, **kw):
+    from flight_sim.initial_condition import InitialCondition
+    from flight_sim.simulator_settings import SimulatorSettings
+
+    initial = InitialCondition(altitude_m=10.0) if vehicle in QUADS else InitialCondition()
+    return SimulatorSettings(vehicle=vehicle, initial=initial, **kw)
+
+
+def _cases():
+    """{group: [(what, settings)]}: the 747's simulations and the others, two groups of about
+    the same compile time, so that two processes can warm the cache on both cores."""
+    from flight_sim.earth_declarations import EarthSettings
+    from flight_sim.environment.builder import EnvironmentSettings
+
+    wgs84 = EarthSettings(
+        model="wgs84", origin_lat_rad=math.radians(36.0), origin_lon_rad=math.radians(-75.7)
+    )
+    turbulent = EnvironmentSettings(
+        turbulence_model="dryden", turbulence_severity="moderate", turbulence_seed=7
+    )
+    b747 = [
+        ("b747_cruise", _settings("b747_cruise")),
+        ("b747_cruise dryden", _settings("b747_cruise", environment=turbulent)),
+        ("b747_cruise wgs84", _settings("b747_cruise", earth=wgs84)),
+        ("b747_etkin_dimensional", _settings("b747_etkin_dimensional")),
+    ]
+    others = [(v, _settings(v)) for v in FLAT_VEHICLES if not v.startswith("b747")]
+    others.append(("x500 wgs84", _settings("x500", earth=wgs84)))
+    return {"b747": b747, "others": others}
+
+
+def main(argv=None):
+    from flight_sim.sim_builder import build_simulation
+
+    groups = _cases()
+    names = (sys.argv[1:] if argv is None else argv) or list(groups)
+    unknown = [n for n in names if n not in groups]
+    if unknown:
+        choices = ", ".join(groups)
+        raise SystemExit(f"warm_kernels: unknown group {unknown[0]!r} (groups: {choices})")
+    t_start = time.monotonic()
+    for what, settings in (case for n in names for case in groups[n]):
+        t0 = time.monotonic()
+        built = build_simulation(settings)
+        for _ in range(3):
+            built.sim.advance_frame()
+        built.outputs()
+        print(f"warm_kernels: {what}: {time.monotonic() - t0:.1f} s", flush=True)
+    print(f"warm_kernels: {' '.join(names)}: {time.monotonic() - t_start:.1f} s in all")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
