@@ -168,6 +168,46 @@ class Probe(InProcessNode):
         ]
 
 
+def fly_frames_with_probe(env, log_dir, sim_args, topics, n_frames):
+    """Start the simulator (``sim_args``, lockstep with this process's probe as its one
+    participant), answer frames 0 .. ``n_frames`` − 1, each once the frame's ``odom``,
+    ``actuators`` and every one of ``topics`` have arrived, and stop the simulator (exit 0
+    asserted).
+
+    ``topics`` = {topic: (message type, value of a message)}; returns ({topic: {stamp [ns]:
+    value}}, {stamp [ns]: Odometry}).  Frames 0 and 1 get start-up time (the first step compiles
+    the kernels when numba's cache is cold); every other frame :data:`EVENT_TIMEOUT_S`."""
+    sim = start("simulator", ["-p", "lockstep_controllers:=[probe]", *sim_args], env, log_dir)
+    probe = Probe(env)
+    got = {topic: {} for topic in topics}
+    rel = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
+    for topic, (msg_type, value) in topics.items():
+        probe.node.create_subscription(
+            msg_type,
+            topic,
+            lambda m, d=got[topic], v=value: d.__setitem__(stamp_ns(m.header.stamp), v(m)),
+            rel,
+        )
+
+    def frame_in(t_ns):
+        return all(t_ns in by_stamp for by_stamp in got.values())
+
+    try:
+        probe.spin_until(lambda: frame_in(0) and 0 in probe.odom, START_TIMEOUT_S, "frame 0")
+        for k in range(n_frames):
+            t_ns = k * FRAME_NS
+            timeout_s = START_TIMEOUT_S if k <= 1 else EVENT_TIMEOUT_S
+            probe.wait_frame(t_ns, timeout_s)
+            probe.spin_until(lambda t_ns=t_ns: frame_in(t_ns), timeout_s, f"frame {k}")
+            probe.answer(t_ns)
+        odom = dict(probe.odom)
+    finally:
+        probe.close()
+        codes = stop([sim])
+    assert codes == [0], log_text(sim)
+    return got, odom
+
+
 def start(exe, ros_args, env, log_dir):
     log = open(Path(log_dir) / f"{exe}_{len(list(Path(log_dir).iterdir()))}.log", "w")
     # its own process group (the teardown in conftest ends the group), and it dies with us

@@ -11,16 +11,14 @@ simulator as a subprocess and this test process as the lockstep participant
 * A bad value (``environment.turbulence_severity:=extreme``) exits 2 naming the parameter.
 """
 
-from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 
-from test_nodes import (  # noqa: F401 (pytest fixture)
+from node_harness import (  # noqa: F401 (pytest fixture)
     FRAME_NS,
     START_TIMEOUT_S,
-    Probe,
+    fly_frames_with_probe,
     log_text,
     probe_env,
-    stamp_ns,
     start,
     stop,
 )
@@ -34,41 +32,14 @@ TURBULENT = [
 
 
 def _fly(env, tmp_path, extra):
-    args = ["-p", "vehicle:=b747_cruise", "-p", "lockstep_controllers:=[probe]", *extra]
-    sim = start("simulator", args, env, tmp_path)
-    probe = Probe(env)
-    air, state = {}, {}
-    rel = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
-    probe.node.create_subscription(
-        JointState,
-        "aero/air_data",
-        lambda m: air.__setitem__(
-            stamp_ns(m.header.stamp), dict(zip(m.name, m.position, strict=True))
-        ),
-        rel,
+    topics = {
+        "aero/air_data": (JointState, lambda m: dict(zip(m.name, m.position, strict=True))),
+        "aero/state": (JointState, lambda m: tuple(m.position)),
+    }
+    got, _ = fly_frames_with_probe(
+        env, tmp_path, ["-p", "vehicle:=b747_cruise", *extra], topics, N_FRAMES
     )
-    probe.node.create_subscription(
-        JointState,
-        "aero/state",
-        lambda m: state.__setitem__(stamp_ns(m.header.stamp), tuple(m.position)),
-        rel,
-    )
-    try:
-        probe.spin_until(lambda: 0 in air and 0 in probe.odom, START_TIMEOUT_S, "frame 0")
-        for k in range(N_FRAMES):
-            # the first step compiles the environment's kernels when the numba cache is cold (a
-            # clean clone, beside other test workers): start-up time, not a frame's
-            timeout_s = START_TIMEOUT_S if k <= 1 else 30.0
-            probe.wait_frame(k * FRAME_NS, timeout_s)
-            probe.spin_until(
-                lambda k=k: k * FRAME_NS in air and k * FRAME_NS in state, timeout_s, f"frame {k}"
-            )
-            probe.answer(k * FRAME_NS)
-    finally:
-        probe.close()
-        codes = stop([sim])
-    assert codes == [0], log_text(sim)
-    return air, state
+    return got["aero/air_data"], got["aero/state"]
 
 
 def test_turbulent_flight_is_published_and_repeatable(probe_env, tmp_path):

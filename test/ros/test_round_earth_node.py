@@ -18,17 +18,15 @@ import math
 import time
 
 import pytest
-from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import NavSatFix
 
 from flight_sim.earth import WGS84
-from test_nodes import (  # noqa: F401 (pytest fixture)
+from node_harness import (  # noqa: F401 (pytest fixture)
     FRAME_NS,
     START_TIMEOUT_S,
-    Probe,
+    fly_frames_with_probe,
     log_text,
     probe_env,
-    stamp_ns,
     start,
     stop,
 )
@@ -39,33 +37,18 @@ LAT0_DEG, LON0_DEG = 36.019167, -75.674444  # the NESC F-16 cases' KFFA
 def test_747_over_wgs84_publishes_truth_navsat_and_enu_odom(probe_env, tmp_path):
     args = [
         "-p", "vehicle:=b747_cruise",
-        "-p", "lockstep_controllers:=[probe]",
         "-p", "earth.model:=wgs84",
         "-p", f"earth.origin_lat_rad:={math.radians(LAT0_DEG)!r}",
         "-p", f"earth.origin_lon_rad:={math.radians(LON0_DEG)!r}",
     ]  # fmt: skip
-    sim = start("simulator", args, probe_env, tmp_path)
-    probe = Probe(probe_env)
-    fixes = {}
-    rel = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
-    probe.node.create_subscription(
-        NavSatFix, "truth/navsat", lambda m: fixes.__setitem__(stamp_ns(m.header.stamp), m), rel
+    n_frames = 500
+    got, odom = fly_frames_with_probe(
+        probe_env, tmp_path, args, {"truth/navsat": (NavSatFix, lambda m: m)}, n_frames
     )
-    try:
-        probe.spin_until(lambda: 0 in fixes and 0 in probe.odom, START_TIMEOUT_S, "frame 0")
-        n_frames = 500
-        for k in range(n_frames):
-            probe.wait_frame(k * FRAME_NS)
-            probe.spin_until(lambda k=k: k * FRAME_NS in fixes, 30.0, f"truth/navsat {k}")
-            probe.answer(k * FRAME_NS)
-        last = n_frames - 1
-        probe.wait_frame(last * FRAME_NS)
-        f0, f1 = fixes[0], fixes[last * FRAME_NS]
-        o0, o1 = probe.odom[0], probe.odom[last * FRAME_NS]
-    finally:
-        probe.close()
-        codes = stop([sim])
-    assert codes == [0], log_text(sim)
+    last = n_frames - 1
+    fixes = got["truth/navsat"]
+    f0, f1 = fixes[0], fixes[last * FRAME_NS]
+    o0, o1 = odom[0], odom[last * FRAME_NS]
     assert f0.header.frame_id == "base_link"
     assert f0.status.status == 0  # STATUS_FIX
     assert f0.latitude == pytest.approx(LAT0_DEG, abs=1e-9)
