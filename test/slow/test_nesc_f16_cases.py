@@ -38,7 +38,7 @@ from flight_sim.fixed_wing import FixedWingPlant
 from flight_sim.round_earth_plant import RoundEarthPlant
 from flight_sim.round_earth_trim import trim_level
 from flight_sim.vehicle import load_vehicle
-from nesc_envelope import DATA_DIR, FT_M, columns, outside
+from nesc_envelope import DATA_DIR, FT_M, VALUE, columns, outside
 from nesc_envelope import reference as read_reference
 
 DATA = DATA_DIR / "nesc_atmos_11.csv"
@@ -48,25 +48,10 @@ TIMES_S = tuple(20.0 * k for k in range(10))
 PITCH_MODEL_ALLOWANCE_DEG = 1e-3
 LAT0_DEG, LON0_DEG, H0_FT = 36.01916667, -75.67444444, 10_013.0
 
-#: column -> (our value from (plant, x) in the data's unit, floor of the envelope): the floors are
-#: the last printed digit of sim 02 (the fewest digits: 1e-5 ft, 1e-6 deg of latitude (its t = 0
-#: row), 1e-7 ft/s, 1e-9 deg, 1e-16 deg/s)
-COLUMNS = columns(
-    {
-        "altitudeMsl_ft": 1e-4,
-        "latitude_deg": 1e-6,
-        "longitude_deg": 1e-6,
-        "feVelocity_ft_s_X": 1e-6,
-        "feVelocity_ft_s_Y": 1e-6,
-        "feVelocity_ft_s_Z": 1e-6,
-        "eulerAngle_deg_Roll": 1e-6,
-        "eulerAngle_deg_Pitch": 1e-6,
-        "eulerAngle_deg_Yaw": 1e-6,
-        "bodyAngularRateWrtEi_deg_s_Roll": 1e-6,
-        "bodyAngularRateWrtEi_deg_s_Pitch": 1e-6,
-        "bodyAngularRateWrtEi_deg_s_Yaw": 1e-6,
-    }
-)
+#: column -> (our value (nesc_envelope.VALUE) in the data's unit, floor of the envelope: 1e-4 ft of
+#: altitude, 1e-6 for every other column): the floors cover the last printed digit of sim 02 (the
+#: fewest digits: 1e-5 ft, 1e-6 deg of latitude (its t = 0 row), 1e-7 ft/s, 1e-9 deg, 1e-16 deg/s)
+COLUMNS = columns({**dict.fromkeys(VALUE, 1e-6), "altitudeMsl_ft": 1e-4})
 
 
 def reference():
