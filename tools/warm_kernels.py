@@ -59,6 +59,21 @@ def _cases():
     return {"b747": b747, "others": others}
 
 
+def _warm_f16_power_lag():
+    """The F-16 as its vehicle file loads it (14 states, the engine power a state): the simulator
+    flies it quasi-steadily, the unit tests trim, step and linearize this one."""
+    import numpy as np
+
+    from flight_sim.trim import trim
+    from flight_sim.vehicle import load_vehicle
+
+    plant = load_vehicle("f16")
+    point = trim(plant)
+    x = point.state.copy()
+    plant.rhs(0.0, x, point.controls, np.empty(x.size))
+    plant.run(0.0, x, point.controls, 0.01, 3)
+
+
 def main(argv=None):
     from flight_sim.sim_builder import build_simulation
 
@@ -76,6 +91,10 @@ def main(argv=None):
             built.sim.advance_frame()
         built.outputs()
         print(f"warm_kernels: {what}: {time.monotonic() - t0:.1f} s", flush=True)
+    if "others" in names:
+        t0 = time.monotonic()
+        _warm_f16_power_lag()
+        print(f"warm_kernels: f16 power lag: {time.monotonic() - t0:.1f} s", flush=True)
     print(f"warm_kernels: {' '.join(names)}: {time.monotonic() - t_start:.1f} s in all")
     return 0
 

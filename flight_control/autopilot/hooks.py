@@ -33,7 +33,6 @@ from flight_control.autopilot.loops import (
     RollAutopilot,
     YawDamper,
 )
-from flight_control.quadrotor import QuadSetpoint
 
 
 def measurement(sample: Any) -> AircraftMeasurement:
@@ -277,7 +276,12 @@ class QuadLaw:
     SETPOINTS: tuple[str, ...] = ("position", "yaw")
 
     def __init__(self, controller_of: Callable[[], Any]) -> None:
+        # imported here, not at the top: the quadrotor package loads numba kernels and its design
+        # code (scipy), which the fixed-wing controller processes never use (half their start-up)
+        from flight_control.quadrotor.controller import QuadSetpoint
+
         self.controller_of = controller_of
+        self._setpoint_type = QuadSetpoint
 
     def set_trim(self, trims: tuple[float, ...]) -> None:
         """Nothing to centre (class docstring)."""
@@ -288,7 +292,7 @@ class QuadLaw:
 
     def compute(self, s: Any, sp: Mapping[str, Any]) -> tuple[float, ...]:
         pos, yaw = sp["position"], sp["yaw"]
-        target = QuadSetpoint(
+        target = self._setpoint_type(
             tuple(self._hold_pos if pos is None else pos), self._hold_yaw if yaw is None else yaw
         )
         x = np.zeros(17)

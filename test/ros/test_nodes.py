@@ -69,7 +69,10 @@ def test_simulator_rep103_lockstep_failsafe_services_and_parameters(probe_env, t
             "-p",
             "startup_timeout_s:=3.0",
             "-p",
-            "lockstep_timeout_s:=2.0",
+            # far above the probe's longest silence below (the negative cases check that frame 2
+            # does not come while the probe withholds its answer; with 2 s a loaded clean-clone run
+            # timed the probe out and the simulator went on without it)
+            "lockstep_timeout_s:=30.0",
             "-p",
             "command_timeout_s:=0.05",
         ],
