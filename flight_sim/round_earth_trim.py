@@ -19,7 +19,6 @@ from typing import Protocol
 
 import numpy as np
 import numpy.typing as npt
-from scipy import optimize
 
 from flight_sim import frames, rigid_body
 from flight_sim.aero.base import ELEVATOR, THROTTLE
@@ -110,6 +109,8 @@ def trim_level_from(
         return np.array([xdot[7], xdot[9], xdot[11]])
 
     z0 = np.array([theta0, flat_u[ELEVATOR], flat_u[THROTTLE]])
+    from scipy import optimize  # here: a flat-Earth simulator process never imports it
+
     sol = optimize.least_squares(residual, z0, xtol=1e-15, ftol=1e-15, gtol=1e-15)
     res = residual(sol.x)
     if not np.all(np.abs(res) <= tolerance):

@@ -48,7 +48,6 @@ from typing import Any
 
 import numpy as np
 import numpy.typing as npt
-from scipy.optimize import least_squares
 
 from flight_sim import frames, rigid_body, trim_kernels
 from flight_sim.aero.base import CONTROL_NAMES, CONTROL_UNITS, THROTTLE
@@ -635,6 +634,10 @@ def solve_trim(
         worst = float(np.max(np.abs(res)))
     else:
         where = _where(plant, spec)
+        # imported here: a simulator that trims by the compiled Newton solve never needs scipy's
+        # optimizer, whose import is a third of its process start-up
+        from scipy.optimize import least_squares
+
         try:
             sol = least_squares(
                 fun,

@@ -68,7 +68,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import numpy.typing as npt
-import scipy.linalg
 
 from flight_sim.environment.turbulence_scales import MODELS, TurbulenceScales, mil_f_8785c_scales
 from flight_sim.jit import jit
@@ -209,6 +208,10 @@ def build_filters(
     """The forming filters of ``model`` at ``airspeed_mps`` [m/s] (floored at
     :data:`MIN_AIRSPEED_MPS`), wingspan [m], discretized exactly over ``dt_s`` [s] (module
     docstring)."""
+    # imported here: a simulator without turbulence never builds filters, and scipy.linalg's
+    # import is a tenth of its process start-up
+    import scipy.linalg
+
     if model not in MODELS:
         raise ValueError(f"turbulence model {model!r} is not one of {', '.join(MODELS)}")
     if not (math.isfinite(dt_s) and dt_s > 0.0):
