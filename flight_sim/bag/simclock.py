@@ -104,7 +104,18 @@ class SimClockStamper:
         k = bisect.bisect_right(self._src, src_ns) - 1
         if k < 0 and not self._trimmed and header_ns is not None and header_ns <= self._sim[0]:
             return header_ns  # sent before the first clock sample (module docstring)
-        return self._sim[max(k, 0)]
+        value = self._sim[max(k, 0)]
+        # Clock samples lost between the two known around the message (the simulator's depth-1
+        # clock writer overwrites them when frames come in a burst, as when fly answers every 8th
+        # frame): a header stamp after the clock before and not after the clock after is the sim
+        # time then in effect (a lockstep frame's topics carry their frame's stamp).
+        if (
+            header_ns is not None
+            and 0 <= k < len(self._sim) - 1
+            and value < header_ns <= self._sim[k + 1]
+        ):
+            return header_ns
+        return value
 
     def on_clock(self, src_ns: int, sim_ns: int) -> list[tuple[Hashable, bytes, int]]:
         """A ``/clock`` sample sent at ``src_ns`` [ns, sender's system clock] carrying ``sim_ns``.

@@ -538,9 +538,9 @@ class AnalysisNode(Node):
                     self._write(*item)
             elif self.deterministic:
                 self.frames.observe(key[0], header_stamp_ns(key[1], data))
-            header_ns = (
-                header_stamp_ns(key[1], data) if self.stamper.before_first_clock(src) else None
-            )
+            # the header stamp: the log time before the first clock sample, and where clock
+            # samples were lost around this message (SimClockStamper._stamp)
+            header_ns = header_stamp_ns(key[1], data)
             for item in self.stamper.on_message(src, time.time_ns(), key, data, header_ns):
                 self._write(*item)
         else:

@@ -84,6 +84,25 @@ def test_stamps_before_the_first_clock():
     assert st.on_clock(20, 15 * S + 10_000_000) == [("d", b"d", 15 * S)]
 
 
+def test_stamp_where_clock_samples_were_lost_is_the_header_stamp():
+    """Clock samples of frames 1-6 lost (a depth-1 clock writer overwritten in a burst of
+    frames): frame k's data, stamped k, keep their stamp, not frame 0's clock; an answer stamped
+    with an older frame keeps the clock in effect when it was sent; unstamped data get the clock
+    before them."""
+    frame = 10_000_000
+    st = SimClockStamper()
+    st.on_clock(100, 0)
+    for k in range(1, 7):
+        assert st.on_message(100 + 10 * k + 1, 0, "/aero/state", b"s", header_ns=k * frame) == []
+    st.on_message(165, 0, "/actuator_cmd", b"c", header_ns=0)
+    st.on_message(166, 0, "/setpoint/roll", b"p", header_ns=None)
+    out = st.on_clock(170, 7 * frame)
+    assert [o[2] for o in out] == [k * frame for k in range(1, 7)] + [0, 0]
+    # no loss: the clock in effect, whatever the header says
+    assert st.on_message(171, 0, "/aero/state", b"s", header_ns=7 * frame) == []
+    assert st.on_clock(180, 8 * frame) == [("/aero/state", b"s", 7 * frame)]
+
+
 def test_type_chosen_on_a_clash():
     string, clock = "std_msgs/msg/String", "rosgraph_msgs/msg/Clock"
     assert choose_type("/clock", {string: 3, clock: 1}) == clock
