@@ -1,6 +1,9 @@
 """Table-lookup aerodynamics on the compiled path with every engine and with α̇ terms
 (flight_sim.fixed_wing_table; issue 13, "every aero form runs on the compiled path").
 
+Size: ~415 lines: one module for the table kernel's equivalence cases (seven engines, with and
+without α̇ terms, trim and linearize both ways), which share their vehicle builders.
+
 References and tolerances:
 
 * The Python path (``with_compiled(False)``: ``FixedWingPlant._rhs_generic`` over
