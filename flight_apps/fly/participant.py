@@ -269,6 +269,10 @@ class LockstepParticipant:
         the frame before the next setpoint change, or the next multiple of
         :data:`ANSWER_EVERY_FRAMES` if that comes first [ns]."""
         k = t_ns // self.frame_ns
+        if self.expect_recorder:
+            # with a bag, every frame: deferred, the quad hover's bag lost 65 of 501 frames in a
+            # clean-clone run beside a CPU hog (the answering-every-frame pacing never did)
+            return (k + 1) * self.frame_ns
         grid = (k // ANSWER_EVERY_FRAMES + 1) * ANSWER_EVERY_FRAMES
         for m in range(k + 2, grid + 1):
             if self.setpoints.changes(m * self.frame_ns):
