@@ -1,5 +1,8 @@
 """A reader and evaluator of DAVE-ML 2.0 function files (``DAVEfunc``).
 
+Size: ~630 lines: the MathML-to-Python compiler, the gridded-table interpolation and the check-case
+reader belong to one format and are read together.
+
 DAVE-ML (ANSI/AIAA S-119-2011, "Flight Dynamic Model Exchange using XML"; the element reference at
 daveml.org) states a model as named variables (``variableDef``), each a constant
 (``initialValue``), an input (``isInput``), the output of a table function (``function``:
@@ -28,9 +31,6 @@ Anything else in a calculation or a function (ungridded tables, other interpolat
 with one line naming the file, the variable and the element.  Evaluation is by a plan compiled
 once: the variables in dependency order, each a closure over the previous values
 (:meth:`DaveModel.evaluator`).
-
-Size: ~630 lines: the MathML-to-Python compiler, the gridded-table interpolation and the check-case
-reader belong to one format and are read together.
 """
 
 from __future__ import annotations
